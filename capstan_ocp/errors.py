@@ -1,0 +1,23 @@
+"""Exceptions raised by capstan_ocp.
+
+Every failure of a solve carries a one-line reason. A solution that did not
+converge, or that violates a sign condition of its contact regime, is never
+returned as if it were good.
+"""
+
+
+class CapstanError(RuntimeError):
+    """Base class of every solver failure in capstan_ocp."""
+
+
+class ConvergenceError(CapstanError):
+    """IPOPT did not report ``Solve_Succeeded`` (or the residual is too large)."""
+
+
+class NoEquilibriumError(CapstanError):
+    """No contact regime yields an admissible equilibrium at this load.
+
+    Raised, for example, below the fold of the sliding point branch, or at
+    loads of order one where the lift-off force of the arc regime turns
+    negative.
+    """

@@ -1,0 +1,304 @@
+"""Solving a regime, locating the transition force, and selecting the regime.
+
+The regime selector works in one call at any load: the transition force f0*
+of the scene is computed directly (one augmented NLP, cached per scene), the
+regime on the load's side of f0* is solved first, and its admissibility
+margins are checked; if they fail, the other regime is tried. A solution is
+returned only if IPOPT succeeded and every margin holds.
+"""
+from __future__ import annotations
+
+import time
+from functools import lru_cache
+
+import numpy as np
+
+from .assembler import Mesh, Problem, problem
+from .collocation import geometric_widths, nodes
+from .errors import CapstanError, NoEquilibriumError
+from .guess import cold_guess
+from .regimes import Arc, Arm, Regime, regime_for
+from .scene import Scene
+from .solution import Solution, margins_of, profile_of
+
+__all__ = ["solve", "solve_regime", "transition_force", "DEFAULT_MESH"]
+
+DEFAULT_MESH = Mesh()
+
+
+def _scales(scene: Scene, f0_scale: float | None = None) -> dict:
+    fs = scene.f0 if f0_scale is None else f0_scale
+    return {"f0": scene.f0, "R": scene.R, "mu": scene.mu, "xi": scene.xi, "ell": scene.ell,
+            "fs": fs, "ks": max(1.0 / scene.R, np.sqrt(2 * fs / scene.xi)), "ls": scene.ell / 2}
+
+
+def _widths(regime: Regime, mesh: Mesh, scene: Scene, values: dict) -> list[np.ndarray]:
+    """Mesh widths per phase, graded toward the contact ends.
+
+    A free arm varies over the elastica length ``sqrt(xi / F)`` next to the
+    cylinder; the frictional arc has a touch-down layer of width ``mu / 2``.
+    The smallest interval is a fraction of that length (the NLP is the same
+    for any widths: they are parameters).
+    """
+    out = []
+    for ph in regime.phases:
+        L = max(float(np.ravel(values[f"{ph.name}.L"])[0]), 1e-3)
+        if isinstance(ph, Arm):
+            F = scene.f0 if ph.force == "f0" else float(np.ravel(values["fl"])[0])
+            lam = np.sqrt(scene.xi / max(F, 1e-300))
+            toward = "end" if ph.force == "f0" else "start"
+            out.append(geometric_widths(mesh.arm, 0.25 * lam / L, toward))
+        elif ph.friction:
+            out.append(geometric_widths(mesh.arc, 0.1 * scene.mu / L, "start"))
+        else:
+            out.append(geometric_widths(mesh.arc, 1.0, "start"))
+    return out
+
+
+def _unknowns(prob: Problem, values: dict, sc: dict) -> np.ndarray:
+    """Scaled unknown vector from physical values keyed as Problem.evaluate returns them."""
+    fs, ks, ls, lnom = sc["fs"], sc["ks"], sc["ls"], sc["ell"] / 2
+    v = {"f0": np.ravel(values["f0"])[0] / fs, "fl": np.ravel(values["fl"])[0] / fs}
+    for ph in prob.regime.phases:
+        n = ph.name
+        if isinstance(ph, Arm):
+            v[f"{n}.Z"] = np.vstack([values[f"{n}.x"] / ls, values[f"{n}.y"] / ls, values[f"{n}.th"],
+                                     values[f"{n}.kappa"] / ks])
+            v[f"{n}.L"] = np.ravel(values[f"{n}.L"])[0] / lnom
+        else:
+            v[f"{n}.wrap"] = np.ravel(values[f"{n}.wrap"])[0]
+            v[f"{n}.n1"] = values[f"{n}.n1"] / fs
+            v[f"{n}.p2"] = values[f"{n}.p2"] / fs
+    for j in prob.regime.joints:
+        v[f"{j.name}.alpha"] = np.ravel(values[f"{j.name}.alpha"])[0]
+        v[f"{j.name}.lam"] = np.ravel(values[f"{j.name}.lambda2"])[0] / fs
+    return prob.unknowns.pack(v)
+
+
+def _resample(regime: Regime, values: dict, sigma_from: list, sigma_to: list) -> dict:
+    """Carry a solution's phase profiles to other node coordinates (same regime)."""
+    out = dict(values)
+    for ph, sf, st in zip(regime.phases, sigma_from, sigma_to):
+        keys = ("x", "y", "th", "kappa") if isinstance(ph, Arm) else ("n1", "p2")
+        for k in keys:
+            out[f"{ph.name}.{k}"] = np.interp(st, sf, values[f"{ph.name}.{k}"])
+    return out
+
+
+def _guess_values(regime: Regime, mesh: Mesh, scene: Scene, guess: Solution | None):
+    """Physical starting values and the mesh widths built from them."""
+    if guess is not None and guess.regime_name == regime.name:
+        values = dict(guess.values)
+        values["f0"] = np.array([scene.f0])
+        # Scale the forces to the new load: the profile shapes are nearly self-similar.
+        k = scene.f0 / guess.f0
+        for key in list(values):
+            if key.endswith((".n1", ".p2", ".n2", ".lambda2")) or key == "fl":
+                values[key] = np.asarray(values[key]) * k
+        widths = _widths(regime, mesh, scene, values)
+        sigma = [nodes(w, mesh.degree) for w in widths]
+        return _resample(regime, values, guess.sigma, sigma), widths, sigma
+    # Cold start: guess lengths on a uniform mesh, then grade and evaluate the guess there.
+    uniform = [np.full(mesh.intervals(p), 1.0 / mesh.intervals(p)) for p in regime.phases]
+    sigma = [nodes(w, mesh.degree) for w in uniform]
+    values = cold_guess(regime, scene, sigma)
+    widths = _widths(regime, mesh, scene, values)
+    sigma = [nodes(w, mesh.degree) for w in widths]
+    return cold_guess(regime, scene, sigma), widths, sigma
+
+
+def _finish(prob: Problem, scene: Scene, w: np.ndarray, params: np.ndarray, sigma: list, stats: dict) -> Solution:
+    regime = prob.regime
+    values = prob.evaluate(w, params)
+    if prob.free_f0:
+        scene = scene.with_f0(float(values["f0"][0]))
+    half = profile_of(regime, scene, values, sigma)
+    margins = margins_of(regime, scene, values, half)
+    prof = half.mirrored(scene.ell) if regime.half else half
+    f0 = float(values["f0"][0])
+    fl = float(values["fl"][0])
+    j = {jt.name: jt for jt in regime.joints}
+    alpha = {k: float(values[f"{k}.alpha"][0]) for k in j}
+    lambdas = {k: float(values[f"{k}.lambda2"][0]) for k, jt in j.items() if jt.force == "free"}
+    s_a = s_b = s_c = None
+    wrap = 0.0
+    ell = scene.ell
+    if regime.contact == "point":
+        s_a = float(values[f"{regime.phases[0].name}.L"][0])
+        if regime.half:
+            s_a = ell / 2
+            lambdas["a"] = 2 * f0  # the two mirrored halves each pull with f0 (vertical)
+    else:
+        arc = next(p for p in regime.phases if isinstance(p, Arc))
+        s_b = float(values[f"{arc.name}.s0"][0])
+        arc_len = float(values[f"{arc.name}.L"][0])
+        wrap = float(values[f"{arc.name}.wrap"][0])
+        if regime.half:
+            s_c, wrap = ell - s_b, 2 * wrap
+            lambdas["c"] = lambdas["b"]
+            alpha["c"] = np.pi - alpha["b"]
+            alpha.pop("top", None)
+        else:
+            s_c = s_b + arc_len
+    stats = dict(stats, unknowns=prob.n_eq, mesh=prob.mesh, build_time=prob.build_time)
+    return Solution(regime=regime.contact, regime_name=regime.name, scene=scene, f0=f0, fl=fl,
+                    s_a=s_a, s_b=s_b, s_c=s_c, wrap=wrap, alpha=alpha, lambdas=lambdas, profile=prof,
+                    margins=margins, stats=stats, values=values, sigma=sigma)
+
+
+def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess: Solution | None = None,
+                 free_f0: bool = False) -> Solution:
+    """Solve one contact regime; the result may be inadmissible (check ``.admissible``).
+
+    Parameters
+    ----------
+    scene : Scene
+    contact : {"point", "arc"}
+    mesh : Mesh, optional
+    guess : Solution, optional
+        A solution of the same regime to start from (warm start); otherwise
+        the elastica-tail profile of :mod:`capstan_ocp.guess`.
+    free_f0 : bool, optional
+        Solve the transition problem instead: f0 unknown and the curvature
+        bound active (point regime only); ``scene.f0`` is the starting guess.
+
+    Raises
+    ------
+    ConvergenceError
+        If IPOPT does not report success.
+    """
+    regime = regime_for(contact, scene.static)
+    prob = problem(regime.name, mesh, free_f0)
+    t0 = time.perf_counter()
+    values, widths, sigma = _guess_values(regime, mesh, scene, guess)
+    sc = _scales(scene)
+    params = prob.parameters(sc, widths)
+    w, stats = prob.solve(params, _unknowns(prob, values, sc))
+    stats["wall_time"] = time.perf_counter() - t0
+    return _finish(prob, scene, w, params, sigma, stats)
+
+
+@lru_cache(maxsize=256)
+def _transition(d: float, mu: float, xi: float, ell: float, mesh: Mesh) -> Solution:
+    R = 0.5 * (1 + d)
+    f_guess = xi / (2 * R * R)  # long-arm static value (FORMULATION.md)
+    scene = Scene(f_guess, d, mu, xi, ell)
+    return solve_regime(scene, "point", mesh=mesh, free_f0=True)
+
+
+def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *,
+                     mesh: Mesh = DEFAULT_MESH, full_output: bool = False):
+    """The load f0* at which a point contact turns into an extended arc.
+
+    Computed directly as one augmented problem: the point regime with f0 as an
+    unknown and the curvature bound at the contact active,
+
+        kappa(a-) = -1/R,
+
+    which is also where the arc regime's contact length reaches zero.
+
+    Parameters
+    ----------
+    d, mu, xi, ell : float
+        The scene (see :class:`Scene`).
+    mesh : Mesh, optional
+    full_output : bool, optional
+        Also return the point solution at f0*.
+
+    Returns
+    -------
+    f0_star : float
+    solution : Solution
+        Only if ``full_output``.
+
+    Raises
+    ------
+    ValueError
+        On a bad parameter.
+    CapstanError
+        If the augmented problem does not converge or its solution is inadmissible.
+    """
+    Scene(1.0, d, mu, xi, ell)  # validate the parameters
+    sol = _transition(float(d), float(mu), float(xi), float(ell), mesh)
+    bad = [k for k in sol.violations() if k != "curvature_a"]
+    if bad:
+        raise NoEquilibriumError(f"the point regime at f0*={sol.f0:.6g} violates {', '.join(bad)}")
+    return (sol.f0, sol) if full_output else sol.f0
+
+
+def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *,
+          mesh: Mesh = DEFAULT_MESH, guess: Solution | None = None, contact: str | None = None) -> Solution:
+    """The admissible equilibrium of an elastica wrapped on a cylinder at one load.
+
+    Solves Section 4 of Grandgeorge, Sano & Reis (2022): an inextensible planar
+    rod of bending stiffness ``xi`` (units: H, EA) hangs over a cylinder whose
+    contact circle has radius ``R = (1 + d)/2``, with a vertical load f0 at
+    ``s = 0`` and, at ``s = ell``, the vertical driving force fl that keeps
+    ``y(ell) = y(0)`` while the rod slides (``mu > 0``); ``mu = 0`` is the
+    static scene ``fl = f0``, solved on half a rod. The contact is a single
+    point below the transition force f0* and an arc above it.
+
+    Parameters
+    ----------
+    f0 : float
+        Loading force, ``f0 > 0``.
+    d : float
+        Cylinder diameter over rod thickness, ``d > 0``.
+    mu : float
+        Friction coefficient, ``mu >= 0``.
+    xi : float, optional
+        Bending stiffness ``I / (A H^2)``, ``xi > 0`` (default 1/12, a rectangle).
+    ell : float, optional
+        Rod length, ``ell > pi (1 + d) / 2`` (default 40).
+    mesh : Mesh, optional
+        Intervals per phase and collocation degree.
+    guess : Solution, optional
+        A neighbouring solution to warm-start from.
+    contact : {"point", "arc"}, optional
+        Force one regime instead of selecting it; its admissibility is still checked.
+
+    Returns
+    -------
+    Solution
+        With ``regime``, ``fl``, ``ratio``, contact geometry ``s_a`` or
+        ``s_b, s_c, wrap``, concentrated forces, the ``profile`` and the
+        admissibility ``margins``.
+
+    Raises
+    ------
+    ValueError
+        On a parameter outside its range.
+    NoEquilibriumError
+        If no regime has an admissible equilibrium at this load.
+    ConvergenceError
+        If IPOPT fails on a forced regime.
+
+    Examples
+    --------
+    >>> import capstan_ocp as co
+    >>> sol = co.solve(0.02, 5.0, 0.35)
+    >>> sol.regime, round(sol.s_b, 2), round(sol.s_c, 2)
+    ('arc', 17.4, 23.52)
+    """
+    scene = Scene(f0, d, mu, xi, ell)
+    if contact is not None:
+        order = [contact]
+    else:
+        try:
+            f_star = transition_force(d, mu, xi, ell, mesh=mesh)
+            order = ["point", "arc"] if scene.f0 <= f_star else ["arc", "point"]
+        except CapstanError:
+            order = ["point", "arc"]
+    reasons = []
+    for kind in order:
+        g = guess if (guess is not None and guess.regime == kind) else None
+        try:
+            sol = solve_regime(scene, kind, mesh=mesh, guess=g)
+        except CapstanError as exc:
+            reasons.append(f"{kind}: {exc}")
+            continue
+        if sol.admissible:
+            return sol
+        reasons.append(f"{kind}: violates " + ", ".join(f"{k}={sol.margins[k]:.3g}" for k in sol.violations()))
+    raise NoEquilibriumError(f"no admissible equilibrium at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}): "
+                             + "; ".join(reasons))
