@@ -81,8 +81,8 @@ class Mesh:
         Radau IIA points per interval (order ``2 degree - 1``).
     """
 
-    arm: int = 10
-    arc: int = 10
+    arm: int = 8
+    arc: int = 24
     degree: int = 6
 
     def intervals(self, phase) -> int:

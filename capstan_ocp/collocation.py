@@ -19,7 +19,7 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["Tableau", "tableau", "geometric_widths", "nodes"]
+__all__ = ["Tableau", "tableau", "graded_widths", "nodes"]
 
 
 @dataclass(frozen=True)
@@ -71,37 +71,46 @@ def tableau(degree: int) -> Tableau:
     return Tableau(tau, C)
 
 
-def geometric_widths(n: int, first: float, toward: str = "start") -> np.ndarray:
-    """Interval widths on [0, 1] growing geometrically away from one end.
+def graded_widths(n: int, first: float, toward: str = "start", n_ref: int = 10) -> np.ndarray:
+    """Interval widths on [0, 1] from an exponential map of a uniform grid.
+
+    The nodes are ``sigma_k = g(k / n)`` with ``g(t) = expm1(beta t) / expm1(beta)``,
+    beta chosen so that on ``n_ref`` intervals the smallest interval would be
+    ``first``. Since the map is fixed, raising n refines every interval alike
+    (the first one is about ``first * n_ref / n``), and the scheme keeps its
+    order of convergence under refinement.
 
     Parameters
     ----------
     n : int
         Number of intervals.
     first : float
-        Wanted width of the smallest interval, at the graded end. A value
-        ``>= 1/n`` gives the uniform mesh.
+        Wanted smallest width at ``n_ref`` intervals, e.g. a boundary-layer
+        width over the phase length; ``first >= 1/n_ref`` gives a uniform mesh.
     toward : {"start", "end"}
         The end of [0, 1] toward which the mesh is refined.
+    n_ref : int, optional
+        The number of intervals ``first`` refers to.
 
     Returns
     -------
     ndarray, shape (n,)
-        Positive widths summing to one: ``w_k = first * q**k`` with the ratio q
-        that makes them sum to one.
+        Positive widths summing to one.
     """
-    if first >= 1.0 / n or n == 1:
-        w = np.full(n, 1.0 / n)
+    t = np.linspace(0.0, 1.0, n + 1)
+    target = first * n_ref
+    if target >= 1.0:
+        sigma = t
     else:
-        # Solve first * (q**n - 1) / (q - 1) = 1 for q > 1 by bisection on log q.
-        lo, hi = 1e-12, 50.0
+        # g'(0) = beta / expm1(beta) = target: bisection on beta in (0, 800).
+        lo, hi = 1e-9, 700.0
         for _ in range(200):
             mid = 0.5 * (lo + hi)
-            q = np.exp(mid)
-            total = first * np.expm1(n * mid) / np.expm1(mid)
-            lo, hi = (mid, hi) if total < 1.0 else (lo, mid)
-        w = first * np.exp(0.5 * (lo + hi)) ** np.arange(n)
-        w /= w.sum()
+            lo, hi = (mid, hi) if mid / np.expm1(mid) > target else (lo, mid)
+        beta = 0.5 * (lo + hi)
+        sigma = np.expm1(beta * t) / np.expm1(beta)
+    w = np.diff(sigma)
+    w /= w.sum()
     return w if toward == "start" else w[::-1].copy()
 
 

@@ -14,7 +14,7 @@ from functools import lru_cache
 import numpy as np
 
 from .assembler import Mesh, Problem, problem
-from .collocation import geometric_widths, nodes
+from .collocation import graded_widths, nodes
 from .errors import CapstanError, NoEquilibriumError
 from .guess import cold_guess
 from .regimes import Arc, Arm, Regime, regime_for
@@ -47,11 +47,11 @@ def _widths(regime: Regime, mesh: Mesh, scene: Scene, values: dict) -> list[np.n
             F = scene.f0 if ph.force == "f0" else float(np.ravel(values["fl"])[0])
             lam = np.sqrt(scene.xi / max(F, 1e-300))
             toward = "end" if ph.force == "f0" else "start"
-            out.append(geometric_widths(mesh.arm, 0.25 * lam / L, toward))
+            out.append(graded_widths(mesh.arm, 0.25 * lam / L, toward))
         elif ph.friction:
-            out.append(geometric_widths(mesh.arc, 0.1 * scene.mu / L, "start"))
+            out.append(graded_widths(mesh.arc, 0.1 * scene.mu / L, "start"))
         else:
-            out.append(geometric_widths(mesh.arc, 1.0, "start"))
+            out.append(graded_widths(mesh.arc, 1.0, "start"))
     return out
 
 
