@@ -81,7 +81,7 @@ class Mesh:
         Radau IIA points per interval (order ``2 degree - 1``).
     """
 
-    arm: int = 8
+    arm: int = 12
     arc: int = 24
     degree: int = 6
 

@@ -102,11 +102,11 @@ def graded_widths(n: int, first: float, toward: str = "start", n_ref: int = 10) 
     if target >= 1.0:
         sigma = t
     else:
-        # g'(0) = beta / expm1(beta) = target: bisection on beta in (0, 800).
+        # g(1 / n_ref) = first, decreasing in beta: bisection on beta in (0, 700).
         lo, hi = 1e-9, 700.0
         for _ in range(200):
             mid = 0.5 * (lo + hi)
-            lo, hi = (mid, hi) if mid / np.expm1(mid) > target else (lo, mid)
+            lo, hi = (mid, hi) if np.expm1(mid / n_ref) / np.expm1(mid) > first else (lo, mid)
         beta = 0.5 * (lo + hi)
         sigma = np.expm1(beta * t) / np.expm1(beta)
     w = np.diff(sigma)

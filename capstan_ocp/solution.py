@@ -33,6 +33,10 @@ class Profile:
     phase : ndarray of int, shape (M,)
         Index of the phase each node belongs to, in the order of the full rod
         (for a static scene, the mirrored half follows the computed one).
+    knot : ndarray of bool, shape (M,)
+        True at the mesh-interval ends. Radau IIA of degree K is accurate to
+        order 2K - 1 there and to order K + 1 at the interior collocation
+        points: compare values at the knots.
     """
 
     s: np.ndarray
@@ -45,6 +49,7 @@ class Profile:
     m: np.ndarray
     p2: np.ndarray
     phase: np.ndarray
+    knot: np.ndarray
 
     FIELDS = ("s", "x", "y", "theta", "kappa", "n1", "n2", "m", "p2")
 
@@ -58,6 +63,7 @@ class Profile:
             parts[k] = np.concatenate([v, back])
         nph = int(self.phase.max()) + 1
         parts["phase"] = np.concatenate([self.phase, 2 * nph - 1 - self.phase[::-1]])
+        parts["knot"] = np.concatenate([self.knot, self.knot[::-1]])
         return Profile(**parts)
 
 
@@ -160,11 +166,11 @@ class Solution:
         }
 
 
-def profile_of(regime: Regime, scene: Scene, values: dict, sigma: list[np.ndarray]) -> Profile:
+def profile_of(regime: Regime, scene: Scene, values: dict, sigma: list[np.ndarray], degree: int) -> Profile:
     """Assemble the profile of the computed phases (a half rod stays half)."""
     R, xi = scene.R, scene.xi
     cols = {k: [] for k in Profile.FIELDS}
-    phase_ix = []
+    phase_ix, knots = [], []
     for ip, (ph, sg) in enumerate(zip(regime.phases, sigma)):
         L, s0 = values[f"{ph.name}.L"][0], values[f"{ph.name}.s0"][0]
         s = s0 + L * sg
@@ -182,7 +188,9 @@ def profile_of(regime: Regime, scene: Scene, values: dict, sigma: list[np.ndarra
         for k in Profile.FIELDS:
             cols[k].append(np.asarray(part[k], dtype=float))
         phase_ix.append(np.full(s.size, ip))
-    return Profile(**{k: np.concatenate(v) for k, v in cols.items()}, phase=np.concatenate(phase_ix))
+        knots.append(np.arange(s.size) % degree == 0)
+    return Profile(**{k: np.concatenate(v) for k, v in cols.items()}, phase=np.concatenate(phase_ix),
+                   knot=np.concatenate(knots))
 
 
 def margins_of(regime: Regime, scene: Scene, values: dict, prof: Profile) -> dict:

@@ -47,7 +47,7 @@ def _widths(regime: Regime, mesh: Mesh, scene: Scene, values: dict) -> list[np.n
             F = scene.f0 if ph.force == "f0" else float(np.ravel(values["fl"])[0])
             lam = np.sqrt(scene.xi / max(F, 1e-300))
             toward = "end" if ph.force == "f0" else "start"
-            out.append(graded_widths(mesh.arm, 0.25 * lam / L, toward))
+            out.append(graded_widths(mesh.arm, 0.5 * lam / L, toward))
         elif ph.friction:
             out.append(graded_widths(mesh.arc, 0.1 * scene.mu / L, "start"))
         else:
@@ -112,7 +112,7 @@ def _finish(prob: Problem, scene: Scene, w: np.ndarray, params: np.ndarray, sigm
     values = prob.evaluate(w, params)
     if prob.free_f0:
         scene = scene.with_f0(float(values["f0"][0]))
-    half = profile_of(regime, scene, values, sigma)
+    half = profile_of(regime, scene, values, sigma, prob.mesh.degree)
     margins = margins_of(regime, scene, values, half)
     prof = half.mirrored(scene.ell) if regime.half else half
     f0 = float(values["f0"][0])

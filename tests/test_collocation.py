@@ -1,0 +1,46 @@
+"""The collocation scheme: exactness, mesh grading, and the observed order of accuracy."""
+import numpy as np
+import pytest
+
+import capstan_ocp as co
+from capstan_ocp.collocation import graded_widths, nodes, tableau
+from capstan_ocp.reference import reference
+
+
+@pytest.mark.parametrize("K", [1, 2, 3, 6])
+def test_derivative_matrix_is_exact_for_polynomials(K):
+    tab = tableau(K)
+    assert tab.tau[0] == 0 and tab.tau[-1] == 1 and len(tab.tau) == K + 1
+    for q in range(K + 1):
+        assert np.allclose((tab.tau ** q) @ tab.C, q * tab.tau[1:] ** max(q - 1, 0) if q else 0, atol=1e-11)
+
+
+def test_radau_points_are_the_right_radau_nodes():
+    # K = 2: (1/3, 1); K = 3: (4 -+ sqrt 6)/10, 1.
+    assert np.allclose(tableau(2).tau[1:], [1 / 3, 1])
+    assert np.allclose(tableau(3).tau[1:], [(4 - np.sqrt(6)) / 10, (4 + np.sqrt(6)) / 10, 1])
+
+
+def test_graded_widths():
+    w = graded_widths(10, 1e-3, "start")
+    assert np.isclose(w.sum(), 1) and np.isclose(w[0], 1e-3, rtol=1e-6) and np.all(np.diff(w) > 0)
+    assert np.allclose(graded_widths(10, 1e-3, "end"), w[::-1])
+    assert np.allclose(graded_widths(8, 0.5), 1 / 8)
+    # Refinement splits every interval of the same map in two: the meshes are nested.
+    fine = graded_widths(20, 1e-3)
+    assert np.allclose(fine[0::2] + fine[1::2], w, rtol=1e-12)
+    x = nodes(w, 3)
+    assert x[0] == 0 and x[-1] == 1 and np.all(np.diff(x) > 0) and len(x) == 31
+
+
+@pytest.mark.parametrize("K", [2, 3])
+def test_observed_order_is_2K_minus_1(K):
+    """Radau IIA with K points has order 2K - 1 at the mesh points: halving every interval
+    divides the error in fl/f0 by about 2^(2K-1)."""
+    ref = reference(2e-2, 5.0, 0.35, "arc")
+    errs = []
+    for n in (4, 8, 16):
+        sol = co.solve_regime(co.Scene(2e-2, 5.0, 0.35), "arc", mesh=co.Mesh(n, n, K))
+        errs.append(abs(sol.ratio / ref.ratio - 1))
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(np.abs(orders - (2 * K - 1)) < 0.3), orders

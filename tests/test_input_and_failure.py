@@ -1,0 +1,69 @@
+"""Bad input raises ValueError naming the argument; no equilibrium raises a dedicated error."""
+import math
+
+import numpy as np
+import pytest
+
+import capstan_ocp as co
+from capstan_ocp.assembler import problem
+
+
+@pytest.mark.parametrize(
+    "kwargs,name",
+    [
+        (dict(f0=0.0), "f0"), (dict(f0=-1e-3), "f0"), (dict(f0=math.nan), "f0"), (dict(f0="x"), "f0"),
+        (dict(d=0.0), "d"), (dict(d=math.inf), "d"), (dict(mu=-0.1), "mu"), (dict(mu=math.nan), "mu"),
+        (dict(xi=0.0), "xi"), (dict(xi=-1.0), "xi"), (dict(ell=5.0), "ell"), (dict(ell=math.inf), "ell"),
+    ],
+)
+def test_bad_input_names_the_argument(kwargs, name):
+    args = dict(f0=2e-2, d=5.0, mu=0.35, xi=1 / 12, ell=40.0)
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=rf"^{name} must"):
+        co.solve(**args)
+    if name != "f0":
+        args.pop("f0")
+        with pytest.raises(ValueError, match=rf"^{name} must"):
+            co.transition_force(**args)
+
+
+def test_rod_too_short_to_reach_over_the_cylinder():
+    with pytest.raises(ValueError, match=r"ell must exceed pi\*\(1\+d\)/2 = 9.42478"):
+        co.solve(2e-2, 5.0, 0.35, ell=9.4)
+
+
+def test_below_the_fold_of_the_sliding_point_branch():
+    """At mu = 0.35, ell = 40 the point branch folds just below f0 = 1e-4: fl/f0 -> infinity,
+    then lambda_a2 < 0. No admissible equilibrium: an error, not an answer."""
+    assert co.solve(1e-4, 5.0, 0.35).ratio > 4  # still there, steeply rising
+    with pytest.raises(co.NoEquilibriumError, match="no admissible equilibrium at f0=5e-05"):
+        co.solve(5e-5, 5.0, 0.35)
+
+
+def test_loads_of_order_one_have_no_admissible_arc():
+    """At f0 ~ 1.2 (d = 5, mu = 0.35) the lift-off force grows past 2 xi / (mu R): by
+    kappa(c+) = -1/R + mu lambda_c2 / (2 xi) (Eq. 41) the rod would curve back after lift-off
+    (kappa(c+) > 0). The model has no admissible equilibrium there."""
+    with pytest.raises(co.NoEquilibriumError, match="curvature_c"):
+        co.solve(1.2, 5.0, 0.35)
+    arc = co.solve_regime(co.Scene(1.2, 5.0, 0.35), "arc")
+    R, xi, mu = arc.scene.R, arc.scene.xi, arc.scene.mu
+    assert arc.lambdas["c"] > 2 * xi / (mu * R)
+    assert np.isclose(arc.margins["curvature_c"], 1 - R * mu * arc.lambdas["c"] / (2 * xi), rtol=1e-9)
+
+
+def test_forced_wrong_regime_is_refused():
+    with pytest.raises(co.NoEquilibriumError, match="point: violates curvature_a"):
+        co.solve(2e-2, 5.0, 0.35, contact="point")
+
+
+def test_ipopt_failure_raises_convergence_error():
+    prob = problem("sliding_arc")
+    sol = co.solve(2e-2, 5.0, 0.35)
+    from capstan_ocp.solver import _scales, _unknowns, _widths
+
+    params = prob.parameters(_scales(sol.scene), _widths(prob.regime, prob.mesh, sol.scene, sol.values))
+    w0 = _unknowns(prob, sol.values, _scales(sol.scene))
+    w0[:] = np.nan
+    with pytest.raises(co.ConvergenceError, match="IPOPT returned"):
+        prob.solve(params, w0)

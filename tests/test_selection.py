@@ -1,0 +1,65 @@
+"""Regime selection and the transition force f0*."""
+import numpy as np
+import pytest
+
+import capstan_ocp as co
+
+
+@pytest.mark.parametrize("d,mu", [(5.0, 0.0), (5.0, 0.35), (1.0, 0.35), (10.0, 0.35), (250.0, 0.15)])
+def test_solve_and_transition_force_agree(d, mu):
+    ell = 3480.0 if d > 100 else 40.0
+    f_star, at_star = co.transition_force(d, mu, ell=ell, full_output=True)
+    assert abs(at_star.margins["curvature_a"]) < 1e-9  # the curvature bound is active at f0*
+    below = co.solve(f_star * (1 - 1e-3), d, mu, ell=ell)
+    above = co.solve(f_star * (1 + 1e-3), d, mu, ell=ell)
+    assert below.regime == "point" and below.margins["curvature_a"] > 0
+    assert above.regime == "arc" and above.wrap > 0
+
+
+@pytest.mark.parametrize("d,mu", [(5.0, 0.0), (5.0, 0.35)])
+def test_the_two_regimes_meet_at_the_transition(d, mu):
+    """At f0*, the point solution with kappa(a-) = -1/R is the arc solution of zero length."""
+    f_star, point = co.transition_force(d, mu, full_output=True)
+    arc = co.solve_regime(co.Scene(f_star, d, mu), "arc")
+    assert abs(arc.wrap) < 1e-8
+    assert np.isclose(arc.ratio, point.ratio, rtol=1e-9)
+    assert np.isclose(arc.s_b, point.s_a, atol=1e-7) and np.isclose(arc.s_c, point.s_a, atol=1e-7)
+    if mu > 0:
+        # The point force becomes the lift-off force: lambda_b = 0 and lambda_c = lambda_a.
+        assert np.isclose(arc.lambdas["c"], point.lambdas["a"], rtol=1e-7)
+
+
+def test_regimes_on_both_sides_are_inadmissible_in_the_other():
+    """Below f0* the arc would need a negative contact length; above it the point contact
+    would be more curved than the cylinder (it would penetrate)."""
+    f_star = co.transition_force(5.0, 0.35)
+    arc_below = co.solve_regime(co.Scene(0.9 * f_star, 5.0, 0.35), "arc")
+    assert arc_below.margins["wrap"] < 0 and not arc_below.admissible
+    point_above = co.solve_regime(co.Scene(2 * f_star, 5.0, 0.35), "point")
+    assert point_above.margins["curvature_a"] < 0 and not point_above.admissible
+
+
+def test_one_call_at_any_load_no_sweep():
+    """solve() picks the regime at any load directly, from a cold start."""
+    for f0 in (1e-4, 1e-3, 1e-2, 1e-1, 0.5):
+        sol = co.solve(f0, 5.0, 0.35)
+        assert sol.admissible
+        assert sol.regime == ("point" if f0 < co.transition_force(5.0, 0.35) else "arc")
+
+
+def test_static_scene_is_half_a_rod_without_friction():
+    sol = co.solve(2e-2, 5.0, 0.0)
+    assert sol.regime_name == "static_arc" and sol.fl == sol.f0 and sol.ratio == 1.0
+    regime = co.REGIMES["static_arc"]
+    assert regime.half and not regime.friction and not any(getattr(p, "friction", False) for p in regime.phases)
+    p = sol.profile
+    # The mirrored profile is symmetric: x odd, y even, about s = ell/2.
+    assert np.allclose(p.x, -p.x[::-1], atol=1e-13) and np.allclose(p.y, p.y[::-1], atol=1e-13)
+    assert np.isclose(sol.s_b + sol.s_c, 40.0)
+
+
+def test_warm_start_from_a_neighbour_gives_the_same_answer():
+    cold = co.solve(2.1e-2, 5.0, 0.35)
+    warm = co.solve(2.1e-2, 5.0, 0.35, guess=co.solve(2e-2, 5.0, 0.35))
+    assert np.isclose(warm.ratio, cold.ratio, rtol=1e-11)
+    assert warm.stats["iterations"] <= cold.stats["iterations"]
