@@ -39,7 +39,7 @@ def test_observed_order_is_2K_minus_1(K):
     divides the error in fl/f0 by about 2^(2K-1)."""
     ref = reference(2e-2, 5.0, 0.35, "arc")
     errs = []
-    for n in (4, 8, 16):
+    for n in (8, 16, 32):
         sol = co.solve_regime(co.Scene(2e-2, 5.0, 0.35), "arc", mesh=co.Mesh(n, n, K))
         errs.append(abs(sol.ratio / ref.ratio - 1))
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
