@@ -1,0 +1,171 @@
+"""Real belts in SI units.
+
+A belt of Young's modulus E and thickness H has the axial stiffness EA and
+the bending stiffness EI; the model's numbers are (Section 4.1 of the paper)
+
+    f0 = F0 / (E A),   d = D / H,   ell = L / H,   xi = I / (A H^2),
+
+with ``A = W H, I = W H^3 / 12`` (rectangle, xi = 1/12) or
+``A = pi H^2 / 4, I = pi H^4 / 64`` (circle of diameter H, xi = 1/16).
+Results come back in newtons, millimetres and degrees.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .scene import _check_finite
+from .solution import Solution
+from .solver import solve
+
+__all__ = ["Belt", "SIResult", "solve_si", "BELTS"]
+
+
+@dataclass(frozen=True)
+class Belt:
+    """An elastic belt or rod.
+
+    Parameters
+    ----------
+    E : float
+        Young's modulus, Pa (> 0).
+    H : float
+        Thickness (rectangle) or diameter (circle), m (> 0).
+    L : float
+        Length, m (> 0).
+    section : {"rectangle", "circle"}
+    W : float, optional
+        Width of a rectangular section, m (> 0).
+    name : str, optional
+    """
+
+    E: float
+    H: float
+    L: float
+    section: str = "rectangle"
+    W: float | None = None
+    name: str = ""
+
+    def __post_init__(self):
+        for k in ("E", "H", "L"):
+            v = _check_finite(k, getattr(self, k))
+            if v <= 0:
+                raise ValueError(f"{k} must be > 0 (SI units), got {v}")
+        if self.section not in ("rectangle", "circle"):
+            raise ValueError(f"section must be 'rectangle' or 'circle', got {self.section!r}")
+        if self.section == "rectangle" and (self.W is None or not _check_finite("W", self.W) > 0):
+            raise ValueError(f"W must be > 0 (m) for a rectangular section, got {self.W}")
+
+    @property
+    def area(self) -> float:
+        """Cross-section area A, m^2."""
+        return self.W * self.H if self.section == "rectangle" else math.pi * self.H ** 2 / 4
+
+    @property
+    def xi(self) -> float:
+        """``I / (A H^2)``: 1/12 for a rectangle, 1/16 for a circle."""
+        return 1 / 12 if self.section == "rectangle" else 1 / 16
+
+    @property
+    def EA(self) -> float:
+        """Axial stiffness, N."""
+        return self.E * self.area
+
+
+@dataclass
+class SIResult:
+    """An equilibrium in SI units, with the dimensionless solution it came from.
+
+    Attributes
+    ----------
+    F0, FL : float
+        Loading and driving forces, N.
+    ratio : float
+        ``FL / F0``.
+    classic : float
+        The classic capstan ratio ``exp(mu pi)`` for the same friction.
+    regime : {"point", "arc"}
+    S_a, S_b, S_c : float or None
+        Contact point, touch-down and lift-off arclengths, mm.
+    wrap_deg : float
+        Wrapping angle, degrees.
+    solution : Solution
+    """
+
+    belt: Belt
+    D: float
+    mu: float
+    F0: float
+    FL: float
+    regime: str
+    S_a: float | None
+    S_b: float | None
+    S_c: float | None
+    wrap_deg: float
+    solution: Solution
+
+    @property
+    def ratio(self) -> float:
+        return self.FL / self.F0
+
+    @property
+    def classic(self) -> float:
+        return math.exp(self.mu * math.pi)
+
+    def as_dict(self) -> dict:
+        return {"belt": self.belt.name, "D_mm": self.D * 1e3, "mu": self.mu, "F0_N": self.F0, "FL_N": self.FL,
+                "ratio": self.ratio, "classic": self.classic, "regime": self.regime, "S_a_mm": self.S_a,
+                "S_b_mm": self.S_b, "S_c_mm": self.S_c, "wrap_deg": self.wrap_deg}
+
+    def summary(self) -> str:
+        geo = (f"contact point at S = {self.S_a:.2f} mm" if self.regime == "point"
+               else f"contact from S = {self.S_b:.2f} to {self.S_c:.2f} mm, wrap {self.wrap_deg:.2f} deg")
+        return (f"{self.belt.name or 'belt'} on D = {self.D * 1e3:g} mm, mu = {self.mu:g}\n"
+                f"  F0 = {self.F0:.6g} N  ->  FL = {self.FL:.6g} N   (FL/F0 = {self.ratio:.5g}; "
+                f"classic capstan {self.classic:.3g})\n  {geo}")
+
+
+def solve_si(belt: Belt, F0: float, D: float = 0.050, mu: float | None = None, **kwargs) -> SIResult:
+    """Solve a belt on a cylinder in SI units.
+
+    Parameters
+    ----------
+    belt : Belt
+    F0 : float
+        Load, N (> 0).
+    D : float, optional
+        Cylinder diameter, m (default 50 mm, the steel cylinder of Section 7).
+    mu : float, optional
+        Friction coefficient; default: the belt's measured value in :data:`FRICTION`.
+    **kwargs
+        Passed to :func:`capstan_ocp.solve` (mesh, guess).
+
+    Returns
+    -------
+    SIResult
+    """
+    F0 = _check_finite("F0", F0)
+    if F0 <= 0:
+        raise ValueError(f"F0 must be > 0 (N), got {F0}")
+    D = _check_finite("D", D)
+    if D <= 0:
+        raise ValueError(f"D must be > 0 (m), got {D}")
+    if mu is None:
+        mu = FRICTION.get(belt.name, (None,))[0]
+        if mu is None:
+            raise ValueError("mu must be given for a belt with no measured friction")
+    sol = solve(F0 / belt.EA, D / belt.H, mu, belt.xi, belt.L / belt.H, **kwargs)
+    mm = belt.H * 1e3
+    scale = (lambda v: None if v is None else v * mm)
+    return SIResult(belt, D, mu, F0, sol.fl * belt.EA, sol.regime, scale(sol.s_a), scale(sol.s_b), scale(sol.s_c),
+                    math.degrees(sol.wrap), sol)
+
+
+#: The belts of Section 7, on a 50 mm steel cylinder.
+BELTS = {
+    "steel": Belt(E=155.8e9, H=0.20e-3, L=0.696, section="rectangle", W=9.95e-3, name="steel"),
+    "polyurethane": Belt(E=22.1e6, H=5.95e-3, L=0.587, section="circle", name="polyurethane"),
+}
+
+#: Measured friction on the steel cylinder: (mu, uncertainty), Section 7.
+FRICTION = {"steel": (0.15, 0.01), "polyurethane": (0.26, 0.02)}

@@ -1,0 +1,21 @@
+"""Scene and sweep scripts: one per figure of the paper's theory, each with a ``main()``.
+
+``run_all(out_dir)`` runs every script and returns the paths of the PNGs written.
+"""
+from __future__ import annotations
+
+import importlib
+from pathlib import Path
+
+#: The figure scripts, in the order of the paper.
+SCRIPTS = ("rod_on_cylinder", "fig09_13_contact_maps", "fig10_14_profiles", "fig11_wrapping_angle",
+           "fig15_force_ratio", "fig16_belts")
+
+
+def run_all(out_dir="figures", quick: bool = False) -> list[Path]:
+    """Run every figure script's ``main(out_dir, quick)``; return the files written."""
+    out = []
+    for name in SCRIPTS:
+        mod = importlib.import_module(f"problems.{name}")
+        out.append(mod.main(out_dir=out_dir, quick=quick))
+    return out
