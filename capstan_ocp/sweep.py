@@ -71,7 +71,7 @@ class SweepResult:
         """One column of :meth:`rows` as an array (NaN where absent)."""
         vals = [r[name] for r in self.rows()]
         if name in ("status", "regime", "reason"):
-            return np.array(vals, dtype=object)
+            return np.array(["" if v is None else v for v in vals], dtype=object)
         return np.array([np.nan if v is None or v == "" else float(v) for v in vals])
 
     @property

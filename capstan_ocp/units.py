@@ -169,3 +169,38 @@ BELTS = {
 
 #: Measured friction on the steel cylinder: (mu, uncertainty), Section 7.
 FRICTION = {"steel": (0.15, 0.01), "polyurethane": (0.26, 0.02)}
+
+
+def sweep_si(belt: Belt, F0s, D: float = 0.050, mu: float | None = None, **kwargs):
+    """A load sweep in SI units: F_L in newtons for each F0 in newtons.
+
+    Parameters
+    ----------
+    belt : Belt
+    F0s : array_like
+        Loads, N.
+    D : float, optional
+        Cylinder diameter, m.
+    mu : float, optional
+        Friction; default the belt's measured value.
+    **kwargs
+        Passed to :func:`capstan_ocp.sweep.sweep`.
+
+    Returns
+    -------
+    F0, FL : ndarray
+        Loads and driving forces, N (NaN where a load failed).
+    result : SweepResult
+        The dimensionless sweep.
+    """
+    import numpy as np
+
+    from .sweep import sweep
+
+    F0s = np.asarray(F0s, dtype=float)
+    if np.any(~np.isfinite(F0s)) or np.any(F0s <= 0):
+        raise ValueError("F0 must be > 0 (N) and finite")
+    if mu is None:
+        mu = FRICTION[belt.name][0]
+    res = sweep(F0s / belt.EA, D / belt.H, mu, belt.xi, belt.L / belt.H, **kwargs)
+    return F0s, res.column("fl") * belt.EA, res
