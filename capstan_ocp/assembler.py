@@ -358,6 +358,11 @@ def _build(regime: Regime, mesh: Mesh, free_f0: bool) -> Problem:
             "max_iter": 100,
             "nlp_scaling_method": "none",  # the unknowns are scaled by hand
             "hessian_approximation": "exact",
+            # The KKT systems are small and banded: AMD ordering without MUMPS's own scaling
+            # (the unknowns are scaled by hand) takes 6 ms a warm solve instead of 9 (bench/).
+            "mumps_pivot_order": 0,
+            "mumps_permuting_scaling": 0,
+            "mumps_scaling": 0,
         },
     }
     solver = ca.nlpsol(f"nlp_{regime.name}", "ipopt", nlp, opts)
@@ -368,6 +373,10 @@ def _build(regime: Regime, mesh: Mesh, free_f0: bool) -> Problem:
 
 
 @lru_cache(maxsize=None)
+def _cached(regime_name: str, mesh: Mesh, free_f0: bool) -> Problem:
+    return _build(REGIMES[regime_name], mesh, free_f0)
+
+
 def problem(regime_name: str, mesh: Mesh = Mesh(), free_f0: bool = False) -> Problem:
     """The cached NLP of a regime on a mesh: built on first use, then reused.
 
@@ -379,4 +388,5 @@ def problem(regime_name: str, mesh: Mesh = Mesh(), free_f0: bool = False) -> Pro
     free_f0 : bool
         Build the transition problem (f0 unknown, curvature bound active).
     """
-    return _build(REGIMES[regime_name], mesh, free_f0)
+    # One cache key however the arguments are passed (lru_cache keys on the call's form).
+    return _cached(regime_name, mesh, bool(free_f0))
