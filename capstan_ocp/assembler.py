@@ -81,12 +81,26 @@ class Mesh:
         Radau IIA points per interval (order ``2 degree - 1``).
     """
 
-    arm: int = 12
-    arc: int = 24
-    degree: int = 6
+    arm: int = 16
+    arc: int = 32
+    degree: int = 5
+
+    def __post_init__(self):
+        for k in ("arm", "arc", "degree"):
+            v = getattr(self, k)
+            if not isinstance(v, (int, np.integer)) or v < 1:
+                raise ValueError(f"Mesh.{k} must be an integer >= 1, got {v!r}")
 
     def intervals(self, phase) -> int:
         return self.arm if isinstance(phase, Arm) else self.arc
+
+    def coarsened(self) -> "Mesh":
+        """Every other knot of this mesh (the same graded map with half the intervals)."""
+        return Mesh(max(1, self.arm // 2), max(1, self.arc // 2), self.degree)
+
+    def refined(self) -> "Mesh":
+        """Every interval of this mesh split in two."""
+        return Mesh(2 * self.arm, 2 * self.arc, self.degree)
 
 
 class _Unknowns:

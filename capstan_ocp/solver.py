@@ -21,7 +21,7 @@ from .regimes import Arc, Arm, Regime, regime_for
 from .scene import Scene
 from .solution import Solution, margins_of, profile_of
 
-__all__ = ["solve", "solve_regime", "transition_force", "DEFAULT_MESH"]
+__all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "DEFAULT_MESH"]
 
 DEFAULT_MESH = Mesh()
 
@@ -140,14 +140,14 @@ def _finish(prob: Problem, scene: Scene, w: np.ndarray, params: np.ndarray, sigm
             alpha.pop("top", None)
         else:
             s_c = s_b + arc_len
-    stats = dict(stats, unknowns=prob.n_eq, mesh=prob.mesh, build_time=prob.build_time)
+    stats = dict(stats, unknowns=prob.n_eq, mesh=prob.mesh, build_time=prob.build_time, free_f0=prob.free_f0)
     return Solution(regime=regime.contact, regime_name=regime.name, scene=scene, f0=f0, fl=fl,
                     s_a=s_a, s_b=s_b, s_c=s_c, wrap=wrap, alpha=alpha, lambdas=lambdas, profile=prof,
                     margins=margins, stats=stats, values=values, sigma=sigma)
 
 
 def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess: Solution | None = None,
-                 free_f0: bool = False) -> Solution:
+                 free_f0: bool = False, error: bool = False) -> Solution:
     """Solve one contact regime; the result may be inadmissible (check ``.admissible``).
 
     Parameters
@@ -161,6 +161,8 @@ def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess
     free_f0 : bool, optional
         Solve the transition problem instead: f0 unknown and the curvature
         bound active (point regime only); ``scene.f0`` is the starting guess.
+    error : bool, optional
+        Also estimate the error (:func:`estimate_error`).
 
     Raises
     ------
@@ -173,9 +175,67 @@ def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess
     values, widths, sigma = _guess_values(regime, mesh, scene, guess)
     sc = _scales(scene)
     params = prob.parameters(sc, widths)
+    t1 = time.perf_counter()
     w, stats = prob.solve(params, _unknowns(prob, values, sc))
-    stats["wall_time"] = time.perf_counter() - t0
-    return _finish(prob, scene, w, params, sigma, stats)
+    stats["solve_time"] = time.perf_counter() - t1
+    sol = _finish(prob, scene, w, params, sigma, stats)
+    sol.stats["wall_time"] = time.perf_counter() - t0
+    if error:
+        estimate_error(sol)
+    return sol
+
+
+def _differences(sol: Solution, other: Solution) -> dict:
+    """Relative differences of fl/f0 (or f0*) and the contact arclengths; absolute of the wrap."""
+    out = {"ratio": abs(sol.ratio / other.ratio - 1)}
+    if sol.stats.get("free_f0"):
+        out["f0"] = abs(sol.f0 / other.f0 - 1)
+    for k in ("s_a", "s_b", "s_c"):
+        a, b = getattr(sol, k), getattr(other, k)
+        if a is not None and b is not None:
+            out[k] = abs(a - b) / a
+    if sol.regime == "arc":
+        out["wrap"] = abs(sol.wrap - other.wrap)
+    return out
+
+
+def estimate_error(sol: Solution) -> dict:
+    """Estimate the error of a solution by a second solve on the nested coarser mesh.
+
+    The same regime is solved again, warm-started from ``sol``, on the mesh
+    with every other knot (:meth:`Mesh.coarsened`); the estimate is the
+    difference of the two:
+
+        error[q] = |q(M) / q(M/2) - 1|  for q = fl/f0 (and f0* for the transition),
+        error[s] = |s(M) - s(M/2)| / s(M)  for the contact arclengths s_a, s_b, s_c,
+        error["wrap"] = |wrap(M) - wrap(M/2)|  (radians).
+
+    Radau IIA of degree K converges as h^(2K-1) at the knots, so once the
+    meshes resolve the solution this difference is about 2^(2K-1) times the
+    error of ``sol`` itself: a conservative bound, not an estimate of the
+    digits of ``sol``. (If the coarse solve fails, the refined mesh is used
+    and the difference is then an estimate of the error of ``sol``.) Both
+    solves also carry round-off of about 1e-12 (tests/test_stiff_scenes.py).
+
+    The result is stored in ``sol.error``, and the time it took in
+    ``sol.stats["error_time"]``.
+    """
+    t0 = time.perf_counter()
+    mesh = sol.stats["mesh"]
+    kind = sol.regime
+    other, note = None, ""
+    for m in ((mesh.coarsened(), mesh.refined()) if min(mesh.arm, mesh.arc) >= 2 else (mesh.refined(),)):
+        try:
+            other = solve_regime(sol.scene if not sol.stats.get("free_f0") else sol.scene, kind, mesh=m, guess=sol,
+                                 free_f0=bool(sol.stats.get("free_f0")))
+            note = f"compared with {m}"
+            break
+        except CapstanError as exc:
+            note = f"{m}: {exc}"
+    sol.error = _differences(sol, other) if other is not None else {"ratio": np.inf}
+    sol.stats["error_time"] = time.perf_counter() - t0
+    sol.stats["error_method"] = note
+    return sol.error
 
 
 @lru_cache(maxsize=256)
@@ -227,7 +287,8 @@ def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
 
 
 def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *,
-          mesh: Mesh = DEFAULT_MESH, guess: Solution | None = None, contact: str | None = None) -> Solution:
+          mesh: Mesh = DEFAULT_MESH, guess: Solution | None = None, contact: str | None = None,
+          error: bool = True, tol: float | None = None) -> Solution:
     """The admissible equilibrium of an elastica wrapped on a cylinder at one load.
 
     Solves Section 4 of Grandgeorge, Sano & Reis (2022): an inextensible planar
@@ -251,18 +312,26 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     ell : float, optional
         Rod length, ``ell > pi (1 + d) / 2`` (default 40).
     mesh : Mesh, optional
-        Intervals per phase and collocation degree.
+        Intervals per phase and collocation degree (ignored with ``tol``).
     guess : Solution, optional
         A neighbouring solution to warm-start from.
     contact : {"point", "arc"}, optional
         Force one regime instead of selecting it; its admissibility is still checked.
+    error : bool, optional
+        Estimate the error (default): ``sol.error`` from a second solve on the
+        nested coarser mesh (:func:`estimate_error`). ``False`` skips it.
+    tol : float, optional
+        Accuracy wanted in fl/f0 and the contact arclengths (relative), in
+        (0, 1): the mesh is refined from 4 + 8 intervals, every interval split
+        in two each time, until the difference between two successive meshes
+        is below tol; ``sol.error`` is that difference.
 
     Returns
     -------
     Solution
         With ``regime``, ``fl``, ``ratio``, contact geometry ``s_a`` or
-        ``s_b, s_c, wrap``, concentrated forces, the ``profile`` and the
-        admissibility ``margins``.
+        ``s_b, s_c, wrap``, concentrated forces, the ``profile``, the
+        admissibility ``margins``, ``error`` and ``stats``.
 
     Raises
     ------
@@ -271,7 +340,7 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     NoEquilibriumError
         If no regime has an admissible equilibrium at this load.
     ConvergenceError
-        If IPOPT fails on a forced regime.
+        If IPOPT fails on a forced regime, or ``tol`` is not reached.
 
     Examples
     --------
@@ -281,11 +350,15 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     ('arc', 17.4, 23.52)
     """
     scene = Scene(f0, d, mu, xi, ell)
+    if tol is not None:
+        tol = float(tol)
+        if not 0 < tol < 1:
+            raise ValueError(f"tol must be in (0, 1), got {tol}")
     if contact is not None:
         order = [contact]
     else:
         try:
-            f_star = transition_force(d, mu, xi, ell, mesh=mesh)
+            f_star = transition_force(d, mu, xi, ell, mesh=DEFAULT_MESH)
             order = ["point", "arc"] if scene.f0 <= f_star else ["arc", "point"]
         except CapstanError:
             order = ["point", "arc"]
@@ -293,7 +366,8 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     for kind in order:
         g = guess if (guess is not None and guess.regime == kind) else None
         try:
-            sol = solve_regime(scene, kind, mesh=mesh, guess=g)
+            sol = _refine_to(scene, kind, tol, g, mesh.degree) if tol is not None else \
+                solve_regime(scene, kind, mesh=mesh, guess=g, error=error)
         except CapstanError as exc:
             reasons.append(f"{kind}: {exc}")
             continue
@@ -302,3 +376,32 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         reasons.append(f"{kind}: violates " + ", ".join(f"{k}={sol.margins[k]:.3g}" for k in sol.violations()))
     raise NoEquilibriumError(f"no admissible equilibrium at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}): "
                              + "; ".join(reasons))
+
+
+#: The first mesh of the accuracy ladder of ``solve(..., tol=...)`` and its number of levels.
+LADDER_START, LADDER_LEVELS = Mesh(4, 8), 7
+
+
+def _refine_to(scene: Scene, kind: str, tol: float, guess: Solution | None, degree: int) -> Solution:
+    """Solve on nested meshes, each twice as fine, until two successive ones agree to tol."""
+    mesh = Mesh(LADDER_START.arm, LADDER_START.arc, degree)
+    prev = None
+    t0 = time.perf_counter()
+    for _ in range(LADDER_LEVELS):
+        sol = solve_regime(scene, kind, mesh=mesh, guess=prev if prev is not None else guess)
+        if prev is not None:
+            sol.error = _differences(sol, prev)
+            sol.stats["error_method"] = f"compared with {prev.stats['mesh']}"
+            # Stop when two meshes agree and the margins are settled: admissible, or violated by
+            # the same amount on both meshes (a load of the other regime, or beyond the model's
+            # edge). A violation that changes with the mesh (p2 < 0 in an unresolved touch-down
+            # layer) is a discretisation error: refine further.
+            bad = sol.violations()
+            settled = not bad or (set(bad) == set(prev.violations()) and all(
+                abs(sol.margins[k] - prev.margins[k]) <= 0.01 * abs(sol.margins[k]) for k in bad))
+            if max(v for k, v in sol.error.items() if k != "wrap") < tol and settled:
+                sol.stats["ladder_time"] = time.perf_counter() - t0
+                return sol
+        prev, mesh = sol, mesh.refined()
+    raise ConvergenceError(f"{kind}: tol={tol:g} not reached up to {prev.stats['mesh']} "
+                           f"(error estimate {max(prev.error.values()):.2e})")

@@ -24,14 +24,14 @@ from .assembler import Mesh
 from .errors import CapstanError
 from .scene import Scene
 from .solution import Solution
-from .solver import DEFAULT_MESH, solve_regime, transition_force
+from .solver import DEFAULT_MESH, estimate_error, solve_regime, transition_force
 
 __all__ = ["SweepResult", "sweep", "sweep_many", "COLUMNS"]
 
 #: Columns of a sweep table, one row per load.
 COLUMNS = ("f0", "d", "mu", "xi", "ell", "status", "regime", "fl", "ratio", "s_a", "s_b", "s_c", "wrap",
            "lambda_a", "lambda_b", "lambda_c", "margin_curvature_a", "margin_curvature_c", "margin_wrap",
-           "margin_p2", "margin_clearance", "reason")
+           "margin_p2", "margin_clearance", "error_ratio", "error_s_a", "error_s_b", "error_s_c", "reason")
 
 
 @dataclass
@@ -154,7 +154,7 @@ def _progress(n: int, progress, desc: str):
 
 
 def sweep(f0s, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *, mesh: Mesh = DEFAULT_MESH,
-          progress: bool | None = None) -> SweepResult:
+          progress: bool | None = None, error: bool = True) -> SweepResult:
     """Solve a line of loads by continuation.
 
     Parameters
@@ -166,6 +166,9 @@ def sweep(f0s, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *
     mesh : Mesh, optional
     progress : bool, optional
         Show a progress bar; by default only on a terminal and for 20 loads or more.
+    error : bool, optional
+        Estimate every solution's error (:func:`capstan_ocp.solver.estimate_error`);
+        ``False`` skips the second solve per load.
 
     Returns
     -------
@@ -195,6 +198,8 @@ def sweep(f0s, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *
                     continue
                 if sol.admissible:
                     found = sol
+                    if error:
+                        estimate_error(sol)
                 else:
                     why.append(f"{kind}: violates " + ", ".join(sol.violations()))
                 break
@@ -219,7 +224,7 @@ def _sweep_line(job: dict) -> SweepResult:
 
 
 def sweep_many(f0s, lines: list[dict], *, executor: Executor | None = None, max_workers: int | None = None,
-               mesh: Mesh = DEFAULT_MESH) -> list[SweepResult]:
+               mesh: Mesh = DEFAULT_MESH, error: bool = True) -> list[SweepResult]:
     """Many independent load sweeps, one per line, in separate processes.
 
     Parameters
@@ -234,13 +239,15 @@ def sweep_many(f0s, lines: list[dict], *, executor: Executor | None = None, max_
         ProcessPoolExecutor of ``max_workers`` processes.
     max_workers : int, optional
     mesh : Mesh, optional
+    error : bool, optional
+        Estimate every solution's error (see :func:`sweep`).
 
     Returns
     -------
     list of SweepResult
         In the order of ``lines``.
     """
-    jobs = [dict(f0s=np.asarray(f0s, dtype=float), mesh=mesh, progress=False, **line) for line in lines]
+    jobs = [dict(f0s=np.asarray(f0s, dtype=float), mesh=mesh, progress=False, error=error, **line) for line in lines]
     for j in jobs:
         Scene(1.0, j["d"], j["mu"], j.get("xi", 1 / 12), j.get("ell", 40.0))
     if executor is not None:
