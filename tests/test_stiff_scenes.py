@@ -1,0 +1,114 @@
+"""Stiff and extreme scenes: convergence, regime, error against the reference, and sol.error.
+
+The error estimate is the difference to the nested coarser mesh (estimate_error): it must
+bound the true error, measured against the quadrature reference. Both methods carry
+round-off: they agree to ROUNDOFF at best (measured: <= 5e-12 on the default mesh).
+"""
+import numpy as np
+import pytest
+
+import capstan_ocp as co
+from capstan_ocp.reference import reference, reference_transition
+
+ROUNDOFF = 1e-11
+
+SCENES = {
+    "static arc (mu = 0)": (2e-2, 5.0, 0.0, 1 / 12, 40.0),
+    "static point (mu = 0)": (2e-3, 5.0, 0.0, 1 / 12, 40.0),
+    "mu = 1e-4 arc": (2e-2, 5.0, 1e-4, 1 / 12, 40.0),
+    "mu = 1e-4 point": (2e-3, 5.0, 1e-4, 1 / 12, 40.0),
+    "mu = 1, d = 1 arc": (0.1, 1.0, 1.0, 1 / 12, 40.0),
+    "mu = 1, d = 1 point": (0.01, 1.0, 1.0, 1 / 12, 40.0),
+    "thin belt arc": (1e-5, 250.0, 0.15, 1 / 12, 3480.0),
+    "thin belt point": (1e-6, 250.0, 0.15, 1 / 12, 3480.0),
+    "xi = 1/16 arc": (2e-2, 5.0, 0.35, 1 / 16, 40.0),
+    "xi = 1/16 point": (2e-3, 5.0, 0.35, 1 / 16, 40.0),
+    "f0 = 1e-4": (1e-4, 5.0, 0.35, 1 / 12, 40.0),
+    "f0 = 1e-3": (1e-3, 5.0, 0.35, 1 / 12, 40.0),
+    "f0 = 1e-1": (1e-1, 5.0, 0.35, 1 / 12, 40.0),
+    "f0 = 0.5": (0.5, 5.0, 0.35, 1 / 12, 40.0),
+}
+
+
+def _check_against_reference(sol, f0, d, mu, xi, ell):
+    f_star = reference_transition(d, mu, xi, ell)
+    expected = "point" if f0 < f_star else "arc"
+    assert sol.regime == expected and sol.admissible
+    assert sol.stats["status"] == "Solve_Succeeded"
+    ref = reference(f0, d, mu, expected, xi, ell)
+    true = {"ratio": abs(sol.ratio / ref.ratio - 1)}
+    for k in ("s_a", "s_b", "s_c"):
+        if getattr(ref, k) is not None:
+            true[k] = abs(getattr(sol, k) - getattr(ref, k)) / getattr(ref, k)
+    return true
+
+
+@pytest.mark.parametrize("name", SCENES)
+def test_scene_converges_in_the_right_regime_and_the_estimate_bounds_the_error(name):
+    f0, d, mu, xi, ell = SCENES[name]
+    sol = co.solve(f0, d, mu, xi, ell)
+    true = _check_against_reference(sol, f0, d, mu, xi, ell)
+    assert true["ratio"] < 1e-10
+    for k, err in true.items():
+        assert err <= sol.error[k] + ROUNDOFF, (k, err, sol.error[k])
+        assert sol.error[k] < 1e-7
+
+
+@pytest.mark.parametrize("mesh", [co.Mesh(2, 4, 3), co.Mesh(4, 8, 3), co.Mesh(4, 8, 4), co.Mesh(8, 16, 4)])
+@pytest.mark.parametrize("name", ["mu = 1, d = 1 arc", "thin belt arc", "mu = 1e-4 point", "xi = 1/16 arc"])
+def test_estimate_bounds_the_error_on_coarse_meshes(name, mesh):
+    """Where the discretisation error dominates round-off, the estimate must still bound it."""
+    f0, d, mu, xi, ell = SCENES[name]
+    scene = co.Scene(f0, d, mu, xi, ell)
+    ref = reference(f0, d, mu, "arc" if "arc" in name else "point", xi, ell)
+    sol = co.solve_regime(scene, ref.regime, mesh=mesh, error=True)
+    err = abs(sol.ratio / ref.ratio - 1)
+    assert err > 100 * ROUNDOFF  # a coarse mesh: the estimate is tested, not round-off
+    assert err <= sol.error["ratio"]
+
+
+@pytest.mark.parametrize("d,mu", [(5.0, 0.35), (5.0, 0.0), (250.0, 0.15)])
+def test_loads_exactly_at_the_transition(d, mu):
+    ell = 3480.0 if d > 100 else 40.0
+    f_star = co.transition_force(d, mu, ell=ell)
+    sol = co.solve(f_star, d, mu, ell=ell)
+    assert sol.admissible
+    assert sol.regime == "point" and abs(sol.margins["curvature_a"]) < 1e-8
+    ref = reference(f_star, d, mu, "point", ell=ell)
+    assert abs(sol.ratio / ref.ratio - 1) < 1e-10
+    arc = co.solve(f_star, d, mu, ell=ell, contact="arc")  # the arc of zero length is admissible too
+    assert abs(arc.wrap) < 1e-7 and np.isclose(arc.ratio, sol.ratio, rtol=1e-8)
+
+
+def test_tol_refines_until_the_estimate_is_below_it():
+    f0, d, mu, xi, ell = SCENES["mu = 1, d = 1 arc"]
+    ref = reference(f0, d, mu, "arc", xi, ell)
+    meshes = []
+    for tol in (1e-4, 1e-7, 1e-10):
+        sol = co.solve(f0, d, mu, xi, ell, tol=tol)
+        assert max(v for k, v in sol.error.items() if k != "wrap") < tol
+        assert abs(sol.ratio / ref.ratio - 1) < tol
+        meshes.append(sol.stats["mesh"].arm)
+    assert meshes[0] < meshes[-1]
+
+
+def test_tol_resolves_the_touchdown_layer_before_it_stops():
+    """At mu = 1e-4 fl/f0 converges on meshes too coarse for the 5e-5 wide layer, where p2
+    dips below zero at a node; the ladder refines until that margin has settled."""
+    sol = co.solve(2e-2, 5.0, 1e-4, tol=1e-4)
+    assert sol.admissible and sol.margins["p2"] > 0
+
+
+def test_bad_tol():
+    with pytest.raises(ValueError, match=r"^tol must be in \(0, 1\)"):
+        co.solve(2e-2, 5.0, 0.35, tol=0.0)
+
+
+def test_stats_report_build_solve_iterations_and_mesh():
+    sol = co.solve(2.2e-2, 5.0, 0.35)
+    st = sol.stats
+    assert st["status"] == "Solve_Succeeded" and st["iterations"] >= 1
+    assert st["build_time"] > 0 and 0 < st["solve_time"] <= st["wall_time"]
+    assert st["mesh"] == co.Mesh() and st["unknowns"] > 0 and st["error_time"] > 0
+    assert "compared with Mesh(arm=8, arc=16, degree=5)" == st["error_method"]
+    assert co.solve(2.2e-2, 5.0, 0.35, error=False).error is None
