@@ -6,7 +6,10 @@ Measured in one process, medians over repeats, side by side:
 * ``cold``: the baseline, an independent cold :func:`capstan_ocp.solve` per load, serial;
 * ``processes``: :func:`capstan_ocp.sweep.sweep_many`, the four lines on a 2-process pool
   (includes starting the processes and their NLP builds);
-* ``build``: the first solve in a fresh interpreter, split into NLP build and solve.
+* ``build``: the first solve in a fresh interpreter, split into NLP build and solve;
+* per-load costs: a warm sweep point on the 8/16-interval mesh of degree 5 (error in fl/f0
+  checked against the quadrature reference), and a cold ``solve`` at loads across the range
+  (NLPs already built, default mesh, with its error estimate).
 
 Run: ``python bench/bench_sweep.py [--repeats 5]``
 """
@@ -51,9 +54,9 @@ def main(repeats: int = 5) -> dict:
         co.solve(2e-2, d, 0.35)
         co.solve(1e-4, d, 0.35)
 
-    def continuation():
+    def continuation(error=False):
         for d in DIAMETERS:
-            r = sweep(F0S, d, 0.35, progress=False)
+            r = sweep(F0S, d, 0.35, progress=False, error=error)
             assert r.ok.all()
 
     def cold():
@@ -61,15 +64,39 @@ def main(repeats: int = 5) -> dict:
             for f0 in F0S:
                 co.solve(f0, d, 0.35)
 
-    def processes():
-        rs = sweep_many(F0S, [dict(d=d, mu=0.35) for d in DIAMETERS], max_workers=2)
+    def cold_no_error():
+        for d in DIAMETERS:
+            for f0 in F0S:
+                co.solve(f0, d, 0.35, error=False)
+
+    def processes(error=False):
+        rs = sweep_many(F0S, [dict(d=d, mu=0.35) for d in DIAMETERS], max_workers=2, error=error)
         assert all(r.ok.all() for r in rs)
 
     res = {
         "continuation_s": _timed(continuation, repeats),
-        "cold_s": _timed(cold, max(1, repeats // 2)),
+        "continuation_error_s": _timed(lambda: continuation(True), repeats),
+        "cold_s": _timed(cold_no_error, max(1, repeats // 2)),
         "processes_s": _timed(processes, repeats),
+        "processes_error_s": _timed(lambda: processes(True), repeats),
     }
+    # Per-load costs.
+    from capstan_ocp.reference import reference
+
+    light = co.Mesh(8, 16, 5)
+    line = sweep(F0S, 5.0, 0.35, mesh=light, progress=False, error=False)
+    line = sweep(F0S, 5.0, 0.35, mesh=light, progress=False, error=False)  # NLPs built: time the second
+    warm = [s.stats["wall_time"] for s in line.solutions[1:]]
+    errs = [abs(line.solutions[i].ratio / reference(F0S[i], 5.0, 0.35, line.solutions[i].regime).ratio - 1)
+            for i in range(0, len(F0S), 11)]
+    res["warm_light_ms"] = 1e3 * statistics.median(warm)
+    res["warm_light_max_err"] = max(errs)
+    cold_times = []
+    for f0 in np.geomspace(1e-4, 0.5, 12):
+        t = time.perf_counter()
+        co.solve(f0, 5.0, 0.35)
+        cold_times.append(time.perf_counter() - t)
+    res["cold_median_ms"], res["cold_max_ms"] = 1e3 * statistics.median(cold_times), 1e3 * max(cold_times)
     import json
 
     builds = [json.loads(subprocess.run([sys.executable, "-c", BUILD_SNIPPET], capture_output=True, text=True,
@@ -83,6 +110,12 @@ def main(repeats: int = 5) -> dict:
     print(f"  cold solves, serial (base)  {res['cold_s']:.2f} s  ({1e3 * res['cold_s'] / n:.1f} ms/load)  "
           f"ratio base/continuation = {res['cold_s'] / res['continuation_s']:.2f}")
     print(f"  sweep_many, 2 processes     {res['processes_s']:.2f} s  (with process start and NLP builds)")
+    print(f"  with error estimates: continuation {res['continuation_error_s']:.2f} s, "
+          f"2 processes {res['processes_error_s']:.2f} s")
+    print(f"  warm sweep point, Mesh(8, 16, 5): median {res['warm_light_ms']:.1f} ms, "
+          f"max error in fl/f0 {res['warm_light_max_err']:.1e} (10 loads vs reference)")
+    print(f"  cold solve at 12 loads 1e-4..0.5 (default mesh, with error estimate): median "
+          f"{res['cold_median_ms']:.1f} ms, max {res['cold_max_ms']:.1f} ms")
     print(f"  fresh interpreter: first solve (builds f0* and arc NLPs) {res['first_solve_s']:.3f} s, "
           f"next solve {1e3 * res['second_solve_s']:.1f} ms")
     return res

@@ -99,8 +99,11 @@ def _arm(F: float, xi: float, eps: float, th_contact: float, loaded: bool) -> tu
 def _root(fun, x0):
     from scipy.optimize import root
 
-    sol = root(fun, x0, method="hybr", options={"xtol": 1e-15, "maxfev": 4000})
-    res = np.max(np.abs(fun(sol.x)))
+    # A step off the branch gives NaN (no real angle, a negative force): the root find then
+    # fails and the caller falls back to continuation. Those NaNs are expected, not warned about.
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        sol = root(fun, x0, method="hybr", options={"xtol": 1e-15, "maxfev": 4000})
+        res = np.max(np.abs(fun(sol.x)))
     if not np.isfinite(res) or res > 1e-11:
         raise RuntimeError(f"reference root find failed: {sol.message} (residual {res:.2e})")
     return sol.x
@@ -126,7 +129,7 @@ def _kappa(F, xi, eps, th, loaded):
     return -np.sqrt(max(2 * F * diff / xi, 0.0))
 
 
-def _sliding_point(f0, d, mu, xi, ell, f0_free=False):
+def _sliding_point(f0, d, mu, xi, ell, f0_free=False, with_roots=False):
     """Unknowns log eps0, log eps1, fl/f0; f0* mode: f0 follows from kappa(a-) = -1/R."""
     R = 0.5 * (1 + d)
     th_a = -np.arctan(mu)
@@ -147,8 +150,10 @@ def _sliding_point(f0, d, mu, xi, ell, f0_free=False):
 
     f_g = xi / (2 * R * R) if f0_free else f0
     x0 = [np.log(_eps_guess(f_g, xi, ell / 2, th_a, True)), np.log(_eps_guess(f_g, xi, ell / 2, th_a, False)), 1 + mu]
-    f, fl, a, L1, dy, km, kp, lam = parts(_root(fun, x0))
-    return Reference("point", f, fl, s_a=a, lambda2=lam, kappa_out=km)
+    v = _root(fun, x0)
+    f, fl, a, L1, dy, km, kp, lam = parts(v)
+    ref = Reference("point", f, fl, s_a=a, lambda2=lam, kappa_out=km)
+    return (ref, v) if with_roots else ref
 
 
 def _static_point(f0, d, xi, ell, f0_free=False):
@@ -194,55 +199,71 @@ def _static_arc(f0, d, xi, ell):
 
 
 def _sliding_arc(f0, d, mu, xi, ell, x0=None):
-    """Unknowns log eps0, wrap, log eps1: the loaded arm, the arc (expm), the driving arm."""
+    """Unknowns log eps0, wrap, log eps1, lambda_c2/f0: the loaded arm, the arc (expm), the driving arm.
+
+    lambda_c2 stays an unknown with ``n_x(c+) = 0`` as an equation: eliminating it
+    would divide by ``e_x = -mu cos th_c - sin th_c``, which vanishes at f0*
+    (zero wrap, ``tan th_c = -mu``).
+    """
     R = 0.5 * (1 + d)
 
     def parts(v):
-        e0, wrap, e1 = np.exp(v[0]), v[1], np.exp(v[2])
+        e0, wrap, e1, lam = np.exp(v[0]), v[1], np.exp(v[2]), f0 * v[3]
         th_b = _touchdown(f0, d, xi, e0)
         b, y0 = _arm(f0, xi, e0, th_b, True)
         n1, n2 = _arc_forces(np.array([f0 * np.sin(th_b), f0 * np.cos(th_b)]), R * wrap, mu, d)
         th_c = th_b - wrap
         d1, d2 = np.array([np.cos(th_c), np.sin(th_c)]), np.array([-np.sin(th_c), np.cos(th_c)])
-        n_minus = n1 * d1 + n2 * d2
-        e = -mu * d1 + d2  # lambda = lambda_c2 e
-        lam = n_minus[0] / e[0]  # so that n_x(c+) = 0
-        fl = -(n_minus[1] - lam * e[1])
+        n_plus = n1 * d1 + n2 * d2 - lam * (-mu * d1 + d2)  # n(c+) = n(c-) - lambda
+        fl = -n_plus[1]
         kp = -1 / R + mu * lam / (2 * xi)
         L1, y1 = _arm(fl, xi, e1, th_c, False)
         y_arc = R * (np.cos(th_c) - np.cos(th_b))  # y(c) - y(b), alpha = theta + pi/2
         # First integral on the driving arm at c+: xi kp^2 / 2 = fl (sin th_c + cos eps1).
         first = (xi * kp * kp / (2 * fl) - np.sin(th_c) - np.cos(e1))
-        return b, wrap, L1, y0 + y_arc + y1, lam, fl, kp, first
+        return b, wrap, L1, y0 + y_arc + y1, lam, fl, kp, first, n_plus[0] / f0
 
     def fun(v):
-        b, wrap, L1, dy, lam, fl, kp, first = parts(v)
-        return [(b + R * wrap + L1 - ell) / ell, dy / ell, first]
+        b, wrap, L1, dy, lam, fl, kp, first, nx = parts(v)
+        return [(b + R * wrap + L1 - ell) / ell, dy / ell, first, nx]
 
     if x0 is None:
         th_g = _th_b_guess(f0, d, xi)
         arm = (ell - 2 * R * th_g) / 2
         x0 = [np.log(_eps_guess(f0, xi, arm, th_g, True)), 2 * th_g,
-              np.log(_eps_guess(f0, xi, arm, -th_g, False))]
+              np.log(_eps_guess(f0, xi, arm, -th_g, False)), 1.0]
     v = _root(fun, x0)
-    b, wrap, L1, dy, lam, fl, kp, first = parts(v)
+    b, wrap, L1, dy, lam, fl, kp, first, nx = parts(v)
     return Reference("arc", f0, fl, s_b=b, s_c=b + R * wrap, wrap=wrap, lambda2=lam, kappa_out=kp), v
 
 
 def _sliding_arc_continued(f0, d, mu, xi, ell, steps=8):
-    """The sliding arc, directly or, if that fails, by continuation in mu from mu/steps.
+    """The sliding arc: directly, else taken up from f0*, else by continuation in mu.
 
-    The starting point of the root find is the symmetric static-like arc; at
-    large mu the arc is too asymmetric for it, and a few steps in mu, each
-    starting from the previous root, reach the branch.
+    The direct root find starts from the symmetric static-like arc. Just above
+    f0* the arc is short and sits where the point contact was (theta_b ~
+    -atan mu), far from that start; there the arc is taken up from the point
+    solution at f0* (the arc of zero wrap: same free-end angles) and continued
+    up in f0. At large mu the arc is very asymmetric: a few steps in mu from
+    mu/steps, each from the previous root, reach it.
     """
     try:
         return _sliding_arc(f0, d, mu, xi, ell)[0]
     except (RuntimeError, ValueError):
-        v = None
-        for k in range(1, steps + 1):
-            ref, v = _sliding_arc(f0, d, mu * k / steps, xi, ell, x0=v)
-        return ref
+        pass
+    try:
+        at_star, v = _sliding_point(None, d, mu, xi, ell, f0_free=True, with_roots=True)
+        if f0 > at_star.f0:
+            x = [v[0], 0.0, v[1], at_star.lambda2 / at_star.f0]
+            for f in np.geomspace(at_star.f0, f0, 2 * steps)[1:]:
+                ref, x = _sliding_arc(f, d, mu, xi, ell, x0=x)
+            return ref
+    except (RuntimeError, ValueError):
+        pass
+    v = None
+    for k in range(1, steps + 1):
+        ref, v = _sliding_arc(f0, d, mu * k / steps, xi, ell, x0=v)
+    return ref
 
 
 def reference(f0: float, d: float, mu: float, contact: str, xi: float = 1 / 12, ell: float = 40.0) -> Reference:
