@@ -164,14 +164,11 @@ class Problem:
     build_time: float = 0.0
     output_names: tuple = field(default_factory=tuple)
 
-    def interval_counts(self) -> list[int]:
-        return [self.mesh.intervals(p) for p in self.regime.phases]
-
     def parameters(self, scalars: dict, widths: list[np.ndarray]) -> np.ndarray:
         """NLP parameter vector from the scalar parameters and per-phase mesh widths."""
         return np.concatenate([[scalars[k] for k in SCALAR_PARAMS], *widths])
 
-    def solve(self, params: np.ndarray, w0: np.ndarray, *, max_iter: int = 100) -> tuple[np.ndarray, dict]:
+    def solve(self, params: np.ndarray, w0: np.ndarray) -> tuple[np.ndarray, dict]:
         """Run IPOPT from ``w0``; raise ConvergenceError unless it succeeded.
 
         Returns
@@ -189,7 +186,6 @@ class Problem:
             "status": st["return_status"],
             "iterations": int(st.get("iter_count", -1)),
             "residual": resid,
-            "solve_time": float(st.get("t_wall_total", np.nan)),
         }
         w = np.asarray(res["x"]).ravel()
         if not st["success"] or st["return_status"] != "Solve_Succeeded":

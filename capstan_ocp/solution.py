@@ -97,9 +97,20 @@ class Solution:
         Signed margins of the admissibility conditions (>= 0 when satisfied),
         each scaled to O(1): see :func:`margins_of`.
     stats : dict
-        IPOPT status, iterations, residual, wall times and mesh size.
+        ``status`` (IPOPT's return status, always ``Solve_Succeeded`` here),
+        ``iterations``, ``residual`` (largest equation residual), ``mesh`` and
+        ``unknowns`` (mesh size), ``build_time`` (seconds to build this mesh's
+        NLP, paid once per mesh), ``solve_time`` (the IPOPT call),
+        ``wall_time`` (the whole solve), and with an error estimate
+        ``error_time`` and ``error_method``.
     error : dict or None
-        Error estimate, when requested (see :func:`capstan_ocp.solve`).
+        Error estimate (:func:`capstan_ocp.solver.estimate_error`): the
+        difference to a solve on the nested coarser mesh, relative for
+        ``"ratio"`` (fl/f0) and the arclengths ``"s_a"``, ``"s_b"``, ``"s_c"``,
+        absolute (radians) for ``"wrap"``. A conservative bound, about
+        ``2^(2K-1)`` times the error once the mesh resolves the solution; with
+        ``solve(..., tol=...)``, the difference between the last two meshes of
+        the ladder. None if not requested (``error=False``).
     """
 
     regime: str

@@ -226,8 +226,7 @@ def estimate_error(sol: Solution) -> dict:
     other, note = None, ""
     for m in ((mesh.coarsened(), mesh.refined()) if min(mesh.arm, mesh.arc) >= 2 else (mesh.refined(),)):
         try:
-            other = solve_regime(sol.scene if not sol.stats.get("free_f0") else sol.scene, kind, mesh=m, guess=sol,
-                                 free_f0=bool(sol.stats.get("free_f0")))
+            other = solve_regime(sol.scene, kind, mesh=m, guess=sol, free_f0=bool(sol.stats.get("free_f0")))
             note = f"compared with {m}"
             break
         except CapstanError as exc:

@@ -22,6 +22,7 @@ import numpy as np
 
 from .assembler import Mesh
 from .errors import CapstanError
+from .regimes import Arc, regime_for
 from .scene import Scene
 from .solution import Solution
 from .solver import DEFAULT_MESH, estimate_error, solve_regime, transition_force
@@ -119,13 +120,11 @@ def _arc_from_point(point: Solution) -> Solution:
     with ``b = c = a``, ``n(b+) = n(a-)`` (so ``lambda_b = 0``) and
     ``lambda_c = lambda_a``.
     """
-    from .regimes import regime_for
-
     arc_regime = regime_for("arc", point.scene.static)
     v = dict(point.values)
     th = point.alpha["a"] - np.pi / 2
     f0, mu, R = point.f0, point.scene.mu, point.scene.R
-    arc = next(p for p in arc_regime.phases if not hasattr(p, "force"))
+    arc = next(p for p in arc_regime.phases if isinstance(p, Arc))
     n1 = f0 * np.sin(th)
     p2 = 2 * f0 * np.cos(th) / mu if arc.friction else n1 / R
     sigma_arc = np.linspace(0.0, 1.0, 2)

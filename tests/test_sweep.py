@@ -61,3 +61,12 @@ def test_many_sweeps_in_processes_match_serial():
         serial = sweep(f0s, **line)
         assert np.allclose(r.ratio, serial.ratio, rtol=1e-10)
         assert r.scene.xi == line.get("xi", 1 / 12)
+
+
+def test_progress_bar_on_request_and_silent_off_a_terminal(capsys):
+    f0s = np.geomspace(1e-3, 2e-2, 25)
+    sweep(f0s, 5.0, 0.35, progress=True, error=False)
+    err = capsys.readouterr().err
+    assert "sweep d=5 mu=0.35" in err and "0/25" in err and "load/s" in err
+    sweep(f0s, 5.0, 0.35, error=False)  # default: only on a terminal (pytest's stderr is not one)
+    assert capsys.readouterr().err == ""
