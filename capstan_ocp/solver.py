@@ -15,7 +15,7 @@ import numpy as np
 
 from .assembler import Mesh, Problem, problem
 from .collocation import graded_widths, nodes
-from .errors import CapstanError, NoEquilibriumError
+from .errors import CapstanError, ConvergenceError, NoEquilibriumError
 from .guess import cold_guess
 from .regimes import Arc, Arm, Regime, regime_for
 from .scene import Scene
@@ -337,9 +337,9 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     ValueError
         On a parameter outside its range.
     NoEquilibriumError
-        If no regime has an admissible equilibrium at this load.
+        If a regime converged but none is admissible at this load.
     ConvergenceError
-        If IPOPT fails on a forced regime, or ``tol`` is not reached.
+        If no regime converged (IPOPT failed on each), or ``tol`` is not reached.
 
     Examples
     --------
@@ -361,7 +361,7 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
             order = ["point", "arc"] if scene.f0 <= f_star else ["arc", "point"]
         except CapstanError:
             order = ["point", "arc"]
-    reasons = []
+    reasons, converged = [], False
     for kind in order:
         g = guess if (guess is not None and guess.regime == kind) else None
         try:
@@ -370,11 +370,14 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         except CapstanError as exc:
             reasons.append(f"{kind}: {exc}")
             continue
+        converged = True
         if sol.admissible:
             return sol
         reasons.append(f"{kind}: violates " + ", ".join(f"{k}={sol.margins[k]:.3g}" for k in sol.violations()))
-    raise NoEquilibriumError(f"no admissible equilibrium at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}): "
-                             + "; ".join(reasons))
+    where = f"at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}): " + "; ".join(reasons)
+    # Inadmissible solutions prove there is no equilibrium of this model; failed solves do not.
+    raise (NoEquilibriumError("no admissible equilibrium " + where) if converged
+           else ConvergenceError("no regime converged " + where))
 
 
 #: The first mesh of the accuracy ladder of ``solve(..., tol=...)`` and its number of levels.

@@ -117,3 +117,16 @@ def test_thick_rod_rate_inside_the_arc(solve_cached):
     # The thick-rod rate ~ 2 mu d/(1+d)^2 is below the ideal filament's mu/R = 2 mu/(1+d).
     assert np.isclose(r, 2 * mu * d / (1 + d) ** 2, rtol=0.1)
     assert r < mu / R
+
+
+def test_touchdown_layer_carries_the_static_concentrated_force():
+    """With friction lambda_b = 0, but p2 peaks at touch-down, ~2 n2(b-)/mu, and relaxes over
+    ~mu/2: its integral over the layer is the shear n2(b-) it takes up, which tends to the
+    static lambda_b = n2(b-) as mu -> 0."""
+    static = co.solve(2e-2, 5.0, 0.0)
+    mu = 1e-4
+    sol = co.solve(2e-2, 5.0, mu)
+    p = sol.profile
+    layer = (p.p2 > 0) & (p.s <= sol.s_b + 40 * mu / 2)
+    bulk = (p.s[layer].max() - sol.s_b) * p.p2[layer][-1]  # the slow part under the layer
+    assert np.isclose(np.trapezoid(p.p2[layer], p.s[layer]) - bulk, static.lambdas["b"], rtol=5e-3)

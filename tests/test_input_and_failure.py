@@ -67,3 +67,15 @@ def test_ipopt_failure_raises_convergence_error():
     w0[:] = np.nan
     with pytest.raises(co.ConvergenceError, match="IPOPT returned"):
         prob.solve(params, w0)
+
+
+def test_no_converged_regime_is_a_convergence_error(monkeypatch):
+    """IPOPT failing on every regime is not proof that no equilibrium exists: ConvergenceError."""
+    from capstan_ocp import solver
+
+    def failing(*args, **kwargs):
+        raise co.ConvergenceError("sliding_arc: IPOPT returned Maximum_Iterations_Exceeded after 100 iterations")
+
+    monkeypatch.setattr(solver, "solve_regime", failing)
+    with pytest.raises(co.ConvergenceError, match="^no regime converged at f0=0.02 .*Maximum_Iterations_Exceeded"):
+        co.solve(2e-2, 5.0, 0.35)
