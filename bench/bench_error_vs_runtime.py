@@ -23,8 +23,6 @@ import time
 import warnings
 from pathlib import Path
 
-import numpy as np
-
 import capstan_ocp as co
 from capstan_ocp.assembler import problem
 from capstan_ocp.peer_bvp import solve_bvp_regime
@@ -62,7 +60,7 @@ def run(repeats: int = 5) -> dict:
             prob = problem("sliding_" + sc["contact"], mesh)
             builds.append(prob.build_time)
             try:
-                t, sol = _median_time(lambda: co.solve_regime(scene, sc["contact"], mesh=mesh), repeats)
+                t, sol = _median_time(lambda m=mesh: co.solve_regime(scene, sc["contact"], mesh=m), repeats)  # noqa: B023
             except co.CapstanError as exc:
                 print(f"  {name} {mesh}: {exc}")
                 continue
@@ -71,8 +69,8 @@ def run(repeats: int = 5) -> dict:
         for tol in TOLS:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
-                t, res = _median_time(lambda: solve_bvp_regime(sc["f0"], sc["d"], sc["mu"], sc["contact"], sc["xi"],
-                                                               sc["ell"], tol=tol, max_nodes=30000), repeats)
+                t, res = _median_time(lambda q=sc, t=tol: solve_bvp_regime(
+                    q["f0"], q["d"], q["mu"], q["contact"], q["xi"], q["ell"], tol=t, max_nodes=30000), repeats)
             peer.append(dict(config=f"tol={tol:.0e}", time=t, error=abs(res.ratio / ref.ratio - 1),
                              success=res.success, nodes=res.nodes))
         results[name] = dict(ocp=ocp, peer=peer, build=builds)

@@ -106,7 +106,8 @@ def main(repeats: int = 5) -> dict:
     n = len(DIAMETERS) * len(F0S)
     print(f"Fig. 15 sweep: {len(DIAMETERS)} diameters x {len(F0S)} loads = {n} solves, mu = 0.35; "
           f"medians of {repeats} runs")
-    print(f"  continuation, serial        {res['continuation_s']:.2f} s  ({1e3 * res['continuation_s'] / n:.1f} ms/load)")
+    per_load = 1e3 * res["continuation_s"] / n
+    print(f"  continuation, serial        {res['continuation_s']:.2f} s  ({per_load:.1f} ms/load)")
     print(f"  cold solves, serial (base)  {res['cold_s']:.2f} s  ({1e3 * res['cold_s'] / n:.1f} ms/load)  "
           f"ratio base/continuation = {res['cold_s'] / res['continuation_s']:.2f}")
     print(f"  sweep_many, 2 processes     {res['processes_s']:.2f} s  (with process start and NLP builds)")

@@ -131,7 +131,8 @@ def _arc_from_point(point: Solution) -> Solution:
     v.update({f"{arc.name}.wrap": np.array([0.0]), f"{arc.name}.L": np.array([0.0]),
               f"{arc.name}.n1": np.full(2, n1), f"{arc.name}.p2": np.full(2, p2),
               "b.alpha": np.array([point.alpha["a"]]), "b.lambda2": np.array([f0 * np.cos(th)]),
-              "c.alpha": np.array([point.alpha["a"]]), "top.alpha": np.array([np.pi / 2]), "top.lambda2": np.array([0.0]),
+              "c.alpha": np.array([point.alpha["a"]]),
+              "top.alpha": np.array([np.pi / 2]), "top.lambda2": np.array([0.0]),
               "c.lambda2": np.array([point.lambdas["a"]])})
     sigma = list(point.sigma)
     sigma.insert(1, sigma_arc)

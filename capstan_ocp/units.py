@@ -156,7 +156,10 @@ def solve_si(belt: Belt, F0: float, D: float = 0.050, mu: float | None = None, *
             raise ValueError("mu must be given for a belt with no measured friction")
     sol = solve(F0 / belt.EA, D / belt.H, mu, belt.xi, belt.L / belt.H, **kwargs)
     mm = belt.H * 1e3
-    scale = (lambda v: None if v is None else v * mm)
+
+    def scale(v):
+        return None if v is None else v * mm
+
     return SIResult(belt, D, mu, F0, sol.fl * belt.EA, sol.regime, scale(sol.s_a), scale(sol.s_b), scale(sol.s_c),
                     math.degrees(sol.wrap), sol)
 

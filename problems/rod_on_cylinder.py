@@ -34,7 +34,8 @@ def draw(ax, sol: co.Solution, arrow_scale: float) -> None:
         ax.annotate("", xy=tip, xytext=base, arrowprops=dict(arrowstyle="-|>", color="tab:red", lw=1.5))
     ax.set_aspect("equal")
     ax.set_xlim(min(p.x.min(), -sc.R) - 2, max(p.x.max(), sc.R) + 2)
-    ax.set_ylim(p.y.min() - 1.1 * arrow_scale * max(sol.f0, sol.fl), sc.R + 0.8 * arrow_scale * max(sol.lambdas.values()))
+    ax.set_ylim(p.y.min() - 1.1 * arrow_scale * max(sol.f0, sol.fl),
+                sc.R + 0.8 * arrow_scale * max(sol.lambdas.values()))
     geo = f"s_a = {sol.s_a:.2f}" if sol.regime == "point" else f"wrap = {np.degrees(sol.wrap):.1f} deg"
     ax.set_title(f"f0 = {sol.f0:g}: {sol.regime} contact\nfl/f0 = {sol.ratio:.3f}, {geo}", fontsize=9)
     ax.axis("off")

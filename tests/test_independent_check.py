@@ -55,7 +55,7 @@ def test_whole_arms_reintegrated_with_solve_ivp(solve_cached, args):
     """One integration per arm through all its nodes. The vertical tail is a saddle of the
     elastica, so start errors grow like exp(L / sqrt(xi/F)) along the arm: the bound is looser."""
     sol = solve_cached(*args)
-    for s, Z, knot, F in _arms(sol):
+    for s, Z, _, F in _arms(sol):
         ivp = solve_ivp(_arm_rhs(F, sol.scene.xi), (s[0], s[-1]), Z[:, 0], method="DOP853", t_eval=s,
                         rtol=1e-13, atol=1e-15)
         assert ivp.success
