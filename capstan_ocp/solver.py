@@ -262,7 +262,8 @@ def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         The scene (see :class:`Scene`).
     mesh : Mesh, optional
     full_output : bool, optional
-        Also return the point solution at f0*.
+        Also return the point solution at f0*, with its error estimate
+        (``error["f0"]`` is that of f0* itself, relative; see :func:`estimate_error`).
 
     Returns
     -------
@@ -282,6 +283,8 @@ def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     bad = [k for k in sol.violations() if k != "curvature_a"]
     if bad:
         raise NoEquilibriumError(f"the point regime at f0*={sol.f0:.6g} violates {', '.join(bad)}")
+    if full_output and sol.error is None:
+        estimate_error(sol)  # once: the solution is cached with its estimate
     return (sol.f0, sol) if full_output else sol.f0
 
 

@@ -112,3 +112,10 @@ def test_stats_report_build_solve_iterations_and_mesh():
     assert st["mesh"] == co.Mesh() and st["unknowns"] > 0 and st["error_time"] > 0
     assert "compared with Mesh(arm=8, arc=16, degree=5)" == st["error_method"]
     assert co.solve(2.2e-2, 5.0, 0.35, error=False).error is None
+
+
+@pytest.mark.parametrize("d,mu,ell", [(5.0, 0.35, 40.0), (1.0, 1.0, 40.0), (250.0, 0.15, 3480.0), (5.0, 0.0, 40.0)])
+def test_transition_force_error_estimate_bounds_its_error(d, mu, ell):
+    f_star, sol = co.transition_force(d, mu, ell=ell, full_output=True)
+    true = abs(f_star / reference_transition(d, mu, ell=ell) - 1)
+    assert true <= sol.error["f0"] + ROUNDOFF and sol.error["f0"] < 1e-7
