@@ -63,6 +63,9 @@ from .regimes import REGIMES, Arc, Arm, Regime
 
 __all__ = ["Mesh", "Problem", "problem", "SCALAR_PARAMS"]
 
+#: IPOPT statuses that, for a square system, mean a solution when the residual is tiny.
+SQUARE_FEASIBLE = ("Feasible_Point_Found", "Solved_To_Acceptable_Level")
+
 #: Names of the scalar NLP parameters, in order; the mesh widths follow.
 SCALAR_PARAMS = ("f0", "R", "mu", "xi", "ell", "fs", "ks", "ls")
 
@@ -171,6 +174,12 @@ class Problem:
     def solve(self, params: np.ndarray, w0: np.ndarray) -> tuple[np.ndarray, dict]:
         """Run IPOPT from ``w0``; raise ConvergenceError unless it succeeded.
 
+        Success is ``Solve_Succeeded``, or, since a regime is a square system
+        with no objective (a feasible point is the solution),
+        ``Feasible_Point_Found`` or ``Solved_To_Acceptable_Level`` when the
+        largest scaled equation residual is below 1e-10. Any other status, a
+        non-finite solution, or a residual above 1e-7 after success raises.
+
         Returns
         -------
         w : ndarray
@@ -188,7 +197,8 @@ class Problem:
             "residual": resid,
         }
         w = np.asarray(res["x"]).ravel()
-        if not st["success"] or st["return_status"] != "Solve_Succeeded":
+        square_ok = st["return_status"] in SQUARE_FEASIBLE and resid <= 1e-10 and np.all(np.isfinite(w))
+        if not square_ok and (not st["success"] or st["return_status"] != "Solve_Succeeded"):
             raise ConvergenceError(
                 f"{self.regime.name}: IPOPT returned {st['return_status']} after "
                 f"{stats['iterations']} iterations (residual {resid:.2e})"

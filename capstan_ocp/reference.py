@@ -129,7 +129,7 @@ def _kappa(F, xi, eps, th, loaded):
     return -np.sqrt(max(2 * F * diff / xi, 0.0))
 
 
-def _sliding_point(f0, d, mu, xi, ell, f0_free=False, with_roots=False):
+def _sliding_point(f0, d, mu, xi, ell, f0_free=False, with_roots=False, x0=None):
     """Unknowns log eps0, log eps1, fl/f0; f0* mode: f0 follows from kappa(a-) = -1/R."""
     R = 0.5 * (1 + d)
     th_a = -np.arctan(mu)
@@ -148,8 +148,10 @@ def _sliding_point(f0, d, mu, xi, ell, f0_free=False, with_roots=False):
         f, fl, a, L1, dy, km, kp, lam = parts(v)
         return [(a + L1 - ell) / ell, dy / ell, (xi * (kp - km) - mu * lam / 2) / (xi / R)]
 
-    f_g = xi / (2 * R * R) if f0_free else f0
-    x0 = [np.log(_eps_guess(f_g, xi, ell / 2, th_a, True)), np.log(_eps_guess(f_g, xi, ell / 2, th_a, False)), 1 + mu]
+    if x0 is None:
+        f_g = xi / (2 * R * R) if f0_free else f0
+        x0 = [np.log(_eps_guess(f_g, xi, ell / 2, th_a, True)), np.log(_eps_guess(f_g, xi, ell / 2, th_a, False)),
+              1 + mu]
     v = _root(fun, x0)
     f, fl, a, L1, dy, km, kp, lam = parts(v)
     ref = Reference("point", f, fl, s_a=a, lambda2=lam, kappa_out=km)
@@ -237,29 +239,64 @@ def _sliding_arc(f0, d, mu, xi, ell, x0=None):
     return Reference("arc", f0, fl, s_b=b, s_c=b + R * wrap, wrap=wrap, lambda2=lam, kappa_out=kp), v
 
 
-def _sliding_arc_continued(f0, d, mu, xi, ell, steps=8):
-    """The sliding arc: directly, else taken up from f0*, else by continuation in mu.
+def _plausible(ref: Reference, ell: float) -> bool:
+    """A direct root on the loaded branch: lengths in (0, ell), forces >= 0, kappa(c+) <= 0.
 
-    The direct root find starts from the symmetric static-like arc. Just above
-    f0* the arc is short and sits where the point contact was (theta_b ~
-    -atan mu), far from that start; there the arc is taken up from the point
-    solution at f0* (the arc of zero wrap: same free-end angles) and continued
-    up in f0. At large mu the arc is very asymmetric: a few steps in mu from
-    mu/steps, each from the previous root, reach it.
+    The root finds start from a guess, and at large loads the equations have
+    other roots (a driving arm that loops back, kappa(c+) > 0, or a negative
+    arm length); those are discarded and the branch is followed from f0*.
+    """
+    if ref.regime == "point":
+        return 0 < ref.s_a < ell and ref.lambda2 >= 0 and ref.fl > 0
+    return 0 < ref.s_b <= ref.s_c < ell and ref.wrap >= 0 and ref.lambda2 >= 0 and ref.kappa_out <= 0
+
+
+def _follow_from_transition(f0, d, mu, xi, ell, contact, max_steps=200):
+    """Continue a sliding regime in f0 from its solution at f0* (the arc of zero wrap there).
+
+    Steps are geometric in f0: grown by 1.5 after a root, halved after a failure.
+    """
+    at_star, v = _sliding_point(None, d, mu, xi, ell, f0_free=True, with_roots=True)
+    x = [v[0], 0.0, v[1], at_star.lambda2 / at_star.f0] if contact == "arc" else v
+    f, ref = at_star.f0, None
+    step = 0.3 * np.sign(np.log(f0 / f))
+    for _ in range(max_steps):
+        if f == f0 and ref is not None:
+            return ref
+        f_next = f0 if abs(np.log(f0 / f)) <= abs(step) else f * np.exp(step)
+        try:
+            ref, x_next = (_sliding_arc(f_next, d, mu, xi, ell, x0=x) if contact == "arc" else
+                           _sliding_point(f_next, d, mu, xi, ell, with_roots=True, x0=x))
+            f, x, step = f_next, x_next, 1.5 * step
+        except (RuntimeError, ValueError):
+            step *= 0.5
+            if abs(step) < 1e-6:
+                break
+    raise RuntimeError(f"reference continuation from f0*={at_star.f0:.6g} stalled at f0={f:.6g}")
+
+
+def _sliding_continued(f0, d, mu, xi, ell, contact, steps=8):
+    """A sliding regime: a direct root on the branch, else followed from f0*, else continued in mu.
+
+    The direct root find starts from the tail guess (point) or the symmetric
+    static-like arc. Just above f0* the arc is short and sits where the point
+    contact was (theta_b ~ -atan mu), far from that start; at large loads the
+    direct start can land on another root (:func:`_plausible`). Then the
+    branch is followed in f0 from the solution at f0*. At large mu the arc is
+    very asymmetric: a few steps in mu from mu/steps, each from the previous
+    root, reach it.
     """
     try:
-        return _sliding_arc(f0, d, mu, xi, ell)[0]
-    except (RuntimeError, ValueError):
-        pass
-    try:
-        at_star, v = _sliding_point(None, d, mu, xi, ell, f0_free=True, with_roots=True)
-        if f0 > at_star.f0:
-            x = [v[0], 0.0, v[1], at_star.lambda2 / at_star.f0]
-            for f in np.geomspace(at_star.f0, f0, 2 * steps)[1:]:
-                ref, x = _sliding_arc(f, d, mu, xi, ell, x0=x)
+        ref = _sliding_point(f0, d, mu, xi, ell) if contact == "point" else _sliding_arc(f0, d, mu, xi, ell)[0]
+        if _plausible(ref, ell):
             return ref
     except (RuntimeError, ValueError):
         pass
+    try:
+        return _follow_from_transition(f0, d, mu, xi, ell, contact)
+    except (RuntimeError, ValueError):
+        if contact == "point":
+            raise
     v = None
     for k in range(1, steps + 1):
         ref, v = _sliding_arc(f0, d, mu * k / steps, xi, ell, x0=v)
@@ -267,7 +304,10 @@ def _sliding_arc_continued(f0, d, mu, xi, ell, steps=8):
 
 
 def reference(f0: float, d: float, mu: float, contact: str, xi: float = 1 / 12, ell: float = 40.0) -> Reference:
-    """Reference equilibrium of one regime at one load (no admissibility check).
+    """Reference equilibrium of one regime at one load, on the branch through f0*.
+
+    No admissibility check: past the model's edges the branch's root is
+    returned all the same (e.g. with kappa(c+) > 0 at f0 = 1.2, d = 5, mu = 0.35).
 
     Parameters
     ----------
@@ -275,9 +315,9 @@ def reference(f0: float, d: float, mu: float, contact: str, xi: float = 1 / 12, 
         The scene, as in :func:`capstan_ocp.solve`.
     contact : {"point", "arc"}
     """
-    if contact == "point":
-        return _static_point(f0, d, xi, ell) if mu == 0 else _sliding_point(f0, d, mu, xi, ell)
-    return _static_arc(f0, d, xi, ell) if mu == 0 else _sliding_arc_continued(f0, d, mu, xi, ell)
+    if mu == 0:
+        return _static_point(f0, d, xi, ell) if contact == "point" else _static_arc(f0, d, xi, ell)
+    return _sliding_continued(f0, d, mu, xi, ell, contact)
 
 
 def reference_transition(d: float, mu: float, xi: float = 1 / 12, ell: float = 40.0) -> float:

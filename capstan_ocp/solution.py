@@ -223,9 +223,16 @@ def margins_of(regime: Regime, scene: Scene, values: dict, prof: Profile) -> dic
     ``clearance``
         ``min (|r| - R) / R`` over the free-arm nodes away from the contact
         ends: no penetration.
+    ``length_<arm>``
+        each free arm's length over ell, ``>= 0`` (the lengths are free
+        unknowns, and far from any equilibrium a branch can continue to a
+        negative one).
     """
     f0, R = scene.f0, scene.R
     out = {}
+    for ph in regime.phases:
+        if isinstance(ph, Arm):
+            out[f"length_{ph.name}"] = values[f"{ph.name}.L"][0] / scene.ell
     for j in regime.joints:
         if j.force == "free":
             out[f"lambda_{j.name}"] = values[f"{j.name}.lambda2"][0] / f0

@@ -21,7 +21,7 @@ from .regimes import Arc, Arm, Regime, regime_for
 from .scene import Scene
 from .solution import Solution, margins_of, profile_of
 
-__all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "DEFAULT_MESH"]
+__all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "continue_from_transition", "DEFAULT_MESH"]
 
 DEFAULT_MESH = Mesh()
 
@@ -368,8 +368,18 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     for kind in order:
         g = guess if (guess is not None and guess.regime == kind) else None
         try:
-            sol = _refine_to(scene, kind, tol, g, mesh.degree) if tol is not None else \
-                solve_regime(scene, kind, mesh=mesh, guess=g, error=error)
+            try:
+                sol = _refine_to(scene, kind, tol, g, mesh.degree) if tol is not None else \
+                    solve_regime(scene, kind, mesh=mesh, guess=g, error=error)
+            except ConvergenceError:
+                if kind != order[0]:
+                    raise
+                # A cold start can miss a far-off point of the branch (e.g. beyond the point
+                # branch's edge, where fl < 0): reach the load along the branch, from f0*. Only
+                # for the regime on the load's side of f0*: the other one is inadmissible there.
+                g = continue_from_transition(scene, kind, mesh if tol is None else DEFAULT_MESH)
+                sol = _refine_to(scene, kind, tol, g, mesh.degree) if tol is not None else \
+                    solve_regime(scene, kind, mesh=mesh, guess=g, error=error)
         except CapstanError as exc:
             reasons.append(f"{kind}: {exc}")
             continue
@@ -381,6 +391,39 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     # Inadmissible solutions prove there is no equilibrium of this model; failed solves do not.
     raise (NoEquilibriumError("no admissible equilibrium " + where) if converged
            else ConvergenceError("no regime converged " + where))
+
+
+def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_MESH, *, max_steps: int = 80) -> Solution:
+    """A regime's solution at ``scene.f0``, reached by continuation in f0 from f0*.
+
+    The fallback of :func:`solve` when a cold start fails. The point branch
+    starts from the transition solution, the arc branch from the arc of zero
+    length there; steps are geometric in f0, grown by 1.5 after a success and
+    halved after a failure. The result may be inadmissible: continuation
+    reaches the branch, the margins judge it.
+
+    Raises
+    ------
+    ConvergenceError
+        If the steps shrink below a factor 1 + 1e-6 or ``max_steps`` is reached.
+    """
+    from .sweep import _arc_from_point
+
+    f_star, at_star = transition_force(scene.d, scene.mu, scene.xi, scene.ell, mesh=mesh, full_output=True)
+    prev = at_star if contact == "point" else _arc_from_point(at_star)
+    f, step = f_star, 0.25 * np.sign(np.log(scene.f0 / f_star))  # in log f0
+    for _ in range(max_steps):
+        if f == scene.f0:
+            return prev
+        f_next = scene.f0 if abs(np.log(scene.f0 / f)) <= abs(step) else f * np.exp(step)
+        try:
+            prev = solve_regime(scene.with_f0(f_next), contact, mesh=mesh, guess=prev)
+            f, step = f_next, 1.5 * step
+        except ConvergenceError:
+            step *= 0.5
+            if abs(step) < 1e-6:
+                break
+    raise ConvergenceError(f"{contact}: continuation from f0*={f_star:.6g} stalled at f0={f:.6g}")
 
 
 #: The first mesh of the accuracy ladder of ``solve(..., tol=...)`` and its number of levels.

@@ -79,3 +79,10 @@ def test_no_converged_regime_is_a_convergence_error(monkeypatch):
     monkeypatch.setattr(solver, "solve_regime", failing)
     with pytest.raises(co.ConvergenceError, match="^no regime converged at f0=0.02 .*Maximum_Iterations_Exceeded"):
         co.solve(2e-2, 5.0, 0.35)
+
+
+def test_a_branch_continued_to_negative_arm_length_is_refused():
+    """Beyond the point branch's edge (d = 2, mu = 1, f0 = 3.2e-5) continuation reaches a
+    solution of the equations with a negative driving arm (s_a > ell): not an equilibrium."""
+    with pytest.raises(co.NoEquilibriumError, match="length_arm1"):
+        co.solve(3.1622776601683795e-05, 2.0, 1.0)
