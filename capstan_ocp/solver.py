@@ -5,6 +5,12 @@ of the scene is computed directly (one augmented NLP, cached per scene), the
 regime on the load's side of f0* is solved first, and its admissibility
 margins are checked; if they fail, the other regime is tried. A solution is
 returned only if IPOPT succeeded and every margin holds.
+
+If the cold start of the regime on the load's side of f0* fails to converge,
+that regime's branch is followed from its solution at f0* to the load
+(:func:`continue_from_transition`); what it reaches is judged by the margins
+as any other solution. That is a way to reach a hard load, not the regime
+selection, which stays direct.
 """
 from __future__ import annotations
 
@@ -26,8 +32,9 @@ __all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "conti
 DEFAULT_MESH = Mesh()
 
 
-def _scales(scene: Scene, f0_scale: float | None = None) -> dict:
-    fs = scene.f0 if f0_scale is None else f0_scale
+def _scales(scene: Scene) -> dict:
+    """The NLP's scalar parameters: the scene, and the scales of the unknowns (forces by f0)."""
+    fs = scene.f0
     return {"f0": scene.f0, "R": scene.R, "mu": scene.mu, "xi": scene.xi, "ell": scene.ell,
             "fs": fs, "ks": max(1.0 / scene.R, np.sqrt(2 * fs / scene.xi)), "ls": scene.ell / 2}
 
