@@ -102,9 +102,10 @@ def graded_widths(n: int, first: float, toward: str = "start", n_ref: int = 10) 
     if target >= 1.0:
         sigma = t
     else:
-        # g(1 / n_ref) = first, decreasing in beta: bisection on beta in (0, 700).
+        # g(1 / n_ref) = first, decreasing in beta: bisection on beta in (0, 700); 64 halvings
+        # reach 700 / 2^64 ~ 4e-17, so the widths are exact to rounding (this runs every solve).
         lo, hi = 1e-9, 700.0
-        for _ in range(200):
+        for _ in range(64):
             mid = 0.5 * (lo + hi)
             lo, hi = (mid, hi) if np.expm1(mid / n_ref) / np.expm1(mid) > first else (lo, mid)
         beta = 0.5 * (lo + hi)
