@@ -27,7 +27,8 @@ from .regimes import Arc, Arm, Regime, regime_for
 from .scene import Scene
 from .solution import Solution, margins_of, profile_of
 
-__all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "continue_from_transition", "DEFAULT_MESH"]
+__all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "continue_from_transition",
+           "arc_at_transition", "DEFAULT_MESH"]
 
 DEFAULT_MESH = Mesh()
 
@@ -400,6 +401,36 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
            else ConvergenceError("no regime converged " + where))
 
 
+def arc_at_transition(point: Solution) -> Solution:
+    """The arc of zero length at f0*, built from the point solution there (a starting guess).
+
+    At f0* the point contact has ``kappa(a-) = -1/R``: it is the arc regime
+    with ``b = c = a``, ``n(b+) = n(a-)`` (so ``lambda_b = 0``) and
+    ``lambda_c = lambda_a``.
+    """
+    arc_regime = regime_for("arc", point.scene.static)
+    v = dict(point.values)
+    th = point.alpha["a"] - np.pi / 2
+    f0, mu, R = point.f0, point.scene.mu, point.scene.R
+    arc = next(p for p in arc_regime.phases if isinstance(p, Arc))
+    n1 = f0 * np.sin(th)
+    p2 = 2 * f0 * np.cos(th) / mu if arc.friction else n1 / R
+    sigma_arc = np.linspace(0.0, 1.0, 2)
+    v.update({f"{arc.name}.wrap": np.array([0.0]), f"{arc.name}.L": np.array([0.0]),
+              f"{arc.name}.n1": np.full(2, n1), f"{arc.name}.p2": np.full(2, p2),
+              "b.alpha": np.array([point.alpha["a"]]), "b.lambda2": np.array([f0 * np.cos(th)]),
+              "c.alpha": np.array([point.alpha["a"]]),
+              "top.alpha": np.array([np.pi / 2]), "top.lambda2": np.array([0.0]),
+              "c.lambda2": np.array([point.lambdas["a"]])})
+    sigma = list(point.sigma)
+    sigma.insert(1, sigma_arc)
+    if arc_regime.half:
+        sigma = sigma[:2]
+    return Solution(regime="arc", regime_name=arc_regime.name, scene=point.scene, f0=f0, fl=point.fl,
+                    s_a=None, s_b=point.s_a, s_c=point.s_a, wrap=0.0, alpha={}, lambdas={},
+                    profile=point.profile, margins={}, values=v, sigma=sigma)
+
+
 def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_MESH, *, max_steps: int = 80) -> Solution:
     """A regime's solution at ``scene.f0``, reached by continuation in f0 from f0*.
 
@@ -414,10 +445,8 @@ def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_ME
     ConvergenceError
         If the steps shrink below a factor 1 + 1e-6 or ``max_steps`` is reached.
     """
-    from .sweep import _arc_from_point
-
     f_star, at_star = transition_force(scene.d, scene.mu, scene.xi, scene.ell, mesh=mesh, full_output=True)
-    prev = at_star if contact == "point" else _arc_from_point(at_star)
+    prev = at_star if contact == "point" else arc_at_transition(at_star)
     f, step = f_star, 0.25 * np.sign(np.log(scene.f0 / f_star))  # in log f0
     for _ in range(max_steps):
         if f == scene.f0:

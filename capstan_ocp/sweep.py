@@ -16,16 +16,14 @@ from __future__ import annotations
 import csv
 import sys
 from concurrent.futures import Executor, ProcessPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from .assembler import Mesh
 from .errors import CapstanError
-from .regimes import Arc, regime_for
 from .scene import Scene
-from .solution import Solution
-from .solver import DEFAULT_MESH, estimate_error, solve_regime, transition_force
+from .solver import DEFAULT_MESH, arc_at_transition, estimate_error, solve_regime, transition_force
 
 __all__ = ["SweepResult", "sweep", "sweep_many", "COLUMNS"]
 
@@ -58,7 +56,6 @@ class SweepResult:
     reasons: list
     f0_star: float | None
     scene: Scene
-    stats: dict = field(default_factory=dict)
 
     def __len__(self) -> int:
         return len(self.solutions)
@@ -68,9 +65,9 @@ class SweepResult:
         """Boolean mask of the loads that have an admissible solution."""
         return np.array([s is not None for s in self.solutions])
 
-    def column(self, name: str) -> np.ndarray:
-        """One column of :meth:`rows` as an array (NaN where absent)."""
-        vals = [r[name] for r in self.rows()]
+    def column(self, name: str, rows: list[dict] | None = None) -> np.ndarray:
+        """One column of :meth:`rows` (or of the ``rows`` given) as an array, NaN where absent."""
+        vals = [r[name] for r in (self.rows() if rows is None else rows)]
         if name in ("status", "regime", "reason"):
             return np.array(["" if v is None else v for v in vals], dtype=object)
         return np.array([np.nan if v is None or v == "" else float(v) for v in vals])
@@ -108,39 +105,10 @@ class SweepResult:
 
     def to_npz(self, path) -> None:
         """Write the table as a numpy archive: one array per column."""
-        np.savez(path, **{k: self.column(k) if k not in ("status", "regime", "reason")
-                          else np.array(self.column(k), dtype=str) for k in COLUMNS},
+        rows = self.rows()
+        np.savez(path, **{k: self.column(k, rows) if k not in ("status", "regime", "reason")
+                          else np.array(self.column(k, rows), dtype=str) for k in COLUMNS},
                  f0_star=np.nan if self.f0_star is None else self.f0_star)
-
-
-def _arc_from_point(point: Solution) -> Solution:
-    """The arc of zero length at f0*, built from the point solution there.
-
-    At f0* the point contact has ``kappa(a-) = -1/R``: it is the arc regime
-    with ``b = c = a``, ``n(b+) = n(a-)`` (so ``lambda_b = 0``) and
-    ``lambda_c = lambda_a``.
-    """
-    arc_regime = regime_for("arc", point.scene.static)
-    v = dict(point.values)
-    th = point.alpha["a"] - np.pi / 2
-    f0, mu, R = point.f0, point.scene.mu, point.scene.R
-    arc = next(p for p in arc_regime.phases if isinstance(p, Arc))
-    n1 = f0 * np.sin(th)
-    p2 = 2 * f0 * np.cos(th) / mu if arc.friction else n1 / R
-    sigma_arc = np.linspace(0.0, 1.0, 2)
-    v.update({f"{arc.name}.wrap": np.array([0.0]), f"{arc.name}.L": np.array([0.0]),
-              f"{arc.name}.n1": np.full(2, n1), f"{arc.name}.p2": np.full(2, p2),
-              "b.alpha": np.array([point.alpha["a"]]), "b.lambda2": np.array([f0 * np.cos(th)]),
-              "c.alpha": np.array([point.alpha["a"]]),
-              "top.alpha": np.array([np.pi / 2]), "top.lambda2": np.array([0.0]),
-              "c.lambda2": np.array([point.lambdas["a"]])})
-    sigma = list(point.sigma)
-    sigma.insert(1, sigma_arc)
-    if arc_regime.half:
-        sigma = sigma[:2]
-    return Solution(regime="arc", regime_name=arc_regime.name, scene=point.scene, f0=f0, fl=point.fl,
-                    s_a=None, s_b=point.s_a, s_c=point.s_a, wrap=0.0, alpha={}, lambdas={},
-                    profile=point.profile, margins={}, values=v, sigma=sigma)
 
 
 def _progress(n: int, progress, desc: str):
@@ -180,7 +148,7 @@ def sweep(f0s, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *
         Scene(f, d, mu, xi, ell)  # validate every load before any work
     try:
         f_star, at_star = transition_force(d, mu, xi, ell, mesh=mesh, full_output=True)
-        last = {"point": at_star, "arc": _arc_from_point(at_star)}
+        last = {"point": at_star, "arc": arc_at_transition(at_star)}
     except CapstanError:
         f_star, last = None, {"point": None, "arc": None}
     sols, reasons = [], []
