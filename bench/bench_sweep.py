@@ -2,9 +2,9 @@
 
 Measured in one process, medians over repeats, side by side:
 
-* ``continuation``: :func:`capstan_ocp.sweep.sweep` per diameter, serial;
+* ``continuation``: :func:`capstan_ocp.sweeps.sweep` per diameter, serial;
 * ``cold``: the baseline, an independent cold :func:`capstan_ocp.solve` per load, serial;
-* ``processes``: :func:`capstan_ocp.sweep.sweep_many`, the four lines on a 2-process pool
+* ``processes``: :func:`capstan_ocp.sweeps.sweep_many`, the four lines on a 2-process pool
   (includes starting the processes and their NLP builds);
 * ``build``: the first solve in a fresh interpreter, split into NLP build and solve;
 * per-load costs: a warm sweep point on the 8/16-interval mesh of degree 5 (error in fl/f0
@@ -24,7 +24,7 @@ import time
 import numpy as np
 
 import capstan_ocp as co
-from capstan_ocp.sweep import sweep, sweep_many
+from capstan_ocp.sweeps import sweep, sweep_many
 
 DIAMETERS = (1.0, 2.0, 5.0, 10.0)
 F0S = np.geomspace(1e-4, 1e-1, 100)

@@ -3,20 +3,22 @@
 An elastic rod (Euler's elastica) wrapped on a rigid cylinder, with bending
 stiffness and thickness, frictionless ("static") or sliding with
 Amontons-Coulomb friction, after Grandgeorge, Sano & Reis, J. Mech. Phys.
-Solids 2022. Each contact regime is a multi-phase Radau collocation problem
-in CasADi solved by IPOPT; the regime selector locates the transition force
-directly.
+Solids 2022, with the two load lines at any angle phi and an optional
+extensible rod. Each contact regime is a multi-phase Radau collocation
+problem in CasADi solved by IPOPT; the regime selector locates the
+transition force directly.
 """
-from .assembler import Mesh
 from .errors import CapstanError, ConvergenceError, NoEquilibriumError
+from .mesh import Mesh
 from .regimes import REGIMES, Arc, Arm, Contact, Regime
 from .scene import Scene
 from .solution import Profile, Solution
 from .solver import solve, solve_regime, transition_force
+from .sweeps import SweepResult, sweep, sweep_many
 
 __all__ = [
-    "solve", "solve_regime", "transition_force", "Scene", "Mesh", "Solution", "Profile",
+    "solve", "solve_regime", "transition_force", "sweep", "sweep_many", "SweepResult", "Scene", "Mesh", "Solution", "Profile",
     "CapstanError", "ConvergenceError", "NoEquilibriumError",
     "Regime", "Arm", "Arc", "Contact", "REGIMES",
 ]
-__version__ = "0.1.0"
+__version__ = "0.2.0"

@@ -1,145 +1,66 @@
-"""One assembler that turns any regime description into a CasADi NLP.
+"""One assembler that turns any regime description into a CasADi problem.
 
-The unknowns of a regime are the collocated states of its phases, the phase
-lengths, the contact angles and concentrated forces of its joints, and the
-driving force fl. All are scaled to O(1) by numbers passed as NLP parameters:
+A regime (:mod:`capstan_ocp.regimes`) is a tuple of phases along s and the
+joints between them. :func:`assemble` walks it once: each phase is built by
+its builder (:data:`capstan_ocp.phases.PHASE_BUILDERS`), each joint by
+:func:`capstan_ocp.joints.build_joint`, then the ends. No regime has code of
+its own. The scene, the scales and the mesh widths are parameters
+(:mod:`capstan_ocp.builder`), so each (regime, mesh, formulation) is built
+once and serves every scene.
 
-===================  =======================================================
-unknown              scaled by
-===================  =======================================================
-arm x, y             ``ls`` (half the rod length)
-arm theta            1 (radians)
-arm curvature kappa  ``ks = max(1/R, sqrt(2 f0 / xi))``
-arm length           ``ell / 2``
-arc length           R (the unknown is the wrap angle of the arc)
-n1, p2, lambda2, fl  ``fs = f0`` (the load itself)
-===================  =======================================================
-
-Equations, with ``' = d/ds`` (Grandgeorge, Sano & Reis 2022, Section 4):
-
-* free arm, internal force ``n = (0, F)`` constant (``F = f0`` on the loaded
-  arm, ``F = -fl`` on the driving arm, so ``n_x = 0`` at both ends)::
-
-      x' = cos th,  y' = sin th,  th' = kappa,  xi kappa' = -F cos th
-
-* contact arc, on the circle of radius R: ``th' = -1/R`` exactly, so the
-  geometry is that of the circle and only the forces are collocated. With
-  ``n2 = mu p2 / 2`` (moment balance, Eq. 36) the force balance reads::
-
-      n1' = mu p2 (1 - 1/(2R)),     (mu/2) p2' = n1 / R - p2
-
-  a DAE that holds at ``mu = 0`` too (then p2 = n1/R is algebraic). Without
-  friction (``Arc(friction=False)``) only ``n1' = 0`` is kept and
-  ``p2 = n1 / R``.
-
-* contact joint at angle alpha, with a concentrated force
-  ``lambda = lambda2 (-mu d1 + d2)`` (Eqs. 18-19, 33, 48)::
-
-      (x, y) = R (cos alpha, sin alpha),  th = alpha - pi/2   (each free arm)
-      n(+) = n(-) - lambda,  xi kappa(+) = xi kappa(-) + mu lambda2 / 2
-
-  where an arc side has ``kappa = -1/R``.
-
-* ends: ``kappa(0) = 0``; ``kappa(ell) = 0`` and ``y(ell) = y(0)`` on a full
-  rod; the phase lengths add up to ``ell`` (``ell/2`` on a half rod).
-
-Every regime is a square system of equations: the complementarity conditions
-are resolved by the choice of regime (one active set each), and their signs
-are checked on the solution (:mod:`capstan_ocp.admissibility`). Putting them
-into the NLP as barrier inequalities would fail exactly where they matter:
-at f0* the solution lies on the bound.
+The result is a square system ``G(w, p) = 0`` (as many scaled equations as
+scaled unknowns): the complementarity conditions are resolved by the choice
+of regime, one active set each, and their signs are checked on the solution
+as margins (:mod:`capstan_ocp.solution`). It is solved by IPOPT, or, for a
+warm-started step, by Newton's method on the same system
+(:meth:`Problem.solve`). With ``sign_conditions="nlp"`` the sign conditions
+are inequality constraints of the NLP instead.
 """
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 from functools import lru_cache
 
 import casadi as ca
 import numpy as np
 
-from .collocation import tableau
+from .builder import SCALAR_PARAMS, SCENE_PARAMS, Builder, Formulation
 from .errors import ConvergenceError
-from .regimes import REGIMES, Arc, Arm, Regime
+from .joints import build_ends, build_joint, joint_angle
+from .mesh import Mesh
+from .phases import PHASE_BUILDERS
+from .regimes import REGIMES, Arc, Regime
 
-__all__ = ["Mesh", "Problem", "problem", "SCALAR_PARAMS"]
+__all__ = ["Mesh", "Formulation", "Problem", "problem", "assemble", "SCALAR_PARAMS", "SCENE_PARAMS",
+           "SUMMARY", "RESIDUAL_TOL"]
 
 #: IPOPT statuses that, for a square system, mean a solution when the residual is tiny.
 SQUARE_FEASIBLE = ("Feasible_Point_Found", "Solved_To_Acceptable_Level")
 
-#: Names of the scalar NLP parameters, in order; the mesh widths follow.
-SCALAR_PARAMS = ("f0", "R", "mu", "xi", "ell", "fs", "ks", "ls")
+#: Largest scaled equation residual accepted from a status other than Solve_Succeeded, or from Newton.
+RESIDUAL_TOL = 1e-10
 
+#: Scalar results of every regime, in order (NaN where a regime has no such quantity).
+SUMMARY = ("f0", "fl", "s_a", "s_b", "s_c", "wrap", "L_loaded", "L_contact", "L_driving",
+           "D_loaded", "D_contact", "D_driving")
 
-@dataclass(frozen=True)
-class Mesh:
-    """Number of mesh intervals per phase and the collocation degree.
+IPOPT_OPTIONS = {
+    "print_level": 0,
+    "sb": "yes",
+    "tol": 1e-12,
+    "constr_viol_tol": 1e-11,
+    "max_iter": 100,
+    "nlp_scaling_method": "none",  # the unknowns and equations are scaled by hand
+    # The KKT systems are small and banded: AMD ordering without MUMPS's own scaling
+    # (the unknowns are scaled by hand) takes 6 ms a warm solve instead of 9 (bench/).
+    "mumps_pivot_order": 0,
+    "mumps_permuting_scaling": 0,
+    "mumps_scaling": 0,
+}
 
-    Parameters
-    ----------
-    arm : int
-        Intervals on each free arm (graded toward the contact).
-    arc : int
-        Intervals on the contact arc (graded toward touch-down).
-    degree : int
-        Radau IIA points per interval (order ``2 degree - 1``).
-    """
-
-    arm: int = 16
-    arc: int = 32
-    degree: int = 5
-
-    def __post_init__(self):
-        for k in ("arm", "arc", "degree"):
-            v = getattr(self, k)
-            if not isinstance(v, (int, np.integer)) or v < 1:
-                raise ValueError(f"Mesh.{k} must be an integer >= 1, got {v!r}")
-
-    def intervals(self, phase) -> int:
-        return self.arm if isinstance(phase, Arm) else self.arc
-
-    def coarsened(self) -> "Mesh":
-        """Every other knot of this mesh (the same graded map with half the intervals)."""
-        return Mesh(max(1, self.arm // 2), max(1, self.arc // 2), self.degree)
-
-    def refined(self) -> "Mesh":
-        """Every interval of this mesh split in two."""
-        return Mesh(2 * self.arm, 2 * self.arc, self.degree)
-
-
-class _Unknowns:
-    """Registry of named decision variables, packed in registration order."""
-
-    def __init__(self):
-        self.names: list[str] = []
-        self.syms: list[ca.SX] = []
-
-    def add(self, name: str, rows: int = 1, cols: int = 1) -> ca.SX:
-        sym = ca.SX.sym(name, rows, cols)
-        self.names.append(name)
-        self.syms.append(sym)
-        return sym
-
-    @property
-    def flat(self) -> ca.SX:
-        return ca.vertcat(*[ca.vec(s) for s in self.syms])
-
-    def pack(self, values: dict) -> np.ndarray:
-        """Flat vector from a dict name -> array of the symbol's shape."""
-        parts = []
-        for name, sym in zip(self.names, self.syms):
-            v = np.broadcast_to(np.asarray(values[name], dtype=float), sym.shape)
-            parts.append(np.asarray(v).ravel(order="F"))
-        return np.concatenate(parts)
-
-
-@dataclass
-class _End:
-    """What a phase shows at one of its ends to the joint there."""
-
-    th: ca.SX
-    kappa: ca.SX
-    n: tuple
-    pos: tuple | None = None  # (x, y) for a free arm; None on an arc (on the circle by construction)
+NEWTON_OPTIONS = {"linear_solver": "qr", "abstol": 1e-13, "abstolStep": 1e-15, "max_iter": 12,
+                  "error_on_fail": False}
 
 
 @dataclass
@@ -150,255 +71,267 @@ class Problem:
     ----------
     regime : Regime
     mesh : Mesh
-    free_f0 : bool
-        True for the transition problem: f0 is unknown and the curvature
-        bound at the point contact is active, ``kappa(a-) = -1/R``.
+    form : Formulation
+    unknowns : Unknowns
+        The named, scaled blocks of the unknown vector.
+    n_eq : int
+        Number of equations (= unknowns).
+    sign_names : tuple of str
+        Names of the sign conditions, in the order of the ``margin.<name>`` outputs.
     build_time : float
-        Seconds spent building the NLP and its derivatives.
+        Seconds spent building the expressions and the output function; the
+        solvers are built on first use and add to it.
     """
 
     regime: Regime
     mesh: Mesh
-    free_f0: bool
-    unknowns: _Unknowns
-    solver: ca.Function
+    form: Formulation
+    unknowns: object
+    w: ca.SX
+    p: ca.SX
+    g: ca.SX
+    signs: ca.SX
+    sign_names: tuple
     outputs: ca.Function
+    output_layout: dict
+    scales: ca.Function
+    summary: ca.SX
     n_eq: int
     build_time: float = 0.0
-    output_names: tuple = field(default_factory=tuple)
+    _ipopt: object = field(default=None, repr=False)
+    _newton: object = field(default=None, repr=False)
+    _sensitivity: object = field(default=None, repr=False)
 
-    def parameters(self, scalars: dict, widths: list[np.ndarray]) -> np.ndarray:
+    @property
+    def free_f0(self) -> bool:
+        return self.form.free_f0
+
+    def parameters(self, scalars: dict, widths: list) -> np.ndarray:
         """NLP parameter vector from the scalar parameters and per-phase mesh widths."""
         return np.concatenate([[scalars[k] for k in SCALAR_PARAMS], *widths])
 
-    def solve(self, params: np.ndarray, w0: np.ndarray) -> tuple[np.ndarray, dict]:
-        """Run IPOPT from ``w0``; raise ConvergenceError unless it succeeded.
+    def scale_vector(self, params: np.ndarray) -> np.ndarray:
+        """The scale of every unknown at these parameters."""
+        return np.asarray(self.scales(params)).ravel()
 
-        Success is ``Solve_Succeeded``, or, since a regime is a square system
-        with no objective (a feasible point is the solution),
+    def _timed_build(self, make):
+        t0 = time.perf_counter()
+        out = make()
+        self.build_time += time.perf_counter() - t0
+        return out
+
+    @property
+    def ipopt(self) -> ca.Function:
+        """IPOPT on ``G(w, p) = 0`` (and the sign conditions, with ``sign_conditions="nlp"``), built once.
+
+        The Lagrangian's Hessian is given as zero: with no objective and a
+        square, nonsingular Jacobian, the primal step solves ``G_w dw = -G``
+        whatever the Hessian, and the multipliers stay exactly zero, so the
+        iterates are those of Newton's method with IPOPT's line search. It
+        saves the Hessian's construction (a quarter of the build) and its
+        evaluation.
+        """
+        if self._ipopt is None:
+            def make():
+                g = self.g if self.form.sign_conditions == "margins" else ca.vertcat(self.g, self.signs)
+                n, lg = self.w.numel(), ca.SX.sym("lam_g", g.numel())
+                zero = ca.Function("nlp_hess_l", [self.w, self.p, ca.SX.sym("lam_f"), lg], [ca.SX(n, n)],
+                                   ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
+                return ca.nlpsol(f"nlp_{self.regime.name}", "ipopt", {"x": self.w, "p": self.p, "f": 0, "g": g},
+                                 {"print_time": False, "hess_lag": zero, "ipopt": IPOPT_OPTIONS})
+            self._ipopt = self._timed_build(make)
+        return self._ipopt
+
+    @property
+    def newton(self) -> ca.Function:
+        """Newton's method on ``G(w, p) = 0`` (CasADi rootfinder, sparse QR), built once."""
+        if self._newton is None:
+            self._newton = self._timed_build(lambda: ca.rootfinder(
+                f"newton_{self.regime.name}", "newton", {"x": self.w, "p": self.p, "g": self.g}, NEWTON_OPTIONS))
+        return self._newton
+
+    def solve(self, params: np.ndarray, w0: np.ndarray, method: str = "ipopt") -> tuple[np.ndarray, dict]:
+        """Solve from ``w0`` by IPOPT or Newton; raise ConvergenceError unless it succeeded.
+
+        IPOPT succeeds with ``Solve_Succeeded``, or, since a regime is a square
+        system with no objective (a feasible point is the solution), with
         ``Feasible_Point_Found`` or ``Solved_To_Acceptable_Level`` when the
-        largest scaled equation residual is below 1e-10. Any other status, a
-        non-finite solution, or a residual above 1e-7 after success raises.
+        largest scaled equation residual is below :data:`RESIDUAL_TOL`. Newton
+        succeeds when that residual is below RESIDUAL_TOL. A non-finite
+        solution, or a residual above 1e-7 after success, raises too.
 
         Returns
         -------
         w : ndarray
             The solution, scaled as the unknowns.
         stats : dict
-            IPOPT's return status, iteration count and the largest equation residual.
+            ``status``, ``iterations``, ``residual`` (largest scaled equation
+            residual) and ``method``.
         """
-        res = self.solver(x0=w0, p=params, lbg=0.0, ubg=0.0)
-        st = self.solver.stats()
-        g = np.asarray(res["g"]).ravel()
-        resid = float(np.max(np.abs(g))) if g.size else 0.0
-        stats = {
-            "status": st["return_status"],
-            "iterations": int(st.get("iter_count", -1)),
-            "residual": resid,
-        }
+        if method == "newton":
+            w = np.asarray(self.newton(w0, params)).ravel()
+            st = self.newton.stats()
+            resid = self.residual(w, params)
+            stats = {"status": st.get("return_status", ""), "iterations": int(st.get("iter_count", -1)),
+                     "residual": resid, "method": "newton"}
+            if not (resid <= RESIDUAL_TOL and np.all(np.isfinite(w))):
+                raise ConvergenceError(f"{self.regime.name}: Newton stopped with residual {resid:.2e} "
+                                       f"({stats['status']}, {stats['iterations']} iterations)")
+            return w, stats
+        solver = self.ipopt
+        if self.form.sign_conditions == "nlp":
+            ns = self.signs.numel()
+            lbg = np.zeros(self.n_eq + ns)
+            ubg = np.concatenate([np.zeros(self.n_eq), np.full(ns, np.inf)])
+        else:
+            lbg = ubg = 0.0
+        res = solver(x0=w0, p=params, lbg=lbg, ubg=ubg)
+        st = solver.stats()
         w = np.asarray(res["x"]).ravel()
-        square_ok = st["return_status"] in SQUARE_FEASIBLE and resid <= 1e-10 and np.all(np.isfinite(w))
+        resid = self.residual(w, params)
+        stats = {"status": st["return_status"], "iterations": int(st.get("iter_count", -1)), "residual": resid,
+                 "method": "ipopt"}
+        finite = bool(np.all(np.isfinite(w)))
+        square_ok = st["return_status"] in SQUARE_FEASIBLE and resid <= RESIDUAL_TOL and finite
         if not square_ok and (not st["success"] or st["return_status"] != "Solve_Succeeded"):
             raise ConvergenceError(
                 f"{self.regime.name}: IPOPT returned {st['return_status']} after "
                 f"{stats['iterations']} iterations (residual {resid:.2e})"
             )
-        if not np.all(np.isfinite(w)) or resid > 1e-7:
+        if not finite or resid > 1e-7:
             raise ConvergenceError(f"{self.regime.name}: residual {resid:.2e} after IPOPT reported success")
         return w, stats
 
+    def residual(self, w: np.ndarray, params: np.ndarray) -> float:
+        """Largest scaled equation residual ``max |G(w, p)|``."""
+        return float(self.evaluate(w, params)["residual"][0])
+
     def evaluate(self, w: np.ndarray, params: np.ndarray) -> dict:
-        """Physical values of every unknown: a dict name -> ndarray."""
-        out = self.outputs(w, params)
-        return {k: np.asarray(v, dtype=float).ravel() for k, v in zip(self.output_names, out)}
+        """Physical values of every output: a dict name -> 1-d ndarray (views of one array)."""
+        flat = np.asarray(self.outputs(w, params)).ravel()
+        return {k: flat[a:b] for k, (a, b) in self.output_layout.items()}
+
+    def sensitivity(self, w: np.ndarray, params: np.ndarray) -> np.ndarray:
+        """``d summary / d scene`` at a solution, by the implicit function theorem.
+
+        With ``G(w, p) = 0`` square and ``G_w`` nonsingular, ``dw/dp = -G_w^-1 G_p``,
+        so the summary quantities S (:data:`SUMMARY`) move as
+        ``dS/dp = S_p - S_w G_w^-1 G_p``, one sparse solve with the factorised
+        Jacobian (``S_w`` has few rows: it is the adjoint that is solved). The
+        scales and the mesh widths are held fixed: the discrete solution does
+        not depend on the scales, and its dependence on the widths is of the
+        order of the discretisation error.
+
+        Returns
+        -------
+        ndarray, shape (len(SUMMARY), len(SCENE_PARAMS))
+        """
+        if self._sensitivity is None:
+            def make():
+                theta = ca.vertcat(*[self.p[SCALAR_PARAMS.index(k)] for k in SCENE_PARAMS])
+                # p is a vector of symbols: its entries can be differentiated against one by one.
+                return ca.Function("sens", [self.w, self.p],
+                                   [ca.jacobian(self.g, self.w), ca.jacobian(self.g, theta),
+                                    ca.jacobian(self.summary, self.w), ca.jacobian(self.summary, theta)])
+            self._sensitivity = self._timed_build(make)
+        Gw, Gp, Sw, Sp = self._sensitivity(w, params)
+        ls = ca.Linsol("ls", "qr", Gw.sparsity())
+        adj = np.asarray(ls.solve(Gw, Sw.T, True))  # G_w^T lambda = S_w^T
+        return np.asarray(Sp) - adj.T @ np.asarray(Gp)
 
 
-def _collocate(Z: ca.SX, h: ca.SX, rhs, C: np.ndarray, mass=None) -> list[ca.SX]:
-    """Radau residuals ``M sum_r C[r, j] Z_r - h_i rhs(Z_j)`` on every interval."""
-    K = C.shape[1]
-    res = []
-    for i in range(h.numel()):
-        Zi = Z[:, i * K: i * K + K + 1]
-        dZ = ca.mtimes(Zi, ca.DM(C))
-        if mass is not None:
-            dZ = ca.mtimes(ca.diag(mass), dZ)
-        res.append(ca.vec(dZ - h[i] * rhs(Zi[:, 1:])))
-    return res
+def _summary(B: Builder, regime: Regime) -> dict:
+    """The regime's scalar results as expressions (NaN where it has no such quantity).
+
+    A half rod is mirrored: its contact ends at ``ell - s_b``, its wrap and
+    contact length are twice those of the half arc, and its driving arm is the
+    mirror image of the loaded one.
+    """
+    out, nan = B.out, ca.SX(np.nan)
+    ell = B.P["ell"]
+    arm0 = regime.phases[0].name
+    arms = [p for p in regime.phases if not isinstance(p, Arc)]
+    driving = arms[-1].name if not regime.half else arm0
+    s = {"f0": B.f0, "fl": B.fl, "s_a": nan, "s_b": nan, "s_c": nan, "wrap": ca.SX(0)}
+    s["L_loaded"], s["D_loaded"] = out[f"{arm0}.L"], out[f"{arm0}.Ldef"]
+    s["L_driving"], s["D_driving"] = out[f"{driving}.L"], out[f"{driving}.Ldef"]
+    if regime.contact == "point":
+        s["s_a"] = ell / 2 if regime.half else out[f"{arm0}.L"]
+        s["L_contact"] = s["D_contact"] = ca.SX(0)
+    else:
+        arc = next(p for p in regime.phases if isinstance(p, Arc)).name
+        k = 2 if regime.half else 1
+        s["s_b"] = out[f"{arc}.s0"]
+        s["s_c"] = ell - s["s_b"] if regime.half else s["s_b"] + out[f"{arc}.L"]
+        s["wrap"] = k * B.U.physical[f"{arc}.wrap"]
+        s["L_contact"], s["D_contact"] = k * out[f"{arc}.L"], k * out[f"{arc}.Ldef"]
+    return s
 
 
-def _build(regime: Regime, mesh: Mesh, free_f0: bool) -> Problem:
-    import time
+def assemble(regime: Regime, mesh: Mesh, form: Formulation = Formulation()) -> Problem:
+    """Build the NLP of a regime on a mesh: phases, then joints, then ends.
 
+    Pass 1 walks the phases along s: each is built by its builder, and the
+    joint after it gets its angle (a preceding arc's end angle, the symmetry
+    plane, or a new unknown), which is where the next arc starts. Pass 2 adds
+    each joint's conditions, which need the phases on both sides.
+    """
     t0 = time.perf_counter()
-    tab = tableau(mesh.degree)
-    K = mesh.degree
-    # Parameters.
-    P = {k: ca.SX.sym(k) for k in SCALAR_PARAMS}
-    widths = [ca.SX.sym(f"h_{p.name}", mesh.intervals(p)) for p in regime.phases]
-    p_flat = ca.vertcat(*[P[k] for k in SCALAR_PARAMS], *widths)
-    R, mu, xi, ell, fs, ks, ls = (P[k] for k in ("R", "mu", "xi", "ell", "fs", "ks", "ls"))
-    lnom = ell / 2
-    U = _Unknowns()
-    eqs: list[ca.SX] = []
-    out: dict[str, ca.SX] = {}
-
-    f0 = fs * U.add("f0") if free_f0 else P["f0"]
-    fl = fs * U.add("fl") if regime.has_fl else f0
-    out["f0"], out["fl"] = f0, fl
-    friction = regime.friction
-
-    def d1(th):
-        return ca.cos(th), ca.sin(th)
-
-    def d2(th):
-        return -ca.sin(th), ca.cos(th)
-
-    # Phases: collocation and end views.
-    ends: list[tuple[_End, _End]] = []
-    arc_alpha0: dict[int, ca.SX] = {}
-    lengths = []
-    s0 = 0
+    B = Builder(regime, mesh, form)
+    ends, alphas, lengths = [], [], []
+    alpha = None
+    s0 = ca.SX(0)
+    n_phases = len(regime.phases)
     for ip, ph in enumerate(regime.phases):
-        n_int = mesh.intervals(ph)
-        M = n_int * K + 1
-        h = widths[ip]
-        if isinstance(ph, Arm):
-            Z = U.add(f"{ph.name}.Z", 4, M)
-            L = lnom * U.add(f"{ph.name}.L")
-            F = f0 if ph.force == "f0" else -fl
-
-            def arm_rhs(Zc, L=L, F=F):
-                th, kh = Zc[2, :], Zc[3, :]
-                return ca.vertcat(L * ca.cos(th) / ls, L * ca.sin(th) / ls, L * ks * kh,
-                                  -L * F * ca.cos(th) / (xi * ks))
-
-            eqs += _collocate(Z, h, arm_rhs, tab.C)
-            view = [_End(th=Z[2, k], kappa=ks * Z[3, k], n=(0, F), pos=(ls * Z[0, k], ls * Z[1, k]))
-                    for k in (0, M - 1)]
-            out.update({f"{ph.name}.x": ls * Z[0, :], f"{ph.name}.y": ls * Z[1, :],
-                        f"{ph.name}.th": Z[2, :], f"{ph.name}.kappa": ks * Z[3, :], f"{ph.name}.F": F})
-        else:
-            wrap = U.add(f"{ph.name}.wrap")
-            L = R * wrap
-            alpha0 = ca.SX.sym("alpha0_placeholder")  # replaced by the preceding joint's angle
-            arc_alpha0[ip] = alpha0
-            N1 = U.add(f"{ph.name}.n1", 1, M)
-            if ph.friction:
-                P2 = U.add(f"{ph.name}.p2", 1, M)
-                Zarc = ca.vertcat(N1, P2)
-
-                def arc_rhs(Zc, L=L):
-                    return ca.vertcat(L * mu * Zc[1, :] * (1 - 1 / (2 * R)), L * (Zc[0, :] / R - Zc[1, :]))
-
-                eqs += _collocate(Zarc, h, arc_rhs, tab.C, mass=ca.vertcat(1, mu / 2))
-                n2 = mu * fs * P2 / 2
-                p2 = fs * P2
-            else:
-                eqs += _collocate(N1, h, lambda Zc: ca.SX.zeros(1, Zc.shape[1]), tab.C)
-                n2 = ca.SX.zeros(1, M)
-                p2 = fs * N1 / R
-            n1 = fs * N1
-            view = []
-            for k, alpha in ((0, alpha0), (M - 1, alpha0 - wrap)):
-                th = alpha - np.pi / 2
-                a1, a2 = d1(th), d2(th)
-                view.append(_End(th=th, kappa=-1 / R,
-                                 n=(n1[k] * a1[0] + n2[k] * a2[0], n1[k] * a1[1] + n2[k] * a2[1])))
-            out.update({f"{ph.name}.n1": n1, f"{ph.name}.n2": n2, f"{ph.name}.p2": p2,
-                        f"{ph.name}.alpha0": alpha0, f"{ph.name}.wrap": wrap})
-        out[f"{ph.name}.L"] = L
-        out[f"{ph.name}.s0"] = s0
-        s0 = s0 + L
-        lengths.append(L)
-        ends.append(tuple(view))
-
-    # Joints.
-    subs_from, subs_to = [], []
+        touches = (ip > 0, ip < len(regime.joints))
+        view = PHASE_BUILDERS[type(ph)](B, ph, ip, touches, alpha_start=alpha)
+        B.out[f"{ph.name}.s0"] = s0
+        s0 = s0 + B.out[f"{ph.name}.L"]
+        lengths.append(B.out[f"{ph.name}.L"])
+        ends.append(view)
+        if ip < len(regime.joints):
+            alpha = joint_angle(B, regime.joints[ip], view[1], ph)
+            alphas.append(alpha)
     for ij, joint in enumerate(regime.joints):
-        left = regime.phases[ij]
-        right = regime.phases[ij + 1] if ij + 1 < len(regime.phases) else None
-        L_end = ends[ij][1]
-        if isinstance(left, Arc):
-            alpha = arc_alpha0[ij] - U.syms[U.names.index(f"{left.name}.wrap")]
-            if joint.angle == "top":
-                eqs.append(alpha - np.pi / 2)
-        elif joint.angle == "top":
-            alpha = ca.SX(np.pi / 2)
-        else:
-            alpha = U.add(f"{joint.name}.alpha")
-        if isinstance(right, Arc):
-            subs_from.append(arc_alpha0[ij + 1])
-            subs_to.append(alpha)
-        lam = fs * U.add(f"{joint.name}.lam") if joint.force == "free" else ca.SX(0)
-        out[f"{joint.name}.alpha"] = alpha
-        out[f"{joint.name}.lambda2"] = lam
-        th_c = alpha - np.pi / 2
-        sides = [L_end] + ([ends[ij + 1][0]] if right is not None else [])
-        for side in sides:
-            if side.pos is not None:
-                eqs += [(side.pos[0] - R * ca.cos(alpha)) / ls, (side.pos[1] - R * ca.sin(alpha)) / ls,
-                        side.th - th_c]
-        if free_f0 and regime.contact == "point":
-            eqs.append((L_end.kappa + 1 / R) / ks)  # curvature bound active: f0 = f0*
-        if right is None:
-            continue  # symmetry plane of a half rod: the mirror half carries the rest
-        R_start = ends[ij + 1][0]
-        jump = mu * lam / 2 if friction else 0
-        eqs.append((xi * (R_start.kappa - L_end.kappa) - jump) / (xi * ks))
-        a1, a2 = d1(th_c), d2(th_c)
-        lam_vec = ((-mu * a1[0] + a2[0]) * lam, (-mu * a1[1] + a2[1]) * lam) if friction else \
-            (a2[0] * lam, a2[1] * lam)
-        for c in range(2):
-            eqs.append((R_start.n[c] - L_end.n[c] + lam_vec[c]) / fs)
+        right = ends[ij + 1][0] if ij + 1 < n_phases else None
+        right_phase = regime.phases[ij + 1] if ij + 1 < n_phases else None
+        build_joint(B, joint, alphas[ij], ends[ij][1], right, regime.phases[ij], right_phase)
+    build_ends(B, ends[0][0], ends[-1][1], lengths)
 
-    # Ends and total length.
-    first, last = ends[0][0], ends[-1][1]
-    eqs.append(first.kappa / ks)
-    if not regime.half:
-        eqs += [last.kappa / ks, (last.pos[1] - first.pos[1]) / ls]
-    total = sum(lengths)
-    eqs.append((total - (ell / 2 if regime.half else ell)) / lnom)
-
-    g = ca.vertcat(*eqs)
-    w = U.flat
-    if subs_from:
-        g = ca.substitute(g, ca.vertcat(*subs_from), ca.vertcat(*subs_to))
-        for k in out:
-            out[k] = ca.substitute(ca.SX(out[k]), ca.vertcat(*subs_from), ca.vertcat(*subs_to))
+    g = ca.vertcat(*B.eqs)
+    w = B.U.flat
     if g.numel() != w.numel():
         raise AssertionError(f"{regime.name}: {g.numel()} equations for {w.numel()} unknowns")
-    nlp = {"x": w, "p": p_flat, "f": ca.SX(0), "g": g}
-    opts = {
-        "print_time": False,
-        "ipopt": {
-            "print_level": 0,
-            "sb": "yes",
-            "tol": 1e-12,
-            "constr_viol_tol": 1e-11,
-            "max_iter": 100,
-            "nlp_scaling_method": "none",  # the unknowns are scaled by hand
-            "hessian_approximation": "exact",
-            # The KKT systems are small and banded: AMD ordering without MUMPS's own scaling
-            # (the unknowns are scaled by hand) takes 6 ms a warm solve instead of 9 (bench/).
-            "mumps_pivot_order": 0,
-            "mumps_permuting_scaling": 0,
-            "mumps_scaling": 0,
-        },
-    }
-    solver = ca.nlpsol(f"nlp_{regime.name}", "ipopt", nlp, opts)
-    names = tuple(out)
-    outputs = ca.Function(f"out_{regime.name}", [w, p_flat], [ca.SX(out[k]) for k in names])
-    return Problem(regime, mesh, free_f0, U, solver, outputs, int(g.numel()),
-                   build_time=time.perf_counter() - t0, output_names=names)
+    summary = _summary(B, regime)
+    sign_names = tuple(B.signs)
+    signs = ca.vertcat(*[ca.vertcat(*B.signs[k]) for k in sign_names])
+    outs = dict(B.U.physical)
+    outs.update(B.out)
+    outs.update({f"summary.{k}": summary[k] for k in SUMMARY})
+    outs.update({f"margin.{k}": ca.mmin(ca.vertcat(*B.signs[k])) for k in sign_names})
+    outs["residual"] = ca.norm_inf(g)
+    layout, parts, start = {}, [], 0
+    for k, v in outs.items():
+        v = ca.vec(ca.SX(v))
+        layout[k] = (start, start + v.numel())
+        start += v.numel()
+        parts.append(v)
+    p = B.params
+    outputs = ca.Function(f"out_{regime.name}", [w, p], [ca.vertcat(*parts)])
+    scales = ca.Function(f"scales_{regime.name}", [p], [B.U.scale_vector])
+    return Problem(regime, mesh, form, B.U, w, p, g, signs, sign_names, outputs, layout, scales,
+                   ca.vertcat(*[summary[k] for k in SUMMARY]), int(g.numel()),
+                   build_time=time.perf_counter() - t0)
 
 
 @lru_cache(maxsize=None)
-def _cached(regime_name: str, mesh: Mesh, free_f0: bool) -> Problem:
-    return _build(REGIMES[regime_name], mesh, free_f0)
+def _cached(regime_name: str, mesh: Mesh, form: Formulation) -> Problem:
+    return assemble(REGIMES[regime_name], mesh, form)
 
 
-def problem(regime_name: str, mesh: Mesh = Mesh(), free_f0: bool = False) -> Problem:
-    """The cached NLP of a regime on a mesh: built on first use, then reused.
+def problem(regime_name: str, mesh: Mesh = Mesh(), free_f0: bool = False, extensible: bool = False,
+            sign_conditions: str = "margins") -> Problem:
+    """The cached problem of a regime on a mesh: built on first use, then reused.
 
     Parameters
     ----------
@@ -407,6 +340,10 @@ def problem(regime_name: str, mesh: Mesh = Mesh(), free_f0: bool = False) -> Pro
     mesh : Mesh
     free_f0 : bool
         Build the transition problem (f0 unknown, curvature bound active).
+    extensible : bool
+        The extensible rod.
+    sign_conditions : {"margins", "nlp"}
+        See :class:`~capstan_ocp.builder.Formulation`.
     """
     # One cache key however the arguments are passed (lru_cache keys on the call's form).
-    return _cached(regime_name, mesh, bool(free_f0))
+    return _cached(regime_name, mesh, Formulation(bool(free_f0), bool(extensible), sign_conditions))

@@ -104,7 +104,7 @@ def _run(args) -> int:
     elif args.cmd == "transition":
         print(f"{solver.transition_force(args.d, args.mu, args.xi, args.ell):.12g}")
     elif args.cmd == "sweep":
-        from .sweep import sweep
+        from .sweeps import sweep
 
         if args.n < 1:
             raise ValueError(f"--n must be >= 1, got {args.n}")

@@ -7,6 +7,7 @@ are scaled as in capstan_ocp (positions by ell/2, curvature by
 ``ks = max(1/R, sqrt(2 f0/xi))``, forces by f0). The ODE Jacobians are written
 out by hand; the boundary conditions' Jacobian is exact, by CasADi's AD.
 
+The peer solves the paper's scene (both loads straight down, phi = pi).
 On the arc (mu > 0) the states are ``(n1, n2)`` with (Eqs. 37-38)
 ``n1' = (2 - 1/R) n2`` and ``n2' = n1/R - 2 n2/mu``: solve_bvp takes no DAE.
 The starting profile is the one capstan_ocp gets (:func:`capstan_ocp.guess.cold_guess`),
@@ -23,7 +24,7 @@ import numpy as np
 from .guess import cold_guess
 from .regimes import regime_for
 from .scene import Scene
-from .solver import _resample
+from .layout import interp_columns
 
 __all__ = ["PeerResult", "solve_bvp_regime"]
 
@@ -141,7 +142,7 @@ def solve_bvp_regime(f0: float, d: float, mu: float, contact: str, xi: float = 1
     if mu <= 0:
         raise ValueError(f"mu must be > 0 for the sliding regimes of the peer, got {mu}")
     regime = regime_for(contact, False)
-    sc = _scales(scene)
+    sc = _scales(scene, (0.0, 0.0))
     R, fs, ks, ls, lnom = sc["R"], sc["fs"], sc["ks"], sc["ls"], ell / 2
     # The starting profile capstan_ocp gets, on solve_bvp's own kind of initial mesh: uniform
     # nodes, which it then refines. (On capstan_ocp's graded knots, whose intervals span six
@@ -150,7 +151,10 @@ def solve_bvp_regime(f0: float, d: float, mu: float, contact: str, xi: float = 1
     if guess is None:
         g = cold_guess(regime, scene, [tau] * len(regime.phases))
     else:
-        g = _resample(regime, guess.values, guess.sigma, [tau] * len(regime.phases))
+        g = dict(guess.values)
+        for ip, ph in enumerate(regime.phases):
+            for k in (("x", "y", "th", "kappa") if ph.name.startswith("arm") else ("n1", "p2")):
+                g[f"{ph.name}.{k}"] = interp_columns(np.atleast_2d(g[f"{ph.name}.{k}"]), guess.sigma[ip], tau)[0]
 
     def arm_rows(name):
         return [g[f"{name}.x"] / ls, g[f"{name}.y"] / ls, g[f"{name}.th"], g[f"{name}.kappa"] / ks]

@@ -1,32 +1,42 @@
 """An independent high-accuracy reference: quadrature, matrix exponential, root finding.
 
-No collocation here. The method uses two exact structures of the model
+No collocation here. The method uses exact structures of the model
 (FORMULATION.md):
 
-* On a free arm the internal force ``n = (0, F)`` is constant and, with
-  ``kappa = 0`` at the rod's end where ``theta = theta_e``, the first integral
+* On a free arm the internal force is constant, of magnitude F. In the frame
+  turned so that this force is vertical (the loaded arm's frame is the
+  scene turned by its tilt b0, ``th' = th + b0``; the driving arm's by ``-bL``,
+  ``th' = th - bL``) and with ``kappa = 0`` at the rod's end, where the angle is
+  ``theta_e'``, the first integral
 
-      xi kappa^2 / 2 = F (sin theta_e - sin theta)        (loaded arm, F = f0)
-      xi kappa^2 / 2 = fl (sin theta - sin theta_e)       (driving arm)
+      xi kappa^2 / 2 = F (sin theta_e' - sin theta')        (loaded arm)
+      xi kappa^2 / 2 = fl (sin theta' - sin theta_e')       (driving arm)
 
-  gives ``kappa(theta)`` in closed form. Since theta is monotone on an arm,
-  its length and its rise are the quadratures ``int dtheta / |kappa|`` and
-  ``int (cos theta, sin theta) dtheta / |kappa|``. The square-root
-  singularity at ``theta_e`` is removed by ``theta = theta_e -+ u^2``; the
-  integrals are done by adaptive Gauss-Kronrod (scipy.integrate.quad) to
-  ~1e-14.
+  gives ``kappa(theta')`` in closed form. Since theta is monotone on an arm,
+  its deformed length and its displacement are the quadratures
+  ``int dtheta / |kappa|`` and ``int (cos theta', sin theta') dtheta / |kappa|``,
+  turned back into the scene. The square-root singularity at ``theta_e'`` is
+  removed by ``theta' = theta_e' -+ u^2``; the integrals are done by adaptive
+  Gauss-Kronrod (scipy.integrate.quad) to ~1e-14. For the extensible rod the
+  material length is ``int dsigma / (1 + n1)``, with ``n1 = +-F sin theta'``.
 
-* On the frictional contact arc, ``(n1, n2)' = A (n1, n2)`` with the constant
-  matrix ``A = [[0, 2d/(1+d)], [1/R, -2/mu]]`` (Eqs. 37-38), so
-  ``(n1, n2)(c) = expm(A (c - b)) (n1, n2)(b)``; on the frictionless arc n1
-  is constant and ``n2 = 0``.
+* On the frictional contact arc, in deformed arclength,
+  ``(n1, n2)' = A (n1, n2)`` with the constant matrix
+  ``A = [[0, 2d/(1+d)], [1/R, -2/mu]]`` (Eqs. 37-38), so
+  ``(n1, n2)(c) = expm(A R wrap) (n1, n2)(b)``; on the frictionless arc n1 is
+  constant and ``n2 = 0``. (For the extensible rod, the arc's material length
+  is ``int_0^{R wrap} dsigma / (1 + n1(sigma))``.)
 
-What is left is a root find in one to three unknowns (angles at the ends,
+* The two loads pull along ``e0 = (-sin b0, -cos b0)`` and ``eL = (sin bL, -cos bL)``,
+  and the ends satisfy ``r(0).e0 = r(ell).eL``; a scene has ``b0 = bL = (pi - phi)/2``.
+
+What is left is a root find in one to four unknowns (angles at the ends,
 the wrap, fl), solved by scipy.optimize.root to machine precision. Requires
 scipy (the ``test`` extra).
 """
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass
 
@@ -37,7 +47,11 @@ __all__ = ["Reference", "reference", "reference_transition"]
 
 @dataclass(frozen=True)
 class Reference:
-    """Scalars of a reference equilibrium (None where the regime has no such quantity)."""
+    """Scalars of a reference equilibrium (None where the regime has no such quantity).
+
+    ``s_a, s_b, s_c`` are material arclengths; ``deformed`` holds the deformed
+    lengths of the loaded arm, the contact and the driving arm.
+    """
 
     regime: str
     f0: float
@@ -48,14 +62,35 @@ class Reference:
     wrap: float = 0.0
     lambda2: float | None = None  # lambda_a (point) or lambda_c (arc); lambda_b (static arc)
     kappa_out: float | None = None  # kappa(a-) (point) or kappa(c+) (arc)
+    deformed: tuple | None = None
 
     @property
     def ratio(self) -> float:
         return self.fl / self.f0
 
 
-def _arm(F: float, xi: float, eps: float, th_contact: float, loaded: bool) -> tuple[float, float, float]:
-    """Length and rise of a free arm whose free end makes the angle ``eps`` with the vertical.
+@dataclass(frozen=True)
+class _Scene:
+    d: float
+    mu: float
+    xi: float
+    ell: float
+    b0: float
+    bL: float
+    extensible: bool
+
+    @property
+    def R(self) -> float:
+        return 0.5 * (1 + self.d)
+
+
+def _rot(v, angle):
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
+
+
+def _arm(F: float, xi: float, eps: float, th_contact: float, loaded: bool, extensible: bool = False):
+    """Lengths and displacement of a free arm, in its own frame, whose free end is ``eps`` off its force.
 
     The free end is at ``theta_e = pi/2 - eps`` (loaded arm, rising toward
     the cylinder) or ``theta_e = -pi/2 + eps`` (driving arm). With
@@ -65,15 +100,16 @@ def _arm(F: float, xi: float, eps: float, th_contact: float, loaded: bool) -> tu
 
     Returns
     -------
-    length, dy : float
-        Arm length, and the rise along increasing s: ``y(contact) - y(0)``
-        (loaded) or ``y(ell) - y(contact)`` (driving).
+    length, deformed, dx, dy : float
+        Material and deformed arm lengths, and the displacement along
+        increasing s in the arm's frame: ``r(contact) - r(0)`` (loaded) or
+        ``r(ell) - r(contact)`` (driving).
     """
     from scipy.integrate import IntegrationWarning, quad
 
     span = (np.pi / 2 - eps - th_contact) if loaded else (th_contact + np.pi / 2 - eps)
     if span <= 0 or F <= 0:
-        return np.nan, np.nan  # outside the branch: the root finder steps back
+        return np.nan, np.nan, np.nan, np.nan  # outside the branch: the root finder steps back
     c = np.sqrt(2.0 * F / xi)
     T = np.arcsinh(np.sqrt(span / (2 * eps)))
     sq = np.sqrt(2 * eps)
@@ -84,16 +120,26 @@ def _arm(F: float, xi: float, eps: float, th_contact: float, loaded: bool) -> tu
         # ds/du = 2 / (c sqrt(sin(eps + half) * sinc(half))); du/dt = sq cosh t.
         return 2.0 * sq * np.cosh(t) / (c * np.sqrt(np.sin(eps + half) * np.sinc(half / np.pi)))
 
-    def rise(t):
+    def rise(t):  # sin theta = +-cos(eps + u^2)
         u = sq * np.sinh(t)
         return ds_dt(t) * np.cos(eps + u * u) * (1.0 if loaded else -1.0)
+
+    def run(t):  # cos theta = sin(eps + u^2) on both arms
+        u = sq * np.sinh(t)
+        return ds_dt(t) * np.sin(eps + u * u)
+
+    def material(t):  # dsigma / (1 + n1), n1 = F sin theta (loaded) or -F sin theta (driving) = F cos(eps + u^2)
+        u = sq * np.sinh(t)
+        return ds_dt(t) / (1.0 + F * np.cos(eps + u * u))
 
     opts = dict(epsabs=0.0, epsrel=2e-14, limit=500)
     with warnings.catch_warnings():
         # quad warns that round-off keeps it from 2e-14; the integrands are smooth and the
-        # results agree with the collocation to ~1e-11 (tests/test_reference.py).
+        # results agree with the collocation to ~1e-11 (tests/test_independent_check.py).
         warnings.simplefilter("ignore", IntegrationWarning)
-        return quad(ds_dt, 0.0, T, **opts)[0], quad(rise, 0.0, T, **opts)[0]
+        deformed = quad(ds_dt, 0.0, T, **opts)[0]
+        length = quad(material, 0.0, T, **opts)[0] if extensible else deformed
+        return length, deformed, quad(run, 0.0, T, **opts)[0], quad(rise, 0.0, T, **opts)[0]
 
 
 def _root(fun, x0):
@@ -109,12 +155,24 @@ def _root(fun, x0):
     return sol.x
 
 
-def _arc_forces(n_b: np.ndarray, length: float, mu: float, d: float) -> np.ndarray:
+def _arc(n_b: np.ndarray, wrap: float, S: _Scene) -> tuple[np.ndarray, float]:
+    """``(n1, n2)`` at the end of a frictional arc and the arc's material length."""
+    from scipy.integrate import quad
     from scipy.linalg import expm
 
-    R = 0.5 * (1 + d)
-    A = np.array([[0.0, 2 * d / (1 + d)], [1 / R, -2 / mu]])
-    return expm(A * length) @ n_b
+    A = np.array([[0.0, 2 * S.d / (1 + S.d)], [1 / S.R, -2 / S.mu]])
+    Ldef = S.R * wrap
+    n_c = expm(A * Ldef) @ n_b
+    if not S.extensible:
+        return n_c, Ldef
+    # n(sigma) = V exp(Lambda sigma) V^-1 n_b: real eigenvalues (A has a positive off-diagonal product).
+    lam, V = np.linalg.eig(A)
+    coef = np.linalg.solve(V, n_b)
+
+    def inv_stretch(sig):
+        return 1.0 / (1.0 + float(np.real(V[0] @ (coef * np.exp(lam * sig)))))
+
+    return n_c, quad(inv_stretch, 0.0, Ldef, epsabs=0.0, epsrel=1e-14, limit=200)[0]
 
 
 def _eps_guess(F, xi, length, th_c, loaded):
@@ -124,119 +182,158 @@ def _eps_guess(F, xi, length, th_c, loaded):
 
 
 def _kappa(F, xi, eps, th, loaded):
-    """Curvature (< 0) at angle th from the first integral with kappa = 0 at the free end."""
+    """Curvature (< 0) at own-frame angle th from the first integral with kappa = 0 at the free end."""
     diff = (np.cos(eps) - np.sin(th)) if loaded else (np.sin(th) + np.cos(eps))
     return -np.sqrt(max(2 * F * diff / xi, 0.0))
 
 
-def _sliding_point(f0, d, mu, xi, ell, f0_free=False, with_roots=False, x0=None):
+def _directions(S: _Scene):
+    return (np.array([-math.sin(S.b0), -math.cos(S.b0)]), np.array([math.sin(S.bL), -math.cos(S.bL)]))
+
+
+def _on_circle(R, th):
+    """Position of a contact with tangent angle th: alpha = th + pi/2."""
+    return R * np.array([math.cos(th + math.pi / 2), math.sin(th + math.pi / 2)])
+
+
+def _point_tangent(ratio, S: _Scene):
+    """Contact angle and lambda2/f0 from ``fl eL + f0 e0 = -lambda2 (-mu d1 + d2)`` (fl = ratio f0)."""
+    e0, eL = _directions(S)
+    v = -(ratio * eL + e0)
+    return math.atan2(v[1], v[0]) - math.pi / 2 - math.atan(S.mu), math.hypot(*v) / math.sqrt(1 + S.mu ** 2)
+
+
+def _sliding_point(f0, S: _Scene, f0_free=False, with_roots=False, x0=None):
     """Unknowns log eps0, log eps1, fl/f0; f0* mode: f0 follows from kappa(a-) = -1/R."""
-    R = 0.5 * (1 + d)
-    th_a = -np.arctan(mu)
-    lam_coef = np.cos(th_a) - mu * np.sin(th_a)
+    R, xi = S.R, S.xi
+    e0v, eLv = _directions(S)
 
     def parts(v):
-        e0, e1 = np.exp(v[0]), np.exp(v[1])
-        f = xi / (2 * R * R * (np.cos(e0) - np.sin(th_a))) if f0_free else f0
-        fl = v[2] * f
-        a, y0 = _arm(f, xi, e0, th_a, True)
-        L1, y1 = _arm(fl, xi, e1, th_a, False)
-        km, kp = _kappa(f, xi, e0, th_a, True), _kappa(fl, xi, e1, th_a, False)
-        return f, fl, a, L1, y0 + y1, km, kp, (f + fl) / lam_coef
+        e0, e1, r = np.exp(v[0]), np.exp(v[1]), v[2]
+        th_a, lam = _point_tangent(r, S)
+        t0, t1 = th_a + S.b0, th_a - S.bL  # contact angle in each arm's frame
+        f = xi / (2 * R * R * (np.cos(e0) - np.sin(t0))) if f0_free else f0
+        fl = r * f
+        a, a_def, *d0 = _arm(f, xi, e0, t0, True, S.extensible)
+        L1, L1_def, *d1 = _arm(fl, xi, e1, t1, False, S.extensible)
+        ra = _on_circle(R, th_a)
+        start, end = ra - _rot(d0, -S.b0), ra + _rot(d1, S.bL)
+        km, kp = _kappa(f, xi, e0, t0, True), _kappa(fl, xi, e1, t1, False)
+        return f, fl, a, L1, start @ e0v - end @ eLv, km, kp, lam * f, (a_def, 0.0, L1_def)
 
     def fun(v):
-        f, fl, a, L1, dy, km, kp, lam = parts(v)
-        return [(a + L1 - ell) / ell, dy / ell, (xi * (kp - km) - mu * lam / 2) / (xi / R)]
+        f, fl, a, L1, closure, km, kp, lam, _ = parts(v)
+        return [(a + L1 - S.ell) / S.ell, closure / S.ell, (xi * (kp - km) - S.mu * lam / 2) / (xi / R)]
 
     if x0 is None:
-        f_g = xi / (2 * R * R) if f0_free else f0
-        x0 = [np.log(_eps_guess(f_g, xi, ell / 2, th_a, True)), np.log(_eps_guess(f_g, xi, ell / 2, th_a, False)),
-              1 + mu]
+        # Long-arm static f0* in the loaded arm's frame: xi / (2 R^2 (1 - sin b0)).
+        f_g = xi / (2 * R * R * (1 - np.sin(S.b0))) if f0_free else f0
+        th_g, _ = _point_tangent(1 + 0.3 * S.mu, S)
+        own = np.clip([th_g + S.b0, th_g - S.bL], -1.4, 1.4)
+        x0 = [np.log(_eps_guess(f_g, xi, S.ell / 2, own[0], True)),
+              np.log(_eps_guess(f_g, xi, S.ell / 2, own[1], False)), 1 + 0.3 * S.mu]
     v = _root(fun, x0)
-    f, fl, a, L1, dy, km, kp, lam = parts(v)
-    ref = Reference("point", f, fl, s_a=a, lambda2=lam, kappa_out=km)
+    f, fl, a, L1, closure, km, kp, lam, deformed = parts(v)
+    ref = Reference("point", f, fl, s_a=a, lambda2=lam, kappa_out=km, deformed=deformed)
     return (ref, v) if with_roots else ref
 
 
-def _static_point(f0, d, xi, ell, f0_free=False):
-    R = 0.5 * (1 + d)
+def _static_point(f0, S: _Scene, f0_free=False):
+    R, xi, b = S.R, S.xi, S.b0
 
     def force(e0):
-        return xi / (2 * R * R * np.cos(e0)) if f0_free else f0
+        return xi / (2 * R * R * (np.cos(e0) - np.sin(b))) if f0_free else f0
 
     def fun(v):
         e0 = np.exp(v[0])
-        return [(_arm(force(e0), xi, e0, 0.0, True)[0] - ell / 2) / ell]
+        return [(_arm(force(e0), xi, e0, b, True, S.extensible)[0] - S.ell / 2) / S.ell]
 
-    f_g = xi / (2 * R * R) if f0_free else f0
-    e0 = np.exp(_root(fun, [np.log(_eps_guess(f_g, xi, ell / 2, 0.0, True))])[0])
+    f_g = xi / (2 * R * R * (1 - np.sin(b))) if f0_free else f0
+    e0 = np.exp(_root(fun, [np.log(_eps_guess(f_g, xi, S.ell / 2, b, True))])[0])
     f = force(e0)
-    return Reference("point", f, f, s_a=ell / 2, lambda2=2 * f, kappa_out=_kappa(f, xi, e0, 0.0, True))
+    a_def = _arm(f, xi, e0, b, True, S.extensible)[1]
+    return Reference("point", f, f, s_a=S.ell / 2, lambda2=2 * f * math.cos(b),
+                     kappa_out=_kappa(f, xi, e0, b, True), deformed=(a_def, 0.0, a_def))
 
 
-def _touchdown(f0, d, xi, e0):
-    """theta_b from kappa(b-) = -1/R: sin th_b = cos eps0 - xi / (2 R^2 f0)."""
-    R = 0.5 * (1 + d)
-    return np.arcsin(np.clip(np.cos(e0) - xi / (2 * R * R * f0), -1.0, 1.0))
+def _touchdown(f0, S: _Scene, e0):
+    """Touch-down angle in the loaded arm's frame, from kappa(b-) = -1/R: sin th' = cos eps0 - xi / (2 R^2 f0)."""
+    return np.arcsin(np.clip(np.cos(e0) - S.xi / (2 * S.R * S.R * f0), -1.0, 1.0))
 
 
-def _th_b_guess(f0, d, xi):
-    R = 0.5 * (1 + d)
-    return np.arcsin(np.clip(1 - xi / (2 * R * R * f0), 0.05, 0.95))
+def _th_b_guess(f0, S: _Scene):
+    return np.arcsin(np.clip(1 - S.xi / (2 * S.R * S.R * f0), 0.05, 0.95))
 
 
-def _static_arc(f0, d, xi, ell):
-    R = 0.5 * (1 + d)
+def _static_arc(f0, S: _Scene):
+    R, xi, b = S.R, S.xi, S.b0
+
+    def parts(v):
+        e0 = np.exp(v[0])
+        tp = _touchdown(f0, S, e0)
+        th_b = tp - b  # half arc from alpha_b = th_b + pi/2 down to the top
+        arm, arm_def = _arm(f0, xi, e0, tp, True, S.extensible)[:2]
+        # Frictionless arc: n1 = f0 sin th' is constant, n2 = 0.
+        arc = R * th_b / (1 + f0 * np.sin(tp)) if S.extensible else R * th_b
+        return arm, arm_def, th_b, arc
 
     def fun(v):
-        e0 = np.exp(v[0])
-        th_b = _touchdown(f0, d, xi, e0)
-        return [(_arm(f0, xi, e0, th_b, True)[0] + R * th_b - ell / 2) / ell]
+        arm, _, _, arc = parts(v)
+        return [(arm + arc - S.ell / 2) / S.ell]
 
-    th_g = _th_b_guess(f0, d, xi)
-    e0 = np.exp(_root(fun, [np.log(_eps_guess(f0, xi, ell / 2 - R * th_g, th_g, True))])[0])
-    th_b = _touchdown(f0, d, xi, e0)
-    b = ell / 2 - R * th_b
-    return Reference("arc", f0, f0, s_b=b, s_c=ell - b, wrap=2 * th_b, lambda2=f0 * np.cos(th_b), kappa_out=-1 / R)
+    tg = _th_b_guess(f0, S)
+    v = _root(fun, [np.log(_eps_guess(f0, xi, S.ell / 2 - R * max(tg - b, 0.1), tg, True))])
+    arm, arm_def, th_b, arc = parts(v)
+    e0 = np.exp(v[0])
+    return Reference("arc", f0, f0, s_b=arm, s_c=S.ell - arm, wrap=2 * th_b,
+                     lambda2=f0 * np.cos(_touchdown(f0, S, e0)), kappa_out=-1 / R,
+                     deformed=(arm_def, 2 * R * th_b, arm_def))
 
 
-def _sliding_arc(f0, d, mu, xi, ell, x0=None):
+def _sliding_arc(f0, S: _Scene, x0=None):
     """Unknowns log eps0, wrap, log eps1, lambda_c2/f0: the loaded arm, the arc (expm), the driving arm.
 
-    lambda_c2 stays an unknown with ``n_x(c+) = 0`` as an equation: eliminating it
-    would divide by ``e_x = -mu cos th_c - sin th_c``, which vanishes at f0*
-    (zero wrap, ``tan th_c = -mu``).
+    lambda_c2 stays an unknown with ``n(c+).eL_perp = 0`` as an equation
+    (``n_x(c+) = 0`` at phi = pi): eliminating it would divide by a
+    coefficient that vanishes at f0* (zero wrap).
     """
-    R = 0.5 * (1 + d)
+    R, xi, mu = S.R, S.xi, S.mu
+    e0v, eLv = _directions(S)
+    perp = np.array([math.cos(S.bL), math.sin(S.bL)])
 
     def parts(v):
         e0, wrap, e1, lam = np.exp(v[0]), v[1], np.exp(v[2]), f0 * v[3]
-        th_b = _touchdown(f0, d, xi, e0)
-        b, y0 = _arm(f0, xi, e0, th_b, True)
-        n1, n2 = _arc_forces(np.array([f0 * np.sin(th_b), f0 * np.cos(th_b)]), R * wrap, mu, d)
+        tp = _touchdown(f0, S, e0)
+        th_b = tp - S.b0
+        b, b_def, *d0 = _arm(f0, xi, e0, tp, True, S.extensible)
+        (n1, n2), arc_len = _arc(np.array([f0 * np.sin(tp), f0 * np.cos(tp)]), wrap, S)
         th_c = th_b - wrap
         d1, d2 = np.array([np.cos(th_c), np.sin(th_c)]), np.array([-np.sin(th_c), np.cos(th_c)])
         n_plus = n1 * d1 + n2 * d2 - lam * (-mu * d1 + d2)  # n(c+) = n(c-) - lambda
-        fl = -n_plus[1]
+        fl = n_plus @ eLv
         kp = -1 / R + mu * lam / (2 * xi)
-        L1, y1 = _arm(fl, xi, e1, th_c, False)
-        y_arc = R * (np.cos(th_c) - np.cos(th_b))  # y(c) - y(b), alpha = theta + pi/2
-        # First integral on the driving arm at c+: xi kp^2 / 2 = fl (sin th_c + cos eps1).
-        first = (xi * kp * kp / (2 * fl) - np.sin(th_c) - np.cos(e1))
-        return b, wrap, L1, y0 + y_arc + y1, lam, fl, kp, first, n_plus[0] / f0
+        tc = th_c - S.bL  # lift-off angle in the driving arm's frame
+        L1, L1_def, *d1v = _arm(fl, xi, e1, tc, False, S.extensible)
+        start = _on_circle(R, th_b) - _rot(d0, -S.b0)
+        end = _on_circle(R, th_c) + _rot(d1v, S.bL)
+        # First integral on the driving arm at c+: xi kp^2 / 2 = fl (sin th_c' + cos eps1).
+        first = (xi * kp * kp / (2 * fl) - np.sin(tc) - np.cos(e1))
+        return (b, wrap, arc_len, L1, start @ e0v - end @ eLv, lam, fl, kp, first, (n_plus @ perp) / f0,
+                (b_def, R * wrap, L1_def))
 
     def fun(v):
-        b, wrap, L1, dy, lam, fl, kp, first, nx = parts(v)
-        return [(b + R * wrap + L1 - ell) / ell, dy / ell, first, nx]
+        b, wrap, arc_len, L1, closure, lam, fl, kp, first, nperp, _ = parts(v)
+        return [(b + arc_len + L1 - S.ell) / S.ell, closure / S.ell, first, nperp]
 
     if x0 is None:
-        th_g = _th_b_guess(f0, d, xi)
-        arm = (ell - 2 * R * th_g) / 2
-        x0 = [np.log(_eps_guess(f0, xi, arm, th_g, True)), 2 * th_g,
-              np.log(_eps_guess(f0, xi, arm, -th_g, False)), 1.0]
+        tg = _th_b_guess(f0, S)
+        wrap = max(2 * tg - S.b0 - S.bL, 0.05)
+        arm = (S.ell - R * wrap) / 2
+        x0 = [np.log(_eps_guess(f0, xi, arm, tg, True)), wrap, np.log(_eps_guess(f0, xi, arm, -tg, False)), 1.0]
     v = _root(fun, x0)
-    b, wrap, L1, dy, lam, fl, kp, first, nx = parts(v)
-    return Reference("arc", f0, fl, s_b=b, s_c=b + R * wrap, wrap=wrap, lambda2=lam, kappa_out=kp), v
+    b, wrap, arc_len, L1, closure, lam, fl, kp, first, nperp, deformed = parts(v)
+    return Reference("arc", f0, fl, s_b=b, s_c=b + arc_len, wrap=wrap, lambda2=lam, kappa_out=kp,
+                     deformed=deformed), v
 
 
 def _plausible(ref: Reference, ell: float) -> bool:
@@ -251,12 +348,12 @@ def _plausible(ref: Reference, ell: float) -> bool:
     return 0 < ref.s_b <= ref.s_c < ell and ref.wrap >= 0 and ref.lambda2 >= 0 and ref.kappa_out <= 0
 
 
-def _follow_from_transition(f0, d, mu, xi, ell, contact, max_steps=200):
+def _follow_from_transition(f0, S: _Scene, contact, max_steps=200):
     """Continue a sliding regime in f0 from its solution at f0* (the arc of zero wrap there).
 
     Steps are geometric in f0: grown by 1.5 after a root, halved after a failure.
     """
-    at_star, v = _sliding_point(None, d, mu, xi, ell, f0_free=True, with_roots=True)
+    at_star, v = _sliding_point(None, S, f0_free=True, with_roots=True)
     x = [v[0], 0.0, v[1], at_star.lambda2 / at_star.f0] if contact == "arc" else v
     f, ref = at_star.f0, None
     step = 0.3 * np.sign(np.log(f0 / f))
@@ -265,8 +362,8 @@ def _follow_from_transition(f0, d, mu, xi, ell, contact, max_steps=200):
             return ref
         f_next = f0 if abs(np.log(f0 / f)) <= abs(step) else f * np.exp(step)
         try:
-            ref, x_next = (_sliding_arc(f_next, d, mu, xi, ell, x0=x) if contact == "arc" else
-                           _sliding_point(f_next, d, mu, xi, ell, with_roots=True, x0=x))
+            ref, x_next = (_sliding_arc(f_next, S, x0=x) if contact == "arc" else
+                           _sliding_point(f_next, S, with_roots=True, x0=x))
             f, x, step = f_next, x_next, 1.5 * step
         except (RuntimeError, ValueError):
             step *= 0.5
@@ -275,35 +372,44 @@ def _follow_from_transition(f0, d, mu, xi, ell, contact, max_steps=200):
     raise RuntimeError(f"reference continuation from f0*={at_star.f0:.6g} stalled at f0={f:.6g}")
 
 
-def _sliding_continued(f0, d, mu, xi, ell, contact, steps=8):
+def _sliding_continued(f0, S: _Scene, contact, steps=8):
     """A sliding regime: a direct root on the branch, else followed from f0*, else continued in mu.
 
     The direct root find starts from the tail guess (point) or the symmetric
     static-like arc. Just above f0* the arc is short and sits where the point
-    contact was (theta_b ~ -atan mu), far from that start; at large loads the
-    direct start can land on another root (:func:`_plausible`). Then the
-    branch is followed in f0 from the solution at f0*. At large mu the arc is
-    very asymmetric: a few steps in mu from mu/steps, each from the previous
-    root, reach it.
+    contact was, far from that start; at large loads the direct start can
+    land on another root (:func:`_plausible`). Then the branch is followed
+    in f0 from the solution at f0*. At large mu the arc is very asymmetric: a
+    few steps in mu from mu/steps, each from the previous root, reach it.
     """
     try:
-        ref = _sliding_point(f0, d, mu, xi, ell) if contact == "point" else _sliding_arc(f0, d, mu, xi, ell)[0]
-        if _plausible(ref, ell):
+        ref = _sliding_point(f0, S) if contact == "point" else _sliding_arc(f0, S)[0]
+        if _plausible(ref, S.ell):
             return ref
     except (RuntimeError, ValueError):
         pass
     try:
-        return _follow_from_transition(f0, d, mu, xi, ell, contact)
+        return _follow_from_transition(f0, S, contact)
     except (RuntimeError, ValueError):
         if contact == "point":
             raise
     v = None
     for k in range(1, steps + 1):
-        ref, v = _sliding_arc(f0, d, mu * k / steps, xi, ell, x0=v)
+        Sk = _Scene(S.d, S.mu * k / steps, S.xi, S.ell, S.b0, S.bL, S.extensible)
+        ref, v = _sliding_arc(f0, Sk, x0=v)
     return ref
 
 
-def reference(f0: float, d: float, mu: float, contact: str, xi: float = 1 / 12, ell: float = 40.0) -> Reference:
+def _scene(d, mu, xi, ell, phi, tilts, extensible) -> _Scene:
+    if tilts is None:
+        tilts = ((math.pi - phi) / 2,) * 2
+    elif mu == 0:
+        raise ValueError("tilts need a sliding scene (mu > 0): the static reference is half a rod")
+    return _Scene(float(d), float(mu), float(xi), float(ell), float(tilts[0]), float(tilts[1]), bool(extensible))
+
+
+def reference(f0: float, d: float, mu: float, contact: str, xi: float = 1 / 12, ell: float = 40.0, *,
+              phi: float = math.pi, tilts=None, extensible: bool = False) -> Reference:
     """Reference equilibrium of one regime at one load, on the branch through f0*.
 
     No admissibility check: past the model's edges the branch's root is
@@ -314,14 +420,22 @@ def reference(f0: float, d: float, mu: float, contact: str, xi: float = 1 / 12, 
     f0, d, mu, xi, ell : float
         The scene, as in :func:`capstan_ocp.solve`.
     contact : {"point", "arc"}
+    phi : float, optional
+        Angle between the load lines (radians).
+    tilts : (b0, bL), optional
+        The two load lines' tilts instead of the symmetric ``(pi - phi)/2`` (sliding scenes).
+    extensible : bool, optional
     """
+    S = _scene(d, mu, xi, ell, phi, tilts, extensible)
     if mu == 0:
-        return _static_point(f0, d, xi, ell) if contact == "point" else _static_arc(f0, d, xi, ell)
-    return _sliding_continued(f0, d, mu, xi, ell, contact)
+        return _static_point(f0, S) if contact == "point" else _static_arc(f0, S)
+    return _sliding_continued(f0, S, contact)
 
 
-def reference_transition(d: float, mu: float, xi: float = 1 / 12, ell: float = 40.0) -> float:
+def reference_transition(d: float, mu: float, xi: float = 1 / 12, ell: float = 40.0, *, phi: float = math.pi,
+                         tilts=None, extensible: bool = False) -> float:
     """Reference f0*: the point regime with ``kappa(a-) = -1/R``."""
+    S = _scene(d, mu, xi, ell, phi, tilts, extensible)
     if mu == 0:
-        return _static_point(None, d, xi, ell, f0_free=True).f0
-    return _sliding_point(None, d, mu, xi, ell, f0_free=True).f0
+        return _static_point(None, S, f0_free=True).f0
+    return _sliding_point(None, S, f0_free=True).f0

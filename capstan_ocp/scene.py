@@ -1,17 +1,30 @@
-"""The scene: rod, cylinder, friction and load, in the paper's units.
+"""The scene: rod, cylinder, friction, load and the angle between the two load lines.
 
 Lengths are in units of the rod thickness H, forces in units of EA, moments in
 EAH (Grandgeorge, Sano & Reis 2022, Section 4.1).
+
+The two end loads pull along the unit vectors (FORMULATION.md, "End loads at
+any angle")::
+
+    e0 = (-sin b, -cos b)  at s = 0 (load f0),   eL = (sin b, -cos b)  at s = ell (fl),
+    b  = (pi - phi) / 2,
+
+so that ``phi`` is the wrap angle of the classic capstan ``fl/f0 = exp(mu phi)``;
+``phi = pi`` (both ends pulled straight down) is the paper's scene.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
-__all__ = ["Scene"]
+__all__ = ["Scene", "check_finite", "SCENE_FIELDS"]
+
+#: The numbers that define a scene, in the order of :class:`Scene`'s arguments.
+SCENE_FIELDS = ("f0", "d", "mu", "xi", "ell", "phi", "extensible")
 
 
-def _check_finite(name: str, value: float) -> float:
+def check_finite(name: str, value) -> float:
+    """``float(value)``, or a ValueError naming the argument if it is not a finite real number."""
     try:
         value = float(value)
     except (TypeError, ValueError):
@@ -40,6 +53,14 @@ class Scene:
     ell : float, optional
         Rod length in units of H. It must exceed half the circumference of the
         centre-line circle, ``ell > pi R`` with ``R = (1 + d) / 2``.
+    phi : float, optional
+        Angle between the two load lines, the wrap angle of the classic
+        capstan, in radians, ``0 < phi < 2 pi`` (default pi: both ends pulled
+        straight down, the paper's scene).
+    extensible : bool, optional
+        An extensible rod (axial strain ``n1``, forces being in units of EA)
+        instead of the paper's inextensible one (see
+        :mod:`capstan_ocp.phases`).
 
     Raises
     ------
@@ -52,10 +73,12 @@ class Scene:
     mu: float
     xi: float = 1.0 / 12.0
     ell: float = 40.0
+    phi: float = math.pi
+    extensible: bool = False
 
     def __post_init__(self) -> None:
-        for name in ("f0", "d", "mu", "xi", "ell"):
-            object.__setattr__(self, name, _check_finite(name, getattr(self, name)))
+        for name in SCENE_FIELDS[:-1]:
+            object.__setattr__(self, name, check_finite(name, getattr(self, name)))
         if self.f0 <= 0:
             raise ValueError(f"f0 must be > 0 (a tensile load in units of EA), got {self.f0}")
         if self.d <= 0:
@@ -69,6 +92,11 @@ class Scene:
                 f"ell must exceed pi*(1+d)/2 = {math.pi * self.R:.6g} so that the rod reaches "
                 f"over the cylinder, got {self.ell}"
             )
+        if not 0 < self.phi < 2 * math.pi:
+            raise ValueError(f"phi must be in (0, 2 pi) radians (angle between the load lines), got {self.phi}")
+        if not isinstance(self.extensible, (bool, int)) or self.extensible not in (0, 1):
+            raise ValueError(f"extensible must be True or False, got {self.extensible!r}")
+        object.__setattr__(self, "extensible", bool(self.extensible))
 
     @property
     def R(self) -> float:
@@ -76,10 +104,29 @@ class Scene:
         return 0.5 * (1.0 + self.d)
 
     @property
+    def tilt(self) -> float:
+        """Tilt ``b = (pi - phi) / 2`` of each load line outward from straight down (radians)."""
+        return 0.5 * (math.pi - self.phi)
+
+    @property
     def static(self) -> bool:
         """True for the frictionless scene (``mu == 0``), solved on half a rod."""
         return self.mu == 0.0
 
+    @property
+    def classic(self) -> float:
+        """The classic capstan ratio ``exp(mu phi)`` of an ideal filament with the same wrap."""
+        return math.exp(self.mu * self.phi)
+
     def with_f0(self, f0: float) -> "Scene":
         """The same rod and cylinder at another load."""
-        return Scene(f0, self.d, self.mu, self.xi, self.ell)
+        return replace(self, f0=f0)
+
+    def replace(self, **changes) -> "Scene":
+        """A copy with some fields changed (validated again)."""
+        return replace(self, **changes)
+
+    @property
+    def key(self) -> tuple:
+        """Every field but f0: the scene's identity for caches of f0*."""
+        return (self.d, self.mu, self.xi, self.ell, self.phi, self.extensible)

@@ -4,7 +4,15 @@ The regime selector works in one call at any load: the transition force f0*
 of the scene is computed directly (one augmented NLP, cached per scene), the
 regime on the load's side of f0* is solved first, and its admissibility
 margins are checked; if they fail, the other regime is tried. A solution is
-returned only if IPOPT succeeded and every margin holds.
+returned only if its solver succeeded and every margin holds.
+
+Solvers: IPOPT solves every cold start, :func:`solve`'s own solve and the
+transition problem. A warm-started step of the same regime (a continuation
+step of a sweep or of :func:`continue_from_transition`, the nested-mesh solve
+of an error estimate, a refinement of the ``tol`` ladder) first tries plain
+Newton on the same square system (``method="auto"``), accepted only under the
+same residual test and margins; otherwise IPOPT takes the step.
+``method="ipopt"`` uses IPOPT everywhere.
 
 If the cold start of the regime on the load's side of f0* fails to converge,
 that regime's branch is followed from its solution at f0* to the load
@@ -14,33 +22,58 @@ selection, which stays direct.
 """
 from __future__ import annotations
 
+import math
 import time
 from functools import lru_cache
 
 import numpy as np
 
-from .assembler import Mesh, Problem, problem
+from .assembler import SUMMARY, Mesh, Problem, problem
 from .collocation import graded_widths, nodes
 from .errors import CapstanError, ConvergenceError, NoEquilibriumError
-from .guess import cold_guess
+from .guess import cold_guess, transition_guess
+from .layout import interp_columns
 from .regimes import Arc, Arm, Regime, regime_for
 from .scene import Scene
-from .solution import Solution, margins_of, profile_of
+from .solution import Solution, margins_of
 
 __all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "continue_from_transition",
-           "arc_at_transition", "DEFAULT_MESH"]
+           "arc_at_transition", "DEFAULT_MESH", "METHODS"]
 
 DEFAULT_MESH = Mesh()
 
+#: Solver choices: ``"auto"`` (Newton first on warm steps), ``"ipopt"`` (IPOPT everywhere).
+METHODS = ("auto", "ipopt")
 
-def _scales(scene: Scene) -> dict:
+_FORCES = (".n1", ".p2", ".q2", ".n2", ".lambda2")
+
+
+def _check_method(method: str) -> None:
+    if method not in METHODS + ("newton",):
+        raise ValueError(f"method must be one of {', '.join(map(repr, METHODS))}, got {method!r}")
+
+
+def _tilts(scene: Scene, tilts, regime: Regime) -> tuple:
+    """The two load-line tilts: the scene's symmetric ``(b, b)``, or given ones on a full rod."""
+    if tilts is None:
+        return (scene.tilt, scene.tilt)
+    b0, bL = (float(t) for t in tilts)
+    if regime.half:
+        raise ValueError("tilts must be symmetric for a static scene (mu = 0 is solved on half a rod)")
+    if not abs(b0) < math.pi / 2 or not abs(bL) < math.pi / 2 or not 0 < math.pi - b0 - bL < 2 * math.pi:
+        raise ValueError(f"tilts must satisfy |b| < pi/2 and 0 < pi - b0 - bL < 2 pi, got {tilts}")
+    return (b0, bL)
+
+
+def _scales(scene: Scene, tilts: tuple) -> dict:
     """The NLP's scalar parameters: the scene, and the scales of the unknowns (forces by f0)."""
     fs = scene.f0
     return {"f0": scene.f0, "R": scene.R, "mu": scene.mu, "xi": scene.xi, "ell": scene.ell,
-            "fs": fs, "ks": max(1.0 / scene.R, np.sqrt(2 * fs / scene.xi)), "ls": scene.ell / 2}
+            "b0": tilts[0], "bL": tilts[1],
+            "fs": fs, "ks": max(1.0 / scene.R, math.sqrt(2 * fs / scene.xi)), "ls": scene.ell / 2}
 
 
-def _widths(regime: Regime, mesh: Mesh, scene: Scene, values: dict) -> list[np.ndarray]:
+def _widths(regime: Regime, mesh: Mesh, scene: Scene, lengths: dict, fl: float) -> list[np.ndarray]:
     """Mesh widths per phase, graded toward the contact ends.
 
     A free arm varies over the elastica length ``sqrt(xi / F)`` next to the
@@ -50,12 +83,11 @@ def _widths(regime: Regime, mesh: Mesh, scene: Scene, values: dict) -> list[np.n
     """
     out = []
     for ph in regime.phases:
-        L = max(float(np.ravel(values[f"{ph.name}.L"])[0]), 1e-3)
+        L = max(lengths[ph.name], 1e-3)
         if isinstance(ph, Arm):
-            F = scene.f0 if ph.force == "f0" else float(np.ravel(values["fl"])[0])
-            lam = np.sqrt(scene.xi / max(F, 1e-300))
-            toward = "end" if ph.force == "f0" else "start"
-            out.append(graded_widths(mesh.arm, 0.5 * lam / L, toward))
+            F = scene.f0 if ph.force == "f0" else fl
+            lam = math.sqrt(scene.xi / max(F, 1e-300))
+            out.append(graded_widths(mesh.arm, 0.5 * lam / L, "end" if ph.force == "f0" else "start"))
         elif ph.friction:
             out.append(graded_widths(mesh.arc, 0.1 * scene.mu / L, "start"))
         else:
@@ -63,99 +95,89 @@ def _widths(regime: Regime, mesh: Mesh, scene: Scene, values: dict) -> list[np.n
     return out
 
 
-def _unknowns(prob: Problem, values: dict, sc: dict) -> np.ndarray:
-    """Scaled unknown vector from physical values keyed as Problem.evaluate returns them."""
-    fs, ks, ls, lnom = sc["fs"], sc["ks"], sc["ls"], sc["ell"] / 2
-    v = {"f0": np.ravel(values["f0"])[0] / fs, "fl": np.ravel(values["fl"])[0] / fs}
-    for ph in prob.regime.phases:
-        n = ph.name
-        if isinstance(ph, Arm):
-            v[f"{n}.Z"] = np.vstack([values[f"{n}.x"] / ls, values[f"{n}.y"] / ls, values[f"{n}.th"],
-                                     values[f"{n}.kappa"] / ks])
-            v[f"{n}.L"] = np.ravel(values[f"{n}.L"])[0] / lnom
-        else:
-            v[f"{n}.wrap"] = np.ravel(values[f"{n}.wrap"])[0]
-            v[f"{n}.n1"] = values[f"{n}.n1"] / fs
-            v[f"{n}.p2"] = values[f"{n}.p2"] / fs
-    for j in prob.regime.joints:
-        v[f"{j.name}.alpha"] = np.ravel(values[f"{j.name}.alpha"])[0]
-        v[f"{j.name}.lam"] = np.ravel(values[f"{j.name}.lambda2"])[0] / fs
-    return prob.unknowns.pack(v)
+def _lengths(regime: Regime, values: dict) -> dict:
+    return {ph.name: float(np.ravel(values[f"{ph.name}.L"])[0]) for ph in regime.phases}
 
 
-def _resample(regime: Regime, values: dict, sigma_from: list, sigma_to: list) -> dict:
-    """Carry a solution's phase profiles to other node coordinates (same regime)."""
-    out = dict(values)
-    for ph, sf, st in zip(regime.phases, sigma_from, sigma_to):
-        keys = ("x", "y", "th", "kappa") if isinstance(ph, Arm) else ("n1", "p2")
-        for k in keys:
-            out[f"{ph.name}.{k}"] = np.interp(st, sf, values[f"{ph.name}.{k}"])
-    return out
+def _same_layout(prob: Problem, guess: Solution) -> bool:
+    """The guess is a solution of this very NLP family (same regime and formulation, any mesh)."""
+    return (guess.w is not None and guess.problem_key is not None and guess.problem_key[0] == prob.regime.name
+            and guess.problem_key[2] == prob.form)
 
 
-def _guess_values(regime: Regime, mesh: Mesh, scene: Scene, guess: Solution | None):
-    """Physical starting values and the mesh widths built from them."""
+def _start(prob: Problem, scene: Scene, guess: Solution | None, tilts: tuple):
+    """Starting vector, parameters, node coordinates and widths for one solve.
+
+    A guess of the same NLP family is carried over in scaled form (forces in
+    units of f0 and curvatures in units of ``ks``, so that the profile is
+    taken as self-similar in the load) and resampled phase by phase onto the
+    new nodes; a guess of another family (the arc of zero length at f0*, the
+    transition solution) goes through its physical values; without a guess,
+    the elastica-tail profile of :mod:`capstan_ocp.guess`.
+    """
+    regime, mesh = prob.regime, prob.mesh
+    sc = _scales(scene, tilts)
     if guess is not None and guess.regime_name == regime.name:
-        values = dict(guess.values)
-        values["f0"] = np.array([scene.f0])
-        # Scale the forces to the new load: the profile shapes are nearly self-similar.
         k = scene.f0 / guess.f0
-        for key in list(values):
-            if key.endswith((".n1", ".p2", ".n2", ".lambda2")) or key == "fl":
-                values[key] = np.asarray(values[key]) * k
-        widths = _widths(regime, mesh, scene, values)
+        widths = _widths(regime, mesh, scene, _lengths(regime, guess.values), guess.fl * k)
         sigma = [nodes(w, mesh.degree) for w in widths]
-        return _resample(regime, values, guess.sigma, sigma), widths, sigma
+        params = prob.parameters(sc, widths)
+        if _same_layout(prob, guess):
+            name, gmesh, form = guess.problem_key
+            source = problem(name, gmesh, form.free_f0, form.extensible, form.sign_conditions).unknowns
+            return prob.unknowns.resample(source, guess.w, guess.sigma, sigma), params, sigma, widths
+        values = {key: (np.asarray(v) * k if key.endswith(_FORCES) or key == "fl" else v)
+                  for key, v in guess.values.items()}
+        values["f0"] = np.array([scene.f0])
+        for b in prob.unknowns.blocks:
+            if b.phase is not None:
+                for name in b.physical:
+                    values[name] = interp_columns(np.atleast_2d(values[name]), guess.sigma[b.phase],
+                                                  sigma[b.phase])[0]
+        return prob.unknowns.pack(values, prob.scale_vector(params)), params, sigma, widths
     # Cold start: guess lengths on a uniform mesh, then grade and evaluate the guess there.
     uniform = [np.full(mesh.intervals(p), 1.0 / mesh.intervals(p)) for p in regime.phases]
-    sigma = [nodes(w, mesh.degree) for w in uniform]
-    values = cold_guess(regime, scene, sigma)
-    widths = _widths(regime, mesh, scene, values)
+    values = cold_guess(regime, scene, [nodes(w, mesh.degree) for w in uniform], tilts)
+    widths = _widths(regime, mesh, scene, _lengths(regime, values), float(np.ravel(values["fl"])[0]))
     sigma = [nodes(w, mesh.degree) for w in widths]
-    return cold_guess(regime, scene, sigma), widths, sigma
+    values = cold_guess(regime, scene, sigma, tilts)
+    params = prob.parameters(sc, widths)
+    return prob.unknowns.pack(values, prob.scale_vector(params)), params, sigma, widths
 
 
-def _finish(prob: Problem, scene: Scene, w: np.ndarray, params: np.ndarray, sigma: list, stats: dict) -> Solution:
+def _finish(prob: Problem, scene: Scene, w, params, sigma, widths, stats: dict, tilts: tuple) -> Solution:
     regime = prob.regime
     values = prob.evaluate(w, params)
     if prob.free_f0:
         scene = scene.with_f0(float(values["f0"][0]))
-    half = profile_of(regime, scene, values, sigma, prob.mesh.degree)
-    margins = margins_of(regime, scene, values, half)
-    prof = half.mirrored(scene.ell) if regime.half else half
-    f0 = float(values["f0"][0])
-    fl = float(values["fl"][0])
-    j = {jt.name: jt for jt in regime.joints}
-    alpha = {k: float(values[f"{k}.alpha"][0]) for k in j}
-    lambdas = {k: float(values[f"{k}.lambda2"][0]) for k, jt in j.items() if jt.force == "free"}
-    s_a = s_b = s_c = None
-    wrap = 0.0
-    ell = scene.ell
-    if regime.contact == "point":
-        s_a = float(values[f"{regime.phases[0].name}.L"][0])
-        if regime.half:
-            s_a = ell / 2
-            lambdas["a"] = 2 * f0  # the two mirrored halves each pull with f0 (vertical)
-    else:
-        arc = next(p for p in regime.phases if isinstance(p, Arc))
-        s_b = float(values[f"{arc.name}.s0"][0])
-        arc_len = float(values[f"{arc.name}.L"][0])
-        wrap = float(values[f"{arc.name}.wrap"][0])
-        if regime.half:
-            s_c, wrap = ell - s_b, 2 * wrap
-            lambdas["c"] = lambdas["b"]
-            alpha["c"] = np.pi - alpha["b"]
-            alpha.pop("top", None)
+    margins = margins_of(prob, values, scene, tilts)
+    s = {k: float(values[f"summary.{k}"][0]) for k in SUMMARY}
+    alpha = {j.name: float(values[f"{j.name}.alpha"][0]) for j in regime.joints}
+    lambdas = {j.name: float(values[f"{j.name}.lambda2"][0]) for j in regime.joints if j.force == "free"}
+    if regime.half:
+        alpha.pop("top", None)
+        if regime.contact == "point":
+            lambdas["a"] = 2 * s["f0"] * math.cos(tilts[0])  # the mirrored halves each pull with f0
         else:
-            s_c = s_b + arc_len
+            lambdas["c"], alpha["c"] = lambdas["b"], math.pi - alpha["b"]
+
+    def opt(k):
+        return None if math.isnan(s[k]) else s[k]
+
     stats = dict(stats, unknowns=prob.n_eq, mesh=prob.mesh, build_time=prob.build_time, free_f0=prob.free_f0)
-    return Solution(regime=regime.contact, regime_name=regime.name, scene=scene, f0=f0, fl=fl,
-                    s_a=s_a, s_b=s_b, s_c=s_c, wrap=wrap, alpha=alpha, lambdas=lambdas, profile=prof,
-                    margins=margins, stats=stats, values=values, sigma=sigma)
+    names = ("loaded_arm", "contact", "driving_arm")
+    return Solution(regime=regime.contact, regime_name=regime.name, scene=scene, f0=s["f0"], fl=s["fl"],
+                    s_a=opt("s_a"), s_b=opt("s_b"), s_c=opt("s_c"), wrap=s["wrap"], alpha=alpha,
+                    lambdas=lambdas, margins=margins,
+                    lengths={n: s[k] for n, k in zip(names, ("L_loaded", "L_contact", "L_driving"))},
+                    deformed={n: s[k] for n, k in zip(names, ("D_loaded", "D_contact", "D_driving"))},
+                    stats=stats, values=values, sigma=sigma, widths=widths, w=w, params=params,
+                    problem_key=(regime.name, prob.mesh, prob.form))
 
 
 def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess: Solution | None = None,
-                 free_f0: bool = False, error: bool = False) -> Solution:
+                 free_f0: bool = False, error: bool = False, method: str = "ipopt", tilts=None,
+                 sign_conditions: str = "margins") -> Solution:
     """Solve one contact regime; the result may be inadmissible (check ``.admissible``).
 
     Parameters
@@ -171,25 +193,56 @@ def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess
         bound active (point regime only); ``scene.f0`` is the starting guess.
     error : bool, optional
         Also estimate the error (:func:`estimate_error`).
+    method : {"ipopt", "auto", "newton"}, optional
+        ``"auto"``: with a guess of the same regime, try Newton on the square
+        system first and fall back to IPOPT if it does not converge or its
+        solution is inadmissible; ``"newton"``: Newton only.
+    tilts : (b0, bL), optional
+        Tilt each load line by its own angle outward from straight down
+        (a full rod only). The physics depends on ``phi = pi - b0 - bL``
+        alone (the loading turned as a whole is the same problem); this is
+        the level at which that invariance can be checked. Default: the
+        scene's ``b0 = bL = (pi - phi) / 2``.
+    sign_conditions : {"margins", "nlp"}, optional
+        Put the sign conditions into the NLP as inequality constraints
+        (IPOPT only).
 
     Raises
     ------
     ConvergenceError
-        If IPOPT does not report success.
+        If no solver converged.
     """
+    _check_method(method)
     regime = regime_for(contact, scene.static)
-    prob = problem(regime.name, mesh, free_f0)
+    tilts = _tilts(scene, tilts, regime)
+    if sign_conditions == "nlp" and method == "newton":
+        raise ValueError("method='newton' solves the square system only; use sign_conditions='margins'")
+    prob = problem(regime.name, mesh, free_f0, scene.extensible, sign_conditions)
     t0 = time.perf_counter()
-    values, widths, sigma = _guess_values(regime, mesh, scene, guess)
-    sc = _scales(scene)
-    params = prob.parameters(sc, widths)
-    t1 = time.perf_counter()
-    w, stats = prob.solve(params, _unknowns(prob, values, sc))
-    stats["solve_time"] = time.perf_counter() - t1
-    sol = _finish(prob, scene, w, params, sigma, stats)
+    w0, params, sigma, widths = _start(prob, scene, guess, tilts)
+    warm = guess is not None and guess.regime_name == regime.name
+    if method == "auto":
+        order = ("newton", "ipopt") if warm and sign_conditions == "margins" else ("ipopt",)
+    else:
+        order = (method,)
+    sol = None
+    for m in order:
+        t1 = time.perf_counter()
+        try:
+            w, stats = prob.solve(params, w0, m)
+        except ConvergenceError:
+            if m == order[-1]:
+                if sol is not None:
+                    break  # Newton's solution (inadmissible) stands: IPOPT found nothing better
+                raise
+            continue
+        stats["solve_time"] = time.perf_counter() - t1
+        sol = _finish(prob, scene, w, params, sigma, widths, stats, tilts)
+        if sol.admissible:
+            break
     sol.stats["wall_time"] = time.perf_counter() - t0
     if error:
-        estimate_error(sol)
+        estimate_error(sol, method="auto" if method == "auto" else "ipopt")
     return sol
 
 
@@ -207,7 +260,7 @@ def _differences(sol: Solution, other: Solution) -> dict:
     return out
 
 
-def estimate_error(sol: Solution) -> dict:
+def estimate_error(sol: Solution, method: str = "auto") -> dict:
     """Estimate the error of a solution by a second solve on the nested coarser mesh.
 
     The same regime is solved again, warm-started from ``sol``, on the mesh
@@ -224,41 +277,55 @@ def estimate_error(sol: Solution) -> dict:
     digits of ``sol``. (If the coarse solve fails, the refined mesh is used
     and the difference is then an estimate of the error of ``sol``.) Both
     solves also carry round-off of about 1e-12 (tests/test_stiff_scenes.py).
+    The second solve is a warm step: Newton first with ``method="auto"``.
 
     The result is stored in ``sol.error``, and the time it took in
     ``sol.stats["error_time"]``.
     """
     t0 = time.perf_counter()
     mesh = sol.stats["mesh"]
-    kind = sol.regime
+    form = sol.problem_key[2]
     other, note = None, ""
     for m in ((mesh.coarsened(), mesh.refined()) if min(mesh.arm, mesh.arc) >= 2 else (mesh.refined(),)):
         try:
-            other = solve_regime(sol.scene, kind, mesh=m, guess=sol, free_f0=bool(sol.stats.get("free_f0")))
+            other = solve_regime(sol.scene, sol.regime, mesh=m, guess=sol, free_f0=form.free_f0, method=method,
+                                 tilts=_solution_tilts(sol), sign_conditions=form.sign_conditions)
             note = f"compared with {m}"
             break
         except CapstanError as exc:
             note = f"{m}: {exc}"
-    sol.error = _differences(sol, other) if other is not None else {"ratio": np.inf}
+    # A failed estimate is infinite in every quantity (and transition_force tries again later).
+    sol.error = _differences(sol, other if other is not None else sol)
+    if other is None:
+        sol.error = dict.fromkeys(sol.error, np.inf)
     sol.stats["error_time"] = time.perf_counter() - t0
     sol.stats["error_method"] = note
     return sol.error
 
 
+def _solution_tilts(sol: Solution):
+    """The tilts a solution was solved with, or None when they are the scene's own."""
+    from .assembler import SCALAR_PARAMS
+
+    b0, bL = sol.params[SCALAR_PARAMS.index("b0")], sol.params[SCALAR_PARAMS.index("bL")]
+    return None if (b0 == sol.scene.tilt and bL == sol.scene.tilt) else (b0, bL)
+
+
 @lru_cache(maxsize=256)
-def _transition(d: float, mu: float, xi: float, ell: float, mesh: Mesh) -> Solution:
-    R = 0.5 * (1 + d)
-    f_guess = xi / (2 * R * R)  # long-arm static value (FORMULATION.md)
-    scene = Scene(f_guess, d, mu, xi, ell)
-    return solve_regime(scene, "point", mesh=mesh, free_f0=True)
+def _transition(key: tuple, mesh: Mesh, method: str) -> Solution:
+    d, mu, xi, ell, phi, extensible = key
+    scene = Scene(1.0, d, mu, xi, ell, phi, extensible)
+    scene = scene.with_f0(transition_guess(scene))
+    return solve_regime(scene, "point", mesh=mesh, free_f0=True, method=method)
 
 
-def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *,
-                     mesh: Mesh = DEFAULT_MESH, full_output: bool = False):
+def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *, phi: float = math.pi,
+                     extensible: bool = False, mesh: Mesh = DEFAULT_MESH, full_output: bool = False,
+                     method: str = "auto"):
     """The load f0* at which a point contact turns into an extended arc.
 
-    Computed directly as one augmented problem: the point regime with f0 as an
-    unknown and the curvature bound at the contact active,
+    Computed directly as one augmented problem, solved by IPOPT: the point
+    regime with f0 as an unknown and the curvature bound at the contact active,
 
         kappa(a-) = -1/R,
 
@@ -268,10 +335,17 @@ def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     ----------
     d, mu, xi, ell : float
         The scene (see :class:`Scene`).
+    phi : float, optional
+        Angle between the load lines (radians), ``0 < phi < 2 pi``.
+    extensible : bool, optional
     mesh : Mesh, optional
     full_output : bool, optional
         Also return the point solution at f0*, with its error estimate
-        (``error["f0"]`` is that of f0* itself, relative; see :func:`estimate_error`).
+        (``error["f0"]`` is that of f0* itself, relative; see
+        :func:`estimate_error`). Its ``sensitivities()["f0"]`` are the
+        derivatives of f0* with respect to d, mu, xi, ell and phi.
+    method : {"auto", "ipopt"}, optional
+        Solver of the error estimate's warm step (the transition problem itself is IPOPT's).
 
     Returns
     -------
@@ -286,28 +360,31 @@ def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     CapstanError
         If the augmented problem does not converge or its solution is inadmissible.
     """
-    Scene(1.0, d, mu, xi, ell)  # validate the parameters
-    sol = _transition(float(d), float(mu), float(xi), float(ell), mesh)
+    _check_method(method)
+    scene = Scene(1.0, d, mu, xi, ell, phi, extensible)  # validate the parameters
+    sol = _transition(scene.key, mesh, "ipopt")
     bad = [k for k in sol.violations() if k != "curvature_a"]
     if bad:
         raise NoEquilibriumError(f"the point regime at f0*={sol.f0:.6g} violates {', '.join(bad)}")
-    if full_output and sol.error is None:
-        estimate_error(sol)  # once: the solution is cached with its estimate
+    if full_output and (sol.error is None or np.isinf(sol.error["f0"])):
+        estimate_error(sol, method)  # once: the solution is cached with its estimate
     return (sol.f0, sol) if full_output else sol.f0
 
 
-def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *,
-          mesh: Mesh = DEFAULT_MESH, guess: Solution | None = None, contact: str | None = None,
-          error: bool = True, tol: float | None = None) -> Solution:
+def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *, phi: float = math.pi,
+          extensible: bool = False, mesh: Mesh = DEFAULT_MESH, guess: Solution | None = None,
+          contact: str | None = None, error: bool = True, tol: float | None = None, method: str = "auto",
+          sign_conditions: str = "margins") -> Solution:
     """The admissible equilibrium of an elastica wrapped on a cylinder at one load.
 
-    Solves Section 4 of Grandgeorge, Sano & Reis (2022): an inextensible planar
-    rod of bending stiffness ``xi`` (units: H, EA) hangs over a cylinder whose
-    contact circle has radius ``R = (1 + d)/2``, with a vertical load f0 at
-    ``s = 0`` and, at ``s = ell``, the vertical driving force fl that keeps
-    ``y(ell) = y(0)`` while the rod slides (``mu > 0``); ``mu = 0`` is the
-    static scene ``fl = f0``, solved on half a rod. The contact is a single
-    point below the transition force f0* and an arc above it.
+    Solves Section 4 of Grandgeorge, Sano & Reis (2022): a planar rod of
+    bending stiffness ``xi`` (units: H, EA) wrapped on a cylinder whose
+    contact circle has radius ``R = (1 + d)/2``, with a load f0 at ``s = 0``
+    pulling along ``e0`` and, at ``s = ell``, the driving force fl along ``eL``
+    that keeps ``r(0).e0 = r(ell).eL`` while the rod slides (``mu > 0``); the two
+    load lines meet at the angle ``phi`` (pi: both straight down, the paper).
+    ``mu = 0`` is the static scene ``fl = f0``, solved on half a rod. The
+    contact is a single point below the transition force f0* and an arc above it.
 
     Parameters
     ----------
@@ -321,6 +398,10 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         Bending stiffness ``I / (A H^2)``, ``xi > 0`` (default 1/12, a rectangle).
     ell : float, optional
         Rod length, ``ell > pi (1 + d) / 2`` (default 40).
+    phi : float, optional
+        Wrap angle of the load lines (radians), ``0 < phi < 2 pi`` (default pi).
+    extensible : bool, optional
+        An extensible rod (strain n1; see :mod:`capstan_ocp.phases`).
     mesh : Mesh, optional
         Intervals per phase and collocation degree (ignored with ``tol``).
     guess : Solution, optional
@@ -335,6 +416,13 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         (0, 1): the mesh is refined from 4 + 8 intervals, every interval split
         in two each time, until the difference between two successive meshes
         is below tol; ``sol.error`` is that difference.
+    method : {"auto", "ipopt"}, optional
+        ``"auto"`` (default): IPOPT for this solve, Newton first for its warm
+        steps (error estimate, ladder, continuation); ``"ipopt"``: IPOPT for all.
+    sign_conditions : {"margins", "nlp"}, optional
+        ``"margins"`` (default): each regime is a square system and its sign
+        conditions are checked on the solution. ``"nlp"``: they are inequality
+        constraints of the regime's NLP, solved by IPOPT (slower; README).
 
     Returns
     -------
@@ -358,44 +446,59 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     >>> sol = co.solve(0.02, 5.0, 0.35)
     >>> sol.regime, round(sol.s_b, 2), round(sol.s_c, 2)
     ('arc', 17.4, 23.52)
+    >>> round(co.solve(0.02, 5.0, 0.35, phi=math.pi / 2).ratio, 4)
+    1.5056
     """
-    scene = Scene(f0, d, mu, xi, ell)
+    scene = Scene(f0, d, mu, xi, ell, phi, extensible)
+    _check_method(method)
+    if method == "newton":
+        raise ValueError("method must be 'auto' or 'ipopt' for solve (IPOPT solves the load itself)")
+    if sign_conditions not in ("margins", "nlp"):
+        raise ValueError(f"sign_conditions must be 'margins' or 'nlp', got {sign_conditions!r}")
     if tol is not None:
         tol = float(tol)
         if not 0 < tol < 1:
             raise ValueError(f"tol must be in (0, 1), got {tol}")
     if contact is not None:
+        if contact not in ("point", "arc"):
+            raise ValueError(f"contact must be 'point' or 'arc', got {contact!r}")
         order = [contact]
     else:
         try:
-            f_star = transition_force(d, mu, xi, ell, mesh=DEFAULT_MESH)
+            f_star = transition_force(d, mu, xi, ell, phi=phi, extensible=extensible, mesh=DEFAULT_MESH)
             order = ["point", "arc"] if scene.f0 <= f_star else ["arc", "point"]
         except CapstanError:
             order = ["point", "arc"]
     reasons, converged = [], False
+
+    def attempt(kind, g):
+        if tol is not None:
+            return _refine_to(scene, kind, tol, g, mesh.degree, method, sign_conditions)
+        return solve_regime(scene, kind, mesh=mesh, guess=g, method="ipopt", sign_conditions=sign_conditions)
+
     for kind in order:
         g = guess if (guess is not None and guess.regime == kind) else None
         try:
             try:
-                sol = _refine_to(scene, kind, tol, g, mesh.degree) if tol is not None else \
-                    solve_regime(scene, kind, mesh=mesh, guess=g, error=error)
+                sol = attempt(kind, g)
             except ConvergenceError:
                 if kind != order[0]:
                     raise
                 # A cold start can miss a far-off point of the branch (e.g. beyond the point
                 # branch's edge, where fl < 0): reach the load along the branch, from f0*. Only
                 # for the regime on the load's side of f0*: the other one is inadmissible there.
-                g = continue_from_transition(scene, kind, mesh if tol is None else DEFAULT_MESH)
-                sol = _refine_to(scene, kind, tol, g, mesh.degree) if tol is not None else \
-                    solve_regime(scene, kind, mesh=mesh, guess=g, error=error)
+                g = continue_from_transition(scene, kind, mesh if tol is None else DEFAULT_MESH, method=method)
+                sol = attempt(kind, g)
         except CapstanError as exc:
             reasons.append(f"{kind}: {exc}")
             continue
         converged = True
         if sol.admissible:
+            if error and tol is None:
+                estimate_error(sol, method)
             return sol
         reasons.append(f"{kind}: violates " + ", ".join(f"{k}={sol.margins[k]:.3g}" for k in sol.violations()))
-    where = f"at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}): " + "; ".join(reasons)
+    where = f"at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}, phi={scene.phi:.6g}): " + "; ".join(reasons)
     # Inadmissible solutions prove there is no equilibrium of this model; failed solves do not.
     raise (NoEquilibriumError("no admissible equilibrium " + where) if converged
            else ConvergenceError("no regime converged " + where))
@@ -412,26 +515,29 @@ def arc_at_transition(point: Solution) -> Solution:
     v = dict(point.values)
     th = point.alpha["a"] - np.pi / 2
     f0, mu, R = point.f0, point.scene.mu, point.scene.R
+    nx, ny = float(v["arm0.nx"][0]), float(v["arm0.ny"][0])
+    n1, n2 = nx * np.cos(th) + ny * np.sin(th), -nx * np.sin(th) + ny * np.cos(th)  # n(a-) in the local frame
     arc = next(p for p in arc_regime.phases if isinstance(p, Arc))
-    n1 = f0 * np.sin(th)
-    p2 = 2 * f0 * np.cos(th) / mu if arc.friction else n1 / R
-    sigma_arc = np.linspace(0.0, 1.0, 2)
+    q2 = 2 * n2 / mu if arc.friction else n1 / R
     v.update({f"{arc.name}.wrap": np.array([0.0]), f"{arc.name}.L": np.array([0.0]),
-              f"{arc.name}.n1": np.full(2, n1), f"{arc.name}.p2": np.full(2, p2),
-              "b.alpha": np.array([point.alpha["a"]]), "b.lambda2": np.array([f0 * np.cos(th)]),
+              f"{arc.name}.n1": np.full(2, n1), f"{arc.name}.p2": np.full(2, q2), f"{arc.name}.q2": np.full(2, q2),
+              "b.alpha": np.array([point.alpha["a"]]), "b.lambda2": np.array([n2]),
               "c.alpha": np.array([point.alpha["a"]]),
               "top.alpha": np.array([np.pi / 2]), "top.lambda2": np.array([0.0]),
               "c.lambda2": np.array([point.lambdas["a"]])})
     sigma = list(point.sigma)
-    sigma.insert(1, sigma_arc)
+    sigma.insert(1, np.linspace(0.0, 1.0, 2))
+    widths = list(point.widths)
+    widths.insert(1, np.array([1.0]))
     if arc_regime.half:
-        sigma = sigma[:2]
+        sigma, widths = sigma[:2], widths[:2]
     return Solution(regime="arc", regime_name=arc_regime.name, scene=point.scene, f0=f0, fl=point.fl,
-                    s_a=None, s_b=point.s_a, s_c=point.s_a, wrap=0.0, alpha={}, lambdas={},
-                    profile=point.profile, margins={}, values=v, sigma=sigma)
+                    s_a=None, s_b=point.s_a, s_c=point.s_a, wrap=0.0, alpha={}, lambdas={}, margins={},
+                    stats={"mesh": point.stats["mesh"]}, values=v, sigma=sigma, widths=widths)
 
 
-def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_MESH, *, max_steps: int = 80) -> Solution:
+def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_MESH, *, max_steps: int = 80,
+                             method: str = "auto") -> Solution:
     """A regime's solution at ``scene.f0``, reached by continuation in f0 from f0*.
 
     The fallback of :func:`solve` when a cold start fails. The point branch
@@ -445,7 +551,8 @@ def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_ME
     ConvergenceError
         If the steps shrink below a factor 1 + 1e-6 or ``max_steps`` is reached.
     """
-    f_star, at_star = transition_force(scene.d, scene.mu, scene.xi, scene.ell, mesh=mesh, full_output=True)
+    f_star, at_star = transition_force(scene.d, scene.mu, scene.xi, scene.ell, phi=scene.phi,
+                                       extensible=scene.extensible, mesh=mesh, full_output=True)
     prev = at_star if contact == "point" else arc_at_transition(at_star)
     f, step = f_star, 0.25 * np.sign(np.log(scene.f0 / f_star))  # in log f0
     for _ in range(max_steps):
@@ -453,7 +560,7 @@ def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_ME
             return prev
         f_next = scene.f0 if abs(np.log(scene.f0 / f)) <= abs(step) else f * np.exp(step)
         try:
-            prev = solve_regime(scene.with_f0(f_next), contact, mesh=mesh, guess=prev)
+            prev = solve_regime(scene.with_f0(f_next), contact, mesh=mesh, guess=prev, method=method)
             f, step = f_next, 1.5 * step
         except ConvergenceError:
             step *= 0.5
@@ -466,13 +573,16 @@ def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_ME
 LADDER_START, LADDER_LEVELS = Mesh(4, 8), 7
 
 
-def _refine_to(scene: Scene, kind: str, tol: float, guess: Solution | None, degree: int) -> Solution:
+def _refine_to(scene: Scene, kind: str, tol: float, guess: Solution | None, degree: int, method: str = "auto",
+               sign_conditions: str = "margins") -> Solution:
     """Solve on nested meshes, each twice as fine, until two successive ones agree to tol."""
     mesh = Mesh(LADDER_START.arm, LADDER_START.arc, degree)
     prev = None
     t0 = time.perf_counter()
     for _ in range(LADDER_LEVELS):
-        sol = solve_regime(scene, kind, mesh=mesh, guess=prev if prev is not None else guess)
+        start = prev if prev is not None else guess
+        sol = solve_regime(scene, kind, mesh=mesh, guess=start, sign_conditions=sign_conditions,
+                           method="ipopt" if (method == "ipopt" or prev is None) else "auto")
         if prev is not None:
             sol.error = _differences(sol, prev)
             sol.stats["error_method"] = f"compared with {prev.stats['mesh']}"

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .scene import _check_finite
+from .scene import check_finite as _check_finite
 from .solution import Solution
 from .solver import solve
 
@@ -187,7 +187,7 @@ def sweep_si(belt: Belt, F0s, D: float = 0.050, mu: float | None = None, **kwarg
     mu : float, optional
         Friction; default the belt's measured value.
     **kwargs
-        Passed to :func:`capstan_ocp.sweep.sweep`.
+        Passed to :func:`capstan_ocp.sweeps.sweep`.
 
     Returns
     -------
@@ -198,7 +198,7 @@ def sweep_si(belt: Belt, F0s, D: float = 0.050, mu: float | None = None, **kwarg
     """
     import numpy as np
 
-    from .sweep import sweep
+    from .sweeps import sweep
 
     F0s = np.asarray(F0s, dtype=float)
     if np.any(~np.isfinite(F0s)) or np.any(F0s <= 0):

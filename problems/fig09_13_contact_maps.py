@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from capstan_ocp.sweep import sweep
+from capstan_ocp.sweeps import sweep
 from problems._plot import loads, plt, save
 
 

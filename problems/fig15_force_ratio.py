@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from capstan_ocp.sweep import sweep_many
+from capstan_ocp.sweeps import sweep_many
 from problems._plot import COLORS, DIAMETERS, loads, mark_transition, plt, save
 
 MU, DMU = 0.35, 0.02

@@ -60,13 +60,11 @@ def test_forced_wrong_regime_is_refused():
 def test_ipopt_failure_raises_convergence_error():
     prob = problem("sliding_arc")
     sol = co.solve(2e-2, 5.0, 0.35)
-    from capstan_ocp.solver import _scales, _unknowns, _widths
-
-    params = prob.parameters(_scales(sol.scene), _widths(prob.regime, prob.mesh, sol.scene, sol.values))
-    w0 = _unknowns(prob, sol.values, _scales(sol.scene))
-    w0[:] = np.nan
+    w0 = np.full_like(sol.w, np.nan)
     with pytest.raises(co.ConvergenceError, match="IPOPT returned"):
-        prob.solve(params, w0)
+        prob.solve(sol.params, w0)
+    with pytest.raises(co.ConvergenceError, match="Newton stopped"):
+        prob.solve(sol.params, w0, method="newton")
 
 
 def test_no_converged_regime_is_a_convergence_error(monkeypatch):

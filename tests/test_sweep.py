@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import capstan_ocp as co
-from capstan_ocp.sweep import COLUMNS, sweep, sweep_many
+from capstan_ocp.sweeps import COLUMNS, sweep, sweep_many
 
 
 def test_sweep_crosses_the_transition_and_matches_single_solves():
@@ -43,7 +43,7 @@ def test_csv_and_npz_exports(tmp_path):
     z = np.load(tmp_path / "s.npz")
     assert list(z["regime"]) == ["point", "arc", ""]
     assert np.isclose(z["ratio"][1], res.solutions[1].ratio) and np.isnan(z["ratio"][2])
-    assert np.isclose(z["f0_star"], res.f0_star)
+    assert np.allclose(z["f0_star"], res.f0_star) and z["vary"] == "f0"  # f0* of each row's scene
 
 
 def test_bad_load_in_a_sweep_is_a_value_error():

@@ -1,0 +1,379 @@
+"""Sweeps by continuation along any scene parameter, and many sweeps at once in processes.
+
+A sweep solves a line of scenes that differ in one parameter (``vary``: the
+load f0 by default, or d, mu, xi, ell, phi), in the order given. Each point is
+warm-started from the previous solution of the same regime, by Newton's
+method on the regime's square system with IPOPT as the fallback
+(``method="auto"``; ``"ipopt"`` uses IPOPT throughout). The regime is chosen
+directly from the transition force f0*: once per line when f0 varies, and
+for any other parameter by continuing the transition problem itself along
+the line. The arc branch is taken up from the point solution at f0*, where
+the arc has zero length. A point that fails is recorded with its reason and
+the sweep goes on.
+
+Independent lines run in separate processes (MUMPS, inside IPOPT, is not
+thread-safe): a local process pool by default, any
+:class:`concurrent.futures.Executor` of processes, or a ``dask.distributed``
+``Client`` to run a design map on a cluster.
+"""
+from __future__ import annotations
+
+import csv
+import math
+import sys
+from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import CapstanError
+from .mesh import Mesh
+from .scene import Scene
+from .solution import Solution
+from .solver import DEFAULT_MESH, _check_method, _transition, arc_at_transition, estimate_error, solve_regime
+
+__all__ = ["SweepResult", "sweep", "sweep_many", "COLUMNS", "VARY"]
+
+#: Parameters a sweep can run along.
+VARY = ("f0", "d", "mu", "xi", "ell", "phi")
+
+#: Columns of a sweep table, one row per point.
+COLUMNS = ("f0", "d", "mu", "xi", "ell", "phi", "extensible", "status", "regime", "fl", "ratio", "classic",
+           "s_a", "s_b", "s_c", "wrap", "lambda_a", "lambda_b", "lambda_c",
+           "length_loaded_arm", "length_contact", "length_driving_arm",
+           "deformed_loaded_arm", "deformed_contact", "deformed_driving_arm",
+           "margin_length_arm0", "margin_length_arm1", "margin_lambda_a", "margin_lambda_b", "margin_lambda_c",
+           "margin_curvature_a", "margin_curvature_c", "margin_wrap", "margin_p2", "margin_clearance",
+           "margin_crossing", "error_ratio", "error_s_a", "error_s_b", "error_s_c", "error_wrap", "f0_star",
+           "reason")
+_TEXT = ("status", "regime", "reason")
+
+
+@dataclass
+class SweepResult:
+    """Solutions of one sweep, in the order of its points; a sequence of Solution or None.
+
+    ``len(res)``, ``res[i]`` (the Solution, or None where the point failed) and
+    iteration work as on a list; columns come as arrays (``res.ratio``,
+    ``res.column("s_b")``), tables as CSV, npz or a pandas DataFrame.
+
+    Attributes
+    ----------
+    vary : str
+        The parameter that varies along the line (``"f0"``, ``"d"``, ...).
+    values : ndarray, shape (n,)
+        Its values, in the order solved.
+    scenes : list of Scene
+        The scene of each point.
+    solutions : list of Solution or None
+    reasons : list of str
+        Empty where a point succeeded; otherwise the one-line reason.
+    f0_stars : ndarray, shape (n,)
+        The transition force at each point's scene (NaN where it was not found).
+    stats : dict
+        ``wall_time`` of the sweep and the ``method`` counts of the accepted solves.
+    """
+
+    vary: str
+    values: np.ndarray
+    scenes: list
+    solutions: list
+    reasons: list
+    f0_stars: np.ndarray
+    stats: dict = field(default_factory=dict)
+
+    def __len__(self) -> int:
+        return len(self.solutions)
+
+    def __getitem__(self, i):
+        return self.solutions[i]
+
+    def __iter__(self):
+        return iter(self.solutions)
+
+    @property
+    def scene(self) -> Scene:
+        """The scene of the first point."""
+        return self.scenes[0]
+
+    @property
+    def f0(self) -> np.ndarray:
+        """The load at each point."""
+        return np.array([s.f0 for s in self.scenes])
+
+    @property
+    def f0_star(self):
+        """The line's transition force: a float when f0 varies (one scene), else the array per point."""
+        if self.vary == "f0":
+            v = self.f0_stars[0] if len(self.f0_stars) else np.nan
+            return None if np.isnan(v) else float(v)
+        return self.f0_stars
+
+    @property
+    def ok(self) -> np.ndarray:
+        """Boolean mask of the points that have an admissible solution."""
+        return np.array([s is not None for s in self.solutions], dtype=bool)
+
+    def column(self, name: str, rows: list[dict] | None = None) -> np.ndarray:
+        """One column of :meth:`rows` (or of the ``rows`` given) as an array, NaN where absent."""
+        vals = [r[name] for r in (self.rows() if rows is None else rows)]
+        if name in _TEXT:
+            return np.array(["" if v is None else v for v in vals], dtype=object)
+        return np.array([np.nan if v is None or v == "" else float(v) for v in vals])
+
+    @property
+    def ratio(self) -> np.ndarray:
+        return self.column("ratio")
+
+    @property
+    def wrap(self) -> np.ndarray:
+        return self.column("wrap")
+
+    def rows(self) -> list[dict]:
+        """One dict per point with the keys of :data:`COLUMNS`."""
+        out = []
+        for sc, sol, why, fs in zip(self.scenes, self.solutions, self.reasons, self.f0_stars):
+            row = dict.fromkeys(COLUMNS)
+            row.update(f0=sc.f0, d=sc.d, mu=sc.mu, xi=sc.xi, ell=sc.ell, phi=sc.phi, extensible=int(sc.extensible),
+                       classic=sc.classic, f0_star=None if np.isnan(fs) else float(fs))
+            if sol is None:
+                row.update(status="failed", reason=why)
+            else:
+                row.update({k: v for k, v in sol.as_dict().items() if k in row and k != "extensible"})
+                row.update(status="ok", reason="")
+            out.append(row)
+        return out
+
+    def to_csv(self, path) -> None:
+        """Write the table (one row per point) as CSV."""
+        with open(path, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=COLUMNS)
+            w.writeheader()
+            for row in self.rows():
+                w.writerow({k: ("" if v is None else v) for k, v in row.items()})
+
+    def to_npz(self, path) -> None:
+        """Write the table as a numpy archive: one array per column, and ``vary``."""
+        rows = self.rows()
+        np.savez(path, **{k: np.array(self.column(k, rows), dtype=str) if k in _TEXT else self.column(k, rows)
+                          for k in COLUMNS}, vary=np.array(self.vary))
+
+    def to_pandas(self):
+        """The table as a pandas DataFrame (needs the optional extra: ``pip install capstan_ocp[pandas]``)."""
+        try:
+            import pandas as pd
+        except ImportError as exc:  # pragma: no cover - depends on the environment
+            raise ImportError("to_pandas needs pandas: pip install 'capstan_ocp[pandas]'") from exc
+        rows = self.rows()
+        return pd.DataFrame({k: self.column(k, rows) if k not in _TEXT else [r[k] or "" for r in rows]
+                             for k in COLUMNS})
+
+
+def _progress(n: int, progress, desc: str, unit: str = "point"):
+    if progress is None:
+        progress = n >= 20 and sys.stderr.isatty()
+    if not progress:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=n, desc=desc, unit=unit, leave=False)
+
+
+def _line_scenes(values, vary: str, fixed: dict) -> tuple[np.ndarray, list]:
+    """Validate a sweep's line: every scene is built (and checked) before any work."""
+    if vary not in VARY:
+        raise ValueError(f"vary must be one of {', '.join(VARY)}, got {vary!r}")
+    if fixed.get(vary) is not None:
+        raise ValueError(f"{vary} is the swept parameter: give its values as the first argument, not {vary}=")
+    for k in ("f0", "d", "mu"):
+        if k != vary and fixed.get(k) is None:
+            raise ValueError(f"{k} must be given (a number) when sweeping {vary}")
+    vals = np.atleast_1d(np.asarray(values, dtype=float))
+    if vals.ndim != 1 or vals.size == 0:
+        raise ValueError(f"the values of {vary} must be a non-empty 1-d sequence")
+    base = {k: v for k, v in fixed.items() if k != vary}
+    return vals, [Scene(**base, **{vary: float(v)}) for v in vals]
+
+
+def sweep(values, d: float | None = None, mu: float | None = None, xi: float = 1.0 / 12.0, ell: float = 40.0, *,
+          vary: str = "f0", f0: float | None = None, phi: float = math.pi, extensible: bool = False,
+          mesh: Mesh = DEFAULT_MESH, progress: bool | None = None, error: bool = True,
+          method: str = "auto") -> SweepResult:
+    """Solve a line of scenes by continuation.
+
+    Parameters
+    ----------
+    values : array_like, shape (n,)
+        Values of the swept parameter, solved in this order (sorted values
+        continue best): the loads f0 by default.
+    d, mu, xi, ell : float
+        The scene, as in :func:`capstan_ocp.solve` (the swept one omitted).
+    vary : {"f0", "d", "mu", "xi", "ell", "phi"}, optional
+        The parameter that ``values`` holds.
+    f0 : float, optional
+        The load, when another parameter is swept.
+    phi : float, optional
+        Angle between the load lines (radians).
+    extensible : bool, optional
+    mesh : Mesh, optional
+    progress : bool, optional
+        Show a progress bar; by default only on a terminal and for 20 points or more.
+    error : bool, optional
+        Estimate every solution's error (:func:`capstan_ocp.solver.estimate_error`);
+        ``False`` skips the second solve per point.
+    method : {"auto", "ipopt"}, optional
+        ``"auto"``: Newton first on each warm step (IPOPT if it fails or its
+        solution is inadmissible); ``"ipopt"``: IPOPT for every step.
+
+    Returns
+    -------
+    SweepResult
+
+    Examples
+    --------
+    >>> import numpy as np, capstan_ocp as co
+    >>> res = co.sweep(np.geomspace(1e-3, 5e-2, 8), 5.0, 0.35, error=False)
+    >>> len(res), list(res.column("regime")[[0, -1]])
+    (8, ['point', 'arc'])
+    >>> res = co.sweep([0.2, 0.3, 0.4], 5.0, vary="mu", f0=0.02, error=False)
+    >>> [round(s.ratio, 4) for s in res]
+    [1.5656, 1.9642, 2.4586]
+    """
+    import time
+
+    _check_method(method)
+    vals, scenes = _line_scenes(values, vary, dict(f0=f0, d=d, mu=mu, xi=xi, ell=ell, phi=phi,
+                                                   extensible=extensible))
+    t0 = time.perf_counter()
+    sols, reasons, stars = [], [], []
+    last = {"point": None, "arc": None}
+    seeds, transition = {"point": None, "arc": None}, None
+    counts = {}
+    bar = _progress(len(scenes), progress, f"sweep d={d:g} mu={mu:g}" if vary == "f0" else f"sweep {vary}",
+                    unit="load" if vary == "f0" else "point")
+    for i, scene in enumerate(scenes):
+        if i == 0 or vary != "f0":
+            transition = _transition_along(scene, transition, mesh, method)
+            if transition is not None:
+                seeds = {"point": transition, "arc": arc_at_transition(transition)}
+        f_star = transition.f0 if transition is not None else np.nan
+        stars.append(f_star)
+        order = ("point", "arc") if (np.isnan(f_star) or scene.f0 <= f_star) else ("arc", "point")
+        found, why = None, []
+        for kind in order:
+            candidates = []  # the neighbour, the branch at f0*, a cold start; each once
+            for g in (last[kind], seeds[kind], None):
+                if not any(g is c for c in candidates):
+                    candidates.append(g)
+            for guess in candidates:
+                try:
+                    sol = solve_regime(scene, kind, mesh=mesh, guess=guess, method=method)
+                except CapstanError as exc:
+                    why.append(f"{kind}: {exc}")
+                    continue
+                if sol.admissible:
+                    found = sol
+                else:
+                    why.append(f"{kind}: violates " + ", ".join(sol.violations()))
+                break
+            if found is not None:
+                break
+        if found is not None:
+            if error:
+                estimate_error(found, method)
+            last[found.regime] = found
+            counts[found.stats["method"]] = counts.get(found.stats["method"], 0) + 1
+            sols.append(found)
+            reasons.append("")
+        else:
+            sols.append(None)
+            reasons.append(f"no admissible equilibrium at {vary}={vals[i]:.6g}: " + "; ".join(why))
+        if bar is not None:
+            bar.update()
+    if bar is not None:
+        bar.close()
+    return SweepResult(vary, vals, scenes, sols, reasons, np.array(stars, dtype=float),
+                       stats={"wall_time": time.perf_counter() - t0, "methods": counts})
+
+
+def _transition_along(scene: Scene, prev: Solution | None, mesh: Mesh, method: str) -> Solution | None:
+    """The transition solution (f0 unknown) at a scene: continued from ``prev``, else solved directly.
+
+    Its sign conditions other than the active curvature bound are not asked
+    for here: f0* orders the regimes to try, and the margins of each point's
+    own solution judge it.
+    """
+    if prev is not None:
+        try:
+            return solve_regime(scene.with_f0(prev.f0), "point", mesh=mesh, guess=prev, free_f0=True, method=method)
+        except CapstanError:
+            pass
+    try:
+        return _transition(scene.key, mesh, "ipopt")  # cached per scene, as transition_force's
+    except CapstanError:
+        return None
+
+
+def _sweep_line(job: dict) -> SweepResult:
+    return sweep(**job)
+
+
+def sweep_many(values, lines: list[dict], *, vary: str = "f0", executor=None, max_workers: int | None = None,
+               mesh: Mesh = DEFAULT_MESH, error: bool = True, method: str = "auto",
+               progress: bool | None = None) -> list[SweepResult]:
+    """Many independent sweeps, one per line, in separate processes.
+
+    Parameters
+    ----------
+    values : array_like
+        Values of the swept parameter, the same for every line.
+    lines : list of dict
+        The fixed parameters of each line: keys among ``f0, d, mu, xi, ell,
+        phi, extensible`` (``f0``, ``d`` and ``mu`` required but for the swept one).
+    vary : str, optional
+        The swept parameter (see :func:`sweep`).
+    executor : concurrent.futures.Executor or dask.distributed.Client, optional
+        Where to run the lines. It must run them in processes, not threads
+        (IPOPT's MUMPS is not thread-safe): a ``ProcessPoolExecutor``, or a dask
+        Client whose workers are processes with one thread each
+        (``LocalCluster(processes=True, threads_per_worker=1)`` or a cluster's
+        scheduler address). By default a local ProcessPoolExecutor of
+        ``max_workers`` processes.
+    max_workers : int, optional
+    mesh : Mesh, optional
+    error : bool, optional
+        Estimate every solution's error (see :func:`sweep`).
+    method : {"auto", "ipopt"}, optional
+    progress : bool, optional
+        A progress bar over the lines as they finish (default: on a terminal).
+
+    Returns
+    -------
+    list of SweepResult
+        In the order of ``lines``.
+    """
+    _check_method(method)
+    jobs = [dict(values=np.asarray(values, dtype=float), vary=vary, mesh=mesh, progress=False, error=error,
+                 method=method, **line) for line in lines]
+    for j in jobs:  # validate every line before any work
+        _line_scenes(j["values"], vary, {k: j.get(k) for k in ("f0", "d", "mu", "xi", "ell", "phi", "extensible")
+                                         if k in j})
+    bar = _progress(len(jobs), progress, f"sweep_many ({len(jobs)} lines)", unit="line")
+    own = None
+    if executor is None:
+        executor = own = ProcessPoolExecutor(max_workers=max_workers)
+    elif not isinstance(executor, Executor) and hasattr(executor, "get_executor"):
+        executor = executor.get_executor()  # a dask.distributed Client
+    try:
+        futures = {executor.submit(_sweep_line, j): i for i, j in enumerate(jobs)}
+        out = [None] * len(jobs)
+        for fut in as_completed(futures):
+            out[futures[fut]] = fut.result()
+            if bar is not None:
+                bar.update()
+    finally:
+        if bar is not None:
+            bar.close()
+        if own is not None:
+            own.shutdown()
+    return out
