@@ -2,19 +2,23 @@
 
 ::
 
-    capstan-ocp solve 0.02 5 0.35 [--xi 1/12] [--ell 40] [--json]
-    capstan-ocp transition 5 0.35
+    capstan-ocp solve 0.02 5 0.35 [--xi 1/12] [--ell 40] [--phi 90deg] [--extensible] [--json]
+    capstan-ocp transition 5 0.35 [--phi 1.5708]
     capstan-ocp sweep 5 0.35 --f0 1e-4 1e-1 --n 100 --out sweep.csv [--npz sweep.npz] [--plot sweep.png]
-    capstan-ocp belt steel --F0 9.81
+    capstan-ocp sweep 5 - --vary mu --range 0.1 0.6 --load 0.02 --n 20 --out mu.csv
+    capstan-ocp belt steel --F0 9.81 [--phi 120deg] [--extensible]
     capstan-ocp figures [--out figures] [--quick]
 
-Bad arguments exit with status 2 and one line on stderr; a load with no
-admissible equilibrium exits with status 1 and its reason.
+Angles (``--phi``) are radians, a fraction, or degrees with a ``deg``
+suffix. In ``sweep``, the swept parameter's positional argument is written
+``-``. Bad arguments exit with status 2 and one line on stderr; a load with
+no admissible equilibrium exits with status 1 and its reason.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from fractions import Fraction
 
@@ -33,6 +37,19 @@ def _number(text: str) -> float:
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
 
 
+def _angle(text: str) -> float:
+    """An angle in radians: ``1.5708``, ``1/2`` or ``90deg``."""
+    t = text.strip().lower()
+    if t.endswith(("deg", "°")):
+        return math.radians(_number(t.rstrip("°").removesuffix("deg").strip()))
+    return _number(t)
+
+
+def _swept(text: str):
+    """A positional scene number, or ``-`` for the swept parameter."""
+    return None if text == "-" else _number(text)
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, status 2, no usage dump
         self.exit(2, f"capstan-ocp: error: {message}\n")
@@ -42,29 +59,43 @@ def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="capstan-ocp", description="Elastic rods and belts on cylinders (generalized capstan).")
     sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
 
-    def scene_args(q, f0=True):
+    def rod_args(q):
+        q.add_argument("--phi", type=_angle, default=math.pi,
+                       help="angle between the load lines: radians or e.g. 90deg (default: 180deg)")
+        q.add_argument("--extensible", action="store_true", help="extensible rod (strain n1 = force / EA)")
+
+    def scene_args(q, f0=True, kind=_number):
         if f0:
-            q.add_argument("f0", type=_number, help="loading force / EA")
-        q.add_argument("d", type=_number, help="cylinder diameter / rod thickness")
-        q.add_argument("mu", type=_number, help="friction coefficient (0: static)")
+            q.add_argument("f0", type=kind, help="loading force / EA")
+        q.add_argument("d", type=kind, help="cylinder diameter / rod thickness")
+        q.add_argument("mu", type=kind, help="friction coefficient (0: static)")
         q.add_argument("--xi", type=_number, default=1 / 12, help="I/(A H^2): 1/12 rectangle, 1/16 circle")
         q.add_argument("--ell", type=_number, default=40.0, help="rod length / thickness")
+        rod_args(q)
 
     q = sub.add_parser("solve", help="solve one load and print the equilibrium")
     scene_args(q)
     q.add_argument("--json", action="store_true", help="print the solution's scalars as JSON")
     q = sub.add_parser("transition", help="print the transition force f0*")
     scene_args(q, f0=False)
-    q = sub.add_parser("sweep", help="sweep loads by continuation, write CSV/npz")
-    scene_args(q, f0=False)
-    q.add_argument("--f0", nargs=2, type=_number, default=(1e-4, 1e-1), metavar=("MIN", "MAX"))
-    q.add_argument("--n", type=int, default=100, help="number of loads (log-spaced)")
+    q = sub.add_parser("sweep", help="sweep a parameter by continuation, write CSV/npz")
+    scene_args(q, f0=False, kind=_swept)
+    q.add_argument("--vary", default="f0", choices=("f0", "d", "mu", "xi", "ell", "phi"),
+                   help="the swept parameter (default f0; write - for its positional argument)")
+    q.add_argument("--f0", nargs=2, type=_number, default=(1e-4, 1e-1), metavar=("MIN", "MAX"),
+                   help="load range when sweeping f0 (log-spaced)")
+    q.add_argument("--range", nargs=2, type=_angle, metavar=("MIN", "MAX"),
+                   help="range of the swept parameter other than f0 (evenly spaced; angles may use deg)")
+    q.add_argument("--load", type=_number, help="the load f0 when another parameter is swept")
+    q.add_argument("--n", type=int, default=100, help="number of points")
     q.add_argument("--out", default="sweep.csv", help="CSV file to write")
     q.add_argument("--npz", help="numpy archive to write")
-    q.add_argument("--plot", help="PNG of fl/f0 and the wrap against f0")
+    q.add_argument("--plot", help="PNG of fl/f0 and the wrap along the sweep")
     q = sub.add_parser("belt", help="a belt of Section 7 in SI units")
     q.add_argument("name", choices=("steel", "polyurethane"))
     q.add_argument("--F0", type=_number, default=9.81, help="load in newtons")
+    q.add_argument("--D", type=_number, default=0.050, help="cylinder diameter in metres")
+    rod_args(q)
     q.add_argument("--json", action="store_true")
     q = sub.add_parser("figures", help="regenerate the figures")
     q.add_argument("--out", default="figures", help="directory for the PNGs")
@@ -78,50 +109,75 @@ def _plot_sweep(res, path: str) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    x = np.degrees(res.values) if res.vary == "phi" else res.values
     fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(6, 6))
-    a1.semilogx(res.f0, res.ratio, "k-")
+    plot = a1.semilogx if res.vary == "f0" else a1.plot
+    plot(x, res.ratio, "k-")
     a1.set_ylabel("fl / f0")
-    a2.semilogx(res.f0, np.degrees(res.wrap), "k-")
+    (a2.semilogx if res.vary == "f0" else a2.plot)(x, np.degrees(res.wrap), "k-")
     a2.set_ylabel("wrap (deg)")
-    a2.set_xlabel("f0")
-    if res.f0_star:
+    a2.set_xlabel(res.vary + (" (deg)" if res.vary == "phi" else ""))
+    if res.vary == "f0" and res.f0_star:
         for a in (a1, a2):
             a.axvline(res.f0_star, color="0.6", ls=":", label="f0*")
         a1.legend()
     sc = res.scene
-    a1.set_title(f"d={sc.d:g}, mu={sc.mu:g}, xi={sc.xi:.4g}, ell={sc.ell:g}")
+    fixed = {k: getattr(sc, k) for k in ("f0", "d", "mu", "xi", "ell") if k != res.vary}
+    a1.set_title(", ".join(f"{k}={v:.4g}" for k, v in fixed.items())
+                 + ("" if res.vary == "phi" else f", phi={math.degrees(sc.phi):g} deg"), fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def _sweep(args) -> str:
+    from .sweeps import sweep
+
+    if args.n < 1:
+        raise ValueError(f"--n must be >= 1, got {args.n}")
+    fixed = {"d": args.d, "mu": args.mu}
+    for k, v in fixed.items():
+        if (v is None) != (k == args.vary):
+            raise ValueError(f"write - for {k} exactly when sweeping it (--vary {k})" if v is None else
+                             f"{k} is swept (--vary {k}): write - in its place")
+    if args.vary == "f0":
+        lo, hi = args.f0
+        if not 0 < lo <= hi:
+            raise ValueError(f"--f0 must satisfy 0 < MIN <= MAX, got {lo} {hi}")
+        values = np.geomspace(lo, hi, args.n)
+        load = None
+    else:
+        if args.range is None or args.load is None:
+            raise ValueError(f"--range MIN MAX and --load F0 are needed to sweep {args.vary}")
+        values = np.linspace(*args.range, args.n)
+        load = args.load
+    kw = {k: v for k, v in dict(d=args.d, mu=args.mu, xi=args.xi, ell=args.ell, phi=args.phi).items()
+          if k != args.vary}
+    res = sweep(values, vary=args.vary, f0=load, extensible=args.extensible, **kw)
+    res.to_csv(args.out)
+    if args.npz:
+        res.to_npz(args.npz)
+    if args.plot:
+        _plot_sweep(res, args.plot)
+    star = f"; f0* = {res.f0_star:.6g}" if args.vary == "f0" and res.f0_star else ""
+    what = "loads" if args.vary == "f0" else f"values of {args.vary}"
+    return f"{int(res.ok.sum())}/{len(res)} {what} solved{star}; wrote {args.out}"
 
 
 def _run(args) -> int:
     from . import solver
 
     if args.cmd == "solve":
-        sol = solver.solve(args.f0, args.d, args.mu, args.xi, args.ell)
+        sol = solver.solve(args.f0, args.d, args.mu, args.xi, args.ell, phi=args.phi, extensible=args.extensible)
         print(json.dumps(sol.as_dict(), indent=2) if args.json else sol.summary())
     elif args.cmd == "transition":
-        print(f"{solver.transition_force(args.d, args.mu, args.xi, args.ell):.12g}")
+        print(f"{solver.transition_force(args.d, args.mu, args.xi, args.ell, phi=args.phi, extensible=args.extensible):.12g}")
     elif args.cmd == "sweep":
-        from .sweeps import sweep
-
-        if args.n < 1:
-            raise ValueError(f"--n must be >= 1, got {args.n}")
-        lo, hi = args.f0
-        if not 0 < lo <= hi:
-            raise ValueError(f"--f0 must satisfy 0 < MIN <= MAX, got {lo} {hi}")
-        res = sweep(np.geomspace(lo, hi, args.n), args.d, args.mu, args.xi, args.ell)
-        res.to_csv(args.out)
-        if args.npz:
-            res.to_npz(args.npz)
-        if args.plot:
-            _plot_sweep(res, args.plot)
-        print(f"{int(res.ok.sum())}/{len(res)} loads solved; f0* = {res.f0_star:.6g}; wrote {args.out}")
+        print(_sweep(args))
     elif args.cmd == "belt":
         from .units import BELTS, solve_si
 
-        out = solve_si(BELTS[args.name], args.F0)
+        out = solve_si(BELTS[args.name], args.F0, args.D, phi=args.phi, extensible=args.extensible)
         print(json.dumps(out.as_dict(), indent=2) if args.json else out.summary())
     elif args.cmd == "figures":
         from problems import run_all

@@ -353,7 +353,7 @@ def _follow_from_transition(f0, S: _Scene, contact, max_steps=200):
 
     Steps are geometric in f0: grown by 1.5 after a root, halved after a failure.
     """
-    at_star, v = _sliding_point(None, S, f0_free=True, with_roots=True)
+    at_star, v = _tilted_transition(S)
     x = [v[0], 0.0, v[1], at_star.lambda2 / at_star.f0] if contact == "arc" else v
     f, ref = at_star.f0, None
     step = 0.3 * np.sign(np.log(f0 / f))
@@ -432,10 +432,28 @@ def reference(f0: float, d: float, mu: float, contact: str, xi: float = 1 / 12, 
     return _sliding_continued(f0, S, contact)
 
 
+def _tilted_transition(S: _Scene, steps: int = 16):
+    """The sliding transition root, directly or by continuation in the tilts from the paper's b = 0.
+
+    Far from phi = pi (small phi at large mu) one arm is nearly straight, its
+    free-end angle ~1e-6, and the direct start is too far off; each tilt step
+    starts from the previous root.
+    """
+    try:
+        return _sliding_point(None, S, f0_free=True, with_roots=True)
+    except RuntimeError:
+        pass
+    v = None
+    for k in range(steps + 1):
+        Sk = _Scene(S.d, S.mu, S.xi, S.ell, S.b0 * k / steps, S.bL * k / steps, S.extensible)
+        ref, v = _sliding_point(None, Sk, f0_free=True, with_roots=True, x0=v)
+    return ref, v
+
+
 def reference_transition(d: float, mu: float, xi: float = 1 / 12, ell: float = 40.0, *, phi: float = math.pi,
                          tilts=None, extensible: bool = False) -> float:
     """Reference f0*: the point regime with ``kappa(a-) = -1/R``."""
     S = _scene(d, mu, xi, ell, phi, tilts, extensible)
     if mu == 0:
         return _static_point(None, S, f0_free=True).f0
-    return _sliding_point(None, S, f0_free=True).f0
+    return _tilted_transition(S)[0].f0

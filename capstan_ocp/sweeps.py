@@ -179,6 +179,10 @@ def _progress(n: int, progress, desc: str, unit: str = "point"):
     return tqdm(total=n, desc=desc, unit=unit, leave=False)
 
 
+#: Defaults of the scene parameters a sweep may leave out (None: this default, unless swept).
+_DEFAULTS = {"xi": 1.0 / 12.0, "ell": 40.0, "phi": math.pi, "extensible": False}
+
+
 def _line_scenes(values, vary: str, fixed: dict) -> tuple[np.ndarray, list]:
     """Validate a sweep's line: every scene is built (and checked) before any work."""
     if vary not in VARY:
@@ -191,12 +195,14 @@ def _line_scenes(values, vary: str, fixed: dict) -> tuple[np.ndarray, list]:
     vals = np.atleast_1d(np.asarray(values, dtype=float))
     if vals.ndim != 1 or vals.size == 0:
         raise ValueError(f"the values of {vary} must be a non-empty 1-d sequence")
-    base = {k: v for k, v in fixed.items() if k != vary}
+    base = {k: (_DEFAULTS[k] if v is None else v) for k, v in {**_DEFAULTS, **fixed}.items()
+            if k != vary and (v is not None or k in _DEFAULTS)}
     return vals, [Scene(**base, **{vary: float(v)}) for v in vals]
 
 
-def sweep(values, d: float | None = None, mu: float | None = None, xi: float = 1.0 / 12.0, ell: float = 40.0, *,
-          vary: str = "f0", f0: float | None = None, phi: float = math.pi, extensible: bool = False,
+def sweep(values, d: float | None = None, mu: float | None = None, xi: float | None = None,
+          ell: float | None = None, *, vary: str = "f0", f0: float | None = None, phi: float | None = None,
+          extensible: bool = False,
           mesh: Mesh = DEFAULT_MESH, progress: bool | None = None, error: bool = True,
           method: str = "auto") -> SweepResult:
     """Solve a line of scenes by continuation.
@@ -207,13 +213,14 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float = 1
         Values of the swept parameter, solved in this order (sorted values
         continue best): the loads f0 by default.
     d, mu, xi, ell : float
-        The scene, as in :func:`capstan_ocp.solve` (the swept one omitted).
+        The scene, as in :func:`capstan_ocp.solve` (the swept one omitted;
+        xi and ell default to 1/12 and 40).
     vary : {"f0", "d", "mu", "xi", "ell", "phi"}, optional
         The parameter that ``values`` holds.
     f0 : float, optional
         The load, when another parameter is swept.
     phi : float, optional
-        Angle between the load lines (radians).
+        Angle between the load lines (radians; default pi).
     extensible : bool, optional
     mesh : Mesh, optional
     progress : bool, optional

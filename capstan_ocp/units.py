@@ -6,13 +6,16 @@ the bending stiffness EI; the model's numbers are (Section 4.1 of the paper)
     f0 = F0 / (E A),   d = D / H,   ell = L / H,   xi = I / (A H^2),
 
 with ``A = W H, I = W H^3 / 12`` (rectangle, xi = 1/12) or
-``A = pi H^2 / 4, I = pi H^4 / 64`` (circle of diameter H, xi = 1/16).
-Results come back in newtons, millimetres and degrees.
+``A = pi H^2 / 4, I = pi H^4 / 64`` (circle of diameter H, xi = 1/16); the
+wrap angle phi of the load lines and the friction mu have no units. Results
+come back in newtons, millimetres and degrees.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
+import numpy as np
 
 from .scene import check_finite as _check_finite
 from .solution import Solution
@@ -78,23 +81,34 @@ class SIResult:
 
     Attributes
     ----------
+    belt : Belt
+    D : float
+        Cylinder diameter, m.
+    mu : float
+    phi : float
+        Angle between the load lines, radians (pi: both pulled straight down).
     F0, FL : float
         Loading and driving forces, N.
     ratio : float
         ``FL / F0``.
     classic : float
-        The classic capstan ratio ``exp(mu pi)`` for the same friction.
+        The classic capstan ratio ``exp(mu phi)`` for the same friction and wrap.
     regime : {"point", "arc"}
     S_a, S_b, S_c : float or None
-        Contact point, touch-down and lift-off arclengths, mm.
+        Contact point, touch-down and lift-off arclengths along the unstretched belt, mm.
     wrap_deg : float
-        Wrapping angle, degrees.
+        Wrapping angle of the contact, degrees.
+    strain : float
+        Largest axial strain along the belt (extensible scenes; 0 for the inextensible model).
+    elongation : float
+        Deformed minus material length of the belt, mm (0 for the inextensible model).
     solution : Solution
     """
 
     belt: Belt
     D: float
     mu: float
+    phi: float
     F0: float
     FL: float
     regime: str
@@ -102,6 +116,8 @@ class SIResult:
     S_b: float | None
     S_c: float | None
     wrap_deg: float
+    strain: float
+    elongation: float
     solution: Solution
 
     @property
@@ -110,22 +126,43 @@ class SIResult:
 
     @property
     def classic(self) -> float:
-        return math.exp(self.mu * math.pi)
+        return math.exp(self.mu * self.phi)
 
     def as_dict(self) -> dict:
-        return {"belt": self.belt.name, "D_mm": self.D * 1e3, "mu": self.mu, "F0_N": self.F0, "FL_N": self.FL,
+        return {"belt": self.belt.name, "D_mm": self.D * 1e3, "mu": self.mu, "phi_deg": math.degrees(self.phi),
+                "extensible": self.solution.scene.extensible, "F0_N": self.F0, "FL_N": self.FL,
                 "ratio": self.ratio, "classic": self.classic, "regime": self.regime, "S_a_mm": self.S_a,
-                "S_b_mm": self.S_b, "S_c_mm": self.S_c, "wrap_deg": self.wrap_deg}
+                "S_b_mm": self.S_b, "S_c_mm": self.S_c, "wrap_deg": self.wrap_deg, "strain": self.strain,
+                "elongation_mm": self.elongation}
 
     def summary(self) -> str:
         geo = (f"contact point at S = {self.S_a:.2f} mm" if self.regime == "point"
                else f"contact from S = {self.S_b:.2f} to {self.S_c:.2f} mm, wrap {self.wrap_deg:.2f} deg")
-        return (f"{self.belt.name or 'belt'} on D = {self.D * 1e3:g} mm, mu = {self.mu:g}\n"
+        ext = (f"\n  extensible: largest strain {self.strain:.3e}, elongation {self.elongation:.4g} mm"
+               if self.solution.scene.extensible else "")
+        return (f"{self.belt.name or 'belt'} on D = {self.D * 1e3:g} mm, mu = {self.mu:g}, "
+                f"load lines at phi = {math.degrees(self.phi):g} deg\n"
                 f"  F0 = {self.F0:.6g} N  ->  FL = {self.FL:.6g} N   (FL/F0 = {self.ratio:.5g}; "
-                f"classic capstan {self.classic:.3g})\n  {geo}")
+                f"classic capstan exp(mu phi) = {self.classic:.3g})\n  {geo}{ext}")
 
 
-def solve_si(belt: Belt, F0: float, D: float = 0.050, mu: float | None = None, **kwargs) -> SIResult:
+def _friction(belt: Belt, mu):
+    if mu is None:
+        mu = FRICTION.get(belt.name, (None,))[0]
+        if mu is None:
+            raise ValueError("mu must be given for a belt with no measured friction")
+    return mu
+
+
+def _diameter(D) -> float:
+    D = _check_finite("D", D)
+    if D <= 0:
+        raise ValueError(f"D must be > 0 (m), got {D}")
+    return D
+
+
+def solve_si(belt: Belt, F0: float, D: float = 0.050, mu: float | None = None, *, phi: float = math.pi,
+             extensible: bool = False, **kwargs) -> SIResult:
     """Solve a belt on a cylinder in SI units.
 
     Parameters
@@ -137,8 +174,13 @@ def solve_si(belt: Belt, F0: float, D: float = 0.050, mu: float | None = None, *
         Cylinder diameter, m (default 50 mm, the steel cylinder of Section 7).
     mu : float, optional
         Friction coefficient; default: the belt's measured value in :data:`FRICTION`.
+    phi : float, optional
+        Angle between the two load lines, radians (default pi, the paper's
+        belts pulled straight down; a belt drive's wrap on a pulley).
+    extensible : bool, optional
+        The extensible belt (strain ``F / EA``).
     **kwargs
-        Passed to :func:`capstan_ocp.solve` (mesh, guess).
+        Passed to :func:`capstan_ocp.solve` (mesh, guess, tol, ...).
 
     Returns
     -------
@@ -147,21 +189,22 @@ def solve_si(belt: Belt, F0: float, D: float = 0.050, mu: float | None = None, *
     F0 = _check_finite("F0", F0)
     if F0 <= 0:
         raise ValueError(f"F0 must be > 0 (N), got {F0}")
-    D = _check_finite("D", D)
-    if D <= 0:
-        raise ValueError(f"D must be > 0 (m), got {D}")
-    if mu is None:
-        mu = FRICTION.get(belt.name, (None,))[0]
-        if mu is None:
-            raise ValueError("mu must be given for a belt with no measured friction")
-    sol = solve(F0 / belt.EA, D / belt.H, mu, belt.xi, belt.L / belt.H, **kwargs)
+    D, mu = _diameter(D), _friction(belt, mu)
+    sol = solve(F0 / belt.EA, D / belt.H, mu, belt.xi, belt.L / belt.H, phi=phi, extensible=extensible, **kwargs)
+    return _si_result(belt, D, sol)
+
+
+def _si_result(belt: Belt, D: float, sol: Solution) -> SIResult:
     mm = belt.H * 1e3
 
     def scale(v):
         return None if v is None else v * mm
 
-    return SIResult(belt, D, mu, F0, sol.fl * belt.EA, sol.regime, scale(sol.s_a), scale(sol.s_b), scale(sol.s_c),
-                    math.degrees(sol.wrap), sol)
+    sc = sol.scene
+    strain = float(np.max(np.abs(sol.profile.strain))) if sc.extensible else 0.0
+    elong = (sum(sol.deformed.values()) - sum(sol.lengths.values())) * mm
+    return SIResult(belt, D, sc.mu, sc.phi, sol.f0 * belt.EA, sol.fl * belt.EA, sol.regime, scale(sol.s_a),
+                    scale(sol.s_b), scale(sol.s_c), math.degrees(sol.wrap), strain, elong, sol)
 
 
 #: The belts of Section 7, on a 50 mm steel cylinder.
@@ -174,7 +217,8 @@ BELTS = {
 FRICTION = {"steel": (0.15, 0.01), "polyurethane": (0.26, 0.02)}
 
 
-def sweep_si(belt: Belt, F0s, D: float = 0.050, mu: float | None = None, **kwargs):
+def sweep_si(belt: Belt, F0s, D: float = 0.050, mu: float | None = None, *, phi: float = math.pi,
+             extensible: bool = False, **kwargs):
     """A load sweep in SI units: F_L in newtons for each F0 in newtons.
 
     Parameters
@@ -186,6 +230,9 @@ def sweep_si(belt: Belt, F0s, D: float = 0.050, mu: float | None = None, **kwarg
         Cylinder diameter, m.
     mu : float, optional
         Friction; default the belt's measured value.
+    phi : float, optional
+        Angle between the load lines, radians.
+    extensible : bool, optional
     **kwargs
         Passed to :func:`capstan_ocp.sweeps.sweep`.
 
@@ -196,14 +243,11 @@ def sweep_si(belt: Belt, F0s, D: float = 0.050, mu: float | None = None, **kwarg
     result : SweepResult
         The dimensionless sweep.
     """
-    import numpy as np
-
     from .sweeps import sweep
 
     F0s = np.asarray(F0s, dtype=float)
     if np.any(~np.isfinite(F0s)) or np.any(F0s <= 0):
         raise ValueError("F0 must be > 0 (N) and finite")
-    if mu is None:
-        mu = FRICTION[belt.name][0]
-    res = sweep(F0s / belt.EA, D / belt.H, mu, belt.xi, belt.L / belt.H, **kwargs)
+    D, mu = _diameter(D), _friction(belt, mu)
+    res = sweep(F0s / belt.EA, D / belt.H, mu, belt.xi, belt.L / belt.H, phi=phi, extensible=extensible, **kwargs)
     return F0s, res.column("fl") * belt.EA, res

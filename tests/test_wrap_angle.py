@@ -1,0 +1,214 @@
+"""Load lines at any angle phi (FORMULATION.md, "End loads at any angle"): facts, reference, crossing."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+import capstan_ocp as co
+from capstan_ocp.assembler import problem
+from capstan_ocp.cli import main
+from capstan_ocp.reference import reference, reference_transition
+from capstan_ocp.solver import _finish, _start
+from capstan_ocp.units import BELTS, solve_si
+
+DEG = math.pi / 180
+
+
+@pytest.mark.parametrize("phi", [0.0, -1.0, 2 * math.pi, 7.0, math.nan, "x"])
+def test_phi_outside_its_range_is_a_value_error(phi):
+    with pytest.raises(ValueError, match=r"^phi must"):
+        co.Scene(2e-2, 5.0, 0.35, phi=phi)
+    with pytest.raises(ValueError, match=r"^phi must"):
+        co.solve(2e-2, 5.0, 0.35, phi=phi)
+    with pytest.raises(ValueError, match=r"^phi must"):
+        co.transition_force(5.0, 0.35, phi=phi)
+    with pytest.raises(ValueError, match=r"^phi must"):
+        co.sweep([1e-3, 2e-3], 5.0, 0.35, phi=phi)
+    with pytest.raises(ValueError, match=r"^phi must"):
+        solve_si(BELTS["steel"], 9.81, phi=phi)
+
+
+def test_phi_pi_gives_the_previous_answers():
+    """phi = pi is the paper's scene. The values below were printed by capstan_ocp 0.1.0 (commit
+    b0f9c6d, before phi existed) on the default mesh; the new assembler must give them to round-off."""
+    previous = {
+        (2e-3, 0.35): dict(ratio=1.8062470010263911, s_a=21.872939005126952),
+        (2e-2, 0.35): dict(ratio=2.1985514432503406, s_b=17.398849477119192, s_c=23.523123845676274,
+                           wrap=2.0414247895190276),
+        (2e-2, 0.0): dict(ratio=1.0, s_b=17.37043274106074, s_c=22.62956725893926, wrap=1.753044839292842),
+    }
+    for (f0, mu), vals in previous.items():
+        for sol in (co.solve(f0, 5.0, mu, error=False), co.solve(f0, 5.0, mu, phi=math.pi, error=False)):
+            for k, v in vals.items():
+                assert abs(getattr(sol, k) - v) <= 1e-11 * abs(v), (f0, mu, k)
+    assert abs(co.transition_force(5.0, 0.35) / 0.003483569873872409 - 1) < 1e-11
+    assert abs(co.transition_force(5.0, 0.0) / 0.004631671255095238 - 1) < 1e-11
+
+
+def test_anchor_value_of_the_conventions():
+    """FORMULATION.md: d = 5, mu = 0.35, xi = 1/12, ell = 40, phi = pi/2: sliding f0* = 0.0116583."""
+    f_star = co.transition_force(5.0, 0.35, phi=math.pi / 2)
+    assert round(f_star, 7) == 0.0116583
+    assert abs(f_star / reference_transition(5.0, 0.35, phi=math.pi / 2) - 1) < 1e-9
+
+
+def _full_rod_point(f0, phi):
+    """The sliding point regime (a full rod, no symmetry imposed) solved at mu = 0."""
+    scene = co.Scene(f0, 5.0, 0.0, phi=phi)
+    prob = problem("sliding_point")
+    tilts = (scene.tilt, scene.tilt)
+    w0, params, sigma, widths = _start(prob, scene, None, tilts)
+    w, stats = prob.solve(params, w0)
+    return _finish(prob, scene, w, params, sigma, widths, stats, tilts)
+
+
+@pytest.mark.parametrize("deg", [40, 90, 150, 200])
+def test_without_friction_the_driving_force_is_the_load(deg):
+    """mu = 0: the contact force is normal and there is no moment jump, so the full rod is the
+    mirror image of itself about the bisector of the load lines: fl = f0, the contact at the top,
+    s_a = ell/2. Solved on the full rod (the sliding point regime at mu = 0), where nothing imposes
+    that symmetry, and compared with the static half rod."""
+    f0 = 2e-3
+    full = _full_rod_point(f0, deg * DEG)
+    assert full.admissible
+    assert abs(full.ratio - 1) < 1e-11 and abs(full.s_a - 20.0) < 1e-9
+    assert abs(full.alpha["a"] - math.pi / 2) < 1e-10
+    half = co.solve(f0, 5.0, 0.0, phi=deg * DEG)
+    assert half.regime == "point" and half.fl == half.f0
+    assert abs(half.lambdas["a"] / full.lambdas["a"] - 1) < 1e-9  # 2 f0 cos b on the half rod
+
+
+@pytest.mark.parametrize("deg", [60, 120, 200])
+def test_small_friction_tends_to_no_friction_at_any_angle(deg):
+    """fl/f0 - 1 is of order mu as mu -> 0, at every wrap angle: (fl/f0 - 1)/mu converges."""
+    rates = [(co.solve(2e-2, 5.0, mu, phi=deg * DEG, error=False).ratio - 1) / mu for mu in (1e-2, 1e-3)]
+    assert rates[0] > 0 and abs(rates[1] / rates[0] - 1) < 0.1
+
+
+@pytest.mark.parametrize("b0,bL", [(0.3, -0.1), (-0.2, 0.5), (0.6, 0.1), (-0.3, -0.1)])
+@pytest.mark.parametrize("f0,contact", [(2e-3, "point"), (2e-2, "arc")])
+def test_turning_the_loading_as_a_whole_changes_nothing(b0, bL, f0, contact):
+    """The cylinder, the friction law and the closure r(0).e0 = r(ell).eL are invariant under a
+    rotation of the whole loading. Tilting the two load lines by b0 and bL is the symmetric
+    loading with b = (b0 + bL)/2 turned by g = (bL - b0)/2: the same problem as phi = pi - b0 - bL,
+    with every contact angle shifted by g and every scalar unchanged."""
+    scene = co.Scene(f0, 5.0, 0.35, phi=math.pi - b0 - bL)
+    sym = co.solve_regime(scene, contact)
+    tilted = co.solve_regime(scene, contact, tilts=(b0, bL))
+    g = 0.5 * (bL - b0)
+    assert abs(tilted.ratio / sym.ratio - 1) < 1e-12
+    for k in ("s_a", "s_b", "s_c"):
+        if getattr(sym, k) is not None:
+            assert abs(getattr(tilted, k) - getattr(sym, k)) < 1e-11 * scene.ell
+    assert abs(tilted.wrap - sym.wrap) < 1e-11
+    for k in sym.alpha:
+        assert abs(tilted.alpha[k] - sym.alpha[k] - g) < 1e-11
+    # The reference, told the same tilts, agrees as well.
+    ref = reference(f0, 5.0, 0.35, contact, tilts=(b0, bL))
+    assert abs(ref.ratio / tilted.ratio - 1) < 1e-9
+
+
+def test_tilts_need_a_full_rod():
+    with pytest.raises(ValueError, match="^tilts must be symmetric"):
+        co.solve_regime(co.Scene(2e-3, 5.0, 0.0), "point", tilts=(0.1, 0.2))
+
+
+@pytest.mark.parametrize("deg", [30, 90, 150, 180])
+def test_long_arm_static_transition_force(deg):
+    """Static, long arms: in the frame of the loaded arm's force the first integral reads
+    xi kappa^2/2 = f0 (sin th_e' - sin th'), with th_e' -> pi/2 at the far end. At the top of the
+    cylinder th = 0, i.e. th' = b = (pi - phi)/2, so xi kappa_a^2/2 = f0 (1 - sin b) =
+    2 f0 sin^2(phi/4), and the transition kappa_a = -1/R gives f0* = xi / (4 R^2 sin^2(phi/4))
+    (xi / (2 R^2) at phi = pi). (Beyond pi the long arms would cross: no equilibrium.)"""
+    d, xi, phi = 5.0, 1 / 12, deg * DEG
+    R = (1 + d) / 2
+    assert np.isclose(co.transition_force(d, 0.0, ell=2000.0, phi=phi), xi / (4 * R * R * math.sin(phi / 4) ** 2),
+                      rtol=1e-6)
+
+
+GRID = [(deg, mu) for deg in (20, 60, 120, 180, 200) for mu in (0.0, 0.35, 1.0)]
+
+
+@pytest.mark.parametrize("deg,mu", GRID)
+def test_collocation_agrees_with_the_reference_on_a_grid_of_phi(deg, mu):
+    """Two methods, both regimes, static and sliding: f0*, and below and above it fl/f0, s_a or
+    s_b and s_c, and the wrap, to 1e-9."""
+    phi = deg * DEG
+    f_star = co.transition_force(5.0, mu, phi=phi)
+    assert abs(f_star / reference_transition(5.0, mu, phi=phi) - 1) < 1e-9
+    for f0 in (0.5 * f_star, 1.5 * f_star):  # (3 f0* is past the large-load edge at 20 deg, mu = 1)
+        sol = co.solve(f0, 5.0, mu, phi=phi, error=False)
+        assert sol.regime == ("point" if f0 < f_star else "arc")
+        ref = reference(f0, 5.0, mu, sol.regime, phi=phi)
+        assert abs(sol.ratio / ref.ratio - 1) < 1e-9
+        for k in ("s_a", "s_b", "s_c"):
+            if getattr(ref, k) is not None:
+                assert abs(getattr(sol, k) / getattr(ref, k) - 1) < 1e-9
+        assert abs(sol.wrap - ref.wrap) < 1e-9
+
+
+def _segments_cross(P, Q) -> bool:
+    """Do the polylines P and Q (arrays of points) properly intersect? (Plain orientation tests.)"""
+    a, b = P[:-1, None, :], P[1:, None, :]
+    c, d = Q[None, :-1, :], Q[None, 1:, :]
+
+    def orient(p, q, r):
+        return (q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1]) - (q[..., 1] - p[..., 1]) * (r[..., 0] - p[..., 0])
+
+    return bool(np.any((orient(a, b, c) * orient(a, b, d) < 0) & (orient(c, d, a) * orient(c, d, b) < 0)))
+
+
+def _arms(sol):
+    p = sol.profile
+    first, last = p.phase == p.phase.min(), p.phase == p.phase.max()
+    return np.column_stack([p.x[first], p.y[first]]), np.column_stack([p.x[last], p.y[last]])
+
+
+@pytest.mark.parametrize("mu", [0.0, 0.35])
+def test_arms_that_would_cross_have_no_equilibrium(mu):
+    """For phi > pi the load lines meet below the cylinder. At 240 degrees the arms of a 40-long rod
+    reach past that point: the solution of the equations has crossing arms (checked here by plain
+    segment intersection), and solve refuses it with NoEquilibriumError naming the crossing. At 200
+    degrees they stop short of it, the margin is positive and the arms do not intersect."""
+    crossed = co.solve_regime(co.Scene(2e-2, 5.0, mu, phi=240 * DEG), "arc")
+    assert crossed.margins["crossing"] < 0 and _segments_cross(*_arms(crossed))
+    with pytest.raises(co.NoEquilibriumError, match="crossing"):
+        co.solve(2e-2, 5.0, mu, phi=240 * DEG)
+    ok = co.solve(2e-2, 5.0, mu, phi=200 * DEG)
+    assert ok.margins["crossing"] > 0 and not _segments_cross(*_arms(ok))
+    assert "crossing" not in co.solve(2e-2, 5.0, mu).margins  # load lines that do not meet below
+
+
+def test_sweep_along_phi_matches_single_solves():
+    phis = np.radians([40, 90, 150, 180])
+    res = co.sweep(phis, 5.0, 0.35, vary="phi", f0=2e-2, error=False)
+    assert res.ok.all() and res.vary == "phi"
+    for phi, sol in zip(phis, res):
+        assert np.isclose(sol.ratio, co.solve(2e-2, 5.0, 0.35, phi=phi).ratio, rtol=1e-10)
+        assert sol.scene.phi == phi
+    stars = res.f0_star
+    assert np.allclose(stars, [co.transition_force(5.0, 0.35, phi=p) for p in phis], rtol=1e-10)
+    assert list(res.column("phi")) == list(phis)
+
+
+def test_cli_phi_in_degrees_or_radians(capsys):
+    assert main(["solve", "0.02", "5", "0.35", "--phi", "90deg", "--json"]) == 0
+    deg = json.loads(capsys.readouterr().out)
+    assert main(["solve", "0.02", "5", "0.35", "--phi", str(math.pi / 2), "--json"]) == 0
+    rad = json.loads(capsys.readouterr().out)
+    assert deg["phi"] == pytest.approx(math.pi / 2, rel=1e-15) and deg["ratio"] == pytest.approx(rad["ratio"], rel=1e-12)
+    assert deg["classic"] == pytest.approx(math.exp(0.35 * math.pi / 2))
+    assert main(["transition", "5", "0.35", "--phi", "90deg"]) == 0
+    assert round(float(capsys.readouterr().out), 7) == 0.0116583
+    assert main(["solve", "0.02", "5", "0.35", "--phi", "400deg"]) == 2
+
+
+def test_si_wrap_angle():
+    """A belt on a pulley: phi goes straight into the dimensionless scene; the classic law is exp(mu phi)."""
+    belt = BELTS["steel"]
+    out = solve_si(belt, 9.81, phi=120 * DEG)
+    sol = co.solve(9.81 / belt.EA, 0.050 / belt.H, 0.15, belt.xi, belt.L / belt.H, phi=120 * DEG)
+    assert math.isclose(out.FL, sol.fl * belt.EA, rel_tol=1e-12) and out.phi == 120 * DEG
+    assert math.isclose(out.classic, math.exp(0.15 * 120 * DEG)) and 1 < out.ratio < out.classic
+    assert out.as_dict()["phi_deg"] == pytest.approx(120)
