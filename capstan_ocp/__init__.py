@@ -14,10 +14,10 @@ from .regimes import REGIMES, Arc, Arm, Contact, Regime
 from .scene import Scene
 from .solution import Profile, Solution
 from .solver import solve, solve_regime, transition_force
-from .sweeps import SweepResult, sweep, sweep_many
+from .sweeps import SweepResult, sweep, sweep_many, transition_sweep
 
 __all__ = [
-    "solve", "solve_regime", "transition_force", "sweep", "sweep_many", "SweepResult", "Scene", "Mesh", "Solution", "Profile",
+    "solve", "solve_regime", "transition_force", "sweep", "sweep_many", "transition_sweep", "SweepResult", "Scene", "Mesh", "Solution", "Profile",
     "CapstanError", "ConvergenceError", "NoEquilibriumError",
     "Regime", "Arm", "Arc", "Contact", "REGIMES",
 ]

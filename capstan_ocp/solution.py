@@ -327,16 +327,22 @@ def _x_at_height(y: np.ndarray, x: np.ndarray, height: float) -> float:
 
 
 def crossing_margin(regime: Regime, values: dict, R: float, tilts: tuple) -> float:
-    """``(x_driving - x_loaded) / R`` at the height of the higher free end, in the loads' bisector frame.
+    """Gap between the faces of the two free arms at the height of the higher free end, over R.
 
-    For phi > pi the two load lines meet below the cylinder. Both free arms
-    descend from the cylinder toward their ends (in the frame where the
-    bisector of the load lines is vertical), the loaded arm on the left and
-    the driving arm on the right; they cross if and only if, at the height
-    of the higher free end, the loaded arm is on the right of the driving
-    one. A planar rod cannot pass through itself and self-contact is not
-    modelled: a negative margin means no admissible equilibrium. A half rod's
-    driving arm is the mirror image of its loaded arm (``x -> -x``).
+    For phi > pi the two load lines meet below the cylinder. In the frame
+    where the bisector of the load lines is vertical, both free arms descend
+    from the cylinder toward their ends, the loaded arm on the left and the
+    driving arm on the right, closest at the bottom. At the height of the
+    higher free end their centre lines are ``x_driving - x_loaded`` apart
+    across, ``(x_driving - x_loaded) cos b`` apart normal to arms inclined by
+    ``b = (b0 + bL)/2``; the rod's faces are half a thickness (1/2) off its
+    centre line, so the faces touch when that distance reaches 1:
+
+        crossing = ((x_driving - x_loaded) cos b - 1) / R.
+
+    A planar rod cannot pass through itself and self-contact is not
+    modelled: a negative margin means no admissible equilibrium. A half
+    rod's driving arm is the mirror image of its loaded arm (``x -> -x``).
     """
     b0, bL = tilts
     g = 0.5 * (bL - b0)  # the loading is the symmetric one turned by g
@@ -352,7 +358,8 @@ def crossing_margin(regime: Regime, values: dict, R: float, tilts: tuple) -> flo
     else:
         x1, y1 = frame(regime.phases[-1].name)
     height = max(y0[0], y1[-1])
-    return (_x_at_height(y1[::-1], x1[::-1], height) - _x_at_height(y0, x0, height)) / R
+    across = _x_at_height(y1[::-1], x1[::-1], height) - _x_at_height(y0, x0, height)
+    return (across * math.cos(0.5 * (b0 + bL)) - 1.0) / R
 
 
 def margins_of(prob, values: dict, scene: Scene, tilts: tuple) -> dict:
@@ -380,7 +387,8 @@ def margins_of(prob, values: dict, scene: Scene, tilts: tuple) -> dict:
     ``p2``
         ``min p2 / f0`` on the arc;
     ``crossing``
-        for ``phi > pi`` only: the free arms do not cross (:func:`crossing_margin`).
+        for ``phi > pi`` only: the faces of the two free arms do not touch
+        (:func:`crossing_margin`).
     """
     out = {k: float(values[f"margin.{k}"][0]) for k in sorted(prob.sign_names, key=_margin_order)}
     if tilts[0] + tilts[1] < 0:  # phi = pi - b0 - bL > pi

@@ -32,7 +32,7 @@ from .scene import Scene
 from .solution import Solution
 from .solver import DEFAULT_MESH, _check_method, _transition, arc_at_transition, estimate_error, solve_regime
 
-__all__ = ["SweepResult", "sweep", "sweep_many", "COLUMNS", "VARY"]
+__all__ = ["SweepResult", "sweep", "sweep_many", "transition_sweep", "COLUMNS", "VARY"]
 
 #: Parameters a sweep can run along.
 VARY = ("f0", "d", "mu", "xi", "ell", "phi")
@@ -319,6 +319,43 @@ def _transition_along(scene: Scene, prev: Solution | None, mesh: Mesh, method: s
         return _transition(scene.key, mesh, "ipopt")  # cached per scene, as transition_force's
     except CapstanError:
         return None
+
+
+def transition_sweep(values, d: float | None = None, mu: float | None = None, xi: float | None = None,
+                     ell: float | None = None, *, vary: str = "d", phi: float | None = None,
+                     extensible: bool = False, mesh: Mesh = DEFAULT_MESH, method: str = "auto") -> np.ndarray:
+    """The transition force f0* along a line of scenes, by continuing the transition problem.
+
+    Parameters
+    ----------
+    values : array_like, shape (n,)
+        Values of the swept parameter (any but f0), in the order solved.
+    d, mu, xi, ell, phi, extensible
+        The fixed scene (the swept one omitted), as in :func:`sweep`.
+    vary : {"d", "mu", "xi", "ell", "phi"}, optional
+    mesh : Mesh, optional
+    method : {"auto", "ipopt"}, optional
+        ``"auto"``: Newton first on each step from the previous f0*.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        f0* at each point; NaN where the transition problem has no solution
+        whose sign conditions other than the active curvature bound hold (as
+        :func:`capstan_ocp.transition_force` would refuse it).
+    """
+    _check_method(method)
+    if vary == "f0":
+        raise ValueError("vary must be a parameter other than f0 for a transition sweep")
+    _, scenes = _line_scenes(values, vary, dict(f0=1.0, d=d, mu=mu, xi=xi, ell=ell, phi=phi,
+                                                extensible=extensible))
+    out, prev = [], None
+    for scene in scenes:
+        sol = _transition_along(scene, prev, mesh, method)
+        ok = sol is not None and not [k for k in sol.violations() if k != "curvature_a"]
+        out.append(sol.f0 if ok else np.nan)
+        prev = sol if sol is not None else prev
+    return np.array(out)
 
 
 def _sweep_line(job: dict) -> SweepResult:

@@ -20,10 +20,14 @@ def draw(ax, sol: co.Solution, arrow_scale: float) -> None:
     ax.plot(p.x, p.y, color="tab:blue", lw=0.5, ls=":")
     on = p.p2 > 0
     ax.plot(p.x[on], p.y[on], color="tab:red", lw=3, solid_capstyle="butt", label="contact arc")
-    # End loads (vertical, pulling down) and the concentrated contact forces.
-    for (x, y), F in (((p.x[0], p.y[0]), sol.f0), ((p.x[-1], p.y[-1]), sol.fl)):
-        ax.annotate("", xy=(x, y - arrow_scale * F), xytext=(x, y),
-                    arrowprops=dict(arrowstyle="-|>", color="k", lw=1.2))
+    # End loads along their pull lines e0 = (-sin b, -cos b), eL = (sin b, -cos b), and the
+    # concentrated contact forces.
+    b = sc.tilt
+    tips = []
+    for (x, y), F, (ex, ey) in (((p.x[0], p.y[0]), sol.f0, (-np.sin(b), -np.cos(b))),
+                                ((p.x[-1], p.y[-1]), sol.fl, (np.sin(b), -np.cos(b)))):
+        tips.append((x + arrow_scale * F * ex, y + arrow_scale * F * ey))
+        ax.annotate("", xy=tips[-1], xytext=(x, y), arrowprops=dict(arrowstyle="-|>", color="k", lw=1.2))
     for name, lam in sol.lambdas.items():
         alpha = sol.alpha[name]
         th = alpha - np.pi / 2
@@ -33,9 +37,10 @@ def draw(ax, sol: co.Solution, arrow_scale: float) -> None:
         tip = base + arrow_scale * vec
         ax.annotate("", xy=tip, xytext=base, arrowprops=dict(arrowstyle="-|>", color="tab:red", lw=1.5))
     ax.set_aspect("equal")
-    ax.set_xlim(min(p.x.min(), -sc.R) - 2, max(p.x.max(), sc.R) + 2)
-    ax.set_ylim(p.y.min() - 1.1 * arrow_scale * max(sol.f0, sol.fl),
-                sc.R + 0.8 * arrow_scale * max(sol.lambdas.values()))
+    xs = np.concatenate([p.x, [t[0] for t in tips], [-sc.R, sc.R]])
+    ys = np.concatenate([p.y, [t[1] for t in tips], [sc.R + 0.8 * arrow_scale * max(sol.lambdas.values())]])
+    ax.set_xlim(xs.min() - 2, xs.max() + 2)
+    ax.set_ylim(ys.min() - 1, ys.max() + 1)
     geo = f"s_a = {sol.s_a:.2f}" if sol.regime == "point" else f"wrap = {np.degrees(sol.wrap):.1f} deg"
     ax.set_title(f"f0 = {sol.f0:g}: {sol.regime} contact\nfl/f0 = {sol.ratio:.3f}, {geo}", fontsize=9)
     ax.axis("off")

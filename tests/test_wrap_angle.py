@@ -165,19 +165,43 @@ def _arms(sol):
     return np.column_stack([p.x[first], p.y[first]]), np.column_stack([p.x[last], p.y[last]])
 
 
+def _face_gap(sol):
+    """Smallest distance between the two arms' centre lines, minus the thickness (faces 1/2 off)."""
+    P, Q = _arms(sol)  # a static half rod's profile is mirrored: both arms are there
+    far = (np.hypot(*P.T) > 1.5 * sol.scene.R)[:, None] & (np.hypot(*Q.T) > 1.5 * sol.scene.R)[None, :]
+    dist = np.hypot(P[:, None, 0] - Q[None, :, 0], P[:, None, 1] - Q[None, :, 1])
+    return np.min(dist[far]) - 1.0
+
+
 @pytest.mark.parametrize("mu", [0.0, 0.35])
 def test_arms_that_would_cross_have_no_equilibrium(mu):
     """For phi > pi the load lines meet below the cylinder. At 240 degrees the arms of a 40-long rod
     reach past that point: the solution of the equations has crossing arms (checked here by plain
     segment intersection), and solve refuses it with NoEquilibriumError naming the crossing. At 200
-    degrees they stop short of it, the margin is positive and the arms do not intersect."""
+    degrees they stop short of it, the margin is positive, the arms do not intersect and their faces
+    (half a thickness off the centre lines) keep apart."""
     crossed = co.solve_regime(co.Scene(2e-2, 5.0, mu, phi=240 * DEG), "arc")
-    assert crossed.margins["crossing"] < 0 and _segments_cross(*_arms(crossed))
+    assert crossed.margins["crossing"] < 0
+    assert _segments_cross(*_arms(crossed))
     with pytest.raises(co.NoEquilibriumError, match="crossing"):
         co.solve(2e-2, 5.0, mu, phi=240 * DEG)
     ok = co.solve(2e-2, 5.0, mu, phi=200 * DEG)
-    assert ok.margins["crossing"] > 0 and not _segments_cross(*_arms(ok))
+    assert ok.margins["crossing"] > 0 and not _segments_cross(*_arms(ok)) and _face_gap(ok) > 0
     assert "crossing" not in co.solve(2e-2, 5.0, mu).margins  # load lines that do not meet below
+
+
+def test_arms_whose_faces_touch_are_refused():
+    """The margin counts the thickness: between the angle where the faces of the two arms touch
+    and the one where the centre lines cross, the centre lines are apart but the faces overlap.
+    Along phi the crossing margin and the faces' gap change sign together."""
+    degrees = np.arange(200.0, 232.0, 3.0)
+    sols = [co.solve_regime(co.Scene(2e-2, 5.0, 0.35, phi=a * DEG), "arc") for a in degrees]
+    margin = np.array([s.margins["crossing"] for s in sols])
+    gap = np.array([_face_gap(s) for s in sols])
+    assert margin[0] > 0 and margin[-1] < 0 and np.all(np.diff(margin) < 0)
+    k = np.argmax(margin < 0)  # first refused angle
+    assert gap[k - 1] > -0.05 and gap[k] < 0.05  # the faces touch between the same two angles
+    assert not _segments_cross(*_arms(sols[k]))  # though the centre lines do not cross yet
 
 
 def test_sweep_along_phi_matches_single_solves():
