@@ -89,14 +89,25 @@ def _rot(v, angle):
     return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
 
 
-def _arm(F: float, xi: float, eps: float, th_contact: float, loaded: bool, extensible: bool = False):
+#: Below this log of the free-end angle an arm is a semi-infinite elastica tail to round-off.
+TAIL_LOG_EPS = -32.0
+
+
+def _arm(F: float, xi: float, log_eps: float, th_contact: float, loaded: bool, extensible: bool = False):
     """Lengths and displacement of a free arm, in its own frame, whose free end is ``eps`` off its force.
 
     The free end is at ``theta_e = pi/2 - eps`` (loaded arm, rising toward
-    the cylinder) or ``theta_e = -pi/2 + eps`` (driving arm). With
-    ``theta = theta_e -+ u^2`` and then ``u = sqrt(2 eps) sinh t`` the
-    integrand ``ds/dt`` is smooth even for eps ~ 1e-8 (a long, thin belt):
+    the cylinder) or ``theta_e = -pi/2 + eps`` (driving arm); the angle from
+    the force line, ``psi = eps + u^2``, runs from eps to ``psi_c`` at the
+    contact. With ``u = sqrt(2 eps) sinh t`` the integrand ``ds/dt`` is smooth
+    even for eps ~ 1e-8 (a long, thin belt):
     ``|kappa| = c sqrt(2 sin(eps + u^2/2) sin(u^2/2))``, ``c = sqrt(2F/xi)``.
+
+    For ``log eps < TAIL_LOG_EPS`` (arms hundreds of elastica lengths
+    ``lam = sqrt(xi/F)`` long, where eps underflows) the arm is the
+    semi-infinite tail ``tan(psi/4) = tan(psi_c/4) exp(-r/lam)`` to round-off
+    (the corrections are O(eps)): length ``lam (ln 8 - ln eps + ln tan(psi_c/4))``,
+    run ``2 lam sin(psi_c/2)``, and rise the length less ``2 lam (1 - cos(psi_c/2))``.
 
     Returns
     -------
@@ -107,36 +118,53 @@ def _arm(F: float, xi: float, eps: float, th_contact: float, loaded: bool, exten
     """
     from scipy.integrate import IntegrationWarning, quad
 
-    span = (np.pi / 2 - eps - th_contact) if loaded else (th_contact + np.pi / 2 - eps)
-    if span <= 0 or F <= 0:
+    if not log_eps < math.log(np.pi):  # (or NaN) no arm's free end lies that far off its force line
+        return np.nan, np.nan, np.nan, np.nan
+    eps = math.exp(log_eps)
+    psi_c = (np.pi / 2 - th_contact) if loaded else (th_contact + np.pi / 2)
+    span = psi_c - eps
+    if not span > 0 or not F > 0:
         return np.nan, np.nan, np.nan, np.nan  # outside the branch: the root finder steps back
     c = np.sqrt(2.0 * F / xi)
-    T = np.arcsinh(np.sqrt(span / (2 * eps)))
-    sq = np.sqrt(2 * eps)
-
-    def ds_dt(t):
-        u = sq * np.sinh(t)
-        half = 0.5 * u * u
-        # ds/du = 2 / (c sqrt(sin(eps + half) * sinc(half))); du/dt = sq cosh t.
-        return 2.0 * sq * np.cosh(t) / (c * np.sqrt(np.sin(eps + half) * np.sinc(half / np.pi)))
-
-    def rise(t):  # sin theta = +-cos(eps + u^2)
-        u = sq * np.sinh(t)
-        return ds_dt(t) * np.cos(eps + u * u) * (1.0 if loaded else -1.0)
-
-    def run(t):  # cos theta = sin(eps + u^2) on both arms
-        u = sq * np.sinh(t)
-        return ds_dt(t) * np.sin(eps + u * u)
-
-    def material(t):  # dsigma / (1 + n1), n1 = F sin theta (loaded) or -F sin theta (driving) = F cos(eps + u^2)
-        u = sq * np.sinh(t)
-        return ds_dt(t) / (1.0 + F * np.cos(eps + u * u))
-
+    sign = 1.0 if loaded else -1.0
     opts = dict(epsabs=0.0, epsrel=2e-14, limit=500)
     with warnings.catch_warnings():
         # quad warns that round-off keeps it from 2e-14; the integrands are smooth and the
         # results agree with the collocation to ~1e-11 (tests/test_independent_check.py).
         warnings.simplefilter("ignore", IntegrationWarning)
+        if log_eps < TAIL_LOG_EPS:
+            lam = 1.0 / np.sqrt(F / xi)
+            deformed = lam * (math.log(8.0) - log_eps + math.log(math.tan(psi_c / 4)))
+            run = 2 * lam * math.sin(psi_c / 2)
+            rise = deformed - 2 * lam * (1 - math.cos(psi_c / 2))
+            length = deformed
+            if extensible:  # int ds / (1 + F cos psi) = D / (1 + F) + a convergent tail integral
+                length = deformed / (1 + F) + lam * quad(
+                    lambda p: (1 / (1 + F * math.cos(p)) - 1 / (1 + F)) / (2 * math.sin(p / 2)) if p > 0 else 0.0,
+                    0.0, psi_c, **opts)[0]
+            return length, deformed, run, sign * rise
+
+        T = np.arcsinh(np.sqrt(span / (2 * eps)))
+        sq = np.sqrt(2 * eps)
+
+        def ds_dt(t):
+            u = sq * np.sinh(t)
+            half = 0.5 * u * u
+            # ds/du = 2 / (c sqrt(sin(eps + half) * sinc(half))); du/dt = sq cosh t.
+            return 2.0 * sq * np.cosh(t) / (c * np.sqrt(np.sin(eps + half) * np.sinc(half / np.pi)))
+
+        def rise(t):  # sin theta = +-cos(eps + u^2)
+            u = sq * np.sinh(t)
+            return ds_dt(t) * np.cos(eps + u * u) * sign
+
+        def run(t):  # cos theta = sin(eps + u^2) on both arms
+            u = sq * np.sinh(t)
+            return ds_dt(t) * np.sin(eps + u * u)
+
+        def material(t):  # ds / (1 + n1), n1 = F sin theta (loaded) or -F sin theta (driving) = F cos(eps + u^2)
+            u = sq * np.sinh(t)
+            return ds_dt(t) / (1.0 + F * np.cos(eps + u * u))
+
         deformed = quad(ds_dt, 0.0, T, **opts)[0]
         length = quad(material, 0.0, T, **opts)[0] if extensible else deformed
         return length, deformed, quad(run, 0.0, T, **opts)[0], quad(rise, 0.0, T, **opts)[0]
@@ -172,13 +200,17 @@ def _arc(n_b: np.ndarray, wrap: float, S: _Scene) -> tuple[np.ndarray, float]:
     def inv_stretch(sig):
         return 1.0 / (1.0 + float(np.real(V[0] @ (coef * np.exp(lam * sig)))))
 
-    return n_c, quad(inv_stretch, 0.0, Ldef, epsabs=0.0, epsrel=1e-14, limit=200)[0]
+    return n_c, quad(inv_stretch, 0.0, Ldef, epsabs=0.0, epsrel=2e-14, limit=200)[0]
 
 
-def _eps_guess(F, xi, length, th_c, loaded):
-    """Free-end angle of the infinite-elastica tail (capstan_ocp.guess), as a starting value."""
-    phi_c = (np.pi / 2 - th_c) if loaded else (th_c + np.pi / 2)
-    return 4 * np.arctan(np.tan(phi_c / 4) * np.exp(-length / np.sqrt(xi / F)))
+def _log_eps_guess(F, xi, length, th_c, loaded):
+    """log of the free-end angle of the infinite-elastica tail (capstan_ocp.guess), as a starting value:
+    ``eps = 4 atan(tan(psi_c/4) exp(-length/lam))``, taken in logs where it would underflow."""
+    psi_c = (np.pi / 2 - th_c) if loaded else (th_c + np.pi / 2)
+    x = length / np.sqrt(xi / F)
+    if x > 30:
+        return math.log(4 * math.tan(psi_c / 4)) - x
+    return math.log(4 * np.arctan(np.tan(psi_c / 4) * np.exp(-x)))
 
 
 def _kappa(F, xi, eps, th, loaded):
@@ -203,19 +235,57 @@ def _point_tangent(ratio, S: _Scene):
     return math.atan2(v[1], v[0]) - math.pi / 2 - math.atan(S.mu), math.hypot(*v) / math.sqrt(1 + S.mu ** 2)
 
 
+def _force_balance(th_a, S: _Scene):
+    """fl/f0 and lambda2/f0 from the contact angle: ``r eL + l (-mu d1 + d2) = -e0``, a 2x2 system.
+
+    Regular when the load lines open wide (phi < pi); at phi = pi it is
+    singular (eL is parallel to the contact force), and the angle follows
+    from fl instead (:func:`_point_tangent`).
+    """
+    e0, eL = _directions(S)
+    d1, d2 = np.array([math.cos(th_a), math.sin(th_a)]), np.array([-math.sin(th_a), math.cos(th_a)])
+    r, lam = np.linalg.solve(np.column_stack([eL, -S.mu * d1 + d2]), -e0)
+    return r, lam
+
+
+def _logistic(v, span):
+    """An angle in (0, span): the free end of an arm lies between its contact angle and its force line."""
+    return span / (1.0 + np.exp(-v))
+
+
+def _log_logistic(v, span):
+    """``log(_logistic(v, span))``, without underflow for very negative v."""
+    return math.log(span) - np.logaddexp(0.0, -v) if span > 0 else np.nan
+
+
+def _logit(log_e, span):
+    """The inverse of :func:`_logistic`, from ``log e``."""
+    log_e = min(log_e, math.log((1 - 1e-12) * span))
+    return log_e - math.log(span - math.exp(log_e))
+
+
 def _sliding_point(f0, S: _Scene, f0_free=False, with_roots=False, x0=None):
-    """Unknowns log eps0, log eps1, fl/f0; f0* mode: f0 follows from kappa(a-) = -1/R."""
+    """Unknowns: each arm's free-end angle (logistic in its span) and fl/f0, or, when the load lines
+    open wider than a right angle, the contact angle instead of fl/f0. f0* mode: f0 follows from
+    kappa(a-) = -1/R."""
     R, xi = S.R, S.xi
     e0v, eLv = _directions(S)
+    by_angle = S.b0 + S.bL > math.pi / 2  # phi < pi/2: fl/f0 turns the contact far too fast
 
     def parts(v):
-        e0, e1, r = np.exp(v[0]), np.exp(v[1]), v[2]
-        th_a, lam = _point_tangent(r, S)
+        if by_angle:
+            th_a = v[2]
+            r, lam = _force_balance(th_a, S)
+        else:
+            r = v[2]
+            th_a, lam = _point_tangent(r, S)
         t0, t1 = th_a + S.b0, th_a - S.bL  # contact angle in each arm's frame
+        w0, w1 = _log_logistic(v[0], np.pi / 2 - t0), _log_logistic(v[1], t1 + np.pi / 2)
+        e0, e1 = np.exp(w0), np.exp(w1)
         f = xi / (2 * R * R * (np.cos(e0) - np.sin(t0))) if f0_free else f0
         fl = r * f
-        a, a_def, *d0 = _arm(f, xi, e0, t0, True, S.extensible)
-        L1, L1_def, *d1 = _arm(fl, xi, e1, t1, False, S.extensible)
+        a, a_def, *d0 = _arm(f, xi, w0, t0, True, S.extensible)
+        L1, L1_def, *d1 = _arm(fl, xi, w1, t1, False, S.extensible)
         ra = _on_circle(R, th_a)
         start, end = ra - _rot(d0, -S.b0), ra + _rot(d1, S.bL)
         km, kp = _kappa(f, xi, e0, t0, True), _kappa(fl, xi, e1, t1, False)
@@ -228,10 +298,15 @@ def _sliding_point(f0, S: _Scene, f0_free=False, with_roots=False, x0=None):
     if x0 is None:
         # Long-arm static f0* in the loaded arm's frame: xi / (2 R^2 (1 - sin b0)).
         f_g = xi / (2 * R * R * (1 - np.sin(S.b0))) if f0_free else f0
-        th_g, _ = _point_tangent(1 + 0.3 * S.mu, S)
-        own = np.clip([th_g + S.b0, th_g - S.bL], -1.4, 1.4)
-        x0 = [np.log(_eps_guess(f_g, xi, S.ell / 2, own[0], True)),
-              np.log(_eps_guess(f_g, xi, S.ell / 2, own[1], False)), 1 + 0.3 * S.mu]
+        if by_angle:
+            th_g = -math.atan(S.mu) * math.cos(0.5 * (S.b0 + S.bL))  # the top at phi -> 0, -atan mu at pi
+            third = th_g
+        else:
+            third = 1 + 0.3 * S.mu
+            th_g, _ = _point_tangent(third, S)
+        spans = (np.pi / 2 - th_g - S.b0, th_g - S.bL + np.pi / 2)
+        x0 = [_logit(_log_eps_guess(f_g, xi, S.ell / 2, np.pi / 2 - spans[0], True), spans[0]),
+              _logit(_log_eps_guess(f_g, xi, S.ell / 2, spans[1] - np.pi / 2, False), spans[1]), third]
     v = _root(fun, x0)
     f, fl, a, L1, closure, km, kp, lam, deformed = parts(v)
     ref = Reference("point", f, fl, s_a=a, lambda2=lam, kappa_out=km, deformed=deformed)
@@ -239,19 +314,30 @@ def _sliding_point(f0, S: _Scene, f0_free=False, with_roots=False, x0=None):
 
 
 def _static_point(f0, S: _Scene, f0_free=False):
+    """Half rod, contact at the top (th' = b in the loaded arm's frame).
+
+    The free-end angle is ``eps0 = span / (1 + exp(-v))`` with ``span = pi/2 - b``, so
+    that it stays in (0, span) from long arms (eps0 -> 0, v -> -inf) to nearly
+    straight ones at tiny loads (eps0 -> span).
+    """
     R, xi, b = S.R, S.xi, S.b0
+    span = np.pi / 2 - b
+
+    def eps(v):
+        return span / (1.0 + np.exp(-v))
 
     def force(e0):
         return xi / (2 * R * R * (np.cos(e0) - np.sin(b))) if f0_free else f0
 
     def fun(v):
-        e0 = np.exp(v[0])
-        return [(_arm(force(e0), xi, e0, b, True, S.extensible)[0] - S.ell / 2) / S.ell]
+        e0 = eps(v[0])
+        return [(_arm(force(e0), xi, _log_logistic(v[0], span), b, True, S.extensible)[0] - S.ell / 2) / S.ell]
 
     f_g = xi / (2 * R * R * (1 - np.sin(b))) if f0_free else f0
-    e0 = np.exp(_root(fun, [np.log(_eps_guess(f_g, xi, S.ell / 2, b, True))])[0])
+    v = _root(fun, [_logit(min(_log_eps_guess(f_g, xi, S.ell / 2, b, True), math.log(0.999 * span)), span)])[0]
+    e0 = eps(v)
     f = force(e0)
-    a_def = _arm(f, xi, e0, b, True, S.extensible)[1]
+    a_def = _arm(f, xi, _log_logistic(v, span), b, True, S.extensible)[1]
     return Reference("point", f, f, s_a=S.ell / 2, lambda2=2 * f * math.cos(b),
                      kappa_out=_kappa(f, xi, e0, b, True), deformed=(a_def, 0.0, a_def))
 
@@ -262,7 +348,7 @@ def _touchdown(f0, S: _Scene, e0):
 
 
 def _th_b_guess(f0, S: _Scene):
-    return np.arcsin(np.clip(1 - S.xi / (2 * S.R * S.R * f0), 0.05, 0.95))
+    return np.arcsin(np.clip(1 - S.xi / (2 * S.R * S.R * f0), 0.05, 1 - 1e-9))
 
 
 def _static_arc(f0, S: _Scene):
@@ -272,7 +358,7 @@ def _static_arc(f0, S: _Scene):
         e0 = np.exp(v[0])
         tp = _touchdown(f0, S, e0)
         th_b = tp - b  # half arc from alpha_b = th_b + pi/2 down to the top
-        arm, arm_def = _arm(f0, xi, e0, tp, True, S.extensible)[:2]
+        arm, arm_def = _arm(f0, xi, v[0], tp, True, S.extensible)[:2]
         # Frictionless arc: n1 = f0 sin th' is constant, n2 = 0.
         arc = R * th_b / (1 + f0 * np.sin(tp)) if S.extensible else R * th_b
         return arm, arm_def, th_b, arc
@@ -282,7 +368,7 @@ def _static_arc(f0, S: _Scene):
         return [(arm + arc - S.ell / 2) / S.ell]
 
     tg = _th_b_guess(f0, S)
-    v = _root(fun, [np.log(_eps_guess(f0, xi, S.ell / 2 - R * max(tg - b, 0.1), tg, True))])
+    v = _root(fun, [_log_eps_guess(f0, xi, S.ell / 2 - R * max(tg - b, 0.1), tg, True)])
     arm, arm_def, th_b, arc = parts(v)
     e0 = np.exp(v[0])
     return Reference("arc", f0, f0, s_b=arm, s_c=S.ell - arm, wrap=2 * th_b,
@@ -305,7 +391,7 @@ def _sliding_arc(f0, S: _Scene, x0=None):
         e0, wrap, e1, lam = np.exp(v[0]), v[1], np.exp(v[2]), f0 * v[3]
         tp = _touchdown(f0, S, e0)
         th_b = tp - S.b0
-        b, b_def, *d0 = _arm(f0, xi, e0, tp, True, S.extensible)
+        b, b_def, *d0 = _arm(f0, xi, v[0], tp, True, S.extensible)
         (n1, n2), arc_len = _arc(np.array([f0 * np.sin(tp), f0 * np.cos(tp)]), wrap, S)
         th_c = th_b - wrap
         d1, d2 = np.array([np.cos(th_c), np.sin(th_c)]), np.array([-np.sin(th_c), np.cos(th_c)])
@@ -313,7 +399,7 @@ def _sliding_arc(f0, S: _Scene, x0=None):
         fl = n_plus @ eLv
         kp = -1 / R + mu * lam / (2 * xi)
         tc = th_c - S.bL  # lift-off angle in the driving arm's frame
-        L1, L1_def, *d1v = _arm(fl, xi, e1, tc, False, S.extensible)
+        L1, L1_def, *d1v = _arm(fl, xi, v[2], tc, False, S.extensible)
         start = _on_circle(R, th_b) - _rot(d0, -S.b0)
         end = _on_circle(R, th_c) + _rot(d1v, S.bL)
         # First integral on the driving arm at c+: xi kp^2 / 2 = fl (sin th_c' + cos eps1).
@@ -329,7 +415,7 @@ def _sliding_arc(f0, S: _Scene, x0=None):
         tg = _th_b_guess(f0, S)
         wrap = max(2 * tg - S.b0 - S.bL, 0.05)
         arm = (S.ell - R * wrap) / 2
-        x0 = [np.log(_eps_guess(f0, xi, arm, tg, True)), wrap, np.log(_eps_guess(f0, xi, arm, -tg, False)), 1.0]
+        x0 = [_log_eps_guess(f0, xi, arm, tg, True), wrap, _log_eps_guess(f0, xi, arm, -tg, False), 1.0]
     v = _root(fun, x0)
     b, wrap, arc_len, L1, closure, lam, fl, kp, first, nperp, deformed = parts(v)
     return Reference("arc", f0, fl, s_b=b, s_c=b + arc_len, wrap=wrap, lambda2=lam, kappa_out=kp,
@@ -352,14 +438,20 @@ def _follow_from_transition(f0, S: _Scene, contact, max_steps=200):
     """Continue a sliding regime in f0 from its solution at f0* (the arc of zero wrap there).
 
     Steps are geometric in f0: grown by 1.5 after a root, halved after a failure.
+    Returns the reference and its root vector.
     """
     at_star, v = _tilted_transition(S)
-    x = [v[0], 0.0, v[1], at_star.lambda2 / at_star.f0] if contact == "arc" else v
+    if contact == "arc":  # the arc of zero wrap at f0*: its unknowns from the point's free-end angles
+        th_a = v[2] if S.b0 + S.bL > math.pi / 2 else _point_tangent(v[2], S)[0]
+        x = [_log_logistic(v[0], np.pi / 2 - th_a - S.b0), 0.0, _log_logistic(v[1], th_a - S.bL + np.pi / 2),
+             at_star.lambda2 / at_star.f0]
+    else:
+        x = v
     f, ref = at_star.f0, None
     step = 0.3 * np.sign(np.log(f0 / f))
     for _ in range(max_steps):
         if f == f0 and ref is not None:
-            return ref
+            return ref, x
         f_next = f0 if abs(np.log(f0 / f)) <= abs(step) else f * np.exp(step)
         try:
             ref, x_next = (_sliding_arc(f_next, S, x0=x) if contact == "arc" else
@@ -372,32 +464,53 @@ def _follow_from_transition(f0, S: _Scene, contact, max_steps=200):
     raise RuntimeError(f"reference continuation from f0*={at_star.f0:.6g} stalled at f0={f:.6g}")
 
 
-def _sliding_continued(f0, S: _Scene, contact, steps=8):
-    """A sliding regime: a direct root on the branch, else followed from f0*, else continued in mu.
+def _solve_sliding(f0, S: _Scene, contact, x0=None):
+    """One root find of a sliding regime from ``x0``: (reference, root vector)."""
+    if contact == "point":
+        return _sliding_point(f0, S, with_roots=True, x0=x0)
+    return _sliding_arc(f0, S, x0=x0)
+
+
+def _sliding_continued(f0, S: _Scene, contact, steps=8, tilt_steps=24):
+    """A sliding regime: a direct root on the branch, else followed from f0*, else continued in mu,
+    else continued in the tilts from the paper's scene. Returns (reference, root vector).
 
     The direct root find starts from the tail guess (point) or the symmetric
     static-like arc. Just above f0* the arc is short and sits where the point
     contact was, far from that start; at large loads the direct start can
     land on another root (:func:`_plausible`). Then the branch is followed
     in f0 from the solution at f0*. At large mu the arc is very asymmetric: a
-    few steps in mu from mu/steps, each from the previous root, reach it.
+    few steps in mu from mu/steps, each from the previous root, reach it. Far
+    from phi = pi (a few degrees: the rod pulled nearly straight) the load
+    lines are turned step by step from straight down, each step from the
+    previous root.
     """
     try:
-        ref = _sliding_point(f0, S) if contact == "point" else _sliding_arc(f0, S)[0]
+        ref, v = _solve_sliding(f0, S, contact)
         if _plausible(ref, S.ell):
-            return ref
+            return ref, v
     except (RuntimeError, ValueError):
         pass
     try:
         return _follow_from_transition(f0, S, contact)
     except (RuntimeError, ValueError):
-        if contact == "point":
-            raise
-    v = None
-    for k in range(1, steps + 1):
-        Sk = _Scene(S.d, S.mu * k / steps, S.xi, S.ell, S.b0, S.bL, S.extensible)
-        ref, v = _sliding_arc(f0, Sk, x0=v)
-    return ref
+        pass
+    if contact == "arc":
+        try:
+            v = None
+            for k in range(1, steps + 1):
+                Sk = _Scene(S.d, S.mu * k / steps, S.xi, S.ell, S.b0, S.bL, S.extensible)
+                ref, v = _sliding_arc(f0, Sk, x0=v)
+            return ref, v
+        except (RuntimeError, ValueError):
+            pass
+    if S.b0 == 0 and S.bL == 0:
+        raise RuntimeError(f"reference: no root of the sliding {contact} regime at f0={f0:.6g}")
+    ref, v = _sliding_continued(f0, _Scene(S.d, S.mu, S.xi, S.ell, 0.0, 0.0, S.extensible), contact)
+    for k in range(1, tilt_steps + 1):
+        Sk = _Scene(S.d, S.mu, S.xi, S.ell, S.b0 * k / tilt_steps, S.bL * k / tilt_steps, S.extensible)
+        ref, v = _solve_sliding(f0, Sk, contact, x0=v)
+    return ref, v
 
 
 def _scene(d, mu, xi, ell, phi, tilts, extensible) -> _Scene:
@@ -429,7 +542,7 @@ def reference(f0: float, d: float, mu: float, contact: str, xi: float = 1 / 12, 
     S = _scene(d, mu, xi, ell, phi, tilts, extensible)
     if mu == 0:
         return _static_point(f0, S) if contact == "point" else _static_arc(f0, S)
-    return _sliding_continued(f0, S, contact)
+    return _sliding_continued(f0, S, contact)[0]
 
 
 def _tilted_transition(S: _Scene, steps: int = 16):
