@@ -35,7 +35,7 @@ def _violated(message: str) -> set:
 
 
 def main(out: str | None = None):
-    rows = []
+    rows, failures, mismatches = [], [], []
     t_all = time.perf_counter()
     for deg in DEGREES:
         phi = math.radians(deg)
@@ -57,8 +57,9 @@ def main(out: str | None = None):
                         count["no equilibrium"] += 1
                         why.update(_violated(str(exc)))
                         continue
-                    except co.ConvergenceError:
+                    except co.ConvergenceError as exc:
                         count["convergence error"] += 1
+                        failures.append(f"phi={deg} {name} mu={mu:g} f0={f0:.2g}: {str(exc)[:150]}")
                         continue
                     slow += time.perf_counter() - t > 0.1
                     count[sol.regime] += 1
@@ -67,7 +68,10 @@ def main(out: str | None = None):
                     except RuntimeError:
                         continue
                     compared += 1
-                    worst = max(worst, abs(sol.ratio / ref.ratio - 1))
+                    err = abs(sol.ratio / ref.ratio - 1)
+                    worst = max(worst, err)
+                    if err > 1e-8:
+                        mismatches.append(f"phi={deg} {name} mu={mu:g} f0={f0:.2g}: {sol.regime} ratio error {err:.1e}")
         d5 = stars[("d=5", 0.35)]
         rows.append(dict(deg=deg, point=count["point"], arc=count["arc"], none=count["no equilibrium"],
                          conv=count["convergence error"], why=", ".join(f"{k} {v}" for k, v in why.most_common()),
@@ -88,6 +92,12 @@ def main(out: str | None = None):
                      f"| {r['compared']}: {r['worst']:.1e} | {star} |")
     text = "\n".join(lines) + "\n"
     print(text)
+    print(f"errors in fl/f0 above 1e-8: {len(mismatches)}")
+    for m in mismatches:
+        print("   ", m)
+    print(f"convergence errors: {len(failures)}")
+    for f in failures:
+        print("   ", f)
     if out:
         Path(out).write_text(text)
     return rows

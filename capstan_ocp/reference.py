@@ -39,6 +39,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -200,7 +201,11 @@ def _arc(n_b: np.ndarray, wrap: float, S: _Scene) -> tuple[np.ndarray, float]:
     def inv_stretch(sig):
         return 1.0 / (1.0 + float(np.real(V[0] @ (coef * np.exp(lam * sig)))))
 
-    return n_c, quad(inv_stretch, 0.0, Ldef, epsabs=0.0, epsrel=2e-14, limit=200)[0]
+    from scipy.integrate import IntegrationWarning
+
+    with warnings.catch_warnings():  # the root finder's trial points off the branch can make 1 + n1 ~ 0
+        warnings.simplefilter("ignore", IntegrationWarning)
+        return n_c, quad(inv_stretch, 0.0, Ldef, epsabs=0.0, epsrel=2e-14, limit=200)[0]
 
 
 def _log_eps_guess(F, xi, length, th_c, loaded):
@@ -434,34 +439,54 @@ def _plausible(ref: Reference, ell: float) -> bool:
     return 0 < ref.s_b <= ref.s_c < ell and ref.wrap >= 0 and ref.lambda2 >= 0 and ref.kappa_out <= 0
 
 
-def _follow_from_transition(f0, S: _Scene, contact, max_steps=200):
+def _follow_from_transition(f0, S: _Scene, contact, max_steps=400):
     """Continue a sliding regime in f0 from its solution at f0* (the arc of zero wrap there).
 
-    Steps are geometric in f0: grown by 1.5 after a root, halved after a failure.
-    Returns the reference and its root vector.
+    Predictor-corrector in log f0: each root find starts from the secant
+    extrapolation of the last two roots, and a step is accepted only if
+    fl/f0 and the wrap land near their extrapolations (2% and 0.05 rad; 10%
+    and 0.2 rad on the first step). A larger correction means that Newton
+    left the branch for a neighbouring root (near the large-load edge, one
+    whose driving arm curves back, kappa(c+) > 0); the step is then halved.
+    Steps grow by 1.5 after an accepted one. Returns the reference and its
+    root vector.
     """
     at_star, v = _tilted_transition(S)
     if contact == "arc":  # the arc of zero wrap at f0*: its unknowns from the point's free-end angles
         th_a = v[2] if S.b0 + S.bL > math.pi / 2 else _point_tangent(v[2], S)[0]
-        x = [_log_logistic(v[0], np.pi / 2 - th_a - S.b0), 0.0, _log_logistic(v[1], th_a - S.bL + np.pi / 2),
-             at_star.lambda2 / at_star.f0]
+        x = np.array([_log_logistic(v[0], np.pi / 2 - th_a - S.b0), 0.0,
+                      _log_logistic(v[1], th_a - S.bL + np.pi / 2), at_star.lambda2 / at_star.f0])
     else:
-        x = v
-    f, ref = at_star.f0, None
-    step = 0.3 * np.sign(np.log(f0 / f))
+        x = np.asarray(v)
+    hist = [(math.log(at_star.f0), x, at_star.ratio, 0.0)]  # (log f, root, fl/f0, wrap)
+    target = math.log(f0)
+    step = 0.3 * np.sign(target - hist[0][0])
+    ref = at_star if contact == "point" else None
     for _ in range(max_steps):
-        if f == f0 and ref is not None:
-            return ref, x
-        f_next = f0 if abs(np.log(f0 / f)) <= abs(step) else f * np.exp(step)
+        lf = hist[-1][0]
+        if lf == target and ref is not None:
+            return ref, hist[-1][1]
+        l_next = target if abs(target - lf) <= abs(step) else lf + step
+        if len(hist) >= 2:
+            (l0, x0, r0, w0), (l1, x1, r1, w1) = hist[-2], hist[-1]
+            t = (l_next - l1) / (l1 - l0)
+            guess, pred, tol = x1 + t * (x1 - x0), (r1 + t * (r1 - r0), w1 + t * (w1 - w0)), (0.02, 0.05)
+        else:
+            guess, pred, tol = hist[-1][1], hist[-1][2:], (0.1, 0.2)
         try:
-            ref, x_next = (_sliding_arc(f_next, S, x0=x) if contact == "arc" else
-                           _sliding_point(f_next, S, with_roots=True, x0=x))
-            f, x, step = f_next, x_next, 1.5 * step
+            f_next = math.exp(l_next)
+            new, x_next = (_sliding_arc(f_next, S, x0=guess) if contact == "arc" else
+                           _sliding_point(f_next, S, with_roots=True, x0=guess))
+            if abs(new.ratio / pred[0] - 1) > tol[0] or abs(new.wrap - pred[1]) > tol[1]:
+                raise RuntimeError("the step left the branch")
+            ref = new
+            hist.append((l_next, np.asarray(x_next), new.ratio, new.wrap))
+            step *= 1.5
         except (RuntimeError, ValueError):
             step *= 0.5
             if abs(step) < 1e-6:
                 break
-    raise RuntimeError(f"reference continuation from f0*={at_star.f0:.6g} stalled at f0={f:.6g}")
+    raise RuntimeError(f"reference continuation from f0*={at_star.f0:.6g} stalled at f0={math.exp(hist[-1][0]):.6g}")
 
 
 def _solve_sliding(f0, S: _Scene, contact, x0=None):
@@ -521,6 +546,7 @@ def _scene(d, mu, xi, ell, phi, tilts, extensible) -> _Scene:
     return _Scene(float(d), float(mu), float(xi), float(ell), float(tilts[0]), float(tilts[1]), bool(extensible))
 
 
+@lru_cache(maxsize=1024)  # deterministic and immutable: tests and scans ask for the same scenes again
 def reference(f0: float, d: float, mu: float, contact: str, xi: float = 1 / 12, ell: float = 40.0, *,
               phi: float = math.pi, tilts=None, extensible: bool = False) -> Reference:
     """Reference equilibrium of one regime at one load, on the branch through f0*.
@@ -563,6 +589,7 @@ def _tilted_transition(S: _Scene, steps: int = 16):
     return ref, v
 
 
+@lru_cache(maxsize=1024)
 def reference_transition(d: float, mu: float, xi: float = 1 / 12, ell: float = 40.0, *, phi: float = math.pi,
                          tilts=None, extensible: bool = False) -> float:
     """Reference f0*: the point regime with ``kappa(a-) = -1/R``."""

@@ -536,23 +536,28 @@ def arc_at_transition(point: Solution) -> Solution:
                     stats={"mesh": point.stats["mesh"]}, values=v, sigma=sigma, widths=widths)
 
 
-def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_MESH, *, max_steps: int = 80,
-                             method: str = "auto") -> Solution:
+def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_MESH, *, max_steps: int = 200,
+                             method: str = "auto", max_step: float = 0.25) -> Solution:
     """A regime's solution at ``scene.f0``, reached by continuation in f0 from f0*.
 
     The fallback of :func:`solve` when a cold start fails. The point branch
     starts from the transition solution, the arc branch from the arc of zero
-    length there; steps are geometric in f0, grown by 1.5 after a success and
-    halved after a failure. The result may be inadmissible: continuation
-    reaches the branch, the margins judge it.
+    length there; steps are geometric in f0, at most ``max_step`` in log f0,
+    grown by 1.5 after a success and halved after a failure or after a step
+    that moved fl/f0 by more than 10% or the wrap by more than 0.2 rad (there a
+    Newton step can land on a neighbouring root, e.g. one whose driving arm
+    curves back near the large-load edge). The result may be inadmissible:
+    continuation reaches the branch, the margins judge it.
 
     Raises
     ------
     ConvergenceError
         If the steps shrink below a factor 1 + 1e-6 or ``max_steps`` is reached.
     """
-    f_star, at_star = transition_force(scene.d, scene.mu, scene.xi, scene.ell, phi=scene.phi,
-                                       extensible=scene.extensible, mesh=mesh, full_output=True)
+    # The transition solution is only the branch's starting point here: its own margins (e.g. arms
+    # that cross at f0*) do not matter, the margins of what the continuation reaches do.
+    at_star = _transition(scene.key, mesh, "ipopt")
+    f_star = at_star.f0
     prev = at_star if contact == "point" else arc_at_transition(at_star)
     f, step = f_star, 0.25 * np.sign(np.log(scene.f0 / f_star))  # in log f0
     for _ in range(max_steps):
@@ -560,13 +565,17 @@ def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_ME
             return prev
         f_next = scene.f0 if abs(np.log(scene.f0 / f)) <= abs(step) else f * np.exp(step)
         try:
-            prev = solve_regime(scene.with_f0(f_next), contact, mesh=mesh, guess=prev, method=method)
-            f, step = f_next, 1.5 * step
+            new = solve_regime(scene.with_f0(f_next), contact, mesh=mesh, guess=prev, method=method)
+            if abs(new.ratio / prev.ratio - 1) > 0.1 or abs(new.wrap - prev.wrap) > 0.2:
+                raise ConvergenceError("step left the branch")
+            prev, f = new, f_next
+            step = np.sign(step) * min(1.5 * abs(step), max_step)
         except ConvergenceError:
             step *= 0.5
             if abs(step) < 1e-6:
                 break
-    raise ConvergenceError(f"{contact}: continuation from f0*={f_star:.6g} stalled at f0={f:.6g}")
+    raise ConvergenceError(f"{contact}: continuation from f0*={f_star:.6g} stalled at f0={f:.6g} "
+                           f"(the branch folds there, or every step leaves it)")
 
 
 #: The first mesh of the accuracy ladder of ``solve(..., tol=...)`` and its number of levels.
