@@ -97,8 +97,10 @@ class Problem:
     scales: ca.Function
     summary: ca.SX
     n_eq: int
+    sign_sizes: tuple = ()
     build_time: float = 0.0
     _ipopt: object = field(default=None, repr=False)
+    _blocks: object = field(default=None, repr=False)
     _newton: object = field(default=None, repr=False)
     _sensitivity: object = field(default=None, repr=False)
 
@@ -149,6 +151,23 @@ class Problem:
             self._newton = self._timed_build(lambda: ca.rootfinder(
                 f"newton_{self.regime.name}", "newton", {"x": self.w, "p": self.p, "g": self.g}, NEWTON_OPTIONS))
         return self._newton
+
+    @property
+    def blocks(self) -> ca.Function:
+        """``(w, p) -> (G, sign conditions, fl)``: this regime as a block of a larger NLP (the fit).
+
+        The sign conditions are ``>= 0`` when satisfied, in the order of
+        :attr:`sign_names` with :attr:`sign_sizes` entries each.
+        """
+        if self._blocks is None:
+            self._blocks = self._timed_build(lambda: ca.Function(
+                f"blocks_{self.regime.name}", [self.w, self.p],
+                [self.g, self.signs, self.summary[SUMMARY.index("fl")]]))
+        return self._blocks
+
+    def sign_of(self, index: int) -> str:
+        """The name of the sign condition at an index of the sign vector."""
+        return self.sign_names[int(np.searchsorted(np.cumsum(self.sign_sizes), index, side="right"))]
 
     def solve(self, params: np.ndarray, w0: np.ndarray, method: str = "ipopt") -> tuple[np.ndarray, dict]:
         """Solve from ``w0`` by IPOPT or Newton; raise ConvergenceError unless it succeeded.
@@ -305,6 +324,7 @@ def assemble(regime: Regime, mesh: Mesh, form: Formulation = Formulation()) -> P
     summary = _summary(B, regime)
     sign_names = tuple(B.signs)
     signs = ca.vertcat(*[ca.vertcat(*B.signs[k]) for k in sign_names])
+    sign_sizes = tuple(int(ca.vertcat(*B.signs[k]).numel()) for k in sign_names)
     outs = dict(B.U.physical)
     outs.update(B.out)
     outs.update({f"summary.{k}": summary[k] for k in SUMMARY})
@@ -320,7 +340,7 @@ def assemble(regime: Regime, mesh: Mesh, form: Formulation = Formulation()) -> P
     outputs = ca.Function(f"out_{regime.name}", [w, p], [ca.vertcat(*parts)])
     scales = ca.Function(f"scales_{regime.name}", [p], [B.U.scale_vector])
     return Problem(regime, mesh, form, B.U, w, p, g, signs, sign_names, outputs, layout, scales,
-                   ca.vertcat(*[summary[k] for k in SUMMARY]), int(g.numel()),
+                   ca.vertcat(*[summary[k] for k in SUMMARY]), int(g.numel()), sign_sizes,
                    build_time=time.perf_counter() - t0)
 
 

@@ -7,6 +7,8 @@
     capstan-ocp sweep 5 0.35 --f0 1e-4 1e-1 --n 100 --out sweep.csv [--npz sweep.npz] [--plot sweep.png]
     capstan-ocp sweep 5 - --vary mu --range 0.1 0.6 --load 0.02 --n 20 --out mu.csv
     capstan-ocp belt steel --F0 9.81 [--phi 120deg] [--extensible]
+    capstan-ocp fit data.csv --d 5 [--xi 1/12] [--ell 40] [--fit-xi] [--plot fit.png] [--json]
+    capstan-ocp fit data.csv --belt polyurethane [--D 0.05]       (columns F0,FL in newtons)
     capstan-ocp figures [--out figures] [--quick]
 
 Angles (``--phi``) are radians, a fraction, or degrees with a ``deg``
@@ -97,6 +99,18 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--D", type=_number, default=0.050, help="cylinder diameter in metres")
     rod_args(q)
     q.add_argument("--json", action="store_true")
+    q = sub.add_parser("fit", help="fit mu to measured loads (CSV columns f0,fl; or F0,FL in N with --belt)")
+    q.add_argument("data", help="CSV file with a header row")
+    q.add_argument("--d", type=_number, help="cylinder diameter / rod thickness (not with --belt)")
+    q.add_argument("--xi", type=_number, default=1 / 12, help="I/(A H^2) (the start value with --fit-xi)")
+    q.add_argument("--ell", type=_number, default=40.0, help="rod length / thickness")
+    rod_args(q)
+    q.add_argument("--belt", choices=("steel", "polyurethane"), help="forces in newtons on this belt")
+    q.add_argument("--D", type=_number, default=0.050, help="cylinder diameter in metres, with --belt")
+    q.add_argument("--mu0", type=_number, help="starting friction (default: median classic estimate)")
+    q.add_argument("--fit-xi", action="store_true", help="fit the bending stiffness xi as well")
+    q.add_argument("--plot", help="PNG of the data, the fitted model and the classic law")
+    q.add_argument("--json", action="store_true")
     q = sub.add_parser("figures", help="regenerate the figures")
     q.add_argument("--out", default="figures", help="directory for the PNGs")
     q.add_argument("--quick", action="store_true", help="coarse grids (a smoke run)")
@@ -164,6 +178,45 @@ def _sweep(args) -> str:
     return f"{int(res.ok.sum())}/{len(res)} {what} solved{star}; wrote {args.out}"
 
 
+def _read_forces(path: str, newtons: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The two force columns of a CSV file: f0,fl (units of EA) or F0,FL (newtons)."""
+    import csv
+
+    want = ("F0", "FL") if newtons else ("f0", "fl")
+    try:
+        with open(path, newline="") as fh:
+            rows = list(csv.DictReader(fh))
+    except OSError as exc:
+        raise ValueError(f"data: cannot read {path!r} ({exc.strerror})") from None
+    if not rows or any(c not in rows[0] for c in want):
+        raise ValueError(f"data must have columns {want[0]},{want[1]}" + (" (newtons, with --belt)" if newtons else ""))
+    try:
+        return tuple(np.array([float(r[c]) for r in rows]) for c in want)
+    except (TypeError, ValueError):
+        raise ValueError(f"data: every {want[0]} and {want[1]} must be a number") from None
+
+
+def _fit(args) -> str:
+    from .fit import plot_fit
+
+    if (args.belt is None) == (args.d is None):
+        raise ValueError("give either --d (forces f0,fl in units of EA) or --belt (forces F0,FL in newtons)")
+    F0, FL = _read_forces(args.data, args.belt is not None)
+    if args.belt is not None:
+        from .units import BELTS, fit_friction_si
+
+        res = fit_friction_si(BELTS[args.belt], F0, FL, args.D, phi=args.phi, extensible=args.extensible,
+                              mu0=args.mu0, fit_xi=args.fit_xi)
+    else:
+        from .fit import fit_friction
+
+        res = fit_friction(F0, FL, args.d, xi=args.xi, ell=args.ell, phi=args.phi, extensible=args.extensible,
+                           mu0=args.mu0, fit_xi=args.fit_xi)
+    if args.plot:
+        plot_fit(res, args.plot)
+    return json.dumps(res.as_dict(), indent=2) if args.json else res.summary()
+
+
 def _run(args) -> int:
     from . import solver
 
@@ -179,6 +232,8 @@ def _run(args) -> int:
 
         out = solve_si(BELTS[args.name], args.F0, args.D, phi=args.phi, extensible=args.extensible)
         print(json.dumps(out.as_dict(), indent=2) if args.json else out.summary())
+    elif args.cmd == "fit":
+        print(_fit(args))
     elif args.cmd == "figures":
         from problems import run_all
 

@@ -230,7 +230,9 @@ def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess
         t1 = time.perf_counter()
         try:
             w, stats = prob.solve(params, w0, m)
-        except ConvergenceError:
+        except ConvergenceError as exc:
+            if sign_conditions == "nlp":
+                return _refusal_of_nlp_form(scene, regime, mesh, free_f0, w0, params, sigma, widths, tilts, exc)
             if m == order[-1]:
                 if sol is not None:
                     break  # Newton's solution (inadmissible) stands: IPOPT found nothing better
@@ -243,6 +245,26 @@ def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess
     sol.stats["wall_time"] = time.perf_counter() - t0
     if error:
         estimate_error(sol, method="auto" if method == "auto" else "ipopt")
+    return sol
+
+
+def _refusal_of_nlp_form(scene, regime, mesh, free_f0, w0, params, sigma, widths, tilts, exc) -> Solution:
+    """IPOPT failed on the NLP with the sign conditions as constraints: find out why.
+
+    Mostly the equations' solution violates a sign condition, and IPOPT reports
+    the NLP infeasible (or wanders in its restoration phase). The square
+    system alone, solved from the same start, then shows which condition:
+    that inadmissible solution is returned, to be refused exactly as with
+    ``sign_conditions="margins"``. If it is admissible, the failure was the NLP
+    form's own, and it is reported as such.
+    """
+    square = problem(regime.name, mesh, free_f0, scene.extensible, "margins")
+    w, stats = square.solve(params, w0, "ipopt")
+    sol = _finish(square, scene, w, params, sigma, widths, stats, tilts)
+    if sol.admissible:
+        raise ConvergenceError(f"{exc} with the sign conditions in the NLP, although the square system's "
+                               f"solution satisfies them") from None
+    sol.stats["sign_conditions"] = f"nlp: {exc}"
     return sol
 
 

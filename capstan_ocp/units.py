@@ -21,7 +21,7 @@ from .scene import check_finite as _check_finite
 from .solution import Solution
 from .solver import solve
 
-__all__ = ["Belt", "SIResult", "solve_si", "BELTS"]
+__all__ = ["Belt", "SIResult", "solve_si", "sweep_si", "fit_friction_si", "BELTS", "FRICTION"]
 
 
 @dataclass(frozen=True)
@@ -251,3 +251,32 @@ def sweep_si(belt: Belt, F0s, D: float = 0.050, mu: float | None = None, *, phi:
     D, mu = _diameter(D), _friction(belt, mu)
     res = sweep(F0s / belt.EA, D / belt.H, mu, belt.xi, belt.L / belt.H, phi=phi, extensible=extensible, **kwargs)
     return F0s, res.column("fl") * belt.EA, res
+
+
+def fit_friction_si(belt: Belt, F0, FL, D: float = 0.050, *, phi: float = math.pi, extensible: bool = False,
+                    mu0: float | None = None, fit_xi: bool = False, **kwargs):
+    """Fit mu to forces measured in newtons on a belt of known geometry (:func:`capstan_ocp.fit.fit_friction`).
+
+    Parameters
+    ----------
+    belt : Belt
+    F0, FL : array_like
+        Measured loading and driving forces, N.
+    D : float, optional
+        Cylinder diameter, m.
+    phi, extensible, mu0, fit_xi, **kwargs
+        As in :func:`capstan_ocp.fit.fit_friction`.
+
+    Returns
+    -------
+    FitResult
+        Forces reported in newtons (``force_unit = EA``).
+    """
+    from .fit import fit_friction
+
+    D = _diameter(D)
+    F0, FL = np.asarray(F0, dtype=float), np.asarray(FL, dtype=float)
+    res = fit_friction(F0 / belt.EA, FL / belt.EA, D / belt.H, xi=belt.xi, ell=belt.L / belt.H, phi=phi,
+                       extensible=extensible, mu0=mu0, fit_xi=fit_xi, **kwargs)
+    res.force_unit, res.force_label = belt.EA, "N"
+    return res

@@ -1,0 +1,363 @@
+"""Friction (and bending stiffness) from measured forces: one NLP over every load.
+
+Measured pairs (f0_i, fl_i) on one rod and cylinder are fitted by the model
+(FORMULATION.md, "Sensitivities and fits"): each load's regime collocation
+system ``G_i(w_i, p_i(mu)) = 0`` is a constraint block of a single IPOPT NLP,
+the friction coefficient mu (and optionally xi) is shared, and the
+objective is the sum of squared log residuals
+
+    min_{mu, w_1..w_n}  sum_i (log fl_i(w_i) - log fl_i^measured)^2
+    subject to  G_i(w_i, p_i(mu)) = 0,  S_i(w_i, p_i(mu)) >= 0,
+
+where S_i are the regime's admissibility sign conditions (contact forces,
+contact length, clearance, curvature bounds): IPOPT moves mu, and a load may
+cross the transition force f0*. Each load's regime is chosen at the start,
+from ``mu0`` (by default the median of the classic estimates), and checked
+at the optimum against f0*(mu); a load whose regime changed is solved in
+the other one and the fit is run again.
+
+The standard error is Gauss-Newton's, ``var(mu) = s^2 / (J^T J)`` with
+``s^2 = sum r_i^2 / (n - p)`` for p fitted parameters and ``J_i = d r_i / d mu``
+from the implicit function theorem on each load's converged system
+(:meth:`capstan_ocp.solution.Solution.sensitivities`).
+
+The classic estimate ``ln(fl/f0) / phi`` of an ideal filament is reported
+per load; it is biased wherever bending matters (below and near f0*).
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from .assembler import SCALAR_PARAMS, SUMMARY, problem
+from .errors import CapstanError, ConvergenceError
+from .mesh import Mesh
+from .scene import Scene
+from .solver import DEFAULT_MESH, _finish, _transition, solve_regime
+from .sweeps import sweep
+
+__all__ = ["FitError", "FitResult", "fit_friction", "plot_fit", "MU_BOUNDS"]
+
+#: The range the fitted friction is kept in: positive (the sliding arc needs mu > 0), and not absurd.
+MU_BOUNDS = (1e-6, 10.0)
+
+_MU, _XI = SCALAR_PARAMS.index("mu"), SCALAR_PARAMS.index("xi")
+
+
+class FitError(CapstanError):
+    """The data cannot be fitted by the model (e.g. no mu >= 0 reproduces a ratio), with one line of reason."""
+
+
+@dataclass
+class FitResult:
+    """A fit of mu (and xi) to measured loads.
+
+    Attributes
+    ----------
+    mu, se : float
+        Fitted friction coefficient and its standard error (Gauss-Newton).
+    xi, se_xi : float, float or None
+        Bending stiffness (fitted when ``fit_xi``, else the given value) and
+        its standard error (None when not fitted).
+    cov : ndarray, shape (p, p)
+        Covariance of the fitted parameters (mu, then xi).
+    f0, fl, fl_model : ndarray, shape (n,)
+        Loads, measured and fitted driving forces (units of EA).
+    residuals : ndarray, shape (n,)
+        ``log(fl_model / fl)``.
+    regimes : list of str
+        Each load's contact regime at the optimum (``"point"`` or ``"arc"``).
+    classic : ndarray, shape (n,)
+        The classic estimate ``ln(fl/f0) / phi`` of each load.
+    f0_star : float
+        The transition force at the fitted parameters.
+    status : str
+        IPOPT's return status of the last round.
+    iterations, rounds : int
+        IPOPT iterations of the last round, and rounds run (one more per regime change).
+    scene : Scene
+        The fitted scene at the first load.
+    """
+
+    mu: float
+    se: float
+    xi: float
+    se_xi: float | None
+    cov: np.ndarray
+    f0: np.ndarray
+    fl: np.ndarray
+    fl_model: np.ndarray
+    residuals: np.ndarray
+    regimes: list
+    classic: np.ndarray
+    f0_star: float
+    status: str
+    iterations: int
+    rounds: int
+    scene: Scene
+    stats: dict = field(default_factory=dict)
+    force_unit: float = 1.0
+    force_label: str = "EA"
+
+    def summary(self) -> str:
+        sc = self.scene
+        lines = [f"fit of {len(self.f0)} loads: d={sc.d:g} xi={sc.xi:.6g} ell={sc.ell:g} phi={sc.phi:.6g}"
+                 f"{' (extensible)' if sc.extensible else ''}",
+                 f"  mu = {self.mu:.8g} +- {self.se:.2g}   (classic ln(fl/f0)/phi: median {np.median(self.classic):.4g})"]
+        if self.se_xi is not None:
+            lines.append(f"  xi = {self.xi:.8g} +- {self.se_xi:.2g}")
+        lines.append(f"  f0* = {self.f0_star:.6g} at the fit; IPOPT {self.status} ({self.iterations} iterations, "
+                     f"{self.rounds} round{'s' if self.rounds > 1 else ''})")
+        u, lab = self.force_unit, self.force_label
+        lines.append(f"  {'f0 (' + lab + ')':<12s} {'fl (' + lab + ')':<12s} regime  residual     classic")
+        for f, g, r, res, c in zip(self.f0, self.fl, self.regimes, self.residuals, self.classic):
+            lines.append(f"  {f * u:<12.6g} {g * u:<12.6g} {r:<7s} {res:+.3e}  {c:.4g}")
+        return "\n".join(lines)
+
+    def as_dict(self) -> dict:
+        """Scalars and per-load columns, for JSON."""
+        u = self.force_unit
+        return {"mu": self.mu, "se": self.se, "xi": self.xi, "se_xi": self.se_xi, "f0_star": self.f0_star,
+                "status": self.status, "rounds": self.rounds, "force_unit": self.force_label,
+                "f0": list(self.f0 * u), "fl": list(self.fl * u), "fl_model": list(self.fl_model * u),
+                "residuals": list(self.residuals), "regimes": self.regimes, "classic": list(self.classic)}
+
+
+def plot_fit(res: FitResult, path=None, ax=None, n: int = 80):
+    """The data, the fitted model and the classic law: fl/f0 against f0 (one PNG if ``path``).
+
+    The model curve is a sweep at the fitted parameters over the data's loads;
+    the classic capstan law appears twice, with the fitted mu and with the mu
+    it would give from the data itself (the median of ``ln(fl/f0)/phi``).
+    """
+    import matplotlib
+
+    if path is not None:
+        matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    sc = res.scene
+    own = ax is None
+    if own:
+        fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    u = res.force_unit
+    lo, hi = res.f0.min(), res.f0.max()
+    grid = np.geomspace(lo / 1.3, hi * 1.3, n)
+    curve = sweep(grid, sc.d, sc.mu, sc.xi, sc.ell, phi=sc.phi, extensible=sc.extensible, error=False)
+    ax.semilogx(res.f0 * u, res.fl / res.f0, "ko", ms=4, label="data")
+    ax.semilogx(grid * u, curve.ratio, "-", color="tab:blue", label=f"model, mu = {res.mu:.4g} +- {res.se:.1g}")
+    ax.axhline(math.exp(res.mu * sc.phi), color="tab:blue", ls=":", lw=1, label="classic exp(mu phi), fitted mu")
+    mc = float(np.median(res.classic))
+    ax.axhline(math.exp(mc * sc.phi), color="tab:red", ls="--", lw=1,
+               label=f"classic law fitted to the data, mu = {mc:.3g}")
+    ax.axvline(res.f0_star * u, color="0.6", ls=":", lw=1, label="f0* at the fit")
+    ax.set_xlabel(f"f0 ({res.force_label})" if res.force_label != "EA" else "f0")
+    ax.set_ylabel("fl / f0")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, 0.9))
+    if own:
+        ax.set_title(f"Friction fitted to {len(res.f0)} loads, d = {sc.d:g}, xi = {sc.xi:.4g}", fontsize=9)
+        if path is not None:
+            fig.savefig(path, dpi=130, bbox_inches="tight")
+            plt.close(fig)
+    return ax
+
+
+def _check_data(f0, fl, phi: float):
+    f0 = np.atleast_1d(np.asarray(f0, dtype=float))
+    fl = np.atleast_1d(np.asarray(fl, dtype=float))
+    if f0.ndim != 1 or fl.ndim != 1 or f0.shape != fl.shape:
+        raise ValueError(f"f0 and fl must be 1-d sequences of the same length, got shapes {f0.shape} and {fl.shape}")
+    if f0.size < 2:
+        raise ValueError(f"at least 2 loads are needed to fit mu, got {f0.size}")
+    for name, v in (("f0", f0), ("fl", fl)):
+        if not np.all(np.isfinite(v)) or np.any(v <= 0):
+            raise ValueError(f"{name} must be finite and > 0 at every load")
+    low = np.flatnonzero(fl <= f0)
+    if low.size:
+        i = low[0]
+        raise ValueError(f"fl must exceed f0 at every load: no mu >= 0 gives fl <= f0 "
+                         f"(load {i}: fl/f0 = {fl[i] / f0[i]:.6g})")
+    return f0, fl
+
+
+def _regimes(f0: np.ndarray, scene: Scene, mesh: Mesh) -> tuple[list, float]:
+    """Each load's regime from the transition force of the scene (point at or below f0*)."""
+    star = _transition(scene.key, mesh, "ipopt").f0
+    return ["point" if f <= star else "arc" for f in f0], star
+
+
+def _solve_loads(f0, scene: Scene, regimes: list, mesh: Mesh, guesses: list | None):
+    """Each load solved in its given regime (a sweep's neighbour, or the previous round's solution)."""
+    sols = []
+    base = sweep(f0, scene.d, scene.mu, scene.xi, scene.ell, phi=scene.phi, extensible=scene.extensible,
+                 mesh=mesh, error=False) if guesses is None else None
+    for i, (f, kind) in enumerate(zip(f0, regimes)):
+        g = guesses[i] if guesses is not None else base[i]
+        g = g if (g is not None and g.regime == kind) else None
+        sols.append(solve_regime(scene.with_f0(f), kind, mesh=mesh, guess=g, method="auto"))
+    return sols
+
+
+def _stacked_nlp(sols: list, fl: np.ndarray, fit_xi: bool, xi_scale: float):
+    """The fit's NLP: shared (mu, xi), each load's square system and sign conditions, log residuals."""
+    theta = ca.MX.sym("theta", 2 if fit_xi else 1)
+    mu = theta[0]
+    xi = theta[1] * xi_scale if fit_xi else None
+    ws, g, s, obj, x0, fls, probs = [], [], [], 0, [], [], []
+    for i, sol in enumerate(sols):
+        name, mesh, form = sol.problem_key
+        prob = problem(name, mesh, form.free_f0, form.extensible)
+        w = ca.MX.sym(f"w{i}", prob.n_eq)
+        p = ca.MX(sol.params)
+        parts = [p[k] for k in range(p.numel())]
+        parts[_MU] = mu
+        if fit_xi:
+            parts[_XI] = xi
+        gi, si, fli = prob.blocks(w, ca.vertcat(*parts))
+        probs.append(prob)
+        ws.append(w)
+        g.append(gi)
+        s.append(si)
+        fls.append(fli)
+        obj = obj + (ca.log(fli) - math.log(fl[i])) ** 2
+        x0.append(sol.w)
+    x = ca.vertcat(theta, *ws)
+    G, S = ca.vertcat(*g), ca.vertcat(*s)
+    nlp = {"x": x, "f": obj, "g": ca.vertcat(G, S)}
+    opts = {"print_time": False, "ipopt": {"print_level": 0, "sb": "yes", "tol": 1e-14, "constr_viol_tol": 1e-11,
+                                           "max_iter": 200, "nlp_scaling_method": "none",
+                                           "mumps_pivot_order": 0, "mumps_permuting_scaling": 0, "mumps_scaling": 0}}
+    solver = ca.nlpsol("fit", "ipopt", nlp, opts)
+    lbg = np.concatenate([np.zeros(G.numel()), np.zeros(S.numel())])
+    ubg = np.concatenate([np.zeros(G.numel()), np.full(S.numel(), np.inf)])
+    offsets = np.cumsum([theta.numel()] + [w.numel() for w in ws])
+    sign_starts = G.numel() + np.cumsum([0] + [q.signs.numel() for q in probs])
+    return solver, lbg, ubg, np.concatenate(x0), offsets, probs, sign_starts
+
+
+def fit_friction(f0, fl, d: float, *, xi: float = 1.0 / 12.0, ell: float = 40.0, phi: float = math.pi,
+                 extensible: bool = False, mu0: float | None = None, fit_xi: bool = False,
+                 mesh: Mesh = DEFAULT_MESH, max_rounds: int = 5) -> FitResult:
+    """Fit the friction coefficient mu (and optionally xi) to measured loads.
+
+    Parameters
+    ----------
+    f0, fl : array_like, shape (n,)
+        Measured loading and driving forces in units of EA (n >= 2, fl > f0 > 0).
+    d : float
+        Cylinder diameter over rod thickness.
+    xi : float, optional
+        Bending stiffness ``I/(A H^2)`` (the starting value if ``fit_xi``).
+    ell, phi, extensible
+        The rod length, the angle between the load lines and the rod model (see :func:`capstan_ocp.solve`).
+    mu0 : float, optional
+        Starting friction; default the median of the classic estimates ``ln(fl/f0)/phi``.
+    fit_xi : bool, optional
+        Fit xi as well (two parameters; needs loads on both sides of f0* to be well determined).
+    mesh : Mesh, optional
+    max_rounds : int, optional
+        Fits run, at most, until every load's regime agrees with f0* at the fitted parameters.
+
+    Returns
+    -------
+    FitResult
+
+    Raises
+    ------
+    ValueError
+        On bad data: forces not finite or not positive, mismatched lengths,
+        fewer than 2 loads, or ``fl <= f0`` at a load (no mu >= 0 gives it).
+    FitError
+        If the fit ends on an admissibility bound other than a regime change
+        (the data ask for what no admissible equilibrium gives), or the
+        regimes do not settle.
+    ConvergenceError
+        If IPOPT fails.
+    """
+    t0 = time.perf_counter()
+    f0, fl = _check_data(f0, fl, phi)
+    classic = np.log(fl / f0) / phi
+    mu = float(np.median(classic)) if mu0 is None else float(mu0)
+    scene = Scene(float(f0[0]), d, max(mu, 1e-6), xi, ell, phi, extensible)  # validates the scene
+    if mu0 is not None and not mu0 > 0:
+        raise ValueError(f"mu0 must be > 0, got {mu0}")
+    regimes, _ = _regimes(f0, scene, mesh)
+    guesses, total_iter, switched = None, 0, set()
+    for rnd in range(1, max_rounds + 1):
+        sols = _solve_loads(f0, scene, regimes, mesh, guesses)
+        solver, lbg, ubg, x0, off, probs, sign_starts = _stacked_nlp(sols, fl, fit_xi, scene.xi)
+        theta0 = [scene.mu, 1.0] if fit_xi else [scene.mu]
+        lbx = np.full(x0.size + len(theta0), -np.inf)
+        ubx = np.full_like(lbx, np.inf)
+        lbx[0], ubx[0] = MU_BOUNDS
+        if fit_xi:
+            lbx[1], ubx[1] = 1e-3, 1e3
+        res = solver(x0=np.concatenate([theta0, x0]), lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+        st = solver.stats()
+        total_iter += int(st.get("iter_count", 0))
+        g = np.asarray(res["g"]).ravel()
+        infeasibility = float(np.max(np.maximum(lbg - g, 0) + np.maximum(g - ubg, 0), initial=0.0))
+        # A tiny search direction at a feasible point is a stationary point on a bound: the
+        # active-set check below names the bound (or, if none binds, it is a failure after all).
+        stalled = st["return_status"] == "Search_Direction_Becomes_Too_Small" and infeasibility < 1e-9
+        if st["return_status"] not in ("Solve_Succeeded", "Solved_To_Acceptable_Level") and not stalled:
+            raise ConvergenceError(f"fit: IPOPT returned {st['return_status']} after {st.get('iter_count')} iterations")
+        x = np.asarray(res["x"]).ravel()
+        theta = x[:len(theta0)]
+        for bound, side in zip(MU_BOUNDS, ("lower", "upper")):
+            if abs(theta[0] / bound - 1) < 1e-6:
+                raise FitError(f"the fitted mu ends on its {side} bound {bound:g}: no mu in {MU_BOUNDS} "
+                               f"reproduces these ratios (median fl/f0 = {np.median(fl / f0):.6g})")
+        scene = scene.replace(mu=float(theta[0]), xi=float(theta[1] * scene.xi) if fit_xi else scene.xi)
+        # Each load's solution at the fitted parameters, from the NLP's own unknowns.
+        guesses = []
+        for i, (sol, prob) in enumerate(zip(sols, probs)):
+            params = sol.params.copy()
+            params[_MU], params[_XI] = scene.mu, scene.xi
+            w = x[off[i]:off[i + 1]]
+            guesses.append(_finish(prob, scene.with_f0(f0[i]), w, params, sol.sigma, sol.widths,
+                                   {"status": st["return_status"], "iterations": 0, "method": "fit",
+                                    "residual": prob.residual(w, params)}, (scene.tilt, scene.tilt)))
+        # Sign conditions that bind at the optimum: a nonzero multiplier.
+        lam = np.abs(np.asarray(res["lam_g"]).ravel())
+        tol = 1e-8 * max(1.0, float(np.max(lam[:sign_starts[0]], initial=0.0)))
+        active = [(i, probs[i].sign_of(j - sign_starts[i]))
+                  for i in range(len(sols)) for j in np.flatnonzero(lam[sign_starts[i]:sign_starts[i + 1]] > tol)
+                  + sign_starts[i]]
+        new_regimes, star = _regimes(f0, scene, mesh)
+        for i, name in active:
+            # A point load held at its curvature bound, or an arc held at zero length, wants the
+            # other regime (the fit moved f0* past it): try it once.
+            if name in ("curvature_a", "wrap") and i not in switched:
+                new_regimes[i] = "arc" if regimes[i] == "point" else "point"
+                switched.add(i)
+        other = [(i, k) for i, k in active if k not in ("curvature_a", "wrap")]
+        if other:
+            i, k = other[0]
+            raise FitError(f"the fit ends on the admissibility bound {k} of load {i} (f0={f0[i]:.6g}, "
+                           f"fl/f0={fl[i] / f0[i]:.6g}): no admissible equilibrium reproduces these forces")
+        if new_regimes == regimes:
+            if stalled:
+                raise ConvergenceError(f"fit: IPOPT returned {st['return_status']} with no sign condition binding")
+            break
+        regimes = new_regimes  # loads that crossed f0*: solve them in the other regime and fit again
+    else:
+        raise FitError(f"the loads' regimes did not settle in {max_rounds} rounds (last f0* = {star:.6g})")
+    # Gauss-Newton standard errors from the IFT sensitivities of each load at the optimum.
+    sols = [solve_regime(scene.with_f0(f), s.regime, mesh=mesh, guess=s, method="auto") for f, s in zip(f0, guesses)]
+    fl_model = np.array([s.fl for s in sols])
+    r = np.log(fl_model / fl)
+    names = ["mu", "xi"] if fit_xi else ["mu"]
+    J = np.array([[s.sensitivities()["fl"][k] / s.fl for k in names] for s in sols])
+    dof = max(len(f0) - len(names), 1)
+    cov = (r @ r / dof) * np.linalg.inv(J.T @ J)
+    return FitResult(mu=scene.mu, se=float(math.sqrt(cov[0, 0])), xi=scene.xi,
+                     se_xi=float(math.sqrt(cov[1, 1])) if fit_xi else None, cov=cov, f0=f0, fl=fl,
+                     fl_model=fl_model, residuals=r, regimes=[s.regime for s in sols], classic=classic,
+                     f0_star=star, status=st["return_status"], iterations=int(st.get("iter_count", 0)), rounds=rnd,
+                     scene=scene.with_f0(float(f0[0])), stats={"wall_time": time.perf_counter() - t0,
+                                                               "iterations_total": total_iter})

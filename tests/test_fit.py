@@ -1,0 +1,129 @@
+"""Fitting mu (and xi) to measured forces: recovery, statistics, regimes, bad data, SI and CLI."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+import capstan_ocp as co
+from capstan_ocp.cli import main
+from capstan_ocp.fit import FitError, fit_friction
+from capstan_ocp.units import BELTS, fit_friction_si, sweep_si
+
+LIGHT = co.Mesh(8, 16, 5)  # accuracy ~1e-9 in fl/f0: far below the noise of the statistical test
+
+
+def _data(f0s, mu, d=5.0, **kw):
+    res = co.sweep(f0s, d, mu, error=False, **kw)
+    assert res.ok.all()
+    return np.array([s.fl for s in res]), res
+
+
+def test_noise_free_data_across_f0_star_recovers_mu():
+    """Data made by the model at mu = 0.3 on both sides of f0*: the fit starts from the median classic
+    estimate (about 0.18, far off), chooses regimes from f0* there, and ends on mu = 0.3 to 1e-8 with
+    every load in its regime at the fit."""
+    f0s = np.geomspace(1e-3, 5e-2, 8)
+    fl, truth = _data(f0s, 0.3)
+    res = fit_friction(f0s, fl, 5.0)
+    assert abs(res.mu - 0.3) < 1e-8 and np.max(np.abs(res.residuals)) < 1e-9
+    assert res.regimes == list(truth.column("regime")) and {"point", "arc"} == set(res.regimes)
+    assert res.status == "Solve_Succeeded" and res.se < 1e-8
+    assert np.median(res.classic) < 0.25  # the classic estimate is biased low here
+    assert abs(res.f0_star / co.transition_force(5.0, 0.3) - 1) < 1e-9
+
+
+@pytest.mark.parametrize("lo,hi", [(2e-4, 2.5e-3), (6e-3, 0.1)])
+def test_data_all_below_or_all_above_f0_star(lo, hi):
+    f0s = np.geomspace(lo, hi, 5)
+    fl, truth = _data(f0s, 0.3)
+    res = fit_friction(f0s, fl, 5.0)
+    assert abs(res.mu - 0.3) < 1e-8
+    assert len(set(res.regimes)) == 1 and res.regimes[0] == truth.column("regime")[0]
+
+
+def test_one_percent_noise_estimate_and_standard_error():
+    """Seeded 1% log-normal noise on 8 loads: each estimate lies within 3 standard errors of the true
+    mu, and the Gauss-Newton standard error agrees with the scatter of the estimates over 12 seeds
+    within a factor of 2."""
+    f0s = np.geomspace(1e-3, 5e-2, 8)
+    fl, _ = _data(f0s, 0.35, mesh=LIGHT)
+    mus, ses = [], []
+    for seed in range(12):
+        rng = np.random.default_rng(seed)
+        res = fit_friction(f0s, fl * np.exp(0.01 * rng.standard_normal(f0s.size)), 5.0, mesh=LIGHT)
+        assert abs(res.mu - 0.35) < 3 * res.se, (seed, res.mu, res.se)
+        mus.append(res.mu)
+        ses.append(res.se)
+    scatter = np.std(mus, ddof=1)
+    assert 0.5 < np.mean(ses) / scatter < 2, (np.mean(ses), scatter)
+
+
+def test_fit_xi_as_well():
+    """Both parameters from noise-free data on both sides of f0* (xi moves f0* and the point
+    branch, mu the arc): from xi = 1/16 to the true 1/12."""
+    f0s = np.geomspace(1e-3, 5e-2, 8)
+    fl, _ = _data(f0s, 0.3)
+    res = fit_friction(f0s, fl, 5.0, xi=1 / 16, fit_xi=True)
+    assert abs(res.mu - 0.3) < 1e-7 and abs(res.xi - 1 / 12) < 1e-7 and res.cov.shape == (2, 2)
+    assert res.se_xi is not None and res.se_xi < 1e-6
+
+
+def test_with_load_lines_at_an_angle():
+    f0s = np.geomspace(2e-3, 6e-2, 5)
+    fl, _ = _data(f0s, 0.3, phi=2.0)
+    res = fit_friction(f0s, fl, 5.0, phi=2.0)
+    assert abs(res.mu - 0.3) < 1e-8
+    assert np.allclose(res.classic, np.log(fl / f0s) / 2.0)
+
+
+@pytest.mark.parametrize("f0,fl,match", [
+    ([1e-3, -2e-3], [2e-3, 4e-3], "^f0 must be finite and > 0"),
+    ([1e-3, 2e-3], [2e-3, np.nan], "^fl must be finite and > 0"),
+    ([1e-3, 2e-3], [2e-3], "^f0 and fl must be 1-d sequences of the same length"),
+    ([1e-3], [2e-3], "^at least 2 loads"),
+    ([1e-3, 2e-3], [2e-3, 1.9e-3], r"^fl must exceed f0 at every load.*load 1: fl/f0 = 0.95"),
+])
+def test_bad_data_is_a_value_error(f0, fl, match):
+    with pytest.raises(ValueError, match=match):
+        fit_friction(f0, fl, 5.0)
+
+
+def test_ratios_no_friction_can_produce_are_a_fit_error():
+    """fl/f0 = 40 at loads where an admissible equilibrium gives at most a few: the fit runs into an
+    admissibility bound (or mu into its own), and says so."""
+    f0s = np.array([5e-3, 1e-2, 2e-2])
+    with pytest.raises(FitError, match="bound"):
+        fit_friction(f0s, 40 * f0s, 5.0)
+
+
+def test_si_fit_from_newtons():
+    """The polyurethane belt of Section 7 (mu = 0.26): forces in newtons, geometry from the belt."""
+    F0s = np.array([1.0, 3.0, 9.81, 20.0])
+    _, FL, _ = sweep_si(BELTS["polyurethane"], F0s, mu=0.26, error=False)
+    res = fit_friction_si(BELTS["polyurethane"], F0s, FL)
+    assert abs(res.mu - 0.26) < 1e-8 and res.force_label == "N"
+    assert np.allclose(res.f0 * res.force_unit, F0s) and "F0" not in res.summary()
+
+
+def test_cli_fit(tmp_path, capsys):
+    f0s = np.geomspace(1e-3, 5e-2, 6)
+    fl, _ = _data(f0s, 0.3)
+    data = tmp_path / "data.csv"
+    np.savetxt(data, np.column_stack([f0s, fl]), delimiter=",", header="f0,fl", comments="")
+    png = tmp_path / "fit.png"
+    assert main(["fit", str(data), "--d", "5", "--plot", str(png)]) == 0
+    out = capsys.readouterr().out
+    assert "mu = 0.3 +-" in out and out.count(" point ") + out.count(" arc ") == 6
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    assert main(["fit", str(data), "--d", "5", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert abs(d["mu"] - 0.3) < 1e-8 and len(d["regimes"]) == 6
+    newtons = tmp_path / "belt.csv"
+    F0s = np.array([1.0, 3.0, 9.81, 20.0])
+    _, FL, _ = sweep_si(BELTS["polyurethane"], F0s, mu=0.26, error=False)
+    np.savetxt(newtons, np.column_stack([F0s, FL]), delimiter=",", header="F0,FL", comments="")
+    assert main(["fit", str(newtons), "--belt", "polyurethane"]) == 0
+    assert "mu = 0.26" in capsys.readouterr().out
+    assert main(["fit", str(data), "--belt", "steel"]) == 2  # f0,fl columns given where F0,FL (N) are expected
+    assert main(["fit", str(data)]) == 2  # neither --d nor --belt
