@@ -59,8 +59,38 @@ IPOPT_OPTIONS = {
     "mumps_scaling": 0,
 }
 
-NEWTON_OPTIONS = {"linear_solver": "qr", "abstol": 1e-13, "abstolStep": 1e-15, "max_iter": 12,
-                  "error_on_fail": False}
+NEWTON_PLUGIN = "fast_newton"
+NEWTON_OPTIONS = {"abstol": 1e-13, "abstolStep": 1e-15, "max_iter": 12, "error_on_fail": False}
+
+
+class _Evaluator:
+    """A CasADi function called through its zero-copy buffer interface.
+
+    ``Function.buffer`` binds preallocated numpy arrays to the function's
+    inputs and output, so that a call costs the evaluation alone: 20 us for
+    the output function of a 500-unknown regime instead of 107 us through the
+    ordinary call and its DM conversions (bench/bench_sweep.py). Not
+    thread-safe, as IPOPT's MUMPS is not: capstan_ocp runs in processes.
+    """
+
+    def __init__(self, fun: ca.Function):
+        self.fun = fun
+        self.args = [np.zeros(fun.nnz_in(i)) for i in range(fun.n_in())]
+        self.out = np.zeros(fun.nnz_out(0))
+        self.buf, self.call = fun.buffer()
+        for i, a in enumerate(self.args):
+            self.buf.set_arg(i, memoryview(a))
+        self.buf.set_res(0, memoryview(self.out))
+
+    def __call__(self, *args) -> np.ndarray:
+        for a, v in zip(self.args, args):
+            a[:] = v
+        self.call()
+        return self.out.copy()
+
+    def stats(self) -> dict:
+        """The statistics of the last call (the buffer has its own memory, not the function's)."""
+        return self.buf.stats()
 
 
 @dataclass
@@ -103,6 +133,12 @@ class Problem:
     _blocks: object = field(default=None, repr=False)
     _newton: object = field(default=None, repr=False)
     _sensitivity: object = field(default=None, repr=False)
+    _evaluators: dict = field(default_factory=dict, repr=False)
+
+    def _evaluator(self, name: str, fun) -> _Evaluator:
+        if name not in self._evaluators:
+            self._evaluators[name] = _Evaluator(fun)
+        return self._evaluators[name]
 
     @property
     def free_f0(self) -> bool:
@@ -114,7 +150,7 @@ class Problem:
 
     def scale_vector(self, params: np.ndarray) -> np.ndarray:
         """The scale of every unknown at these parameters."""
-        return np.asarray(self.scales(params)).ravel()
+        return self._evaluator("scales", self.scales)(params)
 
     def _timed_build(self, make):
         t0 = time.perf_counter()
@@ -149,7 +185,7 @@ class Problem:
         """Newton's method on ``G(w, p) = 0`` (CasADi rootfinder, sparse QR), built once."""
         if self._newton is None:
             self._newton = self._timed_build(lambda: ca.rootfinder(
-                f"newton_{self.regime.name}", "newton", {"x": self.w, "p": self.p, "g": self.g}, NEWTON_OPTIONS))
+                f"newton_{self.regime.name}", NEWTON_PLUGIN, {"x": self.w, "p": self.p, "g": self.g}, NEWTON_OPTIONS))
         return self._newton
 
     @property
@@ -186,17 +222,21 @@ class Problem:
         stats : dict
             ``status``, ``iterations``, ``residual`` (largest scaled equation
             residual) and ``method``.
+        values : dict
+            :meth:`evaluate` at the solution.
         """
         if method == "newton":
-            w = np.asarray(self.newton(w0, params)).ravel()
-            st = self.newton.stats()
-            resid = self.residual(w, params)
+            newton = self._evaluator("newton", self.newton)
+            w = newton(w0, params)
+            st = newton.stats()
+            values = self.evaluate(w, params)
+            resid = float(values["residual"][0])
             stats = {"status": st.get("return_status", ""), "iterations": int(st.get("iter_count", -1)),
                      "residual": resid, "method": "newton"}
             if not (resid <= RESIDUAL_TOL and np.all(np.isfinite(w))):
                 raise ConvergenceError(f"{self.regime.name}: Newton stopped with residual {resid:.2e} "
                                        f"({stats['status']}, {stats['iterations']} iterations)")
-            return w, stats
+            return w, stats, values
         solver = self.ipopt
         if self.form.sign_conditions == "nlp":
             ns = self.signs.numel()
@@ -207,7 +247,8 @@ class Problem:
         res = solver(x0=w0, p=params, lbg=lbg, ubg=ubg)
         st = solver.stats()
         w = np.asarray(res["x"]).ravel()
-        resid = self.residual(w, params)
+        values = self.evaluate(w, params)
+        resid = float(values["residual"][0])
         stats = {"status": st["return_status"], "iterations": int(st.get("iter_count", -1)), "residual": resid,
                  "method": "ipopt"}
         finite = bool(np.all(np.isfinite(w)))
@@ -219,7 +260,7 @@ class Problem:
             )
         if not finite or resid > 1e-7:
             raise ConvergenceError(f"{self.regime.name}: residual {resid:.2e} after IPOPT reported success")
-        return w, stats
+        return w, stats, values
 
     def residual(self, w: np.ndarray, params: np.ndarray) -> float:
         """Largest scaled equation residual ``max |G(w, p)|``."""
@@ -227,7 +268,7 @@ class Problem:
 
     def evaluate(self, w: np.ndarray, params: np.ndarray) -> dict:
         """Physical values of every output: a dict name -> 1-d ndarray (views of one array)."""
-        flat = np.asarray(self.outputs(w, params)).ravel()
+        flat = self._evaluator("outputs", self.outputs)(w, params)
         return {k: flat[a:b] for k, (a, b) in self.output_layout.items()}
 
     def sensitivity(self, w: np.ndarray, params: np.ndarray) -> np.ndarray:

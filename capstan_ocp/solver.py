@@ -145,9 +145,10 @@ def _start(prob: Problem, scene: Scene, guess: Solution | None, tilts: tuple):
     return prob.unknowns.pack(values, prob.scale_vector(params)), params, sigma, widths
 
 
-def _finish(prob: Problem, scene: Scene, w, params, sigma, widths, stats: dict, tilts: tuple) -> Solution:
+def _finish(prob: Problem, scene: Scene, w, params, sigma, widths, stats: dict, tilts: tuple,
+            values: dict | None = None) -> Solution:
     regime = prob.regime
-    values = prob.evaluate(w, params)
+    values = prob.evaluate(w, params) if values is None else values
     if prob.free_f0:
         scene = scene.with_f0(float(values["f0"][0]))
     margins = margins_of(prob, values, scene, tilts)
@@ -229,7 +230,7 @@ def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess
     for m in order:
         t1 = time.perf_counter()
         try:
-            w, stats = prob.solve(params, w0, m)
+            w, stats, values = prob.solve(params, w0, m)
         except ConvergenceError as exc:
             if sign_conditions == "nlp":
                 return _refusal_of_nlp_form(scene, regime, mesh, free_f0, w0, params, sigma, widths, tilts, exc)
@@ -239,7 +240,7 @@ def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess
                 raise
             continue
         stats["solve_time"] = time.perf_counter() - t1
-        sol = _finish(prob, scene, w, params, sigma, widths, stats, tilts)
+        sol = _finish(prob, scene, w, params, sigma, widths, stats, tilts, values)
         if sol.admissible:
             break
     sol.stats["wall_time"] = time.perf_counter() - t0
@@ -259,8 +260,8 @@ def _refusal_of_nlp_form(scene, regime, mesh, free_f0, w0, params, sigma, widths
     form's own, and it is reported as such.
     """
     square = problem(regime.name, mesh, free_f0, scene.extensible, "margins")
-    w, stats = square.solve(params, w0, "ipopt")
-    sol = _finish(square, scene, w, params, sigma, widths, stats, tilts)
+    w, stats, values = square.solve(params, w0, "ipopt")
+    sol = _finish(square, scene, w, params, sigma, widths, stats, tilts, values)
     if sol.admissible:
         raise ConvergenceError(f"{exc} with the sign conditions in the NLP, although the square system's "
                                f"solution satisfies them") from None
@@ -393,6 +394,30 @@ def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     return (sol.f0, sol) if full_output else sol.f0
 
 
+#: The mesh of the transition problem that orders the regimes in :func:`solve` (f0* to ~5e-6).
+SELECT_MESH = Mesh(4, 8)
+
+
+def _selection_f0_star(scene: Scene) -> float | None:
+    """f0* to order the regimes: on a coarse mesh, and on the default one within 1e-4 of it.
+
+    The order only says which regime is tried first (the margins of each
+    solution decide), so f0* from the coarse transition problem (accurate to
+    ~5e-6, bench/bench_sweep.py) orders every load but those next to f0*,
+    for which the default mesh's f0* decides (there both regimes are
+    admissible and the point contact is the answer up to f0*). The raw
+    transition solution serves even if its other margins fail (arms that
+    cross at f0*): it still separates the two regimes.
+    """
+    try:
+        f_star = _transition(scene.key, SELECT_MESH, "ipopt").f0
+        if abs(scene.f0 / f_star - 1) < 1e-4:
+            f_star = _transition(scene.key, DEFAULT_MESH, "ipopt").f0
+        return f_star
+    except CapstanError:
+        return None
+
+
 def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *, phi: float = math.pi,
           extensible: bool = False, mesh: Mesh = DEFAULT_MESH, guess: Solution | None = None,
           contact: str | None = None, error: bool = True, tol: float | None = None, method: str = "auto",
@@ -486,11 +511,8 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
             raise ValueError(f"contact must be 'point' or 'arc', got {contact!r}")
         order = [contact]
     else:
-        try:
-            f_star = transition_force(d, mu, xi, ell, phi=phi, extensible=extensible, mesh=DEFAULT_MESH)
-            order = ["point", "arc"] if scene.f0 <= f_star else ["arc", "point"]
-        except CapstanError:
-            order = ["point", "arc"]
+        f_star = _selection_f0_star(scene)
+        order = ["point", "arc"] if (f_star is None or scene.f0 <= f_star) else ["arc", "point"]
     reasons, converged = [], False
 
     def attempt(kind, g):

@@ -70,3 +70,77 @@ def test_progress_bar_on_request_and_silent_off_a_terminal(capsys):
     assert "sweep d=5 mu=0.35" in err and "0/25" in err and "load/s" in err
     sweep(f0s, 5.0, 0.35, error=False)  # default: only on a terminal (pytest's stderr is not one)
     assert capsys.readouterr().err == ""
+
+
+def test_sweep_result_is_a_sequence_of_solutions():
+    f0s = [5e-5, 1e-3, 2e-2]  # the first below the fold: no equilibrium
+    res = co.sweep(f0s, 5.0, 0.35, error=False)
+    assert len(res) == 3 and res[0] is None and isinstance(res[1], co.Solution)
+    assert [s is not None for s in res] == list(res.ok)
+    assert res[2].regime == "arc" and res[-1] is res[2]
+    assert co.sweep is sweep and co.sweep_many is sweep_many  # the top level
+
+
+def test_to_pandas():
+    pd = pytest.importorskip("pandas")
+    res = co.sweep([1e-3, 2e-2, 1.2], 5.0, 0.35, error=False)
+    df = res.to_pandas()
+    assert isinstance(df, pd.DataFrame) and list(df.columns) == list(COLUMNS) and len(df) == 3
+    assert np.allclose(df["ratio"].to_numpy()[:2], res.ratio[:2]) and np.isnan(df["ratio"][2])
+    assert list(df["status"]) == ["ok", "ok", "failed"] and df["phi"].iloc[0] == np.pi
+
+
+@pytest.mark.parametrize("vary,values,fixed", [
+    ("mu", [0.0, 0.1, 0.35, 0.6], dict(f0=2e-2, d=5.0)),        # static, then sliding
+    ("d", [1.0, 2.0, 5.0, 10.0], dict(f0=5e-3, mu=0.35)),        # point (d = 1, 2) to arc (d = 5, 10)
+    ("xi", [1 / 24, 1 / 16, 1 / 12, 1 / 8], dict(f0=5e-3, d=5.0, mu=0.35)),
+    ("ell", [30.0, 40.0, 80.0], dict(f0=2e-2, d=5.0, mu=0.35)),
+    ("phi", list(np.radians([60.0, 120.0, 180.0])), dict(f0=2e-2, d=5.0, mu=0.35)),
+])
+def test_sweep_along_any_parameter_matches_single_solves(vary, values, fixed):
+    res = co.sweep(values, vary=vary, error=False, **fixed)
+    assert res.ok.all() and res.vary == vary and len(res) == len(values)
+    for v, sol in zip(values, res):
+        kw = dict(fixed, **{vary: v})
+        one = co.solve(kw.pop("f0"), kw.pop("d"), kw.pop("mu"), **kw)
+        assert sol.regime == one.regime and np.isclose(sol.ratio, one.ratio, rtol=1e-10)
+        assert getattr(sol.scene, vary) == v
+    f_stars = res.f0_star  # one per point along a parameter other than f0
+    assert f_stars.shape == (len(values),)
+    assert np.allclose(f_stars, [co.transition_force(**{k: v for k, v in dict(fixed, **{vary: x}).items()
+                                                         if k != "f0"}) for x in values], rtol=1e-9)
+
+
+def test_sweep_along_phi_marks_the_crossing_arms():
+    res = co.sweep(np.radians([180.0, 200.0, 240.0]), 5.0, 0.35, vary="phi", f0=2e-2, error=False)
+    assert list(res.ok) == [True, True, False] and "crossing" in res.reasons[2]
+
+
+@pytest.mark.parametrize("kwargs,match", [
+    (dict(vary="f0", f0=1e-3), "^f0 is the swept parameter"),
+    (dict(vary="mu"), "^f0 must be given"),
+    (dict(vary="chi", f0=1e-3), "^vary must be one of"),
+])
+def test_bad_sweep_line(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        co.sweep([0.1, 0.2], 5.0, 0.35 if kwargs.get("vary") != "mu" else None, **kwargs)
+
+
+def test_many_sweeps_on_a_dask_cluster():
+    """sweep_many takes a dask.distributed Client: a LocalCluster of two worker processes with one
+    thread each (MUMPS is not thread-safe), as a cluster's scheduler address would be used."""
+    distributed = pytest.importorskip("dask.distributed")
+    f0s = np.geomspace(1e-3, 3e-2, 5)
+    lines = [dict(d=5.0, mu=0.35), dict(d=10.0, mu=0.35, phi=2.0)]
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        par = co.sweep_many(f0s, lines, executor=client, error=False)
+    for line, r in zip(lines, par):
+        assert np.allclose(r.ratio, co.sweep(f0s, error=False, **line).ratio, rtol=1e-12)
+
+
+def test_sweep_many_along_another_parameter_with_progress(capsys):
+    res = co.sweep_many([0.1, 0.35], [dict(f0=2e-2, d=5.0), dict(f0=2e-2, d=10.0)], vary="mu", error=False,
+                        max_workers=2, progress=True)
+    assert [r.vary for r in res] == ["mu", "mu"] and all(r.ok.all() for r in res)
+    assert "sweep_many (2 lines)" in capsys.readouterr().err

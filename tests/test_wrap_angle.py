@@ -59,8 +59,8 @@ def _full_rod_point(f0, phi):
     prob = problem("sliding_point")
     tilts = (scene.tilt, scene.tilt)
     w0, params, sigma, widths = _start(prob, scene, None, tilts)
-    w, stats = prob.solve(params, w0)
-    return _finish(prob, scene, w, params, sigma, widths, stats, tilts)
+    w, stats, values = prob.solve(params, w0)
+    return _finish(prob, scene, w, params, sigma, widths, stats, tilts, values)
 
 
 @pytest.mark.parametrize("deg", [40, 90, 150, 200])
