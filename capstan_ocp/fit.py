@@ -228,8 +228,11 @@ def _stacked_nlp(sols: list, fl: np.ndarray, fit_xi: bool, xi_scale: float):
     x = ca.vertcat(theta, *ws)
     G, S = ca.vertcat(*g), ca.vertcat(*s)
     nlp = {"x": x, "f": obj, "g": ca.vertcat(G, S)}
+    # Every round starts from converged, admissible solutions of each load: a small initial barrier
+    # parameter keeps IPOPT from pushing the sign conditions' slacks far off that start (with the
+    # default 0.1, a fit of mu and xi took 114 diverging iterations and 100 s instead of 27 and 2 s).
     opts = {"print_time": False, "ipopt": {"print_level": 0, "sb": "yes", "tol": 1e-14, "constr_viol_tol": 1e-11,
-                                           "max_iter": 200, "nlp_scaling_method": "none",
+                                           "max_iter": 200, "nlp_scaling_method": "none", "mu_init": 1e-6,
                                            "mumps_pivot_order": 0, "mumps_permuting_scaling": 0, "mumps_scaling": 0}}
     solver = ca.nlpsol("fit", "ipopt", nlp, opts)
     lbg = np.concatenate([np.zeros(G.numel()), np.zeros(S.numel())])
