@@ -1,0 +1,183 @@
+"""Benchmark: the speed targets of sweeps and solves, against the old path, solve_bvp and the reference.
+
+All in one process, side by side, medians over repeats (NLPs built beforehand unless said):
+
+* a warm sweep point (the d = 5, mu = 0.35 line of Fig. 15, 100 loads): capstan_ocp's Newton
+  steps (``method="auto"``) and IPOPT steps (``method="ipopt"``, the old path) on Mesh(8, 16, 5) and
+  on the default mesh; solve_bvp warm-started from the neighbouring solution; the quadrature
+  reference; errors in fl/f0 against the reference on every 5th load;
+* the Fig. 15 sweep, 4 diameters x 100 loads, serial;
+* a cold ``solve`` at 12 loads from 1e-4 to 0.5 (with its error estimate), capstan_ocp both ways,
+  solve_bvp from the same cold profile (tol = 1e-8), and the reference;
+* the first solve in a fresh interpreter after ``import capstan_ocp`` (subprocesses), and the wall
+  time of ``capstan-ocp solve 0.02 5 0.35`` (subprocesses).
+
+Run: ``python bench/bench_speed.py [--repeats 5]``
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+import warnings
+
+import numpy as np
+
+import capstan_ocp as co
+from capstan_ocp.peer_bvp import solve_bvp_regime
+from capstan_ocp.reference import reference
+
+DIAMETERS = (1.0, 2.0, 5.0, 10.0)
+F0S = np.geomspace(1e-4, 1e-1, 100)
+LIGHT = co.Mesh(8, 16, 5)
+MESHES = {"Mesh(8, 16, 5)": LIGHT, "default Mesh(16, 32, 5)": co.Mesh()}
+
+FIRST_SOLVE = """
+import time, json
+t = time.perf_counter(); import capstan_ocp as co; t_imp = time.perf_counter() - t
+t = time.perf_counter(); co.solve(0.02, 5.0, 0.35); t_first = time.perf_counter() - t
+t = time.perf_counter(); co.solve(0.021, 5.0, 0.35); t_second = time.perf_counter() - t
+print(json.dumps(dict(import_s=t_imp, first_s=t_first, second_s=t_second)))
+"""
+
+
+def _median(fn, repeats):
+    out, times = None, []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times), out
+
+
+def _ref_ratio(f0, d, mu, regime):
+    return reference(float(f0), d, mu, regime).ratio
+
+
+def warm_points(repeats):
+    """Per-point cost of a sweep step, both solvers, both meshes; peer and reference on a subsample."""
+    rows = {}
+    for label, mesh in MESHES.items():
+        for method in ("auto", "ipopt"):
+            co.sweep(F0S, 5.0, 0.35, mesh=mesh, error=False, method=method)  # builds
+            per = []
+            for _ in range(repeats):
+                res = co.sweep(F0S, 5.0, 0.35, mesh=mesh, error=False, method=method)
+                per.append(statistics.median(s.stats["wall_time"] for s in res.solutions[1:]))
+            errs = [abs(s.ratio / _ref_ratio(f, 5.0, 0.35, s.regime) - 1) for f, s in list(zip(F0S, res))[::5]]
+            rows[(label, method)] = dict(ms=1e3 * statistics.median(per), err=max(errs), methods=res.stats["methods"])
+    # solve_bvp, warm-started from the neighbouring capstan_ocp solution, and the reference.
+    line = co.sweep(F0S, 5.0, 0.35, error=False)
+    peer, ref, peer_err = [], [], []
+    for i in range(5, len(F0S), 5):
+        prev, sol = line[i - 1], line[i]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            p = solve_bvp_regime(F0S[i], 5.0, 0.35, sol.regime, tol=1e-8, guess=prev if prev.regime == sol.regime else None)
+        peer.append(p.wall_time)
+        t = time.perf_counter()
+        r = reference(float(F0S[i]) * (1 + 1e-9), 5.0, 0.35, sol.regime)  # a fresh load: not the memoised one
+        ref.append(time.perf_counter() - t)
+        if p.success:
+            peer_err.append(abs(p.ratio / r.ratio - 1))
+    rows[("solve_bvp warm, tol=1e-8", "")] = dict(ms=1e3 * statistics.median(peer), err=max(peer_err), methods={})
+    rows[("reference (quadrature + root find)", "")] = dict(ms=1e3 * statistics.median(ref), err=0.0, methods={})
+    return rows
+
+
+def fig15(repeats):
+    out = {}
+    for label, mesh in MESHES.items():
+        for method in ("auto", "ipopt"):
+            def run(m=mesh, meth=method):
+                for d in DIAMETERS:
+                    assert co.sweep(F0S, d, 0.35, mesh=m, error=False, method=meth).ok.all()
+            run()
+            out[(label, method)] = _median(run, repeats)[0]
+    return out
+
+
+def cold(repeats):
+    loads = np.geomspace(1e-4, 0.5, 12)
+    out = {}
+    for method in ("auto", "ipopt"):
+        for f in loads:
+            co.solve(f, 5.0, 0.35, method=method)  # builds
+        per, errs = [], []
+        for f in loads:
+            t, sol = _median(lambda f=f, m=method: co.solve(f, 5.0, 0.35, method=m), repeats)
+            per.append(t)
+            errs.append(abs(sol.ratio / _ref_ratio(f, 5.0, 0.35, sol.regime) - 1))
+        out[method] = dict(median=1e3 * statistics.median(per), max=1e3 * max(per), err=max(errs))
+    peer, ref, peer_err = [], [], []
+    for f in loads:
+        regime = co.solve(f, 5.0, 0.35).regime
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            t, p = _median(lambda f=f, r=regime: solve_bvp_regime(f, 5.0, 0.35, r, tol=1e-8), max(1, repeats // 2))
+        peer.append(t)
+        t = time.perf_counter()
+        r = reference(float(f) * (1 + 1e-9), 5.0, 0.35, regime)
+        ref.append(time.perf_counter() - t)
+        if p.success:
+            peer_err.append(abs(p.ratio / r.ratio - 1))
+    out["solve_bvp"] = dict(median=1e3 * statistics.median(peer), max=1e3 * max(peer), err=max(peer_err),
+                            success=len(peer_err))
+    out["reference"] = dict(median=1e3 * statistics.median(ref), max=1e3 * max(ref), err=0.0)
+    return out
+
+
+def fresh(repeats):
+    runs = [json.loads(subprocess.run([sys.executable, "-c", FIRST_SOLVE], capture_output=True, text=True,
+                                      check=True).stdout) for _ in range(repeats)]
+    cli = shutil.which("capstan-ocp") or [sys.executable, "-m", "capstan_ocp"]
+    cmd = ([cli] if isinstance(cli, str) else cli) + ["solve", "0.02", "5", "0.35"]
+    walls = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        subprocess.run(cmd, capture_output=True, check=True)
+        walls.append(time.perf_counter() - t)
+    return {k: statistics.median(r[k] for r in runs) for k in runs[0]} | {"cli_s": statistics.median(walls)}
+
+
+def main(repeats: int = 5):
+    print(f"Medians of {repeats} runs (NLPs built beforehand unless said), d = 5, mu = 0.35")
+    print("\nA warm sweep point (the Fig. 15 line, 100 loads; errors in fl/f0 against the reference, every 5th load)")
+    print("| solver | mesh | per point | error in fl/f0 | steps taken |")
+    print("|---|---|---|---|---|")
+    for (label, method), r in warm_points(repeats).items():
+        solver = {"auto": "capstan_ocp, Newton steps (auto)", "ipopt": "capstan_ocp, IPOPT steps (old path)"}.get(
+            method, label)
+        mesh = label if method else "-"
+        print(f"| {solver} | {mesh} | {r['ms']:.2f} ms | {r['err']:.1e} | {r['methods'] or ''} |")
+    print("\nThe Fig. 15 sweep, 4 diameters x 100 loads, serial")
+    print("| mesh | Newton steps (auto) | IPOPT steps (old path) | ratio |")
+    print("|---|---|---|---|")
+    f15 = fig15(repeats)
+    for label in MESHES:
+        a, b = f15[(label, "auto")], f15[(label, "ipopt")]
+        print(f"| {label} | {a:.3f} s | {b:.3f} s | {b / a:.1f}x |")
+    print("\nA cold solve at 12 loads from 1e-4 to 0.5 (default mesh; capstan_ocp with its error estimate)")
+    print("| solver | median | max | worst error in fl/f0 |")
+    print("|---|---|---|---|")
+    c = cold(repeats)
+    labels = {"auto": "capstan_ocp solve (IPOPT, Newton for the estimate's warm step)",
+              "ipopt": "capstan_ocp solve(method='ipopt') (IPOPT for both)",
+              "solve_bvp": "solve_bvp from the same cold profile, tol = 1e-8",
+              "reference": "reference (quadrature + root find)"}
+    for k, r in c.items():
+        print(f"| {labels[k]} | {r['median']:.1f} ms | {r['max']:.1f} ms | {r['err']:.1e} |")
+    f = fresh(repeats)
+    print(f"\nFresh interpreter (medians of {repeats} subprocesses): import capstan_ocp {f['import_s']:.3f} s; "
+          f"first solve {f['first_s']:.3f} s (builds NLPs); second solve {1e3 * f['second_s']:.1f} ms; "
+          f"`capstan-ocp solve 0.02 5 0.35` wall time {f['cli_s']:.2f} s")
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeats", type=int, default=5)
+    main(ap.parse_args().repeats)
