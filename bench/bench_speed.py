@@ -10,7 +10,10 @@ All in one process, side by side, medians over repeats (NLPs built beforehand un
 * a cold ``solve`` at 12 loads from 1e-4 to 0.5 (with its error estimate), capstan_ocp both ways,
   solve_bvp from the same cold profile (tol = 1e-8), and the reference;
 * the first solve in a fresh interpreter after ``import capstan_ocp`` (subprocesses), and the wall
-  time of ``capstan-ocp solve 0.02 5 0.35`` (subprocesses).
+  time of ``capstan-ocp solve 0.02 5 0.35`` (subprocesses);
+* what bounds those two: the build of each NLP a first solve needs (assembly, IPOPT, Newton), and
+  two other ways to a cold solve, measured but not used (IPOPT on the 4/8 mesh and Newton up the
+  nested meshes; Newton alone from the cold guess, which would take IPOPT out of ``solve``).
 
 Run: ``python bench/bench_speed.py [--repeats 5]``
 """
@@ -144,6 +147,57 @@ def fresh(repeats):
     return {k: statistics.median(r[k] for r in runs) for k in runs[0]} | {"cli_s": statistics.median(walls)}
 
 
+def builds() -> list:
+    """Build times of the NLPs a first solve needs, assembled afresh (not from the cache)."""
+    from capstan_ocp.assembler import Formulation, assemble
+    from capstan_ocp.regimes import REGIMES
+
+    rows = []
+    for label, name, mesh, free, solver in (
+            ("transition problem, 4/8 mesh (orders the regimes)", "sliding_point", co.Mesh(4, 8), True, "ipopt"),
+            ("arc regime, default mesh (the solve)", "sliding_arc", co.Mesh(), False, "ipopt"),
+            ("arc regime, 8/16 mesh (the error estimate)", "sliding_arc", co.Mesh(8, 16), False, "newton")):
+        t = time.perf_counter()
+        prob = assemble(REGIMES[name], mesh, Formulation(free_f0=free))
+        t_asm = time.perf_counter() - t
+        t = time.perf_counter()
+        getattr(prob, solver)
+        rows.append((label, t_asm, solver, time.perf_counter() - t))
+    return rows
+
+
+def cold_alternatives(repeats) -> dict:
+    """Two other ways to a cold solve: the mesh ladder, and Newton alone (medians over the 12 loads)."""
+    from capstan_ocp.solver import solve_regime
+
+    loads = np.geomspace(1e-4, 0.5, 12)
+    f_star = co.transition_force(5.0, 0.35)
+
+    def ladder(f):
+        scene, kind = co.Scene(f, 5.0, 0.35), ("point" if f <= f_star else "arc")
+        sol = solve_regime(scene, kind, mesh=co.Mesh(4, 8), method="ipopt")
+        for mesh in (co.Mesh(8, 16), co.Mesh()):
+            sol = solve_regime(scene, kind, mesh=mesh, guess=sol, method="auto")
+        return sol
+
+    def newton(f):
+        return solve_regime(co.Scene(f, 5.0, 0.35), "point" if f <= f_star else "arc", method="newton")
+
+    out = {}
+    for label, fn in (("IPOPT on 4/8, Newton on 8/16 and 16/32", ladder), ("Newton alone from the cold guess", newton)):
+        per, errs = [], []
+        for f in loads:
+            try:
+                fn(f)
+                t, sol = _median(lambda f=f: fn(f), repeats)
+            except co.CapstanError:
+                continue
+            per.append(t)
+            errs.append(abs(sol.ratio / _ref_ratio(f, 5.0, 0.35, sol.regime) - 1))
+        out[label] = dict(median=1e3 * statistics.median(per), converged=len(per), err=max(errs))
+    return out
+
+
 def main(repeats: int = 5):
     print(f"Medians of {repeats} runs (NLPs built beforehand unless said), d = 5, mu = 0.35")
     print("\nA warm sweep point (the Fig. 15 line, 100 loads; errors in fl/f0 against the reference, every 5th load)")
@@ -171,6 +225,13 @@ def main(repeats: int = 5):
               "reference": "reference (quadrature + root find)"}
     for k, r in c.items():
         print(f"| {labels[k]} | {r['median']:.1f} ms | {r['max']:.1f} ms | {r['err']:.1e} |")
+    print("\nOther ways to the same cold solves (not used: measured for what bounds the target)")
+    for label, r in cold_alternatives(repeats).items():
+        print(f"  {label}: median {r['median']:.1f} ms, converged at {r['converged']} of 12 loads, "
+              f"worst error {r['err']:.1e}")
+    print("\nBuild of each NLP a first solve needs (assembled afresh)")
+    for label, t_asm, solver, t_solver in builds():
+        print(f"  {label}: assembly {1e3 * t_asm:.0f} ms, {solver} construction {1e3 * t_solver:.0f} ms")
     f = fresh(repeats)
     print(f"\nFresh interpreter (medians of {repeats} subprocesses): import capstan_ocp {f['import_s']:.3f} s; "
           f"first solve {f['first_s']:.3f} s (builds NLPs); second solve {1e3 * f['second_s']:.1f} ms; "

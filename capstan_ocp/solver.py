@@ -48,6 +48,32 @@ METHODS = ("auto", "ipopt")
 _FORCES = (".n1", ".p2", ".q2", ".n2", ".lambda2")
 
 
+class _Stall(ConvergenceError):
+    """A continuation that could not reach its load; ``last`` is the last solution on the branch."""
+
+    def __init__(self, message: str, last: Solution | None):
+        super().__init__(message)
+        self.last = last
+
+
+def _beyond_a_pole(last: Solution | None, f0: float) -> str | None:
+    """Why a branch ends before ``f0`` when fl/f0 runs off to infinity on the way, or None.
+
+    The sliding point branch has a pole: approaching a small load (5.25e-5 at d = 5, mu = 0.35)
+    fl/f0 grows without bound, d ln(fl/f0) / d ln f0 from -0.05 at ordinary loads to -73 at
+    f0 = 5.3e-5, and past the pole the branch comes back with fl < 0. No admissible equilibrium
+    lies beyond it on the branch from f0*. The evidence asked for: at the last point reached,
+    fl/f0 > 10 and moving on toward f0 raises ln(fl/f0) at least 10 times as fast as ln f0.
+    """
+    if last is None or not last.ratio > 10:
+        return None
+    rate = last.sensitivities()["ratio"]["f0"] * last.f0 / last.ratio  # d ln(fl/f0) / d ln f0
+    if np.sign(np.log(f0 / last.f0)) * rate > 10:
+        return (f"fl/f0 grows without bound toward the load (fl/f0 = {last.ratio:.4g} at f0 = {last.f0:.6g}, "
+                f"d ln(fl/f0)/d ln f0 = {rate:.3g}): the branch from f0* has no admissible equilibrium at f0 = {f0:.6g}")
+    return None
+
+
 def _check_method(method: str) -> None:
     if method not in METHODS + ("newton",):
         raise ValueError(f"method must be one of {', '.join(map(repr, METHODS))}, got {method!r}")
@@ -528,10 +554,19 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
             except ConvergenceError:
                 if kind != order[0]:
                     raise
-                # A cold start can miss a far-off point of the branch (e.g. beyond the point
-                # branch's edge, where fl < 0): reach the load along the branch, from f0*. Only
-                # for the regime on the load's side of f0*: the other one is inadmissible there.
-                g = continue_from_transition(scene, kind, mesh if tol is None else DEFAULT_MESH, method=method)
+                # A cold start can miss a far-off point of the branch: reach the load along the
+                # branch, from f0*. Only for the regime on the load's side of f0*: the other one is
+                # inadmissible there. If the branch runs off to infinity before the load (the pole
+                # of the point branch at small loads), that is the answer: no equilibrium there.
+                try:
+                    g = continue_from_transition(scene, kind, mesh if tol is None else DEFAULT_MESH, method=method)
+                except _Stall as stall:
+                    pole = _beyond_a_pole(stall.last, scene.f0)
+                    if pole is None:
+                        raise
+                    reasons.append(f"{kind}: {pole}")
+                    converged = True
+                    continue
                 sol = attempt(kind, g)
         except CapstanError as exc:
             reasons.append(f"{kind}: {exc}")
@@ -618,8 +653,8 @@ def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_ME
             step *= 0.5
             if abs(step) < 1e-6:
                 break
-    raise ConvergenceError(f"{contact}: continuation from f0*={f_star:.6g} stalled at f0={f:.6g} "
-                           f"(the branch folds there, or every step leaves it)")
+    raise _Stall(f"{contact}: continuation from f0*={f_star:.6g} stalled at f0={f:.6g} "
+                 f"(the branch ends or turns there, or every step leaves it)", prev if f != f_star else None)
 
 
 #: The first mesh of the accuracy ladder of ``solve(..., tol=...)`` and its number of levels.

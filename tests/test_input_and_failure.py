@@ -84,3 +84,11 @@ def test_a_branch_continued_to_negative_arm_length_is_refused():
     solution of the equations with a negative driving arm (s_a > ell): not an equilibrium."""
     with pytest.raises(co.NoEquilibriumError, match="length_arm1"):
         co.solve(3.1622776601683795e-05, 2.0, 1.0)
+
+
+def test_below_the_pole_of_the_point_branch():
+    """Far below the pole (d = 5, mu = 0.35, f0 = 3.2e-6) a cold start finds nothing, and the branch
+    from f0* runs off: fl/f0 grows without bound as f0 approaches 5.25e-5 from above, and past
+    the pole the branch comes back with fl < 0. That divergence is the reason given."""
+    with pytest.raises(co.NoEquilibriumError, match="fl/f0 grows without bound toward the load"):
+        co.solve(3.16228e-6, 5.0, 0.35)
