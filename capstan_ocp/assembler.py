@@ -67,9 +67,9 @@ class _Evaluator:
     """A CasADi function called through its zero-copy buffer interface.
 
     ``Function.buffer`` binds preallocated numpy arrays to the function's
-    inputs and output, so that a call costs the evaluation alone: 20 us for
-    the output function of a 500-unknown regime instead of 107 us through the
-    ordinary call and its DM conversions (bench/bench_sweep.py). Not
+    inputs and output, so that a call costs the evaluation alone: 21 us for
+    the output function of a 496-unknown regime instead of 105 us through the
+    ordinary call and its DM conversions (bench/bench_evaluation.py). Not
     thread-safe, as IPOPT's MUMPS is not: capstan_ocp runs in processes.
     """
 

@@ -74,9 +74,9 @@ def _beyond_a_pole(last: Solution | None, f0: float) -> str | None:
     return None
 
 
-def _check_method(method: str) -> None:
-    if method not in METHODS + ("newton",):
-        raise ValueError(f"method must be one of {', '.join(map(repr, METHODS))}, got {method!r}")
+def _check_method(method: str, allowed: tuple = METHODS) -> None:
+    if method not in allowed:
+        raise ValueError(f"method must be one of {', '.join(map(repr, allowed))}, got {method!r}")
 
 
 def _tilts(scene: Scene, tilts, regime: Regime) -> tuple:
@@ -239,7 +239,7 @@ def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess
     ConvergenceError
         If no solver converged.
     """
-    _check_method(method)
+    _check_method(method, METHODS + ("newton",))
     regime = regime_for(contact, scene.static)
     tilts = _tilts(scene, tilts, regime)
     if sign_conditions == "nlp" and method == "newton":
@@ -429,7 +429,7 @@ def _selection_f0_star(scene: Scene) -> float | None:
 
     The order only says which regime is tried first (the margins of each
     solution decide), so f0* from the coarse transition problem (accurate to
-    ~5e-6, bench/bench_sweep.py) orders every load but those next to f0*,
+    ~5e-6, tests/test_selection.py) orders every load but those next to f0*,
     for which the default mesh's f0* decides (there both regimes are
     admissible and the point contact is the answer up to f0*). The raw
     transition solution serves even if its other margins fail (arms that
@@ -523,9 +523,7 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     1.5056
     """
     scene = Scene(f0, d, mu, xi, ell, phi, extensible)
-    _check_method(method)
-    if method == "newton":
-        raise ValueError("method must be 'auto' or 'ipopt' for solve (IPOPT solves the load itself)")
+    _check_method(method)  # not "newton": IPOPT solves the load itself
     if sign_conditions not in ("margins", "nlp"):
         raise ValueError(f"sign_conditions must be 'margins' or 'nlp', got {sign_conditions!r}")
     if tol is not None:

@@ -63,3 +63,19 @@ def test_warm_start_from_a_neighbour_gives_the_same_answer():
     warm = co.solve(2.1e-2, 5.0, 0.35, guess=co.solve(2e-2, 5.0, 0.35))
     assert np.isclose(warm.ratio, cold.ratio, rtol=1e-11)
     assert warm.stats["iterations"] <= cold.stats["iterations"]
+
+
+@pytest.mark.parametrize("d,mu,ell,phi", [(5.0, 0.35, 40.0, np.pi), (5.0, 0.0, 40.0, np.pi), (1.0, 1.0, 40.0, np.pi),
+                                          (250.0, 0.15, 3480.0, np.pi), (5.0, 0.35, 40.0, 0.5), (5.0, 1e-4, 40.0, np.pi),
+                                          (5.0, 0.35, 40.0, 3.5)])
+def test_the_coarse_transition_force_that_orders_the_regimes(d, mu, ell, phi):
+    """solve orders the regimes by f0* from the transition problem on Mesh(4, 8), and by the default
+    mesh's f0* within 1e-4 of it: that needs the coarse f0* within 1e-4 of the default one (it is
+    within 5e-6 on these scenes), and both regimes to meet at the default-mesh f0*."""
+    from capstan_ocp.solver import SELECT_MESH
+
+    coarse = co.transition_force(d, mu, ell=ell, phi=phi, mesh=SELECT_MESH)
+    fine = co.transition_force(d, mu, ell=ell, phi=phi)
+    assert abs(coarse / fine - 1) < 1e-5
+    for f0, regime in ((fine, "point"), (fine * (1 + 2e-5), "arc"), (fine * (1 - 2e-5), "point")):
+        assert co.solve(f0, d, mu, ell=ell, phi=phi, error=False).regime == regime
