@@ -58,7 +58,7 @@ def run(repeats: int = 5) -> dict:
         ocp, peer, builds = [], [], []
         for mesh in MESHES:
             prob = problem("sliding_" + sc["contact"], mesh)
-            prob.ipopt  # built on first use: build it here so that its construction counts as build
+            _ = prob.ipopt  # built on first use: build it here so that its construction counts as build
             builds.append(prob.build_time)
             try:
                 t, sol = _median_time(lambda m=mesh: co.solve_regime(scene, sc["contact"], mesh=m), repeats)  # noqa: B023

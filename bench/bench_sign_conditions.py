@@ -42,7 +42,7 @@ def main(repeats: int = 7):
         out = {}
         for mode in ("margins", "nlp"):
             first = co.solve(**sc, sign_conditions=mode)  # builds this mode's NLPs
-            t, sol = _median(lambda m=mode: co.solve(**sc, sign_conditions=m), repeats)
+            t, sol = _median(lambda m=mode, sc=sc: co.solve(**sc, sign_conditions=m), repeats)
             prob = problem(first.regime_name, co.Mesh(), sign_conditions=mode)
             out[mode] = dict(time=t, sol=sol, iters=sol.stats["iterations"], build=prob.build_time)
         a, b = out["margins"]["sol"], out["nlp"]["sol"]
@@ -61,7 +61,7 @@ def main(repeats: int = 7):
                      ("refused: point forced at f0=2e-2", dict(f0=2e-2, d=5.0, mu=0.35, contact="point"))):
         t = {}
         for mode in ("margins", "nlp"):
-            def refuse(m=mode):
+            def refuse(m=mode, sc=sc):
                 try:
                     co.solve(**sc, sign_conditions=m)
                 except co.NoEquilibriumError:

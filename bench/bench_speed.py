@@ -189,7 +189,7 @@ def cold_alternatives(repeats) -> dict:
         for f in loads:
             try:
                 fn(f)
-                t, sol = _median(lambda f=f: fn(f), repeats)
+                t, sol = _median(lambda f=f, fn=fn: fn(f), repeats)
             except co.CapstanError:
                 continue
             per.append(t)

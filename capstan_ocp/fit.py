@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from .assembler import SCALAR_PARAMS, SUMMARY, problem
+from .assembler import SCALAR_PARAMS, problem
 from .errors import CapstanError, ConvergenceError
 from .mesh import Mesh
 from .scene import Scene

@@ -13,16 +13,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .collocation import cumulative
-from .regimes import Arc, Arm, Regime
+from .regimes import Arm, Regime
 from .scene import Scene
 
 __all__ = ["Profile", "Solution", "ADMISSIBILITY_TOL", "profile_of", "margins_of", "crossing_margin"]
 
 #: A margin above ``-ADMISSIBILITY_TOL`` counts as satisfied (margins are O(1)-scaled).
 ADMISSIBILITY_TOL = 1e-8
-
-#: The quantities of :meth:`Solution.sensitivities` and the parameters they are taken against.
-SENSITIVITY_PARAMS = ("f0", "d", "mu", "xi", "ell", "phi")
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,5 @@
 """Fitting mu (and xi) to measured forces: recovery, statistics, regimes, bad data, SI and CLI."""
 import json
-import math
 
 import numpy as np
 import pytest
