@@ -205,7 +205,7 @@ class Problem:
         """The name of the sign condition at an index of the sign vector."""
         return self.sign_names[int(np.searchsorted(np.cumsum(self.sign_sizes), index, side="right"))]
 
-    def solve(self, params: np.ndarray, w0: np.ndarray, method: str = "ipopt") -> tuple[np.ndarray, dict]:
+    def solve(self, params: np.ndarray, w0: np.ndarray, method: str = "ipopt") -> tuple[np.ndarray, dict, dict]:
         """Solve from ``w0`` by IPOPT or Newton; raise ConvergenceError unless it succeeded.
 
         IPOPT succeeds with ``Solve_Succeeded``, or, since a regime is a square

@@ -166,7 +166,7 @@ def plot_fit(res: FitResult, path=None, ax=None, n: int = 80):
     return ax
 
 
-def _check_data(f0, fl, phi: float):
+def _check_data(f0, fl):
     f0 = np.atleast_1d(np.asarray(f0, dtype=float))
     fl = np.atleast_1d(np.asarray(fl, dtype=float))
     if f0.ndim != 1 or fl.ndim != 1 or f0.shape != fl.shape:
@@ -282,12 +282,12 @@ def fit_friction(f0, fl, d: float, *, xi: float = 1.0 / 12.0, ell: float = 40.0,
         If IPOPT fails.
     """
     t0 = time.perf_counter()
-    f0, fl = _check_data(f0, fl, phi)
+    f0, fl = _check_data(f0, fl)
+    if mu0 is not None and not mu0 > 0:
+        raise ValueError(f"mu0 must be > 0, got {mu0}")
     classic = np.log(fl / f0) / phi
     mu = float(np.median(classic)) if mu0 is None else float(mu0)
     scene = Scene(float(f0[0]), d, max(mu, 1e-6), xi, ell, phi, extensible)  # validates the scene
-    if mu0 is not None and not mu0 > 0:
-        raise ValueError(f"mu0 must be > 0, got {mu0}")
     regimes, _ = _regimes(f0, scene, mesh)
     guesses, total_iter, switched = None, 0, set()
     for rnd in range(1, max_rounds + 1):

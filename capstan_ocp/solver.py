@@ -28,7 +28,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .assembler import SUMMARY, Mesh, Problem, problem
+from .assembler import SCALAR_PARAMS, SUMMARY, Mesh, Problem, problem
 from .collocation import graded_widths, nodes
 from .errors import CapstanError, ConvergenceError, NoEquilibriumError
 from .guess import cold_guess, transition_guess
@@ -354,8 +354,6 @@ def estimate_error(sol: Solution, method: str = "auto") -> dict:
 
 def _solution_tilts(sol: Solution):
     """The tilts a solution was solved with, or None when they are the scene's own."""
-    from .assembler import SCALAR_PARAMS
-
     b0, bL = sol.params[SCALAR_PARAMS.index("b0")], sol.params[SCALAR_PARAMS.index("bL")]
     return None if (b0 == sol.scene.tilt and bL == sol.scene.tilt) else (b0, bL)
 
