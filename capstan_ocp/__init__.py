@@ -9,6 +9,7 @@ problem in CasADi solved by IPOPT; the regime selector locates the
 transition force directly.
 """
 from .errors import CapstanError, ConvergenceError, NoEquilibriumError
+from .limits import StringLimit, string_limit
 from .mesh import Mesh
 from .regimes import REGIMES, Arc, Arm, Contact, Regime
 from .scene import Scene
@@ -19,6 +20,6 @@ from .sweeps import SweepResult, sweep, sweep_many, transition_sweep
 __all__ = [
     "solve", "solve_regime", "transition_force", "sweep", "sweep_many", "transition_sweep", "SweepResult", "Scene", "Mesh", "Solution", "Profile",
     "CapstanError", "ConvergenceError", "NoEquilibriumError",
-    "Regime", "Arm", "Arc", "Contact", "REGIMES",
+    "Regime", "Arm", "Arc", "Contact", "REGIMES", "string_limit", "StringLimit",
 ]
 __version__ = "0.2.0"

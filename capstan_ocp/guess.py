@@ -19,8 +19,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from .limits import string_limit
 from .regimes import Arc, Arm, Regime
 from .scene import Scene
+
+#: A scene is string-like when the elastica length ``sqrt(xi / f0)`` is below this fraction of R.
+STRING_LIKE = 0.05
 
 __all__ = ["tail", "cold_guess", "point_tangent", "transition_guess"]
 
@@ -98,7 +102,8 @@ def transition_guess(scene: Scene) -> float:
     return scene.xi / (4 * scene.R ** 2 * np.sin(scene.phi / 4) ** 2)
 
 
-def cold_guess(regime: Regime, scene: Scene, sigma: list[np.ndarray], tilts: tuple | None = None) -> dict:
+def cold_guess(regime: Regime, scene: Scene, sigma: list[np.ndarray], tilts: tuple | None = None,
+               ell: float | None = None) -> dict:
     """A physical guess of every unknown of a regime, on the phases' node coordinates.
 
     Parameters
@@ -109,6 +114,9 @@ def cold_guess(regime: Regime, scene: Scene, sigma: list[np.ndarray], tilts: tup
         Node coordinates in [0, 1] of each phase.
     tilts : (b0, bL), optional
         Tilts of the two load lines; default the scene's symmetric ``(b, b)``.
+    ell : float, optional
+        Length of the collocated rod, if shorter than the scene's (the end arms'
+        straight far parts left out: :func:`capstan_ocp.solver._cut`).
 
     Returns
     -------
@@ -116,7 +124,8 @@ def cold_guess(regime: Regime, scene: Scene, sigma: list[np.ndarray], tilts: tup
         Keys as :meth:`capstan_ocp.assembler.Problem.evaluate` returns them:
         ``"<phase>.x"`` etc., ``"<joint>.alpha"``, ``"<joint>.lambda2"``, ``"fl"``.
     """
-    R, f0, mu, xi, ell = scene.R, scene.f0, scene.mu, scene.xi, scene.ell
+    R, f0, mu, xi = scene.R, scene.f0, scene.mu, scene.xi
+    ell = scene.ell if ell is None else ell
     b0, bL = tilts if tilts is not None else (scene.tilt, scene.tilt)
     out: dict = {"f0": f0}
     if regime.contact == "point":
@@ -126,13 +135,23 @@ def cold_guess(regime: Regime, scene: Scene, sigma: list[np.ndarray], tilts: tup
         th_c, wrap = th_b, 0.0
     else:
         # Touch-down in the loaded arm's frame; lift-off mirrored in the driving arm's frame.
-        thp = np.arcsin(np.clip(1 - scene.xi / (2 * R * R * f0), 0.02, 0.98))
-        th_b, th_c = thp - b0, bL - thp
-        if th_b - th_c < 0.05:  # a short arc: keep it positive around the symmetric point
-            mid = 0.5 * (th_b + th_c)
-            th_b, th_c = mid + 0.025, mid - 0.025
+        if np.sqrt(xi / f0) < STRING_LIKE * R and regime.has_fl:
+            # A string-like rod: the arc is that of the string limit (capstan_ocp.limits), its
+            # touch-down an elastica length short of the string's tangent point and its lift-off
+            # psi past it. The arms are then a tiny fraction of their length off straight, and a
+            # guess of the arc off by a few elastica lengths would leave them too short (_cut).
+            limit = string_limit(scene.d, mu, np.pi - b0 - bL)
+            thp = np.pi / 2 - np.sqrt(xi / f0) / R
+            th_b, th_c = thp - b0, bL - np.pi / 2 - limit.psi
+            fl = f0 * limit.ratio
+        else:
+            thp = np.arcsin(np.clip(1 - scene.xi / (2 * R * R * f0), 0.02, 0.98))
+            th_b, th_c = thp - b0, bL - thp
+            if th_b - th_c < 0.05:  # a short arc: keep it positive around the symmetric point
+                mid = 0.5 * (th_b + th_c)
+                th_b, th_c = mid + 0.025, mid - 0.025
+            fl = f0 * (1 + mu * max(th_b - th_c, 0.3)) if regime.has_fl else f0
         wrap = th_b - th_c
-        fl = f0 * (1 + mu * max(wrap, 0.3)) if regime.has_fl else f0
     out["fl"] = fl
     alpha_b = th_b + np.pi / 2
     alpha_c = th_c + np.pi / 2

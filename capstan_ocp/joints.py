@@ -64,7 +64,7 @@ def build_joint(B: Builder, joint: Contact, alpha, left: End, right: End | None,
             B.equation((left.kappa + 1 / R) / ks)  # curvature bound active: f0 = f0*
         B.sign(f"curvature_{joint.name}", R * left.kappa + 1)
     if isinstance(left_phase, Arc) and isinstance(right_phase, Arm):
-        B.sign(f"curvature_{joint.name}", -R * right.kappa)
+        B.sign(f"curvature_{joint.name}", R * right.kappa + 1)
     if joint.force == "free":
         B.sign(f"lambda_{joint.name}", lam / B.f0)
     if right is None:

@@ -103,6 +103,10 @@ def _arm(F: float, xi: float, log_eps: float, th_contact: float, loaded: bool, e
     contact. With ``u = sqrt(2 eps) sinh t`` the integrand ``ds/dt`` is smooth
     even for eps ~ 1e-8 (a long, thin belt):
     ``|kappa| = c sqrt(2 sin(eps + u^2/2) sin(u^2/2))``, ``c = sqrt(2F/xi)``.
+    An arm that meets the cylinder from the other side of its force line
+    (``psi_c < 0``: a driving arm that turns outward past lift-off,
+    kappa(c+) > 0, as at large f0/xi) is the mirror image of the one with
+    ``-psi_c``: the same lengths and rise, the opposite run.
 
     For ``log eps < TAIL_LOG_EPS`` (arms hundreds of elastica lengths
     ``lam = sqrt(xi/F)`` long, where eps underflows) the arm is the
@@ -123,6 +127,10 @@ def _arm(F: float, xi: float, log_eps: float, th_contact: float, loaded: bool, e
         return np.nan, np.nan, np.nan, np.nan
     eps = math.exp(log_eps)
     psi_c = (np.pi / 2 - th_contact) if loaded else (th_contact + np.pi / 2)
+    if psi_c < 0:  # the arm meets the cylinder from the other side of its force line: the mirror image
+        length, deformed, run, rise = _arm(F, xi, log_eps, (np.pi / 2 + psi_c) if loaded else (-psi_c - np.pi / 2),
+                                           loaded, extensible)
+        return length, deformed, -run, rise
     span = psi_c - eps
     if not span > 0 or not F > 0:
         return np.nan, np.nan, np.nan, np.nan  # outside the branch: the root finder steps back
@@ -211,7 +219,7 @@ def _arc(n_b: np.ndarray, wrap: float, S: _Scene) -> tuple[np.ndarray, float]:
 def _log_eps_guess(F, xi, length, th_c, loaded):
     """log of the free-end angle of the infinite-elastica tail (capstan_ocp.guess), as a starting value:
     ``eps = 4 atan(tan(psi_c/4) exp(-length/lam))``, taken in logs where it would underflow."""
-    psi_c = (np.pi / 2 - th_c) if loaded else (th_c + np.pi / 2)
+    psi_c = abs((np.pi / 2 - th_c) if loaded else (th_c + np.pi / 2))
     x = length / np.sqrt(xi / F)
     if x > 30:
         return math.log(4 * math.tan(psi_c / 4)) - x
@@ -427,16 +435,18 @@ def _sliding_arc(f0, S: _Scene, x0=None):
                      deformed=deformed), v
 
 
-def _plausible(ref: Reference, ell: float) -> bool:
-    """A direct root on the loaded branch: lengths in (0, ell), forces >= 0, kappa(c+) <= 0.
+def _plausible(ref: Reference, ell: float, R: float) -> bool:
+    """A direct root on the loaded branch: lengths in (0, ell), forces >= 0, ``R kappa(c+) + 1 >= 0``.
 
-    The root finds start from a guess, and at large loads the equations have
-    other roots (a driving arm that loops back, kappa(c+) > 0, or a negative
-    arm length); those are discarded and the branch is followed from f0*.
+    The root finds start from a guess, and the equations have other roots (a
+    driving arm that loops back into the cylinder, or a negative arm length);
+    those are discarded and the branch is followed from f0*. A lift-off
+    curvature above zero is no such sign: at large f0/xi the arm turns outward
+    there to line up with its load.
     """
     if ref.regime == "point":
         return 0 < ref.s_a < ell and ref.lambda2 >= 0 and ref.fl > 0
-    return 0 < ref.s_b <= ref.s_c < ell and ref.wrap >= 0 and ref.lambda2 >= 0 and ref.kappa_out <= 0
+    return 0 < ref.s_b <= ref.s_c < ell and ref.wrap >= 0 and ref.lambda2 >= 0 and R * ref.kappa_out + 1 >= 0
 
 
 def _follow_from_transition(f0, S: _Scene, contact, max_steps=400):
@@ -512,7 +522,7 @@ def _sliding_continued(f0, S: _Scene, contact, steps=8, tilt_steps=24):
     """
     try:
         ref, v = _solve_sliding(f0, S, contact)
-        if _plausible(ref, S.ell):
+        if _plausible(ref, S.ell, S.R):
             return ref, v
     except (RuntimeError, ValueError):
         pass
@@ -552,7 +562,7 @@ def reference(f0: float, d: float, mu: float, contact: str, xi: float = 1 / 12, 
     """Reference equilibrium of one regime at one load, on the branch through f0*.
 
     No admissibility check: past the model's edges the branch's root is
-    returned all the same (e.g. with kappa(c+) > 0 at f0 = 1.2, d = 5, mu = 0.35).
+    returned all the same (e.g. below the pole of the point branch).
 
     Parameters
     ----------

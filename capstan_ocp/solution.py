@@ -16,10 +16,21 @@ from .collocation import cumulative
 from .regimes import Arm, Regime
 from .scene import Scene
 
-__all__ = ["Profile", "Solution", "ADMISSIBILITY_TOL", "profile_of", "margins_of", "crossing_margin"]
+__all__ = ["Profile", "Solution", "ADMISSIBILITY_TOL", "profile_of", "margins_of", "self_contact_margin",
+           "SELF_CONTACT_GAP", "straight_parts", "centre_line"]
 
 #: A margin above ``-ADMISSIBILITY_TOL`` counts as satisfied (margins are O(1)-scaled).
 ADMISSIBILITY_TOL = 1e-8
+
+
+def straight_parts(cut: float, f0: float, fl: float, extensible: bool) -> tuple[float, float]:
+    """The material lengths ``(S0, S1)`` by which the loaded and driving arms are prolonged."""
+    if cut == 0:
+        return 0.0, 0.0
+    e0, eL = (1 + f0, 1 + fl) if extensible else (1.0, 1.0)
+    s0 = cut * eL / (e0 + eL)
+    return s0, cut - s0
+
 
 
 @dataclass(frozen=True)
@@ -64,6 +75,37 @@ class Profile:
     knot: np.ndarray
 
     FIELDS = ("s", "x", "y", "theta", "kappa", "n1", "n2", "m", "p2", "strain", "sigma")
+
+    def prolonged(self, S0: float, S1: float, extensible: bool, half: bool) -> "Profile":
+        """The profile with the end arms prolonged straight by S0 (at s = 0) and S1 (at the far end).
+
+        The part of an arm many elastica lengths from the cylinder is straight
+        along its force line to round-off; the solver leaves it out of the NLP
+        (:func:`capstan_ocp.solver._cut`) and this puts it back: one node at
+        each new end, the fields there those of the straight part.
+        """
+        parts = {k: getattr(self, k) for k in self.FIELDS}
+        parts["s"] = parts["s"] + S0
+        first = {k: v[0] for k, v in parts.items()}
+        e0 = 1 + first["n1"] * extensible
+        first.update(s=0.0, x=first["x"] - S0 * e0 * np.cos(first["theta"]),
+                     y=first["y"] - S0 * e0 * np.sin(first["theta"]), kappa=0.0, m=0.0, p2=0.0)
+        parts["sigma"] = parts["sigma"] + S0 * e0
+        first["sigma"] = 0.0
+        cols = {k: [np.array([first[k]]), v] for k, v in parts.items()}
+        phase, knot = [self.phase[:1], self.phase], [np.array([True]), self.knot]
+        if not half:
+            last = {k: v[-1] for k, v in parts.items()}
+            eL = 1 + last["n1"] * extensible
+            last.update(s=last["s"] + S1, x=last["x"] + S1 * eL * np.cos(last["theta"]),
+                        y=last["y"] + S1 * eL * np.sin(last["theta"]), sigma=last["sigma"] + S1 * eL,
+                        kappa=0.0, m=0.0, p2=0.0)
+            for k in cols:
+                cols[k].append(np.array([last[k]]))
+            phase.append(self.phase[-1:])
+            knot.append(np.array([True]))
+        return Profile(**{k: np.concatenate(v) for k, v in cols.items()}, phase=np.concatenate(phase),
+                       knot=np.concatenate(knot))
 
     def mirrored(self, ell: float) -> "Profile":
         """The full rod from a half rod ending on the symmetry plane x = 0."""
@@ -153,6 +195,7 @@ class Solution:
     w: np.ndarray | None = field(default=None, repr=False)
     params: np.ndarray | None = field(default=None, repr=False)
     problem_key: tuple | None = field(default=None, repr=False)
+    cut: float = 0.0
     _profile: Profile | None = field(default=None, repr=False)
 
     @property
@@ -168,6 +211,9 @@ class Solution:
             regime = REGIMES[self.regime_name]
             half = profile_of(regime, self.scene, self.values, self.sigma, self.widths,
                               self.stats["mesh"].degree)
+            if self.cut:
+                half = half.prolonged(*straight_parts(self.cut, self.f0, self.fl, self.scene.extensible),
+                                      self.scene.extensible, regime.half)
             self._profile = half.mirrored(self.scene.ell) if regime.half else half
         return self._profile
 
@@ -311,56 +357,8 @@ def profile_of(regime: Regime, scene: Scene, values: dict, sigma: list, widths: 
                    knot=np.concatenate(knots))
 
 
-def _x_at_height(y: np.ndarray, x: np.ndarray, height: float) -> float:
-    """x where a curve, walked from its first node (at or below ``height``), first reaches ``height``."""
-    above = np.flatnonzero(y >= height)
-    if above.size == 0:
-        return float(x[-1])
-    i = above[0]
-    if i == 0:
-        return float(x[0])
-    t = (height - y[i - 1]) / (y[i] - y[i - 1])
-    return float(x[i - 1] + t * (x[i] - x[i - 1]))
-
-
-def crossing_margin(regime: Regime, values: dict, R: float, tilts: tuple) -> float:
-    """Gap between the faces of the two free arms at the height of the higher free end, over R.
-
-    For phi > pi the two load lines meet below the cylinder. In the frame
-    where the bisector of the load lines is vertical, both free arms descend
-    from the cylinder toward their ends, the loaded arm on the left and the
-    driving arm on the right, closest at the bottom. At the height of the
-    higher free end their centre lines are ``x_driving - x_loaded`` apart
-    across, ``(x_driving - x_loaded) cos b`` apart normal to arms inclined by
-    ``b = (b0 + bL)/2``; the rod's faces are half a thickness (1/2) off its
-    centre line, so the faces touch when that distance reaches 1:
-
-        crossing = ((x_driving - x_loaded) cos b - 1) / R.
-
-    A planar rod cannot pass through itself and self-contact is not
-    modelled: a negative margin means no admissible equilibrium. A half
-    rod's driving arm is the mirror image of its loaded arm (``x -> -x``).
-    """
-    b0, bL = tilts
-    g = 0.5 * (bL - b0)  # the loading is the symmetric one turned by g
-    c, s = math.cos(g), math.sin(g)
-
-    def frame(name):
-        x, y = values[f"{name}.x"], values[f"{name}.y"]
-        return x * c + y * s, -x * s + y * c
-
-    x0, y0 = frame(regime.phases[0].name)
-    if regime.half:
-        x1, y1 = -x0[::-1], y0[::-1]
-    else:
-        x1, y1 = frame(regime.phases[-1].name)
-    height = max(y0[0], y1[-1])
-    across = _x_at_height(y1[::-1], x1[::-1], height) - _x_at_height(y0, x0, height)
-    return (across * math.cos(0.5 * (b0 + bL)) - 1.0) / R
-
-
-def margins_of(prob, values: dict, scene: Scene, tilts: tuple) -> dict:
-    """Signed margins of the complementarity and admissibility conditions.
+def margins_of(prob, values: dict) -> dict:
+    """Signed margins of the complementarity and admissibility conditions of a regime's NLP.
 
     Each margin is >= 0 when its condition holds (the expressions are the
     sign conditions registered by the phase and joint builders, reduced by
@@ -371,31 +369,145 @@ def margins_of(prob, values: dict, scene: Scene, tilts: tuple) -> dict:
         unknowns, and far from any equilibrium a branch can continue to a
         negative one);
     ``clearance``
-        ``min (|r| - R) / R`` over the free-arm nodes off the cylinder: no penetration;
+        no penetration of the free arms: ``min (|r| - R) / R`` over their nodes off the cylinder;
     ``lambda_<j>``
-        concentrated normal force at joint j over f0, ``lambda2 / f0 >= 0``;
-    ``curvature_a``
-        ``R kappa(a-) + 1 >= 0``: the arm is not more curved than the cylinder
-        where it leaves the contact point (deformed curvature);
-    ``curvature_c``
-        ``-R kappa(c+) >= 0``: past lift-off the rod does not curve back;
+        concentrated normal force at joint j over f0, ``lambda2 / f0 >= 0``
+        (the cylinder pushes, it does not pull);
+    ``curvature_a``, ``curvature_c``
+        no penetration next to a contact end: where a free arm leaves the
+        contact point a (or the arc at lift-off c) it is not more curved toward
+        the cylinder than the cylinder itself, ``R kappa + 1 >= 0`` (deformed
+        curvature). At a the bound is active at f0* (the paper's transition).
+        There is no upper bound: past lift-off the arm may turn outward
+        (``kappa(c+) > 0``) to line up with its load, as it does at large f0/xi;
     ``wrap``
         contact angle ``>= 0``;
     ``p2``
-        ``min p2 / f0`` on the arc;
-    ``crossing``
-        for ``phi > pi`` only: the faces of the two free arms do not touch
-        (:func:`crossing_margin`).
+        ``min p2 / f0`` on the arc: a distributed contact force that pushes.
+
+    The rod's self-contact (:func:`self_contact_margin`) is checked on the
+    whole profile by :func:`capstan_ocp.solver.solve_regime`.
     """
-    out = {k: float(values[f"margin.{k}"][0]) for k in sorted(prob.sign_names, key=_margin_order)}
-    if tilts[0] + tilts[1] < 0:  # phi = pi - b0 - bL > pi
-        out["crossing"] = crossing_margin(prob.regime, values, scene.R, tilts)
-    return out
+    return {k: float(values[f"margin.{k}"][0]) for k in sorted(prob.sign_names, key=_margin_order)}
+
+
+#: Parts of the rod closer than this in arclength (thicknesses) are neighbours, not a self-contact.
+SELF_CONTACT_GAP = 3.0
+
+#: The self-contact margin is capped here: the distant parts' faces are at least this far apart.
+SELF_CONTACT_CAP = 0.5
+
+
+def centre_line(regime: Regime, scene: Scene, values: dict, sigma: list, degree: int, cut: float = 0.0):
+    """Material arclength and centre line ``(s, x, y)`` of the whole rod at the mesh knots, cheaply.
+
+    The knots of :attr:`Solution.profile` (a half rod mirrored, the end arms
+    prolonged by the straight parts the solver left out), without the fields:
+    what the self-contact check needs on every solve. Between knots the rod is
+    a chord off the polyline by ``h^2 kappa / 8`` (below 0.01 thickness on the
+    default mesh). On an extensible arc s is taken proportional to the deformed
+    arclength (it only decides which parts are neighbours).
+    """
+    R = scene.R
+    ss, xs, ys = [], [], []
+    for ph, sg in zip(regime.phases, sigma):
+        s0, L = values[f"{ph.name}.s0"][0], values[f"{ph.name}.L"][0]
+        sg = sg[::degree]
+        ss.append(s0 + L * sg)
+        if isinstance(ph, Arm):
+            xs.append(values[f"{ph.name}.x"][::degree])
+            ys.append(values[f"{ph.name}.y"][::degree])
+        else:
+            alpha = values[f"{ph.name}.alpha0"][0] - sg * values[f"{ph.name}.wrap"][0]
+            xs.append(R * np.cos(alpha))
+            ys.append(R * np.sin(alpha))
+    s, x, y = np.concatenate(ss), np.concatenate(xs), np.concatenate(ys)
+    if cut:
+        S0, S1 = straight_parts(cut, values["f0"][0], values["fl"][0], scene.extensible)
+        t0 = values[f"{regime.phases[0].name}.th"][0]
+        pre = ([0.0], [x[0] - S0 * math.cos(t0)], [y[0] - S0 * math.sin(t0)])
+        s = s + S0
+        if regime.half:
+            s, x, y = (np.concatenate([p, v]) for p, v in zip(pre, (s, x, y)))
+        else:
+            t1 = values[f"{regime.phases[-1].name}.th"][-1]
+            post = ([s[-1] + S1], [x[-1] + S1 * math.cos(t1)], [y[-1] + S1 * math.sin(t1)])
+            s, x, y = (np.concatenate([p, v, q]) for p, v, q in zip(pre, (s, x, y), post))
+    if regime.half:
+        s, x, y = np.concatenate([s, scene.ell - s[::-1]]), np.concatenate([x, -x[::-1]]), np.concatenate([y, y[::-1]])
+    return s, x, y
+
+
+def _segment_distances(P0, P1, Q0, Q1) -> np.ndarray:
+    """Distances between the segments ``[P0, P1]`` and ``[Q0, Q1]`` (arrays of shape (n, 2)), row by row."""
+    def to_segment(p, a, b):
+        ab, ap = b - a, p - a
+        t = np.clip((ap * ab).sum(1) / np.maximum((ab * ab).sum(1), 1e-300), 0, 1)
+        r = ap - t[:, None] * ab
+        return np.sqrt((r * r).sum(1))
+
+    def orient(a, b, c):
+        return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+
+    d = np.minimum(np.minimum(to_segment(P0, Q0, Q1), to_segment(P1, Q0, Q1)),
+                   np.minimum(to_segment(Q0, P0, P1), to_segment(Q1, P0, P1)))
+    cross = (orient(P0, P1, Q0) * orient(P0, P1, Q1) < 0) & (orient(Q0, Q1, P0) * orient(Q0, Q1, P1) < 0)
+    return np.where(cross, 0.0, d)
+
+
+def self_contact_margin(s: np.ndarray, x: np.ndarray, y: np.ndarray, gap: float = SELF_CONTACT_GAP,
+                        cap: float = SELF_CONTACT_CAP) -> float:
+    """Distance between the centre lines of the rod's distant parts, less one thickness.
+
+    A planar rod of unit thickness touches itself where two of its parts more
+    than ``gap`` thicknesses apart along the rod come closer than one thickness
+    (their faces meet). Self-contact is not modelled, so such a solution is not
+    an admissible equilibrium: crossing arms below the cylinder for phi > pi,
+    a loop of a long arm, a wrap past a full turn.
+
+    The centre line is the polyline through the given points (``s, x, y``, the
+    mesh knots of :func:`centre_line`); distances are exact between its
+    segments. Segments are grouped in chunks of about a thickness of
+    arclength, each inside a circle about its middle point whose radius is
+    the arclength to the chunk's farther end; only chunk pairs whose circles
+    come within ``1 + cap`` are compared segment by segment.
+
+    Returns
+    -------
+    float
+        ``min(distance) - 1`` over segment pairs more than ``gap`` apart along
+        the rod, at most ``cap`` (every such pair at least ``1 + cap`` apart).
+    """
+    if s.size < 3:
+        return cap
+    # Chunks: runs of segments starting where floor(s) changes (a long segment is a chunk of its own).
+    start = np.flatnonzero(np.concatenate([[True], np.diff(np.floor(s[:-1])) != 0]))
+    stop = np.concatenate([start[1:], [s.size - 1]])  # chunk k covers segments start[k] .. stop[k] - 1
+    mid = np.clip(np.searchsorted(s, 0.5 * (s[start] + s[stop])), start, stop)
+    cx, cy, rad = x[mid], y[mid], np.maximum(s[mid] - s[start], s[stop] - s[mid])
+    reach = rad[:, None] + rad[None, :] + (1.0 + cap)
+    near = (cx[:, None] - cx[None, :]) ** 2 + (cy[:, None] - cy[None, :]) ** 2 < reach * reach
+    ci, cj = np.nonzero((s[start][None, :] - s[stop][:, None] > gap) & near)
+    if ci.size == 0:
+        return cap
+    # Segment pairs of the surviving chunk pairs.
+    ni, nj = stop[ci] - start[ci], stop[cj] - start[cj]
+    reps = ni * nj
+    pair = np.repeat(np.arange(ci.size), reps)
+    k = np.arange(reps.sum()) - np.repeat(np.cumsum(reps) - reps, reps)
+    si, sj = start[ci][pair] + k // nj[pair], start[cj][pair] + k % nj[pair]
+    keep = s[sj] - s[si + 1] > gap
+    if not keep.any():
+        return cap
+    si, sj = si[keep], sj[keep]
+    P = np.stack([x, y], axis=1)
+    return float(min(_segment_distances(P[si], P[si + 1], P[sj], P[sj + 1]).min() - 1.0, cap))
 
 
 def _margin_order(name: str) -> int:
     """Margins read in a fixed order: lengths, forces, the contact point, the arc, clearance."""
-    for i, prefix in enumerate(("length_", "lambda_", "curvature_a", "wrap", "p2", "curvature_", "clearance")):
+    for i, prefix in enumerate(("length_", "lambda_", "curvature_a", "wrap", "p2", "curvature_", "clearance",
+                                "self_contact")):
         if name.startswith(prefix):
             return i
     return 99

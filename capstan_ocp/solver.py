@@ -35,7 +35,7 @@ from .guess import cold_guess, transition_guess
 from .layout import interp_columns
 from .regimes import Arc, Arm, Regime, regime_for
 from .scene import Scene
-from .solution import Solution, margins_of
+from .solution import Solution, centre_line, margins_of, self_contact_margin, straight_parts
 
 __all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "continue_from_transition",
            "arc_at_transition", "DEFAULT_MESH", "METHODS"]
@@ -91,12 +91,45 @@ def _tilts(scene: Scene, tilts, regime: Regime) -> tuple:
     return (b0, bL)
 
 
-def _scales(scene: Scene, tilts: tuple) -> dict:
-    """The NLP's scalar parameters: the scene, and the scales of the unknowns (forces by f0)."""
-    fs = scene.f0
-    return {"f0": scene.f0, "R": scene.R, "mu": scene.mu, "xi": scene.xi, "ell": scene.ell,
+def _scales(scene: Scene, tilts: tuple, cut: float = 0.0) -> dict:
+    """The NLP's scalar parameters: the scene, and the scales of the unknowns (forces by f0).
+
+    ``cut`` is the material length left out of the collocated rod (:func:`_cut`): the NLP's
+    rod is ``ell - cut`` long.
+    """
+    fs, ell = scene.f0, scene.ell - cut
+    return {"f0": scene.f0, "R": scene.R, "mu": scene.mu, "xi": scene.xi, "ell": ell,
             "b0": tilts[0], "bL": tilts[1],
-            "fs": fs, "ks": max(1.0 / scene.R, math.sqrt(2 * fs / scene.xi)), "ls": scene.ell / 2}
+            "fs": fs, "ks": max(1.0 / scene.R, math.sqrt(2 * fs / scene.xi)),
+            "ls": ell / 2 if cut == 0 else max(ell / 2, scene.R)}
+
+
+#: Elastica lengths ``sqrt(xi / F)`` of each end arm that are collocated. Past them an arm is
+#: straight to round-off (its angle to its force line decays as ``exp(-r / lambda)``), so a longer
+#: rod is solved as a shorter one whose two end arms are then prolonged along their force lines.
+TAIL_LENGTHS = 300.0
+
+
+def _cut(regime: Regime, scene: Scene, lengths: dict, fl: float, old: float = 0.0) -> float:
+    """Material length to leave out of the collocated rod: 0 unless both end arms are very long.
+
+    Prolonging the loaded arm by S0 along its force line moves ``r(0).e0`` by ``S0 (1 + f0)``
+    (deformed length; ``1`` for the inextensible rod), the driving arm by S1 moves ``r(ell).eL``
+    by ``S1 (1 + fl)``: with ``S0 (1 + f0) = S1 (1 + fl)`` the closure and every equation of a
+    rod ``S0 + S1`` shorter still hold, up to ``exp(-TAIL_LENGTHS)``. Without this, an arm tens
+    of thousands of elastica lengths long (a string-like rod, f0/xi ~ 1e6, or a big drum) leaves
+    intervals a thousand elastica lengths wide, where the collocation of the arm's growing mode
+    is near-singular (the Jacobian's condition number reaches 1e20 and IPOPT stalls).
+    """
+    arms = [p for p in regime.phases if isinstance(p, Arm)]
+    ends = (arms[0],) if regime.half else (arms[0], arms[-1])
+    tails = [TAIL_LENGTHS * math.sqrt(scene.xi / max(scene.f0 if ph.force == "f0" else fl, 1e-300)) for ph in ends]
+    kept = _prolonged(regime, lengths, straight_parts(old, scene.f0, fl, scene.extensible), -1)
+    if all(0.25 * t <= kept[ph.name] <= 4 * t for ph, t in zip(ends, tails)) or (
+            old == 0 and all(kept[ph.name] <= 4 * t for ph, t in zip(ends, tails))):
+        return old  # hysteresis: a warm start keeps its guess's cut while it serves
+    spare = min(lengths[ph.name] - t for ph, t in zip(ends, tails))
+    return 2 * spare if spare > 0 else 0.0
 
 
 def _widths(regime: Regime, mesh: Mesh, scene: Scene, lengths: dict, fl: float) -> list[np.ndarray]:
@@ -125,6 +158,16 @@ def _lengths(regime: Regime, values: dict) -> dict:
     return {ph.name: float(np.ravel(values[f"{ph.name}.L"])[0]) for ph in regime.phases}
 
 
+def _prolonged(regime: Regime, lengths: dict, straight: tuple, sign: int = 1) -> dict:
+    """Phase lengths with the end arms prolonged by ``straight = (S0, S1)`` (``sign=-1``: shortened)."""
+    out = dict(lengths)
+    arms = [p for p in regime.phases if isinstance(p, Arm)]
+    out[arms[0].name] += sign * straight[0]
+    if not regime.half:
+        out[arms[-1].name] += sign * straight[1]
+    return out
+
+
 def _same_layout(prob: Problem, guess: Solution) -> bool:
     """The guess is a solution of this very NLP family (same regime and formulation, any mesh)."""
     return (guess.w is not None and guess.problem_key is not None and guess.problem_key[0] == prob.regime.name
@@ -142,19 +185,23 @@ def _start(prob: Problem, scene: Scene, guess: Solution | None, tilts: tuple):
     the elastica-tail profile of :mod:`capstan_ocp.guess`.
     """
     regime, mesh = prob.regime, prob.mesh
-    sc = _scales(scene, tilts)
     if guess is not None and guess.regime_name == regime.name:
         k = scene.f0 / guess.f0
-        widths = _widths(regime, mesh, scene, _lengths(regime, guess.values), guess.fl * k)
+        full = _prolonged(regime, _lengths(regime, guess.values),
+                          straight_parts(guess.cut, guess.f0, guess.fl, scene.extensible))
+        cut = _cut(regime, scene, full, guess.fl * k, guess.cut)
+        lengths = _prolonged(regime, full, straight_parts(cut, scene.f0, guess.fl * k, scene.extensible), -1)
+        widths = _widths(regime, mesh, scene, lengths, guess.fl * k)
         sigma = [nodes(w, mesh.degree) for w in widths]
-        params = prob.parameters(sc, widths)
-        if _same_layout(prob, guess):
+        params = prob.parameters(_scales(scene, tilts, cut), widths)
+        if _same_layout(prob, guess) and cut == guess.cut:
             name, gmesh, form = guess.problem_key
             source = problem(name, gmesh, form.free_f0, form.extensible, form.sign_conditions).unknowns
             return prob.unknowns.resample(source, guess.w, guess.sigma, sigma), params, sigma, widths
         values = {key: (np.asarray(v) * k if key.endswith(_FORCES) or key == "fl" else v)
                   for key, v in guess.values.items()}
         values["f0"] = np.array([scene.f0])
+        values.update({f"{ph.name}.L": np.array([lengths[ph.name]]) for ph in regime.phases if isinstance(ph, Arm)})
         for b in prob.unknowns.blocks:
             if b.phase is not None:
                 for name in b.physical:
@@ -164,10 +211,14 @@ def _start(prob: Problem, scene: Scene, guess: Solution | None, tilts: tuple):
     # Cold start: guess lengths on a uniform mesh, then grade and evaluate the guess there.
     uniform = [np.full(mesh.intervals(p), 1.0 / mesh.intervals(p)) for p in regime.phases]
     values = cold_guess(regime, scene, [nodes(w, mesh.degree) for w in uniform], tilts)
-    widths = _widths(regime, mesh, scene, _lengths(regime, values), float(np.ravel(values["fl"])[0]))
+    fl = float(np.ravel(values["fl"])[0])
+    cut = _cut(regime, scene, _lengths(regime, values), fl)
+    if cut:
+        values = cold_guess(regime, scene, [nodes(w, mesh.degree) for w in uniform], tilts, ell=scene.ell - cut)
+    widths = _widths(regime, mesh, scene, _lengths(regime, values), fl)
     sigma = [nodes(w, mesh.degree) for w in widths]
-    values = cold_guess(regime, scene, sigma, tilts)
-    params = prob.parameters(sc, widths)
+    values = cold_guess(regime, scene, sigma, tilts, ell=scene.ell - cut)
+    params = prob.parameters(_scales(scene, tilts, cut), widths)
     return prob.unknowns.pack(values, prob.scale_vector(params)), params, sigma, widths
 
 
@@ -177,8 +228,15 @@ def _finish(prob: Problem, scene: Scene, w, params, sigma, widths, stats: dict, 
     values = prob.evaluate(w, params) if values is None else values
     if prob.free_f0:
         scene = scene.with_f0(float(values["f0"][0]))
-    margins = margins_of(prob, values, scene, tilts)
     s = {k: float(values[f"summary.{k}"][0]) for k in SUMMARY}
+    cut = scene.ell - float(params[SCALAR_PARAMS.index("ell")])
+    S0, S1 = straight_parts(cut, s["f0"], s["fl"], scene.extensible)
+    if cut:  # the straight far parts of the end arms, left out of the NLP (_cut)
+        for k in ("s_a", "s_b", "s_c", "L_loaded"):
+            s[k] += S0
+        s["L_driving"] += S1
+        s["D_loaded"] += S0 * (1 + s["f0"] * scene.extensible)
+        s["D_driving"] += S1 * (1 + s["fl"] * scene.extensible)
     alpha = {j.name: float(values[f"{j.name}.alpha"][0]) for j in regime.joints}
     lambdas = {j.name: float(values[f"{j.name}.lambda2"][0]) for j in regime.joints if j.force == "free"}
     if regime.half:
@@ -193,13 +251,16 @@ def _finish(prob: Problem, scene: Scene, w, params, sigma, widths, stats: dict, 
 
     stats = dict(stats, unknowns=prob.n_eq, mesh=prob.mesh, build_time=prob.build_time, free_f0=prob.free_f0)
     names = ("loaded_arm", "contact", "driving_arm")
-    return Solution(regime=regime.contact, regime_name=regime.name, scene=scene, f0=s["f0"], fl=s["fl"],
+    sol = Solution(regime=regime.contact, regime_name=regime.name, scene=scene, f0=s["f0"], fl=s["fl"],
                     s_a=opt("s_a"), s_b=opt("s_b"), s_c=opt("s_c"), wrap=s["wrap"], alpha=alpha,
-                    lambdas=lambdas, margins=margins,
+                    lambdas=lambdas,
                     lengths={n: s[k] for n, k in zip(names, ("L_loaded", "L_contact", "L_driving"))},
                     deformed={n: s[k] for n, k in zip(names, ("D_loaded", "D_contact", "D_driving"))},
                     stats=stats, values=values, sigma=sigma, widths=widths, w=w, params=params,
-                    problem_key=(regime.name, prob.mesh, prob.form))
+                    problem_key=(regime.name, prob.mesh, prob.form), cut=cut,
+                    margins=margins_of(prob, values))
+    sol.margins["self_contact"] = self_contact_margin(*centre_line(regime, scene, values, sigma, prob.mesh.degree, cut))
+    return sol
 
 
 def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess: Solution | None = None,
@@ -608,7 +669,7 @@ def arc_at_transition(point: Solution) -> Solution:
         sigma, widths = sigma[:2], widths[:2]
     return Solution(regime="arc", regime_name=arc_regime.name, scene=point.scene, f0=f0, fl=point.fl,
                     s_a=None, s_b=point.s_a, s_c=point.s_a, wrap=0.0, alpha={}, lambdas={}, margins={},
-                    stats={"mesh": point.stats["mesh"]}, values=v, sigma=sigma, widths=widths)
+                    stats={"mesh": point.stats["mesh"]}, values=v, sigma=sigma, widths=widths, cut=point.cut)
 
 
 def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_MESH, *, max_steps: int = 200,

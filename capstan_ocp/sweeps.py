@@ -44,7 +44,7 @@ COLUMNS = ("f0", "d", "mu", "xi", "ell", "phi", "extensible", "status", "regime"
            "deformed_loaded_arm", "deformed_contact", "deformed_driving_arm",
            "margin_length_arm0", "margin_length_arm1", "margin_lambda_a", "margin_lambda_b", "margin_lambda_c",
            "margin_curvature_a", "margin_curvature_c", "margin_wrap", "margin_p2", "margin_clearance",
-           "margin_crossing", "error_ratio", "error_s_a", "error_s_b", "error_s_c", "error_wrap", "f0_star",
+           "margin_self_contact", "error_ratio", "error_s_a", "error_s_b", "error_s_c", "error_wrap", "f0_star",
            "reason")
 _TEXT = ("status", "regime", "reason")
 

@@ -42,7 +42,7 @@ def test_bad_arguments_exit_2_with_one_line(argv):
 
 
 def test_no_equilibrium_exits_1_with_the_reason():
-    proc = subprocess.run([sys.executable, "-m", "capstan_ocp", "solve", "1.2", "5", "0.35"], capture_output=True,
+    proc = subprocess.run([sys.executable, "-m", "capstan_ocp", "solve", "5e-5", "5", "0.35"], capture_output=True,
                           text=True)
     assert proc.returncode == 1 and "no admissible equilibrium" in proc.stderr and "Traceback" not in proc.stderr
 

@@ -6,7 +6,7 @@ import pytest
 
 import capstan_ocp as co
 from capstan_ocp.cli import main
-from capstan_ocp.fit import FitError, fit_friction
+from capstan_ocp.fit import MU_BOUNDS, FitError, fit_friction
 from capstan_ocp.units import BELTS, fit_friction_si, sweep_si
 
 LIGHT = co.Mesh(8, 16, 5)  # accuracy ~1e-9 in fl/f0: far below the noise of the statistical test
@@ -89,11 +89,13 @@ def test_bad_data_is_a_value_error(f0, fl, match):
 
 
 def test_ratios_no_friction_can_produce_are_a_fit_error():
-    """fl/f0 = 40 at loads where an admissible equilibrium gives at most a few: the fit runs into an
-    admissibility bound (or mu into its own), and says so."""
+    """fl/f0 = 1e4 at arc loads where even mu = 10 gives less than 1e3 (its string limit, the
+    large-load end of the arc branch, is a few hundred): the fit runs into mu's own bound, and says so."""
     f0s = np.array([5e-3, 1e-2, 2e-2])
+    assert co.string_limit(5.0, MU_BOUNDS[1]).ratio < 1e3
+    assert all(co.solve(f, 5.0, MU_BOUNDS[1], error=False).ratio < 1e3 for f in f0s)
     with pytest.raises(FitError, match="bound"):
-        fit_friction(f0s, 40 * f0s, 5.0)
+        fit_friction(f0s, 1e4 * f0s, 5.0)
 
 
 def test_si_fit_from_newtons():

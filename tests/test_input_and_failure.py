@@ -40,16 +40,20 @@ def test_below_the_fold_of_the_sliding_point_branch():
         co.solve(5e-5, 5.0, 0.35)
 
 
-def test_loads_of_order_one_have_no_admissible_arc():
-    """At f0 ~ 1.2 (d = 5, mu = 0.35) the lift-off force grows past 2 xi / (mu R): by
-    kappa(c+) = -1/R + mu lambda_c2 / (2 xi) (Eq. 41) the rod would curve back after lift-off
-    (kappa(c+) > 0). The model has no admissible equilibrium there."""
-    with pytest.raises(co.NoEquilibriumError, match="curvature_c"):
-        co.solve(1.2, 5.0, 0.35)
-    arc = co.solve_regime(co.Scene(1.2, 5.0, 0.35), "arc")
+def test_loads_of_order_one_lift_off_turning_outward():
+    """At f0 ~ 1.2 (d = 5, mu = 0.35) the lift-off force exceeds 2 xi / (mu R): by the moment jump
+    kappa(c+) = -1/R + mu lambda_c2 / (2 xi) (Eq. 41) the arm turns outward after lift-off,
+    kappa(c+) > 0, to line up with its load. That is admissible (an earlier sign condition
+    kappa(c+) <= 0 refused it): the arm neither penetrates the cylinder nor touches itself.
+    The margin that holds is the true one, R kappa(c+) + 1 >= 0 (no penetration past lift-off)."""
+    arc = co.solve(1.2, 5.0, 0.35)
     R, xi, mu = arc.scene.R, arc.scene.xi, arc.scene.mu
-    assert arc.lambdas["c"] > 2 * xi / (mu * R)
-    assert np.isclose(arc.margins["curvature_c"], 1 - R * mu * arc.lambdas["c"] / (2 * xi), rtol=1e-9)
+    assert arc.regime == "arc" and arc.lambdas["c"] > 2 * xi / (mu * R)
+    assert np.isclose(arc.margins["curvature_c"], R * mu * arc.lambdas["c"] / (2 * xi), rtol=1e-9)
+    prof = arc.profile
+    after = np.flatnonzero(prof.phase == 2)[0]  # the first node past lift-off (the driving arm's)
+    assert prof.kappa[after] > 0 and np.isclose(prof.kappa[after], -1 / R + mu * arc.lambdas["c"] / (2 * xi))
+    assert np.min(np.hypot(prof.x, prof.y)) >= R * (1 - 1e-9) and arc.margins["self_contact"] > 0
 
 
 def test_forced_wrong_regime_is_refused():

@@ -25,16 +25,16 @@ def test_sweep_crosses_the_transition_and_matches_single_solves():
 
 
 def test_sweep_keeps_going_past_failures():
-    f0s = [5e-5, 1e-3, 2e-2, 1.2]  # below the fold, point, arc, lift-off curvature violated
+    f0s = [1e-3, 5e-5, 2e-2, 1.2]  # point, below the fold, arc, an arc whose lift-off turns outward
     res = sweep(f0s, 5.0, 0.35)
-    assert list(res.ok) == [False, True, True, False]
-    assert "no admissible equilibrium at f0=5e-05" in res.reasons[0]
-    assert "curvature_c" in res.reasons[3]
-    assert np.isnan(res.ratio[0]) and np.isfinite(res.ratio[1])
+    assert list(res.ok) == [True, False, True, True]
+    assert "no admissible equilibrium at f0=5e-05" in res.reasons[1]
+    assert np.isnan(res.ratio[1]) and np.isfinite(res.ratio[0])
+    assert res[3].regime == "arc" and res[3].profile.kappa[np.flatnonzero(res[3].profile.phase == 2)[0]] > 0
 
 
 def test_csv_and_npz_exports(tmp_path):
-    res = sweep([1e-3, 2e-2, 1.2], 5.0, 0.35)
+    res = sweep([1e-3, 2e-2, 5e-5], 5.0, 0.35)  # the last below the fold of the point branch
     res.to_csv(tmp_path / "s.csv")
     lines = (tmp_path / "s.csv").read_text().splitlines()
     assert lines[0].split(",") == list(COLUMNS) and len(lines) == 4
@@ -83,7 +83,7 @@ def test_sweep_result_is_a_sequence_of_solutions():
 
 def test_to_pandas():
     pd = pytest.importorskip("pandas")
-    res = co.sweep([1e-3, 2e-2, 1.2], 5.0, 0.35, error=False)
+    res = co.sweep([1e-3, 2e-2, 5e-5], 5.0, 0.35, error=False)
     df = res.to_pandas()
     assert isinstance(df, pd.DataFrame) and list(df.columns) == list(COLUMNS) and len(df) == 3
     assert np.allclose(df["ratio"].to_numpy()[:2], res.ratio[:2]) and np.isnan(df["ratio"][2])
@@ -113,7 +113,7 @@ def test_sweep_along_any_parameter_matches_single_solves(vary, values, fixed):
 
 def test_sweep_along_phi_marks_the_crossing_arms():
     res = co.sweep(np.radians([180.0, 200.0, 240.0]), 5.0, 0.35, vary="phi", f0=2e-2, error=False)
-    assert list(res.ok) == [True, True, False] and "crossing" in res.reasons[2]
+    assert list(res.ok) == [True, True, False] and "self_contact" in res.reasons[2]
 
 
 @pytest.mark.parametrize("kwargs,match", [

@@ -9,6 +9,7 @@ import capstan_ocp as co
 from capstan_ocp.assembler import problem
 from capstan_ocp.cli import main
 from capstan_ocp.reference import reference, reference_transition
+from capstan_ocp.solution import SELF_CONTACT_CAP
 from capstan_ocp.solver import _finish, _start
 from capstan_ocp.units import BELTS, solve_si
 
@@ -181,24 +182,27 @@ def test_arms_that_would_cross_have_no_equilibrium(mu):
     degrees they stop short of it, the margin is positive, the arms do not intersect and their faces
     (half a thickness off the centre lines) keep apart."""
     crossed = co.solve_regime(co.Scene(2e-2, 5.0, mu, phi=240 * DEG), "arc")
-    assert crossed.margins["crossing"] < 0
+    assert crossed.margins["self_contact"] < 0
     assert _segments_cross(*_arms(crossed))
-    with pytest.raises(co.NoEquilibriumError, match="crossing"):
+    with pytest.raises(co.NoEquilibriumError, match="self_contact"):
         co.solve(2e-2, 5.0, mu, phi=240 * DEG)
     ok = co.solve(2e-2, 5.0, mu, phi=200 * DEG)
-    assert ok.margins["crossing"] > 0 and not _segments_cross(*_arms(ok)) and _face_gap(ok) > 0
-    assert "crossing" not in co.solve(2e-2, 5.0, mu).margins  # load lines that do not meet below
+    assert ok.margins["self_contact"] > 0 and not _segments_cross(*_arms(ok)) and _face_gap(ok) > 0
+    # Load lines that do not meet below: the distant parts stay more than 1.5 thicknesses apart.
+    assert co.solve(2e-2, 5.0, mu).margins["self_contact"] == SELF_CONTACT_CAP
 
 
 def test_arms_whose_faces_touch_are_refused():
     """The margin counts the thickness: between the angle where the faces of the two arms touch
     and the one where the centre lines cross, the centre lines are apart but the faces overlap.
-    Along phi the crossing margin and the faces' gap change sign together."""
+    Along phi the self-contact margin and the faces' gap change sign together."""
     degrees = np.arange(200.0, 232.0, 3.0)
     sols = [co.solve_regime(co.Scene(2e-2, 5.0, 0.35, phi=a * DEG), "arc") for a in degrees]
-    margin = np.array([s.margins["crossing"] for s in sols])
+    margin = np.array([s.margins["self_contact"] for s in sols])
     gap = np.array([_face_gap(s) for s in sols])
-    assert margin[0] > 0 and margin[-1] < 0 and np.all(np.diff(margin) < 0)
+    assert margin[0] > 0 and margin[-1] < 0 and np.all(margin[gap < 0] < 0)
+    apart = (gap < 0.5) & ~np.array([_segments_cross(*_arms(s)) for s in sols])
+    assert apart.any() and np.allclose(margin[apart], gap[apart], atol=0.02)  # the same distance, sampled
     k = np.argmax(margin < 0)  # first refused angle
     assert gap[k - 1] > -0.05 and gap[k] < 0.05  # the faces touch between the same two angles
     assert not _segments_cross(*_arms(sols[k]))  # though the centre lines do not cross yet
