@@ -11,6 +11,7 @@ Run: ``python bench/bench_sign_conditions.py [--repeats 7]``
 from __future__ import annotations
 
 import argparse
+import math
 import statistics
 import time
 
@@ -57,7 +58,7 @@ def main(repeats: int = 7):
         print(f"| {name} | {1e3 * m['time']:.1f} ms | {1e3 * n['time']:.1f} ms | {n['time'] / m['time']:.1f}x "
               f"| {m['iters']} / {n['iters']} | {diff:.0e} | {1e3 * m['build']:.0f} / {1e3 * n['build']:.0f} ms |")
     # A load with no admissible equilibrium: each mode has to refuse it.
-    for name, sc in (("refused: f0=1.2 (kappa(c+) > 0)", dict(f0=1.2, d=5.0, mu=0.35)),
+    for name, sc in (("refused: phi=240deg (self-contact)", dict(f0=2e-2, d=5.0, mu=0.35, phi=4 * math.pi / 3)),
                      ("refused: point forced at f0=2e-2", dict(f0=2e-2, d=5.0, mu=0.35, contact="point"))):
         t = {}
         for mode in ("margins", "nlp"):

@@ -2,7 +2,8 @@
 
 * The pole of the sliding point branch: fl/f0 and d ln(fl/f0)/d ln f0 along the branch from f0*
   down toward 5.25e-5, and the refusal of a load far below it.
-* Loads of order one: lambda_c2 and kappa(c+) on the arc at f0 = 1.2.
+* Loads of order one: lambda_c2 and kappa(c+) on the arc at f0 = 1.2 (admissible: the arm turns
+  outward past lift-off).
 
 Run: ``python bench/model_edges.py``
 """
@@ -25,10 +26,11 @@ def main():
         co.solve(3.16228e-6, 5.0, 0.35)
     except co.NoEquilibriumError as exc:
         print(f"  f0 = 3.16e-6: NoEquilibriumError: {str(exc)[:260]}")
-    arc = co.solve_regime(co.Scene(1.2, 5.0, 0.35), "arc")
+    arc = co.solve(1.2, 5.0, 0.35)
     R, xi, mu = arc.scene.R, arc.scene.xi, arc.scene.mu
-    print(f"The arc at f0 = 1.2: lambda_c2 = {arc.lambdas['c'] / arc.f0:.3g} f0 (> 0), against 2 xi/(mu R) = "
-          f"{2 * xi / (mu * R):.3g}; kappa(c+) R = {-arc.margins['curvature_c']:.3g} > 0: violates {arc.violations()}")
+    print(f"The arc at f0 = 1.2: lambda_c2 = {arc.lambdas['c'] / arc.f0:.3g} f0 (> 0), above 2 xi/(mu R) = "
+          f"{2 * xi / (mu * R):.3g}; R kappa(c+) = {arc.margins['curvature_c'] - 1:.3g} > 0: the arm turns "
+          f"outward; admissible: {arc.admissible}, fl/f0 = {arc.ratio:.6g}")
 
 
 if __name__ == "__main__":

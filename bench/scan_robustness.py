@@ -17,13 +17,15 @@ import numpy as np
 import capstan_ocp as co
 from capstan_ocp.reference import reference
 
+from _scans import violated
+
 DIAMETERS = (0.5, 1.0, 2.0, 5.0, 10.0, 50.0, 250.0)
 FRICTION = (0.0, 0.01, 0.1, 0.35, 0.6, 1.0)
 LOADS = np.geomspace(1e-6, 1.0, 13)
 
 
 def main():
-    count = collections.Counter()
+    count, why = collections.Counter(), collections.Counter()
     failures, mismatches, slow = [], [], []
     worst = 0.0
     t0 = time.perf_counter()
@@ -34,8 +36,9 @@ def main():
                 t = time.perf_counter()
                 try:
                     sol = co.solve(f0, d, mu, ell=ell, error=False)
-                except co.NoEquilibriumError:
+                except co.NoEquilibriumError as exc:
                     count["no admissible equilibrium"] += 1
+                    why.update(violated(str(exc)))
                     continue
                 except co.ConvergenceError as exc:
                     count["convergence error"] += 1
@@ -59,6 +62,8 @@ def main():
           f"f0 1e-6..1) in {time.perf_counter() - t0:.1f} s")
     for k, v in count.items():
         print(f"  {k}: {v}")
+    print("  no admissible equilibrium, violated (a refusal may name several): "
+          + ", ".join(f"{k} {v}" for k, v in why.most_common()))
     print(f"  worst error in fl/f0 against the reference: {worst:.1e}; above 1e-8: {len(mismatches)}")
     for m in mismatches:
         print("   ", m)

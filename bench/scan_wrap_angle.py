@@ -7,14 +7,13 @@ ell = 3480); mu = 0, 0.35, 1; loads f0 from 1e-6 to 1. Each point is solved cold
 at large loads, ...) or ConvergenceError. Each admissible solution is compared with the
 quadrature reference where the reference converges.
 
-Run: ``python bench/scan_wrap_angle.py [--out bench/scan_wrap_angle.md]``
+Run: ``python bench/scan_wrap_angle.py [--out bench/scan_wrap_angle.md] [--degrees 90 180 ...]``
 """
 from __future__ import annotations
 
 import argparse
 import collections
 import math
-import re
 import time
 from pathlib import Path
 
@@ -23,21 +22,18 @@ import numpy as np
 import capstan_ocp as co
 from capstan_ocp.reference import reference
 
+from _scans import violated
+
 DEGREES = (10, 20, 45, 90, 135, 180, 200, 225, 250, 275, 300)
 SCENES = {"d=1": dict(d=1.0, ell=40.0), "d=5": dict(d=5.0, ell=40.0), "steel belt": dict(d=250.0, ell=3480.0)}
 FRICTION = (0.0, 0.35, 1.0)
 LOADS = np.geomspace(1e-6, 1.0, 13)
 
 
-def _violated(message: str) -> set:
-    """The sign conditions named in a NoEquilibriumError's reason."""
-    return set(re.findall(r"(crossing|curvature_a|curvature_c|clearance|lambda_\w|length_arm\d|wrap|p2)=", message))
-
-
-def main(out: str | None = None):
+def main(out: str | None = None, degrees=DEGREES):
     rows, failures, mismatches = [], [], []
     t_all = time.perf_counter()
-    for deg in DEGREES:
+    for deg in degrees:
         phi = math.radians(deg)
         count = collections.Counter()
         why = collections.Counter()
@@ -55,7 +51,7 @@ def main(out: str | None = None):
                         sol = co.solve(f0, sc["d"], mu, ell=sc["ell"], phi=phi, error=False)
                     except co.NoEquilibriumError as exc:
                         count["no equilibrium"] += 1
-                        why.update(_violated(str(exc)))
+                        why.update(violated(str(exc)))
                         continue
                     except co.ConvergenceError as exc:
                         count["convergence error"] += 1
@@ -106,4 +102,6 @@ def main(out: str | None = None):
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default=str(Path(__file__).with_name("scan_wrap_angle.md")))
-    main(ap.parse_args().out)
+    ap.add_argument("--degrees", type=float, nargs="+", default=DEGREES, help="the angles to scan")
+    args = ap.parse_args()
+    main(args.out, [int(a) if float(a).is_integer() else a for a in args.degrees])

@@ -118,13 +118,11 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _plot_sweep(res, path: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # not pyplot: no backend is chosen or changed
 
     x = np.degrees(res.values) if res.vary == "phi" else res.values
-    fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(6, 6))
+    fig = Figure(figsize=(6, 6))
+    a1, a2 = fig.subplots(2, 1, sharex=True)
     plot = a1.semilogx if res.vary == "f0" else a1.plot
     plot(x, res.ratio, "k-")
     a1.set_ylabel("fl / f0")
@@ -141,7 +139,6 @@ def _plot_sweep(res, path: str) -> None:
                  + ("" if res.vary == "phi" else f", phi={math.degrees(sc.phi):g} deg"), fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
-    plt.close(fig)
 
 
 def _sweep(args) -> str:

@@ -134,16 +134,13 @@ def plot_fit(res: FitResult, path=None, ax=None, n: int = 80):
     the classic capstan law appears twice, with the fitted mu and with the mu
     it would give from the data itself (the median of ``ln(fl/f0)/phi``).
     """
-    import matplotlib
-
-    if path is not None:
-        matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # not pyplot: the backend stays the user's
 
     sc = res.scene
     own = ax is None
     if own:
-        fig, ax = plt.subplots(figsize=(6.5, 4.5))
+        fig = Figure(figsize=(6.5, 4.5))
+        ax = fig.subplots()
     u = res.force_unit
     lo, hi = res.f0.min(), res.f0.max()
     grid = np.geomspace(lo / 1.3, hi * 1.3, n)
@@ -162,7 +159,6 @@ def plot_fit(res: FitResult, path=None, ax=None, n: int = 80):
         ax.set_title(f"Friction fitted to {len(res.f0)} loads, d = {sc.d:g}, xi = {sc.xi:.4g}", fontsize=9)
         if path is not None:
             fig.savefig(path, dpi=130, bbox_inches="tight")
-            plt.close(fig)
     return ax
 
 

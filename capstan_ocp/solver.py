@@ -592,11 +592,11 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     if contact is not None:
         if contact not in ("point", "arc"):
             raise ValueError(f"contact must be 'point' or 'arc', got {contact!r}")
-        order = [contact]
+        order, f_star = [contact], None
     else:
         f_star = _selection_f0_star(scene)
         order = ["point", "arc"] if (f_star is None or scene.f0 <= f_star) else ["arc", "point"]
-    reasons, converged = [], False
+    reasons, converged, refused = [], False, {}
 
     def attempt(kind, g):
         if tol is not None:
@@ -633,11 +633,30 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
             if error and tol is None:
                 estimate_error(sol, method)
             return sol
+        refused[kind] = sol
         reasons.append(f"{kind}: violates " + ", ".join(f"{k}={sol.margins[k]:.3g}" for k in sol.violations()))
-    where = f"at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}, phi={scene.phi:.6g}): " + "; ".join(reasons)
+    edge = _edge_of(scene, refused, reasons, f_star)
+    where = (f"at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}, phi={scene.phi:.6g}): "
+             + (f"{edge}; " if edge else "") + "; ".join(reasons))
     # Inadmissible solutions prove there is no equilibrium of this model; failed solves do not.
     raise (NoEquilibriumError("no admissible equilibrium " + where) if converged
            else ConvergenceError("no regime converged " + where))
+
+
+def _edge_of(scene: Scene, refused: dict, reasons: list, f_star: float | None) -> str | None:
+    """Which edge of the model a refusal is, in words, from the solutions the margins refused."""
+    violated = {k for sol in refused.values() for k in sol.violations()}
+    if any("grows without bound" in r for r in reasons) or (
+            f_star is not None and scene.f0 < f_star and "point" in refused
+            and {"lambda_a", "length_arm0", "length_arm1"} & set(refused["point"].violations())):
+        return ("below the pole of the sliding point branch: at so small a load no equilibrium closes "
+                "r(0).e0 = r(ell).eL with both contact forces pushing")
+    if "self_contact" in violated and all("self_contact" in sol.violations() for sol in refused.values()):
+        where = " (its arms cross below the cylinder)" if scene.phi > math.pi else ""
+        return f"the rod would touch itself{where}, and self-contact is not modelled"
+    if "point" in refused and set(refused["point"].violations()) <= {"curvature_a", "clearance"} and len(refused) == 1:
+        return "a point contact above f0* would penetrate the cylinder"
+    return None
 
 
 def arc_at_transition(point: Solution) -> Solution:

@@ -1,14 +1,20 @@
-"""Shared plotting helpers of the figure scripts (Agg backend, one PNG per figure)."""
+"""Shared plotting helpers of the figure scripts (one PNG per figure).
+
+The figures are :class:`matplotlib.figure.Figure` objects, not pyplot's: drawing them neither
+needs nor changes the backend of the process (a notebook keeps its own).
+"""
 from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
 
-import numpy as np  # noqa: E402
+def subplots(nrows: int = 1, ncols: int = 1, *, figsize=(7, 4.8), **kw):
+    """A new Figure and its Axes, as ``pyplot.subplots`` gives them, without pyplot."""
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(nrows, ncols, **kw)
 
 DIAMETERS = (1.0, 2.0, 5.0, 10.0)
 COLORS = {1.0: "tab:purple", 2.0: "tab:blue", 5.0: "tab:green", 10.0: "tab:orange"}
@@ -19,7 +25,6 @@ def save(fig, out_dir, name: str) -> Path:
     path = Path(out_dir) / name
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=130, bbox_inches="tight")
-    plt.close(fig)
     return path
 
 

@@ -7,7 +7,7 @@ import time
 import numpy as np
 
 from capstan_ocp.sweeps import sweep_many, transition_sweep
-from problems._plot import plt, save
+from problems._plot import save, subplots
 
 MU = 0.35
 
@@ -25,7 +25,7 @@ def compute(n_f0: int = 60, n_d: int = 40, max_workers: int | None = None):
 
 def main(out_dir="figures", quick: bool = False):
     f0s, ds, ratio, f_star, wall = compute(*((8, 5) if quick else (60, 40)))
-    fig, ax = plt.subplots(figsize=(7.5, 5.2))
+    fig, ax = subplots(figsize=(7.5, 5.2))
     mesh = ax.pcolormesh(f0s, ds, ratio, shading="nearest", cmap="viridis", vmin=1.0, vmax=np.exp(MU * np.pi))
     levels = [1.5, 1.75, 2.0, 2.25, 2.5, 2.75]
     cs = ax.contour(f0s, ds, ratio, levels=levels, colors="w", linewidths=0.7)

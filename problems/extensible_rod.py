@@ -6,7 +6,7 @@ import numpy as np
 
 import capstan_ocp as co
 from capstan_ocp.units import BELTS, solve_si, sweep_si
-from problems._plot import plt, save
+from problems._plot import save, subplots
 
 D, MU = 5.0, 0.35
 
@@ -14,7 +14,7 @@ D, MU = 5.0, 0.35
 def main(out_dir="figures", quick: bool = False):
     f0s = np.geomspace(1e-3, 0.3, 10 if quick else 80)
     lines = {ext: co.sweep(f0s, D, MU, extensible=ext, error=False) for ext in (False, True)}
-    fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(15, 4.6))
+    fig, (a1, a2, a3) = subplots(1, 3, figsize=(15, 4.6))
     for ext, res in lines.items():
         ls, lab = ("-", "extensible") if ext else ("--", "inextensible")
         for key, color in (("s_a", "k"), ("s_b", "tab:blue"), ("s_c", "tab:green")):

@@ -3,9 +3,11 @@ with the contact point s_a and the touch-down and lift-off points s_b, s_c."""
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.colors import LogNorm
 
 from capstan_ocp.sweeps import sweep
-from problems._plot import loads, plt, save
+
+from problems._plot import loads, save, subplots
 
 
 def contact_map(res, s_grid):
@@ -22,12 +24,12 @@ def contact_map(res, s_grid):
 def main(out_dir="figures", quick: bool = False):
     f0s = loads(1e-4, 1e-1, 120, quick)
     s_grid = np.linspace(12.0, 28.0, 60 if quick else 800)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), sharey=True)
+    fig, axes = subplots(1, 2, figsize=(11, 4.6), sharey=True)
     for ax, mu, label in zip(axes, (0.0, 0.35), ("static (Fig. 9)", "sliding, mu = 0.35 (Fig. 13)")):
         res = sweep(f0s, 5.0, mu)
         P = contact_map(res, s_grid)
         mesh = ax.pcolormesh(s_grid, f0s, np.ma.masked_less_equal(P, 0), shading="auto", cmap="magma_r",
-                             norm=plt.matplotlib.colors.LogNorm(vmin=0.05, vmax=max(np.nanmax(P), 1)))
+                             norm=LogNorm(vmin=0.05, vmax=max(np.nanmax(P), 1)))
         for key, style in (("s_a", "k--"), ("s_b", "b--"), ("s_c", "g--")):
             col = res.column(key)
             ax.plot(col, f0s, style, lw=1.2, label=key)

@@ -3,11 +3,11 @@ static and sliding; concentrated forces drawn as stems."""
 from __future__ import annotations
 
 import capstan_ocp as co
-from problems._plot import plt, save
+from problems._plot import save, subplots
 
 
 def main(out_dir="figures", quick: bool = False):
-    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
+    fig, axes = subplots(2, 2, figsize=(11, 7), sharex=True)
     for row, (mu, case) in enumerate(((0.0, "static (Fig. 10)"), (0.35, "sliding, mu = 0.35 (Fig. 14)"))):
         for col, f0 in enumerate((2e-3, 2e-2)):
             ax = axes[row, col]

@@ -4,13 +4,13 @@ from __future__ import annotations
 import numpy as np
 
 from capstan_ocp.sweeps import sweep_many
-from problems._plot import COLORS, DIAMETERS, loads, mark_transition, plt, save
+from problems._plot import COLORS, DIAMETERS, loads, mark_transition, save, subplots
 
 
 def main(out_dir="figures", quick: bool = False):
     f0s = loads(1e-4, 0.1, 150, quick)
     lines = sweep_many(f0s, [dict(d=d, mu=0.0) for d in DIAMETERS])
-    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    fig, ax = subplots(figsize=(6.5, 4.5))
     for d, res in zip(DIAMETERS, lines):
         ax.semilogx(f0s, np.degrees(res.wrap), color=COLORS[d], ls="--", label=f"d = {d:g}")
         mark_transition(ax, res.f0_star, 0, color=COLORS[d])

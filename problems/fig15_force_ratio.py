@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from capstan_ocp.sweeps import sweep_many
-from problems._plot import COLORS, DIAMETERS, loads, mark_transition, plt, save
+from problems._plot import COLORS, DIAMETERS, loads, mark_transition, save, subplots
 
 MU, DMU = 0.35, 0.02
 
@@ -14,7 +14,7 @@ def main(out_dir="figures", quick: bool = False):
     f0s = loads(1e-4, 1e-1, 100, quick)
     mus = (MU - DMU, MU, MU + DMU)
     lines = sweep_many(f0s, [dict(d=d, mu=m) for d in DIAMETERS for m in mus])
-    fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+    fig, axes = subplots(2, 2, figsize=(10, 7), sharex=True)
     for k, (ax, d) in enumerate(zip(axes.ravel(), DIAMETERS)):
         lo, mid, hi = lines[3 * k: 3 * k + 3]
         ax.fill_between(f0s, lo.ratio, hi.ratio, color=COLORS[d], alpha=0.25, lw=0,

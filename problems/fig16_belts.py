@@ -5,14 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from capstan_ocp.units import BELTS, FRICTION, sweep_si
-from problems._plot import plt, save
+from problems._plot import save, subplots
 
 COLORS = {"steel": "0.35", "polyurethane": "tab:orange"}
 
 
 def main(out_dir="figures", quick: bool = False):
     F0s = np.geomspace(0.1, 30.0, 8 if quick else 80)
-    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    fig, ax = subplots(figsize=(6.5, 4.5))
     for name, belt in BELTS.items():
         mu, dmu = FRICTION[name]
         curves = {m: sweep_si(belt, F0s, mu=m)[1] / F0s for m in (mu - dmu, mu, mu + dmu)}

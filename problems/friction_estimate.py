@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from capstan_ocp.sweeps import sweep_many
-from problems._plot import COLORS, DIAMETERS, loads, mark_transition, plt, save
+from problems._plot import COLORS, DIAMETERS, loads, mark_transition, save, subplots
 
 MU = 0.35
 
@@ -13,7 +13,7 @@ MU = 0.35
 def main(out_dir="figures", quick: bool = False):
     f0s = loads(1e-4, 0.3, 100, quick)
     lines = sweep_many(f0s, [dict(d=d, mu=MU) for d in DIAMETERS], error=False)
-    fig, ax = plt.subplots(figsize=(6.8, 4.6))
+    fig, ax = subplots(figsize=(6.8, 4.6))
     for d, res in zip(DIAMETERS, lines):
         estimate = np.log(res.ratio) / np.pi
         ax.semilogx(f0s, estimate, color=COLORS[d], label=f"d = {d:g}")

@@ -6,7 +6,7 @@ import numpy as np
 
 import capstan_ocp as co
 from capstan_ocp.fit import fit_friction, plot_fit
-from problems._plot import plt, save
+from problems._plot import save, subplots
 
 MU, D = 0.35, 5.0
 
@@ -16,7 +16,7 @@ def main(out_dir="figures", quick: bool = False):
     fl = np.array([s.fl for s in co.sweep(f0s, D, MU, error=False)])
     rng = np.random.default_rng(2022)
     res = fit_friction(f0s, fl * np.exp(0.01 * rng.standard_normal(f0s.size)), D)
-    fig, ax = plt.subplots(figsize=(6.8, 4.6))
+    fig, ax = subplots(figsize=(6.8, 4.6))
     plot_fit(res, ax=ax)
     ax.set_title(f"mu fitted to {f0s.size} loads made by the model at mu = {MU} with 1% noise (d = {D:g})\n"
                  f"fit: mu = {res.mu:.4f} +- {res.se:.4f}; classic median ln(fl/f0)/pi = "

@@ -3,9 +3,11 @@ capstan exp(mu phi) of each angle and the transition force f0* marked."""
 from __future__ import annotations
 
 import numpy as np
+from matplotlib import colormaps
 
 from capstan_ocp.sweeps import sweep_many
-from problems._plot import loads, mark_transition, plt, save
+
+from problems._plot import loads, mark_transition, save, subplots
 
 ANGLES = (30, 60, 90, 120, 150, 180)
 MU, D = 0.35, 5.0
@@ -15,8 +17,8 @@ def main(out_dir="figures", quick: bool = False):
     f0s = loads(1e-4, 1e-1, 100, quick)
     angles = ANGLES[::2] if quick else ANGLES
     lines = sweep_many(f0s, [dict(d=D, mu=MU, phi=np.radians(a)) for a in angles], error=False)
-    colors = plt.cm.viridis(np.linspace(0.05, 0.9, len(angles)))
-    fig, ax = plt.subplots(figsize=(7, 4.8))
+    colors = colormaps['viridis'](np.linspace(0.05, 0.9, len(angles)))
+    fig, ax = subplots(figsize=(7, 4.8))
     for a, res, c in zip(angles, lines, colors):
         ax.semilogx(f0s, res.ratio, color=c, label=f"phi = {a} deg")
         ax.axhline(np.exp(MU * np.radians(a)), color=c, ls=":", lw=1)

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 import capstan_ocp as co
-from problems._plot import plt, save
+from problems._plot import save, subplots
 from problems.rod_on_cylinder import draw
 
 ANGLES = (60, 120, 200)
@@ -12,7 +12,7 @@ F0 = 0.05
 
 
 def main(out_dir="figures", quick: bool = False):
-    fig, axes = plt.subplots(1, len(ANGLES), figsize=(3.6 * len(ANGLES), 5.6))
+    fig, axes = subplots(1, len(ANGLES), figsize=(3.6 * len(ANGLES), 5.6))
     for ax, a in zip(axes, ANGLES):
         sol = co.solve(F0, 5.0, 0.35, phi=np.radians(a), error=False)
         draw(ax, sol, arrow_scale=5.0 / (sol.fl + sol.f0))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from capstan_ocp.sweeps import transition_sweep
-from problems._plot import COLORS, DIAMETERS, plt, save
+from problems._plot import COLORS, DIAMETERS, save, subplots
 
 MU, XI = 0.35, 1 / 12
 
@@ -13,7 +13,7 @@ MU, XI = 0.35, 1 / 12
 def main(out_dir="figures", quick: bool = False):
     degrees = np.linspace(10, 200, 12 if quick else 96)
     phis = np.radians(degrees)
-    fig, ax = plt.subplots(figsize=(7, 4.8))
+    fig, ax = subplots(figsize=(7, 4.8))
     for d in DIAMETERS:
         R = (1 + d) / 2
         for mu, ls, what in ((0.0, "-", "static"), (MU, "--", f"sliding, mu = {MU}")):

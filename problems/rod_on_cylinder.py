@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 import capstan_ocp as co
-from problems._plot import plt, save
+from problems._plot import save, subplots
 
 LOADS = (5e-4, 2e-3, 2e-2, 0.2)
 
@@ -48,7 +48,7 @@ def draw(ax, sol: co.Solution, arrow_scale: float) -> None:
 
 def main(out_dir="figures", quick: bool = False):
     loads = LOADS[1:3] if quick else LOADS
-    fig, axes = plt.subplots(1, len(loads), figsize=(2.9 * len(loads), 6.2))
+    fig, axes = subplots(1, len(loads), figsize=(2.9 * len(loads), 6.2))
     for ax, f0 in zip(np.atleast_1d(axes), loads):
         sol = co.solve(f0, 5.0, 0.35)
         draw(ax, sol, arrow_scale=5.0 / (sol.fl + sol.f0))

@@ -96,3 +96,15 @@ def test_below_the_pole_of_the_point_branch():
     the pole the branch comes back with fl < 0. That divergence is the reason given."""
     with pytest.raises(co.NoEquilibriumError, match="fl/f0 grows without bound toward the load"):
         co.solve(3.16228e-6, 5.0, 0.35)
+
+
+@pytest.mark.parametrize("args,kw,edge", [
+    ((5e-5, 5.0, 0.35), {}, "below the pole of the sliding point branch"),
+    ((1e-6, 5.0, 1.0), {}, "below the pole of the sliding point branch"),
+    ((2e-2, 5.0, 0.35), dict(phi=240 * math.pi / 180), "the rod would touch itself (its arms cross below"),
+    ((2e-2, 5.0, 0.35), dict(contact="point"), "a point contact above f0* would penetrate the cylinder"),
+])
+def test_a_refusal_says_which_edge_of_the_model_it_is(args, kw, edge):
+    with pytest.raises(co.NoEquilibriumError) as exc:
+        co.solve(*args, **kw)
+    assert edge in str(exc.value) and "violates" in str(exc.value)  # the edge, then the margins

@@ -1,0 +1,51 @@
+"""The contact-agnostic check: the whole rod with a distributed contact force confirms each regime.
+
+capstan_ocp.whole_rod assumes no contact structure: a distributed normal force p2 >= 0 on every
+interval of a uniform mesh of the whole rod, the gap >= 0, and p2 gap <= eps driven to zero under
+IPOPT, from the string's shape. Its contact set, fl/f0 and concentrated forces (spikes) must be
+those of the regime that capstan_ocp.solve selects, to its first-order accuracy (about 1e-4 in
+fl/f0 at a thousand intervals of a 40-long rod, h = 0.04). The grid includes the scenes that the
+false lift-off condition refused (kappa(c+) > 0) and load lines at an angle.
+"""
+import math
+
+import numpy as np
+import pytest
+
+import capstan_ocp as co
+from capstan_ocp.whole_rod import whole_rod
+
+N = 1000
+H = 40.0 / N
+
+SCENES = [
+    (2e-2, 5.0, 0.35, {}),                                # the paper's arc (Fig. 14B)
+    (2e-3, 5.0, 0.35, {}),                                # the paper's point (Fig. 14A)
+    (2e-2, 5.0, 0.0, {}),                                 # static arc: lambda_b = lambda_c
+    (1.2, 5.0, 0.35, {}),                                 # refused before: kappa(c+) > 0
+    (1e-2, 5.0, 0.35, dict(xi=1e-3)),                     # f0/xi = 10, refused before
+    (2e-2, 5.0, 0.35, dict(phi=math.pi / 2)),             # load lines at a right angle
+    (2e-2, 5.0, 0.35, dict(phi=200 * math.pi / 180)),     # load lines meeting below the cylinder
+]
+
+
+@pytest.mark.parametrize("f0,d,mu,kw", SCENES)
+def test_whole_rod_confirms_the_regime(f0, d, mu, kw):
+    rod = whole_rod(f0, d, mu, n=N, **kw)
+    sol = co.solve(f0, d, mu, **kw)
+    assert rod.complementarity < 1e-9
+    assert rod.kind == sol.regime
+    assert abs(rod.ratio / sol.ratio - 1) < 1e-3
+    if sol.regime == "point":
+        assert abs(rod.s_b - sol.s_a) < 3 * H and abs(rod.s_c - sol.s_a) < 3 * H
+        assert np.isclose(rod.impulses["c"], sol.lambdas["a"], rtol=0.02)  # the whole force is one spike
+        return
+    assert abs(rod.s_b - sol.s_b) < 3 * H and abs(rod.s_c - sol.s_c) < 3 * H
+    assert np.isclose(rod.impulses["c"], sol.lambdas["c"], rtol=0.15)  # the spike at lift-off
+    if mu == 0:  # the static arc is symmetric: the same spike at touch-down
+        assert np.isclose(rod.impulses["b"], sol.lambdas["b"], rtol=0.15)
+    # Past lift-off the two methods turn the arm the same way: outward (kappa > 0) at large loads.
+    after = (rod.s[:-1] > rod.s_c) & (rod.s[:-1] < rod.s_c + 0.5)
+    k_sol = sol.profile.kappa[np.flatnonzero(sol.profile.phase == 2)[0]] if not sol.scene.static else None
+    if k_sol is not None and abs(k_sol) * sol.scene.R > 0.5:
+        assert np.sign(np.mean(rod.m[:-1][after])) == np.sign(k_sol)
