@@ -8,7 +8,7 @@ extensible rod. Each contact regime is a multi-phase Radau collocation
 problem in CasADi solved by IPOPT; the regime selector locates the
 transition force directly.
 """
-from .errors import CapstanError, ConvergenceError, NoEquilibriumError
+from .errors import CapstanError, ConvergenceError, NoEquilibriumError, StrainWarning
 from .limits import StringLimit, string_limit
 from .mesh import Mesh
 from .regimes import REGIMES, Arc, Arm, Contact, Regime
@@ -19,7 +19,7 @@ from .sweeps import SweepResult, sweep, sweep_many, transition_sweep
 
 __all__ = [
     "solve", "solve_regime", "transition_force", "sweep", "sweep_many", "transition_sweep", "SweepResult", "Scene", "Mesh", "Solution", "Profile",
-    "CapstanError", "ConvergenceError", "NoEquilibriumError",
+    "CapstanError", "ConvergenceError", "NoEquilibriumError", "StrainWarning",
     "Regime", "Arm", "Arc", "Contact", "REGIMES", "string_limit", "StringLimit",
 ]
 __version__ = "0.2.0"

@@ -18,9 +18,10 @@ are inequality constraints of the NLP instead.
 """
 from __future__ import annotations
 
+import threading
 import time
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import lru_cache, wraps
 
 import casadi as ca
 import numpy as np
@@ -33,7 +34,7 @@ from .phases import PHASE_BUILDERS
 from .regimes import REGIMES, Arc, Regime
 
 __all__ = ["Mesh", "Formulation", "Problem", "problem", "assemble", "SCALAR_PARAMS", "SCENE_PARAMS",
-           "SUMMARY", "RESIDUAL_TOL"]
+           "SUMMARY", "RESIDUAL_TOL", "CASADI_LOCK", "serialized"]
 
 #: IPOPT statuses that, for a square system, mean a solution when the residual is tiny.
 SQUARE_FEASIBLE = ("Feasible_Point_Found", "Solved_To_Acceptable_Level")
@@ -59,6 +60,22 @@ IPOPT_OPTIONS = {
     "mumps_scaling": 0,
 }
 
+#: Held around every call into CasADi's solvers and functions. IPOPT's MUMPS, CasADi's function
+#: buffers and the solvers' stats are not thread-safe: threads that solve at once take turns here
+#: and get the answers of a serial run (for parallel speed, use processes).
+CASADI_LOCK = threading.RLock()
+
+
+
+def serialized(fun):
+    """Run ``fun`` holding :data:`CASADI_LOCK` (for callers that drive their own CasADi solvers)."""
+    @wraps(fun)
+    def locked(*args, **kwargs):
+        with CASADI_LOCK:
+            return fun(*args, **kwargs)
+    return locked
+
+
 NEWTON_PLUGIN = "fast_newton"
 NEWTON_OPTIONS = {"abstol": 1e-13, "abstolStep": 1e-15, "max_iter": 12, "error_on_fail": False}
 
@@ -83,10 +100,11 @@ class _Evaluator:
         self.buf.set_res(0, memoryview(self.out))
 
     def __call__(self, *args) -> np.ndarray:
-        for a, v in zip(self.args, args):
-            a[:] = v
-        self.call()
-        return self.out.copy()
+        with CASADI_LOCK:
+            for a, v in zip(self.args, args):
+                a[:] = v
+            self.call()
+            return self.out.copy()
 
     def stats(self) -> dict:
         """The statistics of the last call (the buffer has its own memory, not the function's)."""
@@ -154,7 +172,8 @@ class Problem:
 
     def _timed_build(self, make):
         t0 = time.perf_counter()
-        out = make()
+        with CASADI_LOCK:
+            out = make()
         self.build_time += time.perf_counter() - t0
         return out
 
@@ -208,6 +227,8 @@ class Problem:
     def solve(self, params: np.ndarray, w0: np.ndarray, method: str = "ipopt") -> tuple[np.ndarray, dict, dict]:
         """Solve from ``w0`` by IPOPT or Newton; raise ConvergenceError unless it succeeded.
 
+        Holds :data:`CASADI_LOCK` throughout (the solver call and its statistics).
+
         IPOPT succeeds with ``Solve_Succeeded``, or, since a regime is a square
         system with no objective (a feasible point is the solution), with
         ``Feasible_Point_Found`` or ``Solved_To_Acceptable_Level`` when the
@@ -225,6 +246,10 @@ class Problem:
         values : dict
             :meth:`evaluate` at the solution.
         """
+        with CASADI_LOCK:
+            return self._solve(params, w0, method)
+
+    def _solve(self, params, w0, method):
         if method == "newton":
             newton = self._evaluator("newton", self.newton)
             w = newton(w0, params)
@@ -294,9 +319,10 @@ class Problem:
                                    [ca.jacobian(self.g, self.w), ca.jacobian(self.g, theta),
                                     ca.jacobian(self.summary, self.w), ca.jacobian(self.summary, theta)])
             self._sensitivity = self._timed_build(make)
-        Gw, Gp, Sw, Sp = self._sensitivity(w, params)
-        ls = ca.Linsol("ls", "qr", Gw.sparsity())
-        adj = np.asarray(ls.solve(Gw, Sw.T, True))  # G_w^T lambda = S_w^T
+        with CASADI_LOCK:
+            Gw, Gp, Sw, Sp = self._sensitivity(w, params)
+            ls = ca.Linsol("ls", "qr", Gw.sparsity())
+            adj = np.asarray(ls.solve(Gw, Sw.T, True))  # G_w^T lambda = S_w^T
         return np.asarray(Sp) - adj.T @ np.asarray(Gp)
 
 
@@ -407,4 +433,5 @@ def problem(regime_name: str, mesh: Mesh = Mesh(), free_f0: bool = False, extens
         See :class:`~capstan_ocp.builder.Formulation`.
     """
     # One cache key however the arguments are passed (lru_cache keys on the call's form).
-    return _cached(regime_name, mesh, Formulation(bool(free_f0), bool(extensible), sign_conditions))
+    with CASADI_LOCK:  # CasADi's symbolic construction is not thread-safe either
+        return _cached(regime_name, mesh, Formulation(bool(free_f0), bool(extensible), sign_conditions))

@@ -19,14 +19,17 @@ no admissible equilibrium exits with status 1 and its reason.
 from __future__ import annotations
 
 import argparse
+import io
 import json
 import math
+import os
 import sys
+import warnings
 from fractions import Fraction
 
 import numpy as np
 
-from .errors import CapstanError
+from .errors import CapstanError, StrainWarning
 
 __all__ = ["main"]
 
@@ -39,12 +42,30 @@ def _number(text: str) -> float:
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
 
 
-def _angle(text: str) -> float:
-    """An angle in radians: ``1.5708``, ``1/2`` or ``90deg``."""
+def _radians(text: str) -> float:
+    """An angle in radians: ``1.5708``, ``1/2``, ``pi/2``, ``3pi/4``, ``2*pi/3`` or ``90deg``."""
     t = text.strip().lower()
     if t.endswith(("deg", "°")):
         return math.radians(_number(t.rstrip("°").removesuffix("deg").strip()))
+    if "pi" in t:
+        head, _, tail = t.partition("pi")
+        head = head.rstrip("*").strip()
+        factor = _number(head) if head not in ("", "+", "-") else (-1.0 if head == "-" else 1.0)
+        tail = tail.strip()
+        if tail and not tail.startswith("/"):
+            raise argparse.ArgumentTypeError(f"not an angle: {text!r}")
+        return factor * math.pi / (_number(tail[1:]) if tail else 1.0)
     return _number(t)
+
+
+def _angle(text: str) -> float:
+    """A value of ``--phi``: an angle strictly between 0 and 360 degrees, with the hint for degrees."""
+    value = _radians(text)
+    if not 0 < value < 2 * math.pi:
+        degrees = text.strip().lower().endswith(("deg", "°"))
+        hint = f" (radians; for degrees write {text.strip()}deg)" if not degrees and 2 * math.pi <= value <= 360 else ""
+        raise argparse.ArgumentTypeError(f"--phi must lie strictly between 0 and 360deg (2pi), got {text}{hint}")
+    return value
 
 
 def _swept(text: str):
@@ -86,11 +107,11 @@ def _parser() -> argparse.ArgumentParser:
                    help="the swept parameter (default f0; write - for its positional argument)")
     q.add_argument("--f0", nargs=2, type=_number, default=(1e-4, 1e-1), metavar=("MIN", "MAX"),
                    help="load range when sweeping f0 (log-spaced)")
-    q.add_argument("--range", nargs=2, type=_angle, metavar=("MIN", "MAX"),
+    q.add_argument("--range", nargs=2, type=_radians, metavar=("MIN", "MAX"),
                    help="range of the swept parameter other than f0 (evenly spaced; angles may use deg)")
     q.add_argument("--load", type=_number, help="the load f0 when another parameter is swept")
     q.add_argument("--n", type=int, default=100, help="number of points")
-    q.add_argument("--out", default="sweep.csv", help="CSV file to write")
+    q.add_argument("--out", help="CSV file to write (without --out or --npz: the CSV goes to stdout)")
     q.add_argument("--npz", help="numpy archive to write")
     q.add_argument("--plot", help="PNG of fl/f0 and the wrap along the sweep")
     q = sub.add_parser("belt", help="a belt of Section 7 in SI units")
@@ -112,7 +133,7 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--plot", help="PNG of the data, the fitted model and the classic law")
     q.add_argument("--json", action="store_true")
     q = sub.add_parser("figures", help="regenerate the figures")
-    q.add_argument("--out", default="figures", help="directory for the PNGs")
+    q.add_argument("--out", default="figures", help="directory for the PNGs (made if missing)")
     q.add_argument("--quick", action="store_true", help="coarse grids (a smoke run)")
     return p
 
@@ -165,32 +186,79 @@ def _sweep(args) -> str:
     kw = {k: v for k, v in dict(d=args.d, mu=args.mu, xi=args.xi, ell=args.ell, phi=args.phi).items()
           if k != args.vary}
     res = sweep(values, vary=args.vary, f0=load, extensible=args.extensible, **kw)
-    res.to_csv(args.out)
+    written = [path for path in (args.out, args.npz, args.plot) if path]
+    if args.out:
+        res.to_csv(args.out)
     if args.npz:
         res.to_npz(args.npz)
     if args.plot:
         _plot_sweep(res, args.plot)
+    if not (args.out or args.npz):
+        sys.stdout.write(res.to_csv())
     star = f"; f0* = {res.f0_star:.6g}" if args.vary == "f0" and res.f0_star else ""
     what = "loads" if args.vary == "f0" else f"values of {args.vary}"
-    return f"{int(res.ok.sum())}/{len(res)} {what} solved{star}; wrote {args.out}"
+    line = f"{int(res.ok.sum())}/{len(res)} {what} solved{star}" + (f"; wrote {', '.join(written)}" if written else "")
+    if not res.ok.any():
+        raise CapstanError(line + ": " + (res.reasons[0] if len(res.reasons) else "no point solved"))
+    return line
 
 
 def _read_forces(path: str, newtons: bool) -> tuple[np.ndarray, np.ndarray]:
-    """The two force columns of a CSV file: f0,fl (units of EA) or F0,FL (newtons)."""
+    """The two force columns of a CSV file: f0,fl (units of EA) or F0,FL (newtons).
+
+    Reads what spreadsheets write: a UTF-8 byte-order mark, spaces around the column names, and
+    semicolons instead of commas.
+    """
     import csv
 
     want = ("F0", "FL") if newtons else ("f0", "fl")
     try:
-        with open(path, newline="") as fh:
-            rows = list(csv.DictReader(fh))
+        with open(path, newline="", encoding="utf-8-sig") as fh:
+            text = fh.read()
     except OSError as exc:
         raise ValueError(f"data: cannot read {path!r} ({exc.strerror})") from None
-    if not rows or any(c not in rows[0] for c in want):
-        raise ValueError(f"data must have columns {want[0]},{want[1]}" + (" (newtons, with --belt)" if newtons else ""))
+    except UnicodeDecodeError:
+        raise ValueError(f"data: {path!r} is not a UTF-8 text file") from None
+    first = text.splitlines()[0] if text.strip() else ""
+    delimiter = ";" if first.count(";") > first.count(",") else ","
+    reader = csv.reader(io.StringIO(text), delimiter=delimiter)
+    header = [h.strip() for h in next(reader, [])]
+    rows = [r for r in reader if any(c.strip() for c in r)]
+    if not rows or any(c not in header for c in want):
+        found = ", ".join(repr(h) for h in header) or "none"
+        raise ValueError(f"data must have columns {want[0]},{want[1]}" + (" (newtons, with --belt)" if newtons else "")
+                         + f"; found {found}")
+    cols = [header.index(c) for c in want]
     try:
-        return tuple(np.array([float(r[c]) for r in rows]) for c in want)
-    except (TypeError, ValueError):
+        return tuple(np.array([float(r[i].strip()) for r in rows]) for i in cols)
+    except (IndexError, ValueError):
         raise ValueError(f"data: every {want[0]} and {want[1]} must be a number") from None
+
+
+def _check_output(path: str | None, option: str) -> None:
+    """A file the command will write: its folder must exist and it must not be a folder itself."""
+    if path is None:
+        return
+    folder = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path):
+        raise ValueError(f"{option} {path}: is a directory, not a file")
+    if not os.path.isdir(folder):
+        raise ValueError(f"{option} {path}: no such directory {folder}")
+    if not os.access(folder, os.W_OK):
+        raise ValueError(f"{option} {path}: cannot write in {folder}")
+
+
+def _check_outputs(args) -> None:
+    """Every output path of the command, before any work."""
+    for option in ("out", "npz", "plot"):
+        if getattr(args, option, None) is not None and not (args.cmd == "figures" and option == "out"):
+            _check_output(getattr(args, option), f"--{option}")
+    if args.cmd == "figures":
+        if os.path.exists(args.out) and not os.path.isdir(args.out):
+            raise ValueError(f"--out {args.out}: is a file, not a directory")
+        parent = os.path.dirname(os.path.abspath(args.out))
+        if not os.path.isdir(parent):
+            raise ValueError(f"--out {args.out}: no such directory {parent}")
 
 
 def _fit(args) -> str:
@@ -217,13 +285,14 @@ def _fit(args) -> str:
 def _run(args) -> int:
     from . import solver
 
+    _check_outputs(args)
     if args.cmd == "solve":
         sol = solver.solve(args.f0, args.d, args.mu, args.xi, args.ell, phi=args.phi, extensible=args.extensible)
         print(json.dumps(sol.as_dict(), indent=2) if args.json else sol.summary())
     elif args.cmd == "transition":
         print(f"{solver.transition_force(args.d, args.mu, args.xi, args.ell, phi=args.phi, extensible=args.extensible):.12g}")
-    elif args.cmd == "sweep":
-        print(_sweep(args))
+    elif args.cmd == "sweep":  # with the table on stdout, its summary goes to stderr
+        print(_sweep(args), file=sys.stdout if (args.out or args.npz) else sys.stderr)
     elif args.cmd == "belt":
         from .units import BELTS, solve_si
 
@@ -239,16 +308,40 @@ def _run(args) -> int:
     return 0
 
 
+def _joined_negative_angles(argv: list[str]) -> list[str]:
+    """``--phi -90deg`` as ``--phi=-90deg``: argparse would take ``-90deg`` for an option."""
+    out, i = [], 0
+    while i < len(argv):
+        if argv[i] == "--phi" and i + 1 < len(argv) and argv[i + 1].startswith("-") and argv[i + 1][1:2].isdigit():
+            out.append(f"--phi={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(argv[i])
+        i += 1
+    return out
+
+
 def main(argv=None) -> int:
     """Entry point; returns the exit status."""
+    argv = _joined_negative_angles(list(sys.argv[1:] if argv is None else argv))
     args = _parser().parse_args(argv)
     try:
-        return _run(args)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", StrainWarning)
+            status = _run(args)
+        for w in caught:  # one line each, after the answer
+            print(f"capstan-ocp: warning: {w.message}", file=sys.stderr)
+        return status
     except ValueError as exc:
         print(f"capstan-ocp: error: {exc}", file=sys.stderr)
         return 2
     except CapstanError as exc:
         print(f"capstan-ocp: {exc}", file=sys.stderr)
+        return 1
+    except BrokenPipeError:
+        # The reader of stdout has gone (``| head -1``): stop quietly; point stdout at devnull so
+        # that the interpreter's final flush does not raise again.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
 
 

@@ -21,3 +21,12 @@ class NoEquilibriumError(CapstanError):
     loads of order one where the lift-off force of the arc regime turns
     negative.
     """
+
+
+class StrainWarning(UserWarning):
+    """An inextensible solution whose tension implies a strain the inextensible model should not carry.
+
+    Forces are in units of EA, so the axial strain of the rod is its tension n1. Above a few
+    percent (:data:`capstan_ocp.solver.STRAIN_LIMIT`) the inextensible rod's geometry is off by as
+    much; ``extensible=True`` solves the same scene with the strain.
+    """

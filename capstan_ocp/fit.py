@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from .assembler import SCALAR_PARAMS, problem
+from .assembler import SCALAR_PARAMS, problem, serialized
 from .errors import CapstanError, ConvergenceError
 from .mesh import Mesh
 from .scene import Scene
@@ -238,6 +238,7 @@ def _stacked_nlp(sols: list, fl: np.ndarray, fit_xi: bool, xi_scale: float):
     return solver, lbg, ubg, np.concatenate(x0), offsets, probs, sign_starts
 
 
+@serialized
 def fit_friction(f0, fl, d: float, *, xi: float = 1.0 / 12.0, ell: float = 40.0, phi: float = math.pi,
                  extensible: bool = False, mu0: float | None = None, fit_xi: bool = False,
                  mesh: Mesh = DEFAULT_MESH, max_rounds: int = 5) -> FitResult:

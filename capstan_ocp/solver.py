@@ -24,13 +24,14 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from functools import lru_cache
 
 import numpy as np
 
 from .assembler import SCALAR_PARAMS, SUMMARY, Mesh, Problem, problem
 from .collocation import graded_widths, nodes
-from .errors import CapstanError, ConvergenceError, NoEquilibriumError
+from .errors import CapstanError, ConvergenceError, NoEquilibriumError, StrainWarning
 from .guess import cold_guess, transition_guess
 from .layout import interp_columns
 from .regimes import Arc, Arm, Regime, regime_for
@@ -42,10 +43,19 @@ __all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "conti
 
 DEFAULT_MESH = Mesh()
 
+#: Largest strain (= tension, forces being in units of EA) an inextensible solution is returned
+#: without a StrainWarning. Past it the contact's place on the rod moves by more than a few
+#: percent of the arm lengths (README, "The extensible rod"; fl/f0 itself hardly changes).
+STRAIN_LIMIT = 0.05
+
 #: Solver choices: ``"auto"`` (Newton first on warm steps), ``"ipopt"`` (IPOPT everywhere).
 METHODS = ("auto", "ipopt")
 
 _FORCES = (".n1", ".p2", ".q2", ".n2", ".lambda2")
+
+
+class ToleranceNotReached(ConvergenceError):
+    """``solve(..., tol=...)``: the mesh ladder ended before two meshes agreed to tol."""
 
 
 class _Stall(ConvergenceError):
@@ -625,6 +635,8 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
                     converged = True
                     continue
                 sol = attempt(kind, g)
+        except ToleranceNotReached:
+            raise  # the load's regime converged; only the accuracy asked for is out of reach
         except CapstanError as exc:
             reasons.append(f"{kind}: {exc}")
             continue
@@ -632,6 +644,11 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         if sol.admissible:
             if error and tol is None:
                 estimate_error(sol, method)
+            strain = max(sol.f0, sol.fl)
+            if not scene.extensible and strain > STRAIN_LIMIT:
+                warnings.warn(StrainWarning(
+                    f"the tension reaches {strain:.3g} EA, a strain of {100 * strain:.3g}% that the inextensible "
+                    f"model ignores (above {100 * STRAIN_LIMIT:g}%): solve with extensible=True"), stacklevel=2)
             return sol
         refused[kind] = sol
         reasons.append(f"{kind}: violates " + ", ".join(f"{k}={sol.margins[k]:.3g}" for k in sol.violations()))
@@ -761,5 +778,5 @@ def _refine_to(scene: Scene, kind: str, tol: float, guess: Solution | None, degr
                 sol.stats["ladder_time"] = time.perf_counter() - t0
                 return sol
         prev, mesh = sol, mesh.refined()
-    raise ConvergenceError(f"{kind}: tol={tol:g} not reached up to {prev.stats['mesh']} "
-                           f"(error estimate {max(prev.error.values()):.2e})")
+    raise ToleranceNotReached(f"tol={tol:g} not reached: the {kind} regime's error estimate stops at "
+                              f"{max(prev.error.values()):.2e} on the finest mesh of the ladder, {prev.stats['mesh']}")

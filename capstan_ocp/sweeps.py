@@ -18,10 +18,12 @@ thread-safe): a local process pool by default, any
 """
 from __future__ import annotations
 
+import contextlib
 import csv
+import io
 import math
 import sys
-from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -144,13 +146,15 @@ class SweepResult:
             out.append(row)
         return out
 
-    def to_csv(self, path) -> None:
-        """Write the table (one row per point) as CSV."""
-        with open(path, "w", newline="") as fh:
+    def to_csv(self, path=None) -> str | None:
+        """Write the table (one row per point) as CSV to ``path``; without a path, return it as text."""
+        buf = io.StringIO() if path is None else None
+        with (contextlib.nullcontext(buf) if path is None else open(path, "w", newline="")) as fh:
             w = csv.DictWriter(fh, fieldnames=COLUMNS)
             w.writeheader()
             for row in self.rows():
                 w.writerow({k: ("" if v is None else v) for k, v in row.items()})
+        return None if buf is None else buf.getvalue()
 
     def to_npz(self, path) -> None:
         """Write the table as a numpy archive: one array per column, and ``vary``."""
@@ -404,6 +408,10 @@ def sweep_many(values, lines: list[dict], *, vary: str = "f0", executor=None, ma
                                          if k in j})
     bar = _progress(len(jobs), progress, f"sweep_many ({len(jobs)} lines)", unit="line")
     own = None
+    if isinstance(executor, ThreadPoolExecutor):
+        raise ValueError("executor must run processes (a ProcessPoolExecutor or a dask Client with "
+                         "processes): IPOPT's MUMPS is not thread-safe, so capstan_ocp serialises its solves "
+                         "and threads would gain nothing")
     if executor is None:
         executor = own = ProcessPoolExecutor(max_workers=max_workers)
     elif not isinstance(executor, Executor) and hasattr(executor, "get_executor"):

@@ -154,10 +154,15 @@ def _friction(belt: Belt, mu):
     return mu
 
 
-def _diameter(D) -> float:
+def _diameter(D, belt: Belt) -> float:
+    """The cylinder diameter in metres, checked in SI units (the belt must reach over the cylinder)."""
     D = _check_finite("D", D)
     if D <= 0:
         raise ValueError(f"D must be > 0 (m), got {D}")
+    half_turn = math.pi * (D + belt.H) / 2  # the centre line's half circumference on the cylinder
+    if belt.L <= half_turn:
+        raise ValueError(f"D = {D:g} m is too large for a belt {belt.L:g} m long: it must reach over half the "
+                         f"cylinder, L > pi (D + H) / 2 = {half_turn:.4g} m")
     return D
 
 
@@ -189,7 +194,7 @@ def solve_si(belt: Belt, F0: float, D: float = 0.050, mu: float | None = None, *
     F0 = _check_finite("F0", F0)
     if F0 <= 0:
         raise ValueError(f"F0 must be > 0 (N), got {F0}")
-    D, mu = _diameter(D), _friction(belt, mu)
+    D, mu = _diameter(D, belt), _friction(belt, mu)
     sol = solve(F0 / belt.EA, D / belt.H, mu, belt.xi, belt.L / belt.H, phi=phi, extensible=extensible, **kwargs)
     return _si_result(belt, D, sol)
 
@@ -248,7 +253,7 @@ def sweep_si(belt: Belt, F0s, D: float = 0.050, mu: float | None = None, *, phi:
     F0s = np.asarray(F0s, dtype=float)
     if np.any(~np.isfinite(F0s)) or np.any(F0s <= 0):
         raise ValueError("F0 must be > 0 (N) and finite")
-    D, mu = _diameter(D), _friction(belt, mu)
+    D, mu = _diameter(D, belt), _friction(belt, mu)
     res = sweep(F0s / belt.EA, D / belt.H, mu, belt.xi, belt.L / belt.H, phi=phi, extensible=extensible, **kwargs)
     return F0s, res.column("fl") * belt.EA, res
 
@@ -274,7 +279,7 @@ def fit_friction_si(belt: Belt, F0, FL, D: float = 0.050, *, phi: float = math.p
     """
     from .fit import fit_friction
 
-    D = _diameter(D)
+    D = _diameter(D, belt)
     F0, FL = np.asarray(F0, dtype=float), np.asarray(FL, dtype=float)
     res = fit_friction(F0 / belt.EA, FL / belt.EA, D / belt.H, xi=belt.xi, ell=belt.L / belt.H, phi=phi,
                        extensible=extensible, mu0=mu0, fit_xi=fit_xi, **kwargs)

@@ -35,6 +35,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
+from .assembler import serialized
 from .errors import ConvergenceError
 from .scene import Scene
 
@@ -163,6 +164,7 @@ def _ks(scene: Scene) -> float:
     return max(1.0 / scene.R, math.sqrt(2 * scene.f0 / scene.xi))
 
 
+@serialized
 def whole_rod(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *,
               phi: float = math.pi, n: int = 2000, start=None) -> WholeRod:
     """The equilibrium of the whole rod with a distributed contact force, no contact structure assumed.

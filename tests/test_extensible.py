@@ -161,3 +161,17 @@ def test_extensible_with_phi_through_sweeps_cli_and_si(tmp_path, capsys):
     assert d["extensible"] is True and d["deformed_contact"] > d["length_contact"]
     pu = solve_si(BELTS["polyurethane"], 9.81, extensible=True)
     assert pu.solution.scene.extensible and 0 < pu.strain < 0.1 and pu.elongation > 0
+
+
+def test_strain_beyond_the_inextensible_model_warns():
+    """Forces are in units of EA: a tension of 0.1 is a strain of 10%, past STRAIN_LIMIT."""
+    import warnings
+
+    from capstan_ocp.solver import STRAIN_LIMIT
+
+    with pytest.warns(co.StrainWarning, match="extensible=True"):
+        co.solve(0.1, 5.0, 0.35)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", co.StrainWarning)
+        co.solve(0.1, 5.0, 0.35, extensible=True)  # the extensible rod carries its strain
+        co.solve(0.5 * STRAIN_LIMIT / 2.2, 5.0, 0.35)  # fl/f0 ~ 2.2: below the limit

@@ -108,3 +108,23 @@ def test_a_refusal_says_which_edge_of_the_model_it_is(args, kw, edge):
     with pytest.raises(co.NoEquilibriumError) as exc:
         co.solve(*args, **kw)
     assert edge in str(exc.value) and "violates" in str(exc.value)  # the edge, then the margins
+
+
+def test_an_accuracy_out_of_reach_says_so_once():
+    """tol = 1e-14 is below round-off: the regime converged, the accuracy did not. One reason, the
+    accuracy's, and not "no regime converged"."""
+    from capstan_ocp.solver import ToleranceNotReached
+
+    with pytest.raises(ToleranceNotReached) as exc:
+        co.solve(0.02, 5.0, 0.35, tol=1e-14)
+    message = str(exc.value)
+    assert message.count("tol=1e-14 not reached") == 1 and "no regime converged" not in message
+
+
+def test_si_errors_are_in_si_units():
+    from capstan_ocp.units import BELTS, solve_si
+
+    with pytest.raises(ValueError, match=r"^F0 must be > 0 \(N\)"):
+        solve_si(BELTS["steel"], -1.0)
+    with pytest.raises(ValueError, match=r"^D = 5 m is too large for a belt 0.696 m long"):
+        solve_si(BELTS["steel"], 1.0, D=5.0)

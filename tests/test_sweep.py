@@ -144,3 +144,22 @@ def test_sweep_many_along_another_parameter_with_progress(capsys):
                         max_workers=2, progress=True)
     assert [r.vary for r in res] == ["mu", "mu"] and all(r.ok.all() for r in res)
     assert "sweep_many (2 lines)" in capsys.readouterr().err
+
+
+def test_solves_from_many_threads_give_the_serial_answers():
+    """IPOPT's MUMPS and CasADi's buffers are not thread-safe: capstan_ocp serialises its solves
+    (CASADI_LOCK), so 8 threads solving different scenes at once get exactly the serial answers."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    scenes = [(f0, d, mu) for f0 in (2e-3, 2e-2) for d in (2.0, 5.0) for mu in (0.0, 0.35)]
+    serial = [co.solve(*sc).ratio for sc in scenes]
+    with ThreadPoolExecutor(max_workers=8) as pool:
+        threaded = list(pool.map(lambda sc: co.solve(*sc).ratio, scenes))
+    assert threaded == serial
+
+
+def test_many_sweeps_refuse_a_thread_pool_before_any_work():
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(2) as pool, pytest.raises(ValueError, match="^executor must run processes"):
+        sweep_many([1e-3, 2e-2], [dict(d=5.0, mu=0.35)], executor=pool)
