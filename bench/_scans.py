@@ -13,3 +13,9 @@ def violated(message: str) -> set:
     if "grows without bound" in message:
         found.add("pole")
     return found
+
+
+def reference_admissible(ref, d: float) -> bool:
+    """The reference's root passes the sign conditions it can check (its continuation does not ask)."""
+    R = (1 + d) / 2
+    return ref.lambda2 >= 0 and (ref.kappa_out is None or R * ref.kappa_out + 1 >= 0)

@@ -17,7 +17,7 @@ import numpy as np
 import capstan_ocp as co
 from capstan_ocp.reference import reference
 
-from _scans import violated
+from _scans import reference_admissible, violated
 
 DIAMETERS = (0.5, 1.0, 2.0, 5.0, 10.0, 50.0, 250.0)
 FRICTION = (0.0, 0.01, 0.1, 0.35, 0.6, 1.0)
@@ -52,6 +52,9 @@ def main():
                     ref = reference(f0, d, mu, sol.regime, ell=ell)
                 except RuntimeError:
                     count["admissible, reference did not converge"] += 1
+                    continue
+                if not reference_admissible(ref, d):
+                    count["admissible, reference on an inadmissible root (lambda2 < 0 or R kappa(c+) < -1)"] += 1
                     continue
                 err = abs(sol.ratio / ref.ratio - 1)
                 worst = max(worst, err)

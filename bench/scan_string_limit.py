@@ -5,10 +5,11 @@ d = 1, 5, 50, 1000; mu = 0.1, 0.35, 1; phi = 30, 90, 180 degrees; f0/xi = 1, 10,
 NoEquilibriumError with the conditions it names, ConvergenceError) and, where
 ``capstan_ocp.string_limit`` exists in the library, the largest |fl/f0 / limit - 1| at each f0/xi.
 
-Run: ``python bench/scan_string_limit.py``
+Run: ``python bench/scan_string_limit.py [--diameters 1 5 ...] [--quotients 10 1e4 ...]``
 """
 from __future__ import annotations
 
+import argparse
 import collections
 import math
 import time
@@ -23,15 +24,15 @@ DEGREES = (30, 90, 180)
 QUOTIENTS = (1.0, 10.0, 1e2, 1e4, 1e6)
 
 
-def main():
+def main(diameters=DIAMETERS, quotients=QUOTIENTS):
     count, why, gaps = collections.Counter(), collections.Counter(), collections.defaultdict(float)
     limit = getattr(co, "string_limit", None)
     t0 = time.perf_counter()
-    for d in DIAMETERS:
+    for d in diameters:
         for mu in FRICTION:
             for deg in DEGREES:
                 phi = math.radians(deg)
-                for q in QUOTIENTS:
+                for q in quotients:
                     try:
                         sol = co.solve(0.01, d, mu, xi=0.01 / q, ell=math.pi * (1 + d) + 40.0, phi=phi)
                     except co.NoEquilibriumError as exc:
@@ -44,7 +45,7 @@ def main():
                     count[f"admissible {sol.regime}"] += 1
                     if limit is not None:
                         gaps[q] = max(gaps[q], abs(sol.ratio / limit(d, mu, phi).ratio - 1))
-    n = len(DIAMETERS) * len(FRICTION) * len(DEGREES) * len(QUOTIENTS)
+    n = len(diameters) * len(FRICTION) * len(DEGREES) * len(quotients)
     print(f"{n} cold solves in {time.perf_counter() - t0:.0f} s")
     for k, v in sorted(count.items()):
         print(f"  {k}: {v}")
@@ -54,4 +55,8 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--diameters", type=float, nargs="+", default=DIAMETERS)
+    ap.add_argument("--quotients", type=float, nargs="+", default=QUOTIENTS, help="values of f0/xi")
+    args = ap.parse_args()
+    main(args.diameters, args.quotients)

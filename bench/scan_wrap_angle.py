@@ -22,7 +22,7 @@ import numpy as np
 import capstan_ocp as co
 from capstan_ocp.reference import reference
 
-from _scans import violated
+from _scans import reference_admissible, violated
 
 DEGREES = (10, 20, 45, 90, 135, 180, 200, 225, 250, 275, 300)
 SCENES = {"d=1": dict(d=1.0, ell=40.0), "d=5": dict(d=5.0, ell=40.0), "steel belt": dict(d=250.0, ell=3480.0)}
@@ -63,6 +63,8 @@ def main(out: str | None = None, degrees=DEGREES):
                         ref = reference(f0, sc["d"], mu, sol.regime, ell=sc["ell"], phi=phi)
                     except RuntimeError:
                         continue
+                    if not reference_admissible(ref, sc["d"]):
+                        continue  # the reference's continuation ended on a root that no margin admits
                     compared += 1
                     err = abs(sol.ratio / ref.ratio - 1)
                     worst = max(worst, err)

@@ -9,6 +9,7 @@ problem in CasADi solved by IPOPT; the regime selector locates the
 transition force directly.
 """
 from .errors import CapstanError, ConvergenceError, NoEquilibriumError, StrainWarning
+from .fit import FitError, FitResult, fit_friction
 from .limits import StringLimit, string_limit
 from .mesh import Mesh
 from .regimes import REGIMES, Arc, Arm, Contact, Regime
@@ -21,5 +22,6 @@ __all__ = [
     "solve", "solve_regime", "transition_force", "sweep", "sweep_many", "transition_sweep", "SweepResult", "Scene", "Mesh", "Solution", "Profile",
     "CapstanError", "ConvergenceError", "NoEquilibriumError", "StrainWarning",
     "Regime", "Arm", "Arc", "Contact", "REGIMES", "string_limit", "StringLimit",
+    "fit_friction", "FitResult", "FitError",
 ]
 __version__ = "0.2.0"

@@ -324,7 +324,10 @@ def _joined_negative_angles(argv: list[str]) -> list[str]:
 def main(argv=None) -> int:
     """Entry point; returns the exit status."""
     argv = _joined_negative_angles(list(sys.argv[1:] if argv is None else argv))
-    args = _parser().parse_args(argv)
+    try:
+        args = _parser().parse_args(argv)
+    except SystemExit as exc:  # a bad argument (its line is printed) or --help: the status, not an exception
+        return int(exc.code or 0)
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", StrainWarning)

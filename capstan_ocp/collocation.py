@@ -22,7 +22,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-__all__ = ["Tableau", "tableau", "graded_widths", "nodes", "collocate", "differentiation_matrix",
+__all__ = ["Tableau", "tableau", "graded_widths", "nodes", "node_coordinates", "collocate", "differentiation_matrix",
            "quadrature", "cumulative"]
 
 
@@ -151,6 +151,14 @@ def nodes(widths: np.ndarray, degree: int) -> np.ndarray:
     out = np.concatenate([[0.0], inner])
     out[-1] = 1.0
     return out
+
+
+def node_coordinates(h: ca.SX, degree: int) -> ca.SX:
+    """:func:`nodes` as an expression in symbolic widths ``h`` (n,): a row of ``n degree + 1`` nodes."""
+    tau = tableau(degree).tau
+    starts = ca.vertcat(0, ca.cumsum(h)[:-1]) if h.numel() > 1 else ca.SX(0)
+    inner = [starts[i] + h[i] * tau[j] for i in range(h.numel()) for j in range(1, degree + 1)]
+    return ca.horzcat(0, *inner)
 
 
 @lru_cache(maxsize=None)

@@ -176,6 +176,8 @@ def cold_guess(regime: Regime, scene: Scene, sigma: list[np.ndarray], tilts: tup
             if isinstance(ph, Arc) and ph.friction:
                 p2 = p2 + (2 * f0 * np.cos(th_b + b0) / mu - p2[0]) * np.exp(-2 * s / mu)
             out[f"{ph.name}.n1"], out[f"{ph.name}.p2"], out[f"{ph.name}.q2"] = n1, p2, p2
+            out[f"{ph.name}.n1b"] = n1[0]
+            out[f"{ph.name}.n2b"] = f0 * np.cos(th_b + b0)  # n(b) of the loaded arm, in the arc's frame
             out[f"{ph.name}.wrap"] = arc_len / R
             out[f"{ph.name}.L"] = arc_len
     lam_b = f0 * np.cos(th_b + b0)

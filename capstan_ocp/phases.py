@@ -18,20 +18,22 @@ Equations, with ``' = d/ds`` along the material (reference) arclength s
   the paper's model as its small-strain limit; laws that couple stretch and
   curvature differ from it at relative order xi / R on the arc).
 
-* **Contact arc** on the circle of radius R, collocated in the deformed
-  arclength ``sigma = R (alpha_start - alpha)``, so that its geometry is exactly
-  the circle (``th = alpha - pi/2``, ``kappa = -1/R``). With q2 the normal
-  contact force per unit deformed length, friction ``q1 = -mu q2`` and the
-  moment balance ``n2 = mu q2 / 2`` (Eq. 36)::
+* **Contact arc** on the circle of radius R, in the deformed arclength
+  ``sigma = R (alpha_start - alpha)``, so that its geometry is exactly the
+  circle (``th = alpha - pi/2``, ``kappa = -1/R``). With q2 the normal contact
+  force per unit deformed length, friction ``q1 = -mu q2`` and the moment
+  balance ``n2 = mu q2 / 2`` (Eq. 36)::
 
-      dn1/dsigma = mu q2 (1 - 1/(2R)),     (mu/2) dq2/dsigma = n1 / R - q2
+      dn1/dsigma = 2 a n2,     dn2/dsigma = n1 / R - 2 n2 / mu,     a = 1 - 1/(2R),
 
-  a DAE that holds at ``mu = 0`` too (then q2 = n1/R is algebraic); without
-  friction (``Arc(friction=False)``) ``dn1/dsigma = 0`` and ``q2 = n1/R``. The
-  same equations hold for both rods: in deformed arclength every phase obeys
-  the inextensible equations. The contact force per unit material length is
-  ``p2 = e q2``, and the arc's material length is ``int dsigma / e``
-  (Radau quadrature, the scheme's own order).
+  linear with constant coefficients, so it is solved exactly from its state at
+  touch-down (:func:`arc_transfer`): no mesh has to resolve the touch-down layer
+  of width mu/2, at any mu > 0. Without friction (``Arc(friction=False)``) n1
+  is constant and ``q2 = n1/R``. The same equations hold for both rods: in
+  deformed arclength every phase obeys the inextensible equations. The contact
+  force per unit material length is ``p2 = e q2``, and the arc's material
+  length is ``int dsigma / e`` (Radau quadrature on the arc's nodes, the
+  scheme's own order).
 """
 from __future__ import annotations
 
@@ -39,10 +41,10 @@ import casadi as ca
 import numpy as np
 
 from .builder import Builder, End
-from .collocation import collocate, quadrature
+from .collocation import collocate, node_coordinates, quadrature
 from .regimes import Arc, Arm
 
-__all__ = ["build_arm", "build_arc", "PHASE_BUILDERS"]
+__all__ = ["build_arm", "build_arc", "arc_transfer", "PHASE_BUILDERS"]
 
 
 def build_arm(B: Builder, arm: Arm, ip: int, touches: tuple, alpha_start=None) -> tuple:
@@ -76,31 +78,68 @@ def build_arm(B: Builder, arm: Arm, ip: int, touches: tuple, alpha_start=None) -
                  for k in (0, M - 1))
 
 
+def arc_transfer(sigma, mu, R):
+    """The exact solution of the frictional arc's linear system over ``sigma``: ``(n1, n2)(sigma) = E (n1, n2)(0)``.
+
+    In deformed arclength, with ``n2 = mu q2 / 2`` (the moment balance),
+    ``(n1, n2)' = A (n1, n2)`` with ``A = [[0, 2a], [1/R, -2/mu]]``, ``a = 1 - 1/(2R)``. Its
+    eigenvalues are the slow ``r = q mu / (w + 1)`` and the fast ``s = -(1 + w) / mu`` (the
+    touch-down layer, of width mu/2), with ``q = 4d/(1+d)^2 = 2a/R`` and ``w = sqrt(1 + q mu^2)``.
+    For two distinct eigenvalues ``expm(A sigma) = [(r e^{s sigma} - s e^{r sigma}) I +
+    (e^{r sigma} - e^{s sigma}) A] / (r - s)``; here every coefficient is written so that it stays
+    finite as mu -> 0, where ``e^{s sigma}`` underflows to 0 past the layer. Exact at any mu > 0:
+    no mesh has to resolve the layer.
+
+    Returns
+    -------
+    (E11, E12, E21, E22) : expressions (or arrays) of the shape of ``sigma``
+    """
+    a = 1 - 1 / (2 * R)
+    q = 2 * a / R
+    w = ca.sqrt(1 + q * mu * mu)
+    slow = ca.exp(q * mu / (w + 1) * sigma)
+    fast = ca.exp(-(1 + w) / mu * sigma)
+    rc = q * mu * mu / (2 * w * (w + 1))  # r / (r - s)
+    sc = -(1 + w) / (2 * w)               # s / (r - s)
+    diff = slow - fast
+    e11 = rc * fast - sc * slow
+    return e11, a * mu / w * diff, mu / (2 * w * R) * diff, e11 - diff / w
+
+
 def build_arc(B: Builder, arc: Arc, ip: int, touches: tuple, alpha_start=None) -> tuple:
-    """A contact arc from angle ``alpha_start``: its wrap angle, ``n1/fs`` and ``q2/fs`` at every node."""
+    """A contact arc from angle ``alpha_start``: its wrap angle and the forces where it starts.
+
+    The arc's equations are linear with constant coefficients in deformed arclength, so they
+    are solved exactly (:func:`arc_transfer`) from ``(n1, n2)`` at touch-down, unknowns scaled
+    by f0; the mesh nodes only sample the solution (for p2 >= 0, the profile, and the extensible
+    rod's material length). On ``[0, L]`` p2 is a sum of two exponentials, whose minimum is at an
+    end or positive, so the nodes (both ends among them) check ``p2 >= 0`` exactly.
+    """
     P, K = B.P, B.mesh.degree
     R, mu, fs = P["R"], P["mu"], P["fs"]
     M = B.mesh.nodes(arc)
     wrap = B.U.add(f"{arc.name}.wrap")
     Ldef = R * wrap
-    N1 = B.U.add(f"{arc.name}.n1", 1, M, phase=ip, scale=(fs,))
-    n1 = fs * N1
+    tau = node_coordinates(B.h[ip], K)  # every node on [0, 1], as a row (1, M)
     if arc.friction:
-        Q = B.U.add(f"{arc.name}.q2", 1, M, phase=ip, scale=(fs,))
-        rhs = ca.vertcat(Ldef * mu * Q[:, 1:] * (1 - 1 / (2 * R)), Ldef * (N1[:, 1:] / R - Q[:, 1:]))
-        B.equation(collocate(ca.vertcat(N1, Q), B.h[ip], rhs, K, mass=(1, mu / 2)))
-        q2 = fs * Q
-        n2 = mu * q2 / 2
+        start = B.U.add(f"{arc.name}.start", 2, phase=None, physical=(f"{arc.name}.n1b", f"{arc.name}.n2b"),
+                        scale=(fs, fs))
+        n1b, n2b = fs * start[0], fs * start[1]
+        e11, e12, e21, e22 = arc_transfer(Ldef * tau, mu, R)
+        n1 = e11 * n1b + e12 * n2b
+        n2 = e21 * n1b + e22 * n2b
+        q2 = 2 * n2 / mu
     else:
-        B.equation(collocate(N1, B.h[ip], ca.SX.zeros(1, M - 1), K))
-        q2 = n1 / R
+        n1b = fs * B.U.add(f"{arc.name}.start", 1, physical=(f"{arc.name}.n1b",), scale=(fs,))
+        n1 = ca.repmat(n1b, 1, M)
         n2 = ca.SX.zeros(1, M)
+        q2 = n1 / R
     if B.form.extensible:
         p2 = (1 + n1) * q2
         L = Ldef * quadrature(1 / (1 + n1[:, 1:]), B.h[ip], K)  # material length: int dsigma / e
     else:
         p2, L = q2, Ldef
-    B.out.update({f"{arc.name}.n2": n2, f"{arc.name}.p2": p2, f"{arc.name}.q2": q2,
+    B.out.update({f"{arc.name}.n1": n1, f"{arc.name}.n2": n2, f"{arc.name}.p2": p2, f"{arc.name}.q2": q2,
                   f"{arc.name}.alpha0": alpha_start, f"{arc.name}.L": L, f"{arc.name}.Ldef": Ldef})
     B.sign("wrap", wrap)
     B.sign("p2", p2 / B.f0)

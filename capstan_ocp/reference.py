@@ -199,12 +199,14 @@ def _arc(n_b: np.ndarray, wrap: float, S: _Scene) -> tuple[np.ndarray, float]:
 
     A = np.array([[0.0, 2 * S.d / (1 + S.d)], [1 / S.R, -2 / S.mu]])
     Ldef = S.R * wrap
-    n_c = expm(A * Ldef) @ n_b
-    if not S.extensible:
-        return n_c, Ldef
     # n(sigma) = V exp(Lambda sigma) V^-1 n_b: real eigenvalues (A has a positive off-diagonal product).
+    # Below mu ~ 1e-3 the fast eigenvalue -2/mu makes A's norm huge and scipy's expm loses digits
+    # (1e-9 at mu = 1e-9); the eigenvectors stay well conditioned, so the decomposition is used there.
     lam, V = np.linalg.eig(A)
     coef = np.linalg.solve(V, n_b)
+    n_c = expm(A * Ldef) @ n_b if S.mu >= 1e-3 else np.real(V @ (coef * np.exp(lam * Ldef)))
+    if not S.extensible:
+        return n_c, Ldef
 
     def inv_stretch(sig):
         return 1.0 / (1.0 + float(np.real(V[0] @ (coef * np.exp(lam * sig)))))

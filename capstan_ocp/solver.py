@@ -51,7 +51,7 @@ STRAIN_LIMIT = 0.05
 #: Solver choices: ``"auto"`` (Newton first on warm steps), ``"ipopt"`` (IPOPT everywhere).
 METHODS = ("auto", "ipopt")
 
-_FORCES = (".n1", ".p2", ".q2", ".n2", ".lambda2")
+_FORCES = (".n1", ".p2", ".q2", ".n2", ".n1b", ".n2b", ".lambda2")
 
 
 class ToleranceNotReached(ConvergenceError):
@@ -693,6 +693,7 @@ def arc_at_transition(point: Solution) -> Solution:
     q2 = 2 * n2 / mu if arc.friction else n1 / R
     v.update({f"{arc.name}.wrap": np.array([0.0]), f"{arc.name}.L": np.array([0.0]),
               f"{arc.name}.n1": np.full(2, n1), f"{arc.name}.p2": np.full(2, q2), f"{arc.name}.q2": np.full(2, q2),
+              f"{arc.name}.n1b": np.array([n1]), f"{arc.name}.n2b": np.array([n2]),
               "b.alpha": np.array([point.alpha["a"]]), "b.lambda2": np.array([n2]),
               "c.alpha": np.array([point.alpha["a"]]),
               "top.alpha": np.array([np.pi / 2]), "top.lambda2": np.array([0.0]),

@@ -4,6 +4,8 @@ The error estimate is the difference to the nested coarser mesh (estimate_error)
 bound the true error, measured against the quadrature reference. Both methods carry
 round-off: they agree to ROUNDOFF at best (measured: <= 5e-12 on the default mesh).
 """
+import warnings
+
 import numpy as np
 import pytest
 
@@ -119,3 +121,19 @@ def test_transition_force_error_estimate_bounds_its_error(d, mu, ell):
     f_star, sol = co.transition_force(d, mu, ell=ell, full_output=True)
     true = abs(f_star / reference_transition(d, mu, ell=ell) - 1)
     assert true <= sol.error["f0"] + ROUNDOFF and sol.error["f0"] < 1e-7
+
+
+@pytest.mark.parametrize("d", [5000.0, 1e4])
+def test_thin_belts_on_big_drums(d):
+    """d up to 1e4 with ell = 8 d: arms tens of thousands of elastica lengths long at f0 = 0.1 (they
+    used to stall the continuation: ConvergenceError after 5 s at d = 5000, f0 = 0.03). Every load from
+    1e-6 to 0.1 solves, with an honest estimate, and matches the reference at the ends of the range."""
+    ell = 8 * d
+    for f0 in (1e-6, 1e-4, 3e-2, 0.1):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", co.StrainWarning)  # 0.1 EA: a 20% strain, not the point here
+            sol = co.solve(f0, d, 0.3, ell=ell)
+        assert sol.admissible and sol.error["ratio"] < 1e-9
+        if f0 in (1e-6, 3e-2):
+            ref = reference(f0, d, 0.3, sol.regime, ell=ell)
+            assert abs(sol.ratio / ref.ratio - 1) <= sol.error["ratio"] + 1e-11
