@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import collections
 import time
+import warnings
 
 import numpy as np
 
@@ -25,6 +26,8 @@ LOADS = np.geomspace(1e-6, 1.0, 13)
 
 
 def main():
+    # The scans reach strains of 100% on purpose (earlier versions, run for comparison, had no such warning).
+    warnings.simplefilter("ignore", getattr(co, "StrainWarning", UserWarning))
     count, why = collections.Counter(), collections.Counter()
     failures, mismatches, slow = [], [], []
     worst = 0.0

@@ -13,6 +13,7 @@ import argparse
 import collections
 import math
 import time
+import warnings
 
 import capstan_ocp as co
 
@@ -25,6 +26,8 @@ QUOTIENTS = (1.0, 10.0, 1e2, 1e4, 1e6)
 
 
 def main(diameters=DIAMETERS, quotients=QUOTIENTS):
+    # The scans reach strains of 100% on purpose (earlier versions, run for comparison, had no such warning).
+    warnings.simplefilter("ignore", getattr(co, "StrainWarning", UserWarning))
     count, why, gaps = collections.Counter(), collections.Counter(), collections.defaultdict(float)
     limit = getattr(co, "string_limit", None)
     t0 = time.perf_counter()

@@ -15,6 +15,7 @@ import argparse
 import collections
 import math
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -31,6 +32,8 @@ LOADS = np.geomspace(1e-6, 1.0, 13)
 
 
 def main(out: str | None = None, degrees=DEGREES):
+    # The scans reach strains of 100% on purpose (earlier versions, run for comparison, had no such warning).
+    warnings.simplefilter("ignore", getattr(co, "StrainWarning", UserWarning))
     rows, failures, mismatches = [], [], []
     t_all = time.perf_counter()
     for deg in degrees:
