@@ -195,7 +195,10 @@ class Problem:
                 zero = ca.Function("nlp_hess_l", [self.w, self.p, ca.SX.sym("lam_f"), lg], [ca.SX(n, n)],
                                    ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
                 return ca.nlpsol(f"nlp_{self.regime.name}", "ipopt", {"x": self.w, "p": self.p, "f": 0, "g": g},
-                                 {"print_time": False, "hess_lag": zero, "ipopt": IPOPT_OPTIONS})
+                                 # A trial step far off (a huge wrap) can overflow exp in the arc's exact
+                                 # solution: IPOPT backtracks from it, and its status is checked.
+                                 {"print_time": False, "hess_lag": zero, "show_eval_warnings": False,
+                                  "ipopt": IPOPT_OPTIONS})
             self._ipopt = self._timed_build(make)
         return self._ipopt
 

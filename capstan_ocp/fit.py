@@ -47,6 +47,12 @@ MU_BOUNDS = (1e-6, 10.0)
 
 _MU, _XI = SCALAR_PARAMS.index("mu"), SCALAR_PARAMS.index("xi")
 
+#: Sign conditions whose multipliers do not say that they bind. The clearance of the arm nodes
+#: next to a tangent touch-down is zero to high order by construction, and IPOPT's barrier gives
+#: it a multiplier (a fit of clean data at d = 50 was refused on it); the fitted solutions'
+#: margins say whether it holds.
+DEGENERATE = ("clearance",)
+
 
 class FitError(CapstanError):
     """The data cannot be fitted by the model (e.g. no mu >= 0 reproduces a ratio), with one line of reason."""
@@ -335,7 +341,7 @@ def fit_friction(f0, fl, d: float, *, xi: float = 1.0 / 12.0, ell: float = 40.0,
             if name in ("curvature_a", "wrap") and i not in switched:
                 new_regimes[i] = "arc" if regimes[i] == "point" else "point"
                 switched.add(i)
-        other = [(i, k) for i, k in active if k not in ("curvature_a", "wrap")]
+        other = [(i, k) for i, k in active if k not in ("curvature_a", "wrap") + DEGENERATE]
         if other:
             i, k = other[0]
             raise FitError(f"the fit ends on the admissibility bound {k} of load {i} (f0={f0[i]:.6g}, "
@@ -349,6 +355,11 @@ def fit_friction(f0, fl, d: float, *, xi: float = 1.0 / 12.0, ell: float = 40.0,
         raise FitError(f"the loads' regimes did not settle in {max_rounds} rounds (last f0* = {star:.6g})")
     # Gauss-Newton standard errors from the IFT sensitivities of each load at the optimum.
     sols = [solve_regime(scene.with_f0(f), s.regime, mesh=mesh, guess=s, method="auto") for f, s in zip(f0, guesses)]
+    bad = [(i, s.violations()) for i, s in enumerate(sols) if not s.admissible]
+    if bad:  # every margin, the NLP's left-out ones too, holds at a fit that is returned
+        i, v = bad[0]
+        raise FitError(f"at the fitted mu = {scene.mu:.6g} load {i} (f0={f0[i]:.6g}) violates {', '.join(v)}: "
+                       f"no admissible equilibrium reproduces these forces")
     fl_model = np.array([s.fl for s in sols])
     r = np.log(fl_model / fl)
     names = ["mu", "xi"] if fit_xi else ["mu"]

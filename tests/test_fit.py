@@ -128,3 +128,23 @@ def test_cli_fit(tmp_path, capsys):
     assert "mu = 0.26" in capsys.readouterr().out
     assert main(["fit", str(data), "--belt", "steel"]) == 2  # f0,fl columns given where F0,FL (N) are expected
     assert main(["fit", str(data)]) == 2  # neither --d nor --belt
+
+
+@pytest.mark.parametrize("n,lo,hi,mu,d,degrees", [
+    (3, 1e-3, 5e-2, 0.35, 5.0, 180), (6, 1e-3, 5e-2, 0.35, 5.0, 180), (20, 2e-4, 0.1, 0.35, 5.0, 180),
+    (5, 1e-3, 1e-2, 0.05, 5.0, 180), (5, 1e-3, 3e-2, 0.9, 5.0, 180), (5, 1e-3, 3e-2, 0.35, 1.0, 180),
+    (5, 1e-4, 1e-2, 0.35, 50.0, 180), (5, 1e-3, 3e-2, 0.35, 5.0, 60), (4, 3e-3, 3e-2, 0.6, 10.0, 120),
+])
+def test_clean_data_is_fitted_from_the_default_start(n, lo, hi, mu, d, degrees):
+    """Forces the model itself produced, fitted from the default start (the median classic estimate):
+    3 to 20 loads, across f0* or on one side of it, mu 0.05 to 0.9, d 1 to 50, phi 60 to 180 deg."""
+    import math
+    import warnings
+
+    phi, ell = math.radians(degrees), max(40.0, math.pi * (1 + d) + 40.0)
+    f0 = np.geomspace(lo, hi, n)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", co.StrainWarning)
+        fl = np.array([co.solve(f, d, mu, ell=ell, phi=phi).fl for f in f0])
+        fit = co.fit_friction(f0, fl, d, ell=ell, phi=phi)
+    assert abs(fit.mu - mu) < 1e-8
