@@ -163,6 +163,10 @@ class Solution:
         ``build_time`` (seconds to build this mesh's NLP, paid once per mesh),
         ``solve_time`` (the solver call), ``wall_time`` (the whole solve), and
         with an error estimate ``error_time`` and ``error_method``.
+    cut : float
+        Material length of the end arms' straight far parts that the NLP left out and the
+        solution puts back (0 unless an end arm is over 1200 elastica lengths long:
+        :func:`capstan_ocp.solver._cut`). Lengths, arclengths and the profile are the whole rod's.
     error : dict or None
         Error estimate (:func:`capstan_ocp.solver.estimate_error`): the
         difference to a solve on the nested coarser mesh, relative for

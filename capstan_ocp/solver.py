@@ -130,6 +130,11 @@ def _cut(regime: Regime, scene: Scene, lengths: dict, fl: float, old: float = 0.
     of thousands of elastica lengths long (a string-like rod, f0/xi ~ 1e6, or a big drum) leaves
     intervals a thousand elastica lengths wide, where the collocation of the arm's growing mode
     is near-singular (the Jacobian's condition number reaches 1e20 and IPOPT stalls).
+
+    An end arm longer than ``4 TAIL_LENGTHS`` elastica lengths is cut to ``TAIL_LENGTHS`` of them
+    (both arms by the same material length). A warm start keeps its guess's cut ``old`` while
+    its collocated arms stay within 1/4 and 4 times ``TAIL_LENGTHS`` elastica lengths, so that a
+    sweep does not re-mesh its arms at every step.
     """
     arms = [p for p in regime.phases if isinstance(p, Arm)]
     ends = (arms[0],) if regime.half else (arms[0], arms[-1])

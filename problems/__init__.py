@@ -5,6 +5,7 @@
 from __future__ import annotations
 
 import importlib
+import warnings
 from pathlib import Path
 
 #: The figure scripts, in the order of the paper.
@@ -14,9 +15,17 @@ SCRIPTS = ("rod_on_cylinder", "fig09_13_contact_maps", "fig10_14_profiles", "fig
 
 
 def run_all(out_dir="figures", quick: bool = False) -> list[Path]:
-    """Run every figure script's ``main(out_dir, quick)``; return the files written."""
+    """Run every figure script's ``main(out_dir, quick)``; return the files written.
+
+    The paper's theory curves are the inextensible model's by definition, up to strains of 20%:
+    the StrainWarning that each such solve would give is not shown here.
+    """
+    from capstan_ocp import StrainWarning
+
     out = []
-    for name in SCRIPTS:
-        mod = importlib.import_module(f"problems.{name}")
-        out.append(mod.main(out_dir=out_dir, quick=quick))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StrainWarning)
+        for name in SCRIPTS:
+            mod = importlib.import_module(f"problems.{name}")
+            out.append(mod.main(out_dir=out_dir, quick=quick))
     return out
