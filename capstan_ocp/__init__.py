@@ -8,7 +8,8 @@ extensible rod. Each contact regime is a multi-phase Radau collocation
 problem in CasADi solved by IPOPT; the regime selector locates the
 transition force directly.
 """
-from .errors import CapstanError, ConvergenceError, NoEquilibriumError, StrainWarning
+from .errors import (CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError,
+                     StrainWarning)
 from .fit import FitError, FitResult, fit_friction
 from .limits import StringLimit, string_limit
 from .mesh import Mesh
@@ -20,7 +21,7 @@ from .sweeps import SweepResult, sweep, sweep_many, transition_sweep
 
 __all__ = [
     "solve", "solve_regime", "transition_force", "sweep", "sweep_many", "transition_sweep", "SweepResult", "Scene", "Mesh", "Solution", "Profile",
-    "CapstanError", "ConvergenceError", "NoEquilibriumError", "StrainWarning",
+    "CapstanError", "ConvergenceError", "NoEquilibriumError", "StrainWarning", "MultipleEquilibriaWarning",
     "Regime", "Arm", "Arc", "Contact", "REGIMES", "string_limit", "StringLimit",
     "fit_friction", "FitResult", "FitError",
 ]

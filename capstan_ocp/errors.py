@@ -30,3 +30,11 @@ class StrainWarning(UserWarning):
     percent (:data:`capstan_ocp.solver.STRAIN_LIMIT`) the inextensible rod's geometry is off by as
     much; ``extensible=True`` solves the same scene with the strain.
     """
+
+
+class MultipleEquilibriaWarning(UserWarning):
+    """:func:`capstan_ocp.solve` found a second admissible equilibrium at the load.
+
+    The returned solution is the one that quasi-static loading from small loads reaches; the
+    other is in ``sol.alternatives``.
+    """

@@ -163,6 +163,9 @@ class Solution:
         ``build_time`` (seconds to build this mesh's NLP, paid once per mesh),
         ``solve_time`` (the solver call), ``wall_time`` (the whole solve), and
         with an error estimate ``error_time`` and ``error_method``.
+    alternatives : tuple of Solution
+        Other admissible equilibria that :func:`capstan_ocp.solve` found at the same load
+        (empty when none was found; README, "Two equilibria at one load").
     cut : float
         Material length of the end arms' straight far parts that the NLP left out and the
         solution puts back (0 unless an end arm is over 1200 elastica lengths long:
@@ -200,6 +203,7 @@ class Solution:
     params: np.ndarray | None = field(default=None, repr=False)
     problem_key: tuple | None = field(default=None, repr=False)
     cut: float = 0.0
+    alternatives: tuple = field(default=(), repr=False)
     _profile: Profile | None = field(default=None, repr=False)
 
     @property
@@ -296,6 +300,10 @@ class Solution:
         lines.append("  margins  " + ", ".join(f"{k}={v:.3g}" for k, v in self.margins.items()))
         if self.error:
             lines.append("  error    " + ", ".join(f"{k}={v:.2g}" for k, v in self.error.items()))
+        for other in self.alternatives:
+            where = f"s_a={other.s_a:.6g}" if other.regime == "point" else f"s_b={other.s_b:.6g}, s_c={other.s_c:.6g}"
+            lines.append(f"  also     {other.regime}, fl/f0={other.ratio:.10g}, {where}: another admissible "
+                         f"equilibrium (this one is the quasi-static loading path's)")
         return "\n".join(lines)
 
     def as_dict(self) -> dict:

@@ -31,7 +31,7 @@ import numpy as np
 
 from .assembler import SCALAR_PARAMS, SUMMARY, Mesh, Problem, problem
 from .collocation import graded_widths, nodes
-from .errors import CapstanError, ConvergenceError, NoEquilibriumError, StrainWarning
+from .errors import CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning
 from .guess import cold_guess, transition_guess
 from .layout import interp_columns
 from .regimes import Arc, Arm, Regime, regime_for
@@ -647,8 +647,16 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
             continue
         converged = True
         if sol.admissible:
+            if scene.phi > math.pi and guess is None and contact is None and tol is None:
+                sol = _follow_the_loading(scene, sol, mesh, method)
             if error and tol is None:
                 estimate_error(sol, method)
+            if sol.alternatives:
+                other = sol.alternatives[0]
+                warnings.warn(MultipleEquilibriaWarning(
+                    f"a second admissible equilibrium at f0={scene.f0:.6g}: {other.regime}, fl/f0 = {other.ratio:.6g} "
+                    f"(returned: the quasi-static loading path's, fl/f0 = {sol.ratio:.6g}; sol.alternatives)"),
+                    stacklevel=2)
             strain = max(sol.f0, sol.fl)
             if not scene.extensible and strain > STRAIN_LIMIT:
                 warnings.warn(StrainWarning(
@@ -657,12 +665,56 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
             return sol
         refused[kind] = sol
         reasons.append(f"{kind}: violates " + ", ".join(f"{k}={sol.margins[k]:.3g}" for k in sol.violations()))
+    if scene.phi > math.pi and converged and guess is None and contact is None and tol is None:
+        reached = _follow_the_loading(scene, None, mesh, method)  # the loading path may hold one
+        if reached is not None:
+            if error:
+                estimate_error(reached, method)
+            return reached
     edge = _edge_of(scene, refused, reasons, f_star)
     where = (f"at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}, phi={scene.phi:.6g}): "
              + (f"{edge}; " if edge else "") + "; ".join(reasons))
     # Inadmissible solutions prove there is no equilibrium of this model; failed solves do not.
     raise (NoEquilibriumError("no admissible equilibrium " + where) if converged
            else ConvergenceError("no regime converged " + where))
+
+
+#: Loads below a scene's long-arm static f0* from which :func:`_follow_the_loading` starts, in order.
+LOADING_STARTS = (1e-2, 3e-2, 1e-1)
+
+
+def _follow_the_loading(scene: Scene, sol: Solution | None, mesh: Mesh, method: str) -> Solution | None:
+    """The equilibrium that quasi-static loading reaches, with the other admissible one as an alternative.
+
+    When the load lines meet below the cylinder (phi > pi) a load can have two admissible
+    equilibria: at phi = 300 degrees (d = 5, mu = 0.35, f0 = 5.6e-4) a point contact at
+    s_a = 32.8 with fl/f0 = 3.166, on the branch through f0* (which folds below f0 ~ 4e-4),
+    and one at s_a = 15.5 with fl/f0 = 0.605 that small loads reach. An experiment loads
+    the rod from small loads: that branch is followed here by continuation in f0 (a sweep)
+    from the smallest of :data:`LOADING_STARTS` times the long-arm f0* at which a cold solve is
+    admissible. If it reaches the load with another equilibrium than ``sol``, that one is the
+    answer and ``sol`` its alternative; otherwise ``sol`` stands. With ``sol`` None (every
+    regime's own solve was refused), what the loading path reaches, or None.
+    """
+    from .sweeps import sweep  # sweeps builds on this module
+
+    for k in LOADING_STARTS:
+        start = k * transition_guess(scene)
+        if start >= scene.f0:
+            return sol
+        loads = np.geomspace(start, scene.f0, max(2, int(np.ceil(np.log(scene.f0 / start) / 0.25)) + 1))
+        kw = {name: getattr(scene, name) for name in ("xi", "ell", "phi", "extensible")}
+        path = sweep(loads, scene.d, scene.mu, mesh=mesh, error=False, method=method, progress=False, **kw)
+        if path[0] is None:
+            continue  # no admissible equilibrium there (below the pole): start higher
+        reached = path[-1]
+        if reached is None:
+            return sol  # the path ends before the load (a fold): no other answer to give
+        if sol is not None and reached.regime == sol.regime and abs(reached.ratio / sol.ratio - 1) < 1e-7:
+            return sol
+        reached.alternatives = () if sol is None else (sol,)
+        return reached
+    return sol
 
 
 def _edge_of(scene: Scene, refused: dict, reasons: list, f_star: float | None) -> str | None:

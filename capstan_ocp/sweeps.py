@@ -268,7 +268,10 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
             if transition is not None:
                 seeds = {"point": transition, "arc": arc_at_transition(transition)}
         f_star = transition.f0 if transition is not None else np.nan
-        stars.append(f_star)
+        # f0* orders the regimes to try either way; it is reported only where transition_force gives it
+        # (its point solution admissible but for the active curvature bound).
+        stars.append(f_star if transition is not None and set(transition.violations()) <= {"curvature_a"}
+                     else np.nan)
         order = ("point", "arc") if (np.isnan(f_star) or scene.f0 <= f_star) else ("arc", "point")
         found, why = None, []
         for kind in order:

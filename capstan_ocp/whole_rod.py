@@ -190,6 +190,9 @@ def whole_rod(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float
     scene = Scene(f0, d, mu, xi, ell, phi)
     if not isinstance(n, int) or n < 10:
         raise ValueError(f"n must be an integer >= 10, got {n!r}")
+    if ell <= scene.R * phi + 2.0:
+        raise ValueError(f"ell must exceed R phi + 2 = {scene.R * phi + 2:.6g} for the string's shape to start "
+                         f"from (a thickness of arm each side of the wrap), got {ell}")
     solver, out, n_eq, n_gap = _nlp(n)
     ks = _ks(scene)
     w = _string_guess(scene, n) if start is None else start.w

@@ -101,7 +101,7 @@ def test_below_the_pole_of_the_point_branch():
 @pytest.mark.parametrize("args,kw,edge", [
     ((5e-5, 5.0, 0.35), {}, "below the pole of the sliding point branch"),
     ((1e-6, 5.0, 1.0), {}, "below the pole of the sliding point branch"),
-    ((2e-2, 5.0, 0.35), dict(phi=240 * math.pi / 180), "the rod would touch itself (its arms cross below"),
+    ((2e-2, 5.0, 0.0), dict(phi=240 * math.pi / 180), "the rod would touch itself (its arms cross below"),
     ((2e-2, 5.0, 0.35), dict(contact="point"), "a point contact above f0* would penetrate the cylinder"),
 ])
 def test_a_refusal_says_which_edge_of_the_model_it_is(args, kw, edge):

@@ -29,7 +29,7 @@ def test_same_answers_with_phi():
 @pytest.mark.parametrize("f0,mu,phi,contact,reason", [
     (5e-5, 0.35, math.pi, None, "lambda_a"),  # below the fold of the point branch
     (2e-2, 0.35, math.pi, "point", "curvature_a"),  # a point contact forced above f0*
-    (2e-2, 0.35, 240 * math.pi / 180, None, "self_contact"),  # arms that would cross
+    (2e-2, 0.0, 240 * math.pi / 180, None, "self_contact"),  # arms that would cross
 ])
 def test_refuses_the_same_inadmissible_loads(f0, mu, phi, contact, reason):
     with pytest.raises(co.NoEquilibriumError, match=reason) as margins:

@@ -184,8 +184,15 @@ def test_arms_that_would_cross_have_no_equilibrium(mu):
     crossed = co.solve_regime(co.Scene(2e-2, 5.0, mu, phi=240 * DEG), "arc")
     assert crossed.margins["self_contact"] < 0
     assert _segments_cross(*_arms(crossed))
-    with pytest.raises(co.NoEquilibriumError, match="self_contact"):
-        co.solve(2e-2, 5.0, mu, phi=240 * DEG)
+    if mu == 0:
+        with pytest.raises(co.NoEquilibriumError, match="self_contact"):
+            co.solve(2e-2, 5.0, mu, phi=240 * DEG)
+    else:
+        # Sliding, the quasi-static loading path from small loads holds another equilibrium: the
+        # contact point has slid to the loaded end (README, "Two equilibria at one load").
+        path = co.solve(2e-2, 5.0, mu, phi=240 * DEG)
+        assert path.regime == "point" and path.s_a < 1.0 and path.admissible
+        assert not _segments_cross(*_arms(path))
     ok = co.solve(2e-2, 5.0, mu, phi=200 * DEG)
     assert ok.margins["self_contact"] > 0 and not _segments_cross(*_arms(ok)) and _face_gap(ok) > 0
     # Load lines that do not meet below: the distant parts stay more than 1.5 thicknesses apart.
@@ -240,3 +247,34 @@ def test_si_wrap_angle():
     assert math.isclose(out.FL, sol.fl * belt.EA, rel_tol=1e-12) and out.phi == 120 * DEG
     assert math.isclose(out.classic, math.exp(0.15 * 120 * DEG)) and 1 < out.ratio < out.classic
     assert out.as_dict()["phi_deg"] == pytest.approx(120)
+
+
+@pytest.mark.parametrize("degrees", [180, 200, 250, 300])
+def test_sweep_and_solve_follow_the_same_loading_path(degrees):
+    """Past 200 degrees a load can have two admissible equilibria. solve returns the one that
+    quasi-static loading from small loads reaches, as a sweep does, and reports the other."""
+    import warnings
+
+    phi = degrees * DEG
+    f0s = np.geomspace(1e-4, 1e-1, 5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", (co.StrainWarning, co.MultipleEquilibriaWarning))
+        res = co.sweep(f0s, 5.0, 0.35, phi=phi, error=False)
+        for f0, swept in zip(f0s, res):
+            if swept is None:
+                continue  # the sweep's path ended before this load (solve may still reach another branch)
+            sol = co.solve(f0, 5.0, 0.35, phi=phi)
+            same = sol.regime == swept.regime and np.isclose(sol.ratio, swept.ratio, rtol=1e-8)
+            assert same or any(np.isclose(a.ratio, swept.ratio, rtol=1e-8) for a in sol.alternatives)
+
+
+def test_a_second_equilibrium_is_reported():
+    """phi = 300 degrees, f0 = 5.6e-4: the branch through f0* (s_a = 32.8, fl/f0 = 3.166, a cold
+    start's answer) and the loading path's (s_a = 15.5, fl/f0 = 0.605) are both admissible."""
+    with pytest.warns(co.MultipleEquilibriaWarning, match="second admissible equilibrium"):
+        sol = co.solve(5.62e-4, 5.0, 0.35, phi=300 * DEG)
+    assert sol.regime == "point" and abs(sol.ratio - 0.6047) < 1e-3 and sol.admissible
+    assert len(sol.alternatives) == 1 and sol.alternatives[0].admissible
+    assert abs(sol.alternatives[0].ratio - 3.166) < 1e-2 and sol.alternatives[0].s_a > 30
+    assert "  also     point, fl/f0=3.16" in sol.summary()
+    assert co.solve(2e-2, 5.0, 0.35).alternatives == ()  # phi = pi: one equilibrium
