@@ -612,6 +612,8 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         f_star = _selection_f0_star(scene)
         order = ["point", "arc"] if (f_star is None or scene.f0 <= f_star) else ["arc", "point"]
     reasons, converged, refused = [], False, {}
+    # Load lines meeting below the cylinder: a load may have two equilibria (_follow_the_loading).
+    follow = scene.phi > math.pi and guess is None and contact is None and tol is None
 
     def attempt(kind, g):
         if tol is not None:
@@ -647,36 +649,38 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
             continue
         converged = True
         if sol.admissible:
-            if scene.phi > math.pi and guess is None and contact is None and tol is None:
+            if follow:
                 sol = _follow_the_loading(scene, sol, mesh, method)
-            if error and tol is None:
-                estimate_error(sol, method)
-            if sol.alternatives:
-                other = sol.alternatives[0]
-                warnings.warn(MultipleEquilibriaWarning(
-                    f"a second admissible equilibrium at f0={scene.f0:.6g}: {other.regime}, fl/f0 = {other.ratio:.6g} "
-                    f"(returned: the quasi-static loading path's, fl/f0 = {sol.ratio:.6g}; sol.alternatives)"),
-                    stacklevel=2)
-            strain = max(sol.f0, sol.fl)
-            if not scene.extensible and strain > STRAIN_LIMIT:
-                warnings.warn(StrainWarning(
-                    f"the tension reaches {strain:.3g} EA, a strain of {100 * strain:.3g}% that the inextensible "
-                    f"model ignores (above {100 * STRAIN_LIMIT:g}%): solve with extensible=True"), stacklevel=2)
-            return sol
+            return _returned(sol, error and tol is None, method)
         refused[kind] = sol
         reasons.append(f"{kind}: violates " + ", ".join(f"{k}={sol.margins[k]:.3g}" for k in sol.violations()))
-    if scene.phi > math.pi and converged and guess is None and contact is None and tol is None:
+    if follow and converged:
         reached = _follow_the_loading(scene, None, mesh, method)  # the loading path may hold one
         if reached is not None:
-            if error:
-                estimate_error(reached, method)
-            return reached
+            return _returned(reached, error, method)
     edge = _edge_of(scene, refused, reasons, f_star)
     where = (f"at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}, phi={scene.phi:.6g}): "
              + (f"{edge}; " if edge else "") + "; ".join(reasons))
     # Inadmissible solutions prove there is no equilibrium of this model; failed solves do not.
     raise (NoEquilibriumError("no admissible equilibrium " + where) if converged
            else ConvergenceError("no regime converged " + where))
+
+
+def _returned(sol: Solution, error: bool, method: str) -> Solution:
+    """An admissible solution on its way out of :func:`solve`: its error estimate and warnings."""
+    if error:
+        estimate_error(sol, method)
+    if sol.alternatives:
+        other = sol.alternatives[0]
+        warnings.warn(MultipleEquilibriaWarning(
+            f"a second admissible equilibrium at f0={sol.f0:.6g}: {other.regime}, fl/f0 = {other.ratio:.6g} "
+            f"(returned: the quasi-static loading path's, fl/f0 = {sol.ratio:.6g}; sol.alternatives)"), stacklevel=3)
+    strain = max(sol.f0, sol.fl)
+    if not sol.scene.extensible and strain > STRAIN_LIMIT:
+        warnings.warn(StrainWarning(
+            f"the tension reaches {strain:.3g} EA, a strain of {100 * strain:.3g}% that the inextensible "
+            f"model ignores (above {100 * STRAIN_LIMIT:g}%): solve with extensible=True"), stacklevel=3)
+    return sol
 
 
 #: Loads below a scene's long-arm static f0* from which :func:`_follow_the_loading` starts, in order.
