@@ -210,7 +210,6 @@ def whole_rod(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float
         w = np.asarray(res["x"]).ravel()
     x, y, th, m, nx, ny, p2, gap, fl, comp = (np.asarray(v).ravel() for v in out(w, p))
     s = np.linspace(0, ell, n + 1)
-    h = ell / n
     touching = (gap < 1e-6 * (1 + d)) & (p2 > 1e-9 * f0)
     idx = np.flatnonzero(touching)
     n2 = -nx * np.sin(th) + ny * np.cos(th)
