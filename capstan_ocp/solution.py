@@ -13,11 +13,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .collocation import cumulative
+from .display import clipped, html_table, number, span
 from .regimes import Arm, Regime
 from .scene import Scene
 
 __all__ = ["Profile", "Solution", "ADMISSIBILITY_TOL", "profile_of", "margins_of", "self_contact_margin",
            "SELF_CONTACT_GAP", "straight_parts", "centre_line"]
+
+#: The tag of a serialized Solution (:meth:`Solution.to_dict`); its number changes with the layout.
+SERIAL_FORMAT = "capstan_ocp.Solution/1"
 
 #: A margin above ``-ADMISSIBILITY_TOL`` counts as satisfied (margins are O(1)-scaled).
 ADMISSIBILITY_TOL = 1e-8
@@ -106,6 +110,50 @@ class Profile:
             knot.append(np.array([True]))
         return Profile(**{k: np.concatenate(v) for k, v in cols.items()}, phase=np.concatenate(phase),
                        knot=np.concatenate(knot))
+
+    def __len__(self) -> int:
+        return len(self.s)
+
+    def columns(self) -> dict:
+        """Every field as a named 1-d array, the ``phase`` and ``knot`` columns included."""
+        return {**{k: getattr(self, k) for k in self.FIELDS}, "phase": self.phase, "knot": self.knot}
+
+    def to_pandas(self):
+        """The profile as a pandas DataFrame, one row per node (needs ``capstan_ocp[pandas]``)."""
+        try:
+            import pandas as pd
+        except ImportError as exc:  # pragma: no cover - depends on the environment
+            raise ImportError("to_pandas needs pandas: pip install 'capstan_ocp[pandas]'") from exc
+        return pd.DataFrame(self.columns())
+
+    def to_csv(self, path=None) -> str | None:
+        """Write the profile as CSV (one row per node, a header of field names); without a path, return it."""
+        import csv
+        import io
+
+        cols = self.columns()
+        buf = io.StringIO()
+        w = csv.writer(buf)
+        w.writerow(cols)
+        for row in zip(*(v.tolist() for v in cols.values())):
+            w.writerow([repr(v) if isinstance(v, float) else v for v in row])
+        if path is None:
+            return buf.getvalue()
+        with open(path, "w", newline="") as fh:
+            fh.write(buf.getvalue())
+        return None
+
+    def _summary_rows(self) -> list[tuple[str, str]]:
+        return [("nodes", f"{len(self.s)} ({int(self.knot.sum())} knots), {int(self.phase.max()) + 1} phases"),
+                ("s", span(self.s)), ("x", span(self.x)), ("y", span(self.y)), ("kappa", span(self.kappa)),
+                ("n1", span(self.n1)), ("n2", span(self.n2)), ("p2", span(self.p2)), ("strain", span(self.strain))]
+
+    def __repr__(self) -> str:
+        return "\n".join(["Profile (arrays along the rod; .columns(), .to_pandas(), .to_csv())"]
+                         + [f"  {k:<7s} {v}" for k, v in self._summary_rows()])
+
+    def _repr_html_(self) -> str:
+        return html_table("Profile (arrays along the rod)", self._summary_rows())
 
     def mirrored(self, ell: float) -> "Profile":
         """The full rod from a half rod ending on the symmetry plane x = 0."""
@@ -319,6 +367,114 @@ class Solution:
             **{f"margin_{k}": v for k, v in self.margins.items()},
             **({f"error_{k}": v for k, v in self.error.items()} if self.error else {}),
         }
+
+
+    def __repr__(self) -> str:
+        lines = self.summary().splitlines()
+        return clipped(["Solution " + lines[0].removeprefix("capstan_ocp: ")] + lines[1:], more=" (.summary())")
+
+    def _repr_html_(self) -> str:
+        sc = self.scene
+        rows = [("scene", f"f0={sc.f0:.6g}, d={sc.d:.6g}, mu={sc.mu:.6g}, xi={sc.xi:.6g}, ell={sc.ell:.6g}, "
+                          f"phi={math.degrees(sc.phi):.6g} deg" + (", extensible" if sc.extensible else "")),
+                ("regime", f"{self.regime} ({self.regime_name})"), ("fl", number(self.fl, 10)),
+                ("fl/f0", f"{self.ratio:.10g} (classic exp(mu phi) = {sc.classic:.6g})")]
+        if self.regime == "point":
+            rows.append(("s_a", number(self.s_a, 8)))
+        else:
+            rows += [("s_b, s_c", f"{self.s_b:.8g}, {self.s_c:.8g}"),
+                     ("wrap", f"{self.wrap:.8g} rad ({math.degrees(self.wrap):.6g} deg)")]
+        rows.append(("lambdas", ", ".join(f"{k}={v:.6g}" for k, v in self.lambdas.items())))
+        rows.append(("smallest margin", min(((v, k) for k, v in self.margins.items()), default=(0, "-"))[1]
+                     + f" = {min(self.margins.values(), default=0):.3g}"))
+        if self.error:
+            rows.append(("error", ", ".join(f"{k}={v:.2g}" for k, v in self.error.items())))
+        rows += [("also", f"{o.regime}, fl/f0={o.ratio:.10g}") for o in self.alternatives]
+        return html_table("capstan_ocp Solution", rows)
+
+    def plot(self, ax=None, forces: bool = True, p2: bool = False, **kw):
+        """Draw the rod over the cylinder, to scale (:func:`capstan_ocp.plotting.plot_solution`).
+
+        Returns the Axes (and the p2 Axes with ``p2=True``); save with ``ax.figure.savefig(path)``.
+        """
+        from .plotting import plot_solution
+
+        return plot_solution(self, ax=ax, forces=forces, p2=p2, **kw)
+
+    def to_dict(self) -> dict:
+        """Everything the solution holds, as plain lists and numbers (JSON-ready).
+
+        :meth:`from_dict` rebuilds the same Solution: its profile, margins and, with the NLP
+        rebuilt from ``problem_key``, its sensitivities. NaN values stay NaN (``json`` writes
+        them as ``NaN``).
+        """
+        from dataclasses import asdict
+
+        def arrays(v):
+            return [np.asarray(a).tolist() for a in v]
+
+        name, mesh, form = self.problem_key if self.problem_key else (self.regime_name, self.stats.get("mesh"), None)
+        stats = {k: (asdict(v) if k == "mesh" else v) for k, v in self.stats.items()}
+        return {"format": SERIAL_FORMAT, "scene": asdict(self.scene), "regime": self.regime,
+                "regime_name": self.regime_name, "f0": self.f0, "fl": self.fl, "s_a": self.s_a, "s_b": self.s_b,
+                "s_c": self.s_c, "wrap": self.wrap, "alpha": dict(self.alpha), "lambdas": dict(self.lambdas),
+                "margins": dict(self.margins), "lengths": dict(self.lengths), "deformed": dict(self.deformed),
+                "stats": stats, "error": None if self.error is None else dict(self.error), "cut": self.cut,
+                "values": {k: np.asarray(v).tolist() for k, v in self.values.items()},
+                "sigma": arrays(self.sigma), "widths": arrays(self.widths),
+                "w": None if self.w is None else np.asarray(self.w).tolist(),
+                "params": None if self.params is None else np.asarray(self.params).tolist(),
+                "problem_key": [name, None if mesh is None else asdict(mesh), None if form is None else asdict(form)],
+                "alternatives": [a.to_dict() for a in self.alternatives]}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "Solution":
+        """The Solution that :meth:`to_dict` wrote."""
+        from .builder import Formulation
+        from .mesh import Mesh
+
+        if data.get("format") != SERIAL_FORMAT:
+            raise ValueError(f"data is not a capstan_ocp solution (format {data.get('format')!r}, "
+                             f"expected {SERIAL_FORMAT!r})")
+        name, mesh, form = data["problem_key"]
+        mesh = None if mesh is None else Mesh(**mesh)
+        stats = {k: (Mesh(**v) if k == "mesh" else v) for k, v in data["stats"].items()}
+        return cls(regime=data["regime"], regime_name=data["regime_name"], scene=Scene(**data["scene"]),
+                   f0=data["f0"], fl=data["fl"], s_a=data["s_a"], s_b=data["s_b"], s_c=data["s_c"],
+                   wrap=data["wrap"], alpha=data["alpha"], lambdas=data["lambdas"], margins=data["margins"],
+                   lengths=data["lengths"], deformed=data["deformed"], stats=stats, error=data["error"],
+                   values={k: np.asarray(v, dtype=float) for k, v in data["values"].items()},
+                   sigma=[np.asarray(a, dtype=float) for a in data["sigma"]],
+                   widths=[np.asarray(a, dtype=float) for a in data["widths"]],
+                   w=None if data["w"] is None else np.asarray(data["w"], dtype=float),
+                   params=None if data["params"] is None else np.asarray(data["params"], dtype=float),
+                   problem_key=None if form is None else (name, mesh, Formulation(**form)), cut=data["cut"],
+                   alternatives=tuple(cls.from_dict(a) for a in data["alternatives"]))
+
+    def to_json(self, path=None) -> str | None:
+        """:meth:`to_dict` as JSON text, written to ``path`` (or returned without one)."""
+        import json
+
+        text = json.dumps(self.to_dict())
+        if path is None:
+            return text
+        with open(path, "w") as fh:
+            fh.write(text)
+        return None
+
+    @classmethod
+    def from_json(cls, source) -> "Solution":
+        """The Solution in a JSON file (a path) or JSON text that :meth:`to_json` wrote."""
+        import json
+        import os
+
+        text = str(source)
+        if not text.lstrip().startswith("{"):
+            if not os.path.exists(text):
+                raise ValueError(f"source: no such file {text!r}, and not JSON text")
+            with open(text) as fh:
+                text = fh.read()
+        return cls.from_dict(json.loads(text))
 
 
 def _arc_material_s(values: dict, name: str, widths: np.ndarray, degree: int, extensible: bool, sg: np.ndarray):

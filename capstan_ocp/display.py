@@ -1,0 +1,61 @@
+"""Notebook and terminal manners of the result objects: short reprs and HTML tables.
+
+A repr is at most :data:`MAX_LINES` lines, whatever the size of the result (a profile of
+10^5 nodes, a sweep of 10^4 points); the arrays stay one attribute away. ``_repr_html_``
+gives the same content as a small table for Jupyter.
+"""
+from __future__ import annotations
+
+import html
+
+import numpy as np
+
+__all__ = ["MAX_LINES", "clipped", "html_table", "number", "span"]
+
+#: The longest a repr may be.
+MAX_LINES = 15
+
+
+def number(v, digits: int = 6) -> str:
+    """A scalar for a table cell: ``-`` for None or NaN."""
+    if v is None:
+        return "-"
+    if isinstance(v, (bool, np.bool_)):
+        return str(bool(v))
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        return "-" if np.isnan(v) else f"{float(v):.{digits}g}"
+    return str(v)
+
+
+def span(a: np.ndarray) -> str:
+    """``min .. max`` of the finite values of an array."""
+    a = np.asarray(a, dtype=float)
+    a = a[np.isfinite(a)]
+    return "-" if a.size == 0 else f"{a.min():.4g} .. {a.max():.4g}"
+
+
+def clipped(lines: list[str], more: str = "") -> str:
+    """The lines, cut to :data:`MAX_LINES` with a last line saying how many were left out."""
+    if len(lines) <= MAX_LINES:
+        return "\n".join(lines)
+    keep = lines[:MAX_LINES - 1]
+    return "\n".join(keep + [f"  ... {len(lines) - len(keep)} more lines{more}"])
+
+
+def html_table(title: str, rows: list[tuple[str, str]], header: tuple[str, ...] | None = None,
+               body: list[tuple] | None = None) -> str:
+    """An HTML block: a bold title, a two-column table of ``(name, value)`` rows, and an optional
+    second table with ``header`` and ``body`` rows."""
+    esc = html.escape
+    out = [f"<div><b>{esc(title)}</b>", "<table>"]
+    out += [f"<tr><th style='text-align:left'>{esc(k)}</th><td style='text-align:left'>{esc(v)}</td></tr>"
+            for k, v in rows]
+    out.append("</table>")
+    if header and body is not None:
+        out.append("<table><tr>" + "".join(f"<th>{esc(h)}</th>" for h in header) + "</tr>")
+        out += ["<tr>" + "".join(f"<td>{esc(str(c))}</td>" for c in r) + "</tr>" for r in body]
+        out.append("</table>")
+    out.append("</div>")
+    return "\n".join(out)
