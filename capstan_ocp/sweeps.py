@@ -18,6 +18,7 @@ thread-safe): a local process pool by default, any
 """
 from __future__ import annotations
 
+import collections
 import contextlib
 import csv
 import io
@@ -28,6 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .display import clipped, html_table, number, span
 from .errors import CapstanError
 from .mesh import Mesh
 from .scene import Scene
@@ -49,6 +51,7 @@ COLUMNS = ("f0", "d", "mu", "xi", "ell", "phi", "extensible", "status", "regime"
            "margin_self_contact", "error_ratio", "error_s_a", "error_s_b", "error_s_c", "error_wrap", "f0_star",
            "reason")
 _TEXT = ("status", "regime", "reason")
+_BOOL = ("extensible",)
 
 
 @dataclass
@@ -57,7 +60,13 @@ class SweepResult:
 
     ``len(res)``, ``res[i]`` (the Solution, or None where the point failed) and
     iteration work as on a list; columns come as arrays (``res.ratio``,
-    ``res.column("s_b")``), tables as CSV, npz or a pandas DataFrame.
+    ``res.column("s_b")``), tables as CSV, npz or a pandas DataFrame, and
+    :meth:`plot` draws a column against the swept parameter.
+
+    A result read back with :meth:`from_csv` holds the table only: every column is
+    there, the profiles are not (``res[i]`` is None, ``res.ok`` comes from the
+    ``status`` column). :meth:`from_npz` restores the solutions themselves
+    (:meth:`Solution.to_dict` is stored beside the table).
 
     Attributes
     ----------
@@ -83,6 +92,7 @@ class SweepResult:
     reasons: list
     f0_stars: np.ndarray
     stats: dict = field(default_factory=dict)
+    table: list | None = field(default=None, repr=False)
 
     def __len__(self) -> int:
         return len(self.solutions)
@@ -114,13 +124,19 @@ class SweepResult:
     @property
     def ok(self) -> np.ndarray:
         """Boolean mask of the points that have an admissible solution."""
+        if self.table is not None:
+            return np.array([r["status"] == "ok" for r in self.table], dtype=bool)
         return np.array([s is not None for s in self.solutions], dtype=bool)
 
     def column(self, name: str, rows: list[dict] | None = None) -> np.ndarray:
         """One column of :meth:`rows` (or of the ``rows`` given) as an array, NaN where absent."""
+        if name not in COLUMNS:
+            raise ValueError(f"name must be a column of the sweep table ({', '.join(COLUMNS)}), got {name!r}")
         vals = [r[name] for r in (self.rows() if rows is None else rows)]
         if name in _TEXT:
             return np.array(["" if v is None else v for v in vals], dtype=object)
+        if name in _BOOL:
+            return np.array([bool(v) for v in vals], dtype=bool)
         return np.array([np.nan if v is None or v == "" else float(v) for v in vals])
 
     @property
@@ -133,10 +149,12 @@ class SweepResult:
 
     def rows(self) -> list[dict]:
         """One dict per point with the keys of :data:`COLUMNS`."""
+        if self.table is not None:
+            return [dict(r) for r in self.table]
         out = []
         for sc, sol, why, fs in zip(self.scenes, self.solutions, self.reasons, self.f0_stars):
             row = dict.fromkeys(COLUMNS)
-            row.update(f0=sc.f0, d=sc.d, mu=sc.mu, xi=sc.xi, ell=sc.ell, phi=sc.phi, extensible=int(sc.extensible),
+            row.update(f0=sc.f0, d=sc.d, mu=sc.mu, xi=sc.xi, ell=sc.ell, phi=sc.phi, extensible=sc.extensible,
                        classic=sc.classic, f0_star=None if np.isnan(fs) else float(fs))
             if sol is None:
                 row.update(status="failed", reason=why)
@@ -153,14 +171,146 @@ class SweepResult:
             w = csv.DictWriter(fh, fieldnames=COLUMNS)
             w.writeheader()
             for row in self.rows():
-                w.writerow({k: ("" if v is None else v) for k, v in row.items()})
+                w.writerow({k: ("" if v is None else repr(v) if isinstance(v, float) else v) for k, v in row.items()})
         return None if buf is None else buf.getvalue()
 
     def to_npz(self, path) -> None:
-        """Write the table as a numpy archive: one array per column, and ``vary``."""
+        """Write the table as a numpy archive: one array per column, ``vary``, and each solution as JSON."""
+        import json
+
         rows = self.rows()
+        sols = ["" if s is None else json.dumps(s.to_dict()) for s in self.solutions] if self.table is None else []
         np.savez(path, **{k: np.array(self.column(k, rows), dtype=str) if k in _TEXT else self.column(k, rows)
-                          for k in COLUMNS}, vary=np.array(self.vary))
+                          for k in COLUMNS}, vary=np.array(self.vary), solutions=np.array(sols, dtype=str))
+
+    @classmethod
+    def _from_rows(cls, rows: list[dict], vary: str | None, solutions: list | None = None) -> "SweepResult":
+        if not rows:
+            raise ValueError("the table has no rows")
+        if vary is None:  # the parameter that changes along the line (f0 for a single point)
+            moving = [k for k in VARY if len({r[k] for r in rows}) > 1]
+            vary = moving[0] if len(moving) == 1 else "f0"
+        if vary not in VARY:
+            raise ValueError(f"vary must be one of {', '.join(VARY)}, got {vary!r}")
+        scenes = [Scene(**{k: r[k] for k in ("f0", "d", "mu", "xi", "ell", "phi", "extensible")}) for r in rows]
+        stars = np.array([np.nan if r["f0_star"] is None else r["f0_star"] for r in rows], dtype=float)
+        values = np.array([r[vary] for r in rows], dtype=float)
+        reasons = [r["reason"] or "" for r in rows]
+        if solutions is not None:
+            return cls(vary, values, scenes, solutions, reasons, stars)
+        return cls(vary, values, scenes, [None] * len(rows), reasons, stars, table=rows)
+
+    @classmethod
+    def from_csv(cls, source, vary: str | None = None) -> "SweepResult":
+        """The table that :meth:`to_csv` wrote, from a path or CSV text (the profiles are not in it).
+
+        Parameters
+        ----------
+        source : str or path-like
+            A CSV file, or its text.
+        vary : str, optional
+            The swept parameter; by default the one column of :data:`VARY` that changes along the rows.
+        """
+        import os
+
+        text = str(source)
+        if "\n" not in text:
+            if not os.path.exists(text):
+                raise ValueError(f"source: no such file {text!r}, and not CSV text")
+            with open(text, newline="") as fh:
+                text = fh.read()
+        reader = csv.DictReader(io.StringIO(text))
+        missing = [c for c in COLUMNS if c not in (reader.fieldnames or [])]
+        if missing:
+            raise ValueError(f"source is not a sweep table: columns {', '.join(missing)} are missing")
+        rows = []
+        for raw in reader:
+            row = {}
+            for k in COLUMNS:
+                v = raw[k]
+                if k in _TEXT:
+                    row[k] = v
+                elif k in _BOOL:
+                    row[k] = v in ("True", "1")
+                else:
+                    row[k] = None if v == "" else float(v)
+            rows.append(row)
+        return cls._from_rows(rows, vary)
+
+    @classmethod
+    def from_npz(cls, path) -> "SweepResult":
+        """The sweep that :meth:`to_npz` wrote, with its solutions (profiles, sensitivities) restored."""
+        import json
+
+        with np.load(path, allow_pickle=False) as z:
+            missing = [c for c in COLUMNS if c not in z.files]
+            if missing:
+                raise ValueError(f"path is not a sweep archive: columns {', '.join(missing)} are missing")
+            cols = {k: z[k] for k in COLUMNS}
+            vary = str(z["vary"])
+            sols = [str(v) for v in z["solutions"]] if "solutions" in z.files else []
+        n = len(cols["f0"])
+        rows = []
+        for i in range(n):
+            row = {}
+            for k in COLUMNS:
+                v = cols[k][i]
+                if k in _TEXT:
+                    row[k] = str(v)
+                elif k in _BOOL:
+                    row[k] = bool(v)
+                else:
+                    row[k] = None if np.isnan(v) else float(v)
+            rows.append(row)
+        solutions = None
+        if len(sols) == n:
+            solutions = [Solution.from_dict(json.loads(t)) if t else None for t in sols]
+        return cls._from_rows(rows, vary, solutions)
+
+    def plot(self, y: str = "ratio", ax=None, classic: bool = True):
+        """Draw a column against the swept parameter, f0* marked and the classic law dotted.
+
+        See :func:`capstan_ocp.plotting.plot_sweep`; returns the Axes.
+        """
+        from .plotting import plot_sweep
+
+        return plot_sweep(self, y=y, ax=ax, classic=classic)
+
+    def _summary_rows(self) -> list[tuple[str, str]]:
+        rows = self.rows()
+        regimes = collections.Counter(r["regime"] for r in rows if r["status"] == "ok")
+        ok = int(self.ok.sum())
+        sc = self.scene
+        fixed = {k: getattr(sc, k) for k in ("f0", "d", "mu", "xi", "ell", "phi") if k != self.vary}
+        out = [("points", f"{len(rows)} along {self.vary}: {ok} admissible ("
+                          + ", ".join(f"{k} {v}" for k, v in sorted(regimes.items())) + f"), {len(rows) - ok} failed"),
+               (self.vary, span(self.column(self.vary, rows))),
+               ("scene", ", ".join(f"{k}={number(v)}" for k, v in fixed.items())
+                + (", extensible" if sc.extensible else "")),
+               ("fl/f0", span(self.column("ratio", rows))),
+               ("f0*", number(self.f0_star) if self.vary == "f0" else span(self.f0_stars))]
+        if self.table is not None:
+            out.append(("loaded", "table only (from_csv): no profiles"))
+        if "wall_time" in self.stats:
+            out.append(("wall time", f"{self.stats['wall_time']:.3g} s"))
+        return out
+
+    def __repr__(self) -> str:
+        lines = ["SweepResult (.rows(), .column(name), .to_csv(), .to_pandas(), .plot())"]
+        lines += [f"  {k:<9s} {v}" for k, v in self._summary_rows()]
+        fails = [r for r in self.reasons if r]
+        if fails:
+            lines.append(f"  first failure: {fails[0][:110]}")
+        return clipped(lines)
+
+    def _repr_html_(self) -> str:
+        rows = self.rows()
+        pick = list(range(len(rows))) if len(rows) <= 10 else [0, 1, 2, 3, 4, -5, -4, -3, -2, -1]
+        cols = (self.vary, "status", "regime", "ratio", "wrap", "s_a", "s_b", "s_c")
+        body = [tuple(number(rows[i][c]) if c not in _TEXT else (rows[i][c] or "") for c in cols) for i in pick]
+        if len(rows) > 10:
+            body.insert(5, ("...",) * len(cols))
+        return html_table("capstan_ocp SweepResult", self._summary_rows(), header=cols, body=body)
 
     def to_pandas(self):
         """The table as a pandas DataFrame (needs the optional extra: ``pip install capstan_ocp[pandas]``)."""
@@ -173,12 +323,27 @@ class SweepResult:
                              for k in COLUMNS})
 
 
+def _in_notebook() -> bool:
+    """True inside a Jupyter kernel (where stderr is not a terminal, yet a progress bar shows)."""
+    shell = sys.modules.get("IPython")
+    try:
+        ip = shell.get_ipython() if shell is not None else None
+    except Exception:  # pragma: no cover - an odd IPython
+        return False
+    return ip is not None and type(ip).__name__ == "ZMQInteractiveShell"
+
+
+#: Lines of at least this many points show a progress bar by default (on a terminal or in a notebook).
+PROGRESS_FROM = 20
+
+
 def _progress(n: int, progress, desc: str, unit: str = "point"):
+    """A tqdm bar (``tqdm.auto``: a widget in a notebook, text on a terminal) or None."""
     if progress is None:
-        progress = n >= 20 and sys.stderr.isatty()
+        progress = n >= PROGRESS_FROM and (sys.stderr.isatty() or _in_notebook())
     if not progress:
         return None
-    from tqdm import tqdm
+    from tqdm.auto import tqdm
 
     return tqdm(total=n, desc=desc, unit=unit, leave=False)
 
@@ -228,7 +393,7 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
     extensible : bool, optional
     mesh : Mesh, optional
     progress : bool, optional
-        Show a progress bar; by default only on a terminal and for 20 points or more.
+        Show a progress bar; by default for 20 points or more, on a terminal or in a notebook.
     error : bool, optional
         Estimate every solution's error (:func:`capstan_ocp.solver.estimate_error`);
         ``False`` skips the second solve per point.
@@ -396,7 +561,8 @@ def sweep_many(values, lines: list[dict], *, vary: str = "f0", executor=None, ma
         Estimate every solution's error (see :func:`sweep`).
     method : {"auto", "ipopt"}, optional
     progress : bool, optional
-        A progress bar over the lines as they finish (default: on a terminal).
+        A progress bar over the lines as they finish (default: for 20 lines or more, on a terminal or in a
+        notebook).
 
     Returns
     -------
