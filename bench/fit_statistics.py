@@ -33,7 +33,7 @@ def main(seeds: int = 20):
         times.append(time.perf_counter() - t)
         mus.append(res.mu)
         ses.append(res.se)
-        classic.append(np.median(res.classic))
+        classic.append(np.median(res.mu_classic))
     mus, ses = np.array(mus), np.array(ses)
     print(f"1% noise, {seeds} seeds: mean mu {mus.mean():.4f}, scatter {mus.std(ddof=1):.4f}, "
           f"mean standard error {ses.mean():.4f} (ratio {ses.mean() / mus.std(ddof=1):.2f}); "

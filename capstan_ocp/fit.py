@@ -34,6 +34,7 @@ import casadi as ca
 import numpy as np
 
 from .assembler import SCALAR_PARAMS, problem, serialized
+from .display import html_table
 from .errors import CapstanError, ConvergenceError
 from .mesh import Mesh
 from .scene import Scene
@@ -77,8 +78,10 @@ class FitResult:
         ``log(fl_model / fl)``.
     regimes : list of str
         Each load's contact regime at the optimum (``"point"`` or ``"arc"``).
-    classic : ndarray, shape (n,)
-        The classic estimate ``ln(fl/f0) / phi`` of each load.
+    mu_classic : ndarray, shape (n,)
+        The classic estimate of mu from each load, ``ln(fl/f0) / phi`` (what an ideal
+        filament would need). ``classic`` is, as in every result, the classic capstan
+        ratio ``exp(mu phi)``, here at the fitted mu.
     f0_star : float
         The transition force at the fitted parameters.
     status : str
@@ -99,7 +102,7 @@ class FitResult:
     fl_model: np.ndarray
     residuals: np.ndarray
     regimes: list
-    classic: np.ndarray
+    mu_classic: np.ndarray
     f0_star: float
     status: str
     iterations: int
@@ -109,18 +112,55 @@ class FitResult:
     force_unit: float = 1.0
     force_label: str = "EA"
 
+    @property
+    def classic(self) -> float:
+        """The classic capstan ratio ``exp(mu phi)`` at the fitted mu (as ``Solution.classic``)."""
+        return math.exp(self.mu * self.scene.phi)
+
+    def plot(self, ax=None, path=None, n: int = 80):
+        """The data, the fitted model and the classic law, fl/f0 against f0 (:func:`plot_fit`); returns the Axes."""
+        return plot_fit(self, path=path, ax=ax, n=n)
+
+    def _summary_rows(self) -> list[tuple[str, str]]:
+        sc = self.scene
+        rows = [("loads", f"{len(self.f0)}: " + ", ".join(f"{k} {self.regimes.count(k)}" for k in ("point", "arc")
+                                                          if k in self.regimes)),
+                ("mu", f"{self.mu:.8g} +- {self.se:.2g} (classic estimate, median: {np.median(self.mu_classic):.4g})")]
+        if self.se_xi is not None:
+            rows.append(("xi", f"{self.xi:.8g} +- {self.se_xi:.2g}"))
+        rows += [("scene", f"d={sc.d:g}, xi={sc.xi:.6g}, ell={sc.ell:g}, phi={math.degrees(sc.phi):.6g} deg"
+                           + (", extensible" if sc.extensible else "")),
+                 ("f0*", f"{self.f0_star:.6g} at the fit"),
+                 ("residuals", f"rms {np.sqrt(np.mean(self.residuals ** 2)):.3g}, largest {np.max(np.abs(self.residuals)):.3g}"),
+                 ("IPOPT", f"{self.status}, {self.iterations} iterations, {self.rounds} round(s)")]
+        return rows
+
+    def __repr__(self) -> str:
+        return "\n".join(["FitResult (.summary() for every load, .plot())"]
+                         + [f"  {k:<9s} {v}" for k, v in self._summary_rows()])
+
+    def _repr_html_(self) -> str:
+        u = self.force_unit
+        body = [(f"{f * u:.6g}", f"{g * u:.6g}", r, f"{res:+.3e}", f"{c:.4g}") for f, g, r, res, c in
+                zip(self.f0[:10], self.fl[:10], self.regimes[:10], self.residuals[:10], self.mu_classic[:10])]
+        if len(self.f0) > 10:
+            body.append(("...",) * 5)
+        lab = self.force_label
+        return html_table("capstan_ocp FitResult", self._summary_rows(),
+                          header=(f"f0 ({lab})", f"fl ({lab})", "regime", "residual", "mu classic"), body=body)
+
     def summary(self) -> str:
         sc = self.scene
         lines = [f"fit of {len(self.f0)} loads: d={sc.d:g} xi={sc.xi:.6g} ell={sc.ell:g} phi={sc.phi:.6g}"
                  f"{' (extensible)' if sc.extensible else ''}",
-                 f"  mu = {self.mu:.8g} +- {self.se:.2g}   (classic ln(fl/f0)/phi: median {np.median(self.classic):.4g})"]
+                 f"  mu = {self.mu:.8g} +- {self.se:.2g}   (classic ln(fl/f0)/phi: median {np.median(self.mu_classic):.4g})"]
         if self.se_xi is not None:
             lines.append(f"  xi = {self.xi:.8g} +- {self.se_xi:.2g}")
         lines.append(f"  f0* = {self.f0_star:.6g} at the fit; IPOPT {self.status} ({self.iterations} iterations, "
                      f"{self.rounds} round{'s' if self.rounds > 1 else ''})")
         u, lab = self.force_unit, self.force_label
-        lines.append(f"  {'f0 (' + lab + ')':<12s} {'fl (' + lab + ')':<12s} regime  residual     classic")
-        for f, g, r, res, c in zip(self.f0, self.fl, self.regimes, self.residuals, self.classic):
+        lines.append(f"  {'f0 (' + lab + ')':<12s} {'fl (' + lab + ')':<12s} regime  residual     mu classic")
+        for f, g, r, res, c in zip(self.f0, self.fl, self.regimes, self.residuals, self.mu_classic):
             lines.append(f"  {f * u:<12.6g} {g * u:<12.6g} {r:<7s} {res:+.3e}  {c:.4g}")
         return "\n".join(lines)
 
@@ -130,7 +170,7 @@ class FitResult:
         return {"mu": self.mu, "se": self.se, "xi": self.xi, "se_xi": self.se_xi, "f0_star": self.f0_star,
                 "status": self.status, "rounds": self.rounds, "force_unit": self.force_label,
                 "f0": list(self.f0 * u), "fl": list(self.fl * u), "fl_model": list(self.fl_model * u),
-                "residuals": list(self.residuals), "regimes": self.regimes, "classic": list(self.classic)}
+                "residuals": list(self.residuals), "regimes": self.regimes, "mu_classic": list(self.mu_classic), "classic": self.classic}
 
 
 def plot_fit(res: FitResult, path=None, ax=None, n: int = 80):
@@ -154,7 +194,7 @@ def plot_fit(res: FitResult, path=None, ax=None, n: int = 80):
     ax.semilogx(res.f0 * u, res.fl / res.f0, "ko", ms=4, label="data")
     ax.semilogx(grid * u, curve.ratio, "-", color="tab:blue", label=f"model, mu = {res.mu:.4g} +- {res.se:.1g}")
     ax.axhline(math.exp(res.mu * sc.phi), color="tab:blue", ls=":", lw=1, label="classic exp(mu phi), fitted mu")
-    mc = float(np.median(res.classic))
+    mc = float(np.median(res.mu_classic))
     ax.axhline(math.exp(mc * sc.phi), color="tab:red", ls="--", lw=1,
                label=f"classic law fitted to the data, mu = {mc:.3g}")
     ax.axvline(res.f0_star * u, color="0.6", ls=":", lw=1, label="f0* at the fit")
@@ -368,7 +408,7 @@ def fit_friction(f0, fl, d: float, *, xi: float = 1.0 / 12.0, ell: float = 40.0,
     cov = (r @ r / dof) * np.linalg.inv(J.T @ J)
     return FitResult(mu=scene.mu, se=float(math.sqrt(cov[0, 0])), xi=scene.xi,
                      se_xi=float(math.sqrt(cov[1, 1])) if fit_xi else None, cov=cov, f0=f0, fl=fl,
-                     fl_model=fl_model, residuals=r, regimes=[s.regime for s in sols], classic=classic,
+                     fl_model=fl_model, residuals=r, regimes=[s.regime for s in sols], mu_classic=classic,
                      f0_star=star, status=st["return_status"], iterations=int(st.get("iter_count", 0)), rounds=rnd,
                      scene=scene.with_f0(float(f0[0])), stats={"wall_time": time.perf_counter() - t0,
                                                                "iterations_total": total_iter})

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .display import html_table
 from .scene import check_finite as _check_finite
 from .solution import Solution
 from .solver import solve
@@ -58,6 +59,51 @@ class Belt:
             raise ValueError(f"section must be 'rectangle' or 'circle', got {self.section!r}")
         if self.section == "rectangle" and (self.W is None or not _check_finite("W", self.W) > 0):
             raise ValueError(f"W must be > 0 (m) for a rectangular section, got {self.W}")
+
+    #: The fields a belt file may hold besides the belt's own: the scene's defaults.
+    SCENE_KEYS = ("mu", "D")
+
+    @classmethod
+    def from_toml(cls, path) -> tuple["Belt", dict]:
+        """A belt from a small TOML file, and the scene defaults it gives (``mu``, ``D``).
+
+        ::
+
+            name = "my belt"        # optional
+            E = 2.1e9               # Young's modulus, Pa
+            H = 1.0e-3              # thickness (or diameter of a circle), m
+            W = 10e-3               # width of a rectangle, m
+            L = 0.6                 # length, m
+            section = "rectangle"   # or "circle"; default rectangle
+            mu = 0.3                # optional: the friction on the cylinder
+            D = 0.05                # optional: the cylinder diameter, m
+
+        Raises
+        ------
+        ValueError
+            Naming the file and the key that is missing, unknown or out of range.
+        """
+        try:
+            import tomllib
+        except ModuleNotFoundError:  # pragma: no cover - Python 3.10
+            import tomli as tomllib
+        try:
+            with open(path, "rb") as fh:
+                data = tomllib.load(fh)
+        except OSError as exc:
+            raise ValueError(f"belt file {path}: cannot read it ({exc.strerror})") from None
+        except tomllib.TOMLDecodeError as exc:
+            raise ValueError(f"belt file {path}: not TOML ({exc})") from None
+        fields = ("E", "H", "L", "section", "W", "name")
+        unknown = sorted(set(data) - set(fields) - set(cls.SCENE_KEYS))
+        if unknown:
+            raise ValueError(f"belt file {path}: unknown keys {', '.join(unknown)} "
+                             f"(allowed: {', '.join(fields + cls.SCENE_KEYS)})")
+        missing = [k for k in ("E", "H", "L") if k not in data]
+        if missing:
+            raise ValueError(f"belt file {path}: {', '.join(missing)} must be given (SI units)")
+        belt = cls(**{k: data[k] for k in fields if k in data})
+        return belt, {k: data[k] for k in cls.SCENE_KEYS if k in data}
 
     @property
     def area(self) -> float:
@@ -128,12 +174,43 @@ class SIResult:
     def classic(self) -> float:
         return math.exp(self.mu * self.phi)
 
+    @property
+    def error(self) -> dict | None:
+        """The solution's error estimate in SI: ``FL_N`` (newtons), ``S_a_mm``/``S_b_mm``/``S_c_mm``
+        (millimetres) and ``wrap_deg`` (degrees); None if the solve estimated none."""
+        err = self.solution.error
+        if not err:
+            return None
+        out = {"FL_N": err["ratio"] * abs(self.FL)}
+        for k in ("a", "b", "c"):
+            v = getattr(self, f"S_{k}")
+            if f"s_{k}" in err and v is not None:
+                out[f"S_{k}_mm"] = err[f"s_{k}"] * abs(v)
+        if "wrap" in err:
+            out["wrap_deg"] = math.degrees(err["wrap"])
+        return out
+
+    def __repr__(self) -> str:
+        return "SIResult " + self.summary()
+
+    def _repr_html_(self) -> str:
+        rows = [("belt", f"{self.belt.name or 'belt'}: E={self.belt.E:.4g} Pa, H={self.belt.H * 1e3:.4g} mm, "
+                         f"L={self.belt.L:.4g} m, {self.belt.section}"),
+                ("cylinder", f"D={self.D * 1e3:.4g} mm, mu={self.mu:.4g}, phi={math.degrees(self.phi):.4g} deg"),
+                ("F0 -> FL", f"{self.F0:.6g} N -> {self.FL:.6g} N (FL/F0 = {self.ratio:.6g}, classic {self.classic:.4g})"),
+                ("contact", self.regime + (f" at S = {self.S_a:.4g} mm" if self.regime == "point" else
+                                           f" from S = {self.S_b:.4g} to {self.S_c:.4g} mm, wrap {self.wrap_deg:.4g} deg"))]
+        if self.error:
+            rows.append(("error", ", ".join(f"{k}={v:.2g}" for k, v in self.error.items())))
+        return html_table("capstan_ocp SIResult", rows)
+
     def as_dict(self) -> dict:
         return {"belt": self.belt.name, "D_mm": self.D * 1e3, "mu": self.mu, "phi_deg": math.degrees(self.phi),
                 "extensible": self.solution.scene.extensible, "F0_N": self.F0, "FL_N": self.FL,
                 "ratio": self.ratio, "classic": self.classic, "regime": self.regime, "S_a_mm": self.S_a,
                 "S_b_mm": self.S_b, "S_c_mm": self.S_c, "wrap_deg": self.wrap_deg, "strain": self.strain,
-                "elongation_mm": self.elongation}
+                "elongation_mm": self.elongation,
+                **({f"error_{k}": v for k, v in self.error.items()} if self.error else {})}
 
     def summary(self) -> str:
         geo = (f"contact point at S = {self.S_a:.2f} mm" if self.regime == "point"
@@ -143,7 +220,8 @@ class SIResult:
         return (f"{self.belt.name or 'belt'} on D = {self.D * 1e3:g} mm, mu = {self.mu:g}, "
                 f"load lines at phi = {math.degrees(self.phi):g} deg\n"
                 f"  F0 = {self.F0:.6g} N  ->  FL = {self.FL:.6g} N   (FL/F0 = {self.ratio:.5g}; "
-                f"classic capstan exp(mu phi) = {self.classic:.3g})\n  {geo}{ext}")
+                f"classic capstan exp(mu phi) = {self.classic:.3g})\n  {geo}{ext}"
+                + ("\n  error    " + ", ".join(f"{k}={v:.2g}" for k, v in self.error.items()) if self.error else ""))
 
 
 def _friction(belt: Belt, mu):

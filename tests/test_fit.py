@@ -28,7 +28,7 @@ def test_noise_free_data_across_f0_star_recovers_mu():
     assert abs(res.mu - 0.3) < 1e-8 and np.max(np.abs(res.residuals)) < 1e-9
     assert res.regimes == list(truth.column("regime")) and {"point", "arc"} == set(res.regimes)
     assert res.status == "Solve_Succeeded" and res.se < 1e-8
-    assert np.median(res.classic) < 0.25  # the classic estimate is biased low here
+    assert np.median(res.mu_classic) < 0.25  # the classic estimate is biased low here
     assert abs(res.f0_star / co.transition_force(5.0, 0.3) - 1) < 1e-9
 
 
@@ -73,7 +73,7 @@ def test_with_load_lines_at_an_angle():
     fl, _ = _data(f0s, 0.3, phi=2.0)
     res = fit_friction(f0s, fl, 5.0, phi=2.0)
     assert abs(res.mu - 0.3) < 1e-8
-    assert np.allclose(res.classic, np.log(fl / f0s) / 2.0)
+    assert np.allclose(res.mu_classic, np.log(fl / f0s) / 2.0)
 
 
 @pytest.mark.parametrize("f0,fl,match", [
