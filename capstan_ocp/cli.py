@@ -3,12 +3,15 @@
 ::
 
     capstan-ocp solve 0.02 5 0.35 [--xi 1/12] [--ell 40] [--phi 90deg] [--extensible] [--json]
+                              [--plot rod.png] [--profile profile.csv]
     capstan-ocp transition 5 0.35 [--phi 1.5708]
     capstan-ocp sweep 5 0.35 --f0 1e-4 1e-1 --n 100 --out sweep.csv [--npz sweep.npz] [--plot sweep.png]
     capstan-ocp sweep 5 - --vary mu --range 0.1 0.6 --load 0.02 --n 20 --out mu.csv
-    capstan-ocp belt steel --F0 9.81 [--phi 120deg] [--extensible]
+    capstan-ocp belt steel --F0 9.81 [--phi 120deg] [--extensible] [--mu 0.2]
+    capstan-ocp belt --E 2.1e9 --H 1e-3 --W 1e-2 --L 0.6 --mu 0.3 --F0 5 [--D 0.08]
+    capstan-ocp belt my_belt.toml --F0 5                      (E, H, W, L, section, mu, D in SI)
     capstan-ocp fit data.csv --d 5 [--xi 1/12] [--ell 40] [--fit-xi] [--plot fit.png] [--json]
-    capstan-ocp fit data.csv --belt polyurethane [--D 0.05]       (columns F0,FL in newtons)
+    capstan-ocp fit data.csv --belt polyurethane [--D 0.05]       (columns F0,FL in newtons; or --belt b.toml)
     capstan-ocp figures [--out figures] [--quick]
 
 Angles (``--phi``) are radians, a fraction, or degrees with a ``deg``
@@ -79,13 +82,23 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _parser() -> argparse.ArgumentParser:
+    from . import __version__
+
     p = _Parser(prog="capstan-ocp", description="Elastic rods and belts on cylinders (generalized capstan).")
+    p.add_argument("--version", action="version", version=f"capstan-ocp {__version__}")
     sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
 
     def rod_args(q):
         q.add_argument("--phi", type=_angle, default=math.pi,
                        help="angle between the load lines: radians or e.g. 90deg (default: 180deg)")
         q.add_argument("--extensible", action="store_true", help="extensible rod (strain n1 = force / EA)")
+
+    def belt_args(q):
+        q.add_argument("--E", type=_number, help="Young's modulus, Pa")
+        q.add_argument("--H", type=_number, help="thickness (rectangle) or diameter (circle), m")
+        q.add_argument("--W", type=_number, help="width of a rectangular section, m")
+        q.add_argument("--L", type=_number, help="belt length, m")
+        q.add_argument("--section", choices=("rectangle", "circle"), help="cross-section (default rectangle)")
 
     def scene_args(q, f0=True, kind=_number):
         if f0:
@@ -99,6 +112,8 @@ def _parser() -> argparse.ArgumentParser:
     q = sub.add_parser("solve", help="solve one load and print the equilibrium")
     scene_args(q)
     q.add_argument("--json", action="store_true", help="print the solution's scalars as JSON")
+    q.add_argument("--plot", help="PNG (or PDF, SVG) of the rod on the cylinder, with its forces")
+    q.add_argument("--profile", help="CSV of the fields along the rod (s, x, y, theta, kappa, n1, n2, m, p2, ...)")
     q = sub.add_parser("transition", help="print the transition force f0*")
     scene_args(q, f0=False)
     q = sub.add_parser("sweep", help="sweep a parameter by continuation, write CSV/npz")
@@ -114,10 +129,12 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--out", help="CSV file to write (without --out or --npz: the CSV goes to stdout)")
     q.add_argument("--npz", help="numpy archive to write")
     q.add_argument("--plot", help="PNG of fl/f0 and the wrap along the sweep")
-    q = sub.add_parser("belt", help="a belt of Section 7 in SI units")
-    q.add_argument("name", choices=("steel", "polyurethane"))
+    q = sub.add_parser("belt", help="a belt in SI units: one of Section 7, a TOML file, or --E --H --W --L")
+    q.add_argument("belt", nargs="?", help="steel, polyurethane, or a belt file (TOML); omit to give every field")
     q.add_argument("--F0", type=_number, default=9.81, help="load in newtons")
-    q.add_argument("--D", type=_number, default=0.050, help="cylinder diameter in metres")
+    q.add_argument("--D", type=_number, help="cylinder diameter in metres (default: the file's, else 0.05)")
+    q.add_argument("--mu", type=_number, help="friction (default: the belt's measured or the file's value)")
+    belt_args(q)
     rod_args(q)
     q.add_argument("--json", action="store_true")
     q = sub.add_parser("fit", help="fit mu to measured loads (CSV columns f0,fl; or F0,FL in N with --belt)")
@@ -126,8 +143,8 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--xi", type=_number, default=1 / 12, help="I/(A H^2) (the start value with --fit-xi)")
     q.add_argument("--ell", type=_number, default=40.0, help="rod length / thickness")
     rod_args(q)
-    q.add_argument("--belt", choices=("steel", "polyurethane"), help="forces in newtons on this belt")
-    q.add_argument("--D", type=_number, default=0.050, help="cylinder diameter in metres, with --belt")
+    q.add_argument("--belt", help="forces in newtons on this belt: steel, polyurethane or a belt file (TOML)")
+    q.add_argument("--D", type=_number, help="cylinder diameter in metres, with --belt (default 0.05)")
     q.add_argument("--mu0", type=_number, help="starting friction (default: median classic estimate)")
     q.add_argument("--fit-xi", action="store_true", help="fit the bending stiffness xi as well")
     q.add_argument("--plot", help="PNG of the data, the fitted model and the classic law")
@@ -250,7 +267,7 @@ def _check_output(path: str | None, option: str) -> None:
 
 def _check_outputs(args) -> None:
     """Every output path of the command, before any work."""
-    for option in ("out", "npz", "plot"):
+    for option in ("out", "npz", "plot", "profile"):
         if getattr(args, option, None) is not None and not (args.cmd == "figures" and option == "out"):
             _check_output(getattr(args, option), f"--{option}")
     if args.cmd == "figures":
@@ -261,6 +278,36 @@ def _check_outputs(args) -> None:
             raise ValueError(f"--out {args.out}: no such directory {parent}")
 
 
+def _belt(args):
+    """The belt of a command (built-in, from a TOML file, or from --E --H --W --L), and its scene defaults."""
+    from dataclasses import replace
+
+    from .units import BELTS, FRICTION, Belt
+
+    given = {k: getattr(args, k, None) for k in ("E", "H", "W", "L", "section")}
+    given = {k: v for k, v in given.items() if v is not None}
+    name, defaults = args.belt, {}
+    if name is None:
+        missing = [f"--{k}" for k in ("E", "H", "L") if k not in given]
+        if missing:
+            raise ValueError(f"give a belt (steel, polyurethane or a TOML file) or every one of --E --H --L "
+                             f"(and --W for a rectangle); missing {' '.join(missing)}")
+        belt = Belt(**{"section": "rectangle", **given, "name": "belt"})
+    elif name in BELTS:
+        belt = replace(BELTS[name], **given) if given else BELTS[name]
+        if given:  # a changed belt no longer has the measured friction of Section 7
+            belt = replace(belt, name=f"{name} (modified)")
+        elif name in FRICTION:
+            defaults["mu"] = FRICTION[name][0]
+    elif name.endswith(".toml") or os.path.exists(name):
+        belt, defaults = Belt.from_toml(name)
+        belt = replace(belt, **given) if given else belt
+    else:
+        raise ValueError(f"belt must be steel, polyurethane or a TOML file, got {name!r}")
+    D = args.D if args.D is not None else defaults.get("D", 0.050)
+    return belt, D, (args.mu if getattr(args, "mu", None) is not None else defaults.get("mu"))
+
+
 def _fit(args) -> str:
     from .fit import plot_fit
 
@@ -268,9 +315,10 @@ def _fit(args) -> str:
         raise ValueError("give either --d (forces f0,fl in units of EA) or --belt (forces F0,FL in newtons)")
     F0, FL = _read_forces(args.data, args.belt is not None)
     if args.belt is not None:
-        from .units import BELTS, fit_friction_si
+        from .units import fit_friction_si
 
-        res = fit_friction_si(BELTS[args.belt], F0, FL, args.D, phi=args.phi, extensible=args.extensible,
+        belt, D, _ = _belt(args)
+        res = fit_friction_si(belt, F0, FL, D, phi=args.phi, extensible=args.extensible,
                               mu0=args.mu0, fit_xi=args.fit_xi)
     else:
         from .fit import fit_friction
@@ -289,19 +337,30 @@ def _run(args) -> int:
     if args.cmd == "solve":
         sol = solver.solve(args.f0, args.d, args.mu, args.xi, args.ell, phi=args.phi, extensible=args.extensible)
         print(json.dumps(sol.as_dict(), indent=2) if args.json else sol.summary())
+        if args.plot:
+            ax = sol.plot(p2=True)
+            ax[0].figure.savefig(args.plot, dpi=130, bbox_inches="tight")
+        if args.profile:
+            sol.profile.to_csv(args.profile)
+        for path in (args.plot, args.profile):
+            if path:
+                print(f"wrote {path}", file=sys.stderr if args.json else sys.stdout)
     elif args.cmd == "transition":
         print(f"{solver.transition_force(args.d, args.mu, args.xi, args.ell, phi=args.phi, extensible=args.extensible):.12g}")
     elif args.cmd == "sweep":  # with the table on stdout, its summary goes to stderr
         print(_sweep(args), file=sys.stdout if (args.out or args.npz) else sys.stderr)
     elif args.cmd == "belt":
-        from .units import BELTS, solve_si
+        from .units import solve_si
 
-        out = solve_si(BELTS[args.name], args.F0, args.D, phi=args.phi, extensible=args.extensible)
+        belt, D, mu = _belt(args)
+        if mu is None:
+            raise ValueError("--mu must be given for a belt with no measured friction (mu >= 0)")
+        out = solve_si(belt, args.F0, D, mu, phi=args.phi, extensible=args.extensible)
         print(json.dumps(out.as_dict(), indent=2) if args.json else out.summary())
     elif args.cmd == "fit":
         print(_fit(args))
     elif args.cmd == "figures":
-        from problems import run_all
+        from .figures import run_all
 
         for path in run_all(args.out, quick=args.quick):
             print(path)

@@ -1,4 +1,7 @@
-"""Scene and sweep scripts: one per figure of the paper's theory, each with a ``main()``.
+"""The figure builders: one module per figure (the paper's theory and this project's), each with a ``main()``.
+
+The scripts in the repository's ``problems/`` folder call them (``python -m problems.fig15_force_ratio``)
+and ``capstan-ocp figures`` runs them all.
 
 ``run_all(out_dir)`` runs every script and returns the paths of the PNGs written.
 """
@@ -26,6 +29,6 @@ def run_all(out_dir="figures", quick: bool = False) -> list[Path]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", StrainWarning)
         for name in SCRIPTS:
-            mod = importlib.import_module(f"problems.{name}")
+            mod = importlib.import_module(f"capstan_ocp.figures.{name}")
             out.append(mod.main(out_dir=out_dir, quick=quick))
     return out

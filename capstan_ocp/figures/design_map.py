@@ -7,7 +7,7 @@ import time
 import numpy as np
 
 from capstan_ocp.sweeps import sweep_many, transition_sweep
-from problems._plot import save, subplots
+from ._plot import save, subplots
 
 MU = 0.35
 
@@ -38,8 +38,9 @@ def main(out_dir="figures", quick: bool = False):
     fig.colorbar(mesh, ax=ax, label=f"fl / f0 (classic capstan exp(mu pi) = {np.exp(MU * np.pi):.2f})")
     ax.legend(fontsize=8, loc="lower left")
     ok = np.isfinite(ratio).sum()
-    ax.set_title(f"Design map, mu = {MU}, xi = 1/12, ell = 40: {ratio.size} scenes ({ok} admissible) "
-                 f"in {wall:.1f} s\nwith sweep_many (one continuation line per d, local processes; "
+    # No run time in the title: running the script must not change the committed figure.
+    ax.set_title(f"Design map, mu = {MU}, xi = 1/12, ell = 40: {ratio.size} scenes ({ok} admissible)"
+                 f"\nwith sweep_many (one continuation line per d, local processes; "
                  "white: no equilibrium)", fontsize=9)
     return save(fig, out_dir, "design_map.png")
 

@@ -6,7 +6,7 @@ import numpy as np
 
 import capstan_ocp as co
 from capstan_ocp.units import BELTS, solve_si, sweep_si
-from problems._plot import save, subplots
+from ._plot import save, subplots
 
 D, MU = 5.0, 0.35
 

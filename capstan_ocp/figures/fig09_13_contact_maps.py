@@ -7,7 +7,7 @@ from matplotlib.colors import LogNorm
 
 from capstan_ocp.sweeps import sweep
 
-from problems._plot import loads, save, subplots
+from ._plot import loads, save, subplots
 
 
 def contact_map(res, s_grid):

@@ -3,7 +3,7 @@ static and sliding; concentrated forces drawn as stems."""
 from __future__ import annotations
 
 import capstan_ocp as co
-from problems._plot import save, subplots
+from ._plot import save, subplots
 
 
 def main(out_dir="figures", quick: bool = False):

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from capstan_ocp.sweeps import sweep_many
-from problems._plot import COLORS, DIAMETERS, loads, mark_transition, save, subplots
+from ._plot import COLORS, DIAMETERS, loads, mark_transition, save, subplots
 
 
 def main(out_dir="figures", quick: bool = False):

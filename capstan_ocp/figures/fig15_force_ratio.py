@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from capstan_ocp.sweeps import sweep_many
-from problems._plot import COLORS, DIAMETERS, loads, mark_transition, save, subplots
+from ._plot import COLORS, DIAMETERS, loads, mark_transition, save, subplots
 
 MU, DMU = 0.35, 0.02
 

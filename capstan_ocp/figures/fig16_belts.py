@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from capstan_ocp.units import BELTS, FRICTION, sweep_si
-from problems._plot import save, subplots
+from ._plot import save, subplots
 
 COLORS = {"steel": "0.35", "polyurethane": "tab:orange"}
 

@@ -6,7 +6,7 @@ import numpy as np
 
 import capstan_ocp as co
 from capstan_ocp.fit import fit_friction, plot_fit
-from problems._plot import save, subplots
+from ._plot import save, subplots
 
 MU, D = 0.35, 5.0
 
@@ -20,7 +20,7 @@ def main(out_dir="figures", quick: bool = False):
     plot_fit(res, ax=ax)
     ax.set_title(f"mu fitted to {f0s.size} loads made by the model at mu = {MU} with 1% noise (d = {D:g})\n"
                  f"fit: mu = {res.mu:.4f} +- {res.se:.4f}; classic median ln(fl/f0)/pi = "
-                 f"{np.median(res.classic):.3f}", fontsize=9)
+                 f"{np.median(res.mu_classic):.3f}", fontsize=9)
     return save(fig, out_dir, "friction_fit.png")
 
 

@@ -7,7 +7,7 @@ from matplotlib import colormaps
 
 from capstan_ocp.sweeps import sweep_many
 
-from problems._plot import loads, mark_transition, save, subplots
+from ._plot import loads, mark_transition, save, subplots
 
 ANGLES = (30, 60, 90, 120, 150, 180)
 MU, D = 0.35, 5.0

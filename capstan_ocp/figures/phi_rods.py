@@ -4,8 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 import capstan_ocp as co
-from problems._plot import save, subplots
-from problems.rod_on_cylinder import draw
+from ._plot import save, subplots
 
 ANGLES = (60, 120, 200)
 F0 = 0.05
@@ -15,7 +14,7 @@ def main(out_dir="figures", quick: bool = False):
     fig, axes = subplots(1, len(ANGLES), figsize=(3.6 * len(ANGLES), 5.6))
     for ax, a in zip(axes, ANGLES):
         sol = co.solve(F0, 5.0, 0.35, phi=np.radians(a), error=False)
-        draw(ax, sol, arrow_scale=5.0 / (sol.fl + sol.f0))
+        sol.plot(ax=ax)  # capstan_ocp.plotting.plot_solution
         ax.set_title(f"phi = {a} deg: {sol.regime} contact\nfl/f0 = {sol.ratio:.3f} "
                      f"(exp(mu phi) = {sol.scene.classic:.3f}), wrap = {np.degrees(sol.wrap):.1f} deg", fontsize=9)
     fig.suptitle(f"Rod on a cylinder with the load lines at an angle phi, d = 5, mu = 0.35, f0 = {F0}\n"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from capstan_ocp.sweeps import transition_sweep
-from problems._plot import COLORS, DIAMETERS, save, subplots
+from ._plot import COLORS, DIAMETERS, save, subplots
 
 MU, XI = 0.35, 1 / 12
 

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 import capstan_ocp as co
-from problems._plot import mark_transition, save, subplots
+from ._plot import mark_transition, save, subplots
 
 MU, XI = 0.35, 1 / 12
 LINES = {1.0: "tab:purple", 5.0: "tab:green", 50.0: "tab:orange", 1000.0: "tab:red"}
