@@ -3,6 +3,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from capstan_ocp.cli import main
@@ -128,3 +129,64 @@ def test_strain_beyond_the_inextensible_model_warns():
     assert proc.returncode == 0 and "warning:" in proc.stderr and "extensible" in proc.stderr
     quiet = _cli("belt", "steel", "--F0", "9.81")
     assert "warning" not in quiet.stderr
+
+
+def test_solve_writes_the_picture_and_the_profile(tmp_path, capsys):
+    png, prof = tmp_path / "rod.png", tmp_path / "profile.csv"
+    assert main(["solve", "0.02", "5", "0.35", "--plot", str(png), "--profile", str(prof)]) == 0
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
+    import capstan_ocp as co
+
+    p = co.solve(0.02, 5, 0.35).profile
+    lines = prof.read_text().splitlines()
+    assert lines[0] == ",".join([*p.FIELDS, "phase", "knot"]) and len(lines) == len(p.s) + 1
+    assert np.array_equal([float(r.split(",")[2]) for r in lines[1:]], p.y)
+    assert main(["solve", "0.02", "5", "0.35", "--plot", str(tmp_path / "no" / "r.png")]) == 2  # checked first
+
+
+BELT_FIELDS = ["--E", "155.8e9", "--H", "0.20e-3", "--W", "9.95e-3", "--L", "0.696"]
+
+
+def test_a_users_own_belt_is_the_built_in_one_with_the_same_numbers(tmp_path, capsys):
+    assert main(["belt", "steel", "--F0", "9.81", "--json"]) == 0
+    steel = json.loads(capsys.readouterr().out)
+    assert main(["belt", *BELT_FIELDS, "--mu", "0.15", "--F0", "9.81", "--json"]) == 0
+    own = json.loads(capsys.readouterr().out)
+    (tmp_path / "b.toml").write_text('name = "my steel"\nE = 155.8e9\nH = 0.20e-3\nW = 9.95e-3\nL = 0.696\n'
+                                     'section = "rectangle"\nmu = 0.15\nD = 0.05\n')
+    assert main(["belt", str(tmp_path / "b.toml"), "--F0", "9.81", "--json"]) == 0
+    from_file = json.loads(capsys.readouterr().out)
+    for d in (own, from_file):
+        for k in ("FL_N", "ratio", "S_b_mm", "S_c_mm", "wrap_deg", "error_FL_N"):
+            assert d[k] == steel[k], k
+    assert from_file["belt"] == "my steel"
+    import capstan_ocp as co
+
+    mine = co.Belt(E=155.8e9, H=0.20e-3, W=9.95e-3, L=0.696)
+    assert co.solve_si(mine, 9.81, mu=0.15).FL == co.solve_si(co.BELTS["steel"], 9.81).FL
+    assert main(["belt", "steel", "--mu", "0.3", "--F0", "9.81", "--json"]) == 0  # --mu overrides
+    assert json.loads(capsys.readouterr().out)["mu"] == 0.3
+
+
+@pytest.mark.parametrize("argv,says", [
+    (["--E", "1e9", "--H", "1e-3", "--W", "1e-2"], "missing --L"),
+    (BELT_FIELDS, "--mu must be given"),
+    (["--E", "-1", "--H", "1e-3", "--W", "1e-2", "--L", "1", "--mu", "0.2"], "E must be > 0 (SI units)"),
+    (["steel", "--H", "1e-3"], "--mu must be given"),  # a modified belt has no measured friction
+    (["nylon"], "belt must be steel, polyurethane or a TOML file"),
+    (["steel", "--D", "1.0"], "D = 1 m is too large"),
+])
+def test_belt_errors_name_the_argument_in_si(argv, says):
+    proc = _cli("belt", *argv)
+    assert proc.returncode == 2 and says in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_belt_file_errors(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("E = 1e9\nH = 1e-3\nthickness = 2\n")
+    proc = _cli("belt", str(bad))
+    assert proc.returncode == 2 and "unknown keys thickness" in proc.stderr
+    bad.write_text("E = 1e9\n")
+    assert "H, L must be given" in _cli("belt", str(bad)).stderr
+    bad.write_text("E = = 1\n")
+    assert "not TOML" in _cli("belt", str(bad)).stderr

@@ -1,0 +1,56 @@
+"""The files every package has, the version, and what the wheel installs."""
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import capstan_ocp as co
+from capstan_ocp.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_version_is_single_sourced(capsys):
+    meta = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    assert "version" in meta["dynamic"] and "version" not in meta
+    from importlib.metadata import version
+
+    assert version("capstan_ocp") == co.__version__
+    try:
+        main(["--version"])
+    except SystemExit as exc:  # argparse's version action exits 0
+        assert exc.code == 0
+    assert capsys.readouterr().out.strip() == f"capstan-ocp {co.__version__}"
+    assert f"## {co.__version__} " in (ROOT / "CHANGELOG.md").read_text()
+
+
+def test_license_and_typing():
+    meta = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    assert meta["project"]["license"] == "MIT"  # the SPDX form
+    assert (ROOT / "LICENSE").read_text().startswith("MIT License")
+    assert (Path(co.__file__).parent / "py.typed").exists()
+    assert "py.typed" in meta["tool"]["setuptools"]["package-data"]["capstan_ocp"]
+
+
+def test_only_capstan_ocp_is_installed():
+    """``problems`` is the folder of scripts, not an installed package; the library imports nothing from it."""
+    meta = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    assert all(p.split(".")[0] == "capstan_ocp" for p in meta["tool"]["setuptools"]["packages"])
+    for path in Path(co.__file__).parent.rglob("*.py"):
+        text = path.read_text()
+        assert "from problems" not in text and "import problems" not in text, path
+    code = "import sys; sys.path = [p for p in sys.path if p not in ('', '.')]; import capstan_ocp.figures; " \
+           "print('problems' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd="/")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "False"
+
+
+def test_a_figure_script_reproduces_its_figure(tmp_path):
+    """Running a figure script twice writes the same bytes: nothing in a figure depends on the run
+    (the design map's title held its run time)."""
+    from capstan_ocp.figures import design_map
+
+    a = design_map.main(out_dir=tmp_path / "a", quick=True).read_bytes()
+    b = design_map.main(out_dir=tmp_path / "b", quick=True).read_bytes()
+    assert a == b
