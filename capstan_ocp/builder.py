@@ -118,7 +118,7 @@ class Builder:
         self.signs.setdefault(name, []).append(ca.vec(ca.SX(expr)))
 
     def arm_force(self, loaded: bool) -> tuple:
-        """Constant internal force of a free arm, FORMULATION.md "End loads at any angle".
+        """Constant internal force of a free arm, docs/model.md, "Geometry".
 
         The loaded arm carries ``n = -f0 e0 = f0 (sin b0, cos b0)``, the driving
         arm ``n = fl eL = fl (sin bL, -cos bL)``.

@@ -1,7 +1,7 @@
 """Friction (and bending stiffness) from measured forces: one NLP over every load.
 
 Measured pairs (f0_i, fl_i) on one rod and cylinder are fitted by the model
-(FORMULATION.md, "Sensitivities and fits"): each load's regime collocation
+(docs/model.md, "Sensitivities and fits"): each load's regime collocation
 system ``G_i(w_i, p_i(mu)) = 0`` is a constraint block of a single IPOPT NLP,
 the friction coefficient mu (and optionally xi) is shared, and the
 objective is the sum of squared log residuals

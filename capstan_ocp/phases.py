@@ -4,7 +4,7 @@ Each builder registers its unknowns, its collocation residuals, its sign
 conditions and its outputs with the :class:`~capstan_ocp.builder.Builder`, and
 returns the two :class:`~capstan_ocp.builder.End` views that the joints see.
 Equations, with ``' = d/ds`` along the material (reference) arclength s
-(Grandgeorge, Sano & Reis 2022, Section 4; FORMULATION.md):
+(Grandgeorge, Sano & Reis 2022, Section 4; docs/model.md):
 
 * **Free arm**, constant internal force ``n = (n_x, n_y)`` (:meth:`Builder.arm_force`),
   ``n1 = n.d1`` the tension, ``n2 = n.d2`` the shear::
@@ -14,7 +14,7 @@ Equations, with ``' = d/ds`` along the material (reference) arclength s
   with ``e = 1`` for the paper's inextensible rod and ``e = 1 + n1`` (the
   stretch; forces are in units of EA, so the strain is n1) for the
   extensible one. kappa is the curvature of the deformed centre line and the
-  moment is ``m = xi kappa`` (the constitutive law of FORMULATION.md, which keeps
+  moment is ``m = xi kappa`` (the constitutive law of docs/model.md, which keeps
   the paper's model as its small-strain limit; laws that couple stretch and
   curvature differ from it at relative order xi / R on the arc).
 

@@ -1,7 +1,7 @@
 """An independent high-accuracy reference: quadrature, matrix exponential, root finding.
 
 No collocation here. The method uses exact structures of the model
-(FORMULATION.md):
+(docs/model.md):
 
 * On a free arm the internal force is constant, of magnitude F. In the frame
   turned so that this force is vertical (the loaded arm's frame is the

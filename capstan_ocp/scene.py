@@ -3,8 +3,8 @@
 Lengths are in units of the rod thickness H, forces in units of EA, moments in
 EAH (Grandgeorge, Sano & Reis 2022, Section 4.1).
 
-The two end loads pull along the unit vectors (FORMULATION.md, "End loads at
-any angle")::
+The two end loads pull along the unit vectors (docs/model.md, "Geometry",
+load lines at any angle)::
 
     e0 = (-sin b, -cos b)  at s = 0 (load f0),   eL = (sin b, -cos b)  at s = ell (fl),
     b  = (pi - phi) / 2,

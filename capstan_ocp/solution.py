@@ -1,6 +1,6 @@
 """Solutions with names: the profile along the rod, the contact geometry, the margins.
 
-Sign conventions (FORMULATION.md): ``n1 = n.d1`` is the tension, ``n2 = n.d2``
+Sign conventions (docs/model.md): ``n1 = n.d1`` is the tension, ``n2 = n.d2``
 the shear, ``m = xi kappa`` the bending moment, ``p2 >= 0`` the distributed
 normal contact force on the arc (per unit material length). A concentrated
 force ``lambda2`` at a joint is reported in :attr:`Solution.lambdas`, not in ``p2``.
@@ -286,7 +286,7 @@ class Solution:
         """Derivatives of the results with respect to the scene, by the implicit function theorem.
 
         The converged collocation system ``G(w, p) = 0`` is square, so
-        ``dw/dp = -G_w^-1 G_p`` (FORMULATION.md, "Sensitivities and fits"); one
+        ``dw/dp = -G_w^-1 G_p`` (docs/model.md, "Sensitivities and fits"); one
         extra solve with the factorised Jacobian gives every derivative
         (:meth:`capstan_ocp.assembler.Problem.sensitivity`).
 

@@ -1,4 +1,4 @@
-"""Exact facts of the model (FORMULATION.md), each derived here and checked on computed solutions."""
+"""Exact facts of the model (docs/model.md, "Exact facts the tests derive"), each derived here and checked on computed solutions."""
 import numpy as np
 import pytest
 
@@ -60,7 +60,7 @@ def test_long_arm_static_transition_force():
     for d in (5.0, 10.0):
         long = 2 * xi / (1 + d) ** 2
         assert np.isclose(co.transition_force(d, 0.0, ell=400.0), long, rtol=1e-9)
-    # A finite rod shifts it: ~3% at d = 10, ell = 40 (FORMULATION.md).
+    # A finite rod shifts it: ~3% at d = 10, ell = 40 (docs/model.md).
     shift = co.transition_force(10.0, 0.0) / (2 * xi / 121) - 1
     assert 0.02 < shift < 0.04
 

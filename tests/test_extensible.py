@@ -1,4 +1,4 @@
-"""The extensible rod (FORMULATION.md, "Extensible rod"): limits, reparametrisation, reference, estimates."""
+"""The extensible rod (docs/model.md, "The extensible rod"): limits, reparametrisation, reference, estimates."""
 import json
 import math
 

@@ -59,7 +59,7 @@ def test_sensitivities_match_central_differences_of_solve(f0, mu, phi):
 
 
 def test_below_f0_star_the_ratio_does_not_depend_on_d():
-    """In the point regime the cylinder enters only through admissibility (FORMULATION.md): the
+    """In the point regime the cylinder enters only through admissibility (docs/model.md): the
     derivatives with respect to d of fl/f0 and s_a vanish."""
     sens = co.solve(2e-3, 5.0, 0.35).sensitivities()
     assert abs(sens["ratio"]["d"]) < 1e-12 and abs(sens["s_a"]["d"]) < 1e-10

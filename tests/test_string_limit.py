@@ -52,7 +52,7 @@ def test_the_limit_law_is_its_fixed_point():
         assert np.isclose(lim.ratio, math.hypot(n1, n2), rtol=1e-13)
         assert np.isclose(lim.wrap, phi + math.atan2(n2, n1), rtol=1e-13) and lim.psi > 0
     assert co.string_limit(5.0, 0.0).ratio == 1.0
-    assert math.isclose(co.string_limit(5.0, 0.35).ratio, 2.46693, abs_tol=5e-6)  # FORMULATION.md: ~2.4669
+    assert math.isclose(co.string_limit(5.0, 0.35).ratio, 2.46693, abs_tol=5e-6)  # the formulation's value: ~2.4669
 
 
 @pytest.mark.parametrize("mu,phi", [(0.1, math.pi), (0.35, math.pi), (1.0, 90 * DEG), (0.5, 30 * DEG)])

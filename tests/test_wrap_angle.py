@@ -1,4 +1,4 @@
-"""Load lines at any angle phi (FORMULATION.md, "End loads at any angle"): facts, reference, crossing."""
+"""Load lines at any angle phi (docs/model.md, "Geometry"): facts, reference, crossing."""
 import json
 import math
 
@@ -48,7 +48,7 @@ def test_phi_pi_gives_the_previous_answers():
 
 
 def test_anchor_value_of_the_conventions():
-    """FORMULATION.md: d = 5, mu = 0.35, xi = 1/12, ell = 40, phi = pi/2: sliding f0* = 0.0116583."""
+    """The formulation's anchor value: d = 5, mu = 0.35, xi = 1/12, ell = 40, phi = pi/2: sliding f0* = 0.0116583."""
     f_star = co.transition_force(5.0, 0.35, phi=math.pi / 2)
     assert round(f_star, 7) == 0.0116583
     assert abs(f_star / reference_transition(5.0, 0.35, phi=math.pi / 2) - 1) < 1e-9
