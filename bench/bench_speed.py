@@ -147,6 +147,29 @@ def fresh(repeats):
     return {k: statistics.median(r[k] for r in runs) for k in runs[0]} | {"cli_s": statistics.median(walls)}
 
 
+BASELINE = "import casadi, numpy"
+
+
+def baseline(repeats) -> float:
+    """Wall time of ``python -c "import casadi, numpy"``: what any CasADi program pays before its work."""
+    walls = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-c", BASELINE], capture_output=True, check=True)
+        walls.append(time.perf_counter() - t)
+    return statistics.median(walls)
+
+
+def design_map(n_f0: int, n_d: int, keep: str = "table") -> dict:
+    """A design map of n_f0 x n_d scenes (d = 1 to 20, mu = 0.35) on 2 local processes, timed whole."""
+    f0s, ds = np.geomspace(1e-4, 0.3, n_f0), np.geomspace(1.0, 20.0, n_d)
+    t = time.perf_counter()
+    lines = co.sweep_many(f0s, [dict(d=d, mu=0.35) for d in ds], error=False, max_workers=2, keep=keep)
+    wall = time.perf_counter() - t
+    ok = sum(int(line.ok.sum()) for line in lines)
+    return dict(scenes=n_f0 * n_d, wall=wall, ok=ok, per_minute=60 * n_f0 * n_d / wall)
+
+
 def builds() -> list:
     """Build times of the NLPs a first solve needs, assembled afresh (not from the cache)."""
     from capstan_ocp.assembler import Formulation, assemble
@@ -155,8 +178,11 @@ def builds() -> list:
     rows = []
     for label, name, mesh, free, solver in (
             ("transition problem, 4/8 mesh (orders the regimes)", "sliding_point", co.Mesh(4, 8), True, "ipopt"),
-            ("arc regime, default mesh (the solve)", "sliding_arc", co.Mesh(), False, "ipopt"),
-            ("arc regime, 8/16 mesh (the error estimate)", "sliding_arc", co.Mesh(8, 16), False, "newton")):
+            ("arc regime, 4/8 mesh (IPOPT's cold start)", "sliding_arc", co.Mesh(4, 8), False, "ipopt"),
+            ("arc regime, default mesh (Newton to the answer)", "sliding_arc", co.Mesh(), False, "newton"),
+            ("arc regime, 8/16 mesh (the error estimate)", "sliding_arc", co.Mesh(8, 16), False, "newton"),
+            ("arc regime, default mesh, IPOPT (the fallback; not built by a first solve)", "sliding_arc",
+             co.Mesh(), False, "ipopt")):
         t = time.perf_counter()
         prob = assemble(REGIMES[name], mesh, Formulation(free_f0=free))
         t_asm = time.perf_counter() - t
@@ -198,12 +224,19 @@ def cold_alternatives(repeats) -> dict:
     return out
 
 
-def main(repeats: int = 5):
+def main(repeats: int = 5, map_scenes: int = 100_000):
     print(f"Medians of {repeats} runs (NLPs built beforehand unless said), d = 5, mu = 0.35")
+    w, c, f = warm_points(repeats), cold(repeats), fresh(repeats)
+    targets = summary(repeats, map_scenes, w, c, f)
+    print("\nThe targets (issue 16), each beside the solve_bvp figure of the same run where there is one")
+    print("| measure | target | capstan_ocp | solve_bvp, same run | met |")
+    print("|---|---|---|---|---|")
+    for row in targets:
+        print("| " + " | ".join(row) + " |")
     print("\nA warm sweep point (the Fig. 15 line, 100 loads; errors in fl/f0 against the reference, every 5th load)")
     print("| solver | mesh | per point | error in fl/f0 | steps taken |")
     print("|---|---|---|---|---|")
-    for (label, method), r in warm_points(repeats).items():
+    for (label, method), r in w.items():
         solver = {"auto": "capstan_ocp, Newton steps (auto)", "ipopt": "capstan_ocp, IPOPT steps (old path)"}.get(
             method, label)
         mesh = label if method else "-"
@@ -218,8 +251,7 @@ def main(repeats: int = 5):
     print("\nA cold solve at 12 loads from 1e-4 to 0.5 (default mesh; capstan_ocp with its error estimate)")
     print("| solver | median | max | worst error in fl/f0 |")
     print("|---|---|---|---|")
-    c = cold(repeats)
-    labels = {"auto": "capstan_ocp solve (IPOPT, Newton for the estimate's warm step)",
+    labels = {"auto": "capstan_ocp solve (IPOPT on 4/8, Newton to 16/32 and for the estimate)",
               "ipopt": "capstan_ocp solve(method='ipopt') (IPOPT for both)",
               "solve_bvp": "solve_bvp from the same cold profile, tol = 1e-8",
               "reference": "reference (quadrature + root find)"}
@@ -232,13 +264,37 @@ def main(repeats: int = 5):
     print("\nBuild of each NLP a first solve needs (assembled afresh)")
     for label, t_asm, solver, t_solver in builds():
         print(f"  {label}: assembly {1e3 * t_asm:.0f} ms, {solver} construction {1e3 * t_solver:.0f} ms")
-    f = fresh(repeats)
     print(f"\nFresh interpreter (medians of {repeats} subprocesses): import capstan_ocp {f['import_s']:.3f} s; "
           f"first solve {f['first_s']:.3f} s (builds NLPs); second solve {1e3 * f['second_s']:.1f} ms; "
           f"`capstan-ocp solve 0.02 5 0.35` wall time {f['cli_s']:.2f} s")
 
 
+def summary(repeats: int, map_scenes: int, w: dict, c: dict, f: dict) -> list:
+    """The rows of the targets' table: each measure, its target, today's value, solve_bvp's, met or not."""
+    base = baseline(repeats)
+    n_d = 400 if map_scenes >= 100_000 else max(2, map_scenes // 250)
+    m = design_map(map_scenes // n_d, n_d)
+    warm = w[("default Mesh(16, 32, 5)", "auto")]
+    bvp_warm = w[("solve_bvp warm, tol=1e-8", "")]
+    rows = [
+        ("cold solve, default accuracy (error estimate included)", "<= 5 ms", f"{c['auto']['median']:.1f} ms "
+         f"(worst error {c['auto']['err']:.0e})", f"{c['solve_bvp']['median']:.1f} ms "
+         f"({c['solve_bvp']['median'] / c['auto']['median']:.0f}x)", c["auto"]["median"] <= 5.0),
+        ("first solve after import", "<= 0.1 s", f"{f['first_s']:.3f} s", "-", f["first_s"] <= 0.1),
+        (f"`capstan-ocp solve 0.02 5 0.35` wall, over `python -c \"{BASELINE}\"` wall", "<= 2x",
+         f"{f['cli_s']:.3f} s / {base:.3f} s = {f['cli_s'] / base:.2f}x", "-", f["cli_s"] / base <= 2.0),
+        ("warm sweep point, default mesh, error <= 1e-10", "<= 1 ms",
+         f"{warm['ms']:.2f} ms (error {warm['err']:.0e})", f"{bvp_warm['ms']:.1f} ms "
+         f"({bvp_warm['ms'] / warm['ms']:.0f}x)", warm["ms"] <= 1.0 and warm["err"] <= 1e-10),
+        (f"{m['scenes']:.0e}-scene design map on 2 processes".replace("e+0", "e"), "<= 60 s",
+         f"{m['wall']:.1f} s ({m['ok']} admissible)", "-", m["wall"] * 1e5 / m["scenes"] <= 60.0),
+    ]
+    return [(a, b, cc, d, "yes" if ok else "no") for a, b, cc, d, ok in rows]
+
+
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeats", type=int, default=5)
-    main(ap.parse_args().repeats)
+    ap.add_argument("--map-scenes", type=int, default=100_000, help="scenes of the timed design map")
+    a = ap.parse_args()
+    main(a.repeats, a.map_scenes)

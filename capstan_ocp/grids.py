@@ -70,7 +70,7 @@ def sweep_grid(f0s, values, *, over: str = "d", d: float | None = None, mu: floa
     if values.ndim != 1 or values.size == 0:
         raise ValueError(f"values of {over} must be a non-empty 1-d sequence")
     lines = sweep_many(f0s, [dict(fixed, **{over: float(v)}) for v in values], vary="f0", executor=executor,
-                       max_workers=max_workers, error=error, progress=progress, **kw)
+                       max_workers=max_workers, error=error, progress=progress, keep="table", **kw)
     data = {}
     tables = [line.rows() for line in lines]
     for name in GRID_COLUMNS:

@@ -618,6 +618,8 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     def attempt(kind, g):
         if tol is not None:
             return _refine_to(scene, kind, tol, g, mesh.degree, method, sign_conditions)
+        if g is None and method == "auto" and sign_conditions == "margins":
+            return _cold_by_steps(scene, kind, mesh)
         return solve_regime(scene, kind, mesh=mesh, guess=g, method="ipopt", sign_conditions=sign_conditions)
 
     for kind in order:
@@ -664,6 +666,47 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     # Inadmissible solutions prove there is no equilibrium of this model; failed solves do not.
     raise (NoEquilibriumError("no admissible equilibrium " + where) if converged
            else ConvergenceError("no regime converged " + where))
+
+
+#: A cold start is solved by IPOPT on the mesh this many times coarser (every interval count
+#: divided by it), then carried to the mesh asked for by Newton (:func:`_cold_by_steps`).
+COLD_COARSENING = 4
+
+
+def _cold_by_steps(scene: Scene, kind: str, mesh: Mesh) -> Solution:
+    """A cold solve: IPOPT on the nested mesh 4x coarser, then Newton on ``mesh`` from its answer.
+
+    IPOPT is the solver of the cold start (from the elastica-tail guess of
+    :mod:`capstan_ocp.guess`), on the mesh with a quarter of the intervals
+    (4 + 8 for the default mesh), where each of its iterations is cheap.
+    Newton's method on the square system of ``mesh`` then takes that answer,
+    resampled, to the accuracy asked for. Newton's answer is accepted only
+    under IPOPT's own residual test and only if it is admissible
+    (:func:`solve_regime`, ``method="auto"``); otherwise IPOPT solves on ``mesh``,
+    from the coarse answer or, if the coarse solve failed, from the cold guess.
+    The solution is then that of ``mesh``, as before: the error estimate
+    (:func:`estimate_error`) still compares it with the nested mesh of half its
+    intervals. ``sol.stats["cold_start"]`` says how the start was made, ``"cold_status"`` and
+    ``"cold_iterations"`` are IPOPT's return status and iterations on the coarse mesh, and
+    ``"status"``, ``"iterations"`` and ``"method"`` those of the final solve.
+    """
+    if min(mesh.arm, mesh.arc) < 2 * COLD_COARSENING:
+        return solve_regime(scene, kind, mesh=mesh, method="ipopt")
+    coarse_mesh = Mesh(mesh.arm // COLD_COARSENING, mesh.arc // COLD_COARSENING, mesh.degree)
+    t0 = time.perf_counter()
+    try:
+        coarse = solve_regime(scene, kind, mesh=coarse_mesh, method="ipopt")
+    except ConvergenceError:
+        sol = solve_regime(scene, kind, mesh=mesh, method="ipopt")
+        sol.stats.update(cold_start=f"ipopt on {mesh} (ipopt failed on {coarse_mesh})",
+                         cold_status=sol.stats["status"], cold_iterations=0)
+        return sol
+    sol = solve_regime(scene, kind, mesh=mesh, guess=coarse, method="auto")
+    sol.stats.update(cold_start=f"ipopt on {coarse_mesh} ({coarse.stats['iterations']} iterations), "
+                                f"then {sol.stats['method']} on {mesh}",
+                     cold_status=coarse.stats["status"], cold_iterations=coarse.stats["iterations"],
+                     wall_time=time.perf_counter() - t0)
+    return sol
 
 
 def _returned(sol: Solution, error: bool, method: str) -> Solution:

@@ -531,10 +531,19 @@ def transition_sweep(values, d: float | None = None, mu: float | None = None, xi
 
 
 def _sweep_line(job: dict) -> SweepResult:
-    return sweep(**job)
+    keep = job.pop("keep", "solutions")
+    res = sweep(**job)
+    if keep == "table":  # the rows only: a few hundred bytes a point to send back, not the solutions
+        res = SweepResult(res.vary, res.values, res.scenes, [None] * len(res), res.reasons, res.f0_stars,
+                          stats=res.stats, table=res.rows())
+    return res
+
+#: What :func:`sweep_many` sends back from each line.
+KEEP = ("solutions", "table")
 
 
 def sweep_many(values, lines: list[dict], *, vary: str = "f0", executor=None, max_workers: int | None = None,
+               keep: str = "solutions",
                mesh: Mesh = DEFAULT_MESH, error: bool = True, method: str = "auto",
                progress: bool | None = None) -> list[SweepResult]:
     """Many independent sweeps, one per line, in separate processes.
@@ -556,6 +565,10 @@ def sweep_many(values, lines: list[dict], *, vary: str = "f0", executor=None, ma
         scheduler address). By default a local ProcessPoolExecutor of
         ``max_workers`` processes.
     max_workers : int, optional
+    keep : {"solutions", "table"}, optional
+        What each line sends back: its solutions (profiles, sensitivities), or only its table,
+        every column of :data:`COLUMNS` (as :meth:`SweepResult.from_csv` gives it). A design map
+        of 10^5 scenes needs the table: a few hundred bytes a point instead of a solution's ~50 kB.
     mesh : Mesh, optional
     error : bool, optional
         Estimate every solution's error (see :func:`sweep`).
@@ -570,8 +583,10 @@ def sweep_many(values, lines: list[dict], *, vary: str = "f0", executor=None, ma
         In the order of ``lines``.
     """
     _check_method(method)
+    if keep not in KEEP:
+        raise ValueError(f"keep must be one of {', '.join(KEEP)}, got {keep!r}")
     jobs = [dict(values=np.asarray(values, dtype=float), vary=vary, mesh=mesh, progress=False, error=error,
-                 method=method, **line) for line in lines]
+                 method=method, keep=keep, **line) for line in lines]
     for j in jobs:  # validate every line before any work
         _line_scenes(j["values"], vary, {k: j.get(k) for k in ("f0", "d", "mu", "xi", "ell", "phi", "extensible")
                                          if k in j})

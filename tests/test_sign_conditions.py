@@ -36,8 +36,17 @@ def test_refuses_the_same_inadmissible_loads(f0, mu, phi, contact, reason):
         co.solve(f0, 5.0, mu, phi=phi, contact=contact)
     with pytest.raises(co.NoEquilibriumError, match=reason) as nlp:
         co.solve(f0, 5.0, mu, phi=phi, contact=contact, sign_conditions="nlp")
-    # The same violated conditions, named in the same reason.
-    assert str(nlp.value).split("violates")[1].split(";")[0] == str(margins.value).split("violates")[1].split(";")[0]
+    # The same violated conditions, named in the same reason. Their values are those of an
+    # inadmissible root, sampled at the mesh nodes: the margins form reaches the default mesh from
+    # the coarse mesh's answer (a grading from that answer's lengths), the NLP form from the cold
+    # guess, so a node-wise minimum such as the clearance agrees to the mesh's resolution.
+    def violated(exc):
+        pairs = str(exc.value).split("violates")[1].split(";")[0].split(",")
+        return {k.strip(): float(v) for k, v in (p.split("=") for p in pairs)}
+
+    a, b = violated(margins), violated(nlp)
+    assert list(a) == list(b)
+    assert all(abs(a[k] - b[k]) <= 0.01 * abs(a[k]) for k in a), (a, b)
 
 
 def test_bad_sign_conditions():

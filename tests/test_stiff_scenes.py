@@ -32,11 +32,21 @@ SCENES = {
 }
 
 
+def _ipopt_started_and_converged(sol):
+    """A cold solve: IPOPT succeeded on the coarse nested mesh, and the final solve (Newton on the
+    default mesh, or IPOPT as the fallback) passed the residual test."""
+    from capstan_ocp.assembler import RESIDUAL_TOL
+
+    st = sol.stats
+    assert st.get("cold_status", st["status"]) == "Solve_Succeeded", st.get("cold_start")  # IPOPT's cold start
+    assert st["status"] in ("Solve_Succeeded", "converged_abstol") and st["residual"] <= RESIDUAL_TOL
+
+
 def _check_against_reference(sol, f0, d, mu, xi, ell):
     f_star = reference_transition(d, mu, xi, ell)
     expected = "point" if f0 < f_star else "arc"
     assert sol.regime == expected and sol.admissible
-    assert sol.stats["status"] == "Solve_Succeeded"
+    _ipopt_started_and_converged(sol)
     ref = reference(f0, d, mu, expected, xi, ell)
     true = {"ratio": abs(sol.ratio / ref.ratio - 1)}
     for k in ("s_a", "s_b", "s_c"):
@@ -109,7 +119,8 @@ def test_bad_tol():
 def test_stats_report_build_solve_iterations_and_mesh():
     sol = co.solve(2.2e-2, 5.0, 0.35)
     st = sol.stats
-    assert st["status"] == "Solve_Succeeded" and st["iterations"] >= 1
+    _ipopt_started_and_converged(sol)
+    assert st["iterations"] >= 1 and st["cold_iterations"] >= 1
     assert st["build_time"] > 0 and 0 < st["solve_time"] <= st["wall_time"]
     assert st["mesh"] == co.Mesh() and st["unknowns"] > 0 and st["error_time"] > 0
     assert "compared with Mesh(arm=8, arc=16, degree=5)" == st["error_method"]
@@ -137,3 +148,21 @@ def test_thin_belts_on_big_drums(d):
         if f0 in (1e-6, 3e-2):
             ref = reference(f0, d, 0.3, sol.regime, ell=ell)
             assert abs(sol.ratio / ref.ratio - 1) <= sol.error["ratio"] + 1e-11
+
+
+@pytest.mark.parametrize("name", ["f0 = 1e-3", "f0 = 0.5", "thin belt arc", "mu = 1, d = 1 point", "static arc (mu = 0)"])
+def test_cold_start_on_the_coarse_mesh_gives_the_same_solution(name):
+    """IPOPT on the 4/8 mesh then Newton on the default one (the default cold path) against IPOPT on the
+    default mesh from the cold guess (method="ipopt"): the same equilibrium. The two default meshes are
+    graded from different arm lengths (the coarse answer's, the cold guess's), so they differ by the
+    discretisation error, which the estimate bounds; both match the reference."""
+    f0, d, mu, xi, ell = SCENES[name]
+    a = co.solve(f0, d, mu, xi, ell)
+    b = co.solve(f0, d, mu, xi, ell, method="ipopt")
+    assert a.stats["cold_start"].startswith("ipopt on Mesh(arm=4, arc=8") and "cold_start" not in b.stats
+    assert a.regime == b.regime and abs(a.ratio / b.ratio - 1) <= a.error["ratio"] + ROUNDOFF
+    for k in ("s_a", "s_b", "s_c"):
+        if getattr(a, k) is not None:
+            assert abs(getattr(a, k) / getattr(b, k) - 1) <= a.error[k] + ROUNDOFF
+    for sol in (a, b):
+        assert _check_against_reference(sol, f0, d, mu, xi, ell)["ratio"] < 1e-10

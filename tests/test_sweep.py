@@ -21,7 +21,8 @@ def test_sweep_crosses_the_transition_and_matches_single_solves():
         assert np.isclose(res.ratio[i], cold.ratio, rtol=1e-10)
     # Continuation: warm starts take fewer Newton steps than a cold start of the same load.
     warm_iters = [s.stats["iterations"] for s in res.solutions[1:]]
-    assert np.median(warm_iters) <= co.solve(f0s[7], 5.0, 0.35).stats["iterations"]
+    cold = co.solve(f0s[7], 5.0, 0.35).stats  # IPOPT on the coarse mesh, then Newton on the default one
+    assert np.median(warm_iters) <= cold["cold_iterations"] + cold["iterations"]
 
 
 def test_sweep_keeps_going_past_failures():
@@ -163,3 +164,15 @@ def test_many_sweeps_refuse_a_thread_pool_before_any_work():
 
     with ThreadPoolExecutor(2) as pool, pytest.raises(ValueError, match="^executor must run processes"):
         sweep_many([1e-3, 2e-2], [dict(d=5.0, mu=0.35)], executor=pool)
+
+
+def test_sweep_many_can_send_back_tables_only():
+    """keep="table": each line's rows (every column) without its solutions, as a design map needs."""
+    f0s = np.geomspace(1e-3, 5e-2, 6)
+    lines = [dict(d=2.0, mu=0.35), dict(d=5.0, mu=0.35)]
+    full = co.sweep_many(f0s, lines, error=False, max_workers=2)
+    light = co.sweep_many(f0s, lines, error=False, max_workers=2, keep="table")
+    for a, b in zip(full, light):
+        assert b.rows() == a.rows() and b[0] is None and np.array_equal(b.ok, a.ok) and b.f0_star == a.f0_star
+    with pytest.raises(ValueError, match="keep must be one of"):
+        co.sweep_many(f0s, lines, keep="profiles")

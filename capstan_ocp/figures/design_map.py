@@ -17,7 +17,7 @@ def compute(n_f0: int = 60, n_d: int = 40, max_workers: int | None = None):
     f0s = np.geomspace(1e-4, 0.3, n_f0)
     ds = np.geomspace(1.0, 20.0, n_d)  # ell = 40 reaches over cylinders up to d ~ 24 (ell > pi R)
     t = time.perf_counter()
-    lines = sweep_many(f0s, [dict(d=d, mu=MU) for d in ds], error=False, max_workers=max_workers)
+    lines = sweep_many(f0s, [dict(d=d, mu=MU) for d in ds], error=False, max_workers=max_workers, keep="table")
     wall = time.perf_counter() - t
     ratio = np.array([r.ratio for r in lines])  # (n_d, n_f0)
     return f0s, ds, ratio, transition_sweep(ds, mu=MU, vary="d"), wall
