@@ -8,24 +8,58 @@ extensible rod. Each contact regime is a multi-phase Radau collocation
 problem in CasADi solved by IPOPT; the regime selector locates the
 transition force directly.
 """
-from .errors import (CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError,
-                     StrainWarning)
-from .fit import FitError, FitResult, fit_friction
-from .grids import sweep_grid
-from .limits import StringLimit, string_limit
-from .mesh import Mesh
-from .regimes import REGIMES, Arc, Arm, Contact, Regime
-from .scene import Scene
-from .solution import Profile, Solution
-from .solver import solve, solve_regime, transition_force
-from .sweeps import SweepResult, sweep, sweep_many, transition_sweep
-from .units import BELTS, Belt, SIResult, fit_friction_si, solve_si, sweep_si
+from __future__ import annotations
 
-__all__ = [
-    "solve", "solve_regime", "transition_force", "sweep", "sweep_many", "transition_sweep", "SweepResult", "Scene", "Mesh", "Solution", "Profile",
-    "CapstanError", "ConvergenceError", "NoEquilibriumError", "StrainWarning", "MultipleEquilibriaWarning",
-    "Regime", "Arm", "Arc", "Contact", "REGIMES", "string_limit", "StringLimit",
-    "fit_friction", "FitResult", "FitError", "sweep_grid",
-    "Belt", "BELTS", "SIResult", "solve_si", "sweep_si", "fit_friction_si", "__version__",
-]
+import importlib
+from typing import TYPE_CHECKING
+
 __version__ = "0.3.0"
+
+#: Where each public name lives. The submodules are imported on first use of a name (PEP 562),
+#: so that ``import capstan_ocp`` and a command of the CLI load only what they use: a solve
+#: needs neither the fits, nor the sweeps' process pools, nor the SI helpers.
+_LAZY = {
+    "errors": ("CapstanError", "ConvergenceError", "MultipleEquilibriaWarning", "NoEquilibriumError",
+               "StrainWarning"),
+    "fit": ("FitError", "FitResult", "fit_friction"),
+    "grids": ("sweep_grid",),
+    "limits": ("StringLimit", "string_limit"),
+    "mesh": ("Mesh",),
+    "regimes": ("REGIMES", "Arc", "Arm", "Contact", "Regime"),
+    "scene": ("Scene",),
+    "solution": ("Profile", "Solution"),
+    "solver": ("solve", "solve_regime", "transition_force"),
+    "sweeps": ("SweepResult", "sweep", "sweep_many", "transition_sweep"),
+    "units": ("BELTS", "Belt", "SIResult", "fit_friction_si", "solve_si", "sweep_si"),
+}
+_WHERE = {name: module for module, names in _LAZY.items() for name in names}
+
+__all__ = [*_WHERE, "__version__"]
+
+
+def __getattr__(name: str):
+    module = _WHERE.get(name)
+    if module is None:
+        raise AttributeError(f"module 'capstan_ocp' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value  # once imported, an ordinary attribute
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))
+
+
+if TYPE_CHECKING:  # for type checkers and the API reference (static analysis sees the names)
+    from .errors import (CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError,
+                         StrainWarning)
+    from .fit import FitError, FitResult, fit_friction
+    from .grids import sweep_grid
+    from .limits import StringLimit, string_limit
+    from .mesh import Mesh
+    from .regimes import REGIMES, Arc, Arm, Contact, Regime
+    from .scene import Scene
+    from .solution import Profile, Solution
+    from .solver import solve, solve_regime, transition_force
+    from .sweeps import SweepResult, sweep, sweep_many, transition_sweep
+    from .units import BELTS, Belt, SIResult, fit_friction_si, solve_si, sweep_si
