@@ -6,8 +6,10 @@ regime on the load's side of f0* is solved first, and its admissibility
 margins are checked; if they fail, the other regime is tried. A solution is
 returned only if its solver succeeded and every margin holds.
 
-Solvers: IPOPT solves every cold start, :func:`solve`'s own solve and the
-transition problem. A warm-started step of the same regime (a continuation
+Solvers: IPOPT solves every cold start and the transition problem. A cold
+:func:`solve` is solved by IPOPT on the nested mesh of half the intervals and
+carried to the mesh asked for by Newton (:func:`_cold_by_steps`); the two
+rungs give its error estimate. A warm-started step of the same regime (a continuation
 step of a sweep or of :func:`continue_from_transition`, the nested-mesh solve
 of an error estimate, a refinement of the ``tol`` ladder) first tries plain
 Newton on the same square system (``method="auto"``), accepted only under the
@@ -556,16 +558,19 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     contact : {"point", "arc"}, optional
         Force one regime instead of selecting it; its admissibility is still checked.
     error : bool, optional
-        Estimate the error (default): ``sol.error`` from a second solve on the
-        nested coarser mesh (:func:`estimate_error`). ``False`` skips it.
+        Estimate the error (default): ``sol.error``, the difference to the solution
+        on the nested coarser mesh (:func:`estimate_error`): the IPOPT rung of a cold
+        solve (:func:`_cold_by_steps`), or a second solve after a warm one. ``False``
+        skips it.
     tol : float, optional
         Accuracy wanted in fl/f0 and the contact arclengths (relative), in
         (0, 1): the mesh is refined from 4 + 8 intervals, every interval split
         in two each time, until the difference between two successive meshes
         is below tol; ``sol.error`` is that difference.
     method : {"auto", "ipopt"}, optional
-        ``"auto"`` (default): IPOPT for this solve, Newton first for its warm
-        steps (error estimate, ladder, continuation); ``"ipopt"``: IPOPT for all.
+        ``"auto"`` (default): IPOPT for the cold start on the nested coarser mesh,
+        Newton first for every warm step (the mesh asked for, the error estimate,
+        the ladder, continuation); ``"ipopt"``: IPOPT for all, on the mesh asked for.
     sign_conditions : {"margins", "nlp"}, optional
         ``"margins"`` (default): each regime is a square system and its sign
         conditions are checked on the solution. ``"nlp"``: they are inequality
@@ -619,7 +624,7 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         if tol is not None:
             return _refine_to(scene, kind, tol, g, mesh.degree, method, sign_conditions)
         if g is None and method == "auto" and sign_conditions == "margins":
-            return _cold_by_steps(scene, kind, mesh)
+            return _cold_by_steps(scene, kind, mesh, error)
         return solve_regime(scene, kind, mesh=mesh, guess=g, method="ipopt", sign_conditions=sign_conditions)
 
     for kind in order:
@@ -668,36 +673,36 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
            else ConvergenceError("no regime converged " + where))
 
 
-#: A cold start is solved by IPOPT on the mesh this many times coarser (every interval count
-#: divided by it), then carried to the mesh asked for by Newton (:func:`_cold_by_steps`).
-COLD_COARSENING = 4
-
-
-def _cold_by_steps(scene: Scene, kind: str, mesh: Mesh) -> Solution:
-    """A cold solve: IPOPT on the nested mesh 4x coarser, then Newton on ``mesh`` from its answer.
+def _cold_by_steps(scene: Scene, kind: str, mesh: Mesh, error: bool) -> Solution:
+    """A cold solve: IPOPT on the nested mesh of half the intervals, then Newton on ``mesh``.
 
     IPOPT is the solver of the cold start (from the elastica-tail guess of
-    :mod:`capstan_ocp.guess`), on the mesh with a quarter of the intervals
-    (4 + 8 for the default mesh), where each of its iterations is cheap.
-    Newton's method on the square system of ``mesh`` then takes that answer,
-    resampled, to the accuracy asked for. Newton's answer is accepted only
-    under IPOPT's own residual test and only if it is admissible
-    (:func:`solve_regime`, ``method="auto"``); otherwise IPOPT solves on ``mesh``,
-    from the coarse answer or, if the coarse solve failed, from the cold guess.
-    The solution is then that of ``mesh``, as before: the error estimate
-    (:func:`estimate_error`) still compares it with the nested mesh of half its
-    intervals. ``sol.stats["cold_start"]`` says how the start was made, ``"cold_status"`` and
+    :mod:`capstan_ocp.guess`), on the nested coarser mesh (:meth:`Mesh.coarsened`: 8 + 16
+    intervals for the default mesh), where each of its iterations costs half as much.
+    Newton's method on the square system of ``mesh`` takes that answer, resampled, to the
+    accuracy asked for. Newton's answer is accepted only under IPOPT's own residual test and
+    only if it is admissible (:func:`solve_regime`, ``method="auto"``); otherwise IPOPT solves
+    on ``mesh`` from the coarse answer, or from the cold guess if the coarse solve failed.
+
+    The two rungs are the nested pair of the error estimate (:func:`estimate_error`), which
+    thus costs no solve of its own: ``error[q] = |q(mesh) / q(mesh/2) - 1|`` as before, the
+    coarse rung being solved from the cold guess instead of from the fine answer (each mesh
+    graded from the arm lengths of the solution it starts from).
+
+    ``sol.stats["cold_start"]`` says how the start was made; ``"cold_status"`` and
     ``"cold_iterations"`` are IPOPT's return status and iterations on the coarse mesh, and
     ``"status"``, ``"iterations"`` and ``"method"`` those of the final solve.
     """
-    if min(mesh.arm, mesh.arc) < 2 * COLD_COARSENING:
-        return solve_regime(scene, kind, mesh=mesh, method="ipopt")
-    coarse_mesh = Mesh(mesh.arm // COLD_COARSENING, mesh.arc // COLD_COARSENING, mesh.degree)
+    if min(mesh.arm, mesh.arc) < 2:
+        sol = solve_regime(scene, kind, mesh=mesh, method="ipopt", error=error)
+        sol.stats.update(cold_start=f"ipopt on {mesh}", cold_status=sol.stats["status"], cold_iterations=0)
+        return sol
+    coarse_mesh = mesh.coarsened()
     t0 = time.perf_counter()
     try:
         coarse = solve_regime(scene, kind, mesh=coarse_mesh, method="ipopt")
     except ConvergenceError:
-        sol = solve_regime(scene, kind, mesh=mesh, method="ipopt")
+        sol = solve_regime(scene, kind, mesh=mesh, method="ipopt", error=error)
         sol.stats.update(cold_start=f"ipopt on {mesh} (ipopt failed on {coarse_mesh})",
                          cold_status=sol.stats["status"], cold_iterations=0)
         return sol
@@ -706,12 +711,15 @@ def _cold_by_steps(scene: Scene, kind: str, mesh: Mesh) -> Solution:
                                 f"then {sol.stats['method']} on {mesh}",
                      cold_status=coarse.stats["status"], cold_iterations=coarse.stats["iterations"],
                      wall_time=time.perf_counter() - t0)
+    if error:
+        sol.error = _differences(sol, coarse)
+        sol.stats.update(error_time=0.0, error_method=f"compared with {coarse_mesh} (the cold start's rung)")
     return sol
 
 
 def _returned(sol: Solution, error: bool, method: str) -> Solution:
     """An admissible solution on its way out of :func:`solve`: its error estimate and warnings."""
-    if error:
+    if error and sol.error is None:  # (a cold solve's two rungs already gave it)
         estimate_error(sol, method)
     if sol.alternatives:
         other = sol.alternatives[0]

@@ -62,7 +62,8 @@ def test_warm_start_from_a_neighbour_gives_the_same_answer():
     cold = co.solve(2.1e-2, 5.0, 0.35)
     warm = co.solve(2.1e-2, 5.0, 0.35, guess=co.solve(2e-2, 5.0, 0.35))
     assert np.isclose(warm.ratio, cold.ratio, rtol=1e-11)
-    assert warm.stats["iterations"] <= cold.stats["iterations"]
+    # The cold start took IPOPT's iterations on the 8/16 mesh and Newton's on the default mesh.
+    assert warm.stats["iterations"] <= cold.stats["cold_iterations"] + cold.stats["iterations"]
 
 
 @pytest.mark.parametrize("d,mu,ell,phi", [(5.0, 0.35, 40.0, np.pi), (5.0, 0.0, 40.0, np.pi), (1.0, 1.0, 40.0, np.pi),

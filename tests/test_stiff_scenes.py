@@ -122,8 +122,12 @@ def test_stats_report_build_solve_iterations_and_mesh():
     _ipopt_started_and_converged(sol)
     assert st["iterations"] >= 1 and st["cold_iterations"] >= 1
     assert st["build_time"] > 0 and 0 < st["solve_time"] <= st["wall_time"]
-    assert st["mesh"] == co.Mesh() and st["unknowns"] > 0 and st["error_time"] > 0
-    assert "compared with Mesh(arm=8, arc=16, degree=5)" == st["error_method"]
+    assert st["mesh"] == co.Mesh() and st["unknowns"] > 0
+    # A cold solve's error estimate is its own two rungs: no solve of its own.
+    assert st["error_method"] == "compared with Mesh(arm=8, arc=16, degree=5) (the cold start's rung)"
+    assert st["error_time"] == 0.0
+    warm = co.solve(2.21e-2, 5.0, 0.35, guess=sol).stats  # a warm solve estimates by a second solve
+    assert warm["error_method"] == "compared with Mesh(arm=8, arc=16, degree=5)" and warm["error_time"] > 0
     assert co.solve(2.2e-2, 5.0, 0.35, error=False).error is None
 
 
@@ -152,14 +156,14 @@ def test_thin_belts_on_big_drums(d):
 
 @pytest.mark.parametrize("name", ["f0 = 1e-3", "f0 = 0.5", "thin belt arc", "mu = 1, d = 1 point", "static arc (mu = 0)"])
 def test_cold_start_on_the_coarse_mesh_gives_the_same_solution(name):
-    """IPOPT on the 4/8 mesh then Newton on the default one (the default cold path) against IPOPT on the
+    """IPOPT on the 8/16 mesh then Newton on the default one (the default cold path) against IPOPT on the
     default mesh from the cold guess (method="ipopt"): the same equilibrium. The two default meshes are
     graded from different arm lengths (the coarse answer's, the cold guess's), so they differ by the
     discretisation error, which the estimate bounds; both match the reference."""
     f0, d, mu, xi, ell = SCENES[name]
     a = co.solve(f0, d, mu, xi, ell)
     b = co.solve(f0, d, mu, xi, ell, method="ipopt")
-    assert a.stats["cold_start"].startswith("ipopt on Mesh(arm=4, arc=8") and "cold_start" not in b.stats
+    assert a.stats["cold_start"].startswith("ipopt on Mesh(arm=8, arc=16") and "cold_start" not in b.stats
     assert a.regime == b.regime and abs(a.ratio / b.ratio - 1) <= a.error["ratio"] + ROUNDOFF
     for k in ("s_a", "s_b", "s_c"):
         if getattr(a, k) is not None:

@@ -21,7 +21,7 @@ def test_sweep_crosses_the_transition_and_matches_single_solves():
         assert np.isclose(res.ratio[i], cold.ratio, rtol=1e-10)
     # Continuation: warm starts take fewer Newton steps than a cold start of the same load.
     warm_iters = [s.stats["iterations"] for s in res.solutions[1:]]
-    cold = co.solve(f0s[7], 5.0, 0.35).stats  # IPOPT on the coarse mesh, then Newton on the default one
+    cold = co.solve(f0s[7], 5.0, 0.35).stats  # IPOPT on the 8/16 mesh, then Newton on the default one
     assert np.median(warm_iters) <= cold["cold_iterations"] + cold["iterations"]
 
 
