@@ -12,10 +12,14 @@ All in one process, side by side, medians over repeats (NLPs built beforehand un
 * the first solve in a fresh interpreter after ``import capstan_ocp`` (subprocesses), and the wall
   time of ``capstan-ocp solve 0.02 5 0.35`` (subprocesses);
 * what bounds those two: the build of each NLP a first solve needs (assembly, IPOPT, Newton), and
-  two other ways to a cold solve, measured but not used (IPOPT on the 4/8 mesh and Newton up the
-  nested meshes; Newton alone from the cold guess, which would take IPOPT out of ``solve``).
+  two other ways to a cold solve, measured but not used (three rungs, IPOPT on the 4/8 mesh and
+  Newton up the nested meshes; Newton alone from the cold guess, which would take IPOPT out of
+  ``solve``);
+* the targets of issue 16 in one table: the cold solve (IPOPT on 8/16, Newton on 16/32, the error
+  estimate from the two rungs), the first solve, the CLI against ``python -c "import casadi,
+  numpy"``, the warm sweep point, and a design map of 10^5 scenes on 2 processes.
 
-Run: ``python bench/bench_speed.py [--repeats 5]``
+Run: ``python bench/bench_speed.py [--repeats 5] [--map-scenes 100000]``
 """
 from __future__ import annotations
 
@@ -41,7 +45,7 @@ MESHES = {"Mesh(8, 16, 5)": LIGHT, "default Mesh(16, 32, 5)": co.Mesh()}
 
 FIRST_SOLVE = """
 import time, json
-t = time.perf_counter(); import capstan_ocp as co; t_imp = time.perf_counter() - t
+t = time.perf_counter(); import capstan_ocp as co; co.solve; t_imp = time.perf_counter() - t  # co.solve: the lazy import of the solver (and casadi)
 t = time.perf_counter(); co.solve(0.02, 5.0, 0.35); t_first = time.perf_counter() - t
 t = time.perf_counter(); co.solve(0.021, 5.0, 0.35); t_second = time.perf_counter() - t
 print(json.dumps(dict(import_s=t_imp, first_s=t_first, second_s=t_second)))
@@ -178,11 +182,11 @@ def builds() -> list:
     rows = []
     for label, name, mesh, free, solver in (
             ("transition problem, 4/8 mesh (orders the regimes)", "sliding_point", co.Mesh(4, 8), True, "ipopt"),
-            ("arc regime, 4/8 mesh (IPOPT's cold start)", "sliding_arc", co.Mesh(4, 8), False, "ipopt"),
+            ("arc regime, 8/16 mesh (IPOPT's cold start, and the estimate's rung)", "sliding_arc", co.Mesh(8, 16),
+             False, "ipopt"),
             ("arc regime, default mesh (Newton to the answer)", "sliding_arc", co.Mesh(), False, "newton"),
-            ("arc regime, 8/16 mesh (the error estimate)", "sliding_arc", co.Mesh(8, 16), False, "newton"),
-            ("arc regime, default mesh, IPOPT (the fallback; not built by a first solve)", "sliding_arc",
-             co.Mesh(), False, "ipopt")):
+            ("arc regime, default mesh, IPOPT (the old path and the fallback; not built by a first solve)",
+             "sliding_arc", co.Mesh(), False, "ipopt")):
         t = time.perf_counter()
         prob = assemble(REGIMES[name], mesh, Formulation(free_f0=free))
         t_asm = time.perf_counter() - t
@@ -193,7 +197,7 @@ def builds() -> list:
 
 
 def cold_alternatives(repeats) -> dict:
-    """Two other ways to a cold solve: the mesh ladder, and Newton alone (medians over the 12 loads)."""
+    """Two other ways to a cold solve: three rungs from 4/8, and Newton alone (medians over the 12 loads)."""
     from capstan_ocp.solver import solve_regime
 
     loads = np.geomspace(1e-4, 0.5, 12)
@@ -257,11 +261,11 @@ def main(repeats: int = 5, map_scenes: int = 100_000):
               "reference": "reference (quadrature + root find)"}
     for k, r in c.items():
         print(f"| {labels[k]} | {r['median']:.1f} ms | {r['max']:.1f} ms | {r['err']:.1e} |")
-    print("\nOther ways to the same cold solves (not used: measured for what bounds the target)")
+    print("\nOther ways to the same cold solves (measured, not used)")
     for label, r in cold_alternatives(repeats).items():
         print(f"  {label}: median {r['median']:.1f} ms, converged at {r['converged']} of 12 loads, "
               f"worst error {r['err']:.1e}")
-    print("\nBuild of each NLP a first solve needs (assembled afresh)")
+    print("\nBuild of each NLP a first solve needs, and of the one it no longer needs (assembled afresh)")
     for label, t_asm, solver, t_solver in builds():
         print(f"  {label}: assembly {1e3 * t_asm:.0f} ms, {solver} construction {1e3 * t_solver:.0f} ms")
     print(f"\nFresh interpreter (medians of {repeats} subprocesses): import capstan_ocp {f['import_s']:.3f} s; "
