@@ -33,6 +33,7 @@ from fractions import Fraction
 import numpy as np
 
 from .errors import CapstanError, StrainWarning
+from .scene import DEFAULTS, HELP, SCALARS, SCENE_FIELDS
 
 __all__ = ["main"]
 
@@ -89,9 +90,8 @@ def _parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
 
     def rod_args(q):
-        q.add_argument("--phi", type=_angle, default=math.pi,
-                       help="angle between the load lines: radians or e.g. 90deg (default: 180deg)")
-        q.add_argument("--extensible", action="store_true", help="extensible rod (strain n1 = force / EA)")
+        q.add_argument("--phi", type=_angle, default=DEFAULTS["phi"], help=HELP["phi"])
+        q.add_argument("--extensible", action="store_true", help=HELP["extensible"])
 
     def belt_args(q):
         q.add_argument("--E", type=_number, help="Young's modulus, Pa")
@@ -101,12 +101,15 @@ def _parser() -> argparse.ArgumentParser:
         q.add_argument("--section", choices=("rectangle", "circle"), help="cross-section (default rectangle)")
 
     def scene_args(q, f0=True, kind=_number):
-        if f0:
-            q.add_argument("f0", type=kind, help="loading force / EA")
-        q.add_argument("d", type=kind, help="cylinder diameter / rod thickness")
-        q.add_argument("mu", type=kind, help="friction coefficient (0: static)")
-        q.add_argument("--xi", type=_number, default=1 / 12, help="I/(A H^2): 1/12 rectangle, 1/16 circle")
-        q.add_argument("--ell", type=_number, default=40.0, help="rod length / thickness")
+        """The scene's parameters as the Scene declares them: those without a default are
+        positional, the others options with the Scene's default (phi and extensible: rod_args)."""
+        for name in SCENE_FIELDS:
+            if name in ("phi", "extensible") or (name == "f0" and not f0):
+                continue
+            if name in DEFAULTS:
+                q.add_argument(f"--{name}", type=_number, default=DEFAULTS[name], help=HELP[name])
+            else:
+                q.add_argument(name, type=kind, help=HELP[name])
         rod_args(q)
 
     q = sub.add_parser("solve", help="solve one load and print the equilibrium")
@@ -118,7 +121,7 @@ def _parser() -> argparse.ArgumentParser:
     scene_args(q, f0=False)
     q = sub.add_parser("sweep", help="sweep a parameter by continuation, write CSV/npz")
     scene_args(q, f0=False, kind=_swept)
-    q.add_argument("--vary", default="f0", choices=("f0", "d", "mu", "xi", "ell", "phi"),
+    q.add_argument("--vary", default="f0", choices=SCALARS,
                    help="the swept parameter (default f0; write - for its positional argument)")
     q.add_argument("--f0", nargs=2, type=_number, default=(1e-4, 1e-1), metavar=("MIN", "MAX"),
                    help="load range when sweeping f0 (log-spaced)")
@@ -172,7 +175,7 @@ def _plot_sweep(res, path: str) -> None:
             a.axvline(res.f0_star, color="0.6", ls=":", label="f0*")
         a1.legend()
     sc = res.scene
-    fixed = {k: getattr(sc, k) for k in ("f0", "d", "mu", "xi", "ell") if k != res.vary}
+    fixed = {k: getattr(sc, k) for k in SCALARS if k not in (res.vary, "phi")}
     a1.set_title(", ".join(f"{k}={v:.4g}" for k, v in fixed.items())
                  + ("" if res.vary == "phi" else f", phi={math.degrees(sc.phi):g} deg"), fontsize=9)
     fig.tight_layout()

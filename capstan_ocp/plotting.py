@@ -156,6 +156,7 @@ def plot_sweep(res, y: str = "ratio", ax=None, classic: bool = True):
     -------
     Axes
     """
+    from .scene import SCALARS
     from .sweeps import COLUMNS
 
     if y not in COLUMNS or y in ("status", "regime", "reason"):
@@ -182,7 +183,7 @@ def plot_sweep(res, y: str = "ratio", ax=None, classic: bool = True):
     ax.set_xlabel(res.vary + (" (deg)" if res.vary == "phi" else ""))
     ax.set_ylabel({"ratio": "fl / f0", "wrap": "wrap (deg)"}.get(y, y))
     sc = res.scene
-    fixed = {k: getattr(sc, k) for k in ("f0", "d", "mu", "xi", "ell") if k != res.vary}
+    fixed = {k: getattr(sc, k) for k in SCALARS if k not in (res.vary, "phi")}
     ax.set_title(", ".join(f"{k} = {v:.4g}" for k, v in fixed.items())
                  + ("" if res.vary == "phi" else f", phi = {math.degrees(sc.phi):.4g} deg"), fontsize=9)
     ax.legend(fontsize=8)

@@ -15,12 +15,9 @@ so that ``phi`` is the wrap angle of the classic capstan ``fl/f0 = exp(mu phi)``
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import MISSING, dataclass, field, fields, replace
 
-__all__ = ["Scene", "check_finite", "SCENE_FIELDS"]
-
-#: The numbers that define a scene, in the order of :class:`Scene`'s arguments.
-SCENE_FIELDS = ("f0", "d", "mu", "xi", "ell", "phi", "extensible")
+__all__ = ["Scene", "check_finite", "SCENE_FIELDS", "SCALARS", "DEFAULTS", "HELP", "ANGLES"]
 
 
 def check_finite(name: str, value) -> float:
@@ -68,16 +65,20 @@ class Scene:
         If a number is not finite or lies outside its allowed range.
     """
 
-    f0: float
-    d: float
-    mu: float
-    xi: float = 1.0 / 12.0
-    ell: float = 40.0
-    phi: float = math.pi
-    extensible: bool = False
+    # The one declaration of the scene's parameters: their order, defaults and one-line help.
+    # Sweeps (the parameters they can run along, their table's first columns), the command
+    # line's arguments, the tables' rows and the design maps are derived from these fields.
+    f0: float = field(metadata={"help": "loading force / EA"})
+    d: float = field(metadata={"help": "cylinder diameter / rod thickness"})
+    mu: float = field(metadata={"help": "friction coefficient (0: static)"})
+    xi: float = field(default=1.0 / 12.0, metadata={"help": "I/(A H^2): 1/12 rectangle, 1/16 circle"})
+    ell: float = field(default=40.0, metadata={"help": "rod length / thickness"})
+    phi: float = field(default=math.pi, metadata={
+        "help": "angle between the load lines: radians or e.g. 90deg (default: 180deg)", "angle": True})
+    extensible: bool = field(default=False, metadata={"help": "extensible rod (strain n1 = force / EA)"})
 
     def __post_init__(self) -> None:
-        for name in SCENE_FIELDS[:-1]:
+        for name in SCALARS:
             object.__setattr__(self, name, check_finite(name, getattr(self, name)))
         if self.f0 <= 0:
             raise ValueError(f"f0 must be > 0 (a tensile load in units of EA), got {self.f0}")
@@ -130,3 +131,19 @@ class Scene:
     def key(self) -> tuple:
         """Every field but f0: the scene's identity for caches of f0*."""
         return (self.d, self.mu, self.xi, self.ell, self.phi, self.extensible)
+
+
+#: The parameters that define a scene, in the order of :class:`Scene`'s arguments.
+SCENE_FIELDS = tuple(f.name for f in fields(Scene))
+
+#: The numbers among them (every field but the ``extensible`` switch): what a sweep can run along.
+SCALARS = tuple(f.name for f in fields(Scene) if f.type in ("float", float))
+
+#: The defaults of the optional parameters.
+DEFAULTS = {f.name: f.default for f in fields(Scene) if f.default is not MISSING}
+
+#: One line of help per parameter (the command line's).
+HELP = {f.name: f.metadata["help"] for f in fields(Scene)}
+
+#: The parameters that are angles (radians; the command line also takes degrees).
+ANGLES = tuple(f.name for f in fields(Scene) if f.metadata.get("angle"))

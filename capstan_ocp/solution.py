@@ -15,7 +15,7 @@ import numpy as np
 from .collocation import cumulative
 from .display import clipped, html_table, number, span
 from .regimes import Arm, Regime
-from .scene import Scene
+from .scene import SCENE_FIELDS, Scene
 
 __all__ = ["Profile", "Solution", "ADMISSIBILITY_TOL", "profile_of", "margins_of", "self_contact_margin",
            "SELF_CONTACT_GAP", "straight_parts", "centre_line"]
@@ -358,8 +358,8 @@ class Solution:
         """Scalars of the solution for JSON or a table row."""
         sc = self.scene
         return {
-            "f0": self.f0, "d": sc.d, "mu": sc.mu, "xi": sc.xi, "ell": sc.ell, "phi": sc.phi,
-            "extensible": sc.extensible, "regime": self.regime, "fl": self.fl, "ratio": self.ratio,
+            **{k: getattr(sc, k) for k in SCENE_FIELDS}, "f0": self.f0,  # (f0 may be an unknown: f0*)
+            "regime": self.regime, "fl": self.fl, "ratio": self.ratio,
             "classic": sc.classic, "s_a": self.s_a, "s_b": self.s_b, "s_c": self.s_c, "wrap": self.wrap,
             **{f"lambda_{k}": v for k, v in self.lambdas.items()},
             **{f"length_{k}": v for k, v in self.lengths.items()},

@@ -22,7 +22,6 @@ import collections
 import contextlib
 import csv
 import io
-import math
 import sys
 from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from dataclasses import dataclass, field
@@ -32,17 +31,17 @@ import numpy as np
 from .display import clipped, html_table, number, span
 from .errors import CapstanError
 from .mesh import Mesh
-from .scene import Scene
+from .scene import DEFAULTS, SCALARS, SCENE_FIELDS, Scene
 from .solution import Solution
 from .solver import DEFAULT_MESH, _check_method, _transition, arc_at_transition, estimate_error, solve_regime
 
 __all__ = ["SweepResult", "sweep", "sweep_many", "transition_sweep", "COLUMNS", "VARY"]
 
-#: Parameters a sweep can run along.
-VARY = ("f0", "d", "mu", "xi", "ell", "phi")
+#: Parameters a sweep can run along: every number of the scene (:data:`capstan_ocp.scene.SCALARS`).
+VARY = SCALARS
 
-#: Columns of a sweep table, one row per point.
-COLUMNS = ("f0", "d", "mu", "xi", "ell", "phi", "extensible", "status", "regime", "fl", "ratio", "classic",
+#: Columns of a sweep table, one row per point: the scene's parameters, then the results.
+COLUMNS = (*SCENE_FIELDS, "status", "regime", "fl", "ratio", "classic",
            "s_a", "s_b", "s_c", "wrap", "lambda_a", "lambda_b", "lambda_c",
            "length_loaded_arm", "length_contact", "length_driving_arm",
            "deformed_loaded_arm", "deformed_contact", "deformed_driving_arm",
@@ -154,8 +153,8 @@ class SweepResult:
         out = []
         for sc, sol, why, fs in zip(self.scenes, self.solutions, self.reasons, self.f0_stars):
             row = dict.fromkeys(COLUMNS)
-            row.update(f0=sc.f0, d=sc.d, mu=sc.mu, xi=sc.xi, ell=sc.ell, phi=sc.phi, extensible=sc.extensible,
-                       classic=sc.classic, f0_star=None if np.isnan(fs) else float(fs))
+            row.update({k: getattr(sc, k) for k in SCENE_FIELDS})
+            row.update(classic=sc.classic, f0_star=None if np.isnan(fs) else float(fs))
             if sol is None:
                 row.update(status="failed", reason=why)
             else:
@@ -192,7 +191,7 @@ class SweepResult:
             vary = moving[0] if len(moving) == 1 else "f0"
         if vary not in VARY:
             raise ValueError(f"vary must be one of {', '.join(VARY)}, got {vary!r}")
-        scenes = [Scene(**{k: r[k] for k in ("f0", "d", "mu", "xi", "ell", "phi", "extensible")}) for r in rows]
+        scenes = [Scene(**{k: r[k] for k in SCENE_FIELDS}) for r in rows]
         stars = np.array([np.nan if r["f0_star"] is None else r["f0_star"] for r in rows], dtype=float)
         values = np.array([r[vary] for r in rows], dtype=float)
         reasons = [r["reason"] or "" for r in rows]
@@ -281,7 +280,7 @@ class SweepResult:
         regimes = collections.Counter(r["regime"] for r in rows if r["status"] == "ok")
         ok = int(self.ok.sum())
         sc = self.scene
-        fixed = {k: getattr(sc, k) for k in ("f0", "d", "mu", "xi", "ell", "phi") if k != self.vary}
+        fixed = {k: getattr(sc, k) for k in SCALARS if k != self.vary}
         out = [("points", f"{len(rows)} along {self.vary}: {ok} admissible ("
                           + ", ".join(f"{k} {v}" for k, v in sorted(regimes.items())) + f"), {len(rows) - ok} failed"),
                (self.vary, span(self.column(self.vary, rows))),
@@ -348,8 +347,6 @@ def _progress(n: int, progress, desc: str, unit: str = "point"):
     return tqdm(total=n, desc=desc, unit=unit, leave=False)
 
 
-#: Defaults of the scene parameters a sweep may leave out (None: this default, unless swept).
-_DEFAULTS = {"xi": 1.0 / 12.0, "ell": 40.0, "phi": math.pi, "extensible": False}
 
 
 def _line_scenes(values, vary: str, fixed: dict) -> tuple[np.ndarray, list]:
@@ -358,14 +355,15 @@ def _line_scenes(values, vary: str, fixed: dict) -> tuple[np.ndarray, list]:
         raise ValueError(f"vary must be one of {', '.join(VARY)}, got {vary!r}")
     if fixed.get(vary) is not None:
         raise ValueError(f"{vary} is the swept parameter: give its values as the first argument, not {vary}=")
-    for k in ("f0", "d", "mu"):
-        if k != vary and fixed.get(k) is None:
+    for k in SCENE_FIELDS:
+        if k not in DEFAULTS and k != vary and fixed.get(k) is None:  # a parameter with no default
             raise ValueError(f"{k} must be given (a number) when sweeping {vary}")
     vals = np.atleast_1d(np.asarray(values, dtype=float))
     if vals.ndim != 1 or vals.size == 0:
         raise ValueError(f"the values of {vary} must be a non-empty 1-d sequence")
-    base = {k: (_DEFAULTS[k] if v is None else v) for k, v in {**_DEFAULTS, **fixed}.items()
-            if k != vary and (v is not None or k in _DEFAULTS)}
+    # A parameter left out (None) takes the scene's default, unless it is the swept one.
+    base = {k: (DEFAULTS[k] if v is None else v) for k, v in {**DEFAULTS, **fixed}.items()
+            if k != vary and (v is not None or k in DEFAULTS)}
     return vals, [Scene(**base, **{vary: float(v)}) for v in vals]
 
 
@@ -588,8 +586,7 @@ def sweep_many(values, lines: list[dict], *, vary: str = "f0", executor=None, ma
     jobs = [dict(values=np.asarray(values, dtype=float), vary=vary, mesh=mesh, progress=False, error=error,
                  method=method, keep=keep, **line) for line in lines]
     for j in jobs:  # validate every line before any work
-        _line_scenes(j["values"], vary, {k: j.get(k) for k in ("f0", "d", "mu", "xi", "ell", "phi", "extensible")
-                                         if k in j})
+        _line_scenes(j["values"], vary, {k: j.get(k) for k in SCENE_FIELDS if k in j})
     bar = _progress(len(jobs), progress, f"sweep_many ({len(jobs)} lines)", unit="line")
     own = None
     if isinstance(executor, ThreadPoolExecutor):
