@@ -196,6 +196,28 @@ def builds() -> list:
     return rows
 
 
+def caching() -> list:
+    """What a cache of built solvers would save: build against deserialize (CasADi's own format),
+    for the default-mesh arc regime's Newton solver and IPOPT solver."""
+    import casadi as ca
+
+    from capstan_ocp.assembler import Formulation, assemble
+    from capstan_ocp.regimes import REGIMES
+
+    prob = assemble(REGIMES["sliding_arc"], co.Mesh(), Formulation())
+    rows = []
+    for label, make in (("Newton solver (rootfinder: Jacobian, its sparsity and colouring)", lambda: prob.newton),
+                        ("IPOPT solver (nlpsol: Jacobian, its sparsity and colouring)", lambda: prob.ipopt)):
+        t = time.perf_counter()
+        fun = make()
+        t_build = time.perf_counter() - t
+        text = fun.serialize()
+        t = time.perf_counter()
+        ca.Function.deserialize(text)
+        rows.append((label, t_build, time.perf_counter() - t, len(text)))
+    return rows
+
+
 def cold_alternatives(repeats) -> dict:
     """Two other ways to a cold solve: three rungs from 4/8, and Newton alone (medians over the 12 loads)."""
     from capstan_ocp.solver import solve_regime
@@ -268,6 +290,9 @@ def main(repeats: int = 5, map_scenes: int = 100_000):
     print("\nBuild of each NLP a first solve needs, and of the one it no longer needs (assembled afresh)")
     for label, t_asm, solver, t_solver in builds():
         print(f"  {label}: assembly {1e3 * t_asm:.0f} ms, {solver} construction {1e3 * t_solver:.0f} ms")
+    print("\nWhat a cache of built CasADi functions would give (build, against loading it back)")
+    for label, t_build, t_load, size in caching():
+        print(f"  {label}: build {1e3 * t_build:.0f} ms, deserialize {1e3 * t_load:.0f} ms ({size / 1e6:.1f} MB)")
     print(f"\nFresh interpreter (medians of {repeats} subprocesses): import capstan_ocp {f['import_s']:.3f} s; "
           f"first solve {f['first_s']:.3f} s (builds NLPs); second solve {1e3 * f['second_s']:.1f} ms; "
           f"`capstan-ocp solve 0.02 5 0.35` wall time {f['cli_s']:.2f} s")
