@@ -26,6 +26,7 @@ _LAZY = {
     "limits": ("StringLimit", "string_limit"),
     "mesh": ("Mesh",),
     "regimes": ("REGIMES", "Arc", "Arm", "Contact", "Regime"),
+    "routes": ("Pulley", "Route", "string_route"),
     "scene": ("Scene",),
     "solution": ("Profile", "Solution"),
     "solver": ("solve", "solve_regime", "transition_force"),
@@ -58,6 +59,7 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .limits import StringLimit, string_limit
     from .mesh import Mesh
     from .regimes import REGIMES, Arc, Arm, Contact, Regime
+    from .routes import Pulley, Route, string_route
     from .scene import Scene
     from .solution import Profile, Solution
     from .solver import solve, solve_regime, transition_force

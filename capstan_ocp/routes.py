@@ -1,0 +1,230 @@
+"""Routes over several pulleys: the scene, and its string limit (tangent lines, the classic law).
+
+A route is one rod over pulleys in the order the rod meets them from ``s = 0`` to ``s = ell``.
+This module holds the route's data and the geometry of the *string route*: the rod as a
+filament with no bending stiffness and no thickness beyond the one that sets the centre line's
+radius ``R_i = (1 + d_i) / 2`` on pulley i. There every free span is a straight common tangent,
+every pulley is wrapped by an arc, and the tension grows by the classic capstan factor
+``exp(mu_i phi_i)`` on each pulley, the whole rod sliding toward the driving end:
+
+    fl / f0 = exp(sum_i mu_i phi_i).
+
+That is what belt-drive and cable-routing tools compute, the law a route with bending is to
+be compared with, and the starting point of a route's contact selection (each contact an arc).
+
+Conventions (docs/model.md, "Geometry"): lengths in rod thicknesses H. ``side`` is the side of
+the rod on which the pulley lies when one travels from ``s = 0`` to ``s = ell``: ``"right"``
+(the paper's cylinder: the rod runs clockwise over it) or ``"left"`` (counter-clockwise). With
+the travel direction ``t`` and ``J t`` its left normal (``t`` turned by +90 degrees), a tangent
+line touches pulley i at ``c_i + sigma_i R_i J t``, ``sigma = +1`` on the right, ``-1`` on the
+left. ``pull0`` is the direction in which f0 pulls the end ``s = 0`` (the rod arrives from
+there, travelling along ``-pull0``); ``pullL`` the direction in which fl pulls the end
+``s = ell`` (the rod leaves along it).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .scene import check_finite
+
+__all__ = ["Pulley", "Route", "StringRoute", "string_route", "SIDES"]
+
+#: The side of the rod on which a pulley lies, and its sign sigma (+1: clockwise travel).
+SIDES = {"right": 1.0, "left": -1.0}
+
+
+@dataclass(frozen=True)
+class Pulley:
+    """A pulley (a rigid cylinder) of a route.
+
+    Parameters
+    ----------
+    center : (float, float)
+        Position of its axis, in rod thicknesses.
+    d : float
+        Diameter over the rod's thickness, ``d > 0``.
+    mu : float, optional
+        Friction coefficient, ``mu >= 0`` (0: a free-turning idler).
+    side : {"right", "left"}, optional
+        The side of the rod on which the pulley lies, travelling from ``s = 0`` to ``s = ell``.
+    """
+
+    center: tuple
+    d: float
+    mu: float = 0.0
+    side: str = "right"
+
+    def __post_init__(self):
+        try:
+            cx, cy = self.center
+        except (TypeError, ValueError):
+            raise ValueError(f"center must be a pair (x, y) of numbers, got {self.center!r}") from None
+        object.__setattr__(self, "center", (check_finite("center x", cx), check_finite("center y", cy)))
+        object.__setattr__(self, "d", check_finite("d", self.d))
+        object.__setattr__(self, "mu", check_finite("mu", self.mu))
+        if self.d <= 0:
+            raise ValueError(f"d must be > 0 (pulley diameter in rod thicknesses), got {self.d}")
+        if self.mu < 0:
+            raise ValueError(f"mu must be >= 0, got {self.mu}")
+        if self.side not in SIDES:
+            raise ValueError(f"side must be 'right' or 'left', got {self.side!r}")
+
+    @property
+    def R(self) -> float:
+        """Radius of the circle on which the rod's centre line lies in contact, ``(1 + d) / 2``."""
+        return 0.5 * (1.0 + self.d)
+
+    @property
+    def sigma(self) -> float:
+        """+1 for a pulley on the rod's right (clockwise travel), -1 on its left."""
+        return SIDES[self.side]
+
+
+def _unit(name: str, v) -> np.ndarray:
+    try:
+        a = np.array([check_finite(f"{name} x", v[0]), check_finite(f"{name} y", v[1])])
+        if len(v) != 2:
+            raise TypeError
+    except (TypeError, IndexError):
+        raise ValueError(f"{name} must be a direction (x, y), got {v!r}") from None
+    n = float(np.hypot(*a))
+    if n == 0:
+        raise ValueError(f"{name} must be a non-zero direction, got {v!r}")
+    return a / n
+
+
+@dataclass(frozen=True)
+class Route:
+    """One rod over pulleys, in the order it meets them from ``s = 0``.
+
+    Parameters
+    ----------
+    pulleys : sequence of Pulley
+        At least one.
+    pull0 : (float, float)
+        Direction in which f0 pulls the end ``s = 0`` (normalised here).
+    pullL : (float, float)
+        Direction in which fl pulls the end ``s = ell`` (normalised here).
+    """
+
+    pulleys: tuple
+    pull0: tuple
+    pullL: tuple
+
+    def __post_init__(self):
+        pulleys = tuple(self.pulleys)
+        if not pulleys or not all(isinstance(p, Pulley) for p in pulleys):
+            raise ValueError("pulleys must be a non-empty sequence of Pulley")
+        object.__setattr__(self, "pulleys", pulleys)
+        object.__setattr__(self, "pull0", tuple(_unit("pull0", self.pull0)))
+        object.__setattr__(self, "pullL", tuple(_unit("pullL", self.pullL)))
+
+    @classmethod
+    def single(cls, d: float, mu: float, phi: float = math.pi) -> "Route":
+        """The one-cylinder scene of :func:`capstan_ocp.solve`: load lines at the angle phi.
+
+        The cylinder is at the origin, on the rod's right; f0 pulls along
+        ``e0 = (-sin b, -cos b)`` and fl along ``eL = (sin b, -cos b)``, ``b = (pi - phi) / 2``.
+        """
+        b = 0.5 * (math.pi - phi)
+        return cls((Pulley((0.0, 0.0), d, mu, "right"),), (-math.sin(b), -math.cos(b)), (math.sin(b), -math.cos(b)))
+
+
+@dataclass(frozen=True)
+class StringRoute:
+    """The string limit of a route: straight spans, every pulley wrapped by an arc.
+
+    Attributes
+    ----------
+    route : Route
+    touchdown, liftoff : ndarray, shape (n, 2)
+        Where the centre line meets and leaves each pulley's contact circle.
+    wraps : ndarray, shape (n,)
+        The angle wrapped on each pulley, radians, in [0, 2 pi).
+    spans : ndarray, shape (n - 1,)
+        Lengths of the free spans between successive pulleys.
+    directions : ndarray, shape (n + 1,)
+        Travel direction (angle) of each straight part: the incoming line, the spans, the outgoing line.
+    factors : ndarray, shape (n,)
+        ``exp(mu_i phi_i)``: the tension's growth on each pulley.
+    ratio : float
+        ``fl / f0 = exp(sum mu_i phi_i)``.
+    """
+
+    route: Route
+    touchdown: np.ndarray
+    liftoff: np.ndarray
+    wraps: np.ndarray
+    spans: np.ndarray
+    directions: np.ndarray
+    factors: np.ndarray
+    ratio: float
+
+    @property
+    def wrapped_length(self) -> np.ndarray:
+        """Length of the centre line on each pulley, ``R_i phi_i``."""
+        return np.array([p.R for p in self.route.pulleys]) * self.wraps
+
+
+def _tangent_direction(a: Pulley, b: Pulley) -> float:
+    """Travel direction of the common tangent from pulley a to pulley b.
+
+    With ``D = c_b - c_a`` and ``k = sigma_b R_b - sigma_a R_a``, the line touching a at
+    ``c_a + sigma_a R_a J t`` and b at ``c_b + sigma_b R_b J t`` is parallel to t exactly
+    when ``D x t = k`` (``(J t) x t = -1``), so ``theta = theta_D + asin(k / |D|)``, the root
+    with ``D . t > 0`` (travelling from a toward b).
+    """
+    D = np.subtract(b.center, a.center)
+    dist = float(np.hypot(*D))
+    k = b.sigma * b.R - a.sigma * a.R
+    if dist <= abs(k):
+        raise ValueError(f"pulleys at {a.center} and {b.center} are too close for a tangent span on these sides: "
+                         f"their distance {dist:.6g} must exceed {abs(k):.6g} (the contact radii, "
+                         f"{'summed' if a.sigma != b.sigma else 'differenced'})")
+    return math.atan2(D[1], D[0]) + math.asin(k / dist)
+
+
+def string_route(route: Route) -> StringRoute:
+    """The route's string limit: tangent spans, the wraps, and the classic law ``exp(sum mu_i phi_i)``.
+
+    Parameters
+    ----------
+    route : Route
+
+    Returns
+    -------
+    StringRoute
+
+    Raises
+    ------
+    ValueError
+        If two successive pulleys are too close for a tangent span on their sides.
+
+    Examples
+    --------
+    >>> import math, capstan_ocp.routes as rt
+    >>> s = rt.string_route(rt.Route.single(5.0, 0.35, phi=math.pi / 2))
+    >>> round(float(s.wraps[0]), 12) == round(math.pi / 2, 12), round(s.ratio, 6)
+    (True, 1.73287)
+    """
+    p = route.pulleys
+    directions = [math.atan2(-route.pull0[1], -route.pull0[0])]
+    directions += [_tangent_direction(a, b) for a, b in zip(p[:-1], p[1:])]
+    directions.append(math.atan2(route.pullL[1], route.pullL[0]))
+
+    def point(pulley: Pulley, theta: float) -> np.ndarray:
+        t = np.array([math.cos(theta), math.sin(theta)])
+        return np.asarray(pulley.center) + pulley.sigma * pulley.R * np.array([-t[1], t[0]])
+
+    touchdown = np.array([point(q, directions[i]) for i, q in enumerate(p)])
+    liftoff = np.array([point(q, directions[i + 1]) for i, q in enumerate(p)])
+    # On a right-hand pulley the rod turns clockwise: the wrap is the clockwise angle from the
+    # incoming to the outgoing direction (counter-clockwise on the left).
+    wraps = np.array([(-q.sigma * (directions[i + 1] - directions[i])) % (2 * math.pi) for i, q in enumerate(p)])
+    spans = np.array([float(np.hypot(*(touchdown[i + 1] - liftoff[i]))) for i in range(len(p) - 1)])
+    factors = np.exp([q.mu * w for q, w in zip(p, wraps)])
+    return StringRoute(route, touchdown, liftoff, wraps, spans, np.array(directions), factors,
+                       float(np.prod(factors)))
