@@ -54,3 +54,19 @@ def test_a_figure_script_reproduces_its_figure(tmp_path):
     a = design_map.main(out_dir=tmp_path / "a", quick=True).read_bytes()
     b = design_map.main(out_dir=tmp_path / "b", quick=True).read_bytes()
     assert a == b
+
+
+def test_the_command_line_imports_only_what_a_solve_uses():
+    """`capstan-ocp solve` loads no plotting, table, scipy or progress-bar library, nor the sweeps'
+    process pools: they cost start-up time that a solve does not need."""
+    code = """
+import sys
+from capstan_ocp.cli import main
+assert main(["solve", "0.02", "5", "0.35"]) == 0
+heavy = ("matplotlib", "pandas", "scipy", "tqdm", "xarray", "concurrent.futures", "capstan_ocp.sweeps",
+         "capstan_ocp.fit", "capstan_ocp.units")
+print("heavy:" + ",".join(m for m in heavy if m in sys.modules))
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().splitlines()[-1] == "heavy:", out.stdout
