@@ -109,16 +109,25 @@ def fig15(repeats):
 
 
 def cold(repeats):
+    """The cold solve both ways, interleaved load by load and repeat by repeat (a machine whose speed
+    drifts during the run biases neither), with the error against the reference."""
     loads = np.geomspace(1e-4, 0.5, 12)
     out = {}
-    for method in ("auto", "ipopt"):
-        for f in loads:
+    for f in loads:
+        for method in ("auto", "ipopt"):
             co.solve(f, 5.0, 0.35, method=method)  # builds
-        per, errs = [], []
-        for f in loads:
-            t, sol = _median(lambda f=f, m=method: co.solve(f, 5.0, 0.35, method=m), repeats)
-            per.append(t)
-            errs.append(abs(sol.ratio / _ref_ratio(f, 5.0, 0.35, sol.regime) - 1))
+    times = {m: {i: [] for i in range(len(loads))} for m in ("auto", "ipopt")}
+    sols = {}
+    for _ in range(repeats):
+        for i, f in enumerate(loads):
+            for method in ("auto", "ipopt"):
+                t = time.perf_counter()
+                sols[(method, i)] = co.solve(f, 5.0, 0.35, method=method)
+                times[method][i].append(time.perf_counter() - t)
+    for method in ("auto", "ipopt"):
+        per = [statistics.median(times[method][i]) for i in range(len(loads))]
+        errs = [abs(sols[(method, i)].ratio / _ref_ratio(f, 5.0, 0.35, sols[(method, i)].regime) - 1)
+                for i, f in enumerate(loads)]
         out[method] = dict(median=1e3 * statistics.median(per), max=1e3 * max(per), err=max(errs))
     peer, ref, peer_err = [], [], []
     for f in loads:
@@ -152,6 +161,19 @@ def fresh(repeats):
 
 
 BASELINE = "import casadi, numpy"
+
+
+def machine() -> dict:
+    """The machine's speed while the bench runs: a pure-Python loop of 10^7 additions, and a
+    200 x 200 numpy product (medians of 3). Absolute times scale with these; ratios in one run do not."""
+    def loop():
+        s = 0
+        for i in range(10_000_000):
+            s += i
+        return s
+
+    a = np.random.default_rng(0).standard_normal((200, 200))
+    return {"python_loop_s": _median(loop, 3)[0], "matmul_ms": 1e3 * _median(lambda: a @ a, 3)[0]}
 
 
 def baseline(repeats) -> float:
@@ -252,6 +274,9 @@ def cold_alternatives(repeats) -> dict:
 
 def main(repeats: int = 5, map_scenes: int = 100_000):
     print(f"Medians of {repeats} runs (NLPs built beforehand unless said), d = 5, mu = 0.35")
+    speed = machine()
+    print(f"Machine speed at the start: 10^7 Python additions {speed['python_loop_s']:.2f} s, "
+          f"a 200x200 matmul {speed['matmul_ms']:.2f} ms")
     w, c, f = warm_points(repeats), cold(repeats), fresh(repeats)
     targets = summary(repeats, map_scenes, w, c, f)
     print("\nThe targets (issue 16), each beside the solve_bvp figure of the same run where there is one")
@@ -274,11 +299,12 @@ def main(repeats: int = 5, map_scenes: int = 100_000):
     for label in MESHES:
         a, b = f15[(label, "auto")], f15[(label, "ipopt")]
         print(f"| {label} | {a:.3f} s | {b:.3f} s | {b / a:.1f}x |")
-    print("\nA cold solve at 12 loads from 1e-4 to 0.5 (default mesh; capstan_ocp with its error estimate)")
+    print("\nA cold solve at 12 loads from 1e-4 to 0.5 (default mesh; capstan_ocp with its error estimate;"
+          " the two capstan_ocp paths interleaved)")
     print("| solver | median | max | worst error in fl/f0 |")
     print("|---|---|---|---|")
-    labels = {"auto": "capstan_ocp solve (IPOPT on 4/8, Newton to 16/32 and for the estimate)",
-              "ipopt": "capstan_ocp solve(method='ipopt') (IPOPT for both)",
+    labels = {"auto": "capstan_ocp solve (IPOPT on 8/16, Newton on 16/32; the estimate from the two)",
+              "ipopt": "capstan_ocp solve(method='ipopt') (IPOPT on 16/32, and again for the estimate)",
               "solve_bvp": "solve_bvp from the same cold profile, tol = 1e-8",
               "reference": "reference (quadrature + root find)"}
     for k, r in c.items():
@@ -293,6 +319,9 @@ def main(repeats: int = 5, map_scenes: int = 100_000):
     print("\nWhat a cache of built CasADi functions would give (build, against loading it back)")
     for label, t_build, t_load, size in caching():
         print(f"  {label}: build {1e3 * t_build:.0f} ms, deserialize {1e3 * t_load:.0f} ms ({size / 1e6:.1f} MB)")
+    speed = machine()
+    print(f"\nMachine speed at the end: 10^7 Python additions {speed['python_loop_s']:.2f} s, "
+          f"a 200x200 matmul {speed['matmul_ms']:.2f} ms")
     print(f"\nFresh interpreter (medians of {repeats} subprocesses): import capstan_ocp {f['import_s']:.3f} s; "
           f"first solve {f['first_s']:.3f} s (builds NLPs); second solve {1e3 * f['second_s']:.1f} ms; "
           f"`capstan-ocp solve 0.02 5 0.35` wall time {f['cli_s']:.2f} s")
