@@ -159,27 +159,16 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _plot_sweep(res, path: str) -> None:
-    from matplotlib.figure import Figure  # not pyplot: no backend is chosen or changed
+    """fl/f0 and the wrap along the sweep, one above the other (:func:`capstan_ocp.plotting.plot_sweep`)."""
+    from .plotting import new_axes
 
-    x = np.degrees(res.values) if res.vary == "phi" else res.values
-    fig = Figure(figsize=(6, 6))
-    a1, a2 = fig.subplots(2, 1, sharex=True)
-    plot = a1.semilogx if res.vary == "f0" else a1.plot
-    plot(x, res.ratio, "k-")
-    a1.set_ylabel("fl / f0")
-    (a2.semilogx if res.vary == "f0" else a2.plot)(x, np.degrees(res.wrap), "k-")
-    a2.set_ylabel("wrap (deg)")
-    a2.set_xlabel(res.vary + (" (deg)" if res.vary == "phi" else ""))
-    if res.vary == "f0" and res.f0_star:
-        for a in (a1, a2):
-            a.axvline(res.f0_star, color="0.6", ls=":", label="f0*")
-        a1.legend()
-    sc = res.scene
-    fixed = {k: getattr(sc, k) for k in SCALARS if k not in (res.vary, "phi")}
-    a1.set_title(", ".join(f"{k}={v:.4g}" for k, v in fixed.items())
-                 + ("" if res.vary == "phi" else f", phi={math.degrees(sc.phi):g} deg"), fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    a1, a2 = new_axes(2, 1, figsize=(6, 6), sharex=True)
+    res.plot(ax=a1)
+    res.plot(y="wrap", ax=a2)
+    a1.set_xlabel("")
+    a2.set_title("")
+    a1.figure.tight_layout()
+    a1.figure.savefig(path, dpi=120)
 
 
 def _sweep(args) -> str:

@@ -529,6 +529,7 @@ def transition_sweep(values, d: float | None = None, mu: float | None = None, xi
 
 
 def _sweep_line(job: dict) -> SweepResult:
+    job = dict(job)  # (an executor may run the job in this process: the caller's dict stays whole)
     keep = job.pop("keep", "solutions")
     res = sweep(**job)
     if keep == "table":  # the rows only: a few hundred bytes a point to send back, not the solutions
