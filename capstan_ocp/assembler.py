@@ -34,7 +34,7 @@ from .phases import PHASE_BUILDERS
 from .regimes import REGIMES, Arc, Regime
 
 __all__ = ["Mesh", "Formulation", "Problem", "problem", "assemble", "SCALAR_PARAMS", "SCENE_PARAMS",
-           "SUMMARY", "RESIDUAL_TOL", "CASADI_LOCK", "serialized"]
+           "SUMMARY", "RESIDUAL_TOL", "CASADI_LOCK", "serialized", "route_problem"]
 
 #: IPOPT statuses that, for a square system, mean a solution when the residual is tiny.
 SQUARE_FEASIBLE = ("Feasible_Point_Found", "Solved_To_Acceptable_Level")
@@ -147,6 +147,10 @@ class Problem:
     n_eq: int
     sign_sizes: tuple = ()
     build_time: float = 0.0
+    #: The scalar parameters, in order (:func:`capstan_ocp.builder.param_names`); the widths follow.
+    param_names: tuple = SCALAR_PARAMS
+    #: The names of the entries of ``summary`` (:data:`SUMMARY` on one cylinder).
+    summary_names: tuple = SUMMARY
     _ipopt: object = field(default=None, repr=False)
     _blocks: object = field(default=None, repr=False)
     _newton: object = field(default=None, repr=False)
@@ -164,7 +168,7 @@ class Problem:
 
     def parameters(self, scalars: dict, widths: list) -> np.ndarray:
         """NLP parameter vector from the scalar parameters and per-phase mesh widths."""
-        return np.concatenate([[scalars[k] for k in SCALAR_PARAMS], *widths])
+        return np.concatenate([[scalars[k] for k in self.param_names], *widths])
 
     def scale_vector(self, params: np.ndarray) -> np.ndarray:
         """The scale of every unknown at these parameters."""
@@ -220,7 +224,7 @@ class Problem:
         if self._blocks is None:
             self._blocks = self._timed_build(lambda: ca.Function(
                 f"blocks_{self.regime.name}", [self.w, self.p],
-                [self.g, self.signs, self.summary[SUMMARY.index("fl")]]))
+                [self.g, self.signs, self.summary[self.summary_names.index("fl")]]))
         return self._blocks
 
     def sign_of(self, index: int) -> str:
@@ -314,6 +318,8 @@ class Problem:
         -------
         ndarray, shape (len(SUMMARY), len(SCENE_PARAMS))
         """
+        if self.regime.route:
+            raise NotImplementedError("sensitivities are taken on the single cylinder's problems")
         if self._sensitivity is None:
             def make():
                 theta = ca.vertcat(*[self.p[SCALAR_PARAMS.index(k)] for k in SCENE_PARAMS])
@@ -357,6 +363,24 @@ def _summary(B: Builder, regime: Regime) -> dict:
     return s
 
 
+def _route_summary(B: Builder, regime: Regime) -> dict:
+    """A route's scalar results: f0, fl, and per pulley i where its contact starts and ends along s
+    (``s_start<i> = s_end<i>`` at a point contact) and its wrap angle; NaN and 0 where it is untouched."""
+    out, nan = B.out, ca.SX(np.nan)
+    s = {"f0": B.f0, "fl": B.fl}
+    for i, kind in enumerate(regime.kinds):
+        s[f"s_start{i}"] = s[f"s_end{i}"] = nan
+        s[f"wrap{i}"] = ca.SX(0)
+        if kind == "point":
+            arm = regime.phases[[j.name for j in regime.joints].index(f"a{i}")].name
+            s[f"s_start{i}"] = s[f"s_end{i}"] = out[f"{arm}.s0"] + out[f"{arm}.L"]
+        elif kind == "arc":
+            s[f"s_start{i}"] = out[f"arc{i}.s0"]
+            s[f"s_end{i}"] = out[f"arc{i}.s0"] + out[f"arc{i}.L"]
+            s[f"wrap{i}"] = B.U.physical[f"arc{i}.wrap"]
+    return s
+
+
 def assemble(regime: Regime, mesh: Mesh, form: Formulation = Formulation()) -> Problem:
     """Build the NLP of a regime on a mesh: phases, then joints, then ends.
 
@@ -372,7 +396,8 @@ def assemble(regime: Regime, mesh: Mesh, form: Formulation = Formulation()) -> P
     s0 = ca.SX(0)
     n_phases = len(regime.phases)
     for ip, ph in enumerate(regime.phases):
-        touches = (ip > 0, ip < len(regime.joints))
+        touches = (regime.joints[ip - 1].pulley if ip > 0 else None,
+                   regime.joints[ip].pulley if ip < len(regime.joints) else None)
         view = PHASE_BUILDERS[type(ph)](B, ph, ip, touches, alpha_start=alpha)
         B.out[f"{ph.name}.s0"] = s0
         s0 = s0 + B.out[f"{ph.name}.L"]
@@ -391,13 +416,14 @@ def assemble(regime: Regime, mesh: Mesh, form: Formulation = Formulation()) -> P
     w = B.U.flat
     if g.numel() != w.numel():
         raise AssertionError(f"{regime.name}: {g.numel()} equations for {w.numel()} unknowns")
-    summary = _summary(B, regime)
+    summary = _route_summary(B, regime) if regime.route else _summary(B, regime)
+    summary_names = tuple(summary)
     sign_names = tuple(B.signs)
     signs = ca.vertcat(*[ca.vertcat(*B.signs[k]) for k in sign_names])
     sign_sizes = tuple(int(ca.vertcat(*B.signs[k]).numel()) for k in sign_names)
     outs = dict(B.U.physical)
     outs.update(B.out)
-    outs.update({f"summary.{k}": summary[k] for k in SUMMARY})
+    outs.update({f"summary.{k}": summary[k] for k in summary_names})
     outs.update({f"margin.{k}": ca.mmin(ca.vertcat(*B.signs[k])) for k in sign_names})
     outs["residual"] = ca.norm_inf(g)
     layout, parts, start = {}, [], 0
@@ -410,13 +436,28 @@ def assemble(regime: Regime, mesh: Mesh, form: Formulation = Formulation()) -> P
     outputs = ca.Function(f"out_{regime.name}", [w, p], [ca.vertcat(*parts)])
     scales = ca.Function(f"scales_{regime.name}", [p], [B.U.scale_vector])
     return Problem(regime, mesh, form, B.U, w, p, g, signs, sign_names, outputs, layout, scales,
-                   ca.vertcat(*[summary[k] for k in SUMMARY]), int(g.numel()), sign_sizes,
-                   build_time=time.perf_counter() - t0)
+                   ca.vertcat(*[summary[k] for k in summary_names]), int(g.numel()), sign_sizes,
+                   build_time=time.perf_counter() - t0, param_names=B.param_names, summary_names=summary_names)
 
 
 @lru_cache(maxsize=None)
 def _cached(regime_name: str, mesh: Mesh, form: Formulation) -> Problem:
     return assemble(REGIMES[regime_name], mesh, form)
+
+
+@lru_cache(maxsize=None)
+def _cached_route(regime: Regime, mesh: Mesh, form: Formulation) -> Problem:
+    return assemble(regime, mesh, form)
+
+
+def route_problem(regime: Regime, mesh: Mesh = Mesh(), free_f0: bool = False, extensible: bool = False) -> Problem:
+    """The cached problem of a route's regime (:func:`capstan_ocp.regimes.route_regime`) on a mesh.
+
+    The route's geometry (centres, radii, mu, sides, pull directions) is in the parameters, so
+    one problem serves every route with the same contact kinds and frictions.
+    """
+    with CASADI_LOCK:
+        return _cached_route(regime, mesh, Formulation(bool(free_f0), bool(extensible)))
 
 
 def problem(regime_name: str, mesh: Mesh = Mesh(), free_f0: bool = False, extensible: bool = False,

@@ -19,6 +19,14 @@ Scales of the unknowns (each unknown is ``physical / scale``, of order one):
 positions by ``ls = ell / 2``, curvatures by ``ks = max(1/R, sqrt(2 f0 / xi))``,
 forces (n1, p2, lambda2, fl) by ``fs = f0``, arm lengths by ``ell / 2``; the
 arc's unknown is its wrap angle. The scaled equations are of order one too.
+
+A route's regime (:func:`capstan_ocp.regimes.route_regime`) has the parameters
+of :data:`ROUTE_SCALARS` (the pull directions ``e0``, ``eL`` as unit vectors
+instead of tilts) and, for each pulley i, those of :data:`PULLEY_PARAMS`
+suffixed by i: its contact radius, mu, centre and side ``sigma`` (+1: the
+pulley on the rod's right, -1: on its left). On one cylinder the pulley is
+the constant ``c = (0, 0)``, ``sigma = 1``, which CasADi folds away, so the
+single-cylinder NLP is exactly today's.
 """
 from __future__ import annotations
 
@@ -28,13 +36,37 @@ import casadi as ca
 
 from .layout import Unknowns
 
-__all__ = ["Builder", "End", "Formulation", "SCALAR_PARAMS", "SCENE_PARAMS"]
+__all__ = ["Builder", "End", "Formulation", "Pulley", "SCALAR_PARAMS", "SCENE_PARAMS", "ROUTE_SCALARS",
+           "PULLEY_PARAMS", "param_names"]
 
 #: Names of the scalar NLP parameters, in order; the mesh widths follow.
 SCALAR_PARAMS = ("f0", "R", "mu", "xi", "ell", "b0", "bL", "fs", "ks", "ls")
 
 #: The parameters that are the scene (the others are scales): what sensitivities are taken against.
 SCENE_PARAMS = ("f0", "R", "mu", "xi", "ell", "b0", "bL")
+
+#: The scalar parameters of a route's NLP; each pulley's :data:`PULLEY_PARAMS` follow.
+ROUTE_SCALARS = ("f0", "xi", "ell", "e0x", "e0y", "eLx", "eLy", "fs", "ks", "ls")
+
+#: The parameters of pulley i of a route, named ``R<i>``, ``mu<i>``, ...
+PULLEY_PARAMS = ("R", "mu", "cx", "cy", "sigma")
+
+
+def param_names(regime) -> tuple:
+    """The names of a regime's scalar NLP parameters, in order (the mesh widths follow)."""
+    if not regime.route:
+        return SCALAR_PARAMS
+    return ROUTE_SCALARS + tuple(f"{k}{i}" for i in range(len(regime.kinds)) for k in PULLEY_PARAMS)
+
+
+@dataclass(frozen=True)
+class Pulley:
+    """A pulley as the equations see it: contact radius, friction, centre and side (expressions or numbers)."""
+
+    R: object
+    mu: object
+    c: tuple
+    sigma: object
 
 
 @dataclass(frozen=True)
@@ -92,7 +124,8 @@ class Builder:
 
     def __init__(self, regime, mesh, form: Formulation):
         self.regime, self.mesh, self.form = regime, mesh, form
-        self.P = {k: ca.SX.sym(k) for k in SCALAR_PARAMS}
+        self.param_names = param_names(regime)
+        self.P = {k: ca.SX.sym(k) for k in self.param_names}
         self.h = [ca.SX.sym(f"h_{p.name}", mesh.intervals(p)) for p in regime.phases]
         self.U = Unknowns()
         self.eqs: list[ca.SX] = []
@@ -106,8 +139,19 @@ class Builder:
 
     @property
     def params(self) -> ca.SX:
-        """The flat parameter vector: the scalars of :data:`SCALAR_PARAMS`, then the widths."""
-        return ca.vertcat(*[self.P[k] for k in SCALAR_PARAMS], *self.h)
+        """The flat parameter vector: the scalars of :func:`param_names`, then the widths."""
+        return ca.vertcat(*[self.P[k] for k in self.param_names], *self.h)
+
+    def pulley(self, i: int) -> Pulley:
+        """Pulley i: the route's parameters, or the single cylinder at the origin on the rod's right."""
+        if not self.regime.route:
+            return Pulley(self.P["R"], self.P["mu"], (0.0, 0.0), 1.0)
+        P = self.P
+        return Pulley(P[f"R{i}"], P[f"mu{i}"], (P[f"cx{i}"], P[f"cy{i}"]), P[f"sigma{i}"])
+
+    @property
+    def n_pulleys(self) -> int:
+        return len(self.regime.kinds) if self.regime.route else 1
 
     def equation(self, *exprs) -> None:
         """Add scaled residuals (each = 0 at the solution)."""
@@ -117,19 +161,30 @@ class Builder:
         """Add a sign condition ``expr >= 0`` (elementwise, O(1)-scaled) under a margin's name."""
         self.signs.setdefault(name, []).append(ca.vec(ca.SX(expr)))
 
-    def arm_force(self, loaded: bool) -> tuple:
+    def arm_force(self, arm) -> tuple:
         """Constant internal force of a free arm, docs/model.md, "Geometry".
 
-        The loaded arm carries ``n = -f0 e0 = f0 (sin b0, cos b0)``, the driving
-        arm ``n = fl eL = fl (sin bL, -cos bL)``.
+        The loaded arm carries ``n = -f0 e0`` (``f0 (sin b0, cos b0)`` on one
+        cylinder), the driving arm ``n = fl eL`` (``fl (sin bL, -cos bL)``); a
+        route's span carries an unknown constant force, scaled by f0.
         """
-        if loaded:
-            b = self.P["b0"]
-            return self.f0 * ca.sin(b), self.f0 * ca.cos(b)
-        b = self.P["bL"]
-        return self.fl * ca.sin(b), -self.fl * ca.cos(b)
+        if arm.force == "span":
+            fs = self.P["fs"]
+            n = self.U.add(f"{arm.name}.n", 2, physical=(f"{arm.name}.nx", f"{arm.name}.ny"), scale=(fs, fs))
+            return fs * n[0], fs * n[1]
+        if not self.regime.route:
+            if arm.force == "f0":
+                b = self.P["b0"]
+                return self.f0 * ca.sin(b), self.f0 * ca.cos(b)
+            b = self.P["bL"]
+            return self.fl * ca.sin(b), -self.fl * ca.cos(b)
+        e0, eL = self.load_directions()
+        return (-self.f0 * e0[0], -self.f0 * e0[1]) if arm.force == "f0" else (self.fl * eL[0], self.fl * eL[1])
 
     def load_directions(self) -> tuple:
-        """``e0 = (-sin b0, -cos b0)`` and ``eL = (sin bL, -cos bL)``, the pull directions."""
+        """The pull directions: ``e0 = (-sin b0, -cos b0)`` and ``eL = (sin bL, -cos bL)``, or a route's."""
+        if self.regime.route:
+            P = self.P
+            return (P["e0x"], P["e0y"]), (P["eLx"], P["eLy"])
         b0, bL = self.P["b0"], self.P["bL"]
         return (-ca.sin(b0), -ca.cos(b0)), (ca.sin(bL), -ca.cos(bL))

@@ -46,43 +46,60 @@ def joint_angle(B: Builder, joint: Contact, left_end: End, left_phase):
 
 
 def build_joint(B: Builder, joint: Contact, alpha, left: End, right: End | None, left_phase, right_phase) -> None:
-    """Conditions at a contact joint between two phases (``right`` None: a symmetry plane)."""
+    """Conditions at a contact joint between two phases (``right`` None: a symmetry plane).
+
+    On pulley i of a route, with centre c, radius R and side sigma (+1: on the rod's right),
+    the joint lies at ``c + R (cos alpha, sin alpha)`` with ``th = alpha - sigma pi/2``; the
+    concentrated force pushes the rod off the pulley, ``lambda2 (-mu d1 + sigma d2)``, and its
+    friction's moment about the centre line jumps the moment by ``sigma mu lambda2 / 2``; the
+    curvature bound reads ``R sigma kappa + 1 >= 0``. On the single cylinder ``c = 0``,
+    ``sigma = 1``: the equations of the module's docstring.
+    """
     P = B.P
-    R, mu, xi, fs, ks, ls = (P[k] for k in ("R", "mu", "xi", "fs", "ks", "ls"))
-    friction = B.regime.friction
+    q = B.pulley(joint.pulley)
+    R, mu, sg = q.R, q.mu, q.sigma
+    xi, fs, ks, ls = (P[k] for k in ("xi", "fs", "ks", "ls"))
+    friction = B.regime.friction if joint.friction is None else joint.friction
     lam = fs * B.U.add(f"{joint.name}.lam", physical=(f"{joint.name}.lambda2",), scale=(fs,)) \
         if joint.force == "free" else ca.SX(0)
     B.out[f"{joint.name}.alpha"] = alpha
     B.out[f"{joint.name}.lambda2"] = lam
-    th_c = alpha - np.pi / 2
+    th_c = alpha - sg * np.pi / 2
     for side in (left, right):
         if side is not None and side.pos is not None:
-            B.equation((side.pos[0] - R * ca.cos(alpha)) / ls, (side.pos[1] - R * ca.sin(alpha)) / ls, side.th - th_c)
+            B.equation((side.pos[0] - q.c[0] - R * ca.cos(alpha)) / ls,
+                       (side.pos[1] - q.c[1] - R * ca.sin(alpha)) / ls, side.th - th_c)
     point = isinstance(left_phase, Arm) and (right_phase is None or isinstance(right_phase, Arm))
     if point:
-        if B.form.free_f0:
-            B.equation((left.kappa + 1 / R) / ks)  # curvature bound active: f0 = f0*
-        B.sign(f"curvature_{joint.name}", R * left.kappa + 1)
+        if B.form.free_f0 and (joint.transition or not B.regime.route):
+            B.equation((sg * left.kappa + 1 / R) / ks)  # curvature bound active: f0 = f0*
+        B.sign(f"curvature_{joint.name}", R * (sg * left.kappa) + 1)
     if isinstance(left_phase, Arc) and isinstance(right_phase, Arm):
-        B.sign(f"curvature_{joint.name}", R * right.kappa + 1)
+        B.sign(f"curvature_{joint.name}", R * (sg * right.kappa) + 1)
     if joint.force == "free":
         B.sign(f"lambda_{joint.name}", lam / B.f0)
     if right is None:
         return
-    jump = mu * lam / 2 if friction else 0
+    jump = sg * (mu * lam / 2) if friction else 0
     B.equation((xi * (right.kappa - left.kappa) - jump) / (xi * ks))
     d1, d2 = (ca.cos(th_c), ca.sin(th_c)), (-ca.sin(th_c), ca.cos(th_c))
-    direction = [(-mu * d1[c] + d2[c]) if friction else d2[c] for c in range(2)]
+    direction = [(-mu * d1[c] + sg * d2[c]) if friction else sg * d2[c] for c in range(2)]
     B.equation(*[(right.n[c] - left.n[c] + lam * direction[c]) / fs for c in range(2)])
 
 
 def build_ends(B: Builder, first: End, last: End, lengths: list) -> None:
-    """Free ends (no moment), the closure ``r(0).e0 = r(ell).eL`` and the total length."""
+    """Free ends (no moment), the closure ``(r(0) - c_first).e0 = (r(ell) - c_last).eL`` and the total length.
+
+    ``c_first`` and ``c_last`` are the centres of a route's first and last pulleys (the
+    origin on one cylinder).
+    """
     ks, ls = B.P["ks"], B.P["ls"]
     B.equation(first.kappa / ks)
     if not B.regime.half:
         e0, eL = B.load_directions()
+        c0, cL = B.pulley(0).c, B.pulley(B.n_pulleys - 1).c
         B.equation(last.kappa / ks,
-                   (first.pos[0] * e0[0] + first.pos[1] * e0[1] - last.pos[0] * eL[0] - last.pos[1] * eL[1]) / ls)
+                   ((first.pos[0] - c0[0]) * e0[0] + (first.pos[1] - c0[1]) * e0[1]
+                    - (last.pos[0] - cL[0]) * eL[0] - (last.pos[1] - cL[1]) * eL[1]) / ls)
     total = sum(lengths)
     B.equation((total - (B.P["ell"] / 2 if B.regime.half else B.P["ell"])) / B.lnom)

@@ -50,16 +50,16 @@ __all__ = ["build_arm", "build_arc", "arc_transfer", "PHASE_BUILDERS"]
 def build_arm(B: Builder, arm: Arm, ip: int, touches: tuple, alpha_start=None) -> tuple:
     """A free arm: states ``(x/ls, y/ls, th, kappa/ks)`` at every node, its length ``L/(ell/2)``.
 
-    ``touches`` says which of its two ends lies on the cylinder (a joint), so
-    that those nodes are left out of the clearance condition.
+    ``touches`` gives, for each of its two ends, the pulley it lies on (a joint) or None,
+    so that those nodes are left out of that pulley's clearance condition.
     """
     P, K = B.P, B.mesh.degree
-    ls, ks, xi, R = P["ls"], P["ks"], P["xi"], P["R"]
+    ls, ks, xi = P["ls"], P["ks"], P["xi"]
     M = B.mesh.nodes(arm)
     Z = B.U.add(f"{arm.name}.Z", 4, M, phase=ip,
                 physical=tuple(f"{arm.name}.{k}" for k in ("x", "y", "th", "kappa")), scale=(ls, ls, 1.0, ks))
     L = B.lnom * B.U.add(f"{arm.name}.L", scale=(B.lnom,))
-    nx, ny = B.arm_force(arm.force == "f0")
+    nx, ny = B.arm_force(arm)
     Zc = Z[:, 1:]  # the collocation nodes
     th, kh = Zc[2, :], Zc[3, :]
     c, s = ca.cos(th), ca.sin(th)
@@ -70,12 +70,23 @@ def build_arm(B: Builder, arm: Arm, ip: int, touches: tuple, alpha_start=None) -
     B.out.update({f"{arm.name}.nx": nx, f"{arm.name}.ny": ny, f"{arm.name}.L": L,
                   f"{arm.name}.Ldef": L * quadrature(e, B.h[ip], K) if B.form.extensible else L})
     B.sign(f"length_{arm.name}", L / P["ell"])
-    # No penetration: |r| >= R at the nodes off the cylinder (|r| = R at a joint by construction).
-    first, last = (1 if touches[0] else 0), (M - 1 if touches[1] else M)
-    r = ca.sqrt(Z[0, first:last] ** 2 + Z[1, first:last] ** 2) * ls
-    B.sign("clearance", (r - R) / R)
+    # No penetration: |r - c| >= R at the nodes off each pulley (= R at a joint on it by construction).
+    for j in range(B.n_pulleys):
+        first, last = (1 if touches[0] == j else 0), (M - 1 if touches[1] == j else M)
+        B.sign(_clearance(B, j), _gap(B, j, Z[0, first:last] * ls, Z[1, first:last] * ls))
     return tuple(End(th=Z[2, k], kappa=ks * Z[3, k], n=(nx, ny), pos=(ls * Z[0, k], ls * Z[1, k]))
                  for k in (0, M - 1))
+
+
+def _clearance(B: Builder, j: int) -> str:
+    """The margin of pulley j's clearance: ``clearance`` on one cylinder, ``clearance<j>`` on a route."""
+    return f"clearance{j}" if B.regime.route else "clearance"
+
+
+def _gap(B: Builder, j: int, x, y):
+    """The relative clearance ``(|r - c_j| - R_j) / R_j`` of the points (x, y) from pulley j."""
+    q = B.pulley(j)
+    return (ca.sqrt((x - q.c[0]) ** 2 + (y - q.c[1]) ** 2) - q.R) / q.R
 
 
 def arc_transfer(sigma, mu, R):
@@ -114,9 +125,14 @@ def build_arc(B: Builder, arc: Arc, ip: int, touches: tuple, alpha_start=None) -
     by f0; the mesh nodes only sample the solution (for p2 >= 0, the profile, and the extensible
     rod's material length). On ``[0, L]`` p2 is a sum of two exponentials, whose minimum is at an
     end or positive, so the nodes (both ends among them) check ``p2 >= 0`` exactly.
+
+    On a pulley on the rod's left (``sigma = -1``, a route) the arc is the mirror image of one
+    on the right: alpha grows along s, ``th = alpha + pi/2``, ``kappa = +1/R``, and the shear
+    changes sign, ``n2 = sigma n2'`` with ``(n1, n2')`` the right-hand arc's solution.
     """
     P, K = B.P, B.mesh.degree
-    R, mu, fs = P["R"], P["mu"], P["fs"]
+    q = B.pulley(arc.pulley)
+    R, mu, sg, fs = q.R, q.mu, q.sigma, P["fs"]
     M = B.mesh.nodes(arc)
     wrap = B.U.add(f"{arc.name}.wrap")
     Ldef = R * wrap
@@ -127,8 +143,9 @@ def build_arc(B: Builder, arc: Arc, ip: int, touches: tuple, alpha_start=None) -
         n1b, n2b = fs * start[0], fs * start[1]
         e11, e12, e21, e22 = arc_transfer(Ldef * tau, mu, R)
         n1 = e11 * n1b + e12 * n2b
-        n2 = e21 * n1b + e22 * n2b
+        n2 = e21 * n1b + e22 * n2b  # the right-hand arc's shear n2'
         q2 = 2 * n2 / mu
+        n2 = sg * n2
     else:
         n1b = fs * B.U.add(f"{arc.name}.start", 1, physical=(f"{arc.name}.n1b",), scale=(fs,))
         n1 = ca.repmat(n1b, 1, M)
@@ -141,13 +158,19 @@ def build_arc(B: Builder, arc: Arc, ip: int, touches: tuple, alpha_start=None) -
         p2, L = q2, Ldef
     B.out.update({f"{arc.name}.n1": n1, f"{arc.name}.n2": n2, f"{arc.name}.p2": p2, f"{arc.name}.q2": q2,
                   f"{arc.name}.alpha0": alpha_start, f"{arc.name}.L": L, f"{arc.name}.Ldef": Ldef})
-    B.sign("wrap", wrap)
-    B.sign("p2", p2 / B.f0)
+    tag = f"_{arc.name}" if B.regime.route else ""  # a route's margins are per contact
+    B.sign(f"wrap{tag}", wrap)
+    B.sign(f"p2{tag}", p2 / B.f0)
+    if B.regime.route:  # the arc keeps clear of the other pulleys
+        alpha = alpha_start - sg * wrap * tau
+        for j in range(B.n_pulleys):
+            if j != arc.pulley:
+                B.sign(_clearance(B, j), _gap(B, j, q.c[0] + R * ca.cos(alpha), q.c[1] + R * ca.sin(alpha)))
     views = []
-    for k, alpha in ((0, alpha_start), (M - 1, alpha_start - wrap)):
-        th = alpha - np.pi / 2
+    for k, alpha in ((0, alpha_start), (M - 1, alpha_start - sg * wrap)):
+        th = alpha - sg * np.pi / 2
         c, s = ca.cos(th), ca.sin(th)
-        views.append(End(th=th, kappa=-1 / R, n=(n1[k] * c - n2[k] * s, n1[k] * s + n2[k] * c), alpha=alpha))
+        views.append(End(th=th, kappa=-sg / R, n=(n1[k] * c - n2[k] * s, n1[k] * s + n2[k] * c), alpha=alpha))
     return tuple(views)
 
 

@@ -21,27 +21,33 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal, Union
 
-__all__ = ["Arm", "Arc", "Contact", "Regime", "REGIMES", "regime_for"]
+__all__ = ["Arm", "Arc", "Contact", "Regime", "REGIMES", "regime_for", "route_regime", "KINDS"]
+
+#: The kinds of contact a pulley of a route can have with the rod.
+KINDS = ("none", "point", "arc")
 
 
 @dataclass(frozen=True)
 class Arm:
-    """A free arm: no contact, constant internal force ``n = (0, F)``.
+    """A free arm: no contact, constant internal force n.
 
-    ``force="f0"`` is the arm attached to the loaded end (``n_y = f0``);
-    ``force="fl"`` the arm attached to the driving end (``n_y = -fl``).
+    ``force="f0"`` is the arm attached to the loaded end (``n = -f0 e0``);
+    ``force="fl"`` the arm attached to the driving end (``n = fl eL``);
+    ``force="span"`` a free span of a route between two contacts, whose constant
+    force ``(n_x, n_y)`` is an unknown of the regime.
     """
 
     name: str
-    force: Literal["f0", "fl"]
+    force: Literal["f0", "fl", "span"]
 
 
 @dataclass(frozen=True)
 class Arc:
-    """A contact arc on the circle of radius R; ``friction=False`` drops the friction terms."""
+    """A contact arc on the circle of radius R of a pulley; ``friction=False`` drops the friction terms."""
 
     name: str
     friction: bool
+    pulley: int = 0
 
 
 @dataclass(frozen=True)
@@ -52,11 +58,18 @@ class Contact:
     ``angle="top"``: the symmetry plane ``alpha = pi/2`` of a half rod, where the
     rod ends. ``force="free"``: a concentrated normal force ``lambda2`` acts
     (with friction ``lambda1 = -mu lambda2``); ``force="none"``: it vanishes.
+    ``pulley`` is the index of the pulley it lies on (0 on a single cylinder);
+    ``friction`` whether that pulley has friction (None: the regime's).
+    ``transition=True`` marks the point contact whose curvature bound is
+    active in a transition problem (``Formulation.free_f0``) of a route.
     """
 
     name: str
     angle: Literal["free", "top"]
     force: Literal["free", "none"]
+    pulley: int = 0
+    friction: bool | None = None
+    transition: bool = False
 
 
 Phase = Union[Arm, Arc]
@@ -71,11 +84,13 @@ class Regime:
     """
 
     name: str
-    contact: Literal["point", "arc"]
+    contact: Literal["point", "arc", "route"]
     friction: bool
     half: bool
     phases: tuple
     joints: tuple
+    #: The contact kind on each pulley of a route (``"none" | "point" | "arc"``); empty on one cylinder.
+    kinds: tuple = ()
 
     def __post_init__(self) -> None:
         expected = len(self.phases) - 1 + (1 if self.half else 0)
@@ -85,6 +100,11 @@ class Regime:
             raise ValueError(f"regime {self.name}: the rod starts with the loaded arm")
         if self.half != (self.joints[-1].angle == "top"):
             raise ValueError(f"regime {self.name}: a half rod ends at the symmetry plane")
+
+    @property
+    def route(self) -> bool:
+        """True for a route's regime: its NLP takes every pulley's centre, radius, mu and side as parameters."""
+        return bool(self.kinds)
 
     @property
     def has_fl(self) -> bool:
@@ -116,3 +136,46 @@ def regime_for(contact: str, static: bool) -> Regime:
     if contact not in ("point", "arc"):
         raise ValueError(f"contact must be 'point' or 'arc', got {contact!r}")
     return REGIMES[("static_" if static else "sliding_") + contact]
+
+
+def route_regime(kinds: tuple, frictions: tuple, transition: int | None = None) -> Regime:
+    """The regime of a route with the given contact on each pulley, generated as data.
+
+    Along s: the loaded arm, then for each touched pulley i its contact (a point joint
+    ``a<i>``, or a touch-down joint ``b<i>``, an arc ``arc<i>`` and a lift-off joint
+    ``c<i>``) followed by an arm: a span (force unknown) or, after the last contact, the
+    driving arm. A frictional arc's touch-down carries no concentrated force (its layer of
+    width mu/2 is in the arc's exact solution); a frictionless one's does.
+
+    Parameters
+    ----------
+    kinds : tuple of {"none", "point", "arc"}
+        The contact on each pulley, in route order; at least one is touched.
+    frictions : tuple of bool
+        Whether each pulley has friction (mu > 0).
+    transition : int, optional
+        Index of a pulley in point contact whose curvature bound is active: the
+        regime of that pulley's transition problem (``free_f0``).
+    """
+    kinds, frictions = tuple(kinds), tuple(bool(f) for f in frictions)
+    if len(kinds) != len(frictions) or any(k not in KINDS for k in kinds):
+        raise ValueError(f"kinds must be a tuple of {KINDS} with one friction flag each, got {kinds}")
+    touched = [i for i, k in enumerate(kinds) if k != "none"]
+    if not touched:
+        raise ValueError("a route regime needs at least one pulley in contact")
+    if transition is not None and kinds[transition] != "point":
+        raise ValueError(f"the transition pulley {transition} must be in point contact")
+    phases, joints = [Arm("arm0", "f0")], []
+    for n, i in enumerate(touched):
+        f = frictions[i]
+        if kinds[i] == "point":
+            joints.append(Contact(f"a{i}", "free", "free", i, f, transition == i))
+        else:
+            joints.append(Contact(f"b{i}", "free", "none" if f else "free", i, f))
+            phases.append(Arc(f"arc{i}", f, i))
+            joints.append(Contact(f"c{i}", "free", "free", i, f))
+        phases.append(Arm(f"arm{n + 1}", "fl" if n == len(touched) - 1 else "span"))
+    name = "route_" + "_".join(k if k == "none" else f"{k}{'' if f else '0'}" for k, f in zip(kinds, frictions))
+    if transition is not None:
+        name += f"_t{transition}"
+    return Regime(name, "route", any(frictions[i] for i in touched), False, tuple(phases), tuple(joints), kinds)
