@@ -6,7 +6,8 @@ Amontons-Coulomb friction, after Grandgeorge, Sano & Reis, J. Mech. Phys.
 Solids 2022, with the two load lines at any angle phi and an optional
 extensible rod. Each contact regime is a multi-phase Radau collocation
 problem in CasADi solved by IPOPT; the regime selector locates the
-transition force directly.
+transition force directly. A route (one rod over several pulleys) is solved
+the same way, its regimes generated from the pulleys (:func:`solve_route`).
 """
 from __future__ import annotations
 
@@ -26,6 +27,8 @@ _LAZY = {
     "limits": ("StringLimit", "string_limit"),
     "mesh": ("Mesh",),
     "regimes": ("REGIMES", "Arc", "Arm", "Contact", "Regime"),
+    "route_solver": ("RouteContact", "RouteSolution", "route_transition", "route_transitions", "solve_route",
+                     "sweep_route"),
     "routes": ("Pulley", "Route", "string_route"),
     "scene": ("Scene",),
     "solution": ("Profile", "Solution"),
@@ -59,6 +62,8 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .limits import StringLimit, string_limit
     from .mesh import Mesh
     from .regimes import REGIMES, Arc, Arm, Contact, Regime
+    from .route_solver import (RouteContact, RouteSolution, route_transition, route_transitions, solve_route,
+                               sweep_route)
     from .routes import Pulley, Route, string_route
     from .scene import Scene
     from .solution import Profile, Solution

@@ -288,7 +288,7 @@ class Problem:
         if not square_ok and (not st["success"] or st["return_status"] != "Solve_Succeeded"):
             raise ConvergenceError(
                 f"{self.regime.name}: IPOPT returned {st['return_status']} after "
-                f"{stats['iterations']} iterations (residual {resid:.2e})"
+                f"{stats['iterations']} iterations (residual {resid:.2e})", last=w if finite else None, residual=resid
             )
         if not finite or resid > 1e-7:
             raise ConvergenceError(f"{self.regime.name}: residual {resid:.2e} after IPOPT reported success")

@@ -11,7 +11,15 @@ class CapstanError(RuntimeError):
 
 
 class ConvergenceError(CapstanError):
-    """IPOPT did not report ``Solve_Succeeded`` (or the residual is too large)."""
+    """IPOPT did not report ``Solve_Succeeded`` (or the residual is too large).
+
+    ``last`` is the solver's last iterate (scaled unknowns) when there is one, and
+    ``residual`` its largest scaled equation residual, for a caller that polishes it.
+    """
+
+    def __init__(self, message: str, last=None, residual: float = float("nan")):
+        super().__init__(message)
+        self.last, self.residual = last, residual
 
 
 class NoEquilibriumError(CapstanError):

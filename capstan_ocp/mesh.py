@@ -17,7 +17,8 @@ class Mesh:
     Parameters
     ----------
     arm : int
-        Intervals on each free arm (graded toward the contact).
+        Intervals on each free arm (graded toward the contact); a route's span between two
+        pulleys, graded toward both, has twice as many.
     arc : int
         Intervals on the contact arc (graded toward touch-down).
     degree : int
@@ -36,7 +37,9 @@ class Mesh:
 
     def intervals(self, phase) -> int:
         """Intervals of a phase of a regime (an :class:`Arm` or an :class:`Arc`)."""
-        return self.arm if isinstance(phase, Arm) else self.arc
+        if isinstance(phase, Arm):
+            return 2 * self.arm if phase.force == "span" else self.arm
+        return self.arc
 
     def nodes(self, phase) -> int:
         """Collocation nodes of a phase: ``intervals * degree + 1``."""

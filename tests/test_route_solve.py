@@ -1,0 +1,217 @@
+"""Routes with bending (issue 17): one rod over several pulleys, each contact found.
+
+Every fact is derived here from something independent of the route solver: the single-cylinder
+solver, the exact mirror symmetry of a pulley on the rod's left, the separation of far-apart
+pulleys, the thick-rod string law, and the energy balance of a frictionless route.
+"""
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+import capstan_ocp as co
+from capstan_ocp.limits import string_limit
+from capstan_ocp.route_solver import check_route
+from capstan_ocp.routes import Pulley, Route, string_route
+
+DEG = math.pi / 180
+
+#: The belt of the issue: a drive pulley on the rod's right, an idler 150 thicknesses on, on its left.
+BELT = Route([Pulley((0.0, 0.0), 5.0, 0.35, "right"), Pulley((150.0, 7.5), 8.0, 0.2, "left")],
+             (0.0, -1.0), (0.0, 1.0))
+
+#: The same two pulleys closer together (spans of a few tens of elastica lengths).
+SHORT = Route([Pulley((0.0, 0.0), 5.0, 0.35, "right"), Pulley((40.0, 5.0), 8.0, 0.2, "left")],
+              (0.0, -1.0), (0.0, 1.0))
+
+
+@pytest.fixture(autouse=True)
+def _quiet():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", (co.StrainWarning, co.MultipleEquilibriaWarning))
+        yield
+
+
+# Loads where co.solve has one equilibrium (past 200 degrees a load can have two: tests/test_wrap_angle.py).
+ONE_PULLEY = [(30, 3e-4), (30, 3e-2), (90, 3e-4), (90, 3e-2), (150, 3e-3), (180, 3e-4), (180, 3e-2),
+              (200, 3e-3), (200, 3e-2), (250, 3e-4), (300, 3e-4)]
+
+
+@pytest.mark.parametrize("degrees, f0", ONE_PULLEY)
+def test_a_one_pulley_route_is_the_single_cylinder(degrees, f0):
+    """Route.single(d, mu, phi) puts the cylinder at the origin with the load lines of co.solve's
+    scene: the route's NLP (centres, sides and pull directions as parameters) has the same
+    discrete equations, so the two solvers agree to round-off, contact kind and geometry too."""
+    phi = degrees * DEG
+    route = co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0)
+    sol = co.solve(f0, 5.0, 0.35, phi=phi)
+    (c,) = route.contacts
+    assert c.kind == sol.regime and route.admissible
+    assert route.ratio == pytest.approx(sol.ratio, rel=1e-10)
+    if c.kind == "point":
+        assert c.s_a == pytest.approx(sol.s_a, rel=1e-9)
+    else:
+        assert (c.s_b, c.s_c, c.wrap) == pytest.approx((sol.s_b, sol.s_c, sol.wrap), rel=1e-9)
+    assert route.error is not None and route.error < 1e-7
+
+
+def test_a_one_pulley_route_extensible():
+    route = co.solve_route(0.1, Route.single(5.0, 0.3), ell=40.0, extensible=True)
+    sol = co.solve(0.1, 5.0, 0.3, extensible=True)
+    assert route.kinds == (sol.regime,) and route.ratio == pytest.approx(sol.ratio, rel=1e-10)
+
+
+def _incoming_outgoing_angles(sol):
+    """Travel directions of the straight parts of a two-pulley solution: in, the span, out."""
+    v = sol.values
+    th0 = math.atan2(-sol.route.pull0[1], -sol.route.pull0[0])
+    th1 = math.atan2(float(v["arm1.ny"][0]), float(v["arm1.nx"][0]))
+    thL = math.atan2(sol.route.pullL[1], sol.route.pullL[0])
+    return th0, th1, thL
+
+
+@pytest.mark.parametrize("f0", [2e-3, 2e-2])
+def test_far_apart_pulleys_multiply(f0):
+    """With spans and arms many elastica lengths long, each pulley sees straight lines far off:
+    fl/f0 is the product of the single-pulley ratios, each at its own wrap (the angle between
+    the solution's own incoming and outgoing force lines) and its own incoming tension, up to
+    tails of exp(-60). The idler lies on the rod's left: its single-cylinder twin is its mirror
+    image (same ratio), so this also checks the mirrored equations' signs."""
+    sol = co.solve_route(f0, BELT, ell=420.0)
+    th0, th1, thL = _incoming_outgoing_angles(sol)
+    phi0 = (th0 - th1) % (2 * math.pi)  # right: clockwise
+    phi1 = (thL - th1) % (2 * math.pi)  # left: counter-clockwise
+    first = co.solve(f0, 5.0, 0.35, phi=phi0, ell=260.0)
+    second = co.solve(sol.contacts[0].tension_out, 8.0, 0.2, phi=phi1, ell=260.0)
+    assert sol.kinds == (first.regime, second.regime)
+    assert sol.contacts[0].ratio == pytest.approx(first.ratio, rel=1e-10)
+    assert sol.contacts[1].ratio == pytest.approx(second.ratio, rel=1e-10)
+    assert sol.ratio == pytest.approx(first.ratio * second.ratio, rel=1e-10)
+    assert sol.contacts[1].tension_out == pytest.approx(sol.fl, rel=1e-13)
+
+
+def test_a_pulley_the_rod_passes_far_from_is_none_and_changes_nothing():
+    """An idler 33 thicknesses to the side of the span (on the rod's left, as declared): the
+    taut string clears it, so it is 'none'; its clearance is its margin and the answer is that
+    of the route without it, to the last digits (the closure uses the first and last pulleys,
+    the same in both)."""
+    idler = Pulley((75.0, 40.0), 5.0, 0.3, "left")
+    three = Route((BELT.pulleys[0], idler, BELT.pulleys[1]), BELT.pull0, BELT.pullL)
+    for f0 in (2e-3, 2e-2):
+        with_idler, without = co.solve_route(f0, three, ell=420.0), co.solve_route(f0, BELT, ell=420.0)
+        assert with_idler.kinds[1] == "none" and with_idler.kinds[::2] == without.kinds
+        assert with_idler.ratio == pytest.approx(without.ratio, rel=1e-12)
+        gap = with_idler.contacts[1].margins["clearance1"]
+        assert 10 < gap < 12  # about (33 - 3) / 2.75 contact radii
+        assert with_idler.contacts[1].tension_in == with_idler.contacts[1].tension_out
+    # On the wrong side the same idler must be touched: the rod goes round it, and its friction adds.
+    wrong = Route((BELT.pulleys[0], Pulley((75.0, 40.0), 5.0, 0.3, "right"), BELT.pulleys[1]), BELT.pull0, BELT.pullL)
+    round_it = co.solve_route(2e-2, wrong, ell=420.0)
+    assert round_it.kinds[1] in ("point", "arc") and round_it.contacts[1].ratio > 1.1
+
+
+def test_vanishing_bending_stiffness_gives_the_product_of_thick_rod_laws():
+    """As xi -> 0 at a fixed load, the rod becomes a thick string: each pulley multiplies the
+    tension by the thick-rod capstan law at its string wrap (capstan_ocp.limits, derived in
+    tests/test_string_limit.py), and fl/f0 tends to their product, the deviation shrinking
+    about as fast as xi."""
+    w = string_route(SHORT).wraps
+    law = string_limit(5.0, 0.35, w[0]).ratio * string_limit(8.0, 0.2, w[1]).ratio
+    xis = [1e-2, 1e-3, 1e-4]
+    dev = [abs(co.solve_route(0.02, SHORT, xi=xi, ell=120.0).ratio / law - 1) for xi in xis]
+    assert dev[0] > dev[1] > dev[2] and dev[2] < 3e-4
+    assert all(b / a < 0.25 for a, b in zip(dev, dev[1:]))  # a tenth of xi: at least 4 times closer
+    assert string_route(SHORT).ratio > law  # the classic law, exp(sum mu phi), is not the limit
+
+
+@pytest.mark.parametrize("f0", [1e-3, 5e-2])
+def test_a_frictionless_route_gives_the_static_answers(f0):
+    """mu = 0: the route's full rod (no symmetry imposed) gives the static half rod's answers.
+
+    Over frictionless pulleys the elastica's first integral ``H = n.d1 + xi kappa^2 / 2`` (``H' =
+    kappa n2 - kappa n2 = 0`` on a free arm) is continuous at every contact: n1 and kappa are
+    (no friction, no moment jump) at a point, and on a frictionless arc both are constant. At the
+    free ends ``kappa = 0``, so ``f0 cos psi0 = fl cos psiL`` exactly, psi being the angle between
+    the end's tangent and its load line: fl = f0 up to the arms' tails, whatever the route."""
+    route = co.solve_route(f0, Route.single(5.0, 0.0), ell=40.0)
+    static = co.solve(f0, 5.0, 0.0)
+    (c,) = route.contacts
+    assert c.kind == static.regime and abs(route.ratio - 1) < 1e-11
+    if c.kind == "point":
+        assert c.s_a == pytest.approx(static.s_a, rel=1e-10)
+    else:
+        assert (c.s_b, c.wrap) == pytest.approx((static.s_b, static.wrap), rel=1e-9)
+    idlers = Route([Pulley(q.center, q.d, 0.0, q.side) for q in SHORT.pulleys], SHORT.pull0, SHORT.pullL)
+    both = co.solve_route(f0, idlers, ell=120.0)
+    line = both.centre_line()
+    e0, eL = np.array(idlers.pull0), np.array(idlers.pullL)
+    h0 = f0 * float(-e0 @ [math.cos(line["th"][0]), math.sin(line["th"][0])])
+    hL = both.fl * float(eL @ [math.cos(line["th"][-1]), math.sin(line["th"][-1])])
+    assert both.admissible and hL == pytest.approx(h0, rel=1e-10)
+    assert abs(both.ratio - 1) < (2e-4 if f0 < 1e-2 else 1e-10)  # the tails: arms of 4 or 30 elastica lengths
+
+
+def test_contacts_change_kind_at_their_own_transition_loads():
+    """Each pulley has its own transition load, located directly (f0 unknown, the curvature bound
+    of that pulley's point contact active). On one pulley it is co.transition_force's f0*; on two,
+    the sweep goes arc/arc -> point/arc -> point/point, and the kinds just either side of each
+    located load are the ones it separates: a mixed route comes out between them."""
+    one = co.route_transitions(Route.single(5.0, 0.35), ell=40.0, f0_range=(1e-4, 0.1), points=12)
+    assert one.keys() == {0} and one[0] == pytest.approx(co.transition_force(5.0, 0.35), rel=1e-10)
+    loads = co.route_transitions(SHORT, ell=120.0, f0_range=(1e-3, 5e-2), points=15)
+    assert loads.keys() == {0, 1} and loads[1] < loads[0]
+    for i, f in loads.items():
+        above, below = (co.solve_route(f * k, SHORT, ell=120.0) for k in (1.01, 1 / 1.01))
+        assert above.kinds[i] == "arc" and below.kinds[i] == "point"
+    mixed = co.solve_route(math.sqrt(loads[0] * loads[1]), SHORT, ell=120.0)
+    assert mixed.kinds == ("point", "arc") and mixed.admissible
+
+
+def test_a_sweep_follows_the_cold_solves():
+    f0s = np.geomspace(5e-2, 1e-3, 8)
+    swept = co.sweep_route(f0s, SHORT, ell=120.0)
+    assert [s.f0 for s in swept] == list(f0s)
+    for s in swept:
+        cold = co.solve_route(s.f0, SHORT, ell=120.0)
+        assert s.kinds == cold.kinds and s.ratio == pytest.approx(cold.ratio, rel=1e-9)
+    assert {tuple(s.kinds) for s in swept} == {("arc", "arc"), ("point", "arc"), ("point", "point")}
+
+
+def test_results_have_names():
+    sol = co.solve_route(2e-2, BELT, ell=420.0)
+    assert sol.kinds == ("arc", "arc") and len(sol.contacts) == 2
+    c = sol.contacts[1]
+    assert c.pulley == 1 and c.kind == "arc" and c.s_b < c.s_c and 0 < c.wrap < math.pi
+    assert {"clearance1", "wrap_arc1", "p2_arc1", "lambda_c1", "curvature_c1"} <= set(c.margins)
+    assert sol.classic == pytest.approx(math.exp(0.35 * math.pi / 2 + 0.2 * math.pi / 2), rel=1e-12)
+    d = sol.as_dict()
+    assert d["ratio"] == sol.ratio and [x["kind"] for x in d["contacts"]] == ["arc", "arc"]
+    lines = sol.summary().splitlines()
+    assert len(lines) == 3 and "pulley 1: arc" in lines[2]
+    assert repr(sol).startswith("RouteSolution f0 = 0.02")
+
+
+@pytest.mark.parametrize("make, match", [
+    (lambda: Route([Pulley((0, 0), 5.0, 0.3), Pulley((4, 0), 5.0, 0.3, "left")], (0, -1), (0, 1)), "overlap"),
+    (lambda: Route([Pulley((0, 0), 5.0, 0.3), Pulley((6, 0), 5.0, 0.3, "left")], (0, -1), (0, 1)), "too close"),
+    (lambda: Route([Pulley((0, 0), 5.0, 0.3)], (0, 0), (0, 1)), "pull0 must be a non-zero direction"),
+    (lambda: Route([Pulley((0, 0), 5.0, 0.3)], (0, -1), (math.nan, 1)), "pullL x must be a finite"),
+    (lambda: Route([Pulley((0, 0), -5.0, 0.3)], (0, -1), (0, 1)), "d must be > 0"),
+    (lambda: Route([Pulley((0, 0), 5.0, 0.3, "up")], (0, -1), (0, 1)), "side must be"),
+    (lambda: Route([], (0, -1), (0, 1)), "pulleys must be a non-empty"),
+])
+def test_bad_routes_are_value_errors(make, match):
+    with pytest.raises(ValueError, match=match):
+        check_route(make(), 1 / 12, 400.0)
+
+
+def test_bad_rods_and_loads_are_value_errors_before_any_solve():
+    with pytest.raises(ValueError, match=r"^ell must exceed 51\.859\d* for this route"):
+        co.solve_route(2e-2, SHORT, ell=40.0)
+    with pytest.raises(ValueError, match=r"^f0 must be > 0"):
+        co.solve_route(-1.0, SHORT)
+    with pytest.raises(ValueError, match=r"^xi must be > 0"):
+        co.solve_route(2e-2, SHORT, xi=0.0)
+    with pytest.raises(ValueError, match=r"^route must be"):
+        co.solve_route(2e-2, [Pulley((0, 0), 5.0)])
