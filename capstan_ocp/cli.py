@@ -152,6 +152,14 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--fit-xi", action="store_true", help="fit the bending stiffness xi as well")
     q.add_argument("--plot", help="PNG of the data, the fitted model and the classic law")
     q.add_argument("--json", action="store_true")
+    q = sub.add_parser("route", help="a rod over several pulleys, with bending (the route in a TOML file)")
+    q.add_argument("file", help="route file (TOML: pull0, pullL, [[pulley]] center, d, mu, side; xi, ell)")
+    q.add_argument("f0", type=_number, help=HELP["f0"])
+    q.add_argument("--xi", type=_number, help="bending stiffness (default: the file's, else 1/12)")
+    q.add_argument("--ell", type=_number, help="rod length / thickness (default: the file's, else 400)")
+    q.add_argument("--extensible", action="store_true", default=None, help=HELP["extensible"])
+    q.add_argument("--json", action="store_true", help="print the solution as JSON")
+    q.add_argument("--plot", help="PNG (or PDF, SVG) of the rod over its pulleys, to scale")
     q = sub.add_parser("figures", help="regenerate the figures")
     q.add_argument("--out", default="figures", help="directory for the PNGs (made if missing)")
     q.add_argument("--quick", action="store_true", help="coarse grids (a smoke run)")
@@ -322,6 +330,23 @@ def _fit(args) -> str:
     return json.dumps(res.as_dict(), indent=2) if args.json else res.summary()
 
 
+def _route(args) -> str:
+    """Solve the route of a TOML file at the load; options override the file's rod."""
+    from .route_solver import solve_route
+    from .routes import Route
+
+    route, rod = Route.from_toml(args.file)
+    for key, default in (("xi", 1 / 12), ("ell", 400.0), ("extensible", False)):
+        if getattr(args, key) is not None:
+            rod[key] = getattr(args, key)
+        rod.setdefault(key, default)
+    sol = solve_route(args.f0, route, rod["xi"], rod["ell"], extensible=bool(rod["extensible"]))
+    if args.plot:
+        sol.plot().figure.savefig(args.plot, dpi=130, bbox_inches="tight")
+        print(f"wrote {args.plot}", file=sys.stderr if args.json else sys.stdout)
+    return json.dumps(sol.as_dict(), indent=2) if args.json else sol.summary()
+
+
 def _run(args) -> int:
     from . import solver
 
@@ -351,6 +376,8 @@ def _run(args) -> int:
         print(json.dumps(out.as_dict(), indent=2) if args.json else out.summary())
     elif args.cmd == "fit":
         print(_fit(args))
+    elif args.cmd == "route":
+        print(_route(args))
     elif args.cmd == "figures":
         from .figures import run_all
 

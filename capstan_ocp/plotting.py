@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-__all__ = ["plot_solution", "plot_sweep", "rod_faces", "load_directions", "new_axes"]
+__all__ = ["plot_solution", "plot_sweep", "plot_route", "rod_faces", "load_directions", "new_axes"]
 
 
 def new_axes(nrows: int = 1, ncols: int = 1, figsize=(6.4, 4.8), **kw):
@@ -37,6 +37,81 @@ def rod_faces(profile) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """
     nx, ny = -np.sin(profile.theta), np.cos(profile.theta)
     return (profile.x - 0.5 * nx, profile.y - 0.5 * ny, profile.x + 0.5 * nx, profile.y + 0.5 * ny)
+
+
+def plot_route(sol, ax=None, forces: bool = True, color: str = "tab:blue"):
+    """Draw a rod over its route of pulleys, to scale.
+
+    Each pulley is a grey disc of its diameter, labelled with its index, side, mu and contact;
+    the rod's faces are one thickness apart; arcs of contact are red on the face toward their
+    pulley (``-d2`` on the rod's right, ``+d2`` on its left), point contacts are red dots.
+
+    Parameters
+    ----------
+    sol : RouteSolution
+    ax : Axes, optional
+    forces : bool, optional
+        The end loads along ``pull0`` and ``pullL`` and the concentrated contact forces
+        ``lambda2 (-mu d1 + sigma d2)``, as arrows proportional to the forces.
+    color : str, optional
+
+    Returns
+    -------
+    Axes
+    """
+    from types import SimpleNamespace
+
+    if ax is None:
+        ax = new_axes(figsize=(7.5, 6.4))
+    line = sol.centre_line()
+    prof = SimpleNamespace(x=line["x"], y=line["y"], theta=line["th"])
+    xi_, yi_, xo_, yo_ = rod_faces(prof)
+    t = np.linspace(0.0, 2 * np.pi, 721)
+    v = sol.values
+    for c, q in zip(sol.contacts, sol.route.pulleys):
+        ax.fill(q.center[0] + q.d / 2 * np.cos(t), q.center[1] + q.d / 2 * np.sin(t), color="0.85", zorder=0)
+        ax.annotate(f"{c.pulley}: {q.side}, mu = {q.mu:.3g}\n{c.kind}", q.center, ha="center", va="center",
+                    fontsize=7)
+    ax.fill(np.concatenate([xi_, xo_[::-1]]), np.concatenate([yi_, yo_[::-1]]), color=color, alpha=0.25, lw=0)
+    ax.plot(xi_, yi_, color=color, lw=0.8)
+    ax.plot(xo_, yo_, color=color, lw=0.8)
+    ax.plot(line["x"], line["y"], color=color, lw=0.6, ls=":")
+    pts = [np.column_stack([line["x"], line["y"]])]
+    arrows = []
+    for c, q in zip(sol.contacts, sol.route.pulleys):
+        if c.kind == "arc":
+            on = (line["s"] >= c.s_b - 1e-12) & (line["s"] <= c.s_c + 1e-12)
+            fx, fy = (xi_, yi_) if q.sigma > 0 else (xo_, yo_)
+            ax.plot(fx[on], fy[on], color="tab:red", lw=3, solid_capstyle="butt")
+        for name, lam in c.lambdas.items():
+            alpha = float(v[f"{name}.alpha"][0])
+            base = np.asarray(q.center) + q.d / 2 * np.array([math.cos(alpha), math.sin(alpha)])
+            if c.kind == "point":
+                ax.plot(*base, "o", color="tab:red", ms=5)
+            th = alpha - q.sigma * math.pi / 2
+            d1, d2 = np.array([math.cos(th), math.sin(th)]), np.array([-math.sin(th), math.cos(th)])
+            arrows.append((base, lam * (-q.mu * d1 + q.sigma * d2), "tab:red"))
+    extent = max(float(np.ptp(line["x"])), float(np.ptp(line["y"])), 1.0)
+    if forces:
+        for k, F, e in ((0, sol.f0, sol.route.pull0), (-1, sol.fl, sol.route.pullL)):
+            arrows.append((np.array([line["x"][k], line["y"][k]]), F * np.asarray(e), "k"))
+        big = max(float(np.hypot(*f)) for _, f, _ in arrows)
+        for base, f, col in arrows:
+            tip = base + 0.15 * extent / big * f
+            ax.annotate("", xy=tip, xytext=base, arrowprops=dict(arrowstyle="-|>", color=col, lw=1.3))
+            pts.append(tip[None, :])
+    for q in sol.route.pulleys:
+        pts.append(np.asarray(q.center)[None, :] + np.array([[-q.d / 2, -q.d / 2], [q.d / 2, q.d / 2]]))
+    pts = np.concatenate(pts)
+    pad = 0.04 * extent + 1.0
+    ax.set_xlim(pts[:, 0].min() - pad, pts[:, 0].max() + pad)
+    ax.set_ylim(pts[:, 1].min() - pad, pts[:, 1].max() + pad)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x / H")
+    ax.set_ylabel("y / H")
+    ax.set_title(f"f0 = {sol.f0:.4g}, xi = {sol.xi:.4g}: fl/f0 = {sol.ratio:.6g} "
+                 f"(string law exp(sum mu phi) = {sol.classic:.4g})\ncontacts: {', '.join(sol.kinds)}", fontsize=9)
+    return ax
 
 
 def load_directions(scene) -> tuple[np.ndarray, np.ndarray]:

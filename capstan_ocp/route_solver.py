@@ -42,9 +42,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .assembler import Mesh, Problem, route_problem
-from .collocation import graded_widths, node_coordinates, nodes
+from .collocation import graded_widths, nodes
 from .errors import ConvergenceError, NoEquilibriumError
-from .regimes import Arc, Arm, Regime, route_regime
+from .regimes import Arm, Regime, route_regime
 from .routes import Pulley, Route, StringRoute, string_route
 from .scene import check_finite
 from .solution import ADMISSIBILITY_TOL, self_contact_margin

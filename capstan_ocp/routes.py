@@ -122,6 +122,63 @@ class Route:
         object.__setattr__(self, "pull0", tuple(_unit("pull0", self.pull0)))
         object.__setattr__(self, "pullL", tuple(_unit("pullL", self.pullL)))
 
+    #: Keys of a route file beside the pulleys and pull directions: the rod's, as in solve_route.
+    ROD_KEYS = ("xi", "ell", "extensible")
+
+    @classmethod
+    def from_toml(cls, path) -> tuple["Route", dict]:
+        """A route from a small TOML file, and the rod options it gives (``xi``, ``ell``, ``extensible``).
+
+        ::
+
+            pull0 = [0.0, -1.0]      # direction in which f0 pulls the end s = 0
+            pullL = [0.0, 1.0]       # direction in which fl pulls the end s = ell
+            ell = 420.0              # optional: rod length, thicknesses
+            xi = 0.0833333           # optional: bending stiffness (1/12: a rectangle)
+
+            [[pulley]]               # in the order the rod meets them from s = 0
+            center = [0.0, 0.0]      # thicknesses
+            d = 5.0                  # diameter over the rod's thickness
+            mu = 0.35                # optional, default 0 (a free-turning idler)
+            side = "right"           # optional, default "right"
+
+            [[pulley]]
+            center = [150.0, 7.5]
+            d = 8.0
+            mu = 0.2
+            side = "left"
+
+        Raises
+        ------
+        ValueError
+            Naming the file and the key that is missing, unknown or out of range.
+        """
+        from .files import read_toml
+
+        data = read_toml(path, "route", ("pulley", "pull0", "pullL") + cls.ROD_KEYS)
+        missing = [k for k in ("pulley", "pull0", "pullL") if k not in data]
+        if missing:
+            raise ValueError(f"route file {path}: {', '.join(missing)} must be given")
+        pulleys = data["pulley"] if isinstance(data["pulley"], list) else [data["pulley"]]
+        keys = ("center", "d", "mu", "side")
+        made = []
+        for i, q in enumerate(pulleys):
+            unknown = sorted(set(q) - set(keys))
+            if unknown:
+                raise ValueError(f"route file {path}: pulley {i}: unknown keys {', '.join(unknown)} "
+                                 f"(allowed: {', '.join(keys)})")
+            if "center" not in q or "d" not in q:
+                raise ValueError(f"route file {path}: pulley {i} needs center and d")
+            try:
+                made.append(Pulley(**q))
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"route file {path}: pulley {i}: {exc}") from None
+        try:
+            route = cls(tuple(made), data["pull0"], data["pullL"])
+        except ValueError as exc:
+            raise ValueError(f"route file {path}: {exc}") from None
+        return route, {k: data[k] for k in cls.ROD_KEYS if k in data}
+
     @classmethod
     def single(cls, d: float, mu: float, phi: float = math.pi) -> "Route":
         """The one-cylinder scene of :func:`capstan_ocp.solve`: load lines at the angle phi.

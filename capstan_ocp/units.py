@@ -83,22 +83,10 @@ class Belt:
         ValueError
             Naming the file and the key that is missing, unknown or out of range.
         """
-        try:
-            import tomllib
-        except ModuleNotFoundError:  # pragma: no cover - Python 3.10
-            import tomli as tomllib
-        try:
-            with open(path, "rb") as fh:
-                data = tomllib.load(fh)
-        except OSError as exc:
-            raise ValueError(f"belt file {path}: cannot read it ({exc.strerror})") from None
-        except tomllib.TOMLDecodeError as exc:
-            raise ValueError(f"belt file {path}: not TOML ({exc})") from None
+        from .files import read_toml
+
         fields = ("E", "H", "L", "section", "W", "name")
-        unknown = sorted(set(data) - set(fields) - set(cls.SCENE_KEYS))
-        if unknown:
-            raise ValueError(f"belt file {path}: unknown keys {', '.join(unknown)} "
-                             f"(allowed: {', '.join(fields + cls.SCENE_KEYS)})")
+        data = read_toml(path, "belt", fields + cls.SCENE_KEYS)
         missing = [k for k in ("E", "H", "L") if k not in data]
         if missing:
             raise ValueError(f"belt file {path}: {', '.join(missing)} must be given (SI units)")

@@ -39,10 +39,15 @@ from .assembler import serialized
 from .errors import ConvergenceError
 from .scene import Scene
 
-__all__ = ["WholeRod", "whole_rod"]
+__all__ = ["WholeRod", "WholeRoute", "whole_rod", "whole_route"]
 
 #: The relaxation eps of the complementarity, in units of f0 (times a thickness), step by step.
 HOMOTOPY = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-8, 1e-10)
+
+#: A route's homotopy stops at 1e-8: its last step to 1e-10 took 203 IPOPT iterations (145 s) on
+#: two pulleys at 1200 intervals, against about 20 for each other step, for a change far below
+#: the scheme's first-order error.
+ROUTE_HOMOTOPY = HOMOTOPY[:-1]
 
 
 @dataclass(frozen=True)
@@ -96,68 +101,93 @@ class WholeRod:
 
 
 @lru_cache(maxsize=8)
-def _nlp(n: int):
-    """The NLP on n intervals, with the scene and eps as parameters; scaled unknowns."""
-    p = ca.SX.sym("p", 8)  # f0, R, mu, xi, ell, b, eps, ks
-    f0, R, mu, xi, ell, b, eps, ks = (p[i] for i in range(8))
+def _nlp(n: int, pulleys: int = 1):
+    """The NLP on n intervals, with the scene, the pulleys and eps as parameters; scaled unknowns.
+
+    Parameters ``f0, xi, ell, e0x, e0y, eLx, eLy, eps, ks, ls`` and, per pulley j,
+    ``R, mu, cx, cy, sigma``. Each pulley has its own contact force ``p2_j >= 0`` on every
+    interval, acting as ``p2_j (-mu_j d1 + sigma_j d2)`` with the torque ``sigma_j mu_j p2_j / 2``
+    of its friction on the inner face (``sigma = -1``: a pulley on the rod's left, the mirror image).
+    """
+    J = pulleys
+    p = ca.SX.sym("p", 10 + 5 * J)
+    f0, xi, ell, e0x, e0y, eLx, eLy, eps, ks, ls = (p[i] for i in range(10))
+    pul = [tuple(p[10 + 5 * j + k] for k in range(5)) for j in range(J)]  # R, mu, cx, cy, sigma
+    Rmin = pul[0][0] if J == 1 else ca.mmin(ca.vertcat(*[q[0] for q in pul]))  # scales the force balance
     h = ell / n
-    ls = ell / 2
     X, Y, TH, M = (ca.SX.sym(k, n + 1) for k in ("x", "y", "th", "m"))  # x/ls, y/ls, th, m/(xi ks)
     NX, NY = ca.SX.sym("nx", n + 1), ca.SX.sym("ny", n + 1)  # by f0
-    P2 = ca.SX.sym("p2", n)  # by f0 / R
+    P2 = ca.SX.sym("p2", n, J)  # by f0 / R_j
     FL = ca.SX.sym("fl")  # by f0
-    x, y, m, nx, ny, p2 = ls * X, ls * Y, xi * ks * M, f0 * NX, f0 * NY, f0 / R * P2
+    x, y, m, nx, ny = ls * X, ls * Y, xi * ks * M, f0 * NX, f0 * NY
     fl = f0 * FL
     thm = 0.5 * (TH[1:] + TH[:-1])
     c, s = ca.cos(thm), ca.sin(thm)
     nxm, nym = 0.5 * (nx[1:] + nx[:-1]), 0.5 * (ny[1:] + ny[:-1])
     n2 = -nxm * s + nym * c
-    fx, fy = p2 * (-mu * c - s), p2 * (-mu * s + c)  # p2 (-mu d1 + d2)
+    xm, ym = 0.5 * (x[1:] + x[:-1]), 0.5 * (y[1:] + y[:-1])
+    fx = fy = torque = 0
+    gaps, comps, p2s = [], [], []
+    for j, (R, mu, cx, cy, sg) in enumerate(pul):
+        p2 = f0 / R * P2[:, j]
+        fx, fy = fx + p2 * (-mu * c - sg * s), fy + p2 * (-mu * s + sg * c)  # p2 (-mu d1 + sigma d2)
+        torque = torque + sg * mu * p2 / 2
+        gap = ca.sqrt((xm - cx) ** 2 + (ym - cy) ** 2) - R
+        gaps.append(gap)
+        comps.append(P2[:, j] * gap)  # (p2 R / f0) gap <= eps
+        p2s.append(p2)
     eqs = [(x[1:] - x[:-1] - h * c) / h, (y[1:] - y[:-1] - h * s) / h,
            (TH[1:] - TH[:-1]) / (h * ks) - 0.5 * (M[1:] + M[:-1]),
-           (nx[1:] - nx[:-1] + h * fx) / (h * f0 / R), (ny[1:] - ny[:-1] + h * fy) / (h * f0 / R),
-           (m[1:] - m[:-1] + h * (n2 - mu * p2 / 2)) / (h * f0)]
-    e0 = (-ca.sin(b), -ca.cos(b))
-    eL = (ca.sin(b), -ca.cos(b))
-    eqs += [M[0], NX[0] - ca.sin(b), NY[0] - ca.cos(b), M[-1], NX[-1] - FL * eL[0], NY[-1] - FL * eL[1],
-            (x[0] * e0[0] + y[0] * e0[1] - x[-1] * eL[0] - y[-1] * eL[1]) / ls]
+           (nx[1:] - nx[:-1] + h * fx) / (h * f0 / Rmin), (ny[1:] - ny[:-1] + h * fy) / (h * f0 / Rmin),
+           (m[1:] - m[:-1] + h * (n2 - torque)) / (h * f0)]
+    c0, cL = pul[0][2:4], pul[-1][2:4]
+    eqs += [M[0], NX[0] + e0x, NY[0] + e0y, M[-1], NX[-1] - FL * eLx, NY[-1] - FL * eLy,
+            ((x[0] - c0[0]) * e0x + (y[0] - c0[1]) * e0y - (x[-1] - cL[0]) * eLx - (y[-1] - cL[1]) * eLy) / ls]
     g_eq = ca.vertcat(*[ca.vec(e) for e in eqs])
-    xm, ym = 0.5 * (x[1:] + x[:-1]), 0.5 * (y[1:] + y[:-1])
-    gap = ca.sqrt(xm ** 2 + ym ** 2) - R
-    comp = P2 * gap  # (p2 R / f0) gap <= eps
-    w = ca.vertcat(ca.vec(X), ca.vec(Y), ca.vec(TH), ca.vec(M), NX, NY, P2, FL)
-    g = ca.vertcat(g_eq, gap, comp)
+    comp = ca.vertcat(*comps)
+    w = ca.vertcat(ca.vec(X), ca.vec(Y), ca.vec(TH), ca.vec(M), NX, NY, ca.vec(P2), FL)
+    g = ca.vertcat(g_eq, *gaps, comp)
     f = ca.sum1(comp) / n
     solver = ca.nlpsol("whole_rod", "ipopt", {"x": w, "p": p, "f": f, "g": g},
                        {"print_time": False, "ipopt": {"print_level": 0, "sb": "yes", "tol": 1e-10,
                                                        "constr_viol_tol": 1e-10, "max_iter": 1000,
                                                        "mu_strategy": "adaptive", "mumps_pivot_order": 0}})
-    out = ca.Function("out", [w, p], [x, y, TH, m, nx, ny, p2, gap, fl, ca.mmax(comp)])
-    n_eq, n_gap = int(g_eq.numel()), n
+    out = ca.Function("out", [w, p], [x, y, TH, m, nx, ny, ca.horzcat(*p2s), ca.horzcat(*gaps), fl, ca.mmax(comp)])
+    n_eq, n_gap = int(g_eq.numel()), n * J
     return solver, out, n_eq, n_gap
 
 
-def _string_guess(scene: Scene, n: int) -> np.ndarray:
-    """The string over the cylinder: straight arms tangent to it and the arc between, as a start."""
-    R, f0, ell, b, ks = scene.R, scene.f0, scene.ell, scene.tilt, _ks(scene)
-    ls = ell / 2
-    wrap = scene.phi
-    arc = R * wrap
-    arm = (ell - arc) / 2
+def _ls(route, ell: float) -> float:
+    """The scale of positions: half the rod, or the route's extent if larger."""
+    return max([ell / 2] + [math.hypot(*q.center) + q.R for q in route.pulleys])
+
+
+def _route_parameters(route, f0: float, xi: float, ell: float, eps: float, ks: float) -> list:
+    p = [f0, xi, ell, *route.pull0, *route.pullL, eps, ks, _ls(route, ell)]
+    for q in route.pulleys:
+        p += [q.R, q.mu, q.center[0], q.center[1], q.sigma]
+    return p
+
+
+def _route_string_guess(route, f0: float, xi: float, ell: float, n: int, ks: float) -> np.ndarray:
+    """The string route (route_solver's path: tangent spans, arcs, tension by exp(mu phi)) on the grid."""
+    from .route_solver import _string_kinds, _string_path  # the route solver's own string path
+    from .routes import string_route
+
+    string = string_route(route)
+    path = _string_path(route, string, f0, xi, ell, _string_kinds(route, string))
     s = np.linspace(0, ell, n + 1)
-    a_b = math.pi - b  # the string's tangent points
-    th = np.where(s < arm, math.pi / 2 - b, np.where(s > arm + arc, -(math.pi / 2 - b),
-                                                      a_b - (s - arm) / R - math.pi / 2))
-    alpha = a_b - np.clip(s - arm, 0, arc) / R
-    x = R * np.cos(alpha) + np.minimum(s - arm, 0) * math.sin(b) + np.maximum(s - arm - arc, 0) * math.sin(b)
-    y = R * np.sin(alpha) + np.minimum(s - arm, 0) * math.cos(b) - np.maximum(s - arm - arc, 0) * math.cos(b)
-    ratio = math.exp(scene.mu * wrap)
-    n1 = f0 * np.exp(scene.mu * (np.clip(s - arm, 0, arc)) / R)
-    nx, ny = n1 * np.cos(th), n1 * np.sin(th)
+    ls = _ls(route, ell)
     sm = 0.5 * (s[1:] + s[:-1])
-    p2 = np.where((sm > arm) & (sm < arm + arc), f0 * np.exp(scene.mu * (sm - arm) / R) / R, 0.0)
-    m = np.where((s > arm) & (s < arm + arc), -scene.xi / R, 0.0)
-    return np.concatenate([x / ls, y / ls, th, m / (scene.xi * ks), nx / f0, ny / f0, p2 * R / f0, [ratio]])
+    p2 = np.zeros((n, len(route.pulleys)))
+    for j, (_, a, b, _) in path.contacts.items():
+        on = (sm > a) & (sm < b)
+        n1 = np.hypot(path.at("nx", sm[on]), path.at("ny", sm[on]))
+        p2[on, j] = n1 / f0  # p2 = n1 / R on a string's arc, scaled by f0 / R
+    cols = [path.at(k, s) for k in ("x", "y", "th", "kappa", "nx", "ny")]
+    x, y, th, kappa, nx, ny = cols
+    return np.concatenate([x / ls, y / ls, th, xi * kappa / (xi * ks), nx / f0, ny / f0, p2.ravel(order="F"),
+                           [path.fl / f0]])
 
 
 def _ks(scene: Scene) -> float:
@@ -193,31 +223,21 @@ def whole_rod(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float
     if ell <= scene.R * phi + 2.0:
         raise ValueError(f"ell must exceed R phi + 2 = {scene.R * phi + 2:.6g} for the string's shape to start "
                          f"from (a thickness of arm each side of the wrap), got {ell}")
+    from .routes import Route
+
     solver, out, n_eq, n_gap = _nlp(n)
     ks = _ks(scene)
-    w = _string_guess(scene, n) if start is None else start.w
-    inf = np.inf
-    lbx = np.full(w.size, -inf)
-    lbx[w.size - 1 - n: w.size - 1] = 0.0  # p2 >= 0
-    for eps in HOMOTOPY:
-        p = [f0, scene.R, mu, xi, ell, scene.tilt, eps, ks]
-        lbg = np.concatenate([np.zeros(n_eq), np.zeros(n_gap), np.full(n_gap, -inf)])
-        ubg = np.concatenate([np.zeros(n_eq), np.full(n_gap, inf), np.full(n_gap, eps)])
-        res = solver(x0=w, p=p, lbx=lbx, lbg=lbg, ubg=ubg)
-        st = solver.stats()
-        if st["return_status"] not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
-            raise ConvergenceError(f"whole rod: IPOPT returned {st['return_status']} at eps = {eps:g}")
-        w = np.asarray(res["x"]).ravel()
-    x, y, th, m, nx, ny, p2, gap, fl, comp = (np.asarray(v).ravel() for v in out(w, p))
+    route = Route.single(d, mu, phi)
+    w = _route_string_guess(route, f0, xi, ell, n, ks) if start is None else start.w
+    w, (x, y, th, m, nx, ny, p2, gap, fl, comp) = _homotopy(solver, out, n_eq, n_gap, w,
+                                                           lambda eps: _route_parameters(route, f0, xi, ell, eps, ks))
+    p2, gap = p2[:, 0], gap[:, 0]
     s = np.linspace(0, ell, n + 1)
-    touching = (gap < 1e-6 * (1 + d)) & (p2 > 1e-9 * f0)
-    idx = np.flatnonzero(touching)
+    kind, s_b, s_c, idx = _contact_set(s, gap, p2, d, f0)
     n2 = -nx * np.sin(th) + ny * np.cos(th)
-    if idx.size == 0:
-        kind, s_b, s_c, imp = "none", None, None, {}
+    if kind == "none":
+        imp = {}
     else:
-        s_b, s_c = float(s[idx[0]]), float(s[idx[-1] + 1])
-        kind = "point" if s_c - s_b < 1.0 else "arc"
         # A concentrated force lambda2 (-mu d1 + d2) makes the shear n2 = n.d2 jump by -lambda2;
         # across a few intervals the distributed force changes it by little.
         k = 3
@@ -226,5 +246,110 @@ def whole_rod(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float
             return float(n2[max(i - k, 0)] - n2[min(i + k, n)])
 
         imp = {"c": jump(idx[-1] + 1)} if kind == "point" else {"b": jump(idx[0]), "c": jump(idx[-1] + 1)}
-    return WholeRod(scene, float(fl[0]), s, x, y, th, m, p2, gap, touching, kind, s_b, s_c, imp,
-                    float(comp[0]), w)
+    return WholeRod(scene, fl, s, x, y, th, m, p2, gap, _touching(gap, p2, d, f0), kind, s_b, s_c, imp, comp, w)
+
+
+def _homotopy(solver, out, n_eq, n_gap, w, params, steps=HOMOTOPY):
+    """IPOPT along the relaxation eps of ``steps``, each solve from the last; the outputs at the end."""
+    inf = np.inf
+    lbx = np.full(w.size, -inf)
+    lbx[w.size - 1 - n_gap: w.size - 1] = 0.0  # p2 >= 0
+    for eps in steps:
+        p = params(eps)
+        lbg = np.concatenate([np.zeros(n_eq), np.zeros(n_gap), np.full(n_gap, -inf)])
+        ubg = np.concatenate([np.zeros(n_eq), np.full(n_gap, inf), np.full(n_gap, eps)])
+        res = solver(x0=w, p=p, lbx=lbx, lbg=lbg, ubg=ubg)
+        st = solver.stats()
+        if st["return_status"] not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
+            raise ConvergenceError(f"whole rod: IPOPT returned {st['return_status']} at eps = {eps:g}")
+        w = np.asarray(res["x"]).ravel()
+    vals = [np.asarray(v) for v in out(w, p)]
+    # x, y, th, m, nx, ny along the rod; p2 and gap as (intervals, pulleys); fl and max(p2 gap).
+    return w, [v.ravel() for v in vals[:6]] + [vals[6], vals[7], float(vals[8][0, 0]), float(vals[9][0, 0])]
+
+
+def _touching(gap, p2, d, f0):
+    return (gap < 1e-6 * (1 + d)) & (p2 > 1e-9 * f0)
+
+
+def _contact_set(s, gap, p2, d, f0):
+    """The kind of one pulley's contact set, its first and last arclengths, and its intervals."""
+    idx = np.flatnonzero(_touching(gap, p2, d, f0))
+    if idx.size == 0:
+        return "none", None, None, idx
+    s_b, s_c = float(s[idx[0]]), float(s[idx[-1] + 1])
+    return ("point" if s_c - s_b < 1.0 else "arc"), s_b, s_c, idx
+
+
+@dataclass(frozen=True)
+class WholeRoute:
+    """An equilibrium of a rod over a route found without a contact structure (:func:`whole_route`).
+
+    Attributes
+    ----------
+    route : Route
+    f0, fl, ratio : float
+    s, x, y, theta, m : ndarray, shape (N + 1,)
+    p2, gap : ndarray, shape (N, pulleys)
+        Each pulley's contact force per unit length and clearance at each interval's midpoint.
+    kinds : tuple of {"none", "point", "arc"}
+        The contact set on each pulley: empty, shorter than a thickness, or longer.
+    spans : tuple of (float, float) or None
+        First and last arclength in contact with each pulley.
+    complementarity : float
+    """
+
+    route: object
+    f0: float
+    fl: float
+    s: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    theta: np.ndarray
+    m: np.ndarray
+    p2: np.ndarray
+    gap: np.ndarray
+    kinds: tuple
+    spans: tuple
+    complementarity: float
+
+    @property
+    def ratio(self) -> float:
+        return self.fl / self.f0
+
+
+@serialized
+def whole_route(f0: float, route, xi: float = 1.0 / 12.0, ell: float = 400.0, *, n: int = 2000) -> WholeRoute:
+    """The contact-agnostic check of a route: the whole rod over every pulley, no contact structure.
+
+    As :func:`whole_rod`, with a contact force ``p2_j >= 0`` of each pulley on every interval, its
+    own gap and complementarity, from the string route's shape (tangent spans, every pulley the
+    taut string touches wrapped).
+
+    Parameters
+    ----------
+    f0, xi, ell : float
+        As in :func:`capstan_ocp.solve_route` (inextensible rod).
+    route : Route
+    n : int, optional
+        Intervals of the uniform mesh of the whole rod.
+
+    Returns
+    -------
+    WholeRoute
+    """
+    from .route_solver import check_route
+
+    check_route(route, xi, ell)
+    if not isinstance(n, int) or n < 10:
+        raise ValueError(f"n must be an integer >= 10, got {n!r}")
+    ks = max(1.0 / min(q.R for q in route.pulleys), math.sqrt(2 * f0 / xi))
+    solver, out, n_eq, n_gap = _nlp(n, len(route.pulleys))
+    w = _route_string_guess(route, f0, xi, ell, n, ks)
+    w, (x, y, th, m, nx, ny, p2, gap, fl, comp) = _homotopy(solver, out, n_eq, n_gap, w,
+                                                           lambda eps: _route_parameters(route, f0, xi, ell, eps, ks),
+                                                           ROUTE_HOMOTOPY)
+    s = np.linspace(0, ell, n + 1)
+    sets = [_contact_set(s, gap[:, j], p2[:, j], q.d, f0) for j, q in enumerate(route.pulleys)]
+    return WholeRoute(route, f0, fl, s, x, y, th, m, p2, gap, tuple(c[0] for c in sets),
+                      tuple(None if c[1] is None else (c[1], c[2]) for c in sets), comp)

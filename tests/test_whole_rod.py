@@ -49,3 +49,30 @@ def test_whole_rod_confirms_the_regime(f0, d, mu, kw):
     k_sol = sol.profile.kappa[np.flatnonzero(sol.profile.phase == 2)[0]] if not sol.scene.static else None
     if k_sol is not None and abs(k_sol) * sol.scene.R > 0.5:
         assert np.sign(np.mean(rod.m[:-1][after])) == np.sign(k_sol)
+
+
+def test_whole_route_confirms_each_pulleys_contact():
+    """The check extended to several pulleys: a contact force p2_j >= 0 of each pulley on every
+    interval, its own gap and complementarity, from the string route. On two pulleys at three
+    loads (arc/arc, the mixed point/arc, point/point) it finds the contact kinds that solve_route
+    selects, contact sets within a few intervals, and fl/f0 to its first-order accuracy: the
+    difference halves when the mesh does."""
+    from capstan_ocp.routes import Pulley, Route
+    from capstan_ocp.whole_rod import whole_route
+
+    route = Route([Pulley((0.0, 0.0), 5.0, 0.35, "right"), Pulley((40.0, 5.0), 8.0, 0.2, "left")],
+                  (0.0, -1.0), (0.0, 1.0))
+    n = 1200
+    h = 120.0 / n
+    for f0 in (2e-2, 5.5e-3, 2e-3):
+        sol = co.solve_route(f0, route, ell=120.0)
+        rod = whole_route(f0, route, ell=120.0, n=n)
+        assert rod.kinds == sol.kinds and rod.complementarity < 1e-8
+        assert abs(rod.ratio / sol.ratio - 1) < 2e-3
+        for c, (first, last) in zip(sol.contacts, rod.spans):
+            a, b = (c.s_a, c.s_a) if c.kind == "point" else (c.s_b, c.s_c)
+            assert abs(first - a) < 3 * h and abs(last - b) < 3 * h
+        if sol.kinds == ("point", "arc"):
+            fine = whole_route(f0, route, ell=120.0, n=2 * n)
+            assert fine.kinds == sol.kinds
+            assert abs(fine.ratio / sol.ratio - 1) < 0.6 * abs(rod.ratio / sol.ratio - 1)

@@ -1,0 +1,101 @@
+"""A route's file, command line and picture."""
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import capstan_ocp as co
+from capstan_ocp.cli import main
+from capstan_ocp.routes import Pulley, Route
+
+ROUTE_TOML = """
+pull0 = [0.0, -1.0]
+pullL = [0.0, 1.0]
+ell = 120.0
+
+[[pulley]]
+center = [0.0, 0.0]
+d = 5.0
+mu = 0.35
+side = "right"
+
+[[pulley]]
+center = [40.0, 5.0]
+d = 8.0
+mu = 0.2
+side = "left"
+"""
+
+SHORT = Route([Pulley((0.0, 0.0), 5.0, 0.35, "right"), Pulley((40.0, 5.0), 8.0, 0.2, "left")],
+              (0.0, -1.0), (0.0, 1.0))
+
+
+def test_a_route_file_is_the_route(tmp_path):
+    path = tmp_path / "route.toml"
+    path.write_text(ROUTE_TOML)
+    route, rod = Route.from_toml(path)
+    assert route == SHORT and rod == {"ell": 120.0}
+
+
+@pytest.mark.parametrize("text, match", [
+    ("pull0 = [0, -1]\npullL = [0, 1]\n", "pulley must be given"),
+    ("width = 3\n" + ROUTE_TOML, "unknown keys width"),
+    (ROUTE_TOML.replace("d = 8.0", "d = -8.0"), "pulley 1: d must be > 0"),
+    (ROUTE_TOML.replace('side = "left"', 'side = "left"\nradius = 2'), "pulley 1: unknown keys radius"),
+    (ROUTE_TOML.replace("d = 8.0", ""), "pulley 1 needs center and d"),
+    (ROUTE_TOML.replace("pullL = [0.0, 1.0]", "pullL = [0.0, 0.0]"), "pullL must be a non-zero direction"),
+    ("pull0 = [", "not TOML"),
+])
+def test_bad_route_files_name_the_file_and_key(tmp_path, text, match):
+    path = tmp_path / "route.toml"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=match) as err:
+        Route.from_toml(path)
+    assert str(err.value).startswith(f"route file {path}")
+
+
+def test_cli_route(tmp_path, capsys):
+    path = tmp_path / "route.toml"
+    path.write_text(ROUTE_TOML)
+    png = tmp_path / "route.png"
+    assert main(["route", str(path), "0.0055", "--json", "--plot", str(png)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    sol = co.solve_route(0.0055, SHORT, ell=120.0)
+    assert out["ratio"] == pytest.approx(sol.ratio, rel=1e-12) and out["ell"] == 120.0
+    assert [c["kind"] for c in out["contacts"]] == ["point", "arc"]
+    assert png.stat().st_size > 10_000
+    assert main(["route", str(path), "0.0055", "--ell", "130"]) == 0
+    text = capsys.readouterr().out
+    assert text.startswith("capstan_ocp route: f0 = 0.0055") and "pulley 1: arc" in text
+    assert main(["route", str(path), "0.0055", "--ell", "30"]) == 2
+    assert "ell must exceed" in capsys.readouterr().err
+
+
+def test_cli_route_missing_file_is_one_line():
+    proc = subprocess.run([sys.executable, "-m", "capstan_ocp", "route", "no_such.toml", "0.01"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "route file no_such.toml" in proc.stderr
+
+
+def test_the_route_picture_is_to_scale():
+    """The drawn centre line is the solution's, the faces are a thickness apart, each pulley is a
+    disc of its diameter at its centre, and no point of the rod's faces lies inside a pulley."""
+    sol = co.solve_route(0.0055, SHORT, ell=120.0)
+    ax = sol.plot()
+    line = sol.centre_line()
+    drawn = [ln for ln in ax.lines if ln.get_linestyle() == ":"]
+    assert len(drawn) == 1 and np.array_equal(drawn[0].get_xdata(), line["x"])
+    faces = [ln for ln in ax.lines if ln.get_linestyle() == "-" and len(ln.get_xdata()) == line["x"].size][:2]
+    (xi_, yi_), (xo_, yo_) = ((np.asarray(f.get_xdata()), np.asarray(f.get_ydata())) for f in faces)
+    assert np.allclose(np.hypot(xo_ - xi_, yo_ - yi_), 1.0)
+    discs = ax.patches[:2]
+    for disc, q in zip(discs, SHORT.pulleys):
+        xy = disc.get_xy()
+        assert np.allclose(np.hypot(xy[:, 0] - q.center[0], xy[:, 1] - q.center[1]), q.d / 2)
+        for x, y in ((xi_, yi_), (xo_, yo_)):
+            assert np.hypot(x - q.center[0], y - q.center[1]).min() > q.d / 2 - 1e-6
+    assert ax.get_aspect() == 1.0
+    assert "contacts: point, arc" in ax.get_title()
