@@ -61,6 +61,9 @@ ROUNDS_PER_PULLEY = 3
 #: the smallest contact radius: there the string route is a guess IPOPT converges from.
 STRING_LIKE = 0.05
 
+#: A cold start that fails at a load is tried at loads this factor apart above it.
+BRACKET = 4.0
+
 #: Geometric step of the continuation from the string-like load toward the wanted one.
 CONTINUATION_STEP = 1.6
 
@@ -363,21 +366,53 @@ def _layout(regime: Regime, mesh: Mesh, route: Route, path: Path, xi: float) -> 
 def _solve_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: Mesh, extensible: bool,
                   path: Path | None = None, warm: "RouteSolution | None" = None, method: str = "ipopt",
                   transition: int | None = None) -> "RouteSolution":
-    """Solve one regime of a route from a path (any regime) or a warm solution (the same regime)."""
+    """Solve one regime of a route from a warm solution of the same regime, or from a path.
+
+    From a path (a cold start, or a regime just changed) the solve takes two rungs, as a cold
+    ``co.solve`` does: IPOPT on the coarsened mesh, then Newton's method on ``mesh`` from that
+    answer (IPOPT from the path if Newton fails). The two are the nested pair of the error
+    estimate, which then costs no solve of its own: ``error = |fl/f0 - (fl/f0)_coarse|``.
+    """
     frictions = tuple(q.mu > 0 for q in route.pulleys)
     regime = route_regime(tuple(kinds), frictions, transition)
-    prob = route_problem(regime, mesh, transition is not None, extensible)
     scalars = _params(route, f0, xi, ell)
-    if warm is not None and warm.regime == regime and warm.mesh == mesh and transition is None:
-        widths, sigma = warm.widths, warm.sigma
-        params = prob.parameters(scalars, widths)
-        w0 = warm.w  # scaled by f0 and ks: a self-similar guess at the new load
-    else:
-        widths, sigma = _layout(regime, mesh, route, path, xi)
-        params = prob.parameters(scalars, widths)
-        w0 = prob.unknowns.pack(_values_from_path(regime, route, path, sigma, f0), prob.scale_vector(params))
+    free = transition is not None
+    if warm is not None and warm.regime == regime and warm.mesh == mesh and not free:
+        prob = route_problem(regime, mesh, False, extensible)
+        w, stats, values = _solved(prob, prob.parameters(scalars, warm.widths), warm.w, method)  # w: scaled by f0
+        return _route_solution(route, prob, w, prob.parameters(scalars, warm.widths), warm.sigma, warm.widths,
+                               values, stats, xi, ell, extensible)
+    coarse = _from_path(route, regime, mesh.coarsened(), scalars, path, f0, xi, free, extensible)
+    fine = route_problem(regime, mesh, free, extensible)
+    widths, sigma = _layout(regime, mesh, route, path, xi)
+    params = fine.parameters(scalars, widths)
+    w0 = fine.unknowns.resample(route_problem(regime, coarse.mesh, free, extensible).unknowns, coarse.w,
+                                coarse.sigma, sigma)
     try:
-        w, stats, values = prob.solve(params, w0, method)
+        w, stats, values = _solved(fine, params, w0, "newton")
+    except ConvergenceError:
+        return _from_path(route, regime, mesh, scalars, path, f0, xi, free, extensible)
+    stats.update(cold_status=coarse.stats["status"], cold_iterations=coarse.stats["iterations"])
+    sol = _route_solution(route, fine, w, params, sigma, widths, values, stats, xi, ell, extensible)
+    sol.error = abs(sol.ratio - coarse.ratio)
+    return sol
+
+
+def _from_path(route, regime, mesh, scalars, path, f0, xi, free, extensible) -> "RouteSolution":
+    """IPOPT on one mesh from a path's guess of every unknown."""
+    prob = route_problem(regime, mesh, free, extensible)
+    widths, sigma = _layout(regime, mesh, route, path, xi)
+    params = prob.parameters(scalars, widths)
+    w0 = prob.unknowns.pack(_values_from_path(regime, route, path, sigma, f0), prob.scale_vector(params))
+    w, stats, values = _solved(prob, params, w0, "ipopt")
+    return _route_solution(route, prob, w, params, sigma, widths, values, stats, scalars["xi"], scalars["ell"],
+                           extensible)
+
+
+def _solved(prob: Problem, params, w0, method):
+    """``prob.solve``, and Newton's method from IPOPT's last iterate when it stopped a hair from the root."""
+    try:
+        return prob.solve(params, w0, method)
     except ConvergenceError as exc:
         # IPOPT can stop a hair from the root of a stiff scene (a tiny elastica length), calling
         # it infeasible at residuals of 1e-9: Newton's method from there, checked as always.
@@ -385,7 +420,7 @@ def _solve_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, 
             raise
         w, stats, values = prob.solve(params, exc.last, "newton")
         stats["polished"] = True
-    return _route_solution(route, prob, w, params, sigma, widths, values, stats, xi, ell, extensible)
+        return w, stats, values
 
 
 # --------------------------------------------------------------------------- results
@@ -711,40 +746,71 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
         sol.stats["steps"] = 0
     else:
         sol = _cold(route, string, f0, xi, ell, mesh, extensible)
-    if error:
+    if error and sol.error is None:
         sol.error = _error(sol)
+    elif not error:
+        sol.error = None
     return sol
 
 
 def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
-    """From the string route at the load, with every touched pulley an arc, then with every one a
-    point (the bending-dominated start); failing both, by continuation from a string-like load."""
-    kinds = _string_kinds(route, string)
-    path = _string_path(route, string, f0, xi, ell, kinds)
+    """A cold solve: the starts of :func:`_starts` at the load; failing them, the same at loads
+    :data:`BRACKET` times larger, one after the other up to the string-like load, and from the
+    first that succeeds back down to the load by continuation."""
     failures = []
-    for start in (kinds, tuple("point" if k == "arc" else k for k in kinds)):
-        try:
-            sol = _select(route, start, f0, xi, ell, mesh, extensible, path, None, "ipopt")
-            sol.stats.update(steps=0, start=",".join(start))
-            return sol
-        except (ConvergenceError, NoEquilibriumError) as exc:
-            failures.append(exc)
+    sol = _from_starts(route, string, f0, xi, ell, mesh, extensible, failures)
+    if sol is not None:
+        sol.stats.update(steps=0)
+        return sol
     Rmin = min(q.R for q in route.pulleys)
     f_s = xi / (STRING_LIKE * Rmin) ** 2
-    if f_s <= f0:
-        raise failures[0]
-    loads = np.geomspace(f_s, f0, max(2, int(math.ceil(math.log(f_s / f0) / math.log(CONTINUATION_STEP))) + 1))
+    f = f0
+    while sol is None and f < f_s:
+        f = min(f * BRACKET, f_s)
+        sol = _from_starts(route, string, f, xi, ell, mesh, extensible, failures)
+    if sol is None:
+        raise NoEquilibriumError(f"route at f0 = {f0:.6g}: no admissible equilibrium ({'; '.join(failures[:3])})")
+    start = sol.stats["start"]
+    loads = np.geomspace(f, f0, max(2, int(math.ceil(math.log(f / f0) / math.log(CONTINUATION_STEP))) + 1))
     try:
-        sol = _select(route, kinds, float(loads[0]), xi, ell, mesh, extensible,
-                      _string_path(route, string, float(loads[0]), xi, ell, kinds), None, "ipopt")
-        for f in loads[1:]:
-            sol = _step(route, sol, float(f), xi, ell, mesh, extensible, "ipopt")
+        for g in loads[1:]:
+            sol = _step(route, sol, float(g), xi, ell, mesh, extensible, "newton")
     except (ConvergenceError, NoEquilibriumError) as exc:
-        raise NoEquilibriumError(f"route at f0 = {f0:.6g}: no admissible equilibrium from the string route "
-                                 f"({failures[0]}), from point contacts ({failures[1]}) or by continuation "
-                                 f"({exc})") from None
-    sol.stats.update(steps=len(loads) - 1, start="continuation")
+        raise NoEquilibriumError(f"route at f0 = {f0:.6g}: no admissible equilibrium ({'; '.join(failures[:3])}; "
+                                 f"by continuation from f0 = {f:.4g}: {exc})") from None
+    sol.stats.update(steps=len(loads) - 1, start=f"{start} at f0 = {f:.4g}, then continuation")
     return sol
+
+
+def _from_starts(route, string, f0, xi, ell, mesh, extensible, failures: list) -> RouteSolution | None:
+    """The active set from the string route's path at f0, from each first active set in turn:
+    the estimated one (:func:`_estimated_kinds`), every touched pulley an arc, every one a point
+    (the bending-dominated start). None if all fail; their reasons are appended to ``failures``."""
+    kinds = _string_kinds(route, string)
+    path = _string_path(route, string, f0, xi, ell, kinds)
+    starts = [_estimated_kinds(route, path, kinds, xi), kinds, tuple("point" if k == "arc" else k for k in kinds)]
+    for start in dict.fromkeys(starts):  # in order, each once
+        try:
+            sol = _select(route, start, f0, xi, ell, mesh, extensible, path, None, "ipopt")
+            sol.stats["start"] = ",".join(start)
+            return sol
+        except (ConvergenceError, NoEquilibriumError) as exc:
+            failures.append(f"at f0 = {f0:.4g} from {'/'.join(start)}: {exc}")
+    return None
+
+
+def _estimated_kinds(route: Route, path: Path, kinds: tuple, xi: float) -> tuple:
+    """The first active set: on each wrapped pulley a point below the long-arm static transition
+    load ``xi / (4 R^2 sin^2(phi/4))`` of its string wrap phi, at its incoming string tension,
+    an arc above it (:func:`capstan_ocp.guess.transition_guess` on one cylinder)."""
+    out = list(kinds)
+    for i, (kind, a, b, _) in path.contacts.items():
+        q = route.pulleys[i]
+        wrap = (b - a) / q.R
+        tension = float(np.hypot(*path.force(a - 1e-9)))
+        if wrap > 0 and tension < xi / (4 * q.R ** 2 * math.sin(wrap / 4) ** 2):
+            out[i] = "point"
+    return tuple(out)
 
 
 def _step(route, prev: RouteSolution, f0, xi, ell, mesh, extensible, method, depth: int = 0) -> RouteSolution:

@@ -14,7 +14,8 @@ from pathlib import Path
 #: The figure scripts, in the order of the paper.
 SCRIPTS = ("rod_on_cylinder", "fig09_13_contact_maps", "fig10_14_profiles", "fig11_wrapping_angle",
            "fig15_force_ratio", "fig16_belts", "phi_force_ratio", "phi_transition", "phi_rods",
-           "extensible_rod", "friction_estimate", "friction_fit", "design_map", "string_limit", "solution_plot")
+           "extensible_rod", "friction_estimate", "friction_fit", "design_map", "string_limit", "solution_plot",
+           "routes")
 
 
 def run_all(out_dir="figures", quick: bool = False) -> list[Path]:
