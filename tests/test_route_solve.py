@@ -38,6 +38,24 @@ ONE_PULLEY = [(30, 3e-4), (30, 3e-2), (90, 3e-4), (90, 3e-2), (150, 3e-3), (180,
               (200, 3e-3), (200, 3e-2), (250, 3e-4), (300, 3e-4)]
 
 
+def test_the_cylinders_sliding_regimes_are_generated_as_one_pulley_routes():
+    """The generator writes the sliding regimes as they were written by hand before it, and a
+    one-pulley route's NLP has the very same unknowns and equations (the route's NLP only takes
+    the pulley's centre, side and pull directions as parameters besides)."""
+    from capstan_ocp.assembler import problem, route_problem
+    from capstan_ocp.regimes import REGIMES, Arc, Arm, Contact, route_regime
+
+    assert REGIMES["sliding_point"].phases == (Arm("arm0", "f0"), Arm("arm1", "fl"))
+    assert REGIMES["sliding_point"].joints == (Contact("a", "free", "free"),)
+    assert REGIMES["sliding_arc"].phases == (Arm("arm0", "f0"), Arc("arc", True), Arm("arm1", "fl"))
+    assert REGIMES["sliding_arc"].joints == (Contact("b", "free", "none"), Contact("c", "free", "free"))
+    for kind in ("point", "arc"):
+        assert route_regime((kind,), (True,), cylinder=True) == REGIMES[f"sliding_{kind}"]
+        one, route = problem(f"sliding_{kind}"), route_problem(route_regime((kind,), (True,)))
+        assert one.n_eq == route.n_eq and [b.size for b in one.unknowns.blocks] == \
+            [b.size for b in route.unknowns.blocks]
+
+
 @pytest.mark.parametrize("degrees, f0", ONE_PULLEY)
 def test_a_one_pulley_route_is_the_single_cylinder(degrees, f0):
     """Route.single(d, mu, phi) puts the cylinder at the origin with the load lines of co.solve's
