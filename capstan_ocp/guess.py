@@ -182,6 +182,7 @@ def cold_guess(regime: Regime, scene: Scene, sigma: list[np.ndarray], tilts: tup
             out[f"{ph.name}.L"] = arc_len
     lam_b = f0 * np.cos(th_b + b0)
     for j in regime.joints:
-        out[f"{j.name}.alpha"] = alpha_b if j.name in ("a", "b") else (alpha_c if j.name == "c" else np.pi / 2)
-        out[f"{j.name}.lambda2"] = lam_a * f0 if j.name == "a" else lam_b
+        role = regime.role(j)
+        out[f"{j.name}.alpha"] = {"point": alpha_b, "touchdown": alpha_b, "liftoff": alpha_c}.get(role, np.pi / 2)
+        out[f"{j.name}.lambda2"] = lam_a * f0 if role == "point" else lam_b
     return out

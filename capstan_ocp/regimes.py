@@ -29,10 +29,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal, Union
 
-__all__ = ["Arm", "Arc", "Contact", "Regime", "REGIMES", "regime_for", "route_regime", "KINDS"]
+__all__ = ["Arm", "Arc", "Contact", "Regime", "REGIMES", "regime_for", "route_regime", "KINDS", "ROLES"]
 
 #: The kinds of contact a pulley of a route can have with the rod.
 KINDS = ("none", "point", "arc")
+
+#: What a joint is to its regime, from the phases on its two sides (:meth:`Regime.role`), and the
+#: single cylinder's name of each: a point contact ``a``, touch-down ``b``, lift-off ``c``, the
+#: symmetry plane ``top`` of a half rod (where its mirror image carries on).
+ROLES = {"point": "a", "touchdown": "b", "liftoff": "c", "top": "top"}
 
 
 @dataclass(frozen=True)
@@ -109,6 +114,20 @@ class Regime:
         if self.half != (self.joints[-1].angle == "top"):
             raise ValueError(f"regime {self.name}: a half rod ends at the symmetry plane")
 
+    def role(self, joint: Contact) -> str:
+        """``"point"`` (free arms on both sides, or a half rod's end), ``"touchdown"`` (an arc
+        after it), ``"liftoff"`` (an arc before it, an arm after) or ``"top"`` (a half arc's end)."""
+        i = self.joints.index(joint)
+        left = self.phases[i]
+        right = self.phases[i + 1] if i + 1 < len(self.phases) else None
+        if isinstance(left, Arm):
+            return "touchdown" if isinstance(right, Arc) else "point"
+        return "liftoff" if right is not None else "top"
+
+    def joint_of(self, role: str, pulley: int = 0) -> Contact | None:
+        """The joint with that role on a pulley (None if the regime has none)."""
+        return next((j for j in self.joints if j.pulley == pulley and self.role(j) == role), None)
+
     @property
     def route(self) -> bool:
         """True for a route's regime: its NLP takes every pulley's centre, radius, mu and side as parameters."""
@@ -126,10 +145,10 @@ def _regimes() -> dict:
     static = (
         Regime("static_point", "point", False, True,
                (Arm("arm0", "f0"),),
-               (Contact("a", "top", "none"),)),  # lambda_a = 2 f0 by symmetry
+               (Contact(ROLES["point"], "top", "none"),)),  # lambda_a = 2 f0 by symmetry
         Regime("static_arc", "arc", False, True,
                (Arm("arm0", "f0"), Arc("arc", friction=False)),
-               (Contact("b", "free", "free"), Contact("top", "top", "none"))),
+               (Contact(ROLES["touchdown"], "free", "free"), Contact(ROLES["top"], "top", "none"))),
     )
     sliding = tuple(route_regime((k,), (True,), cylinder=True) for k in ("point", "arc"))
     return {r.name: r for r in static + sliding}
@@ -182,11 +201,11 @@ def route_regime(kinds: tuple, frictions: tuple, transition: int | None = None, 
         f = frictions[i]
         own = None if cylinder else f  # the cylinder's joints take the regime's friction
         if kinds[i] == "point":
-            joints.append(Contact("a" + tag.format(i), "free", "free", i, own, transition == i))
+            joints.append(Contact(ROLES["point"] + tag.format(i), "free", "free", i, own, transition == i))
         else:
-            joints.append(Contact("b" + tag.format(i), "free", "none" if f else "free", i, own))
+            joints.append(Contact(ROLES["touchdown"] + tag.format(i), "free", "none" if f else "free", i, own))
             phases.append(Arc("arc" + tag.format(i), f, i))
-            joints.append(Contact("c" + tag.format(i), "free", "free", i, own))
+            joints.append(Contact(ROLES["liftoff"] + tag.format(i), "free", "free", i, own))
         phases.append(Arm(f"arm{n + 1}", "fl" if n == len(touched) - 1 else "span"))
     if cylinder:
         return Regime(f"sliding_{kinds[0]}", kinds[0], True, False, tuple(phases), tuple(joints))

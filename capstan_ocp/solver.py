@@ -36,7 +36,7 @@ from .collocation import graded_widths, nodes
 from .errors import CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning
 from .guess import cold_guess, transition_guess
 from .layout import interp_columns
-from .regimes import Arc, Arm, Regime, regime_for
+from .regimes import ROLES, Arc, Arm, Regime, regime_for
 from .scene import Scene
 from .solution import Solution, centre_line, margins_of, self_contact_margin, straight_parts
 
@@ -256,12 +256,13 @@ def _finish(prob: Problem, scene: Scene, w, params, sigma, widths, stats: dict, 
         s["D_driving"] += S1 * (1 + s["fl"] * scene.extensible)
     alpha = {j.name: float(values[f"{j.name}.alpha"][0]) for j in regime.joints}
     lambdas = {j.name: float(values[f"{j.name}.lambda2"][0]) for j in regime.joints if j.force == "free"}
-    if regime.half:
-        alpha.pop("top", None)
+    if regime.half:  # the mirror image carries the rest of the rod
+        alpha.pop(ROLES["top"], None)
         if regime.contact == "point":
-            lambdas["a"] = 2 * s["f0"] * math.cos(tilts[0])  # the mirrored halves each pull with f0
+            lambdas[ROLES["point"]] = 2 * s["f0"] * math.cos(tilts[0])  # the mirrored halves each pull with f0
         else:
-            lambdas["c"], alpha["c"] = lambdas["b"], math.pi - alpha["b"]
+            b, c = ROLES["touchdown"], ROLES["liftoff"]
+            lambdas[c], alpha[c] = lambdas[b], math.pi - alpha[b]
 
     def opt(k):
         return None if math.isnan(s[k]) else s[k]
@@ -797,7 +798,8 @@ def arc_at_transition(point: Solution) -> Solution:
     """
     arc_regime = regime_for("arc", point.scene.static)
     v = dict(point.values)
-    th = point.alpha["a"] - np.pi / 2
+    a = point.alpha[ROLES["point"]]
+    th = a - np.pi / 2
     f0, mu, R = point.f0, point.scene.mu, point.scene.R
     nx, ny = float(v["arm0.nx"][0]), float(v["arm0.ny"][0])
     n1, n2 = nx * np.cos(th) + ny * np.sin(th), -nx * np.sin(th) + ny * np.cos(th)  # n(a-) in the local frame
@@ -806,10 +808,10 @@ def arc_at_transition(point: Solution) -> Solution:
     v.update({f"{arc.name}.wrap": np.array([0.0]), f"{arc.name}.L": np.array([0.0]),
               f"{arc.name}.n1": np.full(2, n1), f"{arc.name}.p2": np.full(2, q2), f"{arc.name}.q2": np.full(2, q2),
               f"{arc.name}.n1b": np.array([n1]), f"{arc.name}.n2b": np.array([n2]),
-              "b.alpha": np.array([point.alpha["a"]]), "b.lambda2": np.array([n2]),
-              "c.alpha": np.array([point.alpha["a"]]),
-              "top.alpha": np.array([np.pi / 2]), "top.lambda2": np.array([0.0]),
-              "c.lambda2": np.array([point.lambdas["a"]])})
+              f"{ROLES['touchdown']}.alpha": np.array([a]), f"{ROLES['touchdown']}.lambda2": np.array([n2]),
+              f"{ROLES['liftoff']}.alpha": np.array([a]),
+              f"{ROLES['top']}.alpha": np.array([np.pi / 2]), f"{ROLES['top']}.lambda2": np.array([0.0]),
+              f"{ROLES['liftoff']}.lambda2": np.array([point.lambdas[ROLES["point"]]])})
     sigma = list(point.sigma)
     sigma.insert(1, np.linspace(0.0, 1.0, 2))
     widths = list(point.widths)
