@@ -49,7 +49,8 @@ from .routes import Pulley, Route, StringRoute, string_route
 from .scene import check_finite
 from .solution import ADMISSIBILITY_TOL, self_contact_margin
 
-__all__ = ["RouteContact", "RouteSolution", "solve_route", "sweep_route", "route_transitions", "check_route"]
+__all__ = ["RouteContact", "RouteSolution", "solve_route", "sweep_route", "route_transition", "route_transitions",
+           "check_route", "varied", "VARY", "PULLEY_FIELDS"]
 
 #: The default mesh of a route: that of :func:`capstan_ocp.solve`.
 DEFAULT_MESH = Mesh()
@@ -826,8 +827,23 @@ def _step(route, prev: RouteSolution, f0, xi, ell, mesh, extensible, method, dep
     except (ConvergenceError, NoEquilibriumError):
         if depth >= STEP_HALVINGS:
             raise
-        half = _step(route, prev, math.sqrt(prev.f0 * f0), xi, ell, mesh, extensible, method, depth + 1)
+        mid = _midway(prev, route, f0, xi, ell)
+        half = _step(*mid[:1], prev, *mid[1:], mesh, extensible, method, depth + 1)
         return _step(route, half, f0, xi, ell, mesh, extensible, method, depth + 1)
+
+
+def _midway(prev: RouteSolution, route: Route, f0: float, xi: float, ell: float) -> tuple:
+    """The scene halfway from a solution's to another: geometric in f0 and xi, arithmetic in the
+    rod's length and every pulley's centre, diameter and mu (the pull directions' bisectors)."""
+    def between(a, b):
+        return 0.5 * (np.asarray(a, dtype=float) + np.asarray(b, dtype=float))
+
+    if prev.route != route:
+        pulleys = tuple(Pulley(tuple(between(p.center, q.center)), float(between(p.d, q.d)), float(between(p.mu, q.mu)),
+                               q.side) for p, q in zip(prev.route.pulleys, route.pulleys))
+        route = Route(pulleys, tuple(between(prev.route.pull0, route.pull0)),
+                      tuple(between(prev.route.pullL, route.pullL)))
+    return route, math.sqrt(prev.f0 * f0), math.sqrt(prev.xi * xi), 0.5 * (prev.ell + ell)
 
 
 def _error(sol: RouteSolution) -> float:
@@ -848,38 +864,95 @@ def _error(sol: RouteSolution) -> float:
     return abs(float(values["fl"][0]) / sol.f0 - sol.ratio)
 
 
-def sweep_route(f0s, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0, *, extensible: bool = False,
-                mesh: Mesh = DEFAULT_MESH, error: bool = False, transitions: bool = True) -> list:
-    """Solve a route along a list of loads by continuation, each step warm-started from the last.
+#: What a route sweep can vary: the load, the rod, or a field of pulley i, named with its index
+#: (``d1``: pulley 1's diameter; ``mu0``, ``cx2``, ``cy2``: a friction, a centre's coordinates).
+VARY = ("f0", "xi", "ell")
+PULLEY_FIELDS = ("d", "mu", "cx", "cy")
+
+
+def varied(route: Route, f0: float, xi: float, ell: float, vary: str, value: float) -> tuple:
+    """The scene ``(route, f0, xi, ell)`` with the parameter ``vary`` set to ``value``.
+
+    Raises
+    ------
+    ValueError
+        If ``vary`` is none of :data:`VARY` nor a pulley field ``<d|mu|cx|cy><index>`` of the route.
+    """
+    if vary in VARY:
+        scene = dict(f0=f0, xi=xi, ell=ell)
+        scene[vary] = value
+        return route, scene["f0"], scene["xi"], scene["ell"]
+    m = re.fullmatch(r"(d|mu|cx|cy)(\d+)", str(vary))
+    if m is None or int(m.group(2)) >= len(route.pulleys):
+        raise ValueError(f"vary must be one of {', '.join(VARY)} or a pulley's field d<i>, mu<i>, cx<i>, cy<i> "
+                         f"with i in 0..{len(route.pulleys) - 1}, got {vary!r}")
+    field, i = m.group(1), int(m.group(2))
+    q = route.pulleys[i]
+    center = (value, q.center[1]) if field == "cx" else (q.center[0], value) if field == "cy" else q.center
+    new = Pulley(center, value if field == "d" else q.d, value if field == "mu" else q.mu, q.side)
+    pulleys = route.pulleys[:i] + (new,) + route.pulleys[i + 1:]
+    return Route(pulleys, route.pull0, route.pullL), f0, xi, ell
+
+
+def sweep_route(values, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0, *, vary: str = "f0",
+                f0: float | None = None, extensible: bool = False, mesh: Mesh = DEFAULT_MESH, error: bool = False,
+                transitions: bool = True) -> list:
+    """Solve a route along a list of values of one parameter by continuation, each step warm-started from the last.
+
+    Every scene of the sweep is checked (:func:`check_route`) before the first solve. A step that
+    fails is taken in halves; a contact whose sign conditions fail changes kind on the way.
 
     Parameters
     ----------
-    f0s : sequence of float
-        Loads, in the order to follow (monotone is best).
+    values : sequence of float
+        The values of the swept parameter, in the order to follow (monotone is best): the loads
+        f0 by default.
     route, xi, ell, extensible, mesh : as in :func:`solve_route`
+    vary : str, optional
+        The swept parameter: ``"f0"``, ``"xi"``, ``"ell"``, or a field of pulley i: ``"d<i>"``,
+        ``"mu<i>"``, ``"cx<i>"``, ``"cy<i>"`` (:func:`varied`).
+    f0 : float, optional
+        The load when another parameter is swept (required then).
     error : bool, optional
         Estimate each point's discretisation error.
     transitions : bool, optional
-        When a pulley's contact changes between a point and an arc, locate the load where it does
-        (:func:`route_transition`) and record it in the next point's ``stats["transitions"]``.
+        Along f0: when a pulley's contact changes between a point and an arc, locate the load where
+        it does (:func:`route_transition`) and record it in the next point's ``stats["transitions"]``.
 
     Returns
     -------
     list of RouteSolution
+
+    Examples
+    --------
+    >>> import numpy as np, capstan_ocp as co
+    >>> route = co.Route.single(5.0, 0.35)
+    >>> sols = co.sweep_route(np.linspace(0.2, 0.5, 4), route, ell=40.0, vary="mu0", f0=0.02)
+    >>> [round(s.ratio, 4) for s in sols]
+    [1.5656, 1.9642, 2.4586, 3.0627]
     """
-    f0s = [_check_load(f) for f in np.atleast_1d(np.asarray(f0s, dtype=float))]
+    values = [check_finite(vary, v) for v in np.atleast_1d(np.asarray(values, dtype=float))]
+    if vary == "f0":
+        if f0 is not None:
+            raise ValueError("f0 is the swept parameter here: give its values, not f0=")
+        f0 = values[0] if values else 1.0
+    elif f0 is None:
+        raise ValueError(f"f0 must be given when {vary!r} is swept (the load of every point)")
+    scenes = [varied(route, _check_load(f0), xi, ell, vary, v) for v in values]
+    for r, f, x, e in scenes:
+        _check_load(f)
+        check_route(r, x, e)
     out: list[RouteSolution] = []
-    for f in f0s:
+    for r, f, x, e in scenes:
         if not out:
-            sol = solve_route(f, route, xi, ell, extensible=extensible, mesh=mesh, error=False)
+            sol = solve_route(f, r, x, e, extensible=extensible, mesh=mesh, error=False)
         else:
-            sol = _step(route, out[-1], f, xi, ell, mesh, extensible, "newton")
-            if transitions:
-                found = _transitions_between(route, out[-1], sol)
+            sol = _step(r, out[-1], f, x, e, mesh, extensible, "newton")
+            if transitions and vary == "f0":
+                found = _transitions_between(r, out[-1], sol)
                 if found:
                     sol.stats["transitions"] = found
-        if error:
-            sol.error = _error(sol)
+        sol.error = _error(sol) if error else None
         out.append(sol)
     return out
 

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import capstan_ocp as co
+import capstan_ocp.route_solver
 from capstan_ocp.limits import string_limit
 from capstan_ocp.route_solver import check_route
 from capstan_ocp.routes import Pulley, Route, string_route
@@ -194,6 +195,28 @@ def test_a_sweep_follows_the_cold_solves():
         cold = co.solve_route(s.f0, SHORT, ell=120.0)
         assert s.kinds == cold.kinds and s.ratio == pytest.approx(cold.ratio, rel=1e-9)
     assert {tuple(s.kinds) for s in swept} == {("arc", "arc"), ("point", "arc"), ("point", "point")}
+
+
+@pytest.mark.parametrize("vary, values", [("mu1", [0.1, 0.2, 0.3]), ("cx1", [40.0, 50.0, 60.0]),
+                                          ("xi", [1 / 12, 0.05, 0.02]), ("d0", [5.0, 7.0, 9.0])])
+def test_a_sweep_along_any_scalar_of_the_route(vary, values):
+    """Any scalar of a route is swept by continuation (a pulley's field named with its index):
+    each point is the cold solve of that scene."""
+    swept = co.sweep_route(values, SHORT, ell=120.0, vary=vary, f0=2e-2)
+    for v, s in zip(values, swept):
+        route, f0, xi, ell = co.route_solver.varied(SHORT, 2e-2, 1 / 12, 120.0, vary, v)
+        assert s.route == route and s.xi == xi
+        cold = co.solve_route(f0, route, xi, ell)
+        assert s.kinds == cold.kinds and s.ratio == pytest.approx(cold.ratio, rel=1e-9)
+
+
+def test_bad_sweeps_are_value_errors_before_any_solve():
+    with pytest.raises(ValueError, match=r"^vary must be one of f0, xi, ell or a pulley's field .* 0\.\.1, got 'mu2'"):
+        co.sweep_route([0.1], SHORT, ell=120.0, vary="mu2", f0=2e-2)
+    with pytest.raises(ValueError, match=r"^f0 must be given when 'xi' is swept"):
+        co.sweep_route([0.1], SHORT, ell=120.0, vary="xi")
+    with pytest.raises(ValueError, match=r"^pulleys 0 and 1 overlap"):  # the last scene, checked first
+        co.sweep_route([40.0, 2.0], SHORT, ell=120.0, vary="cx1", f0=2e-2)
 
 
 def test_results_have_names():
