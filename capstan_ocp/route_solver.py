@@ -371,7 +371,7 @@ def _solve_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, 
 
     From a path (a cold start, or a regime just changed) the solve takes two rungs, as a cold
     ``co.solve`` does: IPOPT on the coarsened mesh, then Newton's method on ``mesh`` from that
-    answer (IPOPT from the path if Newton fails). The two are the nested pair of the error
+    answer (IPOPT on ``mesh`` from the path if either fails). The two are the nested pair of the error
     estimate, which then costs no solve of its own: ``error = |fl/f0 - (fl/f0)_coarse|``.
     """
     frictions = tuple(q.mu > 0 for q in route.pulleys)
@@ -383,7 +383,10 @@ def _solve_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, 
         w, stats, values = _solved(prob, prob.parameters(scalars, warm.widths), warm.w, method)  # w: scaled by f0
         return _route_solution(route, prob, w, prob.parameters(scalars, warm.widths), warm.sigma, warm.widths,
                                values, stats, xi, ell, extensible)
-    coarse = _from_path(route, regime, mesh.coarsened(), scalars, path, f0, xi, free, extensible)
+    try:
+        coarse = _from_path(route, regime, mesh.coarsened(), scalars, path, f0, xi, free, extensible)
+    except ConvergenceError:  # a stiff scene can need the finer mesh from the start
+        return _from_path(route, regime, mesh, scalars, path, f0, xi, free, extensible)
     fine = route_problem(regime, mesh, free, extensible)
     widths, sigma = _layout(regime, mesh, route, path, xi)
     params = fine.parameters(scalars, widths)
@@ -847,21 +850,33 @@ def _midway(prev: RouteSolution, route: Route, f0: float, xi: float, ell: float)
 
 
 def _error(sol: RouteSolution) -> float:
-    """``|fl/f0 - (fl/f0 on the coarsened mesh)|``: the nested pair's difference (the coarse
-    solution, of order 2K - 1 lower in accuracy, bounds the fine one's error)."""
-    coarse_mesh = sol.mesh.coarsened()
+    """The discretisation error of fl/f0 from a nested pair of meshes.
+
+    ``|fl/f0 - (fl/f0 on the coarsened mesh)|``: the coarse solution, of order 2K - 1 lower in
+    accuracy, bounds the fine one's error. Where the coarse mesh cannot carry the scene (a stiff
+    one, on long spans), the pair is the mesh and its refinement instead, whose difference is
+    the mesh's own error to leading order.
+    """
     frictions = tuple(q.mu > 0 for q in sol.route.pulleys)
-    prob = route_problem(route_regime(sol.kinds, frictions), coarse_mesh, False, sol.extensible)
-    widths = [w.reshape(-1, 2).sum(axis=1) if w.size % 2 == 0 else w for w in sol.widths]
-    sigma = [nodes(w, coarse_mesh.degree) for w in widths]
-    params = prob.parameters(_params(sol.route, sol.f0, sol.xi, sol.ell), widths)
-    w0 = prob.unknowns.resample(route_problem(sol.regime, sol.mesh, False, sol.extensible).unknowns, sol.w,
-                                sol.sigma, sigma)
-    try:
-        _, _, values = prob.solve(params, w0, "newton")
-    except ConvergenceError:
-        _, _, values = prob.solve(params, w0, "ipopt")
-    return abs(float(values["fl"][0]) / sol.f0 - sol.ratio)
+    source = route_problem(sol.regime, sol.mesh, False, sol.extensible).unknowns
+    pairs = []
+    if all(w.size % 2 == 0 for w in sol.widths):
+        pairs.append((sol.mesh.coarsened(), [w.reshape(-1, 2).sum(axis=1) for w in sol.widths]))
+    pairs.append((sol.mesh.refined(), [np.repeat(w / 2, 2) for w in sol.widths]))
+    for other, widths in pairs:
+        prob = route_problem(route_regime(sol.kinds, frictions), other, False, sol.extensible)
+        sigma = [nodes(w, other.degree) for w in widths]
+        params = prob.parameters(_params(sol.route, sol.f0, sol.xi, sol.ell), widths)
+        w0 = prob.unknowns.resample(source, sol.w, sol.sigma, sigma)
+        try:
+            try:
+                _, _, values = prob.solve(params, w0, "newton")
+            except ConvergenceError:
+                _, _, values = _solved(prob, params, w0, "ipopt")
+        except ConvergenceError:
+            continue
+        return abs(float(values["fl"][0]) / sol.f0 - sol.ratio)
+    raise ConvergenceError("route: no nested mesh converged for the error estimate")
 
 
 #: What a route sweep can vary: the load, the rod, or a field of pulley i, named with its index
