@@ -15,6 +15,7 @@ nav:
   - Regimes, margins and solvers: regimes.md
   - User guide: guide.md
   - Examples: examples.md
+  - Routes over several pulleys: routes.md
   - Where the model stops: limits.md
   - The string limit: string_limit.md
   - Accuracy and speed: accuracy.md

@@ -42,7 +42,19 @@ def test_fit_friction_to_data(tmp_path):
     _png(tmp_path / "fit.png")
 
 
+def test_route_belt_drive(tmp_path):
+    import capstan_ocp as co
+
+    out = _run("route_belt_drive.py", tmp_path)
+    assert "fl/f0 = 1.969089169" in out and "pulley 1: arc s = 285.5" in out
+    stars = dict(map(lambda m: (int(m[0]), float(m[1])), re.findall(r"pulley (\d): point contact below f0 = ([\d.e-]+)", out)))
+    assert stars.keys() == {0, 1} and stars[1] < stars[0]
+    route, rod = co.Route.from_toml(EXAMPLES / "data" / "belt_route.toml")
+    assert co.solve_route(stars[0] * 1.02, route, ell=rod["ell"]).kinds[0] == "arc"
+    _png(tmp_path / "route.png")
+
+
 @pytest.mark.parametrize("name", sorted(p.name for p in EXAMPLES.glob("*.py")))
 def test_every_example_has_a_test(name):
-    tested = {"solve_and_draw.py", "sweep_table_plot.py", "fit_friction_to_data.py"}
+    tested = {"solve_and_draw.py", "sweep_table_plot.py", "fit_friction_to_data.py", "route_belt_drive.py"}
     assert name in tested

@@ -1,0 +1,33 @@
+"""Example 4: a belt over two pulleys, with bending: each pulley's contact, fl/f0 along the load.
+
+The route is read from ``examples/data/belt_route.toml`` (a drive pulley on the belt's right, an
+idler on its left). At one load: the contact on each pulley and the tension it leaves; then fl/f0
+along f0 by continuation, with the load at which each pulley's point contact opens into an arc,
+against the classic law exp(sum mu phi) that belt-drive tools use.
+
+Run: ``python examples/route_belt_drive.py [OUT_DIR]`` (writes OUT_DIR/route.png, default: here).
+"""
+import sys
+from pathlib import Path
+
+import numpy as np
+
+import capstan_ocp as co
+
+out = Path(sys.argv[1] if len(sys.argv) > 1 else ".")
+out.mkdir(parents=True, exist_ok=True)
+
+route, rod = co.Route.from_toml(Path(__file__).parent / "data" / "belt_route.toml")
+sol = co.solve_route(0.02, route, ell=rod["ell"])
+print(sol.summary())
+sol.plot().figure.savefig(out / "route.png", dpi=120, bbox_inches="tight")
+print(f"wrote {out / 'route.png'}")
+
+loads = np.geomspace(0.3, 1e-4, 30)
+swept = co.sweep_route(loads, route, ell=rod["ell"])
+for s in swept:
+    for i, f_star in s.stats.get("transitions", {}).items():
+        print(f"pulley {i}: point contact below f0 = {f_star:.6g}, arc above")
+ratios = [s.ratio for s in swept]
+print(f"fl/f0 along f0 = 0.3 .. 1e-4: {ratios[0]:.4f} .. {ratios[-1]:.4f} (least {min(ratios):.4f}); "
+      f"classic exp(sum mu phi) = {sol.classic:.4f}")
