@@ -34,7 +34,8 @@ _LAZY = {
     "solution": ("Profile", "Solution"),
     "solver": ("solve", "solve_regime", "transition_force"),
     "sweeps": ("SweepResult", "sweep", "sweep_many", "transition_sweep"),
-    "units": ("BELTS", "Belt", "SIResult", "fit_friction_si", "solve_si", "sweep_si"),
+    "units": ("BELTS", "Belt", "RouteSIResult", "SIResult", "fit_friction_si", "solve_route_si", "solve_si",
+              "sweep_si"),
 }
 _WHERE = {name: module for module, names in _LAZY.items() for name in names}
 
@@ -69,4 +70,5 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .solution import Profile, Solution
     from .solver import solve, solve_regime, transition_force
     from .sweeps import SweepResult, sweep, sweep_many, transition_sweep
-    from .units import BELTS, Belt, SIResult, fit_friction_si, solve_si, sweep_si
+    from .units import (BELTS, Belt, RouteSIResult, SIResult, fit_friction_si, solve_route_si, solve_si,
+                        sweep_si)

@@ -278,6 +278,109 @@ def _si_result(belt: Belt, D: float, sol: Solution) -> SIResult:
                     scale(sol.s_b), scale(sol.s_c), math.degrees(sol.wrap), strain, elong, sol)
 
 
+@dataclass(frozen=True)
+class RouteSIResult:
+    """A belt over a route of pulleys, in SI units, with the dimensionless solution it came from.
+
+    Attributes
+    ----------
+    belt : Belt
+    route : Route
+        The route as given: centres and diameters in metres.
+    F0, FL : float
+        The loads at the two ends, N.
+    contacts : tuple of dict
+        Per pulley: ``pulley``, ``kind``, ``S_a_mm``/``S_b_mm``/``S_c_mm`` (arclengths along the
+        unstretched belt; None where not in contact), ``wrap_deg``, ``T_in_N`` and ``T_out_N``
+        (the tensions of the free belt on either side).
+    solution : RouteSolution
+    """
+
+    belt: Belt
+    route: object
+    F0: float
+    FL: float
+    contacts: tuple
+    solution: object
+
+    @property
+    def ratio(self) -> float:
+        return self.FL / self.F0
+
+    @property
+    def classic(self) -> float:
+        """``exp(sum mu_i phi_i)`` at the string route's wraps."""
+        return self.solution.classic
+
+    @property
+    def error(self) -> dict | None:
+        """The error estimate of FL, N (None if the solve estimated none)."""
+        err = self.solution.error
+        return None if err is None else {"FL_N": err * self.F0}
+
+    def as_dict(self) -> dict:
+        return {"belt": self.belt.name, "F0_N": self.F0, "FL_N": self.FL, "ratio": self.ratio,
+                "classic": self.classic, "contacts": [dict(c) for c in self.contacts],
+                **({f"error_{k}": v for k, v in self.error.items()} if self.error else {})}
+
+    def summary(self) -> str:
+        lines = [f"{self.belt.name or 'belt'} over {len(self.contacts)} pulleys: F0 = {self.F0:.6g} N  ->  "
+                 f"FL = {self.FL:.6g} N   (FL/F0 = {self.ratio:.5g}; classic exp(sum mu phi) = {self.classic:.3g})"]
+        for c in self.contacts:
+            where = {"point": lambda: f"point at S = {c['S_a_mm']:.2f} mm",
+                     "arc": lambda: f"arc S = {c['S_b_mm']:.2f} .. {c['S_c_mm']:.2f} mm, wrap {c['wrap_deg']:.2f} deg",
+                     "none": lambda: "no contact"}[c["kind"]]()
+            lines.append(f"  pulley {c['pulley']}: {where}; tension {c['T_in_N']:.5g} -> {c['T_out_N']:.5g} N")
+        if self.error:
+            lines.append("  error    " + ", ".join(f"{k}={v:.2g}" for k, v in self.error.items()))
+        return "\n".join(lines)
+
+    def __repr__(self) -> str:
+        return "RouteSIResult " + self.summary()
+
+
+def solve_route_si(belt: Belt, F0: float, route, **kwargs) -> RouteSIResult:
+    """Solve a belt over a route of pulleys in SI units.
+
+    Parameters
+    ----------
+    belt : Belt
+        Its thickness H sets the unit of length, its EA the unit of force, its length L the rod's.
+    F0 : float
+        Load at the end ``s = 0``, N (> 0).
+    route : Route
+        Pulley centres and diameters in metres (each pulley's mu and side as usual).
+    **kwargs
+        Passed to :func:`capstan_ocp.solve_route` (extensible, mesh, guess, ...).
+
+    Returns
+    -------
+    RouteSIResult
+    """
+    from .route_solver import solve_route
+    from .routes import Pulley, Route
+
+    F0 = _check_finite("F0", F0)
+    if F0 <= 0:
+        raise ValueError(f"F0 must be > 0 (N), got {F0}")
+    if not isinstance(route, Route):
+        raise ValueError(f"route must be a capstan_ocp.Route (centres and diameters in metres), got "
+                         f"{type(route).__name__}")
+    H = belt.H
+    scaled = Route(tuple(Pulley((q.center[0] / H, q.center[1] / H), q.d / H, q.mu, q.side) for q in route.pulleys),
+                   route.pull0, route.pullL)
+    sol = solve_route(F0 / belt.EA, scaled, belt.xi, belt.L / H, **kwargs)
+    mm = H * 1e3
+
+    def at(v):
+        return None if math.isnan(v) else v * mm
+
+    contacts = tuple({"pulley": c.pulley, "kind": c.kind, "S_a_mm": at(c.s_a), "S_b_mm": at(c.s_b),
+                      "S_c_mm": at(c.s_c), "wrap_deg": math.degrees(c.wrap), "T_in_N": c.tension_in * belt.EA,
+                      "T_out_N": c.tension_out * belt.EA} for c in sol.contacts)
+    return RouteSIResult(belt, route, sol.f0 * belt.EA, sol.fl * belt.EA, contacts, sol)
+
+
 #: The belts of Section 7, on a 50 mm steel cylinder.
 BELTS = {
     "steel": Belt(E=155.8e9, H=0.20e-3, L=0.696, section="rectangle", W=9.95e-3, name="steel"),

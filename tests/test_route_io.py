@@ -99,3 +99,26 @@ def test_the_route_picture_is_to_scale():
             assert np.hypot(x - q.center[0], y - q.center[1]).min() > q.d / 2 - 1e-6
     assert ax.get_aspect() == 1.0
     assert "contacts: point, arc" in ax.get_title()
+
+
+def test_a_belt_over_a_route_in_si_units():
+    """solve_route_si scales the route by the belt's thickness and the loads by its EA: one pulley of
+    50 mm is solve_si's steel cylinder (FL and the contact in mm, at an arc load and a point load);
+    over two pulleys the tensions chain from F0 to FL."""
+    belt = co.BELTS["steel"]
+    one = Route([Pulley((0.0, 0.0), 0.050, 0.15)], (0.0, -1.0), (0.0, -1.0))
+    for F0 in (9.81, 0.5):
+        si, route = co.solve_si(belt, F0), co.solve_route_si(belt, F0, one)
+        (c,) = route.contacts
+        assert c["kind"] == si.regime and route.FL == pytest.approx(si.FL, rel=1e-10)
+        got = (c["S_a_mm"],) if si.regime == "point" else (c["S_b_mm"], c["S_c_mm"])
+        assert got == pytest.approx((si.S_a,) if si.regime == "point" else (si.S_b, si.S_c), rel=1e-9)
+    two = Route([Pulley((0.0, 0.0), 0.050, 0.15, "right"), Pulley((0.2, 0.0), 0.080, 0.1, "left")],
+                (0.0, -1.0), (0.0, 1.0))
+    res = co.solve_route_si(belt, 9.81, two)
+    assert res.contacts[0]["T_in_N"] == pytest.approx(9.81, rel=1e-12)
+    assert res.contacts[1]["T_in_N"] == pytest.approx(res.contacts[0]["T_out_N"], rel=1e-12)
+    assert res.contacts[1]["T_out_N"] == pytest.approx(res.FL, rel=1e-12) and 1 < res.ratio < res.classic
+    assert res.error["FL_N"] < 1e-6 and "pulley 1: arc" in res.summary()
+    with pytest.raises(ValueError, match=r"^F0 must be > 0 \(N\)"):
+        co.solve_route_si(belt, 0.0, two)
