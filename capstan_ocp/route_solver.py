@@ -911,7 +911,7 @@ def varied(route: Route, f0: float, xi: float, ell: float, vary: str, value: flo
 
 def sweep_route(values, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0, *, vary: str = "f0",
                 f0: float | None = None, extensible: bool = False, mesh: Mesh = DEFAULT_MESH, error: bool = False,
-                transitions: bool = True) -> list:
+                transitions: bool = True, progress: bool | None = None) -> list:
     """Solve a route along a list of values of one parameter by continuation, each step warm-started from the last.
 
     Every scene of the sweep is checked (:func:`check_route`) before the first solve. A step that
@@ -933,6 +933,9 @@ def sweep_route(values, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0
     transitions : bool, optional
         Along f0: when a pulley's contact changes between a point and an arc, locate the load where
         it does (:func:`route_transition`) and record it in the next point's ``stats["transitions"]``.
+    progress : bool, optional
+        A progress bar (tqdm); by default on sweeps of 20 points or more, on a terminal or in a
+        notebook, as :func:`capstan_ocp.sweep`.
 
     Returns
     -------
@@ -957,7 +960,20 @@ def sweep_route(values, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0
     for r, f, x, e in scenes:
         _check_load(f)
         check_route(r, x, e)
+    from .sweeps import _progress
+
+    bar = _progress(len(scenes), progress, f"route sweep {vary} ({len(route.pulleys)} pulleys)")
     out: list[RouteSolution] = []
+    try:
+        _follow(scenes, out, vary, extensible, mesh, error, transitions, bar)
+    finally:
+        if bar is not None:
+            bar.close()
+    return out
+
+
+def _follow(scenes, out, vary, extensible, mesh, error, transitions, bar) -> None:
+    """The continuation of :func:`sweep_route`: each scene from the last solution, appended to ``out``."""
     for r, f, x, e in scenes:
         if not out:
             sol = solve_route(f, r, x, e, extensible=extensible, mesh=mesh, error=False)
@@ -969,7 +985,8 @@ def sweep_route(values, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0
                     sol.stats["transitions"] = found
         sol.error = _error(sol) if error else None
         out.append(sol)
-    return out
+        if bar is not None:
+            bar.update()
 
 
 def _transitions_between(route: Route, a: RouteSolution, b: RouteSolution) -> dict:

@@ -122,3 +122,24 @@ def test_a_belt_over_a_route_in_si_units():
     assert res.error["FL_N"] < 1e-6 and "pulley 1: arc" in res.summary()
     with pytest.raises(ValueError, match=r"^F0 must be > 0 \(N\)"):
         co.solve_route_si(belt, 0.0, two)
+
+
+def test_a_long_route_sweep_shows_progress(monkeypatch):
+    """sweep_route shows the sweeps' progress bar (tqdm) when asked, one step per point."""
+    import capstan_ocp.sweeps as sweeps
+
+    steps = []
+
+    class Bar:
+        def update(self, n=1):
+            steps.append(n)
+
+        def close(self):
+            steps.append("closed")
+
+    monkeypatch.setattr(sweeps, "_progress", lambda n, progress, desc, unit="point": Bar() if progress else None)
+    co.sweep_route([2e-2, 1.5e-2, 1e-2], SHORT, ell=120.0, progress=True)
+    assert steps == [1, 1, 1, "closed"]
+    steps.clear()
+    co.sweep_route([2e-2, 1.5e-2], SHORT, ell=120.0, progress=False)
+    assert steps == []
