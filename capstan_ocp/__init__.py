@@ -27,8 +27,8 @@ _LAZY = {
     "limits": ("StringLimit", "string_limit"),
     "mesh": ("Mesh",),
     "regimes": ("REGIMES", "Arc", "Arm", "Contact", "Regime"),
-    "route_solver": ("RouteContact", "RouteSolution", "route_transition", "route_transitions", "solve_route",
-                     "sweep_route"),
+    "route_results": ("RouteContact", "RouteSolution"),
+    "route_solver": ("route_transition", "route_transitions", "solve_route", "sweep_route"),
     "routes": ("Pulley", "Route", "string_route"),
     "scene": ("Scene",),
     "solution": ("Profile", "Solution"),
@@ -63,8 +63,8 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .limits import StringLimit, string_limit
     from .mesh import Mesh
     from .regimes import REGIMES, Arc, Arm, Contact, Regime
-    from .route_solver import (RouteContact, RouteSolution, route_transition, route_transitions, solve_route,
-                               sweep_route)
+    from .route_results import RouteContact, RouteSolution
+    from .route_solver import route_transition, route_transitions, solve_route, sweep_route
     from .routes import Pulley, Route, string_route
     from .scene import Scene
     from .solution import Profile, Solution

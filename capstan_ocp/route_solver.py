@@ -9,45 +9,48 @@ straight common tangents, every pulley wrapped by an arc, the tension growing by
 on each, less the pulleys that the taut string clears on their own side ("none"). Each solve's sign
 conditions then say which contact to change, pulley by pulley, until every margin holds:
 
-=========  ==========================================  ============
-contact    failing margin                              becomes
-=========  ==========================================  ============
-arc        ``wrap < 0``, ``p2 < 0`` or ``lambda_c < 0``  point
-point      ``R sigma kappa(a-) + 1 < 0`` (curvature)   arc
-point      ``lambda_a < 0``                            none
-none       clearance ``< 0``                           point
-=========  ==========================================  ============
+=========  ==============================================  ============
+contact    failing margin                                  becomes
+=========  ==============================================  ============
+arc        ``wrap < 0``, ``p2 < 0`` or ``lambda_c < 0``    point
+point      ``R sigma kappa(a-) + 1 < 0`` (curvature)       arc
+point      ``lambda_a < 0``                                none
+none       clearance ``< 0``                               point
+=========  ==============================================  ============
 
-with a bounded number of rounds (a kind seen twice on a pulley is a cycle, refused). Any other
+with a bounded number of rounds (a set of kinds seen twice is a cycle, refused). Any other
 failing margin (a touched pulley's clearance, an arm of negative length, self-contact) refuses
 the solution: :class:`~capstan_ocp.errors.NoEquilibriumError`.
 
-**Guesses.** A regime's unknowns are filled from a *path*: the rod's state along its material
-arclength (position, angle, curvature, internal force) and where each contact starts and ends.
-The string route is a path; so is every solution. A contact that changes kind moves its ends
-(an arc shrinks to its middle point; a point opens into a short arc; a "none" pulley touches at
-the path's closest approach), and the phases are read off the path between the new ends.
+**Guesses** come from *paths* (:mod:`capstan_ocp.route_paths`): the rod's state along its
+arclength and where each contact lies on it, the string route's or a solution's. A contact that
+changes kind moves its ends, and the new regime's phases are read off the path between them.
 
-**Continuation.** If the string route does not lead to an equilibrium at the load (bending
-dominates: point contacts, large curvatures), the load is approached from the string-like load
-``f0_s`` where the elastica length is a twentieth of the smallest radius, in geometric steps, each
-warm-started from the last; :func:`sweep_route` does the same along any list of loads.
+**Cold solves.** From the string route at the load: first each pulley's contact as its
+estimated transition load says, then every pulley an arc, then every one a point. If none leads
+to an equilibrium (bending dominates: point contacts, arms far from the tangents), the same
+starts at loads 4, 16, ... times larger, up to the string-like load where the elastica length
+is a twentieth of the smallest radius, and from the first that succeeds back down to the load
+by continuation, each step warm-started from the last and halved where it fails.
+:func:`sweep_route` follows any list of loads, or of any other scalar of the route, the same way.
 """
 from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from .assembler import Mesh, Problem, route_problem
-from .collocation import graded_widths, nodes
+from .collocation import nodes
 from .errors import ConvergenceError, NoEquilibriumError
-from .regimes import Arm, Regime, route_regime
+from .regimes import route_regime
+from .route_paths import (Path, end_arms, layout, path_of, route_params, string_kinds, string_path,
+                          values_from_path)
+from .route_results import RouteContact, RouteSolution, route_solution
 from .routes import Pulley, Route, StringRoute, string_route
 from .scene import check_finite
-from .solution import ADMISSIBILITY_TOL, self_contact_margin
+from .solution import ADMISSIBILITY_TOL
 
 __all__ = ["RouteContact", "RouteSolution", "solve_route", "sweep_route", "route_transition", "route_transitions",
            "check_route", "varied", "VARY", "PULLEY_FIELDS"]
@@ -73,15 +76,6 @@ POLISH_FROM = 1e-5
 
 #: Halvings of a continuation step that fails, before the step is given up.
 STEP_HALVINGS = 4
-
-#: Half the angle of the arc that a point contact opens into when its curvature bound fails.
-OPENING = 0.02
-
-
-def _margin_pulley(name: str) -> int | None:
-    """The pulley a margin belongs to (its trailing index), or None for a margin of the whole rod."""
-    m = re.fullmatch(r"(?:clearance|wrap_arc|p2_arc|curvature_[abc]|lambda_[abc])(\d+)", name)
-    return int(m.group(1)) if m else None
 
 
 # --------------------------------------------------------------------------- the route, checked
@@ -111,257 +105,15 @@ def check_route(route: Route, xi: float, ell: float) -> StringRoute:
                 raise ValueError(f"pulleys {i} and {j} overlap: their centres are {dist:.6g} apart, which must "
                                  f"exceed the sum of their radii {0.5 * (p[i].d + p[j].d):.6g}")
     string = string_route(route)  # raises on successive pulleys too close for a span
-    kinds = _string_kinds(route, string)
+    kinds = string_kinds(route, string)
     touched = [i for i, k in enumerate(kinds) if k != "none"]
     sub = Route(tuple(p[i] for i in touched), route.pull0, route.pullL)
-    L0, L1 = _end_arms(sub, string_route(sub), ell)
+    L0, L1 = end_arms(sub, string_route(sub), ell)
     if min(L0, L1) <= 0:
         need = ell - min(L0, L1) * 2
         raise ValueError(f"ell must exceed {need:.6g} for this route (the string route's length between the load "
                          f"lines, with both end arms of positive length), got {ell}")
     return string
-
-
-def _end_arms(route: Route, string: StringRoute, ell: float) -> tuple[float, float]:
-    """Lengths of the two end arms of the string route: the closure and the total length.
-
-    With ``r(0) = t_0 + L0 e0`` and ``r(ell) = l_n + L1 eL`` (t: touch-down, l: lift-off),
-    ``(r(0) - c_0).e0 = (r(ell) - c_n).eL`` and ``L0 + L1 = ell - inner``.
-    """
-    e0, eL = np.asarray(route.pull0), np.asarray(route.pullL)
-    inner = float(string.wrapped_length.sum() + string.spans.sum())
-    a = float((string.touchdown[0] - route.pulleys[0].center) @ e0)
-    b = float((string.liftoff[-1] - route.pulleys[-1].center) @ eL)
-    total = ell - inner
-    L0 = 0.5 * (total + b - a)
-    return L0, total - L0
-
-
-# --------------------------------------------------------------------------- paths: guesses of any regime
-
-@dataclass
-class Path:
-    """The rod's state along its material arclength, and where each contact lies on it.
-
-    ``s, x, y, th, kappa, nx, ny`` are node values (piecewise linear between them; the force
-    is read inside a phase, never across a joint). ``contacts[i] = (kind, s_start, s_end,
-    lambda)`` for each touched pulley i; ``lambda`` is the concentrated force there (at the
-    point, or at lift-off).
-    """
-
-    s: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    th: np.ndarray
-    kappa: np.ndarray
-    nx: np.ndarray
-    ny: np.ndarray
-    contacts: dict
-    fl: float
-
-    def at(self, key: str, s) -> np.ndarray:
-        return np.interp(s, self.s, getattr(self, key))
-
-    def force(self, s: float) -> np.ndarray:
-        return np.array([self.at("nx", s), self.at("ny", s)])
-
-
-def _string_path(route: Route, string: StringRoute, f0: float, xi: float, ell: float, kinds: tuple) -> Path:
-    """The string route as a path: straight spans, arcs on the pulleys touched, tension by exp(mu phi)."""
-    touched = [i for i, k in enumerate(kinds) if k != "none"]
-    sub = Route(tuple(route.pulleys[i] for i in touched), route.pull0, route.pullL)
-    st = string_route(sub) if len(touched) < len(kinds) else string
-    L0, L1 = _end_arms(sub, st, ell)
-    parts, contacts, T, s0 = [], {}, f0, 0.0
-
-    def straight(start, theta, length, T, n=60):
-        t = np.array([math.cos(theta), math.sin(theta)])
-        u = np.linspace(0.0, length, n)
-        parts.append((s0 + u, start[0] + u * t[0], start[1] + u * t[1], np.full(n, theta), np.zeros(n),
-                      np.full(n, T * t[0]), np.full(n, T * t[1])))
-        return s0 + length
-
-    theta0 = st.directions[0]
-    s0 = straight(st.touchdown[0] - L0 * np.array([math.cos(theta0), math.sin(theta0)]), theta0, L0, T)
-    for k, i in enumerate(touched):
-        q: Pulley = route.pulleys[i]
-        wrap, sg, R = float(st.wraps[k]), q.sigma, q.R
-        th_in = st.directions[k]
-        u = np.linspace(0.0, 1.0, 60)
-        th = th_in - sg * wrap * u
-        alpha = th + sg * math.pi / 2
-        n1 = T * np.exp(q.mu * wrap * u)
-        n2 = sg * q.mu * n1 / (2 * R)
-        c, sn = np.cos(th), np.sin(th)
-        parts.append((s0 + R * wrap * u, q.center[0] + R * np.cos(alpha), q.center[1] + R * np.sin(alpha), th,
-                      np.full(60, -sg / R), n1 * c - n2 * sn, n1 * sn + n2 * c))
-        T = float(n1[-1])
-        contacts[i] = ("arc", s0, s0 + R * wrap, math.sqrt(xi * T) / R)
-        s0 += R * wrap
-        if k < len(touched) - 1:
-            s0 = straight(st.liftoff[k], st.directions[k + 1], float(st.spans[k]), T)
-    straight(st.liftoff[-1], st.directions[-1], L1, T)
-    arrays = [np.concatenate(a) for a in zip(*parts)]
-    return Path(*arrays, contacts=contacts, fl=T)
-
-
-def _path_of(sol: "RouteSolution") -> Path:
-    """A solution as a path."""
-    regime, v, sigma = sol.regime, sol.values, sol.sigma
-    parts, contacts = [], {}
-    for ip, ph in enumerate(regime.phases):
-        s0, L = float(v[f"{ph.name}.s0"][0]), float(v[f"{ph.name}.L"][0])
-        s = s0 + L * sigma[ip]
-        if isinstance(ph, Arm):
-            n = np.ones_like(s)
-            parts.append((s, v[f"{ph.name}.x"], v[f"{ph.name}.y"], v[f"{ph.name}.th"], v[f"{ph.name}.kappa"],
-                          float(v[f"{ph.name}.nx"][0]) * n, float(v[f"{ph.name}.ny"][0]) * n))
-        else:
-            q = sol.route.pulleys[ph.pulley]
-            wrap = float(v[f"{ph.name}.wrap"][0])
-            alpha = float(v[f"{ph.name}.alpha0"][0]) - q.sigma * wrap * sigma[ip]
-            th = alpha - q.sigma * math.pi / 2
-            n1, n2 = v[f"{ph.name}.n1"], v[f"{ph.name}.n2"]
-            c, sn = np.cos(th), np.sin(th)
-            parts.append((s, q.center[0] + q.R * np.cos(alpha), q.center[1] + q.R * np.sin(alpha), th,
-                          np.full(s.size, -q.sigma / q.R), n1 * c - n2 * sn, n1 * sn + n2 * c))
-    for c in sol.contacts:
-        if c.kind == "point":
-            contacts[c.pulley] = ("point", c.s_a, c.s_a, c.lambdas[f"a{c.pulley}"])
-        elif c.kind == "arc":
-            contacts[c.pulley] = ("arc", c.s_b, c.s_c, c.lambdas[f"c{c.pulley}"])
-    arrays = [np.concatenate(a) for a in zip(*parts)]
-    return Path(*arrays, contacts=contacts, fl=sol.fl)
-
-
-def _moved_contacts(path: Path, route: Route, kinds: tuple) -> dict:
-    """Where each contact of the new kinds starts and ends on the path, and its concentrated force."""
-    out = {}
-    for i, kind in enumerate(kinds):
-        if kind == "none":
-            continue
-        q = route.pulleys[i]
-        old = path.contacts.get(i)
-        if old is None:  # a pulley touched anew: at the path's closest approach
-            dist = np.hypot(path.x - q.center[0], path.y - q.center[1])
-            k = int(np.argmin(dist))
-            old = ("point", path.s[k], path.s[k], 1e-3 * abs(path.fl))
-        was, a, b, lam = old
-        if kind == "point":
-            if was == "arc":  # the arc shrinks to its middle; its net force is the point's
-                jump = path.force(b + 1e-9) - path.force(a - 1e-9)
-                lam = float(np.hypot(*jump)) / math.sqrt(1 + q.mu ** 2)
-            out[i] = ("point", 0.5 * (a + b), 0.5 * (a + b), lam)
-        else:
-            if was == "point":  # the point opens into a short arc
-                a, b, lam = a - OPENING * q.R, b + OPENING * q.R, 0.5 * lam
-            out[i] = ("arc", a, b, lam)
-    return out
-
-
-def _values_from_path(regime: Regime, route: Route, path: Path, sigma: list, f0: float) -> dict:
-    """Physical values of every unknown of a regime, read off a path with its contacts moved."""
-    moved = _moved_contacts(path, route, regime.kinds)
-    bounds, ell = [], float(path.s[-1])
-    for i in sorted(moved):
-        bounds.append((moved[i][1], moved[i][2]))
-    values = {"f0": np.array([f0]), "fl": np.array([path.fl])}
-    edges = [0.0]
-    for a, b in bounds:
-        edges += [a, b]
-    edges.append(ell)
-    arm_k, arc_starts = 0, {}
-    ip = 0
-    touched = sorted(moved)
-    for k, i in enumerate(touched):
-        kind, a, b, lam = moved[i]
-        q = route.pulleys[i]
-        arc_starts[i] = a
-        values[f"{'a' if kind == 'point' else 'b'}{i}.alpha"] = path.at("th", a) + q.sigma * math.pi / 2
-        if kind == "point":
-            values[f"a{i}.lambda2"] = lam
-        else:
-            values[f"c{i}.lambda2"] = lam
-            values[f"b{i}.lambda2"] = lam  # used only on a frictionless arc
-    for ph, sg in zip(regime.phases, sigma):
-        if isinstance(ph, Arm):
-            a, b = edges[2 * arm_k], edges[2 * arm_k + 1]
-            arm_k += 1
-            L = max(b - a, 1e-3)
-            s = a + L * sg
-            for key in ("x", "y", "th", "kappa"):
-                values[f"{ph.name}.{key}"] = path.at(key, s)
-            values[f"{ph.name}.L"] = L
-            n = path.force(a + 0.5 * L)
-            values[f"{ph.name}.nx"], values[f"{ph.name}.ny"] = n[0], n[1]
-        else:
-            i = ph.pulley
-            q = route.pulleys[i]
-            _, a, b, _ = moved[i]
-            values[f"{ph.name}.wrap"] = (b - a) / q.R
-            th = path.at("th", a)
-            n = path.force(a + 1e-9 * max(b - a, 1e-9))
-            d1, d2 = np.array([math.cos(th), math.sin(th)]), np.array([-math.sin(th), math.cos(th)])
-            values[f"{ph.name}.n1b"] = float(n @ d1)
-            values[f"{ph.name}.n2b"] = q.sigma * float(n @ d2)
-        ip += 1
-    return values
-
-
-# --------------------------------------------------------------------------- one regime, solved
-
-def _params(route: Route, f0: float, xi: float, ell: float) -> dict:
-    """The route NLP's scalar parameters: the scene and the scales of the unknowns."""
-    Rmin = min(q.R for q in route.pulleys)
-    extent = max([ell / 2] + [math.hypot(*q.center) + q.R for q in route.pulleys])
-    out = {"f0": f0, "xi": xi, "ell": ell, "e0x": route.pull0[0], "e0y": route.pull0[1],
-           "eLx": route.pullL[0], "eLy": route.pullL[1], "fs": f0,
-           "ks": max(1.0 / Rmin, math.sqrt(2 * f0 / xi)), "ls": extent}
-    for i, q in enumerate(route.pulleys):
-        out.update({f"R{i}": q.R, f"mu{i}": q.mu, f"cx{i}": q.center[0], f"cy{i}": q.center[1],
-                    f"sigma{i}": q.sigma})
-    return out
-
-
-def _widths(regime: Regime, mesh: Mesh, route: Route, lengths: list, tensions: list, xi: float) -> list:
-    """Mesh widths per phase: arms graded toward their contacts over the elastica length, arcs
-    toward touch-down over the layer ``mu / 2`` (as for one cylinder)."""
-    out = []
-    for ph, L, T in zip(regime.phases, lengths, tensions):
-        L = max(L, 1e-3)
-        if isinstance(ph, Arm):
-            first = 0.5 * math.sqrt(xi / max(T, 1e-300)) / L
-            if ph.force == "f0":
-                out.append(graded_widths(mesh.arm, first, "end"))
-            elif ph.force == "fl":
-                out.append(graded_widths(mesh.arm, first, "start"))
-            else:  # a span: each half graded toward its contact, as an end arm is
-                half = graded_widths(mesh.arm, 2 * first, "start")
-                out.append(0.5 * np.concatenate([half, half[::-1]]))
-        elif ph.friction:
-            out.append(graded_widths(mesh.arc, 0.1 * route.pulleys[ph.pulley].mu / L, "start"))
-        else:
-            out.append(graded_widths(mesh.arc, 1.0, "start"))
-    return out
-
-
-def _layout(regime: Regime, mesh: Mesh, route: Route, path: Path, xi: float) -> tuple[list, list]:
-    """Widths and node coordinates of a regime whose phases are read off a path."""
-    moved = _moved_contacts(path, route, regime.kinds)
-    edges = [0.0] + [e for i in sorted(moved) for e in moved[i][1:3]] + [float(path.s[-1])]
-    lengths, tensions, arm_k = [], [], 0
-    for ph in regime.phases:
-        if isinstance(ph, Arm):
-            a, b = edges[2 * arm_k], edges[2 * arm_k + 1]
-            arm_k += 1
-            lengths.append(b - a)
-            tensions.append(float(np.hypot(*path.force(0.5 * (a + b)))))
-        else:
-            _, a, b, _ = moved[ph.pulley]
-            lengths.append(b - a)
-            tensions.append(0.0)
-    widths = _widths(regime, mesh, route, lengths, tensions, xi)
-    return widths, [nodes(w, mesh.degree) for w in widths]
 
 
 def _solve_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: Mesh, extensible: bool,
@@ -376,19 +128,19 @@ def _solve_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, 
     """
     frictions = tuple(q.mu > 0 for q in route.pulleys)
     regime = route_regime(tuple(kinds), frictions, transition)
-    scalars = _params(route, f0, xi, ell)
+    scalars = route_params(route, f0, xi, ell)
     free = transition is not None
     if warm is not None and warm.regime == regime and warm.mesh == mesh and not free:
         prob = route_problem(regime, mesh, False, extensible)
         w, stats, values = _solved(prob, prob.parameters(scalars, warm.widths), warm.w, method)  # w: scaled by f0
-        return _route_solution(route, prob, w, prob.parameters(scalars, warm.widths), warm.sigma, warm.widths,
+        return route_solution(route, prob, w, prob.parameters(scalars, warm.widths), warm.sigma, warm.widths,
                                values, stats, xi, ell, extensible)
     try:
         coarse = _from_path(route, regime, mesh.coarsened(), scalars, path, f0, xi, free, extensible)
     except ConvergenceError:  # a stiff scene can need the finer mesh from the start
         return _from_path(route, regime, mesh, scalars, path, f0, xi, free, extensible)
     fine = route_problem(regime, mesh, free, extensible)
-    widths, sigma = _layout(regime, mesh, route, path, xi)
+    widths, sigma = layout(regime, mesh, route, path, xi)
     params = fine.parameters(scalars, widths)
     w0 = fine.unknowns.resample(route_problem(regime, coarse.mesh, free, extensible).unknowns, coarse.w,
                                 coarse.sigma, sigma)
@@ -397,7 +149,7 @@ def _solve_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, 
     except ConvergenceError:
         return _from_path(route, regime, mesh, scalars, path, f0, xi, free, extensible)
     stats.update(cold_status=coarse.stats["status"], cold_iterations=coarse.stats["iterations"])
-    sol = _route_solution(route, fine, w, params, sigma, widths, values, stats, xi, ell, extensible)
+    sol = route_solution(route, fine, w, params, sigma, widths, values, stats, xi, ell, extensible)
     sol.error = abs(sol.ratio - coarse.ratio)
     return sol
 
@@ -405,11 +157,11 @@ def _solve_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, 
 def _from_path(route, regime, mesh, scalars, path, f0, xi, free, extensible) -> "RouteSolution":
     """IPOPT on one mesh from a path's guess of every unknown."""
     prob = route_problem(regime, mesh, free, extensible)
-    widths, sigma = _layout(regime, mesh, route, path, xi)
+    widths, sigma = layout(regime, mesh, route, path, xi)
     params = prob.parameters(scalars, widths)
-    w0 = prob.unknowns.pack(_values_from_path(regime, route, path, sigma, f0), prob.scale_vector(params))
+    w0 = prob.unknowns.pack(values_from_path(regime, route, path, sigma, f0), prob.scale_vector(params))
     w, stats, values = _solved(prob, params, w0, "ipopt")
-    return _route_solution(route, prob, w, params, sigma, widths, values, stats, scalars["xi"], scalars["ell"],
+    return route_solution(route, prob, w, params, sigma, widths, values, stats, scalars["xi"], scalars["ell"],
                            extensible)
 
 
@@ -425,189 +177,6 @@ def _solved(prob: Problem, params, w0, method):
         w, stats, values = prob.solve(params, exc.last, "newton")
         stats["polished"] = True
         return w, stats, values
-
-
-# --------------------------------------------------------------------------- results
-
-@dataclass(frozen=True)
-class RouteContact:
-    """The contact of the rod with one pulley of a route.
-
-    Attributes
-    ----------
-    pulley : int
-        Its index in the route.
-    kind : {"none", "point", "arc"}
-    s_a : float
-        Arclength of a point contact (NaN otherwise).
-    s_b, s_c : float
-        Arclengths of an arc's touch-down and lift-off (NaN otherwise).
-    wrap : float
-        The arc's wrap angle, radians (0 unless an arc).
-    tension_in, tension_out : float
-        ``|n|`` on the free arms before and after the pulley.
-    lambdas : dict
-        Concentrated normal forces at its joints, by joint name (``a<i>``, ``b<i>``, ``c<i>``).
-    margins : dict
-        Its sign conditions (>= 0 when satisfied), by name; ``clearance<i>`` for every kind.
-    """
-
-    pulley: int
-    kind: str
-    s_a: float
-    s_b: float
-    s_c: float
-    wrap: float
-    tension_in: float
-    tension_out: float
-    lambdas: dict
-    margins: dict
-
-    @property
-    def ratio(self) -> float:
-        """``tension_out / tension_in``: this pulley's share of fl/f0."""
-        return self.tension_out / self.tension_in
-
-
-@dataclass
-class RouteSolution:
-    """An admissible equilibrium of a rod over a route.
-
-    Attributes
-    ----------
-    route : Route
-    f0, fl : float
-        The loads at ``s = 0`` and ``s = ell``; ``ratio = fl / f0``.
-    xi, ell : float
-    extensible : bool
-    contacts : tuple of RouteContact
-        One per pulley, in route order.
-    margins : dict
-        Every sign condition of the regime, and ``self_contact``.
-    stats : dict
-        The last solve's ``status``, ``iterations``, ``residual``, ``method``; ``rounds`` (regime
-        changes) and ``steps`` (continuation steps) of the selection.
-    error : float or None
-        Estimate of the discretisation error of fl/f0: the change on the coarsened mesh.
-    """
-
-    route: Route
-    f0: float
-    fl: float
-    xi: float
-    ell: float
-    extensible: bool
-    contacts: tuple
-    margins: dict
-    stats: dict
-    regime: Regime = field(repr=False)
-    mesh: Mesh = field(repr=False)
-    w: np.ndarray = field(repr=False)
-    params: np.ndarray = field(repr=False)
-    sigma: list = field(repr=False)
-    widths: list = field(repr=False)
-    values: dict = field(repr=False)
-    error: float | None = None
-
-    @property
-    def ratio(self) -> float:
-        return self.fl / self.f0
-
-    @property
-    def kinds(self) -> tuple:
-        """The contact kind on each pulley."""
-        return tuple(c.kind for c in self.contacts)
-
-    @property
-    def string(self) -> StringRoute:
-        """The route's string limit: tangent spans and the classic law ``exp(sum mu_i phi_i)``."""
-        return string_route(self.route)
-
-    @property
-    def classic(self) -> float:
-        """The classic capstan law of the route, ``exp(sum_i mu_i phi_i)`` at the string wraps."""
-        return self.string.ratio
-
-    @property
-    def admissible(self) -> bool:
-        return all(v >= -ADMISSIBILITY_TOL for v in self.margins.values())
-
-    @property
-    def failing(self) -> list:
-        return [k for k, v in self.margins.items() if v < -ADMISSIBILITY_TOL]
-
-    def centre_line(self) -> dict:
-        """The centre line along the rod: ``s, x, y, th, kappa, nx, ny`` at every node, in order."""
-        p = _path_of(self)
-        return {k: getattr(p, k) for k in ("s", "x", "y", "th", "kappa", "nx", "ny")}
-
-    def as_dict(self) -> dict:
-        """Plain numbers: the loads, each contact, the classic law and the solve's statistics."""
-        return {"f0": self.f0, "fl": self.fl, "ratio": self.ratio, "classic": self.classic, "xi": self.xi,
-                "ell": self.ell, "extensible": self.extensible, "error": self.error,
-                "contacts": [{"pulley": c.pulley, "kind": c.kind, "s_a": c.s_a, "s_b": c.s_b, "s_c": c.s_c,
-                              "wrap": c.wrap, "tension_in": c.tension_in, "tension_out": c.tension_out,
-                              "lambdas": dict(c.lambdas)} for c in self.contacts],
-                "stats": {k: v for k, v in self.stats.items() if isinstance(v, (int, float, str))}}
-
-    def summary(self) -> str:
-        """A few lines: the loads, then one line per pulley."""
-        err = f", error {self.error:.1e}" if self.error is not None else ""
-        lines = [f"capstan_ocp route: f0 = {self.f0:.6g}, fl = {self.fl:.10g}, fl/f0 = {self.ratio:.10g}{err} "
-                 f"(classic exp(sum mu phi) = {self.classic:.6g})"]
-        for c in self.contacts:
-            if c.kind == "arc":
-                where = f"arc s = {c.s_b:.6g} .. {c.s_c:.6g}, wrap {math.degrees(c.wrap):.4g} deg"
-            elif c.kind == "point":
-                where = f"point at s = {c.s_a:.6g}, lambda = {c.lambdas[f'a{c.pulley}']:.4g}"
-            else:
-                where = f"none, clearance {c.margins[f'clearance{c.pulley}']:.4g} R"
-            lines.append(f"  pulley {c.pulley}: {where}; tension {c.tension_in:.6g} -> {c.tension_out:.6g}")
-        return "\n".join(lines)
-
-    def __repr__(self) -> str:
-        return "RouteSolution " + self.summary().removeprefix("capstan_ocp route: ")
-
-    def plot(self, ax=None, forces: bool = True):
-        """Draw the rod over its pulleys to scale (:func:`capstan_ocp.plotting.plot_route`)."""
-        from .plotting import plot_route
-        return plot_route(self, ax=ax, forces=forces)
-
-
-def _route_solution(route, prob: Problem, w, params, sigma, widths, values, stats, xi, ell, extensible):
-    regime = prob.regime
-    f0 = float(values["f0"][0])
-    fl = float(values["fl"][0])
-    margins = {k: float(values[f"margin.{k}"][0]) for k in prob.sign_names}
-    arms = [ph for ph in regime.phases if isinstance(ph, Arm)]
-    tension = [math.hypot(float(values[f"{a.name}.nx"][0]), float(values[f"{a.name}.ny"][0])) for a in arms]
-    contacts, k = [], 0
-    nan = math.nan
-    for i, kind in enumerate(regime.kinds):
-        mine = {m: v for m, v in margins.items() if _margin_pulley(m) == i}
-        s_a = s_b = s_c = nan
-        wrap, lambdas = 0.0, {}
-        if kind == "none":
-            # Between the arms on either side: the tension passes unchanged.
-            t_in = t_out = tension[k]
-        else:
-            t_in, t_out = tension[k], tension[k + 1]
-            k += 1
-            if kind == "point":
-                s_a = float(values[f"summary.s_start{i}"][0])
-                lambdas[f"a{i}"] = float(values[f"a{i}.lambda2"][0])
-            else:
-                s_b, s_c = float(values[f"summary.s_start{i}"][0]), float(values[f"summary.s_end{i}"][0])
-                wrap = float(values[f"summary.wrap{i}"][0])
-                lambdas[f"c{i}"] = float(values[f"c{i}.lambda2"][0])
-                if f"b{i}.lambda2" in values:
-                    lambdas[f"b{i}"] = float(values[f"b{i}.lambda2"][0])
-        contacts.append(RouteContact(i, kind, s_a, s_b, s_c, wrap, t_in, t_out, lambdas, mine))
-    sol = RouteSolution(route, f0, fl, xi, ell, extensible, tuple(contacts), margins, dict(stats), regime,
-                        prob.mesh, w, params, sigma, widths, values)
-    line = sol.centre_line()
-    sol.margins["self_contact"] = self_contact_margin(line["s"], line["x"], line["y"])
-    return sol
 
 
 # --------------------------------------------------------------------------- selection
@@ -648,39 +217,8 @@ def _select(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: 
             raise NoEquilibriumError(f"route at f0 = {f0:.6g}: kinds {sol.kinds} fail {', '.join(sol.failing)} "
                                      f"({why})")
         seen.add(nxt)
-        kinds, path, warm, rounds = nxt, _path_of(sol), None, rounds + 1
+        kinds, path, warm, rounds = nxt, path_of(sol), None, rounds + 1
     raise NoEquilibriumError(f"route at f0 = {f0:.6g}: no admissible regime in {rounds} rounds")
-
-
-def _string_kinds(route: Route, string: StringRoute) -> tuple:
-    """The pulleys the taut string touches: drop each intermediate pulley that the string route
-    without it clears, lying on its declared side of the rod (a pulley on the wrong side must be
-    wrapped). The first and last pulleys are always touched: the load lines leave from them (the
-    closure measures the ends from their centres)."""
-    kinds = ["arc"] * len(route.pulleys)
-    for i, q in enumerate(route.pulleys[1:-1], start=1):
-        rest = [j for j in range(len(kinds)) if kinds[j] != "none" and j != i]
-        if not rest:
-            continue
-        sub = Route(tuple(route.pulleys[j] for j in rest), route.pull0, route.pullL)
-        try:
-            st = string_route(sub)
-        except ValueError:
-            continue
-        path = _string_path(sub, st, 1.0, 1.0, _polyline_length(st) + 2e3, tuple("arc" for _ in rest))
-        dx, dy = path.x - q.center[0], path.y - q.center[1]
-        k = int(np.argmin(np.hypot(dx, dy)))
-        clear = math.hypot(dx[k], dy[k]) > q.R
-        # The pulley's side of the rod at the closest point: sign of t x (c - r), + on the left.
-        t = (math.cos(path.th[k]), math.sin(path.th[k]))
-        left = t[0] * (-dy[k]) - t[1] * (-dx[k]) > 0
-        if clear and left == (q.sigma < 0):
-            kinds[i] = "none"
-    return tuple(kinds)
-
-
-def _polyline_length(st: StringRoute) -> float:
-    return float(st.wrapped_length.sum() + st.spans.sum())
 
 
 # --------------------------------------------------------------------------- the API
@@ -745,7 +283,7 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
         raise ValueError(f"method must be 'ipopt' or 'newton', got {method!r}")
     string = check_route(route, xi, ell)
     if guess is not None:
-        sol = _select(route, guess.kinds, f0, xi, ell, mesh, extensible, _path_of(guess),
+        sol = _select(route, guess.kinds, f0, xi, ell, mesh, extensible, path_of(guess),
                       guess if guess.route == route else None, method)
         sol.stats["steps"] = 0
     else:
@@ -790,8 +328,8 @@ def _from_starts(route, string, f0, xi, ell, mesh, extensible, failures: list) -
     """The active set from the string route's path at f0, from each first active set in turn:
     the estimated one (:func:`_estimated_kinds`), every touched pulley an arc, every one a point
     (the bending-dominated start). None if all fail; their reasons are appended to ``failures``."""
-    kinds = _string_kinds(route, string)
-    path = _string_path(route, string, f0, xi, ell, kinds)
+    kinds = string_kinds(route, string)
+    path = string_path(route, string, f0, xi, ell, kinds)
     starts = [_estimated_kinds(route, path, kinds, xi), kinds, tuple("point" if k == "arc" else k for k in kinds)]
     for start in dict.fromkeys(starts):  # in order, each once
         try:
@@ -822,11 +360,11 @@ def _step(route, prev: RouteSolution, f0, xi, ell, mesh, extensible, method, dep
     a step that fails is taken in two geometric halves (at most :data:`STEP_HALVINGS` times)."""
     try:
         try:
-            return _select(route, prev.kinds, f0, xi, ell, mesh, extensible, _path_of(prev), prev, method)
+            return _select(route, prev.kinds, f0, xi, ell, mesh, extensible, path_of(prev), prev, method)
         except ConvergenceError:
             if method != "newton":
                 raise
-            return _select(route, prev.kinds, f0, xi, ell, mesh, extensible, _path_of(prev), prev, "ipopt")
+            return _select(route, prev.kinds, f0, xi, ell, mesh, extensible, path_of(prev), prev, "ipopt")
     except (ConvergenceError, NoEquilibriumError):
         if depth >= STEP_HALVINGS:
             raise
@@ -866,7 +404,7 @@ def _error(sol: RouteSolution) -> float:
     for other, widths in pairs:
         prob = route_problem(route_regime(sol.kinds, frictions), other, False, sol.extensible)
         sigma = [nodes(w, other.degree) for w in widths]
-        params = prob.parameters(_params(sol.route, sol.f0, sol.xi, sol.ell), widths)
+        params = prob.parameters(route_params(sol.route, sol.f0, sol.xi, sol.ell), widths)
         w0 = prob.unknowns.resample(source, sol.w, sol.sigma, sigma)
         try:
             try:
@@ -1020,7 +558,7 @@ def route_transition(point: RouteSolution, pulley: int) -> RouteSolution:
     if point.kinds[pulley] != "point":
         raise ValueError(f"pulley {pulley} must be in point contact, got {point.kinds[pulley]!r}")
     sol = _solve_regime(point.route, point.kinds, point.f0, point.xi, point.ell, point.mesh, point.extensible,
-                        path=_path_of(point), transition=pulley)
+                        path=path_of(point), transition=pulley)
     if not sol.admissible:
         raise NoEquilibriumError(f"transition of pulley {pulley}: margins {', '.join(sol.failing)} fail")
     return sol

@@ -171,11 +171,11 @@ def _route_parameters(route, f0: float, xi: float, ell: float, eps: float, ks: f
 
 def _route_string_guess(route, f0: float, xi: float, ell: float, n: int, ks: float) -> np.ndarray:
     """The string route (route_solver's path: tangent spans, arcs, tension by exp(mu phi)) on the grid."""
-    from .route_solver import _string_kinds, _string_path  # the route solver's own string path
+    from .route_paths import string_kinds, string_path  # the route solver's own string path
     from .routes import string_route
 
     string = string_route(route)
-    path = _string_path(route, string, f0, xi, ell, _string_kinds(route, string))
+    path = string_path(route, string, f0, xi, ell, string_kinds(route, string))
     s = np.linspace(0, ell, n + 1)
     ls = _ls(route, ell)
     sm = 0.5 * (s[1:] + s[:-1])

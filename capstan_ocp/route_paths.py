@@ -1,0 +1,301 @@
+"""Paths along a route: the rod's state along its arclength, and every regime's unknowns read off it.
+
+A *path* is the rod's position, angle, curvature and internal force along its material
+arclength, with where each contact starts and ends. The string route is one
+(:func:`string_path`: straight common tangents, arcs, the tension growing by ``exp(mu phi)``);
+every solution is one (:func:`path_of`). A regime's starting guess is read off a path after
+moving the contacts whose kind changes (:func:`moved_contacts`): an arc shrinks to its middle
+point, a point opens into a short arc, a pulley touched anew is touched at the path's closest
+approach. The mesh widths of a regime (graded toward the contacts over the elastica length and
+toward touch-down over the layer mu/2) come from the same path.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .collocation import graded_widths, nodes
+from .mesh import Mesh
+from .regimes import Arm, Regime
+from .routes import Pulley, Route, StringRoute, string_route
+
+if TYPE_CHECKING:
+    from .route_results import RouteSolution
+
+__all__ = ["Path", "string_path", "path_of", "string_kinds", "end_arms", "moved_contacts", "values_from_path",
+           "route_params", "layout"]
+
+#: Half the angle of the arc that a point contact opens into when its curvature bound fails.
+OPENING = 0.02
+
+
+def end_arms(route: Route, string: StringRoute, ell: float) -> tuple[float, float]:
+    """Lengths of the two end arms of the string route: the closure and the total length.
+
+    With ``r(0) = t_0 + L0 e0`` and ``r(ell) = l_n + L1 eL`` (t: touch-down, l: lift-off),
+    ``(r(0) - c_0).e0 = (r(ell) - c_n).eL`` and ``L0 + L1 = ell - inner``.
+    """
+    e0, eL = np.asarray(route.pull0), np.asarray(route.pullL)
+    inner = float(string.wrapped_length.sum() + string.spans.sum())
+    a = float((string.touchdown[0] - route.pulleys[0].center) @ e0)
+    b = float((string.liftoff[-1] - route.pulleys[-1].center) @ eL)
+    total = ell - inner
+    L0 = 0.5 * (total + b - a)
+    return L0, total - L0
+
+
+@dataclass
+class Path:
+    """The rod's state along its material arclength, and where each contact lies on it.
+
+    ``s, x, y, th, kappa, nx, ny`` are node values (piecewise linear between them; the force
+    is read inside a phase, never across a joint). ``contacts[i] = (kind, s_start, s_end,
+    lambda)`` for each touched pulley i; ``lambda`` is the concentrated force there (at the
+    point, or at lift-off).
+    """
+
+    s: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    th: np.ndarray
+    kappa: np.ndarray
+    nx: np.ndarray
+    ny: np.ndarray
+    contacts: dict
+    fl: float
+
+    def at(self, key: str, s) -> np.ndarray:
+        return np.interp(s, self.s, getattr(self, key))
+
+    def force(self, s: float) -> np.ndarray:
+        return np.array([self.at("nx", s), self.at("ny", s)])
+
+
+def string_path(route: Route, string: StringRoute, f0: float, xi: float, ell: float, kinds: tuple) -> Path:
+    """The string route as a path: straight spans, arcs on the pulleys touched, tension by exp(mu phi)."""
+    touched = [i for i, k in enumerate(kinds) if k != "none"]
+    sub = Route(tuple(route.pulleys[i] for i in touched), route.pull0, route.pullL)
+    st = string_route(sub) if len(touched) < len(kinds) else string
+    L0, L1 = end_arms(sub, st, ell)
+    parts, contacts, T, s0 = [], {}, f0, 0.0
+
+    def straight(start, theta, length, T, n=60):
+        t = np.array([math.cos(theta), math.sin(theta)])
+        u = np.linspace(0.0, length, n)
+        parts.append((s0 + u, start[0] + u * t[0], start[1] + u * t[1], np.full(n, theta), np.zeros(n),
+                      np.full(n, T * t[0]), np.full(n, T * t[1])))
+        return s0 + length
+
+    theta0 = st.directions[0]
+    s0 = straight(st.touchdown[0] - L0 * np.array([math.cos(theta0), math.sin(theta0)]), theta0, L0, T)
+    for k, i in enumerate(touched):
+        q: Pulley = route.pulleys[i]
+        wrap, sg, R = float(st.wraps[k]), q.sigma, q.R
+        th_in = st.directions[k]
+        u = np.linspace(0.0, 1.0, 60)
+        th = th_in - sg * wrap * u
+        alpha = th + sg * math.pi / 2
+        n1 = T * np.exp(q.mu * wrap * u)
+        n2 = sg * q.mu * n1 / (2 * R)
+        c, sn = np.cos(th), np.sin(th)
+        parts.append((s0 + R * wrap * u, q.center[0] + R * np.cos(alpha), q.center[1] + R * np.sin(alpha), th,
+                      np.full(60, -sg / R), n1 * c - n2 * sn, n1 * sn + n2 * c))
+        T = float(n1[-1])
+        contacts[i] = ("arc", s0, s0 + R * wrap, math.sqrt(xi * T) / R)
+        s0 += R * wrap
+        if k < len(touched) - 1:
+            s0 = straight(st.liftoff[k], st.directions[k + 1], float(st.spans[k]), T)
+    straight(st.liftoff[-1], st.directions[-1], L1, T)
+    arrays = [np.concatenate(a) for a in zip(*parts)]
+    return Path(*arrays, contacts=contacts, fl=T)
+
+
+def path_of(sol: "RouteSolution") -> Path:
+    """A solution as a path."""
+    regime, v, sigma = sol.regime, sol.values, sol.sigma
+    parts, contacts = [], {}
+    for ip, ph in enumerate(regime.phases):
+        s0, L = float(v[f"{ph.name}.s0"][0]), float(v[f"{ph.name}.L"][0])
+        s = s0 + L * sigma[ip]
+        if isinstance(ph, Arm):
+            n = np.ones_like(s)
+            parts.append((s, v[f"{ph.name}.x"], v[f"{ph.name}.y"], v[f"{ph.name}.th"], v[f"{ph.name}.kappa"],
+                          float(v[f"{ph.name}.nx"][0]) * n, float(v[f"{ph.name}.ny"][0]) * n))
+        else:
+            q = sol.route.pulleys[ph.pulley]
+            wrap = float(v[f"{ph.name}.wrap"][0])
+            alpha = float(v[f"{ph.name}.alpha0"][0]) - q.sigma * wrap * sigma[ip]
+            th = alpha - q.sigma * math.pi / 2
+            n1, n2 = v[f"{ph.name}.n1"], v[f"{ph.name}.n2"]
+            c, sn = np.cos(th), np.sin(th)
+            parts.append((s, q.center[0] + q.R * np.cos(alpha), q.center[1] + q.R * np.sin(alpha), th,
+                          np.full(s.size, -q.sigma / q.R), n1 * c - n2 * sn, n1 * sn + n2 * c))
+    for c in sol.contacts:
+        if c.kind == "point":
+            contacts[c.pulley] = ("point", c.s_a, c.s_a, c.lambdas[f"a{c.pulley}"])
+        elif c.kind == "arc":
+            contacts[c.pulley] = ("arc", c.s_b, c.s_c, c.lambdas[f"c{c.pulley}"])
+    arrays = [np.concatenate(a) for a in zip(*parts)]
+    return Path(*arrays, contacts=contacts, fl=sol.fl)
+
+
+def moved_contacts(path: Path, route: Route, kinds: tuple) -> dict:
+    """Where each contact of the new kinds starts and ends on the path, and its concentrated force."""
+    out = {}
+    for i, kind in enumerate(kinds):
+        if kind == "none":
+            continue
+        q = route.pulleys[i]
+        old = path.contacts.get(i)
+        if old is None:  # a pulley touched anew: at the path's closest approach
+            dist = np.hypot(path.x - q.center[0], path.y - q.center[1])
+            k = int(np.argmin(dist))
+            old = ("point", path.s[k], path.s[k], 1e-3 * abs(path.fl))
+        was, a, b, lam = old
+        if kind == "point":
+            if was == "arc":  # the arc shrinks to its middle; its net force is the point's
+                jump = path.force(b + 1e-9) - path.force(a - 1e-9)
+                lam = float(np.hypot(*jump)) / math.sqrt(1 + q.mu ** 2)
+            out[i] = ("point", 0.5 * (a + b), 0.5 * (a + b), lam)
+        else:
+            if was == "point":  # the point opens into a short arc
+                a, b, lam = a - OPENING * q.R, b + OPENING * q.R, 0.5 * lam
+            out[i] = ("arc", a, b, lam)
+    return out
+
+
+def values_from_path(regime: Regime, route: Route, path: Path, sigma: list, f0: float) -> dict:
+    """Physical values of every unknown of a regime, read off a path with its contacts moved."""
+    moved = moved_contacts(path, route, regime.kinds)
+    bounds, ell = [], float(path.s[-1])
+    for i in sorted(moved):
+        bounds.append((moved[i][1], moved[i][2]))
+    values = {"f0": np.array([f0]), "fl": np.array([path.fl])}
+    edges = [0.0]
+    for a, b in bounds:
+        edges += [a, b]
+    edges.append(ell)
+    arm_k, arc_starts = 0, {}
+    ip = 0
+    touched = sorted(moved)
+    for k, i in enumerate(touched):
+        kind, a, b, lam = moved[i]
+        q = route.pulleys[i]
+        arc_starts[i] = a
+        values[f"{'a' if kind == 'point' else 'b'}{i}.alpha"] = path.at("th", a) + q.sigma * math.pi / 2
+        if kind == "point":
+            values[f"a{i}.lambda2"] = lam
+        else:
+            values[f"c{i}.lambda2"] = lam
+            values[f"b{i}.lambda2"] = lam  # used only on a frictionless arc
+    for ph, sg in zip(regime.phases, sigma):
+        if isinstance(ph, Arm):
+            a, b = edges[2 * arm_k], edges[2 * arm_k + 1]
+            arm_k += 1
+            L = max(b - a, 1e-3)
+            s = a + L * sg
+            for key in ("x", "y", "th", "kappa"):
+                values[f"{ph.name}.{key}"] = path.at(key, s)
+            values[f"{ph.name}.L"] = L
+            n = path.force(a + 0.5 * L)
+            values[f"{ph.name}.nx"], values[f"{ph.name}.ny"] = n[0], n[1]
+        else:
+            i = ph.pulley
+            q = route.pulleys[i]
+            _, a, b, _ = moved[i]
+            values[f"{ph.name}.wrap"] = (b - a) / q.R
+            th = path.at("th", a)
+            n = path.force(a + 1e-9 * max(b - a, 1e-9))
+            d1, d2 = np.array([math.cos(th), math.sin(th)]), np.array([-math.sin(th), math.cos(th)])
+            values[f"{ph.name}.n1b"] = float(n @ d1)
+            values[f"{ph.name}.n2b"] = q.sigma * float(n @ d2)
+        ip += 1
+    return values
+
+
+def route_params(route: Route, f0: float, xi: float, ell: float) -> dict:
+    """The route NLP's scalar parameters: the scene and the scales of the unknowns."""
+    Rmin = min(q.R for q in route.pulleys)
+    extent = max([ell / 2] + [math.hypot(*q.center) + q.R for q in route.pulleys])
+    out = {"f0": f0, "xi": xi, "ell": ell, "e0x": route.pull0[0], "e0y": route.pull0[1],
+           "eLx": route.pullL[0], "eLy": route.pullL[1], "fs": f0,
+           "ks": max(1.0 / Rmin, math.sqrt(2 * f0 / xi)), "ls": extent}
+    for i, q in enumerate(route.pulleys):
+        out.update({f"R{i}": q.R, f"mu{i}": q.mu, f"cx{i}": q.center[0], f"cy{i}": q.center[1],
+                    f"sigma{i}": q.sigma})
+    return out
+
+
+def widths_of(regime: Regime, mesh: Mesh, route: Route, lengths: list, tensions: list, xi: float) -> list:
+    """Mesh widths per phase: arms graded toward their contacts over the elastica length, arcs
+    toward touch-down over the layer ``mu / 2`` (as for one cylinder)."""
+    out = []
+    for ph, L, T in zip(regime.phases, lengths, tensions):
+        L = max(L, 1e-3)
+        if isinstance(ph, Arm):
+            first = 0.5 * math.sqrt(xi / max(T, 1e-300)) / L
+            if ph.force == "f0":
+                out.append(graded_widths(mesh.arm, first, "end"))
+            elif ph.force == "fl":
+                out.append(graded_widths(mesh.arm, first, "start"))
+            else:  # a span: each half graded toward its contact, as an end arm is
+                half = graded_widths(mesh.arm, 2 * first, "start")
+                out.append(0.5 * np.concatenate([half, half[::-1]]))
+        elif ph.friction:
+            out.append(graded_widths(mesh.arc, 0.1 * route.pulleys[ph.pulley].mu / L, "start"))
+        else:
+            out.append(graded_widths(mesh.arc, 1.0, "start"))
+    return out
+
+
+def layout(regime: Regime, mesh: Mesh, route: Route, path: Path, xi: float) -> tuple[list, list]:
+    """Widths and node coordinates of a regime whose phases are read off a path."""
+    moved = moved_contacts(path, route, regime.kinds)
+    edges = [0.0] + [e for i in sorted(moved) for e in moved[i][1:3]] + [float(path.s[-1])]
+    lengths, tensions, arm_k = [], [], 0
+    for ph in regime.phases:
+        if isinstance(ph, Arm):
+            a, b = edges[2 * arm_k], edges[2 * arm_k + 1]
+            arm_k += 1
+            lengths.append(b - a)
+            tensions.append(float(np.hypot(*path.force(0.5 * (a + b)))))
+        else:
+            _, a, b, _ = moved[ph.pulley]
+            lengths.append(b - a)
+            tensions.append(0.0)
+    widths = widths_of(regime, mesh, route, lengths, tensions, xi)
+    return widths, [nodes(w, mesh.degree) for w in widths]
+
+
+def string_kinds(route: Route, string: StringRoute) -> tuple:
+    """The pulleys the taut string touches: drop each intermediate pulley that the string route
+    without it clears, lying on its declared side of the rod (a pulley on the wrong side must be
+    wrapped). The first and last pulleys are always touched: the load lines leave from them (the
+    closure measures the ends from their centres)."""
+    kinds = ["arc"] * len(route.pulleys)
+    for i, q in enumerate(route.pulleys[1:-1], start=1):
+        rest = [j for j in range(len(kinds)) if kinds[j] != "none" and j != i]
+        if not rest:
+            continue
+        sub = Route(tuple(route.pulleys[j] for j in rest), route.pull0, route.pullL)
+        try:
+            st = string_route(sub)
+        except ValueError:
+            continue
+        path = string_path(sub, st, 1.0, 1.0, polyline_length(st) + 2e3, tuple("arc" for _ in rest))
+        dx, dy = path.x - q.center[0], path.y - q.center[1]
+        k = int(np.argmin(np.hypot(dx, dy)))
+        clear = math.hypot(dx[k], dy[k]) > q.R
+        # The pulley's side of the rod at the closest point: sign of t x (c - r), + on the left.
+        t = (math.cos(path.th[k]), math.sin(path.th[k]))
+        left = t[0] * (-dy[k]) - t[1] * (-dx[k]) > 0
+        if clear and left == (q.sigma < 0):
+            kinds[i] = "none"
+    return tuple(kinds)
+
+
+def polyline_length(st: StringRoute) -> float:
+    return float(st.wrapped_length.sum() + st.spans.sum())

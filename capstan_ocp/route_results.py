@@ -1,0 +1,204 @@
+"""The results of a route: each pulley's contact and the equilibrium of the whole rod."""
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .assembler import Problem
+from .mesh import Mesh
+from .regimes import Arm, Regime
+from .route_paths import path_of
+from .routes import Route, StringRoute, string_route
+from .solution import ADMISSIBILITY_TOL, self_contact_margin
+
+__all__ = ["RouteContact", "RouteSolution", "route_solution", "margin_pulley"]
+
+
+def margin_pulley(name: str) -> int | None:
+    """The pulley a margin belongs to (its trailing index), or None for a margin of the whole rod."""
+    m = re.fullmatch(r"(?:clearance|wrap_arc|p2_arc|curvature_[abc]|lambda_[abc])(\d+)", name)
+    return int(m.group(1)) if m else None
+
+
+@dataclass(frozen=True)
+class RouteContact:
+    """The contact of the rod with one pulley of a route.
+
+    Attributes
+    ----------
+    pulley : int
+        Its index in the route.
+    kind : {"none", "point", "arc"}
+    s_a : float
+        Arclength of a point contact (NaN otherwise).
+    s_b, s_c : float
+        Arclengths of an arc's touch-down and lift-off (NaN otherwise).
+    wrap : float
+        The arc's wrap angle, radians (0 unless an arc).
+    tension_in, tension_out : float
+        ``|n|`` on the free arms before and after the pulley.
+    lambdas : dict
+        Concentrated normal forces at its joints, by joint name (``a<i>``, ``b<i>``, ``c<i>``).
+    margins : dict
+        Its sign conditions (>= 0 when satisfied), by name; ``clearance<i>`` for every kind.
+    """
+
+    pulley: int
+    kind: str
+    s_a: float
+    s_b: float
+    s_c: float
+    wrap: float
+    tension_in: float
+    tension_out: float
+    lambdas: dict
+    margins: dict
+
+    @property
+    def ratio(self) -> float:
+        """``tension_out / tension_in``: this pulley's share of fl/f0."""
+        return self.tension_out / self.tension_in
+
+
+@dataclass
+class RouteSolution:
+    """An admissible equilibrium of a rod over a route.
+
+    Attributes
+    ----------
+    route : Route
+    f0, fl : float
+        The loads at ``s = 0`` and ``s = ell``; ``ratio = fl / f0``.
+    xi, ell : float
+    extensible : bool
+    contacts : tuple of RouteContact
+        One per pulley, in route order.
+    margins : dict
+        Every sign condition of the regime, and ``self_contact``.
+    stats : dict
+        The last solve's ``status``, ``iterations``, ``residual``, ``method``; ``rounds`` (regime
+        changes) and ``steps`` (continuation steps) of the selection.
+    error : float or None
+        Estimate of the discretisation error of fl/f0: the change on the coarsened mesh.
+    """
+
+    route: Route
+    f0: float
+    fl: float
+    xi: float
+    ell: float
+    extensible: bool
+    contacts: tuple
+    margins: dict
+    stats: dict
+    regime: Regime = field(repr=False)
+    mesh: Mesh = field(repr=False)
+    w: np.ndarray = field(repr=False)
+    params: np.ndarray = field(repr=False)
+    sigma: list = field(repr=False)
+    widths: list = field(repr=False)
+    values: dict = field(repr=False)
+    error: float | None = None
+
+    @property
+    def ratio(self) -> float:
+        return self.fl / self.f0
+
+    @property
+    def kinds(self) -> tuple:
+        """The contact kind on each pulley."""
+        return tuple(c.kind for c in self.contacts)
+
+    @property
+    def string(self) -> StringRoute:
+        """The route's string limit: tangent spans and the classic law ``exp(sum mu_i phi_i)``."""
+        return string_route(self.route)
+
+    @property
+    def classic(self) -> float:
+        """The classic capstan law of the route, ``exp(sum_i mu_i phi_i)`` at the string wraps."""
+        return self.string.ratio
+
+    @property
+    def admissible(self) -> bool:
+        return all(v >= -ADMISSIBILITY_TOL for v in self.margins.values())
+
+    @property
+    def failing(self) -> list:
+        return [k for k, v in self.margins.items() if v < -ADMISSIBILITY_TOL]
+
+    def centre_line(self) -> dict:
+        """The centre line along the rod: ``s, x, y, th, kappa, nx, ny`` at every node, in order."""
+        p = path_of(self)
+        return {k: getattr(p, k) for k in ("s", "x", "y", "th", "kappa", "nx", "ny")}
+
+    def as_dict(self) -> dict:
+        """Plain numbers: the loads, each contact, the classic law and the solve's statistics."""
+        return {"f0": self.f0, "fl": self.fl, "ratio": self.ratio, "classic": self.classic, "xi": self.xi,
+                "ell": self.ell, "extensible": self.extensible, "error": self.error,
+                "contacts": [{"pulley": c.pulley, "kind": c.kind, "s_a": c.s_a, "s_b": c.s_b, "s_c": c.s_c,
+                              "wrap": c.wrap, "tension_in": c.tension_in, "tension_out": c.tension_out,
+                              "lambdas": dict(c.lambdas)} for c in self.contacts],
+                "stats": {k: v for k, v in self.stats.items() if isinstance(v, (int, float, str))}}
+
+    def summary(self) -> str:
+        """A few lines: the loads, then one line per pulley."""
+        err = f", error {self.error:.1e}" if self.error is not None else ""
+        lines = [f"capstan_ocp route: f0 = {self.f0:.6g}, fl = {self.fl:.10g}, fl/f0 = {self.ratio:.10g}{err} "
+                 f"(classic exp(sum mu phi) = {self.classic:.6g})"]
+        for c in self.contacts:
+            if c.kind == "arc":
+                where = f"arc s = {c.s_b:.6g} .. {c.s_c:.6g}, wrap {math.degrees(c.wrap):.4g} deg"
+            elif c.kind == "point":
+                where = f"point at s = {c.s_a:.6g}, lambda = {c.lambdas[f'a{c.pulley}']:.4g}"
+            else:
+                where = f"none, clearance {c.margins[f'clearance{c.pulley}']:.4g} R"
+            lines.append(f"  pulley {c.pulley}: {where}; tension {c.tension_in:.6g} -> {c.tension_out:.6g}")
+        return "\n".join(lines)
+
+    def __repr__(self) -> str:
+        return "RouteSolution " + self.summary().removeprefix("capstan_ocp route: ")
+
+    def plot(self, ax=None, forces: bool = True):
+        """Draw the rod over its pulleys to scale (:func:`capstan_ocp.plotting.plot_route`)."""
+        from .plotting import plot_route
+        return plot_route(self, ax=ax, forces=forces)
+
+
+def route_solution(route, prob: Problem, w, params, sigma, widths, values, stats, xi, ell, extensible):
+    regime = prob.regime
+    f0 = float(values["f0"][0])
+    fl = float(values["fl"][0])
+    margins = {k: float(values[f"margin.{k}"][0]) for k in prob.sign_names}
+    arms = [ph for ph in regime.phases if isinstance(ph, Arm)]
+    tension = [math.hypot(float(values[f"{a.name}.nx"][0]), float(values[f"{a.name}.ny"][0])) for a in arms]
+    contacts, k = [], 0
+    nan = math.nan
+    for i, kind in enumerate(regime.kinds):
+        mine = {m: v for m, v in margins.items() if margin_pulley(m) == i}
+        s_a = s_b = s_c = nan
+        wrap, lambdas = 0.0, {}
+        if kind == "none":
+            # Between the arms on either side: the tension passes unchanged.
+            t_in = t_out = tension[k]
+        else:
+            t_in, t_out = tension[k], tension[k + 1]
+            k += 1
+            if kind == "point":
+                s_a = float(values[f"summary.s_start{i}"][0])
+                lambdas[f"a{i}"] = float(values[f"a{i}.lambda2"][0])
+            else:
+                s_b, s_c = float(values[f"summary.s_start{i}"][0]), float(values[f"summary.s_end{i}"][0])
+                wrap = float(values[f"summary.wrap{i}"][0])
+                lambdas[f"c{i}"] = float(values[f"c{i}.lambda2"][0])
+                if f"b{i}.lambda2" in values:
+                    lambdas[f"b{i}"] = float(values[f"b{i}.lambda2"][0])
+        contacts.append(RouteContact(i, kind, s_a, s_b, s_c, wrap, t_in, t_out, lambdas, mine))
+    sol = RouteSolution(route, f0, fl, xi, ell, extensible, tuple(contacts), margins, dict(stats), regime,
+                        prob.mesh, w, params, sigma, widths, values)
+    line = sol.centre_line()
+    sol.margins["self_contact"] = self_contact_margin(line["s"], line["x"], line["y"])
+    return sol
