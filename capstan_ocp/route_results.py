@@ -160,7 +160,22 @@ class RouteSolution:
         return "\n".join(lines)
 
     def __repr__(self) -> str:
-        return "RouteSolution " + self.summary().removeprefix("capstan_ocp route: ")
+        from .display import clipped
+
+        return clipped(("RouteSolution " + self.summary().removeprefix("capstan_ocp route: ")).splitlines(),
+                       more=" (.summary())")
+
+    def _repr_html_(self) -> str:
+        from .display import html_table, number
+
+        rows = [("loads", f"f0 = {self.f0:.6g}, fl = {self.fl:.10g}, fl/f0 = {self.ratio:.10g}"),
+                ("string law", f"exp(sum mu phi) = {self.classic:.6g}"),
+                ("rod", f"xi = {self.xi:.6g}, ell = {self.ell:.6g}, extensible = {self.extensible}"),
+                ("error", number(self.error, 2))]
+        body = [(c.pulley, c.kind, number(c.s_a), number(c.s_b), number(c.s_c), number(math.degrees(c.wrap), 5),
+                 number(c.tension_in), number(c.tension_out)) for c in self.contacts]
+        return html_table("capstan_ocp RouteSolution", rows,
+                          ("pulley", "kind", "s_a", "s_b", "s_c", "wrap (deg)", "tension in", "tension out"), body)
 
     def plot(self, ax=None, forces: bool = True):
         """Draw the rod over its pulleys to scale (:func:`capstan_ocp.plotting.plot_route`)."""

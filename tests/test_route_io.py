@@ -143,3 +143,17 @@ def test_a_long_route_sweep_shows_progress(monkeypatch):
     steps.clear()
     co.sweep_route([2e-2, 1.5e-2], SHORT, ell=120.0, progress=False)
     assert steps == []
+
+
+def test_route_results_have_notebook_manners():
+    """A repr of at most 15 lines however many pulleys, and an HTML table with a row per pulley."""
+    from capstan_ocp.display import MAX_LINES
+
+    many = Route(tuple(Pulley((30.0 * k, 0.0 if k % 2 == 0 else -10.0), 5.0, 0.1, "right" if k % 2 == 0 else "left")
+                       for k in range(17)), (0.0, -1.0), (0.0, -1.0))
+    sol = co.solve_route(0.05, many, ell=700.0)
+    assert len(sol.contacts) == 17 and sol.admissible
+    text = repr(sol)
+    assert len(text.splitlines()) == MAX_LINES and text.endswith("more lines (.summary())")
+    page = sol._repr_html_()
+    assert page.count("<tr>") == 4 + 1 + 17 and "RouteSolution" in page  # 4 rows, a header, a row a pulley
