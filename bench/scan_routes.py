@@ -12,10 +12,12 @@ pulling straight up (left) or down (right). Every scene is solved cold with
 - NoEquilibriumError, which names the margins that fail;
 - ConvergenceError.
 
-The admissible solutions among every 7th scene of the grid are checked with the contact-agnostic
-``whole_route`` on 1200 intervals: the same kinds, and fl/f0 within 2e-3.
+The admissible solutions among every 7th scene of the grid, at loads of 2e-3 and more
+(:data:`CHECK_FROM`), are checked with the contact-agnostic ``whole_route`` on 1200 intervals:
+the same kinds (an arc shorter than a thickness is a point to it), and fl/f0 within its
+first-order error (:data:`RATIO_TOL`).
 
-Run: ``python bench/scan_routes.py`` (about 2 minutes on 2 cores).
+Run: ``python bench/scan_routes.py [--verbose] [--check-every 7]``.
 """
 from __future__ import annotations
 
@@ -35,6 +37,20 @@ SIDES = ("left", "right")
 IDLERS = ((8.0, 0.2), (3.0, 0.0), (12.0, 0.5))  # d1, mu1
 LOADS = np.geomspace(1e-4, 0.3, 6)
 ELL = 240.0
+
+#: whole_route is run from loads of 2e-3 up. Below, the stiff rod is far from the string shape
+#: that its homotopy starts from: at f0 = 1e-4 over the idler at (30, 20) it had not converged
+#: in 900 s.
+CHECK_FROM = 2e-3
+
+#: whole_route is first order: tests/test_whole_rod.py measures 1.1e-3 in fl/f0 at h = 0.1, and
+#: the error halves with h. Here h = ELL / 1200 = 0.2.
+RATIO_TOL = 4e-3
+
+
+def as_seen(sol) -> tuple:
+    """The kinds as whole_route names them: a contact set shorter than a thickness is a point."""
+    return tuple("point" if c.kind == "arc" and c.s_c - c.s_b < 1.0 else c.kind for c in sol.contacts)
 
 
 def route_of(position, side, d1, mu1) -> co.Route:
@@ -60,7 +76,7 @@ def product_check(sol) -> float | None:
     return abs(sol.ratio / (a.ratio * b.ratio) - 1)
 
 
-def main():
+def main(verbose: bool = False, check_every: int = 7):
     warnings.simplefilter("ignore", (co.StrainWarning, co.MultipleEquilibriaWarning))
     count, why, kinds = collections.Counter(), collections.Counter(), collections.Counter()
     worst, checked, agreed, times, unconverged, differ = 0.0, 0, 0, [], [], []
@@ -80,6 +96,8 @@ def main():
             continue
         finally:
             times.append(time.perf_counter() - t)
+            if verbose:
+                print(f"{k:3d} {pos} {side:5s} d1={d1:g} f0={f0:.3g}: {1e3 * times[-1]:.0f} ms", flush=True)
         count["admissible"] += 1
         kinds[sol.kinds] += 1
         try:
@@ -88,14 +106,14 @@ def main():
             diff = None
         if diff is not None:
             worst = max(worst, diff)
-        if k % 7 == 0:
+        if check_every and k % check_every == 0 and f0 >= CHECK_FROM:
             checked += 1
             try:
                 rod = whole_route(float(f0), route, ell=ELL, n=1200)
             except co.ConvergenceError as exc:
                 unconverged.append(f"{pos} {side} d1={d1} f0={f0:.3g}: {exc}")
                 continue
-            same = rod.kinds == sol.kinds and abs(rod.ratio / sol.ratio - 1) < 2e-3
+            same = rod.kinds == as_seen(sol) and abs(rod.ratio / sol.ratio - 1) < RATIO_TOL
             agreed += same
             if not same:
                 differ.append(f"{pos} {side} d1={d1} f0={f0:.3g}: solve_route {sol.kinds} {sol.ratio:.6g}, "
@@ -107,11 +125,17 @@ def main():
     print("refusals name:", dict(why))
     print("contact kinds:", {"/".join(k): n for k, n in kinds.items()})
     print(f"product of single-pulley ratios (spans >= 30 elastica lengths): worst relative difference {worst:.1e}")
-    print(f"whole_route on the admissible scenes among every 7th: {agreed} of {checked} with the same kinds and "
-          f"fl/f0 within 2e-3; {len(unconverged)} did not converge")
+    print(f"whole_route on the admissible scenes among every {check_every}th from f0 = {CHECK_FROM:g}: {agreed} of "
+          f"{checked} with the same kinds and fl/f0 within {RATIO_TOL:g}; {len(unconverged)} did not converge")
     for line in unconverged + differ:
         print("  ", line)
 
 
 if __name__ == "__main__":
-    main()
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--verbose", action="store_true", help="a line per scene")
+    ap.add_argument("--check-every", type=int, default=7, help="whole_route on every N-th scene (0: none)")
+    args = ap.parse_args()
+    main(args.verbose, args.check_every)

@@ -273,8 +273,8 @@ def layout(regime: Regime, mesh: Mesh, route: Route, path: Path, xi: float) -> t
 def string_kinds(route: Route, string: StringRoute) -> tuple:
     """The pulleys the taut string touches: drop each intermediate pulley that the string route
     without it clears, lying on its declared side of the rod (a pulley on the wrong side must be
-    wrapped). The first and last pulleys are always touched: the load lines leave from them (the
-    closure measures the ends from their centres)."""
+    wrapped). The first and last pulleys start touched: the load lines leave from them (the
+    closure measures the ends from their centres); the active set may still lift the rod off them."""
     kinds = ["arc"] * len(route.pulleys)
     for i, q in enumerate(route.pulleys[1:-1], start=1):
         rest = [j for j in range(len(kinds)) if kinds[j] != "none" and j != i]
