@@ -14,8 +14,8 @@ pulling straight up (left) or down (right). Every scene is solved cold with
 
 The admissible solutions among every 7th scene of the grid, at loads of 2e-3 and more
 (:data:`CHECK_FROM`), are checked with the contact-agnostic ``whole_route`` on 1200 intervals:
-the same kinds (an arc shorter than a thickness is a point to it), and fl/f0 within its
-first-order error (:data:`RATIO_TOL`).
+the same contact sets (no contact where solve_route has none, and otherwise each set's ends within
+3 intervals of the point or the arc), and fl/f0 within its first-order error (:data:`RATIO_TOL`).
 
 Run: ``python bench/scan_routes.py [--verbose] [--check-every 7]``.
 """
@@ -48,9 +48,19 @@ CHECK_FROM = 2e-3
 RATIO_TOL = 4e-3
 
 
-def as_seen(sol) -> tuple:
-    """The kinds as whole_route names them: a contact set shorter than a thickness is a point."""
-    return tuple("point" if c.kind == "arc" and c.s_c - c.s_b < 1.0 else c.kind for c in sol.contacts)
+def consistent(sol, rod, h: float) -> bool:
+    """Each pulley's contact set as whole_route finds it: untouched where solve_route's is, and
+    otherwise starting and ending within 3 intervals of solve_route's point or arc. (Its names
+    "point" and "arc" split at a contact one thickness long, so an arc of about that length may
+    bear either name.)"""
+    for c, got in zip(sol.contacts, rod.spans):
+        if (c.kind == "none") != (got is None):
+            return False
+        if got is not None:
+            a, b = (c.s_a, c.s_a) if c.kind == "point" else (c.s_b, c.s_c)
+            if abs(got[0] - a) > 3 * h or abs(got[1] - b) > 3 * h:
+                return False
+    return True
 
 
 def route_of(position, side, d1, mu1) -> co.Route:
@@ -113,7 +123,7 @@ def main(verbose: bool = False, check_every: int = 7):
             except co.ConvergenceError as exc:
                 unconverged.append(f"{pos} {side} d1={d1} f0={f0:.3g}: {exc}")
                 continue
-            same = rod.kinds == as_seen(sol) and abs(rod.ratio / sol.ratio - 1) < RATIO_TOL
+            same = consistent(sol, rod, ELL / 1200) and abs(rod.ratio / sol.ratio - 1) < RATIO_TOL
             agreed += same
             if not same:
                 differ.append(f"{pos} {side} d1={d1} f0={f0:.3g}: solve_route {sol.kinds} {sol.ratio:.6g}, "
@@ -126,7 +136,7 @@ def main(verbose: bool = False, check_every: int = 7):
     print("contact kinds:", {"/".join(k): n for k, n in kinds.items()})
     print(f"product of single-pulley ratios (spans >= 30 elastica lengths): worst relative difference {worst:.1e}")
     print(f"whole_route on the admissible scenes among every {check_every}th from f0 = {CHECK_FROM:g}: {agreed} of "
-          f"{checked} with the same kinds and fl/f0 within {RATIO_TOL:g}; {len(unconverged)} did not converge")
+          f"{checked} with the same contact sets and fl/f0 within {RATIO_TOL:g}; {len(unconverged)} did not converge")
     for line in unconverged + differ:
         print("  ", line)
 

@@ -135,9 +135,9 @@ def path_of(sol: "RouteSolution") -> Path:
                           np.full(s.size, -q.sigma / q.R), n1 * c - n2 * sn, n1 * sn + n2 * c))
     for c in sol.contacts:
         if c.kind == "point":
-            contacts[c.pulley] = ("point", c.s_a, c.s_a, c.lambdas[f"a{c.pulley}"])
+            contacts[c.pulley] = ("point", c.s_a, c.s_a, c.lambdas[regime.joint_of("point", c.pulley).name])
         elif c.kind == "arc":
-            contacts[c.pulley] = ("arc", c.s_b, c.s_c, c.lambdas[f"c{c.pulley}"])
+            contacts[c.pulley] = ("arc", c.s_b, c.s_c, c.lambdas[regime.joint_of("liftoff", c.pulley).name])
     arrays = [np.concatenate(a) for a in zip(*parts)]
     return Path(*arrays, contacts=contacts, fl=sol.fl)
 
@@ -168,51 +168,39 @@ def moved_contacts(path: Path, route: Route, kinds: tuple) -> dict:
 
 
 def values_from_path(regime: Regime, route: Route, path: Path, sigma: list, f0: float) -> dict:
-    """Physical values of every unknown of a regime, read off a path with its contacts moved."""
+    """Physical values of every unknown of a regime, read off a path with its contacts moved.
+
+    A joint's angle is the path's tangent angle there turned to the pulley's normal (``alpha =
+    th + sigma pi/2``, on the branch of the arms' angles); its concentrated force is the moved
+    contact's. An arm is the path between its contacts, with the force at its middle; an arc
+    starts with the path's force, in the arc's frame.
+    """
     moved = moved_contacts(path, route, regime.kinds)
-    bounds, ell = [], float(path.s[-1])
-    for i in sorted(moved):
-        bounds.append((moved[i][1], moved[i][2]))
+    edges = [0.0] + [e for i in sorted(moved) for e in moved[i][1:3]] + [float(path.s[-1])]
     values = {"f0": np.array([f0]), "fl": np.array([path.fl])}
-    edges = [0.0]
-    for a, b in bounds:
-        edges += [a, b]
-    edges.append(ell)
-    arm_k, arc_starts = 0, {}
-    ip = 0
-    touched = sorted(moved)
-    for k, i in enumerate(touched):
-        kind, a, b, lam = moved[i]
-        q = route.pulleys[i]
-        arc_starts[i] = a
-        values[f"{'a' if kind == 'point' else 'b'}{i}.alpha"] = path.at("th", a) + q.sigma * math.pi / 2
-        if kind == "point":
-            values[f"a{i}.lambda2"] = lam
-        else:
-            values[f"c{i}.lambda2"] = lam
-            values[f"b{i}.lambda2"] = lam  # used only on a frictionless arc
+    for j in regime.joints:
+        _, a, _, lam = moved[j.pulley]
+        if regime.role(j) in ("point", "touchdown"):
+            values[f"{j.name}.alpha"] = path.at("th", a) + route.pulleys[j.pulley].sigma * math.pi / 2
+        values[f"{j.name}.lambda2"] = lam  # a frictional touch-down has none (no such unknown)
+    arm_k = 0
     for ph, sg in zip(regime.phases, sigma):
         if isinstance(ph, Arm):
             a, b = edges[2 * arm_k], edges[2 * arm_k + 1]
             arm_k += 1
             L = max(b - a, 1e-3)
-            s = a + L * sg
             for key in ("x", "y", "th", "kappa"):
-                values[f"{ph.name}.{key}"] = path.at(key, s)
+                values[f"{ph.name}.{key}"] = path.at(key, a + L * sg)
             values[f"{ph.name}.L"] = L
-            n = path.force(a + 0.5 * L)
-            values[f"{ph.name}.nx"], values[f"{ph.name}.ny"] = n[0], n[1]
+            values[f"{ph.name}.nx"], values[f"{ph.name}.ny"] = path.force(a + 0.5 * L)
         else:
-            i = ph.pulley
-            q = route.pulleys[i]
-            _, a, b, _ = moved[i]
+            q = route.pulleys[ph.pulley]
+            _, a, b, _ = moved[ph.pulley]
             values[f"{ph.name}.wrap"] = (b - a) / q.R
             th = path.at("th", a)
             n = path.force(a + 1e-9 * max(b - a, 1e-9))
-            d1, d2 = np.array([math.cos(th), math.sin(th)]), np.array([-math.sin(th), math.cos(th)])
-            values[f"{ph.name}.n1b"] = float(n @ d1)
-            values[f"{ph.name}.n2b"] = q.sigma * float(n @ d2)
-        ip += 1
+            values[f"{ph.name}.n1b"] = float(n @ [math.cos(th), math.sin(th)])
+            values[f"{ph.name}.n2b"] = q.sigma * float(n @ [-math.sin(th), math.cos(th)])
     return values
 
 

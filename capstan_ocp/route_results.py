@@ -153,7 +153,7 @@ class RouteSolution:
             if c.kind == "arc":
                 where = f"arc s = {c.s_b:.6g} .. {c.s_c:.6g}, wrap {math.degrees(c.wrap):.4g} deg"
             elif c.kind == "point":
-                where = f"point at s = {c.s_a:.6g}, lambda = {c.lambdas[f'a{c.pulley}']:.4g}"
+                where = f"point at s = {c.s_a:.6g}, lambda = {next(iter(c.lambdas.values())):.4g}"
             else:
                 where = f"none, clearance {c.margins[f'clearance{c.pulley}']:.4g} R"
             lines.append(f"  pulley {c.pulley}: {where}; tension {c.tension_in:.6g} -> {c.tension_out:.6g}")
@@ -204,13 +204,11 @@ def route_solution(route, prob: Problem, w, params, sigma, widths, values, stats
             k += 1
             if kind == "point":
                 s_a = float(values[f"summary.s_start{i}"][0])
-                lambdas[f"a{i}"] = float(values[f"a{i}.lambda2"][0])
             else:
                 s_b, s_c = float(values[f"summary.s_start{i}"][0]), float(values[f"summary.s_end{i}"][0])
                 wrap = float(values[f"summary.wrap{i}"][0])
-                lambdas[f"c{i}"] = float(values[f"c{i}.lambda2"][0])
-                if f"b{i}.lambda2" in values:
-                    lambdas[f"b{i}"] = float(values[f"b{i}.lambda2"][0])
+            lambdas = {j.name: float(values[f"{j.name}.lambda2"][0]) for j in regime.joints
+                       if j.pulley == i and j.force == "free"}
         contacts.append(RouteContact(i, kind, s_a, s_b, s_c, wrap, t_in, t_out, lambdas, mine))
     sol = RouteSolution(route, f0, fl, xi, ell, extensible, tuple(contacts), margins, dict(stats), regime,
                         prob.mesh, w, params, sigma, widths, values)
