@@ -44,7 +44,7 @@ import numpy as np
 from .assembler import Mesh, Problem, route_problem
 from .collocation import nodes
 from .errors import ConvergenceError, NoEquilibriumError
-from .regimes import route_regime
+from .regimes import Arc, route_regime
 from .route_paths import (Path, end_arms, layout, path_of, route_params, string_kinds, string_path,
                           values_from_path)
 from .route_results import RouteContact, RouteSolution, route_solution
@@ -94,7 +94,7 @@ def check_route(route: Route, xi: float, ell: float) -> StringRoute:
         raise ValueError(f"route must be a capstan_ocp.Route, got {type(route).__name__}")
     xi, ell = check_finite("xi", xi), check_finite("ell", ell)
     if xi <= 0:
-        raise ValueError(f"xi must be > 0 (bending stiffness over E H^3 W... in units of EA H^2), got {xi}")
+        raise ValueError(f"xi must be > 0 (the bending stiffness EI / (EA H^2); 1/12 for a rectangle), got {xi}")
     if ell <= 0:
         raise ValueError(f"ell must be > 0 (rod length in thicknesses), got {ell}")
     p = route.pulleys
@@ -185,16 +185,22 @@ def _next_kinds(sol: RouteSolution) -> tuple | None:
     """The active-set step: the contact kinds that the failing margins call for (None: refuse)."""
     kinds = list(sol.kinds)
     changed = False
+    regime = sol.regime
     for c in sol.contacts:
         bad = {m for m, v in c.margins.items() if v < -ADMISSIBILITY_TOL}
         i = c.pulley
-        if c.kind == "arc" and bad & {f"wrap_arc{i}", f"p2_arc{i}", f"lambda_c{i}", f"lambda_b{i}"}:
-            kinds[i], changed = "point", True
-        elif c.kind == "point" and f"curvature_a{i}" in bad:
-            kinds[i], changed = "arc", True
-        elif c.kind == "point" and f"lambda_a{i}" in bad:
-            kinds[i], changed = "none", True
-        elif c.kind == "none" and f"clearance{i}" in bad:
+        if c.kind == "arc":
+            arc = next(ph.name for ph in regime.phases if isinstance(ph, Arc) and ph.pulley == i)
+            ends = [regime.joint_of(role, i) for role in ("touchdown", "liftoff")]
+            if bad & {f"wrap_{arc}", f"p2_{arc}", *(f"lambda_{j.name}" for j in ends)}:
+                kinds[i], changed = "point", True
+        elif c.kind == "point":
+            a = regime.joint_of("point", i).name
+            if f"curvature_{a}" in bad:
+                kinds[i], changed = "arc", True
+            elif f"lambda_{a}" in bad:
+                kinds[i], changed = "none", True
+        elif f"clearance{i}" in bad:
             kinds[i], changed = "point", True
     if not changed or all(k == "none" for k in kinds):
         return None
