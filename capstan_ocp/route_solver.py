@@ -242,8 +242,8 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     """Equilibrium of a rod over a route of pulleys, pulled by f0 at ``s = 0``, sliding toward ``s = ell``.
 
     The contact on each pulley (none, a point, or an arc with its concentrated forces) is
-    found by the active set of the module's docstring, from the string route or, if that
-    fails, by continuation from a string-like load.
+    found by the active set of the module's docstring, from the string route at the load or,
+    if that fails, from a larger load by continuation back down.
 
     Parameters
     ----------
@@ -259,7 +259,8 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
         The extensible rod (forces in units of EA are the strain).
     mesh : Mesh, optional
     error : bool, optional
-        Estimate the discretisation error (one more Newton solve on the coarsened mesh).
+        Estimate the discretisation error of fl/f0 (``sol.error``): from the cold solve's two
+        rungs, or one more Newton solve on the coarsened (or refined) mesh.
     guess : RouteSolution, optional
         A solution at a nearby load (or route) to start from.
     method : {"ipopt", "newton"}
@@ -274,7 +275,9 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     ValueError
         Bad input (:func:`check_route`), before any solve.
     NoEquilibriumError
-        No regime gives an admissible equilibrium.
+        No regime gives an admissible equilibrium (the reason names the failing margins).
+    ConvergenceError
+        The error estimate's nested mesh did not converge.
 
     Examples
     --------
