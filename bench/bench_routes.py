@@ -5,7 +5,8 @@ All in one process, side by side, medians over repeats:
 * a cold ``solve_route`` (with its error estimate) at 6 loads from 1e-3 to 0.3, NLPs built beforehand;
 * a sweep point (``sweep_route``, each step warm-started from the last, Newton's method) along 40
   loads from 0.3 to 1e-4, with the transition loads located on the way;
-* the one-pulley route beside ``co.solve`` on the same scene (the single cylinder's own path);
+* the one-pulley route beside ``co.solve`` on the same scene (the single cylinder's own path),
+  and its cold solve load by load;
 * the unknowns of each route's arc regime, the cost of one Newton iteration on it (a Newton solve
   started at its root: one residual, Jacobian and factorisation), and each time over
   the one-pulley route's (the baseline, measured in the same run).
@@ -59,6 +60,8 @@ def measure(repeats: int) -> dict:
         out[name] = dict(pulleys=n, cold=cold, sweep=sweep, unknowns=prob.n_eq, newton=newton)
     single = _median(lambda: [co.solve(f, 5.0, 0.35) for f in COLD_LOADS], repeats) / COLD_LOADS.size
     out["co.solve, one cylinder"] = dict(pulleys=1, cold=single)
+    route, ell = ROUTES["one pulley"]
+    out["per load"] = {float(f): _median(lambda: co.solve_route(float(f), route, ell=ell), repeats) for f in COLD_LOADS}
     return out
 
 
@@ -68,6 +71,8 @@ def table(res: dict) -> list:
              "| per pulley | cold / one pulley | sweep / one pulley |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for name, r in res.items():
+        if name == "per load":
+            continue
         if "sweep" not in r:
             lines.append(f"| {name} | 1 | | | {1e3 * r['cold']:.1f} ms | | | | "
                          f"{r['cold'] / base['cold']:.2f} | |")
@@ -86,6 +91,8 @@ def main(repeats: int = 5) -> None:
     print(f"Routes, medians of {repeats} runs (cold: {COLD_LOADS.size} loads 1e-3..0.3; sweep: "
           f"{SWEEP_LOADS.size} loads 0.3..1e-4)")
     print("\n".join(table(res)))
+    print("one-pulley route, cold solve by load: " + ", ".join(f"{f:.3g}: {1e3 * t:.1f} ms"
+                                                            for f, t in res["per load"].items()))
 
 
 if __name__ == "__main__":
