@@ -372,7 +372,7 @@ def _route_summary(B: Builder, regime: Regime) -> dict:
         s[f"s_start{i}"] = s[f"s_end{i}"] = nan
         s[f"wrap{i}"] = ca.SX(0)
         if kind == "point":
-            arm = regime.phases[[j.name for j in regime.joints].index(f"a{i}")].name
+            arm = regime.phases[regime.joints.index(regime.joint_of("point", i))].name  # the arm before it
             s[f"s_start{i}"] = s[f"s_end{i}"] = out[f"{arm}.s0"] + out[f"{arm}.L"]
         elif kind == "arc":
             s[f"s_start{i}"] = out[f"arc{i}.s0"]

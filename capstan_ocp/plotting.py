@@ -39,6 +39,26 @@ def rod_faces(profile) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     return (profile.x - 0.5 * nx, profile.y - 0.5 * ny, profile.x + 0.5 * nx, profile.y + 0.5 * ny)
 
 
+def _draw_rod(ax, prof, color: str, **centre) -> tuple:
+    """The rod between its two faces (filled, outlined) and its dotted centre line; the faces."""
+    xi_, yi_, xo_, yo_ = rod_faces(prof)
+    ax.fill(np.concatenate([xi_, xo_[::-1]]), np.concatenate([yi_, yo_[::-1]]), color=color, alpha=0.25, lw=0)
+    ax.plot(xi_, yi_, color=color, lw=0.8)
+    ax.plot(xo_, yo_, color=color, lw=0.8)
+    ax.plot(prof.x, prof.y, color=color, lw=0.6, ls=":", **centre)
+    return xi_, yi_, xo_, yo_
+
+
+def _frame(ax, pts: np.ndarray, extent: float) -> None:
+    """Limits around every drawn point with a margin, equal aspect, lengths in thicknesses."""
+    pad = 0.04 * extent + 1.0
+    ax.set_xlim(pts[:, 0].min() - pad, pts[:, 0].max() + pad)
+    ax.set_ylim(pts[:, 1].min() - pad, pts[:, 1].max() + pad)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x / H")
+    ax.set_ylabel("y / H")
+
+
 def plot_route(sol, ax=None, forces: bool = True, color: str = "tab:blue"):
     """Draw a rod over its route of pulleys, to scale.
 
@@ -65,17 +85,13 @@ def plot_route(sol, ax=None, forces: bool = True, color: str = "tab:blue"):
         ax = new_axes(figsize=(7.5, 6.4))
     line = sol.centre_line()
     prof = SimpleNamespace(x=line["x"], y=line["y"], theta=line["th"])
-    xi_, yi_, xo_, yo_ = rod_faces(prof)
     t = np.linspace(0.0, 2 * np.pi, 721)
     v = sol.values
     for c, q in zip(sol.contacts, sol.route.pulleys):
         ax.fill(q.center[0] + q.d / 2 * np.cos(t), q.center[1] + q.d / 2 * np.sin(t), color="0.85", zorder=0)
         ax.annotate(f"{c.pulley}: {q.side}, mu = {q.mu:.3g}\n{c.kind}", q.center, ha="center", va="center",
                     fontsize=7)
-    ax.fill(np.concatenate([xi_, xo_[::-1]]), np.concatenate([yi_, yo_[::-1]]), color=color, alpha=0.25, lw=0)
-    ax.plot(xi_, yi_, color=color, lw=0.8)
-    ax.plot(xo_, yo_, color=color, lw=0.8)
-    ax.plot(line["x"], line["y"], color=color, lw=0.6, ls=":")
+    xi_, yi_, xo_, yo_ = _draw_rod(ax, prof, color)
     pts = [np.column_stack([line["x"], line["y"]])]
     arrows = []
     for c, q in zip(sol.contacts, sol.route.pulleys):
@@ -102,13 +118,7 @@ def plot_route(sol, ax=None, forces: bool = True, color: str = "tab:blue"):
             pts.append(tip[None, :])
     for q in sol.route.pulleys:
         pts.append(np.asarray(q.center)[None, :] + np.array([[-q.d / 2, -q.d / 2], [q.d / 2, q.d / 2]]))
-    pts = np.concatenate(pts)
-    pad = 0.04 * extent + 1.0
-    ax.set_xlim(pts[:, 0].min() - pad, pts[:, 0].max() + pad)
-    ax.set_ylim(pts[:, 1].min() - pad, pts[:, 1].max() + pad)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x / H")
-    ax.set_ylabel("y / H")
+    _frame(ax, np.concatenate(pts), extent)
     ax.set_title(f"f0 = {sol.f0:.4g}, xi = {sol.xi:.4g}: fl/f0 = {sol.ratio:.6g} "
                  f"(string law exp(sum mu phi) = {sol.classic:.4g})\ncontacts: {', '.join(sol.kinds)}", fontsize=9)
     return ax
@@ -155,11 +165,7 @@ def plot_solution(sol, ax=None, forces: bool = True, p2: bool = False, color: st
     prof, sc = sol.profile, sol.scene
     t = np.linspace(0.0, 2 * np.pi, 721)
     ax_rod.fill(sc.d / 2 * np.cos(t), sc.d / 2 * np.sin(t), color="0.85", zorder=0, label="cylinder")
-    xi_, yi_, xo_, yo_ = rod_faces(prof)
-    ax_rod.fill(np.concatenate([xi_, xo_[::-1]]), np.concatenate([yi_, yo_[::-1]]), color=color, alpha=0.25, lw=0)
-    ax_rod.plot(xi_, yi_, color=color, lw=0.8)
-    ax_rod.plot(xo_, yo_, color=color, lw=0.8)
-    ax_rod.plot(prof.x, prof.y, color=color, lw=0.6, ls=":", label="centre line")
+    xi_, yi_, xo_, yo_ = _draw_rod(ax_rod, prof, color, label="centre line")
     on = _contact_mask(sol, prof.s)
     if on.any():
         ax_rod.plot(xi_[on], yi_[on], color="tab:red", lw=3, solid_capstyle="butt", label="contact arc")
@@ -188,13 +194,7 @@ def plot_solution(sol, ax=None, forces: bool = True, p2: bool = False, color: st
             tip = base + scale * lam * (-sc.mu * d1 + d2)
             ax_rod.annotate("", xy=tip, xytext=base, arrowprops=dict(arrowstyle="-|>", color="tab:red", lw=1.5))
             pts.append(tip[None, :])
-    pts = np.concatenate(pts + [np.array([[-sc.d / 2, -sc.d / 2], [sc.d / 2, sc.d / 2]])])
-    pad = 0.04 * extent + 1.0
-    ax_rod.set_xlim(pts[:, 0].min() - pad, pts[:, 0].max() + pad)
-    ax_rod.set_ylim(pts[:, 1].min() - pad, pts[:, 1].max() + pad)
-    ax_rod.set_aspect("equal")
-    ax_rod.set_xlabel("x / H")
-    ax_rod.set_ylabel("y / H")
+    _frame(ax_rod, np.concatenate(pts + [np.array([[-sc.d / 2, -sc.d / 2], [sc.d / 2, sc.d / 2]])]), extent)
     geo = f"s_a = {sol.s_a:.4g}" if sol.regime == "point" else f"wrap = {math.degrees(sol.wrap):.4g} deg"
     ax_rod.set_title(f"f0 = {sol.f0:.4g}, d = {sc.d:.4g}, mu = {sc.mu:.4g}, phi = {math.degrees(sc.phi):.4g} deg: "
                      f"{sol.regime} contact\nfl/f0 = {sol.ratio:.6g}, {geo}", fontsize=9)
