@@ -22,6 +22,10 @@ class ConvergenceError(CapstanError):
         self.last, self.residual = last, residual
 
 
+class ToleranceNotReached(ConvergenceError):
+    """``tol=``: the mesh ladder ended before two successive meshes agreed to tol."""
+
+
 class NoEquilibriumError(CapstanError):
     """No contact regime yields an admissible equilibrium at this load.
 
@@ -41,7 +45,8 @@ class StrainWarning(UserWarning):
 
 
 class MultipleEquilibriaWarning(UserWarning):
-    """:func:`capstan_ocp.solve` found a second admissible equilibrium at the load.
+    """:func:`capstan_ocp.solve` or :func:`capstan_ocp.solve_route` found a second admissible
+    equilibrium at the load.
 
     The returned solution is the one that quasi-static loading from small loads reaches; the
     other is in ``sol.alternatives``.

@@ -83,6 +83,9 @@ class RouteSolution:
         changes) and ``steps`` (continuation steps) of the selection.
     error : float or None
         Estimate of the discretisation error of fl/f0: the change on the coarsened mesh.
+    alternatives : tuple of RouteSolution
+        Other admissible equilibria found at the same load (:func:`capstan_ocp.solve_route`
+        returns the one quasi-static loading reaches).
     """
 
     route: Route
@@ -102,6 +105,7 @@ class RouteSolution:
     widths: list = field(repr=False)
     values: dict = field(repr=False)
     error: float | None = None
+    alternatives: tuple = field(default=(), repr=False)
 
     @property
     def ratio(self) -> float:
@@ -142,6 +146,7 @@ class RouteSolution:
                 "contacts": [{"pulley": c.pulley, "kind": c.kind, "s_a": c.s_a, "s_b": c.s_b, "s_c": c.s_c,
                               "wrap": c.wrap, "tension_in": c.tension_in, "tension_out": c.tension_out,
                               "lambdas": dict(c.lambdas)} for c in self.contacts],
+                "alternatives": [{"kinds": list(o.kinds), "ratio": o.ratio} for o in self.alternatives],
                 "stats": {k: v for k, v in self.stats.items() if isinstance(v, (int, float, str))}}
 
     def summary(self) -> str:
@@ -157,6 +162,7 @@ class RouteSolution:
             else:
                 where = f"none, clearance {c.margins[f'clearance{c.pulley}']:.4g} R"
             lines.append(f"  pulley {c.pulley}: {where}; tension {c.tension_in:.6g} -> {c.tension_out:.6g}")
+        lines += [f"  also: {'/'.join(o.kinds)}, fl/f0 = {o.ratio:.10g}" for o in self.alternatives]
         return "\n".join(lines)
 
     def __repr__(self) -> str:

@@ -38,12 +38,14 @@ from __future__ import annotations
 
 import math
 import re
+import time
+import warnings
 
 import numpy as np
 
 from .assembler import Mesh, Problem, route_problem
 from .collocation import nodes
-from .errors import ConvergenceError, NoEquilibriumError
+from .errors import ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, ToleranceNotReached
 from .regimes import Arc, route_regime
 from .route_paths import (Path, end_arms, layout, path_of, route_params, string_kinds, string_path,
                           values_from_path)
@@ -237,13 +239,19 @@ def _check_load(f0) -> float:
 
 
 def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0, *, extensible: bool = False,
-                mesh: Mesh = DEFAULT_MESH, error: bool = True, guess: RouteSolution | None = None,
-                method: str = "ipopt") -> RouteSolution:
+                mesh: Mesh = DEFAULT_MESH, error: bool = True, tol: float | None = None,
+                guess: RouteSolution | None = None, method: str = "ipopt", alternatives: bool = True) -> RouteSolution:
     """Equilibrium of a rod over a route of pulleys, pulled by f0 at ``s = 0``, sliding toward ``s = ell``.
 
     The contact on each pulley (none, a point, or an arc with its concentrated forces) is
     found by the active set of the module's docstring, from the string route at the load or,
     if that fails, from a larger load by continuation back down.
+
+    When the string route wraps a pulley by more than half a turn, a load can have more than
+    one admissible equilibrium (on one cylinder past phi ~ 200 degrees). The answer is then
+    still the one reached from the string route at the load; the others that loading from
+    small loads and each pulley's transition branch reach are in ``sol.alternatives``, with a
+    :class:`MultipleEquilibriaWarning` (:func:`_with_alternatives`).
 
     Parameters
     ----------
@@ -258,13 +266,22 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     extensible : bool, optional
         The extensible rod (forces in units of EA are the strain).
     mesh : Mesh, optional
+        The mesh (the first of the ladder with ``tol``).
     error : bool, optional
         Estimate the discretisation error of fl/f0 (``sol.error``): from the cold solve's two
         rungs, or one more Newton solve on the coarsened (or refined) mesh.
+    tol : float, optional
+        Accuracy wanted in fl/f0 and every contact's arclengths (relative), in (0, 1): from
+        ``mesh`` every interval is split in two, up to :data:`LADDER_LEVELS` times, until two
+        successive meshes agree to tol with the same contacts; ``sol.error`` is then their
+        difference in fl/f0 (:func:`_to_tolerance`).
     guess : RouteSolution, optional
         A solution at a nearby load (or route) to start from.
     method : {"ipopt", "newton"}
         The solver of a warm-started step.
+    alternatives : bool, optional
+        On a route that wraps a pulley by more than half a turn, also look for other admissible
+        equilibria at the load (default; two continuations more). False skips them.
 
     Returns
     -------
@@ -276,6 +293,8 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
         Bad input (:func:`check_route`), before any solve.
     NoEquilibriumError
         No regime gives an admissible equilibrium (the reason names the failing margins).
+    ToleranceNotReached
+        ``tol`` was not reached on the finest mesh of the ladder.
     ConvergenceError
         The error estimate's nested mesh did not converge.
 
@@ -291,16 +310,30 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     if method not in ("ipopt", "newton"):
         raise ValueError(f"method must be 'ipopt' or 'newton', got {method!r}")
     string = check_route(route, xi, ell)
+    if tol is not None:
+        tol = check_finite("tol", tol)
+        if not 0 < tol < 1:
+            raise ValueError(f"tol must be in (0, 1) (relative accuracy of fl/f0 and the contact arclengths), got {tol}")
     if guess is not None:
         sol = _select(route, guess.kinds, f0, xi, ell, mesh, extensible, path_of(guess),
                       guess if guess.route == route else None, method)
         sol.stats["steps"] = 0
     else:
         sol = _cold(route, string, f0, xi, ell, mesh, extensible)
-    if error and sol.error is None:
+        if alternatives and _two_equilibria_possible(string):
+            sol = _with_alternatives(route, string, sol, xi, ell, mesh, extensible)
+    if tol is not None:
+        sol = _to_tolerance(sol, tol)
+    elif error and sol.error is None:
         sol.error = _error(sol)
     elif not error:
         sol.error = None
+    if sol.alternatives:
+        other = sol.alternatives[0]
+        warnings.warn(MultipleEquilibriaWarning(
+            f"a second admissible equilibrium at f0={f0:.6g}: kinds {other.kinds}, fl/f0 = {other.ratio:.6g} "
+            f"(returned: the one reached from the string route, kinds {sol.kinds}, fl/f0 = {sol.ratio:.6g}; "
+            f"sol.alternatives)"), stacklevel=2)
     return sol
 
 
@@ -396,6 +429,22 @@ def _midway(prev: RouteSolution, route: Route, f0: float, xi: float, ell: float)
     return route, math.sqrt(prev.f0 * f0), math.sqrt(prev.xi * xi), 0.5 * (prev.ell + ell)
 
 
+def _nested(sol: RouteSolution, mesh: Mesh, widths: list) -> tuple:
+    """The NLP of sol's regime on a nested mesh, its parameters and node coordinates, and sol resampled there."""
+    prob = route_problem(sol.regime, mesh, False, sol.extensible)
+    sigma = [nodes(w, mesh.degree) for w in widths]
+    params = prob.parameters(route_params(sol.route, sol.f0, sol.xi, sol.ell), widths)
+    source = route_problem(sol.regime, sol.mesh, False, sol.extensible).unknowns
+    return prob, params, sigma, prob.unknowns.resample(source, sol.w, sol.sigma, sigma)
+
+
+def _newton_then_ipopt(prob: Problem, params, w0) -> tuple:
+    try:
+        return prob.solve(params, w0, "newton")
+    except ConvergenceError:
+        return _solved(prob, params, w0, "ipopt")
+
+
 def _error(sol: RouteSolution) -> float:
     """The discretisation error of fl/f0 from a nested pair of meshes.
 
@@ -404,26 +453,197 @@ def _error(sol: RouteSolution) -> float:
     one, on long spans), the pair is the mesh and its refinement instead, whose difference is
     the mesh's own error to leading order.
     """
-    frictions = tuple(q.mu > 0 for q in sol.route.pulleys)
-    source = route_problem(sol.regime, sol.mesh, False, sol.extensible).unknowns
     pairs = []
     if all(w.size % 2 == 0 for w in sol.widths):
         pairs.append((sol.mesh.coarsened(), [w.reshape(-1, 2).sum(axis=1) for w in sol.widths]))
     pairs.append((sol.mesh.refined(), [np.repeat(w / 2, 2) for w in sol.widths]))
     for other, widths in pairs:
-        prob = route_problem(route_regime(sol.kinds, frictions), other, False, sol.extensible)
-        sigma = [nodes(w, other.degree) for w in widths]
-        params = prob.parameters(route_params(sol.route, sol.f0, sol.xi, sol.ell), widths)
-        w0 = prob.unknowns.resample(source, sol.w, sol.sigma, sigma)
+        prob, params, _, w0 = _nested(sol, other, widths)
         try:
-            try:
-                _, _, values = prob.solve(params, w0, "newton")
-            except ConvergenceError:
-                _, _, values = _solved(prob, params, w0, "ipopt")
+            _, _, values = _newton_then_ipopt(prob, params, w0)
         except ConvergenceError:
             continue
         return abs(float(values["fl"][0]) / sol.f0 - sol.ratio)
     raise ConvergenceError("route: no nested mesh converged for the error estimate")
+
+
+# --------------------------------------------------------------------------- accuracy asked for
+
+#: How many times ``solve_route(..., tol=...)`` can split every interval in two, past the mesh asked for.
+LADDER_LEVELS = 5
+
+
+def _differences(a: RouteSolution, b: RouteSolution) -> dict:
+    """Relative differences of fl/f0 and of every contact's arclengths between two solutions of a route."""
+    out = {"ratio": abs(a.ratio / b.ratio - 1)}
+    for p, q in zip(a.contacts, b.contacts):
+        for k in ("s_a", "s_b", "s_c"):
+            x, y = getattr(p, k), getattr(q, k)
+            if not (math.isnan(x) or math.isnan(y)):
+                out[f"{k}{p.pulley}"] = abs(x - y) / x
+    return out
+
+
+def _refined(sol: RouteSolution) -> RouteSolution:
+    """sol's regime on the nested mesh twice as fine (Newton from sol, IPOPT if that fails); where a
+    margin fails there (a contact next to its transition), the active set goes on from it."""
+    mesh = sol.mesh.refined()
+    widths = [np.repeat(w / 2, 2) for w in sol.widths]
+    prob, params, sigma, w0 = _nested(sol, mesh, widths)
+    w, stats, values = _newton_then_ipopt(prob, params, w0)
+    fine = route_solution(sol.route, prob, w, params, sigma, widths, values, stats, sol.xi, sol.ell, sol.extensible)
+    if not fine.admissible:
+        fine = _select(sol.route, fine.kinds, sol.f0, sol.xi, sol.ell, mesh, sol.extensible, path_of(fine), fine,
+                       "newton")
+    return fine
+
+
+def _to_tolerance(sol: RouteSolution, tol: float) -> RouteSolution:
+    """Refine sol's mesh, every interval split in two each time, until two successive meshes agree.
+
+    Agreement is ``|q(2M) / q(M) - 1| < tol`` for ``q`` = fl/f0 and every contact's s_a, s_b,
+    s_c (:func:`_differences`), with the same contact on every pulley. ``sol.error`` is then
+    ``|fl/f0(2M) - fl/f0(M)|``, the error of the coarser of the two to leading order (a
+    conservative estimate of the returned finer one's), and ``stats["ladder"]`` the fl/f0 of
+    each mesh.
+    """
+    t0 = time.perf_counter()
+    prev, ladder = sol, [(str(sol.mesh), sol.ratio)]
+    for _ in range(LADDER_LEVELS):
+        fine = _refined(prev)
+        ladder.append((str(fine.mesh), fine.ratio))
+        diffs = _differences(fine, prev)
+        if fine.kinds == prev.kinds and max(diffs.values()) < tol:
+            fine.error = abs(fine.ratio - prev.ratio)
+            fine.alternatives = sol.alternatives
+            fine.stats.update(ladder=ladder, ladder_time=time.perf_counter() - t0,
+                              error_method=f"compared with {prev.mesh}", start=sol.stats.get("start", "guess"))
+            return fine
+        prev = fine
+    raise ToleranceNotReached(f"route: tol={tol:g} not reached: fl/f0 and the contact arclengths still change by "
+                              f"{max(diffs.values()):.2e} between {ladder[-2][0]} and {ladder[-1][0]}, the finest "
+                              f"meshes of the ladder")
+
+
+# --------------------------------------------------------------------------- two equilibria
+
+def _two_equilibria_possible(string: StringRoute) -> bool:
+    """Whether a load can have two admissible equilibria: some pulley wrapped by more than half a
+    turn (on one cylinder, load lines that meet below it, phi > pi, where a second equilibrium
+    appears past phi ~ 200 degrees)."""
+    return bool(np.any(string.wraps > math.pi))
+
+
+def _estimated_transitions(route: Route, string: StringRoute, xi: float) -> dict:
+    """Each wrapped pulley's estimated transition load, ``xi / (4 R^2 sin^2(phi/4))`` at its string wrap."""
+    return {i: xi / (4 * q.R ** 2 * math.sin(w / 4) ** 2)
+            for i, (q, w) in enumerate(zip(route.pulleys, string.wraps)) if w > 0}
+
+
+def _with_alternatives(route, string, cold, xi, ell, mesh, extensible) -> RouteSolution:
+    """The cold solve, with the other admissible equilibria that two more ways reach as ``alternatives``.
+
+    1. Loading: continuation in f0 from a small load, the first of
+       :data:`capstan_ocp.solver.LOADING_STARTS` times the smallest estimated transition load
+       of the route's pulleys (:func:`_estimated_transitions`) at which a solve from the string
+       route succeeds.
+    2. Each pulley's transition branch: its transition load located directly (the problem of
+       :func:`route_transition`, solved from the string route at its estimated load), then
+       that branch followed in f0 to the load with its contacts fixed (on one cylinder, the
+       branch through f0*).
+
+    What they reach at the load is kept if admissible and different from the cold solve and
+    from each other (in a contact kind, or by 1e-7 in fl/f0).
+
+    The cold solve stays the answer. Loading from small loads does not pick one equilibrium
+    either: below the pole of the point branch a rod has two lever-like equilibria, with the
+    contact next to one end or the other. On one cylinder at phi = 200 degrees and d = 5,
+    mu = 0.35, the lever next to the loaded end (fl/f0 = 0.0203 at f0 = 1e-5) carries on by
+    continuation to fl/f0 = 7.7e-4 at f0 = 3e-3, where the string route's equilibrium, the
+    one that :func:`capstan_ocp.solve` returns, has fl/f0 = 1.748.
+    """
+    from .solver import LOADING_STARTS
+
+    f0 = cold.f0
+    estimates = _estimated_transitions(route, string, xi)
+    found = []
+    for k in LOADING_STARTS:
+        start = k * min(estimates.values())
+        if start >= f0:
+            break
+        sol = _from_starts(route, string, start, xi, ell, mesh, extensible, [])
+        if sol is not None:
+            found.append(_continued(route, sol, f0, xi, ell, mesh, extensible))
+            break
+    first = string_kinds(route, string)
+    for i, f_est in estimates.items():
+        path = string_path(route, string, f_est, xi, ell, first)
+        kinds = list(_estimated_kinds(route, path, first, xi))
+        kinds[i] = "point"
+        try:
+            at = _solve_regime(route, tuple(kinds), f_est, xi, ell, mesh, extensible, path=path, transition=i)
+        except ConvergenceError:
+            continue
+        # The branch on the load's side of the transition, followed with its contacts fixed: its
+        # solutions next to the transition may fail a margin (arms that cross there), what it
+        # reaches at the load is judged by the margins.
+        kinds[i] = "point" if f0 < at.f0 else "arc"
+        found.append(_followed(route, at, tuple(kinds), f0, xi, ell, mesh, extensible))
+    others = []
+    for s in found:
+        if s is not None and s.admissible and not any(_same(s, o) for o in [cold, *others]):
+            others.append(s)
+    cold.alternatives = tuple(others)
+    return cold
+
+
+#: Largest step in log f0 of the continuations of :func:`_with_alternatives`.
+PATH_STEP = 0.25
+
+
+def _continued(route, sol, f0, xi, ell, mesh, extensible) -> RouteSolution | None:
+    """sol carried to the load f0 by continuation in f0, in geometric steps of at most
+    :data:`PATH_STEP` in log f0; None if the path ends before the load (no step succeeds)."""
+    n = max(2, int(math.ceil(abs(math.log(f0 / sol.f0)) / PATH_STEP)) + 1)
+    try:
+        for g in np.geomspace(sol.f0, f0, n)[1:]:
+            sol = _step(route, sol, float(g), xi, ell, mesh, extensible, "newton")
+    except (ConvergenceError, NoEquilibriumError):
+        return None
+    return sol
+
+
+#: Halvings of a step of :func:`_followed` before the branch is given up.
+FOLLOW_HALVINGS = 6
+
+
+def _followed(route, sol, kinds, f0, xi, ell, mesh, extensible) -> RouteSolution | None:
+    """The regime ``kinds`` followed by continuation in f0 from sol to the load, whatever its margins.
+
+    Steps are geometric, at most :data:`PATH_STEP` in log f0, halved where a solve fails or moves
+    fl/f0 by more than 10% (a step that may have jumped to a neighbouring root), grown by 1.5
+    after a success; None if one step is halved :data:`FOLLOW_HALVINGS` times. The result may be
+    inadmissible: the caller judges it.
+    """
+    step, f, halvings = PATH_STEP * np.sign(math.log(f0 / sol.f0)), sol.f0, 0
+    while f != f0:
+        g = f0 if abs(math.log(f0 / f)) <= abs(step) else f * math.exp(step)
+        try:
+            new = _solve_regime(route, kinds, g, xi, ell, mesh, extensible, path=path_of(sol), warm=sol,
+                                method="newton")
+            if abs(new.ratio / sol.ratio - 1) > 0.1:
+                raise ConvergenceError("the step left the branch")
+            sol, f, halvings = new, g, 0
+            step = np.sign(step) * min(1.5 * abs(step), PATH_STEP)
+        except ConvergenceError:
+            step, halvings = 0.5 * step, halvings + 1
+            if halvings > FOLLOW_HALVINGS:
+                return None
+    return sol
+
+
+def _same(a: RouteSolution, b: RouteSolution) -> bool:
+    return a.kinds == b.kinds and abs(a.ratio / b.ratio - 1) < 1e-7
 
 
 #: What a route sweep can vary: the load, the rod, or a field of pulley i, named with its index

@@ -33,7 +33,8 @@ import numpy as np
 
 from .assembler import SCALAR_PARAMS, SUMMARY, Mesh, Problem, problem
 from .collocation import graded_widths, nodes
-from .errors import CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning
+from .errors import (CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning,
+                     ToleranceNotReached)
 from .guess import cold_guess, transition_guess
 from .layout import interp_columns
 from .regimes import ROLES, Arc, Arm, Regime, regime_for
@@ -54,10 +55,6 @@ STRAIN_LIMIT = 0.05
 METHODS = ("auto", "ipopt")
 
 _FORCES = (".n1", ".p2", ".q2", ".n2", ".n1b", ".n2b", ".lambda2")
-
-
-class ToleranceNotReached(ConvergenceError):
-    """``solve(..., tol=...)``: the mesh ladder ended before two meshes agreed to tol."""
 
 
 class _Stall(ConvergenceError):
@@ -895,3 +892,4 @@ def _refine_to(scene: Scene, kind: str, tol: float, guess: Solution | None, degr
         prev, mesh = sol, mesh.refined()
     raise ToleranceNotReached(f"tol={tol:g} not reached: the {kind} regime's error estimate stops at "
                               f"{max(prev.error.values()):.2e} on the finest mesh of the ladder, {prev.stats['mesh']}")
+

@@ -1,6 +1,5 @@
 """A route's file, command line and picture."""
 import json
-import math
 import subprocess
 import sys
 

@@ -75,6 +75,70 @@ def test_a_one_pulley_route_is_the_single_cylinder(degrees, f0):
     assert route.error is not None and route.error < 1e-7
 
 
+@pytest.mark.parametrize("degrees, f0", [(250, 1e-3), (300, 5.62e-4)])
+def test_a_one_pulley_route_reports_the_second_equilibrium_of_co_solve(degrees, f0):
+    """Past 200 degrees co.solve finds two admissible equilibria at these loads (the string
+    route's and the branch through f0*): the route returns the same one and the other as its
+    alternative, each to 1e-9, and warns."""
+    phi = degrees * DEG
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", co.MultipleEquilibriaWarning)
+        sol = co.solve(f0, 5.0, 0.35, phi=phi)
+    assert len(sol.alternatives) == 1
+    with pytest.warns(co.MultipleEquilibriaWarning, match="second admissible equilibrium"):
+        route = co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0)
+    assert route.ratio == pytest.approx(sol.ratio, rel=1e-9) and route.kinds == (sol.regime,)
+    (other,) = route.alternatives
+    assert other.admissible and other.ratio == pytest.approx(sol.alternatives[0].ratio, rel=1e-9)
+    assert other.contacts[0].s_a == pytest.approx(sol.alternatives[0].s_a, rel=1e-9)
+    assert "also: point, fl/f0 = " in route.summary() and route.as_dict()["alternatives"][0]["kinds"] == ["point"]
+    assert co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0, alternatives=False).alternatives == ()
+
+
+def test_the_lever_next_to_the_loaded_end_is_reported_where_co_solve_misses_it():
+    """phi = 200 degrees, f0 = 3e-3: co.solve returns fl/f0 = 1.748 and no alternative. A sweep of
+    co.solve from f0 = 1e-5, where the rod is a lever with its contact next to the loaded end,
+    follows that lever up to this load (fl/f0 = 7.7e-4): a second admissible equilibrium,
+    which the route reports (found by its loading path)."""
+    phi = 200 * DEG
+    sol = co.solve(3e-3, 5.0, 0.35, phi=phi)
+    assert sol.alternatives == ()
+    lever = co.sweep(np.geomspace(1e-5, 3e-3, 16), 5.0, 0.35, phi=phi, error=False)[-1]
+    assert lever.admissible and lever.s_a < 1.0 and lever.ratio < 1e-3
+    route = co.solve_route(3e-3, Route.single(5.0, 0.35, phi), ell=40.0)
+    assert route.ratio == pytest.approx(sol.ratio, rel=1e-10)
+    assert [a.ratio for a in route.alternatives] == pytest.approx([lever.ratio], rel=1e-9)
+
+
+def test_no_alternatives_are_looked_for_below_half_a_turn():
+    route = co.solve_route(2e-2, BELT, ell=420.0)
+    assert all(string_route(BELT).wraps < math.pi) and route.alternatives == ()
+
+
+def test_tol_refines_until_two_meshes_agree_and_the_difference_bounds_the_error():
+    """From a mesh of 2 + 4 intervals the ladder splits every interval until fl/f0 and the contact
+    arclengths agree to tol on two successive meshes; the answer is then within tol of one on a
+    mesh four times finer still."""
+    tol = 1e-7
+    sol = co.solve_route(2e-2, BELT, ell=420.0, mesh=co.Mesh(2, 4), tol=tol)
+    ladder = sol.stats["ladder"]
+    assert len(ladder) >= 3 and ladder[-1][0] == str(sol.mesh)
+    assert sol.error == pytest.approx(abs(ladder[-1][1] - ladder[-2][1]), rel=1e-12) and sol.error < tol * sol.ratio
+    fine = co.solve_route(2e-2, BELT, ell=420.0, mesh=co.Mesh(4 * sol.mesh.arm, 4 * sol.mesh.arc))
+    assert fine.kinds == sol.kinds
+    assert abs(sol.ratio / fine.ratio - 1) < tol
+    for a, b in zip(sol.contacts, fine.contacts):
+        assert abs(a.s_b / b.s_b - 1) < tol and abs(a.s_c / b.s_c - 1) < tol
+
+
+def test_a_tolerance_out_of_reach_is_said_so():
+    with pytest.raises(co.ToleranceNotReached, match=r"^route: tol=1e-15 not reached"):
+        co.solve_route(2e-2, BELT, ell=420.0, tol=1e-15)
+    for bad in (0.0, 1.0, float("nan")):
+        with pytest.raises(ValueError, match=r"^tol must be"):
+            co.solve_route(2e-2, BELT, ell=420.0, tol=bad)
+
+
 def test_a_one_pulley_route_extensible():
     route = co.solve_route(0.1, Route.single(5.0, 0.3), ell=40.0, extensible=True)
     sol = co.solve(0.1, 5.0, 0.3, extensible=True)
