@@ -26,7 +26,7 @@ from functools import lru_cache, wraps
 import casadi as ca
 import numpy as np
 
-from .builder import SCALAR_PARAMS, SCENE_PARAMS, Builder, Formulation
+from .builder import SCALAR_PARAMS, SCENE_PARAMS, Builder, Formulation, scene_param_names
 from .errors import ConvergenceError
 from .joints import build_ends, build_joint, joint_angle
 from .mesh import Mesh
@@ -316,13 +316,13 @@ class Problem:
 
         Returns
         -------
-        ndarray, shape (len(SUMMARY), len(SCENE_PARAMS))
+        ndarray, shape (len(summary_names), len(scene_param_names(regime)))
+            Against :data:`SCENE_PARAMS` on one cylinder, a route's scene parameters on a route
+            (:func:`capstan_ocp.builder.scene_param_names`).
         """
-        if self.regime.route:
-            raise NotImplementedError("sensitivities are taken on the single cylinder's problems")
         if self._sensitivity is None:
             def make():
-                theta = ca.vertcat(*[self.p[SCALAR_PARAMS.index(k)] for k in SCENE_PARAMS])
+                theta = ca.vertcat(*[self.p[self.param_names.index(k)] for k in scene_param_names(self.regime)])
                 # p is a vector of symbols: its entries can be differentiated against one by one.
                 return ca.Function("sens", [self.w, self.p],
                                    [ca.jacobian(self.g, self.w), ca.jacobian(self.g, theta),

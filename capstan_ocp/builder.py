@@ -37,7 +37,7 @@ import casadi as ca
 from .layout import Unknowns
 
 __all__ = ["Builder", "End", "Formulation", "Pulley", "SCALAR_PARAMS", "SCENE_PARAMS", "ROUTE_SCALARS",
-           "PULLEY_PARAMS", "param_names"]
+           "PULLEY_PARAMS", "ROUTE_SCENE", "param_names", "scene_param_names"]
 
 #: Names of the scalar NLP parameters, in order; the mesh widths follow.
 SCALAR_PARAMS = ("f0", "R", "mu", "xi", "ell", "b0", "bL", "fs", "ks", "ls")
@@ -50,6 +50,18 @@ ROUTE_SCALARS = ("f0", "xi", "ell", "e0x", "e0y", "eLx", "eLy", "fs", "ks", "ls"
 
 #: The parameters of pulley i of a route, named ``R<i>``, ``mu<i>``, ...
 PULLEY_PARAMS = ("R", "mu", "cx", "cy", "sigma")
+
+#: The parameters of a route that are its scene (the others are scales, or the sides, which are
+#: discrete): what a route's sensitivities are taken against, with each pulley's ``R, mu, cx, cy``.
+ROUTE_SCENE = ("f0", "xi", "ell", "e0x", "e0y", "eLx", "eLy")
+
+
+def scene_param_names(regime) -> tuple:
+    """The NLP parameters that are a regime's scene: :data:`SCENE_PARAMS` on one cylinder, or a
+    route's :data:`ROUTE_SCENE` and each pulley's radius, mu and centre."""
+    if not regime.route:
+        return SCENE_PARAMS
+    return ROUTE_SCENE + tuple(f"{k}{i}" for i in range(len(regime.kinds)) for k in ("R", "mu", "cx", "cy"))
 
 
 def param_names(regime) -> tuple:

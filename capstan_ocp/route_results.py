@@ -134,6 +134,62 @@ class RouteSolution:
     def failing(self) -> list:
         return [k for k, v in self.margins.items() if v < -ADMISSIBILITY_TOL]
 
+    def sensitivities(self) -> dict:
+        """Derivatives of the results with respect to the route, by the implicit function theorem.
+
+        The converged collocation system ``G(w, p) = 0`` is square, so ``dw/dp = -G_w^-1 G_p``
+        and each result ``S`` moves as ``dS/dp = S_p - S_w G_w^-1 G_p``, one solve with the
+        factorised Jacobian (:meth:`capstan_ocp.assembler.Problem.sensitivity`). The mesh widths
+        are held fixed, as in a warm-started step. The regime (the contact on each pulley) is
+        held too: a derivative is that of the branch, one-sided at a contact's transition load.
+
+        Returns
+        -------
+        dict of dict
+            ``out[q][p] = dq/dp``. The results ``q``: ``"ratio"`` (fl/f0), ``"fl"``, and per
+            touched pulley i ``"s_a<i>"`` (a point) or ``"s_b<i>"``, ``"s_c<i>"`` and ``"wrap<i>"``
+            (an arc); ``"f0"`` too on a transition solution (the transition load itself).
+            The parameters ``p``: ``"f0"`` (not on a transition solution), ``"xi"``, ``"ell"``;
+            ``"pull0"`` and ``"pullL"``, the angles of the pull directions (radians,
+            counter-clockwise: ``de/da = (-e_y, e_x)``); and per pulley i ``"d<i>"``
+            (``R = (1 + d)/2``), ``"mu<i>"``, ``"cx<i>"``, ``"cy<i>"``.
+
+        Examples
+        --------
+        >>> import capstan_ocp as co
+        >>> sol = co.solve_route(0.02, co.Route.single(5.0, 0.35), ell=40.0)
+        >>> round(sol.sensitivities()["ratio"]["mu0"], 4)
+        4.9374
+        """
+        from .assembler import route_problem
+        from .builder import scene_param_names
+
+        free = any(j.transition for j in self.regime.joints)
+        prob = route_problem(self.regime, self.mesh, free, self.extensible)
+        D = prob.sensitivity(self.w, self.params)
+        col = {k: D[:, j] for j, k in enumerate(scene_param_names(self.regime))}
+        e0, eL = self.route.pull0, self.route.pullL
+        per = {"f0": col["f0"], "xi": col["xi"], "ell": col["ell"],
+               "pull0": -e0[1] * col["e0x"] + e0[0] * col["e0y"],
+               "pullL": -eL[1] * col["eLx"] + eL[0] * col["eLy"]}
+        for i in range(len(self.route.pulleys)):
+            per.update({f"d{i}": 0.5 * col[f"R{i}"], f"mu{i}": col[f"mu{i}"], f"cx{i}": col[f"cx{i}"],
+                        f"cy{i}": col[f"cy{i}"]})
+        if free:
+            per.pop("f0")
+        row = {k: j for j, k in enumerate(prob.summary_names)}
+        rows = {"fl": row["fl"]} if not free else {"f0": row["f0"], "fl": row["fl"]}
+        for c in self.contacts:
+            i = c.pulley
+            if c.kind == "point":
+                rows[f"s_a{i}"] = row[f"s_start{i}"]
+            elif c.kind == "arc":
+                rows.update({f"s_b{i}": row[f"s_start{i}"], f"s_c{i}": row[f"s_end{i}"], f"wrap{i}": row[f"wrap{i}"]})
+        out = {"ratio": {p: float((d[row["fl"]] - self.ratio * d[row["f0"]]) / self.f0) for p, d in per.items()}}
+        for q, r in rows.items():
+            out[q] = {p: float(d[r]) for p, d in per.items()}
+        return out
+
     def centre_line(self) -> dict:
         """The centre line along the rod: ``s, x, y, th, kappa, nx, ny`` at every node, in order."""
         p = path_of(self)

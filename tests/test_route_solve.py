@@ -320,3 +320,65 @@ def test_bad_rods_and_loads_are_value_errors_before_any_solve():
         co.solve_route(2e-2, SHORT, xi=0.0)
     with pytest.raises(ValueError, match=r"^route must be"):
         co.solve_route(2e-2, [Pulley((0, 0), 5.0)])
+
+
+# --------------------------------------------------------------------------- sensitivities
+
+def _rotated(v, a):
+    return (math.cos(a) * v[0] - math.sin(a) * v[1], math.sin(a) * v[0] + math.cos(a) * v[1])
+
+
+@pytest.mark.parametrize("p", ["f0", "xi", "pull0", "pullL", "d0", "mu0", "d1", "mu1", "cx1", "cy1"])
+def test_route_sensitivities_match_central_differences(p):
+    """d(fl/f0)/dp and d(s_b1)/dp by the implicit function theorem against central differences of
+    warm solves on the same mesh widths (Newton from the solution), every other parameter held."""
+    sol = co.solve_route(2e-2, SHORT, ell=120.0)
+    assert sol.kinds == ("arc", "arc")
+    S = sol.sensitivities()
+    scene = {"f0": 2e-2, "xi": 1 / 12, "ell": 120.0}
+
+    def at(value):
+        if p in scene:
+            kw = dict(scene, **{p: value})
+            return co.solve_route(kw["f0"], SHORT, kw["xi"], kw["ell"], guess=sol, method="newton", error=False)
+        if p.startswith("pull"):
+            route = Route(SHORT.pulleys, _rotated(SHORT.pull0, value) if p == "pull0" else SHORT.pull0,
+                          _rotated(SHORT.pullL, value) if p == "pullL" else SHORT.pullL)
+        else:
+            route = capstan_ocp.route_solver.varied(SHORT, 2e-2, 1 / 12, 120.0, p, value)[0]
+        return co.solve_route(2e-2, route, 1 / 12, 120.0, guess=sol, method="newton", error=False)
+
+    base = scene.get(p, 0.0 if p.startswith("pull") else None)
+    if base is None:
+        q = SHORT.pulleys[int(p[-1])]
+        base = {"d": q.d, "mu": q.mu, "cx": q.center[0], "cy": q.center[1]}[p[:-1]]
+    h = 1e-6 * max(abs(base), 1.0)
+    up, down = at(base + h), at(base - h)
+    assert abs((up.ratio - down.ratio) / (2 * h) / S["ratio"][p] - 1) < 1e-6
+    fd = (up.contacts[1].s_b - down.contacts[1].s_b) / (2 * h)
+    assert abs(fd - S["s_b1"][p]) < 1e-6 * max(abs(S["s_b1"][p]), 1.0)
+
+
+@pytest.mark.parametrize("f0", [3e-4, 2e-2])
+def test_one_pulley_route_sensitivities_are_the_cylinders(f0):
+    """Route.single(d, mu, phi) pulls along e0 = (-sin b, -cos b), eL = (sin b, -cos b) with
+    b = (pi - phi)/2: turning phi by dphi turns pull0 by +dphi/2 and pullL by -dphi/2
+    counter-clockwise, so d/dphi = (d/dpull0 - d/dpullL)/2. Every derivative then equals
+    co.solve's, and those of the transition load co.transition_force's."""
+    phi = 2.0
+    route = co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0)
+    sol = co.solve(f0, 5.0, 0.35, phi=phi)
+    R, C = route.sensitivities(), sol.sensitivities()
+    names = {"f0": "f0", "xi": "xi", "ell": "ell", "d": "d0", "mu": "mu0"}
+    lengths = ["s_a"] if sol.regime == "point" else ["s_b", "s_c", "wrap"]
+    for q in ["ratio", "fl", *lengths]:
+        mine = R[q if q in ("ratio", "fl") else q + "0"]
+        for p, r in names.items():
+            assert mine[r] == pytest.approx(C[q][p], rel=1e-8, abs=1e-10)
+        assert 0.5 * (mine["pull0"] - mine["pullL"]) == pytest.approx(C[q]["phi"], rel=1e-8, abs=1e-10)
+    if sol.regime == "point":
+        at_star = co.route_transition(route, 0).sensitivities()["f0"]
+        f_star, star = co.transition_force(5.0, 0.35, phi=phi, full_output=True)
+        for p, r in names.items():
+            if p != "f0":
+                assert at_star[r] == pytest.approx(star.sensitivities()["f0"][p], rel=1e-8, abs=1e-12)
