@@ -21,12 +21,13 @@ from .collocation import graded_widths, nodes
 from .mesh import Mesh
 from .regimes import Arm, Regime
 from .routes import Pulley, Route, StringRoute, string_route
+from .solution import straight_parts
 
 if TYPE_CHECKING:
     from .route_results import RouteSolution
 
 __all__ = ["Path", "string_path", "path_of", "string_kinds", "end_arms", "moved_contacts", "values_from_path",
-           "route_params", "layout"]
+           "route_params", "layout", "cut_of"]
 
 #: Half the angle of the arc that a point contact opens into when its curvature bound fails.
 OPENING = 0.02
@@ -73,6 +74,63 @@ class Path:
     def force(self, s: float) -> np.ndarray:
         return np.array([self.at("nx", s), self.at("ny", s)])
 
+    def trimmed(self, S0: float, S1: float) -> "Path":
+        """The path without its first ``S0`` and last ``S1`` of material length (straight far
+        parts of the end arms), its arclength counted from the new start."""
+        end = float(self.s[-1]) - S1
+        keep = (self.s > S0) & (self.s < end)
+        s = np.concatenate([[S0], self.s[keep], [end]])
+        cols = {k: self.at(k, s) for k in ("x", "y", "th", "kappa", "nx", "ny")}
+        contacts = {i: (k, a - S0, b - S0, lam) for i, (k, a, b, lam) in self.contacts.items()}
+        return Path(s - S0, **cols, contacts=contacts, fl=self.fl)
+
+    def prolonged(self, S0: float, S1: float, extensible: bool, n: int = 30) -> "Path":
+        """The path with straight parts of material length ``S0`` before its start and ``S1`` after
+        its end, along its end tangents, each stretched by ``1 + |n|`` on the extensible rod."""
+        if S0 == 0 and S1 == 0:
+            return self
+
+        def straight(k, u):  # along the tangent at node k, u material length from it
+            t = np.array([math.cos(self.th[k]), math.sin(self.th[k])])
+            stretch = 1.0 + (math.hypot(self.nx[k], self.ny[k]) if extensible else 0.0)
+            return (self.s[k] + u, self.x[k] + stretch * u * t[0], self.y[k] + stretch * u * t[1],
+                    np.full(u.size, self.th[k]), np.zeros(u.size), np.full(u.size, self.nx[k]),
+                    np.full(u.size, self.ny[k]))
+
+        head = straight(0, np.linspace(-S0, 0.0, n)[:-1]) if S0 else [np.empty(0)] * 7
+        tail = straight(-1, np.linspace(0.0, S1, n)[1:]) if S1 else [np.empty(0)] * 7
+        body = (self.s, self.x, self.y, self.th, self.kappa, self.nx, self.ny)
+        s, x, y, th, kappa, nx, ny = (np.concatenate(parts) for parts in zip(head, body, tail))
+        contacts = {i: (k, a + S0, b + S0, lam) for i, (k, a, b, lam) in self.contacts.items()}
+        return Path(s + S0, x, y, th, kappa, nx, ny, contacts=contacts, fl=self.fl)
+
+
+def cut_of(regime: Regime, route: Route, path: Path, f0: float, xi: float, extensible: bool,
+           old: float = 0.0) -> float:
+    """Material length of the straight far parts of the two end arms to leave out of the NLP.
+
+    As on one cylinder (:func:`capstan_ocp.solver._cut`, :data:`capstan_ocp.solver.TAIL_LENGTHS`):
+    an end arm is straight to round-off past ``TAIL_LENGTHS`` elastica lengths ``sqrt(xi / F)``
+    from its contact, and prolonging the loaded arm by S0 and the driving arm by S1 with
+    ``S0 (1 + f0) = S1 (1 + fl)`` (``1`` for the inextensible rod) keeps the closure
+    ``(r(0) - c_first).pull0 = (r(ell) - c_last).pullL``, since each end moves along its own pull
+    direction. When both end arms of the path (with the regime's contacts) are longer than
+    ``4 TAIL_LENGTHS`` elastica lengths, both are cut to leave the shorter ``TAIL_LENGTHS``;
+    a warm start keeps ``old`` while its collocated arms stay within 1/4 and 4 times that.
+    """
+    from .solver import TAIL_LENGTHS
+
+    moved = moved_contacts(path, route, regime.kinds)
+    first, last = min(moved), max(moved)
+    lengths = (moved[first][1], float(path.s[-1]) - moved[last][2])
+    tails = (TAIL_LENGTHS * math.sqrt(xi / f0), TAIL_LENGTHS * math.sqrt(xi / max(abs(path.fl), 1e-300)))
+    kept = [L - S for L, S in zip(lengths, straight_parts(old, f0, path.fl, extensible))]
+    if all(0.25 * t <= k <= 4 * t for k, t in zip(kept, tails)) or (
+            old == 0 and all(k <= 4 * t for k, t in zip(kept, tails))):
+        return old
+    spare = min(L - t for L, t in zip(lengths, tails))
+    return 2 * spare if spare > 0 else 0.0
+
 
 def string_path(route: Route, string: StringRoute, f0: float, xi: float, ell: float, kinds: tuple) -> Path:
     """The string route as a path: straight spans, arcs on the pulleys touched, tension by exp(mu phi)."""
@@ -114,7 +172,7 @@ def string_path(route: Route, string: StringRoute, f0: float, xi: float, ell: fl
 
 
 def path_of(sol: "RouteSolution") -> Path:
-    """A solution as a path."""
+    """A solution as a path, with the straight far parts of its end arms left out of the NLP (``sol.cut``)."""
     regime, v, sigma = sol.regime, sol.values, sol.sigma
     parts, contacts = [], {}
     for ip, ph in enumerate(regime.phases):
@@ -139,7 +197,9 @@ def path_of(sol: "RouteSolution") -> Path:
         elif c.kind == "arc":
             contacts[c.pulley] = ("arc", c.s_b, c.s_c, c.lambdas[regime.joint_of("liftoff", c.pulley).name])
     arrays = [np.concatenate(a) for a in zip(*parts)]
-    return Path(*arrays, contacts=contacts, fl=sol.fl)
+    S0, S1 = straight_parts(sol.cut, sol.f0, sol.fl, sol.extensible)
+    contacts = {i: (k, a - S0, b - S0, lam) for i, (k, a, b, lam) in contacts.items()}
+    return Path(*arrays, contacts=contacts, fl=sol.fl).prolonged(S0, S1, sol.extensible)
 
 
 def moved_contacts(path: Path, route: Route, kinds: tuple) -> dict:

@@ -12,7 +12,7 @@ from .mesh import Mesh
 from .regimes import Arm, Regime
 from .route_paths import path_of
 from .routes import Route, StringRoute, string_route
-from .solution import ADMISSIBILITY_TOL, self_contact_margin
+from .solution import ADMISSIBILITY_TOL, self_contact_margin, straight_parts
 
 __all__ = ["RouteContact", "RouteSolution", "route_solution", "margin_pulley"]
 
@@ -84,8 +84,11 @@ class RouteSolution:
     error : float or None
         Estimate of the discretisation error of fl/f0: the change on the coarsened mesh.
     alternatives : tuple of RouteSolution
-        Other admissible equilibria found at the same load (:func:`capstan_ocp.solve_route`
-        returns the one quasi-static loading reaches).
+        Other admissible equilibria found at the same load (:func:`capstan_ocp.solve_route`).
+    cut : float
+        Material length of the straight far parts of the end arms left out of the NLP and
+        prolonged afterwards (:func:`capstan_ocp.route_paths.cut_of`); 0 unless both end arms are
+        thousands of elastica lengths long. Every arclength reported is the whole rod's.
     """
 
     route: Route
@@ -106,6 +109,7 @@ class RouteSolution:
     values: dict = field(repr=False)
     error: float | None = None
     alternatives: tuple = field(default=(), repr=False)
+    cut: float = 0.0
 
     @property
     def ratio(self) -> float:
@@ -198,7 +202,7 @@ class RouteSolution:
     def as_dict(self) -> dict:
         """Plain numbers: the loads, each contact, the classic law and the solve's statistics."""
         return {"f0": self.f0, "fl": self.fl, "ratio": self.ratio, "classic": self.classic, "xi": self.xi,
-                "ell": self.ell, "extensible": self.extensible, "error": self.error,
+                "ell": self.ell, "extensible": self.extensible, "error": self.error, "cut": self.cut,
                 "contacts": [{"pulley": c.pulley, "kind": c.kind, "s_a": c.s_a, "s_b": c.s_b, "s_c": c.s_c,
                               "wrap": c.wrap, "tension_in": c.tension_in, "tension_out": c.tension_out,
                               "lambdas": dict(c.lambdas)} for c in self.contacts],
@@ -245,10 +249,13 @@ class RouteSolution:
         return plot_route(self, ax=ax, forces=forces)
 
 
-def route_solution(route, prob: Problem, w, params, sigma, widths, values, stats, xi, ell, extensible):
+def route_solution(route, prob: Problem, w, params, sigma, widths, values, stats, xi, ell, extensible,
+                   cut: float = 0.0) -> RouteSolution:
+    """The RouteSolution of a converged NLP; ``ell`` is the whole rod's, ``cut`` what the NLP left out."""
     regime = prob.regime
     f0 = float(values["f0"][0])
     fl = float(values["fl"][0])
+    S0 = straight_parts(cut, f0, fl, extensible)[0]  # the NLP's arclengths start S0 into the rod
     margins = {k: float(values[f"margin.{k}"][0]) for k in prob.sign_names}
     arms = [ph for ph in regime.phases if isinstance(ph, Arm)]
     tension = [math.hypot(float(values[f"{a.name}.nx"][0]), float(values[f"{a.name}.ny"][0])) for a in arms]
@@ -265,15 +272,15 @@ def route_solution(route, prob: Problem, w, params, sigma, widths, values, stats
             t_in, t_out = tension[k], tension[k + 1]
             k += 1
             if kind == "point":
-                s_a = float(values[f"summary.s_start{i}"][0])
+                s_a = S0 + float(values[f"summary.s_start{i}"][0])
             else:
-                s_b, s_c = float(values[f"summary.s_start{i}"][0]), float(values[f"summary.s_end{i}"][0])
+                s_b, s_c = (S0 + float(values[f"summary.s_start{i}"][0]), S0 + float(values[f"summary.s_end{i}"][0]))
                 wrap = float(values[f"summary.wrap{i}"][0])
             lambdas = {j.name: float(values[f"{j.name}.lambda2"][0]) for j in regime.joints
                        if j.pulley == i and j.force == "free"}
         contacts.append(RouteContact(i, kind, s_a, s_b, s_c, wrap, t_in, t_out, lambdas, mine))
     sol = RouteSolution(route, f0, fl, xi, ell, extensible, tuple(contacts), margins, dict(stats), regime,
-                        prob.mesh, w, params, sigma, widths, values)
+                        prob.mesh, w, params, sigma, widths, values, cut=cut)
     line = sol.centre_line()
     sol.margins["self_contact"] = self_contact_margin(line["s"], line["x"], line["y"])
     return sol

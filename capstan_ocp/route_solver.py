@@ -47,12 +47,12 @@ from .assembler import Mesh, Problem, route_problem
 from .collocation import nodes
 from .errors import ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, ToleranceNotReached
 from .regimes import Arc, route_regime
-from .route_paths import (Path, end_arms, layout, path_of, route_params, string_kinds, string_path,
+from .route_paths import (Path, cut_of, end_arms, layout, path_of, route_params, string_kinds, string_path,
                           values_from_path)
 from .route_results import RouteContact, RouteSolution, route_solution
 from .routes import Pulley, Route, StringRoute, string_route
 from .scene import check_finite
-from .solution import ADMISSIBILITY_TOL
+from .solution import ADMISSIBILITY_TOL, straight_parts
 
 __all__ = ["RouteContact", "RouteSolution", "solve_route", "sweep_route", "route_transition", "route_transitions",
            "check_route", "varied", "VARY", "PULLEY_FIELDS"]
@@ -130,17 +130,24 @@ def _solve_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, 
     """
     frictions = tuple(q.mu > 0 for q in route.pulleys)
     regime = route_regime(tuple(kinds), frictions, transition)
-    scalars = route_params(route, f0, xi, ell)
     free = transition is not None
-    if warm is not None and warm.regime == regime and warm.mesh == mesh and not free:
+    path = path_of(warm) if path is None else path
+    if warm is not None and warm.regime == regime and warm.mesh == mesh and not free and (
+            cut_of(regime, route, path, f0, xi, extensible, warm.cut) == warm.cut):
         prob = route_problem(regime, mesh, False, extensible)
-        w, stats, values = _solved(prob, prob.parameters(scalars, warm.widths), warm.w, method)  # w: scaled by f0
-        return route_solution(route, prob, w, prob.parameters(scalars, warm.widths), warm.sigma, warm.widths,
-                               values, stats, xi, ell, extensible)
+        params = prob.parameters(route_params(route, f0, xi, ell - warm.cut), warm.widths)
+        w, stats, values = _solved(prob, params, warm.w, method)  # w: scaled by f0
+        return route_solution(route, prob, w, params, warm.sigma, warm.widths, values, stats, xi, ell, extensible,
+                              warm.cut)
+    # Long straight end arms are left out of the NLP (cut_of) and prolonged afterwards.
+    cut = cut_of(regime, route, path, f0, xi, extensible)
+    rod = (route, xi, ell, extensible, cut)
+    scalars = route_params(route, f0, xi, ell - cut)
+    path = path.trimmed(*straight_parts(cut, f0, path.fl, extensible)) if cut else path
     try:
-        coarse = _from_path(route, regime, mesh.coarsened(), scalars, path, f0, xi, free, extensible)
+        coarse = _from_path(rod, regime, mesh.coarsened(), scalars, path, f0, free)
     except ConvergenceError:  # a stiff scene can need the finer mesh from the start
-        return _from_path(route, regime, mesh, scalars, path, f0, xi, free, extensible)
+        return _from_path(rod, regime, mesh, scalars, path, f0, free)
     fine = route_problem(regime, mesh, free, extensible)
     widths, sigma = layout(regime, mesh, route, path, xi)
     params = fine.parameters(scalars, widths)
@@ -149,22 +156,23 @@ def _solve_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, 
     try:
         w, stats, values = _solved(fine, params, w0, "newton")
     except ConvergenceError:
-        return _from_path(route, regime, mesh, scalars, path, f0, xi, free, extensible)
+        return _from_path(rod, regime, mesh, scalars, path, f0, free)
     stats.update(cold_status=coarse.stats["status"], cold_iterations=coarse.stats["iterations"])
-    sol = route_solution(route, fine, w, params, sigma, widths, values, stats, xi, ell, extensible)
+    sol = route_solution(route, fine, w, params, sigma, widths, values, stats, xi, ell, extensible, cut)
     sol.error = abs(sol.ratio - coarse.ratio)
     return sol
 
 
-def _from_path(route, regime, mesh, scalars, path, f0, xi, free, extensible) -> "RouteSolution":
-    """IPOPT on one mesh from a path's guess of every unknown."""
+def _from_path(rod: tuple, regime, mesh, scalars, path, f0, free) -> "RouteSolution":
+    """IPOPT on one mesh from a path's guess of every unknown (the path of the NLP's rod, cut or not);
+    ``rod = (route, xi, ell, extensible, cut)``."""
+    route, xi, ell, extensible, cut = rod
     prob = route_problem(regime, mesh, free, extensible)
     widths, sigma = layout(regime, mesh, route, path, xi)
     params = prob.parameters(scalars, widths)
     w0 = prob.unknowns.pack(values_from_path(regime, route, path, sigma, f0), prob.scale_vector(params))
     w, stats, values = _solved(prob, params, w0, "ipopt")
-    return route_solution(route, prob, w, params, sigma, widths, values, stats, scalars["xi"], scalars["ell"],
-                           extensible)
+    return route_solution(route, prob, w, params, sigma, widths, values, stats, xi, ell, extensible, cut)
 
 
 def _solved(prob: Problem, params, w0, method):
@@ -433,7 +441,7 @@ def _nested(sol: RouteSolution, mesh: Mesh, widths: list) -> tuple:
     """The NLP of sol's regime on a nested mesh, its parameters and node coordinates, and sol resampled there."""
     prob = route_problem(sol.regime, mesh, False, sol.extensible)
     sigma = [nodes(w, mesh.degree) for w in widths]
-    params = prob.parameters(route_params(sol.route, sol.f0, sol.xi, sol.ell), widths)
+    params = prob.parameters(route_params(sol.route, sol.f0, sol.xi, sol.ell - sol.cut), widths)
     source = route_problem(sol.regime, sol.mesh, False, sol.extensible).unknowns
     return prob, params, sigma, prob.unknowns.resample(source, sol.w, sol.sigma, sigma)
 
@@ -491,7 +499,8 @@ def _refined(sol: RouteSolution) -> RouteSolution:
     widths = [np.repeat(w / 2, 2) for w in sol.widths]
     prob, params, sigma, w0 = _nested(sol, mesh, widths)
     w, stats, values = _newton_then_ipopt(prob, params, w0)
-    fine = route_solution(sol.route, prob, w, params, sigma, widths, values, stats, sol.xi, sol.ell, sol.extensible)
+    fine = route_solution(sol.route, prob, w, params, sigma, widths, values, stats, sol.xi, sol.ell, sol.extensible,
+                          sol.cut)
     if not fine.admissible:
         fine = _select(sol.route, fine.kinds, sol.f0, sol.xi, sol.ell, mesh, sol.extensible, path_of(fine), fine,
                        "newton")

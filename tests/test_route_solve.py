@@ -382,3 +382,49 @@ def test_one_pulley_route_sensitivities_are_the_cylinders(f0):
         for p, r in names.items():
             if p != "f0":
                 assert at_star[r] == pytest.approx(star.sensitivities()["f0"][p], rel=1e-8, abs=1e-12)
+
+
+# --------------------------------------------------------------------------- long end arms
+
+@pytest.mark.parametrize("d, mu, phi, q", [(5.0, 0.35, math.pi, 1e6), (1.0, 1.0, 30 * DEG, 1e5),
+                                           (1000.0, 1.0, math.pi, 1e4)])
+def test_string_like_one_pulley_routes_are_the_cylinders(d, mu, phi, q):
+    """End arms of 2e4 to 1e6 elastica lengths (f0/xi = q): the route leaves their straight far
+    parts out of its NLP, as co.solve does, and agrees with it to 1e-10, arclengths included;
+    its centre line is still the whole rod."""
+    ell, xi = math.pi * (1 + d) + 40.0, 0.01 / q
+    route = co.solve_route(0.01, Route.single(d, mu, phi), xi, ell)
+    sol = co.solve(0.01, d, mu, xi=xi, ell=ell, phi=phi)
+    assert route.cut > 0 and sol.cut > 0 and route.kinds == ("arc",) == (sol.regime,)
+    assert route.ratio == pytest.approx(sol.ratio, rel=1e-10)
+    (c,) = route.contacts
+    assert (c.s_b, c.s_c, c.wrap) == pytest.approx((sol.s_b, sol.s_c, sol.wrap), rel=1e-10)
+    line = route.centre_line()
+    assert line["s"][0] == 0 and line["s"][-1] == pytest.approx(ell, rel=1e-14)
+    assert route.error is not None and route.error < 1e-8
+
+
+@pytest.mark.parametrize("extensible", [False, True])
+def test_long_end_arms_of_a_route_change_nothing_but_where_the_contacts_are(extensible):
+    """SHORT with a rod of 400 and of 20000 thicknesses: the end arms of the long rod are 5000
+    elastica lengths long and are cut. The extra length goes to the end arms, S0 to the loaded
+    one with S0 (1 + f0 eps) = S1 (1 + fl eps), so every contact moves by S0 along the rod and
+    fl/f0 is unchanged (to the exponentially small tails, and the error estimates)."""
+    short = co.solve_route(2e-2, SHORT, ell=400.0, extensible=extensible)
+    long = co.solve_route(2e-2, SHORT, ell=20000.0, extensible=extensible)
+    assert short.cut == 0 and long.cut > 0 and long.kinds == short.kinds == ("arc", "arc")
+    assert abs(long.ratio - short.ratio) < long.error + short.error
+    eps = 1.0 if extensible else 0.0
+    S0 = 19600.0 * (1 + long.fl * eps) / (2 + (long.f0 + long.fl) * eps)
+    for a, b in zip(long.contacts, short.contacts):
+        assert a.s_b - b.s_b == pytest.approx(S0, abs=1e-6) and a.s_c - b.s_c == pytest.approx(S0, abs=1e-6)
+        assert a.wrap == pytest.approx(b.wrap, abs=1e-8)
+
+
+def test_a_sweep_keeps_its_cut_while_it_serves():
+    """Along f0 the collocated end arms keep their cut while they stay within 1/4 and 4 times
+    TAIL_LENGTHS elastica lengths, and each point equals a cold solve."""
+    sols = co.sweep_route([2e-2, 2.5e-2, 3e-2], SHORT, ell=20000.0)
+    assert len({s.cut for s in sols}) == 1 and sols[0].cut > 0
+    cold = co.solve_route(3e-2, SHORT, ell=20000.0)
+    assert sols[-1].ratio == pytest.approx(cold.ratio, rel=1e-9)
