@@ -411,6 +411,10 @@ def assemble(regime: Regime, mesh: Mesh, form: Formulation = Formulation()) -> P
         right_phase = regime.phases[ij + 1] if ij + 1 < n_phases else None
         build_joint(B, joint, alphas[ij], ends[ij][1], right, regime.phases[ij], right_phase)
     build_ends(B, ends[0][0], ends[-1][1], lengths)
+    if regime.has_fl:
+        # The driving end is pulled, as the loaded one is: a cable, a hand or a load cell pulls,
+        # it does not push. Past the pole of the point branch the equations go on to fl < 0.
+        B.sign("fl", B.fl / B.P["fs"])
 
     g = ca.vertcat(*B.eqs)
     w = B.U.flat

@@ -139,7 +139,20 @@ def _solve_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, 
         w, stats, values = _solved(prob, params, warm.w, method)  # w: scaled by f0
         return route_solution(route, prob, w, params, warm.sigma, warm.widths, values, stats, xi, ell, extensible,
                               warm.cut)
-    # Long straight end arms are left out of the NLP (cut_of) and prolonged afterwards.
+    sol = _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free)
+    if sol.cut and cut_of(regime, route, path_of(sol), f0, xi, extensible, sol.cut) != sol.cut:
+        # The contact ends moved from where the path put them, into (or far from) the part left
+        # out: the thick rod wraps more than the string route (0.4 R more at d = 1, mu = 1).
+        sol = _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path_of(sol), free)
+    return sol
+
+
+def _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free) -> "RouteSolution":
+    """A regime solved from a path: IPOPT on the coarsened mesh, then Newton on ``mesh``.
+
+    Long straight end arms are left out of the NLP (:func:`capstan_ocp.route_paths.cut_of`)
+    and prolonged afterwards.
+    """
     cut = cut_of(regime, route, path, f0, xi, extensible)
     rod = (route, xi, ell, extensible, cut)
     scalars = route_params(route, f0, xi, ell - cut)

@@ -536,6 +536,9 @@ def margins_of(prob, values: dict) -> dict:
         each free arm's length over ell, ``>= 0`` (the lengths are free
         unknowns, and far from any equilibrium a branch can continue to a
         negative one);
+    ``fl``
+        the driving force over f0, ``fl / f0 >= 0``: the driving end is pulled, as the loaded
+        one is (sliding regimes);
     ``clearance``
         no penetration of the free arms: ``min (|r| - R) / R`` over their nodes off the cylinder;
     ``lambda_<j>``
@@ -674,7 +677,7 @@ def self_contact_margin(s: np.ndarray, x: np.ndarray, y: np.ndarray, gap: float 
 
 def _margin_order(name: str) -> int:
     """Margins read in a fixed order: lengths, forces, the contact point, the arc, clearance."""
-    for i, prefix in enumerate(("length_", "lambda_", "curvature_a", "wrap", "p2", "curvature_", "clearance",
+    for i, prefix in enumerate(("length_", "fl", "lambda_", "curvature_a", "wrap", "p2", "curvature_", "clearance",
                                 "self_contact")):
         if name.startswith(prefix):
             return i

@@ -428,3 +428,32 @@ def test_a_sweep_keeps_its_cut_while_it_serves():
     assert len({s.cut for s in sols}) == 1 and sols[0].cut > 0
     cold = co.solve_route(3e-2, SHORT, ell=20000.0)
     assert sols[-1].ratio == pytest.approx(cold.ratio, rel=1e-9)
+
+
+def test_a_driving_end_that_would_push_is_refused():
+    """phi = pi, mu = 1, f0 = f0*/2: from the string route the point regime's equations converge to
+    fl/f0 = -0.725, every other sign condition holding. The driving end is pulled (a cable or a
+    load cell cannot push), so the margin fl/f0 >= 0 refuses it, and the active set goes on to
+    co.solve's answer."""
+    from capstan_ocp.route_paths import string_path
+
+    f0 = 0.5 * co.transition_force(5.0, 1.0)
+    route = Route.single(5.0, 1.0)
+    path = string_path(route, string_route(route), f0, 1 / 12, 40.0, ("arc",))
+    pushed = capstan_ocp.route_solver._solve_regime(route, ("point",), f0, 1 / 12, 40.0, co.Mesh(), False, path=path)
+    assert pushed.fl < 0 and pushed.failing == ["fl"]
+    sol = co.solve_route(f0, route, ell=40.0)
+    assert sol.fl > 0 and sol.ratio == pytest.approx(co.solve(f0, 5.0, 1.0).ratio, rel=1e-10)
+
+
+def test_a_cut_that_the_contacts_moved_into_is_made_again():
+    """d = 1, mu = 1, f0/xi = 1e6: the rod wraps 0.39 rad more than the string route, so a cut from
+    the string route's lift-off leaves a driving arm of negative length. The cut is checked on
+    the solution and made again from it; the route then equals co.solve."""
+    d, mu, xi = 1.0, 1.0, 1e-8
+    ell = math.pi * (1 + d) + 40.0
+    sol = co.solve(0.01, d, mu, xi=xi, ell=ell)
+    route = co.solve_route(0.01, Route.single(d, mu), xi, ell)
+    assert route.cut > 0 and route.margins["length_arm1"] > 0
+    assert route.ratio == pytest.approx(sol.ratio, rel=1e-10)
+    assert route.contacts[0].wrap == pytest.approx(sol.wrap, rel=1e-9) and sol.wrap - math.pi > 0.35
