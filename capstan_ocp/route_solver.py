@@ -28,10 +28,14 @@ changes kind moves its ends, and the new regime's phases are read off the path b
 
 **Cold solves.** From the string route at the load: first each pulley's contact as its
 estimated transition load says, then every pulley an arc, then every one a point. If none leads
-to an equilibrium (bending dominates: point contacts, arms far from the tangents), the same
-starts at loads 4, 16, ... times larger, up to the string-like load where the elastica length
-is a twentieth of the smallest radius, and from the first that succeeds back down to the load
-by continuation, each step warm-started from the last and halved where it fails.
+to an equilibrium (bending dominates: point contacts, arms far from the tangents), from a
+pulley's transition load, located directly from the string route there, down to the load by
+continuation; far below every estimated transition load (a third of it), this comes first.
+(Not past half a turn of wrap on a pulley, where a load can have more than one equilibrium and
+the string route's starts decide.) Last,
+the string route's starts at loads 4, 16, ... times larger, up to the string-like load where the
+elastica length is a twentieth of the smallest radius, and from the first that succeeds back
+down to the load by continuation, each step warm-started from the last and halved where it fails.
 :func:`sweep_route` follows any list of loads, or of any other scalar of the route, the same way.
 """
 from __future__ import annotations
@@ -341,7 +345,7 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
         sol.stats["steps"] = 0
     else:
         sol = _cold(route, string, f0, xi, ell, mesh, extensible)
-        if alternatives and _two_equilibria_possible(string):
+        if alternatives and _two_equilibria_possible(route, string):
             sol = _with_alternatives(route, string, sol, xi, ell, mesh, extensible)
     if tol is not None:
         sol = _to_tolerance(sol, tol)
@@ -359,13 +363,27 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
 
 
 def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
-    """A cold solve: the starts of :func:`_starts` at the load; failing them, the same at loads
+    """A cold solve: the starts from the string route at the load (:func:`_from_starts`), and, on a
+    route wrapped less than half a turn on every pulley, the branches from each pulley's
+    transition load (:func:`_from_transitions`), these first far below every transition load
+    (:data:`DEEP`); failing them, the string route's starts at loads
     :data:`BRACKET` times larger, one after the other up to the string-like load, and from the
     first that succeeds back down to the load by continuation."""
     failures = []
-    sol = _from_starts(route, string, f0, xi, ell, mesh, extensible, failures)
+    # Far below every pulley's estimated transition load the string route is a poor guess of the
+    # point contacts (the arms lie far from its tangents); the branch from a transition load,
+    # located directly, reaches them in a few Newton steps. Past half a turn of wrap a load can
+    # have several equilibria: there the string route's starts, at the load or above it, keep
+    # the word, and the transition branches give alternatives (_with_alternatives).
+    single = not _two_equilibria_possible(route, string)
+    deep = single and all(f0 < DEEP * f for f in _estimated_transitions(route, string, xi).values())
+    sol = _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures) if deep else None
+    if sol is None:
+        sol = _from_starts(route, string, f0, xi, ell, mesh, extensible, failures)
+    if sol is None and single and not deep:
+        sol = _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures)
     if sol is not None:
-        sol.stats.update(steps=0)
+        sol.stats.setdefault("steps", 0)
         return sol
     Rmin = min(q.R for q in route.pulleys)
     f_s = xi / (STRING_LIKE * Rmin) ** 2
@@ -385,6 +403,40 @@ def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
                                  f"by continuation from f0 = {f:.4g}: {exc})") from None
     sol.stats.update(steps=len(loads) - 1, start=f"{start} at f0 = {f:.4g}, then continuation")
     return sol
+
+
+#: A cold solve starts from a transition load first when the load is below this fraction of every
+#: pulley's estimated transition load (:func:`_cold`).
+DEEP = 1 / 3
+
+
+def _at_transition(route, string, i, f_est, xi, ell, mesh, extensible) -> tuple:
+    """Pulley i's transition solution, located directly from the string route at its estimated
+    load ``f_est`` (every other pulley's contact as estimated there), and those contact kinds."""
+    first = string_kinds(route, string)
+    path = string_path(route, string, f_est, xi, ell, first)
+    kinds = list(_estimated_kinds(route, path, first, xi))
+    kinds[i] = "point"
+    at = _solve_regime(route, tuple(kinds), f_est, xi, ell, mesh, extensible, path=path, transition=i)
+    return at, kinds
+
+
+def _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures: list) -> RouteSolution | None:
+    """The load reached from a pulley's transition solution by continuation in f0 (the active set
+    changing contacts on the way), trying the pulleys from the largest estimated transition load
+    down; None if none reaches it."""
+    for i, f_est in sorted(_estimated_transitions(route, string, xi).items(), key=lambda kv: -kv[1]):
+        try:
+            at, _ = _at_transition(route, string, i, f_est, xi, ell, mesh, extensible)
+        except ConvergenceError as exc:
+            failures.append(f"transition of pulley {i}: {exc}")
+            continue
+        sol = _continued(route, at, f0, xi, ell, mesh, extensible)
+        if sol is not None:
+            sol.stats.update(start=f"transition of pulley {i} at f0 = {at.f0:.4g}, then continuation")
+            return sol
+        failures.append(f"from the transition of pulley {i} at f0 = {at.f0:.4g}: the path ends before the load")
+    return None
 
 
 def _from_starts(route, string, f0, xi, ell, mesh, extensible, failures: list) -> RouteSolution | None:
@@ -549,17 +601,26 @@ def _to_tolerance(sol: RouteSolution, tol: float) -> RouteSolution:
 
 # --------------------------------------------------------------------------- two equilibria
 
-def _two_equilibria_possible(string: StringRoute) -> bool:
-    """Whether a load can have two admissible equilibria: some pulley wrapped by more than half a
-    turn (on one cylinder, load lines that meet below it, phi > pi, where a second equilibrium
-    appears past phi ~ 200 degrees)."""
-    return bool(np.any(string.wraps > math.pi))
+def _touched_wraps(route: Route, string: StringRoute) -> dict:
+    """pulley index -> wrap angle of the string route over the pulleys it touches (those it
+    clears, :func:`string_kinds`, left out: the string route then goes straight past them)."""
+    touched = [i for i, k in enumerate(string_kinds(route, string)) if k != "none"]
+    if len(touched) < len(route.pulleys):
+        string = string_route(Route(tuple(route.pulleys[i] for i in touched), route.pull0, route.pullL))
+    return {i: float(w) for i, w in zip(touched, string.wraps)}
+
+
+def _two_equilibria_possible(route: Route, string: StringRoute) -> bool:
+    """Whether a load can have two admissible equilibria: some pulley that the string route wraps
+    by more than half a turn (on one cylinder, load lines that meet below it, phi > pi, where a
+    second equilibrium appears past phi ~ 200 degrees)."""
+    return any(w > math.pi for w in _touched_wraps(route, string).values())
 
 
 def _estimated_transitions(route: Route, string: StringRoute, xi: float) -> dict:
-    """Each wrapped pulley's estimated transition load, ``xi / (4 R^2 sin^2(phi/4))`` at its string wrap."""
-    return {i: xi / (4 * q.R ** 2 * math.sin(w / 4) ** 2)
-            for i, (q, w) in enumerate(zip(route.pulleys, string.wraps)) if w > 0}
+    """Each touched pulley's estimated transition load, ``xi / (4 R^2 sin^2(phi/4))`` at its string wrap phi."""
+    return {i: xi / (4 * route.pulleys[i].R ** 2 * math.sin(w / 4) ** 2)
+            for i, w in _touched_wraps(route, string).items() if w > 0}
 
 
 def _with_alternatives(route, string, cold, xi, ell, mesh, extensible) -> RouteSolution:
@@ -597,13 +658,9 @@ def _with_alternatives(route, string, cold, xi, ell, mesh, extensible) -> RouteS
         if sol is not None:
             found.append(_continued(route, sol, f0, xi, ell, mesh, extensible))
             break
-    first = string_kinds(route, string)
     for i, f_est in estimates.items():
-        path = string_path(route, string, f_est, xi, ell, first)
-        kinds = list(_estimated_kinds(route, path, first, xi))
-        kinds[i] = "point"
         try:
-            at = _solve_regime(route, tuple(kinds), f_est, xi, ell, mesh, extensible, path=path, transition=i)
+            at, kinds = _at_transition(route, string, i, f_est, xi, ell, mesh, extensible)
         except ConvergenceError:
             continue
         # The branch on the load's side of the transition, followed with its contacts fixed: its
