@@ -30,9 +30,9 @@ changes kind moves its ends, and the new regime's phases are read off the path b
 estimated transition load says, then every pulley an arc, then every one a point. If none leads
 to an equilibrium (bending dominates: point contacts, arms far from the tangents), from a
 pulley's transition load, located directly from the string route there, down to the load by
-continuation; far below every estimated transition load (a third of it), this comes first.
-(Not past half a turn of wrap on a pulley, where a load can have more than one equilibrium and
-the string route's starts decide.) Last,
+continuation; on one pulley far below its estimated transition load (a third of it), this comes
+first. (Not past half a turn of wrap on a pulley, where a load can have more than one
+equilibrium and the string route's starts decide.) Last,
 the string route's starts at loads 4, 16, ... times larger, up to the string-like load where the
 elastica length is a twentieth of the smallest radius, and from the first that succeeds back
 down to the load by continuation, each step warm-started from the last and halved where it fails.
@@ -338,7 +338,8 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     if tol is not None:
         tol = check_finite("tol", tol)
         if not 0 < tol < 1:
-            raise ValueError(f"tol must be in (0, 1) (relative accuracy of fl/f0 and the contact arclengths), got {tol}")
+            raise ValueError(f"tol must be in (0, 1) (relative accuracy of fl/f0 and the contact arclengths), "
+                             f"got {tol}")
     if guess is not None:
         sol = _select(route, guess.kinds, f0, xi, ell, mesh, extensible, path_of(guess),
                       guess if guess.route == route else None, method)
@@ -365,18 +366,22 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
 def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
     """A cold solve: the starts from the string route at the load (:func:`_from_starts`), and, on a
     route wrapped less than half a turn on every pulley, the branches from each pulley's
-    transition load (:func:`_from_transitions`), these first far below every transition load
-    (:data:`DEEP`); failing them, the string route's starts at loads
+    transition load (:func:`_from_transitions`), these first on one pulley far below its
+    transition load (:data:`DEEP`); failing them, the string route's starts at loads
     :data:`BRACKET` times larger, one after the other up to the string-like load, and from the
     first that succeeds back down to the load by continuation."""
     failures = []
-    # Far below every pulley's estimated transition load the string route is a poor guess of the
-    # point contacts (the arms lie far from its tangents); the branch from a transition load,
-    # located directly, reaches them in a few Newton steps. Past half a turn of wrap a load can
-    # have several equilibria: there the string route's starts, at the load or above it, keep
-    # the word, and the transition branches give alternatives (_with_alternatives).
+    # Far below its estimated transition load the string route is a poor guess of a lone pulley's
+    # point contact (the arms lie far from its tangents), and the branch from the transition load,
+    # located directly, reaches it in a few Newton steps: 15 ms instead of 252 at f0 = 1e-3 on the
+    # paper's cylinder. Over several pulleys the spans keep the arms near the tangents and the
+    # string route's start is the faster (10 ms against 56 on the two-pulley belt, 17 against 630
+    # on the serpentine at f0 = 1e-3: bench/bench_routes.py's routes). Past half a turn of wrap a
+    # load can have several equilibria: there the string route's starts, at the load or above
+    # it, keep the word, and the transition branches give alternatives (_with_alternatives).
     single = not _two_equilibria_possible(route, string)
-    deep = single and all(f0 < DEEP * f for f in _estimated_transitions(route, string, xi).values())
+    estimates = _estimated_transitions(route, string, xi)
+    deep = single and len(estimates) == 1 and all(f0 < DEEP * f for f in estimates.values())
     sol = _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures) if deep else None
     if sol is None:
         sol = _from_starts(route, string, f0, xi, ell, mesh, extensible, failures)
@@ -405,8 +410,8 @@ def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
     return sol
 
 
-#: A cold solve starts from a transition load first when the load is below this fraction of every
-#: pulley's estimated transition load (:func:`_cold`).
+#: A cold solve over one pulley starts from its transition load first when the load is below this
+#: fraction of its estimated transition load (:func:`_cold`).
 DEEP = 1 / 3
 
 
@@ -418,6 +423,8 @@ def _at_transition(route, string, i, f_est, xi, ell, mesh, extensible) -> tuple:
     kinds = list(_estimated_kinds(route, path, first, xi))
     kinds[i] = "point"
     at = _solve_regime(route, tuple(kinds), f_est, xi, ell, mesh, extensible, path=path, transition=i)
+    if not at.f0 > 0:
+        raise ConvergenceError(f"the transition problem of pulley {i} converged to f0 = {at.f0:.3g}, not a load")
     return at, kinds
 
 
@@ -867,6 +874,8 @@ def route_transition(point: RouteSolution, pulley: int) -> RouteSolution:
         raise ValueError(f"pulley {pulley} must be in point contact, got {point.kinds[pulley]!r}")
     sol = _solve_regime(point.route, point.kinds, point.f0, point.xi, point.ell, point.mesh, point.extensible,
                         path=path_of(point), transition=pulley)
+    if not sol.f0 > 0:
+        raise ConvergenceError(f"transition of pulley {pulley}: the problem converged to f0 = {sol.f0:.3g}, not a load")
     if not sol.admissible:
         raise NoEquilibriumError(f"transition of pulley {pulley}: margins {', '.join(sol.failing)} fail")
     return sol
