@@ -265,7 +265,10 @@ class Problem:
             resid = float(values["residual"][0])
             stats = {"status": st.get("return_status", ""), "iterations": int(st.get("iter_count", -1)),
                      "residual": resid, "method": "newton"}
-            if not (resid <= RESIDUAL_TOL and np.all(np.isfinite(w))):
+            if not np.all(np.isfinite(w)):  # (the residual's norm skips NaN entries)
+                raise ConvergenceError(f"{self.regime.name}: Newton stopped at a non-finite iterate "
+                                       f"({stats['status']}, {stats['iterations']} iterations)")
+            if not resid <= RESIDUAL_TOL:
                 raise ConvergenceError(f"{self.regime.name}: Newton stopped with residual {resid:.2e} "
                                        f"({stats['status']}, {stats['iterations']} iterations)")
             return w, stats, values

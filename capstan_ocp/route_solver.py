@@ -544,7 +544,15 @@ def _error(sol: RouteSolution) -> float:
         except ConvergenceError:
             continue
         return abs(float(values["fl"][0]) / sol.f0 - sol.ratio)
-    raise ConvergenceError("route: no nested mesh converged for the error estimate")
+    # Last, the refined mesh laid out afresh from the solution's path and solved in two rungs:
+    # on the stiffest scenes (spans of 2000 elastica lengths) that converges where Newton and
+    # IPOPT from the resampled solution stall (bench/route_stiffness.py, xi = 1e-4).
+    try:
+        fine = _two_rungs(sol.route, sol.regime, sol.f0, sol.xi, sol.ell, sol.mesh.refined(), sol.extensible,
+                          path_of(sol), False)
+    except ConvergenceError:
+        raise ConvergenceError("route: no nested mesh converged for the error estimate") from None
+    return abs(fine.ratio - sol.ratio)
 
 
 # --------------------------------------------------------------------------- accuracy asked for
