@@ -158,6 +158,8 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--xi", type=_number, help="bending stiffness (default: the file's, else 1/12)")
     q.add_argument("--ell", type=_number, help="rod length / thickness (default: the file's, else 400)")
     q.add_argument("--extensible", action="store_true", default=None, help=HELP["extensible"])
+    q.add_argument("--tol", type=_number, help="accuracy wanted in fl/f0 and the contact arclengths (relative): "
+                                             "the mesh is refined until two meshes agree to it")
     q.add_argument("--json", action="store_true", help="print the solution as JSON")
     q.add_argument("--plot", help="PNG (or PDF, SVG) of the rod over its pulleys, to scale")
     q = sub.add_parser("figures", help="regenerate the figures")
@@ -340,7 +342,7 @@ def _route(args) -> str:
         if getattr(args, key) is not None:
             rod[key] = getattr(args, key)
         rod.setdefault(key, default)
-    sol = solve_route(args.f0, route, rod["xi"], rod["ell"], extensible=bool(rod["extensible"]))
+    sol = solve_route(args.f0, route, rod["xi"], rod["ell"], extensible=bool(rod["extensible"]), tol=args.tol)
     if args.plot:
         sol.plot().figure.savefig(args.plot, dpi=130, bbox_inches="tight")
         print(f"wrote {args.plot}", file=sys.stderr if args.json else sys.stdout)

@@ -71,6 +71,12 @@ def test_cli_route(tmp_path, capsys):
     assert text.startswith("capstan_ocp route: f0 = 0.0055") and "pulley 1: arc" in text
     assert main(["route", str(path), "0.0055", "--ell", "30"]) == 2
     assert "ell must exceed" in capsys.readouterr().err
+    assert main(["route", str(path), "0.0055", "--tol", "1e-9", "--json"]) == 0
+    tight = json.loads(capsys.readouterr().out)
+    ladder = co.solve_route(0.0055, SHORT, ell=120.0, tol=1e-9)
+    assert tight["ratio"] == pytest.approx(ladder.ratio, rel=1e-12) and tight["error"] == ladder.error
+    assert main(["route", str(path), "0.0055", "--tol", "2"]) == 2
+    assert "tol must be in (0, 1)" in capsys.readouterr().err
 
 
 def test_cli_route_missing_file_is_one_line():
