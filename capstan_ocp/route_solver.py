@@ -390,6 +390,7 @@ def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
     if sol is not None:
         sol.stats.setdefault("steps", 0)
         return sol
+    at_load = list(failures)
     Rmin = min(q.R for q in route.pulleys)
     f_s = xi / (STRING_LIKE * Rmin) ** 2
     f = f0
@@ -397,7 +398,11 @@ def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
         f = min(f * BRACKET, f_s)
         sol = _from_starts(route, string, f, xi, ell, mesh, extensible, failures)
     if sol is None:
-        raise NoEquilibriumError(f"route at f0 = {f0:.6g}: no admissible equilibrium ({'; '.join(failures[:3])})")
+        # Which edge of the model it is, when every start at the load says the same.
+        edge = (": the rod would touch itself, and self-contact is not modelled"
+                if at_load and all("fail self_contact" in f for f in at_load) else "")
+        raise NoEquilibriumError(f"route at f0 = {f0:.6g}: no admissible equilibrium{edge} "
+                                 f"({'; '.join(failures[:3])})")
     start = sol.stats["start"]
     loads = np.geomspace(f, f0, max(2, int(math.ceil(math.log(f / f0) / math.log(CONTINUATION_STEP))) + 1))
     try:

@@ -457,3 +457,13 @@ def test_a_cut_that_the_contacts_moved_into_is_made_again():
     assert route.cut > 0 and route.margins["length_arm1"] > 0
     assert route.ratio == pytest.approx(sol.ratio, rel=1e-10)
     assert route.contacts[0].wrap == pytest.approx(sol.wrap, rel=1e-9) and sol.wrap - math.pi > 0.35
+
+
+def test_a_refusal_by_self_contact_says_so():
+    """phi = 240 degrees without friction: the arms cross below the pulley at every start, as on
+    one cylinder (tests/test_input_and_failure.py), and the refusal names that edge of the model."""
+    with pytest.raises(co.NoEquilibriumError, match=r"^route at f0 = 0\.02: no admissible equilibrium: the rod "
+                                                     r"would touch itself, and self-contact is not modelled \("):
+        co.solve_route(2e-2, Route.single(5.0, 0.0, 240 * DEG), ell=40.0)
+    with pytest.raises(co.NoEquilibriumError, match="the rod would touch itself"):
+        co.solve(2e-2, 5.0, 0.0, phi=240 * DEG)
