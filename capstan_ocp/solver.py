@@ -21,6 +21,10 @@ that regime's branch is followed from its solution at f0* to the load
 (:func:`continue_from_transition`); what it reaches is judged by the margins
 as any other solution. That is a way to reach a hard load, not the regime
 selection, which stays direct.
+
+Before a sliding load is refused, it is solved as a one-pulley route
+(:func:`_by_the_route_driver`): the route driver's starts (the string route,
+the branch from the transition load) find equilibria that these miss.
 """
 from __future__ import annotations
 
@@ -586,7 +590,8 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     ValueError
         On a parameter outside its range.
     NoEquilibriumError
-        If a regime converged but none is admissible at this load.
+        If a regime converged but none is admissible at this load, and the one-pulley route's
+        solve (:func:`capstan_ocp.solve_route`, other starts) finds no admissible one either.
     ConvergenceError
         If no regime converged (IPOPT failed on each), or ``tol`` is not reached.
 
@@ -663,12 +668,77 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         reached = _follow_the_loading(scene, None, mesh, method)  # the loading path may hold one
         if reached is not None:
             return _returned(reached, error, method)
+    if not scene.static and contact is None and sign_conditions == "margins" and guess is None:
+        found = _by_the_route_driver(scene, mesh, error, tol, method)
+        if found is not None:
+            return found
+        reasons.append("the one-pulley route's solve: no admissible equilibrium either")
     edge = _edge_of(scene, refused, reasons, f_star)
     where = (f"at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}, phi={scene.phi:.6g}): "
              + (f"{edge}; " if edge else "") + "; ".join(reasons))
-    # Inadmissible solutions prove there is no equilibrium of this model; failed solves do not.
+    # Inadmissible solutions of these starts do not prove that there is no equilibrium: the route
+    # driver's starts are tried before a refusal. Failed solves prove nothing.
     raise (NoEquilibriumError("no admissible equilibrium " + where) if converged
            else ConvergenceError("no regime converged " + where))
+
+
+def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None, method: str) -> Solution | None:
+    """The scene solved as a one-pulley route (:func:`capstan_ocp.solve_route`), or None.
+
+    The last resort of :func:`solve` before it refuses a sliding load: other starts (the string
+    route, the branch from f0*), which find equilibria that the selection above misses. At
+    phi = 200 degrees, d = 5, mu = 0.35 and f0 = 3e-5 the rod is a lever with its contact 0.9
+    thicknesses from the loaded end (fl/f0 = 0.0175): the equilibrium that solve itself returns at
+    f0 = 1e-5, and that a sweep from there follows. The route's answer is carried to the
+    cylinder's parameters (tilts) by Newton's method on the same discrete equations, which takes
+    no iteration (:func:`_from_route`).
+    """
+    from .route_solver import solve_route
+    from .routes import Route
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MultipleEquilibriaWarning)  # solve's own warning follows
+        try:
+            found = solve_route(scene.f0, Route.single(scene.d, scene.mu, scene.phi), scene.xi, scene.ell,
+                                extensible=scene.extensible, mesh=mesh, error=False)
+            sol = _from_route(found, scene)
+            others = [_from_route(a, scene) for a in found.alternatives]
+        except CapstanError:
+            return None
+    if not sol.admissible:
+        return None
+    sol.alternatives = tuple(a for a in others if a.admissible)
+    sol.stats["cold_start"] = f"the one-pulley route's solve ({found.stats.get('start', 'string route')})"
+    if tol is not None:
+        sol = _refine_to(scene, sol.regime, tol, sol, mesh.degree, method)
+    return _returned(sol, error and tol is None, method)
+
+
+#: A route's names of the single pulley's joints and arc, and the cylinder's (:data:`ROLES`).
+_CYLINDER_NAMES = {"a0": ROLES["point"], "b0": ROLES["touchdown"], "c0": ROLES["liftoff"], "arc0": "arc"}
+
+
+def _from_route(found, scene: Scene) -> Solution:
+    """A one-pulley route's solution as the cylinder's: the same unknowns renamed, and Newton's
+    method on the cylinder's NLP (its parameters the tilts, not pull vectors) from them.
+
+    Raises
+    ------
+    ConvergenceError
+        If Newton does not converge (it takes no iteration: the discrete equations are the same).
+    """
+    regime = regime_for(found.kinds[0], scene.static)
+    prob = problem(regime.name, found.mesh, False, scene.extensible)
+
+    def renamed(key):
+        head, dot, tail = key.partition(".")
+        return _CYLINDER_NAMES.get(head, head) + dot + tail
+
+    tilts = (scene.tilt, scene.tilt)
+    params = prob.parameters(_scales(scene, tilts, found.cut), found.widths)
+    w0 = prob.unknowns.pack({renamed(k): v for k, v in found.values.items()}, prob.scale_vector(params))
+    w, stats, values = prob.solve(params, w0, "newton")
+    return _finish(prob, scene, w, params, found.sigma, found.widths, stats, tilts, values)
 
 
 def _cold_by_steps(scene: Scene, kind: str, mesh: Mesh, error: bool) -> Solution:

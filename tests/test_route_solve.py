@@ -467,3 +467,19 @@ def test_a_refusal_by_self_contact_says_so():
         co.solve_route(2e-2, Route.single(5.0, 0.0, 240 * DEG), ell=40.0)
     with pytest.raises(co.NoEquilibriumError, match="the rod would touch itself"):
         co.solve(2e-2, 5.0, 0.0, phi=240 * DEG)
+
+
+def test_co_solve_asks_the_route_driver_before_it_refuses():
+    """phi = 200 degrees, f0 = 3e-5: co.solve's own starts end on inadmissible roots, but the rod
+    has an equilibrium, the lever with its contact next to the loaded end that co.solve itself
+    returns at f0 = 1e-5 and that a sweep from there follows. co.solve now takes it from the
+    one-pulley route's solve before it refuses. At phi = pi below the pole neither finds one."""
+    phi = 200 * DEG
+    lever = co.sweep(np.geomspace(1e-5, 3e-5, 5), 5.0, 0.35, phi=phi, error=False)[-1]
+    sol = co.solve(3e-5, 5.0, 0.35, phi=phi)
+    assert sol.admissible and sol.regime == "point" and sol.s_a < 1.0
+    assert sol.ratio == pytest.approx(lever.ratio, rel=1e-9) and sol.s_a == pytest.approx(lever.s_a, rel=1e-9)
+    assert sol.stats["cold_start"].startswith("the one-pulley route's solve")
+    assert sol.error["ratio"] < 1e-9
+    with pytest.raises(co.NoEquilibriumError, match="the one-pulley route's solve: no admissible equilibrium either"):
+        co.solve(3e-5, 5.0, 0.35)
