@@ -397,20 +397,22 @@ def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
     while sol is None and f < f_s:
         f = min(f * BRACKET, f_s)
         sol = _from_starts(route, string, f, xi, ell, mesh, extensible, failures)
+    reasons = "; ".join(text for _, text in failures[:3])
     if sol is None:
+        if not any(refused for refused, _ in failures):  # failed solves prove nothing
+            raise ConvergenceError(f"route at f0 = {f0:.6g}: no start converged ({reasons})")
         # Which edge of the model it is, when every start at the load says the same.
         edge = (": the rod would touch itself, and self-contact is not modelled"
-                if at_load and all("fail self_contact" in f for f in at_load) else "")
-        raise NoEquilibriumError(f"route at f0 = {f0:.6g}: no admissible equilibrium{edge} "
-                                 f"({'; '.join(failures[:3])})")
+                if at_load and all("fail self_contact" in text for _, text in at_load) else "")
+        raise NoEquilibriumError(f"route at f0 = {f0:.6g}: no admissible equilibrium{edge} ({reasons})")
     start = sol.stats["start"]
     loads = np.geomspace(f, f0, max(2, int(math.ceil(math.log(f / f0) / math.log(CONTINUATION_STEP))) + 1))
     try:
         for g in loads[1:]:
             sol = _step(route, sol, float(g), xi, ell, mesh, extensible, "newton")
     except (ConvergenceError, NoEquilibriumError) as exc:
-        raise NoEquilibriumError(f"route at f0 = {f0:.6g}: no admissible equilibrium ({'; '.join(failures[:3])}; "
-                                 f"by continuation from f0 = {f:.4g}: {exc})") from None
+        raise type(exc)(f"route at f0 = {f0:.6g}: no admissible equilibrium ({reasons}; by continuation from "
+                        f"f0 = {f:.4g}: {exc})") from None
     sol.stats.update(steps=len(loads) - 1, start=f"{start} at f0 = {f:.4g}, then continuation")
     return sol
 
@@ -441,13 +443,14 @@ def _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures: li
         try:
             at, _ = _at_transition(route, string, i, f_est, xi, ell, mesh, extensible)
         except ConvergenceError as exc:
-            failures.append(f"transition of pulley {i}: {exc}")
+            failures.append((False, f"transition of pulley {i}: {exc}"))
             continue
         sol = _continued(route, at, f0, xi, ell, mesh, extensible)
         if sol is not None:
             sol.stats.update(start=f"transition of pulley {i} at f0 = {at.f0:.4g}, then continuation")
             return sol
-        failures.append(f"from the transition of pulley {i} at f0 = {at.f0:.4g}: the path ends before the load")
+        failures.append((False, f"from the transition of pulley {i} at f0 = {at.f0:.4g}: the path ends before "
+                                f"the load"))
     return None
 
 
@@ -464,7 +467,7 @@ def _from_starts(route, string, f0, xi, ell, mesh, extensible, failures: list) -
             sol.stats["start"] = ",".join(start)
             return sol
         except (ConvergenceError, NoEquilibriumError) as exc:
-            failures.append(f"at f0 = {f0:.4g} from {'/'.join(start)}: {exc}")
+            failures.append((isinstance(exc, NoEquilibriumError), f"at f0 = {f0:.4g} from {'/'.join(start)}: {exc}"))
     return None
 
 

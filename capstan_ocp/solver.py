@@ -669,10 +669,11 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         if reached is not None:
             return _returned(reached, error, method)
     if not scene.static and contact is None and sign_conditions == "margins" and guess is None:
-        found = _by_the_route_driver(scene, mesh, error, tol, method)
+        found, why = _by_the_route_driver(scene, mesh, error, tol, method)
         if found is not None:
             return found
-        reasons.append("the one-pulley route's solve: no admissible equilibrium either")
+        reasons.append(f"the one-pulley route's solve: {why}")
+        converged = converged or isinstance(why, NoEquilibriumError)
     edge = _edge_of(scene, refused, reasons, f_star)
     where = (f"at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}, phi={scene.phi:.6g}): "
              + (f"{edge}; " if edge else "") + "; ".join(reasons))
@@ -682,8 +683,9 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
            else ConvergenceError("no regime converged " + where))
 
 
-def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None, method: str) -> Solution | None:
-    """The scene solved as a one-pulley route (:func:`capstan_ocp.solve_route`), or None.
+def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None, method: str) -> tuple:
+    """The scene solved as a one-pulley route (:func:`capstan_ocp.solve_route`): ``(solution, None)``,
+    or ``(None, the route solver's exception)``.
 
     The last resort of :func:`solve` before it refuses a sliding load: other starts (the string
     route, the branch from f0*), which find equilibria that the selection above misses. At
@@ -703,15 +705,15 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
                                 extensible=scene.extensible, mesh=mesh, error=False)
             sol = _from_route(found, scene)
             others = [_from_route(a, scene) for a in found.alternatives]
-        except CapstanError:
-            return None
+        except CapstanError as exc:
+            return None, exc
     if not sol.admissible:
-        return None
+        return None, NoEquilibriumError(f"its answer violates {', '.join(sol.violations())} here")
     sol.alternatives = tuple(a for a in others if a.admissible)
     sol.stats["cold_start"] = f"the one-pulley route's solve ({found.stats.get('start', 'string route')})"
     if tol is not None:
         sol = _refine_to(scene, sol.regime, tol, sol, mesh.degree, method)
-    return _returned(sol, error and tol is None, method)
+    return _returned(sol, error and tol is None, method), None
 
 
 #: A route's names of the single pulley's joints and arc, and the cylinder's (:data:`ROLES`).

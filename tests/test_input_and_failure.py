@@ -75,12 +75,18 @@ def test_no_converged_regime_is_a_convergence_error(monkeypatch):
     """IPOPT failing on every regime is not proof that no equilibrium exists: ConvergenceError."""
     from capstan_ocp import solver
 
+    from capstan_ocp.assembler import Problem
+
     def failing(*args, **kwargs):
         raise co.ConvergenceError("sliding_arc: IPOPT returned Maximum_Iterations_Exceeded after 100 iterations")
 
     monkeypatch.setattr(solver, "solve_regime", failing)
-    with pytest.raises(co.ConvergenceError, match="^no regime converged at f0=0.02 .*Maximum_Iterations_Exceeded"):
+    monkeypatch.setattr(Problem, "solve", failing)  # the one-pulley route's solve, tried before a refusal
+    with pytest.raises(co.ConvergenceError, match="^no regime converged at f0=0.02 .*Maximum_Iterations_Exceeded"
+                                                  ".*the one-pulley route's solve: route at f0 = 0.02: no start converged"):
         co.solve(2e-2, 5.0, 0.35)
+    with pytest.raises(co.ConvergenceError, match="^route at f0 = 0.02: no start converged"):
+        co.solve_route(2e-2, co.Route.single(5.0, 0.35), ell=40.0)
 
 
 def test_a_branch_continued_to_negative_arm_length_is_refused():

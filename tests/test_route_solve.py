@@ -481,5 +481,6 @@ def test_co_solve_asks_the_route_driver_before_it_refuses():
     assert sol.ratio == pytest.approx(lever.ratio, rel=1e-9) and sol.s_a == pytest.approx(lever.s_a, rel=1e-9)
     assert sol.stats["cold_start"].startswith("the one-pulley route's solve")
     assert sol.error["ratio"] < 1e-9
-    with pytest.raises(co.NoEquilibriumError, match="the one-pulley route's solve: no admissible equilibrium either"):
+    with pytest.raises(co.NoEquilibriumError, match="below the pole.*; the one-pulley route's solve: route at "
+                                                     "f0 = 3e-05: no admissible equilibrium"):
         co.solve(3e-5, 5.0, 0.35)
