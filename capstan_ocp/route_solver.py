@@ -844,8 +844,8 @@ def sweep_route(values, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0
 def _follow(scenes, out, vary, extensible, mesh, error, transitions, bar) -> None:
     """The continuation of :func:`sweep_route`: each scene from the last solution, appended to ``out``."""
     for r, f, x, e in scenes:
-        if not out:
-            sol = solve_route(f, r, x, e, extensible=extensible, mesh=mesh, error=False)
+        if not out:  # (a sweep is a path of its own: no search for other equilibria at its start)
+            sol = solve_route(f, r, x, e, extensible=extensible, mesh=mesh, error=False, alternatives=False)
         else:
             sol = _step(r, out[-1], f, x, e, mesh, extensible, "newton")
             if transitions and vary == "f0":
