@@ -1,7 +1,8 @@
 """Example 4: a belt over two pulleys, with bending: each pulley's contact, fl/f0 along the load.
 
 The route is read from ``examples/data/belt_route.toml`` (a drive pulley on the belt's right, an
-idler on its left). At one load: the contact on each pulley and the tension it leaves; then fl/f0
+idler on its left). At one load: the contact on each pulley and the tension it leaves, and what
+fl/f0 is most sensitive to (each pulley's friction and diameter, the idler's place); then fl/f0
 along f0 by continuation, with the load at which each pulley's point contact opens into an arc,
 against the classic law exp(sum mu phi) that belt-drive tools use.
 
@@ -20,6 +21,9 @@ out.mkdir(parents=True, exist_ok=True)
 route, rod = co.Route.from_toml(Path(__file__).parent / "data" / "belt_route.toml")
 sol = co.solve_route(0.02, route, ell=rod["ell"])
 print(sol.summary())
+slopes = sol.sensitivities()["ratio"]  # d(fl/f0)/dp by the implicit function theorem, one solve
+for p in ("mu0", "mu1", "d0", "d1", "cy1"):
+    print(f"d(fl/f0)/d{p} = {slopes[p]:+.4g}")
 sol.plot().figure.savefig(out / "route.png", dpi=120, bbox_inches="tight")
 print(f"wrote {out / 'route.png'}")
 
