@@ -48,6 +48,6 @@ class MultipleEquilibriaWarning(UserWarning):
     """:func:`capstan_ocp.solve` or :func:`capstan_ocp.solve_route` found a second admissible
     equilibrium at the load.
 
-    The returned solution is the one that quasi-static loading from small loads reaches; the
-    other is in ``sol.alternatives``.
+    ``solve`` returns the one that quasi-static loading from small loads reaches, ``solve_route``
+    the one reached from the string route; the others are in ``sol.alternatives``.
     """

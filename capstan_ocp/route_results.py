@@ -12,7 +12,7 @@ from .mesh import Mesh
 from .regimes import Arm, Regime
 from .route_paths import path_of
 from .routes import Route, StringRoute, string_route
-from .solution import ADMISSIBILITY_TOL, self_contact_margin, straight_parts
+from .solution import ADMISSIBILITY_TOL, self_contact_margin, straight_part_rate, straight_parts
 
 __all__ = ["RouteContact", "RouteSolution", "route_solution", "margin_pulley"]
 
@@ -191,7 +191,10 @@ class RouteSolution:
                 rows.update({f"s_b{i}": row[f"s_start{i}"], f"s_c{i}": row[f"s_end{i}"], f"wrap{i}": row[f"wrap{i}"]})
         out = {"ratio": {p: float((d[row["fl"]] - self.ratio * d[row["f0"]]) / self.f0) for p, d in per.items()}}
         for q, r in rows.items():
-            out[q] = {p: float(d[r]) for p, d in per.items()}
+            # An arclength is the NLP's plus the straight part left out before it (self.cut).
+            shift = q.startswith("s_")
+            out[q] = {p: float(d[r] + shift * straight_part_rate(self.cut, self.f0, self.fl, self.extensible,
+                                                                  d[row["f0"]], d[row["fl"]])) for p, d in per.items()}
         return out
 
     def centre_line(self) -> dict:

@@ -36,6 +36,16 @@ def straight_parts(cut: float, f0: float, fl: float, extensible: bool) -> tuple[
     return s0, cut - s0
 
 
+def straight_part_rate(cut: float, f0: float, fl: float, extensible: bool, df0, dfl):
+    """``dS0`` for changes ``df0, dfl`` of the loads: ``S0 = cut (1 + fl) / (2 + f0 + fl)`` moves
+    with them on the extensible rod (by ``cut (dfl (1 + f0) - df0 (1 + fl)) / (2 + f0 + fl)^2``),
+    not on the inextensible one (``S0 = cut / 2``). The arclengths of a cut solution are the
+    NLP's plus S0, so their sensitivities are too."""
+    if cut == 0 or not extensible:
+        return 0.0 * df0
+    return cut * (dfl * (1 + f0) - df0 * (1 + fl)) / (2 + f0 + fl) ** 2
+
+
 
 @dataclass(frozen=True)
 class Profile:
@@ -322,6 +332,9 @@ class Solution:
             for p, d in per.items():
                 if q == "ratio":  # d(fl/f0) = (dfl - ratio df0) / f0
                     out[q][p] = float((d[row["fl"]] - self.ratio * d[row["f0"]]) / self.f0)
+                elif q.startswith("s_"):  # the NLP's arclength, and the straight part left out before it
+                    out[q][p] = float(d[row[q]] + straight_part_rate(self.cut, self.f0, self.fl, self.scene.extensible,
+                                                                      d[row["f0"]], d[row["fl"]]))
                 else:
                     out[q][p] = float(d[row[q]])
         return out

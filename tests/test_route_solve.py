@@ -484,3 +484,23 @@ def test_co_solve_asks_the_route_driver_before_it_refuses():
     with pytest.raises(co.NoEquilibriumError, match="below the pole.*; the one-pulley route's solve: route at "
                                                      "f0 = 3e-05: no admissible equilibrium"):
         co.solve(3e-5, 5.0, 0.35)
+
+
+def test_sensitivities_of_arclengths_count_the_straight_part_left_out():
+    """With a cut on the extensible rod S0 = cut (1 + fl)/(2 + f0 + fl) moves with the loads, and
+    every arclength with it: d s_b/d f0 against central differences, on a route of 20000
+    thicknesses (5026 thicknesses per unit load, mostly the stretch of the long loaded arm) and on
+    the cylinder (f0/xi = 1e6)."""
+    sol = co.solve_route(2e-2, SHORT, ell=20000.0, extensible=True)
+    assert sol.cut > 0
+    h = 1e-6
+    up, down = (co.solve_route(2e-2 + k * h, SHORT, ell=20000.0, extensible=True, guess=sol, method="newton",
+                               error=False) for k in (1, -1))
+    fd = (up.contacts[1].s_b - down.contacts[1].s_b) / (2 * h)
+    assert sol.sensitivities()["s_b1"]["f0"] == pytest.approx(fd, rel=1e-6)
+    ell = 6 * math.pi + 40.0
+    cyl = co.solve(0.01, 5.0, 0.35, xi=1e-8, ell=ell, extensible=True)
+    assert cyl.cut > 0
+    up, down = (co.solve(0.01 + k * 1e-7, 5.0, 0.35, xi=1e-8, ell=ell, extensible=True, guess=cyl, error=False)
+                for k in (1, -1))
+    assert cyl.sensitivities()["s_b"]["f0"] == pytest.approx((up.s_b - down.s_b) / 2e-7, rel=1e-6)
