@@ -406,14 +406,14 @@ def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
                 if at_load and all("fail self_contact" in text for _, text in at_load) else "")
         raise NoEquilibriumError(f"route at f0 = {f0:.6g}: no admissible equilibrium{edge} ({reasons})")
     start = sol.stats["start"]
-    loads = np.geomspace(f, f0, max(2, int(math.ceil(math.log(f / f0) / math.log(CONTINUATION_STEP))) + 1))
+    step = math.log(CONTINUATION_STEP)
     try:
-        for g in loads[1:]:
-            sol = _step(route, sol, float(g), xi, ell, mesh, extensible, "newton")
+        sol = _carried(route, sol, f0, xi, ell, mesh, extensible, step)
     except (ConvergenceError, NoEquilibriumError) as exc:
         raise type(exc)(f"route at f0 = {f0:.6g}: no admissible equilibrium ({reasons}; by continuation from "
                         f"f0 = {f:.4g}: {exc})") from None
-    sol.stats.update(steps=len(loads) - 1, start=f"{start} at f0 = {f:.4g}, then continuation")
+    sol.stats.update(steps=max(1, int(math.ceil(math.log(f / f0) / step))),
+                     start=f"{start} at f0 = {f:.4g}, then continuation")
     return sol
 
 
@@ -703,16 +703,21 @@ def _with_alternatives(route, string, cold, xi, ell, mesh, extensible) -> RouteS
 PATH_STEP = 0.25
 
 
+def _carried(route, sol, f0, xi, ell, mesh, extensible, step: float = PATH_STEP) -> RouteSolution:
+    """sol carried to the load f0 by continuation in f0, in equal geometric steps of at most
+    ``step`` in log f0, each a :func:`_step`; raises what the step that fails raises."""
+    n = max(2, int(math.ceil(abs(math.log(f0 / sol.f0)) / step)) + 1)
+    for g in np.geomspace(sol.f0, f0, n)[1:]:
+        sol = _step(route, sol, float(g), xi, ell, mesh, extensible, "newton")
+    return sol
+
+
 def _continued(route, sol, f0, xi, ell, mesh, extensible) -> RouteSolution | None:
-    """sol carried to the load f0 by continuation in f0, in geometric steps of at most
-    :data:`PATH_STEP` in log f0; None if the path ends before the load (no step succeeds)."""
-    n = max(2, int(math.ceil(abs(math.log(f0 / sol.f0)) / PATH_STEP)) + 1)
+    """:func:`_carried` in steps of :data:`PATH_STEP`; None if the path ends before the load."""
     try:
-        for g in np.geomspace(sol.f0, f0, n)[1:]:
-            sol = _step(route, sol, float(g), xi, ell, mesh, extensible, "newton")
+        return _carried(route, sol, f0, xi, ell, mesh, extensible)
     except (ConvergenceError, NoEquilibriumError):
         return None
-    return sol
 
 
 #: Halvings of a step of :func:`_followed` before the branch is given up.

@@ -716,10 +716,6 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
     return _returned(sol, error and tol is None, method), None
 
 
-#: A route's names of the single pulley's joints and arc, and the cylinder's (:data:`ROLES`).
-_CYLINDER_NAMES = {"a0": ROLES["point"], "b0": ROLES["touchdown"], "c0": ROLES["liftoff"], "arc0": "arc"}
-
-
 def _from_route(found, scene: Scene) -> Solution:
     """A one-pulley route's solution as the cylinder's: the same unknowns renamed, and Newton's
     method on the cylinder's NLP (its parameters the tilts, not pull vectors) from them.
@@ -731,10 +727,12 @@ def _from_route(found, scene: Scene) -> Solution:
     """
     regime = regime_for(found.kinds[0], scene.static)
     prob = problem(regime.name, found.mesh, False, scene.extensible)
+    # The two regimes are generated alike (route_regime): their phases and joints match in order.
+    names = {a.name: b.name for a, b in zip(found.regime.phases + found.regime.joints, regime.phases + regime.joints)}
 
     def renamed(key):
         head, dot, tail = key.partition(".")
-        return _CYLINDER_NAMES.get(head, head) + dot + tail
+        return names.get(head, head) + dot + tail
 
     tilts = (scene.tilt, scene.tilt)
     params = prob.parameters(_scales(scene, tilts, found.cut), found.widths)
