@@ -85,6 +85,9 @@ class RouteSolution:
         Estimate of the discretisation error of fl/f0: the change on the coarsened mesh.
     alternatives : tuple of RouteSolution
         Other admissible equilibria found at the same load (:func:`capstan_ocp.solve_route`).
+    coarse : RouteSolution or None
+        The cold solve's first rung, on the coarsened mesh, when the solution is its second
+        (the nested pair of ``error``); None after a continuation or a warm start.
     cut : float
         Material length of the straight far parts of the end arms left out of the NLP and
         prolonged afterwards (:func:`capstan_ocp.route_paths.cut_of`); 0 unless both end arms are
@@ -110,6 +113,7 @@ class RouteSolution:
     error: float | None = None
     alternatives: tuple = field(default=(), repr=False)
     cut: float = 0.0
+    coarse: "RouteSolution | None" = field(default=None, repr=False)
 
     @property
     def ratio(self) -> float:

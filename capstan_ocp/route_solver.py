@@ -164,7 +164,7 @@ def _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free) -> "Rou
     try:
         coarse = _from_path(rod, regime, mesh.coarsened(), scalars, path, f0, free)
     except ConvergenceError:  # a stiff scene can need the finer mesh from the start
-        return _from_path(rod, regime, mesh, scalars, path, f0, free)
+        return _ipopt_alone(_from_path(rod, regime, mesh, scalars, path, f0, free))
     fine = route_problem(regime, mesh, free, extensible)
     widths, sigma = layout(regime, mesh, route, path, xi)
     params = fine.parameters(scalars, widths)
@@ -173,11 +173,27 @@ def _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free) -> "Rou
     try:
         w, stats, values = _solved(fine, params, w0, "newton")
     except ConvergenceError:
-        return _from_path(rod, regime, mesh, scalars, path, f0, free)
-    stats.update(cold_status=coarse.stats["status"], cold_iterations=coarse.stats["iterations"])
+        return _ipopt_alone(_from_path(rod, regime, mesh, scalars, path, f0, free))
+    stats.update(cold_status=coarse.stats["status"], cold_iterations=coarse.stats["iterations"],
+                 cold_mesh=coarse.mesh)
     sol = route_solution(route, fine, w, params, sigma, widths, values, stats, xi, ell, extensible, cut)
     sol.error = abs(sol.ratio - coarse.ratio)
+    sol.coarse = coarse
     return sol
+
+
+def _ipopt_alone(sol: "RouteSolution") -> "RouteSolution":
+    """A cold solve whose one rung was IPOPT on the mesh asked for: its cold-start stats say so."""
+    sol.stats.update(cold_status=sol.stats["status"], cold_iterations=sol.stats["iterations"], cold_mesh=sol.mesh)
+    return sol
+
+
+#: The stats of a cold solve's IPOPT rung, which a continuation from it carries along.
+COLD_STATS = ("cold_status", "cold_iterations", "cold_mesh")
+
+
+def _cold_stats(sol: "RouteSolution") -> dict:
+    return {k: sol.stats[k] for k in COLD_STATS if k in sol.stats}
 
 
 def _from_path(rod: tuple, regime, mesh, scalars, path, f0, free) -> "RouteSolution":
@@ -405,14 +421,14 @@ def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
         edge = (": the rod would touch itself, and self-contact is not modelled"
                 if at_load and all("fail self_contact" in text for _, text in at_load) else "")
         raise NoEquilibriumError(f"route at f0 = {f0:.6g}: no admissible equilibrium{edge} ({reasons})")
-    start = sol.stats["start"]
+    start, cold = sol.stats["start"], _cold_stats(sol)
     step = math.log(CONTINUATION_STEP)
     try:
         sol = _carried(route, sol, f0, xi, ell, mesh, extensible, step)
     except (ConvergenceError, NoEquilibriumError) as exc:
         raise type(exc)(f"route at f0 = {f0:.6g}: no admissible equilibrium ({reasons}; by continuation from "
                         f"f0 = {f:.4g}: {exc})") from None
-    sol.stats.update(steps=max(1, int(math.ceil(math.log(f / f0) / step))),
+    sol.stats.update(cold, steps=max(1, int(math.ceil(math.log(f / f0) / step))),
                      start=f"{start} at f0 = {f:.4g}, then continuation")
     return sol
 
@@ -447,7 +463,7 @@ def _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures: li
             continue
         sol = _continued(route, at, f0, xi, ell, mesh, extensible)
         if sol is not None:
-            sol.stats.update(start=f"transition of pulley {i} at f0 = {at.f0:.4g}, then continuation")
+            sol.stats.update(_cold_stats(at), start=f"transition of pulley {i} at f0 = {at.f0:.4g}, then continuation")
             return sol
         failures.append((False, f"from the transition of pulley {i} at f0 = {at.f0:.4g}: the path ends before "
                                 f"the load"))

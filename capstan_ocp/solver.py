@@ -612,9 +612,38 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         tol = float(tol)
         if not 0 < tol < 1:
             raise ValueError(f"tol must be in (0, 1), got {tol}")
+    if contact is not None and contact not in ("point", "arc"):
+        raise ValueError(f"contact must be 'point' or 'arc', got {contact!r}")
+    route_failure = None
+    if _as_a_route(scene, contact, guess, method, sign_conditions):
+        found, route_failure = _by_the_route_driver(scene, mesh, error, tol, method)
+        if found is not None:
+            return found
+    return _by_the_cylinder(scene, mesh, guess, contact, error, tol, method, sign_conditions, route_failure)
+
+
+def _as_a_route(scene: Scene, contact, guess, method: str, sign_conditions: str) -> bool:
+    """Whether :func:`solve` solves the scene as a one-pulley route: a sliding scene, the regime
+    selected (no ``contact``), from cold (no ``guess``), with the default solvers and margins.
+
+    The other calls solve one cylinder's regimes in :func:`_by_the_cylinder`: the static scene
+    (half a rod, which only a lone cylinder has), a regime forced or warm-started, the sign
+    conditions as NLP constraints, IPOPT everywhere (``method="ipopt"``, the independent check
+    of the default path).
+    """
+    return (not scene.static and contact is None and guess is None and method == "auto"
+            and sign_conditions == "margins")
+
+
+def _by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol, method: str, sign_conditions: str,
+                     route_failure: CapstanError | None) -> Solution:
+    """:func:`solve` by the cylinder's own selection: the regime on the load's side of f0* first.
+
+    ``route_failure`` is what the one-pulley route's solve raised when it was tried first
+    (:func:`_as_a_route`); it joins the reasons of a refusal. Otherwise a sliding load
+    is solved as a route before it is refused (:func:`_by_the_route_driver`).
+    """
     if contact is not None:
-        if contact not in ("point", "arc"):
-            raise ValueError(f"contact must be 'point' or 'arc', got {contact!r}")
         order, f_star = [contact], None
     else:
         f_star = _selection_f0_star(scene)
@@ -668,12 +697,14 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         reached = _follow_the_loading(scene, None, mesh, method)  # the loading path may hold one
         if reached is not None:
             return _returned(reached, error, method)
-    if not scene.static and contact is None and sign_conditions == "margins" and guess is None:
-        found, why = _by_the_route_driver(scene, mesh, error, tol, method)
+    if route_failure is None and not scene.static and contact is None and sign_conditions == "margins" \
+            and guess is None:
+        found, route_failure = _by_the_route_driver(scene, mesh, error, tol, method)
         if found is not None:
             return found
-        reasons.append(f"the one-pulley route's solve: {why}")
-        converged = converged or isinstance(why, NoEquilibriumError)
+    if route_failure is not None:
+        reasons.append(f"the one-pulley route's solve: {route_failure}")
+        converged = converged or isinstance(route_failure, NoEquilibriumError)
     edge = _edge_of(scene, refused, reasons, f_star)
     where = (f"at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}, phi={scene.phi:.6g}): "
              + (f"{edge}; " if edge else "") + "; ".join(reasons))
@@ -687,17 +718,17 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
     """The scene solved as a one-pulley route (:func:`capstan_ocp.solve_route`): ``(solution, None)``,
     or ``(None, the route solver's exception)``.
 
-    The last resort of :func:`solve` before it refuses a sliding load: other starts (the string
-    route, the branch from f0*), which find equilibria that the selection above misses. At
-    phi = 200 degrees, d = 5, mu = 0.35 and f0 = 3e-5 the rod is a lever with its contact 0.9
-    thicknesses from the loaded end (fl/f0 = 0.0175): the equilibrium that solve itself returns at
-    f0 = 1e-5, and that a sweep from there follows. The route's answer is carried to the
-    cylinder's parameters (tilts) by Newton's method on the same discrete equations, which takes
-    no iteration (:func:`_from_route`).
+    The route's selection (the string route's active set, the branches from the transition
+    load) picks the regime; its answer is carried to the cylinder's parameters (tilts) by
+    Newton's method on the same discrete equations, which takes no iteration
+    (:func:`_from_route`). A cold solve's two rungs (IPOPT on the coarsened mesh, Newton on
+    ``mesh``) are the nested pair of the error estimate, as in :func:`_cold_by_steps`:
+    ``error[q] = |q(mesh) / q(mesh/2) - 1|`` for fl/f0 and each contact arclength.
     """
     from .route_solver import solve_route
     from .routes import Route
 
+    t0 = time.perf_counter()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", MultipleEquilibriaWarning)  # solve's own warning follows
         try:
@@ -705,15 +736,37 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
                                 extensible=scene.extensible, mesh=mesh, error=False)
             sol = _from_route(found, scene)
             others = [_from_route(a, scene) for a in found.alternatives]
+            coarse = None if found.coarse is None else _from_route(found.coarse, scene)
         except CapstanError as exc:
             return None, exc
+    solve_time = time.perf_counter() - t0
     if not sol.admissible:
         return None, NoEquilibriumError(f"its answer violates {', '.join(sol.violations())} here")
     sol.alternatives = tuple(a for a in others if a.admissible)
-    sol.stats["cold_start"] = f"the one-pulley route's solve ({found.stats.get('start', 'string route')})"
+    start = found.stats.get("start", "string route")
+    keep = ("status", "iterations", "residual", "method", "polished", "cold_status", "cold_iterations", "cold_mesh",
+            "rounds", "steps", "start")
+    sol.stats.update({k: found.stats[k] for k in keep if k in found.stats}, solve_time=solve_time,
+                     wall_time=time.perf_counter() - t0)
+    cold_mesh = sol.stats.pop("cold_mesh", None)
+    if cold_mesh is None:  # (a start that took no IPOPT rung: none yet, but say so if one does)
+        sol.stats["cold_start"] = f"the one-pulley route's solve ({start})"
+    else:
+        then = f", then newton on {mesh}" if cold_mesh != mesh else ""
+        sol.stats["cold_start"] = (f"ipopt on {cold_mesh} ({found.stats['cold_iterations']} iterations){then} "
+                                   f"(the one-pulley route's start: {start})")
     if tol is not None:
-        sol = _refine_to(scene, sol.regime, tol, sol, mesh.degree, method)
-    return _returned(sol, error and tol is None, method), None
+        return _returned(_refine_to(scene, sol.regime, tol, sol, mesh.degree, method), False, method), None
+    if scene.phi > math.pi:
+        reached = _follow_the_loading(scene, sol, mesh, method)
+        if reached is not sol:  # the loading path's equilibrium is the answer; the route's are alternatives
+            reached.alternatives = tuple(a for a in (sol, *sol.alternatives)
+                                         if not (a.regime == reached.regime and abs(a.ratio / reached.ratio - 1) < 1e-7))
+            return _returned(reached, error, method), None
+    if error and coarse is not None:
+        sol.error = _differences(sol, coarse)
+        sol.stats.update(error_time=0.0, error_method=f"compared with {coarse.stats['mesh']} (the cold start's rung)")
+    return _returned(sol, error, method), None
 
 
 def _from_route(found, scene: Scene) -> Solution:

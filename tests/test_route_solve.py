@@ -95,16 +95,18 @@ def test_a_one_pulley_route_reports_the_second_equilibrium_of_co_solve(degrees, 
     assert co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0, alternatives=False).alternatives == ()
 
 
-def test_the_lever_next_to_the_loaded_end_is_reported_where_co_solve_misses_it():
-    """phi = 200 degrees, f0 = 3e-3: co.solve returns fl/f0 = 1.748 and no alternative. A sweep of
-    co.solve from f0 = 1e-5, where the rod is a lever with its contact next to the loaded end,
-    follows that lever up to this load (fl/f0 = 7.7e-4): a second admissible equilibrium,
-    which the route reports (found by its loading path)."""
+def test_the_lever_next_to_the_loaded_end_is_reported_as_a_second_equilibrium():
+    """phi = 200 degrees, f0 = 3e-3: co.solve returns fl/f0 = 1.748. A sweep of co.solve from
+    f0 = 1e-5, where the rod is a lever with its contact next to the loaded end, follows that
+    lever up to this load (fl/f0 = 7.7e-4): a second admissible equilibrium, which the route
+    reports (found by its loading path), and co.solve, a one-pulley route inside, with it."""
     phi = 200 * DEG
-    sol = co.solve(3e-3, 5.0, 0.35, phi=phi)
-    assert sol.alternatives == ()
+    with pytest.warns(co.MultipleEquilibriaWarning, match="second admissible equilibrium"):
+        sol = co.solve(3e-3, 5.0, 0.35, phi=phi)
     lever = co.sweep(np.geomspace(1e-5, 3e-3, 16), 5.0, 0.35, phi=phi, error=False)[-1]
     assert lever.admissible and lever.s_a < 1.0 and lever.ratio < 1e-3
+    assert [a.ratio for a in sol.alternatives] == pytest.approx([lever.ratio], rel=1e-9)
+    assert sol.alternatives[0].s_a == pytest.approx(lever.s_a, rel=1e-9)
     route = co.solve_route(3e-3, Route.single(5.0, 0.35, phi), ell=40.0)
     assert route.ratio == pytest.approx(sol.ratio, rel=1e-10)
     assert [a.ratio for a in route.alternatives] == pytest.approx([lever.ratio], rel=1e-9)
@@ -469,18 +471,22 @@ def test_a_refusal_by_self_contact_says_so():
         co.solve(2e-2, 5.0, 0.0, phi=240 * DEG)
 
 
-def test_co_solve_asks_the_route_driver_before_it_refuses():
-    """phi = 200 degrees, f0 = 3e-5: co.solve's own starts end on inadmissible roots, but the rod
-    has an equilibrium, the lever with its contact next to the loaded end that co.solve itself
-    returns at f0 = 1e-5 and that a sweep from there follows. co.solve now takes it from the
-    one-pulley route's solve before it refuses. At phi = pi below the pole neither finds one."""
+def test_co_solve_is_a_one_pulley_route_inside():
+    """phi = 200 degrees, f0 = 3e-5: the cylinder's own starts (the f0*-ordered regimes that
+    method="ipopt" tries first) end on inadmissible roots, but the rod has an equilibrium, the
+    lever with its contact next to the loaded end that co.solve returns at f0 = 1e-5 and that a
+    sweep from there follows. co.solve solves a sliding load as a one-pulley route and finds
+    it; method="ipopt" asks the route before it refuses. At phi = pi below the pole neither the
+    route nor the cylinder's starts find one, and the refusal says both."""
     phi = 200 * DEG
     lever = co.sweep(np.geomspace(1e-5, 3e-5, 5), 5.0, 0.35, phi=phi, error=False)[-1]
     sol = co.solve(3e-5, 5.0, 0.35, phi=phi)
     assert sol.admissible and sol.regime == "point" and sol.s_a < 1.0
     assert sol.ratio == pytest.approx(lever.ratio, rel=1e-9) and sol.s_a == pytest.approx(lever.s_a, rel=1e-9)
-    assert sol.stats["cold_start"].startswith("the one-pulley route's solve")
+    assert "(the one-pulley route's start: " in sol.stats["cold_start"]
     assert sol.error["ratio"] < 1e-9
+    checked = co.solve(3e-5, 5.0, 0.35, phi=phi, method="ipopt")  # the cylinder's starts fail, then the route's
+    assert checked.ratio == pytest.approx(lever.ratio, rel=1e-9)
     with pytest.raises(co.NoEquilibriumError, match="below the pole.*; the one-pulley route's solve: route at "
                                                      "f0 = 3e-05: no admissible equilibrium"):
         co.solve(3e-5, 5.0, 0.35)
