@@ -258,6 +258,7 @@ def _select(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: 
     for _ in range(ROUNDS_PER_PULLEY * len(route.pulleys) + 2):
         sol = _solve_regime(route, kinds, f0, xi, ell, mesh, extensible, path=path, warm=warm, method=method)
         if sol.admissible:
+            sol = _as_points(sol, route, f0, xi, ell, mesh, extensible)
             sol.stats["rounds"] = rounds
             return sol
         nxt = _next_kinds(sol)
@@ -268,6 +269,25 @@ def _select(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: 
         seen.add(nxt)
         kinds, path, warm, rounds = nxt, path_of(sol), None, rounds + 1
     raise NoEquilibriumError(f"route at f0 = {f0:.6g}: no admissible regime in {rounds} rounds")
+
+
+def _as_points(sol: RouteSolution, route, f0, xi, ell, mesh, extensible) -> RouteSolution:
+    """An admissible solution whose arcs of zero wrap (within :data:`ADMISSIBILITY_TOL`) are point
+    contacts at their transition load: those pulleys solved as points, kept if admissible.
+
+    At a pulley's transition load the arc of zero length and the point contact at its curvature
+    bound are the same equilibrium (fl/f0 equal to 2e-11 at d = 1, mu = 1); the point is reported,
+    as :func:`capstan_ocp.solve` does up to f0* inclusive.
+    """
+    flat = [c.pulley for c in sol.contacts if c.kind == "arc" and abs(c.wrap) <= ADMISSIBILITY_TOL]
+    if not flat:
+        return sol
+    kinds = tuple("point" if i in flat else k for i, k in enumerate(sol.kinds))
+    try:
+        point = _solve_regime(route, kinds, f0, xi, ell, mesh, extensible, path=path_of(sol))
+    except ConvergenceError:
+        return sol
+    return point if point.admissible else sol
 
 
 # --------------------------------------------------------------------------- the API
@@ -360,10 +380,22 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
         sol = _select(route, guess.kinds, f0, xi, ell, mesh, extensible, path_of(guess),
                       guess if guess.route == route else None, method)
         sol.stats["steps"] = 0
-    else:
+    elif not _two_equilibria_possible(route, string):
         sol = _cold(route, string, f0, xi, ell, mesh, extensible)
-        if alternatives and _two_equilibria_possible(route, string):
-            sol = _with_alternatives(route, string, sol, xi, ell, mesh, extensible)
+    else:
+        try:
+            sol = _cold(route, string, f0, xi, ell, mesh, extensible)
+        except (ConvergenceError, NoEquilibriumError):
+            # The string route's starts can miss every equilibrium past half a turn (on one
+            # cylinder at phi = 230 to 300 degrees and d = 5, mu = 0.35: levers with the arms
+            # crossed at the string route's loads), which loading or a transition branch reaches.
+            found = _searched(route, string, f0, xi, ell, mesh, extensible)
+            if not found:
+                raise
+            sol, sol.alternatives = found[0], tuple(found[1:])
+        else:
+            if alternatives:
+                sol = _with_alternatives(route, string, sol, xi, ell, mesh, extensible)
     if tol is not None:
         sol = _to_tolerance(sol, tol)
     elif error and sol.error is None:
@@ -663,7 +695,15 @@ def _estimated_transitions(route: Route, string: StringRoute, xi: float) -> dict
 
 
 def _with_alternatives(route, string, cold, xi, ell, mesh, extensible) -> RouteSolution:
-    """The cold solve, with the other admissible equilibria that two more ways reach as ``alternatives``.
+    """The cold solve, with the other admissible equilibria that :func:`_searched` reaches as
+    ``alternatives`` (those different from it in a contact kind, or by 1e-7 in fl/f0)."""
+    cold.alternatives = tuple(s for s in _searched(route, string, cold.f0, xi, ell, mesh, extensible)
+                              if not _same(s, cold))
+    return cold
+
+
+def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
+    """The admissible equilibria at f0 that two more ways than the cold solve reach, each once.
 
     1. Loading: continuation in f0 from a small load, the first of
        :data:`capstan_ocp.solver.LOADING_STARTS` times the smallest estimated transition load
@@ -674,10 +714,10 @@ def _with_alternatives(route, string, cold, xi, ell, mesh, extensible) -> RouteS
        that branch followed in f0 to the load with its contacts fixed (on one cylinder, the
        branch through f0*).
 
-    What they reach at the load is kept if admissible and different from the cold solve and
-    from each other (in a contact kind, or by 1e-7 in fl/f0).
+    What they reach at the load is kept if admissible and different from the others (in a
+    contact kind, or by 1e-7 in fl/f0), in that order; ``stats["start"]`` says which way.
 
-    The cold solve stays the answer. Loading from small loads does not pick one equilibrium
+    When the cold solve succeeds it stays the answer. Loading from small loads does not pick one equilibrium
     either: below the pole of the point branch a rod has two lever-like equilibria, with the
     contact next to one end or the other. On one cylinder at phi = 200 degrees and d = 5,
     mu = 0.35, the lever next to the loaded end (fl/f0 = 0.0203 at f0 = 1e-5) carries on by
@@ -686,7 +726,6 @@ def _with_alternatives(route, string, cold, xi, ell, mesh, extensible) -> RouteS
     """
     from .solver import LOADING_STARTS
 
-    f0 = cold.f0
     estimates = _estimated_transitions(route, string, xi)
     found = []
     for k in LOADING_STARTS:
@@ -695,7 +734,7 @@ def _with_alternatives(route, string, cold, xi, ell, mesh, extensible) -> RouteS
             break
         sol = _from_starts(route, string, start, xi, ell, mesh, extensible, [])
         if sol is not None:
-            found.append(_continued(route, sol, f0, xi, ell, mesh, extensible))
+            found.append((_continued(route, sol, f0, xi, ell, mesh, extensible), f"loading from f0 = {start:.4g}"))
             break
     for i, f_est in estimates.items():
         try:
@@ -706,13 +745,14 @@ def _with_alternatives(route, string, cold, xi, ell, mesh, extensible) -> RouteS
         # solutions next to the transition may fail a margin (arms that cross there), what it
         # reaches at the load is judged by the margins.
         kinds[i] = "point" if f0 < at.f0 else "arc"
-        found.append(_followed(route, at, tuple(kinds), f0, xi, ell, mesh, extensible))
-    others = []
-    for s in found:
-        if s is not None and s.admissible and not any(_same(s, o) for o in [cold, *others]):
-            others.append(s)
-    cold.alternatives = tuple(others)
-    return cold
+        found.append((_followed(route, at, tuple(kinds), f0, xi, ell, mesh, extensible),
+                      f"the transition branch of pulley {i} from f0 = {at.f0:.4g}"))
+    out = []
+    for s, start in found:
+        if s is not None and s.admissible and not any(_same(s, o) for o in out):
+            s.stats["start"] = start
+            out.append(s)
+    return out
 
 
 #: Largest step in log f0 of the continuations of :func:`_with_alternatives`.

@@ -618,8 +618,11 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     if _as_a_route(scene, contact, guess, method, sign_conditions):
         found, route_failure = _by_the_route_driver(scene, mesh, error, tol, method)
         if found is not None:
-            return found
-    return _by_the_cylinder(scene, mesh, guess, contact, error, tol, method, sign_conditions, route_failure)
+            return _warned(found)
+    sol = _by_the_cylinder(scene, mesh, guess, contact, error, tol, method, sign_conditions, route_failure)
+    if route_failure is not None:  # the route refused what the cylinder's own starts found
+        sol.stats["route_failure"] = str(route_failure)
+    return _warned(sol)
 
 
 def _as_a_route(scene: Scene, contact, guess, method: str, sign_conditions: str) -> bool:
@@ -839,9 +842,14 @@ def _cold_by_steps(scene: Scene, kind: str, mesh: Mesh, error: bool) -> Solution
 
 
 def _returned(sol: Solution, error: bool, method: str) -> Solution:
-    """An admissible solution on its way out of :func:`solve`: its error estimate and warnings."""
+    """An admissible solution on its way out of :func:`solve`: its error estimate."""
     if error and sol.error is None:  # (a cold solve's two rungs already gave it)
         estimate_error(sol, method)
+    return sol
+
+
+def _warned(sol: Solution) -> Solution:
+    """The warnings of :func:`solve`'s answer, pointing at the line that called solve."""
     if sol.alternatives:
         other = sol.alternatives[0]
         warnings.warn(MultipleEquilibriaWarning(
