@@ -380,22 +380,11 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
         sol = _select(route, guess.kinds, f0, xi, ell, mesh, extensible, path_of(guess),
                       guess if guess.route == route else None, method)
         sol.stats["steps"] = 0
-    elif not _two_equilibria_possible(route, string):
-        sol = _cold(route, string, f0, xi, ell, mesh, extensible)
     else:
-        try:
-            sol = _cold(route, string, f0, xi, ell, mesh, extensible)
-        except (ConvergenceError, NoEquilibriumError):
-            # The string route's starts can miss every equilibrium past half a turn (on one
-            # cylinder at phi = 230 to 300 degrees and d = 5, mu = 0.35: levers with the arms
-            # crossed at the string route's loads), which loading or a transition branch reaches.
-            found = _searched(route, string, f0, xi, ell, mesh, extensible)
-            if not found:
-                raise
-            sol, sol.alternatives = found[0], tuple(found[1:])
-        else:
-            if alternatives:
-                sol = _with_alternatives(route, string, sol, xi, ell, mesh, extensible)
+        sol = _cold(route, string, f0, xi, ell, mesh, extensible)
+        if alternatives and not sol.alternatives and _two_equilibria_possible(route, string) and (
+                not sol.stats["start"].startswith(SEARCHED)):
+            sol = _with_alternatives(route, string, sol, xi, ell, mesh, extensible)
     if tol is not None:
         sol = _to_tolerance(sol, tol)
     elif error and sol.error is None:
@@ -435,6 +424,14 @@ def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
         sol = _from_starts(route, string, f0, xi, ell, mesh, extensible, failures)
     if sol is None and single and not deep:
         sol = _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures)
+    if sol is None and not single:
+        # Past half a turn the string route's starts can miss every equilibrium (on one cylinder
+        # at phi = 230 to 300 degrees, d = 5, mu = 0.35: levers, where the string route's arms
+        # cross), which loading or a transition branch reaches: 0.3 s, where bracketing up to
+        # the string-like load took 1.1 s to fail at phi = 250 degrees and f0 = 1e-3.
+        found = _searched(route, string, f0, xi, ell, mesh, extensible)
+        if found:
+            sol, sol.alternatives = found[0], tuple(found[1:])
     if sol is not None:
         sol.stats.setdefault("steps", 0)
         return sol
@@ -734,7 +731,7 @@ def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
             break
         sol = _from_starts(route, string, start, xi, ell, mesh, extensible, [])
         if sol is not None:
-            found.append((_continued(route, sol, f0, xi, ell, mesh, extensible), f"loading from f0 = {start:.4g}"))
+            found.append((_continued(route, sol, f0, xi, ell, mesh, extensible), f"{LOADING} f0 = {start:.4g}"))
             break
     for i, f_est in estimates.items():
         try:
@@ -750,9 +747,14 @@ def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
     out = []
     for s, start in found:
         if s is not None and s.admissible and not any(_same(s, o) for o in out):
-            s.stats["start"] = start
+            s.stats["start"] = f"{SEARCHED}{start}"
             out.append(s)
     return out
+
+
+#: How ``stats["start"]`` of an equilibrium that :func:`_searched` found begins; ``LOADING`` follows
+#: for the one that loading from small loads reached.
+SEARCHED, LOADING = "searched: ", "loading from"
 
 
 #: Largest step in log f0 of the continuations of :func:`_with_alternatives`.
