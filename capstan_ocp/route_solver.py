@@ -382,8 +382,9 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
         sol.stats["steps"] = 0
     else:
         sol = _cold(route, string, f0, xi, ell, mesh, extensible)
-        if alternatives and not sol.alternatives and _two_equilibria_possible(route, string) and (
-                not sol.stats["start"].startswith(SEARCHED)):
+        if not alternatives:
+            sol.alternatives = ()  # (what a search for the answer itself found on the way)
+        elif _two_equilibria_possible(route, string) and not sol.stats["start"].startswith(SEARCHED):
             sol = _with_alternatives(route, string, sol, xi, ell, mesh, extensible)
     if tol is not None:
         sol = _to_tolerance(sol, tol)
