@@ -1,6 +1,13 @@
 """Solving a regime, locating the transition force, and selecting the regime.
 
-The regime selector works in one call at any load: the transition force f0*
+A sliding load, its regime selected, from cold and with the default solvers, is solved as a
+one-pulley route (:func:`_by_the_route_driver`, :func:`capstan_ocp.solve_route`): the route's
+selection picks the regime, and its answer is carried to the cylinder's parameters. What
+follows is the cylinder's own selection, which serves the static half rod, a forced or
+warm-started regime, the sign conditions as NLP constraints and ``method="ipopt"``, and is
+asked before a sliding load is refused (:func:`_by_the_cylinder`).
+
+The cylinder's selector works in one call at any load: the transition force f0*
 of the scene is computed directly (one augmented NLP, cached per scene), the
 regime on the load's side of f0* is solved first, and its admissibility
 margins are checked; if they fail, the other regime is tried. A solution is
@@ -22,9 +29,8 @@ that regime's branch is followed from its solution at f0* to the load
 as any other solution. That is a way to reach a hard load, not the regime
 selection, which stays direct.
 
-Before a sliding load is refused, it is solved as a one-pulley route
-(:func:`_by_the_route_driver`): the route driver's starts (the string route,
-the branch from the transition load) find equilibria that these miss.
+Past half a turn (phi > pi) a load can have two admissible equilibria; :func:`solve` returns
+the one that quasi-static loading reaches (:func:`_follow_the_loading`) and reports the others.
 """
 from __future__ import annotations
 
@@ -537,6 +543,13 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     ``mu = 0`` is the static scene ``fl = f0``, solved on half a rod. The
     contact is a single point below the transition force f0* and an arc above it.
 
+    A sliding load (with ``contact``, ``guess`` and ``sign_conditions`` left alone and
+    ``method="auto"``) is solved as a one-pulley route (:func:`capstan_ocp.solve_route`,
+    carried to the cylinder's parameters); the cylinder's own selection serves the other
+    calls, and is asked before a load is refused. Past half a turn (phi > pi) the answer is
+    the equilibrium that loading from small loads reaches, the others in ``sol.alternatives``
+    with a :class:`MultipleEquilibriaWarning`.
+
     Parameters
     ----------
     f0 : float
@@ -590,8 +603,9 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     ValueError
         On a parameter outside its range.
     NoEquilibriumError
-        If a regime converged but none is admissible at this load, and the one-pulley route's
-        solve (:func:`capstan_ocp.solve_route`, other starts) finds no admissible one either.
+        If neither the one-pulley route's solve nor the cylinder's own regimes give an
+        admissible equilibrium at this load (the reason names the edge of the model and the
+        failing margins).
     ConvergenceError
         If no regime converged (IPOPT failed on each), or ``tol`` is not reached.
 
