@@ -766,7 +766,7 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
     sol.stats.update({k: found.stats[k] for k in keep if k in found.stats}, solve_time=solve_time,
                      wall_time=time.perf_counter() - t0)
     cold_mesh = sol.stats.pop("cold_mesh", None)
-    if cold_mesh is None:  # (a start that took no IPOPT rung: none yet, but say so if one does)
+    if cold_mesh is None:  # reached by continuation from a search's start (route_solver._searched)
         sol.stats["cold_start"] = f"the one-pulley route's solve ({start})"
     else:
         then = f", then newton on {mesh}" if cold_mesh != mesh else ""
@@ -777,8 +777,7 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
     if scene.phi > math.pi:
         reached = _follow_the_loading(scene, sol, mesh, method)
         if reached is not sol:  # the loading path's equilibrium is the answer; the route's are alternatives
-            reached.alternatives = tuple(a for a in (sol, *sol.alternatives)
-                                         if not (a.regime == reached.regime and abs(a.ratio / reached.ratio - 1) < 1e-7))
+            reached.alternatives = tuple(a for a in (sol, *sol.alternatives) if not _same_equilibrium(a, reached))
             return _returned(reached, error, method), None
     if error and coarse is not None:
         sol.error = _differences(sol, coarse)
@@ -908,11 +907,16 @@ def _follow_the_loading(scene: Scene, sol: Solution | None, mesh: Mesh, method: 
         reached = path[-1]
         if reached is None:
             return sol  # the path ends before the load (a fold): no other answer to give
-        if sol is not None and reached.regime == sol.regime and abs(reached.ratio / sol.ratio - 1) < 1e-7:
+        if sol is not None and _same_equilibrium(reached, sol):
             return sol
         reached.alternatives = () if sol is None else (sol,)
         return reached
     return sol
+
+
+def _same_equilibrium(a: Solution, b: Solution) -> bool:
+    """The same regime and fl/f0 to 1e-7: one equilibrium reached two ways."""
+    return a.regime == b.regime and abs(a.ratio / b.ratio - 1) < 1e-7
 
 
 def _edge_of(scene: Scene, refused: dict, reasons: list, f_star: float | None) -> str | None:
