@@ -51,8 +51,11 @@ def sweep_grid(f0s, values, *, over: str = "d", d: float | None = None, mu: floa
     Examples
     --------
     >>> import numpy as np, capstan_ocp as co
-    >>> ds = co.sweep_grid(np.geomspace(1e-3, 5e-2, 6), [2.0, 5.0], mu=0.35)  # doctest: +SKIP
-    >>> ds.ratio.sel(d=5.0).values  # doctest: +SKIP
+    >>> ds = co.sweep_grid(np.geomspace(1e-3, 5e-2, 6), [2.0, 5.0], mu=0.35, progress=False)
+    >>> ds.ratio.sel(d=5.0).values.round(4)
+    array([1.8333, 1.8009, 1.7952, 2.0271, 2.2266, 2.3451])
+    >>> ds.regime.sel(d=5.0).values.tolist()
+    ['point', 'point', 'arc', 'arc', 'arc', 'arc']
     """
     try:
         import xarray as xr

@@ -195,6 +195,8 @@ class Solution:
         Loading and driving forces (``fl == f0`` when ``mu == 0``).
     ratio : float
         ``fl / f0``.
+    classic : float
+        The classic capstan ratio ``exp(mu phi)`` on the same cylinder and load lines.
     s_a : float or None
         Material arclength of the contact point (point regime).
     s_b, s_c : float or None
@@ -267,6 +269,12 @@ class Solution:
     @property
     def ratio(self) -> float:
         return self.fl / self.f0
+
+    @property
+    def classic(self) -> float:
+        """The classic capstan ratio ``exp(mu phi)`` of the scene: a string's fl/f0 on the same
+        cylinder and load lines (1 for the static scene)."""
+        return math.exp(self.scene.mu * self.scene.phi)
 
     @property
     def profile(self) -> Profile:

@@ -611,6 +611,7 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
 
     Examples
     --------
+    >>> import math
     >>> import capstan_ocp as co
     >>> sol = co.solve(0.02, 5.0, 0.35)
     >>> sol.regime, round(sol.s_b, 2), round(sol.s_c, 2)

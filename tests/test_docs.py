@@ -1,20 +1,41 @@
-"""The worked examples in the docstrings run and print what they say."""
+"""The worked examples in the docstrings run and print what they say, in every module."""
 import doctest
+import importlib
+import pkgutil
 
 import pytest
 
-import capstan_ocp.limits
-import capstan_ocp.route_solver
-import capstan_ocp.routes
-import capstan_ocp.solver
-import capstan_ocp.sweeps
+import capstan_ocp
+
+#: Every module of the package: a docstring example anywhere is run, so none can go stale.
+MODULES = sorted(m.name for m in pkgutil.walk_packages(capstan_ocp.__path__, "capstan_ocp.")
+                 if not m.name.endswith("__main__"))  # (running it is the CLI)
+
+#: Modules whose docstrings hold worked examples, with how many at least (a guard against an
+#: example that silently stops being collected, e.g. by a lost ``>>>``).
+EXAMPLES = {"capstan_ocp.solver": 2, "capstan_ocp.sweeps": 2, "capstan_ocp.limits": 2, "capstan_ocp.routes": 2,
+            "capstan_ocp.route_solver": 2, "capstan_ocp.route_results": 2, "capstan_ocp.grids": 2}
 
 
-@pytest.mark.parametrize("module,least", [(capstan_ocp.solver, 2), (capstan_ocp.sweeps, 2), (capstan_ocp.limits, 2),
-                                         (capstan_ocp.routes, 2), (capstan_ocp.route_solver, 2)])
-def test_docstring_examples(module, least):
-    result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
-    assert result.attempted >= least and result.failed == 0
+@pytest.mark.parametrize("name", MODULES)
+def test_docstring_examples(name):
+    module = importlib.import_module(name)
+    # Each example starts from its own imports, as a reader copying it would (no module globals).
+    finder, runner = doctest.DocTestFinder(), doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
+    tests = finder.find(module, globs={})
+    for test in tests:
+        runner.run(test)
+    result = runner.summarize(verbose=False)
+    assert result.failed == 0
+    assert result.attempted >= EXAMPLES.get(name, 0)
+
+
+def test_every_module_with_examples_is_counted():
+    """The table of modules with examples is the package's: an example added elsewhere joins it."""
+    finder = doctest.DocTestFinder()
+    with_examples = {name for name in MODULES
+                     if any(t.examples for t in finder.find(importlib.import_module(name), globs={}))}
+    assert with_examples == set(EXAMPLES)
 
 
 ROOT = __import__("pathlib").Path(__file__).resolve().parents[1]
