@@ -4,6 +4,8 @@ repo_name: capstan_ocp
 docs_dir: docs
 site_dir: site
 strict: true
+exclude_docs: |
+  _griffe/
 theme:
   name: material
   features:
@@ -40,6 +42,8 @@ plugins:
           paths: ["."]
           options:
             docstring_style: numpy
+            extensions:
+              - docs/_griffe/sphinx_roles.py:SphinxRoles
             show_source: false
             show_root_heading: true
             heading_level: 2

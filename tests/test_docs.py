@@ -1,5 +1,6 @@
 """The worked examples in the docstrings run and print what they say, in every module."""
 import doctest
+import re
 import importlib
 import pkgutil
 
@@ -54,13 +55,14 @@ def test_documentation_site_builds_strictly(tmp_path):
     api = (tmp_path / "site" / "api" / "index.html").read_text()
     for name in ("capstan_ocp.solve", "capstan_ocp.Solution", "capstan_ocp.sweep_grid", "capstan_ocp.Belt"):
         assert f'id="{name}"' in api, name  # each documented object has its anchor
+    # The docstrings' Sphinx roles render as links (docs/_griffe/sphinx_roles.py), not as literal text.
+    assert not re.search(r":(func|class|meth|mod|attr|data|exc):", api)
+    assert 'href="#capstan_ocp.solve_route"' in api and 'href="#capstan_ocp.errors.NoEquilibriumError"' in api
     for page in ("model", "regimes", "limits", "guide", "examples", "string_limit", "accuracy"):
         assert (tmp_path / "site" / page / "index.html").exists()
 
 
 def test_readme_links_point_at_files():
-    import re
-
     text = (ROOT / "README.md").read_text()
     links = re.findall(r"\]\(([^)#]+)\)", text)
     assert links and all((ROOT / link).exists() for link in links if "://" not in link), links
