@@ -1,7 +1,8 @@
 """Routes with bending (issue 17): one rod over several pulleys, each contact found.
 
-Every fact is derived here from something independent of the route solver: the single-cylinder
-solver, the exact mirror symmetry of a pulley on the rod's left, the separation of far-apart
+Every fact is derived here from something independent of the route solver: the quadrature
+reference of one cylinder (capstan_ocp.reference: first integrals and scipy, no collocation; co.solve
+is a one-pulley route inside, so it is no check of one), the exact mirror symmetry of a pulley on the rod's left, the separation of far-apart
 pulleys, the thick-rod string law, and the energy balance of a frictionless route.
 """
 import math
@@ -13,6 +14,7 @@ import pytest
 import capstan_ocp as co
 import capstan_ocp.route_solver
 from capstan_ocp.limits import string_limit
+from capstan_ocp.reference import reference
 from capstan_ocp.route_solver import check_route
 from capstan_ocp.routes import Pulley, Route, string_route
 
@@ -57,40 +59,46 @@ def test_the_cylinders_sliding_regimes_are_generated_as_one_pulley_routes():
             [b.size for b in route.unknowns.blocks]
 
 
+def _same_as_reference(sol, ref, ell: float) -> bool:
+    """A one-pulley route's answer against the quadrature reference: the contact kind, fl/f0 to
+    1e-9 and the contact's arclengths to 1e-9 ell (tests/test_independent_check.py's tolerances)."""
+    (c,) = sol.contacts
+    if c.kind != ref.regime or abs(sol.ratio / ref.ratio - 1) > 1e-9:
+        return False
+    if c.kind == "point":
+        return abs(c.s_a - ref.s_a) < 1e-9 * ell
+    return abs(c.s_b - ref.s_b) < 1e-9 * ell and abs(c.s_c - ref.s_c) < 1e-9 * ell and abs(c.wrap - ref.wrap) < 1e-9
+
+
 @pytest.mark.parametrize("degrees, f0", ONE_PULLEY)
-def test_a_one_pulley_route_is_the_single_cylinder(degrees, f0):
-    """Route.single(d, mu, phi) puts the cylinder at the origin with the load lines of co.solve's
-    scene: the route's NLP (centres, sides and pull directions as parameters) has the same
-    discrete equations, so the two solvers agree to round-off, contact kind and geometry too."""
+def test_a_one_pulley_route_agrees_with_the_reference(degrees, f0):
+    """Route.single(d, mu, phi) is the cylinder of co.solve's scene, at the origin with its load
+    lines: the route's answer is the reference's equilibrium of its contact kind on the branch
+    through f0*, to 1e-9. At 250 degrees that branch's equilibrium is the alternative (the
+    answer is the one the string route reaches; tests/test_wrap_angle.py), and it is found."""
     phi = degrees * DEG
     route = co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0)
-    sol = co.solve(f0, 5.0, 0.35, phi=phi)
-    (c,) = route.contacts
-    assert c.kind == sol.regime and route.admissible
-    assert route.ratio == pytest.approx(sol.ratio, rel=1e-10)
-    if c.kind == "point":
-        assert c.s_a == pytest.approx(sol.s_a, rel=1e-9)
-    else:
-        assert (c.s_b, c.s_c, c.wrap) == pytest.approx((sol.s_b, sol.s_c, sol.wrap), rel=1e-9)
-    assert route.error is not None and route.error < 1e-7
+    assert route.admissible and route.error is not None and route.error < 1e-7
+    found = [route, *route.alternatives]
+    kinds = {s.contacts[0].kind for s in found}
+    refs = [reference(f0, 5.0, 0.35, kind, phi=phi) for kind in sorted(kinds)]
+    assert any(_same_as_reference(s, ref, 40.0) for s in found for ref in refs)
+    if not route.alternatives:
+        assert any(_same_as_reference(route, ref, 40.0) for ref in refs)
 
 
 @pytest.mark.parametrize("degrees, f0", [(250, 1e-3), (300, 5.62e-4)])
-def test_a_one_pulley_route_reports_the_second_equilibrium_of_co_solve(degrees, f0):
-    """Past 200 degrees co.solve finds two admissible equilibria at these loads (the string
-    route's and the branch through f0*): the route returns the same one and the other as its
-    alternative, each to 1e-9, and warns."""
+def test_a_one_pulley_route_reports_the_second_equilibrium(degrees, f0):
+    """Past 200 degrees these loads have two admissible point contacts: the one the string route
+    reaches, and the reference's, on the branch through f0*. The route returns the first, reports
+    the second as its alternative (to 1e-9 of the reference), and warns."""
     phi = degrees * DEG
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", co.MultipleEquilibriaWarning)
-        sol = co.solve(f0, 5.0, 0.35, phi=phi)
-    assert len(sol.alternatives) == 1
     with pytest.warns(co.MultipleEquilibriaWarning, match="second admissible equilibrium"):
         route = co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0)
-    assert route.ratio == pytest.approx(sol.ratio, rel=1e-9) and route.kinds == (sol.regime,)
+    ref = reference(f0, 5.0, 0.35, "point", phi=phi)
     (other,) = route.alternatives
-    assert other.admissible and other.ratio == pytest.approx(sol.alternatives[0].ratio, rel=1e-9)
-    assert other.contacts[0].s_a == pytest.approx(sol.alternatives[0].s_a, rel=1e-9)
+    assert other.admissible and _same_as_reference(other, ref, 40.0)
+    assert route.kinds == ("point",) and route.ratio < 0.5 * ref.ratio and route.contacts[0].s_a < ref.s_a - 5
     assert "also: point, fl/f0 = " in route.summary() and route.as_dict()["alternatives"][0]["kinds"] == ["point"]
     assert co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0, alternatives=False).alternatives == ()
 
@@ -99,17 +107,15 @@ def test_the_lever_next_to_the_loaded_end_is_reported_as_a_second_equilibrium():
     """phi = 200 degrees, f0 = 3e-3: co.solve returns fl/f0 = 1.748. A sweep of co.solve from
     f0 = 1e-5, where the rod is a lever with its contact next to the loaded end, follows that
     lever up to this load (fl/f0 = 7.7e-4): a second admissible equilibrium, which the route
-    reports (found by its loading path), and co.solve, a one-pulley route inside, with it."""
+    reports (found by its loading path); its answer is the reference's, on the branch through f0*."""
     phi = 200 * DEG
-    with pytest.warns(co.MultipleEquilibriaWarning, match="second admissible equilibrium"):
-        sol = co.solve(3e-3, 5.0, 0.35, phi=phi)
     lever = co.sweep(np.geomspace(1e-5, 3e-3, 16), 5.0, 0.35, phi=phi, error=False)[-1]
     assert lever.admissible and lever.s_a < 1.0 and lever.ratio < 1e-3
-    assert [a.ratio for a in sol.alternatives] == pytest.approx([lever.ratio], rel=1e-9)
-    assert sol.alternatives[0].s_a == pytest.approx(lever.s_a, rel=1e-9)
-    route = co.solve_route(3e-3, Route.single(5.0, 0.35, phi), ell=40.0)
-    assert route.ratio == pytest.approx(sol.ratio, rel=1e-10)
+    with pytest.warns(co.MultipleEquilibriaWarning, match="second admissible equilibrium"):
+        route = co.solve_route(3e-3, Route.single(5.0, 0.35, phi), ell=40.0)
+    assert _same_as_reference(route, reference(3e-3, 5.0, 0.35, "point", phi=phi), 40.0)
     assert [a.ratio for a in route.alternatives] == pytest.approx([lever.ratio], rel=1e-9)
+    assert route.alternatives[0].contacts[0].s_a == pytest.approx(lever.s_a, rel=1e-9)
 
 
 def test_no_alternatives_are_looked_for_below_half_a_turn():
@@ -143,8 +149,7 @@ def test_a_tolerance_out_of_reach_is_said_so():
 
 def test_a_one_pulley_route_extensible():
     route = co.solve_route(0.1, Route.single(5.0, 0.3), ell=40.0, extensible=True)
-    sol = co.solve(0.1, 5.0, 0.3, extensible=True)
-    assert route.kinds == (sol.regime,) and route.ratio == pytest.approx(sol.ratio, rel=1e-10)
+    assert _same_as_reference(route, reference(0.1, 5.0, 0.3, "arc", extensible=True), 40.0)
 
 
 def _incoming_outgoing_angles(sol):
@@ -167,9 +172,9 @@ def test_far_apart_pulleys_multiply(f0):
     th0, th1, thL = _incoming_outgoing_angles(sol)
     phi0 = (th0 - th1) % (2 * math.pi)  # right: clockwise
     phi1 = (thL - th1) % (2 * math.pi)  # left: counter-clockwise
-    first = co.solve(f0, 5.0, 0.35, phi=phi0, ell=260.0)
-    second = co.solve(sol.contacts[0].tension_out, 8.0, 0.2, phi=phi1, ell=260.0)
-    assert sol.kinds == (first.regime, second.regime)
+    # Each pulley alone: the quadrature reference (no collocation) of the kind the route found.
+    first = reference(f0, 5.0, 0.35, sol.kinds[0], phi=phi0, ell=260.0)
+    second = reference(sol.contacts[0].tension_out, 8.0, 0.2, sol.kinds[1], phi=phi1, ell=260.0)
     assert sol.contacts[0].ratio == pytest.approx(first.ratio, rel=1e-10)
     assert sol.contacts[1].ratio == pytest.approx(second.ratio, rel=1e-10)
     assert sol.ratio == pytest.approx(first.ratio * second.ratio, rel=1e-10)
@@ -220,9 +225,9 @@ def test_a_frictionless_route_gives_the_static_answers(f0):
     free ends ``kappa = 0``, so ``f0 cos psi0 = fl cos psiL`` exactly, psi being the angle between
     the end's tangent and its load line: fl = f0 up to the arms' tails, whatever the route."""
     route = co.solve_route(f0, Route.single(5.0, 0.0), ell=40.0)
-    static = co.solve(f0, 5.0, 0.0)
     (c,) = route.contacts
-    assert c.kind == static.regime and abs(route.ratio - 1) < 1e-11
+    static = reference(f0, 5.0, 0.0, c.kind)  # the static half rod, by quadrature
+    assert abs(route.ratio - 1) < 1e-11
     if c.kind == "point":
         assert c.s_a == pytest.approx(static.s_a, rel=1e-10)
     else:
@@ -362,28 +367,44 @@ def test_route_sensitivities_match_central_differences(p):
 
 
 @pytest.mark.parametrize("f0", [3e-4, 2e-2])
-def test_one_pulley_route_sensitivities_are_the_cylinders(f0):
+def test_one_pulley_route_sensitivities_are_the_references_differences(f0):
     """Route.single(d, mu, phi) pulls along e0 = (-sin b, -cos b), eL = (sin b, -cos b) with
     b = (pi - phi)/2: turning phi by dphi turns pull0 by +dphi/2 and pullL by -dphi/2
-    counter-clockwise, so d/dphi = (d/dpull0 - d/dpullL)/2. Every derivative then equals
-    co.solve's, and those of the transition load co.transition_force's."""
+    counter-clockwise, so d/dphi = (d/dpull0 - d/dpullL)/2. Every derivative then equals the
+    central difference of the quadrature reference (steps of 1e-5 relative: the difference's
+    error is about 1e-8 relative, its round-off and truncation together), and those of the
+    transition load the central differences of the reference's transition force."""
+    from capstan_ocp.reference import reference_transition
+
     phi = 2.0
     route = co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0)
-    sol = co.solve(f0, 5.0, 0.35, phi=phi)
-    R, C = route.sensitivities(), sol.sensitivities()
+    kind = route.kinds[0]
+    scene = {"f0": f0, "d": 5.0, "mu": 0.35, "xi": 1 / 12, "ell": 40.0, "phi": phi}
+    lengths = ["s_a"] if kind == "point" else ["s_b", "s_c", "wrap"]
+
+    def quantities(**kw):
+        sc = {**scene, **kw}
+        ref = reference(sc["f0"], sc["d"], sc["mu"], kind, sc["xi"], sc["ell"], phi=sc["phi"])
+        return {"ratio": ref.ratio, "fl": ref.fl, **{q: getattr(ref, q) for q in lengths}}
+
+    R = route.sensitivities()
     names = {"f0": "f0", "xi": "xi", "ell": "ell", "d": "d0", "mu": "mu0"}
-    lengths = ["s_a"] if sol.regime == "point" else ["s_b", "s_c", "wrap"]
-    for q in ["ratio", "fl", *lengths]:
-        mine = R[q if q in ("ratio", "fl") else q + "0"]
-        for p, r in names.items():
-            assert mine[r] == pytest.approx(C[q][p], rel=1e-8, abs=1e-10)
-        assert 0.5 * (mine["pull0"] - mine["pullL"]) == pytest.approx(C[q]["phi"], rel=1e-8, abs=1e-10)
-    if sol.regime == "point":
+    for p in [*names, "phi"]:
+        h = 1e-5 * scene[p]
+        up, down = quantities(**{p: scene[p] + h}), quantities(**{p: scene[p] - h})
+        for q in ["ratio", "fl", *lengths]:
+            fd = (up[q] - down[q]) / (2 * h)
+            mine = R[q if q in ("ratio", "fl") else q + "0"]
+            d_route = 0.5 * (mine["pull0"] - mine["pullL"]) if p == "phi" else mine[names[p]]
+            assert d_route == pytest.approx(fd, rel=1e-6, abs=1e-8 * abs(up[q]) / scene[p]), (q, p)
+    if kind == "point":
         at_star = co.route_transition(route, 0).sensitivities()["f0"]
-        f_star, star = co.transition_force(5.0, 0.35, phi=phi, full_output=True)
+        star = {"d": 5.0, "mu": 0.35, "xi": 1 / 12, "ell": 40.0, "phi": phi}
         for p, r in names.items():
             if p != "f0":
-                assert at_star[r] == pytest.approx(star.sensitivities()["f0"][p], rel=1e-8, abs=1e-12)
+                h = 1e-5 * star[p]
+                fd = (reference_transition(**{**star, p: star[p] + h}) - reference_transition(**{**star, p: star[p] - h})) / (2 * h)
+                assert at_star[r] == pytest.approx(fd, rel=1e-6), p
 
 
 # --------------------------------------------------------------------------- long end arms
@@ -392,15 +413,16 @@ def test_one_pulley_route_sensitivities_are_the_cylinders(f0):
                                            (1000.0, 1.0, math.pi, 1e4)])
 def test_string_like_one_pulley_routes_are_the_cylinders(d, mu, phi, q):
     """End arms of 2e4 to 1e6 elastica lengths (f0/xi = q): the route leaves their straight far
-    parts out of its NLP, as co.solve does, and agrees with it to 1e-10, arclengths included;
-    its centre line is still the whole rod."""
+    parts out of its NLP, and agrees with the quadrature reference (whose arms are exact
+    elastica tails, of any length) to 1e-10, arclengths included; its centre line is still the
+    whole rod."""
     ell, xi = math.pi * (1 + d) + 40.0, 0.01 / q
     route = co.solve_route(0.01, Route.single(d, mu, phi), xi, ell)
-    sol = co.solve(0.01, d, mu, xi=xi, ell=ell, phi=phi)
-    assert route.cut > 0 and sol.cut > 0 and route.kinds == ("arc",) == (sol.regime,)
-    assert route.ratio == pytest.approx(sol.ratio, rel=1e-10)
+    ref = reference(0.01, d, mu, "arc", xi, ell, phi=phi)
+    assert route.cut > 0 and route.kinds == ("arc",)
+    assert route.ratio == pytest.approx(ref.ratio, rel=1e-10)
     (c,) = route.contacts
-    assert (c.s_b, c.s_c, c.wrap) == pytest.approx((sol.s_b, sol.s_c, sol.wrap), rel=1e-10)
+    assert (c.s_b, c.s_c, c.wrap) == pytest.approx((ref.s_b, ref.s_c, ref.wrap), rel=1e-10)
     line = route.centre_line()
     assert line["s"][0] == 0 and line["s"][-1] == pytest.approx(ell, rel=1e-14)
     assert route.error is not None and route.error < 1e-8
@@ -436,7 +458,7 @@ def test_a_driving_end_that_would_push_is_refused():
     """phi = pi, mu = 1, f0 = f0*/2: from the string route the point regime's equations converge to
     fl/f0 = -0.725, every other sign condition holding. The driving end is pulled (a cable or a
     load cell cannot push), so the margin fl/f0 >= 0 refuses it, and the active set goes on to
-    co.solve's answer."""
+    the reference's point contact (quadrature)."""
     from capstan_ocp.route_paths import string_path
 
     f0 = 0.5 * co.transition_force(5.0, 1.0)
@@ -445,20 +467,20 @@ def test_a_driving_end_that_would_push_is_refused():
     pushed = capstan_ocp.route_solver._solve_regime(route, ("point",), f0, 1 / 12, 40.0, co.Mesh(), False, path=path)
     assert pushed.fl < 0 and pushed.failing == ["fl"]
     sol = co.solve_route(f0, route, ell=40.0)
-    assert sol.fl > 0 and sol.ratio == pytest.approx(co.solve(f0, 5.0, 1.0).ratio, rel=1e-10)
+    assert sol.fl > 0 and _same_as_reference(sol, reference(f0, 5.0, 1.0, "point"), 40.0)
 
 
 def test_a_cut_that_the_contacts_moved_into_is_made_again():
     """d = 1, mu = 1, f0/xi = 1e6: the rod wraps 0.39 rad more than the string route, so a cut from
     the string route's lift-off leaves a driving arm of negative length. The cut is checked on
-    the solution and made again from it; the route then equals co.solve."""
+    the solution and made again from it; the route then agrees with the reference."""
     d, mu, xi = 1.0, 1.0, 1e-8
     ell = math.pi * (1 + d) + 40.0
-    sol = co.solve(0.01, d, mu, xi=xi, ell=ell)
+    ref = reference(0.01, d, mu, "arc", xi, ell)
     route = co.solve_route(0.01, Route.single(d, mu), xi, ell)
     assert route.cut > 0 and route.margins["length_arm1"] > 0
-    assert route.ratio == pytest.approx(sol.ratio, rel=1e-10)
-    assert route.contacts[0].wrap == pytest.approx(sol.wrap, rel=1e-9) and sol.wrap - math.pi > 0.35
+    assert route.ratio == pytest.approx(ref.ratio, rel=1e-9)
+    assert route.contacts[0].wrap == pytest.approx(ref.wrap, abs=1e-9) and ref.wrap - math.pi > 0.35
 
 
 def test_a_refusal_by_self_contact_says_so():
