@@ -418,8 +418,8 @@ class Solution:
         """Everything the solution holds, as plain lists and numbers (JSON-ready).
 
         :meth:`from_dict` rebuilds the same Solution: its profile, margins and, with the NLP
-        rebuilt from ``problem_key``, its sensitivities. NaN values stay NaN (``json`` writes
-        them as ``NaN``).
+        rebuilt from ``problem_key``, its sensitivities. NaN values stay NaN here; :meth:`to_json`
+        writes them as ``null`` (strict JSON), which :meth:`from_dict` reads back as NaN.
         """
         from dataclasses import asdict
 
@@ -466,9 +466,9 @@ class Solution:
 
     def to_json(self, path=None) -> str | None:
         """:meth:`to_dict` as JSON text, written to ``path`` (or returned without one)."""
-        import json
+        from .files import json_text
 
-        text = json.dumps(self.to_dict())
+        text = json_text(self.to_dict())
         if path is None:
             return text
         with open(path, "w") as fh:

@@ -175,10 +175,10 @@ class SweepResult:
 
     def to_npz(self, path) -> None:
         """Write the table as a numpy archive: one array per column, ``vary``, and each solution as JSON."""
-        import json
+        from .files import json_text
 
         rows = self.rows()
-        sols = ["" if s is None else json.dumps(s.to_dict()) for s in self.solutions] if self.table is None else []
+        sols = ["" if s is None else json_text(s.to_dict()) for s in self.solutions] if self.table is None else []
         np.savez(path, **{k: np.array(self.column(k, rows), dtype=str) if k in _TEXT else self.column(k, rows)
                           for k in COLUMNS}, vary=np.array(self.vary), solutions=np.array(sols, dtype=str))
 

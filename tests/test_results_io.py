@@ -66,6 +66,42 @@ def test_solution_round_trip(solve_cached, tmp_path):
         co.Solution.from_dict({"format": "other"})
 
 
+def _strict(text: str):
+    """json.loads that refuses NaN and Infinity, as strict parsers (RFC 8259) do."""
+    def refuse(constant):
+        raise ValueError(f"not strict JSON: {constant}")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def test_json_is_strict_and_comes_back(solve_cached, tmp_path):
+    """to_json writes null where a number is NaN (an arc solution has no s_a); from_json
+    reads it back as NaN, so the round trip is the same solution."""
+    sol = solve_cached(2e-2, 5.0, 0.35)
+    assert np.isnan(sol.values["summary.s_a"]).all()  # there is a NaN to write
+    d = _strict(sol.to_json())
+    assert None in d["values"]["summary.s_a"]
+    back = co.Solution.from_json(sol.to_json())
+    assert np.array_equal(back.values["summary.s_a"], sol.values["summary.s_a"], equal_nan=True)
+    assert _same(back.as_dict(), sol.as_dict())
+    res = co.sweep([2e-3, 2e-2], 5.0, 0.35, error=False)
+    res.to_npz(tmp_path / "s.npz")
+    with np.load(tmp_path / "s.npz") as z:
+        for text in z["solutions"]:
+            _strict(str(text))
+    assert co.SweepResult.from_npz(tmp_path / "s.npz").rows() == res.rows()
+
+
+def test_the_one_strict_json_writer():
+    from capstan_ocp.files import json_ready, json_text
+
+    data = {"a": math.nan, "b": [1.0, math.inf, -math.inf], "c": np.array([0.5, np.nan]), "d": np.float64(2.5),
+            "e": np.int64(3), "f": (np.bool_(True), None, "x"), "g": {"h": np.float32("nan")}}
+    assert _strict(json_text(data)) == {"a": None, "b": [1.0, None, None], "c": [0.5, None], "d": 2.5, "e": 3,
+                                        "f": [True, None, "x"], "g": {"h": None}}
+    assert json_ready(data)["d"] == 2.5 and type(json_ready(data)["e"]) is int
+
+
 def test_alternatives_round_trip():
     sol = co.solve(5.6e-4, 5.0, 0.35, phi=math.radians(300), error=False)
     assert sol.alternatives
