@@ -13,16 +13,82 @@ come back in newtons, millimetres and degrees.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 
 import numpy as np
 
 from .display import html_table
+from .errors import CapstanError
 from .scene import check_finite as _check_finite
 from .solution import Solution
 from .solver import solve
 
-__all__ = ["Belt", "SIResult", "solve_si", "sweep_si", "fit_friction_si", "BELTS", "FRICTION"]
+__all__ = ["Belt", "SIResult", "solve_si", "sweep_si", "fit_friction_si", "si_message", "BELTS", "FRICTION"]
+
+_NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_FORCE_NAMES = {"f0": "F0", "f0*": "F0*", "f0_star": "F0*", "fl": "FL"}
+
+
+def si_message(text: str, belt: "Belt") -> str:
+    """A dimensionless message of the solver with its quantities in SI units.
+
+    Forces ``f0 = x``, ``f0* = x``, ``fl = x`` and ``x EA`` become newtons (``F = x EA``),
+    lengths ``d = x``, ``s = x``, ``s_a = x`` and ``x thicknesses`` millimetres (``x H``), the
+    rod length ``ell = x`` metres, and ``phi = x`` (radians) degrees. The numbers of a list of
+    violated margins (``violates a=-1, fl=-2``: margins, not forces) are left out; the
+    solver's own text stays on the exception as its ``detail``.
+
+    Parameters
+    ----------
+    text : str
+        The message, in units of the rod thickness H and of EA.
+    belt : Belt
+        Its H and EA convert.
+    """
+    mm, EA = belt.H * 1e3, belt.EA
+    # margins in a "violates" list: keep their names only
+    text = re.sub(r"(violates\s+)([^;()]*)",
+                  lambda m: m.group(1) + re.sub(rf"\s*=\s*{_NUM}", "", m.group(2)), text)
+
+    def force(m):
+        return f"{_FORCE_NAMES[m.group(1)]} {m.group(2)} {float(m.group(3)) * EA:.4g} N"
+
+    ea = r"(?:\s*(?:\(in units of EA\)|\(units of EA\)|(?:in units of EA|units of EA|EA)\b))"
+    text = re.sub(rf"\b(f0_star|f0\*|f0|fl)(?![\w*])\s*(=|<=|>=|<|>)\s*({_NUM}){ea}?", force, text)
+    text = re.sub(rf"({_NUM}){ea}", lambda m: f"{float(m.group(1)) * EA:.4g} N", text)
+    text = re.sub(rf"\bd\s*(=|<=|>=|<|>)\s*({_NUM})",
+                  lambda m: f"D {m.group(1)} {float(m.group(2)) * mm:.4g} mm", text)
+    text = re.sub(rf"\bell\s*(=|<=|>=|<|>)\s*({_NUM})",
+                  lambda m: f"L {m.group(1)} {float(m.group(2)) * belt.H:.4g} m", text)
+    text = re.sub(rf"\bs(_[abc])?\s*(=|<=|>=|<|>)\s*({_NUM})",
+                  lambda m: f"S{m.group(1) or ''} {m.group(2)} {float(m.group(3)) * mm:.4g} mm", text)
+    text = re.sub(rf"({_NUM})\s*thickness(?:es)?\b", lambda m: f"{float(m.group(1)) * mm:.4g} mm", text)
+    text = re.sub(rf"\bphi\s*=\s*({_NUM})(?!\s*deg)", lambda m: f"phi = {math.degrees(float(m.group(1))):.4g} deg",
+                  text)
+    return text.replace("(units of EA)", "").replace("units of EA", "newtons")
+
+
+def _in_si(exc: Exception, belt: "Belt", where: str) -> Exception:
+    """The refusal ``exc`` of a dimensionless solve, its message in SI units (:func:`si_message`).
+
+    The same exception class with the same attributes; ``detail`` holds the solver's own
+    message (and its ``detail``, when it has one), in units of H and EA.
+    """
+    text = si_message(str(exc), belt)
+    if " N" not in text:  # the message quotes no force: say which load it is about
+        text = f"{text} ({where})"
+    try:
+        new = type(exc)(text)
+    except Exception:  # pragma: no cover - a class with another signature
+        new = exc.__class__.__new__(exc.__class__)
+        new.args = (text,)
+    for k, v in vars(exc).items():
+        if k not in ("detail", "message"):
+            setattr(new, k, v)
+    detail = getattr(exc, "detail", None)
+    new.detail = f"in units of H and EA: {exc}" + (f"\n{detail}" if detail else "")
+    return new
 
 
 @dataclass(frozen=True)
@@ -261,7 +327,11 @@ def solve_si(belt: Belt, F0: float, D: float = 0.050, mu: float | None = None, *
     if F0 <= 0:
         raise ValueError(f"F0 must be > 0 (N), got {F0}")
     D, mu = _diameter(D, belt), _friction(belt, mu)
-    sol = solve(F0 / belt.EA, D / belt.H, mu, belt.xi, belt.L / belt.H, phi=phi, extensible=extensible, **kwargs)
+    try:
+        sol = solve(F0 / belt.EA, D / belt.H, mu, belt.xi, belt.L / belt.H, phi=phi, extensible=extensible,
+                    **kwargs)
+    except CapstanError as exc:  # the refusal in newtons and millimetres, the solver's text as its detail
+        raise _in_si(exc, belt, f"F0 = {F0:.6g} N on D = {D * 1e3:.4g} mm") from exc
     return _si_result(belt, D, sol)
 
 
@@ -369,7 +439,10 @@ def solve_route_si(belt: Belt, F0: float, route, **kwargs) -> RouteSIResult:
     H = belt.H
     scaled = Route(tuple(Pulley((q.center[0] / H, q.center[1] / H), q.d / H, q.mu, q.side) for q in route.pulleys),
                    route.pull0, route.pullL)
-    sol = solve_route(F0 / belt.EA, scaled, belt.xi, belt.L / H, **kwargs)
+    try:
+        sol = solve_route(F0 / belt.EA, scaled, belt.xi, belt.L / H, **kwargs)
+    except CapstanError as exc:
+        raise _in_si(exc, belt, f"F0 = {F0:.6g} N") from exc
     mm = H * 1e3
 
     def at(v):
@@ -450,7 +523,10 @@ def fit_friction_si(belt: Belt, F0, FL, D: float = 0.050, *, phi: float = math.p
 
     D = _diameter(D, belt)
     F0, FL = np.asarray(F0, dtype=float), np.asarray(FL, dtype=float)
-    res = fit_friction(F0 / belt.EA, FL / belt.EA, D / belt.H, xi=belt.xi, ell=belt.L / belt.H, phi=phi,
-                       extensible=extensible, mu0=mu0, fit_xi=fit_xi, **kwargs)
+    try:
+        res = fit_friction(F0 / belt.EA, FL / belt.EA, D / belt.H, xi=belt.xi, ell=belt.L / belt.H, phi=phi,
+                           extensible=extensible, mu0=mu0, fit_xi=fit_xi, **kwargs)
+    except CapstanError as exc:
+        raise _in_si(exc, belt, f"loads {F0.min():.4g} to {F0.max():.4g} N on D = {D * 1e3:.4g} mm") from exc
     res.force_unit, res.force_label = belt.EA, "N"
     return res

@@ -49,3 +49,36 @@ def test_bad_si_input():
         solve_si(BELTS["steel"], 0.0)
     with pytest.raises(ValueError, match="^section must be"):
         Belt(E=1e9, H=1e-3, L=0.5, section="square", W=1e-3)
+
+
+def test_a_refusal_in_si_units():
+    """The solver's message, in units of H and EA, with its quantities in N, mm, m and degrees."""
+    from capstan_ocp.units import si_message
+
+    steel = BELTS["steel"]
+    f0 = 1e-6 / steel.EA
+    text = (f"no admissible equilibrium at f0={f0:.6g} (d=250, mu=0.15, phi=3.14159): point: violates "
+            f"length_arm1=-21.1, fl=-1.05; the lift-off force fl = 0.5 EA is below f0* = {2 * f0:.6g} (units "
+            f"of EA), the contact 0.5 thicknesses from s_a = 10, ell = 3480")
+    si = si_message(text, steel)
+    assert si.startswith("no admissible equilibrium at F0 = 1e-06 N (D = 50 mm, mu=0.15, phi = 180 deg)")
+    assert "violates length_arm1, fl;" in si  # margins, not forces: their numbers are left out
+    assert f"FL = {0.5 * steel.EA:.4g} N" in si and "F0* = 2e-06 N" in si
+    assert "0.1 mm from S_a = 2 mm" in si and "L = 0.696 m" in si
+    assert "EA" not in si and "f0" not in si and "thickness" not in si
+
+
+def test_solve_si_refuses_in_si_and_keeps_the_solver_text(monkeypatch):
+    """The same exception class and attributes; the message in N, the solver's own text as detail."""
+    import capstan_ocp.units as units
+
+    def refuse(f0, d, mu, *a, **k):
+        raise co.ConvergenceError(f"IPOPT stopped at f0 = {f0:.6g} (d = {d:g})", last="w", residual=1.5)
+
+    monkeypatch.setattr(units, "solve", refuse)
+    with pytest.raises(co.ConvergenceError) as info:
+        solve_si(BELTS["steel"], 2.0)
+    exc = info.value
+    assert str(exc) == "IPOPT stopped at F0 = 2 N (D = 50 mm)"
+    assert exc.last == "w" and exc.residual == 1.5 and isinstance(exc.__cause__, co.ConvergenceError)
+    assert exc.detail.startswith("in units of H and EA: IPOPT stopped at f0 = ")
