@@ -16,14 +16,16 @@
 
 Angles (``--phi``) are radians, a fraction, or degrees with a ``deg``
 suffix. In ``sweep``, the swept parameter's positional argument is written
-``-``. Bad arguments exit with status 2 and one line on stderr; a load with
-no admissible equilibrium exits with status 1 and its reason.
+``-``. Bad arguments (an option the command would ignore among them) and a
+file that cannot be written exit with status 2 and one line on stderr; a load
+with no admissible equilibrium exits with status 1 and its reason (the
+solver's detail too with ``--verbose``), and so does a sweep in which any
+point failed, unless ``--allow-failures`` is given.
 """
 from __future__ import annotations
 
 import argparse
 import io
-import json
 import math
 import os
 import sys
@@ -33,6 +35,7 @@ from fractions import Fraction
 import numpy as np
 
 from .errors import CapstanError, StrainWarning
+from .files import json_text
 from .scene import DEFAULTS, HELP, SCALARS, SCENE_FIELDS
 
 __all__ = ["main"]
@@ -78,16 +81,60 @@ def _swept(text: str):
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # one line, status 2, no usage dump
+    def error(self, message):  # one line, status 2, no usage dump; without a command, the commands
+        if "required: COMMAND" in message:
+            self.print_help(sys.stderr)
+            message = "give a command (one of those above)"
         self.exit(2, f"capstan-ocp: error: {message}\n")
+
+
+def _shown(value) -> str:
+    """A default as the help shows it."""
+    if isinstance(value, (tuple, list)):
+        return " ".join(_shown(v) for v in value)
+    return f"{value:.6g}" if isinstance(value, float) else str(value)
+
+
+class _Help(argparse.HelpFormatter):
+    """Help lines with the option's default, ``(default: ...)``, where it has one worth showing."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if (not action.option_strings or "default" in text or action.default in (None, False, True)
+                or action.default is argparse.SUPPRESS):
+            return text
+        return f"{text} (default: {_shown(action.default).replace('%', '%%')})"
+
+
+class _CannotWrite(Exception):
+    """An output file that the operating system refused, with its path and reason."""
+
+    def __init__(self, path, reason: str):
+        super().__init__(f"cannot write {path}: {reason}")
+
+
+def _write(path, write) -> None:
+    """``write(path)``, an OSError at the write itself (a special or read-only filesystem, a full
+    disk: cases that ``os.access`` passes, as root always) becoming :class:`_CannotWrite`."""
+    try:
+        write(path)
+    except OSError as exc:
+        raise _CannotWrite(exc.filename or path, exc.strerror or str(exc)) from None
 
 
 def _parser() -> argparse.ArgumentParser:
     from . import __version__
 
-    p = _Parser(prog="capstan-ocp", description="Elastic rods and belts on cylinders (generalized capstan).")
+    p = _Parser(prog="capstan-ocp", description="Elastic rods and belts on cylinders (generalized capstan).",
+                formatter_class=_Help)
     p.add_argument("--version", action="version", version=f"capstan-ocp {__version__}")
-    sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
+    sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser, metavar="COMMAND",
+                           title="commands (capstan-ocp COMMAND --help for each)")
+
+    def add(name, **kw):
+        q = sub.add_parser(name, formatter_class=_Help, description=kw.get("help"), **kw)
+        q.add_argument("--verbose", action="store_true", help="with a refusal, also print the solver's detail")
+        return q
 
     def rod_args(q):
         q.add_argument("--phi", type=_angle, default=DEFAULTS["phi"], help=HELP["phi"])
@@ -112,14 +159,14 @@ def _parser() -> argparse.ArgumentParser:
                 q.add_argument(name, type=kind, help=HELP[name])
         rod_args(q)
 
-    q = sub.add_parser("solve", help="solve one load and print the equilibrium")
+    q = add("solve", help="solve one load and print the equilibrium")
     scene_args(q)
     q.add_argument("--json", action="store_true", help="print the solution's scalars as JSON")
     q.add_argument("--plot", help="PNG (or PDF, SVG) of the rod on the cylinder, with its forces")
     q.add_argument("--profile", help="CSV of the fields along the rod (s, x, y, theta, kappa, n1, n2, m, p2, ...)")
-    q = sub.add_parser("transition", help="print the transition force f0*")
+    q = add("transition", help="print the transition force f0*")
     scene_args(q, f0=False)
-    q = sub.add_parser("sweep", help="sweep a parameter by continuation, write CSV/npz")
+    q = add("sweep", help="sweep a parameter by continuation, write CSV/npz")
     scene_args(q, f0=False, kind=_swept)
     q.add_argument("--vary", default="f0", choices=SCALARS,
                    help="the swept parameter (default f0; write - for its positional argument)")
@@ -132,15 +179,17 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--out", help="CSV file to write (without --out or --npz: the CSV goes to stdout)")
     q.add_argument("--npz", help="numpy archive to write")
     q.add_argument("--plot", help="PNG of fl/f0 and the wrap along the sweep")
-    q = sub.add_parser("belt", help="a belt in SI units: one of Section 7, a TOML file, or --E --H --W --L")
+    q.add_argument("--allow-failures", action="store_true",
+                   help="exit 0 even when some points failed (they are reported all the same)")
+    q = add("belt", help="a belt in SI units: one of Section 7, a TOML file, or --E --H --W --L")
     q.add_argument("belt", nargs="?", help="steel, polyurethane, or a belt file (TOML); omit to give every field")
-    q.add_argument("--F0", type=_number, default=9.81, help="load in newtons")
+    q.add_argument("--F0", type=_number, default=9.81, help="load in newtons (default: %(default)s N)")
     q.add_argument("--D", type=_number, help="cylinder diameter in metres (default: the file's, else 0.05)")
     q.add_argument("--mu", type=_number, help="friction (default: the belt's measured or the file's value)")
     belt_args(q)
     rod_args(q)
-    q.add_argument("--json", action="store_true")
-    q = sub.add_parser("fit", help="fit mu to measured loads (CSV columns f0,fl; or F0,FL in N with --belt)")
+    q.add_argument("--json", action="store_true", help="print the result (newtons, millimetres, degrees) as JSON")
+    q = add("fit", help="fit mu to measured loads (CSV columns f0,fl; or F0,FL in N with --belt)")
     q.add_argument("data", help="CSV file with a header row")
     q.add_argument("--d", type=_number, help="cylinder diameter / rod thickness (not with --belt)")
     q.add_argument("--xi", type=_number, default=1 / 12, help="I/(A H^2) (the start value with --fit-xi)")
@@ -151,8 +200,8 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--mu0", type=_number, help="starting friction (default: median classic estimate)")
     q.add_argument("--fit-xi", action="store_true", help="fit the bending stiffness xi as well")
     q.add_argument("--plot", help="PNG of the data, the fitted model and the classic law")
-    q.add_argument("--json", action="store_true")
-    q = sub.add_parser("route", help="a rod over several pulleys, with bending (the route in a TOML file)")
+    q.add_argument("--json", action="store_true", help="print the fit (mu, its error, the per-load columns) as JSON")
+    q = add("route", help="a rod over several pulleys, with bending (the route in a TOML file)")
     q.add_argument("file", help="route file (TOML: pull0, pullL, [[pulley]] center, d, mu, side; xi, ell)")
     q.add_argument("f0", type=_number, help=HELP["f0"])
     q.add_argument("--xi", type=_number, help="bending stiffness (default: the file's, else 1/12)")
@@ -162,7 +211,7 @@ def _parser() -> argparse.ArgumentParser:
                                              "the mesh is refined until two meshes agree to it")
     q.add_argument("--json", action="store_true", help="print the solution as JSON")
     q.add_argument("--plot", help="PNG (or PDF, SVG) of the rod over its pulleys, to scale")
-    q = sub.add_parser("figures", help="regenerate the figures")
+    q = add("figures", help="regenerate the figures")
     q.add_argument("--out", default="figures", help="directory for the PNGs (made if missing)")
     q.add_argument("--quick", action="store_true", help="coarse grids (a smoke run)")
     return p
@@ -178,10 +227,48 @@ def _plot_sweep(res, path: str) -> None:
     a1.set_xlabel("")
     a2.set_title("")
     a1.figure.tight_layout()
-    a1.figure.savefig(path, dpi=120)
+    _write(path, lambda p: a1.figure.savefig(p, dpi=120))
 
 
-def _sweep(args) -> str:
+def _refusal(scene, sweep_reason: str) -> tuple[str, str | None]:
+    """What a single solve says at a scene where a sweep found no equilibrium: its one line and detail.
+
+    A sweep's own reasons name the regimes and starts it tried; the question the user asked is
+    that of ``solve``, so the point is solved again as ``capstan-ocp solve`` would solve it, and
+    its refusal is what is reported.
+    """
+    from .solver import solve
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            solve(scene.f0, scene.d, scene.mu, scene.xi, scene.ell, phi=scene.phi, extensible=scene.extensible)
+    except CapstanError as exc:
+        return str(exc), getattr(exc, "detail", None)
+    return ("the sweep's continuation found no admissible equilibrium, yet a single solve there finds one "
+            "(capstan-ocp solve)", sweep_reason)
+
+
+def _failures(res, verbose: bool) -> list[str]:
+    """Lines on the failed points of a sweep: how many, then one line per distinct reason with its values."""
+    failed = [i for i, ok in enumerate(res.ok) if not ok]
+    if not failed:
+        return []
+    groups: dict[str, tuple[list, str | None]] = {}
+    for i in failed:
+        reason, detail = _refusal(res.scenes[i], res.reasons[i])
+        groups.setdefault(reason, ([], detail))[0].append(res.values[i])
+    what = "loads" if res.vary == "f0" else f"values of {res.vary}"
+    lines = [f"capstan-ocp: {len(failed)} of {len(res)} {what} failed"
+             + (f", for {len(groups)} reasons" if len(groups) > 1 else "") + ":"]
+    for reason, (values, detail) in groups.items():
+        lines.append(f"  {res.vary} = {', '.join(f'{v:.6g}' for v in values)}: {reason}")
+        if verbose and detail:
+            lines += [f"    {line}" for line in str(detail).splitlines()]
+    return lines
+
+
+def _sweep(args) -> int:
     from .sweeps import sweep
 
     if args.n < 1:
@@ -207,9 +294,9 @@ def _sweep(args) -> str:
     res = sweep(values, vary=args.vary, f0=load, extensible=args.extensible, **kw)
     written = [path for path in (args.out, args.npz, args.plot) if path]
     if args.out:
-        res.to_csv(args.out)
+        _write(args.out, res.to_csv)
     if args.npz:
-        res.to_npz(args.npz)
+        _write(args.npz, res.to_npz)
     if args.plot:
         _plot_sweep(res, args.plot)
     if not (args.out or args.npz):
@@ -217,9 +304,14 @@ def _sweep(args) -> str:
     star = f"; f0* = {res.f0_star:.6g}" if args.vary == "f0" and res.f0_star else ""
     what = "loads" if args.vary == "f0" else f"values of {args.vary}"
     line = f"{int(res.ok.sum())}/{len(res)} {what} solved{star}" + (f"; wrote {', '.join(written)}" if written else "")
+    # the summary goes to stderr when the table is on stdout, or when nothing solved
+    print(line, file=sys.stdout if (args.out or args.npz) and res.ok.any() else sys.stderr)
+    report = _failures(res, args.verbose)
+    for text in report:
+        print(text, file=sys.stderr)
     if not res.ok.any():
-        raise CapstanError(line + ": " + (res.reasons[0] if len(res.reasons) else "no point solved"))
-    return line
+        return 1
+    return 1 if report and not args.allow_failures else 0
 
 
 def _read_forces(path: str, newtons: bool) -> tuple[np.ndarray, np.ndarray]:
@@ -243,10 +335,12 @@ def _read_forces(path: str, newtons: bool) -> tuple[np.ndarray, np.ndarray]:
     reader = csv.reader(io.StringIO(text), delimiter=delimiter)
     header = [h.strip() for h in next(reader, [])]
     rows = [r for r in reader if any(c.strip() for c in r)]
-    if not rows or any(c not in header for c in want):
+    if any(c not in header for c in want):
         found = ", ".join(repr(h) for h in header) or "none"
         raise ValueError(f"data must have columns {want[0]},{want[1]}" + (" (newtons, with --belt)" if newtons else "")
                          + f"; found {found}")
+    if not rows:
+        raise ValueError(f"data: {path} has no rows (only the header {delimiter.join(header)})")
     cols = [header.index(c) for c in want]
     try:
         return tuple(np.array([float(r[i].strip()) for r in rows]) for i in cols)
@@ -254,8 +348,24 @@ def _read_forces(path: str, newtons: bool) -> tuple[np.ndarray, np.ndarray]:
         raise ValueError(f"data: every {want[0]} and {want[1]} must be a number") from None
 
 
+def _check_plot_format(path: str) -> None:
+    """``--plot``: a file name whose extension matplotlib can write, checked before any work."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    kinds = FigureCanvasBase.get_supported_filetypes()
+    ext = os.path.splitext(path)[1].lstrip(".").lower()
+    if ext not in kinds:
+        raise ValueError(f"--plot {path}: " + (f"no picture format .{ext}" if ext else "no file extension")
+                         + f"; use one of {', '.join('.' + k for k in sorted(kinds))}")
+
+
 def _check_output(path: str | None, option: str) -> None:
-    """A file the command will write: its folder must exist and it must not be a folder itself."""
+    """A file the command will write: its folder must exist and it must not be a folder itself.
+
+    Only what can be told before the work; a write that the system refuses all the same (a
+    read-only or special filesystem, a full disk, as root where permission bits do not apply)
+    is caught at the write itself (:func:`_write`).
+    """
     if path is None:
         return
     folder = os.path.dirname(os.path.abspath(path))
@@ -268,10 +378,12 @@ def _check_output(path: str | None, option: str) -> None:
 
 
 def _check_outputs(args) -> None:
-    """Every output path of the command, before any work."""
+    """Every output path of the command, and the picture format, before any work."""
     for option in ("out", "npz", "plot", "profile"):
         if getattr(args, option, None) is not None and not (args.cmd == "figures" and option == "out"):
             _check_output(getattr(args, option), f"--{option}")
+    if getattr(args, "plot", None) is not None:
+        _check_plot_format(args.plot)
     if args.cmd == "figures":
         if os.path.exists(args.out) and not os.path.isdir(args.out):
             raise ValueError(f"--out {args.out}: is a file, not a directory")
@@ -280,37 +392,84 @@ def _check_outputs(args) -> None:
             raise ValueError(f"--out {args.out}: no such directory {parent}")
 
 
-def _belt(args):
+def _given(argv: list[str]) -> set[str]:
+    """The options written on the command line (not those left at their defaults), by their dest."""
+    p = _parser()
+    commands = p._subparsers._group_actions[0].choices
+    for q in (p, *commands.values()):
+        for action in q._actions:
+            if action.option_strings:
+                action.default = argparse.SUPPRESS
+    ns = vars(p.parse_args(argv))
+    return set(ns) & {a.dest for a in commands[ns["cmd"]]._actions if a.option_strings}
+
+
+def _check_ignored(args, given: set[str]) -> None:
+    """An option that the chosen command would ignore is an error that names it, not dropped.
+
+    ``sweep``: ``--range`` and ``--load`` when f0 is swept, ``--f0`` when another parameter is,
+    and the option of the swept parameter itself (``--vary xi --xi 0.5``); ``fit``: ``--xi`` and
+    ``--ell`` with ``--belt`` (the belt gives them), ``--D`` without it; ``belt``: ``--W`` on a
+    circular section (:func:`_belt`).
+    """
+    def refuse(option, why):
+        raise ValueError(f"--{option} would be ignored: {why}")
+
+    if args.cmd == "sweep":
+        if args.vary == "f0":
+            for option in ("range", "load"):
+                if option in given:
+                    refuse(option, "it is for a sweep of another parameter (--vary d, mu, xi, ell or phi); "
+                                   "the loads of an f0 sweep come from --f0 MIN MAX")
+        else:
+            if "f0" in given:
+                refuse("f0", f"--f0 MIN MAX is the load range of an f0 sweep; sweeping {args.vary}, "
+                             f"give the load with --load")
+            if args.vary in given:
+                refuse(args.vary, f"{args.vary} is swept (--vary {args.vary}): its values come from --range")
+    elif args.cmd == "fit":
+        if args.belt is not None:
+            for option in ("xi", "ell"):
+                if option in given:
+                    refuse(option, f"with --belt, {option} comes from the belt (its section and length)")
+        elif "D" in given:
+            refuse("D", "the diameter in metres is for forces in newtons (--belt); without it give --d")
+
+
+def _belt(args, given: set[str] = frozenset()):
     """The belt of a command (built-in, from a TOML file, or from --E --H --W --L), and its scene defaults."""
     from dataclasses import replace
 
     from .units import BELTS, FRICTION, Belt
 
-    given = {k: getattr(args, k, None) for k in ("E", "H", "W", "L", "section")}
-    given = {k: v for k, v in given.items() if v is not None}
+    fields = {k: getattr(args, k, None) for k in ("E", "H", "W", "L", "section")}
+    fields = {k: v for k, v in fields.items() if v is not None}
     name, defaults = args.belt, {}
     if name is None:
-        missing = [f"--{k}" for k in ("E", "H", "L") if k not in given]
+        missing = [f"--{k}" for k in ("E", "H", "L") if k not in fields]
         if missing:
             raise ValueError(f"give a belt (steel, polyurethane or a TOML file) or every one of --E --H --L "
                              f"(and --W for a rectangle); missing {' '.join(missing)}")
-        belt = Belt(**{"section": "rectangle", **given, "name": "belt"})
+        belt = Belt(**{"section": "rectangle", **fields, "name": "belt"})
     elif name in BELTS:
-        belt = replace(BELTS[name], **given) if given else BELTS[name]
-        if given:  # a changed belt no longer has the measured friction of Section 7
+        belt = replace(BELTS[name], **fields) if fields else BELTS[name]
+        if fields:  # a changed belt no longer has the measured friction of Section 7
             belt = replace(belt, name=f"{name} (modified)")
         elif name in FRICTION:
             defaults["mu"] = FRICTION[name][0]
     elif name.endswith(".toml") or os.path.exists(name):
         belt, defaults = Belt.from_toml(name)
-        belt = replace(belt, **given) if given else belt
+        belt = replace(belt, **fields) if fields else belt
     else:
         raise ValueError(f"belt must be steel, polyurethane or a TOML file, got {name!r}")
+    if "W" in given and belt.section == "circle":
+        raise ValueError(f"--W would be ignored: the belt's section is a circle of diameter H = {belt.H:g} m "
+                         f"(a width is for --section rectangle)")
     D = args.D if args.D is not None else defaults.get("D", 0.050)
     return belt, D, (args.mu if getattr(args, "mu", None) is not None else defaults.get("mu"))
 
 
-def _fit(args) -> str:
+def _fit(args, given: set[str]) -> str:
     from .fit import plot_fit
 
     if (args.belt is None) == (args.d is None):
@@ -319,7 +478,7 @@ def _fit(args) -> str:
     if args.belt is not None:
         from .units import fit_friction_si
 
-        belt, D, _ = _belt(args)
+        belt, D, _ = _belt(args, given)
         res = fit_friction_si(belt, F0, FL, D, phi=args.phi, extensible=args.extensible,
                               mu0=args.mu0, fit_xi=args.fit_xi)
     else:
@@ -328,8 +487,8 @@ def _fit(args) -> str:
         res = fit_friction(F0, FL, args.d, xi=args.xi, ell=args.ell, phi=args.phi, extensible=args.extensible,
                            mu0=args.mu0, fit_xi=args.fit_xi)
     if args.plot:
-        plot_fit(res, args.plot)
-    return json.dumps(res.as_dict(), indent=2) if args.json else res.summary()
+        _write(args.plot, lambda p: plot_fit(res, p))
+    return json_text(res.as_dict(), indent=2) if args.json else res.summary()
 
 
 def _route(args) -> str:
@@ -344,46 +503,53 @@ def _route(args) -> str:
         rod.setdefault(key, default)
     sol = solve_route(args.f0, route, rod["xi"], rod["ell"], extensible=bool(rod["extensible"]), tol=args.tol)
     if args.plot:
-        sol.plot().figure.savefig(args.plot, dpi=130, bbox_inches="tight")
+        fig = sol.plot().figure
+        _write(args.plot, lambda p: fig.savefig(p, dpi=130, bbox_inches="tight"))
         print(f"wrote {args.plot}", file=sys.stderr if args.json else sys.stdout)
-    return json.dumps(sol.as_dict(), indent=2) if args.json else sol.summary()
+    return json_text(sol.as_dict(), indent=2) if args.json else sol.summary()
 
 
-def _run(args) -> int:
+def _run(args, given: set[str] = frozenset()) -> int:
     from . import solver
 
+    _check_ignored(args, given)
     _check_outputs(args)
     if args.cmd == "solve":
         sol = solver.solve(args.f0, args.d, args.mu, args.xi, args.ell, phi=args.phi, extensible=args.extensible)
-        print(json.dumps(sol.as_dict(), indent=2) if args.json else sol.summary())
+        print(json_text(sol.as_dict(), indent=2) if args.json else sol.summary())
         if args.plot:
-            ax = sol.plot(p2=True)
-            ax[0].figure.savefig(args.plot, dpi=130, bbox_inches="tight")
+            fig = sol.plot(p2=True)[0].figure
+            _write(args.plot, lambda p: fig.savefig(p, dpi=130, bbox_inches="tight"))
         if args.profile:
-            sol.profile.to_csv(args.profile)
+            _write(args.profile, sol.profile.to_csv)
         for path in (args.plot, args.profile):
             if path:
                 print(f"wrote {path}", file=sys.stderr if args.json else sys.stdout)
     elif args.cmd == "transition":
         print(f"{solver.transition_force(args.d, args.mu, args.xi, args.ell, phi=args.phi, extensible=args.extensible):.12g}")
-    elif args.cmd == "sweep":  # with the table on stdout, its summary goes to stderr
-        print(_sweep(args), file=sys.stdout if (args.out or args.npz) else sys.stderr)
+    elif args.cmd == "sweep":
+        return _sweep(args)
     elif args.cmd == "belt":
         from .units import solve_si
 
-        belt, D, mu = _belt(args)
+        belt, D, mu = _belt(args, given)
         if mu is None:
             raise ValueError("--mu must be given for a belt with no measured friction (mu >= 0)")
         out = solve_si(belt, args.F0, D, mu, phi=args.phi, extensible=args.extensible)
-        print(json.dumps(out.as_dict(), indent=2) if args.json else out.summary())
+        print(json_text(out.as_dict(), indent=2) if args.json else out.summary())
     elif args.cmd == "fit":
-        print(_fit(args))
+        print(_fit(args, given))
     elif args.cmd == "route":
         print(_route(args))
     elif args.cmd == "figures":
         from .figures import run_all
 
-        for path in run_all(args.out, quick=args.quick):
+        _write(args.out, lambda p: os.makedirs(p, exist_ok=True))  # a folder it cannot make: before the work
+        try:
+            paths = run_all(args.out, quick=args.quick)
+        except OSError as exc:
+            raise _CannotWrite(exc.filename or args.out, exc.strerror or str(exc)) from None
+        for path in paths:
             print(path)
     return 0
 
@@ -402,7 +568,12 @@ def _joined_negative_angles(argv: list[str]) -> list[str]:
 
 
 def main(argv=None) -> int:
-    """Entry point; returns the exit status."""
+    """Entry point; returns the exit status.
+
+    0: the answer. 1: a refusal (no admissible equilibrium, a solve that failed, a sweep in which
+    a point failed unless ``--allow-failures``). 2: a bad argument, an option the command would
+    ignore, or a file that cannot be written.
+    """
     argv = _joined_negative_angles(list(sys.argv[1:] if argv is None else argv))
     try:
         args = _parser().parse_args(argv)
@@ -411,15 +582,22 @@ def main(argv=None) -> int:
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", StrainWarning)
-            status = _run(args)
+            status = _run(args, _given(argv))
         for w in caught:  # one line each, after the answer
             print(f"capstan-ocp: warning: {w.message}", file=sys.stderr)
         return status
+    except _CannotWrite as exc:
+        print(f"capstan-ocp: {exc}", file=sys.stderr)
+        return 2
     except ValueError as exc:
         print(f"capstan-ocp: error: {exc}", file=sys.stderr)
         return 2
     except CapstanError as exc:
         print(f"capstan-ocp: {exc}", file=sys.stderr)
+        detail = getattr(exc, "detail", None)
+        if args.verbose and detail:
+            for line in str(detail).splitlines():
+                print(f"  {line}", file=sys.stderr)
         return 1
     except BrokenPipeError:
         # The reader of stdout has gone (``| head -1``): stop quietly; point stdout at devnull so

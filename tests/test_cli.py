@@ -1,5 +1,6 @@
 """The command line: output, JSON, files, and exit statuses."""
 import json
+import os
 import subprocess
 import sys
 
@@ -190,3 +191,207 @@ def test_belt_file_errors(tmp_path):
     assert "H, L must be given" in _cli("belt", str(bad)).stderr
     bad.write_text("E = = 1\n")
     assert "not TOML" in _cli("belt", str(bad)).stderr
+
+
+# --- issue 25, item 4: the command line ------------------------------------------------------
+
+ROUTE_ONE = 'pull0 = [0.0, -1.0]\npullL = [0.0, -1.0]\nell = 40.0\n[[pulley]]\ncenter = [0.0, 0.0]\nd = 5.0\nmu = 0.35\n'
+DATA = "f0,fl\n0.005,0.0097\n0.01,0.0196\n0.02,0.0440\n"
+
+
+def _refused_where(path: str) -> bool:
+    """True when the system refuses a write at ``path`` although its folder exists (the case of the test)."""
+    try:
+        with open(path, "w") as fh:
+            fh.write("x" * 100)
+    except OSError:
+        return True
+    return False
+
+
+@pytest.mark.parametrize("argv", [
+    ["solve", "0.02", "5", "0.35", "--profile", "/sys/capstan_profile.csv"],
+    ["solve", "0.02", "5", "0.35", "--profile", "/dev/full"],
+    ["solve", "0.02", "5", "0.35", "--plot", "/sys/capstan_rod.png"],
+    ["sweep", "5", "0.35", "--f0", "1e-3", "2e-3", "--n", "2", "--out", "/sys/capstan.csv"],
+    ["sweep", "5", "0.35", "--f0", "1e-3", "2e-3", "--n", "2", "--npz", "/sys/capstan.npz"],
+    ["sweep", "5", "0.35", "--f0", "1e-3", "2e-3", "--n", "2", "--plot", "/sys/capstan.png"],
+    ["fit", "{tmp}/d.csv", "--d", "5", "--plot", "/sys/capstan_fit.png"],
+    ["route", "{tmp}/r.toml", "0.02", "--plot", "/sys/capstan_route.png"],
+    ["figures", "--out", "/sys/capstan_figures"],
+])
+def test_a_write_the_system_refuses_is_one_line_and_status_2(argv, tmp_path, capsys):
+    """Paths whose folder exists and passes os.access as root, but where the write itself fails
+    (sysfs refuses new files, /dev/full has no space): caught at the write, not a traceback."""
+    (tmp_path / "d.csv").write_text(DATA)
+    (tmp_path / "r.toml").write_text(ROUTE_ONE)
+    argv = [a.format(tmp=tmp_path) for a in argv]
+    target = argv[argv.index("--out") + 1] if "--out" in argv else argv[-1]
+    if not os.path.exists(os.path.dirname(target)) or not _refused_where(target if "figures" not in argv else
+                                                                          os.path.join(target, "x")):
+        pytest.skip(f"{target} is writable here")
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("capstan-ocp: cannot write"), err
+    assert target in err
+
+
+def _no_work(monkeypatch, why):
+    """Every solver entry the commands use fails the test (the modules imported first, so that
+    none keeps the real function from an import made while patched)."""
+    import capstan_ocp.fit
+    import capstan_ocp.route_solver
+    import capstan_ocp.solver
+    import capstan_ocp.sweeps
+    import capstan_ocp.units
+
+    def no_work(*a, **k):
+        raise AssertionError(why)
+
+    for mod, name in ((capstan_ocp.solver, "solve"), (capstan_ocp.units, "solve"), (capstan_ocp.sweeps, "sweep"),
+                      (capstan_ocp.fit, "fit_friction"), (capstan_ocp.route_solver, "solve_route")):
+        monkeypatch.setattr(mod, name, no_work)
+
+
+@pytest.mark.parametrize("argv", [
+    ["solve", "0.02", "5", "0.35", "--plot", "a.xyz"],
+    ["sweep", "5", "0.35", "--n", "3", "--plot", "a.xyz"],
+    ["sweep", "5", "0.35", "--n", "3", "--plot", "noextension"],
+    ["fit", "{tmp}/d.csv", "--d", "5", "--plot", "a.xyz"],
+    ["route", "{tmp}/r.toml", "0.02", "--plot", "a.xyz"],
+])
+def test_the_plot_format_is_checked_before_any_solve(argv, tmp_path, capsys, monkeypatch):
+    _no_work(monkeypatch, "solved before the plot format was checked")
+    (tmp_path / "d.csv").write_text(DATA)
+    (tmp_path / "r.toml").write_text(ROUTE_ONE)
+    assert main([a.format(tmp=tmp_path) for a in argv]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--plot" in err and ".png" in err
+
+
+@pytest.mark.parametrize("argv,option", [
+    (["sweep", "5", "0.35", "--range", "0.1", "0.6"], "--range"),
+    (["sweep", "5", "0.35", "--load", "0.02"], "--load"),
+    (["sweep", "5", "-", "--vary", "mu", "--range", "0.1", "0.6", "--load", "0.02", "--f0", "1e-3", "1e-2"], "--f0"),
+    (["sweep", "5", "0.35", "--vary", "xi", "--xi", "0.5", "--range", "0.05", "0.1", "--load", "0.02"], "--xi"),
+    (["sweep", "5", "0.35", "--vary", "ell", "--ell", "60", "--range", "30", "50", "--load", "0.02"], "--ell"),
+    (["sweep", "5", "0.35", "--vary", "phi", "--phi", "90deg", "--range", "1", "2", "--load", "0.02"], "--phi"),
+    (["fit", "{tmp}/d.csv", "--belt", "steel", "--xi", "0.1"], "--xi"),
+    (["fit", "{tmp}/d.csv", "--belt", "steel", "--ell", "50"], "--ell"),
+    (["fit", "{tmp}/d.csv", "--d", "5", "--D", "0.05"], "--D"),
+    (["belt", "polyurethane", "--W", "0.01"], "--W"),
+    (["belt", "--E", "1e9", "--H", "1e-3", "--L", "0.6", "--section", "circle", "--W", "0.01", "--mu", "0.2"], "--W"),
+])
+def test_an_option_the_command_would_ignore_is_an_error(argv, option, tmp_path, capsys, monkeypatch):
+    _no_work(monkeypatch, "solved with an ignored option")
+    (tmp_path / "d.csv").write_text(DATA)
+    assert main([a.format(tmp=tmp_path) for a in argv]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"{option} would be ignored" in err, err
+
+
+def test_the_same_options_at_their_defaults_are_not_an_error(capsys):
+    """Only options written on the command line count: the defaults of --f0 and --xi are no error."""
+    assert main(["sweep", "5", "-", "--vary", "mu", "--range", "0.3", "0.35", "--load", "0.02", "--n", "2"]) == 0
+    assert "2/2 values of mu solved" in capsys.readouterr().err
+
+
+def _strict(text: str):
+    def refuse(constant):
+        raise ValueError(f"not strict JSON: {constant}")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def test_json_output_is_strict(tmp_path, capsys):
+    """The route of one arc has s_a = NaN: JSON gets null, which strict parsers accept."""
+    (tmp_path / "r.toml").write_text(ROUTE_ONE)
+    assert main(["route", str(tmp_path / "r.toml"), "0.02", "--json"]) == 0
+    d = _strict(capsys.readouterr().out)
+    assert d["contacts"][0]["kind"] == "arc" and d["contacts"][0]["s_a"] is None
+    for argv in (["solve", "0.02", "5", "0.35", "--json"], ["belt", "steel", "--json"]):
+        assert main(argv) == 0
+        _strict(capsys.readouterr().out)
+    (tmp_path / "d.csv").write_text(DATA)
+    assert main(["fit", str(tmp_path / "d.csv"), "--d", "5", "--json"]) == 0
+    _strict(capsys.readouterr().out)
+
+
+def test_a_csv_with_only_its_header_says_so(tmp_path):
+    (tmp_path / "data.csv").write_text("f0,fl\n")
+    proc = _cli("fit", str(tmp_path / "data.csv"), "--d", "5")
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+    assert "data.csv has no rows" in proc.stderr and "must have columns" not in proc.stderr
+
+
+def test_no_command_shows_the_usage_and_the_commands():
+    proc = _cli()
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert proc.stderr.startswith("usage: capstan-ocp")
+    for cmd in ("solve", "transition", "sweep", "belt", "fit", "route", "figures"):
+        assert f"\n    {cmd} " in proc.stderr or f"\n    {cmd}\n" in proc.stderr, cmd
+
+
+def test_every_option_has_help_and_the_help_shows_the_defaults(capsys):
+    from capstan_ocp.cli import _parser
+
+    commands = _parser()._subparsers._group_actions[0].choices
+    for name, q in commands.items():
+        for action in q._actions:
+            assert action.help and action.help.strip(), f"{name} {action.option_strings or action.dest}: no help"
+    shown = {}
+    for name in commands:
+        assert main([name, "--help"]) == 0
+        shown[name] = " ".join(capsys.readouterr().out.split())  # the lines as one
+    assert "(default: 0.0833333)" in shown["solve"] and "(default: 40)" in shown["solve"]
+    assert "(default: 180deg)" in shown["solve"]
+    assert "(default: 100)" in shown["sweep"] and "(default: 0.0001 0.1)" in shown["sweep"]
+    assert "(default: 9.81 N)" in shown["belt"]
+    assert "(default: figures)" in shown["figures"]
+
+
+def test_a_sweep_with_failed_loads_says_why_and_exits_1(tmp_path, capsys):
+    """f0 = 1e-5 is below the pole on this cylinder: the sweep reports it with the single solve's
+    words, and exits 1 unless --allow-failures."""
+    import capstan_ocp as co
+
+    with pytest.raises(co.CapstanError) as single:
+        co.solve(1e-5, 5, 0.35)
+    argv = ["sweep", "5", "0.35", "--f0", "1e-5", "1e-3", "--n", "2", "--out", str(tmp_path / "s.csv")]
+    assert main(argv + ["--allow-failures"]) == 0
+    captured = capsys.readouterr()
+    assert "1/2 loads solved" in captured.out
+    lines = captured.err.splitlines()
+    assert lines[0] == "capstan-ocp: 1 of 2 loads failed:"
+    assert lines[1] == f"  f0 = 1e-05: {single.value}"
+    assert len(lines) == 2
+    assert co.SweepResult.from_csv(tmp_path / "s.csv").ok.tolist() == [False, True]
+    assert main(argv) == 1
+    assert "1 of 2 loads failed" in capsys.readouterr().err
+
+
+def test_verbose_shows_the_detail_of_a_refusal(capsys, monkeypatch):
+    import capstan_ocp.solver
+    from capstan_ocp.errors import NoEquilibriumError
+
+    def refuse(*a, **k):
+        exc = NoEquilibriumError("no admissible equilibrium: the load is below the pole")
+        exc.detail = "point: violates length_arm1\narc: IPOPT returned Maximum_Iterations_Exceeded"
+        raise exc
+
+    monkeypatch.setattr(capstan_ocp.solver, "solve", refuse)
+    assert main(["solve", "1e-5", "5", "0.35"]) == 1
+    assert capsys.readouterr().err == "capstan-ocp: no admissible equilibrium: the load is below the pole\n"
+    assert main(["solve", "1e-5", "5", "0.35", "--verbose"]) == 1
+    err = capsys.readouterr().err.splitlines()
+    assert err == ["capstan-ocp: no admissible equilibrium: the load is below the pole",
+                   "  point: violates length_arm1", "  arc: IPOPT returned Maximum_Iterations_Exceeded"]
+
+
+def test_a_belt_refusal_speaks_newtons():
+    """belt steel at 1 micronewton: f0 = 3.2e-12 EA; the message quotes the load in N, not EA."""
+    proc = _cli("belt", "steel", "--F0", "1e-6")
+    assert proc.returncode == 1 and proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr
+    assert "F0 = 1e-06 N" in proc.stderr and "EA" not in proc.stderr and "f0" not in proc.stderr
+    verbose = _cli("belt", "steel", "--F0", "1e-6", "--verbose")
+    assert verbose.returncode == 1 and "in units of H and EA" in verbose.stderr
