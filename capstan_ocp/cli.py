@@ -249,22 +249,43 @@ def _refusal(scene, sweep_reason: str) -> tuple[str, str | None]:
             "(capstan-ocp solve)", sweep_reason)
 
 
+def _without_value(reason: str, name: str, value: float) -> str:
+    """A reason with the point's own value of the swept parameter written as ``<name>``, so that
+    the same reason at several points reads as one (``at f0=1e-05`` and ``at f0=2e-05``)."""
+    import re
+
+    shown = {f"{value:{f}}" for f in (".12g", ".6g", ".4g", ".3g", "g")} | {repr(float(value))}
+    for text in sorted(shown, key=len, reverse=True):
+        reason = re.sub(rf"(?<![\w.+-]){re.escape(text)}(?![\w.])", f"<{name}>", reason)
+    return reason
+
+
 def _failures(res, verbose: bool) -> list[str]:
-    """Lines on the failed points of a sweep: how many, then one line per distinct reason with its values."""
+    """Lines on the failed points of a sweep: how many, then one line per distinct reason with its values.
+
+    A reason that names the point's own value (as most refusals do) counts as the same at every
+    point; alone, a point's reason is shown as written.
+    """
     failed = [i for i, ok in enumerate(res.ok) if not ok]
     if not failed:
         return []
-    groups: dict[str, tuple[list, str | None]] = {}
+    groups: dict[str, list] = {}
     for i in failed:
         reason, detail = _refusal(res.scenes[i], res.reasons[i])
-        groups.setdefault(reason, ([], detail))[0].append(res.values[i])
+        key = _without_value(reason, res.vary, res.values[i])
+        groups.setdefault(key, []).append((res.values[i], reason, detail))
     what = "loads" if res.vary == "f0" else f"values of {res.vary}"
     lines = [f"capstan-ocp: {len(failed)} of {len(res)} {what} failed"
              + (f", for {len(groups)} reasons" if len(groups) > 1 else "") + ":"]
-    for reason, (values, detail) in groups.items():
-        lines.append(f"  {res.vary} = {', '.join(f'{v:.6g}' for v in values)}: {reason}")
-        if verbose and detail:
-            lines += [f"    {line}" for line in str(detail).splitlines()]
+    for key, points in groups.items():
+        values = ", ".join(f"{v:.6g}" for v, _, _ in points)
+        lines.append(f"  {res.vary} = {values}: {points[0][1] if len(points) == 1 else key}")
+        if verbose:
+            for v, _, detail in points:
+                if detail:
+                    head = f"    at {res.vary} = {v:.6g}: " if len(points) > 1 else "    "
+                    lines += [head + line if k == 0 else f"    {line}"
+                              for k, line in enumerate(str(detail).splitlines())]
     return lines
 
 

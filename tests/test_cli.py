@@ -395,3 +395,32 @@ def test_a_belt_refusal_speaks_newtons():
     assert "F0 = 1e-06 N" in proc.stderr and "EA" not in proc.stderr and "f0" not in proc.stderr
     verbose = _cli("belt", "steel", "--F0", "1e-6", "--verbose")
     assert verbose.returncode == 1 and "in units of H and EA" in verbose.stderr
+
+
+def test_sweep_failures_are_grouped_by_reason(monkeypatch):
+    """Three loads refused for the same reason (each message naming its own load) make one line;
+    another reason its own line; --verbose adds each point's detail."""
+    import capstan_ocp.solver
+    from capstan_ocp import cli
+    from capstan_ocp.errors import NoEquilibriumError
+    from capstan_ocp.scene import Scene
+    from capstan_ocp.sweeps import SweepResult
+
+    def refuse(f0, *a, **k):
+        exc = NoEquilibriumError(f"no admissible equilibrium at f0={f0:.6g}: " +
+                                 ("below the pole" if f0 < 1e-3 else "the lift-off force is negative"))
+        exc.detail = f"the solver's detail at {f0:g}"
+        raise exc
+
+    monkeypatch.setattr(capstan_ocp.solver, "solve", refuse)
+    f0s = [1e-5, 2e-5, 4.5e-5, 0.01, 0.5]
+    scenes = [Scene(f0=f, d=5.0, mu=0.35) for f in f0s]
+    res = SweepResult("f0", np.array(f0s), scenes, [None, None, None, object(), None], ["x", "x", "x", "", "x"],
+                      np.full(5, np.nan))
+    lines = cli._failures(res, verbose=False)
+    assert lines == ["capstan-ocp: 4 of 5 loads failed, for 2 reasons:",
+                     "  f0 = 1e-05, 2e-05, 4.5e-05: no admissible equilibrium at f0=<f0>: below the pole",
+                     "  f0 = 0.5: no admissible equilibrium at f0=0.5: the lift-off force is negative"]
+    verbose = cli._failures(res, verbose=True)
+    assert "    at f0 = 2e-05: the solver's detail at 2e-05" in verbose
+    assert verbose[-1] == "    the solver's detail at 0.5"
