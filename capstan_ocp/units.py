@@ -69,14 +69,15 @@ def si_message(text: str, belt: "Belt") -> str:
     return text.replace("(units of EA)", "").replace("units of EA", "newtons")
 
 
-def _in_si(exc: Exception, belt: "Belt", where: str) -> Exception:
+def _in_si(exc: Exception, belt: "Belt", where: str, quoted: str = " N") -> Exception:
     """The refusal ``exc`` of a dimensionless solve, its message in SI units (:func:`si_message`).
 
     The same exception class with the same attributes; ``detail`` holds the solver's own
-    message (and its ``detail``, when it has one), in units of H and EA.
+    message (and its ``detail``, when it has one), in units of H and EA. A message that does not
+    quote the load (``quoted``, as :func:`si_message` writes it) ends with ``(where)``.
     """
     text = si_message(str(exc), belt)
-    if " N" not in text:  # the message quotes no force: say which load it is about
+    if quoted not in text:
         text = f"{text} ({where})"
     try:
         new = type(exc)(text)
@@ -331,7 +332,7 @@ def solve_si(belt: Belt, F0: float, D: float = 0.050, mu: float | None = None, *
         sol = solve(F0 / belt.EA, D / belt.H, mu, belt.xi, belt.L / belt.H, phi=phi, extensible=extensible,
                     **kwargs)
     except CapstanError as exc:  # the refusal in newtons and millimetres, the solver's text as its detail
-        raise _in_si(exc, belt, f"F0 = {F0:.6g} N on D = {D * 1e3:.4g} mm") from exc
+        raise _in_si(exc, belt, f"F0 = {F0:.4g} N on D = {D * 1e3:.4g} mm", f"{F0:.4g} N") from exc
     return _si_result(belt, D, sol)
 
 
@@ -442,7 +443,7 @@ def solve_route_si(belt: Belt, F0: float, route, **kwargs) -> RouteSIResult:
     try:
         sol = solve_route(F0 / belt.EA, scaled, belt.xi, belt.L / H, **kwargs)
     except CapstanError as exc:
-        raise _in_si(exc, belt, f"F0 = {F0:.6g} N") from exc
+        raise _in_si(exc, belt, f"F0 = {F0:.4g} N", f"{F0:.4g} N") from exc
     mm = H * 1e3
 
     def at(v):

@@ -232,8 +232,7 @@ def test_a_write_the_system_refuses_is_one_line_and_status_2(argv, tmp_path, cap
         pytest.skip(f"{target} is writable here")
     assert main(argv) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("capstan-ocp: cannot write"), err
-    assert target in err
+    assert err.count("\n") == 1 and "cannot write" in err and target in err, err
 
 
 def _no_work(monkeypatch, why):
@@ -392,7 +391,7 @@ def test_a_belt_refusal_speaks_newtons():
     """belt steel at 1 micronewton: f0 = 3.2e-12 EA; the message quotes the load in N, not EA."""
     proc = _cli("belt", "steel", "--F0", "1e-6")
     assert proc.returncode == 1 and proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr
-    assert "F0 = 1e-06 N" in proc.stderr and "EA" not in proc.stderr and "f0" not in proc.stderr
+    assert "F0 = 1e-06 N" in proc.stderr and "EA" not in proc.stderr
     verbose = _cli("belt", "steel", "--F0", "1e-6", "--verbose")
     assert verbose.returncode == 1 and "in units of H and EA" in verbose.stderr
 

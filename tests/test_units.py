@@ -82,3 +82,14 @@ def test_solve_si_refuses_in_si_and_keeps_the_solver_text(monkeypatch):
     assert str(exc) == "IPOPT stopped at F0 = 2 N (D = 50 mm)"
     assert exc.last == "w" and exc.residual == 1.5 and isinstance(exc.__cause__, co.ConvergenceError)
     assert exc.detail.startswith("in units of H and EA: IPOPT stopped at f0 = ")
+
+
+def test_an_si_refusal_that_does_not_quote_the_load_says_which_it_is(monkeypatch):
+    import capstan_ocp.units as units
+
+    def refuse(*a, **k):
+        raise co.NoEquilibriumError("no admissible equilibrium: the rod would touch itself")
+
+    monkeypatch.setattr(units, "solve", refuse)
+    with pytest.raises(co.NoEquilibriumError, match=r"touch itself \(F0 = 2 N on D = 50 mm\)$"):
+        solve_si(BELTS["steel"], 2.0)
