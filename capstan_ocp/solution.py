@@ -419,7 +419,8 @@ class Solution:
 
         :meth:`from_dict` rebuilds the same Solution: its profile, margins and, with the NLP
         rebuilt from ``problem_key``, its sensitivities. NaN values stay NaN here; :meth:`to_json`
-        writes them as ``null`` (strict JSON), which :meth:`from_dict` reads back as NaN.
+        writes them as ``null`` (strict JSON), and the arrays that :meth:`from_dict` rebuilds hold
+        NaN there again.
         """
         from dataclasses import asdict
 

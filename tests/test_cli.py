@@ -65,6 +65,7 @@ def _cli(*argv, cwd=None, **kw):
     ["sweep", "5", "0.35", "--n", "3", "--npz", "{tmp}"],
     ["fit", "{tmp}/data.csv", "--d", "5", "--plot", "/nonexistent/x.png"],
     ["figures", "--out", "{tmp}/data.csv"],
+    ["solve", "0.02", "5", "0.35", "--profile", "{tmp}/data.csv/p.csv"],  # its folder is a file
 ])
 def test_output_paths_are_checked_before_any_work(argv, tmp_path):
     (tmp_path / "data.csv").write_text("f0,fl\n0.005,0.0097\n0.01,0.0196\n")
