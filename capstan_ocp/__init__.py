@@ -21,7 +21,7 @@ __version__ = "0.6.0"
 #: needs neither the fits, nor the sweeps' process pools, nor the SI helpers.
 _LAZY = {
     "errors": ("CapstanError", "ConvergenceError", "MultipleEquilibriaWarning", "NoEquilibriumError",
-               "StrainWarning", "ToleranceNotReached"),
+               "StrainWarning", "ToleranceNotReached", "UntouchedPulleyWarning"),
     "fit": ("FitError", "FitResult", "fit_friction"),
     "grids": ("sweep_grid",),
     "limits": ("StringLimit", "string_limit"),
@@ -57,7 +57,7 @@ def __dir__():
 
 if TYPE_CHECKING:  # for type checkers and the API reference (static analysis sees the names)
     from .errors import (CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError,
-                         StrainWarning, ToleranceNotReached)
+                         StrainWarning, ToleranceNotReached, UntouchedPulleyWarning)
     from .fit import FitError, FitResult, fit_friction
     from .grids import sweep_grid
     from .limits import StringLimit, string_limit

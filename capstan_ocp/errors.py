@@ -1,9 +1,10 @@
-"""Exceptions raised by capstan_ocp.
+"""Exceptions and warnings of capstan_ocp.
 
 Every failure of a solve carries a one-line reason. A solution that did not
 converge, or that violates a sign condition of its contact regime, is never
 returned as if it were good.
 """
+from __future__ import annotations
 
 
 class CapstanError(RuntimeError):
@@ -35,12 +36,50 @@ class NoEquilibriumError(CapstanError):
     """
 
 
+#: Largest strain (= tension, forces being in units of EA) an inextensible solution is returned
+#: without a StrainWarning. Past it the contact's place on the rod moves by more than a few
+#: percent of the arm lengths (README, "The extensible rod"; fl/f0 itself hardly changes).
+#: Also :data:`capstan_ocp.solver.STRAIN_LIMIT`.
+STRAIN_LIMIT = 0.05
+
+
 class StrainWarning(UserWarning):
     """An inextensible solution whose tension implies a strain the inextensible model should not carry.
 
     Forces are in units of EA, so the axial strain of the rod is its tension n1. Above a few
-    percent (:data:`capstan_ocp.solver.STRAIN_LIMIT`) the inextensible rod's geometry is off by as
-    much; ``extensible=True`` solves the same scene with the strain.
+    percent (:data:`STRAIN_LIMIT`, also :data:`capstan_ocp.solver.STRAIN_LIMIT`) the inextensible
+    rod's geometry is off by as much; ``extensible=True`` solves the same scene with the strain.
+    """
+
+
+def strain_warning(tension: float, extensible: bool) -> StrainWarning | None:
+    """The StrainWarning of an answer whose largest tension is ``tension`` (units of EA), or None.
+
+    Forces are in units of EA, so the tension is the strain: an inextensible answer with
+    ``tension > STRAIN_LIMIT`` gets the warning; an extensible one never does. The one text of
+    :func:`capstan_ocp.solve` and :func:`capstan_ocp.solve_route`.
+
+    Examples
+    --------
+    >>> strain_warning(0.02, False) is None, strain_warning(0.3, True) is None
+    (True, True)
+    >>> print(strain_warning(0.3, False))
+    the tension reaches 0.3 EA, a strain of 30% that the inextensible model ignores (above 5%): solve with extensible=True
+    """
+    if extensible or not tension > STRAIN_LIMIT:
+        return None
+    return StrainWarning(f"the tension reaches {tension:.3g} EA, a strain of {100 * tension:.3g}% that the inextensible "
+                         f"model ignores (above {100 * STRAIN_LIMIT:g}%): solve with extensible=True")
+
+
+class UntouchedPulleyWarning(UserWarning):
+    """:func:`capstan_ocp.solve_route`'s answer does not touch a pulley that the string route wraps.
+
+    The load lines leave from the first and the last pulley, and the taut string wraps every
+    intermediate pulley it cannot clear on its declared side (:func:`capstan_ocp.route_paths.string_kinds`);
+    an answer with no contact there is an equilibrium of another geometry (a stiff rod over a
+    high idler, a pulley on the wrong side, pull directions that lift the rod off an end pulley).
+    Its ``classic`` is then the law of the contacts it has (:attr:`capstan_ocp.RouteSolution.classic`).
     """
 
 

@@ -2,17 +2,67 @@
 (:meth:`capstan_ocp.Route.from_toml`)."""
 from __future__ import annotations
 
-__all__ = ["read_toml"]
+__all__ = ["read_toml", "check_types", "TYPES"]
+
+#: The value types a scene file's key can want, by name, with the test of a parsed TOML value.
+#: TOML parses ``true`` as a bool, which Python counts as an int: a number here is an int or a
+#: float that is not a bool, and a string is never a boolean (``extensible = "no"`` is refused).
+TYPES = {
+    "boolean": lambda v: isinstance(v, bool),
+    "number": lambda v: isinstance(v, (int, float)) and not isinstance(v, bool),
+    "string": lambda v: isinstance(v, str),
+    "pair of numbers": lambda v: (isinstance(v, list) and len(v) == 2
+                                  and all(TYPES["number"](x) for x in v)),
+    "table": lambda v: isinstance(v, dict),
+}
 
 
-def read_toml(path, what: str, allowed: tuple) -> dict:
-    """The table of a TOML file, its keys checked against ``allowed``.
+def _kind(v) -> str:
+    """How a TOML value reads to a user: its TOML type, and the value."""
+    name = {bool: "boolean", int: "integer", float: "float", str: "string", list: "array", dict: "table"}
+    return f"{name.get(type(v), type(v).__name__)} {v!r}"
+
+
+def check_types(data: dict, types: dict, where: str) -> dict:
+    """Check the type of each key of ``data`` that ``types`` names; return ``data``.
+
+    Parameters
+    ----------
+    data : dict
+        A table of a parsed file.
+    types : dict
+        key -> a name of :data:`TYPES` (``"boolean"``, ``"number"``, ``"string"``,
+        ``"pair of numbers"``, ``"table"``).
+    where : str
+        The start of the message (``"route file r.toml: pulley 1"``).
 
     Raises
     ------
     ValueError
-        Naming the file (``"<what> file <path>"``) when it cannot be read, is not TOML, or has
-        keys outside ``allowed``.
+        ``"<where>: <key> must be a <type>, got <its TOML type> <value>"``.
+
+    Examples
+    --------
+    >>> check_types({"extensible": "no"}, {"extensible": "boolean"}, "route file r.toml")
+    Traceback (most recent call last):
+    ...
+    ValueError: route file r.toml: extensible must be a boolean (true or false), got string 'no'
+    """
+    for key, want in types.items():
+        if key in data and not TYPES[want](data[key]):
+            hint = " (true or false)" if want == "boolean" else ""
+            raise ValueError(f"{where}: {key} must be a {want}{hint}, got {_kind(data[key])}")
+    return data
+
+
+def read_toml(path, what: str, allowed, types: dict | None = None) -> dict:
+    """The table of a TOML file, its keys checked against ``allowed`` and their types against ``types``.
+
+    Raises
+    ------
+    ValueError
+        Naming the file (``"<what> file <path>"``) when it cannot be read, is not TOML, has
+        keys outside ``allowed``, or a key of the wrong type (:func:`check_types`).
     """
     try:
         import tomllib
@@ -28,4 +78,4 @@ def read_toml(path, what: str, allowed: tuple) -> dict:
     unknown = sorted(set(data) - set(allowed))
     if unknown:
         raise ValueError(f"{what} file {path}: unknown keys {', '.join(unknown)} (allowed: {', '.join(allowed)})")
-    return data
+    return check_types(data, types or {}, f"{what} file {path}")

@@ -11,7 +11,7 @@ from .assembler import Problem
 from .mesh import Mesh
 from .regimes import Arm, Regime
 from .route_paths import path_of
-from .routes import Route, StringRoute, string_route
+from .routes import Route, StringRoute, string_route, string_wraps
 from .solution import ADMISSIBILITY_TOL, self_contact_margin, straight_part_rate, straight_parts
 
 __all__ = ["RouteContact", "RouteSolution", "route_solution", "margin_pulley"]
@@ -130,9 +130,26 @@ class RouteSolution:
         return string_route(self.route)
 
     @property
+    def untouched(self) -> tuple:
+        """The pulleys the rod does not touch (kind "none"), in route order."""
+        return tuple(c.pulley for c in self.contacts if c.kind == "none")
+
+    @property
     def classic(self) -> float:
-        """The classic capstan law of the route, ``exp(sum_i mu_i phi_i)`` at the string wraps."""
-        return self.string.ratio
+        """The classic capstan law of the contacts the solution has, ``exp(sum_i mu_i phi_i)``.
+
+        The sum runs over the pulleys the rod touches (``kind != "none"``), with ``phi_i`` the
+        wrap of pulley i in the string route over those pulleys alone, the untouched ones
+        passed by straight parts (:func:`capstan_ocp.routes.string_wraps`). When every pulley
+        is touched this is the route's string law ``string.ratio``; a pulley the rod misses
+        adds nothing, and changes the wraps of its neighbours. NaN when that string route does
+        not exist (two successive touched pulleys with no tangent span on their sides).
+        """
+        try:
+            wraps = string_wraps(self.route, [c.pulley for c in self.contacts if c.kind != "none"])
+        except ValueError:
+            return math.nan
+        return math.exp(sum(self.route.pulleys[i].mu * w for i, w in wraps.items()))
 
     @property
     def admissible(self) -> bool:
@@ -207,8 +224,10 @@ class RouteSolution:
         return {k: getattr(p, k) for k in ("s", "x", "y", "th", "kappa", "nx", "ny")}
 
     def as_dict(self) -> dict:
-        """Plain numbers: the loads, each contact, the classic law and the solve's statistics."""
-        return {"f0": self.f0, "fl": self.fl, "ratio": self.ratio, "classic": self.classic, "xi": self.xi,
+        """Plain numbers: the loads, each contact, the classic law (of the contacts the solution has),
+        the untouched pulleys and the solve's statistics."""
+        return {"f0": self.f0, "fl": self.fl, "ratio": self.ratio, "classic": self.classic,
+                "untouched": list(self.untouched), "xi": self.xi,
                 "ell": self.ell, "extensible": self.extensible, "error": self.error, "cut": self.cut,
                 "contacts": [{"pulley": c.pulley, "kind": c.kind, "s_a": c.s_a, "s_b": c.s_b, "s_c": c.s_c,
                               "wrap": c.wrap, "tension_in": c.tension_in, "tension_out": c.tension_out,
@@ -220,7 +239,7 @@ class RouteSolution:
         """A few lines: the loads, then one line per pulley."""
         err = f", error {self.error:.1e}" if self.error is not None else ""
         lines = [f"capstan_ocp route: f0 = {self.f0:.6g}, fl = {self.fl:.10g}, fl/f0 = {self.ratio:.10g}{err} "
-                 f"(classic exp(sum mu phi) = {self.classic:.6g})"]
+                 f"(classic exp(sum mu phi) = {self.classic:.6g}{self._over()})"]
         for c in self.contacts:
             if c.kind == "arc":
                 where = f"arc s = {c.s_b:.6g} .. {c.s_c:.6g}, wrap {math.degrees(c.wrap):.4g} deg"
@@ -232,6 +251,15 @@ class RouteSolution:
         lines += [f"  also: {'/'.join(o.kinds)}, fl/f0 = {o.ratio:.10g}" for o in self.alternatives]
         return "\n".join(lines)
 
+    def _over(self) -> str:
+        """What the classic law of the summary is taken over, when the rod misses a pulley."""
+        if not self.untouched:
+            return ""
+        touched = [c.pulley for c in self.contacts if c.kind != "none"]
+        miss = ", ".join(map(str, self.untouched))
+        return (f" over the contacts on pulley{'s' * (len(touched) != 1)} {', '.join(map(str, touched)) or '(none)'}; "
+                f"untouched: pulley{'s' * (len(self.untouched) > 1)} {miss}")
+
     def __repr__(self) -> str:
         from .display import clipped
 
@@ -242,7 +270,7 @@ class RouteSolution:
         from .display import html_table, number
 
         rows = [("loads", f"f0 = {self.f0:.6g}, fl = {self.fl:.10g}, fl/f0 = {self.ratio:.10g}"),
-                ("string law", f"exp(sum mu phi) = {self.classic:.6g}"),
+                ("string law", f"exp(sum mu phi) = {self.classic:.6g}{self._over()}"),
                 ("rod", f"xi = {self.xi:.6g}, ell = {self.ell:.6g}, extensible = {self.extensible}"),
                 ("error", number(self.error, 2))]
         body = [(c.pulley, c.kind, number(c.s_a), number(c.s_b), number(c.s_c), number(math.degrees(c.wrap), 5),

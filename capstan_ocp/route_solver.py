@@ -40,26 +40,29 @@ down to the load by continuation, each step warm-started from the last and halve
 """
 from __future__ import annotations
 
+import itertools
 import math
 import re
 import time
 import warnings
+from functools import lru_cache
 
 import numpy as np
 
 from .assembler import Mesh, Problem, route_problem
 from .collocation import nodes
-from .errors import ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, ToleranceNotReached
+from .errors import (ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, ToleranceNotReached,
+                     UntouchedPulleyWarning, strain_warning)
 from .regimes import Arc, route_regime
 from .route_paths import (Path, cut_of, end_arms, layout, path_of, route_params, string_kinds, string_path,
                           values_from_path)
 from .route_results import RouteContact, RouteSolution, route_solution
-from .routes import Pulley, Route, StringRoute, string_route
+from .routes import Pulley, Route, StringRoute, obstruction, string_route, string_wraps
 from .scene import check_finite
 from .solution import ADMISSIBILITY_TOL, straight_parts
 
 __all__ = ["RouteContact", "RouteSolution", "solve_route", "sweep_route", "route_transition", "route_transitions",
-           "check_route", "varied", "VARY", "PULLEY_FIELDS"]
+           "check_route", "check_geometry", "varied", "VARY", "PULLEY_FIELDS"]
 
 #: The default mesh of a route: that of :func:`capstan_ocp.solve`.
 DEFAULT_MESH = Mesh()
@@ -111,8 +114,7 @@ def check_route(route: Route, xi: float, ell: float) -> StringRoute:
                 raise ValueError(f"pulleys {i} and {j} overlap: their centres are {dist:.6g} apart, which must "
                                  f"exceed the sum of their radii {0.5 * (p[i].d + p[j].d):.6g}")
     string = string_route(route)  # raises on successive pulleys too close for a span
-    kinds = string_kinds(route, string)
-    touched = [i for i, k in enumerate(kinds) if k != "none"]
+    touched = list(_touched(route))
     sub = Route(tuple(p[i] for i in touched), route.pull0, route.pullL)
     L0, L1 = end_arms(sub, string_route(sub), ell)
     if min(L0, L1) <= 0:
@@ -120,6 +122,110 @@ def check_route(route: Route, xi: float, ell: float) -> StringRoute:
         raise ValueError(f"ell must exceed {need:.6g} for this route (the string route's length between the load "
                          f"lines, with both end arms of positive length), got {ell}")
     return string
+
+
+@lru_cache(maxsize=64)
+def _touched(route: Route) -> tuple:
+    """The pulleys the taut string touches (:func:`string_kinds`), once per route."""
+    return tuple(i for i, k in enumerate(string_kinds(route, string_route(route))) if k != "none")
+
+
+#: A bent rod keeps within this many elastica lengths ``sqrt(xi / f0)`` of its string route where
+#: the contacts are arcs (:func:`check_geometry`).
+BAND = 4.0
+
+#: Largest number of smaller sets of pulleys :func:`_blocked` tries (every set on up to 10 pulleys).
+BLOCKED_SETS = 1023
+
+
+def check_geometry(route: Route, string: StringRoute, f0: float, xi: float, ell: float) -> None:
+    """Refuse, before any solve, a route that cannot hold at the load: the string route passes
+    through a pulley, deeper than a bent rod can leave it, over every set of pulleys the rod
+    could touch. (Never a lone pulley, nor pull directions exactly opposite: there a straight
+    rod that touches nothing is an equilibrium.)
+
+    The string route over the pulleys the taut string touches (:func:`string_kinds`), and over
+    every smaller set in route order (a rod that misses the others, passed by straight parts),
+    is tested against every pulley of the route (:func:`capstan_ocp.routes.obstruction`) with
+    the depth ``BAND sqrt(xi / f0)``. On a free arm of tension F and no end moment the first
+    integral ``H = n.d1 + xi kappa^2 / 2`` bounds ``xi kappa^2 / 2 <= 2 F``, and
+    ``xi kappa = F delta`` with delta the distance from the force line: the arm keeps within
+    ``2 sqrt(xi / F)`` of its force line, and F >= f0 on a rod sliding toward ``s = ell``. So a
+    rod whose contacts are arcs stays within a few elastica lengths of its string route, and
+    one whose string route enters a pulley deeper than ``BAND`` of them must pass through it.
+    That is an estimate for arcs (near the string limit), not a bound: at loads where the
+    contacts are points, a lever can leave the string route anywhere (a two-pulley route whose
+    string route's loaded arm enters pulley 1 by 1.8 thicknesses, 0.9 elastica lengths, has a
+    point/point lever at f0 = 0.02), so the depth asked for grows as the load falls and the
+    check refuses nothing at such loads. A route that fails to solve says the same geometric
+    reason in its error (:func:`_why_blocked`).
+
+    Raises
+    ------
+    NoEquilibriumError
+        One line: which part of the string route enters which pulley, how deep.
+    """
+    if len(route.pulleys) == 1 or float(np.dot(route.pull0, route.pullL)) <= -1 + 1e-12:
+        return  # a lone pulley's arms and arc only touch it; opposite pulls hold a straight rod anywhere
+    depth = BAND * math.sqrt(xi / f0)
+    if depth >= max(q.R for q in route.pulleys):
+        return  # no part can pass deeper than that into a contact circle
+    touched = list(_touched(route))
+    blocked = _blocked(route, touched, ell, depth)
+    if blocked and blocked[1] is None and blocked[2]:
+        raise NoEquilibriumError(
+            f"route at f0 = {f0:.6g} cannot hold: the string route over pulleys {', '.join(map(str, touched))} "
+            f"passes through a pulley ({blocked[0]}), deeper than {BAND:g} elastica lengths sqrt(xi/f0) = "
+            f"{depth:.3g}, and so does the string route over every smaller set of them: move that pulley, or "
+            f"change the pull directions or the sides")
+
+
+def _why_blocked(route: Route, string: StringRoute, ell: float) -> str:
+    """The geometric reason a solve may have failed, or "": the string route over the pulleys
+    the taut string touches passes through a pulley (to any depth), and which pulleys a rod
+    would have to miss for its string route to clear them all."""
+    touched = list(_touched(route))
+    blocked = _blocked(route, touched, ell, 0.0) if len(route.pulleys) > 1 else None
+    if not blocked:
+        return ""
+    reason, clear, complete = blocked
+    left = [str(i) for i in range(len(route.pulleys)) if clear is not None and i not in clear]
+    hint = (f"only a rod that misses pulley{'s' * (len(left) > 1)} {', '.join(left)} would clear them all"
+            if clear is not None else "no string route over fewer of them clears every pulley" if complete else
+            f"none of the first {BLOCKED_SETS} smaller sets of them clears every pulley")
+    return (f"the string route over pulleys {', '.join(map(str, touched))} passes through a pulley ({reason}; "
+            f"{hint})")
+
+
+def _blocked(route: Route, touched: list, ell: float, depth: float) -> tuple | None:
+    """``(reason, clear, complete)`` when the string route over the pulleys ``touched`` passes
+    deeper than ``depth`` into a pulley of the route (:func:`capstan_ocp.routes.obstruction`),
+    else None.
+
+    ``clear`` is the largest smaller set of pulleys, in route order, whose string route exists
+    (tangent spans on the sides), has end arms of positive length and passes no deeper than
+    ``depth`` into any pulley (the pulleys left out passed by straight parts), or None if none
+    does; ``complete`` says whether every set was tried (at most :data:`BLOCKED_SETS` are).
+    """
+    p = route.pulleys
+    string = string_route(Route(tuple(p[i] for i in touched), route.pull0, route.pullL))
+    L0, L1 = end_arms(string.route, string, ell)
+    reason = obstruction(string, L0, L1, list(enumerate(p)), touched, depth)
+    if reason is None:
+        return None
+    smaller = (list(c) for m in range(len(p), 0, -1) for c in itertools.combinations(range(len(p)), m))
+    for count, keep in enumerate(k for k in smaller if k != touched):
+        if count >= BLOCKED_SETS:
+            return reason, None, False
+        try:
+            sub = Route(tuple(p[i] for i in keep), route.pull0, route.pullL)
+            st = string_route(sub)
+        except ValueError:
+            continue
+        L0, L1 = end_arms(sub, st, ell)
+        if min(L0, L1) > 0 and obstruction(st, L0, L1, list(enumerate(p)), keep, depth) is None:
+            return reason, keep, True
+    return reason, None, True
 
 
 def _solve_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: Mesh, extensible: bool,
@@ -353,7 +459,9 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     ValueError
         Bad input (:func:`check_route`), before any solve.
     NoEquilibriumError
-        No regime gives an admissible equilibrium (the reason names the failing margins).
+        No regime gives an admissible equilibrium (the reason names the failing margins, and
+        first, where the string route passes through a pulley, that geometric reason); or,
+        before any solve, a route that cannot hold at the load (:func:`check_geometry`).
     ToleranceNotReached
         ``tol`` was not reached on the finest mesh of the ladder.
     ConvergenceError
@@ -381,7 +489,14 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
                       guess if guess.route == route else None, method)
         sol.stats["steps"] = 0
     else:
-        sol = _cold(route, string, f0, xi, ell, mesh, extensible)
+        check_geometry(route, string, f0, xi, ell)
+        try:
+            sol = _cold(route, string, f0, xi, ell, mesh, extensible)
+        except (ConvergenceError, NoEquilibriumError) as exc:
+            why = _why_blocked(route, string, ell)
+            if why:  # the geometric reason first, the solver's after it (the exception keeps its attributes)
+                exc.args = (f"route at f0 = {f0:.6g}: {why}, and no start found an equilibrium ({exc})",)
+            raise
         if not alternatives:
             sol.alternatives = ()  # (what a search for the answer itself found on the way)
         elif _two_equilibria_possible(route, string) and not sol.stats["start"].startswith(SEARCHED):
@@ -398,7 +513,29 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
             f"a second admissible equilibrium at f0={f0:.6g}: kinds {other.kinds}, fl/f0 = {other.ratio:.6g} "
             f"(returned: the one reached from the string route, kinds {sol.kinds}, fl/f0 = {sol.ratio:.6g}; "
             f"sol.alternatives)"), stacklevel=2)
+    for warning in _warnings(route, string, sol):
+        warnings.warn(warning, stacklevel=2)
     return sol
+
+
+def _warnings(route: Route, string: StringRoute, sol: RouteSolution) -> list:
+    """The answer's StrainWarning (its largest tension past STRAIN_LIMIT, inextensible) and
+    UntouchedPulleyWarning (a pulley the string route wraps, :func:`string_kinds`, left untouched)."""
+    out = []
+    tension = max([sol.f0, sol.fl] + [t for c in sol.contacts for t in (c.tension_in, c.tension_out)])
+    strained = strain_warning(tension, sol.extensible)
+    if strained is not None:
+        out.append(strained)
+    missed = [i for i in _touched(route) if sol.kinds[i] == "none"] if "none" in sol.kinds else []
+    if missed:
+        which = ", ".join(map(str, missed))
+        clear = ", ".join(f"{sol.contacts[i].margins[f'clearance{i}']:.3g} R" for i in missed)
+        out.append(UntouchedPulleyWarning(
+            f"pulley{'s' * (len(missed) > 1)} {which} untouched (clearance {clear}), where the string route wraps "
+            f"{'them' if len(missed) > 1 else 'it'}: the answer is that of the route without "
+            f"{'them' if len(missed) > 1 else 'it'}; classic exp(sum mu phi) = {sol.classic:.6g} over the "
+            f"contacts it has (over every pulley of the string route: {string.ratio:.6g})"))
+    return out
 
 
 def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
@@ -673,10 +810,7 @@ def _to_tolerance(sol: RouteSolution, tol: float) -> RouteSolution:
 def _touched_wraps(route: Route, string: StringRoute) -> dict:
     """pulley index -> wrap angle of the string route over the pulleys it touches (those it
     clears, :func:`string_kinds`, left out: the string route then goes straight past them)."""
-    touched = [i for i, k in enumerate(string_kinds(route, string)) if k != "none"]
-    if len(touched) < len(route.pulleys):
-        string = string_route(Route(tuple(route.pulleys[i] for i in touched), route.pull0, route.pullL))
-    return {i: float(w) for i, w in zip(touched, string.wraps)}
+    return string_wraps(route, [i for i, k in enumerate(string_kinds(route, string)) if k != "none"])
 
 
 def _two_equilibria_possible(route: Route, string: StringRoute) -> bool:

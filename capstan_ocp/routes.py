@@ -30,7 +30,7 @@ import numpy as np
 
 from .scene import check_finite
 
-__all__ = ["Pulley", "Route", "StringRoute", "string_route", "SIDES"]
+__all__ = ["Pulley", "Route", "StringRoute", "string_route", "string_wraps", "obstruction", "SIDES", "GRAZE"]
 
 #: The side of the rod on which a pulley lies, and its sign sigma (+1: clockwise travel).
 SIDES = {"right": 1.0, "left": -1.0}
@@ -125,6 +125,13 @@ class Route:
     #: Keys of a route file beside the pulleys and pull directions: the rod's, as in solve_route.
     ROD_KEYS = ("xi", "ell", "extensible")
 
+    #: The type of every key of a route file (:data:`capstan_ocp.files.TYPES`).
+    FILE_TYPES = {"pull0": "pair of numbers", "pullL": "pair of numbers", "xi": "number", "ell": "number",
+                  "extensible": "boolean"}
+
+    #: The type of every key of a ``[[pulley]]`` table; all four must be given.
+    PULLEY_TYPES = {"center": "pair of numbers", "d": "number", "mu": "number", "side": "string"}
+
     @classmethod
     def from_toml(cls, path) -> tuple["Route", dict]:
         """A route from a small TOML file, and the rod options it gives (``xi``, ``ell``, ``extensible``).
@@ -135,12 +142,13 @@ class Route:
             pullL = [0.0, 1.0]       # direction in which fl pulls the end s = ell
             ell = 420.0              # optional: rod length, thicknesses
             xi = 0.0833333           # optional: bending stiffness (1/12: a rectangle)
+            extensible = false       # optional: true or false (a boolean, not a string)
 
             [[pulley]]               # in the order the rod meets them from s = 0
             center = [0.0, 0.0]      # thicknesses
             d = 5.0                  # diameter over the rod's thickness
-            mu = 0.35                # optional, default 0 (a free-turning idler)
-            side = "right"           # optional, default "right"
+            mu = 0.35                # friction (0: a free-turning idler)
+            side = "right"           # "right" or "left"
 
             [[pulley]]
             center = [150.0, 7.5]
@@ -148,31 +156,42 @@ class Route:
             mu = 0.2
             side = "left"
 
+        Every key of a pulley is required: a file that forgets ``mu`` or ``side`` is refused
+        rather than read as a frictionless idler on the right. The types are checked
+        (:data:`FILE_TYPES`, :data:`PULLEY_TYPES`): numbers are TOML integers or floats (a
+        boolean is not a number), ``extensible`` a boolean, ``side`` a string, ``center`` and
+        the pull directions arrays of two numbers.
+
         Raises
         ------
         ValueError
-            Naming the file and the key that is missing, unknown or out of range.
+            Naming the file and the key that is missing, unknown, of the wrong type or out of range.
         """
-        from .files import read_toml
+        from .files import check_types, read_toml
 
-        data = read_toml(path, "route", ("pulley", "pull0", "pullL") + cls.ROD_KEYS)
+        data = read_toml(path, "route", ("pulley", "pull0", "pullL") + cls.ROD_KEYS, cls.FILE_TYPES)
         missing = [k for k in ("pulley", "pull0", "pullL") if k not in data]
         if missing:
             raise ValueError(f"route file {path}: {', '.join(missing)} must be given")
         pulleys = data["pulley"] if isinstance(data["pulley"], list) else [data["pulley"]]
-        keys = ("center", "d", "mu", "side")
+        keys = tuple(cls.PULLEY_TYPES)
         made = []
         for i, q in enumerate(pulleys):
+            where = f"route file {path}: pulley {i}"
+            if not isinstance(q, dict):
+                raise ValueError(f"{where}: must be a table ([[pulley]]) of {', '.join(keys)}, got {q!r}")
             unknown = sorted(set(q) - set(keys))
             if unknown:
-                raise ValueError(f"route file {path}: pulley {i}: unknown keys {', '.join(unknown)} "
-                                 f"(allowed: {', '.join(keys)})")
-            if "center" not in q or "d" not in q:
-                raise ValueError(f"route file {path}: pulley {i} needs center and d")
+                raise ValueError(f"{where}: unknown keys {', '.join(unknown)} (allowed: {', '.join(keys)})")
+            absent = [k for k in keys if k not in q]
+            if absent:
+                raise ValueError(f"{where} needs {', '.join(keys)}: {', '.join(absent)} missing "
+                                 f"(mu = 0 for a free-turning idler; side = \"right\" or \"left\")")
+            check_types(q, cls.PULLEY_TYPES, where)
             try:
                 made.append(Pulley(**q))
             except (TypeError, ValueError) as exc:
-                raise ValueError(f"route file {path}: pulley {i}: {exc}") from None
+                raise ValueError(f"{where}: {exc}") from None
         try:
             route = cls(tuple(made), data["pull0"], data["pullL"])
         except ValueError as exc:
@@ -285,3 +304,123 @@ def string_route(route: Route) -> StringRoute:
     factors = np.exp([q.mu * w for q, w in zip(p, wraps)])
     return StringRoute(route, touchdown, liftoff, wraps, spans, np.array(directions), factors,
                        float(np.prod(factors)))
+
+
+def string_wraps(route: Route, touched) -> dict:
+    """The wrap of each touched pulley in the string route of the touched pulleys alone.
+
+    The pulleys left out are passed by straight parts: the string route of the route made of
+    ``route.pulleys[i]`` for i in ``touched`` (in route order, the same pull directions).
+
+    Parameters
+    ----------
+    route : Route
+    touched : iterable of int
+        Indices of the pulleys in contact.
+
+    Returns
+    -------
+    dict
+        pulley index -> its wrap ``phi_i``, radians (empty when nothing is touched).
+
+    Raises
+    ------
+    ValueError
+        If two successive touched pulleys have no tangent span on their sides.
+
+    Examples
+    --------
+    Two pulleys pulled straight down at both ends: without the second, the first is wrapped by
+    half a turn.
+
+    >>> import math
+    >>> r = Route([Pulley((0, 0), 5, 0.35, "right"), Pulley((150, 7.5), 8, 0.2, "left")], (0, -1), (0, -1))
+    >>> {i: round(math.degrees(w), 9) for i, w in string_wraps(r, [0]).items()}
+    {0: 180.0}
+    """
+    touched = sorted(set(int(i) for i in touched))
+    if not touched:
+        return {}
+    sub = route if len(touched) == len(route.pulleys) else Route(
+        tuple(route.pulleys[i] for i in touched), route.pull0, route.pullL)
+    return {i: float(w) for i, w in zip(touched, string_route(sub).wraps)}
+
+
+#: Relative depth below which a straight part or an arc of the string route that reaches into a
+#: pulley's contact circle is taken to graze it (:func:`obstruction`): a tangent computed in
+#: floating point touches its circle to about 1e-15 R.
+GRAZE = 1e-6
+
+
+def obstruction(string: StringRoute, L0: float, L1: float, obstacles=None, names=None, depth: float = 0.0) -> str | None:
+    """Where the string route passes through a pulley, or None.
+
+    The string route's centre line is the loaded arm (from ``r(0) = t_0 + L0 pull0`` to the
+    first touch-down ``t_0``), the arcs of radius ``R_i`` about each of its pulleys, the spans,
+    and the driving arm (from the last lift-off ``l_n`` to ``l_n + L1 pullL``). The rod of unit
+    thickness passes through pulley j where that line comes closer than ``R_j = (1 + d_j) / 2``
+    to ``c_j`` (by more than :data:`GRAZE` R_j, and by more than ``depth``). Straight parts are
+    tested against every obstacle, an arc against every obstacle but its own pulley.
+
+    Parameters
+    ----------
+    string : StringRoute
+    L0, L1 : float
+        Lengths of the loaded and the driving arm (``route_paths.end_arms``).
+    obstacles : sequence of (int, Pulley), optional
+        The pulleys to keep clear of, each with the index that names it (default: the string
+        route's own, by their index in it).
+    names : sequence of int, optional
+        The index that names each of the string route's pulleys (default ``0, 1, ...``): its
+        index in the whole route when the string route is that of the touched pulleys only.
+    depth : float, optional
+        Only a part that passes deeper than this into a contact circle counts (>= 0).
+
+    Returns
+    -------
+    str or None
+        The first obstruction found, as a phrase: ``"the loaded arm (along pull0) passes 0 from
+        the centre of pulley 1, inside its contact radius 3"``.
+
+    Examples
+    --------
+    >>> r = Route([Pulley((0, 0), 5, 0.35, "right"), Pulley((-3, -40), 5, 0.2, "right")], (0, -1), (1, 0))
+    >>> obstruction(string_route(r), 100.0, 100.0)
+    'the loaded arm (along pull0) passes 0 from the centre of pulley 1, inside its contact radius 3'
+    """
+    route = string.route
+    n = len(route.pulleys)
+    names = list(range(n)) if names is None else list(names)
+    obstacles = list(zip(names, route.pulleys)) if obstacles is None else list(obstacles)
+    label = [j for j, _ in obstacles]
+    c = np.array([q.center for _, q in obstacles], dtype=float)                   # (k, 2)
+    limit = np.array([min(q.R * (1 - GRAZE), q.R - depth) for _, q in obstacles])  # (k,)
+    e0, eL = np.asarray(route.pull0), np.asarray(route.pullL)
+    # The straight parts, in order along the rod: segments from P to Q, shape (n + 1, 2) each.
+    P = np.vstack([string.touchdown[0] + L0 * e0, string.liftoff[:-1], string.liftoff[-1]])
+    Q = np.vstack([string.touchdown[0], string.touchdown[1:], string.liftoff[-1] + L1 * eL])
+    D = Q - P
+    n2 = np.einsum("mi,mi->m", D, D)
+    u = np.einsum("mki,mi->mk", c[None, :, :] - P[:, None, :], D) / np.where(n2 > 0, n2, 1.0)[:, None]
+    u = np.clip(u, 0.0, 1.0)
+    dist = np.hypot(*np.moveaxis(P[:, None, :] + u[..., None] * D[:, None, :] - c[None, :, :], -1, 0))  # (n+1, k)
+    names_of = (["the loaded arm (along pull0)"] + [f"the span from pulley {names[i]} to pulley {names[i + 1]}"
+                                                     for i in range(n - 1)] + ["the driving arm (along pullL)"])
+    for m, row in enumerate(dist < limit):
+        if row.any():
+            j = int(np.argmax(row))
+            return (f"{names_of[m]} passes {dist[m, j]:.4g} from the centre of pulley {label[j]}, inside its "
+                    f"contact radius {obstacles[j][1].R:.4g}")
+    for i, q in enumerate(route.pulleys):
+        # The arc, sampled every degree at most: the position angle turns by -sigma phi.
+        w = float(string.wraps[i])
+        start = math.atan2(string.touchdown[i][1] - q.center[1], string.touchdown[i][0] - q.center[0])
+        a = start - q.sigma * np.linspace(0.0, w, max(2, int(math.degrees(w)) + 1))
+        pts = np.asarray(q.center) + q.R * np.column_stack([np.cos(a), np.sin(a)])
+        near = np.min(np.hypot(*np.moveaxis(pts[:, None, :] - c[None, :, :], -1, 0)), axis=0)  # (k,)
+        hit = (near < limit) & (np.array(label) != names[i])
+        if hit.any():
+            j = int(np.argmax(hit))
+            return (f"the arc on pulley {names[i]} passes {near[j]:.4g} from the centre of pulley {label[j]}, inside "
+                    f"its contact radius {obstacles[j][1].R:.4g}")
+    return None

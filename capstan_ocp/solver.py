@@ -43,8 +43,9 @@ import numpy as np
 
 from .assembler import SCALAR_PARAMS, SUMMARY, Mesh, Problem, problem
 from .collocation import graded_widths, nodes
-from .errors import (CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning,
-                     ToleranceNotReached)
+from .errors import (STRAIN_LIMIT, CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError,
+                     StrainWarning, ToleranceNotReached, UntouchedPulleyWarning, strain_warning)
+# (STRAIN_LIMIT: the limit of both drivers' StrainWarning, kept importable as solver.STRAIN_LIMIT)
 from .guess import cold_guess, transition_guess
 from .layout import interp_columns
 from .regimes import ROLES, Arc, Arm, Regime, regime_for
@@ -55,11 +56,6 @@ __all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "conti
            "arc_at_transition", "DEFAULT_MESH", "METHODS"]
 
 DEFAULT_MESH = Mesh()
-
-#: Largest strain (= tension, forces being in units of EA) an inextensible solution is returned
-#: without a StrainWarning. Past it the contact's place on the rod moves by more than a few
-#: percent of the arm lengths (README, "The extensible rod"; fl/f0 itself hardly changes).
-STRAIN_LIMIT = 0.05
 
 #: Solver choices: ``"auto"`` (Newton first on warm steps), ``"ipopt"`` (IPOPT everywhere).
 METHODS = ("auto", "ipopt")
@@ -747,7 +743,8 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
 
     t0 = time.perf_counter()
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", MultipleEquilibriaWarning)  # solve's own warning follows
+        # solve words its own warnings (_warned)
+        warnings.simplefilter("ignore", (MultipleEquilibriaWarning, StrainWarning, UntouchedPulleyWarning))
         try:
             found = solve_route(scene.f0, Route.single(scene.d, scene.mu, scene.phi), scene.xi, scene.ell,
                                 extensible=scene.extensible, mesh=mesh, error=False)
@@ -868,11 +865,9 @@ def _warned(sol: Solution) -> Solution:
         warnings.warn(MultipleEquilibriaWarning(
             f"a second admissible equilibrium at f0={sol.f0:.6g}: {other.regime}, fl/f0 = {other.ratio:.6g} "
             f"(returned: the quasi-static loading path's, fl/f0 = {sol.ratio:.6g}; sol.alternatives)"), stacklevel=3)
-    strain = max(sol.f0, sol.fl)
-    if not sol.scene.extensible and strain > STRAIN_LIMIT:
-        warnings.warn(StrainWarning(
-            f"the tension reaches {strain:.3g} EA, a strain of {100 * strain:.3g}% that the inextensible "
-            f"model ignores (above {100 * STRAIN_LIMIT:g}%): solve with extensible=True"), stacklevel=3)
+    strained = strain_warning(max(sol.f0, sol.fl), sol.scene.extensible)
+    if strained is not None:
+        warnings.warn(strained, stacklevel=3)
     return sol
 
 

@@ -81,16 +81,22 @@ class Belt:
         Raises
         ------
         ValueError
-            Naming the file and the key that is missing, unknown or out of range.
+            Naming the file and the key that is missing, unknown, of the wrong type (every value
+            is a number but ``section`` and ``name``, strings) or out of range.
         """
         from .files import read_toml
 
         fields = ("E", "H", "L", "section", "W", "name")
-        data = read_toml(path, "belt", fields + cls.SCENE_KEYS)
+        types = {"E": "number", "H": "number", "L": "number", "W": "number", "section": "string", "name": "string",
+                 "mu": "number", "D": "number"}
+        data = read_toml(path, "belt", fields + cls.SCENE_KEYS, types)
         missing = [k for k in ("E", "H", "L") if k not in data]
         if missing:
             raise ValueError(f"belt file {path}: {', '.join(missing)} must be given (SI units)")
-        belt = cls(**{k: data[k] for k in fields if k in data})
+        try:
+            belt = cls(**{k: data[k] for k in fields if k in data})
+        except ValueError as exc:
+            raise ValueError(f"belt file {path}: {exc}") from None
         return belt, {k: data[k] for k in cls.SCENE_KEYS if k in data}
 
     @property

@@ -44,7 +44,7 @@ def test_a_route_file_is_the_route(tmp_path):
     ("width = 3\n" + ROUTE_TOML, "unknown keys width"),
     (ROUTE_TOML.replace("d = 8.0", "d = -8.0"), "pulley 1: d must be > 0"),
     (ROUTE_TOML.replace('side = "left"', 'side = "left"\nradius = 2'), "pulley 1: unknown keys radius"),
-    (ROUTE_TOML.replace("d = 8.0", ""), "pulley 1 needs center and d"),
+    (ROUTE_TOML.replace("d = 8.0", ""), "pulley 1 needs center, d, mu, side: d missing"),
     (ROUTE_TOML.replace("pullL = [0.0, 1.0]", "pullL = [0.0, 0.0]"), "pullL must be a non-zero direction"),
     ("pull0 = [", "not TOML"),
 ])
@@ -156,7 +156,8 @@ def test_route_results_have_notebook_manners():
 
     many = Route(tuple(Pulley((30.0 * k, 0.0 if k % 2 == 0 else -10.0), 5.0, 0.1, "right" if k % 2 == 0 else "left")
                        for k in range(17)), (0.0, -1.0), (0.0, -1.0))
-    sol = co.solve_route(0.05, many, ell=700.0)
+    with pytest.warns(co.StrainWarning, match="0.248 EA"):  # fl = 0.05 exp(sum 0.1 phi): 25% strain
+        sol = co.solve_route(0.05, many, ell=700.0)
     assert len(sol.contacts) == 17 and sol.admissible
     text = repr(sol)
     assert len(text.splitlines()) == MAX_LINES and text.endswith("more lines (.summary())")
