@@ -324,3 +324,18 @@ def test_routes_that_hold_pass_the_checks():
         assert route_solver._why_blocked(route, string, ell) == ""
         for f0 in (1e-4, 0.02, 1.0):
             route_solver.check_geometry(route, string, f0, 1 / 12, ell)
+
+
+def test_an_idler_passed_far_from_adds_nothing_to_the_classic_law():
+    """The idler 33 thicknesses beside the belt's span (tests/test_route_solve.py): the string
+    route clears it, so no warning, and the classic law is the belt's. Release 0.6 gave the
+    string route over all three pulleys, 11.4, wrapping an idler the rod passes far from."""
+    belt = Route([Pulley((0.0, 0.0), 5.0, 0.35, "right"), Pulley((150.0, 7.5), 8.0, 0.2, "left")],
+                 (0.0, -1.0), (0.0, 1.0))
+    three = Route((belt.pulleys[0], Pulley((75.0, 40.0), 5.0, 0.3, "left"), belt.pulleys[1]), belt.pull0, belt.pullL)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", co.UntouchedPulleyWarning)
+        sol = co.solve_route(0.02, three, ell=420.0)
+    assert sol.kinds == ("arc", "none", "arc") and sol.untouched == (1,)
+    assert sol.classic == pytest.approx(string_route(belt).ratio, rel=1e-14)
+    assert sol.string.ratio > 4 * sol.classic  # the law over all three pulleys: another geometry
