@@ -61,6 +61,7 @@ def strain_warning(tension: float, extensible: bool) -> StrainWarning | None:
 
     Examples
     --------
+    >>> from capstan_ocp.errors import strain_warning
     >>> strain_warning(0.02, False) is None, strain_warning(0.3, True) is None
     (True, True)
     >>> print(strain_warning(0.3, False))

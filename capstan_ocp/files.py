@@ -49,6 +49,7 @@ def check_types(data: dict, types: dict, where: str) -> dict:
 
     Examples
     --------
+    >>> from capstan_ocp.files import check_types
     >>> check_types({"extensible": "no"}, {"extensible": "boolean"}, "route file r.toml")
     Traceback (most recent call last):
     ...
@@ -84,7 +85,7 @@ def read_toml(path, what: str, allowed, types: dict | None = None) -> dict:
     unknown = sorted(set(data) - set(allowed))
     if unknown:
         raise ValueError(f"{what} file {path}: unknown keys {', '.join(unknown)} (allowed: {', '.join(allowed)})")
-    return data
+    return check_types(data, types or {}, f"{what} file {path}")
 
 
 def json_ready(obj):
@@ -116,4 +117,3 @@ def json_text(obj, **kwargs) -> str:
     """
     return json.dumps(json_ready(obj), allow_nan=False, **kwargs)
 
-    return check_types(data, types or {}, f"{what} file {path}")

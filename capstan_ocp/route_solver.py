@@ -62,7 +62,7 @@ from .scene import check_finite
 from .solution import ADMISSIBILITY_TOL, straight_parts
 
 __all__ = ["RouteContact", "RouteSolution", "solve_route", "sweep_route", "route_transition", "route_transitions",
-           "check_route", "check_geometry", "varied", "VARY", "PULLEY_FIELDS"]
+           "check_route", "varied", "VARY", "PULLEY_FIELDS"]
 
 #: The default mesh of a route: that of :func:`capstan_ocp.solve`.
 DEFAULT_MESH = Mesh()
@@ -130,54 +130,8 @@ def _touched(route: Route) -> tuple:
     return tuple(i for i, k in enumerate(string_kinds(route, string_route(route))) if k != "none")
 
 
-#: A bent rod keeps within this many elastica lengths ``sqrt(xi / f0)`` of its string route where
-#: the contacts are arcs (:func:`check_geometry`).
-BAND = 4.0
-
 #: Largest number of smaller sets of pulleys :func:`_blocked` tries (every set on up to 10 pulleys).
 BLOCKED_SETS = 1023
-
-
-def check_geometry(route: Route, string: StringRoute, f0: float, xi: float, ell: float) -> None:
-    """Refuse, before any solve, a route that cannot hold at the load: the string route passes
-    through a pulley, deeper than a bent rod can leave it, over every set of pulleys the rod
-    could touch. (Never a lone pulley, nor pull directions exactly opposite: there a straight
-    rod that touches nothing is an equilibrium.)
-
-    The string route over the pulleys the taut string touches (:func:`string_kinds`), and over
-    every smaller set in route order (a rod that misses the others, passed by straight parts),
-    is tested against every pulley of the route (:func:`capstan_ocp.routes.obstruction`) with
-    the depth ``BAND sqrt(xi / f0)``. On a free arm of tension F and no end moment the first
-    integral ``H = n.d1 + xi kappa^2 / 2`` bounds ``xi kappa^2 / 2 <= 2 F``, and
-    ``xi kappa = F delta`` with delta the distance from the force line: the arm keeps within
-    ``2 sqrt(xi / F)`` of its force line, and F >= f0 on a rod sliding toward ``s = ell``. So a
-    rod whose contacts are arcs stays within a few elastica lengths of its string route, and
-    one whose string route enters a pulley deeper than ``BAND`` of them must pass through it.
-    That is an estimate for arcs (near the string limit), not a bound: at loads where the
-    contacts are points, a lever can leave the string route anywhere (a two-pulley route whose
-    string route's loaded arm enters pulley 1 by 1.8 thicknesses, 0.9 elastica lengths, has a
-    point/point lever at f0 = 0.02), so the depth asked for grows as the load falls and the
-    check refuses nothing at such loads. A route that fails to solve says the same geometric
-    reason in its error (:func:`_why_blocked`).
-
-    Raises
-    ------
-    NoEquilibriumError
-        One line: which part of the string route enters which pulley, how deep.
-    """
-    if len(route.pulleys) == 1 or float(np.dot(route.pull0, route.pullL)) <= -1 + 1e-12:
-        return  # a lone pulley's arms and arc only touch it; opposite pulls hold a straight rod anywhere
-    depth = BAND * math.sqrt(xi / f0)
-    if depth >= max(q.R for q in route.pulleys):
-        return  # no part can pass deeper than that into a contact circle
-    touched = list(_touched(route))
-    blocked = _blocked(route, touched, ell, depth)
-    if blocked and blocked[1] is None and blocked[2]:
-        raise NoEquilibriumError(
-            f"route at f0 = {f0:.6g} cannot hold: the string route over pulleys {', '.join(map(str, touched))} "
-            f"passes through a pulley ({blocked[0]}), deeper than {BAND:g} elastica lengths sqrt(xi/f0) = "
-            f"{depth:.3g}, and so does the string route over every smaller set of them: move that pulley, or "
-            f"change the pull directions or the sides")
 
 
 def _why_blocked(route: Route, string: StringRoute, ell: float) -> str:
@@ -460,8 +414,7 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
         Bad input (:func:`check_route`), before any solve.
     NoEquilibriumError
         No regime gives an admissible equilibrium (the reason names the failing margins, and
-        first, where the string route passes through a pulley, that geometric reason); or,
-        before any solve, a route that cannot hold at the load (:func:`check_geometry`).
+        first, where the string route passes through a pulley, that geometric reason).
     ToleranceNotReached
         ``tol`` was not reached on the finest mesh of the ladder.
     ConvergenceError
@@ -489,7 +442,6 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
                       guess if guess.route == route else None, method)
         sol.stats["steps"] = 0
     else:
-        check_geometry(route, string, f0, xi, ell)
         try:
             sol = _cold(route, string, f0, xi, ell, mesh, extensible)
         except (ConvergenceError, NoEquilibriumError) as exc:

@@ -334,6 +334,7 @@ def string_wraps(route: Route, touched) -> dict:
     half a turn.
 
     >>> import math
+    >>> from capstan_ocp.routes import Pulley, Route, string_wraps
     >>> r = Route([Pulley((0, 0), 5, 0.35, "right"), Pulley((150, 7.5), 8, 0.2, "left")], (0, -1), (0, -1))
     >>> {i: round(math.degrees(w), 9) for i, w in string_wraps(r, [0]).items()}
     {0: 180.0}
@@ -384,6 +385,7 @@ def obstruction(string: StringRoute, L0: float, L1: float, obstacles=None, names
 
     Examples
     --------
+    >>> from capstan_ocp.routes import Pulley, Route, obstruction, string_route
     >>> r = Route([Pulley((0, 0), 5, 0.35, "right"), Pulley((-3, -40), 5, 0.2, "right")], (0, -1), (1, 0))
     >>> obstruction(string_route(r), 100.0, 100.0)
     'the loaded arm (along pull0) passes 0 from the centre of pulley 1, inside its contact radius 3'

@@ -200,8 +200,8 @@ P = Pulley
 
 #: Routes whose string route passes through a pulley: name -> (route, what the reason names).
 #: Each of these has a smaller set of pulleys whose string route clears them all, so a rod that
-#: misses pulleys may hold: none is refused before solving (check_geometry), and a failed solve
-#: says the geometric reason.
+#: misses pulleys may hold: none is refused before solving, and a failed solve says the
+#: geometric reason.
 THROUGH = {
     # f0 pulls the rod's end down the line x = -3, through the centre of pulley 1.
     "a pull direction into the next pulley": (
@@ -223,19 +223,12 @@ THROUGH = {
         "the arc on pulley 1 passes 2.5 from the centre of pulley 0", "misses pulley 1"),
 }
 
-#: Pulled apart almost along the line of the two pulleys: each one's arm runs through the other,
-#: for the pair and for either pulley alone, half a thickness from its centre.
-OPPOSED = Route([P((0, 0), 5, 0.3, "right"), P((50, -3), 5, 0.3, "left")], (1, 0.01), (-1, 0.01))
-
-
 @pytest.mark.parametrize("name", THROUGH)
 def test_the_geometric_reason_of_a_string_route_through_a_pulley(name):
     route, says, misses = THROUGH[name]
     string = check_route(route, 1 / 12, 400.0)
     why = route_solver._why_blocked(route, string, 400.0)
     assert says in why and f"only a rod that {misses} would clear them all" in why
-    for f0 in (1e-3, 0.02, 0.3):  # a rod that misses a pulley may hold: not refused before solving
-        route_solver.check_geometry(route, string, f0, 1 / 12, 400.0)
 
 
 def test_a_failed_solve_says_the_geometric_reason_first(monkeypatch):
@@ -253,27 +246,6 @@ def test_a_failed_solve_says_the_geometric_reason_first(monkeypatch):
     assert text.startswith("route at f0 = 0.02: the string route over pulleys 0, 1, 2 passes through a pulley")
     assert says in text and text.endswith("(route at f0 = 0.02: no start converged (IPOPT ...))")
     assert err.value.last == [1.0] and err.value.residual == 2.0
-
-
-def test_a_route_that_cannot_hold_at_the_load_is_refused_before_any_solve(monkeypatch):
-    def no_solve(*args, **kwargs):
-        raise AssertionError("a solve was started")
-
-    monkeypatch.setattr(route_solver, "_cold", no_solve)
-    with pytest.raises(co.NoEquilibriumError, match=r"^route at f0 = 0\.3 cannot hold: ") as err:
-        co.solve_route(0.3, OPPOSED, ell=400.0)
-    text = str(err.value)
-    assert "the loaded arm (along pull0) passes 0.4998 from the centre of pulley 1" in text
-    assert "deeper than 4 elastica lengths sqrt(xi/f0) = 2.11" in text and "\n" not in text
-
-
-def test_the_depth_asked_for_grows_as_the_load_falls():
-    """0.5 from the centre of a contact radius of 3 is 2.5 deep: refused where 4 sqrt(xi/f0) < 2.5
-    (f0 > 16 xi / 2.5^2 = 0.213), left to the solver below."""
-    string = check_route(OPPOSED, 1 / 12, 400.0)
-    route_solver.check_geometry(OPPOSED, string, 0.2, 1 / 12, 400.0)
-    with pytest.raises(co.NoEquilibriumError):
-        route_solver.check_geometry(OPPOSED, string, 0.22, 1 / 12, 400.0)
 
 
 def test_a_shorter_rod_ends_before_the_pulley_its_arm_would_cross():
@@ -316,14 +288,12 @@ ISSUE_ITEM_0 = [
 def test_routes_that_hold_pass_the_checks():
     """The 24 routes of bench/scan_routes.py (every one solved), the issue's four of item 0 (each
     has an equilibrium), the issue's route whose answer misses pulley 1, and the same belt with
-    the drive pulley on the wrong side (the answer misses pulley 0): none is refused at any load,
-    and the string route of none passes through a pulley."""
+    the drive pulley on the wrong side (the answer misses pulley 0): the string route of none
+    passes through a pulley."""
     wrong_first = Route([P((0, 0), 5, 0.35, "left"), P((100, 0), 5, 0.2, "right")], (0, -1), (0, -1))
     for route, ell in _scan_routes() + ISSUE_ITEM_0 + [(DOWN, 420.0), (wrong_first, 400.0)]:
         string = check_route(route, 1 / 12, ell)
         assert route_solver._why_blocked(route, string, ell) == ""
-        for f0 in (1e-4, 0.02, 1.0):
-            route_solver.check_geometry(route, string, f0, 1 / 12, ell)
 
 
 def test_an_idler_passed_far_from_adds_nothing_to_the_classic_law():
