@@ -198,9 +198,15 @@ def plot_fit(res: FitResult, path=None, ax=None, n: int = 80):
     ax.axhline(math.exp(mc * sc.phi), color="tab:red", ls="--", lw=1,
                label=f"classic law fitted to the data, mu = {mc:.3g}")
     ax.axvline(res.f0_star * u, color="0.6", ls=":", lw=1, label="f0* at the fit")
-    ax.set_xlabel(f"f0 ({res.force_label})" if res.force_label != "EA" else "f0")
+    ax.set_xlabel(f"f0 / {res.force_label}")  # EA, or N for a fit in SI units (units.fit_friction_si)
     ax.set_ylabel("fl / f0")
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, 0.9))
+    # Every line drawn inside the limits, with a margin of 8% of their span on either side.
+    ys = np.concatenate([np.asarray(ln.get_ydata(), float) for ln in ax.get_lines()
+                         if ln.get_transform().contains_branch_seperately(ax.transData)[1]])
+    ys = ys[np.isfinite(ys)]
+    span = max(float(np.ptp(ys)), 1e-3 * float(np.max(np.abs(ys))), 1e-12)
+    ax.set_ylim(ys.min() - 0.08 * span, ys.max() + 0.08 * span)
+    ax.legend(fontsize=7, loc="best")
     if own:
         ax.set_title(f"Friction fitted to {len(res.f0)} loads, d = {sc.d:g}, xi = {sc.xi:.4g}", fontsize=9)
         if path is not None:

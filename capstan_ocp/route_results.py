@@ -250,10 +250,14 @@ class RouteSolution:
         return html_table("capstan_ocp RouteSolution", rows,
                           ("pulley", "kind", "s_a", "s_b", "s_c", "wrap (deg)", "tension in", "tension out"), body)
 
-    def plot(self, ax=None, forces: bool = True):
-        """Draw the rod over its pulleys to scale (:func:`capstan_ocp.plotting.plot_route`)."""
+    def plot(self, ax=None, forces: bool = True, zoom: bool = False, **kw):
+        """Draw the rod over its pulleys to scale (:func:`capstan_ocp.plotting.plot_route`).
+
+        With ``zoom=True``, also a close-up of each pulley; returns ``(ax, close_ups)`` then,
+        the Axes alone otherwise. Save with ``ax.figure.savefig(path)``.
+        """
         from .plotting import plot_route
-        return plot_route(self, ax=ax, forces=forces)
+        return plot_route(self, ax=ax, forces=forces, zoom=zoom, **kw)
 
 
 def route_solution(route, prob: Problem, w, params, sigma, widths, values, stats, xi, ell, extensible,

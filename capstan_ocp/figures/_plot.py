@@ -11,9 +11,9 @@ import numpy as np
 from matplotlib.figure import Figure
 
 
-def subplots(nrows: int = 1, ncols: int = 1, *, figsize=(7, 4.8), **kw):
-    """A new Figure and its Axes, as ``pyplot.subplots`` gives them, without pyplot."""
-    fig = Figure(figsize=figsize)
+def subplots(nrows: int = 1, ncols: int = 1, *, figsize=(7, 4.8), layout=None, **kw):
+    """A new Figure and its Axes, as ``pyplot.subplots`` gives them, without pyplot (``layout``: Figure's)."""
+    fig = Figure(figsize=figsize, layout=layout)
     return fig, fig.subplots(nrows, ncols, **kw)
 
 DIAMETERS = (1.0, 2.0, 5.0, 10.0)

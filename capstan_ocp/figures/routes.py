@@ -43,19 +43,13 @@ def main(out_dir="figures", quick: bool = False):
     loads = np.geomspace(0.3, 1e-4, 10 if quick else 40)
     for col, (name, route, ell, f_draw, color) in enumerate(SCENES):
         drawn = co.solve_route(f_draw, route, ell=ell)
-        drawn.plot(ax=axes[0, col])
+        if name == "two-pulley belt":  # the pulleys are small beside the spans: a close-up of each, inset
+            insets = [axes[0, col].inset_axes([x, y, 0.3, 0.3]) for x, y in ((0.3, 0.55), (0.55, 0.2))]
+            drawn.plot(ax=(axes[0, col], insets), zoom=True)  # capstan_ocp.plotting.plot_route
+        else:
+            drawn.plot(ax=axes[0, col])
         axes[0, col].set_title(f"{name} at f0 = {f_draw:g}, to scale: fl/f0 = {drawn.ratio:.5g} "
                                f"(classic {drawn.classic:.4g}); contacts {', '.join(drawn.kinds)}", fontsize=9)
-        if name == "two-pulley belt":  # the pulleys are small beside the spans: a close-up of each
-            for k, (q, where) in enumerate(zip(route.pulleys, ((0.3, 0.55), (0.55, 0.2)))):
-                inset = axes[0, col].inset_axes([where[0], where[1], 0.3, 0.3])
-                drawn.plot(ax=inset, forces=False)
-                inset.set_xlim(q.center[0] - 1.6 * q.d, q.center[0] + 1.6 * q.d)
-                inset.set_ylim(q.center[1] - 1.6 * q.d, q.center[1] + 1.6 * q.d)
-                inset.set_title(f"pulley {k}", fontsize=7)
-                inset.set_xlabel("")
-                inset.set_ylabel("")
-                inset.tick_params(labelsize=6)
         sols = co.sweep_route(loads, route, ell=ell)
         ax = axes[1, col]
         ax.semilogx(loads, [s.ratio for s in sols], "-", color=color, label="fl/f0, with bending")
@@ -67,7 +61,7 @@ def main(out_dir="figures", quick: bool = False):
                             ha="center")
         ax.axhline(co.string_route(route).ratio, ls=":", color="k", lw=1.2, label="classic exp(sum mu phi)")
         ax.axhline(thick_rod_law(route), ls="--", color=color, lw=1, label="thick-rod laws, multiplied")
-        ax.set_xlabel("f0 (units of EA)")
+        ax.set_xlabel("f0 / EA")
         ax.set_ylabel("fl / f0")
         ax.set_title(f"{name}: stars, each pulley's transition load (its index above)", fontsize=9)
         ax.legend(fontsize=8)
