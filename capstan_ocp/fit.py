@@ -178,14 +178,17 @@ def plot_fit(res: FitResult, path=None, ax=None, n: int = 80):
 
     The model curve is a sweep at the fitted parameters over the data's loads;
     the classic capstan law appears twice, with the fitted mu and with the mu
-    it would give from the data itself (the median of ``ln(fl/f0)/phi``).
+    it would give from the data itself (the median of ``ln(fl/f0)/phi``). The x axis is in
+    units of EA (``f0 / EA``), or in newtons for a fit in SI units (``f0 / N``,
+    :func:`capstan_ocp.units.fit_friction_si`); the y limits leave every line a margin of a
+    tenth of their span; the key stands beside the Axes.
     """
     from matplotlib.figure import Figure  # not pyplot: the backend stays the user's
 
     sc = res.scene
     own = ax is None
     if own:
-        fig = Figure(figsize=(6.5, 4.5))
+        fig = Figure(figsize=(8.5, 4.5), layout="constrained")
         ax = fig.subplots()
     u = res.force_unit
     lo, hi = res.f0.min(), res.f0.max()
@@ -200,13 +203,13 @@ def plot_fit(res: FitResult, path=None, ax=None, n: int = 80):
     ax.axvline(res.f0_star * u, color="0.6", ls=":", lw=1, label="f0* at the fit")
     ax.set_xlabel(f"f0 / {res.force_label}")  # EA, or N for a fit in SI units (units.fit_friction_si)
     ax.set_ylabel("fl / f0")
-    # Every line drawn inside the limits, with a margin of 8% of their span on either side.
+    # Every line drawn inside the limits, with a margin of 10% of their span on either side (1/12 of the height).
     ys = np.concatenate([np.asarray(ln.get_ydata(), float) for ln in ax.get_lines()
                          if ln.get_transform().contains_branch_seperately(ax.transData)[1]])
     ys = ys[np.isfinite(ys)]
     span = max(float(np.ptp(ys)), 1e-3 * float(np.max(np.abs(ys))), 1e-12)
-    ax.set_ylim(ys.min() - 0.08 * span, ys.max() + 0.08 * span)
-    ax.legend(fontsize=7, loc="best")
+    ax.set_ylim(ys.min() - 0.1 * span, ys.max() + 0.1 * span)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)  # beside: no line hidden
     if own:
         ax.set_title(f"Friction fitted to {len(res.f0)} loads, d = {sc.d:g}, xi = {sc.xi:.4g}", fontsize=9)
         if path is not None:

@@ -134,9 +134,10 @@ class _LabelPlacer:
     directions ``u(a0 + j 20 deg)``, j = 0, 1, -1, 2, -2, ..., where ``u(a0)`` is the outward direction
     from the centroid of the rod's centre line to the anchor. The first candidate whose box (with a
     1.5 px margin) lies inside the Axes and meets no other label, no tick label, no Axes listed in
-    ``avoid``, no pulley disc and no drawn segment (the rod's faces, the force arrows) is taken. When a
-    label finds no room, its short form is tried (the pulley's index); when that too finds none, the
-    candidate with the fewest conflicts is taken.
+    ``avoid``, no pulley disc and no drawn segment (the rod's faces, the force arrows) is taken. The
+    long form of a label is tried within three text heights of its pulley only; then its short form
+    (the pulley's index), anywhere in the Axes; when that too finds no room, the candidate with the
+    fewest conflicts is taken. The same figure gives the same places: nothing here is random.
     """
 
     def __init__(self, ax, labels, anchors, radii, texts, segments, centroid, avoid=()):
@@ -204,10 +205,20 @@ class _LabelPlacer:
             lab.set_text(text)
             lab.xyann = tuple((centre - c) / per_point)
             boxes.append(box)
+            # A label apart from its pulley (farther than half its height) gets a thin leader line to the
+            # pulley's edge, which the later labels avoid too.
+            gap = math.hypot(*(np.clip(c, box[:2], box[2:]) - c)) - r
+            if lab.arrow_patch is not None:
+                lab.arrow_patch.set_visible(gap > 0.5 * h)
+                lab.arrow_patch.shrinkB = (r + 1.0) / per_point
+                if gap > 0.5 * h:
+                    P, Q = np.vstack([P, centre]), np.vstack([Q, c])
 
 
 class _Placer(_LabelPlacer):
-    """A :class:`_LabelPlacer` as an artist of the Axes: drawn just before the texts (zorder 2.9 < 3)."""
+    """A :class:`_LabelPlacer` with an artist of the Axes that runs it: drawn just before the texts (zorder
+    2.9 < 3), after the layout. The Artist class is made here, so that importing this module imports no
+    matplotlib."""
 
     def __init__(self, *args, **kw):
         from matplotlib.artist import Artist
@@ -368,12 +379,22 @@ def plot_route(sol, ax=None, forces: bool = True, color: str = "tab:blue", zoom:
         close = []
     drawn = _draw_route(ax, sol, line, forces, color)
     pts = np.concatenate([drawn["points"], _route_extent(sol, line)[0]])
-    _frame(ax, pts, drawn["extent"])
+    # Room for the labels around the route: about two lines of text (0.4 in; 0.25 in for the index
+    # alone), in data units at the Axes' present size (equal aspect: the longer side sets the scale).
+    fig = ax.get_figure(root=True)
+    box = ax.get_position()
+    w_in, h_in = box.width * fig.get_figwidth(), box.height * fig.get_figheight()
+    pad = 0.04 * drawn["extent"] + 1.0
+    per_in = max((np.ptp(pts[:, 0]) + 2 * pad) / w_in, (np.ptp(pts[:, 1]) + 2 * pad) / h_in)
+    room = (0.25 if zoom else 0.4) * per_in
+    _frame(ax, np.concatenate([pts, pts.min(axis=0)[None, :] - room, pts.max(axis=0)[None, :] + room]),
+           drawn["extent"])
     labels, texts = [], []
     for k, q in enumerate(sol.route.pulleys):
         full = _pulley_title(sol, k)
         labels.append(ax.annotate(full, q.center, xytext=(0.0, 0.0), textcoords="offset points", ha="center",
-                                  va="center", fontsize=7, annotation_clip=False))
+                                  va="center", fontsize=7, annotation_clip=False,
+                                  arrowprops=dict(arrowstyle="-", color="0.45", lw=0.6, shrinkA=1.0)))
         labels[-1].set_in_layout(False)
         texts.append((str(k),) if zoom else (full, str(k)))
     placer = _Placer(ax, labels, [q.center for q in sol.route.pulleys], [q.d / 2 for q in sol.route.pulleys],

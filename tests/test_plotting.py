@@ -346,3 +346,16 @@ def test_sweep_and_fit_axes_say_their_units():
     si = copy.copy(fit)
     si.force_unit, si.force_label = 1.0e4, "N"  # as units.fit_friction_si reports a fit
     assert si.plot().get_xlabel() == "f0 / N"
+
+
+def test_the_overlap_check_sees_overlaps():
+    """The measure used above finds two texts drawn on one another, and a text on a tick label."""
+    fig = Figure()
+    ax = fig.subplots()
+    ax.set_xlim(0, 1)
+    ax.text(0.5, 0.5, "one label")
+    ax.text(0.52, 0.5, "another")
+    ax.annotate("on the tick", (0.0, 0.0), xytext=(0, -8), textcoords="offset points", annotation_clip=False)
+    pairs = _overlapping_texts(fig, _render(fig))
+    assert ("one label", "another") in pairs
+    assert any("on the tick" in p for p in pairs)

@@ -98,8 +98,7 @@ def test_the_route_picture_is_to_scale():
     assert np.allclose(np.hypot(xo_ - xi_, yo_ - yi_), 1.0)
     discs = ax.patches[:2]
     for disc, q in zip(discs, SHORT.pulleys):
-        xy = disc.get_xy()
-        assert np.allclose(np.hypot(xy[:, 0] - q.center[0], xy[:, 1] - q.center[1]), q.d / 2)
+        assert np.allclose(disc.center, q.center) and disc.radius == pytest.approx(q.d / 2, rel=1e-15)  # a Circle
         for x, y in ((xi_, yi_), (xo_, yo_)):
             assert np.hypot(x - q.center[0], y - q.center[1]).min() > q.d / 2 - 1e-6
     assert ax.get_aspect() == 1.0

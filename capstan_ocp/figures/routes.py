@@ -44,7 +44,7 @@ def main(out_dir="figures", quick: bool = False):
     for col, (name, route, ell, f_draw, color) in enumerate(SCENES):
         drawn = co.solve_route(f_draw, route, ell=ell)
         if name == "two-pulley belt":  # the pulleys are small beside the spans: a close-up of each, inset
-            insets = [axes[0, col].inset_axes([x, y, 0.3, 0.3]) for x, y in ((0.3, 0.55), (0.55, 0.2))]
+            insets = [axes[0, col].inset_axes([x, y, 0.3, 0.3]) for x, y in ((0.3, 0.55), (0.55, 0.06))]
             drawn.plot(ax=(axes[0, col], insets), zoom=True)  # capstan_ocp.plotting.plot_route
         else:
             drawn.plot(ax=axes[0, col])
