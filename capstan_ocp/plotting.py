@@ -580,7 +580,7 @@ def plot_sweep(res, y: str = "ratio", ax=None, classic: bool = True):
 
     if y not in COLUMNS or y in ("status", "regime", "reason"):
         raise ValueError(f"y must be a numeric column of the sweep table ({', '.join(COLUMNS[:16])}, ...), got {y!r}")
-    ax = new_axes() if ax is None else ax
+    ax = new_axes(figsize=(8.0, 4.8)) if ax is None else ax
     rows = res.rows()
     x = res.column(res.vary, rows)
     vals = res.column(y, rows)
@@ -605,5 +605,5 @@ def plot_sweep(res, y: str = "ratio", ax=None, classic: bool = True):
     fixed = {k: getattr(sc, k) for k in SCALARS if k not in (res.vary, "phi")}
     ax.set_title(", ".join(f"{k} = {v:.4g}" for k, v in fixed.items())
                  + ("" if res.vary == "phi" else f", phi = {math.degrees(sc.phi):.4g} deg"), fontsize=9)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)  # beside: hides no line
     return ax

@@ -408,6 +408,8 @@ class Solution:
     def plot(self, ax=None, forces: bool = True, p2: bool = False, **kw):
         """Draw the rod over the cylinder, to scale (:func:`capstan_ocp.plotting.plot_solution`).
 
+        With a key beside the rod (``legend=False`` leaves it out); ``p2=True`` adds p2 along the
+        rod, the concentrated forces on a twin axis of their own (units of EA).
         Returns the Axes (and the p2 Axes with ``p2=True``); save with ``ax.figure.savefig(path)``.
         """
         from .plotting import plot_solution
