@@ -147,12 +147,16 @@ def string_path(route: Route, string: StringRoute, f0: float, xi: float, ell: fl
                       np.full(n, T * t[0]), np.full(n, T * t[1])))
         return s0 + length
 
-    theta0 = st.directions[0]
-    s0 = straight(st.touchdown[0] - L0 * np.array([math.cos(theta0), math.sin(theta0)]), theta0, L0, T)
+    # The tangent angle is continuous along the rod (a joint's equation is ``th = alpha - sigma pi/2``,
+    # not modulo 2 pi): each straight part continues the angle at the end of the arc before it, on
+    # its branch, not atan2's (-pi, pi] (a jump of 2 pi there left every start of a route whose
+    # string route turns through the angle pi far from convergence).
+    theta = _unwrapped(st.directions, st.wraps, [route.pulleys[i].sigma for i in touched])
+    s0 = straight(st.touchdown[0] - L0 * np.array([math.cos(theta[0]), math.sin(theta[0])]), theta[0], L0, T)
     for k, i in enumerate(touched):
         q: Pulley = route.pulleys[i]
         wrap, sg, R = float(st.wraps[k]), q.sigma, q.R
-        th_in = st.directions[k]
+        th_in = theta[k]
         u = np.linspace(0.0, 1.0, 60)
         th = th_in - sg * wrap * u
         alpha = th + sg * math.pi / 2
@@ -165,10 +169,23 @@ def string_path(route: Route, string: StringRoute, f0: float, xi: float, ell: fl
         contacts[i] = ("arc", s0, s0 + R * wrap, math.sqrt(xi * T) / R)
         s0 += R * wrap
         if k < len(touched) - 1:
-            s0 = straight(st.liftoff[k], st.directions[k + 1], float(st.spans[k]), T)
-    straight(st.liftoff[-1], st.directions[-1], L1, T)
+            s0 = straight(st.liftoff[k], theta[k + 1], float(st.spans[k]), T)
+    straight(st.liftoff[-1], theta[-1], L1, T)
     arrays = [np.concatenate(a) for a in zip(*parts)]
     return Path(*arrays, contacts=contacts, fl=T)
+
+
+def _unwrapped(directions, wraps, sigmas) -> np.ndarray:
+    """The string route's straight parts' angles on one continuous branch along the rod.
+
+    ``directions[k]`` are atan2's; the rod turns by ``-sigma_k phi_k`` on pulley k, so the part after it
+    has the angle ``theta_k - sigma_k phi_k``, equal to ``directions[k + 1]`` modulo 2 pi.
+    """
+    theta = [float(directions[0])]
+    for k, (w, sg) in enumerate(zip(wraps, sigmas)):
+        end = theta[-1] - sg * float(w)
+        theta.append(float(directions[k + 1]) + 2 * math.pi * round((end - float(directions[k + 1])) / (2 * math.pi)))
+    return np.array(theta)
 
 
 def path_of(sol: "RouteSolution") -> Path:
