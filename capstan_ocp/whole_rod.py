@@ -24,6 +24,15 @@ with ``n(0) = -f0 e0``, ``m(0) = 0``, ``n(ell) = fl eL``, ``m(ell) = 0`` and the
 ``r(0).e0 = r(ell).eL``. The scheme is second order where the solution is smooth and first
 order across the contact's ends: about 1e-4 in fl/f0 at a few thousand intervals.
 
+**Self-contact.** The equations know nothing of the rod's own thickness: a rod that loops
+around, or whose arms cross, satisfies them as well as one that does not. Such a rod is no
+equilibrium of the problem (self-contact is not modelled), so each answer is checked as the
+regimes' are (:func:`capstan_ocp.solution.self_contact_margin`): the distance between the
+centre lines of parts more than ``SELF_CONTACT_GAP`` thicknesses apart along the rod, less
+one thickness, must be ``>= -ADMISSIBILITY_TOL``. A rod that crosses or touches itself is
+refused with :class:`~capstan_ocp.errors.NoEquilibriumError`, which names where and keeps the
+rod found as its ``rod`` attribute (for a study, never as an answer).
+
 Requires nothing beyond CasADi; it is slow (seconds) and meant for tests and studies.
 """
 from __future__ import annotations
@@ -36,8 +45,9 @@ import casadi as ca
 import numpy as np
 
 from .assembler import serialized
-from .errors import ConvergenceError
+from .errors import ConvergenceError, NoEquilibriumError
 from .scene import Scene
+from .solution import ADMISSIBILITY_TOL, SELF_CONTACT_GAP, self_contact_margin
 
 __all__ = ["WholeRod", "WholeRoute", "whole_rod", "whole_route"]
 
@@ -76,6 +86,9 @@ class WholeRod:
         lambda_c2; at b of a sliding arc, the touch-down layer's share). A point contact has ``"c"``.
     complementarity : float
         ``max p2 g`` over f0 at the end of the homotopy.
+    self_contact : float
+        :func:`capstan_ocp.solution.self_contact_margin` of the centre line (``>= 0``: the rod
+        clears itself by a thickness; a returned rod has it ``>= -ADMISSIBILITY_TOL``).
     """
 
     scene: Scene
@@ -93,6 +106,7 @@ class WholeRod:
     s_c: float | None
     impulses: dict
     complementarity: float
+    self_contact: float
     w: np.ndarray = field(repr=False, default=None)
 
     @property
@@ -216,6 +230,8 @@ def whole_rod(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float
     ------
     ConvergenceError
         If IPOPT fails at a step of the homotopy.
+    NoEquilibriumError
+        If the rod found crosses or touches itself (:func:`_refuse_self_contact`).
     """
     scene = Scene(f0, d, mu, xi, ell, phi)
     if not isinstance(n, int) or n < 10:
@@ -246,7 +262,38 @@ def whole_rod(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float
             return float(n2[max(i - k, 0)] - n2[min(i + k, n)])
 
         imp = {"c": jump(idx[-1] + 1)} if kind == "point" else {"b": jump(idx[0]), "c": jump(idx[-1] + 1)}
-    return WholeRod(scene, fl, s, x, y, th, m, p2, gap, _touching(gap, p2, d, f0), kind, s_b, s_c, imp, comp, w)
+    rod = WholeRod(scene, fl, s, x, y, th, m, p2, gap, _touching(gap, p2, d, f0), kind, s_b, s_c, imp, comp,
+                   self_contact_margin(s, x, y), w)
+    return _refuse_self_contact(rod, f"whole rod at f0 = {f0:.6g}")
+
+
+def _refuse_self_contact(rod, what: str):
+    """rod, unless its centre line crosses or touches itself: then NoEquilibriumError, the rod as its ``rod``.
+
+    Touching is ``self_contact < -ADMISSIBILITY_TOL``: two parts more than ``SELF_CONTACT_GAP``
+    thicknesses apart along the rod closer than one thickness; crossing is their distance 0. The
+    reason names the arclengths of the closest such pair (:func:`_closest_parts`).
+    """
+    if rod.self_contact >= -ADMISSIBILITY_TOL:
+        return rod
+    a, b, dist = _closest_parts(rod.s, rod.x, rod.y)
+    how = "crosses itself" if rod.self_contact <= -1.0 + 1e-9 else f"touches itself ({1 + rod.self_contact:.3g} apart)"
+    exc = NoEquilibriumError(f"{what}: the rod {how} near s = {a:.4g} and s = {b:.4g}, and self-contact is not "
+                             f"modelled (self-contact margin {rod.self_contact:.3g})")
+    exc.rod = rod
+    raise exc
+
+
+def _closest_parts(s, x, y, spacing: float = 0.5, most: int = 3000) -> tuple:
+    """The arclengths of the closest two nodes more than ``SELF_CONTACT_GAP`` apart along the rod, and
+    their distance, among nodes about ``spacing`` thicknesses apart (at most ``most`` of them)."""
+    k = np.unique(np.linspace(0, s.size - 1, min(most, max(2, int(s[-1] / spacing) + 1))).round().astype(int))
+    ss, xx, yy = s[k], x[k], y[k]
+    d = np.hypot(xx[:, None] - xx[None, :], yy[:, None] - yy[None, :])
+    d[np.abs(ss[:, None] - ss[None, :]) <= SELF_CONTACT_GAP] = np.inf
+    i, j = np.unravel_index(int(np.argmin(d)), d.shape)
+    i, j = min(i, j), max(i, j)
+    return float(ss[i]), float(ss[j]), float(d[i, j])
 
 
 def _homotopy(solver, out, n_eq, n_gap, w, params, steps=HOMOTOPY):
@@ -297,6 +344,8 @@ class WholeRoute:
     spans : tuple of (float, float) or None
         First and last arclength in contact with each pulley.
     complementarity : float
+    self_contact : float
+        As :attr:`WholeRod.self_contact`.
     """
 
     route: object
@@ -312,6 +361,7 @@ class WholeRoute:
     kinds: tuple
     spans: tuple
     complementarity: float
+    self_contact: float
 
     @property
     def ratio(self) -> float:
@@ -337,6 +387,16 @@ def whole_route(f0: float, route, xi: float = 1.0 / 12.0, ell: float = 400.0, *,
     Returns
     -------
     WholeRoute
+
+    Raises
+    ------
+    ValueError
+        A bad route or rod (:func:`capstan_ocp.route_solver.check_route`), or n.
+    ConvergenceError
+        If IPOPT fails at a step of the homotopy.
+    NoEquilibriumError
+        If the rod found crosses or touches itself: a loop beside a pulley instead of its wrap
+        satisfies the equations as well (:func:`_refuse_self_contact`).
     """
     from .route_solver import check_route
 
@@ -351,5 +411,6 @@ def whole_route(f0: float, route, xi: float = 1.0 / 12.0, ell: float = 400.0, *,
                                                            ROUTE_HOMOTOPY)
     s = np.linspace(0, ell, n + 1)
     sets = [_contact_set(s, gap[:, j], p2[:, j], q.d, f0) for j, q in enumerate(route.pulleys)]
-    return WholeRoute(route, f0, fl, s, x, y, th, m, p2, gap, tuple(c[0] for c in sets),
-                      tuple(None if c[1] is None else (c[1], c[2]) for c in sets), comp)
+    rod = WholeRoute(route, f0, fl, s, x, y, th, m, p2, gap, tuple(c[0] for c in sets),
+                     tuple(None if c[1] is None else (c[1], c[2]) for c in sets), comp, self_contact_margin(s, x, y))
+    return _refuse_self_contact(rod, f"whole route at f0 = {f0:.6g}")

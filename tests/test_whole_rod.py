@@ -76,3 +76,46 @@ def test_whole_route_confirms_each_pulleys_contact():
             fine = whole_route(f0, route, ell=120.0, n=2 * n)
             assert fine.kinds == sol.kinds
             assert abs(fine.ratio / sol.ratio - 1) < 0.6 * abs(rod.ratio / sol.ratio - 1)
+
+
+def _segments_cross(x, y, gap_nodes):
+    """Whether two segments of the polyline (x, y) more than gap_nodes apart along it properly
+    intersect: a brute-force test, independent of capstan_ocp.solution.self_contact_margin."""
+    P = np.stack([x, y], axis=1)
+    a, b = P[:-1], P[1:]
+
+    def orient(p, q, r):
+        return (q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1]) - (q[..., 1] - p[..., 1]) * (r[..., 0] - p[..., 0])
+
+    A, B, C, D = a[:, None], b[:, None], a[None, :], b[None, :]
+    cross = (orient(A, B, C) * orient(A, B, D) < 0) & (orient(C, D, A) * orient(C, D, B) < 0)
+    i, j = np.indices(cross.shape)
+    return bool((cross & (j - i > gap_nodes)).any())
+
+
+CROSSING_PHI = math.radians(250.0)  # load lines meeting below the cylinder: the string's arms cross
+
+
+def test_whole_rod_refuses_a_rod_that_crosses_itself():
+    """Past half a turn the arms of the string's shape cross below the cylinder, and the whole rod's
+    equations, which know nothing of its thickness, converge to a rod whose arms still cross
+    (fl/f0 about 3 at phi = 250 degrees). That is no equilibrium: whole_rod refuses it, naming the
+    crossing, and the rod it found does cross (segment by segment, tested here independently)."""
+    n = 200
+    with pytest.raises(co.NoEquilibriumError, match="crosses itself") as info:
+        whole_rod(2e-2, 5.0, 0.35, phi=CROSSING_PHI, n=n)
+    rod = info.value.rod
+    assert rod.complementarity < 1e-9  # a converged solution of the equations, refused for crossing
+    assert _segments_cross(rod.x, rod.y, gap_nodes=int(3.0 / (40.0 / n)))
+    assert rod.self_contact < -0.99
+
+
+def test_whole_route_refuses_a_rod_that_crosses_itself():
+    """The same check in whole_route: the scene as a one-pulley route."""
+    from capstan_ocp.whole_rod import whole_route
+
+    n = 200
+    with pytest.raises(co.NoEquilibriumError, match="crosses itself") as info:
+        whole_route(2e-2, co.Route.single(5.0, 0.35, CROSSING_PHI), ell=40.0, n=n)
+    rod = info.value.rod
+    assert _segments_cross(rod.x, rod.y, gap_nodes=int(3.0 / (40.0 / n)))
