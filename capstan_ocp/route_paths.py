@@ -133,7 +133,11 @@ def cut_of(regime: Regime, route: Route, path: Path, f0: float, xi: float, exten
 
 
 def string_path(route: Route, string: StringRoute, f0: float, xi: float, ell: float, kinds: tuple) -> Path:
-    """The string route as a path: straight spans, arcs on the pulleys touched, tension by exp(mu phi)."""
+    """The string route as a path: straight spans, arcs on the pulleys touched, tension by exp(mu phi).
+
+    Its tangent angle is continuous along the rod (:func:`_unwrapped`), as the regimes' unknowns
+    are: on pulley k it turns from ``theta_k`` to ``theta_k+1 = theta_k - sigma_k phi_k``.
+    """
     touched = [i for i, k in enumerate(kinds) if k != "none"]
     sub = Route(tuple(route.pulleys[i] for i in touched), route.pull0, route.pullL)
     st = string_route(sub) if len(touched) < len(kinds) else string
@@ -149,8 +153,9 @@ def string_path(route: Route, string: StringRoute, f0: float, xi: float, ell: fl
 
     # The tangent angle is continuous along the rod (a joint's equation is ``th = alpha - sigma pi/2``,
     # not modulo 2 pi): each straight part continues the angle at the end of the arc before it, on
-    # its branch, not atan2's (-pi, pi] (a jump of 2 pi there left every start of a route whose
-    # string route turns through the angle pi far from convergence).
+    # its branch, not atan2's (-pi, pi]. A jump of 2 pi where the rod's direction crosses -x left
+    # every start of such a route far from convergence (issue 25: 5 of 12 orientations of one
+    # pulley refused), and whole_route, from this path too, converged to a rod looping there.
     theta = _unwrapped(st.directions, st.wraps, [route.pulleys[i].sigma for i in touched])
     s0 = straight(st.touchdown[0] - L0 * np.array([math.cos(theta[0]), math.sin(theta[0])]), theta[0], L0, T)
     for k, i in enumerate(touched):
