@@ -120,7 +120,7 @@ def main(verbose: bool = False, check_every: int = 7):
             checked += 1
             try:
                 rod = whole_route(float(f0), route, ell=ELL, n=1200)
-            except co.ConvergenceError as exc:
+            except co.CapstanError as exc:  # unconverged, or a rod that crosses itself (refused)
                 unconverged.append(f"{pos} {side} d1={d1} f0={f0:.3g}: {exc}")
                 continue
             same = consistent(sol, rod, ELL / 1200) and abs(rod.ratio / sol.ratio - 1) < RATIO_TOL
