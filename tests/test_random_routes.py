@@ -195,8 +195,8 @@ def test_one_pulley_route_is_the_same_in_every_orientation():
 
 
 #: Short-span routes (spans of 20 to 40, arms of 20, f0 >= 0.01): the seeds of their draws. The
-#: first runs always; the others, slower than the suite affords (about 30 s each), with
-#: CAPSTAN_OCP_SLOW=1 in the environment.
+#: first runs always; the others (about 16 s each on 2 shared cores, more than the file's budget
+#: of 90 s leaves) with CAPSTAN_OCP_SLOW=1 in the environment.
 SHORT_SEEDS = (1, 2, 3)
 SLOW = os.environ.get("CAPSTAN_OCP_SLOW") == "1"
 
@@ -207,7 +207,7 @@ def short_route(seed: int) -> tuple:
 
 
 @pytest.mark.parametrize("seed", [s if s == SHORT_SEEDS[0] else pytest.param(
-    s, marks=pytest.mark.skipif(not SLOW, reason="whole_route, about 30 s: set CAPSTAN_OCP_SLOW=1"))
+    s, marks=pytest.mark.skipif(not SLOW, reason="whole_route, about 16 s: set CAPSTAN_OCP_SLOW=1"))
     for s in SHORT_SEEDS])
 def test_random_short_span_route_agrees_with_the_whole_rod(seed):
     """SLOW (whole_route, the contact-agnostic whole rod, at h = 0.4 and 0.2). Where the span is a
@@ -215,7 +215,7 @@ def test_random_short_span_route_agrees_with_the_whole_rod(seed):
     ends within 3 intervals of solve_route's; its kind too, but for an arc shorter than a
     thickness and 6 intervals, which it may call a point), and its fl/f0, first order in h, moves
     toward solve_route's as h halves (by 0.53 on seed 1) and is within 5e-3 of it at h = 0.2
-    (3.5e-3 on seed 1; 2.1e-3 at h = 0.1)."""
+    (3.5e-3 on seed 1; 2.1e-3 at h = 0.1, 1.1e-3 at h = 0.05)."""
     from capstan_ocp.whole_rod import whole_route
 
     f0, route, ell = short_route(seed)
