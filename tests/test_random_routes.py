@@ -35,7 +35,7 @@ import numpy as np
 import pytest
 
 import capstan_ocp as co
-from capstan_ocp.route_paths import polyline_length, string_kinds, string_path
+from capstan_ocp.route_paths import end_arms, polyline_length, string_kinds, string_path
 from capstan_ocp.routes import string_route
 
 XI = 1.0 / 12.0
@@ -145,7 +145,6 @@ def _premises(f0, route, ell):
     """The derivation's premises hold for the scene: span and arms long in elastica lengths."""
     st = string_route(route)
     lam = math.sqrt(XI / f0)  # the longest elastica length on the rod (tension >= f0 everywhere)
-    from capstan_ocp.route_paths import end_arms
     arms = end_arms(route, st, ell)
     assert st.spans[0] / lam > 20 and 2 * min(arms) / lam > 25
 
