@@ -12,7 +12,7 @@ All in one process, side by side, medians over repeats:
   the one-pulley route's (the baseline, measured in the same run).
 
 Routes: the one-pulley route (d = 5, mu = 0.35, phi = pi, ell = 40); the two-pulley belt and the
-three-pulley serpentine of :mod:`capstan_ocp.figures.routes`.
+three-pulley serpentine of problems/routes.py.
 
 Run: ``python bench/bench_routes.py [--repeats 5]``
 """
@@ -20,15 +20,19 @@ from __future__ import annotations
 
 import argparse
 import statistics
+import sys
 import time
 import warnings
+from pathlib import Path
 
 import numpy as np
 
 import capstan_ocp as co
 from capstan_ocp.assembler import route_problem
-from capstan_ocp.figures.routes import BELT, BELT_ELL, SERPENTINE, SERPENTINE_ELL
 from capstan_ocp.regimes import route_regime
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # problems/ is the repository's, not installed
+from problems.routes import BELT, BELT_ELL, SERPENTINE, SERPENTINE_ELL  # noqa: E402
 
 ROUTES = {"one pulley": (co.Route.single(5.0, 0.35), 40.0), "two-pulley belt": (BELT, BELT_ELL),
           "serpentine (3)": (SERPENTINE, SERPENTINE_ELL)}

@@ -25,12 +25,14 @@ point failed, unless ``--allow-failures`` is given.
 from __future__ import annotations
 
 import argparse
+import importlib
 import io
 import math
 import os
 import sys
 import warnings
 from fractions import Fraction
+from pathlib import Path
 
 import numpy as np
 
@@ -563,8 +565,7 @@ def _run(args, given: set[str] = frozenset()) -> int:
     elif args.cmd == "route":
         print(_route(args))
     elif args.cmd == "figures":
-        from .figures import run_all
-
+        run_all = _figure_scripts().run_all
         _write(args.out, lambda p: os.makedirs(p, exist_ok=True))  # a folder it cannot make: before the work
         try:
             paths = run_all(args.out, quick=args.quick)
@@ -573,6 +574,24 @@ def _run(args, given: set[str] = frozenset()) -> int:
         for path in paths:
             print(path)
     return 0
+
+
+def _figure_scripts():
+    """The repository's ``problems`` package (the figure sweeps), from the checkout this library
+    is installed from; the installed library holds no figure scripts.
+
+    Raises
+    ------
+    ValueError
+        When this installation has no checkout beside it (a wheel in site-packages).
+    """
+    root = Path(__file__).resolve().parents[1]
+    if not (root / "problems" / "__init__.py").exists():
+        raise ValueError("capstan-ocp figures runs the sweeps of a checkout's problems/ folder "
+                         f"(python -m problems.NAME), and this installation ({root}) has none: run it from a clone")
+    if str(root) not in sys.path:
+        sys.path.insert(0, str(root))
+    return importlib.import_module("problems")
 
 
 def _joined_negative_angles(argv: list[str]) -> list[str]:

@@ -39,8 +39,8 @@ def test_only_capstan_ocp_is_installed():
     for path in Path(co.__file__).parent.rglob("*.py"):
         text = path.read_text()
         assert "from problems" not in text and "import problems" not in text, path
-    code = "import sys; sys.path = [p for p in sys.path if p not in ('', '.')]; import capstan_ocp.figures; " \
-           "print('problems' in sys.modules)"
+    code = "import sys; sys.path = [p for p in sys.path if p not in ('', '.')]; import capstan_ocp.cli, " \
+           "capstan_ocp.plotting, capstan_ocp.sweeps; print('problems' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd="/")
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "False"
@@ -49,7 +49,7 @@ def test_only_capstan_ocp_is_installed():
 def test_a_figure_script_reproduces_its_figure(tmp_path):
     """Running a figure script twice writes the same bytes: nothing in a figure depends on the run
     (the design map's title held its run time)."""
-    from capstan_ocp.figures import design_map
+    from problems import design_map
 
     a = design_map.main(out_dir=tmp_path / "a", quick=True).read_bytes()
     b = design_map.main(out_dir=tmp_path / "b", quick=True).read_bytes()

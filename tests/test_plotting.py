@@ -118,7 +118,7 @@ assert matplotlib.get_backend() == "svg", matplotlib.get_backend()
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.text import Text  # noqa: E402
 
-from capstan_ocp.figures.routes import BELT, BELT_ELL, SERPENTINE, SERPENTINE_ELL  # noqa: E402
+from problems.routes import BELT, BELT_ELL, SERPENTINE, SERPENTINE_ELL  # noqa: E402
 from capstan_ocp.routes import Pulley, Route  # noqa: E402
 
 
