@@ -196,7 +196,7 @@ def test_belt_file_errors(tmp_path):
 
 # --- issue 25, item 4: the command line ------------------------------------------------------
 
-ROUTE_ONE = 'pull0 = [0.0, -1.0]\npullL = [0.0, -1.0]\nell = 40.0\n[[pulley]]\ncenter = [0.0, 0.0]\nd = 5.0\nmu = 0.35\n'
+ROUTE_ONE = 'pull0 = [0.0, -1.0]\npullL = [0.0, -1.0]\nell = 40.0\n[[pulley]]\ncenter = [0.0, 0.0]\nd = 5.0\nmu = 0.35\nside = "right"\n'
 DATA = "f0,fl\n0.005,0.0097\n0.01,0.0196\n0.02,0.0440\n"
 
 
