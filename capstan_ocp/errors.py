@@ -3,11 +3,61 @@
 Every failure of a solve carries a one-line reason. A solution that did not
 converge, or that violates a sign condition of its contact regime, is never
 returned as if it were good.
+
+A refusal (:class:`NoEquilibriumError`, or :class:`ConvergenceError` when no start converged)
+reads as one plain sentence, ``str(exc)``: what the model says at the load and which of its
+edges was reached. What the solver tried on the way (each regime's violated margins, the
+IPOPT statuses of the starts that failed) is kept on the exception as ``exc.detail``.
 """
 
 
 class CapstanError(RuntimeError):
-    """Base class of every solver failure in capstan_ocp."""
+    """Base class of every solver failure in capstan_ocp.
+
+    Parameters
+    ----------
+    message : str
+        The reason, one sentence: ``str(exc)``.
+    detail : str, optional
+        The solver's detail behind it (the margins each start violated, the statuses of the
+        solves that failed), ``exc.detail``; by default the message itself.
+    """
+
+    def __init__(self, message: str, *, detail: str | None = None):
+        super().__init__(message)
+        self.detail = str(message) if detail is None else str(detail)
+
+    def __reduce__(self):  # keep the attributes through pickling (sweeps run in processes)
+        return (_rebuilt, (type(self), str(self), dict(self.__dict__)))
+
+
+def _rebuilt(cls, message: str, state: dict):
+    exc = cls.__new__(cls)
+    RuntimeError.__init__(exc, message)
+    exc.__dict__.update(state)
+    return exc
+
+
+def detail_of(exc: BaseException) -> str:
+    """The solver's detail of an exception: ``exc.detail`` of a CapstanError, ``str(exc)`` otherwise."""
+    return getattr(exc, "detail", None) or str(exc)
+
+
+#: Each sign condition that a refused solution violates, in words (by the margin's name's start).
+_PLAIN = (("length_arm", "an arm of negative length"), ("fl", "a driving end that pushes"),
+          ("lambda", "a contact force that pulls"), ("wrap", "a contact of negative length"),
+          ("p2", "a contact pressure that pulls"), ("curvature", "an arm curved into the cylinder"),
+          ("clearance", "an arm inside the cylinder"), ("self_contact", "a rod that crosses itself"))
+
+
+def plain_margins(names) -> str:
+    """The violated sign conditions ``names`` (margins' names) in words, each once, in order."""
+    words = []
+    for name in names:
+        w = next((w for prefix, w in _PLAIN if name.startswith(prefix)), name)
+        if w not in words:
+            words.append(w)
+    return ", ".join(words)
 
 
 class ConvergenceError(CapstanError):
@@ -17,8 +67,8 @@ class ConvergenceError(CapstanError):
     ``residual`` its largest scaled equation residual, for a caller that polishes it.
     """
 
-    def __init__(self, message: str, last=None, residual: float = float("nan")):
-        super().__init__(message)
+    def __init__(self, message: str, last=None, residual: float = float("nan"), *, detail: str | None = None):
+        super().__init__(message, detail=detail)
         self.last, self.residual = last, residual
 
 
@@ -29,9 +79,9 @@ class ToleranceNotReached(ConvergenceError):
 class NoEquilibriumError(CapstanError):
     """No contact regime yields an admissible equilibrium at this load.
 
-    Raised, for example, below the fold of the sliding point branch, or at
-    loads of order one where the lift-off force of the arc regime turns
-    negative.
+    Raised, for example, below the pole of the sliding point branch at small loads, for a
+    regime forced on the wrong side of the transition force f0*, or where the rod would
+    touch itself.
     """
 
 

@@ -49,7 +49,8 @@ import numpy as np
 
 from .assembler import Mesh, Problem, route_problem
 from .collocation import nodes
-from .errors import ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, ToleranceNotReached
+from .errors import (ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, ToleranceNotReached, detail_of,
+                     plain_margins)
 from .regimes import Arc, route_regime
 from .route_paths import (Path, cut_of, end_arms, layout, path_of, route_params, string_kinds, string_path,
                           values_from_path)
@@ -264,11 +265,15 @@ def _select(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: 
         nxt = _next_kinds(sol)
         if nxt is None or nxt in seen:
             why = "a cycle of regimes" if nxt in seen else "no contact change mends them"
-            raise NoEquilibriumError(f"route at f0 = {f0:.6g}: kinds {sol.kinds} fail {', '.join(sol.failing)} "
-                                     f"({why})")
+            raise NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g}: with contacts "
+                                     f"{'/'.join(sol.kinds)} the rod has {plain_margins(sol.failing)}.",
+                                     detail=f"route at f0 = {f0:.6g}: kinds {sol.kinds} fail {', '.join(sol.failing)} "
+                                            f"({why})")
         seen.add(nxt)
         kinds, path, warm, rounds = nxt, path_of(sol), None, rounds + 1
-    raise NoEquilibriumError(f"route at f0 = {f0:.6g}: no admissible regime in {rounds} rounds")
+    raise NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g}: its contacts changed {rounds} "
+                             f"times without settling.",
+                             detail=f"route at f0 = {f0:.6g}: no admissible regime in {rounds} rounds")
 
 
 def _as_points(sol: RouteSolution, route, f0, xi, ell, mesh, extensible) -> RouteSolution:
@@ -446,18 +451,24 @@ def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
     reasons = "; ".join(text for _, text in failures[:3])
     if sol is None:
         if not any(refused for refused, _ in failures):  # failed solves prove nothing
-            raise ConvergenceError(f"route at f0 = {f0:.6g}: no start converged ({reasons})")
+            raise ConvergenceError(f"no start converged for the route at f0 = {f0:.4g}: whether an equilibrium "
+                                   f"exists there is not known.",
+                                   detail=f"route at f0 = {f0:.6g}: no start converged ({reasons})")
         # Which edge of the model it is, when every start at the load says the same.
-        edge = (": the rod would touch itself, and self-contact is not modelled"
-                if at_load and all("fail self_contact" in text for _, text in at_load) else "")
-        raise NoEquilibriumError(f"route at f0 = {f0:.6g}: no admissible equilibrium{edge} ({reasons})")
+        touch = at_load and all("fail self_contact" in text for _, text in at_load)
+        edge = ": the rod would touch itself, and self-contact is not modelled" if touch else ""
+        why = edge or ": the solutions that its starts reach each violate a sign condition"
+        raise NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g}{why}.",
+                                 detail=f"route at f0 = {f0:.6g}: no admissible equilibrium{edge} ({reasons})")
     start, cold = sol.stats["start"], _cold_stats(sol)
     step = math.log(CONTINUATION_STEP)
     try:
         sol = _carried(route, sol, f0, xi, ell, mesh, extensible, step)
     except (ConvergenceError, NoEquilibriumError) as exc:
-        raise type(exc)(f"route at f0 = {f0:.6g}: no admissible equilibrium ({reasons}; by continuation from "
-                        f"f0 = {f:.4g}: {exc})") from None
+        raise type(exc)(f"no admissible equilibrium of the route at f0 = {f0:.4g}: the branch from the larger load "
+                        f"{f:.4g}, where a start succeeded, ends before it.",
+                        detail=f"route at f0 = {f0:.6g}: no admissible equilibrium ({reasons}; by continuation from "
+                               f"f0 = {f:.4g}: {detail_of(exc)})") from None
     sol.stats.update(cold, steps=max(1, int(math.ceil(math.log(f / f0) / step))),
                      start=f"{start} at f0 = {f:.4g}, then continuation")
     return sol
@@ -489,7 +500,7 @@ def _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures: li
         try:
             at, _ = _at_transition(route, string, i, f_est, xi, ell, mesh, extensible)
         except ConvergenceError as exc:
-            failures.append((False, f"transition of pulley {i}: {exc}"))
+            failures.append((False, f"transition of pulley {i}: {detail_of(exc)}"))
             continue
         sol = _continued(route, at, f0, xi, ell, mesh, extensible)
         if sol is not None:
@@ -513,7 +524,8 @@ def _from_starts(route, string, f0, xi, ell, mesh, extensible, failures: list) -
             sol.stats["start"] = ",".join(start)
             return sol
         except (ConvergenceError, NoEquilibriumError) as exc:
-            failures.append((isinstance(exc, NoEquilibriumError), f"at f0 = {f0:.4g} from {'/'.join(start)}: {exc}"))
+            failures.append((isinstance(exc, NoEquilibriumError),
+                             f"at f0 = {f0:.4g} from {'/'.join(start)}: {detail_of(exc)}"))
     return None
 
 
@@ -957,7 +969,9 @@ def route_transition(point: RouteSolution, pulley: int) -> RouteSolution:
     if not sol.f0 > 0:
         raise ConvergenceError(f"transition of pulley {pulley}: the problem converged to f0 = {sol.f0:.3g}, not a load")
     if not sol.admissible:
-        raise NoEquilibriumError(f"transition of pulley {pulley}: margins {', '.join(sol.failing)} fail")
+        raise NoEquilibriumError(f"no admissible equilibrium at pulley {pulley}'s transition load "
+                                 f"{sol.f0:.4g}: the rod there has {plain_margins(sol.failing)}.",
+                                 detail=f"transition of pulley {pulley}: margins {', '.join(sol.failing)} fail")
     return sol
 
 

@@ -43,8 +43,9 @@ import numpy as np
 
 from .assembler import SCALAR_PARAMS, SUMMARY, Mesh, Problem, problem
 from .collocation import graded_widths, nodes
+from .edges import point_branch_end, small_load_edge
 from .errors import (CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning,
-                     ToleranceNotReached)
+                     ToleranceNotReached, detail_of, plain_margins)
 from .guess import cold_guess, transition_guess
 from .layout import interp_columns
 from .regimes import ROLES, Arc, Arm, Regime, regime_for
@@ -498,7 +499,9 @@ def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     sol = _transition(scene.key, mesh, "ipopt")
     bad = [k for k in sol.violations() if k != "curvature_a"]
     if bad:
-        raise NoEquilibriumError(f"the point regime at f0*={sol.f0:.6g} violates {', '.join(bad)}")
+        raise NoEquilibriumError(f"no admissible point contact at the transition force f0* = {sol.f0:.4g} (d = {d:g}, "
+                                 f"mu = {mu:g}): the rod there has {plain_margins(bad)}.",
+                                 detail=f"the point regime at f0*={sol.f0:.6g} violates {', '.join(bad)}")
     if full_output and (sol.error is None or np.isinf(sol.error["f0"])):
         estimate_error(sol, method)  # once: the solution is cached with its estimate
     return (sol.f0, sol) if full_output else sol.f0
@@ -628,6 +631,7 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
             raise ValueError(f"tol must be in (0, 1), got {tol}")
     if contact is not None and contact not in ("point", "arc"):
         raise ValueError(f"contact must be 'point' or 'arc', got {contact!r}")
+    _refuse_below_the_edge(scene)
     route_failure = None
     if _as_a_route(scene, contact, guess, method, sign_conditions):
         found, route_failure = _by_the_route_driver(scene, mesh, error, tol, method)
@@ -635,7 +639,7 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
             return _warned(found)
     sol = _by_the_cylinder(scene, mesh, guess, contact, error, tol, method, sign_conditions, route_failure)
     if route_failure is not None:  # the route refused what the cylinder's own starts found
-        sol.stats["route_failure"] = str(route_failure)
+        sol.stats["route_failure"] = detail_of(route_failure)
     return _warned(sol)
 
 
@@ -661,7 +665,9 @@ def _by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol,
     is solved as a route before it is refused (:func:`_by_the_route_driver`).
     """
     if contact is not None:
-        order, f_star = [contact], None
+        order = [contact]
+        # A forced arc below f0* is refused without following its branch (_edge_of says why).
+        f_star = _selection_f0_star(scene) if contact == "arc" else None
     else:
         f_star = _selection_f0_star(scene)
         order = ["point", "arc"] if (f_star is None or scene.f0 <= f_star) else ["arc", "point"]
@@ -676,13 +682,18 @@ def _by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol,
             return _cold_by_steps(scene, kind, mesh, error)
         return solve_regime(scene, kind, mesh=mesh, guess=g, method="ipopt", sign_conditions=sign_conditions)
 
+    shrinks = (contact == "arc" and guess is None and f_star is not None and scene.f0 < f_star
+               and scene.phi <= math.pi and _arc_shrinks_below(scene))
+    if shrinks:
+        order = []  # no cold start: the arc branch from f0* has a negative wrap below it (_edge_of)
+        reasons.append(f"arc: below f0*={f_star:.6g}, where the arc branch from f0* has a negative wrap")
     for kind in order:
         g = guess if (guess is not None and guess.regime == kind) else None
         try:
             try:
                 sol = attempt(kind, g)
             except ConvergenceError:
-                if kind != order[0]:
+                if kind != order[0] or (contact == "arc" and f_star is not None and scene.f0 < f_star):
                     raise
                 # A cold start can miss a far-off point of the branch: reach the load along the
                 # branch, from f0*. Only for the regime on the load's side of f0*: the other one is
@@ -701,7 +712,7 @@ def _by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol,
         except ToleranceNotReached:
             raise  # the load's regime converged; only the accuracy asked for is out of reach
         except CapstanError as exc:
-            reasons.append(f"{kind}: {exc}")
+            reasons.append(f"{kind}: {detail_of(exc)}")
             continue
         converged = True
         if sol.admissible:
@@ -720,15 +731,29 @@ def _by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol,
         if found is not None:
             return found
     if route_failure is not None:
-        reasons.append(f"the one-pulley route's solve: {route_failure}")
+        reasons.append(f"the one-pulley route's solve: {detail_of(route_failure)}")
         converged = converged or isinstance(route_failure, NoEquilibriumError)
-    edge = _edge_of(scene, refused, reasons, f_star)
-    where = (f"at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}, phi={scene.phi:.6g}): "
-             + (f"{edge}; " if edge else "") + "; ".join(reasons))
+    if contact is not None and f_star is None:
+        f_star = _selection_f0_star(scene)  # (cached) to say on which side of f0* a forced regime was
+    edge = _edge_of(scene, refused, reasons, f_star, contact, shrinks)
+    if edge is None and contact is None and guess is None and tol is None and scene.mu > MU_FROM:
+        reached = _by_continuation_in_mu(scene, mesh, method)  # no edge known: the starts may have missed it
+        if reached is not None:
+            return _returned(reached, error, method)
+        reasons.append(f"continuation in mu from {MU_FROM:g}: ends before mu={scene.mu:g} or is refused there")
+    converged = converged or edge is not None
+    where = f"at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}, phi={scene.phi:.6g}): "
     # Inadmissible solutions of these starts do not prove that there is no equilibrium: the route
     # driver's starts are tried before a refusal. Failed solves prove nothing.
-    raise (NoEquilibriumError("no admissible equilibrium " + where) if converged
-           else ConvergenceError("no regime converged " + where))
+    if converged:
+        violated = [k for sol in refused.values() for k in sol.violations()]
+        why = edge or (f"every solution found has {plain_margins(violated)}" if violated
+                       else "no start reaches an admissible one")
+        raise NoEquilibriumError(f"no admissible {_kind_words(contact)}equilibrium at {_scene_words(scene)}: {why}.",
+                                 detail="no admissible equilibrium " + where + "; ".join(reasons))
+    raise ConvergenceError(f"no {_kind_words(contact)}start converged at {_scene_words(scene)}: whether an "
+                           f"equilibrium exists there is not known.", detail="no regime converged " + where
+                           + "; ".join(reasons))
 
 
 def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None, method: str) -> tuple:
@@ -914,25 +939,127 @@ def _follow_the_loading(scene: Scene, sol: Solution | None, mesh: Mesh, method: 
     return sol
 
 
+#: Friction from which :func:`_by_continuation_in_mu` starts, and its largest step (a factor in mu).
+MU_FROM, MU_STEP = 1.0, 1.25
+
+
+def _by_continuation_in_mu(scene: Scene, mesh: Mesh, method: str) -> Solution | None:
+    """The load's equilibrium reached by continuation in mu from :data:`MU_FROM`, or None.
+
+    The last start before a refusal that names no edge. At large mu the cold starts' guesses are
+    far off (the string route's tension grows as ``exp(mu phi)``, 1e68 at mu = 50, where IPOPT
+    diverges at once), yet the equilibrium can be there: at d = 5, f0 = 0.02 the arc followed from
+    mu = 0.35 to 50 keeps every margin (fl/f0 = 610.69; the rod's tension is then 12 EA, far past
+    the inextensible model's strains). A sweep in mu (:func:`capstan_ocp.sweep`), in geometric
+    steps of at most :data:`MU_STEP`, reaches it; its answer is judged by the margins as any other.
+    """
+    from .sweeps import sweep  # sweeps builds on this module
+
+    n = max(2, int(np.ceil(np.log(scene.mu / MU_FROM) / np.log(MU_STEP))) + 1)
+    kw = {name: getattr(scene, name) for name in ("xi", "ell", "phi", "extensible")}
+    path = sweep(np.geomspace(MU_FROM, scene.mu, n), scene.d, vary="mu", f0=scene.f0, mesh=mesh, error=False,
+                 method=method, progress=False, **kw)
+    reached = path[-1]
+    if reached is None or not reached.admissible:
+        return None
+    reached.stats["cold_start"] = f"continuation in mu from {MU_FROM:g} ({n} steps)"
+    return reached
+
+
 def _same_equilibrium(a: Solution, b: Solution) -> bool:
     """The same regime and fl/f0 to 1e-7: one equilibrium reached two ways."""
     return a.regime == b.regime and abs(a.ratio / b.ratio - 1) < 1e-7
 
 
-def _edge_of(scene: Scene, refused: dict, reasons: list, f_star: float | None) -> str | None:
-    """Which edge of the model a refusal is, in words, from the solutions the margins refused."""
+def _scene_words(scene: Scene) -> str:
+    """The load and the scene of a refusal, short: ``f0 = 1e-05 (d = 5, mu = 0.35)``, phi if not pi."""
+    phi = "" if abs(scene.phi - math.pi) < 1e-12 else f", phi = {math.degrees(scene.phi):.4g} deg"
+    return f"f0 = {scene.f0:.4g} (d = {scene.d:g}, mu = {scene.mu:g}{phi})"
+
+
+def _kind_words(contact: str | None) -> str:
+    return {"point": "point-contact ", "arc": "arc-contact "}.get(contact, "")
+
+
+def _edge_sentence(scene: Scene, edge: float) -> str:
+    return f"the load is below {edge:.4g}, where the sliding point contact reaches the driving end of the rod"
+
+
+def _refuse_below_the_edge(scene: Scene) -> None:
+    """Refuse, before any solve, a load below the small-load edge of the model (:mod:`capstan_ocp.edges`).
+
+    Below ``f0_e = P_e(mu) xi / ell^2`` (phi = pi) the sliding point branch from f0* has passed the
+    driving end, and the load is below f0*, where the arc's wrap is negative: no regime has an
+    admissible equilibrium. Only loads below :data:`capstan_ocp.edges.EDGE_SHARE` of the edge are
+    refused here; those nearer it are left to the search.
+
+    Raises
+    ------
+    NoEquilibriumError
+        If ``scene.f0`` is below that share of the edge.
+    """
+    from .edges import EDGE_SHARE
+
+    edge = small_load_edge(scene)
+    if edge is not None and scene.f0 < EDGE_SHARE * edge:
+        P = edge * (scene.ell * (1 + scene.f0 * scene.extensible)) ** 2 / scene.xi
+        raise NoEquilibriumError(
+            f"no admissible equilibrium at {_scene_words(scene)}: {_edge_sentence(scene, edge)}.",
+            detail=f"no admissible equilibrium at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}, "
+                   f"phi={scene.phi:.6g}): below the small-load edge of the sliding point branch, f0_e = P_e(mu) "
+                   f"xi / ell^2 = {P:.8g} * {scene.xi:.6g} / {scene.ell:.6g}^2 = {edge:.6g} (capstan_ocp.edges), "
+                   f"where the contact reaches s = ell; refused before any solve")
+
+
+def _edge_of(scene: Scene, refused: dict, reasons: list, f_star: float | None, contact: str | None = None,
+             shrinks: bool = False) -> str | None:
+    """Which edge of the model a refusal is, in words, from the solutions the margins refused and
+    the reasons of the solves that failed; None if none is known.
+
+    * a forced arc below f0* (``shrinks``): at f0* the arc of zero length is the point contact
+      with its curvature bound active, and the arc branch's wrap grows with the load through zero
+      there (:func:`_arc_shrinks_below`), so below f0* its contact would have a negative length;
+    * a forced point contact above f0*: its curvature ``R kappa(a-) + 1`` falls through zero at
+      f0*, so above it the arm would enter the cylinder;
+    * below the small-load edge of the point branch (:mod:`capstan_ocp.edges`), or its pole
+      ("grows without bound");
+    * arms that cross, where every refused solution touches itself.
+    """
     violated = {k for sol in refused.values() for k in sol.violations()}
+    star = f"f0* = {f_star:.4g}" if f_star is not None else "f0*"
+    if shrinks:
+        return f"below {star} an arc contact would have a negative length (it shrinks to a point at f0*)"
+    if "point" in refused and set(refused["point"].violations()) <= {"curvature_a", "clearance"} and len(refused) == 1:
+        return f"above {star} a point contact would penetrate the cylinder"
+    if not scene.static and abs(scene.phi - math.pi) < 1e-12 and (f_star is None or scene.f0 < f_star):
+        edge = point_branch_end(float(scene.mu)) * scene.xi / scene.ell ** 2
+        if scene.f0 < edge:
+            return _edge_sentence(scene, edge)
     if any("grows without bound" in r for r in reasons) or (
             f_star is not None and scene.f0 < f_star and "point" in refused
             and {"lambda_a", "length_arm0", "length_arm1"} & set(refused["point"].violations())):
-        return ("below the pole of the sliding point branch: at so small a load no equilibrium closes "
-                "r(0).e0 = r(ell).eL with both contact forces pushing")
+        return "the load is below the pole of the sliding point branch, where fl/f0 grows without bound"
     if "self_contact" in violated and all("self_contact" in sol.violations() for sol in refused.values()):
         where = " (its arms cross below the cylinder)" if scene.phi > math.pi else ""
         return f"the rod would touch itself{where}, and self-contact is not modelled"
-    if "point" in refused and set(refused["point"].violations()) <= {"curvature_a", "clearance"} and len(refused) == 1:
-        return "a point contact above f0* would penetrate the cylinder"
     return None
+
+
+def _arc_shrinks_below(scene: Scene) -> bool:
+    """Whether the arc branch through f0* has a negative wrap just below it: the arc solved at
+    ``f0* (1 - 1e-3)`` from the arc of zero length at f0* (:func:`arc_at_transition`), one warm solve
+    on the mesh of the f0* that orders the regimes (:data:`SELECT_MESH`).
+
+    At f0* the wrap is zero; a negative wrap just below says that the branch's wrap grows with the
+    load through zero there, so that below f0* the arc contact would have a negative length.
+    """
+    try:
+        at_star = _transition(scene.key, SELECT_MESH, "ipopt")  # (cached: the f0* that orders the regimes)
+        below = solve_regime(scene.with_f0(at_star.f0 * (1 - 1e-3)), "arc", mesh=SELECT_MESH,
+                             guess=arc_at_transition(at_star), method="auto")
+    except CapstanError:
+        return False
+    return below.wrap < 0
 
 
 def arc_at_transition(point: Solution) -> Solution:

@@ -1,5 +1,7 @@
 """Bad input raises ValueError naming the argument; no equilibrium raises a dedicated error."""
 import math
+import pickle
+import re
 
 import numpy as np
 import pytest
@@ -32,11 +34,11 @@ def test_rod_too_short_to_reach_over_the_cylinder():
         co.solve(2e-2, 5.0, 0.35, ell=9.4)
 
 
-def test_below_the_fold_of_the_sliding_point_branch():
-    """At mu = 0.35, ell = 40 the point branch folds just below f0 = 1e-4: fl/f0 -> infinity,
-    then lambda_a2 < 0. No admissible equilibrium: an error, not an answer."""
+def test_below_the_edge_of_the_sliding_point_branch():
+    """At mu = 0.35, ell = 40 the point branch's contact reaches the driving end at f0 = 5.297e-5,
+    fl/f0 rising steeply toward it. No admissible equilibrium below: an error, not an answer."""
     assert co.solve(1e-4, 5.0, 0.35).ratio > 4  # still there, steeply rising
-    with pytest.raises(co.NoEquilibriumError, match="no admissible equilibrium at f0=5e-05"):
+    with pytest.raises(co.NoEquilibriumError, match="^no admissible equilibrium at f0 = 5e-05 "):
         co.solve(5e-5, 5.0, 0.35)
 
 
@@ -57,8 +59,9 @@ def test_loads_of_order_one_lift_off_turning_outward():
 
 
 def test_forced_wrong_regime_is_refused():
-    with pytest.raises(co.NoEquilibriumError, match="point: violates curvature_a"):
+    with pytest.raises(co.NoEquilibriumError, match="above f0\\* = 0.003484 a point contact would penetrate") as exc:
         co.solve(2e-2, 5.0, 0.35, contact="point")
+    assert "point: violates curvature_a" in exc.value.detail
 
 
 def test_ipopt_failure_raises_convergence_error():
@@ -82,38 +85,135 @@ def test_no_converged_regime_is_a_convergence_error(monkeypatch):
 
     monkeypatch.setattr(solver, "solve_regime", failing)
     monkeypatch.setattr(Problem, "solve", failing)  # the one-pulley route's solve, tried before a refusal
-    with pytest.raises(co.ConvergenceError, match="^no regime converged at f0=0.02 .*Maximum_Iterations_Exceeded"
-                                                  ".*the one-pulley route's solve: route at f0 = 0.02: no start converged"):
+    with pytest.raises(co.ConvergenceError, match="^no start converged at f0 = 0.02 .*is not known[.]$") as exc:
         co.solve(2e-2, 5.0, 0.35)
-    with pytest.raises(co.ConvergenceError, match="^route at f0 = 0.02: no start converged"):
+    assert re.match("^no regime converged at f0=0.02 .*Maximum_Iterations_Exceeded.*the one-pulley route's solve: "
+                    "route at f0 = 0.02: no start converged", exc.value.detail)
+    with pytest.raises(co.ConvergenceError, match="^no start converged for the route at f0 = 0.02") as exc:
         co.solve_route(2e-2, co.Route.single(5.0, 0.35), ell=40.0)
+    assert exc.value.detail.startswith("route at f0 = 0.02: no start converged")
 
 
 def test_a_branch_continued_to_negative_arm_length_is_refused():
-    """Beyond the point branch's edge (d = 2, mu = 1, f0 = 3.2e-5) continuation reaches a
-    solution of the equations with a negative driving arm (s_a > ell): not an equilibrium."""
-    with pytest.raises(co.NoEquilibriumError, match="length_arm1"):
-        co.solve(3.1622776601683795e-05, 2.0, 1.0)
+    """Beyond the point branch's edge (d = 2, mu = 1: 1.273e-4) continuation reaches a solution of
+    the equations with a negative driving arm (s_a > ell): not an equilibrium. A load far below
+    (3.2e-5) is refused, naming the edge."""
+    f0 = 3.1622776601683795e-05
+    below = co.solve_regime(co.Scene(1.26e-4, 2.0, 1.0), "point",
+                            guess=co.sweep(np.geomspace(1e-3, 1.28e-4, 8), 2.0, 1.0, error=False)[-1])
+    assert below.margins["length_arm1"] < 0 and not below.admissible
+    with pytest.raises(co.NoEquilibriumError, match="below 0.0001273, where the sliding point contact reaches"):
+        co.solve(f0, 2.0, 1.0)
 
 
-def test_below_the_pole_of_the_point_branch():
-    """Far below the pole (d = 5, mu = 0.35, f0 = 3.2e-6) a cold start finds nothing, and the branch
-    from f0* runs off: fl/f0 grows without bound as f0 approaches 5.25e-5 from above, and past
-    the pole the branch comes back with fl < 0. That divergence is the reason given."""
-    with pytest.raises(co.NoEquilibriumError, match="fl/f0 grows without bound toward the load"):
-        co.solve(3.16228e-6, 5.0, 0.35)
+def test_off_the_paper_the_pole_is_the_reason():
+    """phi = 177.6 degrees, where the edge is not known in closed form (capstan_ocp.edges): below
+    the edge the search's roots are refused, and the sentence says the load is below the pole."""
+    with pytest.raises(co.NoEquilibriumError, match="below the pole of the sliding point branch") as exc:
+        co.solve(4.4e-5, 5.0, 0.35, phi=3.1)
+    assert "violates length_arm1" in exc.value.detail
 
 
-@pytest.mark.parametrize("args,kw,edge", [
-    ((5e-5, 5.0, 0.35), {}, "below the pole of the sliding point branch"),
-    ((1e-6, 5.0, 1.0), {}, "below the pole of the sliding point branch"),
-    ((2e-2, 5.0, 0.0), dict(phi=240 * math.pi / 180), "the rod would touch itself (its arms cross below"),
-    ((2e-2, 5.0, 0.35), dict(contact="point"), "a point contact above f0* would penetrate the cylinder"),
-])
-def test_a_refusal_says_which_edge_of_the_model_it_is(args, kw, edge):
+#: Refusals: the scene, and the edge the sentence names; then what the solver's detail holds.
+REFUSALS = [
+    ((5e-5, 5.0, 0.35), {}, "the load is below 5.297e-05, where the sliding point contact reaches the driving end",
+     "below the small-load edge"),
+    ((1e-9, 5.0, 0.35), {}, "the load is below 5.297e-05, where the sliding point contact", "P_e(mu) xi / ell^2"),
+    ((1e-6, 5.0, 1.0), {}, "the load is below 0.0001273, where the sliding point contact", "P_e(mu)"),
+    ((2e-2, 5.0, 0.0), dict(phi=240 * math.pi / 180), "the rod would touch itself (its arms cross below",
+     "violates self_contact"),
+    ((2e-2, 5.0, 0.35), dict(contact="point"), "above f0* = 0.003484 a point contact would penetrate the cylinder",
+     "point: violates curvature_a"),
+    ((1e-3, 5.0, 0.35), dict(contact="arc"), "below f0* = 0.003484 an arc contact would have a negative length",
+     "arc branch from f0* has a negative wrap"),
+]
+
+#: What a refusal's sentence must not hold: solver statuses, the names of regimes and phases.
+SOLVER_WORDS = re.compile(r"IPOPT|Newton|Maximum_Iterations|Diverging|Infeasible|Restoration|Search_Direction|"
+                          r"Invalid_Number|Solve_Succeeded|converged_|route_|sliding_|static_|arm\d|arc\d|"
+                          r"violates|residual")
+
+
+@pytest.mark.parametrize("args,kw,edge,detail", REFUSALS)
+def test_a_refusal_says_which_edge_of_the_model_it_is(args, kw, edge, detail):
+    """One plain sentence naming the edge; the solver's detail on the exception."""
     with pytest.raises(co.NoEquilibriumError) as exc:
         co.solve(*args, **kw)
-    assert edge in str(exc.value) and "violates" in str(exc.value)  # the edge, then the margins
+    message = str(exc.value)
+    assert edge in message and message.endswith(".") and "\n" not in message and len(message) < 200
+    assert not SOLVER_WORDS.search(message), message
+    assert detail in exc.value.detail and exc.value.detail != message
+
+
+def test_the_sentence_of_a_refusal_with_no_known_edge_names_the_margins_in_words(monkeypatch):
+    """A refusal whose edge is not known says what the solutions found violate, in words."""
+    from capstan_ocp import solver
+
+    monkeypatch.setattr(solver, "_edge_of", lambda *args, **kwargs: None)
+    with pytest.raises(co.NoEquilibriumError) as exc:
+        co.solve(2e-2, 5.0, 0.0, phi=240 * math.pi / 180)
+    assert str(exc.value).endswith(": every solution found has a rod that crosses itself, an arm curved into the "
+                                   "cylinder, an arm inside the cylinder.")
+    assert not SOLVER_WORDS.search(str(exc.value))
+
+
+def test_the_detail_survives_pickling():
+    """Sweeps run in processes: a refusal crosses them with its sentence and its detail."""
+    exc = co.NoEquilibriumError("one sentence.", detail="the solver's detail")
+    back = pickle.loads(pickle.dumps(exc))
+    assert type(back) is co.NoEquilibriumError and str(back) == "one sentence." and back.detail == "the solver's detail"
+    conv = pickle.loads(pickle.dumps(co.ConvergenceError("no.", residual=2.0, detail="why")))
+    assert conv.residual == 2.0 and conv.detail == "why" and co.CapstanError("x").detail == "x"
+
+
+@pytest.mark.parametrize("mu", [1e-3, 0.02, 0.1, 0.35, 1.0, 3.0])
+def test_the_edge_load_solves_its_two_conditions(mu):
+    """P_e(mu): the free arm th'' = -P cos th, th'(0) = 0, reaches tan th(1) = -mu with y(1) = y(0)
+    (integrated here by scipy, independently of the quadrature); P_e = 3 mu for small mu."""
+    from scipy.integrate import solve_ivp
+
+    from capstan_ocp.edges import _integrals, point_branch_end
+
+    P = point_branch_end(mu)
+    beta = math.atan(mu)
+    lo, hi = 1e-12, math.pi / 2 - 1e-9
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if _integrals(mid, beta)[1] < 0 else (lo, mid)
+    ode = solve_ivp(lambda s, y: [y[1], -P * math.cos(y[0]), math.sin(y[0])], (0, 1), [lo, 0.0, 0.0],
+                    rtol=1e-12, atol=1e-14, method="DOP853")
+    th1, _, y1 = ode.y[:, -1]
+    assert abs(th1 + beta) < 1e-9 and abs(y1) < 1e-9
+    if mu < 0.03:
+        assert P == pytest.approx(3 * mu, rel=mu)
+
+
+@pytest.mark.parametrize("d,mu", [(5.0, 0.35), (20.0, 0.35), (5.0, 1.0)])
+def test_the_point_branch_reaches_the_driving_end_at_the_edge(d, mu):
+    """The collocated point branch, followed from above, has its contact at the driving end
+    (length_arm1 = 0) at f0_e = P_e(mu) xi / ell^2, whatever d: just above it every margin holds,
+    just below it the driving arm has a negative length. The sweep's own selection (which knows
+    no edge) finds nothing admissible below it."""
+    from capstan_ocp.edges import point_branch_end
+
+    edge = point_branch_end(mu) / 12 / 40 ** 2
+    res = co.sweep(np.geomspace(3e-4, edge * (1 + 1e-5), 12), d, mu, error=False)
+    above = res[-1]
+    assert above.admissible and above.regime == "point" and 0 < above.margins["length_arm1"] < 1e-4
+    below = co.solve_regime(co.Scene(edge * (1 - 1e-5), d, mu), "point", guess=above, method="auto")
+    assert below.margins["length_arm1"] < 0 and not below.admissible
+    assert co.sweep([above.f0, edge * 0.9, edge * 0.5], d, mu, error=False)[1:] == [None, None]
+
+
+def test_a_large_friction_is_solved_not_refused():
+    """d = 5, f0 = 0.02, mu = 50: the cold starts fail or land on roots the margins refuse, yet
+    the arc followed in mu from the paper's 0.35 keeps every margin up to mu = 50. solve reaches
+    it (by continuation in mu) instead of refusing the load."""
+    path = co.sweep(np.geomspace(0.35, 50.0, 40), 5.0, vary="mu", f0=0.02, error=False)[-1]
+    assert path.admissible and path.regime == "arc"
+    with pytest.warns(co.StrainWarning):
+        sol = co.solve(0.02, 5.0, 50.0)
+    assert sol.admissible and sol.ratio == pytest.approx(path.ratio, rel=1e-9)
 
 
 def test_an_accuracy_out_of_reach_says_so_once():

@@ -464,9 +464,10 @@ def test_a_cut_that_the_contacts_moved_into_is_made_again():
 def test_a_refusal_by_self_contact_says_so():
     """phi = 240 degrees without friction: the arms cross below the pulley at every start, as on
     one cylinder (tests/test_input_and_failure.py), and the refusal names that edge of the model."""
-    with pytest.raises(co.NoEquilibriumError, match=r"^route at f0 = 0\.02: no admissible equilibrium: the rod "
-                                                     r"would touch itself, and self-contact is not modelled \("):
+    with pytest.raises(co.NoEquilibriumError, match=r"^no admissible equilibrium of the route at f0 = 0\.02: the rod "
+                                                     r"would touch itself, and self-contact is not modelled\.$") as exc:
         co.solve_route(2e-2, Route.single(5.0, 0.0, 240 * DEG), ell=40.0)
+    assert "fail self_contact" in exc.value.detail
     with pytest.raises(co.NoEquilibriumError, match="the rod would touch itself"):
         co.solve(2e-2, 5.0, 0.0, phi=240 * DEG)
 
@@ -476,8 +477,8 @@ def test_co_solve_is_a_one_pulley_route_inside():
     method="ipopt" tries first) end on inadmissible roots, but the rod has an equilibrium, the
     lever with its contact next to the loaded end that co.solve returns at f0 = 1e-5 and that a
     sweep from there follows. co.solve solves a sliding load as a one-pulley route and finds
-    it; method="ipopt" asks the route before it refuses. At phi = pi below the pole neither the
-    route nor the cylinder's starts find one, and the refusal says both."""
+    it; method="ipopt" asks the route before it refuses. At phi = pi below the small-load edge of
+    the point branch there is none, and the refusal says so before any search."""
     phi = 200 * DEG
     lever = co.sweep(np.geomspace(1e-5, 3e-5, 5), 5.0, 0.35, phi=phi, error=False)[-1]
     sol = co.solve(3e-5, 5.0, 0.35, phi=phi)
@@ -487,8 +488,7 @@ def test_co_solve_is_a_one_pulley_route_inside():
     assert sol.error["ratio"] < 1e-9
     checked = co.solve(3e-5, 5.0, 0.35, phi=phi, method="ipopt")  # the cylinder's starts fail, then the route's
     assert checked.ratio == pytest.approx(lever.ratio, rel=1e-9)
-    with pytest.raises(co.NoEquilibriumError, match="below the pole.*; the one-pulley route's solve: route at "
-                                                     "f0 = 3e-05: no admissible equilibrium"):
+    with pytest.raises(co.NoEquilibriumError, match="the load is below 5.297e-05, where the sliding point contact"):
         co.solve(3e-5, 5.0, 0.35)
 
 

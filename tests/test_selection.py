@@ -1,4 +1,6 @@
 """Regime selection and the transition force f0*."""
+import re
+
 import numpy as np
 import pytest
 
@@ -80,3 +82,24 @@ def test_the_coarse_transition_force_that_orders_the_regimes(d, mu, ell, phi):
     assert abs(coarse / fine - 1) < 1e-5
     for f0, regime in ((fine, "point"), (fine * (1 + 2e-5), "arc"), (fine * (1 - 2e-5), "point")):
         assert co.solve(f0, d, mu, ell=ell, phi=phi, error=False).regime == regime
+
+
+def test_a_regime_forced_on_the_wrong_side_of_f0_star_is_refused_alike():
+    """The two mirror cases: a point contact forced above f0* and an arc forced below it are both
+    NoEquilibriumErrors, each naming f0* and the sign condition that fails. Below f0* the arc of
+    zero length at f0* (the point contact with its curvature bound active) continues with a
+    negative wrap; above it the point contact's R kappa(a-) + 1 is negative."""
+    f_star, at_star = co.transition_force(5.0, 0.35, full_output=True)
+    from capstan_ocp.solver import arc_at_transition
+
+    below = co.solve_regime(co.Scene(f_star * (1 - 1e-3), 5.0, 0.35), "arc", guess=arc_at_transition(at_star))
+    above = co.solve_regime(co.Scene(f_star * (1 + 1e-3), 5.0, 0.35), "point", guess=at_star)
+    assert below.wrap < 0 and above.margins["curvature_a"] < 0
+    words = re.escape(f"f0* = {f_star:.4g}")
+    with pytest.raises(co.NoEquilibriumError, match=f"below {words} an arc contact would have a negative length"):
+        co.solve(1e-3, 5.0, 0.35, contact="arc")
+    with pytest.raises(co.NoEquilibriumError, match=f"above {words} a point contact would penetrate the cylinder"):
+        co.solve(2e-2, 5.0, 0.35, contact="point")
+    # Forced on their own side, both are the answer.
+    assert co.solve(1e-3, 5.0, 0.35, contact="point").admissible
+    assert co.solve(2e-2, 5.0, 0.35, contact="arc").admissible

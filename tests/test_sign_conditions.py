@@ -27,21 +27,22 @@ def test_same_answers_with_phi():
 
 
 @pytest.mark.parametrize("f0,mu,phi,contact,reason", [
-    (5e-5, 0.35, math.pi, None, "lambda_a"),  # below the fold of the point branch
+    (4.4e-5, 0.35, 3.1, None, "lambda_a"),  # below the edge of the point branch (off phi = pi: searched)
     (2e-2, 0.35, math.pi, "point", "curvature_a"),  # a point contact forced above f0*
     (2e-2, 0.0, 240 * math.pi / 180, None, "self_contact"),  # arms that would cross
 ])
 def test_refuses_the_same_inadmissible_loads(f0, mu, phi, contact, reason):
-    with pytest.raises(co.NoEquilibriumError, match=reason) as margins:
+    with pytest.raises(co.NoEquilibriumError) as margins:
         co.solve(f0, 5.0, mu, phi=phi, contact=contact)
-    with pytest.raises(co.NoEquilibriumError, match=reason) as nlp:
+    with pytest.raises(co.NoEquilibriumError) as nlp:
         co.solve(f0, 5.0, mu, phi=phi, contact=contact, sign_conditions="nlp")
+    assert reason in margins.value.detail and reason in nlp.value.detail and str(margins.value) == str(nlp.value)
     # The same violated conditions, named in the same reason. Their values are those of an
     # inadmissible root, sampled at the mesh nodes: the margins form reaches the default mesh from
     # the coarse mesh's answer (a grading from that answer's lengths), the NLP form from the cold
     # guess, so a node-wise minimum such as the clearance agrees to the mesh's resolution.
     def violated(exc):
-        pairs = str(exc.value).split("violates")[1].split(";")[0].split(",")
+        pairs = exc.value.detail.split("violates")[1].split(";")[0].split(",")
         return {k.strip(): float(v) for k, v in (p.split("=") for p in pairs)}
 
     a, b = violated(margins), violated(nlp)

@@ -185,8 +185,9 @@ def test_arms_that_would_cross_have_no_equilibrium(mu):
     assert crossed.margins["self_contact"] < 0
     assert _segments_cross(*_arms(crossed))
     if mu == 0:
-        with pytest.raises(co.NoEquilibriumError, match="self_contact"):
+        with pytest.raises(co.NoEquilibriumError, match="the rod would touch itself") as exc:
             co.solve(2e-2, 5.0, mu, phi=240 * DEG)
+        assert "self_contact" in exc.value.detail
     else:
         # Sliding, the quasi-static loading path from small loads holds another equilibrium: the
         # contact point has slid to the loaded end (README, "Two equilibria at one load").
