@@ -358,7 +358,8 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     ValueError
         Bad input (:func:`check_route`), before any solve.
     NoEquilibriumError
-        No regime gives an admissible equilibrium (the reason names the failing margins).
+        No regime gives an admissible equilibrium: one sentence (the edge, or the failing
+        margins in words); ``exc.detail`` holds each start's failing margins and statuses.
     ToleranceNotReached
         ``tol`` was not reached on the finest mesh of the ladder.
     ConvergenceError

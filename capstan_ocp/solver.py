@@ -607,8 +607,10 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         On a parameter outside its range.
     NoEquilibriumError
         If neither the one-pulley route's solve nor the cylinder's own regimes give an
-        admissible equilibrium at this load (the reason names the edge of the model and the
-        failing margins).
+        admissible equilibrium at this load. ``str(exc)`` is one sentence naming the edge of
+        the model (or the violated conditions in words), ``exc.detail`` the failing margins and
+        the statuses of the solves. A load below the small-load edge of the sliding point branch
+        (phi = pi, :mod:`capstan_ocp.edges`) is refused before any solve.
     ConvergenceError
         If no regime converged (IPOPT failed on each), or ``tol`` is not reached.
 

@@ -120,6 +120,7 @@ REFUSALS = [
      "below the small-load edge"),
     ((1e-9, 5.0, 0.35), {}, "the load is below 5.297e-05, where the sliding point contact", "P_e(mu) xi / ell^2"),
     ((1e-6, 5.0, 1.0), {}, "the load is below 0.0001273, where the sliding point contact", "P_e(mu)"),
+    ((1e-5, 5.0, 0.35), dict(extensible=True), "the load is below 5.297e-05, where the sliding point", "P_e(mu)"),
     ((2e-2, 5.0, 0.0), dict(phi=240 * math.pi / 180), "the rod would touch itself (its arms cross below",
      "violates self_contact"),
     ((2e-2, 5.0, 0.35), dict(contact="point"), "above f0* = 0.003484 a point contact would penetrate the cylinder",
