@@ -265,8 +265,8 @@ def _select(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: 
         nxt = _next_kinds(sol)
         if nxt is None or nxt in seen:
             why = "a cycle of regimes" if nxt in seen else "no contact change mends them"
-            raise NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g}: with contacts "
-                                     f"{'/'.join(sol.kinds)} the rod has {plain_margins(sol.failing)}.",
+            raise NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g}: with the contacts "
+                                     f"({', '.join(sol.kinds)}) the rod has {plain_margins(sol.failing)}.",
                                      detail=f"route at f0 = {f0:.6g}: kinds {sol.kinds} fail {', '.join(sol.failing)} "
                                             f"({why})")
         seen.add(nxt)

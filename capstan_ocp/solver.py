@@ -43,7 +43,7 @@ import numpy as np
 
 from .assembler import SCALAR_PARAMS, SUMMARY, Mesh, Problem, problem
 from .collocation import graded_widths, nodes
-from .edges import point_branch_end, small_load_edge
+from .edges import EDGE_SHARE, point_branch_end, small_load_edge
 from .errors import (CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning,
                      ToleranceNotReached, detail_of, plain_margins)
 from .guess import cold_guess, transition_guess
@@ -753,9 +753,9 @@ def _by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol,
                        else "no start reaches an admissible one")
         raise NoEquilibriumError(f"no admissible {_kind_words(contact)}equilibrium at {_scene_words(scene)}: {why}.",
                                  detail="no admissible equilibrium " + where + "; ".join(reasons))
-    raise ConvergenceError(f"no {_kind_words(contact)}start converged at {_scene_words(scene)}: whether an "
-                           f"equilibrium exists there is not known.", detail="no regime converged " + where
-                           + "; ".join(reasons))
+    forced = f", the {contact} contact forced" if contact else ""
+    raise ConvergenceError(f"no start converged at {_scene_words(scene)}{forced}: whether an equilibrium exists "
+                           f"there is not known.", detail="no regime converged " + where + "; ".join(reasons))
 
 
 def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None, method: str) -> tuple:
@@ -1000,8 +1000,6 @@ def _refuse_below_the_edge(scene: Scene) -> None:
     NoEquilibriumError
         If ``scene.f0`` is below that share of the edge.
     """
-    from .edges import EDGE_SHARE
-
     edge = small_load_edge(scene)
     if edge is not None and scene.f0 < EDGE_SHARE * edge:
         P = edge * (scene.ell * (1 + scene.f0 * scene.extensible)) ** 2 / scene.xi
