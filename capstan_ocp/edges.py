@@ -79,14 +79,14 @@ def point_branch_end(mu: float) -> float:
     if not mu > 0:
         raise ValueError(f"mu must be > 0, got {mu}")
     beta = math.atan(mu)
-    lo, hi = 1e-12, math.pi / 2 - 1e-9  # J < 0 at th0 -> 0 (sin t < 0 on (-beta, 0)), > 0 near pi/2
-    for _ in range(200):  # bisection to round-off: J is smooth and changes sign once
+    lo, hi = 0.0, math.pi / 2 - 1e-9  # J < 0 at th0 -> 0 (sin t < 0 on (-beta, 0)), > 0 near pi/2
+    for _ in range(2000):  # bisection to round-off: J is smooth and changes sign once
         mid = 0.5 * (lo + hi)
         if _integrals(mid, beta)[1] < 0:
             lo = mid
         else:
             hi = mid
-        if hi - lo < 1e-15:
+        if hi - lo <= 1e-15 * hi:
             break
     return 0.5 * _integrals(0.5 * (lo + hi), beta)[0] ** 2
 

@@ -382,6 +382,7 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
         if not 0 < tol < 1:
             raise ValueError(f"tol must be in (0, 1) (relative accuracy of fl/f0 and the contact arclengths), "
                              f"got {tol}")
+    _refuse_below_the_edge(route, f0, xi, ell, extensible)
     if guess is not None:
         sol = _select(route, guess.kinds, f0, xi, ell, mesh, extensible, path_of(guess),
                       guess if guess.route == route else None, method)
@@ -405,6 +406,31 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
             f"(returned: the one reached from the string route, kinds {sol.kinds}, fl/f0 = {sol.ratio:.6g}; "
             f"sol.alternatives)"), stacklevel=2)
     return sol
+
+
+def _refuse_below_the_edge(route: Route, f0: float, xi: float, ell: float, extensible: bool) -> None:
+    """Refuse, before any solve, a one-pulley route whose load lines are parallel (the cylinder's
+    phi = pi, on either side) at a load below the small-load edge of its sliding point branch,
+    ``P_e(mu) xi / ell^2`` (:func:`capstan_ocp.edges.small_load_edge`): the pulley's place and
+    size do not enter it."""
+    from .edges import EDGE_SHARE, small_load_edge
+    from .scene import Scene
+
+    if len(route.pulleys) != 1 or not np.allclose(route.pull0, route.pullL, rtol=0, atol=1e-12):
+        return
+    q = route.pulleys[0]
+    try:
+        scene = Scene(f0, q.d, q.mu, xi, ell, math.pi, extensible)
+    except ValueError:
+        return
+    edge = small_load_edge(scene)
+    if edge is not None and f0 < EDGE_SHARE * edge:
+        raise NoEquilibriumError(
+            f"no admissible equilibrium of the route at f0 = {f0:.4g}: the load is below {edge:.4g}, where the "
+            f"sliding point contact reaches the driving end of the rod.",
+            detail=f"route at f0 = {f0:.6g}: one pulley (d={q.d:g}, mu={q.mu:g}) with parallel load lines, below "
+                   f"the small-load edge of the sliding point branch, f0_e = P_e(mu) xi / ell^2 = {edge:.6g} "
+                   f"(capstan_ocp.edges); refused before any solve")
 
 
 def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:

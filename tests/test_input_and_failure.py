@@ -167,7 +167,7 @@ def test_the_detail_survives_pickling():
     assert conv.residual == 2.0 and conv.detail == "why" and co.CapstanError("x").detail == "x"
 
 
-@pytest.mark.parametrize("mu", [1e-3, 0.02, 0.1, 0.35, 1.0, 3.0])
+@pytest.mark.parametrize("mu", [1e-9, 1e-3, 0.02, 0.1, 0.35, 1.0, 3.0])
 def test_the_edge_load_solves_its_two_conditions(mu):
     """P_e(mu): the free arm th'' = -P cos th, th'(0) = 0, reaches tan th(1) = -mu with y(1) = y(0)
     (integrated here by scipy, independently of the quadrature); P_e = 3 mu for small mu."""
@@ -177,14 +177,14 @@ def test_the_edge_load_solves_its_two_conditions(mu):
 
     P = point_branch_end(mu)
     beta = math.atan(mu)
-    lo, hi = 1e-12, math.pi / 2 - 1e-9
-    for _ in range(100):
+    lo, hi = 0.0, math.pi / 2 - 1e-9
+    while hi - lo > 1e-15 * hi:
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if _integrals(mid, beta)[1] < 0 else (lo, mid)
     ode = solve_ivp(lambda s, y: [y[1], -P * math.cos(y[0]), math.sin(y[0])], (0, 1), [lo, 0.0, 0.0],
                     rtol=1e-12, atol=1e-14, method="DOP853")
     th1, _, y1 = ode.y[:, -1]
-    assert abs(th1 + beta) < 1e-9 and abs(y1) < 1e-9
+    assert abs(th1 + beta) < 1e-9 * max(beta, 1e-3) and abs(y1) < 1e-9 * max(beta, 1e-3)
     if mu < 0.03:
         assert P == pytest.approx(3 * mu, rel=mu)
 
@@ -235,3 +235,16 @@ def test_si_errors_are_in_si_units():
         solve_si(BELTS["steel"], -1.0)
     with pytest.raises(ValueError, match=r"^D = 5 m is too large for a belt 0.696 m long"):
         solve_si(BELTS["steel"], 1.0, D=5.0)
+
+
+@pytest.mark.parametrize("route", [co.Route.single(5.0, 0.35),
+                                   co.Route((co.Pulley((3.0, 1.0), 5.0, 0.35, "left"),), (0.0, -1.0), (0.0, -1.0))])
+def test_a_one_pulley_route_below_the_edge_is_refused_alike(route):
+    """A one-pulley route with parallel load lines is the cylinder at phi = pi, on either side and
+    anywhere: the same edge, refused before any solve; just above it the route solves."""
+    with pytest.raises(co.NoEquilibriumError, match=r"^no admissible equilibrium of the route at f0 = 1e-05: the "
+                                                     r"load is below 5\.297e-05, where the sliding point") as exc:
+        co.solve_route(1e-5, route, ell=40.0)
+    assert "P_e(mu)" in exc.value.detail and not SOLVER_WORDS.search(str(exc.value))
+    assert co.solve_route(1e-4, route, ell=40.0, error=False).ratio == pytest.approx(co.solve(1e-4, 5.0, 0.35).ratio,
+                                                                                        rel=1e-8)
