@@ -743,7 +743,18 @@ def _by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol,
         if reached is not None:
             return _returned(reached, error, method)
         reasons.append(f"continuation in mu from {MU_FROM:g}: ends before mu={scene.mu:g} or is refused there")
-    converged = converged or edge is not None
+    raise _refusal(scene, refused, reasons, edge, converged or edge is not None, contact)
+
+
+def _refusal(scene: Scene, refused: dict, reasons: list, edge: str | None, converged: bool,
+             contact: str | None = None) -> CapstanError:
+    """The exception of a refusal: one sentence, and the reasons as its detail.
+
+    ``converged``: some start reached a solution (refused by its margins) or the edge is known:
+    :class:`NoEquilibriumError`, naming ``edge`` (from :func:`_edge_of`) or else the violated
+    conditions of the ``refused`` solutions in words. Otherwise no start converged, which proves
+    nothing: :class:`ConvergenceError`. A sweep can word its refusals the same way.
+    """
     where = f"at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}, phi={scene.phi:.6g}): "
     # Inadmissible solutions of these starts do not prove that there is no equilibrium: the route
     # driver's starts are tried before a refusal. Failed solves prove nothing.
@@ -751,11 +762,11 @@ def _by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol,
         violated = [k for sol in refused.values() for k in sol.violations()]
         why = edge or (f"every solution found has {plain_margins(violated)}" if violated
                        else "no start reaches an admissible one")
-        raise NoEquilibriumError(f"no admissible {_kind_words(contact)}equilibrium at {_scene_words(scene)}: {why}.",
-                                 detail="no admissible equilibrium " + where + "; ".join(reasons))
+        return NoEquilibriumError(f"no admissible {_kind_words(contact)}equilibrium at {_scene_words(scene)}: {why}.",
+                                  detail="no admissible equilibrium " + where + "; ".join(reasons))
     forced = f", the {contact} contact forced" if contact else ""
-    raise ConvergenceError(f"no start converged at {_scene_words(scene)}{forced}: whether an equilibrium exists "
-                           f"there is not known.", detail="no regime converged " + where + "; ".join(reasons))
+    return ConvergenceError(f"no start converged at {_scene_words(scene)}{forced}: whether an equilibrium exists "
+                            f"there is not known.", detail="no regime converged " + where + "; ".join(reasons))
 
 
 def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None, method: str) -> tuple:
