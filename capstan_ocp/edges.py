@@ -42,8 +42,9 @@ _X, _W = np.polynomial.legendre.leggauss(80)
 
 #: Largest mu at which :func:`small_load_edge` is used for a refusal before any solve: up to it
 #: the transition force f0* was measured above half its long-arm static value ``xi / (2 R^2)``
-#: (0.51 of it at mu = 3, d = 5, ell = 40), so an edge below a tenth of that value is below f0*
-#: too, where the arc is not admissible either.
+#: (0.51 of it at mu = 3, d = 5, ell = 40; 0.52 on the shortest rod the rule below allows,
+#: ``ell = R sqrt(20 P_e)``, at d = 0.5, 5 and 50), so an edge below a tenth of that value is
+#: below f0* too (0.19 of it there), where the arc is not admissible either.
 EDGE_MU_MAX = 3.0
 
 #: A load is refused before any solve when it lies below this share of the edge load: the

@@ -248,3 +248,18 @@ def test_a_one_pulley_route_below_the_edge_is_refused_alike(route):
     assert "P_e(mu)" in exc.value.detail and not SOLVER_WORDS.search(str(exc.value))
     assert co.solve_route(1e-4, route, ell=40.0, error=False).ratio == pytest.approx(co.solve(1e-4, 5.0, 0.35).ratio,
                                                                                         rel=1e-8)
+
+
+@pytest.mark.parametrize("d,mu", [(5.0, 3.0), (0.5, 3.0), (5.0, 1.0), (50.0, 0.35)])
+def test_the_edge_refused_before_any_solve_lies_below_f0_star(d, mu):
+    """solve refuses at once only an edge below a tenth of the long-arm f0* xi / (2 R^2): on the
+    shortest rod that allows (ell = R sqrt(20 P_e)) the edge is still well below the true f0*, so
+    the load is below f0* too, where the arc is not admissible."""
+    from capstan_ocp.edges import point_branch_end, small_load_edge
+
+    R, P = (1 + d) / 2, point_branch_end(mu)
+    ell = max(R * math.sqrt(20 * P) * 1.001, math.pi * (1 + d) / 2 + 1)
+    edge = small_load_edge(co.Scene(1e-6, d, mu, ell=ell))
+    assert edge == pytest.approx(P / 12 / ell ** 2, rel=1e-12)
+    assert edge < 0.25 * co.transition_force(d, mu, ell=ell)
+    assert small_load_edge(co.Scene(1e-6, d, mu, ell=0.98 * ell)) is None  # (past the rule: searched)
