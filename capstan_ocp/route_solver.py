@@ -52,7 +52,7 @@ import numpy as np
 from .assembler import Mesh, Problem, route_problem
 from .collocation import nodes
 from .errors import (ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, ToleranceNotReached,
-                     UntouchedPulleyWarning, strain_warning)
+                     UntouchedPulleyWarning, detail_of, plain_margins, strain_warning)
 from .regimes import Arc, route_regime
 from .route_paths import (Path, cut_of, end_arms, layout, path_of, route_params, string_kinds, string_path,
                           values_from_path)
@@ -324,11 +324,15 @@ def _select(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: 
         nxt = _next_kinds(sol)
         if nxt is None or nxt in seen:
             why = "a cycle of regimes" if nxt in seen else "no contact change mends them"
-            raise NoEquilibriumError(f"route at f0 = {f0:.6g}: kinds {sol.kinds} fail {', '.join(sol.failing)} "
-                                     f"({why})")
+            raise NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g}: with the contacts "
+                                     f"({', '.join(sol.kinds)}) the rod has {plain_margins(sol.failing)}.",
+                                     detail=f"route at f0 = {f0:.6g}: kinds {sol.kinds} fail {', '.join(sol.failing)} "
+                                            f"({why})")
         seen.add(nxt)
         kinds, path, warm, rounds = nxt, path_of(sol), None, rounds + 1
-    raise NoEquilibriumError(f"route at f0 = {f0:.6g}: no admissible regime in {rounds} rounds")
+    raise NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g}: its contacts changed {rounds} "
+                             f"times without settling.",
+                             detail=f"route at f0 = {f0:.6g}: no admissible regime in {rounds} rounds")
 
 
 def _as_points(sol: RouteSolution, route, f0, xi, ell, mesh, extensible) -> RouteSolution:
@@ -413,8 +417,9 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     ValueError
         Bad input (:func:`check_route`), before any solve.
     NoEquilibriumError
-        No regime gives an admissible equilibrium (the reason names the failing margins, and
-        first, where the string route passes through a pulley, that geometric reason).
+        No regime gives an admissible equilibrium: one sentence (the edge, or the failing
+        margins in words, after where the string route passes through a pulley, that geometric
+        reason); ``exc.detail`` holds each start's failing margins and statuses.
     ToleranceNotReached
         ``tol`` was not reached on the finest mesh of the ladder.
     ConvergenceError
@@ -437,6 +442,7 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
         if not 0 < tol < 1:
             raise ValueError(f"tol must be in (0, 1) (relative accuracy of fl/f0 and the contact arclengths), "
                              f"got {tol}")
+    _refuse_below_the_edge(route, f0, xi, ell, extensible)
     if guess is not None:
         sol = _select(route, guess.kinds, f0, xi, ell, mesh, extensible, path_of(guess),
                       guess if guess.route == route else None, method)
@@ -446,8 +452,9 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
             sol = _cold(route, string, f0, xi, ell, mesh, extensible)
         except (ConvergenceError, NoEquilibriumError) as exc:
             why = _why_blocked(route, string, ell)
-            if why:  # the geometric reason first, the solver's after it (the exception keeps its attributes)
-                exc.args = (f"route at f0 = {f0:.6g}: {why}, and no start found an equilibrium ({exc})",)
+            if why:  # the geometric reason is the sentence; the solver's own joins the detail
+                exc.detail = f"{why}; {detail_of(exc)}"
+                exc.args = (f"no equilibrium of the route found at f0 = {f0:.4g}: {why}.",)
             raise
         if not alternatives:
             sol.alternatives = ()  # (what a search for the answer itself found on the way)
@@ -488,6 +495,31 @@ def _warnings(route: Route, string: StringRoute, sol: RouteSolution) -> list:
             f"{'them' if len(missed) > 1 else 'it'}; classic exp(sum mu phi) = {sol.classic:.6g} over the "
             f"contacts it has (over every pulley of the string route: {string.ratio:.6g})"))
     return out
+
+
+def _refuse_below_the_edge(route: Route, f0: float, xi: float, ell: float, extensible: bool) -> None:
+    """Refuse, before any solve, a one-pulley route whose load lines are parallel (the cylinder's
+    phi = pi, on either side) at a load below the small-load edge of its sliding point branch,
+    ``P_e(mu) xi / ell^2`` (:func:`capstan_ocp.edges.small_load_edge`): the pulley's place and
+    size do not enter it."""
+    from .edges import EDGE_SHARE, small_load_edge
+    from .scene import Scene
+
+    if len(route.pulleys) != 1 or not np.allclose(route.pull0, route.pullL, rtol=0, atol=1e-12):
+        return
+    q = route.pulleys[0]
+    try:
+        scene = Scene(f0, q.d, q.mu, xi, ell, math.pi, extensible)
+    except ValueError:
+        return
+    edge = small_load_edge(scene)
+    if edge is not None and f0 < EDGE_SHARE * edge:
+        raise NoEquilibriumError(
+            f"no admissible equilibrium of the route at f0 = {f0:.4g}: the load is below {edge:.4g}, where the "
+            f"sliding point contact reaches the driving end of the rod.",
+            detail=f"route at f0 = {f0:.6g}: one pulley (d={q.d:g}, mu={q.mu:g}) with parallel load lines, below "
+                   f"the small-load edge of the sliding point branch, f0_e = P_e(mu) xi / ell^2 = {edge:.6g} "
+                   f"(capstan_ocp.edges); refused before any solve")
 
 
 def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
@@ -535,18 +567,24 @@ def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
     reasons = "; ".join(text for _, text in failures[:3])
     if sol is None:
         if not any(refused for refused, _ in failures):  # failed solves prove nothing
-            raise ConvergenceError(f"route at f0 = {f0:.6g}: no start converged ({reasons})")
+            raise ConvergenceError(f"no start converged for the route at f0 = {f0:.4g}: whether an equilibrium "
+                                   f"exists there is not known.",
+                                   detail=f"route at f0 = {f0:.6g}: no start converged ({reasons})")
         # Which edge of the model it is, when every start at the load says the same.
-        edge = (": the rod would touch itself, and self-contact is not modelled"
-                if at_load and all("fail self_contact" in text for _, text in at_load) else "")
-        raise NoEquilibriumError(f"route at f0 = {f0:.6g}: no admissible equilibrium{edge} ({reasons})")
+        touch = at_load and all("fail self_contact" in text for _, text in at_load)
+        edge = ": the rod would touch itself, and self-contact is not modelled" if touch else ""
+        why = edge or ": the solutions that its starts reach each violate a sign condition"
+        raise NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g}{why}.",
+                                 detail=f"route at f0 = {f0:.6g}: no admissible equilibrium{edge} ({reasons})")
     start, cold = sol.stats["start"], _cold_stats(sol)
     step = math.log(CONTINUATION_STEP)
     try:
         sol = _carried(route, sol, f0, xi, ell, mesh, extensible, step)
     except (ConvergenceError, NoEquilibriumError) as exc:
-        raise type(exc)(f"route at f0 = {f0:.6g}: no admissible equilibrium ({reasons}; by continuation from "
-                        f"f0 = {f:.4g}: {exc})") from None
+        raise type(exc)(f"no admissible equilibrium of the route at f0 = {f0:.4g}: the branch from the larger load "
+                        f"{f:.4g}, where a start succeeded, ends before it.",
+                        detail=f"route at f0 = {f0:.6g}: no admissible equilibrium ({reasons}; by continuation from "
+                               f"f0 = {f:.4g}: {detail_of(exc)})") from None
     sol.stats.update(cold, steps=max(1, int(math.ceil(math.log(f / f0) / step))),
                      start=f"{start} at f0 = {f:.4g}, then continuation")
     return sol
@@ -578,7 +616,7 @@ def _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures: li
         try:
             at, _ = _at_transition(route, string, i, f_est, xi, ell, mesh, extensible)
         except ConvergenceError as exc:
-            failures.append((False, f"transition of pulley {i}: {exc}"))
+            failures.append((False, f"transition of pulley {i}: {detail_of(exc)}"))
             continue
         sol = _continued(route, at, f0, xi, ell, mesh, extensible)
         if sol is not None:
@@ -602,7 +640,8 @@ def _from_starts(route, string, f0, xi, ell, mesh, extensible, failures: list) -
             sol.stats["start"] = ",".join(start)
             return sol
         except (ConvergenceError, NoEquilibriumError) as exc:
-            failures.append((isinstance(exc, NoEquilibriumError), f"at f0 = {f0:.4g} from {'/'.join(start)}: {exc}"))
+            failures.append((isinstance(exc, NoEquilibriumError),
+                             f"at f0 = {f0:.4g} from {'/'.join(start)}: {detail_of(exc)}"))
     return None
 
 
@@ -1043,7 +1082,9 @@ def route_transition(point: RouteSolution, pulley: int) -> RouteSolution:
     if not sol.f0 > 0:
         raise ConvergenceError(f"transition of pulley {pulley}: the problem converged to f0 = {sol.f0:.3g}, not a load")
     if not sol.admissible:
-        raise NoEquilibriumError(f"transition of pulley {pulley}: margins {', '.join(sol.failing)} fail")
+        raise NoEquilibriumError(f"no admissible equilibrium at pulley {pulley}'s transition load "
+                                 f"{sol.f0:.4g}: the rod there has {plain_margins(sol.failing)}.",
+                                 detail=f"transition of pulley {pulley}: margins {', '.join(sol.failing)} fail")
     return sol
 
 

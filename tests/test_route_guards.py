@@ -232,8 +232,8 @@ def test_the_geometric_reason_of_a_string_route_through_a_pulley(name):
 
 
 def test_a_failed_solve_says_the_geometric_reason_first(monkeypatch):
-    """The solver's own failure (here made up, the cold solve replaced) keeps its class, its
-    attributes and its text, after the geometric reason."""
+    """The solver's own failure (here made up, the cold solve replaced) keeps its class and its
+    attributes; the sentence is the geometric reason, the solver's text joins the detail."""
     route, says, _ = THROUGH["a span across a later pulley"]
 
     def fails(*args, **kwargs):
@@ -243,8 +243,10 @@ def test_a_failed_solve_says_the_geometric_reason_first(monkeypatch):
     with pytest.raises(co.ConvergenceError) as err:
         co.solve_route(0.02, route, ell=400.0)
     text = str(err.value)
-    assert text.startswith("route at f0 = 0.02: the string route over pulleys 0, 1, 2 passes through a pulley")
-    assert says in text and text.endswith("(route at f0 = 0.02: no start converged (IPOPT ...))")
+    assert text.startswith("no equilibrium of the route found at f0 = 0.02: the string route over pulleys 0, 1, 2 "
+                           "passes through a pulley") and "\n" not in text
+    assert says in text and "IPOPT" not in text
+    assert err.value.detail.endswith("; route at f0 = 0.02: no start converged (IPOPT ...)")
     assert err.value.last == [1.0] and err.value.residual == 2.0
 
 
