@@ -11,17 +11,23 @@ scene below is solved with the code as it stands, and its call and answer are wr
     all at xi = 1/12, and (5, 0.35) at xi = 1/16 as the extensible rod; six angles
     (:data:`GRID_DEGREES`); three loads each, f0*/3, 0.9 f0* and 3 f0* (:data:`GRID_LOADS`), with
     f0* the transition load of the scene at that angle (``co.transition_force``, a ``transition``
-    row of its own), or at 180 degrees where it is refused. 6 x 6 x 3 = 108 ``co.solve`` calls
-    (default arguments otherwise: error estimate on).
+    row of its own), or at 180 degrees where it is refused: 6 x 6 x 3 = 108 loads, each a
+    ``co.solve`` call (default arguments otherwise: error estimate on). Past half a turn (200 to
+    300 degrees) one load of the three is recorded per scene and angle, ``GRID_LOADS[(i + j) % 3]``
+    for scene i and angle j (so each side of f0* is covered), and the belt only at 200 degrees:
+    54 + 16 = 70 loads (``--all`` records all 108).
 ``hard``: the 68 hard scenes of bench/scan_one_pulley_routes.py (its ``scenes()``: 12 stiff
     scenes, 36 of the string limit, 20 of wrap angles at f0*/2 and 3 f0*/2), each as
     ``co.solve`` and as ``co.solve_route(f0, Route.single(d, mu, phi), xi, ell)``, as that
     scan calls them.
 ``wrap``: the wrap-angle scan of bench/scan_wrap_angle.py (its DEGREES, SCENES, FRICTION, LOADS;
     ``co.solve(..., error=False)`` as it calls it). From 10 to 180 degrees every point (6 x 117);
-    past half a turn (200 to 300 degrees) d = 1 and d = 5 at every 4th load (1e-6, 1e-4, 1e-2,
-    1): 5 x 2 x 3 x 4 points. The steel belt past half a turn is left out: one of its solves takes
-    26 to 220 s (a solve of d = 1 or 5 there, up to 35 s).
+    past half a turn (200, 250 and 300 degrees: :data:`WRAP_PAST_PI`) d = 5 at mu = 0.35 at every
+    4th load (1e-6, 1e-4, 1e-2, 1), and d = 1 at mu = 1 at 1e-4 and 1e-2: 18 points (``--all``:
+    every angle past 180, d = 1 and d = 5, every mu, every 4th load, 120 points). The steel belt
+    past half a turn is left out: one of its solves takes 26 to 220 s on a quiet machine (one
+    of d = 1 or 5 there, up to 35 s), and on the shared 2-core machine of the first recording a
+    solve past half a turn took 40 to 75 s.
 ``routes``: the route scan of bench/scan_routes.py (its POSITIONS, SIDES, IDLERS, LOADS, ELL and
     ``route_of``; ``co.solve_route(f0, route, ell=ELL)``), all 144 scenes.
 ``paths``: the calls that do not go through the one-pulley route today and that the merge
@@ -29,15 +35,15 @@ scene below is solved with the code as it stands, and its call and answer are wr
     ``contact=`` (admissible and refused), ``sign_conditions="nlp"``, ``tol=``, and
     ``solve_route(method="newton")``.
 
-A row that has not finished after ``--limit`` seconds (default 90) is kept as ``"skipped"``, and
-not run by the test. Rows are solved on ``--jobs`` processes (default 2), each row cold in
-whatever state its process is in: the test re-solves them in another order, so a row whose
-answer depended on what its process solved before would show there.
+Rows are solved on ``--jobs`` processes (default 2), each row cold in whatever state its process
+is in: the test re-solves them in another order, so a row whose answer depended on what its
+process solved before would show there.
 
 Run (from the repository root): ``PYTHONPATH=$PWD python bench/record_regression.py
-[--out tests/data/regression.json] [--jobs 2] [--limit 90]``; and to compare two recordings,
+[--out tests/data/regression.json] [--jobs 2] [--all]``; and to compare two recordings,
 ``python bench/record_regression.py --compare A.json B.json`` (the largest relative difference of
-any number, and every row whose regime, kinds or refusal differ).
+any number, and every row whose regime, kinds or refusal differ). B may also be the JSON lines
+that ``CAPSTAN_REGRESSION_DUMP=B pytest tests/test_regression.py`` writes.
 """
 from __future__ import annotations
 
@@ -47,7 +53,6 @@ import itertools
 import json
 import math
 import multiprocessing
-import signal
 import subprocess
 import sys
 import time
@@ -71,9 +76,10 @@ GRID_DEGREES = (30, 90, 180, 200, 250, 300)
 #: Loads as multiples of f0*: both sides of it, one close below.
 GRID_LOADS = (1 / 3, 0.9, 3.0)
 
-#: Past half a turn the wrap-angle scan keeps these scenes and every 4th load.
-WRAP_PAST_PI_SCENES = ("d=1", "d=5")
+#: Past half a turn the wrap-angle scan keeps every 4th load, and these (scene, mu, loads).
 WRAP_PAST_PI_LOADS = scan_wrap_angle.LOADS[::4]
+WRAP_PAST_PI = {200: None, 250: None, 300: None}  # every such angle: the same points
+WRAP_PAST_PI_POINTS = (("d=5", 0.35, WRAP_PAST_PI_LOADS), ("d=1", 1.0, WRAP_PAST_PI_LOADS[1:3]))
 
 #: The paths the merge moves: (name, function, args, kwargs).
 PATHS = [
@@ -125,12 +131,16 @@ def transition_rows() -> list:
     return rows
 
 
-def grid_rows(stars: dict) -> list:
-    """The 108-load grid; ``stars[(scene name, deg)]`` is f0* there (None if refused)."""
+def grid_rows(stars: dict, every: bool = False) -> list:
+    """The 108-load grid; ``stars[(scene name, deg)]`` is f0* there (None if refused). Past half a
+    turn one load per scene and angle, and the belt at 200 degrees only, unless ``every``."""
     rows = []
-    for (name, (d, mu, xi, ell, ext)), deg in itertools.product(GRID_SCENES.items(), GRID_DEGREES):
+    for (i, (name, (d, mu, xi, ell, ext))), (j, deg) in itertools.product(enumerate(GRID_SCENES.items()),
+                                                                          enumerate(GRID_DEGREES)):
         star = stars[(name, deg)] if stars[(name, deg)] is not None else stars[(name, 180)]
         for k in GRID_LOADS:
+            if deg > 180 and not every and (k != GRID_LOADS[(i + j) % 3] or (d == 250.0 and deg > 200)):
+                continue
             rows.append(_row("grid", f"{name} phi={deg} f0={k:.3g}f0*", "solve", [k * star, d, mu],
                              {"xi": xi, "ell": ell, "phi": deg * DEG, "extensible": ext}, deg * DEG))
     return rows
@@ -146,19 +156,26 @@ def hard_rows() -> list:
     return rows
 
 
-def wrap_rows() -> list:
-    """bench/scan_wrap_angle.py's points (past half a turn, the subset of the module docstring)."""
+def wrap_rows(every: bool = False) -> list:
+    """bench/scan_wrap_angle.py's points (past half a turn, the subset of the module docstring,
+    or with ``every`` d = 1 and 5 at every mu and every 4th load)."""
     rows = []
     for deg in scan_wrap_angle.DEGREES:
-        past = deg > 180
-        for name, sc in scan_wrap_angle.SCENES.items():
-            if past and name not in WRAP_PAST_PI_SCENES:
-                continue
-            for mu in scan_wrap_angle.FRICTION:
-                for f0 in (WRAP_PAST_PI_LOADS if past else scan_wrap_angle.LOADS):
-                    phi = math.radians(deg)
-                    rows.append(_row("wrap", f"phi={deg} {name} mu={mu:g} f0={f0:.3g}", "solve",
-                                     [float(f0), sc["d"], mu], {"ell": sc["ell"], "phi": phi, "error": False}, phi))
+        phi = math.radians(deg)
+        if deg <= 180:
+            points = [(name, mu, scan_wrap_angle.LOADS) for name in scan_wrap_angle.SCENES
+                      for mu in scan_wrap_angle.FRICTION]
+        elif every:
+            points = [(name, mu, WRAP_PAST_PI_LOADS) for name in ("d=1", "d=5") for mu in scan_wrap_angle.FRICTION]
+        elif deg in WRAP_PAST_PI:
+            points = WRAP_PAST_PI_POINTS
+        else:
+            continue
+        for name, mu, loads in points:
+            sc = scan_wrap_angle.SCENES[name]
+            for f0 in loads:
+                rows.append(_row("wrap", f"phi={deg} {name} mu={mu:g} f0={f0:.3g}", "solve",
+                                 [float(f0), sc["d"], mu], {"ell": sc["ell"], "phi": phi, "error": False}, phi))
     return rows
 
 
@@ -181,39 +198,24 @@ def path_rows() -> list:
     return rows
 
 
-class _TooSlow(BaseException):
-    """Raised by the alarm in a row over the time limit (not an Exception: run() must not catch it)."""
-
-
-def _alarm(signum, frame):
-    raise _TooSlow
-
-
-def record(row: dict, limit: float) -> dict:
-    """Solve one row: the row with ``answer`` or ``refusal`` (or ``skipped``) and ``seconds``."""
-    signal.signal(signal.SIGALRM, _alarm)
+def record(row: dict) -> dict:
+    """Solve one row: the row with ``answer`` or ``refusal``, and ``seconds``."""
     t = time.perf_counter()
-    signal.setitimer(signal.ITIMER_REAL, limit)
-    try:
-        out = run(row["call"])
-    except _TooSlow:
-        out = {"skipped": f"over {limit:g} s when recorded"}
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
+    out = run(row["call"])
     return {**row, **out, "seconds": round(time.perf_counter() - t, 3)}
 
 
-def record_all(rows: list, jobs: int, limit: float, log) -> list:
+def record_all(rows: list, jobs: int, log) -> list:
     """Every row, on ``jobs`` processes, the slowest first (past half a turn); returned in the given order."""
     order = sorted(range(len(rows)), key=lambda i: not (rows[i]["phi"] or 0) > math.pi)
     done = [None] * len(rows)
     with cf.ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-        futures = {pool.submit(record, rows[i], limit): i for i in order}
+        futures = {pool.submit(record, rows[i]): i for i in order}
         for n, fut in enumerate(cf.as_completed(futures), 1):
             i = futures[fut]
             done[i] = fut.result()
             r = done[i]
-            what = r.get("refusal") or r.get("skipped") or r["answer"].get("regime") or r["answer"].get("kinds") \
+            what = r.get("refusal") or r["answer"].get("regime") or r["answer"].get("kinds") \
                 or r["answer"].get("f0_star")
             print(f"{n:4d}/{len(rows)} {r['seconds']:7.2f} s  {r['id']}: {what}", file=log, flush=True)
     return done
@@ -227,26 +229,26 @@ def _commit() -> str:
     return head + (" (capstan_ocp/ modified)" if dirty else "")
 
 
-def main(out: Path, jobs: int, limit: float) -> None:
+def main(out: Path, jobs: int, every: bool) -> None:
     t0 = time.perf_counter()
-    stars_rows = record_all(transition_rows(), jobs, limit, sys.stdout)
+    stars_rows = record_all(transition_rows(), jobs, sys.stdout)
     stars = {}
     for r, (name, deg) in zip(stars_rows, itertools.product(GRID_SCENES, GRID_DEGREES)):
         stars[(name, deg)] = r["answer"]["f0_star"] if "answer" in r else None
-    rows = grid_rows(stars) + hard_rows() + wrap_rows() + route_rows() + path_rows()
-    rows = stars_rows + record_all(rows, jobs, limit, sys.stdout)
+    rows = grid_rows(stars, every) + hard_rows() + wrap_rows(every) + route_rows() + path_rows()
+    rows = stars_rows + record_all(rows, jobs, sys.stdout)
     ids = [r["id"] for r in rows]
     assert len(set(ids)) == len(ids), "row ids must be unique"
     table = {"version": co.__version__, "commit": _commit(),
              "made": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
-             "how": f"PYTHONPATH=$PWD python bench/record_regression.py --jobs {jobs} --limit {limit:g} "
+             "how": f"PYTHONPATH=$PWD python bench/record_regression.py --jobs {jobs}{' --all' * every} "
                     f"({time.perf_counter() - t0:.0f} s)",
              "rows": rows}
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(table, indent=1, allow_nan=False) + "\n")
     count = {}
     for r in rows:
-        key = "skipped" if "skipped" in r else "refusal" if "refusal" in r else "answer"
+        key = "refusal" if "refusal" in r else "answer"
         count[key] = count.get(key, 0) + 1
     print(f"{len(rows)} rows in {time.perf_counter() - t0:.0f} s: {count}; written to {out}")
 
@@ -263,14 +265,23 @@ def _numbers(a, b, where=""):
     return [] if a == b else [(math.inf, where)]
 
 
+def _rows_of(path: Path) -> list:
+    """The rows of a recorded table, or of the JSON lines of a test run (CAPSTAN_REGRESSION_DUMP)."""
+    text = Path(path).read_text()
+    try:
+        return json.loads(text)["rows"]
+    except json.JSONDecodeError:
+        return [json.loads(line) for line in text.splitlines() if line.strip()]
+
+
 def compare(path_a: Path, path_b: Path) -> None:
     """The largest relative difference between two recordings, and the rows whose answers differ in kind."""
-    a, b = (json.loads(Path(p).read_text()) for p in (path_a, path_b))
-    rows_b = {r["id"]: r for r in b["rows"]}
+    rows_a, rows_b = (_rows_of(p) for p in (path_a, path_b))
+    rows_b = {r["id"]: r for r in rows_b}
     worst, differ, both = (0.0, ""), [], 0
-    for ra in a["rows"]:
+    for ra in rows_a:
         rb = rows_b.get(ra["id"])
-        if rb is None or "skipped" in ra or "skipped" in rb:
+        if rb is None:
             continue
         both += 1
         pa = {k: ra[k] for k in ("answer", "refusal") if k in ra}
@@ -290,10 +301,10 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=TABLE_PATH)
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--limit", type=float, default=90.0, help="seconds after which a row is skipped")
+    ap.add_argument("--all", action="store_true", help="every load past half a turn (docstring)")
     ap.add_argument("--compare", nargs=2, type=Path, metavar=("A", "B"), help="compare two recordings instead")
     args = ap.parse_args()
     if args.compare:
         compare(*args.compare)
     else:
-        main(args.out, args.jobs, args.limit)
+        main(args.out, args.jobs, args.all)
