@@ -4,7 +4,7 @@ Issue 24, step 1: before solver.py and route_solver.py are merged into one drive
 scene below is solved with the code as it stands, and its call and answer are written down
 (the answer's fields: tests/test_regression.py, :func:`answer_of`). The groups:
 
-``transition`` and ``grid``: the 108-load grid of the 0.6 notes, reconstructed (the script that
+``transition`` (36 rows: f0* of each scene and angle below) and ``grid``: the 108-load grid of the 0.6 notes, reconstructed (the script that
     made it is lost; docs/routes.md and CHANGELOG 0.5/0.6 describe it: phi from 30 to 300
     degrees, d = 1 to 250, mu = 1e-4 to 2, the extensible rod). Six scenes (:data:`GRID_SCENES`):
     (d, mu) = (1, 1), (250, 0.15) on the long belt (ell = 3480), (5, 1e-4), (5, 2) and (20, 0.3),
@@ -25,9 +25,13 @@ scene below is solved with the code as it stands, and its call and answer are wr
     past half a turn (200, 250 and 300 degrees: :data:`WRAP_PAST_PI`) d = 5 at mu = 0.35 at every
     4th load (1e-6, 1e-4, 1e-2, 1), and d = 1 at mu = 1 at 1e-4 and 1e-2: 18 points (``--all``:
     every angle past 180, d = 1 and d = 5, every mu, every 4th load, 120 points). The steel belt
-    past half a turn is left out: one of its solves takes 26 to 220 s on a quiet machine (one
-    of d = 1 or 5 there, up to 35 s), and on the shared 2-core machine of the first recording a
-    solve past half a turn took 40 to 75 s.
+    past half a turn is left out: at 250 degrees and mu = 0.35 one of its solves took 26 to 216 s
+    (one of d = 1 or 5 there, up to 33 s), on the shared 2-core machine of the first recording.
+
+Past half a turn is where the time goes: in the recording of 2026-12-17 (1136 rows, 1231 s on 2
+processes, machine load about 12), the 62 rows past half a turn took 1402 s of the 2387 s of
+solving, up to 130 s each; the other 1074 rows, 0.05 to 40 s (the refusals at 135 and 180
+degrees are the slow ones). Each row's ``seconds`` is in the table.
 ``routes``: the route scan of bench/scan_routes.py (its POSITIONS, SIDES, IDLERS, LOADS, ELL and
     ``route_of``; ``co.solve_route(f0, route, ell=ELL)``), all 144 scenes.
 ``paths``: the calls that do not go through the one-pulley route today and that the merge

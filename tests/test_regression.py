@@ -21,9 +21,12 @@ compared in the order of :func:`answer_of` (by kinds, then fl/f0), so their numb
 
 Which rows run:
 
-- by default, a deterministic subset that keeps this file within a few minutes with ``-n 2``
-  (:func:`default_rows`): every row whose load lines meet at ``phi <= pi`` (and every row of
-  the two-pulley route scan), and every 4th row past half a turn, in table order per group;
+- by default, a deterministic subset of the committed table that keeps this file within a few
+  minutes with ``-n 2`` (:func:`default_rows`): every row that took less than :data:`SLOW`
+  (1 s) when it was recorded (its ``seconds``), and every :data:`EVERY`-th (8th) of the slower
+  rows of each group, in table order. The slow rows are the loads past half a turn
+  (``phi > pi``) and the refusals near it: in the table of 2026-12-17 the subset is 1035 of
+  1136 rows, 21 of the 62 past half a turn and 14 of the 39 refusals;
 - every row with ``CAPSTAN_REGRESSION=full`` in the environment, e.g.
   ``CAPSTAN_REGRESSION=full pytest -n 2 tests/test_regression.py``.
 
@@ -48,8 +51,10 @@ TABLE_PATH = Path(__file__).parent / "data" / "regression.json"
 #: Relative tolerance, and the absolute one for values near zero.
 RTOL = ATOL = 1e-10
 
-#: Past half a turn, the default run keeps every EVERY-th row of each group (the full run keeps all).
-EVERY = 4
+#: Of the rows that took SLOW seconds or more when recorded, the default run keeps every EVERY-th
+#: of each group (the full run keeps all).
+SLOW = 1.0
+EVERY = 8
 
 FUNCTIONS = {"solve": lambda: co.solve, "solve_route": lambda: co.solve_route,
              "transition_force": lambda: co.transition_force}
@@ -147,18 +152,12 @@ def load_table(path: Path = TABLE_PATH) -> dict:
     return json.loads(path.read_text())
 
 
-def past_half_a_turn(row: dict) -> bool:
-    """Whether a row's load lines meet at more than half a turn (``row["phi"]``; None for the
-    two-pulley routes, which are not)."""
-    return row["phi"] is not None and row["phi"] > math.pi + 1e-12
-
-
 def default_rows(rows: list) -> list:
-    """The default subset: every row with ``phi <= pi`` (or no phi), and past half a turn every
-    :data:`EVERY`-th of each group's rows there, in table order."""
+    """The default subset: every row recorded in less than :data:`SLOW` seconds, and every
+    :data:`EVERY`-th of each group's slower rows, in table order."""
     out, seen = [], {}
     for row in rows:
-        if past_half_a_turn(row):
+        if row["seconds"] >= SLOW:
             k = seen.get(row["group"], 0)
             seen[row["group"]] = k + 1
             if k % EVERY:
