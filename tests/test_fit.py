@@ -1,5 +1,7 @@
 """Fitting mu (and xi) to measured forces: recovery, statistics, regimes, bad data, SI and CLI."""
 import json
+import math
+import warnings
 
 import numpy as np
 import pytest
@@ -131,20 +133,95 @@ def test_cli_fit(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("n,lo,hi,mu,d,degrees", [
-    (3, 1e-3, 5e-2, 0.35, 5.0, 180), (6, 1e-3, 5e-2, 0.35, 5.0, 180), (20, 2e-4, 0.1, 0.35, 5.0, 180),
-    (5, 1e-3, 1e-2, 0.05, 5.0, 180), (5, 1e-3, 3e-2, 0.9, 5.0, 180), (5, 1e-3, 3e-2, 0.35, 1.0, 180),
-    (5, 1e-4, 1e-2, 0.35, 50.0, 180), (5, 1e-3, 3e-2, 0.35, 5.0, 60), (4, 3e-3, 3e-2, 0.6, 10.0, 120),
+    (5, 1e-3, 3e-2, 0.35, 1.0, 180), (5, 1e-4, 1e-2, 0.35, 50.0, 180), (5, 1e-3, 3e-2, 0.35, 5.0, 60),
+    (4, 3e-3, 3e-2, 0.6, 10.0, 120),
 ])
 def test_clean_data_is_fitted_from_the_default_start(n, lo, hi, mu, d, degrees):
-    """Forces the model itself produced, fitted from the default start (the median classic estimate):
-    3 to 20 loads, across f0* or on one side of it, mu 0.05 to 0.9, d 1 to 50, phi 60 to 180 deg."""
-    import math
-    import warnings
-
+    """Forces the model itself produced, fitted from the default start (the median classic estimate),
+    on other cylinders and load lines: d 1 to 50, phi 60 to 180 deg (the friction and the number
+    of loads range over GRID, below)."""
     phi, ell = math.radians(degrees), max(40.0, math.pi * (1 + d) + 40.0)
     f0 = np.geomspace(lo, hi, n)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", co.StrainWarning)
-        fl = np.array([co.solve(f, d, mu, ell=ell, phi=phi).fl for f in f0])
+        fl = np.array([co.solve(f, d, mu, ell=ell, phi=phi, error=False).fl for f in f0])
         fit = co.fit_friction(f0, fl, d, ell=ell, phi=phi)
     assert abs(fit.mu - mu) < 1e-8
+
+
+def _exact(f0s, d, mu, **kw):
+    """fl of each load as co.solve gives it (the data of issue 25), strain warnings held back."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", co.StrainWarning)
+        return np.array([co.solve(f, d, mu, error=False, **kw).fl for f in f0s])
+
+
+@pytest.mark.parametrize("f0,d,mu", [
+    ([0.01, 0.02], 5.0, 2.5),  # issue 25: Search_Direction_Becomes_Too_Small
+    ([5e-3, 1e-2, 2e-2], 5.0, 3.0),  # three loads at mu = 3, the same
+    ([5e-3, 1e-2, 2e-2], 5.0, 2.6),  # between them, the same failure before
+    (list(np.geomspace(5e-4, 1e-1, 10)), 2.0, 0.6),  # ten loads across f0*, the same
+])
+def test_the_issues_exact_data_at_high_friction(f0, d, mu, capfd):
+    """Exact data at large fl/f0 (up to ~66): IPOPT ends on a tiny step at a KKT error at the rounding
+    floor (constraint violation ~1e-14 > tol); that stop is convergence, and mu comes back to 1e-8
+    from the default start (the classic estimate, less than half the true mu here)."""
+    fl = _exact(f0, d, mu)
+    fit = fit_friction(f0, fl, d)
+    assert abs(fit.mu - mu) < 1e-8 and np.max(np.abs(fit.residuals)) < 1e-9
+    assert np.median(fit.mu_classic) < 0.6 * mu  # the default start is far below the answer
+    assert capfd.readouterr().err == ""
+
+
+#: Exact data (a sweep of the model) fitted from the default start: mu 0.05 to 3, d 2 to 20, 2 to 20
+#: loads, across f0* or on one side of it (below: all point contacts; above: all arcs).
+GRID = [
+    (0.05, 20.0, 2, 1e-5, 0.1),  # ratios near 1.1: one load's regime at the start is the wrong one (2 rounds)
+    (0.6, 5.0, 20, 2e-4, 0.1),
+    (1.5, 20.0, 3, 5e-4, 0.1),
+    (2.5, 5.0, 3, 5e-4, 1.2e-3),  # all below f0* = 0.0024, from the start mu = 0.8 (the NLP alone diverged)
+    (2.5, 20.0, 2, 1e-3, 0.1),  # all above f0* = 2.5e-4: fl/f0 up to 300
+    (3.0, 2.0, 10, 5e-4, 0.1),
+    (3.0, 20.0, 3, 1e-3, 0.1),  # fl/f0 up to 960
+]
+
+
+@pytest.mark.parametrize("mu,d,n,lo,hi", GRID)
+def test_exact_data_up_to_mu_3_from_the_default_start(mu, d, n, lo, hi, capfd):
+    f0 = np.geomspace(lo, hi, n)
+    fl, truth = _data(f0, mu, d=d)
+    fit = fit_friction(f0, fl, d)
+    assert abs(fit.mu - mu) < 1e-8, (fit.mu, fit.status, fit.rounds)
+    assert fit.regimes == list(truth.column("regime"))
+    assert capfd.readouterr().err == ""
+
+
+def test_ratios_no_single_mu_gives_are_fitted_in_least_squares(capfd):
+    """The guide's former example, fl/f0 = 40 at three loads (d = 5): at every mu the model's ratio
+    grows with the load (22 to 66 at mu = 3), so no mu gives a flat 40. The start at mu = 1.17 had an
+    arc with fl < 0 at the first load (Invalid_Number_Detected at iteration 0 and a CasADi NaN line
+    on stderr); the fit now starts from admissible equilibria and returns the least-squares mu,
+    whose residuals say the data are not explained. The sum of squares is larger on either side."""
+    f0 = np.array([5e-3, 1e-2, 2e-2])
+    fit = fit_friction(f0, 40 * f0, 5.0)
+    assert capfd.readouterr().err == ""
+    assert 2.5 < fit.mu < 3.2 and np.max(np.abs(fit.residuals)) > 0.3
+    assert fit.residuals[0] < 0 < fit.residuals[-1]  # too low at the small load, too high at the large
+
+    def squares(mu):
+        return sum(math.log(fl / (40 * f)) ** 2 for f, fl in zip(f0, _exact(f0, 5.0, mu)))
+
+    s = fit.residuals @ fit.residuals
+    assert squares(fit.mu - 0.02) > s and squares(fit.mu + 0.02) > s
+
+
+def test_a_load_no_mu_gives_an_equilibrium_is_a_fit_error(capfd):
+    """Two loads made at mu = 0.35 and one at f0 = 1e-7, below the pole of the sliding point branch
+    (no equilibrium closes there at any mu the start tries): the two fix mu, and the third is
+    refused at that mu with the model's reason."""
+    f0 = np.array([1e-3, 1e-2])
+    fl = _exact(f0, 5.0, 0.35)
+    with pytest.raises(FitError, match=r"load 2 \(f0=1e-07.*no admissible equilibrium at the mu = 0.35.*"
+                                       r"(pole|point branch)"):
+        fit_friction(np.append(f0, 1e-7), np.append(fl, 3e-7), 5.0)
+    assert capfd.readouterr().err == ""
