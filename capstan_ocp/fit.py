@@ -27,9 +27,12 @@ again, until the regimes settle.
 The classic estimate is a poor start at high friction. On the arc branch the
 rod's ratio lies far below ``exp(mu phi)``: at d = 5, mu = 2.5 and f0 = 0.01 the
 contact wraps 2.23 rad, not pi, and fl/f0 = 33, not even ``exp(mu 2.23) = 264``.
-The classic estimate there is 1.1 to 1.2, and IPOPT covers that distance in
-10 to 20 iterations. Large ratios put the KKT error's rounding floor near
-IPOPT's ``tol`` (a fit at fl/f0 = 47 ends with a constraint violation of 1.9e-14
+The classic estimate there is 1.1 to 1.2. Before the joint NLP, a few
+Gauss-Newton steps in mu (:func:`_approach`; not in a fit of xi as well), each
+load re-solved warm along mu and its regime re-selected where its bound is
+crossed, bring the start near the answer (from mu = 0.8 to the true 2.5 on
+three point contacts at d = 5, IPOPT alone diverged). Large ratios put the KKT
+error's rounding floor near IPOPT's ``tol`` (a fit at fl/f0 = 47 ends with a constraint violation of 1.9e-14
 against ``tol = 1e-14``), and IPOPT then stops on a tiny step; such a stop is
 taken as converged only at the floors of :data:`FLOORS` (:func:`_at_the_floor`).
 
@@ -272,8 +275,9 @@ def _selected(scene: Scene, mesh: Mesh, contact: str | None = None) -> tuple[Sol
     try:
         sol = _quietly(solve, scene.f0, scene.d, scene.mu, scene.xi, scene.ell, phi=scene.phi,
                        extensible=scene.extensible, mesh=mesh, contact=contact, error=False)
-    except CapstanError as exc:
-        return None, str(exc).splitlines()[0]
+    except CapstanError as exc:  # its first clause: the solver's detail after it is the solve's own business
+        why = str(exc).splitlines()[0].split("; ")[0]
+        return None, why if len(why) <= 240 else why[:237] + "..."
     return (sol, "") if sol.admissible and sol.problem_key is not None else (None, "no admissible equilibrium")
 
 
@@ -340,7 +344,7 @@ def _moved(scene: Scene, sol: Solution, mesh: Mesh) -> Solution | None:
 
 
 def _approach(f0: np.ndarray, fl: np.ndarray, scene: Scene, guesses: list, mesh: Mesh) -> tuple[Scene, list]:
-    """Continuation in mu from the start toward the least-squares mu, one load at a time.
+    """Continuation in mu from the start toward the least-squares mu, every load warm-started along mu.
 
     Gauss-Newton on the log residuals ``r_i(mu) = log(fl_i(mu) / fl_i)`` of the loads that
     have an equilibrium, with ``J_i = d log fl_i / d mu`` from each load's IFT sensitivity:
@@ -364,6 +368,8 @@ def _approach(f0: np.ndarray, fl: np.ndarray, scene: Scene, guesses: list, mesh:
         mu = scene.mu
         target = float(np.clip(mu - (J @ r) / (J @ J), mu / APPROACH_FACTOR, mu * APPROACH_FACTOR))
         target = float(np.clip(target, MU_BOUNDS[0], MU_BOUNDS[1]))
+        if abs(target - mu) < 1e-3 * mu:
+            break  # near enough: the joint NLP converges from here
         for _halving in range(4):
             trial = scene.replace(mu=target)
             moved = {i: _moved(trial.with_f0(float(f0[i])), sols[i], mesh) for i in idx}
@@ -373,8 +379,6 @@ def _approach(f0: np.ndarray, fl: np.ndarray, scene: Scene, guesses: list, mesh:
         else:
             break  # no step that every load follows: the NLP starts from here
         scene, sols = trial, moved
-        if abs(target - mu) < 1e-3 * mu:
-            break
     return scene, [sols.get(i) for i in range(len(f0))]
 
 
