@@ -27,7 +27,10 @@ arclength and where each contact lies on it, the string route's or a solution's.
 changes kind moves its ends, and the new regime's phases are read off the path between them.
 
 **Cold solves.** From the string route at the load: first each pulley's contact as its
-estimated transition load says, then every pulley an arc, then every one a point. If none leads
+estimated transition load says, then every pulley an arc, then every one a point. Where the
+string route crosses itself (no rod's shape) and these fail, the same starts from the string
+routes over fewer of its pulleys that clear every pulley and do not cross themselves, the largest
+sets first: a rod that misses the others. If none leads
 to an equilibrium (bending dominates: point contacts, arms far from the tangents), from a
 pulley's transition load, located directly from the string route there, down to the load by
 continuation; on one pulley far below its estimated transition load (a third of it), this comes
@@ -59,7 +62,7 @@ from .route_paths import (Path, cut_of, end_arms, layout, path_of, route_params,
 from .route_results import RouteContact, RouteSolution, route_solution
 from .routes import Pulley, Route, StringRoute, obstruction, string_route, string_wraps
 from .scene import check_finite
-from .solution import ADMISSIBILITY_TOL, straight_parts
+from .solution import ADMISSIBILITY_TOL, self_contact_margin, straight_parts
 
 __all__ = ["RouteContact", "RouteSolution", "solve_route", "sweep_route", "route_transition", "route_transitions",
            "check_route", "varied", "VARY", "PULLEY_FIELDS"]
@@ -171,15 +174,56 @@ def _blocked(route: Route, touched: list, ell: float, depth: float) -> tuple | N
     for count, keep in enumerate(k for k in smaller if k != touched):
         if count >= BLOCKED_SETS:
             return reason, None, False
-        try:
-            sub = Route(tuple(p[i] for i in keep), route.pull0, route.pullL)
-            st = string_route(sub)
-        except ValueError:
-            continue
-        L0, L1 = end_arms(sub, st, ell)
-        if min(L0, L1) > 0 and obstruction(st, L0, L1, list(enumerate(p)), keep, depth) is None:
+        if _clearing(route, keep, ell, depth) is not None:
             return reason, keep, True
     return reason, None, True
+
+
+def _clearing(route: Route, keep: list, ell: float, depth: float = 0.0) -> StringRoute | None:
+    """The string route over the pulleys ``keep`` alone (in route order, the others passed by
+    straight parts), if it exists (tangent spans on the sides), has end arms of positive length
+    and passes no deeper than ``depth`` into any pulley of the route; else None."""
+    p = route.pulleys
+    try:
+        sub = Route(tuple(p[i] for i in keep), route.pull0, route.pullL)
+        st = string_route(sub)
+    except ValueError:
+        return None
+    L0, L1 = end_arms(sub, st, ell)
+    if min(L0, L1) > 0 and obstruction(st, L0, L1, list(enumerate(p)), keep, depth) is None:
+        return st
+    return None
+
+
+def _crosses_itself(route: Route, string: StringRoute, kinds: tuple, ell: float) -> bool:
+    """Whether the string route over the pulleys that ``kinds`` touches, as a rod of unit
+    thickness, touches itself: :func:`capstan_ocp.solution.self_contact_margin` of its centre
+    line ``< -ADMISSIBILITY_TOL`` (two parts more than ``SELF_CONTACT_GAP`` apart along it closer
+    than one thickness; its shape does not depend on the load)."""
+    path = string_path(route, string, 1.0, 1.0, ell, kinds)
+    return self_contact_margin(path.s, path.x, path.y) < -ADMISSIBILITY_TOL
+
+
+def _fewer_pulleys(route: Route, string: StringRoute, ell: float) -> list:
+    """The first active sets of rods that miss some of the pulleys the taut string touches, for
+    when the string route over all of them crosses itself (:func:`_crosses_itself`).
+
+    Each proper, non-empty subset of the touched pulleys, the largest first and then in route
+    order (at most :data:`BLOCKED_SETS`), whose string route clears every pulley of the route
+    (:func:`_clearing`) and does not cross itself: ``"arc"`` on its pulleys, ``"none"`` on the
+    others. Empty when the string route over the touched pulleys does not cross itself.
+    """
+    kinds = string_kinds(route, string)
+    touched = [i for i, k in enumerate(kinds) if k != "none"]
+    if len(touched) < 2 or not _crosses_itself(route, string, kinds, ell):
+        return []
+    out = []
+    sets = (list(c) for m in range(len(touched) - 1, 0, -1) for c in itertools.combinations(touched, m))
+    for keep in itertools.islice(sets, BLOCKED_SETS):
+        fewer = tuple("arc" if i in keep else "none" for i in range(len(route.pulleys)))
+        if _clearing(route, keep, ell) is not None and not _crosses_itself(route, string, fewer, ell):
+            out.append(fewer)
+    return out
 
 
 def _solve_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: Mesh, extensible: bool,
@@ -523,7 +567,9 @@ def _refuse_below_the_edge(route: Route, f0: float, xi: float, ell: float, exten
 
 
 def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
-    """A cold solve: the starts from the string route at the load (:func:`_from_starts`), and, on a
+    """A cold solve: the starts from the string route at the load (:func:`_from_starts`); where that
+    string route crosses itself, the starts from the string routes over fewer of its pulleys
+    (:func:`_fewer_pulleys`, a rod that misses the others); on a
     route wrapped less than half a turn on every pulley, the branches from each pulley's
     transition load (:func:`_from_transitions`), these first on one pulley far below its
     transition load (:data:`DEEP`); failing them, the string route's starts at loads
@@ -544,6 +590,15 @@ def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
     sol = _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures) if deep else None
     if sol is None:
         sol = _from_starts(route, string, f0, xi, ell, mesh, extensible, failures)
+    # A string route that crosses itself is no rod's shape (its starts fail self_contact): the
+    # natural start of a rod that misses a pulley is the string route over the others, e.g. the
+    # drive pulley alone of tests/test_route_guards.py's DOWN. (Loading from small loads reached
+    # that answer only while the string path's angle jumped by 2 pi: from the continuous angle its
+    # point/point start is an admissible rod over both pulleys whose branch ends at the next step.)
+    for fewer in _fewer_pulleys(route, string, ell) if sol is None else ():
+        sol = _from_starts(route, string, f0, xi, ell, mesh, extensible, failures, fewer)
+        if sol is not None:
+            break
     if sol is None and single and not deep:
         sol = _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures)
     if sol is None and not single:
@@ -627,11 +682,16 @@ def _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures: li
     return None
 
 
-def _from_starts(route, string, f0, xi, ell, mesh, extensible, failures: list) -> RouteSolution | None:
+def _from_starts(route, string, f0, xi, ell, mesh, extensible, failures: list,
+                 kinds: tuple | None = None) -> RouteSolution | None:
     """The active set from the string route's path at f0, from each first active set in turn:
     the estimated one (:func:`_estimated_kinds`), every touched pulley an arc, every one a point
-    (the bending-dominated start). None if all fail; their reasons are appended to ``failures``."""
-    kinds = string_kinds(route, string)
+    (the bending-dominated start). None if all fail; their reasons are appended to ``failures``.
+
+    ``kinds`` ("arc" or "none" on each pulley; default :func:`string_kinds`) chooses the pulleys
+    touched: the path is then the string route over those alone (:func:`string_path`).
+    """
+    kinds = string_kinds(route, string) if kinds is None else tuple(kinds)
     path = string_path(route, string, f0, xi, ell, kinds)
     starts = [_estimated_kinds(route, path, kinds, xi), kinds, tuple("point" if k == "arc" else k for k in kinds)]
     for start in dict.fromkeys(starts):  # in order, each once

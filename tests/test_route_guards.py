@@ -102,6 +102,32 @@ def test_the_cli_prints_the_classic_law_of_the_contacts_and_the_untouched_pulley
     assert "capstan-ocp: warning: pulley 1 untouched" in err
 
 
+def test_a_string_route_that_crosses_itself_starts_the_rods_that_miss_a_pulley():
+    """The issue's string route crosses itself (its driving arm, down the idler's far side, cuts
+    the span), as no rod can: the cold starts then include the string routes over each pulley
+    alone, which clear every pulley and do not cross themselves. A belt's does not cross itself."""
+    string = string_route(DOWN)
+    assert route_solver._crosses_itself(DOWN, string, ("arc", "arc"), 420.0)
+    assert route_solver._fewer_pulleys(DOWN, string, 420.0) == [("arc", "none"), ("none", "arc")]
+    belt = Route(DOWN.pulleys, (0.0, -1.0), (1.0, 0.0))
+    assert route_solver._fewer_pulleys(belt, string_route(belt), 420.0) == []
+
+
+def test_the_mirrored_route_misses_its_idler_with_the_cylinders_answer():
+    """The issue's route mirrored in x (sides swapped) solves to the drive pulley alone, from the
+    string route over it, with the cylinder's fl/f0 at half a turn. Before the cold starts
+    tried the string routes over fewer pulleys, both orientations were refused (the issue's own
+    solved only through a 2 pi jump of the string path's angle, which loading from small loads
+    followed to a rod that had dropped the idler)."""
+    mirrored = Route([Pulley((0.0, 0.0), 5.0, 0.35, "left"), Pulley((-150.0, 7.5), 8.0, 0.2, "right")],
+                     (0.0, -1.0), (0.0, -1.0))
+    with pytest.warns(co.UntouchedPulleyWarning):
+        sol = co.solve_route(0.02, mirrored, ell=420.0)
+    assert sol.kinds == ("arc", "none") and sol.stats["start"] == "arc,none" and sol.alternatives == ()
+    cylinder = co.solve(0.02, 5.0, 0.35, ell=420.0)
+    assert sol.ratio == pytest.approx(cylinder.ratio, abs=sol.error + cylinder.error["ratio"])
+
+
 def test_every_pulley_touched_keeps_the_string_law():
     sol = co.solve_route(0.02, co.Route.single(5.0, 0.35, phi=math.pi / 2), ell=40.0)
     assert sol.untouched == () and sol.classic == pytest.approx(sol.string.ratio, rel=1e-14)
