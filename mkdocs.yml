@@ -17,6 +17,7 @@ nav:
   - Examples: examples.md
   - Routes over several pulleys: routes.md
   - Where the model stops: limits.md
+  - "Is the equilibrium stable?": stability.md
   - The string limit: string_limit.md
   - Accuracy and speed: accuracy.md
   - Figures: figures_gallery.md

@@ -20,8 +20,9 @@ __version__ = "0.6.0"
 #: so that ``import capstan_ocp`` and a command of the CLI load only what they use: a solve
 #: needs neither the fits, nor the sweeps' process pools, nor the SI helpers.
 _LAZY = {
-    "errors": ("CapstanError", "ConvergenceError", "MultipleEquilibriaWarning", "NoEquilibriumError",
-               "StrainWarning", "ToleranceNotReached"),
+    "errors": ("CapstanError", "CompressionWarning", "ConvergenceError", "MultipleEquilibriaWarning",
+               "NoEquilibriumError", "StabilityWarning", "StrainWarning", "ToleranceNotReached",
+               "UnstableEquilibriumError"),
     "fit": ("FitError", "FitResult", "fit_friction"),
     "grids": ("sweep_grid",),
     "limits": ("StringLimit", "string_limit"),
@@ -33,6 +34,7 @@ _LAZY = {
     "scene": ("Scene",),
     "solution": ("Profile", "Solution"),
     "solver": ("solve", "solve_regime", "transition_force"),
+    "stability": ("StabilityReport", "stability_of"),
     "sweeps": ("SweepResult", "sweep", "sweep_many", "transition_sweep"),
     "units": ("BELTS", "Belt", "RouteSIResult", "SIResult", "fit_friction_si", "solve_route_si", "solve_si",
               "sweep_si"),
@@ -56,8 +58,9 @@ def __dir__():
 
 
 if TYPE_CHECKING:  # for type checkers and the API reference (static analysis sees the names)
-    from .errors import (CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError,
-                         StrainWarning, ToleranceNotReached)
+    from .errors import (CapstanError, CompressionWarning, ConvergenceError, MultipleEquilibriaWarning,
+                         NoEquilibriumError, StabilityWarning, StrainWarning, ToleranceNotReached,
+                         UnstableEquilibriumError)
     from .fit import FitError, FitResult, fit_friction
     from .grids import sweep_grid
     from .limits import StringLimit, string_limit
@@ -69,6 +72,7 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .scene import Scene
     from .solution import Profile, Solution
     from .solver import solve, solve_regime, transition_force
+    from .stability import StabilityReport, stability_of
     from .sweeps import SweepResult, sweep, sweep_many, transition_sweep
     from .units import (BELTS, Belt, RouteSIResult, SIResult, fit_friction_si, solve_route_si, solve_si,
                         sweep_si)

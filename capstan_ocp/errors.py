@@ -51,3 +51,32 @@ class MultipleEquilibriaWarning(UserWarning):
     ``solve`` returns the one that quasi-static loading from small loads reaches, ``solve_route``
     the one reached from the string route; the others are in ``sol.alternatives``.
     """
+
+
+class UnstableEquilibriumError(NoEquilibriumError):
+    """Every equilibrium found at the load is unstable (docs/stability.md).
+
+    The second variation of the potential energy has a negative eigenvalue on the variations the
+    contacts admit (:func:`capstan_ocp.stability.stability_of`): the rod would buckle, or turn off
+    the cylinder, rather than stay there. ``solution`` is the unstable equilibrium (its
+    ``stability`` says why), for a caller who wants it all the same.
+    """
+
+    def __init__(self, message: str, solution=None):
+        super().__init__(message)
+        self.solution = solution
+
+
+class StabilityWarning(UserWarning):
+    """The equilibrium that the selection reached is unstable; a stable alternative was returned.
+
+    The unstable one is first in ``sol.alternatives`` (docs/stability.md, "The rule").
+    """
+
+
+class CompressionWarning(UserWarning):
+    """A free span of the returned equilibrium is in compression (``n1 = n.d1 < 0``).
+
+    A compressed span is a column: the equilibrium was tested for stability (``sol.stability``)
+    and is returned because the test found it stable, or could not decide (docs/stability.md).
+    """

@@ -263,10 +263,26 @@ class Solution:
     cut: float = 0.0
     alternatives: tuple = field(default=(), repr=False)
     _profile: Profile | None = field(default=None, repr=False)
+    _stability: object = field(default=None, repr=False)
 
     @property
     def ratio(self) -> float:
         return self.fl / self.f0
+
+    @property
+    def stability(self):
+        """The stability test of this equilibrium (:func:`capstan_ocp.stability.stability_of`), run once
+        on first access: a :class:`~capstan_ocp.stability.StabilityReport` (docs/stability.md)."""
+        if self._stability is None:
+            from .stability import stability_of
+
+            self._stability = stability_of(self)
+        return self._stability
+
+    @property
+    def stable(self) -> bool | None:
+        """True, False, or None (marginal, or no criterion applies): ``self.stability.stable``."""
+        return self.stability.stable
 
     @property
     def profile(self) -> Profile:
