@@ -301,7 +301,8 @@ def _check_load(f0) -> float:
 
 def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0, *, extensible: bool = False,
                 mesh: Mesh = DEFAULT_MESH, error: bool = True, tol: float | None = None,
-                guess: RouteSolution | None = None, method: str = "ipopt", alternatives: bool = True) -> RouteSolution:
+                guess: RouteSolution | None = None, method: str = "ipopt", alternatives: bool = True,
+                stability: bool = True) -> RouteSolution:
     """Equilibrium of a rod over a route of pulleys, pulled by f0 at ``s = 0``, sliding toward ``s = ell``.
 
     The contact on each pulley (none, a point, or an arc with its concentrated forces) is
@@ -343,6 +344,11 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     alternatives : bool, optional
         On a route that wraps a pulley by more than half a turn, also look for other admissible
         equilibria at the load (default; two continuations more). False skips them.
+    stability : bool, optional
+        Test the answer's stability where an instability is possible (default; docs/stability.md,
+        "The rule"): an unstable answer is replaced by a stable alternative, with a
+        :class:`StabilityWarning`, or refused with :class:`UnstableEquilibriumError`; a free span in
+        compression gives a :class:`CompressionWarning`. False returns the selection's answer untested.
 
     Returns
     -------
@@ -353,7 +359,8 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     ValueError
         Bad input (:func:`check_route`), before any solve.
     NoEquilibriumError
-        No regime gives an admissible equilibrium (the reason names the failing margins).
+        No regime gives an admissible equilibrium (the reason names the failing margins);
+        :class:`UnstableEquilibriumError`, its subclass, when every one found is unstable.
     ToleranceNotReached
         ``tol`` was not reached on the finest mesh of the ladder.
     ConvergenceError
@@ -392,7 +399,12 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
         sol.error = _error(sol)
     elif not error:
         sol.error = None
-    if sol.alternatives:
+    reached = sol
+    if stability:  # an unstable answer is replaced by a stable alternative, or refused
+        from .stability import checked
+
+        sol = checked(sol, stacklevel=2)
+    if sol.alternatives and sol is reached:  # (after a swap the StabilityWarning said it)
         other = sol.alternatives[0]
         warnings.warn(MultipleEquilibriaWarning(
             f"a second admissible equilibrium at f0={f0:.6g}: kinds {other.kinds}, fl/f0 = {other.ratio:.6g} "

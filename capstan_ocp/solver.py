@@ -531,7 +531,7 @@ def _selection_f0_star(scene: Scene) -> float | None:
 def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *, phi: float = math.pi,
           extensible: bool = False, mesh: Mesh = DEFAULT_MESH, guess: Solution | None = None,
           contact: str | None = None, error: bool = True, tol: float | None = None, method: str = "auto",
-          sign_conditions: str = "margins") -> Solution:
+          sign_conditions: str = "margins", stability: bool = True) -> Solution:
     """The admissible equilibrium of an elastica wrapped on a cylinder at one load.
 
     Solves Section 4 of Grandgeorge, Sano & Reis (2022): a planar rod of
@@ -590,6 +590,12 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         ``"margins"`` (default): each regime is a square system and its sign
         conditions are checked on the solution. ``"nlp"``: they are inequality
         constraints of the regime's NLP, solved by IPOPT (slower; README).
+    stability : bool, optional
+        Test the answer's stability where an instability is possible (default; docs/stability.md,
+        "The rule"): an unstable answer is replaced by a stable alternative, with a
+        :class:`StabilityWarning`, or refused with :class:`UnstableEquilibriumError`; a free span in
+        compression gives a :class:`CompressionWarning`. False returns the selection's answer
+        untested (``sol.stable`` still tests it on request).
 
     Returns
     -------
@@ -605,7 +611,9 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     NoEquilibriumError
         If neither the one-pulley route's solve nor the cylinder's own regimes give an
         admissible equilibrium at this load (the reason names the edge of the model and the
-        failing margins).
+        failing margins); :class:`UnstableEquilibriumError`, its subclass, when every one found
+        is unstable (tested where an instability is possible: a free span in compression, or
+        phi > pi; docs/stability.md, "The rule").
     ConvergenceError
         If no regime converged (IPOPT failed on each), or ``tol`` is not reached.
 
@@ -632,11 +640,11 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     if _as_a_route(scene, contact, guess, method, sign_conditions):
         found, route_failure = _by_the_route_driver(scene, mesh, error, tol, method)
         if found is not None:
-            return _warned(found)
+            return _warned(found, stability)
     sol = _by_the_cylinder(scene, mesh, guess, contact, error, tol, method, sign_conditions, route_failure)
     if route_failure is not None:  # the route refused what the cylinder's own starts found
         sol.stats["route_failure"] = str(route_failure)
-    return _warned(sol)
+    return _warned(sol, stability)
 
 
 def _as_a_route(scene: Scene, contact, guess, method: str, sign_conditions: str) -> bool:
@@ -750,7 +758,7 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
         warnings.simplefilter("ignore", MultipleEquilibriaWarning)  # solve's own warning follows
         try:
             found = solve_route(scene.f0, Route.single(scene.d, scene.mu, scene.phi), scene.xi, scene.ell,
-                                extensible=scene.extensible, mesh=mesh, error=False)
+                                extensible=scene.extensible, mesh=mesh, error=False, stability=False)
             sol = _from_route(found, scene)
             others = [_from_route(a, scene) for a in found.alternatives]
             coarse = None if found.coarse is None else _from_route(found.coarse, scene)
@@ -861,9 +869,15 @@ def _returned(sol: Solution, error: bool, method: str) -> Solution:
     return sol
 
 
-def _warned(sol: Solution) -> Solution:
-    """The warnings of :func:`solve`'s answer, pointing at the line that called solve."""
-    if sol.alternatives:
+def _warned(sol: Solution, stability: bool = True) -> Solution:
+    """The warnings of :func:`solve`'s answer, pointing at the line that called solve; an unstable
+    answer is replaced by a stable alternative or refused (:func:`capstan_ocp.stability.checked`)."""
+    reached = sol
+    if stability:
+        from .stability import checked
+
+        sol = checked(sol, stacklevel=3)
+    if sol.alternatives and sol is reached:  # (after a swap the StabilityWarning said it)
         other = sol.alternatives[0]
         warnings.warn(MultipleEquilibriaWarning(
             f"a second admissible equilibrium at f0={sol.f0:.6g}: {other.regime}, fl/f0 = {other.ratio:.6g} "

@@ -79,20 +79,23 @@ def test_a_one_pulley_route_is_the_single_cylinder(degrees, f0):
 def test_a_one_pulley_route_reports_the_second_equilibrium_of_co_solve(degrees, f0):
     """Past 200 degrees co.solve finds two admissible equilibria at these loads (the string
     route's and the branch through f0*): the route returns the same one and the other as its
-    alternative, each to 1e-9, and warns."""
+    alternative, each to 1e-9, and warns. (The answer is an unstable lever, the other not found
+    stable: the selection is compared untested, stability=False; docs/stability.md.)"""
     phi = degrees * DEG
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", co.MultipleEquilibriaWarning)
-        sol = co.solve(f0, 5.0, 0.35, phi=phi)
+        sol = co.solve(f0, 5.0, 0.35, phi=phi, stability=False)
     assert len(sol.alternatives) == 1
     with pytest.warns(co.MultipleEquilibriaWarning, match="second admissible equilibrium"):
-        route = co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0)
+        route = co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0, stability=False)
+    assert route.stable is False and route.alternatives[0].stable is not True
     assert route.ratio == pytest.approx(sol.ratio, rel=1e-9) and route.kinds == (sol.regime,)
     (other,) = route.alternatives
     assert other.admissible and other.ratio == pytest.approx(sol.alternatives[0].ratio, rel=1e-9)
     assert other.contacts[0].s_a == pytest.approx(sol.alternatives[0].s_a, rel=1e-9)
     assert "also: point, fl/f0 = " in route.summary() and route.as_dict()["alternatives"][0]["kinds"] == ["point"]
-    assert co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0, alternatives=False).alternatives == ()
+    assert co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0, alternatives=False,
+                          stability=False).alternatives == ()
 
 
 def test_the_lever_next_to_the_loaded_end_is_reported_as_a_second_equilibrium():
@@ -480,12 +483,13 @@ def test_co_solve_is_a_one_pulley_route_inside():
     route nor the cylinder's starts find one, and the refusal says both."""
     phi = 200 * DEG
     lever = co.sweep(np.geomspace(1e-5, 3e-5, 5), 5.0, 0.35, phi=phi, error=False)[-1]
-    sol = co.solve(3e-5, 5.0, 0.35, phi=phi)
+    sol = co.solve(3e-5, 5.0, 0.35, phi=phi, stability=False)  # (the selection, untested: docs/stability.md)
     assert sol.admissible and sol.regime == "point" and sol.s_a < 1.0
     assert sol.ratio == pytest.approx(lever.ratio, rel=1e-9) and sol.s_a == pytest.approx(lever.s_a, rel=1e-9)
     assert "(the one-pulley route's start: " in sol.stats["cold_start"]
     assert sol.error["ratio"] < 1e-9
-    checked = co.solve(3e-5, 5.0, 0.35, phi=phi, method="ipopt")  # the cylinder's starts fail, then the route's
+    # the cylinder's starts fail, then the route's
+    checked = co.solve(3e-5, 5.0, 0.35, phi=phi, method="ipopt", stability=False)
     assert checked.ratio == pytest.approx(lever.ratio, rel=1e-9)
     with pytest.raises(co.NoEquilibriumError, match="below the pole.*; the one-pulley route's solve: route at "
                                                      "f0 = 3e-05: no admissible equilibrium"):

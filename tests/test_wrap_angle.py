@@ -189,9 +189,12 @@ def test_arms_that_would_cross_have_no_equilibrium(mu):
             co.solve(2e-2, 5.0, mu, phi=240 * DEG)
     else:
         # Sliding, the quasi-static loading path from small loads holds another equilibrium: the
-        # contact point has slid to the loaded end (README, "Two equilibria at one load").
-        path = co.solve(2e-2, 5.0, mu, phi=240 * DEG)
-        assert path.regime == "point" and path.s_a < 1.0 and path.admissible
+        # contact point has slid to the loaded end (README, "Two equilibria at one load"). That
+        # lever is unstable (docs/stability.md): solve refuses the load, the lever on the error.
+        with pytest.raises(co.UnstableEquilibriumError, match="is unstable") as refused:
+            co.solve(2e-2, 5.0, mu, phi=240 * DEG)
+        path = refused.value.solution
+        assert path.regime == "point" and path.s_a < 1.0 and path.admissible and path.stable is False
         assert not _segments_cross(*_arms(path))
     ok = co.solve(2e-2, 5.0, mu, phi=200 * DEG)
     assert ok.margins["self_contact"] > 0 and not _segments_cross(*_arms(ok)) and _face_gap(ok) > 0
@@ -263,18 +266,27 @@ def test_sweep_and_solve_follow_the_same_loading_path(degrees):
         for f0, swept in zip(f0s, res):
             if swept is None:
                 continue  # the sweep's path ended before this load (solve may still reach another branch)
-            sol = co.solve(f0, 5.0, 0.35, phi=phi)
+            try:
+                sol = co.solve(f0, 5.0, 0.35, phi=phi)
+            except co.UnstableEquilibriumError as exc:  # the path's equilibria unstable: refused
+                sol = exc.solution
+                assert sol.stable is False and all(a.stable is False for a in sol.alternatives)
             same = sol.regime == swept.regime and np.isclose(sol.ratio, swept.ratio, rtol=1e-8)
             assert same or any(np.isclose(a.ratio, swept.ratio, rtol=1e-8) for a in sol.alternatives)
 
 
 def test_a_second_equilibrium_is_reported():
     """phi = 300 degrees, f0 = 5.6e-4: the branch through f0* (s_a = 32.8, fl/f0 = 3.166, a cold
-    start's answer) and the loading path's (s_a = 15.5, fl/f0 = 0.605) are both admissible."""
-    with pytest.warns(co.MultipleEquilibriaWarning, match="second admissible equilibrium"):
+    start's answer) and the loading path's (s_a = 15.5, fl/f0 = 0.605) are both admissible. The
+    loading path's is unstable, the other undecided by the dead-friction test (docs/stability.md):
+    solve returns the latter, the former its alternative, with a StabilityWarning."""
+    with pytest.warns(co.StabilityWarning, match="is unstable"):
         sol = co.solve(5.62e-4, 5.0, 0.35, phi=300 * DEG)
-    assert sol.regime == "point" and abs(sol.ratio - 0.6047) < 1e-3 and sol.admissible
+    assert sol.stable is None and sol.regime == "point" and sol.admissible
+    assert abs(sol.ratio - 3.166) < 1e-2 and sol.s_a > 30
     assert len(sol.alternatives) == 1 and sol.alternatives[0].admissible
-    assert abs(sol.alternatives[0].ratio - 3.166) < 1e-2 and sol.alternatives[0].s_a > 30
-    assert "  also     point, fl/f0=3.16" in sol.summary()
+    assert sol.alternatives[0].stable is False and abs(sol.alternatives[0].ratio - 0.6047) < 1e-3
+    assert "  also     point, fl/f0=0.60" in sol.summary()
+    raw = co.solve(5.62e-4, 5.0, 0.35, phi=300 * DEG, stability=False)  # the selection, untested
+    assert abs(raw.ratio - 0.6047) < 1e-3 and abs(raw.alternatives[0].ratio - 3.166) < 1e-2
     assert co.solve(2e-2, 5.0, 0.35).alternatives == ()  # phi = pi: one equilibrium
