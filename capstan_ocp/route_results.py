@@ -245,6 +245,9 @@ class RouteSolution:
             else:
                 where = f"none, clearance {c.margins[f'clearance{c.pulley}']:.4g} R"
             lines.append(f"  pulley {c.pulley}: {where}; tension {c.tension_in:.6g} -> {c.tension_out:.6g}")
+        if self._stability is not None:  # (shown once tested: docs/stability.md)
+            rep = self._stability
+            lines.append(f"  stable: {rep.stable} (smallest eigenvalue {rep.eigenvalue:.3g}, {rep.criterion})")
         lines += [f"  also: {'/'.join(o.kinds)}, fl/f0 = {o.ratio:.10g}" for o in self.alternatives]
         return "\n".join(lines)
 

@@ -377,6 +377,9 @@ class Solution:
         lines.append("  margins  " + ", ".join(f"{k}={v:.3g}" for k, v in self.margins.items()))
         if self.error:
             lines.append("  error    " + ", ".join(f"{k}={v:.2g}" for k, v in self.error.items()))
+        if self._stability is not None:  # (shown once tested: docs/stability.md)
+            rep = self._stability
+            lines.append(f"  stable   {rep.stable} (smallest eigenvalue {rep.eigenvalue:.3g}, {rep.criterion})")
         for other in self.alternatives:
             where = f"s_a={other.s_a:.6g}" if other.regime == "point" else f"s_b={other.s_b:.6g}, s_c={other.s_c:.6g}"
             lines.append(f"  also     {other.regime}, fl/f0={other.ratio:.10g}, {where}: another admissible "

@@ -26,8 +26,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.interpolate
-import scipy.linalg
 
 __all__ = ["StabilityReport", "stability_of", "compression_of", "reduced_hessian", "SEGMENTS", "STABILITY_TOL"]
 
@@ -154,6 +152,8 @@ def reduced_hessian(theta, r0, h, xi, loads, couples=None, circles=(), lines=(),
         Hessian of the Lagrangian, with the sliding points' envelope term), ``G`` (the constraints'
         Jacobian), ``gradient``.
     """
+    import scipy.linalg  # (here: a solve that needs no test does not load scipy)
+
     theta, h = np.asarray(theta, dtype=float), np.asarray(h, dtype=float)
     N = theta.size
     n = N + 2
@@ -283,6 +283,10 @@ class _Rod:
     straight: tuple = (0.0, 0.0)  # the end arms' straight far parts (sol.cut): one segment each
 
 
+#: The note of an extensible rod's verdict (docs/stability.md, "The discretisation").
+_EXTENSIBLE = "the inextensible rod of the deformed length, the axial mode left out; "
+
+
 def _rod_of_solution(sol) -> _Rod:
     p = sol.profile
     sc = sol.scene
@@ -296,7 +300,7 @@ def _rod_of_solution(sol) -> _Rod:
         contacts = [((0.0, 0.0), sc.R, "arc", where(sol.s_b), where(sol.s_c), sc.mu)]
     return _Rod(s, p.x, p.y, p.theta, p.kappa, p.n1 * c - p.n2 * sn, p.n1 * sn + p.n2 * c, sc.xi, sol.f0, sol.fl,
                 np.array([-math.sin(b), -math.cos(b)]), np.array([math.sin(b), -math.cos(b)]), np.zeros(2),
-                np.zeros(2), contacts, float(s[-1]), straight=_straight(sol, s))
+                np.zeros(2), contacts, float(s[-1]), _EXTENSIBLE if sc.extensible else "", _straight(sol, s))
 
 
 def _rod_of_route(sol) -> _Rod:
@@ -307,7 +311,7 @@ def _rod_of_route(sol) -> _Rod:
     note = ""
     if sol.extensible:  # the deformed arclength, along the polyline of the nodes
         s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(p.x), np.diff(p.y)))])
-        note = "deformed arclength along the nodes' polyline; "
+        note = _EXTENSIBLE.replace("length", "length (along the nodes' polyline)")
     where = (lambda v: float(np.interp(v, p.s, s)))
     contacts = []
     for ct in sol.contacts:
@@ -366,6 +370,8 @@ def _sample(s_prof, values, s_at, slope=None):
     out = np.interp(s_at, s_prof, values)
     if slope is None:
         return out
+    import scipy.interpolate
+
     for a, b in _pieces(s_prof):
         if b - a < 2:
             continue
@@ -573,8 +579,9 @@ def checked(sol, stacklevel: int = 2):
         others = others or [a for a in sol.alternatives if a.stability.stable is None]
         if not others:
             raise UnstableEquilibriumError(
-                f"the equilibrium found at f0={sol.f0:.6g} ({_described(sol)}) is unstable, and no stable one "
-                f"was found: {report.reason} ({report.criterion}; docs/stability.md)", solution=sol)
+                f"the equilibrium found at f0={sol.f0:.6g} ({_described(sol)}) is unstable and no stable one was "
+                f"found: the energy's second variation has the eigenvalue {report.eigenvalue:.3g} EA "
+                f"({report.criterion}; docs/stability.md)", solution=sol)
         new = others[0]
         new.alternatives = (sol, *(a for a in sol.alternatives if a is not new))
         sol.alternatives = ()

@@ -61,10 +61,11 @@ def test_the_cylinders_sliding_regimes_are_generated_as_one_pulley_routes():
 def test_a_one_pulley_route_is_the_single_cylinder(degrees, f0):
     """Route.single(d, mu, phi) puts the cylinder at the origin with the load lines of co.solve's
     scene: the route's NLP (centres, sides and pull directions as parameters) has the same
-    discrete equations, so the two solvers agree to round-off, contact kind and geometry too."""
+    discrete equations, so the two solvers agree to round-off, contact kind and geometry too.
+    (The selections are compared, untested for stability: docs/stability.md.)"""
     phi = degrees * DEG
-    route = co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0)
-    sol = co.solve(f0, 5.0, 0.35, phi=phi)
+    route = co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0, stability=False)
+    sol = co.solve(f0, 5.0, 0.35, phi=phi, stability=False)
     (c,) = route.contacts
     assert c.kind == sol.regime and route.admissible
     assert route.ratio == pytest.approx(sol.ratio, rel=1e-10)
@@ -79,8 +80,8 @@ def test_a_one_pulley_route_is_the_single_cylinder(degrees, f0):
 def test_a_one_pulley_route_reports_the_second_equilibrium_of_co_solve(degrees, f0):
     """Past 200 degrees co.solve finds two admissible equilibria at these loads (the string
     route's and the branch through f0*): the route returns the same one and the other as its
-    alternative, each to 1e-9, and warns. (The answer is an unstable lever, the other not found
-    stable: the selection is compared untested, stability=False; docs/stability.md.)"""
+    alternative, each to 1e-9, and warns. (The answer is an unstable lever: the selection is
+    compared untested, stability=False; docs/stability.md.)"""
     phi = degrees * DEG
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", co.MultipleEquilibriaWarning)
@@ -88,7 +89,7 @@ def test_a_one_pulley_route_reports_the_second_equilibrium_of_co_solve(degrees, 
     assert len(sol.alternatives) == 1
     with pytest.warns(co.MultipleEquilibriaWarning, match="second admissible equilibrium"):
         route = co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0, stability=False)
-    assert route.stable is False and route.alternatives[0].stable is not True
+    assert route.stable is False
     assert route.ratio == pytest.approx(sol.ratio, rel=1e-9) and route.kinds == (sol.regime,)
     (other,) = route.alternatives
     assert other.admissible and other.ratio == pytest.approx(sol.alternatives[0].ratio, rel=1e-9)

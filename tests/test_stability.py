@@ -249,3 +249,12 @@ def test_a_stable_answer_with_a_compressed_span_is_reported():
     comp = compression_of(sol)
     assert -comp["n1"] * comp["length"] ** 2 / XI > 0.25 and -comp["n1"] < comp["euler"]
     assert compression_of(co.solve(0.02, 5.0, 0.35)) is None
+
+
+def test_extensible_rod_is_tested_on_its_deformed_length():
+    """An extensible solution is the inextensible one of a longer rod in deformed arclength: its
+    verdict and lowest eigenvalue are the inextensible scene's to about the strain (2% here)."""
+    ext = co.solve(0.02, 5.0, 0.35, extensible=True, error=False)
+    rep = ext.stability
+    assert rep.stable is True and "deformed length" in rep.reason
+    assert abs(rep.eigenvalue / co.solve(0.02, 5.0, 0.35).stability.eigenvalue - 1) < 0.05
