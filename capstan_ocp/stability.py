@@ -10,10 +10,11 @@ arclength by the tangent angles of its segments (the inextensible rod); the ener
 with ``q = (r_0, theta_0, ..., theta_{N-1})``, ``r_k = r_0 + sum_{j<k} h_j d1(theta_j)``, the end loads
 ``F_0 = f0 e0`` and ``F_N = fl eL`` dead, and (sliding scenes) the friction forces and couples of the
 equilibrium held as dead loads ``F_k, Q_j`` at the contact nodes. The constraints are the active
-contacts (each node of a contact arc, and the node of a point contact, on the circle of its
-pulley, with a positive multiplier) and the closure ``(r_0 - c_first).e0 = (r_N - c_last).eL``,
-the model's gauge of the rod's position along its route. The multipliers are the least-squares
-solution of ``grad V = G^T lambda`` at the sampled equilibrium; the Hessian of the Lagrangian
+contacts (each node of a contact arc on the circle of its pulley; a point contact's gap
+``min_s |r(s) - c| - R``, the contact sliding along the rod) and the closure
+``(r_0 - c_first).e0 = (r_N - c_last).eL``, the model's gauge of the rod's position along its
+route. The multipliers are the equilibrium's normal contact forces (the jump of the profile's
+internal force at each contact node, along the normal; zero for the closure); the Hessian of the Lagrangian
 ``V - lambda.g``, projected on the null space Z of the constraints' Jacobian G, is the reduced
 Hessian. The smallest eigenvalue of ``Z^T H Z v = e Z^T M Z v`` (M the metric ``int dtheta^2 ds
 + |dr_0|^2 / ell``) is reported; its sign is the verdict.
