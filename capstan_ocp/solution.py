@@ -382,8 +382,10 @@ class Solution:
             lines.append(f"  stable   {rep.stable} (smallest eigenvalue {rep.eigenvalue:.3g}, {rep.criterion})")
         for other in self.alternatives:
             where = f"s_a={other.s_a:.6g}" if other.regime == "point" else f"s_b={other.s_b:.6g}, s_c={other.s_c:.6g}"
+            mine = ("the one the stability rule returns" if self.stats.get("chosen") == "stable alternative"
+                    else "the quasi-static loading path's")
             lines.append(f"  also     {other.regime}, fl/f0={other.ratio:.10g}, {where}: another admissible "
-                         f"equilibrium (this one is the quasi-static loading path's)")
+                         f"equilibrium (this one is {mine})")
         return "\n".join(lines)
 
     def as_dict(self) -> dict:

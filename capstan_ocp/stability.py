@@ -586,6 +586,7 @@ def checked(sol, stacklevel: int = 2):
         new = others[0]
         new.alternatives = (sol, *(a for a in sol.alternatives if a is not new))
         sol.alternatives = ()
+        new.stats["chosen"] = "stable alternative"  # (the summary says why it is the answer)
         warnings.warn(StabilityWarning(
             f"the equilibrium reached at f0={sol.f0:.6g} ({_described(sol)}) is unstable "
             f"(eigenvalue {report.eigenvalue:.3g}, {report.criterion}); returned the alternative "

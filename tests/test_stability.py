@@ -258,3 +258,14 @@ def test_extensible_rod_is_tested_on_its_deformed_length():
     rep = ext.stability
     assert rep.stable is True and "deformed length" in rep.reason
     assert abs(rep.eigenvalue / co.solve(0.02, 5.0, 0.35).stability.eigenvalue - 1) < 0.05
+
+
+def test_the_summary_says_why_a_swapped_answer_is_the_answer():
+    """After the rule replaces an unstable answer, the summary does not call the new one the
+    loading path's (phi = 300 degrees, f0 = 5.62e-4: tests/test_wrap_angle.py)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", (co.StabilityWarning, co.CompressionWarning))
+        sol = co.solve(5.62e-4, 5.0, 0.35, phi=math.radians(300), error=False)
+    text = sol.summary()
+    assert "(this one is the one the stability rule returns)" in text and "stable   None" in text
+    assert "loading path" not in text
