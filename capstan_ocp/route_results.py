@@ -114,10 +114,26 @@ class RouteSolution:
     alternatives: tuple = field(default=(), repr=False)
     cut: float = 0.0
     coarse: "RouteSolution | None" = field(default=None, repr=False)
+    _stability: object = field(default=None, repr=False)
 
     @property
     def ratio(self) -> float:
         return self.fl / self.f0
+
+    @property
+    def stability(self):
+        """The stability test of this equilibrium (:func:`capstan_ocp.stability.stability_of`), run once
+        on first access: a :class:`~capstan_ocp.stability.StabilityReport` (docs/stability.md)."""
+        if self._stability is None:
+            from .stability import stability_of
+
+            self._stability = stability_of(self)
+        return self._stability
+
+    @property
+    def stable(self) -> bool | None:
+        """True, False, or None (marginal, or no criterion applies): ``self.stability.stable``."""
+        return self.stability.stable
 
     @property
     def kinds(self) -> tuple:
@@ -248,6 +264,9 @@ class RouteSolution:
             else:
                 where = f"none, clearance {c.margins[f'clearance{c.pulley}']:.4g} R"
             lines.append(f"  pulley {c.pulley}: {where}; tension {c.tension_in:.6g} -> {c.tension_out:.6g}")
+        if self._stability is not None:  # (shown once tested: docs/stability.md)
+            rep = self._stability
+            lines.append(f"  stable: {rep.stable} (smallest eigenvalue {rep.eigenvalue:.3g}, {rep.criterion})")
         lines += [f"  also: {'/'.join(o.kinds)}, fl/f0 = {o.ratio:.10g}" for o in self.alternatives]
         return "\n".join(lines)
 

@@ -265,6 +265,7 @@ class Solution:
     cut: float = 0.0
     alternatives: tuple = field(default=(), repr=False)
     _profile: Profile | None = field(default=None, repr=False)
+    _stability: object = field(default=None, repr=False)
 
     @property
     def ratio(self) -> float:
@@ -275,6 +276,21 @@ class Solution:
         """The classic capstan ratio ``exp(mu phi)`` of the scene: a string's fl/f0 on the same
         cylinder and load lines (1 for the static scene)."""
         return math.exp(self.scene.mu * self.scene.phi)
+
+    @property
+    def stability(self):
+        """The stability test of this equilibrium (:func:`capstan_ocp.stability.stability_of`), run once
+        on first access: a :class:`~capstan_ocp.stability.StabilityReport` (docs/stability.md)."""
+        if self._stability is None:
+            from .stability import stability_of
+
+            self._stability = stability_of(self)
+        return self._stability
+
+    @property
+    def stable(self) -> bool | None:
+        """True, False, or None (marginal, or no criterion applies): ``self.stability.stable``."""
+        return self.stability.stable
 
     @property
     def profile(self) -> Profile:
@@ -369,10 +385,15 @@ class Solution:
         lines.append("  margins  " + ", ".join(f"{k}={v:.3g}" for k, v in self.margins.items()))
         if self.error:
             lines.append("  error    " + ", ".join(f"{k}={v:.2g}" for k, v in self.error.items()))
+        if self._stability is not None:  # (shown once tested: docs/stability.md)
+            rep = self._stability
+            lines.append(f"  stable   {rep.stable} (smallest eigenvalue {rep.eigenvalue:.3g}, {rep.criterion})")
         for other in self.alternatives:
             where = f"s_a={other.s_a:.6g}" if other.regime == "point" else f"s_b={other.s_b:.6g}, s_c={other.s_c:.6g}"
+            mine = ("the one the stability rule returns" if self.stats.get("chosen") == "stable alternative"
+                    else "the quasi-static loading path's")
             lines.append(f"  also     {other.regime}, fl/f0={other.ratio:.10g}, {where}: another admissible "
-                         f"equilibrium (this one is the quasi-static loading path's)")
+                         f"equilibrium (this one is {mine})")
         return "\n".join(lines)
 
     def as_dict(self) -> dict:

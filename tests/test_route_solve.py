@@ -77,7 +77,7 @@ def test_a_one_pulley_route_agrees_with_the_reference(degrees, f0):
     through f0*, to 1e-9. At 250 degrees that branch's equilibrium is the alternative (the
     answer is the one the string route reaches; tests/test_wrap_angle.py), and it is found."""
     phi = degrees * DEG
-    route = co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0)
+    route = co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0, stability=False)  # the selection, untested
     assert route.admissible and route.error is not None and route.error < 1e-7
     found = [route, *route.alternatives]
     kinds = {s.contacts[0].kind for s in found}
@@ -94,13 +94,14 @@ def test_a_one_pulley_route_reports_the_second_equilibrium(degrees, f0):
     the second as its alternative (to 1e-9 of the reference), and warns."""
     phi = degrees * DEG
     with pytest.warns(co.MultipleEquilibriaWarning, match="second admissible equilibrium"):
-        route = co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0)
+        route = co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0, stability=False)  # the selection
     ref = reference(f0, 5.0, 0.35, "point", phi=phi)
     (other,) = route.alternatives
     assert other.admissible and _same_as_reference(other, ref, 40.0)
     assert route.kinds == ("point",) and route.ratio < 0.5 * ref.ratio and route.contacts[0].s_a < ref.s_a - 5
     assert "also: point, fl/f0 = " in route.summary() and route.as_dict()["alternatives"][0]["kinds"] == ["point"]
-    assert co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0, alternatives=False).alternatives == ()
+    assert co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0, alternatives=False,
+                          stability=False).alternatives == ()
 
 
 def test_the_lever_next_to_the_loaded_end_is_reported_as_a_second_equilibrium():
@@ -503,12 +504,13 @@ def test_co_solve_is_a_one_pulley_route_inside():
     the point branch there is none, and the refusal says so before any search."""
     phi = 200 * DEG
     lever = co.sweep(np.geomspace(1e-5, 3e-5, 5), 5.0, 0.35, phi=phi, error=False)[-1]
-    sol = co.solve(3e-5, 5.0, 0.35, phi=phi)
+    sol = co.solve(3e-5, 5.0, 0.35, phi=phi, stability=False)  # (the selection, untested: docs/stability.md)
     assert sol.admissible and sol.regime == "point" and sol.s_a < 1.0
     assert sol.ratio == pytest.approx(lever.ratio, rel=1e-9) and sol.s_a == pytest.approx(lever.s_a, rel=1e-9)
     assert "(the one-pulley route's start: " in sol.stats["cold_start"]
     assert sol.error["ratio"] < 1e-9
-    checked = co.solve(3e-5, 5.0, 0.35, phi=phi, method="ipopt")  # the cylinder's starts fail, then the route's
+    # the cylinder's starts fail, then the route's
+    checked = co.solve(3e-5, 5.0, 0.35, phi=phi, method="ipopt", stability=False)
     assert checked.ratio == pytest.approx(lever.ratio, rel=1e-9)
     with pytest.raises(co.NoEquilibriumError, match="the load is below 5.297e-05, where the sliding point contact"):
         co.solve(3e-5, 5.0, 0.35)
