@@ -232,25 +232,6 @@ def _plot_sweep(res, path: str) -> None:
     _write(path, lambda p: a1.figure.savefig(p, dpi=120))
 
 
-def _refusal(scene, sweep_reason: str) -> tuple[str, str | None]:
-    """What a single solve says at a scene where a sweep found no equilibrium: its one line and detail.
-
-    A sweep's own reasons name the regimes and starts it tried; the question the user asked is
-    that of ``solve``, so the point is solved again as ``capstan-ocp solve`` would solve it, and
-    its refusal is what is reported.
-    """
-    from .solver import solve
-
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            solve(scene.f0, scene.d, scene.mu, scene.xi, scene.ell, phi=scene.phi, extensible=scene.extensible)
-    except CapstanError as exc:
-        return str(exc), getattr(exc, "detail", None)
-    return ("the sweep's continuation found no admissible equilibrium, yet a single solve there finds one "
-            "(capstan-ocp solve)", sweep_reason)
-
-
 def _without_value(reason: str, name: str, value: float) -> str:
     """A reason with the point's own value of the swept parameter written as ``<name>``, so that
     the same reason at several points reads as one (``at f0=1e-05`` and ``at f0=2e-05``)."""
@@ -273,7 +254,8 @@ def _failures(res, verbose: bool) -> list[str]:
         return []
     groups: dict[str, list] = {}
     for i in failed:
-        reason, detail = _refusal(res.scenes[i], res.reasons[i])
+        # (the sweep words a failed point as a single solve does: sweeps.sweep's explain)
+        reason, detail = res.reasons[i], (res.details[i] if i < len(res.details) else None)
         key = _without_value(reason, res.vary, res.values[i])
         groups.setdefault(key, []).append((res.values[i], reason, detail))
     what = "loads" if res.vary == "f0" else f"values of {res.vary}"

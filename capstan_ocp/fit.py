@@ -222,7 +222,8 @@ def plot_fit(res: FitResult, path=None, ax=None, n: int = 80):
     u = res.force_unit
     lo, hi = res.f0.min(), res.f0.max()
     grid = np.geomspace(lo / 1.3, hi * 1.3, n)
-    curve = sweep(grid, sc.d, sc.mu, sc.xi, sc.ell, phi=sc.phi, extensible=sc.extensible, error=False)
+    curve = sweep(grid, sc.d, sc.mu, sc.xi, sc.ell, phi=sc.phi, extensible=sc.extensible, error=False,
+                  explain=False)
     ax.semilogx(res.f0 * u, res.fl / res.f0, "ko", ms=4, label="data")
     ax.semilogx(grid * u, curve.ratio, "-", color="tab:blue", label=f"model, mu = {res.mu:.4g} +- {res.se:.1g}")
     ax.axhline(math.exp(res.mu * sc.phi), color="tab:blue", ls=":", lw=1, label="classic exp(mu phi), fitted mu")

@@ -951,7 +951,8 @@ def _follow_the_loading(scene: Scene, sol: Solution | None, mesh: Mesh, method: 
             return sol
         loads = np.geomspace(start, scene.f0, max(2, int(np.ceil(np.log(scene.f0 / start) / 0.25)) + 1))
         kw = {name: getattr(scene, name) for name in ("xi", "ell", "phi", "extensible")}
-        path = sweep(loads, scene.d, scene.mu, mesh=mesh, error=False, method=method, progress=False, **kw)
+        path = sweep(loads, scene.d, scene.mu, mesh=mesh, error=False, method=method, progress=False, explain=False,
+                     **kw)
         if path[0] is None:
             continue  # no admissible equilibrium there (below the pole): start higher
         reached = path[-1]
@@ -983,7 +984,7 @@ def _by_continuation_in_mu(scene: Scene, mesh: Mesh, method: str) -> Solution | 
     n = max(2, int(np.ceil(np.log(scene.mu / MU_FROM) / np.log(MU_STEP))) + 1)
     kw = {name: getattr(scene, name) for name in ("xi", "ell", "phi", "extensible")}
     path = sweep(np.geomspace(MU_FROM, scene.mu, n), scene.d, vary="mu", f0=scene.f0, mesh=mesh, error=False,
-                 method=method, progress=False, **kw)
+                 method=method, progress=False, explain=False, **kw)
     reached = path[-1]
     if reached is None or not reached.admissible:
         return None

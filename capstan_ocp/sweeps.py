@@ -8,8 +8,9 @@ method on the regime's square system with IPOPT as the fallback
 directly from the transition force f0*: once per line when f0 varies, and
 for any other parameter by continuing the transition problem itself along
 the line. The arc branch is taken up from the point solution at f0*, where
-the arc has zero length. A point that fails is recorded with its reason and
-the sweep goes on.
+the arc has zero length. A point the continuation cannot reach is solved again
+as :func:`capstan_ocp.solve` solves it: its answer fills the point, or its refusal is
+recorded, in a single solve's words, and the sweep goes on.
 
 Independent lines run in separate processes (MUMPS, inside IPOPT, is not
 thread-safe): a local process pool by default, any
@@ -77,7 +78,11 @@ class SweepResult:
         The scene of each point.
     solutions : list of Solution or None
     reasons : list of str
-        Empty where a point succeeded; otherwise the one-line reason.
+        Empty where a point succeeded; otherwise the one-line reason, in the words of a single
+        solve (:func:`sweep`'s ``explain``).
+    details : list of str
+        The solver's detail behind each reason (empty where a point succeeded, or read back
+        from a table).
     f0_stars : ndarray, shape (n,)
         The transition force at each point's scene (NaN where it was not found).
     stats : dict
@@ -92,6 +97,7 @@ class SweepResult:
     f0_stars: np.ndarray
     stats: dict = field(default_factory=dict)
     table: list | None = field(default=None, repr=False)
+    details: list = field(default_factory=list, repr=False)
 
     def __len__(self) -> int:
         return len(self.solutions)
@@ -371,7 +377,7 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
           ell: float | None = None, *, vary: str = "f0", f0: float | None = None, phi: float | None = None,
           extensible: bool = False,
           mesh: Mesh = DEFAULT_MESH, progress: bool | None = None, error: bool = True,
-          method: str = "auto") -> SweepResult:
+          method: str = "auto", explain: bool = True) -> SweepResult:
     """Solve a line of scenes by continuation.
 
     Parameters
@@ -398,6 +404,13 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
     method : {"auto", "ipopt"}, optional
         ``"auto"``: Newton first on each warm step (IPOPT if it fails or its
         solution is inadmissible); ``"ipopt"``: IPOPT for every step.
+    explain : bool, optional
+        A point where the continuation finds no admissible equilibrium is solved again as
+        :func:`capstan_ocp.solve` solves it (default): its answer fills the point if it finds
+        one, and otherwise its refusal is the point's reason, in the words of a single solve
+        (``res.reasons``; the solver's detail in ``res.details``). ``False`` keeps the
+        continuation's own reasons (a path that must stay a path, as the loading path of
+        :func:`capstan_ocp.solve` past half a turn).
 
     Returns
     -------
@@ -419,7 +432,7 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
     vals, scenes = _line_scenes(values, vary, dict(f0=f0, d=d, mu=mu, xi=xi, ell=ell, phi=phi,
                                                    extensible=extensible))
     t0 = time.perf_counter()
-    sols, reasons, stars = [], [], []
+    sols, reasons, stars, details = [], [], [], []
     last = {"point": None, "arc": None}
     seeds, transition = {"point": None, "arc": None}, None
     counts = {}
@@ -462,15 +475,44 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
             counts[found.stats["method"]] = counts.get(found.stats["method"], 0) + 1
             sols.append(found)
             reasons.append("")
+            details.append("")
         else:
-            sols.append(None)
-            reasons.append(f"no admissible equilibrium at {vary}={vals[i]:.6g}: " + "; ".join(why))
+            tried = f"no admissible equilibrium at {vary}={vals[i]:.6g}: " + "; ".join(why)
+            single, reason, detail = _single_solve(scene, mesh, error, method) if explain else (None, tried, tried)
+            if single is not None:
+                last[single.regime] = single
+                sols.append(single)
+                reasons.append("")
+                details.append("")
+            else:
+                sols.append(None)
+                reasons.append(reason)
+                details.append(detail)
         if bar is not None:
             bar.update()
     if bar is not None:
         bar.close()
     return SweepResult(vary, vals, scenes, sols, reasons, np.array(stars, dtype=float),
-                       stats={"wall_time": time.perf_counter() - t0, "methods": counts})
+                       stats={"wall_time": time.perf_counter() - t0, "methods": counts}, details=details)
+
+
+def _single_solve(scene: Scene, mesh: Mesh, error: bool, method: str) -> tuple:
+    """A point the continuation missed, solved as :func:`capstan_ocp.solve` solves it:
+    ``(solution, "", "")``, or ``(None, its refusal's sentence, its detail)``."""
+    import warnings
+
+    from .errors import detail_of
+    from .solver import solve
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # a sweep's point warns nothing of its own
+            sol = solve(scene.f0, scene.d, scene.mu, scene.xi, scene.ell, phi=scene.phi, extensible=scene.extensible,
+                        mesh=mesh, error=error, method=method)
+    except CapstanError as exc:
+        return None, str(exc), detail_of(exc)
+    sol.stats["start"] = "a single solve (the continuation found none here)"
+    return sol, "", ""
 
 
 def _transition_along(scene: Scene, prev: Solution | None, mesh: Mesh, method: str) -> Solution | None:

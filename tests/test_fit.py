@@ -222,6 +222,6 @@ def test_a_load_no_mu_gives_an_equilibrium_is_a_fit_error(capfd):
     f0 = np.array([1e-3, 1e-2])
     fl = _exact(f0, 5.0, 0.35)
     with pytest.raises(FitError, match=r"load 2 \(f0=1e-07.*no admissible equilibrium at the mu = 0.35.*"
-                                       r"(pole|point branch)"):
+                                       r"(pole|point branch|point contact reaches the driving end)"):
         fit_friction(np.append(f0, 1e-7), np.append(fl, 3e-7), 5.0)
     assert capfd.readouterr().err == ""

@@ -59,6 +59,15 @@ EVERY = 8
 FUNCTIONS = {"solve": lambda: co.solve, "solve_route": lambda: co.solve_route,
              "transition_force": lambda: co.transition_force}
 
+#: The calls whose selection the table holds untested for stability (``stability=False``). The
+#: table was recorded on release 0.6, which had no stability rule; since 0.7 an unstable answer
+#: gives way to a stable alternative or is refused (docs/stability.md). The table pins the
+#: selection that the drivers' merge moves; tests/test_stability.py and tests/test_wrap_angle.py
+#: pin the rule. Run with the rule, two rows of the default subset change, both by design: the
+#: levers at phi = 250 degrees, f0 = 1e-6 (fl/f0 = 0.558) and at 300 degrees, f0 = 0.01
+#: (fl/f0 = 0.0299, the contact 1.1 from the end) are unstable and now refused.
+UNTESTED = ("solve", "solve_route")
+
 
 def route_as_data(route) -> dict:
     """A :class:`capstan_ocp.Route` as plain JSON data (the inverse of :func:`route_from_data`)."""
@@ -119,10 +128,14 @@ def run(call: dict) -> dict:
     """
     fun = FUNCTIONS[call["function"]]()
     args = [route_from_data(a) if isinstance(a, dict) and "route" in a else a for a in call["args"]]
+    kwargs = dict(call["kwargs"])
+    if call["function"] in UNTESTED:
+        kwargs.setdefault("stability", False)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", (co.StrainWarning, co.MultipleEquilibriaWarning))
+        warnings.simplefilter("ignore", (co.StrainWarning, co.MultipleEquilibriaWarning, co.CompressionWarning,
+                                         co.StabilityWarning, co.UntouchedPulleyWarning))
         try:
-            result = fun(*args, **call["kwargs"])
+            result = fun(*args, **kwargs)
         except Exception as exc:  # a refusal is part of the answer; the class is recorded
             return {"refusal": type(exc).__name__}
     return {"answer": answer_of(call["function"], result)}

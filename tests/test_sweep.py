@@ -29,7 +29,7 @@ def test_sweep_keeps_going_past_failures():
     f0s = [1e-3, 5e-5, 2e-2, 1.2]  # point, below the fold, arc, an arc whose lift-off turns outward
     res = sweep(f0s, 5.0, 0.35)
     assert list(res.ok) == [True, False, True, True]
-    assert "no admissible equilibrium at f0=5e-05" in res.reasons[1]
+    assert res.reasons[1].startswith("no admissible equilibrium at f0 = 5e-05")  # a single solve's words
     assert np.isnan(res.ratio[1]) and np.isfinite(res.ratio[0])
     assert res[3].regime == "arc" and res[3].profile.kappa[np.flatnonzero(res[3].profile.phase == 2)[0]] > 0
 
@@ -113,8 +113,12 @@ def test_sweep_along_any_parameter_matches_single_solves(vary, values, fixed):
 
 
 def test_sweep_along_phi_marks_the_crossing_arms():
+    """At 240 degrees the branch followed from 200 crosses itself (the continuation's reason); a
+    single solve there finds only a lever, which is unstable (the point's reason)."""
     res = co.sweep(np.radians([180.0, 200.0, 240.0]), 5.0, 0.35, vary="phi", f0=2e-2, error=False)
-    assert list(res.ok) == [True, True, False] and "self_contact" in res.reasons[2]
+    assert list(res.ok) == [True, True, False] and "is unstable" in res.reasons[2]
+    raw = co.sweep(np.radians([180.0, 200.0, 240.0]), 5.0, 0.35, vary="phi", f0=2e-2, error=False, explain=False)
+    assert list(raw.ok) == [True, True, False] and "self_contact" in raw.reasons[2]
 
 
 @pytest.mark.parametrize("kwargs,match", [
@@ -176,3 +180,18 @@ def test_sweep_many_can_send_back_tables_only():
         assert b.rows() == a.rows() and b[0] is None and np.array_equal(b.ok, a.ok) and b.f0_star == a.f0_star
     with pytest.raises(ValueError, match="keep must be one of"):
         co.sweep_many(f0s, lines, keep="profiles")
+
+
+def test_a_failed_point_reads_as_a_single_solve_refusal():
+    """A point the continuation cannot reach is solved again as co.solve solves it: below the
+    small-load edge of the point branch (phi = pi) the sweep's reason is co.solve's sentence,
+    and its detail the solver's; explain=False keeps the continuation's own words."""
+    loads = [1e-5, 2e-3]
+    with pytest.raises(co.NoEquilibriumError) as err:
+        co.solve(1e-5, 5.0, 0.35)
+    res = co.sweep(loads, 5.0, 0.35, error=False)
+    assert list(res.ok) == [False, True]
+    assert res.reasons[0] == str(err.value) and res.details[0] == err.value.detail and res.details[1] == ""
+    raw = co.sweep(loads, 5.0, 0.35, error=False, explain=False)
+    assert raw.reasons[0].startswith("no admissible equilibrium at f0=1e-05: ") and raw.reasons[0] != str(err.value)
+    assert raw[1].ratio == pytest.approx(res[1].ratio, rel=1e-12)
