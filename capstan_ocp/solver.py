@@ -1000,7 +1000,7 @@ def _same_equilibrium(a: Solution, b: Solution) -> bool:
 def _scene_words(scene: Scene) -> str:
     """The load and the scene of a refusal, short: ``f0 = 1e-05 (d = 5, mu = 0.35)``, phi if not pi."""
     phi = "" if abs(scene.phi - math.pi) < 1e-12 else f", phi = {math.degrees(scene.phi):.4g} deg"
-    return f"f0 = {scene.f0:.4g} (d = {scene.d:g}, mu = {scene.mu:g}{phi})"
+    return f"f0 = {scene.f0:.6g} (d = {scene.d:g}, mu = {scene.mu:g}{phi})"
 
 
 def _kind_words(contact: str | None) -> str:

@@ -57,6 +57,7 @@ def si_message(text: str, belt: "Belt") -> str:
     ea = r"(?:\s*(?:\(in units of EA\)|\(units of EA\)|(?:in units of EA|units of EA|EA)\b))"
     text = re.sub(rf"\b(f0_star|f0\*|f0|fl)(?![\w*])\s*(=|<=|>=|<|>)\s*({_NUM}){ea}?", force, text)
     text = re.sub(rf"({_NUM}){ea}", lambda m: f"{float(m.group(1)) * EA:.4g} N", text)
+    text = re.sub(rf"(the load is below)\s+({_NUM})", lambda m: f"{m.group(1)} {float(m.group(2)) * EA:.4g} N", text)
     text = re.sub(rf"\bd\s*(=|<=|>=|<|>)\s*({_NUM})",
                   lambda m: f"D {m.group(1)} {float(m.group(2)) * mm:.4g} mm", text)
     text = re.sub(rf"\bell\s*(=|<=|>=|<|>)\s*({_NUM})",

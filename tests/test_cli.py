@@ -392,7 +392,19 @@ def test_a_belt_refusal_speaks_newtons():
     """belt steel at 1 micronewton: f0 = 3.2e-12 EA; the message quotes the load in N, not EA."""
     proc = _cli("belt", "steel", "--F0", "1e-6")
     assert proc.returncode == 1 and proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr
-    assert "F0 = 1e-06 N" in proc.stderr and "EA" not in proc.stderr
+    assert proc.stderr.startswith("capstan-ocp: no admissible equilibrium at F0 = 1e-06 N (D = 50 mm")
+    assert "EA" not in proc.stderr
+    # the edge it names is a force too: in N, as the steel belt's EA times f0_e (capstan_ocp.edges)
+    import re
+
+    import capstan_ocp as co
+    from capstan_ocp.edges import small_load_edge
+    from capstan_ocp.units import BELTS
+
+    belt = BELTS["steel"]
+    edge = float(re.search(r"the load is below (\S+) N, ", proc.stderr).group(1))
+    scene = co.Scene(1e-6 / belt.EA, 50e-3 / belt.H, 0.15, belt.xi, belt.L / belt.H)
+    assert edge == pytest.approx(small_load_edge(scene) * belt.EA, rel=1e-3)
     verbose = _cli("belt", "steel", "--F0", "1e-6", "--verbose")
     assert verbose.returncode == 1 and "in units of H and EA" in verbose.stderr
 

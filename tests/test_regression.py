@@ -68,6 +68,12 @@ FUNCTIONS = {"solve": lambda: co.solve, "solve_route": lambda: co.solve_route,
 #: (fl/f0 = 0.0299, the contact 1.1 from the end) are unstable and now refused.
 UNTESTED = ("solve", "solve_route")
 
+#: Rows of the table changed since it was recorded on 0.6, each a better answer, with the reason.
+#: ``paths/contact=arc below f0* (refused)``: 0.6 refused the forced arc at f0 = 2e-3 < f0* with a
+#: ConvergenceError after 40 s; since 0.7 it is a NoEquilibriumError at once, as the forced
+#: point above f0* is (the arc's wrap would be negative there: tests/test_input_and_failure.py).
+CHANGED = ("paths/contact=arc below f0* (refused)",)
+
 
 def route_as_data(route) -> dict:
     """A :class:`capstan_ocp.Route` as plain JSON data (the inverse of :func:`route_from_data`)."""
