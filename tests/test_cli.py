@@ -409,26 +409,22 @@ def test_a_belt_refusal_speaks_newtons():
     assert verbose.returncode == 1 and "in units of H and EA" in verbose.stderr
 
 
-def test_sweep_failures_are_grouped_by_reason(monkeypatch):
+def test_sweep_failures_are_grouped_by_reason():
     """Three loads refused for the same reason (each message naming its own load) make one line;
-    another reason its own line; --verbose adds each point's detail."""
-    import capstan_ocp.solver
+    another reason its own line; --verbose adds each point's detail. (The sweep words each failed
+    point as a single solve does, sweeps.sweep's explain; the CLI groups what it says.)"""
     from capstan_ocp import cli
-    from capstan_ocp.errors import NoEquilibriumError
     from capstan_ocp.scene import Scene
     from capstan_ocp.sweeps import SweepResult
 
-    def refuse(f0, *a, **k):
-        exc = NoEquilibriumError(f"no admissible equilibrium at f0={f0:.6g}: " +
-                                 ("below the pole" if f0 < 1e-3 else "the lift-off force is negative"))
-        exc.detail = f"the solver's detail at {f0:g}"
-        raise exc
-
-    monkeypatch.setattr(capstan_ocp.solver, "solve", refuse)
     f0s = [1e-5, 2e-5, 4.5e-5, 0.01, 0.5]
+    reasons = [f"no admissible equilibrium at f0={f:.6g}: " + ("below the pole" if f < 1e-3 else
+                                                               "the lift-off force is negative") for f in f0s]
+    reasons[3] = ""
+    details = [f"the solver's detail at {f:g}" if r else "" for f, r in zip(f0s, reasons)]
     scenes = [Scene(f0=f, d=5.0, mu=0.35) for f in f0s]
-    res = SweepResult("f0", np.array(f0s), scenes, [None, None, None, object(), None], ["x", "x", "x", "", "x"],
-                      np.full(5, np.nan))
+    res = SweepResult("f0", np.array(f0s), scenes, [None, None, None, object(), None], reasons,
+                      np.full(5, np.nan), details=details)
     lines = cli._failures(res, verbose=False)
     assert lines == ["capstan-ocp: 4 of 5 loads failed, for 2 reasons:",
                      "  f0 = 1e-05, 2e-05, 4.5e-05: no admissible equilibrium at f0=<f0>: below the pole",
