@@ -182,7 +182,12 @@ class Route:
                 raise ValueError(f"{where}: must be a table ([[pulley]]) of {', '.join(keys)}, got {q!r}")
             unknown = sorted(set(q) - set(keys))
             if unknown:
-                raise ValueError(f"{where}: unknown keys {', '.join(unknown)} (allowed: {', '.join(keys)})")
+                # TOML puts every key after a [[pulley]] header into that table: a rod key there
+                # was meant for the top of the file.
+                top = [k for k in unknown if k in ("pull0", "pullL") + cls.ROD_KEYS]
+                hint = (f"; {', '.join(top)} belong{'s' * (len(top) == 1)} at the top of the file, before the "
+                        f"first [[pulley]] table" if top else "")
+                raise ValueError(f"{where}: unknown keys {', '.join(unknown)} (allowed: {', '.join(keys)}){hint}")
             absent = [k for k in keys if k not in q]
             if absent:
                 raise ValueError(f"{where} needs {', '.join(keys)}: {', '.join(absent)} missing "

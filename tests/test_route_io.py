@@ -44,6 +44,9 @@ def test_a_route_file_is_the_route(tmp_path):
     ("width = 3\n" + ROUTE_TOML, "unknown keys width"),
     (ROUTE_TOML.replace("d = 8.0", "d = -8.0"), "pulley 1: d must be > 0"),
     (ROUTE_TOML.replace('side = "left"', 'side = "left"\nradius = 2'), "pulley 1: unknown keys radius"),
+    # a rod key written after the last [[pulley]] header: TOML puts it in that table
+    (ROUTE_TOML + 'extensible = true\n', r"pulley 1: unknown keys extensible \(allowed: center, d, mu, side\); "
+                                        r"extensible belongs at the top of the file, before the first \[\[pulley\]\]"),
     (ROUTE_TOML.replace("d = 8.0", ""), "pulley 1 needs center, d, mu, side: d missing"),
     (ROUTE_TOML.replace("pullL = [0.0, 1.0]", "pullL = [0.0, 0.0]"), "pullL must be a non-zero direction"),
     ("pull0 = [", "not TOML"),
