@@ -1,4 +1,4 @@
-"""Notebook and terminal manners of the result objects: short reprs and HTML tables.
+"""Notebook and terminal manners of the result objects: short reprs, HTML tables, progress bars.
 
 A repr is at most :data:`MAX_LINES` lines, whatever the size of the result (a profile of
 10^5 nodes, a sweep of 10^4 points); the arrays stay one attribute away. ``_repr_html_``
@@ -7,10 +7,11 @@ gives the same content as a small table for Jupyter.
 from __future__ import annotations
 
 import html
+import sys
 
 import numpy as np
 
-__all__ = ["MAX_LINES", "clipped", "html_table", "number", "span"]
+__all__ = ["MAX_LINES", "PROGRESS_FROM", "clipped", "html_table", "number", "progress_bar", "span"]
 
 #: The longest a repr may be.
 MAX_LINES = 15
@@ -59,3 +60,32 @@ def html_table(title: str, rows: list[tuple[str, str]], header: tuple[str, ...] 
         out.append("</table>")
     out.append("</div>")
     return "\n".join(out)
+
+
+def _in_notebook() -> bool:
+    """True inside a Jupyter kernel (where stderr is not a terminal, yet a progress bar shows)."""
+    shell = sys.modules.get("IPython")
+    try:
+        ip = shell.get_ipython() if shell is not None else None
+    except Exception:  # pragma: no cover - an odd IPython
+        return False
+    return ip is not None and type(ip).__name__ == "ZMQInteractiveShell"
+
+
+#: Lines of at least this many points show a progress bar by default (on a terminal or in a notebook).
+PROGRESS_FROM = 20
+
+
+def progress_bar(n: int, progress, desc: str, unit: str = "point"):
+    """A tqdm bar (``tqdm.auto``: a widget in a notebook, text on a terminal) or None.
+
+    ``progress``: True or False, or None for the default: a bar for :data:`PROGRESS_FROM` points
+    or more, on a terminal or in a notebook. tqdm is imported only when a bar is drawn.
+    """
+    if progress is None:
+        progress = n >= PROGRESS_FROM and (sys.stderr.isatty() or _in_notebook())
+    if not progress:
+        return None
+    from tqdm.auto import tqdm
+
+    return tqdm(total=n, desc=desc, unit=unit, leave=False)

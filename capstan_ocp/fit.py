@@ -60,7 +60,7 @@ from .errors import CapstanError, ConvergenceError
 from .mesh import Mesh
 from .scene import Scene
 from .solution import Solution
-from .solver import DEFAULT_MESH, _finish, _transition, solve, solve_regime
+from .solver import DEFAULT_MESH, cached_transition, finish_solution, solve, solve_regime
 from .sweeps import sweep
 
 __all__ = ["FitError", "FitResult", "fit_friction", "plot_fit", "MU_BOUNDS"]
@@ -267,7 +267,7 @@ def _check_data(f0, fl):
 
 def _regimes(f0: np.ndarray, scene: Scene, mesh: Mesh) -> tuple[list, float]:
     """Each load's regime from the transition force of the scene (point at or below f0*)."""
-    star = _transition(scene.key, mesh, "ipopt").f0
+    star = cached_transition(scene.key, mesh, "ipopt").f0
     return ["point" if f <= star else "arc" for f in f0], star
 
 
@@ -578,7 +578,7 @@ def fit_friction(f0, fl, d: float, *, xi: float = 1.0 / 12.0, ell: float = 40.0,
             params = sol.params.copy()
             params[_MU], params[_XI] = scene.mu, scene.xi
             w = x[off[k]:off[k + 1]]
-            fitted[i] = _finish(prob, scene.with_f0(f0[i]), w, params, sol.sigma, sol.widths,
+            fitted[i] = finish_solution(prob, scene.with_f0(f0[i]), w, params, sol.sigma, sol.widths,
                                 {"status": st["return_status"], "iterations": 0, "method": "fit",
                                  "residual": prob.residual(w, params)}, (scene.tilt, scene.tilt))
         # Sign conditions that bind at the optimum: a nonzero multiplier.

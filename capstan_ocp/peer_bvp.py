@@ -136,13 +136,13 @@ def solve_bvp_regime(f0: float, d: float, mu: float, contact: str, xi: float = 1
     """
     from scipy.integrate import solve_bvp
 
-    from .solver import _scales
+    from .solver import nlp_scalars
 
     scene = Scene(f0, d, mu, xi, ell)
     if mu <= 0:
         raise ValueError(f"mu must be > 0 for the sliding regimes of the peer, got {mu}")
     regime = regime_for(contact, False)
-    sc = _scales(scene, (0.0, 0.0))
+    sc = nlp_scalars(scene, (0.0, 0.0))
     R, fs, ks, ls, lnom = sc["R"], sc["fs"], sc["ks"], sc["ls"], ell / 2
     # The starting profile capstan_ocp gets, on solve_bvp's own kind of initial mesh: uniform
     # nodes, which it then refines. (On capstan_ocp's graded knots, whose intervals span six

@@ -54,6 +54,7 @@ import numpy as np
 
 from .assembler import Mesh, Problem, route_problem
 from .collocation import nodes
+from .display import progress_bar
 from .errors import (ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, ToleranceNotReached,
                      UntouchedPulleyWarning, detail_of, plain_margins, strain_warning)
 from .regimes import Arc, route_regime
@@ -1090,9 +1091,7 @@ def sweep_route(values, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0
     for r, f, x, e in scenes:
         _check_load(f)
         check_route(r, x, e)
-    from .sweeps import _progress
-
-    bar = _progress(len(scenes), progress, f"route sweep {vary} ({len(route.pulleys)} pulleys)")
+    bar = progress_bar(len(scenes), progress, f"route sweep {vary} ({len(route.pulleys)} pulleys)")
     out: list[RouteSolution] = []
     try:
         _follow(scenes, out, vary, extensible, mesh, error, transitions, bar)

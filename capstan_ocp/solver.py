@@ -55,7 +55,8 @@ from .scene import Scene
 from .solution import Solution, centre_line, margins_of, self_contact_margin, straight_parts
 
 __all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "continue_from_transition",
-           "arc_at_transition", "DEFAULT_MESH", "METHODS"]
+           "arc_at_transition", "cached_transition", "check_method", "finish_solution", "nlp_scalars",
+           "DEFAULT_MESH", "METHODS"]
 
 DEFAULT_MESH = Mesh()
 
@@ -91,7 +92,8 @@ def _beyond_a_pole(last: Solution | None, f0: float) -> str | None:
     return None
 
 
-def _check_method(method: str, allowed: tuple = METHODS) -> None:
+def check_method(method: str, allowed: tuple = METHODS) -> None:
+    """A ValueError naming ``method`` and the values allowed, unless it is one of ``allowed``."""
     if method not in allowed:
         raise ValueError(f"method must be one of {', '.join(map(repr, allowed))}, got {method!r}")
 
@@ -108,7 +110,7 @@ def _tilts(scene: Scene, tilts, regime: Regime) -> tuple:
     return (b0, bL)
 
 
-def _scales(scene: Scene, tilts: tuple, cut: float = 0.0) -> dict:
+def nlp_scalars(scene: Scene, tilts: tuple, cut: float = 0.0) -> dict:
     """The NLP's scalar parameters: the scene, and the scales of the unknowns (forces by f0).
 
     ``cut`` is the material length left out of the collocated rod (:func:`_cut`): the NLP's
@@ -215,7 +217,7 @@ def _start(prob: Problem, scene: Scene, guess: Solution | None, tilts: tuple):
         lengths = _prolonged(regime, full, straight_parts(cut, scene.f0, guess.fl * k, scene.extensible), -1)
         widths = _widths(regime, mesh, scene, lengths, guess.fl * k)
         sigma = [nodes(w, mesh.degree) for w in widths]
-        params = prob.parameters(_scales(scene, tilts, cut), widths)
+        params = prob.parameters(nlp_scalars(scene, tilts, cut), widths)
         if _same_layout(prob, guess) and cut == guess.cut:
             name, gmesh, form = guess.problem_key
             source = problem(name, gmesh, form.free_f0, form.extensible, form.sign_conditions).unknowns
@@ -240,12 +242,14 @@ def _start(prob: Problem, scene: Scene, guess: Solution | None, tilts: tuple):
     widths = _widths(regime, mesh, scene, _lengths(regime, values), fl)
     sigma = [nodes(w, mesh.degree) for w in widths]
     values = cold_guess(regime, scene, sigma, tilts, ell=scene.ell - cut)
-    params = prob.parameters(_scales(scene, tilts, cut), widths)
+    params = prob.parameters(nlp_scalars(scene, tilts, cut), widths)
     return prob.unknowns.pack(values, prob.scale_vector(params)), params, sigma, widths
 
 
-def _finish(prob: Problem, scene: Scene, w, params, sigma, widths, stats: dict, tilts: tuple,
-            values: dict | None = None) -> Solution:
+def finish_solution(prob: Problem, scene: Scene, w, params, sigma, widths, stats: dict, tilts: tuple,
+                    values: dict | None = None) -> Solution:
+    """The Solution of a converged NLP ``prob`` at the unknowns ``w``: the regime's scalars
+    (contact arclengths, wrap, concentrated forces), its margins and the solve's ``stats``."""
     regime = prob.regime
     values = prob.evaluate(w, params) if values is None else values
     if prob.free_f0:
@@ -323,7 +327,7 @@ def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess
     ConvergenceError
         If no solver converged.
     """
-    _check_method(method, METHODS + ("newton",))
+    check_method(method, METHODS + ("newton",))
     regime = regime_for(contact, scene.static)
     tilts = _tilts(scene, tilts, regime)
     if sign_conditions == "nlp" and method == "newton":
@@ -350,7 +354,7 @@ def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess
                 raise
             continue
         stats["solve_time"] = time.perf_counter() - t1
-        sol = _finish(prob, scene, w, params, sigma, widths, stats, tilts, values)
+        sol = finish_solution(prob, scene, w, params, sigma, widths, stats, tilts, values)
         if sol.admissible:
             break
     sol.stats["wall_time"] = time.perf_counter() - t0
@@ -371,7 +375,7 @@ def _refusal_of_nlp_form(scene, regime, mesh, free_f0, w0, params, sigma, widths
     """
     square = problem(regime.name, mesh, free_f0, scene.extensible, "margins")
     w, stats, values = square.solve(params, w0, "ipopt")
-    sol = _finish(square, scene, w, params, sigma, widths, stats, tilts, values)
+    sol = finish_solution(square, scene, w, params, sigma, widths, stats, tilts, values)
     if sol.admissible:
         raise ConvergenceError(f"{exc} with the sign conditions in the NLP, although the square system's "
                                f"solution satisfies them") from None
@@ -443,7 +447,9 @@ def _solution_tilts(sol: Solution):
 
 
 @lru_cache(maxsize=256)
-def _transition(key: tuple, mesh: Mesh, method: str) -> Solution:
+def cached_transition(key: tuple, mesh: Mesh, method: str) -> Solution:
+    """The transition solution (f0 unknown, ``kappa(a-) = -1/R``) of the scene ``key``
+    (:attr:`Scene.key`) on ``mesh``, solved once per scene and mesh and kept."""
     d, mu, xi, ell, phi, extensible = key
     scene = Scene(1.0, d, mu, xi, ell, phi, extensible)
     scene = scene.with_f0(transition_guess(scene))
@@ -491,9 +497,9 @@ def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     CapstanError
         If the augmented problem does not converge or its solution is inadmissible.
     """
-    _check_method(method)
+    check_method(method)
     scene = Scene(1.0, d, mu, xi, ell, phi, extensible)  # validate the parameters
-    sol = _transition(scene.key, mesh, "ipopt")
+    sol = cached_transition(scene.key, mesh, "ipopt")
     bad = [k for k in sol.violations() if k != "curvature_a"]
     if bad:
         raise NoEquilibriumError(f"no admissible point contact at the transition force f0* = {sol.f0:.4g} (d = {d:g}, "
@@ -520,9 +526,9 @@ def _selection_f0_star(scene: Scene) -> float | None:
     cross at f0*): it still separates the two regimes.
     """
     try:
-        f_star = _transition(scene.key, SELECT_MESH, "ipopt").f0
+        f_star = cached_transition(scene.key, SELECT_MESH, "ipopt").f0
         if abs(scene.f0 / f_star - 1) < 1e-4:
-            f_star = _transition(scene.key, DEFAULT_MESH, "ipopt").f0
+            f_star = cached_transition(scene.key, DEFAULT_MESH, "ipopt").f0
         return f_star
     except CapstanError:
         return None
@@ -631,7 +637,7 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     1.5056
     """
     scene = Scene(f0, d, mu, xi, ell, phi, extensible)
-    _check_method(method)  # not "newton": IPOPT solves the load itself
+    check_method(method)  # not "newton": IPOPT solves the load itself
     if sign_conditions not in ("margins", "nlp"):
         raise ValueError(f"sign_conditions must be 'margins' or 'nlp', got {sign_conditions!r}")
     if tol is not None:
@@ -850,10 +856,10 @@ def _from_route(found, scene: Scene) -> Solution:
         return names.get(head, head) + dot + tail
 
     tilts = (scene.tilt, scene.tilt)
-    params = prob.parameters(_scales(scene, tilts, found.cut), found.widths)
+    params = prob.parameters(nlp_scalars(scene, tilts, found.cut), found.widths)
     w0 = prob.unknowns.pack({renamed(k): v for k, v in found.values.items()}, prob.scale_vector(params))
     w, stats, values = prob.solve(params, w0, "newton")
-    return _finish(prob, scene, w, params, found.sigma, found.widths, stats, tilts, values)
+    return finish_solution(prob, scene, w, params, found.sigma, found.widths, stats, tilts, values)
 
 
 def _cold_by_steps(scene: Scene, kind: str, mesh: Mesh, error: bool) -> Solution:
@@ -1078,7 +1084,7 @@ def _arc_shrinks_below(scene: Scene) -> bool:
     load through zero there, so that below f0* the arc contact would have a negative length.
     """
     try:
-        at_star = _transition(scene.key, SELECT_MESH, "ipopt")  # (cached: the f0* that orders the regimes)
+        at_star = cached_transition(scene.key, SELECT_MESH, "ipopt")  # (cached: the f0* that orders the regimes)
         below = solve_regime(scene.with_f0(at_star.f0 * (1 - 1e-3)), "arc", mesh=SELECT_MESH,
                              guess=arc_at_transition(at_star), method="auto")
     except CapstanError:
@@ -1140,7 +1146,7 @@ def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_ME
     """
     # The transition solution is only the branch's starting point here: its own margins (e.g. arms
     # that cross at f0*) do not matter, the margins of what the continuation reaches do.
-    at_star = _transition(scene.key, mesh, "ipopt")
+    at_star = cached_transition(scene.key, mesh, "ipopt")
     f_star = at_star.f0
     prev = at_star if contact == "point" else arc_at_transition(at_star)
     f, step = f_star, 0.25 * np.sign(np.log(scene.f0 / f_star))  # in log f0

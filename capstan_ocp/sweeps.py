@@ -29,12 +29,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .display import clipped, html_table, number, span
+from .display import clipped, html_table, number, progress_bar, span
 from .errors import CapstanError
 from .mesh import Mesh
 from .scene import DEFAULTS, SCALARS, SCENE_FIELDS, Scene
 from .solution import Solution
-from .solver import DEFAULT_MESH, _check_method, _transition, arc_at_transition, estimate_error, solve_regime
+from .solver import (DEFAULT_MESH, arc_at_transition, cached_transition, check_method, estimate_error,
+                     solve_regime)
 
 __all__ = ["SweepResult", "sweep", "sweep_many", "transition_sweep", "COLUMNS", "VARY"]
 
@@ -328,33 +329,6 @@ class SweepResult:
                              for k in COLUMNS})
 
 
-def _in_notebook() -> bool:
-    """True inside a Jupyter kernel (where stderr is not a terminal, yet a progress bar shows)."""
-    shell = sys.modules.get("IPython")
-    try:
-        ip = shell.get_ipython() if shell is not None else None
-    except Exception:  # pragma: no cover - an odd IPython
-        return False
-    return ip is not None and type(ip).__name__ == "ZMQInteractiveShell"
-
-
-#: Lines of at least this many points show a progress bar by default (on a terminal or in a notebook).
-PROGRESS_FROM = 20
-
-
-def _progress(n: int, progress, desc: str, unit: str = "point"):
-    """A tqdm bar (``tqdm.auto``: a widget in a notebook, text on a terminal) or None."""
-    if progress is None:
-        progress = n >= PROGRESS_FROM and (sys.stderr.isatty() or _in_notebook())
-    if not progress:
-        return None
-    from tqdm.auto import tqdm
-
-    return tqdm(total=n, desc=desc, unit=unit, leave=False)
-
-
-
-
 def _line_scenes(values, vary: str, fixed: dict) -> tuple[np.ndarray, list]:
     """Validate a sweep's line: every scene is built (and checked) before any work."""
     if vary not in VARY:
@@ -428,7 +402,7 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
     """
     import time
 
-    _check_method(method)
+    check_method(method)
     vals, scenes = _line_scenes(values, vary, dict(f0=f0, d=d, mu=mu, xi=xi, ell=ell, phi=phi,
                                                    extensible=extensible))
     t0 = time.perf_counter()
@@ -436,7 +410,7 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
     last = {"point": None, "arc": None}
     seeds, transition = {"point": None, "arc": None}, None
     counts = {}
-    bar = _progress(len(scenes), progress, f"sweep d={d:g} mu={mu:g}" if vary == "f0" else f"sweep {vary}",
+    bar = progress_bar(len(scenes), progress, f"sweep d={d:g} mu={mu:g}" if vary == "f0" else f"sweep {vary}",
                     unit="load" if vary == "f0" else "point")
     for i, scene in enumerate(scenes):
         if i == 0 or vary != "f0":
@@ -528,7 +502,7 @@ def _transition_along(scene: Scene, prev: Solution | None, mesh: Mesh, method: s
         except CapstanError:
             pass
     try:
-        return _transition(scene.key, mesh, "ipopt")  # cached per scene, as transition_force's
+        return cached_transition(scene.key, mesh, "ipopt")  # cached per scene, as transition_force's
     except CapstanError:
         return None
 
@@ -556,7 +530,7 @@ def transition_sweep(values, d: float | None = None, mu: float | None = None, xi
         whose sign conditions other than the active curvature bound hold (as
         :func:`capstan_ocp.transition_force` would refuse it).
     """
-    _check_method(method)
+    check_method(method)
     if vary == "f0":
         raise ValueError("vary must be a parameter other than f0 for a transition sweep")
     _, scenes = _line_scenes(values, vary, dict(f0=1.0, d=d, mu=mu, xi=xi, ell=ell, phi=phi,
@@ -623,14 +597,14 @@ def sweep_many(values, lines: list[dict], *, vary: str = "f0", executor=None, ma
     list of SweepResult
         In the order of ``lines``.
     """
-    _check_method(method)
+    check_method(method)
     if keep not in KEEP:
         raise ValueError(f"keep must be one of {', '.join(KEEP)}, got {keep!r}")
     jobs = [dict(values=np.asarray(values, dtype=float), vary=vary, mesh=mesh, progress=False, error=error,
                  method=method, keep=keep, **line) for line in lines]
     for j in jobs:  # validate every line before any work
         _line_scenes(j["values"], vary, {k: j.get(k) for k in SCENE_FIELDS if k in j})
-    bar = _progress(len(jobs), progress, f"sweep_many ({len(jobs)} lines)", unit="line")
+    bar = progress_bar(len(jobs), progress, f"sweep_many ({len(jobs)} lines)", unit="line")
     own = None
     if isinstance(executor, ThreadPoolExecutor):
         raise ValueError("executor must run processes (a ProcessPoolExecutor or a dask Client with "

@@ -192,7 +192,7 @@ def test_sweep_grid_is_a_named_dataset():
 
 
 def test_progress_shows_in_a_notebook(monkeypatch):
-    from capstan_ocp import sweeps
+    from capstan_ocp import display
 
     class ZMQInteractiveShell:  # what a Jupyter kernel's get_ipython() returns
         pass
@@ -202,10 +202,10 @@ def test_progress_shows_in_a_notebook(monkeypatch):
         def get_ipython():
             return ZMQInteractiveShell()
 
-    monkeypatch.setattr(sweeps.sys.stderr, "isatty", lambda: False, raising=False)
-    assert sweeps._progress(50, None, "x") is None
-    monkeypatch.setitem(sweeps.sys.modules, "IPython", FakeIPython)
-    bar = sweeps._progress(50, None, "x")
+    monkeypatch.setattr(display.sys.stderr, "isatty", lambda: False, raising=False)
+    assert display.progress_bar(50, None, "x") is None
+    monkeypatch.setitem(display.sys.modules, "IPython", FakeIPython)
+    bar = display.progress_bar(50, None, "x")
     assert bar is not None and type(bar).__module__.startswith("tqdm")
     bar.close()
-    assert sweeps._progress(5, None, "x") is None  # short lines stay quiet
+    assert display.progress_bar(5, None, "x") is None  # short lines stay quiet

@@ -10,7 +10,7 @@ from capstan_ocp.assembler import problem
 from capstan_ocp.cli import main
 from capstan_ocp.reference import reference, reference_transition
 from capstan_ocp.solution import SELF_CONTACT_CAP
-from capstan_ocp.solver import _finish, _start
+from capstan_ocp.solver import finish_solution, _start
 from capstan_ocp.units import BELTS, solve_si
 
 DEG = math.pi / 180
@@ -61,7 +61,7 @@ def _full_rod_point(f0, phi):
     tilts = (scene.tilt, scene.tilt)
     w0, params, sigma, widths = _start(prob, scene, None, tilts)
     w, stats, values = prob.solve(params, w0)
-    return _finish(prob, scene, w, params, sigma, widths, stats, tilts, values)
+    return finish_solution(prob, scene, w, params, sigma, widths, stats, tilts, values)
 
 
 @pytest.mark.parametrize("deg", [40, 90, 150, 200])
