@@ -21,7 +21,7 @@ from .collocation import graded_widths, nodes
 from .mesh import Mesh
 from .regimes import Arm, Regime
 from .routes import Pulley, Route, StringRoute, string_route
-from .solution import straight_parts
+from .solution import TAIL_LENGTHS, straight_parts
 
 if TYPE_CHECKING:
     from .route_results import RouteSolution
@@ -109,7 +109,7 @@ def cut_of(regime: Regime, route: Route, path: Path, f0: float, xi: float, exten
            old: float = 0.0) -> float:
     """Material length of the straight far parts of the two end arms to leave out of the NLP.
 
-    As on one cylinder (:func:`capstan_ocp.solver._cut`, :data:`capstan_ocp.solver.TAIL_LENGTHS`):
+    As on one cylinder (:func:`capstan_ocp.solver._cut`, :data:`capstan_ocp.solution.TAIL_LENGTHS`):
     an end arm is straight to round-off past ``TAIL_LENGTHS`` elastica lengths ``sqrt(xi / F)``
     from its contact, and prolonging the loaded arm by S0 and the driving arm by S1 with
     ``S0 (1 + f0) = S1 (1 + fl)`` (``1`` for the inextensible rod) keeps the closure
@@ -118,8 +118,6 @@ def cut_of(regime: Regime, route: Route, path: Path, f0: float, xi: float, exten
     ``4 TAIL_LENGTHS`` elastica lengths, both are cut to leave the shorter ``TAIL_LENGTHS``;
     a warm start keeps ``old`` while its collocated arms stay within 1/4 and 4 times that.
     """
-    from .solver import TAIL_LENGTHS
-
     moved = moved_contacts(path, route, regime.kinds)
     first, last = min(moved), max(moved)
     lengths = (moved[first][1], float(path.s[-1]) - moved[last][2])

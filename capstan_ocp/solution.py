@@ -27,6 +27,12 @@ SERIAL_FORMAT = "capstan_ocp.Solution/1"
 ADMISSIBILITY_TOL = 1e-8
 
 
+#: Elastica lengths ``sqrt(xi / F)`` of each end arm that are collocated. Past them an arm is
+#: straight to round-off (its angle to its force line decays as ``exp(-r / lambda)``), so a longer
+#: rod is solved as a shorter one whose two end arms are then prolonged along their force lines.
+TAIL_LENGTHS = 300.0
+
+
 def straight_parts(cut: float, f0: float, fl: float, extensible: bool) -> tuple[float, float]:
     """The material lengths ``(S0, S1)`` by which the loaded and driving arms are prolonged."""
     if cut == 0:

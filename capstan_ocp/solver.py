@@ -52,7 +52,7 @@ from .guess import cold_guess, transition_guess
 from .layout import interp_columns
 from .regimes import ROLES, Arc, Arm, Regime, regime_for
 from .scene import Scene
-from .solution import Solution, centre_line, margins_of, self_contact_margin, straight_parts
+from .solution import TAIL_LENGTHS, Solution, centre_line, margins_of, self_contact_margin, straight_parts
 
 __all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "continue_from_transition",
            "arc_at_transition", "cached_transition", "check_method", "finish_solution", "nlp_scalars",
@@ -123,10 +123,6 @@ def nlp_scalars(scene: Scene, tilts: tuple, cut: float = 0.0) -> dict:
             "ls": ell / 2 if cut == 0 else max(ell / 2, scene.R)}
 
 
-#: Elastica lengths ``sqrt(xi / F)`` of each end arm that are collocated. Past them an arm is
-#: straight to round-off (its angle to its force line decays as ``exp(-r / lambda)``), so a longer
-#: rod is solved as a shorter one whose two end arms are then prolonged along their force lines.
-TAIL_LENGTHS = 300.0
 
 
 def _cut(regime: Regime, scene: Scene, lengths: dict, fl: float, old: float = 0.0) -> float:
