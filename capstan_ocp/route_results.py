@@ -12,7 +12,7 @@ from .mesh import Mesh
 from .regimes import Arm, Regime
 from .route_paths import path_of
 from .routes import Route, StringRoute, string_route, string_wraps
-from .solution import ADMISSIBILITY_TOL, self_contact_margin, straight_part_rate, straight_parts
+from .solution import ADMISSIBILITY_TOL, Tested, self_contact_margin, straight_part_rate, straight_parts
 
 __all__ = ["RouteContact", "RouteSolution", "route_solution", "margin_pulley"]
 
@@ -64,7 +64,7 @@ class RouteContact:
 
 
 @dataclass
-class RouteSolution:
+class RouteSolution(Tested):
     """An admissible equilibrium of a rod over a route.
 
     Attributes
@@ -119,21 +119,6 @@ class RouteSolution:
     @property
     def ratio(self) -> float:
         return self.fl / self.f0
-
-    @property
-    def stability(self):
-        """The stability test of this equilibrium (:func:`capstan_ocp.stability.stability_of`), run once
-        on first access: a :class:`~capstan_ocp.stability.StabilityReport` (docs/stability.md)."""
-        if self._stability is None:
-            from .stability import stability_of
-
-            self._stability = stability_of(self)
-        return self._stability
-
-    @property
-    def stable(self) -> bool | None:
-        """True, False, or None (marginal, or no criterion applies): ``self.stability.stable``."""
-        return self.stability.stable
 
     @property
     def kinds(self) -> tuple:

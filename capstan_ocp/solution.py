@@ -186,8 +186,28 @@ class Profile:
         return Profile(**parts)
 
 
+class Tested:
+    """``stability`` and ``stable`` of an equilibrium, for every result type (Solution and
+    RouteSolution): the test runs once, on first access, and is kept in ``_stability``."""
+
+    @property
+    def stability(self):
+        """The stability test of this equilibrium (:func:`capstan_ocp.stability.stability_of`), run once
+        on first access: a :class:`~capstan_ocp.stability.StabilityReport` (docs/stability.md)."""
+        if self._stability is None:
+            from .stability import stability_of
+
+            self._stability = stability_of(self)
+        return self._stability
+
+    @property
+    def stable(self) -> bool | None:
+        """True, False, or None (marginal, or no criterion applies): ``self.stability.stable``."""
+        return self.stability.stable
+
+
 @dataclass
-class Solution:
+class Solution(Tested):
     """An equilibrium of the rod on the cylinder (admissible when returned by :func:`capstan_ocp.solve`).
 
     Attributes
@@ -282,21 +302,6 @@ class Solution:
         """The classic capstan ratio ``exp(mu phi)`` of the scene: a string's fl/f0 on the same
         cylinder and load lines (1 for the static scene)."""
         return math.exp(self.scene.mu * self.scene.phi)
-
-    @property
-    def stability(self):
-        """The stability test of this equilibrium (:func:`capstan_ocp.stability.stability_of`), run once
-        on first access: a :class:`~capstan_ocp.stability.StabilityReport` (docs/stability.md)."""
-        if self._stability is None:
-            from .stability import stability_of
-
-            self._stability = stability_of(self)
-        return self._stability
-
-    @property
-    def stable(self) -> bool | None:
-        """True, False, or None (marginal, or no criterion applies): ``self.stability.stable``."""
-        return self.stability.stable
 
     @property
     def profile(self) -> Profile:

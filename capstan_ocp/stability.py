@@ -544,18 +544,19 @@ def stability_of(sol, segments: int = SEGMENTS) -> StabilityReport:
 # The rule on the solvers' return paths (docs/stability.md, "The rule")
 
 
-def instability_possible(sol) -> bool:
+def instability_possible(sol, compression: dict | None = None) -> bool:
     """Where :func:`capstan_ocp.solve` and :func:`capstan_ocp.solve_route` test their answer: a free
-    span in compression, or load lines that meet past half a turn (``phi > pi``; on a route, a
-    pulley that the string route wraps by more than pi). The test itself costs a fraction of a
-    second (docs/stability.md, "Cost"); ``sol.stable`` runs it anywhere."""
+    span in compression (``compression``, :func:`compression_of`'s answer, when the caller has it),
+    or load lines that meet past half a turn (``phi > pi``; on a route, a pulley that the string
+    route wraps by more than pi). The test itself costs a fraction of a second
+    (docs/stability.md, "Cost"); ``sol.stable`` runs it anywhere."""
     from .route_results import RouteSolution
 
     if isinstance(sol, RouteSolution):
         past_half = any(w > math.pi for w in sol.string.wraps)
     else:
         past_half = sol.scene.phi > math.pi
-    return past_half or compression_of(sol) is not None
+    return past_half or (compression if compression is not None else compression_of(sol)) is not None
 
 
 def _described(sol) -> str:
@@ -586,7 +587,8 @@ def checked(sol, stacklevel: int = 2):
 
     from .errors import CompressionWarning, StabilityWarning, UnstableEquilibriumError
 
-    if not instability_possible(sol):
+    comp = compression_of(sol)
+    if not instability_possible(sol, comp):
         return sol
     report = sol.stability
     if report.stable is False:
@@ -607,7 +609,7 @@ def checked(sol, stacklevel: int = 2):
             f"{_described(new)}, stable = {new.stability.stable}; the unstable one is sol.alternatives[0]"),
             stacklevel=stacklevel + 1)
         sol = new
-    comp = compression_of(sol)
+        comp = compression_of(sol)
     if comp is not None:
         warnings.warn(CompressionWarning(
             f"a free span is in compression: n1 = {comp['n1']:.3g} EA at s = {comp['s']:.4g}, over a stretch of "
