@@ -29,13 +29,15 @@ _LAZY = {
     "mesh": ("Mesh",),
     "regimes": ("REGIMES", "Arc", "Arm", "Contact", "Regime"),
     "route_results": ("RouteContact", "RouteSolution"),
-    "route_solver": ("route_transition", "route_transitions", "solve_route", "sweep_route"),
+    "route_solver": ("route_transition", "solve_route"),
+    "route_sweeps": ("route_transitions", "sweep_route"),
     "routes": ("Pulley", "Route", "string_route"),
     "scene": ("Scene",),
     "solution": ("Profile", "Solution"),
     "solver": ("solve", "solve_regime", "transition_force"),
     "stability": ("StabilityReport", "stability_of"),
-    "sweeps": ("SweepResult", "sweep", "sweep_many", "transition_sweep"),
+    "sweep_results": ("SweepResult",),
+    "sweeps": ("sweep", "sweep_many", "transition_sweep"),
     "units": ("BELTS", "Belt", "RouteSIResult", "SIResult", "fit_friction_si", "solve_route_si", "solve_si",
               "sweep_si"),
 }
@@ -67,12 +69,14 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .mesh import Mesh
     from .regimes import REGIMES, Arc, Arm, Contact, Regime
     from .route_results import RouteContact, RouteSolution
-    from .route_solver import route_transition, route_transitions, solve_route, sweep_route
+    from .route_solver import route_transition, solve_route
+    from .route_sweeps import route_transitions, sweep_route
     from .routes import Pulley, Route, string_route
     from .scene import Scene
     from .solution import Profile, Solution
     from .solver import solve, solve_regime, transition_force
     from .stability import StabilityReport, stability_of
-    from .sweeps import SweepResult, sweep, sweep_many, transition_sweep
+    from .sweep_results import SweepResult
+    from .sweeps import sweep, sweep_many, transition_sweep
     from .units import (BELTS, Belt, RouteSIResult, SIResult, fit_friction_si, solve_route_si, solve_si,
                         sweep_si)

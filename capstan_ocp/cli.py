@@ -12,11 +12,14 @@
     capstan-ocp belt my_belt.toml --F0 5                      (E, H, W, L, section, mu, D in SI)
     capstan-ocp fit data.csv --d 5 [--xi 1/12] [--ell 40] [--fit-xi] [--plot fit.png] [--json]
     capstan-ocp fit data.csv --belt polyurethane [--D 0.05]       (columns F0,FL in newtons; or --belt b.toml)
+    capstan-ocp route route.toml 0.02 [--xi 1/12] [--ell 400] [--tol 1e-8] [--json] [--plot route.png]
+    capstan-ocp route-sweep route.toml --f0 1e-3 5e-2 --n 20 --out sweep.csv [--npz s.npz] [--plot s.png]
+    capstan-ocp route-sweep route.toml --vary mu1 --range 0.1 0.4 --load 0.02 --n 10 [--json]
     capstan-ocp figures [--out figures] [--quick]
 
 Angles (``--phi``) are radians, a fraction, or degrees with a ``deg``
 suffix. In ``sweep``, the swept parameter's positional argument is written
-``-``. Bad arguments (an option the command would ignore among them) and a
+``-``; ``route-sweep`` sweeps f0, xi, ell or a field of pulley i (``--vary mu1``). Bad arguments (an option the command would ignore among them) and a
 file that cannot be written exit with status 2 and one line on stderr; a load
 with no admissible equilibrium exits with status 1 and its reason (the
 solver's detail too with ``--verbose``), and so does a sweep in which any
@@ -149,6 +152,21 @@ def _parser() -> argparse.ArgumentParser:
         q.add_argument("--L", type=_number, help="belt length, m")
         q.add_argument("--section", choices=("rectangle", "circle"), help="cross-section (default rectangle)")
 
+    def sweep_outputs(q, n):
+        """The outputs of a sweep, and its failure counting (``sweep`` and ``route-sweep``)."""
+        q.add_argument("--n", type=int, default=n, help="number of points")
+        q.add_argument("--out", help="CSV file to write (without --out, --npz or --json: the CSV goes to stdout)")
+        q.add_argument("--npz", help="numpy archive to write")
+        q.add_argument("--json", action="store_true", help="print the table as JSON, one object per point")
+        q.add_argument("--plot", help="PNG of fl/f0 and the wrap along the sweep")
+        q.add_argument("--allow-failures", action="store_true",
+                       help="exit 0 even when some points failed (they are reported all the same)")
+
+    def route_rod(q):
+        q.add_argument("--xi", type=_number, help="bending stiffness (default: the file's, else 1/12)")
+        q.add_argument("--ell", type=_number, help="rod length / thickness (default: the file's, else 400)")
+        q.add_argument("--extensible", action="store_true", default=None, help=HELP["extensible"])
+
     def scene_args(q, f0=True, kind=_number):
         """The scene's parameters as the Scene declares them: those without a default are
         positional, the others options with the Scene's default (phi and extensible: rod_args)."""
@@ -177,12 +195,7 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--range", nargs=2, type=_radians, metavar=("MIN", "MAX"),
                    help="range of the swept parameter other than f0 (evenly spaced; angles may use deg)")
     q.add_argument("--load", type=_number, help="the load f0 when another parameter is swept")
-    q.add_argument("--n", type=int, default=100, help="number of points")
-    q.add_argument("--out", help="CSV file to write (without --out or --npz: the CSV goes to stdout)")
-    q.add_argument("--npz", help="numpy archive to write")
-    q.add_argument("--plot", help="PNG of fl/f0 and the wrap along the sweep")
-    q.add_argument("--allow-failures", action="store_true",
-                   help="exit 0 even when some points failed (they are reported all the same)")
+    sweep_outputs(q, 100)
     q = add("belt", help="a belt in SI units: one of Section 7, a TOML file, or --E --H --W --L")
     q.add_argument("belt", nargs="?", help="steel, polyurethane, or a belt file (TOML); omit to give every field")
     q.add_argument("--F0", type=_number, default=9.81, help="load in newtons (default: %(default)s N)")
@@ -206,13 +219,22 @@ def _parser() -> argparse.ArgumentParser:
     q = add("route", help="a rod over several pulleys, with bending (the route in a TOML file)")
     q.add_argument("file", help="route file (TOML: pull0, pullL, [[pulley]] center, d, mu, side; xi, ell)")
     q.add_argument("f0", type=_number, help=HELP["f0"])
-    q.add_argument("--xi", type=_number, help="bending stiffness (default: the file's, else 1/12)")
-    q.add_argument("--ell", type=_number, help="rod length / thickness (default: the file's, else 400)")
-    q.add_argument("--extensible", action="store_true", default=None, help=HELP["extensible"])
+    route_rod(q)
     q.add_argument("--tol", type=_number, help="accuracy wanted in fl/f0 and the contact arclengths (relative): "
                                              "the mesh is refined until two meshes agree to it")
     q.add_argument("--json", action="store_true", help="print the solution as JSON")
     q.add_argument("--plot", help="PNG (or PDF, SVG) of the rod over its pulleys, to scale")
+    q = add("route-sweep", help="sweep a route's parameter by continuation, write CSV/npz (the route in a TOML file)")
+    q.add_argument("file", help="route file (TOML), as for route")
+    route_rod(q)
+    q.add_argument("--vary", default="f0",
+                   help="the swept parameter: f0, xi, ell, or pulley i's d<i>, mu<i>, cx<i>, cy<i> (default f0)")
+    q.add_argument("--f0", nargs=2, type=_number, default=(1e-3, 1e-1), metavar=("MIN", "MAX"),
+                   help="load range when sweeping f0 (log-spaced)")
+    q.add_argument("--range", nargs=2, type=_number, metavar=("MIN", "MAX"),
+                   help="range of the swept parameter other than f0 (evenly spaced)")
+    q.add_argument("--load", type=_number, help="the load f0 when another parameter is swept")
+    sweep_outputs(q, 20)
     q = add("figures", help="regenerate the figures")
     q.add_argument("--out", default="figures", help="directory for the PNGs (made if missing)")
     q.add_argument("--quick", action="store_true", help="coarse grids (a smoke run)")
@@ -220,15 +242,23 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _plot_sweep(res, path: str) -> None:
-    """fl/f0 and the wrap along the sweep, one above the other (:func:`capstan_ocp.plotting.plot_sweep`)."""
+    """fl/f0 and the wrap along the sweep, one above the other (:func:`capstan_ocp.plotting.plot_sweep`);
+    on a route of several pulleys, each pulley's wrap."""
     from .plotting import new_axes
 
     a1, a2 = new_axes(2, 1, figsize=(6, 6), sharex=True)
     res.plot(ax=a1)
-    res.plot(y="wrap", ax=a2)
+    if res.pulleys is None or res.pulleys == 1:
+        res.plot(y="wrap", ax=a2)
+    else:
+        x, draw = res.column(res.vary), (a2.semilogx if res.vary == "f0" else a2.plot)
+        for i in range(res.pulleys):
+            draw(x, np.degrees(res.column(f"wrap{i}")), label=f"pulley {i}")
+        a2.set_xlabel(a1.get_xlabel())
+        a2.set_ylabel("wrap (deg)")
+        a2.legend(fontsize=8)
     a1.set_xlabel("")
-    a2.set_title("")
-    a1.figure.tight_layout()
+    a2.set_title("")  # (new_axes' constrained layout places the panels: tight_layout would warn)
     _write(path, lambda p: a1.figure.savefig(p, dpi=120))
 
 
@@ -276,27 +306,37 @@ def _failures(res, verbose: bool) -> list[str]:
 def _sweep(args) -> int:
     from .sweeps import sweep
 
-    if args.n < 1:
-        raise ValueError(f"--n must be >= 1, got {args.n}")
     fixed = {"d": args.d, "mu": args.mu}
     for k, v in fixed.items():
         if (v is None) != (k == args.vary):
             raise ValueError(f"write - for {k} exactly when sweeping it (--vary {k})" if v is None else
                              f"{k} is swept (--vary {k}): write - in its place")
+    values, load = _sweep_values(args)
+    kw = {k: v for k, v in dict(d=args.d, mu=args.mu, xi=args.xi, ell=args.ell, phi=args.phi).items()
+          if k != args.vary}
+    res = sweep(values, vary=args.vary, f0=load, extensible=args.extensible, **kw)
+    return _sweep_report(res, args)
+
+
+def _sweep_values(args) -> tuple:
+    """The values of a sweep's parameter and the fixed load: ``--f0 MIN MAX`` log-spaced when f0 is
+    swept, else ``--range MIN MAX`` evenly spaced and ``--load``; ``--n`` points."""
+    if args.n < 1:
+        raise ValueError(f"--n must be >= 1, got {args.n}")
     if args.vary == "f0":
         lo, hi = args.f0
         if not 0 < lo <= hi:
             raise ValueError(f"--f0 must satisfy 0 < MIN <= MAX, got {lo} {hi}")
-        values = np.geomspace(lo, hi, args.n)
-        load = None
-    else:
-        if args.range is None or args.load is None:
-            raise ValueError(f"--range MIN MAX and --load F0 are needed to sweep {args.vary}")
-        values = np.linspace(*args.range, args.n)
-        load = args.load
-    kw = {k: v for k, v in dict(d=args.d, mu=args.mu, xi=args.xi, ell=args.ell, phi=args.phi).items()
-          if k != args.vary}
-    res = sweep(values, vary=args.vary, f0=load, extensible=args.extensible, **kw)
+        return np.geomspace(lo, hi, args.n), None
+    if args.range is None or args.load is None:
+        raise ValueError(f"--range MIN MAX and --load F0 are needed to sweep {args.vary}")
+    return np.linspace(*args.range, args.n), args.load
+
+
+def _sweep_report(res, args) -> int:
+    """Write a sweep's outputs (--out CSV, --npz, --plot; the CSV on stdout, or --json, without a
+    file), print its summary line and its failures; the exit status (1 if any point failed,
+    unless --allow-failures; 1 if none solved)."""
     written = [path for path in (args.out, args.npz, args.plot) if path]
     if args.out:
         _write(args.out, res.to_csv)
@@ -304,19 +344,36 @@ def _sweep(args) -> int:
         _write(args.npz, res.to_npz)
     if args.plot:
         _plot_sweep(res, args.plot)
-    if not (args.out or args.npz):
+    if args.json:
+        print(json_text(res.rows(), indent=2))
+    elif not (args.out or args.npz):
         sys.stdout.write(res.to_csv())
-    star = f"; f0* = {res.f0_star:.6g}" if args.vary == "f0" and res.f0_star else ""
+    if res.pulleys is None:
+        star = f"; f0* = {res.f0_star:.6g}" if args.vary == "f0" and res.f0_star else ""
+    else:
+        star = "".join(f"; f0* of pulley {i} = {v:.6g}" for i, v in res.transitions.items())
     what = "loads" if args.vary == "f0" else f"values of {args.vary}"
     line = f"{int(res.ok.sum())}/{len(res)} {what} solved{star}" + (f"; wrote {', '.join(written)}" if written else "")
     # the summary goes to stderr when the table is on stdout, or when nothing solved
-    print(line, file=sys.stdout if (args.out or args.npz) and res.ok.any() else sys.stderr)
+    table_out = args.json or not (args.out or args.npz)
+    print(line, file=sys.stdout if not table_out and res.ok.any() else sys.stderr)
     report = _failures(res, args.verbose)
     for text in report:
         print(text, file=sys.stderr)
     if not res.ok.any():
         return 1
     return 1 if report and not args.allow_failures else 0
+
+
+def _route_sweep(args) -> int:
+    """Sweep the route of a TOML file (:func:`capstan_ocp.sweep_route`); options override the file's rod."""
+    from .route_sweeps import sweep_route
+
+    route, rod = _route_file(args)
+    values, load = _sweep_values(args)
+    res = sweep_route(values, route, rod["xi"], rod["ell"], vary=args.vary, f0=load,
+                      extensible=bool(rod["extensible"]))
+    return _sweep_report(res, args)
 
 
 def _read_forces(path: str, newtons: bool) -> tuple[np.ndarray, np.ndarray]:
@@ -412,7 +469,7 @@ def _given(argv: list[str]) -> set[str]:
 def _check_ignored(args, given: set[str]) -> None:
     """An option that the chosen command would ignore is an error that names it, not dropped.
 
-    ``sweep``: ``--range`` and ``--load`` when f0 is swept, ``--f0`` when another parameter is,
+    ``sweep`` and ``route-sweep``: ``--range`` and ``--load`` when f0 is swept, ``--f0`` when another parameter is,
     and the option of the swept parameter itself (``--vary xi --xi 0.5``); ``fit``: ``--xi`` and
     ``--ell`` with ``--belt`` (the belt gives them), ``--D`` without it; ``belt``: ``--W`` on a
     circular section (:func:`_belt`).
@@ -420,11 +477,12 @@ def _check_ignored(args, given: set[str]) -> None:
     def refuse(option, why):
         raise ValueError(f"--{option} would be ignored: {why}")
 
-    if args.cmd == "sweep":
+    if args.cmd in ("sweep", "route-sweep"):
         if args.vary == "f0":
+            others = "d, mu, xi, ell or phi" if args.cmd == "sweep" else "xi, ell, or a pulley's d<i>, mu<i>, cx<i>, cy<i>"
             for option in ("range", "load"):
                 if option in given:
-                    refuse(option, "it is for a sweep of another parameter (--vary d, mu, xi, ell or phi); "
+                    refuse(option, f"it is for a sweep of another parameter (--vary {others}); "
                                    "the loads of an f0 sweep come from --f0 MIN MAX")
         else:
             if "f0" in given:
@@ -496,9 +554,9 @@ def _fit(args, given: set[str]) -> str:
     return json_text(res.as_dict(), indent=2) if args.json else res.summary()
 
 
-def _route(args) -> str:
-    """Solve the route of a TOML file at the load; options override the file's rod."""
-    from .route_solver import solve_route
+def _route_file(args) -> tuple:
+    """The route of a TOML file and its rod (xi, ell, extensible): the options', else the file's, else
+    solve_route's defaults."""
     from .routes import Route
 
     route, rod = Route.from_toml(args.file)
@@ -506,6 +564,14 @@ def _route(args) -> str:
         if getattr(args, key) is not None:
             rod[key] = getattr(args, key)
         rod.setdefault(key, default)
+    return route, rod
+
+
+def _route(args) -> str:
+    """Solve the route of a TOML file at the load; options override the file's rod."""
+    from .route_solver import solve_route
+
+    route, rod = _route_file(args)
     sol = solve_route(args.f0, route, rod["xi"], rod["ell"], extensible=bool(rod["extensible"]), tol=args.tol)
     if args.plot:
         fig = sol.plot().figure
@@ -546,6 +612,8 @@ def _run(args, given: set[str] = frozenset()) -> int:
         print(_fit(args, given))
     elif args.cmd == "route":
         print(_route(args))
+    elif args.cmd == "route-sweep":
+        return _route_sweep(args)
     elif args.cmd == "figures":
         run_all = _figure_scripts().run_all
         _write(args.out, lambda p: os.makedirs(p, exist_ok=True))  # a folder it cannot make: before the work

@@ -18,6 +18,8 @@ import math
 
 import numpy as np
 
+from .scene import SCALARS
+
 __all__ = ["plot_solution", "plot_sweep", "plot_route", "rod_faces", "load_directions", "new_axes"]
 
 
@@ -564,46 +566,59 @@ def plot_sweep(res, y: str = "ratio", ax=None, classic: bool = True):
     Parameters
     ----------
     res : SweepResult
+        A cylinder's sweep or a route's (:class:`capstan_ocp.sweep_results.SweepResult`).
     y : str, optional
-        A column of the sweep's table (:data:`capstan_ocp.sweeps.COLUMNS`): ``"ratio"`` (fl/f0,
-        the default), ``"wrap"`` (drawn in degrees), ``"s_b"``, ``"lambda_c"``, ...
+        A numeric column of the sweep's table (``res.columns``): ``"ratio"`` (fl/f0, the
+        default), ``"wrap"`` (drawn in degrees, as every ``wrap<i>`` of a route), ``"s_b"``,
+        ``"lambda_c"``, ..., on a route ``"s_b1"``, ``"tension_out0"``, ...
     ax : Axes, optional
     classic : bool, optional
-        With ``y="ratio"``, the classic capstan law ``exp(mu phi)`` of each point, dotted.
+        With ``y="ratio"``, the classic capstan law ``exp(mu phi)`` of each point (a route's
+        ``exp(sum mu_i phi_i)``), dotted.
 
     Returns
     -------
     Axes
+        One line per regime (``point``, ``arc``; a route's kinds, ``point/arc``), and a dashed
+        vertical line at f0* (at each pulley's transition load on a route) when f0 is swept.
     """
-    from .scene import SCALARS
-    from .sweeps import COLUMNS
-
-    if y not in COLUMNS or y in ("status", "regime", "reason"):
-        raise ValueError(f"y must be a numeric column of the sweep table ({', '.join(COLUMNS[:16])}, ...), got {y!r}")
+    name = res.column_name(y) if y in res.columns or f"{y}0" in res.columns else y  # (one pulley: s_b is s_b0)
+    if name not in res.columns or name in res.text_columns:
+        numeric = [c for c in res.columns if c not in res.text_columns]
+        raise ValueError(f"y must be a numeric column of the sweep table ({', '.join(numeric[:16])}, ...), got {y!r}")
     ax = new_axes(figsize=(8.0, 4.8)) if ax is None else ax
     rows = res.rows()
     x = res.column(res.vary, rows)
     vals = res.column(y, rows)
     if res.vary == "phi":
         x = np.degrees(x)
-    if y == "wrap":
+    if y.startswith("wrap"):
         vals = np.degrees(vals)
     plot = ax.semilogx if res.vary == "f0" else ax.plot
     regime = res.column("regime", rows)
-    for kind, style in (("point", "-"), ("arc", "-")):
+    colours = {"point": "tab:blue", "arc": "tab:green"}
+    for k, kind in enumerate(dict.fromkeys(r for r in regime if r)):
         part = np.where(regime == kind, vals, np.nan)
         if np.isfinite(part).any():
-            plot(x, part, style, color="tab:blue" if kind == "point" else "tab:green", lw=1.5, label=f"{kind} contact")
+            plot(x, part, "-", color=colours.get(kind, f"C{k + 2}"), lw=1.5,
+                 label=f"{kind} contact" if kind in colours else kind)
     if y == "ratio" and classic:
-        plot(x, res.column("classic", rows), ":", color="k", lw=1, label="classic capstan exp(mu phi)")
-    star = res.f0_star if res.vary == "f0" else None
-    if star:
-        ax.axvline(star, color="tab:red", ls="--", lw=1, label=f"f0* = {star:.4g}")
+        plot(x, res.column("classic", rows), ":", color="k", lw=1,
+             label="classic capstan exp(mu phi)" if res.pulleys is None else "classic exp(sum mu phi)")
+    if res.vary == "f0":
+        stars = {"f0*": res.f0_star} if res.pulleys is None else {f"f0* of pulley {i}": v
+                                                                   for i, v in res.transitions.items()}
+        for k, (name, star) in enumerate(stars.items()):
+            if star:
+                ax.axvline(star, color="tab:red", ls="--" if k % 2 == 0 else "-.", lw=1, label=f"{name} = {star:.4g}")
     ax.set_xlabel(AXIS_LABELS.get(res.vary, res.vary))
-    ax.set_ylabel({"ratio": "fl / f0", "wrap": "wrap (deg)"}.get(y, y))
+    ax.set_ylabel({"ratio": "fl / f0", "wrap": "wrap (deg)"}.get(y, f"{y} (deg)" if y.startswith("wrap") else y))
     sc = res.scene
-    fixed = {k: getattr(sc, k) for k in SCALARS if k not in (res.vary, "phi")}
-    ax.set_title(", ".join(f"{k} = {v:.4g}" for k, v in fixed.items())
-                 + ("" if res.vary == "phi" else f", phi = {math.degrees(sc.phi):.4g} deg"), fontsize=9)
+    if res.pulleys is None:
+        fixed = {k: getattr(sc, k) for k in SCALARS if k not in (res.vary, "phi")}
+        ax.set_title(", ".join(f"{k} = {v:.4g}" for k, v in fixed.items())
+                     + ("" if res.vary == "phi" else f", phi = {math.degrees(sc.phi):.4g} deg"), fontsize=9)
+    else:
+        ax.set_title(res.fixed().replace("=", " = "), fontsize=9)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)  # beside: hides no line
     return ax

@@ -39,13 +39,13 @@ equilibrium and the string route's starts decide.) Last,
 the string route's starts at loads 4, 16, ... times larger, up to the string-like load where the
 elastica length is a twentieth of the smallest radius, and from the first that succeeds back
 down to the load by continuation, each step warm-started from the last and halved where it fails.
-:func:`sweep_route` follows any list of loads, or of any other scalar of the route, the same way.
+:func:`capstan_ocp.route_sweeps.sweep_route` follows any list of loads, or of any other scalar of
+the route, the same way (:func:`continuation_step`).
 """
 from __future__ import annotations
 
 import itertools
 import math
-import re
 import time
 import warnings
 from functools import lru_cache
@@ -54,7 +54,6 @@ import numpy as np
 
 from .assembler import Mesh, Problem, route_problem
 from .collocation import nodes
-from .display import progress_bar
 from .errors import (ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, ToleranceNotReached,
                      UntouchedPulleyWarning, detail_of, plain_margins, strain_warning)
 from .regimes import Arc, route_regime
@@ -401,7 +400,7 @@ def _as_points(sol: RouteSolution, route, f0, xi, ell, mesh, extensible) -> Rout
 
 # --------------------------------------------------------------------------- the API
 
-def _check_load(f0) -> float:
+def check_load(f0) -> float:
     f0 = check_finite("f0", f0)
     if f0 <= 0:
         raise ValueError(f"f0 must be > 0 (the load at s = 0, in units of EA), got {f0}")
@@ -485,7 +484,7 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     >>> sol.kinds, round(sol.ratio, 6)
     (('arc',), 2.198551)
     """
-    f0 = _check_load(f0)
+    f0 = check_load(f0)
     if method not in ("ipopt", "newton"):
         raise ValueError(f"method must be 'ipopt' or 'newton', got {method!r}")
     string = check_route(route, xi, ell)
@@ -515,7 +514,7 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     if tol is not None:
         sol = _to_tolerance(sol, tol)
     elif error and sol.error is None:
-        sol.error = _error(sol)
+        sol.error = error_estimate(sol)
     elif not error:
         sol.error = None
     reached = sol
@@ -732,7 +731,8 @@ def _estimated_kinds(route: Route, path: Path, kinds: tuple, xi: float) -> tuple
     return tuple(out)
 
 
-def _step(route, prev: RouteSolution, f0, xi, ell, mesh, extensible, method, depth: int = 0) -> RouteSolution:
+def continuation_step(route, prev: RouteSolution, f0, xi, ell, mesh, extensible, method,
+                      depth: int = 0) -> RouteSolution:
     """One continuation step: warm from the last solution, its regime changed if its margins ask;
     a step that fails is taken in two geometric halves (at most :data:`STEP_HALVINGS` times)."""
     try:
@@ -746,8 +746,8 @@ def _step(route, prev: RouteSolution, f0, xi, ell, mesh, extensible, method, dep
         if depth >= STEP_HALVINGS:
             raise
         mid = _midway(prev, route, f0, xi, ell)
-        half = _step(*mid[:1], prev, *mid[1:], mesh, extensible, method, depth + 1)
-        return _step(route, half, f0, xi, ell, mesh, extensible, method, depth + 1)
+        half = continuation_step(*mid[:1], prev, *mid[1:], mesh, extensible, method, depth + 1)
+        return continuation_step(route, half, f0, xi, ell, mesh, extensible, method, depth + 1)
 
 
 def _midway(prev: RouteSolution, route: Route, f0: float, xi: float, ell: float) -> tuple:
@@ -780,7 +780,7 @@ def _newton_then_ipopt(prob: Problem, params, w0) -> tuple:
         return _solved(prob, params, w0, "ipopt")
 
 
-def _error(sol: RouteSolution) -> float:
+def error_estimate(sol: RouteSolution) -> float:
     """The discretisation error of fl/f0 from a nested pair of meshes.
 
     ``|fl/f0 - (fl/f0 on the coarsened mesh)|``: the coarse solution, of order 2K - 1 lower in
@@ -962,10 +962,10 @@ PATH_STEP = 0.25
 
 def _carried(route, sol, f0, xi, ell, mesh, extensible, step: float = PATH_STEP) -> RouteSolution:
     """sol carried to the load f0 by continuation in f0, in equal geometric steps of at most
-    ``step`` in log f0, each a :func:`_step`; raises what the step that fails raises."""
+    ``step`` in log f0, each a :func:`continuation_step`; raises what the step that fails raises."""
     n = max(2, int(math.ceil(abs(math.log(f0 / sol.f0)) / step)) + 1)
     for g in np.geomspace(sol.f0, f0, n)[1:]:
-        sol = _step(route, sol, float(g), xi, ell, mesh, extensible, "newton")
+        sol = continuation_step(route, sol, float(g), xi, ell, mesh, extensible, "newton")
     return sol
 
 
@@ -1010,124 +1010,6 @@ def _same(a: RouteSolution, b: RouteSolution) -> bool:
     return a.kinds == b.kinds and abs(a.ratio / b.ratio - 1) < 1e-7
 
 
-#: What a route sweep can vary: the load, the rod, or a field of pulley i, named with its index
-#: (``d1``: pulley 1's diameter; ``mu0``, ``cx2``, ``cy2``: a friction, a centre's coordinates).
-VARY = ("f0", "xi", "ell")
-PULLEY_FIELDS = ("d", "mu", "cx", "cy")
-
-
-def varied(route: Route, f0: float, xi: float, ell: float, vary: str, value: float) -> tuple:
-    """The scene ``(route, f0, xi, ell)`` with the parameter ``vary`` set to ``value``.
-
-    Raises
-    ------
-    ValueError
-        If ``vary`` is none of :data:`VARY` nor a pulley field ``<d|mu|cx|cy><index>`` of the route.
-    """
-    if vary in VARY:
-        scene = dict(f0=f0, xi=xi, ell=ell)
-        scene[vary] = value
-        return route, scene["f0"], scene["xi"], scene["ell"]
-    m = re.fullmatch(r"(d|mu|cx|cy)(\d+)", str(vary))
-    if m is None or int(m.group(2)) >= len(route.pulleys):
-        raise ValueError(f"vary must be one of {', '.join(VARY)} or a pulley's field d<i>, mu<i>, cx<i>, cy<i> "
-                         f"with i in 0..{len(route.pulleys) - 1}, got {vary!r}")
-    field, i = m.group(1), int(m.group(2))
-    q = route.pulleys[i]
-    center = (value, q.center[1]) if field == "cx" else (q.center[0], value) if field == "cy" else q.center
-    new = Pulley(center, value if field == "d" else q.d, value if field == "mu" else q.mu, q.side)
-    pulleys = route.pulleys[:i] + (new,) + route.pulleys[i + 1:]
-    return Route(pulleys, route.pull0, route.pullL), f0, xi, ell
-
-
-def sweep_route(values, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0, *, vary: str = "f0",
-                f0: float | None = None, extensible: bool = False, mesh: Mesh = DEFAULT_MESH, error: bool = False,
-                transitions: bool = True, progress: bool | None = None) -> list:
-    """Solve a route along a list of values of one parameter by continuation, each step warm-started from the last.
-
-    Every scene of the sweep is checked (:func:`check_route`) before the first solve. A step that
-    fails is taken in halves; a contact whose sign conditions fail changes kind on the way.
-
-    Parameters
-    ----------
-    values : sequence of float
-        The values of the swept parameter, in the order to follow (monotone is best): the loads
-        f0 by default.
-    route, xi, ell, extensible, mesh : as in :func:`solve_route`
-    vary : str, optional
-        The swept parameter: ``"f0"``, ``"xi"``, ``"ell"``, or a field of pulley i: ``"d<i>"``,
-        ``"mu<i>"``, ``"cx<i>"``, ``"cy<i>"`` (:func:`varied`).
-    f0 : float, optional
-        The load when another parameter is swept (required then).
-    error : bool, optional
-        Estimate each point's discretisation error.
-    transitions : bool, optional
-        Along f0: when a pulley's contact changes between a point and an arc, locate the load where
-        it does (:func:`route_transition`) and record it in the next point's ``stats["transitions"]``.
-    progress : bool, optional
-        A progress bar (tqdm); by default on sweeps of 20 points or more, on a terminal or in a
-        notebook, as :func:`capstan_ocp.sweep`.
-
-    Returns
-    -------
-    list of RouteSolution
-
-    Examples
-    --------
-    >>> import numpy as np, capstan_ocp as co
-    >>> route = co.Route.single(5.0, 0.35)
-    >>> sols = co.sweep_route(np.linspace(0.2, 0.5, 4), route, ell=40.0, vary="mu0", f0=0.02)
-    >>> [round(s.ratio, 4) for s in sols]
-    [1.5656, 1.9642, 2.4586, 3.0627]
-    """
-    values = [check_finite(vary, v) for v in np.atleast_1d(np.asarray(values, dtype=float))]
-    if vary == "f0":
-        if f0 is not None:
-            raise ValueError("f0 is the swept parameter here: give its values, not f0=")
-        f0 = values[0] if values else 1.0
-    elif f0 is None:
-        raise ValueError(f"f0 must be given when {vary!r} is swept (the load of every point)")
-    scenes = [varied(route, _check_load(f0), xi, ell, vary, v) for v in values]
-    for r, f, x, e in scenes:
-        _check_load(f)
-        check_route(r, x, e)
-    bar = progress_bar(len(scenes), progress, f"route sweep {vary} ({len(route.pulleys)} pulleys)")
-    out: list[RouteSolution] = []
-    try:
-        _follow(scenes, out, vary, extensible, mesh, error, transitions, bar)
-    finally:
-        if bar is not None:
-            bar.close()
-    return out
-
-
-def _follow(scenes, out, vary, extensible, mesh, error, transitions, bar) -> None:
-    """The continuation of :func:`sweep_route`: each scene from the last solution, appended to ``out``."""
-    for r, f, x, e in scenes:
-        if not out:  # (a sweep is a path of its own: no search for other equilibria at its start)
-            sol = solve_route(f, r, x, e, extensible=extensible, mesh=mesh, error=False, alternatives=False)
-        else:
-            sol = _step(r, out[-1], f, x, e, mesh, extensible, "newton")
-            if transitions and vary == "f0":
-                found = _transitions_between(r, out[-1], sol)
-                if found:
-                    sol.stats["transitions"] = found
-        sol.error = _error(sol) if error else None
-        out.append(sol)
-        if bar is not None:
-            bar.update()
-
-
-def _transitions_between(route: Route, a: RouteSolution, b: RouteSolution) -> dict:
-    """The loads where pulleys went from a point to an arc (or back) between two solutions."""
-    found = {}
-    for i, (ka, kb) in enumerate(zip(a.kinds, b.kinds)):
-        if {ka, kb} == {"point", "arc"}:
-            point = a if ka == "point" else b
-            found[i] = route_transition(point, i).f0
-    return found
-
-
 def route_transition(point: RouteSolution, pulley: int) -> RouteSolution:
     """The load at which pulley ``pulley``'s point contact opens into an arc, located directly.
 
@@ -1157,22 +1039,3 @@ def route_transition(point: RouteSolution, pulley: int) -> RouteSolution:
                                  f"{sol.f0:.4g}: the rod there has {plain_margins(sol.failing)}.",
                                  detail=f"transition of pulley {pulley}: margins {', '.join(sol.failing)} fail")
     return sol
-
-
-def route_transitions(route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0, *, f0_range=(1e-5, 1.0),
-                      points: int = 25, extensible: bool = False, mesh: Mesh = DEFAULT_MESH) -> dict:
-    """Every pulley's transition load in a range: where its contact changes between a point and an arc.
-
-    Follows the route down from ``f0_range[1]`` to ``f0_range[0]`` in ``points`` geometric steps
-    and locates each change of a pulley's contact directly (:func:`route_transition`).
-
-    Returns
-    -------
-    dict
-        pulley index -> transition load f0*.
-    """
-    lo, hi = (_check_load(f) for f in f0_range)
-    found: dict = {}
-    for sol in sweep_route(np.geomspace(hi, lo, points), route, xi, ell, extensible=extensible, mesh=mesh):
-        found.update(sol.stats.get("transitions", {}))
-    return found

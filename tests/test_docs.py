@@ -16,7 +16,8 @@ MODULES = sorted(m.name for m in pkgutil.walk_packages(capstan_ocp.__path__, "ca
 #: example that silently stops being collected, e.g. by a lost ``>>>``).
 EXAMPLES = {"capstan_ocp.solver": 2, "capstan_ocp.sweeps": 2, "capstan_ocp.limits": 2, "capstan_ocp.routes": 2,
             "capstan_ocp.route_solver": 2, "capstan_ocp.route_results": 2, "capstan_ocp.grids": 2,
-            "capstan_ocp.errors": 1, "capstan_ocp.files": 1, "capstan_ocp.stability": 1}
+            "capstan_ocp.errors": 1, "capstan_ocp.files": 1, "capstan_ocp.stability": 1,
+            "capstan_ocp.route_sweeps": 2, "capstan_ocp.sweep_results": 2}
 
 
 @pytest.mark.parametrize("name", MODULES)

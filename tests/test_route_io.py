@@ -133,7 +133,7 @@ def test_a_belt_over_a_route_in_si_units():
 
 def test_a_long_route_sweep_shows_progress(monkeypatch):
     """sweep_route shows the sweeps' progress bar (tqdm) when asked, one step per point."""
-    import capstan_ocp.route_solver
+    import capstan_ocp.route_sweeps
 
     steps = []
 
@@ -144,7 +144,7 @@ def test_a_long_route_sweep_shows_progress(monkeypatch):
         def close(self):
             steps.append("closed")
 
-    monkeypatch.setattr(capstan_ocp.route_solver, "progress_bar", lambda n, progress, desc, unit="point": Bar() if progress else None)
+    monkeypatch.setattr(capstan_ocp.route_sweeps, "progress_bar", lambda n, progress, desc, unit="point": Bar() if progress else None)
     co.sweep_route([2e-2, 1.5e-2, 1e-2], SHORT, ell=120.0, progress=True)
     assert steps == [1, 1, 1, "closed"]
     steps.clear()

@@ -16,6 +16,7 @@ import capstan_ocp.route_solver
 from capstan_ocp.limits import string_limit
 from capstan_ocp.reference import reference
 from capstan_ocp.route_solver import check_route
+from capstan_ocp.route_sweeps import varied
 from capstan_ocp.routes import Pulley, Route, string_route
 
 DEG = math.pi / 180
@@ -276,7 +277,7 @@ def test_a_sweep_along_any_scalar_of_the_route(vary, values):
     each point is the cold solve of that scene."""
     swept = co.sweep_route(values, SHORT, ell=120.0, vary=vary, f0=2e-2)
     for v, s in zip(values, swept):
-        route, f0, xi, ell = co.route_solver.varied(SHORT, 2e-2, 1 / 12, 120.0, vary, v)
+        route, f0, xi, ell = varied(SHORT, 2e-2, 1 / 12, 120.0, vary, v)
         assert s.route == route and s.xi == xi
         cold = co.solve_route(f0, route, xi, ell)
         assert s.kinds == cold.kinds and s.ratio == pytest.approx(cold.ratio, rel=1e-9)
@@ -353,7 +354,7 @@ def test_route_sensitivities_match_central_differences(p):
             route = Route(SHORT.pulleys, _rotated(SHORT.pull0, value) if p == "pull0" else SHORT.pull0,
                           _rotated(SHORT.pullL, value) if p == "pullL" else SHORT.pullL)
         else:
-            route = capstan_ocp.route_solver.varied(SHORT, 2e-2, 1 / 12, 120.0, p, value)[0]
+            route = varied(SHORT, 2e-2, 1 / 12, 120.0, p, value)[0]
         return co.solve_route(2e-2, route, 1 / 12, 120.0, guess=sol, method="newton", error=False)
 
     base = scene.get(p, 0.0 if p.startswith("pull") else None)

@@ -1,0 +1,220 @@
+"""Sweeps of a route by continuation: along the load, the rod, or any field of a pulley.
+
+A route sweep solves a line of routes that differ in one parameter, in the order given. The
+first point is solved cold (:func:`capstan_ocp.solve_route`); each next one is warm-started
+from the last solution (:func:`capstan_ocp.route_solver.continuation_step`: Newton's method,
+the contacts changed as their sign conditions ask, a step that fails taken in halves). Along
+f0, where a pulley's contact changes between a point and an arc from one point to the next,
+its transition load is located directly (:func:`capstan_ocp.route_transition`). A point the
+continuation cannot reach is solved cold; if that fails too, its refusal is recorded and the
+sweep goes on from the last solution.
+
+The answer is the cylinder's :class:`~capstan_ocp.sweep_results.SweepResult`, its table
+:func:`~capstan_ocp.sweep_results.route_columns`.
+"""
+from __future__ import annotations
+
+import re
+import time
+import warnings
+
+import numpy as np
+
+from .assembler import Mesh
+from .display import progress_bar
+from .errors import CapstanError, detail_of
+from .route_results import RouteSolution
+from .route_solver import (DEFAULT_MESH, check_load, check_route, continuation_step, error_estimate,
+                           route_transition, solve_route)
+from .routes import Pulley, Route
+from .scene import check_finite
+from .sweep_results import RouteScene, SweepResult, route_columns
+
+__all__ = ["sweep_route", "route_transitions", "varied", "VARY", "PULLEY_FIELDS"]
+
+#: What a route sweep can vary: the load, the rod, or a field of pulley i, named with its index
+#: (``d1``: pulley 1's diameter; ``mu0``, ``cx2``, ``cy2``: a friction, a centre's coordinates).
+VARY = ("f0", "xi", "ell")
+PULLEY_FIELDS = ("d", "mu", "cx", "cy")
+
+
+def varied(route: Route, f0: float, xi: float, ell: float, vary: str, value: float) -> tuple:
+    """The scene ``(route, f0, xi, ell)`` with the parameter ``vary`` set to ``value``.
+
+    Raises
+    ------
+    ValueError
+        If ``vary`` is none of :data:`VARY` nor a pulley field ``<d|mu|cx|cy><index>`` of the route.
+    """
+    if vary in VARY:
+        scene = dict(f0=f0, xi=xi, ell=ell)
+        scene[vary] = value
+        return route, scene["f0"], scene["xi"], scene["ell"]
+    m = re.fullmatch(r"(d|mu|cx|cy)(\d+)", str(vary))
+    if m is None or int(m.group(2)) >= len(route.pulleys):
+        raise ValueError(f"vary must be one of {', '.join(VARY)} or a pulley's field d<i>, mu<i>, cx<i>, cy<i> "
+                         f"with i in 0..{len(route.pulleys) - 1}, got {vary!r}")
+    field, i = m.group(1), int(m.group(2))
+    q = route.pulleys[i]
+    center = (value, q.center[1]) if field == "cx" else (q.center[0], value) if field == "cy" else q.center
+    new = Pulley(center, value if field == "d" else q.d, value if field == "mu" else q.mu, q.side)
+    pulleys = route.pulleys[:i] + (new,) + route.pulleys[i + 1:]
+    return Route(pulleys, route.pull0, route.pullL), f0, xi, ell
+
+
+def sweep_route(values, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0, *, vary: str = "f0",
+                f0: float | None = None, extensible: bool = False, mesh: Mesh = DEFAULT_MESH, error: bool = False,
+                transitions: bool = True, progress: bool | None = None) -> SweepResult:
+    """Solve a route along a list of values of one parameter by continuation, each step warm-started from the last.
+
+    Every scene of the sweep is checked (:func:`capstan_ocp.route_solver.check_route`) before the
+    first solve. The first point is solved as :func:`capstan_ocp.solve_route` solves it (without
+    the search for other equilibria); each next point from the last solution, by Newton's method
+    on the regime's square system, its contacts changed on the way where their sign conditions
+    fail (the active set of :mod:`capstan_ocp.route_solver`), a step that fails taken in halves.
+    A point that this continuation does not reach is solved cold; if that is refused too, the
+    point fails with the refusal's one-line reason (``res.reasons[i]``, ``res.ok[i]`` False) and
+    the sweep goes on from the last solution.
+
+    Parameters
+    ----------
+    values : sequence of float
+        The values of the swept parameter, in the order to follow (monotone is best): the loads
+        f0 by default.
+    route, xi, ell, extensible, mesh : as in :func:`capstan_ocp.solve_route`
+    vary : str, optional
+        The swept parameter: ``"f0"``, ``"xi"``, ``"ell"``, or a field of pulley i: ``"d<i>"``,
+        ``"mu<i>"``, ``"cx<i>"``, ``"cy<i>"`` (:func:`varied`).
+    f0 : float, optional
+        The load when another parameter is swept (required then).
+    error : bool, optional
+        Estimate each point's discretisation error of fl/f0 (the column ``error_ratio``).
+    transitions : bool, optional
+        Along f0: when pulley i's contact changes between a point and an arc from one point to
+        the next, locate the load f0*_i where it does (:func:`capstan_ocp.route_transition`):
+        the column ``f0_star<i>`` of the later point (and its ``stats["transitions"]``);
+        ``res.transitions`` gathers them. NaN where a transition could not be located.
+    progress : bool, optional
+        A progress bar (tqdm); by default on sweeps of 20 points or more, on a terminal or in a
+        notebook, as :func:`capstan_ocp.sweep`.
+
+    Returns
+    -------
+    SweepResult
+        ``res[i]`` is point i's RouteSolution (None where it failed). One table row per point
+        (:func:`capstan_ocp.sweep_results.route_columns`): the scene (``f0, xi, ell``, the pull
+        directions, each pulley's ``d<i>, mu<i>, cx<i>, cy<i>, side<i>``), ``status``,
+        ``regime`` (the kinds joined by ``/``), ``fl``, ``ratio``, ``classic``, each pulley's
+        ``kind<i>``, ``s_a<i>``, ``s_b<i>``, ``s_c<i>``, ``wrap<i>``, ``tension_in<i>``,
+        ``tension_out<i>``, ``ratio<i>``, ``lambda_a<i>``, ``lambda_b<i>``, ``lambda_c<i>``,
+        ``f0_star<i>``, then ``error_ratio`` and ``reason``: ``res.column(name)``,
+        ``to_csv``/``from_csv``, ``to_npz``/``from_npz`` (the table), ``to_pandas``, ``plot``.
+
+    Raises
+    ------
+    ValueError
+        Before any solve: a ``vary`` that is no parameter of the route, ``f0`` missing (or given
+        when f0 is swept), a value out of range, or a scene of the line that
+        :func:`~capstan_ocp.route_solver.check_route` refuses.
+
+    Examples
+    --------
+    >>> import numpy as np, capstan_ocp as co
+    >>> route = co.Route.single(5.0, 0.35)
+    >>> res = co.sweep_route(np.linspace(0.2, 0.5, 4), route, ell=40.0, vary="mu0", f0=0.02)
+    >>> [round(r, 4) for r in res.ratio]
+    [1.5656, 1.9642, 2.4586, 3.0627]
+    >>> list(res.column("regime")), len(repr(res).splitlines()) <= 15
+    (['arc', 'arc', 'arc', 'arc'], True)
+    """
+    values = [check_finite(vary, v) for v in np.atleast_1d(np.asarray(values, dtype=float))]
+    if vary == "f0":
+        if f0 is not None:
+            raise ValueError("f0 is the swept parameter here: give its values, not f0=")
+        f0 = values[0] if values else 1.0
+    elif f0 is None:
+        raise ValueError(f"f0 must be given when {vary!r} is swept (the load of every point)")
+    scenes = [varied(route, check_load(f0), xi, ell, vary, v) for v in values]
+    for r, f, x, e in scenes:
+        check_load(f)
+        check_route(r, x, e)
+    t0 = time.perf_counter()
+    bar = progress_bar(len(scenes), progress, f"route sweep {vary} ({len(route.pulleys)} pulleys)")
+    sols, reasons, details = [], [], []
+    try:
+        _follow(scenes, sols, reasons, details, vary, extensible, mesh, error, transitions, bar)
+    finally:
+        if bar is not None:
+            bar.close()
+    counts: dict = {}
+    for s in sols:
+        if s is not None:
+            counts[s.stats.get("method")] = counts.get(s.stats.get("method"), 0) + 1
+    return SweepResult(vary, np.array(values, dtype=float), [RouteScene(*sc, extensible) for sc in scenes], sols,
+                       reasons, np.full(len(values), np.nan), details=details,
+                       stats={"wall_time": time.perf_counter() - t0, "methods": counts},
+                       columns=route_columns(len(route.pulleys)))
+
+
+def _follow(scenes, sols, reasons, details, vary, extensible, mesh, error, transitions, bar) -> None:
+    """The continuation of :func:`sweep_route`: each scene from the last solution, appended to ``sols``
+    (None, with the reason and detail of the refusal, where a point fails)."""
+    last = None
+    for r, f, x, e in scenes:
+        sol, why = None, ""
+        if last is not None:
+            try:
+                sol = continuation_step(r, last, f, x, e, mesh, extensible, "newton")
+            except CapstanError:
+                sol = None  # solved cold below
+        if sol is None:  # (a sweep is a path of its own: no search for other equilibria at its start)
+            try:
+                sol = solve_route(f, r, x, e, extensible=extensible, mesh=mesh, error=False, alternatives=False)
+            except CapstanError as exc:
+                why, detail = str(exc), detail_of(exc)
+        if sol is not None:
+            if transitions and vary == "f0" and last is not None:
+                found = _transitions_between(r, last, sol)
+                if found:
+                    sol.stats["transitions"] = found
+            sol.error = error_estimate(sol) if error else None
+            last = sol
+            detail = ""
+        sols.append(sol)
+        reasons.append(why)
+        details.append(detail)
+        if bar is not None:
+            bar.update()
+
+
+def _transitions_between(route: Route, a: RouteSolution, b: RouteSolution) -> dict:
+    """The loads where pulleys went from a point to an arc (or back) between two solutions
+    (NaN where the transition problem refuses: the columns ``f0_star<i>``)."""
+    found = {}
+    for i, (ka, kb) in enumerate(zip(a.kinds, b.kinds)):
+        if {ka, kb} == {"point", "arc"}:
+            point = a if ka == "point" else b
+            try:
+                found[i] = route_transition(point, i).f0
+            except CapstanError as exc:
+                warnings.warn(f"route sweep: pulley {i}'s transition between f0 = {a.f0:.6g} and {b.f0:.6g} "
+                              f"was not located ({exc})", RuntimeWarning, stacklevel=4)
+                found[i] = float("nan")
+    return found
+
+
+def route_transitions(route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0, *, f0_range=(1e-5, 1.0),
+                      points: int = 25, extensible: bool = False, mesh: Mesh = DEFAULT_MESH) -> dict:
+    """Every pulley's transition load in a range: where its contact changes between a point and an arc.
+
+    Follows the route down from ``f0_range[1]`` to ``f0_range[0]`` in ``points`` geometric steps
+    (:func:`sweep_route`) and locates each change of a pulley's contact directly
+    (:func:`capstan_ocp.route_transition`).
+
+    Returns
+    -------
+    dict
+        pulley index -> transition load f0* (``SweepResult.transitions`` of that sweep).
+    """
+    lo, hi = (check_load(f) for f in f0_range)
+    return sweep_route(np.geomspace(hi, lo, points), route, xi, ell, extensible=extensible, mesh=mesh).transitions

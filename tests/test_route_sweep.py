@@ -1,0 +1,202 @@
+"""A route sweep returns the cylinder's SweepResult: its table, its files, its transitions.
+
+The one-pulley route's sweep is held against the cylinder's own sweep (``co.sweep``: the
+cylinder's regimes and continuation, not the route's), column by column; the transition
+columns against the cylinder's ``transition_force`` and against ``route_transitions`` run on
+another line of loads (located from other neighbours); the files against the table they came from.
+"""
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+import capstan_ocp as co
+from capstan_ocp.routes import Pulley, Route
+from capstan_ocp.sweep_results import COLUMNS, RouteScene, route_columns
+
+#: Two pulleys a few tens of elastica lengths apart (tests/test_route_solve.py's SHORT).
+SHORT = Route([Pulley((0.0, 0.0), 5.0, 0.35, "right"), Pulley((40.0, 5.0), 8.0, 0.2, "left")],
+              (0.0, -1.0), (0.0, 1.0))
+
+#: The cylinder's one-contact columns and the route's columns of pulley 0 that hold the same numbers.
+SAME = {"fl": "fl", "ratio": "ratio", "classic": "classic", "s_a": "s_a0", "s_b": "s_b0", "s_c": "s_c0",
+        "wrap": "wrap0", "lambda_a": "lambda_a0", "lambda_b": "lambda_b0", "lambda_c": "lambda_c0"}
+
+
+@pytest.fixture(autouse=True)
+def _quiet(recwarn):
+    """StrainWarning and the like are not what these tests are about."""
+
+
+@pytest.fixture(scope="module")
+def short_sweep():
+    """SHORT along f0 from 5e-2 down to 1e-3: arc/arc, point/arc, point/point."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", co.StrainWarning)  # (10% strain at 5e-2: not what is tested)
+        return co.sweep_route(np.geomspace(5e-2, 1e-3, 8), SHORT, ell=120.0)
+
+
+@pytest.mark.parametrize("vary, values, fixed", [("f0", np.geomspace(1e-3, 5e-2, 8), {}),
+                                                 ("mu", [0.05, 0.2, 0.35, 0.5], {"f0": 2e-2})])
+def test_a_one_pulley_route_sweep_is_the_cylinders_sweep(vary, values, fixed):
+    """The same scene (ell = 40 given to both), column by column: fl/f0, fl, the arclengths and the
+    wrap to 1e-9 relative; the regime of each point; and along f0 the one transition located on
+    the way is the cylinder's f0*.
+
+    The concentrated forces lambda are held to the route point's own estimated relative error of
+    fl/f0 (``error_ratio / ratio``): the route's continuation keeps the mesh widths laid out at an
+    earlier load, so its points differ from a cold solve by their discretisation error (at
+    f0 = 0.05: 3.7e-10 in fl/f0, 1.9e-9 in lambda_c, estimated error 1e-7), which the cylinder's
+    sweep, laying out each point afresh, does not share."""
+    cyl = co.sweep(values, 5.0, None if vary == "mu" else 0.35, ell=40.0, vary=vary, error=False, **fixed)
+    if vary == "f0":
+        route = co.sweep_route(values, Route.single(5.0, 0.35), ell=40.0, error=True)
+    else:
+        route = co.sweep_route(values, Route.single(5.0, 0.35), ell=40.0, vary="mu0", error=True, **fixed)
+    assert cyl.ok.all() and route.ok.all() and len(route) == len(values)
+    assert list(route.column("regime")) == list(cyl.column("regime"))
+    assert list(route.column("kind0")) == list(cyl.column("regime"))
+    np.testing.assert_array_equal(route.values, cyl.values)
+    estimate = route.column("error_ratio") / route.column("ratio")
+    assert np.isfinite(estimate).all() and (estimate < 1e-6).all()
+    for short, indexed in SAME.items():
+        a, b = route.column(indexed), cyl.column(short)
+        assert np.array_equal(np.isnan(a), np.isnan(b)), short
+        rtol = np.maximum(estimate, 1e-9) if short.startswith("lambda") else 1e-9
+        both = ~np.isnan(b)
+        assert (np.abs(a - b)[both] <= (rtol * np.abs(b))[both]).all(), (short, a - b)
+        np.testing.assert_array_equal(route.column(short), a)  # one pulley: the short name reads pulley 0's
+    if vary == "f0":
+        assert set(cyl.column("regime")) == {"point", "arc"}  # the line crosses f0*
+        assert route.transitions.keys() == {0}
+        assert route.transitions[0] == pytest.approx(cyl.f0_star, rel=1e-10)
+        assert route.transitions[0] == pytest.approx(co.transition_force(5.0, 0.35, ell=40.0), rel=1e-10)
+
+
+def test_the_table_holds_each_pulley_and_the_scene(short_sweep):
+    res = short_sweep
+    assert isinstance(res, co.SweepResult) and res.columns == route_columns(2) and res.pulleys == 2
+    rows = res.rows()
+    assert [r["status"] for r in rows] == ["ok"] * 8 and res.ok.all()
+    for row, sol in zip(rows, res):
+        assert row["regime"] == "/".join(sol.kinds) and row["ratio"] == sol.ratio and row["fl"] == sol.fl
+        for c in sol.contacts:
+            i = c.pulley
+            assert row[f"kind{i}"] == c.kind and row[f"tension_out{i}"] == c.tension_out
+            assert row[f"ratio{i}"] == pytest.approx(c.tension_out / c.tension_in, rel=1e-15)
+            for k in ("s_a", "s_b", "s_c"):
+                v = getattr(c, k)
+                assert (row[f"{k}{i}"] is None) if math.isnan(v) else row[f"{k}{i}"] == v
+        # fl/f0 is the product of the pulleys' shares
+        assert np.prod([row[f"ratio{i}"] for i in range(2)]) == pytest.approx(row["ratio"], rel=1e-12)
+        assert (row["d1"], row["mu1"], row["cx1"], row["cy1"], row["side1"]) == (8.0, 0.2, 40.0, 5.0, "left")
+    assert {r["regime"] for r in rows} == {"arc/arc", "point/arc", "point/point"}
+    assert res.scenes[0] == RouteScene(SHORT, 5e-2, 1 / 12, 120.0, False)
+
+
+def test_transition_columns_are_the_located_transition_loads(short_sweep):
+    """Each pulley's f0_star<i> stands in the row after its contact changed, between the two
+    rows' loads; it equals route_transitions' answer from another line of loads (15 points,
+    other neighbours), and the cold solves just either side of it have the kinds it separates."""
+    res = short_sweep
+    kinds = [res.column(f"kind{i}") for i in range(2)]
+    f0 = res.column("f0")
+    for i in range(2):
+        col = res.column(f"f0_star{i}")
+        rows = np.flatnonzero(np.isfinite(col))
+        changed = [k for k in range(1, len(res)) if kinds[i][k] != kinds[i][k - 1]]
+        assert list(rows) == changed and len(changed) == 1
+        k = changed[0]
+        assert f0[k] < col[k] < f0[k - 1]
+        assert res.transitions[i] == col[k]
+    other = co.route_transitions(SHORT, ell=120.0, f0_range=(1e-3, 5e-2), points=15)
+    assert other.keys() == res.transitions.keys() == {0, 1}
+    for i, f in other.items():
+        assert res.transitions[i] == pytest.approx(f, rel=1e-9)
+        above, below = (co.solve_route(f * s, SHORT, ell=120.0) for s in (1.01, 1 / 1.01))
+        assert above.kinds[i] == "arc" and below.kinds[i] == "point"
+
+
+def _same_table(a, b):
+    assert a.columns == b.columns and a.vary == b.vary
+    ra, rb = a.rows(), b.rows()
+    for name in a.columns:
+        x, y = a.column(name, ra), b.column(name, rb)
+        if name in a.text_columns:
+            assert list(x) == list(y), name
+        else:
+            np.testing.assert_array_equal(x, y, err_msg=name)  # NaN where NaN, every other number exact
+
+
+def test_csv_and_npz_give_the_table_back(short_sweep, tmp_path):
+    res = short_sweep
+    text = res.to_csv()
+    assert text.splitlines()[0] == ",".join(route_columns(2)) and "np.float64" not in text
+    res.to_csv(tmp_path / "s.csv")
+    res.to_npz(tmp_path / "s.npz")
+    for back in (co.SweepResult.from_csv(text), co.SweepResult.from_csv(tmp_path / "s.csv"),
+                 co.SweepResult.from_npz(tmp_path / "s.npz")):
+        _same_table(res, back)
+        assert back.pulleys == 2 and back[0] is None and back.ok.all()
+        assert back.transitions == res.transitions
+        assert back.scenes == res.scenes  # the routes themselves, rebuilt from their columns
+        assert "table only" in repr(back)
+    frame = res.to_pandas()
+    assert list(frame.columns) == list(route_columns(2)) and len(frame) == 8
+    np.testing.assert_array_equal(frame["wrap1"].to_numpy(dtype=float), res.column("wrap1"))
+
+
+def test_a_sweep_along_a_pulley_field_reads_back_its_parameter(tmp_path):
+    res = co.sweep_route([40.0, 45.0, 50.0], SHORT, ell=120.0, vary="cx1", f0=2e-2)
+    assert res.vary == "cx1" and list(res.column("cx1")) == [40.0, 45.0, 50.0]
+    back = co.SweepResult.from_csv(res.to_csv())  # the swept column found from the table alone
+    assert back.vary == "cx1" and list(back.values) == [40.0, 45.0, 50.0]
+    assert [sc.route for sc in back.scenes] == [s.route for s in res]
+    with pytest.raises(ValueError, match=r"^vary must be one of f0, xi, ell, d0, mu0"):
+        co.SweepResult.from_csv(res.to_csv(), vary="phi")
+
+
+def test_a_cylinder_table_still_reads_as_the_cylinders():
+    res = co.sweep([0.002, 0.02], 5.0, 0.35, error=False)
+    assert res.columns == COLUMNS and res.pulleys is None and res.transitions == {}
+    back = co.SweepResult.from_csv(res.to_csv())
+    assert back.columns == COLUMNS and isinstance(back.scene, co.Scene)
+
+
+def test_a_failed_point_is_recorded_and_the_sweep_goes_on():
+    """f0 = 1e-5 is below this pulley's small-load edge: the point fails with the single solve's
+    refusal (the same words), the points either side are solved, and the CSV keeps the failure."""
+    route = Route.single(5.0, 0.35)
+    with pytest.raises(co.CapstanError) as single:
+        co.solve_route(1e-5, route, ell=40.0)
+    res = co.sweep_route([1e-3, 1e-5, 2e-3], route, ell=40.0)
+    assert res.ok.tolist() == [True, False, True] and res[1] is None
+    assert res.reasons == ["", str(single.value), ""] and res.details[1]
+    assert np.isnan(res.ratio[1]) and np.isfinite(res.ratio[[0, 2]]).all()
+    assert res[2].ratio == pytest.approx(co.solve_route(2e-3, route, ell=40.0).ratio, rel=1e-9)
+    back = co.SweepResult.from_csv(res.to_csv())
+    assert back.ok.tolist() == [True, False, True] and back.reasons[1] == str(single.value)
+
+
+def test_a_long_route_sweep_has_a_short_repr():
+    """40 loads: the repr stays within the display's 15 lines (it was ~120 as a list), the HTML
+    table shows ten rows and a gap."""
+    res = co.sweep_route(np.geomspace(1e-3, 5e-2, 40), Route.single(5.0, 0.35), ell=40.0, progress=False)
+    text = repr(res)
+    assert len(text.splitlines()) <= 15 and len(text) < 1500
+    assert "40 along f0: 40 admissible" in text and "pulley 0" in text
+    assert res._repr_html_().count("<tr><td>") == 11  # ten points and "..."
+
+
+def test_plot_draws_any_numeric_column(short_sweep):
+    ax = short_sweep.plot()
+    labels = [line.get_label() for line in ax.get_lines()]
+    assert {"arc/arc", "point/arc", "point/point"} <= set(labels)
+    assert sum(label.startswith("f0* of pulley") for label in labels) == 2
+    ax = short_sweep.plot(y="wrap1")
+    assert ax.get_ylabel() == "wrap1 (deg)"
+    with pytest.raises(ValueError, match=r"^y must be a numeric column"):
+        short_sweep.plot(y="kind0")
+    with pytest.raises(ValueError, match=r"^name must be a column of the sweep table"):
+        short_sweep.column("s_b")  # two pulleys: the short name is no column
