@@ -122,7 +122,7 @@ def sweep_route(values, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0
     >>> import numpy as np, capstan_ocp as co
     >>> route = co.Route.single(5.0, 0.35)
     >>> res = co.sweep_route(np.linspace(0.2, 0.5, 4), route, ell=40.0, vary="mu0", f0=0.02)
-    >>> [round(r, 4) for r in res.ratio]
+    >>> [round(s.ratio, 4) for s in res]
     [1.5656, 1.9642, 2.4586, 3.0627]
     >>> list(res.column("regime")), len(repr(res).splitlines()) <= 15
     (['arc', 'arc', 'arc', 'arc'], True)

@@ -432,3 +432,77 @@ def test_sweep_failures_are_grouped_by_reason():
     verbose = cli._failures(res, verbose=True)
     assert "    at f0 = 2e-05: the solver's detail at 2e-05" in verbose
     assert verbose[-1] == "    the solver's detail at 0.5"
+
+
+def test_route_sweep_writes_the_sweeps_files(tmp_path, capsys):
+    """route-sweep: the route sweep's table (the file's ell = 40, not solve_route's 400), as CSV and
+    npz, the picture, and each pulley's transition load on the summary line (the cylinder's f0*)."""
+    import capstan_ocp as co
+
+    (tmp_path / "r.toml").write_text(ROUTE_ONE)
+    csv, npz, png = tmp_path / "s.csv", tmp_path / "s.npz", tmp_path / "s.png"
+    assert main(["route-sweep", str(tmp_path / "r.toml"), "--f0", "1e-3", "2e-2", "--n", "4", "--out", str(csv),
+                 "--npz", str(npz), "--plot", str(png)]) == 0
+    captured = capsys.readouterr()
+    star = co.transition_force(5.0, 0.35, ell=40.0)
+    assert captured.out.startswith(f"4/4 loads solved; f0* of pulley 0 = {star:.6g}; wrote ")
+    assert captured.err == ""  # (no warning from the picture's layout either)
+    back = co.SweepResult.from_csv(csv)
+    want = co.sweep_route(np.geomspace(1e-3, 2e-2, 4), co.Route.single(5.0, 0.35), ell=40.0)
+    assert back.pulleys == 1 and back.scene.ell == 40.0 and back.ok.all()
+    np.testing.assert_array_equal(back.ratio, want.ratio)
+    np.testing.assert_array_equal(co.SweepResult.from_npz(npz).column("s_b0"), want.column("s_b0"))
+    assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_route_sweep_along_a_pulley_field_prints_strict_json(tmp_path, capsys):
+    (tmp_path / "r.toml").write_text(ROUTE_ONE)
+    assert main(["route-sweep", str(tmp_path / "r.toml"), "--vary", "mu0", "--range", "0.2", "0.4", "--load", "0.02",
+                 "--n", "3", "--json"]) == 0
+    captured = capsys.readouterr()
+    rows = _strict(captured.out)
+    assert [r["mu0"] for r in rows] == [0.2, 0.30000000000000004, 0.4] and [r["f0"] for r in rows] == [0.02] * 3
+    assert all(r["kind0"] == "arc" and r["s_a0"] is None and r["status"] == "ok" for r in rows)
+    assert rows[0]["ratio"] < rows[1]["ratio"] < rows[2]["ratio"]
+    assert captured.err.startswith("3/3 values of mu0 solved")  # the table is on stdout: the summary on stderr
+
+
+def test_route_sweep_failures_are_counted_as_the_sweeps(tmp_path, capsys):
+    """f0 = 1e-5 is below this pulley's small-load edge: reported in the single solve's words, exit 1
+    unless --allow-failures; the table keeps the failed row."""
+    import capstan_ocp as co
+
+    (tmp_path / "r.toml").write_text(ROUTE_ONE)
+    with pytest.raises(co.CapstanError) as single:
+        co.solve_route(1e-5, co.Route.single(5.0, 0.35), ell=40.0)
+    argv = ["route-sweep", str(tmp_path / "r.toml"), "--f0", "1e-5", "1e-3", "--n", "2", "--out", str(tmp_path / "s.csv")]
+    assert main(argv) == 1
+    lines = capsys.readouterr().err.splitlines()
+    assert lines == ["capstan-ocp: 1 of 2 loads failed:", f"  f0 = 1e-05: {single.value}"]
+    assert main(argv + ["--allow-failures"]) == 0
+    assert "1/2 loads solved" in capsys.readouterr().out
+    assert co.SweepResult.from_csv(tmp_path / "s.csv").ok.tolist() == [False, True]
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--vary", "mu3", "--range", "0.1", "0.2", "--load", "0.02"], "vary must be one of f0, xi, ell or a pulley's"),
+    (["--load", "0.02"], "--load would be ignored"),
+    (["--vary", "mu0", "--range", "0.1", "0.2", "--load", "0.02", "--f0", "1e-3", "1e-2"], "--f0 would be ignored"),
+    (["--vary", "xi", "--xi", "0.5", "--range", "0.05", "0.1", "--load", "0.02"], "--xi would be ignored"),
+    (["--vary", "mu0", "--range", "0.1", "0.2"], "--range MIN MAX and --load F0 are needed to sweep mu0"),
+    (["--n", "0"], "--n must be >= 1"),
+    (["--f0", "1e-2", "1e-3"], "--f0 must satisfy 0 < MIN <= MAX"),
+    (["--plot", "a.xyz"], "no picture format .xyz"),
+])
+def test_route_sweep_refuses_bad_arguments_before_any_solve(args, words, tmp_path, capsys, monkeypatch):
+    import capstan_ocp.route_sweeps
+
+    def no_work(*a, **k):
+        raise AssertionError("a solve ran")
+
+    for name in ("solve_route", "continuation_step"):
+        monkeypatch.setattr(capstan_ocp.route_sweeps, name, no_work)
+    (tmp_path / "r.toml").write_text(ROUTE_ONE)
+    assert main(["route-sweep", str(tmp_path / "r.toml"), *args]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("capstan-ocp: error: ") and words in err, err
