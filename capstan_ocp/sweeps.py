@@ -12,6 +12,9 @@ the arc has zero length. A point the continuation cannot reach is solved again
 as :func:`capstan_ocp.solve` solves it: its answer fills the point, or its refusal is
 recorded, in a single solve's words, and the sweep goes on.
 
+The answer is a :class:`~capstan_ocp.sweep_results.SweepResult` (one table row per point), the
+same as a route's sweep (:func:`capstan_ocp.sweep_route`).
+
 Independent lines run in separate processes (MUMPS, inside IPOPT, is not
 thread-safe): a local process pool by default, any
 :class:`concurrent.futures.Executor` of processes, or a ``dask.distributed``
