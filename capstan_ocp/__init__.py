@@ -30,7 +30,7 @@ _LAZY = {
     "regimes": ("REGIMES", "Arc", "Arm", "Contact", "Regime"),
     "route_results": ("RouteContact", "RouteSolution"),
     "route_solver": ("route_transition", "route_transitions", "solve_route", "sweep_route"),
-    "routes": ("Pulley", "Route", "string_route"),
+    "routes": ("Pulley", "Route", "RouteScene", "default_length", "string_route"),
     "scene": ("Scene",),
     "solution": ("Profile", "Solution"),
     "solver": ("solve", "solve_regime", "transition_force"),
@@ -68,7 +68,7 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .regimes import REGIMES, Arc, Arm, Contact, Regime
     from .route_results import RouteContact, RouteSolution
     from .route_solver import route_transition, route_transitions, solve_route, sweep_route
-    from .routes import Pulley, Route, string_route
+    from .routes import Pulley, Route, RouteScene, default_length, string_route
     from .scene import Scene
     from .solution import Profile, Solution
     from .solver import solve, solve_regime, transition_force

@@ -204,11 +204,14 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--plot", help="PNG of the data, the fitted model and the classic law")
     q.add_argument("--json", action="store_true", help="print the fit (mu, its error, the per-load columns) as JSON")
     q = add("route", help="a rod over several pulleys, with bending (the route in a TOML file)")
-    q.add_argument("file", help="route file (TOML: pull0, pullL, [[pulley]] center, d, mu, side; xi, ell)")
+    q.add_argument("file", help="route file (TOML: pull0, pullL, [[pulley]] center, d, mu, side; xi, ell, "
+                                "extensible)")
     q.add_argument("f0", type=_number, help=HELP["f0"])
     q.add_argument("--xi", type=_number, help="bending stiffness (default: the file's, else 1/12)")
-    q.add_argument("--ell", type=_number, help="rod length / thickness (default: the file's, else 400)")
-    q.add_argument("--extensible", action="store_true", default=None, help=HELP["extensible"])
+    q.add_argument("--ell", type=_number, help="rod length / thickness (default: the file's, else 40 plus each "
+                                               "later pulley's span and wrap on the string route)")
+    q.add_argument("--extensible", action=argparse.BooleanOptionalAction, default=None,
+                   help=f"{HELP['extensible']} (default: the file's, else not)")
     q.add_argument("--tol", type=_number, help="accuracy wanted in fl/f0 and the contact arclengths (relative): "
                                              "the mesh is refined until two meshes agree to it")
     q.add_argument("--json", action="store_true", help="print the solution as JSON")
@@ -497,16 +500,12 @@ def _fit(args, given: set[str]) -> str:
 
 
 def _route(args) -> str:
-    """Solve the route of a TOML file at the load; options override the file's rod."""
+    """Solve the route of a TOML file at the load; options override the file's rod (:class:`RouteScene`)."""
     from .route_solver import solve_route
-    from .routes import Route
+    from .routes import RouteScene
 
-    route, rod = Route.from_toml(args.file)
-    for key, default in (("xi", 1 / 12), ("ell", 400.0), ("extensible", False)):
-        if getattr(args, key) is not None:
-            rod[key] = getattr(args, key)
-        rod.setdefault(key, default)
-    sol = solve_route(args.f0, route, rod["xi"], rod["ell"], extensible=bool(rod["extensible"]), tol=args.tol)
+    scene = RouteScene.of(RouteScene.from_toml(args.file), args.xi, args.ell, args.extensible)
+    sol = solve_route(args.f0, scene, tol=args.tol)
     if args.plot:
         fig = sol.plot().figure
         _write(args.plot, lambda p: fig.savefig(p, dpi=130, bbox_inches="tight"))

@@ -1,5 +1,5 @@
 """Small input and output files: the TOML of a belt (:meth:`capstan_ocp.Belt.from_toml`) or a
-route (:meth:`capstan_ocp.Route.from_toml`), and strict JSON (:func:`json_text`)."""
+route (:meth:`capstan_ocp.RouteScene.from_toml`), and strict JSON (:func:`json_text`)."""
 from __future__ import annotations
 
 import json

@@ -43,6 +43,8 @@ down to the load by continuation, each step warm-started from the last and halve
 """
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import itertools
 import math
 import re
@@ -55,18 +57,19 @@ import numpy as np
 from .assembler import Mesh, Problem, route_problem
 from .collocation import nodes
 from .display import progress_bar
-from .errors import (ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, ToleranceNotReached,
-                     UntouchedPulleyWarning, detail_of, plain_margins, strain_warning)
+from .errors import (ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning,
+                     ToleranceNotReached, UntouchedPulleyWarning, detail_of, plain_margins, strain_warning)
 from .regimes import Arc, route_regime
 from .route_paths import (Path, cut_of, end_arms, layout, path_of, route_params, string_kinds, string_path,
                           values_from_path)
 from .route_results import RouteContact, RouteSolution, route_solution
-from .routes import Pulley, Route, StringRoute, obstruction, string_route, string_wraps
-from .scene import check_finite
+from .routes import Pulley, Route, RouteScene, StringRoute, obstruction, string_route, string_wraps
+from .scene import check_finite, check_method
 from .solution import ADMISSIBILITY_TOL, self_contact_margin, straight_parts
 
 __all__ = ["RouteContact", "RouteSolution", "solve_route", "sweep_route", "route_transition", "route_transitions",
-           "check_route", "varied", "VARY", "PULLEY_FIELDS"]
+           "check_route", "varied", "VARY", "PULLEY_FIELDS", "route_method", "chosen_solvers",
+           "route_strain_warning"]
 
 #: The default mesh of a route: that of :func:`capstan_ocp.solve`.
 DEFAULT_MESH = Mesh()
@@ -89,6 +92,11 @@ POLISH_FROM = 1e-5
 
 #: Halvings of a continuation step that fails, before the step is given up.
 STEP_HALVINGS = 4
+
+#: True for the duration of a ``solve_route(..., method="ipopt")``: every NLP of that solve,
+#: cold rungs, continuation steps, error estimate and ladder, is solved by IPOPT alone
+#: (:func:`_solved`, :func:`_newton_then_ipopt`), the independent check of the default path.
+_IPOPT_ONLY = contextvars.ContextVar("capstan_ocp_route_ipopt_only", default=False)
 
 
 # --------------------------------------------------------------------------- the route, checked
@@ -124,7 +132,8 @@ def check_route(route: Route, xi: float, ell: float) -> StringRoute:
     if min(L0, L1) <= 0:
         need = ell - min(L0, L1) * 2
         raise ValueError(f"ell must exceed {need:.6g} for this route (the string route's length between the load "
-                         f"lines, with both end arms of positive length), got {ell}")
+                         f"lines, with both end arms of positive length), got {ell}: give a longer ell (the "
+                         f"default, routes.default_length, is 40 past the first pulley's lift-off)")
     return string
 
 
@@ -314,7 +323,11 @@ def _from_path(rod: tuple, regime, mesh, scalars, path, f0, free) -> "RouteSolut
 
 
 def _solved(prob: Problem, params, w0, method):
-    """``prob.solve``, and Newton's method from IPOPT's last iterate when it stopped a hair from the root."""
+    """``prob.solve``, and Newton's method from IPOPT's last iterate when it stopped a hair from the root.
+
+    Under ``method="ipopt"`` (:data:`_IPOPT_ONLY`) IPOPT alone, with no Newton step at all."""
+    if _IPOPT_ONLY.get():
+        return prob.solve(params, w0, "ipopt")
     try:
         return prob.solve(params, w0, method)
     except ConvergenceError as exc:
@@ -408,10 +421,10 @@ def _check_load(f0) -> float:
     return f0
 
 
-def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0, *, extensible: bool = False,
-                mesh: Mesh = DEFAULT_MESH, error: bool = True, tol: float | None = None,
-                guess: RouteSolution | None = None, method: str = "ipopt", alternatives: bool = True,
-                stability: bool = True) -> RouteSolution:
+def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, ell: float | None = None, *,
+                extensible: bool | None = None, mesh: Mesh = DEFAULT_MESH, error: bool = True,
+                tol: float | None = None, guess: RouteSolution | None = None, method: str = "auto",
+                alternatives: bool = True, stability: bool = True) -> RouteSolution:
     """Equilibrium of a rod over a route of pulleys, pulled by f0 at ``s = 0``, sliding toward ``s = ell``.
 
     The contact on each pulley (none, a point, or an arc with its concentrated forces) is
@@ -428,14 +441,19 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     ----------
     f0 : float
         Load at ``s = 0``, in units of EA, > 0.
-    route : Route
-        The pulleys (centres and diameters in rod thicknesses, mu, sides) and the pull directions.
+    route : Route or RouteScene
+        The pulleys (centres and diameters in rod thicknesses, mu, sides) and the pull directions;
+        a :class:`RouteScene` (``RouteScene.from_toml``, a route file) brings its rod as well.
     xi : float, optional
-        Bending stiffness ``EI / (EA H^2)``; 1/12 for a rectangular section.
+        Bending stiffness ``I / (A H^2)``, > 0; default the RouteScene's, else 1/12 (a rectangle).
     ell : float, optional
         Rod length in thicknesses; it must reach from the first pulley's load line to the last's.
+        Default the RouteScene's, else the length rule :func:`capstan_ocp.routes.default_length`:
+        40 for one pulley (the cylinder's default), plus each later pulley's span and wrap on the
+        string route. An ``ell`` given is used as given.
     extensible : bool, optional
-        The extensible rod (forces in units of EA are the strain).
+        The extensible rod (forces in units of EA are the strain); default the RouteScene's, else
+        False. An ``xi``, ``ell`` or ``extensible`` given overrides the RouteScene's.
     mesh : Mesh, optional
         The mesh (the first of the ladder with ``tol``).
     error : bool, optional
@@ -448,8 +466,14 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
         difference in fl/f0 (:func:`_to_tolerance`).
     guess : RouteSolution, optional
         A solution at a nearby load (or route) to start from.
-    method : {"ipopt", "newton"}
-        The solver of a warm-started step.
+    method : {"auto", "ipopt"}, optional
+        ``"auto"`` (default): the default path, as in :func:`capstan_ocp.solve`: IPOPT on the
+        coarsened mesh then Newton's method on ``mesh`` for a cold start, Newton first for every
+        warm step (from ``guess``, continuation, the error estimate, the ladder; IPOPT where it
+        fails). ``"ipopt"``: IPOPT for every solve, the independent check of the default path.
+        ``"newton"``, release 0.6's name for Newton's method from ``guess``, is ``"auto"``, with
+        a :class:`DeprecationWarning`. (Release 0.6's default, ``"ipopt"``, solved the step from
+        ``guess`` by IPOPT and everything else as ``"auto"`` does now.)
     alternatives : bool, optional
         On a route that wraps a pulley by more than half a turn, also look for other admissible
         equilibria at the load (default; two continuations more). False skips them.
@@ -462,6 +486,14 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     Returns
     -------
     RouteSolution
+
+    Warns
+    -----
+    StrainWarning
+        An inextensible answer whose largest tension (f0, fl, every contact's) passes
+        :data:`capstan_ocp.errors.STRAIN_LIMIT`, with the text of :func:`capstan_ocp.solve`'s.
+    MultipleEquilibriaWarning, UntouchedPulleyWarning, StabilityWarning, CompressionWarning
+        As said above and in docs/routes.md.
 
     Raises
     ------
@@ -481,13 +513,54 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     --------
     >>> import capstan_ocp as co
     >>> route = co.Route.single(5.0, 0.35)
-    >>> sol = co.solve_route(0.02, route, ell=40.0)
-    >>> sol.kinds, round(sol.ratio, 6)
-    (('arc',), 2.198551)
+    >>> sol = co.solve_route(0.02, route)  # ell = 40, as co.solve(0.02, 5.0, 0.35)
+    >>> sol.kinds, round(sol.ratio, 6), round(sol.contacts[0].s_b, 2)
+    (('arc',), 2.198551, 17.4)
     """
     f0 = _check_load(f0)
-    if method not in ("ipopt", "newton"):
-        raise ValueError(f"method must be 'ipopt' or 'newton', got {method!r}")
+    method = route_method(method)
+    route, xi, ell, extensible = RouteScene.of(route, xi, ell, extensible)
+    with chosen_solvers(method):
+        return _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, alternatives, stability)
+
+
+def route_method(method: str, stacklevel: int = 3) -> str:
+    """The solver choice of a route's entry point, checked: one of :data:`capstan_ocp.scene.METHODS`.
+
+    ``"newton"`` (release 0.6's name for the route's warm step) is read as ``"auto"``, with a
+    :class:`DeprecationWarning` pointing at the caller's caller (``stacklevel``).
+
+    Raises
+    ------
+    ValueError
+        Naming ``method`` and the values allowed.
+    """
+    if method == "newton":
+        warnings.warn("method='newton' is deprecated: it is method='auto' (Newton's method first for every warm "
+                      "step, IPOPT where it fails), the one vocabulary of solve and solve_route",
+                      DeprecationWarning, stacklevel=stacklevel)
+        return "auto"
+    check_method(method)
+    return method
+
+
+@contextlib.contextmanager
+def chosen_solvers(method: str):
+    """Inside, every route NLP is solved by IPOPT alone for ``method="ipopt"``, by the default path for ``"auto"``.
+
+    ``with chosen_solvers(route_method(method)): ...`` is how an entry point (:func:`solve_route`,
+    :func:`route_transitions`, a route sweep) applies its ``method`` to every solve it makes."""
+    token = _IPOPT_ONLY.set(method == "ipopt")
+    try:
+        yield
+    finally:
+        _IPOPT_ONLY.reset(token)
+
+
+def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, alternatives, stability) -> RouteSolution:
+    """:func:`solve_route` of a checked load and scene, its solvers chosen (:func:`chosen_solvers`).
+
+    Its warnings point at the line that called :func:`solve_route` (``stacklevel=3``)."""
     string = check_route(route, xi, ell)
     if tol is not None:
         tol = check_finite("tol", tol)
@@ -496,8 +569,11 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
                              f"got {tol}")
     _refuse_below_the_edge(route, f0, xi, ell, extensible)
     if guess is not None:
-        sol = _select(route, guess.kinds, f0, xi, ell, mesh, extensible, path_of(guess),
-                      guess if guess.route == route else None, method)
+        warm = guess if guess.route == route else None
+        try:  # Newton's method first from the guess, IPOPT if it fails (all IPOPT under method="ipopt")
+            sol = _select(route, guess.kinds, f0, xi, ell, mesh, extensible, path_of(guess), warm, "newton")
+        except ConvergenceError:
+            sol = _select(route, guess.kinds, f0, xi, ell, mesh, extensible, path_of(guess), warm, "ipopt")
         sol.stats["steps"] = 0
     else:
         try:
@@ -522,15 +598,15 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     if stability:  # an unstable answer is replaced by a stable alternative, or refused
         from .stability import checked
 
-        sol = checked(sol, stacklevel=2)
+        sol = checked(sol, stacklevel=3)
     if sol.alternatives and sol is reached:  # (after a swap the StabilityWarning said it)
         other = sol.alternatives[0]
         warnings.warn(MultipleEquilibriaWarning(
             f"a second admissible equilibrium at f0={f0:.6g}: kinds {other.kinds}, fl/f0 = {other.ratio:.6g} "
             f"(returned: the one reached from the string route, kinds {sol.kinds}, fl/f0 = {sol.ratio:.6g}; "
-            f"sol.alternatives)"), stacklevel=2)
+            f"sol.alternatives)"), stacklevel=3)
     for warning in _warnings(route, string, sol):
-        warnings.warn(warning, stacklevel=2)
+        warnings.warn(warning, stacklevel=3)
     return sol
 
 
@@ -538,8 +614,7 @@ def _warnings(route: Route, string: StringRoute, sol: RouteSolution) -> list:
     """The answer's StrainWarning (its largest tension past STRAIN_LIMIT, inextensible) and
     UntouchedPulleyWarning (a pulley the string route wraps, :func:`string_kinds`, left untouched)."""
     out = []
-    tension = max([sol.f0, sol.fl] + [t for c in sol.contacts for t in (c.tension_in, c.tension_out)])
-    strained = strain_warning(tension, sol.extensible)
+    strained = route_strain_warning([sol])
     if strained is not None:
         out.append(strained)
     missed = [i for i in _touched(route) if sol.kinds[i] == "none"] if "none" in sol.kinds else []
@@ -552,6 +627,31 @@ def _warnings(route: Route, string: StringRoute, sol: RouteSolution) -> list:
             f"{'them' if len(missed) > 1 else 'it'}; classic exp(sum mu phi) = {sol.classic:.6g} over the "
             f"contacts it has (over every pulley of the string route: {string.ratio:.6g})"))
     return out
+
+
+def route_strain_warning(solutions) -> StrainWarning | None:
+    """The StrainWarning of route answers (one solve's, or a sweep's), or None: the text of :func:`capstan_ocp.solve`'s.
+
+    The largest tension over the answers, ``max(f0, fl, every contact's tension_in and
+    tension_out)`` in units of EA (the strain), against :data:`capstan_ocp.errors.STRAIN_LIMIT`
+    (:func:`capstan_ocp.errors.strain_warning`): none for an extensible rod, none at or below the
+    limit. On one pulley that is ``max(f0, fl)``, the tension :func:`capstan_ocp.solve` tests (a
+    free arm carries ``|n| = f0`` or ``fl``, and ``n.d1 <= |n|``).
+
+    Parameters
+    ----------
+    solutions : iterable of RouteSolution
+        Of one rod (their ``extensible`` is the first one's).
+
+    Returns
+    -------
+    StrainWarning or None
+    """
+    sols = list(solutions)
+    if not sols:
+        return None
+    tension = max(max([s.f0, s.fl] + [t for c in s.contacts for t in (c.tension_in, c.tension_out)]) for s in sols)
+    return strain_warning(tension, sols[0].extensible)
 
 
 def _refuse_below_the_edge(route: Route, f0: float, xi: float, ell: float, extensible: bool) -> None:
@@ -774,6 +874,8 @@ def _nested(sol: RouteSolution, mesh: Mesh, widths: list) -> tuple:
 
 
 def _newton_then_ipopt(prob: Problem, params, w0) -> tuple:
+    if _IPOPT_ONLY.get():
+        return _solved(prob, params, w0, "ipopt")
     try:
         return prob.solve(params, w0, "newton")
     except ConvergenceError:
@@ -1159,12 +1261,25 @@ def route_transition(point: RouteSolution, pulley: int) -> RouteSolution:
     return sol
 
 
-def route_transitions(route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0, *, f0_range=(1e-5, 1.0),
-                      points: int = 25, extensible: bool = False, mesh: Mesh = DEFAULT_MESH) -> dict:
+def route_transitions(route: Route | RouteScene, xi: float | None = None, ell: float | None = None, *,
+                      f0_range=(1e-5, 1.0), points: int = 25, extensible: bool | None = None,
+                      mesh: Mesh = DEFAULT_MESH, method: str = "auto") -> dict:
     """Every pulley's transition load in a range: where its contact changes between a point and an arc.
 
     Follows the route down from ``f0_range[1]`` to ``f0_range[0]`` in ``points`` geometric steps
     and locates each change of a pulley's contact directly (:func:`route_transition`).
+
+    Parameters
+    ----------
+    route, xi, ell, extensible, mesh
+        As in :func:`solve_route` (a :class:`RouteScene` brings its rod; ``ell`` by default the
+        length rule :func:`capstan_ocp.routes.default_length`).
+    f0_range : (float, float), optional
+        The loads between which to look, > 0.
+    points : int, optional
+        The geometric steps of the sweep down.
+    method : {"auto", "ipopt"}, optional
+        As in :func:`solve_route`: ``"ipopt"`` solves every step and transition by IPOPT.
 
     Returns
     -------
@@ -1172,7 +1287,11 @@ def route_transitions(route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0, 
         pulley index -> transition load f0*.
     """
     lo, hi = (_check_load(f) for f in f0_range)
+    method = route_method(method)
+    scene = RouteScene.of(route, xi, ell, extensible)
     found: dict = {}
-    for sol in sweep_route(np.geomspace(hi, lo, points), route, xi, ell, extensible=extensible, mesh=mesh):
-        found.update(sol.stats.get("transitions", {}))
+    with chosen_solvers(method):
+        for sol in sweep_route(np.geomspace(hi, lo, points), scene.route, scene.xi, scene.ell,
+                               extensible=scene.extensible, mesh=mesh):
+            found.update(sol.stats.get("transitions", {}))
     return found

@@ -24,13 +24,31 @@ there, travelling along ``-pull0``); ``pullL`` the direction in which fl pulls t
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from .scene import check_finite
 
-__all__ = ["Pulley", "Route", "StringRoute", "string_route", "string_wraps", "obstruction", "SIDES", "GRAZE"]
+__all__ = ["Pulley", "Route", "RouteScene", "StringRoute", "string_route", "string_wraps", "obstruction",
+           "default_length", "ROD_LENGTH", "XI", "SIDES", "GRAZE"]
+
+#: The paper's rod, in thicknesses: the default length of every one-pulley scene (:func:`default_length`).
+ROD_LENGTH = 40.0
+
+#: The default bending stiffness ``xi = I / (A H^2)``: 1/12, a rectangular section.
+XI = 1.0 / 12.0
+
+#: Keys of a route file beside the pulleys and pull directions: the rod's (:class:`RouteScene`).
+ROD_KEYS = ("xi", "ell", "extensible")
+
+#: The type of every key of a route file (:data:`capstan_ocp.files.TYPES`).
+FILE_TYPES = {"pull0": "pair of numbers", "pullL": "pair of numbers", "xi": "number", "ell": "number",
+              "extensible": "boolean"}
+
+#: The type of every key of a ``[[pulley]]`` table; all four must be given.
+PULLEY_TYPES = {"center": "pair of numbers", "d": "number", "mu": "number", "side": "string"}
 
 #: The side of the rod on which a pulley lies, and its sign sigma (+1: clockwise travel).
 SIDES = {"right": 1.0, "left": -1.0}
@@ -122,86 +140,24 @@ class Route:
         object.__setattr__(self, "pull0", tuple(_unit("pull0", self.pull0)))
         object.__setattr__(self, "pullL", tuple(_unit("pullL", self.pullL)))
 
-    #: Keys of a route file beside the pulleys and pull directions: the rod's, as in solve_route.
-    ROD_KEYS = ("xi", "ell", "extensible")
-
-    #: The type of every key of a route file (:data:`capstan_ocp.files.TYPES`).
-    FILE_TYPES = {"pull0": "pair of numbers", "pullL": "pair of numbers", "xi": "number", "ell": "number",
-                  "extensible": "boolean"}
-
-    #: The type of every key of a ``[[pulley]]`` table; all four must be given.
-    PULLEY_TYPES = {"center": "pair of numbers", "d": "number", "mu": "number", "side": "string"}
-
     @classmethod
     def from_toml(cls, path) -> tuple["Route", dict]:
-        """A route from a small TOML file, and the rod options it gives (``xi``, ``ell``, ``extensible``).
+        """Deprecated: the route of a file and its rod as a pair; use :meth:`RouteScene.from_toml`.
 
-        ::
+        Returns ``(scene.route, rod)`` with ``rod`` the rod keys the file gives (``xi``, ``ell``,
+        ``extensible``), as before 0.7; a caller that drops the dict solves another rod than the
+        file's. :meth:`RouteScene.from_toml` returns one object that holds both.
 
-            pull0 = [0.0, -1.0]      # direction in which f0 pulls the end s = 0
-            pullL = [0.0, 1.0]       # direction in which fl pulls the end s = ell
-            ell = 420.0              # optional: rod length, thicknesses
-            xi = 0.0833333           # optional: bending stiffness (1/12: a rectangle)
-            extensible = false       # optional: true or false (a boolean, not a string)
-
-            [[pulley]]               # in the order the rod meets them from s = 0
-            center = [0.0, 0.0]      # thicknesses
-            d = 5.0                  # diameter over the rod's thickness
-            mu = 0.35                # friction (0: a free-turning idler)
-            side = "right"           # "right" or "left"
-
-            [[pulley]]
-            center = [150.0, 7.5]
-            d = 8.0
-            mu = 0.2
-            side = "left"
-
-        Every key of a pulley is required: a file that forgets ``mu`` or ``side`` is refused
-        rather than read as a frictionless idler on the right. The types are checked
-        (:data:`FILE_TYPES`, :data:`PULLEY_TYPES`): numbers are TOML integers or floats (a
-        boolean is not a number), ``extensible`` a boolean, ``side`` a string, ``center`` and
-        the pull directions arrays of two numbers.
-
-        Raises
-        ------
-        ValueError
-            Naming the file and the key that is missing, unknown, of the wrong type or out of range.
+        Warns
+        -----
+        DeprecationWarning
+            Always.
         """
-        from .files import check_types, read_toml
-
-        data = read_toml(path, "route", ("pulley", "pull0", "pullL") + cls.ROD_KEYS, cls.FILE_TYPES)
-        missing = [k for k in ("pulley", "pull0", "pullL") if k not in data]
-        if missing:
-            raise ValueError(f"route file {path}: {', '.join(missing)} must be given")
-        pulleys = data["pulley"] if isinstance(data["pulley"], list) else [data["pulley"]]
-        keys = tuple(cls.PULLEY_TYPES)
-        made = []
-        for i, q in enumerate(pulleys):
-            where = f"route file {path}: pulley {i}"
-            if not isinstance(q, dict):
-                raise ValueError(f"{where}: must be a table ([[pulley]]) of {', '.join(keys)}, got {q!r}")
-            unknown = sorted(set(q) - set(keys))
-            if unknown:
-                # TOML puts every key after a [[pulley]] header into that table: a rod key there
-                # was meant for the top of the file.
-                top = [k for k in unknown if k in ("pull0", "pullL") + cls.ROD_KEYS]
-                hint = (f"; {', '.join(top)} belong{'s' * (len(top) == 1)} at the top of the file, before the "
-                        f"first [[pulley]] table" if top else "")
-                raise ValueError(f"{where}: unknown keys {', '.join(unknown)} (allowed: {', '.join(keys)}){hint}")
-            absent = [k for k in keys if k not in q]
-            if absent:
-                raise ValueError(f"{where} needs {', '.join(keys)}: {', '.join(absent)} missing "
-                                 f"(mu = 0 for a free-turning idler; side = \"right\" or \"left\")")
-            check_types(q, cls.PULLEY_TYPES, where)
-            try:
-                made.append(Pulley(**q))
-            except (TypeError, ValueError) as exc:
-                raise ValueError(f"{where}: {exc}") from None
-        try:
-            route = cls(tuple(made), data["pull0"], data["pullL"])
-        except ValueError as exc:
-            raise ValueError(f"route file {path}: {exc}") from None
-        return route, {k: data[k] for k in cls.ROD_KEYS if k in data}
+        warnings.warn("Route.from_toml returns a (Route, dict) pair and is deprecated: RouteScene.from_toml(path) "
+                      "returns one object with the route and its rod (xi, ell, extensible), which solve_route, "
+                      "sweep_route and route_transitions take in place of the route", DeprecationWarning, stacklevel=2)
+        scene, given = RouteScene._read(path)
+        return scene.route, given
 
     @classmethod
     def single(cls, d: float, mu: float, phi: float = math.pi) -> "Route":
@@ -350,6 +306,256 @@ def string_wraps(route: Route, touched) -> dict:
     sub = route if len(touched) == len(route.pulleys) else Route(
         tuple(route.pulleys[i] for i in touched), route.pull0, route.pullL)
     return {i: float(w) for i, w in zip(touched, string_route(sub).wraps)}
+
+
+def default_length(route: Route) -> float:
+    """The rod length of a route scene whose ``ell`` is not given: the paper's rod past the first pulley.
+
+    .. math::
+
+        \\ell = 40 + \\sum_{i=1}^{n-1} \\left(L_{i-1,i} + R_i \\varphi_i\\right)
+
+    on the string route over every pulley (:func:`string_route`): ``L_{i-1,i}`` the span from
+    pulley i - 1 to pulley i, ``R_i phi_i`` the length wrapped on pulley i. One pulley gets
+    :data:`ROD_LENGTH` = 40 thicknesses, the paper's rod and the default of
+    :func:`capstan_ocp.solve` whatever d, mu and phi; more pulleys get the spans and wraps they
+    add, so that the two end arms (``route_paths.end_arms``, each half of ``ell`` less the
+    string route's length between the load lines) are those of the first pulley alone on the
+    paper's rod, ``L0 = L1 = (40 - R_0 phi_0) / 2``. That is the one rule of every entry point
+    given no ``ell`` (docs/routes.md, "The rod's length"): an explicit ``ell`` is used as given.
+
+    The rule reads the string route over *every* pulley: where the taut string clears an
+    intermediate pulley (a solve leaves it untouched), it still counts that pulley wrapped on
+    its side, so the default is longer than the string route the solve uses, never shorter.
+    The default is long enough for a solve (``check_route``: end arms of positive length)
+    whenever ``R_0 phi_0 < 40`` on the first pulley; past that, give ``ell``.
+
+    Parameters
+    ----------
+    route : Route
+
+    Returns
+    -------
+    float
+        The rod length in thicknesses.
+
+    Raises
+    ------
+    ValueError
+        If two successive pulleys are too close for a tangent span on their sides.
+
+    Examples
+    --------
+    >>> import math
+    >>> from capstan_ocp.routes import Pulley, Route, default_length, string_route
+    >>> default_length(Route.single(5.0, 0.35, phi=math.pi / 2))
+    40.0
+    >>> r = Route([Pulley((0, 0), 5, 0.35, "right"), Pulley((150, 7.5), 8, 0.2, "left")], (0, -1), (0, 1))
+    >>> st = string_route(r)
+    >>> math.isclose(default_length(r), 40 + st.spans[0] + r.pulleys[1].R * st.wraps[1], rel_tol=1e-15)
+    True
+    """
+    string = string_route(route)
+    return ROD_LENGTH + float(string.spans.sum() + string.wrapped_length[1:].sum())
+
+
+@dataclass(frozen=True)
+class RouteScene:
+    """A route and the rod over it: everything a route file says, each default filled in.
+
+    The scene of :func:`capstan_ocp.solve_route` but its load: :func:`capstan_ocp.solve_route`,
+    :func:`capstan_ocp.sweep_route` and :func:`capstan_ocp.route_transitions` take one in place of
+    the route, and ``capstan-ocp route FILE`` reads one (:meth:`from_toml`).
+
+    Parameters
+    ----------
+    route : Route
+        The pulleys and the pull directions.
+    xi : float, optional
+        Bending stiffness ``I / (A H^2)``, ``xi > 0`` (default 1/12, a rectangle).
+    ell : float or None, optional
+        Rod length in thicknesses, ``ell > 0``; None (default): :func:`default_length` of the
+        route, 40 for one pulley. Stored as the number.
+    extensible : bool, optional
+        The extensible rod (default False).
+
+    Raises
+    ------
+    ValueError
+        Naming the field and its allowed range. (Whether the rod reaches from the first
+        pulley's load line to the last one's is checked by the solve, ``check_route``.)
+
+    Examples
+    --------
+    >>> from capstan_ocp.routes import Route, RouteScene
+    >>> scene = RouteScene(Route.single(5.0, 0.35))
+    >>> scene.xi == 1 / 12, scene.ell, scene.extensible
+    (True, 40.0, False)
+    >>> RouteScene.of(scene, ell=60.0).ell
+    60.0
+
+    It unpacks as its four fields, how an entry point reads its arguments:
+
+    >>> route, xi, ell, extensible = RouteScene.of(Route.single(5.0, 0.35), ell=60.0)
+    >>> ell, extensible
+    (60.0, False)
+    """
+
+    route: Route
+    xi: float = XI
+    ell: float | None = None
+    extensible: bool = False
+
+    #: Keys of a route file beside the pulleys and pull directions: the rod's.
+    ROD_KEYS = ROD_KEYS
+
+    #: The type of every key of a route file (:data:`capstan_ocp.files.TYPES`).
+    FILE_TYPES = FILE_TYPES
+
+    #: The type of every key of a ``[[pulley]]`` table; all four must be given.
+    PULLEY_TYPES = PULLEY_TYPES
+
+    def __post_init__(self):
+        if not isinstance(self.route, Route):
+            raise ValueError(f"route must be a capstan_ocp.Route, got {type(self.route).__name__}")
+        xi = check_finite("xi", self.xi)
+        if xi <= 0:
+            raise ValueError(f"xi must be > 0 (the bending stiffness I / (A H^2); 1/12 for a rectangle), got {xi}")
+        ell = default_length(self.route) if self.ell is None else check_finite("ell", self.ell)
+        if ell <= 0:
+            raise ValueError(f"ell must be > 0 (rod length in thicknesses), got {ell}")
+        if not isinstance(self.extensible, (bool, np.bool_)):
+            raise ValueError(f"extensible must be True or False, got {self.extensible!r}")
+        object.__setattr__(self, "xi", xi)
+        object.__setattr__(self, "ell", ell)
+        object.__setattr__(self, "extensible", bool(self.extensible))
+
+    def __iter__(self):
+        """``route, xi, ell, extensible = scene``."""
+        return iter((self.route, self.xi, self.ell, self.extensible))
+
+    @classmethod
+    def of(cls, route, xi: float | None = None, ell: float | None = None,
+           extensible: bool | None = None) -> "RouteScene":
+        """The scene of a route or a route scene, with each rod value that is given (not None) in place of its own.
+
+        How the entry points read their ``route, xi, ell, extensible``: from a :class:`Route`,
+        the defaults of this class (``ell`` by :func:`default_length`); from a
+        :class:`RouteScene`, its own values; an argument given overrides either.
+
+        Raises
+        ------
+        ValueError
+            If ``route`` is neither, or a value is out of range.
+        """
+        if isinstance(route, RouteScene):
+            return cls(route.route, route.xi if xi is None else xi, route.ell if ell is None else ell,
+                       route.extensible if extensible is None else extensible)
+        if not isinstance(route, Route):
+            raise ValueError(f"route must be a capstan_ocp.Route or RouteScene, got {type(route).__name__}")
+        return cls(route, XI if xi is None else xi, ell, False if extensible is None else extensible)
+
+    @classmethod
+    def from_toml(cls, path) -> "RouteScene":
+        """The route and the rod of a small TOML file: one object, every key the file gives in it.
+
+        ::
+
+            pull0 = [0.0, -1.0]      # direction in which f0 pulls the end s = 0
+            pullL = [0.0, 1.0]       # direction in which fl pulls the end s = ell
+            ell = 420.0              # optional: rod length, thicknesses (default: default_length)
+            xi = 0.0833333           # optional: bending stiffness (default 1/12: a rectangle)
+            extensible = false       # optional: true or false (a boolean, not a string; default false)
+
+            [[pulley]]               # in the order the rod meets them from s = 0
+            center = [0.0, 0.0]      # thicknesses
+            d = 5.0                  # diameter over the rod's thickness
+            mu = 0.35                # friction (0: a free-turning idler)
+            side = "right"           # "right" or "left"
+
+            [[pulley]]
+            center = [150.0, 7.5]
+            d = 8.0
+            mu = 0.2
+            side = "left"
+
+        Every key of a pulley is required: a file that forgets ``mu`` or ``side`` is refused
+        rather than read as a frictionless idler on the right. The types are checked
+        (:data:`FILE_TYPES`, :data:`PULLEY_TYPES`): numbers are TOML integers or floats (a
+        boolean is not a number), ``extensible`` a boolean, ``side`` a string, ``center`` and
+        the pull directions arrays of two numbers.
+
+        A key left out takes the default of :class:`RouteScene`: ``xi = 1/12``, ``extensible =
+        false``, and ``ell`` by the length rule (:func:`default_length`), the length
+        ``solve_route(f0, scene.route)`` gives the same route with no ``ell``: a file and a call
+        that describe the same scene describe the same rod.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+
+        Returns
+        -------
+        RouteScene
+
+        Raises
+        ------
+        ValueError
+            Naming the file and the key that is missing, unknown, of the wrong type or out of range.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> from capstan_ocp.routes import RouteScene
+        >>> path = pathlib.Path(tempfile.mkdtemp()) / "r.toml"
+        >>> _ = path.write_text('pull0 = [0, -1]\\npullL = [0, -1]\\nxi = 0.05\\n'
+        ...                     '[[pulley]]\\ncenter = [0, 0]\\nd = 5\\nmu = 0.35\\nside = "right"\\n')
+        >>> scene = RouteScene.from_toml(path)
+        >>> scene.xi, scene.ell, scene.extensible, len(scene.route.pulleys)
+        (0.05, 40.0, False, 1)
+        """
+        return cls._read(path)[0]
+
+    @classmethod
+    def _read(cls, path) -> tuple["RouteScene", dict]:
+        """The scene of a route file, and the rod keys the file itself gives."""
+        from .files import check_types, read_toml
+
+        data = read_toml(path, "route", ("pulley", "pull0", "pullL") + ROD_KEYS, FILE_TYPES)
+        missing = [k for k in ("pulley", "pull0", "pullL") if k not in data]
+        if missing:
+            raise ValueError(f"route file {path}: {', '.join(missing)} must be given")
+        pulleys = data["pulley"] if isinstance(data["pulley"], list) else [data["pulley"]]
+        keys = tuple(PULLEY_TYPES)
+        made = []
+        for i, q in enumerate(pulleys):
+            where = f"route file {path}: pulley {i}"
+            if not isinstance(q, dict):
+                raise ValueError(f"{where}: must be a table ([[pulley]]) of {', '.join(keys)}, got {q!r}")
+            unknown = sorted(set(q) - set(keys))
+            if unknown:
+                # TOML puts every key after a [[pulley]] header into that table: a rod key there
+                # was meant for the top of the file.
+                top = [k for k in unknown if k in ("pull0", "pullL") + ROD_KEYS]
+                hint = (f"; {', '.join(top)} belong{'s' * (len(top) == 1)} at the top of the file, before the "
+                        f"first [[pulley]] table" if top else "")
+                raise ValueError(f"{where}: unknown keys {', '.join(unknown)} (allowed: {', '.join(keys)}){hint}")
+            absent = [k for k in keys if k not in q]
+            if absent:
+                raise ValueError(f"{where} needs {', '.join(keys)}: {', '.join(absent)} missing "
+                                 f"(mu = 0 for a free-turning idler; side = \"right\" or \"left\")")
+            check_types(q, PULLEY_TYPES, where)
+            try:
+                made.append(Pulley(**q))
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"{where}: {exc}") from None
+        try:
+            route = Route(tuple(made), data["pull0"], data["pullL"])
+            given = {k: data[k] for k in ROD_KEYS if k in data}
+            scene = cls(route, **given)
+        except ValueError as exc:
+            raise ValueError(f"route file {path}: {exc}") from None
+        return scene, given
 
 
 #: Relative depth below which a straight part or an arc of the string route that reaches into a

@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import MISSING, dataclass, field, fields, replace
 
-__all__ = ["Scene", "check_finite", "SCENE_FIELDS", "SCALARS", "DEFAULTS", "HELP", "ANGLES"]
+__all__ = ["Scene", "check_finite", "check_method", "METHODS", "SCENE_FIELDS", "SCALARS", "DEFAULTS", "HELP", "ANGLES"]
 
 
 def check_finite(name: str, value) -> float:
@@ -29,6 +29,19 @@ def check_finite(name: str, value) -> float:
     if not math.isfinite(value):
         raise ValueError(f"{name} must be a finite real number, got {value!r}")
     return value
+
+
+#: The solver choices of every entry point (:func:`capstan_ocp.solve`, :func:`capstan_ocp.solve_route`,
+#: the sweeps, :func:`capstan_ocp.transition_force`): ``"auto"``, the default path (IPOPT for a cold
+#: start, Newton's method first for every warm step, IPOPT where it fails), and ``"ipopt"``, IPOPT
+#: for every solve, the independent check of the default path.
+METHODS = ("auto", "ipopt")
+
+
+def check_method(method: str, allowed: tuple = METHODS) -> None:
+    """A ValueError naming ``method`` and the values allowed, unless it is one of ``allowed``."""
+    if method not in allowed:
+        raise ValueError(f"method must be one of {', '.join(map(repr, allowed))}, got {method!r}")
 
 
 @dataclass(frozen=True)
@@ -48,8 +61,9 @@ class Scene:
         Normalised bending stiffness ``I / (A H^2)``: 1/12 for a rectangle,
         1/16 for a circle; ``xi > 0``.
     ell : float, optional
-        Rod length in units of H. It must exceed half the circumference of the
-        centre-line circle, ``ell > pi R`` with ``R = (1 + d) / 2``.
+        Rod length in units of H (default 40, the paper's rod:
+        :func:`capstan_ocp.routes.default_length` of one pulley). It must exceed half
+        the circumference of the centre-line circle, ``ell > pi R`` with ``R = (1 + d) / 2``.
     phi : float, optional
         Angle between the two load lines, the wrap angle of the classic
         capstan, in radians, ``0 < phi < 2 pi`` (default pi: both ends pulled

@@ -51,7 +51,7 @@ from .errors import (STRAIN_LIMIT, CapstanError, ConvergenceError, MultipleEquil
 from .guess import cold_guess, transition_guess
 from .layout import interp_columns
 from .regimes import ROLES, Arc, Arm, Regime, regime_for
-from .scene import Scene
+from .scene import METHODS, Scene, check_method
 from .solution import TAIL_LENGTHS, Solution, centre_line, margins_of, self_contact_margin, straight_parts
 
 __all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "continue_from_transition",
@@ -60,8 +60,8 @@ __all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "conti
 
 DEFAULT_MESH = Mesh()
 
-#: Solver choices: ``"auto"`` (Newton first on warm steps), ``"ipopt"`` (IPOPT everywhere).
-METHODS = ("auto", "ipopt")
+# METHODS (``"auto"``: Newton first on warm steps; ``"ipopt"``: IPOPT everywhere) and check_method
+# live in scene.py, the one vocabulary of every entry point; importable from here as before.
 
 _FORCES = (".n1", ".p2", ".q2", ".n2", ".n1b", ".n2b", ".lambda2")
 
@@ -90,12 +90,6 @@ def _beyond_a_pole(last: Solution | None, f0: float) -> str | None:
         return (f"fl/f0 grows without bound toward the load (fl/f0 = {last.ratio:.4g} at f0 = {last.f0:.6g}, "
                 f"d ln(fl/f0)/d ln f0 = {rate:.3g}): the branch from f0* has no admissible equilibrium at f0 = {f0:.6g}")
     return None
-
-
-def check_method(method: str, allowed: tuple = METHODS) -> None:
-    """A ValueError naming ``method`` and the values allowed, unless it is one of ``allowed``."""
-    if method not in allowed:
-        raise ValueError(f"method must be one of {', '.join(map(repr, allowed))}, got {method!r}")
 
 
 def _tilts(scene: Scene, tilts, regime: Regime) -> tuple:
@@ -563,7 +557,8 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     xi : float, optional
         Bending stiffness ``I / (A H^2)``, ``xi > 0`` (default 1/12, a rectangle).
     ell : float, optional
-        Rod length, ``ell > pi (1 + d) / 2`` (default 40).
+        Rod length, ``ell > pi (1 + d) / 2`` (default 40, the paper's rod: the one length rule of
+        every entry point, :func:`capstan_ocp.routes.default_length`, for one pulley).
     phi : float, optional
         Wrap angle of the load lines (radians), ``0 < phi < 2 pi`` (default pi).
     extensible : bool, optional

@@ -361,7 +361,8 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
         continue best): the loads f0 by default.
     d, mu, xi, ell : float
         The scene, as in :func:`capstan_ocp.solve` (the swept one omitted;
-        xi and ell default to 1/12 and 40).
+        xi and ell default to 1/12 and 40, the length rule for one pulley,
+        :func:`capstan_ocp.routes.default_length`).
     vary : {"f0", "d", "mu", "xi", "ell", "phi"}, optional
         The parameter that ``values`` holds.
     f0 : float, optional

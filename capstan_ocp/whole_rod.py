@@ -46,6 +46,7 @@ import numpy as np
 
 from .assembler import serialized
 from .errors import ConvergenceError, NoEquilibriumError
+from .routes import Route, default_length
 from .scene import Scene
 from .solution import ADMISSIBILITY_TOL, SELF_CONTACT_GAP, self_contact_margin
 
@@ -369,7 +370,7 @@ class WholeRoute:
 
 
 @serialized
-def whole_route(f0: float, route, xi: float = 1.0 / 12.0, ell: float = 400.0, *, n: int = 2000) -> WholeRoute:
+def whole_route(f0: float, route, xi: float = 1.0 / 12.0, ell: float | None = None, *, n: int = 2000) -> WholeRoute:
     """The contact-agnostic check of a route: the whole rod over every pulley, no contact structure.
 
     As :func:`whole_rod`, with a contact force ``p2_j >= 0`` of each pulley on every interval, its
@@ -379,7 +380,8 @@ def whole_route(f0: float, route, xi: float = 1.0 / 12.0, ell: float = 400.0, *,
     Parameters
     ----------
     f0, xi, ell : float
-        As in :func:`capstan_ocp.solve_route` (inextensible rod).
+        As in :func:`capstan_ocp.solve_route` (inextensible rod; ``ell`` by default the length
+        rule :func:`capstan_ocp.routes.default_length`).
     route : Route
     n : int, optional
         Intervals of the uniform mesh of the whole rod.
@@ -400,6 +402,7 @@ def whole_route(f0: float, route, xi: float = 1.0 / 12.0, ell: float = 400.0, *,
     """
     from .route_solver import check_route
 
+    ell = default_length(route) if ell is None and isinstance(route, Route) else ell
     check_route(route, xi, ell)
     if not isinstance(n, int) or n < 10:
         raise ValueError(f"n must be an integer >= 10, got {n!r}")

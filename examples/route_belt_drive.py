@@ -18,8 +18,8 @@ import capstan_ocp as co
 out = Path(sys.argv[1] if len(sys.argv) > 1 else ".")
 out.mkdir(parents=True, exist_ok=True)
 
-route, rod = co.Route.from_toml(Path(__file__).parent / "data" / "belt_route.toml")
-sol = co.solve_route(0.02, route, ell=rod["ell"])
+scene = co.RouteScene.from_toml(Path(__file__).parent / "data" / "belt_route.toml")  # the route and its rod
+sol = co.solve_route(0.02, scene)
 print(sol.summary())
 slopes = sol.sensitivities()["ratio"]  # d(fl/f0)/dp by the implicit function theorem, one solve
 for p in ("mu0", "mu1", "d0", "d1", "cy1"):
@@ -28,7 +28,7 @@ sol.plot().figure.savefig(out / "route.png", dpi=120, bbox_inches="tight")
 print(f"wrote {out / 'route.png'}")
 
 loads = np.geomspace(0.3, 1e-4, 30)
-swept = co.sweep_route(loads, route, ell=rod["ell"])
+swept = co.sweep_route(loads, scene.route, scene.xi, scene.ell, extensible=scene.extensible)
 for s in swept:
     for i, f_star in s.stats.get("transitions", {}).items():
         print(f"pulley {i}: point contact below f0 = {f_star:.6g}, arc above")

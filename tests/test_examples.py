@@ -47,12 +47,12 @@ def test_route_belt_drive(tmp_path):
 
     out = _run("route_belt_drive.py", tmp_path)
     assert "fl/f0 = 1.969089169" in out and "pulley 1: arc s = 285.5" in out
-    route, rod = co.Route.from_toml(EXAMPLES / "data" / "belt_route.toml")
+    scene = co.RouteScene.from_toml(EXAMPLES / "data" / "belt_route.toml")
     slope = float(re.search(r"d\(fl/f0\)/dmu1 = ([+\-\d.e]+)", out).group(1))
-    assert slope == pytest.approx(co.solve_route(0.02, route, ell=rod["ell"]).sensitivities()["ratio"]["mu1"], rel=1e-3)
+    assert slope == pytest.approx(co.solve_route(0.02, scene).sensitivities()["ratio"]["mu1"], rel=1e-3)
     stars = dict(map(lambda m: (int(m[0]), float(m[1])), re.findall(r"pulley (\d): point contact below f0 = ([\d.e-]+)", out)))
     assert stars.keys() == {0, 1} and stars[1] < stars[0]
-    assert co.solve_route(stars[0] * 1.02, route, ell=rod["ell"]).kinds[0] == "arc"
+    assert co.solve_route(stars[0] * 1.02, scene).kinds[0] == "arc"
     _png(tmp_path / "route.png")
 
 

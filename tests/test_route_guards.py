@@ -86,8 +86,9 @@ def test_the_cli_prints_the_classic_law_of_the_contacts_and_the_untouched_pulley
     answer, with the warnings solve_route gives for it: route_solver._warnings)."""
     sol, _ = down
 
-    def solved(f0, route, *args, **kwargs):
-        assert route == DOWN and f0 == 0.02
+    def solved(f0, scene, *args, **kwargs):
+        assert scene == co.RouteScene(DOWN, ell=420.0) and f0 == 0.02 and not args  # the file's route and rod
+        route = scene.route
         for w in route_solver._warnings(route, string_route(route), sol):
             warnings.warn(w)
         return sol
@@ -184,15 +185,15 @@ def test_every_key_of_a_route_file_has_its_type(tmp_path, old, new, says):
     assert ROUTE_TOML.count(old) == 1
     path.write_text(ROUTE_TOML.replace(old, new))  # each pulley-1 key is written once, in pulley 1
     with pytest.raises(ValueError) as err:
-        Route.from_toml(path)
+        co.RouteScene.from_toml(path)
     assert str(err.value).startswith(f"route file {path}") and says in str(err.value)
 
 
 def test_typed_route_files_read_as_before(tmp_path):
     path = tmp_path / "route.toml"
     path.write_text(ROUTE_TOML.replace("ell = 420.0", "ell = 420\nextensible = true"))  # an integer is a number
-    route, rod = Route.from_toml(path)
-    assert rod == {"ell": 420, "extensible": True} and route.pulleys[1].side == "left"
+    scene = co.RouteScene.from_toml(path)
+    assert (scene.ell, scene.extensible) == (420.0, True) and scene.route.pulleys[1].side == "left"
 
 
 def test_the_cli_refuses_a_string_for_extensible(tmp_path, capsys):

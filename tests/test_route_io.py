@@ -32,11 +32,43 @@ SHORT = Route([Pulley((0.0, 0.0), 5.0, 0.35, "right"), Pulley((40.0, 5.0), 8.0, 
               (0.0, -1.0), (0.0, 1.0))
 
 
-def test_a_route_file_is_the_route(tmp_path):
+def test_a_route_file_is_the_route_and_its_rod(tmp_path):
     path = tmp_path / "route.toml"
     path.write_text(ROUTE_TOML)
-    route, rod = Route.from_toml(path)
+    scene = co.RouteScene.from_toml(path)
+    assert scene == co.RouteScene(SHORT, xi=1 / 12, ell=120.0, extensible=False)
+    assert (scene.route, scene.ell) == (SHORT, 120.0)
+
+
+def test_a_route_file_without_ell_has_the_length_of_a_call_without_it(tmp_path):
+    """One rule (routes.default_length) for the file and the call: 40 for one pulley, as co.solve."""
+    path = tmp_path / "route.toml"
+    path.write_text(ROUTE_TOML.replace("ell = 120.0\n", "").replace("pull0", "xi = 0.05\nextensible = true\npull0"))
+    scene = co.RouteScene.from_toml(path)
+    assert (scene.xi, scene.extensible) == (0.05, True)
+    assert scene.ell == co.default_length(SHORT) == co.RouteScene(SHORT).ell
+    one = co.Route.single(5.0, 0.35)
+    assert co.RouteScene(one).ell == 40.0 == co.Scene(0.02, 5.0, 0.35).ell
+    # an argument given overrides the scene's; None keeps it
+    assert co.RouteScene.of(scene, ell=150.0) == co.RouteScene(SHORT, 0.05, 150.0, True)
+    assert co.RouteScene.of(scene) == scene and co.RouteScene.of(SHORT, xi=0.05).ell == scene.ell
+
+
+def test_route_from_toml_is_deprecated_and_still_gives_the_pair(tmp_path):
+    path = tmp_path / "route.toml"
+    path.write_text(ROUTE_TOML)
+    with pytest.warns(DeprecationWarning, match=r"RouteScene.from_toml\(path\)"):
+        route, rod = Route.from_toml(path)
     assert route == SHORT and rod == {"ell": 120.0}
+
+
+@pytest.mark.parametrize("kw, match", [({"xi": 0.0}, "xi must be > 0"), ({"ell": -1.0}, "ell must be > 0"),
+                                       ({"extensible": "no"}, "extensible must be True or False")])
+def test_a_route_scene_names_its_bad_field(kw, match):
+    with pytest.raises(ValueError, match=match):
+        co.RouteScene(SHORT, **kw)
+    with pytest.raises(ValueError, match="route must be a capstan_ocp.Route"):
+        co.RouteScene((0, 0))
 
 
 @pytest.mark.parametrize("text, match", [
@@ -55,7 +87,7 @@ def test_bad_route_files_name_the_file_and_key(tmp_path, text, match):
     path = tmp_path / "route.toml"
     path.write_text(text)
     with pytest.raises(ValueError, match=match) as err:
-        Route.from_toml(path)
+        co.RouteScene.from_toml(path)
     assert str(err.value).startswith(f"route file {path}")
 
 

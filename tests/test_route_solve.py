@@ -339,7 +339,7 @@ def _rotated(v, a):
 @pytest.mark.parametrize("p", ["f0", "xi", "pull0", "pullL", "d0", "mu0", "d1", "mu1", "cx1", "cy1"])
 def test_route_sensitivities_match_central_differences(p):
     """d(fl/f0)/dp and d(s_b1)/dp by the implicit function theorem against central differences of
-    warm solves on the same mesh widths (Newton from the solution), every other parameter held."""
+    warm solves on the same mesh widths (Newton from the solution, method="auto"), every other parameter held."""
     sol = co.solve_route(2e-2, SHORT, ell=120.0)
     assert sol.kinds == ("arc", "arc")
     S = sol.sensitivities()
@@ -348,13 +348,13 @@ def test_route_sensitivities_match_central_differences(p):
     def at(value):
         if p in scene:
             kw = dict(scene, **{p: value})
-            return co.solve_route(kw["f0"], SHORT, kw["xi"], kw["ell"], guess=sol, method="newton", error=False)
+            return co.solve_route(kw["f0"], SHORT, kw["xi"], kw["ell"], guess=sol, error=False)
         if p.startswith("pull"):
             route = Route(SHORT.pulleys, _rotated(SHORT.pull0, value) if p == "pull0" else SHORT.pull0,
                           _rotated(SHORT.pullL, value) if p == "pullL" else SHORT.pullL)
         else:
             route = capstan_ocp.route_solver.varied(SHORT, 2e-2, 1 / 12, 120.0, p, value)[0]
-        return co.solve_route(2e-2, route, 1 / 12, 120.0, guess=sol, method="newton", error=False)
+        return co.solve_route(2e-2, route, 1 / 12, 120.0, guess=sol, error=False)
 
     base = scene.get(p, 0.0 if p.startswith("pull") else None)
     if base is None:
@@ -524,7 +524,7 @@ def test_sensitivities_of_arclengths_count_the_straight_part_left_out():
     sol = co.solve_route(2e-2, SHORT, ell=20000.0, extensible=True)
     assert sol.cut > 0
     h = 1e-6
-    up, down = (co.solve_route(2e-2 + k * h, SHORT, ell=20000.0, extensible=True, guess=sol, method="newton",
+    up, down = (co.solve_route(2e-2 + k * h, SHORT, ell=20000.0, extensible=True, guess=sol,
                                error=False) for k in (1, -1))
     fd = (up.contacts[1].s_b - down.contacts[1].s_b) / (2 * h)
     assert sol.sensitivities()["s_b1"]["f0"] == pytest.approx(fd, rel=1e-6)
