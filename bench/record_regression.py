@@ -115,7 +115,9 @@ PATHS = [
     ("error=False", "solve", [0.02, 5.0, 0.35], {"error": False}),
     ("route newton", "solve_route", [0.02, route_as_data(co.Route.single(5.0, 0.35))], {"ell": 40.0, "method": "newton"}),
     ("route tol=1e-8", "solve_route", [0.02, route_as_data(co.Route.single(5.0, 0.35))], {"ell": 40.0, "tol": 1e-8}),
-    ("route default ell", "solve_route", [0.02, route_as_data(co.Route.single(5.0, 0.35))], {}),
+    # (ell = 400 was solve_route's default before 0.7; the default is now 40 for one pulley, routes.default_length)
+    ("route ell=400 (the default before 0.7)", "solve_route", [0.02, route_as_data(co.Route.single(5.0, 0.35))],
+     {"ell": 400.0}),
     ("route extensible", "solve_route", [0.02, route_as_data(co.Route.single(5.0, 0.35))],
      {"ell": 40.0, "extensible": True}),
 ]
