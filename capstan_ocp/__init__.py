@@ -31,7 +31,7 @@ _LAZY = {
     "route_results": ("RouteContact", "RouteSolution"),
     "route_solver": ("route_transition", "solve_route"),
     "route_sweeps": ("route_transitions", "sweep_route"),
-    "routes": ("Pulley", "Route", "string_route"),
+    "routes": ("Pulley", "Route", "RouteScene", "default_length", "string_route"),
     "scene": ("Scene",),
     "solution": ("Profile", "Solution"),
     "solver": ("solve", "solve_regime", "transition_force"),
@@ -71,7 +71,7 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .route_results import RouteContact, RouteSolution
     from .route_solver import route_transition, solve_route
     from .route_sweeps import route_transitions, sweep_route
-    from .routes import Pulley, Route, string_route
+    from .routes import Pulley, Route, RouteScene, default_length, string_route
     from .scene import Scene
     from .solution import Profile, Solution
     from .solver import solve, solve_regime, transition_force

@@ -164,8 +164,10 @@ def _parser() -> argparse.ArgumentParser:
 
     def route_rod(q):
         q.add_argument("--xi", type=_number, help="bending stiffness (default: the file's, else 1/12)")
-        q.add_argument("--ell", type=_number, help="rod length / thickness (default: the file's, else 400)")
-        q.add_argument("--extensible", action="store_true", default=None, help=HELP["extensible"])
+        q.add_argument("--ell", type=_number, help="rod length / thickness (default: the file's, else 40 plus each "
+                                                   "later pulley's span and wrap on the string route)")
+        q.add_argument("--extensible", action=argparse.BooleanOptionalAction, default=None,
+                       help=f"{HELP['extensible']} (default: the file's, else not)")
 
     def scene_args(q, f0=True, kind=_number):
         """The scene's parameters as the Scene declares them: those without a default are
@@ -217,7 +219,8 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--plot", help="PNG of the data, the fitted model and the classic law")
     q.add_argument("--json", action="store_true", help="print the fit (mu, its error, the per-load columns) as JSON")
     q = add("route", help="a rod over several pulleys, with bending (the route in a TOML file)")
-    q.add_argument("file", help="route file (TOML: pull0, pullL, [[pulley]] center, d, mu, side; xi, ell)")
+    q.add_argument("file", help="route file (TOML: pull0, pullL, [[pulley]] center, d, mu, side; xi, ell, "
+                                "extensible)")
     q.add_argument("f0", type=_number, help=HELP["f0"])
     route_rod(q)
     q.add_argument("--tol", type=_number, help="accuracy wanted in fl/f0 and the contact arclengths (relative): "
@@ -369,10 +372,8 @@ def _route_sweep(args) -> int:
     """Sweep the route of a TOML file (:func:`capstan_ocp.sweep_route`); options override the file's rod."""
     from .route_sweeps import sweep_route
 
-    route, rod = _route_file(args)
     values, load = _sweep_values(args)
-    res = sweep_route(values, route, rod["xi"], rod["ell"], vary=args.vary, f0=load,
-                      extensible=bool(rod["extensible"]))
+    res = sweep_route(values, _route_file(args), vary=args.vary, f0=load)
     return _sweep_report(res, args)
 
 
@@ -554,25 +555,19 @@ def _fit(args, given: set[str]) -> str:
     return json_text(res.as_dict(), indent=2) if args.json else res.summary()
 
 
-def _route_file(args) -> tuple:
-    """The route of a TOML file and its rod (xi, ell, extensible): the options', else the file's, else
-    solve_route's defaults."""
-    from .routes import Route
+def _route_file(args):
+    """The route of a TOML file and its rod (:class:`capstan_ocp.RouteScene`): the options', else the
+    file's, else the length rule's (:func:`capstan_ocp.default_length`)."""
+    from .routes import RouteScene
 
-    route, rod = Route.from_toml(args.file)
-    for key, default in (("xi", 1 / 12), ("ell", 400.0), ("extensible", False)):
-        if getattr(args, key) is not None:
-            rod[key] = getattr(args, key)
-        rod.setdefault(key, default)
-    return route, rod
+    return RouteScene.of(RouteScene.from_toml(args.file), args.xi, args.ell, args.extensible)
 
 
 def _route(args) -> str:
-    """Solve the route of a TOML file at the load; options override the file's rod."""
+    """Solve the route of a TOML file at the load; options override the file's rod (:class:`RouteScene`)."""
     from .route_solver import solve_route
 
-    route, rod = _route_file(args)
-    sol = solve_route(args.f0, route, rod["xi"], rod["ell"], extensible=bool(rod["extensible"]), tol=args.tol)
+    sol = solve_route(args.f0, _route_file(args), tol=args.tol)
     if args.plot:
         fig = sol.plot().figure
         _write(args.plot, lambda p: fig.savefig(p, dpi=130, bbox_inches="tight"))

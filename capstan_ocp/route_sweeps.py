@@ -22,13 +22,13 @@ import numpy as np
 
 from .assembler import Mesh
 from .display import progress_bar
-from .errors import CapstanError, detail_of
+from .errors import CapstanError, StrainWarning, detail_of
 from .route_results import RouteSolution
-from .route_solver import (DEFAULT_MESH, check_load, check_route, continuation_step, error_estimate,
-                           route_transition, solve_route)
-from .routes import Pulley, Route
+from .route_solver import (DEFAULT_MESH, check_load, check_route, chosen_solvers, continuation_step, error_estimate,
+                           route_method, route_strain_warning, route_transition, solve_route)
+from .routes import Pulley, Route, RouteScene
 from .scene import check_finite
-from .sweep_results import RouteScene, SweepResult, route_columns
+from .sweep_results import LoadedRoute, SweepResult, route_columns
 
 __all__ = ["sweep_route", "route_transitions", "varied", "VARY", "PULLEY_FIELDS"]
 
@@ -62,9 +62,10 @@ def varied(route: Route, f0: float, xi: float, ell: float, vary: str, value: flo
     return Route(pulleys, route.pull0, route.pullL), f0, xi, ell
 
 
-def sweep_route(values, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0, *, vary: str = "f0",
-                f0: float | None = None, extensible: bool = False, mesh: Mesh = DEFAULT_MESH, error: bool = False,
-                transitions: bool = True, progress: bool | None = None) -> SweepResult:
+def sweep_route(values, route: Route | RouteScene, xi: float | None = None, ell: float | None = None, *,
+                vary: str = "f0", f0: float | None = None, extensible: bool | None = None, mesh: Mesh = DEFAULT_MESH,
+                error: bool = False, transitions: bool = True, progress: bool | None = None,
+                method: str = "auto") -> SweepResult:
     """Solve a route along a list of values of one parameter by continuation, each step warm-started from the last.
 
     Every scene of the sweep is checked (:func:`capstan_ocp.route_solver.check_route`) before the
@@ -81,7 +82,9 @@ def sweep_route(values, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0
     values : sequence of float
         The values of the swept parameter, in the order to follow (monotone is best): the loads
         f0 by default.
-    route, xi, ell, extensible, mesh : as in :func:`capstan_ocp.solve_route`
+    route, xi, ell, extensible, mesh, method : as in :func:`capstan_ocp.solve_route`
+        A :class:`~capstan_ocp.routes.RouteScene` brings its rod; ``ell`` is by default the length
+        rule :func:`capstan_ocp.routes.default_length` of ``route``, once for the whole sweep.
     vary : str, optional
         The swept parameter: ``"f0"``, ``"xi"``, ``"ell"``, or a field of pulley i: ``"d<i>"``,
         ``"mu<i>"``, ``"cx<i>"``, ``"cy<i>"`` (:func:`varied`).
@@ -97,6 +100,11 @@ def sweep_route(values, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0
     progress : bool, optional
         A progress bar (tqdm); by default on sweeps of 20 points or more, on a terminal or in a
         notebook, as :func:`capstan_ocp.sweep`.
+
+    Warns
+    -----
+    StrainWarning
+        Once for the sweep, at its largest tension past the strain limit (inextensible rod).
 
     Returns
     -------
@@ -127,6 +135,10 @@ def sweep_route(values, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0
     >>> list(res.column("regime")), len(repr(res).splitlines()) <= 15
     (['arc', 'arc', 'arc', 'arc'], True)
     """
+    method = route_method(method)
+    # The rod is resolved once, from the route given (the length rule of
+    # capstan_ocp.routes.default_length): a sweep along a pulley's place keeps one rod.
+    route, xi, ell, extensible = RouteScene.of(route, xi, ell, extensible)
     values = [check_finite(vary, v) for v in np.atleast_1d(np.asarray(values, dtype=float))]
     if vary == "f0":
         if f0 is not None:
@@ -142,15 +154,20 @@ def sweep_route(values, route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0
     bar = progress_bar(len(scenes), progress, f"route sweep {vary} ({len(route.pulleys)} pulleys)")
     sols, reasons, details = [], [], []
     try:
-        _follow(scenes, sols, reasons, details, vary, extensible, mesh, error, transitions, bar)
+        with chosen_solvers(method), warnings.catch_warnings():
+            warnings.simplefilter("ignore", StrainWarning)  # (said once for the sweep, below)
+            _follow(scenes, sols, reasons, details, vary, extensible, mesh, error, transitions, bar)
     finally:
         if bar is not None:
             bar.close()
+    strained = route_strain_warning([s for s in sols if s is not None])
+    if strained is not None:
+        warnings.warn(strained, stacklevel=2)
     counts: dict = {}
     for s in sols:
         if s is not None:
             counts[s.stats.get("method")] = counts.get(s.stats.get("method"), 0) + 1
-    return SweepResult(vary, np.array(values, dtype=float), [RouteScene(*sc, extensible) for sc in scenes], sols,
+    return SweepResult(vary, np.array(values, dtype=float), [LoadedRoute(*sc, extensible) for sc in scenes], sols,
                        reasons, np.full(len(values), np.nan), details=details,
                        stats={"wall_time": time.perf_counter() - t0, "methods": counts},
                        columns=route_columns(len(route.pulleys)))
@@ -203,13 +220,24 @@ def _transitions_between(route: Route, a: RouteSolution, b: RouteSolution) -> di
     return found
 
 
-def route_transitions(route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0, *, f0_range=(1e-5, 1.0),
-                      points: int = 25, extensible: bool = False, mesh: Mesh = DEFAULT_MESH) -> dict:
+def route_transitions(route: Route | RouteScene, xi: float | None = None, ell: float | None = None, *,
+                      f0_range=(1e-5, 1.0), points: int = 25, extensible: bool | None = None,
+                      mesh: Mesh = DEFAULT_MESH, method: str = "auto") -> dict:
     """Every pulley's transition load in a range: where its contact changes between a point and an arc.
 
     Follows the route down from ``f0_range[1]`` to ``f0_range[0]`` in ``points`` geometric steps
     (:func:`sweep_route`) and locates each change of a pulley's contact directly
     (:func:`capstan_ocp.route_transition`).
+
+    Parameters
+    ----------
+    route, xi, ell, extensible, mesh, method
+        As in :func:`capstan_ocp.solve_route` (a :class:`RouteScene` brings its rod; ``ell`` by
+        default the length rule :func:`capstan_ocp.routes.default_length`).
+    f0_range : (float, float), optional
+        The loads between which to look, > 0.
+    points : int, optional
+        The geometric steps of the sweep down.
 
     Returns
     -------
@@ -217,4 +245,7 @@ def route_transitions(route: Route, xi: float = 1.0 / 12.0, ell: float = 400.0, 
         pulley index -> transition load f0* (``SweepResult.transitions`` of that sweep).
     """
     lo, hi = (check_load(f) for f in f0_range)
-    return sweep_route(np.geomspace(hi, lo, points), route, xi, ell, extensible=extensible, mesh=mesh).transitions
+    method = route_method(method)
+    scene = RouteScene.of(route, xi, ell, extensible)
+    return sweep_route(np.geomspace(hi, lo, points), scene.route, scene.xi, scene.ell, extensible=scene.extensible,
+                       mesh=mesh, method=method).transitions

@@ -32,7 +32,7 @@ from .routes import Pulley, Route
 from .scene import SCALARS, SCENE_FIELDS, Scene
 from .solution import Solution
 
-__all__ = ["SweepResult", "COLUMNS", "VARY", "RouteScene", "route_columns", "route_row", "text_column"]
+__all__ = ["SweepResult", "COLUMNS", "VARY", "LoadedRoute", "route_columns", "route_row", "text_column"]
 
 #: Parameters a sweep can run along: every number of the scene (:data:`capstan_ocp.scene.SCALARS`).
 VARY = SCALARS
@@ -78,8 +78,9 @@ def text_column(name: str) -> bool:
     return name in _TEXT or re.fullmatch(r"(kind|side)\d+", name) is not None
 
 
-class RouteScene(NamedTuple):
-    """The scene of one point of a route sweep."""
+class LoadedRoute(NamedTuple):
+    """The scene of one point of a route sweep: a route and its rod at one load (the cylinder's
+    :class:`~capstan_ocp.scene.Scene` holds f0 too; a :class:`~capstan_ocp.routes.RouteScene` does not)."""
 
     route: Route
     f0: float
@@ -88,7 +89,7 @@ class RouteScene(NamedTuple):
     extensible: bool = False
 
 
-def route_row(scene: RouteScene, sol, reason: str = "") -> dict:
+def route_row(scene: LoadedRoute, sol, reason: str = "") -> dict:
     """One row of a route sweep's table (keys :func:`route_columns`), from a RouteSolution or None.
 
     Numbers are floats, None where the point has none (an arc's ``s_a<i>``, a failed point's
@@ -119,10 +120,10 @@ def route_row(scene: RouteScene, sol, reason: str = "") -> dict:
     return row
 
 
-def _route_scene(r: dict, n: int) -> RouteScene:
+def _route_scene(r: dict, n: int) -> LoadedRoute:
     pulleys = [Pulley((r[f"cx{i}"], r[f"cy{i}"]), r[f"d{i}"], r[f"mu{i}"], r[f"side{i}"]) for i in range(n)]
     route = Route(pulleys, (r["pull0x"], r["pull0y"]), (r["pullLx"], r["pullLy"]))
-    return RouteScene(route, r["f0"], r["xi"], r["ell"], bool(r["extensible"]))
+    return LoadedRoute(route, r["f0"], r["xi"], r["ell"], bool(r["extensible"]))
 
 
 def _pulleys_of(columns) -> int | None:
@@ -154,7 +155,7 @@ class SweepResult:
         The parameter that varies along the line (``"f0"``, ``"d"``, ..., on a route ``"mu1"``, ...).
     values : ndarray, shape (n,)
         Its values, in the order solved.
-    scenes : list of Scene or RouteScene
+    scenes : list of Scene or LoadedRoute
         The scene of each point.
     solutions : list of Solution, RouteSolution or None
     reasons : list of str

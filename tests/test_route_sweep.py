@@ -13,7 +13,7 @@ import pytest
 
 import capstan_ocp as co
 from capstan_ocp.routes import Pulley, Route
-from capstan_ocp.sweep_results import COLUMNS, RouteScene, route_columns
+from capstan_ocp.sweep_results import COLUMNS, LoadedRoute, route_columns
 
 #: Two pulleys a few tens of elastica lengths apart (tests/test_route_solve.py's SHORT).
 SHORT = Route([Pulley((0.0, 0.0), 5.0, 0.35, "right"), Pulley((40.0, 5.0), 8.0, 0.2, "left")],
@@ -92,7 +92,7 @@ def test_the_table_holds_each_pulley_and_the_scene(short_sweep):
         assert np.prod([row[f"ratio{i}"] for i in range(2)]) == pytest.approx(row["ratio"], rel=1e-12)
         assert (row["d1"], row["mu1"], row["cx1"], row["cy1"], row["side1"]) == (8.0, 0.2, 40.0, 5.0, "left")
     assert {r["regime"] for r in rows} == {"arc/arc", "point/arc", "point/point"}
-    assert res.scenes[0] == RouteScene(SHORT, 5e-2, 1 / 12, 120.0, False)
+    assert res.scenes[0] == LoadedRoute(SHORT, 5e-2, 1 / 12, 120.0, False)
 
 
 def test_transition_columns_are_the_located_transition_loads(short_sweep):
