@@ -20,7 +20,7 @@ for mesh in (co.Mesh(), co.Mesh(arm=32), co.Mesh(arm=64)):
         t = time.perf_counter()
         try:
             s = co.solve_route(0.02, BELT, xi=xi, ell=BELT_ELL, mesh=mesh)
-            out = f"{s.kinds}, fl/f0 = {s.ratio:.10f}, error {s.error:.1e}"
+            out = f"{s.kinds}, fl/f0 = {s.ratio:.10f}, error {s.error['ratio']:.1e}"
         except co.CapstanError as exc:
             out = f"{type(exc).__name__}: {str(exc)[:100]}"
         print(f"arm={mesh.arm:2d} xi={xi:g} ({time.perf_counter() - t:.1f} s): {out}")

@@ -193,7 +193,7 @@ def _unwrapped(directions, wraps, sigmas) -> np.ndarray:
 
 def path_of(sol: "RouteSolution") -> Path:
     """A solution as a path, with the straight far parts of its end arms left out of the NLP (``sol.cut``)."""
-    regime, v, sigma = sol.regime, sol.values, sol.sigma
+    regime, v, sigma = sol.nlp_regime, sol.values, sol.sigma
     parts, contacts = [], {}
     for ip, ph in enumerate(regime.phases):
         s0, L = float(v[f"{ph.name}.s0"][0]), float(v[f"{ph.name}.L"][0])

@@ -12,55 +12,19 @@ from .mesh import Mesh
 from .regimes import Arm, Regime
 from .route_paths import path_of
 from .routes import Route, StringRoute, string_route, string_wraps
-from .solution import ADMISSIBILITY_TOL, Tested, self_contact_margin, straight_part_rate, straight_parts
+from .solution import (ADMISSIBILITY_TOL, Profile, RouteContact, Tested, rod_profile, self_contact_margin, serial_stats,
+                       stats_of, straight_part_rate, straight_parts)
 
-__all__ = ["RouteContact", "RouteSolution", "route_solution", "margin_pulley"]
+__all__ = ["RouteContact", "RouteSolution", "route_solution", "margin_pulley", "error_between", "ROUTE_FORMAT"]
+
+#: The tag of a serialized RouteSolution (:meth:`RouteSolution.to_dict`); its number changes with the layout.
+ROUTE_FORMAT = "capstan_ocp.RouteSolution/1"
 
 
 def margin_pulley(name: str) -> int | None:
     """The pulley a margin belongs to (its trailing index), or None for a margin of the whole rod."""
     m = re.fullmatch(r"(?:clearance|wrap_arc|p2_arc|curvature_[abc]|lambda_[abc])(\d+)", name)
     return int(m.group(1)) if m else None
-
-
-@dataclass(frozen=True)
-class RouteContact:
-    """The contact of the rod with one pulley of a route.
-
-    Attributes
-    ----------
-    pulley : int
-        Its index in the route.
-    kind : {"none", "point", "arc"}
-    s_a : float
-        Arclength of a point contact (NaN otherwise).
-    s_b, s_c : float
-        Arclengths of an arc's touch-down and lift-off (NaN otherwise).
-    wrap : float
-        The arc's wrap angle, radians (0 unless an arc).
-    tension_in, tension_out : float
-        ``|n|`` on the free arms before and after the pulley.
-    lambdas : dict
-        Concentrated normal forces at its joints, by joint name (``a<i>``, ``b<i>``, ``c<i>``).
-    margins : dict
-        Its sign conditions (>= 0 when satisfied), by name; ``clearance<i>`` for every kind.
-    """
-
-    pulley: int
-    kind: str
-    s_a: float
-    s_b: float
-    s_c: float
-    wrap: float
-    tension_in: float
-    tension_out: float
-    lambdas: dict
-    margins: dict
-
-    @property
-    def ratio(self) -> float:
-        """``tension_out / tension_in``: this pulley's share of fl/f0."""
-        return self.tension_out / self.tension_in
 
 
 @dataclass
@@ -81,8 +45,30 @@ class RouteSolution(Tested):
     stats : dict
         The last solve's ``status``, ``iterations``, ``residual``, ``method``; ``rounds`` (regime
         changes) and ``steps`` (continuation steps) of the selection.
-    error : float or None
-        Estimate of the discretisation error of fl/f0: the change on the coarsened mesh.
+    regime : str
+        The contacts in one word: the kind on the pulley (``"point"``, ``"arc"`` or ``"none"``)
+        on a one-pulley route, as :attr:`capstan_ocp.Solution.regime`; on several pulleys the
+        kinds joined by ``+`` in route order (``"point+arc"``, ``"arc+none+arc"``).
+    kinds : tuple of str
+        The contact kind on each pulley (``regime.split("+")``).
+    nlp_regime : Regime
+        The regime the NLP was built from (:func:`capstan_ocp.regimes.route_regime`: its phases,
+        joints and the transition pulley, if any).
+    s_a, s_b, s_c, wrap, lambdas
+        On a one-pulley route, ``contacts[0]``'s under the cylinder's names and conventions
+        (:class:`capstan_ocp.Solution`): None where a contact has no such arclength, and the
+        lambdas by the joint's letter (``"c"``, not ``"c0"``). An AttributeError on several pulleys.
+    profile : Profile
+        The fields along the whole rod (:class:`capstan_ocp.solution.Profile`): s, x, y, theta,
+        kappa, the tension ``n1 = n.d1``, the shear n2, m, p2, strain, sigma; built on first access.
+    error : dict or None
+        Estimate of the discretisation error (:func:`error_between`, the same keys and meaning as
+        :attr:`capstan_ocp.Solution.error` on one pulley): the difference to the solve on the
+        nested coarser mesh, relative for ``"ratio"`` (fl/f0) and each arclength, absolute
+        (radians) for each wrap; on one pulley ``"s_a"`` or ``"s_b"``, ``"s_c"``, ``"wrap"``, on
+        several ``"s_a<i>"`` or ``"s_b<i>"``, ``"s_c<i>"``, ``"wrap<i>"`` per touched pulley i;
+        ``"f0"`` too on a transition solution. With ``tol=``, the difference between the last
+        two meshes of the ladder. None if not requested (``error=False``).
     alternatives : tuple of RouteSolution
         Other admissible equilibria found at the same load (:func:`capstan_ocp.solve_route`).
     coarse : RouteSolution or None
@@ -103,22 +89,81 @@ class RouteSolution(Tested):
     contacts: tuple
     margins: dict
     stats: dict
-    regime: Regime = field(repr=False)
+    nlp_regime: Regime = field(repr=False)
     mesh: Mesh = field(repr=False)
     w: np.ndarray = field(repr=False)
     params: np.ndarray = field(repr=False)
     sigma: list = field(repr=False)
     widths: list = field(repr=False)
     values: dict = field(repr=False)
-    error: float | None = None
+    error: dict | None = None
     alternatives: tuple = field(default=(), repr=False)
     cut: float = 0.0
     coarse: "RouteSolution | None" = field(default=None, repr=False)
     _stability: object = field(default=None, repr=False)
+    _profile: Profile | None = field(default=None, repr=False)
 
     @property
     def ratio(self) -> float:
         return self.fl / self.f0
+
+    @property
+    def regime(self) -> str:
+        """The contacts in one word: ``kinds[0]`` on one pulley, else the kinds joined by ``+``."""
+        return "+".join(self.kinds)
+
+    @property
+    def regime_name(self) -> str:
+        """The name of the NLP's regime (``"route_arc"``, ``"route_point_arc0_t0"``, ...)."""
+        return self.nlp_regime.name
+
+    def _one(self, name: str) -> RouteContact:
+        if len(self.contacts) != 1:
+            raise AttributeError(f"{name} is contacts[0].{name} on a one-pulley route; this route has "
+                                 f"{len(self.contacts)} pulleys: read contacts[i].{name}")
+        return self.contacts[0]
+
+    @staticmethod
+    def _none(v: float) -> float | None:
+        return None if math.isnan(v) else v
+
+    @property
+    def s_a(self) -> float | None:
+        """On one pulley: the point contact's arclength, None unless a point (``contacts[0].s_a``)."""
+        return self._none(self._one("s_a").s_a)
+
+    @property
+    def s_b(self) -> float | None:
+        """On one pulley: the arc's touch-down arclength, None unless an arc (``contacts[0].s_b``)."""
+        return self._none(self._one("s_b").s_b)
+
+    @property
+    def s_c(self) -> float | None:
+        """On one pulley: the arc's lift-off arclength, None unless an arc (``contacts[0].s_c``)."""
+        return self._none(self._one("s_c").s_c)
+
+    @property
+    def wrap(self) -> float:
+        """On one pulley: the arc's wrap angle, radians (0 unless an arc; ``contacts[0].wrap``)."""
+        return self._one("wrap").wrap
+
+    @property
+    def lambdas(self) -> dict:
+        """On one pulley: ``contacts[0].lambdas`` by the joint's letter (``{"c": ...}``), as the cylinder's."""
+        return {k.rstrip("0123456789"): v for k, v in self._one("lambdas").lambdas.items()}
+
+    @property
+    def profile(self) -> Profile:
+        """Fields along the whole rod at the collocation nodes (:func:`capstan_ocp.solution.rod_profile`),
+        the straight far parts left out of the NLP (``cut``) put back; built once on first access."""
+        if self._profile is None:
+            pulleys = [(q.center, q.R, q.sigma) for q in self.route.pulleys]
+            p = rod_profile(self.nlp_regime, self.values, self.sigma, self.widths, self.mesh.degree, self.xi,
+                            self.extensible, pulleys)
+            if self.cut:
+                p = p.prolonged(*straight_parts(self.cut, self.f0, self.fl, self.extensible), self.extensible, False)
+            self._profile = p
+        return self._profile
 
     @property
     def kinds(self) -> tuple:
@@ -178,7 +223,12 @@ class RouteSolution(Tested):
             The parameters ``p``: ``"f0"`` (not on a transition solution), ``"xi"``, ``"ell"``;
             ``"pull0"`` and ``"pullL"``, the angles of the pull directions (radians,
             counter-clockwise: ``de/da = (-e_y, e_x)``); and per pulley i ``"d<i>"``
-            (``R = (1 + d)/2``), ``"mu<i>"``, ``"cx<i>"``, ``"cy<i>"``.
+            (``R = (1 + d)/2``), ``"mu<i>"``, ``"cx<i>"``, ``"cy<i>"``. On a one-pulley route the
+            cylinder's names as well (:meth:`capstan_ocp.Solution.sensitivities`, the same
+            numbers): the results ``"s_a"`` or ``"s_b"``, ``"s_c"``, ``"wrap"``, and the parameters
+            ``"d"``, ``"mu"`` and ``"phi"`` (the load lines turned symmetrically, ``d/dphi =
+            side (d/dpull0 - d/dpullL) / 2``; on :meth:`capstan_ocp.routes.Route.single`,
+            ``b0 = bL = (pi - phi) / 2``).
 
         Examples
         --------
@@ -190,10 +240,10 @@ class RouteSolution(Tested):
         from .assembler import route_problem
         from .builder import scene_param_names
 
-        free = any(j.transition for j in self.regime.joints)
-        prob = route_problem(self.regime, self.mesh, free, self.extensible)
+        free = any(j.transition for j in self.nlp_regime.joints)
+        prob = route_problem(self.nlp_regime, self.mesh, free, self.extensible)
         D = prob.sensitivity(self.w, self.params)
-        col = {k: D[:, j] for j, k in enumerate(scene_param_names(self.regime))}
+        col = {k: D[:, j] for j, k in enumerate(scene_param_names(self.nlp_regime))}
         e0, eL = self.route.pull0, self.route.pullL
         per = {"f0": col["f0"], "xi": col["xi"], "ell": col["ell"],
                "pull0": -e0[1] * col["e0x"] + e0[0] * col["e0y"],
@@ -217,6 +267,15 @@ class RouteSolution(Tested):
             shift = q.startswith("s_")
             out[q] = {p: float(d[r] + shift * straight_part_rate(self.cut, self.f0, self.fl, self.extensible,
                                                                   d[row["f0"]], d[row["fl"]])) for p, d in per.items()}
+        if len(self.contacts) == 1:
+            # The cylinder's names too (Solution.sensitivities): d, mu, and phi, both load lines
+            # turned symmetrically to open the wrap by dphi (e0 by +side dphi/2, eL by -side dphi/2).
+            side = self.route.pulleys[0].sigma
+            for q in list(out):
+                row_q = out[q]
+                row_q.update(d=row_q["d0"], mu=row_q["mu0"], phi=0.5 * side * (row_q["pull0"] - row_q["pullL"]))
+                if q[-1] == "0" and q[:-1] in ("s_a", "s_b", "s_c", "wrap"):
+                    out[q[:-1]] = row_q
         return out
 
     def centre_line(self) -> dict:
@@ -229,7 +288,8 @@ class RouteSolution(Tested):
         the untouched pulleys and the solve's statistics."""
         return {"f0": self.f0, "fl": self.fl, "ratio": self.ratio, "classic": self.classic,
                 "untouched": list(self.untouched), "xi": self.xi,
-                "ell": self.ell, "extensible": self.extensible, "error": self.error, "cut": self.cut,
+                "ell": self.ell, "extensible": self.extensible, "regime": self.regime,
+                "error": None if self.error is None else dict(self.error), "cut": self.cut,
                 "contacts": [{"pulley": c.pulley, "kind": c.kind, "s_a": c.s_a, "s_b": c.s_b, "s_c": c.s_c,
                               "wrap": c.wrap, "tension_in": c.tension_in, "tension_out": c.tension_out,
                               "lambdas": dict(c.lambdas)} for c in self.contacts],
@@ -238,7 +298,7 @@ class RouteSolution(Tested):
 
     def summary(self) -> str:
         """A few lines: the loads, then one line per pulley."""
-        err = f", error {self.error:.1e}" if self.error is not None else ""
+        err = f", error {self.error['ratio']:.1e}" if self.error else ""
         lines = [f"capstan_ocp route: f0 = {self.f0:.6g}, fl = {self.fl:.10g}, fl/f0 = {self.ratio:.10g}{err} "
                  f"(classic exp(sum mu phi) = {self.classic:.6g}{self._over()})"]
         for c in self.contacts:
@@ -276,11 +336,96 @@ class RouteSolution(Tested):
         rows = [("loads", f"f0 = {self.f0:.6g}, fl = {self.fl:.10g}, fl/f0 = {self.ratio:.10g}"),
                 ("string law", f"exp(sum mu phi) = {self.classic:.6g}{self._over()}"),
                 ("rod", f"xi = {self.xi:.6g}, ell = {self.ell:.6g}, extensible = {self.extensible}"),
-                ("error", number(self.error, 2))]
+                ("error", ", ".join(f"{k}={v:.2g}" for k, v in self.error.items()) if self.error else "-")]
         body = [(c.pulley, c.kind, number(c.s_a), number(c.s_b), number(c.s_c), number(math.degrees(c.wrap), 5),
                  number(c.tension_in), number(c.tension_out)) for c in self.contacts]
         return html_table("capstan_ocp RouteSolution", rows,
                           ("pulley", "kind", "s_a", "s_b", "s_c", "wrap (deg)", "tension in", "tension out"), body)
+
+    def to_dict(self) -> dict:
+        """Everything the solution holds, as plain lists and numbers (JSON-ready).
+
+        :meth:`from_dict` rebuilds the same RouteSolution: its contacts, margins, profile, plot,
+        summary and sensitivities, and it serves as a warm start (``solve_route(..., guess=)``).
+        Left out: ``coarse`` (the cold solve's first rung) and a stability test not yet run.
+        NaN values stay NaN here; :meth:`to_json` writes them as ``null`` (strict JSON), and
+        :meth:`from_dict` reads a ``null`` arclength, array entry or margin back as NaN.
+        """
+        from dataclasses import asdict
+
+        reg = self.nlp_regime
+        transition = next((j.pulley for j in reg.joints if j.transition), None)
+        return {"format": ROUTE_FORMAT,
+                "route": {"pulleys": [asdict(q) for q in self.route.pulleys], "pull0": list(self.route.pull0),
+                          "pullL": list(self.route.pullL)},
+                "f0": self.f0, "fl": self.fl, "xi": self.xi, "ell": self.ell, "extensible": self.extensible,
+                "kinds": list(reg.kinds), "transition": transition, "regime_name": reg.name,
+                "contacts": [asdict(c) for c in self.contacts], "margins": dict(self.margins),
+                "stats": serial_stats(self.stats), "mesh": asdict(self.mesh),
+                "w": np.asarray(self.w).tolist(), "params": np.asarray(self.params).tolist(),
+                "sigma": [np.asarray(a).tolist() for a in self.sigma],
+                "widths": [np.asarray(a).tolist() for a in self.widths],
+                "values": {k: np.asarray(v).tolist() for k, v in self.values.items()},
+                "error": None if self.error is None else dict(self.error), "cut": self.cut,
+                "alternatives": [a.to_dict() for a in self.alternatives]}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "RouteSolution":
+        """The RouteSolution that :meth:`to_dict` wrote."""
+        from .regimes import route_regime
+        from .routes import Pulley
+
+        if data.get("format") != ROUTE_FORMAT:
+            raise ValueError(f"data is not a capstan_ocp route solution (format {data.get('format')!r}, "
+                             f"expected {ROUTE_FORMAT!r})")
+        r = data["route"]
+        route = Route(tuple(Pulley(tuple(q["center"]), q["d"], q["mu"], q["side"]) for q in r["pulleys"]),
+                      tuple(r["pull0"]), tuple(r["pullL"]))
+        regime = route_regime(tuple(data["kinds"]), tuple(q.mu > 0 for q in route.pulleys), data["transition"])
+        if regime.name != data["regime_name"]:
+            raise ValueError(f"data: regime {data['regime_name']!r} is not the route's {regime.name!r}")
+
+        def num(v):
+            return math.nan if v is None else float(v)
+
+        def arr(v):
+            return np.asarray(v, dtype=float)  # (a null entry is NaN)
+
+        contacts = tuple(RouteContact(c["pulley"], c["kind"], num(c["s_a"]), num(c["s_b"]), num(c["s_c"]),
+                                      num(c["wrap"]), num(c["tension_in"]), num(c["tension_out"]),
+                                      {k: num(v) for k, v in c["lambdas"].items()},
+                                      {k: num(v) for k, v in c["margins"].items()}) for c in data["contacts"])
+        return cls(route, data["f0"], data["fl"], data["xi"], data["ell"], data["extensible"], contacts,
+                   {k: num(v) for k, v in data["margins"].items()}, stats_of(data["stats"]), regime,
+                   Mesh(**data["mesh"]), arr(data["w"]), arr(data["params"]), [arr(a) for a in data["sigma"]],
+                   [arr(a) for a in data["widths"]], {k: arr(v) for k, v in data["values"].items()},
+                   error=data["error"], alternatives=tuple(cls.from_dict(a) for a in data["alternatives"]),
+                   cut=data["cut"])
+
+    def to_json(self, path=None) -> str | None:
+        """:meth:`to_dict` as JSON text, written to ``path`` (or returned without one)."""
+        from .files import json_text
+
+        text = json_text(self.to_dict())
+        if path is None:
+            return text
+        with open(path, "w") as fh:
+            fh.write(text)
+        return None
+
+    @classmethod
+    def from_json(cls, source) -> "RouteSolution":
+        """The RouteSolution in a JSON file (a path) or JSON text that :meth:`to_json` wrote."""
+        import json
+        import os
+
+        text = str(source)
+        if not text.lstrip().startswith("{"):
+            if not os.path.exists(text):
+                raise ValueError(f"source: no such file {text!r}, and not JSON text")
+            with open(text) as fh:
+                text = fh.read()
+        return cls.from_dict(json.loads(text))
 
     def plot(self, ax=None, forces: bool = True, zoom: bool = False, **kw):
         """Draw the rod over its pulleys to scale (:func:`capstan_ocp.plotting.plot_route`).
@@ -290,6 +435,34 @@ class RouteSolution(Tested):
         """
         from .plotting import plot_route
         return plot_route(self, ax=ax, forces=forces, zoom=zoom, **kw)
+
+
+def error_between(sol: "RouteSolution", other: "RouteSolution") -> dict:
+    """The error estimate of ``sol`` from ``other``, its regime on a nested mesh (:attr:`RouteSolution.error`).
+
+    As the cylinder's (:func:`capstan_ocp.solver.estimate_error`)::
+
+        error["ratio"] = |(fl/f0) / (fl/f0)_other - 1|
+        error[s]       = |s - s_other| / s          for each contact arclength s_a, s_b, s_c
+        error[wrap]    = |wrap - wrap_other|        (radians)
+        error["f0"]    = |f0 / f0_other - 1|        (a transition solution, whose f0 is an unknown)
+
+    The keys are the cylinder's on one pulley (``"s_b"``, ``"wrap"``) and carry the pulley's index
+    on several (``"s_b1"``, ``"wrap1"``), for each pulley the rod touches in both solutions.
+    """
+    out = {"ratio": abs(sol.ratio / other.ratio - 1)}
+    if any(j.transition for j in sol.nlp_regime.joints):
+        out["f0"] = abs(sol.f0 / other.f0 - 1)
+    one = len(sol.contacts) == 1
+    for p, q in zip(sol.contacts, other.contacts):
+        tag = "" if one else str(p.pulley)
+        for k in ("s_a", "s_b", "s_c"):
+            x, y = getattr(p, k), getattr(q, k)
+            if not (math.isnan(x) or math.isnan(y)):
+                out[f"{k}{tag}"] = abs(x - y) / x
+        if p.kind == "arc" and q.kind == "arc":
+            out[f"wrap{tag}"] = abs(p.wrap - q.wrap)
+    return out
 
 
 def route_solution(route, prob: Problem, w, params, sigma, widths, values, stats, xi, ell, extensible,

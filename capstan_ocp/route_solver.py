@@ -60,7 +60,7 @@ from .errors import (ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumE
 from .regimes import Arc, route_regime
 from .route_paths import (Path, cut_of, end_arms, layout, path_of, route_params, string_kinds, string_path,
                           values_from_path)
-from .route_results import RouteContact, RouteSolution, route_solution
+from .route_results import RouteContact, RouteSolution, error_between, route_solution
 from .routes import Pulley, Route, StringRoute, obstruction, string_route, string_wraps
 from .scene import check_finite
 from .solution import ADMISSIBILITY_TOL, self_contact_margin, straight_parts
@@ -235,13 +235,13 @@ def _solve_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, 
     From a path (a cold start, or a regime just changed) the solve takes two rungs, as a cold
     ``co.solve`` does: IPOPT on the coarsened mesh, then Newton's method on ``mesh`` from that
     answer (IPOPT on ``mesh`` from the path if either fails). The two are the nested pair of the error
-    estimate, which then costs no solve of its own: ``error = |fl/f0 - (fl/f0)_coarse|``.
+    estimate, which then costs no solve of its own (:func:`capstan_ocp.route_results.error_between`).
     """
     frictions = tuple(q.mu > 0 for q in route.pulleys)
     regime = route_regime(tuple(kinds), frictions, transition)
     free = transition is not None
     path = path_of(warm) if path is None else path
-    if warm is not None and warm.regime == regime and warm.mesh == mesh and not free and (
+    if warm is not None and warm.nlp_regime == regime and warm.mesh == mesh and not free and (
             cut_of(regime, route, path, f0, xi, extensible, warm.cut) == warm.cut):
         prob = route_problem(regime, mesh, False, extensible)
         params = prob.parameters(route_params(route, f0, xi, ell - warm.cut), warm.widths)
@@ -282,7 +282,7 @@ def _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free) -> "Rou
     stats.update(cold_status=coarse.stats["status"], cold_iterations=coarse.stats["iterations"],
                  cold_mesh=coarse.mesh)
     sol = route_solution(route, fine, w, params, sigma, widths, values, stats, xi, ell, extensible, cut)
-    sol.error = abs(sol.ratio - coarse.ratio)
+    sol.error = error_between(sol, coarse)
     sol.coarse = coarse
     return sol
 
@@ -333,7 +333,7 @@ def _next_kinds(sol: RouteSolution) -> tuple | None:
     """The active-set step: the contact kinds that the failing margins call for (None: refuse)."""
     kinds = list(sol.kinds)
     changed = False
-    regime = sol.regime
+    regime = sol.nlp_regime
     for c in sol.contacts:
         bad = {m for m, v in c.margins.items() if v < -ADMISSIBILITY_TOL}
         i = c.pulley
@@ -439,13 +439,13 @@ def solve_route(f0: float, route: Route, xi: float = 1.0 / 12.0, ell: float = 40
     mesh : Mesh, optional
         The mesh (the first of the ladder with ``tol``).
     error : bool, optional
-        Estimate the discretisation error of fl/f0 (``sol.error``): from the cold solve's two
+        Estimate the discretisation error of fl/f0 and the arclengths (``sol.error``, a dict): from the cold solve's two
         rungs, or one more Newton solve on the coarsened (or refined) mesh.
     tol : float, optional
         Accuracy wanted in fl/f0 and every contact's arclengths (relative), in (0, 1): from
         ``mesh`` every interval is split in two, up to :data:`LADDER_LEVELS` times, until two
         successive meshes agree to tol with the same contacts; ``sol.error`` is then their
-        difference in fl/f0 (:func:`_to_tolerance`).
+        differences (:func:`_to_tolerance`).
     guess : RouteSolution, optional
         A solution at a nearby load (or route) to start from.
     method : {"ipopt", "newton"}
@@ -766,10 +766,10 @@ def _midway(prev: RouteSolution, route: Route, f0: float, xi: float, ell: float)
 
 def _nested(sol: RouteSolution, mesh: Mesh, widths: list) -> tuple:
     """The NLP of sol's regime on a nested mesh, its parameters and node coordinates, and sol resampled there."""
-    prob = route_problem(sol.regime, mesh, False, sol.extensible)
+    prob = route_problem(sol.nlp_regime, mesh, False, sol.extensible)
     sigma = [nodes(w, mesh.degree) for w in widths]
     params = prob.parameters(route_params(sol.route, sol.f0, sol.xi, sol.ell - sol.cut), widths)
-    source = route_problem(sol.regime, sol.mesh, False, sol.extensible).unknowns
+    source = route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible).unknowns
     return prob, params, sigma, prob.unknowns.resample(source, sol.w, sol.sigma, sigma)
 
 
@@ -780,34 +780,36 @@ def _newton_then_ipopt(prob: Problem, params, w0) -> tuple:
         return _solved(prob, params, w0, "ipopt")
 
 
-def _error(sol: RouteSolution) -> float:
-    """The discretisation error of fl/f0 from a nested pair of meshes.
+def _error(sol: RouteSolution) -> dict:
+    """The discretisation error of fl/f0 and of the contact arclengths from a nested pair of meshes.
 
-    ``|fl/f0 - (fl/f0 on the coarsened mesh)|``: the coarse solution, of order 2K - 1 lower in
-    accuracy, bounds the fine one's error. Where the coarse mesh cannot carry the scene (a stiff
-    one, on long spans), the pair is the mesh and its refinement instead, whose difference is
-    the mesh's own error to leading order.
+    :func:`capstan_ocp.route_results.error_between` of sol and its regime on the coarsened mesh
+    (``error["ratio"] = |(fl/f0) / (fl/f0)_coarse - 1|``, ...): the coarse solution, of order
+    2K - 1 lower in accuracy, bounds the fine one's error. Where the coarse mesh cannot carry
+    the scene (a stiff one, on long spans), the pair is the mesh and its refinement instead,
+    whose difference is the mesh's own error to leading order.
     """
     pairs = []
     if all(w.size % 2 == 0 for w in sol.widths):
         pairs.append((sol.mesh.coarsened(), [w.reshape(-1, 2).sum(axis=1) for w in sol.widths]))
     pairs.append((sol.mesh.refined(), [np.repeat(w / 2, 2) for w in sol.widths]))
     for other, widths in pairs:
-        prob, params, _, w0 = _nested(sol, other, widths)
+        prob, params, sigma, w0 = _nested(sol, other, widths)
         try:
-            _, _, values = _newton_then_ipopt(prob, params, w0)
+            w, stats, values = _newton_then_ipopt(prob, params, w0)
         except ConvergenceError:
             continue
-        return abs(float(values["fl"][0]) / sol.f0 - sol.ratio)
+        return error_between(sol, route_solution(sol.route, prob, w, params, sigma, widths, values, stats, sol.xi,
+                                                 sol.ell, sol.extensible, sol.cut))
     # Last, the refined mesh laid out afresh from the solution's path and solved in two rungs:
     # on the stiffest scenes (spans of 2000 elastica lengths) that converges where Newton and
     # IPOPT from the resampled solution stall (bench/route_stiffness.py, xi = 1e-4).
     try:
-        fine = _two_rungs(sol.route, sol.regime, sol.f0, sol.xi, sol.ell, sol.mesh.refined(), sol.extensible,
+        fine = _two_rungs(sol.route, sol.nlp_regime, sol.f0, sol.xi, sol.ell, sol.mesh.refined(), sol.extensible,
                           path_of(sol), False)
     except ConvergenceError:
         raise ConvergenceError("route: no nested mesh converged for the error estimate") from None
-    return abs(fine.ratio - sol.ratio)
+    return error_between(sol, fine)
 
 
 # --------------------------------------------------------------------------- accuracy asked for
@@ -847,7 +849,8 @@ def _to_tolerance(sol: RouteSolution, tol: float) -> RouteSolution:
 
     Agreement is ``|q(2M) / q(M) - 1| < tol`` for ``q`` = fl/f0 and every contact's s_a, s_b,
     s_c (:func:`_differences`), with the same contact on every pulley. ``sol.error`` is then
-    ``|fl/f0(2M) - fl/f0(M)|``, the error of the coarser of the two to leading order (a
+    :func:`capstan_ocp.route_results.error_between` of the two (``error["ratio"] =
+    |fl/f0(2M) / fl/f0(M) - 1|``, ...), the error of the coarser of the two to leading order (a
     conservative estimate of the returned finer one's), and ``stats["ladder"]`` the fl/f0 of
     each mesh.
     """
@@ -858,7 +861,7 @@ def _to_tolerance(sol: RouteSolution, tol: float) -> RouteSolution:
         ladder.append((str(fine.mesh), fine.ratio))
         diffs = _differences(fine, prev)
         if fine.kinds == prev.kinds and max(diffs.values()) < tol:
-            fine.error = abs(fine.ratio - prev.ratio)
+            fine.error = error_between(fine, prev)
             fine.alternatives = sol.alternatives
             fine.stats.update(ladder=ladder, ladder_time=time.perf_counter() - t0,
                               error_method=f"compared with {prev.mesh}", start=sol.stats.get("start", "guess"))

@@ -17,8 +17,8 @@ from .display import clipped, html_table, number, span
 from .regimes import Arm, Regime
 from .scene import SCENE_FIELDS, Scene
 
-__all__ = ["Profile", "Solution", "ADMISSIBILITY_TOL", "profile_of", "margins_of", "self_contact_margin",
-           "SELF_CONTACT_GAP", "straight_parts", "centre_line"]
+__all__ = ["Profile", "Solution", "RouteContact", "ADMISSIBILITY_TOL", "profile_of", "rod_profile", "margins_of",
+           "self_contact_margin", "SELF_CONTACT_GAP", "straight_parts", "centre_line", "serial_stats", "stats_of"]
 
 #: The tag of a serialized Solution (:meth:`Solution.to_dict`); its number changes with the layout.
 SERIAL_FORMAT = "capstan_ocp.Solution/1"
@@ -186,6 +186,71 @@ class Profile:
         return Profile(**parts)
 
 
+@dataclass(frozen=True)
+class RouteContact:
+    """The contact of the rod with one pulley: the one result type's ``contacts[i]``.
+
+    A route's solution (:class:`capstan_ocp.RouteSolution`) has one per pulley; a cylinder's
+    (:class:`Solution`) one, ``contacts[0]``, the same as the one-pulley route's at the same
+    scene. Absent values are NaN here (the short names ``sol.s_a`` ... of a one-pulley scene
+    say None instead).
+
+    Attributes
+    ----------
+    pulley : int
+        Its index in the route (0 on the cylinder).
+    kind : {"none", "point", "arc"}
+    s_a : float
+        Material arclength of a point contact (NaN otherwise).
+    s_b, s_c : float
+        Material arclengths of an arc's touch-down and lift-off (NaN otherwise).
+    wrap : float
+        The arc's wrap angle ``alpha_b - alpha_c`` (times the pulley's side), radians; 0 unless an arc.
+    tension_in, tension_out : float
+        ``|n|`` on the free arms before and after the pulley (f0 and fl on one pulley).
+    lambdas : dict
+        Concentrated normal forces ``lambda2`` at its joints, by joint name with the pulley's
+        index (``a<i>``, ``b<i>``, ``c<i>``).
+    margins : dict
+        Its sign conditions (>= 0 when satisfied), by name with the pulley's index:
+        ``clearance<i>`` for every kind, ``lambda_a<i>``, ``curvature_a<i>`` (a point),
+        ``wrap_arc<i>``, ``p2_arc<i>``, ``lambda_c<i>``, ``curvature_c<i>`` (an arc).
+    """
+
+    pulley: int
+    kind: str
+    s_a: float
+    s_b: float
+    s_c: float
+    wrap: float
+    tension_in: float
+    tension_out: float
+    lambdas: dict
+    margins: dict
+
+    @property
+    def ratio(self) -> float:
+        """``tension_out / tension_in``: this pulley's share of fl/f0."""
+        return self.tension_out / self.tension_in
+
+
+def serial_stats(stats: dict) -> dict:
+    """A solve's statistics as plain values (a :class:`~capstan_ocp.mesh.Mesh` as its fields
+    under ``{"Mesh": ...}``), for :meth:`Solution.to_dict` and the route's; :func:`stats_of` reads them back."""
+    from dataclasses import asdict
+
+    from .mesh import Mesh
+
+    return {k: ({"Mesh": asdict(v)} if isinstance(v, Mesh) else v) for k, v in stats.items()}
+
+
+def stats_of(data: dict) -> dict:
+    """The statistics that :func:`serial_stats` wrote, each Mesh rebuilt."""
+    from .mesh import Mesh
+
+    return {k: (Mesh(**v["Mesh"]) if isinstance(v, dict) and set(v) == {"Mesh"} else v) for k, v in data.items()}
+
+
 class Tested:
     """``stability`` and ``stable`` of an equilibrium, for every result type (Solution and
     RouteSolution): the test runs once, on first access, and is kept in ``_stability``."""
@@ -298,6 +363,36 @@ class Solution(Tested):
         return self.fl / self.f0
 
     @property
+    def kinds(self) -> tuple:
+        """The contact kind on each pulley: ``(regime,)``, as on the one-pulley route."""
+        return (self.regime,)
+
+    @property
+    def contacts(self) -> tuple:
+        """The contact with the cylinder as the one-pulley route has it: a tuple of one
+        :class:`RouteContact` (pulley 0).
+
+        Its ``s_a``, ``s_b``, ``s_c``, ``wrap`` are this solution's (NaN where the short name is
+        None); ``tension_in, tension_out`` are ``f0, fl``; ``lambdas`` and ``margins`` carry the
+        route's names, the cylinder's with the pulley index 0 (``lambda_c`` -> ``lambda_c0``,
+        ``wrap`` -> ``wrap_arc0``, ``p2`` -> ``p2_arc0``, ``clearance`` -> ``clearance0``).
+        """
+        nan = math.nan
+        pick = {"point": ("s_a",), "arc": ("s_b", "s_c")}[self.regime]
+        geo = {k: (getattr(self, k) if k in pick and getattr(self, k) is not None else nan)
+               for k in ("s_a", "s_b", "s_c")}
+        return (RouteContact(0, self.regime, geo["s_a"], geo["s_b"], geo["s_c"], self.wrap, self.f0, self.fl,
+                             {f"{k}0": v for k, v in self.lambdas.items()},
+                             {_pulley_margin(k): v for k, v in self.margins.items() if _pulley_margin(k)}),)
+
+    @property
+    def nlp_regime(self) -> Regime:
+        """The regime (phases and joints) the NLP was built from: ``REGIMES[regime_name]``."""
+        from .regimes import REGIMES
+
+        return REGIMES[self.regime_name]
+
+    @property
     def classic(self) -> float:
         """The classic capstan ratio ``exp(mu phi)`` of the scene: a string's fl/f0 on the same
         cylinder and load lines (1 for the static scene)."""
@@ -344,7 +439,12 @@ class Solution(Tested):
             "mu", "xi", "ell", "phi"``. Against ``"mu"`` the static regimes
             (``mu = 0``, the end of its range) give NaN: the frictionless
             half rod has no friction to differentiate; the transition solution
-            has no ``"f0"`` column (f0* does not depend on the load).
+            has no ``"f0"`` column (f0* does not depend on the load). The one-pulley route's
+            names as well (:meth:`capstan_ocp.RouteSolution.sensitivities`, the same numbers): the
+            results ``"s_a0"`` or ``"s_b0"``, ``"s_c0"``, ``"wrap0"``, and the parameters ``"d0"``,
+            ``"mu0"``, ``"pull0"``, ``"pullL"`` (the pull directions' angles, counter-clockwise:
+            ``d/dpull0 = -d/db0``, ``d/dpullL = d/dbL``), ``"cx0"`` and ``"cy0"`` (0: nothing moves
+            with the cylinder's centre).
         """
         from .assembler import SCENE_PARAMS, SUMMARY, problem
 
@@ -358,6 +458,12 @@ class Solution(Tested):
             per.pop("f0")
         if self.scene.static:
             per["mu"] = np.full(len(SUMMARY), np.nan)
+        # The one-pulley route's names too (RouteSolution.sensitivities): pulley 0's parameters, and
+        # the angles of the pull directions: e0 = (-sin b0, -cos b0) turns counter-clockwise as b0
+        # decreases, eL = (sin bL, -cos bL) as bL increases. Nothing moves with the cylinder's
+        # centre (the rod's ends are free): 0 against cx0 and cy0.
+        per.update(d0=per["d"], mu0=per["mu"], pull0=-col["b0"], pullL=col["bL"], cx0=0.0 * col["xi"],
+                   cy0=0.0 * col["xi"])
         row = {k: i for i, k in enumerate(SUMMARY)}
         quantities = ["f0"] if form.free_f0 else []
         quantities += ["ratio", "fl"] + (["s_a"] if self.regime == "point" else ["s_b", "s_c", "wrap"])
@@ -372,6 +478,8 @@ class Solution(Tested):
                                                                       d[row["f0"]], d[row["fl"]]))
                 else:
                     out[q][p] = float(d[row[q]])
+        for q in [q for q in out if q in ("s_a", "s_b", "s_c", "wrap")]:
+            out[q + "0"] = out[q]  # (the one-pulley route's names of the same rows)
         return out
 
     def summary(self) -> str:
@@ -533,6 +641,19 @@ class Solution(Tested):
         return cls.from_dict(json.loads(text))
 
 
+#: The cylinder's margins of its one contact, and their names on a route's pulley 0.
+_PULLEY_MARGINS = {"clearance": "clearance0", "wrap": "wrap_arc0", "p2": "p2_arc0"}
+
+
+def _pulley_margin(name: str) -> str | None:
+    """The route's name (pulley 0) of a cylinder's margin of its contact; None for the rod's own."""
+    if name in _PULLEY_MARGINS:
+        return _PULLEY_MARGINS[name]
+    if name.startswith(("lambda_", "curvature_")):
+        return name + "0"
+    return None
+
+
 def _arc_material_s(values: dict, name: str, widths: np.ndarray, degree: int, extensible: bool, sg: np.ndarray):
     """Material arclength from the start of an arc at each node: ``int dsigma / (1 + n1)`` if extensible."""
     L, Ldef = values[f"{name}.L"][0], values[f"{name}.Ldef"][0]
@@ -542,8 +663,23 @@ def _arc_material_s(values: dict, name: str, widths: np.ndarray, degree: int, ex
 
 
 def profile_of(regime: Regime, scene: Scene, values: dict, sigma: list, widths: list, degree: int) -> Profile:
-    """Assemble the profile of the computed phases (a half rod stays half)."""
-    R, xi = scene.R, scene.xi
+    """Assemble the profile of the computed phases of a cylinder's regime (a half rod stays half)."""
+    return rod_profile(regime, values, sigma, widths, degree, scene.xi, scene.extensible, (((0.0, 0.0), scene.R, 1.0),))
+
+
+def rod_profile(regime: Regime, values: dict, sigma: list, widths: list, degree: int, xi: float, extensible: bool,
+                pulleys) -> Profile:
+    """The profile of the computed phases of any regime, the cylinder's or a route's.
+
+    ``pulleys[i] = (centre, R, side)`` of pulley i (side +1 on the rod's right, -1 on its left:
+    :attr:`capstan_ocp.routes.Pulley.sigma`); the cylinder is ``((0, 0), R, +1)``. On an arm
+    (constant force ``n = (nx, ny)``) the tension and shear are ``n1 = n.d1`` and ``n2 = n.d2``
+    with ``d1 = (cos theta, sin theta)``, ``d2 = (-sin theta, cos theta)``, and ``p2 = 0``. On
+    an arc of pulley i the centre line is ``c_i + R_i (cos alpha, sin alpha)`` with
+    ``alpha = alpha0 - side wrap sigma`` at the normalised deformed arclength sigma,
+    ``theta = alpha - side pi/2`` and ``kappa = -side / R_i``; ``n1``, ``n2`` and ``p2`` are
+    the arc's unknowns. ``m = xi kappa`` throughout.
+    """
     cols = {k: [] for k in Profile.FIELDS}
     phase_ix, knots = [], []
     sig0 = 0.0
@@ -557,20 +693,21 @@ def profile_of(regime: Regime, scene: Scene, values: dict, sigma: list, widths: 
             n1 = nx * c + ny * sn
             part = dict(x=values[f"{ph.name}.x"], y=values[f"{ph.name}.y"], theta=th, kappa=kappa,
                         n1=n1, n2=-nx * sn + ny * c, m=xi * kappa, p2=np.zeros_like(s))
-            if scene.extensible:
+            if extensible:
                 dsig = L * cumulative(1.0 + n1[1:], widths[ip], degree)
             else:
                 dsig = L * sg
         else:
-            s = s0 + _arc_material_s(values, ph.name, widths[ip], degree, scene.extensible, sg)
-            alpha = values[f"{ph.name}.alpha0"][0] - sg * values[f"{ph.name}.wrap"][0]
+            (cx, cy), R, side = pulleys[ph.pulley]
+            s = s0 + _arc_material_s(values, ph.name, widths[ip], degree, extensible, sg)
+            alpha = values[f"{ph.name}.alpha0"][0] - side * sg * values[f"{ph.name}.wrap"][0]
             n1 = values[f"{ph.name}.n1"]
-            part = dict(x=R * np.cos(alpha), y=R * np.sin(alpha), theta=alpha - np.pi / 2,
-                        kappa=np.full_like(s, -1 / R), n1=n1,
-                        n2=values[f"{ph.name}.n2"], m=np.full_like(s, -xi / R), p2=values[f"{ph.name}.p2"])
+            part = dict(x=cx + R * np.cos(alpha), y=cy + R * np.sin(alpha), theta=alpha - side * np.pi / 2,
+                        kappa=np.full_like(s, -side / R), n1=n1,
+                        n2=values[f"{ph.name}.n2"], m=np.full_like(s, -side * xi / R), p2=values[f"{ph.name}.p2"])
             dsig = values[f"{ph.name}.Ldef"][0] * sg
         part["s"] = s
-        part["strain"] = n1 if scene.extensible else np.zeros_like(s)
+        part["strain"] = n1 if extensible else np.zeros_like(s)
         part["sigma"] = sig0 + dsig
         sig0 = part["sigma"][-1]
         for k in Profile.FIELDS:

@@ -392,9 +392,9 @@ class RouteSIResult:
 
     @property
     def error(self) -> dict | None:
-        """The error estimate of FL, N (None if the solve estimated none)."""
+        """The error estimate of FL, N: ``error["ratio"] |FL|`` (None if the solve estimated none)."""
         err = self.solution.error
-        return None if err is None else {"FL_N": err * self.F0}
+        return None if err is None else {"FL_N": err["ratio"] * abs(self.FL)}
 
     def as_dict(self) -> dict:
         return {"belt": self.belt.name, "F0_N": self.F0, "FL_N": self.FL, "ratio": self.ratio,

@@ -78,7 +78,7 @@ def test_a_one_pulley_route_agrees_with_the_reference(degrees, f0):
     answer is the one the string route reaches; tests/test_wrap_angle.py), and it is found."""
     phi = degrees * DEG
     route = co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0, stability=False)  # the selection, untested
-    assert route.admissible and route.error is not None and route.error < 1e-7
+    assert route.admissible and route.error is not None and route.error["ratio"] * route.ratio < 1e-7
     found = [route, *route.alternatives]
     kinds = {s.contacts[0].kind for s in found}
     refs = [reference(f0, 5.0, 0.35, kind, phi=phi) for kind in sorted(kinds)]
@@ -132,7 +132,8 @@ def test_tol_refines_until_two_meshes_agree_and_the_difference_bounds_the_error(
     sol = co.solve_route(2e-2, BELT, ell=420.0, mesh=co.Mesh(2, 4), tol=tol)
     ladder = sol.stats["ladder"]
     assert len(ladder) >= 3 and ladder[-1][0] == str(sol.mesh)
-    assert sol.error == pytest.approx(abs(ladder[-1][1] - ladder[-2][1]), rel=1e-12) and sol.error < tol * sol.ratio
+    assert sol.error["ratio"] == pytest.approx(abs(ladder[-1][1] / ladder[-2][1] - 1), rel=1e-12)
+    assert sol.error["ratio"] < tol
     fine = co.solve_route(2e-2, BELT, ell=420.0, mesh=co.Mesh(4 * sol.mesh.arm, 4 * sol.mesh.arc))
     assert fine.kinds == sol.kinds
     assert abs(sol.ratio / fine.ratio - 1) < tol
@@ -426,7 +427,7 @@ def test_string_like_one_pulley_routes_are_the_cylinders(d, mu, phi, q):
     assert (c.s_b, c.s_c, c.wrap) == pytest.approx((ref.s_b, ref.s_c, ref.wrap), rel=1e-10)
     line = route.centre_line()
     assert line["s"][0] == 0 and line["s"][-1] == pytest.approx(ell, rel=1e-14)
-    assert route.error is not None and route.error < 1e-8
+    assert route.error is not None and route.error["ratio"] * route.ratio < 1e-8
 
 
 @pytest.mark.parametrize("extensible", [False, True])
@@ -438,7 +439,7 @@ def test_long_end_arms_of_a_route_change_nothing_but_where_the_contacts_are(exte
     short = co.solve_route(2e-2, SHORT, ell=400.0, extensible=extensible)
     long = co.solve_route(2e-2, SHORT, ell=20000.0, extensible=extensible)
     assert short.cut == 0 and long.cut > 0 and long.kinds == short.kinds == ("arc", "arc")
-    assert abs(long.ratio - short.ratio) < long.error + short.error
+    assert abs(long.ratio - short.ratio) < long.error["ratio"] * long.ratio + short.error["ratio"] * short.ratio
     eps = 1.0 if extensible else 0.0
     S0 = 19600.0 * (1 + long.fl * eps) / (2 + (long.f0 + long.fl) * eps)
     for a, b in zip(long.contacts, short.contacts):
