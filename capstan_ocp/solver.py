@@ -845,7 +845,8 @@ def _from_route(found, scene: Scene) -> Solution:
     regime = regime_for(found.kinds[0], scene.static)
     prob = problem(regime.name, found.mesh, False, scene.extensible)
     # The two regimes are generated alike (route_regime): their phases and joints match in order.
-    names = {a.name: b.name for a, b in zip(found.nlp_regime.phases + found.nlp_regime.joints, regime.phases + regime.joints)}
+    mine = found.nlp_regime
+    names = {a.name: b.name for a, b in zip(mine.phases + mine.joints, regime.phases + regime.joints)}
 
     def renamed(key):
         head, dot, tail = key.partition(".")

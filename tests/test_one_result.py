@@ -204,4 +204,5 @@ def test_two_pulleys_json_round_trip(two):
     back = co.RouteSolution.from_json(two.to_json())
     assert back.regime == two.regime and back.error == two.error and _untested(back.summary()) == _untested(two.summary())
     np.testing.assert_array_equal(back.profile.n1, two.profile.n1)
-    assert back.sensitivities()["ratio"]["mu1"] == pytest.approx(two.sensitivities()["ratio"]["mu1"], rel=1e-12)
+    mu1 = two.sensitivities()["ratio"]["mu1"]
+    assert back.sensitivities()["ratio"]["mu1"] == pytest.approx(mu1, rel=1e-12)

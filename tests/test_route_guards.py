@@ -125,7 +125,8 @@ def test_the_mirrored_route_misses_its_idler_with_the_cylinders_answer():
         sol = co.solve_route(0.02, mirrored, ell=420.0)
     assert sol.kinds == ("arc", "none") and sol.stats["start"] == "arc,none" and sol.alternatives == ()
     cylinder = co.solve(0.02, 5.0, 0.35, ell=420.0)
-    assert sol.ratio == pytest.approx(cylinder.ratio, abs=(sol.error["ratio"] + cylinder.error["ratio"]) * cylinder.ratio)
+    both = (sol.error["ratio"] + cylinder.error["ratio"]) * cylinder.ratio  # (relative estimates, made absolute)
+    assert sol.ratio == pytest.approx(cylinder.ratio, abs=both)
 
 
 def test_every_pulley_touched_keeps_the_string_law():

@@ -41,7 +41,9 @@ def test_sensitivities_match_central_differences_of_solve(f0, mu, phi):
     sol = co.solve(f0, BASE["d"], mu, BASE["xi"], BASE["ell"], phi=phi)
     sens = sol.sensitivities()
     quantities = ["ratio", "fl"] + (["s_a"] if sol.regime == "point" else ["s_b", "s_c", "wrap"])
-    assert set(sens) == set(quantities)
+    # (each contact row also under the one-pulley route's name, the same dict: tests/test_one_result.py)
+    assert set(sens) == set(quantities) | {q + "0" for q in quantities if q.startswith(("s_", "wrap"))}
+    assert all(sens[q + "0"] is sens[q] for q in quantities if q.startswith(("s_", "wrap")))
     args = dict(BASE, f0=f0, mu=mu, phi=phi)
     for p in ("f0", "d", "mu", "xi", "ell", "phi"):
         if mu == 0 and p == "mu":
