@@ -62,13 +62,17 @@ class RouteSolution(Tested):
         The fields along the whole rod (:class:`capstan_ocp.solution.Profile`): s, x, y, theta,
         kappa, the tension ``n1 = n.d1``, the shear n2, m, p2, strain, sigma; built on first access.
     error : dict or None
-        Estimate of the discretisation error (:func:`error_between`, the same keys and meaning as
-        :attr:`capstan_ocp.Solution.error` on one pulley): the difference to the solve on the
-        nested coarser mesh, relative for ``"ratio"`` (fl/f0) and each arclength, absolute
-        (radians) for each wrap; on one pulley ``"s_a"`` or ``"s_b"``, ``"s_c"``, ``"wrap"``, on
-        several ``"s_a<i>"`` or ``"s_b<i>"``, ``"s_c<i>"``, ``"wrap<i>"`` per touched pulley i;
-        ``"f0"`` too on a transition solution. With ``tol=``, the difference between the last
-        two meshes of the ladder. None if not requested (``error=False``).
+        Estimate of the discretisation error (:func:`capstan_ocp.route_results.error_between`;
+        the same keys and meaning as :attr:`capstan_ocp.Solution.error` on one pulley): the
+        difference to the solve on the nested coarser mesh, relative for ``"ratio"`` (fl/f0) and
+        each arclength, absolute (radians) for each wrap; on one pulley ``"s_a"`` or ``"s_b"``,
+        ``"s_c"``, ``"wrap"``, on several ``"s_a<i>"`` or ``"s_b<i>"``, ``"s_c<i>"``, ``"wrap<i>"``
+        per touched pulley i; ``"f0"`` too on a transition solution. With ``tol=``, the
+        difference between the last two meshes of the ladder. None if not requested
+        (``error=False``).
+    to_json, from_json
+        The whole solution as JSON and back (:meth:`to_dict`): a loaded one plots, prints its
+        summary, gives its sensitivities and serves as a warm start.
     alternatives : tuple of RouteSolution
         Other admissible equilibria found at the same load (:func:`capstan_ocp.solve_route`).
     coarse : RouteSolution or None
@@ -203,7 +207,12 @@ class RouteSolution(Tested):
 
     @property
     def failing(self) -> list:
+        """Names of the violated sign conditions."""
         return [k for k, v in self.margins.items() if v < -ADMISSIBILITY_TOL]
+
+    def violations(self) -> list:
+        """:attr:`failing`, under the cylinder's name (:meth:`capstan_ocp.Solution.violations`)."""
+        return self.failing
 
     def sensitivities(self) -> dict:
         """Derivatives of the results with respect to the route, by the implicit function theorem.

@@ -280,7 +280,14 @@ class Solution(Tested):
     regime : {"point", "arc"}
         Contact kind: a single contact point, or an extended arc.
     regime_name : str
-        The solved regime (``"static_point"``, ``"sliding_arc"``, ...).
+        The solved regime (``"static_point"``, ``"sliding_arc"``, ...); its phases and joints are
+        ``nlp_regime``.
+    kinds, contacts : tuple
+        The one-pulley route's view of the same answer (:class:`capstan_ocp.RouteSolution`):
+        ``kinds == (regime,)``, and ``contacts[0]`` a :class:`RouteContact` whose ``s_a``,
+        ``s_b``, ``s_c``, ``wrap`` and ``lambdas`` are this solution's (docs/routes.md, "The
+        result"). With ``route``, ``xi``, ``ell``, ``extensible``, ``untouched`` and ``failing``,
+        code written for a route's answer runs on a cylinder's.
     scene : Scene
     f0, fl : float
         Loading and driving forces (``fl == f0`` when ``mu == 0``).
@@ -384,6 +391,39 @@ class Solution(Tested):
         return (RouteContact(0, self.regime, geo["s_a"], geo["s_b"], geo["s_c"], self.wrap, self.f0, self.fl,
                              {f"{k}0": v for k, v in self.lambdas.items()},
                              {_pulley_margin(k): v for k, v in self.margins.items() if _pulley_margin(k)}),)
+
+    @property
+    def route(self):
+        """The scene as the one-pulley route (:meth:`capstan_ocp.routes.Route.single`): the cylinder at
+        the origin on the rod's right, the load lines at the angle phi."""
+        from .routes import Route
+
+        return Route.single(self.scene.d, self.scene.mu, self.scene.phi)
+
+    @property
+    def xi(self) -> float:
+        """The scene's bending stiffness (as :attr:`capstan_ocp.RouteSolution.xi`)."""
+        return self.scene.xi
+
+    @property
+    def ell(self) -> float:
+        """The whole rod's length (as :attr:`capstan_ocp.RouteSolution.ell`)."""
+        return self.scene.ell
+
+    @property
+    def extensible(self) -> bool:
+        """Whether the rod stretches (as :attr:`capstan_ocp.RouteSolution.extensible`)."""
+        return self.scene.extensible
+
+    @property
+    def untouched(self) -> tuple:
+        """The pulleys the rod does not touch: none (a solution of the cylinder touches it)."""
+        return ()
+
+    @property
+    def failing(self) -> list:
+        """:meth:`violations`, under the route's name."""
+        return self.violations()
 
     @property
     def nlp_regime(self) -> Regime:

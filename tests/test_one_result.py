@@ -64,6 +64,8 @@ def test_regime_kinds_and_classic_are_the_same(pair):
     assert route.regime_name == route.nlp_regime.name and cyl.nlp_regime.name == cyl.regime_name
     assert route.classic == pytest.approx(cyl.classic, rel=1e-12)
     assert route.ratio == pytest.approx(cyl.ratio, rel=1e-10)
+    assert cyl.route == route.route and (cyl.xi, cyl.ell, cyl.extensible) == (route.xi, route.ell, route.extensible)
+    assert cyl.untouched == route.untouched == () and cyl.failing == route.violations() == []
 
 
 def test_contacts_and_the_short_names_are_the_same(pair):
@@ -202,7 +204,8 @@ def test_two_pulleys_profile_ends_and_arcs(two):
 
 def test_two_pulleys_json_round_trip(two):
     back = co.RouteSolution.from_json(two.to_json())
-    assert back.regime == two.regime and back.error == two.error and _untested(back.summary()) == _untested(two.summary())
+    assert back.regime == two.regime and back.error == two.error
+    assert _untested(back.summary()) == _untested(two.summary())
     np.testing.assert_array_equal(back.profile.n1, two.profile.n1)
     mu1 = two.sensitivities()["ratio"]["mu1"]
     assert back.sensitivities()["ratio"]["mu1"] == pytest.approx(mu1, rel=1e-12)
