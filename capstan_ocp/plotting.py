@@ -579,7 +579,7 @@ def plot_sweep(res, y: str = "ratio", ax=None, classic: bool = True):
     Returns
     -------
     Axes
-        One line per regime (``point``, ``arc``; a route's kinds, ``point/arc``), and a dashed
+        One line per regime (``point``, ``arc``; a route's kinds, ``point+arc``), and a dashed
         vertical line at f0* (at each pulley's transition load on a route) when f0 is swept.
     """
     name = res.column_name(y) if y in res.columns or f"{y}0" in res.columns else y  # (one pulley: s_b is s_b0)

@@ -112,7 +112,7 @@ def sweep_route(values, route: Route | RouteScene, xi: float | None = None, ell:
         ``res[i]`` is point i's RouteSolution (None where it failed). One table row per point
         (:func:`capstan_ocp.sweep_results.route_columns`): the scene (``f0, xi, ell``, the pull
         directions, each pulley's ``d<i>, mu<i>, cx<i>, cy<i>, side<i>``), ``status``,
-        ``regime`` (the kinds joined by ``/``), ``fl``, ``ratio``, ``classic``, each pulley's
+        ``regime`` (the kinds joined by ``+``, ``RouteSolution.regime``), ``fl``, ``ratio``, ``classic``, each pulley's
         ``kind<i>``, ``s_a<i>``, ``s_b<i>``, ``s_c<i>``, ``wrap<i>``, ``tension_in<i>``,
         ``tension_out<i>``, ``ratio<i>``, ``lambda_a<i>``, ``lambda_b<i>``, ``lambda_c<i>``,
         ``f0_star<i>``, then ``error_ratio`` and ``reason``: ``res.column(name)``,

@@ -60,7 +60,7 @@ def route_columns(n: int) -> tuple:
 
     The scene: ``f0, xi, ell, extensible``, the pull directions ``pull0x, pull0y, pullLx,
     pullLy`` and per pulley ``d<i>, mu<i>, cx<i>, cy<i>, side<i>``; then ``status``, ``regime``
-    (the kinds joined by ``/``: ``"point/arc"``), ``fl``, ``ratio`` (fl/f0), ``classic``
+    (the kinds joined by ``+``: ``"point+arc"``, ``RouteSolution.regime``), ``fl``, ``ratio`` (fl/f0), ``classic``
     (``exp(sum mu_i phi_i)`` over the touched pulleys) and per pulley ``kind<i>``, ``s_a<i>``,
     ``s_b<i>``, ``s_c<i>``, ``wrap<i>``, ``tension_in<i>``, ``tension_out<i>``, ``ratio<i>``
     (their quotient), ``lambda_a<i>``, ``lambda_b<i>``, ``lambda_c<i>`` and ``f0_star<i>``: the
@@ -105,9 +105,9 @@ def route_row(scene: LoadedRoute, sol, reason: str = "") -> dict:
     row.update(extensible=bool(scene.extensible), status="failed" if sol is None else "ok",
                reason=reason if sol is None else "")
     if sol is not None:
-        err = sol.error.get("ratio") if isinstance(sol.error, dict) else sol.error
-        values.update(fl=sol.fl, ratio=sol.ratio, classic=sol.classic, error_ratio=err)
-        row["regime"] = "/".join(sol.kinds)
+        values.update(fl=sol.fl, ratio=sol.ratio, classic=sol.classic,
+                      error_ratio=sol.error["ratio"] if sol.error else math.nan)
+        row["regime"] = sol.regime  # (the kinds joined by "+": RouteSolution.regime)
         crossed = sol.stats.get("transitions", {})
         for c in sol.contacts:
             i = c.pulley

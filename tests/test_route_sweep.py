@@ -80,7 +80,7 @@ def test_the_table_holds_each_pulley_and_the_scene(short_sweep):
     rows = res.rows()
     assert [r["status"] for r in rows] == ["ok"] * 8 and res.ok.all()
     for row, sol in zip(rows, res):
-        assert row["regime"] == "/".join(sol.kinds) and row["ratio"] == sol.ratio and row["fl"] == sol.fl
+        assert row["regime"] == "+".join(sol.kinds) == sol.regime and row["ratio"] == sol.ratio and row["fl"] == sol.fl
         for c in sol.contacts:
             i = c.pulley
             assert row[f"kind{i}"] == c.kind and row[f"tension_out{i}"] == c.tension_out
@@ -91,7 +91,7 @@ def test_the_table_holds_each_pulley_and_the_scene(short_sweep):
         # fl/f0 is the product of the pulleys' shares
         assert np.prod([row[f"ratio{i}"] for i in range(2)]) == pytest.approx(row["ratio"], rel=1e-12)
         assert (row["d1"], row["mu1"], row["cx1"], row["cy1"], row["side1"]) == (8.0, 0.2, 40.0, 5.0, "left")
-    assert {r["regime"] for r in rows} == {"arc/arc", "point/arc", "point/point"}
+    assert {r["regime"] for r in rows} == {"arc+arc", "point+arc", "point+point"}
     assert res.scenes[0] == LoadedRoute(SHORT, 5e-2, 1 / 12, 120.0, False)
 
 
@@ -192,7 +192,7 @@ def test_a_long_route_sweep_has_a_short_repr():
 def test_plot_draws_any_numeric_column(short_sweep):
     ax = short_sweep.plot()
     labels = [line.get_label() for line in ax.get_lines()]
-    assert {"arc/arc", "point/arc", "point/point"} <= set(labels)
+    assert {"arc+arc", "point+arc", "point+point"} <= set(labels)
     assert sum(label.startswith("f0* of pulley") for label in labels) == 2
     ax = short_sweep.plot(y="wrap1")
     assert ax.get_ylabel() == "wrap1 (deg)"

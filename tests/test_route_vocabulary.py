@@ -140,7 +140,7 @@ def test_ipopt_is_ipopt_for_every_solve_and_agrees_with_the_default_path():
     ipopt = co.solve_route(0.02, route, method="ipopt")
     assert auto.stats["method"] == "newton"  # the fine rung of the cold start
     assert ipopt.stats["method"] == "ipopt" and not ipopt.stats.get("polished")
-    assert ipopt.ratio == pytest.approx(auto.ratio, abs=auto.error + ipopt.error)
+    assert ipopt.ratio == pytest.approx(auto.ratio, rel=auto.error["ratio"] + ipopt.error["ratio"])
     # a warm step from a guess: Newton first by default, IPOPT under "ipopt"
     assert co.solve_route(0.021, route, guess=auto, error=False).stats["method"] == "newton"
     assert co.solve_route(0.021, route, guess=auto, error=False, method="ipopt").stats["method"] == "ipopt"
