@@ -156,9 +156,12 @@ def nodes(widths: np.ndarray, degree: int) -> np.ndarray:
 def node_coordinates(h: ca.SX, degree: int) -> ca.SX:
     """:func:`nodes` as an expression in symbolic widths ``h`` (n,): a row of ``n degree + 1`` nodes."""
     tau = tableau(degree).tau
-    starts = ca.vertcat(0, ca.cumsum(h)[:-1]) if h.numel() > 1 else ca.SX(0)
-    inner = [starts[i] + h[i] * tau[j] for i in range(h.numel()) for j in range(1, degree + 1)]
-    return ca.horzcat(0, *inner)
+    n = h.numel()
+    starts = ca.vertcat(0, ca.cumsum(h)[:-1]) if n > 1 else ca.SX(0)
+    # start_i + h_i tau_j for j = 1..K, interval by interval: a (K, n) matrix read column by
+    # column, in whole-matrix operations (one entry at a time, 160 calls into CasADi each).
+    inner = ca.repmat(starts.T, degree, 1) + ca.repmat(h.T, degree, 1) * ca.repmat(ca.DM(tau[1:]), 1, n)
+    return ca.horzcat(0, ca.reshape(inner, 1, n * degree))
 
 
 @lru_cache(maxsize=None)

@@ -837,6 +837,11 @@ def _from_route(found, scene: Scene) -> Solution:
     """A one-pulley route's solution as the cylinder's: the same unknowns renamed, and Newton's
     method on the cylinder's NLP (its parameters the tilts, not pull vectors) from them.
 
+    The discrete equations are the same, so the route's answer already has the cylinder's
+    residual ``max |G| <= abstol``: the test that Newton makes before its first step. It is made
+    here on the output function alone, and the Newton solver (a Jacobian and its factorisation)
+    is built only if it fails.
+
     Raises
     ------
     ConvergenceError
@@ -854,6 +859,15 @@ def _from_route(found, scene: Scene) -> Solution:
     tilts = (scene.tilt, scene.tilt)
     params = prob.parameters(nlp_scalars(scene, tilts, found.cut), found.widths)
     w0 = prob.unknowns.pack({renamed(k): v for k, v in found.values.items()}, prob.scale_vector(params))
+    from .assembler import NEWTON_OPTIONS
+
+    values = prob.evaluate(w0, params)
+    resid = float(values["residual"][0])
+    if resid <= NEWTON_OPTIONS["abstol"] and np.all(np.isfinite(w0)):
+        # Newton's own first test (max |G| <= abstol) stops here with w0 unchanged: its
+        # solver need not be built (half the build of this problem, bench/first_solve.md).
+        stats = {"status": "converged_abstol", "iterations": 0, "residual": resid, "method": "newton"}
+        return finish_solution(prob, scene, w0, params, found.sigma, found.widths, stats, tilts, values)
     w, stats, values = prob.solve(params, w0, "newton")
     return finish_solution(prob, scene, w, params, found.sigma, found.widths, stats, tilts, values)
 
