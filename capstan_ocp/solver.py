@@ -38,6 +38,7 @@ import math
 import time
 import warnings
 from functools import lru_cache
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -801,7 +802,7 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
                                 extensible=scene.extensible, mesh=mesh, error=False, stability=False)
             sol = _from_route(found, scene)
             others = [_from_route(a, scene) for a in found.alternatives]
-            coarse = None if found.coarse is None else _from_route(found.coarse, scene)
+            coarse = None if found.coarse is None else _rung_scalars(found.coarse)
         except CapstanError as exc:
             return None, exc
     solve_time = time.perf_counter() - t0
@@ -829,8 +830,26 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
             return _returned(reached, error, method), None
     if error and coarse is not None:
         sol.error = _differences(sol, coarse)
-        sol.stats.update(error_time=0.0, error_method=f"compared with {coarse.stats['mesh']} (the cold start's rung)")
+        sol.stats.update(error_time=0.0, error_method=f"compared with {found.coarse.mesh} (the cold start's rung)")
     return _returned(sol, error, method), None
+
+
+def _rung_scalars(coarse) -> SimpleNamespace:
+    """What :func:`_differences` reads of the one-pulley route's coarse rung: fl/f0, the
+    contact arclengths (None where the regime has none) and the wrap.
+
+    They are the cylinder's numbers without carrying the rung over (:func:`_from_route`, which
+    builds the cylinder's NLP on the coarse mesh for nothing else): the same unknowns and the
+    same expressions (arclengths ``S0 + s0``, ``S0 + s0 + L``) give the same floats, and the
+    ratio is fl/f0 of the same two unknowns.
+    """
+    c = coarse.contacts[0]
+
+    def opt(v):
+        return None if math.isnan(v) else v
+
+    return SimpleNamespace(ratio=coarse.ratio, f0=coarse.f0, s_a=opt(c.s_a), s_b=opt(c.s_b), s_c=opt(c.s_c),
+                           wrap=c.wrap)
 
 
 def _from_route(found, scene: Scene) -> Solution:
