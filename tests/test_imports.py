@@ -71,7 +71,8 @@ def test_the_command_line_solve_loads_no_heavy_library():
 
 def test_a_first_solve_builds_only_what_it_solves():
     """One IPOPT solver (the route's coarse rung), one Newton solver (the route's default mesh),
-    three NLPs; the cylinder's NLP on the coarse mesh (the error estimate's rung) is not built."""
+    three NLPs; neither the cylinder's Newton solvers nor its NLP on the coarse mesh (the error
+    estimate's rung) are built."""
     out = _run("""
 import json
 import casadi as ca
@@ -93,6 +94,8 @@ sol = co.solve(0.02, 5, 0.35)
 assert sol.regime == "arc" and sol.error["ratio"] > 0
 print(json.dumps(built))
 """)
-    assert len(out["nlpsol"]) == 1 and out["nlpsol"][0].startswith("nlp_route"), out
-    assert len(out["rootfinder"]) == 1 and out["rootfinder"][0].startswith("newton_route"), out
+    assert out["nlpsol"] == ["nlp_route_arc"], out
+    # At most the route's Newton solver (none if Newton's method is not a CasADi rootfinder);
+    # never the cylinder's, which the route's answer does not need.
+    assert len(out["rootfinder"]) <= 1 and all("route" in name for name in out["rootfinder"]), out
     assert sorted(out["assemble"]) == ["route_arc 16/32", "route_arc 8/16", "sliding_arc 16/32"], out
