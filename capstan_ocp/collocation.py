@@ -159,7 +159,8 @@ def node_coordinates(h: ca.SX, degree: int) -> ca.SX:
     n = h.numel()
     starts = ca.vertcat(0, ca.cumsum(h)[:-1]) if n > 1 else ca.SX(0)
     # start_i + h_i tau_j for j = 1..K, interval by interval: a (K, n) matrix read column by
-    # column, in whole-matrix operations (one entry at a time, 160 calls into CasADi each).
+    # column. Whole-matrix operations build the same expressions in 7 calls into CasADi, where
+    # one node at a time took 4 calls a node (a call costs tens of microseconds).
     inner = ca.repmat(starts.T, degree, 1) + ca.repmat(h.T, degree, 1) * ca.repmat(ca.DM(tau[1:]), 1, n)
     return ca.horzcat(0, ca.reshape(inner, 1, n * degree))
 
