@@ -156,9 +156,13 @@ def nodes(widths: np.ndarray, degree: int) -> np.ndarray:
 def node_coordinates(h: ca.SX, degree: int) -> ca.SX:
     """:func:`nodes` as an expression in symbolic widths ``h`` (n,): a row of ``n degree + 1`` nodes."""
     tau = tableau(degree).tau
-    starts = ca.vertcat(0, ca.cumsum(h)[:-1]) if h.numel() > 1 else ca.SX(0)
-    inner = [starts[i] + h[i] * tau[j] for i in range(h.numel()) for j in range(1, degree + 1)]
-    return ca.horzcat(0, *inner)
+    n = h.numel()
+    starts = ca.vertcat(0, ca.cumsum(h)[:-1]) if n > 1 else ca.SX(0)
+    # start_i + h_i tau_j for j = 1..K, interval by interval: a (K, n) matrix read column by
+    # column. Whole-matrix operations build the same expressions in 7 calls into CasADi, where
+    # one node at a time took 4 calls a node (a call costs tens of microseconds).
+    inner = ca.repmat(starts.T, degree, 1) + ca.repmat(h.T, degree, 1) * ca.repmat(ca.DM(tau[1:]), 1, n)
+    return ca.horzcat(0, ca.reshape(inner, 1, n * degree))
 
 
 @lru_cache(maxsize=None)

@@ -38,6 +38,7 @@ import math
 import time
 import warnings
 from functools import lru_cache
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -796,7 +797,7 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
                                 extensible=scene.extensible, mesh=mesh, error=False, stability=False)
             sol = _from_route(found, scene)
             others = [_from_route(a, scene) for a in found.alternatives]
-            coarse = None if found.coarse is None else _from_route(found.coarse, scene)
+            coarse = None if found.coarse is None else _rung_scalars(found.coarse)
         except CapstanError as exc:
             return None, exc
     solve_time = time.perf_counter() - t0
@@ -824,13 +825,36 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
             return _returned(reached, error, method), None
     if error and coarse is not None:
         sol.error = _differences(sol, coarse)
-        sol.stats.update(error_time=0.0, error_method=f"compared with {coarse.stats['mesh']} (the cold start's rung)")
+        sol.stats.update(error_time=0.0, error_method=f"compared with {found.coarse.mesh} (the cold start's rung)")
     return _returned(sol, error, method), None
+
+
+def _rung_scalars(coarse) -> SimpleNamespace:
+    """What :func:`_differences` reads of the one-pulley route's coarse rung: fl/f0, the
+    contact arclengths (None where the regime has none) and the wrap.
+
+    They are the cylinder's numbers without carrying the rung over (:func:`_from_route`, which
+    builds the cylinder's NLP on the coarse mesh for nothing else): the same unknowns and the
+    same expressions (arclengths ``S0 + s0``, ``S0 + s0 + L``) give the same floats, and the
+    ratio is fl/f0 of the same two unknowns.
+    """
+    c = coarse.contacts[0]
+
+    def opt(v):
+        return None if math.isnan(v) else v
+
+    return SimpleNamespace(ratio=coarse.ratio, f0=coarse.f0, s_a=opt(c.s_a), s_b=opt(c.s_b), s_c=opt(c.s_c),
+                           wrap=c.wrap)
 
 
 def _from_route(found, scene: Scene) -> Solution:
     """A one-pulley route's solution as the cylinder's: the same unknowns renamed, and Newton's
     method on the cylinder's NLP (its parameters the tilts, not pull vectors) from them.
+
+    The discrete equations are the same, so the route's answer already has the cylinder's
+    residual ``max |G| <= abstol``: the test that Newton makes before its first step. It is made
+    here on the output function alone, and the Newton solver (a Jacobian and its factorisation)
+    is built only if it fails.
 
     Raises
     ------
@@ -850,6 +874,15 @@ def _from_route(found, scene: Scene) -> Solution:
     tilts = (scene.tilt, scene.tilt)
     params = prob.parameters(nlp_scalars(scene, tilts, found.cut), found.widths)
     w0 = prob.unknowns.pack({renamed(k): v for k, v in found.values.items()}, prob.scale_vector(params))
+    from .assembler import NEWTON_OPTIONS
+
+    values = prob.evaluate(w0, params)
+    resid = float(values["residual"][0])
+    if resid <= NEWTON_OPTIONS["abstol"] and np.all(np.isfinite(w0)):
+        # Newton's own first test (max |G| <= abstol) stops here with w0 unchanged: its
+        # solver need not be built (half the build of this problem, bench/first_solve.md).
+        stats = {"status": "converged_abstol", "iterations": 0, "residual": resid, "method": "newton"}
+        return finish_solution(prob, scene, w0, params, found.sigma, found.widths, stats, tilts, values)
     w, stats, values = prob.solve(params, w0, "newton")
     return finish_solution(prob, scene, w, params, found.sigma, found.widths, stats, tilts, values)
 
