@@ -23,8 +23,10 @@ Hessian. The smallest eigenvalue of ``Z^T H Z v = e Z^T M Z v`` (M the metric ``
 """
 from __future__ import annotations
 
+import contextlib
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -105,6 +107,29 @@ class StabilityReport:
 # The discrete rod: energy, constraints, the reduced Hessian
 
 
+@lru_cache(maxsize=1)
+def _blas_controller():
+    """threadpoolctl's view of the BLAS numpy calls (found once: 2 ms), or None without it."""
+    try:
+        from threadpoolctl import ThreadpoolController
+    except ImportError:  # pragma: no cover - a declared dependency
+        return None
+    return ThreadpoolController()
+
+
+def one_blas_thread():
+    """A scope in which numpy's BLAS runs on one thread (20 us to enter).
+
+    The test's dense algebra (an SVD, a Cholesky factor, its inverse and a symmetric
+    eigenproblem, of order ~400) is too small to gain from threads, and OpenBLAS's threads spin
+    when the cores are busy: on 2 cores shared with other work (pytest -n 2, a sweep over
+    processes) one 400 x 400 ``eigh`` took 1655 ms with OpenBLAS's 2 threads and 173 ms on
+    one (bench/stability_threads.md). The scope changes nothing outside it.
+    """
+    controller = _blas_controller()
+    return contextlib.nullcontext() if controller is None else controller.limit(limits=1, user_api="blas")
+
+
 def _positions(r0, theta, h):
     """Node positions ``r_k = r_0 + sum_{j<k} h_j d1(theta_j)``, shape (N + 1, 2)."""
     steps = h[:, None] * np.stack([np.cos(theta), np.sin(theta)], axis=1)
@@ -153,6 +178,11 @@ def reduced_hessian(theta, r0, h, xi, loads, couples=None, circles=(), lines=(),
         Hessian of the Lagrangian, with the sliding points' envelope term), ``G`` (the constraints'
         Jacobian), ``gradient``.
     """
+    with one_blas_thread():  # (the dense algebra of order ~400: one thread, see one_blas_thread)
+        return _reduced_hessian(theta, r0, h, xi, loads, couples, circles, lines, closure, metric_length, multipliers)
+
+
+def _reduced_hessian(theta, r0, h, xi, loads, couples, circles, lines, closure, metric_length, multipliers) -> dict:
     theta, h = np.asarray(theta, dtype=float), np.asarray(h, dtype=float)
     N = theta.size
     n = N + 2

@@ -269,3 +269,20 @@ def test_the_summary_says_why_a_swapped_answer_is_the_answer():
     text = sol.summary()
     assert "(this one is the one the stability rule returns)" in text and "stable   None" in text
     assert "loading path" not in text
+
+
+def test_the_dense_algebra_runs_on_one_blas_thread_and_restores_the_count():
+    """stability.one_blas_thread limits numpy's BLAS to one thread inside its scope only."""
+    from threadpoolctl import threadpool_info
+
+    from capstan_ocp.stability import one_blas_thread
+
+    def counts():
+        return [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
+
+    before = counts()
+    assert before, "numpy's BLAS is not seen by threadpoolctl"
+    with one_blas_thread():
+        inside = counts()
+    assert inside == [1] * len(before)
+    assert counts() == before
