@@ -18,15 +18,17 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .collocation import graded_widths, nodes
+from .guess import cold_guess
 from .mesh import Mesh
-from .regimes import Arm, Regime
+from .regimes import Arm, Regime, regime_for
 from .routes import Pulley, Route, StringRoute, string_route
+from .scene import Scene
 from .solution import TAIL_LENGTHS, straight_parts
 
 if TYPE_CHECKING:
     from .route_results import RouteSolution
 
-__all__ = ["Path", "string_path", "path_of", "string_kinds", "end_arms", "moved_contacts", "values_from_path",
+__all__ = ["Path", "string_path", "tail_path", "lone_pulley_frame", "path_of", "string_kinds", "end_arms", "moved_contacts", "values_from_path",
            "route_params", "layout", "cut_of"]
 
 #: Half the angle of the arc that a point contact opens into when its curvature bound fails.
@@ -176,6 +178,88 @@ def string_path(route: Route, string: StringRoute, f0: float, xi: float, ell: fl
     straight(st.liftoff[-1], theta[-1], L1, T)
     arrays = [np.concatenate(a) for a in zip(*parts)]
     return Path(*arrays, contacts=contacts, fl=T)
+
+
+def lone_pulley_frame(route: Route) -> tuple[float, float] | None:
+    """A one-pulley route as the cylinder's scene of :func:`Route.single` moved rigidly.
+
+    With the pulley on the rod's right, ``Route.single(d, mu, phi)`` pulls along
+    ``e0 = (-sin b, -cos b)`` and ``eL = (sin b, -cos b)``, ``b = (pi - phi)/2``, so
+    ``e0 . eL = -cos phi`` and ``e0 x eL = sin phi``; the route is that scene turned by
+    ``rho = angle(pull0) - angle(e0)`` about the pulley's centre (and, on the rod's left,
+    mirrored in the line ``y = cy`` first). Returns ``(phi, rho)`` in the mirrored frame, or
+    None for a route over several pulleys.
+    """
+    if len(route.pulleys) != 1:
+        return None
+    sg = route.pulleys[0].sigma
+    e0 = np.array([route.pull0[0], sg * route.pull0[1]])
+    eL = np.array([route.pullL[0], sg * route.pullL[1]])
+    phi = math.atan2(float(e0[0] * eL[1] - e0[1] * eL[0]), -float(e0 @ eL)) % (2 * math.pi)
+    b = 0.5 * (math.pi - phi)
+    rho = math.atan2(e0[1], e0[0]) - math.atan2(-math.cos(b), -math.sin(b))
+    return phi, rho
+
+
+def tail_path(route: Route, f0: float, xi: float, ell: float, kind: str, n: int = 80) -> Path | None:
+    """The cold start of one pulley as a path: each free arm the tail of an infinite elastica.
+
+    The guess of :func:`capstan_ocp.guess.cold_guess` (the load's point of contact from the
+    force balance, or an arc from the touch-down angle of the tails), made in the cylinder's
+    frame of :func:`lone_pulley_frame` and moved onto the route. Far below a pulley's
+    transition load the string route is a poor start (its arms lie far from the tangents of
+    the bent rod); this one is the start a lone cylinder has always had. The internal force is
+    ``-f0 e0`` on the loaded arm and ``fl eL`` on the driving arm; on an arc, ``n1`` of the
+    guess along the tangent and ``n2`` its touch-down value, then ``mu n1 / (2 R)``.
+
+    Returns None where there is no such frame (several pulleys, mu = 0, or a wrap the cylinder's
+    scene does not take).
+    """
+    frame = lone_pulley_frame(route)
+    q = route.pulleys[0]
+    if frame is None or q.mu == 0:
+        return None
+    phi, rho = frame
+    try:
+        scene = Scene(f0, q.d, q.mu, xi, ell, phi)
+    except ValueError:
+        return None
+    regime = regime_for(kind, False)
+    sigma = [np.linspace(0.0, 1.0, n) for _ in regime.phases]
+    v = cold_guess(regime, scene, sigma)
+    fl, R, b = float(np.ravel(v["fl"])[0]), scene.R, scene.tilt
+    e0, eL = np.array([-math.sin(b), -math.cos(b)]), np.array([math.sin(b), -math.cos(b)])
+    parts, s0, contacts = [], 0.0, {}
+    for ph, sg in zip(regime.phases, sigma):
+        L = float(np.ravel(v[f"{ph.name}.L"])[0])
+        s = s0 + L * sg
+        if isinstance(ph, Arm):
+            force = -f0 * e0 if ph.force == "f0" else fl * eL
+            parts.append((s, v[f"{ph.name}.x"], v[f"{ph.name}.y"], v[f"{ph.name}.th"], v[f"{ph.name}.kappa"],
+                          np.full(n, force[0]), np.full(n, force[1])))
+        else:
+            wrap = float(np.ravel(v[f"{ph.name}.wrap"])[0])
+            alpha = float(np.ravel(v[f"{regime.joints[0].name}.alpha"])[0]) - wrap * sg
+            th = alpha - math.pi / 2
+            n1 = np.asarray(v[f"{ph.name}.n1"], dtype=float)
+            n2 = q.mu * n1 / (2 * R)
+            n2[0] = float(np.ravel(v[f"{ph.name}.n2b"])[0])
+            c, sn = np.cos(th), np.sin(th)
+            parts.append((s, R * np.cos(alpha), R * np.sin(alpha), th, np.full(n, -1 / R),
+                          n1 * c - n2 * sn, n1 * sn + n2 * c))
+            contacts[0] = ("arc", s0, s0 + L, float(np.ravel(v[f"{regime.joints[-1].name}.lambda2"])[0]))
+        s0 += L
+    if kind == "point":
+        a = float(np.ravel(v[f"{regime.phases[0].name}.L"])[0])
+        contacts[0] = ("point", a, a, float(np.ravel(v[f"{regime.joints[0].name}.lambda2"])[0]))
+    s, x, y, th, kappa, nx, ny = (np.concatenate(c) for c in zip(*parts))
+    # Onto the route: turned by rho, then mirrored on the rod's left (y -> -y turns every angle
+    # and curvature over), then moved to the pulley's centre.
+    sg, c, sn = q.sigma, math.cos(rho), math.sin(rho)
+    x, y = c * x - sn * y, sn * x + c * y
+    nx, ny = c * nx - sn * ny, sn * nx + c * ny
+    return Path(s, q.center[0] + x, q.center[1] + sg * y, sg * (th + rho), sg * kappa, nx, sg * ny,
+                contacts=contacts, fl=fl)
 
 
 def _unwrapped(directions, wraps, sigmas) -> np.ndarray:

@@ -58,7 +58,7 @@ from .display import progress_bar
 from .errors import (ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, ToleranceNotReached,
                      UntouchedPulleyWarning, detail_of, plain_margins, strain_warning)
 from .regimes import Arc, route_regime
-from .route_paths import (Path, cut_of, end_arms, layout, path_of, route_params, string_kinds, string_path,
+from .route_paths import (Path, cut_of, end_arms, layout, path_of, route_params, string_kinds, string_path, tail_path,
                           values_from_path)
 from .route_results import RouteContact, RouteSolution, route_solution
 from .routes import Pulley, Route, StringRoute, obstruction, string_route, string_wraps
@@ -271,7 +271,9 @@ def _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free) -> "Rou
     except ConvergenceError:  # a stiff scene can need the finer mesh from the start
         return _ipopt_alone(_from_path(rod, regime, mesh, scalars, path, f0, free))
     fine = route_problem(regime, mesh, free, extensible)
-    widths, sigma = layout(regime, mesh, route, path, xi)
+    # The fine mesh is graded from the coarse answer's geometry, not from the start's: a start far
+    # from the answer (the elastica tails' equal arms) would leave a mesh graded for another rod.
+    widths, sigma = layout(regime, mesh, route, path_of(coarse), xi)
     params = fine.parameters(scalars, widths)
     w0 = fine.unknowns.resample(route_problem(regime, coarse.mesh, free, extensible).unknowns, coarse.w,
                                 coarse.sigma, sigma)
@@ -599,8 +601,13 @@ def _cold(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
     # it, keep the word, and the transition branches give alternatives (_with_alternatives).
     single = not _two_equilibria_possible(route, string)
     estimates = _estimated_transitions(route, string, xi)
+    # A lone pulley wrapped less than half a turn starts below its transition load as a lone
+    # cylinder always has, from the elastica tails (tail_path): 4 or 5 IPOPT iterations on the
+    # coarse rung, 15 ms against 62 to 88 for the branch from the transition load (f0 = 1e-4).
+    sol = _from_tails(route, f0, xi, ell, mesh, extensible, estimates, failures) if single else None
     deep = single and len(estimates) == 1 and all(f0 < DEEP * f for f in estimates.values())
-    sol = _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures) if deep else None
+    if sol is None and deep:
+        sol = _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures)
     if sol is None:
         sol = _from_starts(route, string, f0, xi, ell, mesh, extensible, failures)
     # A string route that crosses itself is no rod's shape (its starts fail self_contact): the
@@ -674,6 +681,27 @@ def _at_transition(route, string, i, f_est, xi, ell, mesh, extensible) -> tuple:
     if not at.f0 > 0:
         raise ConvergenceError(f"the transition problem of pulley {i} converged to f0 = {at.f0:.3g}, not a load")
     return at, kinds
+
+
+def _from_tails(route, f0, xi, ell, mesh, extensible, estimates: dict, failures: list) -> RouteSolution | None:
+    """A lone pulley's load below its estimated transition load, from the elastica-tail path
+    (:func:`capstan_ocp.route_paths.tail_path`) of a point contact, the active set changing it
+    if its sign conditions fail. None above that load (the string route is as good a start
+    there: the same time, measured in bench/one_code_path.md), on a route with no such path, or
+    if it fails."""
+    if not estimates or f0 >= min(estimates.values()):
+        return None
+    kind = "point"
+    path = tail_path(route, f0, xi, ell, kind)
+    if path is None:
+        return None
+    try:
+        sol = _select(route, (kind,), f0, xi, ell, mesh, extensible, path, None, "ipopt")
+    except (ConvergenceError, NoEquilibriumError) as exc:
+        failures.append((isinstance(exc, NoEquilibriumError), f"from the elastica tails ({kind}): {detail_of(exc)}"))
+        return None
+    sol.stats["start"] = f"elastica tails ({kind})"
+    return sol
 
 
 def _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures: list) -> RouteSolution | None:
