@@ -87,6 +87,33 @@ def test_a_one_pulley_route_agrees_with_the_reference(degrees, f0):
         assert any(_same_as_reference(route, ref, 40.0) for ref in refs)
 
 
+def _moved(route: Route, turn: float, centre: tuple, side: str) -> Route:
+    """A one-pulley route moved rigidly: mirrored in the pulley's horizontal line onto ``side``,
+    turned by ``turn`` about the pulley's centre, and the centre put at ``centre``."""
+    (q,) = route.pulleys
+    sg = 1.0 if side == "right" else -1.0
+    c, s = math.cos(turn), math.sin(turn)
+
+    def moved(v):
+        x, y = v[0], sg * v[1]
+        return (c * x - s * y, s * x + c * y)
+
+    return Route((Pulley(centre, q.d, q.mu, side),), moved(route.pull0), moved(route.pullL))
+
+
+@pytest.mark.parametrize("degrees, f0, turn, side", [(180, 1e-4, 0.0, "right"), (90, 3e-4, 2.0, "left"),
+                                                     (30, 1e-3, -2.5, "right"), (170, 3e-4, 4.0, "left")])
+def test_a_lone_pulley_far_below_its_transition_starts_from_the_elastica_tails(degrees, f0, turn, side):
+    """Below its estimated transition load a lone pulley starts from the elastica tails
+    (route_paths.tail_path), in whatever place and orientation, on either side of the rod: the
+    rod moved rigidly is the same rod, so the answer is the reference's point contact of the
+    cylinder's scene, to 1e-9."""
+    route = _moved(Route.single(5.0, 0.35, degrees * DEG), turn, (7.0, -3.0), side)
+    sol = co.solve_route(f0, route, ell=40.0, stability=False)
+    assert sol.stats["start"] == "elastica tails (point)"
+    assert _same_as_reference(sol, reference(f0, 5.0, 0.35, "point", phi=degrees * DEG), 40.0)
+
+
 @pytest.mark.parametrize("degrees, f0", [(250, 1e-3), (300, 5.62e-4)])
 def test_a_one_pulley_route_reports_the_second_equilibrium(degrees, f0):
     """Past 200 degrees these loads have two admissible point contacts: the one the string route
