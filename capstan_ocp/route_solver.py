@@ -281,7 +281,10 @@ def _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free) -> "Rou
     fine = route_problem(regime, mesh, free, extensible)
     # The fine mesh is graded from the coarse answer's geometry, not from the start's: a start far
     # from the answer (the elastica tails' equal arms) would leave a mesh graded for another rod.
-    widths, sigma = layout(regime, mesh, route, path_of(coarse), xi)
+    # (path_of gives the whole rod: the part the NLP leaves out is trimmed again.)
+    answer = path_of(coarse)
+    answer = answer.trimmed(*straight_parts(cut, f0, coarse.fl, extensible)) if cut else answer
+    widths, sigma = layout(regime, mesh, route, answer, xi)
     params = fine.parameters(scalars, widths)
     w0 = fine.unknowns.resample(route_problem(regime, coarse.mesh, free, extensible).unknowns, coarse.w,
                                 coarse.sigma, sigma)
