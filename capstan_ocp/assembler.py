@@ -30,6 +30,7 @@ from .builder import SCALAR_PARAMS, SCENE_PARAMS, Builder, Formulation, scene_pa
 from .errors import ConvergenceError
 from .joints import build_ends, build_joint, joint_angle
 from .mesh import Mesh
+from .newton import Newton
 from .phases import PHASE_BUILDERS
 from .regimes import REGIMES, Arc, Regime
 
@@ -154,6 +155,7 @@ class Problem:
     _ipopt: object = field(default=None, repr=False)
     _blocks: object = field(default=None, repr=False)
     _newton: object = field(default=None, repr=False)
+    _newton_loop: object = field(default=None, repr=False)
     _sensitivity: object = field(default=None, repr=False)
     _evaluators: dict = field(default_factory=dict, repr=False)
 
@@ -208,11 +210,25 @@ class Problem:
 
     @property
     def newton(self) -> ca.Function:
-        """Newton's method on ``G(w, p) = 0`` (CasADi rootfinder, sparse QR), built once."""
+        """CasADi's ``fast_newton`` rootfinder on ``G(w, p) = 0`` (sparse QR), built once.
+
+        The reference for :attr:`newton_loop`, which takes the same iterates
+        at less cost per step; ``solve(..., method="fast_newton")`` uses it.
+        """
         if self._newton is None:
             self._newton = self._timed_build(lambda: ca.rootfinder(
                 f"newton_{self.regime.name}", NEWTON_PLUGIN, {"x": self.w, "p": self.p, "g": self.g}, NEWTON_OPTIONS))
         return self._newton
+
+    @property
+    def newton_loop(self) -> Newton:
+        """Newton's method on ``G(w, p) = 0`` with :data:`NEWTON_OPTIONS` (:class:`capstan_ocp.newton.Newton`),
+        built once: the iterates of :attr:`newton`, one buffered CasADi call per part of a step."""
+        if self._newton_loop is None:
+            self._newton_loop = self._timed_build(lambda: Newton(
+                self.w, self.p, self.g, NEWTON_OPTIONS["abstol"], NEWTON_OPTIONS["abstolStep"],
+                NEWTON_OPTIONS["max_iter"]))
+        return self._newton_loop
 
     @property
     def blocks(self) -> ca.Function:
@@ -233,6 +249,10 @@ class Problem:
 
     def solve(self, params: np.ndarray, w0: np.ndarray, method: str = "ipopt") -> tuple[np.ndarray, dict, dict]:
         """Solve from ``w0`` by IPOPT or Newton; raise ConvergenceError unless it succeeded.
+
+        ``method`` is ``"ipopt"``, ``"newton"`` (:attr:`newton_loop`) or
+        ``"fast_newton"`` (CasADi's rootfinder, :attr:`newton`: the same
+        iterates, kept as the reference of the tests and the bench).
 
         Holds :data:`CASADI_LOCK` throughout (the solver call and its statistics).
 
@@ -257,11 +277,16 @@ class Problem:
             return self._solve(params, w0, method)
 
     def _solve(self, params, w0, method):
-        if method == "newton":
-            newton = self._evaluator("newton", self.newton)
-            w = newton(w0, params)
-            st = newton.stats()
-            values = self.evaluate(w, params)
+        if method in ("newton", "fast_newton"):
+            if method == "newton":
+                newton = self.newton_loop
+                w, values = newton.solve(w0, params, lambda w: self._finished(w, params))
+                st = newton.stats
+            else:  # CasADi's rootfinder: the same iterates (the reference of tests/test_newton.py and bench/)
+                newton = self._evaluator("newton", self.newton)
+                w, values = newton(w0, params), None
+                st = newton.stats()
+            values = self.evaluate(w, params) if values is None else values
             resid = float(values["residual"][0])
             stats = {"status": st.get("return_status", ""), "iterations": int(st.get("iter_count", -1)),
                      "residual": resid, "method": "newton"}
@@ -296,6 +321,11 @@ class Problem:
         if not finite or resid > 1e-7:
             raise ConvergenceError(f"{self.regime.name}: residual {resid:.2e} after IPOPT reported success")
         return w, stats, values
+
+    def _finished(self, w: np.ndarray, params: np.ndarray) -> tuple[dict, float]:
+        """:meth:`evaluate` at ``w`` and its residual ``||G(w)||_inf`` (Newton's last check)."""
+        values = self.evaluate(w, params)
+        return values, float(values["residual"][0])
 
     def residual(self, w: np.ndarray, params: np.ndarray) -> float:
         """Largest scaled equation residual ``max |G(w, p)|``."""
