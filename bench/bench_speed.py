@@ -5,9 +5,11 @@ All in one process, side by side, medians over repeats (NLPs built beforehand un
 * a warm sweep point (the d = 5, mu = 0.35 line of Fig. 15, 100 loads): capstan_ocp's Newton
   steps (``method="auto"``) and IPOPT steps (``method="ipopt"``, the old path) on Mesh(8, 16, 5) and
   on the default mesh; solve_bvp warm-started from the neighbouring solution; the quadrature
-  reference; errors in fl/f0 against the reference on every 5th load;
+  reference; errors in fl/f0 against the reference on every 5th load; the Newton steps also with the
+  0.6 Newton (CasADi's fast_newton, bench/bench_newton_step.py's ``old_newton``), in turns with the new;
 * the Fig. 15 sweep, 4 diameters x 100 loads, serial;
-* a cold ``solve`` at 12 loads from 1e-4 to 0.5 (with its error estimate), capstan_ocp both ways,
+* a cold ``solve`` at 12 loads from 1e-4 to 0.5 (with its error estimate), capstan_ocp both ways
+  (and with the 0.6 Newton),
   solve_bvp from the same cold profile (tol = 1e-8), and the reference;
 * the first solve in a fresh interpreter after ``import capstan_ocp`` (subprocesses), and the wall
   time of ``capstan-ocp solve 0.02 5 0.35`` (subprocesses);
@@ -31,12 +33,15 @@ import subprocess
 import sys
 import time
 import warnings
+from contextlib import nullcontext
 
 import numpy as np
 
 import capstan_ocp as co
 from capstan_ocp.peer_bvp import solve_bvp_regime
 from capstan_ocp.reference import reference
+
+from bench_newton_step import old_newton  # noqa: E402  (bench/ is the script's directory)
 
 DIAMETERS = (1.0, 2.0, 5.0, 10.0)
 F0S = np.geomspace(1e-4, 1e-1, 100)
@@ -50,6 +55,19 @@ t = time.perf_counter(); co.solve(0.02, 5.0, 0.35); t_first = time.perf_counter(
 t = time.perf_counter(); co.solve(0.021, 5.0, 0.35); t_second = time.perf_counter() - t
 print(json.dumps(dict(import_s=t_imp, first_s=t_first, second_s=t_second)))
 """
+
+
+#: The 0.6 Newton (CasADi's fast_newton rootfinder) in place of capstan_ocp.newton's loop: the baseline row.
+AUTO_06 = "auto, 0.6 Newton (fast_newton)"
+
+
+def _method(method: str) -> str:
+    return "auto" if method == AUTO_06 else method
+
+
+def _newton_of(method: str):
+    """The context a row runs in: the 0.6 Newton for AUTO_06, the package as it is otherwise."""
+    return old_newton() if method == AUTO_06 else nullcontext()
 
 
 def _median(fn, repeats):
@@ -69,14 +87,20 @@ def warm_points(repeats):
     """Per-point cost of a sweep step, both solvers, both meshes; peer and reference on a subsample."""
     rows = {}
     for label, mesh in MESHES.items():
-        for method in ("auto", "ipopt"):
-            co.sweep(F0S, 5.0, 0.35, mesh=mesh, error=False, method=method)  # builds
-            per = []
-            for _ in range(repeats):
-                res = co.sweep(F0S, 5.0, 0.35, mesh=mesh, error=False, method=method)
-                per.append(statistics.median(s.stats["wall_time"] for s in res.solutions[1:]))
-            errs = [abs(s.ratio / _ref_ratio(f, 5.0, 0.35, s.regime) - 1) for f, s in list(zip(F0S, res))[::5]]
-            rows[(label, method)] = dict(ms=1e3 * statistics.median(per), err=max(errs), methods=res.stats["methods"])
+        methods = ("auto", AUTO_06, "ipopt")
+        for method in methods:
+            with _newton_of(method):
+                co.sweep(F0S, 5.0, 0.35, mesh=mesh, error=False, method=_method(method))  # builds
+        per, res = {m: [] for m in methods}, {}
+        for _ in range(repeats):  # the three paths in turns
+            for method in methods:
+                with _newton_of(method):
+                    res[method] = co.sweep(F0S, 5.0, 0.35, mesh=mesh, error=False, method=_method(method))
+                per[method].append(statistics.median(s.stats["wall_time"] for s in res[method].solutions[1:]))
+        for method in methods:
+            errs = [abs(s.ratio / _ref_ratio(f, 5.0, 0.35, s.regime) - 1) for f, s in list(zip(F0S, res[method]))[::5]]
+            rows[(label, method)] = dict(ms=1e3 * statistics.median(per[method]), err=max(errs),
+                                         methods=res[method].stats["methods"])
     # solve_bvp, warm-started from the neighbouring capstan_ocp solution, and the reference.
     line = co.sweep(F0S, 5.0, 0.35, error=False)
     peer, ref, peer_err = [], [], []
@@ -113,18 +137,21 @@ def cold(repeats):
     drifts during the run biases neither), with the error against the reference."""
     loads = np.geomspace(1e-4, 0.5, 12)
     out = {}
+    methods = ("auto", AUTO_06, "ipopt")
     for f in loads:
-        for method in ("auto", "ipopt"):
-            co.solve(f, 5.0, 0.35, method=method)  # builds
-    times = {m: {i: [] for i in range(len(loads))} for m in ("auto", "ipopt")}
+        for method in methods:
+            with _newton_of(method):
+                co.solve(f, 5.0, 0.35, method=_method(method))  # builds
+    times = {m: {i: [] for i in range(len(loads))} for m in methods}
     sols = {}
     for _ in range(repeats):
         for i, f in enumerate(loads):
-            for method in ("auto", "ipopt"):
-                t = time.perf_counter()
-                sols[(method, i)] = co.solve(f, 5.0, 0.35, method=method)
-                times[method][i].append(time.perf_counter() - t)
-    for method in ("auto", "ipopt"):
+            for method in methods:
+                with _newton_of(method):
+                    t = time.perf_counter()
+                    sols[(method, i)] = co.solve(f, 5.0, 0.35, method=_method(method))
+                    times[method][i].append(time.perf_counter() - t)
+    for method in methods:
         per = [statistics.median(times[method][i]) for i in range(len(loads))]
         errs = [abs(sols[(method, i)].ratio / _ref_ratio(f, 5.0, 0.35, sols[(method, i)].regime) - 1)
                 for i, f in enumerate(loads)]
@@ -288,8 +315,8 @@ def main(repeats: int = 5, map_scenes: int = 100_000):
     print("| solver | mesh | per point | error in fl/f0 | steps taken |")
     print("|---|---|---|---|---|")
     for (label, method), r in w.items():
-        solver = {"auto": "capstan_ocp, Newton steps (auto)", "ipopt": "capstan_ocp, IPOPT steps (old path)"}.get(
-            method, label)
+        solver = {"auto": "capstan_ocp, Newton steps (auto)", "ipopt": "capstan_ocp, IPOPT steps (old path)",
+                  AUTO_06: "capstan_ocp, Newton steps (auto), 0.6 Newton (fast_newton), same run"}.get(method, label)
         mesh = label if method else "-"
         print(f"| {solver} | {mesh} | {r['ms']:.2f} ms | {r['err']:.1e} | {r['methods'] or ''} |")
     print("\nThe Fig. 15 sweep, 4 diameters x 100 loads, serial")
@@ -304,6 +331,7 @@ def main(repeats: int = 5, map_scenes: int = 100_000):
     print("| solver | median | max | worst error in fl/f0 |")
     print("|---|---|---|---|")
     labels = {"auto": "capstan_ocp solve (IPOPT on 8/16, Newton on 16/32; the estimate from the two)",
+              AUTO_06: "capstan_ocp solve, its Newton the 0.6 one (fast_newton), same run",
               "ipopt": "capstan_ocp solve(method='ipopt') (IPOPT on 16/32, and again for the estimate)",
               "solve_bvp": "solve_bvp from the same cold profile, tol = 1e-8",
               "reference": "reference (quadrature + root find)"}
