@@ -125,6 +125,34 @@ def linear_solvers(prob, w0, params) -> dict:
     return rows, check
 
 
+def chord(prob, w0, params) -> tuple[list, list, dict]:
+    """Measured, not used: Newton's residuals against those of the chord method (the Jacobian at w0
+    factorised once, reused by every step), and what a chord step costs: the residual alone, and a
+    solve with the factorisation cached (CasADi's ``"qr"`` Linsol with ``cache``)."""
+    n = prob.n_eq
+    jac = ca.jacobian(prob.g, prob.w)
+    gj = _Evaluator(ca.Function("gj", [prob.w, prob.p], [ca.vertcat(prob.g, jac.nz[:])]))
+    g_only = _Evaluator(ca.Function("g", [prob.w, prob.p], [prob.g]))
+    a, b = ca.MX.sym("J", jac.sparsity()), ca.MX.sym("G", n)
+    cached = _Evaluator(ca.Function("qr_cached", [a, b], [ca.solve(a, b, "qr", {"cache": 1})]))
+    seqs = []
+    for reuse in (False, True):
+        x, seq, jnz = w0.copy(), [], None
+        for _ in range(20):
+            out = gj(x, params)
+            seq.append(float(np.max(np.abs(out[:n]))))
+            if seq[-1] <= 1e-13:
+                break
+            jnz = out[n:] if jnz is None or not reuse else jnz
+            x = x - cached(jnz, out[:n])
+        seqs.append(seq)
+    out = gj(w0, params)
+    jnz, g = out[n:], out[:n]
+    costs = timed({"residual alone (SX call, buffers)": lambda: g_only(w0, params),
+                   "solve with the factorisation cached": lambda: cached(jnz, g)}, 9, 20)
+    return seqs[0], seqs[1], costs
+
+
 def timed(rows: dict, rounds: int, batch: int) -> dict:
     """Median over rounds of each row's per-call median in a batch, wall and CPU, the rows taken in turns."""
     wall = {k: [] for k in rows}
@@ -161,6 +189,12 @@ def main(rounds: int = 15, batch: int = 20):
     print("|---|---|---|")
     for k, (tw, tc) in timed(rows, rounds, batch).items():
         print(f"| {k} | {tw:.0f} | {tc:.0f} |")
+    newton_seq, chord_seq, costs = chord(prob, w0, params)
+    print("\nMeasured, not used: the chord method (the first Jacobian's factorisation reused)")
+    print("  Newton's residuals: " + ", ".join(f"{r:.1e}" for r in newton_seq))
+    print("  chord's residuals:  " + ", ".join(f"{r:.1e}" for r in chord_seq))
+    for k, (tw, tc) in costs.items():
+        print(f"  {k}: {tw:.0f} us wall, {tc:.0f} us CPU")
     lin, check = linear_solvers(prob, w0, params)
     fast = {k: f for k, f in lin.items() if callable(f) and "lapacklu" not in k and "lsqr" not in k
             and "dense" not in k}

@@ -233,7 +233,7 @@ def builds() -> list:
             ("transition problem, 4/8 mesh (orders the regimes)", "sliding_point", co.Mesh(4, 8), True, "ipopt"),
             ("arc regime, 8/16 mesh (IPOPT's cold start, and the estimate's rung)", "sliding_arc", co.Mesh(8, 16),
              False, "ipopt"),
-            ("arc regime, default mesh (Newton to the answer)", "sliding_arc", co.Mesh(), False, "newton"),
+            ("arc regime, default mesh (Newton to the answer)", "sliding_arc", co.Mesh(), False, "newton_loop"),
             ("arc regime, default mesh, IPOPT (the old path and the fallback; not built by a first solve)",
              "sliding_arc", co.Mesh(), False, "ipopt")):
         t = time.perf_counter()
