@@ -17,7 +17,8 @@ not inflate) are given. The parts:
 * what else was tried for the linear solve: the other CasADi Linsol plugins, and SciPy's SuperLU
   (``splu``), each factorising and solving the same Jacobian.
 
-Run: ``python bench/bench_newton_step.py [--rounds 15] [--batch 20]``
+Run: ``python bench/bench_newton_step.py [--rounds 15] [--batch 20]``; with ``--landings``, only where Newton
+steps land by the residual they start from (what sizes ``capstan_ocp.newton.PREDICT_CONVERGED``).
 """
 from __future__ import annotations
 
@@ -153,6 +154,44 @@ def chord(prob, w0, params) -> tuple[list, list, dict]:
     return seqs[0], seqs[1], costs
 
 
+def landings() -> list:
+    """Where a Newton step lands, by the residual it starts from: over every step of two sweeps
+    (d = 1 and 5, mu = 0.35, 100 loads, with the error estimates) and 12 cold solves, the pairs
+    (residual before, residual after), recorded by running every solve's Newton once more without
+    the output function's check. It sizes PREDICT_CONVERGED."""
+    import warnings
+
+    from capstan_ocp.newton import Newton, _norm_inf
+
+    pairs, solve = [], Newton.solve
+
+    def recorded(self, w0, params, finish=None):
+        seq, call = [], self._gj.call
+
+        def counting():
+            call()
+            seq.append(_norm_inf(self.g))
+        self._gj.call = counting
+        try:
+            solve(self, w0, params)
+        finally:
+            self._gj.call = call
+        pairs.extend(zip(seq[:-1], seq[1:]))
+        return solve(self, w0, params, finish)
+
+    Newton.solve = recorded
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            for d in (1.0, 5.0):
+                co.sweep(F0S, d, 0.35, error=True)
+            for f in np.geomspace(1e-4, 0.5, 12):
+                co.solve(f, 5.0, 0.35)
+    finally:
+        Newton.solve = solve
+    return pairs
+
+
 def timed(rows: dict, rounds: int, batch: int) -> dict:
     """Median over rounds of each row's per-call median in a batch, wall and CPU, the rows taken in turns."""
     wall = {k: [] for k in rows}
@@ -172,7 +211,18 @@ def timed(rows: dict, rounds: int, batch: int) -> dict:
     return {k: (1e6 * statistics.median(wall[k]), 1e6 * statistics.median(cpu[k])) for k in rows}
 
 
-def main(rounds: int = 15, batch: int = 20):
+def main(rounds: int = 15, batch: int = 20, landing: bool = False):
+    if landing:
+        pairs = np.array(landings())
+        print(f"Where a Newton step lands ({len(pairs)} steps of 2 sweeps and 12 cold solves)")
+        print("| residual before the step | steps | landed at or below 1e-13 |")
+        print("|---|---|---|")
+        edges = [0.0, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, np.inf]
+        for lo, hi in zip(edges[:-1], edges[1:]):
+            m = (pairs[:, 0] > lo) & (pairs[:, 0] <= hi)
+            if m.any():
+                print(f"| ({lo:.0e}, {hi:.0e}] | {int(m.sum())} | {(pairs[m, 1] <= 1e-13).mean():.0%} |")
+        return
     setup = _setup()
     prob, w0, params = setup[2], setup[4], setup[5]
     jac_nnz = ca.jacobian(prob.g, prob.w).nnz()
@@ -214,5 +264,6 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--rounds", type=int, default=15)
     ap.add_argument("--batch", type=int, default=20)
+    ap.add_argument("--landings", action="store_true", help="only: where Newton steps land (PREDICT_CONVERGED)")
     a = ap.parse_args()
-    main(a.rounds, a.batch)
+    main(a.rounds, a.batch, a.landings)

@@ -25,8 +25,9 @@ come from one SX function, written into a preallocated numpy array through
 CasADi's buffer interface; the QR solve reads its two inputs from views of
 that array and writes the step into another: no argument conversion anywhere.
 And the last evaluation, the one that only finds the residual below
-``abstol``, is left to the caller's output function when the step before was
-small (:attr:`Newton.finish`): its ``residual`` output is ``||G||_inf`` of
+``abstol``, is left to the caller's output function when the step before started
+from a residual at or below :data:`PREDICT_CONVERGED` (``finish`` of
+:meth:`Newton.solve`): its ``residual`` output is ``||G||_inf`` of
 the same expressions, and the caller evaluates it at the solution anyway.
 That saves one Jacobian evaluation per solve (a quarter of them on a warm
 sweep point, which takes three steps).
@@ -42,8 +43,11 @@ __all__ = ["Newton", "PREDICT_CONVERGED"]
 #: convergence is quadratic, ``||G(w_{k+1})|| ~ C ||G(w_k)||^2`` with C of order one here: the
 #: residuals of a warm sweep point are 1.7e-2, 5.1e-4, 4.9e-8, 6.9e-15). The next residual is then
 #: taken from the caller's output function rather than a Jacobian evaluation. A wrong guess costs
-#: one output evaluation, never an answer.
-PREDICT_CONVERGED = 1e-7
+#: one output evaluation (~120 us), never an answer; a right one saves a Jacobian's (~90 us). Over
+#: the steps of 2 sweeps (d = 1, 5; with the error estimates) and 12 cold solves, those that started
+#: from a residual in (1e-9, 1e-8] landed below 1e-13 in 100% of cases, (1e-8, 1e-7] 98%,
+#: (1e-7, 1e-6] 72%, (1e-6, 1e-5] 14%, above 1e-5 never (bench/newton_step.md).
+PREDICT_CONVERGED = 1e-6
 
 
 def _norm_inf(x: np.ndarray) -> float:
