@@ -192,6 +192,20 @@ def landings() -> list:
     return pairs
 
 
+def condensing_primitives() -> dict:
+    """Measured, not built: what the numpy primitives of condensing each interval's collocation stages
+    would cost at this regime's sizes (2 arms x 16 intervals, 4 states, degree 5: a 20 x 20 block per
+    interval with the end knot, ~9 columns besides). Random data of those shapes."""
+    rng = np.random.default_rng(0)
+    jnz = rng.standard_normal(5245)
+    idx = rng.integers(0, jnz.size, size=(32, 20, 29))
+    blocks = np.empty((32, 20, 29))
+    a = rng.standard_normal((32, 20, 20)) + 5 * np.eye(20)
+    b = rng.standard_normal((32, 20, 10))
+    return {"gather the 32 interval blocks from the nonzeros (np.take)": lambda: np.take(jnz, idx, out=blocks),
+            "batched solve of the 32 blocks, 10 right-hand sides (np.linalg.solve)": lambda: np.linalg.solve(a, b)}
+
+
 def timed(rows: dict, rounds: int, batch: int) -> dict:
     """Median over rounds of each row's per-call median in a batch, wall and CPU, the rows taken in turns."""
     wall = {k: [] for k in rows}
@@ -244,6 +258,9 @@ def main(rounds: int = 15, batch: int = 20, landing: bool = False):
     print("  Newton's residuals: " + ", ".join(f"{r:.1e}" for r in newton_seq))
     print("  chord's residuals:  " + ", ".join(f"{r:.1e}" for r in chord_seq))
     for k, (tw, tc) in costs.items():
+        print(f"  {k}: {tw:.0f} us wall, {tc:.0f} us CPU")
+    print("\nMeasured, not built: numpy primitives of a condensing of the interval blocks")
+    for k, (tw, tc) in timed(condensing_primitives(), rounds, batch).items():
         print(f"  {k}: {tw:.0f} us wall, {tc:.0f} us CPU")
     lin, check = linear_solvers(prob, w0, params)
     fast = {k: f for k, f in lin.items() if callable(f) and "lapacklu" not in k and "lsqr" not in k
