@@ -100,7 +100,9 @@ class Newton:
                              [self.x, self.p], self._gj_out)
         a = ca.MX.sym("J", jac.sparsity())
         b = ca.MX.sym("G", n)
-        self._qr = _Buffered(ca.Function("newton_qr", [a, b], [ca.solve(a, b, "qr")]),
+        # eps = 0: no singularity test, as in fast_newton (the "qr" Linsol's default, 1e-12 on the
+        # smallest |R_ii|, fails the call and leaves the step as it was); a singular J gives inf or NaN.
+        self._qr = _Buffered(ca.Function("newton_qr", [a, b], [ca.solve(a, b, "qr", {"eps": 0.0})]),
                              [self._jnz, self.g], self.dx)
         self.stats = {}
 
@@ -132,6 +134,8 @@ class Newton:
                 status, it = "converged_abstol", k
                 break
             self._qr.call()
+            if self._qr.buf.ret():  # a failed call leaves dx stale: never take it
+                dx[:] = np.nan
             factorizations += 1
             x -= dx  # fast_newton: casadi_axpy(n, -1., step, x), the same rounding
             if _norm_inf(dx) <= self.abstol_step:

@@ -85,6 +85,19 @@ def test_a_start_at_the_root_takes_no_step_and_a_far_one_fails_as_before():
     assert outcomes[0][:2] == outcomes[1][:2]
 
 
+@pytest.mark.parametrize("name", ["point", "arc"])
+def test_a_singular_start_fails_as_before(name):
+    """From w = 0 the Jacobian is singular (the QR meets zero pivots): the iterates turn non-finite
+    exactly as fast_newton's do, at the same step and with the same status."""
+    prob, w0, params = _warm(*SCENES[name][:4])
+    outcomes = []
+    for method in ("newton", "fast_newton"):
+        with pytest.raises(co.CapstanError, match="non-finite iterate") as exc:
+            prob.solve(params, np.zeros_like(w0), method)
+        outcomes.append(str(exc.value))
+    assert outcomes[0] == outcomes[1]
+
+
 def test_norm_skips_nan_as_casadi_does():
     assert _norm_inf(np.array([np.nan, -2.0, 1.0])) == 2.0
     assert _norm_inf(np.array([np.nan, np.nan])) == 0.0
