@@ -27,11 +27,12 @@ for p in ("mu0", "mu1", "d0", "d1", "cy1"):
 sol.plot().figure.savefig(out / "route.png", dpi=120, bbox_inches="tight")
 print(f"wrote {out / 'route.png'}")
 
-loads = np.geomspace(0.3, 1e-4, 30)
-swept = co.sweep_route(loads, scene.route, scene.xi, scene.ell, extensible=scene.extensible)
-for s in swept:
-    for i, f_star in s.stats.get("transitions", {}).items():
-        print(f"pulley {i}: point contact below f0 = {f_star:.6g}, arc above")
-ratios = [s.ratio for s in swept]
-print(f"fl/f0 along f0 = 0.3 .. 1e-4: {ratios[0]:.4f} .. {ratios[-1]:.4f} (least {min(ratios):.4f}); "
+loads = np.geomspace(0.02, 1e-4, 30)  # (the largest tension stays below the 5% strain limit)
+swept = co.sweep_route(loads, scene)  # a SweepResult: the table of every point, one row per load
+for i, f_star in swept.transitions.items():
+    print(f"pulley {i}: point contact below f0 = {f_star:.6g}, arc above")
+ratios = swept.ratio
+print(f"fl/f0 along f0 = 0.02 .. 1e-4: {ratios[0]:.4f} .. {ratios[-1]:.4f} (least {min(ratios):.4f}); "
       f"classic exp(sum mu phi) = {sol.classic:.4f}")
+swept.to_csv(out / "route_sweep.csv")
+print(f"wrote {out / 'route_sweep.csv'} ({len(swept)} rows, columns {', '.join(swept.columns[:6])}, ...)")

@@ -50,15 +50,13 @@ def main(out_dir="figures", quick: bool = False):
             drawn.plot(ax=axes[0, col])
         axes[0, col].set_title(f"{name} at f0 = {f_draw:g}, to scale: fl/f0 = {drawn.ratio:.5g} "
                                f"(classic {drawn.classic:.4g}); contacts {', '.join(drawn.kinds)}", fontsize=9)
-        sols = co.sweep_route(loads, route, ell=ell)
+        res = co.sweep_route(loads, route, ell=ell)  # a SweepResult; res.transitions: each pulley's f0*
         ax = axes[1, col]
-        ax.semilogx(loads, [s.ratio for s in sols], "-", color=color, label="fl/f0, with bending")
-        for s in sols:
-            for i, f_star in s.stats.get("transitions", {}).items():
-                y = float(np.interp(f_star, loads[::-1], [t.ratio for t in sols][::-1]))
-                mark_transition(ax, f_star, y, color=color)
-                ax.annotate(f"{i}", (f_star, y), textcoords="offset points", xytext=(0, 8), fontsize=7,
-                            ha="center")
+        ax.semilogx(loads, res.ratio, "-", color=color, label="fl/f0, with bending")
+        for i, f_star in res.transitions.items():
+            y = float(np.interp(f_star, loads[::-1], res.ratio[::-1]))
+            mark_transition(ax, f_star, y, color=color)
+            ax.annotate(f"{i}", (f_star, y), textcoords="offset points", xytext=(0, 8), fontsize=7, ha="center")
         ax.axhline(co.string_route(route).ratio, ls=":", color="k", lw=1.2, label="classic exp(sum mu phi)")
         ax.axhline(thick_rod_law(route), ls="--", color=color, lw=1, label="thick-rod laws, multiplied")
         ax.set_xlabel("f0 / EA")

@@ -54,6 +54,8 @@ def test_route_belt_drive(tmp_path):
     assert stars.keys() == {0, 1} and stars[1] < stars[0]
     assert co.solve_route(stars[0] * 1.02, scene).kinds[0] == "arc"
     _png(tmp_path / "route.png")
+    table = co.SweepResult.from_csv(tmp_path / "route_sweep.csv")  # the sweep's table, loaded back
+    assert len(table) == 30 and table.transitions == pytest.approx(stars, rel=1e-5)
 
 
 @pytest.mark.parametrize("name", sorted(p.name for p in EXAMPLES.glob("*.py")))
