@@ -26,15 +26,18 @@ the solution: :class:`~capstan_ocp.errors.NoEquilibriumError`.
 arclength and where each contact lies on it, the string route's or a solution's. A contact that
 changes kind moves its ends, and the new regime's phases are read off the path between them.
 
-**Cold solves.** From the string route at the load: first each pulley's contact as its
-estimated transition load says, then every pulley an arc, then every one a point. Where the
+**Cold solves.** A lone pulley wrapped less than half a turn, below its estimated transition
+load, starts as a lone cylinder always has: from the elastica tails of a point contact
+(:func:`capstan_ocp.route_paths.tail_path`). Otherwise from the string route at the load: first
+each pulley's contact as its estimated transition load says, then every pulley an arc, then
+every one a point. The fine rung of a cold solve is graded from the coarse rung's answer. Where the
 string route crosses itself (no rod's shape) and these fail, the same starts from the string
 routes over fewer of its pulleys that clear every pulley and do not cross themselves, the largest
 sets first: a rod that misses the others. If none leads
 to an equilibrium (bending dominates: point contacts, arms far from the tangents), from a
 pulley's transition load, located directly from the string route there, down to the load by
 continuation; on one pulley far below its estimated transition load (a third of it), this comes
-first. (Not past half a turn of wrap on a pulley, where a load can have more than one
+first when the elastica tails fail. (Not past half a turn of wrap on a pulley, where a load can have more than one
 equilibrium and the string route's starts decide.) Last,
 the string route's starts at loads 4, 16, ... times larger, up to the string-like load where the
 elastica length is a twentieth of the smallest radius, and from the first that succeeds back
