@@ -64,7 +64,7 @@ def varied(route: Route, f0: float, xi: float, ell: float, vary: str, value: flo
 
 def sweep_route(values, route: Route | RouteScene, xi: float | None = None, ell: float | None = None, *,
                 vary: str = "f0", f0: float | None = None, extensible: bool | None = None, mesh: Mesh = DEFAULT_MESH,
-                error: bool = False, transitions: bool = True, progress: bool | None = None,
+                error: bool = True, transitions: bool = True, progress: bool | None = None,
                 method: str = "auto") -> SweepResult:
     """Solve a route along a list of values of one parameter by continuation, each step warm-started from the last.
 
@@ -91,7 +91,9 @@ def sweep_route(values, route: Route | RouteScene, xi: float | None = None, ell:
     f0 : float, optional
         The load when another parameter is swept (required then).
     error : bool, optional
-        Estimate each point's discretisation error of fl/f0 (the column ``error_ratio``).
+        Estimate each point's discretisation error (default, as :func:`capstan_ocp.sweep`;
+        :func:`capstan_ocp.route_solver.error_estimate`, ``res[i].error`` and the column
+        ``error_ratio``); ``False`` skips the second solve per point.
     transitions : bool, optional
         Along f0: when pulley i's contact changes between a point and an arc from one point to
         the next, locate the load f0*_i where it does (:func:`capstan_ocp.route_transition`):
@@ -248,4 +250,4 @@ def route_transitions(route: Route | RouteScene, xi: float | None = None, ell: f
     method = route_method(method)
     scene = RouteScene.of(route, xi, ell, extensible)
     return sweep_route(np.geomspace(hi, lo, points), scene.route, scene.xi, scene.ell, extensible=scene.extensible,
-                       mesh=mesh, method=method).transitions
+                       mesh=mesh, method=method, error=False).transitions
