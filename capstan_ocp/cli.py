@@ -158,7 +158,7 @@ def _parser() -> argparse.ArgumentParser:
         q.add_argument("--out", help="CSV file to write (without --out, --npz or --json: the CSV goes to stdout)")
         q.add_argument("--npz", help="numpy archive to write")
         q.add_argument("--json", action="store_true", help="print the table as JSON, one object per point")
-        q.add_argument("--plot", help="PNG of fl/f0 and the wrap along the sweep")
+        q.add_argument("--plot", help="image (PNG, PDF, SVG, ...) of fl/f0 and the wrap along the sweep")
         q.add_argument("--allow-failures", action="store_true",
                        help="exit 0 even when some points failed (they are reported all the same)")
 
@@ -198,7 +198,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="range of the swept parameter other than f0 (evenly spaced; angles may use deg)")
     q.add_argument("--load", type=_number, help="the load f0 when another parameter is swept")
     sweep_outputs(q, 100)
-    q = add("belt", help="a belt in SI units: one of Section 7, a TOML file, or --E --H --W --L")
+    q = add("belt", help="a belt in SI units: one the paper measured (steel, polyurethane), a TOML file, "
+                         "or --E --H --W --L")
     q.add_argument("belt", nargs="?", help="steel, polyurethane, or a belt file (TOML); omit to give every field")
     q.add_argument("--F0", type=_number, default=9.81, help="load in newtons (default: %(default)s N)")
     q.add_argument("--D", type=_number, help="cylinder diameter in metres (default: the file's, else 0.05)")
@@ -216,7 +217,7 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--D", type=_number, help="cylinder diameter in metres, with --belt (default 0.05)")
     q.add_argument("--mu0", type=_number, help="starting friction (default: median classic estimate)")
     q.add_argument("--fit-xi", action="store_true", help="fit the bending stiffness xi as well")
-    q.add_argument("--plot", help="PNG of the data, the fitted model and the classic law")
+    q.add_argument("--plot", help="image (PNG, PDF, SVG, ...) of the data, the fitted model and the classic law")
     q.add_argument("--json", action="store_true", help="print the fit (mu, its error, the per-load columns) as JSON")
     q = add("route", help="a rod over several pulleys, with bending (the route in a TOML file)")
     q.add_argument("file", help="route file (TOML: pull0, pullL, [[pulley]] center, d, mu, side; xi, ell, "
@@ -668,8 +669,9 @@ def main(argv=None) -> int:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", StrainWarning)
             status = _run(args, _given(argv))
-        for w in caught:  # one line each, after the answer
-            print(f"capstan-ocp: warning: {w.message}", file=sys.stderr)
+        for w in caught:  # one line each, after the answer, in the command line's words
+            text = str(w.message).replace("solve with extensible=True", "solve with --extensible")
+            print(f"capstan-ocp: warning: {text}", file=sys.stderr)
         return status
     except _CannotWrite as exc:
         print(f"capstan-ocp: {exc}", file=sys.stderr)

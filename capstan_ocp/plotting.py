@@ -597,11 +597,15 @@ def plot_sweep(res, y: str = "ratio", ax=None, classic: bool = True):
     plot = ax.semilogx if res.vary == "f0" else ax.plot
     regime = res.column("regime", rows)
     colours = {"point": "tab:blue", "arc": "tab:green"}
-    for k, kind in enumerate(dict.fromkeys(r for r in regime if r)):
+    # Colours by the regimes' sorted names, not by their order along the sweep (the same regime
+    # keeps its colour whichever way a sweep runs), and a marker at each point: a regime met at
+    # one point alone is a marker, not an invisible line.
+    others = [kind for kind in sorted({r for r in regime if r}) if kind not in colours]
+    for kind in sorted({r for r in regime if r}):
         part = np.where(regime == kind, vals, np.nan)
         if np.isfinite(part).any():
-            plot(x, part, "-", color=colours.get(kind, f"C{k + 2}"), lw=1.5,
-                 label=f"{kind} contact" if kind in colours else kind)
+            colour = colours.get(kind, f"C{(others.index(kind) + 4) % 10}" if kind in others else None)
+            plot(x, part, "-o", color=colour, lw=1.5, ms=2.5, label=f"{kind} contact" if kind in colours else kind)
     if y == "ratio" and classic:
         plot(x, res.column("classic", rows), ":", color="k", lw=1,
              label="classic capstan exp(mu phi)" if res.pulleys is None else "classic exp(sum mu phi)")
@@ -610,7 +614,7 @@ def plot_sweep(res, y: str = "ratio", ax=None, classic: bool = True):
                                                                    for i, v in res.transitions.items()}
         for k, (name, star) in enumerate(stars.items()):
             if star:
-                ax.axvline(star, color="tab:red", ls="--" if k % 2 == 0 else "-.", lw=1, label=f"{name} = {star:.4g}")
+                ax.axvline(star, color="0.35", ls="--" if k % 2 == 0 else "-.", lw=1, label=f"{name} = {star:.4g}")
     ax.set_xlabel(AXIS_LABELS.get(res.vary, res.vary))
     ax.set_ylabel({"ratio": "fl / f0", "wrap": "wrap (deg)"}.get(y, f"{y} (deg)" if y.startswith("wrap") else y))
     sc = res.scene

@@ -111,7 +111,7 @@ def _unit(name: str, v) -> np.ndarray:
     n = float(np.hypot(*a))
     if n == 0:
         raise ValueError(f"{name} must be a non-zero direction, got {v!r}")
-    return a / n
+    return [float(c) for c in a / n]  # (plain floats: a route's repr reads as it was written)
 
 
 @dataclass(frozen=True)
@@ -308,7 +308,7 @@ def string_wraps(route: Route, touched) -> dict:
     return {i: float(w) for i, w in zip(touched, string_route(sub).wraps)}
 
 
-def default_length(route: Route) -> float:
+def default_length(route: "Route | RouteScene") -> float:
     """The rod length of a route scene whose ``ell`` is not given: the paper's rod past the first pulley.
 
     .. math::
@@ -332,7 +332,8 @@ def default_length(route: Route) -> float:
 
     Parameters
     ----------
-    route : Route
+    route : Route or RouteScene
+        A route, or a route scene (the rule for its route, whatever ``ell`` the scene holds).
 
     Returns
     -------
@@ -355,7 +356,7 @@ def default_length(route: Route) -> float:
     >>> math.isclose(default_length(r), 40 + st.spans[0] + r.pulleys[1].R * st.wraps[1], rel_tol=1e-15)
     True
     """
-    string = string_route(route)
+    string = string_route(getattr(route, "route", route))  # (a RouteScene holds its route)
     return ROD_LENGTH + float(string.spans.sum() + string.wrapped_length[1:].sum())
 
 
@@ -524,7 +525,9 @@ class RouteScene:
         data = read_toml(path, "route", ("pulley", "pull0", "pullL") + ROD_KEYS, FILE_TYPES)
         missing = [k for k in ("pulley", "pull0", "pullL") if k not in data]
         if missing:
-            raise ValueError(f"route file {path}: {', '.join(missing)} must be given")
+            words = {"pulley": "at least one [[pulley]] table", "pull0": "pull0 (the direction f0 pulls)",
+                     "pullL": "pullL (the direction fl pulls)"}
+            raise ValueError(f"route file {path}: {', '.join(words[k] for k in missing)} must be given")
         pulleys = data["pulley"] if isinstance(data["pulley"], list) else [data["pulley"]]
         keys = tuple(PULLEY_TYPES)
         made = []

@@ -226,10 +226,12 @@ class SweepResult:
 
     @property
     def transitions(self) -> dict:
-        """On a route swept along f0: pulley index -> the load at which its contact changed between
-        a point and an arc (the last, if it changed more than once); empty on the cylinder."""
+        """Along f0: pulley index -> the load at which its contact changed between a point and an
+        arc (the last, if it changed more than once); on the cylinder ``{0: f0*}`` (its one
+        pulley, as a one-pulley route's), empty if f0* is not known or f0 is not swept."""
         if self.pulleys is None:
-            return {}
+            star = self.f0_star if self.vary == "f0" else None
+            return {} if star is None else {0: star}
         rows = self.rows()
         out = {}
         for i in range(self.pulleys):
@@ -437,7 +439,7 @@ class SweepResult:
         elif self.transitions:
             out.append(("f0*", ", ".join(f"pulley {i} {number(v)}" for i, v in self.transitions.items())))
         if self.table is not None:
-            out.append(("loaded", "table only (from_csv): no profiles"))
+            out.append(("loaded", "table only (from a file): no solutions"))
         if "wall_time" in self.stats:
             out.append(("wall time", f"{self.stats['wall_time']:.3g} s"))
         return out

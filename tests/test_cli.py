@@ -128,7 +128,8 @@ def test_angles_in_multiples_of_pi(capsys):
 def test_strain_beyond_the_inextensible_model_warns():
     """The steel belt at 100 kN: fl/f0 from the inextensible model at a strain of about 50%."""
     proc = _cli("belt", "steel", "--F0", "100000")
-    assert proc.returncode == 0 and "warning:" in proc.stderr and "extensible" in proc.stderr
+    assert proc.returncode == 0 and "warning:" in proc.stderr and "solve with --extensible" in proc.stderr
+    assert "extensible=True" not in proc.stderr  # the command line's words, not the Python keyword
     quiet = _cli("belt", "steel", "--F0", "9.81")
     assert "warning" not in quiet.stderr
 

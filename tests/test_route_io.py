@@ -72,7 +72,7 @@ def test_a_route_scene_names_its_bad_field(kw, match):
 
 
 @pytest.mark.parametrize("text, match", [
-    ("pull0 = [0, -1]\npullL = [0, 1]\n", "pulley must be given"),
+    ("pull0 = [0, -1]\npullL = [0, 1]\n", r"at least one \[\[pulley\]\] table must be given"),
     ("width = 3\n" + ROUTE_TOML, "unknown keys width"),
     (ROUTE_TOML.replace("d = 8.0", "d = -8.0"), "pulley 1: d must be > 0"),
     (ROUTE_TOML.replace('side = "left"', 'side = "left"\nradius = 2'), "pulley 1: unknown keys radius"),

@@ -72,6 +72,7 @@ def test_a_one_pulley_route_sweep_is_the_cylinders_sweep(vary, values, fixed):
         assert route.transitions.keys() == {0}
         assert route.transitions[0] == pytest.approx(cyl.f0_star, rel=1e-10)
         assert route.transitions[0] == pytest.approx(co.transition_force(5.0, 0.35, ell=40.0), rel=1e-10)
+        assert cyl.transitions == {0: cyl.f0_star}  # one sweep result: the cylinder's one pulley too
 
 
 def test_the_table_holds_each_pulley_and_the_scene(short_sweep):
@@ -159,9 +160,10 @@ def test_a_sweep_along_a_pulley_field_reads_back_its_parameter(tmp_path):
 
 def test_a_cylinder_table_still_reads_as_the_cylinders():
     res = co.sweep([0.002, 0.02], 5.0, 0.35, error=False)
-    assert res.columns == COLUMNS and res.pulleys is None and res.transitions == {}
+    assert res.columns == COLUMNS and res.pulleys is None and res.transitions == {0: res.f0_star}
     back = co.SweepResult.from_csv(res.to_csv())
     assert back.columns == COLUMNS and isinstance(back.scene, co.Scene)
+    assert back.transitions == pytest.approx(res.transitions, rel=1e-15)
 
 
 def test_a_failed_point_is_recorded_and_the_sweep_goes_on():
@@ -187,6 +189,20 @@ def test_a_long_route_sweep_has_a_short_repr():
     assert len(text.splitlines()) <= 15 and len(text) < 1500
     assert "40 along f0: 40 admissible" in text and "pulley 0" in text
     assert res._repr_html_().count("<tr><td>") == 11  # ten points and "..."
+
+
+def test_a_regime_met_at_one_point_is_drawn_and_keeps_its_colour_whichever_way_the_sweep_runs(short_sweep):
+    """Every point is marked (a regime met once is a marker, not an invisible line), and a regime's
+    colour is set by its name, not by where the sweep meets it first."""
+    def colours(ax):
+        return {ln.get_label(): ln.get_color() for ln in ax.get_lines() if "+" in ln.get_label()}
+
+    ax = short_sweep.plot()
+    for ln in ax.get_lines():
+        if "+" in ln.get_label():
+            assert ln.get_marker() == "o" and np.isfinite(ln.get_ydata()).sum() >= 1
+    backward = co.sweep_route(short_sweep.values[::-1], SHORT, ell=120.0, error=False)
+    assert colours(backward.plot()) == colours(ax)
 
 
 def test_plot_draws_any_numeric_column(short_sweep):

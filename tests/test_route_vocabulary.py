@@ -70,6 +70,14 @@ def test_the_default_length_is_long_enough_for_the_routes_of_the_tests_and_examp
         route_solver.check_route(route, 1 / 12, default_length(route))
 
 
+def test_the_rule_of_a_route_scene_is_the_rule_of_its_route_and_a_route_reads_as_written():
+    scene = RouteScene(TWO, ell=99.0)
+    assert default_length(scene) == default_length(TWO) != 99.0
+    single = Route.single(5.0, 0.35)
+    assert all(type(c) is float for c in (*single.pull0, *single.pullL))
+    assert "np.float64" not in repr(single) and "pull0=(-0.0, -1.0)" in repr(single)
+
+
 def test_a_one_pulley_route_and_the_cylinder_are_one_scene_by_default():
     """The issue's example: s_b was 17.40 by co.solve and 197.40 by co.solve_route."""
     cyl = co.solve(0.02, 5.0, 0.35)
