@@ -116,7 +116,7 @@ def cold_guess(regime: Regime, scene: Scene, sigma: list[np.ndarray], tilts: tup
         Tilts of the two load lines; default the scene's symmetric ``(b, b)``.
     ell : float, optional
         Length of the collocated rod, if shorter than the scene's (the end arms'
-        straight far parts left out: :func:`capstan_ocp.solver._cut`).
+        straight far parts left out: :func:`capstan_ocp.tails.cut_length`).
 
     Returns
     -------

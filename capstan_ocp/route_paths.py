@@ -13,20 +13,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .collocation import graded_widths, nodes
+from .collocation import nodes
 from .guess import cold_guess
-from .mesh import Mesh
+from .mesh import Mesh, graded_phase_widths
 from .regimes import Arm, Regime, regime_for
 from .routes import Pulley, Route, StringRoute, string_route
 from .scene import Scene
-from .solution import TAIL_LENGTHS, straight_parts
-
-if TYPE_CHECKING:
-    from .route_results import RouteSolution
+from .tails import cut_length, straight_parts
 
 __all__ = ["Path", "string_path", "tail_path", "lone_pulley_frame", "path_of", "string_kinds", "end_arms", "moved_contacts", "values_from_path",
            "route_params", "layout", "cut_of"]
@@ -111,7 +107,7 @@ def cut_of(regime: Regime, route: Route, path: Path, f0: float, xi: float, exten
            old: float = 0.0) -> float:
     """Material length of the straight far parts of the two end arms to leave out of the NLP.
 
-    As on one cylinder (:func:`capstan_ocp.solver._cut`, :data:`capstan_ocp.solution.TAIL_LENGTHS`):
+    The one rule of the cylinder (:func:`capstan_ocp.tails.cut_length`, :data:`capstan_ocp.tails.TAIL_LENGTHS`):
     an end arm is straight to round-off past ``TAIL_LENGTHS`` elastica lengths ``sqrt(xi / F)``
     from its contact, and prolonging the loaded arm by S0 and the driving arm by S1 with
     ``S0 (1 + f0) = S1 (1 + fl)`` (``1`` for the inextensible rod) keeps the closure
@@ -123,13 +119,8 @@ def cut_of(regime: Regime, route: Route, path: Path, f0: float, xi: float, exten
     moved = moved_contacts(path, route, regime.kinds)
     first, last = min(moved), max(moved)
     lengths = (moved[first][1], float(path.s[-1]) - moved[last][2])
-    tails = (TAIL_LENGTHS * math.sqrt(xi / f0), TAIL_LENGTHS * math.sqrt(xi / max(abs(path.fl), 1e-300)))
-    kept = [L - S for L, S in zip(lengths, straight_parts(old, f0, path.fl, extensible))]
-    if all(0.25 * t <= k <= 4 * t for k, t in zip(kept, tails)) or (
-            old == 0 and all(k <= 4 * t for k, t in zip(kept, tails))):
-        return old
-    spare = min(L - t for L, t in zip(lengths, tails))
-    return 2 * spare if spare > 0 else 0.0
+    # the driving arm's force is |fl| (a path's fl may be of either sign)
+    return cut_length(lengths, (f0, abs(path.fl)), xi, f0, path.fl, extensible, old)
 
 
 def string_path(route: Route, string: StringRoute, f0: float, xi: float, ell: float, kinds: tuple) -> Path:
@@ -276,7 +267,8 @@ def _unwrapped(directions, wraps, sigmas) -> np.ndarray:
 
 
 def path_of(sol: "RouteSolution") -> Path:
-    """A solution as a path, with the straight far parts of its end arms left out of the NLP (``sol.cut``)."""
+    """A route's solution (:class:`capstan_ocp.RouteSolution`) as a path, with the straight far parts
+    of its end arms left out of the NLP (``sol.cut``) put back."""
     regime, v, sigma = sol.nlp_regime, sol.values, sol.sigma
     parts, contacts = [], {}
     for ip, ph in enumerate(regime.phases):
@@ -382,25 +374,11 @@ def route_params(route: Route, f0: float, xi: float, ell: float) -> dict:
 
 
 def widths_of(regime: Regime, mesh: Mesh, route: Route, lengths: list, tensions: list, xi: float) -> list:
-    """Mesh widths per phase: arms graded toward their contacts over the elastica length, arcs
-    toward touch-down over the layer ``mu / 2`` (as for one cylinder)."""
-    out = []
-    for ph, L, T in zip(regime.phases, lengths, tensions):
-        L = max(L, 1e-3)
-        if isinstance(ph, Arm):
-            first = 0.5 * math.sqrt(xi / max(T, 1e-300)) / L
-            if ph.force == "f0":
-                out.append(graded_widths(mesh.arm, first, "end"))
-            elif ph.force == "fl":
-                out.append(graded_widths(mesh.arm, first, "start"))
-            else:  # a span: each half graded toward its contact, as an end arm is
-                half = graded_widths(mesh.arm, 2 * first, "start")
-                out.append(0.5 * np.concatenate([half, half[::-1]]))
-        elif ph.friction:
-            out.append(graded_widths(mesh.arc, 0.1 * route.pulleys[ph.pulley].mu / L, "start"))
-        else:
-            out.append(graded_widths(mesh.arc, 1.0, "start"))
-    return out
+    """Mesh widths per phase (:func:`capstan_ocp.mesh.graded_phase_widths`, as for one cylinder):
+    arms graded toward their contacts over the elastica length, each arc toward touch-down over
+    the layer ``mu / 2`` of its pulley."""
+    mus = [route.pulleys[ph.pulley].mu if not isinstance(ph, Arm) else 0.0 for ph in regime.phases]
+    return graded_phase_widths(regime, mesh, lengths, tensions, mus, xi)
 
 
 def layout(regime: Regime, mesh: Mesh, route: Route, path: Path, xi: float) -> tuple[list, list]:

@@ -16,41 +16,17 @@ from .collocation import cumulative
 from .display import clipped, html_table, number, span
 from .regimes import Arm, Regime
 from .scene import SCENE_FIELDS, Scene
+from .stability import stability_of
+from .tails import straight_part_rate, straight_parts
 
 __all__ = ["Profile", "Solution", "RouteContact", "ADMISSIBILITY_TOL", "profile_of", "rod_profile", "margins_of",
-           "self_contact_margin", "SELF_CONTACT_GAP", "straight_parts", "centre_line", "serial_stats", "stats_of"]
+           "self_contact_margin", "SELF_CONTACT_GAP", "centre_line", "serial_stats", "stats_of"]
 
 #: The tag of a serialized Solution (:meth:`Solution.to_dict`); its number changes with the layout.
 SERIAL_FORMAT = "capstan_ocp.Solution/1"
 
 #: A margin above ``-ADMISSIBILITY_TOL`` counts as satisfied (margins are O(1)-scaled).
 ADMISSIBILITY_TOL = 1e-8
-
-
-#: Elastica lengths ``sqrt(xi / F)`` of each end arm that are collocated. Past them an arm is
-#: straight to round-off (its angle to its force line decays as ``exp(-r / lambda)``), so a longer
-#: rod is solved as a shorter one whose two end arms are then prolonged along their force lines.
-TAIL_LENGTHS = 300.0
-
-
-def straight_parts(cut: float, f0: float, fl: float, extensible: bool) -> tuple[float, float]:
-    """The material lengths ``(S0, S1)`` by which the loaded and driving arms are prolonged."""
-    if cut == 0:
-        return 0.0, 0.0
-    e0, eL = (1 + f0, 1 + fl) if extensible else (1.0, 1.0)
-    s0 = cut * eL / (e0 + eL)
-    return s0, cut - s0
-
-
-def straight_part_rate(cut: float, f0: float, fl: float, extensible: bool, df0, dfl):
-    """``dS0`` for changes ``df0, dfl`` of the loads: ``S0 = cut (1 + fl) / (2 + f0 + fl)`` moves
-    with them on the extensible rod (by ``cut (dfl (1 + f0) - df0 (1 + fl)) / (2 + f0 + fl)^2``),
-    not on the inextensible one (``S0 = cut / 2``). The arclengths of a cut solution are the
-    NLP's plus S0, so their sensitivities are too."""
-    if cut == 0 or not extensible:
-        return 0.0 * df0
-    return cut * (dfl * (1 + f0) - df0 * (1 + fl)) / (2 + f0 + fl) ** 2
-
 
 
 @dataclass(frozen=True)
@@ -101,7 +77,7 @@ class Profile:
 
         The part of an arm many elastica lengths from the cylinder is straight
         along its force line to round-off; the solver leaves it out of the NLP
-        (:func:`capstan_ocp.solver._cut`) and this puts it back: one node at
+        (:func:`capstan_ocp.tails.cut_length`) and this puts it back: one node at
         each new end, the fields there those of the straight part.
         """
         parts = {k: getattr(self, k) for k in self.FIELDS}
@@ -260,8 +236,6 @@ class Tested:
         """The stability test of this equilibrium (:func:`capstan_ocp.stability.stability_of`), run once
         on first access: a :class:`~capstan_ocp.stability.StabilityReport` (docs/stability.md)."""
         if self._stability is None:
-            from .stability import stability_of
-
             self._stability = stability_of(self)
         return self._stability
 
@@ -327,7 +301,7 @@ class Solution(Tested):
     cut : float
         Material length of the end arms' straight far parts that the NLP left out and the
         solution puts back (0 unless an end arm is over 1200 elastica lengths long:
-        :func:`capstan_ocp.solver._cut`). Lengths, arclengths and the profile are the whole rod's.
+        :func:`capstan_ocp.tails.cut_length`). Lengths, arclengths and the profile are the whole rod's.
     error : dict or None
         Error estimate (:func:`capstan_ocp.solver.estimate_error`): the
         difference to a solve on the nested coarser mesh, relative for

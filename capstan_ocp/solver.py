@@ -43,7 +43,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from .assembler import SCALAR_PARAMS, SUMMARY, Mesh, Problem, problem
-from .collocation import graded_widths, nodes
+from .collocation import nodes
 from .edges import EDGE_SHARE, point_branch_end, small_load_edge
 from .errors import (STRAIN_LIMIT, CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError,
                      StrainWarning, ToleranceNotReached, UntouchedPulleyWarning, detail_of, plain_margins,
@@ -51,9 +51,11 @@ from .errors import (STRAIN_LIMIT, CapstanError, ConvergenceError, MultipleEquil
 # (STRAIN_LIMIT: the limit of both drivers' StrainWarning, kept importable as solver.STRAIN_LIMIT)
 from .guess import cold_guess, transition_guess
 from .layout import interp_columns
+from .mesh import graded_phase_widths
 from .regimes import ROLES, Arc, Arm, Regime, regime_for
 from .scene import METHODS, Scene, check_method
-from .solution import TAIL_LENGTHS, Solution, centre_line, margins_of, self_contact_margin, straight_parts
+from .solution import Solution, centre_line, margins_of, self_contact_margin
+from .tails import cut_length, prolonged_lengths, straight_parts
 
 __all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "continue_from_transition",
            "arc_at_transition", "cached_transition", "check_method", "finish_solution", "nlp_scalars",
@@ -121,66 +123,32 @@ def nlp_scalars(scene: Scene, tilts: tuple, cut: float = 0.0) -> dict:
 
 
 def _cut(regime: Regime, scene: Scene, lengths: dict, fl: float, old: float = 0.0) -> float:
-    """Material length to leave out of the collocated rod: 0 unless both end arms are very long.
+    """Material length to leave out of the collocated rod (:func:`capstan_ocp.tails.cut_length`, the
+    one rule of the cylinder and the route): 0 unless both end arms are very long.
 
-    Prolonging the loaded arm by S0 along its force line moves ``r(0).e0`` by ``S0 (1 + f0)``
-    (deformed length; ``1`` for the inextensible rod), the driving arm by S1 moves ``r(ell).eL``
-    by ``S1 (1 + fl)``: with ``S0 (1 + f0) = S1 (1 + fl)`` the closure and every equation of a
-    rod ``S0 + S1`` shorter still hold, up to ``exp(-TAIL_LENGTHS)``. Without this, an arm tens
-    of thousands of elastica lengths long (a string-like rod, f0/xi ~ 1e6, or a big drum) leaves
-    intervals a thousand elastica lengths wide, where the collocation of the arm's growing mode
-    is near-singular (the Jacobian's condition number reaches 1e20 and IPOPT stalls).
-
-    An end arm longer than ``4 TAIL_LENGTHS`` elastica lengths is cut to ``TAIL_LENGTHS`` of them
-    (both arms by the same material length). A warm start keeps its guess's cut ``old`` while
-    its collocated arms stay within 1/4 and 4 times ``TAIL_LENGTHS`` elastica lengths, so that a
-    sweep does not re-mesh its arms at every step.
+    Without it, an arm tens of thousands of elastica lengths long (a string-like rod, f0/xi ~ 1e6,
+    or a big drum) leaves intervals a thousand elastica lengths wide, where the collocation of the
+    arm's growing mode is near-singular (the Jacobian's condition number reaches 1e20 and IPOPT
+    stalls). The cylinder's own part: its end arms are the regime's first and last (the first
+    alone on the half rod of a static scene), by phase name in ``lengths``.
     """
     arms = [p for p in regime.phases if isinstance(p, Arm)]
     ends = (arms[0],) if regime.half else (arms[0], arms[-1])
-    tails = [TAIL_LENGTHS * math.sqrt(scene.xi / max(scene.f0 if ph.force == "f0" else fl, 1e-300)) for ph in ends]
-    kept = _prolonged(regime, lengths, straight_parts(old, scene.f0, fl, scene.extensible), -1)
-    if all(0.25 * t <= kept[ph.name] <= 4 * t for ph, t in zip(ends, tails)) or (
-            old == 0 and all(kept[ph.name] <= 4 * t for ph, t in zip(ends, tails))):
-        return old  # hysteresis: a warm start keeps its guess's cut while it serves
-    spare = min(lengths[ph.name] - t for ph, t in zip(ends, tails))
-    return 2 * spare if spare > 0 else 0.0
+    return cut_length([lengths[ph.name] for ph in ends], [scene.f0 if ph.force == "f0" else fl for ph in ends],
+                      scene.xi, scene.f0, fl, scene.extensible, old)
 
 
 def _widths(regime: Regime, mesh: Mesh, scene: Scene, lengths: dict, fl: float) -> list[np.ndarray]:
-    """Mesh widths per phase, graded toward the contact ends.
-
-    A free arm varies over the elastica length ``sqrt(xi / F)`` next to the
-    cylinder; the frictional arc has a touch-down layer of width ``mu / 2``.
-    The smallest interval is a fraction of that length (the NLP is the same
-    for any widths: they are parameters).
-    """
-    out = []
-    for ph in regime.phases:
-        L = max(lengths[ph.name], 1e-3)
-        if isinstance(ph, Arm):
-            F = scene.f0 if ph.force == "f0" else fl
-            lam = math.sqrt(scene.xi / max(F, 1e-300))
-            out.append(graded_widths(mesh.arm, 0.5 * lam / L, "end" if ph.force == "f0" else "start"))
-        elif ph.friction:
-            out.append(graded_widths(mesh.arc, 0.1 * scene.mu / L, "start"))
-        else:
-            out.append(graded_widths(mesh.arc, 1.0, "start"))
-    return out
+    """Mesh widths per phase, graded toward the contact ends
+    (:func:`capstan_ocp.mesh.graded_phase_widths`): the loaded arm under f0, the driving arm under
+    ``fl``, the arc with the scene's mu."""
+    tensions = [(scene.f0 if ph.force == "f0" else fl) if isinstance(ph, Arm) else 0.0 for ph in regime.phases]
+    return graded_phase_widths(regime, mesh, [lengths[ph.name] for ph in regime.phases], tensions,
+                               [scene.mu] * len(regime.phases), scene.xi)
 
 
 def _lengths(regime: Regime, values: dict) -> dict:
     return {ph.name: float(np.ravel(values[f"{ph.name}.L"])[0]) for ph in regime.phases}
-
-
-def _prolonged(regime: Regime, lengths: dict, straight: tuple, sign: int = 1) -> dict:
-    """Phase lengths with the end arms prolonged by ``straight = (S0, S1)`` (``sign=-1``: shortened)."""
-    out = dict(lengths)
-    arms = [p for p in regime.phases if isinstance(p, Arm)]
-    out[arms[0].name] += sign * straight[0]
-    if not regime.half:
-        out[arms[-1].name] += sign * straight[1]
-    return out
 
 
 def _same_layout(prob: Problem, guess: Solution) -> bool:
@@ -202,10 +170,10 @@ def _start(prob: Problem, scene: Scene, guess: Solution | None, tilts: tuple):
     regime, mesh = prob.regime, prob.mesh
     if guess is not None and guess.regime_name == regime.name:
         k = scene.f0 / guess.f0
-        full = _prolonged(regime, _lengths(regime, guess.values),
-                          straight_parts(guess.cut, guess.f0, guess.fl, scene.extensible))
+        full = prolonged_lengths(regime, _lengths(regime, guess.values),
+                                 straight_parts(guess.cut, guess.f0, guess.fl, scene.extensible))
         cut = _cut(regime, scene, full, guess.fl * k, guess.cut)
-        lengths = _prolonged(regime, full, straight_parts(cut, scene.f0, guess.fl * k, scene.extensible), -1)
+        lengths = prolonged_lengths(regime, full, straight_parts(cut, scene.f0, guess.fl * k, scene.extensible), -1)
         widths = _widths(regime, mesh, scene, lengths, guess.fl * k)
         sigma = [nodes(w, mesh.degree) for w in widths]
         params = prob.parameters(nlp_scalars(scene, tilts, cut), widths)

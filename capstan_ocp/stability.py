@@ -30,6 +30,9 @@ from functools import lru_cache
 
 import numpy as np
 
+from .errors import CompressionWarning, StabilityWarning, UnstableEquilibriumError
+from .route_paths import path_of
+
 __all__ = ["StabilityReport", "stability_of", "compression_of", "reduced_hessian", "SEGMENTS", "STABILITY_TOL"]
 
 #: Segments of the uniform grid of material arclength on which the rod is discretised (the joints
@@ -339,8 +342,6 @@ def _rod_of_solution(sol) -> _Rod:
 
 
 def _rod_of_route(sol) -> _Rod:
-    from .route_paths import path_of
-
     p = path_of(sol)
     s = p.s
     note = ""
@@ -368,10 +369,16 @@ def _straight(sol, s) -> tuple:
     return (float(s[1] - s[0]), float(s[-1] - s[-2]))  # (the profile prolongs each end by one node)
 
 
-def _rod_of(sol) -> _Rod:
-    from .route_results import RouteSolution
+def _on_a_route(sol) -> bool:
+    """Whether ``sol`` is a route's answer (:class:`capstan_ocp.RouteSolution`, read through its
+    ``route``, ``contacts`` and the route's string) rather than the cylinder's
+    (:class:`capstan_ocp.Solution`, read through its ``scene``): the one result interface, tested
+    by what the result carries, so that this module sits below both result types."""
+    return not hasattr(sol, "scene")
 
-    if isinstance(sol, RouteSolution):
+
+def _rod_of(sol) -> _Rod:
+    if _on_a_route(sol):
         return _rod_of_route(sol)
     return _rod_of_solution(sol)
 
@@ -580,9 +587,7 @@ def instability_possible(sol, compression: dict | None = None) -> bool:
     or load lines that meet past half a turn (``phi > pi``; on a route, a pulley that the string
     route wraps by more than pi). The test itself costs a fraction of a second
     (docs/stability.md, "Cost"); ``sol.stable`` runs it anywhere."""
-    from .route_results import RouteSolution
-
-    if isinstance(sol, RouteSolution):
+    if _on_a_route(sol):
         past_half = any(w > math.pi for w in sol.string.wraps)
     else:
         past_half = sol.scene.phi > math.pi
@@ -590,9 +595,7 @@ def instability_possible(sol, compression: dict | None = None) -> bool:
 
 
 def _described(sol) -> str:
-    from .route_results import RouteSolution
-
-    if isinstance(sol, RouteSolution):
+    if _on_a_route(sol):
         return f"kinds {sol.kinds}, fl/f0 = {sol.ratio:.6g}"
     where = f"s_a = {sol.s_a:.4g}" if sol.regime == "point" else f"s_b = {sol.s_b:.4g}, s_c = {sol.s_c:.4g}"
     return f"{sol.regime}, fl/f0 = {sol.ratio:.6g}, {where}"
@@ -614,8 +617,6 @@ def checked(sol, stacklevel: int = 2):
         If the answer is unstable and no alternative is not.
     """
     import warnings
-
-    from .errors import CompressionWarning, StabilityWarning, UnstableEquilibriumError
 
     comp = compression_of(sol)
     if not instability_possible(sol, comp):
