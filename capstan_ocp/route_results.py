@@ -450,7 +450,7 @@ class RouteSolution(Tested):
 def error_between(sol: "RouteSolution", other: "RouteSolution") -> dict:
     """The error estimate of ``sol`` from ``other``, its regime on a nested mesh (:attr:`RouteSolution.error`).
 
-    As the cylinder's (:func:`capstan_ocp.solver.estimate_error`)::
+    As the cylinder's (:func:`capstan_ocp.regime_solve.estimate_error`)::
 
         error["ratio"] = |(fl/f0) / (fl/f0)_other - 1|
         error[s]       = |s - s_other| / s          for each contact arclength s_a, s_b, s_c

@@ -73,6 +73,11 @@ __all__ = ["RouteContact", "RouteSolution", "solve_route", "sweep_route", "route
 #: The default mesh of a route: that of :func:`capstan_ocp.solve`.
 DEFAULT_MESH = Mesh()
 
+#: Loads below a scene's smallest transition load from which the loading path starts, in order:
+#: the route's, and the cylinder's past half a turn (:func:`capstan_ocp.solve`, there times the
+#: long-arm static f0*).
+LOADING_STARTS = (1e-2, 3e-2, 1e-1)
+
 #: Largest number of regime changes in one solve, per pulley (and two more).
 ROUNDS_PER_PULLEY = 3
 
@@ -1038,7 +1043,7 @@ def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
     """The admissible equilibria at f0 that two more ways than the cold solve reach, each once.
 
     1. Loading: continuation in f0 from a small load, the first of
-       :data:`capstan_ocp.solver.LOADING_STARTS` times the smallest estimated transition load
+       :data:`LOADING_STARTS` times the smallest estimated transition load
        of the route's pulleys (:func:`_estimated_transitions`) at which a solve from the string
        route succeeds.
     2. Each pulley's transition branch: its transition load located directly (the problem of
@@ -1056,8 +1061,6 @@ def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
     continuation to fl/f0 = 7.7e-4 at f0 = 3e-3, where the string route's equilibrium, the
     one that :func:`capstan_ocp.solve` returns, has fl/f0 = 1.748.
     """
-    from .solver import LOADING_STARTS
-
     estimates = _estimated_transitions(route, string, xi)
     found = []
     for k in LOADING_STARTS:

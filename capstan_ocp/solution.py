@@ -303,7 +303,7 @@ class Solution(Tested):
         solution puts back (0 unless an end arm is over 1200 elastica lengths long:
         :func:`capstan_ocp.tails.cut_length`). Lengths, arclengths and the profile are the whole rod's.
     error : dict or None
-        Error estimate (:func:`capstan_ocp.solver.estimate_error`): the
+        Error estimate (:func:`capstan_ocp.regime_solve.estimate_error`): the
         difference to a solve on the nested coarser mesh, relative for
         ``"ratio"`` (fl/f0) and the arclengths ``"s_a"``, ``"s_b"``, ``"s_c"``,
         absolute (radians) for ``"wrap"``. A conservative bound, about
@@ -764,7 +764,7 @@ def margins_of(prob, values: dict) -> dict:
         ``min p2 / f0`` on the arc: a distributed contact force that pushes.
 
     The rod's self-contact (:func:`self_contact_margin`) is checked on the
-    whole profile by :func:`capstan_ocp.solver.solve_regime`.
+    whole profile by :func:`capstan_ocp.regime_solve.solve_regime`.
     """
     return {k: float(values[f"margin.{k}"][0]) for k in sorted(prob.sign_names, key=_margin_order)}
 

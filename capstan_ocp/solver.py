@@ -37,36 +37,33 @@ from __future__ import annotations
 import math
 import time
 import warnings
-from functools import lru_cache
 from types import SimpleNamespace
 
 import numpy as np
 
-from .assembler import SCALAR_PARAMS, SUMMARY, Mesh, Problem, problem
-from .collocation import nodes
+from .assembler import Mesh, problem
+from .continuation import follow, line_scenes
 from .edges import EDGE_SHARE, point_branch_end, small_load_edge
 from .errors import (STRAIN_LIMIT, CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError,
                      StrainWarning, ToleranceNotReached, UntouchedPulleyWarning, detail_of, plain_margins,
                      strain_warning)
 # (STRAIN_LIMIT: the limit of both drivers' StrainWarning, kept importable as solver.STRAIN_LIMIT)
-from .guess import cold_guess, transition_guess
-from .layout import interp_columns
-from .mesh import graded_phase_widths
-from .regimes import ROLES, Arc, Arm, Regime, regime_for
+from .guess import transition_guess
+from .regime_solve import (DEFAULT_MESH, arc_at_transition, cached_transition, differences, estimate_error,
+                           finish_solution, nlp_scalars, solve_regime)
+# (the one-regime solve: solve_regime, estimate_error, cached_transition, arc_at_transition, finish_solution,
+# nlp_scalars and DEFAULT_MESH live in regime_solve.py; importable from here as before)
+from .regimes import regime_for
+from .route_solver import LOADING_STARTS
 from .scene import METHODS, Scene, check_method
-from .solution import Solution, centre_line, margins_of, self_contact_margin
-from .tails import cut_length, prolonged_lengths, straight_parts
+from .solution import Solution
 
 __all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "continue_from_transition",
            "arc_at_transition", "cached_transition", "check_method", "finish_solution", "nlp_scalars",
            "DEFAULT_MESH", "METHODS"]
 
-DEFAULT_MESH = Mesh()
-
 # METHODS (``"auto"``: Newton first on warm steps; ``"ipopt"``: IPOPT everywhere) and check_method
 # live in scene.py, the one vocabulary of every entry point; importable from here as before.
-
-_FORCES = (".n1", ".p2", ".q2", ".n2", ".n1b", ".n2b", ".lambda2")
 
 
 class _Stall(ConvergenceError):
@@ -93,326 +90,6 @@ def _beyond_a_pole(last: Solution | None, f0: float) -> str | None:
         return (f"fl/f0 grows without bound toward the load (fl/f0 = {last.ratio:.4g} at f0 = {last.f0:.6g}, "
                 f"d ln(fl/f0)/d ln f0 = {rate:.3g}): the branch from f0* has no admissible equilibrium at f0 = {f0:.6g}")
     return None
-
-
-def _tilts(scene: Scene, tilts, regime: Regime) -> tuple:
-    """The two load-line tilts: the scene's symmetric ``(b, b)``, or given ones on a full rod."""
-    if tilts is None:
-        return (scene.tilt, scene.tilt)
-    b0, bL = (float(t) for t in tilts)
-    if regime.half:
-        raise ValueError("tilts must be symmetric for a static scene (mu = 0 is solved on half a rod)")
-    if not abs(b0) < math.pi / 2 or not abs(bL) < math.pi / 2 or not 0 < math.pi - b0 - bL < 2 * math.pi:
-        raise ValueError(f"tilts must satisfy |b| < pi/2 and 0 < pi - b0 - bL < 2 pi, got {tilts}")
-    return (b0, bL)
-
-
-def nlp_scalars(scene: Scene, tilts: tuple, cut: float = 0.0) -> dict:
-    """The NLP's scalar parameters: the scene, and the scales of the unknowns (forces by f0).
-
-    ``cut`` is the material length left out of the collocated rod (:func:`_cut`): the NLP's
-    rod is ``ell - cut`` long.
-    """
-    fs, ell = scene.f0, scene.ell - cut
-    return {"f0": scene.f0, "R": scene.R, "mu": scene.mu, "xi": scene.xi, "ell": ell,
-            "b0": tilts[0], "bL": tilts[1],
-            "fs": fs, "ks": max(1.0 / scene.R, math.sqrt(2 * fs / scene.xi)),
-            "ls": ell / 2 if cut == 0 else max(ell / 2, scene.R)}
-
-
-
-
-def _cut(regime: Regime, scene: Scene, lengths: dict, fl: float, old: float = 0.0) -> float:
-    """Material length to leave out of the collocated rod (:func:`capstan_ocp.tails.cut_length`, the
-    one rule of the cylinder and the route): 0 unless both end arms are very long.
-
-    Without it, an arm tens of thousands of elastica lengths long (a string-like rod, f0/xi ~ 1e6,
-    or a big drum) leaves intervals a thousand elastica lengths wide, where the collocation of the
-    arm's growing mode is near-singular (the Jacobian's condition number reaches 1e20 and IPOPT
-    stalls). The cylinder's own part: its end arms are the regime's first and last (the first
-    alone on the half rod of a static scene), by phase name in ``lengths``.
-    """
-    arms = [p for p in regime.phases if isinstance(p, Arm)]
-    ends = (arms[0],) if regime.half else (arms[0], arms[-1])
-    return cut_length([lengths[ph.name] for ph in ends], [scene.f0 if ph.force == "f0" else fl for ph in ends],
-                      scene.xi, scene.f0, fl, scene.extensible, old)
-
-
-def _widths(regime: Regime, mesh: Mesh, scene: Scene, lengths: dict, fl: float) -> list[np.ndarray]:
-    """Mesh widths per phase, graded toward the contact ends
-    (:func:`capstan_ocp.mesh.graded_phase_widths`): the loaded arm under f0, the driving arm under
-    ``fl``, the arc with the scene's mu."""
-    tensions = [(scene.f0 if ph.force == "f0" else fl) if isinstance(ph, Arm) else 0.0 for ph in regime.phases]
-    return graded_phase_widths(regime, mesh, [lengths[ph.name] for ph in regime.phases], tensions,
-                               [scene.mu] * len(regime.phases), scene.xi)
-
-
-def _lengths(regime: Regime, values: dict) -> dict:
-    return {ph.name: float(np.ravel(values[f"{ph.name}.L"])[0]) for ph in regime.phases}
-
-
-def _same_layout(prob: Problem, guess: Solution) -> bool:
-    """The guess is a solution of this very NLP family (same regime and formulation, any mesh)."""
-    return (guess.w is not None and guess.problem_key is not None and guess.problem_key[0] == prob.regime.name
-            and guess.problem_key[2] == prob.form)
-
-
-def _start(prob: Problem, scene: Scene, guess: Solution | None, tilts: tuple):
-    """Starting vector, parameters, node coordinates and widths for one solve.
-
-    A guess of the same NLP family is carried over in scaled form (forces in
-    units of f0 and curvatures in units of ``ks``, so that the profile is
-    taken as self-similar in the load) and resampled phase by phase onto the
-    new nodes; a guess of another family (the arc of zero length at f0*, the
-    transition solution) goes through its physical values; without a guess,
-    the elastica-tail profile of :mod:`capstan_ocp.guess`.
-    """
-    regime, mesh = prob.regime, prob.mesh
-    if guess is not None and guess.regime_name == regime.name:
-        k = scene.f0 / guess.f0
-        full = prolonged_lengths(regime, _lengths(regime, guess.values),
-                                 straight_parts(guess.cut, guess.f0, guess.fl, scene.extensible))
-        cut = _cut(regime, scene, full, guess.fl * k, guess.cut)
-        lengths = prolonged_lengths(regime, full, straight_parts(cut, scene.f0, guess.fl * k, scene.extensible), -1)
-        widths = _widths(regime, mesh, scene, lengths, guess.fl * k)
-        sigma = [nodes(w, mesh.degree) for w in widths]
-        params = prob.parameters(nlp_scalars(scene, tilts, cut), widths)
-        if _same_layout(prob, guess) and cut == guess.cut:
-            name, gmesh, form = guess.problem_key
-            source = problem(name, gmesh, form.free_f0, form.extensible, form.sign_conditions).unknowns
-            return prob.unknowns.resample(source, guess.w, guess.sigma, sigma), params, sigma, widths
-        values = {key: (np.asarray(v) * k if key.endswith(_FORCES) or key == "fl" else v)
-                  for key, v in guess.values.items()}
-        values["f0"] = np.array([scene.f0])
-        values.update({f"{ph.name}.L": np.array([lengths[ph.name]]) for ph in regime.phases if isinstance(ph, Arm)})
-        for b in prob.unknowns.blocks:
-            if b.phase is not None:
-                for name in b.physical:
-                    values[name] = interp_columns(np.atleast_2d(values[name]), guess.sigma[b.phase],
-                                                  sigma[b.phase])[0]
-        return prob.unknowns.pack(values, prob.scale_vector(params)), params, sigma, widths
-    # Cold start: guess lengths on a uniform mesh, then grade and evaluate the guess there.
-    uniform = [np.full(mesh.intervals(p), 1.0 / mesh.intervals(p)) for p in regime.phases]
-    values = cold_guess(regime, scene, [nodes(w, mesh.degree) for w in uniform], tilts)
-    fl = float(np.ravel(values["fl"])[0])
-    cut = _cut(regime, scene, _lengths(regime, values), fl)
-    if cut:
-        values = cold_guess(regime, scene, [nodes(w, mesh.degree) for w in uniform], tilts, ell=scene.ell - cut)
-    widths = _widths(regime, mesh, scene, _lengths(regime, values), fl)
-    sigma = [nodes(w, mesh.degree) for w in widths]
-    values = cold_guess(regime, scene, sigma, tilts, ell=scene.ell - cut)
-    params = prob.parameters(nlp_scalars(scene, tilts, cut), widths)
-    return prob.unknowns.pack(values, prob.scale_vector(params)), params, sigma, widths
-
-
-def finish_solution(prob: Problem, scene: Scene, w, params, sigma, widths, stats: dict, tilts: tuple,
-                    values: dict | None = None) -> Solution:
-    """The Solution of a converged NLP ``prob`` at the unknowns ``w``: the regime's scalars
-    (contact arclengths, wrap, concentrated forces), its margins and the solve's ``stats``."""
-    regime = prob.regime
-    values = prob.evaluate(w, params) if values is None else values
-    if prob.free_f0:
-        scene = scene.with_f0(float(values["f0"][0]))
-    s = {k: float(values[f"summary.{k}"][0]) for k in SUMMARY}
-    cut = scene.ell - float(params[SCALAR_PARAMS.index("ell")])
-    S0, S1 = straight_parts(cut, s["f0"], s["fl"], scene.extensible)
-    if cut:  # the straight far parts of the end arms, left out of the NLP (_cut)
-        for k in ("s_a", "s_b", "s_c", "L_loaded"):
-            s[k] += S0
-        s["L_driving"] += S1
-        s["D_loaded"] += S0 * (1 + s["f0"] * scene.extensible)
-        s["D_driving"] += S1 * (1 + s["fl"] * scene.extensible)
-    alpha = {j.name: float(values[f"{j.name}.alpha"][0]) for j in regime.joints}
-    lambdas = {j.name: float(values[f"{j.name}.lambda2"][0]) for j in regime.joints if j.force == "free"}
-    if regime.half:  # the mirror image carries the rest of the rod
-        alpha.pop(ROLES["top"], None)
-        if regime.contact == "point":
-            lambdas[ROLES["point"]] = 2 * s["f0"] * math.cos(tilts[0])  # the mirrored halves each pull with f0
-        else:
-            b, c = ROLES["touchdown"], ROLES["liftoff"]
-            lambdas[c], alpha[c] = lambdas[b], math.pi - alpha[b]
-
-    def opt(k):
-        return None if math.isnan(s[k]) else s[k]
-
-    stats = dict(stats, unknowns=prob.n_eq, mesh=prob.mesh, build_time=prob.build_time, free_f0=prob.free_f0)
-    names = ("loaded_arm", "contact", "driving_arm")
-    sol = Solution(regime=regime.contact, regime_name=regime.name, scene=scene, f0=s["f0"], fl=s["fl"],
-                    s_a=opt("s_a"), s_b=opt("s_b"), s_c=opt("s_c"), wrap=s["wrap"], alpha=alpha,
-                    lambdas=lambdas,
-                    lengths={n: s[k] for n, k in zip(names, ("L_loaded", "L_contact", "L_driving"))},
-                    deformed={n: s[k] for n, k in zip(names, ("D_loaded", "D_contact", "D_driving"))},
-                    stats=stats, values=values, sigma=sigma, widths=widths, w=w, params=params,
-                    problem_key=(regime.name, prob.mesh, prob.form), cut=cut,
-                    margins=margins_of(prob, values))
-    sol.margins["self_contact"] = self_contact_margin(*centre_line(regime, scene, values, sigma, prob.mesh.degree, cut))
-    return sol
-
-
-def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess: Solution | None = None,
-                 free_f0: bool = False, error: bool = False, method: str = "ipopt", tilts=None,
-                 sign_conditions: str = "margins") -> Solution:
-    """Solve one contact regime; the result may be inadmissible (check ``.admissible``).
-
-    Parameters
-    ----------
-    scene : Scene
-    contact : {"point", "arc"}
-    mesh : Mesh, optional
-    guess : Solution, optional
-        A solution of the same regime to start from (warm start); otherwise
-        the elastica-tail profile of :mod:`capstan_ocp.guess`.
-    free_f0 : bool, optional
-        Solve the transition problem instead: f0 unknown and the curvature
-        bound active (point regime only); ``scene.f0`` is the starting guess.
-    error : bool, optional
-        Also estimate the error (:func:`estimate_error`).
-    method : {"ipopt", "auto", "newton"}, optional
-        ``"auto"``: with a guess of the same regime, try Newton on the square
-        system first and fall back to IPOPT if it does not converge or its
-        solution is inadmissible; ``"newton"``: Newton only.
-    tilts : (b0, bL), optional
-        Tilt each load line by its own angle outward from straight down
-        (a full rod only). The physics depends on ``phi = pi - b0 - bL``
-        alone (the loading turned as a whole is the same problem); this is
-        the level at which that invariance can be checked. Default: the
-        scene's ``b0 = bL = (pi - phi) / 2``.
-    sign_conditions : {"margins", "nlp"}, optional
-        Put the sign conditions into the NLP as inequality constraints
-        (IPOPT only).
-
-    Raises
-    ------
-    ConvergenceError
-        If no solver converged.
-    """
-    check_method(method, METHODS + ("newton",))
-    regime = regime_for(contact, scene.static)
-    tilts = _tilts(scene, tilts, regime)
-    if sign_conditions == "nlp" and method == "newton":
-        raise ValueError("method='newton' solves the square system only; use sign_conditions='margins'")
-    prob = problem(regime.name, mesh, free_f0, scene.extensible, sign_conditions)
-    t0 = time.perf_counter()
-    w0, params, sigma, widths = _start(prob, scene, guess, tilts)
-    warm = guess is not None and guess.regime_name == regime.name
-    if method == "auto":
-        order = ("newton", "ipopt") if warm and sign_conditions == "margins" else ("ipopt",)
-    else:
-        order = (method,)
-    sol = None
-    for m in order:
-        t1 = time.perf_counter()
-        try:
-            w, stats, values = prob.solve(params, w0, m)
-        except ConvergenceError as exc:
-            if sign_conditions == "nlp":
-                return _refusal_of_nlp_form(scene, regime, mesh, free_f0, w0, params, sigma, widths, tilts, exc)
-            if m == order[-1]:
-                if sol is not None:
-                    break  # Newton's solution (inadmissible) stands: IPOPT found nothing better
-                raise
-            continue
-        stats["solve_time"] = time.perf_counter() - t1
-        sol = finish_solution(prob, scene, w, params, sigma, widths, stats, tilts, values)
-        if sol.admissible:
-            break
-    sol.stats["wall_time"] = time.perf_counter() - t0
-    if error:
-        estimate_error(sol, method="auto" if method == "auto" else "ipopt")
-    return sol
-
-
-def _refusal_of_nlp_form(scene, regime, mesh, free_f0, w0, params, sigma, widths, tilts, exc) -> Solution:
-    """IPOPT failed on the NLP with the sign conditions as constraints: find out why.
-
-    Mostly the equations' solution violates a sign condition, and IPOPT reports
-    the NLP infeasible (or wanders in its restoration phase). The square
-    system alone, solved from the same start, then shows which condition:
-    that inadmissible solution is returned, to be refused exactly as with
-    ``sign_conditions="margins"``. If it is admissible, the failure was the NLP
-    form's own, and it is reported as such.
-    """
-    square = problem(regime.name, mesh, free_f0, scene.extensible, "margins")
-    w, stats, values = square.solve(params, w0, "ipopt")
-    sol = finish_solution(square, scene, w, params, sigma, widths, stats, tilts, values)
-    if sol.admissible:
-        raise ConvergenceError(f"{exc} with the sign conditions in the NLP, although the square system's "
-                               f"solution satisfies them") from None
-    sol.stats["sign_conditions"] = f"nlp: {exc}"
-    return sol
-
-
-def _differences(sol: Solution, other: Solution) -> dict:
-    """Relative differences of fl/f0 (or f0*) and the contact arclengths; absolute of the wrap."""
-    out = {"ratio": abs(sol.ratio / other.ratio - 1)}
-    if sol.stats.get("free_f0"):
-        out["f0"] = abs(sol.f0 / other.f0 - 1)
-    for k in ("s_a", "s_b", "s_c"):
-        a, b = getattr(sol, k), getattr(other, k)
-        if a is not None and b is not None:
-            out[k] = abs(a - b) / a
-    if sol.regime == "arc":
-        out["wrap"] = abs(sol.wrap - other.wrap)
-    return out
-
-
-def estimate_error(sol: Solution, method: str = "auto") -> dict:
-    """Estimate the error of a solution by a second solve on the nested coarser mesh.
-
-    The same regime is solved again, warm-started from ``sol``, on the mesh
-    with every other knot (:meth:`Mesh.coarsened`); the estimate is the
-    difference of the two:
-
-        error[q] = |q(M) / q(M/2) - 1|  for q = fl/f0 (and f0* for the transition),
-        error[s] = |s(M) - s(M/2)| / s(M)  for the contact arclengths s_a, s_b, s_c,
-        error["wrap"] = |wrap(M) - wrap(M/2)|  (radians).
-
-    Radau IIA of degree K converges as h^(2K-1) at the knots, so once the
-    meshes resolve the solution this difference is about 2^(2K-1) times the
-    error of ``sol`` itself: a conservative bound, not an estimate of the
-    digits of ``sol``. (If the coarse solve fails, the refined mesh is used
-    and the difference is then an estimate of the error of ``sol``.) Both
-    solves also carry round-off of about 1e-12 (tests/test_stiff_scenes.py).
-    The second solve is a warm step: Newton first with ``method="auto"``.
-
-    The result is stored in ``sol.error``, and the time it took in
-    ``sol.stats["error_time"]``.
-    """
-    t0 = time.perf_counter()
-    mesh = sol.stats["mesh"]
-    form = sol.problem_key[2]
-    other, note = None, ""
-    for m in ((mesh.coarsened(), mesh.refined()) if min(mesh.arm, mesh.arc) >= 2 else (mesh.refined(),)):
-        try:
-            other = solve_regime(sol.scene, sol.regime, mesh=m, guess=sol, free_f0=form.free_f0, method=method,
-                                 tilts=_solution_tilts(sol), sign_conditions=form.sign_conditions)
-            note = f"compared with {m}"
-            break
-        except CapstanError as exc:
-            note = f"{m}: {exc}"
-    # A failed estimate is infinite in every quantity (and transition_force tries again later).
-    sol.error = _differences(sol, other if other is not None else sol)
-    if other is None:
-        sol.error = dict.fromkeys(sol.error, np.inf)
-    sol.stats["error_time"] = time.perf_counter() - t0
-    sol.stats["error_method"] = note
-    return sol.error
-
-
-def _solution_tilts(sol: Solution):
-    """The tilts a solution was solved with, or None when they are the scene's own."""
-    b0, bL = sol.params[SCALAR_PARAMS.index("b0")], sol.params[SCALAR_PARAMS.index("bL")]
-    return None if (b0 == sol.scene.tilt and bL == sol.scene.tilt) else (b0, bL)
-
-
-@lru_cache(maxsize=256)
-def cached_transition(key: tuple, mesh: Mesh, method: str) -> Solution:
-    """The transition solution (f0 unknown, ``kappa(a-) = -1/R``) of the scene ``key``
-    (:attr:`Scene.key`) on ``mesh``, solved once per scene and mesh and kept."""
-    d, mu, xi, ell, phi, extensible = key
-    scene = Scene(1.0, d, mu, xi, ell, phi, extensible)
-    scene = scene.with_f0(transition_guess(scene))
-    return solve_regime(scene, "point", mesh=mesh, free_f0=True, method=method)
 
 
 def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *, phi: float = math.pi,
@@ -792,7 +469,7 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
             reached.alternatives = tuple(a for a in (sol, *sol.alternatives) if not _same_equilibrium(a, reached))
             return _returned(reached, error, method), None
     if error and coarse is not None:
-        sol.error = _differences(sol, coarse)
+        sol.error = differences(sol, coarse)
         sol.stats.update(error_time=0.0, error_method=f"compared with {found.coarse.mesh} (the cold start's rung)")
     return _returned(sol, error, method), None
 
@@ -894,7 +571,7 @@ def _cold_by_steps(scene: Scene, kind: str, mesh: Mesh, error: bool) -> Solution
                      cold_status=coarse.stats["status"], cold_iterations=coarse.stats["iterations"],
                      wall_time=time.perf_counter() - t0)
     if error:
-        sol.error = _differences(sol, coarse)
+        sol.error = differences(sol, coarse)
         sol.stats.update(error_time=0.0, error_method=f"compared with {coarse_mesh} (the cold start's rung)")
     return sol
 
@@ -925,10 +602,6 @@ def _warned(sol: Solution, stability: bool = True) -> Solution:
     return sol
 
 
-#: Loads below a scene's long-arm static f0* from which :func:`_follow_the_loading` starts, in order.
-LOADING_STARTS = (1e-2, 3e-2, 1e-1)
-
-
 def _follow_the_loading(scene: Scene, sol: Solution | None, mesh: Mesh, method: str) -> Solution | None:
     """The equilibrium that quasi-static loading reaches, with the other admissible one as an alternative.
 
@@ -936,22 +609,20 @@ def _follow_the_loading(scene: Scene, sol: Solution | None, mesh: Mesh, method: 
     equilibria: at phi = 300 degrees (d = 5, mu = 0.35, f0 = 5.6e-4) a point contact at
     s_a = 32.8 with fl/f0 = 3.166, on the branch through f0* (which folds below f0 ~ 4e-4),
     and one at s_a = 15.5 with fl/f0 = 0.605 that small loads reach. An experiment loads
-    the rod from small loads: that branch is followed here by continuation in f0 (a sweep)
-    from the smallest of :data:`LOADING_STARTS` times the long-arm f0* at which a cold solve is
+    the rod from small loads: that branch is followed here by continuation in f0
+    (:func:`capstan_ocp.continuation.follow`, as a sweep) from the smallest of
+    :data:`capstan_ocp.route_solver.LOADING_STARTS` times the long-arm f0* at which a cold solve is
     admissible. If it reaches the load with another equilibrium than ``sol``, that one is the
     answer and ``sol`` its alternative; otherwise ``sol`` stands. With ``sol`` None (every
     regime's own solve was refused), what the loading path reaches, or None.
     """
-    from .sweeps import sweep  # sweeps builds on this module
-
     for k in LOADING_STARTS:
         start = k * transition_guess(scene)
         if start >= scene.f0:
             return sol
         loads = np.geomspace(start, scene.f0, max(2, int(np.ceil(np.log(scene.f0 / start) / 0.25)) + 1))
         kw = {name: getattr(scene, name) for name in ("xi", "ell", "phi", "extensible")}
-        path = sweep(loads, scene.d, scene.mu, mesh=mesh, error=False, method=method, progress=False, explain=False,
-                     **kw)
+        path = _followed(loads, "f0", dict(d=scene.d, mu=scene.mu, **kw), mesh, method)
         if path[0] is None:
             continue  # no admissible equilibrium there (below the pole): start higher
         reached = path[-1]
@@ -975,20 +646,26 @@ def _by_continuation_in_mu(scene: Scene, mesh: Mesh, method: str) -> Solution | 
     far off (the string route's tension grows as ``exp(mu phi)``, 1e68 at mu = 50, where IPOPT
     diverges at once), yet the equilibrium can be there: at d = 5, f0 = 0.02 the arc followed from
     mu = 0.35 to 50 keeps every margin (fl/f0 = 610.69; the rod's tension is then 12 EA, far past
-    the inextensible model's strains). A sweep in mu (:func:`capstan_ocp.sweep`), in geometric
-    steps of at most :data:`MU_STEP`, reaches it; its answer is judged by the margins as any other.
+    the inextensible model's strains). A continuation in mu (:func:`capstan_ocp.continuation.follow`,
+    the stepper of :func:`capstan_ocp.sweep`), in geometric steps of at most :data:`MU_STEP`,
+    reaches it; its answer is judged by the margins as any other.
     """
-    from .sweeps import sweep  # sweeps builds on this module
-
     n = max(2, int(np.ceil(np.log(scene.mu / MU_FROM) / np.log(MU_STEP))) + 1)
     kw = {name: getattr(scene, name) for name in ("xi", "ell", "phi", "extensible")}
-    path = sweep(np.geomspace(MU_FROM, scene.mu, n), scene.d, vary="mu", f0=scene.f0, mesh=mesh, error=False,
-                 method=method, progress=False, explain=False, **kw)
+    path = _followed(np.geomspace(MU_FROM, scene.mu, n), "mu", dict(f0=scene.f0, d=scene.d, **kw), mesh, method)
     reached = path[-1]
     if reached is None or not reached.admissible:
         return None
     reached.stats["cold_start"] = f"continuation in mu from {MU_FROM:g} ({n} steps)"
     return reached
+
+
+def _followed(values, vary: str, fixed: dict, mesh: Mesh, method: str) -> list:
+    """The solutions along a line of scenes by continuation (:func:`capstan_ocp.continuation.follow`,
+    the stepper of :func:`capstan_ocp.sweep`, without its error estimates and with the
+    continuation's own reasons): None where it found no admissible equilibrium."""
+    vals, scenes = line_scenes(values, vary, fixed)
+    return follow(vary, vals, scenes, mesh=mesh, error=False, method=method).sols
 
 
 def _same_equilibrium(a: Solution, b: Solution) -> bool:
@@ -1085,40 +762,6 @@ def _arc_shrinks_below(scene: Scene) -> bool:
     return below.wrap < 0
 
 
-def arc_at_transition(point: Solution) -> Solution:
-    """The arc of zero length at f0*, built from the point solution there (a starting guess).
-
-    At f0* the point contact has ``kappa(a-) = -1/R``: it is the arc regime
-    with ``b = c = a``, ``n(b+) = n(a-)`` (so ``lambda_b = 0``) and
-    ``lambda_c = lambda_a``.
-    """
-    arc_regime = regime_for("arc", point.scene.static)
-    v = dict(point.values)
-    a = point.alpha[ROLES["point"]]
-    th = a - np.pi / 2
-    f0, mu, R = point.f0, point.scene.mu, point.scene.R
-    nx, ny = float(v["arm0.nx"][0]), float(v["arm0.ny"][0])
-    n1, n2 = nx * np.cos(th) + ny * np.sin(th), -nx * np.sin(th) + ny * np.cos(th)  # n(a-) in the local frame
-    arc = next(p for p in arc_regime.phases if isinstance(p, Arc))
-    q2 = 2 * n2 / mu if arc.friction else n1 / R
-    v.update({f"{arc.name}.wrap": np.array([0.0]), f"{arc.name}.L": np.array([0.0]),
-              f"{arc.name}.n1": np.full(2, n1), f"{arc.name}.p2": np.full(2, q2), f"{arc.name}.q2": np.full(2, q2),
-              f"{arc.name}.n1b": np.array([n1]), f"{arc.name}.n2b": np.array([n2]),
-              f"{ROLES['touchdown']}.alpha": np.array([a]), f"{ROLES['touchdown']}.lambda2": np.array([n2]),
-              f"{ROLES['liftoff']}.alpha": np.array([a]),
-              f"{ROLES['top']}.alpha": np.array([np.pi / 2]), f"{ROLES['top']}.lambda2": np.array([0.0]),
-              f"{ROLES['liftoff']}.lambda2": np.array([point.lambdas[ROLES["point"]]])})
-    sigma = list(point.sigma)
-    sigma.insert(1, np.linspace(0.0, 1.0, 2))
-    widths = list(point.widths)
-    widths.insert(1, np.array([1.0]))
-    if arc_regime.half:
-        sigma, widths = sigma[:2], widths[:2]
-    return Solution(regime="arc", regime_name=arc_regime.name, scene=point.scene, f0=f0, fl=point.fl,
-                    s_a=None, s_b=point.s_a, s_c=point.s_a, wrap=0.0, alpha={}, lambdas={}, margins={},
-                    stats={"mesh": point.stats["mesh"]}, values=v, sigma=sigma, widths=widths, cut=point.cut)
-
-
 def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_MESH, *, max_steps: int = 200,
                              method: str = "auto", max_step: float = 0.25) -> Solution:
     """A regime's solution at ``scene.f0``, reached by continuation in f0 from f0*.
@@ -1176,7 +819,7 @@ def _refine_to(scene: Scene, kind: str, tol: float, guess: Solution | None, degr
         sol = solve_regime(scene, kind, mesh=mesh, guess=start, sign_conditions=sign_conditions,
                            method="ipopt" if (method == "ipopt" or prev is None) else "auto")
         if prev is not None:
-            sol.error = _differences(sol, prev)
+            sol.error = differences(sol, prev)
             sol.stats["error_method"] = f"compared with {prev.stats['mesh']}"
             # Stop when two meshes agree and the margins are settled: admissible, or violated by
             # the same amount on both meshes (a load of the other regime, or beyond the model's

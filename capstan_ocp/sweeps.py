@@ -8,9 +8,9 @@ method on the regime's square system with IPOPT as the fallback
 directly from the transition force f0*: once per line when f0 varies, and
 for any other parameter by continuing the transition problem itself along
 the line. The arc branch is taken up from the point solution at f0*, where
-the arc has zero length. A point the continuation cannot reach is solved again
-as :func:`capstan_ocp.solve` solves it: its answer fills the point, or its refusal is
-recorded, in a single solve's words, and the sweep goes on.
+the arc has zero length (the one stepper, :func:`capstan_ocp.continuation.follow`). A point the
+continuation cannot reach is solved again as :func:`capstan_ocp.solve` solves it: its answer fills
+the point, or its refusal is recorded, in a single solve's words, and the sweep goes on.
 
 The answer is a :class:`~capstan_ocp.sweep_results.SweepResult` (one table row per point), the
 same as a route's sweep (:func:`capstan_ocp.sweep_route`).
@@ -26,33 +26,16 @@ from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
 
+from .continuation import follow, line_scenes, transition_along
 from .display import progress_bar
-from .errors import CapstanError
+from .errors import CapstanError, detail_of
 from .mesh import Mesh
-from .scene import DEFAULTS, SCENE_FIELDS, Scene
-from .solution import Solution
+from .regime_solve import DEFAULT_MESH
+from .scene import SCENE_FIELDS, Scene, check_method
+from .solver import solve
 from .sweep_results import COLUMNS, VARY, SweepResult
-from .solver import (DEFAULT_MESH, arc_at_transition, cached_transition, check_method, estimate_error,
-                     solve_regime)
 
 __all__ = ["SweepResult", "sweep", "sweep_many", "transition_sweep", "COLUMNS", "VARY"]
-
-def _line_scenes(values, vary: str, fixed: dict) -> tuple[np.ndarray, list]:
-    """Validate a sweep's line: every scene is built (and checked) before any work."""
-    if vary not in VARY:
-        raise ValueError(f"vary must be one of {', '.join(VARY)}, got {vary!r}")
-    if fixed.get(vary) is not None:
-        raise ValueError(f"{vary} is the swept parameter: give its values as the first argument, not {vary}=")
-    for k in SCENE_FIELDS:
-        if k not in DEFAULTS and k != vary and fixed.get(k) is None:  # a parameter with no default
-            raise ValueError(f"{k} must be given (a number) when sweeping {vary}")
-    vals = np.atleast_1d(np.asarray(values, dtype=float))
-    if vals.ndim != 1 or vals.size == 0:
-        raise ValueError(f"the values of {vary} must be a non-empty 1-d sequence")
-    # A parameter left out (None) takes the scene's default, unless it is the swept one.
-    base = {k: (DEFAULTS[k] if v is None else v) for k, v in {**DEFAULTS, **fixed}.items()
-            if k != vary and (v is not None or k in DEFAULTS)}
-    return vals, [Scene(**base, **{vary: float(v)}) for v in vals]
 
 
 def sweep(values, d: float | None = None, mu: float | None = None, xi: float | None = None,
@@ -82,7 +65,7 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
     progress : bool, optional
         Show a progress bar; by default for 20 points or more, on a terminal or in a notebook.
     error : bool, optional
-        Estimate every solution's error (:func:`capstan_ocp.solver.estimate_error`);
+        Estimate every solution's error (:func:`capstan_ocp.regime_solve.estimate_error`);
         ``False`` skips the second solve per point.
     method : {"auto", "ipopt"}, optional
         ``"auto"``: Newton first on each warm step (IPOPT if it fails or its
@@ -112,80 +95,25 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
     import time
 
     check_method(method)
-    vals, scenes = _line_scenes(values, vary, dict(f0=f0, d=d, mu=mu, xi=xi, ell=ell, phi=phi,
-                                                   extensible=extensible))
+    vals, scenes = line_scenes(values, vary, dict(f0=f0, d=d, mu=mu, xi=xi, ell=ell, phi=phi,
+                                                  extensible=extensible))
     t0 = time.perf_counter()
-    sols, reasons, stars, details = [], [], [], []
-    last = {"point": None, "arc": None}
-    seeds, transition = {"point": None, "arc": None}, None
-    counts = {}
     bar = progress_bar(len(scenes), progress, f"sweep d={d:g} mu={mu:g}" if vary == "f0" else f"sweep {vary}",
-                    unit="load" if vary == "f0" else "point")
-    for i, scene in enumerate(scenes):
-        if i == 0 or vary != "f0":
-            transition = _transition_along(scene, transition, mesh, method)
-            if transition is not None:
-                seeds = {"point": transition, "arc": arc_at_transition(transition)}
-        f_star = transition.f0 if transition is not None else np.nan
-        # f0* orders the regimes to try either way; it is reported only where transition_force gives it
-        # (its point solution admissible but for the active curvature bound).
-        stars.append(f_star if transition is not None and set(transition.violations()) <= {"curvature_a"}
-                     else np.nan)
-        order = ("point", "arc") if (np.isnan(f_star) or scene.f0 <= f_star) else ("arc", "point")
-        found, why = None, []
-        for kind in order:
-            candidates = []  # the neighbour, the branch at f0*, a cold start; each once
-            for g in (last[kind], seeds[kind], None):
-                if not any(g is c for c in candidates):
-                    candidates.append(g)
-            for guess in candidates:
-                try:
-                    sol = solve_regime(scene, kind, mesh=mesh, guess=guess, method=method)
-                except CapstanError as exc:
-                    why.append(f"{kind}: {exc}")
-                    continue
-                if sol.admissible:
-                    found = sol
-                else:
-                    why.append(f"{kind}: violates " + ", ".join(sol.violations()))
-                break
-            if found is not None:
-                break
-        if found is not None:
-            if error:
-                estimate_error(found, method)
-            last[found.regime] = found
-            counts[found.stats["method"]] = counts.get(found.stats["method"], 0) + 1
-            sols.append(found)
-            reasons.append("")
-            details.append("")
-        else:
-            tried = f"no admissible equilibrium at {vary}={vals[i]:.6g}: " + "; ".join(why)
-            single, reason, detail = _single_solve(scene, mesh, error, method) if explain else (None, tried, tried)
-            if single is not None:
-                last[single.regime] = single
-                sols.append(single)
-                reasons.append("")
-                details.append("")
-            else:
-                sols.append(None)
-                reasons.append(reason)
-                details.append(detail)
+                       unit="load" if vary == "f0" else "point")
+    missed = (lambda scene: _single_solve(scene, mesh, error, method)) if explain else None
+    try:
+        line = follow(vary, vals, scenes, mesh=mesh, error=error, method=method, missed=missed, bar=bar)
+    finally:
         if bar is not None:
-            bar.update()
-    if bar is not None:
-        bar.close()
-    return SweepResult(vary, vals, scenes, sols, reasons, np.array(stars, dtype=float),
-                       stats={"wall_time": time.perf_counter() - t0, "methods": counts}, details=details)
+            bar.close()
+    return SweepResult(vary, vals, scenes, line.sols, line.reasons, np.array(line.stars, dtype=float),
+                       stats={"wall_time": time.perf_counter() - t0, "methods": line.methods}, details=line.details)
 
 
 def _single_solve(scene: Scene, mesh: Mesh, error: bool, method: str) -> tuple:
     """A point the continuation missed, solved as :func:`capstan_ocp.solve` solves it:
     ``(solution, "", "")``, or ``(None, its refusal's sentence, its detail)``."""
     import warnings
-
-    from .errors import detail_of
-    from .solver import solve
 
     try:
         with warnings.catch_warnings():
@@ -196,24 +124,6 @@ def _single_solve(scene: Scene, mesh: Mesh, error: bool, method: str) -> tuple:
         return None, str(exc), detail_of(exc)
     sol.stats["start"] = "a single solve (the continuation found none here)"
     return sol, "", ""
-
-
-def _transition_along(scene: Scene, prev: Solution | None, mesh: Mesh, method: str) -> Solution | None:
-    """The transition solution (f0 unknown) at a scene: continued from ``prev``, else solved directly.
-
-    Its sign conditions other than the active curvature bound are not asked
-    for here: f0* orders the regimes to try, and the margins of each point's
-    own solution judge it.
-    """
-    if prev is not None:
-        try:
-            return solve_regime(scene.with_f0(prev.f0), "point", mesh=mesh, guess=prev, free_f0=True, method=method)
-        except CapstanError:
-            pass
-    try:
-        return cached_transition(scene.key, mesh, "ipopt")  # cached per scene, as transition_force's
-    except CapstanError:
-        return None
 
 
 def transition_sweep(values, d: float | None = None, mu: float | None = None, xi: float | None = None,
@@ -242,11 +152,11 @@ def transition_sweep(values, d: float | None = None, mu: float | None = None, xi
     check_method(method)
     if vary == "f0":
         raise ValueError("vary must be a parameter other than f0 for a transition sweep")
-    _, scenes = _line_scenes(values, vary, dict(f0=1.0, d=d, mu=mu, xi=xi, ell=ell, phi=phi,
+    _, scenes = line_scenes(values, vary, dict(f0=1.0, d=d, mu=mu, xi=xi, ell=ell, phi=phi,
                                                 extensible=extensible))
     out, prev = [], None
     for scene in scenes:
-        sol = _transition_along(scene, prev, mesh, method)
+        sol = transition_along(scene, prev, mesh, method)
         ok = sol is not None and not [k for k in sol.violations() if k != "curvature_a"]
         out.append(sol.f0 if ok else np.nan)
         prev = sol if sol is not None else prev
@@ -312,7 +222,7 @@ def sweep_many(values, lines: list[dict], *, vary: str = "f0", executor=None, ma
     jobs = [dict(values=np.asarray(values, dtype=float), vary=vary, mesh=mesh, progress=False, error=error,
                  method=method, keep=keep, **line) for line in lines]
     for j in jobs:  # validate every line before any work
-        _line_scenes(j["values"], vary, {k: j.get(k) for k in SCENE_FIELDS if k in j})
+        line_scenes(j["values"], vary, {k: j.get(k) for k in SCENE_FIELDS if k in j})
     bar = progress_bar(len(jobs), progress, f"sweep_many ({len(jobs)} lines)", unit="line")
     own = None
     if isinstance(executor, ThreadPoolExecutor):
