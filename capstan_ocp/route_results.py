@@ -13,7 +13,8 @@ from .regimes import Arm, Regime
 from .route_paths import path_of
 from .routes import Route, StringRoute, string_route, string_wraps
 from .solution import (ADMISSIBILITY_TOL, Profile, RouteContact, Tested, rod_profile, self_contact_margin, serial_stats,
-                       stats_of, straight_part_rate, straight_parts)
+                       stats_of)
+from .tails import straight_part_rate, straight_parts
 
 __all__ = ["RouteContact", "RouteSolution", "route_solution", "margin_pulley", "error_between", "ROUTE_FORMAT"]
 
@@ -449,7 +450,7 @@ class RouteSolution(Tested):
 def error_between(sol: "RouteSolution", other: "RouteSolution") -> dict:
     """The error estimate of ``sol`` from ``other``, its regime on a nested mesh (:attr:`RouteSolution.error`).
 
-    As the cylinder's (:func:`capstan_ocp.solver.estimate_error`)::
+    As the cylinder's (:func:`capstan_ocp.regime_solve.estimate_error`)::
 
         error["ratio"] = |(fl/f0) / (fl/f0)_other - 1|
         error[s]       = |s - s_other| / s          for each contact arclength s_a, s_b, s_c
