@@ -1,6 +1,7 @@
-"""Solving a regime, locating the transition force, and selecting the regime.
+"""Selecting the regime of one cylinder's scene and locating its transition force.
 
-A sliding load, its regime selected, from cold and with the default solvers, is solved as a
+One regime's solve is :mod:`capstan_ocp.regime_solve`; the continuation stepper is
+:mod:`capstan_ocp.continuation`. A sliding load, its regime selected, from cold and with the default solvers, is solved as a
 one-pulley route (:func:`_by_the_route_driver`, :func:`capstan_ocp.solve_route`): the route's
 selection picks the regime, and its answer is carried to the cylinder's parameters. What
 follows is the cylinder's own selection, which serves the static half rod, a forced or
@@ -41,7 +42,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from .assembler import Mesh, problem
+from .assembler import NEWTON_OPTIONS, Mesh, problem
 from .continuation import follow, line_scenes
 from .edges import EDGE_SHARE, point_branch_end, small_load_edge
 from .errors import (STRAIN_LIMIT, CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError,
@@ -54,9 +55,11 @@ from .regime_solve import (DEFAULT_MESH, arc_at_transition, cached_transition, d
 # (the one-regime solve: solve_regime, estimate_error, cached_transition, arc_at_transition, finish_solution,
 # nlp_scalars and DEFAULT_MESH live in regime_solve.py; importable from here as before)
 from .regimes import regime_for
-from .route_solver import LOADING_STARTS
+from .route_solver import LOADING_STARTS, solve_route
+from .routes import Route
 from .scene import METHODS, Scene, check_method
 from .solution import Solution
+from .stability import checked
 
 __all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "continue_from_transition",
            "arc_at_transition", "cached_transition", "check_method", "finish_solution", "nlp_scalars",
@@ -430,9 +433,6 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
     ``mesh``) are the nested pair of the error estimate, as in :func:`_cold_by_steps`:
     ``error[q] = |q(mesh) / q(mesh/2) - 1|`` for fl/f0 and each contact arclength.
     """
-    from .route_solver import solve_route
-    from .routes import Route
-
     t0 = time.perf_counter()
     with warnings.catch_warnings():
         # solve words its own warnings (_warned)
@@ -519,7 +519,6 @@ def _from_route(found, scene: Scene) -> Solution:
     tilts = (scene.tilt, scene.tilt)
     params = prob.parameters(nlp_scalars(scene, tilts, found.cut), found.widths)
     w0 = prob.unknowns.pack({renamed(k): v for k, v in found.values.items()}, prob.scale_vector(params))
-    from .assembler import NEWTON_OPTIONS
 
     values = prob.evaluate(w0, params)
     resid = float(values["residual"][0])
@@ -588,8 +587,6 @@ def _warned(sol: Solution, stability: bool = True) -> Solution:
     answer is replaced by a stable alternative or refused (:func:`capstan_ocp.stability.checked`)."""
     reached = sol
     if stability:
-        from .stability import checked
-
         sol = checked(sol, stacklevel=3)
     if sol.alternatives and sol is reached:  # (after a swap the StabilityWarning said it)
         other = sol.alternatives[0]
