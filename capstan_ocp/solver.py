@@ -176,7 +176,7 @@ def _selection_f0_star(scene: Scene) -> float | None:
 def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *, phi: float = math.pi,
           extensible: bool = False, mesh: Mesh = DEFAULT_MESH, guess: Solution | None = None,
           contact: str | None = None, error: bool = True, tol: float | None = None, method: str = "auto",
-          sign_conditions: str = "margins", stability: bool = True) -> Solution:
+          sign_conditions: str = "margins", stability: bool = True, alternatives: bool = True) -> Solution:
     """The admissible equilibrium of an elastica wrapped on a cylinder at one load.
 
     Solves Section 4 of Grandgeorge, Sano & Reis (2022): a planar rod of
@@ -242,6 +242,11 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         :class:`StabilityWarning`, or refused with :class:`UnstableEquilibriumError`; a free span in
         compression gives a :class:`CompressionWarning`. False returns the selection's answer
         untested (``sol.stable`` still tests it on request).
+    alternatives : bool, optional
+        Past half a turn, also look for the other admissible equilibria at the load (default, as
+        :func:`capstan_ocp.solve_route`): ``sol.alternatives``, and a stable one to return in
+        place of an unstable answer. False skips the route's search for them and returns no
+        alternatives; the answer is still the selection's (the quasi-static loading path's).
 
     Returns
     -------
@@ -289,13 +294,21 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     _refuse_below_the_edge(scene)
     route_failure = None
     if _as_a_route(scene, contact, guess, method, sign_conditions):
-        found, route_failure = _by_the_route_driver(scene, mesh, error, tol, method)
+        found, route_failure = _by_the_route_driver(scene, mesh, error, tol, method, alternatives)
         if found is not None:
-            return _warned(found, stability)
+            return _warned(_kept(found, alternatives), stability)
     sol = _by_the_cylinder(scene, mesh, guess, contact, error, tol, method, sign_conditions, route_failure)
     if route_failure is not None:  # the route refused what the cylinder's own starts found
         sol.stats["route_failure"] = detail_of(route_failure)
-    return _warned(sol, stability)
+    return _warned(_kept(sol, alternatives), stability)
+
+
+def _kept(sol: Solution, alternatives: bool) -> Solution:
+    """The answer, without the other equilibria the selection met on its way if none were asked for
+    (as :func:`capstan_ocp.solve_route` with ``alternatives=False``)."""
+    if not alternatives:
+        sol.alternatives = ()
+    return sol
 
 
 def _as_a_route(scene: Scene, contact, guess, method: str, sign_conditions: str) -> bool:
@@ -422,7 +435,8 @@ def _refusal(scene: Scene, refused: dict, reasons: list, edge: str | None, conve
                             f"there is not known.", detail="no regime converged " + where + "; ".join(reasons))
 
 
-def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None, method: str) -> tuple:
+def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None, method: str,
+                         alternatives: bool = True) -> tuple:
     """The scene solved as a one-pulley route (:func:`capstan_ocp.solve_route`): ``(solution, None)``,
     or ``(None, the route solver's exception)``.
 
@@ -439,7 +453,8 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
         warnings.simplefilter("ignore", (MultipleEquilibriaWarning, StrainWarning, UntouchedPulleyWarning))
         try:
             found = solve_route(scene.f0, Route.single(scene.d, scene.mu, scene.phi), scene.xi, scene.ell,
-                                extensible=scene.extensible, mesh=mesh, error=False, stability=False)
+                                extensible=scene.extensible, mesh=mesh, error=False, stability=False,
+                                alternatives=alternatives)
             sol = _from_route(found, scene)
             others = [_from_route(a, scene) for a in found.alternatives]
             coarse = None if found.coarse is None else _rung_scalars(found.coarse)

@@ -184,13 +184,27 @@ def test_the_strain_warning_of_a_route_and_of_a_set_of_route_answers():
 # --------------------------------------------------------------------------- the other names
 
 def test_the_entry_points_share_the_names_of_the_vocabulary():
-    """f0, xi, ell, extensible, mesh, tol, error, method: the same names and defaults in solve and
-    solve_route (solve has no ``alternatives`` yet: it always looks past half a turn)."""
+    """f0, xi, ell, extensible, mesh, tol, error, method, alternatives: the same names and defaults
+    in solve and solve_route."""
     import inspect
 
     solve, solve_route = (inspect.signature(f).parameters for f in (co.solve, co.solve_route))
-    for name in ("f0", "xi", "ell", "extensible", "mesh", "tol", "error", "method", "guess", "stability"):
+    for name in ("f0", "xi", "ell", "extensible", "mesh", "tol", "error", "method", "guess", "stability",
+                 "alternatives"):
         assert name in solve and name in solve_route, name
+    assert solve_route["alternatives"].default is solve["alternatives"].default is True
     assert solve_route["method"].default == solve["method"].default == "auto"
     assert solve_route["error"].default == solve["error"].default is True
     assert solve_route["tol"].default is solve["tol"].default is None
+
+
+def test_alternatives_false_skips_the_search_and_keeps_the_answer():
+    """Past half a turn (phi = 300 degrees, f0 = 5.6e-4: two admissible equilibria) solve finds the
+    second one by default; alternatives=False returns the same answer with none, as solve_route."""
+    phi = math.radians(300)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        full = co.solve(5.6e-4, 5.0, 0.35, phi=phi, stability=False)
+        bare = co.solve(5.6e-4, 5.0, 0.35, phi=phi, stability=False, alternatives=False)
+    assert full.alternatives and bare.alternatives == ()
+    assert bare.regime == full.regime and bare.ratio == pytest.approx(full.ratio, rel=1e-9)
