@@ -9,7 +9,7 @@ not inflate) are given. The parts:
 
 * the whole point: ``solve_regime`` warm, with the new Newton and with CasADi's ``fast_newton``
   (the 0.6 path, ``Problem.solve(..., "fast_newton")``);
-* its start (``solver._start``: the lengths, the graded widths, resampling the neighbour);
+* its start (``regime_solve._start``: the lengths, the graded widths, resampling the neighbour);
 * Newton: new and old, and inside the new one each call: the residual with the Jacobian's
   nonzeros (one SX function through buffers), the QR factorisation and solve (CasADi's ``"qr"``
   Linsol through buffers), the output function (the last check and the solution's values);
@@ -31,7 +31,7 @@ import casadi as ca
 import numpy as np
 
 import capstan_ocp as co
-from capstan_ocp import solver as S
+from capstan_ocp import regime_solve as S
 from capstan_ocp.assembler import Problem, _Evaluator, problem
 from capstan_ocp.solution import centre_line, self_contact_margin
 

@@ -11,7 +11,7 @@ import capstan_ocp as co
 from capstan_ocp.assembler import problem
 from capstan_ocp.newton import PREDICT_CONVERGED, _norm_inf
 from capstan_ocp.scene import Scene
-from capstan_ocp.solver import _start, _tilts, solve_regime
+from capstan_ocp.regime_solve import _start, _tilts, solve_regime
 
 
 def _warm(f0, d, mu, contact, step=1.07, extensible=False, mesh=co.Mesh()):

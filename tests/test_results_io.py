@@ -118,7 +118,7 @@ def test_sweep_round_trips(line, tmp_path):
         assert back.vary == "f0" and len(back) == len(line)
         assert back.rows() == rows  # every column, floats to the last bit (written with repr)
         assert np.array_equal(back.ok, line.ok) and back.f0_star == line.f0_star
-        assert back[0] is None and "no profiles" in repr(back)
+        assert back[0] is None and "no solutions" in repr(back)
     line.to_npz(tmp_path / "s.npz")
     back = co.SweepResult.from_npz(tmp_path / "s.npz")
     assert back.rows() == rows and back.vary == "f0"
