@@ -470,7 +470,7 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
     sol.stats.update({k: found.stats[k] for k in keep if k in found.stats}, solve_time=solve_time,
                      wall_time=time.perf_counter() - t0)
     cold_mesh = sol.stats.pop("cold_mesh", None)
-    if cold_mesh is None:  # reached by continuation from a search's start (route_solver._searched)
+    if cold_mesh is None:  # reached by continuation from a search's start (route_starts._searched)
         sol.stats["cold_start"] = f"the one-pulley route's solve ({start})"
     else:
         then = f", then newton on {mesh}" if cold_mesh != mesh else ""

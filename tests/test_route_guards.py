@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 import capstan_ocp as co
-from capstan_ocp import route_solver
+from capstan_ocp import route_clearance, route_solver
 from capstan_ocp.cli import main
 from capstan_ocp.route_solver import check_route
 from capstan_ocp.routes import Pulley, Route, obstruction, string_route, string_wraps
@@ -108,10 +108,10 @@ def test_a_string_route_that_crosses_itself_starts_the_rods_that_miss_a_pulley()
     the span), as no rod can: the cold starts then include the string routes over each pulley
     alone, which clear every pulley and do not cross themselves. A belt's does not cross itself."""
     string = string_route(DOWN)
-    assert route_solver._crosses_itself(DOWN, string, ("arc", "arc"), 420.0)
-    assert route_solver._fewer_pulleys(DOWN, string, 420.0) == [("arc", "none"), ("none", "arc")]
+    assert route_clearance.crosses_itself(DOWN, string, ("arc", "arc"), 420.0)
+    assert route_clearance.fewer_pulleys(DOWN, string, 420.0) == [("arc", "none"), ("none", "arc")]
     belt = Route(DOWN.pulleys, (0.0, -1.0), (1.0, 0.0))
-    assert route_solver._fewer_pulleys(belt, string_route(belt), 420.0) == []
+    assert route_clearance.fewer_pulleys(belt, string_route(belt), 420.0) == []
 
 
 def test_the_mirrored_route_misses_its_idler_with_the_cylinders_answer():
@@ -255,7 +255,7 @@ THROUGH = {
 def test_the_geometric_reason_of_a_string_route_through_a_pulley(name):
     route, says, misses = THROUGH[name]
     string = check_route(route, 1 / 12, 400.0)
-    why = route_solver._why_blocked(route, string, 400.0)
+    why = route_clearance.why_blocked(route, string, 400.0)
     assert says in why and f"only a rod that {misses} would clear them all" in why
 
 
@@ -267,7 +267,7 @@ def test_a_failed_solve_says_the_geometric_reason_first(monkeypatch):
     def fails(*args, **kwargs):
         raise co.ConvergenceError("route at f0 = 0.02: no start converged (IPOPT ...)", last=[1.0], residual=2.0)
 
-    monkeypatch.setattr(route_solver, "_cold", fails)
+    monkeypatch.setattr(route_solver, "cold_solve", fails)
     with pytest.raises(co.ConvergenceError) as err:
         co.solve_route(0.02, route, ell=400.0)
     text = str(err.value)
@@ -283,8 +283,8 @@ def test_a_shorter_rod_ends_before_the_pulley_its_arm_would_cross():
     route = THROUGH["a pull direction into the next pulley"][0]
     string = string_route(route)
     inner = float(string.spans.sum() + string.wrapped_length.sum())
-    assert route_solver._why_blocked(route, string, inner + 2 * 30.0) == ""  # arms of 30
-    assert "passes" in route_solver._why_blocked(route, string, inner + 2 * 45.0)
+    assert route_clearance.why_blocked(route, string, inner + 2 * 30.0) == ""  # arms of 30
+    assert "passes" in route_clearance.why_blocked(route, string, inner + 2 * 45.0)
 
 
 def test_a_grazing_tangent_is_not_an_obstruction():
@@ -323,7 +323,7 @@ def test_routes_that_hold_pass_the_checks():
     wrong_first = Route([P((0, 0), 5, 0.35, "left"), P((100, 0), 5, 0.2, "right")], (0, -1), (0, -1))
     for route, ell in _scan_routes() + ISSUE_ITEM_0 + [(DOWN, 420.0), (wrong_first, 400.0)]:
         string = check_route(route, 1 / 12, ell)
-        assert route_solver._why_blocked(route, string, ell) == ""
+        assert route_clearance.why_blocked(route, string, ell) == ""
 
 
 def test_an_idler_passed_far_from_adds_nothing_to_the_classic_law():

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import capstan_ocp as co
+import capstan_ocp.route_regime_solve
 import capstan_ocp.route_solver
 from capstan_ocp.limits import string_limit
 from capstan_ocp.reference import reference
@@ -494,7 +495,7 @@ def test_a_driving_end_that_would_push_is_refused():
     f0 = 0.5 * co.transition_force(5.0, 1.0)
     route = Route.single(5.0, 1.0)
     path = string_path(route, string_route(route), f0, 1 / 12, 40.0, ("arc",))
-    pushed = capstan_ocp.route_solver._solve_regime(route, ("point",), f0, 1 / 12, 40.0, co.Mesh(), False, path=path)
+    pushed = capstan_ocp.route_regime_solve.solve_route_regime(route, ("point",), f0, 1 / 12, 40.0, co.Mesh(), False, path=path)
     assert pushed.fl < 0 and pushed.failing == ["fl"]
     sol = co.solve_route(f0, route, ell=40.0)
     assert sol.fl > 0 and _same_as_reference(sol, reference(f0, 5.0, 1.0, "point"), 40.0)

@@ -1,0 +1,106 @@
+"""Continuation of a route's solution: one warm step, and paths of steps in f0.
+
+:func:`continuation_step` is the one stepper (the route sweeps', the cold starts'): warm from the
+last solution, its contacts changed if its margins ask (:func:`capstan_ocp.route_select.select`),
+a step that fails taken in two halves. :func:`carried` and :func:`continued` follow a solution to
+a load in geometric steps; :func:`followed` follows one regime with its contacts fixed.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import ConvergenceError, NoEquilibriumError
+from .route_paths import path_of
+from .route_results import RouteSolution
+from .route_select import select
+from .route_regime_solve import solve_route_regime
+from .routes import Pulley, Route
+
+
+#: Halvings of a continuation step that fails, before the step is given up.
+STEP_HALVINGS = 4
+
+
+def continuation_step(route, prev: RouteSolution, f0, xi, ell, mesh, extensible, method,
+                      depth: int = 0) -> RouteSolution:
+    """One continuation step: warm from the last solution, its regime changed if its margins ask;
+    a step that fails is taken in two geometric halves (at most :data:`STEP_HALVINGS` times)."""
+    try:
+        try:
+            return select(route, prev.kinds, f0, xi, ell, mesh, extensible, path_of(prev), prev, method)
+        except ConvergenceError:
+            if method != "newton":
+                raise
+            return select(route, prev.kinds, f0, xi, ell, mesh, extensible, path_of(prev), prev, "ipopt")
+    except (ConvergenceError, NoEquilibriumError):
+        if depth >= STEP_HALVINGS:
+            raise
+        mid = _midway(prev, route, f0, xi, ell)
+        half = continuation_step(*mid[:1], prev, *mid[1:], mesh, extensible, method, depth + 1)
+        return continuation_step(route, half, f0, xi, ell, mesh, extensible, method, depth + 1)
+
+
+def _midway(prev: RouteSolution, route: Route, f0: float, xi: float, ell: float) -> tuple:
+    """The scene halfway from a solution's to another: geometric in f0 and xi, arithmetic in the
+    rod's length and every pulley's centre, diameter and mu (the pull directions' bisectors)."""
+    def between(a, b):
+        return 0.5 * (np.asarray(a, dtype=float) + np.asarray(b, dtype=float))
+
+    if prev.route != route:
+        pulleys = tuple(Pulley(tuple(between(p.center, q.center)), float(between(p.d, q.d)), float(between(p.mu, q.mu)),
+                               q.side) for p, q in zip(prev.route.pulleys, route.pulleys))
+        route = Route(pulleys, tuple(between(prev.route.pull0, route.pull0)),
+                      tuple(between(prev.route.pullL, route.pullL)))
+    return route, math.sqrt(prev.f0 * f0), math.sqrt(prev.xi * xi), 0.5 * (prev.ell + ell)
+
+
+#: Largest step in log f0 of the continuations of :func:`with_alternatives`.
+PATH_STEP = 0.25
+
+
+def carried(route, sol, f0, xi, ell, mesh, extensible, step: float = PATH_STEP) -> RouteSolution:
+    """sol carried to the load f0 by continuation in f0, in equal geometric steps of at most
+    ``step`` in log f0, each a :func:`continuation_step`; raises what the step that fails raises."""
+    n = max(2, int(math.ceil(abs(math.log(f0 / sol.f0)) / step)) + 1)
+    for g in np.geomspace(sol.f0, f0, n)[1:]:
+        sol = continuation_step(route, sol, float(g), xi, ell, mesh, extensible, "newton")
+    return sol
+
+
+def continued(route, sol, f0, xi, ell, mesh, extensible) -> RouteSolution | None:
+    """:func:`carried` in steps of :data:`PATH_STEP`; None if the path ends before the load."""
+    try:
+        return carried(route, sol, f0, xi, ell, mesh, extensible)
+    except (ConvergenceError, NoEquilibriumError):
+        return None
+
+
+#: Halvings of a step of :func:`followed` before the branch is given up.
+FOLLOW_HALVINGS = 6
+
+
+def followed(route, sol, kinds, f0, xi, ell, mesh, extensible) -> RouteSolution | None:
+    """The regime ``kinds`` followed by continuation in f0 from sol to the load, whatever its margins.
+
+    Steps are geometric, at most :data:`PATH_STEP` in log f0, halved where a solve fails or moves
+    fl/f0 by more than 10% (a step that may have jumped to a neighbouring root), grown by 1.5
+    after a success; None if one step is halved :data:`FOLLOW_HALVINGS` times. The result may be
+    inadmissible: the caller judges it.
+    """
+    step, f, halvings = PATH_STEP * np.sign(math.log(f0 / sol.f0)), sol.f0, 0
+    while f != f0:
+        g = f0 if abs(math.log(f0 / f)) <= abs(step) else f * math.exp(step)
+        try:
+            new = solve_route_regime(route, kinds, g, xi, ell, mesh, extensible, path=path_of(sol), warm=sol,
+                                method="newton")
+            if abs(new.ratio / sol.ratio - 1) > 0.1:
+                raise ConvergenceError("the step left the branch")
+            sol, f, halvings = new, g, 0
+            step = np.sign(step) * min(1.5 * abs(step), PATH_STEP)
+        except ConvergenceError:
+            step, halvings = 0.5 * step, halvings + 1
+            if halvings > FOLLOW_HALVINGS:
+                return None
+    return sol

@@ -1,0 +1,77 @@
+"""A route's solution refined to an accuracy asked for: the mesh ladder of ``solve_route(..., tol=...)``.
+
+Every interval split in two, up to :data:`LADDER_LEVELS` times, until two successive meshes
+agree to tol with the same contacts (:func:`to_tolerance`).
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from .errors import ToleranceNotReached
+from .route_paths import path_of
+from .route_results import RouteSolution, error_between, route_solution
+from .route_select import select
+from .route_regime_solve import newton_then_ipopt, on_nested_mesh
+
+
+# --------------------------------------------------------------------------- accuracy asked for
+
+#: How many times ``solve_route(..., tol=...)`` can split every interval in two, past the mesh asked for.
+LADDER_LEVELS = 5
+
+
+def _differences(a: RouteSolution, b: RouteSolution) -> dict:
+    """Relative differences of fl/f0 and of every contact's arclengths between two solutions of a route."""
+    out = {"ratio": abs(a.ratio / b.ratio - 1)}
+    for p, q in zip(a.contacts, b.contacts):
+        for k in ("s_a", "s_b", "s_c"):
+            x, y = getattr(p, k), getattr(q, k)
+            if not (math.isnan(x) or math.isnan(y)):
+                out[f"{k}{p.pulley}"] = abs(x - y) / x
+    return out
+
+
+def _refined(sol: RouteSolution) -> RouteSolution:
+    """sol's regime on the nested mesh twice as fine (Newton from sol, IPOPT if that fails); where a
+    margin fails there (a contact next to its transition), the active set goes on from it."""
+    mesh = sol.mesh.refined()
+    widths = [np.repeat(w / 2, 2) for w in sol.widths]
+    prob, params, sigma, w0 = on_nested_mesh(sol, mesh, widths)
+    w, stats, values = newton_then_ipopt(prob, params, w0)
+    fine = route_solution(sol.route, prob, w, params, sigma, widths, values, stats, sol.xi, sol.ell, sol.extensible,
+                          sol.cut)
+    if not fine.admissible:
+        fine = select(sol.route, fine.kinds, sol.f0, sol.xi, sol.ell, mesh, sol.extensible, path_of(fine), fine,
+                       "newton")
+    return fine
+
+
+def to_tolerance(sol: RouteSolution, tol: float) -> RouteSolution:
+    """Refine sol's mesh, every interval split in two each time, until two successive meshes agree.
+
+    Agreement is ``|q(2M) / q(M) - 1| < tol`` for ``q`` = fl/f0 and every contact's s_a, s_b,
+    s_c (:func:`_differences`), with the same contact on every pulley. ``sol.error`` is then
+    :func:`capstan_ocp.route_results.error_between` of the two (``error["ratio"] =
+    |fl/f0(2M) / fl/f0(M) - 1|``, ...), the error of the coarser of the two to leading order (a
+    conservative estimate of the returned finer one's), and ``stats["ladder"]`` the fl/f0 of
+    each mesh.
+    """
+    t0 = time.perf_counter()
+    prev, ladder = sol, [(str(sol.mesh), sol.ratio)]
+    for _ in range(LADDER_LEVELS):
+        fine = _refined(prev)
+        ladder.append((str(fine.mesh), fine.ratio))
+        diffs = _differences(fine, prev)
+        if fine.kinds == prev.kinds and max(diffs.values()) < tol:
+            fine.error = error_between(fine, prev)
+            fine.alternatives = sol.alternatives
+            fine.stats.update(ladder=ladder, ladder_time=time.perf_counter() - t0,
+                              error_method=f"compared with {prev.mesh}", start=sol.stats.get("start", "guess"))
+            return fine
+        prev = fine
+    raise ToleranceNotReached(f"route: tol={tol:g} not reached: fl/f0 and the contact arclengths still change by "
+                              f"{max(diffs.values()):.2e} between {ladder[-2][0]} and {ladder[-1][0]}, the finest "
+                              f"meshes of the ladder")

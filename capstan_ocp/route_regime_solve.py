@@ -1,0 +1,238 @@
+"""Solving one regime of a route: the two rungs of a cold solve, the solvers chosen, the error estimate.
+
+:func:`solve_route_regime` solves one regime (a contact kind on each pulley) at one scene, warm
+from a solution of the same regime or from a path (:mod:`capstan_ocp.route_paths`): IPOPT on the
+coarsened mesh, then Newton's method on the mesh asked for. The result may be inadmissible and
+is judged by its margins (the active set, :mod:`capstan_ocp.route_select`). :func:`error_estimate`
+solves the same regime again on a nested mesh; :func:`route_transition` solves the transition
+problem (f0 unknown, one point contact's curvature bound active). :func:`chosen_solvers` makes
+every NLP of an entry point's solve IPOPT alone under ``method="ipopt"``.
+"""
+from __future__ import annotations
+
+import contextlib
+import contextvars
+
+import numpy as np
+
+from .assembler import Mesh, Problem, route_problem
+from .collocation import nodes
+from .errors import ConvergenceError, NoEquilibriumError, plain_margins
+from .regimes import route_regime
+from .route_paths import Path, cut_of, layout, path_of, route_params, values_from_path
+from .route_results import RouteSolution, error_between, route_solution
+from .routes import Route
+from .solution import straight_parts
+
+
+#: Largest residual of a failed IPOPT iterate that Newton's method is tried from.
+POLISH_FROM = 1e-5
+
+
+#: True for the duration of a ``solve_route(..., method="ipopt")``: every NLP of that solve,
+#: cold rungs, continuation steps, error estimate and ladder, is solved by IPOPT alone
+#: (:func:`_solved`, :func:`newton_then_ipopt`), the independent check of the default path.
+_IPOPT_ONLY = contextvars.ContextVar("capstan_ocp_route_ipopt_only", default=False)
+
+
+def solve_route_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: Mesh, extensible: bool,
+                       path: Path | None = None, warm: "RouteSolution | None" = None, method: str = "ipopt",
+                       transition: int | None = None) -> "RouteSolution":
+    """Solve one regime of a route from a warm solution of the same regime, or from a path.
+
+    From a path (a cold start, or a regime just changed) the solve takes two rungs, as a cold
+    ``co.solve`` does: IPOPT on the coarsened mesh, then Newton's method on ``mesh`` from that
+    answer (IPOPT on ``mesh`` from the path if either fails). The two are the nested pair of the error
+    estimate, which then costs no solve of its own (:func:`capstan_ocp.route_results.error_between`).
+    """
+    frictions = tuple(q.mu > 0 for q in route.pulleys)
+    regime = route_regime(tuple(kinds), frictions, transition)
+    free = transition is not None
+    path = path_of(warm) if path is None else path
+    if warm is not None and warm.nlp_regime == regime and warm.mesh == mesh and not free and (
+            cut_of(regime, route, path, f0, xi, extensible, warm.cut) == warm.cut):
+        prob = route_problem(regime, mesh, False, extensible)
+        params = prob.parameters(route_params(route, f0, xi, ell - warm.cut), warm.widths)
+        w, stats, values = _solved(prob, params, warm.w, method)  # w: scaled by f0
+        return route_solution(route, prob, w, params, warm.sigma, warm.widths, values, stats, xi, ell, extensible,
+                              warm.cut)
+    sol = _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free)
+    if sol.cut and cut_of(regime, route, path_of(sol), f0, xi, extensible, sol.cut) != sol.cut:
+        # The contact ends moved from where the path put them, into (or far from) the part left
+        # out: the thick rod wraps more than the string route (0.4 R more at d = 1, mu = 1).
+        sol = _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path_of(sol), free)
+    return sol
+
+
+def _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free) -> "RouteSolution":
+    """A regime solved from a path: IPOPT on the coarsened mesh, then Newton on ``mesh``.
+
+    Long straight end arms are left out of the NLP (:func:`capstan_ocp.route_paths.cut_of`)
+    and prolonged afterwards.
+    """
+    cut = cut_of(regime, route, path, f0, xi, extensible)
+    rod = (route, xi, ell, extensible, cut)
+    scalars = route_params(route, f0, xi, ell - cut)
+    path = path.trimmed(*straight_parts(cut, f0, path.fl, extensible)) if cut else path
+    try:
+        coarse = _from_path(rod, regime, mesh.coarsened(), scalars, path, f0, free)
+    except ConvergenceError:  # a stiff scene can need the finer mesh from the start
+        return _ipopt_alone(_from_path(rod, regime, mesh, scalars, path, f0, free))
+    fine = route_problem(regime, mesh, free, extensible)
+    # The fine mesh is graded from the coarse answer's geometry, not from the start's: a start far
+    # from the answer (the elastica tails' equal arms) would leave a mesh graded for another rod.
+    # (path_of gives the whole rod: the part the NLP leaves out is trimmed again.)
+    answer = path_of(coarse)
+    answer = answer.trimmed(*straight_parts(cut, f0, coarse.fl, extensible)) if cut else answer
+    widths, sigma = layout(regime, mesh, route, answer, xi)
+    params = fine.parameters(scalars, widths)
+    w0 = fine.unknowns.resample(route_problem(regime, coarse.mesh, free, extensible).unknowns, coarse.w,
+                                coarse.sigma, sigma)
+    try:
+        w, stats, values = _solved(fine, params, w0, "newton")
+    except ConvergenceError:
+        return _ipopt_alone(_from_path(rod, regime, mesh, scalars, path, f0, free))
+    stats.update(cold_status=coarse.stats["status"], cold_iterations=coarse.stats["iterations"],
+                 cold_mesh=coarse.mesh)
+    sol = route_solution(route, fine, w, params, sigma, widths, values, stats, xi, ell, extensible, cut)
+    sol.error = error_between(sol, coarse)
+    sol.coarse = coarse
+    return sol
+
+
+def _ipopt_alone(sol: "RouteSolution") -> "RouteSolution":
+    """A cold solve whose one rung was IPOPT on the mesh asked for: its cold-start stats say so."""
+    sol.stats.update(cold_status=sol.stats["status"], cold_iterations=sol.stats["iterations"], cold_mesh=sol.mesh)
+    return sol
+
+
+#: The stats of a cold solve's IPOPT rung, which a continuation from it carries along.
+COLD_STATS = ("cold_status", "cold_iterations", "cold_mesh")
+
+
+def cold_stats(sol: "RouteSolution") -> dict:
+    return {k: sol.stats[k] for k in COLD_STATS if k in sol.stats}
+
+
+def _from_path(rod: tuple, regime, mesh, scalars, path, f0, free) -> "RouteSolution":
+    """IPOPT on one mesh from a path's guess of every unknown (the path of the NLP's rod, cut or not);
+    ``rod = (route, xi, ell, extensible, cut)``."""
+    route, xi, ell, extensible, cut = rod
+    prob = route_problem(regime, mesh, free, extensible)
+    widths, sigma = layout(regime, mesh, route, path, xi)
+    params = prob.parameters(scalars, widths)
+    w0 = prob.unknowns.pack(values_from_path(regime, route, path, sigma, f0), prob.scale_vector(params))
+    w, stats, values = _solved(prob, params, w0, "ipopt")
+    return route_solution(route, prob, w, params, sigma, widths, values, stats, xi, ell, extensible, cut)
+
+
+def _solved(prob: Problem, params, w0, method):
+    """``prob.solve``, and Newton's method from IPOPT's last iterate when it stopped a hair from the root.
+
+    Under ``method="ipopt"`` (:data:`_IPOPT_ONLY`) IPOPT alone, with no Newton step at all."""
+    if _IPOPT_ONLY.get():
+        return prob.solve(params, w0, "ipopt")
+    try:
+        return prob.solve(params, w0, method)
+    except ConvergenceError as exc:
+        # IPOPT can stop a hair from the root of a stiff scene (a tiny elastica length), calling
+        # it infeasible at residuals of 1e-9: Newton's method from there, checked as always.
+        if exc.last is None or not exc.residual < POLISH_FROM:
+            raise
+        w, stats, values = prob.solve(params, exc.last, "newton")
+        stats["polished"] = True
+        return w, stats, values
+
+
+@contextlib.contextmanager
+def chosen_solvers(method: str):
+    """Inside, every route NLP is solved by IPOPT alone for ``method="ipopt"``, by the default path for ``"auto"``.
+
+    ``with chosen_solvers(route_method(method)): ...`` is how an entry point (:func:`solve_route`,
+    :func:`route_transitions`, a route sweep) applies its ``method`` to every solve it makes."""
+    token = _IPOPT_ONLY.set(method == "ipopt")
+    try:
+        yield
+    finally:
+        _IPOPT_ONLY.reset(token)
+
+
+def on_nested_mesh(sol: RouteSolution, mesh: Mesh, widths: list) -> tuple:
+    """The NLP of sol's regime on a nested mesh, its parameters and node coordinates, and sol resampled there."""
+    prob = route_problem(sol.nlp_regime, mesh, False, sol.extensible)
+    sigma = [nodes(w, mesh.degree) for w in widths]
+    params = prob.parameters(route_params(sol.route, sol.f0, sol.xi, sol.ell - sol.cut), widths)
+    source = route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible).unknowns
+    return prob, params, sigma, prob.unknowns.resample(source, sol.w, sol.sigma, sigma)
+
+
+def newton_then_ipopt(prob: Problem, params, w0) -> tuple:
+    if _IPOPT_ONLY.get():
+        return _solved(prob, params, w0, "ipopt")
+    try:
+        return prob.solve(params, w0, "newton")
+    except ConvergenceError:
+        return _solved(prob, params, w0, "ipopt")
+
+
+def error_estimate(sol: RouteSolution) -> dict:
+    """The discretisation error of fl/f0 and of the contact arclengths from a nested pair of meshes.
+
+    :func:`capstan_ocp.route_results.error_between` of sol and its regime on the coarsened mesh
+    (``error["ratio"] = |(fl/f0) / (fl/f0)_coarse - 1|``, ...): the coarse solution, of order
+    2K - 1 lower in accuracy, bounds the fine one's error. Where the coarse mesh cannot carry
+    the scene (a stiff one, on long spans), the pair is the mesh and its refinement instead,
+    whose difference is the mesh's own error to leading order.
+    """
+    pairs = []
+    if all(w.size % 2 == 0 for w in sol.widths):
+        pairs.append((sol.mesh.coarsened(), [w.reshape(-1, 2).sum(axis=1) for w in sol.widths]))
+    pairs.append((sol.mesh.refined(), [np.repeat(w / 2, 2) for w in sol.widths]))
+    for other, widths in pairs:
+        prob, params, sigma, w0 = on_nested_mesh(sol, other, widths)
+        try:
+            w, stats, values = newton_then_ipopt(prob, params, w0)
+        except ConvergenceError:
+            continue
+        return error_between(sol, route_solution(sol.route, prob, w, params, sigma, widths, values, stats, sol.xi,
+                                                 sol.ell, sol.extensible, sol.cut))
+    # Last, the refined mesh laid out afresh from the solution's path and solved in two rungs:
+    # on the stiffest scenes (spans of 2000 elastica lengths) that converges where Newton and
+    # IPOPT from the resampled solution stall (bench/route_stiffness.py, xi = 1e-4).
+    try:
+        fine = _two_rungs(sol.route, sol.nlp_regime, sol.f0, sol.xi, sol.ell, sol.mesh.refined(), sol.extensible,
+                          path_of(sol), False)
+    except ConvergenceError:
+        raise ConvergenceError("route: no nested mesh converged for the error estimate") from None
+    return error_between(sol, fine)
+
+
+def route_transition(point: RouteSolution, pulley: int) -> RouteSolution:
+    """The load at which pulley ``pulley``'s point contact opens into an arc, located directly.
+
+    The transition problem has f0 as an unknown and the curvature bound of that point contact
+    active, ``R sigma kappa(a-) + 1 = 0``, every other contact as in ``point`` (the
+    single-cylinder f0* of :func:`capstan_ocp.transition_force` is its one-pulley case).
+
+    Parameters
+    ----------
+    point : RouteSolution
+        A solution with a point contact on that pulley, near the transition.
+    pulley : int
+
+    Returns
+    -------
+    RouteSolution
+        The solution at the transition load (``.f0``).
+    """
+    if point.kinds[pulley] != "point":
+        raise ValueError(f"pulley {pulley} must be in point contact, got {point.kinds[pulley]!r}")
+    sol = solve_route_regime(point.route, point.kinds, point.f0, point.xi, point.ell, point.mesh, point.extensible,
+                        path=path_of(point), transition=pulley)
+    if not sol.f0 > 0:
+        raise ConvergenceError(f"transition of pulley {pulley}: the problem converged to f0 = {sol.f0:.3g}, not a load")
+    if not sol.admissible:
+        raise NoEquilibriumError(f"no admissible equilibrium at pulley {pulley}'s transition load "
+                                 f"{sol.f0:.4g}: the rod there has {plain_margins(sol.failing)}.",
+                                 detail=f"transition of pulley {pulley}: margins {', '.join(sol.failing)} fail")
+    return sol

@@ -1,0 +1,322 @@
+"""Where a route's cold solve starts, and the search for its other equilibria.
+
+A lone pulley wrapped less than half a turn, below its estimated transition load, starts as a lone
+cylinder always has: from the elastica tails of a point contact
+(:func:`capstan_ocp.route_paths.tail_path`). Otherwise from the string route at the load: first
+each pulley's contact as its estimated transition load says, then every pulley an arc, then
+every one a point. The fine rung of a cold solve is graded from the coarse rung's answer. Where the
+string route crosses itself (no rod's shape) and these fail, the same starts from the string
+routes over fewer of its pulleys that clear every pulley and do not cross themselves, the largest
+sets first: a rod that misses the others (:func:`capstan_ocp.route_clearance.fewer_pulleys`). If
+none leads to an equilibrium (bending dominates: point contacts, arms far from the tangents), from a
+pulley's transition load, located directly from the string route there, down to the load by
+continuation; on one pulley far below its estimated transition load (a third of it), this comes
+first when the elastica tails fail. (Not past half a turn of wrap on a pulley, where a load can
+have more than one equilibrium and the string route's starts decide.) Last,
+the string route's starts at loads 4, 16, ... times larger, up to the string-like load where the
+elastica length is a twentieth of the smallest radius, and from the first that succeeds back
+down to the load by continuation, each step warm-started from the last and halved where it fails
+(:func:`cold_solve`).
+
+Past half a turn of wrap, loading from small loads and each pulley's transition branch reach the
+other admissible equilibria at the load (:func:`with_alternatives`).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import ConvergenceError, NoEquilibriumError, detail_of
+from .route_clearance import fewer_pulleys
+from .route_continuation import carried, continued, followed
+from .route_paths import Path, string_kinds, string_path, tail_path
+from .route_results import RouteSolution
+from .route_select import select
+from .route_regime_solve import cold_stats, solve_route_regime
+from .routes import Route, StringRoute, string_wraps
+
+
+#: Loads below a scene's smallest transition load from which the loading path starts, in order:
+#: the route's, and the cylinder's past half a turn (:func:`capstan_ocp.solve`, there times the
+#: long-arm static f0*).
+LOADING_STARTS = (1e-2, 3e-2, 1e-1)
+
+
+#: A load is string-like when the elastica length ``sqrt(xi / f0)`` is below this fraction of
+#: the smallest contact radius: there the string route is a guess IPOPT converges from.
+STRING_LIKE = 0.05
+
+#: A cold start that fails at a load is tried at loads this factor apart above it.
+BRACKET = 4.0
+
+#: Geometric step of the continuation from the string-like load toward the wanted one.
+CONTINUATION_STEP = 1.6
+
+
+def cold_solve(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
+    """A cold solve: the starts from the string route at the load (:func:`_from_starts`); where that
+    string route crosses itself, the starts from the string routes over fewer of its pulleys
+    (:func:`fewer_pulleys`, a rod that misses the others); on a
+    route wrapped less than half a turn on every pulley, the branches from each pulley's
+    transition load (:func:`_from_transitions`), these first on one pulley far below its
+    transition load (:data:`DEEP`); failing them, the string route's starts at loads
+    :data:`BRACKET` times larger, one after the other up to the string-like load, and from the
+    first that succeeds back down to the load by continuation."""
+    failures = []
+    # Far below its estimated transition load the string route is a poor guess of a lone pulley's
+    # point contact (the arms lie far from its tangents), and the branch from the transition load,
+    # located directly, reaches it in a few Newton steps: 15 ms instead of 252 at f0 = 1e-3 on the
+    # paper's cylinder. Over several pulleys the spans keep the arms near the tangents and the
+    # string route's start is the faster (10 ms against 56 on the two-pulley belt, 17 against 630
+    # on the serpentine at f0 = 1e-3: bench/bench_routes.py's routes). Past half a turn of wrap a
+    # load can have several equilibria: there the string route's starts, at the load or above
+    # it, keep the word, and the transition branches give alternatives (with_alternatives).
+    single = not two_equilibria_possible(route, string)
+    estimates = _estimated_transitions(route, string, xi)
+    # A lone pulley wrapped less than half a turn starts below its transition load as a lone
+    # cylinder always has, from the elastica tails (tail_path): 4 or 5 IPOPT iterations on the
+    # coarse rung, 15 ms against 62 to 88 for the branch from the transition load (f0 = 1e-4).
+    sol = _from_tails(route, f0, xi, ell, mesh, extensible, estimates, failures) if single else None
+    deep = single and len(estimates) == 1 and all(f0 < DEEP * f for f in estimates.values())
+    if sol is None and deep:
+        sol = _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures)
+    if sol is None:
+        sol = _from_starts(route, string, f0, xi, ell, mesh, extensible, failures)
+    # A string route that crosses itself is no rod's shape (its starts fail self_contact): the
+    # natural start of a rod that misses a pulley is the string route over the others, e.g. the
+    # drive pulley alone of tests/test_route_guards.py's DOWN. (Loading from small loads reached
+    # that answer only while the string path's angle jumped by 2 pi: from the continuous angle its
+    # point/point start is an admissible rod over both pulleys whose branch ends at the next step.)
+    for fewer in fewer_pulleys(route, string, ell) if sol is None else ():
+        sol = _from_starts(route, string, f0, xi, ell, mesh, extensible, failures, fewer)
+        if sol is not None:
+            break
+    if sol is None and single and not deep:
+        sol = _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures)
+    if sol is None and not single:
+        # Past half a turn the string route's starts can miss every equilibrium (on one cylinder
+        # at phi = 230 to 300 degrees, d = 5, mu = 0.35: levers, where the string route's arms
+        # cross), which loading or a transition branch reaches: 0.3 s, where bracketing up to
+        # the string-like load took 1.1 s to fail at phi = 250 degrees and f0 = 1e-3.
+        found = _searched(route, string, f0, xi, ell, mesh, extensible)
+        if found:
+            sol, sol.alternatives = found[0], tuple(found[1:])
+    if sol is not None:
+        sol.stats.setdefault("steps", 0)
+        return sol
+    at_load = list(failures)
+    Rmin = min(q.R for q in route.pulleys)
+    f_s = xi / (STRING_LIKE * Rmin) ** 2
+    f = f0
+    while sol is None and f < f_s:
+        f = min(f * BRACKET, f_s)
+        sol = _from_starts(route, string, f, xi, ell, mesh, extensible, failures)
+    reasons = "; ".join(text for _, text in failures[:3])
+    if sol is None:
+        if not any(refused for refused, _ in failures):  # failed solves prove nothing
+            raise ConvergenceError(f"no start converged for the route at f0 = {f0:.4g}: whether an equilibrium "
+                                   f"exists there is not known.",
+                                   detail=f"route at f0 = {f0:.6g}: no start converged ({reasons})")
+        # Which edge of the model it is, when every start at the load says the same.
+        touch = at_load and all("fail self_contact" in text for _, text in at_load)
+        edge = ": the rod would touch itself, and self-contact is not modelled" if touch else ""
+        why = edge or ": the solutions that its starts reach each violate a sign condition"
+        raise NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g}{why}.",
+                                 detail=f"route at f0 = {f0:.6g}: no admissible equilibrium{edge} ({reasons})")
+    start, cold = sol.stats["start"], cold_stats(sol)
+    step = math.log(CONTINUATION_STEP)
+    try:
+        sol = carried(route, sol, f0, xi, ell, mesh, extensible, step)
+    except (ConvergenceError, NoEquilibriumError) as exc:
+        raise type(exc)(f"no admissible equilibrium of the route at f0 = {f0:.4g}: the branch from the larger load "
+                        f"{f:.4g}, where a start succeeded, ends before it.",
+                        detail=f"route at f0 = {f0:.6g}: no admissible equilibrium ({reasons}; by continuation from "
+                               f"f0 = {f:.4g}: {detail_of(exc)})") from None
+    sol.stats.update(cold, steps=max(1, int(math.ceil(math.log(f / f0) / step))),
+                     start=f"{start} at f0 = {f:.4g}, then continuation")
+    return sol
+
+
+#: A cold solve over one pulley starts from its transition load first when the load is below this
+#: fraction of its estimated transition load (:func:`cold_solve`).
+DEEP = 1 / 3
+
+
+def _at_transition(route, string, i, f_est, xi, ell, mesh, extensible) -> tuple:
+    """Pulley i's transition solution, located directly from the string route at its estimated
+    load ``f_est`` (every other pulley's contact as estimated there), and those contact kinds."""
+    first = string_kinds(route, string)
+    path = string_path(route, string, f_est, xi, ell, first)
+    kinds = list(_estimated_kinds(route, path, first, xi))
+    kinds[i] = "point"
+    at = solve_route_regime(route, tuple(kinds), f_est, xi, ell, mesh, extensible, path=path, transition=i)
+    if not at.f0 > 0:
+        raise ConvergenceError(f"the transition problem of pulley {i} converged to f0 = {at.f0:.3g}, not a load")
+    return at, kinds
+
+
+def _from_tails(route, f0, xi, ell, mesh, extensible, estimates: dict, failures: list) -> RouteSolution | None:
+    """A lone pulley's load below its estimated transition load, from the elastica-tail path
+    (:func:`capstan_ocp.route_paths.tail_path`) of a point contact, the active set changing it
+    if its sign conditions fail. None above that load (the string route is as good a start
+    there: the same time, measured in bench/one_code_path.md), on a route with no such path, or
+    if it fails."""
+    if not estimates or f0 >= min(estimates.values()):
+        return None
+    kind = "point"
+    path = tail_path(route, f0, xi, ell, kind)
+    if path is None:
+        return None
+    try:
+        sol = select(route, (kind,), f0, xi, ell, mesh, extensible, path, None, "ipopt")
+    except (ConvergenceError, NoEquilibriumError) as exc:
+        failures.append((isinstance(exc, NoEquilibriumError), f"from the elastica tails ({kind}): {detail_of(exc)}"))
+        return None
+    sol.stats["start"] = f"elastica tails ({kind})"
+    return sol
+
+
+def _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures: list) -> RouteSolution | None:
+    """The load reached from a pulley's transition solution by continuation in f0 (the active set
+    changing contacts on the way), trying the pulleys from the largest estimated transition load
+    down; None if none reaches it."""
+    for i, f_est in sorted(_estimated_transitions(route, string, xi).items(), key=lambda kv: -kv[1]):
+        try:
+            at, _ = _at_transition(route, string, i, f_est, xi, ell, mesh, extensible)
+        except ConvergenceError as exc:
+            failures.append((False, f"transition of pulley {i}: {detail_of(exc)}"))
+            continue
+        sol = continued(route, at, f0, xi, ell, mesh, extensible)
+        if sol is not None:
+            sol.stats.update(cold_stats(at), start=f"transition of pulley {i} at f0 = {at.f0:.4g}, then continuation")
+            return sol
+        failures.append((False, f"from the transition of pulley {i} at f0 = {at.f0:.4g}: the path ends before "
+                                f"the load"))
+    return None
+
+
+def _from_starts(route, string, f0, xi, ell, mesh, extensible, failures: list,
+                 kinds: tuple | None = None) -> RouteSolution | None:
+    """The active set from the string route's path at f0, from each first active set in turn:
+    the estimated one (:func:`_estimated_kinds`), every touched pulley an arc, every one a point
+    (the bending-dominated start). None if all fail; their reasons are appended to ``failures``.
+
+    ``kinds`` ("arc" or "none" on each pulley; default :func:`string_kinds`) chooses the pulleys
+    touched: the path is then the string route over those alone (:func:`string_path`).
+    """
+    kinds = string_kinds(route, string) if kinds is None else tuple(kinds)
+    path = string_path(route, string, f0, xi, ell, kinds)
+    starts = [_estimated_kinds(route, path, kinds, xi), kinds, tuple("point" if k == "arc" else k for k in kinds)]
+    for start in dict.fromkeys(starts):  # in order, each once
+        try:
+            sol = select(route, start, f0, xi, ell, mesh, extensible, path, None, "ipopt")
+            sol.stats["start"] = ",".join(start)
+            return sol
+        except (ConvergenceError, NoEquilibriumError) as exc:
+            failures.append((isinstance(exc, NoEquilibriumError),
+                             f"at f0 = {f0:.4g} from {'/'.join(start)}: {detail_of(exc)}"))
+    return None
+
+
+def _estimated_kinds(route: Route, path: Path, kinds: tuple, xi: float) -> tuple:
+    """The first active set: on each wrapped pulley a point below the long-arm static transition
+    load ``xi / (4 R^2 sin^2(phi/4))`` of its string wrap phi, at its incoming string tension,
+    an arc above it (:func:`capstan_ocp.guess.transition_guess` on one cylinder)."""
+    out = list(kinds)
+    for i, (kind, a, b, _) in path.contacts.items():
+        q = route.pulleys[i]
+        wrap = (b - a) / q.R
+        tension = float(np.hypot(*path.force(a - 1e-9)))
+        if wrap > 0 and tension < xi / (4 * q.R ** 2 * math.sin(wrap / 4) ** 2):
+            out[i] = "point"
+    return tuple(out)
+
+
+# --------------------------------------------------------------------------- two equilibria
+
+def _touched_wraps(route: Route, string: StringRoute) -> dict:
+    """pulley index -> wrap angle of the string route over the pulleys it touches (those it
+    clears, :func:`string_kinds`, left out: the string route then goes straight past them)."""
+    return string_wraps(route, [i for i, k in enumerate(string_kinds(route, string)) if k != "none"])
+
+
+def two_equilibria_possible(route: Route, string: StringRoute) -> bool:
+    """Whether a load can have two admissible equilibria: some pulley that the string route wraps
+    by more than half a turn (on one cylinder, load lines that meet below it, phi > pi, where a
+    second equilibrium appears past phi ~ 200 degrees)."""
+    return any(w > math.pi for w in _touched_wraps(route, string).values())
+
+
+def _estimated_transitions(route: Route, string: StringRoute, xi: float) -> dict:
+    """Each touched pulley's estimated transition load, ``xi / (4 R^2 sin^2(phi/4))`` at its string wrap phi."""
+    return {i: xi / (4 * route.pulleys[i].R ** 2 * math.sin(w / 4) ** 2)
+            for i, w in _touched_wraps(route, string).items() if w > 0}
+
+
+def with_alternatives(route, string, cold, xi, ell, mesh, extensible) -> RouteSolution:
+    """The cold solve, with the other admissible equilibria that :func:`_searched` reaches as
+    ``alternatives`` (those different from it in a contact kind, or by 1e-7 in fl/f0)."""
+    cold.alternatives = tuple(s for s in _searched(route, string, cold.f0, xi, ell, mesh, extensible)
+                              if not _same(s, cold))
+    return cold
+
+
+def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
+    """The admissible equilibria at f0 that two more ways than the cold solve reach, each once.
+
+    1. Loading: continuation in f0 from a small load, the first of
+       :data:`LOADING_STARTS` times the smallest estimated transition load
+       of the route's pulleys (:func:`_estimated_transitions`) at which a solve from the string
+       route succeeds.
+    2. Each pulley's transition branch: its transition load located directly (the problem of
+       :func:`route_transition`, solved from the string route at its estimated load), then
+       that branch followed in f0 to the load with its contacts fixed (on one cylinder, the
+       branch through f0*).
+
+    What they reach at the load is kept if admissible and different from the others (in a
+    contact kind, or by 1e-7 in fl/f0), in that order; ``stats["start"]`` says which way.
+
+    When the cold solve succeeds it stays the answer. Loading from small loads does not pick one equilibrium
+    either: below the pole of the point branch a rod has two lever-like equilibria, with the
+    contact next to one end or the other. On one cylinder at phi = 200 degrees and d = 5,
+    mu = 0.35, the lever next to the loaded end (fl/f0 = 0.0203 at f0 = 1e-5) carries on by
+    continuation to fl/f0 = 7.7e-4 at f0 = 3e-3, where the string route's equilibrium, the
+    one that :func:`capstan_ocp.solve` returns, has fl/f0 = 1.748.
+    """
+    estimates = _estimated_transitions(route, string, xi)
+    found = []
+    for k in LOADING_STARTS:
+        start = k * min(estimates.values())
+        if start >= f0:
+            break
+        sol = _from_starts(route, string, start, xi, ell, mesh, extensible, [])
+        if sol is not None:
+            found.append((continued(route, sol, f0, xi, ell, mesh, extensible), f"{LOADING} f0 = {start:.4g}"))
+            break
+    for i, f_est in estimates.items():
+        try:
+            at, kinds = _at_transition(route, string, i, f_est, xi, ell, mesh, extensible)
+        except ConvergenceError:
+            continue
+        # The branch on the load's side of the transition, followed with its contacts fixed: its
+        # solutions next to the transition may fail a margin (arms that cross there), what it
+        # reaches at the load is judged by the margins.
+        kinds[i] = "point" if f0 < at.f0 else "arc"
+        found.append((followed(route, at, tuple(kinds), f0, xi, ell, mesh, extensible),
+                      f"the transition branch of pulley {i} from f0 = {at.f0:.4g}"))
+    out = []
+    for s, start in found:
+        if s is not None and s.admissible and not any(_same(s, o) for o in out):
+            s.stats["start"] = f"{SEARCHED}{start}"
+            out.append(s)
+    return out
+
+
+#: How ``stats["start"]`` of an equilibrium that :func:`_searched` found begins; ``LOADING`` follows
+#: for the one that loading from small loads reached.
+SEARCHED, LOADING = "searched: ", "loading from"
+
+
+def _same(a: RouteSolution, b: RouteSolution) -> bool:
+    return a.kinds == b.kinds and abs(a.ratio / b.ratio - 1) < 1e-7
