@@ -33,7 +33,7 @@ import numpy as np
 import capstan_ocp as co
 from capstan_ocp import regime_solve as S
 from capstan_ocp.assembler import Problem, _Evaluator, problem
-from capstan_ocp.solution import centre_line, self_contact_margin
+from capstan_ocp.margins import centre_line, self_contact_margin
 
 F0S = np.geomspace(1e-4, 1e-1, 100)
 

@@ -14,7 +14,7 @@ import time
 import numpy as np
 
 import capstan_ocp as co
-from capstan_ocp.solution import self_contact_margin
+from capstan_ocp.margins import self_contact_margin
 from capstan_ocp.whole_rod import whole_rod
 
 SCENES = [

@@ -21,10 +21,11 @@ from .collocation import nodes
 from .errors import CapstanError, ConvergenceError
 from .guess import cold_guess, transition_guess
 from .layout import interp_columns
+from .margins import centre_line, margins_of, self_contact_margin
 from .mesh import graded_phase_widths
 from .regimes import ROLES, Arc, Arm, Regime, regime_for
 from .scene import METHODS, Scene, check_method
-from .solution import Solution, centre_line, margins_of, self_contact_margin
+from .solution import Solution
 from .tails import cut_length, prolonged_lengths, straight_parts
 
 __all__ = ["solve_regime", "estimate_error", "arc_at_transition", "cached_transition", "finish_solution",

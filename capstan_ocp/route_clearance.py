@@ -14,7 +14,7 @@ from functools import lru_cache
 
 from .route_paths import end_arms, string_kinds, string_path
 from .routes import Route, StringRoute, obstruction, string_route
-from .solution import ADMISSIBILITY_TOL, self_contact_margin
+from .margins import ADMISSIBILITY_TOL, self_contact_margin
 
 
 @lru_cache(maxsize=64)
@@ -87,7 +87,7 @@ def _clearing(route: Route, keep: list, ell: float, depth: float = 0.0) -> Strin
 
 def crosses_itself(route: Route, string: StringRoute, kinds: tuple, ell: float) -> bool:
     """Whether the string route over the pulleys that ``kinds`` touches, as a rod of unit
-    thickness, touches itself: :func:`capstan_ocp.solution.self_contact_margin` of its centre
+    thickness, touches itself: :func:`capstan_ocp.margins.self_contact_margin` of its centre
     line ``< -ADMISSIBILITY_TOL`` (two parts more than ``SELF_CONTACT_GAP`` apart along it closer
     than one thickness; its shape does not depend on the load)."""
     path = string_path(route, string, 1.0, 1.0, ell, kinds)

@@ -22,7 +22,7 @@ from .regimes import route_regime
 from .route_paths import Path, cut_of, layout, path_of, route_params, values_from_path
 from .route_results import RouteSolution, error_between, route_solution
 from .routes import Route
-from .solution import straight_parts
+from .tails import straight_parts
 
 
 #: Largest residual of a failed IPOPT iterate that Newton's method is tried from.

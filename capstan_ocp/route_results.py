@@ -8,12 +8,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .assembler import Problem
+from .margins import ADMISSIBILITY_TOL, self_contact_margin
 from .mesh import Mesh
 from .regimes import Arm, Regime
 from .route_paths import path_of
 from .routes import Route, StringRoute, string_route, string_wraps
-from .solution import (ADMISSIBILITY_TOL, Profile, RouteContact, Tested, rod_profile, self_contact_margin, serial_stats,
-                       stats_of)
+from .solution import Profile, RouteContact, Tested, rod_profile, serial_stats, stats_of
 from .tails import straight_part_rate, straight_parts
 
 __all__ = ["RouteContact", "RouteSolution", "route_solution", "margin_pulley", "error_between", "ROUTE_FORMAT"]

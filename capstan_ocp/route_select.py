@@ -27,7 +27,7 @@ from .route_paths import Path, path_of
 from .route_results import RouteSolution
 from .route_regime_solve import solve_route_regime
 from .routes import Route
-from .solution import ADMISSIBILITY_TOL
+from .margins import ADMISSIBILITY_TOL
 
 
 #: Largest number of regime changes in one solve, per pulley (and two more).

@@ -1,5 +1,7 @@
 """Solutions with names: the profile along the rod, the contact geometry, the margins.
 
+The margins themselves, and the self-contact test, are :mod:`capstan_ocp.margins`'s.
+
 Sign conventions (docs/model.md): ``n1 = n.d1`` is the tension, ``n2 = n.d2``
 the shear, ``m = xi kappa`` the bending moment, ``p2 >= 0`` the distributed
 normal contact force on the arc (per unit material length). A concentrated
@@ -14,19 +16,16 @@ import numpy as np
 
 from .collocation import cumulative
 from .display import clipped, html_table, number, span
+from .margins import ADMISSIBILITY_TOL
 from .regimes import Arm, Regime
 from .scene import SCENE_FIELDS, Scene
 from .stability import stability_of
 from .tails import straight_part_rate, straight_parts
 
-__all__ = ["Profile", "Solution", "RouteContact", "ADMISSIBILITY_TOL", "profile_of", "rod_profile", "margins_of",
-           "self_contact_margin", "SELF_CONTACT_GAP", "centre_line", "serial_stats", "stats_of"]
+__all__ = ["Profile", "Solution", "RouteContact", "profile_of", "rod_profile", "serial_stats", "stats_of"]
 
 #: The tag of a serialized Solution (:meth:`Solution.to_dict`); its number changes with the layout.
 SERIAL_FORMAT = "capstan_ocp.Solution/1"
-
-#: A margin above ``-ADMISSIBILITY_TOL`` counts as satisfied (margins are O(1)-scaled).
-ADMISSIBILITY_TOL = 1e-8
 
 
 @dataclass(frozen=True)
@@ -287,7 +286,7 @@ class Solution(Tested):
         Built on first access.
     margins : dict
         Signed margins of the admissibility conditions (>= 0 when satisfied),
-        each scaled to O(1): see :func:`margins_of`.
+        each scaled to O(1): see :func:`capstan_ocp.margins.margins_of`.
     stats : dict
         ``status`` (IPOPT's return status, or Newton's), ``method``
         (``"ipopt"`` or ``"newton"``), ``iterations``, ``residual`` (largest
@@ -730,162 +729,3 @@ def rod_profile(regime: Regime, values: dict, sigma: list, widths: list, degree:
         knots.append(np.arange(s.size) % degree == 0)
     return Profile(**{k: np.concatenate(v) for k, v in cols.items()}, phase=np.concatenate(phase_ix),
                    knot=np.concatenate(knots))
-
-
-def margins_of(prob, values: dict) -> dict:
-    """Signed margins of the complementarity and admissibility conditions of a regime's NLP.
-
-    Each margin is >= 0 when its condition holds (the expressions are the
-    sign conditions registered by the phase and joint builders, reduced by
-    their minimum):
-
-    ``length_<arm>``
-        each free arm's length over ell, ``>= 0`` (the lengths are free
-        unknowns, and far from any equilibrium a branch can continue to a
-        negative one);
-    ``fl``
-        the driving force over f0, ``fl / f0 >= 0``: the driving end is pulled, as the loaded
-        one is (sliding regimes);
-    ``clearance``
-        no penetration of the free arms: ``min (|r| - R) / R`` over their nodes off the cylinder;
-    ``lambda_<j>``
-        concentrated normal force at joint j over f0, ``lambda2 / f0 >= 0``
-        (the cylinder pushes, it does not pull);
-    ``curvature_a``, ``curvature_c``
-        no penetration next to a contact end: where a free arm leaves the
-        contact point a (or the arc at lift-off c) it is not more curved toward
-        the cylinder than the cylinder itself, ``R kappa + 1 >= 0`` (deformed
-        curvature). At a the bound is active at f0* (the paper's transition).
-        There is no upper bound: past lift-off the arm may turn outward
-        (``kappa(c+) > 0``) to line up with its load, as it does at large f0/xi;
-    ``wrap``
-        contact angle ``>= 0``;
-    ``p2``
-        ``min p2 / f0`` on the arc: a distributed contact force that pushes.
-
-    The rod's self-contact (:func:`self_contact_margin`) is checked on the
-    whole profile by :func:`capstan_ocp.regime_solve.solve_regime`.
-    """
-    return {k: float(values[f"margin.{k}"][0]) for k in sorted(prob.sign_names, key=_margin_order)}
-
-
-#: Parts of the rod closer than this in arclength (thicknesses) are neighbours, not a self-contact.
-SELF_CONTACT_GAP = 3.0
-
-#: The self-contact margin is capped here: the distant parts' faces are at least this far apart.
-SELF_CONTACT_CAP = 0.5
-
-
-def centre_line(regime: Regime, scene: Scene, values: dict, sigma: list, degree: int, cut: float = 0.0):
-    """Material arclength and centre line ``(s, x, y)`` of the whole rod at the mesh knots, cheaply.
-
-    The knots of :attr:`Solution.profile` (a half rod mirrored, the end arms
-    prolonged by the straight parts the solver left out), without the fields:
-    what the self-contact check needs on every solve. Between knots the rod is
-    a chord off the polyline by ``h^2 kappa / 8`` (below 0.01 thickness on the
-    default mesh). On an extensible arc s is taken proportional to the deformed
-    arclength (it only decides which parts are neighbours).
-    """
-    R = scene.R
-    ss, xs, ys = [], [], []
-    for ph, sg in zip(regime.phases, sigma):
-        s0, L = values[f"{ph.name}.s0"][0], values[f"{ph.name}.L"][0]
-        sg = sg[::degree]
-        ss.append(s0 + L * sg)
-        if isinstance(ph, Arm):
-            xs.append(values[f"{ph.name}.x"][::degree])
-            ys.append(values[f"{ph.name}.y"][::degree])
-        else:
-            alpha = values[f"{ph.name}.alpha0"][0] - sg * values[f"{ph.name}.wrap"][0]
-            xs.append(R * np.cos(alpha))
-            ys.append(R * np.sin(alpha))
-    s, x, y = np.concatenate(ss), np.concatenate(xs), np.concatenate(ys)
-    if cut:
-        S0, S1 = straight_parts(cut, values["f0"][0], values["fl"][0], scene.extensible)
-        t0 = values[f"{regime.phases[0].name}.th"][0]
-        pre = ([0.0], [x[0] - S0 * math.cos(t0)], [y[0] - S0 * math.sin(t0)])
-        s = s + S0
-        if regime.half:
-            s, x, y = (np.concatenate([p, v]) for p, v in zip(pre, (s, x, y)))
-        else:
-            t1 = values[f"{regime.phases[-1].name}.th"][-1]
-            post = ([s[-1] + S1], [x[-1] + S1 * math.cos(t1)], [y[-1] + S1 * math.sin(t1)])
-            s, x, y = (np.concatenate([p, v, q]) for p, v, q in zip(pre, (s, x, y), post))
-    if regime.half:
-        s, x, y = np.concatenate([s, scene.ell - s[::-1]]), np.concatenate([x, -x[::-1]]), np.concatenate([y, y[::-1]])
-    return s, x, y
-
-
-def _segment_distances(P0, P1, Q0, Q1) -> np.ndarray:
-    """Distances between the segments ``[P0, P1]`` and ``[Q0, Q1]`` (arrays of shape (n, 2)), row by row."""
-    def to_segment(p, a, b):
-        ab, ap = b - a, p - a
-        t = np.clip((ap * ab).sum(1) / np.maximum((ab * ab).sum(1), 1e-300), 0, 1)
-        r = ap - t[:, None] * ab
-        return np.sqrt((r * r).sum(1))
-
-    def orient(a, b, c):
-        return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
-
-    d = np.minimum(np.minimum(to_segment(P0, Q0, Q1), to_segment(P1, Q0, Q1)),
-                   np.minimum(to_segment(Q0, P0, P1), to_segment(Q1, P0, P1)))
-    cross = (orient(P0, P1, Q0) * orient(P0, P1, Q1) < 0) & (orient(Q0, Q1, P0) * orient(Q0, Q1, P1) < 0)
-    return np.where(cross, 0.0, d)
-
-
-def self_contact_margin(s: np.ndarray, x: np.ndarray, y: np.ndarray, gap: float = SELF_CONTACT_GAP,
-                        cap: float = SELF_CONTACT_CAP) -> float:
-    """Distance between the centre lines of the rod's distant parts, less one thickness.
-
-    A planar rod of unit thickness touches itself where two of its parts more
-    than ``gap`` thicknesses apart along the rod come closer than one thickness
-    (their faces meet). Self-contact is not modelled, so such a solution is not
-    an admissible equilibrium: crossing arms below the cylinder for phi > pi,
-    a loop of a long arm, a wrap past a full turn.
-
-    The centre line is the polyline through the given points (``s, x, y``, the
-    mesh knots of :func:`centre_line`); distances are exact between its
-    segments. Segments are grouped in chunks of about a thickness of
-    arclength, each inside a circle about its middle point whose radius is
-    the arclength to the chunk's farther end; only chunk pairs whose circles
-    come within ``1 + cap`` are compared segment by segment.
-
-    Returns
-    -------
-    float
-        ``min(distance) - 1`` over segment pairs more than ``gap`` apart along
-        the rod, at most ``cap`` (every such pair at least ``1 + cap`` apart).
-    """
-    if s.size < 3:
-        return cap
-    # Chunks: runs of segments starting where floor(s) changes (a long segment is a chunk of its own).
-    start = np.flatnonzero(np.concatenate([[True], np.diff(np.floor(s[:-1])) != 0]))
-    stop = np.concatenate([start[1:], [s.size - 1]])  # chunk k covers segments start[k] .. stop[k] - 1
-    mid = np.clip(np.searchsorted(s, 0.5 * (s[start] + s[stop])), start, stop)
-    cx, cy, rad = x[mid], y[mid], np.maximum(s[mid] - s[start], s[stop] - s[mid])
-    reach = rad[:, None] + rad[None, :] + (1.0 + cap)
-    near = (cx[:, None] - cx[None, :]) ** 2 + (cy[:, None] - cy[None, :]) ** 2 < reach * reach
-    ci, cj = np.nonzero((s[start][None, :] - s[stop][:, None] > gap) & near)
-    if ci.size == 0:
-        return cap
-    # Segment pairs of the surviving chunk pairs.
-    ni, nj = stop[ci] - start[ci], stop[cj] - start[cj]
-    reps = ni * nj
-    pair = np.repeat(np.arange(ci.size), reps)
-    k = np.arange(reps.sum()) - np.repeat(np.cumsum(reps) - reps, reps)
-    si, sj = start[ci][pair] + k // nj[pair], start[cj][pair] + k % nj[pair]
-    keep = s[sj] - s[si + 1] > gap
-    if not keep.any():
-        return cap
-    si, sj = si[keep], sj[keep]
-    P = np.stack([x, y], axis=1)
-    return float(min(_segment_distances(P[si], P[si + 1], P[sj], P[sj + 1]).min() - 1.0, cap))
-
-
-def _margin_order(name: str) -> int:
-    """Margins read in a fixed order: lengths, forces, the contact point, the arc, clearance."""
-    for i, prefix in enumerate(("length_", "fl", "lambda_", "curvature_a", "wrap", "p2", "curvature_", "clearance",
-                                "self_contact")):
-        if name.startswith(prefix):
-            return i
-    return 99

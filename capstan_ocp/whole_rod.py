@@ -27,7 +27,7 @@ order across the contact's ends: about 1e-4 in fl/f0 at a few thousand intervals
 **Self-contact.** The equations know nothing of the rod's own thickness: a rod that loops
 around, or whose arms cross, satisfies them as well as one that does not. Such a rod is no
 equilibrium of the problem (self-contact is not modelled), so each answer is checked as the
-regimes' are (:func:`capstan_ocp.solution.self_contact_margin`): the distance between the
+regimes' are (:func:`capstan_ocp.margins.self_contact_margin`): the distance between the
 centre lines of parts more than ``SELF_CONTACT_GAP`` thicknesses apart along the rod, less
 one thickness, must be ``>= -ADMISSIBILITY_TOL``. A rod that crosses or touches itself is
 refused with :class:`~capstan_ocp.errors.NoEquilibriumError`, which names where and keeps the
@@ -48,7 +48,7 @@ from .assembler import serialized
 from .errors import ConvergenceError, NoEquilibriumError
 from .routes import Route, default_length
 from .scene import Scene
-from .solution import ADMISSIBILITY_TOL, SELF_CONTACT_GAP, self_contact_margin
+from .margins import ADMISSIBILITY_TOL, SELF_CONTACT_GAP, self_contact_margin
 
 __all__ = ["WholeRod", "WholeRoute", "whole_rod", "whole_route"]
 
@@ -88,7 +88,7 @@ class WholeRod:
     complementarity : float
         ``max p2 g`` over f0 at the end of the homotopy.
     self_contact : float
-        :func:`capstan_ocp.solution.self_contact_margin` of the centre line (``>= 0``: the rod
+        :func:`capstan_ocp.margins.self_contact_margin` of the centre line (``>= 0``: the rod
         clears itself by a thickness; a returned rod has it ``>= -ADMISSIBILITY_TOL``).
     """
 

@@ -80,7 +80,7 @@ def test_whole_route_confirms_each_pulleys_contact():
 
 def _segments_cross(x, y, gap_nodes):
     """Whether two segments of the polyline (x, y) more than gap_nodes apart along it properly
-    intersect: a brute-force test, independent of capstan_ocp.solution.self_contact_margin."""
+    intersect: a brute-force test, independent of capstan_ocp.margins.self_contact_margin."""
     P = np.stack([x, y], axis=1)
     a, b = P[:-1], P[1:]
 

@@ -9,7 +9,7 @@ import capstan_ocp as co
 from capstan_ocp.assembler import problem
 from capstan_ocp.cli import main
 from capstan_ocp.reference import reference, reference_transition
-from capstan_ocp.solution import SELF_CONTACT_CAP
+from capstan_ocp.margins import SELF_CONTACT_CAP
 from capstan_ocp.regime_solve import finish_solution, _start
 from capstan_ocp.units import BELTS, solve_si
 
