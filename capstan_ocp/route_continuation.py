@@ -56,7 +56,7 @@ def _midway(prev: RouteSolution, route: Route, f0: float, xi: float, ell: float)
     return route, math.sqrt(prev.f0 * f0), math.sqrt(prev.xi * xi), 0.5 * (prev.ell + ell)
 
 
-#: Largest step in log f0 of the continuations of :func:`with_alternatives`.
+#: Largest step in log f0 of the continuations of :func:`capstan_ocp.route_starts.with_alternatives`.
 PATH_STEP = 0.25
 
 

@@ -148,8 +148,8 @@ def _solved(prob: Problem, params, w0, method):
 def chosen_solvers(method: str):
     """Inside, every route NLP is solved by IPOPT alone for ``method="ipopt"``, by the default path for ``"auto"``.
 
-    ``with chosen_solvers(route_method(method)): ...`` is how an entry point (:func:`solve_route`,
-    :func:`route_transitions`, a route sweep) applies its ``method`` to every solve it makes."""
+    ``with chosen_solvers(route_method(method)): ...`` is how an entry point (:func:`capstan_ocp.solve_route`,
+    :func:`capstan_ocp.route_transitions`, a route sweep) applies its ``method`` to every solve it makes."""
     token = _IPOPT_ONLY.set(method == "ipopt")
     try:
         yield

@@ -88,7 +88,7 @@ def select(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: M
 
 
 def _as_points(sol: RouteSolution, route, f0, xi, ell, mesh, extensible) -> RouteSolution:
-    """An admissible solution whose arcs of zero wrap (within :data:`ADMISSIBILITY_TOL`) are point
+    """An admissible solution whose arcs of zero wrap (within :data:`capstan_ocp.margins.ADMISSIBILITY_TOL`) are point
     contacts at their transition load: those pulleys solved as points, kept if admissible.
 
     At a pulley's transition load the arc of zero length and the point contact at its curvature

@@ -107,7 +107,7 @@ def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, e
     one admissible equilibrium (on one cylinder past phi ~ 200 degrees). The answer is then
     still the one reached from the string route at the load; the others that loading from
     small loads and each pulley's transition branch reach are in ``sol.alternatives``, with a
-    :class:`MultipleEquilibriaWarning` (:func:`with_alternatives`).
+    :class:`MultipleEquilibriaWarning` (:func:`capstan_ocp.route_starts.with_alternatives`).
 
     Parameters
     ----------
@@ -133,9 +133,9 @@ def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, e
         rungs, or one more Newton solve on the coarsened (or refined) mesh.
     tol : float, optional
         Accuracy wanted in fl/f0 and every contact's arclengths (relative), in (0, 1): from
-        ``mesh`` every interval is split in two, up to :data:`LADDER_LEVELS` times, until two
+        ``mesh`` every interval is split in two, up to :data:`capstan_ocp.route_ladder.LADDER_LEVELS` times, until two
         successive meshes agree to tol with the same contacts; ``sol.error`` is then their
-        differences (:func:`to_tolerance`).
+        differences (:func:`capstan_ocp.route_ladder.to_tolerance`).
     guess : RouteSolution, optional
         A solution at a nearby load (or route) to start from.
     method : {"auto", "ipopt"}, optional

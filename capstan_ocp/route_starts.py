@@ -270,7 +270,7 @@ def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
        of the route's pulleys (:func:`_estimated_transitions`) at which a solve from the string
        route succeeds.
     2. Each pulley's transition branch: its transition load located directly (the problem of
-       :func:`route_transition`, solved from the string route at its estimated load), then
+       :func:`capstan_ocp.route_transition`, solved from the string route at its estimated load), then
        that branch followed in f0 to the load with its contacts fixed (on one cylinder, the
        branch through f0*).
 
