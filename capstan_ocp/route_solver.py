@@ -36,8 +36,8 @@ from .route_starts import LOADING_STARTS, SEARCHED, cold_solve, two_equilibria_p
 from .routes import Route, RouteScene, StringRoute, string_route
 from .scene import check_finite, check_method
 
-__all__ = ["RouteContact", "RouteSolution", "solve_route", "sweep_route", "route_transition", "route_transitions",
-           "check_route", "varied", "VARY", "PULLEY_FIELDS", "route_method", "chosen_solvers",
+__all__ = ["RouteContact", "RouteSolution", "solve_route", "route_transition",
+           "check_route", "route_method", "chosen_solvers",
            "route_strain_warning", "continuation_step", "error_estimate", "check_load", "LOADING_STARTS",
            "LADDER_LEVELS"]
 

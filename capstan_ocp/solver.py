@@ -55,7 +55,8 @@ from .regime_solve import (DEFAULT_MESH, arc_at_transition, cached_transition, d
 # (the one-regime solve: solve_regime, estimate_error, cached_transition, arc_at_transition, finish_solution,
 # nlp_scalars and DEFAULT_MESH live in regime_solve.py; importable from here as before)
 from .regimes import regime_for
-from .route_solver import LOADING_STARTS, solve_route
+from . import route_solver  # (route_solver.solve_route looked up at the call: a test's patch of it holds here too)
+from .route_solver import LOADING_STARTS
 from .routes import Route
 from .scene import METHODS, Scene, check_method
 from .solution import Solution
@@ -452,9 +453,9 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
         # solve words its own warnings (_warned)
         warnings.simplefilter("ignore", (MultipleEquilibriaWarning, StrainWarning, UntouchedPulleyWarning))
         try:
-            found = solve_route(scene.f0, Route.single(scene.d, scene.mu, scene.phi), scene.xi, scene.ell,
-                                extensible=scene.extensible, mesh=mesh, error=False, stability=False,
-                                alternatives=alternatives)
+            found = route_solver.solve_route(scene.f0, Route.single(scene.d, scene.mu, scene.phi), scene.xi,
+                                             scene.ell, extensible=scene.extensible, mesh=mesh, error=False,
+                                             stability=False, alternatives=alternatives)
             sol = _from_route(found, scene)
             others = [_from_route(a, scene) for a in found.alternatives]
             coarse = None if found.coarse is None else _rung_scalars(found.coarse)

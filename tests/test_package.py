@@ -70,3 +70,22 @@ print("heavy:" + ",".join(m for m in heavy if m in sys.modules))
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip().splitlines()[-1] == "heavy:", out.stdout
+
+
+def test_a_patch_of_the_route_solver_before_solver_is_imported_does_not_stick():
+    """co.solve looks the route's solve up at the call: a test that patched
+    route_solver.solve_route (the CLI's tests do) before capstan_ocp.solver was first imported
+    left co.solve calling the fake for the rest of the session (five tests failed in one order)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import capstan_ocp.route_solver as rs\n"
+        "real = rs.solve_route\n"
+        "rs.solve_route = lambda *a, **k: (_ for _ in ()).throw(RuntimeError('the fake'))\n"
+        "import capstan_ocp.solver\n"
+        "rs.solve_route = real\n"
+        "import capstan_ocp as co\n"
+        "print(round(co.solve(0.02, 5.0, 0.35, error=False).ratio, 6))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
+    assert out.returncode == 0 and out.stdout.strip() == "2.198551", out.stderr[-300:]
