@@ -66,7 +66,7 @@ def nlp_scalars(scene: Scene, tilts: tuple, cut: float = 0.0) -> dict:
 
 def _cut(regime: Regime, scene: Scene, lengths: dict, fl: float, old: float = 0.0) -> float:
     """Material length to leave out of the collocated rod (:func:`capstan_ocp.tails.cut_length`, the
-    one rule of the cylinder and the route): 0 unless both end arms are very long.
+    one rule of the cylinder and the route): 0 unless an end arm is very long.
 
     Without it, an arm tens of thousands of elastica lengths long (a string-like rod, f0/xi ~ 1e6,
     or a big drum) leaves intervals a thousand elastica lengths wide, where the collocation of the

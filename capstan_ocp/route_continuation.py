@@ -26,7 +26,29 @@ STEP_HALVINGS = 4
 def continuation_step(route, prev: RouteSolution, f0, xi, ell, mesh, extensible, method,
                       depth: int = 0) -> RouteSolution:
     """One continuation step: warm from the last solution, its regime changed if its margins ask;
-    a step that fails is taken in two geometric halves (at most :data:`STEP_HALVINGS` times)."""
+    a step that fails is taken in two geometric halves (at most :data:`STEP_HALVINGS` times).
+
+    Parameters
+    ----------
+    route, f0, xi, ell, mesh, extensible
+        The scene to step to (any of them may differ from ``prev``'s: :func:`_midway` halves each).
+    prev : RouteSolution
+        The last solution.
+    method : {"newton", "ipopt"}
+        The solver of the step (``"newton"`` falls back to IPOPT where Newton's method fails).
+    depth : int, optional
+        The halvings taken so far.
+
+    Returns
+    -------
+    RouteSolution
+        Admissible.
+
+    Raises
+    ------
+    ConvergenceError, NoEquilibriumError
+        What the step raises after :data:`STEP_HALVINGS` halvings.
+    """
     try:
         try:
             return select(route, prev.kinds, f0, xi, ell, mesh, extensible, path_of(prev), prev, method)

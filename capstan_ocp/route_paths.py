@@ -112,8 +112,9 @@ def cut_of(regime: Regime, route: Route, path: Path, f0: float, xi: float, exten
     from its contact, and prolonging the loaded arm by S0 and the driving arm by S1 with
     ``S0 (1 + f0) = S1 (1 + fl)`` (``1`` for the inextensible rod) keeps the closure
     ``(r(0) - c_first).pull0 = (r(ell) - c_last).pullL``, since each end moves along its own pull
-    direction. When both end arms of the path (with the regime's contacts) are longer than
-    ``4 TAIL_LENGTHS`` elastica lengths, both are cut to leave the shorter ``TAIL_LENGTHS``;
+    direction. When an end arm of the path (with the regime's contacts) is longer than
+    ``4 TAIL_LENGTHS`` elastica lengths and both are longer than ``TAIL_LENGTHS``, both are cut
+    to leave the shorter ``TAIL_LENGTHS`` (:func:`capstan_ocp.tails.cut_length`);
     a warm start keeps ``old`` while its collocated arms stay within 1/4 and 4 times that.
     """
     moved = moved_contacts(path, route, regime.kinds)

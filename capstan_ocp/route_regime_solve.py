@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import math
 
 import numpy as np
 
@@ -42,8 +43,12 @@ def solve_route_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: fl
 
     From a path (a cold start, or a regime just changed) the solve takes two rungs, as a cold
     ``co.solve`` does: IPOPT on the coarsened mesh, then Newton's method on ``mesh`` from that
-    answer (IPOPT on ``mesh`` from the path if either fails). The two are the nested pair of the error
-    estimate, which then costs no solve of its own (:func:`capstan_ocp.route_results.error_between`).
+    answer (IPOPT on ``mesh`` from the path if either fails). The two are the pair of the error
+    estimate, which then costs no solve of its own (:func:`capstan_ocp.route_results.error_between`):
+    the coarse mesh has half the intervals, graded from the start's path, the fine one is graded
+    from the coarse answer (each mesh graded from the path it starts from, as a cold ``co.solve``
+    does), so the two are not nested; the coarse answer's error, of order 2K - 1 lower, bounds
+    the fine one's.
     """
     frictions = tuple(q.mu > 0 for q in route.pulleys)
     regime = route_regime(tuple(kinds), frictions, transition)
@@ -183,6 +188,19 @@ def error_estimate(sol: RouteSolution) -> dict:
     2K - 1 lower in accuracy, bounds the fine one's error. Where the coarse mesh cannot carry
     the scene (a stiff one, on long spans), the pair is the mesh and its refinement instead,
     whose difference is the mesh's own error to leading order.
+
+    Parameters
+    ----------
+    sol : RouteSolution
+        A converged solution.
+
+    Returns
+    -------
+    dict
+        The error of each quantity (the keys of :func:`capstan_ocp.route_results.error_between`);
+        infinite in every one where no second mesh converged, as the cylinder's
+        :func:`capstan_ocp.regime_solve.estimate_error` records it (``sol.stats["error_method"]``
+        says so), never a solution's failure.
     """
     pairs = []
     if all(w.size % 2 == 0 for w in sol.widths):
@@ -203,7 +221,9 @@ def error_estimate(sol: RouteSolution) -> dict:
         fine = _two_rungs(sol.route, sol.nlp_regime, sol.f0, sol.xi, sol.ell, sol.mesh.refined(), sol.extensible,
                           path_of(sol), False)
     except ConvergenceError:
-        raise ConvergenceError("route: no nested mesh converged for the error estimate") from None
+        # A failed estimate is infinite in every quantity: the answer stands, its accuracy unknown.
+        sol.stats["error_method"] = "no second mesh converged: the error is not known"
+        return dict.fromkeys(error_between(sol, sol), math.inf)
     return error_between(sol, fine)
 
 

@@ -10,9 +10,9 @@ import numpy as np
 from .assembler import Problem
 from .margins import ADMISSIBILITY_TOL, self_contact_margin
 from .mesh import Mesh
-from .regimes import Arm, Regime
+from .regimes import Arm, Regime, route_regime
 from .route_paths import path_of
-from .routes import Route, StringRoute, string_route, string_wraps
+from .routes import Pulley, Route, StringRoute, string_route, string_wraps
 from .solution import Profile, RouteContact, Tested, rod_profile, serial_stats, stats_of
 from .tails import straight_part_rate, straight_parts
 
@@ -322,7 +322,7 @@ class RouteSolution(Tested):
         if self._stability is not None:  # (shown once tested: docs/stability.md)
             rep = self._stability
             lines.append(f"  stable: {rep.stable} (smallest eigenvalue {rep.eigenvalue:.3g}, {rep.criterion})")
-        lines += [f"  also: {'/'.join(o.kinds)}, fl/f0 = {o.ratio:.10g}" for o in self.alternatives]
+        lines += [f"  also: {o.regime}, fl/f0 = {o.ratio:.10g}" for o in self.alternatives]
         return "\n".join(lines)
 
     def _over(self) -> str:
@@ -382,9 +382,6 @@ class RouteSolution(Tested):
     @classmethod
     def from_dict(cls, data: dict) -> "RouteSolution":
         """The RouteSolution that :meth:`to_dict` wrote."""
-        from .regimes import route_regime
-        from .routes import Pulley
-
         if data.get("format") != ROUTE_FORMAT:
             raise ValueError(f"data is not a capstan_ocp route solution (format {data.get('format')!r}, "
                              f"expected {ROUTE_FORMAT!r})")

@@ -87,6 +87,22 @@ def check_route(route: Route, xi: float, ell: float) -> StringRoute:
 # --------------------------------------------------------------------------- the API
 
 def check_load(f0) -> float:
+    """The load f0 at s = 0 of a route's scene, checked.
+
+    Parameters
+    ----------
+    f0 : float
+        The load, in units of EA.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        If f0 is not a finite number > 0.
+    """
     f0 = check_finite("f0", f0)
     if f0 <= 0:
         raise ValueError(f"f0 must be > 0 (the load at s = 0, in units of EA), got {f0}")

@@ -55,7 +55,9 @@ CONTINUATION_STEP = 1.6
 
 
 def cold_solve(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
-    """A cold solve: the starts from the string route at the load (:func:`_from_starts`); where that
+    """A cold solve: on a lone pulley wrapped less than half a turn and below its estimated
+    transition load, first the elastica tails of a point contact (:func:`_from_tails`); then the
+    starts from the string route at the load (:func:`_from_starts`); where that
     string route crosses itself, the starts from the string routes over fewer of its pulleys
     (:func:`fewer_pulleys`, a rod that misses the others); on a
     route wrapped less than half a turn on every pulley, the branches from each pulley's
@@ -76,7 +78,7 @@ def cold_solve(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
     estimates = _estimated_transitions(route, string, xi)
     # A lone pulley wrapped less than half a turn starts below its transition load as a lone
     # cylinder always has, from the elastica tails (tail_path): 4 or 5 IPOPT iterations on the
-    # coarse rung, 15 ms against 62 to 88 for the branch from the transition load (f0 = 1e-4).
+    # coarse rung, 2 to 4 times faster than the branch from the transition load (bench/tail_start.md).
     sol = _from_tails(route, f0, xi, ell, mesh, extensible, estimates, failures) if single else None
     deep = single and len(estimates) == 1 and all(f0 < DEEP * f for f in estimates.values())
     if sol is None and deep:
@@ -215,7 +217,7 @@ def _from_starts(route, string, f0, xi, ell, mesh, extensible, failures: list,
             return sol
         except (ConvergenceError, NoEquilibriumError) as exc:
             failures.append((isinstance(exc, NoEquilibriumError),
-                             f"at f0 = {f0:.4g} from {'/'.join(start)}: {detail_of(exc)}"))
+                             f"at f0 = {f0:.4g} from {'+'.join(start)}: {detail_of(exc)}"))
     return None
 
 

@@ -142,6 +142,8 @@ def sweep_route(values, route: Route | RouteScene, xi: float | None = None, ell:
     # capstan_ocp.routes.default_length): a sweep along a pulley's place keeps one rod.
     route, xi, ell, extensible = RouteScene.of(route, xi, ell, extensible)
     values = [check_finite(vary, v) for v in np.atleast_1d(np.asarray(values, dtype=float))]
+    if not values:
+        raise ValueError(f"the values of {vary} must be a non-empty 1-d sequence")  # (as sweep's)
     if vary == "f0":
         if f0 is not None:
             raise ValueError("f0 is the swept parameter here: give its values, not f0=")
@@ -247,6 +249,10 @@ def route_transitions(route: Route | RouteScene, xi: float | None = None, ell: f
         pulley index -> transition load f0* (``SweepResult.transitions`` of that sweep).
     """
     lo, hi = (check_load(f) for f in f0_range)
+    if not lo < hi:
+        raise ValueError(f"f0_range must be (low, high) with 0 < low < high, got {tuple(f0_range)}")
+    if isinstance(points, bool) or not isinstance(points, (int, np.integer)) or points < 2:
+        raise ValueError(f"points must be an integer >= 2, got {points!r}")
     method = route_method(method)
     scene = RouteScene.of(route, xi, ell, extensible)
     return sweep_route(np.geomspace(hi, lo, points), scene.route, scene.xi, scene.ell, extensible=scene.extensible,

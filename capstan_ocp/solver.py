@@ -445,8 +445,9 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
     load) picks the regime; its answer is carried to the cylinder's parameters (tilts) by
     Newton's method on the same discrete equations, which takes no iteration
     (:func:`_from_route`). A cold solve's two rungs (IPOPT on the coarsened mesh, Newton on
-    ``mesh``) are the nested pair of the error estimate, as in :func:`_cold_by_steps`:
-    ``error[q] = |q(mesh) / q(mesh/2) - 1|`` for fl/f0 and each contact arclength.
+    ``mesh``, each graded from the path it starts from) are the pair of the error estimate, as
+    in :func:`_cold_by_steps`: ``error[q] = |q(mesh) / q(mesh/2) - 1|`` for fl/f0 and each
+    contact arclength.
     """
     t0 = time.perf_counter()
     with warnings.catch_warnings():
@@ -491,7 +492,7 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
 
 
 def _rung_scalars(coarse) -> SimpleNamespace:
-    """What :func:`_differences` reads of the one-pulley route's coarse rung: fl/f0, the
+    """What :func:`capstan_ocp.regime_solve.differences` reads of the one-pulley route's coarse rung: fl/f0, the
     contact arclengths (None where the regime has none) and the wrap.
 
     They are the cylinder's numbers without carrying the rung over (:func:`_from_route`, which

@@ -1,8 +1,9 @@
 """The cut of long end arms: the straight far parts of the two end arms, left out of the NLP.
 
 An end arm is straight to round-off past :data:`TAIL_LENGTHS` elastica lengths ``sqrt(xi / F)``
-from its contact: its angle to its force line decays as ``exp(-r / lambda)``. A rod whose end
-arms are both longer than ``4 TAIL_LENGTHS`` of them is solved as a shorter one, and its two end
+from its contact: its angle to its force line decays as ``exp(-r / lambda)``. A rod with an end
+arm longer than ``4 TAIL_LENGTHS`` of them, and both longer than ``TAIL_LENGTHS``, is solved as a
+shorter one (the shorter arm left ``TAIL_LENGTHS`` long), and its two end
 arms are then prolonged along their force lines by ``S0`` (the loaded arm) and ``S1`` (the driving
 arm), with
 
@@ -50,7 +51,7 @@ def straight_part_rate(cut: float, f0: float, fl: float, extensible: bool, df0, 
 
 
 def cut_length(lengths, forces, xi: float, f0: float, fl: float, extensible: bool, old: float = 0.0) -> float:
-    """Material length to leave out of the collocated rod: 0 unless both end arms are very long.
+    """Material length to leave out of the collocated rod: 0 unless an end arm is very long.
 
     Parameters
     ----------

@@ -216,3 +216,30 @@ def test_plot_draws_any_numeric_column(short_sweep):
         short_sweep.plot(y="kind0")
     with pytest.raises(ValueError, match=r"^name must be a column of the sweep table"):
         short_sweep.column("s_b")  # two pulleys: the short name is no column
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: co.sweep_route([], SHORT, ell=120.0), r"^the values of f0 must be a non-empty 1-d sequence"),
+    (lambda: co.route_transitions(SHORT, ell=120.0, f0_range=(1e-2, 1e-3)), r"^f0_range must be \(low, high\)"),
+    (lambda: co.route_transitions(SHORT, ell=120.0, points=1), r"^points must be an integer >= 2"),
+])
+def test_bad_route_sweeps_are_value_errors_naming_the_argument(call, match):
+    with pytest.raises(ValueError, match=match):
+        call()
+
+
+def test_a_failed_error_estimate_is_an_infinite_error_not_a_failed_point(monkeypatch):
+    """Where no second mesh converges the route's error estimate is infinite in every quantity,
+    as the cylinder's is; the answer stands (it raised ConvergenceError before 0.8)."""
+    import capstan_ocp.route_regime_solve as rrs
+
+    sol = co.solve_route(0.02, Route.single(5.0, 0.35), ell=40.0, error=False)
+
+    def fails(*args, **kwargs):
+        raise co.ConvergenceError("no convergence (a test)")
+
+    monkeypatch.setattr(rrs, "newton_then_ipopt", fails)
+    monkeypatch.setattr(rrs, "_two_rungs", fails)
+    err = rrs.error_estimate(sol)
+    assert err.keys() == {"ratio", "s_b", "s_c", "wrap"} and all(math.isinf(v) for v in err.values())
+    assert "not known" in sol.stats["error_method"]
