@@ -5,7 +5,6 @@ agree to tol with the same contacts (:func:`to_tolerance`).
 """
 from __future__ import annotations
 
-import math
 import time
 
 import numpy as np
@@ -24,14 +23,9 @@ LADDER_LEVELS = 5
 
 
 def _differences(a: RouteSolution, b: RouteSolution) -> dict:
-    """Relative differences of fl/f0 and of every contact's arclengths between two solutions of a route."""
-    out = {"ratio": abs(a.ratio / b.ratio - 1)}
-    for p, q in zip(a.contacts, b.contacts):
-        for k in ("s_a", "s_b", "s_c"):
-            x, y = getattr(p, k), getattr(q, k)
-            if not (math.isnan(x) or math.isnan(y)):
-                out[f"{k}{p.pulley}"] = abs(x - y) / x
-    return out
+    """What ``tol`` bounds: the relative differences of fl/f0 and of every contact's arclengths
+    between two solutions, i.e. :func:`capstan_ocp.route_results.error_between` less the wraps."""
+    return {k: v for k, v in error_between(a, b).items() if not k.startswith("wrap")}
 
 
 def _refined(sol: RouteSolution) -> RouteSolution:
