@@ -404,8 +404,11 @@ def plot_route(sol, ax=None, forces: bool = True, color: str = "tab:blue", zoom:
     ax.add_artist(placer.artist)
     kinds = ", ".join(sol.kinds) if n <= 4 else ", ".join(f"{sol.kinds.count(k)} {k}" for k in ("arc", "point", "none")
                                                            if sol.kinds.count(k))
+    # The arrows' key in words (a legend beside the Axes would take the close-ups' room).
+    key = ("\narrows: end loads f0, fl (black), concentrated contact forces (red); lengths ~ force"
+           if forces else "")
     ax.set_title(f"f0 = {sol.f0:.4g}, xi = {sol.xi:.4g}: fl/f0 = {sol.ratio:.6g} "
-                 f"(string law exp(sum mu phi) = {sol.classic:.4g})\ncontacts: {kinds}", fontsize=9)
+                 f"(string law exp(sum mu phi) = {sol.classic:.4g})\ncontacts: {kinds}{key}", fontsize=9)
     for k, a in enumerate(close):
         _close_up(a, sol, line, k, color)
     return (ax, close) if zoom else ax

@@ -359,3 +359,12 @@ def test_the_overlap_check_sees_overlaps():
     pairs = _overlapping_texts(fig, _render(fig))
     assert ("one label", "another") in pairs
     assert any("on the tick" in p for p in pairs)
+
+
+def test_the_route_picture_says_what_its_arrows_are():
+    """The key of the arrows, in the title (a legend beside the Axes would take the close-ups' room)."""
+    import capstan_ocp as co
+
+    sol = co.solve_route(0.02, co.Route.single(5.0, 0.35), error=False)
+    assert "concentrated contact forces (red)" in sol.plot().get_title()
+    assert "arrows" not in sol.plot(forces=False).get_title()
