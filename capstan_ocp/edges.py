@@ -36,7 +36,7 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["point_branch_end", "small_load_edge", "EDGE_MU_MAX", "EDGE_SHARE"]
+__all__ = ["point_branch_end", "small_load_edge", "refused_below", "edge_sentence", "EDGE_MU_MAX", "EDGE_SHARE"]
 
 _X, _W = np.polynomial.legendre.leggauss(80)
 
@@ -109,3 +109,27 @@ def small_load_edge(scene) -> float | None:
     if edge > 0.1 * scene.xi / (2 * scene.R ** 2):
         return None
     return edge
+
+
+def refused_below(scene) -> float | None:
+    """The small-load edge of ``scene`` when its load lies below :data:`EDGE_SHARE` of it, else None.
+
+    A load there is refused before any solve, by :func:`capstan_ocp.solve` and by a one-pulley
+    route with parallel load lines alike; loads nearer the edge are left to the search.
+
+    Parameters
+    ----------
+    scene : Scene
+
+    Returns
+    -------
+    float or None
+        :func:`small_load_edge` of the scene, where the scene is to be refused.
+    """
+    edge = small_load_edge(scene)
+    return edge if edge is not None and scene.f0 < EDGE_SHARE * edge else None
+
+
+def edge_sentence(edge: float) -> str:
+    """The words of a refusal below the small-load edge ``edge``: what happens to the rod there."""
+    return f"the load is below {edge:.4g}, where the sliding point contact reaches the driving end of the rod"

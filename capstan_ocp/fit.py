@@ -544,7 +544,6 @@ def fit_friction(f0, fl, d: float, *, xi: float = 1.0 / 12.0, ell: float = 40.0,
     for rnd in range(1, max_rounds + 1):
         idx = [i for i, g in enumerate(guesses) if g is not None]
         sols = [guesses[i] for i in idx]
-        regimes = [s.regime for s in sols]
         solver, lbg, ubg, x0, off, probs, sign_starts = _stacked_nlp(sols, fl[idx], fit_xi, scene.xi)
         theta0 = [scene.mu, 1.0] if fit_xi else [scene.mu]
         lbx = np.full(x0.size + len(theta0), -np.inf)

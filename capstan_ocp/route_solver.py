@@ -23,6 +23,7 @@ import warnings
 import numpy as np
 
 from .assembler import Mesh
+from .edges import edge_sentence, refused_below
 from .errors import (ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning,
                      UntouchedPulleyWarning, detail_of, strain_warning)
 from .route_clearance import touched_pulleys, why_blocked
@@ -34,7 +35,7 @@ from .route_results import RouteContact, RouteSolution
 from .route_select import select
 from .route_starts import LOADING_STARTS, SEARCHED, cold_solve, two_equilibria_possible, with_alternatives
 from .routes import Route, RouteScene, StringRoute, string_route
-from .scene import check_finite, check_method
+from .scene import Scene, check_finite, check_method
 
 __all__ = ["RouteContact", "RouteSolution", "solve_route", "route_transition",
            "check_route", "route_method", "chosen_solvers",
@@ -334,9 +335,6 @@ def _refuse_below_the_edge(route: Route, f0: float, xi: float, ell: float, exten
     phi = pi, on either side) at a load below the small-load edge of its sliding point branch,
     ``P_e(mu) xi / ell^2`` (:func:`capstan_ocp.edges.small_load_edge`): the pulley's place and
     size do not enter it."""
-    from .edges import EDGE_SHARE, small_load_edge
-    from .scene import Scene
-
     if len(route.pulleys) != 1 or not np.allclose(route.pull0, route.pullL, rtol=0, atol=1e-12):
         return
     q = route.pulleys[0]
@@ -344,11 +342,10 @@ def _refuse_below_the_edge(route: Route, f0: float, xi: float, ell: float, exten
         scene = Scene(f0, q.d, q.mu, xi, ell, math.pi, extensible)
     except ValueError:
         return
-    edge = small_load_edge(scene)
-    if edge is not None and f0 < EDGE_SHARE * edge:
+    edge = refused_below(scene)
+    if edge is not None:
         raise NoEquilibriumError(
-            f"no admissible equilibrium of the route at f0 = {f0:.4g}: the load is below {edge:.4g}, where the "
-            f"sliding point contact reaches the driving end of the rod.",
+            f"no admissible equilibrium of the route at f0 = {f0:.4g}: {edge_sentence(edge)}.",
             detail=f"route at f0 = {f0:.6g}: one pulley (d={q.d:g}, mu={q.mu:g}) with parallel load lines, below "
                    f"the small-load edge of the sliding point branch, f0_e = P_e(mu) xi / ell^2 = {edge:.6g} "
                    f"(capstan_ocp.edges); refused before any solve")

@@ -44,7 +44,7 @@ import numpy as np
 
 from .assembler import NEWTON_OPTIONS, Mesh, problem
 from .continuation import follow, line_scenes
-from .edges import EDGE_SHARE, point_branch_end, small_load_edge
+from .edges import edge_sentence, point_branch_end, refused_below
 from .errors import (STRAIN_LIMIT, CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError,
                      StrainWarning, ToleranceNotReached, UntouchedPulleyWarning, detail_of, plain_margins,
                      strain_warning)
@@ -697,10 +697,6 @@ def _kind_words(contact: str | None) -> str:
     return {"point": "point-contact ", "arc": "arc-contact "}.get(contact, "")
 
 
-def _edge_sentence(scene: Scene, edge: float) -> str:
-    return f"the load is below {edge:.4g}, where the sliding point contact reaches the driving end of the rod"
-
-
 def _refuse_below_the_edge(scene: Scene) -> None:
     """Refuse, before any solve, a load below the small-load edge of the model (:mod:`capstan_ocp.edges`).
 
@@ -714,11 +710,11 @@ def _refuse_below_the_edge(scene: Scene) -> None:
     NoEquilibriumError
         If ``scene.f0`` is below that share of the edge.
     """
-    edge = small_load_edge(scene)
-    if edge is not None and scene.f0 < EDGE_SHARE * edge:
+    edge = refused_below(scene)
+    if edge is not None:
         P = edge * (scene.ell * (1 + scene.f0 * scene.extensible)) ** 2 / scene.xi
         raise NoEquilibriumError(
-            f"no admissible equilibrium at {_scene_words(scene)}: {_edge_sentence(scene, edge)}.",
+            f"no admissible equilibrium at {_scene_words(scene)}: {edge_sentence(edge)}.",
             detail=f"no admissible equilibrium at f0={scene.f0:.6g} (d={scene.d:g}, mu={scene.mu:g}, "
                    f"phi={scene.phi:.6g}): below the small-load edge of the sliding point branch, f0_e = P_e(mu) "
                    f"xi / ell^2 = {P:.8g} * {scene.xi:.6g} / {scene.ell:.6g}^2 = {edge:.6g} (capstan_ocp.edges), "
@@ -748,7 +744,7 @@ def _edge_of(scene: Scene, refused: dict, reasons: list, f_star: float | None, c
     if not scene.static and abs(scene.phi - math.pi) < 1e-12 and (f_star is None or scene.f0 < f_star):
         edge = point_branch_end(float(scene.mu)) * scene.xi / scene.ell ** 2
         if scene.f0 < edge:
-            return _edge_sentence(scene, edge)
+            return edge_sentence(edge)
     if any("grows without bound" in r for r in reasons) or (
             f_star is not None and scene.f0 < f_star and "point" in refused
             and {"lambda_a", "length_arm0", "length_arm1"} & set(refused["point"].violations())):

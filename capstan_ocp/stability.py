@@ -560,7 +560,7 @@ def stability_of(sol, segments: int = SEGMENTS) -> StabilityReport:
     lam_min = float(lam.min() / lam_max) if lam_max > 0 else math.nan
     scale = max(abs(rod.f0), abs(rod.fl))
     e = float(out["eigenvalues"][0])
-    note = rod.note + (f"friction held as dead loads (an approximation); " if sliding else "")
+    note = rod.note + ("friction held as dead loads (an approximation); " if sliding else "")
     if lam.size and lam_min < -MULTIPLIER_TOL:
         verdict, why = None, (f"a contact node's multiplier is negative ({lam_min:.2g} of the largest): "
                               f"the sampled contact set is not active, no verdict")

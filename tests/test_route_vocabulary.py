@@ -208,3 +208,18 @@ def test_alternatives_false_skips_the_search_and_keeps_the_answer():
         bare = co.solve(5.6e-4, 5.0, 0.35, phi=phi, stability=False, alternatives=False)
     assert full.alternatives and bare.alternatives == ()
     assert bare.regime == full.regime and bare.ratio == pytest.approx(full.ratio, rel=1e-9)
+
+
+def test_a_load_below_the_edge_is_refused_in_the_same_words_by_both_entry_points():
+    """One rule and one sentence (capstan_ocp.edges.refused_below, edge_sentence) for co.solve and the
+    one-pulley route with parallel load lines, before any solve."""
+    from capstan_ocp.edges import edge_sentence, refused_below
+    from capstan_ocp.scene import Scene
+
+    edge = refused_below(Scene(1e-9, 5.0, 0.35))
+    assert edge is not None and refused_below(Scene(2 * edge, 5.0, 0.35)) is None
+    with pytest.raises(co.NoEquilibriumError) as cyl:
+        co.solve(1e-9, 5.0, 0.35)
+    with pytest.raises(co.NoEquilibriumError) as route:
+        co.solve_route(1e-9, Route.single(5.0, 0.35))
+    assert str(cyl.value).endswith(edge_sentence(edge) + ".") and str(route.value).endswith(edge_sentence(edge) + ".")
