@@ -38,7 +38,7 @@ _LAZY = {
     "stability": ("StabilityReport", "stability_of"),
     "sweep_results": ("SweepResult",),
     "sweeps": ("sweep", "sweep_many", "transition_sweep"),
-    "units": ("BELTS", "Belt", "RouteSIResult", "SIResult", "fit_friction_si", "solve_route_si", "solve_si",
+    "units": ("BELTS", "Belt", "BeltScene", "RouteSIResult", "SIResult", "fit_friction_si", "solve_route_si", "solve_si",
               "sweep_si"),
 }
 _WHERE = {name: module for module, names in _LAZY.items() for name in names}
@@ -78,5 +78,5 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .stability import StabilityReport, stability_of
     from .sweep_results import SweepResult
     from .sweeps import sweep, sweep_many, transition_sweep
-    from .units import (BELTS, Belt, RouteSIResult, SIResult, fit_friction_si, solve_route_si, solve_si,
+    from .units import (BELTS, Belt, BeltScene, RouteSIResult, SIResult, fit_friction_si, solve_route_si, solve_si,
                         sweep_si)

@@ -505,7 +505,7 @@ def _belt(args, given: set[str] = frozenset()):
     """The belt of a command (built-in, from a TOML file, or from --E --H --W --L), and its scene defaults."""
     from dataclasses import replace
 
-    from .units import BELTS, FRICTION, Belt
+    from .units import BELTS, FRICTION, Belt, BeltScene
 
     fields = {k: getattr(args, k, None) for k in ("E", "H", "W", "L", "section")}
     fields = {k: v for k, v in fields.items() if v is not None}
@@ -523,8 +523,9 @@ def _belt(args, given: set[str] = frozenset()):
         elif name in FRICTION:
             defaults["mu"] = FRICTION[name][0]
     elif name.endswith(".toml") or os.path.exists(name):
-        belt, defaults = Belt.from_toml(name)
-        belt = replace(belt, **fields) if fields else belt
+        scene = BeltScene.from_toml(name)
+        defaults = {k: v for k, v in (("mu", scene.mu), ("D", scene.D)) if v is not None}
+        belt = replace(scene.belt, **fields) if fields else scene.belt
     else:
         raise ValueError(f"belt must be steel, polyurethane or a TOML file, got {name!r}")
     if "W" in given and belt.section == "circle":

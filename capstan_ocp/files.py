@@ -1,4 +1,4 @@
-"""Small input and output files: the TOML of a belt (:meth:`capstan_ocp.Belt.from_toml`) or a
+"""Small input and output files: the TOML of a belt (:meth:`capstan_ocp.BeltScene.from_toml`) or a
 route (:meth:`capstan_ocp.RouteScene.from_toml`), and strict JSON (:func:`json_text`)."""
 from __future__ import annotations
 

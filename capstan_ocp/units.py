@@ -24,7 +24,7 @@ from .scene import check_finite as _check_finite
 from .solution import Solution
 from .solver import solve
 
-__all__ = ["Belt", "SIResult", "solve_si", "sweep_si", "fit_friction_si", "si_message", "BELTS", "FRICTION"]
+__all__ = ["Belt", "BeltScene", "SIResult", "solve_si", "sweep_si", "fit_friction_si", "si_message", "BELTS", "FRICTION"]
 
 _NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _FORCE_NAMES = {"f0": "F0", "f0*": "F0*", "f0_star": "F0*", "fl": "FL"}
@@ -133,39 +133,21 @@ class Belt:
 
     @classmethod
     def from_toml(cls, path) -> tuple["Belt", dict]:
-        """A belt from a small TOML file, and the scene defaults it gives (``mu``, ``D``).
+        """Deprecated: a belt file's belt and its scene keys as a pair; use :meth:`BeltScene.from_toml`.
 
-        ::
+        Returns ``(scene.belt, {"mu": ..., "D": ...})`` with the scene keys the file gives.
 
-            name = "my belt"        # optional
-            E = 2.1e9               # Young's modulus, Pa
-            H = 1.0e-3              # thickness (or diameter of a circle), m
-            W = 10e-3               # width of a rectangle, m
-            L = 0.6                 # length, m
-            section = "rectangle"   # or "circle"; default rectangle
-            mu = 0.3                # optional: the friction on the cylinder
-            D = 0.05                # optional: the cylinder diameter, m
-
-        Raises
-        ------
-        ValueError
-            Naming the file and the key that is missing, unknown, of the wrong type (every value
-            is a number but ``section`` and ``name``, strings) or out of range.
+        Warns
+        -----
+        DeprecationWarning
+            Always.
         """
-        from .files import read_toml
+        import warnings
 
-        fields = ("E", "H", "L", "section", "W", "name")
-        types = {"E": "number", "H": "number", "L": "number", "W": "number", "section": "string", "name": "string",
-                 "mu": "number", "D": "number"}
-        data = read_toml(path, "belt", fields + cls.SCENE_KEYS, types)
-        missing = [k for k in ("E", "H", "L") if k not in data]
-        if missing:
-            raise ValueError(f"belt file {path}: {', '.join(missing)} must be given (SI units)")
-        try:
-            belt = cls(**{k: data[k] for k in fields if k in data})
-        except ValueError as exc:
-            raise ValueError(f"belt file {path}: {exc}") from None
-        return belt, {k: data[k] for k in cls.SCENE_KEYS if k in data}
+        warnings.warn("Belt.from_toml returns a (Belt, dict) pair and is deprecated: BeltScene.from_toml(path) "
+                      "returns one object with the belt and the file's mu and D", DeprecationWarning, stacklevel=2)
+        scene = BeltScene.from_toml(path)
+        return scene.belt, {k: getattr(scene, k) for k in cls.SCENE_KEYS if getattr(scene, k) is not None}
 
     @property
     def area(self) -> float:
@@ -181,6 +163,67 @@ class Belt:
     def EA(self) -> float:
         """Axial stiffness, N."""
         return self.E * self.area
+
+
+@dataclass(frozen=True)
+class BeltScene:
+    """A belt and the scene of its file: everything a belt file says, in one object.
+
+    Attributes
+    ----------
+    belt : Belt
+    mu : float or None
+        The friction on the cylinder, if the file gives it.
+    D : float or None
+        The cylinder's diameter, m, if the file gives it.
+    """
+
+    belt: Belt
+    mu: float | None = None
+    D: float | None = None
+
+    @classmethod
+    def from_toml(cls, path) -> "BeltScene":
+        """A belt file, read::
+
+            name = "my belt"        # optional
+            E = 2.1e9               # Young's modulus, Pa
+            H = 1.0e-3              # thickness (or diameter of a circle), m
+            W = 10e-3               # width of a rectangle, m
+            L = 0.6                 # length, m
+            section = "rectangle"   # or "circle"; default rectangle
+            mu = 0.3                # optional: the friction on the cylinder
+            D = 0.05                # optional: the cylinder diameter, m
+
+        Parameters
+        ----------
+        path : str or path-like
+
+        Returns
+        -------
+        BeltScene
+            ``mu`` and ``D`` None where the file leaves them out.
+
+        Raises
+        ------
+        ValueError
+            Naming the file and the key that is missing, unknown, of the wrong type (every value
+            is a number but ``section`` and ``name``, strings) or out of range.
+        """
+        from .files import read_toml
+
+        fields = ("E", "H", "L", "section", "W", "name")
+        types = {"E": "number", "H": "number", "L": "number", "W": "number", "section": "string", "name": "string",
+                 "mu": "number", "D": "number"}
+        data = read_toml(path, "belt", fields + Belt.SCENE_KEYS, types)
+        missing = [k for k in ("E", "H", "L") if k not in data]
+        if missing:
+            raise ValueError(f"belt file {path}: {', '.join(missing)} must be given (SI units)")
+        try:
+            belt = Belt(**{k: data[k] for k in fields if k in data})
+        except ValueError as exc:
+            raise ValueError(f"belt file {path}: {exc}") from None
+        return cls(belt, data.get("mu"), data.get("D"))
 
 
 @dataclass

@@ -218,7 +218,7 @@ def test_every_key_of_a_belt_file_has_its_type(tmp_path, line, says):
     path = tmp_path / "belt.toml"
     path.write_text("\n".join(base.values()) + "\n")
     with pytest.raises(ValueError) as err:
-        co.Belt.from_toml(path)
+        co.BeltScene.from_toml(path)
     assert str(err.value).startswith(f"belt file {path}: ") and says in str(err.value)
 
 

@@ -93,3 +93,19 @@ def test_an_si_refusal_that_does_not_quote_the_load_says_which_it_is(monkeypatch
     monkeypatch.setattr(units, "solve", refuse)
     with pytest.raises(co.NoEquilibriumError, match=r"touch itself \(F0 = 2 N on D = 50 mm\)$"):
         solve_si(BELTS["steel"], 2.0)
+
+
+def test_a_belt_file_loads_into_one_object_and_the_pair_is_deprecated(tmp_path):
+    """BeltScene.from_toml holds everything the file says (the belt, mu and D); Belt.from_toml's
+    (Belt, dict) pair, where dropping the dict lost mu and D silently, warns."""
+    path = tmp_path / "belt.toml"
+    path.write_text('name = "mine"\nE = 2.1e9\nH = 1.0e-3\nW = 10e-3\nL = 0.6\nmu = 0.3\nD = 0.05\n')
+    scene = co.BeltScene.from_toml(path)
+    assert scene.belt == co.Belt(E=2.1e9, H=1.0e-3, L=0.6, W=10e-3, name="mine")
+    assert (scene.mu, scene.D) == (0.3, 0.05)
+    (tmp_path / "bare.toml").write_text("E = 2.1e9\nH = 1.0e-3\nW = 10e-3\nL = 0.6\n")
+    bare = co.BeltScene.from_toml(tmp_path / "bare.toml")
+    assert bare.mu is None and bare.D is None
+    with pytest.warns(DeprecationWarning, match=r"BeltScene.from_toml\(path\)"):
+        belt, defaults = co.Belt.from_toml(path)
+    assert belt == scene.belt and defaults == {"mu": 0.3, "D": 0.05}
