@@ -4,7 +4,8 @@ All in one process, side by side, medians over repeats:
 
 * a cold ``solve_route`` (with its error estimate) at 6 loads from 1e-3 to 0.3, NLPs built beforehand;
 * a sweep point (``sweep_route``, each step warm-started from the last, Newton's method) along 40
-  loads from 0.3 to 1e-4, with the transition loads located on the way;
+  loads from 0.3 to 1e-4, with the transition loads located on the way, without the error
+  estimate (``error=False``, as bench_speed.py's warm point; the default estimates it);
 * the one-pulley route beside ``co.solve`` on the same scene (the single cylinder's own path),
   and its cold solve load by load;
 * the unknowns of each route's arc regime, the cost of one Newton iteration on it (a Newton solve
@@ -53,11 +54,11 @@ def measure(repeats: int) -> dict:
     out = {}
     for name, (route, ell) in ROUTES.items():
         n = len(route.pulleys)
-        co.sweep_route(SWEEP_LOADS, route, ell=ell)  # builds every regime the runs meet
+        co.sweep_route(SWEEP_LOADS, route, ell=ell, error=False)  # builds every regime the runs meet
         for f in COLD_LOADS:
             co.solve_route(f, route, ell=ell)
         cold = _median(lambda: [co.solve_route(f, route, ell=ell) for f in COLD_LOADS], repeats) / COLD_LOADS.size
-        sweep = _median(lambda: co.sweep_route(SWEEP_LOADS, route, ell=ell), repeats) / SWEEP_LOADS.size
+        sweep = _median(lambda: co.sweep_route(SWEEP_LOADS, route, ell=ell, error=False), repeats) / SWEEP_LOADS.size
         prob = route_problem(route_regime(("arc",) * n, tuple(q.mu > 0 for q in route.pulleys)))
         sol = co.solve_route(0.3, route, ell=ell, error=False)
         newton = _median(lambda: prob.solve(sol.params, sol.w, "newton"), repeats * 5)
