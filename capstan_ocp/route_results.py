@@ -13,7 +13,7 @@ from .mesh import Mesh
 from .regimes import Arm, Regime, route_regime
 from .route_paths import path_of
 from .routes import Pulley, Route, StringRoute, string_route, string_wraps
-from .solution import Profile, RouteContact, Tested, rod_profile, serial_stats, stats_of
+from .solution import Profile, RouteContact, Saved, Tested, rod_profile, serial_stats, stats_of
 from .tails import straight_part_rate, straight_parts
 
 __all__ = ["RouteContact", "RouteSolution", "route_solution", "margin_pulley", "error_between", "ROUTE_FORMAT"]
@@ -29,7 +29,7 @@ def margin_pulley(name: str) -> int | None:
 
 
 @dataclass
-class RouteSolution(Tested):
+class RouteSolution(Tested, Saved):
     """An admissible equilibrium of a rod over a route.
 
     Attributes
@@ -409,30 +409,6 @@ class RouteSolution(Tested):
                    error=data["error"], alternatives=tuple(cls.from_dict(a) for a in data["alternatives"]),
                    cut=data["cut"])
 
-    def to_json(self, path=None) -> str | None:
-        """:meth:`to_dict` as JSON text, written to ``path`` (or returned without one)."""
-        from .files import json_text
-
-        text = json_text(self.to_dict())
-        if path is None:
-            return text
-        with open(path, "w") as fh:
-            fh.write(text)
-        return None
-
-    @classmethod
-    def from_json(cls, source) -> "RouteSolution":
-        """The RouteSolution in a JSON file (a path) or JSON text that :meth:`to_json` wrote."""
-        import json
-        import os
-
-        text = str(source)
-        if not text.lstrip().startswith("{"):
-            if not os.path.exists(text):
-                raise ValueError(f"source: no such file {text!r}, and not JSON text")
-            with open(text) as fh:
-                text = fh.read()
-        return cls.from_dict(json.loads(text))
 
     def plot(self, ax=None, forces: bool = True, zoom: bool = False, **kw):
         """Draw the rod over its pulleys to scale (:func:`capstan_ocp.plotting.plot_route`).

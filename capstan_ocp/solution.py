@@ -244,8 +244,38 @@ class Tested:
         return self.stability.stable
 
 
+class Saved:
+    """JSON files of a result (a :class:`Solution` or a :class:`~capstan_ocp.route_results.RouteSolution`),
+    written and read through its ``to_dict`` and ``from_dict``."""
+
+    def to_json(self, path=None) -> str | None:
+        """:meth:`to_dict` as JSON text, written to ``path`` (or returned without one)."""
+        from .files import json_text
+
+        text = json_text(self.to_dict())
+        if path is None:
+            return text
+        with open(path, "w") as fh:
+            fh.write(text)
+        return None
+
+    @classmethod
+    def from_json(cls, source):
+        """The result in a JSON file (a path) or JSON text that :meth:`to_json` wrote."""
+        import json
+        import os
+
+        text = str(source)
+        if not text.lstrip().startswith("{"):
+            if not os.path.exists(text):
+                raise ValueError(f"source: no such file {text!r}, and not JSON text")
+            with open(text) as fh:
+                text = fh.read()
+        return cls.from_dict(json.loads(text))
+
+
 @dataclass
-class Solution(Tested):
+class Solution(Tested, Saved):
     """An equilibrium of the rod on the cylinder (admissible when returned by :func:`capstan_ocp.solve`).
 
     Attributes
@@ -628,30 +658,6 @@ class Solution(Tested):
                    problem_key=None if form is None else (name, mesh, Formulation(**form)), cut=data["cut"],
                    alternatives=tuple(cls.from_dict(a) for a in data["alternatives"]))
 
-    def to_json(self, path=None) -> str | None:
-        """:meth:`to_dict` as JSON text, written to ``path`` (or returned without one)."""
-        from .files import json_text
-
-        text = json_text(self.to_dict())
-        if path is None:
-            return text
-        with open(path, "w") as fh:
-            fh.write(text)
-        return None
-
-    @classmethod
-    def from_json(cls, source) -> "Solution":
-        """The Solution in a JSON file (a path) or JSON text that :meth:`to_json` wrote."""
-        import json
-        import os
-
-        text = str(source)
-        if not text.lstrip().startswith("{"):
-            if not os.path.exists(text):
-                raise ValueError(f"source: no such file {text!r}, and not JSON text")
-            with open(text) as fh:
-                text = fh.read()
-        return cls.from_dict(json.loads(text))
 
 
 #: The cylinder's margins of its one contact, and their names on a route's pulley 0.
