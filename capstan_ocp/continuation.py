@@ -8,8 +8,8 @@ regime is chosen from the transition force f0*: once per line when f0 varies, an
 parameter by continuing the transition problem itself along the line (:func:`transition_along`).
 The arc branch is taken up from the point solution at f0*, where the arc has zero length.
 
-:func:`capstan_ocp.sweep` is built on :func:`follow`, and so are the cylinder's loading path past
-half a turn and its continuation in mu (:mod:`capstan_ocp.solver`).
+:func:`capstan_ocp.sweep` is built on :func:`follow`, and so is the cylinder's continuation in mu
+(:mod:`capstan_ocp.solver`).
 """
 from __future__ import annotations
 

@@ -138,8 +138,9 @@ class MultipleEquilibriaWarning(UserWarning):
     """:func:`capstan_ocp.solve` or :func:`capstan_ocp.solve_route` found a second admissible
     equilibrium at the load.
 
-    ``solve`` returns the one that quasi-static loading from small loads reaches, ``solve_route``
-    the one reached from the string route; the others are in ``sol.alternatives``.
+    Both return the one reached from the string route at the load, or where its starts fail the
+    first that loading from small loads or the transition branch reaches (docs/limits.md, "Two
+    equilibria at one load"); the others are in ``sol.alternatives``.
     """
 
 

@@ -33,7 +33,8 @@ from .route_paths import end_arms, path_of
 from .route_regime_solve import chosen_solvers, error_estimate, route_transition
 from .route_results import RouteContact, RouteSolution
 from .route_select import select
-from .route_starts import LOADING_STARTS, SEARCHED, cold_solve, two_equilibria_possible, with_alternatives
+from .route_starts import (LOADING_STARTS, SEARCHED, cold_solve, found_by, two_equilibria_possible,
+                           with_alternatives)
 from .routes import Route, RouteScene, StringRoute, string_route
 from .scene import Scene, check_finite, check_method
 
@@ -122,9 +123,11 @@ def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, e
 
     When the string route wraps a pulley by more than half a turn, a load can have more than
     one admissible equilibrium (on one cylinder past phi ~ 200 degrees). The answer is then
-    still the one reached from the string route at the load; the others that loading from
-    small loads and each pulley's transition branch reach are in ``sol.alternatives``, with a
-    :class:`MultipleEquilibriaWarning` (:func:`capstan_ocp.route_starts.with_alternatives`).
+    still the one reached from the string route at the load, or where its starts fail the first
+    that loading from small loads or a pulley's transition branch reaches; the others that these
+    reach are in ``sol.alternatives``, with a :class:`MultipleEquilibriaWarning`
+    (:func:`capstan_ocp.route_starts.with_alternatives`). :func:`capstan_ocp.solve` applies the
+    same rule (docs/limits.md, "Two equilibria at one load").
 
     Parameters
     ----------
@@ -279,7 +282,7 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
         other = sol.alternatives[0]
         warnings.warn(MultipleEquilibriaWarning(
             f"a second admissible equilibrium at f0={f0:.6g}: kinds {other.kinds}, fl/f0 = {other.ratio:.6g} "
-            f"(returned: the one reached from the string route, kinds {sol.kinds}, fl/f0 = {sol.ratio:.6g}; "
+            f"(returned: {found_by(sol.stats.get('start', ''))}, kinds {sol.kinds}, fl/f0 = {sol.ratio:.6g}; "
             f"sol.alternatives)"), stacklevel=3)
     for warning in _warnings(route, string, sol):
         warnings.warn(warning, stacklevel=3)

@@ -320,5 +320,17 @@ def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
 SEARCHED, LOADING = "searched: ", "loading from"
 
 
+def found_by(start: str) -> str:
+    """How the selection reached an answer, in words, from its ``stats["start"]``: the string
+    route at the load (the rule's first way), else loading from small loads or a pulley's
+    transition branch (:func:`_searched`). The words of :class:`capstan_ocp.MultipleEquilibriaWarning`
+    for :func:`capstan_ocp.solve` and :func:`capstan_ocp.solve_route` alike."""
+    if start.startswith(SEARCHED + LOADING):
+        return "the one that loading from small loads reaches, the string route's starts failing"
+    if start.startswith(SEARCHED):
+        return "the one on the transition branch, the string route's starts failing"
+    return "the one reached from the string route"
+
+
 def _same(a: RouteSolution, b: RouteSolution) -> bool:
     return a.kinds == b.kinds and abs(a.ratio / b.ratio - 1) < 1e-7

@@ -326,7 +326,7 @@ class Solution(Tested, Saved):
         with an error estimate ``error_time`` and ``error_method``.
     alternatives : tuple of Solution
         Other admissible equilibria that :func:`capstan_ocp.solve` found at the same load
-        (empty when none was found; README, "Two equilibria at one load").
+        (empty when none was found; docs/limits.md, "Two equilibria at one load").
     cut : float
         Material length of the end arms' straight far parts that the NLP left out and the
         solution puts back (0 unless an end arm is over 1200 elastica lengths long:
@@ -553,7 +553,7 @@ class Solution(Tested, Saved):
         for other in self.alternatives:
             where = f"s_a={other.s_a:.6g}" if other.regime == "point" else f"s_b={other.s_b:.6g}, s_c={other.s_c:.6g}"
             mine = ("the one the stability rule returns" if self.stats.get("chosen") == "stable alternative"
-                    else "the quasi-static loading path's")
+                    else "the one selected")
             lines.append(f"  also     {other.regime}, fl/f0={other.ratio:.10g}, {where}: another admissible "
                          f"equilibrium (this one is {mine})")
         return "\n".join(lines)

@@ -1,12 +1,13 @@
 """Selecting the regime of one cylinder's scene and locating its transition force.
 
 One regime's solve is :mod:`capstan_ocp.regime_solve`; the continuation stepper is
-:mod:`capstan_ocp.continuation`. A sliding load, its regime selected, from cold and with the default solvers, is solved as a
-one-pulley route (:func:`_by_the_route_driver`, :func:`capstan_ocp.solve_route`): the route's
-selection picks the regime, and its answer is carried to the cylinder's parameters. What
-follows is the cylinder's own selection, which serves the static half rod, a forced or
-warm-started regime, the sign conditions as NLP constraints and ``method="ipopt"``, and is
-asked before a sliding load is refused (:func:`_by_the_cylinder`).
+:mod:`capstan_ocp.continuation`. A sliding load, its regime selected, from cold, with the sign
+conditions as margins (under either ``method``), is solved as a one-pulley route
+(:func:`_by_the_route_driver`, :func:`capstan_ocp.solve_route`): the route's selection picks the
+regime, and its answer is carried to the cylinder's parameters. What follows is the cylinder's
+own selection, which serves the static half rod, a forced or warm-started regime and the sign
+conditions as NLP constraints, and is asked before a sliding load is refused
+(:func:`_by_the_cylinder`).
 
 The cylinder's selector works in one call at any load: the transition force f0*
 of the scene is computed directly (one augmented NLP, cached per scene), the
@@ -30,8 +31,9 @@ that regime's branch is followed from its solution at f0* to the load
 as any other solution. That is a way to reach a hard load, not the regime
 selection, which stays direct.
 
-Past half a turn (phi > pi) a load can have two admissible equilibria; :func:`solve` returns
-the one that quasi-static loading reaches (:func:`_follow_the_loading`) and reports the others.
+Past half a turn (phi > pi) a load can have two admissible equilibria; :func:`solve` returns the
+one-pulley route's choice (:func:`capstan_ocp.solve_route`: the string route's at the load first)
+and reports the others. (Release 0.8 and earlier returned the cylinder's own loading path's.)
 """
 from __future__ import annotations
 
@@ -56,7 +58,7 @@ from .regime_solve import (DEFAULT_MESH, arc_at_transition, cached_transition, d
 # nlp_scalars and DEFAULT_MESH live in regime_solve.py; importable from here as before)
 from .regimes import regime_for
 from . import route_solver  # (route_solver.solve_route looked up at the call: a test's patch of it holds here too)
-from .route_solver import LOADING_STARTS
+from .route_starts import LOADING, LOADING_STARTS, SEARCHED, found_by
 from .routes import Route
 from .scene import METHODS, Scene, check_method
 from .solution import Solution
@@ -189,12 +191,13 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     ``mu = 0`` is the static scene ``fl = f0``, solved on half a rod. The
     contact is a single point below the transition force f0* and an arc above it.
 
-    A sliding load (with ``contact``, ``guess`` and ``sign_conditions`` left alone and
-    ``method="auto"``) is solved as a one-pulley route (:func:`capstan_ocp.solve_route`,
+    A sliding load (with ``contact``, ``guess`` and ``sign_conditions`` left alone) is solved as a one-pulley route (:func:`capstan_ocp.solve_route`,
     carried to the cylinder's parameters); the cylinder's own selection serves the other
-    calls, and is asked before a load is refused. Past half a turn (phi > pi) the answer is
-    the equilibrium that loading from small loads reaches, the others in ``sol.alternatives``
-    with a :class:`MultipleEquilibriaWarning`.
+    calls, and is asked before a load is refused. Past half a turn (phi > pi) a load can have
+    more than one admissible equilibrium; the rule is the route's (docs/limits.md, "Two
+    equilibria at one load"): the one reached from the string route at the load, else the first
+    that loading from small loads or the branch through f0* reaches, the others in
+    ``sol.alternatives`` with a :class:`MultipleEquilibriaWarning`.
 
     Parameters
     ----------
@@ -247,7 +250,7 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         Past half a turn, also look for the other admissible equilibria at the load (default, as
         :func:`capstan_ocp.solve_route`): ``sol.alternatives``, and a stable one to return in
         place of an unstable answer. False skips the route's search for them and returns no
-        alternatives; the answer is still the selection's (the quasi-static loading path's).
+        alternatives; the answer is still the selection's.
 
     Returns
     -------
@@ -314,15 +317,15 @@ def _kept(sol: Solution, alternatives: bool) -> Solution:
 
 def _as_a_route(scene: Scene, contact, guess, method: str, sign_conditions: str) -> bool:
     """Whether :func:`solve` solves the scene as a one-pulley route: a sliding scene, the regime
-    selected (no ``contact``), from cold (no ``guess``), with the default solvers and margins.
+    selected (no ``contact``), from cold (no ``guess``), with the sign conditions as margins, under
+    either ``method`` (``"ipopt"``: the route's solves all by IPOPT, the independent check of the
+    default path).
 
     The other calls solve one cylinder's regimes in :func:`_by_the_cylinder`: the static scene
     (half a rod, which only a lone cylinder has), a regime forced or warm-started, the sign
-    conditions as NLP constraints, IPOPT everywhere (``method="ipopt"``, the independent check
-    of the default path).
+    conditions as NLP constraints.
     """
-    return (not scene.static and contact is None and guess is None and method == "auto"
-            and sign_conditions == "margins")
+    return not scene.static and contact is None and guess is None and sign_conditions == "margins"
 
 
 def _by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol, method: str, sign_conditions: str,
@@ -341,8 +344,6 @@ def _by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol,
         f_star = _selection_f0_star(scene)
         order = ["point", "arc"] if (f_star is None or scene.f0 <= f_star) else ["arc", "point"]
     reasons, converged, refused = [], False, {}
-    # Load lines meeting below the cylinder: a load may have two equilibria (_follow_the_loading).
-    follow = scene.phi > math.pi and guess is None and contact is None and tol is None
 
     def attempt(kind, g):
         if tol is not None:
@@ -385,13 +386,11 @@ def _by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol,
             continue
         converged = True
         if sol.admissible:
-            if follow:
-                sol = _follow_the_loading(scene, sol, mesh, method)
             return _returned(sol, error and tol is None, method)
         refused[kind] = sol
         reasons.append(f"{kind}: violates " + ", ".join(f"{k}={sol.margins[k]:.3g}" for k in sol.violations()))
-    if follow and converged:
-        reached = _follow_the_loading(scene, None, mesh, method)  # the loading path may hold one
+    if scene.phi > math.pi and converged and guess is None and contact is None and tol is None:
+        reached = _by_the_loading_path(scene, mesh, method)  # the last start of the rule's second way
         if reached is not None:
             return _returned(reached, error, method)
     if route_failure is None and not scene.static and contact is None and sign_conditions == "margins" \
@@ -456,7 +455,7 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
         try:
             found = route_solver.solve_route(scene.f0, Route.single(scene.d, scene.mu, scene.phi), scene.xi,
                                              scene.ell, extensible=scene.extensible, mesh=mesh, error=False,
-                                             stability=False, alternatives=alternatives)
+                                             method=method, stability=False, alternatives=alternatives)
             sol = _from_route(found, scene)
             others = [_from_route(a, scene) for a in found.alternatives]
             coarse = None if found.coarse is None else _rung_scalars(found.coarse)
@@ -475,16 +474,12 @@ def _by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | Non
     if cold_mesh is None:  # reached by continuation from a search's start (route_starts._searched)
         sol.stats["cold_start"] = f"the one-pulley route's solve ({start})"
     else:
-        then = f", then newton on {mesh}" if cold_mesh != mesh else ""
+        fine = "ipopt" if method == "ipopt" else "newton"
+        then = f", then {fine} on {mesh}" if cold_mesh != mesh else ""
         sol.stats["cold_start"] = (f"ipopt on {cold_mesh} ({found.stats['cold_iterations']} iterations){then} "
                                    f"(the one-pulley route's start: {start})")
     if tol is not None:
         return _returned(_refine_to(scene, sol.regime, tol, sol, mesh.degree, method), False, method), None
-    if scene.phi > math.pi:
-        reached = _follow_the_loading(scene, sol, mesh, method)
-        if reached is not sol:  # the loading path's equilibrium is the answer; the route's are alternatives
-            reached.alternatives = tuple(a for a in (sol, *sol.alternatives) if not _same_equilibrium(a, reached))
-            return _returned(reached, error, method), None
     if error and coarse is not None:
         sol.error = differences(sol, coarse)
         sol.stats.update(error_time=0.0, error_method=f"compared with {found.coarse.mesh} (the cold start's rung)")
@@ -609,44 +604,41 @@ def _warned(sol: Solution, stability: bool = True) -> Solution:
         other = sol.alternatives[0]
         warnings.warn(MultipleEquilibriaWarning(
             f"a second admissible equilibrium at f0={sol.f0:.6g}: {other.regime}, fl/f0 = {other.ratio:.6g} "
-            f"(returned: the quasi-static loading path's, fl/f0 = {sol.ratio:.6g}; sol.alternatives)"), stacklevel=3)
+            f"(returned: {found_by(sol.stats.get('start', ''))}, fl/f0 = {sol.ratio:.6g}; sol.alternatives)"),
+            stacklevel=3)
     strained = strain_warning(max(sol.f0, sol.fl), sol.scene.extensible)
     if strained is not None:
         warnings.warn(strained, stacklevel=3)
     return sol
 
 
-def _follow_the_loading(scene: Scene, sol: Solution | None, mesh: Mesh, method: str) -> Solution | None:
-    """The equilibrium that quasi-static loading reaches, with the other admissible one as an alternative.
+def _by_the_loading_path(scene: Scene, mesh: Mesh, method: str) -> Solution | None:
+    """The load's equilibrium reached by loading from small loads with the cylinder's own starts, or None.
 
-    When the load lines meet below the cylinder (phi > pi) a load can have two admissible
-    equilibria: at phi = 300 degrees (d = 5, mu = 0.35, f0 = 5.6e-4) a point contact at
-    s_a = 32.8 with fl/f0 = 3.166, on the branch through f0* (which folds below f0 ~ 4e-4),
-    and one at s_a = 15.5 with fl/f0 = 0.605 that small loads reach. An experiment loads
-    the rod from small loads: that branch is followed here by continuation in f0
-    (:func:`capstan_ocp.continuation.follow`, as a sweep) from the smallest of
-    :data:`capstan_ocp.route_solver.LOADING_STARTS` times the long-arm f0* at which a cold solve is
-    admissible. If it reaches the load with another equilibrium than ``sol``, that one is the
-    answer and ``sol`` its alternative; otherwise ``sol`` stands. With ``sol`` None (every
-    regime's own solve was refused), what the loading path reaches, or None.
+    A start of last resort past half a turn, where the one-pulley route's starts (the string
+    route's at the load, its loading path, the branch through f0*) and the cylinder's cold starts
+    at the load find no admissible equilibrium. The path is a continuation in f0
+    (:func:`capstan_ocp.continuation.follow`, as a sweep) from the first of
+    :data:`capstan_ocp.route_starts.LOADING_STARTS` times the long-arm f0* at which the cylinder's
+    cold solve is admissible; the route's loading path starts from the string route there, and
+    the two can reach different equilibria (docs/limits.md, "Two equilibria at one load"). On
+    3 of the 62 recorded loads past half a turn only this path reaches one (at d = 1, mu = 1,
+    phi = 300 degrees, f0 = 3 f0* and f0 = 0.01; at d = 5, mu = 2, phi = 250 degrees, f0 = 0.9 f0*).
     """
     for k in LOADING_STARTS:
         start = k * transition_guess(scene)
         if start >= scene.f0:
-            return sol
+            return None
         loads = np.geomspace(start, scene.f0, max(2, int(np.ceil(np.log(scene.f0 / start) / 0.25)) + 1))
         kw = {name: getattr(scene, name) for name in ("xi", "ell", "phi", "extensible")}
         path = _followed(loads, "f0", dict(d=scene.d, mu=scene.mu, **kw), mesh, method)
         if path[0] is None:
             continue  # no admissible equilibrium there (below the pole): start higher
         reached = path[-1]
-        if reached is None:
-            return sol  # the path ends before the load (a fold): no other answer to give
-        if sol is not None and _same_equilibrium(reached, sol):
-            return sol
-        reached.alternatives = () if sol is None else (sol,)
-        return reached
-    return sol
+        if reached is not None:
+            reached.stats["start"] = f"{SEARCHED}{LOADING} f0 = {start:.4g} (the cylinder's starts)"
+        return reached  # (None: the path ends before the load, a fold)
+    return None
 
 
 #: Friction from which :func:`_by_continuation_in_mu` starts, and its largest step (a factor in mu).
@@ -680,11 +672,6 @@ def _followed(values, vary: str, fixed: dict, mesh: Mesh, method: str) -> list:
     continuation's own reasons): None where it found no admissible equilibrium."""
     vals, scenes = line_scenes(values, vary, fixed)
     return follow(vary, vals, scenes, mesh=mesh, error=False, method=method).sols
-
-
-def _same_equilibrium(a: Solution, b: Solution) -> bool:
-    """The same regime and fl/f0 to 1e-7: one equilibrium reached two ways."""
-    return a.regime == b.regime and abs(a.ratio / b.ratio - 1) < 1e-7
 
 
 def _scene_words(scene: Scene) -> str:

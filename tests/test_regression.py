@@ -72,7 +72,17 @@ UNTESTED = ("solve", "solve_route")
 #: ``paths/contact=arc below f0* (refused)``: 0.6 refused the forced arc at f0 = 2e-3 < f0* with a
 #: ConvergenceError after 40 s; since 0.7 it is a NoEquilibriumError at once, as the forced
 #: point above f0* is (the arc's wrap would be negative there: tests/test_input_and_failure.py).
-CHANGED = ("paths/contact=arc below f0* (refused)",)
+#: ``grid/d=20 mu=0.3 phi=200 f0=0.9f0*``, ``grid/d=20 mu=0.3 phi=300 f0=0.333f0*`` and
+#: ``hard/phi=200 mu=0.35 0.5 f0* solve``: past half a turn 0.6's ``solve`` returned the equilibrium
+#: of its own loading path and ``solve_route`` the string route's. Since 0.9.0 there is one rule, the
+#: route's (docs/limits.md, "Two equilibria at one load"): in each of the three rows the answer and
+#: the alternative swapped, each equal to its recorded value at 1e-10, and the row now gives what
+#: ``solve_route`` gives on the same scene (the ``hard/... route`` row, unchanged).
+#: ``paths/ipopt phi=200``: ``method="ipopt"`` is solved as a one-pulley route too, as the default
+#: path is (since 0.9): the answer is unchanged at 1e-10, and it now lists the alternative that the
+#: default path lists (the lever, fl/f0 = 7.7e-4: tests/test_route_solve.py).
+CHANGED = ("paths/contact=arc below f0* (refused)", "grid/d=20 mu=0.3 phi=200 f0=0.9f0*",
+           "grid/d=20 mu=0.3 phi=300 f0=0.333f0*", "hard/phi=200 mu=0.35 0.5 f0* solve", "paths/ipopt phi=200")
 
 
 def route_as_data(route) -> dict:

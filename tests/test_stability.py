@@ -201,8 +201,14 @@ def test_straight_compressed_lever_at_359_degrees_is_refused():
         warnings.simplefilter("ignore", co.MultipleEquilibriaWarning)
         with pytest.raises(co.UnstableEquilibriumError, match="is unstable") as info:
             co.solve(0.02, 5.0, 0.35, phi=math.radians(359))
-    bad = info.value.solution
-    assert bad.stable is False and bad.stability.eigenvalue < -0.5 * bad.f0
+    found = (info.value.solution, *info.value.solution.alternatives)
+    assert all(s.stable is False for s in found)
+    # The straight rod is the one touching in the middle (each arm ell/2); the selection may meet it
+    # first or as an alternative (a lever next to the loaded end, also unstable, is the other).
+    straight = [s for s in found if abs(s.s_a - 20.0) < 0.5]
+    assert len(straight) == 1
+    bad = straight[0]
+    assert bad.stability.eigenvalue < -0.5 * bad.f0
     comp = compression_of(bad)
     assert comp["n1"] < -0.99 * bad.f0 and -comp["n1"] / (math.pi ** 2 * XI / 40.0 ** 2) > 38
     assert abs(comp["length"] - 20.0) < 0.1  # each arm from the contact in the middle

@@ -155,15 +155,38 @@ def test_thin_belts_on_big_drums(d):
 
 
 @pytest.mark.parametrize("name", ["f0 = 1e-3", "f0 = 0.5", "thin belt arc", "mu = 1, d = 1 point", "static arc (mu = 0)"])
+def test_ipopt_from_the_cold_guess_on_the_fine_mesh(name):
+    """The default cold path (IPOPT on the 8/16 mesh, then Newton on the default one, graded from the
+    coarse answer) against one IPOPT solve of the selected regime on the default mesh from the cold
+    guess (co.solve_regime, graded from the guess's arm lengths): the same equilibrium. The two
+    meshes differ, so the answers differ by the discretisation error, which the estimate bounds;
+    both match the reference."""
+    f0, d, mu, xi, ell = SCENES[name]
+    a = co.solve(f0, d, mu, xi, ell)
+    b = co.solve_regime(co.Scene(f0, d, mu, xi, ell), a.regime, method="ipopt")
+    assert b.stats["method"] == "ipopt" and b.admissible
+    assert abs(a.ratio / b.ratio - 1) <= a.error["ratio"] + ROUNDOFF
+    for k in ("s_a", "s_b", "s_c"):
+        if getattr(a, k) is not None:
+            assert abs(getattr(a, k) / getattr(b, k) - 1) <= a.error[k] + ROUNDOFF
+    assert _check_against_reference(b, f0, d, mu, xi, ell)["ratio"] < 1e-10
+
+
+@pytest.mark.parametrize("name", ["f0 = 1e-3", "f0 = 0.5", "thin belt arc", "mu = 1, d = 1 point", "static arc (mu = 0)"])
 def test_cold_start_on_the_coarse_mesh_gives_the_same_solution(name):
-    """IPOPT on the 8/16 mesh then Newton on the default one (the default cold path) against IPOPT on the
-    default mesh from the cold guess (method="ipopt"): the same equilibrium. The two default meshes are
-    graded from different arm lengths (the coarse answer's, the cold guess's), so they differ by the
-    discretisation error, which the estimate bounds; both match the reference."""
+    """IPOPT on the 8/16 mesh then Newton on the default one (the default cold path) against IPOPT on
+    both rungs (method="ipopt", every NLP of the call by IPOPT): the same equilibrium, to the error
+    estimate; both match the reference. (Until 0.8 method="ipopt" took the cylinder's own path, one
+    IPOPT solve on the default mesh from the cold guess: tests/test_stiff_scenes.py's
+    test_ipopt_from_the_cold_guess_on_the_fine_mesh keeps that comparison.)"""
     f0, d, mu, xi, ell = SCENES[name]
     a = co.solve(f0, d, mu, xi, ell)
     b = co.solve(f0, d, mu, xi, ell, method="ipopt")
-    assert a.stats["cold_start"].startswith("ipopt on Mesh(arm=8, arc=16") and "cold_start" not in b.stats
+    assert a.stats["cold_start"].startswith("ipopt on Mesh(arm=8, arc=16") and "then newton" in a.stats["cold_start"]
+    if mu > 0:  # a one-pulley route's two rungs, both by IPOPT
+        assert b.stats["cold_start"].startswith("ipopt on Mesh(arm=8, arc=16") and "then ipopt" in b.stats["cold_start"]
+    else:  # the static half rod (the cylinder's own path): one IPOPT solve on the mesh asked for
+        assert "cold_start" not in b.stats and b.stats["method"] == "ipopt"
     assert a.regime == b.regime and abs(a.ratio / b.ratio - 1) <= a.error["ratio"] + ROUNDOFF
     for k in ("s_a", "s_b", "s_c"):
         if getattr(a, k) is not None:

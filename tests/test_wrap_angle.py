@@ -189,8 +189,8 @@ def test_arms_that_would_cross_have_no_equilibrium(mu):
             co.solve(2e-2, 5.0, mu, phi=240 * DEG)
         assert "self_contact" in exc.value.detail
     else:
-        # Sliding, the quasi-static loading path from small loads holds another equilibrium: the
-        # contact point has slid to the loaded end (README, "Two equilibria at one load"). That
+        # Sliding, the selection finds another equilibrium: the
+        # contact point has slid to the loaded end (docs/limits.md, "Two equilibria at one load"). That
         # lever is unstable (docs/stability.md): solve refuses the load, the lever on the error.
         with pytest.raises(co.UnstableEquilibriumError, match="is unstable") as refused:
             co.solve(2e-2, 5.0, mu, phi=240 * DEG)
@@ -254,9 +254,10 @@ def test_si_wrap_angle():
 
 
 @pytest.mark.parametrize("degrees", [180, 200, 250, 300])
-def test_sweep_and_solve_follow_the_same_loading_path(degrees):
-    """Past 200 degrees a load can have two admissible equilibria. solve returns the one that
-    quasi-static loading from small loads reaches, as a sweep does, and reports the other."""
+def test_solve_finds_the_sweeps_equilibrium(degrees):
+    """Past 200 degrees a load can have two admissible equilibria. A sweep follows its loading
+    path from small loads; solve, which applies the route's rule (docs/limits.md), returns the
+    sweep's equilibrium or reports it in sol.alternatives."""
     import warnings
 
     phi = degrees * DEG
@@ -277,9 +278,9 @@ def test_sweep_and_solve_follow_the_same_loading_path(degrees):
 
 
 def test_a_second_equilibrium_is_reported():
-    """phi = 300 degrees, f0 = 5.6e-4: the branch through f0* (s_a = 32.8, fl/f0 = 3.166, a cold
-    start's answer) and the loading path's (s_a = 15.5, fl/f0 = 0.605) are both admissible. The
-    loading path's is unstable, the other undecided by the dead-friction test (docs/stability.md):
+    """phi = 300 degrees, f0 = 5.6e-4: the branch through f0* (s_a = 32.8, fl/f0 = 3.166) and the
+    string route's all-point start's (s_a = 15.5, fl/f0 = 0.605, which small loads reach) are both
+    admissible. The latter is unstable, the other undecided by the dead-friction test (docs/stability.md):
     solve returns the latter, the former its alternative, with a StabilityWarning."""
     with pytest.warns(co.StabilityWarning, match="is unstable"):
         sol = co.solve(5.62e-4, 5.0, 0.35, phi=300 * DEG)
