@@ -68,12 +68,16 @@ class Pulley:
         Friction coefficient, ``mu >= 0`` (0: a free-turning idler).
     side : {"right", "left"}, optional
         The side of the rod on which the pulley lies, travelling from ``s = 0`` to ``s = ell``.
+    torque : float, optional
+        Load torque on the pulley's shaft, units of EA H (default 0), for a belt drive only
+        (:class:`capstan_ocp.BeltDrive`); a :class:`Route` refuses a nonzero one.
     """
 
     center: tuple
     d: float
     mu: float = 0.0
     side: str = "right"
+    torque: float = 0.0
 
     def __post_init__(self):
         try:
@@ -83,6 +87,7 @@ class Pulley:
         object.__setattr__(self, "center", (check_finite("center x", cx), check_finite("center y", cy)))
         object.__setattr__(self, "d", check_finite("d", self.d))
         object.__setattr__(self, "mu", check_finite("mu", self.mu))
+        object.__setattr__(self, "torque", check_finite("torque", self.torque))
         if self.d <= 0:
             raise ValueError(f"d must be > 0 (pulley diameter in rod thicknesses), got {self.d}")
         if self.mu < 0:
@@ -136,6 +141,10 @@ class Route:
         pulleys = tuple(self.pulleys)
         if not pulleys or not all(isinstance(p, Pulley) for p in pulleys):
             raise ValueError("pulleys must be a non-empty sequence of Pulley")
+        loaded = [i for i, p in enumerate(pulleys) if p.torque != 0]
+        if loaded:
+            raise ValueError(f"pulleys: pulley {loaded[0]} has torque={pulleys[loaded[0]].torque}, but a torque only "
+                             f"means something in a BeltDrive (a route's loads are f0 and fl): give torque=0")
         object.__setattr__(self, "pulleys", pulleys)
         object.__setattr__(self, "pull0", tuple(_unit("pull0", self.pull0)))
         object.__setattr__(self, "pullL", tuple(_unit("pullL", self.pullL)))
