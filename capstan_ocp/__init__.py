@@ -20,6 +20,8 @@ __version__ = "0.8.0"
 #: so that ``import capstan_ocp`` and a command of the CLI load only what they use: a solve
 #: needs neither the fits, nor the sweeps' process pools, nor the SI helpers.
 _LAZY = {
+    "drive_string": ("DriveSolution", "string_drive"),
+    "drives": ("BeltDrive",),
     "errors": ("CapstanError", "CompressionWarning", "ConvergenceError", "MultipleEquilibriaWarning",
                "NoEquilibriumError", "StabilityWarning", "StrainWarning", "ToleranceNotReached",
                "UnstableEquilibriumError", "UntouchedPulleyWarning"),
@@ -60,6 +62,8 @@ def __dir__():
 
 
 if TYPE_CHECKING:  # for type checkers and the API reference (static analysis sees the names)
+    from .drive_string import DriveSolution, string_drive
+    from .drives import BeltDrive
     from .errors import (CapstanError, CompressionWarning, ConvergenceError, MultipleEquilibriaWarning,
                          NoEquilibriumError, StabilityWarning, StrainWarning, ToleranceNotReached,
                          UnstableEquilibriumError, UntouchedPulleyWarning)

@@ -18,6 +18,7 @@ EXAMPLES = {"capstan_ocp.solver": 2, "capstan_ocp.sweeps": 2, "capstan_ocp.limit
             "capstan_ocp.route_solver": 2, "capstan_ocp.route_results": 2, "capstan_ocp.grids": 2,
             "capstan_ocp.errors": 1, "capstan_ocp.files": 1, "capstan_ocp.stability": 1,
             "capstan_ocp.route_sweeps": 2, "capstan_ocp.sweep_results": 2}
+EXAMPLES.update({"capstan_ocp.drive_string": 1})  # (issue 27's string drive)
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -1,0 +1,201 @@
+"""Belt drives: a closed loop over pulleys, one of them the driver (issue 27, the scene).
+
+A belt drive is a route with no ends: the belt travels from pulley 0 to pulley 1, ..., from the
+last pulley back to pulley 0. Every pulley follows the route's conventions (:mod:`capstan_ocp.routes`):
+lengths in rod thicknesses H, the centre line on the contact radius ``R_i = (1 + d_i) / 2``,
+``side`` the side of the belt on which the pulley lies in the direction of travel (``"right"``:
+the belt runs, and the pulley turns, clockwise; ``"left"``: counter-clockwise). A pulley's
+``torque`` is its load torque in EA H, positive when the pulley takes power from the belt (a
+driven machine); the driver's torque is the unknown that balances the loads, so it is given none.
+
+This module holds the scene and the loop's geometry in the string limit (tangent spans and
+wraps, from the route's tangent machinery, :func:`capstan_ocp.routes.string_route`); the solve
+of creep theory on it is :func:`capstan_ocp.drive_string.string_drive` (docs/drives.md).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .routes import Pulley, Route, obstruction, string_route
+from .scene import check_finite
+
+__all__ = ["BeltDrive", "DriveLoop", "drive_loop"]
+
+
+@dataclass(frozen=True)
+class DriveLoop:
+    """The string geometry of a closed belt loop: tangent spans, and an arc on every pulley.
+
+    Span ``j`` runs from pulley ``j`` to pulley ``j + 1`` (the last one from pulley ``N - 1``
+    back to pulley 0): pulley ``i`` is entered from span ``i - 1`` and left along span ``i``.
+
+    Attributes
+    ----------
+    pulleys : tuple of Pulley
+    directions : ndarray, shape (N,)
+        Travel direction (angle, rad) of each span.
+    touchdown, liftoff : ndarray, shape (N, 2)
+        Where the centre line meets and leaves pulley i's contact circle.
+    wraps : ndarray, shape (N,)
+        The angle ``beta_i`` wrapped on each pulley, rad, in ``[0, 2 pi)``, turned clockwise on a
+        right-hand pulley and counter-clockwise on a left-hand one.
+    spans : ndarray, shape (N,)
+        Length of each span.
+    """
+
+    pulleys: tuple
+    directions: np.ndarray
+    touchdown: np.ndarray
+    liftoff: np.ndarray
+    wraps: np.ndarray
+    spans: np.ndarray
+
+    @property
+    def radii(self) -> np.ndarray:
+        """``R_i = (1 + d_i) / 2``, shape (N,)."""
+        return np.array([p.R for p in self.pulleys])
+
+    @property
+    def length(self) -> float:
+        """The loop's length, ``sum_j L_j + sum_i R_i beta_i`` (the stretched length: it is the geometry's)."""
+        return float(self.spans.sum() + (self.radii * self.wraps).sum())
+
+    @property
+    def tangents(self) -> np.ndarray:
+        """Unit travel direction of each span, shape (N, 2)."""
+        return np.column_stack([np.cos(self.directions), np.sin(self.directions)])
+
+
+def drive_loop(pulleys) -> DriveLoop:
+    """The closed loop's string geometry over ``pulleys``, in the order the belt meets them.
+
+    The loop is the string route (:func:`capstan_ocp.routes.string_route`) over the pulleys and
+    pulley 0 once more, arriving along the span from the last pulley to pulley 0 and leaving
+    along the same line, so that the second visit of pulley 0 wraps nothing: its N spans are the
+    loop's, and its first N wraps (pulley 0's from the closing span to the first one) too.
+
+    Parameters
+    ----------
+    pulleys : sequence of Pulley
+        At least two (their torques are not read).
+
+    Returns
+    -------
+    DriveLoop
+
+    Raises
+    ------
+    ValueError
+        Naming ``pulleys``: two successive pulleys (cyclically) with no tangent span on their
+        sides, or a span or an arc of the loop that passes through another pulley.
+    """
+    bare = tuple(replace(p, torque=0.0) for p in pulleys)
+    n = len(bare)
+    names = list(range(n)) + [0]
+    # The closing span's direction, from a first string route whose end lines are arbitrary.
+    try:
+        probe = string_route(Route(bare + bare[:1], (1.0, 0.0), (1.0, 0.0)))
+    except ValueError as exc:
+        raise ValueError(f"pulleys: the loop cannot be closed: {exc}") from None
+    theta = float(probe.directions[n])
+    t = (math.cos(theta), math.sin(theta))
+    string = string_route(Route(bare + bare[:1], (-t[0], -t[1]), t))
+    where = obstruction(string, 0.0, 0.0, names=names)
+    if where is not None:
+        raise ValueError(f"pulleys: the loop cannot be closed on these sides: {where}")
+    return DriveLoop(bare, np.array(string.directions[1:n + 1]), np.array(string.touchdown[:n]),
+                     np.array(string.liftoff[:n]), np.array(string.wraps[:n]), np.array(string.spans))
+
+
+@dataclass(frozen=True)
+class BeltDrive:
+    """A belt drive: a closed belt over pulleys, one of them the driver.
+
+    Parameters
+    ----------
+    pulleys : sequence of Pulley
+        At least two, in the order the belt travels over them (cyclically: from the last back to
+        the first). ``side`` is the route's: the side of the belt on which the pulley lies in the
+        direction of travel. ``torque`` is each pulley's load torque, EA H, positive where the
+        pulley takes power from the belt; 0 for an idler.
+    driver : int, optional
+        Index of the driving pulley (default 0). Its torque is the unknown of the solve: it must
+        be given none (``torque = 0``).
+    pretension : float, optional
+        The tension of every span at zero torque, units of EA, ``>= 0``. It fixes the belt's
+        unstretched length ``L0 = L / (1 + pretension)``, ``L`` the loop's length
+        (:attr:`DriveLoop.length`). Exactly one of ``pretension`` and ``length`` is given.
+    length : float, optional
+        The belt's unstretched length ``L0`` directly, thicknesses, ``0 < length <= L``: a belt
+        longer than the loop is slack, and a string carries no compression.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument and its allowed range: fewer than two pulleys, pulleys that overlap
+        (centre distance below ``R_i + R_j``), a loop that cannot be closed, a driver index out
+        of range, a torque on the driver, both or neither of ``pretension`` and ``length``, or
+        either out of range.
+    """
+
+    pulleys: tuple
+    driver: int = 0
+    pretension: float | None = None
+    length: float | None = None
+
+    def __post_init__(self):
+        pulleys = tuple(self.pulleys) if isinstance(self.pulleys, (list, tuple)) else None
+        if pulleys is None or not all(isinstance(p, Pulley) for p in pulleys):
+            raise ValueError("pulleys must be a sequence of capstan_ocp.Pulley")
+        if len(pulleys) < 2:
+            raise ValueError(f"pulleys must hold at least 2 pulleys for a closed belt, got {len(pulleys)}")
+        object.__setattr__(self, "pulleys", pulleys)
+        for i, a in enumerate(pulleys):
+            for j in range(i + 1, len(pulleys)):
+                b = pulleys[j]
+                dist = math.dist(a.center, b.center)
+                if dist < a.R + b.R:
+                    raise ValueError(f"pulleys {i} and {j} overlap: their centre distance {dist:.6g} must be >= "
+                                     f"R_{i} + R_{j} = {a.R + b.R:.6g} (contact radii (1 + d) / 2)")
+        if isinstance(self.driver, bool) or not isinstance(self.driver, (int, np.integer)) \
+                or not 0 <= self.driver < len(pulleys):
+            raise ValueError(f"driver must be a pulley index in 0..{len(pulleys) - 1}, got {self.driver!r}")
+        object.__setattr__(self, "driver", int(self.driver))
+        if pulleys[self.driver].torque != 0:
+            raise ValueError(f"pulleys: the driver (pulley {self.driver}) has torque={pulleys[self.driver].torque}; "
+                             f"its torque is the unknown that balances the loads, give it torque=0")
+        if (self.pretension is None) == (self.length is None):
+            raise ValueError("give exactly one of pretension (the span tension at zero torque, units of EA, >= 0) "
+                             "and length (the belt's unstretched length, thicknesses)")
+        loop = drive_loop(pulleys)
+        if self.pretension is not None:
+            t0 = check_finite("pretension", self.pretension)
+            if t0 < 0:
+                raise ValueError(f"pretension must be >= 0 (units of EA; a string carries no compression), got {t0}")
+            object.__setattr__(self, "pretension", t0)
+        else:
+            l0 = check_finite("length", self.length)
+            if not 0 < l0 <= loop.length:
+                raise ValueError(f"length must be in (0, {loop.length:.10g}] (the loop's length over these pulleys: a "
+                                 f"longer belt is slack), got {l0}")
+            object.__setattr__(self, "length", l0)
+
+    @property
+    def loop(self) -> DriveLoop:
+        """The loop's string geometry (:func:`drive_loop`)."""
+        return drive_loop(self.pulleys)
+
+    @property
+    def unstretched_length(self) -> float:
+        """The belt's unstretched length ``L0``: ``length``, or ``L / (1 + pretension)``."""
+        if self.length is not None:
+            return self.length
+        return self.loop.length / (1.0 + self.pretension)
+
+    @property
+    def torques(self) -> np.ndarray:
+        """The given load torques, shape (N,) (0 on the driver)."""
+        return np.array([p.torque for p in self.pulleys])
