@@ -21,6 +21,7 @@ nav:
   - Where the model stops: limits.md
   - "Is the equilibrium stable?": stability.md
   - The string limit: string_limit.md
+  - "Belt drives: the string limit": drives.md
   - Accuracy and speed: accuracy.md
   - Figures: figures_gallery.md
   - API reference: api.md

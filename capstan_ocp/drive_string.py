@@ -25,6 +25,13 @@ belt's torque on it in its sense of rotation, EA H):
 (7) the belt's force on pulley i, ``F_i = T_out,i t_i - T_in,i t_{i-1}``;
 (8) the belt's balance: ``sum_i F_i = 0``, ``sum_i Q_i / R_i = 0`` (not ``sum_i Q_i``: pulleys
     of unlike radii are a reduction).
+
+At a belt speed ``w`` (:class:`capstan_ocp.BeltDrive`'s ``speed``) the momentum flux enters:
+
+(9) the effective tension ``N = T - w^2 (1 + T)`` takes T's place in (1)-(3) and (5)-(7):
+    ``(T_high - w^2 (1 + T_high)) / (T_low - w^2 (1 + T_low)) = exp(mu beta_s)``;
+(10) (4) reads ``L0 = (1 - w^2) L0_N``, ``L0_N`` the right side of (4) in N, since
+    ``1 / (1 + T) = (1 - w^2) / (1 + N)``.
 """
 from __future__ import annotations
 
@@ -79,8 +86,9 @@ class DriveContact:
     tension_in, tension_out : float
         The tension where the belt arrives and where it leaves (direction of travel), EA.
     torque : float
-        The belt's torque on the pulley in its sense of rotation, ``R_i (T_out - T_in)``, EA H:
-        the load torque on a load, the opposite of the motor's torque on the driver.
+        The belt's torque on the pulley in its sense of rotation, ``R_i (T_out - T_in)``, EA H
+        (``R_i (N_out - N_in)`` at a speed, (9)): the load torque on a load, the opposite of the
+        motor's torque on the driver.
     """
 
     pulley: int
@@ -122,7 +130,8 @@ class DriveSolution:
     slips_first : int or None
         The pulley whose slip arc fills its wrap at ``lambda*``.
     shaft_loads : ndarray, shape (N, 2)
-        The belt's force on each pulley, ``T_out t_out - T_in t_in``, EA.
+        The belt's force on each pulley, ``T_out t_out - T_in t_in``, EA (in the effective
+        tensions N at a speed, (9)).
     unstretched_length : float
         ``L0``, thicknesses.
     """
@@ -144,6 +153,12 @@ class DriveSolution:
     def tensions(self) -> np.ndarray:
         """The span tensions ``T_j``, shape (N,)."""
         return np.array([s.tension for s in self.spans])
+
+    @property
+    def effective_tensions(self) -> np.ndarray:
+        """``N_j = T_j - w^2 (1 + T_j)``, shape (N,): the tension less the centrifugal one (9); T at rest."""
+        w2 = self.drive.speed ** 2
+        return self.tensions - w2 * (1.0 + self.tensions)
 
     def __repr__(self) -> str:
         def nums(v):
@@ -185,7 +200,7 @@ def _arcs(mu: np.ndarray, T: np.ndarray):
     return T_in, T_out, dT, slip
 
 
-def unstretched_length(loop: DriveLoop, mu, T, v=None):
+def unstretched_length(loop: DriveLoop, mu, T, v=None, speed: float = 0.0):
     """The belt's unstretched length at span tensions T (4), and its derivative along v.
 
     Parameters
@@ -194,10 +209,13 @@ def unstretched_length(loop: DriveLoop, mu, T, v=None):
     mu : array_like, shape (N,)
         Each pulley's friction coefficient.
     T : array_like, shape (N,)
-        Span tensions, EA; each pulley's low side > 0 where its tension changes, and its slip
-        arc (2) at most its wrap (not checked here).
+        Span tensions, EA; each pulley's low side above the centrifugal tension where its
+        tension changes, and its slip arc (2) at most its wrap (not checked here).
     v : array_like, shape (N,), optional
         A direction of change of T.
+    speed : float, optional
+        The belt speed ``w`` of (9) (default 0): the slip arcs' profile is that of the
+        effective tension ``N = T - w^2 (1 + T)``.
 
     Returns
     -------
@@ -208,8 +226,20 @@ def unstretched_length(loop: DriveLoop, mu, T, v=None):
     -----
     On a slip arc ``1 / (1 + T_in e^{k phi})`` integrates to ``phi - ln(1 + T_in e^{k phi}) / k``,
     so the arc contributes ``R [(beta - beta_s) / (1 + T_in) + beta_s - ln((1 + T_out) / (1 + T_in)) / k]``,
-    ``k = mu sign(T_out - T_in)`` and ``T_in e^{k beta_s} = T_out``.
+    ``k = mu sign(T_out - T_in)`` and ``T_in e^{k beta_s} = T_out``. At a speed, the same in N,
+    times ``1 - w^2`` (10): ``1 / (1 + T) = (1 - w^2) / (1 + N)``.
     """
+    w2 = float(speed) ** 2
+    T = np.asarray(T, dtype=float)
+    N = T - w2 * (1.0 + T)
+    if v is None:
+        return (1.0 - w2) * _effective_length(loop, mu, N)
+    value, slope = _effective_length(loop, mu, N, (1.0 - w2) * np.asarray(v, dtype=float))
+    return (1.0 - w2) * value, (1.0 - w2) * slope
+
+
+def _effective_length(loop: DriveLoop, mu, T, v=None):
+    """(4) at span tensions T (the effective ones at a speed, without the factor 1 - w^2), and its derivative along v."""
     mu, T = np.asarray(mu, dtype=float), np.asarray(T, dtype=float)
     R, beta, L = loop.radii, loop.wraps, loop.spans
     T_in, T_out, dT, slip = _arcs(mu, T)
@@ -276,7 +306,7 @@ def string_drive(drive: BeltDrive) -> DriveSolution:
     the drive's ``pretension`` (``L0 = L / (1 + pretension)``) or ``length``; the root is
     located by safeguarded Newton's method, the length being decreasing in ``t``. The speeds
     follow from the conservation of the unstretched length's flux (5), the limit of gross slip
-    from (6).
+    from (6). At a belt speed the effective tension of (9) takes the tension's place.
 
     Parameters
     ----------
@@ -316,6 +346,8 @@ def string_drive(drive: BeltDrive) -> DriveSolution:
     R, beta = loop.radii, loop.wraps
     mu = np.array([q.mu for q in p])
     L0 = drive.unstretched_length
+    w2 = drive.speed ** 2
+    target = L0 / (1.0 - w2)                       # (10): (4) in the effective tensions N
     off = span_offsets(drive)                      # per unit lambda: the given torques
     o_in, o_out = np.roll(off, 1), off
     moving = o_out != o_in
@@ -332,8 +364,8 @@ def string_drive(drive: BeltDrive) -> DriveSolution:
             max_factor = 0.0
         else:
             tau = c_top + off
-            max_factor = _decreasing_root(lambda lam: _shifted(loop, mu, lam * tau, tau, L0), 0.0,
-                                          1.0 / max(float(tau.max()), 1e-300), L0)
+            max_factor = _decreasing_root(lambda lam: _shifted(loop, mu, lam * tau, tau, target), 0.0,
+                                          1.0 / max(float(tau.max()), 1e-300), target)
     if max_factor is not None and max_factor < 1.0:
         q = p[slips_first]
         why = ("it has no friction (mu = 0)" if q.mu == 0 else
@@ -344,21 +376,24 @@ def string_drive(drive: BeltDrive) -> DriveSolution:
 
     # (4): the tension level t, from t = c_top (the gross-slip bound at lambda = 1) up.
     ones = np.ones(n)
-    t = _decreasing_root(lambda x: _shifted(loop, mu, x + off, ones, L0), c_top, max(1.0, abs(c_top)) * 1e-3, L0)
-    T = t + off
-    T_in, T_out, dT, slip = _arcs(mu, T)
+    t = _decreasing_root(lambda x: _shifted(loop, mu, x + off, ones, target), c_top, max(1.0, abs(c_top)) * 1e-3,
+                         target)
+    N = t + off                                    # the effective tensions (9); T = N at rest
+    N_in, N_out, dN, slip = _arcs(mu, N)
+    T = (N + w2) / (1.0 - w2)
+    T_in, T_out = np.roll(T, 1), T
     # On the binding ray at lambda* = 1 exactly the slip may overshoot its wrap by rounding.
     slip = np.minimum(slip, beta)
     spans = tuple(DriveSpan(j, (j + 1) % n, float(T[j]), float(loop.spans[j]), float(loop.spans[j] / (1 + T[j])))
                   for j in range(n))
-    torque = R * dT
+    torque = R * dN
     contacts = tuple(DriveContact(i, float(beta[i]), float(beta[i] - slip[i]), float(slip[i]),
                                   float(R[i] * (beta[i] - slip[i])), float(R[i] * slip[i]), float(T_in[i]),
                                   float(T_out[i]), float(torque[i])) for i in range(n))
-    speed = (1.0 + T_in) / (1.0 + T_in[d])
-    creep = (T_in[d] - T_in) / (1.0 + T_in[d])      # (1 - speed, without the cancellation)
+    speed = (1.0 + N_in) / (1.0 + N_in[d])         # (5): 1 + T = (1 + N) / (1 - w^2)
+    creep = (N_in[d] - N_in) / (1.0 + N_in[d])      # (1 - speed, without the cancellation)
     tangents = loop.tangents
-    shaft = T_out[:, None] * tangents - T_in[:, None] * np.roll(tangents, 1, axis=0)
+    shaft = N_out[:, None] * tangents - N_in[:, None] * np.roll(tangents, 1, axis=0)
     driver_torque = _driver_torque(drive)
     return DriveSolution(drive, loop, spans, contacts, driver_torque, tuple(float(s) for s in speed),
                          tuple(float(s) for s in creep), max_factor,
@@ -373,5 +408,5 @@ def _driver_torque(drive: BeltDrive) -> float:
 
 def _shifted(loop, mu, T, v, L0):
     """``(L0(T) - L0, d/dx L0(T + x v))``: the length equation (4) and its derivative."""
-    value, slope = unstretched_length(loop, mu, T, v)
+    value, slope = _effective_length(loop, mu, T, v)
     return value - L0, slope

@@ -131,6 +131,13 @@ class BeltDrive:
     length : float, optional
         The belt's unstretched length ``L0`` directly, thicknesses, ``0 < length <= L``: a belt
         longer than the loop is slack, and a string carries no compression.
+    speed : float, optional
+        The belt's speed ``w = c / sqrt(EA / m)`` (default 0, quasi-static): ``c`` the speed of its
+        unstretched length (the flux ``v / (1 + T)``, the same everywhere), over the speed of
+        longitudinal waves, ``m`` the mass per unstretched length. The centrifugal tension is
+        ``w^2 (1 + T)`` EA (docs/drives.md, (9)); ``0 <= speed < sqrt(T0 / (1 + T0))``, ``T0`` the
+        span tension at zero torque: faster, the centrifugal tension exceeds the tension and the
+        belt leaves the pulleys.
 
     Raises
     ------
@@ -138,13 +145,14 @@ class BeltDrive:
         Naming the argument and its allowed range: fewer than two pulleys, pulleys that overlap
         (centre distance below ``R_i + R_j``), a loop that cannot be closed, a driver index out
         of range, a torque on the driver, both or neither of ``pretension`` and ``length``, or
-        either out of range.
+        either out of range, a speed out of range.
     """
 
     pulleys: tuple
     driver: int = 0
     pretension: float | None = None
     length: float | None = None
+    speed: float = 0.0
 
     def __post_init__(self):
         pulleys = tuple(self.pulleys) if isinstance(self.pulleys, (list, tuple)) else None
@@ -182,6 +190,13 @@ class BeltDrive:
                 raise ValueError(f"length must be in (0, {loop.length:.10g}] (the loop's length over these pulleys: a "
                                  f"longer belt is slack), got {l0}")
             object.__setattr__(self, "length", l0)
+        w = check_finite("speed", self.speed)
+        t0 = self.pretension if self.length is None else loop.length / self.length - 1.0
+        if not 0 <= w or (w > 0 and not w * w < t0 / (1.0 + t0)):
+            raise ValueError(f"speed must be >= 0 and below sqrt(T0 / (1 + T0)) = {math.sqrt(t0 / (1 + t0)):.6g} "
+                             f"(T0 = {t0:.6g}, the span tension at zero torque: faster, the centrifugal tension "
+                             f"w^2 (1 + T0) exceeds it and the belt leaves the pulleys), got {w}")
+        object.__setattr__(self, "speed", w)
 
     @property
     def loop(self) -> DriveLoop:

@@ -49,14 +49,19 @@ def cross(a, b) -> float:
 
 def quad_length(sol) -> float:
     """The unstretched length (4) by quadrature: each span at its tension, each arc at T(phi)
-    (constant on the adhesion arc, exponential on the slip arc, read off the contact's numbers)."""
+    (constant on the adhesion arc; on the slip arc the effective tension N = T - w^2 (1 + T) is
+    exponential, read off the contact's numbers)."""
+    w2 = sol.drive.speed ** 2
     total = sum(s.length / (1 + s.tension) for s in sol.spans)
     for c, q in zip(sol.contacts, sol.drive.pulleys):
         start = c.adhesion
         sign = math.copysign(1.0, c.tension_out - c.tension_in)
+        N_in = c.tension_in - w2 * (1 + c.tension_in)
 
-        def tension(phi, c=c, start=start, sign=sign, mu=q.mu):
-            return c.tension_in if phi <= start else c.tension_in * math.exp(sign * mu * (phi - start))
+        def tension(phi, c=c, start=start, sign=sign, mu=q.mu, N_in=N_in):
+            if phi <= start:
+                return c.tension_in
+            return (N_in * math.exp(sign * mu * (phi - start)) + w2) / (1 - w2)
 
         val, _ = quad(lambda phi: q.R / (1 + tension(phi)), 0.0, c.wrap, points=[start], epsabs=0, epsrel=1e-13)
         total += val
@@ -167,11 +172,12 @@ def test_the_belt_is_in_balance_and_torques_are_moments():
 
 
 def test_the_unstretched_length_equation_holds():
-    """(4) holds at the answer to 1e-12, by the closed form and by quadrature."""
-    for drive in (two(), serpentine(), scaled(serpentine(), 3.0)):
+    """(4) holds at the answer to 1e-12, by the closed form and by quadrature; at a speed too (10)."""
+    for drive in (two(), serpentine(), scaled(serpentine(), 3.0), replace(serpentine(), speed=0.02)):
         sol = co.string_drive(drive)
         mu = [q.mu for q in drive.pulleys]
-        assert math.isclose(unstretched_length(sol.loop, mu, sol.tensions), drive.unstretched_length, rel_tol=1e-12)
+        assert math.isclose(unstretched_length(sol.loop, mu, sol.tensions, speed=drive.speed),
+                            drive.unstretched_length, rel_tol=1e-12)
         assert math.isclose(quad_length(sol), drive.unstretched_length, rel_tol=1e-12)
         assert math.isclose(sol.unstretched_length, sol.loop.length / (1 + drive.pretension), rel_tol=1e-15)
 
@@ -200,17 +206,20 @@ def test_an_independent_solve_finds_the_same_tensions():
     assert math.isclose(sol.spans[0].tension, t, rel_tol=1e-10)
 
 
-def test_the_power_lost_is_the_slip_arcs_dissipation():
+@pytest.mark.parametrize("speed", [0.0, 0.02])
+def test_the_power_lost_is_the_slip_arcs_dissipation(speed):
     """With (5), the motor's power less the loads' equals the friction's work on the slip arcs:
-    there the belt slides at c (T - T_in) against a friction of |dT/ds| per length, which adds up
-    to c (T_out - T_in)^2 / 2 on each pulley (c the unstretched length's flux)."""
-    sol = co.string_drive(serpentine(torque=3e-2))
+    there the belt slides at c (T - T_in) = c (N - N_in) / (1 - w^2) against a friction of
+    |dN/ds| per length, which adds up to c (N_out - N_in)^2 / (2 (1 - w^2)) on each pulley (c the
+    unstretched length's flux, N = T - w^2 (1 + T) = T at rest)."""
+    sol = co.string_drive(replace(serpentine(torque=2e-2), speed=speed))
+    w2 = speed ** 2
     d = sol.drive.driver
     R = sol.loop.radii
     omega = np.array(sol.speed_ratio) * (1 + sol.contacts[d].tension_in) / R   # omega_i / c
     loads = sum(c.torque * omega[i] for i, c in enumerate(sol.contacts) if i != d)
     lost = sol.driver_torque * omega[d] - loads
-    dissipated = 0.5 * sum((c.tension_out - c.tension_in) ** 2 for c in sol.contacts)
+    dissipated = 0.5 * sum(((1 - w2) * (c.tension_out - c.tension_in)) ** 2 for c in sol.contacts) / (1 - w2)
     assert lost > 0 and math.isclose(lost, dissipated, rel_tol=1e-9)
 
 
@@ -306,6 +315,43 @@ def test_a_frictionless_pulley_transmits_no_torque():
     assert co.string_drive(ok).contacts[2].slip == 0
 
 
+# -- belt speed -------------------------------------------------------------------------------------
+
+def test_at_zero_torque_speed_leaves_the_tension_and_lightens_the_shafts():
+    """The unstretched length fixes T = T0 whatever the speed (all spans equal in (4)); the
+    contact force is the effective tension N = T0 - w^2 (1 + T0), so each shaft load is the
+    one at rest times N / T0."""
+    w, T0 = 0.02, 1e-3
+    rest, fast = (co.string_drive(replace(serpentine(torque=0.0, pretension=T0), speed=v)) for v in (0.0, w))
+    np.testing.assert_allclose(fast.tensions, T0, rtol=1e-12)
+    np.testing.assert_allclose(fast.shaft_loads, rest.shaft_loads * (T0 - w * w * (1 + T0)) / T0, rtol=1e-10)
+    assert all(c.slip == 0 for c in fast.contacts)
+
+
+def test_at_speed_the_capstan_law_holds_for_the_effective_tension():
+    """(9): (T_high - w^2 (1 + T_high)) / (T_low - w^2 (1 + T_low)) = exp(mu beta_s), and the
+    torque is R (1 - w^2) (T_out - T_in): the momentum flux carries part of the tension step."""
+    w = 0.02
+    sol = co.string_drive(replace(two(torque=0.01), speed=w))
+    for c, q in zip(sol.contacts, sol.drive.pulleys):
+        hi, lo = max(c.tension_in, c.tension_out), min(c.tension_in, c.tension_out)
+        assert math.isclose((hi - w * w * (1 + hi)) / (lo - w * w * (1 + lo)), math.exp(q.mu * c.slip), rel_tol=1e-12)
+        assert math.isclose(c.torque, q.R * (1 - w * w) * (c.tension_out - c.tension_in), rel_tol=1e-12)
+    assert math.isclose(sol.contacts[1].torque, 0.01, rel_tol=1e-12)
+
+
+def test_speed_lowers_the_gross_slip_torque_to_zero_at_lift_off():
+    """The effective tension falls with w^2 while the ratio it may reach does not: the largest
+    torque falls, to 0 as w^2 -> T0 / (1 + T0), where N vanishes at zero torque."""
+    drive = serpentine(torque=1e-3, pretension=1e-3)
+    top = math.sqrt(1e-3 / 1.001)
+    limits = [co.string_drive(replace(drive, speed=w)).max_torque for w in (0.0, 0.3 * top, 0.6 * top, 0.9 * top)]
+    assert all(a > b for a, b in zip(limits, limits[1:]))
+    # (max_torque does not depend on the torques' size, only on their pattern: a small one is solvable)
+    near = co.string_drive(replace(scaled(drive, 1e-5), speed=top * (1 - 1e-6)))
+    assert near.max_torque < 1e-4 * limits[0]
+
+
 def test_length_and_pretension_describe_the_same_belt():
     a = serpentine(torque=1e-2, pretension=1.5e-3)
     b = co.BeltDrive(a.pulleys, length=a.loop.length / 1.0015)
@@ -332,6 +378,10 @@ P0, P1 = Pulley((0.0, 0.0), 100.0, MU), Pulley((400.0, 0.0), 200.0, MU, torque=0
     (dict(pulleys=[P0, P1], pretension=1e-3, length=1000.0), r"exactly one of pretension"),
     (dict(pulleys=[P0, P1], length=0.0), r"length must be in \(0, "),
     (dict(pulleys=[P0, P1], length=1e5), r"length must be in \(0, .*slack"),
+    (dict(pulleys=[P0, P1], pretension=1e-3, speed=-0.01), r"speed must be >= 0"),
+    (dict(pulleys=[P0, P1], pretension=1e-3, speed=0.032), r"speed must be >= 0 and below sqrt\(T0 / \(1 \+ T0\)\) = 0.0316"),
+    (dict(pulleys=[P0, P1], pretension=0.0, speed=0.01), r"speed must be >= 0 and below"),
+    (dict(pulleys=[P0, P1], pretension=1e-3, speed=math.nan), r"speed must be a finite"),
 ])
 def test_bad_drives_are_refused_naming_the_argument(kwargs, match):
     with pytest.raises(ValueError, match=match):
