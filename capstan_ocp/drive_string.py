@@ -369,6 +369,8 @@ def string_drive(drive: BeltDrive) -> DriveSolution:
     if max_factor is not None and max_factor < 1.0:
         q = p[slips_first]
         why = ("it has no friction (mu = 0)" if q.mu == 0 else
+               "the belt carries no tension to hold a torque (no pretension, or the centrifugal tension "
+               "takes all of it)" if max_factor == 0 else
                f"its slip arc would exceed its wrap of {beta[slips_first]:.6g} rad")
         raise NoEquilibriumError(
             f"gross slip: pulley {slips_first} cannot transmit these torques, {why}; the drive holds at most "

@@ -142,8 +142,7 @@ def test_two_pulleys_obey_euler_grashof(torque):
     assert math.isclose(sol.contacts[1].torque, (tight - slack) * R2, rel_tol=1e-12)
     assert math.isclose(sol.contacts[1].torque, torque, rel_tol=1e-12)
     assert math.isclose(sol.driver_torque, (tight - slack) * R1, rel_tol=1e-12)
-    assert sol.contacts[0].torque == -sol.driver_torque or math.isclose(sol.contacts[0].torque, -sol.driver_torque,
-                                                                        rel_tol=1e-12)
+    assert math.isclose(sol.contacts[0].torque, -sol.driver_torque, rel_tol=1e-12)
     assert math.isclose(sol.speed_ratio[1], (1 + slack) / (1 + tight), rel_tol=1e-15)
     assert math.isclose(sol.creep[1], (tight - slack) / (1 + tight), rel_tol=1e-12)
 
@@ -229,7 +228,9 @@ def test_the_idler_carries_no_torque_and_changes_no_step():
     sol = co.string_drive(serpentine())
     idler = sol.contacts[2]
     assert idler.tension_in == idler.tension_out and idler.slip == 0 and idler.torque == 0
-    assert sol.speed_ratio[2] == pytest.approx(1.0, abs=0) or math.isclose(sol.speed_ratio[2], 1.0, rel_tol=1e-15)
+    # It sits on the tight side, between the load and the driver: it enters at the driver's T_in,
+    # and by (5) turns at the driver's surface speed.
+    assert idler.tension_in == sol.contacts[0].tension_in and sol.speed_ratio[2] == 1.0
     plain = co.string_drive(two())
     for i in (0, 1):
         assert math.isclose(sol.contacts[i].tension_out - sol.contacts[i].tension_in,
@@ -279,6 +280,11 @@ def test_gross_slip_fills_the_smaller_wrap_first():
     assert at.contacts[1].adhesion > 0.1
     assert math.isclose(at.driver_torque, sol.max_torque, rel_tol=1e-12)
     assert math.isclose(at.max_factor, 1.0, rel_tol=1e-10)
+    # The issue's check: the driver's ratio there is the open route's sliding answer on the same
+    # pulley and wrap, in the string limit (routes.string_route).
+    q = drive.pulleys[0]
+    assert math.isclose(c.tension_in / c.tension_out, co.string_route(Route.single(q.d, q.mu, phi=c.wrap)).ratio,
+                        rel_tol=1e-10)
 
 
 def test_gross_slip_torque_agrees_with_an_independent_location():
@@ -350,6 +356,13 @@ def test_speed_lowers_the_gross_slip_torque_to_zero_at_lift_off():
     # (max_torque does not depend on the torques' size, only on their pattern: a small one is solvable)
     near = co.string_drive(replace(scaled(drive, 1e-5), speed=top * (1 - 1e-6)))
     assert near.max_torque < 1e-4 * limits[0]
+
+
+def test_an_untensioned_belt_holds_no_torque():
+    with pytest.raises(NoEquilibriumError, match="gross slip: pulley 0 .* carries no tension"):
+        co.string_drive(two(torque=1e-4, pretension=0.0))
+    sol = co.string_drive(two(torque=0.0, pretension=0.0))
+    assert sol.tensions.tolist() == [0.0, 0.0]
 
 
 def test_length_and_pretension_describe_the_same_belt():
