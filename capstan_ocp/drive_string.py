@@ -41,7 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .drives import BeltDrive, DriveLoop
-from .errors import NoEquilibriumError
+from .errors import ConvergenceError, NoEquilibriumError
 
 __all__ = ["DriveSpan", "DriveContact", "DriveSolution", "string_drive", "span_offsets", "unstretched_length"]
 
@@ -276,7 +276,7 @@ def _decreasing_root(f, lo: float, scale: float, size: float, rtol: float = 1e-1
         lo, step = hi, 2 * step
         hi = lo + step
         if not math.isfinite(hi):
-            raise ArithmeticError("no root: the function stays positive")
+            raise ConvergenceError("string_drive: the length equation has no root (it stays positive)")
     x = 0.5 * (lo + hi)
     for _ in range(200):
         fx, dfx = f(x)
@@ -292,7 +292,7 @@ def _decreasing_root(f, lo: float, scale: float, size: float, rtol: float = 1e-1
         if x_new == x or hi - lo <= 4 * np.spacing(max(abs(lo), abs(hi))):
             return x_new
         x = x_new
-    raise ArithmeticError("the root was not reached in 200 steps")
+    raise ConvergenceError("string_drive: the length equation's root was not reached in 200 steps")
 
 
 def string_drive(drive: BeltDrive) -> DriveSolution:

@@ -256,7 +256,9 @@ def test_the_derivative_of_the_length_is_its_finite_difference():
     sol = co.string_drive(serpentine(torque=3e-2))
     mu = [q.mu for q in sol.drive.pulleys]
     T = sol.tensions
-    for v in (np.ones(3), np.array([0.3, 1.0, -0.2]) * 1e-4 + T):
+    # (v equal on the idler's two spans: a step across it would open a slip arc there, a kink
+    # of the second order that a central difference does not resolve)
+    for v in (np.ones(3), np.array([0.3, 1.0, 1.0]), np.array([-2.0, 1.0, 1.0])):
         _, slope = unstretched_length(sol.loop, mu, T, v)
         h = 1e-7
         fd = (unstretched_length(sol.loop, mu, T + h * v) - unstretched_length(sol.loop, mu, T - h * v)) / (2 * h)
