@@ -27,13 +27,14 @@ _LAZY = {
     "grids": ("sweep_grid",),
     "limits": ("StringLimit", "string_limit"),
     "mesh": ("Mesh",),
+    "profile": ("Profile",),
     "regimes": ("REGIMES", "Arc", "Arm", "Contact", "Regime"),
     "route_results": ("RouteContact", "RouteSolution"),
     "route_solver": ("route_transition", "solve_route"),
     "route_sweeps": ("route_transitions", "sweep_route"),
     "routes": ("Pulley", "Route", "RouteScene", "default_length", "string_route"),
     "scene": ("Scene",),
-    "solution": ("Profile", "Solution"),
+    "solution": ("Solution",),
     "solver": ("solve", "solve_regime", "transition_force"),
     "stability": ("StabilityReport", "stability_of"),
     "sweep_results": ("SweepResult",),
@@ -67,13 +68,14 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .grids import sweep_grid
     from .limits import StringLimit, string_limit
     from .mesh import Mesh
+    from .profile import Profile
     from .regimes import REGIMES, Arc, Arm, Contact, Regime
     from .route_results import RouteContact, RouteSolution
     from .route_solver import route_transition, solve_route
     from .route_sweeps import route_transitions, sweep_route
     from .routes import Pulley, Route, RouteScene, default_length, string_route
     from .scene import Scene
-    from .solution import Profile, Solution
+    from .solution import Solution
     from .solver import solve, solve_regime, transition_force
     from .stability import StabilityReport, stability_of
     from .sweep_results import SweepResult

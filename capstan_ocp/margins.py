@@ -18,7 +18,7 @@ from .scene import Scene
 from .tails import straight_parts
 
 __all__ = ["ADMISSIBILITY_TOL", "margins_of", "self_contact_margin", "SELF_CONTACT_GAP", "SELF_CONTACT_CAP",
-           "centre_line"]
+           "centre_line", "PULLEY_MARGINS", "pulley_margin"]
 
 #: A margin above ``-ADMISSIBILITY_TOL`` counts as satisfied (margins are O(1)-scaled).
 ADMISSIBILITY_TOL = 1e-8
@@ -181,3 +181,16 @@ def _margin_order(name: str) -> int:
         if name.startswith(prefix):
             return i
     return 99
+
+
+#: The cylinder's margins of its one contact, and their names on a route's pulley 0.
+PULLEY_MARGINS = {"clearance": "clearance0", "wrap": "wrap_arc0", "p2": "p2_arc0"}
+
+
+def pulley_margin(name: str) -> str | None:
+    """The route's name (pulley 0) of a cylinder's margin of its contact; None for the rod's own."""
+    if name in PULLEY_MARGINS:
+        return PULLEY_MARGINS[name]
+    if name.startswith(("lambda_", "curvature_")):
+        return name + "0"
+    return None

@@ -1,11 +1,11 @@
-"""Solutions with names: the profile along the rod, the contact geometry, the margins.
+"""The result of a solve on the cylinder: :class:`Solution`, and the contact with one pulley,
+:class:`RouteContact` (the one result type's ``contacts[i]``).
 
-The margins themselves, and the self-contact test, are :mod:`capstan_ocp.margins`'s.
-
-Sign conventions (docs/model.md): ``n1 = n.d1`` is the tension, ``n2 = n.d2``
-the shear, ``m = xi kappa`` the bending moment, ``p2 >= 0`` the distributed
-normal contact force on the arc (per unit material length). A concentrated
-force ``lambda2`` at a joint is reported in :attr:`Solution.lambdas`, not in ``p2``.
+Its parts live beside it: the fields along the rod in :mod:`capstan_ocp.profile`, its JSON file in
+:mod:`capstan_ocp.result_json`, its stability in :mod:`capstan_ocp.stability`, the margins
+themselves, and the self-contact test, in :mod:`capstan_ocp.margins`. (:class:`Profile`,
+:func:`rod_profile`, :class:`Saved`, :class:`Tested`, :func:`serial_stats` and :func:`stats_of`
+are importable from here as well, where they were.)
 """
 from __future__ import annotations
 
@@ -14,151 +14,20 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .collocation import cumulative
-from .display import clipped, html_table, number, span
-from .margins import ADMISSIBILITY_TOL
-from .regimes import Arm, Regime
+from .display import clipped, html_table, number
+from .margins import ADMISSIBILITY_TOL, pulley_margin
+from .profile import Profile, profile_of, rod_profile
+from .regimes import Regime
+from .result_json import Saved, serial_stats, stats_of
 from .scene import SCENE_FIELDS, Scene
-from .stability import stability_of
+from .stability import Tested
 from .tails import straight_part_rate, straight_parts
 
-__all__ = ["Profile", "Solution", "RouteContact", "profile_of", "rod_profile", "serial_stats", "stats_of"]
+__all__ = ["Profile", "Solution", "RouteContact", "profile_of", "rod_profile", "serial_stats", "stats_of", "Saved",
+           "Tested"]
 
 #: The tag of a serialized Solution (:meth:`Solution.to_dict`); its number changes with the layout.
 SERIAL_FORMAT = "capstan_ocp.Solution/1"
-
-
-@dataclass(frozen=True)
-class Profile:
-    """Fields along the whole rod at the collocation nodes.
-
-    At a joint the arclength appears twice, with the values just before and
-    just after it, so that jumps are kept.
-
-    Attributes
-    ----------
-    s : ndarray, shape (M,)
-        Material (reference) arclength.
-    x, y, theta, kappa, n1, n2, m, p2 : ndarray, shape (M,)
-        Centre line, tangent angle, curvature of the deformed centre line,
-        tension, shear, moment ``xi kappa``, contact force per unit material length.
-    strain : ndarray, shape (M,)
-        Axial strain: ``n1`` for an extensible rod, 0 for the inextensible one.
-    sigma : ndarray, shape (M,)
-        Deformed arclength (``= s`` for the inextensible rod).
-    phase : ndarray of int, shape (M,)
-        Index of the phase each node belongs to, in the order of the full rod
-        (for a static scene, the mirrored half follows the computed one).
-    knot : ndarray of bool, shape (M,)
-        True at the mesh-interval ends. Radau IIA of degree K is accurate to
-        order 2K - 1 there and to order K + 1 at the interior collocation
-        points: compare values at the knots.
-    """
-
-    s: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    theta: np.ndarray
-    kappa: np.ndarray
-    n1: np.ndarray
-    n2: np.ndarray
-    m: np.ndarray
-    p2: np.ndarray
-    strain: np.ndarray
-    sigma: np.ndarray
-    phase: np.ndarray
-    knot: np.ndarray
-
-    FIELDS = ("s", "x", "y", "theta", "kappa", "n1", "n2", "m", "p2", "strain", "sigma")
-
-    def prolonged(self, S0: float, S1: float, extensible: bool, half: bool) -> "Profile":
-        """The profile with the end arms prolonged straight by S0 (at s = 0) and S1 (at the far end).
-
-        The part of an arm many elastica lengths from the cylinder is straight
-        along its force line to round-off; the solver leaves it out of the NLP
-        (:func:`capstan_ocp.tails.cut_length`) and this puts it back: one node at
-        each new end, the fields there those of the straight part.
-        """
-        parts = {k: getattr(self, k) for k in self.FIELDS}
-        parts["s"] = parts["s"] + S0
-        first = {k: v[0] for k, v in parts.items()}
-        e0 = 1 + first["n1"] * extensible
-        first.update(s=0.0, x=first["x"] - S0 * e0 * np.cos(first["theta"]),
-                     y=first["y"] - S0 * e0 * np.sin(first["theta"]), kappa=0.0, m=0.0, p2=0.0)
-        parts["sigma"] = parts["sigma"] + S0 * e0
-        first["sigma"] = 0.0
-        cols = {k: [np.array([first[k]]), v] for k, v in parts.items()}
-        phase, knot = [self.phase[:1], self.phase], [np.array([True]), self.knot]
-        if not half:
-            last = {k: v[-1] for k, v in parts.items()}
-            eL = 1 + last["n1"] * extensible
-            last.update(s=last["s"] + S1, x=last["x"] + S1 * eL * np.cos(last["theta"]),
-                        y=last["y"] + S1 * eL * np.sin(last["theta"]), sigma=last["sigma"] + S1 * eL,
-                        kappa=0.0, m=0.0, p2=0.0)
-            for k in cols:
-                cols[k].append(np.array([last[k]]))
-            phase.append(self.phase[-1:])
-            knot.append(np.array([True]))
-        return Profile(**{k: np.concatenate(v) for k, v in cols.items()}, phase=np.concatenate(phase),
-                       knot=np.concatenate(knot))
-
-    def __len__(self) -> int:
-        return len(self.s)
-
-    def columns(self) -> dict:
-        """Every field as a named 1-d array, the ``phase`` and ``knot`` columns included."""
-        return {**{k: getattr(self, k) for k in self.FIELDS}, "phase": self.phase, "knot": self.knot}
-
-    def to_pandas(self):
-        """The profile as a pandas DataFrame, one row per node (needs ``capstan_ocp[pandas]``)."""
-        try:
-            import pandas as pd
-        except ImportError as exc:  # pragma: no cover - depends on the environment
-            raise ImportError("to_pandas needs pandas: pip install 'capstan_ocp[pandas]'") from exc
-        return pd.DataFrame(self.columns())
-
-    def to_csv(self, path=None) -> str | None:
-        """Write the profile as CSV (one row per node, a header of field names); without a path, return it."""
-        import csv
-        import io
-
-        cols = self.columns()
-        buf = io.StringIO()
-        w = csv.writer(buf)
-        w.writerow(cols)
-        for row in zip(*(v.tolist() for v in cols.values())):
-            w.writerow([repr(v) if isinstance(v, float) else v for v in row])
-        if path is None:
-            return buf.getvalue()
-        with open(path, "w", newline="") as fh:
-            fh.write(buf.getvalue())
-        return None
-
-    def _summary_rows(self) -> list[tuple[str, str]]:
-        return [("nodes", f"{len(self.s)} ({int(self.knot.sum())} knots), {int(self.phase.max()) + 1} phases"),
-                ("s", span(self.s)), ("x", span(self.x)), ("y", span(self.y)), ("kappa", span(self.kappa)),
-                ("n1", span(self.n1)), ("n2", span(self.n2)), ("p2", span(self.p2)), ("strain", span(self.strain))]
-
-    def __repr__(self) -> str:
-        return "\n".join(["Profile (arrays along the rod; .columns(), .to_pandas(), .to_csv())"]
-                         + [f"  {k:<7s} {v}" for k, v in self._summary_rows()])
-
-    def _repr_html_(self) -> str:
-        return html_table("Profile (arrays along the rod)", self._summary_rows())
-
-    def mirrored(self, ell: float) -> "Profile":
-        """The full rod from a half rod ending on the symmetry plane x = 0."""
-        odd = {"x", "theta", "n2"}  # change sign under the mirror s -> ell - s, x -> -x
-        ends = {"s": ell, "sigma": 2 * self.sigma[-1]}
-        parts = {}
-        for k in self.FIELDS:
-            v = getattr(self, k)
-            back = ends[k] - v[::-1] if k in ends else (-v[::-1] if k in odd else v[::-1])
-            parts[k] = np.concatenate([v, back])
-        nph = int(self.phase.max()) + 1
-        parts["phase"] = np.concatenate([self.phase, 2 * nph - 1 - self.phase[::-1]])
-        parts["knot"] = np.concatenate([self.knot, self.knot[::-1]])
-        return Profile(**parts)
 
 
 @dataclass(frozen=True)
@@ -207,71 +76,6 @@ class RouteContact:
     def ratio(self) -> float:
         """``tension_out / tension_in``: this pulley's share of fl/f0."""
         return self.tension_out / self.tension_in
-
-
-def serial_stats(stats: dict) -> dict:
-    """A solve's statistics as plain values (a :class:`~capstan_ocp.mesh.Mesh` as its fields
-    under ``{"Mesh": ...}``), for :meth:`Solution.to_dict` and the route's; :func:`stats_of` reads them back."""
-    from dataclasses import asdict
-
-    from .mesh import Mesh
-
-    return {k: ({"Mesh": asdict(v)} if isinstance(v, Mesh) else v) for k, v in stats.items()}
-
-
-def stats_of(data: dict) -> dict:
-    """The statistics that :func:`serial_stats` wrote, each Mesh rebuilt."""
-    from .mesh import Mesh
-
-    return {k: (Mesh(**v["Mesh"]) if isinstance(v, dict) and set(v) == {"Mesh"} else v) for k, v in data.items()}
-
-
-class Tested:
-    """``stability`` and ``stable`` of an equilibrium, for every result type (Solution and
-    RouteSolution): the test runs once, on first access, and is kept in ``_stability``."""
-
-    @property
-    def stability(self):
-        """The stability test of this equilibrium (:func:`capstan_ocp.stability.stability_of`), run once
-        on first access: a :class:`~capstan_ocp.stability.StabilityReport` (docs/stability.md)."""
-        if self._stability is None:
-            self._stability = stability_of(self)
-        return self._stability
-
-    @property
-    def stable(self) -> bool | None:
-        """True, False, or None (marginal, or no criterion applies): ``self.stability.stable``."""
-        return self.stability.stable
-
-
-class Saved:
-    """JSON files of a result (a :class:`Solution` or a :class:`~capstan_ocp.route_results.RouteSolution`),
-    written and read through its ``to_dict`` and ``from_dict``."""
-
-    def to_json(self, path=None) -> str | None:
-        """:meth:`to_dict` as JSON text, written to ``path`` (or returned without one)."""
-        from .files import json_text
-
-        text = json_text(self.to_dict())
-        if path is None:
-            return text
-        with open(path, "w") as fh:
-            fh.write(text)
-        return None
-
-    @classmethod
-    def from_json(cls, source):
-        """The result in a JSON file (a path) or JSON text that :meth:`to_json` wrote."""
-        import json
-        import os
-
-        text = str(source)
-        if not text.lstrip().startswith("{"):
-            if not os.path.exists(text):
-                raise ValueError(f"source: no such file {text!r}, and not JSON text")
-            with open(text) as fh:
-                text = fh.read()
-        return cls.from_dict(json.loads(text))
 
 
 @dataclass
@@ -393,7 +197,7 @@ class Solution(Tested, Saved):
                for k in ("s_a", "s_b", "s_c")}
         return (RouteContact(0, self.regime, geo["s_a"], geo["s_b"], geo["s_c"], self.wrap, self.f0, self.fl,
                              {f"{k}0": v for k, v in self.lambdas.items()},
-                             {_pulley_margin(k): v for k, v in self.margins.items() if _pulley_margin(k)}),)
+                             {pulley_margin(k): v for k, v in self.margins.items() if pulley_margin(k)}),)
 
     @property
     def route(self):
@@ -657,81 +461,3 @@ class Solution(Tested, Saved):
                    params=None if data["params"] is None else np.asarray(data["params"], dtype=float),
                    problem_key=None if form is None else (name, mesh, Formulation(**form)), cut=data["cut"],
                    alternatives=tuple(cls.from_dict(a) for a in data["alternatives"]))
-
-
-
-#: The cylinder's margins of its one contact, and their names on a route's pulley 0.
-_PULLEY_MARGINS = {"clearance": "clearance0", "wrap": "wrap_arc0", "p2": "p2_arc0"}
-
-
-def _pulley_margin(name: str) -> str | None:
-    """The route's name (pulley 0) of a cylinder's margin of its contact; None for the rod's own."""
-    if name in _PULLEY_MARGINS:
-        return _PULLEY_MARGINS[name]
-    if name.startswith(("lambda_", "curvature_")):
-        return name + "0"
-    return None
-
-
-def _arc_material_s(values: dict, name: str, widths: np.ndarray, degree: int, extensible: bool, sg: np.ndarray):
-    """Material arclength from the start of an arc at each node: ``int dsigma / (1 + n1)`` if extensible."""
-    L, Ldef = values[f"{name}.L"][0], values[f"{name}.Ldef"][0]
-    if not extensible:
-        return L * sg
-    return Ldef * cumulative(1.0 / (1.0 + values[f"{name}.n1"][1:]), widths, degree)
-
-
-def profile_of(regime: Regime, scene: Scene, values: dict, sigma: list, widths: list, degree: int) -> Profile:
-    """Assemble the profile of the computed phases of a cylinder's regime (a half rod stays half)."""
-    return rod_profile(regime, values, sigma, widths, degree, scene.xi, scene.extensible, (((0.0, 0.0), scene.R, 1.0),))
-
-
-def rod_profile(regime: Regime, values: dict, sigma: list, widths: list, degree: int, xi: float, extensible: bool,
-                pulleys) -> Profile:
-    """The profile of the computed phases of any regime, the cylinder's or a route's.
-
-    ``pulleys[i] = (centre, R, side)`` of pulley i (side +1 on the rod's right, -1 on its left:
-    :attr:`capstan_ocp.routes.Pulley.sigma`); the cylinder is ``((0, 0), R, +1)``. On an arm
-    (constant force ``n = (nx, ny)``) the tension and shear are ``n1 = n.d1`` and ``n2 = n.d2``
-    with ``d1 = (cos theta, sin theta)``, ``d2 = (-sin theta, cos theta)``, and ``p2 = 0``. On
-    an arc of pulley i the centre line is ``c_i + R_i (cos alpha, sin alpha)`` with
-    ``alpha = alpha0 - side wrap sigma`` at the normalised deformed arclength sigma,
-    ``theta = alpha - side pi/2`` and ``kappa = -side / R_i``; ``n1``, ``n2`` and ``p2`` are
-    the arc's unknowns. ``m = xi kappa`` throughout.
-    """
-    cols = {k: [] for k in Profile.FIELDS}
-    phase_ix, knots = [], []
-    sig0 = 0.0
-    for ip, (ph, sg) in enumerate(zip(regime.phases, sigma)):
-        L, s0 = values[f"{ph.name}.L"][0], values[f"{ph.name}.s0"][0]
-        if isinstance(ph, Arm):
-            s = s0 + L * sg
-            th, kappa = values[f"{ph.name}.th"], values[f"{ph.name}.kappa"]
-            nx, ny = values[f"{ph.name}.nx"][0], values[f"{ph.name}.ny"][0]
-            c, sn = np.cos(th), np.sin(th)
-            n1 = nx * c + ny * sn
-            part = dict(x=values[f"{ph.name}.x"], y=values[f"{ph.name}.y"], theta=th, kappa=kappa,
-                        n1=n1, n2=-nx * sn + ny * c, m=xi * kappa, p2=np.zeros_like(s))
-            if extensible:
-                dsig = L * cumulative(1.0 + n1[1:], widths[ip], degree)
-            else:
-                dsig = L * sg
-        else:
-            (cx, cy), R, side = pulleys[ph.pulley]
-            s = s0 + _arc_material_s(values, ph.name, widths[ip], degree, extensible, sg)
-            alpha = values[f"{ph.name}.alpha0"][0] - side * sg * values[f"{ph.name}.wrap"][0]
-            n1 = values[f"{ph.name}.n1"]
-            part = dict(x=cx + R * np.cos(alpha), y=cy + R * np.sin(alpha), theta=alpha - side * np.pi / 2,
-                        kappa=np.full_like(s, -side / R), n1=n1,
-                        n2=values[f"{ph.name}.n2"], m=np.full_like(s, -side * xi / R), p2=values[f"{ph.name}.p2"])
-            dsig = values[f"{ph.name}.Ldef"][0] * sg
-        part["s"] = s
-        part["strain"] = n1 if extensible else np.zeros_like(s)
-        part["sigma"] = sig0 + dsig
-        sig0 = part["sigma"][-1]
-        for k in Profile.FIELDS:
-            cols[k].append(np.asarray(part[k], dtype=float))
-        phase_ix.append(np.full(s.size, ip))
-        knots.append(np.arange(s.size) % degree == 0)
-    return Profile(**{k: np.concatenate(v) for k, v in cols.items()}, phase=np.concatenate(phase_ix),
-                   knot=np.concatenate(knots))

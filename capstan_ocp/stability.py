@@ -33,7 +33,7 @@ import numpy as np
 from .errors import CompressionWarning, StabilityWarning, UnstableEquilibriumError
 from .route_paths import path_of
 
-__all__ = ["StabilityReport", "stability_of", "compression_of", "reduced_hessian", "SEGMENTS", "STABILITY_TOL"]
+__all__ = ["StabilityReport", "stability_of", "Tested", "compression_of", "reduced_hessian", "SEGMENTS", "STABILITY_TOL"]
 
 #: Segments of the uniform grid of material arclength on which the rod is discretised (the joints
 #: of the contacts are added as nodes). docs/stability.md shows the smallest eigenvalue converge
@@ -575,6 +575,24 @@ def stability_of(sol, segments: int = SEGMENTS) -> StabilityReport:
         verdict, why = None, f"marginal: the smallest eigenvalue {e:.3g} EA is within {STABILITY_TOL:g} max(f0, fl)"
     return StabilityReport(verdict, e, criterion, note + why, scale, int(segments), out["residual"], lam_min,
                            friction, mid, out["mode"])
+
+
+class Tested:
+    """``stability`` and ``stable`` of an equilibrium, for every result type (Solution and
+    RouteSolution): the test runs once, on first access, and is kept in ``_stability``."""
+
+    @property
+    def stability(self):
+        """The stability test of this equilibrium (:func:`capstan_ocp.stability.stability_of`), run once
+        on first access: a :class:`~capstan_ocp.stability.StabilityReport` (docs/stability.md)."""
+        if self._stability is None:
+            self._stability = stability_of(self)
+        return self._stability
+
+    @property
+    def stable(self) -> bool | None:
+        """True, False, or None (marginal, or no criterion applies): ``self.stability.stable``."""
+        return self.stability.stable
 
 
 # ----------------------------------------------------------------------------------------------

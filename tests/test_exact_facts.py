@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 import capstan_ocp as co
-from capstan_ocp.solution import Profile
+from capstan_ocp.profile import Profile
 
 
 def _nx_ny(p: Profile):

@@ -1,0 +1,53 @@
+"""The JSON file of a result: :class:`Saved` writes and reads one (a :class:`~capstan_ocp.solution.Solution`
+or a :class:`~capstan_ocp.route_results.RouteSolution`) through the result's ``to_dict`` and
+``from_dict``; :func:`serial_stats` and :func:`stats_of` carry a solve's statistics there and back."""
+from __future__ import annotations
+
+__all__ = ["Saved", "serial_stats", "stats_of"]
+
+
+def serial_stats(stats: dict) -> dict:
+    """A solve's statistics as plain values (a :class:`~capstan_ocp.mesh.Mesh` as its fields
+    under ``{"Mesh": ...}``), for :meth:`Solution.to_dict` and the route's; :func:`stats_of` reads them back."""
+    from dataclasses import asdict
+
+    from .mesh import Mesh
+
+    return {k: ({"Mesh": asdict(v)} if isinstance(v, Mesh) else v) for k, v in stats.items()}
+
+
+def stats_of(data: dict) -> dict:
+    """The statistics that :func:`serial_stats` wrote, each Mesh rebuilt."""
+    from .mesh import Mesh
+
+    return {k: (Mesh(**v["Mesh"]) if isinstance(v, dict) and set(v) == {"Mesh"} else v) for k, v in data.items()}
+
+
+class Saved:
+    """JSON files of a result (a :class:`Solution` or a :class:`~capstan_ocp.route_results.RouteSolution`),
+    written and read through its ``to_dict`` and ``from_dict``."""
+
+    def to_json(self, path=None) -> str | None:
+        """:meth:`to_dict` as JSON text, written to ``path`` (or returned without one)."""
+        from .files import json_text
+
+        text = json_text(self.to_dict())
+        if path is None:
+            return text
+        with open(path, "w") as fh:
+            fh.write(text)
+        return None
+
+    @classmethod
+    def from_json(cls, source):
+        """The result in a JSON file (a path) or JSON text that :meth:`to_json` wrote."""
+        import json
+        import os
+
+        text = str(source)
+        if not text.lstrip().startswith("{"):
+            if not os.path.exists(text):
+                raise ValueError(f"source: no such file {text!r}, and not JSON text")
+            with open(text) as fh:
+                text = fh.read()
+        return cls.from_dict(json.loads(text))
