@@ -1,4 +1,4 @@
-"""The stability test's dense algebra with OpenBLAS's threads against one thread (stability.one_blas_thread).
+"""The stability test's dense algebra with OpenBLAS's threads against one thread (second_variation.one_blas_thread).
 
     python bench/bench_stability_threads.py [--repeats 6]
 
@@ -14,6 +14,7 @@ import time
 import warnings
 
 import capstan_ocp as co
+from capstan_ocp import second_variation as V
 from capstan_ocp import stability as S
 
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -21,15 +22,15 @@ parser.add_argument("--repeats", type=int, default=6)
 args = parser.parse_args()
 warnings.simplefilter("ignore")
 sol = co.solve(1e-3, 5, 0.35, phi=math.radians(250), stability=False)
-scoped = S.one_blas_thread
+scoped = V.one_blas_thread
 T = {0: [], 1: []}
 for rep in range(args.repeats):
     for flag in ((0, 1) if rep % 2 else (1, 0)):
-        S.one_blas_thread = scoped if flag else contextlib.nullcontext
+        V.one_blas_thread = scoped if flag else contextlib.nullcontext
         t = time.perf_counter()
         report = S.stability_of(sol)
         T[flag].append(time.perf_counter() - t)
-S.one_blas_thread = scoped
+V.one_blas_thread = scoped
 print(f"stability_of, phi = 250 deg, f0 = 1e-3, {S.SEGMENTS} segments, load average {os.getloadavg()[0]:.2f}, "
       f"median of {args.repeats}:")
 print(f"  OpenBLAS threads: {st.median(T[0]) * 1e3:.0f} ms;  one thread: {st.median(T[1]) * 1e3:.0f} ms "

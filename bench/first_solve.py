@@ -9,7 +9,7 @@ first solve, split into its parts by wrapping the functions that do the work:
 * the solver builds: ``casadi.nlpsol`` (IPOPT: the Jacobian, its sparsity and colouring) and
   ``casadi.rootfinder`` (Newton: the same);
 * the solves themselves (IPOPT's iterations, Newton's), without the builds;
-* the stability test of the answer (:func:`capstan_ocp.stability.checked`);
+* the stability test of the answer (:func:`capstan_ocp.stability_rule.checked`);
 * and the rest (guesses, layouts, the error estimate, the Solution).
 
 Run: ``python bench/first_solve.py [--runs 7] [--tree PATH ...]``. With several ``--tree``

@@ -17,7 +17,9 @@ import scipy.linalg
 import scipy.special
 
 import capstan_ocp as co
-from capstan_ocp.stability import SEGMENTS, compression_of, reduced_hessian, stability_of
+from capstan_ocp.second_variation import reduced_hessian
+from capstan_ocp.stability import SEGMENTS, stability_of
+from capstan_ocp.stability_rule import compression_of
 
 XI = 1.0 / 12.0
 
@@ -272,10 +274,10 @@ def test_the_summary_says_why_a_swapped_answer_is_the_answer():
 
 
 def test_the_dense_algebra_runs_on_one_blas_thread_and_restores_the_count():
-    """stability.one_blas_thread limits numpy's BLAS to one thread inside its scope only."""
+    """second_variation.one_blas_thread limits numpy's BLAS to one thread inside its scope only."""
     from threadpoolctl import threadpool_info
 
-    from capstan_ocp.stability import one_blas_thread
+    from capstan_ocp.second_variation import one_blas_thread
 
     def counts():
         return [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]

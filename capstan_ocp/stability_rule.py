@@ -1,0 +1,133 @@
+"""The stability rule on the solvers' return paths (docs/stability.md, "The rule").
+
+Where an instability is possible (:func:`instability_possible`: a free span in compression,
+:func:`compression_of`, or load lines past half a turn) :func:`checked` tests a solve's answer
+(``sol.stability``, :func:`capstan_ocp.stability.stability_of`), and never returns an unstable one:
+a stable alternative takes its place, with a warning, or the load is refused.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .discrete_rod import on_a_route, rod_of
+from .errors import CompressionWarning, StabilityWarning, UnstableEquilibriumError
+
+__all__ = ["checked", "instability_possible", "compression_of", "COMPRESSION_NUMBER"]
+
+#: A compressed stretch of length L under P counts when P L^2 / xi reaches this (a tenth of pi^2/4).
+COMPRESSION_NUMBER = 0.25
+
+
+def compression_of(sol) -> dict | None:
+    """The most compressed free span of an equilibrium, or None if no free span is in compression
+    that matters.
+
+    On a free arm ``n`` is constant and ``n1 = n.d1`` is its axial force; ``n1 < 0`` over a stretch
+    of length L is a column that can buckle (docs/stability.md). It counts when
+    ``|n1| L^2 / xi >= COMPRESSION_NUMBER`` (1/4: a tenth of the Euler load ``pi^2 xi / (4 L^2)``
+    of a cantilever of that length); shorter or lighter compressed stretches, such as the turn
+    of an arm next to its contact at large f0/xi, cannot buckle.
+
+    Returns
+    -------
+    dict or None
+        ``n1`` (the most negative axial force, units EA), ``s`` (where), ``length`` (the material
+        length of the compressed stretch containing it) and ``euler`` (``pi^2 xi / length^2``, the
+        Euler load of a pinned column of that length).
+    """
+    rod = rod_of(sol)
+    s = np.asarray(rod.s)
+    n1 = rod.nx * np.cos(rod.theta) + rod.ny * np.sin(rod.theta)
+    free = np.ones(s.size, dtype=bool)
+    for _c, _R, _kind, a, b, _mu in rod.contacts:
+        free &= ~((s > a) & (s < b))
+    scale = max(abs(rod.f0), abs(rod.fl))
+    comp = free & (n1 < -1e-9 * scale)
+    # The compressed stretches: runs of compressed nodes, split at the joints (repeated arclength).
+    edge = np.concatenate([[True], ~comp[:-1] | ~comp[1:] | (np.diff(s) <= 0)])
+    best = None
+    for run in np.split(np.arange(s.size), np.flatnonzero(edge)):
+        run = run[comp[run]]
+        if run.size < 2:
+            continue
+        length = float(s[run[-1]] - s[run[0]])
+        i = int(run[np.argmin(n1[run])])
+        number = -n1[i] * length ** 2 / rod.xi
+        if best is None or number > best[0]:
+            best = (number, i, length)
+    if best is None or best[0] < COMPRESSION_NUMBER:
+        return None  # below a tenth of the Euler load of a cantilever of that length
+    _number, i, length = best
+    return {"n1": float(n1[i]), "s": float(s[i]), "length": length,
+            "euler": math.pi ** 2 * rod.xi / length ** 2}
+
+
+
+def instability_possible(sol, compression: dict | None = None) -> bool:
+    """Where :func:`capstan_ocp.solve` and :func:`capstan_ocp.solve_route` test their answer: a free
+    span in compression (``compression``, :func:`compression_of`'s answer, when the caller has it),
+    or load lines that meet past half a turn (``phi > pi``; on a route, a pulley that the string
+    route wraps by more than pi). The test itself costs a fraction of a second
+    (docs/stability.md, "Cost"); ``sol.stable`` runs it anywhere."""
+    if on_a_route(sol):
+        past_half = any(w > math.pi for w in sol.string.wraps)
+    else:
+        past_half = sol.scene.phi > math.pi
+    return past_half or (compression if compression is not None else compression_of(sol)) is not None
+
+
+def _described(sol) -> str:
+    if on_a_route(sol):
+        return f"kinds {sol.kinds}, fl/f0 = {sol.ratio:.6g}"
+    where = f"s_a = {sol.s_a:.4g}" if sol.regime == "point" else f"s_b = {sol.s_b:.4g}, s_c = {sol.s_c:.4g}"
+    return f"{sol.regime}, fl/f0 = {sol.ratio:.6g}, {where}"
+
+
+def checked(sol, stacklevel: int = 2):
+    """The answer of a solve under the stability rule (docs/stability.md, "The rule").
+
+    Where an instability is possible (:func:`instability_possible`) the answer is tested. An
+    unstable answer is never returned: the first alternative found stable (or, failing that, not
+    found unstable) takes its place, the unstable one moving to the front of its ``alternatives``,
+    with a :class:`~capstan_ocp.errors.StabilityWarning`; with none, the load is refused with
+    :class:`~capstan_ocp.errors.UnstableEquilibriumError`. An answer with a free span in
+    compression that is returned carries a :class:`~capstan_ocp.errors.CompressionWarning`.
+
+    Raises
+    ------
+    UnstableEquilibriumError
+        If the answer is unstable and no alternative is not.
+    """
+    import warnings
+
+    comp = compression_of(sol)
+    if not instability_possible(sol, comp):
+        return sol
+    report = sol.stability
+    if report.stable is False:
+        others = [a for a in sol.alternatives if a.stability.stable is True]
+        others = others or [a for a in sol.alternatives if a.stability.stable is None]
+        if not others:
+            raise UnstableEquilibriumError(
+                f"the equilibrium found at f0={sol.f0:.6g} ({_described(sol)}) is unstable and no stable one was "
+                f"found: the energy's second variation has the eigenvalue {report.eigenvalue:.3g} EA "
+                f"({report.criterion}; docs/stability.md)", solution=sol)
+        new = others[0]
+        new.alternatives = (sol, *(a for a in sol.alternatives if a is not new))
+        sol.alternatives = ()
+        new.stats["chosen"] = "stable alternative"  # (the summary says why it is the answer)
+        warnings.warn(StabilityWarning(
+            f"the equilibrium reached at f0={sol.f0:.6g} ({_described(sol)}) is unstable "
+            f"(eigenvalue {report.eigenvalue:.3g}, {report.criterion}); returned the alternative "
+            f"{_described(new)}, stable = {new.stability.stable}; the unstable one is sol.alternatives[0]"),
+            stacklevel=stacklevel + 1)
+        sol = new
+        comp = compression_of(sol)
+    if comp is not None:
+        warnings.warn(CompressionWarning(
+            f"a free span is in compression: n1 = {comp['n1']:.3g} EA at s = {comp['s']:.4g}, over a stretch of "
+            f"{comp['length']:.4g} (pi^2 xi / L^2 = {comp['euler']:.3g}); sol.stable = {sol.stability.stable} "
+            f"({sol.stability.criterion})"), stacklevel=stacklevel + 1)
+    return sol
