@@ -334,9 +334,9 @@ def test_no_command_shows_the_usage_and_the_commands():
 
 
 def test_every_option_has_help_and_the_help_shows_the_defaults(capsys):
-    from capstan_ocp.cli import _parser
+    from capstan_ocp.cli_parser import build_parser
 
-    commands = _parser()._subparsers._group_actions[0].choices
+    commands = build_parser()._subparsers._group_actions[0].choices
     for name, q in commands.items():
         for action in q._actions:
             assert action.help and action.help.strip(), f"{name} {action.option_strings or action.dest}: no help"
@@ -414,7 +414,7 @@ def test_sweep_failures_are_grouped_by_reason():
     """Three loads refused for the same reason (each message naming its own load) make one line;
     another reason its own line; --verbose adds each point's detail. (The sweep words each failed
     point as a single solve does, sweeps.sweep's explain; the CLI groups what it says.)"""
-    from capstan_ocp import cli
+    from capstan_ocp import cli_sweeps
     from capstan_ocp.scene import Scene
     from capstan_ocp.sweeps import SweepResult
 
@@ -426,11 +426,11 @@ def test_sweep_failures_are_grouped_by_reason():
     scenes = [Scene(f0=f, d=5.0, mu=0.35) for f in f0s]
     res = SweepResult("f0", np.array(f0s), scenes, [None, None, None, object(), None], reasons,
                       np.full(5, np.nan), details=details)
-    lines = cli._failures(res, verbose=False)
+    lines = cli_sweeps.failures(res, verbose=False)
     assert lines == ["capstan-ocp: 4 of 5 loads failed, for 2 reasons:",
                      "  f0 = 1e-05, 2e-05, 4.5e-05: no admissible equilibrium at f0=<f0>: below the pole",
                      "  f0 = 0.5: no admissible equilibrium at f0=0.5: the lift-off force is negative"]
-    verbose = cli._failures(res, verbose=True)
+    verbose = cli_sweeps.failures(res, verbose=True)
     assert "    at f0 = 2e-05: the solver's detail at 2e-05" in verbose
     assert verbose[-1] == "    the solver's detail at 0.5"
 

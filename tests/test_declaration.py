@@ -5,7 +5,7 @@ from dataclasses import fields
 import numpy as np
 
 import capstan_ocp as co
-from capstan_ocp import cli, scene, sweeps
+from capstan_ocp import cli_parser, scene, sweeps
 
 
 def test_the_scene_declares_its_parameters():
@@ -31,7 +31,7 @@ def test_sweeps_and_tables_follow_the_declaration():
 
 
 def test_the_command_line_follows_the_declaration():
-    parser = cli._parser()
+    parser = cli_parser.build_parser()
     solve = parser._subparsers._group_actions[0].choices["solve"]
     positional = [a.dest for a in solve._actions if not a.option_strings]
     options = {a.dest: a for a in solve._actions if a.option_strings}
