@@ -15,9 +15,9 @@ __all__ = ["run_sweep", "run_route_sweep", "failures"]
 
 
 def _plot_sweep(res, path: str) -> None:
-    """fl/f0 and the wrap along the sweep, one above the other (:func:`capstan_ocp.plotting.plot_sweep`);
+    """fl/f0 and the wrap along the sweep, one above the other (:func:`capstan_ocp.plot_sweeps.plot_sweep`);
     on a route of several pulleys, each pulley's wrap."""
-    from .plotting import new_axes
+    from .plot_parts import new_axes
 
     a1, a2 = new_axes(2, 1, figsize=(6, 6), sharex=True)
     res.plot(ax=a1)

@@ -27,7 +27,7 @@ import numpy as np
 
 from .display import clipped, html_table, number, span
 from .files import json_text
-from .plotting import plot_sweep
+from .plot_sweeps import plot_sweep
 from .routes import Pulley, Route
 from .scene import SCALARS, SCENE_FIELDS, Scene
 from .solution import Solution
@@ -409,7 +409,7 @@ class SweepResult:
         """Draw a column against the swept parameter, f0* (each pulley's, on a route) marked and
         the classic law dotted.
 
-        See :func:`capstan_ocp.plotting.plot_sweep`; returns the Axes.
+        See :func:`capstan_ocp.plot_sweeps.plot_sweep`; returns the Axes.
         """
         return plot_sweep(self, y=y, ax=ax, classic=classic)
 

@@ -8,7 +8,8 @@ import pytest
 from matplotlib.figure import Figure
 
 import capstan_ocp as co
-from capstan_ocp.plotting import load_directions, rod_faces
+from capstan_ocp.plot_parts import rod_faces
+from capstan_ocp.plotting import load_directions
 
 SCENES = [dict(f0=2e-3, d=5.0, mu=0.35), dict(f0=2e-2, d=5.0, mu=0.35), dict(f0=2e-2, d=5.0, mu=0.0),
           dict(f0=0.03, d=5.0, mu=0.35, phi=math.radians(120)), dict(f0=1e-3, d=250.0, mu=0.15, ell=3480.0)]
