@@ -20,6 +20,7 @@ __version__ = "0.8.0"
 #: so that ``import capstan_ocp`` and a command of the CLI load only what they use: a solve
 #: needs neither the fits, nor the sweeps' process pools, nor the SI helpers.
 _LAZY = {
+    "belts": ("BELTS", "Belt", "BeltScene"),
     "errors": ("CapstanError", "CompressionWarning", "ConvergenceError", "MultipleEquilibriaWarning",
                "NoEquilibriumError", "StabilityWarning", "StrainWarning", "ToleranceNotReached",
                "UnstableEquilibriumError", "UntouchedPulleyWarning"),
@@ -39,8 +40,7 @@ _LAZY = {
     "stability": ("StabilityReport", "stability_of"),
     "sweep_results": ("SweepResult",),
     "sweeps": ("sweep", "sweep_many", "transition_sweep"),
-    "units": ("BELTS", "Belt", "BeltScene", "RouteSIResult", "SIResult", "fit_friction_si", "solve_route_si", "solve_si",
-              "sweep_si"),
+    "units": ("RouteSIResult", "SIResult", "fit_friction_si", "solve_route_si", "solve_si", "sweep_si"),
 }
 _WHERE = {name: module for module, names in _LAZY.items() for name in names}
 
@@ -61,6 +61,7 @@ def __dir__():
 
 
 if TYPE_CHECKING:  # for type checkers and the API reference (static analysis sees the names)
+    from .belts import BELTS, Belt, BeltScene
     from .errors import (CapstanError, CompressionWarning, ConvergenceError, MultipleEquilibriaWarning,
                          NoEquilibriumError, StabilityWarning, StrainWarning, ToleranceNotReached,
                          UnstableEquilibriumError, UntouchedPulleyWarning)
@@ -80,5 +81,4 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .stability import StabilityReport, stability_of
     from .sweep_results import SweepResult
     from .sweeps import sweep, sweep_many, transition_sweep
-    from .units import (BELTS, Belt, BeltScene, RouteSIResult, SIResult, fit_friction_si, solve_route_si, solve_si,
-                        sweep_si)
+    from .units import RouteSIResult, SIResult, fit_friction_si, solve_route_si, solve_si, sweep_si

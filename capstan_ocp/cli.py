@@ -50,7 +50,7 @@ def _belt(args, given: set[str] = frozenset()):
     """The belt of a command (built-in, from a TOML file, or from --E --H --W --L), and its scene defaults."""
     from dataclasses import replace
 
-    from .units import BELTS, FRICTION, Belt, BeltScene
+    from .belts import BELTS, FRICTION, Belt, BeltScene
 
     fields = {k: getattr(args, k, None) for k in ("E", "H", "W", "L", "section")}
     fields = {k: v for k, v in fields.items() if v is not None}

@@ -1,4 +1,4 @@
-"""Real belts in SI units.
+"""Solves of real belts in SI units.
 
 A belt of Young's modulus E and thickness H has the axial stiffness EA and
 the bending stiffness EI; the model's numbers are (Section 4.1 of the paper)
@@ -9,221 +9,27 @@ with ``A = W H, I = W H^3 / 12`` (rectangle, xi = 1/12) or
 ``A = pi H^2 / 4, I = pi H^4 / 64`` (circle of diameter H, xi = 1/16); the
 wrap angle phi of the load lines and the friction mu have no units. Results
 come back in newtons, millimetres and degrees.
+
+The belts themselves are :mod:`capstan_ocp.belts`' (:class:`Belt`, :class:`BeltScene`,
+:data:`BELTS` and :data:`FRICTION`, importable from here as well), the messages in SI units
+:mod:`capstan_ocp.si_messages`' (:func:`si_message`).
 """
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass
 
 import numpy as np
 
+from .belts import BELTS, FRICTION, Belt, BeltScene
 from .display import html_table
 from .errors import CapstanError
 from .scene import check_finite as _check_finite
+from .si_messages import in_si, si_message
 from .solution import Solution
 from .solver import solve
 
 __all__ = ["Belt", "BeltScene", "SIResult", "solve_si", "sweep_si", "fit_friction_si", "si_message", "BELTS", "FRICTION"]
-
-_NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
-_FORCE_NAMES = {"f0": "F0", "f0*": "F0*", "f0_star": "F0*", "fl": "FL"}
-
-
-def si_message(text: str, belt: "Belt") -> str:
-    """A dimensionless message of the solver with its quantities in SI units.
-
-    Forces ``f0 = x``, ``f0* = x``, ``fl = x`` and ``x EA`` become newtons (``F = x EA``),
-    lengths ``d = x``, ``s = x``, ``s_a = x`` and ``x thicknesses`` millimetres (``x H``), the
-    rod length ``ell = x`` metres, and ``phi = x`` (radians) degrees. The numbers of a list of
-    violated margins (``violates a=-1, fl=-2``: margins, not forces) are left out; the
-    solver's own text stays on the exception as its ``detail``.
-
-    Parameters
-    ----------
-    text : str
-        The message, in units of the rod thickness H and of EA.
-    belt : Belt
-        Its H and EA convert.
-    """
-    mm, EA = belt.H * 1e3, belt.EA
-    # margins in a "violates" list: keep their names only
-    text = re.sub(r"(violates\s+)([^;()]*)",
-                  lambda m: m.group(1) + re.sub(rf"\s*=\s*{_NUM}", "", m.group(2)), text)
-
-    def force(m):
-        return f"{_FORCE_NAMES[m.group(1)]} {m.group(2)} {float(m.group(3)) * EA:.4g} N"
-
-    ea = r"(?:\s*(?:\(in units of EA\)|\(units of EA\)|(?:in units of EA|units of EA|EA)\b))"
-    text = re.sub(rf"\b(f0_star|f0\*|f0|fl)(?![\w*])\s*(=|<=|>=|<|>)\s*({_NUM}){ea}?", force, text)
-    text = re.sub(rf"({_NUM}){ea}", lambda m: f"{float(m.group(1)) * EA:.4g} N", text)
-    text = re.sub(rf"(the load is below)\s+({_NUM})", lambda m: f"{m.group(1)} {float(m.group(2)) * EA:.4g} N", text)
-    text = re.sub(rf"\bd\s*(=|<=|>=|<|>)\s*({_NUM})",
-                  lambda m: f"D {m.group(1)} {float(m.group(2)) * mm:.4g} mm", text)
-    text = re.sub(rf"\bell\s*(=|<=|>=|<|>)\s*({_NUM})",
-                  lambda m: f"L {m.group(1)} {float(m.group(2)) * belt.H:.4g} m", text)
-    text = re.sub(rf"\bs(_[abc])?\s*(=|<=|>=|<|>)\s*({_NUM})",
-                  lambda m: f"S{m.group(1) or ''} {m.group(2)} {float(m.group(3)) * mm:.4g} mm", text)
-    text = re.sub(rf"({_NUM})\s*thickness(?:es)?\b", lambda m: f"{float(m.group(1)) * mm:.4g} mm", text)
-    text = re.sub(rf"\bphi\s*=\s*({_NUM})(?!\s*deg)", lambda m: f"phi = {math.degrees(float(m.group(1))):.4g} deg",
-                  text)
-    return text.replace("(units of EA)", "").replace("units of EA", "newtons")
-
-
-def _in_si(exc: Exception, belt: "Belt", where: str, quoted: str = " N") -> Exception:
-    """The refusal ``exc`` of a dimensionless solve, its message in SI units (:func:`si_message`).
-
-    The same exception class with the same attributes; ``detail`` holds the solver's own
-    message (and its ``detail``, when it has one), in units of H and EA. A message that does not
-    quote the load (``quoted``, as :func:`si_message` writes it) ends with ``(where)``.
-    """
-    text = si_message(str(exc), belt)
-    if quoted not in text:
-        text = f"{text} ({where})"
-    try:
-        new = type(exc)(text)
-    except Exception:  # pragma: no cover - a class with another signature
-        new = exc.__class__.__new__(exc.__class__)
-        new.args = (text,)
-    for k, v in vars(exc).items():
-        if k not in ("detail", "message"):
-            setattr(new, k, v)
-    detail = getattr(exc, "detail", None)
-    new.detail = f"in units of H and EA: {exc}" + (f"\n{detail}" if detail else "")
-    return new
-
-
-@dataclass(frozen=True)
-class Belt:
-    """An elastic belt or rod.
-
-    Parameters
-    ----------
-    E : float
-        Young's modulus, Pa (> 0).
-    H : float
-        Thickness (rectangle) or diameter (circle), m (> 0).
-    L : float
-        Length, m (> 0).
-    section : {"rectangle", "circle"}
-    W : float, optional
-        Width of a rectangular section, m (> 0).
-    name : str, optional
-    """
-
-    E: float
-    H: float
-    L: float
-    section: str = "rectangle"
-    W: float | None = None
-    name: str = ""
-
-    def __post_init__(self):
-        for k in ("E", "H", "L"):
-            v = _check_finite(k, getattr(self, k))
-            if v <= 0:
-                raise ValueError(f"{k} must be > 0 (SI units), got {v}")
-        if self.section not in ("rectangle", "circle"):
-            raise ValueError(f"section must be 'rectangle' or 'circle', got {self.section!r}")
-        if self.section == "rectangle" and (self.W is None or not _check_finite("W", self.W) > 0):
-            raise ValueError(f"W must be > 0 (m) for a rectangular section, got {self.W}")
-
-    #: The fields a belt file may hold besides the belt's own: the scene's defaults.
-    SCENE_KEYS = ("mu", "D")
-
-    @classmethod
-    def from_toml(cls, path) -> tuple["Belt", dict]:
-        """Deprecated: a belt file's belt and its scene keys as a pair; use :meth:`BeltScene.from_toml`.
-
-        Returns ``(scene.belt, {"mu": ..., "D": ...})`` with the scene keys the file gives.
-
-        Warns
-        -----
-        DeprecationWarning
-            Always.
-        """
-        import warnings
-
-        warnings.warn("Belt.from_toml returns a (Belt, dict) pair and is deprecated: BeltScene.from_toml(path) "
-                      "returns one object with the belt and the file's mu and D", DeprecationWarning, stacklevel=2)
-        scene = BeltScene.from_toml(path)
-        return scene.belt, {k: getattr(scene, k) for k in cls.SCENE_KEYS if getattr(scene, k) is not None}
-
-    @property
-    def area(self) -> float:
-        """Cross-section area A, m^2."""
-        return self.W * self.H if self.section == "rectangle" else math.pi * self.H ** 2 / 4
-
-    @property
-    def xi(self) -> float:
-        """``I / (A H^2)``: 1/12 for a rectangle, 1/16 for a circle."""
-        return 1 / 12 if self.section == "rectangle" else 1 / 16
-
-    @property
-    def EA(self) -> float:
-        """Axial stiffness, N."""
-        return self.E * self.area
-
-
-@dataclass(frozen=True)
-class BeltScene:
-    """A belt and the scene of its file: everything a belt file says, in one object.
-
-    Attributes
-    ----------
-    belt : Belt
-    mu : float or None
-        The friction on the cylinder, if the file gives it.
-    D : float or None
-        The cylinder's diameter, m, if the file gives it.
-    """
-
-    belt: Belt
-    mu: float | None = None
-    D: float | None = None
-
-    @classmethod
-    def from_toml(cls, path) -> "BeltScene":
-        """A belt file, read::
-
-            name = "my belt"        # optional
-            E = 2.1e9               # Young's modulus, Pa
-            H = 1.0e-3              # thickness (or diameter of a circle), m
-            W = 10e-3               # width of a rectangle, m
-            L = 0.6                 # length, m
-            section = "rectangle"   # or "circle"; default rectangle
-            mu = 0.3                # optional: the friction on the cylinder
-            D = 0.05                # optional: the cylinder diameter, m
-
-        Parameters
-        ----------
-        path : str or path-like
-
-        Returns
-        -------
-        BeltScene
-            ``mu`` and ``D`` None where the file leaves them out.
-
-        Raises
-        ------
-        ValueError
-            Naming the file and the key that is missing, unknown, of the wrong type (every value
-            is a number but ``section`` and ``name``, strings) or out of range.
-        """
-        from .files import read_toml
-
-        fields = ("E", "H", "L", "section", "W", "name")
-        types = {"E": "number", "H": "number", "L": "number", "W": "number", "section": "string", "name": "string",
-                 "mu": "number", "D": "number"}
-        data = read_toml(path, "belt", fields + Belt.SCENE_KEYS, types)
-        missing = [k for k in ("E", "H", "L") if k not in data]
-        if missing:
-            raise ValueError(f"belt file {path}: {', '.join(missing)} must be given (SI units)")
-        try:
-            belt = Belt(**{k: data[k] for k in fields if k in data})
-        except ValueError as exc:
-            raise ValueError(f"belt file {path}: {exc}") from None
-        return cls(belt, data.get("mu"), data.get("D"))
 
 
 @dataclass
@@ -382,7 +188,7 @@ def solve_si(belt: Belt, F0: float, D: float = 0.050, mu: float | None = None, *
         sol = solve(F0 / belt.EA, D / belt.H, mu, belt.xi, belt.L / belt.H, phi=phi, extensible=extensible,
                     **kwargs)
     except CapstanError as exc:  # the refusal in newtons and millimetres, the solver's text as its detail
-        raise _in_si(exc, belt, f"F0 = {F0:.4g} N on D = {D * 1e3:.4g} mm", f"{F0:.4g} N") from exc
+        raise in_si(exc, belt, f"F0 = {F0:.4g} N on D = {D * 1e3:.4g} mm", f"{F0:.4g} N") from exc
     return _si_result(belt, D, sol)
 
 
@@ -493,7 +299,7 @@ def solve_route_si(belt: Belt, F0: float, route, **kwargs) -> RouteSIResult:
     try:
         sol = solve_route(F0 / belt.EA, scaled, belt.xi, belt.L / H, **kwargs)
     except CapstanError as exc:
-        raise _in_si(exc, belt, f"F0 = {F0:.4g} N", f"{F0:.4g} N") from exc
+        raise in_si(exc, belt, f"F0 = {F0:.4g} N", f"{F0:.4g} N") from exc
     mm = H * 1e3
 
     def at(v):
@@ -503,16 +309,6 @@ def solve_route_si(belt: Belt, F0: float, route, **kwargs) -> RouteSIResult:
                       "S_c_mm": at(c.s_c), "wrap_deg": math.degrees(c.wrap), "T_in_N": c.tension_in * belt.EA,
                       "T_out_N": c.tension_out * belt.EA} for c in sol.contacts)
     return RouteSIResult(belt, route, sol.f0 * belt.EA, sol.fl * belt.EA, contacts, sol)
-
-
-#: The belts of Section 7, on a 50 mm steel cylinder.
-BELTS = {
-    "steel": Belt(E=155.8e9, H=0.20e-3, L=0.696, section="rectangle", W=9.95e-3, name="steel"),
-    "polyurethane": Belt(E=22.1e6, H=5.95e-3, L=0.587, section="circle", name="polyurethane"),
-}
-
-#: Measured friction on the steel cylinder: (mu, uncertainty), Section 7.
-FRICTION = {"steel": (0.15, 0.01), "polyurethane": (0.26, 0.02)}
 
 
 def sweep_si(belt: Belt, F0s, D: float = 0.050, mu: float | None = None, *, phi: float = math.pi,
@@ -578,6 +374,6 @@ def fit_friction_si(belt: Belt, F0, FL, D: float = 0.050, *, phi: float = math.p
         res = fit_friction(F0 / belt.EA, FL / belt.EA, D / belt.H, xi=belt.xi, ell=belt.L / belt.H, phi=phi,
                            extensible=extensible, mu0=mu0, fit_xi=fit_xi, **kwargs)
     except CapstanError as exc:
-        raise _in_si(exc, belt, f"loads {F0.min():.4g} to {F0.max():.4g} N on D = {D * 1e3:.4g} mm") from exc
+        raise in_si(exc, belt, f"loads {F0.min():.4g} to {F0.max():.4g} N on D = {D * 1e3:.4g} mm") from exc
     res.force_unit, res.force_label = belt.EA, "N"
     return res
