@@ -24,7 +24,8 @@ _LAZY = {
     "errors": ("CapstanError", "CompressionWarning", "ConvergenceError", "MultipleEquilibriaWarning",
                "NoEquilibriumError", "StabilityWarning", "StrainWarning", "ToleranceNotReached",
                "UnstableEquilibriumError", "UntouchedPulleyWarning"),
-    "fit": ("FitError", "FitResult", "fit_friction"),
+    "fit": ("fit_friction",),
+    "fit_result": ("FitError", "FitResult"),
     "grids": ("sweep_grid",),
     "limits": ("StringLimit", "string_limit"),
     "mesh": ("Mesh",),
@@ -65,7 +66,8 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .errors import (CapstanError, CompressionWarning, ConvergenceError, MultipleEquilibriaWarning,
                          NoEquilibriumError, StabilityWarning, StrainWarning, ToleranceNotReached,
                          UnstableEquilibriumError, UntouchedPulleyWarning)
-    from .fit import FitError, FitResult, fit_friction
+    from .fit import fit_friction
+    from .fit_result import FitError, FitResult
     from .grids import sweep_grid
     from .limits import StringLimit, string_limit
     from .mesh import Mesh

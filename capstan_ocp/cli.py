@@ -81,7 +81,7 @@ def _belt(args, given: set[str] = frozenset()):
 
 
 def _fit(args, given: set[str]) -> str:
-    from .fit import plot_fit
+    from .fit_result import plot_fit
 
     if (args.belt is None) == (args.d is None):
         raise ValueError("give either --d (forces f0,fl in units of EA) or --belt (forces F0,FL in newtons)")

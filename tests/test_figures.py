@@ -23,7 +23,8 @@ import matplotlib
 matplotlib.use("pdf")
 import numpy as np
 import problems.phi_rods
-from capstan_ocp.fit import fit_friction, plot_fit
+from capstan_ocp.fit import fit_friction
+from capstan_ocp.fit_result import plot_fit
 import capstan_ocp as co
 problems.phi_rods.main(out_dir={str(tmp_path)!r}, quick=True)
 f0 = np.array([5e-3, 1e-2, 2e-2])

@@ -22,9 +22,9 @@ HEAVY = ("matplotlib", "pandas", "scipy", "tqdm", "dask", "xarray", "IPython", "
 #: Submodules that a solve does not use: the plots (and what they draw with), the sweeps' process
 #: pools, the fits, the SI helpers, the reference solutions (scipy's solve_bvp) and the whole-rod check.
 UNUSED = ("capstan_ocp.plotting", "capstan_ocp.plot_routes", "capstan_ocp.plot_sweeps", "capstan_ocp.plot_parts",
-          "capstan_ocp.label_placer", "capstan_ocp.sweeps", "capstan_ocp.fit", "capstan_ocp.units", "capstan_ocp.belts",
-          "capstan_ocp.si_messages", "capstan_ocp.reference", "capstan_ocp.peer_bvp", "capstan_ocp.whole_rod",
-          "capstan_ocp.files")
+          "capstan_ocp.label_placer", "capstan_ocp.sweeps", "capstan_ocp.fit", "capstan_ocp.fit_result",
+          "capstan_ocp.units", "capstan_ocp.belts", "capstan_ocp.si_messages", "capstan_ocp.reference",
+          "capstan_ocp.peer_bvp", "capstan_ocp.whole_rod", "capstan_ocp.files")
 
 
 def _run(code: str) -> dict:
