@@ -20,28 +20,30 @@ __version__ = "0.8.0"
 #: so that ``import capstan_ocp`` and a command of the CLI load only what they use: a solve
 #: needs neither the fits, nor the sweeps' process pools, nor the SI helpers.
 _LAZY = {
+    "belts": ("BELTS", "Belt", "BeltScene"),
     "drive_string": ("DriveSolution", "string_drive"),
     "drives": ("BeltDrive",),
     "errors": ("CapstanError", "CompressionWarning", "ConvergenceError", "MultipleEquilibriaWarning",
                "NoEquilibriumError", "StabilityWarning", "StrainWarning", "ToleranceNotReached",
                "UnstableEquilibriumError", "UntouchedPulleyWarning"),
-    "fit": ("FitError", "FitResult", "fit_friction"),
+    "fit": ("fit_friction",),
+    "fit_result": ("FitError", "FitResult"),
     "grids": ("sweep_grid",),
     "limits": ("StringLimit", "string_limit"),
     "mesh": ("Mesh",),
+    "profile": ("Profile",),
     "regimes": ("REGIMES", "Arc", "Arm", "Contact", "Regime"),
     "route_results": ("RouteContact", "RouteSolution"),
     "route_solver": ("route_transition", "solve_route"),
     "route_sweeps": ("route_transitions", "sweep_route"),
     "routes": ("Pulley", "Route", "RouteScene", "default_length", "string_route"),
     "scene": ("Scene",),
-    "solution": ("Profile", "Solution"),
+    "solution": ("Solution",),
     "solver": ("solve", "solve_regime", "transition_force"),
     "stability": ("StabilityReport", "stability_of"),
     "sweep_results": ("SweepResult",),
     "sweeps": ("sweep", "sweep_many", "transition_sweep"),
-    "units": ("BELTS", "Belt", "BeltScene", "RouteSIResult", "SIResult", "fit_friction_si", "solve_route_si", "solve_si",
-              "sweep_si"),
+    "units": ("RouteSIResult", "SIResult", "fit_friction_si", "solve_route_si", "solve_si", "sweep_si"),
 }
 _WHERE = {name: module for module, names in _LAZY.items() for name in names}
 
@@ -62,25 +64,27 @@ def __dir__():
 
 
 if TYPE_CHECKING:  # for type checkers and the API reference (static analysis sees the names)
+    from .belts import BELTS, Belt, BeltScene
     from .drive_string import DriveSolution, string_drive
     from .drives import BeltDrive
     from .errors import (CapstanError, CompressionWarning, ConvergenceError, MultipleEquilibriaWarning,
                          NoEquilibriumError, StabilityWarning, StrainWarning, ToleranceNotReached,
                          UnstableEquilibriumError, UntouchedPulleyWarning)
-    from .fit import FitError, FitResult, fit_friction
+    from .fit import fit_friction
+    from .fit_result import FitError, FitResult
     from .grids import sweep_grid
     from .limits import StringLimit, string_limit
     from .mesh import Mesh
+    from .profile import Profile
     from .regimes import REGIMES, Arc, Arm, Contact, Regime
     from .route_results import RouteContact, RouteSolution
     from .route_solver import route_transition, solve_route
     from .route_sweeps import route_transitions, sweep_route
     from .routes import Pulley, Route, RouteScene, default_length, string_route
     from .scene import Scene
-    from .solution import Profile, Solution
+    from .solution import Solution
     from .solver import solve, solve_regime, transition_force
     from .stability import StabilityReport, stability_of
     from .sweep_results import SweepResult
     from .sweeps import sweep, sweep_many, transition_sweep
-    from .units import (BELTS, Belt, BeltScene, RouteSIResult, SIResult, fit_friction_si, solve_route_si, solve_si,
-                        sweep_si)
+    from .units import RouteSIResult, SIResult, fit_friction_si, solve_route_si, solve_si, sweep_si
