@@ -13,7 +13,10 @@ from .mesh import Mesh
 from .regimes import Arm, Regime, route_regime
 from .route_paths import path_of
 from .routes import Pulley, Route, StringRoute, string_route, string_wraps
-from .solution import Profile, RouteContact, Saved, Tested, rod_profile, serial_stats, stats_of
+from .profile import Profile, rod_profile
+from .result_json import Saved, serial_stats, stats_of
+from .solution import RouteContact
+from .stability import Tested
 from .tails import straight_part_rate, straight_parts
 
 __all__ = ["RouteContact", "RouteSolution", "route_solution", "margin_pulley", "error_between", "ROUTE_FORMAT"]
@@ -416,7 +419,7 @@ class RouteSolution(Tested, Saved):
         With ``zoom=True``, also a close-up of each pulley; returns ``(ax, close_ups)`` then,
         the Axes alone otherwise. Save with ``ax.figure.savefig(path)``.
         """
-        from .plotting import plot_route
+        from .plot_routes import plot_route
         return plot_route(self, ax=ax, forces=forces, zoom=zoom, **kw)
 
 

@@ -275,7 +275,7 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
         sol.error = None
     reached = sol
     if stability:  # an unstable answer is replaced by a stable alternative, or refused
-        from .stability import checked
+        from .stability_rule import checked
 
         sol = checked(sol, stacklevel=3)
     if sol.alternatives and sol is reached:  # (after a swap the StabilityWarning said it)

@@ -62,7 +62,7 @@ from .route_starts import LOADING, LOADING_STARTS, SEARCHED, found_by
 from .routes import Route
 from .scene import METHODS, Scene, check_method
 from .solution import Solution
-from .stability import checked
+from .stability_rule import checked
 
 __all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "continue_from_transition",
            "arc_at_transition", "cached_transition", "check_method", "finish_solution", "nlp_scalars",
