@@ -33,7 +33,7 @@ import capstan_ocp as co
 from capstan_ocp.errors import CapstanError
 warnings.simplefilter("ignore")
 kind = sys.argv[1]
-PHIS = {"180": math.pi, "90": math.pi / 2, "250": 250 * math.pi / 180}
+PHIS = {"180": math.pi, "90": math.pi / 2, "200": 200 * math.pi / 180, "250": 250 * math.pi / 180}
 LOADS = np.geomspace(1e-4, 0.5, 12)
 if kind == "0.6":
     from capstan_ocp.scene import Scene
@@ -95,7 +95,7 @@ def main() -> None:
                 ans["0.6"][1] - 1) < 1e-9) else f"0.6 {ans['0.6'][0]} {ans['0.6'][1]}, new {ans['new'][0]} "
                 f"{ans['new'][1]}")
         print(f"| phi = {phi} deg | {f0} | {a:.1f} | {b:.1f} | {c:.1f} | {b / a:.2f} | {c / a:.2f} | {same} |")
-    for phi in ("180", "90", "250"):
+    for phi in ("180", "90", "200", "250"):
         keys = [k for k in med["0.6"] if k.startswith(phi + " ")]
         for k in trees:
             vals = [med[k][key] for key in keys]
