@@ -4,7 +4,7 @@ Since release 0.6 a sliding ``co.solve`` (regime selected, from cold, the defaul
 the one-pulley route's solve (:func:`capstan_ocp.solve_route`) carried to the cylinder's
 parameters. The cylinder's own selection (f0*-ordered regimes, IPOPT on the 8/16 mesh then
 Newton on the default one) still serves the static scene, ``method="ipopt"`` and the other
-options; here it is called directly (``solver._by_the_cylinder``) on the same loads in the same
+options; here it is called directly (``cylinder_select.by_the_cylinder``) on the same loads in the same
 process. Both include the error estimate. Per load: the median wall time over repeats of each,
 their ratio, and the difference of their fl/f0.
 
@@ -21,9 +21,10 @@ import warnings
 import numpy as np
 
 import capstan_ocp as co
+from capstan_ocp.cylinder_select import by_the_cylinder
 from capstan_ocp.errors import CapstanError
+from capstan_ocp.regime_solve import DEFAULT_MESH
 from capstan_ocp.scene import Scene
-from capstan_ocp.solver import DEFAULT_MESH, _by_the_cylinder
 
 SCENES = {"phi = 180 deg": math.pi, "phi = 90 deg": math.pi / 2, "phi = 250 deg": 250 * math.pi / 180}
 LOADS = np.geomspace(1e-4, 0.5, 12)
@@ -32,7 +33,7 @@ LOADS = np.geomspace(1e-4, 0.5, 12)
 def _cylinder(f0, phi):
     scene = Scene(f0, 5.0, 0.35, 1 / 12, 40.0, phi, False)
     # route_failure set: the cylinder's selection alone, as before release 0.6 (no route asked)
-    return _by_the_cylinder(scene, DEFAULT_MESH, None, None, True, None, "auto", "margins", CapstanError("-"))
+    return by_the_cylinder(scene, DEFAULT_MESH, None, None, True, None, "auto", "margins", CapstanError("-"))
 
 
 def _timed(fn, repeats):

@@ -76,14 +76,15 @@ def test_ipopt_failure_raises_convergence_error():
 
 def test_no_converged_regime_is_a_convergence_error(monkeypatch):
     """IPOPT failing on every regime is not proof that no equilibrium exists: ConvergenceError."""
-    from capstan_ocp import solver
+    from capstan_ocp import cylinder_rungs, cylinder_select
 
     from capstan_ocp.assembler import Problem
 
     def failing(*args, **kwargs):
         raise co.ConvergenceError("sliding_arc: IPOPT returned Maximum_Iterations_Exceeded after 100 iterations")
 
-    monkeypatch.setattr(solver, "solve_regime", failing)
+    for module in (cylinder_select, cylinder_rungs):  # the cylinder's own selection and its rungs
+        monkeypatch.setattr(module, "solve_regime", failing)
     monkeypatch.setattr(Problem, "solve", failing)  # the one-pulley route's solve, tried before a refusal
     with pytest.raises(co.ConvergenceError, match="^no start converged at f0 = 0.02 .*is not known[.]$") as exc:
         co.solve(2e-2, 5.0, 0.35)
@@ -148,9 +149,9 @@ def test_a_refusal_says_which_edge_of_the_model_it_is(args, kw, edge, detail):
 
 def test_the_sentence_of_a_refusal_with_no_known_edge_names_the_margins_in_words(monkeypatch):
     """A refusal whose edge is not known says what the solutions found violate, in words."""
-    from capstan_ocp import solver
+    from capstan_ocp import cylinder_select
 
-    monkeypatch.setattr(solver, "_edge_of", lambda *args, **kwargs: None)
+    monkeypatch.setattr(cylinder_select, "edge_of", lambda *args, **kwargs: None)
     with pytest.raises(co.NoEquilibriumError) as exc:
         co.solve(2e-2, 5.0, 0.0, phi=240 * math.pi / 180)
     assert str(exc.value).endswith(": every solution found has a rod that crosses itself, an arm curved into the "
