@@ -60,9 +60,10 @@ from .assembler import SCALAR_PARAMS, problem, serialized
 from .errors import CapstanError, ConvergenceError
 from .fit_result import FitError, FitResult, plot_fit
 from .mesh import Mesh
+from .regime_solve import DEFAULT_MESH, cached_transition, finish_solution, solve_regime
 from .scene import Scene
 from .solution import Solution
-from .solver import DEFAULT_MESH, cached_transition, finish_solution, solve, solve_regime
+from .solver import solve
 from .sweeps import sweep
 
 __all__ = ["FitError", "FitResult", "fit_friction", "plot_fit", "MU_BOUNDS"]

@@ -136,7 +136,7 @@ def solve_bvp_regime(f0: float, d: float, mu: float, contact: str, xi: float = 1
     """
     from scipy.integrate import solve_bvp
 
-    from .solver import nlp_scalars
+    from .regime_solve import nlp_scalars
 
     scene = Scene(f0, d, mu, xi, ell)
     if mu <= 0:
