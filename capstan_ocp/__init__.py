@@ -32,6 +32,7 @@ _LAZY = {
     "limits": ("StringLimit", "string_limit"),
     "mesh": ("Mesh",),
     "profile": ("Profile",),
+    "regime_solve": ("solve_regime",),
     "regimes": ("REGIMES", "Arc", "Arm", "Contact", "Regime"),
     "route_results": ("RouteContact", "RouteSolution"),
     "route_solver": ("route_transition", "solve_route"),
@@ -39,7 +40,7 @@ _LAZY = {
     "routes": ("Pulley", "Route", "RouteScene", "default_length", "string_route"),
     "scene": ("Scene",),
     "solution": ("Solution",),
-    "solver": ("solve", "solve_regime", "transition_force"),
+    "solver": ("solve", "transition_force"),
     "stability": ("StabilityReport", "stability_of"),
     "sweep_results": ("SweepResult",),
     "sweeps": ("sweep", "sweep_many", "transition_sweep"),
@@ -76,6 +77,7 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .limits import StringLimit, string_limit
     from .mesh import Mesh
     from .profile import Profile
+    from .regime_solve import solve_regime
     from .regimes import REGIMES, Arc, Arm, Contact, Regime
     from .route_results import RouteContact, RouteSolution
     from .route_solver import route_transition, solve_route
@@ -83,7 +85,7 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .routes import Pulley, Route, RouteScene, default_length, string_route
     from .scene import Scene
     from .solution import Solution
-    from .solver import solve, solve_regime, transition_force
+    from .solver import solve, transition_force
     from .stability import StabilityReport, stability_of
     from .sweep_results import SweepResult
     from .sweeps import sweep, sweep_many, transition_sweep
