@@ -9,7 +9,7 @@ parameter by continuing the transition problem itself along the line (:func:`tra
 The arc branch is taken up from the point solution at f0*, where the arc has zero length.
 
 :func:`capstan_ocp.sweep` is built on :func:`follow`, and so is the cylinder's continuation in mu
-(:mod:`capstan_ocp.solver`).
+(:mod:`capstan_ocp.cylinder_select`).
 """
 from __future__ import annotations
 

@@ -6,7 +6,9 @@ warm step, IPOPT if it fails or its answer is inadmissible); the result may be i
 is judged by its margins. :func:`estimate_error` solves the same regime again on the nested
 coarser mesh; :func:`cached_transition` solves the transition problem (f0 unknown, the
 curvature bound active) once per scene; :func:`arc_at_transition` builds the arc of zero length
-at f0*. The regime's selection, which calls these, is :mod:`capstan_ocp.solver`'s.
+at f0*. The regime's selection, which calls these, is :mod:`capstan_ocp.cylinder_select`'s,
+and their solves on nested meshes (the cold start's two rungs, the ``tol`` ladder)
+:mod:`capstan_ocp.cylinder_rungs`'.
 """
 from __future__ import annotations
 
