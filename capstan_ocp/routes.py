@@ -32,7 +32,7 @@ import numpy as np
 from .scene import check_finite
 
 __all__ = ["Pulley", "Route", "RouteScene", "StringRoute", "string_route", "string_wraps", "obstruction",
-           "default_length", "ROD_LENGTH", "XI", "SIDES", "GRAZE"]
+           "default_length", "read_pulleys", "ROD_LENGTH", "XI", "SIDES", "GRAZE"]
 
 #: The paper's rod, in thicknesses: the default length of every one-pulley scene (:func:`default_length`).
 ROD_LENGTH = 40.0
@@ -529,7 +529,7 @@ class RouteScene:
     @classmethod
     def _read(cls, path) -> tuple["RouteScene", dict]:
         """The scene of a route file, and the rod keys the file itself gives."""
-        from .files import check_types, read_toml
+        from .files import read_toml
 
         data = read_toml(path, "route", ("pulley", "pull0", "pullL") + ROD_KEYS, FILE_TYPES)
         missing = [k for k in ("pulley", "pull0", "pullL") if k not in data]
@@ -537,30 +537,7 @@ class RouteScene:
             words = {"pulley": "at least one [[pulley]] table", "pull0": "pull0 (the direction f0 pulls)",
                      "pullL": "pullL (the direction fl pulls)"}
             raise ValueError(f"route file {path}: {', '.join(words[k] for k in missing)} must be given")
-        pulleys = data["pulley"] if isinstance(data["pulley"], list) else [data["pulley"]]
-        keys = tuple(PULLEY_TYPES)
-        made = []
-        for i, q in enumerate(pulleys):
-            where = f"route file {path}: pulley {i}"
-            if not isinstance(q, dict):
-                raise ValueError(f"{where}: must be a table ([[pulley]]) of {', '.join(keys)}, got {q!r}")
-            unknown = sorted(set(q) - set(keys))
-            if unknown:
-                # TOML puts every key after a [[pulley]] header into that table: a rod key there
-                # was meant for the top of the file.
-                top = [k for k in unknown if k in ("pull0", "pullL") + ROD_KEYS]
-                hint = (f"; {', '.join(top)} belong{'s' * (len(top) == 1)} at the top of the file, before the "
-                        f"first [[pulley]] table" if top else "")
-                raise ValueError(f"{where}: unknown keys {', '.join(unknown)} (allowed: {', '.join(keys)}){hint}")
-            absent = [k for k in keys if k not in q]
-            if absent:
-                raise ValueError(f"{where} needs {', '.join(keys)}: {', '.join(absent)} missing "
-                                 f"(mu = 0 for a free-turning idler; side = \"right\" or \"left\")")
-            check_types(q, PULLEY_TYPES, where)
-            try:
-                made.append(Pulley(**q))
-            except (TypeError, ValueError) as exc:
-                raise ValueError(f"{where}: {exc}") from None
+        made = read_pulleys(data["pulley"], f"route file {path}", top=("pull0", "pullL") + ROD_KEYS)
         try:
             route = Route(tuple(made), data["pull0"], data["pullL"])
             given = {k: data[k] for k in ROD_KEYS if k in data}
@@ -568,6 +545,60 @@ class RouteScene:
         except ValueError as exc:
             raise ValueError(f"route file {path}: {exc}") from None
         return scene, given
+
+
+def read_pulleys(tables, where: str, optional: dict | None = None, top=()) -> tuple:
+    """The pulleys of a file's ``[[pulley]]`` tables (a route's or a drive's), each key checked.
+
+    Parameters
+    ----------
+    tables : list of dict, or dict
+        The parsed ``pulley`` value (one table or several).
+    where : str
+        The start of every message (``"route file r.toml"``).
+    optional : dict, optional
+        Keys a table may give besides :data:`PULLEY_TYPES`' four (all required), with their
+        types (a drive's ``{"torque": "number"}``); a route allows none.
+    top : sequence of str
+        The file's top-level keys: one of them inside a table gets the hint that it belongs at
+        the top of the file (TOML puts every key after a ``[[pulley]]`` header into that table).
+
+    Returns
+    -------
+    tuple of Pulley
+
+    Raises
+    ------
+    ValueError
+        ``"<where>: pulley <i>: ..."`` naming the key that is unknown, missing, of the wrong type
+        or out of range.
+    """
+    from .files import check_types
+
+    optional = dict(optional or {})
+    tables = tables if isinstance(tables, list) else [tables]
+    keys, allowed = tuple(PULLEY_TYPES), tuple(PULLEY_TYPES) + tuple(optional)
+    made = []
+    for i, q in enumerate(tables):
+        at = f"{where}: pulley {i}"
+        if not isinstance(q, dict):
+            raise ValueError(f"{at}: must be a table ([[pulley]]) of {', '.join(allowed)}, got {q!r}")
+        unknown = sorted(set(q) - set(allowed))
+        if unknown:
+            here = [k for k in unknown if k in top]
+            hint = (f"; {', '.join(here)} belong{'s' * (len(here) == 1)} at the top of the file, before the "
+                    f"first [[pulley]] table" if here else "")
+            raise ValueError(f"{at}: unknown keys {', '.join(unknown)} (allowed: {', '.join(allowed)}){hint}")
+        absent = [k for k in keys if k not in q]
+        if absent:
+            raise ValueError(f"{at} needs {', '.join(keys)}: {', '.join(absent)} missing "
+                             f"(mu = 0 for a free-turning idler; side = \"right\" or \"left\")")
+        check_types(q, {**PULLEY_TYPES, **optional}, at)
+        try:
+            made.append(Pulley(**q))
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{at}: {exc}") from None
+    return tuple(made)
 
 
 #: Relative depth below which a straight part or an arc of the string route that reaches into a
