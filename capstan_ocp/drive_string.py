@@ -43,7 +43,8 @@ import numpy as np
 from .drives import BeltDrive, DriveLoop
 from .errors import ConvergenceError, NoEquilibriumError
 
-__all__ = ["DriveSpan", "DriveContact", "DriveSolution", "string_drive", "span_offsets", "unstretched_length"]
+__all__ = ["DriveSpan", "DriveContact", "DriveSolution", "string_drive", "gross_slip", "span_offsets",
+           "unstretched_length"]
 
 
 @dataclass(frozen=True)
@@ -159,6 +160,50 @@ class DriveSolution:
         """``N_j = T_j - w^2 (1 + T_j)``, shape (N,): the tension less the centrifugal one (9); T at rest."""
         w2 = self.drive.speed ** 2
         return self.tensions - w2 * (1.0 + self.tensions)
+
+    def as_dict(self) -> dict:
+        """Plain numbers, by name: the spans, each pulley's arcs, the speeds, the limit and the shaft loads.
+
+        Keys: ``driver``, ``speed`` (the belt's, :class:`BeltDrive`), ``driver_torque``,
+        ``spans`` (``start``, ``end``, ``tension``, ``length``, ``unstretched``), ``contacts``
+        (``pulley``, ``wrap``, ``adhesion``, ``slip`` in rad, their arclengths, ``tension_in``,
+        ``tension_out``, ``torque``), ``speed_ratio``, ``creep``, ``max_factor``, ``max_torque``,
+        ``slips_first``, ``shaft_loads`` (``[x, y]`` per pulley, EA), ``unstretched_length`` and
+        ``loop_length`` (thicknesses). The units are :class:`BeltDrive`'s.
+        """
+        return {"driver": self.drive.driver, "speed": self.drive.speed, "driver_torque": self.driver_torque,
+                "spans": [dict(vars(s)) for s in self.spans], "contacts": [dict(vars(c)) for c in self.contacts],
+                "speed_ratio": list(self.speed_ratio), "creep": list(self.creep), "max_factor": self.max_factor,
+                "max_torque": self.max_torque, "slips_first": self.slips_first,
+                "shaft_loads": self.shaft_loads.tolist(), "unstretched_length": self.unstretched_length,
+                "loop_length": self.loop.length}
+
+    def summary(self) -> str:
+        """A few lines: the driver's torque and the limit, then one line per span and per pulley."""
+        lines = [f"capstan_ocp drive (string limit): driver {self.drive.driver}, torque {self.driver_torque:.6g} EA H"
+                 + ("" if self.drive.speed == 0 else f", belt speed w = {self.drive.speed:.6g}")]
+        if self.slips_first is None:
+            lines.append("  max torque: none (no pulley carries a torque)")
+        else:
+            lines.append(f"  max torque {self.max_torque:.6g} EA H ({self.max_factor:.6g} times the loads): "
+                         f"pulley {self.slips_first} slips first")
+        for s in self.spans:
+            lines.append(f"  span {s.start}->{s.end}: tension {s.tension:.6e} EA, length {s.length:.6g} H")
+        for c in self.contacts:
+            i = c.pulley
+            lines.append(f"  pulley {i}: wrap {c.wrap:.6g} rad = adhesion {c.adhesion:.6g} + slip {c.slip:.6g}; "
+                         f"torque {c.torque:.6e} EA H; speed ratio {self.speed_ratio[i]:.9g} "
+                         f"(creep {self.creep[i]:.6e}); shaft load ({self.shaft_loads[i, 0]:.6e}, "
+                         f"{self.shaft_loads[i, 1]:.6e}) EA")
+        return "\n".join(lines)
+
+    def plot(self, ax=None, **kw):
+        """Draw the drive to scale (:func:`capstan_ocp.plot_drives.plot_drive`); returns the Axes.
+
+        Save with ``ax.figure.savefig(path)``.
+        """
+        from .plot_drives import plot_drive
+        return plot_drive(self, ax=ax, **kw)
 
     def __repr__(self) -> str:
         def nums(v):
@@ -349,23 +394,8 @@ def string_drive(drive: BeltDrive) -> DriveSolution:
     w2 = drive.speed ** 2
     target = L0 / (1.0 - w2)                       # (10): (4) in the effective tensions N
     off = span_offsets(drive)                      # per unit lambda: the given torques
-    o_in, o_out = np.roll(off, 1), off
-    moving = o_out != o_in
-
-    # (6): the ray on which each pulley's slip arc fills its wrap, and the first to slip.
-    max_factor = slips_first = None
-    c_top = -float(off.min())                      # (no torque: t >= 0 keeps every span taut)
-    if moving.any():
-        with np.errstate(divide="ignore", invalid="ignore"):
-            c = np.where(moving, (np.abs(o_out - o_in) / np.expm1(mu * beta) - np.minimum(o_in, o_out)), -np.inf)
-        slips_first = int(np.argmax(c))
-        c_top = float(c[slips_first])
-        if not math.isfinite(c_top):
-            max_factor = 0.0
-        else:
-            tau = c_top + off
-            max_factor = _decreasing_root(lambda lam: _shifted(loop, mu, lam * tau, tau, target), 0.0,
-                                          1.0 / max(float(tau.max()), 1e-300), target)
+    # (6): the factor lambda* on the loads at which the first pulley slips grossly.
+    max_factor, slips_first, c_top = _gross_slip(loop, mu, off, target)
     if max_factor is not None and max_factor < 1.0:
         q = p[slips_first]
         why = ("it has no friction (mu = 0)" if q.mu == 0 else
@@ -400,6 +430,48 @@ def string_drive(drive: BeltDrive) -> DriveSolution:
     return DriveSolution(drive, loop, spans, contacts, driver_torque, tuple(float(s) for s in speed),
                          tuple(float(s) for s in creep), max_factor,
                          None if max_factor is None else max_factor * driver_torque, slips_first, shaft, L0)
+
+
+def gross_slip(drive: BeltDrive) -> tuple:
+    """The factor on every load torque at which the first pulley slips grossly, and that pulley (6).
+
+    The drive's :attr:`DriveSolution.max_factor` and :attr:`DriveSolution.slips_first`, without
+    the solve at the given torques: this one holds for a drive whose torques are beyond the
+    limit (``lambda* < 1``), which :func:`string_drive` refuses.
+
+    Returns
+    -------
+    (float or None, int or None)
+        ``(lambda*, the pulley)``; ``(None, None)`` when no pulley carries a torque.
+    """
+    if not isinstance(drive, BeltDrive):
+        raise ValueError(f"drive must be a capstan_ocp.BeltDrive, got {type(drive).__name__}")
+    mu = np.array([q.mu for q in drive.pulleys])
+    factor, first, _ = _gross_slip(drive.loop, mu, span_offsets(drive),
+                                   drive.unstretched_length / (1.0 - drive.speed ** 2))
+    return factor, first
+
+
+def _gross_slip(loop: DriveLoop, mu, off, target):
+    """(6): ``(lambda*, the first pulley to slip, c_top)`` at the offsets ``off`` and the length ``target`` of (10)."""
+    beta = loop.wraps
+    o_in, o_out = np.roll(off, 1), off
+    moving = o_out != o_in
+    # The ray on which each pulley's slip arc fills its wrap, and the first to slip.
+    max_factor = slips_first = None
+    c_top = -float(off.min())                      # (no torque: t >= 0 keeps every span taut)
+    if moving.any():
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c = np.where(moving, (np.abs(o_out - o_in) / np.expm1(mu * beta) - np.minimum(o_in, o_out)), -np.inf)
+        slips_first = int(np.argmax(c))
+        c_top = float(c[slips_first])
+        if not math.isfinite(c_top):
+            max_factor = 0.0
+        else:
+            tau = c_top + off
+            max_factor = _decreasing_root(lambda lam: _shifted(loop, mu, lam * tau, tau, target), 0.0,
+                                          1.0 / max(float(tau.max()), 1e-300), target)
+    return max_factor, slips_first, c_top
 
 
 def _driver_torque(drive: BeltDrive) -> float:

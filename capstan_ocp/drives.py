@@ -19,10 +19,13 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .routes import Pulley, Route, obstruction, string_route
+from .routes import Pulley, Route, obstruction, read_pulleys, string_route
 from .scene import check_finite
 
-__all__ = ["BeltDrive", "DriveLoop", "drive_loop"]
+__all__ = ["BeltDrive", "DriveLoop", "drive_loop", "FILE_TYPES"]
+
+#: The type of every top-level key of a drive file (:meth:`BeltDrive.from_toml`).
+FILE_TYPES = {"driver": "number", "pretension": "number", "length": "number", "speed": "number"}
 
 
 @dataclass(frozen=True)
@@ -214,3 +217,84 @@ class BeltDrive:
     def torques(self) -> np.ndarray:
         """The given load torques, shape (N,) (0 on the driver)."""
         return np.array([p.torque for p in self.pulleys])
+
+    @classmethod
+    def from_toml(cls, path) -> "BeltDrive":
+        """The drive of a small TOML file: its pulleys, driver, pretension or length, and speed.
+
+        ::
+
+            driver = 0               # optional: the driving pulley's index (default 0)
+            pretension = 1e-3        # the span tension at zero torque, EA (or length = L0, thicknesses)
+            speed = 0.0              # optional: the belt speed c / sqrt(EA / m) (default 0)
+
+            [[pulley]]               # in the order the belt travels over them, cyclically
+            center = [0.0, 0.0]      # thicknesses
+            d = 100.0                # diameter over the belt's thickness
+            mu = 0.3                 # friction
+            side = "right"           # "right" or "left", in the direction of travel
+
+            [[pulley]]
+            center = [400.0, 0.0]
+            d = 200.0
+            mu = 0.3
+            side = "right"
+            torque = 2e-2            # optional: the load torque, EA H (default 0: an idler)
+
+        The pulleys are read as a route file's (:func:`capstan_ocp.routes.read_pulleys`): every
+        one of ``center``, ``d``, ``mu`` and ``side`` is required, ``torque`` is optional. The
+        driver is an integer; exactly one of ``pretension`` and ``length`` is given; the ranges
+        are :class:`BeltDrive`'s.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+
+        Returns
+        -------
+        BeltDrive
+
+        Raises
+        ------
+        ValueError
+            Naming the file and the key that is missing, unknown, of the wrong type or out of range.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> from capstan_ocp import BeltDrive
+        >>> path = pathlib.Path(tempfile.mkdtemp()) / "d.toml"
+        >>> _ = path.write_text('pretension = 2e-3\\n'
+        ...                     '[[pulley]]\\ncenter = [0, 0]\\nd = 99\\nmu = 0.3\\nside = "right"\\n'
+        ...                     '[[pulley]]\\ncenter = [400, 0]\\nd = 99\\nmu = 0.3\\nside = "right"\\ntorque = 0.08\\n')
+        >>> drive = BeltDrive.from_toml(path)
+        >>> drive.driver, drive.pretension, drive.torques.tolist()
+        (0, 0.002, [0.0, 0.08])
+        """
+        from .files import read_toml
+
+        where = f"drive file {path}"
+        data = read_toml(path, "drive", ("pulley",) + tuple(FILE_TYPES), FILE_TYPES)
+        if "pulley" not in data:
+            raise ValueError(f"{where}: at least two [[pulley]] tables must be given")
+        pulleys = read_pulleys(data["pulley"], where, {"torque": "number"}, top=tuple(FILE_TYPES))
+        driver = data.get("driver", 0)
+        if not isinstance(driver, int):
+            raise ValueError(f"{where}: driver must be an integer (a pulley index), got {driver!r}")
+        try:
+            return cls(pulleys, **{k: data[k] for k in FILE_TYPES if k in data})
+        except ValueError as exc:
+            raise ValueError(f"{where}: {exc}") from None
+
+    def to_toml(self) -> str:
+        """The drive as the text of a drive file (:meth:`from_toml` reads it back to an equal drive).
+
+        Numbers are written with ``repr``, which round-trips a float exactly.
+        """
+        lines = [f"driver = {self.driver}"]
+        lines += [f"{k} = {getattr(self, k)!r}" for k in ("pretension", "length") if getattr(self, k) is not None]
+        lines.append(f"speed = {self.speed!r}")
+        for p in self.pulleys:
+            lines += ["", "[[pulley]]", f"center = [{p.center[0]!r}, {p.center[1]!r}]", f"d = {p.d!r}",
+                      f"mu = {p.mu!r}", f'side = "{p.side}"', f"torque = {p.torque!r}"]
+        return "\n".join(lines) + "\n"

@@ -425,8 +425,9 @@ def test_a_pulley_torque_is_checked_and_a_route_refuses_one():
 
 
 def test_the_drive_modules_sit_on_top_of_the_routes():
-    """drives imports routes (and scene), drive_string imports drives (and errors); nothing else
-    in the package imports either (no circle can pass through them)."""
+    """drives imports routes (and scene, files), drive_string imports drives (and errors, and the
+    picture in its plot method, which imports neither back); nothing else in the package imports
+    either but the drive's own tools on top of them (no circle can pass through them)."""
     root = pathlib.Path(co.__file__).parent
 
     def imported(path):
@@ -436,8 +437,10 @@ def test_the_drive_modules_sit_on_top_of_the_routes():
                 names.add(node.module)
         return names
 
-    assert imported(root / "drives.py") <= {"routes", "scene"}
-    assert imported(root / "drive_string.py") <= {"drives", "errors"}
+    assert imported(root / "drives.py") <= {"routes", "scene", "files"}
+    assert imported(root / "drive_string.py") <= {"drives", "errors", "plot_drives"}
+    assert imported(root / "plot_drives.py") <= {"plot_parts"}
+    on_top = ("drive_sweeps.py", "drive_units.py", "cli.py")  # imported by none of drives, drive_string, plot_drives
     for path in root.glob("*.py"):
-        if path.name not in ("drives.py", "drive_string.py", "__init__.py"):
+        if path.name not in ("drives.py", "drive_string.py", "__init__.py", *on_top):
             assert not imported(path) & {"drives", "drive_string"}, path.name
