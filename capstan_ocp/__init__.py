@@ -22,6 +22,8 @@ __version__ = "0.8.0"
 _LAZY = {
     "belts": ("BELTS", "Belt", "BeltScene"),
     "drive_string": ("DriveSolution", "string_drive"),
+    "drive_sweeps": ("DriveSweep", "sweep_drive"),
+    "drive_units": ("DriveSIResult", "drive_si"),
     "drives": ("BeltDrive",),
     "errors": ("CapstanError", "CompressionWarning", "ConvergenceError", "MultipleEquilibriaWarning",
                "NoEquilibriumError", "StabilityWarning", "StrainWarning", "ToleranceNotReached",
@@ -66,6 +68,8 @@ def __dir__():
 if TYPE_CHECKING:  # for type checkers and the API reference (static analysis sees the names)
     from .belts import BELTS, Belt, BeltScene
     from .drive_string import DriveSolution, string_drive
+    from .drive_sweeps import DriveSweep, sweep_drive
+    from .drive_units import DriveSIResult, drive_si
     from .drives import BeltDrive
     from .errors import (CapstanError, CompressionWarning, ConvergenceError, MultipleEquilibriaWarning,
                          NoEquilibriumError, StabilityWarning, StrainWarning, ToleranceNotReached,

@@ -148,7 +148,9 @@ def plot_drive_sweep(res, axes=None):
         if i != res.drive.driver:
             top.plot(x, 100 * res.creep[:, i], "-", color=colors[i], label=f"pulley {i}")
         if np.any(res.slip[:, i] > 0):
-            bottom.plot(x, res.slip[:, i], "-", color=colors[i], label=f"pulley {i}")
+            wide = i == res.drive.driver  # (drawn under the others: a load's slip arc may equal the driver's)
+            bottom.plot(x, res.slip[:, i], "-", color=colors[i], lw=4.0 if wide else 1.5, alpha=0.6 if wide else 1.0,
+                        label=f"pulley {i}" + (" (driver)" if wide else ""), zorder=1 if wide else 2)
             bottom.axhline(res.wraps[i], ls=":", color=colors[i], lw=1)
     for ax in (top, bottom):
         if res.max_torque is not None:
