@@ -15,6 +15,7 @@
     capstan-ocp route route.toml 0.02 [--xi 1/12] [--ell 400] [--tol 1e-8] [--json] [--plot route.png]
     capstan-ocp route-sweep route.toml --f0 1e-3 5e-2 --n 20 --out sweep.csv [--npz s.npz] [--plot s.png]
     capstan-ocp route-sweep route.toml --vary mu1 --range 0.1 0.4 --load 0.02 --n 10 [--json]
+    capstan-ocp drive drive.toml [--torque Q] [--json] [--plot drive.png]
     capstan-ocp figures [--out figures] [--quick]
 
 Angles (``--phi``) are radians, a fraction, or degrees with a ``deg``
@@ -114,6 +115,28 @@ def _route(args) -> str:
     return json_text(sol.as_dict(), indent=2) if args.json else sol.summary()
 
 
+def _drive(args) -> str:
+    """Solve the belt drive of a TOML file in the string limit (:func:`capstan_ocp.string_drive`);
+    ``--torque Q``: the driver's torque Q, the file's loads scaled in proportion (:func:`capstan_ocp.sweep_drive`'s rule)."""
+    from .drive_string import string_drive
+    from .drive_sweeps import scaled_drive
+    from .drives import BeltDrive
+
+    drive = BeltDrive.from_toml(args.file)
+    if args.torque is not None:
+        unit = drive.pulleys[drive.driver].R * sum(q.torque / q.R for q in drive.pulleys)  # (1), (8)
+        if unit == 0 or args.torque < 0:
+            raise ValueError(f"--torque must be >= 0 (EA H) on a drive with a load torque; got {args.torque}"
+                             + ("" if unit else f", and {args.file} gives no pulley a torque"))
+        drive = scaled_drive(drive, args.torque / unit)
+    sol = string_drive(drive)
+    if args.plot:
+        fig = sol.plot().figure
+        write(args.plot, lambda p: fig.savefig(p, dpi=130, bbox_inches="tight"))
+        print(f"wrote {args.plot}", file=sys.stderr if args.json else sys.stdout)
+    return json_text(sol.as_dict(), indent=2) if args.json else sol.summary()
+
+
 def _run(args, given: set[str] = frozenset()) -> int:
     from . import solver
 
@@ -148,6 +171,8 @@ def _run(args, given: set[str] = frozenset()) -> int:
         print(_route(args))
     elif args.cmd == "route-sweep":
         return run_route_sweep(args)
+    elif args.cmd == "drive":
+        print(_drive(args))
     elif args.cmd == "figures":
         run_all = _figure_scripts().run_all
         write(args.out, lambda p: os.makedirs(p, exist_ok=True))  # a folder it cannot make: before the work

@@ -194,6 +194,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="range of the swept parameter other than f0 (evenly spaced)")
     q.add_argument("--load", type=_number, help="the load f0 when another parameter is swept")
     sweep_outputs(q, 20)
+    q = add("drive", help="a belt drive in the string limit (creep theory; the drive in a TOML file)")
+    q.add_argument("file", help="drive file (TOML: driver, pretension or length, speed; [[pulley]] center, d, mu, "
+                                "side, torque)")
+    q.add_argument("--torque", type=_number, help="the driver's torque, EA H: the file's load torques scaled in "
+                                                  "proportion to give it (default: the file's torques)")
+    q.add_argument("--json", action="store_true", help="print the solution (spans, arcs, torques, creep, limit) as JSON")
+    q.add_argument("--plot", help="PNG (or PDF, SVG) of the drive to scale, its adhesion and slip arcs")
     q = add("figures", help="regenerate the figures")
     q.add_argument("--out", default="figures", help="directory for the PNGs (made if missing)")
     q.add_argument("--quick", action="store_true", help="coarse grids (a smoke run)")

@@ -116,7 +116,7 @@ def plot_drive(sol, ax=None, arrows: bool = True, labels: bool = True):
         title += f"\ngreen arrows: the shaft loads, the belt's force on each pulley, 1 EA = {scale:.3g} H"
     ax.set_title(title, fontsize=9)
     frame(ax, np.vstack(pts), extent)
-    ax.legend(loc="best", fontsize=7)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.17), ncols=3, fontsize=7, frameon=False)
     return ax
 
 
