@@ -179,14 +179,30 @@ def sweep_drive(drive: BeltDrive, factors, limit: bool = True) -> DriveSweep:
     if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f < 0) or np.any(np.diff(f) <= 0):
         raise ValueError(f"factors must be a non-empty increasing sequence of finite numbers >= 0 (factors on the "
                          f"load torques), got {np.asarray(factors).tolist()!r}")
-    held, beyond = f[f <= lam], f[f > lam]
-    solutions = [string_drive(scaled_drive(drive, x)) for x in held]
-    at_limit = False
-    if limit and beyond.size and (not held.size or held[-1] < lam):
+    beyond = f[f > lam]
+    near = lam * (1.0 - LIMIT_ULPS * np.finfo(float).eps)   # a factor at lambda* to rounding
+    held, solutions, at_limit = [], [], False
+    for x in f[f <= lam]:
+        try:
+            solutions.append(string_drive(scaled_drive(drive, x)))
+            held.append(x)
+            at_limit = x >= near
+        except NoEquilibriumError:
+            if x < near:  # pragma: no cover - (6) holds every factor below lambda*
+                raise
+            end = _limit_state(drive, lam)  # x is lambda* itself, refused by a few ulps of rounding
+            if end is not None:
+                held.append(end[0])
+                solutions.append(end[1])
+                at_limit = True
+            break
+    if limit and beyond.size and not at_limit:
         end = _limit_state(drive, lam)
         if end is not None:
-            held, at_limit = np.append(held, end[0]), True
+            held.append(end[0])
             solutions.append(end[1])
+            at_limit = True
+    held = np.array(held)
     if not solutions:
         raise NoEquilibriumError(f"gross slip: every factor is beyond the limit {lam:.6g} times the loads "
                                  f"(pulley {first} slips first)")

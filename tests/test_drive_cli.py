@@ -1,0 +1,106 @@
+"""``capstan-ocp drive FILE``: the string-limit drive of a file, its numbers, JSON, picture and refusals."""
+from __future__ import annotations
+
+import json
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+import capstan_ocp as co
+from capstan_ocp.cli import main
+from capstan_ocp.drive_sweeps import scaled_drive
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "examples" / "drive.toml"
+
+
+def _cli(*argv):
+    return subprocess.run([sys.executable, "-m", "capstan_ocp", *argv], capture_output=True, text=True, cwd=ROOT)
+
+
+def test_the_json_is_string_drives_numbers(capsys):
+    assert main(["drive", str(EXAMPLE), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    sol = co.string_drive(co.BeltDrive.from_toml(EXAMPLE))
+    assert [s["tension"] for s in out["spans"]] == sol.tensions.tolist()
+    for c, o in zip(out["contacts"], sol.contacts):
+        assert (c["wrap"], c["adhesion"], c["slip"], c["torque"]) == (o.wrap, o.adhesion, o.slip, o.torque)
+    assert out["speed_ratio"] == list(sol.speed_ratio) and out["creep"] == list(sol.creep)
+    assert (out["max_torque"], out["max_factor"], out["slips_first"]) == (sol.max_torque, sol.max_factor,
+                                                                         sol.slips_first)
+    assert out["shaft_loads"] == sol.shaft_loads.tolist() and out["driver_torque"] == sol.driver_torque
+
+
+def test_the_text_names_every_result(capsys):
+    assert main(["drive", str(EXAMPLE)]) == 0
+    out = capsys.readouterr().out
+    sol = co.string_drive(co.BeltDrive.from_toml(EXAMPLE))
+    assert f"max torque {sol.max_torque:.6g} EA H" in out and f"pulley {sol.slips_first} slips first" in out
+    for s in sol.spans:
+        assert f"span {s.start}->{s.end}: tension {s.tension:.6e} EA" in out
+    for c in sol.contacts:
+        assert (f"pulley {c.pulley}: wrap {c.wrap:.6g} rad = adhesion {c.adhesion:.6g} + slip {c.slip:.6g}; "
+                f"torque {c.torque:.6e} EA H") in out
+    assert f"speed ratio {sol.speed_ratio[1]:.9g} (creep {sol.creep[1]:.6e})" in out
+    assert f"shaft load ({sol.shaft_loads[1, 0]:.6e}, {sol.shaft_loads[1, 1]:.6e}) EA" in out
+
+
+def test_torque_sets_the_drivers_torque_with_the_loads_in_proportion(capsys):
+    assert main(["drive", str(EXAMPLE), "--torque", "0.03", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    drive = co.BeltDrive.from_toml(EXAMPLE)
+    unit = co.string_drive(drive).driver_torque
+    want = co.string_drive(scaled_drive(drive, 0.03 / unit))
+    assert abs(out["driver_torque"] - 0.03) < 1e-15
+    assert [s["tension"] for s in out["spans"]] == want.tensions.tolist()
+
+
+def test_the_plot_is_written(tmp_path, capsys):
+    png = tmp_path / "drive.png"
+    assert main(["drive", str(EXAMPLE), "--plot", str(png)]) == 0
+    assert f"wrote {png}" in capsys.readouterr().out
+    assert png.read_bytes()[:4] == b"\x89PNG" and png.stat().st_size > 10_000
+
+
+def test_gross_slip_exits_1_with_one_line():
+    sol = co.string_drive(co.BeltDrive.from_toml(EXAMPLE))
+    proc = _cli("drive", str(EXAMPLE), "--torque", f"{1.01 * sol.max_torque}")
+    assert proc.returncode == 1 and proc.stdout == ""
+    assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr
+    assert f"gross slip: pulley {sol.slips_first}" in proc.stderr and f"{sol.max_torque:.6g} EA H" in proc.stderr
+
+
+@pytest.mark.parametrize("text, words", [
+    ('pretension = 1e-3\n[[pulley]]\ncenter = [0, 0]\nd = 99\nmu = 0.3\nside = "right"\n'
+     '[[pulley]]\ncenter = [400, 0]\nd = 99\nside = "right"\n', "pulley 1 needs center, d, mu, side: mu missing"),
+    ('[[pulley]]\ncenter = [0, 0]\nd = 99\nmu = 0.3\nside = "right"\n'
+     '[[pulley]]\ncenter = [400, 0]\nd = 99\nmu = 0.3\nside = "right"\n', "give exactly one of pretension"),
+    ('pretension = 1e-3\ndriver = 1\n[[pulley]]\ncenter = [0, 0]\nd = 99\nmu = 0.3\nside = "right"\n'
+     '[[pulley]]\ncenter = [400, 0]\nd = 99\nmu = 0.3\nside = "right"\ntorque = 0.01\n', "the driver (pulley 1)"),
+])
+def test_a_bad_file_exits_2_with_one_line_naming_the_key(text, words, tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    proc = _cli("drive", str(path))
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert proc.stderr.count("\n") == 1 and words in proc.stderr and f"drive file {path}" in proc.stderr
+
+
+@pytest.mark.parametrize("argv, words", [(["drive", "missing.toml"], "cannot read it"),
+                                         (["drive", str(EXAMPLE), "--torque", "-1"], "--torque must be >= 0"),
+                                         (["drive", str(EXAMPLE), "--plot", "x.nope"], "no picture format .nope")])
+def test_bad_arguments_exit_2(argv, words, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and words in err
+
+
+def test_the_json_is_strict(capsys):
+    """A drive with no load has no limit: null in the JSON, not NaN."""
+    assert main(["drive", str(EXAMPLE), "--torque", "0", "--json"]) == 0
+    text = capsys.readouterr().out
+    out = json.loads(text, parse_constant=lambda c: pytest.fail(f"non-strict JSON constant {c}"))
+    assert out["max_torque"] is None and out["slips_first"] is None
+    assert [s["tension"] for s in out["spans"]] == pytest.approx([1e-3] * 3, rel=1e-12)
