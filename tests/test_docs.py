@@ -19,6 +19,7 @@ EXAMPLES = {"capstan_ocp.solver": 2, "capstan_ocp.sweeps": 2, "capstan_ocp.limit
             "capstan_ocp.errors": 1, "capstan_ocp.files": 1, "capstan_ocp.stability": 1,
             "capstan_ocp.route_sweeps": 2, "capstan_ocp.sweep_results": 2}
 EXAMPLES.update({"capstan_ocp.drive_string": 1})  # (issue 27's string drive)
+EXAMPLES.update({"capstan_ocp.drives": 1, "capstan_ocp.drive_sweeps": 1, "capstan_ocp.drive_units": 1})  # (its file, sweep, SI)
 
 
 @pytest.mark.parametrize("name", MODULES)
