@@ -124,7 +124,7 @@ def _drive(args) -> str:
 
     drive = BeltDrive.from_toml(args.file)
     if args.torque is not None:
-        unit = drive.pulleys[drive.driver].R * sum(q.torque / q.R for q in drive.pulleys)  # (1), (8)
+        unit = drive.driver_torque
         if unit == 0 or args.torque < 0:
             raise ValueError(f"--torque must be >= 0 (EA H) on a drive with a load torque; got {args.torque}"
                              + ("" if unit else f", and {args.file} gives no pulley a torque"))

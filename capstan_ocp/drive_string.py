@@ -476,8 +476,7 @@ def _gross_slip(loop: DriveLoop, mu, off, target):
 
 def _driver_torque(drive: BeltDrive) -> float:
     """The motor's torque (1): ``R_d sum_{k != d} Q_k / R_k``."""
-    p = drive.pulleys
-    return p[drive.driver].R * float(sum(q.torque / q.R for q in p))
+    return drive.driver_torque
 
 
 def _shifted(loop, mu, T, v, L0):

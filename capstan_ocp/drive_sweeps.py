@@ -206,8 +206,7 @@ def sweep_drive(drive: BeltDrive, factors, limit: bool = True) -> DriveSweep:
     if not solutions:
         raise NoEquilibriumError(f"gross slip: every factor is beyond the limit {lam:.6g} times the loads "
                                  f"(pulley {first} slips first)")
-    # The driver's torque is linear in the factor, (1) and (8): R_d sum_k Q_k / R_k at factor 1.
-    max_torque = lam * drive.pulleys[drive.driver].R * sum(q.torque / q.R for q in drive.pulleys)
+    max_torque = lam * drive.driver_torque  # (the driver's torque is linear in the factor)
     stopped = None
     if beyond.size:
         stopped = (f"gross slip at {lam:.6g} times the loads (driver torque {max_torque:.6g} EA H): pulley {first}'s "

@@ -168,7 +168,7 @@ def drive_si(belt: Belt, pulleys, driver: int = 0, *, pretension: float | None =
     if lam is not None and lam < 1.0:
         raise NoEquilibriumError(f"gross slip: pulley {first} cannot transmit these torques; the drive holds at most "
                                  f"{lam:.6g} times them (a driver torque of "
-                                 f"{lam * _unit_driver_torque(drive) * EA * H:.6g} N m)")
+                                 f"{lam * drive.driver_torque * EA * H:.6g} N m)")
     sol = string_drive(drive)
     contacts = tuple({"pulley": c.pulley, "wrap": c.wrap, "adhesion": c.adhesion, "slip": c.slip,
                       "adhesion_mm": c.adhesion_length * H * 1e3, "slip_mm": c.slip_length * H * 1e3,
@@ -178,7 +178,3 @@ def drive_si(belt: Belt, pulleys, driver: int = 0, *, pretension: float | None =
                          100.0 * np.array(sol.creep), None if sol.max_torque is None else sol.max_torque * EA * H,
                          sol.max_factor, sol.slips_first, np.asarray(sol.shaft_loads) * EA, sol)
 
-
-def _unit_driver_torque(drive: BeltDrive) -> float:
-    """The motor's torque (1), (8): ``R_d sum_k Q_k / R_k``, EA H."""
-    return drive.pulleys[drive.driver].R * sum(q.torque / q.R for q in drive.pulleys)

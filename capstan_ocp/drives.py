@@ -214,6 +214,12 @@ class BeltDrive:
         return self.loop.length / (1.0 + self.pretension)
 
     @property
+    def driver_torque(self) -> float:
+        """The motor's torque that balances the loads, EA H, by (1) and (8) of docs/drives.md:
+        ``R_d sum_k Q_k / R_k`` (linear in the loads; the solve's :attr:`DriveSolution.driver_torque`)."""
+        return self.pulleys[self.driver].R * float(sum(q.torque / q.R for q in self.pulleys))
+
+    @property
     def torques(self) -> np.ndarray:
         """The given load torques, shape (N,) (0 on the driver)."""
         return np.array([p.torque for p in self.pulleys])
