@@ -290,7 +290,7 @@ class Problem:
             resid = float(values["residual"][0])
             stats = {"status": st.get("return_status", ""), "iterations": int(st.get("iter_count", -1)),
                      "residual": resid, "method": "newton"}
-            if not np.all(np.isfinite(w)):  # (the residual's norm skips NaN entries)
+            if not np.all(np.isfinite(w)):  # (a NaN equation makes the residual NaN: residual_norm)
                 raise ConvergenceError(f"{self.regime.name}: Newton stopped at a non-finite iterate "
                                        f"({stats['status']}, {stats['iterations']} iterations)")
             if not resid <= RESIDUAL_TOL:
@@ -414,6 +414,18 @@ def _route_summary(B: Builder, regime: Regime) -> dict:
     return s
 
 
+def residual_norm(g):
+    """The residual's norm ``||g||_inf``, and NaN where an entry of ``g`` is NaN.
+
+    CasADi's ``norm_inf`` is a max by ``fmax``, which skips NaN entries: equations that evaluate
+    to NaN at a finite iterate (a root of a negative number, say) would pass the residual test
+    on their other entries. ``||g||_1 >= 0`` is false exactly when some entry is NaN (a sum
+    of absolute values propagates NaN, and a comparison with NaN is false); otherwise the value
+    is ``norm_inf(g)`` to the bit. (``x == x`` would not do: CasADi simplifies it to 1.)
+    """
+    return ca.if_else(ca.norm_1(g) >= 0, ca.norm_inf(g), float("nan"))
+
+
 def assemble(regime: Regime, mesh: Mesh, form: Formulation = Formulation()) -> Problem:
     """Build the NLP of a regime on a mesh: phases, then joints, then ends.
 
@@ -462,7 +474,7 @@ def assemble(regime: Regime, mesh: Mesh, form: Formulation = Formulation()) -> P
     outs.update(B.out)
     outs.update({f"summary.{k}": summary[k] for k in summary_names})
     outs.update({f"margin.{k}": ca.mmin(ca.vertcat(*B.signs[k])) for k in sign_names})
-    outs["residual"] = ca.norm_inf(g)
+    outs["residual"] = residual_norm(g)
     layout, parts, start = {}, [], 0
     for k, v in outs.items():
         v = ca.vec(ca.SX(v))

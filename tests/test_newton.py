@@ -4,6 +4,7 @@ The claim: the buffered Newton loop takes the iterates of ``fast_newton`` (the s
 same sparse QR, the same update and stopping rules), so every answer it gives is the old one to
 round-off, and its status and iteration count are the ones ``fast_newton`` reports.
 """
+import math
 import numpy as np
 import pytest
 
@@ -103,3 +104,23 @@ def test_norm_skips_nan_as_casadi_does():
     assert _norm_inf(np.array([np.nan, np.nan])) == 0.0
     assert _norm_inf(np.array([np.inf, 1.0])) == np.inf
     assert 0 < PREDICT_CONVERGED < 1e-3
+
+
+def test_a_nan_equation_makes_the_residual_nan():
+    """CasADi's norm_inf skips NaN entries (fmax), so equations that are NaN at a finite iterate would
+    pass the residual test on the others; the assembler's residual_norm is NaN there, and equal to
+    norm_inf to the bit otherwise."""
+    import casadi as ca
+
+    from capstan_ocp.assembler import residual_norm
+
+    x = ca.SX.sym("x", 3)
+    g = ca.vertcat(ca.sqrt(x[0]), x[1], -x[2])
+    plain = ca.Function("plain", [x], [ca.norm_inf(g)])
+    ours = ca.Function("ours", [x], [residual_norm(g)])
+    bad = [-1.0, 1e-13, 2e-13]  # sqrt(-1) is NaN; the other entries are below RESIDUAL_TOL
+    assert float(plain(bad)) == 2e-13  # the reason for residual_norm
+    assert math.isnan(float(ours(bad)))
+    for good in ([4.0, 1e-3, -2e-3], [0.0, 0.0, 0.0], [1e-30, -7.5, 3.25]):
+        assert float(ours(good)) == float(plain(good))
+    assert float(ours([float("inf"), 0.0, 0.0])) == float("inf")
