@@ -107,6 +107,16 @@ def build_parser() -> argparse.ArgumentParser:
         q.add_argument("--L", type=_number, help="belt length, m")
         q.add_argument("--section", choices=("rectangle", "circle"), help="cross-section (default rectangle)")
 
+    def swept_range(q, vary: dict, f0_range: tuple, kind, spacing: str):
+        """What a sweep sweeps (``sweep`` and ``route-sweep``): ``--vary`` (its ``choices`` and
+        ``help``), the f0 range, the range of another parameter (read by ``kind``) and its load."""
+        q.add_argument("--vary", default="f0", **vary)
+        q.add_argument("--f0", nargs=2, type=_number, default=f0_range, metavar=("MIN", "MAX"),
+                       help="load range when sweeping f0 (log-spaced)")
+        q.add_argument("--range", nargs=2, type=kind, metavar=("MIN", "MAX"),
+                       help=f"range of the swept parameter other than f0 ({spacing})")
+        q.add_argument("--load", type=_number, help="the load f0 when another parameter is swept")
+
     def sweep_outputs(q, n):
         """The outputs of a sweep, and its failure counting (``sweep`` and ``route-sweep``)."""
         q.add_argument("--n", type=int, default=n, help="number of points")
@@ -145,13 +155,8 @@ def build_parser() -> argparse.ArgumentParser:
     scene_args(q, f0=False)
     q = add("sweep", help="sweep a parameter by continuation, write CSV/npz")
     scene_args(q, f0=False, kind=_swept)
-    q.add_argument("--vary", default="f0", choices=SCALARS,
-                   help="the swept parameter (default f0; write - for its positional argument)")
-    q.add_argument("--f0", nargs=2, type=_number, default=(1e-4, 1e-1), metavar=("MIN", "MAX"),
-                   help="load range when sweeping f0 (log-spaced)")
-    q.add_argument("--range", nargs=2, type=_radians, metavar=("MIN", "MAX"),
-                   help="range of the swept parameter other than f0 (evenly spaced; angles may use deg)")
-    q.add_argument("--load", type=_number, help="the load f0 when another parameter is swept")
+    swept_range(q, dict(choices=SCALARS, help="the swept parameter (default f0; write - for its positional argument)"),
+                (1e-4, 1e-1), _radians, "evenly spaced; angles may use deg")
     sweep_outputs(q, 100)
     q = add("belt", help="a belt in SI units: one the paper measured (steel, polyurethane), a TOML file, "
                          "or --E --H --W --L")
@@ -186,13 +191,8 @@ def build_parser() -> argparse.ArgumentParser:
     q = add("route-sweep", help="sweep a route's parameter by continuation, write CSV/npz (the route in a TOML file)")
     q.add_argument("file", help="route file (TOML), as for route")
     route_rod(q)
-    q.add_argument("--vary", default="f0",
-                   help="the swept parameter: f0, xi, ell, or pulley i's d<i>, mu<i>, cx<i>, cy<i> (default f0)")
-    q.add_argument("--f0", nargs=2, type=_number, default=(1e-3, 1e-1), metavar=("MIN", "MAX"),
-                   help="load range when sweeping f0 (log-spaced)")
-    q.add_argument("--range", nargs=2, type=_number, metavar=("MIN", "MAX"),
-                   help="range of the swept parameter other than f0 (evenly spaced)")
-    q.add_argument("--load", type=_number, help="the load f0 when another parameter is swept")
+    swept_range(q, dict(help="the swept parameter: f0, xi, ell, or pulley i's d<i>, mu<i>, cx<i>, cy<i> "
+                             "(default f0)"), (1e-3, 1e-1), _number, "evenly spaced")
     sweep_outputs(q, 20)
     q = add("drive", help="a belt drive in the string limit (creep theory; the drive in a TOML file)")
     q.add_argument("file", help="drive file (TOML: driver, pretension or length, speed; [[pulley]] center, d, mu, "
