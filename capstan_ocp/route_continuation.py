@@ -15,7 +15,7 @@ from .errors import ConvergenceError, NoEquilibriumError
 from .route_paths import path_of
 from .route_results import RouteSolution
 from .route_select import select
-from .route_regime_solve import solve_route_regime
+from .route_regime_solve import coarse_rung_only, solve_route_regime
 from .routes import Pulley, Route
 
 
@@ -115,8 +115,9 @@ def followed(route, sol, kinds, f0, xi, ell, mesh, extensible) -> RouteSolution 
     while f != f0:
         g = f0 if abs(math.log(f0 / f)) <= abs(step) else f * math.exp(step)
         try:
-            new = solve_route_regime(route, kinds, g, xi, ell, mesh, extensible, path=path_of(sol), warm=sol,
-                                method="newton")
+            with coarse_rung_only():  # a step that fails is halved: no second rung from the same path
+                new = solve_route_regime(route, kinds, g, xi, ell, mesh, extensible, path=path_of(sol), warm=sol,
+                                         method="newton")
             if abs(new.ratio / sol.ratio - 1) > 0.1:
                 raise ConvergenceError("the step left the branch")
             sol, f, halvings = new, g, 0

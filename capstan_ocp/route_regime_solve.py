@@ -35,6 +35,22 @@ POLISH_FROM = 1e-5
 #: (:func:`_solved`, :func:`newton_then_ipopt`), the independent check of the default path.
 _IPOPT_ONLY = contextvars.ContextVar("capstan_ocp_route_ipopt_only", default=False)
 
+#: True while a start that has a fallback is tried (:func:`coarse_rung_only`): a coarse rung that
+#: fails is not tried again on the fine mesh.
+_NO_FINE_RETRY = contextvars.ContextVar("capstan_ocp_route_no_fine_retry", default=False)
+
+
+@contextlib.contextmanager
+def coarse_rung_only():
+    """Inside, a cold solve whose coarse rung fails fails (:func:`_two_rungs`), with no second try
+    by IPOPT on the fine mesh from the same path. For the string route's starts past half a turn,
+    where the search (loading from small loads, the transition branch) follows when they fail."""
+    token = _NO_FINE_RETRY.set(True)
+    try:
+        yield
+    finally:
+        _NO_FINE_RETRY.reset(token)
+
 
 def solve_route_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: Mesh, extensible: bool,
                        path: Path | None = None, warm: "RouteSolution | None" = None, method: str = "ipopt",
@@ -82,6 +98,8 @@ def _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free) -> "Rou
     try:
         coarse = _from_path(rod, regime, mesh.coarsened(), scalars, path, f0, free)
     except ConvergenceError:  # a stiff scene can need the finer mesh from the start
+        if _NO_FINE_RETRY.get():
+            raise
         return _ipopt_alone(_from_path(rod, regime, mesh, scalars, path, f0, free))
     fine = route_problem(regime, mesh, free, extensible)
     # The fine mesh is graded from the coarse answer's geometry, not from the start's: a start far

@@ -33,7 +33,7 @@ from .route_continuation import carried, continued, followed
 from .route_paths import Path, string_kinds, string_path, tail_path
 from .route_results import RouteSolution
 from .route_select import select
-from .route_regime_solve import cold_stats, solve_route_regime
+from .route_regime_solve import coarse_rung_only, cold_stats, solve_route_regime
 from .routes import Route, StringRoute, string_wraps
 
 
@@ -83,8 +83,11 @@ def cold_solve(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
     deep = single and len(estimates) == 1 and all(f0 < DEEP * f for f in estimates.values())
     if sol is None and deep:
         sol = _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures)
-    if sol is None:
+    if sol is None and single:
         sol = _from_starts(route, string, f0, xi, ell, mesh, extensible, failures)
+    elif sol is None:
+        with coarse_rung_only():  # the search below follows if they fail
+            sol = _from_starts(route, string, f0, xi, ell, mesh, extensible, failures)
     # A string route that crosses itself is no rod's shape (its starts fail self_contact): the
     # natural start of a rod that misses a pulley is the string route over the others, e.g. the
     # drive pulley alone of tests/test_route_guards.py's DOWN. (Loading from small loads reached
