@@ -125,9 +125,10 @@ def _drive(args) -> str:
     drive = BeltDrive.from_toml(args.file)
     if args.torque is not None:
         unit = drive.driver_torque
-        if unit == 0 or args.torque < 0:
-            raise ValueError(f"--torque must be >= 0 (EA H) on a drive with a load torque; got {args.torque}"
-                             + ("" if unit else f", and {args.file} gives no pulley a torque"))
+        if unit == 0:  # nothing to scale: the file's loads set the shares of the driver's torque
+            raise ValueError(f"--torque needs a load torque to scale: {args.file} gives no pulley a torque")
+        if args.torque < 0:
+            raise ValueError(f"--torque must be >= 0 (the driver's torque, EA H), got {args.torque}")
         drive = scaled_drive(drive, args.torque / unit)
     sol = string_drive(drive)
     if args.plot:
@@ -144,12 +145,13 @@ def _run(args, given: set[str] = frozenset()) -> int:
     check_outputs(args)
     if args.cmd == "solve":
         sol = solver.solve(args.f0, args.d, args.mu, args.xi, args.ell, phi=args.phi, extensible=args.extensible)
-        print(json_text(sol.as_dict(), indent=2) if args.json else sol.summary())
+        # The files first: a reader that leaves early (| head) must not cost them (BrokenPipeError below).
         if args.plot:
             fig = sol.plot(p2=True)[0].figure
             write(args.plot, lambda p: fig.savefig(p, dpi=130, bbox_inches="tight"))
         if args.profile:
             write(args.profile, sol.profile.to_csv)
+        print(json_text(sol.as_dict(), indent=2) if args.json else sol.summary())
         for path in (args.plot, args.profile):
             if path:
                 print(f"wrote {path}", file=sys.stderr if args.json else sys.stdout)

@@ -113,7 +113,8 @@ class DriveSweep:
         return plot_drive_sweep(self, axes=axes)
 
     def __repr__(self) -> str:
-        end = f"; {self.stopped}" if self.stopped else ""
+        # (the stop's reason restates the limit: only the factors left unsolved are added)
+        end = f"; {len(self.skipped)} factors past it not solved" if len(self.skipped) else ""
         return (f"DriveSweep({len(self.factors)} points, driver torque {self.driver_torque[0]:.4g} .. "
                 f"{self.driver_torque[-1]:.4g} EA H; gross slip at {self.max_torque:.6g} EA H "
                 f"(x{self.max_factor:.6g}, pulley {self.slips_first}){end})")

@@ -33,7 +33,7 @@ from .route_paths import end_arms, path_of
 from .route_regime_solve import chosen_solvers, error_estimate, route_transition
 from .route_results import RouteContact, RouteSolution
 from .route_select import select
-from .route_starts import (LOADING_STARTS, SEARCHED, cold_solve, found_by, two_equilibria_possible,
+from .route_starts import (LOADING_STARTS, SEARCHED, cold_solve, found_by, tested_words, two_equilibria_possible,
                            with_alternatives)
 from .routes import Route, RouteScene, StringRoute, string_route
 from .scene import Scene, check_finite, check_method
@@ -281,9 +281,9 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
     if sol.alternatives and sol is reached:  # (after a swap the StabilityWarning said it)
         other = sol.alternatives[0]
         warnings.warn(MultipleEquilibriaWarning(
-            f"a second admissible equilibrium at f0={f0:.6g}: kinds {other.kinds}, fl/f0 = {other.ratio:.6g} "
-            f"(returned: {found_by(sol.stats.get('start', ''))}, kinds {sol.kinds}, fl/f0 = {sol.ratio:.6g}; "
-            f"sol.alternatives)"), stacklevel=3)
+            f"a second admissible equilibrium at f0={f0:.6g}: {other.regime}, fl/f0 = {other.ratio:.6g}"
+            f"{tested_words(other)} (returned: {found_by(sol.stats.get('start', ''))}, {sol.regime}, "
+            f"fl/f0 = {sol.ratio:.6g}; sol.alternatives)"), stacklevel=3)
     for warning in _warnings(route, string, sol):
         warnings.warn(warning, stacklevel=3)
     return sol

@@ -335,5 +335,14 @@ def found_by(start: str) -> str:
     return "the one reached from the string route"
 
 
+def tested_words(other) -> str:
+    """What a :class:`capstan_ocp.MultipleEquilibriaWarning` says of the other equilibrium's stability:
+    its verdict where the stability rule tested it, else how to test it (admissible is not stable)."""
+    report = getattr(other, "_stability", None)
+    if report is None:
+        return ", its stability not tested (sol.alternatives[0].stable tests it)"
+    return f", stable = {report.stable}"
+
+
 def _same(a: RouteSolution, b: RouteSolution) -> bool:
     return a.kinds == b.kinds and abs(a.ratio / b.ratio - 1) < 1e-7

@@ -358,8 +358,10 @@ class Solution(Tested, Saved):
             where = f"s_a={other.s_a:.6g}" if other.regime == "point" else f"s_b={other.s_b:.6g}, s_c={other.s_c:.6g}"
             mine = ("the one the stability rule returns" if self.stats.get("chosen") == "stable alternative"
                     else "the one selected")
+            # (its stability only where already tested: a summary does not run the test)
+            tested = "" if other._stability is None else f", stable {other._stability.stable}"
             lines.append(f"  also     {other.regime}, fl/f0={other.ratio:.10g}, {where}: another admissible "
-                         f"equilibrium (this one is {mine})")
+                         f"equilibrium{tested} (the answer above is {mine})")
         return "\n".join(lines)
 
     def as_dict(self) -> dict:

@@ -46,7 +46,7 @@ from .regime_solve import (DEFAULT_MESH, arc_at_transition, cached_transition, e
 # (the one-regime solve: solve_regime, estimate_error, cached_transition, arc_at_transition, finish_solution,
 # nlp_scalars and DEFAULT_MESH live in regime_solve.py; SELECT_MESH and continue_from_transition in
 # cylinder_select.py; importable from here as before)
-from .route_starts import found_by
+from .route_starts import found_by, tested_words
 from .scene import METHODS, Scene, check_method
 from .solution import Solution
 from .stability_rule import checked
@@ -261,8 +261,9 @@ def _warned(sol: Solution, stability: bool = True) -> Solution:
     if sol.alternatives and sol is reached:  # (after a swap the StabilityWarning said it)
         other = sol.alternatives[0]
         warnings.warn(MultipleEquilibriaWarning(
-            f"a second admissible equilibrium at f0={sol.f0:.6g}: {other.regime}, fl/f0 = {other.ratio:.6g} "
-            f"(returned: {found_by(sol.stats.get('start', ''))}, fl/f0 = {sol.ratio:.6g}; sol.alternatives)"),
+            f"a second admissible equilibrium at f0={sol.f0:.6g}: {other.regime}, fl/f0 = {other.ratio:.6g}"
+            f"{tested_words(other)} (returned: {found_by(sol.stats.get('start', ''))}, fl/f0 = {sol.ratio:.6g}; "
+            f"sol.alternatives)"),
             stacklevel=3)
     strained = strain_warning(max(sol.f0, sol.fl), sol.scene.extensible)
     if strained is not None:

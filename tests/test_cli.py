@@ -81,6 +81,19 @@ def test_a_closed_pipe_is_not_a_traceback():
     assert "Traceback" not in proc.stderr and "BrokenPipe" not in proc.stderr
 
 
+def test_a_reader_that_leaves_at_once_costs_no_file(tmp_path):
+    """solve writes its files before it prints: a reader of stdout that has gone before the summary
+    (here closed before the process writes at all) leaves the PNG and the CSV written."""
+    plot, profile = tmp_path / "rod.png", tmp_path / "p.csv"
+    proc = subprocess.Popen([sys.executable, "-m", "capstan_ocp", "solve", "0.02", "5", "0.35", "--plot", str(plot),
+                             "--profile", str(profile)], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc.stdout.close()  # the reader is gone: the first print raises BrokenPipeError
+    err = proc.stderr.read().decode()
+    proc.wait()
+    assert plot.stat().st_size > 0 and profile.read_text().startswith("s,")
+    assert "Traceback" not in err
+
+
 def test_a_sweep_with_no_solved_point_exits_1(tmp_path):
     proc = _cli("sweep", "5", "0.35", "--f0", "1e-6", "2e-6", "--n", "2", "--out", str(tmp_path / "x.csv"))
     assert proc.returncode == 1 and "0/2 loads solved" in proc.stderr

@@ -141,7 +141,8 @@ def test_the_lever_next_to_the_loaded_end_is_reported_as_a_second_equilibrium():
     phi = 200 * DEG
     lever = co.sweep(np.geomspace(1e-5, 3e-3, 16), 5.0, 0.35, phi=phi, error=False)[-1]
     assert lever.admissible and lever.s_a < 1.0 and lever.ratio < 1e-3
-    with pytest.warns(co.MultipleEquilibriaWarning, match="second admissible equilibrium"):
+    with pytest.warns(co.MultipleEquilibriaWarning,
+                      match=r"second admissible equilibrium.*its stability not tested.*reached from the string route"):
         route = co.solve_route(3e-3, Route.single(5.0, 0.35, phi), ell=40.0)
     assert _same_as_reference(route, reference(3e-3, 5.0, 0.35, "point", phi=phi), 40.0)
     assert [a.ratio for a in route.alternatives] == pytest.approx([lever.ratio], rel=1e-9)

@@ -275,7 +275,9 @@ def test_the_summary_says_why_a_swapped_answer_is_the_answer():
         warnings.simplefilter("ignore", (co.StabilityWarning, co.CompressionWarning))
         sol = co.solve(5.62e-4, 5.0, 0.35, phi=math.radians(300), error=False)
     text = sol.summary()
-    assert "(this one is the one the stability rule returns)" in text and "stable   None" in text
+    assert "(the answer above is the one the stability rule returns)" in text and "stable   None" in text
+    # the alternative, the unstable one the rule replaced, is shown with its tested verdict
+    assert ", stable False (the answer above" in text
     assert "loading path" not in text
 
 
