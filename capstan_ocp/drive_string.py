@@ -340,6 +340,18 @@ def _decreasing_root(f, lo: float, scale: float, size: float, rtol: float = 1e-1
     raise ConvergenceError("string_drive: the length equation's root was not reached in 200 steps")
 
 
+def gross_slip_reason(mu: float, max_factor: float, wrap: float) -> str:
+    """Why the pulley that slips first cannot hold the loads, in words (a refusal's clause, for
+    :func:`string_drive` and :func:`capstan_ocp.drive_si` alike): no friction, no tension, or a
+    slip arc that would pass its wrap (in rad)."""
+    if mu == 0:
+        return "it has no friction (mu = 0)"
+    if max_factor == 0:
+        return ("the belt carries no tension to hold a torque (no pretension, or the centrifugal tension "
+                "takes all of it)")
+    return f"its slip arc would exceed its wrap of {wrap:.6g} rad"
+
+
 def string_drive(drive: BeltDrive) -> DriveSolution:
     """A belt drive's steady state by creep theory on an extensible string (Euler-Grashof).
 
@@ -397,11 +409,7 @@ def string_drive(drive: BeltDrive) -> DriveSolution:
     # (6): the factor lambda* on the loads at which the first pulley slips grossly.
     max_factor, slips_first, c_top = _gross_slip(loop, mu, off, target)
     if max_factor is not None and max_factor < 1.0:
-        q = p[slips_first]
-        why = ("it has no friction (mu = 0)" if q.mu == 0 else
-               "the belt carries no tension to hold a torque (no pretension, or the centrifugal tension "
-               "takes all of it)" if max_factor == 0 else
-               f"its slip arc would exceed its wrap of {beta[slips_first]:.6g} rad")
+        why = gross_slip_reason(p[slips_first].mu, max_factor, beta[slips_first])
         raise NoEquilibriumError(
             f"gross slip: pulley {slips_first} cannot transmit these torques, {why}; the drive holds at most "
             f"{max_factor:.6g} times them (a driver torque of {max_factor * _driver_torque(drive):.6g} EA H)")

@@ -20,8 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .belts import Belt
-from .drive_string import DriveSolution, gross_slip, string_drive
-from .drives import BeltDrive
+from .drive_string import DriveSolution, gross_slip, gross_slip_reason, string_drive
+from .drives import BeltDrive, drive_loop
 from .errors import NoEquilibriumError
 from .routes import Pulley
 from .scene import check_finite
@@ -95,6 +95,29 @@ class DriveSIResult:
         return "DriveSIResult " + self.summary()
 
 
+def _check_in_si(belt: Belt, pulleys, driver: int, pretension, speed: float, density) -> None:
+    """What :class:`capstan_ocp.BeltDrive` would refuse in units of H and EA, said in SI units first:
+    a torque on the driver (N m), two pulleys that overlap (m), a speed past the one at which the
+    belt leaves the pulleys (m/s)."""
+    if isinstance(driver, int) and 0 <= driver < len(pulleys) and pulleys[driver].torque != 0:
+        raise ValueError(f"the driver (pulley {driver}) has torque = {pulleys[driver].torque:.6g} N m: its torque "
+                         f"is the unknown that balances the loads; give torque= on the other pulleys only")
+    for i in range(len(pulleys)):
+        for j in range(i + 1, len(pulleys)):
+            a, b = pulleys[i], pulleys[j]
+            gap = math.dist(a.center, b.center)
+            reach = 0.5 * (a.d + belt.H) + 0.5 * (b.d + belt.H)  # the belt's centre line on each
+            if gap < reach:
+                raise ValueError(f"pulleys {i} and {j} overlap: their centres are {gap:.6g} m apart, less than "
+                                 f"{reach:.6g} m (half of each diameter plus half the belt's thickness, each)")
+    if speed > 0 and pretension is not None and density is not None:
+        t0 = pretension / belt.EA
+        v_max = math.sqrt(t0 / (1.0 + t0)) * math.sqrt(belt.E / density)
+        if speed >= v_max:
+            raise ValueError(f"speed must be below {v_max:.6g} m/s for a pretension of {pretension:.6g} N, where "
+                             f"the centrifugal tension takes all of it and the belt leaves the pulleys; got {speed:.6g} m/s")
+
+
 def drive_si(belt: Belt, pulleys, driver: int = 0, *, pretension: float | None = None,
              length: float | None = None, speed: float = 0.0, density: float | None = None) -> DriveSIResult:
     """Solve a belt drive given in SI units, in the string limit (creep theory).
@@ -158,6 +181,7 @@ def drive_si(belt: Belt, pulleys, driver: int = 0, *, pretension: float | None =
         w = v / math.sqrt(belt.E / density)
     if pretension is not None and check_finite("pretension", pretension) < 0:
         raise ValueError(f"pretension must be >= 0 (N), got {pretension}")
+    _check_in_si(belt, pulleys, driver, pretension, v, density)
     scaled = [Pulley((p.center[0] / H, p.center[1] / H), p.d / H, p.mu, p.side, p.torque / (EA * H)) for p in pulleys]
     try:
         drive = BeltDrive(scaled, driver, None if pretension is None else pretension / EA,
@@ -166,7 +190,9 @@ def drive_si(belt: Belt, pulleys, driver: int = 0, *, pretension: float | None =
         raise ValueError(f"{exc} (the drive in units of the belt's H = {H:.4g} m and EA = {EA:.4g} N)") from None
     lam, first = gross_slip(drive)
     if lam is not None and lam < 1.0:
-        raise NoEquilibriumError(f"gross slip: pulley {first} cannot transmit these torques; the drive holds at most "
+        why = gross_slip_reason(pulleys[first].mu, lam, drive_loop(drive.pulleys).wraps[first])
+        raise NoEquilibriumError(f"gross slip: pulley {first} cannot transmit these torques, {why}; the drive holds "
+                                 f"at most "
                                  f"{lam:.6g} times them (a driver torque of "
                                  f"{lam * drive.driver_torque * EA * H:.6g} N m)")
     sol = string_drive(drive)

@@ -242,3 +242,29 @@ def test_si_refusals_speak_si():
     with pytest.raises(co.NoEquilibriumError, match="N m") as info:
         co.drive_si(STEEL, heavy, pretension=20.0)
     assert f"{limit:.6g} N m" in str(info.value)
+
+
+def test_si_refusals_of_the_drive_itself_speak_si():
+    """What BeltDrive refuses in units of H and EA, drive_si says in metres, N m and m/s, with the
+    numbers derived here: the driver's torque as given, the overlap from the diameters and the
+    belt's thickness, the speed limit sqrt(T0 / (1 + T0)) times the wave speed sqrt(E / rho)."""
+    on_driver = [replace(SI_PULLEYS[0], torque=0.25), *SI_PULLEYS[1:]]
+    with pytest.raises(ValueError, match=r"the driver \(pulley 0\) has torque = 0.25 N m"):
+        co.drive_si(STEEL, on_driver, pretension=20.0)
+    close = [SI_PULLEYS[0], replace(SI_PULLEYS[1], center=(0.05, 0.0)), SI_PULLEYS[2]]
+    reach = 0.5 * (0.05 + STEEL.H) + 0.5 * (0.08 + STEEL.H)
+    with pytest.raises(ValueError, match=rf"pulleys 0 and 1 overlap: their centres are 0.05 m apart, less than "
+                                         rf"{reach:.6g} m"):
+        co.drive_si(STEEL, close, pretension=20.0)
+    t0 = 20.0 / STEEL.EA
+    v_max = math.sqrt(t0 / (1 + t0)) * math.sqrt(STEEL.E / 7850.0)
+    with pytest.raises(ValueError, match=rf"speed must be below {v_max:.6g} m/s"):
+        co.drive_si(STEEL, SI_PULLEYS, pretension=20.0, speed=1.01 * v_max, density=7850.0)
+    co.drive_si(STEEL, SI_PULLEYS, pretension=20.0, speed=0.5 * v_max, density=7850.0)  # below it: solved
+
+
+def test_a_frictionless_si_drive_says_why_it_slips():
+    """mu forgotten (0) on the driver: the SI refusal gives the same reason as the dimensionless solve."""
+    bare = [replace(SI_PULLEYS[0], mu=0.0), *SI_PULLEYS[1:]]
+    with pytest.raises(co.NoEquilibriumError, match=r"it has no friction \(mu = 0\)"):
+        co.drive_si(STEEL, bare, pretension=20.0)
