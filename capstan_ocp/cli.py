@@ -115,6 +115,47 @@ def _route(args) -> str:
     return json_text(sol.as_dict(), indent=2) if args.json else sol.summary()
 
 
+def _drive_sweep(args) -> int:
+    """A drive of a TOML file along its load (:func:`capstan_ocp.sweep_drive`), the file's load torques
+    times evenly spaced factors, by default from 0 to the gross-slip factor; the table as CSV (stdout
+    or ``--out``) or JSON, the creep curve as ``--plot``. Factors past gross slip are reported on
+    stderr, not solved."""
+    import numpy as np
+
+    from .drive_string import gross_slip
+    from .drive_sweeps import sweep_drive
+    from .drives import BeltDrive
+
+    drive = BeltDrive.from_toml(args.file)
+    if args.n < 2:
+        raise ValueError(f"--n must be >= 2 (points of the sweep), got {args.n}")
+    if args.factors is None:
+        top, _ = gross_slip(drive)
+        if top is None:
+            raise ValueError(f"{args.file} gives no pulley a torque: there is no load to sweep")
+        lo, hi = 0.0, top
+    else:
+        lo, hi = args.factors
+        if not 0 <= lo < hi:
+            raise ValueError(f"--factors must be 0 <= MIN < MAX (factors on the file's load torques), got {lo} {hi}")
+    res = sweep_drive(drive, np.linspace(lo, hi, args.n))
+    if args.plot:
+        fig = np.atleast_1d(res.plot())[0].figure
+        write(args.plot, lambda p: fig.savefig(p, dpi=130, bbox_inches="tight"))
+    if args.out:
+        write(args.out, res.to_csv)
+    if args.json:
+        print(json_text(res.as_dict(), indent=2))
+    elif not args.out:
+        print(res.to_csv(), end="")
+    for path in (args.plot, args.out):
+        if path:
+            print(f"wrote {path}", file=sys.stderr if (args.json or not args.out) else sys.stdout)
+    if res.stopped:
+        print(f"capstan-ocp: {res.stopped}", file=sys.stderr)
+    return 0
+
+
 def _drive(args) -> str:
     """Solve the belt drive of a TOML file in the string limit (:func:`capstan_ocp.string_drive`);
     ``--torque Q``: the driver's torque Q, the file's loads scaled in proportion (:func:`capstan_ocp.sweep_drive`'s rule)."""
@@ -175,6 +216,8 @@ def _run(args, given: set[str] = frozenset()) -> int:
         return run_route_sweep(args)
     elif args.cmd == "drive":
         print(_drive(args))
+    elif args.cmd == "drive-sweep":
+        return _drive_sweep(args)
     elif args.cmd == "figures":
         run_all = _figure_scripts().run_all
         write(args.out, lambda p: os.makedirs(p, exist_ok=True))  # a folder it cannot make: before the work

@@ -85,17 +85,10 @@ class DriveSweep:
                 "max_factor": self.max_factor, "max_torque": self.max_torque, "slips_first": self.slips_first,
                 "at_limit": self.at_limit, "skipped": self.skipped.tolist(), "stopped": self.stopped}
 
-    def to_pandas(self):
-        """The table as a pandas DataFrame (pandas is an optional extra): one row a point.
-
-        Columns ``factor``, ``driver_torque``, then ``T<j>`` (span j's tension), ``slip<i>``,
-        ``adhesion<i>``, ``creep<i>`` per pulley i, and ``at_limit`` (True on the gross-slip row).
-        """
-        try:
-            import pandas as pd
-        except ImportError:  # pragma: no cover - pandas is installed where the tests run
-            raise ImportError("DriveSweep.to_pandas needs pandas (pip install pandas); the table is also "
-                              "in the sweep's arrays (factors, tensions, slip, creep)") from None
+    def columns(self) -> dict:
+        """The table's columns by name, one entry a point: ``factor``, ``driver_torque`` (EA H), then
+        ``T<j>`` (span j's tension, EA), ``slip<i>``, ``adhesion<i>`` (rad) and ``creep<i>`` per
+        pulley i, and ``at_limit`` (1 on the gross-slip row, else 0)."""
         cols = {"factor": self.factors, "driver_torque": self.driver_torque}
         for name, table in (("T", self.tensions), ("slip", self.slip), ("adhesion", self.adhesion),
                             ("creep", self.creep)):
@@ -104,7 +97,32 @@ class DriveSweep:
         if self.at_limit:
             flags[-1] = True
         cols["at_limit"] = flags
-        return pd.DataFrame(cols)
+        return cols
+
+    def to_pandas(self):
+        """The table as a pandas DataFrame (pandas is an optional extra): one row a point, the
+        columns of :meth:`columns` (``at_limit`` a boolean)."""
+        try:
+            import pandas as pd
+        except ImportError:  # pragma: no cover - pandas is installed where the tests run
+            raise ImportError("DriveSweep.to_pandas needs pandas (pip install pandas); the table is also "
+                              "in the sweep's arrays (factors, tensions, slip, creep) and to_csv") from None
+        return pd.DataFrame(self.columns())
+
+    def to_csv(self, path=None) -> str:
+        """The table as CSV, the columns of :meth:`columns` (numbers to 17 digits, ``at_limit`` 0 or 1),
+        written to ``path`` if given; returns the text. ``numpy.genfromtxt(path, delimiter=",",
+        names=True)`` reads it back."""
+        cols = self.columns()
+        rows = [",".join(cols)]
+        for k in range(len(self.factors)):
+            rows.append(",".join(str(int(v[k])) if name == "at_limit" else repr(float(v[k]))
+                                 for name, v in cols.items()))
+        text = "\n".join(rows) + "\n"
+        if path is not None:
+            with open(path, "w") as f:
+                f.write(text)
+        return text
 
     def plot(self, axes=None):
         """The creep curve: creep and slip arcs against the driver torque, the gross-slip torque

@@ -104,3 +104,39 @@ def test_the_json_is_strict(capsys):
     out = json.loads(text, parse_constant=lambda c: pytest.fail(f"non-strict JSON constant {c}"))
     assert out["max_torque"] is None and out["slips_first"] is None
     assert [s["tension"] for s in out["spans"]] == pytest.approx([1e-3] * 3, rel=1e-12)
+
+
+def test_drive_sweep_runs_from_no_load_to_gross_slip(capsys):
+    """By default the factors run from 0 to lambda*: the first row carries no torque (every span at
+    the pretension, no slip), the last is the gross-slip state of string_drive's max_torque, its
+    slip arc filling the binding pulley's wrap."""
+    assert main(["drive-sweep", str(EXAMPLE), "--n", "5"]) == 0
+    text = capsys.readouterr().out
+    lines = text.splitlines()
+    names = lines[0].split(",")
+    rows = [dict(zip(names, map(float, line.split(",")))) for line in lines[1:]]
+    drive = co.BeltDrive.from_toml(EXAMPLE)
+    sol = co.string_drive(drive)
+    assert len(rows) == 5 and rows[0]["factor"] == 0.0 and rows[0]["driver_torque"] == 0.0
+    assert all(abs(rows[0][f"T{j}"] / drive.pretension - 1) < 1e-12 for j in range(3))
+    assert rows[-1]["at_limit"] == 1 and sum(r["at_limit"] for r in rows) == 1
+    assert abs(rows[-1]["driver_torque"] / sol.max_torque - 1) < 1e-12
+    first = sol.slips_first
+    assert abs(rows[-1][f"slip{first}"] / sol.contacts[first].wrap - 1) < 1e-12
+
+
+def test_drive_sweep_past_gross_slip_says_so_and_writes_its_files(tmp_path):
+    out, plot = tmp_path / "s.csv", tmp_path / "s.png"
+    proc = _cli("drive-sweep", str(EXAMPLE), "--factors", "0", "6", "--n", "4", "--out", str(out), "--plot", str(plot))
+    assert proc.returncode == 0 and "gross slip at 4.3907 times the loads" in proc.stderr
+    table = out.read_text().splitlines()
+    # factors 0, 2, 4 solved, then the gross-slip row in place of 6 (beyond lambda* = 4.39)
+    assert [float(r.split(",")[0]) for r in table[1:-1]] == [0.0, 2.0, 4.0] and table[-1].endswith(",1")
+    assert plot.stat().st_size > 0
+
+
+@pytest.mark.parametrize("argv, words", [(["--factors", "2", "1"], "--factors must be 0 <= MIN < MAX"),
+                                         (["--n", "1"], "--n must be >= 2")])
+def test_drive_sweep_refuses_a_bad_range(argv, words):
+    proc = _cli("drive-sweep", str(EXAMPLE), *argv)
+    assert proc.returncode == 2 and words in proc.stderr and "Traceback" not in proc.stderr

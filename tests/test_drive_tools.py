@@ -268,3 +268,13 @@ def test_a_frictionless_si_drive_says_why_it_slips():
     bare = [replace(SI_PULLEYS[0], mu=0.0), *SI_PULLEYS[1:]]
     with pytest.raises(co.NoEquilibriumError, match=r"it has no friction \(mu = 0\)"):
         co.drive_si(STEEL, bare, pretension=20.0)
+
+
+def test_a_drive_sweep_csv_reads_back_to_its_table(tmp_path):
+    res = co.sweep_drive(co.BeltDrive.from_toml(ROOT / "examples" / "drive.toml"), np.arange(0, 6.5, 1))
+    path = tmp_path / "sweep.csv"
+    text = res.to_csv(path)
+    back = np.genfromtxt(path, delimiter=",", names=True)
+    assert path.read_text() == text and list(back.dtype.names) == list(res.columns())
+    for name, column in res.columns().items():
+        assert np.array_equal(back[name], np.asarray(column, dtype=float))  # 17 digits: to the bit
