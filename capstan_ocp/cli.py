@@ -33,6 +33,7 @@ sweep commands :mod:`capstan_ocp.cli_sweeps`'.
 from __future__ import annotations
 
 import importlib
+import math
 import os
 import sys
 import warnings
@@ -136,7 +137,7 @@ def _drive_sweep(args) -> int:
         lo, hi = 0.0, top
     else:
         lo, hi = args.factors
-        if not 0 <= lo < hi:
+        if not (math.isfinite(hi) and 0 <= lo < hi):
             raise ValueError(f"--factors must be 0 <= MIN < MAX (factors on the file's load torques), got {lo} {hi}")
     res = sweep_drive(drive, np.linspace(lo, hi, args.n))
     if args.plot:
@@ -166,8 +167,11 @@ def _drive(args) -> str:
     drive = BeltDrive.from_toml(args.file)
     if args.torque is not None:
         unit = drive.driver_torque
+        if not math.isfinite(args.torque):
+            raise ValueError(f"--torque must be a finite number (the driver's torque, EA H), got {args.torque}")
         if unit == 0:  # nothing to scale: the file's loads set the shares of the driver's torque
-            raise ValueError(f"--torque needs a load torque to scale: {args.file} gives no pulley a torque")
+            raise ValueError(f"--torque needs load torques to scale: in {args.file} they ask a driver torque of 0 "
+                             f"(no pulley has a torque, or the torques cancel)")
         if args.torque < 0:
             raise ValueError(f"--torque must be >= 0 (the driver's torque, EA H), got {args.torque}")
         drive = scaled_drive(drive, args.torque / unit)

@@ -66,6 +66,9 @@ def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None
                                              method=method, stability=False, alternatives=alternatives)
             sol = _from_route(found, scene)
             others = [_from_route(a, scene) for a in found.alternatives]
+            for a, route_alt in zip(others, found.alternatives):  # how each was found, as the route's keep it
+                if "start" in route_alt.stats:
+                    a.stats["start"] = route_alt.stats["start"]
             coarse = None if found.coarse is None else _rung_scalars(found.coarse)
         except CapstanError as exc:
             return None, exc

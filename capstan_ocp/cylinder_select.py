@@ -24,7 +24,6 @@ import math
 import numpy as np
 
 from .continuation import follow, line_scenes
-from .cylinder_as_route import by_the_route_driver
 from .cylinder_rungs import cold_by_steps, refine_to, returned
 from .errors import CapstanError, ConvergenceError, NoEquilibriumError, ToleranceNotReached, detail_of
 from .guess import transition_guess
@@ -153,11 +152,8 @@ def by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol, 
         reached = _by_the_loading_path(scene, mesh, method)  # the last start of the rule's second way
         if reached is not None:
             return returned(reached, error, method)
-    if route_failure is None and not scene.static and contact is None and sign_conditions == "margins" \
-            and guess is None:
-        found, route_failure = by_the_route_driver(scene, mesh, error, tol, method)
-        if found is not None:
-            return found
+    # (A call that is a one-pulley route, cylinder_as_route.as_a_route, has been solved as one before
+    # it came here: route_failure is what that solve raised.)
     if route_failure is not None:
         reasons.append(f"the one-pulley route's solve: {detail_of(route_failure)}")
         converged = converged or isinstance(route_failure, NoEquilibriumError)

@@ -342,10 +342,12 @@ def _decreasing_root(f, lo: float, scale: float, size: float, rtol: float = 1e-1
 
 def gross_slip_reason(mu: float, max_factor: float, wrap: float) -> str:
     """Why the pulley that slips first cannot hold the loads, in words (a refusal's clause, for
-    :func:`string_drive` and :func:`capstan_ocp.drive_si` alike): no friction, no tension, or a
-    slip arc that would pass its wrap (in rad)."""
+    :func:`string_drive` and :func:`capstan_ocp.drive_si` alike): no friction, no wrap, no tension,
+    or a slip arc that would pass its wrap (in rad)."""
     if mu == 0:
         return "it has no friction (mu = 0)"
+    if wrap == 0:
+        return "the belt does not wrap it (a wrap of 0 rad holds no torque)"
     if max_factor == 0:
         return ("the belt carries no tension to hold a torque (no pretension, or the centrifugal tension "
                 "takes all of it)")

@@ -12,8 +12,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .drive_string import gross_slip, string_drive
-from .drives import BeltDrive
+from .drive_string import gross_slip, gross_slip_reason, string_drive
+from .drives import BeltDrive, drive_loop
 from .errors import NoEquilibriumError
 
 __all__ = ["DriveSweep", "sweep_drive", "scaled_drive"]
@@ -222,15 +222,17 @@ def sweep_drive(drive: BeltDrive, factors, limit: bool = True) -> DriveSweep:
             solutions.append(end[1])
             at_limit = True
     held = np.array(held)
+    why = gross_slip_reason(drive.pulleys[first].mu, lam, drive_loop(drive.pulleys).wraps[first])
     if not solutions:
         raise NoEquilibriumError(f"gross slip: every factor is beyond the limit {lam:.6g} times the loads "
-                                 f"(pulley {first} slips first)")
+                                 f"(pulley {first} slips first: {why})")
     max_torque = lam * drive.driver_torque  # (the driver's torque is linear in the factor)
     stopped = None
     if beyond.size:
-        stopped = (f"gross slip at {lam:.6g} times the loads (driver torque {max_torque:.6g} EA H): pulley {first}'s "
-                   f"slip arc fills its wrap; {beyond.size} factor{'s' * (beyond.size != 1)} from {beyond[0]:.6g} "
-                   f"not solved")
+        clause = (f"pulley {first}'s slip arc fills its wrap" if why.startswith("its slip arc")
+                  else f"pulley {first} holds no torque: {why}")
+        stopped = (f"gross slip at {lam:.6g} times the loads (driver torque {max_torque:.6g} EA H): {clause}; "
+                   f"{beyond.size} factor{'s' * (beyond.size != 1)} from {beyond[0]:.6g} not solved")
     rows = lambda get: np.array([get(s) for s in solutions], dtype=float)  # noqa: E731
     return DriveSweep(drive, held, tuple(solutions), rows(lambda s: s.driver_torque), rows(lambda s: s.tensions),
                       rows(lambda s: [c.slip for c in s.contacts]), rows(lambda s: [c.adhesion for c in s.contacts]),

@@ -338,7 +338,7 @@ def found_by(start: str) -> str:
 def tested_words(other) -> str:
     """What a :class:`capstan_ocp.MultipleEquilibriaWarning` says of the other equilibrium's stability:
     its verdict where the stability rule tested it, else how to test it (admissible is not stable)."""
-    report = getattr(other, "_stability", None)
+    report = other.tested
     if report is None:
         return ", its stability not tested (sol.alternatives[0].stable tests it)"
     return f", stable = {report.stable}"

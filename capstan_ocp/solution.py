@@ -359,7 +359,7 @@ class Solution(Tested, Saved):
             mine = ("the one the stability rule returns" if self.stats.get("chosen") == "stable alternative"
                     else "the one selected")
             # (its stability only where already tested: a summary does not run the test)
-            tested = "" if other._stability is None else f", stable {other._stability.stable}"
+            tested = "" if other.tested is None else f", stable {other.tested.stable}"
             lines.append(f"  also     {other.regime}, fl/f0={other.ratio:.10g}, {where}: another admissible "
                          f"equilibrium{tested} (the answer above is {mine})")
         return "\n".join(lines)

@@ -187,3 +187,9 @@ class Tested:
         """True, False, or None (marginal, or no criterion applies): ``self.stability.stable``."""
         return self.stability.stable
 
+    @property
+    def tested(self):
+        """The stability report if the test has run (on access to ``stability`` or ``stable``, or by
+        the stability rule), else None: what a summary or a warning may quote without running it."""
+        return self._stability
+

@@ -90,6 +90,7 @@ def test_a_bad_file_exits_2_with_one_line_naming_the_key(text, words, tmp_path):
 
 @pytest.mark.parametrize("argv, words", [(["drive", "missing.toml"], "cannot read it"),
                                          (["drive", str(EXAMPLE), "--torque", "-1"], "--torque must be >= 0"),
+                                         (["drive", str(EXAMPLE), "--torque", "nan"], "--torque must be a finite number"),
                                          (["drive", str(EXAMPLE), "--plot", "x.nope"], "no picture format .nope")])
 def test_bad_arguments_exit_2(argv, words, capsys):
     assert main(argv) == 2
@@ -136,6 +137,7 @@ def test_drive_sweep_past_gross_slip_says_so_and_writes_its_files(tmp_path):
 
 
 @pytest.mark.parametrize("argv, words", [(["--factors", "2", "1"], "--factors must be 0 <= MIN < MAX"),
+                                         (["--factors", "0", "inf"], "--factors must be 0 <= MIN < MAX"),
                                          (["--n", "1"], "--n must be >= 2")])
 def test_drive_sweep_refuses_a_bad_range(argv, words):
     proc = _cli("drive-sweep", str(EXAMPLE), *argv)

@@ -444,3 +444,16 @@ def test_the_drive_modules_sit_on_top_of_the_routes():
     for path in root.glob("*.py"):
         if path.name not in ("drives.py", "drive_string.py", "__init__.py", *on_top):
             assert not imported(path) & {"drives", "drive_string"}, path.name
+
+
+def test_a_load_on_a_pulley_the_belt_does_not_wrap_is_refused_with_that_reason():
+    """Three equal pulleys in a line: the belt runs straight past the middle one (wraps pi, 0, pi).
+    A torque there cannot be held by any tension (mu * wrap = 0): refused, saying so, and a sweep
+    of it stops at the factor 0 with the same reason."""
+    drive = co.BeltDrive([co.Pulley((0.0, 0.0), 20.0, 0.3), co.Pulley((100.0, 0.0), 20.0, 0.3, torque=1e-3),
+                          co.Pulley((200.0, 0.0), 20.0, 0.3)], pretension=1e-3)
+    assert np.allclose(drive.loop.wraps, [math.pi, 0.0, math.pi], atol=1e-12)
+    with pytest.raises(co.NoEquilibriumError, match=r"pulley 1 cannot transmit these torques, the belt does not wrap it"):
+        co.string_drive(drive)
+    res = co.sweep_drive(drive, [0.0, 1.0])
+    assert "pulley 1 holds no torque: the belt does not wrap it" in res.stopped

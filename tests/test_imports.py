@@ -24,7 +24,8 @@ HEAVY = ("matplotlib", "pandas", "scipy", "tqdm", "dask", "xarray", "IPython", "
 UNUSED = ("capstan_ocp.plotting", "capstan_ocp.plot_routes", "capstan_ocp.plot_sweeps", "capstan_ocp.plot_parts",
           "capstan_ocp.label_placer", "capstan_ocp.sweeps", "capstan_ocp.fit", "capstan_ocp.fit_result",
           "capstan_ocp.units", "capstan_ocp.belts", "capstan_ocp.si_messages", "capstan_ocp.reference",
-          "capstan_ocp.peer_bvp", "capstan_ocp.whole_rod", "capstan_ocp.files")
+          "capstan_ocp.peer_bvp", "capstan_ocp.whole_rod", "capstan_ocp.files", "capstan_ocp.drives",
+          "capstan_ocp.drive_string", "capstan_ocp.drive_sweeps", "capstan_ocp.drive_units", "capstan_ocp.plot_drives")
 
 
 def _run(code: str) -> dict:

@@ -278,10 +278,11 @@ def test_solve_finds_the_sweeps_equilibrium(degrees):
 
 
 def test_a_second_equilibrium_is_reported():
-    """phi = 300 degrees, f0 = 5.6e-4: the branch through f0* (s_a = 32.8, fl/f0 = 3.166) and the
+    """phi = 300 degrees, f0 = 5.62e-4: the branch through f0* (s_a = 32.8, fl/f0 = 3.166) and the
     string route's all-point start's (s_a = 15.5, fl/f0 = 0.605, which small loads reach) are both
-    admissible. The latter is unstable, the other undecided by the dead-friction test (docs/stability.md):
-    solve returns the latter, the former its alternative, with a StabilityWarning."""
+    admissible. The selection finds the latter, which is unstable; the former is undecided by the
+    dead-friction test (docs/stability.md): solve returns the former, the latter its alternative,
+    with a StabilityWarning."""
     with pytest.warns(co.StabilityWarning, match="is unstable"):
         sol = co.solve(5.62e-4, 5.0, 0.35, phi=300 * DEG)
     assert sol.stable is None and sol.regime == "point" and sol.admissible
