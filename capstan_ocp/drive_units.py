@@ -95,10 +95,11 @@ class DriveSIResult:
         return "DriveSIResult " + self.summary()
 
 
-def _check_in_si(belt: Belt, pulleys, driver: int, pretension, speed: float, density) -> None:
+def _check_in_si(belt: Belt, pulleys, driver: int, pretension, length, speed: float, density) -> None:
     """What :class:`capstan_ocp.BeltDrive` would refuse in units of H and EA, said in SI units first:
-    a torque on the driver (N m), two pulleys that overlap (m), a speed past the one at which the
-    belt leaves the pulleys (m/s)."""
+    a torque on the driver (N m), two pulleys that overlap (m), both or neither of the pretension
+    (N) and the length (m), a length past the loop's (m), a speed past the one at which the belt
+    leaves the pulleys (m/s)."""
     if isinstance(driver, int) and 0 <= driver < len(pulleys) and pulleys[driver].torque != 0:
         raise ValueError(f"the driver (pulley {driver}) has torque = {pulleys[driver].torque:.6g} N m: its torque "
                          f"is the unknown that balances the loads; give torque= on the other pulleys only")
@@ -110,12 +111,25 @@ def _check_in_si(belt: Belt, pulleys, driver: int, pretension, speed: float, den
             if gap < reach:
                 raise ValueError(f"pulleys {i} and {j} overlap: their centres are {gap:.6g} m apart, less than "
                                  f"{reach:.6g} m (half of each diameter plus half the belt's thickness, each)")
-    if speed > 0 and pretension is not None and density is not None:
-        t0 = pretension / belt.EA
+    if (pretension is None) == (length is None):
+        raise ValueError("give exactly one of pretension (the span tension at zero torque, N, >= 0) and length "
+                         "(the belt's unstretched length, m)")
+    t0 = None if pretension is None else pretension / belt.EA
+    if length is not None:
+        H = belt.H
+        scaled = [Pulley((p.center[0] / H, p.center[1] / H), p.d / H, p.mu, p.side) for p in pulleys]
+        loop_m = drive_loop(scaled).length * H  # the belt's centre line over the pulleys, m
+        if not 0 < check_finite("length", length) <= loop_m:
+            raise ValueError(f"length must be in (0, {loop_m:.10g}] m (the loop's length over these pulleys: a "
+                             f"longer belt is slack), got {length} m")
+        t0 = loop_m / length - 1.0  # the strain that stretches it over the loop, at zero torque
+    if speed > 0 and density is not None:
         v_max = math.sqrt(t0 / (1.0 + t0)) * math.sqrt(belt.E / density)
         if speed >= v_max:
-            raise ValueError(f"speed must be below {v_max:.6g} m/s for a pretension of {pretension:.6g} N, where "
-                             f"the centrifugal tension takes all of it and the belt leaves the pulleys; got {speed:.6g} m/s")
+            at = (f"a pretension of {pretension:.6g} N" if pretension is not None else
+                  f"a belt of {length:.6g} m (a pretension of {t0 * belt.EA:.6g} N)")
+            raise ValueError(f"speed must be below {v_max:.6g} m/s for {at}, where the centrifugal tension takes "
+                             f"all of it and the belt leaves the pulleys; got {speed:.6g} m/s")
 
 
 def drive_si(belt: Belt, pulleys, driver: int = 0, *, pretension: float | None = None,
@@ -181,7 +195,7 @@ def drive_si(belt: Belt, pulleys, driver: int = 0, *, pretension: float | None =
         w = v / math.sqrt(belt.E / density)
     if pretension is not None and check_finite("pretension", pretension) < 0:
         raise ValueError(f"pretension must be >= 0 (N), got {pretension}")
-    _check_in_si(belt, pulleys, driver, pretension, v, density)
+    _check_in_si(belt, pulleys, driver, pretension, length, v, density)
     scaled = [Pulley((p.center[0] / H, p.center[1] / H), p.d / H, p.mu, p.side, p.torque / (EA * H)) for p in pulleys]
     try:
         drive = BeltDrive(scaled, driver, None if pretension is None else pretension / EA,

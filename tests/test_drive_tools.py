@@ -278,3 +278,28 @@ def test_a_drive_sweep_csv_reads_back_to_its_table(tmp_path):
     assert path.read_text() == text and list(back.dtype.names) == list(res.columns())
     for name, column in res.columns().items():
         assert np.array_equal(back[name], np.asarray(column, dtype=float))  # 17 digits: to the bit
+
+
+def test_a_drive_given_by_its_length_is_refused_in_si_as_well():
+    """With length= the checks of BeltDrive come in metres too: both or neither of pretension and
+    length, a belt longer than the loop (slack), and the speed limit from the pretension that the
+    length sets, T0 = L_loop / L - 1."""
+    from capstan_ocp.drives import drive_loop
+
+    H = STEEL.H
+    loop_m = drive_loop([Pulley((p.center[0] / H, p.center[1] / H), p.d / H, p.mu, p.side)
+                         for p in SI_PULLEYS]).length * H
+    with pytest.raises(ValueError, match=r"give exactly one of pretension \(.*N.*\) and length \(.*m\)"):
+        co.drive_si(STEEL, SI_PULLEYS, pretension=20.0, length=loop_m)
+    with pytest.raises(ValueError, match=r"give exactly one"):
+        co.drive_si(STEEL, SI_PULLEYS)
+    with pytest.raises(ValueError, match=rf"length must be in \(0, {loop_m:.10g}\] m"):
+        co.drive_si(STEEL, SI_PULLEYS, length=1.001 * loop_m)
+    length = loop_m / (1 + 20.0 / STEEL.EA)  # the belt that 20 N stretches over the loop
+    t0 = loop_m / length - 1
+    v_max = math.sqrt(t0 / (1 + t0)) * math.sqrt(STEEL.E / 7850.0)
+    with pytest.raises(ValueError, match=rf"speed must be below {v_max:.6g} m/s for a belt of"):
+        co.drive_si(STEEL, SI_PULLEYS, length=length, speed=1.01 * v_max, density=7850.0)
+    by_length = co.drive_si(STEEL, SI_PULLEYS, length=length)
+    by_tension = co.drive_si(STEEL, SI_PULLEYS, pretension=20.0)
+    assert np.allclose(by_length.tensions_N, by_tension.tensions_N, rtol=1e-9)
