@@ -25,7 +25,7 @@ _LAZY = {
     "drive_sweeps": ("DriveSweep", "sweep_drive"),
     "drive_units": ("DriveSIResult", "drive_si"),
     "drives": ("BeltDrive",),
-    "errors": ("CapstanError", "CompressionWarning", "ConvergenceError", "MultipleEquilibriaWarning",
+    "errors": ("CapstanError", "CompressionWarning", "ConvergenceError", "CrossedBeltWarning", "MultipleEquilibriaWarning",
                "NoEquilibriumError", "StabilityWarning", "StrainWarning", "ToleranceNotReached",
                "UnstableEquilibriumError", "UntouchedPulleyWarning"),
     "fit": ("fit_friction",),
@@ -72,7 +72,7 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .drive_sweeps import DriveSweep, sweep_drive
     from .drive_units import DriveSIResult, drive_si
     from .drives import BeltDrive
-    from .errors import (CapstanError, CompressionWarning, ConvergenceError, MultipleEquilibriaWarning,
+    from .errors import (CapstanError, CompressionWarning, ConvergenceError, CrossedBeltWarning, MultipleEquilibriaWarning,
                          NoEquilibriumError, StabilityWarning, StrainWarning, ToleranceNotReached,
                          UnstableEquilibriumError, UntouchedPulleyWarning)
     from .fit import fit_friction

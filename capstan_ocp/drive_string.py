@@ -36,12 +36,13 @@ At a belt speed ``w`` (:class:`capstan_ocp.BeltDrive`'s ``speed``) the momentum 
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
-from .drives import BeltDrive, DriveLoop
-from .errors import ConvergenceError, NoEquilibriumError
+from .drives import BeltDrive, DriveLoop, crossed_spans
+from .errors import ConvergenceError, CrossedBeltWarning, NoEquilibriumError
 
 __all__ = ["DriveSpan", "DriveContact", "DriveSolution", "string_drive", "gross_slip", "span_offsets",
            "unstretched_length"]
@@ -401,6 +402,13 @@ def string_drive(drive: BeltDrive) -> DriveSolution:
     if not isinstance(drive, BeltDrive):
         raise ValueError(f"drive must be a capstan_ocp.BeltDrive, got {type(drive).__name__}")
     loop = drive.loop
+    crossed = crossed_spans(loop)
+    if crossed:
+        pairs = ", ".join(f"{j} and {k}" for j, k in crossed)
+        warnings.warn(CrossedBeltWarning(
+            f"spans {pairs} of the loop cross: the belt would touch itself there, which the model does not "
+            f"include (a crossed belt, or a loop that winds round twice: wraps sum to {loop.wraps.sum():.6g} rad)"),
+            stacklevel=2)
     p, n, d = drive.pulleys, len(drive.pulleys), drive.driver
     R, beta = loop.radii, loop.wraps
     mu = np.array([q.mu for q in p])

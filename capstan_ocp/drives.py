@@ -72,6 +72,30 @@ class DriveLoop:
         return np.column_stack([np.cos(self.directions), np.sin(self.directions)])
 
 
+def crossed_spans(loop: DriveLoop) -> list:
+    """The pairs ``(j, k)`` of the loop's spans that cross each other, ``j < k``.
+
+    Span j runs from pulley j's lift-off point to pulley j+1's touch-down point (cyclically). Two
+    spans cross when each one's end points lie strictly on opposite sides of the other's line
+    (neighbours too: the spans into and out of a pulley wrapped past half a turn can cross below
+    it, and the two spans of a crossed two-pulley belt are each other's neighbours): the signs of the cross products ``(b - a) x (c - a)`` and ``(b - a) x
+    (d - a)`` differ, and those of ``(d - c) x (a - c)`` and ``(d - c) x (b - c)`` too.
+    """
+    n = len(loop.pulleys)
+    ends = [(loop.liftoff[j], loop.touchdown[(j + 1) % n]) for j in range(n)]
+
+    def side(a, b, c):
+        return float(np.sign((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])))
+
+    out = []
+    for j in range(n):
+        for k in range(j + 1, n):
+            (a, b), (c, d) = ends[j], ends[k]
+            if side(a, b, c) * side(a, b, d) < 0 and side(c, d, a) * side(c, d, b) < 0:
+                out.append((j, k))
+    return out
+
+
 def drive_loop(pulleys) -> DriveLoop:
     """The closed loop's string geometry over ``pulleys``, in the order the belt meets them.
 

@@ -123,6 +123,12 @@ def strain_warning(tension: float, extensible: bool) -> StrainWarning | None:
                          f"model ignores (above {100 * STRAIN_LIMIT:g}%): solve with extensible=True")
 
 
+class CrossedBeltWarning(UserWarning):
+    """Two spans of a belt drive's loop cross (:func:`capstan_ocp.drives.crossed_spans`): a crossed
+    belt, or a loop that winds round twice. The belt would touch itself where they cross; the
+    model has no such contact, and the answer is that of spans that pass through each other."""
+
+
 class UntouchedPulleyWarning(UserWarning):
     """:func:`capstan_ocp.solve_route`'s answer does not touch a pulley that the string route wraps.
 

@@ -457,3 +457,29 @@ def test_a_load_on_a_pulley_the_belt_does_not_wrap_is_refused_with_that_reason()
         co.string_drive(drive)
     res = co.sweep_drive(drive, [0.0, 1.0])
     assert "pulley 1 holds no torque: the belt does not wrap it" in res.stopped
+
+
+def test_spans_that_cross_are_warned_of():
+    """A crossed two-pulley belt (one pulley on each side of the belt) has spans that cross midway
+    between equal pulleys; a loop through an idler on the wrong side winds round twice (its wraps
+    sum to 4 pi). Both warn with CrossedBeltWarning; the open serpentine of the example does not."""
+    from capstan_ocp.drives import crossed_spans
+
+    crossed = co.BeltDrive([co.Pulley((0.0, 0.0), 100.0, 0.3, "right"),
+                            co.Pulley((400.0, 0.0), 100.0, 0.3, "left", torque=1e-2)], pretension=1e-3)
+    assert crossed_spans(crossed.loop) == [(0, 1)]
+    # the two spans are mirror images through the midpoint (200, 0), where they cross
+    (a, b), (c, d) = ((crossed.loop.liftoff[j], crossed.loop.touchdown[(j + 1) % 2]) for j in range(2))
+    assert np.allclose((a + b) / 2, (200.0, 0.0)) and np.allclose((c + d) / 2, (200.0, 0.0))
+    with pytest.warns(co.CrossedBeltWarning, match="spans 0 and 1 of the loop cross"):
+        co.string_drive(crossed)
+    twice = co.BeltDrive([co.Pulley((0.0, 0.0), 100.0, 0.3), co.Pulley((400.0, 0.0), 200.0, 0.3, torque=2e-2),
+                          co.Pulley((200.0, 0.0), 60.0, 0.3)], pretension=1e-3)
+    assert math.isclose(twice.loop.wraps.sum(), 4 * math.pi, rel_tol=1e-12)
+    with pytest.warns(co.CrossedBeltWarning, match="winds round twice"):
+        co.string_drive(twice)
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", co.CrossedBeltWarning)
+        co.string_drive(co.BeltDrive.from_toml(pathlib.Path(__file__).resolve().parents[1] / "examples" / "drive.toml"))
