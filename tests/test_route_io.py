@@ -54,12 +54,14 @@ def test_a_route_file_without_ell_has_the_length_of_a_call_without_it(tmp_path):
     assert co.RouteScene.of(scene) == scene and co.RouteScene.of(SHORT, xi=0.05).ell == scene.ell
 
 
-def test_route_from_toml_is_deprecated_and_still_gives_the_pair(tmp_path):
+def test_route_from_toml_is_removed(tmp_path):
+    """Deprecated in 0.8 (it returned a (Route, dict) pair whose dict a caller could drop), removed in
+    0.9: a route file loads into one RouteScene."""
+    assert not hasattr(Route, "from_toml")
     path = tmp_path / "route.toml"
     path.write_text(ROUTE_TOML)
-    with pytest.warns(DeprecationWarning, match=r"RouteScene.from_toml\(path\)"):
-        route, rod = Route.from_toml(path)
-    assert route == SHORT and rod == {"ell": 120.0}
+    scene = co.RouteScene.from_toml(path)
+    assert scene.route == SHORT and scene.ell == 120.0
 
 
 @pytest.mark.parametrize("kw, match", [({"xi": 0.0}, "xi must be > 0"), ({"ell": -1.0}, "ell must be > 0"),
