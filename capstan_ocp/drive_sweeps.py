@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .drive_string import gross_slip, gross_slip_reason, string_drive
-from .drives import BeltDrive, drive_loop
+from .drives import BeltDrive
 from .errors import NoEquilibriumError
 
 __all__ = ["DriveSweep", "sweep_drive", "scaled_drive"]
@@ -222,7 +222,7 @@ def sweep_drive(drive: BeltDrive, factors, limit: bool = True) -> DriveSweep:
             solutions.append(end[1])
             at_limit = True
     held = np.array(held)
-    why = gross_slip_reason(drive.pulleys[first].mu, lam, drive_loop(drive.pulleys).wraps[first])
+    why = gross_slip_reason(drive.pulleys[first].mu, lam, drive.loop.wraps[first])
     if not solutions:
         raise NoEquilibriumError(f"gross slip: every factor is beyond the limit {lam:.6g} times the loads "
                                  f"(pulley {first} slips first: {why})")

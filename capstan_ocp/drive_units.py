@@ -204,7 +204,7 @@ def drive_si(belt: Belt, pulleys, driver: int = 0, *, pretension: float | None =
         raise ValueError(f"{exc} (the drive in units of the belt's H = {H:.4g} m and EA = {EA:.4g} N)") from None
     lam, first = gross_slip(drive)
     if lam is not None and lam < 1.0:
-        why = gross_slip_reason(pulleys[first].mu, lam, drive_loop(drive.pulleys).wraps[first])
+        why = gross_slip_reason(pulleys[first].mu, lam, drive.loop.wraps[first])
         raise NoEquilibriumError(f"gross slip: pulley {first} cannot transmit these torques, {why}; the drive holds "
                                  f"at most "
                                  f"{lam:.6g} times them (a driver torque of "

@@ -206,6 +206,7 @@ class BeltDrive:
             raise ValueError("give exactly one of pretension (the span tension at zero torque, units of EA, >= 0) "
                              "and length (the belt's unstretched length, thicknesses)")
         loop = drive_loop(pulleys)
+        object.__setattr__(self, "_loop", loop)  # (not a field: the pulleys' geometry, built once)
         if self.pretension is not None:
             t0 = check_finite("pretension", self.pretension)
             if t0 < 0:
@@ -227,8 +228,8 @@ class BeltDrive:
 
     @property
     def loop(self) -> DriveLoop:
-        """The loop's string geometry (:func:`drive_loop`)."""
-        return drive_loop(self.pulleys)
+        """The loop's string geometry (:func:`drive_loop`), built once, when the drive is checked."""
+        return self._loop
 
     @property
     def unstretched_length(self) -> float:
