@@ -499,14 +499,16 @@ def _cached_route(regime: Regime, mesh: Mesh, form: Formulation) -> Problem:
     return assemble(regime, mesh, form)
 
 
-def route_problem(regime: Regime, mesh: Mesh = Mesh(), free_f0: bool = False, extensible: bool = False) -> Problem:
+def route_problem(regime: Regime, mesh: Mesh = Mesh(), free_f0: bool = False, extensible: bool = False,
+                  sign_conditions: str = "margins") -> Problem:
     """The cached problem of a route's regime (:func:`capstan_ocp.regimes.route_regime`) on a mesh.
 
     The route's geometry (centres, radii, mu, sides, pull directions) is in the parameters, so
-    one problem serves every route with the same contact kinds and frictions.
+    one problem serves every route with the same contact kinds and frictions. ``sign_conditions``:
+    see :class:`~capstan_ocp.builder.Formulation`.
     """
     with CASADI_LOCK:
-        return _cached_route(regime, mesh, Formulation(bool(free_f0), bool(extensible)))
+        return _cached_route(regime, mesh, Formulation(bool(free_f0), bool(extensible), sign_conditions))
 
 
 def problem(regime_name: str, mesh: Mesh = Mesh(), free_f0: bool = False, extensible: bool = False,

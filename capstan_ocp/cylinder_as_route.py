@@ -9,19 +9,19 @@ takes no iteration (:func:`by_the_route_driver`). The cylinder's own selection,
 """
 from __future__ import annotations
 
-import math
 import time
 import warnings
-from types import SimpleNamespace
 
 import numpy as np
 
-from .assembler import NEWTON_OPTIONS, problem
-from .cylinder_rungs import refine_to, returned
+from .assembler import NEWTON_OPTIONS, problem, route_problem
+from .cylinder_rungs import LADDER_START
 from .errors import CapstanError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning, UntouchedPulleyWarning
 from .mesh import Mesh
-from .regime_solve import differences, finish_solution, nlp_scalars
-from .regimes import regime_for
+from .regime_solve import finish_solution, nlp_scalars
+from .regimes import regime_for, route_regime
+from .route_paths import route_params
+from .route_results import RouteSolution, route_solution
 from . import route_solver  # (route_solver.solve_route looked up at the call: a test's patch of it holds here too)
 from .routes import Route
 from .scene import Scene
@@ -30,47 +30,54 @@ from .solution import Solution
 __all__ = ["as_a_route", "by_the_route_driver"]
 
 
-def as_a_route(scene: Scene, contact, guess, method: str, sign_conditions: str) -> bool:
-    """Whether :func:`capstan_ocp.solve` solves the scene as a one-pulley route: a sliding scene, the regime
-    selected (no ``contact``), from cold (no ``guess``), with the sign conditions as margins, under
-    either ``method`` (``"ipopt"``: the route's solves all by IPOPT, the independent check of the
-    default path).
+def as_a_route(scene: Scene) -> bool:
+    """Whether :func:`capstan_ocp.solve` solves the scene as a one-pulley route: every sliding scene,
+    its regime selected or forced (``contact``), cold or from a ``guess``, with the sign conditions
+    as margins or as NLP constraints, under either ``method`` (``"ipopt"``: the route's solves all
+    by IPOPT, the independent check of the default path).
 
-    The other calls solve one cylinder's regimes in
-    :func:`capstan_ocp.cylinder_select.by_the_cylinder`: the static scene (half a rod, which only
-    a lone cylinder has), a regime forced or warm-started, the sign conditions as NLP constraints.
+    The static scene (half a rod, which only a lone cylinder has) is solved by the cylinder's own
+    regimes, :func:`capstan_ocp.cylinder_select.by_the_cylinder`.
     """
-    return not scene.static and contact is None and guess is None and sign_conditions == "margins"
+    return not scene.static
 
 
 def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None, method: str,
-                        alternatives: bool = True) -> tuple:
+                        alternatives: bool = True, contact: str | None = None, guess: Solution | None = None,
+                        sign_conditions: str = "margins") -> tuple:
     """The scene solved as a one-pulley route (:func:`capstan_ocp.solve_route`): ``(solution, None)``,
     or ``(None, the route solver's exception)``.
 
     The route's selection (the string route's active set, the branches from the transition
-    load) picks the regime; its answer is carried to the cylinder's parameters (tilts) by
-    Newton's method on the same discrete equations, which takes no iteration
-    (:func:`_from_route`). A cold solve's two rungs (IPOPT on the coarsened mesh, Newton on
-    ``mesh``, each graded from the path it starts from) are the pair of the error estimate, as
-    in :func:`capstan_ocp.cylinder_rungs.cold_by_steps`: ``error[q] = |q(mesh) / q(mesh/2) - 1|`` for fl/f0 and each
-    contact arclength.
+    load) picks the regime, or ``contact`` forces it; a ``guess`` (the cylinder's solution) is
+    the route's warm start (:func:`as_route_solution`). The answer is carried to the cylinder's
+    parameters (tilts) by Newton's method on the same discrete equations, which takes no
+    iteration (:func:`_from_route`). The error estimate and the ``tol`` ladder are the route's
+    (:func:`capstan_ocp.route_regime_solve.error_estimate`, :func:`capstan_ocp.route_ladder.to_tolerance`,
+    the ladder from 4 + 8 intervals as the cylinder's always was): a cold solve's two rungs (IPOPT
+    on the coarsened mesh, Newton on ``mesh``, each graded from the path it starts from) are its
+    pair, ``error[q] = |q(mesh) / q(mesh/2) - 1|`` for fl/f0 and each contact arclength.
     """
     t0 = time.perf_counter()
     with warnings.catch_warnings():
         # solve words its own warnings (capstan_ocp.solver._warned)
         warnings.simplefilter("ignore", (MultipleEquilibriaWarning, StrainWarning, UntouchedPulleyWarning))
         try:
+            warm = None if guess is None else as_route_solution(guess)
+            first = mesh if tol is None else Mesh(LADDER_START.arm, LADDER_START.arc, mesh.degree)
             found = route_solver.solve_route(scene.f0, Route.single(scene.d, scene.mu, scene.phi), scene.xi,
-                                             scene.ell, extensible=scene.extensible, mesh=mesh, error=False,
-                                             method=method, stability=False, alternatives=alternatives)
+                                             scene.ell, extensible=scene.extensible, mesh=first, error=error,
+                                             tol=tol, method=method, stability=False, alternatives=alternatives,
+                                             contact=contact, guess=warm, sign_conditions=sign_conditions)
             sol = _from_route(found, scene)
             others = [_from_route(a, scene) for a in found.alternatives]
             for a, route_alt in zip(others, found.alternatives):  # how each was found, as the route's keep it
                 if "start" in route_alt.stats:
                     a.stats["start"] = route_alt.stats["start"]
-            coarse = None if found.coarse is None else _rung_scalars(found.coarse)
         except CapstanError as exc:
+            refused = getattr(exc, "refused", None)
+            if refused is not None:  # a forced regime's inadmissible solution, for the refusal's words
+                exc.refused = _from_route(refused, scene)
             return None, exc
     solve_time = time.perf_counter() - t0
     if not sol.admissible:
@@ -78,41 +85,50 @@ def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None
     sol.alternatives = tuple(a for a in others if a.admissible)
     start = found.stats.get("start", "string route")
     keep = ("status", "iterations", "residual", "method", "polished", "cold_status", "cold_iterations", "cold_mesh",
-            "rounds", "steps", "start")
+            "rounds", "steps", "start", "ladder", "ladder_time", "error_method", "error_time", "sign_conditions")
     sol.stats.update({k: found.stats[k] for k in keep if k in found.stats}, solve_time=solve_time,
                      wall_time=time.perf_counter() - t0)
     cold_mesh = sol.stats.pop("cold_mesh", None)
-    if cold_mesh is None:  # reached by continuation from a search's start (route_starts._searched)
+    if guess is not None and contact is None:  # a warm start: no cold start to tell of
+        sol.stats["start"] = "the guess"
+    elif cold_mesh is None:  # reached by continuation from a search's start (route_starts._searched)
         sol.stats["cold_start"] = f"the one-pulley route's solve ({start})"
     else:
         fine = "ipopt" if method == "ipopt" else "newton"
         then = f", then {fine} on {mesh}" if cold_mesh != mesh else ""
         sol.stats["cold_start"] = (f"ipopt on {cold_mesh} ({found.stats['cold_iterations']} iterations){then} "
                                    f"(the one-pulley route's start: {start})")
-    if tol is not None:
-        return returned(refine_to(scene, sol.regime, tol, sol, mesh.degree, method), False, method), None
-    if error and coarse is not None:
-        sol.error = differences(sol, coarse)
+    # The error estimate is the route's (route_regime_solve.error_estimate, route_ladder.to_tolerance):
+    # the same keys and formulas as the cylinder's, the pair of a cold solve's two rungs (no solve of
+    # its own), a solve on a nested mesh after a warm one, or the last two meshes of the ladder.
+    sol.error = None if found.error is None else dict(found.error)
+    if found.coarse is not None and tol is None and error:
         sol.stats.update(error_time=0.0, error_method=f"compared with {found.coarse.mesh} (the cold start's rung)")
-    return returned(sol, error, method), None
+    return sol, None
 
 
-def _rung_scalars(coarse) -> SimpleNamespace:
-    """What :func:`capstan_ocp.regime_solve.differences` reads of the one-pulley route's coarse rung: fl/f0, the
-    contact arclengths (None where the regime has none) and the wrap.
+def as_route_solution(sol: Solution) -> RouteSolution:
+    """A sliding cylinder's solution as the one-pulley route's: the same unknowns renamed, on the
+    route's NLP (its parameters the pulley and the pull vectors), the inverse of :func:`_from_route`.
 
-    They are the cylinder's numbers without carrying the rung over (:func:`_from_route`, which
-    builds the cylinder's NLP on the coarse mesh for nothing else): the same unknowns and the
-    same expressions (arclengths ``S0 + s0``, ``S0 + s0 + L``) give the same floats, and the
-    ratio is fl/f0 of the same two unknowns.
+    The discrete equations are the same, so the values are the route's solution too; it is not
+    solved again (a warm start checks its residual before any step).
     """
-    c = coarse.contacts[0]
+    regime = route_regime((sol.regime,), (True,))
+    mesh = sol.stats["mesh"]
+    prob = route_problem(regime, mesh, False, sol.extensible)
+    mine = sol.nlp_regime
+    names = {a.name: b.name for a, b in zip(mine.phases + mine.joints, regime.phases + regime.joints)}
 
-    def opt(v):
-        return None if math.isnan(v) else v
+    def renamed(key):
+        head, dot, tail = key.partition(".")
+        return names.get(head, head) + dot + tail
 
-    return SimpleNamespace(ratio=coarse.ratio, f0=coarse.f0, s_a=opt(c.s_a), s_b=opt(c.s_b), s_c=opt(c.s_c),
-                           wrap=c.wrap)
+    route = Route.single(sol.scene.d, sol.scene.mu, sol.scene.phi)
+    params = prob.parameters(route_params(route, sol.f0, sol.xi, sol.ell - sol.cut), sol.widths)
+    w = prob.unknowns.pack({renamed(k): v for k, v in sol.values.items()}, prob.scale_vector(params))
+    return route_solution(route, prob, w, params, sol.sigma, sol.widths, prob.evaluate(w, params), dict(sol.stats),
+                          sol.xi, sol.ell, sol.extensible, sol.cut)
 
 
 def _from_route(found, scene: Scene) -> Solution:

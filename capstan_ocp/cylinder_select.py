@@ -28,7 +28,7 @@ from .cylinder_rungs import cold_by_steps, refine_to, returned
 from .errors import CapstanError, ConvergenceError, NoEquilibriumError, ToleranceNotReached, detail_of
 from .guess import transition_guess
 from .mesh import Mesh
-from .refusals import edge_of, refusal
+from .refusals import SELECT_MESH, arc_shrinks_below, edge_of, refusal, selection_f0_star
 from .regime_solve import DEFAULT_MESH, arc_at_transition, cached_transition, solve_regime
 from .route_starts import LOADING, LOADING_STARTS, SEARCHED
 from .scene import Scene
@@ -63,30 +63,6 @@ def _beyond_a_pole(last: Solution | None, f0: float) -> str | None:
     return None
 
 
-#: The mesh of the transition problem that orders the regimes in :func:`capstan_ocp.solve` (f0* to ~5e-6).
-SELECT_MESH = Mesh(4, 8)
-
-
-def _selection_f0_star(scene: Scene) -> float | None:
-    """f0* to order the regimes: on a coarse mesh, and on the default one within 1e-4 of it.
-
-    The order only says which regime is tried first (the margins of each
-    solution decide), so f0* from the coarse transition problem (accurate to
-    ~5e-6, tests/test_selection.py) orders every load but those next to f0*,
-    for which the default mesh's f0* decides (there both regimes are
-    admissible and the point contact is the answer up to f0*). The raw
-    transition solution serves even if its other margins fail (arms that
-    cross at f0*): it still separates the two regimes.
-    """
-    try:
-        f_star = cached_transition(scene.key, SELECT_MESH, "ipopt").f0
-        if abs(scene.f0 / f_star - 1) < 1e-4:
-            f_star = cached_transition(scene.key, DEFAULT_MESH, "ipopt").f0
-        return f_star
-    except CapstanError:
-        return None
-
-
 def by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol, method: str, sign_conditions: str,
                     route_failure: CapstanError | None) -> Solution:
     """:func:`capstan_ocp.solve` by the cylinder's own selection: the regime on the load's side of f0* first.
@@ -98,9 +74,9 @@ def by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol, 
     if contact is not None:
         order = [contact]
         # A forced arc below f0* is refused without following its branch (edge_of says why).
-        f_star = _selection_f0_star(scene) if contact == "arc" else None
+        f_star = selection_f0_star(scene) if contact == "arc" else None
     else:
-        f_star = _selection_f0_star(scene)
+        f_star = selection_f0_star(scene)
         order = ["point", "arc"] if (f_star is None or scene.f0 <= f_star) else ["arc", "point"]
     reasons, converged, refused = [], False, {}
 
@@ -112,7 +88,7 @@ def by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol, 
         return solve_regime(scene, kind, mesh=mesh, guess=g, method="ipopt", sign_conditions=sign_conditions)
 
     shrinks = (contact == "arc" and guess is None and f_star is not None and scene.f0 < f_star
-               and scene.phi <= math.pi and _arc_shrinks_below(scene))
+               and scene.phi <= math.pi and arc_shrinks_below(scene))
     if shrinks:
         order = []  # no cold start: the arc branch from f0* has a negative wrap below it (edge_of)
         reasons.append(f"arc: below f0*={f_star:.6g}, where the arc branch from f0* has a negative wrap")
@@ -158,7 +134,7 @@ def by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol, 
         reasons.append(f"the one-pulley route's solve: {detail_of(route_failure)}")
         converged = converged or isinstance(route_failure, NoEquilibriumError)
     if contact is not None and f_star is None:
-        f_star = _selection_f0_star(scene)  # (cached) to say on which side of f0* a forced regime was
+        f_star = selection_f0_star(scene)  # (cached) to say on which side of f0* a forced regime was
     edge = edge_of(scene, refused, reasons, f_star, contact, shrinks)
     if edge is None and contact is None and guess is None and tol is None and scene.mu > MU_FROM:
         reached = _by_continuation_in_mu(scene, mesh, method)  # no edge known: the starts may have missed it
@@ -228,24 +204,6 @@ def _followed(values, vary: str, fixed: dict, mesh: Mesh, method: str) -> list:
     continuation's own reasons): None where it found no admissible equilibrium."""
     vals, scenes = line_scenes(values, vary, fixed)
     return follow(vary, vals, scenes, mesh=mesh, error=False, method=method).sols
-
-
-def _arc_shrinks_below(scene: Scene) -> bool:
-    """Whether the arc branch through f0* has a negative wrap just below it: the arc solved at
-    ``f0* (1 - 1e-3)`` from the arc of zero length at f0*
-    (:func:`capstan_ocp.regime_solve.arc_at_transition`), one warm solve on the mesh of the f0* that
-    orders the regimes (:data:`SELECT_MESH`).
-
-    At f0* the wrap is zero; a negative wrap just below says that the branch's wrap grows with the
-    load through zero there, so that below f0* the arc contact would have a negative length.
-    """
-    try:
-        at_star = cached_transition(scene.key, SELECT_MESH, "ipopt")  # (cached: the f0* that orders the regimes)
-        below = solve_regime(scene.with_f0(at_star.f0 * (1 - 1e-3)), "arc", mesh=SELECT_MESH,
-                             guess=arc_at_transition(at_star), method="auto")
-    except CapstanError:
-        return False
-    return below.wrap < 0
 
 
 def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_MESH, *, max_steps: int = 200,

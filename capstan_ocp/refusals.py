@@ -11,9 +11,12 @@ import math
 
 from .edges import edge_sentence, point_branch_end, refused_below
 from .errors import CapstanError, ConvergenceError, NoEquilibriumError, plain_margins
+from .mesh import Mesh
+from .regime_solve import DEFAULT_MESH, arc_at_transition, cached_transition, solve_regime
 from .scene import Scene
 
-__all__ = ["refusal", "edge_of", "refuse_below_the_edge"]
+__all__ = ["refusal", "edge_of", "refuse_below_the_edge", "refuse_a_shrinking_arc", "forced_refusal",
+           "selection_f0_star", "arc_shrinks_below", "SELECT_MESH"]
 
 
 def _scene_words(scene: Scene) -> str:
@@ -25,6 +28,47 @@ def _scene_words(scene: Scene) -> str:
 def _kind_words(contact: str | None) -> str:
     return {"point": "point-contact ", "arc": "arc-contact "}.get(contact, "")
 
+
+#: The mesh of the transition problem that orders the regimes in :func:`capstan_ocp.solve` (f0* to ~5e-6).
+SELECT_MESH = Mesh(4, 8)
+
+
+def selection_f0_star(scene: Scene) -> float | None:
+    """f0* to order the regimes: on a coarse mesh, and on the default one within 1e-4 of it.
+
+    The order only says which regime is tried first (the margins of each
+    solution decide), so f0* from the coarse transition problem (accurate to
+    ~5e-6, tests/test_selection.py) orders every load but those next to f0*,
+    for which the default mesh's f0* decides (there both regimes are
+    admissible and the point contact is the answer up to f0*). The raw
+    transition solution serves even if its other margins fail (arms that
+    cross at f0*): it still separates the two regimes.
+    """
+    try:
+        f_star = cached_transition(scene.key, SELECT_MESH, "ipopt").f0
+        if abs(scene.f0 / f_star - 1) < 1e-4:
+            f_star = cached_transition(scene.key, DEFAULT_MESH, "ipopt").f0
+        return f_star
+    except CapstanError:
+        return None
+
+
+def arc_shrinks_below(scene: Scene) -> bool:
+    """Whether the arc branch through f0* has a negative wrap just below it: the arc solved at
+    ``f0* (1 - 1e-3)`` from the arc of zero length at f0*
+    (:func:`capstan_ocp.regime_solve.arc_at_transition`), one warm solve on the mesh of the f0* that
+    orders the regimes (:data:`SELECT_MESH`).
+
+    At f0* the wrap is zero; a negative wrap just below says that the branch's wrap grows with the
+    load through zero there, so that below f0* the arc contact would have a negative length.
+    """
+    try:
+        at_star = cached_transition(scene.key, SELECT_MESH, "ipopt")  # (cached: the f0* that orders the regimes)
+        below = solve_regime(scene.with_f0(at_star.f0 * (1 - 1e-3)), "arc", mesh=SELECT_MESH,
+                             guess=arc_at_transition(at_star), method="auto")
+    except CapstanError:
+        return False
+    return below.wrap < 0
 
 
 def refuse_below_the_edge(scene: Scene) -> None:
@@ -59,7 +103,7 @@ def edge_of(scene: Scene, refused: dict, reasons: list, f_star: float | None, co
 
     * a forced arc below f0* (``shrinks``): at f0* the arc of zero length is the point contact
       with its curvature bound active, and the arc branch's wrap grows with the load through zero
-      there (``capstan_ocp.cylinder_select._arc_shrinks_below``), so below f0* its contact would have a negative length;
+      there (:func:`arc_shrinks_below`), so below f0* its contact would have a negative length;
     * a forced point contact above f0*: its curvature ``R kappa(a-) + 1`` falls through zero at
       f0*, so above it the arm would enter the cylinder;
     * below the small-load edge of the point branch (:mod:`capstan_ocp.edges`), or its pole
@@ -107,3 +151,32 @@ def refusal(scene: Scene, refused: dict, reasons: list, edge: str | None, conver
     forced = f", the {contact} contact forced" if contact else ""
     return ConvergenceError(f"no start converged at {_scene_words(scene)}{forced}: whether an equilibrium exists "
                             f"there is not known.", detail="no regime converged " + where + "; ".join(reasons))
+
+
+def refuse_a_shrinking_arc(scene: Scene) -> None:
+    """Refuse, before any solve, an arc contact forced below f0* where the arc branch from f0* has a
+    negative wrap (:func:`arc_shrinks_below`), at phi <= pi: no start can reach an admissible arc there.
+
+    Raises
+    ------
+    NoEquilibriumError
+        Naming that edge (:func:`edge_of`).
+    """
+    f_star = selection_f0_star(scene)
+    if f_star is None or not scene.f0 < f_star or scene.phi > math.pi or not arc_shrinks_below(scene):
+        return
+    reasons = [f"arc: below f0*={f_star:.6g}, where the arc branch from f0* has a negative wrap"]
+    raise refusal(scene, {}, reasons, edge_of(scene, {}, reasons, f_star, "arc", True), True, "arc")
+
+
+def forced_refusal(scene: Scene, contact: str, refused, failure: CapstanError) -> CapstanError:
+    """The refusal of a regime forced on the cylinder (``solve(..., contact=...)``), in the words of
+    :func:`refusal`: ``refused`` is the forced regime's inadmissible solution (a
+    :class:`capstan_ocp.Solution`), or None if no start converged; ``failure`` what the solve raised."""
+    f_star = selection_f0_star(scene)
+    if refused is None:
+        reasons = [f"{contact}: {getattr(failure, 'detail', None) or failure}"]
+        return refusal(scene, {}, reasons, edge_of(scene, {}, reasons, f_star, contact), False, contact)
+    found = {contact: refused}
+    reasons = [f"{contact}: violates " + ", ".join(f"{k}={refused.margins[k]:.3g}" for k in refused.violations())]
+    return refusal(scene, found, reasons, edge_of(scene, found, reasons, f_star, contact), True, contact)

@@ -13,12 +13,14 @@ from __future__ import annotations
 import contextlib
 import contextvars
 import math
+import time
 
 import numpy as np
 
 from .assembler import Mesh, Problem, route_problem
 from .collocation import nodes
 from .errors import ConvergenceError, NoEquilibriumError, plain_margins
+from .margins import ADMISSIBILITY_TOL
 from .regimes import route_regime
 from .route_paths import Path, cut_of, layout, path_of, route_params, values_from_path
 from .route_results import RouteSolution, error_between, route_solution
@@ -34,6 +36,11 @@ POLISH_FROM = 1e-5
 #: cold rungs, continuation steps, error estimate and ladder, is solved by IPOPT alone
 #: (:func:`_solved`, :func:`newton_then_ipopt`), the independent check of the default path.
 _IPOPT_ONLY = contextvars.ContextVar("capstan_ocp_route_ipopt_only", default=False)
+
+#: True for the duration of a ``solve_route(..., sign_conditions="nlp")``: every NLP of a given
+#: load (not a transition problem's) is solved by IPOPT with its sign conditions as inequality
+#: constraints (:func:`_with_sign_constraints`); set with :data:`_IPOPT_ONLY`.
+_NLP_FORM = contextvars.ContextVar("capstan_ocp_route_nlp_form", default=False)
 
 #: True while a start that has a fallback is tried (:func:`coarse_rung_only`): a coarse rung that
 #: fails is not tried again on the fine mesh.
@@ -152,7 +159,10 @@ def _from_path(rod: tuple, regime, mesh, scalars, path, f0, free) -> "RouteSolut
 def _solved(prob: Problem, params, w0, method):
     """``prob.solve``, and Newton's method from IPOPT's last iterate when it stopped a hair from the root.
 
-    Under ``method="ipopt"`` (:data:`_IPOPT_ONLY`) IPOPT alone, with no Newton step at all."""
+    Under ``method="ipopt"`` (:data:`_IPOPT_ONLY`) IPOPT alone, with no Newton step at all; under
+    ``sign_conditions="nlp"`` (:data:`_NLP_FORM`) IPOPT with the sign conditions as constraints."""
+    if _NLP_FORM.get() and not prob.form.free_f0:
+        return _with_sign_constraints(prob, params, w0)
     if _IPOPT_ONLY.get():
         return prob.solve(params, w0, "ipopt")
     try:
@@ -167,16 +177,47 @@ def _solved(prob: Problem, params, w0, method):
         return w, stats, values
 
 
+def _with_sign_constraints(prob: Problem, params, w0) -> tuple:
+    """IPOPT on the regime's NLP with its sign conditions as inequality constraints, from ``w0``.
+
+    Mostly when IPOPT fails there, the equations' solution violates a sign condition and IPOPT
+    reports the NLP infeasible (or wanders in its restoration phase). The square system alone,
+    solved by IPOPT from the same start, then shows which: that inadmissible solution is returned,
+    for the active set to change the contact or refuse exactly as with the margins
+    (``stats["sign_conditions"]`` keeps IPOPT's word). If it is admissible, the failure was the NLP
+    form's own, and is raised as such.
+
+    Raises
+    ------
+    ConvergenceError
+        If the square system fails too, or its solution satisfies every sign condition.
+    """
+    constrained = route_problem(prob.regime, prob.mesh, False, prob.form.extensible, "nlp")
+    try:
+        return constrained.solve(params, w0, "ipopt")
+    except ConvergenceError as exc:
+        w, stats, values = prob.solve(params, w0, "ipopt")
+        if all(float(values[f"margin.{k}"][0]) >= -ADMISSIBILITY_TOL for k in prob.sign_names):
+            raise ConvergenceError(f"{exc} with the sign conditions in the NLP, although the square system's "
+                                   f"solution satisfies them") from None
+        stats["sign_conditions"] = f"nlp: {exc}"
+        return w, stats, values
+
+
 @contextlib.contextmanager
-def chosen_solvers(method: str):
-    """Inside, every route NLP is solved by IPOPT alone for ``method="ipopt"``, by the default path for ``"auto"``.
+def chosen_solvers(method: str, sign_conditions: str = "margins"):
+    """Inside, every route NLP is solved by IPOPT alone for ``method="ipopt"``, by the default path for ``"auto"``;
+    with ``sign_conditions="nlp"`` by IPOPT with the sign conditions as constraints (:func:`_with_sign_constraints`).
 
     ``with chosen_solvers(route_method(method)): ...`` is how an entry point (:func:`capstan_ocp.solve_route`,
     :func:`capstan_ocp.route_transitions`, a route sweep) applies its ``method`` to every solve it makes."""
-    token = _IPOPT_ONLY.set(method == "ipopt")
+    nlp = sign_conditions == "nlp"
+    token = _IPOPT_ONLY.set(method == "ipopt" or nlp)
+    form = _NLP_FORM.set(nlp)
     try:
         yield
     finally:
+        _NLP_FORM.reset(form)
         _IPOPT_ONLY.reset(token)
 
 
@@ -220,6 +261,7 @@ def error_estimate(sol: RouteSolution) -> dict:
         :func:`capstan_ocp.regime_solve.estimate_error` records it (``sol.stats["error_method"]``
         says so), never a solution's failure.
     """
+    t0 = time.perf_counter()
     pairs = []
     if all(w.size % 2 == 0 for w in sol.widths):
         pairs.append((sol.mesh.coarsened(), [w.reshape(-1, 2).sum(axis=1) for w in sol.widths]))
@@ -230,6 +272,7 @@ def error_estimate(sol: RouteSolution) -> dict:
             w, stats, values = newton_then_ipopt(prob, params, w0)
         except ConvergenceError:
             continue
+        sol.stats.update(error_time=time.perf_counter() - t0, error_method=f"compared with {other}")
         return error_between(sol, route_solution(sol.route, prob, w, params, sigma, widths, values, stats, sol.xi,
                                                  sol.ell, sol.extensible, sol.cut))
     # Last, the refined mesh laid out afresh from the solution's path and solved in two rungs:
@@ -240,8 +283,10 @@ def error_estimate(sol: RouteSolution) -> dict:
                           path_of(sol), False)
     except ConvergenceError:
         # A failed estimate is infinite in every quantity: the answer stands, its accuracy unknown.
-        sol.stats["error_method"] = "no second mesh converged: the error is not known"
+        sol.stats.update(error_time=time.perf_counter() - t0,
+                         error_method="no second mesh converged: the error is not known")
         return dict.fromkeys(error_between(sol, sol), math.inf)
+    sol.stats.update(error_time=time.perf_counter() - t0, error_method=f"compared with {fine.mesh} (laid out afresh)")
     return error_between(sol, fine)
 
 

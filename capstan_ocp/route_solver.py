@@ -25,9 +25,10 @@ import numpy as np
 from .assembler import Mesh
 from .edges import edge_sentence, refused_below
 from .errors import (ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning,
-                     UntouchedPulleyWarning, detail_of, strain_warning)
+                     UntouchedPulleyWarning, detail_of, plain_margins, strain_warning)
 from .route_clearance import touched_pulleys, why_blocked
 from .route_continuation import continuation_step
+from .route_forced import forced_kinds, forced_solve
 from .route_ladder import LADDER_LEVELS, to_tolerance
 from .route_paths import end_arms, path_of
 from .route_regime_solve import chosen_solvers, error_estimate, route_transition
@@ -114,7 +115,8 @@ def check_load(f0) -> float:
 def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, ell: float | None = None, *,
                 extensible: bool | None = None, mesh: Mesh = DEFAULT_MESH, error: bool = True,
                 tol: float | None = None, guess: RouteSolution | None = None, method: str = "auto",
-                alternatives: bool = True, stability: bool = True) -> RouteSolution:
+                alternatives: bool = True, stability: bool = True, contact=None,
+                sign_conditions: str = "margins") -> RouteSolution:
     """Equilibrium of a rod over a route of pulleys, pulled by f0 at ``s = 0``, sliding toward ``s = ell``.
 
     The contact on each pulley (none, a point, or an arc with its concentrated forces) is
@@ -174,6 +176,16 @@ def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, e
         "The rule"): an unstable answer is replaced by a stable alternative, with a
         :class:`StabilityWarning`, or refused with :class:`UnstableEquilibriumError`; a free span in
         compression gives a :class:`CompressionWarning`. False returns the selection's answer untested.
+    contact : tuple of {"none", "point", "arc"}, or str, optional
+        Force the contact on each pulley instead of selecting it (a str on a one-pulley route):
+        that regime alone is solved (:func:`capstan_ocp.route_forced.forced_solve`), and refused
+        with :class:`NoEquilibriumError` if a sign condition fails, never replaced by another
+        (``exc.refused`` is the inadmissible solution). No alternatives are searched for.
+    sign_conditions : {"margins", "nlp"}, optional
+        ``"margins"`` (default): each regime is a square system, its sign conditions checked on
+        the solution. ``"nlp"``: every NLP at the load is solved by IPOPT with the sign conditions
+        as inequality constraints (slower; the independent check of the margins,
+        :func:`capstan_ocp.route_regime_solve.chosen_solvers`).
 
     Returns
     -------
@@ -211,9 +223,12 @@ def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, e
     """
     f0 = check_load(f0)
     method = route_method(method)
+    if sign_conditions not in ("margins", "nlp"):
+        raise ValueError(f"sign_conditions must be 'margins' or 'nlp', got {sign_conditions!r}")
     route, xi, ell, extensible = RouteScene.of(route, xi, ell, extensible)
-    with chosen_solvers(method):
-        return _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, alternatives, stability)
+    kinds = None if contact is None else forced_kinds(contact, route)
+    with chosen_solvers(method, sign_conditions):
+        return _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, alternatives, stability, kinds)
 
 
 def route_method(method: str, stacklevel: int = 3) -> str:
@@ -236,8 +251,10 @@ def route_method(method: str, stacklevel: int = 3) -> str:
     return method
 
 
-def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, alternatives, stability) -> RouteSolution:
-    """:func:`solve_route` of a checked load and scene, its solvers chosen (:func:`chosen_solvers`).
+def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, alternatives, stability,
+                 kinds=None) -> RouteSolution:
+    """:func:`solve_route` of a checked load and scene, its solvers chosen (:func:`chosen_solvers`);
+    ``kinds``: the contacts forced (:func:`capstan_ocp.route_forced.forced_kinds`), or None.
 
     Its warnings point at the line that called :func:`solve_route` (``stacklevel=3``)."""
     string = check_route(route, xi, ell)
@@ -247,7 +264,9 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
             raise ValueError(f"tol must be in (0, 1) (relative accuracy of fl/f0 and the contact arclengths), "
                              f"got {tol}")
     _refuse_below_the_edge(route, f0, xi, ell, extensible)
-    if guess is not None:
+    if kinds is not None:
+        sol = _forced(route, string, kinds, f0, xi, ell, mesh, extensible, guess, tol)
+    elif guess is not None:
         warm = guess if guess.route == route else None
         try:  # Newton's method first from the guess, IPOPT if it fails (all IPOPT under method="ipopt")
             sol = select(route, guess.kinds, f0, xi, ell, mesh, extensible, path_of(guess), warm, "newton")
@@ -268,7 +287,8 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
         elif two_equilibria_possible(route, string) and not sol.stats["start"].startswith(SEARCHED):
             sol = with_alternatives(route, string, sol, xi, ell, mesh, extensible)
     if tol is not None:
-        sol = to_tolerance(sol, tol)
+        if kinds is None:  # (forced contacts were refined in _forced, and checked there)
+            sol = to_tolerance(sol, tol)
     elif error and sol.error is None:
         sol.error = error_estimate(sol)
     elif not error:
@@ -286,6 +306,22 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
             f"fl/f0 = {sol.ratio:.6g}; sol.alternatives)"), stacklevel=3)
     for warning in _warnings(route, string, sol):
         warnings.warn(warning, stacklevel=3)
+    return sol
+
+
+def _forced(route, string, kinds, f0, xi, ell, mesh, extensible, guess, tol) -> RouteSolution:
+    """The forced contacts' solution at the load (:func:`capstan_ocp.route_forced.forced_solve`), refined
+    to ``tol`` if asked; refused if a sign condition fails (on the mesh asked for, or on the ladder's)."""
+    sol = forced_solve(route, string, kinds, f0, xi, ell, mesh, extensible, guess)
+    if sol.admissible and tol is not None:
+        sol = to_tolerance(sol, tol)  # (its active set may change a contact whose margin fails there)
+    if not sol.admissible or sol.kinds != kinds:
+        failing = sol.failing if not sol.admissible else [f"the contacts ({', '.join(sol.kinds)})"]
+        exc = NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g} with the contacts forced "
+                                 f"({', '.join(kinds)}): the rod has {plain_margins(failing)}.",
+                                 detail=f"route at f0 = {f0:.6g}: forced kinds {kinds} fail {', '.join(failing)}")
+        exc.refused = sol
+        raise exc
     return sol
 
 

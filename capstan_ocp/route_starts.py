@@ -75,7 +75,7 @@ def cold_solve(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
     # load can have several equilibria: there the string route's starts, at the load or above
     # it, keep the word, and the transition branches give alternatives (with_alternatives).
     single = not two_equilibria_possible(route, string)
-    estimates = _estimated_transitions(route, string, xi)
+    estimates = estimated_transitions(route, string, xi)
     # A lone pulley wrapped less than half a turn starts below its transition load as a lone
     # cylinder always has, from the elastica tails (tail_path): 4 or 5 IPOPT iterations on the
     # coarse rung, 2 to 4 times faster than the branch from the transition load (bench/tail_start.md).
@@ -148,7 +148,7 @@ def cold_solve(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
 DEEP = 1 / 3
 
 
-def _at_transition(route, string, i, f_est, xi, ell, mesh, extensible) -> tuple:
+def at_transition(route, string, i, f_est, xi, ell, mesh, extensible) -> tuple:
     """Pulley i's transition solution, located directly from the string route at its estimated
     load ``f_est`` (every other pulley's contact as estimated there), and those contact kinds."""
     first = string_kinds(route, string)
@@ -186,9 +186,9 @@ def _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures: li
     """The load reached from a pulley's transition solution by continuation in f0 (the active set
     changing contacts on the way), trying the pulleys from the largest estimated transition load
     down; None if none reaches it."""
-    for i, f_est in sorted(_estimated_transitions(route, string, xi).items(), key=lambda kv: -kv[1]):
+    for i, f_est in sorted(estimated_transitions(route, string, xi).items(), key=lambda kv: -kv[1]):
         try:
-            at, _ = _at_transition(route, string, i, f_est, xi, ell, mesh, extensible)
+            at, _ = at_transition(route, string, i, f_est, xi, ell, mesh, extensible)
         except ConvergenceError as exc:
             failures.append((False, f"transition of pulley {i}: {detail_of(exc)}"))
             continue
@@ -253,7 +253,7 @@ def two_equilibria_possible(route: Route, string: StringRoute) -> bool:
     return any(w > math.pi for w in _touched_wraps(route, string).values())
 
 
-def _estimated_transitions(route: Route, string: StringRoute, xi: float) -> dict:
+def estimated_transitions(route: Route, string: StringRoute, xi: float) -> dict:
     """Each touched pulley's estimated transition load, ``xi / (4 R^2 sin^2(phi/4))`` at its string wrap phi."""
     return {i: xi / (4 * route.pulleys[i].R ** 2 * math.sin(w / 4) ** 2)
             for i, w in _touched_wraps(route, string).items() if w > 0}
@@ -272,7 +272,7 @@ def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
 
     1. Loading: continuation in f0 from a small load, the first of
        :data:`LOADING_STARTS` times the smallest estimated transition load
-       of the route's pulleys (:func:`_estimated_transitions`) at which a solve from the string
+       of the route's pulleys (:func:`estimated_transitions`) at which a solve from the string
        route succeeds.
     2. Each pulley's transition branch: its transition load located directly (the problem of
        :func:`capstan_ocp.route_transition`, solved from the string route at its estimated load), then
@@ -289,7 +289,7 @@ def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
     continuation to fl/f0 = 7.7e-4 at f0 = 3e-3, where the string route's equilibrium, the
     one that :func:`capstan_ocp.solve` returns, has fl/f0 = 1.748.
     """
-    estimates = _estimated_transitions(route, string, xi)
+    estimates = estimated_transitions(route, string, xi)
     found = []
     for k in LOADING_STARTS:
         start = k * min(estimates.values())
@@ -301,7 +301,7 @@ def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
             break
     for i, f_est in estimates.items():
         try:
-            at, kinds = _at_transition(route, string, i, f_est, xi, ell, mesh, extensible)
+            at, kinds = at_transition(route, string, i, f_est, xi, ell, mesh, extensible)
         except ConvergenceError:
             continue
         # The branch on the load's side of the transition, followed with its contacts fixed: its

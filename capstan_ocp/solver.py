@@ -1,26 +1,25 @@
 """The cylinder's entry points: :func:`solve` at one load, and the transition force :func:`transition_force`.
 
-A sliding load, its regime selected, from cold, with the sign conditions as margins (under either
-``method``), is solved as a one-pulley route (:mod:`capstan_ocp.cylinder_as_route`,
-:func:`capstan_ocp.solve_route`): the route's selection picks the regime, and its answer is
-carried to the cylinder's parameters. The cylinder's own selection
-(:mod:`capstan_ocp.cylinder_select`) serves the static half rod, a forced or warm-started regime
-and the sign conditions as NLP constraints, and is asked before a sliding load is refused; the
-words of a refusal are :mod:`capstan_ocp.refusals`'. One regime's solve is
-:mod:`capstan_ocp.regime_solve`, its solves on nested meshes (the cold start's two rungs, the
-``tol`` ladder) :mod:`capstan_ocp.cylinder_rungs`, the continuation stepper
+Every sliding scene, its regime selected or forced (``contact=``), cold or from a ``guess``, with
+the sign conditions as margins or as NLP constraints, under either ``method``, is solved as a
+one-pulley route (:mod:`capstan_ocp.cylinder_as_route`, :func:`capstan_ocp.solve_route`): the
+route's selection picks the regime (or solves the forced one), its error estimate and its
+``tol`` ladder are the answer's, and its answer is carried to the cylinder's parameters. A forced
+regime that fails a sign condition is refused in the cylinder's words (:mod:`capstan_ocp.refusals`),
+never replaced. The cylinder's own selection (:mod:`capstan_ocp.cylinder_select`) serves the
+static half rod, and is asked before a sliding load is refused. One regime's solve is
+:mod:`capstan_ocp.regime_solve`, the continuation stepper of the sweeps
 :mod:`capstan_ocp.continuation`. :func:`solve` itself checks its arguments, refuses a load below
-the small-load edge before any solve, and gives the answer's warnings.
+the small-load edge (and a forced arc below f0*, where its branch has a negative wrap) before any
+solve, and gives the answer's warnings.
 
-Solvers: IPOPT solves every cold start and the transition problem. A cold
-:func:`solve` is solved by IPOPT on the nested mesh of half the intervals and
-carried to the mesh asked for by Newton (:func:`capstan_ocp.cylinder_rungs.cold_by_steps`); the two
-rungs give its error estimate. A warm-started step of the same regime (a continuation
-step of a sweep or of :func:`continue_from_transition`, the nested-mesh solve
-of an error estimate, a refinement of the ``tol`` ladder) first tries plain
-Newton on the same square system (``method="auto"``), accepted only under the
-same residual test and margins; otherwise IPOPT takes the step.
-``method="ipopt"`` uses IPOPT everywhere.
+Solvers: IPOPT solves every cold start and the transition problem. A cold solve is solved by
+IPOPT on the nested mesh of half the intervals and carried to the mesh asked for by Newton
+(:mod:`capstan_ocp.route_regime_solve`); the two rungs give its error estimate. A warm-started
+step of the same regime (from a ``guess``, a continuation step, the nested-mesh solve of an
+error estimate, a refinement of the ``tol`` ladder) first tries plain Newton on the same square
+system (``method="auto"``), accepted only under the same residual test and margins; otherwise
+IPOPT takes the step. ``method="ipopt"``, and ``sign_conditions="nlp"``, use IPOPT everywhere.
 
 Past half a turn (phi > pi) a load can have two admissible equilibria; :func:`solve` returns the
 one-pulley route's choice (:func:`capstan_ocp.solve_route`: the string route's at the load first)
@@ -34,13 +33,13 @@ import warnings
 import numpy as np
 
 from .cylinder_as_route import as_a_route, by_the_route_driver
-from .cylinder_select import SELECT_MESH, by_the_cylinder, continue_from_transition
+from .cylinder_select import by_the_cylinder, continue_from_transition
 from .errors import (STRAIN_LIMIT, MultipleEquilibriaWarning, NoEquilibriumError, ToleranceNotReached, detail_of,
                      plain_margins, strain_warning)
 # (STRAIN_LIMIT: the limit of both drivers' StrainWarning, kept importable as solver.STRAIN_LIMIT; and
 # ToleranceNotReached, as before)
 from .mesh import Mesh
-from .refusals import refuse_below_the_edge
+from .refusals import SELECT_MESH, forced_refusal, refuse_a_shrinking_arc, refuse_below_the_edge
 from .regime_solve import (DEFAULT_MESH, arc_at_transition, cached_transition, estimate_error, finish_solution,
                            nlp_scalars, solve_regime)
 # (the one-regime solve: solve_regime, estimate_error, cached_transition, arc_at_transition, finish_solution,
@@ -128,9 +127,9 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     ``mu = 0`` is the static scene ``fl = f0``, solved on half a rod. The
     contact is a single point below the transition force f0* and an arc above it.
 
-    A sliding load (with ``contact``, ``guess`` and ``sign_conditions`` left alone) is solved as a one-pulley route (:func:`capstan_ocp.solve_route`,
-    carried to the cylinder's parameters); the cylinder's own selection serves the other
-    calls, and is asked before a load is refused. Past half a turn (phi > pi) a load can have
+    A sliding scene is solved as a one-pulley route (:func:`capstan_ocp.solve_route`, whatever the
+    other options, carried to the cylinder's parameters); the cylinder's own selection serves the
+    static scene, and is asked before a sliding load is refused. Past half a turn (phi > pi) a load can have
     more than one admissible equilibrium; the rule is the route's (docs/limits.md, "Two
     equilibria at one load"): the one reached from the string route at the load, else the first
     that loading from small loads or the branch through f0* reaches, the others in
@@ -158,12 +157,13 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     guess : Solution, optional
         A neighbouring solution to warm-start from.
     contact : {"point", "arc"}, optional
-        Force one regime instead of selecting it; its admissibility is still checked.
+        Force one regime instead of selecting it (:func:`capstan_ocp.route_forced.forced_solve`);
+        its admissibility is still checked, and a regime that fails a sign condition is refused
+        with :class:`NoEquilibriumError`, never replaced by the other.
     error : bool, optional
         Estimate the error (default): ``sol.error``, the difference to the solution
-        on the nested coarser mesh (:func:`estimate_error`): the IPOPT rung of a cold
-        solve (:func:`capstan_ocp.cylinder_rungs.cold_by_steps`), or a second solve after a warm one. ``False``
-        skips it.
+        on the nested coarser mesh (:func:`capstan_ocp.route_regime_solve.error_estimate`): the
+        IPOPT rung of a cold solve, or a second solve after a warm one. ``False`` skips it.
     tol : float, optional
         Accuracy wanted in fl/f0 and the contact arclengths (relative), in
         (0, 1): the mesh is refined from 4 + 8 intervals, every interval split
@@ -233,12 +233,20 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     if contact is not None and contact not in ("point", "arc"):
         raise ValueError(f"contact must be 'point' or 'arc', got {contact!r}")
     refuse_below_the_edge(scene)
+    if contact == "arc" and guess is None:
+        refuse_a_shrinking_arc(scene)
     route_failure = None
-    if as_a_route(scene, contact, guess, method, sign_conditions):
-        found, route_failure = by_the_route_driver(scene, mesh, error, tol, method, alternatives)
+    if as_a_route(scene):
+        found, route_failure = by_the_route_driver(scene, mesh, error, tol, method, alternatives, contact, guess,
+                                                   sign_conditions)
         if found is not None:
             return _warned(_kept(found, alternatives), stability)
-    sol = by_the_cylinder(scene, mesh, guess, contact, error, tol, method, sign_conditions, route_failure)
+        if isinstance(route_failure, ToleranceNotReached):
+            raise route_failure  # the load's regime converged; only the accuracy asked for is out of reach
+        if contact is not None:  # a forced regime is refused, never replaced
+            raise forced_refusal(scene, contact, getattr(route_failure, "refused", None), route_failure)
+    sol = by_the_cylinder(scene, mesh, guess, None if not scene.static else contact, error, tol, method,
+                          sign_conditions, route_failure)
     if route_failure is not None:  # the route refused what the cylinder's own starts found
         sol.stats["route_failure"] = detail_of(route_failure)
     return _warned(_kept(sol, alternatives), stability)
