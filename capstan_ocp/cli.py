@@ -160,13 +160,14 @@ def _drive_sweep(args) -> int:
 def _drive(args) -> str:
     """Solve the belt drive of a TOML file in the string limit (:func:`capstan_ocp.string_drive`);
     ``--torque Q``: the driver's torque Q, the file's loads scaled in proportion (:func:`capstan_ocp.sweep_drive`'s rule)."""
+    from dataclasses import replace
+
     from .drive_string import string_drive
-    from .drive_sweeps import scaled_drive
     from .drives import BeltDrive
 
     drive = BeltDrive.from_toml(args.file)
     if args.torque is not None:
-        unit = drive.driver_torque
+        unit = drive.unit_driver_torque  # (at factor 1: the file's torques are the load's shares)
         if not math.isfinite(args.torque):
             raise ValueError(f"--torque must be a finite number (the driver's torque, EA H), got {args.torque}")
         if unit == 0:  # nothing to scale: the file's loads set the shares of the driver's torque
@@ -174,7 +175,7 @@ def _drive(args) -> str:
                              f"(no pulley has a torque, or the torques cancel)")
         if args.torque < 0:
             raise ValueError(f"--torque must be >= 0 (the driver's torque, EA H), got {args.torque}")
-        drive = scaled_drive(drive, args.torque / unit)
+        drive = replace(drive, factor=args.torque / unit)  # (at 0 too: the limit keeps its direction)
     sol = string_drive(drive)
     if args.plot:
         fig = sol.plot().figure

@@ -44,8 +44,8 @@ import numpy as np
 from .drives import BeltDrive, DriveLoop, crossed_spans
 from .errors import ConvergenceError, CrossedBeltWarning, NoEquilibriumError
 
-__all__ = ["DriveSpan", "DriveContact", "DriveSolution", "string_drive", "gross_slip", "span_offsets",
-           "unstretched_length"]
+__all__ = ["DriveSpan", "DriveContact", "DriveSolution", "string_drive", "gross_slip", "gross_slip_refusal",
+           "span_offsets", "unstretched_length"]
 
 
 @dataclass(frozen=True)
@@ -125,10 +125,13 @@ class DriveSolution:
     creep : tuple of float
         ``1 - speed_ratio``: each pulley's speed loss against the driver.
     max_factor : float or None
-        ``lambda*``: the factor on every load torque at which the first slip arc fills its
-        wrap (None when no pulley carries a torque; 0 when one of them has no friction).
+        ``lambda*``: the factor on the pulleys' torques (:attr:`BeltDrive.factor`) at which the
+        first slip arc fills its wrap (None when no pulley is given a torque; 0 when one of them
+        has no friction). It does not depend on the factor the drive runs at: at ``factor = 0``
+        (no torque) the pulleys' torques still give the load's direction.
     max_torque : float or None
-        The driver's torque there, ``lambda* driver_torque``.
+        The driver's torque there, ``lambda* R_d sum_k Q_k / R_k`` (the driver torque at
+        factor 1, :attr:`BeltDrive.unit_driver_torque`, times ``lambda*``).
     slips_first : int or None
         The pulley whose slip arc fills its wrap at ``lambda*``.
     shaft_loads : ndarray, shape (N, 2)
@@ -184,10 +187,12 @@ class DriveSolution:
         lines = [f"capstan_ocp drive (string limit): driver {self.drive.driver}, torque {self.driver_torque:.6g} EA H"
                  + ("" if self.drive.speed == 0 else f", belt speed w = {self.drive.speed:.6g}")]
         if self.slips_first is None:
-            lines.append("  max torque: none (no pulley carries a torque)")
+            lines.append("  max torque: none (no pulley is given a torque)")
         else:
-            lines.append(f"  max torque {self.max_torque:.6g} EA H ({self.max_factor:.6g} times the loads): "
-                         f"pulley {self.slips_first} slips first")
+            times = (f"{self.max_factor:.6g} times the loads" if self.drive.factor == 1 else
+                     f"factor {self.max_factor:.6g} on the pulleys' torques, against this drive's "
+                     f"{self.drive.factor:.6g}")
+            lines.append(f"  max torque {self.max_torque:.6g} EA H ({times}): pulley {self.slips_first} slips first")
         for s in self.spans:
             lines.append(f"  span {s.start}->{s.end}: tension {s.tension:.6e} EA, length {s.length:.6g} H")
         for c in self.contacts:
@@ -217,20 +222,29 @@ class DriveSolution:
                 f"max_torque {first})")
 
 
-def span_offsets(drive: BeltDrive) -> np.ndarray:
+def span_offsets(drive: BeltDrive, per_factor: bool = False) -> np.ndarray:
     """Each span's tension less that of the span leaving the driver, from the torque balance (1).
 
-    ``o_d = 0`` and ``o_j = o_{j-1} + Q_j / R_j`` for ``j = d + 1, ..., d + N - 1`` (mod N).
+    ``o_d = 0`` and ``o_j = o_{j-1} + lambda Q_j / R_j`` for ``j = d + 1, ..., d + N - 1`` (mod N),
+    ``lambda Q_j`` the torques the drive runs at (:attr:`BeltDrive.torques`).
+
+    Parameters
+    ----------
+    drive : BeltDrive
+    per_factor : bool, optional
+        The offsets per unit factor instead (``lambda = 1``: the pulleys' torques ``Q_j``), the
+        direction of the ray of (6) whatever the drive's factor.
 
     Returns
     -------
     ndarray, shape (N,)
     """
     p, n, d = drive.pulleys, len(drive.pulleys), drive.driver
+    torques = [q.torque for q in p] if per_factor else drive.torques
     off = np.zeros(n)
     for k in range(1, n):
         j = (d + k) % n
-        off[j] = off[j - 1] + p[j].torque / p[j].R
+        off[j] = off[j - 1] + torques[j] / p[j].R
     return off
 
 
@@ -342,9 +356,9 @@ def _decreasing_root(f, lo: float, scale: float, size: float, rtol: float = 1e-1
 
 
 def gross_slip_reason(mu: float, max_factor: float, wrap: float) -> str:
-    """Why the pulley that slips first cannot hold the loads, in words (a refusal's clause, for
-    :func:`string_drive` and :func:`capstan_ocp.drive_si` alike): no friction, no wrap, no tension,
-    or a slip arc that would pass its wrap (in rad)."""
+    """Why the pulley that slips first cannot hold the loads, in words (the clause of
+    :func:`gross_slip_refusal` and of the sweep's stop): no friction, no wrap, no tension, or a
+    slip arc that would pass its wrap (in rad)."""
     if mu == 0:
         return "it has no friction (mu = 0)"
     if wrap == 0:
@@ -353,6 +367,33 @@ def gross_slip_reason(mu: float, max_factor: float, wrap: float) -> str:
         return ("the belt carries no tension to hold a torque (no pretension, or the centrifugal tension "
                 "takes all of it)")
     return f"its slip arc would exceed its wrap of {wrap:.6g} rad"
+
+
+def gross_slip_refusal(drive: BeltDrive, max_factor: float, first: int, scale: float = 1.0,
+                       unit: str = "EA H") -> str:
+    """The refusal of a drive run past gross slip, one sentence for every layer (:func:`string_drive`,
+    :func:`capstan_ocp.drive_si`): the pulley that slips first, why (:func:`gross_slip_reason`),
+    the share of the asked loads the drive holds (``lambda* / factor``) and the driver's torque
+    there, ``lambda*`` times :attr:`BeltDrive.unit_driver_torque`, times ``scale`` in ``unit``
+    (the SI layer's ``EA H`` in N m).
+
+    Parameters
+    ----------
+    drive : BeltDrive
+        The drive asked, at a factor ``> max_factor``.
+    max_factor : float
+        ``lambda*`` of (6) (:func:`gross_slip`).
+    first : int
+        The pulley that slips first.
+    scale : float, optional
+        The unit of torque of ``unit`` in EA H (default 1).
+    unit : str, optional
+        The torque's unit's name (default ``"EA H"``).
+    """
+    why = gross_slip_reason(drive.pulleys[first].mu, max_factor, drive.loop.wraps[first])
+    return (f"gross slip: pulley {first} cannot transmit these torques, {why}; the drive holds at most "
+            f"{max_factor / drive.factor:.6g} times them (a driver torque of "
+            f"{max_factor * drive.unit_driver_torque * scale:.6g} {unit})")
 
 
 def string_drive(drive: BeltDrive) -> DriveSolution:
@@ -415,18 +456,19 @@ def string_drive(drive: BeltDrive) -> DriveSolution:
     L0 = drive.unstretched_length
     w2 = drive.speed ** 2
     target = L0 / (1.0 - w2)                       # (10): (4) in the effective tensions N
-    off = span_offsets(drive)                      # per unit lambda: the given torques
-    # (6): the factor lambda* on the loads at which the first pulley slips grossly.
-    max_factor, slips_first, c_top = _gross_slip(loop, mu, off, target)
-    if max_factor is not None and max_factor < 1.0:
-        why = gross_slip_reason(p[slips_first].mu, max_factor, beta[slips_first])
-        raise NoEquilibriumError(
-            f"gross slip: pulley {slips_first} cannot transmit these torques, {why}; the drive holds at most "
-            f"{max_factor:.6g} times them (a driver torque of {max_factor * _driver_torque(drive):.6g} EA H)")
+    lam = drive.factor
+    off = span_offsets(drive)                      # at the drive's factor lambda
+    # (6): the factor lambda* on the pulleys' torques at which the first pulley slips grossly,
+    # along the ray of the pulleys' torques (known at lambda = 0 too).
+    max_factor, slips_first, c_top = _gross_slip(loop, mu, span_offsets(drive, per_factor=True), target)
+    if max_factor is not None and max_factor < lam:
+        raise NoEquilibriumError(gross_slip_refusal(drive, max_factor, slips_first))
 
-    # (4): the tension level t, from t = c_top (the gross-slip bound at lambda = 1) up.
+    # (4): the tension level t, from t = lambda c_top (the gross-slip bound at lambda) up; at
+    # lambda = 0 every span is at t >= 0.
+    lower = lam * c_top if lam > 0 else 0.0
     ones = np.ones(n)
-    t = _decreasing_root(lambda x: _shifted(loop, mu, x + off, ones, target), c_top, max(1.0, abs(c_top)) * 1e-3,
+    t = _decreasing_root(lambda x: _shifted(loop, mu, x + off, ones, target), lower, max(1.0, abs(lower)) * 1e-3,
                          target)
     N = t + off                                    # the effective tensions (9); T = N at rest
     N_in, N_out, dN, slip = _arcs(mu, N)
@@ -444,28 +486,28 @@ def string_drive(drive: BeltDrive) -> DriveSolution:
     creep = (N_in[d] - N_in) / (1.0 + N_in[d])      # (1 - speed, without the cancellation)
     tangents = loop.tangents
     shaft = N_out[:, None] * tangents - N_in[:, None] * np.roll(tangents, 1, axis=0)
-    driver_torque = _driver_torque(drive)
-    return DriveSolution(drive, loop, spans, contacts, driver_torque, tuple(float(s) for s in speed),
+    return DriveSolution(drive, loop, spans, contacts, drive.driver_torque, tuple(float(s) for s in speed),
                          tuple(float(s) for s in creep), max_factor,
-                         None if max_factor is None else max_factor * driver_torque, slips_first, shaft, L0)
+                         None if max_factor is None else max_factor * drive.unit_driver_torque, slips_first, shaft, L0)
 
 
 def gross_slip(drive: BeltDrive) -> tuple:
-    """The factor on every load torque at which the first pulley slips grossly, and that pulley (6).
+    """The factor on the pulleys' torques at which the first pulley slips grossly, and that pulley (6).
 
     The drive's :attr:`DriveSolution.max_factor` and :attr:`DriveSolution.slips_first`, without
-    the solve at the given torques: this one holds for a drive whose torques are beyond the
-    limit (``lambda* < 1``), which :func:`string_drive` refuses.
+    the solve at the drive's torques: this one holds for a drive run beyond the limit
+    (``lambda* < factor``), which :func:`string_drive` refuses. Along the ray of the pulleys'
+    torques, whatever the drive's :attr:`BeltDrive.factor` (0 too).
 
     Returns
     -------
     (float or None, int or None)
-        ``(lambda*, the pulley)``; ``(None, None)`` when no pulley carries a torque.
+        ``(lambda*, the pulley)``; ``(None, None)`` when no pulley is given a torque.
     """
     if not isinstance(drive, BeltDrive):
         raise ValueError(f"drive must be a capstan_ocp.BeltDrive, got {type(drive).__name__}")
     mu = np.array([q.mu for q in drive.pulleys])
-    factor, first, _ = _gross_slip(drive.loop, mu, span_offsets(drive),
+    factor, first, _ = _gross_slip(drive.loop, mu, span_offsets(drive, per_factor=True),
                                    drive.unstretched_length / (1.0 - drive.speed ** 2))
     return factor, first
 
@@ -490,11 +532,6 @@ def _gross_slip(loop: DriveLoop, mu, off, target):
             max_factor = _decreasing_root(lambda lam: _shifted(loop, mu, lam * tau, tau, target), 0.0,
                                           1.0 / max(float(tau.max()), 1e-300), target)
     return max_factor, slips_first, c_top
-
-
-def _driver_torque(drive: BeltDrive) -> float:
-    """The motor's torque (1): ``R_d sum_{k != d} Q_k / R_k``."""
-    return drive.driver_torque
 
 
 def _shifted(loop, mu, T, v, L0):

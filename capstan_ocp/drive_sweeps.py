@@ -24,8 +24,9 @@ LIMIT_ULPS = 1024
 
 
 def scaled_drive(drive: BeltDrive, factor: float) -> BeltDrive:
-    """The drive with every pulley's load torque multiplied by ``factor`` (the driver's stays 0)."""
-    return replace(drive, pulleys=tuple(replace(p, torque=p.torque * factor) for p in drive.pulleys))
+    """The drive with every load torque multiplied by ``factor``: its :attr:`BeltDrive.factor` times
+    ``factor``, the pulleys' torques (the load's direction) kept, at ``factor = 0`` too."""
+    return replace(drive, factor=drive.factor * factor)
 
 
 @dataclass(frozen=True, repr=False)
@@ -153,10 +154,11 @@ def sweep_drive(drive: BeltDrive, factors, limit: bool = True) -> DriveSweep:
     Parameters
     ----------
     drive : BeltDrive
-        At least one pulley with a load torque (the torques at factor 1).
+        At least one pulley with a load torque (the torques at factor 1; the drive's own
+        :attr:`BeltDrive.factor` is not read).
     factors : array_like, shape (n,)
-        Factors on the load torques, finite, ``>= 0`` and increasing (0: no torque, every span
-        at the pretension).
+        Factors on the pulleys' torques (the drive's :attr:`BeltDrive.factor` at each point),
+        finite, ``>= 0`` and increasing (0: no torque, every span at the pretension).
     limit : bool, optional
         When the factors reach past ``lambda*``, end the table with the gross-slip state itself
         (default True): a factor a few ulps (at most :data:`LIMIT_ULPS`) below ``lambda*``,
@@ -203,7 +205,7 @@ def sweep_drive(drive: BeltDrive, factors, limit: bool = True) -> DriveSweep:
     held, solutions, at_limit = [], [], False
     for x in f[f <= lam]:
         try:
-            solutions.append(string_drive(scaled_drive(drive, x)))
+            solutions.append(string_drive(replace(drive, factor=x)))
             held.append(x)
             at_limit = x >= near
         except NoEquilibriumError:
@@ -226,7 +228,7 @@ def sweep_drive(drive: BeltDrive, factors, limit: bool = True) -> DriveSweep:
     if not solutions:
         raise NoEquilibriumError(f"gross slip: every factor is beyond the limit {lam:.6g} times the loads "
                                  f"(pulley {first} slips first: {why})")
-    max_torque = lam * drive.driver_torque  # (the driver's torque is linear in the factor)
+    max_torque = lam * drive.unit_driver_torque  # (the driver's torque is linear in the factor)
     stopped = None
     if beyond.size:
         clause = (f"pulley {first}'s slip arc fills its wrap" if why.startswith("its slip arc")
@@ -248,7 +250,7 @@ def _limit_state(drive: BeltDrive, lam: float):
     while k <= LIMIT_ULPS:
         x = lam * (1.0 - k * np.finfo(float).eps)
         try:
-            return x, string_drive(scaled_drive(drive, x))
+            return x, string_drive(replace(drive, factor=x))
         except NoEquilibriumError:
             k *= 2
     return None  # pragma: no cover - not met in the drives tested

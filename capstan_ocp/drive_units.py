@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .belts import Belt
-from .drive_string import DriveSolution, gross_slip, gross_slip_reason, string_drive
+from .drive_string import DriveSolution, gross_slip, gross_slip_refusal, string_drive
 from .drives import BeltDrive, drive_loop
 from .errors import NoEquilibriumError
 from .routes import Pulley
@@ -203,12 +203,8 @@ def drive_si(belt: Belt, pulleys, driver: int = 0, *, pretension: float | None =
     except ValueError as exc:
         raise ValueError(f"{exc} (the drive in units of the belt's H = {H:.4g} m and EA = {EA:.4g} N)") from None
     lam, first = gross_slip(drive)
-    if lam is not None and lam < 1.0:
-        why = gross_slip_reason(pulleys[first].mu, lam, drive.loop.wraps[first])
-        raise NoEquilibriumError(f"gross slip: pulley {first} cannot transmit these torques, {why}; the drive holds "
-                                 f"at most "
-                                 f"{lam:.6g} times them (a driver torque of "
-                                 f"{lam * drive.driver_torque * EA * H:.6g} N m)")
+    if lam is not None and lam < drive.factor:  # (string_drive's refusal, its torque in N m)
+        raise NoEquilibriumError(gross_slip_refusal(drive, lam, first, EA * H, "N m"))
     sol = string_drive(drive)
     contacts = tuple({"pulley": c.pulley, "wrap": c.wrap, "adhesion": c.adhesion, "slip": c.slip,
                       "adhesion_mm": c.adhesion_length * H * 1e3, "slip_mm": c.slip_length * H * 1e3,

@@ -25,7 +25,7 @@ from .scene import check_finite
 __all__ = ["BeltDrive", "DriveLoop", "drive_loop", "FILE_TYPES"]
 
 #: The type of every top-level key of a drive file (:meth:`BeltDrive.from_toml`).
-FILE_TYPES = {"driver": "number", "pretension": "number", "length": "number", "speed": "number"}
+FILE_TYPES = {"driver": "number", "pretension": "number", "length": "number", "speed": "number", "factor": "number"}
 
 
 @dataclass(frozen=True)
@@ -165,6 +165,12 @@ class BeltDrive:
         ``w^2 (1 + T)`` EA (docs/drives.md, (9)); ``0 <= speed < sqrt(T0 / (1 + T0))``, ``T0`` the
         span tension at zero torque: faster, the centrifugal tension exceeds the tension and the
         belt leaves the pulleys.
+    factor : float, optional
+        The factor ``lambda >= 0`` on the pulleys' torques at which the drive runs (default 1):
+        pulley i carries ``lambda Q_i``, ``Q_i`` its ``torque``. The torques are the load's
+        shares, kept at every factor: at ``factor = 0`` (no torque, every span at the
+        pretension) they still give the direction along which gross slip is located
+        (:attr:`DriveSolution.max_torque`).
 
     Raises
     ------
@@ -172,7 +178,7 @@ class BeltDrive:
         Naming the argument and its allowed range: fewer than two pulleys, pulleys that overlap
         (centre distance below ``R_i + R_j``), a loop that cannot be closed, a driver index out
         of range, a torque on the driver, both or neither of ``pretension`` and ``length``, or
-        either out of range, a speed out of range.
+        either out of range, a speed out of range, a factor that is negative or not finite.
     """
 
     pulleys: tuple
@@ -180,6 +186,7 @@ class BeltDrive:
     pretension: float | None = None
     length: float | None = None
     speed: float = 0.0
+    factor: float = 1.0
 
     def __post_init__(self):
         pulleys = tuple(self.pulleys) if isinstance(self.pulleys, (list, tuple)) else None
@@ -225,6 +232,10 @@ class BeltDrive:
                              f"(T0 = {t0:.6g}, the span tension at zero torque: faster, the centrifugal tension "
                              f"w^2 (1 + T0) exceeds it and the belt leaves the pulleys), got {w}")
         object.__setattr__(self, "speed", w)
+        f = check_finite("factor", self.factor)
+        if f < 0:
+            raise ValueError(f"factor must be >= 0 (the factor on the pulleys' torques; 0: no torque), got {f}")
+        object.__setattr__(self, "factor", f)
 
     @property
     def loop(self) -> DriveLoop:
@@ -241,13 +252,18 @@ class BeltDrive:
     @property
     def driver_torque(self) -> float:
         """The motor's torque that balances the loads, EA H, by (1) and (8) of docs/drives.md:
-        ``R_d sum_k Q_k / R_k`` (linear in the loads; the solve's :attr:`DriveSolution.driver_torque`)."""
+        ``R_d sum_k lambda Q_k / R_k`` (linear in the loads; the solve's :attr:`DriveSolution.driver_torque`)."""
+        return self.pulleys[self.driver].R * float(sum(t / q.R for t, q in zip(self.torques, self.pulleys)))
+
+    @property
+    def unit_driver_torque(self) -> float:
+        """The driver's torque per unit factor, ``R_d sum_k Q_k / R_k``: at ``factor = 1``."""
         return self.pulleys[self.driver].R * float(sum(q.torque / q.R for q in self.pulleys))
 
     @property
     def torques(self) -> np.ndarray:
-        """The given load torques, shape (N,) (0 on the driver)."""
-        return np.array([p.torque for p in self.pulleys])
+        """The load torques the drive runs at, ``factor`` times the pulleys', shape (N,) (0 on the driver)."""
+        return np.array([self.factor * p.torque for p in self.pulleys])
 
     @classmethod
     def from_toml(cls, path) -> "BeltDrive":
@@ -258,6 +274,7 @@ class BeltDrive:
             driver = 0               # optional: the driving pulley's index (default 0)
             pretension = 1e-3        # the span tension at zero torque, EA (or length = L0, thicknesses)
             speed = 0.0              # optional: the belt speed c / sqrt(EA / m) (default 0)
+            factor = 1.0             # optional: the factor on the pulleys' torques (default 1)
 
             [[pulley]]               # in the order the belt travels over them, cyclically
             center = [0.0, 0.0]      # thicknesses
@@ -325,6 +342,8 @@ class BeltDrive:
         lines = [f"driver = {self.driver}"]
         lines += [f"{k} = {getattr(self, k)!r}" for k in ("pretension", "length") if getattr(self, k) is not None]
         lines.append(f"speed = {self.speed!r}")
+        if self.factor != 1.0:
+            lines.append(f"factor = {self.factor!r}")
         for p in self.pulleys:
             lines += ["", "[[pulley]]", f"center = [{p.center[0]!r}, {p.center[1]!r}]", f"d = {p.d!r}",
                       f"mu = {p.mu!r}", f'side = "{p.side}"', f"torque = {p.torque!r}"]

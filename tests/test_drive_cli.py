@@ -57,6 +57,21 @@ def test_torque_sets_the_drivers_torque_with_the_loads_in_proportion(capsys):
     assert [s["tension"] for s in out["spans"]] == want.tensions.tolist()
 
 
+def test_zero_torque_reports_the_limit_of_the_files_loads(capsys):
+    """--torque 0: every span at the pretension, no slip arc, and the largest torque still that of
+    the file's loads (their direction is kept at zero torque)."""
+    assert main(["drive", str(EXAMPLE), "--torque", "0", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    drive = co.BeltDrive.from_toml(EXAMPLE)
+    sol = co.string_drive(drive)
+    assert out["driver_torque"] == 0 and [c["slip"] for c in out["contacts"]] == [0.0, 0.0, 0.0]
+    assert all(abs(s["tension"] - drive.pretension) < 1e-12 * drive.pretension for s in out["spans"])
+    assert (out["max_torque"], out["max_factor"], out["slips_first"]) == (sol.max_torque, sol.max_factor,
+                                                                         sol.slips_first)
+    assert main(["drive", str(EXAMPLE), "--torque", "0"]) == 0
+    assert f"max torque {sol.max_torque:.6g} EA H" in capsys.readouterr().out
+
+
 def test_the_plot_is_written(tmp_path, capsys):
     png = tmp_path / "drive.png"
     assert main(["drive", str(EXAMPLE), "--plot", str(png)]) == 0
@@ -98,9 +113,12 @@ def test_bad_arguments_exit_2(argv, words, capsys):
     assert err.count("\n") == 1 and words in err
 
 
-def test_the_json_is_strict(capsys):
-    """A drive with no load has no limit: null in the JSON, not NaN."""
-    assert main(["drive", str(EXAMPLE), "--torque", "0", "--json"]) == 0
+def test_the_json_is_strict(capsys, tmp_path):
+    """A drive given no load torque has no limit (no direction of load): null in the JSON, not NaN."""
+    bare = tmp_path / "bare.toml"
+    bare.write_text("".join(line for line in EXAMPLE.read_text().splitlines(keepends=True)
+                            if not line.startswith("torque")))
+    assert main(["drive", str(bare), "--json"]) == 0
     text = capsys.readouterr().out
     out = json.loads(text, parse_constant=lambda c: pytest.fail(f"non-strict JSON constant {c}"))
     assert out["max_torque"] is None and out["slips_first"] is None

@@ -33,7 +33,7 @@ def test_the_example_file_is_the_issues_drive():
 
 
 @pytest.mark.parametrize("drive", [SERPENTINE, replace(TWO, pretension=None, length=1275.0),
-                                   replace(SERPENTINE, speed=0.02, driver=0),
+                                   replace(SERPENTINE, speed=0.02, driver=0), replace(SERPENTINE, factor=0.0),
                                    co.BeltDrive([Pulley((0, 0), 99, 0.3, torque=0.01), Pulley((400.5, 1 / 3), 199, 0.25)],
                                                 driver=1, pretension=1.5e-3)])
 def test_a_drive_file_round_trips_to_the_same_drive(drive, tmp_path):
@@ -59,6 +59,7 @@ LOAD = '[[pulley]]\ncenter = [400, 0]\nd = 99\nmu = 0.3\nside = "right"\ntorque 
     ("driver = 1\npretension = 1e-3\n" + PULLEY + LOAD, r"the driver \(pulley 1\) has torque"),
     ("pretension = 1e-3\nlength = 1000\n" + PULLEY + LOAD, r"exactly one of pretension"),
     ("pretension = -1e-3\n" + PULLEY + LOAD, r"pretension must be >= 0"),
+    ("pretension = 1e-3\nfactor = -1\n" + PULLEY + LOAD, r"factor must be >= 0"),
     ("pretension = 1e-3\nbelt = 1\n" + PULLEY + LOAD, r"unknown keys belt"),
     ("pretension = 1e-3\n" + PULLEY + LOAD.replace("400", "50"), r"pulleys 0 and 1 overlap"),
     ("pretension = 1e-3\n[[pulley\n", r"not TOML"),
@@ -170,8 +171,22 @@ def test_bad_factors_are_refused(factors, match):
 
 
 def test_a_drive_without_a_load_has_nothing_to_sweep():
+    bare = replace(SERPENTINE, pulleys=[replace(p, torque=0.0) for p in SERPENTINE.pulleys])
     with pytest.raises(ValueError, match="no pulley carries a load torque"):
-        co.sweep_drive(scaled_drive(SERPENTINE, 0.0), [0.0, 1.0])
+        co.sweep_drive(bare, [0.0, 1.0])
+
+
+def test_a_drive_scaled_to_zero_torque_keeps_its_load_and_its_limit():
+    """scaled_drive(drive, 0) carries no torque but keeps the pulleys' torques as the load's
+    direction: its solve reports the loaded drive's limit, and its sweep is the loaded drive's."""
+    zero = scaled_drive(SERPENTINE, 0.0)
+    assert zero.factor == 0.0 and zero.torques.tolist() == [0.0, 0.0, 0.0] and zero.driver_torque == 0.0
+    sol, loaded = co.string_drive(zero), co.string_drive(SERPENTINE)
+    assert (sol.max_factor, sol.max_torque, sol.slips_first) == (loaded.max_factor, loaded.max_torque,
+                                                                 loaded.slips_first)
+    res = co.sweep_drive(zero, [0.0, 0.5, 1.0])
+    assert res.tensions.tolist() == co.sweep_drive(SERPENTINE, [0.0, 0.5, 1.0]).tensions.tolist()
+    assert all(s.max_torque == res.max_torque for s in res.solutions)  # the row at 0 too
 
 
 def test_every_factor_beyond_gross_slip_without_the_limit_row_is_refused():
@@ -261,6 +276,25 @@ def test_si_refusals_of_the_drive_itself_speak_si():
     with pytest.raises(ValueError, match=rf"speed must be below {v_max:.6g} m/s"):
         co.drive_si(STEEL, SI_PULLEYS, pretension=20.0, speed=1.01 * v_max, density=7850.0)
     co.drive_si(STEEL, SI_PULLEYS, pretension=20.0, speed=0.5 * v_max, density=7850.0)  # below it: solved
+
+
+def test_the_si_gross_slip_refusal_is_the_solves_sentence_in_n_m():
+    """One sentence, one source: drive_si's refusal is string_drive's on the same drive in H and EA,
+    its driver torque (the one number with a unit) converted to N m, and drive_units writes none of it."""
+    H, EA = STEEL.H, STEEL.EA
+    heavy = [replace(q, torque=q.torque * 10) for q in SI_PULLEYS]
+    with pytest.raises(co.NoEquilibriumError) as si:
+        co.drive_si(STEEL, heavy, pretension=20.0)
+    own = co.BeltDrive([Pulley((q.center[0] / H, q.center[1] / H), q.d / H, q.mu, q.side, q.torque / (EA * H))
+                        for q in heavy], pretension=20.0 / EA)
+    with pytest.raises(co.NoEquilibriumError) as dimensionless:
+        co.string_drive(own)
+    lam, first = gross_slip(own)
+    torque = lam * own.driver_torque
+    assert str(dimensionless.value).endswith(f"(a driver torque of {torque:.6g} EA H)")
+    assert str(si.value) == str(dimensionless.value).replace(f"{torque:.6g} EA H", f"{torque * EA * H:.6g} N m")
+    source = (ROOT / "capstan_ocp" / "drive_units.py").read_text()
+    assert "cannot transmit" not in source and "holds at most" not in source
 
 
 def test_a_frictionless_si_drive_says_why_it_slips():

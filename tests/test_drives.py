@@ -127,6 +127,41 @@ def test_zero_torque_every_span_at_the_pretension():
     assert sol.driver_torque == 0 and sol.max_torque is None and sol.slips_first is None
 
 
+def test_zero_torque_keeps_the_gross_slip_torque_of_its_loads():
+    """At factor 0 on the pulleys' torques the drive carries no torque (every span at the
+    pretension, no slip arc), and its largest torque is still that of its load's direction: equal
+    pulleys (wrap pi each) slip at once when T1 = T2 e^{mu pi}, T2 by brentq on the quadrature of
+    (4) with every arc all slip, and Q* = R (T1 - T2), as at any other factor."""
+    loaded = two(torque=0.01, d1=99.0, d2=99.0, pretension=2e-3)
+    drive = replace(loaded, factor=0.0)
+    sol = co.string_drive(drive)
+    np.testing.assert_allclose(sol.tensions, 2e-3, rtol=1e-12)
+    assert all(c.slip == 0 and c.adhesion == c.wrap and c.torque == 0 for c in sol.contacts)
+    assert sol.driver_torque == 0 and sol.creep == (0.0, 0.0)
+    R, L, E = drive.pulleys[0].R, sol.loop.spans[0], math.exp(MU * math.pi)
+
+    def length(T2):
+        arcs = quad(lambda phi: R / (1 + T2 * math.exp(MU * phi)), 0.0, math.pi, epsabs=0, epsrel=1e-13)[0]
+        return L / (1 + T2) + L / (1 + E * T2) + 2 * arcs - drive.unstretched_length
+
+    T2 = brentq(length, 1e-9, 1.0, xtol=1e-18, rtol=1e-15)
+    assert sol.max_torque is not None and math.isclose(sol.max_torque, R * (E - 1) * T2, rel_tol=1e-10)
+    assert math.isclose(sol.max_factor * 0.01, sol.max_torque, rel_tol=1e-13)  # Q* = lambda* Q (equal radii)
+    assert sol.slips_first in (0, 1)
+    # At that factor the first slip arc fills its wrap; past it, the drive is refused.
+    at = co.string_drive(replace(drive, factor=sol.max_factor))
+    assert math.isclose(at.contacts[sol.slips_first].slip, math.pi, rel_tol=1e-9)
+    with pytest.raises(NoEquilibriumError, match=rf"gross slip: pulley {sol.slips_first} "):
+        co.string_drive(replace(drive, factor=1.001 * sol.max_factor))
+
+
+def test_a_factor_out_of_range_is_refused():
+    with pytest.raises(ValueError, match=r"factor must be >= 0"):
+        replace(serpentine(), factor=-0.5)
+    with pytest.raises(ValueError, match=r"factor"):
+        replace(serpentine(), factor=math.inf)
+
+
 @pytest.mark.parametrize("torque", [5e-3, 2e-2, 4e-2])
 def test_two_pulleys_obey_euler_grashof(torque):
     """T1 / T2 = exp(mu beta_s) on both pulleys, torque = (T1 - T2) R on each (the driver's the
