@@ -44,7 +44,11 @@ def plot_drive(sol, ax=None, arrows: bool = True, labels: bool = True):
         Draw the shaft loads ``F_i = T_out,i t_i - T_in,i t_{i-1}`` (docs/drives.md, (7)) as arrows
         from the centres, all to one scale, given in the title.
     labels : bool, optional
-        Label each span's tension (EA) and each pulley's torque and slip arc.
+        Label each pulley (its index and role, torque, slip arc and shaft load) and each span's
+        tension (EA). The labels are placed by the route picture's rule
+        (:class:`capstan_ocp.label_placer.Placer`), at every draw: where a label's box meets no
+        other label, tick label, pulley, span or arrow; a pulley's label falls back to its index
+        where its long form finds no room near it.
 
     Returns
     -------
@@ -54,13 +58,17 @@ def plot_drive(sol, ax=None, arrows: bool = True, labels: bool = True):
     """
     from matplotlib.patches import Circle
 
+    from .label_placer import Placer
+
     if ax is None:
         ax = new_axes(figsize=(8.0, 5.6))
     loop, drive = sol.loop, sol.drive
     n = len(loop.pulleys)
     R = loop.radii
-    extent = float(np.ptp(np.vstack([np.array(p.center) for p in loop.pulleys]), axis=0).max() + 2 * R.max())
-    pts = []
+    centres = np.array([p.center for p in loop.pulleys], dtype=float)
+    extent = float(np.ptp(centres, axis=0).max() + 2 * R.max())
+    pts, P, Q = [], [], []          # every drawn point; the segments labels must not meet
+    heads = []                      # arrowheads: (point, direction), crossed out below at their size
     for i, (p, c) in enumerate(zip(loop.pulleys, sol.contacts)):
         ax.add_patch(Circle(p.center, 0.5 * p.d, facecolor="0.9", edgecolor="0.4", lw=0.8, zorder=1))
         ax.plot(*p.center, "+", color="0.3", ms=6, zorder=2)
@@ -75,48 +83,78 @@ def plot_drive(sol, ax=None, arrows: bool = True, labels: bool = True):
             pts.append(slip)
         pts.append(adh)
         pts.append(np.array(p.center) + 0.5 * p.d * np.array([[1, 1], [-1, -1], [1, -1], [-1, 1]]))
-        if labels:
-            role = "driver" if i == drive.driver else ("idler" if c.torque == 0 else "load")
-            text = f"{i}: {role}\nQ = {c.torque:.3g} EA H" + (f"\nslip {c.slip:.3g} of {c.wrap:.3g} rad"
-                                                               if c.slip > 0 else "")
-            ax.annotate(text, p.center, textcoords="offset points", xytext=(0, 5), ha="center", va="bottom",
-                        fontsize=7, zorder=6)
     tangents = loop.tangents
-    turn = 1.0 if sum(p.sigma * b for p, b in zip(loop.pulleys, loop.wraps)) >= 0 else -1.0  # clockwise: +1
-    for j, s in enumerate(sol.spans):
+    for j in range(n):
         a, b = loop.liftoff[j], loop.touchdown[(j + 1) % n]
         ax.plot([a[0], b[0]], [a[1], b[1]], color="k", lw=1.2, zorder=2)
         mid = 0.5 * (a + b)
         t = tangents[j]
         ax.annotate("", mid + 0.02 * extent * t, mid - 0.02 * extent * t,
                     arrowprops=dict(arrowstyle="-|>", color="k", lw=1.0, mutation_scale=12), zorder=4)
-        if labels:
-            normal = turn * np.array([-t[1], t[0]])  # outside the loop: its left on a clockwise loop
-            ax.annotate(f"T = {s.tension:.4e}", mid, textcoords="offset points", xytext=tuple(10 * normal),
-                        ha="center", va="center", fontsize=7, zorder=6,
-                        rotation=math.degrees(math.atan(t[1] / t[0])) if abs(t[0]) > 0.2 else 0.0,
-                        bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
         pts.append(np.vstack([a, b]))
+        P.append(a)
+        Q.append(b)
+        heads.append((mid + 0.02 * extent * t, t))
     title = f"belt drive, string limit: driver torque {sol.driver_torque:.4g} EA H"
     if sol.max_torque is not None:
         title += f", max {sol.max_torque:.4g} (pulley {sol.slips_first} slips first)"
+    F = np.asarray(sol.shaft_loads)
     if arrows:
-        F = np.asarray(sol.shaft_loads)
         big = float(np.hypot(F[:, 0], F[:, 1]).max())
         scale = 0.25 * extent / big if big > 0 else 0.0
         for p, f in zip(loop.pulleys, F):
             if np.hypot(*f) > 0:
-                ax.annotate("", np.array(p.center) + scale * f, p.center,
-                            arrowprops=dict(arrowstyle="-|>", color="tab:green", lw=1.6, mutation_scale=14), zorder=5)
                 tip = np.array(p.center) + scale * f
-                ax.annotate(f"|F| = {np.hypot(*f):.3g} EA", p.center, textcoords="offset points", xytext=(0, -6),
-                            ha="center", va="top", fontsize=7, color="tab:green", zorder=6)
+                ax.annotate("", tip, p.center,
+                            arrowprops=dict(arrowstyle="-|>", color="tab:green", lw=1.6, mutation_scale=14), zorder=5)
                 pts.append(np.array([p.center, tip]))
+                P.append(np.array(p.center, dtype=float))
+                Q.append(tip)
+                heads.append((tip, f / np.hypot(*f)))
         ax.plot([], [], color="tab:green", lw=1.6, label="shaft load (belt's force on the pulley)")
         title += f"\ngreen arrows: the shaft loads, the belt's force on each pulley, 1 EA = {scale:.3g} H"
     ax.set_title(title, fontsize=9)
-    frame(ax, np.vstack(pts), extent)
+    pts = np.vstack(pts)
+    # Room for the labels around the drive: about three lines of text (0.5 in), in data units at the
+    # Axes' present size (equal aspect: the longer side sets the scale), as the route picture keeps.
+    fig = ax.get_figure(root=True)
+    box = ax.get_position()
+    pad = 0.04 * extent + 1.0
+    per_in = max((np.ptp(pts[:, 0]) + 2 * pad) / (box.width * fig.get_figwidth()),
+                 (np.ptp(pts[:, 1]) + 2 * pad) / (box.height * fig.get_figheight()))
+    room = (0.5 if labels else 0.0) * per_in
+    frame(ax, np.vstack([pts, pts.min(axis=0) - room, pts.max(axis=0) + room]), extent)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.17), ncols=3, fontsize=7, frameon=False)
+    if labels:
+        # Each arrowhead as a cross of its size (about 6 points), so that no label covers it.
+        size = 6.0 / 72.0 * per_in
+        for tip, t in heads:
+            normal = np.array([-t[1], t[0]])
+            for e in (t, normal):
+                P.append(tip - size * e)
+                Q.append(tip + size * e)
+        texts, anchors, radii, placed = [], [], [], []
+        for i, (p, c) in enumerate(zip(loop.pulleys, sol.contacts)):
+            role = "driver" if i == drive.driver else ("idler" if c.torque == 0 else "load")
+            full = (f"{i}: {role}\nQ = {c.torque:.3g} EA H" + (f"\nslip {c.slip:.3g} of {c.wrap:.3g} rad"
+                                                                  if c.slip > 0 else "")
+                    + (f"\n|F| = {np.hypot(*F[i]):.3g} EA" if arrows else ""))
+            texts.append((full, str(i)))
+            anchors.append(p.center)
+            radii.append(R[i] + 0.5)  # (the belt on the contact radius, half a thickness out)
+        for j, s in enumerate(sol.spans):
+            texts.append((f"T{j} = {s.tension:.4e}",))
+            anchors.append(0.5 * (loop.liftoff[j] + loop.touchdown[(j + 1) % n]))
+            radii.append(0.0)
+        for k, (text, anchor) in enumerate(zip(texts, anchors)):
+            lab = ax.annotate(text[0], anchor, xytext=(0.0, 0.0), textcoords="offset points", ha="center",
+                              va="center", fontsize=7, zorder=6, annotation_clip=False,
+                              color="k", arrowprops=dict(arrowstyle="-", color="0.45", lw=0.6, shrinkA=1.0),
+                              bbox=dict(boxstyle="square,pad=0.1", fc="white", ec="none", alpha=0.85))
+            lab.set_in_layout(False)
+            placed.append(lab)
+        placer = Placer(ax, placed, anchors, radii, texts, (np.array(P), np.array(Q)), centres.mean(axis=0))
+        ax.add_artist(placer.artist)
     return ax
 
 

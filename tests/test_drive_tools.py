@@ -113,7 +113,7 @@ def test_the_picture_draws_each_arc_from_touch_down_to_lift_off(drive):
         assert math.isclose(abs(a[-1] - a[0]), c.slip, rel_tol=1e-12)
     labels = " ".join(t.get_text() for t in ax.texts)
     for s in sol.spans:
-        assert f"T = {s.tension:.4e}" in labels
+        assert f"T{s.start} = {s.tension:.4e}" in labels  # (span j's tension T_j)
     assert "shaft loads" in ax.get_title()
 
 

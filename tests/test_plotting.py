@@ -369,3 +369,62 @@ def test_the_route_picture_says_what_its_arrows_are():
     sol = co.solve_route(0.02, co.Route.single(5.0, 0.35), error=False)
     assert "concentrated contact forces (red)" in sol.plot().get_title()
     assert "arrows" not in sol.plot(forces=False).get_title()
+
+
+# --- belt drives (plot_drives): the labels of the pulleys and spans overlap nothing ---------------
+
+def _drive(two):
+    from capstan_ocp.routes import Pulley
+
+    if two:
+        return co.BeltDrive([Pulley((0.0, 0.0), 100.0, 0.3), Pulley((400.0, 0.0), 200.0, 0.3, torque=4e-2)],
+                            pretension=1e-3)
+    return co.BeltDrive([Pulley((0.0, 0.0), 100.0, 0.3, "right"), Pulley((400.0, 0.0), 200.0, 0.3, "right", torque=2e-2),
+                         Pulley((200.0, -90.0), 60.0, 0.3, "left")], pretension=1e-3)
+
+
+def _segment_pixels(ax, a, b):
+    """Points every half pixel along the segment a -> b (data), in pixels."""
+    pa, pb = ax.transData.transform(np.array([a, b], dtype=float))
+    k = max(2, int(np.hypot(*(pb - pa)) / 0.5) + 1)
+    return pa + np.linspace(0.0, 1.0, k)[:, None] * (pb - pa)
+
+
+@pytest.mark.parametrize("grid", [False, True], ids=["alone", "in the figure's grid"])
+@pytest.mark.parametrize("two", [True, False], ids=["two pulleys", "serpentine"])
+def test_drive_labels_overlap_nothing(two, grid):
+    """The drive picture (capstan-ocp drive --plot, and each top panel of figures/drives.png): no two texts of
+    the figure overlap (tick labels and the key included); every pulley's and span's label lies inside the
+    Axes, off every pulley's disc (out to the belt's centre line), off every span and off every arrow."""
+    sol = co.string_drive(_drive(two))
+    if grid:
+        fig = Figure(figsize=(13, 11), layout="constrained")
+        axes = fig.subplots(3, 2, height_ratios=(1.0, 0.75, 0.75))
+        ax = sol.plot(ax=axes[0, 1])
+        co.sweep_drive(sol.drive, np.linspace(0.0, sol.max_factor, 5)).plot(axes=(axes[1, 1], axes[2, 1]))
+    else:
+        ax = sol.plot()
+        fig = ax.figure
+    renderer = _render(fig)
+    assert not _overlapping_texts(fig, renderer)
+    n = len(sol.contacts)
+    labels = [t for t in ax.texts if t.get_text()]
+    assert sorted(t.get_text().split(":")[0] for t in labels if t.get_text()[0].isdigit()) == [str(i) for i in range(n)]
+    assert sum(t.get_text().startswith("T") for t in labels) == n
+    loop = sol.loop
+    discs = [(ax.transData.transform(q.center), ax.transData.transform((q.center[0] + R + 0.5, q.center[1]))[0]
+              - ax.transData.transform(q.center)[0]) for q, R in zip(loop.pulleys, loop.radii)]
+    drawn = [_segment_pixels(ax, loop.liftoff[j], loop.touchdown[(j + 1) % n]) for j in range(n)]
+    arrows = [t for t in ax.texts if not t.get_text() and t.arrow_patch is not None]
+    assert len(arrows) == 2 * n  # an arrowhead on every span, a shaft load on every pulley
+    for t in arrows:
+        drawn.append(_segment_pixels(ax, t.xyann, t.xy))
+        drawn.append(t.arrow_patch.get_path().transformed(t.arrow_patch.get_transform()).vertices)
+    drawn = np.concatenate(drawn)
+    frame = ax.get_window_extent(renderer)
+    for t in labels:
+        b = _box(t, renderer)
+        assert frame.x0 <= b.x0 and b.x1 <= frame.x1 and frame.y0 <= b.y0 and b.y1 <= frame.y1, t.get_text()
+        assert not any(_box_meets_disc(b, (c[0], c[1], r)) for c, r in discs), t.get_text()
+        inside = (drawn[:, 0] > b.x0) & (drawn[:, 0] < b.x1) & (drawn[:, 1] > b.y0) & (drawn[:, 1] < b.y1)
+        assert not inside.any(), t.get_text()
