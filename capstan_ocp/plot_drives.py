@@ -16,7 +16,7 @@ import numpy as np
 
 from .plot_parts import frame, new_axes
 
-__all__ = ["plot_drive", "plot_drive_sweep", "ADHESION", "SLIP"]
+__all__ = ["plot_drive", "plot_drive_sweep", "plot_drive_column", "ADHESION", "SLIP"]
 
 #: The colours of the two arcs on a pulley.
 ADHESION, SLIP = "tab:blue", "tab:red"
@@ -200,3 +200,38 @@ def plot_drive_sweep(res, axes=None):
     bottom.set_ylabel("slip arc, rad (dotted: the wrap)")
     bottom.set_xlabel("driver torque / (EA H)")
     return top, bottom
+
+
+def plot_drive_column(res, y: str, ax=None):
+    """One numeric column of a drive sweep's table against the driver's torque, gross slip dashed.
+
+    Parameters
+    ----------
+    res : DriveSweep
+    y : str
+        A numeric column of ``res.columns`` (``"T1"``, ``"creep1"``, ``"shaft_x0"``, ...).
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib Axes
+
+    Raises
+    ------
+    ValueError
+        If ``y`` is not a numeric column of the table.
+    """
+    name = y if y in res.columns else None
+    if name is None or name in res.text_columns:
+        numeric = [c for c in res.columns if c not in res.text_columns]
+        raise ValueError(f"y must be a numeric column of the drive sweep's table ({', '.join(numeric[:12])}, ...), "
+                         f"got {y!r}")
+    ax = new_axes(figsize=(6.4, 4.0)) if ax is None else ax
+    rows = res.rows()
+    ax.plot(res.column("driver_torque", rows), res.column(name, rows), "-o", ms=2.5, lw=1.5, label=name)
+    if res.max_torque is not None:
+        ax.axvline(res.max_torque, ls="--", color="k", lw=1, label=f"gross slip, {res.max_torque:.4g} EA H")
+    ax.legend(fontsize=8)
+    ax.set_xlabel("driver torque / (EA H)")
+    ax.set_ylabel(name)
+    return ax

@@ -398,7 +398,7 @@ class SweepResult:
             cols = {k: z[k] for k in columns}
             vary = str(z["vary"])
             sols = [str(v) for v in z["solutions"]] if "solutions" in z.files else []
-        n = len(cols["f0"])
+        n = len(cols[columns[0]])  # (the rows of the first column: f0's, a drive's factor)
         rows = [{k: cls._parsed(k, cols[k][i]) for k in columns} for i in range(n)]
         solutions = None
         if len(sols) == n and columns == COLUMNS:

@@ -6,11 +6,13 @@ import pathlib
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import capstan_ocp as co
 from capstan_ocp.cli import main
-from capstan_ocp.drive_sweeps import scaled_drive
+from capstan_ocp.drive_string import gross_slip
+from capstan_ocp.drive_sweeps import DriveSweep, scaled_drive
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "drive.toml"
@@ -130,10 +132,7 @@ def test_drive_sweep_runs_from_no_load_to_gross_slip(capsys):
     the pretension, no slip), the last is the gross-slip state of string_drive's max_torque, its
     slip arc filling the binding pulley's wrap."""
     assert main(["drive-sweep", str(EXAMPLE), "--n", "5"]) == 0
-    text = capsys.readouterr().out
-    lines = text.splitlines()
-    names = lines[0].split(",")
-    rows = [dict(zip(names, map(float, line.split(",")))) for line in lines[1:]]
+    rows = DriveSweep.from_csv(capsys.readouterr().out).rows()
     drive = co.BeltDrive.from_toml(EXAMPLE)
     sol = co.string_drive(drive)
     assert len(rows) == 5 and rows[0]["factor"] == 0.0 and rows[0]["driver_torque"] == 0.0
@@ -148,10 +147,23 @@ def test_drive_sweep_past_gross_slip_says_so_and_writes_its_files(tmp_path):
     out, plot = tmp_path / "s.csv", tmp_path / "s.png"
     proc = _cli("drive-sweep", str(EXAMPLE), "--factors", "0", "6", "--n", "4", "--out", str(out), "--plot", str(plot))
     assert proc.returncode == 0 and "gross slip at 4.3907 times the loads" in proc.stderr
-    table = out.read_text().splitlines()
+    back = DriveSweep.from_csv(out)
     # factors 0, 2, 4 solved, then the gross-slip row in place of 6 (beyond lambda* = 4.39)
-    assert [float(r.split(",")[0]) for r in table[1:-1]] == [0.0, 2.0, 4.0] and table[-1].endswith(",1")
+    assert back.factors[:-1].tolist() == [0.0, 2.0, 4.0] and back.column("at_limit").tolist() == [0, 0, 0, 1]
+    assert back.at_limit and back.max_factor == gross_slip(co.BeltDrive.from_toml(EXAMPLE))[0]
     assert plot.stat().st_size > 0
+
+
+def test_drive_sweep_csv_loads_back_to_the_sweeps_table(tmp_path):
+    """The table written by drive-sweep --out is sweep_drive's, and reads back (DriveSweep.from_csv, as
+    SweepResult.from_csv reads the other sweeps) to the same columns, to the bit."""
+    out = tmp_path / "s.csv"
+    assert main(["drive-sweep", str(EXAMPLE), "--n", "6", "--out", str(out)]) == 0
+    drive = co.BeltDrive.from_toml(EXAMPLE)
+    res = co.sweep_drive(drive, np.linspace(0.0, gross_slip(drive)[0], 6))
+    back = DriveSweep.from_csv(out)
+    assert back.columns == res.columns and back.rows() == res.rows()
+    assert back.scenes == [s.drive for s in res.solutions]
 
 
 @pytest.mark.parametrize("argv, words", [(["--factors", "2", "1"], "--factors must be 0 <= MIN < MAX"),

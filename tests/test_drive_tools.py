@@ -10,7 +10,7 @@ import pytest
 
 import capstan_ocp as co
 from capstan_ocp.drive_string import gross_slip
-from capstan_ocp.drive_sweeps import scaled_drive
+from capstan_ocp.drive_sweeps import DriveSweep, scaled_drive
 from capstan_ocp.plot_drives import ADHESION, SLIP, plot_drive
 from capstan_ocp.routes import Pulley
 
@@ -159,8 +159,8 @@ def test_each_sweep_point_is_the_scaled_drives_solve():
     np.testing.assert_allclose(res.tensions[0], SERPENTINE.pretension, rtol=1e-12)
     assert res.slip[0].tolist() == [0.0, 0.0, 0.0]
     df = res.to_pandas()
-    assert list(df.columns[:3]) == ["factor", "driver_torque", "T0"] and len(df) == 4
-    assert df["slip1"].tolist() == res.slip[:, 1].tolist()
+    assert list(df.columns) == list(res.columns) and len(df) == 4
+    assert df["slip1"].tolist() == res.slip[:, 1].tolist() and df["T0"].tolist() == res.tensions[:, 0].tolist()
 
 
 @pytest.mark.parametrize("factors, match", [([], "non-empty"), ([0.0, -1.0], "increasing"), ([1.0, 1.0], "increasing"),
@@ -309,9 +309,45 @@ def test_a_drive_sweep_csv_reads_back_to_its_table(tmp_path):
     path = tmp_path / "sweep.csv"
     text = res.to_csv(path)
     back = np.genfromtxt(path, delimiter=",", names=True)
-    assert path.read_text() == text and list(back.dtype.names) == list(res.columns())
-    for name, column in res.columns().items():
-        assert np.array_equal(back[name], np.asarray(column, dtype=float))  # 17 digits: to the bit
+    assert open(path, newline="").read() == text and list(back.dtype.names) == list(res.columns)
+    for name, column in res.columns().items():  # (0.9's call: the numeric columns by name)
+        assert np.array_equal(back[name], np.asarray(column, dtype=float), equal_nan=True)  # repr: to the bit
+
+
+def test_a_drive_sweep_is_a_sweep_result(tmp_path):
+    """The drive's sweep has every sweep's conventions (SweepResult): a sequence of solutions, columns
+    by name, CSV and npz that read back to the same table (each row's drive rebuilt, and the limit
+    from it), pandas, and a column's plot; its own attributes are the table's columns."""
+    drive = co.BeltDrive.from_toml(ROOT / "examples" / "drive.toml")
+    res = co.sweep_drive(drive, np.arange(0, 6.5, 1))
+    assert isinstance(res, co.SweepResult) and res.vary == "factor" and res.pulleys == 3
+    assert len(res) == 6 and res[2] is res.solutions[2] and list(res) == list(res.solutions)
+    assert res.ok.all() and res.values.tolist() == res.factors.tolist()
+    for k, sol in enumerate(res):
+        assert res.column("T1")[k] == sol.tensions[1] and res.column("slip0")[k] == sol.contacts[0].slip
+        assert res.column("speed_ratio1")[k] == sol.speed_ratio[1]
+        assert res.column("driver_torque")[k] == sol.driver_torque
+        assert res.shaft_loads[k].tolist() == sol.shaft_loads.tolist() and res.scenes[k] == sol.drive
+    assert res.column("at_limit").tolist() == [0, 0, 0, 0, 0, 1] and list(res.column("side2")) == ["left"] * 6
+    for back in (DriveSweep.from_csv(res.to_csv()), _npz(res, tmp_path)):
+        assert type(back) is DriveSweep and back.rows() == res.rows() and back[0] is None
+        assert back.scenes == res.scenes and back.drive == drive
+        assert (back.max_factor, back.max_torque, back.slips_first, back.at_limit) == (
+            res.max_factor, res.max_torque, res.slips_first, True)
+        for name in ("factors", "driver_torque", "tensions", "slip", "adhesion", "creep", "speed_ratio", "wraps"):
+            assert np.array_equal(getattr(back, name), getattr(res, name)), name
+    assert "T1" in repr(res.to_pandas().columns.tolist())
+    ax = res.plot("T1")
+    assert ax.get_lines()[0].get_ydata().tolist() == res.tensions[:, 1].tolist()
+    with pytest.raises(ValueError, match="y must be a numeric column"):
+        res.plot(y="side0")
+    with pytest.raises(ValueError, match="columns .* of a drive sweep are missing"):
+        DriveSweep.from_csv("factor,T0\n0,1\n")
+
+
+def _npz(res, tmp_path):
+    res.to_npz(tmp_path / "s.npz")
+    return DriveSweep.from_npz(tmp_path / "s.npz")
 
 
 def test_a_drive_given_by_its_length_is_refused_in_si_as_well():

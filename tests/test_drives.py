@@ -474,7 +474,7 @@ def test_the_drive_modules_sit_on_top_of_the_routes():
 
     assert imported(root / "drives.py") <= {"routes", "scene", "files"}
     assert imported(root / "drive_string.py") <= {"drives", "errors", "plot_drives"}
-    assert imported(root / "plot_drives.py") <= {"plot_parts"}
+    assert imported(root / "plot_drives.py") <= {"plot_parts", "label_placer"}
     on_top = ("drive_sweeps.py", "drive_units.py", "cli.py")  # imported by none of drives, drive_string, plot_drives
     for path in root.glob("*.py"):
         if path.name not in ("drives.py", "drive_string.py", "__init__.py", *on_top):
