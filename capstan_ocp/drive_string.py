@@ -168,14 +168,16 @@ class DriveSolution:
     def as_dict(self) -> dict:
         """Plain numbers, by name: the spans, each pulley's arcs, the speeds, the limit and the shaft loads.
 
-        Keys: ``driver``, ``speed`` (the belt's, :class:`BeltDrive`), ``driver_torque``,
+        Keys: ``driver``, ``speed`` (the belt's, :class:`BeltDrive`), ``factor`` (on the pulleys'
+        torques, :class:`BeltDrive`), ``driver_torque``,
         ``spans`` (``start``, ``end``, ``tension``, ``length``, ``unstretched``), ``contacts``
         (``pulley``, ``wrap``, ``adhesion``, ``slip`` in rad, their arclengths, ``tension_in``,
         ``tension_out``, ``torque``), ``speed_ratio``, ``creep``, ``max_factor``, ``max_torque``,
         ``slips_first``, ``shaft_loads`` (``[x, y]`` per pulley, EA), ``unstretched_length`` and
         ``loop_length`` (thicknesses). The units are :class:`BeltDrive`'s.
         """
-        return {"driver": self.drive.driver, "speed": self.drive.speed, "driver_torque": self.driver_torque,
+        return {"driver": self.drive.driver, "speed": self.drive.speed, "factor": self.drive.factor,
+                "driver_torque": self.driver_torque,
                 "spans": [dict(vars(s)) for s in self.spans], "contacts": [dict(vars(c)) for c in self.contacts],
                 "speed_ratio": list(self.speed_ratio), "creep": list(self.creep), "max_factor": self.max_factor,
                 "max_torque": self.max_torque, "slips_first": self.slips_first,

@@ -66,7 +66,7 @@ def test_zero_torque_reports_the_limit_of_the_files_loads(capsys):
     out = json.loads(capsys.readouterr().out)
     drive = co.BeltDrive.from_toml(EXAMPLE)
     sol = co.string_drive(drive)
-    assert out["driver_torque"] == 0 and [c["slip"] for c in out["contacts"]] == [0.0, 0.0, 0.0]
+    assert out["factor"] == 0 and out["driver_torque"] == 0 and [c["slip"] for c in out["contacts"]] == [0.0, 0.0, 0.0]
     assert all(abs(s["tension"] - drive.pretension) < 1e-12 * drive.pretension for s in out["spans"])
     assert (out["max_torque"], out["max_factor"], out["slips_first"]) == (sol.max_torque, sol.max_factor,
                                                                          sol.slips_first)
