@@ -6,11 +6,13 @@ import pathlib
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import capstan_ocp as co
 from capstan_ocp.cli import main
-from capstan_ocp.drive_sweeps import scaled_drive
+from capstan_ocp.drive_string import gross_slip
+from capstan_ocp.drive_sweeps import DriveSweep, scaled_drive
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "drive.toml"
@@ -57,6 +59,21 @@ def test_torque_sets_the_drivers_torque_with_the_loads_in_proportion(capsys):
     assert [s["tension"] for s in out["spans"]] == want.tensions.tolist()
 
 
+def test_zero_torque_reports_the_limit_of_the_files_loads(capsys):
+    """--torque 0: every span at the pretension, no slip arc, and the largest torque still that of
+    the file's loads (their direction is kept at zero torque)."""
+    assert main(["drive", str(EXAMPLE), "--torque", "0", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    drive = co.BeltDrive.from_toml(EXAMPLE)
+    sol = co.string_drive(drive)
+    assert out["factor"] == 0 and out["driver_torque"] == 0 and [c["slip"] for c in out["contacts"]] == [0.0, 0.0, 0.0]
+    assert all(abs(s["tension"] - drive.pretension) < 1e-12 * drive.pretension for s in out["spans"])
+    assert (out["max_torque"], out["max_factor"], out["slips_first"]) == (sol.max_torque, sol.max_factor,
+                                                                         sol.slips_first)
+    assert main(["drive", str(EXAMPLE), "--torque", "0"]) == 0
+    assert f"max torque {sol.max_torque:.6g} EA H" in capsys.readouterr().out
+
+
 def test_the_plot_is_written(tmp_path, capsys):
     png = tmp_path / "drive.png"
     assert main(["drive", str(EXAMPLE), "--plot", str(png)]) == 0
@@ -98,9 +115,12 @@ def test_bad_arguments_exit_2(argv, words, capsys):
     assert err.count("\n") == 1 and words in err
 
 
-def test_the_json_is_strict(capsys):
-    """A drive with no load has no limit: null in the JSON, not NaN."""
-    assert main(["drive", str(EXAMPLE), "--torque", "0", "--json"]) == 0
+def test_the_json_is_strict(capsys, tmp_path):
+    """A drive given no load torque has no limit (no direction of load): null in the JSON, not NaN."""
+    bare = tmp_path / "bare.toml"
+    bare.write_text("".join(line for line in EXAMPLE.read_text().splitlines(keepends=True)
+                            if not line.startswith("torque")))
+    assert main(["drive", str(bare), "--json"]) == 0
     text = capsys.readouterr().out
     out = json.loads(text, parse_constant=lambda c: pytest.fail(f"non-strict JSON constant {c}"))
     assert out["max_torque"] is None and out["slips_first"] is None
@@ -112,10 +132,7 @@ def test_drive_sweep_runs_from_no_load_to_gross_slip(capsys):
     the pretension, no slip), the last is the gross-slip state of string_drive's max_torque, its
     slip arc filling the binding pulley's wrap."""
     assert main(["drive-sweep", str(EXAMPLE), "--n", "5"]) == 0
-    text = capsys.readouterr().out
-    lines = text.splitlines()
-    names = lines[0].split(",")
-    rows = [dict(zip(names, map(float, line.split(",")))) for line in lines[1:]]
+    rows = DriveSweep.from_csv(capsys.readouterr().out).rows()
     drive = co.BeltDrive.from_toml(EXAMPLE)
     sol = co.string_drive(drive)
     assert len(rows) == 5 and rows[0]["factor"] == 0.0 and rows[0]["driver_torque"] == 0.0
@@ -130,10 +147,23 @@ def test_drive_sweep_past_gross_slip_says_so_and_writes_its_files(tmp_path):
     out, plot = tmp_path / "s.csv", tmp_path / "s.png"
     proc = _cli("drive-sweep", str(EXAMPLE), "--factors", "0", "6", "--n", "4", "--out", str(out), "--plot", str(plot))
     assert proc.returncode == 0 and "gross slip at 4.3907 times the loads" in proc.stderr
-    table = out.read_text().splitlines()
+    back = DriveSweep.from_csv(out)
     # factors 0, 2, 4 solved, then the gross-slip row in place of 6 (beyond lambda* = 4.39)
-    assert [float(r.split(",")[0]) for r in table[1:-1]] == [0.0, 2.0, 4.0] and table[-1].endswith(",1")
+    assert back.factors[:-1].tolist() == [0.0, 2.0, 4.0] and back.column("at_limit").tolist() == [0, 0, 0, 1]
+    assert back.at_limit and back.max_factor == gross_slip(co.BeltDrive.from_toml(EXAMPLE))[0]
     assert plot.stat().st_size > 0
+
+
+def test_drive_sweep_csv_loads_back_to_the_sweeps_table(tmp_path):
+    """The table written by drive-sweep --out is sweep_drive's, and reads back (DriveSweep.from_csv, as
+    SweepResult.from_csv reads the other sweeps) to the same columns, to the bit."""
+    out = tmp_path / "s.csv"
+    assert main(["drive-sweep", str(EXAMPLE), "--n", "6", "--out", str(out)]) == 0
+    drive = co.BeltDrive.from_toml(EXAMPLE)
+    res = co.sweep_drive(drive, np.linspace(0.0, gross_slip(drive)[0], 6))
+    back = DriveSweep.from_csv(out)
+    assert back.columns == res.columns and back.rows() == res.rows()
+    assert back.scenes == [s.drive for s in res.solutions]
 
 
 @pytest.mark.parametrize("argv, words", [(["--factors", "2", "1"], "--factors must be 0 <= MIN < MAX"),

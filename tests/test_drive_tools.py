@@ -10,7 +10,7 @@ import pytest
 
 import capstan_ocp as co
 from capstan_ocp.drive_string import gross_slip
-from capstan_ocp.drive_sweeps import scaled_drive
+from capstan_ocp.drive_sweeps import DriveSweep, scaled_drive
 from capstan_ocp.plot_drives import ADHESION, SLIP, plot_drive
 from capstan_ocp.routes import Pulley
 
@@ -33,7 +33,7 @@ def test_the_example_file_is_the_issues_drive():
 
 
 @pytest.mark.parametrize("drive", [SERPENTINE, replace(TWO, pretension=None, length=1275.0),
-                                   replace(SERPENTINE, speed=0.02, driver=0),
+                                   replace(SERPENTINE, speed=0.02, driver=0), replace(SERPENTINE, factor=0.0),
                                    co.BeltDrive([Pulley((0, 0), 99, 0.3, torque=0.01), Pulley((400.5, 1 / 3), 199, 0.25)],
                                                 driver=1, pretension=1.5e-3)])
 def test_a_drive_file_round_trips_to_the_same_drive(drive, tmp_path):
@@ -59,6 +59,7 @@ LOAD = '[[pulley]]\ncenter = [400, 0]\nd = 99\nmu = 0.3\nside = "right"\ntorque 
     ("driver = 1\npretension = 1e-3\n" + PULLEY + LOAD, r"the driver \(pulley 1\) has torque"),
     ("pretension = 1e-3\nlength = 1000\n" + PULLEY + LOAD, r"exactly one of pretension"),
     ("pretension = -1e-3\n" + PULLEY + LOAD, r"pretension must be >= 0"),
+    ("pretension = 1e-3\nfactor = -1\n" + PULLEY + LOAD, r"factor must be >= 0"),
     ("pretension = 1e-3\nbelt = 1\n" + PULLEY + LOAD, r"unknown keys belt"),
     ("pretension = 1e-3\n" + PULLEY + LOAD.replace("400", "50"), r"pulleys 0 and 1 overlap"),
     ("pretension = 1e-3\n[[pulley\n", r"not TOML"),
@@ -112,7 +113,7 @@ def test_the_picture_draws_each_arc_from_touch_down_to_lift_off(drive):
         assert math.isclose(abs(a[-1] - a[0]), c.slip, rel_tol=1e-12)
     labels = " ".join(t.get_text() for t in ax.texts)
     for s in sol.spans:
-        assert f"T = {s.tension:.4e}" in labels
+        assert f"T{s.start} = {s.tension:.4e}" in labels  # (span j's tension T_j)
     assert "shaft loads" in ax.get_title()
 
 
@@ -158,8 +159,8 @@ def test_each_sweep_point_is_the_scaled_drives_solve():
     np.testing.assert_allclose(res.tensions[0], SERPENTINE.pretension, rtol=1e-12)
     assert res.slip[0].tolist() == [0.0, 0.0, 0.0]
     df = res.to_pandas()
-    assert list(df.columns[:3]) == ["factor", "driver_torque", "T0"] and len(df) == 4
-    assert df["slip1"].tolist() == res.slip[:, 1].tolist()
+    assert list(df.columns) == list(res.columns) and len(df) == 4
+    assert df["slip1"].tolist() == res.slip[:, 1].tolist() and df["T0"].tolist() == res.tensions[:, 0].tolist()
 
 
 @pytest.mark.parametrize("factors, match", [([], "non-empty"), ([0.0, -1.0], "increasing"), ([1.0, 1.0], "increasing"),
@@ -170,8 +171,22 @@ def test_bad_factors_are_refused(factors, match):
 
 
 def test_a_drive_without_a_load_has_nothing_to_sweep():
+    bare = replace(SERPENTINE, pulleys=[replace(p, torque=0.0) for p in SERPENTINE.pulleys])
     with pytest.raises(ValueError, match="no pulley carries a load torque"):
-        co.sweep_drive(scaled_drive(SERPENTINE, 0.0), [0.0, 1.0])
+        co.sweep_drive(bare, [0.0, 1.0])
+
+
+def test_a_drive_scaled_to_zero_torque_keeps_its_load_and_its_limit():
+    """scaled_drive(drive, 0) carries no torque but keeps the pulleys' torques as the load's
+    direction: its solve reports the loaded drive's limit, and its sweep is the loaded drive's."""
+    zero = scaled_drive(SERPENTINE, 0.0)
+    assert zero.factor == 0.0 and zero.torques.tolist() == [0.0, 0.0, 0.0] and zero.driver_torque == 0.0
+    sol, loaded = co.string_drive(zero), co.string_drive(SERPENTINE)
+    assert (sol.max_factor, sol.max_torque, sol.slips_first) == (loaded.max_factor, loaded.max_torque,
+                                                                 loaded.slips_first)
+    res = co.sweep_drive(zero, [0.0, 0.5, 1.0])
+    assert res.tensions.tolist() == co.sweep_drive(SERPENTINE, [0.0, 0.5, 1.0]).tensions.tolist()
+    assert all(s.max_torque == res.max_torque for s in res.solutions)  # the row at 0 too
 
 
 def test_every_factor_beyond_gross_slip_without_the_limit_row_is_refused():
@@ -263,6 +278,25 @@ def test_si_refusals_of_the_drive_itself_speak_si():
     co.drive_si(STEEL, SI_PULLEYS, pretension=20.0, speed=0.5 * v_max, density=7850.0)  # below it: solved
 
 
+def test_the_si_gross_slip_refusal_is_the_solves_sentence_in_n_m():
+    """One sentence, one source: drive_si's refusal is string_drive's on the same drive in H and EA,
+    its driver torque (the one number with a unit) converted to N m, and drive_units writes none of it."""
+    H, EA = STEEL.H, STEEL.EA
+    heavy = [replace(q, torque=q.torque * 10) for q in SI_PULLEYS]
+    with pytest.raises(co.NoEquilibriumError) as si:
+        co.drive_si(STEEL, heavy, pretension=20.0)
+    own = co.BeltDrive([Pulley((q.center[0] / H, q.center[1] / H), q.d / H, q.mu, q.side, q.torque / (EA * H))
+                        for q in heavy], pretension=20.0 / EA)
+    with pytest.raises(co.NoEquilibriumError) as dimensionless:
+        co.string_drive(own)
+    lam, first = gross_slip(own)
+    torque = lam * own.driver_torque
+    assert str(dimensionless.value).endswith(f"(a driver torque of {torque:.6g} EA H)")
+    assert str(si.value) == str(dimensionless.value).replace(f"{torque:.6g} EA H", f"{torque * EA * H:.6g} N m")
+    source = (ROOT / "capstan_ocp" / "drive_units.py").read_text()
+    assert "cannot transmit" not in source and "holds at most" not in source
+
+
 def test_a_frictionless_si_drive_says_why_it_slips():
     """mu forgotten (0) on the driver: the SI refusal gives the same reason as the dimensionless solve."""
     bare = [replace(SI_PULLEYS[0], mu=0.0), *SI_PULLEYS[1:]]
@@ -275,9 +309,45 @@ def test_a_drive_sweep_csv_reads_back_to_its_table(tmp_path):
     path = tmp_path / "sweep.csv"
     text = res.to_csv(path)
     back = np.genfromtxt(path, delimiter=",", names=True)
-    assert path.read_text() == text and list(back.dtype.names) == list(res.columns())
-    for name, column in res.columns().items():
-        assert np.array_equal(back[name], np.asarray(column, dtype=float))  # 17 digits: to the bit
+    assert open(path, newline="").read() == text and list(back.dtype.names) == list(res.columns)
+    for name, column in res.columns().items():  # (0.9's call: the numeric columns by name)
+        assert np.array_equal(back[name], np.asarray(column, dtype=float), equal_nan=True)  # repr: to the bit
+
+
+def test_a_drive_sweep_is_a_sweep_result(tmp_path):
+    """The drive's sweep has every sweep's conventions (SweepResult): a sequence of solutions, columns
+    by name, CSV and npz that read back to the same table (each row's drive rebuilt, and the limit
+    from it), pandas, and a column's plot; its own attributes are the table's columns."""
+    drive = co.BeltDrive.from_toml(ROOT / "examples" / "drive.toml")
+    res = co.sweep_drive(drive, np.arange(0, 6.5, 1))
+    assert isinstance(res, co.SweepResult) and res.vary == "factor" and res.pulleys == 3
+    assert len(res) == 6 and res[2] is res.solutions[2] and list(res) == list(res.solutions)
+    assert res.ok.all() and res.values.tolist() == res.factors.tolist()
+    for k, sol in enumerate(res):
+        assert res.column("T1")[k] == sol.tensions[1] and res.column("slip0")[k] == sol.contacts[0].slip
+        assert res.column("speed_ratio1")[k] == sol.speed_ratio[1]
+        assert res.column("driver_torque")[k] == sol.driver_torque
+        assert res.shaft_loads[k].tolist() == sol.shaft_loads.tolist() and res.scenes[k] == sol.drive
+    assert res.column("at_limit").tolist() == [0, 0, 0, 0, 0, 1] and list(res.column("side2")) == ["left"] * 6
+    for back in (DriveSweep.from_csv(res.to_csv()), _npz(res, tmp_path)):
+        assert type(back) is DriveSweep and back.rows() == res.rows() and back[0] is None
+        assert back.scenes == res.scenes and back.drive == drive
+        assert (back.max_factor, back.max_torque, back.slips_first, back.at_limit) == (
+            res.max_factor, res.max_torque, res.slips_first, True)
+        for name in ("factors", "driver_torque", "tensions", "slip", "adhesion", "creep", "speed_ratio", "wraps"):
+            assert np.array_equal(getattr(back, name), getattr(res, name)), name
+    assert "T1" in repr(res.to_pandas().columns.tolist())
+    ax = res.plot("T1")
+    assert ax.get_lines()[0].get_ydata().tolist() == res.tensions[:, 1].tolist()
+    with pytest.raises(ValueError, match="y must be a numeric column"):
+        res.plot(y="side0")
+    with pytest.raises(ValueError, match="columns .* of a drive sweep are missing"):
+        DriveSweep.from_csv("factor,T0\n0,1\n")
+
+
+def _npz(res, tmp_path):
+    res.to_npz(tmp_path / "s.npz")
+    return DriveSweep.from_npz(tmp_path / "s.npz")
 
 
 def test_a_drive_given_by_its_length_is_refused_in_si_as_well():
