@@ -70,7 +70,7 @@ def solve_route_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: fl
     regime = route_regime(tuple(kinds), frictions, transition)
     free = transition is not None
     path = path_of(warm) if path is None else path
-    if warm is not None and warm.nlp_regime == regime and warm.mesh == mesh and not free and (
+    if warm is not None and warm.w is not None and warm.nlp_regime == regime and warm.mesh == mesh and not free and (
             cut_of(regime, route, path, f0, xi, extensible, warm.cut) == warm.cut):
         prob = route_problem(regime, mesh, False, extensible)
         params = prob.parameters(route_params(route, f0, xi, ell - warm.cut), warm.widths)
@@ -167,6 +167,11 @@ def _solved(prob: Problem, params, w0, method):
         return w, stats, values
 
 
+def ipopt_only() -> bool:
+    """Whether every NLP is IPOPT's here, inside ``chosen_solvers("ipopt")`` (:func:`chosen_solvers`)."""
+    return _IPOPT_ONLY.get()
+
+
 @contextlib.contextmanager
 def chosen_solvers(method: str):
     """Inside, every route NLP is solved by IPOPT alone for ``method="ipopt"``, by the default path for ``"auto"``.
@@ -181,7 +186,17 @@ def chosen_solvers(method: str):
 
 
 def on_nested_mesh(sol: RouteSolution, mesh: Mesh, widths: list) -> tuple:
-    """The NLP of sol's regime on a nested mesh, its parameters and node coordinates, and sol resampled there."""
+    """The NLP of sol's regime on a nested mesh, its parameters and node coordinates, and sol resampled there.
+
+    Raises
+    ------
+    ValueError
+        If sol has no NLP of the whole rod (``sol.w is None``: an answer solved on the half rod,
+        :class:`capstan_ocp.half_rod.HalfRodSolution`, whose estimate and ladder are the half rod's).
+    """
+    if sol.w is None:
+        raise ValueError("sol was solved on the half rod (sol.half): it has no NLP of the whole rod to put on a "
+                         "nested mesh; solve_route(..., half=False) solves the whole rod")
     prob = route_problem(sol.nlp_regime, mesh, False, sol.extensible)
     sigma = [nodes(w, mesh.degree) for w in widths]
     params = prob.parameters(route_params(sol.route, sol.f0, sol.xi, sol.ell - sol.cut), widths)

@@ -384,7 +384,14 @@ class RouteSolution(Tested, Saved):
 
     @classmethod
     def from_dict(cls, data: dict) -> "RouteSolution":
-        """The RouteSolution that :meth:`to_dict` wrote."""
+        """The RouteSolution that :meth:`to_dict` wrote (an answer solved on the half rod, ``data["rod"]``,
+        as its own type, :class:`capstan_ocp.half_rod.HalfRodSolution`)."""
+        rod = data.get("rod", "whole")
+        if rod != "whole" and cls is RouteSolution:
+            for sub in cls.__subclasses__():
+                if getattr(sub, "ROD", None) == rod:
+                    return sub.from_dict(data)
+            raise ValueError(f"data: a route solution of the {rod!r} rod, which no loaded type reads")
         if data.get("format") != ROUTE_FORMAT:
             raise ValueError(f"data is not a capstan_ocp route solution (format {data.get('format')!r}, "
                              f"expected {ROUTE_FORMAT!r})")

@@ -24,13 +24,15 @@ import numpy as np
 
 from .assembler import Mesh
 from .edges import edge_sentence, refused_below
-from .errors import (ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning,
-                     UntouchedPulleyWarning, detail_of, strain_warning)
+from .errors import (CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning,
+                     ToleranceNotReached, UntouchedPulleyWarning, detail_of, strain_warning)
+from .half_rod import half_scene
+from .half_rod_solve import solve_half
 from .route_clearance import touched_pulleys, why_blocked
 from .route_continuation import continuation_step
 from .route_ladder import LADDER_LEVELS, to_tolerance
 from .route_paths import end_arms, path_of
-from .route_regime_solve import chosen_solvers, error_estimate, route_transition
+from .route_regime_solve import chosen_solvers, error_estimate, ipopt_only, route_transition
 from .route_results import RouteContact, RouteSolution
 from .route_select import select
 from .route_starts import (LOADING_STARTS, SEARCHED, cold_solve, found_by, tested_words, two_equilibria_possible,
@@ -114,7 +116,7 @@ def check_load(f0) -> float:
 def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, ell: float | None = None, *,
                 extensible: bool | None = None, mesh: Mesh = DEFAULT_MESH, error: bool = True,
                 tol: float | None = None, guess: RouteSolution | None = None, method: str = "auto",
-                alternatives: bool = True, stability: bool = True) -> RouteSolution:
+                alternatives: bool = True, stability: bool = True, half: bool | None = None) -> RouteSolution:
     """Equilibrium of a rod over a route of pulleys, pulled by f0 at ``s = 0``, sliding toward ``s = ell``.
 
     The contact on each pulley (none, a point, or an arc with its concentrated forces) is
@@ -174,6 +176,14 @@ def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, e
         "The rule"): an unstable answer is replaced by a stable alternative, with a
         :class:`StabilityWarning`, or refused with :class:`UnstableEquilibriumError`; a free span in
         compression gives a :class:`CompressionWarning`. False returns the selection's answer untested.
+    half : bool, optional
+        Solve on the half rod: the default (None) where the route has one, one frictionless pulley
+        (:func:`capstan_ocp.half_rod.half_frame`, the cylinder's ``ell > pi R``), and the whole rod
+        elsewhere, or where the half rod's solve fails. The answer describes the whole rod
+        (:class:`capstan_ocp.half_rod.HalfRodSolution`, ``stats["rod"] == "half"``) and equals the whole
+        rod's to the discretisation's round-off (tests/test_half_rod.py); its alternatives are empty
+        (a half rod has no other equilibria than the symmetric ones). ``True`` asks for the half rod
+        (a ValueError where the route has none), ``False`` for the whole rod.
 
     Returns
     -------
@@ -211,9 +221,11 @@ def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, e
     """
     f0 = check_load(f0)
     method = route_method(method)
+    if half is not None and not isinstance(half, bool):
+        raise ValueError(f"half must be None (chosen from the route's symmetry), True or False, got {half!r}")
     route, xi, ell, extensible = RouteScene.of(route, xi, ell, extensible)
     with chosen_solvers(method):
-        return _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, alternatives, stability)
+        return _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, alternatives, stability, half)
 
 
 def route_method(method: str, stacklevel: int = 3) -> str:
@@ -236,7 +248,8 @@ def route_method(method: str, stacklevel: int = 3) -> str:
     return method
 
 
-def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, alternatives, stability) -> RouteSolution:
+def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, alternatives, stability,
+                 half=None) -> RouteSolution:
     """:func:`solve_route` of a checked load and scene, its solvers chosen (:func:`chosen_solvers`).
 
     Its warnings point at the line that called :func:`solve_route` (``stacklevel=3``)."""
@@ -247,7 +260,10 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
             raise ValueError(f"tol must be in (0, 1) (relative accuracy of fl/f0 and the contact arclengths), "
                              f"got {tol}")
     _refuse_below_the_edge(route, f0, xi, ell, extensible)
-    if guess is not None:
+    sol, failed = _on_the_half_rod(route, f0, xi, ell, extensible, mesh, error, tol, guess, half)
+    if sol is not None:
+        pass  # (its error estimate and ladder are the half rod's)
+    elif guess is not None:
         warm = guess if guess.route == route else None
         try:  # Newton's method first from the guess, IPOPT if it fails (all IPOPT under method="ipopt")
             sol = select(route, guess.kinds, f0, xi, ell, mesh, extensible, path_of(guess), warm, "newton")
@@ -267,7 +283,11 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
             sol.alternatives = ()  # (what a search for the answer itself found on the way)
         elif two_equilibria_possible(route, string) and not sol.stats["start"].startswith(SEARCHED):
             sol = with_alternatives(route, string, sol, xi, ell, mesh, extensible)
-    if tol is not None:
+    if failed:
+        sol.stats["half_rod"] = f"failed, solved on the whole rod: {failed}"
+    if sol.stats.get("rod") == "half":
+        pass
+    elif tol is not None:
         sol = to_tolerance(sol, tol)
     elif error and sol.error is None:
         sol.error = error_estimate(sol)
@@ -287,6 +307,33 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
     for warning in _warnings(route, string, sol):
         warnings.warn(warning, stacklevel=3)
     return sol
+
+
+def _on_the_half_rod(route, f0, xi, ell, extensible, mesh, error, tol, guess, half) -> tuple:
+    """``(the answer solved on the half rod, None)`` where ``half`` asks for it or leaves it to the
+    route's symmetry (:func:`capstan_ocp.half_rod.half_scene`); ``(None, None)`` where the whole rod is
+    solved; ``(None, why)`` where the half rod's solve failed and ``half`` is None.
+
+    Raises
+    ------
+    ValueError
+        ``half=True`` on a route with no half rod.
+    """
+    scene = None if half is False else half_scene(route, f0, xi, ell, extensible)
+    if scene is None:
+        if half:
+            raise ValueError("half=True needs a route with a half rod: one pulley with mu = 0, load lines at an "
+                             "angle phi in (0, 2 pi) and ell > pi R (capstan_ocp.half_rod.half_frame); this one "
+                             "has none, give half=None or False")
+        return None, None
+    try:
+        return solve_half(route, scene, mesh, error, tol, guess, ipopt_only()), None
+    except ToleranceNotReached:
+        raise
+    except CapstanError as exc:
+        if half:
+            raise
+        return None, detail_of(exc)
 
 
 def _warnings(route: Route, string: StringRoute, sol: RouteSolution) -> list:

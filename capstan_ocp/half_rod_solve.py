@@ -1,0 +1,213 @@
+"""A route solved on its half rod: the active set between point and arc, the cold solve, a warm
+start, the error estimate and the ``tol`` ladder.
+
+:func:`capstan_ocp.solve_route` solves a route that has a half rod (:func:`capstan_ocp.half_rod.half_frame`:
+one frictionless pulley) on it, unless ``half=False``. Each regime is the cylinder's static half rod,
+``"static_point"`` or ``"static_arc"`` (:data:`capstan_ocp.regimes.REGIMES`), built by the one
+assembler and solved by :func:`capstan_ocp.regime_solve.solve_regime` in the cylinder's frame of the
+route; the answer is the whole rod's (:func:`capstan_ocp.half_rod.whole_rod`). The steps are the
+route driver's, on half the unknowns:
+
+- the active set (:func:`_select`): a point whose curvature bound fails, ``R kappa(a-) + 1 < 0``,
+  becomes an arc; an arc with ``wrap < 0``, ``p2 < 0`` or ``lambda_b < 0`` becomes a point; an
+  admissible arc of zero wrap is reported as the point (as :func:`capstan_ocp.route_select.select`
+  does). The first regime is the one the long-arm transition load
+  ``xi / (4 R^2 sin^2(phi/4))`` (:func:`capstan_ocp.guess.transition_guess`) puts on the load's side,
+  or a guess's;
+- a cold solve's two rungs (:func:`_two_rungs`): IPOPT on the coarsened mesh from the elastica
+  tails (:func:`capstan_ocp.guess.cold_guess`), then Newton's method on ``mesh`` (IPOPT where it
+  fails), the pair of the error estimate;
+- a warm start from a half rod's answer: Newton's method first, IPOPT where it fails;
+- the error estimate (:func:`_estimate`): the regime again on the coarsened (or refined) mesh,
+  :func:`capstan_ocp.route_results.error_between` of the two;
+- the ladder (:func:`_to_tolerance`): every interval split in two, up to
+  :data:`capstan_ocp.route_ladder.LADDER_LEVELS` times, until two successive meshes agree to tol.
+
+Under ``method="ipopt"`` every solve is IPOPT's.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+from .errors import ConvergenceError, NoEquilibriumError, ToleranceNotReached, plain_margins
+from .guess import transition_guess
+from .half_rod import HalfRodSolution, whole_rod
+from .margins import ADMISSIBILITY_TOL
+from .mesh import Mesh
+from .regime_solve import solve_regime
+from .route_ladder import LADDER_LEVELS
+from .route_results import RouteSolution, error_between
+from .routes import Route
+from .scene import Scene
+from .solution import Solution
+
+__all__ = ["solve_half"]
+
+
+def _next_kind(sol: Solution) -> str | None:
+    """The active-set step of a half rod: the regime its failing margins call for (None: refuse)."""
+    bad = set(sol.violations())
+    if sol.regime == "point" and "curvature_a" in bad:
+        return "arc"
+    if sol.regime == "arc" and bad & {"wrap", "p2", "lambda_b"}:
+        return "point"
+    return None
+
+
+def _select(route: Route, scene: Scene, kind: str, solve_kind) -> tuple:
+    """Solve ``kind`` (``solve_kind(kind) -> (half, coarse or None)``), then the other regime while the
+    sign conditions call for it; ``(half, coarse, rounds)`` of the admissible answer.
+
+    Raises
+    ------
+    NoEquilibriumError
+        Where neither regime holds, in the route's words (:func:`capstan_ocp.route_select.select`).
+    """
+    tried = []
+    while True:
+        sol, coarse = solve_kind(kind)
+        if sol.admissible:
+            if sol.regime == "arc" and abs(sol.wrap) <= ADMISSIBILITY_TOL and "point" not in tried:
+                try:  # the arc of zero wrap is the point at its transition load: the point is reported
+                    point, rung = solve_kind("point")
+                except ConvergenceError:
+                    point = None
+                if point is not None and point.admissible:
+                    return point, rung, len(tried) + 1
+            return sol, coarse, len(tried)
+        tried.append(kind)
+        nxt = _next_kind(sol)
+        if nxt is None or nxt in tried:
+            failing = whole_rod(route, sol).failing
+            raise NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {scene.f0:.4g}: with the "
+                                     f"contacts ({kind}) the rod has {plain_margins(failing)}.",
+                                     detail=f"route at f0 = {scene.f0:.6g} (the half rod): kinds ('{kind}',) fail "
+                                            f"{', '.join(failing)} ({'tried ' + ', '.join(tried)})")
+        kind = nxt
+
+
+def _two_rungs(scene: Scene, kind: str, mesh: Mesh, ipopt: bool) -> tuple:
+    """A cold solve of one half-rod regime: IPOPT on the coarsened mesh from the elastica tails, then
+    Newton's method on ``mesh`` from that answer (IPOPT where it fails, or alone under ``ipopt``);
+    ``(fine, coarse)``, coarse None where there was one rung (IPOPT on ``mesh``)."""
+    if min(mesh.arm, mesh.arc) < 2:
+        return solve_regime(scene, kind, mesh=mesh, method="ipopt"), None
+    try:
+        coarse = solve_regime(scene, kind, mesh=mesh.coarsened(), method="ipopt")
+    except ConvergenceError:
+        return solve_regime(scene, kind, mesh=mesh, method="ipopt"), None
+    return solve_regime(scene, kind, mesh=mesh, guess=coarse, method="ipopt" if ipopt else "auto"), coarse
+
+
+def _stats(half: Solution, rounds: int, start: str, coarse: Solution | None) -> dict:
+    """The route's stats of a half rod's answer: the last solve's, the selection's, the cold rung's."""
+    out = {k: half.stats[k] for k in ("status", "iterations", "residual", "method") if k in half.stats}
+    out.update(rounds=rounds, steps=0, start=start)
+    if coarse is not None:
+        out.update(cold_status=coarse.stats["status"], cold_iterations=coarse.stats["iterations"],
+                   cold_mesh=coarse.stats["mesh"])
+    return out
+
+
+def _estimate(route: Route, sol: HalfRodSolution, method: str) -> dict:
+    """The error of a half rod's answer: its regime on the coarsened mesh (or, failing that or below
+    two intervals a phase, the refined one), warm from it, and
+    :func:`capstan_ocp.route_results.error_between` of the two; infinite in every quantity where
+    neither converges (``stats["error_method"]`` says so), as the route's
+    :func:`capstan_ocp.route_regime_solve.error_estimate`."""
+    half, mesh = sol.half, sol.mesh
+    for other in ((mesh.coarsened(), mesh.refined()) if min(mesh.arm, mesh.arc) >= 2 else (mesh.refined(),)):
+        try:
+            second = solve_regime(half.scene, half.regime, mesh=other, guess=half, method=method)
+        except ConvergenceError:
+            continue
+        sol.stats["error_method"] = f"compared with {other} (the half rod)"
+        return error_between(sol, whole_rod(route, second))
+    sol.stats["error_method"] = "no second mesh converged: the error is not known"
+    return dict.fromkeys(error_between(sol, sol), math.inf)
+
+
+def _to_tolerance(route: Route, sol: HalfRodSolution, tol: float, method: str) -> HalfRodSolution:
+    """The ladder of :func:`capstan_ocp.route_ladder.to_tolerance` on the half rod: every interval split
+    in two, warm from the last mesh's answer (the active set going on where a margin fails), until
+    ``|q(2M) / q(M) - 1| < tol`` for fl/f0 and every arclength with the same contact."""
+    t0 = time.perf_counter()
+    prev, ladder, diffs = sol, [(str(sol.mesh), sol.ratio)], {}
+    for _ in range(LADDER_LEVELS):
+        mesh, scene, last = prev.mesh.refined(), prev.half.scene, prev.half
+
+        def warm(kind, mesh=mesh, last=last, scene=scene):
+            if kind == last.regime:
+                return solve_regime(scene, kind, mesh=mesh, guess=last, method=method), None
+            return _two_rungs(scene, kind, mesh, method == "ipopt")
+
+        half, _, rounds = _select(route, scene, last.regime, warm)
+        fine = whole_rod(route, half, _stats(half, rounds, sol.stats.get("start", "guess"), None))
+        ladder.append((str(fine.mesh), fine.ratio))
+        diffs = {k: v for k, v in error_between(fine, prev).items() if not k.startswith("wrap")}
+        if fine.kinds == prev.kinds and max(diffs.values()) < tol:
+            fine.error = error_between(fine, prev)
+            fine.alternatives = sol.alternatives
+            fine.stats.update(ladder=ladder, ladder_time=time.perf_counter() - t0,
+                              error_method=f"compared with {prev.mesh} (the half rod)")
+            return fine
+        prev = fine
+    raise ToleranceNotReached(f"route: tol={tol:g} not reached: fl/f0 and the contact arclengths still change by "
+                              f"{max(diffs.values()):.2e} between {ladder[-2][0]} and {ladder[-1][0]}, the finest "
+                              f"meshes of the ladder (the half rod)")
+
+
+def solve_half(route: Route, scene: Scene, mesh: Mesh, error: bool, tol: float | None,
+               guess: RouteSolution | None, ipopt: bool) -> HalfRodSolution:
+    """A route that has a half rod, solved on it at the scene's load (:mod:`capstan_ocp.half_rod_solve`).
+
+    Parameters
+    ----------
+    route : Route
+        One frictionless pulley (:func:`capstan_ocp.half_rod.half_frame`).
+    scene : Scene
+        Its static scene in the cylinder's frame (:func:`capstan_ocp.half_rod.half_scene`).
+    mesh : Mesh
+    error : bool
+        Estimate the error (``sol.error``): from the cold solve's two rungs, else :func:`_estimate`.
+    tol : float or None
+        Refine to this accuracy (:func:`_to_tolerance`).
+    guess : RouteSolution or None
+        A half rod's answer is a warm start (Newton first); a whole rod's gives the first regime.
+    ipopt : bool
+        Every solve by IPOPT (``method="ipopt"``).
+
+    Returns
+    -------
+    HalfRodSolution
+
+    Raises
+    ------
+    ConvergenceError, NoEquilibriumError, ToleranceNotReached
+    """
+    method = "ipopt" if ipopt else "auto"
+    warm = guess.half if isinstance(guess, HalfRodSolution) else None
+    if guess is not None and guess.kinds[0] != "none":
+        first = guess.kinds[0]
+    else:
+        first = "point" if scene.f0 <= transition_guess(scene) else "arc"
+
+    def solve_kind(kind):
+        if warm is not None and kind == warm.regime:
+            return solve_regime(scene, kind, mesh=mesh, guess=warm, method=method), None
+        return _two_rungs(scene, kind, mesh, ipopt)
+
+    half, coarse, rounds = _select(route, scene, first, solve_kind)
+    start = f"half rod, {half.regime}" + (" (from the guess)" if warm is not None else "")
+    sol = whole_rod(route, half, _stats(half, rounds, start, coarse))
+    if coarse is not None:
+        sol.coarse = whole_rod(route, coarse, _stats(coarse, 0, start, None))
+    if tol is not None:
+        return _to_tolerance(route, sol, tol, method)
+    if error and sol.coarse is not None:
+        sol.error = error_between(sol, sol.coarse)
+        sol.stats["error_method"] = f"compared with {sol.coarse.mesh} (the cold start's rung, the half rod)"
+    elif error:
+        sol.error = _estimate(route, sol, method)
+    return sol
