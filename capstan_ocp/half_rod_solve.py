@@ -64,7 +64,7 @@ def _select(route: Route, scene: Scene, kind: str, solve_kind) -> tuple:
     NoEquilibriumError
         Where neither regime holds, in the route's words (:func:`capstan_ocp.route_select.select`).
     """
-    tried = []
+    tried, crossed = [], True
     while True:
         sol, coarse = solve_kind(kind)
         if sol.admissible:
@@ -77,13 +77,17 @@ def _select(route: Route, scene: Scene, kind: str, solve_kind) -> tuple:
                     return point, rung, len(tried) + 1
             return sol, coarse, len(tried)
         tried.append(kind)
+        failing = whole_rod(route, sol).failing
+        crossed = crossed and "self_contact" in failing
         nxt = _next_kind(sol)
         if nxt is None or nxt in tried:
-            failing = whole_rod(route, sol).failing
-            raise NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {scene.f0:.4g}: with the "
-                                     f"contacts ({kind}) the rod has {plain_margins(failing)}.",
+            # Every regime's rod crossing itself is that edge of the model (route_starts.cold_solve's words).
+            why = ("the rod would touch itself, and self-contact is not modelled" if crossed else
+                   f"with the contacts ({kind}) the rod has {plain_margins(failing)}")
+            raise NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {scene.f0:.4g}: {why}.",
                                      detail=f"route at f0 = {scene.f0:.6g} (the half rod): kinds ('{kind}',) fail "
-                                            f"{', '.join(failing)} ({'tried ' + ', '.join(tried)})")
+                                            f"{', '.join(failing)} (tried {', '.join(tried)}; symmetric equilibria only: half=False "
+                                            f"searches the whole rod)")
         kind = nxt
 
 

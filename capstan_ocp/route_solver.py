@@ -24,7 +24,7 @@ import numpy as np
 
 from .assembler import Mesh
 from .edges import edge_sentence, refused_below
-from .errors import (CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning,
+from .errors import (ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning,
                      ToleranceNotReached, UntouchedPulleyWarning, detail_of, strain_warning)
 from .half_rod import half_scene
 from .half_rod_solve import solve_half
@@ -179,7 +179,8 @@ def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, e
     half : bool, optional
         Solve on the half rod: the default (None) where the route has one, one frictionless pulley
         (:func:`capstan_ocp.half_rod.half_frame`, the cylinder's ``ell > pi R``), and the whole rod
-        elsewhere, or where the half rod's solve fails. The answer describes the whole rod
+        elsewhere, or where the half rod's solve does not converge (its refusal stands: no
+        admissible symmetric equilibrium, as ``co.solve`` refuses a static scene). The answer describes the whole rod
         (:class:`capstan_ocp.half_rod.HalfRodSolution`, ``stats["rod"] == "half"``) and equals the whole
         rod's to the discretisation's round-off (tests/test_half_rod.py); its alternatives are empty
         (a half rod has no other equilibria than the symmetric ones). ``True`` asks for the half rod
@@ -312,7 +313,10 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
 def _on_the_half_rod(route, f0, xi, ell, extensible, mesh, error, tol, guess, half) -> tuple:
     """``(the answer solved on the half rod, None)`` where ``half`` asks for it or leaves it to the
     route's symmetry (:func:`capstan_ocp.half_rod.half_scene`); ``(None, None)`` where the whole rod is
-    solved; ``(None, why)`` where the half rod's solve failed and ``half`` is None.
+    solved; ``(None, why)`` where the half rod's solve failed to converge and ``half`` is None. A
+    refusal on the half rod (:class:`NoEquilibriumError`: no admissible symmetric equilibrium, the
+    whole rod's search refusing alike on tests/test_half_rod.py's scene in 2.5 s where the half
+    takes 20 ms) is the answer, as the cylinder's static scene has always been refused.
 
     Raises
     ------
@@ -328,9 +332,7 @@ def _on_the_half_rod(route, f0, xi, ell, extensible, mesh, error, tol, guess, ha
         return None, None
     try:
         return solve_half(route, scene, mesh, error, tol, guess, ipopt_only()), None
-    except ToleranceNotReached:
-        raise
-    except CapstanError as exc:
+    except ConvergenceError as exc:  # (a failed solve proves nothing: the whole rod is tried)
         if half:
             raise
         return None, detail_of(exc)

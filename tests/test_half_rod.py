@@ -165,8 +165,9 @@ def test_no_half_rod_with_friction_or_several_pulleys():
 def test_refusal_alike():
     """Where the arms cross (past pi at a large load), both rods refuse."""
     route = co.Route.single(5.0, 0.0, 4.0)
-    with pytest.raises(co.NoEquilibriumError, match="crosses itself"):
+    with pytest.raises(co.NoEquilibriumError, match="the rod would touch itself") as exc:
         co.solve_route(0.05, route, half=True)
+    assert "fail self_contact" in exc.value.detail and "half=False" in exc.value.detail
     with pytest.raises(co.NoEquilibriumError):
         co.solve_route(0.05, route, half=False)
 
