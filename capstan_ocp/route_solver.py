@@ -26,12 +26,14 @@ from .assembler import Mesh
 from .edges import edge_sentence, refused_below
 from .errors import (ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning,
                      UntouchedPulleyWarning, detail_of, plain_margins, strain_warning)
+from .half_rod import half_scene
+from .half_rod_solve import solve_half
 from .route_clearance import touched_pulleys, why_blocked
 from .route_continuation import continuation_step
 from .route_forced import forced_kinds, forced_solve
 from .route_ladder import LADDER_LEVELS, to_tolerance
 from .route_paths import end_arms, path_of
-from .route_regime_solve import chosen_solvers, error_estimate, route_transition
+from .route_regime_solve import chosen_solvers, error_estimate, ipopt_only, nlp_form, route_transition
 from .route_results import RouteContact, RouteSolution
 from .route_select import select
 from .route_starts import (LOADING_STARTS, SEARCHED, cold_solve, found_by, tested_words, two_equilibria_possible,
@@ -116,7 +118,7 @@ def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, e
                 extensible: bool | None = None, mesh: Mesh = DEFAULT_MESH, error: bool = True,
                 tol: float | None = None, guess: RouteSolution | None = None, method: str = "auto",
                 alternatives: bool = True, stability: bool = True, contact=None,
-                sign_conditions: str = "margins") -> RouteSolution:
+                sign_conditions: str = "margins", half: bool | None = None) -> RouteSolution:
     """Equilibrium of a rod over a route of pulleys, pulled by f0 at ``s = 0``, sliding toward ``s = ell``.
 
     The contact on each pulley (none, a point, or an arc with its concentrated forces) is
@@ -186,6 +188,16 @@ def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, e
         the solution. ``"nlp"``: every NLP at the load is solved by IPOPT with the sign conditions
         as inequality constraints (slower; the independent check of the margins,
         :func:`capstan_ocp.route_regime_solve.chosen_solvers`).
+    half : bool, optional
+        Solve on the half rod (with the regime selected and the sign conditions as margins; a
+        ``contact`` or ``sign_conditions="nlp"`` take the whole rod): the default (None) where the route has one, one frictionless pulley
+        (:func:`capstan_ocp.half_rod.half_frame`, the cylinder's ``ell > pi R``), and the whole rod
+        elsewhere, or where the half rod's solve does not converge (its refusal stands: no
+        admissible symmetric equilibrium, as ``co.solve`` refuses a static scene). The answer describes the whole rod
+        (:class:`capstan_ocp.half_rod.HalfRodSolution`, ``stats["rod"] == "half"``) and equals the whole
+        rod's to the discretisation's round-off (tests/test_half_rod.py); its alternatives are empty
+        (a half rod has no other equilibria than the symmetric ones). ``True`` asks for the half rod
+        (a ValueError where the route has none), ``False`` for the whole rod.
 
     Returns
     -------
@@ -225,10 +237,13 @@ def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, e
     method = route_method(method)
     if sign_conditions not in ("margins", "nlp"):
         raise ValueError(f"sign_conditions must be 'margins' or 'nlp', got {sign_conditions!r}")
+    if half is not None and not isinstance(half, bool):
+        raise ValueError(f"half must be None (chosen from the route's symmetry), True or False, got {half!r}")
     route, xi, ell, extensible = RouteScene.of(route, xi, ell, extensible)
     kinds = None if contact is None else forced_kinds(contact, route)
     with chosen_solvers(method, sign_conditions):
-        return _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, alternatives, stability, kinds)
+        return _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, alternatives, stability, kinds,
+                            half)
 
 
 def route_method(method: str, stacklevel: int = 3) -> str:
@@ -252,7 +267,7 @@ def route_method(method: str, stacklevel: int = 3) -> str:
 
 
 def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, alternatives, stability,
-                 kinds=None) -> RouteSolution:
+                 kinds=None, half=None) -> RouteSolution:
     """:func:`solve_route` of a checked load and scene, its solvers chosen (:func:`chosen_solvers`);
     ``kinds``: the contacts forced (:func:`capstan_ocp.route_forced.forced_kinds`), or None.
 
@@ -264,7 +279,17 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
             raise ValueError(f"tol must be in (0, 1) (relative accuracy of fl/f0 and the contact arclengths), "
                              f"got {tol}")
     _refuse_below_the_edge(route, f0, xi, ell, extensible)
-    if kinds is not None:
+    # The half rod takes the regime selected, with the sign conditions as margins (its regimes are the
+    # cylinder's static ones): a forced contact, or the conditions as constraints, take the whole rod.
+    whole = kinds is not None or nlp_form()
+    if whole and half:
+        raise ValueError("half=True takes the regime selected and sign_conditions='margins'; give half=None or False "
+                         "with contact= or sign_conditions='nlp'")
+    sol, failed = (None, None) if whole else _on_the_half_rod(route, f0, xi, ell, extensible, mesh, error, tol, guess,
+                                                              half)
+    if sol is not None:
+        pass  # (its error estimate and ladder are the half rod's)
+    elif kinds is not None:
         sol = _forced(route, string, kinds, f0, xi, ell, mesh, extensible, guess, tol)
     elif guess is not None:
         warm = guess if guess.route == route else None
@@ -286,7 +311,11 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
             sol.alternatives = ()  # (what a search for the answer itself found on the way)
         elif two_equilibria_possible(route, string) and not sol.stats["start"].startswith(SEARCHED):
             sol = with_alternatives(route, string, sol, xi, ell, mesh, extensible)
-    if tol is not None:
+    if failed:
+        sol.stats["half_rod"] = f"failed, solved on the whole rod: {failed}"
+    if sol.stats.get("rod") == "half":
+        pass
+    elif tol is not None:
         if kinds is None:  # (forced contacts were refined in _forced, and checked there)
             sol = to_tolerance(sol, tol)
     elif error and sol.error is None:
@@ -323,6 +352,34 @@ def _forced(route, string, kinds, f0, xi, ell, mesh, extensible, guess, tol) -> 
         exc.refused = sol
         raise exc
     return sol
+
+
+def _on_the_half_rod(route, f0, xi, ell, extensible, mesh, error, tol, guess, half) -> tuple:
+    """``(the answer solved on the half rod, None)`` where ``half`` asks for it or leaves it to the
+    route's symmetry (:func:`capstan_ocp.half_rod.half_scene`); ``(None, None)`` where the whole rod is
+    solved; ``(None, why)`` where the half rod's solve failed to converge and ``half`` is None. A
+    refusal on the half rod (:class:`NoEquilibriumError`: no admissible symmetric equilibrium, the
+    whole rod's search refusing alike on tests/test_half_rod.py's scene in 2.5 s where the half
+    takes 20 ms) is the answer, as the cylinder's static scene has always been refused.
+
+    Raises
+    ------
+    ValueError
+        ``half=True`` on a route with no half rod.
+    """
+    scene = None if half is False else half_scene(route, f0, xi, ell, extensible)
+    if scene is None:
+        if half:
+            raise ValueError("half=True needs a route with a half rod: one pulley with mu = 0, load lines at an "
+                             "angle phi in (0, 2 pi) and ell > pi R (capstan_ocp.half_rod.half_frame); this one "
+                             "has none, give half=None or False")
+        return None, None
+    try:
+        return solve_half(route, scene, mesh, error, tol, guess, ipopt_only()), None
+    except ConvergenceError as exc:  # (a failed solve proves nothing: the whole rod is tried)
+        if half:
+            raise
+        return None, detail_of(exc)
 
 
 def _warnings(route: Route, string: StringRoute, sol: RouteSolution) -> list:
