@@ -17,6 +17,7 @@ import numpy as np
 from .assembler import NEWTON_OPTIONS, problem, route_problem
 from .cylinder_rungs import LADDER_START
 from .errors import CapstanError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning, UntouchedPulleyWarning
+from .half_rod import HalfRodSolution, whole_rod
 from .mesh import Mesh
 from .regime_solve import finish_solution, nlp_scalars
 from .regimes import regime_for, route_regime
@@ -30,16 +31,19 @@ from .solution import Solution
 __all__ = ["as_a_route", "by_the_route_driver"]
 
 
-def as_a_route(scene: Scene) -> bool:
+def as_a_route(scene: Scene, contact: str | None = None, sign_conditions: str = "margins") -> bool:
     """Whether :func:`capstan_ocp.solve` solves the scene as a one-pulley route: every sliding scene,
     its regime selected or forced (``contact``), cold or from a ``guess``, with the sign conditions
     as margins or as NLP constraints, under either ``method`` (``"ipopt"``: the route's solves all
-    by IPOPT, the independent check of the default path).
+    by IPOPT, the independent check of the default path); and the static scene with its regime
+    selected and the sign conditions as margins, which the route solves on its half rod
+    (``solve_route(half=None)``, :mod:`capstan_ocp.half_rod_solve`).
 
-    The static scene (half a rod, which only a lone cylinder has) is solved by the cylinder's own
-    regimes, :func:`capstan_ocp.cylinder_select.by_the_cylinder`.
+    A static scene with a regime forced or the sign conditions as NLP constraints is solved by the
+    cylinder's own regimes, :func:`capstan_ocp.cylinder_select.by_the_cylinder` (the route's half rod
+    takes neither, and the whole frictionless rod's regimes are not the cylinder's).
     """
-    return not scene.static
+    return not scene.static or (contact is None and sign_conditions == "margins")
 
 
 def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None, method: str,
@@ -114,6 +118,9 @@ def as_route_solution(sol: Solution) -> RouteSolution:
     The discrete equations are the same, so the values are the route's solution too; it is not
     solved again (a warm start checks its residual before any step).
     """
+    route = Route.single(sol.scene.d, sol.scene.mu, sol.scene.phi)
+    if sol.scene.static:  # a half rod: the route's half-rod answer wraps it (half_rod.whole_rod)
+        return whole_rod(route, sol, dict(sol.stats))
     regime = route_regime((sol.regime,), (True,))
     mesh = sol.stats["mesh"]
     prob = route_problem(regime, mesh, False, sol.extensible)
@@ -124,7 +131,6 @@ def as_route_solution(sol: Solution) -> RouteSolution:
         head, dot, tail = key.partition(".")
         return names.get(head, head) + dot + tail
 
-    route = Route.single(sol.scene.d, sol.scene.mu, sol.scene.phi)
     params = prob.parameters(route_params(route, sol.f0, sol.xi, sol.ell - sol.cut), sol.widths)
     w = prob.unknowns.pack({renamed(k): v for k, v in sol.values.items()}, prob.scale_vector(params))
     return route_solution(route, prob, w, params, sol.sigma, sol.widths, prob.evaluate(w, params), dict(sol.stats),
@@ -140,11 +146,16 @@ def _from_route(found, scene: Scene) -> Solution:
     here on the output function alone, and the Newton solver (a Jacobian and its factorisation)
     is built only if it fails.
 
+    A static scene's answer is the route's half rod (:class:`capstan_ocp.half_rod.HalfRodSolution`),
+    whose ``half`` is the cylinder's own solution already: it is returned as it is.
+
     Raises
     ------
     ConvergenceError
         If Newton does not converge (it takes no iteration: the discrete equations are the same).
     """
+    if isinstance(found, HalfRodSolution):
+        return found.half
     regime = regime_for(found.kinds[0], scene.static)
     prob = problem(regime.name, found.mesh, False, scene.extensible)
     # The two regimes are generated alike (route_regime): their phases and joints match in order.

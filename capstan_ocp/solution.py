@@ -309,8 +309,13 @@ class Solution(Tested, Saved):
         # the angles of the pull directions: e0 = (-sin b0, -cos b0) turns counter-clockwise as b0
         # decreases, eL = (sin bL, -cos bL) as bL increases. Nothing moves with the cylinder's
         # centre (the rod's ends are free): 0 against cx0 and cy0.
-        per.update(d0=per["d"], mu0=per["mu"], pull0=-col["b0"], pullL=col["bL"], cx0=0.0 * col["xi"],
-                   cy0=0.0 * col["xi"])
+        b0, bL = col["b0"], col["bL"]
+        if self.nlp_regime.half:
+            # The half rod has one tilt, both load lines' at once (bL is not its parameter): its column
+            # is d/db0 + d/dbL of the whole rod, and turning both the same way is a rotation, which
+            # changes nothing (d/db0 = d/dbL), so each is half of it.
+            b0 = bL = 0.5 * col["b0"]
+        per.update(d0=per["d"], mu0=per["mu"], pull0=-b0, pullL=bL, cx0=0.0 * col["xi"], cy0=0.0 * col["xi"])
         row = {k: i for i, k in enumerate(SUMMARY)}
         quantities = ["f0"] if form.free_f0 else []
         quantities += ["ratio", "fl"] + (["s_a"] if self.regime == "point" else ["s_b", "s_c", "wrap"])

@@ -236,7 +236,7 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     if contact == "arc" and guess is None:
         refuse_a_shrinking_arc(scene)
     route_failure = None
-    if as_a_route(scene):
+    if as_a_route(scene, contact, sign_conditions):
         found, route_failure = by_the_route_driver(scene, mesh, error, tol, method, alternatives, contact, guess,
                                                    sign_conditions)
         if found is not None:

@@ -95,3 +95,22 @@ def test_extensible_sensitivities():
         return co.solve(2e-2, 5.0, x, extensible=True, error=False).ratio
 
     assert abs(sens["ratio"]["mu"] / _central(ratio, 0.35) - 1) < 1e-6
+
+
+@pytest.mark.parametrize("f0", [2e-3, 0.2])
+def test_the_static_half_rod_moves_with_each_pull_direction_as_the_whole_rod(f0):
+    """The half rod has one tilt, both load lines' at once: each pull direction's derivative is half
+    of it (a rotation of both changes nothing). 0.9 gave all of it to pull0 and 0 to pullL. The whole
+    frictionless rod (solve_route(half=False)) is the independent check, and a central difference
+    in phi the third."""
+    half = co.solve(f0, 5.0, 0.0).sensitivities()
+    whole = co.solve_route(f0, co.Route.single(5.0, 0.0), ell=40.0, half=False).sensitivities()
+    q = "s_a" if "s_a" in half else "s_b"
+    assert abs(half[q]["pull0"] + half[q]["pullL"]) < 1e-9  # a rotation of both: no change
+    for p in ("pull0", "pullL"):
+        assert abs(half[q][p] - whole[q + "0"][p]) < 1e-6 * max(1.0, abs(whole[q + "0"][p]))
+    h = 1e-5
+    up, down = (getattr(co.solve(f0, 5.0, 0.0, phi=math.pi + s * h, error=False), q) for s in (1, -1))
+    fd = (up - down) / (2 * h)
+    # Turning e0 alone changes phi by as much (the rod on the cylinder's right: pull0 opens phi).
+    assert abs(fd - half[q]["phi"]) < 1e-5 and abs(fd - half[q]["pull0"]) < 1e-5

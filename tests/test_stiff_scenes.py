@@ -183,10 +183,8 @@ def test_cold_start_on_the_coarse_mesh_gives_the_same_solution(name):
     a = co.solve(f0, d, mu, xi, ell)
     b = co.solve(f0, d, mu, xi, ell, method="ipopt")
     assert a.stats["cold_start"].startswith("ipopt on Mesh(arm=8, arc=16") and "then newton" in a.stats["cold_start"]
-    if mu > 0:  # a one-pulley route's two rungs, both by IPOPT
-        assert b.stats["cold_start"].startswith("ipopt on Mesh(arm=8, arc=16") and "then ipopt" in b.stats["cold_start"]
-    else:  # the static half rod (the cylinder's own path): one IPOPT solve on the mesh asked for
-        assert "cold_start" not in b.stats and b.stats["method"] == "ipopt"
+    # A one-pulley route's two rungs, both by IPOPT (on the static scene the route's half rod, since 0.10).
+    assert b.stats["cold_start"].startswith("ipopt on Mesh(arm=8, arc=16") and "then ipopt" in b.stats["cold_start"]
     assert a.regime == b.regime and abs(a.ratio / b.ratio - 1) <= a.error["ratio"] + ROUNDOFF
     for k in ("s_a", "s_b", "s_c"):
         if getattr(a, k) is not None:
