@@ -105,6 +105,8 @@ def cold_solve(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
         # cross), which loading or a transition branch reaches: 0.3 s, where bracketing up to
         # the string-like load took 1.1 s to fail at phi = 250 degrees and f0 = 1e-3.
         found = _searched(route, string, f0, xi, ell, mesh, extensible)
+        if not found:
+            found = _from_the_tails_past_half_a_turn(route, f0, xi, ell, mesh, extensible, estimates, failures)
         if found:
             sol, sol.alternatives = found[0], tuple(found[1:])
     if sol is not None:
@@ -180,6 +182,50 @@ def _from_tails(route, f0, xi, ell, mesh, extensible, estimates: dict, failures:
         return None
     sol.stats["start"] = f"elastica tails ({kind})"
     return sol
+
+
+def _from_the_tails_past_half_a_turn(route, f0, xi, ell, mesh, extensible, estimates: dict, failures: list) -> list:
+    """A lone pulley wrapped past half a turn where the string route's starts and the search fail:
+    the elastica tails' start (:func:`capstan_ocp.route_paths.tail_path`) at the load, the regime on
+    its side of the estimated transition load first, then loading from the tails at
+    :data:`LOADING_STARTS` times that estimate; the first admissible equilibrium reached, as a list
+    (empty if none; the reasons are appended to ``failures``).
+
+    These are the lone cylinder's own cold start and loading path. On the recorded loads they reach
+    equilibria that no start from the string route does: at d = 1, mu = 1, phi = 200 degrees,
+    f0 = f0*/3 the tails at the load; at d = 1, mu = 1, phi = 300 degrees, f0 = 3 f0* and
+    f0 = 0.01, and at d = 5, mu = 2, phi = 250 degrees, f0 = 0.9 f0*, loading from the tails.
+    """
+    if len(route.pulleys) != 1 or not estimates:
+        return []
+    f_est = estimates[0]
+    for kind in (("point", "arc") if f0 <= f_est else ("arc", "point")):
+        path = tail_path(route, f0, xi, ell, kind)
+        if path is None:
+            return []
+        try:
+            sol = select(route, (kind,), f0, xi, ell, mesh, extensible, path, None, "ipopt")
+        except (ConvergenceError, NoEquilibriumError) as exc:
+            failures.append((isinstance(exc, NoEquilibriumError), f"from the elastica tails ({kind}): {detail_of(exc)}"))
+            continue
+        sol.stats["start"] = f"{SEARCHED}elastica tails ({kind})"
+        return [sol]
+    for k in LOADING_STARTS:
+        start = k * f_est
+        if start >= f0:
+            break
+        try:
+            first = select(route, ("point",), start, xi, ell, mesh, extensible,
+                           tail_path(route, start, xi, ell, "point"), None, "ipopt")
+        except (ConvergenceError, NoEquilibriumError):
+            continue  # no admissible equilibrium there (below the pole): start higher
+        sol = continued(route, first, f0, xi, ell, mesh, extensible)
+        if sol is None:
+            failures.append((False, f"{LOADING} the elastica tails at f0 = {start:.4g}: the path ends before the load"))
+            return []
+        sol.stats["start"] = f"{SEARCHED}{LOADING} f0 = {start:.4g} (the elastica tails)"
+        return [sol]
+    return []
 
 
 def _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures: list) -> RouteSolution | None:
