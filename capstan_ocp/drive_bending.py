@@ -1,0 +1,714 @@
+"""A belt drive with bending stiffness: the closed extensible elastica, adhesion and slip on every pulley.
+
+The belt is the project's extensible rod (docs/model.md): forces in EA (the strain is the
+tension ``n1``), moments ``m = xi k`` with ``k`` the curvature of the deformed centre line,
+lengths in thicknesses. docs/drives.md, "With bending", derives every equation below; (B1)-(B9)
+are its numbers.
+
+The loop, ``s = 0`` at the driver's touch-down (in fact at every pulley's, since the closure is
+one more touch-down): for each pulley ``i`` in the order of travel,
+
+- a touch-down joint at the unknown angle ``alpha_b,i`` with a purely normal concentrated force
+  ``lambda_b,i >= 0`` (B2): the tension ``n1`` and the moment are continuous there;
+- an adhesion arc of wrap ``beta_a,i``: no sliding, constant stretch, so ``n1 = n1a,i``
+  constant, ``n2 = 0``, no friction, ``p2 = n1a / R`` (B1);
+- a slip arc of wrap ``beta_s,i`` with friction at its limit against the sliding (B3):
+  ``p1 = -s mu p2``, ``s = sign(Q_i)`` the sign of the tension change along travel; the arc's
+  exact transfer :func:`capstan_ocp.phases.arc_transfer` with ``mu -> s mu``. For ``s = +1`` (a
+  load) it is taken forward from the adhesion arc's state ``(n1a, 0)`` (its touch-down layer of
+  width mu/2 sits at the boundary), and the lift-off carries a concentrated force
+  ``lambda_c d2 sigma`` with friction ``f = mu lambda_c`` (B4). For ``s = -1`` (the driver) it
+  is the mirror image: taken backward from its lift-off state, the layer sits at the lift-off,
+  which carries no concentrated force, and the boundary with the adhesion arc a normal one
+  ``lambda_ab >= 0`` (B5);
+- a free span to the next pulley (constant force ``n``, the elastica).
+
+A pulley of ``s = +1`` carrying less torque than its lift-off friction can hold
+(``Q < mu lambda_c (R - 1/2)``) sticks: ``beta_s = 0`` and a lift-off friction ``0 <= f <= mu
+lambda_c`` (B6); an idler (``Q = 0``) sticks with ``f = 0``. The torques (B7):
+``Q_i = R_i (n1(c-) - n1a,i) + f_i (R_i - 1/2)``; each load's is given, the driver's balances
+them. The unstretched length (B8) is fixed: ``length=``, or with ``pretension`` the length of the
+bending loop whose spans carry ``pretension`` at zero torque (one more solve). The speeds (B9):
+``omega_i R_i = c (1 + n1a,i)``.
+
+Not yet: a belt speed (``speed != 0`` is refused), the gross-slip torque, the sweep.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from .collocation import collocate, nodes, quadrature
+from .drive_string import string_drive
+from .drives import BeltDrive
+from .errors import ConvergenceError, NoEquilibriumError
+from .layout import Unknowns
+from .phases import arc_transfer
+
+__all__ = ["BendingSpan", "BendingContact", "BendingDriveSolution", "solve_drive"]
+
+DEGREE = 3
+IPOPT = {"print_level": 0, "sb": "yes", "tol": 1e-12, "constr_viol_tol": 1e-12, "max_iter": 200,
+         "nlp_scaling_method": "none"}
+#: Largest scaled equation residual accepted from IPOPT.
+RESIDUAL_TOL = 1e-9
+
+
+def _two_sided_widths(n: int, first: float) -> np.ndarray:
+    """Interval widths on [0, 1] refined toward both ends: a geometric grading on each half.
+
+    ``n`` intervals (even), the first and last of width about ``first`` (capped at uniform).
+    """
+    half = n // 2
+    if first * half >= 0.5:
+        return np.full(n, 1.0 / n)
+    # widths first * q^k, k = 0..half-1, summing to 1/2: solve for q by bisection.
+    lo, hi = 1.0, 10.0
+    for _ in range(200):
+        q = 0.5 * (lo + hi)
+        total = first * (q ** half - 1) / (q - 1)
+        lo, hi = (q, hi) if total < 0.5 else (lo, q)
+    w = first * q ** np.arange(half)
+    w *= 0.5 / w.sum()
+    return np.concatenate([w, w[::-1]])
+
+
+@dataclass(frozen=True)
+class _Structure:
+    """What the NLP is built for: the sides, the signs s of the tension change, the mesh."""
+
+    sides: tuple      # sigma_i
+    signs: tuple      # s_i = +1 (rises along travel) or -1
+    offsets: tuple    # 2 pi k added to the touch-down angle of the span arriving at pulley i+1
+    span_widths: tuple
+    arc_intervals: int
+    driver: int
+    kinds: tuple = ()  # "arc" (touch-down, adhesion, slip, lift-off) or "point" (a frictionless point: an idler)
+
+
+class _NLP:
+    """The closed loop's square system G(w, p) = 0, built once per structure."""
+
+    def __init__(self, st: _Structure):
+        self.st = st
+        N = len(st.sides)
+        K = DEGREE
+        names = ["xi", "L0", "T0", "mode", "fs", "ls", "ks"]
+        for i in range(N):
+            names += [f"R{i}", f"mu{i}", f"cx{i}", f"cy{i}", f"Q{i}", f"slip{i}"]
+        self.param_names = tuple(names)
+        P = {k: ca.SX.sym(k) for k in names}
+        xi, fs, ls, ks = P["xi"], P["fs"], P["ls"], P["ks"]
+        U = Unknowns()
+        eqs, out, signs = [], {}, {}
+        tau_arc = ca.DM(nodes(np.full(st.arc_intervals, 1.0 / st.arc_intervals), K)).T
+        h_arc = ca.DM(np.full(st.arc_intervals, 1.0 / st.arc_intervals))
+        pul = []
+        # Pulleys: contact unknowns and the state where the belt lifts off.
+        for i in range(N):
+            sg, s = st.sides[i], st.signs[i]
+            R, mu, cx, cy = P[f"R{i}"], P[f"mu{i}"], P[f"cx{i}"], P[f"cy{i}"]
+            if st.kinds and st.kinds[i] == "point":
+                # (B10) A frictionless point contact: the spans meet on the circle, tangent, at one
+                # curvature kp (the moment is continuous), and the force jumps by the normal lb.
+                ab = U.add(f"ab{i}")
+                lb = fs * U.add(f"lb{i}", scale=(fs,))
+                kp = ks * U.add(f"kp{i}", scale=(ks,))
+                nout = U.add(f"nout{i}", 2, physical=(f"noutx{i}", f"nouty{i}"), scale=(fs, fs))
+                thc = ab - sg * np.pi / 2
+                zero = ca.SX(0)
+                out.update({f"ab{i}": ab, f"ac{i}": ab, f"lb{i}": lb, f"wa{i}": zero, f"ws{i}": zero, f"Q{i}": zero,
+                            f"lab{i}": zero, f"lc{i}": zero, f"fc{i}": zero, f"kp{i}": kp})
+                signs[f"lambda_b{i}"] = lb / fs
+                signs[f"curvature{i}"] = R * sg * kp + 1
+                pul.append(dict(R=R, mu=mu, c=(cx, cy), sg=sg, ab=ab, ac=ab, thc=thc, n=(fs * nout[0], fs * nout[1]),
+                                k=kp, lb=lb, point=True, Q=zero, wa=zero, Lslip=zero, n1a=None))
+                continue
+            ab = U.add(f"ab{i}")
+            lb = fs * U.add(f"lb{i}", scale=(fs,))
+            n1a = fs * U.add(f"n1a{i}", scale=(fs,))
+            wa = U.add(f"wa{i}")
+            ws = U.add(f"ws{i}")
+            ac = ab - sg * (wa + ws)
+            thc = ac - sg * np.pi / 2
+            d1, d2 = (ca.cos(thc), ca.sin(thc)), (-ca.sin(thc), ca.cos(thc))
+            Ls = R * ws
+            if s > 0:
+                lc = fs * U.add(f"lc{i}", scale=(fs,))
+                fc = fs * U.add(f"fc{i}", scale=(fs,))
+                e11, _, e21, _ = arc_transfer(Ls * tau_arc, mu, R)
+                n1 = e11 * n1a
+                n2p = e21 * n1a                           # the right-hand arc's shear
+                n1c, n2c = n1[-1], n2p[-1]
+                slip = P[f"slip{i}"]
+                eqs.append(slip * (fc - mu * lc) / fs + (1 - slip) * ws)   # (B4) or (B6)
+                n_out = [n1c * d1[k] + sg * n2c * d2[k] + fc * d1[k] - lc * sg * d2[k] for k in range(2)]
+                k_out = -sg / R + sg * fc / (2 * xi)
+                q2 = 2 * n2p / mu
+                lab = ca.SX(0)
+                out[f"lc{i}"], out[f"fc{i}"] = lc, fc
+            else:
+                end = U.add(f"end{i}", 2, physical=(f"n1e{i}", f"nte{i}"), scale=(fs, fs))
+                n1e, nte = fs * end[0], fs * end[1]
+                e11, e12, e21, e22 = arc_transfer(Ls * (1 - tau_arc), mu, R)
+                n1 = e11 * n1e + e12 * nte
+                nt = e21 * n1e + e22 * nte                # minus the right-hand arc's shear
+                n2p = -nt
+                n1c, n2c = n1e, -nte
+                eqs.append((n1[0] - n1a) / fs)             # (B5): n1 continuous at the boundary
+                lab = nt[0]                                # the boundary's normal force
+                fc = ca.SX(0)
+                n_out = [n1c * d1[k] + sg * n2c * d2[k] for k in range(2)]
+                k_out = -sg / R
+                q2 = 2 * nt / mu                           # = 2 n2' / (s mu)
+                out[f"lc{i}"], out[f"fc{i}"] = ca.SX(0), ca.SX(0)
+            Q = R * (n1c - n1a) + fc * (R - 0.5)           # (B7)
+            Lslip = Ls * quadrature(1 / (1 + n1[:, 1:]), h_arc, K)
+            out.update({f"ab{i}": ab, f"ac{i}": ac, f"lb{i}": lb, f"n1a{i}": n1a, f"wa{i}": wa, f"ws{i}": ws,
+                        f"Q{i}": Q, f"n1c{i}": n1c, f"n2c{i}": sg * n2c, f"lab{i}": lab,
+                        f"slip_n1{i}": n1, f"slip_p2{i}": (1 + n1) * q2, f"Lslip{i}": Lslip})
+            signs[f"lambda_b{i}"] = lb / fs
+            signs[f"wrap_adhesion{i}"] = wa
+            signs[f"wrap_slip{i}"] = ws
+            signs[f"p2_slip{i}"] = (1 + n1) * q2 / fs
+            if s > 0:
+                signs[f"lambda_c{i}"] = lc / fs
+            else:
+                signs[f"lambda_ab{i}"] = lab / fs
+            pul.append(dict(R=R, mu=mu, c=(cx, cy), sg=sg, ab=ab, ac=ac, thc=thc, n=n_out, k=k_out, n1a=n1a,
+                            lb=lb, wa=wa, Q=Q, Lslip=Lslip, point=False))
+        # Spans: span j from pulley j's lift-off to pulley j+1's touch-down.
+        Lmat = 0
+        for j in range(N):
+            a, b = pul[j], pul[(j + 1) % N]
+            widths = np.asarray(st.span_widths[j])
+            h = ca.DM(widths)
+            M = widths.size * K + 1
+            Z = U.add(f"Z{j}", 4, M, phase=j, physical=tuple(f"Z{j}.{k}" for k in ("x", "y", "th", "k")),
+                      scale=(ls, ls, 1.0, ks))
+            Ld = ls * U.add(f"Ld{j}", scale=(ls,))
+            nx, ny = a["n"]
+            th, kh = Z[2, 1:], Z[3, 1:]
+            c, sn = ca.cos(th), ca.sin(th)
+            n2 = -nx * sn + ny * c
+            e = 1 + nx * c + ny * sn
+            eqs.append(collocate(Z, h, ca.vertcat(Ld * c / ls, Ld * sn / ls, Ld * ks * kh, -Ld * n2 / (xi * ks)), K))
+            # Lift-off of pulley j: the span starts on its circle, tangent, at the jumped curvature.
+            eqs += [Z[0, 0] - (a["c"][0] + a["R"] * ca.cos(a["ac"])) / ls,
+                    Z[1, 0] - (a["c"][1] + a["R"] * ca.sin(a["ac"])) / ls,
+                    Z[2, 0] - a["thc"], Z[3, 0] - a["k"] / ks]
+            # Touch-down on pulley j+1 (B2): on its circle, tangent, at its curvature, n1 continuous.
+            thb = b["ab"] - b["sg"] * np.pi / 2
+            eqs += [Z[0, -1] - (b["c"][0] + b["R"] * ca.cos(b["ab"])) / ls,
+                    Z[1, -1] - (b["c"][1] + b["R"] * ca.sin(b["ab"])) / ls,
+                    Z[2, -1] - (thb + st.offsets[j]), (ks * Z[3, -1] + b["sg"] / b["R"]) / ks]
+            if b["point"]:  # the curvature is the point's; the next span's force is this one less the normal force
+                eqs[-1] = (ks * Z[3, -1] - b["k"]) / ks
+                eqs += [(b["n"][0] - (nx + b["lb"] * b["sg"] * ca.sin(thb))) / fs,
+                        (b["n"][1] - (ny - b["lb"] * b["sg"] * ca.cos(thb))) / fs]
+                out[f"n1a{(j + 1) % N}"] = nx * ca.cos(thb) + ny * ca.sin(thb)
+                out[f"n1c{(j + 1) % N}"] = out[f"n1a{(j + 1) % N}"]
+                out[f"n2c{(j + 1) % N}"] = ca.SX(0)
+            else:
+                eqs += [(nx * ca.cos(thb) + ny * ca.sin(thb) - b["n1a"]) / fs,
+                        (-nx * ca.sin(thb) + ny * ca.cos(thb) - b["sg"] * b["lb"]) / fs]
+            Lj = Ld * quadrature(1 / e, h, K)
+            Lmat = Lmat + Lj
+            out.update({f"nx{j}": nx, f"ny{j}": ny, f"T{j}": ca.sqrt(nx * nx + ny * ny), f"Ld{j}": Ld,
+                        f"Lspan{j}": Lj, f"x{j}": ls * Z[0, :], f"y{j}": ls * Z[1, :], f"th{j}": Z[2, :],
+                        f"k{j}": ks * Z[3, :]})
+        for i in range(N):
+            q = pul[i]
+            if not q["point"]:
+                Lmat = Lmat + q["R"] * q["wa"] / (1 + q["n1a"]) + q["Lslip"]
+            if i != st.driver and not q["point"]:              # each load's and idler's torque is given
+                eqs.append((q["Q"] - P[f"Q{i}"]) / (fs * q["R"]))
+        # The driver's row: (B8) the length, or the pretension at zero torque on span 0.
+        mode = P["mode"]
+        eqs.append(mode * (Lmat - P["L0"]) / P["L0"] + (1 - mode) * (out["T0"] - P["T0"]) / fs)
+        out["L"] = Lmat
+        self.U = U
+        self.w = U.flat
+        self.p = ca.vertcat(*[P[k] for k in names])
+        self.g_full = ca.vertcat(*[ca.vec(ca.SX(e)) for e in eqs])
+        self.out_names = tuple(out)
+        self.outputs = ca.Function("drive_out", [self.w, self.p], [ca.vertcat(*[ca.vec(ca.SX(out[k])) for k in out])])
+        self.out_sizes = [ca.SX(out[k]).numel() for k in out]
+        self.sign_names = tuple(signs)
+        self.signs = ca.Function("drive_signs", [self.w, self.p],
+                                 [ca.vertcat(*[ca.vec(ca.SX(v)) for v in signs.values()])])
+        self.sign_sizes = [ca.SX(v).numel() for v in signs.values()]
+        self.scales = ca.Function("drive_scales", [self.p], [U.scale_vector])
+        self._solver = None
+
+    def solver(self):
+        if self._solver is None:
+            g = self.g_full
+            self.G = ca.Function("G", [self.w, self.p], [g])
+            nz = self.w.numel()
+            if g.numel() != nz:
+                raise RuntimeError(f"drive NLP: {g.numel()} equations for {nz} unknowns")
+            lg = ca.SX.sym("lam_g", g.numel())
+            zero = ca.Function("nlp_hess_l", [self.w, self.p, ca.SX.sym("lam_f"), lg], [ca.SX(nz, nz)],
+                               ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
+            self._solver = ca.nlpsol("drive_bending", "ipopt", {"x": self.w, "p": self.p, "f": 0, "g": g},
+                                     {"print_time": False, "hess_lag": zero, "ipopt": IPOPT})
+        return self._solver
+
+    def values(self, w, p) -> dict:
+        v = np.asarray(self.outputs(w, p)).ravel()
+        res, k = {}, 0
+        for name, size in zip(self.out_names, self.out_sizes):
+            res[name] = v[k] if size == 1 else v[k:k + size]
+            k += size
+        return res
+
+    def margins(self, w, p) -> dict:
+        v = np.asarray(self.signs(w, p)).ravel()
+        res, k = {}, 0
+        for name, size in zip(self.sign_names, self.sign_sizes):
+            res[name] = float(v[k:k + size].min())
+            k += size
+        return res
+
+
+@dataclass(frozen=True)
+class BendingSpan:
+    """A free span of the loop with bending, from pulley ``start`` to pulley ``end``.
+
+    Attributes
+    ----------
+    start, end : int
+    tension : float
+        ``|n|``, the span's constant internal force, EA: its tension far from the pulleys (where
+        the curvature has decayed, ``n1 -> |n|``).
+    force : (float, float)
+        ``n = (n_x, n_y)``, EA.
+    length : float
+        The deformed length of the free elastica between lift-off and touch-down, thicknesses.
+    unstretched : float
+        Its material length ``int dsigma / (1 + n1)``.
+    """
+
+    start: int
+    end: int
+    tension: float
+    force: tuple
+    length: float
+    unstretched: float
+
+
+@dataclass(frozen=True)
+class BendingContact:
+    """The belt on one pulley with bending: touch-down, adhesion arc, slip arc, lift-off.
+
+    Attributes
+    ----------
+    pulley : int
+    wrap : float
+        ``beta_a + beta_s``, rad: the contact's angle (shorter than the string's, Kong and Parker).
+    adhesion, slip : float
+        The arcs' angles, rad.
+    touchdown, liftoff : float
+        The contact angles ``alpha_b``, ``alpha_c`` on the pulley (rad, from its centre).
+    tension_in, tension_out : float
+        ``n1`` on the adhesion arc (``n1a``) and at the end of the slip arc (``n1(c-)``), EA.
+    lambda_touchdown, lambda_liftoff : float
+        The normal concentrated forces at touch-down and at lift-off (for a pulley whose tension
+        falls, the normal force at the adhesion-slip boundary instead, the lift-off being smooth), EA.
+    friction_liftoff : float
+        ``f``, the lift-off's concentrated friction along the travel's ``-d1``, EA (B4, B6).
+    torque : float
+        The belt's torque on the pulley in its sense of rotation (B7), EA H.
+    sticks : bool
+        True when the pulley has no slip arc (an idler, or a small load held by the lift-off's friction).
+    """
+
+    pulley: int
+    wrap: float
+    adhesion: float
+    slip: float
+    touchdown: float
+    liftoff: float
+    tension_in: float
+    tension_out: float
+    lambda_touchdown: float
+    lambda_liftoff: float
+    friction_liftoff: float
+    torque: float
+    sticks: bool
+
+
+@dataclass(frozen=True, repr=False)
+class BendingDriveSolution:
+    """A belt drive's steady state with bending stiffness (:func:`solve_drive`).
+
+    Attributes
+    ----------
+    drive : BeltDrive
+    xi : float
+        The belt's bending stiffness ``I / (A H^2)``.
+    spans : tuple of BendingSpan
+    contacts : tuple of BendingContact
+    driver_torque : float
+        The motor's torque on the driver, EA H (``-contacts[driver].torque``).
+    speed_ratio : tuple of float
+        ``omega_k R_k / (omega_d R_d) = (1 + n1a,k) / (1 + n1a,d)`` (B9).
+    creep : tuple of float
+        ``1 - speed_ratio``.
+    shaft_loads : ndarray, shape (N, 2)
+        The belt's force on each pulley, ``n_out - n_in`` (the spans' forces), EA.
+    unstretched_length : float
+        ``L0``, thicknesses.
+    margins : dict
+        The smallest value of each sign condition (all >= 0 on a returned solution).
+    profile : dict
+        Each span's nodes: ``x<j>, y<j>, th<j>, k<j>`` (arrays), and each slip arc's ``slip_n1<i>``.
+    string : DriveSolution
+        Creep theory on the same drive (:func:`capstan_ocp.string_drive`), for comparison.
+    """
+
+    drive: BeltDrive
+    xi: float
+    spans: tuple
+    contacts: tuple
+    driver_torque: float
+    speed_ratio: tuple
+    creep: tuple
+    shaft_loads: np.ndarray
+    unstretched_length: float
+    margins: dict
+    profile: dict = field(repr=False)
+    string: object = field(repr=False, default=None)
+
+    @property
+    def tensions(self) -> np.ndarray:
+        """The span tensions ``|n_j|``, shape (N,)."""
+        return np.array([s.tension for s in self.spans])
+
+    def __repr__(self) -> str:
+        def nums(v):
+            return "[" + ", ".join(f"{x:.6g}" for x in v) + "]"
+        return (f"BendingDriveSolution(xi {self.xi:.6g}; driver {self.drive.driver}: torque {self.driver_torque:.6g}; "
+                f"span tensions {nums(self.tensions)}; adhesion {nums(c.adhesion for c in self.contacts)} rad, "
+                f"slip {nums(c.slip for c in self.contacts)} rad; speed_ratio {nums(self.speed_ratio)})")
+
+
+_CACHE: dict = {}
+
+
+def _nlp(st: _Structure) -> _NLP:
+    if st not in _CACHE:
+        _CACHE[st] = _NLP(st)
+    return _CACHE[st]
+
+
+def _walk(drive: BeltDrive):
+    """The string loop's contact angles, unwrapped along travel: ``alpha_b, alpha_c`` per pulley, the
+    span directions, and the closing span's 2 pi offset."""
+    loop, p = drive.loop, drive.pulleys
+    N = len(p)
+    sg = np.array([q.sigma for q in p])
+    ab, ac, th = np.zeros(N), np.zeros(N), np.zeros(N)
+    t0 = loop.touchdown[0] - np.asarray(p[0].center)
+    ab[0] = math.atan2(t0[1], t0[0])
+    for i in range(N):
+        ac[i] = ab[i] - sg[i] * loop.wraps[i]
+        th[i] = ac[i] - sg[i] * np.pi / 2
+        if i + 1 < N:
+            ab[i + 1] = th[i] + sg[i + 1] * np.pi / 2
+            td = loop.touchdown[i + 1] - np.asarray(p[i + 1].center)
+            if abs(math.remainder(ab[i + 1] - math.atan2(td[1], td[0]), 2 * np.pi)) > 1e-6:
+                raise RuntimeError("drive_bending: the string loop's touch-down angles do not chain")
+    close = th[N - 1] + sg[0] * np.pi / 2 - ab[0]
+    offset = 2 * np.pi * round(close / (2 * np.pi))
+    return ab, ac, th, offset
+
+
+def _guess(drive, nlp, st, params, xi, T0, ab, ac, th):
+    """The start: the string loop at tension T0, each contact shortened by the elastica length
+    ``l = sqrt(xi / T0)`` at both ends, the spans' curvature decaying as ``exp(-distance / l)``."""
+    p, N = drive.pulleys, len(drive.pulleys)
+    ell = math.sqrt(xi / T0)
+    vals = {}
+    R = np.array([q.R for q in p])
+    sg = np.array([q.sigma for q in p])
+    c = np.array([q.center for q in p], dtype=float)
+    wraps = drive.loop.wraps
+    point = np.array([bool(st.kinds) and st.kinds[i] == "point" for i in range(N)])
+    delta = np.where(point, wraps / 2, ell / R)           # each end's turn taken by the elastica
+    amp = np.where(point, -sg * wraps / (2 * ell), -sg / R)  # the spans' curvature at each end
+    abg, acg = ab - sg * delta, ac + sg * delta
+    for i in range(N):
+        lam = math.sqrt(xi * T0) / R[i]
+        if point[i]:
+            t_out = th[i]
+            vals.update({f"ab{i}": abg[i], f"lb{i}": 2 * T0 * math.sin(wraps[i] / 2), f"kp{i}": amp[i],
+                         f"noutx{i}": T0 * math.cos(t_out), f"nouty{i}": T0 * math.sin(t_out)})
+            continue
+        vals.update({f"ab{i}": abg[i], f"lb{i}": lam, f"n1a{i}": T0 - xi / (2 * R[i] ** 2),
+                     f"wa{i}": max(wraps[i] - 2 * delta[i], 0.05 * wraps[i]), f"ws{i}": 0.0})
+        if st.signs[i] > 0:
+            vals.update({f"lc{i}": lam, f"fc{i}": 0.0})
+        else:
+            vals.update({f"n1e{i}": T0 - xi / (2 * R[i] ** 2), f"nte{i}": lam})
+    for j in range(N):
+        k = (j + 1) % N
+        P0 = c[j] + R[j] * np.array([math.cos(acg[j]), math.sin(acg[j])])
+        P1 = c[k] + R[k] * np.array([math.cos(abg[k]), math.sin(abg[k])])
+        Ld = float(np.linalg.norm(P1 - P0))
+        tau = nodes(np.asarray(st.span_widths[j]), DEGREE)
+        sig = Ld * tau
+        kap = amp[j] * np.exp(-sig / ell) + amp[k] * np.exp(-(Ld - sig) / ell)
+        thg = (th[j] + sg[j] * delta[j] - sg[j] * delta[j] * (1 - np.exp(-sig / ell))
+               - sg[k] * delta[k] * np.exp(-(Ld - sig) / ell))
+        dx, dy = np.cos(thg), np.sin(thg)
+        x = P0[0] + np.concatenate([[0], np.cumsum(0.5 * (dx[1:] + dx[:-1]) * np.diff(sig))])
+        y = P0[1] + np.concatenate([[0], np.cumsum(0.5 * (dy[1:] + dy[:-1]) * np.diff(sig))])
+        x += (P1[0] - x[-1]) * tau
+        y += (P1[1] - y[-1]) * tau
+        vals.update({f"Z{j}.x": x, f"Z{j}.y": y, f"Z{j}.th": thg, f"Z{j}.k": kap, f"Ld{j}": Ld})
+    scale = np.asarray(nlp.scales(params)).ravel()
+    return nlp.U.pack(vals, scale)
+
+
+def _params(nlp, drive, xi, L0, T0, mode, torques, slip, ls, ks):
+    P = {"xi": xi, "L0": L0, "T0": T0, "mode": mode, "fs": T0, "ls": ls, "ks": ks}
+    for i, q in enumerate(drive.pulleys):
+        P.update({f"R{i}": q.R, f"mu{i}": q.mu, f"cx{i}": q.center[0], f"cy{i}": q.center[1],
+                  f"Q{i}": torques[i], f"slip{i}": float(slip[i])})
+    return np.array([P[k] for k in nlp.param_names])
+
+
+def _solve_once(nlp, w0, params):
+    """IPOPT on the square system; its status checked, the residual checked."""
+    solver = nlp.solver()
+    res = solver(x0=w0, p=params, lbg=0, ubg=0)
+    st = solver.stats()
+    w = np.asarray(res["x"]).ravel()
+    resid = float(np.max(np.abs(np.asarray(nlp.G(w, params)).ravel()))) if np.all(np.isfinite(w)) else math.inf
+    ok = st["return_status"] == "Solve_Succeeded" or (
+        st["return_status"] in ("Solved_To_Acceptable_Level", "Feasible_Point_Found") and resid <= RESIDUAL_TOL)
+    if not ok or not resid <= RESIDUAL_TOL:
+        raise ConvergenceError(f"solve_drive: IPOPT returned {st['return_status']} after {st.get('iter_count', -1)} "
+                               f"iterations (residual {resid:.2e})", last=w, residual=resid)
+    return w
+
+
+#: Margins below this are violations (the sign conditions are scaled to order one).
+MARGIN_TOL = -1e-9
+
+
+def solve_drive(drive: BeltDrive, xi: float = 1 / 12, mesh: int = 48, tol: float | None = None,
+                steps: int = 4) -> BendingDriveSolution:
+    """A belt drive's steady state with bending stiffness: the closed extensible elastica.
+
+    Every pulley's contact is a touch-down with a normal force, an adhesion arc (frictionless,
+    constant tension), a slip arc (friction at its limit against the sliding) and a lift-off;
+    the spans are free elastica (the module's docstring, docs/drives.md "With bending"). The
+    square system is solved by IPOPT: first at zero torque from the string loop (each contact
+    shortened by the elastica length ``sqrt(xi / T0)``), where every pulley sticks; then along
+    the load torques ``lambda Q`` for ``lambda`` from 0 to 1 in ``steps`` steps (halved on a
+    failure), a load switching from sticking to slipping where its lift-off friction reaches
+    ``mu lambda_c`` (B6).
+
+    Parameters
+    ----------
+    drive : BeltDrive
+        Its ``speed`` must be 0 (the centrifugal term with bending is not built yet), its
+        pretension (or the tension that its ``length`` gives the string) ``> 0``.
+    xi : float, optional
+        Bending stiffness ``I / (A H^2)``, ``> 0`` (1/12: a rectangular belt).
+    mesh : int, optional
+        Radau intervals per span (even, ``>= 8``), graded toward both ends.
+    tol : float, optional
+        If given, the mesh is doubled until two successive meshes agree on the span tensions
+        (relative to the pretension), the arcs (rad) and the speed ratios to ``tol``.
+    steps : int, optional
+        Continuation steps in the load torques (``>= 1``).
+
+    Returns
+    -------
+    BendingDriveSolution
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: not a BeltDrive, a speed, a zero pretension, ``xi``, ``mesh``,
+        ``tol`` or ``steps`` out of range.
+    NoEquilibriumError
+        Gross slip: an adhesion arc shrinks to nothing (the slip arc fills the contact).
+    ConvergenceError
+        IPOPT failed (the reason and its status in one line).
+    """
+    if not isinstance(drive, BeltDrive):
+        raise ValueError(f"drive must be a capstan_ocp.BeltDrive, got {type(drive).__name__}")
+    if drive.speed != 0:
+        raise ValueError(f"drive: speed must be 0 for solve_drive (the centrifugal term with bending is not built "
+                         f"yet; string_drive has it), got speed={drive.speed}")
+    if not (isinstance(xi, (int, float)) and math.isfinite(xi) and xi > 0):
+        raise ValueError(f"xi must be a finite number > 0 (I / (A H^2); 1/12 for a rectangle), got {xi!r}")
+    if isinstance(mesh, bool) or not isinstance(mesh, int) or mesh < 8 or mesh % 2:
+        raise ValueError(f"mesh must be an even integer >= 8 (Radau intervals per span), got {mesh!r}")
+    if tol is not None and not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
+        raise ValueError(f"tol must be None or a finite number > 0, got {tol!r}")
+    if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
+        raise ValueError(f"steps must be an integer >= 1, got {steps!r}")
+    T0 = drive.pretension if drive.length is None else drive.loop.length / drive.length - 1.0
+    if not T0 > 0:
+        raise ValueError("drive: pretension must be > 0 for solve_drive (a belt with bending and no tension has no "
+                         f"elastica length sqrt(xi / T0) to hold it to its pulleys), got {T0}")
+    if tol is None:
+        return _solve(drive, float(xi), mesh, steps, T0)
+    prev = _solve(drive, float(xi), mesh, steps, T0)
+    for _ in range(3):
+        mesh *= 2
+        sol = _solve(drive, float(xi), mesh, steps, T0)
+        diff = _difference(prev, sol, T0)
+        if diff <= tol:
+            return sol
+        prev = sol
+    from .errors import ToleranceNotReached
+    raise ToleranceNotReached(f"solve_drive: meshes up to {mesh} intervals per span still differ by {diff:.2e} "
+                              f"> tol {tol}")
+
+
+def _difference(a, b, T0) -> float:
+    """The largest difference between two solutions: span tensions / T0, arcs (rad), speed ratios."""
+    d = [np.max(np.abs(a.tensions - b.tensions)) / T0]
+    d += [abs(x.adhesion - y.adhesion) for x, y in zip(a.contacts, b.contacts)]
+    d += [abs(x.slip - y.slip) for x, y in zip(a.contacts, b.contacts)]
+    d += [abs(x - y) for x, y in zip(a.speed_ratio, b.speed_ratio)]
+    return float(max(d))
+
+
+def _signs(drive) -> tuple:
+    """``s_i``: +1 where the tension rises along travel (a load, an idler), -1 where it falls (the driver)."""
+    out = []
+    for i, q in enumerate(drive.pulleys):
+        Q = -drive.driver_torque if i == drive.driver else q.torque
+        out.append(-1 if (Q < 0 or (i == drive.driver and Q == 0)) else 1)
+    return tuple(out)
+
+
+def _solve(drive, xi, mesh, steps, T0):
+    p, N, d = drive.pulleys, len(drive.pulleys), drive.driver
+    R = np.array([q.R for q in p])
+    ell = math.sqrt(xi / T0)
+    ab, ac, th, offset = _walk(drive)
+    spans = drive.loop.spans
+    # The first and last intervals a quarter of the elastica length at mesh = 48, shrinking as 1 / mesh.
+    widths = tuple(tuple(_two_sided_widths(mesh, min(1.0 / mesh, 12.0 / mesh * ell / max(L, 1e-9)))) for L in spans)
+    # An idler wrapped by less than the elastica can follow (2 l / R) is touched at a point (B10).
+    kinds = tuple("point" if (i != d and q.torque == 0 and drive.loop.wraps[i] < 2 * ell / q.R) else "arc"
+                  for i, q in enumerate(p))
+    st = _Structure(tuple(float(q.sigma) for q in p), _signs(drive), tuple([0.0] * (N - 1) + [offset]), widths,
+                    8, d, kinds)
+    nlp = _nlp(st)
+    ls = float(max(spans.max(), R.max()))
+    ks = float(1 / R.min())
+    targets = drive.torques.astype(float)
+    slip = np.array([0.0 if (s > 0) else 1.0 for s in st.signs])
+    # (1) zero torque, the span leaving the driver... span 0 at T0 (mode 0).
+    zero = np.zeros(N)
+    par = _params(nlp, drive, xi, 1.0, T0, 0.0, zero, slip, ls, ks)
+    w = _solve_once(nlp, _guess(drive, nlp, st, par, xi, T0, ab, ac, th), par)
+    _check(nlp, w, par, st, "at zero torque")
+    L0 = float(nlp.values(w, par)["L"]) if drive.length is None else float(drive.length)
+    if drive.length is not None:
+        par = _params(nlp, drive, xi, L0, T0, 1.0, zero, slip, ls, ks)
+        w = _solve_once(nlp, w, par)
+    # (2) along the load torques.
+    lam, step = 0.0, 1.0 / steps
+    while lam < 1.0:
+        nxt = min(1.0, lam + step)
+        for _switch in range(2 * N + 1):
+            par = _params(nlp, drive, xi, L0, T0, 1.0, nxt * targets, slip, ls, ks)
+            try:
+                w1 = _solve_once(nlp, w, par)
+            except ConvergenceError:
+                w1 = None
+                break
+            changed = _switch_regimes(nlp, w1, par, st, slip, p)
+            if not changed:
+                break
+        if w1 is None:
+            step /= 2
+            if step < 1e-3:
+                raise ConvergenceError(f"solve_drive: IPOPT failed along the load torques at {lam:.4g} times them "
+                                       f"(the step was halved to {step:.1e})")
+            continue
+        w, lam = w1, nxt
+        _check(nlp, w, par, st, "at the given torques" if lam == 1 else f"at {lam:.4g} times the load torques")
+    return _result(drive, xi, nlp, w, par, st, L0)
+
+
+def _switch_regimes(nlp, w, par, st, slip, pulleys) -> bool:
+    """Switch each rising pulley between sticking and slipping where its solution leaves its regime (B6)."""
+    v = nlp.values(w, par)
+    changed = False
+    for i, s in enumerate(st.signs):
+        if s < 0:
+            continue
+        mu = pulleys[i].mu
+        if slip[i] == 0 and v[f"fc{i}"] > mu * v[f"lc{i}"] * (1 + 1e-12):
+            slip[i], changed = 1.0, True
+        elif slip[i] == 1 and v[f"ws{i}"] < 0:
+            slip[i], changed = 0.0, True
+    return changed
+
+
+def _check(nlp, w, par, st, where):
+    """Raise NoEquilibriumError where a sign condition fails: gross slip first, then any other."""
+    m = nlp.margins(w, par)
+    for i in range(len(st.signs)):
+        if st.kinds[i] == "arc" and m[f"wrap_adhesion{i}"] < MARGIN_TOL:
+            raise NoEquilibriumError(f"gross slip {where}: pulley {i}'s slip arc fills its contact (its adhesion "
+                                     f"arc would be {m[f'wrap_adhesion{i}']:.3g} rad), friction cannot hold "
+                                     f"the torques")
+    bad = [k for k, v in m.items() if v < MARGIN_TOL]
+    # No penetration: every span's nodes stay outside every pulley's contact circle.
+    v = nlp.values(w, par)
+    names = nlp.param_names
+    for j in range(len(st.signs)):
+        x, y = v[f"x{j}"], v[f"y{j}"]
+        for i in range(len(st.signs)):
+            R, cx, cy = (par[names.index(f"{k}{i}")] for k in ("R", "cx", "cy"))
+            if np.min(np.hypot(x - cx, y - cy) - R) / R < MARGIN_TOL:
+                bad.append(f"clearance of span {j} from pulley {i}")
+    if bad:
+        raise NoEquilibriumError(f"solve_drive: no admissible equilibrium of this contact structure {where}: "
+                                 f"{', '.join(bad)} < 0")
+
+
+def _result(drive, xi, nlp, w, par, st, L0):
+    v = nlp.values(w, par)
+    N, d = len(drive.pulleys), drive.driver
+    spans = tuple(BendingSpan(j, (j + 1) % N, float(v[f"T{j}"]), (float(v[f"nx{j}"]), float(v[f"ny{j}"])),
+                              float(v[f"Ld{j}"]), float(v[f"Lspan{j}"])) for j in range(N))
+    contacts = []
+    for i in range(N):
+        lamc = v[f"lc{i}"] if st.signs[i] > 0 else v[f"lab{i}"]
+        sticks = st.signs[i] > 0 and float(v[f"ws{i}"]) <= 0 and par[nlp.param_names.index(f"slip{i}")] == 0
+        contacts.append(BendingContact(i, float(v[f"wa{i}"] + v[f"ws{i}"]), float(v[f"wa{i}"]), float(v[f"ws{i}"]),
+                                       float(v[f"ab{i}"]), float(v[f"ac{i}"]), float(v[f"n1a{i}"]),
+                                       float(v[f"n1c{i}"]), float(v[f"lb{i}"]), float(lamc), float(v[f"fc{i}"]),
+                                       float(v[f"Q{i}"]), bool(sticks)))
+    n1a = np.array([c.tension_in for c in contacts])
+    speed = (1 + n1a) / (1 + n1a[d])
+    creep = (n1a[d] - n1a) / (1 + n1a[d])
+    forces = np.array([s.force for s in spans])
+    shaft = forces - np.roll(forces, 1, axis=0)
+    profile = {k: np.asarray(v[k]) for k in v
+               if (k[:1] in "xyk" and k[1:].isdigit()) or (k[:2] == "th" and k[2:].isdigit()) or k.startswith("slip_")}
+    for j in range(N):  # each span's nodes in deformed arclength from its lift-off
+        profile[f"s{j}"] = spans[j].length * nodes(np.asarray(st.span_widths[j]), DEGREE)
+    try:
+        string = string_drive(drive)
+    except Exception:  # the string's own refusal (gross slip) does not void the bending answer
+        string = None
+    return BendingDriveSolution(drive, xi, spans, tuple(contacts), -float(v[f"Q{d}"]), tuple(map(float, speed)),
+                                tuple(map(float, creep)), shaft, L0, nlp.margins(w, par), profile, string)

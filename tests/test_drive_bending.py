@@ -1,0 +1,204 @@
+"""The belt drive with bending stiffness (capstan_ocp.drive_bending; docs/drives.md, "With bending").
+
+Each test checks one claim of the derivation against an answer computed independently: creep
+theory (string_drive), the moment of the contact forces read off the spans' ends, an identity
+of the spans' first integral, or an ODE integration of a span.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import capstan_ocp as co
+from capstan_ocp.drive_bending import solve_drive
+from capstan_ocp.errors import NoEquilibriumError
+
+T0 = 1e-3
+
+
+def two_pulley(torque=2e-2, **kw):
+    """An open two-pulley drive, pulleys of different diameters (the driver the smaller)."""
+    return co.BeltDrive([co.Pulley((0.0, 0.0), 100.0, 0.3), co.Pulley((400.0, 0.0), 200.0, 0.3, torque=torque)],
+                        **({"pretension": T0} | kw))
+
+
+def serpentine(torque=2e-2):
+    """Issue 27's scene: a driver, a load and a backside idler."""
+    return co.BeltDrive([co.Pulley((0.0, 0.0), 100.0, 0.3, side="right"),
+                         co.Pulley((400.0, 0.0), 200.0, 0.3, side="right", torque=torque),
+                         co.Pulley((200.0, -90.0), 60.0, 0.3, side="left")], driver=0, pretension=T0)
+
+
+@pytest.fixture(scope="module")
+def bent():
+    return solve_drive(two_pulley(), xi=1 / 12)
+
+
+@pytest.fixture(scope="module")
+def fine():
+    return solve_drive(two_pulley(), xi=1 / 12, mesh=96)
+
+
+@pytest.fixture(scope="module")
+def ladder():
+    """The two-pulley drive at xi = 1/12, 1/48, 1/192 (xi / 4 each time)."""
+    return [solve_drive(two_pulley(), xi=xi) for xi in (1 / 12, 1 / 48, 1 / 192)]
+
+
+def test_string_limit_slip_arcs_tend_to_creep_theory_like_sqrt_xi_over_t_over_r(ladder):
+    """The slip arcs tend to Euler-Grashof's: the difference shrinks, and is of order sqrt(xi / T) / R
+    (the lift-off's friction, ~ mu sqrt(xi T) / R, carries that much of the tension change mu T beta_s)."""
+    string = co.string_drive(two_pulley())
+    diffs = np.array([[c.slip - s.slip for c, s in zip(sol.contacts, string.contacts)] for sol in ladder])
+    assert np.all(diffs < 0)  # bending shortens the slip arcs
+    assert np.all(np.abs(diffs[1:]) < np.abs(diffs[:-1]))
+    R = np.array([p.R for p in two_pulley().pulleys])
+    for sol, d in zip(ladder, diffs):
+        scale = math.sqrt(sol.xi / T0) / R
+        assert np.all((np.abs(d) / scale > 0.4) & (np.abs(d) / scale < 1.2)), (sol.xi, d / scale)
+    # xi / 4 halves sqrt(xi): each step shrinks the difference by about 2.
+    ratio = np.abs(diffs[:-1] / diffs[1:])
+    assert np.all((ratio > 1.6) & (ratio < 3.2)), ratio
+
+
+def test_string_limit_tensions_and_speed_ratio_tend_to_creep_theory(ladder):
+    """The span tensions agree with creep theory to 2e-4 of T0 and get closer; the speed ratio's
+    difference, the adhesion arcs' xi / (2 R^2) offsets of n1 (the first integral), shrinks like xi."""
+    string = co.string_drive(two_pulley())
+    dT = [np.max(np.abs(sol.tensions - string.tensions)) / T0 for sol in ladder]
+    assert dT[0] < 2e-4 and dT[2] < dT[1] < dT[0], dT
+    dv = [abs(sol.speed_ratio[1] - string.speed_ratio[1]) for sol in ladder]
+    assert all(3.5 < dv[k] / dv[k + 1] < 4.5 for k in range(2)), dv
+    R = [p.R for p in two_pulley().pulleys]
+    for sol in ladder:  # the leading term: n1a = |n| - xi / (2 R^2) on both pulleys
+        expected = sol.xi / 2 * (1 / R[0] ** 2 - 1 / R[1] ** 2)
+        assert sol.speed_ratio[1] - string.speed_ratio[1] == pytest.approx(expected, rel=0.05)
+
+
+def test_wraps_shrink_by_the_elastica_length_at_both_ends(ladder):
+    """Kong and Parker: with bending the wraps shrink against the string's; each contact loses the
+    turn ``l / R`` of the elastica's boundary layer at each end, ``l = sqrt(xi / T)``."""
+    string = co.string_drive(two_pulley())
+    for sol in ladder:
+        for c, s, p in zip(sol.contacts, string.contacts, two_pulley().pulleys):
+            assert c.wrap < s.wrap
+            T = 0.5 * (c.tension_in + c.tension_out)
+            assert s.wrap - c.wrap == pytest.approx(2 * math.sqrt(sol.xi / T) / p.R, rel=0.03)
+
+
+def test_each_torque_is_the_moment_of_the_contact_forces(bent):
+    """(B7) against the moment, about the pulley's centre, of everything the belt passes to it, read
+    off the spans' ends: ``M = xi (k(c+) - k(b-)) + (r_c - c) x n_out - (r_b - c) x n_in``, ``Q = -sigma M``;
+    and the whole belt's balance, ``sum_i (M_i + c_i x F_i) = 0``."""
+    drive, pr = bent.drive, bent.profile
+    N = len(drive.pulleys)
+    total = 0.0
+    cross = lambda a, b: a[0] * b[1] - a[1] * b[0]  # noqa: E731
+    for i, p in enumerate(drive.pulleys):
+        jin, jout = (i - 1) % N, i
+        c = np.asarray(p.center)
+        rb = np.array([pr[f"x{jin}"][-1], pr[f"y{jin}"][-1]]) - c
+        rc = np.array([pr[f"x{jout}"][0], pr[f"y{jout}"][0]]) - c
+        n_in, n_out = np.array(bent.spans[jin].force), np.array(bent.spans[jout].force)
+        M = bent.xi * (pr[f"k{jout}"][0] - pr[f"k{jin}"][-1]) + cross(rc, n_out) - cross(rb, n_in)
+        assert -p.sigma * M == pytest.approx(bent.contacts[i].torque, rel=1e-9, abs=1e-13)
+        total += M + cross(c, n_out - n_in)
+    assert abs(total) < 1e-12
+    assert bent.contacts[1].torque == pytest.approx(2e-2, rel=1e-10)
+    assert bent.driver_torque == pytest.approx(-bent.contacts[0].torque)
+
+
+def test_torque_balance_is_creep_theorys_less_the_liftoff_frictions_square(bent):
+    """(B11): ``sum_i Q_i / R_i = -sum_i f_i^2 / (8 xi)`` (the spans' first integral ``n1 + xi k^2 / 2``
+    carried round the loop; 0 for the string, (8) of the string's derivation)."""
+    R = np.array([p.R for p in bent.drive.pulleys])
+    Q = np.array([c.torque for c in bent.contacts])
+    f = np.array([c.friction_liftoff for c in bent.contacts])
+    assert f[1] > 0 and f[0] == 0  # the load's lift-off carries friction; the driver's is smooth
+    # The identity holds to the scheme's error in the first integral, here 0.2% of its right side.
+    assert np.sum(Q / R) == pytest.approx(-np.sum(f ** 2) / (8 * bent.xi), rel=1e-2)
+    assert abs(np.sum(Q / R)) < 1e-4 * np.max(np.abs(Q / R))  # creep theory's (8), to that correction
+
+
+@pytest.mark.parametrize("make", [two_pulley, serpentine], ids=["two_pulley", "serpentine"])
+def test_zero_torque_every_span_carries_the_pretension_and_nothing_slips(make):
+    """At zero torque every span carries the pretension (it defines L0 on span 0; the others follow),
+    no pulley has a slip arc and no torque, every load sticks."""
+    sol = solve_drive(make(torque=0.0), xi=1 / 12)
+    assert np.allclose(sol.tensions, T0, rtol=1e-9, atol=0)
+    assert all(abs(c.slip) < 1e-8 and abs(c.torque) < 1e-8 * T0 * 100 for c in sol.contacts)
+    assert all(c.friction_liftoff == pytest.approx(0, abs=1e-12) for c in sol.contacts)
+    assert sol.speed_ratio == pytest.approx(
+        [(1 + c.tension_in) / (1 + sol.contacts[0].tension_in) for c in sol.contacts], rel=1e-12)
+
+
+def test_backside_idler_is_a_point_contact_and_the_serpentine_matches_creep_theory():
+    """Issue 27's serpentine: the idler's string wrap (0.17 rad) is below the 2 l / R an elastica
+    needs, so it is touched at a frictionless point: no torque, its two spans at one tension; the
+    drive's tensions agree with creep theory to 1e-3 of T0."""
+    sol = solve_drive(serpentine(), xi=1 / 12)
+    string = co.string_drive(serpentine())
+    idler = sol.contacts[2]
+    assert idler.wrap == 0 and idler.torque == 0 and idler.lambda_touchdown > 0
+    assert sol.tensions[1] == pytest.approx(sol.tensions[2], rel=1e-9)
+    assert np.max(np.abs(sol.tensions - string.tensions)) < 1e-3 * T0
+    assert sol.contacts[1].torque == pytest.approx(2e-2, rel=1e-10)
+    assert sol.margins["curvature2"] > 0
+
+
+def test_the_mesh_is_converged(bent, fine):
+    """Doubling the mesh moves the tensions by < 1e-8 T0 (1.2e-9 measured) and the arcs by < 1e-8 rad."""
+    assert np.max(np.abs(fine.tensions - bent.tensions)) < 1e-8 * T0
+    for a, b in zip(fine.contacts, bent.contacts):
+        assert abs(a.slip - b.slip) < 1e-8 and abs(a.adhesion - b.adhesion) < 1e-8
+
+
+def _ode_error(sol):
+    """The largest difference, at the mesh points within five elastica lengths of the driver's
+    lift-off, between the collocated span 0 and an ODE integration (scipy DOP853) from its start."""
+    pr, xi = sol.profile, sol.xi
+    nx, ny = sol.spans[0].force
+    sigma = pr["s0"]
+    y0 = [pr["x0"][0], pr["y0"][0], pr["th0"][0], pr["k0"][0]]
+
+    def rhs(_, z):
+        return [math.cos(z[2]), math.sin(z[2]), z[3], -(-nx * math.sin(z[2]) + ny * math.cos(z[2])) / xi]
+
+    knots = np.arange(sigma.size) % 3 == 0  # the mesh points, where Radau IIA is of order 2K - 1 = 5
+    stop = knots & (sigma <= 5 * math.sqrt(xi / T0))
+    ode = solve_ivp(rhs, (0, sigma[stop][-1]), y0, t_eval=sigma[stop], rtol=1e-12, atol=1e-14, method="DOP853")
+    return np.array([np.max(np.abs(ode.y[k] - pr[n][stop])) for k, n in enumerate(("x0", "y0", "th0", "k0"))])
+
+
+def test_a_span_integrated_from_its_liftoff_follows_the_collocated_one(bent, fine):
+    """An independent ODE integration of the free elastica from the driver's lift-off, over five
+    elastica lengths: ``x' = cos th, y' = sin th, th' = k, xi k' = -n2`` (deformed arclength). The
+    difference is the scheme's: small, and shrinking as h^5 when the mesh is doubled (>= 16 times)."""
+    coarse, dense = _ode_error(bent), _ode_error(fine)
+    assert np.all(coarse[:3] < 3e-6) and coarse[3] < 1e-7
+    assert np.all(dense < coarse / 16), coarse / dense
+
+
+def test_gross_slip_is_refused():
+    """Past what friction can hold the adhesion arc vanishes: NoEquilibriumError, with its reason."""
+    with pytest.raises(NoEquilibriumError, match="gross slip"):
+        solve_drive(two_pulley(torque=0.1), xi=1 / 12)
+
+
+@pytest.mark.parametrize("kw, word", [({"xi": 0.0}, "xi"), ({"xi": float("nan")}, "xi"), ({"mesh": 7}, "mesh"),
+                                      ({"mesh": 3.0}, "mesh"), ({"tol": -1.0}, "tol"), ({"steps": 0}, "steps")])
+def test_bad_arguments_are_refused_naming_them(kw, word):
+    with pytest.raises(ValueError, match=word):
+        solve_drive(two_pulley(), **kw)
+
+
+def test_speed_and_a_slack_belt_are_refused_naming_them():
+    with pytest.raises(ValueError, match="speed"):
+        solve_drive(two_pulley(speed=0.01))
+    with pytest.raises(ValueError, match="pretension"):
+        solve_drive(two_pulley(pretension=0.0))
+    with pytest.raises(ValueError, match="drive"):
+        solve_drive("drive")
