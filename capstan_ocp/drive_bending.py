@@ -692,7 +692,7 @@ def _result(drive, xi, nlp, w, par, st, L0):
     contacts = []
     for i in range(N):
         lamc = v[f"lc{i}"] if st.signs[i] > 0 else v[f"lab{i}"]
-        sticks = st.signs[i] > 0 and float(v[f"ws{i}"]) <= 0 and par[nlp.param_names.index(f"slip{i}")] == 0
+        sticks = st.kinds[i] == "point" or par[nlp.param_names.index(f"slip{i}")] == 0
         contacts.append(BendingContact(i, float(v[f"wa{i}"] + v[f"ws{i}"]), float(v[f"wa{i}"]), float(v[f"ws{i}"]),
                                        float(v[f"ab{i}"]), float(v[f"ac{i}"]), float(v[f"n1a{i}"]),
                                        float(v[f"n1c{i}"]), float(v[f"lb{i}"]), float(lamc), float(v[f"fc{i}"]),

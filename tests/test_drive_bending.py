@@ -182,6 +182,33 @@ def test_a_span_integrated_from_its_liftoff_follows_the_collocated_one(bent, fin
     assert np.all(dense < coarse / 16), coarse / dense
 
 
+def test_on_every_slip_arc_the_belt_creeps_the_way_its_friction_needs(bent):
+    """(B3): adhesion at entry makes the sliding velocity on the slip arc ``c (n1 - n1a)``, of the sign s
+    of the tension change, so the friction ``-s mu p2`` opposes it; the profile shows it (n1 moves
+    monotonically away from n1a, with s) and the pressure is >= 0. With adhesion at exit the
+    velocity would be ``c (n1 - n1_out)``, of sign -s: the reverse order is inadmissible."""
+    for i, c in enumerate(bent.contacts):
+        s = 1 if c.torque > 0 else -1
+        n1 = bent.profile[f"slip_n1{i}"]
+        assert n1[0] == pytest.approx(c.tension_in, rel=1e-10)
+        assert np.all(s * np.diff(n1) >= 0) and s * (n1[-1] - n1[0]) > 0
+        assert np.min(bent.profile[f"slip_p2{i}"]) >= -1e-15
+    assert bent.contacts[0].torque < 0 < bent.contacts[1].torque
+
+
+def test_a_small_load_sticks_on_its_liftoff_friction_and_a_larger_one_slips():
+    """(B6): below ``mu lambda_c (R - 1/2)`` the load is held by its lift-off's friction
+    ``f = Q / (R - 1/2) < mu lambda_c`` with no slip arc; above, it slips with ``f = mu lambda_c``."""
+    R = two_pulley().pulleys[1].R
+    small = solve_drive(two_pulley(torque=1e-3), xi=1 / 12).contacts[1]
+    assert small.sticks and abs(small.slip) < 1e-30
+    assert small.friction_liftoff == pytest.approx(1e-3 / (R - 0.5), rel=1e-9)
+    assert small.friction_liftoff < 0.3 * small.lambda_liftoff
+    large = solve_drive(two_pulley(torque=5e-3), xi=1 / 12).contacts[1]
+    assert not large.sticks and large.slip > 0
+    assert large.friction_liftoff == pytest.approx(0.3 * large.lambda_liftoff, rel=1e-9)
+
+
 def test_gross_slip_is_refused():
     """Past what friction can hold the adhesion arc vanishes: NoEquilibriumError, with its reason."""
     with pytest.raises(NoEquilibriumError, match="gross slip"):
