@@ -31,7 +31,8 @@ them. The unstretched length (B8) is fixed: ``length=``, or with ``pretension`` 
 bending loop whose spans carry ``pretension`` at zero torque (one more solve). The speeds (B9):
 ``omega_i R_i = c (1 + n1a,i)``.
 
-Not yet: a belt speed (``speed != 0`` is refused), the gross-slip torque, the sweep.
+At a belt speed ``w`` the effective force ``N = n - w^2 (1 + n1) d1`` takes n's place in every balance
+(B12); the rotary inertia of the sections is neglected. Not yet: the gross-slip torque, the sweep.
 """
 from __future__ import annotations
 
@@ -96,12 +97,13 @@ class _NLP:
         self.st = st
         N = len(st.sides)
         K = DEGREE
-        names = ["xi", "L0", "T0", "mode", "fs", "ls", "ks"]
+        names = ["xi", "w2", "L0", "T0", "mode", "fs", "ls", "ks"]
         for i in range(N):
             names += [f"R{i}", f"mu{i}", f"cx{i}", f"cy{i}", f"Q{i}", f"slip{i}"]
         self.param_names = tuple(names)
         P = {k: ca.SX.sym(k) for k in names}
         xi, fs, ls, ks = P["xi"], P["fs"], P["ls"], P["ks"]
+        stretch = 1 / (1 - P["w2"])  # (B12): 1 + n1 = (1 + N1) / (1 - w^2), the forces being the effective N
         U = Unknowns()
         eqs, out, signs = [], {}, {}
         tau_arc = ca.DM(nodes(np.full(st.arc_intervals, 1.0 / st.arc_intervals), K)).T
@@ -166,10 +168,10 @@ class _NLP:
                 q2 = 2 * nt / mu                           # = 2 n2' / (s mu)
                 out[f"lc{i}"], out[f"fc{i}"] = ca.SX(0), ca.SX(0)
             Q = R * (n1c - n1a) + fc * (R - 0.5)           # (B7)
-            Lslip = Ls * quadrature(1 / (1 + n1[:, 1:]), h_arc, K)
+            Lslip = Ls * quadrature(1 / (stretch * (1 + n1[:, 1:])), h_arc, K)
             out.update({f"ab{i}": ab, f"ac{i}": ac, f"lb{i}": lb, f"n1a{i}": n1a, f"wa{i}": wa, f"ws{i}": ws,
                         f"Q{i}": Q, f"n1c{i}": n1c, f"n2c{i}": sg * n2c, f"lab{i}": lab,
-                        f"slip_n1{i}": n1, f"slip_p2{i}": (1 + n1) * q2, f"Lslip{i}": Lslip})
+                        f"slip_n1{i}": n1, f"slip_p2{i}": stretch * (1 + n1) * q2, f"Lslip{i}": Lslip})
             signs[f"lambda_b{i}"] = lb / fs
             signs[f"wrap_adhesion{i}"] = wa
             signs[f"wrap_slip{i}"] = ws
@@ -194,7 +196,7 @@ class _NLP:
             th, kh = Z[2, 1:], Z[3, 1:]
             c, sn = ca.cos(th), ca.sin(th)
             n2 = -nx * sn + ny * c
-            e = 1 + nx * c + ny * sn
+            e = stretch * (1 + nx * c + ny * sn)
             eqs.append(collocate(Z, h, ca.vertcat(Ld * c / ls, Ld * sn / ls, Ld * ks * kh, -Ld * n2 / (xi * ks)), K))
             # Lift-off of pulley j: the span starts on its circle, tangent, at the jumped curvature.
             eqs += [Z[0, 0] - (a["c"][0] + a["R"] * ca.cos(a["ac"])) / ls,
@@ -223,12 +225,13 @@ class _NLP:
         for i in range(N):
             q = pul[i]
             if not q["point"]:
-                Lmat = Lmat + q["R"] * q["wa"] / (1 + q["n1a"]) + q["Lslip"]
+                Lmat = Lmat + q["R"] * q["wa"] / (stretch * (1 + q["n1a"])) + q["Lslip"]
             if i != st.driver and not q["point"]:              # each load's and idler's torque is given
                 eqs.append((q["Q"] - P[f"Q{i}"]) / (fs * q["R"]))
         # The driver's row: (B8) the length, or the pretension at zero torque on span 0.
         mode = P["mode"]
-        eqs.append(mode * (Lmat - P["L0"]) / P["L0"] + (1 - mode) * (out["T0"] - P["T0"]) / fs)
+        # Scaled by L0 fs: a relative length error of fs is a tension error of the tensions' own size.
+        eqs.append(mode * (Lmat - P["L0"]) / (P["L0"] * fs) + (1 - mode) * (out["T0"] - P["T0"]) / fs)
         out["L"] = Lmat
         self.U = U
         self.w = U.flat
@@ -283,14 +286,16 @@ class BendingSpan:
     ----------
     start, end : int
     tension : float
-        ``|n|``, the span's constant internal force, EA: its tension far from the pulleys (where
-        the curvature has decayed, ``n1 -> |n|``).
+        The span's tension far from the pulleys, EA, where the curvature has decayed and
+        ``N1 -> |N|``: ``T = (|N| + w^2) / (1 - w^2)`` (B12), ``|n|`` at rest.
     force : (float, float)
-        ``n = (n_x, n_y)``, EA.
+        ``N = (N_x, N_y)``, EA: the effective force (B12), ``n`` at rest.
     length : float
         The deformed length of the free elastica between lift-off and touch-down, thicknesses.
     unstretched : float
         Its material length ``int dsigma / (1 + n1)``.
+    effective : float
+        ``|N| = T - w^2 (1 + T)`` (B12); the tension at rest.
     """
 
     start: int
@@ -299,6 +304,7 @@ class BendingSpan:
     force: tuple
     length: float
     unstretched: float
+    effective: float
 
 
 @dataclass(frozen=True)
@@ -315,7 +321,9 @@ class BendingContact:
     touchdown, liftoff : float
         The contact angles ``alpha_b``, ``alpha_c`` on the pulley (rad, from its centre).
     tension_in, tension_out : float
-        ``n1`` on the adhesion arc (``n1a``) and at the end of the slip arc (``n1(c-)``), EA.
+        The tension ``n1`` (the strain) on the adhesion arc and at the end of the slip arc
+        (``n1(c-)``), EA; at a speed ``(N1 + w^2) / (1 - w^2)`` (B12). The other forces of a
+        contact are the contact's own (what the pulley feels), as the effective force's jumps.
     lambda_touchdown, lambda_liftoff : float
         The normal concentrated forces at touch-down and at lift-off (for a pulley whose tension
         falls, the normal force at the adhesion-slip boundary instead, the lift-off being smooth), EA.
@@ -386,8 +394,13 @@ class BendingDriveSolution:
 
     @property
     def tensions(self) -> np.ndarray:
-        """The span tensions ``|n_j|``, shape (N,)."""
+        """The span tensions ``T_j`` (far from the pulleys), shape (N,)."""
         return np.array([s.tension for s in self.spans])
+
+    @property
+    def effective_tensions(self) -> np.ndarray:
+        """``|N_j| = T_j - w^2 (1 + T_j)`` (B12), shape (N,); the tensions at rest."""
+        return np.array([s.effective for s in self.spans])
 
     def __repr__(self) -> str:
         def nums(v):
@@ -476,7 +489,8 @@ def _guess(drive, nlp, st, params, xi, T0, ab, ac, th):
 
 
 def _params(nlp, drive, xi, L0, T0, mode, torques, slip, ls, ks):
-    P = {"xi": xi, "L0": L0, "T0": T0, "mode": mode, "fs": T0, "ls": ls, "ks": ks}
+    """The NLP's parameters; ``T0`` is the effective pretension ``N0 = T0 - w^2 (1 + T0)`` (B12)."""
+    P = {"xi": xi, "w2": drive.speed ** 2, "L0": L0, "T0": T0, "mode": mode, "fs": T0, "ls": ls, "ks": ks}
     for i, q in enumerate(drive.pulleys):
         P.update({f"R{i}": q.R, f"mu{i}": q.mu, f"cx{i}": q.center[0], f"cy{i}": q.center[1],
                   f"Q{i}": torques[i], f"slip{i}": float(slip[i])})
@@ -518,8 +532,8 @@ def solve_drive(drive: BeltDrive, xi: float = 1 / 12, mesh: int = 48, tol: float
     Parameters
     ----------
     drive : BeltDrive
-        Its ``speed`` must be 0 (the centrifugal term with bending is not built yet), its
-        pretension (or the tension that its ``length`` gives the string) ``> 0``.
+        Its pretension (or the tension that its ``length`` gives the string) ``> 0``; at its
+        ``speed`` the effective force of (B12) takes the force's place.
     xi : float, optional
         Bending stiffness ``I / (A H^2)``, ``> 0`` (1/12: a rectangular belt).
     mesh : int, optional
@@ -537,7 +551,7 @@ def solve_drive(drive: BeltDrive, xi: float = 1 / 12, mesh: int = 48, tol: float
     Raises
     ------
     ValueError
-        Naming the argument: not a BeltDrive, a speed, a zero pretension, ``xi``, ``mesh``,
+        Naming the argument: not a BeltDrive, a zero pretension, ``xi``, ``mesh``,
         ``tol`` or ``steps`` out of range.
     NoEquilibriumError
         Gross slip: an adhesion arc shrinks to nothing (the slip arc fills the contact).
@@ -546,9 +560,6 @@ def solve_drive(drive: BeltDrive, xi: float = 1 / 12, mesh: int = 48, tol: float
     """
     if not isinstance(drive, BeltDrive):
         raise ValueError(f"drive must be a capstan_ocp.BeltDrive, got {type(drive).__name__}")
-    if drive.speed != 0:
-        raise ValueError(f"drive: speed must be 0 for solve_drive (the centrifugal term with bending is not built "
-                         f"yet; string_drive has it), got speed={drive.speed}")
     if not (isinstance(xi, (int, float)) and math.isfinite(xi) and xi > 0):
         raise ValueError(f"xi must be a finite number > 0 (I / (A H^2); 1/12 for a rectangle), got {xi!r}")
     if isinstance(mesh, bool) or not isinstance(mesh, int) or mesh < 8 or mesh % 2:
@@ -561,6 +572,8 @@ def solve_drive(drive: BeltDrive, xi: float = 1 / 12, mesh: int = 48, tol: float
     if not T0 > 0:
         raise ValueError("drive: pretension must be > 0 for solve_drive (a belt with bending and no tension has no "
                          f"elastica length sqrt(xi / T0) to hold it to its pulleys), got {T0}")
+    w2 = drive.speed ** 2
+    T0 = T0 - w2 * (1 + T0)  # (B12): the effective pretension N0 (> 0: BeltDrive checks the speed)
     if tol is None:
         return _solve(drive, float(xi), mesh, steps, T0)
     prev = _solve(drive, float(xi), mesh, steps, T0)
@@ -687,15 +700,20 @@ def _check(nlp, w, par, st, where):
 def _result(drive, xi, nlp, w, par, st, L0):
     v = nlp.values(w, par)
     N, d = len(drive.pulleys), drive.driver
-    spans = tuple(BendingSpan(j, (j + 1) % N, float(v[f"T{j}"]), (float(v[f"nx{j}"]), float(v[f"ny{j}"])),
-                              float(v[f"Ld{j}"]), float(v[f"Lspan{j}"])) for j in range(N))
+    w2 = drive.speed ** 2
+
+    def actual(N1):  # (B12): the tension (the strain) from the effective force
+        return float((N1 + w2) / (1 - w2))
+
+    spans = tuple(BendingSpan(j, (j + 1) % N, actual(v[f"T{j}"]), (float(v[f"nx{j}"]), float(v[f"ny{j}"])),
+                              float(v[f"Ld{j}"]), float(v[f"Lspan{j}"]), float(v[f"T{j}"])) for j in range(N))
     contacts = []
     for i in range(N):
         lamc = v[f"lc{i}"] if st.signs[i] > 0 else v[f"lab{i}"]
         sticks = st.kinds[i] == "point" or par[nlp.param_names.index(f"slip{i}")] == 0
         contacts.append(BendingContact(i, float(v[f"wa{i}"] + v[f"ws{i}"]), float(v[f"wa{i}"]), float(v[f"ws{i}"]),
-                                       float(v[f"ab{i}"]), float(v[f"ac{i}"]), float(v[f"n1a{i}"]),
-                                       float(v[f"n1c{i}"]), float(v[f"lb{i}"]), float(lamc), float(v[f"fc{i}"]),
+                                       float(v[f"ab{i}"]), float(v[f"ac{i}"]), actual(v[f"n1a{i}"]),
+                                       actual(v[f"n1c{i}"]), float(v[f"lb{i}"]), float(lamc), float(v[f"fc{i}"]),
                                        float(v[f"Q{i}"]), bool(sticks)))
     n1a = np.array([c.tension_in for c in contacts])
     speed = (1 + n1a) / (1 + n1a[d])

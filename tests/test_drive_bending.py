@@ -209,6 +209,28 @@ def test_a_small_load_sticks_on_its_liftoff_friction_and_a_larger_one_slips():
     assert large.friction_liftoff == pytest.approx(0.3 * large.lambda_liftoff, rel=1e-9)
 
 
+def test_at_a_belt_speed_the_drive_is_the_one_at_rest_in_the_effective_force():
+    """(B12): at a speed w the balances hold in ``N = n - w^2 (1 + n1) d1`` and the stretch is
+    ``(1 + N1) / (1 - w^2)``; so the drive at speed is the one at rest whose belt is ``1 / (1 - w^2)``
+    longer, its tensions the effective ones (the string's (10), with bending). Against creep theory at
+    the same speed the slip arcs differ by about ``sqrt(xi / N0) / R``, ``N0 = T0 - w^2 (1 + T0)``."""
+    w = 0.02
+    moving = solve_drive(two_pulley(speed=w), xi=1 / 12)
+    still = solve_drive(two_pulley(pretension=None, length=moving.unstretched_length / (1 - w * w)), xi=1 / 12)
+    # (Each solve grades its mesh on its own estimate of the elastica length, so they agree to the
+    # discretization error, ~1e-8, not to rounding.)
+    assert np.allclose(moving.effective_tensions, still.tensions, rtol=1e-7, atol=0)
+    assert moving.tensions == pytest.approx((moving.effective_tensions + w * w) / (1 - w * w), rel=1e-12)
+    for a, b in zip(moving.contacts, still.contacts):
+        assert a.slip == pytest.approx(b.slip, abs=1e-7) and a.torque == pytest.approx(b.torque, rel=1e-7)
+    assert moving.speed_ratio == pytest.approx(still.speed_ratio, abs=1e-11)
+    string = co.string_drive(two_pulley(speed=w))
+    N0 = T0 - w * w * (1 + T0)
+    for c, s, p in zip(moving.contacts, string.contacts, two_pulley().pulleys):
+        assert 0.4 < (s.slip - c.slip) / (math.sqrt(moving.xi / N0) / p.R) < 1.2
+    assert np.max(np.abs(moving.tensions - string.tensions)) < 3e-3 * T0
+
+
 def test_gross_slip_is_refused():
     """Past what friction can hold the adhesion arc vanishes: NoEquilibriumError, with its reason."""
     with pytest.raises(NoEquilibriumError, match="gross slip"):
@@ -222,9 +244,7 @@ def test_bad_arguments_are_refused_naming_them(kw, word):
         solve_drive(two_pulley(), **kw)
 
 
-def test_speed_and_a_slack_belt_are_refused_naming_them():
-    with pytest.raises(ValueError, match="speed"):
-        solve_drive(two_pulley(speed=0.01))
+def test_a_slack_belt_and_a_non_drive_are_refused_naming_them():
     with pytest.raises(ValueError, match="pretension"):
         solve_drive(two_pulley(pretension=0.0))
     with pytest.raises(ValueError, match="drive"):
