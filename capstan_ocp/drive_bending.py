@@ -37,7 +37,7 @@ At a belt speed ``w`` the effective force ``N = n - w^2 (1 + n1) d1`` takes n's 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import casadi as ca
 import numpy as np
@@ -99,13 +99,15 @@ class _NLP:
         K = DEGREE
         names = ["xi", "w2", "L0", "T0", "mode", "fs", "ls", "ks"]
         for i in range(N):
-            names += [f"R{i}", f"mu{i}", f"cx{i}", f"cy{i}", f"Q{i}", f"slip{i}"]
+            names += [f"R{i}", f"mu{i}", f"cx{i}", f"cy{i}", f"Q{i}", f"slip{i}", f"sel{i}"]
+        names += ["lam", "gross"]
         self.param_names = tuple(names)
         P = {k: ca.SX.sym(k) for k in names}
         xi, fs, ls, ks = P["xi"], P["fs"], P["ls"], P["ks"]
         stretch = 1 / (1 - P["w2"])  # (B12): 1 + n1 = (1 + N1) / (1 - w^2), the forces being the effective N
         U = Unknowns()
         eqs, out, signs = [], {}, {}
+        lam = U.add("lam")  # the factor on the load torques
         tau_arc = ca.DM(nodes(np.full(st.arc_intervals, 1.0 / st.arc_intervals), K)).T
         h_arc = ca.DM(np.full(st.arc_intervals, 1.0 / st.arc_intervals))
         pul = []
@@ -227,7 +229,12 @@ class _NLP:
             if not q["point"]:
                 Lmat = Lmat + q["R"] * q["wa"] / (stretch * (1 + q["n1a"])) + q["Lslip"]
             if i != st.driver and not q["point"]:              # each load's and idler's torque is given
-                eqs.append((q["Q"] - P[f"Q{i}"]) / (fs * q["R"]))
+                eqs.append((q["Q"] - lam * P[f"Q{i}"]) / (fs * q["R"]))
+        # The factor lam on the loads: given, or (gross slip, B13) where the selected adhesion arc vanishes.
+        gross = P["gross"]
+        eqs.append((1 - gross) * (lam - P["lam"])
+                   + gross * sum(P[f"sel{i}"] * pul[i]["wa"] for i in range(N) if not pul[i]["point"]))
+        out["lam"] = lam
         # The driver's row: (B8) the length, or the pretension at zero torque on span 0.
         mode = P["mode"]
         # Scaled by L0 fs: a relative length error of fs is a tension error of the tensions' own size.
@@ -377,6 +384,13 @@ class BendingDriveSolution:
         Each span's nodes: ``x<j>, y<j>, th<j>, k<j>`` (arrays), and each slip arc's ``slip_n1<i>``.
     string : DriveSolution
         Creep theory on the same drive (:func:`capstan_ocp.string_drive`), for comparison.
+    max_factor : float or None
+        ``lambda*`` (B13): the factor on every load torque at which the first adhesion arc
+        vanishes (gross slip); None when not computed (``limit=False``) or no pulley has a torque.
+    max_torque : float or None
+        The driver's torque there, EA H.
+    slips_first : int or None
+        The pulley whose adhesion arc vanishes at ``lambda*``.
     """
 
     drive: BeltDrive
@@ -391,6 +405,9 @@ class BendingDriveSolution:
     margins: dict
     profile: dict = field(repr=False)
     string: object = field(repr=False, default=None)
+    max_factor: float | None = None
+    max_torque: float | None = None
+    slips_first: int | None = None
 
     @property
     def tensions(self) -> np.ndarray:
@@ -484,16 +501,20 @@ def _guess(drive, nlp, st, params, xi, T0, ab, ac, th):
         x += (P1[0] - x[-1]) * tau
         y += (P1[1] - y[-1]) * tau
         vals.update({f"Z{j}.x": x, f"Z{j}.y": y, f"Z{j}.th": thg, f"Z{j}.k": kap, f"Ld{j}": Ld})
+    vals["lam"] = 0.0
     scale = np.asarray(nlp.scales(params)).ravel()
     return nlp.U.pack(vals, scale)
 
 
-def _params(nlp, drive, xi, L0, T0, mode, torques, slip, ls, ks):
-    """The NLP's parameters; ``T0`` is the effective pretension ``N0 = T0 - w^2 (1 + T0)`` (B12)."""
-    P = {"xi": xi, "w2": drive.speed ** 2, "L0": L0, "T0": T0, "mode": mode, "fs": T0, "ls": ls, "ks": ks}
+def _params(nlp, drive, xi, L0, T0, mode, lam, slip, ls, ks, gross=None):
+    """The NLP's parameters; ``T0`` is the effective pretension ``N0 = T0 - w^2 (1 + T0)`` (B12),
+    ``lam`` the factor on the load torques, ``gross`` the pulley whose adhesion arc is made to vanish
+    (lam then an unknown, B13)."""
+    P = {"xi": xi, "w2": drive.speed ** 2, "L0": L0, "T0": T0, "mode": mode, "fs": T0, "ls": ls, "ks": ks,
+         "lam": lam, "gross": 0.0 if gross is None else 1.0}
     for i, q in enumerate(drive.pulleys):
         P.update({f"R{i}": q.R, f"mu{i}": q.mu, f"cx{i}": q.center[0], f"cy{i}": q.center[1],
-                  f"Q{i}": torques[i], f"slip{i}": float(slip[i])})
+                  f"Q{i}": q.torque, f"slip{i}": float(slip[i]), f"sel{i}": float(gross == i)})
     return np.array([P[k] for k in nlp.param_names])
 
 
@@ -517,7 +538,7 @@ MARGIN_TOL = -1e-9
 
 
 def solve_drive(drive: BeltDrive, xi: float = 1 / 12, mesh: int = 48, tol: float | None = None,
-                steps: int = 4) -> BendingDriveSolution:
+                steps: int = 4, limit: bool = True) -> BendingDriveSolution:
     """A belt drive's steady state with bending stiffness: the closed extensible elastica.
 
     Every pulley's contact is a touch-down with a normal force, an adhesion arc (frictionless,
@@ -543,6 +564,9 @@ def solve_drive(drive: BeltDrive, xi: float = 1 / 12, mesh: int = 48, tol: float
         (relative to the pretension), the arcs (rad) and the speed ratios to ``tol``.
     steps : int, optional
         Continuation steps in the load torques (``>= 1``).
+    limit : bool, optional
+        Also locate gross slip (B13): ``max_factor``, ``max_torque``, ``slips_first`` (a few
+        more solves, continued from the answer).
 
     Returns
     -------
@@ -575,11 +599,11 @@ def solve_drive(drive: BeltDrive, xi: float = 1 / 12, mesh: int = 48, tol: float
     w2 = drive.speed ** 2
     T0 = T0 - w2 * (1 + T0)  # (B12): the effective pretension N0 (> 0: BeltDrive checks the speed)
     if tol is None:
-        return _solve(drive, float(xi), mesh, steps, T0)
-    prev = _solve(drive, float(xi), mesh, steps, T0)
+        return _solve(drive, float(xi), mesh, steps, T0, bool(limit))
+    prev = _solve(drive, float(xi), mesh, steps, T0, bool(limit))
     for _ in range(3):
         mesh *= 2
-        sol = _solve(drive, float(xi), mesh, steps, T0)
+        sol = _solve(drive, float(xi), mesh, steps, T0, bool(limit))
         diff = _difference(prev, sol, T0)
         if diff <= tol:
             return sol
@@ -607,7 +631,7 @@ def _signs(drive) -> tuple:
     return tuple(out)
 
 
-def _solve(drive, xi, mesh, steps, T0):
+def _solve(drive, xi, mesh, steps, T0, limit=False):
     p, N, d = drive.pulleys, len(drive.pulleys), drive.driver
     R = np.array([q.R for q in p])
     ell = math.sqrt(xi / T0)
@@ -623,40 +647,92 @@ def _solve(drive, xi, mesh, steps, T0):
     nlp = _nlp(st)
     ls = float(max(spans.max(), R.max()))
     ks = float(1 / R.min())
-    targets = drive.torques.astype(float)
     slip = np.array([0.0 if (s > 0) else 1.0 for s in st.signs])
-    # (1) zero torque, the span leaving the driver... span 0 at T0 (mode 0).
-    zero = np.zeros(N)
-    par = _params(nlp, drive, xi, 1.0, T0, 0.0, zero, slip, ls, ks)
+    ctx = dict(nlp=nlp, drive=drive, xi=xi, T0=T0, slip=slip, ls=ls, ks=ks, st=st)
+    # (1) zero torque, span 0 at the pretension (mode 0): its length is L0.
+    par = _params(nlp, drive, xi, 1.0, T0, 0.0, 0.0, slip, ls, ks)
     w = _solve_once(nlp, _guess(drive, nlp, st, par, xi, T0, ab, ac, th), par)
     _check(nlp, w, par, st, "at zero torque")
     L0 = float(nlp.values(w, par)["L"]) if drive.length is None else float(drive.length)
+    ctx["L0"] = L0
     if drive.length is not None:
-        par = _params(nlp, drive, xi, L0, T0, 1.0, zero, slip, ls, ks)
-        w = _solve_once(nlp, w, par)
-    # (2) along the load torques.
-    lam, step = 0.0, 1.0 / steps
-    while lam < 1.0:
-        nxt = min(1.0, lam + step)
+        w = _solve_once(nlp, w, _params(nlp, drive, xi, L0, T0, 1.0, 0.0, slip, ls, ks))
+    # (2) along the load torques, lam from 0 to 1.
+    w, par = _march(ctx, w, 0.0, 1.0, steps)
+    sol = _result(drive, xi, nlp, w, par, st, L0)
+    if limit and any(q.torque != 0 for q in p):
+        factor, first, _ = _gross_slip(ctx, w, sol)
+        sol = replace(sol, max_factor=factor, max_torque=factor * sol.driver_torque, slips_first=first)
+    return sol
+
+
+def _march(ctx, w, lam, target, steps, check=True):
+    """Continuation in the load factor from ``lam`` to ``target`` (steps halved on a failure), each
+    rising pulley switched between sticking and slipping where it leaves its regime (B6).
+
+    Returns the solution and its parameters at ``target``; raises NoEquilibriumError where a margin
+    fails (``check``), ConvergenceError where the steps shrink below 1e-3 of the way.
+    """
+    nlp, st, slip, N = ctx["nlp"], ctx["st"], ctx["slip"], len(ctx["st"].signs)
+    step = (target - lam) / steps
+    while (target - lam) * step > 0:
+        nxt = target if abs(target - lam) <= abs(step) * (1 + 1e-12) else lam + step
         for _switch in range(2 * N + 1):
-            par = _params(nlp, drive, xi, L0, T0, 1.0, nxt * targets, slip, ls, ks)
+            par = _params(nlp, ctx["drive"], ctx["xi"], ctx["L0"], ctx["T0"], 1.0, nxt, slip, ctx["ls"], ctx["ks"])
             try:
                 w1 = _solve_once(nlp, w, par)
             except ConvergenceError:
                 w1 = None
                 break
-            changed = _switch_regimes(nlp, w1, par, st, slip, p)
-            if not changed:
+            if not _switch_regimes(nlp, w1, par, st, slip, ctx["drive"].pulleys):
                 break
         if w1 is None:
             step /= 2
-            if step < 1e-3:
+            if abs(step) < 1e-3 * abs(target):
                 raise ConvergenceError(f"solve_drive: IPOPT failed along the load torques at {lam:.4g} times them "
                                        f"(the step was halved to {step:.1e})")
             continue
         w, lam = w1, nxt
-        _check(nlp, w, par, st, "at the given torques" if lam == 1 else f"at {lam:.4g} times the load torques")
-    return _result(drive, xi, nlp, w, par, st, L0)
+        if check:
+            _check(nlp, w, par, st, "at the given torques" if lam == 1 else f"at {lam:.4g} times the load torques")
+    return w, par
+
+
+def _gross_slip(ctx, w, sol):
+    """(B13) The factor lam* on the load torques at which the first adhesion arc vanishes, and that pulley.
+
+    March past lam = 1 toward creep theory's lam* until an adhesion arc would turn negative (or the
+    solve fails); take the pulley whose adhesion arc extrapolates to zero first; solve for lam with
+    that arc's wrap = 0 (``gross``); check every other margin there.
+    """
+    nlp, st, drive = ctx["nlp"], ctx["st"], ctx["drive"]
+    arcs = [i for i, k in enumerate(st.kinds) if k == "arc"]
+    string_factor = sol.string.max_factor if sol.string is not None and sol.string.max_factor else 2.0
+    lam, hist = 1.0, [(1.0, np.array([c.adhesion for c in sol.contacts]))]
+    par = None
+    step = max(string_factor - 1.0, 0.05) / 4
+    while step > 1e-3:
+        try:
+            w1, par1 = _march(ctx, w, lam, lam + step, 1, check=False)
+        except ConvergenceError:
+            step /= 2
+            continue
+        wa = np.array([nlp.values(w1, par1)[f"wa{i}"] for i in range(len(st.kinds))])
+        if min(wa[i] for i in arcs) < 0:
+            step /= 2
+            continue
+        w, lam, par = w1, lam + step, par1
+        hist.append((lam, wa))
+    (l0, a0), (l1, a1) = hist[-2] if len(hist) > 1 else hist[0], hist[-1]
+    slope = (a1 - a0) / (l1 - l0) if l1 != l0 else -np.ones_like(a1)
+    reach = {i: (l1 - a1[i] / slope[i]) if slope[i] < 0 else math.inf for i in arcs}
+    first = min(reach, key=reach.get)
+    gpar = _params(nlp, drive, ctx["xi"], ctx["L0"], ctx["T0"], 1.0, lam, ctx["slip"], ctx["ls"], ctx["ks"],
+                   gross=first)
+    wg = _solve_once(nlp, w, gpar)
+    _check(nlp, wg, gpar, st, "at the gross-slip limit")
+    factor = float(nlp.values(wg, gpar)["lam"])
+    return factor, first, wg
 
 
 def _switch_regimes(nlp, w, par, st, slip, pulleys) -> bool:

@@ -39,13 +39,13 @@ def bent():
 
 @pytest.fixture(scope="module")
 def fine():
-    return solve_drive(two_pulley(), xi=1 / 12, mesh=96)
+    return solve_drive(two_pulley(), xi=1 / 12, mesh=96, limit=False)
 
 
 @pytest.fixture(scope="module")
 def ladder():
     """The two-pulley drive at xi = 1/12, 1/48, 1/192 (xi / 4 each time)."""
-    return [solve_drive(two_pulley(), xi=xi) for xi in (1 / 12, 1 / 48, 1 / 192)]
+    return [solve_drive(two_pulley(), xi=xi, limit=xi != 1 / 48) for xi in (1 / 12, 1 / 48, 1 / 192)]
 
 
 def test_string_limit_slip_arcs_tend_to_creep_theory_like_sqrt_xi_over_t_over_r(ladder):
@@ -127,7 +127,7 @@ def test_torque_balance_is_creep_theorys_less_the_liftoff_frictions_square(bent)
 def test_zero_torque_every_span_carries_the_pretension_and_nothing_slips(make):
     """At zero torque every span carries the pretension (it defines L0 on span 0; the others follow),
     no pulley has a slip arc and no torque, every load sticks."""
-    sol = solve_drive(make(torque=0.0), xi=1 / 12)
+    sol = solve_drive(make(torque=0.0), xi=1 / 12, limit=False)
     assert np.allclose(sol.tensions, T0, rtol=1e-9, atol=0)
     assert all(abs(c.slip) < 1e-8 and abs(c.torque) < 1e-8 * T0 * 100 for c in sol.contacts)
     assert all(c.friction_liftoff == pytest.approx(0, abs=1e-12) for c in sol.contacts)
@@ -139,7 +139,7 @@ def test_backside_idler_is_a_point_contact_and_the_serpentine_matches_creep_theo
     """Issue 27's serpentine: the idler's string wrap (0.17 rad) is below the 2 l / R an elastica
     needs, so it is touched at a frictionless point: no torque, its two spans at one tension; the
     drive's tensions agree with creep theory to 1e-3 of T0."""
-    sol = solve_drive(serpentine(), xi=1 / 12)
+    sol = solve_drive(serpentine(), xi=1 / 12, limit=False)
     string = co.string_drive(serpentine())
     idler = sol.contacts[2]
     assert idler.wrap == 0 and idler.torque == 0 and idler.lambda_touchdown > 0
@@ -200,11 +200,11 @@ def test_a_small_load_sticks_on_its_liftoff_friction_and_a_larger_one_slips():
     """(B6): below ``mu lambda_c (R - 1/2)`` the load is held by its lift-off's friction
     ``f = Q / (R - 1/2) < mu lambda_c`` with no slip arc; above, it slips with ``f = mu lambda_c``."""
     R = two_pulley().pulleys[1].R
-    small = solve_drive(two_pulley(torque=1e-3), xi=1 / 12).contacts[1]
+    small = solve_drive(two_pulley(torque=1e-3), xi=1 / 12, limit=False).contacts[1]
     assert small.sticks and abs(small.slip) < 1e-30
     assert small.friction_liftoff == pytest.approx(1e-3 / (R - 0.5), rel=1e-9)
     assert small.friction_liftoff < 0.3 * small.lambda_liftoff
-    large = solve_drive(two_pulley(torque=5e-3), xi=1 / 12).contacts[1]
+    large = solve_drive(two_pulley(torque=5e-3), xi=1 / 12, limit=False).contacts[1]
     assert not large.sticks and large.slip > 0
     assert large.friction_liftoff == pytest.approx(0.3 * large.lambda_liftoff, rel=1e-9)
 
@@ -215,8 +215,8 @@ def test_at_a_belt_speed_the_drive_is_the_one_at_rest_in_the_effective_force():
     longer, its tensions the effective ones (the string's (10), with bending). Against creep theory at
     the same speed the slip arcs differ by about ``sqrt(xi / N0) / R``, ``N0 = T0 - w^2 (1 + T0)``."""
     w = 0.02
-    moving = solve_drive(two_pulley(speed=w), xi=1 / 12)
-    still = solve_drive(two_pulley(pretension=None, length=moving.unstretched_length / (1 - w * w)), xi=1 / 12)
+    moving = solve_drive(two_pulley(speed=w), xi=1 / 12, limit=False)
+    still = solve_drive(two_pulley(pretension=None, length=moving.unstretched_length / (1 - w * w)), xi=1 / 12, limit=False)
     # (Each solve grades its mesh on its own estimate of the elastica length, so they agree to the
     # discretization error, ~1e-8, not to rounding.)
     assert np.allclose(moving.effective_tensions, still.tensions, rtol=1e-7, atol=0)
@@ -231,10 +231,26 @@ def test_at_a_belt_speed_the_drive_is_the_one_at_rest_in_the_effective_force():
     assert np.max(np.abs(moving.tensions - string.tensions)) < 3e-3 * T0
 
 
+def test_gross_slip_is_located_where_the_first_adhesion_arc_vanishes(ladder):
+    """(B13): lambda* solves for the load factor at which the first adhesion arc is 0: just below it the
+    drive holds (every margin >= 0), just above it is refused; it is below creep theory's lambda*
+    (the contacts are shorter) and tends to it as xi falls."""
+    bent, fine_xi = ladder[0], ladder[2]
+    string = co.string_drive(two_pulley())
+    assert bent.slips_first == string.slips_first == 0
+    assert bent.max_factor < fine_xi.max_factor < string.max_factor
+    assert bent.max_torque == pytest.approx(bent.max_factor * bent.driver_torque, rel=1e-12)
+    q = two_pulley().pulleys[1].torque
+    below = solve_drive(two_pulley(torque=0.99 * bent.max_factor * q), xi=1 / 12, limit=False)
+    assert below.contacts[0].adhesion > 0 and min(below.margins.values()) >= -1e-9
+    with pytest.raises(NoEquilibriumError, match="gross slip"):
+        solve_drive(two_pulley(torque=1.01 * bent.max_factor * q), xi=1 / 12, limit=False)
+
+
 def test_gross_slip_is_refused():
     """Past what friction can hold the adhesion arc vanishes: NoEquilibriumError, with its reason."""
     with pytest.raises(NoEquilibriumError, match="gross slip"):
-        solve_drive(two_pulley(torque=0.1), xi=1 / 12)
+        solve_drive(two_pulley(torque=0.1), xi=1 / 12, limit=False)
 
 
 @pytest.mark.parametrize("kw, word", [({"xi": 0.0}, "xi"), ({"xi": float("nan")}, "xi"), ({"mesh": 7}, "mesh"),
