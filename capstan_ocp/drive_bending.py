@@ -99,7 +99,7 @@ class _NLP:
         K = DEGREE
         names = ["xi", "w2", "L0", "T0", "mode", "fs", "ls", "ks"]
         for i in range(N):
-            names += [f"R{i}", f"mu{i}", f"cx{i}", f"cy{i}", f"Q{i}", f"slip{i}", f"sel{i}"]
+            names += [f"R{i}", f"mu{i}", f"cx{i}", f"cy{i}", f"Q{i}", f"slip{i}", f"sel{i}", f"td{i}"]
         names += ["lam", "gross"]
         self.param_names = tuple(names)
         P = {k: ca.SX.sym(k) for k in names}
@@ -125,7 +125,7 @@ class _NLP:
                 thc = ab - sg * np.pi / 2
                 zero = ca.SX(0)
                 out.update({f"ab{i}": ab, f"ac{i}": ab, f"lb{i}": lb, f"wa{i}": zero, f"ws{i}": zero, f"Q{i}": zero,
-                            f"lab{i}": zero, f"lc{i}": zero, f"fc{i}": zero, f"kp{i}": kp})
+                            f"lab{i}": zero, f"lc{i}": zero, f"fc{i}": zero, f"kp{i}": kp, f"fb{i}": zero})
                 signs[f"lambda_b{i}"] = lb / fs
                 signs[f"curvature{i}"] = R * sg * kp + 1
                 pul.append(dict(R=R, mu=mu, c=(cx, cy), sg=sg, ab=ab, ac=ab, thc=thc, n=(fs * nout[0], fs * nout[1]),
@@ -153,6 +153,8 @@ class _NLP:
                 k_out = -sg / R + sg * fc / (2 * xi)
                 q2 = 2 * n2p / mu
                 lab = ca.SX(0)
+                fb = ca.SX(0)
+                gc = wa                                    # (B13): exhausted when the adhesion arc is gone
                 out[f"lc{i}"], out[f"fc{i}"] = lc, fc
             else:
                 end = U.add(f"end{i}", 2, physical=(f"n1e{i}", f"nte{i}"), scale=(fs, fs))
@@ -169,10 +171,19 @@ class _NLP:
                 k_out = -sg / R
                 q2 = 2 * nt / mu                           # = 2 n2' / (s mu)
                 out[f"lc{i}"], out[f"fc{i}"] = ca.SX(0), ca.SX(0)
-            Q = R * (n1c - n1a) + fc * (R - 0.5)           # (B7)
+                # (B14) Past its adhesion arc (td = 1) the touch-down's point friction fb takes the rest,
+                # up to mu times the normal force there, lb + lab (the boundary's force has joined the
+                # touch-down's); before it (td = 0) fb = 0.
+                fb = fs * U.add(f"fb{i}", scale=(fs,))
+                td = P[f"td{i}"]
+                eqs.append((1 - td) * fb / fs + td * wa)
+                gc = (1 - td) * wa + td * (mu * (lb + lab) - fb) / fs
+                signs[f"friction_touchdown{i}"] = fb / fs
+                signs[f"friction_limit_touchdown{i}"] = (1 - td) + td * (mu * (lb + lab) - fb) / fs
+            Q = R * (n1c - n1a) + (fc - fb) * (R - 0.5)    # (B7), (B14)
             Lslip = Ls * quadrature(1 / (stretch * (1 + n1[:, 1:])), h_arc, K)
             out.update({f"ab{i}": ab, f"ac{i}": ac, f"lb{i}": lb, f"n1a{i}": n1a, f"wa{i}": wa, f"ws{i}": ws,
-                        f"Q{i}": Q, f"n1c{i}": n1c, f"n2c{i}": sg * n2c, f"lab{i}": lab,
+                        f"Q{i}": Q, f"n1c{i}": n1c, f"n2c{i}": sg * n2c, f"lab{i}": lab, f"fb{i}": fb,
                         f"slip_n1{i}": n1, f"slip_p2{i}": stretch * (1 + n1) * q2, f"Lslip{i}": Lslip})
             signs[f"lambda_b{i}"] = lb / fs
             signs[f"wrap_adhesion{i}"] = wa
@@ -183,7 +194,7 @@ class _NLP:
             else:
                 signs[f"lambda_ab{i}"] = lab / fs
             pul.append(dict(R=R, mu=mu, c=(cx, cy), sg=sg, ab=ab, ac=ac, thc=thc, n=n_out, k=k_out, n1a=n1a,
-                            lb=lb, wa=wa, Q=Q, Lslip=Lslip, point=False))
+                            lb=lb, wa=wa, Q=Q, Lslip=Lslip, point=False, fb=fb, gc=gc))
         # Spans: span j from pulley j's lift-off to pulley j+1's touch-down.
         Lmat = 0
         for j in range(N):
@@ -208,7 +219,8 @@ class _NLP:
             thb = b["ab"] - b["sg"] * np.pi / 2
             eqs += [Z[0, -1] - (b["c"][0] + b["R"] * ca.cos(b["ab"])) / ls,
                     Z[1, -1] - (b["c"][1] + b["R"] * ca.sin(b["ab"])) / ls,
-                    Z[2, -1] - (thb + st.offsets[j]), (ks * Z[3, -1] + b["sg"] / b["R"]) / ks]
+                    Z[2, -1] - (thb + st.offsets[j]),
+                    (ks * Z[3, -1] + b["sg"] / b["R"] - (0 if b["point"] else b["sg"] * b["fb"] / (2 * xi))) / ks]
             if b["point"]:  # the curvature is the point's; the next span's force is this one less the normal force
                 eqs[-1] = (ks * Z[3, -1] - b["k"]) / ks
                 eqs += [(b["n"][0] - (nx + b["lb"] * b["sg"] * ca.sin(thb))) / fs,
@@ -217,7 +229,7 @@ class _NLP:
                 out[f"n1c{(j + 1) % N}"] = out[f"n1a{(j + 1) % N}"]
                 out[f"n2c{(j + 1) % N}"] = ca.SX(0)
             else:
-                eqs += [(nx * ca.cos(thb) + ny * ca.sin(thb) - b["n1a"]) / fs,
+                eqs += [(nx * ca.cos(thb) + ny * ca.sin(thb) - b["n1a"] - b["fb"]) / fs,
                         (-nx * ca.sin(thb) + ny * ca.cos(thb) - b["sg"] * b["lb"]) / fs]
             Lj = Ld * quadrature(1 / e, h, K)
             Lmat = Lmat + Lj
@@ -233,7 +245,7 @@ class _NLP:
         # The factor lam on the loads: given, or (gross slip, B13) where the selected adhesion arc vanishes.
         gross = P["gross"]
         eqs.append((1 - gross) * (lam - P["lam"])
-                   + gross * sum(P[f"sel{i}"] * pul[i]["wa"] for i in range(N) if not pul[i]["point"]))
+                   + gross * sum(P[f"sel{i}"] * pul[i]["gc"] for i in range(N) if not pul[i]["point"]))
         out["lam"] = lam
         # The driver's row: (B8) the length, or the pretension at zero torque on span 0.
         mode = P["mode"]
@@ -340,6 +352,9 @@ class BendingContact:
         The belt's torque on the pulley in its sense of rotation (B7), EA H.
     sticks : bool
         True when the pulley has no slip arc (an idler, or a small load held by the lift-off's friction).
+    friction_touchdown : float
+        The touch-down's concentrated friction along travel, EA: 0 while an adhesion arc remains;
+        on the driver past it (B14), up to ``mu (lambda_touchdown + lambda_liftoff)`` at gross slip.
     """
 
     pulley: int
@@ -355,6 +370,7 @@ class BendingContact:
     friction_liftoff: float
     torque: float
     sticks: bool
+    friction_touchdown: float = 0.0
 
 
 @dataclass(frozen=True, repr=False)
@@ -484,7 +500,7 @@ def _guess(drive, nlp, st, params, xi, T0, ab, ac, th):
         if st.signs[i] > 0:
             vals.update({f"lc{i}": lam, f"fc{i}": 0.0})
         else:
-            vals.update({f"n1e{i}": T0 - xi / (2 * R[i] ** 2), f"nte{i}": lam})
+            vals.update({f"n1e{i}": T0 - xi / (2 * R[i] ** 2), f"nte{i}": lam, f"fb{i}": 0.0})
     for j in range(N):
         k = (j + 1) % N
         P0 = c[j] + R[j] * np.array([math.cos(acg[j]), math.sin(acg[j])])
@@ -514,7 +530,8 @@ def _params(nlp, drive, xi, L0, T0, mode, lam, slip, ls, ks, gross=None):
          "lam": lam, "gross": 0.0 if gross is None else 1.0}
     for i, q in enumerate(drive.pulleys):
         P.update({f"R{i}": q.R, f"mu{i}": q.mu, f"cx{i}": q.center[0], f"cy{i}": q.center[1],
-                  f"Q{i}": q.torque, f"slip{i}": float(slip[i]), f"sel{i}": float(gross == i)})
+                  f"Q{i}": q.torque, f"slip{i}": float(slip[i]), f"sel{i}": float(gross == i),
+                  f"td{i}": float(slip[i] == 2)})
     return np.array([P[k] for k in nlp.param_names])
 
 
@@ -699,34 +716,32 @@ def _march(ctx, w, lam, target, steps, check=True):
 
 
 def _gross_slip(ctx, w, sol):
-    """(B13) The factor lam* on the load torques at which the first adhesion arc vanishes, and that pulley.
+    """(B13) The factor lam* on the load torques at gross slip, and the pulley that slips first.
 
-    March past lam = 1 toward creep theory's lam* until an adhesion arc would turn negative (or the
-    solve fails); take the pulley whose adhesion arc extrapolates to zero first; solve for lam with
-    that arc's wrap = 0 (``gross``); check every other margin there.
+    March past lam = 1 toward creep theory's lam* (halving the step) until one more step would
+    exhaust a pulley (:func:`_exhaustion` < 0) or fail; take the pulley nearest to exhaustion; solve
+    for lam with its exhaustion = 0 (``gross``); check every other margin there.
     """
     nlp, st, drive = ctx["nlp"], ctx["st"], ctx["drive"]
-    arcs = [i for i, k in enumerate(st.kinds) if k == "arc"]
     string_factor = sol.string.max_factor if sol.string is not None and sol.string.max_factor else 2.0
-    lam, hist = 1.0, [(1.0, np.array([c.adhesion for c in sol.contacts]))]
-    par = None
+    lam = 1.0
+    par = _params(nlp, drive, ctx["xi"], ctx["L0"], ctx["T0"], 1.0, lam, ctx["slip"], ctx["ls"], ctx["ks"])
     step = max(string_factor - 1.0, 0.05) / 4
     while step > 1e-3:
+        saved = ctx["slip"].copy()
         try:
             w1, par1 = _march(ctx, w, lam, lam + step, 1, check=False)
         except ConvergenceError:
+            ctx["slip"][:] = saved
             step /= 2
             continue
-        wa = np.array([nlp.values(w1, par1)[f"wa{i}"] for i in range(len(st.kinds))])
-        if min(wa[i] for i in arcs) < 0:
+        if min(_exhaustion(nlp, w1, par1, st).values()) < 0:
+            ctx["slip"][:] = saved
             step /= 2
             continue
         w, lam, par = w1, lam + step, par1
-        hist.append((lam, wa))
-    (l0, a0), (l1, a1) = hist[-2] if len(hist) > 1 else hist[0], hist[-1]
-    slope = (a1 - a0) / (l1 - l0) if l1 != l0 else -np.ones_like(a1)
-    reach = {i: (l1 - a1[i] / slope[i]) if slope[i] < 0 else math.inf for i in arcs}
-    first = min(reach, key=reach.get)
+    left = _exhaustion(nlp, w, par, st)
+    first = min(left, key=left.get)
     gpar = _params(nlp, drive, ctx["xi"], ctx["L0"], ctx["T0"], 1.0, lam, ctx["slip"], ctx["ls"], ctx["ks"],
                    gross=first)
     wg = _solve_once(nlp, w, gpar)
@@ -736,11 +751,19 @@ def _gross_slip(ctx, w, sol):
 
 
 def _switch_regimes(nlp, w, par, st, slip, pulleys) -> bool:
-    """Switch each rising pulley between sticking and slipping where its solution leaves its regime (B6)."""
+    """Switch each pulley's regime where its solution leaves it: a rising one between sticking (0) and
+    slipping (1) (B6); a falling one from its adhesion arc (1) to its touch-down's point friction (2)
+    where the adhesion arc would turn negative, and back where that friction would (B14)."""
     v = nlp.values(w, par)
     changed = False
     for i, s in enumerate(st.signs):
+        if st.kinds[i] == "point":
+            continue
         if s < 0:
+            if slip[i] == 1 and v[f"wa{i}"] < 0:
+                slip[i], changed = 2.0, True
+            elif slip[i] == 2 and v[f"fb{i}"] < 0:
+                slip[i], changed = 1.0, True
             continue
         mu = pulleys[i].mu
         if slip[i] == 0 and v[f"fc{i}"] > mu * v[f"lc{i}"] * (1 + 1e-12):
@@ -750,13 +773,35 @@ def _switch_regimes(nlp, w, par, st, slip, pulleys) -> bool:
     return changed
 
 
+def _exhaustion(nlp, w, par, st) -> dict:
+    """Each arc pulley's remaining hold, normalised, <= 0 at gross slip (B13, B14): a rising pulley's
+    adhesion arc (rad); a falling one's ``1 - fb / (mu lb)`` once its adhesion arc is gone (1 before)."""
+    v = nlp.values(w, par)
+    out = {}
+    for i, s in enumerate(st.signs):
+        if st.kinds[i] != "arc":
+            continue
+        if s > 0:
+            out[i] = float(v[f"wa{i}"])
+        elif par[nlp.param_names.index(f"td{i}")] == 1:
+            mu = par[nlp.param_names.index(f"mu{i}")]
+            out[i] = float(1 - v[f"fb{i}"] / (mu * (v[f"lb{i}"] + v[f"lab{i}"]))) if mu > 0 else -1.0
+        else:
+            out[i] = 1.0 + float(v[f"wa{i}"])
+    return out
+
+
 def _check(nlp, w, par, st, where):
     """Raise NoEquilibriumError where a sign condition fails: gross slip first, then any other."""
     m = nlp.margins(w, par)
     for i in range(len(st.signs)):
-        if st.kinds[i] == "arc" and m[f"wrap_adhesion{i}"] < MARGIN_TOL:
+        if st.kinds[i] == "arc" and st.signs[i] > 0 and m[f"wrap_adhesion{i}"] < MARGIN_TOL:
             raise NoEquilibriumError(f"gross slip {where}: pulley {i}'s slip arc fills its contact (its adhesion "
                                      f"arc would be {m[f'wrap_adhesion{i}']:.3g} rad), friction cannot hold "
+                                     f"the torques")
+        if st.kinds[i] == "arc" and st.signs[i] < 0 and m[f"friction_limit_touchdown{i}"] < MARGIN_TOL:
+            raise NoEquilibriumError(f"gross slip {where}: the whole contact of pulley {i} slides (its touch-down's "
+                                     f"friction would pass mu times its normal force), friction cannot hold "
                                      f"the torques")
     bad = [k for k, v in m.items() if v < MARGIN_TOL]
     # No penetration: every span's nodes stay outside every pulley's contact circle.
@@ -790,7 +835,7 @@ def _result(drive, xi, nlp, w, par, st, L0):
         contacts.append(BendingContact(i, float(v[f"wa{i}"] + v[f"ws{i}"]), float(v[f"wa{i}"]), float(v[f"ws{i}"]),
                                        float(v[f"ab{i}"]), float(v[f"ac{i}"]), actual(v[f"n1a{i}"]),
                                        actual(v[f"n1c{i}"]), float(v[f"lb{i}"]), float(lamc), float(v[f"fc{i}"]),
-                                       float(v[f"Q{i}"]), bool(sticks)))
+                                       float(v[f"Q{i}"]), bool(sticks), float(v[f"fb{i}"])))
     n1a = np.array([c.tension_in for c in contacts])
     speed = (1 + n1a) / (1 + n1a[d])
     creep = (n1a[d] - n1a) / (1 + n1a[d])

@@ -216,7 +216,8 @@ def test_at_a_belt_speed_the_drive_is_the_one_at_rest_in_the_effective_force():
     the same speed the slip arcs differ by about ``sqrt(xi / N0) / R``, ``N0 = T0 - w^2 (1 + T0)``."""
     w = 0.02
     moving = solve_drive(two_pulley(speed=w), xi=1 / 12, limit=False)
-    still = solve_drive(two_pulley(pretension=None, length=moving.unstretched_length / (1 - w * w)), xi=1 / 12, limit=False)
+    still = solve_drive(two_pulley(pretension=None, length=moving.unstretched_length / (1 - w * w)), xi=1 / 12,
+                        limit=False)
     # (Each solve grades its mesh on its own estimate of the elastica length, so they agree to the
     # discretization error, ~1e-8, not to rounding.)
     assert np.allclose(moving.effective_tensions, still.tensions, rtol=1e-7, atol=0)
@@ -231,20 +232,44 @@ def test_at_a_belt_speed_the_drive_is_the_one_at_rest_in_the_effective_force():
     assert np.max(np.abs(moving.tensions - string.tensions)) < 3e-3 * T0
 
 
-def test_gross_slip_is_located_where_the_first_adhesion_arc_vanishes(ladder):
-    """(B13): lambda* solves for the load factor at which the first adhesion arc is 0: just below it the
-    drive holds (every margin >= 0), just above it is refused; it is below creep theory's lambda*
-    (the contacts are shorter) and tends to it as xi falls."""
+def test_gross_slip_is_located_directly_and_holds_just_below_it(ladder):
+    """(B13), (B14): lambda* solves for the load factor at which the first pulley is exhausted (here the
+    driver: its adhesion arc gone and its touch-down's friction at mu times its normal force). Just
+    below it the drive holds, with the driver past its adhesion arc; just above it is refused. It is
+    below creep theory's lambda*, by the thick belt's 1.2%, nearly the same at xi / 16."""
     bent, fine_xi = ladder[0], ladder[2]
     string = co.string_drive(two_pulley())
-    assert bent.slips_first == string.slips_first == 0
-    assert bent.max_factor < fine_xi.max_factor < string.max_factor
+    assert bent.slips_first == fine_xi.slips_first == string.slips_first == 0
+    assert 0.98 * string.max_factor < bent.max_factor < fine_xi.max_factor < string.max_factor
     assert bent.max_torque == pytest.approx(bent.max_factor * bent.driver_torque, rel=1e-12)
     q = two_pulley().pulleys[1].torque
     below = solve_drive(two_pulley(torque=0.99 * bent.max_factor * q), xi=1 / 12, limit=False)
-    assert below.contacts[0].adhesion > 0 and min(below.margins.values()) >= -1e-9
+    driver = below.contacts[0]
+    assert driver.adhesion == 0 and 0 < driver.friction_touchdown < 0.3 * (driver.lambda_touchdown
+                                                                          + driver.lambda_liftoff)
+    assert min(below.margins.values()) >= -1e-9
     with pytest.raises(NoEquilibriumError, match="gross slip"):
         solve_drive(two_pulley(torque=1.01 * bent.max_factor * q), xi=1 / 12, limit=False)
+
+
+def test_at_gross_slip_the_driver_is_the_open_routes_sliding_arc(ladder):
+    """Issue 27's check: at lambda* the driver's whole contact slides, so read against travel it is the
+    open route's sliding regime on that pulley (its side mirrored, f0 the slack span's tension, the
+    pull lines the spans' force lines): the route solver's fl / f0 is the drive's T_tight / T_slack."""
+    bent = ladder[0]
+    q = two_pulley().pulleys[1].torque
+    at = solve_drive(two_pulley(torque=bent.max_factor * q * (1 - 1e-9)), xi=1 / 12, limit=False)
+    driver = at.contacts[0]
+    assert driver.adhesion == 0
+    assert driver.friction_touchdown == pytest.approx(0.3 * (driver.lambda_touchdown + driver.lambda_liftoff),
+                                                      rel=1e-6)
+    n_slack, n_tight = np.array(at.spans[0].force), np.array(at.spans[1].force)
+    t_slack, t_tight = np.linalg.norm(n_slack), np.linalg.norm(n_tight)
+    route = co.Route([co.Pulley((0.0, 0.0), 100.0, 0.3, side="left")], tuple(n_slack / t_slack),
+                     tuple(-n_tight / t_tight))
+    sol = co.solve_route(t_slack, route, xi=1 / 12, ell=600.0, extensible=True, alternatives=False,
+                         stability=False)
+    assert sol.ratio == pytest.approx(t_tight / t_slack, rel=1e-8)
 
 
 def test_gross_slip_is_refused():
