@@ -143,18 +143,24 @@ class _NLP:
             if s > 0:
                 lc = fs * U.add(f"lc{i}", scale=(fs,))
                 fc = fs * U.add(f"fc{i}", scale=(fs,))
-                e11, _, e21, _ = arc_transfer(Ls * tau_arc, mu, R)
-                n1 = e11 * n1a
-                n2p = e21 * n1a                           # the right-hand arc's shear
+                # (B15) Past its adhesion arc (td = 1) the slip arc starts at the touch-down with a shear
+                # n2s >= 0 of its own (its layer takes over the touch-down's normal force); else n2s = 0.
+                n2s = fs * U.add(f"n2s{i}", scale=(fs,))
+                td = P[f"td{i}"]
+                eqs.append((1 - td) * n2s / fs + td * wa)
+                e11, e12, e21, e22 = arc_transfer(Ls * tau_arc, mu, R)
+                n1 = e11 * n1a + e12 * n2s
+                n2p = e21 * n1a + e22 * n2s                # the right-hand arc's shear
                 n1c, n2c = n1[-1], n2p[-1]
                 slip = P[f"slip{i}"]
                 eqs.append(slip * (fc - mu * lc) / fs + (1 - slip) * ws)   # (B4) or (B6)
                 n_out = [n1c * d1[k] + sg * n2c * d2[k] + fc * d1[k] - lc * sg * d2[k] for k in range(2)]
                 k_out = -sg / R + sg * fc / (2 * xi)
                 q2 = 2 * n2p / mu
-                lab = ca.SX(0)
+                lab = n2s
                 fb = ca.SX(0)
-                gc = wa                                    # (B13): exhausted when the adhesion arc is gone
+                gc = (1 - td) * wa + td * lb / fs          # (B13): exhausted when the touch-down's force is gone
+                signs[f"shear_touchdown{i}"] = n2s / fs
                 out[f"lc{i}"], out[f"fc{i}"] = lc, fc
             else:
                 end = U.add(f"end{i}", 2, physical=(f"n1e{i}", f"nte{i}"), scale=(fs, fs))
@@ -193,8 +199,9 @@ class _NLP:
                 signs[f"lambda_c{i}"] = lc / fs
             else:
                 signs[f"lambda_ab{i}"] = lab / fs
+            lab_td = lab if s > 0 else ca.SX(0)           # a load's slip-arc shear at the touch-down (B15)
             pul.append(dict(R=R, mu=mu, c=(cx, cy), sg=sg, ab=ab, ac=ac, thc=thc, n=n_out, k=k_out, n1a=n1a,
-                            lb=lb, wa=wa, Q=Q, Lslip=Lslip, point=False, fb=fb, gc=gc))
+                            lb=lb, wa=wa, Q=Q, Lslip=Lslip, point=False, fb=fb, gc=gc, lab_td=lab_td))
         # Spans: span j from pulley j's lift-off to pulley j+1's touch-down.
         Lmat = 0
         for j in range(N):
@@ -230,7 +237,7 @@ class _NLP:
                 out[f"n2c{(j + 1) % N}"] = ca.SX(0)
             else:
                 eqs += [(nx * ca.cos(thb) + ny * ca.sin(thb) - b["n1a"] - b["fb"]) / fs,
-                        (-nx * ca.sin(thb) + ny * ca.cos(thb) - b["sg"] * b["lb"]) / fs]
+                        (-nx * ca.sin(thb) + ny * ca.cos(thb) - b["sg"] * (b["lb"] + b["lab_td"])) / fs]
             Lj = Ld * quadrature(1 / e, h, K)
             Lmat = Lmat + Lj
             out.update({f"nx{j}": nx, f"ny{j}": ny, f"T{j}": ca.sqrt(nx * nx + ny * ny), f"Ld{j}": Ld,
@@ -498,7 +505,7 @@ def _guess(drive, nlp, st, params, xi, T0, ab, ac, th):
         vals.update({f"ab{i}": abg[i], f"lb{i}": lam, f"n1a{i}": T0 - xi / (2 * R[i] ** 2),
                      f"wa{i}": max(wraps[i] - 2 * delta[i], 0.05 * wraps[i]), f"ws{i}": 0.0})
         if st.signs[i] > 0:
-            vals.update({f"lc{i}": lam, f"fc{i}": 0.0})
+            vals.update({f"lc{i}": lam, f"fc{i}": 0.0, f"n2s{i}": 0.0})
         else:
             vals.update({f"n1e{i}": T0 - xi / (2 * R[i] ** 2), f"nte{i}": lam, f"fb{i}": 0.0})
     for j in range(N):
@@ -530,7 +537,7 @@ def _params(nlp, drive, xi, L0, T0, mode, lam, slip, ls, ks, gross=None):
          "lam": lam, "gross": 0.0 if gross is None else 1.0}
     for i, q in enumerate(drive.pulleys):
         P.update({f"R{i}": q.R, f"mu{i}": q.mu, f"cx{i}": q.center[0], f"cy{i}": q.center[1],
-                  f"Q{i}": q.torque, f"slip{i}": float(slip[i]), f"sel{i}": float(gross == i),
+                  f"Q{i}": q.torque, f"slip{i}": float(min(slip[i], 1)), f"sel{i}": float(gross == i),
                   f"td{i}": float(slip[i] == 2)})
     return np.array([P[k] for k in nlp.param_names])
 
@@ -770,6 +777,10 @@ def _switch_regimes(nlp, w, par, st, slip, pulleys) -> bool:
             slip[i], changed = 1.0, True
         elif slip[i] == 1 and v[f"ws{i}"] < 0:
             slip[i], changed = 0.0, True
+        elif slip[i] == 1 and v[f"wa{i}"] < 0:
+            slip[i], changed = 2.0, True
+        elif slip[i] == 2 and v[f"lab{i}"] < 0:
+            slip[i], changed = 1.0, True
     return changed
 
 
@@ -781,8 +792,10 @@ def _exhaustion(nlp, w, par, st) -> dict:
     for i, s in enumerate(st.signs):
         if st.kinds[i] != "arc":
             continue
-        if s > 0:
-            out[i] = float(v[f"wa{i}"])
+        if s > 0 and par[nlp.param_names.index(f"td{i}")] == 1:
+            out[i] = float(v[f"lb{i}"] / (v[f"lb{i}"] + v[f"lab{i}"]))
+        elif s > 0:
+            out[i] = 1.0 + float(v[f"wa{i}"])
         elif par[nlp.param_names.index(f"td{i}")] == 1:
             mu = par[nlp.param_names.index(f"mu{i}")]
             out[i] = float(1 - v[f"fb{i}"] / (mu * (v[f"lb{i}"] + v[f"lab{i}"]))) if mu > 0 else -1.0
@@ -795,10 +808,10 @@ def _check(nlp, w, par, st, where):
     """Raise NoEquilibriumError where a sign condition fails: gross slip first, then any other."""
     m = nlp.margins(w, par)
     for i in range(len(st.signs)):
-        if st.kinds[i] == "arc" and st.signs[i] > 0 and m[f"wrap_adhesion{i}"] < MARGIN_TOL:
-            raise NoEquilibriumError(f"gross slip {where}: pulley {i}'s slip arc fills its contact (its adhesion "
-                                     f"arc would be {m[f'wrap_adhesion{i}']:.3g} rad), friction cannot hold "
-                                     f"the torques")
+        if st.kinds[i] == "arc" and st.signs[i] > 0 and m[f"lambda_b{i}"] < MARGIN_TOL:
+            raise NoEquilibriumError(f"gross slip {where}: the whole contact of pulley {i} slides (its slip arc "
+                                     f"fills it and its touch-down's normal force would pull), friction cannot "
+                                     f"hold the torques")
         if st.kinds[i] == "arc" and st.signs[i] < 0 and m[f"friction_limit_touchdown{i}"] < MARGIN_TOL:
             raise NoEquilibriumError(f"gross slip {where}: the whole contact of pulley {i} slides (its touch-down's "
                                      f"friction would pass mu times its normal force), friction cannot hold "

@@ -252,24 +252,39 @@ def test_gross_slip_is_located_directly_and_holds_just_below_it(ladder):
         solve_drive(two_pulley(torque=1.01 * bent.max_factor * q), xi=1 / 12, limit=False)
 
 
-def test_at_gross_slip_the_driver_is_the_open_routes_sliding_arc(ladder):
-    """Issue 27's check: at lambda* the driver's whole contact slides, so read against travel it is the
-    open route's sliding regime on that pulley (its side mirrored, f0 the slack span's tension, the
-    pull lines the spans' force lines): the route solver's fl / f0 is the drive's T_tight / T_slack."""
-    bent = ladder[0]
-    q = two_pulley().pulleys[1].torque
-    at = solve_drive(two_pulley(torque=bent.max_factor * q * (1 - 1e-9)), xi=1 / 12, limit=False)
-    driver = at.contacts[0]
-    assert driver.adhesion == 0
-    assert driver.friction_touchdown == pytest.approx(0.3 * (driver.lambda_touchdown + driver.lambda_liftoff),
-                                                      rel=1e-6)
-    n_slack, n_tight = np.array(at.spans[0].force), np.array(at.spans[1].force)
-    t_slack, t_tight = np.linalg.norm(n_slack), np.linalg.norm(n_tight)
-    route = co.Route([co.Pulley((0.0, 0.0), 100.0, 0.3, side="left")], tuple(n_slack / t_slack),
-                     tuple(-n_tight / t_tight))
-    sol = co.solve_route(t_slack, route, xi=1 / 12, ell=600.0, extensible=True, alternatives=False,
-                         stability=False)
-    assert sol.ratio == pytest.approx(t_tight / t_slack, rel=1e-8)
+def load_first(torque=1e-2):
+    """The two pulleys swapped in size: the load (the smaller) slips first."""
+    return co.BeltDrive([co.Pulley((0.0, 0.0), 200.0, 0.3), co.Pulley((400.0, 0.0), 100.0, 0.3, torque=torque)],
+                        pretension=T0)
+
+
+@pytest.mark.parametrize("make, q", [(two_pulley, 2e-2), (load_first, 1e-2)], ids=["driver_first", "load_first"])
+def test_at_gross_slip_the_pulley_is_the_open_routes_sliding_arc(make, q):
+    """Issue 27's check: at lambda* the first pulley's whole contact slides, so it is the open route's
+    sliding regime on that pulley (f0 the slack span's tension, the pull lines the spans' force lines;
+    the driver's read against travel, its side mirrored): the route solver's fl / f0 is the drive's
+    T_tight / T_slack. On a load (B15) the touch-down's normal force has gone into the slip arc's layer,
+    as on the route's frictional arc."""
+    limit = solve_drive(make(torque=q), xi=1 / 12)
+    k = limit.slips_first
+    assert k == co.string_drive(make(torque=q)).slips_first
+    assert 0.98 * co.string_drive(make(torque=q)).max_factor < limit.max_factor
+    at = solve_drive(make(torque=limit.max_factor * q * (1 - 1e-9)), xi=1 / 12, limit=False)
+    c = at.contacts[k]
+    assert c.adhesion == 0
+    n_in, n_out = np.array(at.spans[k - 1].force), np.array(at.spans[k].force)
+    t_in, t_out = np.linalg.norm(n_in), np.linalg.norm(n_out)
+    p = make().pulleys[k]
+    if k == 0:  # the driver: tension falls along travel, read it backward
+        assert c.friction_touchdown == pytest.approx(0.3 * (c.lambda_touchdown + c.lambda_liftoff), rel=1e-6)
+        route = co.Route([co.Pulley(p.center, p.d, p.mu, side="left")], tuple(n_out / t_out), tuple(-n_in / t_in))
+        f0, ratio = t_out, t_in / t_out
+    else:
+        assert c.lambda_touchdown == pytest.approx(0, abs=1e-8 * T0)  # (1e-9 below lambda*)
+        route = co.Route([co.Pulley(p.center, p.d, p.mu, side="right")], tuple(-n_in / t_in), tuple(n_out / t_out))
+        f0, ratio = t_in, t_out / t_in
+    sol = co.solve_route(f0, route, xi=1 / 12, ell=600.0, extensible=True, alternatives=False, stability=False)
+    assert sol.ratio == pytest.approx(ratio, rel=1e-8)
 
 
 def test_gross_slip_is_refused():
