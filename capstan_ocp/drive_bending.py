@@ -676,6 +676,13 @@ def _solve(drive, xi, mesh, steps, T0, limit=False):
     # (1) zero torque, span 0 at the pretension (mode 0): its length is L0.
     par = _params(nlp, drive, xi, 1.0, T0, 0.0, 0.0, slip, ls, ks)
     w = _solve_once(nlp, _guess(drive, nlp, st, par, xi, T0, ab, ac, th), par)
+    v = nlp.values(w, par)
+    short = [i for i in range(N) if kinds[i] == "arc" and v[f"wa{i}"] < 0]
+    if short:
+        i = short[0]
+        raise NoEquilibriumError(f"solve_drive: pulley {i} is wrapped by {drive.loop.wraps[i]:.4g} rad, less than the "
+                                 f"elastica needs for a contact arc (about 2 sqrt(xi / T0) / R = "
+                                 f"{2 * ell / R[i]:.4g} rad); a point contact is built for idlers only")
     _check(nlp, w, par, st, "at zero torque")
     L0 = float(nlp.values(w, par)["L"]) if drive.length is None else float(drive.length)
     ctx["L0"] = L0

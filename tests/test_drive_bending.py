@@ -293,6 +293,22 @@ def test_gross_slip_is_refused():
         solve_drive(two_pulley(torque=0.1), xi=1 / 12, limit=False)
 
 
+def test_tol_doubles_the_mesh_until_two_meshes_agree():
+    """``tol``: the answer of the first mesh pair that agrees to tol (here at once: 1e-6)."""
+    sol = solve_drive(two_pulley(), xi=1 / 12, tol=1e-6, limit=False)
+    ref = solve_drive(two_pulley(), xi=1 / 12, mesh=96, limit=False)
+    assert np.max(np.abs(sol.tensions - ref.tensions)) < 1e-12
+
+
+def test_a_loaded_pulley_too_little_wrapped_for_an_arc_is_refused_with_its_reason():
+    """A load wrapped by less than the elastica's 2 l / R would need a point contact with friction,
+    which is not built: NoEquilibriumError naming the pulley, not a wrong answer."""
+    drive = co.BeltDrive([co.Pulley((0.0, 0.0), 100.0, 0.3), co.Pulley((400.0, 0.0), 200.0, 0.3, torque=1e-3),
+                          co.Pulley((200.0, -90.0), 60.0, 0.3, side="left", torque=1e-4)], pretension=T0)
+    with pytest.raises(NoEquilibriumError, match="pulley 2"):
+        solve_drive(drive, xi=1 / 12, limit=False)
+
+
 @pytest.mark.parametrize("kw, word", [({"xi": 0.0}, "xi"), ({"xi": float("nan")}, "xi"), ({"mesh": 7}, "mesh"),
                                       ({"mesh": 3.0}, "mesh"), ({"tol": -1.0}, "tol"), ({"steps": 0}, "steps")])
 def test_bad_arguments_are_refused_naming_them(kw, word):
