@@ -440,7 +440,8 @@ def test_the_drive_modules_sit_on_top_of_the_routes():
     assert imported(root / "drives.py") <= {"routes", "scene", "files"}
     assert imported(root / "drive_string.py") <= {"drives", "errors", "plot_drives"}
     assert imported(root / "plot_drives.py") <= {"plot_parts"}
-    on_top = ("drive_sweeps.py", "drive_units.py", "cli.py")  # imported by none of drives, drive_string, plot_drives
+    # imported by none of drives, drive_string, plot_drives:
+    on_top = ("drive_sweeps.py", "drive_units.py", "drive_bending.py", "cli.py")
     for path in root.glob("*.py"):
         if path.name not in ("drives.py", "drive_string.py", "__init__.py", *on_top):
             assert not imported(path) & {"drives", "drive_string"}, path.name
