@@ -605,6 +605,22 @@ def solve_drive(drive: BeltDrive, xi: float = 1 / 12, mesh: int = 48, tol: float
         Gross slip: an adhesion arc shrinks to nothing (the slip arc fills the contact).
     ConvergenceError
         IPOPT failed (the reason and its status in one line).
+
+    Examples
+    --------
+    Two pulleys of diameters 100 and 200, 400 apart, 1e-3 EA of pretension, a load of 0.02 EA H:
+    the slip arcs and the contacts are shorter than creep theory's, the span tensions nearly its.
+
+    >>> from capstan_ocp import BeltDrive, Pulley
+    >>> from capstan_ocp.drive_bending import solve_drive
+    >>> drive = BeltDrive([Pulley((0, 0), 100, 0.3), Pulley((400, 0), 200, 0.3, torque=0.02)], pretension=1e-3)
+    >>> sol = solve_drive(drive, xi=1 / 12)
+    >>> [round(c.slip, 3) for c in sol.contacts], [round(c.slip, 3) for c in sol.string.contacts]
+    ([0.492, 0.577], [0.657, 0.657])
+    >>> [round(c.wrap, 3) for c in sol.contacts], [round(c.wrap, 3) for c in sol.string.contacts]
+    ([2.532, 3.21], [2.891, 3.392])
+    >>> round(sol.max_factor, 3), sol.slips_first
+    (4.212, 0)
     """
     if not isinstance(drive, BeltDrive):
         raise ValueError(f"drive must be a capstan_ocp.BeltDrive, got {type(drive).__name__}")
