@@ -78,6 +78,29 @@ def test_string_limit_tensions_and_speed_ratio_tend_to_creep_theory(ladder):
         assert sol.speed_ratio[1] - string.speed_ratio[1] == pytest.approx(expected, rel=0.05)
 
 
+def test_string_limit_at_large_d_every_difference_shrinks_like_1_over_r(ladder):
+    """The other road to the string: the drive scaled up by k = 1, 2, 4 (diameters, centres, and the
+    torques with the radii, so the tensions stay), xi = 1/12. The slip arcs' difference (bending,
+    sqrt(xi / T) / R), the tensions' and lambda*'s (the thick belt's 1 / R) all shrink about as
+    1 / k; the speed ratio's (xi / R^2) as 1 / k^2."""
+    def scaled(k):
+        return co.BeltDrive([co.Pulley((0.0, 0.0), 100.0 * k, 0.3),
+                             co.Pulley((400.0 * k, 0.0), 200.0 * k, 0.3, torque=2e-2 * k)], pretension=T0)
+
+    rows = []
+    for k in (1, 2, 4):
+        sol = ladder[0] if k == 1 else solve_drive(scaled(k), xi=1 / 12)
+        string = co.string_drive(scaled(k))
+        rows.append([np.max(np.abs([c.slip - s.slip for c, s in zip(sol.contacts, string.contacts)])),
+                     np.max(np.abs(sol.tensions - string.tensions)) / T0,
+                     abs(sol.max_factor / string.max_factor - 1),
+                     abs(sol.speed_ratio[1] - string.speed_ratio[1])])
+    rows = np.array(rows)
+    ratio = rows[:-1] / rows[1:]
+    assert np.all((ratio[:, :3] > 1.5) & (ratio[:, :3] < 2.6)), ratio
+    assert np.all((ratio[:, 3] > 3.5) & (ratio[:, 3] < 4.5)), ratio
+
+
 def test_wraps_shrink_by_the_elastica_length_at_both_ends(ladder):
     """Kong and Parker: with bending the wraps shrink against the string's; each contact loses the
     turn ``l / R`` of the elastica's boundary layer at each end, ``l = sqrt(xi / T)``."""
