@@ -706,6 +706,7 @@ def _solve(drive, xi, mesh, steps, T0, limit=False):
         w = _solve_once(nlp, w, _params(nlp, drive, xi, L0, T0, 1.0, 0.0, slip, ls, ks))
     # (2) along the load torques, lam from 0 to 1.
     w, par = _march(ctx, w, 0.0, 1.0, steps)
+    nlp, st = ctx["nlp"], ctx["st"]  # (an idler's point may have become an arc on the way)
     sol = _result(drive, xi, nlp, w, par, st, L0)
     if limit and any(q.torque != 0 for q in p):
         factor, first, _ = _gross_slip(ctx, w, sol)
@@ -731,6 +732,12 @@ def _march(ctx, w, lam, target, steps, check=True):
             except ConvergenceError:
                 w1 = None
                 break
+            m = nlp.margins(w1, par)
+            bent = [i for i, k in enumerate(st.kinds) if k == "point" and m[f"curvature{i}"] < MARGIN_TOL]
+            if bent:  # (B10) the idler's point would bend the belt into it: it becomes an arc
+                w = _point_to_arc(ctx, w1, par, bent[0])
+                nlp, st = ctx["nlp"], ctx["st"]
+                continue
             if not _switch_regimes(nlp, w1, par, st, slip, ctx["drive"].pulleys):
                 break
         if w1 is None:
@@ -743,6 +750,35 @@ def _march(ctx, w, lam, target, steps, check=True):
         if check:
             _check(nlp, w, par, st, "at the given torques" if lam == 1 else f"at {lam:.4g} times the load torques")
     return w, par
+
+
+def _point_to_arc(ctx, w, par, i):
+    """The structure with idler i's point contact made an arc (B10), and the start on it from a point
+    solution ``w``: a frictionless arc of 1e-3 rad centred on the point, its normal force split
+    between touch-down and lift-off, the spans unchanged."""
+    nlp, st = ctx["nlp"], ctx["st"]
+    scale = np.asarray(nlp.scales(par)).ravel()
+    vals = {}
+    for b in nlp.U.blocks:
+        block = b.view(w * scale)
+        for r, name in enumerate(b.physical):
+            vals[name] = block[r] if b.cols > 1 else float(block[r, 0])
+    out = nlp.values(w, par)
+    q = ctx["drive"].pulleys[i]
+    sg, eps, j = q.sigma, 1e-3, (i - 1) % len(st.kinds)
+    alpha = vals.pop(f"ab{i}")
+    lam = vals.pop(f"lb{i}")
+    for k in (f"kp{i}", f"noutx{i}", f"nouty{i}"):
+        vals.pop(k)
+    th = alpha - sg * np.pi / 2
+    vals.update({f"ab{i}": alpha + sg * eps / 2, f"wa{i}": eps, f"ws{i}": 0.0, f"lb{i}": lam / 2, f"lc{i}": lam / 2,
+                 f"fc{i}": 0.0, f"n2s{i}": 0.0,
+                 f"n1a{i}": float(out[f"nx{j}"] * math.cos(th) + out[f"ny{j}"] * math.sin(th))})
+    kinds = tuple("arc" if k == i else kind for k, kind in enumerate(st.kinds))
+    st = replace(st, kinds=kinds)
+    nlp = _nlp(st)
+    ctx.update(nlp=nlp, st=st)
+    return nlp.U.pack(vals, np.asarray(nlp.scales(par)).ravel())
 
 
 def _gross_slip(ctx, w, sol):

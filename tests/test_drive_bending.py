@@ -172,6 +172,26 @@ def test_backside_idler_is_a_point_contact_and_the_serpentine_matches_creep_theo
     assert sol.margins["curvature2"] > 0
 
 
+def test_a_four_pulley_drive_is_the_same_whichever_pulley_the_loop_starts_at():
+    """Two loads and an inside idler: the idler starts as a point (its wrap 0.442 rad is below
+    2 l / R = 0.451 at the pretension) and becomes an arc as its span tightens (B10). The loop's
+    closure (s = 0 at pulley 0's touch-down, the 2 pi of the turn) is arbitrary: relabelling the
+    pulleys cyclically, the driver last, gives the same drive to the solver's accuracy."""
+    pulleys = [co.Pulley((0.0, 0.0), 120.0, 0.3), co.Pulley((500.0, 50.0), 150.0, 0.3, torque=1e-2),
+               co.Pulley((600.0, -250.0), 100.0, 0.3, torque=8e-3), co.Pulley((250.0, -200.0), 80.0, 0.3)]
+    a = solve_drive(co.BeltDrive(pulleys, pretension=T0), xi=1 / 12, limit=False)
+    b = solve_drive(co.BeltDrive(pulleys[1:] + pulleys[:1], driver=3, pretension=T0), xi=1 / 12, limit=False)
+    idler = a.contacts[3]
+    assert idler.wrap > 0 and idler.torque == pytest.approx(0, abs=1e-12) and idler.sticks
+    assert np.allclose(np.roll(b.tensions, 1), a.tensions, rtol=1e-8, atol=0)
+    for k in range(4):
+        x, y = a.contacts[k], b.contacts[(k - 1) % 4]
+        assert x.adhesion == pytest.approx(y.adhesion, abs=1e-7) and x.slip == pytest.approx(y.slip, abs=1e-7)
+        assert a.speed_ratio[k] == pytest.approx(b.speed_ratio[(k - 1) % 4], abs=1e-12)
+    assert a.driver_torque == pytest.approx(b.driver_torque, rel=1e-8)
+    assert np.max(np.abs(a.tensions - a.string.tensions)) < 1e-2 * T0
+
+
 def test_the_mesh_is_converged(bent, fine):
     """Doubling the mesh moves the tensions by < 1e-8 T0 (1.2e-9 measured) and the arcs by < 1e-8 rad."""
     assert np.max(np.abs(fine.tensions - bent.tensions)) < 1e-8 * T0
