@@ -49,7 +49,7 @@ from .errors import ConvergenceError, NoEquilibriumError
 from .layout import Unknowns
 from .phases import arc_transfer
 
-__all__ = ["BendingSpan", "BendingContact", "BendingDriveSolution", "solve_drive"]
+__all__ = ["BendingSpan", "BendingContact", "BendingDriveSolution", "solve_drive", "sweep_drive_bending"]
 
 DEGREE = 3
 IPOPT = {"print_level": 0, "sb": "yes", "tol": 1e-12, "constr_viol_tol": 1e-12, "max_iter": 200,
@@ -672,6 +672,19 @@ def _signs(drive) -> tuple:
 
 
 def _solve(drive, xi, mesh, steps, T0, limit=False):
+    ctx, w = _setup(drive, xi, mesh, T0)
+    # (2) along the load torques, lam from 0 to 1.
+    w, par = _march(ctx, w, 0.0, 1.0, steps)
+    nlp, st = ctx["nlp"], ctx["st"]  # (an idler's point may have become an arc on the way)
+    sol = _result(drive, xi, nlp, w, par, st, ctx["L0"])
+    if limit and any(q.torque != 0 for q in drive.pulleys):
+        factor, first, _, _ = _gross_slip(ctx, w, sol)
+        sol = replace(sol, max_factor=factor, max_torque=factor * sol.driver_torque, slips_first=first)
+    return sol
+
+
+def _setup(drive, xi, mesh, T0):
+    """The system for this drive and mesh, solved at zero torque (B8): ``(ctx, w)``."""
     p, N, d = drive.pulleys, len(drive.pulleys), drive.driver
     R = np.array([q.R for q in p])
     ell = math.sqrt(xi / T0)
@@ -704,14 +717,7 @@ def _solve(drive, xi, mesh, steps, T0, limit=False):
     ctx["L0"] = L0
     if drive.length is not None:
         w = _solve_once(nlp, w, _params(nlp, drive, xi, L0, T0, 1.0, 0.0, slip, ls, ks))
-    # (2) along the load torques, lam from 0 to 1.
-    w, par = _march(ctx, w, 0.0, 1.0, steps)
-    nlp, st = ctx["nlp"], ctx["st"]  # (an idler's point may have become an arc on the way)
-    sol = _result(drive, xi, nlp, w, par, st, L0)
-    if limit and any(q.torque != 0 for q in p):
-        factor, first, _ = _gross_slip(ctx, w, sol)
-        sol = replace(sol, max_factor=factor, max_torque=factor * sol.driver_torque, slips_first=first)
-    return sol
+    return ctx, w
 
 
 def _march(ctx, w, lam, target, steps, check=True):
@@ -813,7 +819,7 @@ def _gross_slip(ctx, w, sol):
     wg = _solve_once(nlp, w, gpar)
     _check(nlp, wg, gpar, st, "at the gross-slip limit")
     factor = float(nlp.values(wg, gpar)["lam"])
-    return factor, first, wg
+    return factor, first, wg, gpar
 
 
 def _switch_regimes(nlp, w, par, st, slip, pulleys) -> bool:
@@ -923,3 +929,94 @@ def _result(drive, xi, nlp, w, par, st, L0):
         string = None
     return BendingDriveSolution(drive, xi, spans, tuple(contacts), -float(v[f"Q{d}"]), tuple(map(float, speed)),
                                 tuple(map(float, creep)), shaft, L0, nlp.margins(w, par), profile, string)
+
+
+def sweep_drive_bending(drive: BeltDrive, factors, xi: float = 1 / 12, mesh: int = 48,
+                        limit: bool = True):
+    """The drive with bending along its load, every load torque scaled by each factor, up to gross slip.
+
+    One continuation (:func:`solve_drive`'s) from zero torque through the factors in order; where
+    a factor is past gross slip the sweep locates ``lambda*`` directly (B13) and, with ``limit``,
+    ends with that state. The table is :class:`capstan_ocp.DriveSweep`'s (its ``solutions`` are
+    :class:`BendingDriveSolution`, its ``wraps`` the contacts' at the first factor, which shrink a
+    little as the spans tighten).
+
+    Parameters
+    ----------
+    drive : BeltDrive
+        At least one pulley with a load torque.
+    factors : array_like, shape (n,)
+        Factors on the load torques, finite, ``>= 0`` and increasing.
+    xi, mesh
+        As for :func:`solve_drive`.
+    limit : bool, optional
+        End with the gross-slip state when the factors reach past it (default True).
+
+    Returns
+    -------
+    DriveSweep
+
+    Raises
+    ------
+    ValueError
+        Naming ``drive``, ``factors``, ``xi`` or ``mesh``.
+    NoEquilibriumError
+        If not even the first factor holds.
+    """
+    from .drive_sweeps import DriveSweep
+
+    f = np.asarray(factors, dtype=float).ravel()
+    if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f < 0) or np.any(np.diff(f) <= 0):
+        raise ValueError(f"factors must be a non-empty increasing sequence of finite numbers >= 0 (factors on the "
+                         f"load torques), got {np.asarray(factors).tolist()!r}")
+    if isinstance(drive, BeltDrive) and not any(q.torque != 0 for q in drive.pulleys):
+        raise ValueError("drive: no pulley carries a load torque, so there is nothing to sweep")
+    if not isinstance(drive, BeltDrive):
+        raise ValueError(f"drive must be a capstan_ocp.BeltDrive, got {type(drive).__name__}")
+    if not (isinstance(xi, (int, float)) and math.isfinite(xi) and xi > 0):
+        raise ValueError(f"xi must be a finite number > 0 (I / (A H^2); 1/12 for a rectangle), got {xi!r}")
+    if isinstance(mesh, bool) or not isinstance(mesh, int) or mesh < 8 or mesh % 2:
+        raise ValueError(f"mesh must be an even integer >= 8 (Radau intervals per span), got {mesh!r}")
+    T0 = drive.pretension if drive.length is None else drive.loop.length / drive.length - 1.0
+    if not T0 > 0:
+        raise ValueError(f"drive: pretension must be > 0 for a drive with bending, got {T0}")
+    w2 = drive.speed ** 2
+    ctx, w = _setup(drive, float(xi), mesh, T0 - w2 * (1 + T0))
+    lam, held, solutions, stopped, at_limit = 0.0, [], [], None, False
+    for x in f:
+        saved = (ctx["nlp"], ctx["st"], ctx["slip"].copy())
+        try:
+            w1, par = (w, _params(ctx["nlp"], drive, xi, ctx["L0"], ctx["T0"], 1.0, 0.0, ctx["slip"], ctx["ls"],
+                                  ctx["ks"])) if x == 0 else _march(ctx, w, lam, float(x), 2)
+        except NoEquilibriumError as exc:  # past gross slip: back to the last state that held
+            ctx["nlp"], ctx["st"] = saved[:2]
+            ctx["slip"][:] = saved[2]
+            stopped = str(exc)
+            break
+        w, lam = w1, float(x)
+        held.append(lam)
+        solutions.append(_result(drive, xi, ctx["nlp"], w, par, ctx["st"], ctx["L0"]))
+    if not solutions:
+        raise NoEquilibriumError(f"sweep_drive_bending: not even the first factor holds: {stopped}")
+    beyond = f[len(held):]
+    factor, first, wg, gpar = _gross_slip(ctx, w, solutions[-1])
+    end = _result(drive, xi, ctx["nlp"], wg, gpar, ctx["st"], ctx["L0"])
+    if beyond.size and limit:
+        held.append(factor)
+        solutions.append(end)
+        at_limit = True
+    max_torque = end.driver_torque  # (the driver's torque at lambda*)
+    solutions = [replace(s, max_factor=factor, max_torque=max_torque, slips_first=first) for s in solutions]
+    if beyond.size:
+        stopped = (f"gross slip at {factor:.6g} times the loads (driver torque {max_torque:.6g} EA H): pulley "
+                   f"{first}'s contact slides; {beyond.size} factor{'s' * (beyond.size != 1)} from "
+                   f"{beyond[0]:.6g} not solved")
+
+    def rows(get):
+        return np.array([get(s) for s in solutions], dtype=float)
+
+    return DriveSweep(drive, np.array(held), tuple(solutions), rows(lambda s: s.driver_torque),
+                      rows(lambda s: s.tensions), rows(lambda s: [c.slip for c in s.contacts]),
+                      rows(lambda s: [c.adhesion for c in s.contacts]), rows(lambda s: s.creep),
+                      rows(lambda s: s.speed_ratio), np.array([c.wrap for c in solutions[0].contacts]),
+                      float(factor), float(max_torque), int(first), at_limit, beyond, stopped)

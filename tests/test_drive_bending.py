@@ -13,7 +13,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import capstan_ocp as co
-from capstan_ocp.drive_bending import solve_drive
+from capstan_ocp.drive_bending import solve_drive, sweep_drive_bending
 from capstan_ocp.errors import NoEquilibriumError
 
 T0 = 1e-3
@@ -328,6 +328,20 @@ def test_at_gross_slip_the_pulley_is_the_open_routes_sliding_arc(make, q):
         f0, ratio = t_in, t_out / t_in
     sol = co.solve_route(f0, route, xi=1 / 12, ell=600.0, extensible=True, alternatives=False, stability=False)
     assert sol.ratio == pytest.approx(ratio, rel=1e-8)
+
+
+def test_the_torque_sweep_follows_one_continuation_up_to_gross_slip(bent):
+    """sweep_drive_bending: the factors in order on one continuation; past gross slip the sweep ends
+    with the state at lambda* (the driver's adhesion arc gone) and lists the factors it did not solve.
+    Each point is solve_drive's answer at that factor; the slip arcs and the creep grow with the load."""
+    res = sweep_drive_bending(two_pulley(), [0.0, 1.0, 2.0, 3.0, 5.0], xi=1 / 12)
+    assert res.factors[:4].tolist() == [0.0, 1.0, 2.0, 3.0] and res.at_limit and res.skipped.tolist() == [5.0]
+    assert res.max_factor == pytest.approx(bent.max_factor, rel=1e-9) == res.factors[-1]
+    assert res.tensions[1] == pytest.approx(bent.tensions, rel=1e-9)
+    assert np.all(np.diff(res.slip, axis=0) > 0) and np.all(np.diff(res.creep[:, 1]) > 0)
+    assert res.solutions[-1].contacts[0].adhesion == 0 and "gross slip" in res.stopped
+    with pytest.raises(ValueError, match="factors"):
+        sweep_drive_bending(two_pulley(), [1.0, 0.5])
 
 
 def test_gross_slip_is_refused():
