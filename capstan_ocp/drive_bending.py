@@ -49,7 +49,8 @@ from .errors import ConvergenceError, NoEquilibriumError
 from .layout import Unknowns
 from .phases import arc_transfer
 
-__all__ = ["BendingSpan", "BendingContact", "BendingDriveSolution", "solve_drive", "sweep_drive_bending"]
+__all__ = ["BendingSpan", "BendingContact", "BendingDriveSolution", "solve_drive", "sweep_drive_bending",
+           "plot_bending_drive"]
 
 DEGREE = 3
 IPOPT = {"print_level": 0, "sb": "yes", "tol": 1e-12, "constr_viol_tol": 1e-12, "max_iter": 200,
@@ -441,6 +442,37 @@ class BendingDriveSolution:
     def effective_tensions(self) -> np.ndarray:
         """``|N_j| = T_j - w^2 (1 + T_j)`` (B12), shape (N,); the tensions at rest."""
         return np.array([s.effective for s in self.spans])
+
+    def as_dict(self) -> dict:
+        """Plain numbers, by name (JSON-ready): ``xi``, ``driver``, ``speed``, ``driver_torque``, ``spans``
+        (each span's fields), ``contacts`` (each contact's), ``speed_ratio``, ``creep``, ``max_factor``,
+        ``max_torque``, ``slips_first``, ``shaft_loads`` (``[x, y]`` per pulley, EA), ``unstretched_length``
+        and ``margins``. The units are :class:`BeltDrive`'s."""
+        return {"xi": self.xi, "driver": self.drive.driver, "speed": self.drive.speed,
+                "driver_torque": self.driver_torque, "spans": [dict(vars(s)) for s in self.spans],
+                "contacts": [dict(vars(c)) for c in self.contacts], "speed_ratio": list(self.speed_ratio),
+                "creep": list(self.creep), "max_factor": self.max_factor, "max_torque": self.max_torque,
+                "slips_first": self.slips_first, "shaft_loads": self.shaft_loads.tolist(),
+                "unstretched_length": self.unstretched_length, "margins": dict(self.margins)}
+
+    def summary(self) -> str:
+        """A few lines: the driver's torque and the limit, then one line per span and per pulley."""
+        lines = [f"capstan_ocp drive with bending (xi = {self.xi:.6g}): driver {self.drive.driver}, torque "
+                 f"{self.driver_torque:.6g} EA H"]
+        if self.max_factor is not None:
+            lines.append(f"  max torque {self.max_torque:.6g} EA H ({self.max_factor:.6g} times the loads): pulley "
+                         f"{self.slips_first} slips first")
+        for s in self.spans:
+            lines.append(f"  span {s.start}->{s.end}: tension {s.tension:.6e} EA, length {s.length:.6g} H")
+        for c in self.contacts:
+            lines.append(f"  pulley {c.pulley}: contact {c.wrap:.6g} rad = adhesion {c.adhesion:.6g} + slip "
+                         f"{c.slip:.6g}{' (sticks)' if c.sticks else ''}; torque {c.torque:.6e} EA H; speed ratio "
+                         f"{self.speed_ratio[c.pulley]:.9g}")
+        return "\n".join(lines)
+
+    def plot(self, ax=None, string: bool = True):
+        """Draw the drive to scale with its arcs coloured (:func:`plot_bending_drive`); returns the Axes."""
+        return plot_bending_drive(self, ax=ax, string=string)
 
     def __repr__(self) -> str:
         def nums(v):
@@ -1020,3 +1052,55 @@ def sweep_drive_bending(drive: BeltDrive, factors, xi: float = 1 / 12, mesh: int
                       rows(lambda s: [c.adhesion for c in s.contacts]), rows(lambda s: s.creep),
                       rows(lambda s: s.speed_ratio), np.array([c.wrap for c in solutions[0].contacts]),
                       float(factor), float(max_torque), int(first), at_limit, beyond, stopped)
+
+
+def plot_bending_drive(sol: BendingDriveSolution, ax=None, string: bool = True):
+    """Draw a drive with bending to scale: pulleys, the elastica spans, each contact's arcs coloured.
+
+    Parameters
+    ----------
+    sol : BendingDriveSolution
+    ax : matplotlib Axes, optional
+        Where to draw (default: a new Figure's).
+    string : bool, optional
+        Also draw creep theory's loop (straight spans, the string's wraps) dashed grey, to show
+        the contacts' shrinkage.
+
+    Returns
+    -------
+    matplotlib Axes
+        Lengths in thicknesses H, equal aspect: each pulley a circle of diameter d, the belt's
+        centre line (on the contact radius R in contact), the adhesion arc from the touch-down in
+        :data:`capstan_ocp.plot_drives.ADHESION`, the slip arc to the lift-off in ``SLIP``.
+    """
+    from matplotlib.patches import Circle
+
+    from .plot_drives import ADHESION, SLIP
+    from .plot_parts import frame, new_axes
+
+    if ax is None:
+        ax = new_axes(figsize=(8.0, 5.6))
+    drive, pts = sol.drive, []
+    for p in drive.pulleys:
+        ax.add_patch(Circle(p.center, p.d / 2, fill=False, color="0.4", lw=1))
+        pts += [np.asarray(p.center) + p.d / 2 * np.array(v) for v in ((1, 0), (-1, 0), (0, 1), (0, -1))]
+    if string:
+        loop = drive.loop
+        for j in range(len(drive.pulleys)):
+            a, b = loop.liftoff[j], loop.touchdown[(j + 1) % len(drive.pulleys)]
+            ax.plot([a[0], b[0]], [a[1], b[1]], "--", color="0.6", lw=0.8)
+    for j in range(len(sol.spans)):
+        x, y = sol.profile[f"x{j}"], sol.profile[f"y{j}"]
+        ax.plot(x, y, "-", color="k", lw=1.2)
+        pts += list(np.column_stack([x, y]))
+    for c in sol.contacts:
+        p = drive.pulleys[c.pulley]
+        for start, angle, color in ((c.touchdown, c.adhesion, ADHESION),
+                                    (c.touchdown - p.sigma * c.adhesion, c.slip, SLIP)):
+            if angle > 0:
+                a = start - p.sigma * np.linspace(0.0, angle, max(2, int(64 * angle)))
+                ax.plot(p.center[0] + p.R * np.cos(a), p.center[1] + p.R * np.sin(a), "-", color=color, lw=3)
+    frame(ax, np.array(pts), float(np.ptp(np.array(pts), axis=0).max()))
+    ax.set_title(f"belt drive with bending, xi = {sol.xi:.4g}: adhesion (blue) and slip (red) arcs; "
+                 f"dashed: the string", fontsize=9)
+    return ax

@@ -344,6 +344,27 @@ def test_the_torque_sweep_follows_one_continuation_up_to_gross_slip(bent):
         sweep_drive_bending(two_pulley(), [1.0, 0.5])
 
 
+def test_the_picture_draws_each_arc_from_its_touchdown_to_its_liftoff_and_the_numbers_read_back(bent):
+    """plot(): one adhesion and one slip arc per slipping pulley, on the contact circle, the slip arc
+    ending at the lift-off where the span starts; as_dict() is JSON; summary() names every pulley."""
+    import json
+
+    from capstan_ocp.plot_drives import ADHESION, SLIP
+
+    ax = bent.plot()
+    lines = ax.get_lines()
+    slips = [ln for ln in lines if ln.get_color() == SLIP]
+    assert len(slips) == 2 and len([ln for ln in lines if ln.get_color() == ADHESION]) == 2
+    for ln, c, p in zip(slips, bent.contacts, bent.drive.pulleys):
+        end = np.array([ln.get_xdata()[-1], ln.get_ydata()[-1]])
+        span = bent.profile[f"x{c.pulley}"][0], bent.profile[f"y{c.pulley}"][0]
+        assert end == pytest.approx(np.array(span), abs=1e-9)
+        assert np.hypot(*(end - np.array(p.center))) == pytest.approx(p.R, rel=1e-12)
+    data = json.loads(json.dumps(bent.as_dict()))
+    assert data["contacts"][1]["torque"] == pytest.approx(2e-2) and data["max_factor"] == bent.max_factor
+    assert all(f"pulley {i}:" in bent.summary() for i in range(2))
+
+
 def test_gross_slip_is_refused():
     """Past what friction can hold the adhesion arc vanishes: NoEquilibriumError, with its reason."""
     with pytest.raises(NoEquilibriumError, match="gross slip"):
