@@ -70,6 +70,9 @@ def test_string_limit_tensions_and_speed_ratio_tend_to_creep_theory(ladder):
     string = co.string_drive(two_pulley())
     dT = [np.max(np.abs(sol.tensions - string.tensions)) / T0 for sol in ladder]
     assert dT[0] < 2e-4 and dT[2] < dT[1] < dT[0], dT
+    dF = [np.max(np.abs(sol.shaft_loads - string.shaft_loads)) / np.max(np.abs(string.shaft_loads))
+          for sol in ladder]  # the shaft loads: 2.6e-4, 1.1e-4, 6.6e-5 of creep theory's
+    assert dF[0] < 5e-4 and dF[2] < dF[1] < dF[0], dF
     dv = [abs(sol.speed_ratio[1] - string.speed_ratio[1]) for sol in ladder]
     assert all(3.5 < dv[k] / dv[k + 1] < 4.5 for k in range(2)), dv
     R = [p.R for p in two_pulley().pulleys]
@@ -328,6 +331,11 @@ def test_at_gross_slip_the_pulley_is_the_open_routes_sliding_arc(make, q):
         f0, ratio = t_in, t_out / t_in
     sol = co.solve_route(f0, route, xi=1 / 12, ell=600.0, extensible=True, alternatives=False, stability=False)
     assert sol.ratio == pytest.approx(ratio, rel=1e-8)
+    # (B11) with the touch-down's friction (B14): sum Q / R = sum (f_b^2 - f^2) / (8 xi), nonzero here.
+    R = np.array([p.R for p in at.drive.pulleys])
+    Q, f, fb = (np.array([getattr(c, k) for c in at.contacts]) for k in ("torque", "friction_liftoff",
+                                                                         "friction_touchdown"))
+    assert np.sum(Q / R) == pytest.approx(np.sum(fb ** 2 - f ** 2) / (8 * at.xi), rel=1e-2)
 
 
 def test_the_torque_sweep_follows_one_continuation_up_to_gross_slip(bent):
