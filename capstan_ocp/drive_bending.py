@@ -2,7 +2,7 @@
 
 The belt is the project's extensible rod (docs/model.md): forces in EA (the strain is the
 tension ``n1``), moments ``m = xi k`` with ``k`` the curvature of the deformed centre line,
-lengths in thicknesses. docs/drives.md, "With bending", derives every equation below; (B1)-(B9)
+lengths in thicknesses. docs/drives.md, "With bending", derives every equation below; (B1)-(B15)
 are its numbers.
 
 The loop, ``s = 0`` at the driver's touch-down (in fact at every pulley's, since the closure is
@@ -31,8 +31,13 @@ them. The unstretched length (B8) is fixed: ``length=``, or with ``pretension`` 
 bending loop whose spans carry ``pretension`` at zero torque (one more solve). The speeds (B9):
 ``omega_i R_i = c (1 + n1a,i)``.
 
-At a belt speed ``w`` the effective force ``N = n - w^2 (1 + n1) d1`` takes n's place in every balance
-(B12); the rotary inertia of the sections is neglected. Not yet: the gross-slip torque, the sweep.
+An idler never slips: one frictionless arc, or a frictionless point where it is wrapped by less
+than the elastica's ``2 sqrt(xi / T) / R`` (B10). At a belt speed ``w`` the effective force
+``N = n - w^2 (1 + n1) d1`` takes n's place in every balance (B12); the rotary inertia of the
+sections is neglected. Gross slip (B13) is located directly, past each pulley's adhesion arc: on
+the driver its touch-down's friction rises to its limit (B14), on a load its touch-down's normal
+force passes into the slip arc's layer (B15); there the pulley's contact is the open route's
+sliding arc. :func:`sweep_drive_bending` follows the load to it.
 """
 from __future__ import annotations
 
@@ -88,7 +93,8 @@ class _Structure:
     span_widths: tuple
     arc_intervals: int
     driver: int
-    kinds: tuple = ()  # "arc" (touch-down, adhesion, slip, lift-off) or "point" (a frictionless point: an idler)
+    # "arc" (touch-down, adhesion, slip, lift-off), or for an idler "idler" (one frictionless arc) or "point"
+    kinds: tuple = ()
 
 
 class _NLP:
@@ -131,6 +137,28 @@ class _NLP:
                 signs[f"curvature{i}"] = R * sg * kp + 1
                 pul.append(dict(R=R, mu=mu, c=(cx, cy), sg=sg, ab=ab, ac=ab, thc=thc, n=(fs * nout[0], fs * nout[1]),
                                 k=kp, lb=lb, point=True, Q=zero, wa=zero, Lslip=zero, n1a=None))
+                continue
+            if st.kinds and st.kinds[i] == "idler":
+                # (B10) An idler carries no torque, so it never slips: one frictionless arc (B1), its
+                # lift-off force normal too (B6 with f = 0). Holds at mu = 0 as well.
+                ab = U.add(f"ab{i}")
+                lb = fs * U.add(f"lb{i}", scale=(fs,))
+                n1a = fs * U.add(f"n1a{i}", scale=(fs,))
+                wa = U.add(f"wa{i}")
+                lc = fs * U.add(f"lc{i}", scale=(fs,))
+                ac = ab - sg * wa
+                thc = ac - sg * np.pi / 2
+                d1, d2 = (ca.cos(thc), ca.sin(thc)), (-ca.sin(thc), ca.cos(thc))
+                zero = ca.SX(0)
+                out.update({f"ab{i}": ab, f"ac{i}": ac, f"lb{i}": lb, f"n1a{i}": n1a, f"wa{i}": wa, f"ws{i}": zero,
+                            f"Q{i}": zero, f"n1c{i}": n1a, f"n2c{i}": zero, f"lab{i}": zero, f"lc{i}": lc,
+                            f"fc{i}": zero, f"fb{i}": zero})
+                signs[f"lambda_b{i}"] = lb / fs
+                signs[f"lambda_c{i}"] = lc / fs
+                signs[f"wrap_adhesion{i}"] = wa
+                pul.append(dict(R=R, mu=mu, c=(cx, cy), sg=sg, ab=ab, ac=ac, thc=thc,
+                                n=[n1a * d1[k] - lc * sg * d2[k] for k in range(2)], k=-sg / R, n1a=n1a, lb=lb,
+                                wa=wa, Q=zero, Lslip=zero, point=False, fb=zero, gc=wa, lab_td=zero, idler=True))
                 continue
             ab = U.add(f"ab{i}")
             lb = fs * U.add(f"lb{i}", scale=(fs,))
@@ -248,7 +276,7 @@ class _NLP:
             q = pul[i]
             if not q["point"]:
                 Lmat = Lmat + q["R"] * q["wa"] / (stretch * (1 + q["n1a"])) + q["Lslip"]
-            if i != st.driver and not q["point"]:              # each load's and idler's torque is given
+            if i != st.driver and not q["point"] and not q.get("idler"):  # each load's torque is given
                 eqs.append((q["Q"] - lam * P[f"Q{i}"]) / (fs * q["R"]))
         # The factor lam on the loads: given, or (gross slip, B13) where the selected adhesion arc vanishes.
         gross = P["gross"]
@@ -724,20 +752,26 @@ def _setup(drive, xi, mesh, T0):
     spans = drive.loop.spans
     # The first and last intervals a quarter of the elastica length at mesh = 48, shrinking as 1 / mesh.
     widths = tuple(tuple(_two_sided_widths(mesh, min(1.0 / mesh, 12.0 / mesh * ell / max(L, 1e-9)))) for L in spans)
-    # An idler wrapped by less than the elastica can follow (2 l / R) is touched at a point (B10).
-    kinds = tuple("point" if (i != d and q.torque == 0 and drive.loop.wraps[i] < 2 * ell / q.R) else "arc"
-                  for i, q in enumerate(p))
-    st = _Structure(tuple(float(q.sigma) for q in p), _signs(drive), tuple([0.0] * (N - 1) + [offset]), widths,
-                    8, d, kinds)
-    nlp = _nlp(st)
+    # An idler is one frictionless arc; wrapped by less than the elastica can follow (2 l / R), a point (B10).
+    kinds = tuple(("point" if drive.loop.wraps[i] < 2 * ell / q.R else "idler") if (i != d and q.torque == 0)
+                  else "arc" for i, q in enumerate(p))
     ls = float(max(spans.max(), R.max()))
     ks = float(1 / R.min())
-    slip = np.array([0.0 if (s > 0) else 1.0 for s in st.signs])
+    for _attempt in range(N + 1):
+        st = _Structure(tuple(float(q.sigma) for q in p), _signs(drive), tuple([0.0] * (N - 1) + [offset]), widths,
+                        8, d, kinds)
+        nlp = _nlp(st)
+        slip = np.array([0.0 if (s > 0) else 1.0 for s in st.signs])
+        # (1) zero torque, span 0 at the pretension (mode 0): its length is L0.
+        par = _params(nlp, drive, xi, 1.0, T0, 0.0, 0.0, slip, ls, ks)
+        w = _solve_once(nlp, _guess(drive, nlp, st, par, xi, T0, ab, ac, th), par)
+        v = nlp.values(w, par)
+        # An idler's arc that comes out negative is a point after all.
+        flat = [i for i in range(N) if kinds[i] == "idler" and v[f"wa{i}"] < 0]
+        if not flat:
+            break
+        kinds = tuple("point" if k == flat[0] else kind for k, kind in enumerate(kinds))
     ctx = dict(nlp=nlp, drive=drive, xi=xi, T0=T0, slip=slip, ls=ls, ks=ks, st=st)
-    # (1) zero torque, span 0 at the pretension (mode 0): its length is L0.
-    par = _params(nlp, drive, xi, 1.0, T0, 0.0, 0.0, slip, ls, ks)
-    w = _solve_once(nlp, _guess(drive, nlp, st, par, xi, T0, ab, ac, th), par)
-    v = nlp.values(w, par)
     short = [i for i in range(N) if kinds[i] == "arc" and v[f"wa{i}"] < 0]
     if short:
         i = short[0]
@@ -791,7 +825,7 @@ def _march(ctx, w, lam, target, steps, check=True):
 
 
 def _point_to_arc(ctx, w, par, i):
-    """The structure with idler i's point contact made an arc (B10), and the start on it from a point
+    """The structure with idler i's point contact made a (frictionless) arc (B10), and the start on it from a point
     solution ``w``: a frictionless arc of 1e-3 rad centred on the point, its normal force split
     between touch-down and lift-off, the spans unchanged."""
     nlp, st = ctx["nlp"], ctx["st"]
@@ -812,7 +846,7 @@ def _point_to_arc(ctx, w, par, i):
     vals.update({f"ab{i}": alpha + sg * eps / 2, f"wa{i}": eps, f"ws{i}": 0.0, f"lb{i}": lam / 2, f"lc{i}": lam / 2,
                  f"fc{i}": 0.0, f"n2s{i}": 0.0,
                  f"n1a{i}": float(out[f"nx{j}"] * math.cos(th) + out[f"ny{j}"] * math.sin(th))})
-    kinds = tuple("arc" if k == i else kind for k, kind in enumerate(st.kinds))
+    kinds = tuple("idler" if k == i else kind for k, kind in enumerate(st.kinds))
     st = replace(st, kinds=kinds)
     nlp = _nlp(st)
     ctx.update(nlp=nlp, st=st)
@@ -861,7 +895,7 @@ def _switch_regimes(nlp, w, par, st, slip, pulleys) -> bool:
     v = nlp.values(w, par)
     changed = False
     for i, s in enumerate(st.signs):
-        if st.kinds[i] == "point":
+        if st.kinds[i] != "arc":
             continue
         if s < 0:
             if slip[i] == 1 and v[f"wa{i}"] < 0:

@@ -195,6 +195,23 @@ def test_a_four_pulley_drive_is_the_same_whichever_pulley_the_loop_starts_at():
     assert np.max(np.abs(a.tensions - a.string.tensions)) < 1e-2 * T0
 
 
+@pytest.mark.parametrize("mu", [0.0, 0.3])
+def test_a_wrapped_idler_is_one_frictionless_arc_whatever_its_friction(mu):
+    """(B10) An idler carries no torque, so it never slips: one adhesion arc, frictionless, its
+    lift-off force normal. Its friction coefficient cannot matter (mu = 0 and 0.3 give one answer),
+    and the first integral n1 + xi k^2 / 2 carries one tension across it."""
+    def drive(m):
+        return co.BeltDrive([co.Pulley((0.0, 0.0), 100.0, 0.3), co.Pulley((400.0, 0.0), 200.0, 0.3, torque=2e-2),
+                             co.Pulley((200.0, -200.0), 100.0, m)], pretension=T0)
+
+    sol = solve_drive(drive(mu), xi=1 / 12, limit=False)
+    ref = solve_drive(drive(0.3 - mu), xi=1 / 12, limit=False)
+    idler = sol.contacts[2]
+    assert idler.wrap > 1 and idler.slip == 0 and idler.torque == 0 and idler.friction_liftoff == 0
+    assert sol.tensions[1] == pytest.approx(sol.tensions[2], rel=1e-8)  # (the scheme's error in it: 1.5e-9)
+    assert np.allclose(sol.tensions, ref.tensions, rtol=1e-12, atol=0)
+
+
 def test_the_mesh_is_converged(bent, fine):
     """Doubling the mesh moves the tensions by < 1e-8 T0 (1.2e-9 measured) and the arcs by < 1e-8 rad."""
     assert np.max(np.abs(fine.tensions - bent.tensions)) < 1e-8 * T0
