@@ -32,6 +32,18 @@ def serpentine(torque=2e-2):
                          co.Pulley((200.0, -90.0), 60.0, 0.3, side="left")], driver=0, pretension=T0)
 
 
+def backside_load():
+    """A driver, a load, and a backside pulley pressed deep into the loop (wrap 0.82 rad) that is a
+    load too: a frictional arc on the belt's left (sigma = -1)."""
+    return co.BeltDrive([co.Pulley((0.0, 0.0), 100.0, 0.3), co.Pulley((400.0, 0.0), 200.0, 0.3, torque=1e-2),
+                         co.Pulley((200.0, -30.0), 60.0, 0.3, side="left", torque=3e-3)], pretension=T0)
+
+
+@pytest.fixture(scope="module")
+def backside():
+    return solve_drive(backside_load(), xi=1 / 12, limit=False)
+
+
 @pytest.fixture(scope="module")
 def bent():
     return solve_drive(two_pulley(), xi=1 / 12)
@@ -104,6 +116,17 @@ def test_string_limit_at_large_d_every_difference_shrinks_like_1_over_r(ladder):
     assert np.all((ratio[:, 3] > 3.5) & (ratio[:, 3] < 4.5)), ratio
 
 
+def test_a_backside_load_agrees_with_creep_theory_and_its_wrap_shrinks_too(backside):
+    """The arcs on the belt's left (sigma = -1): the tensions agree with creep theory to 1e-2 of T0,
+    and every contact shrinks by 2 l / R to within 10% (Kong and Parker), the backside one too."""
+    string = co.string_drive(backside_load())
+    assert np.max(np.abs(backside.tensions - string.tensions)) < 1e-2 * T0
+    for c, s, p in zip(backside.contacts, string.contacts, backside_load().pulleys):
+        T = 0.5 * (c.tension_in + c.tension_out)
+        assert 0.9 < (s.wrap - c.wrap) / (2 * math.sqrt(backside.xi / T) / p.R) < 1.05
+    assert backside.contacts[2].slip > 0 and backside.contacts[2].torque == pytest.approx(3e-3, rel=1e-10)
+
+
 def test_wraps_shrink_by_the_elastica_length_at_both_ends(ladder):
     """Kong and Parker: with bending the wraps shrink against the string's; each contact loses the
     turn ``l / R`` of the elastica's boundary layer at each end, ``l = sqrt(xi / T)``."""
@@ -115,10 +138,12 @@ def test_wraps_shrink_by_the_elastica_length_at_both_ends(ladder):
             assert s.wrap - c.wrap == pytest.approx(2 * math.sqrt(sol.xi / T) / p.R, rel=0.03)
 
 
-def test_each_torque_is_the_moment_of_the_contact_forces(bent):
+@pytest.mark.parametrize("which", ["bent", "backside"])
+def test_each_torque_is_the_moment_of_the_contact_forces(which, request):
     """(B7) against the moment, about the pulley's centre, of everything the belt passes to it, read
     off the spans' ends: ``M = xi (k(c+) - k(b-)) + (r_c - c) x n_out - (r_b - c) x n_in``, ``Q = -sigma M``;
-    and the whole belt's balance, ``sum_i (M_i + c_i x F_i) = 0``."""
+    and the whole belt's balance, ``sum_i (M_i + c_i x F_i) = 0``. Also on a load on the belt's left."""
+    bent = request.getfixturevalue(which)
     drive, pr = bent.drive, bent.profile
     N = len(drive.pulleys)
     total = 0.0
@@ -133,13 +158,18 @@ def test_each_torque_is_the_moment_of_the_contact_forces(bent):
         assert -p.sigma * M == pytest.approx(bent.contacts[i].torque, rel=1e-9, abs=1e-13)
         total += M + cross(c, n_out - n_in)
     assert abs(total) < 1e-12
-    assert bent.contacts[1].torque == pytest.approx(2e-2, rel=1e-10)
+    for i, p in enumerate(drive.pulleys):
+        if i != drive.driver:
+            assert bent.contacts[i].torque == pytest.approx(p.torque, rel=1e-10)
     assert bent.driver_torque == pytest.approx(-bent.contacts[0].torque)
 
 
-def test_torque_balance_is_creep_theorys_less_the_liftoff_frictions_square(bent):
+def test_torque_balance_is_creep_theorys_less_the_liftoff_frictions_square(bent, backside):
     """(B11): ``sum_i Q_i / R_i = -sum_i f_i^2 / (8 xi)`` (the spans' first integral ``n1 + xi k^2 / 2``
-    carried round the loop; 0 for the string, (8) of the string's derivation)."""
+    carried round the loop; 0 for the string, (8) of the string's derivation); on a backside load too."""
+    R = np.array([p.R for p in backside.drive.pulleys])
+    Q, f = (np.array([getattr(c, k) for c in backside.contacts]) for k in ("torque", "friction_liftoff"))
+    assert f[2] > 0 and np.sum(Q / R) == pytest.approx(-np.sum(f ** 2) / (8 * backside.xi), rel=1e-2)
     R = np.array([p.R for p in bent.drive.pulleys])
     Q = np.array([c.torque for c in bent.contacts])
     f = np.array([c.friction_liftoff for c in bent.contacts])
