@@ -7,6 +7,7 @@ of the spans' first integral, or an ODE integration of a span.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -240,6 +241,21 @@ def test_a_wrapped_idler_is_one_frictionless_arc_whatever_its_friction(mu):
     assert idler.wrap > 1 and idler.slip == 0 and idler.torque == 0 and idler.friction_liftoff == 0
     assert sol.tensions[1] == pytest.approx(sol.tensions[2], rel=1e-8)  # (the scheme's error in it: 1.5e-9)
     assert np.allclose(sol.tensions, ref.tensions, rtol=1e-12, atol=0)
+
+
+def test_a_generator_is_the_same_drive_with_the_other_pulley_as_its_driver():
+    """A pulley with a negative load torque feeds power in: its tension falls along travel (s = -1,
+    the driver's contact, B5), and the driver brakes (s = +1). It is the same physical drive as the
+    one driven from that pulley with the driver's computed torque as a load on the other."""
+    p0, p1 = co.Pulley((0.0, 0.0), 100.0, 0.3), co.Pulley((400.0, 0.0), 200.0, 0.3)
+    gen = solve_drive(co.BeltDrive([p0, replace(p1, torque=-1e-2)], pretension=T0), xi=1 / 12, limit=False)
+    assert gen.driver_torque < 0 and gen.contacts[1].friction_liftoff == 0 < gen.contacts[0].friction_liftoff
+    other = solve_drive(co.BeltDrive([replace(p1, torque=0.0), replace(p0, torque=gen.contacts[0].torque)],
+                                     driver=0, pretension=T0), xi=1 / 12, limit=False)
+    assert np.roll(other.tensions, 1) == pytest.approx(gen.tensions, rel=1e-9)
+    assert other.contacts[0].torque == pytest.approx(-1e-2, rel=1e-9)
+    for a, b in zip(gen.contacts, other.contacts[::-1]):
+        assert a.slip == pytest.approx(b.slip, abs=1e-8) and a.adhesion == pytest.approx(b.adhesion, abs=1e-8)
 
 
 def test_the_mesh_is_converged(bent, fine):
