@@ -698,6 +698,7 @@ def solve_drive(drive: BeltDrive, xi: float = 1 / 12, mesh: int = 48, tol: float
                          f"elastica length sqrt(xi / T0) to hold it to its pulleys), got {T0}")
     w2 = drive.speed ** 2
     T0 = T0 - w2 * (1 + T0)  # (B12): the effective pretension N0 (> 0: BeltDrive checks the speed)
+    _refuse_frictionless(drive)
     if tol is None:
         return _solve(drive, float(xi), mesh, steps, T0, bool(limit))
     prev = _solve(drive, float(xi), mesh, steps, T0, bool(limit))
@@ -711,6 +712,14 @@ def solve_drive(drive: BeltDrive, xi: float = 1 / 12, mesh: int = 48, tol: float
     from .errors import ToleranceNotReached
     raise ToleranceNotReached(f"solve_drive: meshes up to {mesh} intervals per span still differ by {diff:.2e} "
                               f"> tol {tol}")
+
+
+def _refuse_frictionless(drive) -> None:
+    """NoEquilibriumError where a pulley that must carry a torque (a load, or the driver of loads) has mu = 0."""
+    loaded = drive.driver_torque != 0
+    for i, q in enumerate(drive.pulleys):
+        if q.mu == 0 and (q.torque != 0 or (i == drive.driver and loaded)):
+            raise NoEquilibriumError(f"gross slip: pulley {i} cannot transmit its torque, it has no friction (mu = 0)")
 
 
 def _difference(a, b, T0) -> float:
@@ -1046,6 +1055,7 @@ def sweep_drive_bending(drive: BeltDrive, factors, xi: float = 1 / 12, mesh: int
     T0 = drive.pretension if drive.length is None else drive.loop.length / drive.length - 1.0
     if not T0 > 0:
         raise ValueError(f"drive: pretension must be > 0 for a drive with bending, got {T0}")
+    _refuse_frictionless(drive)
     w2 = drive.speed ** 2
     ctx, w = _setup(drive, float(xi), mesh, T0 - w2 * (1 + T0))
     lam, held, solutions, stopped, at_limit = 0.0, [], [], None, False

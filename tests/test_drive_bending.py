@@ -449,6 +449,13 @@ def test_tol_doubles_the_mesh_until_two_meshes_agree():
     assert np.max(np.abs(sol.tensions - ref.tensions)) < 1e-12
 
 
+def test_a_loaded_pulley_with_no_friction_is_refused_as_gross_slip():
+    drive = co.BeltDrive([co.Pulley((0.0, 0.0), 100.0, 0.3), co.Pulley((400.0, 0.0), 200.0, 0.0, torque=1e-3)],
+                         pretension=T0)
+    with pytest.raises(NoEquilibriumError, match="pulley 1 .*no friction"):
+        solve_drive(drive)
+
+
 def test_a_loaded_pulley_too_little_wrapped_for_an_arc_is_refused_with_its_reason():
     """A load wrapped by less than the elastica's 2 l / R would need a point contact with friction,
     which is not built: NoEquilibriumError naming the pulley, not a wrong answer."""
