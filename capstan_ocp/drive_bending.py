@@ -619,6 +619,9 @@ def _solve_once(nlp, w0, params):
 
 #: Margins below this are violations (the sign conditions are scaled to order one).
 MARGIN_TOL = -1e-9
+#: How negative a slip arc (rad) may come out and count as none: the discretisation's error in a
+#: torque that is exactly 0 (the driver's at zero load) makes it about +-1e-8 rad on small pulleys.
+SLIP_TOL = 1e-6
 
 
 def solve_drive(drive: BeltDrive, xi: float = 1 / 12, mesh: int = 48, tol: float | None = None,
@@ -956,7 +959,9 @@ def _check(nlp, w, par, st, where):
             raise NoEquilibriumError(f"gross slip {where}: the whole contact of pulley {i} slides (its touch-down's "
                                      f"friction would pass mu times its normal force), friction cannot hold "
                                      f"the torques")
-    bad = [k for k, v in m.items() if v < MARGIN_TOL]
+    # A slip arc's wrap is held to SLIP_TOL rad: at zero torque the driver's is the discretisation's
+    # error in its torque (about 1e-8 rad on small pulleys), of either sign.
+    bad = [k for k, v in m.items() if v < (-SLIP_TOL if k.startswith("wrap_slip") else MARGIN_TOL)]
     # No penetration: every span's nodes stay outside every pulley's contact circle.
     v = nlp.values(w, par)
     names = nlp.param_names
