@@ -16,7 +16,8 @@ import statistics
 import time
 
 import capstan_ocp as co
-from capstan_ocp.assembler import problem
+from capstan_ocp.assembler import problem, route_problem
+from capstan_ocp.regimes import route_regime
 
 SCENES = {
     "point d=5 f0=2e-3": dict(f0=2e-3, d=5.0, mu=0.35),
@@ -35,6 +36,14 @@ def _median(fn, repeats):
     return statistics.median(times), out
 
 
+def _built(sol, mode: str):
+    """The NLP that solved ``sol`` on the default mesh: the one-pulley route's for a sliding scene
+    (since 0.10), the cylinder's static half rod's (its margins form is the route's half rod)."""
+    if sol.scene.static:
+        return problem(sol.regime_name, co.Mesh(), sign_conditions=mode)
+    return route_problem(route_regime((sol.regime,), (True,)), co.Mesh(), False, False, mode)
+
+
 def main(repeats: int = 7):
     rows = []
     scenes = dict(SCENES)
@@ -44,7 +53,7 @@ def main(repeats: int = 7):
         for mode in ("margins", "nlp"):
             first = co.solve(**sc, sign_conditions=mode)  # builds this mode's NLPs
             t, sol = _median(lambda m=mode, sc=sc: co.solve(**sc, sign_conditions=m), repeats)
-            prob = problem(first.regime_name, co.Mesh(), sign_conditions=mode)
+            prob = _built(first, mode)
             out[mode] = dict(time=t, sol=sol, iters=sol.stats["iterations"], build=prob.build_time)
         a, b = out["margins"]["sol"], out["nlp"]["sol"]
         rows.append((name, out, abs(a.ratio / b.ratio - 1)))

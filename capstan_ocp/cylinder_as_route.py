@@ -79,9 +79,12 @@ def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None
                 if "start" in route_alt.stats:
                     a.stats["start"] = route_alt.stats["start"]
         except CapstanError as exc:
+            # The inadmissible solutions the route reached (a forced regime's, or its starts' at the
+            # load), as the cylinder's, for the refusal's words (capstan_ocp.refusals).
             refused = getattr(exc, "refused", None)
-            if refused is not None:  # a forced regime's inadmissible solution, for the refusal's words
+            if refused is not None:
                 exc.refused = _from_route(refused, scene)
+            exc.refused_all = tuple(_from_route(r, scene) for r in getattr(exc, "refused_all", ()))
             return None, exc
     solve_time = time.perf_counter() - t0
     if not sol.admissible:

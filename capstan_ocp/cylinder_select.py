@@ -1,9 +1,10 @@
-"""The cylinder's own selection of a regime at one load: f0* orders the regimes, the margins judge.
+"""The cylinder's own selection of a regime at one load, for the static scene: f0* orders the regimes, the margins judge.
 
-:func:`by_the_cylinder` serves the calls of :func:`capstan_ocp.solve` that are not solved as a
-one-pulley route (:mod:`capstan_ocp.cylinder_as_route`): the static half rod, a forced or
-warm-started regime and the sign conditions as NLP constraints; and it is asked before a sliding
-load is refused.
+:func:`by_the_cylinder` serves the calls of :func:`capstan_ocp.solve` that the one-pulley route
+does not take (:func:`capstan_ocp.cylinder_as_route.as_a_route`): a static scene with a regime
+forced or the sign conditions as NLP constraints; and a static scene that the route's half rod
+refused, before it is refused. (Since 0.10 a sliding scene is the route's alone: its starts,
+the elastica tails and the continuation in mu among them, are every start it has.)
 
 The selector works in one call at any load: the transition force f0* of the scene is computed
 directly (one augmented NLP, cached per scene), the regime on the load's side of f0* is solved
@@ -13,9 +14,8 @@ solution is returned only if its solver succeeded and every margin holds.
 If the cold start of the regime on the load's side of f0* fails to converge, that regime's branch
 is followed from its solution at f0* to the load (:func:`continue_from_transition`); what it
 reaches is judged by the margins as any other solution. That is a way to reach a hard load, not
-the regime selection, which stays direct. Past half a turn the loading path from small loads,
-and where no edge of the model is known a continuation in mu, are the last starts before a
-refusal (worded by :mod:`capstan_ocp.refusals`).
+the regime selection, which stays direct. Past half a turn the loading path from small loads is
+the last start before a refusal (worded by :mod:`capstan_ocp.refusals`).
 """
 from __future__ import annotations
 
@@ -34,7 +34,7 @@ from .route_starts import LOADING, LOADING_STARTS, SEARCHED
 from .scene import Scene
 from .solution import Solution
 
-__all__ = ["by_the_cylinder", "continue_from_transition", "SELECT_MESH", "MU_FROM", "MU_STEP"]
+__all__ = ["by_the_cylinder", "continue_from_transition", "SELECT_MESH"]
 
 
 class _Stall(ConvergenceError):
@@ -67,9 +67,9 @@ def by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol, 
                     route_failure: CapstanError | None) -> Solution:
     """:func:`capstan_ocp.solve` by the cylinder's own selection: the regime on the load's side of f0* first.
 
-    ``route_failure`` is what the one-pulley route's solve raised when it was tried first
-    (:func:`capstan_ocp.cylinder_as_route.as_a_route`); it joins the reasons of a refusal. Otherwise a sliding load
-    is solved as a route before it is refused (:func:`capstan_ocp.cylinder_as_route.by_the_route_driver`).
+    A static scene only (a sliding one is the route's: :func:`capstan_ocp.cylinder_as_route.as_a_route`).
+    ``route_failure`` is what the route's half rod raised when it was tried first; it joins the
+    reasons of a refusal.
     """
     if contact is not None:
         order = [contact]
@@ -136,11 +136,6 @@ def by_the_cylinder(scene: Scene, mesh: Mesh, guess, contact, error: bool, tol, 
     if contact is not None and f_star is None:
         f_star = selection_f0_star(scene)  # (cached) to say on which side of f0* a forced regime was
     edge = edge_of(scene, refused, reasons, f_star, contact, shrinks)
-    if edge is None and contact is None and guess is None and tol is None and scene.mu > MU_FROM:
-        reached = _by_continuation_in_mu(scene, mesh, method)  # no edge known: the starts may have missed it
-        if reached is not None:
-            return returned(reached, error, method)
-        reasons.append(f"continuation in mu from {MU_FROM:g}: ends before mu={scene.mu:g} or is refused there")
     raise refusal(scene, refused, reasons, edge, converged or edge is not None, contact)
 
 
@@ -171,31 +166,6 @@ def _by_the_loading_path(scene: Scene, mesh: Mesh, method: str) -> Solution | No
             reached.stats["start"] = f"{SEARCHED}{LOADING} f0 = {start:.4g} (the cylinder's starts)"
         return reached  # (None: the path ends before the load, a fold)
     return None
-
-
-#: Friction from which :func:`_by_continuation_in_mu` starts, and its largest step (a factor in mu).
-MU_FROM, MU_STEP = 1.0, 1.25
-
-
-def _by_continuation_in_mu(scene: Scene, mesh: Mesh, method: str) -> Solution | None:
-    """The load's equilibrium reached by continuation in mu from :data:`MU_FROM`, or None.
-
-    The last start before a refusal that names no edge. At large mu the cold starts' guesses are
-    far off (the string route's tension grows as ``exp(mu phi)``, 1e68 at mu = 50, where IPOPT
-    diverges at once), yet the equilibrium can be there: at d = 5, f0 = 0.02 the arc followed from
-    mu = 0.35 to 50 keeps every margin (fl/f0 = 610.69; the rod's tension is then 12 EA, far past
-    the inextensible model's strains). A continuation in mu (:func:`capstan_ocp.continuation.follow`,
-    the stepper of :func:`capstan_ocp.sweep`), in geometric steps of at most :data:`MU_STEP`,
-    reaches it; its answer is judged by the margins as any other.
-    """
-    n = max(2, int(np.ceil(np.log(scene.mu / MU_FROM) / np.log(MU_STEP))) + 1)
-    kw = {name: getattr(scene, name) for name in ("xi", "ell", "phi", "extensible")}
-    path = _followed(np.geomspace(MU_FROM, scene.mu, n), "mu", dict(f0=scene.f0, d=scene.d, **kw), mesh, method)
-    reached = path[-1]
-    if reached is None or not reached.admissible:
-        return None
-    reached.stats["cold_start"] = f"continuation in mu from {MU_FROM:g} ({n} steps)"
-    return reached
 
 
 def _followed(values, vary: str, fixed: dict, mesh: Mesh, method: str) -> list:

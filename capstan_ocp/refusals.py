@@ -10,12 +10,12 @@ from __future__ import annotations
 import math
 
 from .edges import edge_sentence, point_branch_end, refused_below
-from .errors import CapstanError, ConvergenceError, NoEquilibriumError, plain_margins
+from .errors import CapstanError, ConvergenceError, NoEquilibriumError, detail_of, plain_margins
 from .mesh import Mesh
 from .regime_solve import DEFAULT_MESH, arc_at_transition, cached_transition, solve_regime
 from .scene import Scene
 
-__all__ = ["refusal", "edge_of", "refuse_below_the_edge", "refuse_a_shrinking_arc", "forced_refusal",
+__all__ = ["refusal", "edge_of", "refuse_below_the_edge", "refuse_a_shrinking_arc", "forced_refusal", "route_refusal",
            "selection_f0_star", "arc_shrinks_below", "SELECT_MESH"]
 
 
@@ -180,3 +180,24 @@ def forced_refusal(scene: Scene, contact: str, refused, failure: CapstanError) -
     found = {contact: refused}
     reasons = [f"{contact}: violates " + ", ".join(f"{k}={refused.margins[k]:.3g}" for k in refused.violations())]
     return refusal(scene, found, reasons, edge_of(scene, found, reasons, f_star, contact), True, contact)
+
+
+def route_refusal(scene: Scene, failure: CapstanError) -> CapstanError:
+    """The one-pulley route's refusal of a sliding load (its regime selected), in the words of
+    :func:`refusal`: the edge of the model that the inadmissible solutions its starts reached at the
+    load show (:func:`edge_of`: the pole of the point branch, arms that cross, ...), else their
+    violated conditions in words; a :class:`ConvergenceError` where no start converged.
+
+    ``failure`` is what :func:`capstan_ocp.solve_route` raised; its ``refused_all`` are those
+    solutions as the cylinder's (:func:`capstan_ocp.cylinder_as_route.by_the_route_driver`), the first
+    of each regime judged.
+    """
+    refused = {}
+    for sol in getattr(failure, "refused_all", ()):
+        refused.setdefault(sol.regime, sol)
+    reasons = [f"{kind}: violates " + ", ".join(f"{k}={sol.margins[k]:.3g}" for k in sol.violations())
+               for kind, sol in refused.items()]
+    reasons.append(f"the one-pulley route's solve: {detail_of(failure)}")
+    f_star = selection_f0_star(scene)
+    edge = edge_of(scene, refused, reasons, f_star)
+    return refusal(scene, refused, reasons, edge, isinstance(failure, NoEquilibriumError) or edge is not None)

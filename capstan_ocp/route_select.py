@@ -76,15 +76,19 @@ def select(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: M
         nxt = _next_kinds(sol)
         if nxt is None or nxt in seen:
             why = "a cycle of regimes" if nxt in seen else "no contact change mends them"
-            raise NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g}: with the contacts "
+            exc = NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g}: with the contacts "
                                      f"({', '.join(sol.kinds)}) the rod has {plain_margins(sol.failing)}.",
                                      detail=f"route at f0 = {f0:.6g}: kinds {sol.kinds} fail {', '.join(sol.failing)} "
                                             f"({why})")
+            exc.refused = sol  # (the refused solution, for a caller's words: capstan_ocp.refusals)
+            raise exc
         seen.add(nxt)
         kinds, path, warm, rounds = nxt, path_of(sol), None, rounds + 1
-    raise NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g}: its contacts changed {rounds} "
+    exc = NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g}: its contacts changed {rounds} "
                              f"times without settling.",
                              detail=f"route at f0 = {f0:.6g}: no admissible regime in {rounds} rounds")
+    exc.refused = sol
+    raise exc
 
 
 def _as_points(sol: RouteSolution, route, f0, xi, ell, mesh, extensible) -> RouteSolution:

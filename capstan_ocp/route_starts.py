@@ -24,17 +24,18 @@ other admissible equilibria at the load (:func:`with_alternatives`).
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
 from .errors import ConvergenceError, NoEquilibriumError, detail_of
 from .route_clearance import fewer_pulleys
-from .route_continuation import carried, continued, followed
+from .route_continuation import carried, continuation_step, continued, followed
 from .route_paths import Path, string_kinds, string_path, tail_path
 from .route_results import RouteSolution
 from .route_select import select
 from .route_regime_solve import coarse_rung_only, cold_stats, solve_route_regime
-from .routes import Route, StringRoute, string_wraps
+from .routes import Route, StringRoute, string_route, string_wraps
 
 
 #: Loads below a scene's smallest transition load from which the loading path starts, in order:
@@ -119,6 +120,9 @@ def cold_solve(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
     while sol is None and f < f_s:
         f = min(f * BRACKET, f_s)
         sol = _from_starts(route, string, f, xi, ell, mesh, extensible, failures)
+    if sol is None:
+        sol = _by_continuation_in_mu(route, f0, xi, ell, mesh, extensible, failures)
+        f = f0 if sol is not None else f
     reasons = "; ".join(text for _, text in failures[:3])
     if sol is None:
         if not any(refused for refused, _ in failures):  # failed solves prove nothing
@@ -129,17 +133,25 @@ def cold_solve(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
         touch = at_load and all("fail self_contact" in text for _, text in at_load)
         edge = ": the rod would touch itself, and self-contact is not modelled" if touch else ""
         why = edge or ": the solutions that its starts reach each violate a sign condition"
-        raise NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g}{why}.",
+        exc = NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g}{why}.",
                                  detail=f"route at f0 = {f0:.6g}: no admissible equilibrium{edge} ({reasons})")
+        # The inadmissible solutions the starts at the load reached, for a caller's words (co.solve's
+        # refusal names the cylinder's edges from them: capstan_ocp.refusals.edge_of).
+        exc.refused_all = _refused_at(at_load)
+        raise exc
+    if f == f0:  # (reached at the load by continuation in mu)
+        return sol
     start, cold = sol.stats["start"], cold_stats(sol)
     step = math.log(CONTINUATION_STEP)
     try:
         sol = carried(route, sol, f0, xi, ell, mesh, extensible, step)
     except (ConvergenceError, NoEquilibriumError) as exc:
-        raise type(exc)(f"no admissible equilibrium of the route at f0 = {f0:.4g}: the branch from the larger load "
-                        f"{f:.4g}, where a start succeeded, ends before it.",
-                        detail=f"route at f0 = {f0:.6g}: no admissible equilibrium ({reasons}; by continuation from "
-                               f"f0 = {f:.4g}: {detail_of(exc)})") from None
+        ended = type(exc)(f"no admissible equilibrium of the route at f0 = {f0:.4g}: the branch from the larger load "
+                          f"{f:.4g}, where a start succeeded, ends before it.",
+                          detail=f"route at f0 = {f0:.6g}: no admissible equilibrium ({reasons}; by continuation from "
+                                 f"f0 = {f:.4g}: {detail_of(exc)})")
+        ended.refused_all = _refused_at(at_load)
+        raise ended from None
     sol.stats.update(cold, steps=max(1, int(math.ceil(math.log(f / f0) / step))),
                      start=f"{start} at f0 = {f:.4g}, then continuation")
     return sol
@@ -178,10 +190,59 @@ def _from_tails(route, f0, xi, ell, mesh, extensible, estimates: dict, failures:
     try:
         sol = select(route, (kind,), f0, xi, ell, mesh, extensible, path, None, "ipopt")
     except (ConvergenceError, NoEquilibriumError) as exc:
-        failures.append((isinstance(exc, NoEquilibriumError), f"from the elastica tails ({kind}): {detail_of(exc)}"))
+        failures.append((_proof(exc), f"from the elastica tails ({kind}): {detail_of(exc)}"))
         return None
     sol.stats["start"] = f"elastica tails ({kind})"
     return sol
+
+
+#: Friction from which :func:`_by_continuation_in_mu` follows the load, and its largest step (a factor in mu).
+MU_FROM, MU_STEP = 1.0, 1.25
+
+
+def _by_continuation_in_mu(route, f0, xi, ell, mesh, extensible, failures: list) -> RouteSolution | None:
+    """The load's equilibrium reached by continuation in mu, every pulley's mu scaled by one factor
+    from a largest of :data:`MU_FROM`, in geometric steps of at most :data:`MU_STEP`; None if the
+    route's largest mu is not above MU_FROM, or the path fails (its reason is appended to
+    ``failures``).
+
+    The last start before a refusal. At large mu the string route's guesses are far off (its
+    tension grows as ``exp(mu phi)``, 1e68 at mu = 50, where IPOPT diverges at once), yet the
+    equilibrium can be there: at d = 5, f0 = 0.02 on one cylinder the arc followed from mu = 0.35
+    to 50 keeps every margin (fl/f0 = 610.69; the rod's tension is then 12 EA, far past the
+    inextensible model's strains). Each step is the route's stepper
+    (:func:`capstan_ocp.route_continuation.continuation_step`), its contacts changed where a margin asks.
+    """
+    top = max(q.mu for q in route.pulleys)
+    if not top > MU_FROM:
+        return None
+    n = max(2, int(math.ceil(math.log(top / MU_FROM) / math.log(MU_STEP))) + 1)
+
+    def scaled(t):
+        return Route(tuple(replace(q, mu=q.mu * t) for q in route.pulleys), route.pull0, route.pullL)
+
+    factors = np.geomspace(MU_FROM / top, 1.0, n)
+    try:
+        first = scaled(factors[0])
+        sol = cold_solve(first, string_route(first), f0, xi, ell, mesh, extensible)  # (largest mu MU_FROM: no recursion)
+        for t in factors[1:]:
+            sol = continuation_step(scaled(float(t)), sol, f0, xi, ell, mesh, extensible, "newton")
+    except (ConvergenceError, NoEquilibriumError) as exc:
+        failures.append((False, f"continuation in mu from {MU_FROM:g}: {detail_of(exc)}"))
+        return None
+    sol.stats.update(start=f"continuation in mu from {MU_FROM:g} ({n} steps)", steps=n - 1)
+    return sol
+
+
+def _refused_at(failures: list) -> tuple:
+    """The inadmissible solutions that the failed starts reached (each refusal's ``refused``)."""
+    return tuple(r.refused for r, _ in failures if getattr(r, "refused", None) is not None)
+
+
+def _proof(exc) -> "NoEquilibriumError | bool":
+    """What a failed start proves, for ``failures``: the refusal itself (a NoEquilibriumError, its
+    ``refused`` solution kept), or False for a solve that did not converge (which proves nothing)."""
+    return exc if isinstance(exc, NoEquilibriumError) else False
 
 
 def _from_the_tails_past_half_a_turn(route, f0, xi, ell, mesh, extensible, estimates: dict, failures: list) -> list:
@@ -206,7 +267,7 @@ def _from_the_tails_past_half_a_turn(route, f0, xi, ell, mesh, extensible, estim
         try:
             sol = select(route, (kind,), f0, xi, ell, mesh, extensible, path, None, "ipopt")
         except (ConvergenceError, NoEquilibriumError) as exc:
-            failures.append((isinstance(exc, NoEquilibriumError), f"from the elastica tails ({kind}): {detail_of(exc)}"))
+            failures.append((_proof(exc), f"from the elastica tails ({kind}): {detail_of(exc)}"))
             continue
         sol.stats["start"] = f"{SEARCHED}elastica tails ({kind})"
         return [sol]
@@ -265,8 +326,7 @@ def _from_starts(route, string, f0, xi, ell, mesh, extensible, failures: list,
             sol.stats["start"] = ",".join(start)
             return sol
         except (ConvergenceError, NoEquilibriumError) as exc:
-            failures.append((isinstance(exc, NoEquilibriumError),
-                             f"at f0 = {f0:.4g} from {'+'.join(start)}: {detail_of(exc)}"))
+            failures.append((_proof(exc), f"at f0 = {f0:.4g} from {'+'.join(start)}: {detail_of(exc)}"))
     return None
 
 

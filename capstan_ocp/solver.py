@@ -6,8 +6,10 @@ one-pulley route (:mod:`capstan_ocp.cylinder_as_route`, :func:`capstan_ocp.solve
 route's selection picks the regime (or solves the forced one), its error estimate and its
 ``tol`` ladder are the answer's, and its answer is carried to the cylinder's parameters. A forced
 regime that fails a sign condition is refused in the cylinder's words (:mod:`capstan_ocp.refusals`),
-never replaced. The cylinder's own selection (:mod:`capstan_ocp.cylinder_select`) serves the
-static half rod, and is asked before a sliding load is refused. One regime's solve is
+never replaced, and so is a load the route refuses (the edge of the model its solutions show).
+The static scene with its regime selected is the route's half rod; the cylinder's own selection
+(:mod:`capstan_ocp.cylinder_select`) serves a static scene with a regime forced or the sign
+conditions as NLP constraints, and is asked before a static load is refused. One regime's solve is
 :mod:`capstan_ocp.regime_solve`, the continuation stepper of the sweeps
 :mod:`capstan_ocp.continuation`. :func:`solve` itself checks its arguments, refuses a load below
 the small-load edge (and a forced arc below f0*, where its branch has a negative wrap) before any
@@ -39,7 +41,7 @@ from .errors import (STRAIN_LIMIT, MultipleEquilibriaWarning, NoEquilibriumError
 # (STRAIN_LIMIT: the limit of both drivers' StrainWarning, kept importable as solver.STRAIN_LIMIT; and
 # ToleranceNotReached, as before)
 from .mesh import Mesh
-from .refusals import SELECT_MESH, forced_refusal, refuse_a_shrinking_arc, refuse_below_the_edge
+from .refusals import SELECT_MESH, forced_refusal, refuse_a_shrinking_arc, refuse_below_the_edge, route_refusal
 from .regime_solve import (DEFAULT_MESH, arc_at_transition, cached_transition, estimate_error, finish_solution,
                            nlp_scalars, solve_regime)
 # (the one-regime solve: solve_regime, estimate_error, cached_transition, arc_at_transition, finish_solution,
@@ -128,8 +130,9 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     contact is a single point below the transition force f0* and an arc above it.
 
     A sliding scene is solved as a one-pulley route (:func:`capstan_ocp.solve_route`, whatever the
-    other options, carried to the cylinder's parameters); the cylinder's own selection serves the
-    static scene, and is asked before a sliding load is refused. Past half a turn (phi > pi) a load can have
+    other options, carried to the cylinder's parameters), and so is a static one with its regime
+    selected (on the route's half rod); the cylinder's own selection serves a static scene with a
+    regime forced or the sign conditions as NLP constraints. Past half a turn (phi > pi) a load can have
     more than one admissible equilibrium; the rule is the route's (docs/limits.md, "Two
     equilibria at one load"): the one reached from the string route at the load, else the first
     that loading from small loads or the branch through f0* reaches, the others in
@@ -201,8 +204,8 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     ValueError
         On a parameter outside its range.
     NoEquilibriumError
-        If neither the one-pulley route's solve nor the cylinder's own regimes give an
-        admissible equilibrium at this load. ``str(exc)`` is one sentence naming the edge of
+        If the one-pulley route's solve (and, on a static scene, the cylinder's own regimes) gives
+        no admissible equilibrium at this load. ``str(exc)`` is one sentence naming the edge of
         the model (or the violated conditions in words), ``exc.detail`` the failing margins and
         the statuses of the solves. A load below the small-load edge of the sliding point branch
         (phi = pi, :mod:`capstan_ocp.edges`) is refused before any solve.
@@ -245,6 +248,8 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
             raise route_failure  # the load's regime converged; only the accuracy asked for is out of reach
         if contact is not None:  # a forced regime is refused, never replaced
             raise forced_refusal(scene, contact, getattr(route_failure, "refused", None), route_failure)
+        if not scene.static:  # the route's starts are every start a sliding load has
+            raise route_refusal(scene, route_failure)
     sol = by_the_cylinder(scene, mesh, guess, None if not scene.static else contact, error, tol, method,
                           sign_conditions, route_failure)
     if route_failure is not None:  # the route refused what the cylinder's own starts found

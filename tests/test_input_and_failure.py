@@ -75,21 +75,19 @@ def test_ipopt_failure_raises_convergence_error():
 
 
 def test_no_converged_regime_is_a_convergence_error(monkeypatch):
-    """IPOPT failing on every regime is not proof that no equilibrium exists: ConvergenceError."""
-    from capstan_ocp import cylinder_rungs, cylinder_select
-
+    """IPOPT failing on every regime is not proof that no equilibrium exists: ConvergenceError, in the
+    cylinder's words for solve (its one-pulley route's starts are every start it has), the route's
+    for solve_route."""
     from capstan_ocp.assembler import Problem
 
     def failing(*args, **kwargs):
         raise co.ConvergenceError("sliding_arc: IPOPT returned Maximum_Iterations_Exceeded after 100 iterations")
 
-    for module in (cylinder_select, cylinder_rungs):  # the cylinder's own selection and its rungs
-        monkeypatch.setattr(module, "solve_regime", failing)
-    monkeypatch.setattr(Problem, "solve", failing)  # the one-pulley route's solve, tried before a refusal
+    monkeypatch.setattr(Problem, "solve", failing)  # every NLP's solve
     with pytest.raises(co.ConvergenceError, match="^no start converged at f0 = 0.02 .*is not known[.]$") as exc:
         co.solve(2e-2, 5.0, 0.35)
-    assert re.match("^no regime converged at f0=0.02 .*Maximum_Iterations_Exceeded.*the one-pulley route's solve: "
-                    "route at f0 = 0.02: no start converged", exc.value.detail)
+    assert re.match("^no regime converged at f0=0.02 .*the one-pulley route's solve: route at f0 = 0.02: no start "
+                    "converged.*Maximum_Iterations_Exceeded", exc.value.detail)
     with pytest.raises(co.ConvergenceError, match="^no start converged for the route at f0 = 0.02") as exc:
         co.solve_route(2e-2, co.Route.single(5.0, 0.35), ell=40.0)
     assert exc.value.detail.startswith("route at f0 = 0.02: no start converged")
@@ -215,7 +213,10 @@ def test_a_large_friction_is_solved_not_refused():
     assert path.admissible and path.regime == "arc"
     with pytest.warns(co.StrainWarning):
         sol = co.solve(0.02, 5.0, 50.0)
-    assert sol.admissible and sol.ratio == pytest.approx(path.ratio, rel=1e-9)
+    # The sweep's stepper (continuation.follow) and the route's (continuation_step, from mu = 1) reach
+    # it on meshes graded apart: the same equilibrium within the solve's own error estimate.
+    assert sol.admissible and sol.ratio == pytest.approx(path.ratio, rel=sol.error["ratio"])
+    assert sol.stats["start"].startswith("continuation in mu from 1")
 
 
 def test_an_accuracy_out_of_reach_says_so_once():
