@@ -2,7 +2,7 @@
 
 Issue 24's bar: one driver for every scene may not make the cylinder slower. The baseline is
 release 0.6's own selection for one cylinder (``solver._by_the_cylinder`` with the route's
-solve kept out, as ``bench/bench_one_code_path.py`` calls it), run from a checkout of 0.6
+solve kept out, as 0.9's ``bench/bench_one_code_path.py`` called it), run from a checkout of 0.6
 (``git worktree add --detach /tmp/v06 f4432c8``). This tree's ``co.solve`` is timed twice: with
 the stability rule (the default; 0.6 had none) and with ``stability=False`` (the same work as
 0.6's). Both include the error estimate.

@@ -8,8 +8,8 @@ regime is chosen from the transition force f0*: once per line when f0 varies, an
 parameter by continuing the transition problem itself along the line (:func:`transition_along`).
 The arc branch is taken up from the point solution at f0*, where the arc has zero length.
 
-:func:`capstan_ocp.sweep` is built on :func:`follow`, and so is the cylinder's continuation in mu
-(:mod:`capstan_ocp.cylinder_select`).
+:func:`capstan_ocp.sweep` is built on :func:`follow`. :func:`continue_from_transition` follows one
+regime's branch from f0* to a load.
 """
 from __future__ import annotations
 
@@ -17,13 +17,13 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .errors import CapstanError
+from .errors import CapstanError, ConvergenceError
 from .mesh import Mesh
-from .regime_solve import arc_at_transition, cached_transition, estimate_error, solve_regime
+from .regime_solve import DEFAULT_MESH, arc_at_transition, cached_transition, estimate_error, solve_regime
 from .scene import DEFAULTS, SCALARS, SCENE_FIELDS, Scene
 from .solution import Solution
 
-__all__ = ["Line", "follow", "line_scenes", "transition_along"]
+__all__ = ["Line", "follow", "line_scenes", "transition_along", "continue_from_transition"]
 
 class Line(NamedTuple):
     """What :func:`follow` reaches along a line: per point the solution (None where none was
@@ -173,3 +173,54 @@ def transition_along(scene: Scene, prev: Solution | None, mesh: Mesh, method: st
         return cached_transition(scene.key, mesh, "ipopt")  # cached per scene, as transition_force's
     except CapstanError:
         return None
+
+
+class _Stall(ConvergenceError):
+    """A continuation that could not reach its load; ``last`` is the last solution on the branch."""
+
+    def __init__(self, message: str, last: Solution | None):
+        super().__init__(message)
+        self.last = last
+
+
+def continue_from_transition(scene: Scene, contact: str, mesh: Mesh = DEFAULT_MESH, *, max_steps: int = 200,
+                             method: str = "auto", max_step: float = 0.25) -> Solution:
+    """A regime's solution at ``scene.f0``, reached by continuation in f0 from f0*.
+
+    Up to 0.9 the fallback of :func:`capstan_ocp.solve` when a cold start failed (its one-pulley
+    route's :func:`capstan_ocp.route_continuation.followed` does that since). The point branch
+    starts from the transition solution, the arc branch from the arc of zero
+    length there; steps are geometric in f0, at most ``max_step`` in log f0,
+    grown by 1.5 after a success and halved after a failure or after a step
+    that moved fl/f0 by more than 10% or the wrap by more than 0.2 rad (there a
+    Newton step can land on a neighbouring root, e.g. one whose driving arm
+    curves back near the large-load edge). The result may be inadmissible:
+    continuation reaches the branch, the margins judge it.
+
+    Raises
+    ------
+    ConvergenceError
+        If the steps shrink below a factor 1 + 1e-6 or ``max_steps`` is reached.
+    """
+    # The transition solution is only the branch's starting point here: its own margins (e.g. arms
+    # that cross at f0*) do not matter, the margins of what the continuation reaches do.
+    at_star = cached_transition(scene.key, mesh, "ipopt")
+    f_star = at_star.f0
+    prev = at_star if contact == "point" else arc_at_transition(at_star)
+    f, step = f_star, 0.25 * np.sign(np.log(scene.f0 / f_star))  # in log f0
+    for _ in range(max_steps):
+        if f == scene.f0:
+            return prev
+        f_next = scene.f0 if abs(np.log(scene.f0 / f)) <= abs(step) else f * np.exp(step)
+        try:
+            new = solve_regime(scene.with_f0(f_next), contact, mesh=mesh, guess=prev, method=method)
+            if abs(new.ratio / prev.ratio - 1) > 0.1 or abs(new.wrap - prev.wrap) > 0.2:
+                raise ConvergenceError("step left the branch")
+            prev, f = new, f_next
+            step = np.sign(step) * min(1.5 * abs(step), max_step)
+        except ConvergenceError:
+            step *= 0.5
+            if abs(step) < 1e-6:
+                break
+    raise _Stall(f"{contact}: continuation from f0*={f_star:.6g} stalled at f0={f:.6g} "
+                 f"(the branch ends or turns there, or every step leaves it)", prev if f != f_star else None)

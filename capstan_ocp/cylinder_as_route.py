@@ -1,11 +1,11 @@
 """The cylinder's scene solved as a one-pulley route, and the route's answer carried to the cylinder.
 
-:func:`capstan_ocp.solve` solves a sliding load, its regime selected, from cold, with the sign
-conditions as margins (:func:`as_a_route`), as a one-pulley route
-(:func:`capstan_ocp.solve_route`): the route's selection picks the regime, and its answer is
-carried to the cylinder's parameters by Newton's method on the same discrete equations, which
-takes no iteration (:func:`by_the_route_driver`). The cylinder's own selection,
-:mod:`capstan_ocp.cylinder_select`, asks the same before it refuses a sliding load.
+:func:`capstan_ocp.solve` solves every scene as a one-pulley route (:func:`capstan_ocp.solve_route`,
+:func:`by_the_route_driver`): the route's selection picks the regime (or solves the forced one),
+on the half rod for a static scene; its error estimate and ``tol`` ladder are the answer's; and
+its answer is carried to the cylinder's parameters by Newton's method on the same discrete
+equations, which takes no iteration (:func:`_from_route`; a half rod's answer is the cylinder's
+own already). Since 0.10 the cylinder has no selection of its own.
 """
 from __future__ import annotations
 
@@ -15,7 +15,6 @@ import warnings
 import numpy as np
 
 from .assembler import NEWTON_OPTIONS, problem, route_problem
-from .cylinder_rungs import LADDER_START
 from .errors import CapstanError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning, UntouchedPulleyWarning
 from .half_rod import HalfRodSolution, whole_rod
 from .mesh import Mesh
@@ -28,22 +27,12 @@ from .routes import Route
 from .scene import Scene
 from .solution import Solution
 
-__all__ = ["as_a_route", "by_the_route_driver"]
+__all__ = ["by_the_route_driver", "as_route_solution", "LADDER_START"]
 
 
-def as_a_route(scene: Scene, contact: str | None = None, sign_conditions: str = "margins") -> bool:
-    """Whether :func:`capstan_ocp.solve` solves the scene as a one-pulley route: every sliding scene,
-    its regime selected or forced (``contact``), cold or from a ``guess``, with the sign conditions
-    as margins or as NLP constraints, under either ``method`` (``"ipopt"``: the route's solves all
-    by IPOPT, the independent check of the default path); and the static scene with its regime
-    selected and the sign conditions as margins, which the route solves on its half rod
-    (``solve_route(half=None)``, :mod:`capstan_ocp.half_rod_solve`).
-
-    A static scene with a regime forced or the sign conditions as NLP constraints is solved by the
-    cylinder's own regimes, :func:`capstan_ocp.cylinder_select.by_the_cylinder` (the route's half rod
-    takes neither, and the whole frictionless rod's regimes are not the cylinder's).
-    """
-    return not scene.static or (contact is None and sign_conditions == "margins")
+#: The first mesh of ``solve(..., tol=...)``'s ladder (the route's, :func:`capstan_ocp.route_ladder.to_tolerance`):
+#: 4 + 8 intervals, as the cylinder's ladder always started.
+LADDER_START = Mesh(4, 8)
 
 
 def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None, method: str,

@@ -27,7 +27,7 @@ generated: only the lone pulley's half regimes exist.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 
 import numpy as np
 

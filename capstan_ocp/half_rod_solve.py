@@ -37,12 +37,21 @@ from .margins import ADMISSIBILITY_TOL
 from .mesh import Mesh
 from .regime_solve import solve_regime
 from .route_ladder import LADDER_LEVELS
+from .route_regime_solve import nlp_form
 from .route_results import RouteSolution, error_between
 from .routes import Route
 from .scene import Scene
 from .solution import Solution
 
 __all__ = ["solve_half"]
+
+
+def _regime(scene: Scene, kind: str, **kw) -> Solution:
+    """One regime of the half rod (:func:`capstan_ocp.regime_solve.solve_regime`), with the sign
+    conditions as the route's call has them: margins, or inequality constraints of the NLP
+    (``solve_route(..., sign_conditions="nlp")``, :func:`capstan_ocp.route_regime_solve.nlp_form`;
+    every solve is then IPOPT's)."""
+    return solve_regime(scene, kind, sign_conditions="nlp" if nlp_form() else "margins", **kw)
 
 
 def _next_kind(sol: Solution) -> str | None:
@@ -64,7 +73,7 @@ def _select(route: Route, scene: Scene, kind: str, solve_kind) -> tuple:
     NoEquilibriumError
         Where neither regime holds, in the route's words (:func:`capstan_ocp.route_select.select`).
     """
-    tried, crossed = [], True
+    tried, crossed, refused = [], True, []
     while True:
         sol, coarse = solve_kind(kind)
         if sol.admissible:
@@ -77,18 +86,36 @@ def _select(route: Route, scene: Scene, kind: str, solve_kind) -> tuple:
                     return point, rung, len(tried) + 1
             return sol, coarse, len(tried)
         tried.append(kind)
-        failing = whole_rod(route, sol).failing
+        refused.append(whole_rod(route, sol))
+        failing = refused[-1].failing
         crossed = crossed and "self_contact" in failing
         nxt = _next_kind(sol)
         if nxt is None or nxt in tried:
             # Every regime's rod crossing itself is that edge of the model (route_starts.cold_solve's words).
             why = ("the rod would touch itself, and self-contact is not modelled" if crossed else
                    f"with the contacts ({kind}) the rod has {plain_margins(failing)}")
-            raise NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {scene.f0:.4g}: {why}.",
+            exc = NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {scene.f0:.4g}: {why}.",
                                      detail=f"route at f0 = {scene.f0:.6g} (the half rod): kinds ('{kind}',) fail "
                                             f"{', '.join(failing)} (tried {', '.join(tried)}; symmetric equilibria only: half=False "
                                             f"searches the whole rod)")
+            exc.refused_all = tuple(refused)  # (for a caller's words: capstan_ocp.refusals.route_refusal)
+            raise exc
         kind = nxt
+
+
+def _refuse_unless(route: Route, half: Solution, contact: str) -> None:
+    """Refuse a forced regime's solution unless it is admissible and of that regime (the route's words,
+    :func:`capstan_ocp.route_solver.solve_route`'s ``contact``; ``exc.refused`` is the whole rod's)."""
+    if half.admissible and half.regime == contact:
+        return
+    whole = whole_rod(route, half)
+    failing = whole.failing if not half.admissible else [f"the contacts ({half.regime})"]
+    exc = NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {half.f0:.4g} with the contacts forced "
+                             f"({contact}): the rod has {plain_margins(failing)}.",
+                             detail=f"route at f0 = {half.f0:.6g} (the half rod): forced kinds ('{contact}',) fail "
+                                    f"{', '.join(failing)}")
+    exc.refused = whole
+    raise exc
 
 
 def _two_rungs(scene: Scene, kind: str, mesh: Mesh, ipopt: bool) -> tuple:
@@ -96,12 +123,12 @@ def _two_rungs(scene: Scene, kind: str, mesh: Mesh, ipopt: bool) -> tuple:
     Newton's method on ``mesh`` from that answer (IPOPT where it fails, or alone under ``ipopt``);
     ``(fine, coarse)``, coarse None where there was one rung (IPOPT on ``mesh``)."""
     if min(mesh.arm, mesh.arc) < 2:
-        return solve_regime(scene, kind, mesh=mesh, method="ipopt"), None
+        return _regime(scene, kind, mesh=mesh, method="ipopt"), None
     try:
-        coarse = solve_regime(scene, kind, mesh=mesh.coarsened(), method="ipopt")
+        coarse = _regime(scene, kind, mesh=mesh.coarsened(), method="ipopt")
     except ConvergenceError:
-        return solve_regime(scene, kind, mesh=mesh, method="ipopt"), None
-    return solve_regime(scene, kind, mesh=mesh, guess=coarse, method="ipopt" if ipopt else "auto"), coarse
+        return _regime(scene, kind, mesh=mesh, method="ipopt"), None
+    return _regime(scene, kind, mesh=mesh, guess=coarse, method="ipopt" if ipopt else "auto"), coarse
 
 
 def _stats(half: Solution, rounds: int, start: str, coarse: Solution | None) -> dict:
@@ -123,7 +150,7 @@ def _estimate(route: Route, sol: HalfRodSolution, method: str) -> dict:
     half, mesh = sol.half, sol.mesh
     for other in ((mesh.coarsened(), mesh.refined()) if min(mesh.arm, mesh.arc) >= 2 else (mesh.refined(),)):
         try:
-            second = solve_regime(half.scene, half.regime, mesh=other, guess=half, method=method)
+            second = _regime(half.scene, half.regime, mesh=other, guess=half, method=method)
         except ConvergenceError:
             continue
         sol.stats["error_method"] = f"compared with {other} (the half rod)"
@@ -143,7 +170,7 @@ def _to_tolerance(route: Route, sol: HalfRodSolution, tol: float, method: str) -
 
         def warm(kind, mesh=mesh, last=last, scene=scene):
             if kind == last.regime:
-                return solve_regime(scene, kind, mesh=mesh, guess=last, method=method), None
+                return _regime(scene, kind, mesh=mesh, guess=last, method=method), None
             return _two_rungs(scene, kind, mesh, method == "ipopt")
 
         half, _, rounds = _select(route, scene, last.regime, warm)
@@ -163,7 +190,7 @@ def _to_tolerance(route: Route, sol: HalfRodSolution, tol: float, method: str) -
 
 
 def solve_half(route: Route, scene: Scene, mesh: Mesh, error: bool, tol: float | None,
-               guess: RouteSolution | None, ipopt: bool) -> HalfRodSolution:
+               guess: RouteSolution | None, ipopt: bool, contact: str | None = None) -> HalfRodSolution:
     """A route that has a half rod, solved on it at the scene's load (:mod:`capstan_ocp.half_rod_solve`).
 
     Parameters
@@ -181,6 +208,9 @@ def solve_half(route: Route, scene: Scene, mesh: Mesh, error: bool, tol: float |
         A half rod's answer is a warm start (Newton first); a whole rod's gives the first regime.
     ipopt : bool
         Every solve by IPOPT (``method="ipopt"``).
+    contact : {"point", "arc"}, optional
+        That regime forced (``solve_route(..., contact=...)``): solved alone and refused, never
+        replaced, where a sign condition fails (``exc.refused``, the whole rod's solution).
 
     Returns
     -------
@@ -199,16 +229,23 @@ def solve_half(route: Route, scene: Scene, mesh: Mesh, error: bool, tol: float |
 
     def solve_kind(kind):
         if warm is not None and kind == warm.regime:
-            return solve_regime(scene, kind, mesh=mesh, guess=warm, method=method), None
+            return _regime(scene, kind, mesh=mesh, guess=warm, method=method), None
         return _two_rungs(scene, kind, mesh, ipopt)
 
-    half, coarse, rounds = _select(route, scene, first, solve_kind)
+    if contact is None:
+        half, coarse, rounds = _select(route, scene, first, solve_kind)
+    else:
+        (half, coarse), rounds = solve_kind(contact), 0
+        _refuse_unless(route, half, contact)
     start = f"half rod, {half.regime}" + (" (from the guess)" if warm is not None else "")
     sol = whole_rod(route, half, _stats(half, rounds, start, coarse))
     if coarse is not None:
         sol.coarse = whole_rod(route, coarse, _stats(coarse, 0, start, None))
     if tol is not None:
-        return _to_tolerance(route, sol, tol, method)
+        fine = _to_tolerance(route, sol, tol, method)
+        if contact is not None:
+            _refuse_unless(route, fine.half, contact)  # (the ladder's active set may have changed it)
+        return fine
     if error and sol.coarse is not None:
         sol.error = error_between(sol, sol.coarse)
         sol.stats["error_method"] = f"compared with {sol.coarse.mesh} (the cold start's rung, the half rod)"

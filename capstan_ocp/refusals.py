@@ -1,9 +1,10 @@
 """The words of a refusal: one sentence naming the edge of the model, the solver's reasons as its detail.
 
 A load below the small-load edge of the sliding point branch is refused before any solve
-(:func:`refuse_below_the_edge`). Otherwise the cylinder's selection
-(:mod:`capstan_ocp.cylinder_select`) refuses with :func:`refusal`, which names the edge that its
-solutions and reasons show (:func:`edge_of`), or else the violated conditions in words.
+(:func:`refuse_below_the_edge`), and so is a forced arc below f0* (:func:`refuse_a_shrinking_arc`).
+Otherwise :func:`capstan_ocp.solve` words the one-pulley route's refusal (:func:`route_refusal`,
+:func:`forced_refusal`) with :func:`refusal`, which names the edge that the route's inadmissible
+solutions show (:func:`edge_of`), or else the violated conditions in words.
 """
 from __future__ import annotations
 

@@ -6,9 +6,9 @@ warm step, IPOPT if it fails or its answer is inadmissible); the result may be i
 is judged by its margins. :func:`estimate_error` solves the same regime again on the nested
 coarser mesh; :func:`cached_transition` solves the transition problem (f0 unknown, the
 curvature bound active) once per scene; :func:`arc_at_transition` builds the arc of zero length
-at f0*. The regime's selection, which calls these, is :mod:`capstan_ocp.cylinder_select`'s,
-and their solves on nested meshes (the cold start's two rungs, the ``tol`` ladder)
-:mod:`capstan_ocp.cylinder_rungs`'.
+at f0*. Its users: the route's half rod (:mod:`capstan_ocp.half_rod_solve`, the static scene's
+regimes), the sweeps' stepper (:mod:`capstan_ocp.continuation`), the fit, and
+:func:`capstan_ocp.transition_force`.
 """
 from __future__ import annotations
 

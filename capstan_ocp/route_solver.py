@@ -33,7 +33,7 @@ from .route_continuation import continuation_step
 from .route_forced import forced_kinds, forced_solve
 from .route_ladder import LADDER_LEVELS, to_tolerance
 from .route_paths import end_arms, path_of
-from .route_regime_solve import chosen_solvers, error_estimate, ipopt_only, nlp_form, route_transition
+from .route_regime_solve import chosen_solvers, error_estimate, ipopt_only, route_transition
 from .route_results import RouteContact, RouteSolution
 from .route_select import select
 from .route_starts import (LOADING_STARTS, SEARCHED, cold_solve, found_by, tested_words, two_equilibria_possible,
@@ -189,8 +189,8 @@ def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, e
         as inequality constraints (slower; the independent check of the margins,
         :func:`capstan_ocp.route_regime_solve.chosen_solvers`).
     half : bool, optional
-        Solve on the half rod (with the regime selected and the sign conditions as margins; a
-        ``contact`` or ``sign_conditions="nlp"`` take the whole rod): the default (None) where the route has one, one frictionless pulley
+        Solve on the half rod (with ``contact`` and ``sign_conditions`` as on the whole rod): the
+        default (None) where the route has one, one frictionless pulley
         (:func:`capstan_ocp.half_rod.half_frame`, the cylinder's ``ell > pi R``), and the whole rod
         elsewhere, or where the half rod's solve does not converge (its refusal stands: no
         admissible symmetric equilibrium, as ``co.solve`` refuses a static scene). The answer describes the whole rod
@@ -279,14 +279,7 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
             raise ValueError(f"tol must be in (0, 1) (relative accuracy of fl/f0 and the contact arclengths), "
                              f"got {tol}")
     _refuse_below_the_edge(route, f0, xi, ell, extensible)
-    # The half rod takes the regime selected, with the sign conditions as margins (its regimes are the
-    # cylinder's static ones): a forced contact, or the conditions as constraints, take the whole rod.
-    whole = kinds is not None or nlp_form()
-    if whole and half:
-        raise ValueError("half=True takes the regime selected and sign_conditions='margins'; give half=None or False "
-                         "with contact= or sign_conditions='nlp'")
-    sol, failed = (None, None) if whole else _on_the_half_rod(route, f0, xi, ell, extensible, mesh, error, tol, guess,
-                                                              half)
+    sol, failed = _on_the_half_rod(route, f0, xi, ell, extensible, mesh, error, tol, guess, half, kinds)
     if sol is not None:
         pass  # (its error estimate and ladder are the half rod's)
     elif kinds is not None:
@@ -354,7 +347,7 @@ def _forced(route, string, kinds, f0, xi, ell, mesh, extensible, guess, tol) -> 
     return sol
 
 
-def _on_the_half_rod(route, f0, xi, ell, extensible, mesh, error, tol, guess, half) -> tuple:
+def _on_the_half_rod(route, f0, xi, ell, extensible, mesh, error, tol, guess, half, kinds=None) -> tuple:
     """``(the answer solved on the half rod, None)`` where ``half`` asks for it or leaves it to the
     route's symmetry (:func:`capstan_ocp.half_rod.half_scene`); ``(None, None)`` where the whole rod is
     solved; ``(None, why)`` where the half rod's solve failed to converge and ``half`` is None. A
@@ -375,7 +368,7 @@ def _on_the_half_rod(route, f0, xi, ell, extensible, mesh, error, tol, guess, ha
                              "has none, give half=None or False")
         return None, None
     try:
-        return solve_half(route, scene, mesh, error, tol, guess, ipopt_only()), None
+        return solve_half(route, scene, mesh, error, tol, guess, ipopt_only(), None if kinds is None else kinds[0]), None
     except ConvergenceError as exc:  # (a failed solve proves nothing: the whole rod is tried)
         if half:
             raise

@@ -1,15 +1,14 @@
 """The cylinder's entry points: :func:`solve` at one load, and the transition force :func:`transition_force`.
 
-Every sliding scene, its regime selected or forced (``contact=``), cold or from a ``guess``, with
+Every scene, its regime selected or forced (``contact=``), cold or from a ``guess``, with
 the sign conditions as margins or as NLP constraints, under either ``method``, is solved as a
 one-pulley route (:mod:`capstan_ocp.cylinder_as_route`, :func:`capstan_ocp.solve_route`): the
 route's selection picks the regime (or solves the forced one), its error estimate and its
 ``tol`` ladder are the answer's, and its answer is carried to the cylinder's parameters. A forced
 regime that fails a sign condition is refused in the cylinder's words (:mod:`capstan_ocp.refusals`),
 never replaced, and so is a load the route refuses (the edge of the model its solutions show).
-The static scene with its regime selected is the route's half rod; the cylinder's own selection
-(:mod:`capstan_ocp.cylinder_select`) serves a static scene with a regime forced or the sign
-conditions as NLP constraints, and is asked before a static load is refused. One regime's solve is
+The static scene is the route's half rod (:mod:`capstan_ocp.half_rod_solve`). Since 0.10 the
+cylinder has no selection of its own. One regime's solve is
 :mod:`capstan_ocp.regime_solve`, the continuation stepper of the sweeps
 :mod:`capstan_ocp.continuation`. :func:`solve` itself checks its arguments, refuses a load below
 the small-load edge (and a forced arc below f0*, where its branch has a negative wrap) before any
@@ -34,9 +33,9 @@ import warnings
 
 import numpy as np
 
-from .cylinder_as_route import as_a_route, by_the_route_driver
-from .cylinder_select import by_the_cylinder, continue_from_transition
-from .errors import (STRAIN_LIMIT, MultipleEquilibriaWarning, NoEquilibriumError, ToleranceNotReached, detail_of,
+from .continuation import continue_from_transition
+from .cylinder_as_route import by_the_route_driver
+from .errors import (STRAIN_LIMIT, MultipleEquilibriaWarning, NoEquilibriumError, ToleranceNotReached,
                      plain_margins, strain_warning)
 # (STRAIN_LIMIT: the limit of both drivers' StrainWarning, kept importable as solver.STRAIN_LIMIT; and
 # ToleranceNotReached, as before)
@@ -45,8 +44,8 @@ from .refusals import SELECT_MESH, forced_refusal, refuse_a_shrinking_arc, refus
 from .regime_solve import (DEFAULT_MESH, arc_at_transition, cached_transition, estimate_error, finish_solution,
                            nlp_scalars, solve_regime)
 # (the one-regime solve: solve_regime, estimate_error, cached_transition, arc_at_transition, finish_solution,
-# nlp_scalars and DEFAULT_MESH live in regime_solve.py; SELECT_MESH and continue_from_transition in
-# cylinder_select.py; importable from here as before)
+# nlp_scalars and DEFAULT_MESH live in regime_solve.py, SELECT_MESH in refusals.py and
+# continue_from_transition in continuation.py; importable from here as before)
 from .route_starts import found_by, tested_words
 from .scene import METHODS, Scene, check_method
 from .solution import Solution
@@ -238,23 +237,14 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     refuse_below_the_edge(scene)
     if contact == "arc" and guess is None:
         refuse_a_shrinking_arc(scene)
-    route_failure = None
-    if as_a_route(scene, contact, sign_conditions):
-        found, route_failure = by_the_route_driver(scene, mesh, error, tol, method, alternatives, contact, guess,
-                                                   sign_conditions)
-        if found is not None:
-            return _warned(_kept(found, alternatives), stability)
-        if isinstance(route_failure, ToleranceNotReached):
-            raise route_failure  # the load's regime converged; only the accuracy asked for is out of reach
-        if contact is not None:  # a forced regime is refused, never replaced
-            raise forced_refusal(scene, contact, getattr(route_failure, "refused", None), route_failure)
-        if not scene.static:  # the route's starts are every start a sliding load has
-            raise route_refusal(scene, route_failure)
-    sol = by_the_cylinder(scene, mesh, guess, None if not scene.static else contact, error, tol, method,
-                          sign_conditions, route_failure)
-    if route_failure is not None:  # the route refused what the cylinder's own starts found
-        sol.stats["route_failure"] = detail_of(route_failure)
-    return _warned(_kept(sol, alternatives), stability)
+    found, failure = by_the_route_driver(scene, mesh, error, tol, method, alternatives, contact, guess, sign_conditions)
+    if found is not None:
+        return _warned(_kept(found, alternatives), stability)
+    if isinstance(failure, ToleranceNotReached):
+        raise failure  # the load's regime converged; only the accuracy asked for is out of reach
+    if contact is not None:  # a forced regime is refused, never replaced
+        raise forced_refusal(scene, contact, getattr(failure, "refused", None), failure)
+    raise route_refusal(scene, failure)  # the route's starts are every start a load has
 
 
 def _kept(sol: Solution, alternatives: bool) -> Solution:

@@ -147,13 +147,14 @@ def test_a_refusal_says_which_edge_of_the_model_it_is(args, kw, edge, detail):
 
 def test_the_sentence_of_a_refusal_with_no_known_edge_names_the_margins_in_words(monkeypatch):
     """A refusal whose edge is not known says what the solutions found violate, in words."""
-    from capstan_ocp import cylinder_select
+    from capstan_ocp import refusals
 
-    monkeypatch.setattr(cylinder_select, "edge_of", lambda *args, **kwargs: None)
+    monkeypatch.setattr(refusals, "edge_of", lambda *args, **kwargs: None)
     with pytest.raises(co.NoEquilibriumError) as exc:
         co.solve(2e-2, 5.0, 0.0, phi=240 * math.pi / 180)
-    assert str(exc.value).endswith(": every solution found has a rod that crosses itself, an arm curved into the "
-                                   "cylinder, an arm inside the cylinder.")
+    # (The route's half rod solves the arc its transition estimate says, which only crosses itself: no
+    # contact change mends that. 0.9's cylinder selection also tried the point, curved into the cylinder.)
+    assert str(exc.value).endswith(": every solution found has a rod that crosses itself.")
     assert not SOLVER_WORDS.search(str(exc.value))
 
 
