@@ -21,7 +21,8 @@ __version__ = "0.10.0"
 #: needs neither the fits, nor the sweeps' process pools, nor the SI helpers.
 _LAZY = {
     "belts": ("BELTS", "Belt", "BeltScene"),
-    "drive_bending": ("BendingDriveSolution", "solve_drive", "sweep_drive_bending"),
+    "drive_bending": ("BendingDriveSolution", "solve_drive"),
+    "drive_bending_sweep": ("sweep_drive_bending",),
     "drive_string": ("DriveSolution", "string_drive"),
     "drive_sweeps": ("DriveSweep", "sweep_drive"),
     "drive_units": ("DriveSIResult", "drive_si"),
@@ -69,7 +70,8 @@ def __dir__():
 
 if TYPE_CHECKING:  # for type checkers and the API reference (static analysis sees the names)
     from .belts import BELTS, Belt, BeltScene
-    from .drive_bending import BendingDriveSolution, solve_drive, sweep_drive_bending
+    from .drive_bending import BendingDriveSolution, solve_drive
+    from .drive_bending_sweep import sweep_drive_bending
     from .drive_string import DriveSolution, string_drive
     from .drive_sweeps import DriveSweep, sweep_drive
     from .drive_units import DriveSIResult, drive_si

@@ -1,12 +1,12 @@
-"""Pictures of a belt drive in the string limit: the drive to scale (:func:`plot_drive`), and the
-creep curve of a torque sweep (:func:`plot_drive_sweep`).
+"""Pictures of a belt drive: the drive to scale, in the string limit (:func:`plot_drive`) and with
+bending (:func:`plot_bending_drive`), and the creep curve of a torque sweep (:func:`plot_drive_sweep`).
 
 The drive is drawn from its :class:`capstan_ocp.DriveSolution`: each pulley a circle of its
 diameter, the belt's centre line on the contact radius ``R_i = (1 + d_i) / 2`` (thicknesses H),
 every span a straight tangent with its tension, and on every pulley the adhesion arc (from the
 touch-down point) and the slip arc (up to the lift-off point) in two colours (docs/drives.md,
 (2)). The shaft loads, the belt's force on each pulley (7), are arrows from the centres.
-Neither function imports the drive modules: they read the solution's fields.
+No function here imports the drive modules: they read the solution's fields.
 """
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ import numpy as np
 
 from .plot_parts import frame, new_axes
 
-__all__ = ["plot_drive", "plot_drive_sweep", "plot_drive_column", "ADHESION", "SLIP"]
+__all__ = ["plot_drive", "plot_drive_sweep", "plot_drive_column", "plot_bending_drive", "ADHESION", "SLIP"]
 
 #: The colours of the two arcs on a pulley.
 ADHESION, SLIP = "tab:blue", "tab:red"
@@ -234,4 +234,54 @@ def plot_drive_column(res, y: str, ax=None):
     ax.legend(fontsize=8)
     ax.set_xlabel("driver torque / (EA H)")
     ax.set_ylabel(name)
+    return ax
+
+
+def plot_bending_drive(sol, ax=None, string: bool = True):
+    """Draw a drive with bending to scale: pulleys, the elastica spans, each contact's arcs coloured.
+
+    Parameters
+    ----------
+    sol : BendingDriveSolution
+        A drive solved with bending (:func:`capstan_ocp.solve_drive`).
+    ax : matplotlib Axes, optional
+        Where to draw (default: a new Figure's).
+    string : bool, optional
+        Also draw creep theory's loop (straight spans, the string's wraps) dashed grey, to show
+        the contacts' shrinkage.
+
+    Returns
+    -------
+    matplotlib Axes
+        Lengths in thicknesses H, equal aspect: each pulley a circle of diameter d, the belt's
+        centre line (on the contact radius R in contact), the adhesion arc from the touch-down in
+        :data:`capstan_ocp.plot_drives.ADHESION`, the slip arc to the lift-off in ``SLIP``.
+    """
+    from matplotlib.patches import Circle
+
+    if ax is None:
+        ax = new_axes(figsize=(8.0, 5.6))
+    drive, pts = sol.drive, []
+    for p in drive.pulleys:
+        ax.add_patch(Circle(p.center, p.d / 2, fill=False, color="0.4", lw=1))
+        pts += [np.asarray(p.center) + p.d / 2 * np.array(v) for v in ((1, 0), (-1, 0), (0, 1), (0, -1))]
+    if string:
+        loop = drive.loop
+        for j in range(len(drive.pulleys)):
+            a, b = loop.liftoff[j], loop.touchdown[(j + 1) % len(drive.pulleys)]
+            ax.plot([a[0], b[0]], [a[1], b[1]], "--", color="0.6", lw=0.8)
+    for j in range(len(sol.spans)):
+        x, y = sol.profile[f"x{j}"], sol.profile[f"y{j}"]
+        ax.plot(x, y, "-", color="k", lw=1.2)
+        pts += list(np.column_stack([x, y]))
+    for c in sol.contacts:
+        p = drive.pulleys[c.pulley]
+        for start, angle, color in ((c.touchdown, c.adhesion, ADHESION),
+                                    (c.touchdown - p.sigma * c.adhesion, c.slip, SLIP)):
+            if angle > 0:
+                a = start - p.sigma * np.linspace(0.0, angle, max(2, int(64 * angle)))
+                ax.plot(p.center[0] + p.R * np.cos(a), p.center[1] + p.R * np.sin(a), "-", color=color, lw=3)
+    frame(ax, np.array(pts), float(np.ptp(np.array(pts), axis=0).max()))
+    ax.set_title(f"belt drive with bending, xi = {sol.xi:.4g}: adhesion (blue) and slip (red) arcs; "
+                 f"dashed: the string", fontsize=9)
     return ax

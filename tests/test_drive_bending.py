@@ -14,7 +14,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import capstan_ocp as co
-from capstan_ocp.drive_bending import solve_drive, sweep_drive_bending
+from capstan_ocp.drive_bending import solve_drive
+from capstan_ocp.drive_bending_sweep import sweep_drive_bending
 from capstan_ocp.errors import NoEquilibriumError
 
 T0 = 1e-3

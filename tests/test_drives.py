@@ -462,7 +462,9 @@ def test_a_pulley_torque_is_checked_and_a_route_refuses_one():
 def test_the_drive_modules_sit_on_top_of_the_routes():
     """drives imports routes (and scene, files), drive_string imports drives (and errors, and the
     picture in its plot method, which imports neither back); nothing else in the package imports
-    either but the drive's own tools on top of them (no circle can pass through them)."""
+    either but the drive's own tools on top of them (no circle can pass through them). The four
+    modules of the drive with bending stand in one line, each importing only those below it, and
+    only the CLI imports them from outside."""
     root = pathlib.Path(co.__file__).parent
 
     def imported(path):
@@ -475,8 +477,17 @@ def test_the_drive_modules_sit_on_top_of_the_routes():
     assert imported(root / "drives.py") <= {"routes", "scene", "files"}
     assert imported(root / "drive_string.py") <= {"drives", "errors", "plot_drives"}
     assert imported(root / "plot_drives.py") <= {"plot_parts", "label_placer"}
+    # The drive with bending, bottom to top: its system, its path along the load, its results and
+    # solve, its sweep; each imports only those below it (and nothing of the drives imports it).
+    bending = ("drive_bending_nlp", "drive_bending_path", "drive_bending", "drive_bending_sweep")
+    for k, name in enumerate(bending):
+        assert not imported(root / f"{name}.py") & set(bending[k:]), name
+    assert imported(root / "drive_bending_nlp.py") <= {"collocation", "errors", "layout", "phases"}
+    for path in root.glob("*.py"):
+        if path.stem not in (*bending, "__init__", "cli", "cli_sweeps"):
+            assert not imported(path) & set(bending), path.name
     # imported by none of drives, drive_string, plot_drives:
-    on_top = ("drive_sweeps.py", "drive_units.py", "drive_bending.py", "cli.py")
+    on_top = ("drive_sweeps.py", "drive_units.py", *(f"{name}.py" for name in bending), "cli.py")
     for path in root.glob("*.py"):
         if path.name not in ("drives.py", "drive_string.py", "__init__.py", *on_top):
             assert not imported(path) & {"drives", "drive_string"}, path.name

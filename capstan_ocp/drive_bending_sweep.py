@@ -1,0 +1,111 @@
+"""A belt drive with bending along its load torques, to gross slip: :func:`sweep_drive_bending`.
+
+One continuation (:func:`capstan_ocp.drive_bending_path.march`) through the factors on the load
+torques, its states tabled as :class:`capstan_ocp.DriveSweep` (docs/drives.md, "With bending").
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import replace
+
+import numpy as np
+
+from .drive_bending import bending_result
+from .drive_bending_nlp import loop_parameters
+from .drive_bending_path import locate_gross_slip, march, refuse_frictionless, start_at_zero_torque
+from .drive_sweeps import DriveSweep, drive_columns, scaled_drive
+from .drives import BeltDrive
+from .errors import NoEquilibriumError
+
+__all__ = ["sweep_drive_bending"]
+
+
+def sweep_drive_bending(drive: BeltDrive, factors, xi: float = 1 / 12, mesh: int = 48,
+                        limit: bool = True):
+    """The drive with bending along its load, every load torque scaled by each factor, up to gross slip.
+
+    One continuation (:func:`solve_drive`'s) from zero torque through the factors in order; where
+    a factor is past gross slip the sweep locates ``lambda*`` directly (B13) and, with ``limit``,
+    ends with that state. The table is :class:`capstan_ocp.DriveSweep`'s (its ``solutions`` are
+    :class:`BendingDriveSolution`, its ``wraps`` the contacts' at the first factor, which shrink a
+    little as the spans tighten).
+
+    Parameters
+    ----------
+    drive : BeltDrive
+        At least one pulley with a load torque.
+    factors : array_like, shape (n,)
+        Factors on the load torques, finite, ``>= 0`` and increasing.
+    xi, mesh
+        As for :func:`solve_drive`.
+    limit : bool, optional
+        End with the gross-slip state when the factors reach past it (default True).
+
+    Returns
+    -------
+    DriveSweep
+
+    Raises
+    ------
+    ValueError
+        Naming ``drive``, ``factors``, ``xi`` or ``mesh``.
+    NoEquilibriumError
+        If not even the first factor holds.
+    """
+    t0 = time.perf_counter()
+
+    f = np.asarray(factors, dtype=float).ravel()
+    if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f < 0) or np.any(np.diff(f) <= 0):
+        raise ValueError(f"factors must be a non-empty increasing sequence of finite numbers >= 0 (factors on the "
+                         f"load torques), got {np.asarray(factors).tolist()!r}")
+    if isinstance(drive, BeltDrive) and not any(q.torque != 0 for q in drive.pulleys):
+        raise ValueError("drive: no pulley carries a load torque, so there is nothing to sweep")
+    if not isinstance(drive, BeltDrive):
+        raise ValueError(f"drive must be a capstan_ocp.BeltDrive, got {type(drive).__name__}")
+    if not (isinstance(xi, (int, float)) and math.isfinite(xi) and xi > 0):
+        raise ValueError(f"xi must be a finite number > 0 (I / (A H^2); 1/12 for a rectangle), got {xi!r}")
+    if isinstance(mesh, bool) or not isinstance(mesh, int) or mesh < 8 or mesh % 2:
+        raise ValueError(f"mesh must be an even integer >= 8 (Radau intervals per span), got {mesh!r}")
+    T0 = drive.pretension if drive.length is None else drive.loop.length / drive.length - 1.0
+    if not T0 > 0:
+        raise ValueError(f"drive: pretension must be > 0 for a drive with bending, got {T0}")
+    refuse_frictionless(drive)
+    w2 = drive.speed ** 2
+    ctx, w = start_at_zero_torque(drive, float(xi), mesh, T0 - w2 * (1 + T0))
+    lam, held, solutions, stopped, at_limit = 0.0, [], [], None, False
+    for x in f:
+        saved = (ctx["nlp"], ctx["st"], ctx["slip"].copy())
+        try:
+            w1, par = (w, loop_parameters(ctx["nlp"], drive, xi, ctx["L0"], ctx["T0"], 1.0, 0.0, ctx["slip"], ctx["ls"],
+                                  ctx["ks"])) if x == 0 else march(ctx, w, lam, float(x), 2)
+        except NoEquilibriumError as exc:  # past gross slip: back to the last state that held
+            ctx["nlp"], ctx["st"] = saved[:2]
+            ctx["slip"][:] = saved[2]
+            stopped = str(exc)
+            break
+        w, lam = w1, float(x)
+        held.append(lam)
+        solutions.append(bending_result(drive, xi, ctx["nlp"], w, par, ctx["st"], ctx["L0"]))
+    if not solutions:
+        raise NoEquilibriumError(f"sweep_drive_bending: not even the first factor holds: {stopped}")
+    beyond = f[len(held):]
+    factor, first, wg, gpar = locate_gross_slip(ctx, w, solutions[-1])
+    end = bending_result(drive, xi, ctx["nlp"], wg, gpar, ctx["st"], ctx["L0"])
+    if beyond.size and limit:
+        held.append(factor)
+        solutions.append(end)
+        at_limit = True
+    max_torque = end.driver_torque  # (the driver's torque at lambda*)
+    solutions = [replace(s, max_factor=factor, max_torque=max_torque, slips_first=first) for s in solutions]
+    if beyond.size:
+        stopped = (f"gross slip at {factor:.6g} times the loads (driver torque {max_torque:.6g} EA H): pulley "
+                   f"{first}'s contact slides; {beyond.size} factor{'s' * (beyond.size != 1)} from "
+                   f"{beyond[0]:.6g} not solved")
+
+    k = len(solutions)
+    return DriveSweep("factor", np.array(held, dtype=float), [scaled_drive(drive, x) for x in held], tuple(solutions),
+                      [""] * k, np.full(k, np.nan), stats={"wall_time": time.perf_counter() - t0}, details=[""] * k,
+                      columns=drive_columns(len(drive.pulleys)), drive=drive, max_factor=float(factor),
+                      max_torque=float(max_torque), slips_first=int(first), at_limit=at_limit,
+                      skipped=np.asarray(beyond, dtype=float), stopped=stopped)
