@@ -164,10 +164,12 @@ class BendingDriveSolution:
     string : DriveSolution
         Creep theory on the same drive (:func:`capstan_ocp.string_drive`), for comparison.
     max_factor : float or None
-        ``lambda*`` (B13): the factor on every load torque at which the first adhesion arc
-        vanishes (gross slip); None when not computed (``limit=False``) or no pulley has a torque.
+        ``lambda*`` (B13): the factor on the pulleys' torques (:attr:`BeltDrive.factor`) at which
+        the first adhesion arc vanishes (gross slip), whatever factor the drive runs at; None when
+        not computed (``limit=False``) or no pulley has a torque.
     max_torque : float or None
-        The driver's torque there, EA H.
+        The driver's torque there, EA H: of the gross-slip state itself (with bending the torques
+        are not quite linear in the load).
     slips_first : int or None
         The pulley whose adhesion arc vanishes at ``lambda*``.
     """
@@ -340,13 +342,15 @@ def _difference(a, b, T0) -> float:
 
 def _solve(drive, xi, mesh, steps, T0, limit=False):
     ctx, w = start_at_zero_torque(drive, xi, mesh, T0)
-    # (2) along the load torques, lam from 0 to 1.
-    w, par = march(ctx, w, 0.0, 1.0, steps)
+    # (2) along the load torques, lam from 0 to the drive's factor.
+    w, par = march(ctx, w, 0.0, drive.factor, steps)
     nlp, st = ctx["nlp"], ctx["st"]  # (an idler's point may have become an arc on the way)
     sol = bending_result(drive, xi, nlp, w, par, st, ctx["L0"])
     if limit and any(q.torque != 0 for q in drive.pulleys):
-        factor, first, _, _ = locate_gross_slip(ctx, w, sol)
-        sol = replace(sol, max_factor=factor, max_torque=factor * sol.driver_torque, slips_first=first)
+        factor, first, wg, gpar = locate_gross_slip(ctx, w, sol)
+        # The driver's torque at gross slip, of that state (not linear in the factor with bending).
+        top = -float(ctx["nlp"].values(wg, gpar)[f"Q{drive.driver}"])
+        sol = replace(sol, max_factor=factor, max_torque=top, slips_first=first)
     return sol
 
 

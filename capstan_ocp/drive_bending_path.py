@@ -96,6 +96,7 @@ def march(ctx, w, lam, target, steps, check=True):
     """
     nlp, st, slip, N = ctx["nlp"], ctx["st"], ctx["slip"], len(ctx["st"].signs)
     step = (target - lam) / steps
+    par = loop_parameters(nlp, ctx["drive"], ctx["xi"], ctx["L0"], ctx["T0"], 1.0, lam, slip, ctx["ls"], ctx["ks"])
     while (target - lam) * step > 0:
         nxt = target if abs(target - lam) <= abs(step) * (1 + 1e-12) else lam + step
         for _switch in range(2 * N + 1):
@@ -157,15 +158,16 @@ def _point_to_arc(ctx, w, par, i):
 def locate_gross_slip(ctx, w, sol):
     """(B13) The factor lam* on the load torques at gross slip, and the pulley that slips first.
 
-    March past lam = 1 toward creep theory's lam* (halving the step) until one more step would
+    March past the drive's factor (``sol.drive.factor``, where ``w`` is solved) toward creep theory's
+    lam* (halving the step) until one more step would
     exhaust a pulley (:func:`_exhaustion` < 0) or fail; take the pulley nearest to exhaustion; solve
     for lam with its exhaustion = 0 (``gross``); check every other margin there.
     """
     nlp, st, drive = ctx["nlp"], ctx["st"], ctx["drive"]
     string_factor = sol.string.max_factor if sol.string is not None and sol.string.max_factor else 2.0
-    lam = 1.0
+    lam = float(sol.drive.factor)
     par = loop_parameters(nlp, drive, ctx["xi"], ctx["L0"], ctx["T0"], 1.0, lam, ctx["slip"], ctx["ls"], ctx["ks"])
-    step = max(string_factor - 1.0, 0.05) / 4
+    step = max(string_factor - lam, 0.05) / 4
     while step > 1e-3:
         saved = ctx["slip"].copy()
         try:

@@ -14,7 +14,7 @@ import numpy as np
 from .drive_bending import bending_result
 from .drive_bending_nlp import loop_parameters
 from .drive_bending_path import locate_gross_slip, march, refuse_frictionless, start_at_zero_torque
-from .drive_sweeps import DriveSweep, drive_columns, scaled_drive
+from .drive_sweeps import DriveSweep, drive_columns
 from .drives import BeltDrive
 from .errors import NoEquilibriumError
 
@@ -25,20 +25,22 @@ def sweep_drive_bending(drive: BeltDrive, factors, xi: float = 1 / 12, mesh: int
                         limit: bool = True):
     """The drive with bending along its load, every load torque scaled by each factor, up to gross slip.
 
-    One continuation (:func:`solve_drive`'s) from zero torque through the factors in order; where
+    One continuation (:func:`capstan_ocp.solve_drive`'s) from zero torque through the factors in order; where
     a factor is past gross slip the sweep locates ``lambda*`` directly (B13) and, with ``limit``,
     ends with that state. The table is :class:`capstan_ocp.DriveSweep`'s (its ``solutions`` are
-    :class:`BendingDriveSolution`, its ``wraps`` the contacts' at the first factor, which shrink a
+    :class:`capstan_ocp.BendingDriveSolution`, its ``wraps`` the contacts' at the first factor, which shrink a
     little as the spans tighten).
 
     Parameters
     ----------
     drive : BeltDrive
-        At least one pulley with a load torque.
+        At least one pulley with a load torque (the torques at factor 1; the drive's own
+        :attr:`BeltDrive.factor` is not read, as in :func:`capstan_ocp.sweep_drive`).
     factors : array_like, shape (n,)
-        Factors on the load torques, finite, ``>= 0`` and increasing.
+        Factors on the pulleys' torques (the drive's :attr:`BeltDrive.factor` at each point),
+        finite, ``>= 0`` and increasing.
     xi, mesh
-        As for :func:`solve_drive`.
+        As for :func:`capstan_ocp.solve_drive`.
     limit : bool, optional
         End with the gross-slip state when the factors reach past it (default True).
 
@@ -86,12 +88,12 @@ def sweep_drive_bending(drive: BeltDrive, factors, xi: float = 1 / 12, mesh: int
             break
         w, lam = w1, float(x)
         held.append(lam)
-        solutions.append(bending_result(drive, xi, ctx["nlp"], w, par, ctx["st"], ctx["L0"]))
+        solutions.append(bending_result(replace(drive, factor=lam), xi, ctx["nlp"], w, par, ctx["st"], ctx["L0"]))
     if not solutions:
         raise NoEquilibriumError(f"sweep_drive_bending: not even the first factor holds: {stopped}")
     beyond = f[len(held):]
     factor, first, wg, gpar = locate_gross_slip(ctx, w, solutions[-1])
-    end = bending_result(drive, xi, ctx["nlp"], wg, gpar, ctx["st"], ctx["L0"])
+    end = bending_result(replace(drive, factor=factor), xi, ctx["nlp"], wg, gpar, ctx["st"], ctx["L0"])
     if beyond.size and limit:
         held.append(factor)
         solutions.append(end)
@@ -104,7 +106,7 @@ def sweep_drive_bending(drive: BeltDrive, factors, xi: float = 1 / 12, mesh: int
                    f"{beyond[0]:.6g} not solved")
 
     k = len(solutions)
-    return DriveSweep("factor", np.array(held, dtype=float), [scaled_drive(drive, x) for x in held], tuple(solutions),
+    return DriveSweep("factor", np.array(held, dtype=float), [s.drive for s in solutions], tuple(solutions),
                       [""] * k, np.full(k, np.nan), stats={"wall_time": time.perf_counter() - t0}, details=[""] * k,
                       columns=drive_columns(len(drive.pulleys)), drive=drive, max_factor=float(factor),
                       max_torque=float(max_torque), slips_first=int(first), at_limit=at_limit,

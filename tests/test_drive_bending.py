@@ -346,13 +346,17 @@ def test_gross_slip_is_located_directly_and_holds_just_below_it(ladder):
     """(B13), (B14): lambda* solves for the load factor at which the first pulley is exhausted (here the
     driver: its adhesion arc gone and its touch-down's friction at mu times its normal force). Just
     below it the drive holds, with the driver past its adhesion arc; just above it is refused. It is
-    below creep theory's lambda*, by the thick belt's 1.2%, nearly the same at xi / 16."""
+    below creep theory's lambda*, by the thick belt's 1.2%, nearly the same at xi / 16. The largest
+    torque is the driver's at lambda*, which with bending is not lambda* times its torque at the given
+    load (the lift-off's friction makes the torques not linear in the load), if nearly."""
     bent, fine_xi = ladder[0], ladder[2]
     string = co.string_drive(two_pulley())
     assert bent.slips_first == fine_xi.slips_first == string.slips_first == 0
     assert 0.98 * string.max_factor < bent.max_factor < fine_xi.max_factor < string.max_factor
-    assert bent.max_torque == pytest.approx(bent.max_factor * bent.driver_torque, rel=1e-12)
     q = two_pulley().pulleys[1].torque
+    top = solve_drive(two_pulley(torque=bent.max_factor * q * (1 - 1e-9)), xi=1 / 12, limit=False)
+    assert bent.max_torque == pytest.approx(top.driver_torque, rel=1e-8)
+    assert 1e-7 < abs(bent.max_torque / (bent.max_factor * bent.driver_torque) - 1) < 1e-4
     below = solve_drive(two_pulley(torque=0.99 * bent.max_factor * q), xi=1 / 12, limit=False)
     driver = below.contacts[0]
     assert driver.adhesion == 0 and 0 < driver.friction_touchdown < 0.3 * (driver.lambda_touchdown
@@ -409,11 +413,33 @@ def test_the_torque_sweep_follows_one_continuation_up_to_gross_slip(bent):
     res = sweep_drive_bending(two_pulley(), [0.0, 1.0, 2.0, 3.0, 5.0], xi=1 / 12)
     assert res.factors[:4].tolist() == [0.0, 1.0, 2.0, 3.0] and res.at_limit and res.skipped.tolist() == [5.0]
     assert res.max_factor == pytest.approx(bent.max_factor, rel=1e-9) == res.factors[-1]
+    assert res.max_torque == pytest.approx(bent.max_torque, rel=1e-9) == res.driver_torque[-1]
+    # each point's drive and creep theory beside it are at its own factor
+    assert [s.drive.factor for s in res.solutions] == res.factors.tolist()
+    assert res.solutions[2].string.driver_torque == pytest.approx(2 * bent.string.driver_torque, rel=1e-12)
     assert res.tensions[1] == pytest.approx(bent.tensions, rel=1e-9)
     assert np.all(np.diff(res.slip, axis=0) > 0) and np.all(np.diff(res.creep[:, 1]) > 0)
     assert res.solutions[-1].contacts[0].adhesion == 0 and "gross slip" in res.stopped
     with pytest.raises(ValueError, match="factors"):
         sweep_drive_bending(two_pulley(), [1.0, 0.5])
+
+
+def test_the_drives_factor_scales_its_loads(bent):
+    """BeltDrive.factor: the drive at factor 0.5 is the drive with half the load torque (to the
+    solver's accuracy), creep theory beside it at the same factor; the limit is on the pulleys'
+    torques and does not depend on the factor run at."""
+    half = solve_drive(replace(two_pulley(), factor=0.5), xi=1 / 12)
+    halved = solve_drive(two_pulley(torque=1e-2), xi=1 / 12, limit=False)
+    assert half.drive.factor == 0.5 and half.string.drive.factor == 0.5
+    assert half.tensions == pytest.approx(halved.tensions, rel=1e-9)
+    assert half.driver_torque == pytest.approx(halved.driver_torque, rel=1e-9)
+    assert half.driver_torque < 0.51 * bent.driver_torque
+    assert (half.max_factor, half.slips_first) == (pytest.approx(bent.max_factor, rel=1e-8), bent.slips_first)
+    assert half.max_torque == pytest.approx(bent.max_torque, rel=1e-8)
+    zero = solve_drive(replace(two_pulley(), factor=0.0), xi=1 / 12)
+    # (0 to the discretisation's error in a torque that is exactly 0, as SLIP_TOL allows for)
+    assert abs(zero.driver_torque) < 1e-7 * bent.driver_torque and all(c.slip < 1e-6 for c in zero.contacts)
+    assert zero.max_factor == pytest.approx(bent.max_factor, rel=1e-8)
 
 
 def test_the_picture_draws_each_arc_from_its_touchdown_to_its_liftoff_and_the_numbers_read_back(bent):
