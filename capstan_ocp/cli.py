@@ -15,7 +15,8 @@
     capstan-ocp route route.toml 0.02 [--xi 1/12] [--ell 400] [--tol 1e-8] [--json] [--plot route.png]
     capstan-ocp route-sweep route.toml --f0 1e-3 5e-2 --n 20 --out sweep.csv [--npz s.npz] [--plot s.png]
     capstan-ocp route-sweep route.toml --vary mu1 --range 0.1 0.4 --load 0.02 --n 10 [--json]
-    capstan-ocp drive drive.toml [--torque Q] [--json] [--plot drive.png]
+    capstan-ocp drive drive.toml [--torque Q] [--xi 1/12 | --string] [--json] [--plot drive.png]
+    capstan-ocp drive-sweep drive.toml [--xi 1/12 | --string] [--n 20] [--out s.csv] [--plot s.png]
     capstan-ocp figures [--out figures] [--quick]
 
 Angles (``--phi``) are radians, a fraction, or degrees with a ``deg``
@@ -39,7 +40,7 @@ import sys
 import warnings
 from pathlib import Path
 
-from .cli_files import CannotWrite, check_outputs, read_forces, route_file, write
+from .cli_files import CannotWrite, check_outputs, drive_file, read_forces, route_file, write
 from .cli_parser import build_parser, check_ignored, given_options, joined_negative_angles
 from .cli_sweeps import run_route_sweep, run_sweep
 from .errors import CapstanError, StrainWarning
@@ -117,17 +118,19 @@ def _route(args) -> str:
 
 
 def _drive_sweep(args) -> int:
-    """A drive of a TOML file along its load (:func:`capstan_ocp.sweep_drive`), the file's load torques
-    times evenly spaced factors, by default from 0 to the gross-slip factor; the table as CSV (stdout
-    or ``--out``) or JSON, the creep curve as ``--plot``. Factors past gross slip are reported on
+    """A drive of a TOML file along its load (:func:`capstan_ocp.sweep_drive`; with ``--xi`` or the
+    file's ``xi``, :func:`capstan_ocp.sweep_drive_bending`), the file's load torques times evenly
+    spaced factors, by default from 0 to creep theory's gross-slip factor (with bending, which slips
+    a little earlier, the table ends with its own gross-slip state); the table as CSV (stdout or
+    ``--out``) or JSON, the creep curve as ``--plot``. Factors past gross slip are reported on
     stderr, not solved."""
     import numpy as np
 
+    from .drive_bending_sweep import sweep_drive_bending
     from .drive_string import gross_slip
     from .drive_sweeps import sweep_drive
-    from .drives import BeltDrive
 
-    drive = BeltDrive.from_toml(args.file)
+    drive, xi = drive_file(args)
     if args.n < 2:
         raise ValueError(f"--n must be >= 2 (points of the sweep), got {args.n}")
     if args.factors is None:
@@ -139,14 +142,16 @@ def _drive_sweep(args) -> int:
         lo, hi = args.factors
         if not (math.isfinite(hi) and 0 <= lo < hi):
             raise ValueError(f"--factors must be 0 <= MIN < MAX (factors on the file's load torques), got {lo} {hi}")
-    res = sweep_drive(drive, np.linspace(lo, hi, args.n))
+    factors = np.linspace(lo, hi, args.n)
+    res = sweep_drive(drive, factors) if xi is None else sweep_drive_bending(drive, factors, xi=xi)
     if args.plot:
         fig = np.atleast_1d(res.plot())[0].figure
         write(args.plot, lambda p: fig.savefig(p, dpi=130, bbox_inches="tight"))
     if args.out:
         write(args.out, res.to_csv)
     if args.json:
-        print(json_text(res.as_dict(), indent=2))
+        model = {"model": "string limit"} if xi is None else {"model": "bending", "xi": xi}
+        print(json_text({**model, **res.as_dict()}, indent=2))
     elif not args.out:
         print(res.to_csv(), end="")
     for path in (args.plot, args.out):
@@ -158,14 +163,17 @@ def _drive_sweep(args) -> int:
 
 
 def _drive(args) -> str:
-    """Solve the belt drive of a TOML file in the string limit (:func:`capstan_ocp.string_drive`);
-    ``--torque Q``: the driver's torque Q, the file's loads scaled in proportion (:func:`capstan_ocp.sweep_drive`'s rule)."""
+    """Solve the belt drive of a TOML file: in the string limit (:func:`capstan_ocp.string_drive`), or
+    with bending (:func:`capstan_ocp.solve_drive`) given ``--xi`` or the file's ``xi`` (not with
+    ``--string``). ``--torque Q``: the driver's torque Q, the file's loads scaled in proportion
+    (:func:`capstan_ocp.sweep_drive`'s rule); with bending the factor is then corrected until the
+    driver's torque is Q (a secant step or two: with bending it is not linear in the load)."""
     from dataclasses import replace
 
+    from .drive_bending import solve_drive
     from .drive_string import string_drive
-    from .drives import BeltDrive
 
-    drive = BeltDrive.from_toml(args.file)
+    drive, xi = drive_file(args)
     if args.torque is not None:
         unit = drive.unit_driver_torque  # (at factor 1: the file's torques are the load's shares)
         if not math.isfinite(args.torque):
@@ -176,12 +184,23 @@ def _drive(args) -> str:
         if args.torque < 0:
             raise ValueError(f"--torque must be >= 0 (the driver's torque, EA H), got {args.torque}")
         drive = replace(drive, factor=args.torque / unit)  # (at 0 too: the limit keeps its direction)
-    sol = string_drive(drive)
+    if xi is None:
+        sol = string_drive(drive)
+    elif args.torque:
+        for _ in range(4):  # the factor whose driver torque is Q: secant steps from creep theory's
+            trial = solve_drive(drive, xi=xi, limit=False)
+            if abs(trial.driver_torque - args.torque) <= 1e-12 * args.torque:
+                break
+            drive = replace(drive, factor=drive.factor * args.torque / trial.driver_torque)
+        sol = solve_drive(drive, xi=xi)
+    else:
+        sol = solve_drive(drive, xi=xi)
     if args.plot:
         fig = sol.plot().figure
         write(args.plot, lambda p: fig.savefig(p, dpi=130, bbox_inches="tight"))
         print(f"wrote {args.plot}", file=sys.stderr if args.json else sys.stdout)
-    return json_text(sol.as_dict(), indent=2) if args.json else sol.summary()
+    model = "string limit" if xi is None else "bending"
+    return json_text({"model": model, **sol.as_dict()}, indent=2) if args.json else sol.summary()
 
 
 def _run(args, given: set[str] = frozenset()) -> int:

@@ -9,7 +9,7 @@ import os
 
 import numpy as np
 
-__all__ = ["CannotWrite", "write", "read_forces", "check_outputs", "route_file"]
+__all__ = ["CannotWrite", "write", "read_forces", "check_outputs", "route_file", "drive_file"]
 
 
 class CannotWrite(Exception):
@@ -112,3 +112,30 @@ def route_file(args):
     from .routes import RouteScene
 
     return RouteScene.of(RouteScene.from_toml(args.file), args.xi, args.ell, args.extensible)
+
+
+def drive_file(args):
+    """The drive of a TOML file (:meth:`capstan_ocp.BeltDrive.from_toml`) and the bending stiffness to
+    solve it with: ``--xi``, else the file's ``xi``, else None (the string limit); None with ``--string``.
+
+    Raises
+    ------
+    ValueError
+        Naming the file where its ``xi`` is not a finite number > 0.
+    """
+    import math
+
+    from .drives import FILE_TYPES, SOLVE_TYPES, BeltDrive
+    from .files import read_toml
+
+    drive = BeltDrive.from_toml(args.file)
+    if getattr(args, "string", False):
+        return drive, None
+    if args.xi is not None:
+        return drive, args.xi
+    keys = {**FILE_TYPES, **SOLVE_TYPES}
+    xi = read_toml(args.file, "drive", ("pulley",) + tuple(keys), keys).get("xi")
+    if xi is not None and not (math.isfinite(xi) and xi > 0):
+        raise ValueError(f"drive file {args.file}: xi must be a finite number > 0 (I / (A H^2); 1/12 for a "
+                         f"rectangle), got {xi!r}")
+    return drive, (None if xi is None else float(xi))

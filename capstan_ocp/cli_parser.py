@@ -194,15 +194,24 @@ def build_parser() -> argparse.ArgumentParser:
     swept_range(q, dict(help="the swept parameter: f0, xi, ell, or pulley i's d<i>, mu<i>, cx<i>, cy<i> "
                              "(default f0)"), (1e-3, 1e-1), _number, "evenly spaced")
     sweep_outputs(q, 20)
-    q = add("drive", help="a belt drive in the string limit (creep theory; the drive in a TOML file)")
-    q.add_argument("file", help="drive file (TOML: driver, pretension or length, speed; [[pulley]] center, d, mu, "
-                                "side, torque)")
+    def drive_model(q):
+        q.add_argument("--xi", type=_number, help="the belt's bending stiffness I / (A H^2): solve with bending "
+                                                  "(default: the file's xi, else the string limit)")
+        q.add_argument("--string", action="store_true", help="the string limit (creep theory), also where the "
+                                                             "file gives xi")
+
+    q = add("drive", help="a belt drive: the string limit (creep theory), or with bending given xi (a TOML file)")
+    q.add_argument("file", help="drive file (TOML: driver, pretension or length, speed, xi; [[pulley]] center, d, "
+                                "mu, side, torque)")
     q.add_argument("--torque", type=_number, help="the driver's torque, EA H: the file's load torques scaled in "
                                                   "proportion to give it (default: the file's torques)")
+    drive_model(q)
     q.add_argument("--json", action="store_true", help="print the solution (spans, arcs, torques, creep, limit) as JSON")
     q.add_argument("--plot", help="PNG (or PDF, SVG) of the drive to scale, its adhesion and slip arcs")
-    q = add("drive-sweep", help="a belt drive along its load to gross slip, write CSV (creep theory; a TOML file)")
+    q = add("drive-sweep", help="a belt drive along its load to gross slip, write CSV (creep theory, or with "
+                                "bending given xi; a TOML file)")
     q.add_argument("file", help="drive file (TOML), as for drive")
+    drive_model(q)
     q.add_argument("--factors", nargs=2, type=_number, metavar=("MIN", "MAX"),
                    help="the range of the factor on the file's load torques (evenly spaced; default 0 to gross slip)")
     q.add_argument("--n", type=int, default=20, help="number of points (default %(default)s)")
@@ -258,6 +267,8 @@ def check_ignored(args, given: set[str]) -> None:
                     refuse(option, f"with --belt, {option} comes from the belt (its section and length)")
         elif "D" in given:
             refuse("D", "the diameter in metres is for forces in newtons (--belt); without it give --d")
+    elif args.cmd in ("drive", "drive-sweep") and "string" in given and "xi" in given:
+        refuse("xi", "--string asks for the string limit (creep theory), which has no bending")
 
 
 def joined_negative_angles(argv: list[str]) -> list[str]:

@@ -201,30 +201,53 @@ class BendingDriveSolution:
         return np.array([s.effective for s in self.spans])
 
     def as_dict(self) -> dict:
-        """Plain numbers, by name (JSON-ready): ``xi``, ``driver``, ``speed``, ``driver_torque``, ``spans``
-        (each span's fields), ``contacts`` (each contact's), ``speed_ratio``, ``creep``, ``max_factor``,
-        ``max_torque``, ``slips_first``, ``shaft_loads`` (``[x, y]`` per pulley, EA), ``unstretched_length``
-        and ``margins``. The units are :class:`BeltDrive`'s."""
-        return {"xi": self.xi, "driver": self.drive.driver, "speed": self.drive.speed,
+        """Plain numbers, by name (JSON-ready): ``xi``, ``driver``, ``speed``, ``factor``, ``driver_torque``,
+        ``spans`` (each span's fields), ``contacts`` (each contact's), ``speed_ratio``, ``creep``,
+        ``max_factor``, ``max_torque``, ``slips_first``, ``shaft_loads`` (``[x, y]`` per pulley, EA),
+        ``unstretched_length``, ``margins``, and ``string``: creep theory's on the same drive
+        (:meth:`capstan_ocp.DriveSolution.as_dict`, None where it refuses). The units are :class:`BeltDrive`'s."""
+        return {"xi": self.xi, "driver": self.drive.driver, "speed": self.drive.speed, "factor": self.drive.factor,
                 "driver_torque": self.driver_torque, "spans": [dict(vars(s)) for s in self.spans],
                 "contacts": [dict(vars(c)) for c in self.contacts], "speed_ratio": list(self.speed_ratio),
                 "creep": list(self.creep), "max_factor": self.max_factor, "max_torque": self.max_torque,
                 "slips_first": self.slips_first, "shaft_loads": self.shaft_loads.tolist(),
-                "unstretched_length": self.unstretched_length, "margins": dict(self.margins)}
+                "unstretched_length": self.unstretched_length, "margins": dict(self.margins),
+                "string": None if self.string is None else self.string.as_dict()}
 
     def summary(self) -> str:
-        """A few lines: the driver's torque and the limit, then one line per span and per pulley."""
+        """A few lines in the string solution's layout (:meth:`capstan_ocp.DriveSolution.summary`): the
+        driver's torque and the limit, one line per span and per pulley; under each, creep theory's
+        number and the bending's change against it (``sol.string``, where it holds)."""
+        s0 = self.string
         lines = [f"capstan_ocp drive with bending (xi = {self.xi:.6g}): driver {self.drive.driver}, torque "
-                 f"{self.driver_torque:.6g} EA H"]
+                 f"{self.driver_torque:.6g} EA H" + ("" if self.drive.speed == 0 else
+                                                     f", belt speed w = {self.drive.speed:.6g}")]
         if self.max_factor is not None:
-            lines.append(f"  max torque {self.max_torque:.6g} EA H ({self.max_factor:.6g} times the loads): pulley "
-                         f"{self.slips_first} slips first")
-        for s in self.spans:
-            lines.append(f"  span {s.start}->{s.end}: tension {s.tension:.6e} EA, length {s.length:.6g} H")
+            times = (f"{self.max_factor:.6g} times the loads" if self.drive.factor == 1 else
+                     f"factor {self.max_factor:.6g} on the pulleys' torques, against this drive's "
+                     f"{self.drive.factor:.6g}")
+            lines.append(f"  max torque {self.max_torque:.6g} EA H ({times}): pulley {self.slips_first} slips first"
+                         + ("" if s0 is None or s0.max_torque is None else
+                            f"; string limit {s0.max_torque:.6g} EA H (pulley {s0.slips_first})"))
+        else:
+            lines.append("  max torque: " + ("not located" if any(q.torque != 0 for q in self.drive.pulleys)
+                                             else "none (no pulley is given a torque)"))
+        for j, s in enumerate(self.spans):
+            lines.append(f"  span {s.start}->{s.end}: tension {s.tension:.6e} EA, length {s.length:.6g} H"
+                         + ("" if s0 is None else f"; string {s0.spans[j].tension:.6e} EA "
+                                                  f"({s.tension - s0.spans[j].tension:+.3e})"))
         for c in self.contacts:
-            lines.append(f"  pulley {c.pulley}: contact {c.wrap:.6g} rad = adhesion {c.adhesion:.6g} + slip "
-                         f"{c.slip:.6g}{' (sticks)' if c.sticks else ''}; torque {c.torque:.6e} EA H; speed ratio "
-                         f"{self.speed_ratio[c.pulley]:.9g}")
+            i = c.pulley
+            lines.append(f"  pulley {i}: wrap {c.wrap:.6g} rad = adhesion {c.adhesion:.6g} + slip {c.slip:.6g}"
+                         f"{(' (a point contact)' if c.wrap == 0 else ' (sticks)') if c.sticks else ''}; torque "
+                         f"{c.torque:.6e} EA H; speed ratio "
+                         f"{self.speed_ratio[i]:.9g} (creep {self.creep[i]:.6e}); shaft load "
+                         f"({self.shaft_loads[i, 0]:.6e}, {self.shaft_loads[i, 1]:.6e}) EA")
+            if s0 is not None:
+                k = s0.contacts[i]
+                lines.append(f"    string limit: wrap {k.wrap:.6g} ({c.wrap - k.wrap:+.4g}), slip {k.slip:.6g} "
+                             f"({c.slip - k.slip:+.4g}) rad; creep {s0.creep[i]:.6e} "
+                             f"({self.creep[i] - s0.creep[i]:+.3e})")
         return "\n".join(lines)
 
     def plot(self, ax=None, string: bool = True):

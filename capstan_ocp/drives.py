@@ -22,10 +22,13 @@ import numpy as np
 from .routes import Pulley, Route, obstruction, read_pulleys, string_route
 from .scene import check_finite
 
-__all__ = ["BeltDrive", "DriveLoop", "drive_loop", "FILE_TYPES"]
+__all__ = ["BeltDrive", "DriveLoop", "drive_loop", "FILE_TYPES", "SOLVE_TYPES"]
 
 #: The type of every top-level key of a drive file (:meth:`BeltDrive.from_toml`).
 FILE_TYPES = {"driver": "number", "pretension": "number", "length": "number", "speed": "number", "factor": "number"}
+#: Keys of a drive file that are the solve's, not the drive's, which :meth:`BeltDrive.from_toml` reads
+#: past: ``xi``, the belt's bending stiffness (``capstan-ocp drive`` then solves with bending).
+SOLVE_TYPES = {"xi": "number"}
 
 
 @dataclass(frozen=True)
@@ -275,6 +278,7 @@ class BeltDrive:
             pretension = 1e-3        # the span tension at zero torque, EA (or length = L0, thicknesses)
             speed = 0.0              # optional: the belt speed c / sqrt(EA / m) (default 0)
             factor = 1.0             # optional: the factor on the pulleys' torques (default 1)
+            xi = 0.0833              # optional: the belt's bending stiffness, for the solve (read past here)
 
             [[pulley]]               # in the order the belt travels over them, cyclically
             center = [0.0, 0.0]      # thicknesses
@@ -322,10 +326,11 @@ class BeltDrive:
         from .files import read_toml
 
         where = f"drive file {path}"
-        data = read_toml(path, "drive", ("pulley",) + tuple(FILE_TYPES), FILE_TYPES)
+        keys = {**FILE_TYPES, **SOLVE_TYPES}
+        data = read_toml(path, "drive", ("pulley",) + tuple(keys), keys)
         if "pulley" not in data:
             raise ValueError(f"{where}: at least two [[pulley]] tables must be given")
-        pulleys = read_pulleys(data["pulley"], where, {"torque": "number"}, top=tuple(FILE_TYPES))
+        pulleys = read_pulleys(data["pulley"], where, {"torque": "number"}, top=tuple(keys))
         driver = data.get("driver", 0)
         if not isinstance(driver, int):
             raise ValueError(f"{where}: driver must be an integer (a pulley index), got {driver!r}")

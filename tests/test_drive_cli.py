@@ -172,3 +172,106 @@ def test_drive_sweep_csv_loads_back_to_the_sweeps_table(tmp_path):
 def test_drive_sweep_refuses_a_bad_range(argv, words):
     proc = _cli("drive-sweep", str(EXAMPLE), *argv)
     assert proc.returncode == 2 and words in proc.stderr and "Traceback" not in proc.stderr
+
+
+# --- with bending: --xi, the file's xi, --string ------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def bending():
+    """The example solved with bending at xi = 1/12, as the CLI's --xi 1/12 must give it."""
+    return co.solve_drive(co.BeltDrive.from_toml(EXAMPLE), xi=1 / 12)
+
+
+def test_xi_solves_with_bending_and_the_json_says_so(capsys, bending):
+    """--xi 1/12: solve_drive's numbers, labelled "bending", creep theory's beside them; without it
+    the string limit's, labelled so."""
+    assert main(["drive", str(EXAMPLE), "--xi", "1/12", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["model"] == "bending" and out["xi"] == 1 / 12
+    assert [s["tension"] for s in out["spans"]] == pytest.approx(bending.tensions.tolist(), rel=1e-12)
+    for c, o in zip(out["contacts"], bending.contacts):
+        assert (c["wrap"], c["adhesion"], c["slip"]) == pytest.approx((o.wrap, o.adhesion, o.slip), rel=1e-9, abs=1e-12)
+    assert (out["max_torque"], out["slips_first"]) == (pytest.approx(bending.max_torque, rel=1e-10), bending.slips_first)
+    string = co.string_drive(co.BeltDrive.from_toml(EXAMPLE))
+    assert [s["tension"] for s in out["string"]["spans"]] == string.tensions.tolist()
+    assert out["contacts"][0]["wrap"] < string.contacts[0].wrap  # the wraps shrink with bending
+    assert main(["drive", str(EXAMPLE), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["model"] == "string limit"
+
+
+def test_the_text_with_bending_has_the_string_layout_and_the_change_against_it(capsys, bending):
+    assert main(["drive", str(EXAMPLE), "--xi", "1/12"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("capstan_ocp drive with bending (xi = 0.0833333): driver 0")
+    assert f"max torque {bending.max_torque:.6g} EA H" in out and f"pulley {bending.slips_first} slips first" in out
+    s0 = bending.string
+    for c, k in zip(bending.contacts, s0.contacts):
+        assert f"pulley {c.pulley}: wrap {c.wrap:.6g} rad = adhesion {c.adhesion:.6g} + slip {c.slip:.6g}" in out
+        assert (f"string limit: wrap {k.wrap:.6g} ({c.wrap - k.wrap:+.4g}), slip {k.slip:.6g} "
+                f"({c.slip - k.slip:+.4g}) rad") in out
+    assert f"shaft load ({bending.shaft_loads[1, 0]:.6e}, {bending.shaft_loads[1, 1]:.6e}) EA" in out
+    assert "(a point contact)" in out  # the backside idler, wrapped by less than the elastica turns
+    assert main(["drive", str(EXAMPLE)]) == 0
+    assert capsys.readouterr().out.startswith("capstan_ocp drive (string limit)")
+
+
+def test_torque_with_xi_is_the_drivers_torque_with_bending(capsys):
+    """--torque Q --xi: the driver's torque with bending is Q (the factor corrected from creep theory's,
+    whose driver torque at that factor is not Q with bending)."""
+    assert main(["drive", str(EXAMPLE), "--xi", "1/12", "--torque", "0.03", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    drive = co.BeltDrive.from_toml(EXAMPLE)
+    assert out["driver_torque"] == pytest.approx(0.03, rel=1e-12)
+    assert abs(out["factor"] / (0.03 / drive.unit_driver_torque) - 1) > 1e-7  # (the correction was needed)
+    assert out["string"]["factor"] == out["factor"]
+    assert main(["drive", str(EXAMPLE), "--xi", "1/12", "--torque", "0", "--json"]) == 0
+    zero = json.loads(capsys.readouterr().out)
+    assert zero["factor"] == 0 and all(abs(s["tension"] / drive.pretension - 1) < 1e-9 for s in zero["spans"])
+
+
+def test_a_files_xi_makes_bending_the_default_and_string_asks_for_the_limit(tmp_path, capsys, bending):
+    path = tmp_path / "bent.toml"
+    path.write_text("xi = 0.08333333333333333\n" + EXAMPLE.read_text())
+    assert main(["drive", str(path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["model"] == "bending" and out["xi"] == 1 / 12
+    assert [s["tension"] for s in out["spans"]] == pytest.approx(bending.tensions.tolist(), rel=1e-12)
+    assert main(["drive", str(path), "--string", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["model"] == "string limit"
+    assert [s["tension"] for s in out["spans"]] == co.string_drive(co.BeltDrive.from_toml(EXAMPLE)).tensions.tolist()
+    assert main(["drive", str(path), "--xi", "1/48", "--json"]) == 0  # --xi over the file's
+    assert json.loads(capsys.readouterr().out)["xi"] == 1 / 48
+
+
+@pytest.mark.parametrize("head, argv, words", [
+    ("xi = -1.0\n", [], "xi must be a finite number > 0"),
+    ("", ["--xi", "0"], "xi must be a finite number > 0"),
+    ("", ["--xi", "1/12", "--string"], "--xi would be ignored: --string asks for the string limit"),
+    ('xi = "thin"\n', [], "xi"),
+])
+def test_a_bad_xi_exits_2_with_one_line(head, argv, words, tmp_path):
+    path = tmp_path / "d.toml"
+    path.write_text(head + EXAMPLE.read_text())
+    proc = _cli("drive", str(path), *argv)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert proc.stderr.count("\n") == 1 and words in proc.stderr
+
+
+def test_the_bending_plot_is_written(tmp_path, capsys):
+    png = tmp_path / "bent.png"
+    assert main(["drive", str(EXAMPLE), "--xi", "1/12", "--plot", str(png)]) == 0
+    assert f"wrote {png}" in capsys.readouterr().out
+    assert png.read_bytes()[:4] == b"\x89PNG" and png.stat().st_size > 10_000
+
+
+def test_drive_sweep_with_xi_is_sweep_drive_bendings_table(capsys, bending):
+    """drive-sweep --xi: sweep_drive_bending over 0 .. creep theory's lambda*, ending with the bending
+    drive's own gross-slip state (a little earlier), the factors past it reported."""
+    proc = _cli("drive-sweep", str(EXAMPLE), "--xi", "1/12", "--n", "3", "--json")
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["model"] == "bending" and out["xi"] == 1 / 12
+    assert out["max_factor"] == pytest.approx(bending.max_factor, rel=1e-9)
+    assert out["max_torque"] == pytest.approx(bending.max_torque, rel=1e-9)
+    assert "gross slip at" in proc.stderr and "not solved" in proc.stderr

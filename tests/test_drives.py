@@ -487,7 +487,7 @@ def test_the_drive_modules_sit_on_top_of_the_routes():
         if path.stem not in (*bending, "__init__", "cli", "cli_sweeps"):
             assert not imported(path) & set(bending), path.name
     # imported by none of drives, drive_string, plot_drives:
-    on_top = ("drive_sweeps.py", "drive_units.py", *(f"{name}.py" for name in bending), "cli.py")
+    on_top = ("drive_sweeps.py", "drive_units.py", *(f"{name}.py" for name in bending), "cli.py", "cli_files.py")
     for path in root.glob("*.py"):
         if path.name not in ("drives.py", "drive_string.py", "__init__.py", *on_top):
             assert not imported(path) & {"drives", "drive_string"}, path.name
