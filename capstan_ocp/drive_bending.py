@@ -250,9 +250,10 @@ class BendingDriveSolution:
                              f"({self.creep[i] - s0.creep[i]:+.3e})")
         return "\n".join(lines)
 
-    def plot(self, ax=None, string: bool = True):
-        """Draw the drive to scale with its arcs coloured (:func:`capstan_ocp.plot_drives.plot_bending_drive`); returns the Axes."""
-        return plot_bending_drive(self, ax=ax, string=string)
+    def plot(self, ax=None, string: bool = True, labels: bool = True):
+        """Draw the drive to scale with its arcs coloured and labelled
+        (:func:`capstan_ocp.plot_drives.plot_bending_drive`); returns the Axes."""
+        return plot_bending_drive(self, ax=ax, string=string, labels=labels)
 
     def __repr__(self) -> str:
         def nums(v):

@@ -58,8 +58,6 @@ def plot_drive(sol, ax=None, arrows: bool = True, labels: bool = True):
     """
     from matplotlib.patches import Circle
 
-    from .label_placer import Placer
-
     if ax is None:
         ax = new_axes(figsize=(8.0, 5.6))
     loop, drive = sol.loop, sol.drive
@@ -115,13 +113,8 @@ def plot_drive(sol, ax=None, arrows: bool = True, labels: bool = True):
         title += f"\ngreen arrows: the shaft loads, the belt's force on each pulley, 1 EA = {scale:.3g} H"
     ax.set_title(title, fontsize=9)
     pts = np.vstack(pts)
-    # Room for the labels around the drive: about three lines of text (0.5 in), in data units at the
-    # Axes' present size (equal aspect: the longer side sets the scale), as the route picture keeps.
-    fig = ax.get_figure(root=True)
-    box = ax.get_position()
-    pad = 0.04 * extent + 1.0
-    per_in = max((np.ptp(pts[:, 0]) + 2 * pad) / (box.width * fig.get_figwidth()),
-                 (np.ptp(pts[:, 1]) + 2 * pad) / (box.height * fig.get_figheight()))
+    # Room for the labels around the drive: about three lines of text (0.5 in).
+    per_in = _per_inch(ax, pts, extent)
     room = (0.5 if labels else 0.0) * per_in
     frame(ax, np.vstack([pts, pts.min(axis=0) - room, pts.max(axis=0) + room]), extent)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.17), ncols=3, fontsize=7, frameon=False)
@@ -133,7 +126,7 @@ def plot_drive(sol, ax=None, arrows: bool = True, labels: bool = True):
             for e in (t, normal):
                 P.append(tip - size * e)
                 Q.append(tip + size * e)
-        texts, anchors, radii, placed = [], [], [], []
+        texts, anchors, radii = [], [], []
         for i, (p, c) in enumerate(zip(loop.pulleys, sol.contacts)):
             role = "driver" if i == drive.driver else ("idler" if c.torque == 0 else "load")
             full = (f"{i}: {role}\nQ = {c.torque:.3g} EA H" + (f"\nslip {c.slip:.3g} of {c.wrap:.3g} rad"
@@ -146,35 +139,58 @@ def plot_drive(sol, ax=None, arrows: bool = True, labels: bool = True):
             texts.append((f"T{j} = {s.tension:.4e}",))
             anchors.append(0.5 * (loop.liftoff[j] + loop.touchdown[(j + 1) % n]))
             radii.append(0.0)
-        for k, (text, anchor) in enumerate(zip(texts, anchors)):
-            lab = ax.annotate(text[0], anchor, xytext=(0.0, 0.0), textcoords="offset points", ha="center",
-                              va="center", fontsize=7, zorder=6, annotation_clip=False,
-                              color="k", arrowprops=dict(arrowstyle="-", color="0.45", lw=0.6, shrinkA=1.0),
-                              bbox=dict(boxstyle="square,pad=0.1", fc="white", ec="none", alpha=0.85))
-            lab.set_in_layout(False)
-            placed.append(lab)
-        placer = Placer(ax, placed, anchors, radii, texts, (np.array(P), np.array(Q)), centres.mean(axis=0))
-        ax.add_artist(placer.artist)
+        _place_labels(ax, texts, anchors, radii, P, Q, centres.mean(axis=0))
     return ax
 
 
-def plot_drive_sweep(res, axes=None):
+def _per_inch(ax, pts: np.ndarray, extent: float) -> float:
+    """Data units per inch at the Axes' present size, for the points ``pts`` (equal aspect: the longer
+    side sets the scale), as the route picture measures the room for its labels."""
+    fig = ax.get_figure(root=True)
+    box = ax.get_position()
+    pad = 0.04 * extent + 1.0
+    return max((np.ptp(pts[:, 0]) + 2 * pad) / (box.width * fig.get_figwidth()),
+               (np.ptp(pts[:, 1]) + 2 * pad) / (box.height * fig.get_figheight()))
+
+
+def _place_labels(ax, texts, anchors, radii, P, Q, centre) -> None:
+    """One annotation per text (its long form first, its fallbacks after), placed at every draw by
+    :class:`capstan_ocp.label_placer.Placer` clear of each other and of the segments ``P[k]-Q[k]``."""
+    from .label_placer import Placer
+
+    placed = []
+    for text, anchor in zip(texts, anchors):
+        lab = ax.annotate(text[0], anchor, xytext=(0.0, 0.0), textcoords="offset points", ha="center",
+                          va="center", fontsize=7, zorder=6, annotation_clip=False,
+                          color="k", arrowprops=dict(arrowstyle="-", color="0.45", lw=0.6, shrinkA=1.0),
+                          bbox=dict(boxstyle="square,pad=0.1", fc="white", ec="none", alpha=0.85))
+        lab.set_in_layout(False)
+        placed.append(lab)
+    placer = Placer(ax, placed, anchors, radii, texts, (np.array(P), np.array(Q)), centre)
+    ax.add_artist(placer.artist)
+
+
+def plot_drive_sweep(res, axes=None, string=None):
     """The creep curve of a torque sweep: creep and slip arcs against the driver's torque.
 
     Parameters
     ----------
     res : DriveSweep
-        A sweep of the load torques (:func:`capstan_ocp.sweep_drive`).
+        A sweep of the load torques (:func:`capstan_ocp.sweep_drive`, or with bending
+        :func:`capstan_ocp.sweep_drive_bending`).
     axes : pair of matplotlib Axes, optional
         Where to draw the creep and the slip arcs (default: a new Figure's two panels, one x axis).
+    string : DriveSweep, optional
+        Creep theory's sweep of the same drive, drawn beside ``res`` in the same colours, thin and
+        dashed, its gross-slip torque dotted (for a sweep with bending).
 
     Returns
     -------
     (Axes, Axes)
         Top: each driven pulley's creep ``1 - omega_k R_k / (omega_d R_d)`` in percent. Bottom:
         each pulley's slip arc, rad, with its wrap (dotted): gross slip comes when the first slip
-        arc reaches its wrap. The gross-slip torque :attr:`DriveSweep.max_torque` is the dashed
-        vertical line in both.
+        arc reaches its wrap (with bending, when the first adhesion arc is gone). The gross-slip
+        torque :attr:`DriveSweep.max_torque` is the dashed vertical line in both.
     """
     if axes is None:
         axes = new_axes(2, 1, figsize=(6.4, 6.0), sharex=True)
@@ -182,21 +198,33 @@ def plot_drive_sweep(res, axes=None):
     x = res.driver_torque
     n = res.slip.shape[1]
     colors = [f"C{i}" for i in range(n)]
+    xi = getattr(res.solutions[0], "xi", None) if res.solutions else None
     for i in range(n):
         if i != res.drive.driver:
             top.plot(x, 100 * res.creep[:, i], "-", color=colors[i], label=f"pulley {i}")
+            if string is not None:
+                top.plot(string.driver_torque, 100 * string.creep[:, i], "--", color=colors[i], lw=1,
+                         label=f"pulley {i}, creep theory")
         if np.any(res.slip[:, i] > 0):
             wide = i == res.drive.driver  # (drawn under the others: a load's slip arc may equal the driver's)
             bottom.plot(x, res.slip[:, i], "-", color=colors[i], lw=4.0 if wide else 1.5, alpha=0.6 if wide else 1.0,
                         label=f"pulley {i}" + (" (driver)" if wide else ""), zorder=1 if wide else 2)
             bottom.axhline(res.wraps[i], ls=":", color=colors[i], lw=1)
+        if string is not None and np.any(string.slip[:, i] > 0):
+            bottom.plot(string.driver_torque, string.slip[:, i], "--", color=colors[i], lw=1, zorder=3,
+                        label=f"pulley {i}, creep theory")
     for ax in (top, bottom):
         if res.max_torque is not None:
             ax.axvline(res.max_torque, ls="--", color="k", lw=1,
                        label=f"gross slip, {res.max_torque:.4g} EA H" if ax is top else None)
-        ax.legend(fontsize=8)
+        if string is not None and string.max_torque is not None:
+            ax.axvline(string.max_torque, ls=":", color="k", lw=1,
+                       label=f"creep theory's, {string.max_torque:.4g}" if ax is top else None)
+        ax.legend(fontsize=7 if string is not None else 8)
     top.set_ylabel("creep, %")
-    top.set_title("creep theory: speed loss and slip arcs against the driver torque", fontsize=9)
+    top.set_title("creep theory: speed loss and slip arcs against the driver torque" if xi is None else
+                  f"with bending (xi = {xi:.4g}): speed loss and slip arcs against the driver torque"
+                  + (", creep theory dashed" if string is not None else ""), fontsize=9)
     bottom.set_ylabel("slip arc, rad (dotted: the wrap)")
     bottom.set_xlabel("driver torque / (EA H)")
     return top, bottom
@@ -237,7 +265,7 @@ def plot_drive_column(res, y: str, ax=None):
     return ax
 
 
-def plot_bending_drive(sol, ax=None, string: bool = True):
+def plot_bending_drive(sol, ax=None, string: bool = True, labels: bool = True):
     """Draw a drive with bending to scale: pulleys, the elastica spans, each contact's arcs coloured.
 
     Parameters
@@ -249,6 +277,9 @@ def plot_bending_drive(sol, ax=None, string: bool = True):
     string : bool, optional
         Also draw creep theory's loop (straight spans, the string's wraps) dashed grey, to show
         the contacts' shrinkage.
+    labels : bool, optional
+        Label each pulley (its index and role, torque, slip arc of its contact, and creep theory's
+        beside it) and each span's tension, placed as :func:`plot_drive` places its labels.
 
     Returns
     -------
@@ -262,6 +293,7 @@ def plot_bending_drive(sol, ax=None, string: bool = True):
     if ax is None:
         ax = new_axes(figsize=(8.0, 5.6))
     drive, pts = sol.drive, []
+    P, Q = [], []  # the segments that labels must not meet
     for p in drive.pulleys:
         ax.add_patch(Circle(p.center, p.d / 2, fill=False, color="0.4", lw=1))
         pts += [np.asarray(p.center) + p.d / 2 * np.array(v) for v in ((1, 0), (-1, 0), (0, 1), (0, -1))]
@@ -274,6 +306,9 @@ def plot_bending_drive(sol, ax=None, string: bool = True):
         x, y = sol.profile[f"x{j}"], sol.profile[f"y{j}"]
         ax.plot(x, y, "-", color="k", lw=1.2)
         pts += list(np.column_stack([x, y]))
+        k = np.unique(np.linspace(0, x.size - 1, 17).astype(int))
+        P += list(np.column_stack([x[k[:-1]], y[k[:-1]]]))
+        Q += list(np.column_stack([x[k[1:]], y[k[1:]]]))
     for c in sol.contacts:
         p = drive.pulleys[c.pulley]
         for start, angle, color in ((c.touchdown, c.adhesion, ADHESION),
@@ -281,7 +316,28 @@ def plot_bending_drive(sol, ax=None, string: bool = True):
             if angle > 0:
                 a = start - p.sigma * np.linspace(0.0, angle, max(2, int(64 * angle)))
                 ax.plot(p.center[0] + p.R * np.cos(a), p.center[1] + p.R * np.sin(a), "-", color=color, lw=3)
-    frame(ax, np.array(pts), float(np.ptp(np.array(pts), axis=0).max()))
+    pts = np.array(pts)
+    extent = float(np.ptp(pts, axis=0).max())
+    room = 0.5 * _per_inch(ax, pts, extent) if labels else 0.0  # (three lines of text)
+    frame(ax, np.vstack([pts, pts.min(axis=0) - room, pts.max(axis=0) + room]), extent)
     ax.set_title(f"belt drive with bending, xi = {sol.xi:.4g}: adhesion (blue) and slip (red) arcs; "
                  f"dashed: the string", fontsize=9)
+    if labels:
+        s0 = sol.string
+        texts, anchors, radii = [], [], []
+        for i, (p, c) in enumerate(zip(drive.pulleys, sol.contacts)):
+            role = "driver" if i == drive.driver else ("idler" if c.torque == 0 else "load")
+            arcs = ("point contact" if c.wrap == 0 else f"slip {c.slip:.3g} of {c.wrap:.3g} rad")
+            full = (f"{i}: {role}\nQ = {c.torque:.3g} EA H\n{arcs}"
+                    + ("" if s0 is None else f"\n(string: {s0.contacts[i].slip:.3g} of {s0.contacts[i].wrap:.3g})"))
+            texts.append((full, f"{i}: {arcs}", str(i)))
+            anchors.append(p.center)
+            radii.append(p.R + 0.5)
+        for j, s in enumerate(sol.spans):
+            x, y = sol.profile[f"x{j}"], sol.profile[f"y{j}"]
+            texts.append((f"T{j} = {s.tension:.4e}",))
+            anchors.append(np.array([x[x.size // 2], y[y.size // 2]]))
+            radii.append(0.0)
+        centres = np.array([p.center for p in drive.pulleys], dtype=float)
+        _place_labels(ax, texts, anchors, radii, P, Q, centres.mean(axis=0))
     return ax

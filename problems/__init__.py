@@ -19,7 +19,7 @@ from pathlib import Path
 SCRIPTS = ("rod_on_cylinder", "fig09_13_contact_maps", "fig10_14_profiles", "fig11_wrapping_angle",
            "fig15_force_ratio", "fig16_belts", "phi_force_ratio", "phi_transition", "phi_rods",
            "extensible_rod", "friction_estimate", "friction_fit", "design_map", "string_limit", "solution_plot",
-           "routes", "drives")
+           "routes", "drives", "drives_bending")
 
 
 @contextlib.contextmanager

@@ -428,3 +428,54 @@ def test_drive_labels_overlap_nothing(two, grid):
         assert not any(_box_meets_disc(b, (c[0], c[1], r)) for c, r in discs), t.get_text()
         inside = (drawn[:, 0] > b.x0) & (drawn[:, 0] < b.x1) & (drawn[:, 1] > b.y0) & (drawn[:, 1] < b.y1)
         assert not inside.any(), t.get_text()
+
+
+@pytest.fixture(scope="module")
+def bent_drives():
+    return {two: co.solve_drive(_drive(two), xi=1 / 12, limit=False) for two in (True, False)}
+
+
+@pytest.mark.parametrize("grid", [False, True], ids=["alone", "in the figure's grid"])
+@pytest.mark.parametrize("two", [True, False], ids=["two pulleys", "serpentine"])
+def test_bending_drive_labels_overlap_nothing(bent_drives, two, grid):
+    """The drive with bending (capstan-ocp drive --xi --plot, each top panel of figures/drives_bending.png):
+    no two texts of the figure overlap; every pulley's and span's label lies inside the Axes, off every
+    pulley's disc (out to the belt's centre line) and off every elastica span; the labels give creep
+    theory's arcs beside the bending's."""
+    from capstan_ocp.plot_drives import plot_drive_sweep
+
+    sol = bent_drives[two]
+    if grid:
+        fig = Figure(figsize=(13, 11), layout="constrained")
+        axes = fig.subplots(3, 2, height_ratios=(1.0, 0.75, 0.75))
+        ax = sol.plot(ax=axes[0, 1])
+        string = co.sweep_drive(sol.drive, np.linspace(0.0, sol.string.max_factor, 5))
+        plot_drive_sweep(string, axes=(axes[1, 1], axes[2, 1]), string=string)
+    else:
+        ax = sol.plot()
+        fig = ax.figure
+    renderer = _render(fig)
+    assert not _overlapping_texts(fig, renderer)
+    n = len(sol.contacts)
+    labels = [t for t in ax.texts if t.get_text()]
+    assert sorted(t.get_text().split(":")[0] for t in labels if t.get_text()[0].isdigit()) == [str(i) for i in range(n)]
+    assert sum(t.get_text().startswith("T") for t in labels) == n
+    for text in (t.get_text() for t in labels if "(string:" in t.get_text()):  # a long form, where it has room
+        k = sol.string.contacts[int(text.split(":")[0])]
+        assert text.endswith(f"(string: {k.slip:.3g} of {k.wrap:.3g})"), text
+    drive = sol.drive
+    discs = [(ax.transData.transform(q.center), ax.transData.transform((q.center[0] + q.R + 0.5, q.center[1]))[0]
+              - ax.transData.transform(q.center)[0]) for q in drive.pulleys]
+    drawn = []
+    for j in range(n):
+        x, y = sol.profile[f"x{j}"], sol.profile[f"y{j}"]
+        for a, b in zip(np.column_stack([x, y])[:-1], np.column_stack([x, y])[1:]):
+            drawn.append(_segment_pixels(ax, a, b))
+    drawn = np.concatenate(drawn)
+    frame = ax.get_window_extent(renderer)
+    for t in labels:
+        b = _box(t, renderer)
+        assert frame.x0 <= b.x0 and b.x1 <= frame.x1 and frame.y0 <= b.y0 and b.y1 <= frame.y1, t.get_text()
+        assert not any(_box_meets_disc(b, (c[0], c[1], r)) for c, r in discs), t.get_text()
+        inside = (drawn[:, 0] > b.x0) & (drawn[:, 0] < b.x1) & (drawn[:, 1] > b.y0) & (drawn[:, 1] < b.y1)
+        assert not inside.any(), t.get_text()
