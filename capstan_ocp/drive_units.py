@@ -1,5 +1,6 @@
 """A belt drive in SI units: the drive given in metres, newtons and newton-metres, solved in the
-string limit (:func:`capstan_ocp.string_drive`), its answer in N, N m, rad and percent.
+string limit (:func:`capstan_ocp.string_drive`) or with the belt's bending stiffness
+(:func:`capstan_ocp.solve_drive`, ``xi`` the belt's section's), its answer in N, N m, rad and percent.
 
 The belt is a :class:`capstan_ocp.Belt` (its E, H, W and section; its length L is not read: the
 loop sets the belt's length). Its thickness H is the unit of length and its axial stiffness EA
@@ -20,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .belts import Belt
+from .drive_bending import solve_drive
 from .drive_string import DriveSolution, gross_slip, gross_slip_refusal, string_drive
 from .drives import BeltDrive, drive_loop
 from .errors import NoEquilibriumError
@@ -54,8 +56,9 @@ class DriveSIResult:
     slips_first : int or None
     shaft_loads_N : ndarray, shape (N, 2)
         The belt's force on each pulley, N.
-    solution : DriveSolution
-        The dimensionless solve (lengths in H, forces in EA).
+    solution : DriveSolution or BendingDriveSolution
+        The dimensionless solve (lengths in H, forces in EA); with bending its ``string`` is creep
+        theory's on the same drive.
     """
 
     belt: Belt
@@ -81,7 +84,9 @@ class DriveSIResult:
 
     def summary(self) -> str:
         """A few lines: the driver's torque and the limit, the spans, then one line per pulley."""
-        lines = [f"{self.belt.name or 'belt'} drive (string limit): driver torque {self.driver_torque_Nm:.6g} N m"
+        xi = getattr(self.solution, "xi", None)
+        model = "string limit" if xi is None else f"with bending, xi = {xi:.4g}"
+        lines = [f"{self.belt.name or 'belt'} drive ({model}): driver torque {self.driver_torque_Nm:.6g} N m"
                  + ("" if self.max_torque_Nm is None else
                     f", max {self.max_torque_Nm:.6g} N m (pulley {self.slips_first} slips first)")]
         lines.append("  span tensions " + ", ".join(f"{t:.6g}" for t in self.tensions_N) + " N")
@@ -133,8 +138,9 @@ def _check_in_si(belt: Belt, pulleys, driver: int, pretension, length, speed: fl
 
 
 def drive_si(belt: Belt, pulleys, driver: int = 0, *, pretension: float | None = None,
-             length: float | None = None, speed: float = 0.0, density: float | None = None) -> DriveSIResult:
-    """Solve a belt drive given in SI units, in the string limit (creep theory).
+             length: float | None = None, speed: float = 0.0, density: float | None = None,
+             bending: bool = False) -> DriveSIResult:
+    """Solve a belt drive given in SI units, in the string limit (creep theory) or with bending.
 
     Parameters
     ----------
@@ -155,6 +161,10 @@ def drive_si(belt: Belt, pulleys, driver: int = 0, *, pretension: float | None =
         The belt's speed, m/s (the speed of its unstretched length; default 0, quasi-static).
     density : float, optional
         The belt's density, kg/m^3: needed for a speed, ``w = speed / sqrt(E / density)``.
+    bending : bool, optional
+        Solve with the belt's bending stiffness (:func:`capstan_ocp.solve_drive`), ``xi`` its
+        section's (:attr:`capstan_ocp.Belt.xi`: 1/12 for a rectangle, 1/16 for a circle); the arcs'
+        lengths are then ``R beta H`` on the contact radius. Default: the string limit.
 
     Returns
     -------
@@ -202,14 +212,19 @@ def drive_si(belt: Belt, pulleys, driver: int = 0, *, pretension: float | None =
                           None if length is None else check_finite("length", length) / H, w)
     except ValueError as exc:
         raise ValueError(f"{exc} (the drive in units of the belt's H = {H:.4g} m and EA = {EA:.4g} N)") from None
-    lam, first = gross_slip(drive)
-    if lam is not None and lam < drive.factor:  # (string_drive's refusal, its torque in N m)
-        raise NoEquilibriumError(gross_slip_refusal(drive, lam, first, EA * H, "N m"))
-    sol = string_drive(drive)
+    if bending:
+        sol = solve_drive(drive, xi=belt.xi)
+        lengths = [(c.adhesion * q.R, c.slip * q.R) for c, q in zip(sol.contacts, drive.pulleys)]
+    else:
+        lam, first = gross_slip(drive)
+        if lam is not None and lam < drive.factor:  # (string_drive's refusal, its torque in N m)
+            raise NoEquilibriumError(gross_slip_refusal(drive, lam, first, EA * H, "N m"))
+        sol = string_drive(drive)
+        lengths = [(c.adhesion_length, c.slip_length) for c in sol.contacts]
     contacts = tuple({"pulley": c.pulley, "wrap": c.wrap, "adhesion": c.adhesion, "slip": c.slip,
-                      "adhesion_mm": c.adhesion_length * H * 1e3, "slip_mm": c.slip_length * H * 1e3,
+                      "adhesion_mm": a * H * 1e3, "slip_mm": s * H * 1e3,
                       "T_in_N": c.tension_in * EA, "T_out_N": c.tension_out * EA, "torque_Nm": c.torque * EA * H}
-                     for c in sol.contacts)
+                     for c, (a, s) in zip(sol.contacts, lengths))
     return DriveSIResult(belt, sol.tensions * EA, contacts, sol.driver_torque * EA * H, np.array(sol.speed_ratio),
                          100.0 * np.array(sol.creep), None if sol.max_torque is None else sol.max_torque * EA * H,
                          sol.max_factor, sol.slips_first, np.asarray(sol.shaft_loads) * EA, sol)

@@ -232,6 +232,29 @@ def test_si_results_are_the_dimensionless_ones_times_the_scales():
     assert math.isclose(c["torque_Nm"], 0.1, rel_tol=1e-12)
 
 
+def test_si_with_bending_is_solve_drive_times_the_scales():
+    """bending=True: solve_drive on the drive in H and EA with the belt's own xi (its section's, 1/12
+    for the steel strip), scaled back as in the string limit; the arcs' lengths on the contact
+    radius; the load's torque still the given 0.1 N m; the contacts shorter than creep theory's."""
+    H, EA = STEEL.H, STEEL.EA
+    res = co.drive_si(STEEL, SI_PULLEYS, pretension=20.0, bending=True)
+    drive = co.BeltDrive([Pulley((q.center[0] / H, q.center[1] / H), q.d / H, q.mu, q.side, q.torque / (EA * H))
+                          for q in SI_PULLEYS], pretension=20.0 / EA)
+    own = co.solve_drive(drive, xi=STEEL.xi)
+    assert res.solution.xi == STEEL.xi == 1 / 12
+    np.testing.assert_allclose(res.tensions_N, own.tensions * EA, rtol=1e-12)
+    np.testing.assert_allclose(res.creep_percent, 100 * np.array(own.creep), rtol=1e-9, atol=1e-12)
+    assert math.isclose(res.max_torque_Nm, own.max_torque * EA * H, rel_tol=1e-10)
+    string = co.drive_si(STEEL, SI_PULLEYS, pretension=20.0)
+    for c, o, q, s in zip(res.contacts, own.contacts, drive.pulleys, string.contacts):
+        assert math.isclose(c["slip_mm"], o.slip * q.R * H * 1e3, rel_tol=1e-9, abs_tol=1e-12)
+        assert math.isclose(c["torque_Nm"], o.torque * EA * H, rel_tol=1e-9, abs_tol=1e-15)
+        assert c["wrap"] < s["wrap"]
+    assert math.isclose(res.contacts[1]["torque_Nm"], 0.1, rel_tol=1e-10)
+    np.testing.assert_allclose(res.solution.string.tensions * EA, string.tensions_N, rtol=1e-13)
+    assert "with bending, xi = 0.08333" in res.summary() and "string limit" in string.summary()
+
+
 def test_si_speed_is_the_centrifugal_tension_of_the_density():
     """At zero torque the span tension stays the pretension; the contact force falls by the
     centrifugal tension rho A v^2 (1 + T0 / EA) (docs/drives.md (9)): the shaft load of an open

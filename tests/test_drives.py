@@ -464,7 +464,7 @@ def test_the_drive_modules_sit_on_top_of_the_routes():
     picture in its plot method, which imports neither back); nothing else in the package imports
     either but the drive's own tools on top of them (no circle can pass through them). The four
     modules of the drive with bending stand in one line, each importing only those below it, and
-    only the CLI imports them from outside."""
+    only the CLI and the SI layer import them from outside."""
     root = pathlib.Path(co.__file__).parent
 
     def imported(path):
@@ -484,7 +484,7 @@ def test_the_drive_modules_sit_on_top_of_the_routes():
         assert not imported(root / f"{name}.py") & set(bending[k:]), name
     assert imported(root / "drive_bending_nlp.py") <= {"collocation", "errors", "layout", "phases"}
     for path in root.glob("*.py"):
-        if path.stem not in (*bending, "__init__", "cli", "cli_sweeps"):
+        if path.stem not in (*bending, "__init__", "cli", "cli_sweeps", "drive_units"):
             assert not imported(path) & set(bending), path.name
     # imported by none of drives, drive_string, plot_drives:
     on_top = ("drive_sweeps.py", "drive_units.py", *(f"{name}.py" for name in bending), "cli.py", "cli_files.py")
