@@ -161,31 +161,41 @@ def locate_gross_slip(ctx, w, sol):
     March past the drive's factor (``sol.drive.factor``, where ``w`` is solved) toward creep theory's
     lam* (halving the step) until one more step would
     exhaust a pulley (:func:`_exhaustion` < 0) or fail; take the pulley nearest to exhaustion; solve
-    for lam with its exhaustion = 0 (``gross``); check every other margin there.
+    for lam with its exhaustion = 0 (``gross``); check every other margin there. An idler's point
+    contact that the belt would be bent into there (B10) becomes an arc, and the limit is solved
+    again on that structure (the march switches it so too, where it meets the switch on its way).
     """
-    nlp, st, drive = ctx["nlp"], ctx["st"], ctx["drive"]
+    drive = ctx["drive"]
     string_factor = sol.string.max_factor if sol.string is not None and sol.string.max_factor else 2.0
     lam = float(sol.drive.factor)
-    par = loop_parameters(nlp, drive, ctx["xi"], ctx["L0"], ctx["T0"], 1.0, lam, ctx["slip"], ctx["ls"], ctx["ks"])
+    par = loop_parameters(ctx["nlp"], drive, ctx["xi"], ctx["L0"], ctx["T0"], 1.0, lam, ctx["slip"], ctx["ls"],
+                          ctx["ks"])
     step = max(string_factor - lam, 0.05) / 4
     while step > 1e-3:
-        saved = ctx["slip"].copy()
+        saved = (ctx["nlp"], ctx["st"], ctx["slip"].copy())
         try:
             w1, par1 = march(ctx, w, lam, lam + step, 1, check=False)
         except ConvergenceError:
-            ctx["slip"][:] = saved
-            step /= 2
-            continue
-        if min(_exhaustion(nlp, w1, par1, st).values()) < 0:
-            ctx["slip"][:] = saved
+            w1 = None
+        if w1 is None or min(_exhaustion(ctx["nlp"], w1, par1, ctx["st"]).values()) < 0:
+            ctx["nlp"], ctx["st"] = saved[:2]  # (the march may have made a point an arc on its way)
+            ctx["slip"][:] = saved[2]
             step /= 2
             continue
         w, lam, par = w1, lam + step, par1
+    nlp, st = ctx["nlp"], ctx["st"]
     left = _exhaustion(nlp, w, par, st)
     first = min(left, key=left.get)
     gpar = loop_parameters(nlp, drive, ctx["xi"], ctx["L0"], ctx["T0"], 1.0, lam, ctx["slip"], ctx["ls"], ctx["ks"],
-                   gross=first)
+                           gross=first)
     wg = solve_once(nlp, w, gpar)
+    for _point in range(len(st.kinds)):
+        m = nlp.margins(wg, gpar)
+        bent = [i for i, k in enumerate(st.kinds) if k == "point" and m[f"curvature{i}"] < MARGIN_TOL]
+        if not bent:
+            break
+        wg = solve_once(ctx["nlp"], _point_to_arc(ctx, wg, gpar, bent[0]), gpar)  # (B10), between lam and lam*
+        nlp, st = ctx["nlp"], ctx["st"]
     _check(nlp, wg, gpar, st, "at the gross-slip limit")
     factor = float(nlp.values(wg, gpar)["lam"])
     return factor, first, wg, gpar

@@ -504,3 +504,23 @@ def test_a_slack_belt_and_a_non_drive_are_refused_naming_them():
         solve_drive(two_pulley(pretension=0.0))
     with pytest.raises(ValueError, match="drive"):
         solve_drive("drive")
+
+
+def test_an_idler_that_turns_from_a_point_into_an_arc_before_gross_slip():
+    """(B10) with (B13): the backside idler pressed in to a wrap of 0.548 rad is a point at the load (less
+    than the elastica's 2 l / R = 0.57 there) and an arc near gross slip, where the tight span's l is
+    shorter. solve_drive meets the switch between its last step and lambda* (it refused there, the point
+    bending the belt into the idler); the sweep meets it on its way. Both give one lambda*, below creep
+    theory's, with the idler an arc and every margin held."""
+    drive = co.BeltDrive([co.Pulley((0.0, 0.0), 100.0, 0.3, side="right"),
+                          co.Pulley((400.0, 0.0), 200.0, 0.3, side="right", torque=2e-2),
+                          co.Pulley((200.0, -55.0), 60.0, 0.3, side="left")], pretension=T0)
+    assert drive.loop.wraps[2] == pytest.approx(0.548, abs=1e-3)
+    sol = solve_drive(drive, xi=1 / 12)
+    assert sol.contacts[2].wrap == 0 and sol.slips_first == 0
+    res = sweep_drive_bending(drive, [0.0, 1.0, 2.0, 3.0, 4.0, 5.0], xi=1 / 12)
+    assert res.at_limit and res.max_factor == pytest.approx(sol.max_factor, rel=1e-9)
+    assert res.max_torque == pytest.approx(sol.max_torque, rel=1e-9)
+    end = res.solutions[-1]
+    assert end.contacts[2].wrap > 0 and end.contacts[2].sticks and min(end.margins.values()) >= -1e-9
+    assert 0.9 * co.string_drive(drive).max_factor < sol.max_factor < co.string_drive(drive).max_factor
