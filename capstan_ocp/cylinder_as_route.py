@@ -14,20 +14,20 @@ import warnings
 
 import numpy as np
 
-from .assembler import NEWTON_OPTIONS, problem, route_problem
+from .assembler import NEWTON_OPTIONS, problem
 from .errors import CapstanError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning, UntouchedPulleyWarning
-from .half_rod import HalfRodSolution, whole_rod
+from .as_route import as_route_solution
+from .half_rod import HalfRodSolution
 from .mesh import Mesh
 from .regime_solve import finish_solution, nlp_scalars
-from .regimes import regime_for, route_regime
-from .route_paths import route_params
-from .route_results import RouteSolution, route_solution
+from .regimes import regime_for
+from .route_results import RouteSolution
 from . import route_solver  # (route_solver.solve_route looked up at the call: a test's patch of it holds here too)
 from .routes import Route
 from .scene import Scene
 from .solution import Solution
 
-__all__ = ["by_the_route_driver", "as_route_solution", "LADDER_START"]
+__all__ = ["by_the_route_driver", "as_route_solution", "LADDER_START"]  # (as_route_solution: as_route's)
 
 
 #: The first mesh of ``solve(..., tol=...)``'s ladder (the route's, :func:`capstan_ocp.route_ladder.to_tolerance`):
@@ -56,7 +56,7 @@ def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None
         # solve words its own warnings (capstan_ocp.solver._warned)
         warnings.simplefilter("ignore", (MultipleEquilibriaWarning, StrainWarning, UntouchedPulleyWarning))
         try:
-            warm = None if guess is None else as_route_solution(guess)
+            warm = guess if guess is None or isinstance(guess, RouteSolution) else as_route_solution(guess)
             first = mesh if tol is None else Mesh(LADDER_START.arm, LADDER_START.arc, mesh.degree)
             found = route_solver.solve_route(scene.f0, Route.single(scene.d, scene.mu, scene.phi), scene.xi,
                                              scene.ell, extensible=scene.extensible, mesh=first, error=error,
@@ -64,9 +64,10 @@ def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None
                                              contact=contact, guess=warm, sign_conditions=sign_conditions)
             sol = _from_route(found, scene)
             others = [_from_route(a, scene) for a in found.alternatives]
-            for a, route_alt in zip(others, found.alternatives):  # how each was found, as the route's keep it
+            for a, route_alt in zip(others, found.alternatives):  # how each was found, and its error estimate
                 if "start" in route_alt.stats:
                     a.stats["start"] = route_alt.stats["start"]
+                a.error = None if route_alt.error is None else dict(route_alt.error)
         except CapstanError as exc:
             # The inadmissible solutions the route reached (a forced regime's, or its starts' at the
             # load), as the cylinder's, for the refusal's words (capstan_ocp.refusals).
@@ -85,8 +86,9 @@ def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None
     sol.stats.update({k: found.stats[k] for k in keep if k in found.stats}, solve_time=solve_time,
                      wall_time=time.perf_counter() - t0)
     cold_mesh = sol.stats.pop("cold_mesh", None)
-    if guess is not None and contact is None:  # a warm start: no cold start to tell of
-        sol.stats["start"] = "the guess"
+    if found.stats.get("start") == "the guess" or (guess is not None and found.stats.get("rod") == "half"
+                                                   and contact is None):
+        sol.stats["start"] = "the guess"  # a warm start: no cold start to tell of
     elif cold_mesh is None:  # reached by continuation from a search's start (route_starts._searched)
         sol.stats["cold_start"] = f"the one-pulley route's solve ({start})"
     else:
@@ -101,32 +103,6 @@ def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None
     if found.coarse is not None and tol is None and error:
         sol.stats.update(error_time=0.0, error_method=f"compared with {found.coarse.mesh} (the cold start's rung)")
     return sol, None
-
-
-def as_route_solution(sol: Solution) -> RouteSolution:
-    """A sliding cylinder's solution as the one-pulley route's: the same unknowns renamed, on the
-    route's NLP (its parameters the pulley and the pull vectors), the inverse of :func:`_from_route`.
-
-    The discrete equations are the same, so the values are the route's solution too; it is not
-    solved again (a warm start checks its residual before any step).
-    """
-    route = Route.single(sol.scene.d, sol.scene.mu, sol.scene.phi)
-    if sol.scene.static:  # a half rod: the route's half-rod answer wraps it (half_rod.whole_rod)
-        return whole_rod(route, sol, dict(sol.stats))
-    regime = route_regime((sol.regime,), (True,))
-    mesh = sol.stats["mesh"]
-    prob = route_problem(regime, mesh, False, sol.extensible)
-    mine = sol.nlp_regime
-    names = {a.name: b.name for a, b in zip(mine.phases + mine.joints, regime.phases + regime.joints)}
-
-    def renamed(key):
-        head, dot, tail = key.partition(".")
-        return names.get(head, head) + dot + tail
-
-    params = prob.parameters(route_params(route, sol.f0, sol.xi, sol.ell - sol.cut), sol.widths)
-    w = prob.unknowns.pack({renamed(k): v for k, v in sol.values.items()}, prob.scale_vector(params))
-    return route_solution(route, prob, w, params, sol.sigma, sol.widths, prob.evaluate(w, params), dict(sol.stats),
-                          sol.xi, sol.ell, sol.extensible, sol.cut)
 
 
 def _from_route(found, scene: Scene) -> Solution:

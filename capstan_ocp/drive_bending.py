@@ -50,11 +50,11 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .collocation import nodes
-from .drive_bending_nlp import DEGREE
+from .drive_bending_nlp import DEGREE, loop_parameters
 from .drive_bending_path import locate_gross_slip, march, refuse_frictionless, start_at_zero_torque
 from .drive_string import string_drive
 from .drives import BeltDrive
-from .errors import ToleranceNotReached
+from .errors import NoEquilibriumError, ToleranceNotReached
 from .plot_drives import plot_bending_drive
 
 __all__ = ["BendingSpan", "BendingContact", "BendingDriveSolution", "solve_drive", "bending_result"]
@@ -367,7 +367,13 @@ def _difference(a, b, T0) -> float:
 def _solve(drive, xi, mesh, steps, T0, limit=False):
     ctx, w = start_at_zero_torque(drive, xi, mesh, T0)
     # (2) along the load torques, lam from 0 to the drive's factor.
-    w, par = march(ctx, w, 0.0, drive.factor, steps)
+    saved = (ctx["nlp"], ctx["st"], ctx["slip"].copy(), w)
+    try:
+        w, par = march(ctx, w, 0.0, drive.factor, steps)
+    except NoEquilibriumError as exc:
+        if not str(exc).startswith("gross slip"):
+            raise
+        raise _past_gross_slip(ctx, saved, drive, xi) from None
     nlp, st = ctx["nlp"], ctx["st"]  # (an idler's point may have become an arc on the way)
     sol = bending_result(drive, xi, nlp, w, par, st, ctx["L0"])
     if limit and any(q.torque != 0 for q in drive.pulleys):
@@ -376,6 +382,25 @@ def _solve(drive, xi, mesh, steps, T0, limit=False):
         top = -float(ctx["nlp"].values(wg, gpar)[f"Q{drive.driver}"])
         sol = replace(sol, max_factor=factor, max_torque=top, slips_first=first)
     return sol
+
+
+def _past_gross_slip(ctx, saved, drive, xi) -> NoEquilibriumError:
+    """The refusal of a drive asked past gross slip, at its limit: lam* located directly from the
+    zero-torque state (B13, :func:`capstan_ocp.drive_bending_path.locate_gross_slip`; the march's
+    step where it failed is no limit), in the words of the string drive's refusal (the share of the
+    asked torques the drive holds and the driver's torque there)."""
+    ctx["nlp"], ctx["st"], w0 = saved[0], saved[1], saved[3]
+    ctx["slip"][:] = saved[2]
+    at_rest = replace(drive, factor=0.0)
+    par0 = loop_parameters(ctx["nlp"], at_rest, xi, ctx["L0"], ctx["T0"], 1.0, 0.0, ctx["slip"], ctx["ls"], ctx["ks"])
+    sol0 = bending_result(at_rest, xi, ctx["nlp"], w0, par0, ctx["st"], ctx["L0"])
+    factor, first, wg, gpar = locate_gross_slip(ctx, w0, sol0)
+    top = -float(ctx["nlp"].values(wg, gpar)[f"Q{drive.driver}"])
+    return NoEquilibriumError(f"gross slip: pulley {first} cannot transmit these torques, its contact slides whole; "
+                              f"with bending the drive holds at most {factor / drive.factor:.6g} times them (a driver "
+                              f"torque of {top:.6g} EA H)",
+                              detail=f"solve_drive: lambda* = {factor:.8g} times the pulleys' torques (pulley {first} "
+                                     f"slips first), asked {drive.factor:.8g}")
 
 
 def bending_result(drive, xi, nlp, w, par, st, L0):

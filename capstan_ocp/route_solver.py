@@ -28,6 +28,7 @@ from .errors import (ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumE
                      UntouchedPulleyWarning, detail_of, plain_margins, strain_warning)
 from .half_rod import half_scene
 from .half_rod_solve import solve_half
+from .as_route import as_route_solution
 from .route_clearance import touched_pulleys, why_blocked
 from .route_continuation import continuation_step
 from .route_forced import forced_kinds, forced_solve
@@ -40,6 +41,7 @@ from .route_starts import (LOADING_STARTS, SEARCHED, cold_solve, found_by, teste
                            with_alternatives)
 from .routes import Route, RouteScene, StringRoute, string_route
 from .scene import Scene, check_finite, check_method
+from .solution import Solution
 
 __all__ = ["RouteContact", "RouteSolution", "solve_route", "route_transition",
            "check_route", "route_method", "chosen_solvers",
@@ -160,8 +162,10 @@ def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, e
         ``mesh`` every interval is split in two, up to :data:`capstan_ocp.route_ladder.LADDER_LEVELS` times, until two
         successive meshes agree to tol with the same contacts; ``sol.error`` is then their
         differences (:func:`capstan_ocp.route_ladder.to_tolerance`).
-    guess : RouteSolution, optional
-        A solution at a nearby load (or route) to start from.
+    guess : RouteSolution or Solution, optional
+        A solution at a nearby load (or route) to start from (a cylinder's :class:`Solution` is the
+        one-pulley route's, :func:`capstan_ocp.as_route.as_route_solution`). Where it leads to no
+        admissible equilibrium (a guess from across a transition load), the cold solve follows.
     method : {"auto", "ipopt"}, optional
         ``"auto"`` (default): the default path, as in :func:`capstan_ocp.solve`: IPOPT on the
         coarsened mesh then Newton's method on ``mesh`` for a cold start, Newton first for every
@@ -273,6 +277,8 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
 
     Its warnings point at the line that called :func:`solve_route` (``stacklevel=3``)."""
     string = check_route(route, xi, ell)
+    if isinstance(guess, Solution):  # the cylinder's answer: the one-pulley route's under its names
+        guess = as_route_solution(guess)
     if tol is not None:
         tol = check_finite("tol", tol)
         if not 0 < tol < 1:
@@ -284,14 +290,9 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
         pass  # (its error estimate and ladder are the half rod's)
     elif kinds is not None:
         sol = _forced(route, string, kinds, f0, xi, ell, mesh, extensible, guess, tol)
-    elif guess is not None:
-        warm = guess if guess.route == route else None
-        try:  # Newton's method first from the guess, IPOPT if it fails (all IPOPT under method="ipopt")
-            sol = select(route, guess.kinds, f0, xi, ell, mesh, extensible, path_of(guess), warm, "newton")
-        except ConvergenceError:
-            sol = select(route, guess.kinds, f0, xi, ell, mesh, extensible, path_of(guess), warm, "ipopt")
+    elif guess is not None and (sol := _from_the_guess(route, guess, f0, xi, ell, mesh, extensible)) is not None:
         sol.stats["steps"] = 0
-    else:
+    else:  # (a guess that leads nowhere is no refusal: the cold solve follows)
         try:
             sol = cold_solve(route, string, f0, xi, ell, mesh, extensible)
         except (ConvergenceError, NoEquilibriumError) as exc:
@@ -315,6 +316,10 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
         sol.error = error_estimate(sol)
     elif not error:
         sol.error = None
+    if error and tol is None:  # (an alternative may be returned in the answer's place: stability_rule)
+        for other in sol.alternatives:
+            if other.error is None and other.stats.get("rod") != "half":
+                other.error = error_estimate(other)
     reached = sol
     if stability:  # an unstable answer is replaced by a stable alternative, or refused
         from .stability_rule import checked
@@ -329,6 +334,24 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
     for warning in _warnings(route, string, sol):
         warnings.warn(warning, stacklevel=3)
     return sol
+
+
+def _from_the_guess(route, guess, f0, xi, ell, mesh, extensible) -> RouteSolution | None:
+    """The active set from a guess (its contacts and path; warm where it is of the same route):
+    Newton's method first, IPOPT if it fails (all IPOPT under ``method="ipopt"``). None where neither
+    converges or the contacts found fail (a guess from across a transition load, say): the cold solve
+    follows, since a guess is a start, not a claim."""
+    warm = guess if guess.route == route else None
+    for method in ("newton", "ipopt"):
+        try:
+            sol = select(route, guess.kinds, f0, xi, ell, mesh, extensible, path_of(guess), warm, method)
+            sol.stats["start"] = "the guess"
+            return sol
+        except ConvergenceError:
+            continue
+        except NoEquilibriumError:
+            return None
+    return None
 
 
 def _forced(route, string, kinds, f0, xi, ell, mesh, extensible, guess, tol) -> RouteSolution:

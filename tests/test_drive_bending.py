@@ -7,6 +7,7 @@ of the spans' first integral, or an ODE integration of a span.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import replace
 
 import numpy as np
@@ -463,10 +464,17 @@ def test_the_picture_draws_each_arc_from_its_touchdown_to_its_liftoff_and_the_nu
     assert all(f"pulley {i}:" in bent.summary() for i in range(2))
 
 
-def test_gross_slip_is_refused():
-    """Past what friction can hold the adhesion arc vanishes: NoEquilibriumError, with its reason."""
-    with pytest.raises(NoEquilibriumError, match="gross slip"):
+def test_gross_slip_is_refused_at_its_limit(bent):
+    """Past what friction can hold: NoEquilibriumError naming the limit itself, lambda* located
+    directly (B13), not the step of the march where it failed: the share of the asked torques the
+    drive holds is lambda* over the asked factor, and the driver's torque there is the max_torque
+    of the drive below it (five times these loads: 0.1 against 0.02)."""
+    with pytest.raises(NoEquilibriumError, match="gross slip") as exc:
         solve_drive(two_pulley(torque=0.1), xi=1 / 12, limit=False)
+    share, torque = (float(x) for x in re.search(r"at most ([0-9.e-]+) times them \(a driver torque of "
+                                                  r"([0-9.e-]+) EA H\)", str(exc.value)).groups())
+    assert share == pytest.approx(bent.max_factor / 5, rel=1e-5)
+    assert torque == pytest.approx(bent.max_torque, rel=1e-5)
 
 
 def test_tol_doubles_the_mesh_until_two_meshes_agree():

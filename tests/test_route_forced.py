@@ -7,6 +7,7 @@ quadrature reference (:mod:`capstan_ocp.reference`), which solves a given regime
 admissibility.
 """
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -14,7 +15,7 @@ import pytest
 import capstan_ocp as co
 from capstan_ocp import Pulley, Route
 from capstan_ocp.assembler import NEWTON_OPTIONS
-from capstan_ocp.cylinder_as_route import as_route_solution
+from capstan_ocp.as_route import as_route_solution
 from capstan_ocp.reference import reference
 
 TWO = Route([Pulley((0.0, 0.0), 5.0, 0.35, "right"), Pulley((40.0, 5.0), 8.0, 0.2, "left")], (0.0, -1.0), (0.0, 1.0))
@@ -117,3 +118,32 @@ def test_solve_with_a_guess_and_forced_contacts_goes_by_the_route():
     assert warm.stats["start"] == "the guess" and abs(warm.ratio / cold.ratio - 1) < 1e-10
     forced = co.solve(2.1e-2, 5.0, 0.35, contact="arc")
     assert "the contacts forced" in forced.stats["start"] and abs(forced.ratio / cold.ratio - 1) < 1e-10
+
+
+def test_a_guess_of_either_type_serves_either_entry_point():
+    """A cylinder's Solution warm-starts solve_route, and a one-pulley RouteSolution co.solve: the same
+    answer as from cold (0.10 raised KeyError and AttributeError)."""
+    route = Route.single(5.0, 0.35)
+    cold = co.solve(2.2e-2, 5.0, 0.35)
+    from_cylinder = co.solve_route(2.2e-2, route, ell=40.0, guess=co.solve(2e-2, 5.0, 0.35))
+    from_route = co.solve(2.2e-2, 5.0, 0.35, guess=co.solve_route(2e-2, route, ell=40.0))
+    assert from_cylinder.stats["start"] == "the guess" and from_route.stats["start"] == "the guess"
+    assert abs(from_cylinder.ratio / cold.ratio - 1) < 1e-10 and abs(from_route.ratio / cold.ratio - 1) < 1e-10
+
+
+def test_a_guess_from_across_the_transition_load_falls_back_to_the_cold_solve():
+    """An arc's guess at a load below f0* (0.003484) leads to no admissible arc; the point contact
+    there is still found, from cold, where 0.10's first draft refused with a ConvergenceError."""
+    sol = co.solve(2e-3, 5.0, 0.35, guess=co.solve(2e-2, 5.0, 0.35))
+    cold = co.solve(2e-3, 5.0, 0.35)
+    assert sol.regime == "point" and sol.stats["start"] != "the guess"
+    assert abs(sol.ratio / cold.ratio - 1) < 1e-10
+
+
+def test_an_alternative_returned_in_the_answers_place_has_its_error_estimate():
+    """Past half a turn the stability rule may return a stable alternative instead of the selection's
+    answer; it carries an error estimate as every answer does (error=True)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sol = co.solve(1e-3, 5.0, 0.35, phi=math.radians(200))
+    assert sol.error is not None and sol.error["ratio"] < 1e-8
