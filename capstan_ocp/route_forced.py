@@ -9,7 +9,7 @@ words of :mod:`capstan_ocp.refusals`).
 """
 from __future__ import annotations
 
-from .errors import ConvergenceError, detail_of
+from .errors import ConvergenceError, NoEquilibriumError, detail_of
 from .regimes import KINDS
 from .route_continuation import followed
 from .route_paths import path_of, string_kinds, string_path, tail_path
@@ -19,6 +19,29 @@ from .route_starts import at_transition, estimated_transitions
 from .routes import Route, StringRoute
 
 __all__ = ["forced_kinds", "forced_solve"]
+
+
+def _refuse_a_shrinking_arc(route, at, i, kinds, f0, xi, ell, mesh, extensible) -> None:
+    """Refuse an arc forced on pulley i below its transition load ``at.f0`` where the arc's branch
+    there has a negative wrap: the arc of zero length at the transition (the point contact with its
+    curvature bound active) solved at ``at.f0 (1 - 1e-3)``, one step. Its wrap grows with the load
+    through zero at the transition, so below it the contact would have a negative length (the
+    cylinder's words: :func:`capstan_ocp.refusals.refuse_a_shrinking_arc`). Nothing is raised where
+    that step does not converge or the wrap is positive."""
+    try:
+        below = followed(route, at, kinds, at.f0 * (1 - 1e-3), xi, ell, mesh, extensible)
+    except ConvergenceError:
+        return
+    if below is None or not below.contacts[i].wrap < 0:
+        return
+    exc = NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g} with the contacts forced "
+                             f"({', '.join(kinds)}): below pulley {i}'s transition load {at.f0:.4g} an arc contact "
+                             f"would have a negative length (it shrinks to a point there).",
+                             detail=f"route at f0 = {f0:.6g}, contacts forced {kinds}: the arc branch of pulley {i} "
+                                    f"has wrap {below.contacts[i].wrap:.3g} at f0 = {below.f0:.6g}, just below its "
+                                    f"transition load {at.f0:.6g}")
+    exc.refused = below
+    raise exc
 
 
 def forced_kinds(contact, route: Route) -> tuple:
@@ -95,6 +118,8 @@ def forced_solve(route: Route, string: StringRoute, kinds: tuple, f0: float, xi:
             sol.stats.update(cold_stats(at), start=f"the transition branch of pulley {i} from f0 = {at.f0:.4g} "
                                                    f"(the contacts forced)")
             break
+        if kinds[i] == "arc" and f0 < at.f0:
+            _refuse_a_shrinking_arc(route, at, i, kinds, f0, xi, ell, mesh, extensible)
         failures.append(f"the transition branch of pulley {i} from f0 = {at.f0:.4g}: it ends before the load")
     if sol is None:
         raise ConvergenceError(f"no start of the forced contacts ({', '.join(kinds)}) converged at f0 = {f0:.4g}",

@@ -7,6 +7,7 @@ quadrature reference (:mod:`capstan_ocp.reference`), which solves a given regime
 admissibility.
 """
 import math
+import re
 import warnings
 
 import numpy as np
@@ -147,3 +148,14 @@ def test_an_alternative_returned_in_the_answers_place_has_its_error_estimate():
         warnings.simplefilter("ignore")
         sol = co.solve(1e-3, 5.0, 0.35, phi=math.radians(200))
     assert sol.error is not None and sol.error["ratio"] < 1e-8
+
+
+@pytest.mark.parametrize("mu", [0.35, 0.0])
+def test_a_forced_arc_below_the_transition_load_is_refused_naming_it(mu):
+    """As co.solve's: the arc's branch just below the transition load has a negative wrap, so below
+    it the contact would have a negative length; the load named is transition_force's f0*."""
+    with pytest.raises(co.NoEquilibriumError, match="would have a negative length") as exc:
+        co.solve_route(1e-3, Route.single(5.0, mu), ell=40.0, contact="arc")
+    named = float(re.search(r"transition load ([0-9.e-]+)", str(exc.value)).group(1))
+    assert named == pytest.approx(co.transition_force(5.0, mu), rel=1e-3)
+    assert exc.value.refused.contacts[0].wrap < 0
