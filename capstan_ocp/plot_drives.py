@@ -275,8 +275,8 @@ def plot_bending_drive(sol, ax=None, string: bool = True, labels: bool = True):
     ax : matplotlib Axes, optional
         Where to draw (default: a new Figure's).
     string : bool, optional
-        Also draw creep theory's loop (straight spans, the string's wraps) dashed grey, to show
-        the contacts' shrinkage.
+        Also draw creep theory's spans (the string's tangents) dashed, over the belt, to show the
+        contacts' shrinkage.
     labels : bool, optional
         Label each pulley (its index and role, torque, slip arc of its contact, and creep theory's
         beside it) and each span's tension, placed as :func:`plot_drive` places its labels.
@@ -301,7 +301,8 @@ def plot_bending_drive(sol, ax=None, string: bool = True, labels: bool = True):
         loop = drive.loop
         for j in range(len(drive.pulleys)):
             a, b = loop.liftoff[j], loop.touchdown[(j + 1) % len(drive.pulleys)]
-            ax.plot([a[0], b[0]], [a[1], b[1]], "--", color="0.6", lw=0.8)
+            # (on top of the belt, which lies within a few thicknesses of it: drawn under, it is hidden)
+            ax.plot([a[0], b[0]], [a[1], b[1]], "--", color="tab:orange", lw=0.9, zorder=4)
     for j in range(len(sol.spans)):
         x, y = sol.profile[f"x{j}"], sol.profile[f"y{j}"]
         ax.plot(x, y, "-", color="k", lw=1.2)
@@ -320,8 +321,8 @@ def plot_bending_drive(sol, ax=None, string: bool = True, labels: bool = True):
     extent = float(np.ptp(pts, axis=0).max())
     room = 0.5 * _per_inch(ax, pts, extent) if labels else 0.0  # (three lines of text)
     frame(ax, np.vstack([pts, pts.min(axis=0) - room, pts.max(axis=0) + room]), extent)
-    ax.set_title(f"belt drive with bending, xi = {sol.xi:.4g}: adhesion (blue) and slip (red) arcs; "
-                 f"dashed: the string", fontsize=9)
+    ax.set_title(f"belt drive with bending, xi = {sol.xi:.4g}: adhesion (blue) and slip (red) arcs"
+                 + ("; dashed: the string's spans" if string else ""), fontsize=9)
     if labels:
         s0 = sol.string
         texts, anchors, radii = [], [], []

@@ -4,7 +4,7 @@ theory (issue 27's figure).
 
 Top: each drive at its load (capstan_ocp.solve_drive, drawn by BendingDriveSolution.plot), to
 scale: on every pulley the adhesion arc (blue) from the touch-down and the slip arc (red) up to
-the lift-off, the elastica spans, and creep theory's loop dashed grey: the contacts are shorter
+the lift-off, the elastica spans, and creep theory's spans dashed orange: the contacts are shorter
 (Kong and Parker's observation), the backside idler a point contact.
 Middle and bottom: the torque sweep with bending (capstan_ocp.sweep_drive_bending, one
 continuation from zero torque to gross slip, located directly) against creep theory's
@@ -32,7 +32,7 @@ def main(out_dir="figures", quick: bool = False):
         s0 = sol.string
         axes[0, col].set_title(f"{name} with bending (xi = 1/12), to scale: driver torque {sol.driver_torque:.4g} "
                                f"EA H,\nmax {sol.max_torque:.4g} (creep theory {s0.max_torque:.4g}); blue adhesion, "
-                               f"red slip; dashed grey: creep theory's loop", fontsize=9)
+                               f"red slip; dashed: creep theory's spans", fontsize=9)
         top = s0.max_factor
         factors = np.linspace(0.0, 1.05 * top, 5 if quick else 25)
         bent = co.sweep_drive_bending(drive, factors, xi=XI)
