@@ -135,6 +135,12 @@ class BendingContact:
     sticks: bool
     friction_touchdown: float = 0.0
 
+    @property
+    def kind(self) -> str:
+        """``"point"`` (an idler wrapped too little for an arc: no arc, wrap 0) or ``"arc"``, as a
+        route's contact kinds (:attr:`capstan_ocp.RouteContact.kind`)."""
+        return "point" if self.wrap == 0 else "arc"
+
 
 @dataclass(frozen=True, repr=False)
 class BendingDriveSolution:
@@ -202,13 +208,13 @@ class BendingDriveSolution:
 
     def as_dict(self) -> dict:
         """Plain numbers, by name (JSON-ready): ``xi``, ``driver``, ``speed``, ``factor``, ``driver_torque``,
-        ``spans`` (each span's fields), ``contacts`` (each contact's), ``speed_ratio``, ``creep``,
+        ``spans`` (each span's fields), ``contacts`` (each contact's, and its ``kind``), ``speed_ratio``, ``creep``,
         ``max_factor``, ``max_torque``, ``slips_first``, ``shaft_loads`` (``[x, y]`` per pulley, EA),
         ``unstretched_length``, ``margins``, and ``string``: creep theory's on the same drive
         (:meth:`capstan_ocp.DriveSolution.as_dict`, None where it refuses). The units are :class:`BeltDrive`'s."""
         return {"xi": self.xi, "driver": self.drive.driver, "speed": self.drive.speed, "factor": self.drive.factor,
                 "driver_torque": self.driver_torque, "spans": [dict(vars(s)) for s in self.spans],
-                "contacts": [dict(vars(c)) for c in self.contacts], "speed_ratio": list(self.speed_ratio),
+                "contacts": [dict(vars(c), kind=c.kind) for c in self.contacts], "speed_ratio": list(self.speed_ratio),
                 "creep": list(self.creep), "max_factor": self.max_factor, "max_torque": self.max_torque,
                 "slips_first": self.slips_first, "shaft_loads": self.shaft_loads.tolist(),
                 "unstretched_length": self.unstretched_length, "margins": dict(self.margins),

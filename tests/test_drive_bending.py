@@ -202,6 +202,7 @@ def test_backside_idler_is_a_point_contact_and_the_serpentine_matches_creep_theo
     string = co.string_drive(serpentine())
     idler = sol.contacts[2]
     assert idler.wrap == 0 and idler.torque == 0 and idler.lambda_touchdown > 0
+    assert [c["kind"] for c in sol.as_dict()["contacts"]] == ["arc", "arc", "point"]  # (the CLI's --json)
     assert sol.tensions[1] == pytest.approx(sol.tensions[2], rel=1e-9)
     assert np.max(np.abs(sol.tensions - string.tensions)) < 1e-3 * T0
     assert sol.contacts[1].torque == pytest.approx(2e-2, rel=1e-10)
