@@ -156,8 +156,9 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         An extensible rod (strain n1; see :mod:`capstan_ocp.phases`).
     mesh : Mesh, optional
         Intervals per phase and collocation degree (ignored with ``tol``).
-    guess : Solution, optional
-        A neighbouring solution to warm-start from.
+    guess : Solution or RouteSolution, optional
+        A neighbouring solution to warm-start from (a one-pulley route's serves as well). Where it
+        leads to no admissible equilibrium (a guess from across f0*), the cold solve follows.
     contact : {"point", "arc"}, optional
         Force one regime instead of selecting it (:func:`capstan_ocp.route_forced.forced_solve`);
         its admissibility is still checked, and a regime that fails a sign condition is refused
