@@ -214,7 +214,7 @@ def _by_continuation_in_mu(route, f0, xi, ell, mesh, extensible, failures: list)
     (:func:`capstan_ocp.route_continuation.continuation_step`), its contacts changed where a margin asks.
     """
     top = max(q.mu for q in route.pulleys)
-    if not top > MU_FROM:
+    if not top > MU_FROM * (1 + 1e-9):  # (the first route's largest mu is MU_FROM to round-off: no recursion)
         return None
     n = max(2, int(math.ceil(math.log(top / MU_FROM) / math.log(MU_STEP))) + 1)
 
@@ -224,7 +224,7 @@ def _by_continuation_in_mu(route, f0, xi, ell, mesh, extensible, failures: list)
     factors = np.geomspace(MU_FROM / top, 1.0, n)
     try:
         first = scaled(factors[0])
-        sol = cold_solve(first, string_route(first), f0, xi, ell, mesh, extensible)  # (largest mu MU_FROM: no recursion)
+        sol = cold_solve(first, string_route(first), f0, xi, ell, mesh, extensible)
         for t in factors[1:]:
             sol = continuation_step(scaled(float(t)), sol, f0, xi, ell, mesh, extensible, "newton")
     except (ConvergenceError, NoEquilibriumError) as exc:
