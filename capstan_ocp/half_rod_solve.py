@@ -8,7 +8,8 @@ assembler and solved by :func:`capstan_ocp.regime_solve.solve_regime` in the cyl
 route; the answer is the whole rod's (:func:`capstan_ocp.half_rod.whole_rod`). The steps are the
 route driver's, on half the unknowns:
 
-- the active set (:func:`_select`): a point whose curvature bound fails, ``R kappa(a-) + 1 < 0``,
+- the active set (:func:`_select`), the route's step (:func:`capstan_ocp.route_select.next_kinds`)
+  on the whole rod's margins: a point whose curvature bound fails, ``R kappa(a-) + 1 < 0``,
   becomes an arc; an arc with ``wrap < 0``, ``p2 < 0`` or ``lambda_b < 0`` becomes a point; an
   admissible arc of zero wrap is reported as the point (as :func:`capstan_ocp.route_select.select`
   does). The first regime is the one the long-arm transition load
@@ -39,6 +40,7 @@ from .regime_solve import solve_regime
 from .route_ladder import LADDER_LEVELS
 from .route_regime_solve import nlp_form
 from .route_results import RouteSolution, error_between
+from .route_select import next_kinds
 from .routes import Route
 from .scene import Scene
 from .solution import Solution
@@ -52,16 +54,6 @@ def _regime(scene: Scene, kind: str, **kw) -> Solution:
     (``solve_route(..., sign_conditions="nlp")``, :func:`capstan_ocp.route_regime_solve.nlp_form`;
     every solve is then IPOPT's)."""
     return solve_regime(scene, kind, sign_conditions="nlp" if nlp_form() else "margins", **kw)
-
-
-def _next_kind(sol: Solution) -> str | None:
-    """The active-set step of a half rod: the regime its failing margins call for (None: refuse)."""
-    bad = set(sol.violations())
-    if sol.regime == "point" and "curvature_a" in bad:
-        return "arc"
-    if sol.regime == "arc" and bad & {"wrap", "p2", "lambda_b"}:
-        return "point"
-    return None
 
 
 def _select(route: Route, scene: Scene, kind: str, solve_kind) -> tuple:
@@ -89,7 +81,10 @@ def _select(route: Route, scene: Scene, kind: str, solve_kind) -> tuple:
         refused.append(whole_rod(route, sol))
         failing = refused[-1].failing
         crossed = crossed and "self_contact" in failing
-        nxt = _next_kind(sol)
+        # The route's active-set step (route_select.next_kinds) on the whole rod's margins; a half
+        # rod's point contact cannot lift off (its lambda_a = 2 f0 cos b > 0), so "none" ends it.
+        step = next_kinds(refused[-1])
+        nxt = None if step is None or step[0] == "none" else step[0]
         if nxt is None or nxt in tried:
             # Every regime's rod crossing itself is that edge of the model (route_starts.cold_solve's words).
             why = ("the rod would touch itself, and self-contact is not modelled" if crossed else

@@ -36,7 +36,7 @@ ROUNDS_PER_PULLEY = 3
 
 # --------------------------------------------------------------------------- selection
 
-def _next_kinds(sol: RouteSolution) -> tuple | None:
+def next_kinds(sol: RouteSolution) -> tuple | None:
     """The active-set step: the contact kinds that the failing margins call for (None: refuse)."""
     kinds = list(sol.kinds)
     changed = False
@@ -73,7 +73,7 @@ def select(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: M
             sol = _as_points(sol, route, f0, xi, ell, mesh, extensible)
             sol.stats["rounds"] = rounds
             return sol
-        nxt = _next_kinds(sol)
+        nxt = next_kinds(sol)
         if nxt is None or nxt in seen:
             why = "a cycle of regimes" if nxt in seen else "no contact change mends them"
             exc = NoEquilibriumError(f"no admissible equilibrium of the route at f0 = {f0:.4g}: with the contacts "
