@@ -15,6 +15,7 @@ import pytest
 import capstan_ocp as co
 from capstan_ocp.drive_bending import solve_drive
 from capstan_ocp.whole_drive import whole_drive
+from capstan_ocp.whole_rod import _touching
 
 T0 = 1e-3
 
@@ -77,10 +78,28 @@ def test_driver_torque_agrees_with_solve_drive(solved):
 
 
 @pytest.mark.xfail(strict=True, reason="the speed ratio's difference from solve_drive does not shrink with the "
-                                       "mesh: 1.9e-6 at h = 2, 3.9e-6 at h = 1 (creep 1.87e-4); not understood")
+                                       "mesh (1.9e-6 at h = 2, 3.9e-6 at h = 1; creep 1.87e-4): the discrete "
+                                       "touch-down's friction, next test")
 def test_speed_ratio_agrees_with_solve_drive(solved):
     sol, coarse, fine = solved
     _agrees(coarse.speed_ratio[1], fine.speed_ratio[1], sol.speed_ratio[1])
+
+
+def test_the_speed_ratios_difference_is_the_discrete_touch_downs_friction(solved):
+    """Why the speed ratio does not converge: solve_drive's touch-down force is purely normal (B2), so the
+    tension on the adhesion arc is the span's first integral, n1a = T - xi / (2 R^2). whole_drive's
+    touch-down is a spike of p2 on one or two intervals, whose friction the regularised law sets from the
+    discrete jump of n1 across it, at any mesh (46% of its limit on the driver at h = 1): it shifts n1a,
+    hence the pulley's speed u = 1 + n1a, by its impulse ``-sum h p1`` over the contact's first four
+    intervals. The speed offset from solve_drive's is that impulse plus the span tension's offset."""
+    sol, _, fine = solved
+    h = fine.length / FINE
+    for j, q in enumerate(fine.drive.pulleys):
+        on = np.flatnonzero(_touching(fine.gap[:, j], fine.p2[:, j], q.d, T0))
+        impulse = -h * fine.p1[on[:4], j].sum()
+        offset = (fine.speeds[j] - 1) - sol.contacts[j].tension_in
+        expected = impulse + (fine.tensions[j - 1] - sol.tensions[j - 1])
+        assert abs(offset - expected) < 0.1 * abs(offset), (j, offset, expected)
 
 
 def test_speed_ratio_is_solve_drives_to_a_few_percent_of_the_creep(solved):
