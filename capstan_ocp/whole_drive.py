@@ -47,6 +47,15 @@ The unstretched length L0 is :attr:`BendingDriveSolution.unstretched_length` of
 speeds and slip arcs laid on the string loop's geometry (every wrap an arc of the contact
 circle, the tension constant on the adhesion arc and geometric across the slip arc at its end).
 
+**Accuracy** (the two-pulley drive of tests/test_drive_bending.py, h = 2, 1, 0.5 thicknesses, delta =
+1e-3 T0): the span tensions agree with solve_drive's to second order (2.3e-5, 5.3e-6, 1.3e-6 EA of
+T0 = 1e-3), the driver's torque to first (3e-4, 1e-4, 2e-5 of it), the load's slip arc to
+0.02, 0.01, 0.0002 rad; the driver's slip arc, whose ends carry spikes, only to an interval or two
+(-0.016, +0.004, +0.014 rad). The speeds do not converge to solve_drive's: a touch-down is a spike
+of p2 on one or two intervals, and the regularised law gives it friction (up to half its limit),
+which solve_drive's purely normal touch-down (B2) has not; its impulse shifts the adhesion arc's
+n1, hence u, by a few 1e-6 at any mesh (the speed ratio's 1 to 2% of the creep).
+
 Requires nothing beyond CasADi; slow (tens of seconds), for tests and studies.
 """
 from __future__ import annotations
@@ -145,7 +154,8 @@ def _nlp(n: int, pulleys: int, driver: int):
 
     Parameters ``T0, xi, L0, eps, delta, ks, ls, px, py, tx, ty, wind`` and per pulley
     ``R, mu, cx, cy, sigma, Q``. Unknowns ``x/ls, y/ls, th, m/(xi ks), n/T0`` at the nodes,
-    ``p2_j R_j / T0`` on the intervals, ``(u_j - 1) / T0``.
+    ``(u_j - 1) / T0``, each pulley's torque accumulated from s = 0 at the nodes by ``T0 R_j`` (so
+    that no row of the Jacobian is a dense sum over the loop), ``p2_j R_j / T0`` on the intervals.
     """
     J = pulleys
     p = ca.SX.sym("p", 12 + 6 * J)
@@ -200,8 +210,9 @@ def _nlp(n: int, pulleys: int, driver: int):
                        {"print_time": False, "ipopt": {"print_level": 0, "sb": "yes", "tol": 1e-10,
                                                        "constr_viol_tol": 1e-10, "max_iter": 1500,
                                                        "mu_strategy": "adaptive", "mumps_pivot_order": 0}})
+    Q = ca.vertcat(*[T0 * pul[j][0] * A[-1, j] for j in range(J)])
     out = ca.Function("out", [w, p], [x, y, TH, m, nx, ny, ca.horzcat(*p2s), ca.horzcat(*p1s), ca.horzcat(*slides),
-                                      ca.horzcat(*gaps), 1 + T0 * U, (A[-1, :] * ca.vertcat(*[T0 * q[0] for q in pul]).T).T, ca.mmax(comp)])
+                                      ca.horzcat(*gaps), 1 + T0 * U, Q, ca.mmax(comp)])
     return solver, out, int(g_eq.numel()), n * J
 
 
@@ -303,7 +314,8 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
     Raises
     ------
     ValueError
-        Naming the argument: not a BeltDrive, a belt speed, ``xi`` or ``n`` out of range.
+        Naming the argument: not a BeltDrive, a belt speed, ``xi`` or ``n`` out of range, a ``start``
+        of another drive or xi.
     ConvergenceError
         If IPOPT fails at a step of the homotopy.
     NoEquilibriumError
@@ -317,6 +329,9 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
         raise ValueError(f"xi must be a finite number > 0, got {xi!r}")
     if isinstance(n, bool) or not isinstance(n, int) or n < 100:
         raise ValueError(f"n must be an integer >= 100 (intervals of the loop), got {n!r}")
+    if start is not None and not (getattr(start, "drive", None) == drive and getattr(start, "xi", None) == xi):
+        raise ValueError("start must be solve_drive(drive, xi)'s answer for this drive and xi, got one for "
+                         f"{getattr(start, 'drive', start)!r} at xi = {getattr(start, 'xi', None)!r}")
     sol = solve_drive(drive, xi=xi, limit=False) if start is None else start
     L0, N, d = float(sol.unstretched_length), len(drive.pulleys), drive.driver
     T0 = float(sol.tensions.mean())

@@ -54,32 +54,44 @@ def test_the_loop_is_a_converged_contact_on_both_pulleys(solved):
 
 
 def test_span_tensions_agree_with_solve_drive(solved):
-    """Observed: 2.3e-5 and 5.3e-6 EA off solve_drive's (of T0 = 1e-3) at h = 2 and 1."""
+    """Observed: 2.3e-5, 5.3e-6 and 1.3e-6 EA off solve_drive's (of T0 = 1e-3) at h = 2, 1 and 0.5:
+    second order."""
     sol, coarse, fine = solved
     _agrees(coarse.tensions, fine.tensions, sol.tensions)
     assert np.max(np.abs(fine.tensions - sol.tensions)) < 1e-2 * T0
 
 
-def test_slip_arcs_agree_with_solve_drive(solved):
-    """Each pulley's slip arc, read off where the friction is at its limit (|p1| >= 0.99 mu p2):
-    observed -0.016, -0.020 rad off solve_drive's (0.4916, 0.5773) at h = 2, +0.004, -0.010 at h = 1.
-    The adhesion arc is read as the rest of the contact: nothing of it slips."""
+def test_the_loads_slip_arc_agrees_with_solve_drive(solved):
+    """The load's slip arc, read off where the friction is at its limit (|p1| >= 0.99 mu p2): observed
+    -0.020, -0.010 and +0.0002 rad off solve_drive's 0.5773 at h = 2, 1 and 0.5 (n = 2560, not run here)."""
     sol, coarse, fine = solved
-    _agrees(coarse.slips, fine.slips, [c.slip for c in sol.contacts])
-    assert np.all(fine.slips > 0) and np.all(fine.slips < fine.wraps - 1.0)
+    _agrees(coarse.slips[1], fine.slips[1], sol.contacts[1].slip)
+
+
+def test_the_drivers_slip_arc_agrees_with_solve_drive_to_two_intervals(solved):
+    """The driver's slip arc is read off only to the mesh's resolution, not better: observed -0.016,
+    +0.004 and +0.014 rad off solve_drive's 0.4916 at h = 2, 1 and 0.5 (0.4, 0.2 and 1.4 intervals; its
+    ends carry a spike, the normal force at the adhesion-slip boundary of (B5), and the lift-off's layer).
+    So it is held to two intervals, ``2 h / R``, on both meshes, and every contact to slip on less than
+    its wrap less a radian (an adhesion arc remains)."""
+    sol, coarse, fine = solved
+    R = two_pulley().pulleys[0].R
+    for wd, n in ((coarse, COARSE), (fine, FINE)):
+        assert abs(wd.slips[0] - sol.contacts[0].slip) < 2 * (wd.length / n) / R
+        assert np.all(wd.slips > 0) and np.all(wd.slips < wd.wraps - 1.0)
 
 
 def test_driver_torque_agrees_with_solve_drive(solved):
-    """The driver's torque, the moment of its contact forces: 3.1e-6 and -1.1e-6 EA H off
-    solve_drive's 0.0100498 at h = 2 and 1."""
+    """The driver's torque, the moment of its contact forces: 3.1e-6, -1.1e-6 and -2.4e-7 EA H off
+    solve_drive's 0.0100498 at h = 2, 1 and 0.5."""
     sol, coarse, fine = solved
     _agrees(coarse.driver_torque, fine.driver_torque, sol.driver_torque)
     assert abs(fine.driver_torque / sol.driver_torque - 1) < 1e-3
 
 
 @pytest.mark.xfail(strict=True, reason="the speed ratio's difference from solve_drive does not shrink with the "
-                                       "mesh (1.9e-6 at h = 2, 3.9e-6 at h = 1; creep 1.87e-4): the discrete "
-                                       "touch-down's friction, next test")
+                                       "mesh (-1.9e-6, -3.9e-6, -2.2e-6 at h = 2, 1, 0.5; creep 1.87e-4): the "
+                                       "discrete touch-down's friction, next test")
 def test_speed_ratio_agrees_with_solve_drive(solved):
     sol, coarse, fine = solved
     _agrees(coarse.speed_ratio[1], fine.speed_ratio[1], sol.speed_ratio[1])
@@ -110,10 +122,12 @@ def test_speed_ratio_is_solve_drives_to_a_few_percent_of_the_creep(solved):
         assert abs((1 - wd.speed_ratio[1]) / sol.creep[1] - 1) < 0.05
 
 
-def test_bad_arguments_are_refused_by_name():
+def test_bad_arguments_are_refused_by_name(solved):
     with pytest.raises(ValueError, match="n must"):
         whole_drive(two_pulley(), n=50)
     with pytest.raises(ValueError, match="xi must"):
         whole_drive(two_pulley(), xi=-1.0)
     with pytest.raises(ValueError, match="drive must"):
         whole_drive("drive")
+    with pytest.raises(ValueError, match="start must"):
+        whole_drive(two_pulley(), xi=1 / 48, start=solved[0])
