@@ -484,10 +484,12 @@ def test_the_drive_modules_sit_on_top_of_the_routes():
         assert not imported(root / f"{name}.py") & set(bending[k:]), name
     assert imported(root / "drive_bending_nlp.py") <= {"collocation", "errors", "layout", "phases"}
     for path in root.glob("*.py"):
-        if path.stem not in (*bending, "__init__", "cli", "cli_sweeps", "drive_units"):
+        if path.stem not in (*bending, "__init__", "cli", "cli_sweeps", "drive_units", "whole_drive"):
             assert not imported(path) & set(bending), path.name
-    # imported by none of drives, drive_string, plot_drives:
-    on_top = ("drive_sweeps.py", "drive_units.py", *(f"{name}.py" for name in bending), "cli.py", "cli_files.py")
+    # imported by none of drives, drive_string, plot_drives (whole_drive, the contact-agnostic check
+    # of a drive, checks solve_drive's answer: it sits on top of it):
+    on_top = ("drive_sweeps.py", "drive_units.py", *(f"{name}.py" for name in bending), "cli.py", "cli_files.py",
+              "whole_drive.py")
     for path in root.glob("*.py"):
         if path.name not in ("drives.py", "drive_string.py", "__init__.py", *on_top):
             assert not imported(path) & {"drives", "drive_string"}, path.name
