@@ -21,7 +21,8 @@ __all__ = ["as_route_solution"]
 
 def as_route_solution(sol: Solution) -> RouteSolution:
     """A sliding cylinder's solution as the one-pulley route's: the same unknowns renamed, on the
-    route's NLP (its parameters the pulley and the pull vectors), the inverse of :func:`_from_route`.
+    route's NLP (its parameters the pulley and the pull vectors), the inverse of the carry in
+    :func:`capstan_ocp.cylinder_as_route.by_the_route_driver`.
 
     The discrete equations are the same, so the values are the route's solution too; it is not
     solved again (a warm start checks its residual before any step).
