@@ -330,23 +330,11 @@ def solve_drive(drive: BeltDrive, xi: float = 1 / 12, mesh: int = 48, tol: float
     >>> round(sol.max_factor, 3), sol.slips_first
     (4.212, 0)
     """
-    if not isinstance(drive, BeltDrive):
-        raise ValueError(f"drive must be a capstan_ocp.BeltDrive, got {type(drive).__name__}")
-    if not (isinstance(xi, (int, float)) and math.isfinite(xi) and xi > 0):
-        raise ValueError(f"xi must be a finite number > 0 (I / (A H^2); 1/12 for a rectangle), got {xi!r}")
-    if isinstance(mesh, bool) or not isinstance(mesh, int) or mesh < 8 or mesh % 2:
-        raise ValueError(f"mesh must be an even integer >= 8 (Radau intervals per span), got {mesh!r}")
     if tol is not None and not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
         raise ValueError(f"tol must be None or a finite number > 0, got {tol!r}")
     if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
         raise ValueError(f"steps must be an integer >= 1, got {steps!r}")
-    T0 = drive.pretension if drive.length is None else drive.loop.length / drive.length - 1.0
-    if not T0 > 0:
-        raise ValueError("drive: pretension must be > 0 for solve_drive (a belt with bending and no tension has no "
-                         f"elastica length sqrt(xi / T0) to hold it to its pulleys), got {T0}")
-    w2 = drive.speed ** 2
-    T0 = T0 - w2 * (1 + T0)  # (B12): the effective pretension N0 (> 0: BeltDrive checks the speed)
-    refuse_frictionless(drive)
+    T0 = effective_pretension(drive, xi, mesh)
     if tol is None:
         return _solve(drive, float(xi), mesh, steps, T0, bool(limit))
     prev = _solve(drive, float(xi), mesh, steps, T0, bool(limit))
@@ -368,6 +356,32 @@ def _difference(a, b, T0) -> float:
     d += [abs(x.slip - y.slip) for x, y in zip(a.contacts, b.contacts)]
     d += [abs(x - y) for x, y in zip(a.speed_ratio, b.speed_ratio)]
     return float(max(d))
+
+
+def effective_pretension(drive, xi, mesh) -> float:
+    """The drive, ``xi`` and ``mesh`` of a solve with bending checked (:func:`solve_drive`,
+    :func:`capstan_ocp.drive_bending_sweep.sweep_drive_bending`), and the effective pretension
+    ``N0 = T0 - w^2 (1 + T0)`` of (B12) at the drive's belt speed w (> 0: BeltDrive checks the speed).
+
+    Raises
+    ------
+    ValueError
+        Naming ``drive``, ``xi`` or ``mesh`` and what each may be; a loaded pulley with no friction
+        (:func:`capstan_ocp.drive_bending_path.refuse_frictionless`).
+    """
+    if not isinstance(drive, BeltDrive):
+        raise ValueError(f"drive must be a capstan_ocp.BeltDrive, got {type(drive).__name__}")
+    if not (isinstance(xi, (int, float)) and math.isfinite(xi) and xi > 0):
+        raise ValueError(f"xi must be a finite number > 0 (I / (A H^2); 1/12 for a rectangle), got {xi!r}")
+    if isinstance(mesh, bool) or not isinstance(mesh, int) or mesh < 8 or mesh % 2:
+        raise ValueError(f"mesh must be an even integer >= 8 (Radau intervals per span), got {mesh!r}")
+    T0 = drive.pretension if drive.length is None else drive.loop.length / drive.length - 1.0
+    if not T0 > 0:
+        raise ValueError("drive: pretension must be > 0 for a drive with bending (a belt with bending and no "
+                         f"tension has no elastica length sqrt(xi / T0) to hold it to its pulleys), got {T0}")
+    refuse_frictionless(drive)
+    w2 = drive.speed ** 2
+    return T0 - w2 * (1 + T0)
 
 
 def _solve(drive, xi, mesh, steps, T0, limit=False):

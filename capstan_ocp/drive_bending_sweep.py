@@ -5,15 +5,14 @@ torques, its states tabled as :class:`capstan_ocp.DriveSweep` (docs/drives.md, "
 """
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import replace
 
 import numpy as np
 
-from .drive_bending import bending_result
+from .drive_bending import bending_result, effective_pretension
 from .drive_bending_nlp import loop_parameters
-from .drive_bending_path import locate_gross_slip, march, refuse_frictionless, start_at_zero_torque
+from .drive_bending_path import locate_gross_slip, march, start_at_zero_torque
 from .drive_sweeps import DriveSweep, drive_columns
 from .drives import BeltDrive
 from .errors import NoEquilibriumError
@@ -63,18 +62,7 @@ def sweep_drive_bending(drive: BeltDrive, factors, xi: float = 1 / 12, mesh: int
                          f"load torques), got {np.asarray(factors).tolist()!r}")
     if isinstance(drive, BeltDrive) and not any(q.torque != 0 for q in drive.pulleys):
         raise ValueError("drive: no pulley carries a load torque, so there is nothing to sweep")
-    if not isinstance(drive, BeltDrive):
-        raise ValueError(f"drive must be a capstan_ocp.BeltDrive, got {type(drive).__name__}")
-    if not (isinstance(xi, (int, float)) and math.isfinite(xi) and xi > 0):
-        raise ValueError(f"xi must be a finite number > 0 (I / (A H^2); 1/12 for a rectangle), got {xi!r}")
-    if isinstance(mesh, bool) or not isinstance(mesh, int) or mesh < 8 or mesh % 2:
-        raise ValueError(f"mesh must be an even integer >= 8 (Radau intervals per span), got {mesh!r}")
-    T0 = drive.pretension if drive.length is None else drive.loop.length / drive.length - 1.0
-    if not T0 > 0:
-        raise ValueError(f"drive: pretension must be > 0 for a drive with bending, got {T0}")
-    refuse_frictionless(drive)
-    w2 = drive.speed ** 2
-    ctx, w = start_at_zero_torque(drive, float(xi), mesh, T0 - w2 * (1 + T0))
+    ctx, w = start_at_zero_torque(drive, float(xi), mesh, effective_pretension(drive, xi, mesh))
     lam, held, solutions, stopped, at_limit = 0.0, [], [], None, False
     for x in f:
         saved = (ctx["nlp"], ctx["st"], ctx["slip"].copy())
