@@ -390,6 +390,17 @@ def _segment_pixels(ax, a, b):
     return pa + np.linspace(0.0, 1.0, k)[:, None] * (pb - pa)
 
 
+def _drive_labels(fig, ax, n: int) -> tuple:
+    """A drive picture's renderer and labels, checked: no two texts of the figure overlap, one label
+    per pulley (numbered 0 .. n-1) and one per span (``T<j> = ...``)."""
+    renderer = _render(fig)
+    assert not _overlapping_texts(fig, renderer)
+    labels = [t for t in ax.texts if t.get_text()]
+    assert sorted(t.get_text().split(":")[0] for t in labels if t.get_text()[0].isdigit()) == [str(i) for i in range(n)]
+    assert sum(t.get_text().startswith("T") for t in labels) == n
+    return renderer, labels
+
+
 @pytest.mark.parametrize("grid", [False, True], ids=["alone", "in the figure's grid"])
 @pytest.mark.parametrize("two", [True, False], ids=["two pulleys", "serpentine"])
 def test_drive_labels_overlap_nothing(two, grid):
@@ -405,12 +416,7 @@ def test_drive_labels_overlap_nothing(two, grid):
     else:
         ax = sol.plot()
         fig = ax.figure
-    renderer = _render(fig)
-    assert not _overlapping_texts(fig, renderer)
-    n = len(sol.contacts)
-    labels = [t for t in ax.texts if t.get_text()]
-    assert sorted(t.get_text().split(":")[0] for t in labels if t.get_text()[0].isdigit()) == [str(i) for i in range(n)]
-    assert sum(t.get_text().startswith("T") for t in labels) == n
+    renderer, labels = _drive_labels(fig, ax, n := len(sol.contacts))
     loop = sol.loop
     discs = [(ax.transData.transform(q.center), ax.transData.transform((q.center[0] + R + 0.5, q.center[1]))[0]
               - ax.transData.transform(q.center)[0]) for q, R in zip(loop.pulleys, loop.radii)]
@@ -454,12 +460,7 @@ def test_bending_drive_labels_overlap_nothing(bent_drives, two, grid):
     else:
         ax = sol.plot()
         fig = ax.figure
-    renderer = _render(fig)
-    assert not _overlapping_texts(fig, renderer)
-    n = len(sol.contacts)
-    labels = [t for t in ax.texts if t.get_text()]
-    assert sorted(t.get_text().split(":")[0] for t in labels if t.get_text()[0].isdigit()) == [str(i) for i in range(n)]
-    assert sum(t.get_text().startswith("T") for t in labels) == n
+    renderer, labels = _drive_labels(fig, ax, n := len(sol.contacts))
     for text in (t.get_text() for t in labels if "(string:" in t.get_text()):  # a long form, where it has room
         k = sol.string.contacts[int(text.split(":")[0])]
         assert text.endswith(f"(string: {k.slip:.3g} of {k.wrap:.3g})"), text
