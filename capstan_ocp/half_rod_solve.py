@@ -20,25 +20,30 @@ route driver's, on half the unknowns:
   fails), the pair of the error estimate;
 - a warm start from a half rod's answer: Newton's method first, IPOPT where it fails;
 - the error estimate (:func:`_estimate`): the regime again on the coarsened (or refined) mesh,
-  :func:`capstan_ocp.route_results.error_between` of the two;
-- the ladder (:func:`_to_tolerance`): every interval split in two, up to
-  :data:`capstan_ocp.route_ladder.LADDER_LEVELS` times, until two successive meshes agree to tol.
+  :func:`capstan_ocp.route_results.error_between` of the two, in the route's one loop
+  (:func:`capstan_ocp.route_regime_solve.nested_error`);
+- the ladder: the route's (:func:`capstan_ocp.route_ladder.to_tolerance`), every interval split in
+  two up to :data:`capstan_ocp.route_ladder.LADDER_LEVELS` times until two successive meshes agree
+  to tol, with the half rod's step (:func:`_refined`).
+
+The two cold rungs and the active set's loop stay the half rod's own: their NLP is the cylinder's
+static half rod (:func:`capstan_ocp.regime_solve.solve_regime`), not the route's, so the route's
+paths, cuts and mesh grading do not apply to them.
 
 Under ``method="ipopt"`` every solve is IPOPT's.
 """
 from __future__ import annotations
 
-import math
 import time
 
-from .errors import ConvergenceError, NoEquilibriumError, ToleranceNotReached, plain_margins
+from .errors import ConvergenceError, NoEquilibriumError, plain_margins
 from .guess import transition_guess
 from .half_rod import HalfRodSolution, whole_rod
 from .margins import ADMISSIBILITY_TOL
 from .mesh import Mesh
 from .regime_solve import solve_regime
-from .route_ladder import LADDER_LEVELS
-from .route_regime_solve import nlp_form
+from .route_ladder import to_tolerance
+from .route_regime_solve import nested_error, nlp_form
 from .route_results import RouteSolution, error_between
 from .route_select import next_kinds
 from .routes import Route
@@ -140,48 +145,33 @@ def _estimate(route: Route, sol: HalfRodSolution, method: str) -> dict:
     """The error of a half rod's answer: its regime on the coarsened mesh (or, failing that or below
     two intervals a phase, the refined one), warm from it, and
     :func:`capstan_ocp.route_results.error_between` of the two; infinite in every quantity where
-    neither converges (``stats["error_method"]`` says so), as the route's
-    :func:`capstan_ocp.route_regime_solve.error_estimate`."""
-    half, mesh = sol.half, sol.mesh
-    for other in ((mesh.coarsened(), mesh.refined()) if min(mesh.arm, mesh.arc) >= 2 else (mesh.refined(),)):
-        try:
-            second = _regime(half.scene, half.regime, mesh=other, guess=half, method=method)
-        except ConvergenceError:
-            continue
-        sol.stats["error_method"] = f"compared with {other} (the half rod)"
-        return error_between(sol, whole_rod(route, second))
-    sol.stats["error_method"] = "no second mesh converged: the error is not known"
-    return dict.fromkeys(error_between(sol, sol), math.inf)
-
-
-def _to_tolerance(route: Route, sol: HalfRodSolution, tol: float, method: str) -> HalfRodSolution:
-    """The ladder of :func:`capstan_ocp.route_ladder.to_tolerance` on the half rod: every interval split
-    in two, warm from the last mesh's answer (the active set going on where a margin fails), until
-    ``|q(2M) / q(M) - 1| < tol`` for fl/f0 and every arclength with the same contact."""
+    neither converges. The route's one loop (:func:`capstan_ocp.route_regime_solve.nested_error`) on
+    the half rod's meshes."""
     t0 = time.perf_counter()
-    prev, ladder, diffs = sol, [(str(sol.mesh), sol.ratio)], {}
-    for _ in range(LADDER_LEVELS):
+    half, mesh = sol.half, sol.mesh
+
+    def solve_on(other):
+        return whole_rod(route, _regime(half.scene, half.regime, mesh=other, guess=half, method=method))
+
+    others = (mesh.coarsened(), mesh.refined()) if min(mesh.arm, mesh.arc) >= 2 else (mesh.refined(),)
+    return nested_error(sol, [(other, solve_on, "") for other in others], t0, " (the half rod)")
+
+
+def _refined(route: Route, method: str):
+    """The half rod's step of the route's ladder (:func:`capstan_ocp.route_ladder.to_tolerance`):
+    ``refine(prev)``, prev's regime on the nested mesh twice as fine, warm from prev's answer, the
+    active set going on where a margin fails there."""
+    def refine(prev: HalfRodSolution) -> HalfRodSolution:
         mesh, scene, last = prev.mesh.refined(), prev.half.scene, prev.half
 
-        def warm(kind, mesh=mesh, last=last, scene=scene):
+        def warm(kind):
             if kind == last.regime:
                 return _regime(scene, kind, mesh=mesh, guess=last, method=method), None
             return _two_rungs(scene, kind, mesh, method == "ipopt")
 
         half, _, rounds = _select(route, scene, last.regime, warm)
-        fine = whole_rod(route, half, _stats(half, rounds, sol.stats.get("start", "guess"), None))
-        ladder.append((str(fine.mesh), fine.ratio))
-        diffs = {k: v for k, v in error_between(fine, prev).items() if not k.startswith("wrap")}
-        if fine.kinds == prev.kinds and max(diffs.values()) < tol:
-            fine.error = error_between(fine, prev)
-            fine.alternatives = sol.alternatives
-            fine.stats.update(ladder=ladder, ladder_time=time.perf_counter() - t0,
-                              error_method=f"compared with {prev.mesh} (the half rod)")
-            return fine
-        prev = fine
-    raise ToleranceNotReached(f"route: tol={tol:g} not reached: fl/f0 and the contact arclengths still change by "
-                              f"{max(diffs.values()):.2e} between {ladder[-2][0]} and {ladder[-1][0]}, the finest "
-                              f"meshes of the ladder (the half rod)")
+        return whole_rod(route, half, _stats(half, rounds, prev.stats.get("start", "guess"), None))
+    return refine
 
 
 def solve_half(route: Route, scene: Scene, mesh: Mesh, error: bool, tol: float | None,
@@ -198,7 +188,8 @@ def solve_half(route: Route, scene: Scene, mesh: Mesh, error: bool, tol: float |
     error : bool
         Estimate the error (``sol.error``): from the cold solve's two rungs, else :func:`_estimate`.
     tol : float or None
-        Refine to this accuracy (:func:`_to_tolerance`).
+        Refine to this accuracy: the route's ladder (:func:`capstan_ocp.route_ladder.to_tolerance`) with
+        the half rod's step (:func:`_refined`).
     guess : RouteSolution or None
         A half rod's answer is a warm start (Newton first); a whole rod's gives the first regime.
     ipopt : bool
@@ -237,7 +228,7 @@ def solve_half(route: Route, scene: Scene, mesh: Mesh, error: bool, tol: float |
     if coarse is not None:
         sol.coarse = whole_rod(route, coarse, _stats(coarse, 0, start, None))
     if tol is not None:
-        fine = _to_tolerance(route, sol, tol, method)
+        fine = to_tolerance(sol, tol, _refined(route, method), " (the half rod)")
         if contact is not None:
             _refuse_unless(route, fine.half, contact)  # (the ladder's active set may have changed it)
         return fine

@@ -43,7 +43,7 @@ def _refined(sol: RouteSolution) -> RouteSolution:
     return fine
 
 
-def to_tolerance(sol: RouteSolution, tol: float) -> RouteSolution:
+def to_tolerance(sol: RouteSolution, tol: float, refine=None, where: str = "") -> RouteSolution:
     """Refine sol's mesh, every interval split in two each time, until two successive meshes agree.
 
     Agreement is ``|q(2M) / q(M) - 1| < tol`` for ``q`` = fl/f0 and every contact's s_a, s_b,
@@ -52,20 +52,34 @@ def to_tolerance(sol: RouteSolution, tol: float) -> RouteSolution:
     |fl/f0(2M) / fl/f0(M) - 1|``, ...), the error of the coarser of the two to leading order (a
     conservative estimate of the returned finer one's), and ``stats["ladder"]`` the fl/f0 of
     each mesh.
+
+    Parameters
+    ----------
+    sol : RouteSolution
+    tol : float
+    refine : callable, optional
+        ``refine(prev) -> fine``: prev's answer on the nested mesh twice as fine, the active set
+        going on where a margin fails there. By default the whole rod's NLP (:func:`_refined`); the
+        half rod passes its own (:func:`capstan_ocp.half_rod_solve.solve_half`), so that the two
+        share this one ladder.
+    where : str, optional
+        Appended to ``stats["error_method"]`` and to the refusal: which rod was refined
+        (``" (the half rod)"``).
     """
+    refine = _refined if refine is None else refine
     t0 = time.perf_counter()
     prev, ladder = sol, [(str(sol.mesh), sol.ratio)]
     for _ in range(LADDER_LEVELS):
-        fine = _refined(prev)
+        fine = refine(prev)
         ladder.append((str(fine.mesh), fine.ratio))
         diffs = _differences(fine, prev)
         if fine.kinds == prev.kinds and max(diffs.values()) < tol:
             fine.error = error_between(fine, prev)
             fine.alternatives = sol.alternatives
             fine.stats.update(ladder=ladder, ladder_time=time.perf_counter() - t0,
-                              error_method=f"compared with {prev.mesh}", start=sol.stats.get("start", "guess"))
+                              error_method=f"compared with {prev.mesh}{where}", start=sol.stats.get("start", "guess"))
             return fine
         prev = fine
     raise ToleranceNotReached(f"route: tol={tol:g} not reached: fl/f0 and the contact arclengths still change by "
                               f"{max(diffs.values()):.2e} between {ladder[-2][0]} and {ladder[-1][0]}, the finest "
-                              f"meshes of the ladder")
+                              f"meshes of the ladder{where}")

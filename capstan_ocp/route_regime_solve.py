@@ -287,28 +287,59 @@ def error_estimate(sol: RouteSolution) -> dict:
     if all(w.size % 2 == 0 for w in sol.widths):
         pairs.append((sol.mesh.coarsened(), [w.reshape(-1, 2).sum(axis=1) for w in sol.widths]))
     pairs.append((sol.mesh.refined(), [np.repeat(w / 2, 2) for w in sol.widths]))
-    for other, widths in pairs:
-        prob, params, sigma, w0 = on_nested_mesh(sol, other, widths)
-        try:
+
+    def on(widths):
+        def solve_on(other):
+            prob, params, sigma, w0 = on_nested_mesh(sol, other, widths)
             w, stats, values = newton_then_ipopt(prob, params, w0)
-        except ConvergenceError:
-            continue
-        sol.stats.update(error_time=time.perf_counter() - t0, error_method=f"compared with {other}")
-        return error_between(sol, route_solution(sol.route, prob, w, params, sigma, widths, values, stats, sol.xi,
-                                                 sol.ell, sol.extensible, sol.cut))
+            return route_solution(sol.route, prob, w, params, sigma, widths, values, stats, sol.xi, sol.ell,
+                                  sol.extensible, sol.cut)
+        return solve_on
+
     # Last, the refined mesh laid out afresh from the solution's path and solved in two rungs:
     # on the stiffest scenes (spans of 2000 elastica lengths) that converges where Newton and
     # IPOPT from the resampled solution stall (bench/route_stiffness.py, xi = 1e-4).
-    try:
-        fine = _two_rungs(sol.route, sol.nlp_regime, sol.f0, sol.xi, sol.ell, sol.mesh.refined(), sol.extensible,
-                          path_of(sol), False)
-    except ConvergenceError:
-        # A failed estimate is infinite in every quantity: the answer stands, its accuracy unknown.
-        sol.stats.update(error_time=time.perf_counter() - t0,
-                         error_method="no second mesh converged: the error is not known")
-        return dict.fromkeys(error_between(sol, sol), math.inf)
-    sol.stats.update(error_time=time.perf_counter() - t0, error_method=f"compared with {fine.mesh} (laid out afresh)")
-    return error_between(sol, fine)
+    def afresh(other):
+        return _two_rungs(sol.route, sol.nlp_regime, sol.f0, sol.xi, sol.ell, other, sol.extensible, path_of(sol),
+                          False)
+
+    tries = [(other, on(widths), "") for other, widths in pairs] + [(sol.mesh.refined(), afresh, " (laid out afresh)")]
+    return nested_error(sol, tries, t0)
+
+
+def nested_error(sol: "RouteSolution", tries: list, t0: float, where: str = "") -> dict:
+    """sol's error against the first of ``tries`` that converges: the estimate's one loop, the whole
+    rod's (:func:`error_estimate`) and the half rod's (:func:`capstan_ocp.half_rod_solve.solve_half`).
+
+    Parameters
+    ----------
+    sol : RouteSolution
+        A converged solution.
+    tries : list of (Mesh, callable, str)
+        ``(mesh, solve_on, label)``: ``solve_on(mesh)`` is sol's regime solved on that nested mesh
+        (raising :class:`ConvergenceError` where it fails), ``label`` a note for the record.
+    t0 : float
+        When the estimate began (``time.perf_counter()``), for ``stats["error_time"]``.
+    where : str, optional
+        Appended to every record (``" (the half rod)"``).
+
+    Returns
+    -------
+    dict
+        :func:`capstan_ocp.route_results.error_between` of sol and that solution, with
+        ``stats["error_method"]`` naming its mesh; infinite in every quantity where none converges
+        (``stats["error_method"]`` says so): the answer stands, its accuracy unknown.
+    """
+    for other, solve_on, label in tries:
+        try:
+            second = solve_on(other)
+        except ConvergenceError:
+            continue
+        sol.stats.update(error_time=time.perf_counter() - t0, error_method=f"compared with {other}{label}{where}")
+        return error_between(sol, second)
+    sol.stats.update(error_time=time.perf_counter() - t0,
+                     error_method=f"no second mesh converged: the error is not known{where}")
+    return dict.fromkeys(error_between(sol, sol), math.inf)
 
 
 def route_transition(point: RouteSolution, pulley: int) -> RouteSolution:
