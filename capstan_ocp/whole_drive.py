@@ -71,7 +71,7 @@ from .drive_bending import solve_drive
 from .drives import BeltDrive
 from .errors import ConvergenceError
 from .margins import self_contact_margin
-from .whole_rod import _contact_set, _refuse_self_contact
+from .whole_rod import contact_set, refuse_self_contact
 
 __all__ = ["WholeDrive", "whole_drive"]
 
@@ -374,7 +374,7 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
     n1 = 0.5 * (nx[1:] + nx[:-1]) * np.cos(thm) + 0.5 * (ny[1:] + ny[:-1]) * np.sin(thm)
     kinds, wraps, slips = [], [], []
     for j, q in enumerate(drive.pulleys):
-        kind, _, _, idx = _contact_set(s, gap[:, j], p2[:, j], q.d, T0)
+        kind, _, _, idx = contact_set(s, gap[:, j], p2[:, j], q.d, T0)
         kinds.append(kind)
         wraps.append(float(np.sum(h * (1 + n1[idx]) / q.R)))
         slipping = idx[np.abs(p1[idx, j]) >= SLIP_FRICTION * q.mu * p2[idx, j]]
@@ -383,4 +383,4 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
                         tuple(float(v) for v in u / u[d]), torques, float(-torques[d]), np.array(tensions),
                         tuple(kinds), np.array(wraps), np.array(slips), comp, DRIVE_HOMOTOPY[-1][1] * T0,
                         _loop_margin(s, x, y), w)
-    return _refuse_self_contact(result, "whole drive")
+    return refuse_self_contact(result, "whole drive")

@@ -50,7 +50,7 @@ from .routes import Route, default_length
 from .scene import Scene
 from .margins import ADMISSIBILITY_TOL, SELF_CONTACT_GAP, self_contact_margin
 
-__all__ = ["WholeRod", "WholeRoute", "whole_rod", "whole_route"]
+__all__ = ["WholeRod", "WholeRoute", "whole_rod", "whole_route", "contact_set", "refuse_self_contact"]
 
 #: The relaxation eps of the complementarity, in units of f0 (times a thickness), step by step.
 HOMOTOPY = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-8, 1e-10)
@@ -232,7 +232,7 @@ def whole_rod(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float
     ConvergenceError
         If IPOPT fails at a step of the homotopy.
     NoEquilibriumError
-        If the rod found crosses or touches itself (:func:`_refuse_self_contact`).
+        If the rod found crosses or touches itself (:func:`refuse_self_contact`).
     """
     scene = Scene(f0, d, mu, xi, ell, phi)
     if not isinstance(n, int) or n < 10:
@@ -250,7 +250,7 @@ def whole_rod(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float
                                                            lambda eps: _route_parameters(route, f0, xi, ell, eps, ks))
     p2, gap = p2[:, 0], gap[:, 0]
     s = np.linspace(0, ell, n + 1)
-    kind, s_b, s_c, idx = _contact_set(s, gap, p2, d, f0)
+    kind, s_b, s_c, idx = contact_set(s, gap, p2, d, f0)
     n2 = -nx * np.sin(th) + ny * np.cos(th)
     if kind == "none":
         imp = {}
@@ -265,10 +265,10 @@ def whole_rod(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float
         imp = {"c": jump(idx[-1] + 1)} if kind == "point" else {"b": jump(idx[0]), "c": jump(idx[-1] + 1)}
     rod = WholeRod(scene, fl, s, x, y, th, m, p2, gap, _touching(gap, p2, d, f0), kind, s_b, s_c, imp, comp,
                    self_contact_margin(s, x, y), w)
-    return _refuse_self_contact(rod, f"whole rod at f0 = {f0:.6g}")
+    return refuse_self_contact(rod, f"whole rod at f0 = {f0:.6g}")
 
 
-def _refuse_self_contact(rod, what: str):
+def refuse_self_contact(rod, what: str):
     """rod, unless its centre line crosses or touches itself: then NoEquilibriumError, the rod as its ``rod``.
 
     Touching is ``self_contact < -ADMISSIBILITY_TOL``: two parts more than ``SELF_CONTACT_GAP``
@@ -320,8 +320,14 @@ def _touching(gap, p2, d, f0):
     return (gap < 1e-6 * (1 + d)) & (p2 > 1e-9 * f0)
 
 
-def _contact_set(s, gap, p2, d, f0):
-    """The kind of one pulley's contact set, its first and last arclengths, and its intervals."""
+def contact_set(s, gap, p2, d, f0):
+    """The kind of one pulley's contact set, its first and last arclengths, and its intervals.
+
+    The set is the intervals where the rod lies on the pulley's contact circle and presses on it
+    (``gap < 1e-6 (1 + d)`` and ``p2 > 1e-9 f0``); one shorter than the rod's thickness (1 in
+    units of H) is a point contact, a longer one an arc. The whole drive reads its pulleys'
+    contacts with it too (:mod:`capstan_ocp.whole_drive`).
+    """
     idx = np.flatnonzero(_touching(gap, p2, d, f0))
     if idx.size == 0:
         return "none", None, None, idx
@@ -398,7 +404,7 @@ def whole_route(f0: float, route, xi: float = 1.0 / 12.0, ell: float | None = No
         If IPOPT fails at a step of the homotopy.
     NoEquilibriumError
         If the rod found crosses or touches itself: a loop beside a pulley instead of its wrap
-        satisfies the equations as well (:func:`_refuse_self_contact`).
+        satisfies the equations as well (:func:`refuse_self_contact`).
     """
     from .route_solver import check_route
 
@@ -413,7 +419,7 @@ def whole_route(f0: float, route, xi: float = 1.0 / 12.0, ell: float | None = No
                                                            lambda eps: _route_parameters(route, f0, xi, ell, eps, ks),
                                                            ROUTE_HOMOTOPY)
     s = np.linspace(0, ell, n + 1)
-    sets = [_contact_set(s, gap[:, j], p2[:, j], q.d, f0) for j, q in enumerate(route.pulleys)]
+    sets = [contact_set(s, gap[:, j], p2[:, j], q.d, f0) for j, q in enumerate(route.pulleys)]
     rod = WholeRoute(route, f0, fl, s, x, y, th, m, p2, gap, tuple(c[0] for c in sets),
                      tuple(None if c[1] is None else (c[1], c[2]) for c in sets), comp, self_contact_margin(s, x, y))
-    return _refuse_self_contact(rod, f"whole route at f0 = {f0:.6g}")
+    return refuse_self_contact(rod, f"whole route at f0 = {f0:.6g}")
