@@ -128,10 +128,10 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     ``mu = 0`` is the static scene ``fl = f0``, solved on half a rod. The
     contact is a single point below the transition force f0* and an arc above it.
 
-    A sliding scene is solved as a one-pulley route (:func:`capstan_ocp.solve_route`, whatever the
-    other options, carried to the cylinder's parameters), and so is a static one with its regime
-    selected (on the route's half rod); the cylinder's own selection serves a static scene with a
-    regime forced or the sign conditions as NLP constraints. Past half a turn (phi > pi) a load can have
+    Every scene, its regime selected or forced, is solved as a one-pulley route
+    (:func:`capstan_ocp.solve_route`) and the answer carried to the cylinder's parameters; a static
+    scene on the route's half rod (:mod:`capstan_ocp.half_rod_solve`). The cylinder has no
+    selection of its own. Past half a turn (phi > pi) a load can have
     more than one admissible equilibrium; the rule is the route's (docs/limits.md, "Two
     equilibria at one load"): the one reached from the string route at the load, else the first
     that loading from small loads or the branch through f0* reaches, the others in
@@ -204,8 +204,8 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     ValueError
         On a parameter outside its range.
     NoEquilibriumError
-        If the one-pulley route's solve (and, on a static scene, the cylinder's own regimes) gives
-        no admissible equilibrium at this load. ``str(exc)`` is one sentence naming the edge of
+        If the one-pulley route's solve gives no admissible equilibrium at this load (with
+        ``contact``, if the forced regime fails a sign condition). ``str(exc)`` is one sentence naming the edge of
         the model (or the violated conditions in words), ``exc.detail`` the failing margins and
         the statuses of the solves. A load below the small-load edge of the sliding point branch
         (phi = pi, :mod:`capstan_ocp.edges`) is refused before any solve.
