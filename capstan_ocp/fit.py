@@ -11,7 +11,9 @@ objective is the sum of squared log residuals
 
 where S_i are the regime's admissibility sign conditions (contact forces,
 contact length, clearance, curvature bounds): IPOPT moves mu, and a load may
-cross the transition force f0*.
+cross the transition force f0*. Each block is the one-pulley route's NLP
+(:func:`capstan_ocp.assembler.route_problem` of ``Route.single(d, mu, phi)``), the one that
+:func:`capstan_ocp.solve` solves: mu is its pulley's ``mu0``.
 
 The start is ``mu0``, by default the median of the classic estimates, and at
 it each load's admissible equilibrium as the model selects it (a sweep's, or
@@ -39,7 +41,7 @@ taken as converged only at the floors of :data:`FLOORS` (:func:`_at_the_floor`).
 The standard error is Gauss-Newton's, ``var(mu) = s^2 / (J^T J)`` with
 ``s^2 = sum r_i^2 / (n - p)`` for p fitted parameters and ``J_i = d r_i / d mu``
 from the implicit function theorem on each load's converged system
-(:meth:`capstan_ocp.solution.Solution.sensitivities`).
+(:meth:`capstan_ocp.RouteSolution.sensitivities`).
 
 The classic estimate ``ln(fl/f0) / phi`` of an ideal filament is reported
 per load; it is biased wherever bending matters (below and near f0*).
@@ -56,14 +58,18 @@ import warnings
 import casadi as ca
 import numpy as np
 
-from .assembler import SCALAR_PARAMS, problem, serialized
+from .as_route import as_route_solution
+from .assembler import route_problem, serialized
 from .errors import CapstanError, ConvergenceError
 from .fit_result import FitError, FitResult, plot_fit
 from .mesh import Mesh
-from .regime_solve import DEFAULT_MESH, cached_transition, finish_solution, solve_regime
+from .regime_solve import DEFAULT_MESH
+from .route_regime_solve import solve_route_regime
+from .route_results import RouteSolution, margin_pulley, route_solution
+from .routes import Route
 from .scene import Scene
 from .solution import Solution
-from .solver import solve
+from .solver import solve, transition_force
 from .sweeps import sweep
 
 __all__ = ["FitError", "FitResult", "fit_friction", "plot_fit", "MU_BOUNDS"]
@@ -71,13 +77,43 @@ __all__ = ["FitError", "FitResult", "fit_friction", "plot_fit", "MU_BOUNDS"]
 #: The range the fitted friction is kept in: positive (the sliding arc needs mu > 0), and not absurd.
 MU_BOUNDS = (1e-6, 10.0)
 
-_MU, _XI = SCALAR_PARAMS.index("mu"), SCALAR_PARAMS.index("xi")
-
 #: Sign conditions whose multipliers do not say that they bind. The clearance of the arm nodes
 #: next to a tangent touch-down is zero to high order by construction, and IPOPT's barrier gives
 #: it a multiplier (a fit of clean data at d = 50 was refused on it); the fitted solutions'
-#: margins say whether it holds.
-DEGENERATE = ("clearance",)
+#: margins say whether it holds. (The one-pulley route's names: pulley 0's.)
+DEGENERATE = ("clearance0",)
+
+#: The bounds at which a load's regime changes: a point at its curvature bound, an arc of zero wrap.
+REGIME_BOUNDS = ("curvature_a0", "wrap_arc0")
+
+
+def _words(name: str) -> str:
+    """A margin of the one-pulley route under the cylinder's name (``curvature_c0`` -> ``curvature_c``,
+    ``wrap_arc0`` -> ``wrap``), as :attr:`capstan_ocp.Solution.margins` names it."""
+    if margin_pulley(name) != 0:
+        return name
+    return {"wrap_arc0": "wrap", "p2_arc0": "p2"}.get(name, name[:-1])
+
+
+def _route(scene: Scene) -> Route:
+    """The one-pulley route of a scene: each load is solved on its NLP (the one driver's)."""
+    return Route.single(scene.d, scene.mu, scene.phi)
+
+
+def _warm(scene: Scene, kind: str, sol: RouteSolution, mesh: Mesh) -> RouteSolution:
+    """One load's regime at the scene, warm from ``sol``: Newton's method, IPOPT where it fails
+    (:func:`capstan_ocp.route_regime_solve.solve_route_regime`)."""
+    args = (_route(scene), (kind,), scene.f0, scene.xi, scene.ell, mesh, scene.extensible)
+    try:
+        return solve_route_regime(*args, warm=sol, method="newton")
+    except ConvergenceError:
+        return solve_route_regime(*args, warm=sol, method="ipopt")
+
+
+def _as_route(sol: Solution | RouteSolution | None) -> RouteSolution | None:
+    """A load's equilibrium on the one-pulley route's NLP (:func:`capstan_ocp.as_route.as_route_solution`,
+    no solve)."""
+    return as_route_solution(sol) if isinstance(sol, Solution) else sol
 
 def _check_data(f0, fl):
     f0 = np.atleast_1d(np.asarray(f0, dtype=float))
@@ -99,7 +135,8 @@ def _check_data(f0, fl):
 
 def _regimes(f0: np.ndarray, scene: Scene, mesh: Mesh) -> tuple[list, float]:
     """Each load's regime from the transition force of the scene (point at or below f0*)."""
-    star = cached_transition(scene.key, mesh, "ipopt").f0
+    star = transition_force(scene.d, scene.mu, scene.xi, scene.ell, phi=scene.phi, extensible=scene.extensible,
+                            mesh=mesh)
     return ["point" if f <= star else "arc" for f in f0], star
 
 
@@ -111,16 +148,17 @@ def _quietly(fn, *args, **kwargs):
         return fn(*args, **kwargs)
 
 
-def _selected(scene: Scene, mesh: Mesh, contact: str | None = None) -> tuple[Solution | None, str]:
+def _selected(scene: Scene, mesh: Mesh, contact: str | None = None) -> tuple[RouteSolution | None, str]:
     """The admissible equilibrium :func:`capstan_ocp.solve` selects at one load (in ``contact`` if
-    given), or None and the reason it gave."""
+    given), on the one-pulley route's NLP, or None and the reason it gave."""
     try:
         sol = _quietly(solve, scene.f0, scene.d, scene.mu, scene.xi, scene.ell, phi=scene.phi,
                        extensible=scene.extensible, mesh=mesh, contact=contact, error=False)
     except CapstanError as exc:  # its first clause: the solver's detail after it is the solve's own business
         why = str(exc).splitlines()[0].split("; ")[0]
         return None, why if len(why) <= 240 else why[:237] + "..."
-    return (sol, "") if sol.admissible and sol.problem_key is not None else (None, "no admissible equilibrium")
+    sol = _as_route(sol)
+    return (sol, "") if sol.admissible and sol.w is not None else (None, "no admissible equilibrium")
 
 
 def _start_loads(f0: np.ndarray, scene: Scene, mesh: Mesh) -> tuple[list, list]:
@@ -134,7 +172,8 @@ def _start_loads(f0: np.ndarray, scene: Scene, mesh: Mesh) -> tuple[list, list]:
                     mesh=mesh, error=False)
     sols, reasons = [], []
     for f, s in zip(f0, base):
-        if s is not None and s.admissible and s.w is not None and s.problem_key is not None:
+        s = _as_route(s) if s is not None and s.admissible and s.w is not None else None
+        if s is not None:
             sols.append(s)
             reasons.append("")
         else:
@@ -172,14 +211,14 @@ def _start(f0: np.ndarray, scene: Scene, mesh: Mesh, n_par: int, given: bool) ->
 APPROACH_STEPS, APPROACH_FACTOR = 8, 2.0
 
 
-def _moved(scene: Scene, sol: Solution, mesh: Mesh) -> Solution | None:
+def _moved(scene: Scene, sol: RouteSolution, mesh: Mesh) -> RouteSolution | None:
     """One load's equilibrium at a nearby mu: warm in its regime, else (its regime's bound crossed)
     the model's own selection; None if neither gives an admissible one."""
     try:
-        new = solve_regime(scene, sol.regime, mesh=mesh, guess=sol, method="auto")
+        new = _warm(scene, sol.regime, sol, mesh)
         if new.admissible:
             return new
-        crossed = set(new.violations()) & {"curvature_a", "wrap"}
+        crossed = set(new.violations()) & set(REGIME_BOUNDS)
     except ConvergenceError:
         return None
     return _selected(scene, mesh)[0] if crossed else None
@@ -224,12 +263,12 @@ def _approach(f0: np.ndarray, fl: np.ndarray, scene: Scene, guesses: list, mesh:
     return scene, [sols.get(i) for i in range(len(f0))]
 
 
-def _load_at(scene: Scene, kind: str, guess: Solution | None, mesh: Mesh) -> tuple[Solution | None, str]:
+def _load_at(scene: Scene, kind: str, guess: RouteSolution | None, mesh: Mesh) -> tuple[RouteSolution | None, str]:
     """One load's admissible equilibrium in regime ``kind`` at the scene's mu, warm from ``guess`` if it
     is of that regime, else by the model's own selection (``kind`` first, then any regime)."""
     if guess is not None and guess.regime == kind:
         try:
-            sol = solve_regime(scene, kind, mesh=mesh, guess=guess, method="auto")
+            sol = _warm(scene, kind, guess, mesh)
             if sol.admissible:
                 return sol, ""
         except ConvergenceError:
@@ -277,14 +316,13 @@ def _stacked_nlp(sols: list, fl: np.ndarray, fit_xi: bool, xi_scale: float):
     xi = theta[1] * xi_scale if fit_xi else None
     ws, g, s, obj, x0, fls, probs = [], [], [], 0, [], [], []
     for i, sol in enumerate(sols):
-        name, mesh, form = sol.problem_key
-        prob = problem(name, mesh, form.free_f0, form.extensible)
+        prob = route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible)
         w = ca.MX.sym(f"w{i}", prob.n_eq)
         p = ca.MX(sol.params)
         parts = [p[k] for k in range(p.numel())]
-        parts[_MU] = mu
+        parts[prob.param_names.index("mu0")] = mu
         if fit_xi:
-            parts[_XI] = xi
+            parts[prob.param_names.index("xi")] = xi
         gi, si, fli = prob.blocks(w, ca.vertcat(*parts))
         probs.append(prob)
         ws.append(w)
@@ -407,11 +445,14 @@ def fit_friction(f0, fl, d: float, *, xi: float = 1.0 / 12.0, ell: float = 40.0,
         fitted = {}
         for k, (i, sol, prob) in enumerate(zip(idx, sols, probs)):
             params = sol.params.copy()
-            params[_MU], params[_XI] = scene.mu, scene.xi
+            params[prob.param_names.index("mu0")] = scene.mu
+            params[prob.param_names.index("xi")] = scene.xi
             w = x[off[k]:off[k + 1]]
-            fitted[i] = finish_solution(prob, scene.with_f0(f0[i]), w, params, sol.sigma, sol.widths,
-                                {"status": st["return_status"], "iterations": 0, "method": "fit",
-                                 "residual": prob.residual(w, params)}, (scene.tilt, scene.tilt))
+            values = prob.evaluate(w, params)
+            fitted[i] = route_solution(_route(scene), prob, w, params, sol.sigma, sol.widths, values,
+                                       {"status": st["return_status"], "iterations": 0, "method": "fit",
+                                        "residual": float(values["residual"][0])}, scene.xi, scene.ell,
+                                       scene.extensible, sol.cut)
         # Sign conditions that bind at the optimum: a nonzero multiplier.
         lam = np.abs(np.asarray(res["lam_g"]).ravel())
         tol = 1e-8 * max(1.0, float(np.max(lam[:sign_starts[0]], initial=0.0)))
@@ -422,13 +463,13 @@ def fit_friction(f0, fl, d: float, *, xi: float = 1.0 / 12.0, ell: float = 40.0,
         for i, name in active:
             # A point load held at its curvature bound, or an arc held at zero length, wants the
             # other regime (the fit moved f0* past it): try it once.
-            if name in ("curvature_a", "wrap") and i not in switched:
+            if name in REGIME_BOUNDS and i not in switched:
                 wanted[i] = "arc" if fitted[i].regime == "point" else "point"
                 switched.add(i)
-        other = [(i, k) for i, k in active if k not in ("curvature_a", "wrap") + DEGENERATE]
+        other = [(i, k) for i, k in active if k not in REGIME_BOUNDS + DEGENERATE]
         if other:
             i, k = other[0]
-            raise FitError(f"the fit ends on the admissibility bound {k} of load {i} (f0={f0[i]:.6g}, "
+            raise FitError(f"the fit ends on the admissibility bound {_words(k)} of load {i} (f0={f0[i]:.6g}, "
                            f"fl/f0={fl[i] / f0[i]:.6g}): no admissible equilibrium reproduces these forces")
         settled = len(idx) == len(f0) and all(fitted[i].regime == wanted[i] for i in idx)
         if settled:
@@ -460,8 +501,8 @@ def fit_friction(f0, fl, d: float, *, xi: float = 1.0 / 12.0, ell: float = 40.0,
     else:
         raise FitError(f"the loads' regimes did not settle in {max_rounds} rounds (last f0* = {star:.6g})")
     # Gauss-Newton standard errors from the IFT sensitivities of each load at the optimum.
-    sols = [solve_regime(scene.with_f0(f), s.regime, mesh=mesh, guess=s, method="auto") for f, s in zip(f0, guesses)]
-    bad = [(i, s.violations()) for i, s in enumerate(sols) if not s.admissible]
+    sols = [_warm(scene.with_f0(float(f)), s.regime, s, mesh) for f, s in zip(f0, guesses)]
+    bad = [(i, [_words(k) for k in s.violations()]) for i, s in enumerate(sols) if not s.admissible]
     if bad:  # every margin, the NLP's left-out ones too, holds at a fit that is returned
         i, v = bad[0]
         raise FitError(f"at the fitted mu = {scene.mu:.6g} load {i} (f0={f0[i]:.6g}) violates {', '.join(v)}: "
