@@ -192,7 +192,12 @@ class Problem:
         whatever the Hessian, and the multipliers stay exactly zero, so the
         iterates are those of Newton's method with IPOPT's line search. It
         saves the Hessian's construction (a quarter of the build) and its
-        evaluation.
+        evaluation. Nor is the gradient of the Lagrangian built (``no_nlp_grad``):
+        CasADi uses it only for the multipliers of the parameters (``lam_p``),
+        which nothing reads; that saves about 40% of the nlpsol build (29.5 ms
+        against 52.1 ms, the median of 10 builds of the coarse point and arc of
+        one pulley on a busy machine, ``python bench/nlpsol_build.py``), and the
+        iterates are the same to the bit.
         """
         if self._ipopt is None:
             def make():
@@ -204,7 +209,7 @@ class Problem:
                                  # A trial step far off (a huge wrap) can overflow exp in the arc's exact
                                  # solution: IPOPT backtracks from it, and its status is checked.
                                  {"print_time": False, "hess_lag": zero, "show_eval_warnings": False,
-                                  "ipopt": IPOPT_OPTIONS})
+                                  "no_nlp_grad": True, "calc_lam_p": False, "ipopt": IPOPT_OPTIONS})
             self._ipopt = self._timed_build(make)
         return self._ipopt
 
