@@ -26,7 +26,7 @@ from .layout import Unknowns
 from .phases import arc_transfer
 
 __all__ = ["Structure", "LoopNLP", "loop_nlp", "string_walk", "string_start", "loop_parameters", "solve_once",
-           "two_sided_widths", "DEGREE"]
+           "two_sided_widths", "split_jacobian", "DEGREE"]
 
 DEGREE = 3
 IPOPT = {"print_level": 0, "sb": "yes", "tol": 1e-12, "constr_viol_tol": 1e-12, "max_iter": 200,
@@ -283,8 +283,10 @@ class LoopNLP:
             lg = ca.SX.sym("lam_g", g.numel())
             zero = ca.Function("nlp_hess_l", [self.w, self.p, ca.SX.sym("lam_f"), lg], [ca.SX(nz, nz)],
                                ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
+            jac = ca.Function("nlp_jac_g", [self.w, self.p], [g, split_jacobian(g, self.w)], ["x", "p"],
+                              ["g", "jac_g_x"])
             self._solver = ca.nlpsol("drive_bending", "ipopt", {"x": self.w, "p": self.p, "f": 0, "g": g},
-                                     {"print_time": False, "hess_lag": zero, "ipopt": IPOPT})
+                                     {"print_time": False, "hess_lag": zero, "jac_g": jac, "ipopt": IPOPT})
         return self._solver
 
     def values(self, w, p) -> dict:
@@ -302,6 +304,32 @@ class LoopNLP:
             res[name] = float(v[k:k + size].min())
             k += size
         return res
+
+
+#: Rows of G with more nonzeros in dw than this are differentiated on their own (:func:`split_jacobian`).
+DENSE_ROW = 64
+
+
+def split_jacobian(g: ca.SX, w: ca.SX) -> ca.SX:
+    """The Jacobian ``dG/dw``, its dense rows taken apart: the same matrix, built some 20 times faster.
+
+    CasADi differentiates an SX expression in as many sweeps as its Jacobian's sparsity needs
+    colours: forward sweeps colour the columns, and no two columns that meet in a row share one;
+    reverse sweeps colour the rows. The loop's length row (B8) touches every span node (about
+    ``3 (3 mesh + 1)`` unknowns), and each span's force enters every collocation row of its span:
+    about 450 colours forward and 580 in reverse at mesh 48, each a sweep of the whole graph (1.7 s
+    of the build, where the rest costs 0.1 s). Apart, the rows with more than :data:`DENSE_ROW`
+    nonzeros take one reverse sweep each, and the others a few tens of forward sweeps; the rows are
+    put back in their order, so the Jacobian's sparsity is that of ``jacobian(g, w)`` and its
+    entries are the same derivatives, to round-off.
+    """
+    per_row = np.diff(np.asarray(ca.jacobian_sparsity(g, w).T.colind()))
+    dense = np.flatnonzero(per_row > DENSE_ROW)
+    if dense.size == 0:
+        return ca.jacobian(g, w)
+    rest = np.flatnonzero(per_row <= DENSE_ROW)
+    J = ca.vertcat(ca.jacobian(g[rest.tolist()], w), ca.jacobian(g[dense.tolist()], w))
+    return J[np.argsort(np.concatenate([rest, dense])).tolist(), :]
 
 
 _CACHE: dict = {}
