@@ -7,7 +7,8 @@ docs/drives.md, "With bending", derives every equation; (B1)-(B15) are its numbe
   tension change, each idler's contact kind, the mesh);
 - :class:`LoopNLP`: the system ``G(w, p) = 0`` for a structure, every span collocated (Radau,
   degree :data:`DEGREE`) and every slip arc taken by its exact transfer, with the drive's
-  numbers as parameters; built once per structure (:func:`loop_nlp`);
+  numbers as parameters, its mesh widths among them; built once per topology and mesh
+  (:attr:`Structure.shape`, :func:`loop_nlp`), its IPOPT solver once when first asked for;
 - :func:`string_walk` and :func:`string_start`: the start from the string loop;
 - :func:`loop_parameters`: the parameter vector of a state of the load (factor, regimes);
 - :func:`solve_once`: IPOPT on the system, its status and residual checked.
@@ -25,7 +26,7 @@ from .errors import ConvergenceError
 from .layout import Unknowns
 from .phases import arc_transfer
 
-__all__ = ["Structure", "LoopNLP", "loop_nlp", "string_walk", "string_start", "loop_parameters", "solve_once",
+__all__ = ["Structure", "LoopNLP", "MeshedLoop", "loop_nlp", "string_walk", "string_start", "loop_parameters", "solve_once",
            "two_sided_widths", "split_jacobian", "DEGREE"]
 
 DEGREE = 3
@@ -56,23 +57,37 @@ def two_sided_widths(n: int, first: float) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Structure:
-    """What the NLP is built for: the sides, the signs s of the tension change, the mesh."""
+    """What one solve's system is: the sides, the signs s of the tension change, the mesh.
+
+    The NLP is built for its :attr:`shape` (every field but the widths, of which it keeps each
+    span's number of intervals); the widths are parameters of it (:func:`loop_parameters`), so
+    one NLP serves every drive of the same topology and mesh.
+    """
 
     sides: tuple      # sigma_i
     signs: tuple      # s_i = +1 (rises along travel) or -1
     offsets: tuple    # 2 pi k added to the touch-down angle of the span arriving at pulley i+1
-    span_widths: tuple
+    span_widths: tuple  # each span's interval widths on [0, 1]
     arc_intervals: int
     driver: int
     # "arc" (touch-down, adhesion, slip, lift-off), or for an idler "idler" (one frictionless arc) or "point"
     kinds: tuple = ()
 
+    @property
+    def shape(self) -> tuple:
+        """What the NLP is built for: the structure with each span's widths reduced to their number."""
+        return (self.sides, self.signs, self.offsets, tuple(len(w) for w in self.span_widths), self.arc_intervals,
+                self.driver, self.kinds)
+
 
 class LoopNLP:
-    """The closed loop's square system G(w, p) = 0, built once per structure."""
+    """The closed loop's square system G(w, p) = 0, built once per :attr:`Structure.shape`.
+
+    ``p`` is the scalars of :attr:`param_names`, then each span's interval widths in turn.
+    """
 
     def __init__(self, st: Structure):
-        self.st = st
+        self.shape = st.shape
         N = len(st.sides)
         K = DEGREE
         names = ["xi", "w2", "L0", "T0", "mode", "fs", "ls", "ks"]
@@ -81,6 +96,7 @@ class LoopNLP:
         names += ["lam", "gross"]
         self.param_names = tuple(names)
         P = {k: ca.SX.sym(k) for k in names}
+        hs = [ca.SX.sym(f"h{j}", len(w)) for j, w in enumerate(st.span_widths)]  # each span's widths
         xi, fs, ls, ks = P["xi"], P["fs"], P["ls"], P["ks"]
         stretch = 1 / (1 - P["w2"])  # (B12): 1 + n1 = (1 + N1) / (1 - w^2), the forces being the effective N
         U = Unknowns()
@@ -206,9 +222,8 @@ class LoopNLP:
         Lmat = 0
         for j in range(N):
             a, b = pul[j], pul[(j + 1) % N]
-            widths = np.asarray(st.span_widths[j])
-            h = ca.DM(widths)
-            M = widths.size * K + 1
+            h = hs[j]
+            M = h.numel() * K + 1
             Z = U.add(f"Z{j}", 4, M, phase=j, physical=tuple(f"Z{j}.{k}" for k in ("x", "y", "th", "k")),
                       scale=(ls, ls, 1.0, ks))
             Ld = ls * U.add(f"Ld{j}", scale=(ls,))
@@ -261,7 +276,7 @@ class LoopNLP:
         out["L"] = Lmat
         self.U = U
         self.w = U.flat
-        self.p = ca.vertcat(*[P[k] for k in names])
+        self.p = ca.vertcat(*[P[k] for k in names], *hs)
         self.g_full = ca.vertcat(*[ca.vec(ca.SX(e)) for e in eqs])
         self.out_names = tuple(out)
         self.outputs = ca.Function("drive_out", [self.w, self.p], [ca.vertcat(*[ca.vec(ca.SX(out[k])) for k in out])])
@@ -307,7 +322,7 @@ class LoopNLP:
 
 
 #: Rows of G with more nonzeros in dw than this are differentiated on their own (:func:`split_jacobian`).
-DENSE_ROW = 64
+DENSE_ROW = 32
 
 
 def split_jacobian(g: ca.SX, w: ca.SX) -> ca.SX:
@@ -332,13 +347,29 @@ def split_jacobian(g: ca.SX, w: ca.SX) -> ca.SX:
     return J[np.argsort(np.concatenate([rest, dense])).tolist(), :]
 
 
+class MeshedLoop:
+    """A :class:`LoopNLP` and one solve's :class:`Structure`: its attributes are the NLP's, and
+    ``widths`` the span widths that :func:`loop_parameters` appends to the parameters."""
+
+    def __init__(self, nlp: LoopNLP, st: Structure):
+        self.nlp, self.st = nlp, st
+        self.widths = np.concatenate([np.asarray(w, dtype=float) for w in st.span_widths])
+
+    def __getattr__(self, name):
+        if name == "nlp":  # (not yet set: a copy or an unpickling in the making)
+            raise AttributeError(name)
+        return getattr(self.nlp, name)
+
+
 _CACHE: dict = {}
 
 
-def loop_nlp(st: Structure) -> LoopNLP:
-    if st not in _CACHE:
-        _CACHE[st] = LoopNLP(st)
-    return _CACHE[st]
+def loop_nlp(st: Structure) -> MeshedLoop:
+    """The NLP of a structure, built once per :attr:`Structure.shape` (the drive's topology and mesh)
+    and cached; the drive's numbers, the span widths among them, are its parameters."""
+    if st.shape not in _CACHE:
+        _CACHE[st.shape] = LoopNLP(st)
+    return MeshedLoop(_CACHE[st.shape], st)
 
 
 def string_walk(drive):
@@ -412,7 +443,7 @@ def string_start(drive, nlp, st, params, xi, T0, ab, ac, th):
 
 
 def loop_parameters(nlp, drive, xi, L0, T0, mode, lam, slip, ls, ks, gross=None):
-    """The NLP's parameters; ``T0`` is the effective pretension ``N0 = T0 - w^2 (1 + T0)`` (B12),
+    """The NLP's parameters (the span widths of ``nlp``'s structure last); ``T0`` is the effective pretension ``N0 = T0 - w^2 (1 + T0)`` (B12),
     ``lam`` the factor on the load torques, ``gross`` the pulley whose adhesion arc is made to vanish
     (lam then an unknown, B13)."""
     P = {"xi": xi, "w2": drive.speed ** 2, "L0": L0, "T0": T0, "mode": mode, "fs": T0, "ls": ls, "ks": ks,
@@ -421,7 +452,7 @@ def loop_parameters(nlp, drive, xi, L0, T0, mode, lam, slip, ls, ks, gross=None)
         P.update({f"R{i}": q.R, f"mu{i}": q.mu, f"cx{i}": q.center[0], f"cy{i}": q.center[1],
                   f"Q{i}": q.torque, f"slip{i}": float(min(slip[i], 1)), f"sel{i}": float(gross == i),
                   f"td{i}": float(slip[i] == 2)})
-    return np.array([P[k] for k in nlp.param_names])
+    return np.concatenate([[P[k] for k in nlp.param_names], nlp.widths])
 
 
 def solve_once(nlp, w0, params):
