@@ -70,10 +70,11 @@ T["cold solve_drive"] = time.perf_counter() - t
 T["IPOPT solves (time, no build)"] = T.pop("solve_once") - T["solver build (Jacobian and nlpsol)"]
 T["rest"] = T["cold solve_drive"] - T["symbolic build"] - T["solver build (Jacobian and nlpsol)"] \
     - T["IPOPT solves (time, no build)"]
+cold = dict(T)
 t = time.perf_counter()
 co.solve_drive(drive, xi=xi)
-T["second solve_drive (same process)"] = time.perf_counter() - t
-print(json.dumps(T))
+cold["second solve_drive (same process)"] = time.perf_counter() - t
+print(json.dumps(cold))
 """
 
 ORDER = ("cold solve_drive", "symbolic build", "solver build (Jacobian and nlpsol)", "  of which casadi.nlpsol",
