@@ -300,8 +300,11 @@ class LoopNLP:
                                ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
             jac = ca.Function("nlp_jac_g", [self.w, self.p], [g, split_jacobian(g, self.w)], ["x", "p"],
                               ["g", "jac_g_x"])
+            # No "nlp_grad" (the Lagrangian's gradient in w and p, for lam_p, which no solve reads): its
+            # reverse sweep cost 0.15-0.2 s of the build, and IPOPT's iterates do not use it.
             self._solver = ca.nlpsol("drive_bending", "ipopt", {"x": self.w, "p": self.p, "f": 0, "g": g},
-                                     {"print_time": False, "hess_lag": zero, "jac_g": jac, "ipopt": IPOPT})
+                                     {"print_time": False, "hess_lag": zero, "jac_g": jac, "no_nlp_grad": True,
+                                      "calc_lam_p": False, "ipopt": IPOPT})
         return self._solver
 
     def values(self, w, p) -> dict:
