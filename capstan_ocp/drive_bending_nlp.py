@@ -26,8 +26,8 @@ from .errors import ConvergenceError
 from .layout import Unknowns
 from .phases import arc_transfer
 
-__all__ = ["Structure", "LoopNLP", "MeshedLoop", "loop_nlp", "string_walk", "string_start", "loop_parameters", "solve_once",
-           "two_sided_widths", "split_jacobian", "DEGREE"]
+__all__ = ["Structure", "LoopNLP", "MeshedLoop", "loop_nlp", "string_walk", "string_start", "loop_parameters",
+           "solve_once", "two_sided_widths", "split_jacobian", "DEGREE"]
 
 DEGREE = 3
 IPOPT = {"print_level": 0, "sb": "yes", "tol": 1e-12, "constr_viol_tol": 1e-12, "max_iter": 200,
