@@ -446,9 +446,9 @@ def string_start(drive, nlp, st, params, xi, T0, ab, ac, th):
 
 
 def loop_parameters(nlp, drive, xi, L0, T0, mode, lam, slip, ls, ks, gross=None):
-    """The NLP's parameters (the span widths of ``nlp``'s structure last); ``T0`` is the effective pretension ``N0 = T0 - w^2 (1 + T0)`` (B12),
-    ``lam`` the factor on the load torques, ``gross`` the pulley whose adhesion arc is made to vanish
-    (lam then an unknown, B13)."""
+    """The NLP's parameters, the span widths of ``nlp``'s structure last; ``T0`` is the effective
+    pretension ``N0 = T0 - w^2 (1 + T0)`` (B12), ``lam`` the factor on the load torques, ``gross``
+    the pulley whose adhesion arc is made to vanish (lam then an unknown, B13)."""
     P = {"xi": xi, "w2": drive.speed ** 2, "L0": L0, "T0": T0, "mode": mode, "fs": T0, "ls": ls, "ks": ks,
          "lam": lam, "gross": 0.0 if gross is None else 1.0}
     for i, q in enumerate(drive.pulleys):
