@@ -7,7 +7,8 @@ docs/drives.md, "With bending", derives every equation; (B1)-(B15) are its numbe
   tension change, each idler's contact kind, the mesh);
 - :class:`LoopNLP`: the system ``G(w, p) = 0`` for a structure, every span collocated (Radau,
   degree :data:`DEGREE`) and every slip arc taken by its exact transfer, with the drive's
-  numbers as parameters; built once per structure (:func:`loop_nlp`);
+  numbers as parameters, its mesh widths among them; built once per topology and mesh
+  (:attr:`Structure.shape`, :func:`loop_nlp`), its IPOPT solver once when first asked for;
 - :func:`string_walk` and :func:`string_start`: the start from the string loop;
 - :func:`loop_parameters`: the parameter vector of a state of the load (factor, regimes);
 - :func:`solve_once`: IPOPT on the system, its status and residual checked.
@@ -25,8 +26,8 @@ from .errors import ConvergenceError
 from .layout import Unknowns
 from .phases import arc_transfer
 
-__all__ = ["Structure", "LoopNLP", "loop_nlp", "string_walk", "string_start", "loop_parameters", "solve_once",
-           "two_sided_widths", "DEGREE"]
+__all__ = ["Structure", "LoopNLP", "MeshedLoop", "loop_nlp", "string_walk", "string_start", "loop_parameters",
+           "solve_once", "two_sided_widths", "split_jacobian", "DEGREE"]
 
 DEGREE = 3
 IPOPT = {"print_level": 0, "sb": "yes", "tol": 1e-12, "constr_viol_tol": 1e-12, "max_iter": 200,
@@ -56,23 +57,37 @@ def two_sided_widths(n: int, first: float) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Structure:
-    """What the NLP is built for: the sides, the signs s of the tension change, the mesh."""
+    """What one solve's system is: the sides, the signs s of the tension change, the mesh.
+
+    The NLP is built for its :attr:`shape` (every field but the widths, of which it keeps each
+    span's number of intervals); the widths are parameters of it (:func:`loop_parameters`), so
+    one NLP serves every drive of the same topology and mesh.
+    """
 
     sides: tuple      # sigma_i
     signs: tuple      # s_i = +1 (rises along travel) or -1
     offsets: tuple    # 2 pi k added to the touch-down angle of the span arriving at pulley i+1
-    span_widths: tuple
+    span_widths: tuple  # each span's interval widths on [0, 1]
     arc_intervals: int
     driver: int
     # "arc" (touch-down, adhesion, slip, lift-off), or for an idler "idler" (one frictionless arc) or "point"
     kinds: tuple = ()
 
+    @property
+    def shape(self) -> tuple:
+        """What the NLP is built for: the structure with each span's widths reduced to their number."""
+        return (self.sides, self.signs, self.offsets, tuple(len(w) for w in self.span_widths), self.arc_intervals,
+                self.driver, self.kinds)
+
 
 class LoopNLP:
-    """The closed loop's square system G(w, p) = 0, built once per structure."""
+    """The closed loop's square system G(w, p) = 0, built once per :attr:`Structure.shape`.
+
+    ``p`` is the scalars of :attr:`param_names`, then each span's interval widths in turn.
+    """
 
     def __init__(self, st: Structure):
-        self.st = st
+        self.shape = st.shape
         N = len(st.sides)
         K = DEGREE
         names = ["xi", "w2", "L0", "T0", "mode", "fs", "ls", "ks"]
@@ -81,6 +96,7 @@ class LoopNLP:
         names += ["lam", "gross"]
         self.param_names = tuple(names)
         P = {k: ca.SX.sym(k) for k in names}
+        hs = [ca.SX.sym(f"h{j}", len(w)) for j, w in enumerate(st.span_widths)]  # each span's widths
         xi, fs, ls, ks = P["xi"], P["fs"], P["ls"], P["ks"]
         stretch = 1 / (1 - P["w2"])  # (B12): 1 + n1 = (1 + N1) / (1 - w^2), the forces being the effective N
         U = Unknowns()
@@ -206,9 +222,8 @@ class LoopNLP:
         Lmat = 0
         for j in range(N):
             a, b = pul[j], pul[(j + 1) % N]
-            widths = np.asarray(st.span_widths[j])
-            h = ca.DM(widths)
-            M = widths.size * K + 1
+            h = hs[j]
+            M = h.numel() * K + 1
             Z = U.add(f"Z{j}", 4, M, phase=j, physical=tuple(f"Z{j}.{k}" for k in ("x", "y", "th", "k")),
                       scale=(ls, ls, 1.0, ks))
             Ld = ls * U.add(f"Ld{j}", scale=(ls,))
@@ -261,7 +276,7 @@ class LoopNLP:
         out["L"] = Lmat
         self.U = U
         self.w = U.flat
-        self.p = ca.vertcat(*[P[k] for k in names])
+        self.p = ca.vertcat(*[P[k] for k in names], *hs)
         self.g_full = ca.vertcat(*[ca.vec(ca.SX(e)) for e in eqs])
         self.out_names = tuple(out)
         self.outputs = ca.Function("drive_out", [self.w, self.p], [ca.vertcat(*[ca.vec(ca.SX(out[k])) for k in out])])
@@ -283,8 +298,13 @@ class LoopNLP:
             lg = ca.SX.sym("lam_g", g.numel())
             zero = ca.Function("nlp_hess_l", [self.w, self.p, ca.SX.sym("lam_f"), lg], [ca.SX(nz, nz)],
                                ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
+            jac = ca.Function("nlp_jac_g", [self.w, self.p], [g, split_jacobian(g, self.w)], ["x", "p"],
+                              ["g", "jac_g_x"])
+            # No "nlp_grad" (the Lagrangian's gradient in w and p, for lam_p, which no solve reads): its
+            # reverse sweep cost 0.15-0.2 s of the build, and IPOPT's iterates do not use it.
             self._solver = ca.nlpsol("drive_bending", "ipopt", {"x": self.w, "p": self.p, "f": 0, "g": g},
-                                     {"print_time": False, "hess_lag": zero, "ipopt": IPOPT})
+                                     {"print_time": False, "hess_lag": zero, "jac_g": jac, "no_nlp_grad": True,
+                                      "calc_lam_p": False, "ipopt": IPOPT})
         return self._solver
 
     def values(self, w, p) -> dict:
@@ -304,13 +324,55 @@ class LoopNLP:
         return res
 
 
+#: Rows of G with more nonzeros in dw than this are differentiated on their own (:func:`split_jacobian`).
+DENSE_ROW = 32
+
+
+def split_jacobian(g: ca.SX, w: ca.SX) -> ca.SX:
+    """The Jacobian ``dG/dw``, its dense rows taken apart: the same matrix, built some 20 times faster.
+
+    CasADi differentiates an SX expression in as many sweeps as its Jacobian's sparsity needs
+    colours: forward sweeps colour the columns, and no two columns that meet in a row share one;
+    reverse sweeps colour the rows. The loop's length row (B8) touches every span node (about
+    ``3 (3 mesh + 1)`` unknowns), and each span's force enters every collocation row of its span:
+    about 450 colours forward and 580 in reverse at mesh 48, each a sweep of the whole graph (1.7 s
+    of the build, where the rest costs 0.1 s). Apart, the rows with more than :data:`DENSE_ROW`
+    nonzeros take one reverse sweep each, and the others a few tens of forward sweeps; the rows are
+    put back in their order, so the Jacobian's sparsity is that of ``jacobian(g, w)`` and its
+    entries are the same derivatives, to round-off.
+    """
+    per_row = np.diff(np.asarray(ca.jacobian_sparsity(g, w).T.colind()))
+    dense = np.flatnonzero(per_row > DENSE_ROW)
+    if dense.size == 0:
+        return ca.jacobian(g, w)
+    rest = np.flatnonzero(per_row <= DENSE_ROW)
+    J = ca.vertcat(ca.jacobian(g[rest.tolist()], w), ca.jacobian(g[dense.tolist()], w))
+    return J[np.argsort(np.concatenate([rest, dense])).tolist(), :]
+
+
+class MeshedLoop:
+    """A :class:`LoopNLP` and one solve's :class:`Structure`: its attributes are the NLP's, and
+    ``widths`` the span widths that :func:`loop_parameters` appends to the parameters."""
+
+    def __init__(self, nlp: LoopNLP, st: Structure):
+        self.nlp, self.st = nlp, st
+        self.widths = np.concatenate([np.asarray(w, dtype=float) for w in st.span_widths])
+
+    def __getattr__(self, name):
+        if name == "nlp":  # (not yet set: a copy or an unpickling in the making)
+            raise AttributeError(name)
+        return getattr(self.nlp, name)
+
+
 _CACHE: dict = {}
 
 
-def loop_nlp(st: Structure) -> LoopNLP:
-    if st not in _CACHE:
-        _CACHE[st] = LoopNLP(st)
-    return _CACHE[st]
+def loop_nlp(st: Structure) -> MeshedLoop:
+    """The NLP of a structure, built once per :attr:`Structure.shape` (the drive's topology and mesh)
+    and cached; the drive's numbers, the span widths among them, are its parameters."""
+    if st.shape not in _CACHE:
+        _CACHE[st.shape] = LoopNLP(st)
+    return MeshedLoop(_CACHE[st.shape], st)
 
 
 def string_walk(drive):
@@ -384,16 +446,16 @@ def string_start(drive, nlp, st, params, xi, T0, ab, ac, th):
 
 
 def loop_parameters(nlp, drive, xi, L0, T0, mode, lam, slip, ls, ks, gross=None):
-    """The NLP's parameters; ``T0`` is the effective pretension ``N0 = T0 - w^2 (1 + T0)`` (B12),
-    ``lam`` the factor on the load torques, ``gross`` the pulley whose adhesion arc is made to vanish
-    (lam then an unknown, B13)."""
+    """The NLP's parameters, the span widths of ``nlp``'s structure last; ``T0`` is the effective
+    pretension ``N0 = T0 - w^2 (1 + T0)`` (B12), ``lam`` the factor on the load torques, ``gross``
+    the pulley whose adhesion arc is made to vanish (lam then an unknown, B13)."""
     P = {"xi": xi, "w2": drive.speed ** 2, "L0": L0, "T0": T0, "mode": mode, "fs": T0, "ls": ls, "ks": ks,
          "lam": lam, "gross": 0.0 if gross is None else 1.0}
     for i, q in enumerate(drive.pulleys):
         P.update({f"R{i}": q.R, f"mu{i}": q.mu, f"cx{i}": q.center[0], f"cy{i}": q.center[1],
                   f"Q{i}": q.torque, f"slip{i}": float(min(slip[i], 1)), f"sel{i}": float(gross == i),
                   f"td{i}": float(slip[i] == 2)})
-    return np.array([P[k] for k in nlp.param_names])
+    return np.concatenate([[P[k] for k in nlp.param_names], nlp.widths])
 
 
 def solve_once(nlp, w0, params):
