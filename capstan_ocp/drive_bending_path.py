@@ -76,9 +76,12 @@ def start_at_zero_torque(drive, xi, mesh, T0):
     short = [i for i in range(N) if kinds[i] == "arc" and v[f"wa{i}"] < 0]
     if short:
         i = short[0]
-        raise NoEquilibriumError(f"solve_drive: pulley {i} is wrapped by {drive.loop.wraps[i]:.4g} rad, less than the "
-                                 f"elastica needs for a contact arc (about 2 sqrt(xi / T0) / R = "
-                                 f"{2 * ell / R[i]:.4g} rad); a point contact is built for idlers only")
+        # A point holds no torque without sliding (docs/drives.md, B10): its friction changes the
+        # tension, hence the belt's speed, at one point of a pulley that has one surface speed.
+        raise NoEquilibriumError(f"gross slip: pulley {i} is wrapped by {drive.loop.wraps[i]:.4g} rad, less than the "
+                                 f"elastica needs for a contact arc (about 2 sqrt(xi / T0) / R = {2 * ell / R[i]:.4g} "
+                                 f"rad), so the belt touches it at a point, and a point contact holds no torque "
+                                 f"without sliding")
     _check(nlp, w, par, st, "at zero torque")
     L0 = float(nlp.values(w, par)["L"]) if drive.length is None else float(drive.length)
     ctx["L0"] = L0

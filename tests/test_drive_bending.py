@@ -493,11 +493,11 @@ def test_a_loaded_pulley_with_no_friction_is_refused_as_gross_slip():
 
 
 def test_a_loaded_pulley_too_little_wrapped_for_an_arc_is_refused_with_its_reason():
-    """A load wrapped by less than the elastica's 2 l / R would need a point contact with friction,
-    which is not built: NoEquilibriumError naming the pulley, not a wrong answer."""
+    """A load wrapped by less than the elastica's 2 l / R is touched at a point, and a point holds no
+    torque without sliding (docs/drives.md, B10): gross slip, NoEquilibriumError naming the pulley."""
     drive = co.BeltDrive([co.Pulley((0.0, 0.0), 100.0, 0.3), co.Pulley((400.0, 0.0), 200.0, 0.3, torque=1e-3),
                           co.Pulley((200.0, -90.0), 60.0, 0.3, side="left", torque=1e-4)], pretension=T0)
-    with pytest.raises(NoEquilibriumError, match="pulley 2"):
+    with pytest.raises(NoEquilibriumError, match="gross slip: pulley 2 .*a point contact holds no torque"):
         solve_drive(drive, xi=1 / 12, limit=False)
 
 
