@@ -261,6 +261,9 @@ def _from_the_tails_past_half_a_turn(route, f0, xi, ell, mesh, extensible, estim
         return []
     f_est = estimates[0]
     for kind in (("point", "arc") if f0 <= f_est else ("arc", "point")):
+        if not arc_reachable(route, (kind,), f0, xi):
+            failures.append((False, f"from the elastica tails ({kind}): not tried, {NO_ARC}"))
+            continue
         path = tail_path(route, f0, xi, ell, kind)
         if path is None:
             return []
@@ -321,6 +324,9 @@ def _from_starts(route, string, f0, xi, ell, mesh, extensible, failures: list,
     path = string_path(route, string, f0, xi, ell, kinds)
     starts = [_estimated_kinds(route, path, kinds, xi), kinds, tuple("point" if k == "arc" else k for k in kinds)]
     for start in dict.fromkeys(starts):  # in order, each once
+        if not arc_reachable(route, start, f0, xi):
+            failures.append((False, f"at f0 = {f0:.4g} from {'+'.join(start)}: not tried, {NO_ARC}"))
+            continue
         try:
             sol = select(route, start, f0, xi, ell, mesh, extensible, path, None, "ipopt")
             sol.stats["start"] = ",".join(start)
@@ -328,6 +334,39 @@ def _from_starts(route, string, f0, xi, ell, mesh, extensible, failures: list,
         except (ConvergenceError, NoEquilibriumError) as exc:
             failures.append((_proof(exc), f"at f0 = {f0:.4g} from {'+'.join(start)}: {detail_of(exc)}"))
     return None
+
+
+#: How a start :func:`arc_reachable` rules out is recorded among a cold solve's failures.
+NO_ARC = "the first contact an arc below f0 = xi / (4 R^2), where the loaded arm cannot bend to the pulley's radius"
+
+#: Fraction of the bound ``xi / (4 R^2)`` below which :func:`arc_reachable` rules an arc out: the
+#: bound holds exactly for the equations, and on the mesh to the discretisation's error (far below 1%).
+ARC_BOUND = 0.99
+
+
+def arc_reachable(route: Route, kinds: tuple, f0: float, xi: float) -> bool:
+    """Whether the regime ``kinds`` can have a solution at f0, as far as the loaded arm says: False
+    where the first pulley it touches is an arc and ``f0 < ARC_BOUND xi / (4 R^2)`` (R that pulley's
+    radius of the centre line).
+
+    The loaded arm, from ``s = 0`` to the first contact, is free: its force is the load, ``|n| = f0``,
+    and the first integral of a free arm (docs/model.md, "Equations") is
+    ``xi kappa^2 / 2 + n1 = n1(0)``, with ``kappa(0) = 0`` at the pulled end. As ``|n1| <= f0``,
+    ``xi kappa^2 / 2 <= 2 f0`` on the whole arm: ``|kappa| <= 2 sqrt(f0 / xi)``. An arc's touch-down
+    carries no moment jump (no concentrated force there with friction, no friction moment without),
+    so the arm's curvature there is the arc's, ``1/R``: an arc needs ``f0 >= xi / (4 R^2)``. (The
+    extensible rod obeys the same equations in deformed arclength, with the deformed curvature.)
+    Below that load the arc regime has no solution at all, admissible or not, and a start from it
+    can only fail (IPOPT's 100 iterations on the coarse rung and then as many on the fine one: 0.3 s
+    at phi = 250 degrees, d = 5, f0 = 3e-5). Its long-arm transition load ``xi / (4 R^2 sin^2(phi/4))``
+    (:func:`estimated_transitions`) is above the bound: the loading starts at 0.01 to 0.1 times it
+    (:data:`LOADING_STARTS`) are below it, past half a turn, on every pulley.
+    """
+    touched = [k for k in kinds if k != "none"]
+    if not touched or touched[0] != "arc":
+        return True
+    q = route.pulleys[next(i for i, k in enumerate(kinds) if k != "none")]
+    return 4 * q.R ** 2 * f0 / xi >= ARC_BOUND
 
 
 def _estimated_kinds(route: Route, path: Path, kinds: tuple, xi: float) -> tuple:
