@@ -31,7 +31,7 @@ import numpy as np
 from .errors import ConvergenceError, NoEquilibriumError, detail_of
 from .route_clearance import fewer_pulleys
 from .route_continuation import carried, continuation_step, continued, followed
-from .route_paths import Path, string_kinds, string_path, tail_path
+from .route_paths import Path, path_of, string_kinds, string_path, tail_path
 from .route_results import RouteSolution
 from .route_select import select
 from .route_regime_solve import coarse_rung_only, cold_stats, solve_route_regime
@@ -453,7 +453,8 @@ def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
         # solutions next to the transition may fail a margin (arms that cross there), what it
         # reaches at the load is judged by the margins.
         kinds[i] = "point" if f0 < at.f0 else "arc"
-        found.append((followed(route, at, tuple(kinds), f0, xi, ell, mesh, extensible),
+        first = _at_the_transition_in(route, at, tuple(kinds), xi, ell, mesh, extensible)
+        found.append((followed(route, first, tuple(kinds), f0, xi, ell, mesh, extensible),
                       f"the transition branch of pulley {i} from f0 = {at.f0:.4g}"))
     out = []
     for s, start in found:
@@ -461,6 +462,32 @@ def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
             s.stats["start"] = f"{SEARCHED}{start}"
             out.append(s)
     return out
+
+
+#: Largest relative difference in fl/f0 of the transition solution and the same equilibrium solved in
+#: the regime of its branch at the same load (:func:`_at_the_transition_in`): the two meshes are
+#: graded apart, so they agree to the discretisation's error, not to round-off.
+SAME_AT_TRANSITION = 1e-6
+
+
+def _at_the_transition_in(route, at: RouteSolution, kinds: tuple, xi, ell, mesh, extensible) -> RouteSolution:
+    """The transition solution ``at`` solved again in the regime ``kinds`` of the branch to follow, at
+    its own load ``at.f0``: the first point of the branch, from which every step is warm.
+
+    At the transition load the point contact at its curvature bound and the arc of zero wrap are one
+    equilibrium, so both regimes have that root there, and their solve from ``at``'s path converges in
+    a few iterations (6 at phi = 300 degrees, d = 5, mu = 0.35). From the transition problem's own
+    solution (f0 an unknown: another NLP) every step of :func:`capstan_ocp.route_continuation.followed`
+    would be a cold IPOPT solve of its own, and each failed step IPOPT's 100 iterations: 6 of them
+    (0.7 s) before the step, halved six times, came close enough to f0* at that scene. ``at`` itself
+    where that solve fails or lands on another equilibrium (fl/f0 apart by more than
+    :data:`SAME_AT_TRANSITION`)."""
+    try:
+        with coarse_rung_only():
+            sol = solve_route_regime(route, kinds, at.f0, xi, ell, mesh, extensible, path=path_of(at))
+    except ConvergenceError:
+        return at
+    return sol if abs(sol.ratio / at.ratio - 1) < SAME_AT_TRANSITION else at
 
 
 #: How ``stats["start"]`` of an equilibrium that :func:`_searched` found begins; ``LOADING`` follows
