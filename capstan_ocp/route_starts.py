@@ -453,7 +453,7 @@ def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
         # solutions next to the transition may fail a margin (arms that cross there), what it
         # reaches at the load is judged by the margins.
         kinds[i] = "point" if f0 < at.f0 else "arc"
-        first = _at_the_transition_in(route, at, tuple(kinds), xi, ell, mesh, extensible)
+        first = _at_the_transition_in(route, at, tuple(kinds), xi, ell, mesh, extensible) if kinds[i] == "arc" else at
         found.append((followed(route, first, tuple(kinds), f0, xi, ell, mesh, extensible),
                       f"the transition branch of pulley {i} from f0 = {at.f0:.4g}"))
     out = []
@@ -481,7 +481,13 @@ def _at_the_transition_in(route, at: RouteSolution, kinds: tuple, xi, ell, mesh,
     would be a cold IPOPT solve of its own, and each failed step IPOPT's 100 iterations: 6 of them
     (0.7 s) before the step, halved six times, came close enough to f0* at that scene. ``at`` itself
     where that solve fails or lands on another equilibrium (fl/f0 apart by more than
-    :data:`SAME_AT_TRANSITION`)."""
+    :data:`SAME_AT_TRANSITION`).
+
+    Used for the arc side of the transition only. On the point side the first cold step from ``at``
+    converges at once, and where it lands is what the search has always reported: at phi = 359
+    degrees, d = 5, mu = 0.35 it leaves the branch through f0* for the lever (fl/f0 = 0.994), while
+    the branch itself, followed warm from f0* = 2.54e-3 down, runs into a pole (fl/f0 past 7000 at
+    f0 = 5.2e-4) and ends there after 300 steps (0.8 s), reaching nothing admissible."""
     try:
         with coarse_rung_only():
             sol = solve_route_regime(route, kinds, at.f0, xi, ell, mesh, extensible, path=path_of(at))
