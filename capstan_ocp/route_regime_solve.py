@@ -121,6 +121,8 @@ def _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free) -> "Rou
     try:
         w, stats, values = _solved(fine, params, w0, "newton")
     except ConvergenceError:
+        if _NO_FINE_RETRY.get():
+            raise
         return _ipopt_alone(_from_path(rod, regime, mesh, scalars, path, f0, free))
     stats.update(cold_status=coarse.stats["status"], cold_iterations=coarse.stats["iterations"],
                  cold_mesh=coarse.mesh)
