@@ -43,15 +43,19 @@ _IPOPT_ONLY = contextvars.ContextVar("capstan_ocp_route_ipopt_only", default=Fal
 _NLP_FORM = contextvars.ContextVar("capstan_ocp_route_nlp_form", default=False)
 
 #: True while a start that has a fallback is tried (:func:`coarse_rung_only`): a coarse rung that
-#: fails is not tried again on the fine mesh.
+#: fails, or a fine rung whose Newton's method fails, is not tried again by IPOPT on the fine mesh.
 _NO_FINE_RETRY = contextvars.ContextVar("capstan_ocp_route_no_fine_retry", default=False)
 
 
 @contextlib.contextmanager
 def coarse_rung_only():
-    """Inside, a cold solve whose coarse rung fails fails (:func:`_two_rungs`), with no second try
-    by IPOPT on the fine mesh from the same path. For the string route's starts past half a turn,
-    where the search (loading from small loads, the transition branch) follows when they fail."""
+    """Inside, a cold solve whose coarse rung fails, or whose fine rung (Newton's method from the
+    coarse answer) fails, fails (:func:`_two_rungs`), with no second try by IPOPT on the fine mesh
+    from the same path. For the string route's starts past half a turn, where the search (loading
+    from small loads, the transition branch) follows when they fail, and for the steps of
+    :func:`capstan_ocp.route_continuation.followed`, halved when they fail. (That second try, after
+    a coarse rung that converged, failed on the bench's scenes past half a turn after IPOPT's 100
+    iterations: 0.2 s at phi = 250 degrees, d = 5, mu = 0.35, f0 = 0.106.)"""
     token = _NO_FINE_RETRY.set(True)
     try:
         yield
