@@ -20,6 +20,10 @@ down to the load by continuation, each step warm-started from the last and halve
 
 Past half a turn of wrap, loading from small loads and each pulley's transition branch reach the
 other admissible equilibria at the load (:func:`with_alternatives`).
+
+A start whose first contact is an arc is not tried below ``f0 = xi / (4 R^2)``, where the loaded
+arm cannot bend to the pulley's radius and the arc regime has no solution (:func:`arc_reachable`):
+the loading starts past half a turn all lie below it.
 """
 from __future__ import annotations
 
