@@ -20,6 +20,10 @@ down to the load by continuation, each step warm-started from the last and halve
 
 Past half a turn of wrap, loading from small loads and each pulley's transition branch reach the
 other admissible equilibria at the load (:func:`with_alternatives`).
+
+A start whose first contact is an arc is not tried below ``f0 = xi / (4 R^2)``, where the loaded
+arm cannot bend to the pulley's radius and the arc regime has no solution (:func:`arc_reachable`):
+the loading starts past half a turn all lie below it.
 """
 from __future__ import annotations
 
@@ -31,7 +35,7 @@ import numpy as np
 from .errors import ConvergenceError, NoEquilibriumError, detail_of
 from .route_clearance import fewer_pulleys
 from .route_continuation import carried, continuation_step, continued, followed
-from .route_paths import Path, string_kinds, string_path, tail_path
+from .route_paths import Path, path_of, string_kinds, string_path, tail_path
 from .route_results import RouteSolution
 from .route_select import select
 from .route_regime_solve import coarse_rung_only, cold_stats, solve_route_regime
@@ -261,6 +265,9 @@ def _from_the_tails_past_half_a_turn(route, f0, xi, ell, mesh, extensible, estim
         return []
     f_est = estimates[0]
     for kind in (("point", "arc") if f0 <= f_est else ("arc", "point")):
+        if not arc_reachable(route, (kind,), f0, xi):
+            failures.append((False, f"from the elastica tails ({kind}): not tried, {NO_ARC}"))
+            continue
         path = tail_path(route, f0, xi, ell, kind)
         if path is None:
             return []
@@ -321,6 +328,9 @@ def _from_starts(route, string, f0, xi, ell, mesh, extensible, failures: list,
     path = string_path(route, string, f0, xi, ell, kinds)
     starts = [_estimated_kinds(route, path, kinds, xi), kinds, tuple("point" if k == "arc" else k for k in kinds)]
     for start in dict.fromkeys(starts):  # in order, each once
+        if not arc_reachable(route, start, f0, xi):
+            failures.append((False, f"at f0 = {f0:.4g} from {'+'.join(start)}: not tried, {NO_ARC}"))
+            continue
         try:
             sol = select(route, start, f0, xi, ell, mesh, extensible, path, None, "ipopt")
             sol.stats["start"] = ",".join(start)
@@ -328,6 +338,39 @@ def _from_starts(route, string, f0, xi, ell, mesh, extensible, failures: list,
         except (ConvergenceError, NoEquilibriumError) as exc:
             failures.append((_proof(exc), f"at f0 = {f0:.4g} from {'+'.join(start)}: {detail_of(exc)}"))
     return None
+
+
+#: How a start :func:`arc_reachable` rules out is recorded among a cold solve's failures.
+NO_ARC = "the first contact an arc below f0 = xi / (4 R^2), where the loaded arm cannot bend to the pulley's radius"
+
+#: Fraction of the bound ``xi / (4 R^2)`` below which :func:`arc_reachable` rules an arc out: the
+#: bound holds exactly for the equations, and on the mesh to the discretisation's error (far below 1%).
+ARC_BOUND = 0.99
+
+
+def arc_reachable(route: Route, kinds: tuple, f0: float, xi: float) -> bool:
+    """Whether the regime ``kinds`` can have a solution at f0, as far as the loaded arm says: False
+    where the first pulley it touches is an arc and ``f0 < ARC_BOUND xi / (4 R^2)`` (R that pulley's
+    radius of the centre line).
+
+    The loaded arm, from ``s = 0`` to the first contact, is free: its force is the load, ``|n| = f0``,
+    and the first integral of a free arm (docs/model.md, "Equations") is
+    ``xi kappa^2 / 2 + n1 = n1(0)``, with ``kappa(0) = 0`` at the pulled end. As ``|n1| <= f0``,
+    ``xi kappa^2 / 2 <= 2 f0`` on the whole arm: ``|kappa| <= 2 sqrt(f0 / xi)``. An arc's touch-down
+    carries no moment jump (no concentrated force there with friction, no friction moment without),
+    so the arm's curvature there is the arc's, ``1/R``: an arc needs ``f0 >= xi / (4 R^2)``. (The
+    extensible rod obeys the same equations in deformed arclength, with the deformed curvature.)
+    Below that load the arc regime has no solution at all, admissible or not, and a start from it
+    can only fail (IPOPT's 100 iterations on the coarse rung and then as many on the fine one: 0.3 s
+    at phi = 250 degrees, d = 5, f0 = 3e-5). Its long-arm transition load ``xi / (4 R^2 sin^2(phi/4))``
+    (:func:`estimated_transitions`) is above the bound: the loading starts at 0.01 to 0.1 times it
+    (:data:`LOADING_STARTS`) are below it, past half a turn, on every pulley.
+    """
+    touched = [k for k in kinds if k != "none"]
+    if not touched or touched[0] != "arc":
+        return True
+    q = route.pulleys[next(i for i, k in enumerate(kinds) if k != "none")]
+    return 4 * q.R ** 2 * f0 / xi >= ARC_BOUND
 
 
 def _estimated_kinds(route: Route, path: Path, kinds: tuple, xi: float) -> tuple:
@@ -414,7 +457,8 @@ def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
         # solutions next to the transition may fail a margin (arms that cross there), what it
         # reaches at the load is judged by the margins.
         kinds[i] = "point" if f0 < at.f0 else "arc"
-        found.append((followed(route, at, tuple(kinds), f0, xi, ell, mesh, extensible),
+        first = _at_the_transition_in(route, at, tuple(kinds), xi, ell, mesh, extensible) if kinds[i] == "arc" else at
+        found.append((followed(route, first, tuple(kinds), f0, xi, ell, mesh, extensible),
                       f"the transition branch of pulley {i} from f0 = {at.f0:.4g}"))
     out = []
     for s, start in found:
@@ -422,6 +466,38 @@ def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
             s.stats["start"] = f"{SEARCHED}{start}"
             out.append(s)
     return out
+
+
+#: Largest relative difference in fl/f0 of the transition solution and the same equilibrium solved in
+#: the regime of its branch at the same load (:func:`_at_the_transition_in`): the two meshes are
+#: graded apart, so they agree to the discretisation's error, not to round-off.
+SAME_AT_TRANSITION = 1e-6
+
+
+def _at_the_transition_in(route, at: RouteSolution, kinds: tuple, xi, ell, mesh, extensible) -> RouteSolution:
+    """The transition solution ``at`` solved again in the regime ``kinds`` of the branch to follow, at
+    its own load ``at.f0``: the first point of the branch, from which every step is warm.
+
+    At the transition load the point contact at its curvature bound and the arc of zero wrap are one
+    equilibrium, so both regimes have that root there, and their solve from ``at``'s path converges in
+    a few iterations (6 at phi = 300 degrees, d = 5, mu = 0.35). From the transition problem's own
+    solution (f0 an unknown: another NLP) every step of :func:`capstan_ocp.route_continuation.followed`
+    would be a cold IPOPT solve of its own, and each failed step IPOPT's 100 iterations: 6 of them
+    (0.7 s) before the step, halved six times, came close enough to f0* at that scene. ``at`` itself
+    where that solve fails or lands on another equilibrium (fl/f0 apart by more than
+    :data:`SAME_AT_TRANSITION`).
+
+    Used for the arc side of the transition only. On the point side the first cold step from ``at``
+    converges at once, and where it lands is what the search has always reported: at phi = 359
+    degrees, d = 5, mu = 0.35 it leaves the branch through f0* for the lever (fl/f0 = 0.994), while
+    the branch itself, followed warm from f0* = 2.54e-3 down, runs into a pole (fl/f0 past 7000 at
+    f0 = 5.2e-4) and ends there after 300 steps (0.8 s), reaching nothing admissible."""
+    try:
+        with coarse_rung_only():
+            sol = solve_route_regime(route, kinds, at.f0, xi, ell, mesh, extensible, path=path_of(at))
+    except ConvergenceError:
+        return at
+    return sol if abs(sol.ratio / at.ratio - 1) < SAME_AT_TRANSITION else at
 
 
 #: How ``stats["start"]`` of an equilibrium that :func:`_searched` found begins; ``LOADING`` follows
