@@ -4,30 +4,35 @@
 :func:`by_the_route_driver`): the route's selection picks the regime (or solves the forced one),
 on the half rod for a static scene; its error estimate and ``tol`` ladder are the answer's; and
 its answer is carried to the cylinder's parameters by Newton's method on the same discrete
-equations, which takes no iteration (:func:`_from_route`; a half rod's answer is the cylinder's
+equations, which takes no iteration (:func:`from_route`; a half rod's answer is the cylinder's
 own already). Since 0.10 the cylinder has no selection of its own.
 """
 from __future__ import annotations
 
 import time
 import warnings
+from functools import lru_cache
 
 import numpy as np
 
 from .assembler import NEWTON_OPTIONS, problem
-from .errors import CapstanError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning, UntouchedPulleyWarning
+from .errors import CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning, UntouchedPulleyWarning
 from .as_route import as_route_solution
 from .half_rod import HalfRodSolution
 from .mesh import Mesh
 from .regime_solve import finish_solution, nlp_scalars
 from .regimes import regime_for
+from .route_paths import path_of
+from .route_regime_solve import chosen_solvers, error_estimate, solve_route_regime
 from .route_results import RouteSolution
+from .route_starts import at_transition, estimated_transitions
 from . import route_solver  # (route_solver.solve_route looked up at the call: a test's patch of it holds here too)
 from .routes import Route
 from .scene import Scene
 from .solution import Solution
 
-__all__ = ["by_the_route_driver", "as_route_solution", "LADDER_START"]  # (as_route_solution: as_route's)
+__all__ = ["by_the_route_driver", "from_route", "route_transition_of", "transition_by_the_route",
+           "arc_below_transition", "as_route_solution", "LADDER_START"]  # (as_route_solution: as_route's)
 
 
 #: The first mesh of ``solve(..., tol=...)``'s ladder (the route's, :func:`capstan_ocp.route_ladder.to_tolerance`):
@@ -45,7 +50,7 @@ def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None
     load) picks the regime, or ``contact`` forces it; a ``guess`` (the cylinder's solution) is
     the route's warm start (:func:`as_route_solution`). The answer is carried to the cylinder's
     parameters (tilts) by Newton's method on the same discrete equations, which takes no
-    iteration (:func:`_from_route`). The error estimate and the ``tol`` ladder are the route's
+    iteration (:func:`from_route`). The error estimate and the ``tol`` ladder are the route's
     (:func:`capstan_ocp.route_regime_solve.error_estimate`, :func:`capstan_ocp.route_ladder.to_tolerance`,
     the ladder from 4 + 8 intervals as the cylinder's always was): a cold solve's two rungs (IPOPT
     on the coarsened mesh, Newton on ``mesh``, each graded from the path it starts from) are its
@@ -62,8 +67,8 @@ def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None
                                              scene.ell, extensible=scene.extensible, mesh=first, error=error,
                                              tol=tol, method=method, stability=False, alternatives=alternatives,
                                              contact=contact, guess=warm, sign_conditions=sign_conditions)
-            sol = _from_route(found, scene)
-            others = [_from_route(a, scene) for a in found.alternatives]
+            sol = from_route(found, scene)
+            others = [from_route(a, scene) for a in found.alternatives]
             for a, route_alt in zip(others, found.alternatives):  # how each was found, and its error estimate
                 if "start" in route_alt.stats:
                     a.stats["start"] = route_alt.stats["start"]
@@ -73,8 +78,8 @@ def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None
             # load), as the cylinder's, for the refusal's words (capstan_ocp.refusals).
             refused = getattr(exc, "refused", None)
             if refused is not None:
-                exc.refused = _from_route(refused, scene)
-            exc.refused_all = tuple(_from_route(r, scene) for r in getattr(exc, "refused_all", ()))
+                exc.refused = from_route(refused, scene)
+            exc.refused_all = tuple(from_route(r, scene) for r in getattr(exc, "refused_all", ()))
             return None, exc
     solve_time = time.perf_counter() - t0
     if not sol.admissible:
@@ -105,9 +110,15 @@ def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None
     return sol, None
 
 
-def _from_route(found, scene: Scene) -> Solution:
+def from_route(found, scene: Scene) -> Solution:
     """A one-pulley route's solution as the cylinder's: the same unknowns renamed, and Newton's
     method on the cylinder's NLP (its parameters the tilts, not pull vectors) from them.
+
+    A route's transition solution (f0 unknown, pulley 0's curvature bound active,
+    :func:`capstan_ocp.route_transition`) is carried to the cylinder's transition problem (its
+    ``free_f0`` form), on the whole rod, that of the sliding regime, also on a static scene (the
+    transition problem is not solved on the half rod: with ``mu = 0`` the sliding regime's
+    equations are the whole static rod's).
 
     The discrete equations are the same, so the route's answer already has the cylinder's
     residual ``max |G| <= abstol``: the test that Newton makes before its first step. It is made
@@ -124,8 +135,9 @@ def _from_route(found, scene: Scene) -> Solution:
     """
     if isinstance(found, HalfRodSolution):
         return found.half
-    regime = regime_for(found.kinds[0], scene.static)
-    prob = problem(regime.name, found.mesh, False, scene.extensible)
+    free = any(j.transition for j in found.nlp_regime.joints)
+    regime = regime_for(found.kinds[0], scene.static and not free)
+    prob = problem(regime.name, found.mesh, free, scene.extensible)
     # The two regimes are generated alike (route_regime): their phases and joints match in order.
     mine = found.nlp_regime
     names = {a.name: b.name for a, b in zip(mine.phases + mine.joints, regime.phases + regime.joints)}
@@ -147,3 +159,94 @@ def _from_route(found, scene: Scene) -> Solution:
         return finish_solution(prob, scene, w0, params, found.sigma, found.widths, stats, tilts, values)
     w, stats, values = prob.solve(params, w0, "newton")
     return finish_solution(prob, scene, w, params, found.sigma, found.widths, stats, tilts, values)
+
+
+#: The loads the transition problem is started from, as shares of the long-arm static estimate
+#: ``xi / (4 R^2 sin^2(phi/4))``, in order until one converges to an admissible solution: friction
+#: lowers f0* (to 0.75 of the estimate at d = 5, mu = 0.35; 0.53 at d = 5, mu = 2, where IPOPT's
+#: coarse rung from the estimate itself exceeds its iterations; 0.61 at d = 20, mu = 3, where the
+#: start at the estimate converges to a root with fl/f0 = -1, not a rod's equilibrium).
+TRANSITION_STARTS = (1.0, 0.5, 0.25, 2.0)
+
+
+@lru_cache(maxsize=256)
+def route_transition_of(key: tuple, mesh: Mesh, method: str) -> RouteSolution:
+    """The transition solution of pulley 0 of the one-pulley route of the scene ``key``
+    (:attr:`Scene.key`), solved once per scene, mesh and method and kept.
+
+    The route's transition problem (f0 unknown, the point contact's curvature bound active,
+    ``R kappa(a-) + 1 = 0``: :func:`capstan_ocp.route_starts.at_transition`, the problem of
+    :func:`capstan_ocp.route_transition`) is solved from the string route at the long-arm
+    estimate ``xi / (4 R^2 sin^2(phi/4))`` (else at the other shares :data:`TRANSITION_STARTS` of it,
+    until one is admissible but for its active curvature bound) in the route's two rungs: IPOPT on the coarsened mesh, Newton's method on ``mesh`` (IPOPT for
+    both under ``method="ipopt"``), on the whole rod (a static scene's too). Its ``error`` is the
+    pair of the two rungs (``error["f0"] = |f0*(mesh) / f0*(mesh/2) - 1|``), or, where the coarse
+    rung failed, :func:`capstan_ocp.route_regime_solve.error_estimate`. Where no start gives an
+    admissible solution, the first that converged is returned: the caller judges its margins.
+
+    Raises
+    ------
+    ConvergenceError
+        If the transition problem converges from none of the starts, or to no load (f0 <= 0).
+    """
+    d, mu, xi, ell, phi, extensible = key
+    route = Route.single(d, mu, phi)
+    with chosen_solvers(method):
+        string = route_solver.check_route(route, xi, ell)
+        estimate = estimated_transitions(route, string, xi)[0]
+        found, failure = [], None
+        for share in TRANSITION_STARTS:
+            try:
+                at, _ = at_transition(route, string, 0, share * estimate, xi, ell, mesh, extensible)
+            except ConvergenceError as exc:
+                failure = exc
+                continue
+            found.append(at)
+            if at.admissible:
+                break
+        if not found:
+            raise failure
+        # The first admissible one; else the first that converged, for the caller's refusal.
+        at = next((a for a in found if a.admissible), found[0])
+        if at.error is None:
+            at.error = error_estimate(at)
+        elif at.coarse is not None:
+            at.stats.update(error_time=0.0, error_method=f"compared with {at.coarse.mesh} (the cold start's rung)")
+    return at
+
+
+@lru_cache(maxsize=256)
+def transition_by_the_route(key: tuple, mesh: Mesh, method: str) -> Solution:
+    """The transition solution of the scene ``key`` (:attr:`Scene.key`) as the cylinder's: the
+    route's (:func:`route_transition_of`) carried to the cylinder's transition problem by
+    :func:`from_route` (no iteration), with the route's solve's stats and error estimate; kept
+    per scene, mesh and method. The result may be inadmissible: the caller judges its margins.
+
+    Raises
+    ------
+    ConvergenceError
+        As :func:`route_transition_of`.
+    """
+    at = route_transition_of(key, mesh, method)
+    d, mu, xi, ell, phi, extensible = key
+    sol = from_route(at, Scene(at.f0, d, mu, xi, ell, phi, extensible))
+    keep = ("status", "iterations", "residual", "method", "polished", "cold_status", "cold_iterations",
+            "error_method", "error_time")
+    sol.stats.update({k: at.stats[k] for k in keep if k in at.stats})
+    sol.error = dict(at.error)
+    return sol
+
+
+def arc_below_transition(key: tuple, mesh: Mesh) -> RouteSolution:
+    """The arc regime of the scene ``key``'s one-pulley route at ``f0* (1 - 1e-3)``, solved from the
+    transition solution's path (:func:`route_transition_of` on ``mesh``; the arc of zero length
+    there), whatever its margins: its wrap says which way the arc branch through f0* runs.
+
+    Raises
+    ------
+    ConvergenceError
+        If the transition problem or the arc's solve does not converge.
+    """
+    at = route_transition_of(key, mesh, "auto")
+    return solve_route_regime(at.route, ("arc",), at.f0 * (1 - 1e-3), at.xi, at.ell, mesh, at.extensible,
+                              path=path_of(at))

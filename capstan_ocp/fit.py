@@ -60,7 +60,8 @@ from .assembler import SCALAR_PARAMS, problem, serialized
 from .errors import CapstanError, ConvergenceError
 from .fit_result import FitError, FitResult, plot_fit
 from .mesh import Mesh
-from .regime_solve import DEFAULT_MESH, cached_transition, finish_solution, solve_regime
+from .cylinder_as_route import transition_by_the_route
+from .regime_solve import DEFAULT_MESH, finish_solution, solve_regime
 from .scene import Scene
 from .solution import Solution
 from .solver import solve
@@ -99,7 +100,7 @@ def _check_data(f0, fl):
 
 def _regimes(f0: np.ndarray, scene: Scene, mesh: Mesh) -> tuple[list, float]:
     """Each load's regime from the transition force of the scene (point at or below f0*)."""
-    star = cached_transition(scene.key, mesh, "ipopt").f0
+    star = transition_by_the_route(scene.key, mesh, "auto").f0  # transition_force's f0*
     return ["point" if f <= star else "arc" for f in f0], star
 
 

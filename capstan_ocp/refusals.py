@@ -13,7 +13,8 @@ import math
 from .edges import edge_sentence, point_branch_end, refused_below
 from .errors import CapstanError, ConvergenceError, NoEquilibriumError, detail_of, plain_margins
 from .mesh import Mesh
-from .regime_solve import DEFAULT_MESH, arc_at_transition, cached_transition, solve_regime
+from .cylinder_as_route import arc_below_transition, transition_by_the_route
+from .regime_solve import DEFAULT_MESH
 from .scene import Scene
 
 __all__ = ["refusal", "edge_of", "refuse_below_the_edge", "refuse_a_shrinking_arc", "forced_refusal", "route_refusal",
@@ -30,43 +31,33 @@ def _kind_words(contact: str | None) -> str:
     return {"point": "point-contact ", "arc": "arc-contact "}.get(contact, "")
 
 
-#: The mesh of the transition problem that orders the regimes in :func:`capstan_ocp.solve` (f0* to ~5e-6).
+#: The mesh of the transition problem and of the arc below it that :func:`arc_shrinks_below` solves
+#: (f0* there within ~1e-5 of the default mesh's, tests/test_selection.py).
 SELECT_MESH = Mesh(4, 8)
 
 
 def selection_f0_star(scene: Scene) -> float | None:
-    """f0* to order the regimes: on a coarse mesh, and on the default one within 1e-4 of it.
-
-    The order only says which regime is tried first (the margins of each
-    solution decide), so f0* from the coarse transition problem (accurate to
-    ~5e-6, tests/test_selection.py) orders every load but those next to f0*,
-    for which the default mesh's f0* decides (there both regimes are
-    admissible and the point contact is the answer up to f0*). The raw
-    transition solution serves even if its other margins fail (arms that
-    cross at f0*): it still separates the two regimes.
+    """f0* for a refusal's words and the forced arc's check: :func:`capstan_ocp.transition_force`'s,
+    the transition load of pulley 0 of the one-pulley route on the default mesh
+    (:func:`capstan_ocp.cylinder_as_route.transition_by_the_route`), even if its margins fail
+    (arms that cross at f0*: it still separates the two regimes); None if it does not converge.
     """
     try:
-        f_star = cached_transition(scene.key, SELECT_MESH, "ipopt").f0
-        if abs(scene.f0 / f_star - 1) < 1e-4:
-            f_star = cached_transition(scene.key, DEFAULT_MESH, "ipopt").f0
-        return f_star
+        return transition_by_the_route(scene.key, DEFAULT_MESH, "auto").f0
     except CapstanError:
         return None
 
 
 def arc_shrinks_below(scene: Scene) -> bool:
-    """Whether the arc branch through f0* has a negative wrap just below it: the arc solved at
-    ``f0* (1 - 1e-3)`` from the arc of zero length at f0*
-    (:func:`capstan_ocp.regime_solve.arc_at_transition`), one warm solve on the mesh of the f0* that
-    orders the regimes (:data:`SELECT_MESH`).
+    """Whether the arc branch through f0* has a negative wrap just below it: the one-pulley route's
+    arc regime solved at ``f0* (1 - 1e-3)`` from the transition solution's path, on
+    :data:`SELECT_MESH` (:func:`capstan_ocp.cylinder_as_route.arc_below_transition`).
 
     At f0* the wrap is zero; a negative wrap just below says that the branch's wrap grows with the
     load through zero there, so that below f0* the arc contact would have a negative length.
     """
     try:
-        at_star = cached_transition(scene.key, SELECT_MESH, "ipopt")  # (cached: the f0* that orders the regimes)
-        below = solve_regime(scene.with_f0(at_star.f0 * (1 - 1e-3)), "arc", mesh=SELECT_MESH,
-                             guess=arc_at_transition(at_star), method="auto")
+        below = arc_below_transition(scene.key, SELECT_MESH)
     except CapstanError:
         return False
     return below.wrap < 0

@@ -1,36 +1,35 @@
-"""Solving one contact regime of the cylinder: the start, the NLP solve, the error estimate, f0*.
+"""Solving one contact regime of the cylinder: the start, the NLP solve, the error estimate.
 
 :func:`solve_regime` solves one regime (``"point"`` or ``"arc"``) at one scene, cold or from a
 guess, by IPOPT or by Newton's method on the square system (``method="auto"``: Newton first on a
 warm step, IPOPT if it fails or its answer is inadmissible); the result may be inadmissible and
 is judged by its margins. :func:`estimate_error` solves the same regime again on the nested
-coarser mesh; :func:`cached_transition` solves the transition problem (f0 unknown, the
-curvature bound active) once per scene; :func:`arc_at_transition` builds the arc of zero length
-at f0*. Its users: the route's half rod (:mod:`capstan_ocp.half_rod_solve`, the static scene's
-regimes), the sweeps' stepper (:mod:`capstan_ocp.continuation`), the fit, and
-:func:`capstan_ocp.transition_force`.
+coarser mesh. Its users: the route's half rod (:mod:`capstan_ocp.half_rod_solve`, the static
+scene's regimes), the fit, and :func:`capstan_ocp.solve_regime` (one regime forced, for checks).
+:func:`finish_solution` builds the cylinder's :class:`~capstan_ocp.Solution` of a converged NLP
+(the carry of a one-pulley route's answer, :func:`capstan_ocp.cylinder_as_route.from_route`). The
+transition problem is the one-pulley route's (:func:`capstan_ocp.transition_force`).
 """
 from __future__ import annotations
 
 import math
 import time
-from functools import lru_cache
 
 import numpy as np
 
 from .assembler import SCALAR_PARAMS, SUMMARY, Mesh, Problem, problem
 from .collocation import nodes
 from .errors import CapstanError, ConvergenceError
-from .guess import cold_guess, transition_guess
+from .guess import cold_guess
 from .layout import interp_columns
 from .margins import centre_line, margins_of, self_contact_margin
 from .mesh import graded_phase_widths
-from .regimes import ROLES, Arc, Arm, Regime, regime_for
+from .regimes import ROLES, Arm, Regime, regime_for
 from .scene import METHODS, Scene, check_method
 from .solution import Solution
 from .tails import cut_length, prolonged_lengths, straight_parts
 
-__all__ = ["solve_regime", "estimate_error", "arc_at_transition", "cached_transition", "finish_solution",
+__all__ = ["solve_regime", "estimate_error", "finish_solution",
            "nlp_scalars", "differences", "DEFAULT_MESH"]
 
 #: The default mesh of every solve (:class:`capstan_ocp.Mesh`).
@@ -347,49 +346,3 @@ def _solution_tilts(sol: Solution):
     """The tilts a solution was solved with, or None when they are the scene's own."""
     b0, bL = sol.params[SCALAR_PARAMS.index("b0")], sol.params[SCALAR_PARAMS.index("bL")]
     return None if (b0 == sol.scene.tilt and bL == sol.scene.tilt) else (b0, bL)
-
-
-@lru_cache(maxsize=256)
-def cached_transition(key: tuple, mesh: Mesh, method: str) -> Solution:
-    """The transition solution (f0 unknown, ``kappa(a-) = -1/R``) of the scene ``key``
-    (:attr:`Scene.key`) on ``mesh``, solved once per scene and mesh and kept."""
-    d, mu, xi, ell, phi, extensible = key
-    scene = Scene(1.0, d, mu, xi, ell, phi, extensible)
-    scene = scene.with_f0(transition_guess(scene))
-    return solve_regime(scene, "point", mesh=mesh, free_f0=True, method=method)
-
-
-def arc_at_transition(point: Solution) -> Solution:
-    """The arc of zero length at f0*, built from the point solution there (a starting guess).
-
-    At f0* the point contact has ``kappa(a-) = -1/R``: it is the arc regime
-    with ``b = c = a``, ``n(b+) = n(a-)`` (so ``lambda_b = 0``) and
-    ``lambda_c = lambda_a``.
-    """
-    arc_regime = regime_for("arc", point.scene.static)
-    v = dict(point.values)
-    a = point.alpha[ROLES["point"]]
-    th = a - np.pi / 2
-    f0, mu, R = point.f0, point.scene.mu, point.scene.R
-    nx, ny = float(v["arm0.nx"][0]), float(v["arm0.ny"][0])
-    n1, n2 = nx * np.cos(th) + ny * np.sin(th), -nx * np.sin(th) + ny * np.cos(th)  # n(a-) in the local frame
-    arc = next(p for p in arc_regime.phases if isinstance(p, Arc))
-    q2 = 2 * n2 / mu if arc.friction else n1 / R
-    v.update({f"{arc.name}.wrap": np.array([0.0]), f"{arc.name}.L": np.array([0.0]),
-              f"{arc.name}.n1": np.full(2, n1), f"{arc.name}.p2": np.full(2, q2), f"{arc.name}.q2": np.full(2, q2),
-              f"{arc.name}.n1b": np.array([n1]), f"{arc.name}.n2b": np.array([n2]),
-              f"{ROLES['touchdown']}.alpha": np.array([a]), f"{ROLES['touchdown']}.lambda2": np.array([n2]),
-              f"{ROLES['liftoff']}.alpha": np.array([a]),
-              f"{ROLES['top']}.alpha": np.array([np.pi / 2]), f"{ROLES['top']}.lambda2": np.array([0.0]),
-              f"{ROLES['liftoff']}.lambda2": np.array([point.lambdas[ROLES["point"]]])})
-    sigma = list(point.sigma)
-    sigma.insert(1, np.linspace(0.0, 1.0, 2))
-    widths = list(point.widths)
-    widths.insert(1, np.array([1.0]))
-    if arc_regime.half:
-        sigma, widths = sigma[:2], widths[:2]
-    return Solution(regime="arc", regime_name=arc_regime.name, scene=point.scene, f0=f0, fl=point.fl,
-                    s_a=None, s_b=point.s_a, s_c=point.s_a, wrap=0.0, alpha={}, lambdas={}, margins={},
-                    stats={"mesh": point.stats["mesh"]}, values=v, sigma=sigma, widths=widths, cut=point.cut)
-
-

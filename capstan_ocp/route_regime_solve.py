@@ -340,3 +340,34 @@ def route_transition(point: RouteSolution, pulley: int) -> RouteSolution:
                                  f"{sol.f0:.4g}: the rod there has {plain_margins(sol.failing)}.",
                                  detail=f"transition of pulley {pulley}: margins {', '.join(sol.failing)} fail")
     return sol
+
+
+def regraded(sol: RouteSolution) -> RouteSolution:
+    """sol on its mesh graded afresh from its own geometry, as a cold solve grades its fine rung.
+
+    A warm step keeps the widths of the solution it starts from (:func:`solve_route_regime`), graded
+    for that scene: along a line they fit less and less, and the answer's error grows (against the
+    reference, d = 5, mu = 0.35: 5.5e-9 in fl/f0 at ell = 80, f0 = 0.02, stepped from ell = 40, 1.9e-12
+    regraded; 2.5e-9 at most along 100 loads from 1e-4 to 0.1, 7.8e-12 regraded, as release 0.10's
+    cylinder stepper, which graded every step afresh). The widths are laid out from sol's path
+    (:func:`capstan_ocp.route_paths.layout`, the part left out trimmed as in :func:`_two_rungs`), sol
+    resampled onto them, and Newton's method (IPOPT where it fails, IPOPT alone under
+    ``method="ipopt"``) solves the same regime there; sol itself where the widths are its own.
+
+    Raises
+    ------
+    ConvergenceError
+        If neither solver converges on the regraded mesh.
+    """
+    answer = path_of(sol)
+    if sol.cut:
+        answer = answer.trimmed(*straight_parts(sol.cut, sol.f0, sol.fl, sol.extensible))
+    widths, sigma = layout(sol.nlp_regime, sol.mesh, sol.route, answer, sol.xi)
+    if all(np.array_equal(a, b) for a, b in zip(widths, sol.widths)):
+        return sol
+    prob = route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible)
+    params = prob.parameters(route_params(sol.route, sol.f0, sol.xi, sol.ell - sol.cut), widths)
+    w0 = prob.unknowns.resample(prob.unknowns, sol.w, sol.sigma, sigma)
+    w, stats, values = newton_then_ipopt(prob, params, w0)
+    return route_solution(sol.route, prob, w, params, sigma, widths, values, dict(sol.stats, **stats), sol.xi, sol.ell,
+                          sol.extensible, sol.cut)

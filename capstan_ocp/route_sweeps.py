@@ -1,13 +1,16 @@
 """Sweeps of a route by continuation: along the load, the rod, or any field of a pulley.
 
-A route sweep solves a line of routes that differ in one parameter, in the order given. The
-first point is solved cold (:func:`capstan_ocp.solve_route`); each next one is warm-started
-from the last solution (:func:`capstan_ocp.route_solver.continuation_step`: Newton's method,
-the contacts changed as their sign conditions ask, a step that fails taken in halves). Along
-f0, where a pulley's contact changes between a point and an arc from one point to the next,
-its transition load is located directly (:func:`capstan_ocp.route_transition`). A point the
-continuation cannot reach is solved cold; if that fails too, its refusal is recorded and the
-sweep goes on from the last solution.
+A route sweep solves a line of routes that differ in one parameter, in the order given, with the
+one stepper of every sweep (:func:`follow_route`; :func:`capstan_ocp.sweep` steps a cylinder's line
+as its one-pulley route's with it). The first point is solved cold (:func:`capstan_ocp.solve_route`);
+each next one is warm-started from the last solution
+(:func:`capstan_ocp.route_continuation.continuation_step`: Newton's method, the contacts changed as
+their sign conditions ask, a step that fails taken in halves), on a route with a half rod (one
+frictionless pulley) by the route driver's half rod, warm from the last solution. Along f0, where a
+pulley's contact changes between a point and an arc from one point to the next, its transition
+load is located directly (:func:`capstan_ocp.route_transition`). A point the continuation cannot
+reach is solved cold; if that fails too, its refusal is recorded and the sweep goes on from the
+last solution.
 
 The answer is the cylinder's :class:`~capstan_ocp.sweep_results.SweepResult`, its table
 :func:`~capstan_ocp.sweep_results.route_columns`.
@@ -23,14 +26,16 @@ import numpy as np
 from .assembler import Mesh
 from .display import progress_bar
 from .errors import CapstanError, StrainWarning, detail_of
+from .half_rod import HalfRodSolution, half_frame
 from .route_results import RouteSolution
+from .route_regime_solve import regraded
 from .route_solver import (DEFAULT_MESH, check_load, check_route, chosen_solvers, continuation_step, error_estimate,
                            route_method, route_strain_warning, route_transition, solve_route)
 from .routes import Pulley, Route, RouteScene
 from .scene import check_finite
 from .sweep_results import LoadedRoute, SweepResult, route_columns
 
-__all__ = ["sweep_route", "route_transitions", "varied", "VARY", "PULLEY_FIELDS"]
+__all__ = ["sweep_route", "follow_route", "route_transitions", "varied", "VARY", "PULLEY_FIELDS"]
 
 #: What a route sweep can vary: the load, the rod, or a field of pulley i, named with its index
 #: (``d1``: pulley 1's diameter; ``mu0``, ``cx2``, ``cy2``: a friction, a centre's coordinates).
@@ -156,11 +161,11 @@ def sweep_route(values, route: Route | RouteScene, xi: float | None = None, ell:
         check_route(r, x, e)
     t0 = time.perf_counter()
     bar = progress_bar(len(scenes), progress, f"route sweep {vary} ({len(route.pulleys)} pulleys)")
-    sols, reasons, details = [], [], []
     try:
         with chosen_solvers(method), warnings.catch_warnings():
             warnings.simplefilter("ignore", StrainWarning)  # (said once for the sweep, below)
-            _follow(scenes, sols, reasons, details, vary, extensible, mesh, error, transitions, bar)
+            sols, reasons, details = follow_route(scenes, vary=vary, extensible=extensible, mesh=mesh, error=error,
+                                                  transitions=transitions, bar=bar)
     finally:
         if bar is not None:
             bar.close()
@@ -177,35 +182,96 @@ def sweep_route(values, route: Route | RouteScene, xi: float | None = None, ell:
                        columns=route_columns(len(route.pulleys)))
 
 
-def _follow(scenes, sols, reasons, details, vary, extensible, mesh, error, transitions, bar) -> None:
-    """The continuation of :func:`sweep_route`: each scene from the last solution, appended to ``sols``
-    (None, with the reason and detail of the refusal, where a point fails)."""
+def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error: bool, transitions: bool = True,
+                 bar=None, missed=None, stability: bool = True) -> tuple[list, list, list]:
+    """The one continuation stepper of the sweeps: each scene from the last solution, in the order given.
+
+    A step is :func:`capstan_ocp.route_continuation.continuation_step` from the last solution
+    (Newton's method, the contacts changed as their sign conditions ask, a step that fails taken
+    in halves), then solved again on its mesh graded for its own scene, as a cold solve grades it
+    (:func:`capstan_ocp.route_regime_solve.regraded`: a warm step keeps the last point's widths,
+    graded for another load or rod); on a route that has a half rod (one frictionless pulley,
+    :func:`capstan_ocp.half_rod.half_frame`) it is the route driver's solve there, warm from the
+    last solution (:func:`capstan_ocp.solve_route` with ``guess``: the half rod's Newton step,
+    its active set and its error estimate). The first point is solved cold
+    (:func:`capstan_ocp.solve_route`, without the search for other equilibria), and so is a point
+    that the step does not reach, or by ``missed`` if given (the first point by ``missed`` too, if
+    its cold solve fails); if that fails too, the refusal's reason and detail are recorded and
+    the next point steps from the last solution.
+
+    Parameters
+    ----------
+    scenes : list of (Route, f0, xi, ell)
+        The line, each scene checked (:func:`check_route`).
+    vary : str
+        The swept parameter (the transitions are located along ``"f0"`` only).
+    extensible : bool
+    mesh : Mesh
+    error : bool
+        Estimate each point's error (:func:`capstan_ocp.route_regime_solve.error_estimate`; a half
+        rod's by the driver's half-rod estimate).
+    transitions : bool, optional
+        Along f0, locate each pulley's transition load between two points whose contact kind
+        changed between a point and an arc (:func:`capstan_ocp.route_transition`): the solution's
+        ``stats["transitions"]``.
+    bar : progress bar, optional
+        Updated once per point.
+    missed : callable, optional
+        ``missed(i) -> (RouteSolution or None, reason, detail)``: point i where the step failed,
+        solved in place of the cold solve (:func:`capstan_ocp.sweep`'s single solve).
+    stability : bool, optional
+        The cold solves' (and the half rod's) ``stability`` (:func:`capstan_ocp.solve_route`): an
+        unstable answer replaced by a stable alternative or refused (the route sweep's default);
+        False follows the path the cold start reaches, untested (:func:`capstan_ocp.sweep`, whose
+        points are a path's, as its stepper's always were; its single solves test).
+
+    Returns
+    -------
+    (solutions, reasons, details) : three lists, one entry per scene
+        None, and the reason and detail of the refusal, where a point fails; "" where it was solved.
+        Each solution's ``stats["wall_time"]`` is its point's solve (the step, or the cold solve
+        after it), without the error estimate.
+    """
+    sols, reasons, details = [], [], []
     last = None
-    for r, f, x, e in scenes:
-        sol, why = None, ""
+    for i, (r, f, x, e) in enumerate(scenes):
+        sol, why, detail = None, "", ""
+        t0 = time.perf_counter()
+        half = half_frame(r) is not None
         if last is not None:
             try:
-                sol = continuation_step(r, last, f, x, e, mesh, extensible, "newton")
+                if half:  # the driver's half rod, warm from the last solution
+                    sol = solve_route(f, r, x, e, extensible=extensible, mesh=mesh, error=error, alternatives=False,
+                                      guess=last, stability=stability)
+                else:
+                    sol = regraded(continuation_step(r, last, f, x, e, mesh, extensible, "newton"))
+                    sol = sol if sol.admissible else None  # (solved cold below)
             except CapstanError:
                 sol = None  # solved cold below
-        if sol is None:  # (a sweep is a path of its own: no search for other equilibria at its start)
+        if sol is None and (missed is None or last is None):
+            # (a sweep is a path of its own: no search for other equilibria at its start)
             try:
-                sol = solve_route(f, r, x, e, extensible=extensible, mesh=mesh, error=False, alternatives=False)
+                sol = solve_route(f, r, x, e, extensible=extensible, mesh=mesh, error=error and half,
+                                  alternatives=False, stability=stability)
             except CapstanError as exc:
                 why, detail = str(exc), detail_of(exc)
+        if sol is None and missed is not None:
+            sol, why, detail = missed(i)
         if sol is not None:
+            sol.stats["wall_time"] = time.perf_counter() - t0  # the point's solve, without its error estimate
             if transitions and vary == "f0" and last is not None:
                 found = _transitions_between(r, last, sol)
                 if found:
                     sol.stats["transitions"] = found
-            sol.error = error_estimate(sol) if error else None
+            if not isinstance(sol, HalfRodSolution):  # (a half rod's estimate is the driver's, above)
+                sol.error = error_estimate(sol) if error else None
             last = sol
-            detail = ""
         sols.append(sol)
         reasons.append(why)
         details.append(detail)
         if bar is not None:
             bar.update()
+    return sols, reasons, details
 
 
 def _transitions_between(route: Route, a: RouteSolution, b: RouteSolution) -> dict:

@@ -8,13 +8,15 @@ route's selection picks the regime (or solves the forced one), its error estimat
 regime that fails a sign condition is refused in the cylinder's words (:mod:`capstan_ocp.refusals`),
 never replaced, and so is a load the route refuses (the edge of the model its solutions show).
 The static scene is the route's half rod (:mod:`capstan_ocp.half_rod_solve`). Since 0.10 the
-cylinder has no selection of its own. One regime's solve is
-:mod:`capstan_ocp.regime_solve`, the continuation stepper of the sweeps
-:mod:`capstan_ocp.continuation`. :func:`solve` itself checks its arguments, refuses a load below
+cylinder has no selection of its own, and since issue 24's stepper no transition problem or
+stepper of its own either: :func:`transition_force` is the route's transition load of pulley 0
+(:func:`capstan_ocp.cylinder_as_route.transition_by_the_route`), and the sweeps step with the
+route's stepper (:func:`capstan_ocp.route_sweeps.follow_route`). One regime's solve is
+:mod:`capstan_ocp.regime_solve` (the half rod's). :func:`solve` itself checks its arguments, refuses a load below
 the small-load edge (and a forced arc below f0*, where its branch has a negative wrap) before any
 solve, and gives the answer's warnings.
 
-Solvers: IPOPT solves every cold start and the transition problem. A cold solve is solved by
+Solvers: IPOPT solves every cold start. A cold solve (the transition problem's too) is solved by
 IPOPT on the nested mesh of half the intervals and carried to the mesh asked for by Newton
 (:mod:`capstan_ocp.route_regime_solve`); the two rungs give its error estimate. A warm-started
 step of the same regime (from a ``guess``, a continuation step, the nested-mesh solve of an
@@ -31,28 +33,22 @@ from __future__ import annotations
 import math
 import warnings
 
-import numpy as np
-
-from .continuation import continue_from_transition
-from .cylinder_as_route import by_the_route_driver
+from .cylinder_as_route import by_the_route_driver, transition_by_the_route
 from .errors import (STRAIN_LIMIT, MultipleEquilibriaWarning, NoEquilibriumError, ToleranceNotReached,
                      plain_margins, strain_warning)
 # (STRAIN_LIMIT: the limit of both drivers' StrainWarning, kept importable as solver.STRAIN_LIMIT; and
 # ToleranceNotReached, as before)
 from .mesh import Mesh
 from .refusals import SELECT_MESH, forced_refusal, refuse_a_shrinking_arc, refuse_below_the_edge, route_refusal
-from .regime_solve import (DEFAULT_MESH, arc_at_transition, cached_transition, estimate_error, finish_solution,
-                           nlp_scalars, solve_regime)
-# (the one-regime solve: solve_regime, estimate_error, cached_transition, arc_at_transition, finish_solution,
-# nlp_scalars and DEFAULT_MESH live in regime_solve.py, SELECT_MESH in refusals.py and
-# continue_from_transition in continuation.py; importable from here as before)
+from .regime_solve import DEFAULT_MESH, estimate_error, finish_solution, nlp_scalars, solve_regime
+# (the one-regime solve: solve_regime, estimate_error, finish_solution, nlp_scalars and DEFAULT_MESH live in
+# regime_solve.py, SELECT_MESH in refusals.py; importable from here as before)
 from .route_starts import found_by, tested_words
 from .scene import METHODS, Scene, check_method
 from .solution import Solution
 from .stability_rule import checked
 
-__all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "continue_from_transition",
-           "arc_at_transition", "cached_transition", "check_method", "finish_solution", "nlp_scalars",
+__all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "check_method", "finish_solution", "nlp_scalars",
            "DEFAULT_MESH", "METHODS", "SELECT_MESH", "STRAIN_LIMIT", "ToleranceNotReached"]
 
 # METHODS (``"auto"``: Newton first on warm steps; ``"ipopt"``: IPOPT everywhere) and check_method
@@ -62,14 +58,19 @@ __all__ = ["solve", "solve_regime", "transition_force", "estimate_error", "conti
 def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 40.0, *, phi: float = math.pi,
                      extensible: bool = False, mesh: Mesh = DEFAULT_MESH, full_output: bool = False,
                      method: str = "auto"):
-    """The load f0* at which a point contact turns into an extended arc.
+    """The load f0* at which a point contact turns into an extended arc: the transition load of
+    pulley 0 of the one-pulley route :meth:`Route.single(d, mu, phi) <capstan_ocp.routes.Route.single>`.
 
-    Computed directly as one augmented problem, solved by IPOPT: the point
-    regime with f0 as an unknown and the curvature bound at the contact active,
+    Computed directly as one augmented problem, the route's
+    (:func:`capstan_ocp.route_transition`, solved from the string route at the long-arm estimate
+    ``xi / (4 R^2 sin^2(phi/4))``, :func:`capstan_ocp.cylinder_as_route.transition_by_the_route`):
+    the point regime with f0 as an unknown and the curvature bound at the contact active,
 
         kappa(a-) = -1/R,
 
-    which is also where the arc regime's contact length reaches zero.
+    which is also where the arc regime's contact length reaches zero. It is solved in the
+    route's two rungs, IPOPT on the coarsened mesh and Newton's method on ``mesh``, on the whole
+    rod (a static scene's too), and carried to the cylinder's transition problem (no iteration).
 
     Parameters
     ----------
@@ -80,12 +81,13 @@ def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     extensible : bool, optional
     mesh : Mesh, optional
     full_output : bool, optional
-        Also return the point solution at f0*, with its error estimate
-        (``error["f0"]`` is that of f0* itself, relative; see
-        :func:`estimate_error`). Its ``sensitivities()["f0"]`` are the
+        Also return the point solution at f0* (the cylinder's :class:`Solution` of the transition
+        problem), with its error estimate: the pair of the two rungs,
+        ``error[q] = |q(mesh) / q(mesh/2) - 1|`` (:func:`capstan_ocp.route_results.error_between`);
+        ``error["f0"]`` is that of f0* itself, relative. Its ``sensitivities()["f0"]`` are the
         derivatives of f0* with respect to d, mu, xi, ell and phi.
     method : {"auto", "ipopt"}, optional
-        Solver of the error estimate's warm step (the transition problem itself is IPOPT's).
+        ``"auto"``: IPOPT on the coarsened mesh, Newton's method on ``mesh``; ``"ipopt"``: IPOPT for both.
 
     Returns
     -------
@@ -98,18 +100,17 @@ def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     ValueError
         On a bad parameter.
     CapstanError
-        If the augmented problem does not converge or its solution is inadmissible.
+        If the augmented problem does not converge or its solution is inadmissible (a sign
+        condition other than the active curvature bound fails).
     """
     check_method(method)
     scene = Scene(1.0, d, mu, xi, ell, phi, extensible)  # validate the parameters
-    sol = cached_transition(scene.key, mesh, "ipopt")
+    sol = transition_by_the_route(scene.key, mesh, method)
     bad = [k for k in sol.violations() if k != "curvature_a"]
     if bad:
         raise NoEquilibriumError(f"no admissible point contact at the transition force f0* = {sol.f0:.4g} (d = {d:g}, "
                                  f"mu = {mu:g}): the rod there has {plain_margins(bad)}.",
                                  detail=f"the point regime at f0*={sol.f0:.6g} violates {', '.join(bad)}")
-    if full_output and (sol.error is None or np.isinf(sol.error["f0"])):
-        estimate_error(sol, method)  # once: the solution is cached with its estimate
     return (sol.f0, sol) if full_output else sol.f0
 
 

@@ -1,16 +1,21 @@
 """Sweeps by continuation along any scene parameter, and many sweeps at once in processes.
 
-A sweep solves a line of scenes that differ in one parameter (``vary``: the
-load f0 by default, or d, mu, xi, ell, phi), in the order given. Each point is
-warm-started from the previous solution of the same regime, by Newton's
-method on the regime's square system with IPOPT as the fallback
-(``method="auto"``; ``"ipopt"`` uses IPOPT throughout). The regime is chosen
-directly from the transition force f0*: once per line when f0 varies, and
-for any other parameter by continuing the transition problem itself along
-the line. The arc branch is taken up from the point solution at f0*, where
-the arc has zero length (the one stepper, :func:`capstan_ocp.continuation.follow`). A point the
-continuation cannot reach is solved again as :func:`capstan_ocp.solve` solves it: its answer fills
-the point, or its refusal is recorded, in a single solve's words, and the sweep goes on.
+A sweep solves a line of scenes that differ in one parameter (``vary``: the load f0 by default,
+or d, mu, xi, ell, phi), in the order given, as the sweep of the one-pulley route
+``Route.single(d, mu, phi)`` (the cylinder's length rule: ell 40 by default). The stepper is the
+route's, the one of every sweep (:func:`capstan_ocp.route_sweeps.follow_route`): the first point
+is solved cold as :func:`capstan_ocp.solve_route` solves it (without the search for other
+equilibria), each next one from the last solution by Newton's method on the regime's square
+system, its contact changed between a point and an arc where its sign conditions ask
+(:func:`capstan_ocp.route_continuation.continuation_step`), a step that fails taken in halves;
+a static scene (mu = 0) is stepped on the route's half rod (``solve_route(..., guess=last)``).
+Each point is carried to the cylinder's :class:`~capstan_ocp.Solution` as :func:`capstan_ocp.solve`
+carries its answer (:func:`capstan_ocp.cylinder_as_route.from_route`: Newton's method on the
+cylinder's equations, which takes no iteration). A point the stepper cannot reach is solved again
+as :func:`capstan_ocp.solve` solves it: its answer fills the point, or its refusal is recorded,
+in a single solve's words, and the sweep goes on. The column ``f0_star`` is each point's
+:func:`capstan_ocp.transition_force` (the route's transition load of pulley 0, solved once per
+scene).
 
 The answer is a :class:`~capstan_ocp.sweep_results.SweepResult` (one table row per point), the
 same as a route's sweep (:func:`capstan_ocp.sweep_route`).
@@ -22,20 +27,54 @@ thread-safe): a local process pool by default, any
 """
 from __future__ import annotations
 
+import time
+import warnings
 from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 
 import numpy as np
 
-from .continuation import follow, line_scenes, transition_along
+from .as_route import as_route_solution
+from .cylinder_as_route import from_route, transition_by_the_route
 from .display import progress_bar
-from .errors import CapstanError, detail_of
+from .errors import CapstanError, StrainWarning, detail_of
 from .mesh import Mesh
 from .regime_solve import DEFAULT_MESH
-from .scene import SCENE_FIELDS, Scene, check_method
+from .route_regime_solve import chosen_solvers
+from .route_sweeps import follow_route
+from .routes import Route
+from .scene import DEFAULTS, SCALARS, SCENE_FIELDS, Scene, check_method
+from .solution import Solution
 from .solver import solve
 from .sweep_results import COLUMNS, VARY, SweepResult
 
-__all__ = ["SweepResult", "sweep", "sweep_many", "transition_sweep", "COLUMNS", "VARY"]
+__all__ = ["SweepResult", "sweep", "sweep_many", "transition_sweep", "line_scenes", "COLUMNS", "VARY"]
+
+
+def line_scenes(values, vary: str, fixed: dict) -> tuple[np.ndarray, list]:
+    """The values and the scenes of a line, each built (and checked) before any work.
+
+    ``fixed`` holds the other parameters (None: the scene's default, for those that have one).
+
+    Raises
+    ------
+    ValueError
+        If ``vary`` is not one of the scene's scalars, is also given in ``fixed``, a parameter
+        without a default is missing, or ``values`` is not a non-empty 1-d sequence.
+    """
+    if vary not in SCALARS:
+        raise ValueError(f"vary must be one of {', '.join(SCALARS)}, got {vary!r}")
+    if fixed.get(vary) is not None:
+        raise ValueError(f"{vary} is the swept parameter: give its values as the first argument, not {vary}=")
+    for k in SCENE_FIELDS:
+        if k not in DEFAULTS and k != vary and fixed.get(k) is None:  # a parameter with no default
+            raise ValueError(f"{k} must be given (a number) when sweeping {vary}")
+    vals = np.atleast_1d(np.asarray(values, dtype=float))
+    if vals.ndim != 1 or vals.size == 0:
+        raise ValueError(f"the values of {vary} must be a non-empty 1-d sequence")
+    # A parameter left out (None) takes the scene's default, unless it is the swept one.
+    base = {k: (DEFAULTS[k] if v is None else v) for k, v in {**DEFAULTS, **fixed}.items()
+            if k != vary and (v is not None or k in DEFAULTS)}
+    return vals, [Scene(**base, **{vary: float(v)}) for v in vals]
 
 
 def sweep(values, d: float | None = None, mu: float | None = None, xi: float | None = None,
@@ -43,7 +82,8 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
           extensible: bool = False,
           mesh: Mesh = DEFAULT_MESH, progress: bool | None = None, error: bool = True,
           method: str = "auto", explain: bool = True) -> SweepResult:
-    """Solve a line of scenes by continuation.
+    """Solve a line of scenes by continuation: the sweep of the one-pulley route, each point carried
+    to the cylinder's solution.
 
     Parameters
     ----------
@@ -65,18 +105,19 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
     progress : bool, optional
         Show a progress bar; by default for 20 points or more, on a terminal or in a notebook.
     error : bool, optional
-        Estimate every solution's error (:func:`capstan_ocp.regime_solve.estimate_error`);
-        ``False`` skips the second solve per point.
+        Estimate every solution's error (:func:`capstan_ocp.route_regime_solve.error_estimate`: the
+        point's regime again on the nested coarser mesh; a static point's by the half rod's
+        estimate); ``False`` skips the second solve per point.
     method : {"auto", "ipopt"}, optional
-        ``"auto"``: Newton first on each warm step (IPOPT if it fails or its
-        solution is inadmissible); ``"ipopt"``: IPOPT for every step.
+        ``"auto"``: the cold start's IPOPT rung, then Newton's method for every step (IPOPT where
+        it fails); ``"ipopt"``: IPOPT for every solve (:func:`capstan_ocp.route_regime_solve.chosen_solvers`).
     explain : bool, optional
         A point where the continuation finds no admissible equilibrium is solved again as
         :func:`capstan_ocp.solve` solves it (default): its answer fills the point if it finds
         one, and otherwise its refusal is the point's reason, in the words of a single solve
         (``res.reasons``; the solver's detail in ``res.details``). ``False`` keeps the
-        continuation's own reasons (a path that must stay a path, as the loading path of
-        :func:`capstan_ocp.solve` past half a turn).
+        stepper's own reasons: those of the one-pulley route's cold solve at the point
+        (:func:`capstan_ocp.solve_route`, without the search for other equilibria).
 
     Returns
     -------
@@ -92,29 +133,72 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
     >>> [round(s.ratio, 4) for s in res]
     [1.5656, 1.9642, 2.4586]
     """
-    import time
-
     check_method(method)
     vals, scenes = line_scenes(values, vary, dict(f0=f0, d=d, mu=mu, xi=xi, ell=ell, phi=phi,
                                                   extensible=extensible))
     t0 = time.perf_counter()
     bar = progress_bar(len(scenes), progress, f"sweep d={d:g} mu={mu:g}" if vary == "f0" else f"sweep {vary}",
                        unit="load" if vary == "f0" else "point")
-    missed = (lambda scene: _single_solve(scene, mesh, error, method)) if explain else None
+    line = [(Route.single(sc.d, sc.mu, sc.phi), sc.f0, sc.xi, sc.ell) for sc in scenes]
+    singles = {}  # the points the stepper missed, solved as solve solves them
+
+    def missed(i):
+        sol, why, detail = _single_solve(scenes[i], mesh, error, method)
+        if sol is None:
+            return None, why, detail
+        singles[i] = sol
+        return as_route_solution(sol), "", ""
+
     try:
-        line = follow(vary, vals, scenes, mesh=mesh, error=error, method=method, missed=missed, bar=bar)
+        with chosen_solvers(method), warnings.catch_warnings():
+            warnings.simplefilter("ignore", StrainWarning)  # a sweep's point warns nothing of its own
+            found, reasons, details = follow_route(line, vary=vary, extensible=extensible, mesh=mesh, error=error,
+                                                   transitions=False, bar=bar, missed=missed if explain else None,
+                                                   stability=False)
     finally:
         if bar is not None:
             bar.close()
-    return SweepResult(vary, vals, scenes, line.sols, line.reasons, np.array(line.stars, dtype=float),
-                       stats={"wall_time": time.perf_counter() - t0, "methods": line.methods}, details=line.details)
+    sols, counts = [], {}
+    for i, (scene, route_sol) in enumerate(zip(scenes, found)):
+        sol = singles.get(i) or (None if route_sol is None else _carried(route_sol, scene))
+        if sol is not None and i not in singles:
+            counts[sol.stats["method"]] = counts.get(sol.stats["method"], 0) + 1
+        sols.append(sol)
+    stars = [_f0_star(scene, mesh, method) for scene in scenes]
+    return SweepResult(vary, vals, scenes, sols, reasons, np.array(stars, dtype=float),
+                       stats={"wall_time": time.perf_counter() - t0, "methods": counts}, details=details)
+
+
+def _carried(route_sol, scene: Scene) -> Solution:
+    """A point of the route's sweep as the cylinder's solution (:func:`capstan_ocp.cylinder_as_route.from_route`,
+    as :func:`capstan_ocp.solve` carries its answer), with the route's solve's stats and error estimate;
+    ``stats["wall_time"]`` is the point's step and its carry."""
+    t0 = time.perf_counter()
+    sol = from_route(route_sol, scene)
+    sol.stats.update({k: route_sol.stats[k] for k in _KEPT if k in route_sol.stats})
+    sol.stats["wall_time"] = route_sol.stats["wall_time"] + time.perf_counter() - t0  # the step and the carry
+    sol.error = None if route_sol.error is None else dict(route_sol.error)
+    return sol
+
+
+#: The stats of a route's point that its cylinder solution keeps (the solve that reached it).
+_KEPT = ("status", "iterations", "residual", "method", "polished", "cold_status", "cold_iterations", "rounds",
+         "steps", "start", "error_method", "error_time")
+
+
+def _f0_star(scene: Scene, mesh: Mesh, method: str) -> float:
+    """f0* of a point's scene where :func:`capstan_ocp.transition_force` gives it (its point solution
+    admissible but for the active curvature bound), else NaN; one solve per scene (cached)."""
+    try:
+        at = transition_by_the_route(scene.key, mesh, method)
+    except CapstanError:
+        return np.nan
+    return at.f0 if set(at.violations()) <= {"curvature_a"} else np.nan
 
 
 def _single_solve(scene: Scene, mesh: Mesh, error: bool, method: str) -> tuple:
     """A point the continuation missed, solved as :func:`capstan_ocp.solve` solves it:
     ``(solution, "", "")``, or ``(None, its refusal's sentence, its detail)``."""
-    import warnings
-
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # a sweep's point warns nothing of its own
@@ -129,7 +213,11 @@ def _single_solve(scene: Scene, mesh: Mesh, error: bool, method: str) -> tuple:
 def transition_sweep(values, d: float | None = None, mu: float | None = None, xi: float | None = None,
                      ell: float | None = None, *, vary: str = "d", phi: float | None = None,
                      extensible: bool = False, mesh: Mesh = DEFAULT_MESH, method: str = "auto") -> np.ndarray:
-    """The transition force f0* along a line of scenes, by continuing the transition problem.
+    """The transition force f0* along a line of scenes: :func:`capstan_ocp.transition_force` at each.
+
+    Each point's f0* is the transition load of pulley 0 of its one-pulley route, solved directly
+    from the string route (:func:`capstan_ocp.cylinder_as_route.transition_by_the_route`, once per
+    scene and kept), not continued from the previous point.
 
     Parameters
     ----------
@@ -140,7 +228,7 @@ def transition_sweep(values, d: float | None = None, mu: float | None = None, xi
     vary : {"d", "mu", "xi", "ell", "phi"}, optional
     mesh : Mesh, optional
     method : {"auto", "ipopt"}, optional
-        ``"auto"``: Newton first on each step from the previous f0*.
+        ``"auto"``: IPOPT on the coarsened mesh, then Newton's method on ``mesh``; ``"ipopt"``: IPOPT for both.
 
     Returns
     -------
@@ -154,13 +242,7 @@ def transition_sweep(values, d: float | None = None, mu: float | None = None, xi
         raise ValueError("vary must be a parameter other than f0 for a transition sweep")
     _, scenes = line_scenes(values, vary, dict(f0=1.0, d=d, mu=mu, xi=xi, ell=ell, phi=phi,
                                                 extensible=extensible))
-    out, prev = [], None
-    for scene in scenes:
-        sol = transition_along(scene, prev, mesh, method)
-        ok = sol is not None and not [k for k in sol.violations() if k != "curvature_a"]
-        out.append(sol.f0 if ok else np.nan)
-        prev = sol if sol is not None else prev
-    return np.array(out)
+    return np.array([_f0_star(scene, mesh, method) for scene in scenes])
 
 
 def _sweep_line(job: dict) -> SweepResult:

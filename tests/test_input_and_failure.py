@@ -214,8 +214,8 @@ def test_a_large_friction_is_solved_not_refused():
     assert path.admissible and path.regime == "arc"
     with pytest.warns(co.StrainWarning):
         sol = co.solve(0.02, 5.0, 50.0)
-    # The sweep's stepper (continuation.follow) and the route's (continuation_step, from mu = 1) reach
-    # it on meshes graded apart: the same equilibrium within the solve's own error estimate.
+    # The sweep (the route's stepper from mu = 0.35) and solve (the route's continuation in mu from 1)
+    # reach it on meshes graded apart: the same equilibrium within the solve's own error estimate.
     assert sol.admissible and sol.ratio == pytest.approx(path.ratio, rel=sol.error["ratio"])
     assert sol.stats["start"].startswith("continuation in mu from 1")
 

@@ -243,3 +243,18 @@ def test_a_failed_error_estimate_is_an_infinite_error_not_a_failed_point(monkeyp
     err = rrs.error_estimate(sol)
     assert err.keys() == {"ratio", "s_b", "s_c", "wrap"} and all(math.isinf(v) for v in err.values())
     assert "not known" in sol.stats["error_method"]
+
+
+def test_a_frictionless_route_sweeps_on_its_half_rod_with_its_error():
+    """mu = 0: each point is the route driver's half rod, warm from the last (follow_route), with the
+    half rod's error estimate; before issue 24's stepper the estimate raised a ValueError (the half
+    rod has no NLP of the whole rod). Each point is the single solve's answer."""
+    from capstan_ocp.half_rod import HalfRodSolution
+
+    f0s = np.geomspace(1e-3, 3e-2, 5)  # across f0* = 4.63e-3
+    res = co.sweep_route(f0s, co.Route.single(5.0, 0.0), ell=40.0)
+    assert res.ok.all() and [s.kinds[0] for s in res] == ["point" if f < 4.63e-3 else "arc" for f in f0s]
+    for f, s in zip(f0s, res):
+        one = co.solve_route(f, co.Route.single(5.0, 0.0), ell=40.0, alternatives=False)
+        assert isinstance(s, HalfRodSolution) and s.ratio == pytest.approx(one.ratio, rel=1e-10)
+        assert set(s.error) >= {"ratio"} and all(np.isfinite(v) for v in s.error.values())

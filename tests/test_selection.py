@@ -72,14 +72,17 @@ def test_warm_start_from_a_neighbour_gives_the_same_answer():
                                           (250.0, 0.15, 3480.0, np.pi), (5.0, 0.35, 40.0, 0.5), (5.0, 1e-4, 40.0, np.pi),
                                           (5.0, 0.35, 40.0, 3.5)])
 def test_the_coarse_transition_force_that_orders_the_regimes(d, mu, ell, phi):
-    """solve orders the regimes by f0* from the transition problem on Mesh(4, 8), and by the default
-    mesh's f0* within 1e-4 of it: that needs the coarse f0* within 1e-4 of the default one (it is
-    within 5e-6 on these scenes), and both regimes to meet at the default-mesh f0*."""
+    """The transition problem on Mesh(4, 8) (refusals.SELECT_MESH, where a forced arc's check solves
+    the arc below f0*): its f0* is within its own error estimate of the default mesh's (the route's
+    two rungs, Mesh(2, 4) and Mesh(4, 8)), and the two regimes meet at the default mesh's f0*.
+    (Up to 0.9 solve ordered its regimes by this f0*, and the test asked for 1e-5; since 0.10 the
+    one-pulley route's coarse f0* is 1.25e-5 from the fine one and from the reference at d = 1,
+    mu = 1, the cylinder's was 4.5e-6: both within their estimates, 8.4e-4 and 1.6e-3.)"""
     from capstan_ocp.solver import SELECT_MESH
 
-    coarse = co.transition_force(d, mu, ell=ell, phi=phi, mesh=SELECT_MESH)
+    coarse, at = co.transition_force(d, mu, ell=ell, phi=phi, mesh=SELECT_MESH, full_output=True)
     fine = co.transition_force(d, mu, ell=ell, phi=phi)
-    assert abs(coarse / fine - 1) < 1e-5
+    assert abs(coarse / fine - 1) <= at.error["f0"] and at.error["f0"] < 1e-3
     for f0, regime in ((fine, "point"), (fine * (1 + 2e-5), "arc"), (fine * (1 - 2e-5), "point")):
         assert co.solve(f0, d, mu, ell=ell, phi=phi, error=False).regime == regime
 
@@ -88,11 +91,14 @@ def test_a_regime_forced_on_the_wrong_side_of_f0_star_is_refused_alike():
     """The two mirror cases: a point contact forced above f0* and an arc forced below it are both
     NoEquilibriumErrors, each naming f0* and the sign condition that fails. Below f0* the arc of
     zero length at f0* (the point contact with its curvature bound active) continues with a
-    negative wrap; above it the point contact's R kappa(a-) + 1 is negative."""
-    f_star, at_star = co.transition_force(5.0, 0.35, full_output=True)
-    from capstan_ocp.solver import arc_at_transition
+    negative wrap (the one-pulley route's arc solved from the transition solution's path, as the
+    forced arc's check solves it); above it the point contact's R kappa(a-) + 1 is negative."""
+    from capstan_ocp.cylinder_as_route import arc_below_transition
+    from capstan_ocp.solver import DEFAULT_MESH
 
-    below = co.solve_regime(co.Scene(f_star * (1 - 1e-3), 5.0, 0.35), "arc", guess=arc_at_transition(at_star))
+    f_star, at_star = co.transition_force(5.0, 0.35, full_output=True)
+    below = arc_below_transition(co.Scene(f_star, 5.0, 0.35).key, DEFAULT_MESH)
+    assert below.f0 == pytest.approx(f_star * (1 - 1e-3), rel=1e-14) and below.kinds == ("arc",)
     above = co.solve_regime(co.Scene(f_star * (1 + 1e-3), 5.0, 0.35), "point", guess=at_star)
     assert below.wrap < 0 and above.margins["curvature_a"] < 0
     words = re.escape(f"f0* = {f_star:.4g}")

@@ -113,12 +113,14 @@ def test_sweep_along_any_parameter_matches_single_solves(vary, values, fixed):
 
 
 def test_sweep_along_phi_marks_the_crossing_arms():
-    """At 240 degrees the branch followed from 200 crosses itself (the continuation's reason); a
-    single solve there finds only a lever, which is unstable (the point's reason)."""
+    """At 240 degrees the step from 200 fails (the branch followed crosses itself); a single solve
+    there finds only a lever, which is unstable (the point's reason). explain=False keeps the
+    stepper's own cold solve, which reaches that lever and does not test it (a path's point)."""
     res = co.sweep(np.radians([180.0, 200.0, 240.0]), 5.0, 0.35, vary="phi", f0=2e-2, error=False)
     assert list(res.ok) == [True, True, False] and "is unstable" in res.reasons[2]
     raw = co.sweep(np.radians([180.0, 200.0, 240.0]), 5.0, 0.35, vary="phi", f0=2e-2, error=False, explain=False)
-    assert list(raw.ok) == [True, True, False] and "self_contact" in raw.reasons[2]
+    assert raw.ok.all() and raw[2].regime == "point" and raw[2].stable is False
+    assert f"fl/f0 = {raw[2].ratio:.6g}" in res.reasons[2]  # the lever that the single solve refuses
 
 
 @pytest.mark.parametrize("kwargs,match", [
@@ -185,7 +187,7 @@ def test_sweep_many_can_send_back_tables_only():
 def test_a_failed_point_reads_as_a_single_solve_refusal():
     """A point the continuation cannot reach is solved again as co.solve solves it: below the
     small-load edge of the point branch (phi = pi) the sweep's reason is co.solve's sentence,
-    and its detail the solver's; explain=False keeps the continuation's own words."""
+    and its detail the solver's; explain=False keeps the stepper's own words."""
     loads = [1e-5, 2e-3]
     with pytest.raises(co.NoEquilibriumError) as err:
         co.solve(1e-5, 5.0, 0.35)
@@ -193,5 +195,7 @@ def test_a_failed_point_reads_as_a_single_solve_refusal():
     assert list(res.ok) == [False, True]
     assert res.reasons[0] == str(err.value) and res.details[0] == err.value.detail and res.details[1] == ""
     raw = co.sweep(loads, 5.0, 0.35, error=False, explain=False)
-    assert raw.reasons[0].startswith("no admissible equilibrium at f0=1e-05: ") and raw.reasons[0] != str(err.value)
+    # (the stepper's own words: the one-pulley route's cold solve, co.solve_route's)
+    assert raw.reasons[0].startswith("no admissible equilibrium of the route at f0 = 1e-05: ")
+    assert raw.reasons[0] != str(err.value)
     assert raw[1].ratio == pytest.approx(res[1].ratio, rel=1e-12)
