@@ -59,7 +59,7 @@ def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
                      extensible: bool = False, mesh: Mesh = DEFAULT_MESH, full_output: bool = False,
                      method: str = "auto"):
     """The load f0* at which a point contact turns into an extended arc: the transition load of
-    pulley 0 of the one-pulley route :meth:`Route.single(d, mu, phi) <capstan_ocp.routes.Route.single>`.
+    pulley 0 of the one-pulley route ``Route.single(d, mu, phi)`` (:meth:`capstan_ocp.routes.Route.single`).
 
     Computed directly as one augmented problem, the route's
     (:func:`capstan_ocp.route_transition`, solved from the string route at the long-arm estimate
