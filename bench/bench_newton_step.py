@@ -1,7 +1,8 @@
 """Benchmark: one warm sweep point (arc regime, default mesh), part by part, the 0.6 Newton beside the new.
 
 The point: the d = 5, mu = 0.35 line of Fig. 15 (100 loads from 1e-4 to 0.1), load 80 solved from
-load 79, as ``sweep`` solves it (``solve_regime(..., guess=neighbour, method="auto")``). Every row is
+load 79, as ``sweep`` solved it up to issue 24's one stepper (``solve_regime(..., guess=neighbour,
+method="auto")``; since, a sweep steps with the route's ``route_sweeps.follow_route``). Every row is
 timed in turns with the others, round after round (a machine whose speed drifts biases none), and
 reported as the median over the rounds of the median of a batch of calls; both the wall clock
 (``perf_counter``) and the process's CPU time (``process_time``, which a busy machine's waits do
