@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import dataclasses
 import math
 import time
 
@@ -359,15 +360,29 @@ def regraded(sol: RouteSolution) -> RouteSolution:
     ConvergenceError
         If neither solver converges on the regraded mesh.
     """
+    start = relaid(sol)
+    if start is sol:
+        return sol
+    prob = route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible)
+    widths, sigma = start.widths, start.sigma
+    params = prob.parameters(route_params(sol.route, sol.f0, sol.xi, sol.ell - sol.cut), widths)
+    w, stats, values = newton_then_ipopt(prob, params, start.w)
+    return route_solution(sol.route, prob, w, params, sigma, widths, values, dict(sol.stats, **stats), sol.xi, sol.ell,
+                          sol.extensible, sol.cut)
+
+
+def relaid(sol: RouteSolution) -> RouteSolution:
+    """sol's unknowns resampled onto its mesh graded afresh from its own geometry, not solved: a warm
+    start only (its ``values``, margins and contacts are sol's, on the old widths); sol itself where
+    the widths are its own. The start of :func:`regraded`, and of a sweep's next step along f0
+    (:func:`capstan_ocp.route_sweeps.follow_route`: one Newton solve per point on a mesh graded for
+    the last point's geometry, as the cylinder's stepper graded from its guess)."""
     answer = path_of(sol)
     if sol.cut:
         answer = answer.trimmed(*straight_parts(sol.cut, sol.f0, sol.fl, sol.extensible))
     widths, sigma = layout(sol.nlp_regime, sol.mesh, sol.route, answer, sol.xi)
     if all(np.array_equal(a, b) for a, b in zip(widths, sol.widths)):
         return sol
-    prob = route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible)
-    params = prob.parameters(route_params(sol.route, sol.f0, sol.xi, sol.ell - sol.cut), widths)
-    w0 = prob.unknowns.resample(prob.unknowns, sol.w, sol.sigma, sigma)
-    w, stats, values = newton_then_ipopt(prob, params, w0)
-    return route_solution(sol.route, prob, w, params, sigma, widths, values, dict(sol.stats, **stats), sol.xi, sol.ell,
-                          sol.extensible, sol.cut)
+    unknowns = route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible).unknowns
+    return dataclasses.replace(sol, w=unknowns.resample(unknowns, sol.w, sol.sigma, sigma), widths=widths, sigma=sigma,
+                               coarse=None, alternatives=())

@@ -5,8 +5,10 @@ one stepper of every sweep (:func:`follow_route`; :func:`capstan_ocp.sweep` step
 as its one-pulley route's with it). The first point is solved cold (:func:`capstan_ocp.solve_route`);
 each next one is warm-started from the last solution
 (:func:`capstan_ocp.route_continuation.continuation_step`: Newton's method, the contacts changed as
-their sign conditions ask, a step that fails taken in halves), on a route with a half rod (one
-frictionless pulley) by the route driver's half rod, warm from the last solution. Along f0, where a
+their sign conditions ask, a step that fails taken in halves, on a mesh graded for the scene:
+:func:`capstan_ocp.route_regime_solve.relaid` along f0, :func:`~capstan_ocp.route_regime_solve.regraded`
+along another parameter), on a route with a half rod (one frictionless pulley) by the route
+driver's half rod, warm from the last solution. Along f0, where a
 pulley's contact changes between a point and an arc from one point to the next, its transition
 load is located directly (:func:`capstan_ocp.route_transition`). A point the continuation cannot
 reach is solved cold; if that fails too, its refusal is recorded and the sweep goes on from the
@@ -28,7 +30,7 @@ from .display import progress_bar
 from .errors import CapstanError, StrainWarning, detail_of
 from .half_rod import HalfRodSolution, half_frame
 from .route_results import RouteSolution
-from .route_regime_solve import regraded
+from .route_regime_solve import regraded, relaid
 from .route_solver import (DEFAULT_MESH, check_load, check_route, chosen_solvers, continuation_step, error_estimate,
                            route_method, route_strain_warning, route_transition, solve_route)
 from .routes import Pulley, Route, RouteScene
@@ -188,9 +190,13 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
 
     A step is :func:`capstan_ocp.route_continuation.continuation_step` from the last solution
     (Newton's method, the contacts changed as their sign conditions ask, a step that fails taken
-    in halves), then solved again on its mesh graded for its own scene, as a cold solve grades it
-    (:func:`capstan_ocp.route_regime_solve.regraded`: a warm step keeps the last point's widths,
-    graded for another load or rod); on a route that has a half rod (one frictionless pulley,
+    in halves), on a mesh graded for the scene (a warm step keeps its start's widths, graded for
+    another load or rod): along f0 the last solution is first resampled onto the mesh graded for
+    its own geometry (:func:`capstan_ocp.route_regime_solve.relaid`, one Newton solve per point, as
+    the cylinder's stepper graded from its guess); along another parameter the step's answer is
+    solved again on the mesh graded for its own geometry, as a cold solve grades its fine rung
+    (:func:`capstan_ocp.route_regime_solve.regraded`: the last point's rod is not this one's); on a
+    route that has a half rod (one frictionless pulley,
     :func:`capstan_ocp.half_rod.half_frame`) it is the route driver's solve there, warm from the
     last solution (:func:`capstan_ocp.solve_route` with ``guess``: the half rod's Newton step,
     its active set and its error estimate). The first point is solved cold
@@ -244,8 +250,11 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
                     sol = solve_route(f, r, x, e, extensible=extensible, mesh=mesh, error=error, alternatives=False,
                                       guess=last, stability=stability)
                 else:
-                    sol = regraded(continuation_step(r, last, f, x, e, mesh, extensible, "newton"))
-                    sol = sol if sol.admissible else None  # (solved cold below)
+                    if vary == "f0":  # one Newton solve, on the mesh graded for the last point's geometry
+                        sol = continuation_step(r, relaid(last), f, x, e, mesh, extensible, "newton")
+                    else:  # the rod or a pulley changed: the mesh graded for this scene's, after the step
+                        sol = regraded(continuation_step(r, last, f, x, e, mesh, extensible, "newton"))
+                        sol = sol if sol.admissible else None  # (solved cold below)
             except CapstanError:
                 sol = None  # solved cold below
         if sol is None and (missed is None or last is None):

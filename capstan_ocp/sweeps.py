@@ -7,7 +7,8 @@ route's, the one of every sweep (:func:`capstan_ocp.route_sweeps.follow_route`):
 is solved cold as :func:`capstan_ocp.solve_route` solves it (without the search for other
 equilibria), each next one from the last solution by Newton's method on the regime's square
 system, its contact changed between a point and an arc where its sign conditions ask
-(:func:`capstan_ocp.route_continuation.continuation_step`), a step that fails taken in halves;
+(:func:`capstan_ocp.route_continuation.continuation_step`), a step that fails taken in halves,
+on a mesh graded for the scene (:func:`capstan_ocp.route_regime_solve.relaid`, ``regraded``);
 a static scene (mu = 0) is stepped on the route's half rod (``solve_route(..., guess=last)``).
 Each point is carried to the cylinder's :class:`~capstan_ocp.Solution` as :func:`capstan_ocp.solve`
 carries its answer (:func:`capstan_ocp.cylinder_as_route.from_route`: Newton's method on the
