@@ -63,13 +63,14 @@ from .assembler import route_problem, serialized
 from .errors import CapstanError, ConvergenceError
 from .fit_result import FitError, FitResult, plot_fit
 from .mesh import Mesh
+from .cylinder_as_route import transition_by_the_route
 from .regime_solve import DEFAULT_MESH
 from .route_regime_solve import solve_route_regime
 from .route_results import RouteSolution, margin_pulley, route_solution
 from .routes import Route
 from .scene import Scene
 from .solution import Solution
-from .solver import solve, transition_force
+from .solver import solve
 from .sweeps import sweep
 
 __all__ = ["FitError", "FitResult", "fit_friction", "plot_fit", "MU_BOUNDS"]
@@ -135,8 +136,7 @@ def _check_data(f0, fl):
 
 def _regimes(f0: np.ndarray, scene: Scene, mesh: Mesh) -> tuple[list, float]:
     """Each load's regime from the transition force of the scene (point at or below f0*)."""
-    star = transition_force(scene.d, scene.mu, scene.xi, scene.ell, phi=scene.phi, extensible=scene.extensible,
-                            mesh=mesh)
+    star = transition_by_the_route(scene.key, mesh, "auto").f0  # transition_force's f0*
     return ["point" if f <= star else "arc" for f in f0], star
 
 

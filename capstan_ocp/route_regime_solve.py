@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import dataclasses
 import math
 import time
 
@@ -377,3 +378,48 @@ def route_transition(point: RouteSolution, pulley: int) -> RouteSolution:
                                  f"{sol.f0:.4g}: the rod there has {plain_margins(sol.failing)}.",
                                  detail=f"transition of pulley {pulley}: margins {', '.join(sol.failing)} fail")
     return sol
+
+
+def regraded(sol: RouteSolution) -> RouteSolution:
+    """sol on its mesh graded afresh from its own geometry, as a cold solve grades its fine rung.
+
+    A warm step keeps the widths of the solution it starts from (:func:`solve_route_regime`), graded
+    for that scene: along a line they fit less and less, and the answer's error grows (against the
+    reference, d = 5, mu = 0.35: 5.5e-9 in fl/f0 at ell = 80, f0 = 0.02, stepped from ell = 40, 1.9e-12
+    regraded; 2.5e-9 at most along 100 loads from 1e-4 to 0.1, 7.8e-12 regraded, as release 0.10's
+    cylinder stepper, which graded every step afresh). The widths are laid out from sol's path
+    (:func:`capstan_ocp.route_paths.layout`, the part left out trimmed as in :func:`_two_rungs`), sol
+    resampled onto them, and Newton's method (IPOPT where it fails, IPOPT alone under
+    ``method="ipopt"``) solves the same regime there; sol itself where the widths are its own.
+
+    Raises
+    ------
+    ConvergenceError
+        If neither solver converges on the regraded mesh.
+    """
+    start = relaid(sol)
+    if start is sol:
+        return sol
+    prob = route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible)
+    widths, sigma = start.widths, start.sigma
+    params = prob.parameters(route_params(sol.route, sol.f0, sol.xi, sol.ell - sol.cut), widths)
+    w, stats, values = newton_then_ipopt(prob, params, start.w)
+    return route_solution(sol.route, prob, w, params, sigma, widths, values, dict(sol.stats, **stats), sol.xi, sol.ell,
+                          sol.extensible, sol.cut)
+
+
+def relaid(sol: RouteSolution) -> RouteSolution:
+    """sol's unknowns resampled onto its mesh graded afresh from its own geometry, not solved: a warm
+    start only (its ``values``, margins and contacts are sol's, on the old widths); sol itself where
+    the widths are its own. The start of :func:`regraded`, and of a sweep's next step along f0
+    (:func:`capstan_ocp.route_sweeps.follow_route`: one Newton solve per point on a mesh graded for
+    the last point's geometry, as the cylinder's stepper graded from its guess)."""
+    answer = path_of(sol)
+    if sol.cut:
+        answer = answer.trimmed(*straight_parts(sol.cut, sol.f0, sol.fl, sol.extensible))
+    widths, sigma = layout(sol.nlp_regime, sol.mesh, sol.route, answer, sol.xi)
+    if all(np.array_equal(a, b) for a, b in zip(widths, sol.widths)):
+        return sol
+    unknowns = route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible).unknowns
+    return dataclasses.replace(sol, w=unknowns.resample(unknowns, sol.w, sol.sigma, sigma), widths=widths, sigma=sigma,
+                               coarse=None, alternatives=())
