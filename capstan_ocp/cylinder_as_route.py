@@ -168,6 +168,10 @@ def from_route(found, scene: Scene) -> Solution:
 #: start at the estimate converges to a root with fl/f0 = -1, not a rod's equilibrium).
 TRANSITION_STARTS = (1.0, 0.5, 0.25, 2.0)
 
+#: Where none of those gives an admissible solution, the loads (shares of the same estimate) at
+#: which a point contact is solved and the transition problem started from it (its branch).
+POINT_STARTS = (0.25, 0.1)
+
 
 @lru_cache(maxsize=256)
 def route_transition_of(key: tuple, mesh: Mesh, method: str) -> RouteSolution:
@@ -178,7 +182,8 @@ def route_transition_of(key: tuple, mesh: Mesh, method: str) -> RouteSolution:
     ``R kappa(a-) + 1 = 0``: :func:`capstan_ocp.route_starts.at_transition`, the problem of
     :func:`capstan_ocp.route_transition`) is solved from the string route at the long-arm
     estimate ``xi / (4 R^2 sin^2(phi/4))`` (else at the other shares :data:`TRANSITION_STARTS` of it,
-    until one is admissible but for its active curvature bound) in the route's two rungs: IPOPT on the coarsened mesh, Newton's method on ``mesh`` (IPOPT for
+    until one is admissible but for its active curvature bound; else from a point contact solved at
+    :data:`POINT_STARTS` of it, :func:`capstan_ocp.route_transition`) in the route's two rungs: IPOPT on the coarsened mesh, Newton's method on ``mesh`` (IPOPT for
     both under ``method="ipopt"``), on the whole rod (a static scene's too). Its ``error`` is the
     pair of the two rungs (``error["f0"] = |f0*(mesh) / f0*(mesh/2) - 1|``), or, where the coarse
     rung failed, :func:`capstan_ocp.route_regime_solve.error_estimate`. Where no start gives an
@@ -204,6 +209,20 @@ def route_transition_of(key: tuple, mesh: Mesh, method: str) -> RouteSolution:
             found.append(at)
             if at.admissible:
                 break
+        if not any(a.admissible for a in found):
+            # From a point contact on its own branch, below f0* (capstan_ocp.route_transition): at high
+            # friction the string route's starts reach no root, or a root that is no equilibrium of the
+            # rod (d = 5, mu = 2.875 to 3.2: IPOPT out of iterations, or f0 = -0.0024 and 0.0045 with a
+            # margin failing, where f0* = 0.00238), and the branch leads to the one f0* (equal to the
+            # release 0.10 cylinder's to 1e-12 at mu = 2.875 to 3.2).
+            for share in POINT_STARTS:
+                try:
+                    point = route_solver.solve_route(share * estimate, route, xi, ell, extensible=extensible, mesh=mesh,
+                                                     error=False, contact="point", alternatives=False, stability=False)
+                    found.insert(0, route_solver.route_transition(point, 0))
+                    break
+                except CapstanError as exc:
+                    failure = exc
         if not found:
             raise failure
         # The first admissible one; else the first that converged, for the caller's refusal.

@@ -88,6 +88,10 @@ def test_collocation_agrees_with_the_quadrature_reference(f0, d, mu, contact, xi
         assert abs(sol.wrap - ref.wrap) < 1e-9
 
 
-@pytest.mark.parametrize("d,mu", [(5.0, 0.0), (5.0, 0.35), (10.0, 0.35), (1.0, 1.0)])
+@pytest.mark.parametrize("d,mu", [(5.0, 0.0), (5.0, 0.35), (10.0, 0.35), (1.0, 1.0),
+                                  # high friction, where the string route's starts of the transition problem
+                                  # reach no root or a wrong one, and its start from a point contact's branch
+                                  # follows (cylinder_as_route.POINT_STARTS)
+                                  (5.0, 2.9), (5.0, 3.1), (5.0, 3.2)])
 def test_transition_force_agrees_with_the_reference(d, mu):
     assert abs(co.transition_force(d, mu) / reference_transition(d, mu) - 1) < 1e-9
