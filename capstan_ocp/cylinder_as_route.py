@@ -156,7 +156,9 @@ def from_route(found, scene: Scene) -> Solution:
         # Newton's own first test (max |G| <= abstol) stops here with w0 unchanged: its
         # solver need not be built (half the build of this problem, bench/first_solve.md).
         stats = {"status": "converged_abstol", "iterations": 0, "residual": resid, "method": "newton"}
-        return finish_solution(prob, scene, w0, params, found.sigma, found.widths, stats, tilts, values)
+        # (the same rod: the route's self-contact margin is the cylinder's, not measured twice)
+        return finish_solution(prob, scene, w0, params, found.sigma, found.widths, stats, tilts, values,
+                               found.margins.get("self_contact"))
     w, stats, values = prob.solve(params, w0, "newton")
     return finish_solution(prob, scene, w, params, found.sigma, found.widths, stats, tilts, values)
 

@@ -149,9 +149,11 @@ def _start(prob: Problem, scene: Scene, guess: Solution | None, tilts: tuple):
 
 
 def finish_solution(prob: Problem, scene: Scene, w, params, sigma, widths, stats: dict, tilts: tuple,
-                    values: dict | None = None) -> Solution:
+                    values: dict | None = None, self_contact: float | None = None) -> Solution:
     """The Solution of a converged NLP ``prob`` at the unknowns ``w``: the regime's scalars
-    (contact arclengths, wrap, concentrated forces), its margins and the solve's ``stats``."""
+    (contact arclengths, wrap, concentrated forces), its margins and the solve's ``stats``.
+    ``self_contact``, where given, is the self-contact margin of the same centre line, already
+    measured (the one-pulley route's, :func:`capstan_ocp.cylinder_as_route.from_route`)."""
     regime = prob.regime
     values = prob.evaluate(w, params) if values is None else values
     if prob.free_f0:
@@ -188,7 +190,8 @@ def finish_solution(prob: Problem, scene: Scene, w, params, sigma, widths, stats
                     stats=stats, values=values, sigma=sigma, widths=widths, w=w, params=params,
                     problem_key=(regime.name, prob.mesh, prob.form), cut=cut,
                     margins=margins_of(prob, values))
-    sol.margins["self_contact"] = self_contact_margin(*centre_line(regime, scene, values, sigma, prob.mesh.degree, cut))
+    sol.margins["self_contact"] = (self_contact_margin(*centre_line(regime, scene, values, sigma, prob.mesh.degree, cut))
+                                   if self_contact is None else self_contact)
     return sol
 
 
