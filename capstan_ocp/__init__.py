@@ -14,7 +14,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING
 
-__version__ = "0.10.0"
+__version__ = "0.11.0"
 
 #: Where each public name lives. The submodules are imported on first use of a name (PEP 562),
 #: so that ``import capstan_ocp`` and a command of the CLI load only what they use: a solve
