@@ -48,7 +48,7 @@ def detail_of(exc: BaseException) -> str:
 _PLAIN = (("length_arm", "an arm of negative length"), ("fl", "a driving end that pushes"),
           ("lambda", "a contact force that pulls"), ("wrap", "a contact of negative length"),
           ("p2", "a contact pressure that pulls"), ("curvature", "an arm curved into the cylinder"),
-          ("clearance", "an arm inside the cylinder"), ("self_contact", "a rod that crosses itself"))
+          ("clearance", "an arm inside the cylinder"), ("self_contact", "a part that touches or crosses another"))
 
 
 def plain_margins(names) -> str:

@@ -154,7 +154,7 @@ def test_the_sentence_of_a_refusal_with_no_known_edge_names_the_margins_in_words
         co.solve(2e-2, 5.0, 0.0, phi=240 * math.pi / 180)
     # (The route's half rod solves the arc its transition estimate says, which only crosses itself: no
     # contact change mends that. 0.9's cylinder selection also tried the point, curved into the cylinder.)
-    assert str(exc.value).endswith(": every solution found has a rod that crosses itself.")
+    assert str(exc.value).endswith(": every solution found has a part that touches or crosses another.")
     assert not SOLVER_WORDS.search(str(exc.value))
 
 
