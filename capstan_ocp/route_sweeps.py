@@ -35,6 +35,7 @@ from .route_solver import (DEFAULT_MESH, check_load, check_route, chosen_solvers
                            route_method, route_strain_warning, route_transition, solve_route)
 from .routes import Pulley, Route, RouteScene
 from .scene import check_finite
+from .stability_rule import untested_warning
 from .sweep_results import LoadedRoute, SweepResult, route_columns
 
 __all__ = ["sweep_route", "follow_route", "route_transitions", "varied", "VARY", "PULLEY_FIELDS"]
@@ -174,6 +175,9 @@ def sweep_route(values, route: Route | RouteScene, xi: float | None = None, ell:
     strained = route_strain_warning([s for s in sols if s is not None])
     if strained is not None:
         warnings.warn(strained, stacklevel=2)
+    untested = untested_warning([s for s in sols if s is not None and s.stats.get("stepped")])
+    if untested is not None:
+        warnings.warn(untested, stacklevel=2)
     counts: dict = {}
     for s in sols:
         if s is not None:
@@ -255,6 +259,8 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
                     else:  # the rod or a pulley changed: the mesh graded for this scene's, after the step
                         sol = regraded(continuation_step(r, last, f, x, e, mesh, extensible, "newton"))
                         sol = sol if sol.admissible else None  # (solved cold below)
+                if sol is not None and not half:
+                    sol.stats["stepped"] = True  # (reached by a step: not tested for stability)
             except CapstanError:
                 sol = None  # solved cold below
         if sol is None and (missed is None or last is None):

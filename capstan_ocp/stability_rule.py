@@ -14,7 +14,8 @@ import numpy as np
 from .discrete_rod import on_a_route, rod_of
 from .errors import CompressionWarning, StabilityWarning, UnstableEquilibriumError
 
-__all__ = ["checked", "instability_possible", "compression_of", "COMPRESSION_NUMBER"]
+__all__ = ["checked", "instability_possible", "past_half_a_turn", "untested_warning", "compression_of",
+           "COMPRESSION_NUMBER"]
 
 #: A compressed stretch of length L under P counts when P L^2 / xi reaches this (a tenth of pi^2/4).
 COMPRESSION_NUMBER = 0.25
@@ -65,17 +66,35 @@ def compression_of(sol) -> dict | None:
 
 
 
+def past_half_a_turn(sol) -> bool:
+    """Whether an equilibrium's load lines meet past half a turn (``phi > pi``; on a route, a pulley
+    that the string route wraps by more than pi): where a rod can be unstable whatever its spans'
+    compression (docs/stability.md, "The rule"). Cheap: no profile is built."""
+    if on_a_route(sol):
+        return any(w > math.pi for w in sol.string.wraps)
+    return sol.scene.phi > math.pi
+
+
+def untested_warning(sols) -> StabilityWarning | None:
+    """The warning of a sweep whose points reached by its steps lie past half a turn: a sweep follows
+    its branch and does not test stability (:func:`capstan_ocp.route_sweeps.follow_route`), so its
+    table may hold unstable equilibria that :func:`capstan_ocp.solve` would refuse. ``sols``: the
+    points reached by steps (None where a point failed). None where no such point is past half a turn."""
+    past = sum(1 for s in sols if s is not None and past_half_a_turn(s))
+    if not past:
+        return None
+    return StabilityWarning(f"{past} point(s) of this sweep lie past half a turn, where an equilibrium can be unstable, "
+                            f"and a sweep does not test them: res.solutions[i].stable tests one (solve refuses "
+                            f"an unstable answer; docs/stability.md)")
+
+
 def instability_possible(sol, compression: dict | None = None) -> bool:
     """Where :func:`capstan_ocp.solve` and :func:`capstan_ocp.solve_route` test their answer: a free
     span in compression (``compression``, :func:`compression_of`'s answer, when the caller has it),
     or load lines that meet past half a turn (``phi > pi``; on a route, a pulley that the string
     route wraps by more than pi). The test itself costs a fraction of a second
     (docs/stability.md, "Cost"); ``sol.stable`` runs it anywhere."""
-    if on_a_route(sol):
-        past_half = any(w > math.pi for w in sol.string.wraps)
-    else:
-        past_half = sol.scene.phi > math.pi
-    return past_half or (compression if compression is not None else compression_of(sol)) is not None
+    return past_half_a_turn(sol) or (compression if compression is not None else compression_of(sol)) is not None
 
 
 def _described(sol) -> str:

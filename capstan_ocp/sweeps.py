@@ -46,6 +46,7 @@ from .routes import Route
 from .scene import DEFAULTS, SCALARS, SCENE_FIELDS, Scene, check_method
 from .solution import Solution
 from .solver import solve
+from .stability_rule import untested_warning
 from .sweep_results import COLUMNS, VARY, SweepResult
 
 __all__ = ["SweepResult", "sweep", "sweep_many", "transition_sweep", "line_scenes", "COLUMNS", "VARY"]
@@ -166,6 +167,10 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
             counts[sol.stats["method"]] = counts.get(sol.stats["method"], 0) + 1
         sols.append(sol)
     stars = [_f0_star(scene, mesh, method) for scene in scenes]
+    # (the stepper's points, cold ones included, are not tested: its cold solves follow the path untested)
+    untested = untested_warning([s for i, s in enumerate(sols) if s is not None and i not in singles])
+    if untested is not None:
+        warnings.warn(untested, stacklevel=2)
     return SweepResult(vary, vals, scenes, sols, reasons, np.array(stars, dtype=float),
                        stats={"wall_time": time.perf_counter() - t0, "methods": counts}, details=details)
 

@@ -1,4 +1,5 @@
 """Sweeps by continuation, exports, and many sweeps in separate processes."""
+import warnings
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
@@ -199,3 +200,21 @@ def test_a_failed_point_reads_as_a_single_solve_refusal():
     assert raw.reasons[0].startswith("no admissible equilibrium of the route at f0 = 1e-05: ")
     assert raw.reasons[0] != str(err.value)
     assert raw[1].ratio == pytest.approx(res[1].ratio, rel=1e-12)
+
+
+def test_a_sweep_past_half_a_turn_says_its_points_are_not_tested_for_stability():
+    """A sweep follows its branch and does not test stability (route_sweeps.follow_route): past half a
+    turn, where the points of this line are unstable (each one's sol.stable is False, and solve
+    refuses them), it says so with one StabilityWarning counting them; at phi = pi it says nothing."""
+    loads = np.geomspace(3e-4, 0.1, 6)
+    with pytest.warns(co.StabilityWarning, match="6 point.* past half a turn.*not test them"):
+        res = co.sweep(loads, 5.0, 0.35, phi=np.radians(250.0), error=False)
+    assert res[0].stable is False
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", co.StabilityWarning)
+        co.sweep(loads, 5.0, 0.35, error=False)
+    # A route sweep tests its cold points (solve_route's rule) but not its steps: the second is one.
+    route = co.Route.single(5.0, 0.35, np.radians(250.0))
+    with pytest.warns(co.StabilityWarning, match="1 point.* past half a turn"):
+        res = co.sweep_route([2e-3, 2.1e-3], route, ell=40.0, error=False)
+    assert [s.stats.get("stepped") for s in res] == [None, True]
