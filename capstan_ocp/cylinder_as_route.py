@@ -16,7 +16,8 @@ from functools import lru_cache
 import numpy as np
 
 from .assembler import NEWTON_OPTIONS, problem
-from .errors import CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning, UntouchedPulleyWarning
+from .errors import (CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning,
+                     UntouchedPulleyWarning)
 from .as_route import as_route_solution
 from .half_rod import HalfRodSolution
 from .mesh import Mesh
@@ -185,8 +186,9 @@ def route_transition_of(key: tuple, mesh: Mesh, method: str) -> RouteSolution:
     :func:`capstan_ocp.route_transition`) is solved from the string route at the long-arm
     estimate ``xi / (4 R^2 sin^2(phi/4))`` (else at the other shares :data:`TRANSITION_STARTS` of it,
     until one is admissible but for its active curvature bound; else from a point contact solved at
-    :data:`POINT_STARTS` of it, :func:`capstan_ocp.route_transition`) in the route's two rungs: IPOPT on the coarsened mesh, Newton's method on ``mesh`` (IPOPT for
-    both under ``method="ipopt"``), on the whole rod (a static scene's too). Its ``error`` is the
+    :data:`POINT_STARTS` of it, :func:`capstan_ocp.route_transition`) in the route's two rungs:
+    IPOPT on the coarsened mesh, Newton's method on ``mesh`` (IPOPT for both under
+    ``method="ipopt"``), on the whole rod (a static scene's too). Its ``error`` is the
     pair of the two rungs (``error["f0"] = |f0*(mesh) / f0*(mesh/2) - 1|``), or, where the coarse
     rung failed, :func:`capstan_ocp.route_regime_solve.error_estimate`. Where no start gives an
     admissible solution, the first that converged is returned: the caller judges its margins.
