@@ -401,6 +401,19 @@ def _drive_labels(fig, ax, n: int) -> tuple:
     return renderer, labels
 
 
+def _labels_clear(ax, renderer, labels, discs, drawn) -> None:
+    """Every label inside the Axes, off every disc ``(centre, radius)`` (pixels) and off every drawn point
+    (the list of pixel arrays of the spans and arrows)."""
+    drawn = np.concatenate(drawn)
+    frame = ax.get_window_extent(renderer)
+    for t in labels:
+        b = _box(t, renderer)
+        assert frame.x0 <= b.x0 and b.x1 <= frame.x1 and frame.y0 <= b.y0 and b.y1 <= frame.y1, t.get_text()
+        assert not any(_box_meets_disc(b, (c[0], c[1], r)) for c, r in discs), t.get_text()
+        inside = (drawn[:, 0] > b.x0) & (drawn[:, 0] < b.x1) & (drawn[:, 1] > b.y0) & (drawn[:, 1] < b.y1)
+        assert not inside.any(), t.get_text()
+
+
 @pytest.mark.parametrize("grid", [False, True], ids=["alone", "in the figure's grid"])
 @pytest.mark.parametrize("two", [True, False], ids=["two pulleys", "serpentine"])
 def test_drive_labels_overlap_nothing(two, grid):
@@ -426,14 +439,7 @@ def test_drive_labels_overlap_nothing(two, grid):
     for t in arrows:
         drawn.append(_segment_pixels(ax, t.xyann, t.xy))
         drawn.append(t.arrow_patch.get_path().transformed(t.arrow_patch.get_transform()).vertices)
-    drawn = np.concatenate(drawn)
-    frame = ax.get_window_extent(renderer)
-    for t in labels:
-        b = _box(t, renderer)
-        assert frame.x0 <= b.x0 and b.x1 <= frame.x1 and frame.y0 <= b.y0 and b.y1 <= frame.y1, t.get_text()
-        assert not any(_box_meets_disc(b, (c[0], c[1], r)) for c, r in discs), t.get_text()
-        inside = (drawn[:, 0] > b.x0) & (drawn[:, 0] < b.x1) & (drawn[:, 1] > b.y0) & (drawn[:, 1] < b.y1)
-        assert not inside.any(), t.get_text()
+    _labels_clear(ax, renderer, labels, discs, drawn)
 
 
 @pytest.fixture(scope="module")
@@ -472,11 +478,4 @@ def test_bending_drive_labels_overlap_nothing(bent_drives, two, grid):
         x, y = sol.profile[f"x{j}"], sol.profile[f"y{j}"]
         for a, b in zip(np.column_stack([x, y])[:-1], np.column_stack([x, y])[1:]):
             drawn.append(_segment_pixels(ax, a, b))
-    drawn = np.concatenate(drawn)
-    frame = ax.get_window_extent(renderer)
-    for t in labels:
-        b = _box(t, renderer)
-        assert frame.x0 <= b.x0 and b.x1 <= frame.x1 and frame.y0 <= b.y0 and b.y1 <= frame.y1, t.get_text()
-        assert not any(_box_meets_disc(b, (c[0], c[1], r)) for c, r in discs), t.get_text()
-        inside = (drawn[:, 0] > b.x0) & (drawn[:, 0] < b.x1) & (drawn[:, 1] > b.y0) & (drawn[:, 1] < b.y1)
-        assert not inside.any(), t.get_text()
+    _labels_clear(ax, renderer, labels, discs, drawn)
