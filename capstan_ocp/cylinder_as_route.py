@@ -88,7 +88,7 @@ def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None
     sol.alternatives = tuple(a for a in others if a.admissible)
     start = found.stats.get("start", "string route")
     keep = ("status", "iterations", "residual", "method", "polished", "cold_status", "cold_iterations", "cold_mesh",
-            "rounds", "steps", "start", "ladder", "ladder_time", "error_method", "error_time", "sign_conditions")
+            "rounds", "steps", "start", "ladder", "ladder_time", "error_method", "error_time", "sign_conditions", "refused")
     sol.stats.update({k: found.stats[k] for k in keep if k in found.stats}, solve_time=solve_time,
                      wall_time=time.perf_counter() - t0)
     cold_mesh = sol.stats.pop("cold_mesh", None)

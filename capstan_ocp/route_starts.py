@@ -70,7 +70,7 @@ def cold_solve(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
     transition load (:data:`DEEP`); failing them, the string route's starts at loads
     :data:`BRACKET` times larger, one after the other up to the string-like load, and from the
     first that succeeds back down to the load by continuation."""
-    failures = []
+    failures, searched = [], []  # (searched: the inadmissible solutions the search reached)
     # Far below its estimated transition load the string route is a poor guess of a lone pulley's
     # point contact (the arms lie far from its tangents), and the branch from the transition load,
     # located directly, reaches it in a few Newton steps: 15 ms instead of 252 at f0 = 1e-3 on the
@@ -109,14 +109,14 @@ def cold_solve(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
         # at phi = 230 to 300 degrees, d = 5, mu = 0.35: levers, where the string route's arms
         # cross), which loading or a transition branch reaches: 0.3 s, where bracketing up to
         # the string-like load took 1.1 s to fail at phi = 250 degrees and f0 = 1e-3.
-        found = _searched(route, string, f0, xi, ell, mesh, extensible)
+        found = _searched(route, string, f0, xi, ell, mesh, extensible, searched)
         if not found:
             found = _from_the_tails_past_half_a_turn(route, f0, xi, ell, mesh, extensible, estimates, failures)
         if found:
             sol, sol.alternatives = found[0], tuple(found[1:])
     if sol is not None:
         sol.stats.setdefault("steps", 0)
-        return sol
+        return noted_refused(sol, (*_refused_at(failures), *searched))
     at_load = list(failures)
     Rmin = min(q.R for q in route.pulleys)
     f_s = xi / (STRING_LIKE * Rmin) ** 2
@@ -144,7 +144,7 @@ def cold_solve(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
         exc.refused_all = _refused_at(at_load)
         raise exc
     if f == f0:  # (reached at the load by continuation in mu)
-        return sol
+        return noted_refused(sol, _refused_at(at_load))
     start, cold = sol.stats["start"], cold_stats(sol)
     step = math.log(CONTINUATION_STEP)
     try:
@@ -158,7 +158,7 @@ def cold_solve(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
         raise ended from None
     sol.stats.update(cold, steps=max(1, int(math.ceil(math.log(f / f0) / step))),
                      start=f"{start} at f0 = {f:.4g}, then continuation")
-    return sol
+    return noted_refused(sol, _refused_at(at_load))
 
 
 #: A cold solve over one pulley starts from its transition load first when the load is below this
@@ -235,6 +235,26 @@ def _by_continuation_in_mu(route, f0, xi, ell, mesh, extensible, failures: list)
         failures.append((False, f"continuation in mu from {MU_FROM:g}: {detail_of(exc)}"))
         return None
     sol.stats.update(start=f"continuation in mu from {MU_FROM:g} ({n} steps)", steps=n - 1)
+    return sol
+
+
+def noted_refused(sol: RouteSolution, refused) -> RouteSolution:
+    """``sol`` with the inadmissible solutions that the starts and the search reached at its load
+    (``refused``) noted in ``sol.stats["refused"]``: one entry per set of contact kinds,
+    ``{"kinds": "arc", "violates": {margin: its worst value}}`` (each failing margin, e.g.
+    ``{"self_contact": -0.049}``), for the words of a refusal of the load all the same
+    (:func:`capstan_ocp.stability_rule.checked`: the answer unstable, the others refused by their
+    margins). Solutions at another load (a bracket's) are left out."""
+    notes = {n["kinds"]: n for n in sol.stats.get("refused", ())}
+    for r in refused:
+        if r is None or r.admissible or abs(r.f0 - sol.f0) > 1e-9 * abs(sol.f0):
+            continue
+        key = "+".join(r.kinds)
+        worst = notes.setdefault(key, {"kinds": key, "violates": {}})["violates"]
+        for k in r.failing:
+            worst[k] = min(float(r.margins[k]), worst.get(k, math.inf))
+    if notes:
+        sol.stats["refused"] = list(notes.values())
     return sol
 
 
@@ -411,12 +431,13 @@ def estimated_transitions(route: Route, string: StringRoute, xi: float) -> dict:
 def with_alternatives(route, string, cold, xi, ell, mesh, extensible) -> RouteSolution:
     """The cold solve, with the other admissible equilibria that :func:`_searched` reaches as
     ``alternatives`` (those different from it in a contact kind, or by 1e-7 in fl/f0)."""
-    cold.alternatives = tuple(s for s in _searched(route, string, cold.f0, xi, ell, mesh, extensible)
+    refused = []
+    cold.alternatives = tuple(s for s in _searched(route, string, cold.f0, xi, ell, mesh, extensible, refused)
                               if not _same(s, cold))
-    return cold
+    return noted_refused(cold, refused)
 
 
-def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
+def _searched(route, string, f0, xi, ell, mesh, extensible, refused: list | None = None) -> list:
     """The admissible equilibria at f0 that two more ways than the cold solve reach, each once.
 
     1. Loading: continuation in f0 from a small load, the first of
@@ -429,7 +450,8 @@ def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
        branch through f0*).
 
     What they reach at the load is kept if admissible and different from the others (in a
-    contact kind, or by 1e-7 in fl/f0), in that order; ``stats["start"]`` says which way.
+    contact kind, or by 1e-7 in fl/f0), in that order; ``stats["start"]`` says which way. The
+    inadmissible ones are appended to ``refused``, if given (:func:`noted_refused`).
 
     When the cold solve succeeds it stays the answer. Loading from small loads does not pick one equilibrium
     either: below the pole of the point branch a rod has two lever-like equilibria, with the
@@ -462,6 +484,8 @@ def _searched(route, string, f0, xi, ell, mesh, extensible) -> list:
                       f"the transition branch of pulley {i} from f0 = {at.f0:.4g}"))
     out = []
     for s, start in found:
+        if s is not None and not s.admissible and refused is not None:
+            refused.append(s)
         if s is not None and s.admissible and not any(_same(s, o) for o in out):
             s.stats["start"] = f"{SEARCHED}{start}"
             out.append(s)

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from .discrete_rod import on_a_route, rod_of
-from .errors import CompressionWarning, StabilityWarning, UnstableEquilibriumError
+from .errors import CompressionWarning, StabilityWarning, UnstableEquilibriumError, refused_words
 
 __all__ = ["checked", "instability_possible", "past_half_a_turn", "untested_warning", "compression_of",
            "COMPRESSION_NUMBER"]
@@ -104,6 +104,18 @@ def _described(sol) -> str:
     return f"{sol.regime}, fl/f0 = {sol.ratio:.6g}, {where}"
 
 
+def _the_others(sol) -> str:
+    """What else an unstable refusal found at the load, in words, each clause after a ``"; "``: every
+    alternative, unstable too (its eigenvalue), and the solutions that the search reached and the
+    margins refused (``stats["refused"]``, :func:`capstan_ocp.errors.refused_words`: arms that
+    cross, ...). Empty where there are none."""
+    words = [f"the alternative ({_described(a)}) is unstable too, eigenvalue {a.stability.eigenvalue:.3g} EA"
+             for a in sol.alternatives]
+    refused = refused_words(sol.stats.get("refused"))
+    words += [refused] if refused else []
+    return "".join(f"; {w}" for w in words)
+
+
 def checked(sol, stacklevel: int = 2):
     """The answer of a solve under the stability rule (docs/stability.md, "The rule").
 
@@ -132,7 +144,7 @@ def checked(sol, stacklevel: int = 2):
             raise UnstableEquilibriumError(
                 f"the equilibrium found at f0={sol.f0:.6g} ({_described(sol)}) is unstable and no stable one was "
                 f"found: the energy's second variation has the eigenvalue {report.eigenvalue:.3g} EA "
-                f"({report.criterion}; docs/stability.md)", solution=sol)
+                f"({report.criterion}; docs/stability.md){_the_others(sol)}", solution=sol)
         new = others[0]
         new.alternatives = (sol, *(a for a in sol.alternatives if a is not new))
         sol.alternatives = ()

@@ -217,6 +217,31 @@ def test_straight_compressed_lever_at_359_degrees_is_refused():
     assert isinstance(info.value, co.NoEquilibriumError)
 
 
+@pytest.mark.parametrize("phi, mu, f0", [(200, 0.1, 0.15), (250, 0.02, 0.04)])
+def test_an_unstable_refusal_names_the_arms_that_cross_too(phi, mu, f0):
+    """Past half a turn at d = 5, the load refused because the only admissible equilibrium found
+    (a lever: the point contact next to the loaded end) is unstable, while the arc contact that the
+    string route's starts and the transition branch reach has arms that cross below the cylinder:
+    the one line names both reasons. The arc's margin is checked by the arc forced on the
+    one-pulley route at the load (a solve of its own: no search), the lever's verdict by
+    stability_of."""
+    scene = dict(phi=math.radians(phi))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        with pytest.raises(co.UnstableEquilibriumError) as info:
+            co.solve(f0, 5.0, mu, **scene)
+        with pytest.raises(co.NoEquilibriumError) as arc:
+            co.solve_route(f0, co.Route.single(5.0, mu, **scene), ell=40.0, contact="arc")
+    lever = info.value.solution
+    assert lever.regime == "point" and lever.admissible and stability_of(lever).stable is False
+    crossed = arc.value.refused.margins["self_contact"]
+    assert arc.value.refused.failing == ["self_contact"] and crossed < 0
+    text = str(info.value)
+    assert "\n" not in text and "is unstable" in text and f"{lever.stability.eigenvalue:.3g} EA" in text
+    assert f"with an arc contact the rod has a part that touches or crosses another (self_contact = {crossed:.3g})" \
+        in text
+
+
 def test_docstring_examples():
     import doctest
 
