@@ -27,7 +27,7 @@ import numpy as np
 
 from .assembler import Mesh
 from .display import progress_bar
-from .errors import CapstanError, StrainWarning, detail_of
+from .errors import CapstanError, StrainWarning, UnstableEquilibriumError, detail_of
 from .half_rod import HalfRodSolution, half_frame
 from .route_results import RouteSolution
 from .route_regime_solve import regraded, relaid
@@ -78,7 +78,8 @@ def sweep_route(values, route: Route | RouteScene, xi: float | None = None, ell:
 
     Every scene of the sweep is checked (:func:`capstan_ocp.route_solver.check_route`) before the
     first solve. The first point is solved as :func:`capstan_ocp.solve_route` solves it (without
-    the search for other equilibria); each next point from the last solution, by Newton's method
+    the search for other equilibria, unless its answer is unstable: then with it, so that a
+    stable alternative takes its place as in :func:`capstan_ocp.solve_route`); each next point from the last solution, by Newton's method
     on the regime's square system, its contacts changed on the way where their sign conditions
     fail (the active set of :mod:`capstan_ocp.route_solver`), a step that fails taken in halves.
     A point that this continuation does not reach is solved cold; if that is refused too, the
@@ -204,7 +205,9 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
     :func:`capstan_ocp.half_rod.half_frame`) it is the route driver's solve there, warm from the
     last solution (:func:`capstan_ocp.solve_route` with ``guess``: the half rod's Newton step,
     its active set and its error estimate). The first point is solved cold
-    (:func:`capstan_ocp.solve_route`, without the search for other equilibria), and so is a point
+    (:func:`capstan_ocp.solve_route`, without the search for other equilibria; where its answer is
+    unstable, :class:`~capstan_ocp.errors.UnstableEquilibriumError`, again with the search, whose
+    stable alternative takes its place: solve_route's answer at the load), and so is a point
     that the step does not reach, or by ``missed`` if given (the first point by ``missed`` too, if
     its cold solve fails); if that fails too, the refusal's reason and detail are recorded and
     the next point steps from the last solution.
@@ -264,10 +267,15 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
             except CapstanError:
                 sol = None  # solved cold below
         if sol is None and (missed is None or last is None):
-            # (a sweep is a path of its own: no search for other equilibria at its start)
+            # (a sweep is a path of its own: no search for other equilibria at its start, unless its
+            # answer is unstable: then solve_route's, whose stable alternative takes its place)
             try:
-                sol = solve_route(f, r, x, e, extensible=extensible, mesh=mesh, error=error and half,
-                                  alternatives=False, stability=stability)
+                try:
+                    sol = solve_route(f, r, x, e, extensible=extensible, mesh=mesh, error=error and half,
+                                      alternatives=False, stability=stability)
+                except UnstableEquilibriumError:
+                    sol = solve_route(f, r, x, e, extensible=extensible, mesh=mesh, error=error and half,
+                                      stability=stability)
             except CapstanError as exc:
                 why, detail = str(exc), detail_of(exc)
         if sol is None and missed is not None:

@@ -258,3 +258,22 @@ def test_a_frictionless_route_sweeps_on_its_half_rod_with_its_error():
         one = co.solve_route(f, co.Route.single(5.0, 0.0), ell=40.0, alternatives=False)
         assert isinstance(s, HalfRodSolution) and s.ratio == pytest.approx(one.ratio, rel=1e-10)
         assert set(s.error) >= {"ratio"} and all(np.isfinite(v) for v in s.error.values())
+
+
+def test_a_cold_point_whose_answer_is_unstable_is_solve_routes_answer():
+    """phi = 200 degrees, d = 5, mu = 0.35, f0 = 1e-3 (the route's default ell): the string route's
+    starts fail and the search's first equilibrium, a lever (fl/f0 = 0.0022), is unstable, so the
+    cold solve without alternatives refuses the load; solve_route's search finds a stable point
+    contact there (fl/f0 = 1.81). The sweep's first point, solved cold, is solve_route's, and the
+    next point steps from it."""
+    route = Route.single(5.0, 0.35, math.radians(200))
+    with pytest.raises(co.UnstableEquilibriumError):
+        co.solve_route(1e-3, route, alternatives=False)
+    one = co.solve_route(1e-3, route)
+    res = co.sweep_route([1e-3, 1.5e-3], route, error=False)
+    assert res.ok.all() and one.stable is True
+    point = res[0]
+    assert point.kinds == one.kinds and point.ratio == pytest.approx(one.ratio, rel=1e-10, abs=0)
+    for a, b in zip(point.contacts, one.contacts):
+        assert a.s_a == pytest.approx(b.s_a, rel=1e-10, abs=0) and a.wrap == pytest.approx(b.wrap, abs=1e-10)
+    assert res[1].stats.get("stepped") and res[1].ratio == pytest.approx(co.solve_route(1.5e-3, route).ratio, rel=1e-8)
