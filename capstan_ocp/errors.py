@@ -64,15 +64,15 @@ def plain_margins(names) -> str:
 def refused_words(notes) -> str:
     """The other solutions that a search reached at a load and the margins refused, in words, one
     clause per set of contact kinds, from ``stats["refused"]``
-    (:func:`capstan_ocp.route_starts.noted_refused`): ``with an arc contact the rod has a part
-    that touches or crosses another (self_contact = -0.0494)``; empty if there are none."""
+    (:func:`capstan_ocp.route_starts.noted_refused`): ``a solution with an arc contact found there
+    has a part that touches or crosses another (self_contact = -0.0494)``; empty if there are none."""
     out = []
     for n in notes or ():
         kinds = n["kinds"].split("+")
         one = {"arc": "with an arc contact", "point": "with a point contact", "none": "with the pulley untouched"}
         which = one.get(kinds[0], "") if len(kinds) == 1 else f"with the contacts ({', '.join(kinds)})"
         values = ", ".join(f"{k} = {v:.3g}" for k, v in n["violates"].items())
-        out.append(f"{which} the rod has {plain_margins(n['violates'])} ({values})")
+        out.append(f"a solution {which} found there has {plain_margins(n['violates'])} ({values})")
     return "; ".join(out)
 
 

@@ -126,7 +126,8 @@ def sweep_route(values, route: Route | RouteScene, xi: float | None = None, ell:
         ``regime`` (the kinds joined by ``+``, ``RouteSolution.regime``), ``fl``, ``ratio``, ``classic``, each pulley's
         ``kind<i>``, ``s_a<i>``, ``s_b<i>``, ``s_c<i>``, ``wrap<i>``, ``tension_in<i>``,
         ``tension_out<i>``, ``ratio<i>``, ``lambda_a<i>``, ``lambda_b<i>``, ``lambda_c<i>``,
-        ``f0_star<i>``, then ``error_ratio`` and ``reason``: ``res.column(name)``,
+        ``f0_star<i>``, then ``error_ratio``, ``stable`` (yes, no or undecided where the point was
+        tested, else untested: :func:`capstan_ocp.stability_rule.stable_word`) and ``reason``: ``res.column(name)``,
         ``to_csv``/``from_csv``, ``to_npz``/``from_npz`` (the table), ``to_pandas``, ``plot``.
 
     Raises

@@ -15,7 +15,7 @@ from .discrete_rod import on_a_route, rod_of
 from .errors import CompressionWarning, StabilityWarning, UnstableEquilibriumError, refused_words
 
 __all__ = ["checked", "instability_possible", "past_half_a_turn", "untested_warning", "compression_of",
-           "COMPRESSION_NUMBER"]
+           "COMPRESSION_NUMBER", "stable_word", "STABLE_WORDS"]
 
 #: A compressed stretch of length L under P counts when P L^2 / xi reaches this (a tenth of pi^2/4).
 COMPRESSION_NUMBER = 0.25
@@ -86,6 +86,25 @@ def untested_warning(sols) -> StabilityWarning | None:
     return StabilityWarning(f"{past} point(s) of this sweep lie past half a turn, where an equilibrium can be unstable, "
                             f"and a sweep does not test them: res.solutions[i].stable tests one (solve refuses "
                             f"an unstable answer; docs/stability.md)")
+
+
+#: The words of a sweep table's ``stable`` column: the verdict of a point tested, or "untested".
+STABLE_WORDS = {True: "yes", False: "no", None: "undecided"}
+
+
+def stable_word(sol) -> str:
+    """What is known of an equilibrium's stability, in the words of a sweep table's ``stable``
+    column: ``"yes"``, ``"no"`` or ``"undecided"`` (marginal, or no criterion applies) where it was
+    tested (``sol.tested``: by the stability rule of a cold solve, or on access to ``sol.stable``),
+    ``"untested"`` where it was not (a point that a sweep's step reached, :func:`untested_warning`;
+    or one where the rule saw no instability possible, :func:`instability_possible`); ``""`` for
+    a failed point (None). The test itself is never run here. A solution read back from a sweep's
+    npz archive has the verdict its table gave in ``stats["stable"]``
+    (:meth:`capstan_ocp.SweepResult.from_npz`: a solution's JSON does not hold its test)."""
+    if sol is None:
+        return ""
+    report = getattr(sol, "tested", None)
+    return sol.stats.get("stable", "untested") if report is None else STABLE_WORDS[report.stable]
 
 
 def instability_possible(sol, compression: dict | None = None) -> bool:

@@ -31,6 +31,7 @@ from .plot_sweeps import plot_sweep
 from .routes import Pulley, Route
 from .scene import SCALARS, SCENE_FIELDS, Scene
 from .solution import Solution
+from .stability_rule import stable_word
 
 __all__ = ["SweepResult", "COLUMNS", "VARY", "LoadedRoute", "route_columns", "route_row", "text_column"]
 
@@ -45,8 +46,8 @@ COLUMNS = (*SCENE_FIELDS, "status", "regime", "fl", "ratio", "classic",
            "margin_length_arm0", "margin_length_arm1", "margin_lambda_a", "margin_lambda_b", "margin_lambda_c",
            "margin_curvature_a", "margin_curvature_c", "margin_wrap", "margin_p2", "margin_clearance",
            "margin_self_contact", "error_ratio", "error_s_a", "error_s_b", "error_s_c", "error_wrap", "f0_star",
-           "reason")
-_TEXT = ("status", "regime", "reason")
+           "stable", "reason")
+_TEXT = ("status", "regime", "stable", "reason")
 _BOOL = ("extensible",)
 
 #: A route table's parameters of pulley i (``d<i>``, ...) and its results on pulley i (``kind<i>``, ...).
@@ -65,12 +66,13 @@ def route_columns(n: int) -> tuple:
     ``s_b<i>``, ``s_c<i>``, ``wrap<i>``, ``tension_in<i>``, ``tension_out<i>``, ``ratio<i>``
     (their quotient), ``lambda_a<i>``, ``lambda_b<i>``, ``lambda_c<i>`` and ``f0_star<i>``: the
     load at which pulley i's contact changed between a point and an arc on the way from the
-    previous point to this one (NaN where it did not); last ``error_ratio`` and ``reason``.
+    previous point to this one (NaN where it did not); last ``error_ratio``, ``stable``
+    (:func:`capstan_ocp.stability_rule.stable_word`: yes, no, undecided or untested) and ``reason``.
     """
     pulleys = [f"{k}{i}" for i in range(n) for k in ROUTE_PULLEY_PARAMETERS]
     contacts = [f"{k}{i}" for i in range(n) for k in ROUTE_CONTACT_COLUMNS]
     return ("f0", "xi", "ell", "extensible", "pull0x", "pull0y", "pullLx", "pullLy", *pulleys,
-            "status", "regime", "fl", "ratio", "classic", *contacts, "error_ratio", "reason")
+            "status", "regime", "fl", "ratio", "classic", *contacts, "error_ratio", "stable", "reason")
 
 
 def text_column(name: str) -> bool:
@@ -103,7 +105,7 @@ def route_row(scene: LoadedRoute, sol, reason: str = "") -> dict:
         values.update({f"d{i}": q.d, f"mu{i}": q.mu, f"cx{i}": q.center[0], f"cy{i}": q.center[1]})
         row[f"side{i}"] = q.side
     row.update(extensible=bool(scene.extensible), status="failed" if sol is None else "ok",
-               reason=reason if sol is None else "")
+               reason=reason if sol is None else "", stable=stable_word(sol))
     if sol is not None:
         values.update(fl=sol.fl, ratio=sol.ratio, classic=sol.classic,
                       error_ratio=sol.error["ratio"] if sol.error else math.nan)
@@ -292,10 +294,10 @@ class SweepResult:
             row.update({k: getattr(sc, k) for k in SCENE_FIELDS})
             row.update(classic=sc.classic, f0_star=None if np.isnan(fs) else float(fs))
             if sol is None:
-                row.update(status="failed", reason=why)
+                row.update(status="failed", reason=why, stable="")
             else:
                 row.update({k: v for k, v in sol.as_dict().items() if k in row and k != "extensible"})
-                row.update(status="ok", reason="")
+                row.update(status="ok", reason="", stable=stable_word(sol))
             out.append(row)
         return out
 
@@ -349,7 +351,7 @@ class SweepResult:
         names = list(names or [])
         n = _pulleys_of(names)
         want = COLUMNS if n is None else route_columns(n)
-        missing = [c for c in want if c not in names]
+        missing = [c for c in want if c not in names and c != "stable"]  # (an older table has no "stable")
         if missing:
             raise ValueError(f"{what}: columns {', '.join(missing)} are missing")
         return want
@@ -385,7 +387,7 @@ class SweepResult:
                 text = fh.read()
         reader = csv.DictReader(io.StringIO(text))
         columns = cls._columns_of(reader.fieldnames, "source is not a sweep table")
-        rows = [{k: cls._parsed(k, raw[k]) for k in columns} for raw in reader]
+        rows = [{k: cls._parsed(k, raw.get(k, "")) for k in columns} for raw in reader]
         return cls._from_rows(rows, vary, columns)
 
     @classmethod
@@ -395,7 +397,7 @@ class SweepResult:
         with np.load(path, allow_pickle=False) as z:
             columns = cls._columns_of([k for k in z.files if k not in ("vary", "solutions")],
                                       "path is not a sweep archive")
-            cols = {k: z[k] for k in columns}
+            cols = {k: z[k] if k in z.files else np.full(len(z["f0"]), "") for k in columns}
             vary = str(z["vary"])
             sols = [str(v) for v in z["solutions"]] if "solutions" in z.files else []
         n = len(cols[columns[0]])  # (the rows of the first column: f0's, a drive's factor)
@@ -403,6 +405,9 @@ class SweepResult:
         solutions = None
         if len(sols) == n and columns == COLUMNS:
             solutions = [Solution.from_dict(json.loads(t)) if t else None for t in sols]
+            for sol, r in zip(solutions, rows):  # (a verdict is not in a solution's JSON: the table's is kept)
+                if sol is not None and r["stable"] not in ("", "untested"):
+                    sol.stats["stable"] = r["stable"]
         return cls._from_rows(rows, vary, columns, solutions)
 
     def plot(self, y: str = "ratio", ax=None, classic: bool = True):

@@ -277,3 +277,22 @@ def test_a_cold_point_whose_answer_is_unstable_is_solve_routes_answer():
     for a, b in zip(point.contacts, one.contacts):
         assert a.s_a == pytest.approx(b.s_a, rel=1e-10, abs=0) and a.wrap == pytest.approx(b.wrap, abs=1e-10)
     assert res[1].stats.get("stepped") and res[1].ratio == pytest.approx(co.solve_route(1.5e-3, route).ratio, rel=1e-8)
+
+
+def test_the_stable_column_of_a_route_sweep_is_each_points_verdict_or_untested(tmp_path):
+    """phi = 250 degrees, mu = 0.1: the cold first point is tested by solve_route's rule ("yes"), the
+    stepped second is not ("untested"), and the third fails (solve_route refuses it: every
+    equilibrium found is unstable), with no verdict (""). After ``res[1].stable`` runs its test the
+    row gives it. CSV, npz and pandas keep the column."""
+    route = Route.single(5.0, 0.1, math.radians(250))
+    res = co.sweep_route([1e-3, 2e-3, 3e-3], route, error=False)
+    assert res.ok.tolist() == [True, True, False] and res[1].stats.get("stepped")
+    assert res[0].tested is not None and res[0].tested.stable is True and res[1].tested is None
+    assert res.column("stable").tolist() == ["yes", "untested", ""]
+    word = {True: "yes", False: "no", None: "undecided"}[res[1].stable]
+    assert res.column("stable").tolist() == ["yes", word, ""]
+    res.to_npz(tmp_path / "r.npz")
+    for back in (co.SweepResult.from_csv(res.to_csv()), co.SweepResult.from_npz(tmp_path / "r.npz")):
+        assert back.column("stable").tolist() == ["yes", word, ""]
+    assert res.to_pandas()["stable"].tolist() == ["yes", word, ""]
+    assert route_columns(1)[-2:] == ("stable", "reason")

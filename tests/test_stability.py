@@ -238,8 +238,8 @@ def test_an_unstable_refusal_names_the_arms_that_cross_too(phi, mu, f0):
     assert arc.value.refused.failing == ["self_contact"] and crossed < 0
     text = str(info.value)
     assert "\n" not in text and "is unstable" in text and f"{lever.stability.eigenvalue:.3g} EA" in text
-    assert f"with an arc contact the rod has a part that touches or crosses another (self_contact = {crossed:.3g})" \
-        in text
+    assert (f"a solution with an arc contact found there has a part that touches or crosses another "
+            f"(self_contact = {crossed:.3g})") in text
 
 
 def test_docstring_examples():

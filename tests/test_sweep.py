@@ -218,3 +218,24 @@ def test_a_sweep_past_half_a_turn_says_its_points_are_not_tested_for_stability()
     with pytest.warns(co.StabilityWarning, match="1 point.* past half a turn"):
         res = co.sweep_route([2e-3, 2.1e-3], route, ell=40.0, error=False)
     assert [s.stats.get("stepped") for s in res] == [None, True]
+
+
+def test_the_stable_column_says_what_is_known_of_each_point(tmp_path):
+    """The table's ``stable``: a sweep's points are not tested (co.sweep follows its path untested,
+    past half a turn too), so they read "untested" until a point's own test runs; then its verdict
+    (this lever is unstable: "no"). The column comes back from CSV, npz and pandas as written, and a
+    table written before the column existed still loads (its cells empty)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = co.sweep([0.005, 0.01], 5.0, 0.02, phi=np.radians(250.0), error=False)
+    assert "stable" in res.columns and res.column("stable").tolist() == ["untested", "untested"]
+    verdict = res[0].stable  # (runs the test of point 0 alone)
+    assert verdict is False and res[1].tested is None
+    assert res.column("stable").tolist() == ["no", "untested"]
+    res.to_npz(tmp_path / "s.npz")
+    for back in (co.SweepResult.from_csv(res.to_csv()), co.SweepResult.from_npz(tmp_path / "s.npz")):
+        assert back.column("stable").tolist() == ["no", "untested"]
+    assert res.to_pandas()["stable"].tolist() == ["no", "untested"]
+    old = "\n".join(",".join(c for i, c in enumerate(line.split(",")) if i != COLUMNS.index("stable"))
+                    for line in res.to_csv().splitlines())
+    assert co.SweepResult.from_csv(old + "\n").column("stable").tolist() == ["", ""]
