@@ -12,10 +12,10 @@ import math
 import numpy as np
 
 from .discrete_rod import on_a_route, rod_of
-from .errors import CompressionWarning, StabilityWarning, UnstableEquilibriumError
+from .errors import CompressionWarning, StabilityWarning, UnstableEquilibriumError, refused_words
 
 __all__ = ["checked", "instability_possible", "past_half_a_turn", "untested_warning", "compression_of",
-           "COMPRESSION_NUMBER"]
+           "COMPRESSION_NUMBER", "stable_word", "STABLE_WORDS"]
 
 #: A compressed stretch of length L under P counts when P L^2 / xi reaches this (a tenth of pi^2/4).
 COMPRESSION_NUMBER = 0.25
@@ -88,6 +88,25 @@ def untested_warning(sols) -> StabilityWarning | None:
                             f"an unstable answer; docs/stability.md)")
 
 
+#: The words of a sweep table's ``stable`` column: the verdict of a point tested, or "untested".
+STABLE_WORDS = {True: "yes", False: "no", None: "undecided"}
+
+
+def stable_word(sol) -> str:
+    """What is known of an equilibrium's stability, in the words of a sweep table's ``stable``
+    column: ``"yes"``, ``"no"`` or ``"undecided"`` (marginal, or no criterion applies) where it was
+    tested (``sol.tested``: by the stability rule of a cold solve, or on access to ``sol.stable``),
+    ``"untested"`` where it was not (a point that a sweep's step reached, :func:`untested_warning`;
+    or one where the rule saw no instability possible, :func:`instability_possible`); ``""`` for
+    a failed point (None). The test itself is never run here. A solution read back from a sweep's
+    npz archive has the verdict its table gave in ``stats["stable"]``
+    (:meth:`capstan_ocp.SweepResult.from_npz`: a solution's JSON does not hold its test)."""
+    if sol is None:
+        return ""
+    report = getattr(sol, "tested", None)
+    return sol.stats.get("stable", "untested") if report is None else STABLE_WORDS[report.stable]
+
+
 def instability_possible(sol, compression: dict | None = None) -> bool:
     """Where :func:`capstan_ocp.solve` and :func:`capstan_ocp.solve_route` test their answer: a free
     span in compression (``compression``, :func:`compression_of`'s answer, when the caller has it),
@@ -102,6 +121,18 @@ def _described(sol) -> str:
         return f"kinds {sol.kinds}, fl/f0 = {sol.ratio:.6g}"
     where = f"s_a = {sol.s_a:.4g}" if sol.regime == "point" else f"s_b = {sol.s_b:.4g}, s_c = {sol.s_c:.4g}"
     return f"{sol.regime}, fl/f0 = {sol.ratio:.6g}, {where}"
+
+
+def _the_others(sol) -> str:
+    """What else an unstable refusal found at the load, in words, each clause after a ``"; "``: every
+    alternative, unstable too (its eigenvalue), and the solutions that the search reached and the
+    margins refused (``stats["refused"]``, :func:`capstan_ocp.errors.refused_words`: arms that
+    cross, ...). Empty where there are none."""
+    words = [f"the alternative ({_described(a)}) is unstable too, eigenvalue {a.stability.eigenvalue:.3g} EA"
+             for a in sol.alternatives]
+    refused = refused_words(sol.stats.get("refused"))
+    words += [refused] if refused else []
+    return "".join(f"; {w}" for w in words)
 
 
 def checked(sol, stacklevel: int = 2):
@@ -132,7 +163,7 @@ def checked(sol, stacklevel: int = 2):
             raise UnstableEquilibriumError(
                 f"the equilibrium found at f0={sol.f0:.6g} ({_described(sol)}) is unstable and no stable one was "
                 f"found: the energy's second variation has the eigenvalue {report.eigenvalue:.3g} EA "
-                f"({report.criterion}; docs/stability.md)", solution=sol)
+                f"({report.criterion}; docs/stability.md){_the_others(sol)}", solution=sol)
         new = others[0]
         new.alternatives = (sol, *(a for a in sol.alternatives if a is not new))
         sol.alternatives = ()

@@ -258,3 +258,41 @@ def test_a_frictionless_route_sweeps_on_its_half_rod_with_its_error():
         one = co.solve_route(f, co.Route.single(5.0, 0.0), ell=40.0, alternatives=False)
         assert isinstance(s, HalfRodSolution) and s.ratio == pytest.approx(one.ratio, rel=1e-10)
         assert set(s.error) >= {"ratio"} and all(np.isfinite(v) for v in s.error.values())
+
+
+def test_a_cold_point_whose_answer_is_unstable_is_solve_routes_answer():
+    """phi = 200 degrees, d = 5, mu = 0.35, f0 = 1e-3 (the route's default ell): the string route's
+    starts fail and the search's first equilibrium, a lever (fl/f0 = 0.0022), is unstable, so the
+    cold solve without alternatives refuses the load; solve_route's search finds a stable point
+    contact there (fl/f0 = 1.81). The sweep's first point, solved cold, is solve_route's, and the
+    next point steps from it."""
+    route = Route.single(5.0, 0.35, math.radians(200))
+    with pytest.raises(co.UnstableEquilibriumError):
+        co.solve_route(1e-3, route, alternatives=False)
+    one = co.solve_route(1e-3, route)
+    res = co.sweep_route([1e-3, 1.5e-3], route, error=False)
+    assert res.ok.all() and one.stable is True
+    point = res[0]
+    assert point.kinds == one.kinds and point.ratio == pytest.approx(one.ratio, rel=1e-10, abs=0)
+    for a, b in zip(point.contacts, one.contacts):
+        assert a.s_a == pytest.approx(b.s_a, rel=1e-10, abs=0) and a.wrap == pytest.approx(b.wrap, abs=1e-10)
+    assert res[1].stats.get("stepped") and res[1].ratio == pytest.approx(co.solve_route(1.5e-3, route).ratio, rel=1e-8)
+
+
+def test_the_stable_column_of_a_route_sweep_is_each_points_verdict_or_untested(tmp_path):
+    """phi = 250 degrees, mu = 0.1: the cold first point is tested by solve_route's rule ("yes"), the
+    stepped second is not ("untested"), and the third fails (solve_route refuses it: every
+    equilibrium found is unstable), with no verdict (""). After ``res[1].stable`` runs its test the
+    row gives it. CSV, npz and pandas keep the column."""
+    route = Route.single(5.0, 0.1, math.radians(250))
+    res = co.sweep_route([1e-3, 2e-3, 3e-3], route, error=False)
+    assert res.ok.tolist() == [True, True, False] and res[1].stats.get("stepped")
+    assert res[0].tested is not None and res[0].tested.stable is True and res[1].tested is None
+    assert res.column("stable").tolist() == ["yes", "untested", ""]
+    word = {True: "yes", False: "no", None: "undecided"}[res[1].stable]
+    assert res.column("stable").tolist() == ["yes", word, ""]
+    res.to_npz(tmp_path / "r.npz")
+    for back in (co.SweepResult.from_csv(res.to_csv()), co.SweepResult.from_npz(tmp_path / "r.npz")):
+        assert back.column("stable").tolist() == ["yes", word, ""]
+    assert res.to_pandas()["stable"].tolist() == ["yes", word, ""]
+    assert route_columns(1)[-2:] == ("stable", "reason")
