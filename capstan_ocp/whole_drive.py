@@ -61,7 +61,7 @@ Requires nothing beyond CasADi; slow (tens of seconds), for tests and studies.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import casadi as ca
@@ -82,6 +82,9 @@ DRIVE_HOMOTOPY = ((1e-2, 1e-1), (1e-3, 3e-2), (1e-4, 1e-2), (1e-5, 3e-3), (1e-6,
 #: A contact interval slips where ``|p1| >= SLIP_FRICTION mu p2`` (``|slide| > 2.65 delta``). A lower
 #: threshold reads the discrete touch-down's spike, which needs friction near its limit, as slip.
 SLIP_FRICTION = 0.99
+
+#: Steps of the loads from a start's to the drive's (a start at other torques), at the homotopy's end.
+LOAD_STEPS = 4
 
 
 
@@ -216,6 +219,11 @@ def _nlp(n: int, pulleys: int, driver: int):
     return solver, out, int(g_eq.numel()), n * J
 
 
+def _unloaded(drive: BeltDrive) -> BeltDrive:
+    """The drive with every torque 0 and factor 1: what a start of :func:`whole_drive` must share with it."""
+    return replace(drive, pulleys=tuple(replace(q, torque=0.0) for q in drive.pulleys), factor=1.0)
+
+
 def _geometry(drive: BeltDrive):
     """The gauge point and direction (the closing span's midpoint and direction) of the string loop."""
     loop = drive.loop
@@ -268,7 +276,8 @@ def _start(drive: BeltDrive, sol, xi: float, L0: float, n: int, ks: float, ls: f
     for j in range(N):
         P2[own == j, j] = Tm[own == j] * (1 + Tm[own == j]) / T0  # p2 R / T0 = T (1 + T) / T0
     m = xi * k
-    U = np.array([sol.speed_ratio[j] * (1 + sol.contacts[drive.driver].tension_in) - 1 for j in range(N)]) / T0
+    cd = sol.contacts[drive.driver]
+    U = np.array([sol.speed_ratio[j] * (1 + cd.tension_in + cd.friction_touchdown) - 1 for j in range(N)]) / T0
     A = np.zeros((n + 1, N))  # the accumulated torques by T0 R_j: from the guess's friction-free forces, 0
     w = np.concatenate([x / ls, y / ls, th, m / (xi * ks), T * np.cos(th) / T0, T * np.sin(th) / T0, U,
                         A.ravel(order="F"), P2.ravel(order="F")])
@@ -305,7 +314,11 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
     n : int, optional
         Intervals of the uniform mesh of the loop's unstretched length (``>= 100``).
     start : BendingDriveSolution, optional
-        ``solve_drive(drive, xi)``'s answer, if already at hand: it gives L0 and the start.
+        ``solve_drive(drive, xi)``'s answer, if already at hand: it gives L0 and the start. It may be
+        the answer for the same drive at other torques (or factor), for a drive that solve_drive
+        refuses: the homotopy then runs at the start's torques, and the torques are continued to the
+        drive's at its last eps and delta (``LOAD_STEPS`` steps, halved on a failure). L0 is the
+        start's, which with ``pretension`` is the drive's at every torque (the loop at zero torque).
 
     Returns
     -------
@@ -329,9 +342,10 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
         raise ValueError(f"xi must be a finite number > 0, got {xi!r}")
     if isinstance(n, bool) or not isinstance(n, int) or n < 100:
         raise ValueError(f"n must be an integer >= 100 (intervals of the loop), got {n!r}")
-    if start is not None and not (getattr(start, "drive", None) == drive and getattr(start, "xi", None) == xi):
-        raise ValueError("start must be solve_drive(drive, xi)'s answer for this drive and xi, got one for "
-                         f"{getattr(start, 'drive', start)!r} at xi = {getattr(start, 'xi', None)!r}")
+    if start is not None and not (isinstance(getattr(start, "drive", None), BeltDrive)
+                                  and _unloaded(start.drive) == _unloaded(drive) and getattr(start, "xi", None) == xi):
+        raise ValueError("start must be solve_drive's answer for this drive (its torques may differ) and xi, got one "
+                         f"for {getattr(start, 'drive', start)!r} at xi = {getattr(start, 'xi', None)!r}")
     sol = solve_drive(drive, xi=xi, limit=False) if start is None else start
     L0, N, d = float(sol.unstretched_length), len(drive.pulleys), drive.driver
     T0 = float(sol.tensions.mean())
@@ -343,21 +357,38 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
     lbx[w.size - n_gap:] = 0.0
     lbg = np.concatenate([np.zeros(n_eq), np.zeros(n_gap), np.full(n_gap, -np.inf)])
     Q = drive.factor * np.array([q.torque for q in drive.pulleys])
+    Q_start = sol.drive.factor * np.array([q.torque for q in sol.drive.pulleys])
 
-    def params(eps, delta):
+    def params(eps, delta, loads):
         p = [T0, xi, L0, eps, delta * T0, ks, ls, mid[0], mid[1], t[0], t[1], wind]
         for j, q in enumerate(drive.pulleys):
-            p += [q.R, q.mu, q.center[0], q.center[1], q.sigma, Q[j]]
+            p += [q.R, q.mu, q.center[0], q.center[1], q.sigma, loads[j]]
         return p
 
-    for eps, delta in DRIVE_HOMOTOPY:
+    def step(w, eps, delta, loads):
         ubg = np.concatenate([np.zeros(n_eq), np.full(n_gap, np.inf), np.full(n_gap, eps)])
-        res = solver(x0=w, p=params(eps, delta), lbx=lbx, lbg=lbg, ubg=ubg)
+        res = solver(x0=w, p=params(eps, delta, loads), lbx=lbx, lbg=lbg, ubg=ubg)
         status = solver.stats()["return_status"]
-        if status not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
+        return np.asarray(res["x"]).ravel(), status in ("Solve_Succeeded", "Solved_To_Acceptable_Level"), status
+
+    for eps, delta in DRIVE_HOMOTOPY:  # at the start's loads
+        w, ok, status = step(w, eps, delta, Q_start)
+        if not ok:
             raise ConvergenceError(f"whole drive: IPOPT returned {status} at eps = {eps:g}, delta = {delta:g} T0")
-        w = np.asarray(res["x"]).ravel()
-    vals = [np.asarray(v) for v in out(w, params(eps, delta))]
+    # A start at other loads: the loads continued from the start's to the drive's at the last eps and
+    # delta, LOAD_STEPS steps, each halved on a failure down to 1/64 of the way.
+    a, da = 0.0, 1.0 / LOAD_STEPS
+    while a < 1.0 and np.any(Q != Q_start):
+        b = min(1.0, a + da)
+        w1, ok, status = step(w, eps, delta, Q_start + b * (Q - Q_start))
+        if ok:
+            w, a = w1, b
+        elif da > 1 / 64:
+            da /= 2
+        else:
+            raise ConvergenceError(f"whole drive: IPOPT returned {status} continuing the loads from the start's, "
+                                   f"{a:.4g} of the way")
+    vals = [np.asarray(v) for v in out(w, params(eps, delta, Q))]
     x, y, th, m, nx, ny = (v.ravel() for v in vals[:6])
     p2, p1, slide, gap = vals[6:10]
     u, torques, comp = vals[10].ravel(), vals[11].ravel(), float(vals[12][0, 0])
