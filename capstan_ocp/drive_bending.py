@@ -29,7 +29,8 @@ lambda_c`` (B6); an idler (``Q = 0``) sticks with ``f = 0``. The torques (B7):
 ``Q_i = R_i (n1(c-) - n1a,i) + f_i (R_i - 1/2)``; each load's is given, the driver's balances
 them. The unstretched length (B8) is fixed: ``length=``, or with ``pretension`` the length of the
 bending loop whose spans carry ``pretension`` at zero torque (one more solve). The speeds (B9):
-``omega_i R_i = c (1 + n1a,i)``.
+``omega_i R_i = c (1 + n1a,i + f_b,i)``, the strain where the contact sticks: its adhesion arc's, or
+on the driver past its adhesion arc the arriving span's at touch-down (B14; ``f_b = 0`` before).
 
 An idler never slips: one frictionless arc, or a frictionless point where it is wrapped by less
 than the elastica's ``2 sqrt(xi / T) / R`` (B10). At a belt speed ``w`` the effective force
@@ -156,7 +157,10 @@ class BendingDriveSolution:
     driver_torque : float
         The motor's torque on the driver, EA H (``-contacts[driver].torque``).
     speed_ratio : tuple of float
-        ``omega_k R_k / (omega_d R_d) = (1 + n1a,k) / (1 + n1a,d)`` (B9).
+        ``omega_k R_k / (omega_d R_d) = (1 + n1a,k + f_b,k) / (1 + n1a,d + f_b,d)`` (B9, B14): each
+        pulley's surface speed is the belt's where it sticks, on its adhesion arc (``f_b = 0``), or
+        on the driver past its adhesion arc at the stick end of its touch-down, the arriving span's
+        strain ``n1a + f_b``.
     creep : tuple of float
         ``1 - speed_ratio``.
     shaft_loads : ndarray, shape (N, 2)
@@ -444,9 +448,10 @@ def bending_result(drive, xi, nlp, w, par, st, L0):
                                        float(v[f"ab{i}"]), float(v[f"ac{i}"]), actual(v[f"n1a{i}"]),
                                        actual(v[f"n1c{i}"]), float(v[f"lb{i}"]), float(lamc), float(v[f"fc{i}"]),
                                        float(v[f"Q{i}"]), bool(sticks), float(v[f"fb{i}"])))
-    n1a = np.array([c.tension_in for c in contacts])
-    speed = (1 + n1a) / (1 + n1a[d])
-    creep = (n1a[d] - n1a) / (1 + n1a[d])
+    # (B9), (B14): the strain where each contact sticks, n1a + f_b (the arriving span's past the adhesion arc).
+    n1s = np.array([actual(v[f"n1a{i}"] + v[f"fb{i}"]) for i in range(N)])
+    speed = (1 + n1s) / (1 + n1s[d])
+    creep = (n1s[d] - n1s) / (1 + n1s[d])
     forces = np.array([s.force for s in spans])
     shaft = forces - np.roll(forces, 1, axis=0)
     profile = {k: np.asarray(v[k]) for k in v

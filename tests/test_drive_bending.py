@@ -368,6 +368,31 @@ def test_gross_slip_is_located_directly_and_holds_just_below_it(ladder):
         solve_drive(two_pulley(torque=1.01 * bent.max_factor * q), xi=1 / 12, limit=False)
 
 
+def test_past_its_adhesion_arc_the_drivers_speed_is_the_arriving_spans_and_the_creep_creep_theorys(ladder):
+    """(B14), (B9): past its adhesion arc the driver sticks only at the entry of its touch-down (the
+    adhesion comes first, B3), where the strain is the arriving span's, ``n1a + f_b``; so its surface
+    speed is ``c (1 + n1a + f_b)``. Then the creep stays creep theory's (Euler-Grashof, at the same
+    factor) less the bending offset ``xi / 2 (1 / R_d^2 - 1 / R_k^2)`` that it has with an adhesion arc,
+    changed only by the first integral's ``f_b / (2 R_d)`` (``k(b-) = -1/R + f_b / (2 xi)``):
+    observed -1.219e-5 at half lambda*, -1.167e-5 at 0.99 lambda* (+5.2e-7, ``f_b / (2 R_d) = 5.23e-7``).
+    The strain just past touch-down, ``n1a``, the speed before, gave -6.44e-5 there, the creep falling
+    with the load."""
+    lam = ladder[0].max_factor
+    R = two_pulley().pulleys[0].R
+    off = []
+    for f in (0.5, 0.99):
+        drive = replace(two_pulley(), factor=f * lam)
+        sol = solve_drive(drive, xi=1 / 12, limit=False)
+        off.append((sol.creep[1] - co.string_drive(drive).creep[1], sol.contacts[0]))
+    (half, d_half), (top, d_top) = off
+    assert d_half.adhesion > 0 and abs(d_half.friction_touchdown) < 1e-15  # before: an adhesion arc, no friction
+    assert d_top.adhesion == 0 and d_top.friction_touchdown > 0   # past it
+    assert abs(top - half) < 0.1 * abs(half)
+    assert top - half == pytest.approx(d_top.friction_touchdown / (2 * R), rel=0.1)
+    assert sol.speed_ratio[1] == pytest.approx((1 + sol.contacts[1].tension_in)
+                                               / (1 + d_top.tension_in + d_top.friction_touchdown), abs=1e-15)
+
+
 def load_first(torque=1e-2):
     """The two pulleys swapped in size: the load (the smaller) slips first."""
     return co.BeltDrive([co.Pulley((0.0, 0.0), 200.0, 0.3), co.Pulley((400.0, 0.0), 100.0, 0.3, torque=torque)],
