@@ -46,6 +46,9 @@ The unstretched length L0 is :attr:`BendingDriveSolution.unstretched_length` of
 :func:`capstan_ocp.solve_drive`'s answer, which also gives the start: its span tensions,
 speeds and slip arcs laid on the string loop's geometry (every wrap an arc of the contact
 circle, the tension constant on the adhesion arc and geometric across the slip arc at its end).
+The start may be solve_drive's answer for the drive at other torques (for a drive solve_drive
+refuses, tests/test_whole_drive_point.py): the loads are then continued to the drive's at the
+homotopy's last eps and delta.
 
 **Accuracy** (the two-pulley drive of tests/test_drive_bending.py, h = 2, 1, 0.5 thicknesses, delta =
 1e-3 T0): the span tensions agree with solve_drive's to second order (2.3e-5, 5.3e-6, 1.3e-6 EA of

@@ -12,8 +12,9 @@ force ``h p2 = 1.921e-4`` EA and a friction ``h p1 = -7.48e-6``, 13% of its limi
 belt's sliding there is 1.3e-7, inside the friction law's sticking band (delta = 1e-6); the torque is
 held. The same drive at zero torque on pulley 2 has ``h p1 = -4.11e-6`` (the discrete point's normal
 force is not quite radial), so the torque's own friction is 3.37e-6, ``Q / (R - 1/2) = 3.33e-6`` to 1%.
-At 1.5e-3 EA H the point still holds (94% of its limit); creep theory's capstan on the same string wrap
-holds 1.61e-3. The refusal is therefore not confirmed: the first test states the refusal's claim and
+At 1.5e-3 EA H the point still holds (94% of its limit); continued to 1.7e-3 it holds 1.594e-3 and finds
+no equilibrium at 1.621e-3; creep theory's capstan on the same string wrap holds 1.61e-3 (docs/drives.md,
+B10, "Checked without a contact structure"; those runs are too slow for the tests). The refusal is therefore not confirmed: the first test states the refusal's claim and
 is an expected failure, the second what whole_drive finds.
 """
 import numpy as np
