@@ -14,7 +14,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING
 
-__version__ = "0.11.0"
+__version__ = "0.12.0"
 
 #: Where each public name lives. The submodules are imported on first use of a name (PEP 562),
 #: so that ``import capstan_ocp`` and a command of the CLI load only what they use: a solve
@@ -38,12 +38,11 @@ _LAZY = {
     "profile": ("Profile",),
     "regime_solve": ("solve_regime",),
     "regimes": ("REGIMES", "Arc", "Arm", "Contact", "Regime"),
-    "route_results": ("RouteContact", "RouteSolution"),
+    "solution": ("RouteContact", "RouteSolution", "Solution"),
     "route_solver": ("route_transition", "solve_route"),
     "route_sweeps": ("route_transitions", "sweep_route"),
     "routes": ("Pulley", "Route", "RouteScene", "default_length", "string_route"),
     "scene": ("Scene",),
-    "solution": ("Solution",),
     "solver": ("solve", "transition_force"),
     "stability": ("StabilityReport", "stability_of"),
     "sweep_results": ("SweepResult",),
@@ -87,12 +86,11 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .profile import Profile
     from .regime_solve import solve_regime
     from .regimes import REGIMES, Arc, Arm, Contact, Regime
-    from .route_results import RouteContact, RouteSolution
+    from .solution import RouteContact, RouteSolution, Solution
     from .route_solver import route_transition, solve_route
     from .route_sweeps import route_transitions, sweep_route
     from .routes import Pulley, Route, RouteScene, default_length, string_route
     from .scene import Scene
-    from .solution import Solution
     from .solver import solve, transition_force
     from .stability import StabilityReport, stability_of
     from .sweep_results import SweepResult

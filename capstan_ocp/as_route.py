@@ -1,28 +1,30 @@
-"""A cylinder's solution as the one-pulley route's: the same equilibrium under the route's names.
+"""A cylinder's own solution (:class:`capstan_ocp.cylinder_solution.CylinderSolution`) as the
+one-pulley route's: the same equilibrium under the route's names, in the one result type.
 
-:func:`as_route_solution` turns a :class:`capstan_ocp.Solution` into the
-:class:`capstan_ocp.RouteSolution` of ``Route.single(d, mu, phi)`` without a solve, so that either
-serves as the other's warm start (``solve_route(..., guess=co.solve(...))``, ``co.solve(...,
-guess=...)``). The inverse, the route's answer carried to the cylinder's parameters, is
-:func:`capstan_ocp.cylinder_as_route.by_the_route_driver`'s.
+:func:`as_route_solution` turns a CylinderSolution (the static half rod's NLP answer, a
+:func:`capstan_ocp.solve_regime` answer, or one that release 0.11 wrote to JSON) into the
+:class:`capstan_ocp.Solution` of ``Route.single(d, mu, phi)`` without a solve, so that it serves
+as a warm start; :func:`read_solution` reads a JSON file of either release into the one type.
 """
 from __future__ import annotations
+
+import json
+import os
 
 from .assembler import route_problem
 from .half_rod import whole_rod
 from .regimes import route_regime
 from .route_paths import route_params
-from .route_results import RouteSolution, route_solution
+from .solution import Solution, route_solution
 from .routes import Route
-from .solution import Solution
+from .cylinder_solution import SERIAL_FORMAT, CylinderSolution
 
-__all__ = ["as_route_solution"]
+__all__ = ["as_route_solution", "read_solution"]
 
 
-def as_route_solution(sol: Solution) -> RouteSolution:
+def as_route_solution(sol: CylinderSolution) -> Solution:
     """A sliding cylinder's solution as the one-pulley route's: the same unknowns renamed, on the
-    route's NLP (its parameters the pulley and the pull vectors), the inverse of the carry in
-    :func:`capstan_ocp.cylinder_as_route.by_the_route_driver`.
+    route's NLP (its parameters the pulley and the pull vectors).
 
     The discrete equations are the same, so the values are the route's solution too; it is not
     solved again (a warm start checks its residual before any step).
@@ -44,3 +46,36 @@ def as_route_solution(sol: Solution) -> RouteSolution:
     w = prob.unknowns.pack({renamed(k): v for k, v in sol.values.items()}, prob.scale_vector(params))
     return route_solution(route, prob, w, params, sol.sigma, sol.widths, prob.evaluate(w, params), dict(sol.stats),
                           sol.xi, sol.ell, sol.extensible, sol.cut)
+
+
+def read_solution(source):
+    """A solution's JSON (a path, JSON text or its dict) in the one result type, :class:`capstan_ocp.Solution`,
+    whichever release wrote it: a route's or this release's (``capstan_ocp.RouteSolution/1``, as
+    :meth:`capstan_ocp.Solution.from_json` reads it), or a cylinder's of release 0.11 and earlier
+    (``capstan_ocp.Solution/1``), turned into the one-pulley route's answer with no solve
+    (:func:`as_route_solution`; its alternatives likewise).
+
+    Raises
+    ------
+    ValueError
+        If ``source`` is neither.
+    """
+    data = source if isinstance(source, dict) else json.loads(_text(source))
+    if data.get("format") != SERIAL_FORMAT:
+        return Solution.from_dict(data)
+    old = CylinderSolution.from_dict(data)
+    sol = as_route_solution(old)
+    sol.error = None if old.error is None else dict(old.error)
+    sol.alternatives = tuple(read_solution(a) for a in data["alternatives"])
+    return sol
+
+
+def _text(source) -> str:
+    """JSON text, or the text of the file ``source`` names."""
+    text = str(source)
+    if not text.lstrip().startswith("{"):
+        if not os.path.exists(text):
+            raise ValueError(f"source: no such file {text!r}, and not JSON text")
+        with open(text) as fh:
+            text = fh.read()
+    return text

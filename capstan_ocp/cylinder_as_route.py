@@ -1,11 +1,12 @@
-"""The cylinder's scene solved as a one-pulley route, and the route's answer carried to the cylinder.
+"""The cylinder's scene solved as a one-pulley route: its load (:func:`by_the_route_driver`) and its
+transition load (:func:`route_transition_of`).
 
-:func:`capstan_ocp.solve` solves every scene as a one-pulley route (:func:`capstan_ocp.solve_route`,
-:func:`by_the_route_driver`): the route's selection picks the regime (or solves the forced one),
-on the half rod for a static scene; its error estimate and ``tol`` ladder are the answer's; and
-its answer is carried to the cylinder's parameters by Newton's method on the same discrete
-equations, which takes no iteration (:func:`from_route`; a half rod's answer is the cylinder's
-own already). Since 0.10 the cylinder has no selection of its own.
+:func:`capstan_ocp.solve` solves every scene as the one-pulley route ``Route.single(d, mu, phi)``
+(:func:`capstan_ocp.solve_route`): the route's selection picks the regime (or solves the forced
+one), on the half rod for a static scene; its error estimate and ``tol`` ladder are the answer's,
+and its answer is the route's :class:`capstan_ocp.Solution` itself, the one result type of every
+scene (since release 0.12; releases 0.10 and 0.11 carried it to the cylinder's own NLP by a
+Newton step). Since 0.10 the cylinder has no selection of its own.
 """
 from __future__ import annotations
 
@@ -13,27 +14,20 @@ import time
 import warnings
 from functools import lru_cache
 
-import numpy as np
-
-from .assembler import NEWTON_OPTIONS, problem
 from .errors import (CapstanError, ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning,
                      UntouchedPulleyWarning)
 from .as_route import as_route_solution
-from .half_rod import HalfRodSolution
 from .mesh import Mesh
-from .regime_solve import finish_solution, nlp_scalars
-from .regimes import regime_for
 from .route_paths import path_of
 from .route_regime_solve import chosen_solvers, error_estimate, solve_route_regime
-from .route_results import RouteSolution
+from .solution import Solution
 from .route_starts import at_transition, estimated_transitions
 from . import route_solver  # (route_solver.solve_route looked up at the call: a test's patch of it holds here too)
 from .routes import Route
 from .scene import Scene
-from .solution import Solution
+from .cylinder_solution import CylinderSolution
 
-__all__ = ["by_the_route_driver", "from_route", "route_transition_of", "transition_by_the_route",
-           "arc_below_transition", "as_route_solution", "LADDER_START"]  # (as_route_solution: as_route's)
+__all__ = ["by_the_route_driver", "route_transition_of", "arc_below_transition", "as_route_solution", "LADDER_START"]  # (as_route_solution: as_route's)
 
 
 #: The first mesh of ``solve(..., tol=...)``'s ladder (the route's, :func:`capstan_ocp.route_ladder.to_tolerance`):
@@ -42,16 +36,16 @@ LADDER_START = Mesh(4, 8)
 
 
 def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None, method: str,
-                        alternatives: bool = True, contact: str | None = None, guess: Solution | None = None,
+                        alternatives: bool = True, contact: str | None = None, guess: CylinderSolution | None = None,
                         sign_conditions: str = "margins") -> tuple:
     """The scene solved as a one-pulley route (:func:`capstan_ocp.solve_route`): ``(solution, None)``,
     or ``(None, the route solver's exception)``.
 
     The route's selection (the string route's active set, the branches from the transition
-    load) picks the regime, or ``contact`` forces it; a ``guess`` (the cylinder's solution) is
-    the route's warm start (:func:`as_route_solution`). The answer is carried to the cylinder's
-    parameters (tilts) by Newton's method on the same discrete equations, which takes no
-    iteration (:func:`from_route`). The error estimate and the ``tol`` ladder are the route's
+    load) picks the regime, or ``contact`` forces it; a ``guess`` is the route's warm start (a
+    cylinder's half-rod solution of release 0.11, :func:`as_route_solution`). The answer is the
+    route's solution, with the solve's times and the cold start in ``stats``. The error estimate
+    and the ``tol`` ladder are the route's
     (:func:`capstan_ocp.route_regime_solve.error_estimate`, :func:`capstan_ocp.route_ladder.to_tolerance`,
     the ladder from 4 + 8 intervals as the cylinder's always was): a cold solve's two rungs (IPOPT
     on the coarsened mesh, Newton on ``mesh``, each graded from the path it starts from) are its
@@ -62,35 +56,21 @@ def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None
         # solve words its own warnings (capstan_ocp.solver._warned)
         warnings.simplefilter("ignore", (MultipleEquilibriaWarning, StrainWarning, UntouchedPulleyWarning))
         try:
-            warm = guess if guess is None or isinstance(guess, RouteSolution) else as_route_solution(guess)
+            warm = guess if guess is None or isinstance(guess, Solution) else as_route_solution(guess)
             first = mesh if tol is None else Mesh(LADDER_START.arm, LADDER_START.arc, mesh.degree)
             found = route_solver.solve_route(scene.f0, Route.single(scene.d, scene.mu, scene.phi), scene.xi,
                                              scene.ell, extensible=scene.extensible, mesh=first, error=error,
                                              tol=tol, method=method, stability=False, alternatives=alternatives,
                                              contact=contact, guess=warm, sign_conditions=sign_conditions)
-            sol = from_route(found, scene)
-            others = [from_route(a, scene) for a in found.alternatives]
-            for a, route_alt in zip(others, found.alternatives):  # how each was found, and its error estimate
-                if "start" in route_alt.stats:
-                    a.stats["start"] = route_alt.stats["start"]
-                a.error = None if route_alt.error is None else dict(route_alt.error)
+            sol = found
         except CapstanError as exc:
-            # The inadmissible solutions the route reached (a forced regime's, or its starts' at the
-            # load), as the cylinder's, for the refusal's words (capstan_ocp.refusals).
-            refused = getattr(exc, "refused", None)
-            if refused is not None:
-                exc.refused = from_route(refused, scene)
-            exc.refused_all = tuple(from_route(r, scene) for r in getattr(exc, "refused_all", ()))
             return None, exc
     solve_time = time.perf_counter() - t0
     if not sol.admissible:
         return None, NoEquilibriumError(f"its answer violates {', '.join(sol.violations())} here")
-    sol.alternatives = tuple(a for a in others if a.admissible)
+    sol.alternatives = tuple(a for a in sol.alternatives if a.admissible)
     start = found.stats.get("start", "string route")
-    keep = ("status", "iterations", "residual", "method", "polished", "cold_status", "cold_iterations", "cold_mesh",
-            "rounds", "steps", "start", "ladder", "ladder_time", "error_method", "error_time", "sign_conditions", "refused")
-    sol.stats.update({k: found.stats[k] for k in keep if k in found.stats}, solve_time=solve_time,
-                     wall_time=time.perf_counter() - t0)
+    sol.stats.update(solve_time=solve_time, wall_time=time.perf_counter() - t0)
     cold_mesh = sol.stats.pop("cold_mesh", None)
     if found.stats.get("start") == "the guess" or (guess is not None and found.stats.get("rod") == "half"
                                                    and contact is None):
@@ -105,63 +85,9 @@ def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None
     # The error estimate is the route's (route_regime_solve.error_estimate, route_ladder.to_tolerance):
     # the same keys and formulas as the cylinder's, the pair of a cold solve's two rungs (no solve of
     # its own), a solve on a nested mesh after a warm one, or the last two meshes of the ladder.
-    sol.error = None if found.error is None else dict(found.error)
     if found.coarse is not None and tol is None and error:
         sol.stats.update(error_time=0.0, error_method=f"compared with {found.coarse.mesh} (the cold start's rung)")
     return sol, None
-
-
-def from_route(found, scene: Scene) -> Solution:
-    """A one-pulley route's solution as the cylinder's: the same unknowns renamed, and Newton's
-    method on the cylinder's NLP (its parameters the tilts, not pull vectors) from them.
-
-    A route's transition solution (f0 unknown, pulley 0's curvature bound active,
-    :func:`capstan_ocp.route_transition`) is carried to the cylinder's transition problem (its
-    ``free_f0`` form), on the whole rod, that of the sliding regime, also on a static scene (the
-    transition problem is not solved on the half rod: with ``mu = 0`` the sliding regime's
-    equations are the whole static rod's).
-
-    The discrete equations are the same, so the route's answer already has the cylinder's
-    residual ``max |G| <= abstol``: the test that Newton makes before its first step. It is made
-    here on the output function alone, and the Newton solver (a Jacobian and its factorisation)
-    is built only if it fails.
-
-    A static scene's answer is the route's half rod (:class:`capstan_ocp.half_rod.HalfRodSolution`),
-    whose ``half`` is the cylinder's own solution already: it is returned as it is.
-
-    Raises
-    ------
-    ConvergenceError
-        If Newton does not converge (it takes no iteration: the discrete equations are the same).
-    """
-    if isinstance(found, HalfRodSolution):
-        return found.half
-    free = any(j.transition for j in found.nlp_regime.joints)
-    regime = regime_for(found.kinds[0], scene.static and not free)
-    prob = problem(regime.name, found.mesh, free, scene.extensible)
-    # The two regimes are generated alike (route_regime): their phases and joints match in order.
-    mine = found.nlp_regime
-    names = {a.name: b.name for a, b in zip(mine.phases + mine.joints, regime.phases + regime.joints)}
-
-    def renamed(key):
-        head, dot, tail = key.partition(".")
-        return names.get(head, head) + dot + tail
-
-    tilts = (scene.tilt, scene.tilt)
-    params = prob.parameters(nlp_scalars(scene, tilts, found.cut), found.widths)
-    w0 = prob.unknowns.pack({renamed(k): v for k, v in found.values.items()}, prob.scale_vector(params))
-
-    values = prob.evaluate(w0, params)
-    resid = float(values["residual"][0])
-    if resid <= NEWTON_OPTIONS["abstol"] and np.all(np.isfinite(w0)):
-        # Newton's own first test (max |G| <= abstol) stops here with w0 unchanged: its
-        # solver need not be built (half the build of this problem, bench/first_solve.md).
-        stats = {"status": "converged_abstol", "iterations": 0, "residual": resid, "method": "newton"}
-        # (the same rod: the route's self-contact margin is the cylinder's, not measured twice)
-        return finish_solution(prob, scene, w0, params, found.sigma, found.widths, stats, tilts, values,
-                               found.margins.get("self_contact"))
-    w, stats, values = prob.solve(params, w0, "newton")
-    return finish_solution(prob, scene, w, params, found.sigma, found.widths, stats, tilts, values)
 
 
 #: The loads the transition problem is started from, as shares of the long-arm static estimate
@@ -177,7 +103,7 @@ POINT_STARTS = (0.25, 0.1)
 
 
 @lru_cache(maxsize=256)
-def route_transition_of(key: tuple, mesh: Mesh, method: str) -> RouteSolution:
+def route_transition_of(key: tuple, mesh: Mesh, method: str) -> Solution:
     """The transition solution of pulley 0 of the one-pulley route of the scene ``key``
     (:attr:`Scene.key`), solved once per scene, mesh and method and kept.
 
@@ -238,29 +164,7 @@ def route_transition_of(key: tuple, mesh: Mesh, method: str) -> RouteSolution:
     return at
 
 
-@lru_cache(maxsize=256)
-def transition_by_the_route(key: tuple, mesh: Mesh, method: str) -> Solution:
-    """The transition solution of the scene ``key`` (:attr:`Scene.key`) as the cylinder's: the
-    route's (:func:`route_transition_of`) carried to the cylinder's transition problem by
-    :func:`from_route` (no iteration), with the route's solve's stats and error estimate; kept
-    per scene, mesh and method. The result may be inadmissible: the caller judges its margins.
-
-    Raises
-    ------
-    ConvergenceError
-        As :func:`route_transition_of`.
-    """
-    at = route_transition_of(key, mesh, method)
-    d, mu, xi, ell, phi, extensible = key
-    sol = from_route(at, Scene(at.f0, d, mu, xi, ell, phi, extensible))
-    keep = ("status", "iterations", "residual", "method", "polished", "cold_status", "cold_iterations",
-            "error_method", "error_time")
-    sol.stats.update({k: at.stats[k] for k in keep if k in at.stats})
-    sol.error = dict(at.error)
-    return sol
-
-
-def arc_below_transition(key: tuple, mesh: Mesh) -> RouteSolution:
+def arc_below_transition(key: tuple, mesh: Mesh) -> Solution:
     """The arc regime of the scene ``key``'s one-pulley route at ``f0* (1 - 1e-3)``, solved from the
     transition solution's path (:func:`route_transition_of` on ``mesh``; the arc of zero length
     there), whatever its margins: its wrap says which way the arc branch through f0* runs.

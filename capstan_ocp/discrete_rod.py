@@ -1,7 +1,7 @@
 """An equilibrium as the discrete rod of the stability test (docs/stability.md, "The discretisation").
 
 :func:`rod_of` reads what the test needs off a solution's profile, the cylinder's
-(:class:`capstan_ocp.Solution`) or a route's (:class:`capstan_ocp.RouteSolution`);
+(:class:`capstan_ocp.Solution`) or a route's (:class:`capstan_ocp.Solution`);
 :func:`discrete_problem` samples it on a grid of material arclength (each contact's ends added as
 nodes) and gives the angles, the dead loads and couples (with friction, the equilibrium's friction
 forces held dead), the contact constraints with their multipliers (the normal forces, the jump of
@@ -94,11 +94,12 @@ def _straight(sol, s) -> tuple:
 
 
 def on_a_route(sol) -> bool:
-    """Whether ``sol`` is a route's answer (:class:`capstan_ocp.RouteSolution`, read through its
-    ``route``, ``contacts`` and the route's string) rather than the cylinder's
-    (:class:`capstan_ocp.Solution`, read through its ``scene``): the one result interface, tested
-    by what the result carries, so that this module sits below both result types."""
-    return not hasattr(sol, "scene")
+    """Whether ``sol`` is the one result type (:class:`capstan_ocp.Solution`, read through its
+    ``route``, ``contacts`` and the route's string) rather than the cylinder's own NLP result
+    (:class:`capstan_ocp.cylinder_solution.CylinderSolution`, read through its ``scene`` and
+    ``problem_key``, the key of its NLP, which only it carries): tested by what the result
+    carries, so that this module sits below both result types."""
+    return not hasattr(sol, "problem_key")
 
 
 def rod_of(sol) -> _Rod:

@@ -151,7 +151,7 @@ class UntouchedPulleyWarning(UserWarning):
     intermediate pulley it cannot clear on its declared side (:func:`capstan_ocp.route_paths.string_kinds`);
     an answer with no contact there is an equilibrium of another geometry (a stiff rod over a
     high idler, a pulley on the wrong side, pull directions that lift the rod off an end pulley).
-    Its ``classic`` is then the law of the contacts it has (:attr:`capstan_ocp.RouteSolution.classic`).
+    Its ``classic`` is then the law of the contacts it has (:attr:`capstan_ocp.Solution.classic`).
     """
 
 

@@ -41,7 +41,7 @@ taken as converged only at the floors of :data:`FLOORS` (:func:`_at_the_floor`).
 The standard error is Gauss-Newton's, ``var(mu) = s^2 / (J^T J)`` with
 ``s^2 = sum r_i^2 / (n - p)`` for p fitted parameters and ``J_i = d r_i / d mu``
 from the implicit function theorem on each load's converged system
-(:meth:`capstan_ocp.RouteSolution.sensitivities`).
+(:meth:`capstan_ocp.Solution.sensitivities`).
 
 The classic estimate ``ln(fl/f0) / phi`` of an ideal filament is reported
 per load; it is biased wherever bending matters (below and near f0*).
@@ -58,18 +58,16 @@ import warnings
 import casadi as ca
 import numpy as np
 
-from .as_route import as_route_solution
 from .assembler import route_problem, serialized
 from .errors import CapstanError, ConvergenceError
 from .fit_result import FitError, FitResult, plot_fit
 from .mesh import Mesh
-from .cylinder_as_route import transition_by_the_route
+from .cylinder_as_route import route_transition_of
 from .regime_solve import DEFAULT_MESH
 from .route_regime_solve import solve_route_regime
-from .route_results import RouteSolution, margin_pulley, route_solution
+from .solution import Solution, margin_pulley, route_solution
 from .routes import Route
 from .scene import Scene
-from .solution import Solution
 from .solver import solve
 from .sweeps import sweep
 
@@ -101,7 +99,7 @@ def _route(scene: Scene) -> Route:
     return Route.single(scene.d, scene.mu, scene.phi)
 
 
-def _warm(scene: Scene, kind: str, sol: RouteSolution, mesh: Mesh) -> RouteSolution:
+def _warm(scene: Scene, kind: str, sol: Solution, mesh: Mesh) -> Solution:
     """One load's regime at the scene, warm from ``sol``: Newton's method, IPOPT where it fails
     (:func:`capstan_ocp.route_regime_solve.solve_route_regime`)."""
     args = (_route(scene), (kind,), scene.f0, scene.xi, scene.ell, mesh, scene.extensible)
@@ -110,11 +108,6 @@ def _warm(scene: Scene, kind: str, sol: RouteSolution, mesh: Mesh) -> RouteSolut
     except ConvergenceError:
         return solve_route_regime(*args, warm=sol, method="ipopt")
 
-
-def _as_route(sol: Solution | RouteSolution | None) -> RouteSolution | None:
-    """A load's equilibrium on the one-pulley route's NLP (:func:`capstan_ocp.as_route.as_route_solution`,
-    no solve)."""
-    return as_route_solution(sol) if isinstance(sol, Solution) else sol
 
 def _check_data(f0, fl):
     f0 = np.atleast_1d(np.asarray(f0, dtype=float))
@@ -136,7 +129,7 @@ def _check_data(f0, fl):
 
 def _regimes(f0: np.ndarray, scene: Scene, mesh: Mesh) -> tuple[list, float]:
     """Each load's regime from the transition force of the scene (point at or below f0*)."""
-    star = transition_by_the_route(scene.key, mesh, "auto").f0  # transition_force's f0*
+    star = route_transition_of(scene.key, mesh, "auto").f0  # transition_force's f0*
     return ["point" if f <= star else "arc" for f in f0], star
 
 
@@ -148,7 +141,7 @@ def _quietly(fn, *args, **kwargs):
         return fn(*args, **kwargs)
 
 
-def _selected(scene: Scene, mesh: Mesh, contact: str | None = None) -> tuple[RouteSolution | None, str]:
+def _selected(scene: Scene, mesh: Mesh, contact: str | None = None) -> tuple[Solution | None, str]:
     """The admissible equilibrium :func:`capstan_ocp.solve` selects at one load (in ``contact`` if
     given), on the one-pulley route's NLP, or None and the reason it gave."""
     try:
@@ -157,7 +150,6 @@ def _selected(scene: Scene, mesh: Mesh, contact: str | None = None) -> tuple[Rou
     except CapstanError as exc:  # its first clause: the solver's detail after it is the solve's own business
         why = str(exc).splitlines()[0].split("; ")[0]
         return None, why if len(why) <= 240 else why[:237] + "..."
-    sol = _as_route(sol)
     return (sol, "") if sol.admissible and sol.w is not None else (None, "no admissible equilibrium")
 
 
@@ -172,7 +164,7 @@ def _start_loads(f0: np.ndarray, scene: Scene, mesh: Mesh) -> tuple[list, list]:
                     mesh=mesh, error=False)
     sols, reasons = [], []
     for f, s in zip(f0, base):
-        s = _as_route(s) if s is not None and s.admissible and s.w is not None else None
+        s = s if s is not None and s.admissible and s.w is not None else None
         if s is not None:
             sols.append(s)
             reasons.append("")
@@ -211,7 +203,7 @@ def _start(f0: np.ndarray, scene: Scene, mesh: Mesh, n_par: int, given: bool) ->
 APPROACH_STEPS, APPROACH_FACTOR = 8, 2.0
 
 
-def _moved(scene: Scene, sol: RouteSolution, mesh: Mesh) -> RouteSolution | None:
+def _moved(scene: Scene, sol: Solution, mesh: Mesh) -> Solution | None:
     """One load's equilibrium at a nearby mu: warm in its regime, else (its regime's bound crossed)
     the model's own selection; None if neither gives an admissible one."""
     try:
@@ -263,7 +255,7 @@ def _approach(f0: np.ndarray, fl: np.ndarray, scene: Scene, guesses: list, mesh:
     return scene, [sols.get(i) for i in range(len(f0))]
 
 
-def _load_at(scene: Scene, kind: str, guess: RouteSolution | None, mesh: Mesh) -> tuple[RouteSolution | None, str]:
+def _load_at(scene: Scene, kind: str, guess: Solution | None, mesh: Mesh) -> tuple[Solution | None, str]:
     """One load's admissible equilibrium in regime ``kind`` at the scene's mu, warm from ``guess`` if it
     is of that regime, else by the model's own selection (``kind`` first, then any regime)."""
     if guess is not None and guess.regime == kind:

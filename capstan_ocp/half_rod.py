@@ -21,7 +21,7 @@ generated: only the lone pulley's half regimes exist.
 
 :func:`half_frame` tests a route; :func:`whole_rod` carries a half rod's answer (the cylinder's
 :class:`capstan_ocp.Solution` of the static scene) onto the route as a
-:class:`HalfRodSolution`, the :class:`capstan_ocp.RouteSolution` of the whole rod. Its solve is
+:class:`HalfRodSolution`, the :class:`capstan_ocp.Solution` of the whole rod. Its solve is
 :mod:`capstan_ocp.half_rod_solve`'s.
 """
 from __future__ import annotations
@@ -35,10 +35,11 @@ from .profile import Profile
 from .regimes import route_regime
 from .result_json import serial_stats, stats_of
 from .route_paths import lone_pulley_frame
-from .route_results import ROUTE_FORMAT, RouteSolution
+from .solution import ROUTE_FORMAT, Solution
 from .routes import Pulley, Route
 from .scene import Scene
-from .solution import RouteContact, Solution
+from .cylinder_solution import CylinderSolution
+from .solution import RouteContact
 
 __all__ = ["half_frame", "half_scene", "whole_rod", "HalfRodSolution", "HALF_ROD"]
 
@@ -109,7 +110,7 @@ def _mirrored_arm(v: dict, name: str):
             float(v[f"{name}.nx"][0]), -float(v[f"{name}.ny"][0]))
 
 
-def _whole_values(half: Solution, frame: _Frame, kind: str) -> tuple[dict, list, list]:
+def _whole_values(half: CylinderSolution, frame: _Frame, kind: str) -> tuple[dict, list, list]:
     """The whole rod's values, node coordinates and widths in the route's regime and frame.
 
     What :func:`capstan_ocp.route_paths.path_of`, the route's plot and summary read: the loaded
@@ -150,7 +151,7 @@ def _whole_values(half: Solution, frame: _Frame, kind: str) -> tuple[dict, list,
             [w0, np.concatenate([0.5 * wa, 0.5 * wa[::-1]]), w0[::-1]])
 
 
-def _whole_margins(half: Solution, kind: str) -> dict:
+def _whole_margins(half: CylinderSolution, kind: str) -> dict:
     """The whole rod's margins under the route's names: each half's margin is its image's too.
 
     ``lambda_a0 = 2 cos b`` (the point's force ``2 f0 cos b`` over f0), ``curvature_c0`` the
@@ -169,9 +170,10 @@ def _whole_margins(half: Solution, kind: str) -> dict:
     return out
 
 
-def whole_rod(route: Route, half: Solution, stats: dict | None = None) -> "HalfRodSolution":
-    """A half rod's answer (the cylinder's static :class:`capstan_ocp.Solution`) as the route's
-    whole rod: a :class:`HalfRodSolution`.
+def whole_rod(route: Route, half: CylinderSolution, stats: dict | None = None) -> "HalfRodSolution":
+    """A half rod's answer (the cylinder's static
+    :class:`~capstan_ocp.cylinder_solution.CylinderSolution`) as the route's whole rod: a
+    :class:`HalfRodSolution`.
 
     Its contact has the half's arclengths (``s_c = ell - s_b``), the whole wrap, the half's
     concentrated force at touch-down also at lift-off (``lambda_c0 = lambda_b0``; a point's
@@ -194,15 +196,16 @@ def whole_rod(route: Route, half: Solution, stats: dict | None = None) -> "HalfR
                                {"b0": half.lambdas["b"], "c0": half.lambdas["c"]}, mine)
     sc = half.scene
     return HalfRodSolution(route, half.f0, half.fl, sc.xi, sc.ell, sc.extensible, (contact,), margins,
-                           dict(stats or {}, rod=HALF_ROD), regime, half.stats["mesh"], None, None, sigma, widths,
+                           {**{k: half.stats[k] for k in ("mesh", "unknowns", "build_time") if k in half.stats},
+                            **(stats or {}), "rod": HALF_ROD}, regime, half.stats["mesh"], None, None, sigma, widths,
                            values, cut=half.cut, half=half, frame=(phi, rho))
 
 
 @dataclass(repr=False)
-class HalfRodSolution(RouteSolution):
-    """The :class:`capstan_ocp.RouteSolution` of a route solved on its half rod (:func:`whole_rod`).
+class HalfRodSolution(Solution):
+    """The :class:`capstan_ocp.Solution` of a route solved on its half rod (:func:`whole_rod`).
 
-    Everything a RouteSolution offers describes the whole rod: the contact, the margins, the
+    Everything a Solution offers describes the whole rod: the contact, the margins, the
     profile (the half's mirrored, :meth:`capstan_ocp.solution.Profile.mirrored`, and moved onto
     the route), the centre line and plot, the stability test, the sensitivities, to_json and
     from_json. ``w`` and ``params`` are None (there is no NLP of the whole rod): the half's are
@@ -211,16 +214,16 @@ class HalfRodSolution(RouteSolution):
 
     Attributes
     ----------
-    half : Solution
+    half : CylinderSolution
         The cylinder's static half rod that was solved (its scene in the cylinder's frame).
     frame : (phi, rho)
         The cylinder's frame of the route (:func:`half_frame`).
     """
 
-    half: Solution | None = None
+    half: CylinderSolution | None = None
     frame: tuple = (math.pi, 0.0)
 
-    #: What :meth:`capstan_ocp.RouteSolution.from_dict` reads as this type: ``data["rod"]``.
+    #: What :meth:`capstan_ocp.Solution.from_dict` reads as this type: ``data["rod"]``.
     ROD = HALF_ROD
 
     @property
@@ -281,8 +284,8 @@ class HalfRodSolution(RouteSolution):
                              f"rod {data.get('rod')!r}; expected {ROUTE_FORMAT!r}, {HALF_ROD!r})")
         r = data["route"]
         route = Route(tuple(Pulley(tuple(q["center"]), q["d"], q["mu"], q["side"]) for q in r["pulleys"]),
-                      tuple(r["pull0"]), tuple(r["pullL"]))
-        sol = whole_rod(route, Solution.from_dict(data["half"]), stats_of(data["stats"]))
+                      tuple(r["pull0"]), tuple(r["pullL"]), r.get("phi"))
+        sol = whole_rod(route, CylinderSolution.from_dict(data["half"]), stats_of(data["stats"]))
         sol.error = data["error"]
-        sol.alternatives = tuple(RouteSolution.from_dict(a) for a in data["alternatives"])
+        sol.alternatives = tuple(Solution.from_dict(a) for a in data["alternatives"])
         return sol

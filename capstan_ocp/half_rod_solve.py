@@ -20,7 +20,7 @@ route driver's, on half the unknowns:
   fails), the pair of the error estimate;
 - a warm start from a half rod's answer: Newton's method first, IPOPT where it fails;
 - the error estimate (:func:`_estimate`): the regime again on the coarsened (or refined) mesh,
-  :func:`capstan_ocp.route_results.error_between` of the two, in the route's one loop
+  :func:`capstan_ocp.solution.error_between` of the two, in the route's one loop
   (:func:`capstan_ocp.route_regime_solve.nested_error`);
 - the ladder: the route's (:func:`capstan_ocp.route_ladder.to_tolerance`), every interval split in
   two up to :data:`capstan_ocp.route_ladder.LADDER_LEVELS` times until two successive meshes agree
@@ -44,16 +44,16 @@ from .mesh import Mesh
 from .regime_solve import solve_regime
 from .route_ladder import to_tolerance
 from .route_regime_solve import nested_error, nlp_form
-from .route_results import RouteSolution, error_between
+from .solution import Solution, error_between
 from .route_select import next_kinds
 from .routes import Route
 from .scene import Scene
-from .solution import Solution
+from .cylinder_solution import CylinderSolution
 
 __all__ = ["solve_half"]
 
 
-def _regime(scene: Scene, kind: str, **kw) -> Solution:
+def _regime(scene: Scene, kind: str, **kw) -> CylinderSolution:
     """One regime of the half rod (:func:`capstan_ocp.regime_solve.solve_regime`), with the sign
     conditions as the route's call has them: margins, or inequality constraints of the NLP
     (``solve_route(..., sign_conditions="nlp")``, :func:`capstan_ocp.route_regime_solve.nlp_form`;
@@ -103,7 +103,7 @@ def _select(route: Route, scene: Scene, kind: str, solve_kind) -> tuple:
         kind = nxt
 
 
-def _refuse_unless(route: Route, half: Solution, contact: str) -> None:
+def _refuse_unless(route: Route, half: CylinderSolution, contact: str) -> None:
     """Refuse a forced regime's solution unless it is admissible and of that regime (the route's words,
     :func:`capstan_ocp.route_solver.solve_route`'s ``contact``; ``exc.refused`` is the whole rod's)."""
     if half.admissible and half.regime == contact:
@@ -131,7 +131,7 @@ def _two_rungs(scene: Scene, kind: str, mesh: Mesh, ipopt: bool) -> tuple:
     return _regime(scene, kind, mesh=mesh, guess=coarse, method="ipopt" if ipopt else "auto"), coarse
 
 
-def _stats(half: Solution, rounds: int, start: str, coarse: Solution | None) -> dict:
+def _stats(half: CylinderSolution, rounds: int, start: str, coarse: CylinderSolution | None) -> dict:
     """The route's stats of a half rod's answer: the last solve's, the selection's, the cold rung's."""
     out = {k: half.stats[k] for k in ("status", "iterations", "residual", "method") if k in half.stats}
     out.update(rounds=rounds, steps=0, start=start)
@@ -144,7 +144,7 @@ def _stats(half: Solution, rounds: int, start: str, coarse: Solution | None) -> 
 def _estimate(route: Route, sol: HalfRodSolution, method: str) -> dict:
     """The error of a half rod's answer: its regime on the coarsened mesh (or, failing that or below
     two intervals a phase, the refined one), warm from it, and
-    :func:`capstan_ocp.route_results.error_between` of the two; infinite in every quantity where
+    :func:`capstan_ocp.solution.error_between` of the two; infinite in every quantity where
     neither converges. The route's one loop (:func:`capstan_ocp.route_regime_solve.nested_error`) on
     the half rod's meshes."""
     t0 = time.perf_counter()
@@ -175,7 +175,7 @@ def _refined(route: Route, method: str):
 
 
 def solve_half(route: Route, scene: Scene, mesh: Mesh, error: bool, tol: float | None,
-               guess: RouteSolution | None, ipopt: bool, contact: str | None = None) -> HalfRodSolution:
+               guess: Solution | None, ipopt: bool, contact: str | None = None) -> HalfRodSolution:
     """A route that has a half rod, solved on it at the scene's load (:mod:`capstan_ocp.half_rod_solve`).
 
     Parameters
@@ -190,7 +190,7 @@ def solve_half(route: Route, scene: Scene, mesh: Mesh, error: bool, tol: float |
     tol : float or None
         Refine to this accuracy: the route's ladder (:func:`capstan_ocp.route_ladder.to_tolerance`) with
         the half rod's step (:func:`_refined`).
-    guess : RouteSolution or None
+    guess : Solution or None
         A half rod's answer is a warm start (Newton first); a whole rod's gives the first regime.
     ipopt : bool
         Every solve by IPOPT (``method="ipopt"``).

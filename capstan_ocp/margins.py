@@ -4,12 +4,13 @@ Each margin is >= 0 when its condition holds and scaled to O(1); a solution is a
 one is above ``-ADMISSIBILITY_TOL``. :func:`margins_of` reads the sign conditions that the phase and
 joint builders register off a solved NLP; :func:`self_contact_margin` tests the whole rod's centre
 line (:func:`centre_line`) for two distant parts closer than one thickness (self-contact is not
-modelled). The results (:mod:`capstan_ocp.solution`, :mod:`capstan_ocp.route_results`) and the
+modelled). The results (:mod:`capstan_ocp.solution`, :mod:`capstan_ocp.cylinder_solution`) and the
 solvers use them.
 """
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 
@@ -17,7 +18,7 @@ from .regimes import Arm, Regime
 from .scene import Scene
 from .tails import straight_parts
 
-__all__ = ["ADMISSIBILITY_TOL", "margins_of", "self_contact_margin", "SELF_CONTACT_GAP", "SELF_CONTACT_CAP",
+__all__ = ["ADMISSIBILITY_TOL", "Margins", "margins_of", "self_contact_margin", "SELF_CONTACT_GAP", "SELF_CONTACT_CAP",
            "centre_line", "PULLEY_MARGINS", "pulley_margin"]
 
 #: A margin above ``-ADMISSIBILITY_TOL`` counts as satisfied (margins are O(1)-scaled).
@@ -194,3 +195,21 @@ def pulley_margin(name: str) -> str | None:
     if name.startswith(("lambda_", "curvature_")):
         return name + "0"
     return None
+
+
+class Margins(dict):
+    """The margins of a one-pulley scene, by the route's names (``"wrap_arc0"``, ``"clearance0"``,
+    ``"curvature_a0"``, ...), the one vocabulary of every scene since release 0.12.
+
+    A name of release 0.11's cylinder (``"wrap"``, ``"p2"``, ``"clearance"``, ``"curvature_a"``,
+    ``"lambda_c"``) still reads the same margin, with a :class:`DeprecationWarning`
+    (:func:`pulley_margin` gives its route name); ``in`` and iteration know the route's names only.
+    """
+
+    def __missing__(self, key):
+        new = pulley_margin(key) if isinstance(key, str) else None
+        if new is None or not dict.__contains__(self, new):
+            raise KeyError(key)
+        warnings.warn(f"margins[{key!r}] is margins[{new!r}] since release 0.12 (the route's names, the one "
+                      f"vocabulary of every scene)", DeprecationWarning, stacklevel=2)
+        return dict.__getitem__(self, new)

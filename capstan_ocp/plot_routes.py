@@ -126,7 +126,7 @@ def plot_route(sol, ax=None, forces: bool = True, color: str = "tab:blue", zoom:
 
     Parameters
     ----------
-    sol : RouteSolution
+    sol : Solution
     ax : Axes, or (Axes, sequence of Axes) with ``zoom``, optional
         Where to draw the route; with ``zoom``, also the Axes of the close-ups, one per pulley
         (for instance insets of the first: ``ax.inset_axes(...)``; labels avoid them). By default

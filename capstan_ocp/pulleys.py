@@ -11,7 +11,7 @@ a route with its rod, and a route file, :mod:`capstan_ocp.routes`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -100,11 +100,17 @@ class Route:
         Direction in which f0 pulls the end ``s = 0`` (normalised here).
     pullL : (float, float)
         Direction in which fl pulls the end ``s = ell`` (normalised here).
+    phi : float or None
+        The angle between the load lines that :meth:`single` built the route from, kept so that
+        the answer's scene (:attr:`capstan_ocp.Solution.scene`) has it to the last digit, not
+        recovered from the pull directions with their round-off; None otherwise. It is not
+        compared: two routes with the same pulleys and pull directions are equal.
     """
 
     pulleys: tuple
     pull0: tuple
     pullL: tuple
+    phi: float | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
         pulleys = tuple(self.pulleys)
@@ -126,4 +132,5 @@ class Route:
         ``e0 = (-sin b, -cos b)`` and fl along ``eL = (sin b, -cos b)``, ``b = (pi - phi) / 2``.
         """
         b = 0.5 * (math.pi - phi)
-        return cls((Pulley((0.0, 0.0), d, mu, "right"),), (-math.sin(b), -math.cos(b)), (math.sin(b), -math.cos(b)))
+        return cls((Pulley((0.0, 0.0), d, mu, "right"),), (-math.sin(b), -math.cos(b)), (math.sin(b), -math.cos(b)),
+                   float(phi))

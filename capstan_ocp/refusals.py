@@ -13,7 +13,7 @@ import math
 from .edges import edge_sentence, point_branch_end, refused_below
 from .errors import CapstanError, ConvergenceError, NoEquilibriumError, detail_of, plain_margins
 from .mesh import Mesh
-from .cylinder_as_route import arc_below_transition, transition_by_the_route
+from .cylinder_as_route import arc_below_transition, route_transition_of
 from .regime_solve import DEFAULT_MESH
 from .scene import Scene
 
@@ -39,11 +39,11 @@ SELECT_MESH = Mesh(4, 8)
 def selection_f0_star(scene: Scene) -> float | None:
     """f0* for a refusal's words and the forced arc's check: :func:`capstan_ocp.transition_force`'s,
     the transition load of pulley 0 of the one-pulley route on the default mesh
-    (:func:`capstan_ocp.cylinder_as_route.transition_by_the_route`), even if its margins fail
+    (:func:`capstan_ocp.cylinder_as_route.route_transition_of`), even if its margins fail
     (arms that cross at f0*: it still separates the two regimes); None if it does not converge.
     """
     try:
-        return transition_by_the_route(scene.key, DEFAULT_MESH, "auto").f0
+        return route_transition_of(scene.key, DEFAULT_MESH, "auto").f0
     except CapstanError:
         return None
 
@@ -106,7 +106,7 @@ def edge_of(scene: Scene, refused: dict, reasons: list, f_star: float | None, co
     star = f"f0* = {f_star:.4g}" if f_star is not None else "f0*"
     if shrinks:
         return f"below {star} an arc contact would have a negative length (it shrinks to a point at f0*)"
-    if "point" in refused and set(refused["point"].violations()) <= {"curvature_a", "clearance"} and len(refused) == 1:
+    if "point" in refused and set(refused["point"].violations()) <= {"curvature_a0", "clearance0"} and len(refused) == 1:
         return f"above {star} a point contact would penetrate the cylinder"
     if not scene.static and abs(scene.phi - math.pi) < 1e-12 and (f_star is None or scene.f0 < f_star):
         edge = point_branch_end(float(scene.mu)) * scene.xi / scene.ell ** 2
@@ -114,7 +114,7 @@ def edge_of(scene: Scene, refused: dict, reasons: list, f_star: float | None, co
             return edge_sentence(edge)
     if any("grows without bound" in r for r in reasons) or (
             f_star is not None and scene.f0 < f_star and "point" in refused
-            and {"lambda_a", "length_arm0", "length_arm1"} & set(refused["point"].violations())):
+            and {"lambda_a0", "length_arm0", "length_arm1"} & set(refused["point"].violations())):
         return "the load is below the pole of the sliding point branch, where fl/f0 grows without bound"
     if "self_contact" in violated and all("self_contact" in sol.violations() for sol in refused.values()):
         where = " (its arms cross below the cylinder)" if scene.phi > math.pi else ""
@@ -181,8 +181,7 @@ def route_refusal(scene: Scene, failure: CapstanError) -> CapstanError:
     violated conditions in words; a :class:`ConvergenceError` where no start converged.
 
     ``failure`` is what :func:`capstan_ocp.solve_route` raised; its ``refused_all`` are those
-    solutions as the cylinder's (:func:`capstan_ocp.cylinder_as_route.by_the_route_driver`), the first
-    of each regime judged.
+    solutions, the first of each regime judged.
     """
     refused = {}
     for sol in getattr(failure, "refused_all", ()):

@@ -6,9 +6,9 @@ warm step, IPOPT if it fails or its answer is inadmissible); the result may be i
 is judged by its margins. :func:`estimate_error` solves the same regime again on the nested
 coarser mesh. Its users: the route's half rod (:mod:`capstan_ocp.half_rod_solve`, the static
 scene's regimes), the fit, and :func:`capstan_ocp.solve_regime` (one regime forced, for checks).
-:func:`finish_solution` builds the cylinder's :class:`~capstan_ocp.Solution` of a converged NLP
-(the carry of a one-pulley route's answer, :func:`capstan_ocp.cylinder_as_route.from_route`). The
-transition problem is the one-pulley route's (:func:`capstan_ocp.transition_force`).
+:func:`finish_solution` builds the cylinder's own result
+(:class:`~capstan_ocp.cylinder_solution.CylinderSolution`) of a converged NLP. The transition
+problem is the one-pulley route's (:func:`capstan_ocp.transition_force`).
 """
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ from .margins import centre_line, margins_of, self_contact_margin
 from .mesh import graded_phase_widths
 from .regimes import ROLES, Arm, Regime, regime_for
 from .scene import METHODS, Scene, check_method
-from .solution import Solution
+from .cylinder_solution import CylinderSolution
 from .tails import cut_length, prolonged_lengths, straight_parts
 
 __all__ = ["solve_regime", "estimate_error", "finish_solution",
@@ -94,13 +94,13 @@ def _lengths(regime: Regime, values: dict) -> dict:
     return {ph.name: float(np.ravel(values[f"{ph.name}.L"])[0]) for ph in regime.phases}
 
 
-def _same_layout(prob: Problem, guess: Solution) -> bool:
+def _same_layout(prob: Problem, guess: CylinderSolution) -> bool:
     """The guess is a solution of this very NLP family (same regime and formulation, any mesh)."""
     return (guess.w is not None and guess.problem_key is not None and guess.problem_key[0] == prob.regime.name
             and guess.problem_key[2] == prob.form)
 
 
-def _start(prob: Problem, scene: Scene, guess: Solution | None, tilts: tuple):
+def _start(prob: Problem, scene: Scene, guess: CylinderSolution | None, tilts: tuple):
     """Starting vector, parameters, node coordinates and widths for one solve.
 
     A guess of the same NLP family is carried over in scaled form (forces in
@@ -149,11 +149,9 @@ def _start(prob: Problem, scene: Scene, guess: Solution | None, tilts: tuple):
 
 
 def finish_solution(prob: Problem, scene: Scene, w, params, sigma, widths, stats: dict, tilts: tuple,
-                    values: dict | None = None, self_contact: float | None = None) -> Solution:
-    """The Solution of a converged NLP ``prob`` at the unknowns ``w``: the regime's scalars
-    (contact arclengths, wrap, concentrated forces), its margins and the solve's ``stats``.
-    ``self_contact``, where given, is the self-contact margin of the same centre line, already
-    measured (the one-pulley route's, :func:`capstan_ocp.cylinder_as_route.from_route`)."""
+                    values: dict | None = None) -> CylinderSolution:
+    """The CylinderSolution of a converged NLP ``prob`` at the unknowns ``w``: the regime's scalars
+    (contact arclengths, wrap, concentrated forces), its margins and the solve's ``stats``."""
     regime = prob.regime
     values = prob.evaluate(w, params) if values is None else values
     if prob.free_f0:
@@ -182,7 +180,7 @@ def finish_solution(prob: Problem, scene: Scene, w, params, sigma, widths, stats
 
     stats = dict(stats, unknowns=prob.n_eq, mesh=prob.mesh, build_time=prob.build_time, free_f0=prob.free_f0)
     names = ("loaded_arm", "contact", "driving_arm")
-    sol = Solution(regime=regime.contact, regime_name=regime.name, scene=scene, f0=s["f0"], fl=s["fl"],
+    sol = CylinderSolution(regime=regime.contact, regime_name=regime.name, scene=scene, f0=s["f0"], fl=s["fl"],
                     s_a=opt("s_a"), s_b=opt("s_b"), s_c=opt("s_c"), wrap=s["wrap"], alpha=alpha,
                     lambdas=lambdas,
                     lengths={n: s[k] for n, k in zip(names, ("L_loaded", "L_contact", "L_driving"))},
@@ -190,14 +188,13 @@ def finish_solution(prob: Problem, scene: Scene, w, params, sigma, widths, stats
                     stats=stats, values=values, sigma=sigma, widths=widths, w=w, params=params,
                     problem_key=(regime.name, prob.mesh, prob.form), cut=cut,
                     margins=margins_of(prob, values))
-    sol.margins["self_contact"] = (self_contact_margin(*centre_line(regime, scene, values, sigma, prob.mesh.degree, cut))
-                                   if self_contact is None else self_contact)
+    sol.margins["self_contact"] = self_contact_margin(*centre_line(regime, scene, values, sigma, prob.mesh.degree, cut))
     return sol
 
 
-def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess: Solution | None = None,
+def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess: CylinderSolution | None = None,
                  free_f0: bool = False, error: bool = False, method: str = "ipopt", tilts=None,
-                 sign_conditions: str = "margins") -> Solution:
+                 sign_conditions: str = "margins") -> CylinderSolution:
     """Solve one contact regime; the result may be inadmissible (check ``.admissible``).
 
     Parameters
@@ -205,7 +202,7 @@ def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess
     scene : Scene
     contact : {"point", "arc"}
     mesh : Mesh, optional
-    guess : Solution, optional
+    guess : CylinderSolution, optional
         A solution of the same regime to start from (warm start); otherwise
         the elastica-tail profile of :mod:`capstan_ocp.guess`.
     free_f0 : bool, optional
@@ -268,7 +265,7 @@ def solve_regime(scene: Scene, contact: str, *, mesh: Mesh = DEFAULT_MESH, guess
     return sol
 
 
-def _refusal_of_nlp_form(scene, regime, mesh, free_f0, w0, params, sigma, widths, tilts, exc) -> Solution:
+def _refusal_of_nlp_form(scene, regime, mesh, free_f0, w0, params, sigma, widths, tilts, exc) -> CylinderSolution:
     """IPOPT failed on the NLP with the sign conditions as constraints: find out why.
 
     Mostly the equations' solution violates a sign condition, and IPOPT reports
@@ -288,7 +285,7 @@ def _refusal_of_nlp_form(scene, regime, mesh, free_f0, w0, params, sigma, widths
     return sol
 
 
-def differences(sol: Solution, other: Solution) -> dict:
+def differences(sol: CylinderSolution, other: CylinderSolution) -> dict:
     """Relative differences of fl/f0 (or f0*) and the contact arclengths; absolute of the wrap."""
     out = {"ratio": abs(sol.ratio / other.ratio - 1)}
     if sol.stats.get("free_f0"):
@@ -302,7 +299,7 @@ def differences(sol: Solution, other: Solution) -> dict:
     return out
 
 
-def estimate_error(sol: Solution, method: str = "auto") -> dict:
+def estimate_error(sol: CylinderSolution, method: str = "auto") -> dict:
     """Estimate the error of a solution by a second solve on the nested coarser mesh.
 
     The same regime is solved again, warm-started from ``sol``, on the mesh
@@ -345,7 +342,7 @@ def estimate_error(sol: Solution, method: str = "auto") -> dict:
     return sol.error
 
 
-def _solution_tilts(sol: Solution):
+def _solution_tilts(sol: CylinderSolution):
     """The tilts a solution was solved with, or None when they are the scene's own."""
     b0, bL = sol.params[SCALAR_PARAMS.index("b0")], sol.params[SCALAR_PARAMS.index("bL")]
     return None if (b0 == sol.scene.tilt and bL == sol.scene.tilt) else (b0, bL)

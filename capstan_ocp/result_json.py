@@ -1,5 +1,5 @@
 """The JSON file of a result: :class:`Saved` writes and reads one (a :class:`~capstan_ocp.solution.Solution`
-or a :class:`~capstan_ocp.route_results.RouteSolution`) through the result's ``to_dict`` and
+or a :class:`~capstan_ocp.solution.Solution`) through the result's ``to_dict`` and
 ``from_dict``; :func:`serial_stats` and :func:`stats_of` carry a solve's statistics there and back."""
 from __future__ import annotations
 
@@ -24,7 +24,7 @@ def stats_of(data: dict) -> dict:
 
 
 class Saved:
-    """JSON files of a result (a :class:`Solution` or a :class:`~capstan_ocp.route_results.RouteSolution`),
+    """JSON files of a result (a :class:`Solution` or a :class:`~capstan_ocp.solution.Solution`),
     written and read through its ``to_dict`` and ``from_dict``."""
 
     def to_json(self, path=None) -> str | None:

@@ -13,7 +13,7 @@ import numpy as np
 
 from .errors import ConvergenceError, NoEquilibriumError
 from .route_paths import path_of
-from .route_results import RouteSolution
+from .solution import Solution
 from .route_select import select
 from .route_regime_solve import coarse_rung_only, solve_route_regime
 from .routes import Pulley, Route
@@ -23,8 +23,8 @@ from .routes import Pulley, Route
 STEP_HALVINGS = 4
 
 
-def continuation_step(route, prev: RouteSolution, f0, xi, ell, mesh, extensible, method,
-                      depth: int = 0) -> RouteSolution:
+def continuation_step(route, prev: Solution, f0, xi, ell, mesh, extensible, method,
+                      depth: int = 0) -> Solution:
     """One continuation step: warm from the last solution, its regime changed if its margins ask;
     a step that fails is taken in two geometric halves (at most :data:`STEP_HALVINGS` times).
 
@@ -32,7 +32,7 @@ def continuation_step(route, prev: RouteSolution, f0, xi, ell, mesh, extensible,
     ----------
     route, f0, xi, ell, mesh, extensible
         The scene to step to (any of them may differ from ``prev``'s: :func:`_midway` halves each).
-    prev : RouteSolution
+    prev : Solution
         The last solution.
     method : {"newton", "ipopt"}
         The solver of the step (``"newton"`` falls back to IPOPT where Newton's method fails).
@@ -41,7 +41,7 @@ def continuation_step(route, prev: RouteSolution, f0, xi, ell, mesh, extensible,
 
     Returns
     -------
-    RouteSolution
+    Solution
         Admissible.
 
     Raises
@@ -64,7 +64,7 @@ def continuation_step(route, prev: RouteSolution, f0, xi, ell, mesh, extensible,
         return continuation_step(route, half, f0, xi, ell, mesh, extensible, method, depth + 1)
 
 
-def _midway(prev: RouteSolution, route: Route, f0: float, xi: float, ell: float) -> tuple:
+def _midway(prev: Solution, route: Route, f0: float, xi: float, ell: float) -> tuple:
     """The scene halfway from a solution's to another: geometric in f0 and xi, arithmetic in the
     rod's length and every pulley's centre, diameter and mu (the pull directions' bisectors)."""
     def between(a, b):
@@ -82,7 +82,7 @@ def _midway(prev: RouteSolution, route: Route, f0: float, xi: float, ell: float)
 PATH_STEP = 0.25
 
 
-def carried(route, sol, f0, xi, ell, mesh, extensible, step: float = PATH_STEP) -> RouteSolution:
+def carried(route, sol, f0, xi, ell, mesh, extensible, step: float = PATH_STEP) -> Solution:
     """sol carried to the load f0 by continuation in f0, in equal geometric steps of at most
     ``step`` in log f0, each a :func:`continuation_step`; raises what the step that fails raises."""
     n = max(2, int(math.ceil(abs(math.log(f0 / sol.f0)) / step)) + 1)
@@ -91,7 +91,7 @@ def carried(route, sol, f0, xi, ell, mesh, extensible, step: float = PATH_STEP) 
     return sol
 
 
-def continued(route, sol, f0, xi, ell, mesh, extensible) -> RouteSolution | None:
+def continued(route, sol, f0, xi, ell, mesh, extensible) -> Solution | None:
     """:func:`carried` in steps of :data:`PATH_STEP`; None if the path ends before the load."""
     try:
         return carried(route, sol, f0, xi, ell, mesh, extensible)
@@ -103,7 +103,7 @@ def continued(route, sol, f0, xi, ell, mesh, extensible) -> RouteSolution | None
 FOLLOW_HALVINGS = 6
 
 
-def followed(route, sol, kinds, f0, xi, ell, mesh, extensible) -> RouteSolution | None:
+def followed(route, sol, kinds, f0, xi, ell, mesh, extensible) -> Solution | None:
     """The regime ``kinds`` followed by continuation in f0 from sol to the load, whatever its margins.
 
     Steps are geometric, at most :data:`PATH_STEP` in log f0, halved where a solve fails or moves

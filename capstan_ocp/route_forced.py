@@ -14,7 +14,7 @@ from .regimes import KINDS
 from .route_continuation import followed
 from .route_paths import path_of, string_kinds, string_path, tail_path
 from .route_regime_solve import cold_stats, solve_route_regime
-from .route_results import RouteSolution
+from .solution import Solution
 from .route_starts import at_transition, estimated_transitions
 from .routes import Route, StringRoute
 
@@ -65,7 +65,7 @@ def forced_kinds(contact, route: Route) -> tuple:
 
 
 def forced_solve(route: Route, string: StringRoute, kinds: tuple, f0: float, xi: float, ell: float, mesh,
-                 extensible: bool, guess: RouteSolution | None = None) -> RouteSolution:
+                 extensible: bool, guess: Solution | None = None) -> Solution:
     """The regime ``kinds`` at the load f0, whatever its margins (the caller judges it).
 
     The starts, in order, each a solve of that regime alone (no contact changes):

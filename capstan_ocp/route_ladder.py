@@ -11,7 +11,7 @@ import numpy as np
 
 from .errors import ToleranceNotReached
 from .route_paths import path_of
-from .route_results import RouteSolution, error_between, route_solution
+from .solution import Solution, error_between, route_solution
 from .route_select import select
 from .route_regime_solve import newton_then_ipopt, on_nested_mesh
 
@@ -22,13 +22,13 @@ from .route_regime_solve import newton_then_ipopt, on_nested_mesh
 LADDER_LEVELS = 5
 
 
-def _differences(a: RouteSolution, b: RouteSolution) -> dict:
+def _differences(a: Solution, b: Solution) -> dict:
     """What ``tol`` bounds: the relative differences of fl/f0 and of every contact's arclengths
-    between two solutions, i.e. :func:`capstan_ocp.route_results.error_between` less the wraps."""
+    between two solutions, i.e. :func:`capstan_ocp.solution.error_between` less the wraps."""
     return {k: v for k, v in error_between(a, b).items() if not k.startswith("wrap")}
 
 
-def _refined(sol: RouteSolution) -> RouteSolution:
+def _refined(sol: Solution) -> Solution:
     """sol's regime on the nested mesh twice as fine (Newton from sol, IPOPT if that fails); where a
     margin fails there (a contact next to its transition), the active set goes on from it."""
     mesh = sol.mesh.refined()
@@ -43,19 +43,19 @@ def _refined(sol: RouteSolution) -> RouteSolution:
     return fine
 
 
-def to_tolerance(sol: RouteSolution, tol: float, refine=None, where: str = "") -> RouteSolution:
+def to_tolerance(sol: Solution, tol: float, refine=None, where: str = "") -> Solution:
     """Refine sol's mesh, every interval split in two each time, until two successive meshes agree.
 
     Agreement is ``|q(2M) / q(M) - 1| < tol`` for ``q`` = fl/f0 and every contact's s_a, s_b,
     s_c (:func:`_differences`), with the same contact on every pulley. ``sol.error`` is then
-    :func:`capstan_ocp.route_results.error_between` of the two (``error["ratio"] =
+    :func:`capstan_ocp.solution.error_between` of the two (``error["ratio"] =
     |fl/f0(2M) / fl/f0(M) - 1|``, ...), the error of the coarser of the two to leading order (a
     conservative estimate of the returned finer one's), and ``stats["ladder"]`` the fl/f0 of
     each mesh.
 
     Parameters
     ----------
-    sol : RouteSolution
+    sol : Solution
     tol : float
     refine : callable, optional
         ``refine(prev) -> fine``: prev's answer on the nested mesh twice as fine, the active set

@@ -267,8 +267,8 @@ def _unwrapped(directions, wraps, sigmas) -> np.ndarray:
     return np.array(theta)
 
 
-def path_of(sol: "RouteSolution") -> Path:
-    """A route's solution (:class:`capstan_ocp.RouteSolution`) as a path, with the straight far parts
+def path_of(sol: "Solution") -> Path:
+    """A route's solution (:class:`capstan_ocp.Solution`) as a path, with the straight far parts
     of its end arms left out of the NLP (``sol.cut``) put back."""
     regime, v, sigma = sol.nlp_regime, sol.values, sol.sigma
     parts, contacts = [], {}

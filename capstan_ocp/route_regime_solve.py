@@ -24,7 +24,7 @@ from .errors import ConvergenceError, NoEquilibriumError, plain_margins
 from .margins import ADMISSIBILITY_TOL
 from .regimes import route_regime
 from .route_paths import Path, cut_of, layout, path_of, route_params, values_from_path
-from .route_results import RouteSolution, error_between, route_solution
+from .solution import Solution, error_between, route_solution
 from .routes import Route
 from .tails import straight_parts
 
@@ -65,14 +65,14 @@ def coarse_rung_only():
 
 
 def solve_route_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: Mesh, extensible: bool,
-                       path: Path | None = None, warm: "RouteSolution | None" = None, method: str = "ipopt",
-                       transition: int | None = None) -> "RouteSolution":
+                       path: Path | None = None, warm: "Solution | None" = None, method: str = "ipopt",
+                       transition: int | None = None) -> "Solution":
     """Solve one regime of a route from a warm solution of the same regime, or from a path.
 
     From a path (a cold start, or a regime just changed) the solve takes two rungs, as a cold
     ``co.solve`` does: IPOPT on the coarsened mesh, then Newton's method on ``mesh`` from that
     answer (IPOPT on ``mesh`` from the path if either fails). The two are the pair of the error
-    estimate, which then costs no solve of its own (:func:`capstan_ocp.route_results.error_between`):
+    estimate, which then costs no solve of its own (:func:`capstan_ocp.solution.error_between`):
     the coarse mesh has half the intervals, graded from the start's path, the fine one is graded
     from the coarse answer (each mesh graded from the path it starts from, as a cold ``co.solve``
     does), so the two are not nested; the coarse answer's error, of order 2K - 1 lower, bounds
@@ -97,7 +97,7 @@ def solve_route_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: fl
     return sol
 
 
-def _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free) -> "RouteSolution":
+def _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free) -> "Solution":
     """A regime solved from a path: IPOPT on the coarsened mesh, then Newton on ``mesh``.
 
     Long straight end arms are left out of the NLP (:func:`capstan_ocp.route_paths.cut_of`)
@@ -137,7 +137,7 @@ def _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free) -> "Rou
     return sol
 
 
-def _ipopt_alone(sol: "RouteSolution") -> "RouteSolution":
+def _ipopt_alone(sol: "Solution") -> "Solution":
     """A cold solve whose one rung was IPOPT on the mesh asked for: its cold-start stats say so."""
     sol.stats.update(cold_status=sol.stats["status"], cold_iterations=sol.stats["iterations"], cold_mesh=sol.mesh)
     return sol
@@ -147,11 +147,11 @@ def _ipopt_alone(sol: "RouteSolution") -> "RouteSolution":
 COLD_STATS = ("cold_status", "cold_iterations", "cold_mesh")
 
 
-def cold_stats(sol: "RouteSolution") -> dict:
+def cold_stats(sol: "Solution") -> dict:
     return {k: sol.stats[k] for k in COLD_STATS if k in sol.stats}
 
 
-def _from_path(rod: tuple, regime, mesh, scalars, path, f0, free) -> "RouteSolution":
+def _from_path(rod: tuple, regime, mesh, scalars, path, f0, free) -> "Solution":
     """IPOPT on one mesh from a path's guess of every unknown (the path of the NLP's rod, cut or not);
     ``rod = (route, xi, ell, extensible, cut)``."""
     route, xi, ell, extensible, cut = rod
@@ -239,7 +239,7 @@ def chosen_solvers(method: str, sign_conditions: str = "margins"):
         _IPOPT_ONLY.reset(token)
 
 
-def on_nested_mesh(sol: RouteSolution, mesh: Mesh, widths: list) -> tuple:
+def on_nested_mesh(sol: Solution, mesh: Mesh, widths: list) -> tuple:
     """The NLP of sol's regime on a nested mesh, its parameters and node coordinates, and sol resampled there.
 
     Raises
@@ -267,10 +267,10 @@ def newton_then_ipopt(prob: Problem, params, w0) -> tuple:
         return _solved(prob, params, w0, "ipopt")
 
 
-def error_estimate(sol: RouteSolution) -> dict:
+def error_estimate(sol: Solution) -> dict:
     """The discretisation error of fl/f0 and of the contact arclengths from a nested pair of meshes.
 
-    :func:`capstan_ocp.route_results.error_between` of sol and its regime on the coarsened mesh
+    :func:`capstan_ocp.solution.error_between` of sol and its regime on the coarsened mesh
     (``error["ratio"] = |(fl/f0) / (fl/f0)_coarse - 1|``, ...): the coarse solution, of order
     2K - 1 lower in accuracy, bounds the fine one's error. Where the coarse mesh cannot carry
     the scene (a stiff one, on long spans), the pair is the mesh and its refinement instead,
@@ -278,13 +278,13 @@ def error_estimate(sol: RouteSolution) -> dict:
 
     Parameters
     ----------
-    sol : RouteSolution
+    sol : Solution
         A converged solution.
 
     Returns
     -------
     dict
-        The error of each quantity (the keys of :func:`capstan_ocp.route_results.error_between`);
+        The error of each quantity (the keys of :func:`capstan_ocp.solution.error_between`);
         infinite in every one where no second mesh converged, as the cylinder's
         :func:`capstan_ocp.regime_solve.estimate_error` records it (``sol.stats["error_method"]``
         says so), never a solution's failure.
@@ -314,13 +314,13 @@ def error_estimate(sol: RouteSolution) -> dict:
     return nested_error(sol, tries, t0)
 
 
-def nested_error(sol: "RouteSolution", tries: list, t0: float, where: str = "") -> dict:
+def nested_error(sol: "Solution", tries: list, t0: float, where: str = "") -> dict:
     """sol's error against the first of ``tries`` that converges: the estimate's one loop, the whole
     rod's (:func:`error_estimate`) and the half rod's (:func:`capstan_ocp.half_rod_solve.solve_half`).
 
     Parameters
     ----------
-    sol : RouteSolution
+    sol : Solution
         A converged solution.
     tries : list of (Mesh, callable, str)
         ``(mesh, solve_on, label)``: ``solve_on(mesh)`` is sol's regime solved on that nested mesh
@@ -333,7 +333,7 @@ def nested_error(sol: "RouteSolution", tries: list, t0: float, where: str = "") 
     Returns
     -------
     dict
-        :func:`capstan_ocp.route_results.error_between` of sol and that solution, with
+        :func:`capstan_ocp.solution.error_between` of sol and that solution, with
         ``stats["error_method"]`` naming its mesh; infinite in every quantity where none converges
         (``stats["error_method"]`` says so): the answer stands, its accuracy unknown.
     """
@@ -349,7 +349,7 @@ def nested_error(sol: "RouteSolution", tries: list, t0: float, where: str = "") 
     return dict.fromkeys(error_between(sol, sol), math.inf)
 
 
-def route_transition(point: RouteSolution, pulley: int) -> RouteSolution:
+def route_transition(point: Solution, pulley: int) -> Solution:
     """The load at which pulley ``pulley``'s point contact opens into an arc, located directly.
 
     The transition problem has f0 as an unknown and the curvature bound of that point contact
@@ -358,13 +358,13 @@ def route_transition(point: RouteSolution, pulley: int) -> RouteSolution:
 
     Parameters
     ----------
-    point : RouteSolution
+    point : Solution
         A solution with a point contact on that pulley, near the transition.
     pulley : int
 
     Returns
     -------
-    RouteSolution
+    Solution
         The solution at the transition load (``.f0``).
     """
     if point.kinds[pulley] != "point":
@@ -380,7 +380,7 @@ def route_transition(point: RouteSolution, pulley: int) -> RouteSolution:
     return sol
 
 
-def regraded(sol: RouteSolution) -> RouteSolution:
+def regraded(sol: Solution) -> Solution:
     """sol on its mesh graded afresh from its own geometry, as a cold solve grades its fine rung.
 
     A warm step keeps the widths of the solution it starts from (:func:`solve_route_regime`), graded
@@ -408,7 +408,7 @@ def regraded(sol: RouteSolution) -> RouteSolution:
                           sol.extensible, sol.cut)
 
 
-def relaid(sol: RouteSolution) -> RouteSolution:
+def relaid(sol: Solution) -> Solution:
     """sol's unknowns resampled onto its mesh graded afresh from its own geometry, not solved: a warm
     start only (its ``values``, margins and contacts are sol's, on the old widths); sol itself where
     the widths are its own. The start of :func:`regraded`, and of a sweep's next step along f0

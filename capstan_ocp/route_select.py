@@ -24,7 +24,7 @@ from .assembler import Mesh
 from .errors import ConvergenceError, NoEquilibriumError, plain_margins
 from .regimes import Arc
 from .route_paths import Path, path_of
-from .route_results import RouteSolution
+from .solution import Solution
 from .route_regime_solve import solve_route_regime
 from .routes import Route
 from .margins import ADMISSIBILITY_TOL
@@ -36,7 +36,7 @@ ROUNDS_PER_PULLEY = 3
 
 # --------------------------------------------------------------------------- selection
 
-def next_kinds(sol: RouteSolution) -> tuple | None:
+def next_kinds(sol: Solution) -> tuple | None:
     """The active-set step: the contact kinds that the failing margins call for (None: refuse)."""
     kinds = list(sol.kinds)
     changed = False
@@ -63,7 +63,7 @@ def next_kinds(sol: RouteSolution) -> tuple | None:
 
 
 def select(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: Mesh, extensible: bool,
-           path: Path | None, warm: RouteSolution | None, method: str) -> RouteSolution:
+           path: Path | None, warm: Solution | None, method: str) -> Solution:
     """Solve, then change the contacts that the sign conditions call for, until all hold."""
     seen = {tuple(kinds)}
     rounds = 0
@@ -91,7 +91,7 @@ def select(route: Route, kinds: tuple, f0: float, xi: float, ell: float, mesh: M
     raise exc
 
 
-def _as_points(sol: RouteSolution, route, f0, xi, ell, mesh, extensible) -> RouteSolution:
+def _as_points(sol: Solution, route, f0, xi, ell, mesh, extensible) -> Solution:
     """An admissible solution whose arcs of zero wrap (within :data:`capstan_ocp.margins.ADMISSIBILITY_TOL`) are point
     contacts at their transition load: those pulleys solved as points, kept if admissible.
 

@@ -35,15 +35,15 @@ from .route_forced import forced_kinds, forced_solve
 from .route_ladder import LADDER_LEVELS, to_tolerance
 from .route_paths import end_arms, path_of
 from .route_regime_solve import chosen_solvers, error_estimate, ipopt_only, route_transition
-from .route_results import RouteContact, RouteSolution
+from .solution import RouteContact, Solution
 from .route_select import select
 from .route_starts import (LOADING_STARTS, SEARCHED, cold_solve, found_by, tested_words, two_equilibria_possible,
                            with_alternatives)
 from .routes import Route, RouteScene, StringRoute, string_route
 from .scene import Scene, check_finite, check_method
-from .solution import Solution
+from .cylinder_solution import CylinderSolution
 
-__all__ = ["RouteContact", "RouteSolution", "solve_route", "route_transition",
+__all__ = ["RouteContact", "Solution", "solve_route", "route_transition",
            "check_route", "route_method", "chosen_solvers",
            "route_strain_warning", "continuation_step", "error_estimate", "check_load", "LOADING_STARTS",
            "LADDER_LEVELS"]
@@ -118,9 +118,9 @@ def check_load(f0) -> float:
 
 def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, ell: float | None = None, *,
                 extensible: bool | None = None, mesh: Mesh = DEFAULT_MESH, error: bool = True,
-                tol: float | None = None, guess: RouteSolution | None = None, method: str = "auto",
+                tol: float | None = None, guess: Solution | None = None, method: str = "auto",
                 alternatives: bool = True, stability: bool = True, contact=None,
-                sign_conditions: str = "margins", half: bool | None = None) -> RouteSolution:
+                sign_conditions: str = "margins", half: bool | None = None) -> Solution:
     """Equilibrium of a rod over a route of pulleys, pulled by f0 at ``s = 0``, sliding toward ``s = ell``.
 
     The contact on each pulley (none, a point, or an arc with its concentrated forces) is
@@ -162,9 +162,10 @@ def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, e
         ``mesh`` every interval is split in two, up to :data:`capstan_ocp.route_ladder.LADDER_LEVELS` times, until two
         successive meshes agree to tol with the same contacts; ``sol.error`` is then their
         differences (:func:`capstan_ocp.route_ladder.to_tolerance`).
-    guess : RouteSolution or Solution, optional
-        A solution at a nearby load (or route) to start from (a cylinder's :class:`Solution` is the
-        one-pulley route's, :func:`capstan_ocp.as_route.as_route_solution`). Where it leads to no
+    guess : Solution, optional
+        A solution at a nearby load (or route) to start from (a cylinder's own result,
+        :class:`~capstan_ocp.cylinder_solution.CylinderSolution`, is read as the one-pulley
+        route's, :func:`capstan_ocp.as_route.as_route_solution`). Where it leads to no
         admissible equilibrium (a guess from across a transition load), the cold solve follows.
     method : {"auto", "ipopt"}, optional
         ``"auto"`` (default): the default path, as in :func:`capstan_ocp.solve`: IPOPT on the
@@ -205,7 +206,7 @@ def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, e
 
     Returns
     -------
-    RouteSolution
+    Solution
 
     Warns
     -----
@@ -271,13 +272,13 @@ def route_method(method: str, stacklevel: int = 3) -> str:
 
 
 def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, alternatives, stability,
-                 kinds=None, half=None) -> RouteSolution:
+                 kinds=None, half=None) -> Solution:
     """:func:`solve_route` of a checked load and scene, its solvers chosen (:func:`chosen_solvers`);
     ``kinds``: the contacts forced (:func:`capstan_ocp.route_forced.forced_kinds`), or None.
 
     Its warnings point at the line that called :func:`solve_route` (``stacklevel=3``)."""
     string = check_route(route, xi, ell)
-    if isinstance(guess, Solution):  # the cylinder's answer: the one-pulley route's under its names
+    if isinstance(guess, CylinderSolution):  # the cylinder's answer: the one-pulley route's under its names
         guess = as_route_solution(guess)
     if tol is not None:
         tol = check_finite("tol", tol)
@@ -336,7 +337,7 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
     return sol
 
 
-def _from_the_guess(route, guess, f0, xi, ell, mesh, extensible) -> RouteSolution | None:
+def _from_the_guess(route, guess, f0, xi, ell, mesh, extensible) -> Solution | None:
     """The active set from a guess (its contacts and path; warm where it is of the same route):
     Newton's method first, IPOPT if it fails (all IPOPT under ``method="ipopt"``). None where neither
     converges or the contacts found fail (a guess from across a transition load, say): the cold solve
@@ -354,7 +355,7 @@ def _from_the_guess(route, guess, f0, xi, ell, mesh, extensible) -> RouteSolutio
     return None
 
 
-def _forced(route, string, kinds, f0, xi, ell, mesh, extensible, guess, tol) -> RouteSolution:
+def _forced(route, string, kinds, f0, xi, ell, mesh, extensible, guess, tol) -> Solution:
     """The forced contacts' solution at the load (:func:`capstan_ocp.route_forced.forced_solve`), refined
     to ``tol`` if asked; refused if a sign condition fails (on the mesh asked for, or on the ladder's)."""
     sol = forced_solve(route, string, kinds, f0, xi, ell, mesh, extensible, guess)
@@ -398,7 +399,7 @@ def _on_the_half_rod(route, f0, xi, ell, extensible, mesh, error, tol, guess, ha
         return None, detail_of(exc)
 
 
-def _warnings(route: Route, string: StringRoute, sol: RouteSolution) -> list:
+def _warnings(route: Route, string: StringRoute, sol: Solution) -> list:
     """The answer's StrainWarning (its largest tension past STRAIN_LIMIT, inextensible) and
     UntouchedPulleyWarning (a pulley the string route wraps, :func:`string_kinds`, left untouched)."""
     out = []
@@ -428,7 +429,7 @@ def route_strain_warning(solutions) -> StrainWarning | None:
 
     Parameters
     ----------
-    solutions : iterable of RouteSolution
+    solutions : iterable of Solution
         Of one rod (their ``extensible`` is the first one's).
 
     Returns

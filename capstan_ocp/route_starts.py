@@ -36,7 +36,7 @@ from .errors import ConvergenceError, NoEquilibriumError, detail_of
 from .route_clearance import fewer_pulleys
 from .route_continuation import carried, continuation_step, continued, followed
 from .route_paths import Path, path_of, string_kinds, string_path, tail_path
-from .route_results import RouteSolution
+from .solution import Solution
 from .route_select import select
 from .route_regime_solve import coarse_rung_only, cold_stats, solve_route_regime
 from .routes import Route, StringRoute, string_route, string_wraps
@@ -59,7 +59,7 @@ BRACKET = 4.0
 CONTINUATION_STEP = 1.6
 
 
-def cold_solve(route, string, f0, xi, ell, mesh, extensible) -> RouteSolution:
+def cold_solve(route, string, f0, xi, ell, mesh, extensible) -> Solution:
     """A cold solve: on a lone pulley wrapped less than half a turn and below its estimated
     transition load, first the elastica tails of a point contact (:func:`_from_tails`); then the
     starts from the string route at the load (:func:`_from_starts`); where that
@@ -179,7 +179,7 @@ def at_transition(route, string, i, f_est, xi, ell, mesh, extensible) -> tuple:
     return at, kinds
 
 
-def _from_tails(route, f0, xi, ell, mesh, extensible, estimates: dict, failures: list) -> RouteSolution | None:
+def _from_tails(route, f0, xi, ell, mesh, extensible, estimates: dict, failures: list) -> Solution | None:
     """A lone pulley's load below its estimated transition load, from the elastica-tail path
     (:func:`capstan_ocp.route_paths.tail_path`) of a point contact, the active set changing it
     if its sign conditions fail. None above that load (the string route is as good a start
@@ -204,7 +204,7 @@ def _from_tails(route, f0, xi, ell, mesh, extensible, estimates: dict, failures:
 MU_FROM, MU_STEP = 1.0, 1.25
 
 
-def _by_continuation_in_mu(route, f0, xi, ell, mesh, extensible, failures: list) -> RouteSolution | None:
+def _by_continuation_in_mu(route, f0, xi, ell, mesh, extensible, failures: list) -> Solution | None:
     """The load's equilibrium reached by continuation in mu, every pulley's mu scaled by one factor
     from a largest of :data:`MU_FROM`, in geometric steps of at most :data:`MU_STEP`; None if the
     route's largest mu is not above MU_FROM, or the path fails (its reason is appended to
@@ -223,7 +223,7 @@ def _by_continuation_in_mu(route, f0, xi, ell, mesh, extensible, failures: list)
     n = max(2, int(math.ceil(math.log(top / MU_FROM) / math.log(MU_STEP))) + 1)
 
     def scaled(t):
-        return Route(tuple(replace(q, mu=q.mu * t) for q in route.pulleys), route.pull0, route.pullL)
+        return Route(tuple(replace(q, mu=q.mu * t) for q in route.pulleys), route.pull0, route.pullL, route.phi)
 
     factors = np.geomspace(MU_FROM / top, 1.0, n)
     try:
@@ -238,7 +238,7 @@ def _by_continuation_in_mu(route, f0, xi, ell, mesh, extensible, failures: list)
     return sol
 
 
-def noted_refused(sol: RouteSolution, refused) -> RouteSolution:
+def noted_refused(sol: Solution, refused) -> Solution:
     """``sol`` with the inadmissible solutions that the starts and the search reached at its load
     (``refused``) noted in ``sol.stats["refused"]``: one entry per set of contact kinds,
     ``{"kinds": "arc", "violates": {margin: its worst value}}`` (each failing margin, e.g.
@@ -316,7 +316,7 @@ def _from_the_tails_past_half_a_turn(route, f0, xi, ell, mesh, extensible, estim
     return []
 
 
-def _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures: list) -> RouteSolution | None:
+def _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures: list) -> Solution | None:
     """The load reached from a pulley's transition solution by continuation in f0 (the active set
     changing contacts on the way), trying the pulleys from the largest estimated transition load
     down; None if none reaches it."""
@@ -336,7 +336,7 @@ def _from_transitions(route, string, f0, xi, ell, mesh, extensible, failures: li
 
 
 def _from_starts(route, string, f0, xi, ell, mesh, extensible, failures: list,
-                 kinds: tuple | None = None) -> RouteSolution | None:
+                 kinds: tuple | None = None) -> Solution | None:
     """The active set from the string route's path at f0, from each first active set in turn:
     the estimated one (:func:`_estimated_kinds`), every touched pulley an arc, every one a point
     (the bending-dominated start). None if all fail; their reasons are appended to ``failures``.
@@ -428,7 +428,7 @@ def estimated_transitions(route: Route, string: StringRoute, xi: float) -> dict:
             for i, w in _touched_wraps(route, string).items() if w > 0}
 
 
-def with_alternatives(route, string, cold, xi, ell, mesh, extensible) -> RouteSolution:
+def with_alternatives(route, string, cold, xi, ell, mesh, extensible) -> Solution:
     """The cold solve, with the other admissible equilibria that :func:`_searched` reaches as
     ``alternatives`` (those different from it in a contact kind, or by 1e-7 in fl/f0)."""
     refused = []
@@ -498,7 +498,7 @@ def _searched(route, string, f0, xi, ell, mesh, extensible, refused: list | None
 SAME_AT_TRANSITION = 1e-6
 
 
-def _at_the_transition_in(route, at: RouteSolution, kinds: tuple, xi, ell, mesh, extensible) -> RouteSolution:
+def _at_the_transition_in(route, at: Solution, kinds: tuple, xi, ell, mesh, extensible) -> Solution:
     """The transition solution ``at`` solved again in the regime ``kinds`` of the branch to follow, at
     its own load ``at.f0``: the first point of the branch, from which every step is warm.
 
@@ -550,5 +550,5 @@ def tested_words(other) -> str:
     return f", stable = {report.stable}"
 
 
-def _same(a: RouteSolution, b: RouteSolution) -> bool:
+def _same(a: Solution, b: Solution) -> bool:
     return a.kinds == b.kinds and abs(a.ratio / b.ratio - 1) < 1e-7

@@ -29,7 +29,7 @@ from .assembler import Mesh
 from .display import progress_bar
 from .errors import CapstanError, StrainWarning, UnstableEquilibriumError, detail_of
 from .half_rod import HalfRodSolution, half_frame
-from .route_results import RouteSolution
+from .solution import Solution
 from .route_regime_solve import regraded, relaid
 from .route_solver import (DEFAULT_MESH, check_load, check_route, chosen_solvers, continuation_step, error_estimate,
                            route_method, route_strain_warning, route_transition, solve_route)
@@ -67,7 +67,7 @@ def varied(route: Route, f0: float, xi: float, ell: float, vary: str, value: flo
     center = (value, q.center[1]) if field == "cx" else (q.center[0], value) if field == "cy" else q.center
     new = Pulley(center, value if field == "d" else q.d, value if field == "mu" else q.mu, q.side)
     pulleys = route.pulleys[:i] + (new,) + route.pulleys[i + 1:]
-    return Route(pulleys, route.pull0, route.pullL), f0, xi, ell
+    return Route(pulleys, route.pull0, route.pullL, route.phi), f0, xi, ell  # (the load lines unchanged)
 
 
 def sweep_route(values, route: Route | RouteScene, xi: float | None = None, ell: float | None = None, *,
@@ -120,10 +120,10 @@ def sweep_route(values, route: Route | RouteScene, xi: float | None = None, ell:
     Returns
     -------
     SweepResult
-        ``res[i]`` is point i's RouteSolution (None where it failed). One table row per point
+        ``res[i]`` is point i's Solution (None where it failed). One table row per point
         (:func:`capstan_ocp.sweep_results.route_columns`): the scene (``f0, xi, ell``, the pull
         directions, each pulley's ``d<i>, mu<i>, cx<i>, cy<i>, side<i>``), ``status``,
-        ``regime`` (the kinds joined by ``+``, ``RouteSolution.regime``), ``fl``, ``ratio``, ``classic``, each pulley's
+        ``regime`` (the kinds joined by ``+``, ``Solution.regime``), ``fl``, ``ratio``, ``classic``, each pulley's
         ``kind<i>``, ``s_a<i>``, ``s_b<i>``, ``s_c<i>``, ``wrap<i>``, ``tension_in<i>``,
         ``tension_out<i>``, ``ratio<i>``, ``lambda_a<i>``, ``lambda_b<i>``, ``lambda_c<i>``,
         ``f0_star<i>``, then ``error_ratio``, ``stable`` (yes, no or undecided where the point was
@@ -231,7 +231,7 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
     bar : progress bar, optional
         Updated once per point.
     missed : callable, optional
-        ``missed(i) -> (RouteSolution or None, reason, detail)``: point i where the step failed,
+        ``missed(i) -> (Solution or None, reason, detail)``: point i where the step failed,
         solved in place of the cold solve (:func:`capstan_ocp.sweep`'s single solve).
     stability : bool, optional
         The cold solves' (and the half rod's) ``stability`` (:func:`capstan_ocp.solve_route`): an
@@ -298,7 +298,7 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
     return sols, reasons, details
 
 
-def _transitions_between(route: Route, a: RouteSolution, b: RouteSolution) -> dict:
+def _transitions_between(route: Route, a: Solution, b: Solution) -> dict:
     """The loads where pulleys went from a point to an arc (or back) between two solutions
     (NaN where the transition problem refuses: the columns ``f0_star<i>``)."""
     found = {}

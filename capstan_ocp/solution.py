@@ -1,40 +1,41 @@
-"""The result of a solve on the cylinder: :class:`Solution`, and the contact with one pulley,
-:class:`RouteContact` (the one result type's ``contacts[i]``).
-
-Its parts live beside it: the fields along the rod in :mod:`capstan_ocp.profile`, its JSON file in
-:mod:`capstan_ocp.result_json`, its stability in :mod:`capstan_ocp.stability`, the margins
-themselves, and the self-contact test, in :mod:`capstan_ocp.margins`. (:class:`Profile`,
-:func:`rod_profile`, :class:`Saved`, :class:`Tested`, :func:`serial_stats` and :func:`stats_of`
-are importable from here as well, where they were.)
-"""
+"""The results of a route: each pulley's contact and the equilibrium of the whole rod."""
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .display import clipped, html_table, number
-from .margins import ADMISSIBILITY_TOL, pulley_margin
-from .profile import Profile, profile_of, rod_profile
-from .regimes import Regime
-from .result_json import Saved, serial_stats, stats_of
+from .assembler import Problem
+from .margins import ADMISSIBILITY_TOL, Margins, self_contact_margin
+from .mesh import Mesh
+from .regimes import Arm, Regime, route_regime
+from .route_paths import path_of
+from .routes import Pulley, Route, StringRoute, string_route, string_wraps
 from .scene import SCENE_FIELDS, Scene
+from .profile import Profile, rod_profile
+from .result_json import Saved, serial_stats, stats_of
 from .stability import Tested
 from .tails import straight_part_rate, straight_parts
 
-__all__ = ["Profile", "Solution", "RouteContact", "profile_of", "rod_profile", "serial_stats", "stats_of", "Saved",
-           "Tested"]
+__all__ = ["RouteContact", "Solution", "Solution", "route_solution", "margin_pulley", "error_between", "ROUTE_FORMAT"]
 
 #: The tag of a serialized Solution (:meth:`Solution.to_dict`); its number changes with the layout.
-SERIAL_FORMAT = "capstan_ocp.Solution/1"
+ROUTE_FORMAT = "capstan_ocp.RouteSolution/1"
+
+
+def margin_pulley(name: str) -> int | None:
+    """The pulley a margin belongs to (its trailing index), or None for a margin of the whole rod."""
+    m = re.fullmatch(r"(?:clearance|wrap_arc|p2_arc|curvature_[abc]|lambda_[abc])(\d+)", name)
+    return int(m.group(1)) if m else None
 
 
 @dataclass(frozen=True)
 class RouteContact:
     """The contact of the rod with one pulley: the one result type's ``contacts[i]``.
 
-    A route's solution (:class:`capstan_ocp.RouteSolution`) has one per pulley; a cylinder's
+    A route's solution (:class:`capstan_ocp.Solution`) has one per pulley; a cylinder's
     (:class:`Solution`) one, ``contacts[0]``, the same as the one-pulley route's at the same
     scene. Absent values are NaN here (the short names ``sol.s_a`` ... of a one-pulley scene
     say None instead).
@@ -80,262 +81,393 @@ class RouteContact:
 
 @dataclass
 class Solution(Tested, Saved):
-    """An equilibrium of the rod on the cylinder (admissible when returned by :func:`capstan_ocp.solve`).
+    """An admissible equilibrium of a rod over a route.
 
     Attributes
     ----------
-    regime : {"point", "arc"}
-        Contact kind: a single contact point, or an extended arc.
-    regime_name : str
-        The solved regime (``"static_point"``, ``"sliding_arc"``, ...); its phases and joints are
-        ``nlp_regime``.
-    kinds, contacts : tuple
-        The one-pulley route's view of the same answer (:class:`capstan_ocp.RouteSolution`):
-        ``kinds == (regime,)``, and ``contacts[0]`` a :class:`RouteContact` whose ``s_a``,
-        ``s_b``, ``s_c``, ``wrap`` and ``lambdas`` are this solution's (docs/routes.md, "The
-        result"). With ``route``, ``xi``, ``ell``, ``extensible``, ``untouched`` and ``failing``,
-        code written for a route's answer runs on a cylinder's.
-    scene : Scene
+    route : Route
     f0, fl : float
-        Loading and driving forces (``fl == f0`` when ``mu == 0``).
-    ratio : float
-        ``fl / f0``.
-    classic : float
-        The classic capstan ratio ``exp(mu phi)`` on the same cylinder and load lines.
-    s_a : float or None
-        Material arclength of the contact point (point regime).
-    s_b, s_c : float or None
-        Touch-down and lift-off material arclengths (arc regime).
-    wrap : float
-        Wrapping angle between touch-down and lift-off, radians (0 for a point).
-    alpha : dict
-        Angles of the contact joints on the cylinder, by joint name.
-    lambdas : dict
-        Concentrated normal forces ``lambda2`` by joint name (``"a"``, ``"b"``, ``"c"``).
-    lengths, deformed : dict
-        Material and deformed lengths of the ``"loaded_arm"``, the
-        ``"contact"`` and the ``"driving_arm"`` (equal for the inextensible rod;
-        the deformed contact length is ``R wrap``).
-    profile : Profile
-        Built on first access.
+        The loads at ``s = 0`` and ``s = ell``; ``ratio = fl / f0``.
+    xi, ell : float
+    extensible : bool
+    contacts : tuple of RouteContact
+        One per pulley, in route order.
     margins : dict
-        Signed margins of the admissibility conditions (>= 0 when satisfied),
-        each scaled to O(1): see :func:`capstan_ocp.margins.margins_of`.
+        Every sign condition of the regime, and ``self_contact``.
     stats : dict
-        ``status`` (IPOPT's return status, or Newton's), ``method``
-        (``"ipopt"`` or ``"newton"``), ``iterations``, ``residual`` (largest
-        scaled equation residual), ``mesh`` and ``unknowns`` (mesh size),
-        ``build_time`` (seconds to build this mesh's NLP, paid once per mesh),
-        ``solve_time`` (the solver call), ``wall_time`` (the whole solve), and
-        with an error estimate ``error_time`` and ``error_method``.
-    alternatives : tuple of Solution
-        Other admissible equilibria that :func:`capstan_ocp.solve` found at the same load
-        (empty when none was found; docs/limits.md, "Two equilibria at one load").
-    cut : float
-        Material length of the end arms' straight far parts that the NLP left out and the
-        solution puts back (0 unless an end arm is over 1200 elastica lengths long:
-        :func:`capstan_ocp.tails.cut_length`). Lengths, arclengths and the profile are the whole rod's.
+        The last solve's ``status``, ``iterations``, ``residual``, ``method``; ``rounds`` (regime
+        changes) and ``steps`` (continuation steps) of the selection.
+    regime : str
+        The contacts in one word: the kind on the pulley (``"point"``, ``"arc"`` or ``"none"``)
+        on a one-pulley route, as :attr:`capstan_ocp.Solution.regime`; on several pulleys the
+        kinds joined by ``+`` in route order (``"point+arc"``, ``"arc+none+arc"``).
+    kinds : tuple of str
+        The contact kind on each pulley (``regime.split("+")``).
+    nlp_regime : Regime
+        The regime the NLP was built from (:func:`capstan_ocp.regimes.route_regime`: its phases,
+        joints and the transition pulley, if any).
+    s_a, s_b, s_c, wrap, lambdas
+        On a one-pulley route, ``contacts[0]``'s under the cylinder's names and conventions
+        (:class:`capstan_ocp.Solution`): None where a contact has no such arclength, and the
+        lambdas by the joint's letter (``"c"``, not ``"c0"``). An AttributeError on several pulleys.
+    profile : Profile
+        The fields along the whole rod (:class:`capstan_ocp.solution.Profile`): s, x, y, theta,
+        kappa, the tension ``n1 = n.d1``, the shear n2, m, p2, strain, sigma; built on first access.
     error : dict or None
-        Error estimate (:func:`capstan_ocp.regime_solve.estimate_error`): the
-        difference to a solve on the nested coarser mesh, relative for
-        ``"ratio"`` (fl/f0) and the arclengths ``"s_a"``, ``"s_b"``, ``"s_c"``,
-        absolute (radians) for ``"wrap"``. A conservative bound, about
-        ``2^(2K-1)`` times the error once the mesh resolves the solution; with
-        ``solve(..., tol=...)``, the difference between the last two meshes of
-        the ladder. None if not requested (``error=False``).
+        Estimate of the discretisation error (:func:`capstan_ocp.solution.error_between`;
+        the same keys and meaning as :attr:`capstan_ocp.Solution.error` on one pulley): the
+        difference to the solve on the nested coarser mesh, relative for ``"ratio"`` (fl/f0) and
+        each arclength, absolute (radians) for each wrap; on one pulley ``"s_a"`` or ``"s_b"``,
+        ``"s_c"``, ``"wrap"``, on several ``"s_a<i>"`` or ``"s_b<i>"``, ``"s_c<i>"``, ``"wrap<i>"``
+        per touched pulley i; ``"f0"`` too on a transition solution. With ``tol=``, the
+        difference between the last two meshes of the ladder. None if not requested
+        (``error=False``).
+    to_json, from_json
+        The whole solution as JSON and back (:meth:`to_dict`): a loaded one plots, prints its
+        summary, gives its sensitivities and serves as a warm start.
+    alternatives : tuple of Solution
+        Other admissible equilibria found at the same load (:func:`capstan_ocp.solve_route`).
+    coarse : Solution or None
+        The cold solve's first rung, on the coarsened mesh, when the solution is its second
+        (the nested pair of ``error``); None after a continuation or a warm start.
+    cut : float
+        Material length of the straight far parts of the end arms left out of the NLP and
+        prolonged afterwards (:func:`capstan_ocp.route_paths.cut_of`); 0 unless both end arms are
+        thousands of elastica lengths long. Every arclength reported is the whole rod's.
     """
 
-    regime: str
-    regime_name: str
-    scene: Scene
+    route: Route
     f0: float
     fl: float
-    s_a: float | None
-    s_b: float | None
-    s_c: float | None
-    wrap: float
-    alpha: dict
-    lambdas: dict
+    xi: float
+    ell: float
+    extensible: bool
+    contacts: tuple
     margins: dict
-    lengths: dict = field(default_factory=dict)
-    deformed: dict = field(default_factory=dict)
-    stats: dict = field(default_factory=dict)
+    stats: dict
+    nlp_regime: Regime = field(repr=False)
+    mesh: Mesh = field(repr=False)
+    w: np.ndarray = field(repr=False)
+    params: np.ndarray = field(repr=False)
+    sigma: list = field(repr=False)
+    widths: list = field(repr=False)
+    values: dict = field(repr=False)
     error: dict | None = None
-    values: dict = field(default_factory=dict, repr=False)
-    sigma: list = field(default_factory=list, repr=False)
-    widths: list = field(default_factory=list, repr=False)
-    w: np.ndarray | None = field(default=None, repr=False)
-    params: np.ndarray | None = field(default=None, repr=False)
-    problem_key: tuple | None = field(default=None, repr=False)
-    cut: float = 0.0
     alternatives: tuple = field(default=(), repr=False)
-    _profile: Profile | None = field(default=None, repr=False)
+    cut: float = 0.0
+    coarse: "Solution | None" = field(default=None, repr=False)
     _stability: object = field(default=None, repr=False)
+    _profile: Profile | None = field(default=None, repr=False)
+
+    def __post_init__(self):
+        if len(self.contacts) == 1:  # (release 0.11's cylinder names still read, with a DeprecationWarning)
+            self.margins = Margins(self.margins)
 
     @property
     def ratio(self) -> float:
         return self.fl / self.f0
 
     @property
-    def kinds(self) -> tuple:
-        """The contact kind on each pulley: ``(regime,)``, as on the one-pulley route."""
-        return (self.regime,)
+    def regime(self) -> str:
+        """The contacts in one word: ``kinds[0]`` on one pulley, else the kinds joined by ``+``."""
+        return "+".join(self.kinds)
 
     @property
-    def contacts(self) -> tuple:
-        """The contact with the cylinder as the one-pulley route has it: a tuple of one
-        :class:`RouteContact` (pulley 0).
+    def regime_name(self) -> str:
+        """The name of the NLP's regime (``"route_arc"``, ``"route_point_arc0_t0"``, ...)."""
+        return self.nlp_regime.name
 
-        Its ``s_a``, ``s_b``, ``s_c``, ``wrap`` are this solution's (NaN where the short name is
-        None); ``tension_in, tension_out`` are ``f0, fl``; ``lambdas`` and ``margins`` carry the
-        route's names, the cylinder's with the pulley index 0 (``lambda_c`` -> ``lambda_c0``,
-        ``wrap`` -> ``wrap_arc0``, ``p2`` -> ``p2_arc0``, ``clearance`` -> ``clearance0``).
+    def _one(self, name: str) -> RouteContact:
+        if len(self.contacts) != 1:
+            raise AttributeError(f"{name} is contacts[0].{name} on a one-pulley route; this route has "
+                                 f"{len(self.contacts)} pulleys: read contacts[i].{name}")
+        return self.contacts[0]
+
+    @staticmethod
+    def _none(v: float) -> float | None:
+        return None if math.isnan(v) else v
+
+    @property
+    def s_a(self) -> float | None:
+        """On one pulley: the point contact's arclength, None unless a point (``contacts[0].s_a``)."""
+        return self._none(self._one("s_a").s_a)
+
+    @property
+    def s_b(self) -> float | None:
+        """On one pulley: the arc's touch-down arclength, None unless an arc (``contacts[0].s_b``)."""
+        return self._none(self._one("s_b").s_b)
+
+    @property
+    def s_c(self) -> float | None:
+        """On one pulley: the arc's lift-off arclength, None unless an arc (``contacts[0].s_c``)."""
+        return self._none(self._one("s_c").s_c)
+
+    @property
+    def wrap(self) -> float:
+        """On one pulley: the arc's wrap angle, radians (0 unless an arc; ``contacts[0].wrap``)."""
+        return self._one("wrap").wrap
+
+    @property
+    def lambdas(self) -> dict:
+        """On one pulley: ``contacts[0].lambdas`` by the joint's letter (``{"c": ...}``), as the cylinder's."""
+        return {k.rstrip("0123456789"): v for k, v in self._one("lambdas").lambdas.items()}
+
+    @property
+    def scene(self) -> Scene:
+        """On one pulley: the cylinder's scene of the same rod, pulley and load lines
+        (:class:`capstan_ocp.Scene`), whatever the pulley's place and the route's orientation.
+
+        Its angle between the load lines is the wrap of the string,
+
+            phi = pi - sigma atan2(e0 x eL, e0 . eL),
+
+        with ``sigma`` the pulley's side (+1 on the rod's right): on
+        :meth:`capstan_ocp.routes.Route.single`, ``e0 x eL = sin 2b`` and ``e0 . eL = cos 2b``
+        with ``b = (pi - phi) / 2``, which gives phi back.
         """
-        nan = math.nan
-        pick = {"point": ("s_a",), "arc": ("s_b", "s_c")}[self.regime]
-        geo = {k: (getattr(self, k) if k in pick and getattr(self, k) is not None else nan)
-               for k in ("s_a", "s_b", "s_c")}
-        return (RouteContact(0, self.regime, geo["s_a"], geo["s_b"], geo["s_c"], self.wrap, self.f0, self.fl,
-                             {f"{k}0": v for k, v in self.lambdas.items()},
-                             {pulley_margin(k): v for k, v in self.margins.items() if pulley_margin(k)}),)
+        q = self.route.pulleys[0] if len(self.route.pulleys) == 1 else self._one("scene")
+        (ax, ay), (bx, by) = self.route.pull0, self.route.pullL
+        phi = self.route.phi  # (Route.single's own, to the last digit)
+        if phi is None:
+            phi = math.pi - q.sigma * math.atan2(ax * by - ay * bx, ax * bx + ay * by)
+        return Scene(self.f0, q.d, q.mu, self.xi, self.ell, phi, self.extensible)
 
     @property
-    def route(self):
-        """The scene as the one-pulley route (:meth:`capstan_ocp.routes.Route.single`): the cylinder at
-        the origin on the rod's right, the load lines at the angle phi."""
-        from .routes import Route
-
-        return Route.single(self.scene.d, self.scene.mu, self.scene.phi)
-
-    @property
-    def xi(self) -> float:
-        """The scene's bending stiffness (as :attr:`capstan_ocp.RouteSolution.xi`)."""
-        return self.scene.xi
-
-    @property
-    def ell(self) -> float:
-        """The whole rod's length (as :attr:`capstan_ocp.RouteSolution.ell`)."""
-        return self.scene.ell
+    def is_single(self) -> bool:
+        """Whether the route is :meth:`capstan_ocp.routes.Route.single` of its scene (the cylinder at
+        the origin on the rod's right, the load lines symmetric about ``-y``): the frame of the
+        cylinder's picture and of :attr:`alpha`."""
+        if len(self.route.pulleys) != 1:
+            return False
+        sc = self.scene
+        ref = Route.single(sc.d, sc.mu, sc.phi)
+        return (self.route.pulleys[0] == ref.pulleys[0]
+                and np.allclose(self.route.pull0 + self.route.pullL, ref.pull0 + ref.pullL, rtol=0, atol=1e-12))
 
     @property
-    def extensible(self) -> bool:
-        """Whether the rod stretches (as :attr:`capstan_ocp.RouteSolution.extensible`)."""
-        return self.scene.extensible
+    def alpha(self) -> dict:
+        """On one pulley: the polar angles of the contact joints on the pulley, by the joint's letter
+        (``"a"``, or ``"b"`` and ``"c"``), radians in the route's frame (the cylinder's on
+        :meth:`capstan_ocp.routes.Route.single`)."""
+        self._one("alpha")
+        return {j.name.rstrip("0123456789"): float(self.values[f"{j.name}.alpha"][0])
+                for j in self.nlp_regime.joints if j.pulley == 0}
 
     @property
-    def untouched(self) -> tuple:
-        """The pulleys the rod does not touch: none (a solution of the cylinder touches it)."""
-        return ()
+    def lengths(self) -> dict:
+        """On one pulley: the material lengths of the ``"loaded_arm"`` (from ``s = 0`` to the contact),
+        the ``"contact"`` (0 for a point) and the ``"driving_arm"``, the straight parts left out of
+        the NLP (``cut``) put back; they add up to ``ell``."""
+        return self._arm_lengths("L", False)
 
     @property
-    def failing(self) -> list:
-        """:meth:`violations`, under the route's name."""
-        return self.violations()
+    def deformed(self) -> dict:
+        """On one pulley: the deformed lengths of the same three parts (equal to :attr:`lengths` for
+        the inextensible rod; the contact's is ``R wrap``), a straight part of material length S
+        under the tension f counted as ``S (1 + f)`` on the extensible rod."""
+        return self._arm_lengths("Ldef", True)
 
-    @property
-    def nlp_regime(self) -> Regime:
-        """The regime (phases and joints) the NLP was built from: ``REGIMES[regime_name]``."""
-        from .regimes import REGIMES
-
-        return REGIMES[self.regime_name]
-
-    @property
-    def classic(self) -> float:
-        """The classic capstan ratio ``exp(mu phi)`` of the scene: a string's fl/f0 on the same
-        cylinder and load lines (1 for the static scene)."""
-        return math.exp(self.scene.mu * self.scene.phi)
+    def _arm_lengths(self, key: str, deformed: bool) -> dict:
+        self._one("lengths")
+        S0, S1 = straight_parts(self.cut, self.f0, self.fl, self.extensible)
+        if deformed and self.extensible:
+            S0, S1 = S0 * (1 + self.f0), S1 * (1 + self.fl)
+        arms = [ph for ph in self.nlp_regime.phases if isinstance(ph, Arm)]
+        arc = [ph for ph in self.nlp_regime.phases if not isinstance(ph, Arm)]
+        return {"loaded_arm": float(self.values[f"{arms[0].name}.{key}"][0]) + S0,
+                "contact": float(self.values[f"{arc[0].name}.{key}"][0]) if arc else 0.0,
+                "driving_arm": float(self.values[f"{arms[-1].name}.{key}"][0]) + S1}
 
     @property
     def profile(self) -> Profile:
-        """Fields along the whole rod (a static half rod is mirrored), built once on first access."""
+        """Fields along the whole rod at the collocation nodes (:func:`capstan_ocp.solution.rod_profile`),
+        the straight far parts left out of the NLP (``cut``) put back; built once on first access."""
         if self._profile is None:
-            from .regimes import REGIMES
-
-            regime = REGIMES[self.regime_name]
-            half = profile_of(regime, self.scene, self.values, self.sigma, self.widths,
-                              self.stats["mesh"].degree)
+            pulleys = [(q.center, q.R, q.sigma) for q in self.route.pulleys]
+            p = rod_profile(self.nlp_regime, self.values, self.sigma, self.widths, self.mesh.degree, self.xi,
+                            self.extensible, pulleys)
             if self.cut:
-                half = half.prolonged(*straight_parts(self.cut, self.f0, self.fl, self.scene.extensible),
-                                      self.scene.extensible, regime.half)
-            self._profile = half.mirrored(self.scene.ell) if regime.half else half
+                p = p.prolonged(*straight_parts(self.cut, self.f0, self.fl, self.extensible), self.extensible, False)
+            self._profile = p
         return self._profile
 
     @property
+    def kinds(self) -> tuple:
+        """The contact kind on each pulley."""
+        return tuple(c.kind for c in self.contacts)
+
+    @property
+    def string(self) -> StringRoute:
+        """The route's string limit: tangent spans and the classic law ``exp(sum mu_i phi_i)``."""
+        return string_route(self.route)
+
+    @property
+    def untouched(self) -> tuple:
+        """The pulleys the rod does not touch (kind "none"), in route order."""
+        return tuple(c.pulley for c in self.contacts if c.kind == "none")
+
+    @property
+    def classic(self) -> float:
+        """The classic capstan law of the contacts the solution has, ``exp(sum_i mu_i phi_i)``.
+
+        The sum runs over the pulleys the rod touches (``kind != "none"``), with ``phi_i`` the
+        wrap of pulley i in the string route over those pulleys alone, the untouched ones
+        passed by straight parts (:func:`capstan_ocp.routes.string_wraps`). When every pulley
+        is touched this is the route's string law ``string.ratio``; a pulley the rod misses
+        adds nothing, and changes the wraps of its neighbours. NaN when that string route does
+        not exist (two successive touched pulleys with no tangent span on their sides).
+        """
+        try:
+            wraps = string_wraps(self.route, [c.pulley for c in self.contacts if c.kind != "none"])
+        except ValueError:
+            return math.nan
+        return math.exp(sum(self.route.pulleys[i].mu * w for i, w in wraps.items()))
+
+    @property
     def admissible(self) -> bool:
-        """True when every margin is above ``-ADMISSIBILITY_TOL``."""
         return all(v >= -ADMISSIBILITY_TOL for v in self.margins.values())
 
-    def violations(self) -> list[str]:
-        """Names of the violated admissibility conditions."""
+    @property
+    def failing(self) -> list:
+        """Names of the violated sign conditions."""
         return [k for k, v in self.margins.items() if v < -ADMISSIBILITY_TOL]
 
-    def sensitivities(self) -> dict:
-        """Derivatives of the results with respect to the scene, by the implicit function theorem.
+    def violations(self) -> list:
+        """:attr:`failing`, under the cylinder's name (:meth:`capstan_ocp.Solution.violations`)."""
+        return self.failing
 
-        The converged collocation system ``G(w, p) = 0`` is square, so
-        ``dw/dp = -G_w^-1 G_p`` (docs/model.md, "Sensitivities and fits"); one
-        extra solve with the factorised Jacobian gives every derivative
-        (:meth:`capstan_ocp.assembler.Problem.sensitivity`).
+    def sensitivities(self) -> dict:
+        """Derivatives of the results with respect to the route, by the implicit function theorem.
+
+        The converged collocation system ``G(w, p) = 0`` is square, so ``dw/dp = -G_w^-1 G_p``
+        and each result ``S`` moves as ``dS/dp = S_p - S_w G_w^-1 G_p``, one solve with the
+        factorised Jacobian (:meth:`capstan_ocp.assembler.Problem.sensitivity`). The mesh widths
+        are held fixed, as in a warm-started step. The regime (the contact on each pulley) is
+        held too: a derivative is that of the branch, one-sided at a contact's transition load.
 
         Returns
         -------
         dict of dict
-            ``out[q][p] = dq/dp`` for q in ``"ratio"`` (fl/f0), ``"fl"``, ``"s_a"``
-            (point) or ``"s_b"``, ``"s_c"`` and ``"wrap"`` (arc), and ``"f0"`` for
-            the transition solution (f0* itself), against p in ``"f0", "d",
-            "mu", "xi", "ell", "phi"``. Against ``"mu"`` the static regimes
-            (``mu = 0``, the end of its range) give NaN: the frictionless
-            half rod has no friction to differentiate; the transition solution
-            has no ``"f0"`` column (f0* does not depend on the load). The one-pulley route's
-            names as well (:meth:`capstan_ocp.RouteSolution.sensitivities`, the same numbers): the
-            results ``"s_a0"`` or ``"s_b0"``, ``"s_c0"``, ``"wrap0"``, and the parameters ``"d0"``,
-            ``"mu0"``, ``"pull0"``, ``"pullL"`` (the pull directions' angles, counter-clockwise:
-            ``d/dpull0 = -d/db0``, ``d/dpullL = d/dbL``), ``"cx0"`` and ``"cy0"`` (0: nothing moves
-            with the cylinder's centre).
-        """
-        from .assembler import SCENE_PARAMS, SUMMARY, problem
+            ``out[q][p] = dq/dp``. The results ``q``: ``"ratio"`` (fl/f0), ``"fl"``, and per
+            touched pulley i ``"s_a<i>"`` (a point) or ``"s_b<i>"``, ``"s_c<i>"`` and ``"wrap<i>"``
+            (an arc); ``"f0"`` too on a transition solution (the transition load itself).
+            The parameters ``p``: ``"f0"`` (not on a transition solution), ``"xi"``, ``"ell"``;
+            ``"pull0"`` and ``"pullL"``, the angles of the pull directions (radians,
+            counter-clockwise: ``de/da = (-e_y, e_x)``); and per pulley i ``"d<i>"``
+            (``R = (1 + d)/2``), ``"mu<i>"``, ``"cx<i>"``, ``"cy<i>"``. On a one-pulley route the
+            cylinder's names as well (:meth:`capstan_ocp.Solution.sensitivities`, the same
+            numbers): the results ``"s_a"`` or ``"s_b"``, ``"s_c"``, ``"wrap"``, and the parameters
+            ``"d"``, ``"mu"`` and ``"phi"`` (the load lines turned symmetrically, ``d/dphi =
+            side (d/dpull0 - d/dpullL) / 2``; on :meth:`capstan_ocp.routes.Route.single`,
+            ``b0 = bL = (pi - phi) / 2``).
 
-        name, mesh, form = self.problem_key
-        prob = problem(name, mesh, form.free_f0, form.extensible, form.sign_conditions)
+        Examples
+        --------
+        >>> import capstan_ocp as co
+        >>> sol = co.solve_route(0.02, co.Route.single(5.0, 0.35), ell=40.0)
+        >>> round(sol.sensitivities()["ratio"]["mu0"], 4)
+        4.9374
+        """
+        from .assembler import route_problem
+        from .builder import scene_param_names
+
+        free = any(j.transition for j in self.nlp_regime.joints)
+        prob = route_problem(self.nlp_regime, self.mesh, free, self.extensible)
         D = prob.sensitivity(self.w, self.params)
-        col = {k: D[:, SCENE_PARAMS.index(k)] for k in SCENE_PARAMS}
-        per = {"f0": col["f0"], "d": 0.5 * col["R"], "mu": col["mu"], "xi": col["xi"], "ell": col["ell"],
-               "phi": -0.5 * (col["b0"] + col["bL"])}  # R = (1 + d)/2; b0 = bL = (pi - phi)/2
-        if form.free_f0:
+        col = {k: D[:, j] for j, k in enumerate(scene_param_names(self.nlp_regime))}
+        e0, eL = self.route.pull0, self.route.pullL
+        per = {"f0": col["f0"], "xi": col["xi"], "ell": col["ell"],
+               "pull0": -e0[1] * col["e0x"] + e0[0] * col["e0y"],
+               "pullL": -eL[1] * col["eLx"] + eL[0] * col["eLy"]}
+        for i in range(len(self.route.pulleys)):
+            per.update({f"d{i}": 0.5 * col[f"R{i}"], f"mu{i}": col[f"mu{i}"], f"cx{i}": col[f"cx{i}"],
+                        f"cy{i}": col[f"cy{i}"]})
+        for i, q in enumerate(self.route.pulleys):
+            if q.mu == 0:  # a frictionless pulley's NLP has no friction terms to differentiate (mu >= 0: its end)
+                per[f"mu{i}"] = np.full_like(per[f"mu{i}"], np.nan)
+        if free:
             per.pop("f0")
-        if self.scene.static:
-            per["mu"] = np.full(len(SUMMARY), np.nan)
-        # The one-pulley route's names too (RouteSolution.sensitivities): pulley 0's parameters, and
-        # the angles of the pull directions: e0 = (-sin b0, -cos b0) turns counter-clockwise as b0
-        # decreases, eL = (sin bL, -cos bL) as bL increases. Nothing moves with the cylinder's
-        # centre (the rod's ends are free): 0 against cx0 and cy0.
-        b0, bL = col["b0"], col["bL"]
-        if self.nlp_regime.half:
-            # The half rod has one tilt, both load lines' at once (bL is not its parameter): its column
-            # is d/db0 + d/dbL of the whole rod, and turning both the same way is a rotation, which
-            # changes nothing (d/db0 = d/dbL), so each is half of it.
-            b0 = bL = 0.5 * col["b0"]
-        per.update(d0=per["d"], mu0=per["mu"], pull0=-b0, pullL=bL, cx0=0.0 * col["xi"], cy0=0.0 * col["xi"])
-        row = {k: i for i, k in enumerate(SUMMARY)}
-        quantities = ["f0"] if form.free_f0 else []
-        quantities += ["ratio", "fl"] + (["s_a"] if self.regime == "point" else ["s_b", "s_c", "wrap"])
-        out = {}
-        for q in quantities:
-            out[q] = {}
-            for p, d in per.items():
-                if q == "ratio":  # d(fl/f0) = (dfl - ratio df0) / f0
-                    out[q][p] = float((d[row["fl"]] - self.ratio * d[row["f0"]]) / self.f0)
-                elif q.startswith("s_"):  # the NLP's arclength, and the straight part left out before it
-                    out[q][p] = float(d[row[q]] + straight_part_rate(self.cut, self.f0, self.fl, self.scene.extensible,
-                                                                      d[row["f0"]], d[row["fl"]]))
-                else:
-                    out[q][p] = float(d[row[q]])
-        for q in [q for q in out if q in ("s_a", "s_b", "s_c", "wrap")]:
-            out[q + "0"] = out[q]  # (the one-pulley route's names of the same rows)
+        row = {k: j for j, k in enumerate(prob.summary_names)}
+        rows = {"fl": row["fl"]} if not free else {"f0": row["f0"], "fl": row["fl"]}
+        for c in self.contacts:
+            i = c.pulley
+            if c.kind == "point":
+                rows[f"s_a{i}"] = row[f"s_start{i}"]
+            elif c.kind == "arc":
+                rows.update({f"s_b{i}": row[f"s_start{i}"], f"s_c{i}": row[f"s_end{i}"], f"wrap{i}": row[f"wrap{i}"]})
+        out = {"ratio": {p: float((d[row["fl"]] - self.ratio * d[row["f0"]]) / self.f0) for p, d in per.items()}}
+        for q, r in rows.items():
+            # An arclength is the NLP's plus the straight part left out before it (self.cut).
+            shift = q.startswith("s_")
+            out[q] = {p: float(d[r] + shift * straight_part_rate(self.cut, self.f0, self.fl, self.extensible,
+                                                                  d[row["f0"]], d[row["fl"]])) for p, d in per.items()}
+        if len(self.contacts) == 1:
+            # The cylinder's names too (Solution.sensitivities): d, mu, and phi, both load lines
+            # turned symmetrically to open the wrap by dphi (e0 by +side dphi/2, eL by -side dphi/2).
+            side = self.route.pulleys[0].sigma
+            for q in list(out):
+                row_q = out[q]
+                row_q.update(d=row_q["d0"], mu=row_q["mu0"], phi=0.5 * side * (row_q["pull0"] - row_q["pullL"]))
+                if q[-1] == "0" and q[:-1] in ("s_a", "s_b", "s_c", "wrap"):
+                    out[q[:-1]] = row_q
         return out
 
+    def centre_line(self) -> dict:
+        """The centre line along the rod: ``s, x, y, th, kappa, nx, ny`` at every node, in order."""
+        p = path_of(self)
+        return {k: getattr(p, k) for k in ("s", "x", "y", "th", "kappa", "nx", "ny")}
+
+    def as_dict(self) -> dict:
+        """Plain numbers: the loads, each contact, the classic law (of the contacts the solution has),
+        the untouched pulleys and the solve's statistics."""
+        return {"f0": self.f0, "fl": self.fl, "ratio": self.ratio, "classic": self.classic,
+                "untouched": list(self.untouched), "xi": self.xi,
+                "ell": self.ell, "extensible": self.extensible, "regime": self.regime,
+                "error": None if self.error is None else dict(self.error), "cut": self.cut,
+                "contacts": [{"pulley": c.pulley, "kind": c.kind, "s_a": c.s_a, "s_b": c.s_b, "s_c": c.s_c,
+                              "wrap": c.wrap, "tension_in": c.tension_in, "tension_out": c.tension_out,
+                              "lambdas": dict(c.lambdas)} for c in self.contacts],
+                "alternatives": [{"kinds": list(o.kinds), "ratio": o.ratio} for o in self.alternatives],
+                "stats": {k: v for k, v in self.stats.items() if isinstance(v, (int, float, str))},
+                **(self._one_pulley_dict() if len(self.contacts) == 1 else {})}
+
+    def _one_pulley_dict(self) -> dict:
+        """The flat scalars of a one-pulley scene, under the cylinder's names: the scene, the
+        contact's geometry, forces and lengths, and every margin and error (a table row)."""
+        sc = self.scene
+        return {**{k: getattr(sc, k) for k in SCENE_FIELDS}, "f0": self.f0, "s_a": self.s_a, "s_b": self.s_b,
+                "s_c": self.s_c, "wrap": self.wrap,
+                **{f"lambda_{k}": v for k, v in self.lambdas.items()},
+                **{f"length_{k}": v for k, v in self.lengths.items()},
+                **{f"deformed_{k}": v for k, v in self.deformed.items()},
+                **{f"margin_{k}": v for k, v in self.margins.items()},
+                **({f"error_{k}": v for k, v in self.error.items()} if self.error else {})}
+
     def summary(self) -> str:
-        """A few lines for a terminal."""
+        """A few lines for a terminal: on one pulley the scene, the regime, fl/f0 and the contact's
+        geometry, forces and margins, one per line (the cylinder's layout); on several, the loads
+        and then one line per pulley."""
+        if len(self.contacts) == 1:
+            return self._one_pulley_summary()
+        err = f", error {self.error['ratio']:.1e}" if self.error else ""
+        lines = [f"capstan_ocp route: f0 = {self.f0:.6g}, fl = {self.fl:.10g}, fl/f0 = {self.ratio:.10g}{err} "
+                 f"(classic exp(sum mu phi) = {self.classic:.6g}{self._over()})"]
+        for c in self.contacts:
+            if c.kind == "arc":
+                where = f"arc s = {c.s_b:.6g} .. {c.s_c:.6g}, wrap {math.degrees(c.wrap):.4g} deg"
+            elif c.kind == "point":
+                where = f"point at s = {c.s_a:.6g}, lambda = {next(iter(c.lambdas.values())):.4g}"
+            else:
+                where = f"none, clearance {c.margins[f'clearance{c.pulley}']:.4g} R"
+            lines.append(f"  pulley {c.pulley}: {where}; tension {c.tension_in:.6g} -> {c.tension_out:.6g}")
+        if self._stability is not None:  # (shown once tested: docs/stability.md)
+            rep = self._stability
+            lines.append(f"  stable: {rep.stable} (smallest eigenvalue {rep.eigenvalue:.3g}, {rep.criterion})")
+        lines += [f"  also: {o.regime}, fl/f0 = {o.ratio:.10g}" for o in self.alternatives]
+        return "\n".join(lines)
+
+    def _one_pulley_summary(self) -> str:
+        """The summary of a one-pulley scene: the cylinder's scene and one line per quantity."""
         sc = self.scene
         ext = ", extensible" if sc.extensible else ""
         lines = [
@@ -347,11 +479,11 @@ class Solution(Tested, Saved):
         ]
         if self.regime == "point":
             lines.append(f"  s_a      {self.s_a:.8g}   lambda_a2 = {self.lambdas['a']:.6g}")
-        else:
+        elif self.regime == "arc":
             lines.append(f"  s_b, s_c {self.s_b:.8g}, {self.s_c:.8g}")
-            lines.append(f"  wrap     {self.wrap:.8g} rad ({np.degrees(self.wrap):.6g} deg)")
+            lines.append(f"  wrap     {self.wrap:.8g} rad ({math.degrees(self.wrap):.6g} deg)")
             lines.append("  lambdas  " + ", ".join(f"{k}={v:.6g}" for k, v in self.lambdas.items()))
-        if sc.extensible:
+        if sc.extensible and self.regime != "none":
             lines.append("  deformed " + ", ".join(f"{k}={v:.8g}" for k, v in self.deformed.items()))
         lines.append("  margins  " + ", ".join(f"{k}={v:.3g}" for k, v in self.margins.items()))
         if self.error:
@@ -369,102 +501,185 @@ class Solution(Tested, Saved):
                          f"equilibrium{tested} (the answer above is {mine})")
         return "\n".join(lines)
 
-    def as_dict(self) -> dict:
-        """Scalars of the solution for JSON or a table row."""
-        sc = self.scene
-        return {
-            **{k: getattr(sc, k) for k in SCENE_FIELDS}, "f0": self.f0,  # (f0 may be an unknown: f0*)
-            "regime": self.regime, "fl": self.fl, "ratio": self.ratio,
-            "classic": sc.classic, "s_a": self.s_a, "s_b": self.s_b, "s_c": self.s_c, "wrap": self.wrap,
-            **{f"lambda_{k}": v for k, v in self.lambdas.items()},
-            **{f"length_{k}": v for k, v in self.lengths.items()},
-            **{f"deformed_{k}": v for k, v in self.deformed.items()},
-            **{f"margin_{k}": v for k, v in self.margins.items()},
-            **({f"error_{k}": v for k, v in self.error.items()} if self.error else {}),
-        }
-
+    def _over(self) -> str:
+        """What the classic law of the summary is taken over, when the rod misses a pulley."""
+        if not self.untouched:
+            return ""
+        touched = [c.pulley for c in self.contacts if c.kind != "none"]
+        miss = ", ".join(map(str, self.untouched))
+        return (f" over the contacts on pulley{'s' * (len(touched) != 1)} {', '.join(map(str, touched)) or '(none)'}; "
+                f"untouched: pulley{'s' * (len(self.untouched) > 1)} {miss}")
 
     def __repr__(self) -> str:
-        lines = self.summary().splitlines()
-        return clipped(["Solution " + lines[0].removeprefix("capstan_ocp: ")] + lines[1:], more=" (.summary())")
+        from .display import clipped
+
+        text = self.summary().removeprefix("capstan_ocp route: ").removeprefix("capstan_ocp: ")
+        return clipped(("Solution " + text).splitlines(), more=" (.summary())")
 
     def _repr_html_(self) -> str:
-        sc = self.scene
-        rows = [("scene", f"f0={sc.f0:.6g}, d={sc.d:.6g}, mu={sc.mu:.6g}, xi={sc.xi:.6g}, ell={sc.ell:.6g}, "
-                          f"phi={math.degrees(sc.phi):.6g} deg" + (", extensible" if sc.extensible else "")),
-                ("regime", f"{self.regime} ({self.regime_name})"), ("fl", number(self.fl, 10)),
-                ("fl/f0", f"{self.ratio:.10g} (classic exp(mu phi) = {sc.classic:.6g})")]
-        if self.regime == "point":
-            rows.append(("s_a", number(self.s_a, 8)))
-        else:
-            rows += [("s_b, s_c", f"{self.s_b:.8g}, {self.s_c:.8g}"),
-                     ("wrap", f"{self.wrap:.8g} rad ({math.degrees(self.wrap):.6g} deg)")]
-        rows.append(("lambdas", ", ".join(f"{k}={v:.6g}" for k, v in self.lambdas.items())))
-        rows.append(("smallest margin", min(((v, k) for k, v in self.margins.items()), default=(0, "-"))[1]
-                     + f" = {min(self.margins.values(), default=0):.3g}"))
-        if self.error:
-            rows.append(("error", ", ".join(f"{k}={v:.2g}" for k, v in self.error.items())))
-        rows += [("also", f"{o.regime}, fl/f0={o.ratio:.10g}") for o in self.alternatives]
-        return html_table("capstan_ocp Solution", rows)
+        from .display import html_table, number
 
-    def plot(self, ax=None, forces: bool = True, p2: bool = False, **kw):
-        """Draw the rod over the cylinder, to scale (:func:`capstan_ocp.plotting.plot_solution`).
-
-        With a key beside the rod (``legend=False`` leaves it out); ``p2=True`` adds p2 along the
-        rod, the concentrated forces on a twin axis of their own (units of EA).
-        Returns the Axes (and the p2 Axes with ``p2=True``); save with ``ax.figure.savefig(path)``.
-        """
-        from .plotting import plot_solution
-
-        return plot_solution(self, ax=ax, forces=forces, p2=p2, **kw)
+        rows = [("loads", f"f0 = {self.f0:.6g}, fl = {self.fl:.10g}, fl/f0 = {self.ratio:.10g}"),
+                ("string law", f"exp(sum mu phi) = {self.classic:.6g}{self._over()}"),
+                ("rod", f"xi = {self.xi:.6g}, ell = {self.ell:.6g}, extensible = {self.extensible}"),
+                ("error", ", ".join(f"{k}={v:.2g}" for k, v in self.error.items()) if self.error else "-")]
+        body = [(c.pulley, c.kind, number(c.s_a), number(c.s_b), number(c.s_c), number(math.degrees(c.wrap), 5),
+                 number(c.tension_in), number(c.tension_out)) for c in self.contacts]
+        return html_table("capstan_ocp Solution", rows,
+                          ("pulley", "kind", "s_a", "s_b", "s_c", "wrap (deg)", "tension in", "tension out"), body)
 
     def to_dict(self) -> dict:
         """Everything the solution holds, as plain lists and numbers (JSON-ready).
 
-        :meth:`from_dict` rebuilds the same Solution: its profile, margins and, with the NLP
-        rebuilt from ``problem_key``, its sensitivities. NaN values stay NaN here; :meth:`to_json`
-        writes them as ``null`` (strict JSON), and the arrays that :meth:`from_dict` rebuilds hold
-        NaN there again.
+        :meth:`from_dict` rebuilds the same Solution: its contacts, margins, profile, plot,
+        summary and sensitivities, and it serves as a warm start (``solve_route(..., guess=)``).
+        Left out: ``coarse`` (the cold solve's first rung) and a stability test not yet run.
+        NaN values stay NaN here; :meth:`to_json` writes them as ``null`` (strict JSON), and
+        :meth:`from_dict` reads a ``null`` arclength, array entry or margin back as NaN.
         """
         from dataclasses import asdict
 
-        def arrays(v):
-            return [np.asarray(a).tolist() for a in v]
-
-        name, mesh, form = self.problem_key if self.problem_key else (self.regime_name, self.stats.get("mesh"), None)
-        stats = {k: (asdict(v) if k == "mesh" else v) for k, v in self.stats.items()}
-        return {"format": SERIAL_FORMAT, "scene": asdict(self.scene), "regime": self.regime,
-                "regime_name": self.regime_name, "f0": self.f0, "fl": self.fl, "s_a": self.s_a, "s_b": self.s_b,
-                "s_c": self.s_c, "wrap": self.wrap, "alpha": dict(self.alpha), "lambdas": dict(self.lambdas),
-                "margins": dict(self.margins), "lengths": dict(self.lengths), "deformed": dict(self.deformed),
-                "stats": stats, "error": None if self.error is None else dict(self.error), "cut": self.cut,
+        reg = self.nlp_regime
+        transition = next((j.pulley for j in reg.joints if j.transition), None)
+        return {"format": ROUTE_FORMAT,
+                "route": {"pulleys": [asdict(q) for q in self.route.pulleys], "pull0": list(self.route.pull0),
+                          "pullL": list(self.route.pullL), "phi": self.route.phi},
+                "f0": self.f0, "fl": self.fl, "xi": self.xi, "ell": self.ell, "extensible": self.extensible,
+                "kinds": list(reg.kinds), "transition": transition, "regime_name": reg.name,
+                "contacts": [asdict(c) for c in self.contacts], "margins": dict(self.margins),
+                "stats": serial_stats(self.stats), "mesh": asdict(self.mesh),
+                "w": np.asarray(self.w).tolist(), "params": np.asarray(self.params).tolist(),
+                "sigma": [np.asarray(a).tolist() for a in self.sigma],
+                "widths": [np.asarray(a).tolist() for a in self.widths],
                 "values": {k: np.asarray(v).tolist() for k, v in self.values.items()},
-                "sigma": arrays(self.sigma), "widths": arrays(self.widths),
-                "w": None if self.w is None else np.asarray(self.w).tolist(),
-                "params": None if self.params is None else np.asarray(self.params).tolist(),
-                "problem_key": [name, None if mesh is None else asdict(mesh), None if form is None else asdict(form)],
+                "error": None if self.error is None else dict(self.error), "cut": self.cut,
                 "alternatives": [a.to_dict() for a in self.alternatives]}
 
     @classmethod
     def from_dict(cls, data: dict) -> "Solution":
-        """The Solution that :meth:`to_dict` wrote."""
-        from .builder import Formulation
-        from .mesh import Mesh
-
-        if data.get("format") != SERIAL_FORMAT:
+        """The Solution that :meth:`to_dict` wrote (an answer solved on the half rod, ``data["rod"]``,
+        as its own type, :class:`capstan_ocp.half_rod.HalfRodSolution`)."""
+        rod = data.get("rod", "whole")
+        if rod != "whole" and cls is Solution:
+            for sub in cls.__subclasses__():
+                if getattr(sub, "ROD", None) == rod:
+                    return sub.from_dict(data)
+            raise ValueError(f"data: a route solution of the {rod!r} rod, which no loaded type reads")
+        if data.get("format") == "capstan_ocp.Solution/1":
+            raise ValueError("data is a cylinder's solution of release 0.11 or earlier: read it with "
+                             "capstan_ocp.as_route.read_solution, which gives it in this type")
+        if data.get("format") != ROUTE_FORMAT:
             raise ValueError(f"data is not a capstan_ocp solution (format {data.get('format')!r}, "
-                             f"expected {SERIAL_FORMAT!r})")
-        name, mesh, form = data["problem_key"]
-        mesh = None if mesh is None else Mesh(**mesh)
-        stats = {k: (Mesh(**v) if k == "mesh" else v) for k, v in data["stats"].items()}
-        return cls(regime=data["regime"], regime_name=data["regime_name"], scene=Scene(**data["scene"]),
-                   f0=data["f0"], fl=data["fl"], s_a=data["s_a"], s_b=data["s_b"], s_c=data["s_c"],
-                   wrap=data["wrap"], alpha=data["alpha"], lambdas=data["lambdas"], margins=data["margins"],
-                   lengths=data["lengths"], deformed=data["deformed"], stats=stats, error=data["error"],
-                   values={k: np.asarray(v, dtype=float) for k, v in data["values"].items()},
-                   sigma=[np.asarray(a, dtype=float) for a in data["sigma"]],
-                   widths=[np.asarray(a, dtype=float) for a in data["widths"]],
-                   w=None if data["w"] is None else np.asarray(data["w"], dtype=float),
-                   params=None if data["params"] is None else np.asarray(data["params"], dtype=float),
-                   problem_key=None if form is None else (name, mesh, Formulation(**form)), cut=data["cut"],
-                   alternatives=tuple(cls.from_dict(a) for a in data["alternatives"]))
+                             f"expected {ROUTE_FORMAT!r})")
+        r = data["route"]
+        route = Route(tuple(Pulley(tuple(q["center"]), q["d"], q["mu"], q["side"]) for q in r["pulleys"]),
+                      tuple(r["pull0"]), tuple(r["pullL"]), r.get("phi"))
+        regime = route_regime(tuple(data["kinds"]), tuple(q.mu > 0 for q in route.pulleys), data["transition"])
+        if regime.name != data["regime_name"]:
+            raise ValueError(f"data: regime {data['regime_name']!r} is not the route's {regime.name!r}")
+
+        def num(v):
+            return math.nan if v is None else float(v)
+
+        def arr(v):
+            return np.asarray(v, dtype=float)  # (a null entry is NaN)
+
+        contacts = tuple(RouteContact(c["pulley"], c["kind"], num(c["s_a"]), num(c["s_b"]), num(c["s_c"]),
+                                      num(c["wrap"]), num(c["tension_in"]), num(c["tension_out"]),
+                                      {k: num(v) for k, v in c["lambdas"].items()},
+                                      {k: num(v) for k, v in c["margins"].items()}) for c in data["contacts"])
+        return cls(route, data["f0"], data["fl"], data["xi"], data["ell"], data["extensible"], contacts,
+                   {k: num(v) for k, v in data["margins"].items()}, stats_of(data["stats"]), regime,
+                   Mesh(**data["mesh"]), arr(data["w"]), arr(data["params"]), [arr(a) for a in data["sigma"]],
+                   [arr(a) for a in data["widths"]], {k: arr(v) for k, v in data["values"].items()},
+                   error=data["error"], alternatives=tuple(cls.from_dict(a) for a in data["alternatives"]),
+                   cut=data["cut"])
+
+
+    def plot(self, ax=None, forces: bool = True, zoom: bool = False, p2: bool = False, **kw):
+        """Draw the rod over its pulleys to scale.
+
+        The cylinder's scene (:attr:`is_single`) is drawn as the cylinder's picture
+        (:func:`capstan_ocp.plotting.plot_solution`), with a key beside the rod (``legend=False``
+        leaves it out); ``p2=True`` adds p2 along the rod, the concentrated forces on a twin axis
+        of their own, and returns ``(ax, ax_p2)``. Any other route is drawn by
+        :func:`capstan_ocp.plot_routes.plot_route`; with ``zoom=True`` also a close-up of each
+        pulley, and it returns ``(ax, close_ups)``. Save with ``ax.figure.savefig(path)``.
+        """
+        if self.is_single and not zoom:
+            from .plotting import plot_solution
+            return plot_solution(self, ax=ax, forces=forces, p2=p2, **kw)
+        if p2:
+            raise ValueError("p2=True draws the cylinder's picture: this route is not Route.single's scene")
+        from .plot_routes import plot_route
+        return plot_route(self, ax=ax, forces=forces, zoom=zoom, **kw)
+
+
+def error_between(sol: "Solution", other: "Solution") -> dict:
+    """The error estimate of ``sol`` from ``other``, its regime on a nested mesh (:attr:`Solution.error`).
+
+    As the cylinder's (:func:`capstan_ocp.regime_solve.estimate_error`)::
+
+        error["ratio"] = |(fl/f0) / (fl/f0)_other - 1|
+        error[s]       = |s - s_other| / s          for each contact arclength s_a, s_b, s_c
+        error[wrap]    = |wrap - wrap_other|        (radians)
+        error["f0"]    = |f0 / f0_other - 1|        (a transition solution, whose f0 is an unknown)
+
+    The keys are the cylinder's on one pulley (``"s_b"``, ``"wrap"``) and carry the pulley's index
+    on several (``"s_b1"``, ``"wrap1"``), for each pulley the rod touches in both solutions.
+    """
+    out = {"ratio": abs(sol.ratio / other.ratio - 1)}
+    if any(j.transition for j in sol.nlp_regime.joints):
+        out["f0"] = abs(sol.f0 / other.f0 - 1)
+    one = len(sol.contacts) == 1
+    for p, q in zip(sol.contacts, other.contacts):
+        tag = "" if one else str(p.pulley)
+        for k in ("s_a", "s_b", "s_c"):
+            x, y = getattr(p, k), getattr(q, k)
+            if not (math.isnan(x) or math.isnan(y)):
+                out[f"{k}{tag}"] = abs(x - y) / x
+        if p.kind == "arc" and q.kind == "arc":
+            out[f"wrap{tag}"] = abs(p.wrap - q.wrap)
+    return out
+
+
+def route_solution(route, prob: Problem, w, params, sigma, widths, values, stats, xi, ell, extensible,
+                   cut: float = 0.0) -> Solution:
+    """The Solution of a converged NLP; ``ell`` is the whole rod's, ``cut`` what the NLP left out."""
+    regime = prob.regime
+    f0 = float(values["f0"][0])
+    fl = float(values["fl"][0])
+    S0 = straight_parts(cut, f0, fl, extensible)[0]  # the NLP's arclengths start S0 into the rod
+    margins = {k: float(values[f"margin.{k}"][0]) for k in prob.sign_names}
+    arms = [ph for ph in regime.phases if isinstance(ph, Arm)]
+    tension = [math.hypot(float(values[f"{a.name}.nx"][0]), float(values[f"{a.name}.ny"][0])) for a in arms]
+    contacts, k = [], 0
+    nan = math.nan
+    for i, kind in enumerate(regime.kinds):
+        mine = {m: v for m, v in margins.items() if margin_pulley(m) == i}
+        s_a = s_b = s_c = nan
+        wrap, lambdas = 0.0, {}
+        if kind == "none":
+            # Between the arms on either side: the tension passes unchanged.
+            t_in = t_out = tension[k]
+        else:
+            t_in, t_out = tension[k], tension[k + 1]
+            k += 1
+            if kind == "point":
+                s_a = S0 + float(values[f"summary.s_start{i}"][0])
+            else:
+                s_b, s_c = (S0 + float(values[f"summary.s_start{i}"][0]), S0 + float(values[f"summary.s_end{i}"][0]))
+                wrap = float(values[f"summary.wrap{i}"][0])
+            lambdas = {j.name: float(values[f"{j.name}.lambda2"][0]) for j in regime.joints
+                       if j.pulley == i and j.force == "free"}
+        contacts.append(RouteContact(i, kind, s_a, s_b, s_c, wrap, t_in, t_out, lambdas, mine))
+    stats = {**stats, "mesh": prob.mesh, "unknowns": prob.n_eq, "build_time": prob.build_time}
+    sol = Solution(route, f0, fl, xi, ell, extensible, tuple(contacts), margins, stats, regime,
+                        prob.mesh, w, params, sigma, widths, values, cut=cut)
+    line = sol.centre_line()
+    sol.margins["self_contact"] = self_contact_margin(line["s"], line["x"], line["y"])
+    return sol
+
+
+#: The name of :class:`Solution` before release 0.12, when a route's answer and a cylinder's were two types.
+RouteSolution = Solution

@@ -4,13 +4,14 @@ Every scene, its regime selected or forced (``contact=``), cold or from a ``gues
 the sign conditions as margins or as NLP constraints, under either ``method``, is solved as a
 one-pulley route (:mod:`capstan_ocp.cylinder_as_route`, :func:`capstan_ocp.solve_route`): the
 route's selection picks the regime (or solves the forced one), its error estimate and its
-``tol`` ladder are the answer's, and its answer is carried to the cylinder's parameters. A forced
+``tol`` ladder are the answer's, and its answer, a :class:`capstan_ocp.Solution`, is the
+cylinder's: one result type for every scene. A forced
 regime that fails a sign condition is refused in the cylinder's words (:mod:`capstan_ocp.refusals`),
 never replaced, and so is a load the route refuses (the edge of the model its solutions show).
 The static scene is the route's half rod (:mod:`capstan_ocp.half_rod_solve`). Since 0.10 the
 cylinder has no selection of its own, and since issue 24's stepper no transition problem or
 stepper of its own either: :func:`transition_force` is the route's transition load of pulley 0
-(:func:`capstan_ocp.cylinder_as_route.transition_by_the_route`), and the sweeps step with the
+(:func:`capstan_ocp.cylinder_as_route.route_transition_of`), and the sweeps step with the
 route's stepper (:func:`capstan_ocp.route_sweeps.follow_route`). One regime's solve is
 :mod:`capstan_ocp.regime_solve` (the half rod's). :func:`solve` itself checks its arguments, refuses a load below
 the small-load edge (and a forced arc below f0*, where its branch has a negative wrap) before any
@@ -33,7 +34,7 @@ from __future__ import annotations
 import math
 import warnings
 
-from .cylinder_as_route import by_the_route_driver, transition_by_the_route
+from .cylinder_as_route import by_the_route_driver, route_transition_of
 from .errors import (STRAIN_LIMIT, MultipleEquilibriaWarning, NoEquilibriumError, ToleranceNotReached,
                      plain_margins, strain_warning)
 # (STRAIN_LIMIT: the limit of both drivers' StrainWarning, kept importable as solver.STRAIN_LIMIT; and
@@ -63,14 +64,14 @@ def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
 
     Computed directly as one augmented problem, the route's
     (:func:`capstan_ocp.route_transition`, solved from the string route at the long-arm estimate
-    ``xi / (4 R^2 sin^2(phi/4))``, :func:`capstan_ocp.cylinder_as_route.transition_by_the_route`):
+    ``xi / (4 R^2 sin^2(phi/4))``, :func:`capstan_ocp.cylinder_as_route.route_transition_of`):
     the point regime with f0 as an unknown and the curvature bound at the contact active,
 
         kappa(a-) = -1/R,
 
     which is also where the arc regime's contact length reaches zero. It is solved in the
     route's two rungs, IPOPT on the coarsened mesh and Newton's method on ``mesh``, on the whole
-    rod (a static scene's too), and carried to the cylinder's transition problem (no iteration).
+    rod (a static scene's too).
 
     Parameters
     ----------
@@ -81,9 +82,9 @@ def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     extensible : bool, optional
     mesh : Mesh, optional
     full_output : bool, optional
-        Also return the point solution at f0* (the cylinder's :class:`Solution` of the transition
+        Also return the point solution at f0* (the :class:`Solution` of the route's transition
         problem), with its error estimate: the pair of the two rungs,
-        ``error[q] = |q(mesh) / q(mesh/2) - 1|`` (:func:`capstan_ocp.route_results.error_between`);
+        ``error[q] = |q(mesh) / q(mesh/2) - 1|`` (:func:`capstan_ocp.solution.error_between`);
         ``error["f0"]`` is that of f0* itself, relative. Its ``sensitivities()["f0"]`` are the
         derivatives of f0* with respect to d, mu, xi, ell and phi.
     method : {"auto", "ipopt"}, optional
@@ -105,8 +106,8 @@ def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     """
     check_method(method)
     scene = Scene(1.0, d, mu, xi, ell, phi, extensible)  # validate the parameters
-    sol = transition_by_the_route(scene.key, mesh, method)
-    bad = [k for k in sol.violations() if k != "curvature_a"]
+    sol = route_transition_of(scene.key, mesh, method)
+    bad = [k for k in sol.violations() if k != "curvature_a0"]
     if bad:
         raise NoEquilibriumError(f"no admissible point contact at the transition force f0* = {sol.f0:.4g} (d = {d:g}, "
                                  f"mu = {mu:g}): the rod there has {plain_margins(bad)}.",
@@ -130,7 +131,7 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     contact is a single point below the transition force f0* and an arc above it.
 
     Every scene, its regime selected or forced, is solved as a one-pulley route
-    (:func:`capstan_ocp.solve_route`) and the answer carried to the cylinder's parameters; a static
+    (:func:`capstan_ocp.solve_route`), whose answer is returned; a static
     scene on the route's half rod (:mod:`capstan_ocp.half_rod_solve`). The cylinder has no
     selection of its own. Past half a turn (phi > pi) a load can have
     more than one admissible equilibrium; the rule is the route's (docs/limits.md, "Two
@@ -157,8 +158,8 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         An extensible rod (strain n1; see :mod:`capstan_ocp.phases`).
     mesh : Mesh, optional
         Intervals per phase and collocation degree (ignored with ``tol``).
-    guess : Solution or RouteSolution, optional
-        A neighbouring solution to warm-start from (a one-pulley route's serves as well). Where it
+    guess : Solution, optional
+        A neighbouring solution to warm-start from (any one-pulley scene's). Where it
         leads to no admissible equilibrium (a guess from across f0*), the cold solve follows.
     contact : {"point", "arc"}, optional
         Force one regime instead of selecting it (:func:`capstan_ocp.route_forced.forced_solve`);
@@ -196,9 +197,11 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     Returns
     -------
     Solution
-        With ``regime``, ``fl``, ``ratio``, contact geometry ``s_a`` or
-        ``s_b, s_c, wrap``, concentrated forces, the ``profile``, the
-        admissibility ``margins``, ``error`` and ``stats``.
+        The one result type of every scene, the one-pulley route's answer: ``regime``, ``fl``,
+        ``ratio``, ``contacts[0]`` and its short names (contact geometry ``s_a`` or ``s_b, s_c,
+        wrap``, concentrated forces ``lambdas``, joint angles ``alpha``, ``lengths``), the
+        ``scene``, the ``profile``, the admissibility ``margins`` (the route's names:
+        ``wrap_arc0``, ``curvature_a0``, ...), ``error`` and ``stats``.
 
     Raises
     ------

@@ -116,7 +116,7 @@ def stability_of(sol, segments: int = SEGMENTS) -> StabilityReport:
 
     Parameters
     ----------
-    sol : Solution or RouteSolution
+    sol : Solution
         An equilibrium of :func:`capstan_ocp.solve` or :func:`capstan_ocp.solve_route`.
     segments : int, optional
         Segments of the uniform grid of material arclength (default :data:`SEGMENTS`), at least 8.
@@ -172,7 +172,7 @@ def stability_of(sol, segments: int = SEGMENTS) -> StabilityReport:
 
 class Tested:
     """``stability`` and ``stable`` of an equilibrium, for every result type (Solution and
-    RouteSolution): the test runs once, on first access, and is kept in ``_stability``."""
+    Solution): the test runs once, on first access, and is kept in ``_stability``."""
 
     @property
     def stability(self):

@@ -61,7 +61,7 @@ def route_columns(n: int) -> tuple:
 
     The scene: ``f0, xi, ell, extensible``, the pull directions ``pull0x, pull0y, pullLx,
     pullLy`` and per pulley ``d<i>, mu<i>, cx<i>, cy<i>, side<i>``; then ``status``, ``regime``
-    (the kinds joined by ``+``: ``"point+arc"``, ``RouteSolution.regime``), ``fl``, ``ratio`` (fl/f0), ``classic``
+    (the kinds joined by ``+``: ``"point+arc"``, ``Solution.regime``), ``fl``, ``ratio`` (fl/f0), ``classic``
     (``exp(sum mu_i phi_i)`` over the touched pulleys) and per pulley ``kind<i>``, ``s_a<i>``,
     ``s_b<i>``, ``s_c<i>``, ``wrap<i>``, ``tension_in<i>``, ``tension_out<i>``, ``ratio<i>``
     (their quotient), ``lambda_a<i>``, ``lambda_b<i>``, ``lambda_c<i>`` and ``f0_star<i>``: the
@@ -92,7 +92,7 @@ class LoadedRoute(NamedTuple):
 
 
 def route_row(scene: LoadedRoute, sol, reason: str = "") -> dict:
-    """One row of a route sweep's table (keys :func:`route_columns`), from a RouteSolution or None.
+    """One row of a route sweep's table (keys :func:`route_columns`), from a Solution or None.
 
     Numbers are floats, None where the point has none (an arc's ``s_a<i>``, a failed point's
     results), as in the cylinder's rows.
@@ -109,7 +109,7 @@ def route_row(scene: LoadedRoute, sol, reason: str = "") -> dict:
     if sol is not None:
         values.update(fl=sol.fl, ratio=sol.ratio, classic=sol.classic,
                       error_ratio=sol.error["ratio"] if sol.error else math.nan)
-        row["regime"] = sol.regime  # (the kinds joined by "+": RouteSolution.regime)
+        row["regime"] = sol.regime  # (the kinds joined by "+": Solution.regime)
         crossed = sol.stats.get("transitions", {})
         for c in sol.contacts:
             i = c.pulley
@@ -138,7 +138,7 @@ def _pulleys_of(columns) -> int | None:
 class SweepResult:
     """Solutions of one sweep, in the order of its points; a sequence of solutions or None.
 
-    ``len(res)``, ``res[i]`` (the Solution or RouteSolution, or None where the point failed) and
+    ``len(res)``, ``res[i]`` (the Solution, or None where the point failed) and
     iteration work as on a list; columns come as arrays (``res.ratio``,
     ``res.column("s_b")``), tables as CSV, npz or a pandas DataFrame, and
     :meth:`plot` draws a column against the swept parameter.
@@ -159,7 +159,7 @@ class SweepResult:
         Its values, in the order solved.
     scenes : list of Scene or LoadedRoute
         The scene of each point.
-    solutions : list of Solution, RouteSolution or None
+    solutions : list of Solution or None
     reasons : list of str
         Empty where a point succeeded; otherwise the one-line reason, in the words of a single
         solve (:func:`capstan_ocp.sweep`'s ``explain``).

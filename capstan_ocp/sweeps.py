@@ -10,9 +10,8 @@ system, its contact changed between a point and an arc where its sign conditions
 (:func:`capstan_ocp.route_continuation.continuation_step`), a step that fails taken in halves,
 on a mesh graded for the scene (:func:`capstan_ocp.route_regime_solve.relaid`, ``regraded``);
 a static scene (mu = 0) is stepped on the route's half rod (``solve_route(..., guess=last)``).
-Each point is carried to the cylinder's :class:`~capstan_ocp.Solution` as :func:`capstan_ocp.solve`
-carries its answer (:func:`capstan_ocp.cylinder_as_route.from_route`: Newton's method on the
-cylinder's equations, which takes no iteration). A point the stepper cannot reach is solved again
+Each point is the route's :class:`~capstan_ocp.Solution`, the type :func:`capstan_ocp.solve`
+returns. A point the stepper cannot reach is solved again
 as :func:`capstan_ocp.solve` solves it: its answer fills the point, or its refusal is recorded,
 in a single solve's words, and the sweep goes on. The column ``f0_star`` is each point's
 :func:`capstan_ocp.transition_force` (the route's transition load of pulley 0, solved once per
@@ -34,8 +33,7 @@ from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
 
-from .as_route import as_route_solution
-from .cylinder_as_route import from_route, transition_by_the_route
+from .cylinder_as_route import route_transition_of
 from .display import progress_bar
 from .errors import CapstanError, StrainWarning, detail_of
 from .mesh import Mesh
@@ -44,7 +42,6 @@ from .route_regime_solve import chosen_solvers
 from .route_sweeps import follow_route
 from .routes import Route
 from .scene import DEFAULTS, SCALARS, SCENE_FIELDS, Scene, check_method
-from .solution import Solution
 from .solver import solve
 from .stability_rule import untested_warning
 from .sweep_results import COLUMNS, VARY, SweepResult
@@ -149,7 +146,7 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
         if sol is None:
             return None, why, detail
         singles[i] = sol
-        return as_route_solution(sol), "", ""
+        return sol, "", ""
 
     try:
         with chosen_solvers(method), warnings.catch_warnings():
@@ -162,7 +159,7 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
             bar.close()
     sols, counts = [], {}
     for i, (scene, route_sol) in enumerate(zip(scenes, found)):
-        sol = singles.get(i) or (None if route_sol is None else _carried(route_sol, scene))
+        sol = singles.get(i) or route_sol
         if sol is not None and i not in singles:
             counts[sol.stats["method"]] = counts.get(sol.stats["method"], 0) + 1
         sols.append(sol)
@@ -175,31 +172,14 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
                        stats={"wall_time": time.perf_counter() - t0, "methods": counts}, details=details)
 
 
-def _carried(route_sol, scene: Scene) -> Solution:
-    """A point of the route's sweep as the cylinder's solution (:func:`capstan_ocp.cylinder_as_route.from_route`,
-    as :func:`capstan_ocp.solve` carries its answer), with the route's solve's stats and error estimate;
-    ``stats["wall_time"]`` is the point's step and its carry."""
-    t0 = time.perf_counter()
-    sol = from_route(route_sol, scene)
-    sol.stats.update({k: route_sol.stats[k] for k in _KEPT if k in route_sol.stats})
-    sol.stats["wall_time"] = route_sol.stats["wall_time"] + time.perf_counter() - t0  # the step and the carry
-    sol.error = None if route_sol.error is None else dict(route_sol.error)
-    return sol
-
-
-#: The stats of a route's point that its cylinder solution keeps (the solve that reached it).
-_KEPT = ("status", "iterations", "residual", "method", "polished", "cold_status", "cold_iterations", "rounds",
-         "steps", "start", "error_method", "error_time")
-
-
 def _f0_star(scene: Scene, mesh: Mesh, method: str) -> float:
     """f0* of a point's scene where :func:`capstan_ocp.transition_force` gives it (its point solution
     admissible but for the active curvature bound), else NaN; one solve per scene (cached)."""
     try:
-        at = transition_by_the_route(scene.key, mesh, method)
+        at = route_transition_of(scene.key, mesh, method)
     except CapstanError:
         return np.nan
-    return at.f0 if set(at.violations()) <= {"curvature_a"} else np.nan
+    return at.f0 if set(at.violations()) <= {"curvature_a0"} else np.nan
 
 
 def _single_solve(scene: Scene, mesh: Mesh, error: bool, method: str) -> tuple:
@@ -222,7 +202,7 @@ def transition_sweep(values, d: float | None = None, mu: float | None = None, xi
     """The transition force f0* along a line of scenes: :func:`capstan_ocp.transition_force` at each.
 
     Each point's f0* is the transition load of pulley 0 of its one-pulley route, solved directly
-    from the string route (:func:`capstan_ocp.cylinder_as_route.transition_by_the_route`, once per
+    from the string route (:func:`capstan_ocp.cylinder_as_route.route_transition_of`, once per
     scene and kept), not continued from the previous point.
 
     Parameters

@@ -220,7 +220,7 @@ class RouteSIResult:
         Per pulley: ``pulley``, ``kind``, ``S_a_mm``/``S_b_mm``/``S_c_mm`` (arclengths along the
         unstretched belt; None where not in contact), ``wrap_deg``, ``T_in_N`` and ``T_out_N``
         (the tensions of the free belt on either side).
-    solution : RouteSolution
+    solution : Solution
     """
 
     belt: Belt

@@ -15,7 +15,7 @@ MODULES = sorted(m.name for m in pkgutil.walk_packages(capstan_ocp.__path__, "ca
 #: Modules whose docstrings hold worked examples, with how many at least (a guard against an
 #: example that silently stops being collected, e.g. by a lost ``>>>``).
 EXAMPLES = {"capstan_ocp.solver": 2, "capstan_ocp.sweeps": 2, "capstan_ocp.limits": 2, "capstan_ocp.routes": 2,
-            "capstan_ocp.route_solver": 2, "capstan_ocp.route_results": 2, "capstan_ocp.grids": 2,
+            "capstan_ocp.route_solver": 2, "capstan_ocp.solution": 2, "capstan_ocp.grids": 2,
             "capstan_ocp.errors": 1, "capstan_ocp.files": 1, "capstan_ocp.stability": 1,
             "capstan_ocp.route_sweeps": 2, "capstan_ocp.sweep_results": 2}
 EXAMPLES.update({"capstan_ocp.drive_string": 1, "capstan_ocp.string_routes": 2})  # (issue 27's string drive)

@@ -16,7 +16,7 @@ import capstan_ocp as co
 from capstan_ocp.guess import transition_guess
 from capstan_ocp.half_rod import HALF_ROD, HalfRodSolution, half_frame
 from capstan_ocp.route_regime_solve import error_estimate
-from capstan_ocp.route_results import RouteSolution
+from capstan_ocp.solution import RouteSolution
 from capstan_ocp.scene import Scene
 
 TOL = 1e-10
@@ -95,15 +95,16 @@ def test_half_rod_is_the_whole_rod(d, phi, k, extensible):
 
 
 @pytest.mark.parametrize("d, phi, k, extensible", CASES)
-def test_half_rod_is_the_cylinders(d, phi, k, extensible):
-    """The route's half rod against the cylinder's own (co.solve, mu = 0: its own selection)."""
+def test_solve_answers_a_static_scene_on_the_half_rod(d, phi, k, extensible):
+    """co.solve at mu = 0 is the half rod's answer (the cylinder's static half rod inside), and
+    it is the whole rod's (solve_route(..., half=False), the sliding NLP with no friction)."""
     ell = _ell(d)
     f0 = _f0(d, phi, k, ell)
-    route = co.solve_route(f0, co.Route.single(d, 0.0, phi), ell=ell, extensible=extensible)
     cyl = co.solve(f0, d, 0.0, phi=phi, ell=ell, extensible=extensible)
-    assert cyl.regime_name.startswith("static_")
-    _same(route, cyl)
-    assert route.half.regime_name == cyl.regime_name
+    assert isinstance(cyl, HalfRodSolution) and cyl.stats["rod"] == HALF_ROD
+    assert cyl.half.regime_name.startswith("static_")
+    whole = co.solve_route(f0, co.Route.single(d, 0.0, phi), ell=ell, extensible=extensible, half=False)
+    _same(cyl, whole)
 
 
 def _moved(d, phi, turn, side, centre):
@@ -203,7 +204,7 @@ def test_json_plot_stability(arc):
     import matplotlib
     matplotlib.use("Agg")
     assert half.plot() is not None
-    assert "pulley 0: arc" in half.summary()
+    assert "  regime   arc" in half.summary() and "s_b, s_c" in half.summary()
     with pytest.raises(ValueError, match="half rod"):
         error_estimate(half)
 

@@ -99,6 +99,7 @@ print(json.dumps(built))
 """)
     assert out["nlpsol"] == ["nlp_route_arc"], out
     # At most the route's Newton solver (none if Newton's method is not a CasADi rootfinder);
-    # never the cylinder's, which the route's answer does not need.
+    # never the cylinder's: the answer is the route's own (one result type, no carry to the
+    # cylinder's NLP since 0.12), so the cylinder's regime is not even assembled.
     assert len(out["rootfinder"]) <= 1 and all("route" in name for name in out["rootfinder"]), out
-    assert sorted(out["assemble"]) == ["route_arc 16/32", "route_arc 8/16", "sliding_arc 16/32"], out
+    assert sorted(out["assemble"]) == ["route_arc 16/32", "route_arc 8/16"], out

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import capstan_ocp as co
-from capstan_ocp.assembler import problem
+from capstan_ocp.assembler import problem, route_problem
 
 
 @pytest.mark.parametrize(
@@ -51,7 +51,7 @@ def test_loads_of_order_one_lift_off_turning_outward():
     arc = co.solve(1.2, 5.0, 0.35)
     R, xi, mu = arc.scene.R, arc.scene.xi, arc.scene.mu
     assert arc.regime == "arc" and arc.lambdas["c"] > 2 * xi / (mu * R)
-    assert np.isclose(arc.margins["curvature_c"], R * mu * arc.lambdas["c"] / (2 * xi), rtol=1e-9)
+    assert np.isclose(arc.margins["curvature_c0"], R * mu * arc.lambdas["c"] / (2 * xi), rtol=1e-9)
     prof = arc.profile
     after = np.flatnonzero(prof.phase == 2)[0]  # the first node past lift-off (the driving arm's)
     assert prof.kappa[after] > 0 and np.isclose(prof.kappa[after], -1 / R + mu * arc.lambdas["c"] / (2 * xi))
@@ -61,12 +61,12 @@ def test_loads_of_order_one_lift_off_turning_outward():
 def test_forced_wrong_regime_is_refused():
     with pytest.raises(co.NoEquilibriumError, match="above f0\\* = 0.003484 a point contact would penetrate") as exc:
         co.solve(2e-2, 5.0, 0.35, contact="point")
-    assert "point: violates curvature_a" in exc.value.detail
+    assert "point: violates " in exc.value.detail and "curvature_a0=-" in exc.value.detail
 
 
 def test_ipopt_failure_raises_convergence_error():
-    prob = problem("sliding_arc")
     sol = co.solve(2e-2, 5.0, 0.35)
+    prob = route_problem(sol.nlp_regime, sol.mesh, False, False)
     w0 = np.full_like(sol.w, np.nan)
     with pytest.raises(co.ConvergenceError, match="IPOPT returned"):
         prob.solve(sol.params, w0)
@@ -123,7 +123,7 @@ REFUSALS = [
     ((2e-2, 5.0, 0.0), dict(phi=240 * math.pi / 180), "the rod would touch itself (its arms cross below",
      "violates self_contact"),
     ((2e-2, 5.0, 0.35), dict(contact="point"), "above f0* = 0.003484 a point contact would penetrate the cylinder",
-     "point: violates curvature_a"),
+     "curvature_a0=-"),
     ((1e-3, 5.0, 0.35), dict(contact="arc"), "below f0* = 0.003484 an arc contact would have a negative length",
      "arc branch from f0* has a negative wrap"),
 ]

@@ -1,15 +1,16 @@
-"""One result type (issue 24): a cylinder's answer and the one-pulley route's read alike.
+"""One result type (issue 24): every scene's answer is a :class:`capstan_ocp.Solution`.
 
-``co.solve(f0, d, mu, ell=ELL, phi=phi)`` and ``co.solve_route(f0, co.Route.single(d, mu, phi),
-ell=ELL)`` describe one scene. Every attribute of the common interface is compared by value:
-regime, kinds, contacts[0] and the short names, the error estimate's keys and values, the
-profile's columns, classic, the sensitivities (the route's pull-direction angles against the
-cylinder's tilts, phi derived from them), and the JSON round trip of each. These are checks of
-the interface, not of the answers (co.solve runs the route's selection inside): the answers
-themselves are checked against capstan_ocp.reference in tests/test_route_solve.py. The profile's
-tensions are checked against the loads, and a route of two pulleys against the rules for
-several (indexed keys, no short names, the JSON result as a warm start).
+``co.solve(f0, d, mu, ell=ELL, phi=phi)`` is the one-pulley route
+``co.solve_route(f0, co.Route.single(d, mu, phi), ell=ELL)``: one call, one type, the same numbers.
+What a one-pulley answer adds, under the cylinder's short names, is derived here from the rest of
+the answer and checked against it: the scene of any one-pulley route (rotated, mirrored, moved)
+from its pull directions, the lengths of the three parts (they add up to ell; the contact's
+deformed length is R wrap), the joint angles (the contact points lie on the profile), the
+sensitivity to phi (a finite difference), the deprecated margin names, and the JSON of release
+0.11's cylinder. The answers themselves are checked against capstan_ocp.reference in
+tests/test_route_solve.py and tests/test_independent_check.py.
 """
+import json
 import math
 import warnings
 
@@ -18,11 +19,11 @@ import numpy as np
 import pytest
 
 import capstan_ocp as co
+from capstan_ocp.as_route import read_solution
 from capstan_ocp.routes import Pulley, Route
 
 matplotlib.use("Agg")
 
-#: One rod length for both calls (their defaults differ today).
 ELL = 40.0
 D, MU = 5.0, 0.35
 
@@ -30,17 +31,15 @@ D, MU = 5.0, 0.35
 SCENES = [(8e-4, math.pi), (5e-3, 2.0), (2e-2, math.pi), (2e-2, 2.0), (1e-2, 3.6), (0.1, 1.2)]
 
 
-def _pair(f0, phi):
-    with warnings.catch_warnings():  # (a second equilibrium past half a turn, the strain at f0 = 0.1: both say it)
+def _solve(f0, phi, **kw):
+    with warnings.catch_warnings():  # (a second equilibrium past half a turn, the strain at f0 = 0.1)
         warnings.simplefilter("ignore", (co.MultipleEquilibriaWarning, co.StrainWarning))
-        cyl = co.solve(f0, D, MU, ell=ELL, phi=phi)
-        route = co.solve_route(f0, Route.single(D, MU, phi), ell=ELL)
-    return cyl, route
+        return co.solve(f0, D, MU, ell=ELL, phi=phi, **kw)
 
 
 @pytest.fixture(scope="module", params=SCENES, ids=[f"f0={f:g},phi={p:g}" for f, p in SCENES])
-def pair(request):
-    return _pair(*request.param)
+def sol(request):
+    return _solve(*request.param)
 
 
 def _same(a, b, rel=1e-10, abs_=0.0):
@@ -53,98 +52,150 @@ def _same(a, b, rel=1e-10, abs_=0.0):
 
 
 def test_the_scenes_cover_both_contact_kinds():
-    kinds = {_pair(f0, phi)[0].regime for f0, phi in SCENES[:3]}
-    assert kinds == {"point", "arc"}
+    assert {_solve(f0, phi).regime for f0, phi in SCENES[:3]} == {"point", "arc"}
 
 
-def test_regime_kinds_and_classic_are_the_same(pair):
-    cyl, route = pair
-    assert isinstance(route.regime, str) and route.regime == cyl.regime
-    assert route.kinds == cyl.kinds == (cyl.regime,)
-    assert route.regime_name == route.nlp_regime.name and cyl.nlp_regime.name == cyl.regime_name
-    assert route.classic == pytest.approx(cyl.classic, rel=1e-12)
-    assert route.ratio == pytest.approx(cyl.ratio, rel=1e-10)
-    assert cyl.route == route.route and (cyl.xi, cyl.ell, cyl.extensible) == (route.xi, route.ell, route.extensible)
-    assert cyl.untouched == route.untouched == () and cyl.failing == route.violations() == []
+def test_solve_is_the_one_pulley_route():
+    """One call: the same type and the same numbers, to the last digit."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", co.StrainWarning)
+        cyl = co.solve(2e-2, D, MU, ell=ELL)
+        route = co.solve_route(2e-2, Route.single(D, MU), ell=ELL)
+    assert type(cyl) is type(route) is co.Solution and co.RouteSolution is co.Solution
+    assert cyl.ratio == route.ratio and cyl.contacts == route.contacts and cyl.error == route.error
+    assert cyl.is_single and cyl.scene == co.Scene(2e-2, D, MU, ell=ELL)
 
 
-def test_contacts_and_the_short_names_are_the_same(pair):
-    cyl, route = pair
-    (a,), (b,) = cyl.contacts, route.contacts
-    assert (a.pulley, a.kind) == (b.pulley, b.kind) == (0, cyl.regime)
-    for k in ("s_a", "s_b", "s_c", "wrap", "tension_in", "tension_out"):
-        assert _same(getattr(a, k), getattr(b, k)), k
-    assert a.tension_in == pytest.approx(cyl.f0, rel=1e-12) and a.tension_out == pytest.approx(cyl.fl, rel=1e-12)
-    assert a.lambdas.keys() == b.lambdas.keys()
-    assert all(_same(a.lambdas[k], b.lambdas[k]) for k in a.lambdas)
-    assert a.margins.keys() == b.margins.keys()
-    assert all(_same(a.margins[k], b.margins[k], abs_=1e-9) for k in a.margins)
-    # The short names are contacts[0]'s, with the cylinder's conventions on both.
+def test_contacts_and_the_short_names(sol):
+    (a,) = sol.contacts
+    assert (a.pulley, a.kind) == (0, sol.regime) and sol.kinds == (sol.regime,)
+    assert a.tension_in == pytest.approx(sol.f0, rel=1e-12) and a.tension_out == pytest.approx(sol.fl, rel=1e-12)
     for k in ("s_a", "s_b", "s_c", "wrap"):
-        assert _same(getattr(route, k), getattr(cyl, k)), k
         v = getattr(a, k)
-        assert _same(getattr(cyl, k), None if math.isnan(v) else v), k
-    assert route.lambdas.keys() == cyl.lambdas.keys()
-    assert all(_same(route.lambdas[k], cyl.lambdas[k]) for k in cyl.lambdas)
+        assert _same(getattr(sol, k), None if math.isnan(v) else v, rel=0), k
+    assert sol.lambdas == {k.rstrip("0"): v for k, v in a.lambdas.items()}
+    assert sol.untouched == () and sol.failing == sol.violations() == []
+    assert set(a.margins) <= set(sol.margins) and all(k.endswith("0") for k in a.margins)
 
 
-def test_error_has_the_same_keys_and_values(pair):
-    cyl, route = pair
-    assert isinstance(route.error, dict) and route.error.keys() == cyl.error.keys()
-    want = {"point": {"ratio", "s_a"}, "arc": {"ratio", "s_b", "s_c", "wrap"}}[cyl.regime]
-    assert set(cyl.error) == want
-    for k, v in cyl.error.items():
-        # Estimates near round-off (1e-12) differ in their last digits between two coarse solves.
-        assert route.error[k] == pytest.approx(v, rel=0.1, abs=1e-11), k
+def test_the_lengths_add_up_to_the_rod(sol):
+    """loaded arm + contact + driving arm = ell; the loaded arm ends at the contact (s_a or s_b);
+    inextensible, the deformed lengths are the material ones, and the contact's is R wrap."""
+    L = sol.lengths
+    assert sum(L.values()) == pytest.approx(ELL, rel=1e-12)
+    assert L["loaded_arm"] == pytest.approx(sol.s_a if sol.regime == "point" else sol.s_b, rel=1e-12)
+    assert sol.deformed == pytest.approx(L, rel=1e-12)
+    if sol.regime == "arc":
+        assert L["contact"] == pytest.approx(sol.s_c - sol.s_b, rel=1e-12)
+        assert sol.deformed["contact"] == pytest.approx(sol.scene.R * sol.wrap, rel=1e-10)
+    else:
+        assert L["contact"] == 0.0
 
 
-def test_profile_has_the_same_columns_and_values(pair):
-    cyl, route = pair
-    p, q = cyl.profile, route.profile
-    assert isinstance(q, co.Profile) and len(p) == len(q)
-    assert list(p.columns()) == list(q.columns())
-    for k in ("s", "x", "y", "theta", "kappa", "n1", "n2", "m", "p2", "strain", "sigma"):
-        np.testing.assert_allclose(getattr(q, k), getattr(p, k), rtol=1e-9, atol=1e-11, err_msg=k)
-    assert (p.knot == q.knot).all() and (p.phase == q.phase).all()
-    assert list(q.to_pandas().columns) == list(p.to_pandas().columns)
-    assert q.to_csv().splitlines()[0] == p.to_csv().splitlines()[0]
+def test_extensible_deformed_lengths_stretch_with_the_tension():
+    """On an arm of constant-magnitude force the deformed length exceeds the material one, and the
+    contact's deformed length is still R wrap (the arc lies on the circle)."""
+    ext = _solve(0.05, math.pi, extensible=True)
+    assert ext.regime == "arc"
+    for k in ("loaded_arm", "driving_arm"):
+        assert ext.deformed[k] > ext.lengths[k] * (1 + 0.5 * ext.f0)
+    assert ext.deformed["contact"] == pytest.approx(ext.scene.R * ext.wrap, rel=1e-10)
 
 
-def test_profile_tension_and_shear_make_the_load_at_each_end(pair):
+def test_the_joint_angles_are_the_contact_points(sol):
+    """R (cos alpha, sin alpha) is the profile's point at the joint's arclength."""
+    p, R = sol.profile, sol.scene.R
+    at = {"a": sol.s_a} if sol.regime == "point" else {"b": sol.s_b, "c": sol.s_c}
+    assert set(sol.alpha) == set(at)
+    for k, s in at.items():
+        i = int(np.argmin(abs(p.s - s)))
+        assert abs(p.s[i] - s) < 1e-9
+        assert math.hypot(p.x[i] - R * math.cos(sol.alpha[k]), p.y[i] - R * math.sin(sol.alpha[k])) < 1e-9
+
+
+@pytest.mark.parametrize("side, turn", [("right", 0.7), ("left", -2.0), ("left", 3.0)])
+def test_any_one_pulley_route_has_the_cylinders_scene(side, turn):
+    """The route turned, mirrored and moved: its scene is the cylinder's (phi from the pull
+    directions and the side), its answer the same, and it is not drawn in the cylinder's frame."""
+    phi, f0 = 2.4, 2e-2
+    base = Route.single(D, MU, phi)
+    c, s = math.cos(turn), math.sin(turn)
+    sg = 1 if side == "right" else -1
+
+    def move(e):
+        return (c * e[0] - s * e[1], sg * (s * e[0] + c * e[1]))
+
+    route = Route((Pulley((7.0, -3.0), D, MU, side),), move(base.pull0), move(base.pullL))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", co.StrainWarning)
+        moved = co.solve_route(f0, route, ell=ELL)
+    ref = _solve(f0, phi)
+    assert route.phi is None and moved.scene.phi == pytest.approx(phi, abs=1e-12)
+    assert (moved.scene.d, moved.scene.mu, moved.scene.ell) == (D, MU, ELL)
+    assert moved.ratio == pytest.approx(ref.ratio, rel=1e-9) and not moved.is_single
+    assert moved.lengths == pytest.approx(ref.lengths, rel=1e-8)
+
+
+def test_the_phi_sensitivity_is_a_finite_difference():
+    """d(fl/f0)/dphi from the implicit function theorem, against a central difference of solve."""
+    f0, phi, h = 2e-2, 2.0, 1e-4
+    sens = _solve(f0, phi).sensitivities()["ratio"]["phi"]
+    fd = (_solve(f0, phi + h, error=False).ratio - _solve(f0, phi - h, error=False).ratio) / (2 * h)
+    assert abs(sens) > 1e-3 and sens == pytest.approx(fd, rel=1e-6)
+
+
+def test_release_011_margin_names_read_with_a_warning(sol):
+    name = "wrap_arc0" if sol.regime == "arc" else "curvature_a0"
+    old = "wrap" if sol.regime == "arc" else "curvature_a"
+    with pytest.warns(DeprecationWarning, match=f"margins\\['{old}'\\] is margins\\['{name}'\\]"):
+        assert sol.margins[old] == sol.margins[name]
+    assert old not in sol.margins
+    with pytest.raises(KeyError):
+        sol.margins["no_such_margin"]
+
+
+def test_a_cylinders_json_of_release_011_reads_as_the_one_type():
+    """The cylinder's own result (its NLP, solve_regime) written as release 0.11 wrote it."""
+    old = co.solve_regime(co.Scene(2e-2, D, MU, ell=ELL), "arc", error=True)
+    text = old.to_json()
+    assert json.loads(text)["format"] == "capstan_ocp.Solution/1"
+    with pytest.raises(ValueError, match="read_solution"):
+        co.Solution.from_json(text)
+    new = read_solution(text)
+    assert type(new) is co.Solution and new.regime == old.regime
+    assert new.ratio == pytest.approx(old.ratio, rel=1e-14) and new.s_b == pytest.approx(old.s_b, rel=1e-14)
+    assert new.error == old.error
+    assert new.ratio == pytest.approx(_solve(2e-2, math.pi).ratio, rel=1e-10)
+
+
+def test_error_keys(sol):
+    want = {"point": {"ratio", "s_a"}, "arc": {"ratio", "s_b", "s_c", "wrap"}}[sol.regime]
+    assert isinstance(sol.error, dict) and set(sol.error) == want
+
+
+def test_profile_tension_and_shear_make_the_load_at_each_end(sol):
     """n1 = n.d1 and n2 = n.d2 are the force's components in the rod's frame: on the loaded arm
     |n| = f0, on the driving arm |n| = fl, whatever the arm's angle; and the frame turns with
     theta (d1 = (cos theta, sin theta)), so n . (1, 0) = n1 cos theta - n2 sin theta is the
     same at every node of an arm."""
-    _, route = pair
-    p = route.profile
-    assert math.hypot(p.n1[0], p.n2[0]) == pytest.approx(route.f0, rel=1e-10)
-    assert math.hypot(p.n1[-1], p.n2[-1]) == pytest.approx(route.fl, rel=1e-10)
+    p = sol.profile
+    assert math.hypot(p.n1[0], p.n2[0]) == pytest.approx(sol.f0, rel=1e-10)
+    assert math.hypot(p.n1[-1], p.n2[-1]) == pytest.approx(sol.fl, rel=1e-10)
     first = p.phase == 0
     nx = p.n1[first] * np.cos(p.theta[first]) - p.n2[first] * np.sin(p.theta[first])
     np.testing.assert_allclose(nx, nx[0], rtol=1e-10, atol=1e-14)
     on_arc = p.p2 != 0
-    assert on_arc.any() == (route.regime == "arc") and (p.p2 >= 0).all()
+    assert on_arc.any() == (sol.regime == "arc") and (p.p2 >= 0).all()
 
 
-def test_sensitivities_have_the_same_keys_and_values(pair):
-    cyl, route = pair
-    a, b = cyl.sensitivities(), route.sensitivities()
-    assert a.keys() == b.keys()
-    for q in a:
-        assert a[q].keys() == b[q].keys(), q
-        for p in a[q]:
-            assert b[q][p] == pytest.approx(a[q][p], rel=1e-6, abs=1e-9 * (1 + abs(a[q]["f0"]))), (q, p)
-    # phi is a genuine derivative on both (the load lines move), not a copy of a zero.
-    assert abs(a["ratio"]["phi"]) > 1e-3
-
-
-def test_json_round_trip_keeps_every_value(pair, tmp_path):
-    for sol in pair:
-        back = type(sol).from_json(sol.to_json())
-        path = tmp_path / "sol.json"
-        sol.to_json(path)
-        again = type(sol).from_json(str(path))
+def test_json_round_trip_keeps_every_value(sol, tmp_path):
+    back = co.Solution.from_json(sol.to_json())
+    path = tmp_path / "sol.json"
+    sol.to_json(path)
+    again = co.Solution.from_json(str(path))
+    if True:
         for other in (back, again):
+            assert type(other) is type(sol) and other.scene == sol.scene
             assert other.regime == sol.regime and other.kinds == sol.kinds
             assert other.ratio == sol.ratio and other.classic == sol.classic
             assert other.error == sol.error and _untested(other.summary()) == _untested(sol.summary())
@@ -159,16 +210,12 @@ def _untested(summary: str) -> list:
     return [line for line in summary.splitlines() if not line.lstrip().startswith("stable")]
 
 
-def test_loaded_route_solution_plots_and_warm_starts():
-    cyl, route = _pair(2e-2, math.pi)
-    back = co.RouteSolution.from_json(route.to_json())
-    ax = back.plot()
-    assert ax.figure is not None
-    nxt = co.solve_route(2.1e-2, Route.single(D, MU), ell=ELL, guess=back)
-    ref = co.solve_route(2.1e-2, Route.single(D, MU), ell=ELL, guess=route)
+def test_loaded_solution_plots_and_warm_starts(sol):
+    back = co.Solution.from_json(sol.to_json())
+    assert back.plot().figure is not None
+    nxt = co.solve_route(sol.f0 * 1.05, back.route, ell=ELL, guess=back, stability=False)
+    ref = co.solve_route(sol.f0 * 1.05, sol.route, ell=ELL, guess=sol, stability=False)
     assert nxt.ratio == ref.ratio and nxt.stats["steps"] == ref.stats["steps"]
-    with pytest.raises(ValueError, match="not a capstan_ocp route solution"):
-        co.RouteSolution.from_json(cyl.to_json())
 
 
 #: Two pulleys a few tens of thicknesses apart, one on each side of the rod (tests/test_route_solve.py).

@@ -366,8 +366,11 @@ def test_the_route_picture_says_what_its_arrows_are():
     """The key of the arrows, in the title (a legend beside the Axes would take the close-ups' room)."""
     import capstan_ocp as co
 
-    sol = co.solve_route(0.02, co.Route.single(5.0, 0.35), error=False)
-    assert "concentrated contact forces (red)" in sol.plot().get_title()
+    # (a one-pulley route off the cylinder's frame: Route.single's own scene draws the cylinder's picture)
+    single = co.Route.single(5.0, 0.35)
+    moved = co.Route((co.Pulley((3.0, -2.0), 5.0, 0.35, "right"),), single.pull0, single.pullL)
+    sol = co.solve_route(0.02, moved, error=False)
+    assert not sol.is_single and "concentrated contact forces (red)" in sol.plot().get_title()
     assert "arrows" not in sol.plot(forces=False).get_title()
 
 

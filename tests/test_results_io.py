@@ -78,11 +78,11 @@ def test_json_is_strict_and_comes_back(solve_cached, tmp_path):
     """to_json writes null where a number is NaN (an arc solution has no s_a); from_json
     reads it back as NaN, so the round trip is the same solution."""
     sol = solve_cached(2e-2, 5.0, 0.35)
-    assert np.isnan(sol.values["summary.s_a"]).all()  # there is a NaN to write
+    assert np.isnan(sol.contacts[0].s_a)  # there is a NaN to write
     d = _strict(sol.to_json())
-    assert None in d["values"]["summary.s_a"]
+    assert d["contacts"][0]["s_a"] is None
     back = co.Solution.from_json(sol.to_json())
-    assert np.array_equal(back.values["summary.s_a"], sol.values["summary.s_a"], equal_nan=True)
+    assert np.isnan(back.contacts[0].s_a) and back.s_a is None
     assert _same(back.as_dict(), sol.as_dict())
     res = co.sweep([2e-3, 2e-2], 5.0, 0.35, error=False)
     res.to_npz(tmp_path / "s.npz")

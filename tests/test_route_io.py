@@ -198,4 +198,4 @@ def test_route_results_have_notebook_manners():
     text = repr(sol)
     assert len(text.splitlines()) == MAX_LINES and text.endswith("more lines (.summary())")
     page = sol._repr_html_()
-    assert page.count("<tr>") == 4 + 1 + 17 and "RouteSolution" in page  # 4 rows, a header, a row a pulley
+    assert page.count("<tr>") == 4 + 1 + 17 and "capstan_ocp Solution" in page  # 4 rows, a header, a row a pulley

@@ -128,7 +128,7 @@ def test_a_one_pulley_route_reports_the_second_equilibrium(degrees, f0):
     (other,) = route.alternatives
     assert other.admissible and _same_as_reference(other, ref, 40.0)
     assert route.kinds == ("point",) and route.ratio < 0.5 * ref.ratio and route.contacts[0].s_a < ref.s_a - 5
-    assert "also: point, fl/f0 = " in route.summary() and route.as_dict()["alternatives"][0]["kinds"] == ["point"]
+    assert "also     point, fl/f0=" in route.summary() and route.as_dict()["alternatives"][0]["kinds"] == ["point"]
     assert co.solve_route(f0, Route.single(5.0, 0.35, phi), ell=40.0, alternatives=False,
                           stability=False).alternatives == ()
 
@@ -333,7 +333,7 @@ def test_results_have_names():
     assert d["ratio"] == sol.ratio and [x["kind"] for x in d["contacts"]] == ["arc", "arc"]
     lines = sol.summary().splitlines()
     assert len(lines) == 3 and "pulley 1: arc" in lines[2]
-    assert repr(sol).startswith("RouteSolution f0 = 0.02")
+    assert repr(sol).startswith("Solution f0 = 0.02")
 
 
 @pytest.mark.parametrize("make, match", [

@@ -11,10 +11,10 @@ import capstan_ocp as co
 def test_solve_and_transition_force_agree(d, mu):
     ell = 3480.0 if d > 100 else 40.0
     f_star, at_star = co.transition_force(d, mu, ell=ell, full_output=True)
-    assert abs(at_star.margins["curvature_a"]) < 1e-9  # the curvature bound is active at f0*
+    assert abs(at_star.margins["curvature_a0"]) < 1e-9  # the curvature bound is active at f0*
     below = co.solve(f_star * (1 - 1e-3), d, mu, ell=ell)
     above = co.solve(f_star * (1 + 1e-3), d, mu, ell=ell)
-    assert below.regime == "point" and below.margins["curvature_a"] > 0
+    assert below.regime == "point" and below.margins["curvature_a0"] > 0
     assert above.regime == "arc" and above.wrap > 0
 
 
@@ -51,7 +51,7 @@ def test_one_call_at_any_load_no_sweep():
 
 def test_static_scene_is_half_a_rod_without_friction():
     sol = co.solve(2e-2, 5.0, 0.0)
-    assert sol.regime_name == "static_arc" and sol.fl == sol.f0 and sol.ratio == 1.0
+    assert sol.half.regime_name == "static_arc" and sol.fl == sol.f0 and sol.ratio == 1.0
     regime = co.REGIMES["static_arc"]
     assert regime.half and not regime.friction and not any(getattr(p, "friction", False) for p in regime.phases)
     p = sol.profile
@@ -99,7 +99,7 @@ def test_a_regime_forced_on_the_wrong_side_of_f0_star_is_refused_alike():
     f_star, at_star = co.transition_force(5.0, 0.35, full_output=True)
     below = arc_below_transition(co.Scene(f_star, 5.0, 0.35).key, DEFAULT_MESH)
     assert below.f0 == pytest.approx(f_star * (1 - 1e-3), rel=1e-14) and below.kinds == ("arc",)
-    above = co.solve_regime(co.Scene(f_star * (1 + 1e-3), 5.0, 0.35), "point", guess=at_star)
+    above = co.solve_regime(co.Scene(f_star * (1 + 1e-3), 5.0, 0.35), "point")
     assert below.wrap < 0 and above.margins["curvature_a"] < 0
     words = re.escape(f"f0* = {f_star:.4g}")
     with pytest.raises(co.NoEquilibriumError, match=f"below {words} an arc contact would have a negative length"):

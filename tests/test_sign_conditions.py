@@ -28,7 +28,7 @@ def test_same_answers_with_phi():
 
 @pytest.mark.parametrize("f0,mu,phi,contact,reason", [
     (4.4e-5, 0.35, 3.1, None, "lambda_a"),  # below the edge of the point branch (off phi = pi: searched)
-    (2e-2, 0.35, math.pi, "point", "curvature_a"),  # a point contact forced above f0*
+    (2e-2, 0.35, math.pi, "point", "curvature_a0"),  # a point contact forced above f0*
     (2e-2, 0.0, 240 * math.pi / 180, None, "self_contact"),  # arms that would cross
 ])
 def test_refuses_the_same_inadmissible_loads(f0, mu, phi, contact, reason):

@@ -85,7 +85,7 @@ def test_loads_exactly_at_the_transition(d, mu):
     f_star = co.transition_force(d, mu, ell=ell)
     sol = co.solve(f_star, d, mu, ell=ell)
     assert sol.admissible
-    assert sol.regime == "point" and abs(sol.margins["curvature_a"]) < 1e-8
+    assert sol.regime == "point" and abs(sol.margins["curvature_a0"]) < 1e-8
     ref = reference(f_star, d, mu, "point", ell=ell)
     assert abs(sol.ratio / ref.ratio - 1) < 1e-10
     arc = co.solve(f_star, d, mu, ell=ell, contact="arc")  # the arc of zero length is admissible too
@@ -108,7 +108,7 @@ def test_tol_resolves_the_touchdown_layer_before_it_stops():
     """At mu = 1e-4 fl/f0 converges on meshes too coarse for the 5e-5 wide layer, where p2
     dips below zero at a node; the ladder refines until that margin has settled."""
     sol = co.solve(2e-2, 5.0, 1e-4, tol=1e-4)
-    assert sol.admissible and sol.margins["p2"] > 0
+    assert sol.admissible and sol.margins["p2_arc0"] > 0
 
 
 def test_bad_tol():

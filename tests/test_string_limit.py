@@ -80,7 +80,7 @@ def test_convergence_to_the_thick_rod_capstan_law(d, mu, phi):
     assert gap[1e6] <= 1.2e-2 * gap[1e4] + 1e-9  # gap ~ C xi / f0 once asymptotic
     sol = ratios[1e6]
     assert sol.regime == "arc" and abs(sol.wrap - lim.wrap) < 3e-3 / ((1 + d) / 2)  # touch-down lambda / R short
-    assert sol.margins["curvature_c"] > 0 and sol.admissible
+    assert sol.margins["curvature_c0"] > 0 and sol.admissible
 
 
 @pytest.mark.parametrize("d,mu,phi,q", [(5.0, 0.35, math.pi, 1e3), (5.0, 0.35, math.pi, 1e6),
@@ -106,7 +106,7 @@ def test_ropes_and_cords_solve():
     of order 10 at d = 5, a wide drum at mu = 0.81. Values from the independent whole-rod check of
     the issue that found them: 12.5113 and 9.1155 (first-order accurate, 1e-4)."""
     cord = co.solve(0.01, 5.0, 0.35, xi=1e-5)
-    assert cord.regime == "arc" and cord.margins["curvature_c"] > 0
+    assert cord.regime == "arc" and cord.margins["curvature_c0"] > 0
     assert abs(cord.ratio / co.string_limit(5.0, 0.35).ratio - 1) < 1e-4
     branch = co.sweep(np.linspace(1.0, 1.2, 5), 5.0, 0.35)  # smooth through 1.15, where the refusal began
     assert branch.ok.all() and np.all(np.diff(branch.ratio) > 0)

@@ -32,7 +32,7 @@ def test_sliding_tends_to_static(f0):
             assert abs(getattr(sol, k) - getattr(static, k)) <= 1e3 * mu * getattr(static, k) + 1e-9
         assert abs(sol.wrap - static.wrap) <= 1e3 * mu + 1e-9
         assert abs(sol.lambdas["c"] - static.lambdas["c"]) <= 1e3 * mu * static.lambdas["c"] + 1e-12
-        layer = float(sol.values["arc.n2b"][0])  # the impulse of the touch-down layer
+        layer = float(sol.values["arc0.n2b"][0])  # the impulse of the touch-down layer
         assert abs(layer - static.lambdas["b"]) <= 1e3 * mu * static.lambdas["b"] + 1e-12
         assert sol.error["ratio"] < 1e-8
 
