@@ -151,7 +151,14 @@ def solve_bvp_regime(f0: float, d: float, mu: float, contact: str, xi: float = 1
     if guess is None:
         g = cold_guess(regime, scene, [tau] * len(regime.phases))
     else:
-        g = dict(guess.values)
+        # The guess's values under this regime's names: a one-pulley Solution's phases and joints
+        # (arm0, arc0, arm1; b0, c0) are the cylinder regime's (arm0, arc, arm1; b, c), in order.
+        mine = guess.nlp_regime
+        names = {a.name: b.name for a, b in zip(mine.phases + mine.joints, regime.phases + regime.joints)}
+        g = {}
+        for key, v in guess.values.items():
+            head, dot, tail = key.partition(".")
+            g[names.get(head, head) + dot + tail] = v
         for ip, ph in enumerate(regime.phases):
             for k in (("x", "y", "th", "kappa") if ph.name.startswith("arm") else ("n1", "p2")):
                 g[f"{ph.name}.{k}"] = interp_columns(np.atleast_2d(g[f"{ph.name}.{k}"]), guess.sigma[ip], tau)[0]
