@@ -12,6 +12,7 @@ the same way, its regimes generated from the pulleys (:func:`solve_route`).
 from __future__ import annotations
 
 import importlib
+import warnings
 from typing import TYPE_CHECKING
 
 __version__ = "0.12.0"
@@ -38,7 +39,7 @@ _LAZY = {
     "profile": ("Profile",),
     "regime_solve": ("solve_regime",),
     "regimes": ("REGIMES", "Arc", "Arm", "Contact", "Regime"),
-    "solution": ("RouteContact", "RouteSolution", "Solution"),
+    "solution": ("RouteContact", "Solution"),
     "route_solver": ("route_transition", "solve_route"),
     "route_sweeps": ("route_transitions", "sweep_route"),
     "routes": ("Pulley", "Route", "RouteScene", "default_length", "string_route"),
@@ -54,7 +55,15 @@ _WHERE = {name: module for module, names in _LAZY.items() for name in names}
 __all__ = [*_WHERE, "__version__"]
 
 
+#: Names of release 0.11 that still work, each with a DeprecationWarning: name -> its name now.
+_RENAMED = {"RouteSolution": "Solution"}
+
+
 def __getattr__(name: str):
+    if name in _RENAMED:
+        warnings.warn(f"capstan_ocp.{name} is capstan_ocp.{_RENAMED[name]} since release 0.12 (one result type "
+                      f"for every scene)", DeprecationWarning, stacklevel=2)
+        return __getattr__(_RENAMED[name])
     module = _WHERE.get(name)
     if module is None:
         raise AttributeError(f"module 'capstan_ocp' has no attribute {name!r}")
@@ -86,7 +95,7 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .profile import Profile
     from .regime_solve import solve_regime
     from .regimes import REGIMES, Arc, Arm, Contact, Regime
-    from .solution import RouteContact, RouteSolution, Solution
+    from .solution import RouteContact, Solution
     from .route_solver import route_transition, solve_route
     from .route_sweeps import route_transitions, sweep_route
     from .routes import Pulley, Route, RouteScene, default_length, string_route

@@ -16,7 +16,7 @@ import capstan_ocp as co
 from capstan_ocp.guess import transition_guess
 from capstan_ocp.half_rod import HALF_ROD, HalfRodSolution, half_frame
 from capstan_ocp.route_regime_solve import error_estimate
-from capstan_ocp.solution import RouteSolution
+from capstan_ocp.solution import Solution
 from capstan_ocp.scene import Scene
 
 TOL = 1e-10
@@ -193,7 +193,7 @@ def test_sensitivities(arc):
 
 def test_json_plot_stability(arc):
     half, whole = arc
-    back = RouteSolution.from_json(half.to_json())
+    back = Solution.from_json(half.to_json())
     assert isinstance(back, HalfRodSolution)
     assert back.contacts == half.contacts and back.error == half.error
     assert np.array_equal(back.profile.x, half.profile.x)

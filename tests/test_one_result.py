@@ -61,7 +61,9 @@ def test_solve_is_the_one_pulley_route():
         warnings.simplefilter("ignore", co.StrainWarning)
         cyl = co.solve(2e-2, D, MU, ell=ELL)
         route = co.solve_route(2e-2, Route.single(D, MU), ell=ELL)
-    assert type(cyl) is type(route) is co.Solution and co.RouteSolution is co.Solution
+    assert type(cyl) is type(route) is co.Solution
+    with pytest.warns(DeprecationWarning, match="capstan_ocp.RouteSolution is capstan_ocp.Solution"):
+        assert co.RouteSolution is co.Solution  # (release 0.11's name)
     assert cyl.ratio == route.ratio and cyl.contacts == route.contacts and cyl.error == route.error
     assert cyl.is_single and cyl.scene == co.Scene(2e-2, D, MU, ell=ELL)
 
@@ -250,7 +252,7 @@ def test_two_pulleys_profile_ends_and_arcs(two):
 
 
 def test_two_pulleys_json_round_trip(two):
-    back = co.RouteSolution.from_json(two.to_json())
+    back = co.Solution.from_json(two.to_json())
     assert back.regime == two.regime and back.error == two.error
     assert _untested(back.summary()) == _untested(two.summary())
     np.testing.assert_array_equal(back.profile.n1, two.profile.n1)
