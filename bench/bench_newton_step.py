@@ -40,8 +40,10 @@ F0S = np.geomspace(1e-4, 1e-1, 100)
 
 
 def _setup():
-    line = co.sweep(F0S, 5.0, 0.35, error=False)
-    prev, sol = line[79], line[80]
+    # The step between two neighbouring loads of the arc regime on the cylinder's NLP (the same
+    # phases and joints as the one-pulley route's, solve_regime's own result type)
+    prev = S.solve_regime(co.Scene(F0S[79], 5.0, 0.35), "arc")
+    sol = S.solve_regime(co.Scene(F0S[80], 5.0, 0.35), "arc", guess=prev, method="auto")
     assert prev.regime == sol.regime == "arc" and sol.stats["method"] == "newton"
     prob = problem(sol.regime_name, co.Mesh())
     tilts = S._tilts(sol.scene, None, prob.regime)

@@ -40,7 +40,7 @@ def _built(sol, mode: str):
     """The NLP that solved ``sol`` on the default mesh: the one-pulley route's for a sliding scene
     (since 0.10), the cylinder's static half rod's (its margins form is the route's half rod)."""
     if sol.scene.static:
-        return problem(sol.regime_name, co.Mesh(), sign_conditions=mode)
+        return problem(sol.half.regime_name, co.Mesh(), sign_conditions=mode)
     return route_problem(route_regime((sol.regime,), (True,)), co.Mesh(), False, False, mode)
 
 
