@@ -269,7 +269,21 @@ def _unwrapped(directions, wraps, sigmas) -> np.ndarray:
 
 def path_of(sol: "Solution") -> Path:
     """A route's solution (:class:`capstan_ocp.Solution`) as a path, with the straight far parts
-    of its end arms left out of the NLP (``sol.cut``) put back."""
+    of its end arms left out of the NLP (``sol.cut``) put back.
+
+    Built once per solution and kept in ``sol._path`` (a solution's values do not change once it
+    is made): a continuation step reads its last point's path three times (the self-contact
+    margin, the next step's grading and its start)."""
+    kept = getattr(sol, "_path", None)
+    if kept is not None:
+        return kept
+    path = _path_of(sol)
+    if hasattr(sol, "_path"):
+        sol._path = path
+    return path
+
+
+def _path_of(sol) -> Path:
     regime, v, sigma = sol.nlp_regime, sol.values, sol.sigma
     parts, contacts = [], {}
     for ip, ph in enumerate(regime.phases):

@@ -14,6 +14,8 @@ from .regimes import Arm, Regime, route_regime
 from .route_paths import path_of
 from .routes import Pulley, Route, StringRoute, string_route, string_wraps
 from .scene import SCENE_FIELDS, Scene
+from .display import clipped
+from .solution_text import html_of, summary_of
 from .profile import Profile, rod_profile
 from .result_json import Saved, serial_stats, stats_of
 from .stability import Tested
@@ -158,6 +160,7 @@ class Solution(Tested, Saved):
     coarse: "Solution | None" = field(default=None, repr=False)
     _stability: object = field(default=None, repr=False)
     _profile: Profile | None = field(default=None, repr=False)
+    _path: object = field(default=None, repr=False)  # (path_of's, built once: the solution does not change)
 
     def __post_init__(self):
         if len(self.contacts) == 1:  # (release 0.11's cylinder names still read, with a DeprecationWarning)
@@ -444,89 +447,17 @@ class Solution(Tested, Saved):
                 **({f"error_{k}": v for k, v in self.error.items()} if self.error else {})}
 
     def summary(self) -> str:
-        """A few lines for a terminal: on one pulley the scene, the regime, fl/f0 and the contact's
-        geometry, forces and margins, one per line (the cylinder's layout); on several, the loads
-        and then one line per pulley."""
-        if len(self.contacts) == 1:
-            return self._one_pulley_summary()
-        err = f", error {self.error['ratio']:.1e}" if self.error else ""
-        lines = [f"capstan_ocp route: f0 = {self.f0:.6g}, fl = {self.fl:.10g}, fl/f0 = {self.ratio:.10g}{err} "
-                 f"(classic exp(sum mu phi) = {self.classic:.6g}{self._over()})"]
-        for c in self.contacts:
-            if c.kind == "arc":
-                where = f"arc s = {c.s_b:.6g} .. {c.s_c:.6g}, wrap {math.degrees(c.wrap):.4g} deg"
-            elif c.kind == "point":
-                where = f"point at s = {c.s_a:.6g}, lambda = {next(iter(c.lambdas.values())):.4g}"
-            else:
-                where = f"none, clearance {c.margins[f'clearance{c.pulley}']:.4g} R"
-            lines.append(f"  pulley {c.pulley}: {where}; tension {c.tension_in:.6g} -> {c.tension_out:.6g}")
-        if self._stability is not None:  # (shown once tested: docs/stability.md)
-            rep = self._stability
-            lines.append(f"  stable: {rep.stable} (smallest eigenvalue {rep.eigenvalue:.3g}, {rep.criterion})")
-        lines += [f"  also: {o.regime}, fl/f0 = {o.ratio:.10g}" for o in self.alternatives]
-        return "\n".join(lines)
-
-    def _one_pulley_summary(self) -> str:
-        """The summary of a one-pulley scene: the cylinder's scene and one line per quantity."""
-        sc = self.scene
-        ext = ", extensible" if sc.extensible else ""
-        lines = [
-            f"capstan_ocp: f0={sc.f0:.6g} d={sc.d:.6g} mu={sc.mu:.6g} xi={sc.xi:.6g} ell={sc.ell:.6g} "
-            f"phi={sc.phi:.6g} ({math.degrees(sc.phi):.6g} deg){ext}",
-            f"  regime   {self.regime} ({self.regime_name})",
-            f"  fl       {self.fl:.10g}",
-            f"  fl/f0    {self.ratio:.10g}   (classic capstan exp(mu phi) = {sc.classic:.6g})",
-        ]
-        if self.regime == "point":
-            lines.append(f"  s_a      {self.s_a:.8g}   lambda_a2 = {self.lambdas['a']:.6g}")
-        elif self.regime == "arc":
-            lines.append(f"  s_b, s_c {self.s_b:.8g}, {self.s_c:.8g}")
-            lines.append(f"  wrap     {self.wrap:.8g} rad ({math.degrees(self.wrap):.6g} deg)")
-            lines.append("  lambdas  " + ", ".join(f"{k}={v:.6g}" for k, v in self.lambdas.items()))
-        if sc.extensible and self.regime != "none":
-            lines.append("  deformed " + ", ".join(f"{k}={v:.8g}" for k, v in self.deformed.items()))
-        lines.append("  margins  " + ", ".join(f"{k}={v:.3g}" for k, v in self.margins.items()))
-        if self.error:
-            lines.append("  error    " + ", ".join(f"{k}={v:.2g}" for k, v in self.error.items()))
-        if self._stability is not None:  # (shown once tested: docs/stability.md)
-            rep = self._stability
-            lines.append(f"  stable   {rep.stable} (smallest eigenvalue {rep.eigenvalue:.3g}, {rep.criterion})")
-        for other in self.alternatives:
-            where = f"s_a={other.s_a:.6g}" if other.regime == "point" else f"s_b={other.s_b:.6g}, s_c={other.s_c:.6g}"
-            mine = ("the one the stability rule returns" if self.stats.get("chosen") == "stable alternative"
-                    else "the one selected")
-            # (its stability only where already tested: a summary does not run the test)
-            tested = "" if other.tested is None else f", stable {other.tested.stable}"
-            lines.append(f"  also     {other.regime}, fl/f0={other.ratio:.10g}, {where}: another admissible "
-                         f"equilibrium{tested} (the answer above is {mine})")
-        return "\n".join(lines)
-
-    def _over(self) -> str:
-        """What the classic law of the summary is taken over, when the rod misses a pulley."""
-        if not self.untouched:
-            return ""
-        touched = [c.pulley for c in self.contacts if c.kind != "none"]
-        miss = ", ".join(map(str, self.untouched))
-        return (f" over the contacts on pulley{'s' * (len(touched) != 1)} {', '.join(map(str, touched)) or '(none)'}; "
-                f"untouched: pulley{'s' * (len(self.untouched) > 1)} {miss}")
+        """A few lines for a terminal (:func:`capstan_ocp.solution_text.summary_of`): on one pulley
+        the scene, the regime, fl/f0 and the contact's geometry, forces and margins, one per line
+        (the cylinder's layout); on several, the loads and then one line per pulley."""
+        return summary_of(self)
 
     def __repr__(self) -> str:
-        from .display import clipped
-
         text = self.summary().removeprefix("capstan_ocp route: ").removeprefix("capstan_ocp: ")
         return clipped(("Solution " + text).splitlines(), more=" (.summary())")
 
     def _repr_html_(self) -> str:
-        from .display import html_table, number
-
-        rows = [("loads", f"f0 = {self.f0:.6g}, fl = {self.fl:.10g}, fl/f0 = {self.ratio:.10g}"),
-                ("string law", f"exp(sum mu phi) = {self.classic:.6g}{self._over()}"),
-                ("rod", f"xi = {self.xi:.6g}, ell = {self.ell:.6g}, extensible = {self.extensible}"),
-                ("error", ", ".join(f"{k}={v:.2g}" for k, v in self.error.items()) if self.error else "-")]
-        body = [(c.pulley, c.kind, number(c.s_a), number(c.s_b), number(c.s_c), number(math.degrees(c.wrap), 5),
-                 number(c.tension_in), number(c.tension_out)) for c in self.contacts]
-        return html_table("capstan_ocp Solution", rows,
-                          ("pulley", "kind", "s_a", "s_b", "s_c", "wrap (deg)", "tension in", "tension out"), body)
+        return html_of(self)
 
     def to_dict(self) -> dict:
         """Everything the solution holds, as plain lists and numbers (JSON-ready).
