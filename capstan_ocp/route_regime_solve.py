@@ -217,6 +217,13 @@ def nlp_form() -> bool:
     return _NLP_FORM.get()
 
 
+def solver_state() -> tuple:
+    """The solver choices in force here (:func:`chosen_solvers`, :func:`coarse_rung_only`): a key
+    under which a solve's result may be kept, since the same NLP from the same start gives the
+    same answer under the same choices."""
+    return _IPOPT_ONLY.get(), _NLP_FORM.get(), _NO_FINE_RETRY.get()
+
+
 def ipopt_only() -> bool:
     """Whether every NLP is IPOPT's here, inside ``chosen_solvers("ipopt")`` (:func:`chosen_solvers`)."""
     return _IPOPT_ONLY.get()

@@ -27,8 +27,10 @@ the loading starts past half a turn all lie below it.
 """
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import replace
+from functools import lru_cache
 
 import numpy as np
 
@@ -38,7 +40,7 @@ from .route_continuation import carried, continuation_step, continued, followed
 from .route_paths import Path, path_of, string_kinds, string_path, tail_path
 from .solution import Solution
 from .route_select import select
-from .route_regime_solve import coarse_rung_only, cold_stats, solve_route_regime
+from .route_regime_solve import coarse_rung_only, cold_stats, solve_route_regime, solver_state
 from .routes import Route, StringRoute, string_route, string_wraps
 
 
@@ -466,15 +468,15 @@ def _searched(route, string, f0, xi, ell, mesh, extensible, refused: list | None
         start = k * min(estimates.values())
         if start >= f0:
             break
-        sol = _from_starts(route, string, start, xi, ell, mesh, extensible, [])
+        sol = _kept(_loading_start(route, k, xi, ell, mesh, extensible, solver_state()))
         if sol is not None:
             found.append((continued(route, sol, f0, xi, ell, mesh, extensible), f"{LOADING} f0 = {start:.4g}"))
             break
-    for i, f_est in estimates.items():
-        try:
-            at, kinds = at_transition(route, string, i, f_est, xi, ell, mesh, extensible)
-        except ConvergenceError:
+    for i in estimates:
+        kept = _transition_start(route, i, xi, ell, mesh, extensible, solver_state())
+        if kept is None:
             continue
+        at, kinds = _kept(kept[0]), list(kept[1])
         # The branch on the load's side of the transition, followed with its contacts fixed: its
         # solutions next to the transition may fail a margin (arms that cross there), what it
         # reaches at the load is judged by the margins.
@@ -489,6 +491,42 @@ def _searched(route, string, f0, xi, ell, mesh, extensible, refused: list | None
         if s is not None and s.admissible and not any(_same(s, o) for o in out):
             s.stats["start"] = f"{SEARCHED}{start}"
             out.append(s)
+    return out
+
+
+# The search's starts do not depend on the load: loading's first start (at a share of the smallest
+# estimated transition load) and each pulley's transition solution are the same for every load of
+# a scene. They are solved once per scene, mesh and solver choice and kept (past half a turn they
+# cost 135 to 205 ms CPU a load at d = 5, mu = 0.35, phi = 250 degrees: bench/start_costs.md), and
+# each use gets its own copy of the solution's stats (a caller writes its start there).
+@lru_cache(maxsize=128)
+def _loading_start(route, k, xi, ell, mesh, extensible, state) -> Solution | None:
+    """Loading's start at ``k`` times the smallest estimated transition load, from the string route
+    (:func:`_from_starts`), or None; ``state`` is :func:`solver_state` (part of the key)."""
+    string = string_route(route)
+    start = k * min(estimated_transitions(route, string, xi).values())
+    return _from_starts(route, string, start, xi, ell, mesh, extensible, [])
+
+
+@lru_cache(maxsize=128)
+def _transition_start(route, i, xi, ell, mesh, extensible, state) -> tuple | None:
+    """Pulley i's transition solution and contact kinds (:func:`at_transition` at its estimated
+    load), or None where it does not converge; ``state`` is :func:`solver_state` (part of the key)."""
+    string = string_route(route)
+    try:
+        at, kinds = at_transition(route, string, i, estimated_transitions(route, string, xi)[i], xi, ell, mesh,
+                                  extensible)
+    except ConvergenceError:
+        return None
+    return at, tuple(kinds)
+
+
+def _kept(sol: Solution | None) -> Solution | None:
+    """A kept solution for one use: the same values, its own stats."""
+    if sol is None:
+        return None
+    out = copy.copy(sol)
+    out.stats = dict(sol.stats)
     return out
 
 

@@ -1,6 +1,7 @@
 """Load lines at any angle phi (docs/model.md, "Geometry"): facts, reference, crossing."""
 import json
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -293,3 +294,25 @@ def test_a_second_equilibrium_is_reported():
     raw = co.solve(5.62e-4, 5.0, 0.35, phi=300 * DEG, stability=False)  # the selection, untested
     assert abs(raw.ratio - 0.6047) < 1e-3 and abs(raw.alternatives[0].ratio - 3.166) < 1e-2
     assert co.solve(2e-2, 5.0, 0.35).alternatives == ()  # phi = pi: one equilibrium
+
+
+def test_the_search_keeps_its_load_free_starts_and_answers_alike():
+    """Past half a turn the search's starts (loading's first start, the transition solution) do not
+    depend on the load: they are solved once per scene and kept. A load solved after another at the
+    same scene has the same answer and alternatives as solved first, to the last digit."""
+    from capstan_ocp import route_starts
+
+    phi = np.radians(250)
+    route_starts._loading_start.cache_clear()
+    route_starts._transition_start.cache_clear()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        first = co.solve(1e-3, 5.0, 0.35, phi=phi, stability=False)
+        co.solve(4.7e-4, 5.0, 0.35, phi=phi, stability=False)
+        assert route_starts._loading_start.cache_info().hits >= 1
+        assert route_starts._transition_start.cache_info().hits >= 1
+        route_starts._loading_start.cache_clear()
+        route_starts._transition_start.cache_clear()
+        again = co.solve(1e-3, 5.0, 0.35, phi=phi, stability=False)
+    assert again.ratio == first.ratio and again.stats["start"] == first.stats["start"]
+    assert [a.ratio for a in again.alternatives] == [a.ratio for a in first.alternatives]
