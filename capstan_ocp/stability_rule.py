@@ -45,12 +45,13 @@ def compression_of(sol) -> dict | None:
     for _c, _R, _kind, a, b, _mu in rod.contacts:
         free &= ~((s > a) & (s < b))
     scale = max(abs(rod.f0), abs(rod.fl))
-    comp = free & (n1 < -1e-9 * scale)
-    # The compressed stretches: runs of compressed nodes, split at the joints (repeated arclength).
-    edge = np.concatenate([[True], ~comp[:-1] | ~comp[1:] | (np.diff(s) <= 0)])
+    comp = np.flatnonzero(free & (n1 < -1e-9 * scale))
+    # The compressed stretches: runs of consecutive compressed nodes, split at the joints (a
+    # repeated arclength), found from the compressed nodes alone (a split at every node cost
+    # 1 ms a solve).
+    cuts = np.flatnonzero((np.diff(comp) != 1) | (np.diff(s[comp]) <= 0)) + 1
     best = None
-    for run in np.split(np.arange(s.size), np.flatnonzero(edge)):
-        run = run[comp[run]]
+    for run in np.split(comp, cuts) if comp.size else ():
         if run.size < 2:
             continue
         length = float(s[run[-1]] - s[run[0]])
@@ -107,13 +108,19 @@ def stable_word(sol) -> str:
     return sol.stats.get("stable", "untested") if report is None else STABLE_WORDS[report.stable]
 
 
-def instability_possible(sol, compression: dict | None = None) -> bool:
+#: ``instability_possible``'s default: the compression not yet measured (None means none found).
+_UNKNOWN = object()
+
+
+def instability_possible(sol, compression=_UNKNOWN) -> bool:
     """Where :func:`capstan_ocp.solve` and :func:`capstan_ocp.solve_route` test their answer: a free
     span in compression (``compression``, :func:`compression_of`'s answer, when the caller has it),
     or load lines that meet past half a turn (``phi > pi``; on a route, a pulley that the string
     route wraps by more than pi). The test itself costs a fraction of a second
     (docs/stability.md, "Cost"); ``sol.stable`` runs it anywhere."""
-    return past_half_a_turn(sol) or (compression if compression is not None else compression_of(sol)) is not None
+    if past_half_a_turn(sol):
+        return True
+    return (compression_of(sol) if compression is _UNKNOWN else compression) is not None
 
 
 def _described(sol) -> str:
