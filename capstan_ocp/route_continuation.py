@@ -99,6 +99,16 @@ def continued(route, sol, f0, xi, ell, mesh, extensible) -> Solution | None:
         return None
 
 
+def _trend(before, f: float, ratio: float, g: float) -> float:
+    """log fl/f0 at the load g on the secant through ``before`` (log f0, log fl/f0) and the last
+    point (f, ratio); the last point's own where there is no point before it."""
+    x, y = math.log(f), math.log(ratio) if ratio > 0 else math.nan
+    if before is None or not math.isfinite(y):
+        return y
+    slope = (y - before[1]) / (x - before[0])
+    return y + slope * (math.log(g) - x)
+
+
 #: Halvings of a step of :func:`followed` before the branch is given up.
 FOLLOW_HALVINGS = 6
 
@@ -106,20 +116,23 @@ FOLLOW_HALVINGS = 6
 def followed(route, sol, kinds, f0, xi, ell, mesh, extensible) -> Solution | None:
     """The regime ``kinds`` followed by continuation in f0 from sol to the load, whatever its margins.
 
-    Steps are geometric, at most :data:`PATH_STEP` in log f0, halved where a solve fails or moves
-    fl/f0 by more than 10% (a step that may have jumped to a neighbouring root), grown by 1.5
-    after a success; None if one step is halved :data:`FOLLOW_HALVINGS` times. The result may be
-    inadmissible: the caller judges it.
+    Steps are geometric, at most :data:`PATH_STEP` in log f0, halved where a solve fails or lands
+    more than 10% in fl/f0 from the branch's trend (a step that may have jumped to a neighbouring
+    root), grown by 1.5 after a success; None if one step is halved :data:`FOLLOW_HALVINGS` times.
+    The trend is the secant through the last two points in (log f0, log fl/f0); on the first step,
+    the last point's fl/f0 itself. The result may be inadmissible: the caller judges it.
     """
     step, f, halvings = PATH_STEP * np.sign(math.log(f0 / sol.f0)), sol.f0, 0
+    before = None  # (log f0, log fl/f0) of the point before the last
     while f != f0:
         g = f0 if abs(math.log(f0 / f)) <= abs(step) else f * math.exp(step)
         try:
             with coarse_rung_only():  # a step that fails is halved: no second rung from the same path
                 new = solve_route_regime(route, kinds, g, xi, ell, mesh, extensible, path=path_of(sol), warm=sol,
                                          method="newton")
-            if abs(new.ratio / sol.ratio - 1) > 0.1:
+            if not new.ratio > 0 or abs(math.log(new.ratio) - _trend(before, f, sol.ratio, g)) > math.log(1.1):
                 raise ConvergenceError("the step left the branch")
+            before = (math.log(f), math.log(sol.ratio)) if sol.ratio > 0 else None
             sol, f, halvings = new, g, 0
             step = np.sign(step) * min(1.5 * abs(step), PATH_STEP)
         except ConvergenceError:
