@@ -50,7 +50,8 @@ def as_route_solution(sol: CylinderSolution) -> Solution:
 
 def read_solution(source):
     """A solution's JSON (a path, JSON text or its dict) in the one result type, :class:`capstan_ocp.Solution`,
-    whichever release wrote it: a route's or this release's (``capstan_ocp.RouteSolution/1``, as
+    whichever release wrote it: this release's or a route's (``capstan_ocp.Solution/2``,
+    ``capstan_ocp.RouteSolution/1``, as
     :meth:`capstan_ocp.Solution.from_json` reads it), or a cylinder's of release 0.11 and earlier
     (``capstan_ocp.Solution/1``), turned into the one-pulley route's answer with no solve
     (:func:`as_route_solution`; its alternatives likewise).

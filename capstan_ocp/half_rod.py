@@ -20,7 +20,7 @@ moved to c). Over several pulleys a route can be symmetric too, but no half rod 
 generated: only the lone pulley's half regimes exist.
 
 :func:`half_frame` tests a route; :func:`whole_rod` carries a half rod's answer (the cylinder's
-:class:`capstan_ocp.Solution` of the static scene) onto the route as a
+own :class:`~capstan_ocp.cylinder_solution.CylinderSolution` of the static scene) onto the route as a
 :class:`HalfRodSolution`, the :class:`capstan_ocp.Solution` of the whole rod. Its solve is
 :mod:`capstan_ocp.half_rod_solve`'s.
 """
@@ -35,7 +35,7 @@ from .profile import Profile
 from .regimes import route_regime
 from .result_json import serial_stats, stats_of
 from .route_paths import lone_pulley_frame
-from .solution import ROUTE_FORMAT, Solution
+from .solution import READ_FORMATS, ROUTE_FORMAT, Solution
 from .routes import Pulley, Route
 from .scene import Scene
 from .cylinder_solution import CylinderSolution
@@ -279,7 +279,7 @@ class HalfRodSolution(Solution):
     @classmethod
     def from_dict(cls, data: dict) -> "HalfRodSolution":
         """The HalfRodSolution that :meth:`to_dict` wrote."""
-        if data.get("format") != ROUTE_FORMAT or data.get("rod") != HALF_ROD:
+        if data.get("format") not in READ_FORMATS or data.get("rod") != HALF_ROD:
             raise ValueError(f"data is not a capstan_ocp half-rod route solution (format {data.get('format')!r}, "
                              f"rod {data.get('rod')!r}; expected {ROUTE_FORMAT!r}, {HALF_ROD!r})")
         r = data["route"]

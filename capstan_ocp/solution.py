@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import math
 import re
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -21,10 +22,17 @@ from .result_json import Saved, serial_stats, stats_of
 from .stability import Tested
 from .tails import straight_part_rate, straight_parts
 
-__all__ = ["RouteContact", "Solution", "Solution", "route_solution", "margin_pulley", "error_between", "ROUTE_FORMAT"]
+__all__ = ["RouteContact", "Solution", "route_solution", "margin_pulley", "error_between", "ROUTE_FORMAT",
+           "READ_FORMATS"]
 
 #: The tag of a serialized Solution (:meth:`Solution.to_dict`); its number changes with the layout.
-ROUTE_FORMAT = "capstan_ocp.RouteSolution/1"
+#: (Release 0.11's cylinder wrote ``capstan_ocp.Solution/1``, another layout: read it with
+#: :func:`capstan_ocp.as_route.read_solution`.)
+ROUTE_FORMAT = "capstan_ocp.Solution/2"
+
+#: The tags :meth:`Solution.from_dict` reads: its own, and a route's of releases 0.5 to 0.11 (the
+#: same layout, under the type's old name).
+READ_FORMATS = (ROUTE_FORMAT, "capstan_ocp.RouteSolution/1")
 
 
 def margin_pulley(name: str) -> int | None:
@@ -499,7 +507,7 @@ class Solution(Tested, Saved):
         if data.get("format") == "capstan_ocp.Solution/1":
             raise ValueError("data is a cylinder's solution of release 0.11 or earlier: read it with "
                              "capstan_ocp.as_route.read_solution, which gives it in this type")
-        if data.get("format") != ROUTE_FORMAT:
+        if data.get("format") not in READ_FORMATS:
             raise ValueError(f"data is not a capstan_ocp solution (format {data.get('format')!r}, "
                              f"expected {ROUTE_FORMAT!r})")
         r = data["route"]
@@ -612,5 +620,11 @@ def route_solution(route, prob: Problem, w, params, sigma, widths, values, stats
     return sol
 
 
-#: The name of :class:`Solution` before release 0.12, when a route's answer and a cylinder's were two types.
-RouteSolution = Solution
+def __getattr__(name: str):
+    # RouteSolution: the name of Solution before release 0.12, when a route's answer and a
+    # cylinder's were two types; it still works, with a DeprecationWarning.
+    if name == "RouteSolution":
+        warnings.warn("capstan_ocp.solution.RouteSolution is capstan_ocp.Solution since release 0.12 (one result "
+                      "type for every scene)", DeprecationWarning, stacklevel=2)
+        return Solution
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

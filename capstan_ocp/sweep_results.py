@@ -25,12 +25,12 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .as_route import read_solution
 from .display import clipped, html_table, number, span
 from .files import json_text
 from .plot_sweeps import plot_sweep
 from .routes import Pulley, Route
 from .scene import SCALARS, SCENE_FIELDS, Scene
-from .solution import Solution
 from .stability_rule import stable_word
 
 __all__ = ["SweepResult", "COLUMNS", "VARY", "LoadedRoute", "route_columns", "route_row", "text_column"]
@@ -43,11 +43,19 @@ COLUMNS = (*SCENE_FIELDS, "status", "regime", "fl", "ratio", "classic",
            "s_a", "s_b", "s_c", "wrap", "lambda_a", "lambda_b", "lambda_c",
            "length_loaded_arm", "length_contact", "length_driving_arm",
            "deformed_loaded_arm", "deformed_contact", "deformed_driving_arm",
-           "margin_length_arm0", "margin_length_arm1", "margin_lambda_a", "margin_lambda_b", "margin_lambda_c",
-           "margin_curvature_a", "margin_curvature_c", "margin_wrap", "margin_p2", "margin_clearance",
-           "margin_self_contact", "error_ratio", "error_s_a", "error_s_b", "error_s_c", "error_wrap", "f0_star",
+           "margin_length_arm0", "margin_length_arm1", "margin_fl", "margin_lambda_a0", "margin_lambda_b0",
+           "margin_lambda_c0", "margin_curvature_a0", "margin_curvature_c0", "margin_wrap_arc0", "margin_p2_arc0",
+           "margin_clearance0", "margin_self_contact", "error_ratio", "error_s_a", "error_s_b", "error_s_c", "error_wrap", "f0_star",
            "stable", "reason")
 _TEXT = ("status", "regime", "stable", "reason")
+
+#: Release 0.11's names of the margin columns (the cylinder's), read back as the route's names that
+#: a table has since 0.12 (:attr:`capstan_ocp.Solution.margins`); an older table has no ``margin_fl``.
+_OLD_NAMES = {"margin_" + new: "margin_" + old for old, new in (
+    ("lambda_a", "lambda_a0"), ("lambda_b", "lambda_b0"), ("lambda_c", "lambda_c0"), ("curvature_a", "curvature_a0"),
+    ("curvature_c", "curvature_c0"), ("wrap", "wrap_arc0"), ("p2", "p2_arc0"), ("clearance", "clearance0"))}
+#: Columns an older table may lack: read back empty.
+_NEWER = ("stable", "margin_fl")
 _BOOL = ("extensible",)
 
 #: A route table's parameters of pulley i (``d<i>``, ...) and its results on pulley i (``kind<i>``, ...).
@@ -351,7 +359,7 @@ class SweepResult:
         names = list(names or [])
         n = _pulleys_of(names)
         want = COLUMNS if n is None else route_columns(n)
-        missing = [c for c in want if c not in names and c != "stable"]  # (an older table has no "stable")
+        missing = [c for c in want if c not in names and _OLD_NAMES.get(c) not in names and c not in _NEWER]
         if missing:
             raise ValueError(f"{what}: columns {', '.join(missing)} are missing")
         return want
@@ -387,7 +395,7 @@ class SweepResult:
                 text = fh.read()
         reader = csv.DictReader(io.StringIO(text))
         columns = cls._columns_of(reader.fieldnames, "source is not a sweep table")
-        rows = [{k: cls._parsed(k, raw.get(k, "")) for k in columns} for raw in reader]
+        rows = [{k: cls._parsed(k, raw.get(k, raw.get(_OLD_NAMES.get(k, ""), ""))) for k in columns} for raw in reader]
         return cls._from_rows(rows, vary, columns)
 
     @classmethod
@@ -397,14 +405,15 @@ class SweepResult:
         with np.load(path, allow_pickle=False) as z:
             columns = cls._columns_of([k for k in z.files if k not in ("vary", "solutions")],
                                       "path is not a sweep archive")
-            cols = {k: z[k] if k in z.files else np.full(len(z["f0"]), "") for k in columns}
+            cols = {k: z[k] if k in z.files else z[_OLD_NAMES[k]] if _OLD_NAMES.get(k) in z.files
+                    else np.full(len(z["f0"]), "") for k in columns}
             vary = str(z["vary"])
             sols = [str(v) for v in z["solutions"]] if "solutions" in z.files else []
         n = len(cols[columns[0]])  # (the rows of the first column: f0's, a drive's factor)
         rows = [{k: cls._parsed(k, cols[k][i]) for k in columns} for i in range(n)]
         solutions = None
         if len(sols) == n and columns == COLUMNS:
-            solutions = [Solution.from_dict(json.loads(t)) if t else None for t in sols]
+            solutions = [read_solution(json.loads(t)) if t else None for t in sols]  # (release 0.11's too)
             for sol, r in zip(solutions, rows):  # (a verdict is not in a solution's JSON: the table's is kept)
                 if sol is not None and r["stable"] not in ("", "untested"):
                     sol.stats["stable"] = r["stable"]

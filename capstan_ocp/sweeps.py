@@ -81,8 +81,8 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
           extensible: bool = False,
           mesh: Mesh = DEFAULT_MESH, progress: bool | None = None, error: bool = True,
           method: str = "auto", explain: bool = True) -> SweepResult:
-    """Solve a line of scenes by continuation: the sweep of the one-pulley route, each point carried
-    to the cylinder's solution.
+    """Solve a line of scenes by continuation: the sweep of the one-pulley route, each point its
+    :class:`~capstan_ocp.Solution`.
 
     Parameters
     ----------

@@ -258,3 +258,18 @@ def test_two_pulleys_json_round_trip(two):
     np.testing.assert_array_equal(back.profile.n1, two.profile.n1)
     mu1 = two.sensitivities()["ratio"]["mu1"]
     assert back.sensitivities()["ratio"]["mu1"] == pytest.approx(mu1, rel=1e-12)
+
+
+def test_a_route_json_of_release_011_reads_and_the_tag_is_the_types():
+    """A solution is written as ``capstan_ocp.Solution/2``; a route's file of release 0.11, the same
+    layout under ``capstan_ocp.RouteSolution/1``, reads back as the same solution."""
+    sol = _solve(2e-2, 2.0)
+    data = json.loads(sol.to_json())
+    assert data["format"] == "capstan_ocp.Solution/2"
+    data["format"] = "capstan_ocp.RouteSolution/1"
+    back = co.Solution.from_dict(data)
+    assert back.ratio == sol.ratio and back.scene == sol.scene
+    half = co.solve(2e-2, D, 0.0, ell=ELL)  # (a half rod: its own type, the same tags)
+    data = json.loads(half.to_json())
+    data["format"] = "capstan_ocp.RouteSolution/1"
+    assert co.Solution.from_dict(data).ratio == half.ratio

@@ -209,3 +209,26 @@ def test_progress_shows_in_a_notebook(monkeypatch):
     assert bar is not None and type(bar).__module__.startswith("tqdm")
     bar.close()
     assert display.progress_bar(5, None, "x") is None  # short lines stay quiet
+
+
+def test_every_margin_of_a_point_is_in_its_row_and_an_older_table_loads():
+    """The table's margin columns are the solutions' margins (the route's names since 0.12), each
+    value the solution's; a table that release 0.11 wrote (the cylinder's margin names, no
+    margin_fl) reads back under today's names."""
+    res = co.sweep([2e-3, 2e-2], 5.0, 0.35, error=False)
+    for row, sol in zip(res.rows(), res):
+        assert set(f"margin_{k}" for k in sol.margins) <= set(row), set(sol.margins)
+        for k, v in sol.margins.items():
+            assert row[f"margin_{k}"] == v, k
+    old = {"margin_wrap_arc0": "margin_wrap", "margin_p2_arc0": "margin_p2", "margin_clearance0": "margin_clearance",
+           "margin_curvature_a0": "margin_curvature_a", "margin_curvature_c0": "margin_curvature_c",
+           "margin_lambda_a0": "margin_lambda_a", "margin_lambda_b0": "margin_lambda_b",
+           "margin_lambda_c0": "margin_lambda_c"}
+    lines = res.to_csv().splitlines()
+    header = [old.get(c, c) for c in lines[0].split(",") if c not in ("margin_fl", "stable")]
+    keep = [i for i, c in enumerate(lines[0].split(",")) if c not in ("margin_fl", "stable")]
+    body = [",".join(line.split(",")[i] for i in keep) for line in lines[1:]]
+    back = co.SweepResult.from_csv("\n".join([",".join(header), *body]) + "\n")
+    for a, b in zip(back.rows(), res.rows()):
+        assert a["margin_wrap_arc0"] == b["margin_wrap_arc0"] and a["margin_clearance0"] == b["margin_clearance0"]
+        assert a["margin_fl"] is None
