@@ -1,4 +1,4 @@
-"""The rod on the cylinder for load lines at three angles (d = 5, mu = 0.35, f0 = 0.03)."""
+"""The rod on the cylinder for load lines at three angles (d = 5, mu = 0.35, f0 = 0.05)."""
 from __future__ import annotations
 
 import numpy as np
