@@ -27,7 +27,8 @@ from .routes import Route
 from .scene import Scene
 from .cylinder_solution import CylinderSolution
 
-__all__ = ["by_the_route_driver", "route_transition_of", "arc_below_transition", "as_route_solution", "LADDER_START"]  # (as_route_solution: as_route's)
+__all__ = ["by_the_route_driver", "route_transition_of", "arc_below_transition", "as_route_solution",
+           "LADDER_START"]  # (as_route_solution: as_route's)
 
 
 #: The first mesh of ``solve(..., tol=...)``'s ladder (the route's, :func:`capstan_ocp.route_ladder.to_tolerance`):
@@ -36,14 +37,15 @@ LADDER_START = Mesh(4, 8)
 
 
 def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None, method: str,
-                        alternatives: bool = True, contact: str | None = None, guess: CylinderSolution | None = None,
+                        alternatives: bool = True, contact: str | None = None,
+                        guess: Solution | CylinderSolution | None = None,
                         sign_conditions: str = "margins") -> tuple:
     """The scene solved as a one-pulley route (:func:`capstan_ocp.solve_route`): ``(solution, None)``,
     or ``(None, the route solver's exception)``.
 
     The route's selection (the string route's active set, the branches from the transition
     load) picks the regime, or ``contact`` forces it; a ``guess`` is the route's warm start (a
-    cylinder's half-rod solution of release 0.11, :func:`as_route_solution`). The answer is the
+    cylinder's own :class:`CylinderSolution` read as the route's, :func:`as_route_solution`). The answer is the
     route's solution, with the solve's times and the cold start in ``stats``. The error estimate
     and the ``tol`` ladder are the route's
     (:func:`capstan_ocp.route_regime_solve.error_estimate`, :func:`capstan_ocp.route_ladder.to_tolerance`,
