@@ -234,7 +234,9 @@ class Solution(Tested, Saved):
 
         with ``sigma`` the pulley's side (+1 on the rod's right): on
         :meth:`capstan_ocp.routes.Route.single`, ``e0 x eL = sin 2b`` and ``e0 . eL = cos 2b``
-        with ``b = (pi - phi) / 2``, which gives phi back.
+        with ``b = (pi - phi) / 2``, which gives phi back. A ValueError where the route's rod is
+        not a cylinder scene's (:class:`capstan_ocp.Scene` asks ``ell > pi R``; a route over a
+        small wrap may be shorter): :attr:`cylinder_scene` is None there.
         """
         q = self.route.pulleys[0] if len(self.route.pulleys) == 1 else self._one("scene")
         (ax, ay), (bx, by) = self.route.pull0, self.route.pullL
@@ -244,13 +246,25 @@ class Solution(Tested, Saved):
         return Scene(self.f0, q.d, q.mu, self.xi, self.ell, phi, self.extensible)
 
     @property
+    def cylinder_scene(self) -> Scene | None:
+        """:attr:`scene` where the answer is a cylinder scene's (one pulley, a rod that
+        :class:`capstan_ocp.Scene` accepts), else None: what the summary, the table row and the
+        picture of the cylinder's layout need."""
+        if len(self.route.pulleys) != 1:
+            return None
+        try:
+            return self.scene
+        except ValueError:
+            return None
+
+    @property
     def is_single(self) -> bool:
         """Whether the route is :meth:`capstan_ocp.routes.Route.single` of its scene (the cylinder at
         the origin on the rod's right, the load lines symmetric about ``-y``): the frame of the
         cylinder's picture and of :attr:`alpha`."""
-        if len(self.route.pulleys) != 1:
+        sc = self.cylinder_scene
+        if sc is None:
             return False
-        sc = self.scene
         ref = Route.single(sc.d, sc.mu, sc.phi)
         return (self.route.pulleys[0] == ref.pulleys[0]
                 and np.allclose(self.route.pull0 + self.route.pullL, ref.pull0 + ref.pullL, rtol=0, atol=1e-12))
@@ -440,7 +454,7 @@ class Solution(Tested, Saved):
                               "lambdas": dict(c.lambdas)} for c in self.contacts],
                 "alternatives": [{"kinds": list(o.kinds), "ratio": o.ratio} for o in self.alternatives],
                 "stats": {k: v for k, v in self.stats.items() if isinstance(v, (int, float, str))},
-                **(self._one_pulley_dict() if len(self.contacts) == 1 else {})}
+                **(self._one_pulley_dict() if self.cylinder_scene is not None else {})}
 
     def _one_pulley_dict(self) -> dict:
         """The flat scalars of a one-pulley scene, under the cylinder's names: the scene, the
@@ -455,9 +469,10 @@ class Solution(Tested, Saved):
                 **({f"error_{k}": v for k, v in self.error.items()} if self.error else {})}
 
     def summary(self) -> str:
-        """A few lines for a terminal (:func:`capstan_ocp.solution_text.summary_of`): on one pulley
-        the scene, the regime, fl/f0 and the contact's geometry, forces and margins, one per line
-        (the cylinder's layout); on several, the loads and then one line per pulley."""
+        """A few lines for a terminal (:func:`capstan_ocp.solution_text.summary_of`): on a cylinder
+        scene (:attr:`cylinder_scene`) the scene, the regime, fl/f0 and the contact's geometry,
+        forces and margins, one per line (the cylinder's layout); on any other route, the loads and
+        then one line per pulley."""
         return summary_of(self)
 
     def __repr__(self) -> str:

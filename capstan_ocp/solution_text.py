@@ -14,10 +14,10 @@ __all__ = ["summary_of", "html_of", "over_words"]
 
 
 def summary_of(sol) -> str:
-    """A few lines for a terminal: on one pulley the scene, the regime, fl/f0 and the contact's
-    geometry, forces and margins, one per line (the cylinder's layout); on several, the loads
-    and then one line per pulley."""
-    if len(sol.contacts) == 1:
+    """A few lines for a terminal: on a cylinder scene (``sol.cylinder_scene``) the scene, the
+    regime, fl/f0 and the contact's geometry, forces and margins, one per line (the cylinder's
+    layout); on any other route, the loads and then one line per pulley."""
+    if sol.cylinder_scene is not None:
         return _one_pulley_summary(sol)
     err = f", error {sol.error['ratio']:.1e}" if sol.error else ""
     lines = [f"capstan_ocp route: f0 = {sol.f0:.6g}, fl = {sol.fl:.10g}, fl/f0 = {sol.ratio:.10g}{err} "
@@ -39,7 +39,7 @@ def summary_of(sol) -> str:
 
 def _one_pulley_summary(sol) -> str:
     """The summary of a one-pulley scene: the cylinder's scene and one line per quantity."""
-    sc = sol.scene
+    sc = sol.cylinder_scene
     ext = ", extensible" if sc.extensible else ""
     lines = [
         f"capstan_ocp: f0={sc.f0:.6g} d={sc.d:.6g} mu={sc.mu:.6g} xi={sc.xi:.6g} ell={sc.ell:.6g} "

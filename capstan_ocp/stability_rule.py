@@ -66,7 +66,6 @@ def compression_of(sol) -> dict | None:
             "euler": math.pi ** 2 * rod.xi / length ** 2}
 
 
-
 def past_half_a_turn(sol) -> bool:
     """Whether an equilibrium's load lines meet past half a turn (``phi > pi``; on a route, a pulley
     that the string route wraps by more than pi): where a rod can be unstable whatever its spans'

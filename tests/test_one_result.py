@@ -273,3 +273,15 @@ def test_a_route_json_of_release_011_reads_and_the_tag_is_the_types():
     data = json.loads(half.to_json())
     data["format"] = "capstan_ocp.RouteSolution/1"
     assert co.Solution.from_dict(data).ratio == half.ratio
+
+
+def test_a_one_pulley_route_shorter_than_a_cylinder_scene_reads_as_a_route():
+    """A route over a small wrap may be shorter than a cylinder scene allows (Scene asks
+    ell > pi R): its answer has no cylinder scene, and prints, tabulates and draws as a route."""
+    short = co.solve_route(0.02, Route.single(D, MU, math.radians(60)), ell=8.5)
+    assert short.cylinder_scene is None and not short.is_single
+    with pytest.raises(ValueError, match="ell must exceed"):
+        short.scene
+    assert short.summary().startswith("capstan_ocp route:") and "pulley 0: point" in short.summary()
+    assert "s_a" not in short.as_dict() and short.as_dict()["contacts"][0]["kind"] == "point"
+    assert short.plot().figure is not None
