@@ -24,6 +24,7 @@ from .regimes import Regime
 from .result_json import Saved, serial_stats, stats_of
 from .scene import SCENE_FIELDS, Scene
 from .solution import RouteContact
+from .solution_text import summary_of
 from .stability import Tested
 from .tails import straight_part_rate, straight_parts
 
@@ -290,40 +291,15 @@ class CylinderSolution(Tested, Saved):
             out[q + "0"] = out[q]  # (the one-pulley route's names of the same rows)
         return out
 
+    @property
+    def cylinder_scene(self) -> Scene:
+        """The scene (as :attr:`capstan_ocp.Solution.cylinder_scene`: what the cylinder's summary reads)."""
+        return self.scene
+
     def summary(self) -> str:
-        """A few lines for a terminal."""
-        sc = self.scene
-        ext = ", extensible" if sc.extensible else ""
-        lines = [
-            f"capstan_ocp: f0={sc.f0:.6g} d={sc.d:.6g} mu={sc.mu:.6g} xi={sc.xi:.6g} ell={sc.ell:.6g} "
-            f"phi={sc.phi:.6g} ({math.degrees(sc.phi):.6g} deg){ext}",
-            f"  regime   {self.regime} ({self.regime_name})",
-            f"  fl       {self.fl:.10g}",
-            f"  fl/f0    {self.ratio:.10g}   (classic capstan exp(mu phi) = {sc.classic:.6g})",
-        ]
-        if self.regime == "point":
-            lines.append(f"  s_a      {self.s_a:.8g}   lambda_a2 = {self.lambdas['a']:.6g}")
-        else:
-            lines.append(f"  s_b, s_c {self.s_b:.8g}, {self.s_c:.8g}")
-            lines.append(f"  wrap     {self.wrap:.8g} rad ({np.degrees(self.wrap):.6g} deg)")
-            lines.append("  lambdas  " + ", ".join(f"{k}={v:.6g}" for k, v in self.lambdas.items()))
-        if sc.extensible:
-            lines.append("  deformed " + ", ".join(f"{k}={v:.8g}" for k, v in self.deformed.items()))
-        lines.append("  margins  " + ", ".join(f"{k}={v:.3g}" for k, v in self.margins.items()))
-        if self.error:
-            lines.append("  error    " + ", ".join(f"{k}={v:.2g}" for k, v in self.error.items()))
-        if self._stability is not None:  # (shown once tested: docs/stability.md)
-            rep = self._stability
-            lines.append(f"  stable   {rep.stable} (smallest eigenvalue {rep.eigenvalue:.3g}, {rep.criterion})")
-        for other in self.alternatives:
-            where = f"s_a={other.s_a:.6g}" if other.regime == "point" else f"s_b={other.s_b:.6g}, s_c={other.s_c:.6g}"
-            mine = ("the one the stability rule returns" if self.stats.get("chosen") == "stable alternative"
-                    else "the one selected")
-            # (its stability only where already tested: a summary does not run the test)
-            tested = "" if other.tested is None else f", stable {other.tested.stable}"
-            lines.append(f"  also     {other.regime}, fl/f0={other.ratio:.10g}, {where}: another admissible "
-                         f"equilibrium{tested} (the answer above is {mine})")
-        return "\n".join(lines)
+        """A few lines for a terminal, in the cylinder's layout (:func:`capstan_ocp.solution_text.summary_of`,
+        the one result type's)."""
+        return summary_of(self)
 
     def as_dict(self) -> dict:
         """Scalars of the solution for JSON or a table row."""
