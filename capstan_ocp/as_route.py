@@ -9,11 +9,11 @@ as a warm start; :func:`read_solution` reads a JSON file of either release into 
 from __future__ import annotations
 
 import json
-import os
 
 from .assembler import route_problem
 from .half_rod import whole_rod
 from .regimes import route_regime
+from .result_json import json_source
 from .route_paths import route_params
 from .solution import Solution, route_solution
 from .routes import Route
@@ -61,7 +61,7 @@ def read_solution(source):
     ValueError
         If ``source`` is neither.
     """
-    data = source if isinstance(source, dict) else json.loads(_text(source))
+    data = source if isinstance(source, dict) else json.loads(json_source(source))
     if data.get("format") != SERIAL_FORMAT:
         return Solution.from_dict(data)
     old = CylinderSolution.from_dict(data)
@@ -70,13 +70,3 @@ def read_solution(source):
     sol.alternatives = tuple(read_solution(a) for a in data["alternatives"])
     return sol
 
-
-def _text(source) -> str:
-    """JSON text, or the text of the file ``source`` names."""
-    text = str(source)
-    if not text.lstrip().startswith("{"):
-        if not os.path.exists(text):
-            raise ValueError(f"source: no such file {text!r}, and not JSON text")
-        with open(text) as fh:
-            text = fh.read()
-    return text

@@ -3,7 +3,10 @@ or a :class:`~capstan_ocp.solution.Solution`) through the result's ``to_dict`` a
 ``from_dict``; :func:`serial_stats` and :func:`stats_of` carry a solve's statistics there and back."""
 from __future__ import annotations
 
-__all__ = ["Saved", "serial_stats", "stats_of"]
+import json
+import os
+
+__all__ = ["Saved", "serial_stats", "stats_of", "json_source"]
 
 
 def serial_stats(stats: dict) -> dict:
@@ -41,13 +44,21 @@ class Saved:
     @classmethod
     def from_json(cls, source):
         """The result in a JSON file (a path) or JSON text that :meth:`to_json` wrote."""
-        import json
-        import os
+        return cls.from_dict(json.loads(json_source(source)))
 
-        text = str(source)
-        if not text.lstrip().startswith("{"):
-            if not os.path.exists(text):
-                raise ValueError(f"source: no such file {text!r}, and not JSON text")
-            with open(text) as fh:
-                text = fh.read()
-        return cls.from_dict(json.loads(text))
+
+def json_source(source) -> str:
+    """JSON text: ``source`` itself if it is JSON text, else the text of the file it names.
+
+    Raises
+    ------
+    ValueError
+        If ``source`` is neither JSON text nor an existing file.
+    """
+    text = str(source)
+    if not text.lstrip().startswith("{"):
+        if not os.path.exists(text):
+            raise ValueError(f"source: no such file {text!r}, and not JSON text")
+        with open(text) as fh:
+            text = fh.read()
+    return text
