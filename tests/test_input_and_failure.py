@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import capstan_ocp as co
-from capstan_ocp.assembler import problem, route_problem
+from capstan_ocp.assembler import route_problem
 
 
 @pytest.mark.parametrize(
