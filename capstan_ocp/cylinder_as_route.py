@@ -82,7 +82,8 @@ def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None
     else:
         fine = "ipopt" if method == "ipopt" else "newton"
         then = f", then {fine} on {mesh}" if cold_mesh != mesh else ""
-        sol.stats["cold_start"] = (f"ipopt on {cold_mesh} ({found.stats['cold_iterations']} iterations){then} "
+        cold = found.stats.get("cold_method", "ipopt")
+        sol.stats["cold_start"] = (f"{cold} on {cold_mesh} ({found.stats['cold_iterations']} iterations){then} "
                                    f"(the one-pulley route's start: {start})")
     # The error estimate is the route's (route_regime_solve.error_estimate, route_ladder.to_tolerance):
     # the same keys and formulas as the cylinder's, the pair of a cold solve's two rungs (no solve of

@@ -137,7 +137,7 @@ def _stats(half: CylinderSolution, rounds: int, start: str, coarse: CylinderSolu
     out.update(rounds=rounds, steps=0, start=start)
     if coarse is not None:
         out.update(cold_status=coarse.stats["status"], cold_iterations=coarse.stats["iterations"],
-                   cold_mesh=coarse.stats["mesh"])
+                   cold_method=coarse.stats["method"], cold_mesh=coarse.stats["mesh"])
     return out
 
 

@@ -130,7 +130,7 @@ def _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free) -> "Sol
             raise
         return _ipopt_alone(_from_path(rod, regime, mesh, scalars, path, f0, free))
     stats.update(cold_status=coarse.stats["status"], cold_iterations=coarse.stats["iterations"],
-                 cold_mesh=coarse.mesh)
+                 cold_method=coarse.stats["method"], cold_mesh=coarse.mesh)
     sol = route_solution(route, fine, w, params, sigma, widths, values, stats, xi, ell, extensible, cut)
     sol.error = error_between(sol, coarse)
     sol.coarse = coarse
@@ -139,12 +139,13 @@ def _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free) -> "Sol
 
 def _ipopt_alone(sol: "Solution") -> "Solution":
     """A cold solve whose one rung was IPOPT on the mesh asked for: its cold-start stats say so."""
-    sol.stats.update(cold_status=sol.stats["status"], cold_iterations=sol.stats["iterations"], cold_mesh=sol.mesh)
+    sol.stats.update(cold_status=sol.stats["status"], cold_iterations=sol.stats["iterations"],
+                     cold_method=sol.stats["method"], cold_mesh=sol.mesh)
     return sol
 
 
 #: The stats of a cold solve's IPOPT rung, which a continuation from it carries along.
-COLD_STATS = ("cold_status", "cold_iterations", "cold_mesh")
+COLD_STATS = ("cold_status", "cold_iterations", "cold_method", "cold_mesh")
 
 
 def cold_stats(sol: "Solution") -> dict:
@@ -159,8 +160,36 @@ def _from_path(rod: tuple, regime, mesh, scalars, path, f0, free) -> "Solution":
     widths, sigma = layout(regime, mesh, route, path, xi)
     params = prob.parameters(scalars, widths)
     w0 = prob.unknowns.pack(values_from_path(regime, route, path, sigma, f0), prob.scale_vector(params))
-    w, stats, values = _solved(prob, params, w0, "ipopt")
+    w, stats, values = _cold_solved(prob, params, w0, newton_first=not free)
     return route_solution(route, prob, w, params, sigma, widths, values, stats, xi, ell, extensible, cut)
+
+
+def _cold_solved(prob: Problem, params, w0, newton_first: bool = True):
+    """The cold rung's solve from a path's guess: Newton's method first, IPOPT if it fails.
+
+    With the sign conditions checked as margins (the default), IPOPT's NLP is the square system
+    ``G(w, p) = 0`` with no objective, no bounds on ``w`` and a zero Hessian, so its steps are
+    Newton's, taken through a filter line search and a KKT factorisation by MUMPS. Pure Newton from
+    the same guess costs a fifth of that (3.5 against 8.2 ms CPU a cold solve at d = 5, mu = 0.35).
+    It ends at the same root whenever it converges: on the 46 cold solves of the four scenes of
+    ``bench/bench_against_06.py`` (phi = 90, 180, 200, 250 deg, 12 loads each) every ratio and
+    refusal is the same, to 2.3e-15. Where Newton does not converge (its residual above
+    ``RESIDUAL_TOL`` after ``max_iter`` steps, or a non-finite iterate: 28 of 150 rungs there, all
+    point contacts from far guesses), IPOPT's line search starts from the guess as before. Under
+    ``method="ipopt"`` or ``sign_conditions="nlp"`` the rung is IPOPT's alone.
+
+    A transition problem (f0 free, ``newton_first=False``) keeps IPOPT's rung. There, Newton can
+    reach a root that IPOPT's line search does not: at d = 5, mu = 1e-4, phi = 250 deg it found a
+    point at its curvature bound, f0 = 0.005724, grazing the pulley (clearance 1e-6), where IPOPT's
+    rung finds none and the loads on either side are refused (the arms cross). A transition force
+    whose two sides have no equilibrium is no answer, so that root is not taken.
+    """
+    if newton_first and not (_IPOPT_ONLY.get() or _NLP_FORM.get()):
+        try:
+            return prob.solve(params, w0, "newton")
+        except ConvergenceError:
+            pass
+    return _solved(prob, params, w0, "ipopt")
 
 
 def _solved(prob: Problem, params, w0, method):

@@ -73,9 +73,9 @@ def test_the_command_line_solve_loads_no_heavy_library():
 
 
 def test_a_first_solve_builds_only_what_it_solves():
-    """One IPOPT solver (the route's coarse rung), one Newton solver (the route's default mesh),
-    three NLPs; neither the cylinder's Newton solvers nor its NLP on the coarse mesh (the error
-    estimate's rung) are built."""
+    """No IPOPT solver (the route's coarse rung is Newton's method, which converges here: IPOPT is
+    built only where it does not), the route's NLP on its two meshes; neither the cylinder's Newton
+    solvers nor its NLP on the coarse mesh (the error estimate's rung) are built."""
     out = _run("""
 import json
 import casadi as ca
@@ -97,7 +97,7 @@ sol = co.solve(0.02, 5, 0.35)
 assert sol.regime == "arc" and sol.error["ratio"] > 0
 print(json.dumps(built))
 """)
-    assert out["nlpsol"] == ["nlp_route_arc"], out
+    assert out["nlpsol"] == [], out
     # At most the route's Newton solver (none if Newton's method is not a CasADi rootfinder);
     # never the cylinder's: the answer is the route's own (one result type, no carry to the
     # cylinder's NLP since 0.12), so the cylinder's regime is not even assembled.

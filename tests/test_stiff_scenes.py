@@ -33,12 +33,14 @@ SCENES = {
 
 
 def _ipopt_started_and_converged(sol):
-    """A cold solve: IPOPT succeeded on the coarse nested mesh, and the final solve (Newton on the
-    default mesh, or IPOPT as the fallback) passed the residual test."""
+    """A cold solve: its coarse rung converged (Newton's method from the path's guess, or IPOPT where
+    Newton does not converge), and the final solve (Newton on the default mesh, or IPOPT as the
+    fallback) passed the residual test."""
     from capstan_ocp.assembler import RESIDUAL_TOL
 
     st = sol.stats
-    assert st.get("cold_status", st["status"]) == "Solve_Succeeded", st.get("cold_start")  # IPOPT's cold start
+    converged = {"ipopt": "Solve_Succeeded", "newton": "converged_abstol"}[st.get("cold_method", st["method"])]
+    assert st.get("cold_status", st["status"]) in (converged, "converged_abstol_step"), st.get("cold_start")
     assert st["status"] in ("Solve_Succeeded", "converged_abstol") and st["residual"] <= RESIDUAL_TOL
 
 
@@ -174,15 +176,17 @@ def test_ipopt_from_the_cold_guess_on_the_fine_mesh(name):
 
 @pytest.mark.parametrize("name", ["f0 = 1e-3", "f0 = 0.5", "thin belt arc", "mu = 1, d = 1 point", "static arc (mu = 0)"])
 def test_cold_start_on_the_coarse_mesh_gives_the_same_solution(name):
-    """IPOPT on the 8/16 mesh then Newton on the default one (the default cold path) against IPOPT on
-    both rungs (method="ipopt", every NLP of the call by IPOPT): the same equilibrium, to the error
+    """Newton's method on the 8/16 mesh (IPOPT where it does not converge) then Newton on the default
+    one (the default cold path) against IPOPT on both rungs (method="ipopt", every NLP of the call by
+    IPOPT): the same equilibrium, to the error
     estimate; both match the reference. (Until 0.8 method="ipopt" took the cylinder's own path, one
     IPOPT solve on the default mesh from the cold guess: tests/test_stiff_scenes.py's
     test_ipopt_from_the_cold_guess_on_the_fine_mesh keeps that comparison.)"""
     f0, d, mu, xi, ell = SCENES[name]
     a = co.solve(f0, d, mu, xi, ell)
     b = co.solve(f0, d, mu, xi, ell, method="ipopt")
-    assert a.stats["cold_start"].startswith("ipopt on Mesh(arm=8, arc=16") and "then newton" in a.stats["cold_start"]
+    assert a.stats["cold_start"].startswith((f"{a.stats['cold_method']} on Mesh(arm=8, arc=16")) and (
+        "then newton" in a.stats["cold_start"])
     # A one-pulley route's two rungs, both by IPOPT (on the static scene the route's half rod, since 0.10).
     assert b.stats["cold_start"].startswith("ipopt on Mesh(arm=8, arc=16") and "then ipopt" in b.stats["cold_start"]
     assert a.regime == b.regime and abs(a.ratio / b.ratio - 1) <= a.error["ratio"] + ROUNDOFF
