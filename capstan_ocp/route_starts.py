@@ -27,6 +27,8 @@ the loading starts past half a turn all lie below it.
 """
 from __future__ import annotations
 
+import contextlib
+
 import copy
 import math
 from dataclasses import replace
@@ -125,7 +127,10 @@ def cold_solve(route, string, f0, xi, ell, mesh, extensible) -> Solution:
     f = f0
     while sol is None and f < f_s:
         f = min(f * BRACKET, f_s)
-        sol = _from_starts(route, string, f, xi, ell, mesh, extensible, failures)
+        # Past half a turn, as at the load: a start whose coarse rung converges to nothing is not
+        # tried again by IPOPT on the fine mesh (0.2 s each time at phi = 200 deg, f0 = 0.5).
+        with coarse_rung_only() if not single else contextlib.nullcontext():
+            sol = _from_starts(route, string, f, xi, ell, mesh, extensible, failures)
     if sol is None:
         sol = _by_continuation_in_mu(route, f0, xi, ell, mesh, extensible, failures)
         f = f0 if sol is not None else f
@@ -294,7 +299,8 @@ def _from_the_tails_past_half_a_turn(route, f0, xi, ell, mesh, extensible, estim
         if path is None:
             return []
         try:
-            sol = select(route, (kind,), f0, xi, ell, mesh, extensible, path, None, "ipopt")
+            with coarse_rung_only():  # the other kind and loading follow: no IPOPT retry on the fine mesh
+                sol = select(route, (kind,), f0, xi, ell, mesh, extensible, path, None, "ipopt")
         except (ConvergenceError, NoEquilibriumError) as exc:
             failures.append((_proof(exc), f"from the elastica tails ({kind}): {detail_of(exc)}"))
             continue
@@ -305,8 +311,9 @@ def _from_the_tails_past_half_a_turn(route, f0, xi, ell, mesh, extensible, estim
         if start >= f0:
             break
         try:
-            first = select(route, ("point",), start, xi, ell, mesh, extensible,
-                           tail_path(route, start, xi, ell, "point"), None, "ipopt")
+            with coarse_rung_only():  # a higher start follows
+                first = select(route, ("point",), start, xi, ell, mesh, extensible,
+                               tail_path(route, start, xi, ell, "point"), None, "ipopt")
         except (ConvergenceError, NoEquilibriumError):
             continue  # no admissible equilibrium there (below the pole): start higher
         sol = continued(route, first, f0, xi, ell, mesh, extensible)
