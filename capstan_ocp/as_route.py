@@ -8,8 +8,6 @@ as a warm start; :func:`read_solution` reads a JSON file of either release into 
 """
 from __future__ import annotations
 
-import json
-
 from .assembler import route_problem
 from .half_rod import whole_rod
 from .regimes import route_regime
@@ -61,6 +59,8 @@ def read_solution(source):
     ValueError
         If ``source`` is neither.
     """
+    import json  # (at first use: a solve reads no file)
+
     data = source if isinstance(source, dict) else json.loads(json_source(source))
     if data.get("format") != SERIAL_FORMAT:
         return Solution.from_dict(data)

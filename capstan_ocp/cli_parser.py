@@ -10,7 +10,6 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from fractions import Fraction
 
 from .scene import DEFAULTS, HELP, SCALARS, SCENE_FIELDS
 
@@ -20,7 +19,11 @@ __all__ = ["build_parser", "given_options", "check_ignored", "joined_negative_an
 def _number(text: str) -> float:
     """A float, also written as a fraction (``1/12``)."""
     try:
-        return float(Fraction(text)) if "/" in text else float(text)
+        if "/" in text:
+            from fractions import Fraction  # (only for a value written as a fraction, e.g. 1/12)
+
+            return float(Fraction(text))
+        return float(text)
     except (ValueError, ZeroDivisionError):
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
 

@@ -6,7 +6,6 @@ gives the same content as a small table for Jupyter.
 """
 from __future__ import annotations
 
-import html
 import sys
 
 import numpy as np
@@ -49,6 +48,8 @@ def html_table(title: str, rows: list[tuple[str, str]], header: tuple[str, ...] 
                body: list[tuple] | None = None) -> str:
     """An HTML block: a bold title, a two-column table of ``(name, value)`` rows, and an optional
     second table with ``header`` and ``body`` rows."""
+    import html  # (at first use: a solve needs no HTML)
+
     esc = html.escape
     out = [f"<div><b>{esc(title)}</b>", "<table>"]
     out += [f"<tr><th style='text-align:left'>{esc(k)}</th><td style='text-align:left'>{esc(v)}</td></tr>"

@@ -38,7 +38,37 @@ import numpy as np
 
 __all__ = ["point_branch_end", "small_load_edge", "refused_below", "edge_sentence", "EDGE_MU_MAX", "EDGE_SHARE"]
 
-_X, _W = np.polynomial.legendre.leggauss(80)
+#: Gauss-Legendre nodes of :func:`_integrals`.
+QUADRATURE_NODES = 80
+
+
+@lru_cache(maxsize=None)
+def gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes (ascending) and weights of n-point Gauss-Legendre quadrature on [-1, 1].
+
+    Each node is a root of the Legendre polynomial ``P_n``, found by Newton's method from
+    ``cos(pi (i + 3/4) / (n + 1/2))``, with ``P_n`` and ``P_n' = n (x P_n - P_{n-1}) / (x^2 - 1)`` from
+    Bonnet's recurrence ``k P_k = (2k - 1) x P_{k-1} - (k - 1) P_{k-2}``; the weights are
+    ``2 / ((1 - x^2) P_n'(x)^2)``. At n = 80 these are ``numpy.polynomial.legendre.leggauss``'s to
+    4e-16 (nodes) and 2e-15 (weights). No LAPACK call: leggauss's eigenvalue problem, run at import,
+    cost 6 to 9 ms of a process's first solve, and an 80 x 80 ``eigh`` in its place took 129 ms once
+    on a busy machine (OpenBLAS's threads waiting for a core).
+    """
+    x = np.cos(np.pi * (np.arange(n) + 0.75) / (n + 0.5))
+    for _ in range(20):  # (4 steps from this start at n = 80: 1.9e-5, 3.5e-7, 1.4e-10, 6e-17)
+        p0, p1 = np.ones_like(x), x.copy()
+        for k in range(2, n + 1):
+            p0, p1 = p1, ((2 * k - 1) * x * p1 - (k - 1) * p0) / k
+        dp = n * (x * p1 - p0) / (x * x - 1) if n > 1 else np.ones_like(x)
+        step = p1 / dp
+        x = x - step
+        if np.max(np.abs(step)) <= 1e-15:
+            break
+    p0, p1 = np.ones_like(x), x.copy()  # P_n' at the converged nodes
+    for k in range(2, n + 1):
+        p0, p1 = p1, ((2 * k - 1) * x * p1 - (k - 1) * p0) / k
+    dp = n * (x * p1 - p0) / (x * x - 1) if n > 1 else np.ones_like(x)
+    return x[::-1].copy(), (2.0 / ((1.0 - x * x) * dp * dp))[::-1].copy()
 
 #: Largest mu at which :func:`small_load_edge` is used for a refusal before any solve: up to it
 #: the transition force f0* was measured above half its long-arm static value ``xi / (2 R^2)``
@@ -55,9 +85,10 @@ EDGE_SHARE = 1 - 1e-6
 
 def _integrals(th0: float, beta: float) -> tuple[float, float]:
     """``I(th0)`` and ``J(th0)`` of the module's docstring, by Gauss-Legendre in ``v``, ``t = th0 - v^2``."""
+    X, W = gauss_legendre(QUADRATURE_NODES)
     V = math.sqrt(th0 + beta)
-    v = 0.5 * V * (_X + 1)
-    w = 0.5 * V * _W
+    v = 0.5 * V * (X + 1)
+    w = 0.5 * V * W
     t = th0 - v * v
     g = 2 * v / np.sqrt(np.sin(th0) - np.sin(t))  # (the nodes stay off v = 0)
     return float(w @ g), float(w @ (g * np.sin(t)))

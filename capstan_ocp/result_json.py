@@ -1,9 +1,8 @@
 """The JSON file of a result: :class:`Saved` writes and reads one (a :class:`~capstan_ocp.solution.Solution`
-or a :class:`~capstan_ocp.solution.Solution`) through the result's ``to_dict`` and
+or a :class:`~capstan_ocp.cylinder_solution.CylinderSolution`) through the result's ``to_dict`` and
 ``from_dict``; :func:`serial_stats` and :func:`stats_of` carry a solve's statistics there and back."""
 from __future__ import annotations
 
-import json
 import os
 
 __all__ = ["Saved", "serial_stats", "stats_of", "json_source"]
@@ -44,6 +43,8 @@ class Saved:
     @classmethod
     def from_json(cls, source):
         """The result in a JSON file (a path) or JSON text that :meth:`to_json` wrote."""
+        import json  # (at first use: a solve reads no file)
+
         return cls.from_dict(json.loads(json_source(source)))
 
 

@@ -266,3 +266,16 @@ def test_the_edge_refused_before_any_solve_lies_below_f0_star(d, mu):
     assert edge == pytest.approx(P / 12 / ell ** 2, rel=1e-12)
     assert edge < 0.25 * co.transition_force(d, mu, ell=ell)
     assert small_load_edge(co.Scene(1e-6, d, mu, ell=0.98 * ell)) is None  # (past the rule: searched)
+
+
+@pytest.mark.parametrize("n", [2, 5, 80])
+def test_the_edge_quadrature_is_gauss_legendre(n):
+    """edges.gauss_legendre (Newton on the Legendre recurrence) integrates every polynomial of degree <= 2n - 1 on [-1, 1]
+    exactly, ``int x^k = 2 / (k + 1)`` for even k and 0 for odd, and equals numpy's leggauss."""
+    from capstan_ocp.edges import gauss_legendre
+
+    x, w = gauss_legendre(n)
+    for k in range(2 * n):
+        assert abs(w @ x ** k - (2.0 / (k + 1) if k % 2 == 0 else 0.0)) <= 1e-14 * n
+    X, W = np.polynomial.legendre.leggauss(n)
+    assert np.max(np.abs(x - X)) <= 1e-15 and np.max(np.abs(w - W)) <= 1e-14
