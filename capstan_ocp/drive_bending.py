@@ -51,7 +51,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .collocation import nodes
-from .drive_bending_nlp import DEGREE, loop_parameters
+from .drive_bending_nlp import DEGREE, POINTS, loop_parameters
 from .drive_bending_path import locate_gross_slip, march, refuse_frictionless, start_at_zero_torque
 from .drive_string import string_drive
 from .drives import BeltDrive
@@ -443,7 +443,7 @@ def bending_result(drive, xi, nlp, w, par, st, L0):
     contacts = []
     for i in range(N):
         lamc = v[f"lc{i}"] if st.signs[i] > 0 else v[f"lab{i}"]
-        sticks = st.kinds[i] == "point" or par[nlp.param_names.index(f"slip{i}")] == 0
+        sticks = st.kinds[i] in POINTS or par[nlp.param_names.index(f"slip{i}")] == 0
         contacts.append(BendingContact(i, float(v[f"wa{i}"] + v[f"ws{i}"]), float(v[f"wa{i}"]), float(v[f"ws{i}"]),
                                        float(v[f"ab{i}"]), float(v[f"ac{i}"]), actual(v[f"n1a{i}"]),
                                        actual(v[f"n1c{i}"]), float(v[f"lb{i}"]), float(lamc), float(v[f"fc{i}"]),

@@ -27,13 +27,15 @@ from .layout import Unknowns
 from .phases import arc_transfer
 
 __all__ = ["Structure", "LoopNLP", "MeshedLoop", "loop_nlp", "string_walk", "string_start", "loop_parameters",
-           "solve_once", "two_sided_widths", "split_jacobian", "DEGREE"]
+           "solve_once", "two_sided_widths", "split_jacobian", "DEGREE", "POINTS"]
 
 DEGREE = 3
 IPOPT = {"print_level": 0, "sb": "yes", "tol": 1e-12, "constr_viol_tol": 1e-12, "max_iter": 200,
          "nlp_scaling_method": "none"}
 #: Largest scaled equation residual accepted from IPOPT.
 RESIDUAL_TOL = 1e-9
+#: The kinds of a point contact (B10): an idler's, frictionless, and a load's or the driver's, with friction.
+POINTS = ("point", "loaded_point")
 
 
 def two_sided_widths(n: int, first: float) -> np.ndarray:
@@ -71,6 +73,7 @@ class Structure:
     arc_intervals: int
     driver: int
     # "arc" (touch-down, adhesion, slip, lift-off), or for an idler "idler" (one frictionless arc) or "point"
+    # (a frictionless point), or for a load or the driver "loaded_point" (a point with friction below its limit)
     kinds: tuple = ()
 
     @property
@@ -109,21 +112,38 @@ class LoopNLP:
         for i in range(N):
             sg, s = st.sides[i], st.signs[i]
             R, mu, cx, cy = P[f"R{i}"], P[f"mu{i}"], P[f"cx{i}"], P[f"cy{i}"]
-            if st.kinds and st.kinds[i] == "point":
-                # (B10) A frictionless point contact: the spans meet on the circle, tangent, at one
-                # curvature kp (the moment is continuous), and the force jumps by the normal lb.
+            if st.kinds and st.kinds[i] in POINTS:
+                # (B10) A point contact: the spans meet on the circle at ab, tangent; the concentrated
+                # force is the normal lb and, on a loaded point, a friction f along -d1 (B4's sense, |f| <=
+                # mu lb): the force jumps by f d1 - lb sigma d2 and the curvature by sigma f / (2 xi) (the
+                # friction on the inner face), from the arriving kp. Its torque is Q = f (R - 1/2) (B7).
+                # An idler's point has f = 0: one curvature kp.
+                loaded = st.kinds[i] == "loaded_point"
                 ab = U.add(f"ab{i}")
                 lb = fs * U.add(f"lb{i}", scale=(fs,))
                 kp = ks * U.add(f"kp{i}", scale=(ks,))
                 nout = U.add(f"nout{i}", 2, physical=(f"noutx{i}", f"nouty{i}"), scale=(fs, fs))
                 thc = ab - sg * np.pi / 2
                 zero = ca.SX(0)
-                out.update({f"ab{i}": ab, f"ac{i}": ab, f"lb{i}": lb, f"wa{i}": zero, f"ws{i}": zero, f"Q{i}": zero,
-                            f"lab{i}": zero, f"lc{i}": zero, f"fc{i}": zero, f"kp{i}": kp, f"fb{i}": zero})
+                fp = fs * U.add(f"fp{i}", scale=(fs,)) if loaded else zero
+                Q = fp * (R - 0.5) if loaded else zero
+                k_out = kp + sg * fp / (2 * xi) if loaded else kp
+                out.update({f"ab{i}": ab, f"ac{i}": ab, f"lb{i}": lb, f"wa{i}": zero, f"ws{i}": zero, f"Q{i}": Q,
+                            f"lab{i}": zero, f"lc{i}": zero, f"fc{i}": fp, f"kp{i}": kp, f"fb{i}": zero})
                 signs[f"lambda_b{i}"] = lb / fs
-                signs[f"curvature{i}"] = R * sg * kp + 1
+                gc = zero
+                if loaded:
+                    # Neither side's curvature bends the belt into the pulley; the friction's sign is the
+                    # torque's, s; below its limit the point sticks at its entry (B3), at the limit it slides.
+                    signs[f"curvature{i}"] = ca.vertcat(R * sg * kp + 1, R * sg * k_out + 1)
+                    signs[f"friction_sign{i}"] = s * fp / fs
+                    signs[f"friction_limit_point{i}"] = (mu * lb - s * fp) / fs
+                    gc = (mu * lb - s * fp) / fs                   # (B13): exhausted when the whole point slides
+                else:
+                    signs[f"curvature{i}"] = R * sg * kp + 1
                 pul.append(dict(R=R, mu=mu, c=(cx, cy), sg=sg, ab=ab, ac=ab, thc=thc, n=(fs * nout[0], fs * nout[1]),
-                                k=kp, lb=lb, point=True, Q=zero, wa=zero, Lslip=zero, n1a=None))
+                                k=k_out, kin=kp, lb=lb, fp=fp, point=True, loaded=loaded, Q=Q, wa=zero, Lslip=zero,
+                                n1a=None, gc=gc))
                 continue
             if st.kinds and st.kinds[i] == "idler":
                 # (B10) An idler carries no torque, so it never slips: one frictionless arc (B1), its
@@ -243,10 +263,14 @@ class LoopNLP:
                     Z[1, -1] - (b["c"][1] + b["R"] * ca.sin(b["ab"])) / ls,
                     Z[2, -1] - (thb + st.offsets[j]),
                     (ks * Z[3, -1] + b["sg"] / b["R"] - (0 if b["point"] else b["sg"] * b["fb"] / (2 * xi))) / ks]
-            if b["point"]:  # the curvature is the point's; the next span's force is this one less the normal force
-                eqs[-1] = (ks * Z[3, -1] - b["k"]) / ks
-                eqs += [(b["n"][0] - (nx + b["lb"] * b["sg"] * ca.sin(thb))) / fs,
-                        (b["n"][1] - (ny - b["lb"] * b["sg"] * ca.cos(thb))) / fs]
+            if b["point"]:  # the arriving curvature is the point's; the next span's force is this one less its force
+                eqs[-1] = (ks * Z[3, -1] - b["kin"]) / ks
+                if b["loaded"]:  # n_out = n_in + f d1 - lb sigma d2
+                    eqs += [(b["n"][0] - (nx + b["fp"] * ca.cos(thb) + b["lb"] * b["sg"] * ca.sin(thb))) / fs,
+                            (b["n"][1] - (ny + b["fp"] * ca.sin(thb) - b["lb"] * b["sg"] * ca.cos(thb))) / fs]
+                else:
+                    eqs += [(b["n"][0] - (nx + b["lb"] * b["sg"] * ca.sin(thb))) / fs,
+                            (b["n"][1] - (ny - b["lb"] * b["sg"] * ca.cos(thb))) / fs]
                 out[f"n1a{(j + 1) % N}"] = nx * ca.cos(thb) + ny * ca.sin(thb)
                 out[f"n1c{(j + 1) % N}"] = out[f"n1a{(j + 1) % N}"]
                 out[f"n2c{(j + 1) % N}"] = ca.SX(0)
@@ -262,12 +286,12 @@ class LoopNLP:
             q = pul[i]
             if not q["point"]:
                 Lmat = Lmat + q["R"] * q["wa"] / (stretch * (1 + q["n1a"])) + q["Lslip"]
-            if i != st.driver and not q["point"] and not q.get("idler"):  # each load's torque is given
+            if i != st.driver and (q.get("loaded") or not (q["point"] or q.get("idler"))):  # each load's torque
                 eqs.append((q["Q"] - lam * P[f"Q{i}"]) / (fs * q["R"]))
         # The factor lam on the loads: given, or (gross slip, B13) where the selected adhesion arc vanishes.
         gross = P["gross"]
         eqs.append((1 - gross) * (lam - P["lam"])
-                   + gross * sum(P[f"sel{i}"] * pul[i]["gc"] for i in range(N) if not pul[i]["point"]))
+                   + gross * sum(P[f"sel{i}"] * pul[i]["gc"] for i in range(N) if pul[i].get("loaded") or not pul[i]["point"]))
         out["lam"] = lam
         # The driver's row: (B8) the length, or the pretension at zero torque on span 0.
         mode = P["mode"]
@@ -407,7 +431,7 @@ def string_start(drive, nlp, st, params, xi, T0, ab, ac, th):
     sg = np.array([q.sigma for q in p])
     c = np.array([q.center for q in p], dtype=float)
     wraps = drive.loop.wraps
-    point = np.array([bool(st.kinds) and st.kinds[i] == "point" for i in range(N)])
+    point = np.array([bool(st.kinds) and st.kinds[i] in POINTS for i in range(N)])
     delta = np.where(point, wraps / 2, ell / R)           # each end's turn taken by the elastica
     amp = np.where(point, -sg * wraps / (2 * ell), -sg / R)  # the spans' curvature at each end
     abg, acg = ab - sg * delta, ac + sg * delta
@@ -417,6 +441,8 @@ def string_start(drive, nlp, st, params, xi, T0, ab, ac, th):
             t_out = th[i]
             vals.update({f"ab{i}": abg[i], f"lb{i}": 2 * T0 * math.sin(wraps[i] / 2), f"kp{i}": amp[i],
                          f"noutx{i}": T0 * math.cos(t_out), f"nouty{i}": T0 * math.sin(t_out)})
+            if st.kinds[i] == "loaded_point":
+                vals[f"fp{i}"] = 0.0
             continue
         vals.update({f"ab{i}": abg[i], f"lb{i}": lam, f"n1a{i}": T0 - xi / (2 * R[i] ** 2),
                      f"wa{i}": max(wraps[i] - 2 * delta[i], 0.05 * wraps[i]), f"ws{i}": 0.0})

@@ -14,8 +14,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from .drive_bending_nlp import (Structure, loop_nlp, loop_parameters, solve_once, string_start, string_walk,
-                                two_sided_widths)
+from .drive_bending_nlp import (POINTS, Structure, loop_nlp, loop_parameters, solve_once, string_start,
+                                string_walk, two_sided_widths)
 from .errors import ConvergenceError, NoEquilibriumError
 
 __all__ = ["start_at_zero_torque", "march", "locate_gross_slip", "refuse_frictionless", "tension_signs"]
@@ -53,9 +53,11 @@ def start_at_zero_torque(drive, xi, mesh, T0):
     spans = drive.loop.spans
     # The first and last intervals a quarter of the elastica length at mesh = 48, shrinking as 1 / mesh.
     widths = tuple(tuple(two_sided_widths(mesh, min(1.0 / mesh, 12.0 / mesh * ell / max(L, 1e-9)))) for L in spans)
-    # An idler is one frictionless arc; wrapped by less than the elastica can follow (2 l / R), a point (B10).
-    kinds = tuple(("point" if drive.loop.wraps[i] < 2 * ell / q.R else "idler") if (i != d and q.torque == 0)
-                  else "arc" for i, q in enumerate(p))
+    # An idler is one frictionless arc, a load or the driver an arc; wrapped by less than the elastica can
+    # follow (2 l / R), a point (B10): an idler's frictionless, a loaded one's with its friction.
+    small = [drive.loop.wraps[i] < 2 * ell / q.R for i, q in enumerate(p)]
+    kinds = tuple(("point" if small[i] else "idler") if (i != d and q.torque == 0)
+                  else ("loaded_point" if small[i] else "arc") for i, q in enumerate(p))
     ls = float(max(spans.max(), R.max()))
     ks = float(1 / R.min())
     for _attempt in range(N + 1):
@@ -67,21 +69,13 @@ def start_at_zero_torque(drive, xi, mesh, T0):
         par = loop_parameters(nlp, drive, xi, 1.0, T0, 0.0, 0.0, slip, ls, ks)
         w = solve_once(nlp, string_start(drive, nlp, st, par, xi, T0, ab, ac, th), par)
         v = nlp.values(w, par)
-        # An idler's arc that comes out negative is a point after all.
-        flat = [i for i in range(N) if kinds[i] == "idler" and v[f"wa{i}"] < 0]
+        # An arc that comes out negative at zero torque is a point after all (an idler's, or a loaded one's).
+        flat = [i for i in range(N) if kinds[i] in ("idler", "arc") and v[f"wa{i}"] < 0]
         if not flat:
             break
-        kinds = tuple("point" if k == flat[0] else kind for k, kind in enumerate(kinds))
+        kinds = tuple(("point" if kind == "idler" else "loaded_point") if k == flat[0] else kind
+                      for k, kind in enumerate(kinds))
     ctx = dict(nlp=nlp, drive=drive, xi=xi, T0=T0, slip=slip, ls=ls, ks=ks, st=st)
-    short = [i for i in range(N) if kinds[i] == "arc" and v[f"wa{i}"] < 0]
-    if short:
-        i = short[0]
-        # A point holds no torque without sliding (docs/drives.md, B10): its friction changes the
-        # tension, hence the belt's speed, at one point of a pulley that has one surface speed.
-        raise NoEquilibriumError(f"gross slip: pulley {i} is wrapped by {drive.loop.wraps[i]:.4g} rad, less than the "
-                                 f"elastica needs for a contact arc (about 2 sqrt(xi / T0) / R = {2 * ell / R[i]:.4g} "
-                                 f"rad), so the belt touches it at a point, and a point contact holds no torque "
-                                 f"without sliding")
     _check(nlp, w, par, st, "at zero torque")
     L0 = float(nlp.values(w, par)["L"]) if drive.length is None else float(drive.length)
     ctx["L0"] = L0
@@ -237,6 +231,10 @@ def _exhaustion(nlp, w, par, st) -> dict:
     v = nlp.values(w, par)
     out = {}
     for i, s in enumerate(st.signs):
+        if st.kinds[i] == "loaded_point":  # (B10) the point's friction against its limit mu lambda
+            mu = par[nlp.param_names.index(f"mu{i}")]
+            out[i] = float(1 - s * v[f"fc{i}"] / (mu * v[f"lb{i}"]))
+            continue
         if st.kinds[i] != "arc":
             continue
         if s > 0 and par[nlp.param_names.index(f"td{i}")] == 1:
@@ -255,6 +253,10 @@ def _check(nlp, w, par, st, where):
     """Raise NoEquilibriumError where a sign condition fails: gross slip first, then any other."""
     m = nlp.margins(w, par)
     for i in range(len(st.signs)):
+        if st.kinds[i] == "loaded_point" and m[f"friction_limit_point{i}"] < MARGIN_TOL:
+            raise NoEquilibriumError(f"gross slip {where}: the point contact of pulley {i} slides whole (its friction "
+                                     f"would pass mu times its normal force: margin "
+                                     f"{m[f'friction_limit_point{i}']:.3g} T0), friction cannot hold the torques")
         if st.kinds[i] == "arc" and st.signs[i] > 0 and m[f"lambda_b{i}"] < MARGIN_TOL:
             raise NoEquilibriumError(f"gross slip {where}: the whole contact of pulley {i} slides (its slip arc "
                                      f"fills it and its touch-down's normal force would pull), friction cannot "
@@ -263,9 +265,15 @@ def _check(nlp, w, par, st, where):
             raise NoEquilibriumError(f"gross slip {where}: the whole contact of pulley {i} slides (its touch-down's "
                                      f"friction would pass mu times its normal force), friction cannot hold "
                                      f"the torques")
+        if st.kinds[i] == "loaded_point" and m[f"curvature{i}"] < MARGIN_TOL:
+            # (B10) The belt would bend into the pulley beside the point: an arc opens there.
+            raise NoEquilibriumError(f"solve_drive: no admissible equilibrium {where}: the point contact of pulley {i} "
+                                     f"would bend the belt into it (curvature margin {m[f'curvature{i}']:.3g}), so an "
+                                     f"arc opens there, which is not built for a pulley that carries torque")
     # A slip arc's wrap is held to SLIP_TOL rad: at zero torque the driver's is the discretisation's
-    # error in its torque (about 1e-8 rad on small pulleys), of either sign.
-    bad = [k for k, v in m.items() if v < (-SLIP_TOL if k.startswith("wrap_slip") else MARGIN_TOL)]
+    # error in its torque (about 1e-8 rad on small pulleys), of either sign; so is the sign of a driver's
+    # point friction, s f / T0 (about 1e-9 at mesh 48).
+    bad = [k for k, v in m.items() if v < (-SLIP_TOL if k.startswith(("wrap_slip", "friction_sign")) else MARGIN_TOL)]
     # No penetration: every span's nodes stay outside every pulley's contact circle.
     v = nlp.values(w, par)
     names = nlp.param_names

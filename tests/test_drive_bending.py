@@ -42,6 +42,24 @@ def backside_load():
                          co.Pulley((200.0, -30.0), 60.0, 0.3, side="left", torque=3e-3)], pretension=T0)
 
 
+def point_load(torque=1e-4):
+    """tests/test_whole_drive_point.py's drive: a driver, a load of 1e-3 EA H, and a backside pulley d = 60
+    wrapped 0.173 rad by the string (below the elastica's 2 l / R = 0.60) that carries ``torque``."""
+    return co.BeltDrive([co.Pulley((0.0, 0.0), 100.0, 0.3), co.Pulley((400.0, 0.0), 200.0, 0.3, torque=1e-3),
+                         co.Pulley((200.0, -90.0), 60.0, 0.3, side="left", torque=torque)], pretension=T0)
+
+
+@pytest.fixture(scope="module")
+def loaded_point():
+    return solve_drive(point_load(), xi=1 / 12, limit=False)
+
+
+@pytest.fixture(scope="module")
+def point_driver():
+    """The same scene driven by the backside pulley, touched at a point, pulley 0 an idler."""
+    return solve_drive(replace(point_load(0.0), driver=2), xi=1 / 12, limit=False)
+
+
 @pytest.fixture(scope="module")
 def backside():
     return solve_drive(backside_load(), xi=1 / 12, limit=False)
@@ -141,11 +159,12 @@ def test_wraps_shrink_by_the_elastica_length_at_both_ends(ladder):
             assert s.wrap - c.wrap == pytest.approx(2 * math.sqrt(sol.xi / T) / p.R, rel=0.03)
 
 
-@pytest.mark.parametrize("which", ["bent", "backside"])
+@pytest.mark.parametrize("which", ["bent", "backside", "loaded_point", "point_driver"])
 def test_each_torque_is_the_moment_of_the_contact_forces(which, request):
     """(B7) against the moment, about the pulley's centre, of everything the belt passes to it, read
     off the spans' ends: ``M = xi (k(c+) - k(b-)) + (r_c - c) x n_out - (r_b - c) x n_in``, ``Q = -sigma M``;
-    and the whole belt's balance, ``sum_i (M_i + c_i x F_i) = 0``. Also on a load on the belt's left."""
+    and the whole belt's balance, ``sum_i (M_i + c_i x F_i) = 0``. Also on a load on the belt's left, and on a
+    load and a driver touched at a point (B10), where the curvature jumps by the friction's moment."""
     bent = request.getfixturevalue(which)
     drive, pr = bent.drive, bent.profile
     N = len(drive.pulleys)
@@ -164,7 +183,7 @@ def test_each_torque_is_the_moment_of_the_contact_forces(which, request):
     for i, p in enumerate(drive.pulleys):
         if i != drive.driver:
             assert bent.contacts[i].torque == pytest.approx(p.torque, rel=1e-10)
-    assert bent.driver_torque == pytest.approx(-bent.contacts[0].torque)
+    assert bent.driver_torque == pytest.approx(-bent.contacts[drive.driver].torque)
 
 
 def test_torque_balance_is_creep_theorys_less_the_liftoff_frictions_square(bent, backside):
@@ -517,13 +536,116 @@ def test_a_loaded_pulley_with_no_friction_is_refused_as_gross_slip():
         solve_drive(drive)
 
 
-def test_a_loaded_pulley_too_little_wrapped_for_an_arc_is_refused_with_its_reason():
-    """A load wrapped by less than the elastica's 2 l / R is touched at a point, and a point holds no
-    torque without sliding (docs/drives.md, B10): gross slip, NoEquilibriumError naming the pulley."""
-    drive = co.BeltDrive([co.Pulley((0.0, 0.0), 100.0, 0.3), co.Pulley((400.0, 0.0), 200.0, 0.3, torque=1e-3),
-                          co.Pulley((200.0, -90.0), 60.0, 0.3, side="left", torque=1e-4)], pretension=T0)
-    with pytest.raises(NoEquilibriumError, match="gross slip: pulley 2 .*a point contact holds no torque"):
-        solve_drive(drive, xi=1 / 12, limit=False)
+def _point_joint(sol, i):
+    """What the spans' end states say of pulley i's point contact: the arriving span's strain and the force
+    jump ``n_out - n_in`` resolved on the point's tangent d1 and its ``sigma d2``, the curvatures on both sides."""
+    N, pr, p = len(sol.drive.pulleys), sol.profile, sol.drive.pulleys[i]
+    jin, jout = (i - 1) % N, i
+    th = pr[f"th{jin}"][-1]
+    d1, d2 = np.array([math.cos(th), math.sin(th)]), np.array([-math.sin(th), math.cos(th)])
+    n_in, n_out = np.array(sol.spans[jin].force), np.array(sol.spans[jout].force)
+    jump = n_out - n_in
+    return n_in @ d1, jump @ d1, jump @ (p.sigma * d2), pr[f"k{jin}"][-1], pr[f"k{jout}"][0]
+
+
+def test_a_loaded_point_holds_its_torque_by_a_friction_below_its_limit(loaded_point):
+    """(B10) A load wrapped by less than the elastica's 2 l / R (the backside pulley of 0.17 rad, 2 l / R = 0.60)
+    is touched at a point that carries friction ``f`` along ``-d1`` with ``0 <= f <= mu lambda``. Read off the
+    spans' end states: the force jumps by ``f d1 - lambda sigma d2``, the curvature by ``sigma f / (2 xi)``
+    (the friction on the inner face); the torque ``Q = f (R - 1/2)`` gives ``f = Q / (R - 1/2)`` exactly. The
+    margins are ``f / T0`` (the sign s = +1 of a load), ``(mu lambda - f) / T0`` and, on each side,
+    ``R sigma k + 1``."""
+    sol = loaded_point
+    c, p = sol.contacts[2], sol.drive.pulleys[2]
+    assert c.kind == "point" and c.sticks and c.torque == pytest.approx(1e-4, rel=1e-10)
+    assert c.friction_liftoff == pytest.approx(1e-4 / (p.R - 0.5), rel=1e-12)
+    n1_in, f, minus_lambda, k_in, k_out = _point_joint(sol, 2)
+    assert f == pytest.approx(c.friction_liftoff, rel=1e-9)
+    assert -minus_lambda == pytest.approx(c.lambda_touchdown, rel=1e-9)
+    assert k_out - k_in == pytest.approx(p.sigma * f / (2 * sol.xi), rel=1e-8)
+    assert sol.margins["friction_sign2"] == pytest.approx(f / T0, rel=1e-9) and f > 0
+    assert sol.margins["friction_limit_point2"] == pytest.approx((p.mu * c.lambda_touchdown - f) / T0, rel=1e-9)
+    assert 0 < f < p.mu * c.lambda_touchdown
+    sides = [p.R * p.sigma * k_in + 1, p.R * p.sigma * k_out + 1]
+    assert sol.margins["curvature2"] == pytest.approx(min(sides), rel=1e-9) and min(sides) > 0
+    assert sides[1] > sides[0]  # a load's friction unbends the departing side (as at B4's lift-off)
+    assert min(sol.margins.values()) >= -1e-9
+    # The torque balance (B11) with a point: across it n1 + xi k^2 / 2 jumps by Q / R + f^2 / (8 xi)
+    # + f (R sigma k(a-) + 1) / (2 R), the last term the point's (its arriving curvature is not the circle's).
+    R = np.array([q.R for q in sol.drive.pulleys])
+    Q = np.array([k.torque for k in sol.contacts])
+    fl = np.array([k.friction_liftoff for k in sol.contacts])
+    point = f * sides[0] / (2 * p.R)
+    assert abs(point) > 100 * np.sum(fl ** 2) / (8 * sol.xi)
+    assert np.sum(Q / R) == pytest.approx(-np.sum(fl ** 2) / (8 * sol.xi) - point, rel=1e-3)  # observed 4e-5
+
+
+def test_a_loaded_points_pulley_turns_at_the_arriving_spans_strain(loaded_point, point_driver):
+    """(B10), (B3): the point sticks at its entry, so its pulley's surface speed is the arriving span's strain
+    ``n1(a-)`` (read off that span's end), not the departing one's, ``n1(a-) + f``; on a load and on a driver
+    touched at a point (then the reference of every speed ratio)."""
+    sol = loaded_point
+    n1_in, f, _, _, _ = _point_joint(sol, 2)
+    d = sol.contacts[0]
+    ref = 1 + d.tension_in + d.friction_touchdown
+    assert sol.speed_ratio[2] == pytest.approx((1 + n1_in) / ref, abs=1e-14)
+    assert abs((1 + n1_in + f) / ref - sol.speed_ratio[2]) > 0.3 * f  # the other end would differ by f
+    sol = point_driver
+    n1_in, f, _, _, _ = _point_joint(sol, 2)
+    for k, c in enumerate(sol.contacts[:2]):
+        assert sol.speed_ratio[k] == pytest.approx((1 + c.tension_in + c.friction_touchdown) / (1 + n1_in), abs=1e-14)
+    assert sol.creep[1] > 0  # the load is slower than the driver
+
+
+def test_a_driver_touched_at_a_point_drags_the_belt_and_its_sign_condition_is_checked(point_driver, loaded_point):
+    """(B10) On the driver (s = -1) the point's friction drags the belt forward: ``f = Q / (R - 1/2) < 0``,
+    the margin ``s f / T0 > 0``, and its moment bends the departing side toward the pulley, so that side's
+    curvature margin is the smaller. The sign condition is what the structure's s must satisfy: the loaded
+    point's solution with s flipped solves that structure's equations too (a point's equations do not
+    depend on s) and is refused by that margin."""
+    sol = point_driver
+    c, p = sol.contacts[2], sol.drive.pulleys[2]
+    assert c.kind == "point" and sol.drive.driver == 2
+    assert c.friction_liftoff == pytest.approx(c.torque / (p.R - 0.5), rel=1e-12) and c.friction_liftoff < 0
+    assert sol.driver_torque == pytest.approx(-c.torque) and sol.driver_torque > 0
+    assert sol.margins["friction_sign2"] == pytest.approx(-c.friction_liftoff / T0, rel=1e-9)
+    _, f, _, k_in, k_out = _point_joint(sol, 2)
+    assert f == pytest.approx(c.friction_liftoff, rel=1e-9)
+    sides = [p.R * p.sigma * k_in + 1, p.R * p.sigma * k_out + 1]
+    assert sides[1] < sides[0] and sol.margins["curvature2"] == pytest.approx(sides[1], rel=1e-9)
+    assert min(sol.margins.values()) >= -1e-9
+    # The loaded point's state, checked as if its s were -1.
+    from capstan_ocp.drive_bending_nlp import loop_nlp, loop_parameters
+    from capstan_ocp.drive_bending_path import _check, march, start_at_zero_torque
+    drive = point_load()
+    ctx, w = start_at_zero_torque(drive, 1 / 12, 48, T0)
+    w, par = march(ctx, w, 0.0, 1.0, 4)
+    st = replace(ctx["st"], signs=ctx["st"].signs[:2] + (-1,))
+    nlp = loop_nlp(st)
+    nlp.solver()
+    assert np.max(np.abs(np.asarray(nlp.G(w, par)))) < 1e-9  # the same state solves it
+    with pytest.raises(NoEquilibriumError, match="friction_sign2 < 0"):
+        _check(nlp, w, par, st, "with s flipped")
+
+
+def test_a_loaded_point_slips_whole_where_its_friction_reaches_mu_lambda():
+    """(B10), (B13): where ``f`` reaches ``mu lambda`` the whole point slides: the pulley's gross slip,
+    located directly (``max_factor``, ``slips_first``). Just below, the shaft load lies inside the friction
+    cone, ``|tangential| / normal = f / lambda -> mu`` (read off the spans' forces); just above, refused. The
+    point's limit torque, 1.71e-3 EA H (the driver's 1e-3 factored too), is 6% above creep theory's capstan
+    on the same string wrap: the point's normal force is 9% above the string's ``2 T sin(beta / 2)``."""
+    drive = point_load(1.5e-3)
+    sol = solve_drive(drive, xi=1 / 12)
+    assert sol.slips_first == 2 and 1 < sol.max_factor
+    string = co.string_drive(drive)
+    assert string.slips_first == 2 and 1.0 < sol.max_factor / string.max_factor < 1.1
+    top = solve_drive(replace(drive, factor=(1 - 1e-6) * sol.max_factor), xi=1 / 12, limit=False)
+    c, p = top.contacts[2], drive.pulleys[2]
+    _, f, minus_lambda, _, _ = _point_joint(top, 2)
+    assert abs(f / -minus_lambda) == pytest.approx(p.mu, rel=1e-4) and f / (p.mu * c.lambda_touchdown) < 1
+    assert sol.max_torque == pytest.approx(top.driver_torque, rel=1e-5)
+    with pytest.raises(NoEquilibriumError, match="gross slip: pulley 2"):
+        solve_drive(replace(drive, factor=1.01 * sol.max_factor), xi=1 / 12, limit=False)
 
 
 @pytest.mark.parametrize("kw, word", [({"xi": 0.0}, "xi"), ({"xi": float("nan")}, "xi"), ({"mesh": 7}, "mesh"),
