@@ -101,7 +101,8 @@ def test_solve_drive_holds_the_torque_on_the_point_as_whole_drive_does(point, id
       ``f = Q / (R - 1/2)``: 3.366e-6 against 3.333e-6 EA (1.0%; 3.364e-6 at n = 1280, so not the mesh's);
     - the point's normal force ``sum h p2`` against ``lambda``: 2.4% at h = 2 (0.6% at h = 1, second order);
     - the span tensions: 2.2e-5 to 2.7e-5 EA apart, as on the two-pulley drive at h = 2 (2.3e-5), and their
-      change from zero torque to 2% of its largest (observed 1.5%);
+      change from zero torque to 3% of its largest, the mesh's relative error in the tensions (2.7% of T0)
+      (observed 1.8%);
     - the driver's torque: its change from zero torque to 2% (observed 0.8%); itself 31% apart, and that is
       whole_drive's zero-torque friction on its point (-4.11e-6 EA): a tension step the driver balances,
       ``R_d`` times it, to 2% (observed 0.5%)."""
@@ -116,7 +117,7 @@ def test_solve_drive_holds_the_torque_on_the_point_as_whole_drive_does(point, id
     assert p2.sum() == pytest.approx(c.lambda_touchdown, rel=3e-2)
     assert np.max(np.abs(held.tensions - point.tensions)) < 3e-5
     change_wd, change_sd = held.tensions - at_rest.tensions, point.tensions - idler.tensions
-    assert np.max(np.abs(change_wd - change_sd)) < 2e-2 * np.max(np.abs(change_sd))
+    assert np.max(np.abs(change_wd - change_sd)) < 3e-2 * np.max(np.abs(change_sd))
     assert held.driver_torque - at_rest.driver_torque == pytest.approx(point.driver_torque - idler.driver_torque,
                                                                        rel=2e-2)
     R_d = point.drive.pulleys[0].R
