@@ -33,7 +33,10 @@ bending loop whose spans carry ``pretension`` at zero torque (one more solve). T
 on the driver past its adhesion arc the arriving span's at touch-down (B14; ``f_b = 0`` before).
 
 An idler never slips: one frictionless arc, or a frictionless point where it is wrapped by less
-than the elastica's ``2 sqrt(xi / T) / R`` (B10). At a belt speed ``w`` the effective force
+than the elastica's ``2 sqrt(xi / T) / R`` (B10). A load or the driver wrapped that little is a point
+with friction: the force ``lambda sigma d2 - f d1``, ``|f| <= mu lambda``, jumps ``n1`` by ``f`` and the
+curvature by ``sigma f / (2 xi)``; its torque is ``Q = f (R - 1/2)``; it sticks at its entry, so its
+pulley turns at the arriving span's strain; its gross slip is ``s f = mu lambda`` (B10, B13). At a belt speed ``w`` the effective force
 ``N = n - w^2 (1 + n1) d1`` takes n's place in every balance (B12); the rotary inertia of the
 sections is neglected. Gross slip (B13) is located directly, past each pulley's adhesion arc: on
 the driver its touch-down's friction rises to its limit (B14), on a load its touch-down's normal
@@ -111,11 +114,13 @@ class BendingContact:
         The normal concentrated forces at touch-down and at lift-off (for a pulley whose tension
         falls, the normal force at the adhesion-slip boundary instead, the lift-off being smooth), EA.
     friction_liftoff : float
-        ``f``, the lift-off's concentrated friction along the travel's ``-d1``, EA (B4, B6).
+        ``f``, the lift-off's concentrated friction along the travel's ``-d1``, EA (B4, B6); on a point
+        contact the point's (B10): ``Q / (R - 1/2)``, > 0 on a load, < 0 on the driver, 0 on an idler.
     torque : float
         The belt's torque on the pulley in its sense of rotation (B7), EA H.
     sticks : bool
-        True when the pulley has no slip arc (an idler, or a small load held by the lift-off's friction).
+        True when the pulley has no slip arc (an idler, a small load held by the lift-off's friction, or
+        a point contact, which sticks at its entry below its friction limit).
     friction_touchdown : float
         The touch-down's concentrated friction along travel, EA: 0 while an adhesion arc remains;
         on the driver past it (B14), up to ``mu (lambda_touchdown + lambda_liftoff)`` at gross slip.
@@ -138,7 +143,7 @@ class BendingContact:
 
     @property
     def kind(self) -> str:
-        """``"point"`` (an idler wrapped too little for an arc: no arc, wrap 0) or ``"arc"``, as a
+        """``"point"`` (a pulley wrapped too little for an arc: no arc, wrap 0) or ``"arc"``, as a
         route's contact kinds (:attr:`capstan_ocp.RouteContact.kind`)."""
         return "point" if self.wrap == 0 else "arc"
 
@@ -160,7 +165,7 @@ class BendingDriveSolution:
         ``omega_k R_k / (omega_d R_d) = (1 + n1a,k + f_b,k) / (1 + n1a,d + f_b,d)`` (B9, B14): each
         pulley's surface speed is the belt's where it sticks, on its adhesion arc (``f_b = 0``), or
         on the driver past its adhesion arc at the stick end of its touch-down, the arriving span's
-        strain ``n1a + f_b``.
+        strain ``n1a + f_b``; on a point contact at its entry, the arriving span's strain (B10).
     creep : tuple of float
         ``1 - speed_ratio``.
     shaft_loads : ndarray, shape (N, 2)
@@ -314,7 +319,9 @@ def solve_drive(drive: BeltDrive, xi: float = 1 / 12, mesh: int = 48, tol: float
         Naming the argument: not a BeltDrive, a zero pretension, ``xi``, ``mesh``,
         ``tol`` or ``steps`` out of range.
     NoEquilibriumError
-        Gross slip: an adhesion arc shrinks to nothing (the slip arc fills the contact).
+        Gross slip: an adhesion arc shrinks to nothing (the slip arc fills the contact), or a point
+        contact's friction would pass mu times its normal force; a loaded point whose curvature
+        margin fails (an arc would open there, not built).
     ConvergenceError
         IPOPT failed (the reason and its status in one line).
 
