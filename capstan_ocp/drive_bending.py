@@ -320,8 +320,7 @@ def solve_drive(drive: BeltDrive, xi: float = 1 / 12, mesh: int = 48, tol: float
         ``tol`` or ``steps`` out of range.
     NoEquilibriumError
         Gross slip: an adhesion arc shrinks to nothing (the slip arc fills the contact), or a point
-        contact's friction would pass mu times its normal force; a loaded point whose curvature
-        margin fails (an arc would open there, not built).
+        contact's friction would pass mu times its normal force.
     ConvergenceError
         IPOPT failed (the reason and its status in one line).
 

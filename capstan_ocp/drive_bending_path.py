@@ -60,6 +60,7 @@ def start_at_zero_torque(drive, xi, mesh, T0):
                   else ("loaded_point" if small[i] else "arc") for i, q in enumerate(p))
     ls = float(max(spans.max(), R.max()))
     ks = float(1 / R.min())
+    switched = set()
     for _attempt in range(N + 1):
         st = Structure(tuple(float(q.sigma) for q in p), tension_signs(drive), tuple([0.0] * (N - 1) + [offset]), widths,
                         8, d, kinds)
@@ -69,12 +70,17 @@ def start_at_zero_torque(drive, xi, mesh, T0):
         par = loop_parameters(nlp, drive, xi, 1.0, T0, 0.0, 0.0, slip, ls, ks)
         w = solve_once(nlp, string_start(drive, nlp, st, par, xi, T0, ab, ac, th), par)
         v = nlp.values(w, par)
-        # An arc that comes out negative at zero torque is a point after all (an idler's, or a loaded one's).
-        flat = [i for i in range(N) if kinds[i] in ("idler", "arc") and v[f"wa{i}"] < 0]
-        if not flat:
+        # An arc that comes out negative at zero torque is a point after all (an idler's, or a loaded one's);
+        # a point that would bend the belt into its pulley there is an arc (each pulley switched once).
+        flat = [i for i in range(N) if kinds[i] in ("idler", "arc") and v[f"wa{i}"] < 0 and i not in switched]
+        m = nlp.margins(w, par)
+        bent = [i for i in range(N) if kinds[i] in POINTS and m[f"curvature{i}"] < MARGIN_TOL and i not in switched]
+        if not flat and not bent:
             break
-        kinds = tuple(("point" if kind == "idler" else "loaded_point") if k == flat[0] else kind
-                      for k, kind in enumerate(kinds))
+        k = (flat + bent)[0]
+        switched.add(k)
+        swap = {"idler": "point", "arc": "loaded_point", "point": "idler", "loaded_point": "arc"}
+        kinds = tuple(swap[kind] if j == k else kind for j, kind in enumerate(kinds))
     ctx = dict(nlp=nlp, drive=drive, xi=xi, T0=T0, slip=slip, ls=ls, ks=ks, st=st)
     _check(nlp, w, par, st, "at zero torque")
     L0 = float(nlp.values(w, par)["L"]) if drive.length is None else float(drive.length)
@@ -104,8 +110,8 @@ def march(ctx, w, lam, target, steps, check=True):
                 w1 = None
                 break
             m = nlp.margins(w1, par)
-            bent = [i for i, k in enumerate(st.kinds) if k == "point" and m[f"curvature{i}"] < MARGIN_TOL]
-            if bent:  # (B10) the idler's point would bend the belt into it: it becomes an arc
+            bent = _bent_points(st, m)
+            if bent:  # (B10) the point would bend the belt into the pulley: it becomes an arc
                 w = _point_to_arc(ctx, w1, par, bent[0])
                 nlp, st = ctx["nlp"], ctx["st"]
                 continue
@@ -123,10 +129,17 @@ def march(ctx, w, lam, target, steps, check=True):
     return w, par
 
 
+def _bent_points(st, m) -> list:
+    """The point contacts whose curvature margin fails (B10): each becomes an arc (:func:`_point_to_arc`)."""
+    return [i for i, k in enumerate(st.kinds) if k in POINTS and m[f"curvature{i}"] < MARGIN_TOL]
+
+
 def _point_to_arc(ctx, w, par, i):
-    """The structure with idler i's point contact made a (frictionless) arc (B10), and the start on it from a point
-    solution ``w``: a frictionless arc of 1e-3 rad centred on the point, its normal force split
-    between touch-down and lift-off, the spans unchanged."""
+    """The structure with pulley i's point contact made an arc (B10), and the start on it from a point
+    solution ``w``: an arc of 1e-3 rad centred on the point, its normal force split between its two
+    ends, the spans unchanged. An idler's arc is frictionless; a load's sticks (B6), its lift-off's
+    friction the point's, ``f = Q / (R - 1/2)`` both; the driver's is past its adhesion arc (B14), a slip
+    arc of 1e-3 rad after its touch-down's friction ``f_b = -f`` (the point's, which drags the belt)."""
     nlp, st = ctx["nlp"], ctx["st"]
     scale = np.asarray(nlp.scales(par)).ravel()
     vals = {}
@@ -139,13 +152,22 @@ def _point_to_arc(ctx, w, par, i):
     sg, eps, j = q.sigma, 1e-3, (i - 1) % len(st.kinds)
     alpha = vals.pop(f"ab{i}")
     lam = vals.pop(f"lb{i}")
+    loaded = st.kinds[i] == "loaded_point"
+    friction = vals.pop(f"fp{i}") if loaded else 0.0
     for k in (f"kp{i}", f"noutx{i}", f"nouty{i}"):
         vals.pop(k)
     th = alpha - sg * np.pi / 2
-    vals.update({f"ab{i}": alpha + sg * eps / 2, f"wa{i}": eps, f"ws{i}": 0.0, f"lb{i}": lam / 2, f"lc{i}": lam / 2,
-                 f"fc{i}": 0.0, f"n2s{i}": 0.0,
-                 f"n1a{i}": float(out[f"nx{j}"] * math.cos(th) + out[f"ny{j}"] * math.sin(th))})
-    kinds = tuple("idler" if k == i else kind for k, kind in enumerate(st.kinds))
+    n1_in = float(out[f"nx{j}"] * math.cos(th) + out[f"ny{j}"] * math.sin(th))  # the arriving span's strain
+    if loaded and st.signs[i] < 0:
+        vals.update({f"ab{i}": alpha + sg * eps / 2, f"wa{i}": 0.0, f"ws{i}": eps, f"lb{i}": lam / 2,
+                     f"n1a{i}": n1_in + friction, f"n1e{i}": n1_in + friction, f"nte{i}": lam / 2, f"fb{i}": -friction})
+        ctx["slip"][i] = 2.0  # past its adhesion arc: the march switches it back where f_b would turn negative
+    else:
+        vals.update({f"ab{i}": alpha + sg * eps / 2, f"wa{i}": eps, f"ws{i}": 0.0, f"lb{i}": lam / 2,
+                     f"lc{i}": lam / 2, f"fc{i}": friction, f"n2s{i}": 0.0, f"n1a{i}": n1_in})
+        if loaded:
+            ctx["slip"][i] = 0.0  # a load's arc, sticking (B6): the march switches it on where it slips
+    kinds = tuple(("arc" if loaded else "idler") if k == i else kind for k, kind in enumerate(st.kinds))
     st = replace(st, kinds=kinds)
     nlp = loop_nlp(st)
     ctx.update(nlp=nlp, st=st)
@@ -188,7 +210,7 @@ def locate_gross_slip(ctx, w, sol):
     wg = solve_once(nlp, w, gpar)
     for _point in range(len(st.kinds)):
         m = nlp.margins(wg, gpar)
-        bent = [i for i, k in enumerate(st.kinds) if k == "point" and m[f"curvature{i}"] < MARGIN_TOL]
+        bent = _bent_points(st, m)
         if not bent:
             break
         wg = solve_once(ctx["nlp"], _point_to_arc(ctx, wg, gpar, bent[0]), gpar)  # (B10), between lam and lam*
@@ -266,10 +288,11 @@ def _check(nlp, w, par, st, where):
                                      f"friction would pass mu times its normal force), friction cannot hold "
                                      f"the torques")
         if st.kinds[i] == "loaded_point" and m[f"curvature{i}"] < MARGIN_TOL:
-            # (B10) The belt would bend into the pulley beside the point: an arc opens there.
+            # (B10) The belt would bend into the pulley beside the point (the march makes such a point an
+            # arc; this is where that arc was not found, at zero torque).
             raise NoEquilibriumError(f"solve_drive: no admissible equilibrium {where}: the point contact of pulley {i} "
-                                     f"would bend the belt into it (curvature margin {m[f'curvature{i}']:.3g}), so an "
-                                     f"arc opens there, which is not built for a pulley that carries torque")
+                                     f"would bend the belt into it (curvature margin {m[f'curvature{i}']:.3g}), and "
+                                     f"no arc was found in its place")
     # A slip arc's wrap is held to SLIP_TOL rad: at zero torque the driver's is the discretisation's
     # error in its torque (about 1e-8 rad on small pulleys), of either sign; so is the sign of a driver's
     # point friction, s f / T0 (about 1e-9 at mesh 48).

@@ -680,3 +680,67 @@ def test_an_idler_that_turns_from_a_point_into_an_arc_before_gross_slip():
     end = res.solutions[-1]
     assert end.contacts[2].wrap > 0 and end.contacts[2].sticks and min(end.margins.values()) >= -1e-9
     assert 0.9 * co.string_drive(drive).max_factor < sol.max_factor < co.string_drive(drive).max_factor
+
+
+def test_a_loaded_point_turns_into_a_sticking_arc_where_its_curvature_margin_fails():
+    """(B10) with (B6): the backside pulley pressed in to 0.548 rad (below the elastica's 2 l / R = 0.57) and
+    carrying 1e-4 EA H is a loaded point at the given torques. As the tight span tightens along the load
+    factor, the arriving side's curvature margin ``R sigma k(a-) + 1`` falls through 0 and the point becomes an
+    arc that sticks on its lift-off's friction ``f = Q / (R - 1/2)``. The switch is continuous: the point's
+    margin and the arc's wrap, each extrapolated linearly from its side, vanish at one factor (observed
+    1.09593 and 1.09594), and gross slip is then located with the pulley an arc."""
+    drive = co.BeltDrive([co.Pulley((0.0, 0.0), 100.0, 0.3, side="right"),
+                          co.Pulley((400.0, 0.0), 200.0, 0.3, side="right", torque=2e-2),
+                          co.Pulley((200.0, -55.0), 60.0, 0.3, side="left", torque=1e-4)], pretension=T0)
+    R = drive.pulleys[2].R
+    sol = {f: solve_drive(replace(drive, factor=f), xi=1 / 12, limit=False) for f in (1.09, 1.095, 1.105, 1.11)}
+    for f in (1.09, 1.095):
+        assert sol[f].contacts[2].kind == "point" and sol[f].margins["curvature2"] > 0
+    for f in (1.105, 1.11):
+        c = sol[f].contacts[2]
+        assert c.kind == "arc" and c.sticks and abs(c.slip) < 1e-15 and c.wrap > 0
+        assert c.torque == pytest.approx(f * 1e-4, rel=1e-10)
+        assert c.friction_liftoff == pytest.approx(f * 1e-4 / (R - 0.5), rel=1e-9)
+        assert c.friction_liftoff < 0.3 * c.lambda_liftoff
+        assert min(sol[f].margins.values()) >= -1e-9
+
+    def zero(a, b, y):  # where the line through (a, y(a)), (b, y(b)) vanishes
+        return a - y(a) * (b - a) / (y(b) - y(a))
+
+    at_point = zero(1.09, 1.095, lambda f: sol[f].margins["curvature2"])
+    at_arc = zero(1.105, 1.11, lambda f: sol[f].contacts[2].wrap)
+    assert 1.095 < at_point < 1.105 and at_arc == pytest.approx(at_point, abs=1e-4)
+    top = solve_drive(drive, xi=1 / 12)
+    assert top.contacts[2].kind == "point" and top.slips_first == 0
+    assert 1.0 < top.max_factor < co.string_drive(drive).max_factor
+
+
+def test_a_driver_point_turns_into_an_arc_past_its_adhesion_arc_where_its_curvature_margin_fails():
+    """(B10) with (B14): the backside pulley pressed in to 0.570 rad drives the load, touched at a point whose
+    friction ``f = Q / (R - 1/2) < 0`` drags the belt. As its arriving span tightens, its curvature margin
+    falls through 0 and the point becomes the driver's arc past its adhesion arc: a slip arc after the
+    touch-down's friction ``f_b``, which takes the point's ``-f``. The switch is continuous: the point's margin
+    and the arc's wrap vanish at one factor (observed 5.90146 and 5.90163), where ``-f`` and ``f_b`` agree
+    (observed to 3.4e-5)."""
+    drive = co.BeltDrive([co.Pulley((0.0, 0.0), 100.0, 0.3, side="right"),
+                          co.Pulley((400.0, 0.0), 200.0, 0.3, side="right", torque=1e-3),
+                          co.Pulley((200.0, -53.0), 60.0, 0.3, side="left")], driver=2, pretension=T0)
+    sol = {f: solve_drive(replace(drive, factor=f), xi=1 / 12, limit=False) for f in (5.8, 5.85, 5.95, 6.0)}
+    for f in (5.8, 5.85):
+        c = sol[f].contacts[2]
+        assert c.kind == "point" and c.friction_liftoff < 0 and sol[f].margins["curvature2"] > 0
+    for f in (5.95, 6.0):
+        c = sol[f].contacts[2]
+        assert c.kind == "arc" and c.adhesion == 0 and c.slip > 0 and c.friction_touchdown > 0
+        assert c.friction_touchdown < 0.3 * (c.lambda_touchdown + c.lambda_liftoff)
+        assert min(sol[f].margins.values()) >= -1e-9
+
+    def at(a, b, y, x=None):  # where the line through (a, y(a)), (b, y(b)) vanishes, or its value at x
+        return a - y(a) * (b - a) / (y(b) - y(a)) if x is None else y(a) + (y(b) - y(a)) * (x - a) / (b - a)
+
+    switch = at(5.8, 5.85, lambda f: sol[f].margins["curvature2"])
+    assert 5.85 < switch < 5.95
+    assert at(5.95, 6.0, lambda f: sol[f].contacts[2].wrap) == pytest.approx(switch, abs=1e-3)
+    f_point = at(5.8, 5.85, lambda f: sol[f].contacts[2].friction_liftoff, switch)
+    f_arc = at(5.95, 6.0, lambda f: sol[f].contacts[2].friction_touchdown, switch)
+    assert -f_point == pytest.approx(f_arc, rel=1e-3)
