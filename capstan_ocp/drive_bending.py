@@ -36,7 +36,8 @@ An idler never slips: one frictionless arc, or a frictionless point where it is 
 than the elastica's ``2 sqrt(xi / T) / R`` (B10). A load or the driver wrapped that little is a point
 with friction: the force ``lambda sigma d2 - f d1``, ``|f| <= mu lambda``, jumps ``n1`` by ``f`` and the
 curvature by ``sigma f / (2 xi)``; its torque is ``Q = f (R - 1/2)``; it sticks at its entry, so its
-pulley turns at the arriving span's strain; its gross slip is ``s f = mu lambda`` (B10, B13). At a belt speed ``w`` the effective force
+pulley turns at the arriving span's strain; its gross slip is ``s f = mu lambda`` (B10, B13). A point
+whose curvature margin fails along the load becomes an arc. At a belt speed ``w`` the effective force
 ``N = n - w^2 (1 + n1) d1`` takes n's place in every balance (B12); the rotary inertia of the
 sections is neglected. Gross slip (B13) is located directly, past each pulley's adhesion arc: on
 the driver its touch-down's friction rises to its limit (B14), on a load its touch-down's normal

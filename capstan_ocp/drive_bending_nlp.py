@@ -4,7 +4,7 @@ docs/drives.md, "With bending", derives every equation; (B1)-(B15) are its numbe
 :mod:`capstan_ocp.drive_bending` states the model. Here is what a solve needs of it:
 
 - :class:`Structure`: what one system is built for (the pulleys' sides, the signs of their
-  tension change, each idler's contact kind, the mesh);
+  tension change, each pulley's contact kind, the mesh);
 - :class:`LoopNLP`: the system ``G(w, p) = 0`` for a structure, every span collocated (Radau,
   degree :data:`DEGREE`) and every slip arc taken by its exact transfer, with the drive's
   numbers as parameters, its mesh widths among them; built once per topology and mesh
@@ -288,10 +288,12 @@ class LoopNLP:
                 Lmat = Lmat + q["R"] * q["wa"] / (stretch * (1 + q["n1a"])) + q["Lslip"]
             if i != st.driver and (q.get("loaded") or not (q["point"] or q.get("idler"))):  # each load's torque
                 eqs.append((q["Q"] - lam * P[f"Q{i}"]) / (fs * q["R"]))
-        # The factor lam on the loads: given, or (gross slip, B13) where the selected adhesion arc vanishes.
+        # The factor lam on the loads: given, or (gross slip, B13) where the selected pulley is exhausted (its
+        # adhesion arc vanishes, or its touch-down's or its point's friction reaches its limit).
         gross = P["gross"]
         eqs.append((1 - gross) * (lam - P["lam"])
-                   + gross * sum(P[f"sel{i}"] * pul[i]["gc"] for i in range(N) if pul[i].get("loaded") or not pul[i]["point"]))
+                   + gross * sum(P[f"sel{i}"] * pul[i]["gc"] for i in range(N)
+                                 if pul[i].get("loaded") or not pul[i]["point"]))
         out["lam"] = lam
         # The driver's row: (B8) the length, or the pretension at zero torque on span 0.
         mode = P["mode"]

@@ -296,7 +296,8 @@ def _check(nlp, w, par, st, where):
     # A slip arc's wrap is held to SLIP_TOL rad: at zero torque the driver's is the discretisation's
     # error in its torque (about 1e-8 rad on small pulleys), of either sign; so is the sign of a driver's
     # point friction, s f / T0 (about 1e-9 at mesh 48).
-    bad = [k for k, v in m.items() if v < (-SLIP_TOL if k.startswith(("wrap_slip", "friction_sign")) else MARGIN_TOL)]
+    held = ("wrap_slip", "friction_sign")
+    bad = [k for k, v in m.items() if v < (-SLIP_TOL if k.startswith(held) else MARGIN_TOL)]
     # No penetration: every span's nodes stay outside every pulley's contact circle.
     v = nlp.values(w, par)
     names = nlp.param_names

@@ -16,6 +16,8 @@ from scipy.integrate import solve_ivp
 
 import capstan_ocp as co
 from capstan_ocp.drive_bending import solve_drive
+from capstan_ocp.drive_bending_nlp import loop_nlp
+from capstan_ocp.drive_bending_path import _check, march, start_at_zero_torque
 from capstan_ocp.drive_bending_sweep import sweep_drive_bending
 from capstan_ocp.errors import NoEquilibriumError
 
@@ -615,8 +617,6 @@ def test_a_driver_touched_at_a_point_drags_the_belt_and_its_sign_condition_is_ch
     assert sides[1] < sides[0] and sol.margins["curvature2"] == pytest.approx(sides[1], rel=1e-9)
     assert min(sol.margins.values()) >= -1e-9
     # The loaded point's state, checked as if its s were -1.
-    from capstan_ocp.drive_bending_nlp import loop_nlp, loop_parameters
-    from capstan_ocp.drive_bending_path import _check, march, start_at_zero_torque
     drive = point_load()
     ctx, w = start_at_zero_torque(drive, 1 / 12, 48, T0)
     w, par = march(ctx, w, 0.0, 1.0, 4)
