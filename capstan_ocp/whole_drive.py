@@ -47,7 +47,7 @@ The unstretched length L0 is :attr:`BendingDriveSolution.unstretched_length` of
 speeds and slip arcs laid on the string loop's geometry (every wrap an arc of the contact
 circle, the tension constant on the adhesion arc and geometric across the slip arc at its end).
 The start may be solve_drive's answer for the drive at other torques (for a drive solve_drive
-refuses, tests/test_whole_drive_point.py): the loads are then continued to the drive's at the
+refuses, e.g. past its gross slip): the loads are then continued to the drive's at the
 homotopy's last eps and delta.
 
 **Accuracy** (the two-pulley drive of tests/test_drive_bending.py, h = 2, 1, 0.5 thicknesses, delta =
@@ -318,7 +318,7 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
         Intervals of the uniform mesh of the loop's unstretched length (``>= 100``).
     start : BendingDriveSolution, optional
         ``solve_drive(drive, xi)``'s answer, if already at hand: it gives L0 and the start. It may be
-        the answer for the same drive at other torques (or factor), for a drive that solve_drive
+        the answer for the same drive at other torques (or factor), e.g. for a drive that solve_drive
         refuses: the homotopy then runs at the start's torques, and the torques are continued to the
         drive's at its last eps and delta (``LOAD_STEPS`` steps, halved on a failure). L0 is the
         start's, which with ``pretension`` is the drive's at every torque (the loop at zero torque).
