@@ -1,8 +1,9 @@
 """Solving one regime of a route: the two rungs of a cold solve, the solvers chosen, the error estimate.
 
 :func:`solve_route_regime` solves one regime (a contact kind on each pulley) at one scene, warm
-from a solution of the same regime or from a path (:mod:`capstan_ocp.route_paths`): IPOPT on the
-coarsened mesh, then Newton's method on the mesh asked for. The result may be inadmissible and
+from a solution of the same regime or from a path (:mod:`capstan_ocp.route_paths`): the
+coarsened mesh (Newton's method from the path's guess, IPOPT where it fails), then Newton's method
+on the mesh asked for. The result may be inadmissible and
 is judged by its margins (the active set, :mod:`capstan_ocp.route_select`). :func:`error_estimate`
 solves the same regime again on a nested mesh; :func:`route_transition` solves the transition
 problem (f0 unknown, one point contact's curvature bound active). :func:`chosen_solvers` makes
@@ -70,8 +71,9 @@ def solve_route_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: fl
     """Solve one regime of a route from a warm solution of the same regime, or from a path.
 
     From a path (a cold start, or a regime just changed) the solve takes two rungs, as a cold
-    ``co.solve`` does: IPOPT on the coarsened mesh, then Newton's method on ``mesh`` from that
-    answer (IPOPT on ``mesh`` from the path if either fails). The two are the pair of the error
+    ``co.solve`` does: the coarsened mesh (:func:`_cold_solved`: Newton's method, IPOPT where it
+    fails), then Newton's method on ``mesh`` from that answer (IPOPT on ``mesh`` from the path if
+    either fails). The two are the pair of the error
     estimate, which then costs no solve of its own (:func:`capstan_ocp.solution.error_between`):
     the coarse mesh has half the intervals, graded from the start's path, the fine one is graded
     from the coarse answer (each mesh graded from the path it starts from, as a cold ``co.solve``
@@ -98,7 +100,7 @@ def solve_route_regime(route: Route, kinds: tuple, f0: float, xi: float, ell: fl
 
 
 def _two_rungs(route, regime, f0, xi, ell, mesh, extensible, path, free) -> "Solution":
-    """A regime solved from a path: IPOPT on the coarsened mesh, then Newton on ``mesh``.
+    """A regime solved from a path: the coarsened mesh (:func:`_cold_solved`), then Newton on ``mesh``.
 
     Long straight end arms are left out of the NLP (:func:`capstan_ocp.route_paths.cut_of`)
     and prolonged afterwards.

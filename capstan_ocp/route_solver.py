@@ -168,8 +168,9 @@ def solve_route(f0: float, route: Route | RouteScene, xi: float | None = None, e
         route's, :func:`capstan_ocp.as_route.as_route_solution`). Where it leads to no
         admissible equilibrium (a guess from across a transition load), the cold solve follows.
     method : {"auto", "ipopt"}, optional
-        ``"auto"`` (default): the default path, as in :func:`capstan_ocp.solve`: IPOPT on the
-        coarsened mesh then Newton's method on ``mesh`` for a cold start, Newton first for every
+        ``"auto"`` (default): the default path, as in :func:`capstan_ocp.solve`: the coarsened
+        mesh (Newton's method, IPOPT where it fails) then Newton's method on ``mesh`` for a cold
+        start, Newton first for every
         warm step (from ``guess``, continuation, the error estimate, the ladder; IPOPT where it
         fails). ``"ipopt"``: IPOPT for every solve, the independent check of the default path.
         ``"newton"``, release 0.6's name for Newton's method from ``guess``, is ``"auto"``, with

@@ -17,9 +17,11 @@ route's stepper (:func:`capstan_ocp.route_sweeps.follow_route`). One regime's so
 the small-load edge (and a forced arc below f0*, where its branch has a negative wrap) before any
 solve, and gives the answer's warnings.
 
-Solvers: IPOPT solves every cold start. A cold solve (the transition problem's too) is solved by
-IPOPT on the nested mesh of half the intervals and carried to the mesh asked for by Newton
-(:mod:`capstan_ocp.route_regime_solve`); the two rungs give its error estimate. A warm-started
+Solvers: a cold solve is solved on the nested mesh of half the intervals and carried to the mesh
+asked for by Newton (:mod:`capstan_ocp.route_regime_solve`); the two rungs give its error
+estimate. The coarse rung is Newton's method from the start's guess, and IPOPT from the same
+guess where Newton does not converge (since 0.13); the transition problem's coarse rung and the
+static scene's half rod are IPOPT's. A warm-started
 step of the same regime (from a ``guess``, a continuation step, the nested-mesh solve of an
 error estimate, a refinement of the ``tol`` ladder) first tries plain Newton on the same square
 system (``method="auto"``), accepted only under the same residual test and margins; otherwise
@@ -175,8 +177,8 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         in two each time, until the difference between two successive meshes
         is below tol; ``sol.error`` is that difference.
     method : {"auto", "ipopt"}, optional
-        ``"auto"`` (default): IPOPT for the cold start on the nested coarser mesh,
-        Newton first for every warm step (the mesh asked for, the error estimate,
+        ``"auto"`` (default): Newton's method for the cold start on the nested coarser
+        mesh (IPOPT where it does not converge), Newton first for every warm step (the mesh asked for, the error estimate,
         the ladder, continuation); ``"ipopt"``: IPOPT for all, on the mesh asked for.
     sign_conditions : {"margins", "nlp"}, optional
         ``"margins"`` (default): each regime is a square system and its sign

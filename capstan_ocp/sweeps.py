@@ -108,7 +108,7 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
         point's regime again on the nested coarser mesh; a static point's by the half rod's
         estimate); ``False`` skips the second solve per point.
     method : {"auto", "ipopt"}, optional
-        ``"auto"``: the cold start's IPOPT rung, then Newton's method for every step (IPOPT where
+        ``"auto"``: the cold start's two rungs, then Newton's method for every step (IPOPT where
         it fails); ``"ipopt"``: IPOPT for every solve (:func:`capstan_ocp.route_regime_solve.chosen_solvers`).
     explain : bool, optional
         A point where the continuation finds no admissible equilibrium is solved again as
