@@ -11,7 +11,7 @@ Each is called through ``Function.buffer`` (no conversion per call, as the Newto
 the median of 300 calls is printed with the code generation and gcc times. The generated and
 compiled files go to a temporary directory. Needs gcc on the PATH.
 
-Run: ``python bench/codegen_step.py [--opt -O1 -O2]``. Results: bench/newton_step.md.
+Run: ``python bench/codegen_step.py [--levels 0 1 2]`` (gcc's -O levels). Results: bench/newton_step.md.
 """
 from __future__ import annotations
 
@@ -73,5 +73,5 @@ def main(opts) -> None:
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--opt", nargs="+", default=["-O1", "-O2"])
-    main(ap.parse_args().opt)
+    ap.add_argument("--levels", nargs="+", type=int, default=[1, 2], help="gcc's optimisation levels (-O<n>)")
+    main([f"-O{n}" for n in ap.parse_args().levels])

@@ -27,6 +27,7 @@ import casadi as ca
 import numpy as np
 
 from .builder import SCALAR_PARAMS, SCENE_PARAMS, Builder, Formulation, scene_param_names
+from .compiled import compiled
 from .errors import ConvergenceError
 from .joints import build_ends, build_joint, joint_angle
 from .mesh import Mesh
@@ -161,7 +162,9 @@ class Problem:
 
     def _evaluator(self, name: str, fun) -> _Evaluator:
         if name not in self._evaluators:
-            self._evaluators[name] = _Evaluator(fun)
+            # The output function runs at every solve's end (and as Newton's last check): compiled to C
+            # where CAPSTAN_OCP_COMPILE=1 (capstan_ocp.compiled); the others are small.
+            self._evaluators[name] = _Evaluator(compiled(fun) if name == "outputs" else fun)
         return self._evaluators[name]
 
     @property

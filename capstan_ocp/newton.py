@@ -37,6 +37,8 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
+from .compiled import compiled
+
 __all__ = ["Newton", "PREDICT_CONVERGED"]
 
 #: A step taken from a residual at or below this is expected to land below ``abstol`` (Newton's
@@ -96,7 +98,8 @@ class Newton:
         self.g = self._gj_out[:n]
         self._jnz = self._gj_out[n:]
         self.dx = np.zeros(n)
-        self._gj = _Buffered(ca.Function("newton_gj", [w, p], [ca.vertcat(g, jac.nz[:])]),
+        # (compiled to C where CAPSTAN_OCP_COMPILE=1: capstan_ocp.compiled)
+        self._gj = _Buffered(compiled(ca.Function("newton_gj", [w, p], [ca.vertcat(g, jac.nz[:])])),
                              [self.x, self.p], self._gj_out)
         a = ca.MX.sym("J", jac.sparsity())
         b = ca.MX.sym("G", n)

@@ -1,0 +1,95 @@
+"""Benchmark: compiled evaluation (``CAPSTAN_OCP_COMPILE=1``, capstan_ocp.compiled) against CasADi's
+own, on the warm sweep point and the design map of bench_speed.py, each run in a fresh process, the
+two in turns.
+
+* The one-time cost: the first process with compiled evaluation, on an empty cache, solving the
+  Fig. 15 line (d = 5, mu = 0.35, 100 loads) and so compiling its functions (wall time, whole).
+* The warm sweep point: the median of the per-point wall times of that sweep, after one sweep
+  that builds the NLPs, median of 5 sweeps a process; the largest difference in fl/f0 between
+  the two evaluations over the 100 loads.
+* The design map: ``co.sweep_many`` over ``--map-scenes`` scenes on 2 processes (d = 1 to 20,
+  mu = 0.35, f0 = 1e-4 to 0.3), timed whole, the cache already filled by an untimed map.
+
+Run: ``python bench/compiled_speed.py [--rounds 3] [--map-scenes 100000]``. Needs gcc.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+WARM = """
+import json, statistics, warnings
+warnings.simplefilter("ignore")
+import numpy as np, capstan_ocp as co
+F0S = np.geomspace(1e-4, 1e-1, 100)
+co.sweep(F0S, 5.0, 0.35, error=False)
+per = []
+for _ in range(5):
+    res = co.sweep(F0S, 5.0, 0.35, error=False)
+    per.append(statistics.median(s.stats["wall_time"] for s in res.solutions[1:]))
+print(json.dumps(dict(ms=1e3 * statistics.median(per), ratios=[s.ratio for s in res.solutions])))
+"""
+
+MAP = """
+import json, sys, time, warnings
+warnings.simplefilter("ignore")
+import numpy as np, capstan_ocp as co
+n = int(sys.argv[1]); n_d = 400 if n >= 100_000 else max(2, n // 250)
+f0s, ds = np.geomspace(1e-4, 0.3, n // n_d), np.geomspace(1.0, 20.0, n_d)
+t = time.perf_counter()
+lines = co.sweep_many(f0s, [dict(d=d, mu=0.35) for d in ds], error=False, max_workers=2, keep="table")
+print(json.dumps(dict(wall=time.perf_counter() - t, ok=sum(int(line.ok.sum()) for line in lines))))
+"""
+
+
+def _run(code: str, compiled: bool, cache: str, *args) -> dict:
+    env = {k: v for k, v in os.environ.items() if k not in ("CAPSTAN_OCP_COMPILE", "CAPSTAN_OCP_CACHE")}
+    env["PYTHONPATH"] = ROOT + os.pathsep + env.get("PYTHONPATH", "")
+    if compiled:
+        env |= {"CAPSTAN_OCP_COMPILE": "1", "CAPSTAN_OCP_CACHE": cache}
+    out = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, env=env, check=True)
+    return json.loads(out.stdout)
+
+
+def main(rounds: int, map_scenes: int) -> None:
+    with tempfile.TemporaryDirectory() as cache:
+        t = time.perf_counter()
+        _run(WARM, True, cache)
+        first = time.perf_counter() - t
+        warm = {False: [], True: []}
+        for _ in range(rounds):
+            for on in (False, True):
+                warm[on].append(_run(WARM, on, cache))
+        diff = max(abs(a / b - 1) for a, b in zip(warm[True][-1]["ratios"], warm[False][-1]["ratios"]))
+        _run(MAP, True, cache, str(map_scenes))  # fills the cache for the map's other regimes
+        maps = {False: [], True: []}
+        for _ in range(rounds):
+            for on in (False, True):
+                maps[on].append(_run(MAP, on, cache, str(map_scenes)))
+    print(f"One-time cost, an empty cache: the first compiled Fig. 15 sweep took {first:.1f} s (whole process)")
+    print(f"Medians of {rounds} processes each, in turns")
+    print("| measure | CasADi's evaluation | compiled | ratio |")
+    print("|---|---|---|---|")
+    a, b = (statistics.median(r["ms"] for r in warm[on]) for on in (False, True))
+    print(f"| warm sweep point, default mesh (largest difference in fl/f0 {diff:.1e}) | {a:.2f} ms | {b:.2f} ms | "
+          f"{b / a:.2f} |")
+    a, b = (statistics.median(r["wall"] for r in maps[on]) for on in (False, True))
+    ok = maps[True][-1]["ok"], maps[False][-1]["ok"]
+    print(f"| {map_scenes:.0e}-scene design map on 2 processes ({ok[1]} / {ok[0]} admissible) | {a:.1f} s | {b:.1f} s "
+          f"| {b / a:.2f} |".replace("e+0", "e"))
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--map-scenes", type=int, default=100_000)
+    a = ap.parse_args()
+    main(a.rounds, a.map_scenes)

@@ -1,0 +1,112 @@
+"""Optional compiled evaluation: the hot CasADi functions generated as C, compiled once, kept on disk.
+
+A regime's residual with its Jacobian (:class:`capstan_ocp.newton.Newton`) and its output function
+(:meth:`capstan_ocp.assembler.Problem.evaluate`) are SX functions, which CasADi runs in its
+virtual machine at a few nanoseconds an instruction. Generated as C and compiled, they run about
+eight times faster: on the default mesh's arc regime (656 unknowns) the residual and Jacobian take
+8.3 us against 66-86 us, and a warm sweep point 1.23 ms against 1.54 ms, with the same answers
+(bench/codegen_step.py, bench/newton_step.md). The sparse QR of each Newton step is not
+interpreted code, and compiling it changes nothing (132-151 us against 139 us).
+
+It is off by default. ``CAPSTAN_OCP_COMPILE=1`` in the environment turns it on (read when a
+regime's functions are built, so set it before the first solve; worker processes inherit it).
+Each function is then
+
+1. serialised, and its SHA-256 (with CasADi's version and the compiler flags) names a shared
+   library in the cache, ``$CAPSTAN_OCP_CACHE`` or ``~/.cache/capstan_ocp``;
+2. if that library is not there, generated as C (``casadi.CodeGenerator``) and compiled by
+   ``$CC`` or ``gcc`` with :data:`FLAGS` into a temporary file, renamed into place (two processes
+   compiling the same function both write whole files);
+3. loaded with ``casadi.external``, which takes the function's place.
+
+**The one-time cost** is the compiler's: 4 to 8 s for a default-mesh residual and Jacobian and 6
+to 26 s for an output function at ``-O1`` on this 2-core machine, about a minute for the four
+functions of a sweep of Fig. 15 (the arc and the point regimes). Later processes load the
+libraries in milliseconds. Where no compiler runs, or a compilation fails, the solve goes on
+with CasADi's own evaluation and a :class:`CompileWarning` says why, once per process.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+import warnings
+from pathlib import Path
+
+import casadi as ca
+
+__all__ = ["ENV", "CACHE_ENV", "FLAGS", "CompileWarning", "enabled", "cache_dir", "compiled"]
+
+#: The environment variable that turns compiled evaluation on (``"1"``).
+ENV = "CAPSTAN_OCP_COMPILE"
+#: The environment variable naming the cache directory (default ``~/.cache/capstan_ocp``).
+CACHE_ENV = "CAPSTAN_OCP_CACHE"
+#: The compiler's flags. ``-O1``: ``-O2`` runs the residual 20% faster (6.6 against 8.3 us) for
+#: twice the compile time (14 against 8 s); the call around it costs more than the difference.
+FLAGS = ("-shared", "-fPIC", "-O1")
+
+
+class CompileWarning(UserWarning):
+    """Compiled evaluation was asked for and is not available: CasADi's own evaluation is used."""
+
+
+_warned: set = set()
+
+
+def enabled() -> bool:
+    """Whether ``CAPSTAN_OCP_COMPILE=1`` is set."""
+    return os.environ.get(ENV) == "1"
+
+
+def cache_dir() -> Path:
+    """Where the compiled libraries are kept: ``$CAPSTAN_OCP_CACHE``, else ``~/.cache/capstan_ocp``,
+    in a subdirectory for this CasADi version."""
+    root = os.environ.get(CACHE_ENV) or os.path.join(os.path.expanduser("~"), ".cache", "capstan_ocp")
+    return Path(root) / f"casadi-{ca.__version__}"
+
+
+def _warn_once(key: str, reason: str) -> None:
+    if key not in _warned:
+        _warned.add(key)
+        warnings.warn(f"{ENV}=1, but {reason}: CasADi's own evaluation is used", CompileWarning, stacklevel=3)
+
+
+def compiled(fun: ca.Function) -> ca.Function:
+    """``fun`` compiled (see the module's docstring), or ``fun`` itself when compiled evaluation is
+    off, or not available (with a :class:`CompileWarning`).
+
+    The compiled function has the same inputs, outputs and sparsity; its results agree with
+    ``fun``'s to round-off (the C compiler may contract or reorder floating-point operations).
+    """
+    if not enabled():
+        return fun
+    compiler = os.environ.get("CC") or "gcc"
+    if shutil.which(compiler) is None:
+        _warn_once(compiler, f"no C compiler {compiler!r} on the PATH")
+        return fun
+    key = hashlib.sha256("\n".join((ca.__version__, compiler, *FLAGS, fun.serialize())).encode()).hexdigest()[:24]
+    folder = cache_dir()
+    lib = folder / f"{fun.name()}_{key}.so"
+    if not lib.exists():
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            with tempfile.TemporaryDirectory(dir=folder) as tmp:
+                source = f"{fun.name()}_{key}.c"  # (CodeGenerator takes a plain file name, written to its prefix)
+                gen = ca.CodeGenerator(source, {"with_header": False})
+                gen.add(fun)
+                gen.generate(tmp + os.sep)
+                built = os.path.join(tmp, "lib.so")
+                subprocess.run([compiler, *FLAGS, os.path.join(tmp, source), "-o", built], check=True,
+                               capture_output=True, text=True)
+                os.replace(built, lib)
+        except (OSError, subprocess.CalledProcessError) as exc:
+            if isinstance(exc, subprocess.CalledProcessError):
+                detail = (exc.stderr or "").strip().splitlines()[-1:] or [f"{compiler} exited with {exc.returncode}"]
+                detail = detail[0]
+            else:
+                detail = str(exc)
+            _warn_once(compiler, f"compiling {fun.name()} failed ({detail})")
+            return fun
+    return ca.external(fun.name(), str(lib))

@@ -1,0 +1,73 @@
+"""Optional compiled evaluation (capstan_ocp.compiled, CAPSTAN_OCP_COMPILE=1): the same answers as
+CasADi's own evaluation, a cache that a second process reuses, and a fallback that says why."""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import warnings
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from capstan_ocp import compiled as cm
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SOLVE = """
+import json, warnings
+warnings.simplefilter("ignore")
+import capstan_ocp as co
+s = co.solve(0.02, 5, 0.35, mesh=co.Mesh(4, 8, 3))
+print(json.dumps(dict(ratio=s.ratio, fl=s.fl, wrap=s.wrap, error=s.error["ratio"], w=list(s.w))))
+"""
+
+
+def _solve(env: dict) -> dict:
+    """co.solve on a small mesh (a 2.5 s compilation) in a fresh interpreter: the problems a process
+    has built keep the evaluation they were built with."""
+    full = {k: v for k, v in os.environ.items() if k not in (cm.ENV, cm.CACHE_ENV)} | env
+    full["PYTHONPATH"] = ROOT + os.pathsep + full.get("PYTHONPATH", "")
+    out = subprocess.run([sys.executable, "-c", SOLVE], capture_output=True, text=True, env=full, check=True)
+    return json.loads(out.stdout)
+
+
+def test_off_by_default(monkeypatch):
+    monkeypatch.delenv(cm.ENV, raising=False)
+    f = ca.Function("f", [ca.SX.sym("x")], [ca.SX.sym("x") * 0 + 1])
+    assert cm.compiled(f) is f and not cm.enabled()
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="no gcc")
+def test_compiled_evaluation_gives_the_same_answer_and_a_second_process_reuses_it(tmp_path):
+    vm = _solve({})
+    first = _solve({cm.ENV: "1", cm.CACHE_ENV: str(tmp_path)})
+    libs = sorted(tmp_path.rglob("*.so"))
+    # The Newton loop's residual and Jacobian and the output function, on the two rungs' meshes.
+    assert {p.name.split("_")[0] for p in libs} == {"newton", "out"} and len(libs) == 4, libs
+    stamps = [p.stat().st_mtime_ns for p in libs]
+    second = _solve({cm.ENV: "1", cm.CACHE_ENV: str(tmp_path)})
+    assert sorted(tmp_path.rglob("*.so")) == libs and [p.stat().st_mtime_ns for p in libs] == stamps
+    for run in (first, second):
+        # The C compiler may contract or reorder operations: round-off, far below the error estimate.
+        for k in ("ratio", "fl", "wrap"):
+            assert abs(run[k] / vm[k] - 1) <= 1e-12, (k, run[k], vm[k])
+        assert np.max(np.abs(np.subtract(run["w"], vm["w"]))) <= 1e-10
+        assert abs(run["error"] / vm["error"] - 1) <= 1e-3
+    assert first == second
+
+
+@pytest.mark.parametrize("cc, reason", [("/nonexistent/cc", "no C compiler"), ("false", "compiling f failed")])
+def test_without_a_working_compiler_the_solve_goes_on_and_says_why(monkeypatch, tmp_path, cc, reason):
+    monkeypatch.setenv(cm.ENV, "1")
+    monkeypatch.setenv(cm.CACHE_ENV, str(tmp_path))
+    monkeypatch.setenv("CC", cc)
+    monkeypatch.setattr(cm, "_warned", set())
+    x = ca.SX.sym("x")
+    f = ca.Function("f", [x], [2 * x])
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        assert cm.compiled(f) is f
+        assert cm.compiled(f) is f  # once per process
+    said = [str(w.message) for w in caught if issubclass(w.category, cm.CompileWarning)]
+    assert len(said) == 1 and reason in said[0] and "CasADi's own evaluation is used" in said[0], said
