@@ -11,15 +11,19 @@ All in one process, side by side, medians over repeats (NLPs built beforehand un
 * a cold ``solve`` at 12 loads from 1e-4 to 0.5 (with its error estimate), capstan_ocp both ways
   (and with the 0.6 Newton),
   solve_bvp from the same cold profile (tol = 1e-8), and the reference;
-* the first solve in a fresh interpreter after ``import capstan_ocp`` (subprocesses), and the wall
-  time of ``capstan-ocp solve 0.02 5 0.35`` (subprocesses);
+* ``import capstan_ocp`` and the first solve in a fresh interpreter, timed after ``import casadi,
+  numpy`` (subprocesses), and the wall time of ``capstan-ocp solve 0.02 5 0.35`` (subprocesses),
+  both with the package's bytecode compiled, as an installed package has it (a private
+  ``PYTHONPYCACHEPREFIX``, written by an untimed first run: this environment sets
+  ``PYTHONDONTWRITEBYTECODE``, under which every run would compile the sources again);
 * what bounds those two: the build of each NLP a first solve needs (assembly, IPOPT, Newton), and
   two other ways to a cold solve, measured but not used (three rungs, IPOPT on the 4/8 mesh and
   Newton up the nested meshes; Newton alone from the cold guess, which would take IPOPT out of
   ``solve``);
-* the targets of issue 16 in one table: the cold solve (IPOPT on 8/16, Newton on 16/32, the error
-  estimate from the two rungs), the first solve, the CLI against ``python -c "import casadi,
-  numpy"``, the warm sweep point, and a design map of 10^5 scenes on 2 processes.
+* the targets of issue 26 in one table: the cold solve (Newton on 8/16, IPOPT where it fails,
+  Newton on 16/32, the error estimate from the two rungs), its median and its worst load, the
+  import and first solve, the CLI against ``python -c "import casadi, numpy"``, the warm sweep
+  point, and a design map of 10^5 scenes on 2 processes.
 
 Run: ``python bench/bench_speed.py [--repeats 5] [--map-scenes 100000]``
 """
@@ -27,10 +31,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 import warnings
 from contextlib import nullcontext
@@ -50,7 +56,8 @@ MESHES = {"Mesh(8, 16, 5)": LIGHT, "default Mesh(16, 32, 5)": co.Mesh()}
 
 FIRST_SOLVE = """
 import time, json
-t = time.perf_counter(); import capstan_ocp as co; co.solve; t_imp = time.perf_counter() - t  # co.solve: the lazy import of the solver (and casadi)
+import casadi, numpy  # what any CasADi program pays first: not counted (issue 26)
+t = time.perf_counter(); import capstan_ocp as co; co.solve; t_imp = time.perf_counter() - t  # co.solve: the lazy import of the solver
 t = time.perf_counter(); co.solve(0.02, 5.0, 0.35); t_first = time.perf_counter() - t
 t = time.perf_counter(); co.solve(0.021, 5.0, 0.35); t_second = time.perf_counter() - t
 print(json.dumps(dict(import_s=t_imp, first_s=t_first, second_s=t_second)))
@@ -174,17 +181,35 @@ def cold(repeats):
     return out
 
 
+def _bytecode_env(cache: str) -> dict:
+    """The environment of a fresh interpreter that imports compiled bytecode, as an installed package
+    does: a private ``PYTHONPYCACHEPREFIX`` and bytecode writing on (this environment sets
+    ``PYTHONDONTWRITEBYTECODE=1``, under which every run compiles the package's sources again)."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    return env | {"PYTHONPYCACHEPREFIX": cache}
+
+
 def fresh(repeats):
-    runs = [json.loads(subprocess.run([sys.executable, "-c", FIRST_SOLVE], capture_output=True, text=True,
-                                      check=True).stdout) for _ in range(repeats)]
+    """Fresh interpreters: the import and first solve (after ``import casadi, numpy``), and the CLI's
+    wall time, each after one untimed run that writes the bytecode; the CLI runs in turns with the
+    bare ``import casadi, numpy`` of the CLI row's ratio (``base_s``), in the same environment."""
     cli = shutil.which("capstan-ocp") or [sys.executable, "-m", "capstan_ocp"]
     cmd = ([cli] if isinstance(cli, str) else cli) + ["solve", "0.02", "5", "0.35"]
-    walls = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        subprocess.run(cmd, capture_output=True, check=True)
-        walls.append(time.perf_counter() - t)
-    return {k: statistics.median(r[k] for r in runs) for k in runs[0]} | {"cli_s": statistics.median(walls)}
+    with tempfile.TemporaryDirectory() as cache:
+        env = _bytecode_env(cache)
+        for warmup in ([sys.executable, "-c", FIRST_SOLVE], cmd):
+            subprocess.run(warmup, capture_output=True, check=True, env=env)
+        runs = [json.loads(subprocess.run([sys.executable, "-c", FIRST_SOLVE], capture_output=True, text=True,
+                                          check=True, env=env).stdout) for _ in range(repeats)]
+        walls, bases = [], []
+        for _ in range(repeats):
+            for argv, out in ((cmd, walls), ([sys.executable, "-c", BASELINE], bases)):
+                t = time.perf_counter()
+                subprocess.run(argv, capture_output=True, check=True, env=env)
+                out.append(time.perf_counter() - t)
+    return {k: statistics.median(r[k] for r in runs) for k in runs[0]} | {
+        "cli_s": statistics.median(walls), "base_s": statistics.median(bases),
+        "cli_ratio": statistics.median(w / b for w, b in zip(walls, bases))}
 
 
 BASELINE = "import casadi, numpy"
@@ -201,16 +226,6 @@ def machine() -> dict:
 
     a = np.random.default_rng(0).standard_normal((200, 200))
     return {"python_loop_s": _median(loop, 3)[0], "matmul_ms": 1e3 * _median(lambda: a @ a, 3)[0]}
-
-
-def baseline(repeats) -> float:
-    """Wall time of ``python -c "import casadi, numpy"``: what any CasADi program pays before its work."""
-    walls = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        subprocess.run([sys.executable, "-c", BASELINE], capture_output=True, check=True)
-        walls.append(time.perf_counter() - t)
-    return statistics.median(walls)
 
 
 def design_map(n_f0: int, n_d: int, keep: str = "table") -> dict:
@@ -306,7 +321,7 @@ def main(repeats: int = 5, map_scenes: int = 100_000):
           f"a 200x200 matmul {speed['matmul_ms']:.2f} ms")
     w, c, f = warm_points(repeats), cold(repeats), fresh(repeats)
     targets = summary(repeats, map_scenes, w, c, f)
-    print("\nThe targets (issue 16), each beside the solve_bvp figure of the same run where there is one")
+    print("\nThe targets (issue 26), each beside the solve_bvp figure of the same run where there is one")
     print("| measure | target | capstan_ocp | solve_bvp, same run | met |")
     print("|---|---|---|---|---|")
     for row in targets:
@@ -330,7 +345,8 @@ def main(repeats: int = 5, map_scenes: int = 100_000):
           " the two capstan_ocp paths interleaved)")
     print("| solver | median | max | worst error in fl/f0 |")
     print("|---|---|---|---|")
-    labels = {"auto": "capstan_ocp solve (IPOPT on 8/16, Newton on 16/32; the estimate from the two)",
+    labels = {"auto": "capstan_ocp solve (Newton on 8/16, IPOPT where it fails; Newton on 16/32; the estimate "
+                      "from the two)",
               AUTO_06: "capstan_ocp solve, its Newton the 0.6 one (fast_newton), same run",
               "ipopt": "capstan_ocp solve(method='ipopt') (IPOPT on 16/32, and again for the estimate)",
               "solve_bvp": "solve_bvp from the same cold profile, tol = 1e-8",
@@ -350,14 +366,14 @@ def main(repeats: int = 5, map_scenes: int = 100_000):
     speed = machine()
     print(f"\nMachine speed at the end: 10^7 Python additions {speed['python_loop_s']:.2f} s, "
           f"a 200x200 matmul {speed['matmul_ms']:.2f} ms")
-    print(f"\nFresh interpreter (medians of {repeats} subprocesses): import capstan_ocp {f['import_s']:.3f} s; "
-          f"first solve {f['first_s']:.3f} s (builds NLPs); second solve {1e3 * f['second_s']:.1f} ms; "
-          f"`capstan-ocp solve 0.02 5 0.35` wall time {f['cli_s']:.2f} s")
+    print(f"\nFresh interpreter, bytecode compiled (medians of {repeats} subprocesses): after import casadi, "
+          f"numpy, import capstan_ocp {f['import_s']:.3f} s; first solve {f['first_s']:.3f} s (builds NLPs); "
+          f"second solve {1e3 * f['second_s']:.1f} ms; `capstan-ocp solve 0.02 5 0.35` wall time "
+          f"{f['cli_s']:.3f} s, `python -c \"{BASELINE}\"` {f['base_s']:.3f} s")
 
 
 def summary(repeats: int, map_scenes: int, w: dict, c: dict, f: dict) -> list:
     """The rows of the targets' table: each measure, its target, today's value, solve_bvp's, met or not."""
-    base = baseline(repeats)
     n_d = 400 if map_scenes >= 100_000 else max(2, map_scenes // 250)
     m = design_map(map_scenes // n_d, n_d)
     warm = w[("default Mesh(16, 32, 5)", "auto")]
@@ -366,12 +382,16 @@ def summary(repeats: int, map_scenes: int, w: dict, c: dict, f: dict) -> list:
         ("cold solve, default accuracy (error estimate included)", "<= 5 ms", f"{c['auto']['median']:.1f} ms "
          f"(worst error {c['auto']['err']:.0e})", f"{c['solve_bvp']['median']:.1f} ms "
          f"({c['solve_bvp']['median'] / c['auto']['median']:.0f}x)", c["auto"]["median"] <= 5.0),
-        ("first solve after import", "<= 0.1 s", f"{f['first_s']:.3f} s", "-", f["first_s"] <= 0.1),
-        (f"`capstan-ocp solve 0.02 5 0.35` wall, over `python -c \"{BASELINE}\"` wall", "<= 2x",
-         f"{f['cli_s']:.3f} s / {base:.3f} s = {f['cli_s'] / base:.2f}x", "-", f["cli_s"] / base <= 2.0),
-        ("warm sweep point, default mesh, error <= 1e-10", "<= 1 ms",
+        ("cold solve, worst of the 12 loads", "<= 50 ms", f"{c['auto']['max']:.1f} ms",
+         f"{c['solve_bvp']['max']:.1f} ms", c["auto"]["max"] <= 50.0),
+        ("import capstan_ocp + first solve, after import casadi, numpy (bytecode compiled)", "<= 0.15 s",
+         f"{f['import_s']:.3f} + {f['first_s']:.3f} = {f['import_s'] + f['first_s']:.3f} s", "-",
+         f["import_s"] + f["first_s"] <= 0.15),
+        (f"`capstan-ocp solve 0.02 5 0.35` wall, over `python -c \"{BASELINE}\"` wall (in turns)", "<= 2x",
+         f"{f['cli_s']:.3f} s / {f['base_s']:.3f} s = {f['cli_ratio']:.2f}x", "-", f["cli_ratio"] <= 2.0),
+        ("warm sweep point, default mesh, error <= 1e-10", "<= 0.5 ms",
          f"{warm['ms']:.2f} ms (error {warm['err']:.0e})", f"{bvp_warm['ms']:.1f} ms "
-         f"({bvp_warm['ms'] / warm['ms']:.0f}x)", warm["ms"] <= 1.0 and warm["err"] <= 1e-10),
+         f"({bvp_warm['ms'] / warm['ms']:.0f}x)", warm["ms"] <= 0.5 and warm["err"] <= 1e-10),
         (f"{m['scenes']:.0e}-scene design map on 2 processes".replace("e+0", "e"), "<= 60 s",
          f"{m['wall']:.1f} s ({m['ok']} admissible)", "-", m["wall"] * 1e5 / m["scenes"] <= 60.0),
     ]
