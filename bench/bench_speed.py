@@ -239,20 +239,21 @@ def design_map(n_f0: int, n_d: int, keep: str = "table") -> dict:
 
 
 def builds() -> list:
-    """Build times of the NLPs a first solve needs, assembled afresh (not from the cache)."""
+    """Build times of the NLPs a first solve needs (the one-pulley route's arc regime on the cold rung's
+    mesh and on the default mesh, each with its Newton loop), and of IPOPT's on the cold rung's mesh,
+    which a first solve no longer builds (since 0.13), assembled afresh (not from the cache)."""
     from capstan_ocp.assembler import Formulation, assemble
-    from capstan_ocp.regimes import REGIMES
+    from capstan_ocp.regimes import route_regime
 
+    arc = route_regime(("arc",), (True,))
     rows = []
-    for label, name, mesh, free, solver in (
-            ("transition problem, 4/8 mesh (orders the regimes)", "sliding_point", co.Mesh(4, 8), True, "ipopt"),
-            ("arc regime, 8/16 mesh (IPOPT's cold start, and the estimate's rung)", "sliding_arc", co.Mesh(8, 16),
-             False, "ipopt"),
-            ("arc regime, default mesh (Newton to the answer)", "sliding_arc", co.Mesh(), False, "newton_loop"),
-            ("arc regime, default mesh, IPOPT (the old path and the fallback; not built by a first solve)",
-             "sliding_arc", co.Mesh(), False, "ipopt")):
+    for label, mesh, solver in (
+            ("arc regime, 8/16 mesh (the cold rung, and the estimate's)", co.Mesh(8, 16), "newton_loop"),
+            ("arc regime, default mesh (Newton to the answer)", co.Mesh(), "newton_loop"),
+            ("arc regime, 8/16 mesh, IPOPT (where Newton's cold rung fails; not built by a first solve)",
+             co.Mesh(8, 16), "ipopt")):
         t = time.perf_counter()
-        prob = assemble(REGIMES[name], mesh, Formulation(free_f0=free))
+        prob = assemble(arc, mesh, Formulation())
         t_asm = time.perf_counter() - t
         t = time.perf_counter()
         getattr(prob, solver)
