@@ -29,8 +29,9 @@ pulley: the couple ``sigma p1 / 2``), closed periodically::
 
     r_N = r_0,  th_N = th_0 + 2 pi w (w the loop's winding),  n_N = n_0,  m_N = m_0,
 
-with the material shift gauge fixed by ``(r_0 - r*) . t* = 0``: s = 0 is where the belt crosses
-the normal through the midpoint r* of the string loop's closing span (direction t*). Each
+with the material shift gauge fixed by ``(r_0 + shift (r_1 - r_0) - r*) . t* = 0``: s = 0 is where
+the belt crosses the normal through the midpoint r* of the string loop's closing span (direction
+t*), ``shift`` intervals past node 0 (0 unless asked: the mesh's offset on the belt). Each
 pulley's torque, the moment of its contact forces about its centre in its sense of rotation,
 the friction on the inner face (radius ``R - 1/2``)::
 
@@ -57,7 +58,11 @@ T0 = 1e-3), the driver's torque to first (3e-4, 1e-4, 2e-5 of it), the load's sl
 (-0.016, +0.004, +0.014 rad). The speeds do not converge to solve_drive's: a touch-down is a spike
 of p2 on one or two intervals, and the regularised law gives it friction (up to half its limit),
 which solve_drive's purely normal touch-down (B2) has not; its impulse shifts the adhesion arc's
-n1, hence u, by a few 1e-6 at any mesh (the speed ratio's 1 to 2% of the creep).
+n1, hence u, by a few 1e-6 at any mesh (the speed ratio's 1 to 2% of the creep). The impulse
+depends on where the touch-down falls in its interval: moving the mesh along the belt by a
+fraction of an interval (``shift``) moves the speed ratio's offset over -7.4e-6 .. +8.4e-6 at
+h = 2 and -3.9e-6 .. +2.9e-6 at h = 1, a first-order error whose sign the mesh's phase sets
+(docs/drives.md, "The contact-agnostic check", with the discretisations tried against it).
 
 Requires nothing beyond CasADi; slow (tens of seconds), for tests and studies.
 """
@@ -158,15 +163,15 @@ class WholeDrive:
 def _nlp(n: int, pulleys: int, driver: int):
     """The loop's NLP on n intervals; parameters the scene, eps and delta; scaled unknowns.
 
-    Parameters ``T0, xi, L0, eps, delta, ks, ls, px, py, tx, ty, wind`` and per pulley
+    Parameters ``T0, xi, L0, eps, delta, ks, ls, px, py, tx, ty, wind, shift`` and per pulley
     ``R, mu, cx, cy, sigma, Q``. Unknowns ``x/ls, y/ls, th, m/(xi ks), n/T0`` at the nodes,
     ``(u_j - 1) / T0``, each pulley's torque accumulated from s = 0 at the nodes by ``T0 R_j`` (so
     that no row of the Jacobian is a dense sum over the loop), ``p2_j R_j / T0`` on the intervals.
     """
     J = pulleys
-    p = ca.SX.sym("p", 12 + 6 * J)
-    T0, xi, L0, eps, delta, ks, ls, px, py, tx, ty, wind = (p[i] for i in range(12))
-    pul = [tuple(p[12 + 6 * j + k] for k in range(6)) for j in range(J)]
+    p = ca.SX.sym("p", 13 + 6 * J)
+    T0, xi, L0, eps, delta, ks, ls, px, py, tx, ty, wind, shift = (p[i] for i in range(13))
+    pul = [tuple(p[13 + 6 * j + k] for k in range(6)) for j in range(J)]
     Rmin = ca.mmin(ca.vertcat(*[q[0] for q in pul]))
     h = L0 / n
     X, Y, TH, M = (ca.SX.sym(k, n + 1) for k in ("x", "y", "th", "m"))
@@ -201,7 +206,7 @@ def _nlp(n: int, pulleys: int, driver: int):
            (nx[1:] - nx[:-1] + h * fx) / (h * T0 / Rmin), (ny[1:] - ny[:-1] + h * fy) / (h * T0 / Rmin),
            (m[1:] - m[:-1] + h * (st * n2 + couple)) / (h * T0)]
     eqs += [X[-1] - X[0], Y[-1] - Y[0], TH[-1] - TH[0] - wind, M[-1] - M[0], NX[-1] - NX[0], NY[-1] - NY[0],
-            ((x[0] - px) * tx + (y[0] - py) * ty) / ls]
+            ((x[0] + shift * (x[1] - x[0]) - px) * tx + (y[0] + shift * (y[1] - y[0]) - py) * ty) / ls]
     # Each torque accumulated along the loop (local rows, not one dense sum): A_j(0) = 0, A_j(N) = Q_j.
     for j in range(J):
         sc = T0 * pul[j][0]
@@ -235,7 +240,7 @@ def _geometry(drive: BeltDrive):
     return loop, 0.5 * (a + b), np.asarray(loop.tangents[N - 1])
 
 
-def _start(drive: BeltDrive, sol, xi: float, L0: float, n: int, ks: float, ls: float) -> tuple:
+def _start(drive: BeltDrive, sol, xi: float, L0: float, n: int, ks: float, ls: float, shift: float = 0.0) -> tuple:
     """solve_drive's tensions, speeds and slip arcs on the string loop's geometry, on the uniform mesh.
 
     Returns the scaled unknowns and the loop's winding ``2 pi w``."""
@@ -268,13 +273,13 @@ def _start(drive: BeltDrive, sol, xi: float, L0: float, n: int, ks: float, ls: f
     ds = np.hypot(np.diff(P[:, 0]), np.diff(P[:, 1]))
     sig = np.concatenate([[0], np.cumsum(ds / (1 + P[:-1, 3]))])
     sig *= L0 / sig[-1]
-    s = np.linspace(0, L0, n + 1)
+    s = np.linspace(0, L0, n + 1) - shift * L0 / n  # the nodes' material coordinates from the gauge point
     sm = 0.5 * (s[1:] + s[:-1])
-    x, y, T, k = (np.interp(s, sig, P[:, col]) for col in (0, 1, 3, 4))
-    th = np.interp(s, sig, th)
+    x, y, T, k = (np.interp(s, sig, P[:, col], period=L0) for col in (0, 1, 3, 4))
+    th = np.interp(s % L0, sig, th) - wind * (s < 0)
     th[-1] = th[0] + wind
-    own = np.rint(np.interp(sm, sig, P[:, 5], left=-1, right=-1)).astype(int)
-    Tm = np.interp(sm, sig, P[:, 3])
+    own = np.rint(np.interp(sm % L0, sig, P[:, 5], left=-1, right=-1)).astype(int)
+    Tm = np.interp(sm, sig, P[:, 3], period=L0)
     P2 = np.zeros((n, N))
     for j in range(N):
         P2[own == j, j] = Tm[own == j] * (1 + Tm[own == j]) / T0  # p2 R / T0 = T (1 + T) / T0
@@ -299,7 +304,7 @@ def _loop_margin(s, x, y) -> float:
     return float(min(out))
 
 
-def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=None) -> WholeDrive:
+def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=None, shift: float = 0.0) -> WholeDrive:
     """A belt drive's steady state with bending, no contact structure and no adhesion or slip arc assumed.
 
     The closed extensible loop on a uniform mesh of its unstretched length, each pulley's contact
@@ -322,6 +327,12 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
         refuses: the homotopy then runs at the start's torques, and the torques are continued to the
         drive's at its last eps and delta (``LOAD_STEPS`` steps, halved on a failure). L0 is the
         start's, which with ``pretension`` is the drive's at every torque (the loop at zero torque).
+    shift : float, optional
+        Where the mesh sits on the belt, in ``[0, 1)`` intervals: node k is at unstretched arclength
+        ``s_k = (k - shift) h`` from the gauge point, so the gauge row reads
+        ``(r_0 + shift (r_1 - r_0) - r*) . t* = 0``. Every contact end then falls elsewhere in its
+        interval; the answers' dependence on it is the mesh's sub-grid error (docs/drives.md, "The
+        contact-agnostic check": the speed ratio's is first order, with a coefficient of either sign).
 
     Returns
     -------
@@ -330,8 +341,8 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
     Raises
     ------
     ValueError
-        Naming the argument: not a BeltDrive, a belt speed, ``xi`` or ``n`` out of range, a ``start``
-        of another drive or xi.
+        Naming the argument: not a BeltDrive, a belt speed, ``xi``, ``n`` or ``shift`` out of range, a
+        ``start`` of another drive or xi.
     ConvergenceError
         If IPOPT fails at a step of the homotopy.
     NoEquilibriumError
@@ -345,6 +356,8 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
         raise ValueError(f"xi must be a finite number > 0, got {xi!r}")
     if isinstance(n, bool) or not isinstance(n, int) or n < 100:
         raise ValueError(f"n must be an integer >= 100 (intervals of the loop), got {n!r}")
+    if isinstance(shift, bool) or not (isinstance(shift, (int, float)) and 0 <= shift < 1):
+        raise ValueError(f"shift must be a number in [0, 1) (intervals), got {shift!r}")
     if start is not None and not (isinstance(getattr(start, "drive", None), BeltDrive)
                                   and _unloaded(start.drive) == _unloaded(drive) and getattr(start, "xi", None) == xi):
         raise ValueError("start must be solve_drive's answer for this drive (its torques may differ) and xi, got one "
@@ -354,7 +367,7 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
     T0 = float(sol.tensions.mean())
     ks = max(1.0 / min(q.R for q in drive.pulleys), math.sqrt(2 * T0 / xi))
     ls = max(math.hypot(*q.center) + q.R for q in drive.pulleys)
-    w, wind, (mid, t) = _start(drive, sol, xi, L0, n, ks, ls)
+    w, wind, (mid, t) = _start(drive, sol, xi, L0, n, ks, ls, shift)
     solver, out, n_eq, n_gap = _nlp(n, N, d)
     lbx = np.full(w.size, -np.inf)
     lbx[w.size - n_gap:] = 0.0
@@ -363,7 +376,7 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
     Q_start = sol.drive.factor * np.array([q.torque for q in sol.drive.pulleys])
 
     def params(eps, delta, loads):
-        p = [T0, xi, L0, eps, delta * T0, ks, ls, mid[0], mid[1], t[0], t[1], wind]
+        p = [T0, xi, L0, eps, delta * T0, ks, ls, mid[0], mid[1], t[0], t[1], wind, shift]
         for j, q in enumerate(drive.pulleys):
             p += [q.R, q.mu, q.center[0], q.center[1], q.sigma, loads[j]]
         return p
@@ -395,7 +408,7 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
     x, y, th, m, nx, ny = (v.ravel() for v in vals[:6])
     p2, p1, slide, gap = vals[6:10]
     u, torques, comp = vals[10].ravel(), vals[11].ravel(), float(vals[12][0, 0])
-    s = np.linspace(0, L0, n + 1)
+    s = np.linspace(0, L0, n + 1) - shift * L0 / n
     h = L0 / n
     loop = drive.loop
     tensions = []

@@ -91,7 +91,8 @@ def test_driver_torque_agrees_with_solve_drive(solved):
 
 @pytest.mark.xfail(strict=True, reason="the speed ratio's difference from solve_drive does not shrink with the "
                                        "mesh (-1.9e-6, -3.9e-6, -2.2e-6 at h = 2, 1, 0.5; creep 1.87e-4): the "
-                                       "discrete touch-down's friction, next test")
+                                       "discrete touch-down's friction, set by where the touch-down falls in its "
+                                       "interval (the next two tests)")
 def test_speed_ratio_agrees_with_solve_drive(solved):
     sol, coarse, fine = solved
     _agrees(coarse.speed_ratio[1], fine.speed_ratio[1], sol.speed_ratio[1])
@@ -114,6 +115,28 @@ def test_the_speed_ratios_difference_is_the_discrete_touch_downs_friction(solved
         assert abs(offset - expected) < 0.1 * abs(offset), (j, offset, expected)
 
 
+def test_the_speed_ratios_offset_is_set_by_where_the_touch_down_falls_in_its_interval(solved):
+    """Why the speed ratio's offset is not ordered by the mesh: it is a sub-grid error. The coarse mesh
+    moved along the belt by 3/8 and 5/8 of an interval (``shift``; every contact end falls elsewhere in
+    its interval, the rest of the problem is the same) gives offsets of opposite signs, -7.4e-6 and
+    +8.4e-6 observed, 3.9 and 4.5 times the unshifted mesh's -1.9e-6, while the span tensions stay as far
+    from solve_drive's as unshifted (2.20e-5 and 2.18e-5 against 2.32e-5 EA) and the creep within 5% of
+    solve_drive's (docs/drives.md, "Where the touch-down falls in its interval", has the sawtooth over
+    eighths of an interval at four meshes)."""
+    sol, coarse, _ = solved
+    h = coarse.length / COARSE
+    offsets, unshifted = [], coarse.speed_ratio[1] - sol.speed_ratio[1]
+    for shift in (0.375, 0.625):
+        wd = whole_drive(two_pulley(), n=COARSE, start=sol, shift=shift)
+        assert wd.s[0] == pytest.approx(-shift * h, abs=1e-12)
+        assert wd.kinds == ("arc", "arc") and wd.complementarity < 1e-7
+        assert np.max(np.abs(wd.tensions - sol.tensions)) <= np.max(np.abs(coarse.tensions - sol.tensions))
+        assert abs((1 - wd.speed_ratio[1]) / sol.creep[1] - 1) < 0.05
+        offsets.append(wd.speed_ratio[1] - sol.speed_ratio[1])
+    assert offsets[0] * offsets[1] < 0
+    assert min(abs(d) for d in offsets) > 2 * abs(unshifted)
+
+
 def test_speed_ratio_is_solve_drives_to_a_few_percent_of_the_creep(solved):
     """What holds of the speed ratio (the test above is its open question): the creep
     ``1 - u_load / u_driver`` is solve_drive's to 5% on both meshes (observed 1% and 2%)."""
@@ -129,5 +152,7 @@ def test_bad_arguments_are_refused_by_name(solved):
         whole_drive(two_pulley(), xi=-1.0)
     with pytest.raises(ValueError, match="drive must"):
         whole_drive("drive")
+    with pytest.raises(ValueError, match="shift must"):
+        whole_drive(two_pulley(), shift=1.0)
     with pytest.raises(ValueError, match="start must"):
         whole_drive(two_pulley(), xi=1 / 48, start=solved[0])
