@@ -27,15 +27,13 @@ with CasADi's own evaluation and a :class:`CompileWarning` says why, once per pr
 """
 from __future__ import annotations
 
-import hashlib
 import os
-import shutil
-import subprocess
-import tempfile
 import warnings
-from pathlib import Path
 
 import casadi as ca
+
+# (hashlib, shutil, subprocess, tempfile and pathlib are imported where compiled evaluation is on:
+# a solve without it imports none of them, 5 ms of a first solve.)
 
 __all__ = ["ENV", "CACHE_ENV", "FLAGS", "CompileWarning", "enabled", "cache_dir", "compiled"]
 
@@ -60,9 +58,11 @@ def enabled() -> bool:
     return os.environ.get(ENV) == "1"
 
 
-def cache_dir() -> Path:
-    """Where the compiled libraries are kept: ``$CAPSTAN_OCP_CACHE``, else ``~/.cache/capstan_ocp``,
-    in a subdirectory for this CasADi version."""
+def cache_dir():
+    """Where the compiled libraries are kept (a :class:`pathlib.Path`): ``$CAPSTAN_OCP_CACHE``, else
+    ``~/.cache/capstan_ocp``, in a subdirectory for this CasADi version."""
+    from pathlib import Path
+
     root = os.environ.get(CACHE_ENV) or os.path.join(os.path.expanduser("~"), ".cache", "capstan_ocp")
     return Path(root) / f"casadi-{ca.__version__}"
 
@@ -82,6 +82,11 @@ def compiled(fun: ca.Function) -> ca.Function:
     """
     if not enabled():
         return fun
+    import hashlib
+    import shutil
+    import subprocess
+    import tempfile
+
     compiler = os.environ.get("CC") or "gcc"
     if shutil.which(compiler) is None:
         _warn_once(compiler, f"no C compiler {compiler!r} on the PATH")
