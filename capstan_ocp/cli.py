@@ -280,14 +280,15 @@ def main(argv=None) -> int:
     ignore, or a file that cannot be written.
     """
     argv = joined_negative_angles(list(sys.argv[1:] if argv is None else argv))
+    parser = build_parser()
     try:
-        args = build_parser().parse_args(argv)
+        args = parser.parse_args(argv)
     except SystemExit as exc:  # a bad argument (its line is printed) or --help: the status, not an exception
         return int(exc.code or 0)
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", StrainWarning)
-            status = _run(args, given_options(argv))
+            status = _run(args, given_options(argv, parser))
         for w in caught:  # one line each, after the answer, in the command line's words
             text = str(w.message).replace("solve with extensible=True", "solve with --extensible")
             print(f"capstan-ocp: warning: {text}", file=sys.stderr)

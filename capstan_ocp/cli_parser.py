@@ -227,15 +227,23 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def given_options(argv: list[str]) -> set[str]:
-    """The options written on the command line (not those left at their defaults), by their dest."""
-    p = build_parser()
+def given_options(argv: list[str], parser: argparse.ArgumentParser | None = None) -> set[str]:
+    """The options written on the command line (not those left at their defaults), by their dest.
+
+    ``argv`` is parsed once more by ``parser`` (:func:`build_parser`'s, built anew if not given)
+    with every option's default suppressed, then the defaults are put back: building the parser
+    costs more than parsing (about 10 ms of the CLI's start)."""
+    p = build_parser() if parser is None else parser
     commands = p._subparsers._group_actions[0].choices
-    for q in (p, *commands.values()):
-        for action in q._actions:
-            if action.option_strings:
-                action.default = argparse.SUPPRESS
-    ns = vars(p.parse_args(argv))
+    options = [a for q in (p, *commands.values()) for a in q._actions if a.option_strings]
+    defaults = [a.default for a in options]
+    for action in options:
+        action.default = argparse.SUPPRESS
+    try:
+        ns = vars(p.parse_args(argv))
+    finally:
+        for action, default in zip(options, defaults):
+            action.default = default
     return set(ns) & {a.dest for a in commands[ns["cmd"]]._actions if a.option_strings}
 
 
