@@ -4,26 +4,34 @@ A regime's residual with its Jacobian (:class:`capstan_ocp.newton.Newton`) and i
 (:meth:`capstan_ocp.assembler.Problem.evaluate`) are SX functions, which CasADi runs in its
 virtual machine at a few nanoseconds an instruction. Generated as C and compiled, they run about
 eight times faster: on the default mesh's arc regime (656 unknowns) the residual and Jacobian take
-8.3 us against 66-86 us, and a warm sweep point 1.23 ms against 1.54 ms, with the same answers
-(bench/codegen_step.py, bench/newton_step.md). The sparse QR of each Newton step is not
+8.3 us against 66-86 us, a warm sweep point 1.20 ms against 1.52 ms, and a design map of 10^5
+scenes on 2 processes 70 s against 85 s, with the same answers (bench/codegen_step.py,
+bench/compiled_speed.py, bench/newton_step.md). It pays on long runs only: a process that loads
+the libraries and hashes its functions spends about 0.1 to 0.2 s more before its first solve. The sparse QR of each Newton step is not
 interpreted code, and compiling it changes nothing (132-151 us against 139 us).
 
-It is off by default. ``CAPSTAN_OCP_COMPILE=1`` in the environment turns it on (read when a
-regime's functions are built, so set it before the first solve; worker processes inherit it).
-Each function is then
+It is off by default. ``CAPSTAN_OCP_COMPILE=1`` in the environment turns it on, and any other
+value (or none) leaves it off. It is read when a regime's functions are built, so set it before
+the first solve; worker processes inherit it. Each function is then
 
 1. serialised, and its SHA-256 (with CasADi's version and the compiler flags) names a shared
-   library in the cache, ``$CAPSTAN_OCP_CACHE`` or ``~/.cache/capstan_ocp``;
+   library in the cache, ``$CAPSTAN_OCP_CACHE`` or ``~/.cache/capstan_ocp``, in a subdirectory
+   for the CasADi version;
 2. if that library is not there, generated as C (``casadi.CodeGenerator``) and compiled by
-   ``$CC`` or ``gcc`` with :data:`FLAGS` into a temporary file, renamed into place (two processes
-   compiling the same function both write whole files);
+   ``$CC`` (default ``gcc``) with :data:`FLAGS` into a temporary file, renamed into place (two
+   processes compiling the same function both write whole files); a :class:`CompileNotice` says
+   so first, since it takes seconds to minutes;
 3. loaded with ``casadi.external``, which takes the function's place.
 
-**The one-time cost** is the compiler's: 4 to 8 s for a default-mesh residual and Jacobian and 6
-to 26 s for an output function at ``-O1`` on this 2-core machine, about a minute for the four
-functions of a sweep of Fig. 15 (the arc and the point regimes). Later processes load the
-libraries in milliseconds. Where no compiler runs, or a compilation fails, the solve goes on
-with CasADi's own evaluation and a :class:`CompileWarning` says why, once per process.
+**The one-time cost** is the compiler's, paid for each regime, mesh and route layout (each its own
+functions; another d, mu or load reuses them): 4 to 8 s for a default-mesh residual and Jacobian
+and 6 to 26 s for a one-pulley output function at ``-O1`` on this 2-core machine, about two
+minutes for the functions of a sweep of Fig. 15 (the arc and the point regimes on both rungs'
+meshes, and the transition problem's), and over four minutes for the output function of a
+two-pulley route's arc regime alone (1.3 MB of C). A function's library is 0.1 to 1 MB. Later
+processes load the libraries in milliseconds, with or without a compiler. Where a library is
+missing and no compiler runs, or a compilation fails, the solve goes on with CasADi's own
+evaluation and a :class:`CompileWarning` says why, once per process.
 """
 from __future__ import annotations
 
@@ -35,7 +43,7 @@ import casadi as ca
 # (hashlib, shutil, subprocess, tempfile and pathlib are imported where compiled evaluation is on:
 # a solve without it imports none of them, 5 ms of a first solve.)
 
-__all__ = ["ENV", "CACHE_ENV", "FLAGS", "CompileWarning", "enabled", "cache_dir", "compiled"]
+__all__ = ["ENV", "CACHE_ENV", "FLAGS", "CompileWarning", "CompileNotice", "enabled", "cache_dir", "compiled"]
 
 #: The environment variable that turns compiled evaluation on (``"1"``).
 ENV = "CAPSTAN_OCP_COMPILE"
@@ -48,6 +56,10 @@ FLAGS = ("-shared", "-fPIC", "-O1")
 
 class CompileWarning(UserWarning):
     """Compiled evaluation was asked for and is not available: CasADi's own evaluation is used."""
+
+
+class CompileNotice(UserWarning):
+    """A function is being compiled for the cache (once; seconds to minutes)."""
 
 
 _warned: set = set()
@@ -87,14 +99,16 @@ def compiled(fun: ca.Function) -> ca.Function:
     import subprocess
     import tempfile
 
-    compiler = os.environ.get("CC") or "gcc"
-    if shutil.which(compiler) is None:
-        _warn_once(compiler, f"no C compiler {compiler!r} on the PATH")
-        return fun
-    key = hashlib.sha256("\n".join((ca.__version__, compiler, *FLAGS, fun.serialize())).encode()).hexdigest()[:24]
+    key = hashlib.sha256("\n".join((ca.__version__, *FLAGS, fun.serialize())).encode()).hexdigest()[:24]
     folder = cache_dir()
     lib = folder / f"{fun.name()}_{key}.so"
     if not lib.exists():
+        compiler = os.environ.get("CC") or "gcc"
+        if shutil.which(compiler) is None:
+            _warn_once(compiler, f"no C compiler {compiler!r} found (CC, or gcc on the PATH)")
+            return fun
+        warnings.warn(f"{ENV}=1: compiling {fun.name()} ({fun.n_instructions()} instructions) into {folder}, once "
+                      f"(seconds to minutes)", CompileNotice, stacklevel=3)
         try:
             folder.mkdir(parents=True, exist_ok=True)
             with tempfile.TemporaryDirectory(dir=folder) as tmp:

@@ -177,8 +177,9 @@ class BendingDriveSolution:
         The smallest value of each sign condition (all >= 0 on a returned solution).
     profile : dict
         Each span's nodes: ``x<j>, y<j>, th<j>, k<j>`` (arrays), and each slip arc's ``slip_n1<i>``.
-    string : DriveSolution
-        Creep theory on the same drive (:func:`capstan_ocp.string_drive`), for comparison.
+    string : DriveSolution or None
+        Creep theory on the same drive (:func:`capstan_ocp.string_drive`), for comparison; None
+        where creep theory refuses the drive (its gross slip comes before the bending drive's).
     max_factor : float or None
         ``lambda*`` (B13): the factor on the pulleys' torques (:attr:`BeltDrive.factor`) at which
         the first adhesion arc vanishes (gross slip), whatever factor the drive runs at; None when

@@ -109,7 +109,7 @@ class Solution(Tested, Saved):
         changes) and ``steps`` (continuation steps) of the selection.
     regime : str
         The contacts in one word: the kind on the pulley (``"point"``, ``"arc"`` or ``"none"``)
-        on a one-pulley route, as :attr:`capstan_ocp.Solution.regime`; on several pulleys the
+        on a one-pulley route, the cylinder's regime name; on several pulleys the
         kinds joined by ``+`` in route order (``"point+arc"``, ``"arc+none+arc"``).
     kinds : tuple of str
         The contact kind on each pulley (``regime.split("+")``).
@@ -118,14 +118,13 @@ class Solution(Tested, Saved):
         joints and the transition pulley, if any).
     s_a, s_b, s_c, wrap, lambdas
         On a one-pulley route, ``contacts[0]``'s under the cylinder's names and conventions
-        (:class:`capstan_ocp.Solution`): None where a contact has no such arclength, and the
+        (docs/model.md): None where a contact has no such arclength, and the
         lambdas by the joint's letter (``"c"``, not ``"c0"``). An AttributeError on several pulleys.
     profile : Profile
         The fields along the whole rod (:class:`capstan_ocp.solution.Profile`): s, x, y, theta,
         kappa, the tension ``n1 = n.d1``, the shear n2, m, p2, strain, sigma; built on first access.
     error : dict or None
-        Estimate of the discretisation error (:func:`capstan_ocp.solution.error_between`;
-        the same keys and meaning as :attr:`capstan_ocp.Solution.error` on one pulley): the
+        Estimate of the discretisation error (:func:`capstan_ocp.solution.error_between`): the
         difference to the solve on the nested coarser mesh, relative for ``"ratio"`` (fl/f0) and
         each arclength, absolute (radians) for each wrap; on one pulley ``"s_a"`` or ``"s_b"``,
         ``"s_c"``, ``"wrap"``, on several ``"s_a<i>"`` or ``"s_b<i>"``, ``"s_c<i>"``, ``"wrap<i>"``
@@ -358,7 +357,7 @@ class Solution(Tested, Saved):
         return [k for k, v in self.margins.items() if v < -ADMISSIBILITY_TOL]
 
     def violations(self) -> list:
-        """:attr:`failing`, under the cylinder's name (:meth:`capstan_ocp.Solution.violations`)."""
+        """:attr:`failing`, under the name the cylinder's results of 0.11 used."""
         return self.failing
 
     def sensitivities(self) -> dict:
@@ -380,8 +379,7 @@ class Solution(Tested, Saved):
             ``"pull0"`` and ``"pullL"``, the angles of the pull directions (radians,
             counter-clockwise: ``de/da = (-e_y, e_x)``); and per pulley i ``"d<i>"``
             (``R = (1 + d)/2``), ``"mu<i>"``, ``"cx<i>"``, ``"cy<i>"``. On a one-pulley route the
-            cylinder's names as well (:meth:`capstan_ocp.Solution.sensitivities`, the same
-            numbers): the results ``"s_a"`` or ``"s_b"``, ``"s_c"``, ``"wrap"``, and the parameters
+            cylinder's names as well (the same numbers): the results ``"s_a"`` or ``"s_b"``, ``"s_c"``, ``"wrap"``, and the parameters
             ``"d"``, ``"mu"`` and ``"phi"`` (the load lines turned symmetrically, ``d/dphi =
             side (d/dpull0 - d/dpullL) / 2``; on :meth:`capstan_ocp.routes.Route.single`,
             ``b0 = bL = (pi - phi) / 2``).

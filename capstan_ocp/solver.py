@@ -170,7 +170,7 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     error : bool, optional
         Estimate the error (default): ``sol.error``, the difference to the solution
         on the nested coarser mesh (:func:`capstan_ocp.route_regime_solve.error_estimate`): the
-        IPOPT rung of a cold solve, or a second solve after a warm one. ``False`` skips it.
+        coarse rung of a cold solve, or a second solve after a warm one. ``False`` skips it.
     tol : float, optional
         Accuracy wanted in fl/f0 and the contact arclengths (relative), in
         (0, 1): the mesh is refined from 4 + 8 intervals, every interval split
@@ -183,7 +183,8 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     sign_conditions : {"margins", "nlp"}, optional
         ``"margins"`` (default): each regime is a square system and its sign
         conditions are checked on the solution. ``"nlp"``: they are inequality
-        constraints of the regime's NLP, solved by IPOPT (slower; README).
+        constraints of the regime's NLP, solved by IPOPT (slower; docs/accuracy.md,
+        "Sign conditions inside IPOPT").
     stability : bool, optional
         Test the answer's stability where an instability is possible (default; docs/stability.md,
         "The rule"): an unstable answer is replaced by a stable alternative, with a

@@ -18,8 +18,12 @@ SOLVE = """
 import json, warnings
 warnings.simplefilter("ignore")
 import capstan_ocp as co
+from capstan_ocp.assembler import route_problem
+from capstan_ocp.regimes import route_regime
 s = co.solve(0.02, 5, 0.35, mesh=co.Mesh(4, 8, 3))
-print(json.dumps(dict(ratio=s.ratio, fl=s.fl, wrap=s.wrap, error=s.error["ratio"], w=list(s.w))))
+prob = route_problem(route_regime(("arc",), (True,)), co.Mesh(4, 8, 3))
+kind = [prob.newton_loop._gj.fun.class_name(), prob._evaluators["outputs"].fun.class_name()]
+print(json.dumps(dict(ratio=s.ratio, fl=s.fl, wrap=s.wrap, error=s.error["ratio"], w=list(s.w), kind=kind)))
 """
 
 
@@ -40,14 +44,19 @@ def test_off_by_default(monkeypatch):
 
 @pytest.mark.skipif(shutil.which("gcc") is None, reason="no gcc")
 def test_compiled_evaluation_gives_the_same_answer_and_a_second_process_reuses_it(tmp_path):
+    """Compiled, the answer is CasADi's own to round-off; a second process loads the same libraries
+    (none compiled again), and so does a third with no compiler at all."""
     vm = _solve({})
     first = _solve({cm.ENV: "1", cm.CACHE_ENV: str(tmp_path)})
+    assert vm["kind"] == ["SXFunction", "SXFunction"] and first["kind"] == ["External", "External"], (vm, first)
     libs = sorted(tmp_path.rglob("*.so"))
     # The Newton loop's residual and Jacobian and the output function, on the two rungs' meshes.
     assert {p.name.split("_")[0] for p in libs} == {"newton", "out"} and len(libs) == 4, libs
     stamps = [p.stat().st_mtime_ns for p in libs]
     second = _solve({cm.ENV: "1", cm.CACHE_ENV: str(tmp_path)})
     assert sorted(tmp_path.rglob("*.so")) == libs and [p.stat().st_mtime_ns for p in libs] == stamps
+    # A filled cache needs no compiler.
+    assert _solve({cm.ENV: "1", cm.CACHE_ENV: str(tmp_path), "CC": "/nonexistent/cc"}) == second
     for run in (first, second):
         # The C compiler may contract or reorder operations: round-off, far below the error estimate.
         for k in ("ratio", "fl", "wrap"):
