@@ -50,7 +50,7 @@ def _angle(text: str) -> float:
     if not 0 < value < 2 * math.pi:
         degrees = text.strip().lower().endswith(("deg", "°"))
         hint = f" (radians; for degrees write {text.strip()}deg)" if not degrees and 2 * math.pi <= value <= 360 else ""
-        raise argparse.ArgumentTypeError(f"--phi must lie strictly between 0 and 360deg (2pi), got {text}{hint}")
+        raise argparse.ArgumentTypeError(f"must lie strictly between 0 and 360deg (2pi), got {text}{hint}")
     return value
 
 
