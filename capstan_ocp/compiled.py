@@ -7,8 +7,9 @@ eight times faster: on the default mesh's arc regime (656 unknowns) the residual
 8.3 us against 66-86 us, a warm sweep point 1.20 ms against 1.52 ms, and a design map of 10^5
 scenes on 2 processes 70 s against 85 s, with the same answers (bench/codegen_step.py,
 bench/compiled_speed.py, bench/newton_step.md). It pays on long runs only: a process that loads
-the libraries and hashes its functions spends about 0.1 to 0.2 s more before its first solve. The sparse QR of each Newton step is not
-interpreted code, and compiling it changes nothing (132-151 us against 139 us).
+the libraries and hashes its functions spends about 0.1 to 0.2 s more before its first solve.
+The sparse QR of each Newton step is not interpreted code, and compiling it changes nothing
+(132-151 us against 139 us).
 
 It is off by default. ``CAPSTAN_OCP_COMPILE=1`` in the environment turns it on, and any other
 value (or none) leaves it off. It is read when a regime's functions are built, so set it before

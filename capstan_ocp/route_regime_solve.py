@@ -173,7 +173,7 @@ def _cold_solved(prob: Problem, params, w0, newton_first: bool = True):
     ``G(w, p) = 0`` with no objective, no bounds on ``w`` and a zero Hessian, so its steps are
     Newton's, taken through a filter line search and a KKT factorisation by MUMPS. Pure Newton from
     the same guess costs a fifth of that (3.5 against 8.2 ms CPU a cold solve at d = 5, mu = 0.35).
-    It ends at the same root whenever it converges: on the 46 cold solves of the four scenes of
+    It ends at the same root whenever it converges: on the 48 loads of the four scenes of
     ``bench/bench_against_06.py`` (phi = 90, 180, 200, 250 deg, 12 loads each) every ratio and
     refusal is the same, to 2.3e-15. Where Newton does not converge (its residual above
     ``RESIDUAL_TOL`` after ``max_iter`` steps, or a non-finite iterate: 28 of 150 rungs there, all
