@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -419,7 +420,16 @@ def string_kinds(route: Route, string: StringRoute) -> tuple:
     """The pulleys the taut string touches: drop each intermediate pulley that the string route
     without it clears, lying on its declared side of the rod (a pulley on the wrong side must be
     wrapped). The first and last pulleys start touched: the load lines leave from them (the
-    closure measures the ends from their centres); the active set may still lift the rod off them."""
+    closure measures the ends from their centres); the active set may still lift the rod off them.
+
+    It depends on the route's geometry alone (not on the load, nor on ``string``, the route's own
+    string route), and is kept per route: a cold solve over three pulleys asked for it four times,
+    each building the string paths of the routes without a pulley (about 0.3 ms each)."""
+    return _string_kinds(route)
+
+
+@lru_cache(maxsize=512)
+def _string_kinds(route: Route) -> tuple:
     kinds = ["arc"] * len(route.pulleys)
     for i, q in enumerate(route.pulleys[1:-1], start=1):
         rest = [j for j in range(len(kinds)) if kinds[j] != "none" and j != i]
