@@ -38,15 +38,14 @@ for _ in range(5):
 print(json.dumps(dict(ms=1e3 * statistics.median(per), ratios=[s.ratio for s in res.solutions])))
 """
 
-MAP = """
-import json, sys, time, warnings
+MAP = f"""
+import json, sys, warnings
 warnings.simplefilter("ignore")
-import numpy as np, capstan_ocp as co
+sys.path.insert(0, {os.path.join(ROOT, "bench")!r})
+from bench_speed import design_map  # the map bench_speed.py times
 n = int(sys.argv[1]); n_d = 400 if n >= 100_000 else max(2, n // 250)
-f0s, ds = np.geomspace(1e-4, 0.3, n // n_d), np.geomspace(1.0, 20.0, n_d)
-t = time.perf_counter()
-lines = co.sweep_many(f0s, [dict(d=d, mu=0.35) for d in ds], error=False, max_workers=2, keep="table")
-print(json.dumps(dict(wall=time.perf_counter() - t, ok=sum(int(line.ok.sum()) for line in lines))))
+m = design_map(n // n_d, n_d)
+print(json.dumps(dict(wall=m["wall"], ok=m["ok"])))
 """
 
 

@@ -56,19 +56,21 @@ def gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
     """
     x = np.cos(np.pi * (np.arange(n) + 0.75) / (n + 0.5))
     for _ in range(20):  # (4 steps from this start at n = 80: 1.9e-5, 3.5e-7, 1.4e-10, 6e-17)
-        p0, p1 = np.ones_like(x), x.copy()
-        for k in range(2, n + 1):
-            p0, p1 = p1, ((2 * k - 1) * x * p1 - (k - 1) * p0) / k
-        dp = n * (x * p1 - p0) / (x * x - 1) if n > 1 else np.ones_like(x)
-        step = p1 / dp
+        p, dp = _legendre(x, n)
+        step = p / dp
         x = x - step
         if np.max(np.abs(step)) <= 1e-15:
             break
-    p0, p1 = np.ones_like(x), x.copy()  # P_n' at the converged nodes
+    _, dp = _legendre(x, n)  # P_n' at the converged nodes
+    return x[::-1].copy(), (2.0 / ((1.0 - x * x) * dp * dp))[::-1].copy()
+
+
+def _legendre(x: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``P_n(x)`` and ``P_n'(x)`` by Bonnet's recurrence (x off +-1)."""
+    p0, p1 = np.ones_like(x), x.copy()
     for k in range(2, n + 1):
         p0, p1 = p1, ((2 * k - 1) * x * p1 - (k - 1) * p0) / k
-    dp = n * (x * p1 - p0) / (x * x - 1) if n > 1 else np.ones_like(x)
-    return x[::-1].copy(), (2.0 / ((1.0 - x * x) * dp * dp))[::-1].copy()
+    return p1, (n * (x * p1 - p0) / (x * x - 1) if n > 1 else np.ones_like(x))
 
 #: Largest mu at which :func:`small_load_edge` is used for a refusal before any solve: up to it
 #: the transition force f0* was measured above half its long-arm static value ``xi / (2 R^2)``
