@@ -139,7 +139,7 @@ class Builder:
         self.param_names = param_names(regime)
         self.P = {k: ca.SX.sym(k) for k in self.param_names}
         self.h = [ca.SX.sym(f"h_{p.name}", mesh.intervals(p)) for p in regime.phases]
-        self.U = Unknowns()
+        self.U = Unknowns(mesh.degree)
         self.eqs: list[ca.SX] = []
         self.signs: dict[str, list[ca.SX]] = {}
         self.out: dict[str, ca.SX] = {}

@@ -11,9 +11,12 @@ warm start from one mesh to another.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import casadi as ca
 import numpy as np
+
+from .collocation import tableau
 
 __all__ = ["Block", "Unknowns", "interp_columns"]
 
@@ -53,7 +56,11 @@ class Block:
 class Unknowns:
     """Registry of the scaled decision variables, in registration order."""
 
-    def __init__(self):
+    def __init__(self, degree: int | None = None):
+        #: The collocation degree K of the phases' node columns (0 and K Radau points per interval,
+        #: :func:`capstan_ocp.collocation.nodes`): the polynomial :meth:`resample` reads them as.
+        #: None: piecewise-linear.
+        self.degree = degree
         self.blocks: list[Block] = []
         self.syms: list[ca.SX] = []
         self.scales: list[ca.SX] = []  # one (rows, cols) SX per block
@@ -97,24 +104,72 @@ class Unknowns:
             parts.append(np.vstack(rows).ravel(order="F"))
         return np.concatenate(parts) / scale
 
-    def resample(self, source: "Unknowns", w: np.ndarray, sigma_from: list, sigma_to: list) -> np.ndarray:
+    def resample(self, source: "Unknowns", w: np.ndarray, sigma_from: list, sigma_to: list,
+                 polynomial: bool = True) -> np.ndarray:
         """Carry a scaled solution ``w`` of the same regime on another mesh (laid out as ``source``)
-        to this layout's nodes, phase by phase."""
+        to this layout's nodes, phase by phase.
+
+        Each phase's columns are read as the source's collocation polynomial: on interval i, the
+        degree-K polynomial through its K + 1 nodes (``source.degree``), which is the discrete
+        solution itself. Evaluated at the new nodes, it is the same function, so the resampled
+        start differs from the new mesh's solution by the two meshes' discretisation errors only;
+        a piecewise-linear read adds an error of second order in the old node spacing (a residual
+        of 2e-3 at the start of a warm sweep step on the default mesh, against 1.7e-2 for the
+        load step itself). ``polynomial=False`` reads them piecewise-linear instead: cheaper (36 against
+        55 us a phase), for a start that a Newton step corrects anyway (a regrade on the same mesh).
+        ``w`` may be a stack ``(k, size)`` of such vectors, carried alike.
+        """
+        W = np.asarray(w)
+        stack = np.atleast_2d(W)  # (k, size): k vectors carried alike, one interpolation per phase
+        k = stack.shape[0]
         out = []
         for b, a in zip(self.blocks, source.blocks):
+            part = stack[:, a.start:a.start + a.size]
             if b.phase is None:
-                out.append(w[a.start:a.start + a.size])
-            else:
-                out.append(interp_columns(a.view(w), sigma_from[b.phase], sigma_to[b.phase]).ravel(order="F"))
-        return np.concatenate(out)
+                out.append(part)
+            else:  # (k, cols, rows) -> (k rows, cols) -> interpolated (k rows, m) -> (k, m rows)
+                cols = part.reshape(k, a.cols, a.rows).transpose(0, 2, 1).reshape(k * a.rows, a.cols)
+                new = interp_columns(cols, sigma_from[b.phase], sigma_to[b.phase],
+                                     source.degree if polynomial else None)
+                out.append(new.reshape(k, a.rows, -1).transpose(0, 2, 1).reshape(k, -1))
+        res = np.concatenate(out, axis=1)
+        return res[0] if W.ndim == 1 else res
 
 
-def interp_columns(A: np.ndarray, x_from: np.ndarray, x_to: np.ndarray) -> np.ndarray:
-    """Piecewise-linear interpolation of every row of ``A`` (columns at ``x_from``) to ``x_to``."""
+@lru_cache(maxsize=None)
+def _lagrange_monomials(degree: int) -> np.ndarray:
+    """``C[q, r]``: the coefficient of ``t^q`` in the Lagrange polynomial of node r of [0, tau_1..tau_K]."""
+    tau = tableau(degree).tau
+    return np.linalg.inv(np.vander(tau, degree + 1, increasing=True))
+
+
+def interp_columns(A: np.ndarray, x_from: np.ndarray, x_to: np.ndarray, degree: int | None = None) -> np.ndarray:
+    """Interpolation of every row of ``A`` (columns at ``x_from``) to ``x_to``.
+
+    With ``degree`` K, ``x_from`` being collocation nodes (``n K + 1`` of them, interval i owning the
+    columns ``i K .. i K + K``), each row is the interval's Lagrange polynomial through its K + 1
+    nodes::
+
+        A(x) = sum_r A[:, i K + r] prod_{s != r} (x - x_s) / (x_r - x_s),    x in [x_iK, x_iK+K].
+
+    Otherwise (or for other column counts) piecewise-linear between neighbouring columns.
+    """
     if x_from.size == x_to.size and np.array_equal(x_from, x_to):
         return A
     if x_from.size == 1:
         return np.repeat(A, x_to.size, axis=1)
+    if degree is not None and degree > 1 and (x_from.size - 1) % degree == 0:
+        # In interval i's own coordinate t = (x - x_iK) / (x_iK+K - x_iK) its nodes are the Radau
+        # points tau_r (collocation.nodes), so the basis is one fixed matrix of monomial
+        # coefficients: L_r(t) = sum_q t^q C[q, r].
+        K = degree
+        n = (x_from.size - 1) // K
+        ends = x_from[::K]
+        i = np.clip(np.searchsorted(ends, x_to, side="right") - 1, 0, n - 1)
+        t = (x_to - ends[i]) / (ends[i + 1] - ends[i])
+        L = np.vander(t, K + 1, increasing=True) @ _lagrange_monomials(K)
+        idx = (i * K)[:, None] + np.arange(K + 1)
+        return np.einsum("rmk,mk->rm", A[:, idx], L)
     i = np.clip(np.searchsorted(x_from, x_to, side="right") - 1, 0, x_from.size - 2)
     dx = x_from[i + 1] - x_from[i]
     t = np.where(dx > 0, (x_to - x_from[i]) / np.where(dx > 0, dx, 1.0), 0.0)

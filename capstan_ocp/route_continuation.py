@@ -7,6 +7,7 @@ a load in geometric steps; :func:`followed` follows one regime with its contacts
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -22,9 +23,36 @@ from .routes import Pulley, Route
 #: Halvings of a continuation step that fails, before the step is given up.
 STEP_HALVINGS = 4
 
+#: How many points of a path the predictor passes through (:func:`predicted`): 3, a parabola.
+PREDICTOR_POINTS = 3
+
+
+def predicted(points: list, at: float, onto: Solution) -> Solution:
+    """The next step's start: the polynomial through the last points of a path, at the next value.
+
+    ``points`` holds ``(v, w)`` pairs: the swept parameter's value and the unknowns of a solution of
+    ``onto``'s NLP, all on ``onto``'s nodes (carried there by
+    :func:`capstan_ocp.route_regime_solve.relaid`), the last being ``onto``'s own. Through them,
+
+        w(at) = sum_i w_i prod_{j != i} (at - v_j) / (v_i - v_j)
+
+    (Lagrange). Through two points it is the secant, with an error of second order in the step;
+    through three a parabola, of the third, where the last point alone is off by the first. Only
+    the unknowns are predicted: the values, path and margins stay ``onto``'s, and the step's Newton
+    solve replaces them all. ``onto`` itself with fewer than two points, or where the prediction is
+    not finite.
+    """
+    if len(points) < 2 or onto.w is None:
+        return onto
+    vs = [v for v, _ in points]
+    w = np.zeros_like(onto.w)
+    for i, (vi, wi) in enumerate(points):
+        w += math.prod((at - vj) / (vi - vj) for j, vj in enumerate(vs) if j != i) * wi
+    return dataclasses.replace(onto, w=w) if np.all(np.isfinite(w)) else onto
+
 
 def continuation_step(route, prev: Solution, f0, xi, ell, mesh, extensible, method,
-                      depth: int = 0) -> Solution:
+                      depth: int = 0, start: Solution | None = None) -> Solution:
     """One continuation step: warm from the last solution, its regime changed if its margins ask;
     a step that fails is taken in two geometric halves (at most :data:`STEP_HALVINGS` times).
 
@@ -38,6 +66,9 @@ def continuation_step(route, prev: Solution, f0, xi, ell, mesh, extensible, meth
         The solver of the step (``"newton"`` falls back to IPOPT where Newton's method fails).
     depth : int, optional
         The halvings taken so far.
+    start : Solution, optional
+        The first try's warm start in prev's place (:func:`predicted`); the halvings start from
+        prev.
 
     Returns
     -------
@@ -49,9 +80,10 @@ def continuation_step(route, prev: Solution, f0, xi, ell, mesh, extensible, meth
     ConvergenceError, NoEquilibriumError
         What the step raises after :data:`STEP_HALVINGS` halvings.
     """
+    warm = prev if start is None else start
     try:
         try:
-            return select(route, prev.kinds, f0, xi, ell, mesh, extensible, path_of(prev), prev, method)
+            return select(route, prev.kinds, f0, xi, ell, mesh, extensible, path_of(prev), warm, method)
         except ConvergenceError:
             if method != "newton":
                 raise

@@ -446,18 +446,28 @@ def regraded(sol: Solution) -> Solution:
                           sol.extensible, sol.cut)
 
 
-def relaid(sol: Solution) -> Solution:
+def relaid(sol: Solution, carry: np.ndarray | None = None):
     """sol's unknowns resampled onto its mesh graded afresh from its own geometry, not solved: a warm
     start only (its ``values``, margins and contacts are sol's, on the old widths); sol itself where
     the widths are its own. The start of :func:`regraded`, and of a sweep's next step along f0
     (:func:`capstan_ocp.route_sweeps.follow_route`: one Newton solve per point on a mesh graded for
-    the last point's geometry, as the cylinder's stepper graded from its guess)."""
+    the last point's geometry, as the cylinder's stepper graded from its guess).
+
+    With ``carry``, a stack ``(k, size)`` of other unknown vectors of sol's NLP on sol's nodes (the
+    predictor's earlier points), returns ``(relaid, carried)``: the stack carried with sol's own
+    unknowns, in one interpolation per phase."""
     answer = path_of(sol)
     if sol.cut:
         answer = answer.trimmed(*straight_parts(sol.cut, sol.f0, sol.fl, sol.extensible))
     widths, sigma = layout(sol.nlp_regime, sol.mesh, sol.route, answer, sol.xi)
     if all(np.array_equal(a, b) for a, b in zip(widths, sol.widths)):
-        return sol
+        return sol if carry is None else (sol, carry)
     unknowns = route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible).unknowns
-    return dataclasses.replace(sol, w=unknowns.resample(unknowns, sol.w, sol.sigma, sigma), widths=widths, sigma=sigma,
-                               coarse=None, alternatives=())
+    stack = sol.w if carry is None else np.vstack([sol.w[None, :], carry])
+    # Piecewise-linear: on the same mesh the nodes move a little, and the start's Newton solve takes
+    # as many steps from it as from the collocation polynomial (237 against 234 factorizations along
+    # the 100 loads of the d = 5, mu = 0.35 line), at less cost (1.35 against 1.41 ms a point).
+    moved = unknowns.resample(unknowns, stack, sol.sigma, sigma, polynomial=False)
+    out = dataclasses.replace(sol, w=moved if carry is None else moved[0], widths=widths, sigma=sigma, coarse=None,
+                              alternatives=())
+    return out if carry is None else (out, moved[1:])

@@ -30,6 +30,7 @@ from .display import progress_bar
 from .errors import CapstanError, StrainWarning, UnstableEquilibriumError, detail_of
 from .half_rod import HalfRodSolution, half_frame
 from .solution import Solution
+from .route_continuation import PREDICTOR_POINTS, predicted
 from .route_regime_solve import regraded, relaid
 from .route_solver import (DEFAULT_MESH, check_load, check_route, chosen_solvers, continuation_step, error_estimate,
                            route_method, route_strain_warning, route_transition, solve_route)
@@ -247,9 +248,10 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
         after it), without the error estimate.
     """
     sols, reasons, details = [], [], []
-    last = None
+    # path: (f0, w) of the last points reached by steps along f0, every w on last's nodes (the predictor's)
+    last, path = None, []
     for i, (r, f, x, e) in enumerate(scenes):
-        sol, why, detail = None, "", ""
+        sol, why, detail, on_path = None, "", "", False
         t0 = time.perf_counter()
         half = half_frame(r) is not None
         if last is not None:
@@ -258,8 +260,16 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
                     sol = solve_route(f, r, x, e, extensible=extensible, mesh=mesh, error=error, alternatives=False,
                                       guess=last, stability=stability)
                 else:
-                    if vary == "f0":  # one Newton solve, on the mesh graded for the last point's geometry
-                        sol = continuation_step(r, relaid(last), f, x, e, mesh, extensible, "newton")
+                    if vary == "f0":
+                        # One Newton solve, on the mesh graded for the last point's geometry, from the
+                        # parabola through the last points (route_continuation.predicted).
+                        onto, carried = relaid(last, np.array([w for _, w in path[:-1]]).reshape(-1, last.w.size))
+                        points = [(v, w) for (v, _), w in zip(path[:-1], carried)] + [(path[-1][0], onto.w)]
+                        sol = continuation_step(r, onto, f, x, e, mesh, extensible, "newton",
+                                                start=predicted(points, f, onto))
+                        if _same_nodes(sol, onto):  # the next step's points, on sol's nodes
+                            path = points[max(0, len(points) - PREDICTOR_POINTS + 1):] + [(f, sol.w)]
+                            on_path = True
                     else:  # the rod or a pulley changed: the mesh graded for this scene's, after the step
                         sol = regraded(continuation_step(r, last, f, x, e, mesh, extensible, "newton"))
                         sol = sol if sol.admissible else None  # (solved cold below)
@@ -289,6 +299,8 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
                     sol.stats["transitions"] = found
             if not isinstance(sol, HalfRodSolution):  # (a half rod's estimate is the driver's, above)
                 sol.error = error_estimate(sol) if error else None
+            if not on_path:  # (the path starts afresh: the points before may be another branch's, or NLP's)
+                path = [(f, sol.w)] if sol.w is not None else []
             last = sol
         sols.append(sol)
         reasons.append(why)
@@ -296,6 +308,12 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
         if bar is not None:
             bar.update()
     return sols, reasons, details
+
+
+def _same_nodes(sol: Solution, onto: Solution) -> bool:
+    """Whether sol is a solution of onto's NLP on onto's nodes (the predictor's points must be)."""
+    return (sol.w is not None and sol.nlp_regime == onto.nlp_regime and sol.mesh == onto.mesh and sol.cut == onto.cut
+            and sol.extensible == onto.extensible and all(np.array_equal(a, b) for a, b in zip(sol.sigma, onto.sigma)))
 
 
 def _transitions_between(route: Route, a: Solution, b: Solution) -> dict:

@@ -44,3 +44,42 @@ def test_observed_order_is_2K_minus_1(K):
         errs.append(abs(sol.ratio / ref.ratio - 1))
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert np.all(np.abs(orders - (2 * K - 1)) < 0.3), orders
+
+
+@pytest.mark.parametrize("K", [2, 3, 5])
+def test_resampling_reads_the_nodes_as_the_collocation_polynomial(K):
+    """interp_columns with the degree: on each interval the columns are the degree-K polynomial through
+    its K + 1 nodes, so a continuous piecewise polynomial of degree K on the old intervals (as the
+    collocation solution is) is carried to any new nodes exactly (to rounding), where the
+    piecewise-linear read errs at second order in the spacing."""
+    from capstan_ocp.layout import interp_columns
+    old, new = nodes(graded_widths(6, 0.02), K), nodes(graded_widths(9, 0.05, "end"), K)
+    ends = old[::K]
+    rng = np.random.default_rng(K)
+    coef, jumps = rng.normal(size=K + 1), rng.normal(size=5)
+
+    def f(x):  # a polynomial, plus a new (x - e_j)^K at each inner end e_j: degree K on each interval
+        return np.polyval(coef, x) + sum(c * np.maximum(x - e, 0.0) ** K for c, e in zip(jumps, ends[1:-1]))
+
+    A = np.vstack([f(old), 2 * f(old)])
+    out = interp_columns(A, old, new, K)
+    assert np.allclose(out[0], f(new), atol=1e-11) and np.allclose(out[1], 2 * f(new), atol=1e-11)
+    linear = interp_columns(A, old, new)
+    assert np.max(np.abs(linear[0] - f(new))) > 1e3 * np.max(np.abs(out[0] - f(new)))
+    assert interp_columns(A, old, old, K) is A  # the same nodes: nothing to do
+
+
+def test_a_stack_of_unknown_vectors_is_resampled_as_each_vector_alone():
+    """Unknowns.resample carries a (k, size) stack in one interpolation per phase: each row equals the
+    row resampled alone, with either read, and the scalar blocks are copied."""
+    from capstan_ocp.assembler import route_problem
+    s = co.solve(0.02, 5.0, 0.35)
+    u = route_problem(s.nlp_regime, s.mesh, False, s.extensible).unknowns
+    sigma = [nodes(graded_widths(s.mesh.intervals(ph), 0.03), s.mesh.degree) for ph in s.nlp_regime.phases]
+    stack = np.vstack([s.w, 1.5 * s.w + 0.1])
+    for poly in (True, False):
+        both = u.resample(u, stack, s.sigma, sigma, polynomial=poly)
+        for row, w in zip(both, stack):
+            assert np.array_equal(row, u.resample(u, w, s.sigma, sigma, polynomial=poly))
+    scalar = [b for b in u.blocks if b.phase is None]
+    assert all(np.array_equal(both[:, b.start:b.start + b.size], stack[:, b.start:b.start + b.size]) for b in scalar)

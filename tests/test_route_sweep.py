@@ -296,3 +296,55 @@ def test_the_stable_column_of_a_route_sweep_is_each_points_verdict_or_untested(t
         assert back.column("stable").tolist() == ["yes", word, ""]
     assert res.to_pandas()["stable"].tolist() == ["yes", word, ""]
     assert route_columns(1)[-2:] == ("stable", "reason")
+
+
+def test_the_predicted_start_is_nearer_the_next_point_than_the_last_point_is():
+    """route_continuation.predicted: through two solutions of one NLP on the same nodes (the secant)
+    the next point's unknowns are predicted to second order in the step, through three (a parabola) to
+    third, where the last point alone is off by the first. At steps of 4% in f0 on fixed nodes the
+    secant's distance to the next point must be below 0.2 of the last point's, and the parabola's
+    below 0.3 of the secant's; a single point predicts nothing."""
+    from capstan_ocp.route_continuation import predicted
+    from capstan_ocp.route_regime_solve import solve_route_regime
+    route = co.Route.single(5.0, 0.35)
+    loads = 0.02 * 1.04 ** np.arange(4)
+    first = co.solve_route(loads[0], route, ell=40.0, error=False)
+    sols = [first]
+    for f in loads[1:]:  # each from the last, on the first's nodes (a warm solve keeps its widths)
+        sols.append(solve_route_regime(route, first.kinds, f, 1 / 12, 40.0, first.mesh, False, warm=sols[-1],
+                                       method="newton"))
+    assert all(all(np.array_equal(a, b) for a, b in zip(s.sigma, first.sigma)) for s in sols)
+    far = np.abs(sols[2].w - sols[3].w).max()
+    secant = np.abs(predicted([(loads[k], sols[k].w) for k in (1, 2)], loads[3], sols[2]).w - sols[3].w).max()
+    parabola = np.abs(predicted([(loads[k], sols[k].w) for k in (0, 1, 2)], loads[3], sols[2]).w - sols[3].w).max()
+    assert secant < 0.2 * far and parabola < 0.3 * secant, (far, secant, parabola)
+    assert predicted([(loads[0], sols[0].w)], loads[1], sols[0]) is sols[0]
+
+
+def test_a_sweep_from_the_predicted_starts_takes_fewer_newton_steps_and_the_same_answers(monkeypatch):
+    """The predictor changes where each step's Newton solve starts, not where it ends: along the 100
+    loads of the d = 5, mu = 0.35 line of Fig. 15, the same fl/f0 to 1e-10 with the predictor off
+    (PREDICTOR_POINTS = 1: the last point alone), and fewer factorizations with it on (observed 234
+    against 321)."""
+    import capstan_ocp.route_sweeps as rs
+    from capstan_ocp.newton import Newton
+    counted = {"n": 0}
+    solve = Newton.solve
+
+    def counting(self, *a, **k):
+        out = solve(self, *a, **k)
+        counted["n"] += self.stats["factorizations"]
+        return out
+
+    monkeypatch.setattr(Newton, "solve", counting)
+    loads = np.geomspace(1e-4, 1e-1, 100)
+    runs = {}
+    for points in (rs.PREDICTOR_POINTS, 1):
+        monkeypatch.setattr(rs, "PREDICTOR_POINTS", points)
+        co.sweep(loads[:3], 5.0, 0.35, error=False)  # (the NLPs built before counting)
+        counted["n"] = 0
+        res = co.sweep(loads, 5.0, 0.35, error=False)
+        runs[points] = (np.array([s.ratio for s in res]), counted["n"])
+    (on, n_on), (off, n_off) = runs[3], runs[1]
+    assert np.max(np.abs(on / off - 1)) < 1e-10
+    assert n_on < 0.8 * n_off, (n_on, n_off)
