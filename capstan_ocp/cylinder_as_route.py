@@ -59,7 +59,9 @@ def by_the_route_driver(scene: Scene, mesh: Mesh, error: bool, tol: float | None
         warnings.simplefilter("ignore", (MultipleEquilibriaWarning, StrainWarning, UntouchedPulleyWarning))
         try:
             warm = guess if guess is None or isinstance(guess, Solution) else as_route_solution(guess)
-            first = mesh if tol is None else Mesh(LADDER_START.arm, LADDER_START.arc, mesh.degree)
+            # (with tol, a mesh the caller gave starts the ladder, as solve_route's does; the
+            # default mesh is not a choice, and the ladder starts lower, where it always started)
+            first = mesh if tol is None or mesh != Mesh() else LADDER_START
             found = route_solver.solve_route(scene.f0, Route.single(scene.d, scene.mu, scene.phi), scene.xi,
                                              scene.ell, extensible=scene.extensible, mesh=first, error=error,
                                              tol=tol, method=method, stability=False, alternatives=alternatives,

@@ -159,7 +159,9 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     extensible : bool, optional
         An extensible rod (strain n1; see :mod:`capstan_ocp.phases`).
     mesh : Mesh, optional
-        Intervals per phase and collocation degree (ignored with ``tol``).
+        Intervals per phase and collocation degree. With ``tol``, the first mesh of the ladder when
+        given (as :func:`capstan_ocp.solve_route`'s); left out, the ladder starts at
+        :data:`capstan_ocp.cylinder_as_route.LADDER_START` (4 + 8 intervals) of the default degree.
     guess : Solution, optional
         A neighbouring solution to warm-start from (any one-pulley scene's). Where it
         leads to no admissible equilibrium (a guess from across f0*), the cold solve follows.

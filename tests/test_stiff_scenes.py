@@ -106,6 +106,18 @@ def test_tol_refines_until_the_estimate_is_below_it():
     assert meshes[0] < meshes[-1]
 
 
+def test_a_mesh_given_with_tol_starts_the_ladder():
+    """solve(..., tol=, mesh=) starts the ladder at the mesh given, as solve_route does (until 0.14
+    the mesh's intervals were dropped without a word, and the ladder started at 4 + 8): at tol = 1e-3,
+    met on the first pair, the default ladder stops at 8 + 16, the given 32 + 64 at 64 + 128, with an
+    estimate below tol both ways and the same answer to the looser one's estimate."""
+    low = co.solve(2e-2, 5.0, 0.35, tol=1e-3)
+    high = co.solve(2e-2, 5.0, 0.35, tol=1e-3, mesh=co.Mesh(32, 64))
+    assert low.stats["mesh"] == co.Mesh(8, 16) and high.stats["mesh"] == co.Mesh(64, 128)
+    assert max(high.error.values()) < max(low.error.values()) < 1e-3
+    assert abs(high.ratio / low.ratio - 1) < 10 * low.error["ratio"]
+
+
 def test_tol_resolves_the_touchdown_layer_before_it_stops():
     """At mu = 1e-4 fl/f0 converges on meshes too coarse for the 5e-5 wide layer, where p2
     dips below zero at a node; the ladder refines until that margin has settled."""
