@@ -165,11 +165,14 @@ def interp_columns(A: np.ndarray, x_from: np.ndarray, x_to: np.ndarray, degree: 
         K = degree
         n = (x_from.size - 1) // K
         ends = x_from[::K]
-        i = np.clip(np.searchsorted(ends, x_to, side="right") - 1, 0, n - 1)
-        t = (x_to - ends[i]) / (ends[i + 1] - ends[i])
-        L = np.vander(t, K + 1, increasing=True) @ _lagrange_monomials(K)
-        idx = (i * K)[:, None] + np.arange(K + 1)
-        return np.einsum("rmk,mk->rm", A[:, idx], L)
+        i = ends.searchsorted(x_to, side="right") - 1
+        i.clip(0, n - 1, out=i)
+        e0 = ends[i]
+        t = (x_to - e0) / (ends[i + 1] - e0)
+        L = np.vander(t, K + 1, increasing=True) @ _lagrange_monomials(K)  # (m, K + 1) weights
+        # (a gather and a sum, not a product with the whole interpolation matrix: no BLAS call
+        # that OpenBLAS could thread, and a NaN in one column stays in its own interval)
+        return (A[:, (i * K)[:, None] + np.arange(K + 1)] * L).sum(axis=-1)
     i = np.clip(np.searchsorted(x_from, x_to, side="right") - 1, 0, x_from.size - 2)
     dx = x_from[i + 1] - x_from[i]
     t = np.where(dx > 0, (x_to - x_from[i]) / np.where(dx > 0, dx, 1.0), 0.0)

@@ -337,8 +337,9 @@ def error_estimate(sol: Solution) -> dict:
         def solve_on(other):
             prob, params, sigma, w0 = on_nested_mesh(sol, other, widths)
             w, stats, values = newton_then_ipopt(prob, params, w0)
+            # (read for its scalars alone: error_between; its self-contact margin is not needed)
             return route_solution(sol.route, prob, w, params, sigma, widths, values, stats, sol.xi, sol.ell,
-                                  sol.extensible, sol.cut)
+                                  sol.extensible, sol.cut, self_contact=False)
         return solve_on
 
     # Last, the refined mesh laid out afresh from the solution's path and solved in two rungs:

@@ -596,8 +596,12 @@ def error_between(sol: "Solution", other: "Solution") -> dict:
 
 
 def route_solution(route, prob: Problem, w, params, sigma, widths, values, stats, xi, ell, extensible,
-                   cut: float = 0.0) -> Solution:
-    """The Solution of a converged NLP; ``ell`` is the whole rod's, ``cut`` what the NLP left out."""
+                   cut: float = 0.0, self_contact: bool = True) -> Solution:
+    """The Solution of a converged NLP; ``ell`` is the whole rod's, ``cut`` what the NLP left out.
+
+    ``self_contact=False`` leaves the self-contact margin out (its centre line and the pairs of
+    knots cost about 0.14 ms): for a solution read only for its scalars, as the error estimate's
+    second mesh is (:func:`capstan_ocp.route_regime_solve.error_estimate`), never one returned."""
     regime = prob.regime
     f0 = float(values["f0"][0])
     fl = float(values["fl"][0])
@@ -628,8 +632,9 @@ def route_solution(route, prob: Problem, w, params, sigma, widths, values, stats
     stats = {**stats, "mesh": prob.mesh, "unknowns": prob.n_eq, "build_time": prob.build_time}
     sol = Solution(route, f0, fl, xi, ell, extensible, tuple(contacts), margins, stats, regime,
                         prob.mesh, w, params, sigma, widths, values, cut=cut)
-    line = sol.centre_line()
-    sol.margins["self_contact"] = self_contact_margin(line["s"], line["x"], line["y"])
+    if self_contact:
+        line = sol.centre_line()
+        sol.margins["self_contact"] = self_contact_margin(line["s"], line["x"], line["y"])
     return sol
 
 
