@@ -116,26 +116,43 @@ def graded_widths(n: int, first: float, toward: str = "start", n_ref: int = 10) 
     ndarray, shape (n,)
         Positive widths summing to one.
     """
-    t = np.linspace(0.0, 1.0, n + 1)
     if first * n_ref >= 1.0:
-        sigma = t
-    else:
-        # g(1 / n_ref) = first, decreasing in beta: bisection on beta in (0, 700); 64 halvings
-        # reach 700 / 2^64 ~ 4e-17, so the widths are exact to rounding. Scalar math, not numpy:
-        # this runs on every solve (6 us instead of 50).
-        lo, hi = 1e-9, 700.0
-        expm1 = math.expm1
-        for _ in range(64):
-            mid = 0.5 * (lo + hi)
-            if expm1(mid / n_ref) / expm1(mid) > first:
-                lo = mid
-            else:
-                hi = mid
-        beta = 0.5 * (lo + hi)
-        sigma = np.expm1(beta * t) / math.expm1(beta)
+        w = _uniform_widths(n)
+        return w.copy() if toward == "start" else w[::-1].copy()
+    # g(1 / n_ref) = first, decreasing in beta: bisection on beta in (0, 700); 64 halvings
+    # reach 700 / 2^64 ~ 4e-17, so the widths are exact to rounding. Scalar math, not numpy:
+    # this runs on every solve (6 us instead of 50).
+    lo, hi = 1e-9, 700.0
+    expm1 = math.expm1
+    for _ in range(64):
+        mid = 0.5 * (lo + hi)
+        if expm1(mid / n_ref) / expm1(mid) > first:
+            lo = mid
+        else:
+            hi = mid
+    beta = 0.5 * (lo + hi)
+    sigma = np.expm1(beta * _unit_grid(n)) / math.expm1(beta)
     w = np.diff(sigma)
     w /= w.sum()
     return w if toward == "start" else w[::-1].copy()
+
+
+@lru_cache(maxsize=64)
+def _unit_grid(n: int) -> np.ndarray:
+    """``linspace(0, 1, n + 1)``, kept per n (read-only): :func:`graded_widths` runs on every solve."""
+    t = np.linspace(0.0, 1.0, n + 1)
+    t.flags.writeable = False
+    return t
+
+
+@lru_cache(maxsize=64)
+def _uniform_widths(n: int) -> np.ndarray:
+    """The uniform widths of :func:`graded_widths` (the same floats: the differences of the unit grid,
+    normalised), kept per n (read-only)."""
+    w = np.diff(_unit_grid(n))
+    w /= w.sum()
+    w.flags.writeable = False
+    return w
 
 
 def nodes(widths: np.ndarray, degree: int) -> np.ndarray:
