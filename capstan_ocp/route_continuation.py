@@ -39,12 +39,18 @@ def predicted(points: list, at: float, onto: Solution) -> Solution:
     (Lagrange). Through two points it is the secant, with an error of second order in the step;
     through three a parabola, of the third, where the last point alone is off by the first. Only
     the unknowns are predicted: the values, path and margins stay ``onto``'s, and the step's Newton
-    solve replaces them all. ``onto`` itself with fewer than two points, or where the prediction is
-    not finite.
+    solve replaces them all. ``onto`` itself with fewer than two distinct values, or where the
+    prediction is not finite; of a value given twice, its last point.
     """
-    if len(points) < 2 or onto.w is None:
+    if onto.w is None:
         return onto
-    vs = [v for v, _ in points]
+    distinct = {}
+    for v, wv in reversed(points):  # (a value given twice: its last point)
+        distinct.setdefault(v, wv)
+    if len(distinct) < 2:
+        return onto
+    points = list(distinct.items())
+    vs = list(distinct)
     w = np.zeros_like(onto.w)
     for i, (vi, wi) in enumerate(points):
         w += math.prod((at - vj) / (vi - vj) for j, vj in enumerate(vs) if j != i) * wi

@@ -348,3 +348,18 @@ def test_a_sweep_from_the_predicted_starts_takes_fewer_newton_steps_and_the_same
     (on, n_on), (off, n_off) = runs[3], runs[1]
     assert np.max(np.abs(on / off - 1)) < 1e-10
     assert n_on < 0.8 * n_off, (n_on, n_off)
+
+
+def test_a_load_given_twice_in_a_sweep_is_solved_twice_alike():
+    """The predictor's points are distinct loads (route_continuation.predicted keeps a value's last
+    point): a sweep through the same load twice, here twice in a row, solves it twice, to the same
+    fl/f0 as the sweep without the repeats."""
+    from capstan_ocp.route_continuation import predicted
+    twice = co.sweep([0.01, 0.011, 0.011, 0.012, 0.012, 0.013], 5.0, 0.35, error=False)
+    once = co.sweep([0.01, 0.011, 0.012, 0.013], 5.0, 0.35, error=False)
+    assert twice.ok.all()
+    r = [s.ratio for s in twice]
+    assert r[1] == pytest.approx(r[2], rel=1e-12) and r[3] == pytest.approx(r[4], rel=1e-12)
+    np.testing.assert_allclose([r[0], r[1], r[3], r[5]], [s.ratio for s in once], rtol=1e-10)
+    sol = once.solutions[-1]
+    assert predicted([(0.01, sol.w), (0.01, sol.w)], 0.02, sol) is sol  # one distinct value: nothing to predict
