@@ -2,7 +2,8 @@
 
 ``--factorizations``: the Newton factorisations along the 100 loads of the d = 5, mu = 0.35 line of
 Fig. 15 (``co.sweep(np.geomspace(1e-4, 1e-1, 100), 5, 0.35, error=False)``), with the predictor
-through 1 to 4 points (``route_sweeps.PREDICTOR_POINTS``).
+through 1 to 4 points (``route_sweeps.PREDICTOR_POINTS``), and along 100 values of mu and of d
+with the predictor off and on.
 
 ``--tree A --tree B [--rounds 3]``: the warm sweep point (the median over 5 sweeps of the per-point
 median wall time) and 12 cold solves with the estimate (f0 = 1e-4 to 0.5; median and worst of the
@@ -60,13 +61,26 @@ def factorizations() -> None:
     Newton.solve = counting
     loads = np.geomspace(1e-4, 1e-1, 100)
     kept = rs.PREDICTOR_POINTS
+    co.sweep(loads, 5.0, 0.35, error=False)  # the NLPs built, and what a process does once
     print("| predictor points | factorisations |\n|---|---|")
     for points in (1, 2, 3, 4):
         rs.PREDICTOR_POINTS = points
-        co.sweep(loads[:3], 5.0, 0.35, error=False)
         count["n"] = 0
         co.sweep(loads, 5.0, 0.35, error=False)
         print(f"| {points}{' (kept)' if points == kept else ''} | {count['n']} |")
+    # Along mu and d (100 points, f0 = 0.02): each step's first solve from the last point or the parabola.
+    lines = {"mu = 0.05 to 0.6, d = 5": (np.linspace(0.05, 0.6, 100), dict(d=5.0, f0=0.02, vary="mu")),
+             "d = 1 to 20, mu = 0.35": (np.geomspace(1.0, 20.0, 100), dict(mu=0.35, f0=0.02, vary="d"))}
+    print("\n| line | last point | parabola |\n|---|---|---|")
+    for label, (values, kw) in lines.items():
+        co.sweep(values, error=False, **kw)
+        counts = []
+        for points in (1, kept):
+            rs.PREDICTOR_POINTS = points
+            count["n"] = 0
+            co.sweep(values, error=False, **kw)
+            counts.append(count["n"])
+        print(f"| {label} | {counts[0]} | {counts[1]} |")
     rs.PREDICTOR_POINTS = kept
 
 

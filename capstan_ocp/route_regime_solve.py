@@ -436,7 +436,12 @@ def regraded(sol: Solution) -> Solution:
     ConvergenceError
         If neither solver converges on the regraded mesh.
     """
-    start = relaid(sol)
+    return solved_relaid(sol, relaid(sol))
+
+
+def solved_relaid(sol: Solution, start: Solution) -> Solution:
+    """:func:`regraded`'s solve: sol's regime on ``start``'s widths (``relaid(sol)``, perhaps with
+    other points carried), from ``start``'s unknowns; sol itself where ``start`` is sol."""
     if start is sol:
         return sol
     prob = route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible)
@@ -447,7 +452,7 @@ def regraded(sol: Solution) -> Solution:
                           sol.extensible, sol.cut)
 
 
-def relaid(sol: Solution, carry: np.ndarray | None = None):
+def relaid(sol: Solution, carry: np.ndarray | None = None, polynomial: bool = True):
     """sol's unknowns resampled onto its mesh graded afresh from its own geometry, not solved: a warm
     start only (its ``values``, margins and contacts are sol's, on the old widths); sol itself where
     the widths are its own. The start of :func:`regraded`, and of a sweep's next step along f0
@@ -456,7 +461,8 @@ def relaid(sol: Solution, carry: np.ndarray | None = None):
 
     With ``carry``, a stack ``(k, size)`` of other unknown vectors of sol's NLP on sol's nodes (the
     predictor's earlier points), returns ``(relaid, carried)``: the stack carried with sol's own
-    unknowns, in one interpolation per phase."""
+    unknowns, in one interpolation per phase. ``polynomial`` reads the nodes as the collocation
+    polynomial (:meth:`capstan_ocp.layout.Unknowns.resample`), else piecewise-linear."""
     answer = path_of(sol)
     if sol.cut:
         answer = answer.trimmed(*straight_parts(sol.cut, sol.f0, sol.fl, sol.extensible))
@@ -465,10 +471,7 @@ def relaid(sol: Solution, carry: np.ndarray | None = None):
         return sol if carry is None else (sol, carry)
     unknowns = route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible).unknowns
     stack = sol.w if carry is None else np.vstack([sol.w[None, :], carry])
-    # Piecewise-linear: on the same mesh the nodes move a little, and the start's Newton solve takes
-    # as many steps from it as from the collocation polynomial (237 against 234 factorizations along
-    # the 100 loads of the d = 5, mu = 0.35 line), at less cost (1.35 against 1.41 ms a point).
-    moved = unknowns.resample(unknowns, stack, sol.sigma, sigma, polynomial=False)
+    moved = unknowns.resample(unknowns, stack, sol.sigma, sigma, polynomial=polynomial)
     out = dataclasses.replace(sol, w=moved if carry is None else moved[0], widths=widths, sigma=sigma, coarse=None,
                               alternatives=())
     return out if carry is None else (out, moved[1:])

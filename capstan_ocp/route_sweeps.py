@@ -31,7 +31,7 @@ from .errors import CapstanError, StrainWarning, UnstableEquilibriumError, detai
 from .half_rod import HalfRodSolution, half_frame
 from .solution import Solution
 from .route_continuation import PREDICTOR_POINTS, predicted
-from .route_regime_solve import regraded, relaid
+from .route_regime_solve import regraded, relaid, solved_relaid
 from .route_solver import (DEFAULT_MESH, check_load, check_route, chosen_solvers, continuation_step, error_estimate,
                            route_method, route_strain_warning, route_transition, solve_route)
 from .routes import Pulley, Route, RouteScene
@@ -171,6 +171,7 @@ def sweep_route(values, route: Route | RouteScene, xi: float | None = None, ell:
         with chosen_solvers(method), warnings.catch_warnings():
             warnings.simplefilter("ignore", StrainWarning)  # (said once for the sweep, below)
             sols, reasons, details = follow_route(scenes, vary=vary, extensible=extensible, mesh=mesh, error=error,
+                                                  values=[float(v) for v in values],
                                                   transitions=transitions, bar=bar)
     finally:
         if bar is not None:
@@ -192,7 +193,7 @@ def sweep_route(values, route: Route | RouteScene, xi: float | None = None, ell:
 
 
 def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error: bool, transitions: bool = True,
-                 bar=None, missed=None, stability: bool = True) -> tuple[list, list, list]:
+                 bar=None, missed=None, stability: bool = True, values=None) -> tuple[list, list, list]:
     """The one continuation stepper of the sweeps: each scene from the last solution, in the order given.
 
     A step is :func:`capstan_ocp.route_continuation.continuation_step` from the last solution
@@ -206,7 +207,11 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
     route that has a half rod (one frictionless pulley,
     :func:`capstan_ocp.half_rod.half_frame`) it is the route driver's solve there, warm from the
     last solution (:func:`capstan_ocp.solve_route` with ``guess``: the half rod's Newton step,
-    its active set and its error estimate). The first point is solved cold
+    its active set and its error estimate). Each step's Newton solve starts from the parabola through
+    the last three points reached by steps, at the next value
+    (:func:`capstan_ocp.route_continuation.predicted`): along f0 always, along another parameter
+    when its ``values`` are given; the earlier points are carried onto each new mesh with the last
+    one. The first point is solved cold
     (:func:`capstan_ocp.solve_route`, without the search for other equilibria; where its answer is
     unstable, :class:`~capstan_ocp.errors.UnstableEquilibriumError`, again with the search, whose
     stable alternative takes its place: solve_route's answer at the load), and so is a point
@@ -239,6 +244,9 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
         unstable answer replaced by a stable alternative or refused (the route sweep's default);
         False follows the path the cold start reaches, untested (:func:`capstan_ocp.sweep`, whose
         points are a path's, as its stepper's always were; its single solves test).
+    values : sequence of float, optional
+        The swept parameter's value at each scene, for the predictor along a parameter other than
+        f0 (along f0 the scenes' loads are its values).
 
     Returns
     -------
@@ -263,15 +271,30 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
                     if vary == "f0":
                         # One Newton solve, on the mesh graded for the last point's geometry, from the
                         # parabola through the last points (route_continuation.predicted).
-                        onto, carried = relaid(last, np.array([w for _, w in path[:-1]]).reshape(-1, last.w.size))
+                        # (piecewise-linear: the load step's error, 1.7e-2 against the linear read's 2e-3,
+                        # sets the Newton steps: 237 against 234 factorizations along the 100 loads of the
+                        # d = 5, mu = 0.35 line, at less cost, 1.35 against 1.41 ms a point)
+                        onto, carried = relaid(last, np.array([w for _, w in path[:-1]]).reshape(-1, last.w.size),
+                                               polynomial=False)
                         points = [(v, w) for (v, _), w in zip(path[:-1], carried)] + [(path[-1][0], onto.w)]
                         sol = continuation_step(r, onto, f, x, e, mesh, extensible, "newton",
                                                 start=predicted(points, f, onto))
                         if _same_nodes(sol, onto):  # the next step's points, on sol's nodes
                             path = points[max(0, len(points) - PREDICTOR_POINTS + 1):] + [(f, sol.w)]
                             on_path = True
-                    else:  # the rod or a pulley changed: the mesh graded for this scene's, after the step
+                    elif values is None:  # the rod or a pulley changed: the mesh graded for this scene's, after the step
                         sol = regraded(continuation_step(r, last, f, x, e, mesh, extensible, "newton"))
+                        sol = sol if sol.admissible else None  # (solved cold below)
+                    else:  # the same, the step from the parabola through the last points at this value
+                        v = float(values[i])
+                        step = continuation_step(r, last, f, x, e, mesh, extensible, "newton",
+                                                 start=predicted(path, v, last))
+                        points = path + [(v, step.w)] if _same_nodes(step, last) else []
+                        onto, carried = relaid(step, np.array([w for _, w in points[:-1]]).reshape(-1, step.w.size))
+                        sol = solved_relaid(step, onto)
+                        if points and _same_nodes(sol, onto):
+                            points = [(u, w) for (u, _), w in zip(points[:-1], carried)] + [(v, sol.w)]
+                            path, on_path = points[max(0, len(points) - PREDICTOR_POINTS):], True
                         sol = sol if sol.admissible else None  # (solved cold below)
                 if sol is not None and not half:
                     sol.stats["stepped"] = True  # (reached by a step: not tested for stability)
@@ -300,7 +323,8 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
             if not isinstance(sol, HalfRodSolution):  # (a half rod's estimate is the driver's, above)
                 sol.error = error_estimate(sol) if error else None
             if not on_path:  # (the path starts afresh: the points before may be another branch's, or NLP's)
-                path = [(f, sol.w)] if sol.w is not None else []
+                v = f if values is None or vary == "f0" else float(values[i])
+                path = [(v, sol.w)] if sol.w is not None else []
             last = sol
         sols.append(sol)
         reasons.append(why)

@@ -152,6 +152,7 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
         with chosen_solvers(method), warnings.catch_warnings():
             warnings.simplefilter("ignore", StrainWarning)  # a sweep's point warns nothing of its own
             found, reasons, details = follow_route(line, vary=vary, extensible=extensible, mesh=mesh, error=error,
+                                                   values=[float(v) for v in vals],
                                                    transitions=False, bar=bar, missed=missed if explain else None,
                                                    stability=False)
     finally:

@@ -363,3 +363,36 @@ def test_a_load_given_twice_in_a_sweep_is_solved_twice_alike():
     np.testing.assert_allclose([r[0], r[1], r[3], r[5]], [s.ratio for s in once], rtol=1e-10)
     sol = once.solutions[-1]
     assert predicted([(0.01, sol.w), (0.01, sol.w)], 0.02, sol) is sol  # one distinct value: nothing to predict
+
+
+@pytest.mark.parametrize("vary, values, fixed", [("mu", np.linspace(0.05, 0.6, 40), dict(d=5.0, f0=0.02)),
+                                                 ("d", np.geomspace(1.0, 20.0, 40), dict(mu=0.35, f0=0.02))])
+def test_a_sweep_along_another_parameter_steps_from_the_parabola_too(monkeypatch, vary, values, fixed):
+    """Along mu or d each step's first Newton solve starts from the parabola through the last points
+    too (the second, on the mesh graded for the step's own answer, from that answer as the
+    collocation polynomial): the same fl/f0 to 1e-12 as with the predictor off (each answer is on
+    the mesh graded for its own geometry either way), in fewer factorizations (observed over these
+    40 points: 124 against 162 along mu, 156 against 173 along d; over 100 points, 280 against 402
+    and 303 against 383)."""
+    import capstan_ocp.route_sweeps as rs
+    from capstan_ocp.newton import Newton
+    counted = {"n": 0}
+    solve = Newton.solve
+
+    def counting(self, *a, **k):
+        out = solve(self, *a, **k)
+        counted["n"] += self.stats["factorizations"]
+        return out
+
+    monkeypatch.setattr(Newton, "solve", counting)
+    runs = {}
+    co.sweep(values, vary=vary, error=False, **fixed)  # (the NLPs built, and what a process does once)
+    for points in (rs.PREDICTOR_POINTS, 1):
+        monkeypatch.setattr(rs, "PREDICTOR_POINTS", points)
+        counted["n"] = 0
+        res = co.sweep(values, vary=vary, error=False, **fixed)
+        assert res.ok.all()
+        runs[points] = (np.array([s.ratio for s in res]), counted["n"])
+    (on, n_on), (off, n_off) = runs[3], runs[1]
+    assert np.max(np.abs(on / off - 1)) < 1e-12
+    assert n_on < n_off, (n_on, n_off)
