@@ -337,7 +337,8 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
 def _same_nodes(sol: Solution, onto: Solution) -> bool:
     """Whether sol is a solution of onto's NLP on onto's nodes (the predictor's points must be)."""
     return (sol.w is not None and sol.nlp_regime == onto.nlp_regime and sol.mesh == onto.mesh and sol.cut == onto.cut
-            and sol.extensible == onto.extensible and all(np.array_equal(a, b) for a, b in zip(sol.sigma, onto.sigma)))
+            and sol.extensible == onto.extensible
+            and (sol.sigma is onto.sigma or all(np.array_equal(a, b) for a, b in zip(sol.sigma, onto.sigma))))
 
 
 def _transitions_between(route: Route, a: Solution, b: Solution) -> dict:
