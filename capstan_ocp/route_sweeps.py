@@ -274,9 +274,12 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
                         # (piecewise-linear: the load step's error, 1.7e-2 against the linear read's 2e-3,
                         # sets the Newton steps: 237 against 234 factorizations along the 100 loads of the
                         # d = 5, mu = 0.35 line, at less cost, 1.35 against 1.41 ms a point)
-                        onto, carried = relaid(last, np.array([w for _, w in path[:-1]]).reshape(-1, last.w.size),
-                                               polynomial=False)
-                        points = [(v, w) for (v, _), w in zip(path[:-1], carried)] + [(path[-1][0], onto.w)]
+                        if path:
+                            carry = np.array([w for _, w in path[:-1]]).reshape(-1, last.w.size)
+                            onto, carried = relaid(last, carry, polynomial=False)
+                            points = [(v, w) for (v, _), w in zip(path[:-1], carried)] + [(path[-1][0], onto.w)]
+                        else:
+                            onto, points = relaid(last, polynomial=False), []
                         sol = continuation_step(r, onto, f, x, e, mesh, extensible, "newton",
                                                 start=predicted(points, f, onto))
                         if _same_nodes(sol, onto):  # the next step's points, on sol's nodes
@@ -292,10 +295,10 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
                         points = path + [(v, step.w)] if _same_nodes(step, last) else []
                         onto, carried = relaid(step, np.array([w for _, w in points[:-1]]).reshape(-1, step.w.size))
                         sol = solved_relaid(step, onto)
-                        if points and _same_nodes(sol, onto):
+                        sol = sol if sol.admissible else None  # (solved cold below)
+                        if sol is not None and points and _same_nodes(sol, onto):
                             points = [(u, w) for (u, _), w in zip(points[:-1], carried)] + [(v, sol.w)]
                             path, on_path = points[max(0, len(points) - PREDICTOR_POINTS):], True
-                        sol = sol if sol.admissible else None  # (solved cold below)
                 if sol is not None and not half:
                     sol.stats["stepped"] = True  # (reached by a step: not tested for stability)
             except CapstanError:
