@@ -115,8 +115,9 @@ class Unknowns:
         start differs from the new mesh's solution by the two meshes' discretisation errors only;
         a piecewise-linear read adds an error of second order in the old node spacing (a residual
         of 2e-3 at the start of a warm sweep step on the default mesh, against 1.7e-2 for the
-        load step itself). ``polynomial=False`` reads them piecewise-linear instead: cheaper (36 against
-        55 us a phase), for a start that a Newton step corrects anyway (a regrade on the same mesh).
+        load step itself). ``polynomial=False`` reads them piecewise-linear instead: cheaper (about 35
+        against 45 to 60 us a phase), for a start whose error the step sets anyway (a sweep's step
+        along f0).
         ``w`` may be a stack ``(k, size)`` of such vectors, carried alike.
         """
         W = np.asarray(w)
