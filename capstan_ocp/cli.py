@@ -209,7 +209,8 @@ def _run(args, given: set[str] = frozenset()) -> int:
     check_ignored(args, given)
     check_outputs(args)
     if args.cmd == "solve":
-        sol = solver.solve(args.f0, args.d, args.mu, args.xi, args.ell, phi=args.phi, extensible=args.extensible)
+        sol = solver.solve(args.f0, args.d, args.mu, args.xi, args.ell, phi=args.phi, extensible=args.extensible,
+                           tol=args.tol)
         # The files first: a reader that leaves early (| head) must not cost them (BrokenPipeError below).
         if args.plot:
             fig = sol.plot(p2=True)[0].figure

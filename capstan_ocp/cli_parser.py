@@ -151,6 +151,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     q = add("solve", help="solve one load and print the equilibrium")
     scene_args(q)
+    q.add_argument("--tol", type=_number, help="accuracy wanted in fl/f0 and the contact arclengths (relative): "
+                                             "the mesh is refined until two meshes agree to it")
     q.add_argument("--json", action="store_true", help="print the solution's scalars as JSON")
     q.add_argument("--plot", help="PNG (or PDF, SVG) of the rod on the cylinder, with its forces")
     q.add_argument("--profile", help="CSV of the fields along the rod (s, x, y, theta, kappa, n1, n2, m, p2, ...)")

@@ -101,8 +101,9 @@ def _sweep_values(args) -> tuple:
         if not 0 < lo <= hi:
             raise ValueError(f"--f0 must satisfy 0 < MIN <= MAX, got {lo} {hi}")
         return np.geomspace(lo, hi, args.n), None
-    if args.range is None or args.load is None:
-        raise ValueError(f"--range MIN MAX and --load F0 are needed to sweep {args.vary}")
+    missing = [o for o, v in (("--range MIN MAX", args.range), ("--load F0", args.load)) if v is None]
+    if missing:
+        raise ValueError(f"{' and '.join(missing)} {'is' if len(missing) == 1 else 'are'} needed to sweep {args.vary}")
     return np.linspace(*args.range, args.n), args.load
 
 

@@ -10,7 +10,7 @@ import numpy as np
 from .collocation import graded_widths
 from .regimes import Arm
 
-__all__ = ["Mesh", "graded_phase_widths"]
+__all__ = ["Mesh", "check_mesh", "graded_phase_widths"]
 
 
 @dataclass(frozen=True)
@@ -55,6 +55,15 @@ class Mesh:
     def refined(self) -> "Mesh":
         """Every interval of this mesh split in two."""
         return Mesh(2 * self.arm, 2 * self.arc, self.degree)
+
+
+def check_mesh(mesh) -> "Mesh":
+    """``mesh`` itself if it is a :class:`Mesh`; a ValueError naming the argument otherwise (a tuple
+    ``(16, 32)`` read as one had failed later with an AttributeError)."""
+    if not isinstance(mesh, Mesh):
+        raise ValueError(f"mesh must be a capstan_ocp.Mesh(arm, arc, degree) (intervals per phase and the "
+                         f"collocation degree), got {type(mesh).__name__} {mesh!r}")
+    return mesh
 
 
 def graded_phase_widths(regime, mesh: Mesh, lengths, tensions, mus, xi: float) -> list[np.ndarray]:

@@ -23,6 +23,7 @@ import warnings
 import numpy as np
 
 from .assembler import Mesh
+from .mesh import check_mesh
 from .edges import edge_sentence, refused_below
 from .errors import (ConvergenceError, MultipleEquilibriaWarning, NoEquilibriumError, StrainWarning,
                      UntouchedPulleyWarning, detail_of, plain_margins, strain_warning)
@@ -279,6 +280,7 @@ def _solve_route(f0, route, xi, ell, extensible, mesh, error, tol, guess, altern
 
     Its warnings point at the line that called :func:`solve_route` (``stacklevel=3``)."""
     string = check_route(route, xi, ell)
+    check_mesh(mesh)
     if isinstance(guess, CylinderSolution):  # the cylinder's answer: the one-pulley route's under its names
         guess = as_route_solution(guess)
     if tol is not None:

@@ -26,6 +26,7 @@ import warnings
 import numpy as np
 
 from .assembler import Mesh
+from .mesh import check_mesh
 from .display import progress_bar
 from .errors import CapstanError, StrainWarning, UnstableEquilibriumError, detail_of
 from .half_rod import HalfRodSolution, half_frame
@@ -161,6 +162,7 @@ def sweep_route(values, route: Route | RouteScene, xi: float | None = None, ell:
         f0 = values[0] if values else 1.0
     elif f0 is None:
         raise ValueError(f"f0 must be given when {vary!r} is swept (the load of every point)")
+    check_mesh(mesh)
     scenes = [varied(route, check_load(f0), xi, ell, vary, v) for v in values]
     for r, f, x, e in scenes:
         check_load(f)

@@ -41,7 +41,7 @@ from .errors import (STRAIN_LIMIT, MultipleEquilibriaWarning, NoEquilibriumError
                      plain_margins, strain_warning)
 # (STRAIN_LIMIT: the limit of both drivers' StrainWarning, kept importable as solver.STRAIN_LIMIT; and
 # ToleranceNotReached, as before)
-from .mesh import Mesh
+from .mesh import Mesh, check_mesh
 from .refusals import SELECT_MESH, forced_refusal, refuse_a_shrinking_arc, refuse_below_the_edge, route_refusal
 from .regime_solve import DEFAULT_MESH, estimate_error, finish_solution, nlp_scalars, solve_regime
 # (the one-regime solve: solve_regime, estimate_error, finish_solution, nlp_scalars and DEFAULT_MESH live in
@@ -108,6 +108,7 @@ def transition_force(d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     """
     check_method(method)
     scene = Scene(1.0, d, mu, xi, ell, phi, extensible)  # validate the parameters
+    check_mesh(mesh)
     sol = route_transition_of(scene.key, mesh, method)
     bad = [k for k in sol.violations() if k != "curvature_a0"]
     if bad:
@@ -175,9 +176,10 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
         coarse rung of a cold solve, or a second solve after a warm one. ``False`` skips it.
     tol : float, optional
         Accuracy wanted in fl/f0 and the contact arclengths (relative), in
-        (0, 1): the mesh is refined from 4 + 8 intervals, every interval split
-        in two each time, until the difference between two successive meshes
-        is below tol; ``sol.error`` is that difference.
+        (0, 1): the mesh is refined from ``mesh`` if given, else from 4 + 8
+        intervals, every interval split in two each time, until the difference
+        between two successive meshes is below tol; ``sol.error`` is that
+        difference.
     method : {"auto", "ipopt"}, optional
         ``"auto"`` (default): Newton's method for the cold start on the nested coarser
         mesh (IPOPT where it does not converge), Newton first for every warm step (the mesh asked for, the error estimate,
@@ -235,13 +237,15 @@ def solve(f0: float, d: float, mu: float, xi: float = 1.0 / 12.0, ell: float = 4
     1.5056
     """
     scene = Scene(f0, d, mu, xi, ell, phi, extensible)
+    check_mesh(mesh)
     check_method(method)  # not "newton": IPOPT solves the load itself
     if sign_conditions not in ("margins", "nlp"):
         raise ValueError(f"sign_conditions must be 'margins' or 'nlp', got {sign_conditions!r}")
     if tol is not None:
         tol = float(tol)
         if not 0 < tol < 1:
-            raise ValueError(f"tol must be in (0, 1), got {tol}")
+            raise ValueError(f"tol must be in (0, 1) (relative accuracy of fl/f0 and the contact arclengths), "
+                             f"got {tol}")
     if contact is not None and contact not in ("point", "arc"):
         raise ValueError(f"contact must be 'point' or 'arc', got {contact!r}")
     refuse_below_the_edge(scene)

@@ -36,7 +36,7 @@ import numpy as np
 from .cylinder_as_route import route_transition_of
 from .display import progress_bar
 from .errors import CapstanError, StrainWarning, detail_of
-from .mesh import Mesh
+from .mesh import Mesh, check_mesh
 from .regime_solve import DEFAULT_MESH
 from .route_regime_solve import chosen_solvers
 from .route_sweeps import follow_route
@@ -133,6 +133,7 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
     [1.5656, 1.9642, 2.4586]
     """
     check_method(method)
+    check_mesh(mesh)
     vals, scenes = line_scenes(values, vary, dict(f0=f0, d=d, mu=mu, xi=xi, ell=ell, phi=phi,
                                                   extensible=extensible))
     t0 = time.perf_counter()

@@ -503,7 +503,8 @@ def test_route_sweep_failures_are_counted_as_the_sweeps(tmp_path, capsys):
     (["--load", "0.02"], "--load would be ignored"),
     (["--vary", "mu0", "--range", "0.1", "0.2", "--load", "0.02", "--f0", "1e-3", "1e-2"], "--f0 would be ignored"),
     (["--vary", "xi", "--xi", "0.5", "--range", "0.05", "0.1", "--load", "0.02"], "--xi would be ignored"),
-    (["--vary", "mu0", "--range", "0.1", "0.2"], "--range MIN MAX and --load F0 are needed to sweep mu0"),
+    (["--vary", "mu0", "--range", "0.1", "0.2"], "--load F0 is needed to sweep mu0"),
+    (["--vary", "mu0"], "--range MIN MAX and --load F0 are needed to sweep mu0"),
     (["--n", "0"], "--n must be >= 1"),
     (["--f0", "1e-2", "1e-3"], "--f0 must satisfy 0 < MIN <= MAX"),
     (["--plot", "a.xyz"], "no picture format .xyz"),
@@ -520,3 +521,17 @@ def test_route_sweep_refuses_bad_arguments_before_any_solve(args, words, tmp_pat
     assert main(["route-sweep", str(tmp_path / "r.toml"), *args]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("capstan-ocp: error: ") and words in err, err
+
+
+def test_solve_takes_tol_as_solve_does(capsys):
+    """capstan-ocp solve --tol: the mesh refined until two meshes agree to tol, as co.solve(..., tol=)
+    (the new-user trial found it on route only): the JSON's error below tol and its answer
+    co.solve's; a tol out of (0, 1) refused naming it, before any solve."""
+    import capstan_ocp as co
+
+    assert main(["solve", "0.02", "5", "0.35", "--tol", "1e-9", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    sol = co.solve(0.02, 5.0, 0.35, tol=1e-9)
+    assert max(out["error"].values()) < 1e-9 and out["ratio"] == pytest.approx(sol.ratio, rel=1e-14)
+    assert main(["solve", "0.02", "5", "0.35", "--tol", "2"]) == 2
+    assert "tol must be in (0, 1)" in capsys.readouterr().err

@@ -29,6 +29,18 @@ def test_bad_input_names_the_argument(kwargs, name):
             co.transition_force(**args)
 
 
+@pytest.mark.parametrize("call", [
+    lambda m: co.solve(2e-2, 5.0, 0.35, mesh=m), lambda m: co.transition_force(5.0, 0.35, mesh=m),
+    lambda m: co.solve_route(2e-2, co.Route.single(5.0, 0.35), mesh=m),
+    lambda m: co.sweep([1e-2, 2e-2], 5.0, 0.35, mesh=m),
+    lambda m: co.sweep_route([1e-2, 2e-2], co.Route.single(5.0, 0.35), mesh=m)])
+def test_a_mesh_that_is_not_a_mesh_is_refused_by_name(call):
+    """mesh=(16, 32) (the trial's guess at the mesh's form) gets a ValueError naming mesh, where it had
+    failed inside the solve with an AttributeError."""
+    with pytest.raises(ValueError, match=r"^mesh must be a capstan_ocp.Mesh\(arm, arc, degree\).*got tuple \(16, 32\)"):
+        call((16, 32))
+
+
 def test_rod_too_short_to_reach_over_the_cylinder():
     with pytest.raises(ValueError, match=r"ell must exceed pi\*\(1\+d\)/2 = 9.42478"):
         co.solve(2e-2, 5.0, 0.35, ell=9.4)
