@@ -1,15 +1,31 @@
 """Benchmark: where a warm sweep step starts, and what it costs (bench/newton_step.md, "Release 0.14").
 
-``--factorizations``: the Newton factorisations along the 100 loads of the d = 5, mu = 0.35 line of
-Fig. 15 (``co.sweep(np.geomspace(1e-4, 1e-1, 100), 5, 0.35, error=False)``), with the predictor
-through 1 to 4 points (``route_sweeps.PREDICTOR_POINTS``), and along 100 values of mu and of d
-with the predictor off and on.
+``--factorizations`` (this tree, one process): Newton factorisations
 
-``--tree A --tree B [--rounds 3]``: the warm sweep point (the median over 5 sweeps of the per-point
-median wall time) and 12 cold solves with the estimate (f0 = 1e-4 to 0.5; median and worst of the
-per-load medians over 5 rounds), each tree in its own process, the trees in turns.
+* along the 100 loads of the d = 5, mu = 0.35 line of Fig. 15
+  (``co.sweep(np.geomspace(1e-4, 1e-1, 100), 5, 0.35, error=False)``) with the predictor through 1
+  to 4 points (``route_sweeps.PREDICTOR_POINTS``), and with the step's start read as the
+  collocation polynomial instead of piecewise-linear;
+* along 100 values of mu and of d (f0 = 0.02) with the predictor off and on;
+* over 12 cold solves (f0 = 1e-4 to 0.5) with the fine rung's start read as the collocation
+  polynomial (the default) and piecewise-linear.
 
-Run: ``python bench/warm_start.py --factorizations`` or ``python bench/warm_start.py --tree DIR --tree DIR``
+``--residuals``: the residual ``||G||_inf`` at the start of the sweep's step to load 80 of that
+line, from the last point alone and from the parabola; and of load 79's answer at its own load on
+the widths graded from it, read piecewise-linear and as the polynomial (the resampling's own
+error).
+
+``--interp``: ``layout.interp_columns`` on one arm (4 rows, 81 nodes), piecewise-linear and as
+the degree-5 polynomial (median of 5 x 5000 calls).
+
+``--tree A --tree B [--rounds 3]``: each tree in its own interpreter (``python -P`` from an empty
+directory, so that ``PYTHONPATH`` alone decides which tree is imported), the trees in turns: the
+warm sweep point (the median over 5 sweeps of the per-point median wall time) along f0, mu and d,
+12 cold solves with the estimate (median and worst of the per-load medians over 5 rounds), and the
+factorisations along each line (counted from ``Newton.stats``, which 0.13 has too).
+
+Run: ``python bench/warm_start.py --factorizations --residuals --interp`` or
+``python bench/warm_start.py --tree DIR --tree DIR``
 """
 from __future__ import annotations
 
@@ -18,18 +34,35 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
 
 ONE_RUN = """
 import json, statistics, time, warnings
 import numpy as np
 import capstan_ocp as co
+from capstan_ocp.newton import Newton
 warnings.simplefilter("ignore")
-F0S = np.geomspace(1e-4, 1e-1, 100)
-co.sweep(F0S, 5.0, 0.35, error=False)
-warm = []
-for _ in range(5):
-    r = co.sweep(F0S, 5.0, 0.35, error=False)
-    warm.append(statistics.median(x.stats["wall_time"] for x in r.solutions[1:]))
+count = {"n": 0}
+solve = Newton.solve
+def counting(self, *a, **k):
+    out = solve(self, *a, **k)
+    count["n"] += self.stats["factorizations"]
+    return out
+Newton.solve = counting
+LINES = {"f0": ((np.geomspace(1e-4, 1e-1, 100), 5.0, 0.35), {}),
+         "mu": ((np.linspace(0.05, 0.6, 100), 5.0), dict(f0=0.02, vary="mu")),
+         "d": ((np.geomspace(1.0, 20.0, 100),), dict(mu=0.35, f0=0.02, vary="d"))}
+out = {}
+for name, (args, kw) in LINES.items():
+    co.sweep(*args, error=False, **kw)
+    count["n"] = 0
+    co.sweep(*args, error=False, **kw)
+    out[name + "_factorizations"] = count["n"]
+    per = []
+    for _ in range(5):
+        r = co.sweep(*args, error=False, **kw)
+        per.append(statistics.median(x.stats["wall_time"] for x in r.solutions[1:]))
+    out[name + "_ms"] = 1e3 * statistics.median(per)
 F = np.geomspace(1e-4, 0.5, 12)
 for f0 in F:
     co.solve(f0, 5.0, 0.35)
@@ -38,16 +71,11 @@ for _ in range(5):
     for f0 in F:
         t = time.perf_counter(); co.solve(f0, 5.0, 0.35); per[f0].append(time.perf_counter() - t)
 cold = [statistics.median(v) for v in per.values()]
-print(json.dumps(dict(warm_ms=1e3 * statistics.median(warm), cold_ms=1e3 * statistics.median(cold),
-                      worst_ms=1e3 * max(cold))))
+out.update(cold_ms=1e3 * statistics.median(cold), worst_ms=1e3 * max(cold), version=co.__version__)
+print(json.dumps(out))
 """
 
-
-def factorizations() -> None:
-    import numpy as np
-
-    import capstan_ocp as co
-    import capstan_ocp.route_sweeps as rs
+def _counter():
     from capstan_ocp.newton import Newton
 
     count = {"n": 0}
@@ -59,56 +87,167 @@ def factorizations() -> None:
         return out
 
     Newton.solve = counting
+    return count
+
+
+def factorizations() -> None:
+    import warnings
+
+    import numpy as np
+
+    import capstan_ocp as co
+    import capstan_ocp.layout as layout
+    import capstan_ocp.route_sweeps as rs
+
+    warnings.simplefilter("ignore")
+    count = _counter()
     loads = np.geomspace(1e-4, 1e-1, 100)
     kept = rs.PREDICTOR_POINTS
+
+    def counted(*args, **kw):
+        count["n"] = 0
+        co.sweep(*args, error=False, **kw)
+        return count["n"]
+
     co.sweep(loads, 5.0, 0.35, error=False)  # the NLPs built, and what a process does once
-    print("| predictor points | factorisations |\n|---|---|")
+    print("Along f0 (the Fig. 15 line)\n| predictor points | factorisations |\n|---|---|")
     for points in (1, 2, 3, 4):
         rs.PREDICTOR_POINTS = points
-        count["n"] = 0
-        co.sweep(loads, 5.0, 0.35, error=False)
-        print(f"| {points}{' (kept)' if points == kept else ''} | {count['n']} |")
-    # Along mu and d (100 points, f0 = 0.02): each step's first solve from the last point or the parabola.
+        print(f"| {points}{' (kept)' if points == kept else ''} | {counted(loads, 5.0, 0.35)} |")
+    rs.PREDICTOR_POINTS = kept
+    relaid = rs.relaid
+    rs.relaid = lambda sol, carry=None, polynomial=True: relaid(sol, carry, True)
+    print(f"| {kept}, the step's start read as the polynomial | {counted(loads, 5.0, 0.35)} |")
+    rs.relaid = relaid
     lines = {"mu = 0.05 to 0.6, d = 5": (np.linspace(0.05, 0.6, 100), dict(d=5.0, f0=0.02, vary="mu")),
              "d = 1 to 20, mu = 0.35": (np.geomspace(1.0, 20.0, 100), dict(mu=0.35, f0=0.02, vary="d"))}
-    print("\n| line | last point | parabola |\n|---|---|---|")
+    print("\nAlong another parameter (100 points)\n| line | last point | parabola |\n|---|---|---|")
     for label, (values, kw) in lines.items():
         co.sweep(values, error=False, **kw)
         counts = []
         for points in (1, kept):
             rs.PREDICTOR_POINTS = points
-            count["n"] = 0
-            co.sweep(values, error=False, **kw)
-            counts.append(count["n"])
+            counts.append(counted(values, **kw))
         print(f"| {label} | {counts[0]} | {counts[1]} |")
     rs.PREDICTOR_POINTS = kept
+    cold = np.geomspace(1e-4, 0.5, 12)
+    print("\n12 cold solves (f0 = 1e-4 to 0.5, with the estimate)\n| fine rung's start | factorisations |\n|---|---|")
+    interp = layout.interp_columns
+    for label, fun in (("the collocation polynomial (kept)", interp),
+                       ("piecewise-linear", lambda A, a, b, degree=None: interp(A, a, b))):
+        layout.interp_columns = fun
+        for f0 in cold:
+            co.solve(f0, 5.0, 0.35)
+        count["n"] = 0
+        for f0 in cold:
+            co.solve(f0, 5.0, 0.35)
+        print(f"| {label} | {count['n']} |")
+    layout.interp_columns = interp
+
+
+def residuals() -> None:
+    """The start residuals (``||G||_inf`` before the first step), logged from the Newton loop."""
+    import warnings
+
+    import numpy as np
+
+    import capstan_ocp as co
+    import capstan_ocp.newton as newton
+    import capstan_ocp.route_sweeps as rs
+    from capstan_ocp.route_continuation import continuation_step
+    from capstan_ocp.route_regime_solve import relaid
+
+    warnings.simplefilter("ignore")
+    loads = np.geomspace(1e-4, 1e-1, 100)
+    line = co.sweep(loads, 5.0, 0.35, error=False).solutions
+    i_f0 = _problem(line[80]).param_names.index("f0")
+    log = []
+    solve = newton.Newton.solve
+
+    def logging(self, w0, params, finish=None):
+        self.x[:] = w0
+        self.p[:] = params
+        self._gj.call()
+        log.append((float(params[i_f0]), float(np.max(np.abs(self.g)))))
+        return solve(self, w0, params, finish)
+
+    newton.Newton.solve = logging
+    kept = rs.PREDICTOR_POINTS
+    for label, points in (("the last point alone", 1), ("the parabola through the last three", kept)):
+        rs.PREDICTOR_POINTS = points
+        log.clear()
+        co.sweep(loads, 5.0, 0.35, error=False)
+        first = next(r for f, r in log if f == loads[80])
+        print(f"the sweep's step to load 80, from {label}: start residual {first:.2g}")
+    rs.PREDICTOR_POINTS = kept
+    last, args = line[79], (line[79].xi, line[79].ell, line[79].mesh, line[79].extensible, "newton")
+    for poly in (False, True):
+        log.clear()
+        continuation_step(last.route, relaid(last, polynomial=poly), loads[79], *args)
+        print(f"load 79's answer on the widths graded from it, at its own load, read "
+              f"{'as the polynomial' if poly else 'piecewise-linear'}: start residual {log[0][1]:.2g}")
+    newton.Newton.solve = solve
+
+
+def _problem(sol):
+    from capstan_ocp.assembler import route_problem
+
+    return route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible)
+
+
+def interp() -> None:
+    import statistics
+    import timeit
+
+    import numpy as np
+
+    from capstan_ocp.collocation import graded_widths, nodes
+    from capstan_ocp.layout import interp_columns
+
+    old, new = nodes(graded_widths(16, 0.05), 5), nodes(graded_widths(16, 0.051), 5)
+    A = np.random.default_rng(0).random((4, 81))
+    for label, degree in (("piecewise-linear", None), ("the degree-5 polynomial", 5)):
+        t = statistics.median(timeit.repeat(lambda: interp_columns(A, old, new, degree), number=5000, repeat=5))
+        print(f"interp_columns, one arm, {label}: {1e6 * t / 5000:.1f} us")
 
 
 def trees(dirs: list, rounds: int) -> None:
     rows = {d: [] for d in dirs}
-    for _ in range(rounds):
-        for d in dirs:
-            env = dict(os.environ, PYTHONPATH=os.path.abspath(d))
-            out = subprocess.run([sys.executable, "-c", ONE_RUN], env=env, capture_output=True, text=True, check=True)
-            rows[d].append(json.loads(out.stdout.strip().splitlines()[-1]))
-    print("| tree | warm point (ms) | cold median (ms) | cold worst (ms) |\n|---|---|---|---|")
+    with tempfile.TemporaryDirectory() as empty:
+        for _ in range(rounds):
+            for d in dirs:
+                env = dict(os.environ, PYTHONPATH=os.path.abspath(d))
+                out = subprocess.run([sys.executable, "-P", "-c", ONE_RUN], env=env, cwd=empty, capture_output=True,
+                                     text=True, check=True)
+                rows[d].append(json.loads(out.stdout.strip().splitlines()[-1]))
+    keys = ("f0_ms", "mu_ms", "d_ms", "cold_ms", "worst_ms")
+    print("| tree (version) | warm point, f0 (ms) | along mu (ms) | along d (ms) | cold median (ms) | cold worst (ms) "
+          "| factorisations f0 / mu / d |")
+    print("|---|---|---|---|---|---|---|")
     for d, runs in rows.items():
-        cols = [", ".join(f"{r[k]:.3g}" for r in runs) for k in ("warm_ms", "cold_ms", "worst_ms")]
-        print(f"| {d} | " + " | ".join(cols) + " |")
+        cols = [", ".join(f"{r[k]:.3g}" for r in runs) for k in keys]
+        fact = " / ".join(str(runs[0][f"{n}_factorizations"]) for n in ("f0", "mu", "d"))
+        print(f"| {d} ({runs[0]['version']}) | " + " | ".join(cols) + f" | {fact} |")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--factorizations", action="store_true")
+    ap.add_argument("--residuals", action="store_true")
+    ap.add_argument("--interp", action="store_true")
     ap.add_argument("--tree", action="append", default=[])
     ap.add_argument("--rounds", type=int, default=3)
     args = ap.parse_args()
+    if not (args.factorizations or args.residuals or args.interp or args.tree):
+        ap.error("give --factorizations, --residuals, --interp, or --tree DIR (twice to compare)")
     if args.factorizations:
         factorizations()
+    if args.residuals:
+        residuals()
+    if args.interp:
+        interp()
     if args.tree:
         trees(args.tree, args.rounds)
-    if not (args.factorizations or args.tree):
-        ap.error("give --factorizations or --tree DIR (twice to compare)")
 
 
 if __name__ == "__main__":
