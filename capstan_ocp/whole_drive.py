@@ -81,7 +81,7 @@ from .errors import ConvergenceError
 from .margins import self_contact_margin
 from .whole_rod import contact_set, refuse_self_contact
 
-__all__ = ["WholeDrive", "whole_drive"]
+__all__ = ["WholeDrive", "phase_averaged_speed_ratio", "whole_drive"]
 
 #: The homotopy: the relaxation eps of the complementarity (thicknesses, p2 in units of T0 / R)
 #: and the regularisation delta of the friction law in units of the pretension T0, step by step.
@@ -304,7 +304,22 @@ def _loop_margin(s, x, y) -> float:
     return float(min(out))
 
 
-def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=None, shift: float = 0.0) -> WholeDrive:
+def _homotopy(delta: float) -> tuple:
+    """The homotopy's steps ``(eps, delta / T0)`` ending at the friction law's regularisation ``delta`` (T0).
+
+    ``DRIVE_HOMOTOPY`` with every delta below the asked one raised to it (eps still driven to its last,
+    1e-6); below ``DRIVE_HOMOTOPY``'s last delta (1e-3) it is continued at that eps in steps of a factor
+    ``sqrt(10)`` at most. ``delta = 1e-3`` is ``DRIVE_HOMOTOPY`` itself."""
+    steps = [(eps, max(d, delta)) for eps, d in DRIVE_HOMOTOPY]
+    eps, d = steps[-1]
+    while d > delta:
+        d = max(delta, d / math.sqrt(10))
+        steps.append((eps, d))
+    return tuple(steps)
+
+
+def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=None, shift: float = 0.0,
+                delta: float = 1e-3) -> WholeDrive:
     """A belt drive's steady state with bending, no contact structure and no adhesion or slip arc assumed.
 
     The closed extensible loop on a uniform mesh of its unstretched length, each pulley's contact
@@ -333,6 +348,11 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
         ``(r_0 + shift (r_1 - r_0) - r*) . t* = 0``. Every contact end then falls elsewhere in its
         interval; the answers' dependence on it is the mesh's sub-grid error (docs/drives.md, "The
         contact-agnostic check": the speed ratio's is first order, with a coefficient of either sign).
+    delta : float, optional
+        The friction law's last regularisation, in units of the pretension T0 (``[1e-5, 0.1]``): the
+        homotopy stops at it (``DRIVE_HOMOTOPY``, every step's delta raised to it, eps still driven to
+        1e-6), or is continued below 1e-3 in steps of ``sqrt(10)``. The default 1e-3 is
+        ``DRIVE_HOMOTOPY`` itself.
 
     Returns
     -------
@@ -341,7 +361,7 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
     Raises
     ------
     ValueError
-        Naming the argument: not a BeltDrive, a belt speed, ``xi``, ``n`` or ``shift`` out of range, a
+        Naming the argument: not a BeltDrive, a belt speed, ``xi``, ``n``, ``shift`` or ``delta`` out of range, a
         ``start`` of another drive or xi.
     ConvergenceError
         If IPOPT fails at a step of the homotopy.
@@ -358,6 +378,9 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
         raise ValueError(f"n must be an integer >= 100 (intervals of the loop), got {n!r}")
     if isinstance(shift, bool) or not (isinstance(shift, (int, float)) and 0 <= shift < 1):
         raise ValueError(f"shift must be a number in [0, 1) (intervals), got {shift!r}")
+    if isinstance(delta, bool) or not (isinstance(delta, (int, float)) and 1e-5 <= delta <= 0.1):
+        raise ValueError(f"delta must be a number in [1e-5, 0.1] (the friction law's last regularisation, "
+                         f"units of the pretension T0), got {delta!r}")
     if start is not None and not (isinstance(getattr(start, "drive", None), BeltDrive)
                                   and _unloaded(start.drive) == _unloaded(drive) and getattr(start, "xi", None) == xi):
         raise ValueError("start must be solve_drive's answer for this drive (its torques may differ) and xi, got one "
@@ -387,7 +410,8 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
         status = solver.stats()["return_status"]
         return np.asarray(res["x"]).ravel(), status in ("Solve_Succeeded", "Solved_To_Acceptable_Level"), status
 
-    for eps, delta in DRIVE_HOMOTOPY:  # at the start's loads
+    homotopy = _homotopy(float(delta))
+    for eps, delta in homotopy:  # at the start's loads
         w, ok, status = step(w, eps, delta, Q_start)
         if not ok:
             raise ConvergenceError(f"whole drive: IPOPT returned {status} at eps = {eps:g}, delta = {delta:g} T0")
@@ -428,6 +452,63 @@ def whole_drive(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=No
         slips.append(float(np.sum(h * (1 + n1[slipping]) / q.R)))
     result = WholeDrive(drive, float(xi), L0, s, x, y, th, m, nx, ny, p2, p1, slide, gap, u,
                         tuple(float(v) for v in u / u[d]), torques, float(-torques[d]), np.array(tensions),
-                        tuple(kinds), np.array(wraps), np.array(slips), comp, DRIVE_HOMOTOPY[-1][1] * T0,
+                        tuple(kinds), np.array(wraps), np.array(slips), comp, homotopy[-1][1] * T0,
                         _loop_margin(s, x, y), w)
     return refuse_self_contact(result, "whole drive")
+
+
+#: The phase-averaged speed ratio's defaults (:func:`phase_averaged_speed_ratio`): the friction law's
+#: regularisation in units of T0, and the shifts of the mesh averaged over.
+PHASE_DELTA, PHASE_SHIFTS = 0.1, 4
+
+
+def phase_averaged_speed_ratio(drive: BeltDrive, xi: float = 1 / 12, n: int = 1280, *, start=None,
+                               delta: float = PHASE_DELTA, shifts: int = PHASE_SHIFTS):
+    """The speed ratio of :func:`whole_drive` averaged over where the mesh sits on the belt.
+
+    A touch-down is a spike of ``p2`` on one or two intervals, and its friction impulse, which shifts
+    the pulley's speed, depends on where in its interval the touch-down falls: the speed ratio's
+    offset from :func:`capstan_ocp.solve_drive`'s is a function of the mesh's phase ``shift`` of
+    period one interval, of amplitude first order in h. Its mean over the phase::
+
+        sr(n) = (1 / S) sum_{i=0}^{S-1} u_k / u_d (whole_drive(..., n, shift = i / S, delta)),
+
+    the trapezoid rule of that periodic function on S equally spaced phases, removes the part that
+    changes sign with the phase. The mean converges with the mesh once the spike's friction is in the
+    law's linear range, ``x = lambda h / (R delta) <~ 1`` (lambda the touch-down's force): the
+    friction impulse is then linear in the phase. At the default ``delta = 0.1 T0`` (x = 0.08 at h = 2
+    on the two-pulley drive of the tests) four phases give the mean of eight to 0.05e-6 (docs/drives.md,
+    "The contact-agnostic check").
+
+    Parameters
+    ----------
+    drive, xi, n, start
+        As :func:`whole_drive` (``start`` is solved once if not given).
+    delta : float, optional
+        The friction law's last regularisation in units of T0, ``[1e-5, 0.1]``.
+    shifts : int, optional
+        The number S of equally spaced phases ``i / S``, ``1 <= S <= 64``.
+
+    Returns
+    -------
+    mean : tuple of float
+        ``sr(n)``, one per pulley (the driver's 1).
+    ratios : ndarray, shape (shifts, pulleys)
+        Each phase's speed ratio.
+
+    Raises
+    ------
+    ValueError
+        ``shifts`` out of range, or any argument :func:`whole_drive` refuses.
+    ConvergenceError, NoEquilibriumError
+        As :func:`whole_drive`, at any of the phases.
+    """
+    if isinstance(shifts, bool) or not isinstance(shifts, int) or not 1 <= shifts <= 64:
+        raise ValueError(f"shifts must be an integer in [1, 64] (phases of the mesh), got {shifts!r}")
+    if start is None:
+        if not isinstance(drive, BeltDrive):
+            raise ValueError(f"drive must be a capstan_ocp.BeltDrive, got {type(drive).__name__}")
+        start = solve_drive(drive, xi=xi, limit=False)
+    ratios = np.array([whole_drive(drive, xi, n, start=start, shift=i / shifts, delta=delta).speed_ratio
+                       for i in range(shifts)])
+    return tuple(float(v) for v in ratios.mean(axis=0)), ratios

@@ -14,7 +14,7 @@ import pytest
 
 import capstan_ocp as co
 from capstan_ocp.drive_bending import solve_drive
-from capstan_ocp.whole_drive import whole_drive
+from capstan_ocp.whole_drive import phase_averaged_speed_ratio, whole_drive
 from capstan_ocp.whole_rod import _touching
 
 T0 = 1e-3
@@ -26,6 +26,7 @@ def two_pulley():
                         pretension=T0)
 
 COARSE, FINE = 640, 1280  # intervals of the loop (L0 = 1279.4): h = 2 and 1
+PHASES = 4  # shifts of the mesh the speed ratio is averaged over
 
 
 @pytest.fixture(scope="module")
@@ -89,13 +90,31 @@ def test_driver_torque_agrees_with_solve_drive(solved):
     assert abs(fine.driver_torque / sol.driver_torque - 1) < 1e-3
 
 
-@pytest.mark.xfail(strict=True, reason="the speed ratio's difference from solve_drive does not shrink with the "
-                                       "mesh (-1.9e-6, -3.9e-6, -2.2e-6 at h = 2, 1, 0.5; creep 1.87e-4): the "
-                                       "discrete touch-down's friction, set by where the touch-down falls in its "
-                                       "interval (the next two tests)")
-def test_speed_ratio_agrees_with_solve_drive(solved):
-    sol, coarse, fine = solved
-    _agrees(coarse.speed_ratio[1], fine.speed_ratio[1], sol.speed_ratio[1])
+@pytest.fixture(scope="module")
+def phase_means(solved):
+    """The load's speed ratio averaged over PHASES equally spaced shifts of the mesh, at delta = 0.1 and
+    0.02 T0, on both meshes: {(delta, n): mean}."""
+    sol = solved[0]
+    return {(delta, n): phase_averaged_speed_ratio(two_pulley(), n=n, start=sol, delta=delta, shifts=PHASES)[0][1]
+            for delta in (0.1, 0.02) for n in (COARSE, FINE)}
+
+
+def test_speed_ratio_agrees_with_solve_drive(solved, phase_means):
+    """The contact-agnostic check of the speed ratio: its mean over the mesh's phase (``shift = i / 4``),
+    at a regularisation at which the touch-down's friction is in the law's linear range on both meshes
+    (``x = lambda h / (R delta)`` = 0.08 and 0.04 on the driver at delta = 0.1 T0), converges to
+    solve_drive's: observed offsets +0.91e-6, +0.22e-6 (and +0.014e-6 at h = 0.5, not run here) of a
+    creep of 1.87e-4. A five times smaller delta (0.02 T0, x = 0.40 and 0.20) converges too (+0.86e-6,
+    +0.25e-6, +0.03e-6 at h = 0.5), and moves the finer mesh's mean by less than the mesh does (0.02e-6
+    against 0.69e-6): the regularisation's own error is below the mesh's. At the default delta = 1e-3 T0
+    the spike's friction saturates (x = 8 and 4) and the same means, -1.00e-6 and -0.96e-6, do not
+    converge (docs/drives.md, "The contact-agnostic check")."""
+    sol = solved[0]
+    exact = sol.speed_ratio[1]
+    for delta in (0.1, 0.02):
+        _agrees(phase_means[delta, COARSE], phase_means[delta, FINE], exact)
+    mesh = abs(phase_means[0.1, FINE] - phase_means[0.1, COARSE])
+    assert abs(phase_means[0.02, FINE] - phase_means[0.1, FINE]) < mesh
 
 
 def test_the_speed_ratios_difference_is_the_discrete_touch_downs_friction(solved):
@@ -156,3 +175,22 @@ def test_bad_arguments_are_refused_by_name(solved):
         whole_drive(two_pulley(), shift=1.0)
     with pytest.raises(ValueError, match="start must"):
         whole_drive(two_pulley(), xi=1 / 48, start=solved[0])
+    for delta in (0.0, 1e-6, 0.2, float("nan"), True, "1e-3"):
+        with pytest.raises(ValueError, match="delta must"):
+            whole_drive(two_pulley(), start=solved[0], delta=delta)
+    for shifts in (0, 65, 2.0, True):
+        with pytest.raises(ValueError, match="shifts must"):
+            phase_averaged_speed_ratio(two_pulley(), start=solved[0], shifts=shifts)
+
+
+def test_the_homotopy_stops_at_the_asked_delta():
+    """delta = 1e-3 (the default) is DRIVE_HOMOTOPY itself, so today's answers are unchanged; a larger
+    delta raises every step's to it (eps still driven to 1e-6), a smaller one continues the last eps."""
+    from capstan_ocp.whole_drive import DRIVE_HOMOTOPY, _homotopy
+    assert _homotopy(1e-3) == DRIVE_HOMOTOPY
+    assert _homotopy(1e-1) == tuple((eps, 1e-1) for eps, _ in DRIVE_HOMOTOPY)
+    assert [d for _, d in _homotopy(1e-2)] == [1e-1, 3e-2, 1e-2, 1e-2, 1e-2]
+    low = _homotopy(1e-4)
+    assert low[: len(DRIVE_HOMOTOPY)] == DRIVE_HOMOTOPY and low[-1] == (1e-6, 1e-4)
+    ext = low[len(DRIVE_HOMOTOPY) - 1:]
+    assert all(a[1] / b[1] <= 10 ** 0.5 * (1 + 1e-12) for a, b in zip(ext, ext[1:]))
