@@ -58,11 +58,17 @@ T0 = 1e-3), the driver's torque to first (3e-4, 1e-4, 2e-5 of it), the load's sl
 (-0.016, +0.004, +0.014 rad). The speeds do not converge to solve_drive's: a touch-down is a spike
 of p2 on one or two intervals, and the regularised law gives it friction (up to half its limit),
 which solve_drive's purely normal touch-down (B2) has not; its impulse shifts the adhesion arc's
-n1, hence u, by a few 1e-6 at any mesh (the speed ratio's 1 to 2% of the creep). The impulse
-depends on where the touch-down falls in its interval: moving the mesh along the belt by a
+n1, hence u, by a few 1e-6 at any mesh, at one phase of it (the speed ratio's 1 to 2% of the
+creep). The impulse depends on where the touch-down falls in its interval: moving the mesh along the belt by a
 fraction of an interval (``shift``) moves the speed ratio's offset over -7.4e-6 .. +8.4e-6 at
-h = 2 and -3.9e-6 .. +2.9e-6 at h = 1, a first-order error whose sign the mesh's phase sets
-(docs/drives.md, "The contact-agnostic check", with the discretisations tried against it).
+h = 2 and -3.9e-6 .. +2.9e-6 at h = 1, a first-order error whose sign the mesh's phase sets. Its
+mean over the phase (:func:`phase_averaged_speed_ratio`) converges where the touch-down's friction
+is in the law's linear range, ``lambda h / (R delta) <~ 0.5`` (lambda the touch-down force): at
+``delta = 0.1 T0`` the mean over 8 phases is +0.955e-6, +0.231e-6, +0.011e-6 off solve_drive's at
+h = 2, 1, 0.5 (0.1% of the creep at most, extrapolated), and ``delta = 2e-2 T0`` moves it by less
+than the mesh does. At the default ``1e-3 T0`` the friction of the spike's lightly loaded interval
+saturates and the mean keeps about -0.9e-6 (docs/drives.md, "The contact-agnostic check", with the
+discretisations tried against it).
 
 Requires nothing beyond CasADi; slow (tens of seconds), for tests and studies.
 """
@@ -475,7 +481,7 @@ def phase_averaged_speed_ratio(drive: BeltDrive, xi: float = 1 / 12, n: int = 12
 
     the trapezoid rule of that periodic function on S equally spaced phases, removes the part that
     changes sign with the phase. The mean converges with the mesh once the spike's friction is in the
-    law's linear range, ``x = lambda h / (R delta) <~ 1`` (lambda the touch-down's force): the
+    law's linear range, ``x = lambda h / (R delta) <~ 0.5`` (lambda the touch-down's force): the
     friction impulse is then linear in the phase. At the default ``delta = 0.1 T0`` (x = 0.08 at h = 2
     on the two-pulley drive of the tests) four phases give the mean of eight to 0.05e-6 (docs/drives.md,
     "The contact-agnostic check").
