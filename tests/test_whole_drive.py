@@ -118,7 +118,8 @@ def test_speed_ratio_agrees_with_solve_drive(solved, phase_means):
 
 
 def test_the_speed_ratios_difference_is_the_discrete_touch_downs_friction(solved):
-    """Why the speed ratio does not converge: solve_drive's touch-down force is purely normal (B2), so the
+    """Why the speed ratio at one phase of the mesh and delta = 1e-3 T0 does not converge: solve_drive's
+    touch-down force is purely normal (B2), so the
     tension on the adhesion arc is the span's first integral, n1a = T - xi / (2 R^2). whole_drive's
     touch-down is a spike of p2 on one or two intervals, whose friction the regularised law sets from the
     discrete jump of n1 across it, at any mesh (46% of its limit on the driver at h = 1): it shifts n1a,
