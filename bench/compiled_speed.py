@@ -10,11 +10,13 @@ two in turns.
 * The design map: ``co.sweep_many`` over ``--map-scenes`` scenes on 2 processes (d = 1 to 20,
   mu = 0.35, f0 = 1e-4 to 0.3), timed whole, the cache already filled by an untimed map.
 
-Run: ``python bench/compiled_speed.py [--rounds 3] [--map-scenes 100000]``. Needs gcc.
+Run: ``python bench/compiled_speed.py [--rounds 3] [--map-scenes 100000] [--cache DIR] [--map-only]``.
+Needs gcc (or a cache already filled: ``--cache``).
 """
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import statistics
@@ -58,28 +60,32 @@ def _run(code: str, compiled: bool, cache: str, *args) -> dict:
     return json.loads(out.stdout)
 
 
-def main(rounds: int, map_scenes: int) -> None:
-    with tempfile.TemporaryDirectory() as cache:
-        t = time.perf_counter()
-        _run(WARM, True, cache)
-        first = time.perf_counter() - t
+def main(rounds: int, map_scenes: int, cache: str | None = None, map_only: bool = False) -> None:
+    with (tempfile.TemporaryDirectory() if cache is None else contextlib.nullcontext(cache)) as cache:
         warm = {False: [], True: []}
-        for _ in range(rounds):
-            for on in (False, True):
-                warm[on].append(_run(WARM, on, cache))
-        diff = max(abs(a / b - 1) for a, b in zip(warm[True][-1]["ratios"], warm[False][-1]["ratios"]))
+        if not map_only:
+            t = time.perf_counter()
+            _run(WARM, True, cache)
+            first = time.perf_counter() - t
+            for _ in range(rounds):
+                for on in (False, True):
+                    warm[on].append(_run(WARM, on, cache))
+            diff = max(abs(a / b - 1) for a, b in zip(warm[True][-1]["ratios"], warm[False][-1]["ratios"]))
         _run(MAP, True, cache, str(map_scenes))  # fills the cache for the map's other regimes
         maps = {False: [], True: []}
         for _ in range(rounds):
             for on in (False, True):
                 maps[on].append(_run(MAP, on, cache, str(map_scenes)))
-    print(f"One-time cost, an empty cache: the first compiled Fig. 15 sweep took {first:.1f} s (whole process)")
+    if not map_only:
+        print(f"The first compiled Fig. 15 sweep took {first:.1f} s (whole process"
+              f"{', an empty cache' if cache is None else ', the cache given'})")
     print(f"Medians of {rounds} processes each, in turns")
     print("| measure | CasADi's evaluation | compiled | ratio |")
     print("|---|---|---|---|")
-    a, b = (statistics.median(r["ms"] for r in warm[on]) for on in (False, True))
-    print(f"| warm sweep point, default mesh (largest difference in fl/f0 {diff:.1e}) | {a:.2f} ms | {b:.2f} ms | "
-          f"{b / a:.2f} |")
+    if not map_only:
+        a, b = (statistics.median(r["ms"] for r in warm[on]) for on in (False, True))
+        print(f"| warm sweep point, default mesh (largest difference in fl/f0 {diff:.1e}) | {a:.2f} ms | {b:.2f} ms | "
+              f"{b / a:.2f} |")
     a, b = (statistics.median(r["wall"] for r in maps[on]) for on in (False, True))
     ok = maps[True][-1]["ok"], maps[False][-1]["ok"]
     print(f"| {map_scenes:.0e}-scene design map on 2 processes ({ok[1]} / {ok[0]} admissible) | {a:.1f} s | {b:.1f} s "
@@ -90,5 +96,7 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--map-scenes", type=int, default=100_000)
+    ap.add_argument("--cache", help="a cache folder to use and keep (default: a fresh, empty one, removed after)")
+    ap.add_argument("--map-only", action="store_true", help="the design map alone (no warm point, no first sweep)")
     a = ap.parse_args()
-    main(a.rounds, a.map_scenes)
+    main(a.rounds, a.map_scenes, a.cache, a.map_only)

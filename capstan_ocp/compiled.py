@@ -4,9 +4,9 @@ A regime's residual with its Jacobian (:class:`capstan_ocp.newton.Newton`) and i
 (:meth:`capstan_ocp.assembler.Problem.evaluate`) are SX functions, which CasADi runs in its
 virtual machine at a few nanoseconds an instruction. Generated as C and compiled, they run about
 eight times faster: on the default mesh's arc regime (656 unknowns) the residual and Jacobian take
-8.3 us against 66-86 us, a warm sweep point 1.20 ms against 1.52 ms, and a design map of 10^5
-scenes on 2 processes 70 s against 85 s, with the same answers (bench/codegen_step.py,
-bench/compiled_speed.py, bench/newton_step.md). It pays on long runs only: a process that loads
+8.3 us against 66-86 us, a warm sweep point 1.20 ms against 1.52 ms (release 0.13), and a
+design map of 10^5 scenes on 2 processes 64.8 s against 77.8 s (release 0.14), with the same
+answers (bench/codegen_step.py, bench/compiled_speed.py, bench/newton_step.md). It pays on long runs only: a process that loads
 the libraries and hashes its functions spends about 0.1 to 0.2 s more before its first solve.
 The sparse QR of each Newton step is not interpreted code, and compiling it changes nothing
 (132-151 us against 139 us).
