@@ -36,19 +36,15 @@ import subprocess
 import sys
 import tempfile
 
-ONE_RUN = """
-import json, statistics, time, warnings
+ONE_RUN = f"""
+import json, statistics, sys, time, warnings
+sys.path.insert(0, {os.path.dirname(os.path.abspath(__file__))!r})
+""" + """
 import numpy as np
 import capstan_ocp as co
-from capstan_ocp.newton import Newton
+from warm_start import _counter  # (this file, the bench's own; capstan_ocp is the tree's)
 warnings.simplefilter("ignore")
-count = {"n": 0}
-solve = Newton.solve
-def counting(self, *a, **k):
-    out = solve(self, *a, **k)
-    count["n"] += self.stats["factorizations"]
-    return out
-Newton.solve = counting
+count = _counter()
 LINES = {"f0": ((np.geomspace(1e-4, 1e-1, 100), 5.0, 0.35), {}),
          "mu": ((np.linspace(0.05, 0.6, 100), 5.0), dict(f0=0.02, vary="mu")),
          "d": ((np.geomspace(1.0, 20.0, 100),), dict(mu=0.35, f0=0.02, vary="d"))}

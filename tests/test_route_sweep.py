@@ -321,22 +321,28 @@ def test_the_predicted_start_is_nearer_the_next_point_than_the_last_point_is():
     assert predicted([(loads[0], sols[0].w)], loads[1], sols[0]) is sols[0]
 
 
-def test_a_sweep_from_the_predicted_starts_takes_fewer_newton_steps_and_the_same_answers(monkeypatch):
-    """The predictor changes where each step's Newton solve starts, not where it ends: along the 100
-    loads of the d = 5, mu = 0.35 line of Fig. 15, the same fl/f0 to 1e-10 with the predictor off
-    (PREDICTOR_POINTS = 1: the last point alone), and fewer factorizations with it on (observed 234
-    against 321)."""
-    import capstan_ocp.route_sweeps as rs
+@pytest.fixture
+def counted(monkeypatch):
+    """``{"n": ...}``: the Newton factorizations taken since the test last set it to 0."""
     from capstan_ocp.newton import Newton
-    counted = {"n": 0}
+    count = {"n": 0}
     solve = Newton.solve
 
     def counting(self, *a, **k):
         out = solve(self, *a, **k)
-        counted["n"] += self.stats["factorizations"]
+        count["n"] += self.stats["factorizations"]
         return out
 
     monkeypatch.setattr(Newton, "solve", counting)
+    return count
+
+
+def test_a_sweep_from_the_predicted_starts_takes_fewer_newton_steps_and_the_same_answers(monkeypatch, counted):
+    """The predictor changes where each step's Newton solve starts, not where it ends: along the 100
+    loads of the d = 5, mu = 0.35 line of Fig. 15, the same fl/f0 to 1e-10 with the predictor off
+    (PREDICTOR_POINTS = 1: the last point alone), and fewer factorizations with it on (observed 234
+    against 326)."""
+    import capstan_ocp.route_sweeps as rs
     loads = np.geomspace(1e-4, 1e-1, 100)
     runs = {}
     for points in (rs.PREDICTOR_POINTS, 1):
@@ -367,7 +373,7 @@ def test_a_load_given_twice_in_a_sweep_is_solved_twice_alike():
 
 @pytest.mark.parametrize("vary, values, fixed", [("mu", np.linspace(0.05, 0.6, 40), dict(d=5.0, f0=0.02)),
                                                  ("d", np.geomspace(1.0, 20.0, 40), dict(mu=0.35, f0=0.02))])
-def test_a_sweep_along_another_parameter_steps_from_the_parabola_too(monkeypatch, vary, values, fixed):
+def test_a_sweep_along_another_parameter_steps_from_the_parabola_too(monkeypatch, counted, vary, values, fixed):
     """Along mu or d each step's first Newton solve starts from the parabola through the last points
     too (the second, on the mesh graded for the step's own answer, from that answer as the
     collocation polynomial): the same fl/f0 to 1e-12 as with the predictor off (each answer is on
@@ -375,16 +381,6 @@ def test_a_sweep_along_another_parameter_steps_from_the_parabola_too(monkeypatch
     40 points: 124 against 162 along mu, 156 against 173 along d; over 100 points, 280 against 402
     and 303 against 383)."""
     import capstan_ocp.route_sweeps as rs
-    from capstan_ocp.newton import Newton
-    counted = {"n": 0}
-    solve = Newton.solve
-
-    def counting(self, *a, **k):
-        out = solve(self, *a, **k)
-        counted["n"] += self.stats["factorizations"]
-        return out
-
-    monkeypatch.setattr(Newton, "solve", counting)
     runs = {}
     co.sweep(values, vary=vary, error=False, **fixed)  # (the NLPs built, and what a process does once)
     for points in (rs.PREDICTOR_POINTS, 1):
