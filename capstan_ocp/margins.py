@@ -110,19 +110,25 @@ def centre_line(regime: Regime, scene: Scene, values: dict, sigma: list, degree:
 
 
 def _segment_distances(P0, P1, Q0, Q1) -> np.ndarray:
-    """Distances between the segments ``[P0, P1]`` and ``[Q0, Q1]`` (arrays of shape (n, 2)), row by row."""
-    def to_segment(p, a, b):
-        ab, ap = b - a, p - a
-        t = np.clip((ap * ab).sum(1) / np.maximum((ab * ab).sum(1), 1e-300), 0, 1)
-        r = ap - t[:, None] * ab
-        return np.sqrt((r * r).sum(1))
+    """Distances between the segments ``[P0, P1]`` and ``[Q0, Q1]`` (arrays of shape (n, 2)), row by row.
 
-    def orient(a, b, c):
-        return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
-
-    d = np.minimum(np.minimum(to_segment(P0, Q0, Q1), to_segment(P1, Q0, Q1)),
-                   np.minimum(to_segment(Q0, P0, P1), to_segment(Q1, P0, P1)))
-    cross = (orient(P0, P1, Q0) * orient(P0, P1, Q1) < 0) & (orient(Q0, Q1, P0) * orient(Q0, Q1, P1) < 0)
+    Segments that do not cross are as far apart as the nearest of the four end points is from the
+    other segment; crossing ones (each segment's ends on either side of the other's line) touch.
+    The four end-point distances, and the four orientations, are each one stacked computation.
+    """
+    n = len(P0)
+    p = np.concatenate([P0, P1, Q0, Q1])
+    a = np.concatenate([Q0, Q0, P0, P0])
+    ab = np.concatenate([Q1, Q1, P1, P1]) - a
+    ap = p - a
+    # distance from p to [a, b]: |ap - t ab|, t = ap.ab / |ab|^2 clipped to [0, 1]
+    t = np.minimum(np.maximum((ap * ab).sum(1) / np.maximum((ab * ab).sum(1), 1e-300), 0.0), 1.0)
+    r = ap - t[:, None] * ab
+    d = np.sqrt((r * r).sum(1)).reshape(4, n).min(0)
+    # orientation of (P0, P1, Q0), (P0, P1, Q1), (Q0, Q1, P0), (Q0, Q1, P1): the cross product of
+    # the segment's direction with the other end points' offsets, i.e. of ab with ap above
+    o = (ab[:, 0] * ap[:, 1] - ab[:, 1] * ap[:, 0]).reshape(4, n)
+    cross = (o[0] * o[1] < 0) & (o[2] * o[3] < 0)
     return np.where(cross, 0.0, d)
 
 
@@ -141,7 +147,8 @@ def self_contact_margin(s: np.ndarray, x: np.ndarray, y: np.ndarray, gap: float 
     segments. Segments are grouped in chunks of about a thickness of
     arclength, each inside a circle about its middle point whose radius is
     the arclength to the chunk's farther end; only chunk pairs whose circles
-    come within ``1 + cap`` are compared segment by segment.
+    come within ``1 + cap`` are compared segment by segment, each pair first by the circles about
+    its two segments' middle points (radius half the segment's length).
 
     Returns
     -------
@@ -152,13 +159,16 @@ def self_contact_margin(s: np.ndarray, x: np.ndarray, y: np.ndarray, gap: float 
     if s.size < 3:
         return cap
     # Chunks: runs of segments starting where floor(s) changes (a long segment is a chunk of its own).
-    start = np.flatnonzero(np.concatenate([[True], np.diff(np.floor(s[:-1])) != 0]))
-    stop = np.concatenate([start[1:], [s.size - 1]])  # chunk k covers segments start[k] .. stop[k] - 1
-    mid = np.clip(np.searchsorted(s, 0.5 * (s[start] + s[stop])), start, stop)
-    cx, cy, rad = x[mid], y[mid], np.maximum(s[mid] - s[start], s[stop] - s[mid])
-    reach = rad[:, None] + rad[None, :] + (1.0 + cap)
-    near = (cx[:, None] - cx[None, :]) ** 2 + (cy[:, None] - cy[None, :]) ** 2 < reach * reach
-    ci, cj = np.nonzero((s[start][None, :] - s[stop][:, None] > gap) & near)
+    fl = np.floor(s[:-1])
+    start = np.flatnonzero(np.concatenate(([True], fl[1:] != fl[:-1])))
+    stop = np.append(start[1:], s.size - 1)  # chunk k covers segments start[k] .. stop[k] - 1
+    s_start, s_stop = s[start], s[stop]
+    mid = np.minimum(np.maximum(np.searchsorted(s, 0.5 * (s_start + s_stop)), start), stop)
+    s_mid = s[mid]
+    cx, cy, rad = x[mid], y[mid], np.maximum(s_mid - s_start, s_stop - s_mid)
+    reach = rad[:, None] + rad + (1.0 + cap)
+    dx, dy = cx[:, None] - cx, cy[:, None] - cy
+    ci, cj = np.nonzero((s_start - s_stop[:, None] > gap) & (dx * dx + dy * dy < reach * reach))
     if ci.size == 0:
         return cap
     # Segment pairs of the surviving chunk pairs.
@@ -171,6 +181,18 @@ def self_contact_margin(s: np.ndarray, x: np.ndarray, y: np.ndarray, gap: float 
     if not keep.any():
         return cap
     si, sj = si[keep], sj[keep]
+    # Two segments are at least |m_i - m_j| - (l_i + l_j) / 2 apart (m their middle points, l their
+    # lengths: every point of a segment lies within l / 2 of its middle). Pairs that this bound puts
+    # at 1 + cap or more cannot lower the capped margin, and are not measured exactly: parallel
+    # arms two thicknesses apart (d = 1 at large loads) leave thousands of pairs near by chunks
+    # and none by segments.
+    mx, my = 0.5 * (x[:-1] + x[1:]), 0.5 * (y[:-1] + y[1:])
+    half = 0.5 * np.hypot(np.diff(x), np.diff(y))
+    reach = half[si] + half[sj] + (1.0 + cap)
+    near = (mx[si] - mx[sj]) ** 2 + (my[si] - my[sj]) ** 2 < reach * reach
+    if not near.any():
+        return cap
+    si, sj = si[near], sj[near]
     P = np.stack([x, y], axis=1)
     return float(min(_segment_distances(P[si], P[si + 1], P[sj], P[sj + 1]).min() - 1.0, cap))
 
