@@ -27,6 +27,7 @@ static ones are half rods, cut at the plane of symmetry that only a lone cylinde
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Literal, Union
 
 __all__ = ["Arm", "Arc", "Contact", "Regime", "REGIMES", "regime_for", "route_regime", "KINDS", "ROLES"]
@@ -185,7 +186,12 @@ def route_regime(kinds: tuple, frictions: tuple, transition: int | None = None, 
         parameters and names of :data:`REGIMES`: joints ``a``, ``b``, ``c``, the arc ``arc``):
         ``route_regime(("arc",), (True,), cylinder=True)`` is ``REGIMES["sliding_arc"]``.
     """
-    kinds, frictions = tuple(kinds), tuple(bool(f) for f in frictions)
+    return _route_regime(tuple(kinds), tuple(bool(f) for f in frictions), transition, cylinder)
+
+
+@lru_cache(maxsize=256)
+def _route_regime(kinds: tuple, frictions: tuple, transition, cylinder: bool) -> Regime:
+    # (kept per arguments: a Regime is frozen, and every warm step asks for its own, 30 us each)
     if len(kinds) != len(frictions) or any(k not in KINDS for k in kinds):
         raise ValueError(f"kinds must be a tuple of {KINDS} with one friction flag each, got {kinds}")
     touched = [i for i, k in enumerate(kinds) if k != "none"]
