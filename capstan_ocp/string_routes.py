@@ -110,6 +110,21 @@ def string_route(route: Route) -> StringRoute:
     >>> round(float(s.wraps[0]), 12) == round(math.pi / 2, 12), round(s.ratio, 6)
     (True, 1.73287)
     """
+    # Kept on the route itself (a frozen Route's instance dictionary): a sweep's points share their
+    # line's Route, and each asks for its string (the stability rule's half turn), 40 us a time.
+    # By identity, not equality: routes equal as numbers may differ in the sign of a zero, and
+    # atan2 reads it.
+    kept = route.__dict__.get("_string")
+    if kept is not None:
+        return kept
+    st = _string_route(route)
+    for a in (st.touchdown, st.liftoff, st.wraps, st.spans, st.directions, st.factors):
+        a.flags.writeable = False  # (shared by every caller)
+    object.__setattr__(route, "_string", st)
+    return st
+
+
+def _string_route(route: Route) -> StringRoute:
     p = route.pulleys
     directions = [math.atan2(-route.pull0[1], -route.pull0[0])]
     directions += [_tangent_direction(a, b) for a, b in zip(p[:-1], p[1:])]

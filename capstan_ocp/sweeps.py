@@ -139,7 +139,17 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
     t0 = time.perf_counter()
     bar = progress_bar(len(scenes), progress, f"sweep d={d:g} mu={mu:g}" if vary == "f0" else f"sweep {vary}",
                        unit="load" if vary == "f0" else "point")
-    line = [(Route.single(sc.d, sc.mu, sc.phi), sc.f0, sc.xi, sc.ell) for sc in scenes]
+    # One Route per pulley of the line (one for a sweep along f0, xi or ell): its points share it,
+    # and what is kept on it (its string route, :func:`capstan_ocp.routes.string_route`).
+    routes = {}
+
+    def route_of(sc):
+        key = (sc.d, sc.mu, sc.phi)
+        if key not in routes:
+            routes[key] = Route.single(*key)
+        return routes[key]
+
+    line = [(route_of(sc), sc.f0, sc.xi, sc.ell) for sc in scenes]
     singles = {}  # the points the stepper missed, solved as solve solves them
 
     def missed(i):
