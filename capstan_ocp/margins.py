@@ -144,11 +144,14 @@ def self_contact_margin(s: np.ndarray, x: np.ndarray, y: np.ndarray, gap: float 
 
     The centre line is the polyline through the given points (``s, x, y``, the
     mesh knots of :func:`centre_line`); distances are exact between its
-    segments. Segments are grouped in chunks of about a thickness of
-    arclength, each inside a circle about its middle point whose radius is
-    the arclength to the chunk's farther end; only chunk pairs whose circles
-    come within ``1 + cap`` are compared segment by segment, each pair first by the circles about
-    its two segments' middle points (radius half the segment's length).
+    segments, and every pair of segments more than ``gap`` apart along the
+    rod (``s[j] - s[i + 1] > gap``) counts. Segments are grouped in chunks of
+    about a thickness of arclength, each inside the circle about its middle
+    point (along the rod) of radius half its arclength; only chunk pairs whose
+    circles come within ``1 + cap``, and that hold a pair of segments more than
+    ``gap`` apart, are compared segment by segment, each pair first by the
+    circles about its two segments' middle points (radius half the segment's
+    length). tests/test_self_contact.py checks it against every pair.
 
     Returns
     -------
@@ -163,20 +166,31 @@ def self_contact_margin(s: np.ndarray, x: np.ndarray, y: np.ndarray, gap: float 
     start = np.flatnonzero(np.concatenate(([True], fl[1:] != fl[:-1])))
     stop = np.append(start[1:], s.size - 1)  # chunk k covers segments start[k] .. stop[k] - 1
     s_start, s_stop = s[start], s[stop]
-    mid = np.minimum(np.maximum(np.searchsorted(s, 0.5 * (s_start + s_stop)), start), stop)
-    s_mid = s[mid]
-    cx, cy, rad = x[mid], y[mid], np.maximum(s_mid - s_start, s_stop - s_mid)
+    # each chunk inside the circle about its middle point (along the rod) of radius half its arclength
+    s_mid = 0.5 * (s_start + s_stop)
+    cx, cy, rad = np.interp(s_mid, s, x), np.interp(s_mid, s, y), 0.5 * (s_stop - s_start)
     reach = rad[:, None] + rad + (1.0 + cap)
     dx, dy = cx[:, None] - cx, cy[:, None] - cy
-    ci, cj = np.nonzero((s_start - s_stop[:, None] > gap) & (dx * dx + dy * dy < reach * reach))
+    # Chunk pairs (i, j) with a pair of segments more than gap apart along the rod: the largest
+    # s[sj] - s[si + 1] over them is below s[stop_j] - s[start_i] (each segment pair is tested below).
+    ci, cj = np.nonzero((s_stop - s_start[:, None] > gap) & (dx * dx + dy * dy < reach * reach))
     if ci.size == 0:
         return cap
-    # Segment pairs of the surviving chunk pairs.
-    ni, nj = stop[ci] - start[ci], stop[cj] - start[cj]
-    reps = ni * nj
-    pair = np.repeat(np.arange(ci.size), reps)
-    k = np.arange(reps.sum()) - np.repeat(np.cumsum(reps) - reps, reps)
-    si, sj = start[ci][pair] + k // nj[pair], start[cj][pair] + k % nj[pair]
+    # Segment pairs of the surviving chunk pairs, more than gap apart along the rod: for segment
+    # si the segments sj with s[sj] - s[si + 1] > gap start at or after first[si] (found a hair
+    # early, then tested exactly), so that a chunk pair that straddles the gap makes few pairs.
+    first = np.searchsorted(s, s[1:] + gap * (1.0 - 1e-9))
+    ni = stop[ci] - start[ci]
+    row = np.repeat(np.arange(ci.size), ni)  # (chunk pair, segment si of chunk i)
+    si = start[ci][row] + (np.arange(row.size) - np.repeat(np.cumsum(ni) - ni, ni))
+    lo = np.maximum(start[cj][row], first[si])
+    count = np.maximum(stop[cj][row] - lo, 0)
+    total = int(count.sum())
+    if total == 0:
+        return cap
+    pair = np.repeat(np.arange(si.size), count)
+    sj = lo[pair] + (np.arange(total) - np.repeat(np.cumsum(count) - count, count))
+    si = si[pair]
     keep = s[sj] - s[si + 1] > gap
     if not keep.any():
         return cap
