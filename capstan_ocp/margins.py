@@ -172,8 +172,8 @@ def self_contact_margin(s: np.ndarray, x: np.ndarray, y: np.ndarray, gap: float 
     reach = rad[:, None] + rad + (1.0 + cap)
     dx, dy = cx[:, None] - cx, cy[:, None] - cy
     # Chunk pairs (i, j) with a pair of segments more than gap apart along the rod: the largest
-    # s[sj] - s[si + 1] over them is below s[stop_j] - s[start_i] (each segment pair is tested below).
-    ci, cj = np.nonzero((s_stop - s_start[:, None] > gap) & (dx * dx + dy * dy < reach * reach))
+    # s[sj] - s[si + 1] over their segments is s[stop_j - 1] - s[start_i + 1].
+    ci, cj = np.nonzero((s[stop - 1] - s[start + 1][:, None] > gap) & (dx * dx + dy * dy < reach * reach))
     if ci.size == 0:
         return cap
     # Segment pairs of the surviving chunk pairs, more than gap apart along the rod: for segment
