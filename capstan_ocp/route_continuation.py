@@ -7,7 +7,7 @@ a load in geometric steps; :func:`followed` follows one regime with its contacts
 """
 from __future__ import annotations
 
-import dataclasses
+import copy
 import math
 
 import numpy as np
@@ -54,7 +54,11 @@ def predicted(points: list, at: float, onto: Solution) -> Solution:
     w = np.zeros_like(onto.w)
     for i, (vi, wi) in enumerate(points):
         w += math.prod((at - vj) / (vi - vj) for j, vj in enumerate(vs) if j != i) * wi
-    return dataclasses.replace(onto, w=w) if np.all(np.isfinite(w)) else onto
+    if not np.all(np.isfinite(w)):
+        return onto
+    start = copy.copy(onto)  # (a start only: onto's values and margins, shared; 3 us against replace's 15)
+    start.w = w
+    return start
 
 
 def continuation_step(route, prev: Solution, f0, xi, ell, mesh, extensible, method,

@@ -399,6 +399,12 @@ def widths_of(regime: Regime, mesh: Mesh, route: Route, lengths: list, tensions:
 
 def layout(regime: Regime, mesh: Mesh, route: Route, path: Path, xi: float) -> tuple[list, list]:
     """Widths and node coordinates of a regime whose phases are read off a path."""
+    widths = layout_widths(regime, mesh, route, path, xi)
+    return widths, [nodes(w, mesh.degree) for w in widths]
+
+
+def layout_widths(regime: Regime, mesh: Mesh, route: Route, path: Path, xi: float) -> list:
+    """The widths of :func:`layout` alone."""
     moved = moved_contacts(path, route, regime.kinds)
     edges = [0.0] + [e for i in sorted(moved) for e in moved[i][1:3]] + [float(path.s[-1])]
     lengths, tensions, arm_k = [], [], 0
@@ -412,8 +418,7 @@ def layout(regime: Regime, mesh: Mesh, route: Route, path: Path, xi: float) -> t
             _, a, b, _ = moved[ph.pulley]
             lengths.append(b - a)
             tensions.append(0.0)
-    widths = widths_of(regime, mesh, route, lengths, tensions, xi)
-    return widths, [nodes(w, mesh.degree) for w in widths]
+    return widths_of(regime, mesh, route, lengths, tensions, xi)
 
 
 def string_kinds(route: Route, string: StringRoute) -> tuple:

@@ -24,7 +24,7 @@ from .collocation import nodes
 from .errors import ConvergenceError, NoEquilibriumError, plain_margins
 from .margins import ADMISSIBILITY_TOL
 from .regimes import route_regime
-from .route_paths import Path, cut_of, layout, path_of, route_params, values_from_path
+from .route_paths import Path, cut_of, layout, layout_widths, path_of, route_params, values_from_path
 from .solution import Solution, error_between, route_solution
 from .routes import Route
 from .tails import straight_parts
@@ -452,7 +452,7 @@ def solved_relaid(sol: Solution, start: Solution) -> Solution:
                           sol.extensible, sol.cut)
 
 
-def relaid(sol: Solution, carry: np.ndarray | None = None, polynomial: bool = True):
+def relaid(sol: Solution, carry: np.ndarray | None = None, polynomial: bool = True, kept: float = 0.0):
     """sol's unknowns resampled onto its mesh graded afresh from its own geometry, not solved: a warm
     start only (its ``values``, margins and contacts are sol's, on the old widths); sol itself where
     the widths are its own. The start of :func:`regraded`, and of a sweep's next step along f0
@@ -462,13 +462,17 @@ def relaid(sol: Solution, carry: np.ndarray | None = None, polynomial: bool = Tr
     With ``carry``, a stack ``(k, size)`` of other unknown vectors of sol's NLP on sol's nodes (the
     predictor's earlier points), returns ``(relaid, carried)``: the stack carried with sol's own
     unknowns, in one interpolation per phase. ``polynomial`` reads the nodes as the collocation
-    polynomial (:meth:`capstan_ocp.layout.Unknowns.resample`), else piecewise-linear."""
+    polynomial (:meth:`capstan_ocp.layout.Unknowns.resample`), else piecewise-linear. ``kept > 0``
+    keeps sol's mesh (sol itself) while every width graded afresh is within that relative
+    difference of sol's: ``max |w_new / w_old - 1| <= kept``."""
     answer = path_of(sol)
     if sol.cut:
         answer = answer.trimmed(*straight_parts(sol.cut, sol.f0, sol.fl, sol.extensible))
-    widths, sigma = layout(sol.nlp_regime, sol.mesh, sol.route, answer, sol.xi)
-    if all(np.array_equal(a, b) for a, b in zip(widths, sol.widths)):
+    widths = layout_widths(sol.nlp_regime, sol.mesh, sol.route, answer, sol.xi)
+    if all(np.array_equal(a, b) for a, b in zip(widths, sol.widths)) or (kept > 0 and all(
+            a.shape == b.shape and float(np.max(np.abs(a / b - 1.0))) <= kept for a, b in zip(widths, sol.widths))):
         return sol if carry is None else (sol, carry)
+    sigma = [nodes(w, sol.mesh.degree) for w in widths]
     unknowns = route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible).unknowns
     stack = sol.w if carry is None else np.vstack([sol.w[None, :], carry])
     moved = unknowns.resample(unknowns, stack, sol.sigma, sigma, polynomial=polynomial)

@@ -194,6 +194,14 @@ def sweep_route(values, route: Route | RouteScene, xi: float | None = None, ell:
                        columns=route_columns(len(route.pulleys)))
 
 
+#: A sweep step keeps the last point's mesh while the widths graded afresh are all within this
+#: relative difference of its own (0: regraded at every step): along f0 those graded for the last
+#: point's geometry (no resampling), along another parameter with ``values`` those graded for the
+#: step's answer (no second solve). 5% changes fl/f0 by 1.2e-13 at most along the 100 loads of the
+#: d = 5, mu = 0.35 line of Fig. 15 (1.3e-12 at 20%).
+GRADING_KEPT = 0.05
+
+
 def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error: bool, transitions: bool = True,
                  bar=None, missed=None, stability: bool = True, values=None) -> tuple[list, list, list]:
     """The one continuation stepper of the sweeps: each scene from the last solution, in the order given.
@@ -205,7 +213,9 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
     its own geometry (:func:`capstan_ocp.route_regime_solve.relaid`, one Newton solve per point, as
     the cylinder's stepper graded from its guess); along another parameter the step's answer is
     solved again on the mesh graded for its own geometry, as a cold solve grades its fine rung
-    (:func:`capstan_ocp.route_regime_solve.regraded`: the last point's rod is not this one's); on a
+    (:func:`capstan_ocp.route_regime_solve.regraded`: the last point's rod is not this one's). Where
+    those widths are all within :data:`GRADING_KEPT` of the mesh's own, the mesh is kept: no
+    resampling along f0, no second solve along another parameter with ``values``; on a
     route that has a half rod (one frictionless pulley,
     :func:`capstan_ocp.half_rod.half_frame`) it is the route driver's solve there, warm from the
     last solution (:func:`capstan_ocp.solve_route` with ``guess``: the half rod's Newton step,
@@ -278,10 +288,10 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
                         # d = 5, mu = 0.35 line, at less cost, 1.35 against 1.41 ms a point)
                         if path:
                             carry = np.array([w for _, w in path[:-1]]).reshape(-1, last.w.size)
-                            onto, carried = relaid(last, carry, polynomial=False)
+                            onto, carried = relaid(last, carry, polynomial=False, kept=GRADING_KEPT)
                             points = [(v, w) for (v, _), w in zip(path[:-1], carried)] + [(path[-1][0], onto.w)]
                         else:
-                            onto, points = relaid(last, polynomial=False), []
+                            onto, points = relaid(last, polynomial=False, kept=GRADING_KEPT), []
                         sol = continuation_step(r, onto, f, x, e, mesh, extensible, "newton",
                                                 start=predicted(points, f, onto))
                         if _same_nodes(sol, onto):  # the next step's points, on sol's nodes
@@ -295,8 +305,9 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
                         step = continuation_step(r, last, f, x, e, mesh, extensible, "newton",
                                                  start=predicted(path, v, last))
                         points = path + [(v, step.w)] if _same_nodes(step, last) else []
-                        onto, carried = relaid(step, np.array([w for _, w in points[:-1]]).reshape(-1, step.w.size))
-                        sol = solved_relaid(step, onto)
+                        onto, carried = relaid(step, np.array([w for _, w in points[:-1]]).reshape(-1, step.w.size),
+                                               kept=GRADING_KEPT)
+                        sol = solved_relaid(step, onto)  # (step itself where its mesh is kept: no second solve)
                         sol = sol if sol.admissible else None  # (solved cold below)
                         if sol is not None and points and _same_nodes(sol, onto):
                             points = [(u, w) for (u, _), w in zip(points[:-1], carried)] + [(v, sol.w)]

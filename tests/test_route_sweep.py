@@ -356,6 +356,39 @@ def test_a_sweep_from_the_predicted_starts_takes_fewer_newton_steps_and_the_same
     assert n_on < 0.8 * n_off, (n_on, n_off)
 
 
+def test_a_sweep_keeps_its_mesh_while_the_grading_stays_within_its_tolerance(monkeypatch):
+    """Along f0 a step keeps the last point's mesh while the widths graded afresh for it are within
+    GRADING_KEPT of its own (route_sweeps.GRADING_KEPT, 5%): a line of 250 loads keeps it at many
+    steps (the points share their widths), each point's widths stay within the tolerance of those
+    graded for its predecessor's geometry, and fl/f0 is that of the sweep regraded at every step
+    (GRADING_KEPT = 0) to 1e-11, and the reference's to 1e-10."""
+    import capstan_ocp.route_sweeps as rs
+    from capstan_ocp.reference import reference
+    from capstan_ocp.route_paths import layout_widths, path_of
+    from capstan_ocp.tails import straight_parts
+
+    loads = np.geomspace(1e-4, 0.3, 250)[100:160]
+    tol = rs.GRADING_KEPT
+    kept = co.sweep(loads, 5.0, 0.35, error=False)
+    monkeypatch.setattr(rs, "GRADING_KEPT", 0.0)
+    every = co.sweep(loads, 5.0, 0.35, error=False)
+    assert kept.ok.all() and every.ok.all()
+    def shared(res):
+        return [(a, b) for a, b in zip(res.solutions[:-1], res.solutions[1:]) if a.widths is b.widths]
+
+    # (regraded at every step, a mesh is shared only where the grading gave the same widths exactly:
+    # the point contact's uniform arms)
+    assert len(shared(kept)) >= len(shared(every)) + 20, (len(shared(kept)), len(shared(every)))
+    for a, b in shared(kept):  # (relaid's grading: the path without the straight parts the NLP left out)
+        path = path_of(a).trimmed(*straight_parts(a.cut, a.f0, a.fl, a.extensible)) if a.cut else path_of(a)
+        fresh = layout_widths(a.nlp_regime, a.mesh, a.route, path, a.xi)
+        assert max(float(np.max(np.abs(f / w - 1))) for f, w in zip(fresh, a.widths)) <= tol
+    r_kept, r_every = (np.array([s.ratio for s in res]) for res in (kept, every))
+    assert np.max(np.abs(r_kept / r_every - 1)) < 1e-11
+    ref = np.array([reference(f, 5.0, 0.35, s.regime).ratio for f, s in zip(loads[::10], kept.solutions[::10])])
+    assert np.max(np.abs(r_kept[::10] / ref - 1)) < 1e-10
+
+
 def test_a_load_given_twice_in_a_sweep_is_solved_twice_alike():
     """The predictor's points are distinct loads (route_continuation.predicted keeps a value's last
     point): a sweep through the same load twice, here twice in a row, solves it twice, to the same
