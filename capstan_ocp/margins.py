@@ -176,21 +176,12 @@ def self_contact_margin(s: np.ndarray, x: np.ndarray, y: np.ndarray, gap: float 
     ci, cj = np.nonzero((s[stop - 1] - s[start + 1][:, None] > gap) & (dx * dx + dy * dy < reach * reach))
     if ci.size == 0:
         return cap
-    # Segment pairs of the surviving chunk pairs, more than gap apart along the rod: for segment
-    # si the segments sj with s[sj] - s[si + 1] > gap start at or after first[si] (found a hair
-    # early, then tested exactly), so that a chunk pair that straddles the gap makes few pairs.
-    first = np.searchsorted(s, s[1:] + gap * (1.0 - 1e-9))
-    ni = stop[ci] - start[ci]
-    row = np.repeat(np.arange(ci.size), ni)  # (chunk pair, segment si of chunk i)
-    si = start[ci][row] + (np.arange(row.size) - np.repeat(np.cumsum(ni) - ni, ni))
-    lo = np.maximum(start[cj][row], first[si])
-    count = np.maximum(stop[cj][row] - lo, 0)
-    total = int(count.sum())
-    if total == 0:
-        return cap
-    pair = np.repeat(np.arange(si.size), count)
-    sj = lo[pair] + (np.arange(total) - np.repeat(np.cumsum(count) - count, count))
-    si = si[pair]
+    # Segment pairs of the surviving chunk pairs (then those more than gap apart along the rod).
+    ni, nj = stop[ci] - start[ci], stop[cj] - start[cj]
+    reps = ni * nj
+    pair = np.repeat(np.arange(ci.size), reps)
+    k = np.arange(reps.sum()) - np.repeat(np.cumsum(reps) - reps, reps)
+    si, sj = start[ci][pair] + k // nj[pair], start[cj][pair] + k % nj[pair]
     keep = s[sj] - s[si + 1] > gap
     if not keep.any():
         return cap
