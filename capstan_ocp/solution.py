@@ -5,6 +5,7 @@ import math
 import re
 import warnings
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -222,7 +223,7 @@ class Solution(Tested, Saved):
         """On one pulley: ``contacts[0].lambdas`` by the joint's letter (``{"c": ...}``), as the cylinder's."""
         return {k.rstrip("0123456789"): v for k, v in self._one("lambdas").lambdas.items()}
 
-    @property
+    @cached_property
     def scene(self) -> Scene:
         """On one pulley: the cylinder's scene of the same rod, pulley and load lines
         (:class:`capstan_ocp.Scene`), whatever the pulley's place and the route's orientation.
@@ -235,7 +236,8 @@ class Solution(Tested, Saved):
         :meth:`capstan_ocp.routes.Route.single`, ``e0 x eL = sin 2b`` and ``e0 . eL = cos 2b``
         with ``b = (pi - phi) / 2``, which gives phi back. A ValueError where the route's rod is
         not a cylinder scene's (:class:`capstan_ocp.Scene` asks ``ell > pi R``; a route over a
-        small wrap may be shorter): :attr:`cylinder_scene` is None there.
+        small wrap may be shorter): :attr:`cylinder_scene` is None there. Built once (a table row
+        asks for it twice, 14 us a time).
         """
         q = self.route.pulleys[0] if len(self.route.pulleys) == 1 else self._one("scene")
         (ax, ay), (bx, by) = self.route.pull0, self.route.pullL
