@@ -18,13 +18,19 @@ error).
 ``--interp``: ``layout.interp_columns`` on one arm (4 rows, 81 nodes), piecewise-linear and as
 the degree-5 polynomial (median of 5 x 5000 calls).
 
+``--parts``: where a warm point's time goes on the design map's lines (six of bench_speed's d = 1
+to 20, 250 loads to 0.3), each part timed by a ``time.perf_counter`` wrapper.
+
+``--kept``: the mesh kept while its grading is within ``route_sweeps.GRADING_KEPT``: fl/f0 against
+regrading at every step and against the reference, along f0, mu and d, and the steps that kept it.
+
 ``--tree A --tree B [--rounds 3]``: each tree in its own interpreter (``python -P`` from an empty
 directory, so that ``PYTHONPATH`` alone decides which tree is imported), the trees in turns: the
 warm sweep point (the median over 5 sweeps of the per-point median wall time) along f0, mu and d,
 12 cold solves with the estimate (median and worst of the per-load medians over 5 rounds), and the
 factorisations along each line (counted from ``Newton.stats``, which 0.13 has too).
 
-Run: ``python bench/warm_start.py --factorizations --residuals --interp`` or
+Run: ``python bench/warm_start.py --factorizations --residuals --interp --parts --kept`` or
 ``python bench/warm_start.py --tree DIR --tree DIR``
 """
 from __future__ import annotations
@@ -207,6 +213,97 @@ def interp() -> None:
         print(f"interp_columns, one arm, {label}: {1e6 * t / 5000:.1f} us")
 
 
+#: The design map's lines (bench_speed.design_map: d = 1 to 20, mu = 0.35, 250 loads to 0.3), six of them.
+MAP_LOADS, MAP_DS = (1e-4, 0.3, 250), (1.0, 20.0, 6)
+
+
+def parts() -> None:
+    """Where a warm point's time goes on the design map's lines: each part timed by a
+    ``time.perf_counter`` wrapper (its calls included, the wrapper's ~1 us each too), per point."""
+    import collections
+    import functools
+    import time
+    import warnings
+
+    import numpy as np
+
+    import capstan_ocp as co
+    from capstan_ocp import assembler, newton, route_paths, route_regime_solve as rrs, route_sweeps as rs, solution
+
+    warnings.simplefilter("ignore")
+    spent, calls = collections.Counter(), collections.Counter()
+
+    def timed(owner, name, label):
+        f = getattr(owner, name)
+
+        @functools.wraps(f)
+        def g(*a, **k):
+            t = time.perf_counter()
+            try:
+                return f(*a, **k)
+            finally:
+                spent[label] += time.perf_counter() - t
+                calls[label] += 1
+        setattr(owner, name, g)
+
+    parts = (
+            (rs, "continuation_step", "the step (select, solve_route_regime, Newton, Solution)"),
+            (rrs, "_solved", "  Newton's method with its checks (Problem.solve)"),
+            (newton.Newton, "solve", "    Newton.solve: residual, Jacobian, QR, output function"),
+            (assembler.Problem, "evaluate", "      the output function (Problem.evaluate)"),
+            (rrs, "route_solution", "  the Solution and its margins (route_solution)"),
+            (solution, "self_contact_margin", "    the self-contact margin"),
+            (route_paths, "_path_of", "    the rod's path (route_paths.path_of, built once a solution)"),
+            (rs, "relaid", "the next mesh (relaid: grading, resampling)"),
+            (rrs, "layout_widths", "  the widths graded afresh (layout_widths)"),
+            (rs, "predicted", "the predictor (route_continuation.predicted)"))
+    for owner, name, label in parts:
+        timed(owner, name, label)
+    f0s = np.geomspace(*MAP_LOADS)
+    ds = np.geomspace(*MAP_DS)
+    for d in ds:
+        co.sweep(f0s[:50], float(d), 0.35, error=False)
+    spent.clear(), calls.clear()
+    t = time.perf_counter()
+    for d in ds:
+        co.sweep(f0s, float(d), 0.35, error=False)
+    n = len(ds) * len(f0s)
+    print(f"{n} warm points on the design map's lines: {1e3 * (time.perf_counter() - t) / n:.3f} ms a point "
+          f"(with the wrappers), of which")
+    for label in (label for _, _, label in parts):
+        print(f"  {label:62s} {1e3 * spent[label] / n:.3f} ms  ({calls[label] / n:.2f} calls)")
+
+
+def kept() -> None:
+    """The mesh kept while its grading is within GRADING_KEPT: fl/f0 against regrading at every step,
+    and against the reference, along f0, mu and d (100 points each); steps that kept their mesh."""
+    import warnings
+
+    import numpy as np
+
+    import capstan_ocp as co
+    import capstan_ocp.route_sweeps as rs
+    from capstan_ocp.reference import reference
+
+    warnings.simplefilter("ignore")
+    tol = rs.GRADING_KEPT
+    for vary, (vals, fixed) in {"f0": (np.geomspace(1e-4, 1e-1, 100), dict(d=5.0, mu=0.35)),
+                                "mu": (np.linspace(0.05, 0.6, 100), dict(d=5.0, f0=0.02)),
+                                "d": (np.geomspace(1.0, 20.0, 100), dict(mu=0.35, f0=0.02))}.items():
+        runs = {}
+        for k in (tol, 0.0):
+            rs.GRADING_KEPT = k
+            runs[k] = co.sweep(vals, vary=vary, error=False, **fixed)
+        rs.GRADING_KEPT = tol
+        a, b = (np.array([s.ratio for s in runs[k].solutions]) for k in (tol, 0.0))
+        same = sum(x.widths is y.widths for x, y in zip(runs[tol].solutions[:-1], runs[tol].solutions[1:]))
+        err = {k: max(abs(s.ratio / reference(sc.f0, sc.d, sc.mu, s.regime).ratio - 1)
+                      for sc, s in list(zip(runs[k].scenes, runs[k].solutions))[::9]) for k in (tol, 0.0)}
+        print(f"along {vary}: {same} of 99 steps kept the mesh; max |fl/f0 / regraded - 1| "
+              f"{np.max(np.abs(a / b - 1)):.1e}; error against the reference (every 9th point) "
+              f"{err[tol]:.1e} kept, {err[0.0]:.1e} regraded at every step")
+
+
 def trees(dirs: list, rounds: int) -> None:
     rows = {d: [] for d in dirs}
     with tempfile.TemporaryDirectory() as empty:
@@ -231,17 +328,23 @@ def main() -> None:
     ap.add_argument("--factorizations", action="store_true")
     ap.add_argument("--residuals", action="store_true")
     ap.add_argument("--interp", action="store_true")
+    ap.add_argument("--parts", action="store_true", help="where a warm point's time goes, on the map's lines")
+    ap.add_argument("--kept", action="store_true", help="the mesh kept within GRADING_KEPT: answers, steps")
     ap.add_argument("--tree", action="append", default=[])
     ap.add_argument("--rounds", type=int, default=3)
     args = ap.parse_args()
-    if not (args.factorizations or args.residuals or args.interp or args.tree):
-        ap.error("give --factorizations, --residuals, --interp, or --tree DIR (twice to compare)")
+    if not (args.factorizations or args.residuals or args.interp or args.parts or args.kept or args.tree):
+        ap.error("give --factorizations, --residuals, --interp, --parts, --kept, or --tree DIR (twice to compare)")
     if args.factorizations:
         factorizations()
     if args.residuals:
         residuals()
     if args.interp:
         interp()
+    if args.parts:
+        parts()
+    if args.kept:
+        kept()
     if args.tree:
         trees(args.tree, args.rounds)
 
