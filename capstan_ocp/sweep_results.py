@@ -33,7 +33,7 @@ from .routes import Pulley, Route
 from .scene import SCALARS, SCENE_FIELDS, Scene
 from .stability_rule import stable_word
 
-__all__ = ["SweepResult", "COLUMNS", "VARY", "LoadedRoute", "route_columns", "route_row", "text_column"]
+__all__ = ["SweepResult", "Crossing", "COLUMNS", "VARY", "LoadedRoute", "route_columns", "route_row", "text_column"]
 
 #: Parameters a sweep can run along: every number of the scene (:data:`capstan_ocp.scene.SCALARS`).
 VARY = SCALARS
@@ -86,6 +86,40 @@ def route_columns(n: int) -> tuple:
 def text_column(name: str) -> bool:
     """Whether a column of a sweep table holds text (``status``, ``regime``, ``reason``, ``kind<i>``, ``side<i>``)."""
     return name in _TEXT or re.fullmatch(r"(kind|side)\d+", name) is not None
+
+
+class Crossing(NamedTuple):
+    """Where a cylinder sweep's contact changes between a point and an arc: the value ``v*`` of
+    the swept parameter v between two neighbouring points of different kinds at which the line's
+    load is the scene's transition force,
+
+        f0*(v*) = f0,
+
+    (:attr:`SweepResult.crossings`; along f0 itself ``v* = f0*``).
+
+    Attributes
+    ----------
+    value : float
+        ``v*``; NaN where it could not be located (a RuntimeWarning said why).
+    before, after : int
+        The indices of the two points that bracket it, in the order solved (``after`` is the
+        next point with a solution: a failed point between them is skipped).
+    kind_before, kind_after : str
+        Their contacts, ``"point"`` and ``"arc"`` (one each).
+    f0_star : float
+        The transition force of the scene at ``v*``, ``f0*(v*)``: the line's load to the
+        tolerance of the root (NaN where ``value`` is).
+    solves : int
+        The transition solves spent on it (0 along f0: the line's f0* is already known).
+    """
+
+    value: float
+    before: int
+    after: int
+    kind_before: str
+    kind_after: str
+    f0_star: float
+    solves: int = 0
 
 
 class LoadedRoute(NamedTuple):
@@ -181,6 +215,8 @@ class SweepResult:
         ``wall_time`` of the sweep and the ``method`` counts of the accepted solves.
     columns : tuple of str
         The table's columns.
+    located : list of Crossing or None
+        What :attr:`crossings` returns (None: not located, as on a route or from a CSV file).
 
     Examples
     --------
@@ -201,6 +237,7 @@ class SweepResult:
     table: list | None = field(default=None, repr=False)
     details: list = field(default_factory=list, repr=False)
     columns: tuple = field(default=COLUMNS, repr=False)
+    located: list | None = field(default=None, repr=False)
 
     def __len__(self) -> int:
         return len(self.solutions)
@@ -238,7 +275,10 @@ class SweepResult:
     def transitions(self) -> dict:
         """Along f0: pulley index -> the load at which its contact changed between a point and an
         arc (the last, if it changed more than once); on the cylinder ``{0: f0*}`` (its one
-        pulley, as a one-pulley route's), empty if f0* is not known or f0 is not swept."""
+        pulley, as a one-pulley route's), empty if f0* is not known or f0 is not swept.
+
+        Its values are loads: along another parameter it is empty, and the value of that
+        parameter at which the contact changes is :attr:`crossings`."""
         if self.pulleys is None:
             star = self.f0_star if self.vary == "f0" else None
             return {} if star is None else {0: star}
@@ -250,6 +290,44 @@ class SweepResult:
             if found.size:
                 out[i] = float(found[-1])
         return out
+
+    @property
+    def crossings(self) -> list:
+        """Where the cylinder's contact changes between a point and an arc along the line: one
+        :class:`Crossing` per pair of neighbouring points (with solutions) of different kinds.
+
+        Along a parameter v other than f0 (d, mu, xi, ell, phi) at the line's load f0, the
+        crossing is the value v* between the two points at which that load is the transition
+        force of the scene at v*,
+
+            h(v*) = f0*(v*) - f0 = 0,
+
+        with f0*(v) the scene's :func:`capstan_ocp.transition_force` (a point contact below it,
+        f0 < f0*, an arc above). :func:`capstan_ocp.sweep` locates it by Brent's method
+        (:func:`capstan_ocp.sweeps.brent_root`, on ``ln(f0*(v)/f0)``, whose zero and sign are
+        h's) from the two points' own f0*, to ``|dv*| <= 1e-10 |v*|``
+        (:data:`capstan_ocp.sweeps.CROSSING_RTOL`): one transition solve per iteration, about
+        five per crossing, none on a line without a change of kind. Along f0, v* is the line's
+        f0* itself (:attr:`transitions`, no solve). NaN (with a RuntimeWarning naming the
+        bracket) where f0* is not found at a point or an iterate, or h has no change of sign
+        over the bracket, or its signs disagree with the kinds: never a wrong number.
+
+        Returns
+        -------
+        list of Crossing
+            In the order of the points; empty where the kind does not change. Empty on a
+            route's sweep (:func:`capstan_ocp.sweep_route`: not located there; its transition
+            loads along f0 are :attr:`transitions`) and on a table read back from a CSV file
+            (the table's rows hold no crossing; :meth:`to_npz` keeps them).
+
+        Examples
+        --------
+        >>> import capstan_ocp as co
+        >>> res = co.sweep([1.5, 2.5], vary="d", mu=0.35, f0=0.02, error=False)
+        >>> [(c.kind_before, c.kind_after, round(c.value, 6)) for c in res.crossings]
+        [('point', 'arc', 1.502801)]
+        """
+        return list(self.located or [])
 
     @property
     def ok(self) -> np.ndarray:
@@ -320,13 +398,15 @@ class SweepResult:
         return None if buf is None else buf.getvalue()
 
     def to_npz(self, path) -> None:
-        """Write the table as a numpy archive: one array per column, ``vary``, and each of the
-        cylinder's solutions as JSON (a route's archive holds its table)."""
+        """Write the table as a numpy archive: one array per column, ``vary``, each of the
+        cylinder's solutions as JSON (a route's archive holds its table), and the cylinder's
+        :attr:`crossings` as JSON (``crossings``: a list of :class:`Crossing` fields)."""
         rows = self.rows()
         keep = self.table is None and self.pulleys is None
         sols = ["" if s is None else json_text(s.to_dict()) for s in self.solutions] if keep else []
+        extra = {} if self.located is None else {"crossings": np.array(json.dumps([c._asdict() for c in self.located]))}
         np.savez(path, **{k: np.array(self.column(k, rows), dtype=str) if text_column(k) else self.column(k, rows)
-                          for k in self.columns}, vary=np.array(self.vary), solutions=np.array(sols, dtype=str))
+                          for k in self.columns}, vary=np.array(self.vary), solutions=np.array(sols, dtype=str), **extra)
 
     @classmethod
     def _from_rows(cls, rows: list[dict], vary: str | None, columns: tuple,
@@ -401,14 +481,16 @@ class SweepResult:
     @classmethod
     def from_npz(cls, path) -> "SweepResult":
         """The sweep that :meth:`to_npz` wrote, with the cylinder's solutions (profiles,
-        sensitivities) restored; a route's holds its table."""
+        sensitivities) and :attr:`crossings` restored (an archive older than release 0.15 has
+        none); a route's holds its table."""
         with np.load(path, allow_pickle=False) as z:
-            columns = cls._columns_of([k for k in z.files if k not in ("vary", "solutions")],
+            columns = cls._columns_of([k for k in z.files if k not in ("vary", "solutions", "crossings")],
                                       "path is not a sweep archive")
             cols = {k: z[k] if k in z.files else z[_OLD_NAMES[k]] if _OLD_NAMES.get(k) in z.files
                     else np.full(len(z["f0"]), "") for k in columns}
             vary = str(z["vary"])
             sols = [str(v) for v in z["solutions"]] if "solutions" in z.files else []
+            located = [Crossing(**c) for c in json.loads(str(z["crossings"]))] if "crossings" in z.files else None
         n = len(cols[columns[0]])  # (the rows of the first column: f0's, a drive's factor)
         rows = [{k: cls._parsed(k, cols[k][i]) for k in columns} for i in range(n)]
         solutions = None
@@ -417,7 +499,9 @@ class SweepResult:
             for sol, r in zip(solutions, rows):  # (a verdict is not in a solution's JSON: the table's is kept)
                 if sol is not None and r["stable"] not in ("", "untested"):
                     sol.stats["stable"] = r["stable"]
-        return cls._from_rows(rows, vary, columns, solutions)
+        res = cls._from_rows(rows, vary, columns, solutions)
+        res.located = located
+        return res
 
     def plot(self, y: str = "ratio", ax=None, classic: bool = True):
         """Draw a column against the swept parameter, f0* (each pulley's, on a route) marked and
@@ -450,6 +534,10 @@ class SweepResult:
                ("fl/f0", span(self.column("ratio", rows)))]
         if self.pulleys is None:
             out.append(("f0*", number(self.f0_star) if self.vary == "f0" else span(self.f0_stars)))
+            if self.vary != "f0" and self.crossings:  # (along f0 the crossing is f0* itself)
+                out.append((f"{self.vary}*", ", ".join(
+                    f"{number(c.value)} ({c.kind_before} to {c.kind_after}, points {c.before}-{c.after})"
+                    for c in self.crossings)))
         elif self.transitions:
             out.append(("f0*", ", ".join(f"pulley {i} {number(v)}" for i, v in self.transitions.items())))
         if self.table is not None:
