@@ -236,7 +236,7 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
     scenes : list of (Route, f0, xi, ell)
         The line, each scene checked (:func:`check_route`).
     vary : str
-        The swept parameter (the transitions are located along ``"f0"`` only).
+        The swept parameter (transition loads located along ``"f0"``; other crossings: :func:`capstan_ocp.sweep`).
     extensible : bool
     mesh : Mesh
     error : bool
