@@ -169,3 +169,20 @@ def test_brent_root_refuses_a_bracket_without_a_change_of_sign():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert brent_root(lambda x: x, 0.0, 2.0, 0.0, 2.0) == (0.0, 0.0)
+
+
+@pytest.mark.parametrize("vary,values,fixed,reference_at", [
+    ("mu", [0.0, 0.35], dict(d=5.0, f0=0.004), lambda v: reference_transition(5.0, v)),  # from the static scene
+    ("xi", [1 / 24, 1 / 12, 1 / 8], dict(d=5.0, mu=0.35, f0=0.005), lambda v: reference_transition(5.0, 0.35, xi=v)),
+    ("ell", [20.0, 30.0, 40.0], dict(d=5.0, mu=0.35, f0=0.0036), lambda v: reference_transition(5.0, 0.35, ell=v)),
+    ("phi", list(np.radians([90.0, 120.0, 180.0])), dict(d=5.0, mu=0.35, f0=0.01),
+     lambda v: reference_transition(5.0, 0.35, phi=v)),
+])
+def test_crossings_along_the_other_parameters_match_the_reference(vary, values, fixed, reference_at):
+    res = co.sweep(values, vary=vary, error=False, **fixed)
+    [c] = res.crossings
+    lo, hi = sorted((values[c.before], values[c.after]))
+    assert lo < c.value < hi and {c.kind_before, c.kind_after} == {"point", "arc"} and c.solves <= 8
+    assert math.isclose(c.f0_star, fixed["f0"], rel_tol=1e-8)
+    ref = brentq(lambda x: reference_at(x) - fixed["f0"], lo, hi, xtol=1e-14, rtol=1e-13)
+    assert math.isclose(c.value, ref, rel_tol=1e-7)
