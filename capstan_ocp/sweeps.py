@@ -129,6 +129,9 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
     Returns
     -------
     SweepResult
+        With :attr:`~SweepResult.crossings`: where the contact changes between a point and an
+        arc, the value v* between two neighbouring points at which ``f0*(v*) = f0``
+        (:func:`crossings_of`; a few transition solves per change of kind, none without one).
 
     Examples
     --------
