@@ -46,7 +46,7 @@ _LAZY = {
     "scene": ("Scene",),
     "solver": ("solve", "transition_force"),
     "stability": ("StabilityReport", "stability_of"),
-    "sweep_results": ("SweepResult",),
+    "sweep_results": ("Crossing", "SweepResult"),
     "sweeps": ("sweep", "sweep_many", "transition_sweep"),
     "units": ("RouteSIResult", "SIResult", "fit_friction_si", "solve_route_si", "solve_si", "sweep_si"),
 }
@@ -102,6 +102,6 @@ if TYPE_CHECKING:  # for type checkers and the API reference (static analysis se
     from .scene import Scene
     from .solver import solve, transition_force
     from .stability import StabilityReport, stability_of
-    from .sweep_results import SweepResult
+    from .sweep_results import Crossing, SweepResult
     from .sweeps import sweep, sweep_many, transition_sweep
     from .units import RouteSIResult, SIResult, fit_friction_si, solve_route_si, solve_si, sweep_si

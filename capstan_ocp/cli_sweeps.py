@@ -124,6 +124,9 @@ def _sweep_report(res, args) -> int:
         sys.stdout.write(res.to_csv())
     if res.pulleys is None:
         star = f"; f0* = {res.f0_star:.6g}" if args.vary == "f0" and res.f0_star else ""
+        if args.vary != "f0":  # where the contact changes along the line (SweepResult.crossings)
+            star = "".join(f"; {args.vary}* = {c.value:.10g} ({c.kind_before} to {c.kind_after})"
+                           for c in res.crossings)
     else:
         star = "".join(f"; f0* of pulley {i} = {v:.6g}" for i, v in res.transitions.items())
     what = "loads" if args.vary == "f0" else f"values of {args.vary}"

@@ -304,9 +304,9 @@ class SweepResult:
 
         with f0*(v) the scene's :func:`capstan_ocp.transition_force` (a point contact below it,
         f0 < f0*, an arc above). :func:`capstan_ocp.sweep` locates it by Brent's method
-        (:func:`capstan_ocp.sweeps.brent_root`, on ``ln(f0*(v)/f0)``, whose zero and sign are
+        (:func:`capstan_ocp.roots.brent_root`, on ``ln(f0*(v)/f0)``, whose zero and sign are
         h's) from the two points' own f0*, to ``|dv*| <= 1e-10 |v*|``
-        (:data:`capstan_ocp.sweeps.CROSSING_RTOL`): one transition solve per iteration, about
+        (:data:`capstan_ocp.sweep_crossings.CROSSING_RTOL`): one transition solve per iteration, about
         five per crossing, none on a line without a change of kind. Along f0, v* is the line's
         f0* itself (:attr:`transitions`, no solve). NaN (with a RuntimeWarning naming the
         bracket) where f0* is not found at a point or an iterate, or h has no change of sign

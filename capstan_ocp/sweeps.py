@@ -16,7 +16,7 @@ as :func:`capstan_ocp.solve` solves it: its answer fills the point, or its refus
 in a single solve's words, and the sweep goes on. The column ``f0_star`` is each point's
 :func:`capstan_ocp.transition_force` (the route's transition load of pulley 0, solved once per
 scene). Where the contact changes between a point and an arc from one point to the next, the
-value of the swept parameter at which it does is located (:func:`crossings_of`,
+value of the swept parameter at which it does is located (:func:`capstan_ocp.sweep_crossings.crossings_of`,
 :attr:`SweepResult.crossings`).
 
 The answer is a :class:`~capstan_ocp.sweep_results.SweepResult` (one table row per point), the
@@ -29,14 +29,12 @@ thread-safe): a local process pool by default, any
 """
 from __future__ import annotations
 
-import math
 import time
 import warnings
 from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 
 import numpy as np
 
-from .cylinder_as_route import route_transition_of
 from .display import progress_bar
 from .errors import CapstanError, StrainWarning, detail_of
 from .mesh import Mesh, check_mesh
@@ -47,14 +45,11 @@ from .routes import Route
 from .scene import DEFAULTS, SCALARS, SCENE_FIELDS, Scene, check_method
 from .solver import solve
 from .stability_rule import untested_warning
-from .sweep_results import COLUMNS, VARY, Crossing, SweepResult
+from . import sweep_crossings
+from .sweep_results import COLUMNS, VARY, SweepResult
 
-__all__ = ["SweepResult", "sweep", "sweep_many", "transition_sweep", "line_scenes", "crossings_of", "brent_root",
-           "COLUMNS", "VARY", "CROSSING_RTOL"]
+__all__ = ["SweepResult", "sweep", "sweep_many", "transition_sweep", "line_scenes", "COLUMNS", "VARY"]
 
-#: The relative tolerance in the swept parameter of a located crossing (:func:`crossings_of`):
-#: ``|v* - v_root| <= CROSSING_RTOL |v*|``, up to rounding.
-CROSSING_RTOL = 1e-10
 
 
 def line_scenes(values, vary: str, fixed: dict) -> tuple[np.ndarray, list]:
@@ -131,7 +126,7 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
     SweepResult
         With :attr:`~SweepResult.crossings`: where the contact changes between a point and an
         arc, the value v* between two neighbouring points at which ``f0*(v*) = f0``
-        (:func:`crossings_of`; a few transition solves per change of kind, none without one).
+        (:func:`capstan_ocp.sweep_crossings.crossings_of`; a few transition solves per change of kind, none without one).
 
     Examples
     --------
@@ -186,8 +181,8 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
         if sol is not None and i not in singles:
             counts[sol.stats["method"]] = counts.get(sol.stats["method"], 0) + 1
         sols.append(sol)
-    stars = [_f0_star(scene, mesh, method) for scene in scenes]
-    crossed = crossings_of(vary, vals, scenes, sols, stars, mesh, method)
+    stars = [sweep_crossings.f0_star_of(scene, mesh, method) for scene in scenes]
+    crossed = sweep_crossings.crossings_of(vary, vals, scenes, sols, stars, mesh, method)
     # (the stepper's points, cold ones included, are not tested: its cold solves follow the path untested)
     untested = untested_warning([s for i, s in enumerate(sols) if s is not None and i not in singles])
     if untested is not None:
@@ -195,212 +190,6 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
     return SweepResult(vary, vals, scenes, sols, reasons, np.array(stars, dtype=float),
                        stats={"wall_time": time.perf_counter() - t0, "methods": counts}, details=details,
                        located=crossed)
-
-
-def crossings_of(vary: str, values, scenes: list, sols: list, stars, mesh: Mesh, method: str) -> list[Crossing]:
-    """Where a line's contact changes between a point and an arc: one :class:`Crossing` per pair
-    of neighbouring points with solutions (a failed point between them skipped) whose kinds are
-    a point and an arc.
-
-    Along a parameter v other than f0, the crossing is the root in the bracket of
-
-        h(v) = f0*(v) - f0,
-
-    f0*(v) the transition force of the scene at v (the line's other fields; its own
-    :class:`Scene` checks apply), f0 the line's load: h > 0 at a point contact, h < 0 at an arc.
-    It is found by :func:`brent_root` on ``g(v) = ln(f0*(v) / f0)`` (the same zero and signs,
-    nearer linear: f0* goes about as ``(1 + d)^-2``), from the two points' ``stars``, to
-    :data:`CROSSING_RTOL` in v; each iterate is one transition solve
-    (:func:`capstan_ocp.cylinder_as_route.route_transition_of`, kept per scene). Along f0 the
-    line's f0* is the crossing (no solve), if it lies in the bracket.
-
-    Parameters
-    ----------
-    vary : str
-        The swept parameter.
-    values : ndarray, shape (n,)
-        Its values, in the order solved.
-    scenes : list of Scene, length n
-    sols : list of Solution or None, length n
-    stars : sequence of float, length n
-        f0* of each point's scene (NaN where not found).
-    mesh, method
-        Those of the transition solves, as the sweep's.
-
-    Returns
-    -------
-    list of Crossing
-        In the order of the points. A crossing's ``value`` and ``f0_star`` are NaN, with a
-        RuntimeWarning naming its bracket, where f0* is not found at an end or an iterate,
-        h has one sign over the bracket, or its signs disagree with the kinds.
-    """
-    done = [i for i, s in enumerate(sols) if s is not None]
-    out = []
-    for i, j in zip(done, done[1:]):
-        ki, kj = sols[i].regime, sols[j].regime
-        if {ki, kj} != {"point", "arc"}:
-            continue
-        vi, vj = float(values[i]), float(values[j])
-        where = f"{vary} = {vi:.6g} ({ki}) and {vj:.6g} ({kj})"
-        value, star, spent, why = _crossing(vary, scenes[i], vi, vj, float(stars[i]), float(stars[j]),
-                                            ki == "point", mesh, method)
-        if why:
-            warnings.warn(f"sweep: the change of contact between {where} was not located ({why})",
-                          RuntimeWarning, stacklevel=3)
-            value = star = np.nan
-        out.append(Crossing(value, i, j, ki, kj, star, spent))
-    return out
-
-
-def _crossing(vary: str, scene: Scene, vi: float, vj: float, si: float, sj: float, point_first: bool,
-              mesh: Mesh, method: str) -> tuple[float, float, int, str]:
-    """``(v*, f0*(v*), transition solves, "")`` in the bracket ``[vi, vj]``, or ``(nan, nan, solves, why)``."""
-    if vary == "f0":  # f0* does not depend on f0: the crossing is the line's f0* (si == sj)
-        if not np.isfinite(si):
-            return np.nan, np.nan, 0, "f0* of the line was not found"
-        if not min(vi, vj) <= si <= max(vi, vj):
-            return np.nan, np.nan, 0, f"f0* = {si:.6g} lies outside the bracket"
-        return si, si, 0, ""
-    f0 = scene.f0
-    if not (np.isfinite(si) and np.isfinite(sj)):
-        return np.nan, np.nan, 0, "f0* was not found at " + ("both ends" if not (np.isfinite(si) or np.isfinite(sj))
-                                                            else f"{vary} = {vi if not np.isfinite(si) else vj:.6g}")
-    gi, gj = math.log(si / f0), math.log(sj / f0)
-    if (gi > 0) == (gj > 0) and gi != 0 and gj != 0:
-        return np.nan, np.nan, 0, (f"f0* - f0 has one sign over the bracket: f0* = {si:.6g}, {sj:.6g} at "
-                                   f"f0 = {f0:.6g}; the contact changed otherwise than at its transition force")
-    if (gi < 0 if point_first else gj < 0) or (gj > 0 if point_first else gi > 0):
-        return np.nan, np.nan, 0, (f"the kinds disagree with f0*: f0* = {si:.6g}, {sj:.6g} at f0 = {f0:.6g} "
-                                   "(a point contact needs f0 < f0*)")
-    found = {}
-
-    def g(v):
-        try:
-            star = _f0_star(scene.replace(**{vary: v}), mesh, method)
-        except ValueError as exc:  # (a scene that its checks refuse: none between two valid ones, but said)
-            raise _NotFound(f"the scene at {vary} = {v:.6g}: {exc}") from exc
-        if not np.isfinite(star) or star <= 0:
-            raise _NotFound(f"f0* was not found at {vary} = {v:.10g}")
-        found[v] = star
-        return math.log(star / f0)
-
-    try:
-        v, _ = brent_root(g, vi, vj, gi, gj, rtol=CROSSING_RTOL)
-    except _NotFound as exc:
-        return np.nan, np.nan, len(found) + 1, str(exc)
-    except RuntimeError as exc:
-        return np.nan, np.nan, len(found), str(exc)
-    star = found.get(v, si if v == vi else sj if v == vj else np.nan)
-    return v, star, len(found), ""
-
-
-class _NotFound(Exception):
-    """An evaluation of f0* that failed inside :func:`brent_root`."""
-
-
-def brent_root(g, a: float, b: float, ga: float, gb: float, *, rtol: float = CROSSING_RTOL,
-               maxiter: int = 60) -> tuple[float, float]:
-    """The root of a scalar function in a bracket, by Brent's method (zeroin).
-
-    Finds x with ``g(x) = 0`` between a and b, given ``g(a) = ga`` and ``g(b) = gb`` of
-    opposite signs (or one of them zero), by inverse quadratic interpolation, the secant, and
-    bisection whenever those do not shrink the bracket fast enough (R. P. Brent, *Algorithms for
-    Minimization without Derivatives*, 1973, ch. 4): it keeps a bracket ``[b, c]`` and stops when
-
-        |c - b| / 2 <= 2 eps |b| + rtol |b| / 2,
-
-    so that the root returned is within about ``rtol |x|`` of a root of g. Each iteration is one
-    call of g.
-
-    Parameters
-    ----------
-    g : callable
-        ``g(x) -> float``.
-    a, b : float
-        The bracket.
-    ga, gb : float
-        ``g(a)`` and ``g(b)``, known already.
-    rtol : float, optional
-        The relative tolerance in x, > 0.
-    maxiter : int, optional
-        The most calls of g.
-
-    Returns
-    -------
-    (x, gx) : (float, float)
-        The root and g there.
-
-    Raises
-    ------
-    ValueError
-        If ga and gb have the same sign, or rtol is not > 0.
-    RuntimeError
-        If it has not converged after ``maxiter`` calls of g.
-
-    Examples
-    --------
-    >>> import math
-    >>> from capstan_ocp.sweeps import brent_root
-    >>> x, gx = brent_root(lambda x: math.cos(x) - x, 0.0, 1.0, 1.0, math.cos(1.0) - 1.0)
-    >>> round(x, 12)
-    0.739085133215
-    """
-    if not rtol > 0:
-        raise ValueError(f"rtol must be > 0, got {rtol!r}")
-    if ga == 0:
-        return a, ga
-    if gb == 0:
-        return b, gb
-    if (ga > 0) == (gb > 0):
-        raise ValueError(f"g(a) and g(b) must have opposite signs, got {ga!r} and {gb!r}")
-    eps = np.finfo(float).eps
-    c, gc = a, ga
-    d = e = b - a
-    for _ in range(maxiter + 1):
-        if (gb > 0) == (gc > 0):  # the root lies between a and b: c starts afresh at a
-            c, gc = a, ga
-            d = e = b - a
-        if abs(gc) < abs(gb):  # b the best so far
-            a, b, c = b, c, b
-            ga, gb, gc = gb, gc, gb
-        tol = 2 * eps * abs(b) + 0.5 * rtol * abs(b)
-        m = 0.5 * (c - b)
-        if abs(m) <= tol or gb == 0:
-            return b, gb
-        if _ == maxiter:
-            break
-        if abs(e) >= tol and abs(ga) > abs(gb):  # interpolate
-            s = gb / ga
-            if a == c:  # secant
-                p, q = 2 * m * s, 1 - s
-            else:  # inverse quadratic through a, b, c
-                q, r = ga / gc, gb / gc
-                p = s * (2 * m * q * (q - r) - (b - a) * (r - 1))
-                q = (q - 1) * (r - 1) * (s - 1)
-            if p > 0:
-                q = -q
-            else:
-                p = -p
-            if 2 * p < min(3 * m * q - abs(tol * q), abs(e * q)):  # accepted
-                e, d = d, p / q
-            else:  # bisect
-                d = e = m
-        else:  # bisect
-            d = e = m
-        a, ga = b, gb
-        b += d if abs(d) > tol else math.copysign(tol, m)
-        gb = g(b)
-    raise RuntimeError(f"no convergence in {maxiter} calls over [{min(b, c):.10g}, {max(b, c):.10g}]")
-
-
-def _f0_star(scene: Scene, mesh: Mesh, method: str) -> float:
-    """f0* of a point's scene where :func:`capstan_ocp.transition_force` gives it (its point solution
-    admissible but for the active curvature bound), else NaN; one solve per scene (cached)."""
-    try:
-        at = route_transition_of(scene.key, mesh, method)
-    except CapstanError:
-        return np.nan
-    return at.f0 if set(at.violations()) <= {"curvature_a0"} else np.nan
 
 
 def _single_solve(scene: Scene, mesh: Mesh, error: bool, method: str) -> tuple:
@@ -449,7 +238,7 @@ def transition_sweep(values, d: float | None = None, mu: float | None = None, xi
         raise ValueError("vary must be a parameter other than f0 for a transition sweep")
     _, scenes = line_scenes(values, vary, dict(f0=1.0, d=d, mu=mu, xi=xi, ell=ell, phi=phi,
                                                 extensible=extensible))
-    return np.array([_f0_star(scene, mesh, method) for scene in scenes])
+    return np.array([sweep_crossings.f0_star_of(scene, mesh, method) for scene in scenes])
 
 
 def _sweep_line(job: dict) -> SweepResult:

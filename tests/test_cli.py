@@ -1,5 +1,6 @@
 """The command line: output, JSON, files, and exit statuses."""
 import json
+import re
 import os
 import subprocess
 import sys
@@ -7,6 +8,7 @@ import sys
 import numpy as np
 import pytest
 
+import capstan_ocp as co
 from capstan_ocp.cli import main
 
 
@@ -308,6 +310,17 @@ def test_the_same_options_at_their_defaults_are_not_an_error(capsys):
     """Only options written on the command line count: the defaults of --f0 and --xi are no error."""
     assert main(["sweep", "5", "-", "--vary", "mu", "--range", "0.3", "0.35", "--load", "0.02", "--n", "2"]) == 0
     assert "2/2 values of mu solved" in capsys.readouterr().err
+
+
+def test_a_sweep_along_d_prints_where_the_contact_changes(tmp_path, capsys):
+    """The summary line of a sweep along another parameter names each crossing (SweepResult.crossings):
+    the value at which the contact changes, which is the transition force's d at that load."""
+    assert main(["sweep", "-", "0.35", "--vary", "d", "--range", "1", "3", "--load", "0.02", "--n", "5",
+                 "--out", str(tmp_path / "d.csv")]) == 0
+    line = capsys.readouterr().out
+    m = re.search(r"d\* = ([0-9.]+) \(point to arc\)", line)
+    assert m, line
+    assert co.transition_force(float(m.group(1)), 0.35) == pytest.approx(0.02, rel=1e-8)
 
 
 def _strict(text: str):

@@ -21,6 +21,7 @@ EXAMPLES = {"capstan_ocp.solver": 2, "capstan_ocp.sweeps": 2, "capstan_ocp.limit
 EXAMPLES.update({"capstan_ocp.drive_string": 1, "capstan_ocp.string_routes": 2})  # (issue 27's string drive)
 EXAMPLES.update({"capstan_ocp.drives": 1, "capstan_ocp.drive_sweeps": 1, "capstan_ocp.drive_units": 1})  # (its file, sweep, SI)
 EXAMPLES.update({"capstan_ocp.drive_bending": 1})  # (issue 27's drive with bending)
+EXAMPLES.update({"capstan_ocp.roots": 1})  # (the crossings' root finder)
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -7,24 +7,25 @@ import numpy as np
 import pytest
 
 import capstan_ocp as co
-from capstan_ocp import sweeps
+from capstan_ocp import sweep_crossings, sweeps
 from capstan_ocp.reference import reference_transition
 from capstan_ocp.sweep_results import Crossing
-from capstan_ocp.sweeps import CROSSING_RTOL, brent_root
+from capstan_ocp.roots import brent_root
+from capstan_ocp.sweep_crossings import CROSSING_RTOL
 
 brentq = pytest.importorskip("scipy.optimize").brentq
 
 
 def counted_stars(monkeypatch):
-    """Count the transition solves of a sweep (every call of sweeps._f0_star)."""
+    """Count the transition solves of a sweep (every call of sweep_crossings.f0_star_of)."""
     calls = []
-    real = sweeps._f0_star
+    real = sweep_crossings.f0_star_of
 
     def spy(scene, mesh, method):
         calls.append(scene)
         return real(scene, mesh, method)
 
-    monkeypatch.setattr(sweeps, "_f0_star", spy)
+    monkeypatch.setattr(sweep_crossings, "f0_star_of", spy)
     return calls
 
 
@@ -97,13 +98,13 @@ def test_along_f0_the_crossing_is_f0_star_and_transitions_are_unchanged(monkeypa
 
 def test_an_unlocated_crossing_is_nan_with_a_warning_naming_its_bracket(monkeypatch):
     """f0* fails inside the bracket (patched): NaN, never a number."""
-    real = sweeps._f0_star
+    real = sweep_crossings.f0_star_of
     ds = [1.0, 2.0, 5.0]
 
     def failing_inside(scene, mesh, method):
         return real(scene, mesh, method) if scene.d in ds else float("nan")
 
-    monkeypatch.setattr(sweeps, "_f0_star", failing_inside)
+    monkeypatch.setattr(sweep_crossings, "f0_star_of", failing_inside)
     with pytest.warns(RuntimeWarning, match=r"between d = 1 \(point\) and 2 \(arc\) was not located"):
         res = co.sweep(ds, vary="d", mu=0.35, f0=0.02, error=False)
     [c] = res.crossings
@@ -112,8 +113,8 @@ def test_an_unlocated_crossing_is_nan_with_a_warning_naming_its_bracket(monkeypa
 
 def test_one_sign_over_the_bracket_gives_nan(monkeypatch):
     """f0* below the load at both ends (patched: 10x smaller) though the kinds change: no root."""
-    real = sweeps._f0_star
-    monkeypatch.setattr(sweeps, "_f0_star", lambda sc, mesh, method: real(sc, mesh, method) / 10)
+    real = sweep_crossings.f0_star_of
+    monkeypatch.setattr(sweep_crossings, "f0_star_of", lambda sc, mesh, method: real(sc, mesh, method) / 10)
     with pytest.warns(RuntimeWarning, match=r"between d = 1 \(point\) and 2 \(arc\).*one sign over the bracket"):
         res = co.sweep([1.0, 2.0], vary="d", mu=0.35, f0=0.02, error=False)
     assert math.isnan(res.crossings[0].value)
@@ -122,8 +123,8 @@ def test_one_sign_over_the_bracket_gives_nan(monkeypatch):
 def test_kinds_that_disagree_with_f0_star_give_nan(monkeypatch):
     """h changes sign, but the wrong way (patched f0* = 0.04 - f0*: 0.0087 at the point d = 1,
     0.026 at the arc d = 2): no root is taken for the crossing."""
-    real = sweeps._f0_star
-    monkeypatch.setattr(sweeps, "_f0_star", lambda sc, mesh, method: 0.04 - real(sc, mesh, method))
+    real = sweep_crossings.f0_star_of
+    monkeypatch.setattr(sweep_crossings, "f0_star_of", lambda sc, mesh, method: 0.04 - real(sc, mesh, method))
     with pytest.warns(RuntimeWarning, match="the kinds disagree with f0"):
         res = co.sweep([1.0, 2.0], vary="d", mu=0.35, f0=0.02, error=False)
     assert math.isnan(res.crossings[0].value) and res.crossings[0].solves == 0
