@@ -37,7 +37,8 @@ def plot_sweep(res, y: str = "ratio", ax=None, classic: bool = True):
     -------
     Axes
         One line per regime (``point``, ``arc``; a route's kinds, ``point+arc``), and a dashed
-        vertical line at f0* (at each pulley's transition load on a route) when f0 is swept.
+        vertical line at f0* (at each pulley's transition load on a route) when f0 is swept, at
+        each crossing ``v*`` (:attr:`SweepResult.crossings`) when another parameter is.
     """
     name = res.column_name(y) if y in res.columns or f"{y}0" in res.columns else y  # (one pulley: s_b is s_b0)
     if name not in res.columns or name in res.text_columns:
@@ -72,6 +73,12 @@ def plot_sweep(res, y: str = "ratio", ax=None, classic: bool = True):
         for k, (name, star) in enumerate(stars.items()):
             if star:
                 ax.axvline(star, color="0.35", ls="--" if k % 2 == 0 else "-.", lw=1, label=f"{name} = {star:.4g}")
+    else:  # where the contact changes along the line, f0*(v*) = f0 (SweepResult.crossings)
+        for c in res.crossings:
+            if np.isfinite(c.value):
+                at = math.degrees(c.value) if res.vary == "phi" else c.value
+                ax.axvline(at, color="0.35", ls="--", lw=1,
+                           label=f"{res.vary}* = {c.value:.4g} ({c.kind_before} to {c.kind_after})")
     ax.set_xlabel(AXIS_LABELS.get(res.vary, res.vary))
     ax.set_ylabel({"ratio": "fl / f0", "wrap": "wrap (deg)"}.get(y, f"{y} (deg)" if y.startswith("wrap") else y))
     sc = res.scene

@@ -100,6 +100,15 @@ def test_sweep_and_fit_plots(tmp_path):
     assert np.allclose(data.get_ydata(), fit.fl / fit.f0)
 
 
+def test_a_sweep_along_d_marks_where_the_contact_changes():
+    """Along another parameter than f0 the plot marks each crossing v* (SweepResult.crossings)."""
+    res = co.sweep(np.geomspace(1.0, 3.0, 5), vary="d", mu=0.35, f0=0.02, error=False)
+    (c,) = res.crossings
+    marks = [ln for ln in res.plot().get_lines() if ln.get_label().startswith("d* =")]
+    assert len(marks) == 1 and math.isclose(marks[0].get_xdata()[0], c.value, rel_tol=1e-15)
+    assert "point to arc" in marks[0].get_label()
+
+
 def test_plots_leave_the_backend_alone(tmp_path):
     code = """
 import matplotlib
