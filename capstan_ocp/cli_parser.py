@@ -114,10 +114,12 @@ def build_parser() -> argparse.ArgumentParser:
         """What a sweep sweeps (``sweep`` and ``route-sweep``): ``--vary`` (its ``choices`` and
         ``help``), the f0 range, the range of another parameter (read by ``kind``) and its load."""
         q.add_argument("--vary", default="f0", **vary)
-        q.add_argument("--f0", nargs=2, type=_number, default=f0_range, metavar=("MIN", "MAX"),
-                       help="load range when sweeping f0 (log-spaced)")
-        q.add_argument("--range", nargs=2, type=kind, metavar=("MIN", "MAX"),
-                       help=f"range of the swept parameter other than f0 ({spacing})")
+        q.add_argument("--f0", nargs=2, type=_number, default=f0_range, metavar=("FROM", "TO"),
+                       help="load range when sweeping f0 (log-spaced), swept from the first to the second "
+                            "(either order)")
+        q.add_argument("--range", nargs=2, type=kind, metavar=("FROM", "TO"),
+                       help=f"range of the swept parameter other than f0 ({spacing}), swept from the first "
+                            f"to the second (either order)")
         q.add_argument("--load", type=_number, help="the load f0 when another parameter is swept")
 
     def sweep_outputs(q, n):
@@ -266,10 +268,10 @@ def check_ignored(args, given: set[str]) -> None:
             for option in ("range", "load"):
                 if option in given:
                     refuse(option, f"it is for a sweep of another parameter (--vary {others}); "
-                                   "the loads of an f0 sweep come from --f0 MIN MAX")
+                                   "the loads of an f0 sweep come from --f0 FROM TO")
         else:
             if "f0" in given:
-                refuse("f0", f"--f0 MIN MAX is the load range of an f0 sweep; sweeping {args.vary}, "
+                refuse("f0", f"--f0 FROM TO is the load range of an f0 sweep; sweeping {args.vary}, "
                              f"give the load with --load")
             if args.vary in given:
                 refuse(args.vary, f"{args.vary} is swept (--vary {args.vary}): its values come from --range")

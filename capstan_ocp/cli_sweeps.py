@@ -4,6 +4,7 @@ outputs (CSV, npz, JSON, a picture), the summary line and the failed points grou
 """
 from __future__ import annotations
 
+import math
 import sys
 
 import numpy as np
@@ -82,7 +83,8 @@ def run_sweep(args) -> int:
     fixed = {"d": args.d, "mu": args.mu}
     for k, v in fixed.items():
         if (v is None) != (k == args.vary):
-            raise ValueError(f"write - for {k} exactly when sweeping it (--vary {k})" if v is None else
+            raise ValueError(f"{k} is not swept (--vary {args.vary}): give it a number; write - for {k} only "
+                             f"with --vary {k}" if v is None else
                              f"{k} is swept (--vary {k}): write - in its place")
     values, load = _sweep_values(args)
     kw = {k: v for k, v in dict(d=args.d, mu=args.mu, xi=args.xi, ell=args.ell, phi=args.phi).items()
@@ -92,16 +94,18 @@ def run_sweep(args) -> int:
 
 
 def _sweep_values(args) -> tuple:
-    """The values of a sweep's parameter and the fixed load: ``--f0 MIN MAX`` log-spaced when f0 is
-    swept, else ``--range MIN MAX`` evenly spaced and ``--load``; ``--n`` points."""
+    """The values of a sweep's parameter and the fixed load: ``--f0 FROM TO`` log-spaced when f0 is
+    swept, else ``--range FROM TO`` evenly spaced and ``--load``; ``--n`` points, from the first
+    value to the second (either order: a sweep continues from each point to the next, as
+    :func:`capstan_ocp.sweep` takes its values in the order given)."""
     if args.n < 1:
         raise ValueError(f"--n must be >= 1, got {args.n}")
     if args.vary == "f0":
         lo, hi = args.f0
-        if not 0 < lo <= hi:
-            raise ValueError(f"--f0 must satisfy 0 < MIN <= MAX, got {lo} {hi}")
+        if not (lo > 0 and hi > 0):
+            raise ValueError(f"--f0 FROM TO must both be > 0 (loads), got {lo} {hi}")
         return np.geomspace(lo, hi, args.n), None
-    missing = [o for o, v in (("--range MIN MAX", args.range), ("--load F0", args.load)) if v is None]
+    missing = [o for o, v in (("--range FROM TO", args.range), ("--load F0", args.load)) if v is None]
     if missing:
         raise ValueError(f"{' and '.join(missing)} {'is' if len(missing) == 1 else 'are'} needed to sweep {args.vary}")
     return np.linspace(*args.range, args.n), args.load
@@ -125,7 +129,8 @@ def _sweep_report(res, args) -> int:
     if res.pulleys is None:
         star = f"; f0* = {res.f0_star:.6g}" if args.vary == "f0" and res.f0_star else ""
         if args.vary != "f0":  # where the contact changes along the line (SweepResult.crossings)
-            star = "".join(f"; {args.vary}* = {c.value:.10g} ({c.kind_before} to {c.kind_after})"
+            unit = (lambda v: f" rad ({math.degrees(v):.6g} deg)") if args.vary == "phi" else (lambda v: "")
+            star = "".join(f"; {args.vary}* = {c.value:.10g}{unit(c.value)} ({c.kind_before} to {c.kind_after})"
                            for c in res.crossings)
     else:
         star = "".join(f"; f0* of pulley {i} = {v:.6g}" for i, v in res.transitions.items())

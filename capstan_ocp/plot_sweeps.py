@@ -76,9 +76,10 @@ def plot_sweep(res, y: str = "ratio", ax=None, classic: bool = True):
     else:  # where the contact changes along the line, f0*(v*) = f0 (SweepResult.crossings)
         for c in res.crossings:
             if np.isfinite(c.value):
-                at = math.degrees(c.value) if res.vary == "phi" else c.value
+                at = math.degrees(c.value) if res.vary == "phi" else c.value  # (phi's axis is in degrees)
                 ax.axvline(at, color="0.35", ls="--", lw=1,
-                           label=f"{res.vary}* = {c.value:.4g} ({c.kind_before} to {c.kind_after})")
+                           label=f"{res.vary}* = {at:.4g}{' deg' if res.vary == 'phi' else ''} "
+                                 f"({c.kind_before} to {c.kind_after})")
     ax.set_xlabel(AXIS_LABELS.get(res.vary, res.vary))
     ax.set_ylabel({"ratio": "fl / f0", "wrap": "wrap (deg)"}.get(y, f"{y} (deg)" if y.startswith("wrap") else y))
     sc = res.scene

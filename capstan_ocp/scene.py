@@ -21,7 +21,10 @@ __all__ = ["Scene", "check_finite", "check_method", "METHODS", "SCENE_FIELDS", "
 
 
 def check_finite(name: str, value) -> float:
-    """``float(value)``, or a ValueError naming the argument if it is not a finite real number."""
+    """``float(value)``, or a ValueError naming the argument if it is not a finite real number (a
+    string is not one, even when it reads as a number: ``mu="0.35"`` is a slip to point out)."""
+    if isinstance(value, (str, bytes)):
+        raise ValueError(f"{name} must be a finite real number, got the string {value!r}")
     try:
         value = float(value)
     except (TypeError, ValueError):

@@ -535,8 +535,9 @@ class SweepResult:
         if self.pulleys is None:
             out.append(("f0*", number(self.f0_star) if self.vary == "f0" else span(self.f0_stars)))
             if self.vary != "f0" and self.crossings:  # (along f0 the crossing is f0* itself)
+                deg = (lambda v: f" rad ({number(math.degrees(v))} deg)") if self.vary == "phi" else (lambda v: "")
                 out.append((f"{self.vary}*", ", ".join(
-                    f"{number(c.value)} ({c.kind_before} to {c.kind_after}, points {c.before}-{c.after})"
+                    f"{number(c.value)}{deg(c.value)} ({c.kind_before} to {c.kind_after}, points {c.before}-{c.after})"
                     for c in self.crossings)))
         elif self.transitions:
             out.append(("f0*", ", ".join(f"pulley {i} {number(v)}" for i, v in self.transitions.items())))

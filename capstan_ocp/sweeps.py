@@ -70,7 +70,19 @@ def line_scenes(values, vary: str, fixed: dict) -> tuple[np.ndarray, list]:
     for k in SCENE_FIELDS:
         if k not in DEFAULTS and k != vary and fixed.get(k) is None:  # a parameter with no default
             raise ValueError(f"{k} must be given (a number) when sweeping {vary}")
-    vals = np.atleast_1d(np.asarray(values, dtype=float))
+    try:
+        raw = np.atleast_1d(np.asarray(values))
+    except (TypeError, ValueError):  # (a ragged nest of lists)
+        raise ValueError(f"the values of {vary} must be a non-empty 1-d sequence") from None
+    if raw.dtype.kind in "USO" and raw.size:  # (strings, or objects: numpy would read "0.3" as 0.3)
+        bad = [v for v in raw.ravel() if isinstance(v, (str, bytes)) or not isinstance(v, (int, float, np.number))]
+        if bad:
+            bad = bad[0].item() if isinstance(bad[0], np.generic) else bad[0]
+            raise ValueError(f"the values of {vary} must be finite real numbers, got {bad!r}")
+    try:
+        vals = raw.astype(float)
+    except (TypeError, ValueError):
+        raise ValueError(f"the values of {vary} must be finite real numbers, got {values!r}") from None
     if vals.ndim != 1 or vals.size == 0:
         raise ValueError(f"the values of {vary} must be a non-empty 1-d sequence")
     # A parameter left out (None) takes the scene's default, unless it is the swept one.

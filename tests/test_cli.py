@@ -45,6 +45,18 @@ def test_bad_arguments_exit_2_with_one_line(argv):
     assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr
 
 
+@pytest.mark.parametrize("argv, words", [
+    (["sweep", "-", "0.35", "--vary", "phi", "--range", "1", "2", "--load", "0.02"],
+     "d is not swept (--vary phi): give it a number"),
+    (["sweep", "5", "0.35", "--vary", "mu", "--range", "0.1", "0.2", "--load", "0.02"],
+     "mu is swept (--vary mu): write - in its place"),
+])
+def test_a_dash_in_the_wrong_place_is_named(argv, words, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and words in err, err
+
+
 def test_no_equilibrium_exits_1_with_the_reason():
     proc = subprocess.run([sys.executable, "-m", "capstan_ocp", "solve", "5e-5", "5", "0.35"], capture_output=True,
                           text=True)
@@ -323,6 +335,18 @@ def test_a_sweep_along_d_prints_where_the_contact_changes(tmp_path, capsys):
     assert co.transition_force(float(m.group(1)), 0.35) == pytest.approx(0.02, rel=1e-8)
 
 
+def test_a_range_given_downward_is_swept_downward(tmp_path):
+    """--f0 FROM TO and --range FROM TO run from the first value to the second, in either order, as
+    co.sweep takes its values in the order given."""
+    for argv, column in ((["sweep", "5", "0.35", "--f0", "0.02", "0.005", "--n", "3"], "f0"),
+                         (["sweep", "5", "-", "--vary", "mu", "--range", "0.4", "0.3", "--load", "0.02", "--n", "3"],
+                          "mu")):
+        out = tmp_path / f"{column}.csv"
+        assert main(argv + ["--out", str(out)]) == 0
+        values = co.SweepResult.from_csv(out).column(column)
+        assert values[0] > values[-1] and np.all(np.diff(values) < 0), values
+
+
 def _strict(text: str):
     def refuse(constant):
         raise ValueError(f"not strict JSON: {constant}")
@@ -517,9 +541,9 @@ def test_route_sweep_failures_are_counted_as_the_sweeps(tmp_path, capsys):
     (["--vary", "mu0", "--range", "0.1", "0.2", "--load", "0.02", "--f0", "1e-3", "1e-2"], "--f0 would be ignored"),
     (["--vary", "xi", "--xi", "0.5", "--range", "0.05", "0.1", "--load", "0.02"], "--xi would be ignored"),
     (["--vary", "mu0", "--range", "0.1", "0.2"], "--load F0 is needed to sweep mu0"),
-    (["--vary", "mu0"], "--range MIN MAX and --load F0 are needed to sweep mu0"),
+    (["--vary", "mu0"], "--range FROM TO and --load F0 are needed to sweep mu0"),
     (["--n", "0"], "--n must be >= 1"),
-    (["--f0", "1e-2", "1e-3"], "--f0 must satisfy 0 < MIN <= MAX"),
+    (["--f0", "1e-2", "0"], "--f0 FROM TO must both be > 0"),
     (["--plot", "a.xyz"], "no picture format .xyz"),
 ])
 def test_route_sweep_refuses_bad_arguments_before_any_solve(args, words, tmp_path, capsys, monkeypatch):

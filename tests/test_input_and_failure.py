@@ -16,6 +16,7 @@ from capstan_ocp.assembler import route_problem
         (dict(f0=0.0), "f0"), (dict(f0=-1e-3), "f0"), (dict(f0=math.nan), "f0"), (dict(f0="x"), "f0"),
         (dict(d=0.0), "d"), (dict(d=math.inf), "d"), (dict(mu=-0.1), "mu"), (dict(mu=math.nan), "mu"),
         (dict(xi=0.0), "xi"), (dict(xi=-1.0), "xi"), (dict(ell=5.0), "ell"), (dict(ell=math.inf), "ell"),
+        (dict(mu="0.35"), "mu"), (dict(d=b"5"), "d"),  # (a string is no number, even one that reads as one)
     ],
 )
 def test_bad_input_names_the_argument(kwargs, name):
@@ -39,6 +40,12 @@ def test_a_mesh_that_is_not_a_mesh_is_refused_by_name(call):
     failed inside the solve with an AttributeError."""
     with pytest.raises(ValueError, match=r"^mesh must be a capstan_ocp.Mesh\(arm, arc, degree\).*got tuple \(16, 32\)"):
         call((16, 32))
+
+
+@pytest.mark.parametrize("values", [["a", "b"], ["0.1", "0.2"], [0.1, "0.2"], [0.1, None]])
+def test_sweep_values_that_are_not_numbers_are_named(values):
+    with pytest.raises(ValueError, match=r"^the values of mu must be finite real numbers, got "):
+        co.sweep(values, 5.0, vary="mu", f0=0.02)
 
 
 def test_rod_too_short_to_reach_over_the_cylinder():

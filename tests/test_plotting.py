@@ -109,6 +109,17 @@ def test_a_sweep_along_d_marks_where_the_contact_changes():
     assert "point to arc" in marks[0].get_label()
 
 
+def test_a_crossing_along_phi_is_marked_and_labelled_in_degrees():
+    """phi's axis is in degrees: so is the crossing's mark and its label (the summary gives both)."""
+    res = co.sweep(np.radians([150.0, 179.0, 185.0]), 5.0, 0.35, vary="phi", f0=0.0035, error=False)
+    (c,) = res.crossings
+    (mark,) = [ln for ln in res.plot().get_lines() if ln.get_label().startswith("phi* =")]
+    assert math.isclose(mark.get_xdata()[0], math.degrees(c.value), rel_tol=1e-15)
+    assert f"phi* = {math.degrees(c.value):.4g} deg" in mark.get_label()
+    (line,) = [ln for ln in repr(res).splitlines() if ln.strip().startswith("phi*")]
+    assert " rad (" in line and " deg)" in line, line
+
+
 def test_plots_leave_the_backend_alone(tmp_path):
     code = """
 import matplotlib
