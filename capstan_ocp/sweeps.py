@@ -29,6 +29,7 @@ thread-safe): a local process pool by default, any
 """
 from __future__ import annotations
 
+import numbers
 import time
 import warnings
 from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
@@ -74,8 +75,8 @@ def line_scenes(values, vary: str, fixed: dict) -> tuple[np.ndarray, list]:
         raw = np.atleast_1d(np.asarray(values))
     except (TypeError, ValueError):  # (a ragged nest of lists)
         raise ValueError(f"the values of {vary} must be a non-empty 1-d sequence") from None
-    if raw.dtype.kind in "USO" and raw.size:  # (strings, or objects: numpy would read "0.3" as 0.3)
-        bad = [v for v in raw.ravel() if isinstance(v, (str, bytes)) or not isinstance(v, (int, float, np.number))]
+    if raw.dtype.kind in "USOc" and raw.size:  # (strings, objects, complex: numpy would read "0.3" as 0.3)
+        bad = [v for v in raw.ravel() if not isinstance(v, numbers.Real)]
         if bad:
             bad = bad[0].item() if isinstance(bad[0], np.generic) else bad[0]
             raise ValueError(f"the values of {vary} must be finite real numbers, got {bad!r}")
