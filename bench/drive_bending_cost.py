@@ -30,26 +30,17 @@ import sys
 from fractions import Fraction
 
 CHILD = r"""
-import collections, functools, json, sys, time
+import collections, json, sys, time
 import casadi as ca, numpy
 import capstan_ocp as co
 from capstan_ocp import drive_bending, drive_bending_nlp as dn, drive_bending_path as dp
 T = collections.defaultdict(float)
 
-def timed(owner, name, label):
-    f = getattr(owner, name)
-    @functools.wraps(f)
-    def g(*a, **k):
-        t = time.perf_counter()
-        try:
-            return f(*a, **k)
-        finally:
-            T[label] += time.perf_counter() - t
-    setattr(owner, name, g)
-
-timed(dn.LoopNLP, "__init__", "symbolic build")
-timed(dn.LoopNLP, "solver", "solver build (Jacobian and nlpsol)")
-timed(ca, "nlpsol", "  of which casadi.nlpsol")
+sys.path.insert(0, sys.argv[3])  # (this bench's directory: _timing)
+from _timing import timed
+timed(dn.LoopNLP, "__init__", "symbolic build", T)
+timed(dn.LoopNLP, "solver", "solver build (Jacobian and nlpsol)", T)
+timed(ca, "nlpsol", "  of which casadi.nlpsol", T)
 once = dn.solve_once
 def counted(nlp, w0, params):
     t = time.perf_counter()
@@ -84,7 +75,8 @@ ORDER = ("cold solve_drive", "symbolic build", "solver build (Jacobian and nlpso
 
 def run(tree: str, xi: float) -> dict:
     env = dict(os.environ, PYTHONPATH=tree)
-    out = subprocess.run([sys.executable, "-c", CHILD, os.path.join(tree, "examples", "drive.toml"), repr(xi)],
+    out = subprocess.run([sys.executable, "-c", CHILD, os.path.join(tree, "examples", "drive.toml"), repr(xi),
+                          os.path.dirname(os.path.abspath(__file__))],
                          env=env, cwd=tree, capture_output=True, text=True, check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 

@@ -32,8 +32,10 @@ import sys
 import tempfile
 
 CHILD = r"""
-import collections, functools, json, sys, time
+import collections, json, sys, time
 import casadi as ca, numpy
+sys.path.insert(0, sys.argv[1])  # (this bench's directory: _timing)
+from _timing import timed
 T = collections.defaultdict(float)
 builds = []
 t0 = time.perf_counter()
@@ -41,25 +43,12 @@ import capstan_ocp as co
 from capstan_ocp import assembler, route_solver, solver, stability
 T["import capstan_ocp (the modules a solve uses)"] = time.perf_counter() - t0
 
-def timed(owner, name, label, note=None):
-    f = getattr(owner, name)
-    @functools.wraps(f)
-    def g(*a, **k):
-        t = time.perf_counter()
-        try:
-            return f(*a, **k)
-        finally:
-            dt = time.perf_counter() - t
-            T[label] += dt
-            if note:
-                builds.append((note(*a), round(1e3 * dt, 1)))
-    setattr(owner, name, g)
-
-timed(assembler, "assemble", "NLP assemblies (SX, output and scale functions)",
-      lambda regime, mesh, *r: f"assemble {regime.name} {mesh.arm}/{mesh.arc}")
-timed(ca, "nlpsol", "IPOPT solver builds (casadi.nlpsol)", lambda name, *r: f"nlpsol {name}")
-timed(ca, "rootfinder", "Newton solver builds (casadi.rootfinder)", lambda name, *r: f"rootfinder {name}")
-timed(stability, "checked", "stability test")
+timed(assembler, "assemble", "NLP assemblies (SX, output and scale functions)", T,
+      note=lambda regime, mesh, *r: f"assemble {regime.name} {mesh.arm}/{mesh.arc}", notes=builds)
+timed(ca, "nlpsol", "IPOPT solver builds (casadi.nlpsol)", T, note=lambda name, *r: f"nlpsol {name}", notes=builds)
+timed(ca, "rootfinder", "Newton solver builds (casadi.rootfinder)", T, note=lambda name, *r: f"rootfinder {name}",
+      notes=builds)
+timed(stability, "checked", "stability test", T)
 solve = assembler.Problem._solve
 def _solve(self, params, w0, method):
     t, b = time.perf_counter(), self.build_time
@@ -89,8 +78,8 @@ def run(tree: str, cache: str | None) -> dict:
         env.pop("PYTHONDONTWRITEBYTECODE", None)
         env["PYTHONPYCACHEPREFIX"] = cache
     # -P and an empty working directory: the tree comes from PYTHONPATH, not from where this runs.
-    out = subprocess.run([sys.executable, "-P", "-c", CHILD], env=env, capture_output=True, text=True, check=True,
-                         cwd=EMPTY)
+    out = subprocess.run([sys.executable, "-P", "-c", CHILD, os.path.dirname(os.path.abspath(__file__))], env=env,
+                         capture_output=True, text=True, check=True, cwd=EMPTY)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 

@@ -221,30 +221,17 @@ def parts() -> None:
     """Where a warm point's time goes on the design map's lines: each part timed by a
     ``time.perf_counter`` wrapper (its calls included, the wrapper's ~1 us each too), per point."""
     import collections
-    import functools
     import time
     import warnings
 
     import numpy as np
 
     import capstan_ocp as co
+    from _timing import timed  # (bench/, the script's directory)
     from capstan_ocp import assembler, newton, route_paths, route_regime_solve as rrs, route_sweeps as rs, solution
 
     warnings.simplefilter("ignore")
     spent, calls = collections.Counter(), collections.Counter()
-
-    def timed(owner, name, label):
-        f = getattr(owner, name)
-
-        @functools.wraps(f)
-        def g(*a, **k):
-            t = time.perf_counter()
-            try:
-                return f(*a, **k)
-            finally:
-                spent[label] += time.perf_counter() - t
-                calls[label] += 1
-        setattr(owner, name, g)
 
     parts = (
             (rs, "continuation_step", "the step (select, solve_route_regime, Newton, Solution)"),
@@ -258,7 +245,7 @@ def parts() -> None:
             (rrs, "layout_widths", "  the widths graded afresh (layout_widths)"),
             (rs, "predicted", "the predictor (route_continuation.predicted)"))
     for owner, name, label in parts:
-        timed(owner, name, label)
+        timed(owner, name, label, spent, calls=calls)
     f0s = np.geomspace(*MAP_LOADS)
     ds = np.geomspace(*MAP_DS)
     for d in ds:
