@@ -21,6 +21,9 @@ the degree-5 polynomial (median of 5 x 5000 calls).
 ``--parts``: where a warm point's time goes on the design map's lines (six of bench_speed's d = 1
 to 20, 250 loads to 0.3), each part timed by a ``time.perf_counter`` wrapper.
 
+``--predictor``: the predictor along f0 on the design map's lines, 0.15's against this tree's and
+each change alone (factorisations, ms a point, fl/f0).
+
 ``--kept``: the mesh kept while its grading is within ``route_sweeps.GRADING_KEPT``: fl/f0 against
 regrading at every step and against the reference, along f0, mu and d, and the steps that kept it.
 
@@ -30,7 +33,7 @@ warm sweep point (the median over 5 sweeps of the per-point median wall time) al
 12 cold solves with the estimate (median and worst of the per-load medians over 5 rounds), and the
 factorisations along each line (counted from ``Newton.stats``, which 0.13 has too).
 
-Run: ``python bench/warm_start.py --factorizations --residuals --interp --parts --kept`` or
+Run: ``python bench/warm_start.py --factorizations --residuals --interp --parts --kept --predictor`` or
 ``python bench/warm_start.py --tree DIR --tree DIR``
 """
 from __future__ import annotations
@@ -118,8 +121,8 @@ def factorizations() -> None:
         print(f"| {points}{' (kept)' if points == kept else ''} | {counted(loads, 5.0, 0.35)} |")
     rs.PREDICTOR_POINTS = kept
     relaid = rs.relaid
-    rs.relaid = lambda sol, carry=None, polynomial=True: relaid(sol, carry, True)
-    print(f"| {kept}, the step's start read as the polynomial | {counted(loads, 5.0, 0.35)} |")
+    rs.relaid = lambda sol, carry=None, polynomial=True, kept=0.0: relaid(sol, carry, False, kept)
+    print(f"| {rs.PREDICTOR_POINTS}, the points carried piecewise-linear | {counted(loads, 5.0, 0.35)} |")
     rs.relaid = relaid
     lines = {"mu = 0.05 to 0.6, d = 5": (np.linspace(0.05, 0.6, 100), dict(d=5.0, f0=0.02, vary="mu")),
              "d = 1 to 20, mu = 0.35": (np.geomspace(1.0, 20.0, 100), dict(mu=0.35, f0=0.02, vary="d"))}
@@ -261,6 +264,62 @@ def parts() -> None:
         print(f"  {label:62s} {1e3 * spent[label] / n:.3f} ms  ({calls[label] / n:.2f} calls)")
 
 
+def predictor() -> None:
+    """The predictor along f0 on four lines of the design map's kind (d = 1, 2, 5, 20; 250 loads to
+    0.3): 0.15's (the parabola in f0, the earlier points carried piecewise-linear where the mesh
+    moved) against this tree's (PREDICTOR_POINTS in ln f0, carried as the collocation polynomial),
+    and each change alone. Factorisations, points by their factorisations, ms a point (the best of
+    3 runs of the four lines), and fl/f0 against this tree's."""
+    import collections
+    import time
+    import warnings
+
+    import numpy as np
+
+    import capstan_ocp as co
+    import capstan_ocp.newton as newton
+    import capstan_ocp.route_sweeps as rs
+
+    warnings.simplefilter("ignore")
+    f0s, ds = np.geomspace(*MAP_LOADS), (1.0, 2.0, 5.0, 20.0)
+    counts = []
+    solve = newton.Newton.solve
+
+    def counting(self, *a, **k):
+        out = solve(self, *a, **k)
+        counts.append(self.stats["factorizations"])
+        return out
+
+    predicted, relaid, points = rs.predicted, rs.relaid, rs.PREDICTOR_POINTS
+    variants = {"0.15: parabola in f0, carried piecewise-linear": (3, False, False),
+                "parabola in f0, carried as the polynomial": (3, False, True),
+                f"{points} points in ln f0, carried piecewise-linear": (points, True, False),
+                f"this tree: {points} points in ln f0, carried as the polynomial": (points, True, True)}
+    ours = None
+    print("| predictor along f0 | factorisations | points by factorisations | ms a point | max |fl/f0 change| |")
+    print("|---|---|---|---|---|")
+    for label, (k, logs, poly) in reversed(variants.items()):
+        rs.PREDICTOR_POINTS = k
+        rs.predicted = lambda pts, at, onto, logs=False, _l=logs: predicted(pts, at, onto, logs=_l)
+        rs.relaid = lambda sol, carry=None, polynomial=True, kept=0.0, _p=poly: relaid(sol, carry, _p, kept)
+        for d in ds:
+            co.sweep(f0s[:50], d, 0.35, error=False)
+        newton.Newton.solve = counting
+        counts.clear()
+        ratios = np.array([[s.ratio for s in co.sweep(f0s, d, 0.35, error=False)] for d in ds])
+        newton.Newton.solve = solve
+        runs = []
+        for _ in range(3):
+            t = time.perf_counter()
+            for d in ds:
+                co.sweep(f0s, d, 0.35, error=False)
+            runs.append((time.perf_counter() - t) / ratios.size)
+        ours = ratios if ours is None else ours
+        by = dict(sorted(collections.Counter(counts).items()))
+        print(f"| {label} | {sum(counts)} | {by} | {1e3 * min(runs):.3f} | {np.max(np.abs(ratios / ours - 1)):.1e} |")
+    rs.predicted, rs.relaid, rs.PREDICTOR_POINTS = predicted, relaid, points
+
+
 def kept() -> None:
     """The mesh kept while its grading is within GRADING_KEPT: fl/f0 against regrading at every step,
     and against the reference, along f0, mu and d (100 points each); steps that kept their mesh."""
@@ -317,11 +376,14 @@ def main() -> None:
     ap.add_argument("--interp", action="store_true")
     ap.add_argument("--parts", action="store_true", help="where a warm point's time goes, on the map's lines")
     ap.add_argument("--kept", action="store_true", help="the mesh kept within GRADING_KEPT: answers, steps")
+    ap.add_argument("--predictor", action="store_true", help="the predictor along f0 on the map's lines, against 0.15's")
     ap.add_argument("--tree", action="append", default=[])
     ap.add_argument("--rounds", type=int, default=3)
     args = ap.parse_args()
-    if not (args.factorizations or args.residuals or args.interp or args.parts or args.kept or args.tree):
-        ap.error("give --factorizations, --residuals, --interp, --parts, --kept, or --tree DIR (twice to compare)")
+    if not (args.factorizations or args.residuals or args.interp or args.parts or args.kept or args.predictor
+            or args.tree):
+        ap.error("give --factorizations, --residuals, --interp, --parts, --kept, --predictor, or --tree DIR "
+                 "(twice to compare)")
     if args.factorizations:
         factorizations()
     if args.residuals:
@@ -332,6 +394,8 @@ def main() -> None:
         parts()
     if args.kept:
         kept()
+    if args.predictor:
+        predictor()
     if args.tree:
         trees(args.tree, args.rounds)
 

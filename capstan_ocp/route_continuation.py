@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 
 import numpy as np
 
@@ -23,37 +24,59 @@ from .routes import Pulley, Route
 #: Halvings of a continuation step that fails, before the step is given up.
 STEP_HALVINGS = 4
 
-#: How many points of a path the predictor passes through (:func:`predicted`): 3, a parabola.
-PREDICTOR_POINTS = 3
+#: How many points of a path the predictor passes through (:func:`predicted`): 5, a quartic. Along
+#: four lines of the design map's kind (d = 1, 2, 5, 20, mu = 0.35, 250 loads to 0.3;
+#: ``python bench/warm_start.py --predictor``) 899 of the 1000 points are solved in one
+#: factorisation, against 7 with 0.15's parabola in f0 and its earlier points carried
+#: piecewise-linear (1177 factorisations against 2079).
+PREDICTOR_POINTS = 5
+
+#: The swept parameters that the predictor follows in ln v rather than v: those a scene requires
+#: positive (the load, the diameters, the rod's xi and ell), whose sweeps span decades and are
+#: often spaced geometrically. In ln f0 the quartic solves 899 of the 1000 points above in one
+#: factorisation, in f0 436 (the same line, ad hoc); along 100 diameters from 1 to 20, 202
+#: factorisations against 258. The friction (>= 0), the angle and a centre's coordinates (any sign)
+#: are followed in v.
+LOG_VARIABLES = re.compile(r"f0|xi|ell|d\d*")
 
 
-def predicted(points: list, at: float, onto: Solution) -> Solution:
+def in_logs(vary: str) -> bool:
+    """Whether the predictor follows the swept parameter ``vary`` in ln v (:data:`LOG_VARIABLES`)."""
+    return LOG_VARIABLES.fullmatch(str(vary)) is not None
+
+
+def predicted(points: list, at: float, onto: Solution, logs: bool = False) -> Solution:
     """The next step's start: the polynomial through the last points of a path, at the next value.
 
     ``points`` holds ``(v, w)`` pairs: the swept parameter's value and the unknowns of a solution of
     ``onto``'s NLP, all on ``onto``'s nodes (carried there by
-    :func:`capstan_ocp.route_regime_solve.relaid`), the last being ``onto``'s own. Through them,
+    :func:`capstan_ocp.route_regime_solve.relaid`), the last being ``onto``'s own. In the variable
+    ``u = ln v`` with ``logs`` (positive values: :func:`in_logs`), else ``u = v``, through them
 
-        w(at) = sum_i w_i prod_{j != i} (at - v_j) / (v_i - v_j)
+        w(u*) = sum_i w_i prod_{j != i} (u* - u_j) / (u_i - u_j)
 
     (Lagrange). Through two points it is the secant, with an error of second order in the step;
-    through three a parabola, of the third, where the last point alone is off by the first. Only
-    the unknowns are predicted: the values, path and margins stay ``onto``'s, and the step's Newton
-    solve replaces them all. ``onto`` itself with fewer than two distinct values, or where the
-    prediction is not finite; of a value given twice, its last point.
+    through k points of order k, where the last point alone is off by the first. The step
+    predicted is at most twice the last (``|u* - u_k| <= 2 |u_k - u_(k-1)|``, k the last point),
+    as a continuation's step is let grow, where the weights stay small (``sum |l_i|`` = 31 for five
+    evenly spaced points one step on, 129 two steps on); a longer step (a sweep's values far apart
+    after close ones) starts from ``onto`` alone, the last point. Only the unknowns are predicted: the values, path and margins stay
+    ``onto``'s, and the step's Newton solve replaces them all. ``onto`` itself too with fewer than
+    two distinct values, or where the prediction is not finite; of a value given twice, its last
+    point.
     """
     if onto.w is None:
         return onto
     distinct = {}
-    for v, wv in reversed(points):  # (a value given twice: its last point)
-        distinct.setdefault(v, wv)
-    if len(distinct) < 2:
+    for v, wv in reversed(points):  # (a value given twice: its last point), latest first
+        distinct.setdefault(math.log(v) if logs else v, wv)
+    u = math.log(at) if logs else at
+    used = list(distinct.items())
+    if len(used) < 2 or abs(u - used[0][0]) > 2.0 * abs(used[0][0] - used[1][0]):
         return onto
-    points = list(distinct.items())
-    vs = list(distinct)
     w = np.zeros_like(onto.w)
-    for i, (vi, wi) in enumerate(points):
-        w += math.prod((at - vj) / (vi - vj) for j, vj in enumerate(vs) if j != i) * wi
+    for i, (ui, wi) in enumerate(used):
+        w += math.prod((u - uj) / (ui - uj) for j, (uj, _) in enumerate(used) if j != i) * wi
     if not np.all(np.isfinite(w)):
         return onto
     start = copy.copy(onto)  # (a start only: onto's values and margins, shared; 3 us against replace's 15)

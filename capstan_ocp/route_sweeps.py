@@ -31,7 +31,7 @@ from .display import progress_bar
 from .errors import CapstanError, StrainWarning, UnstableEquilibriumError, detail_of
 from .half_rod import HalfRodSolution, half_frame
 from .solution import Solution
-from .route_continuation import PREDICTOR_POINTS, predicted
+from .route_continuation import PREDICTOR_POINTS, in_logs, predicted
 from .route_regime_solve import regraded, relaid, solved_relaid
 from .route_solver import (DEFAULT_MESH, check_load, check_route, chosen_solvers, continuation_step, error_estimate,
                            route_method, route_strain_warning, route_transition, solve_route)
@@ -219,11 +219,12 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
     route that has a half rod (one frictionless pulley,
     :func:`capstan_ocp.half_rod.half_frame`) it is the route driver's solve there, warm from the
     last solution (:func:`capstan_ocp.solve_route` with ``guess``: the half rod's Newton step,
-    its active set and its error estimate). Each step's Newton solve starts from the parabola through
-    the last three points reached by steps, at the next value
+    its active set and its error estimate). Each step's Newton solve starts from the polynomial
+    through the last :data:`~capstan_ocp.route_continuation.PREDICTOR_POINTS` points reached by
+    steps, at the next value, in ln v for a positive parameter
     (:func:`capstan_ocp.route_continuation.predicted`): along f0 always, along another parameter
     when its ``values`` are given; the earlier points are carried onto each new mesh with the last
-    one. The first point is solved cold
+    one, read as their collocation polynomials. The first point is solved cold
     (:func:`capstan_ocp.solve_route`, without the search for other equilibria; where its answer is
     unstable, :class:`~capstan_ocp.errors.UnstableEquilibriumError`, again with the search, whose
     stable alternative takes its place: solve_route's answer at the load), and so is a point
@@ -282,28 +283,28 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
                 else:
                     if vary == "f0":
                         # One Newton solve, on the mesh graded for the last point's geometry, from the
-                        # parabola through the last points (route_continuation.predicted).
-                        # (piecewise-linear: the load step's error, 1.7e-2 against the linear read's 2e-3,
-                        # sets the Newton steps: 237 against 234 factorizations along the 100 loads of the
-                        # d = 5, mu = 0.35 line, at less cost, 1.35 against 1.41 ms a point)
+                        # polynomial through the last points in ln f0 (route_continuation.predicted),
+                        # the earlier points carried with the last one, each read as its collocation
+                        # polynomial where the mesh moved (piecewise-linear, the carry's own error,
+                        # 3e-3 against 1.3e-7, would cost a factorisation a point there).
                         if path:
                             carry = np.array([w for _, w in path[:-1]]).reshape(-1, last.w.size)
-                            onto, carried = relaid(last, carry, polynomial=False, kept=GRADING_KEPT)
+                            onto, carried = relaid(last, carry, kept=GRADING_KEPT)
                             points = [(v, w) for (v, _), w in zip(path[:-1], carried)] + [(path[-1][0], onto.w)]
                         else:
-                            onto, points = relaid(last, polynomial=False, kept=GRADING_KEPT), []
+                            onto, points = relaid(last, kept=GRADING_KEPT), []
                         sol = continuation_step(r, onto, f, x, e, mesh, extensible, "newton",
-                                                start=predicted(points, f, onto))
+                                                start=predicted(points, f, onto, logs=True))
                         if _same_nodes(sol, onto):  # the next step's points, on sol's nodes
                             path = points[max(0, len(points) - PREDICTOR_POINTS + 1):] + [(f, sol.w)]
                             on_path = True
                     elif values is None:  # the rod or a pulley changed: the mesh graded for this scene's, after the step
                         sol = regraded(continuation_step(r, last, f, x, e, mesh, extensible, "newton"))
                         sol = sol if sol.admissible else None  # (solved cold below)
-                    else:  # the same, the step from the parabola through the last points at this value
+                    else:  # the same, the step from the polynomial through the last points at this value
                         v = float(values[i])
                         step = continuation_step(r, last, f, x, e, mesh, extensible, "newton",
-                                                 start=predicted(path, v, last))
+                                                 start=predicted(path, v, last, logs=in_logs(vary)))
                         points = path + [(v, step.w)] if _same_nodes(step, last) else []
                         onto, carried = relaid(step, np.array([w for _, w in points[:-1]]).reshape(-1, step.w.size),
                                                kept=GRADING_KEPT)

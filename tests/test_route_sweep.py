@@ -321,6 +321,37 @@ def test_the_predicted_start_is_nearer_the_next_point_than_the_last_point_is():
     assert predicted([(loads[0], sols[0].w)], loads[1], sols[0]) is sols[0]
 
 
+def test_the_predictor_in_ln_f0_through_five_points_is_nearer_still_and_refuses_long_steps():
+    """On loads spaced geometrically (5% apart) the quartic through the last five points in ln f0
+    (route_continuation.predicted with logs, the sweeps' predictor along f0) is nearer the next
+    point than the parabola through three in f0 is, by a factor below 1e-3 (observed 1.0e-7 against
+    2.9e-4), and than the same quartic in f0, by a factor below 0.1 (observed 1.5e-5): in ln f0 the
+    loads are evenly spaced. A step more than twice the last starts from the last point alone."""
+    from capstan_ocp.route_continuation import in_logs, predicted
+    from capstan_ocp.route_regime_solve import solve_route_regime
+    route = co.Route.single(5.0, 0.35)
+    loads = 0.02 * 1.05 ** np.arange(6)
+    first = co.solve_route(loads[0], route, ell=40.0, error=False)
+    sols = [first]
+    for f in loads[1:]:
+        sols.append(solve_route_regime(route, first.kinds, f, 1 / 12, 40.0, first.mesh, False, warm=sols[-1],
+                                       method="newton"))
+    nxt = sols[5].w
+
+    def off(ks, logs):
+        return np.abs(predicted([(loads[k], sols[k].w) for k in ks], loads[5], sols[4], logs=logs).w - nxt).max()
+
+    parabola, quartic = off((2, 3, 4), False), off((0, 1, 2, 3, 4), True)
+    assert quartic < 1e-3 * parabola, (parabola, quartic)
+    assert quartic < 0.1 * off((0, 1, 2, 3, 4), False), quartic
+    assert in_logs("f0") and in_logs("d") and in_logs("d1") and in_logs("ell") and in_logs("xi")
+    assert not (in_logs("mu") or in_logs("mu0") or in_logs("phi") or in_logs("cx1") or in_logs("dd"))
+    points = [(loads[k], sols[k].w) for k in range(5)]
+    last_step = np.log(loads[4] / loads[3])
+    assert predicted(points, loads[4] * np.exp(1.9 * last_step), sols[4], logs=True) is not sols[4]
+    assert predicted(points, loads[4] * np.exp(2.1 * last_step), sols[4], logs=True) is sols[4]
+
+
 @pytest.fixture
 def counted(monkeypatch):
     """``{"n": ...}``: the Newton factorizations taken since the test last set it to 0."""
@@ -340,18 +371,19 @@ def counted(monkeypatch):
 def test_a_sweep_from_the_predicted_starts_takes_fewer_newton_steps_and_the_same_answers(monkeypatch, counted):
     """The predictor changes where each step's Newton solve starts, not where it ends: along the 100
     loads of the d = 5, mu = 0.35 line of Fig. 15, the same fl/f0 to 1e-10 with the predictor off
-    (PREDICTOR_POINTS = 1: the last point alone), and fewer factorizations with it on (observed 234
-    against 326)."""
+    (PREDICTOR_POINTS = 1: the last point alone), and fewer factorizations with it on (observed 201
+    against 326; 234 with 0.15's parabola in f0)."""
     import capstan_ocp.route_sweeps as rs
     loads = np.geomspace(1e-4, 1e-1, 100)
     runs = {}
-    for points in (rs.PREDICTOR_POINTS, 1):
+    kept = rs.PREDICTOR_POINTS
+    for points in (kept, 1):
         monkeypatch.setattr(rs, "PREDICTOR_POINTS", points)
         co.sweep(loads[:3], 5.0, 0.35, error=False)  # (the NLPs built before counting)
         counted["n"] = 0
         res = co.sweep(loads, 5.0, 0.35, error=False)
         runs[points] = (np.array([s.ratio for s in res]), counted["n"])
-    (on, n_on), (off, n_off) = runs[3], runs[1]
+    (on, n_on), (off, n_off) = runs[kept], runs[1]
     assert np.max(np.abs(on / off - 1)) < 1e-10
     assert n_on < 0.8 * n_off, (n_on, n_off)
 
@@ -406,22 +438,23 @@ def test_a_load_given_twice_in_a_sweep_is_solved_twice_alike():
 
 @pytest.mark.parametrize("vary, values, fixed", [("mu", np.linspace(0.05, 0.6, 40), dict(d=5.0, f0=0.02)),
                                                  ("d", np.geomspace(1.0, 20.0, 40), dict(mu=0.35, f0=0.02))])
-def test_a_sweep_along_another_parameter_steps_from_the_parabola_too(monkeypatch, counted, vary, values, fixed):
-    """Along mu or d each step's first Newton solve starts from the parabola through the last points
-    too (the second, on the mesh graded for the step's own answer, from that answer as the
-    collocation polynomial): the same fl/f0 to 1e-12 as with the predictor off (each answer is on
-    the mesh graded for its own geometry either way), in fewer factorizations (observed over these
-    40 points: 124 against 162 along mu, 156 against 173 along d; over 100 points, 280 against 402
-    and 303 against 383)."""
+def test_a_sweep_along_another_parameter_steps_from_the_predictor_too(monkeypatch, counted, vary, values, fixed):
+    """Along mu or d each step's first Newton solve starts from the polynomial through the last
+    points too (in mu, in ln d; the second, on the mesh graded for the step's own answer, from that
+    answer as the collocation polynomial): the same fl/f0 to 1e-12 as with the predictor off (each
+    answer is on the mesh graded for its own geometry either way), in fewer factorizations
+    (observed over these 40 points: 75 against 149 along mu, 128 against 166 along d; over 100
+    points, 145 against 340 and 202 against 343)."""
     import capstan_ocp.route_sweeps as rs
     runs = {}
     co.sweep(values, vary=vary, error=False, **fixed)  # (the NLPs built, and what a process does once)
-    for points in (rs.PREDICTOR_POINTS, 1):
+    kept = rs.PREDICTOR_POINTS
+    for points in (kept, 1):
         monkeypatch.setattr(rs, "PREDICTOR_POINTS", points)
         counted["n"] = 0
         res = co.sweep(values, vary=vary, error=False, **fixed)
         assert res.ok.all()
         runs[points] = (np.array([s.ratio for s in res]), counted["n"])
-    (on, n_on), (off, n_off) = runs[3], runs[1]
+    (on, n_on), (off, n_off) = runs[kept], runs[1]
     assert np.max(np.abs(on / off - 1)) < 1e-12
     assert n_on < n_off, (n_on, n_off)
