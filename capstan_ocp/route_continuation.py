@@ -74,9 +74,9 @@ def predicted(points: list, at: float, onto: Solution, logs: bool = False) -> So
     used = list(distinct.items())
     if len(used) < 2 or abs(u - used[0][0]) > 2.0 * abs(used[0][0] - used[1][0]):
         return onto
-    w = np.zeros_like(onto.w)
-    for i, (ui, wi) in enumerate(used):
-        w += math.prod((u - uj) / (ui - uj) for j, (uj, _) in enumerate(used) if j != i) * wi
+    us = [ui for ui, _ in used]
+    weights = [math.prod((u - uj) / (ui - uj) for j, uj in enumerate(us) if j != i) for i, ui in enumerate(us)]
+    w = np.dot(weights, [wi for _, wi in used])  # (one product: 12 us against 31 for a sum of five terms)
     if not np.all(np.isfinite(w)):
         return onto
     start = copy.copy(onto)  # (a start only: onto's values and margins, shared; 3 us against replace's 15)
