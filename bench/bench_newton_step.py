@@ -159,9 +159,10 @@ def chord(prob, w0, params) -> tuple[list, list, dict]:
 
 def landings() -> list:
     """Where a Newton step lands, by the residual it starts from: over every step of two sweeps
-    (d = 1 and 5, mu = 0.35, 100 loads, with the error estimates) and 12 cold solves, the pairs
-    (residual before, residual after), recorded by running every solve's Newton once more without
-    the output function's check. It sizes PREDICT_CONVERGED."""
+    (d = 1 and 5, mu = 0.35, 100 loads, with the error estimates), four lines of the design map's
+    kind (d = 1, 2, 5, 20, 250 loads to 0.3, without), and 12 cold solves, the pairs (residual
+    before, residual after), recorded by running every solve's Newton once more without the output
+    function's check. It sizes PREDICT_CONVERGED."""
     import warnings
 
     from capstan_ocp.newton import Newton, _norm_inf
@@ -188,6 +189,8 @@ def landings() -> list:
             warnings.simplefilter("ignore")
             for d in (1.0, 5.0):
                 co.sweep(F0S, d, 0.35, error=True)
+            for d in (1.0, 2.0, 5.0, 20.0):
+                co.sweep(np.geomspace(1e-4, 0.3, 250), d, 0.35, error=False)
             for f in np.geomspace(1e-4, 0.5, 12):
                 co.solve(f, 5.0, 0.35)
     finally:
@@ -231,10 +234,10 @@ def timed(rows: dict, rounds: int, batch: int) -> dict:
 def main(rounds: int = 15, batch: int = 20, landing: bool = False):
     if landing:
         pairs = np.array(landings())
-        print(f"Where a Newton step lands ({len(pairs)} steps of 2 sweeps and 12 cold solves)")
+        print(f"Where a Newton step lands ({len(pairs)} steps of 6 sweeps and 12 cold solves)")
         print("| residual before the step | steps | landed at or below 1e-13 |")
         print("|---|---|---|")
-        edges = [0.0, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, np.inf]
+        edges = [0.0, 1e-9, 1e-8, 1e-7, 3e-7, 1e-6, 3e-6, 1e-5, 3e-5, 1e-4, 1e-3, np.inf]
         for lo, hi in zip(edges[:-1], edges[1:]):
             m = (pairs[:, 0] > lo) & (pairs[:, 0] <= hi)
             if m.any():

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import copy
 import math
-import re
 
 import numpy as np
 
@@ -24,25 +23,28 @@ from .routes import Pulley, Route
 #: Halvings of a continuation step that fails, before the step is given up.
 STEP_HALVINGS = 4
 
-#: How many points of a path the predictor passes through (:func:`predicted`): 5, a quartic. Along
+#: How many points of a path the predictor passes through (:func:`predicted`): 6, a quintic. Along
 #: four lines of the design map's kind (d = 1, 2, 5, 20, mu = 0.35, 250 loads to 0.3;
-#: ``python bench/warm_start.py --predictor``) 899 of the 1000 points are solved in one
+#: ``python bench/warm_start.py --predictor``) 920 of the 1000 points are solved in one
 #: factorisation, against 7 with 0.15's parabola in f0 and its earlier points carried
-#: piecewise-linear (1177 factorisations against 2079).
-PREDICTOR_POINTS = 5
+#: piecewise-linear (1158 factorisations against 2079; 1177 through 5 points, 1327 through 4). Along
+#: the 100 loads of Fig. 15's d = 5 line: 156 factorisations through 6, 201 through 5, 226 through 4.
+PREDICTOR_POINTS = 6
 
 #: The swept parameters that the predictor follows in ln v rather than v: those a scene requires
 #: positive (the load, the diameters, the rod's xi and ell), whose sweeps span decades and are
-#: often spaced geometrically. In ln f0 the quartic solves 899 of the 1000 points above in one
-#: factorisation, in f0 436 (the same line, ad hoc); along 100 diameters from 1 to 20, 202
-#: factorisations against 258. The friction (>= 0), the angle and a centre's coordinates (any sign)
+#: often spaced geometrically. Through 5 points, in ln f0 899 of the 1000 points above are solved in
+#: one factorisation, in f0 489 (1177 factorisations against 1592, the same lines, ad hoc); along 100
+#: diameters from 1 to 20, 202 factorisations against 258. The friction (>= 0), the angle and a centre's coordinates (any sign)
 #: are followed in v.
-LOG_VARIABLES = re.compile(r"f0|xi|ell|d\d*")
+LOG_VARIABLES = ("f0", "xi", "ell", "d")
 
 
 def in_logs(vary: str) -> bool:
-    """Whether the predictor follows the swept parameter ``vary`` in ln v (:data:`LOG_VARIABLES`)."""
-    return LOG_VARIABLES.fullmatch(str(vary)) is not None
+    """Whether the predictor follows the swept parameter ``vary`` in ln v: one of
+    :data:`LOG_VARIABLES`, or a pulley's diameter ``d<i>``."""
+    vary = str(vary)
+    return vary in LOG_VARIABLES or (vary[:1] == "d" and vary[1:].isdigit())
 
 
 def predicted(points: list, at: float, onto: Solution, logs: bool = False) -> Solution:
@@ -58,12 +60,12 @@ def predicted(points: list, at: float, onto: Solution, logs: bool = False) -> So
     (Lagrange). Through two points it is the secant, with an error of second order in the step;
     through k points of order k, where the last point alone is off by the first. The step
     predicted is at most twice the last (``|u* - u_k| <= 2 |u_k - u_(k-1)|``, k the last point),
-    as a continuation's step is let grow, where the weights stay small (``sum |l_i|`` = 31 for five
-    evenly spaced points one step on, 129 two steps on); a longer step (a sweep's values far apart
-    after close ones) starts from ``onto`` alone, the last point. Only the unknowns are predicted: the values, path and margins stay
-    ``onto``'s, and the step's Newton solve replaces them all. ``onto`` itself too with fewer than
-    two distinct values, or where the prediction is not finite; of a value given twice, its last
-    point.
+    as a continuation's step is let grow, where the weights stay small (``sum |l_i|`` = 63 for six
+    evenly spaced points one step on, 321 two steps on); a longer step (a sweep's values far apart
+    after close ones) starts from ``onto`` alone, the last point. Only the unknowns are predicted:
+    the values, path and margins stay ``onto``'s, and the step's Newton solve replaces them all.
+    ``onto`` itself too with fewer than two distinct values, or where the prediction is not finite;
+    of a value given twice, its last point.
     """
     if onto.w is None:
         return onto

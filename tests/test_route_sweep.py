@@ -371,7 +371,7 @@ def counted(monkeypatch):
 def test_a_sweep_from_the_predicted_starts_takes_fewer_newton_steps_and_the_same_answers(monkeypatch, counted):
     """The predictor changes where each step's Newton solve starts, not where it ends: along the 100
     loads of the d = 5, mu = 0.35 line of Fig. 15, the same fl/f0 to 1e-10 with the predictor off
-    (PREDICTOR_POINTS = 1: the last point alone), and fewer factorizations with it on (observed 201
+    (PREDICTOR_POINTS = 1: the last point alone), and fewer factorizations with it on (observed 156
     against 326; 234 with 0.15's parabola in f0)."""
     import capstan_ocp.route_sweeps as rs
     loads = np.geomspace(1e-4, 1e-1, 100)
@@ -443,8 +443,8 @@ def test_a_sweep_along_another_parameter_steps_from_the_predictor_too(monkeypatc
     points too (in mu, in ln d; the second, on the mesh graded for the step's own answer, from that
     answer as the collocation polynomial): the same fl/f0 to 1e-12 as with the predictor off (each
     answer is on the mesh graded for its own geometry either way), in fewer factorizations
-    (observed over these 40 points: 75 against 149 along mu, 128 against 166 along d; over 100
-    points, 145 against 340 and 202 against 343)."""
+    (observed over these 40 points: 75 against 149 along mu, 127 against 166 along d; over 100
+    points, 145 against 340 and 198 against 343)."""
     import capstan_ocp.route_sweeps as rs
     runs = {}
     co.sweep(values, vary=vary, error=False, **fixed)  # (the NLPs built, and what a process does once)
