@@ -314,5 +314,25 @@ def main(argv=None) -> int:
         return 1
 
 
+def run() -> None:
+    """The console script ``capstan-ocp`` (and ``python -m capstan_ocp``): :func:`main`, then exit.
+
+    The process ends with ``os._exit`` once its output is flushed, without the interpreter's
+    teardown: freeing a first solve's CasADi expression graphs alone takes about 16 ms of the
+    command's 0.3 s, and the command ends 6% sooner in all (``farm-bench -n 40 --vs 'python -c
+    "...main()"' -- python -m capstan_ocp solve 0.02 5 0.35``: a median ratio of 0.94). Every
+    file the command writes is closed before :func:`main` returns (context managers, figures
+    saved), the sweeps' process pools are shut down there, and nothing of the package registers
+    an ``atexit`` handler. :func:`main` itself returns its status, for callers in Python.
+    """
+    status = main()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (BrokenPipeError, ValueError):  # (a reader gone, a stream closed: nothing left to say)
+            pass
+    os._exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    run()

@@ -1,4 +1,6 @@
 """The command line: output, JSON, files, and exit statuses."""
+import contextlib
+import io
 import json
 import re
 import os
@@ -572,3 +574,25 @@ def test_solve_takes_tol_as_solve_does(capsys):
     assert max(out["error"].values()) < 1e-9 and out["ratio"] == pytest.approx(sol.ratio, rel=1e-14)
     assert main(["solve", "0.02", "5", "0.35", "--tol", "2"]) == 2
     assert "tol must be in (0, 1)" in capsys.readouterr().err
+
+
+def test_the_console_entry_ends_with_everything_said_and_written(tmp_path):
+    """``python -m capstan_ocp`` (cli.run, the console script's entry) ends by os._exit, without the
+    interpreter's teardown: its statuses are main's (0 an answer, 1 a refusal, 2 a bad argument),
+    its output reaches the reader whole, to the last line, through a pipe (block-buffered), and the
+    files it writes are whole: the profile's CSV reads back with every row, the figure is a PNG."""
+    plot, profile = tmp_path / "rod.png", tmp_path / "p.csv"
+    argv = ["solve", "0.02", "5", "0.35", "--plot", str(plot), "--profile", str(profile)]
+    buffered = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}  # (as a user's shell has it)
+    proc = _cli(*argv, env=buffered)
+    rows = profile.read_text().splitlines()
+    assert rows[0].startswith("s,") and len(rows) > 100 and rows[-1].count(",") == rows[0].count(",")
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    inproc = io.StringIO()
+    with contextlib.redirect_stdout(inproc):
+        assert main(argv) == 0
+    assert proc.returncode == 0 and proc.stdout == inproc.getvalue() and proc.stdout.endswith(f"wrote {profile}\n")
+    assert profile.read_text().splitlines() == rows  # (the same rows, written whole either way)
+    refused = _cli("solve", "1e-9", "5", "0.35", env=buffered)
+    assert refused.returncode == 1 and refused.stderr.startswith("capstan-ocp: no admissible equilibrium")
+    assert _cli("solve", "x", "5", "0.35").returncode == 2
