@@ -41,7 +41,7 @@ import warnings
 from pathlib import Path
 
 from .cli_files import CannotWrite, check_outputs, drive_file, read_forces, route_file, write
-from .cli_parser import build_parser, check_ignored, given_options, joined_negative_angles
+from .cli_parser import build_parser, check_ignored, command_of, given_options, joined_negative_angles
 from .cli_sweeps import run_route_sweep, run_sweep
 from .errors import CapstanError, StrainWarning
 from .files import json_text
@@ -281,7 +281,7 @@ def main(argv=None) -> int:
     ignore, or a file that cannot be written.
     """
     argv = joined_negative_angles(list(sys.argv[1:] if argv is None else argv))
-    parser = build_parser()
+    parser = build_parser(command_of(argv))  # (that command's arguments only)
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # a bad argument (its line is printed) or --help: the status, not an exception

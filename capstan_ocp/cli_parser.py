@@ -85,7 +85,20 @@ class _Help(argparse.HelpFormatter):
         return f"{text} (default: {_shown(action.default).replace('%', '%%')})"
 
 
-def build_parser() -> argparse.ArgumentParser:
+class _Unbuilt:
+    """A command's parser left without its arguments (:func:`build_parser` with another command)."""
+
+    def add_argument(self, *args, **kwargs):
+        pass
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The command line's parser; with ``command``, only that command's arguments are added.
+
+    Every command is listed with its help line either way (``capstan-ocp --help``). The arguments
+    of all ten commands take about 8 ms to build, most of the parser's cost at the command line's
+    start, and the command being run needs only its own (:func:`command_of`).
+    """
     from . import __version__
 
     p = _Parser(prog="capstan-ocp", description="Elastic rods and belts on cylinders (generalized capstan).",
@@ -96,6 +109,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     def add(name, **kw):
         q = sub.add_parser(name, formatter_class=_Help, description=kw.get("help"), **kw)
+        if command is not None and name != command:
+            return _Unbuilt()
         q.add_argument("--verbose", action="store_true", help="with a refusal, also print the solver's detail")
         return q
 
@@ -231,13 +246,19 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def command_of(argv: list[str]) -> str | None:
+    """The command that ``argv`` runs: its first word that is not an option (the top level has
+    only ``--help`` and ``--version``, which take no value); None without one."""
+    return next((a for a in argv if not a.startswith("-")), None)
+
+
 def given_options(argv: list[str], parser: argparse.ArgumentParser | None = None) -> set[str]:
     """The options written on the command line (not those left at their defaults), by their dest.
 
     ``argv`` is parsed once more by ``parser`` (:func:`build_parser`'s, built anew if not given)
     with every option's default suppressed, then the defaults are put back: building the parser
     costs more than parsing (about 10 ms of the CLI's start)."""
-    p = build_parser() if parser is None else parser
+    p = build_parser(command_of(argv)) if parser is None else parser
     commands = p._subparsers._group_actions[0].choices
     options = [a for q in (p, *commands.values()) for a in q._actions if a.option_strings]
     defaults = [a.default for a in options]

@@ -596,3 +596,20 @@ def test_the_console_entry_ends_with_everything_said_and_written(tmp_path):
     refused = _cli("solve", "1e-9", "5", "0.35", env=buffered)
     assert refused.returncode == 1 and refused.stderr.startswith("capstan-ocp: no admissible equilibrium")
     assert _cli("solve", "x", "5", "0.35").returncode == 2
+
+
+def test_a_parser_built_for_one_command_is_the_whole_parser_for_it():
+    """main builds only the arguments of the command it runs (cli_parser.build_parser(command), the
+    command found by command_of): that command's help, and the top level's list of commands, are the
+    whole parser's, word for word, for every command; the others are listed but left empty."""
+    from capstan_ocp.cli_parser import build_parser, command_of
+    whole = build_parser()
+    commands = whole._subparsers._group_actions[0].choices
+    assert len(commands) == 10
+    for name, q in commands.items():
+        one = build_parser(command_of(["--verbose", name, "x"]))
+        assert one.format_help() == whole.format_help()
+        built = one._subparsers._group_actions[0].choices
+        assert built[name].format_help() == q.format_help()
+        assert all(len(p._actions) == 1 for other, p in built.items() if other != name)  # (-h alone)
+    assert command_of(["--version"]) is None and command_of([]) is None
