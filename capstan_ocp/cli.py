@@ -42,11 +42,18 @@ from pathlib import Path
 
 from .cli_files import CannotWrite, check_outputs, drive_file, read_forces, route_file, write
 from .cli_parser import build_parser, check_ignored, command_of, given_options, joined_negative_angles
-from .cli_sweeps import run_route_sweep, run_sweep
 from .errors import CapstanError, StrainWarning
-from .files import json_text
 
-__all__ = ["main"]
+__all__ = ["main", "run"]
+
+
+def json_text(value, **kwargs) -> str:
+    """:func:`capstan_ocp.files.json_text`, imported when a command prints JSON: the json module,
+    like the sweeps' commands (:mod:`capstan_ocp.cli_sweeps`, imported where they run), is left out
+    of a plain solve's start (2.4 ms)."""
+    from .files import json_text as text
+
+    return text(value, **kwargs)
 
 
 def _belt(args, given: set[str] = frozenset()):
@@ -224,6 +231,8 @@ def _run(args, given: set[str] = frozenset()) -> int:
     elif args.cmd == "transition":
         print(f"{solver.transition_force(args.d, args.mu, args.xi, args.ell, phi=args.phi, extensible=args.extensible):.12g}")
     elif args.cmd == "sweep":
+        from .cli_sweeps import run_sweep
+
         return run_sweep(args)
     elif args.cmd == "belt":
         from .units import solve_si
@@ -238,6 +247,8 @@ def _run(args, given: set[str] = frozenset()) -> int:
     elif args.cmd == "route":
         print(_route(args))
     elif args.cmd == "route-sweep":
+        from .cli_sweeps import run_route_sweep
+
         return run_route_sweep(args)
     elif args.cmd == "drive":
         print(_drive(args))

@@ -35,8 +35,8 @@ PREDICTOR_POINTS = 6
 #: positive (the load, the diameters, the rod's xi and ell), whose sweeps span decades and are
 #: often spaced geometrically. Through 5 points, in ln f0 899 of the 1000 points above are solved in
 #: one factorisation, in f0 489 (1177 factorisations against 1592, the same lines, ad hoc); along 100
-#: diameters from 1 to 20, 202 factorisations against 258. The friction (>= 0), the angle and a centre's coordinates (any sign)
-#: are followed in v.
+#: diameters from 1 to 20, 202 factorisations against 258. The friction (>= 0), the angle and a
+#: centre's coordinates (any sign) are followed in v.
 LOG_VARIABLES = ("f0", "xi", "ell", "d")
 
 

@@ -16,9 +16,21 @@ def test_derivative_matrix_is_exact_for_polynomials(K):
 
 
 def test_radau_points_are_the_right_radau_nodes():
-    # K = 2: (1/3, 1); K = 3: (4 -+ sqrt 6)/10, 1.
-    assert np.allclose(tableau(2).tau[1:], [1 / 3, 1])
-    assert np.allclose(tableau(3).tau[1:], [(4 - np.sqrt(6)) / 10, (4 + np.sqrt(6)) / 10, 1])
+    """K = 1: 1; K = 2: (1/3, 1); K = 3: (4 -+ sqrt 6)/10, 1, to 1e-15; and for K up to 10 roots of
+    P_K(2t - 1) - P_(K-1)(2t - 1), the polynomial (by Bonnet's recurrence) below 1e-13 at each,
+    ascending in (0, 1], the last exactly 1."""
+    assert tableau(1).tau.tolist() == [0.0, 1.0]
+    np.testing.assert_allclose(tableau(2).tau[1:], [1 / 3, 1], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(tableau(3).tau[1:], [(4 - np.sqrt(6)) / 10, (4 + np.sqrt(6)) / 10, 1],
+                               rtol=0, atol=1e-15)
+    for K in range(1, 11):
+        t = tableau(K).tau[1:]
+        x = 2 * t - 1
+        p = [np.ones_like(x), x]
+        for k in range(2, K + 1):
+            p.append(((2 * k - 1) * x * p[k - 1] - (k - 1) * p[k - 2]) / k)
+        assert t[-1] == 1.0 and np.all(np.diff(t) > 0) and t[0] > 0
+        assert np.max(np.abs(p[K] - p[K - 1])) < 1e-13, K
 
 
 def test_graded_widths():
