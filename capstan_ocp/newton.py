@@ -44,15 +44,15 @@ __all__ = ["Newton", "PREDICT_CONVERGED"]
 #: A step taken from a residual at or below this is expected to land below ``abstol`` (Newton's
 #: convergence is quadratic, ``||G(w_{k+1})|| ~ C ||G(w_k)||^2``, with C of order one or below
 #: here: a warm sweep point of 0.14 went 1.7e-2, 5.1e-4, 4.9e-8, 6.9e-15; of 0.16 most start between
-#: 1e-9 and 1e-5, and land in one step). The next residual is then taken from the caller's output function rather than a Jacobian evaluation. A wrong guess
-#: costs one output evaluation (~110 us), never an answer; a right one saves a Jacobian's (~95 us):
-#: it pays where more than 54% land. Over the 1754 steps of 6 sweeps (100 loads at d = 1 and 5 with
-#: the error estimates; 250 loads at d = 1, 2, 5, 20 without) and 12 cold solves, those from a
-#: residual in (1e-8, 1e-7] landed below 1e-13 in 100% of cases, (1e-7, 3e-7] 95%, (3e-7, 1e-6]
-#: 89%, (1e-6, 3e-6] 91%, (3e-6, 1e-5] 89%, (1e-5, 3e-5] 77%, (3e-5, 1e-4] 29%, above never
-#: (``python bench/bench_newton_step.py --landings``, the sweeps' predictor through 6 points). It
-#: was 1e-6 until 0.15, when the steps from (1e-6, 1e-5] (then the parabola's starts) landed in
-#: 14% of cases.
+#: 1e-9 and 1e-5, and land in one step). The next residual is then taken from the caller's output
+#: function rather than a Jacobian evaluation. A wrong guess costs one output evaluation (~110 us),
+#: never an answer; a right one saves a Jacobian's (~95 us): it pays where more than 54% land.
+#: Over the 1754 steps of 6 sweeps (100 loads at d = 1 and 5 with the error estimates; 250 loads at
+#: d = 1, 2, 5, 20 without) and 12 cold solves, those from a residual in (1e-8, 1e-7] landed below
+#: 1e-13 in 100% of cases, (1e-7, 3e-7] 95%, (3e-7, 1e-6] 89%, (1e-6, 3e-6] 91%, (3e-6, 1e-5] 89%,
+#: (1e-5, 3e-5] 77%, (3e-5, 1e-4] 29%, above never (``python bench/bench_newton_step.py
+#: --landings``, the sweeps' predictor through 6 points). It was 1e-6 until 0.15, when the steps
+#: from (1e-6, 1e-5] (then the parabola's starts) landed in 14% of cases.
 PREDICT_CONVERGED = 1e-5
 
 

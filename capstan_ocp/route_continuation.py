@@ -78,7 +78,7 @@ def predicted(points: list, at: float, onto: Solution, logs: bool = False) -> So
         return onto
     us = [ui for ui, _ in used]
     weights = [math.prod((u - uj) / (ui - uj) for j, uj in enumerate(us) if j != i) for i, ui in enumerate(us)]
-    w = np.dot(weights, [wi for _, wi in used])  # (one product: 12 us against 31 for a sum of five terms)
+    w = np.dot(weights, [wi for _, wi in used])  # (one product of the stacked points: 23 us a call, 31 term by term)
     if not np.all(np.isfinite(w)):
         return onto
     start = copy.copy(onto)  # (a start only: onto's values and margins, shared; 3 us against replace's 15)
