@@ -371,8 +371,8 @@ def counted(monkeypatch):
 def test_a_sweep_from_the_predicted_starts_takes_fewer_newton_steps_and_the_same_answers(monkeypatch, counted):
     """The predictor changes where each step's Newton solve starts, not where it ends: along the 100
     loads of the d = 5, mu = 0.35 line of Fig. 15, the same fl/f0 to 1e-10 with the predictor off
-    (PREDICTOR_POINTS = 1: the last point alone), and fewer factorizations with it on (observed 156
-    against 326; 234 with 0.15's parabola in f0)."""
+    (PREDICTOR_POINTS = 1: the last point alone), and under 0.6 of the factorizations with it on
+    (observed 156 against 326; 0.15's parabola in f0 took 234, over 0.7)."""
     import capstan_ocp.route_sweeps as rs
     loads = np.geomspace(1e-4, 1e-1, 100)
     runs = {}
@@ -385,7 +385,7 @@ def test_a_sweep_from_the_predicted_starts_takes_fewer_newton_steps_and_the_same
         runs[points] = (np.array([s.ratio for s in res]), counted["n"])
     (on, n_on), (off, n_off) = runs[kept], runs[1]
     assert np.max(np.abs(on / off - 1)) < 1e-10
-    assert n_on < 0.8 * n_off, (n_on, n_off)
+    assert n_on < 0.6 * n_off, (n_on, n_off)
 
 
 def test_a_sweep_keeps_its_mesh_while_the_grading_stays_within_its_tolerance(monkeypatch):
@@ -442,9 +442,10 @@ def test_a_sweep_along_another_parameter_steps_from_the_predictor_too(monkeypatc
     """Along mu or d each step's first Newton solve starts from the polynomial through the last
     points too (in mu, in ln d; the second, on the mesh graded for the step's own answer, from that
     answer as the collocation polynomial): the same fl/f0 to 1e-12 as with the predictor off (each
-    answer is on the mesh graded for its own geometry either way), in fewer factorizations
-    (observed over these 40 points: 75 against 149 along mu, 127 against 166 along d; over 100
-    points, 145 against 340 and 198 against 343)."""
+    answer is on the mesh graded for its own geometry either way), in under 0.85 of the
+    factorizations (observed over these 40 points: 75 against 149 along mu, 127 against 166 along d,
+    where 0.15's parabola in d took 156 against 173; over 100 points, 145 against 340 and 198
+    against 343)."""
     import capstan_ocp.route_sweeps as rs
     runs = {}
     co.sweep(values, vary=vary, error=False, **fixed)  # (the NLPs built, and what a process does once)
@@ -457,4 +458,4 @@ def test_a_sweep_along_another_parameter_steps_from_the_predictor_too(monkeypatc
         runs[points] = (np.array([s.ratio for s in res]), counted["n"])
     (on, n_on), (off, n_off) = runs[kept], runs[1]
     assert np.max(np.abs(on / off - 1)) < 1e-12
-    assert n_on < n_off, (n_on, n_off)
+    assert n_on < 0.85 * n_off, (n_on, n_off)
