@@ -25,16 +25,16 @@ STEP_HALVINGS = 4
 
 #: How many points of a path the predictor passes through (:func:`predicted`): 6, a quintic. Along
 #: four lines of the design map's kind (d = 1, 2, 5, 20, mu = 0.35, 250 loads to 0.3;
-#: ``python bench/warm_start.py --predictor``) 920 of the 1000 points are solved in one
-#: factorisation, against 7 with 0.15's parabola in f0 and its earlier points carried
+#: ``python bench/warm_start.py --predictor``) 920 of the 1012 Newton solves of the 1000 points take
+#: one factorisation, against 7 with 0.15's parabola in f0 and its earlier points carried
 #: piecewise-linear (1158 factorisations against 2079; 1177 through 5 points, 1327 through 4). Along
 #: the 100 loads of Fig. 15's d = 5 line: 156 factorisations through 6, 201 through 5, 226 through 4.
 PREDICTOR_POINTS = 6
 
 #: The swept parameters that the predictor follows in ln v rather than v: those a scene requires
 #: positive (the load, the diameters, the rod's xi and ell), whose sweeps span decades and are
-#: often spaced geometrically. Through 5 points, in ln f0 899 of the 1000 points above are solved in
-#: one factorisation, in f0 489 (1177 factorisations against 1592, the same lines, ad hoc); along 100
+#: often spaced geometrically. Through 5 points, in ln f0 899 of the Newton solves above take one
+#: factorisation, in f0 489 (1177 factorisations against 1592, the same lines, ad hoc); along 100
 #: diameters from 1 to 20, 202 factorisations against 258. The friction (>= 0), the angle and a
 #: centre's coordinates (any sign) are followed in v.
 LOG_VARIABLES = ("f0", "xi", "ell", "d")
@@ -45,6 +45,28 @@ def in_logs(vary: str) -> bool:
     :data:`LOG_VARIABLES`, or a pulley's diameter ``d<i>``."""
     vary = str(vary)
     return vary in LOG_VARIABLES or (vary[:1] == "d" and vary[1:].isdigit())
+
+
+#: A step more than this many times the path's last, in the predictor's variable, is a jump: no
+#: polynomial is extrapolated that far (:func:`predicted`), and along f0 the point is solved again
+#: on the mesh graded for its own geometry (:func:`capstan_ocp.route_sweeps.follow_route`).
+STEP_GROWTH = 2.0
+
+
+def _variable(v: float, logs: bool) -> float:
+    """The predictor's variable of a value: ``ln v`` with ``logs``, else ``v``."""
+    return math.log(v) if logs else v
+
+
+def jump(before: float | None, last: float, at: float, logs: bool = False) -> bool:
+    """Whether the step from ``last`` to ``at`` is more than :data:`STEP_GROWTH` times the step
+    from ``before`` to ``last`` (values of the swept parameter; True without ``before``):
+    ``|u* - u_k| > STEP_GROWTH |u_k - u_(k-1)|`` in the variable ``u = ln v`` with ``logs``, else
+    ``u = v``."""
+    if before is None:
+        return True
+    u0, u1 = _variable(before, logs), _variable(last, logs)
+    return abs(_variable(at, logs) - u1) > STEP_GROWTH * abs(u1 - u0)
 
 
 def predicted(points: list, at: float, onto: Solution, logs: bool = False) -> Solution:
@@ -59,10 +81,10 @@ def predicted(points: list, at: float, onto: Solution, logs: bool = False) -> So
 
     (Lagrange). Through two points it is the secant, with an error of second order in the step;
     through k points of order k, where the last point alone is off by the first. The step
-    predicted is at most twice the last (``|u* - u_k| <= 2 |u_k - u_(k-1)|``, k the last point),
-    as a continuation's step is let grow, where the weights stay small (``sum |l_i|`` = 63 for six
-    evenly spaced points one step on, 321 two steps on); a longer step (a sweep's values far apart
-    after close ones) starts from ``onto`` alone, the last point. Only the unknowns are predicted:
+    predicted is at most twice the last (:func:`jump`, :data:`STEP_GROWTH`), as a continuation's
+    step is let grow, where the weights stay small (``sum |l_i|`` = 63 for six evenly spaced points
+    one step on, 321 two steps on); a longer step (a sweep's values far apart after close ones)
+    starts from ``onto`` alone, the last point. Only the unknowns are predicted:
     the values, path and margins stay ``onto``'s, and the step's Newton solve replaces them all.
     ``onto`` itself too with fewer than two distinct values, or where the prediction is not finite;
     of a value given twice, its last point.
@@ -71,11 +93,12 @@ def predicted(points: list, at: float, onto: Solution, logs: bool = False) -> So
         return onto
     distinct = {}
     for v, wv in reversed(points):  # (a value given twice: its last point), latest first
-        distinct.setdefault(math.log(v) if logs else v, wv)
-    u = math.log(at) if logs else at
-    used = list(distinct.items())
-    if len(used) < 2 or abs(u - used[0][0]) > 2.0 * abs(used[0][0] - used[1][0]):
+        distinct.setdefault(v, wv)
+    values = list(distinct)
+    if len(values) < 2 or jump(values[1], values[0], at, logs):
         return onto
+    u = _variable(at, logs)
+    used = [(_variable(v, logs), wv) for v, wv in distinct.items()]
     us = [ui for ui, _ in used]
     weights = [math.prod((u - uj) / (ui - uj) for j, uj in enumerate(us) if j != i) for i, ui in enumerate(us)]
     w = np.dot(weights, [wi for _, wi in used])  # (one product of the stacked points: 23 us a call, 31 term by term)

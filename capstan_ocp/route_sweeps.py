@@ -31,7 +31,7 @@ from .display import progress_bar
 from .errors import CapstanError, StrainWarning, UnstableEquilibriumError, detail_of
 from .half_rod import HalfRodSolution, half_frame
 from .solution import Solution
-from .route_continuation import PREDICTOR_POINTS, in_logs, predicted
+from .route_continuation import PREDICTOR_POINTS, in_logs, jump, predicted
 from .route_regime_solve import regraded, relaid, solved_relaid
 from .route_solver import (DEFAULT_MESH, check_load, check_route, chosen_solvers, continuation_step, error_estimate,
                            route_method, route_strain_warning, route_transition, solve_route)
@@ -215,7 +215,10 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
     solved again on the mesh graded for its own geometry, as a cold solve grades its fine rung
     (:func:`capstan_ocp.route_regime_solve.regraded`: the last point's rod is not this one's). Where
     those widths are all within :data:`GRADING_KEPT` of the mesh's own, the mesh is kept: no
-    resampling along f0, no second solve along another parameter with ``values``; on a
+    resampling along f0, no second solve along another parameter with ``values``. A step along f0
+    that jumps, more than :data:`~capstan_ocp.route_continuation.STEP_GROWTH` times the last in ln
+    f0 (:func:`~capstan_ocp.route_continuation.jump`; the second point of a sweep too), is solved
+    again on the mesh graded for its own geometry, as along another parameter; on a
     route that has a half rod (one frictionless pulley,
     :func:`capstan_ocp.half_rod.half_frame`) it is the route driver's solve there, warm from the
     last solution (:func:`capstan_ocp.solve_route` with ``guess``: the half rod's Newton step,
@@ -271,6 +274,7 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
     sols, reasons, details = [], [], []
     # path: (f0, w) of the last points reached by steps along f0, every w on last's nodes (the predictor's)
     last, path = None, []
+    before = None  # (the load of the point before last, for a jump along f0)
     for i, (r, f, x, e) in enumerate(scenes):
         sol, why, detail, on_path = None, "", "", False
         t0 = time.perf_counter()
@@ -295,7 +299,13 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
                             onto, points = relaid(last, kept=GRADING_KEPT), []
                         sol = continuation_step(r, onto, f, x, e, mesh, extensible, "newton",
                                                 start=predicted(points, f, onto, logs=True))
-                        if _same_nodes(sol, onto):  # the next step's points, on sol's nodes
+                        if jump(before, last.f0, f, logs=True):
+                            # (a jump in f0: the mesh was graded for a point far from this one, so the
+                            # point is solved again on its own graded mesh, as along another parameter,
+                            # unless that grading is within GRADING_KEPT of the mesh)
+                            sol = solved_relaid(sol, relaid(sol, kept=GRADING_KEPT))
+                            sol = sol if sol.admissible else None  # (solved cold below)
+                        if sol is not None and _same_nodes(sol, onto):  # the next step's points, on sol's nodes
                             path = points[max(0, len(points) - PREDICTOR_POINTS + 1):] + [(f, sol.w)]
                             on_path = True
                     elif values is None:  # the rod or a pulley changed: the mesh graded for this scene's, after the step
@@ -342,6 +352,7 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
             if not on_path:  # (the path starts afresh: the points before may be another branch's, or NLP's)
                 v = f if values is None or vary == "f0" else float(values[i])
                 path = [(v, sol.w)] if sol.w is not None else []
+            before = None if last is None else last.f0
             last = sol
         sols.append(sol)
         reasons.append(why)

@@ -459,3 +459,20 @@ def test_a_sweep_along_another_parameter_steps_from_the_predictor_too(monkeypatc
     (on, n_on), (off, n_off) = runs[kept], runs[1]
     assert np.max(np.abs(on / off - 1)) < 1e-12
     assert n_on < 0.85 * n_off, (n_on, n_off)
+
+
+def test_a_jump_along_f0_is_solved_on_its_own_graded_mesh():
+    """A sweep whose loads jump far after close ones (the new-user trial's) used to solve the far
+    point on the mesh graded for the last one: 3.8e-9 off the reference at f0 = 0.1 after 0.0035, its
+    estimate 4e-7 (0.15). A step more than STEP_GROWTH times the last (route_continuation.jump) is
+    solved again on the mesh graded for its own geometry: every point within 1e-10 of the reference
+    (observed 1.3e-13 there), and a geometric line's points as before (no jump in it)."""
+    from capstan_ocp.reference import reference
+    from capstan_ocp.route_continuation import STEP_GROWTH, jump
+    loads = [1e-4, 1.01e-4, 0.0034, 0.00349, 0.0035, 0.1]
+    res = co.sweep(loads, 5.0, 0.35)
+    assert res.ok.all()
+    errs = [abs(s.ratio / reference(s.f0, 5.0, 0.35, s.regime).ratio - 1) for s in res]
+    assert max(errs) < 1e-10, errs
+    assert jump(None, 0.01, 0.011) and not jump(0.01, 0.011, 0.011 * 1.1 ** STEP_GROWTH * 0.999, logs=True)
+    assert jump(0.0035 * 0.999, 0.0035, 0.1, logs=True) and jump(1.0, 2.0, 4.1) and not jump(1.0, 2.0, 3.9)
