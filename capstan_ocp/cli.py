@@ -288,8 +288,9 @@ def main(argv=None) -> int:
     """Entry point; returns the exit status.
 
     0: the answer. 1: a refusal (no admissible equilibrium, a solve that failed, a sweep in which
-    a point failed unless ``--allow-failures``). 2: a bad argument, an option the command would
-    ignore, or a file that cannot be written.
+    a point failed unless ``--allow-failures``), or the reader of stdout gone before the output was
+    all written (``| head``: the rest is not printed, nor the warnings after it). 2: a bad
+    argument, an option the command would ignore, or a file that cannot be written.
     """
     argv = joined_negative_angles(list(sys.argv[1:] if argv is None else argv))
     parser = build_parser(command_of(argv))  # (that command's arguments only)

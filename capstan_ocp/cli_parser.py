@@ -95,9 +95,10 @@ class _Unbuilt:
 def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     """The command line's parser; with ``command``, only that command's arguments are added.
 
-    Every command is listed with its help line either way (``capstan-ocp --help``). The arguments
-    of all ten commands take about 8 ms to build, most of the parser's cost at the command line's
-    start, and the command being run needs only its own (:func:`command_of`).
+    Every command is listed with its help line either way (``capstan-ocp --help``). The whole
+    parser takes about 8.8 ms to build in a fresh process, with the solve command's arguments
+    alone 6.9 ms (medians of 5; argparse's first use is most of the rest), and the command being
+    run needs only its own (:func:`command_of`).
     """
     from . import __version__
 
