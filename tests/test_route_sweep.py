@@ -466,7 +466,7 @@ def test_a_jump_along_f0_is_solved_on_its_own_graded_mesh():
     point on the mesh graded for the last one: 3.8e-9 off the reference at f0 = 0.1 after 0.0035, its
     estimate 4e-7 (0.15). A step more than STEP_GROWTH times the last (route_continuation.jump) is
     solved again on the mesh graded for its own geometry: every point within 1e-10 of the reference
-    (observed 1.3e-13 there), and a geometric line's points as before (no jump in it)."""
+    (observed 1.3e-13 there). jump: the step against STEP_GROWTH times the last, in ln v or v."""
     from capstan_ocp.reference import reference
     from capstan_ocp.route_continuation import STEP_GROWTH, jump
     loads = [1e-4, 1.01e-4, 0.0034, 0.00349, 0.0035, 0.1]
