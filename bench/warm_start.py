@@ -370,32 +370,22 @@ def trees(dirs: list, rounds: int) -> None:
 
 
 def main() -> None:
+    # Each mode is one function of this file, named by its flag (run in this order).
+    modes = {"factorizations": (factorizations, None), "residuals": (residuals, None), "interp": (interp, None),
+             "parts": (parts, "where a warm point's time goes, on the map's lines"),
+             "kept": (kept, "the mesh kept within GRADING_KEPT: answers, steps"),
+             "predictor": (predictor, "the predictor along f0 on the map's lines, against 0.15's")}
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--factorizations", action="store_true")
-    ap.add_argument("--residuals", action="store_true")
-    ap.add_argument("--interp", action="store_true")
-    ap.add_argument("--parts", action="store_true", help="where a warm point's time goes, on the map's lines")
-    ap.add_argument("--kept", action="store_true", help="the mesh kept within GRADING_KEPT: answers, steps")
-    ap.add_argument("--predictor", action="store_true", help="the predictor along f0 on the map's lines, against 0.15's")
+    for flag, (_, help_) in modes.items():
+        ap.add_argument(f"--{flag}", action="store_true", help=help_)
     ap.add_argument("--tree", action="append", default=[])
     ap.add_argument("--rounds", type=int, default=3)
     args = ap.parse_args()
-    if not (args.factorizations or args.residuals or args.interp or args.parts or args.kept or args.predictor
-            or args.tree):
-        ap.error("give --factorizations, --residuals, --interp, --parts, --kept, --predictor, or --tree DIR "
-                 "(twice to compare)")
-    if args.factorizations:
-        factorizations()
-    if args.residuals:
-        residuals()
-    if args.interp:
-        interp()
-    if args.parts:
-        parts()
-    if args.kept:
-        kept()
-    if args.predictor:
-        predictor()
+    chosen = [run for flag, (run, _) in modes.items() if getattr(args, flag)]
+    if not (chosen or args.tree):
+        ap.error(f"give {', '.join('--' + f for f in modes)}, or --tree DIR (twice to compare)")
+    for run in chosen:
+        run()
     if args.tree:
         trees(args.tree, args.rounds)
 
