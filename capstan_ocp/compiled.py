@@ -44,7 +44,7 @@ import casadi as ca
 # (hashlib, shutil, subprocess, tempfile and pathlib are imported where compiled evaluation is on:
 # a solve without it imports none of them, 5 ms of a first solve.)
 
-__all__ = ["ENV", "CACHE_ENV", "FLAGS", "CompileWarning", "CompileNotice", "enabled", "cache_dir", "compiled"]
+__all__ = ["ENV", "CACHE_ENV", "FLAGS", "CompileWarning", "CompileNotice", "enabled", "cache_dir", "compiled", "library"]
 
 #: The environment variable that turns compiled evaluation on (``"1"``).
 ENV = "CAPSTAN_OCP_COMPILE"
@@ -95,38 +95,57 @@ def compiled(fun: ca.Function) -> ca.Function:
     """
     if not enabled():
         return fun
+
+    def generate(folder: str, source: str) -> None:
+        gen = ca.CodeGenerator(source, {"with_header": False})  # (a plain file name, written to its prefix)
+        gen.add(fun)
+        gen.generate(folder + os.sep)
+
+    lib = library(fun.name(), fun.serialize(), generate, f"{fun.name()} ({fun.n_instructions()} instructions)")
+    return fun if lib is None else ca.external(fun.name(), str(lib))
+
+
+def library(name: str, text: str, generate, what: str, flags: tuple = FLAGS):
+    """The cached shared library of a C source: its path (a :class:`pathlib.Path`), compiled first
+    if it is not in the cache, or None (with a :class:`CompileWarning`) where no compiler runs or
+    the compilation fails.
+
+    ``text`` (the function's serialisation, or the C source itself), CasADi's version and
+    :data:`FLAGS` name the library by their SHA-256; ``generate(folder, source)`` writes the C file
+    named ``source`` into ``folder``; ``what`` names it in the :class:`CompileNotice`; ``flags`` are
+    the compiler's (:data:`FLAGS` by default).
+    """
     import hashlib
     import shutil
     import subprocess
     import tempfile
 
-    key = hashlib.sha256("\n".join((ca.__version__, *FLAGS, fun.serialize())).encode()).hexdigest()[:24]
+    key = hashlib.sha256("\n".join((ca.__version__, *flags, text)).encode()).hexdigest()[:24]
     folder = cache_dir()
-    lib = folder / f"{fun.name()}_{key}.so"
-    if not lib.exists():
-        compiler = os.environ.get("CC") or "gcc"
-        if shutil.which(compiler) is None:
-            _warn_once(compiler, f"no C compiler {compiler!r} found (CC, or gcc on the PATH)")
-            return fun
-        warnings.warn(f"{ENV}=1: compiling {fun.name()} ({fun.n_instructions()} instructions) into {folder}, once "
-                      f"(seconds to minutes)", CompileNotice, stacklevel=3)
-        try:
-            folder.mkdir(parents=True, exist_ok=True)
-            with tempfile.TemporaryDirectory(dir=folder) as tmp:
-                source = f"{fun.name()}_{key}.c"  # (CodeGenerator takes a plain file name, written to its prefix)
-                gen = ca.CodeGenerator(source, {"with_header": False})
-                gen.add(fun)
-                gen.generate(tmp + os.sep)
-                built = os.path.join(tmp, "lib.so")
-                subprocess.run([compiler, *FLAGS, os.path.join(tmp, source), "-o", built], check=True,
-                               capture_output=True, text=True)
-                os.replace(built, lib)
-        except (OSError, subprocess.CalledProcessError) as exc:
-            if isinstance(exc, subprocess.CalledProcessError):
-                detail = (exc.stderr or "").strip().splitlines()[-1:] or [f"{compiler} exited with {exc.returncode}"]
-                detail = detail[0]
-            else:
-                detail = str(exc)
-            _warn_once(compiler, f"compiling {fun.name()} failed ({detail})")
-            return fun
-    return ca.external(fun.name(), str(lib))
+    lib = folder / f"{name}_{key}.so"
+    if lib.exists():
+        return lib
+    compiler = os.environ.get("CC") or "gcc"
+    if shutil.which(compiler) is None:
+        _warn_once(compiler, f"no C compiler {compiler!r} found (CC, or gcc on the PATH)")
+        return None
+    warnings.warn(f"capstan_ocp: compiling {what} into {folder}, once (seconds to minutes)", CompileNotice,
+                  stacklevel=4)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryDirectory(dir=folder) as tmp:
+            source = f"{name}_{key}.c"
+            generate(tmp, source)
+            built = os.path.join(tmp, "lib.so")
+            subprocess.run([compiler, *flags, os.path.join(tmp, source), "-o", built], check=True,
+                           capture_output=True, text=True)
+            os.replace(built, lib)  # (two processes compiling the same library both write whole files)
+    except (OSError, subprocess.CalledProcessError) as exc:
+        if isinstance(exc, subprocess.CalledProcessError):
+            detail = (exc.stderr or "").strip().splitlines()[-1:] or [f"{compiler} exited with {exc.returncode}"]
+            detail = detail[0]
+        else:
+            detail = str(exc)
+        _warn_once(compiler, f"compiling {name} failed ({detail})")
+        return None
+    return lib

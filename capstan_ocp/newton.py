@@ -20,6 +20,10 @@ linear solve is CasADi's sparse Householder QR (the ``"qr"`` Linsol, column
 ordering by AMD), the one ``fast_newton`` uses, so the iterates are those of
 ``fast_newton`` to the last bit (tests/test_newton.py checks it).
 
+Where compiled evaluation is on (``CAPSTAN_OCP_COMPILE=1``), the linear solve is instead the
+sparse LU of :mod:`capstan_ocp.sparse_lu`, refactorised on its last pivots at each step: the
+iterates then agree with ``fast_newton``'s to round-off, not to the bit.
+
 What differs is the cost around it. The residual and the Jacobian's nonzeros
 come from one SX function, written into a preallocated numpy array through
 CasADi's buffer interface; the QR solve reads its two inputs from views of
@@ -37,7 +41,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from .compiled import compiled
+from .compiled import compiled, enabled
 
 __all__ = ["Newton", "PREDICT_CONVERGED"]
 
@@ -86,11 +90,17 @@ class Newton:
         Tolerances on ``||G||_inf`` and on ``||dw||_inf``.
     max_iter : int
         Largest number of steps.
+    factorization : {"qr", "lu"}, optional
+        The linear solve of each step: CasADi's sparse QR (the iterates of ``fast_newton`` to the
+        last bit), or the sparse LU of :mod:`capstan_ocp.sparse_lu` (a third of the cost; the QR
+        still where it finds J singular, or where it is not available). By default the LU where
+        compiled evaluation is on (``CAPSTAN_OCP_COMPILE=1``), else the QR.
 
     Not thread-safe (its buffers are shared): callers hold the CasADi lock.
     """
 
-    def __init__(self, w: ca.SX, p: ca.SX, g: ca.SX, abstol: float, abstol_step: float, max_iter: int):
+    def __init__(self, w: ca.SX, p: ca.SX, g: ca.SX, abstol: float, abstol_step: float, max_iter: int,
+                 factorization: str | None = None):
         n = int(g.numel())
         self.n, self.abstol, self.abstol_step, self.max_iter = n, float(abstol), float(abstol_step), int(max_iter)
         jac = ca.jacobian(g, w)
@@ -111,6 +121,17 @@ class Newton:
         # smallest |R_ii|, fails the call and leaves the step as it was); a singular J gives inf or NaN.
         self._qr = _Buffered(ca.Function("newton_qr", [a, b], [ca.solve(a, b, "qr", {"eps": 0.0})]),
                              [self._jnz, self.g], self.dx)
+        # The sparse LU (capstan_ocp.sparse_lu) in the QR's place where compiled evaluation is on.
+        self.lu = None
+        if factorization is None:
+            factorization = "lu" if enabled() else "qr"
+        if factorization not in ("qr", "lu"):
+            raise ValueError(f"factorization must be 'qr' or 'lu', got {factorization!r}")
+        if factorization == "lu":
+            from .sparse_lu import SparseLU, lu_library  # (ctypes: only where it is used)
+
+            lib = lu_library()
+            self.lu = None if lib is None else SparseLU(jac.sparsity(), self._jnz, self.g, self.dx, lib)
         self.stats = {}
 
     def solve(self, w0: np.ndarray, params: np.ndarray, finish=None):
@@ -140,9 +161,10 @@ class Newton:
             if resid <= self.abstol:
                 status, it = "converged_abstol", k
                 break
-            self._qr.call()
-            if self._qr.buf.ret():  # a failed call leaves dx stale: never take it
-                dx[:] = np.nan
+            if self.lu is None or not self.lu.solve():  # (a singular J: the QR, as without the LU)
+                self._qr.call()
+                if self._qr.buf.ret():  # a failed call leaves dx stale: never take it
+                    dx[:] = np.nan
             factorizations += 1
             x -= dx  # fast_newton: casadi_axpy(n, -1., step, x), the same rounding
             if _norm_inf(dx) <= self.abstol_step:

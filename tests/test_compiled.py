@@ -22,7 +22,8 @@ from capstan_ocp.assembler import route_problem
 from capstan_ocp.regimes import route_regime
 s = co.solve(0.02, 5, 0.35, mesh=co.Mesh(4, 8, 3))
 prob = route_problem(route_regime(("arc",), (True,)), co.Mesh(4, 8, 3))
-kind = [prob.newton_loop._gj.fun.class_name(), prob._evaluators["outputs"].fun.class_name()]
+kind = [prob.newton_loop._gj.fun.class_name(), prob._evaluators["outputs"].fun.class_name(),
+        "lu" if prob.newton_loop.lu is not None else "qr"]
 print(json.dumps(dict(ratio=s.ratio, fl=s.fl, wrap=s.wrap, error=s.error["ratio"], w=list(s.w), kind=kind)))
 """
 
@@ -48,10 +49,12 @@ def test_compiled_evaluation_gives_the_same_answer_and_a_second_process_reuses_i
     (none compiled again), and so does a third with no compiler at all."""
     vm = _solve({})
     first = _solve({cm.ENV: "1", cm.CACHE_ENV: str(tmp_path)})
-    assert vm["kind"] == ["SXFunction", "SXFunction"] and first["kind"] == ["External", "External"], (vm, first)
+    assert vm["kind"] == ["SXFunction", "SXFunction", "qr"], vm
+    assert first["kind"] == ["External", "External", "lu"], first
     libs = sorted(tmp_path.rglob("*.so"))
-    # The Newton loop's residual and Jacobian and the output function, on the two rungs' meshes.
-    assert {p.name.split("_")[0] for p in libs} == {"newton", "out"} and len(libs) == 4, libs
+    # The Newton loop's residual and Jacobian and the output function, on the two rungs' meshes, and
+    # the sparse LU of the Newton steps (capstan_ocp.sparse_lu), one library for every problem.
+    assert {p.name.split("_")[0] for p in libs} == {"newton", "out", "sparse"} and len(libs) == 5, libs
     stamps = [p.stat().st_mtime_ns for p in libs]
     second = _solve({cm.ENV: "1", cm.CACHE_ENV: str(tmp_path)})
     assert sorted(tmp_path.rglob("*.so")) == libs and [p.stat().st_mtime_ns for p in libs] == stamps
