@@ -12,8 +12,9 @@ Default mode, in this process, on the Jacobians of the point and arc regimes of 
 
 ``--warm``: the warm sweep point of bench_speed.py (the median of the per-point wall times of a
 100-load sweep of that line, median of 5 sweeps a process), each way in a fresh process, the
-three in turns for ``--rounds``: CasADi's evaluation and QR (the default), compiled evaluation
-with the QR, and compiled evaluation with the LU (``CAPSTAN_OCP_COMPILE=1``'s default since 0.17);
+four in turns for ``--rounds``: CasADi's evaluation and QR (the default), CasADi's evaluation
+with the LU, compiled evaluation with the QR, and compiled evaluation with the LU
+(``CAPSTAN_OCP_COMPILE=1``'s default since 0.17);
 and the largest difference in fl/f0 from the first. Needs gcc, or ``--cache`` filled by an
 earlier compiled run (bench/compiled_speed.py's).
 
@@ -38,8 +39,9 @@ import json, statistics, sys, warnings
 warnings.simplefilter("ignore")
 import numpy as np, capstan_ocp as co
 import capstan_ocp.newton as nw
-if sys.argv[1] == "qr":
-    nw.enabled = lambda: False  # (the factorisation's default only: the evaluation stays compiled)
+if sys.argv[1] in ("qr", "interpreted-lu"):
+    # (the factorisation's default only: the evaluation stays as the environment says)
+    nw.enabled = lambda: sys.argv[1] == "interpreted-lu"
 F0S = np.geomspace(1e-4, 1e-1, 100)
 co.sweep(F0S, 5.0, 0.35, error=False)
 per = []
@@ -105,14 +107,15 @@ def step() -> None:
 def _run(how: str, cache: str) -> dict:
     env = {k: v for k, v in os.environ.items() if k not in ("CAPSTAN_OCP_COMPILE", "CAPSTAN_OCP_CACHE")}
     env["PYTHONPATH"] = ROOT + os.pathsep + env.get("PYTHONPATH", "")
-    if how != "interpreted":
-        env |= {"CAPSTAN_OCP_COMPILE": "1", "CAPSTAN_OCP_CACHE": cache}
+    env["CAPSTAN_OCP_CACHE"] = cache  # (the LU's library, also where the evaluation is CasADi's)
+    if not how.startswith("interpreted"):
+        env["CAPSTAN_OCP_COMPILE"] = "1"
     out = subprocess.run([sys.executable, "-c", WARM, how], capture_output=True, text=True, env=env, check=True)
     return json.loads(out.stdout)
 
 
 def warm(rounds: int, cache: str | None) -> None:
-    ways = ("interpreted", "qr", "lu")
+    ways = ("interpreted", "interpreted-lu", "qr", "lu")
     with (tempfile.TemporaryDirectory() if cache is None else contextlib.nullcontext(cache)) as cache:
         _run("lu", cache)  # (fills the cache: compiles what is missing)
         runs = {w: [] for w in ways}
@@ -123,7 +126,8 @@ def warm(rounds: int, cache: str | None) -> None:
     print("| evaluation, factorisation | warm point (ms), each round | median | max |fl/f0 - interpreted's| "
           "| LU factorisations, refactorisations (last problem) |")
     print("|---|---|---|---|---|")
-    label = {"interpreted": "CasADi's, QR", "qr": "compiled, QR", "lu": "compiled, LU"}
+    label = {"interpreted": "CasADi's, QR", "interpreted-lu": "CasADi's, LU", "qr": "compiled, QR",
+             "lu": "compiled, LU"}
     for w in ways:
         ms = [r["ms"] for r in runs[w]]
         diff = max(abs(a / b - 1) for a, b in zip(runs[w][-1]["ratios"], base))
