@@ -163,8 +163,12 @@ def self_contact_margin(s: np.ndarray, x: np.ndarray, y: np.ndarray, gap: float 
         return cap
     # Chunks: runs of segments starting where floor(s) changes (a long segment is a chunk of its own).
     fl = np.floor(s[:-1])
-    start = np.flatnonzero(np.concatenate(([True], fl[1:] != fl[:-1])))
-    stop = np.append(start[1:], s.size - 1)  # chunk k covers segments start[k] .. stop[k] - 1
+    edge = np.empty(fl.size, dtype=bool)
+    edge[0] = True
+    np.not_equal(fl[1:], fl[:-1], out=edge[1:])
+    start = np.flatnonzero(edge)
+    stop = np.empty_like(start)  # chunk k covers segments start[k] .. stop[k] - 1
+    stop[:-1], stop[-1] = start[1:], s.size - 1
     s_start, s_stop = s[start], s[stop]
     # each chunk inside the circle about its middle point (along the rod) of radius half its arclength
     s_mid = 0.5 * (s_start + s_stop)

@@ -290,10 +290,9 @@ def _path_of(sol) -> Path:
     for ip, ph in enumerate(regime.phases):
         s0, L = float(v[f"{ph.name}.s0"][0]), float(v[f"{ph.name}.L"][0])
         s = s0 + L * sigma[ip]
-        if isinstance(ph, Arm):
-            n = np.ones_like(s)
+        if isinstance(ph, Arm):  # (an arm's force is constant: its one value at every node)
             parts.append((s, v[f"{ph.name}.x"], v[f"{ph.name}.y"], v[f"{ph.name}.th"], v[f"{ph.name}.kappa"],
-                          float(v[f"{ph.name}.nx"][0]) * n, float(v[f"{ph.name}.ny"][0]) * n))
+                          np.full(s.size, float(v[f"{ph.name}.nx"][0])), np.full(s.size, float(v[f"{ph.name}.ny"][0]))))
         else:
             q = sol.route.pulleys[ph.pulley]
             wrap = float(v[f"{ph.name}.wrap"][0])

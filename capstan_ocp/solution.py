@@ -5,7 +5,7 @@ import math
 import re
 import warnings
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -36,8 +36,11 @@ ROUTE_FORMAT = "capstan_ocp.Solution/2"
 READ_FORMATS = (ROUTE_FORMAT, "capstan_ocp.RouteSolution/1")
 
 
+@lru_cache(maxsize=1024)
 def margin_pulley(name: str) -> int | None:
-    """The pulley a margin belongs to (its trailing index), or None for a margin of the whole rod."""
+    """The pulley a margin belongs to (its trailing index), or None for a margin of the whole rod.
+    (Kept per name: every solution asks it of each margin for each pulley, a tenth of
+    :func:`route_solution`'s own time when it was matched afresh.)"""
     m = re.fullmatch(r"(?:clearance|wrap_arc|p2_arc|curvature_[abc]|lambda_[abc])(\d+)", name)
     return int(m.group(1)) if m else None
 
