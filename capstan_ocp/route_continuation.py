@@ -98,11 +98,16 @@ def predicted(points: list, at: float, onto: Solution, logs: bool = False) -> So
     if len(values) < 2 or jump(values[1], values[0], at, logs):
         return onto
     u = _variable(at, logs)
-    used = [(_variable(v, logs), wv) for v, wv in distinct.items()]
-    us = [ui for ui, _ in used]
-    weights = [math.prod((u - uj) / (ui - uj) for j, uj in enumerate(us) if j != i) for i, ui in enumerate(us)]
-    w = np.dot(weights, [wi for _, wi in used])  # (one product of the stacked points: 23 us a call, 31 term by term)
-    if not np.all(np.isfinite(w)):
+    us = [_variable(v, logs) for v in values]
+    weights = []
+    for i, ui in enumerate(us):  # (the products in math.prod's order, without its generator)
+        l = 1.0
+        for j, uj in enumerate(us):
+            if j != i:
+                l *= (u - uj) / (ui - uj)
+        weights.append(l)
+    w = np.dot(weights, list(distinct.values()))  # (one product of the stacked points: 23 us a call, 31 term by term)
+    if not np.isfinite(w).all():
         return onto
     start = copy.copy(onto)  # (a start only: onto's values and margins, shared; 3 us against replace's 15)
     start.w = w
