@@ -22,6 +22,8 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
+from .kernels import graded_widths as kernel_widths, kernels
+
 __all__ = ["Tableau", "tableau", "graded_widths", "nodes", "node_coordinates", "collocate", "differentiation_matrix",
            "quadrature", "cumulative"]
 
@@ -122,6 +124,9 @@ def graded_widths(n: int, first: float, toward: str = "start", n_ref: int = 10) 
     # g(1 / n_ref) = first, decreasing in beta: bisection on beta in (0, 700); 64 halvings
     # reach 700 / 2^64 ~ 4e-17, so the widths are exact to rounding. Scalar math, not numpy:
     # this runs on every solve (6 us instead of 50).
+    lib = kernels()
+    if lib is not None:  # (compiled evaluation on: kernels.c, the same operations, the same doubles)
+        return kernel_widths(lib, n, first, toward, n_ref)
     lo, hi = 1e-9, 700.0
     expm1 = math.expm1
     for _ in range(64):

@@ -44,7 +44,7 @@ import casadi as ca
 # (hashlib, shutil, subprocess, tempfile and pathlib are imported where compiled evaluation is on:
 # a solve without it imports none of them, 5 ms of a first solve.)
 
-__all__ = ["ENV", "CACHE_ENV", "FLAGS", "CompileWarning", "CompileNotice", "enabled", "cache_dir", "compiled", "library"]
+__all__ = ["ENV", "CACHE_ENV", "FLAGS", "CompileWarning", "CompileNotice", "enabled", "cache_dir", "compiled", "library", "c_library"]
 
 #: The environment variable that turns compiled evaluation on (``"1"``).
 ENV = "CAPSTAN_OCP_COMPILE"
@@ -149,3 +149,25 @@ def library(name: str, text: str, generate, what: str, flags: tuple = FLAGS):
         _warn_once(compiler, f"compiling {name} failed ({detail})")
         return None
     return lib
+
+
+_c_libraries: dict = {}
+
+
+def c_library(source: str, what: str, flags: tuple = FLAGS):
+    """The package's C source file ``source`` (``"sparse_lu.c"``), compiled into the cache by
+    :func:`library` if it is not there, and loaded (a :class:`ctypes.CDLL`); None where no compiler
+    runs or the compilation fails (with a :class:`CompileWarning`). Loaded once a process."""
+    if source not in _c_libraries:
+        import ctypes
+        from importlib import resources
+
+        text = resources.files(__package__).joinpath(source).read_text()
+
+        def generate(folder: str, name: str) -> None:
+            with open(os.path.join(folder, name), "w") as f:
+                f.write(text)
+
+        path = library(source.removesuffix(".c"), text, generate, what, flags)
+        _c_libraries[source] = None if path is None else ctypes.CDLL(str(path))
+    return _c_libraries[source]

@@ -14,6 +14,7 @@ import warnings
 
 import numpy as np
 
+from .kernels import kernels, self_contact_margin as kernel_margin
 from .regimes import Arm, Regime
 from .scene import Scene
 from .tails import straight_parts
@@ -159,6 +160,11 @@ def self_contact_margin(s: np.ndarray, x: np.ndarray, y: np.ndarray, gap: float 
         ``min(distance) - 1`` over segment pairs more than ``gap`` apart along
         the rod, at most ``cap`` (every such pair at least ``1 + cap`` apart).
     """
+    lib = kernels()
+    if lib is not None:  # (compiled evaluation on: kernels.c, the same operations, the same double)
+        out = kernel_margin(lib, s, x, y, gap, cap)
+        if out == out:  # (NaN: a knot not finite, or no memory; the code below answers)
+            return out
     if s.size < 3:
         return cap
     # Chunks: runs of segments starting where floor(s) changes (a long segment is a chunk of its own).

@@ -24,12 +24,11 @@ two agree to round-off (tests/test_sparse_lu.py).
 from __future__ import annotations
 
 import ctypes
-from importlib import resources
 
 import casadi as ca
 import numpy as np
 
-from .compiled import library
+from .compiled import c_library
 
 __all__ = ["LU_FLAGS", "REFACTOR_TOL", "SparseLU", "lu_library"]
 
@@ -43,29 +42,17 @@ REFACTOR_TOL = 0.1
 #: a fraction of a second either way.
 LU_FLAGS = ("-shared", "-fPIC", "-O2")
 
-_loaded: dict = {}
-
 
 def lu_library():
     """The compiled :file:`sparse_lu.c` (a :class:`ctypes.CDLL`), from the cache of
     :mod:`capstan_ocp.compiled` (compiled there first if it is missing), or None where no compiler
     runs (with that module's :class:`~capstan_ocp.compiled.CompileWarning`). Loaded once a process.
     (:class:`capstan_ocp.newton.Newton` asks for it where compiled evaluation is on.)"""
-    if "lib" not in _loaded:
-        text = resources.files("capstan_ocp").joinpath("sparse_lu.c").read_text()
-
-        def generate(folder: str, source: str) -> None:
-            with open(f"{folder}/{source}", "w") as f:
-                f.write(text)
-
-        path = library("sparse_lu", text, generate, "the sparse LU factorisation (sparse_lu.c)", LU_FLAGS)
-        lib = None if path is None else ctypes.CDLL(str(path))
-        if lib is not None:
-            for f in (lib.lu_factor, lib.lu_refactor):
-                f.restype = ctypes.c_int
-            lib.lu_solve.restype = None
-        _loaded["lib"] = lib
-    return _loaded["lib"]
+    lib = c_library("sparse_lu.c", "the sparse LU factorisation (sparse_lu.c)", LU_FLAGS)
+    if lib is not None:
+        lib.lu_factor.restype = lib.lu_refactor.restype = ctypes.c_int
+        lib.lu_solve.restype = None
+    return lib
 
 
 def _pointer(a: np.ndarray) -> ctypes.c_void_p:

@@ -53,8 +53,9 @@ def test_compiled_evaluation_gives_the_same_answer_and_a_second_process_reuses_i
     assert first["kind"] == ["External", "External", "lu"], first
     libs = sorted(tmp_path.rglob("*.so"))
     # The Newton loop's residual and Jacobian and the output function, on the two rungs' meshes, and
-    # the sparse LU of the Newton steps (capstan_ocp.sparse_lu), one library for every problem.
-    assert {p.name.split("_")[0] for p in libs} == {"newton", "out", "sparse"} and len(libs) == 5, libs
+    # one library each for every problem: the sparse LU of the Newton steps (capstan_ocp.sparse_lu)
+    # and the grading and self-contact kernels (capstan_ocp.kernels).
+    assert {p.name.split("_")[0] for p in libs} == {"newton", "out", "sparse", "kernels"} and len(libs) == 6, libs
     stamps = [p.stat().st_mtime_ns for p in libs]
     second = _solve({cm.ENV: "1", cm.CACHE_ENV: str(tmp_path)})
     assert sorted(tmp_path.rglob("*.so")) == libs and [p.stat().st_mtime_ns for p in libs] == stamps

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import capstan_ocp as co
-from capstan_ocp import assembler, newton, sparse_lu
+from capstan_ocp import assembler, compiled, newton, sparse_lu
 from capstan_ocp.assembler import NEWTON_OPTIONS, route_problem
 from capstan_ocp.compiled import CACHE_ENV
 from capstan_ocp.newton import Newton
@@ -21,7 +21,7 @@ def lib(tmp_path_factory):
     """The compiled library, built into a fresh cache (about a second)."""
     mp = pytest.MonkeyPatch()
     mp.setenv(CACHE_ENV, str(tmp_path_factory.mktemp("lu_cache")))
-    mp.setattr(sparse_lu, "_loaded", {})
+    mp.setattr(compiled, "_c_libraries", {})
     try:
         yield sparse_lu.lu_library()
     finally:
