@@ -452,16 +452,17 @@ def solved_relaid(sol: Solution, start: Solution) -> Solution:
                           sol.extensible, sol.cut)
 
 
-def relaid(sol: Solution, carry: np.ndarray | None = None, polynomial: bool = True, kept: float = 0.0):
+def relaid(sol: Solution, carry=None, polynomial: bool = True, kept: float = 0.0):
     """sol's unknowns resampled onto its mesh graded afresh from its own geometry, not solved: a warm
     start only (its ``values``, margins and contacts are sol's, on the old widths); sol itself where
     the widths are its own. The start of :func:`regraded`, and of a sweep's next step along f0
     (:func:`capstan_ocp.route_sweeps.follow_route`: one Newton solve per point on a mesh graded for
     the last point's geometry, as the cylinder's stepper graded from its guess).
 
-    With ``carry``, a stack ``(k, size)`` of other unknown vectors of sol's NLP on sol's nodes (the
-    predictor's earlier points), returns ``(relaid, carried)``: the stack carried with sol's own
-    unknowns, in one interpolation per phase. ``polynomial`` reads the nodes as the collocation
+    With ``carry``, k other unknown vectors of sol's NLP on sol's nodes (the predictor's earlier
+    points: a sequence of arrays, or a stack ``(k, size)``), returns ``(relaid, carried)``: them
+    carried with sol's own unknowns, in one interpolation per phase (``carry`` itself where the
+    mesh is kept; stacked only where it moves). ``polynomial`` reads the nodes as the collocation
     polynomial (:meth:`capstan_ocp.layout.Unknowns.resample`), else piecewise-linear. ``kept > 0``
     keeps sol's mesh (sol itself) while every width graded afresh is within that relative
     difference of sol's: ``max |w_new / w_old - 1| <= kept``."""
@@ -474,7 +475,7 @@ def relaid(sol: Solution, carry: np.ndarray | None = None, polynomial: bool = Tr
         return sol if carry is None else (sol, carry)
     sigma = [nodes(w, sol.mesh.degree) for w in widths]
     unknowns = route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible).unknowns
-    stack = sol.w if carry is None else np.vstack([sol.w[None, :], carry])
+    stack = sol.w if carry is None else np.vstack([sol.w, *carry])
     moved = unknowns.resample(unknowns, stack, sol.sigma, sigma, polynomial=polynomial)
     out = dataclasses.replace(sol, w=moved if carry is None else moved[0], widths=widths, sigma=sigma, coarse=None,
                               alternatives=())

@@ -292,8 +292,7 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
                         # polynomial where the mesh moved (piecewise-linear, the carry's own error,
                         # 3e-3 against 1.3e-7, would cost a factorisation a point there).
                         if path:
-                            carry = np.array([w for _, w in path[:-1]]).reshape(-1, last.w.size)
-                            onto, carried = relaid(last, carry, kept=GRADING_KEPT)
+                            onto, carried = relaid(last, [w for _, w in path[:-1]], kept=GRADING_KEPT)
                             points = [(v, w) for (v, _), w in zip(path[:-1], carried)] + [(path[-1][0], onto.w)]
                         else:
                             onto, points = relaid(last, kept=GRADING_KEPT), []
@@ -316,8 +315,7 @@ def follow_route(scenes: list, *, vary: str, extensible: bool, mesh: Mesh, error
                         step = continuation_step(r, last, f, x, e, mesh, extensible, "newton",
                                                  start=predicted(path, v, last, logs=in_logs(vary)))
                         points = path + [(v, step.w)] if _same_nodes(step, last) else []
-                        onto, carried = relaid(step, np.array([w for _, w in points[:-1]]).reshape(-1, step.w.size),
-                                               kept=GRADING_KEPT)
+                        onto, carried = relaid(step, [w for _, w in points[:-1]], kept=GRADING_KEPT)
                         sol = solved_relaid(step, onto)  # (step itself where its mesh is kept: no second solve)
                         sol = sol if sol.admissible else None  # (solved cold below)
                         if sol is not None and points and _same_nodes(sol, onto):
