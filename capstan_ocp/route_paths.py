@@ -88,20 +88,32 @@ class Path:
         its end, along its end tangents, each stretched by ``1 + |n|`` on the extensible rod."""
         if S0 == 0 and S1 == 0:
             return self
-
-        def straight(k, u):  # along the tangent at node k, u material length from it
-            t = np.array([math.cos(self.th[k]), math.sin(self.th[k])])
-            stretch = 1.0 + (math.hypot(self.nx[k], self.ny[k]) if extensible else 0.0)
-            return (self.s[k] + u, self.x[k] + stretch * u * t[0], self.y[k] + stretch * u * t[1],
-                    np.full(u.size, self.th[k]), np.zeros(u.size), np.full(u.size, self.nx[k]),
-                    np.full(u.size, self.ny[k]))
-
-        head = straight(0, np.linspace(-S0, 0.0, n)[:-1]) if S0 else [np.empty(0)] * 7
-        tail = straight(-1, np.linspace(0.0, S1, n)[1:]) if S1 else [np.empty(0)] * 7
         body = (self.s, self.x, self.y, self.th, self.kappa, self.nx, self.ny)
-        s, x, y, th, kappa, nx, ny = (np.concatenate(parts) for parts in zip(head, body, tail))
-        contacts = {i: (k, a + S0, b + S0, lam) for i, (k, a, b, lam) in self.contacts.items()}
-        return Path(s + S0, x, y, th, kappa, nx, ny, contacts=contacts, fl=self.fl)
+        return _joined([body], S0, S1, extensible, self.contacts, self.fl, n)
+
+
+def _straight(part: tuple, k: int, u: np.ndarray, extensible: bool) -> tuple:
+    """The straight continuation of a path's columns ``part = (s, x, y, th, kappa, nx, ny)`` along
+    the tangent at node k, at material lengths u from it (stretched by ``1 + |n|`` on the
+    extensible rod)."""
+    s, x, y, th, _, nx, ny = part
+    t = np.array([math.cos(th[k]), math.sin(th[k])])
+    stretch = 1.0 + (math.hypot(nx[k], ny[k]) if extensible else 0.0)
+    return (s[k] + u, x[k] + stretch * u * t[0], y[k] + stretch * u * t[1], np.full(u.size, th[k]),
+            np.zeros(u.size), np.full(u.size, nx[k]), np.full(u.size, ny[k]))
+
+
+def _joined(parts: list, S0: float, S1: float, extensible: bool, contacts: dict, fl: float, n: int = 30) -> Path:
+    """The path through ``parts`` (tuples of its seven columns, in order), prolonged by straight parts
+    of material length ``S0`` before and ``S1`` after (:meth:`Path.prolonged`, ``n`` nodes each),
+    every column concatenated once; its arclength and contacts shifted by S0."""
+    head = [_straight(parts[0], 0, np.linspace(-S0, 0.0, n)[:-1], extensible)] if S0 else []
+    tail = [_straight(parts[-1], -1, np.linspace(0.0, S1, n)[1:], extensible)] if S1 else []
+    s, x, y, th, kappa, nx, ny = (np.concatenate(col) for col in zip(*head, *parts, *tail))
+    if S0:
+        s = s + S0
+        contacts = {i: (k, a + S0, b + S0, lam) for i, (k, a, b, lam) in contacts.items()}
+    return Path(s, x, y, th, kappa, nx, ny, contacts=contacts, fl=fl)
 
 
 def cut_of(regime: Regime, route: Route, path: Path, f0: float, xi: float, extensible: bool,
@@ -307,10 +319,10 @@ def _path_of(sol) -> Path:
             contacts[c.pulley] = ("point", c.s_a, c.s_a, c.lambdas[regime.joint_of("point", c.pulley).name])
         elif c.kind == "arc":
             contacts[c.pulley] = ("arc", c.s_b, c.s_c, c.lambdas[regime.joint_of("liftoff", c.pulley).name])
-    arrays = [np.concatenate(a) for a in zip(*parts)]
     S0, S1 = straight_parts(sol.cut, sol.f0, sol.fl, sol.extensible)
     contacts = {i: (k, a - S0, b - S0, lam) for i, (k, a, b, lam) in contacts.items()}
-    return Path(*arrays, contacts=contacts, fl=sol.fl).prolonged(S0, S1, sol.extensible)
+    # (the prolonged parts joined with the phases: each column concatenated once)
+    return _joined(parts, S0, S1, sol.extensible, contacts, sol.fl)
 
 
 def moved_contacts(path: Path, route: Route, kinds: tuple) -> dict:
