@@ -9,7 +9,13 @@ design map of 10^5 scenes on 2 processes 64.8 s against 77.8 s (release 0.14), w
 answers (bench/codegen_step.py, bench/compiled_speed.py, bench/newton_step.md). It pays on long runs only: a process that loads
 the libraries and hashes its functions spends about 0.1 to 0.2 s more before its first solve.
 The sparse QR of each Newton step is not interpreted code, and compiling it changes nothing
-(132-151 us against 139 us).
+(132-151 us against 139 us). So where compiled evaluation is on, Newton's method factorises
+with the package's own sparse LU instead (:mod:`capstan_ocp.sparse_lu`, :file:`sparse_lu.c`:
+refactorised on its last pivots, 40 + 10 us a step), and two scalar kernels of a sweep step run
+as C (:mod:`capstan_ocp.kernels`, :file:`kernels.c`: the grading's bisection and the
+self-contact margin, to the same doubles). Those two C files are compiled into the same cache
+(:func:`c_library`), once, in about a second each. With all of it a warm sweep point takes
+0.50 ms against 0.84 ms (release 0.17, ``python bench/sparse_lu.py --warm``).
 
 It is off by default. ``CAPSTAN_OCP_COMPILE=1`` in the environment turns it on, and any other
 value (or none) leaves it off. It is read when a regime's functions are built, so set it before

@@ -38,8 +38,6 @@ def kernels():
         lib = c_library("kernels.c", "the grading and self-contact kernels (kernels.c)", KERNEL_FLAGS) \
             if enabled() else None
         if lib is not None:
-            lib.grading_rate.restype = ctypes.c_double
-            lib.grading_rate.argtypes = (ctypes.c_double, ctypes.c_int)
             lib.graded_widths.restype = ctypes.c_double
             lib.graded_widths.argtypes = (ctypes.c_int, ctypes.c_double, ctypes.c_int, ctypes.c_int, ctypes.c_void_p)
             lib.self_contact_margin.restype = ctypes.c_double

@@ -133,3 +133,27 @@ def test_a_sweep_with_the_lu_is_the_sweep_with_the_qr(lib, monkeypatch):
     assert [s.regime for s in lu.solutions] == [s.regime for s in qr.solutions]
     a, b = (np.array([s.ratio for s in r.solutions]) for r in (qr, lu))
     assert np.max(np.abs(b / a - 1)) <= 1e-12
+
+
+def test_without_a_compiler_newton_keeps_the_qr_and_says_why(monkeypatch, tmp_path, jacobians):
+    """An empty cache and no working compiler: no LU (a CompileWarning, once), no kernels, and
+    Newton's method on CasADi's QR as without compiled evaluation."""
+    import warnings
+
+    from capstan_ocp import kernels
+
+    monkeypatch.setenv(CACHE_ENV, str(tmp_path))
+    monkeypatch.setenv("CC", "false")
+    monkeypatch.setenv(compiled.ENV, "1")
+    monkeypatch.setattr(compiled, "_c_libraries", {})
+    monkeypatch.setattr(compiled, "_warned", set())
+    monkeypatch.setattr(kernels, "_state", {})
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        assert sparse_lu.lu_library() is None and kernels.kernels() is None
+        prob, _ = jacobians["arc"]
+        monkeypatch.setattr(newton, "compiled", lambda f: f)  # (the evaluations: not what is tested here)
+        nt = Newton(prob.w, prob.p, prob.g, 1e-13, 1e-15, 12)
+    assert nt.lu is None
+    said = [str(w.message) for w in caught if issubclass(w.category, compiled.CompileWarning)]
+    assert len(said) == 1 and "compiling sparse_lu failed" in said[0], said
