@@ -10,7 +10,12 @@ two in turns.
 * The design map: ``co.sweep_many`` over ``--map-scenes`` scenes on 2 processes (d = 1 to 20,
   mu = 0.35, f0 = 1e-4 to 0.3), timed whole, the cache already filled by an untimed map.
 
-Run: ``python bench/compiled_speed.py [--rounds 3] [--map-scenes 100000] [--cache DIR] [--map-only]``.
+``--fresh``: what a fresh process pays and gains, both ways in turns (the cache filled): its import
+and first solve, then one sweep of the Fig. 15 line of 100 and of 1000 loads (``error=False``),
+each timed whole, medians of ``--rounds`` processes.
+
+Run: ``python bench/compiled_speed.py [--rounds 3] [--map-scenes 100000] [--cache DIR] [--map-only]``
+or ``python bench/compiled_speed.py --fresh --cache DIR``.
 Needs gcc (or a cache already filled: ``--cache``).
 """
 from __future__ import annotations
@@ -49,6 +54,34 @@ n = int(sys.argv[1]); n_d = 400 if n >= 100_000 else max(2, n // 250)
 m = design_map(n // n_d, n_d)
 print(json.dumps(dict(wall=m["wall"], ok=m["ok"])))
 """
+
+
+FRESH = """
+import json, sys, time
+t = time.perf_counter()
+import warnings
+import numpy as np, capstan_ocp as co
+warnings.simplefilter("ignore")
+co.solve(0.02, 5.0, 0.35)
+t1 = time.perf_counter()
+co.sweep(np.geomspace(1e-4, 1e-1, int(sys.argv[1])), 5.0, 0.35, error=False)
+print(json.dumps(dict(first=t1 - t, sweep=time.perf_counter() - t1)))
+"""
+
+
+def fresh(rounds: int, cache: str) -> None:
+    runs = {(n, on): [] for n in (100, 1000) for on in (False, True)}
+    for _ in range(rounds):
+        for key in runs:
+            runs[key].append(_run(FRESH, key[1], cache, str(key[0])))
+    print(f"A fresh process, medians of {rounds}, in turns (s)")
+    print("| loads | imports + first solve, CasADi's | compiled | the sweep, CasADi's | compiled | whole, CasADi's | compiled |")
+    print("|---|---|---|---|---|---|---|")
+    for n in (100, 1000):
+        med = {(k, on): statistics.median(r[k] for r in runs[(n, on)]) for k in ("first", "sweep") for on in (False, True)}
+        whole = [statistics.median(r["first"] + r["sweep"] for r in runs[(n, on)]) for on in (False, True)]
+        print(f"| {n} | {med[('first', False)]:.3f} | {med[('first', True)]:.3f} | {med[('sweep', False)]:.3f} | "
+              f"{med[('sweep', True)]:.3f} | {whole[0]:.3f} | {whole[1]:.3f} |")
 
 
 def _run(code: str, compiled: bool, cache: str, *args) -> dict:
@@ -98,5 +131,11 @@ if __name__ == "__main__":
     ap.add_argument("--map-scenes", type=int, default=100_000)
     ap.add_argument("--cache", help="a cache folder to use and keep (default: a fresh, empty one, removed after)")
     ap.add_argument("--map-only", action="store_true", help="the design map alone (no warm point, no first sweep)")
+    ap.add_argument("--fresh", action="store_true", help="a fresh process's import, first solve and one sweep, both ways")
     a = ap.parse_args()
-    main(a.rounds, a.map_scenes, a.cache, a.map_only)
+    if a.fresh:
+        if a.cache is None:
+            ap.error("--fresh needs --cache DIR, filled (by a run without --fresh)")
+        fresh(a.rounds, a.cache)
+    else:
+        main(a.rounds, a.map_scenes, a.cache, a.map_only)

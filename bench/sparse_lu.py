@@ -123,8 +123,8 @@ def warm(rounds: int, cache: str | None) -> None:
             for w in ways:
                 runs[w].append(_run(w, cache))
     base = runs["interpreted"][-1]["ratios"]
-    print("| evaluation, factorisation | warm point (ms), each round | median | max |fl/f0 - interpreted's| "
-          "| LU factorisations, refactorisations (last problem) |")
+    print("| evaluation, factorisation | warm point (ms), each round | median | largest change in fl/f0 from "
+          "the first way | LU factorisations, refactorisations (last problem) |")
     print("|---|---|---|---|---|")
     label = {"interpreted": "CasADi's, QR", "interpreted-lu": "CasADi's, LU", "qr": "compiled, QR",
              "lu": "compiled, LU"}
@@ -139,7 +139,7 @@ def warm(rounds: int, cache: str | None) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--warm", action="store_true", help="the warm sweep point three ways, in fresh processes")
+    ap.add_argument("--warm", action="store_true", help="the warm sweep point four ways, in fresh processes")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--cache", default=None, help="a compiled cache to reuse (bench/compiled_speed.py's)")
     args = ap.parse_args()

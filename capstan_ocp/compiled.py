@@ -3,19 +3,23 @@
 A regime's residual with its Jacobian (:class:`capstan_ocp.newton.Newton`) and its output function
 (:meth:`capstan_ocp.assembler.Problem.evaluate`) are SX functions, which CasADi runs in its
 virtual machine at a few nanoseconds an instruction. Generated as C and compiled, they run about
-eight times faster: on the default mesh's arc regime (656 unknowns) the residual and Jacobian take
-8.3 us against 66-86 us, a warm sweep point 1.20 ms against 1.52 ms (release 0.13), and a
-design map of 10^5 scenes on 2 processes 64.8 s against 77.8 s (release 0.14), with the same
-answers (bench/codegen_step.py, bench/compiled_speed.py, bench/newton_step.md). It pays on long runs only: a process that loads
-the libraries and hashes its functions spends about 0.1 to 0.2 s more before its first solve.
-The sparse QR of each Newton step is not interpreted code, and compiling it changes nothing
-(132-151 us against 139 us). So where compiled evaluation is on, Newton's method factorises
-with the package's own sparse LU instead (:mod:`capstan_ocp.sparse_lu`, :file:`sparse_lu.c`:
-refactorised on its last pivots, 40 + 10 us a step), and two scalar kernels of a sweep step run
-as C (:mod:`capstan_ocp.kernels`, :file:`kernels.c`: the grading's bisection and the
-self-contact margin, to the same doubles). Those two C files are compiled into the same cache
-(:func:`c_library`), once, in about a second each. With all of it a warm sweep point takes
-0.50 ms against 0.84 ms (release 0.17, ``python bench/sparse_lu.py --warm``).
+eight times faster (the residual and Jacobian of the default mesh's arc regime, 656 unknowns, 8.3
+us against 66-86 us, release 0.13: bench/codegen_step.py). The sparse QR of each Newton step is
+not interpreted code, and compiling it changes nothing (132-151 us against 139 us). So where
+compiled evaluation is on, Newton's method factorises with the package's own sparse LU instead
+(:mod:`capstan_ocp.sparse_lu`, :file:`sparse_lu.c`: refactorised on its last pivots, 40 + 10 us a
+step against the QR's 141 us), and two scalar kernels of a sweep step run as C
+(:mod:`capstan_ocp.kernels`, :file:`kernels.c`: the grading and the self-contact margin, to the
+same doubles). Those two C files are compiled into the same cache (:func:`c_library`), once, in
+about 0.2 s each. With all of it a warm sweep point (the median of a sweep's points'
+``stats["wall_time"]``) takes 0.49 ms against 0.82 ms, and a design map of 10^5 scenes on 2
+processes 34.1 s against 53.3 s (release 0.17, bench/compiled_speed.py; the four ways of
+evaluation and factorisation: bench/sparse_lu.py), the answers the same to 3e-15.
+
+It pays on long runs only: a fresh process spends about 0.1 s more on its import and first solve
+(loading and hashing the libraries), and about 0.1 s more again on its first sweep, so that a
+sweep in a fresh process gains only past some 500 points; a design map, or a session that solves
+on, gains throughout.
 
 It is off by default. ``CAPSTAN_OCP_COMPILE=1`` in the environment turns it on, and any other
 value (or none) leaves it off. It is read when a regime's functions are built, so set it before
@@ -89,7 +93,13 @@ def cache_dir():
 def _warn_once(key: str, reason: str) -> None:
     if key not in _warned:
         _warned.add(key)
-        warnings.warn(f"{ENV}=1, but {reason}: CasADi's own evaluation is used", CompileWarning, stacklevel=3)
+        warnings.warn(f"{ENV}=1, but {reason}: what is not in the cache runs as without it (CasADi's "
+                      f"evaluation, its QR, the Python kernels)", CompileWarning, stacklevel=3)
+
+
+#: The compilers that failed in this process: nothing more is generated for them (once is enough
+#: to know, and each try would write its C and say so first).
+_failed: set = set()
 
 
 def compiled(fun: ca.Function) -> ca.Function:
@@ -132,6 +142,8 @@ def library(name: str, text: str, generate, what: str, flags: tuple = FLAGS):
     if lib.exists():
         return lib
     compiler = os.environ.get("CC") or "gcc"
+    if compiler in _failed:
+        return None
     if shutil.which(compiler) is None:
         _warn_once(compiler, f"no C compiler {compiler!r} found (CC, or gcc on the PATH)")
         return None
@@ -152,6 +164,7 @@ def library(name: str, text: str, generate, what: str, flags: tuple = FLAGS):
             detail = detail[0]
         else:
             detail = str(exc)
+        _failed.add(compiler)
         _warn_once(compiler, f"compiling {name} failed ({detail})")
         return None
     return lib

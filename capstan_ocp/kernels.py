@@ -48,7 +48,8 @@ def kernels():
 
 
 def graded_widths(lib, n: int, first: float, toward: str, n_ref: int) -> np.ndarray:
-    """:file:`kernels.c`'s :func:`capstan_ocp.collocation.graded_widths` where ``first n_ref < 1``."""
+    """:file:`kernels.c`'s :func:`capstan_ocp.collocation.graded_widths`, for a graded mesh only
+    (``first * n_ref < 1``; the uniform widths are the caller's)."""
     out = np.empty(n)
     lib.graded_widths(n, first, n_ref, toward == "end", out.ctypes.data)
     return out

@@ -2,7 +2,7 @@
 
 A regime's Jacobian is bordered-banded: a few dense columns (the free lengths, fl) and the rest
 local to each collocation interval. CasADi's sparse Householder QR (the ``"qr"`` Linsol of
-:class:`capstan_ocp.newton.Newton`) factorises it afresh at every step, about 140 us on the
+:class:`capstan_ocp.newton.Newton`) factorises it afresh at every step, 141 us on the
 default mesh's arc regime (656 unknowns, 5245 nonzeros), whether interpreted or compiled. This
 module factorises it as
 
@@ -10,14 +10,14 @@ module factorises it as
 
 Q the column order that CasADi's QR uses (AMD on the pattern of ``J^T J``,
 ``Sparsity.qr_sparse``), P by partial pivoting (:file:`sparse_lu.c`, the left-looking method of
-Gilbert and Peierls). L and U hold 9081 entries there, 1.7 times J's, against 12455 for the QR's
-V and R. The factorisation is done once per problem; each later step refactorises on the same
-patterns and pivots, which costs 40 us, and the solve 10 us, where the QR cost 137 us
-(``python bench/sparse_lu.py``). A pivot that has become small (under :data:`REFACTOR_TOL` times
+Gilbert and Peierls). L and U hold 8775 entries there, 1.7 times J's, against 12455 for the QR's
+V and R. The factorisation (119 us) is done once per problem; each later step refactorises on the
+same patterns and pivots, which costs 40 us, and the solve 10 us, against the QR's 141 us
+(``python bench/sparse_lu.py``, release 0.17). A pivot that has become small (under :data:`REFACTOR_TOL` times
 its column's largest entry) makes the step factorise afresh, with new pivots.
 
 It is used where ``CAPSTAN_OCP_COMPILE=1`` (:mod:`capstan_ocp.compiled`: the C source is compiled
-into the same cache, once, in about a second) and a compiler runs; elsewhere Newton's method
+into the same cache, once, in about 0.2 s) and a compiler runs; elsewhere Newton's method
 keeps CasADi's QR, and its iterates stay those of CasADi's ``fast_newton`` to the last bit. The
 two agree to round-off (tests/test_sparse_lu.py).
 """

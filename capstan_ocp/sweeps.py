@@ -41,6 +41,7 @@ from .errors import CapstanError, StrainWarning, detail_of
 from .mesh import Mesh, check_mesh
 from .regime_solve import DEFAULT_MESH
 from .route_regime_solve import chosen_solvers
+from .route_solver import route_strain_warning
 from .route_sweeps import follow_route
 from .routes import Route
 from .scene import DEFAULTS, SCALARS, SCENE_FIELDS, Scene, check_method
@@ -141,6 +142,12 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
         arc, the value v* between two neighbouring points at which ``f0*(v*) = f0``
         (:func:`capstan_ocp.sweep_crossings.crossings_of`; a few transition solves per change of kind, none without one).
 
+    Warns
+    -----
+    StrainWarning
+        Once for the sweep, at its largest tension past the strain limit (inextensible rod), as
+        :func:`capstan_ocp.sweep_route` says it; a point says nothing of its own.
+
     Examples
     --------
     >>> import numpy as np, capstan_ocp as co
@@ -200,6 +207,9 @@ def sweep(values, d: float | None = None, mu: float | None = None, xi: float | N
     untested = untested_warning([s for i, s in enumerate(sols) if s is not None and i not in singles])
     if untested is not None:
         warnings.warn(untested, stacklevel=2)
+    strained = route_strain_warning([s for s in sols if s is not None])  # (its points' own are silenced above)
+    if strained is not None:
+        warnings.warn(strained, stacklevel=2)
     return SweepResult(vary, vals, scenes, sols, reasons, np.array(stars, dtype=float),
                        stats={"wall_time": time.perf_counter() - t0, "methods": counts}, details=details,
                        located=crossed)

@@ -76,6 +76,7 @@ def test_without_a_working_compiler_the_solve_goes_on_and_says_why(monkeypatch, 
     monkeypatch.setenv(cm.CACHE_ENV, str(tmp_path))
     monkeypatch.setenv("CC", cc)
     monkeypatch.setattr(cm, "_warned", set())
+    monkeypatch.setattr(cm, "_failed", set())
     x = ca.SX.sym("x")
     f = ca.Function("f", [x], [2 * x])
     with warnings.catch_warnings(record=True) as caught:
@@ -83,4 +84,6 @@ def test_without_a_working_compiler_the_solve_goes_on_and_says_why(monkeypatch, 
         assert cm.compiled(f) is f
         assert cm.compiled(f) is f  # once per process
     said = [str(w.message) for w in caught if issubclass(w.category, cm.CompileWarning)]
-    assert len(said) == 1 and reason in said[0] and "CasADi's own evaluation is used" in said[0], said
+    assert len(said) == 1 and reason in said[0] and "runs as without it (CasADi's evaluation" in said[0], said
+    # A compiler that failed is not tried again in the process: one notice at most, before the failure.
+    assert sum(issubclass(w.category, cm.CompileNotice) for w in caught) == (reason != "no C compiler"), caught

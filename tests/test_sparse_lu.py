@@ -147,6 +147,7 @@ def test_without_a_compiler_newton_keeps_the_qr_and_says_why(monkeypatch, tmp_pa
     monkeypatch.setenv(compiled.ENV, "1")
     monkeypatch.setattr(compiled, "_c_libraries", {})
     monkeypatch.setattr(compiled, "_warned", set())
+    monkeypatch.setattr(compiled, "_failed", set())
     monkeypatch.setattr(kernels, "_state", {})
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -157,3 +158,5 @@ def test_without_a_compiler_newton_keeps_the_qr_and_says_why(monkeypatch, tmp_pa
     assert nt.lu is None
     said = [str(w.message) for w in caught if issubclass(w.category, compiled.CompileWarning)]
     assert len(said) == 1 and "compiling sparse_lu failed" in said[0], said
+    # The compiler failed once: the kernels are not generated, nor announced, for it again.
+    assert sum(issubclass(w.category, compiled.CompileNotice) for w in caught) == 1, caught

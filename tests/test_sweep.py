@@ -239,3 +239,20 @@ def test_the_stable_column_says_what_is_known_of_each_point(tmp_path):
     old = "\n".join(",".join(c for i, c in enumerate(line.split(",")) if i != COLUMNS.index("stable"))
                     for line in res.to_csv().splitlines())
     assert co.SweepResult.from_csv(old + "\n").column("stable").tolist() == ["", ""]
+
+
+def test_a_strained_sweep_warns_once_and_an_unstrained_one_not():
+    """co.sweep silences its points' StrainWarnings and says it once for the sweep, at its largest
+    tension (as sweep_route does): to f0 = 0.1 at mu = 0.35 the driving force fl = 0.24 EA is
+    past the 5% limit; to 0.01 every tension stays under it."""
+    import warnings
+
+    for top, expected in ((0.1, 1), (0.01, 0)):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            res = co.sweep(np.geomspace(1e-3, top, 6), 5.0, 0.35, error=False)
+        strained = [w for w in caught if issubclass(w.category, co.StrainWarning)]
+        assert len(strained) == expected, [str(w.message) for w in caught]
+        if expected:
+            fl = max(s.fl for s in res.solutions)
+            assert f"{fl:.3g} EA" in str(strained[0].message) and strained[0].filename == __file__
