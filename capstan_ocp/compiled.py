@@ -16,10 +16,10 @@ about 0.2 s each. With all of it a warm sweep point (the median of a sweep's poi
 processes 34.1 s against 53.3 s (release 0.17, bench/compiled_speed.py; the four ways of
 evaluation and factorisation: bench/sparse_lu.py), the answers the same to 3e-15.
 
-It pays on long runs only: a fresh process spends about 0.1 s more on its import and first solve
-(loading and hashing the libraries), and about 0.1 s more again on its first sweep, so that a
-sweep in a fresh process gains only past some 500 points; a design map, or a session that solves
-on, gains throughout.
+It pays on long runs only: a fresh process spends about 0.09 s more on its imports and first
+solve (loading and hashing the libraries), and about 0.07 s more again on its first sweep, so that
+a sweep in a fresh process gains only past about 600 points (``python bench/compiled_speed.py
+--fresh``); a design map, or a session that solves on, gains throughout.
 
 It is off by default. ``CAPSTAN_OCP_COMPILE=1`` in the environment turns it on, and any other
 value (or none) leaves it off. It is read when a regime's functions are built, so set it before
