@@ -32,9 +32,9 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-WARM = """
-import json, statistics, warnings
-warnings.simplefilter("ignore")
+#: The warm sweep point's measurement (after a sweep that builds the NLPs, the median over 5 sweeps
+#: of the per-point medians): ``per``, and ``res`` the last sweep. (bench/sparse_lu.py's too.)
+WARM_SWEEP = """
 import numpy as np, capstan_ocp as co
 F0S = np.geomspace(1e-4, 1e-1, 100)
 co.sweep(F0S, 5.0, 0.35, error=False)
@@ -42,6 +42,12 @@ per = []
 for _ in range(5):
     res = co.sweep(F0S, 5.0, 0.35, error=False)
     per.append(statistics.median(s.stats["wall_time"] for s in res.solutions[1:]))
+"""
+
+WARM = """
+import json, statistics, warnings
+warnings.simplefilter("ignore")
+""" + WARM_SWEEP + """
 print(json.dumps(dict(ms=1e3 * statistics.median(per), ratios=[s.ratio for s in res.solutions])))
 """
 

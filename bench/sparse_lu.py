@@ -32,22 +32,18 @@ import sys
 import tempfile
 import timeit
 
+from compiled_speed import WARM_SWEEP  # (the warm point measured as compiled_speed.py measures it)
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 WARM = """
 import json, statistics, sys, warnings
 warnings.simplefilter("ignore")
-import numpy as np, capstan_ocp as co
 import capstan_ocp.newton as nw
 if sys.argv[1] in ("qr", "interpreted-lu"):
     # (the factorisation's default only: the evaluation stays as the environment says)
     nw.enabled = lambda: sys.argv[1] == "interpreted-lu"
-F0S = np.geomspace(1e-4, 1e-1, 100)
-co.sweep(F0S, 5.0, 0.35, error=False)
-per = []
-for _ in range(5):
-    res = co.sweep(F0S, 5.0, 0.35, error=False)
-    per.append(statistics.median(s.stats["wall_time"] for s in res.solutions[1:]))
+""" + WARM_SWEEP + """
 from capstan_ocp.assembler import route_problem
 lu = route_problem(res.solutions[-1].nlp_regime, res.solutions[-1].mesh).newton_loop.lu
 print(json.dumps(dict(ms=1e3 * statistics.median(per), ratios=[s.ratio for s in res.solutions],
