@@ -27,11 +27,12 @@ each change alone (factorisations, ms a point, fl/f0).
 ``--kept``: the mesh kept while its grading is within ``route_sweeps.GRADING_KEPT``: fl/f0 against
 regrading at every step and against the reference, along f0, mu and d, and the steps that kept it.
 
-``--tree A --tree B [--rounds 3]``: each tree in its own interpreter (``python -P`` from an empty
+``--tree A --tree B [--rounds 3] [--compiled CACHE]``: each tree in its own interpreter (``python -P`` from an empty
 directory, so that ``PYTHONPATH`` alone decides which tree is imported), the trees in turns: the
 warm sweep point (the median over 5 sweeps of the per-point median wall time) along f0, mu and d,
 12 cold solves with the estimate (median and worst of the per-load medians over 5 rounds), and the
-factorisations along each line (counted from ``Newton.stats``, which 0.13 has too).
+factorisations along each line (counted from ``Newton.stats``, which 0.13 has too); with
+``--compiled CACHE``, each with compiled evaluation (``CAPSTAN_OCP_COMPILE=1``) from that cache.
 
 Run: ``python bench/warm_start.py --factorizations --residuals --interp --parts --kept --predictor`` or
 ``python bench/warm_start.py --tree DIR --tree DIR``
@@ -350,12 +351,14 @@ def kept() -> None:
               f"{err[tol]:.1e} kept, {err[0.0]:.1e} regraded at every step")
 
 
-def trees(dirs: list, rounds: int) -> None:
+def trees(dirs: list, rounds: int, cache: str | None = None) -> None:
     rows = {d: [] for d in dirs}
     with tempfile.TemporaryDirectory() as empty:
         for _ in range(rounds):
             for d in dirs:
                 env = dict(os.environ, PYTHONPATH=os.path.abspath(d))
+                if cache:  # (compiled evaluation, from a cache already filled)
+                    env.update(CAPSTAN_OCP_COMPILE="1", CAPSTAN_OCP_CACHE=os.path.abspath(cache))
                 out = subprocess.run([sys.executable, "-P", "-c", ONE_RUN], env=env, cwd=empty, capture_output=True,
                                      text=True, check=True)
                 rows[d].append(json.loads(out.stdout.strip().splitlines()[-1]))
@@ -380,6 +383,8 @@ def main() -> None:
         ap.add_argument(f"--{flag}", action="store_true", help=help_)
     ap.add_argument("--tree", action="append", default=[])
     ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--compiled", metavar="CACHE", help="--tree with compiled evaluation, from this cache "
+                                                         "(filled first: a sweep of each line compiles its functions)")
     args = ap.parse_args()
     chosen = [run for flag, (run, _) in modes.items() if getattr(args, flag)]
     if not (chosen or args.tree):
@@ -387,7 +392,7 @@ def main() -> None:
     for run in chosen:
         run()
     if args.tree:
-        trees(args.tree, args.rounds)
+        trees(args.tree, args.rounds, args.compiled)
 
 
 if __name__ == "__main__":

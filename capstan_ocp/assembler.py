@@ -82,6 +82,29 @@ NEWTON_PLUGIN = "fast_newton"
 NEWTON_OPTIONS = {"abstol": 1e-13, "abstolStep": 1e-15, "max_iter": 12, "error_on_fail": False}
 
 
+class Outputs(dict):
+    """:meth:`Problem.evaluate`'s values: each output's name and its 1-d view of ``flat``, the one
+    array the output function wrote; ``layout`` (the problem's :class:`OutputLayout`) says where each
+    lies in ``flat`` and in the parameters, for a kernel that reads ``flat`` whole
+    (:func:`capstan_ocp.route_paths.path_of`). A copy or a pickle is a plain dict of the values."""
+
+    __slots__ = ("flat", "layout")
+
+    def __reduce__(self):
+        return dict, (dict(self),)
+
+
+@dataclass
+class OutputLayout:
+    """Where a problem's outputs and scalar parameters lie in its two arrays, and what kernels that
+    read them keep of it (``memo``: :func:`capstan_ocp.route_paths.path_of`'s table)."""
+
+    outputs: dict
+    params: dict
+    regime: Regime
+    memo: dict = field(default_factory=dict)
+
+
 class _Evaluator:
     """A CasADi function called through its zero-copy buffer interface.
 
@@ -159,6 +182,7 @@ class Problem:
     _newton_loop: object = field(default=None, repr=False)
     _sensitivity: object = field(default=None, repr=False)
     _evaluators: dict = field(default_factory=dict, repr=False)
+    _layout: OutputLayout | None = field(default=None, repr=False)
 
     def _evaluator(self, name: str, fun) -> _Evaluator:
         if name not in self._evaluators:
@@ -339,10 +363,16 @@ class Problem:
         """Largest scaled equation residual ``max |G(w, p)|``."""
         return float(self.evaluate(w, params)["residual"][0])
 
-    def evaluate(self, w: np.ndarray, params: np.ndarray) -> dict:
-        """Physical values of every output: a dict name -> 1-d ndarray (views of one array)."""
+    def evaluate(self, w: np.ndarray, params: np.ndarray) -> Outputs:
+        """Physical values of every output: a dict name -> 1-d ndarray (views of one array,
+        :class:`Outputs`)."""
         flat = self._evaluator("outputs", self.outputs)(w, params)
-        return {k: flat[a:b] for k, (a, b) in self.output_layout.items()}
+        out = Outputs({k: flat[a:b] for k, (a, b) in self.output_layout.items()})
+        if self._layout is None:
+            self._layout = OutputLayout(self.output_layout, {k: i for i, k in enumerate(self.param_names)},
+                                        self.regime)
+        out.flat, out.layout = flat, self._layout
+        return out
 
     def sensitivity(self, w: np.ndarray, params: np.ndarray) -> np.ndarray:
         """``d summary / d scene`` at a solution, by the implicit function theorem.

@@ -47,6 +47,7 @@ evaluation and a :class:`CompileWarning` says why, once per process.
 from __future__ import annotations
 
 import os
+import sys
 import warnings
 
 import casadi as ca
@@ -90,11 +91,22 @@ def cache_dir():
     return Path(root) / f"casadi-{ca.__version__}"
 
 
+def _warn(message: str, category: type) -> None:
+    """``warnings.warn`` pointing at the first line outside the package: the user's call that led to
+    the compilation, however deep in the package it was asked for."""
+    package = os.path.dirname(os.path.abspath(__file__)) + os.sep
+    frame, level = sys._getframe(1), 2  # (level 2: _warn's caller)
+    while frame is not None and (frame.f_code.co_filename.startswith("<") or  # (code a dataclass generated)
+                                 os.path.abspath(frame.f_code.co_filename).startswith(package)):
+        frame, level = frame.f_back, level + 1
+    warnings.warn(message, category, stacklevel=level)
+
+
 def _warn_once(key: str, reason: str) -> None:
     if key not in _warned:
         _warned.add(key)
-        warnings.warn(f"{ENV}=1, but {reason}: what is not in the cache runs as without it (CasADi's "
-                      f"evaluation, its QR, the Python kernels)", CompileWarning, stacklevel=3)
+        _warn(f"{ENV}=1, but {reason}: what is not in the cache runs as without it (CasADi's "
+              f"evaluation, its QR, the Python kernels)", CompileWarning)
 
 
 #: The compilers that failed in this process: nothing more is generated for them (once is enough
@@ -147,8 +159,7 @@ def library(name: str, text: str, generate, what: str, flags: tuple = FLAGS):
     if shutil.which(compiler) is None:
         _warn_once(compiler, f"no C compiler {compiler!r} found (CC, or gcc on the PATH)")
         return None
-    warnings.warn(f"capstan_ocp: compiling {what} into {folder}, once (seconds to minutes)", CompileNotice,
-                  stacklevel=4)
+    _warn(f"capstan_ocp: compiling {what} into {folder}, once (seconds to minutes)", CompileNotice)
     try:
         folder.mkdir(parents=True, exist_ok=True)
         with tempfile.TemporaryDirectory(dir=folder) as tmp:

@@ -1,12 +1,16 @@
-/* Two scalar kernels of a sweep step, compiled where compiled evaluation is on (capstan_ocp.kernels).
+/* Three kernels of a sweep step, compiled where compiled evaluation is on (capstan_ocp.kernels).
 
    grading_rate          the bisection of capstan_ocp.collocation.graded_widths, step for step,
    graded_widths         and the widths it grades, as numpy computes them;
-   self_contact_margin   capstan_ocp.margins.self_contact_margin, the same culling and distances.
+   self_contact_margin   capstan_ocp.margins.self_contact_margin, the same culling and distances;
+   route_path            the columns of a route solution's path, phase by phase, as
+                         capstan_ocp.route_paths._path_of computes them.
 
    Each is its Python function's operations in the same order (the library is compiled with
    -ffp-contract=off, so no product is fused into a sum), so each returns the same double
-   (tests/test_kernels.py checks it). */
+   (tests/test_kernels.py checks it). route_path's cos and sin are the C library's, which numpy's
+   are for float64 where it has no vector version of its own (x86-64 without AVX-512, as here);
+   the test says where they differ. */
 #include <math.h>
 #include <stdlib.h>
 
@@ -162,4 +166,60 @@ double self_contact_margin(int n, const double *s, const double *x, const double
     free(start);
     free(cc);
     return best < cap ? best : cap;
+}
+
+/* The columns s, x, y, th, kappa, nx, ny (rows of out, n nodes each) of a route solution's path,
+   as capstan_ocp.route_paths._path_of computes them from its outputs v, its parameters p and its
+   nodes sigma (all phases' in turn). table holds ROUTE_PATH_ROW ints a phase:
+   kind (0 arm, 1 arc), its nodes m, and offsets into v of its s0 and L; then
+     an arm: of x, y, th, kappa (m each), nx and ny;
+     an arc: of wrap, alpha0, n1 and n2 (m each), and into p of its pulley's cx, cy, R and sigma.
+   Along the phase s = s0 + L sigma_k; an arm's state is copied, its force constant; an arc lies on
+   its pulley, alpha_k = alpha0 - (sigma wrap) sigma_k, th = alpha - sigma pi / 2, kappa = -sigma / R,
+   and its force (n1, n2) in the frame of the tangent is turned by th. */
+#define ROUTE_PATH_ROW 14
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+void route_path(int n_phases, const int *table, const double *v, const double *p, const double *sigma, int n,
+                double *out) {
+    double *s = out, *x = out + n, *y = out + 2 * n, *th = out + 3 * n, *ka = out + 4 * n, *nx = out + 5 * n,
+           *ny = out + 6 * n;
+    int at = 0;
+    for (int ip = 0; ip < n_phases; ip++) {
+        const int *t = table + ROUTE_PATH_ROW * ip;
+        int m = t[1];
+        double s0 = v[t[2]], L = v[t[3]];
+        const double *sg = sigma + at;
+        for (int k = 0; k < m; k++) s[at + k] = s0 + L * sg[k];
+        if (t[0] == 0) {
+            const double *ax = v + t[4], *ay = v + t[5], *ath = v + t[6], *aka = v + t[7];
+            double fx = v[t[8]], fy = v[t[9]];
+            for (int k = 0; k < m; k++) {
+                x[at + k] = ax[k];
+                y[at + k] = ay[k];
+                th[at + k] = ath[k];
+                ka[at + k] = aka[k];
+                nx[at + k] = fx;
+                ny[at + k] = fy;
+            }
+        } else {
+            double wrap = v[t[4]], alpha0 = v[t[5]];
+            const double *n1 = v + t[6], *n2 = v + t[7];
+            double cx = p[t[10]], cy = p[t[11]], R = p[t[12]], sq = p[t[13]];
+            double turn = sq * wrap, quarter = sq * M_PI / 2, kappa = -sq / R;
+            for (int k = 0; k < m; k++) {
+                double alpha = alpha0 - turn * sg[k];
+                double tk = alpha - quarter, c = cos(tk), sn = sin(tk);
+                x[at + k] = cx + R * cos(alpha);
+                y[at + k] = cy + R * sin(alpha);
+                th[at + k] = tk;
+                ka[at + k] = kappa;
+                nx[at + k] = n1[k] * c - n2[k] * sn;
+                ny[at + k] = n1[k] * sn + n2[k] * c;
+            }
+        }
+        at += m;
+    }
 }

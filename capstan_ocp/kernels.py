@@ -1,19 +1,23 @@
-"""Two scalar kernels of a sweep step, compiled where compiled evaluation is on (:file:`kernels.c`).
+"""Three kernels of a sweep step, compiled where compiled evaluation is on (:file:`kernels.c`).
 
 A warm sweep point spends most of its time in Python once its evaluations are compiled and its
-factorisation is the sparse LU (:mod:`capstan_ocp.sparse_lu`). Two pieces of it are loops over
-scalars, as C a fraction of their cost:
+factorisation is the sparse LU (:mod:`capstan_ocp.sparse_lu`). Three pieces of it are loops over
+numbers, as C a fraction of their cost:
 
 * :func:`capstan_ocp.collocation.graded_widths` (a bisection of 64 halvings, each two
   ``expm1``, and the widths: about 20 us in Python and numpy, three times a point);
 * :func:`capstan_ocp.margins.self_contact_margin` (its chunks' circles, then the pairs of
-  segments they leave: about 50 us as numpy, once a point).
+  segments they leave: about 50 us as numpy, once a point);
+* the columns of a solution's path (:func:`capstan_ocp.route_paths.path_of`: about twenty numpy
+  operations on each phase's nodes, the arcs' positions, angles and forces; once a point).
 
 Each is its Python function's operations in the same order (compiled with
-``-ffp-contract=off``: no product fused into a sum), and returns the same double: the answers
-of a compiled run do not change by these kernels (tests/test_kernels.py). They are used where
-``CAPSTAN_OCP_COMPILE=1`` is set at the first call in a process (read once, as the evaluations
-read it when a problem is built) and a compiler runs; elsewhere the Python code runs.
+``-ffp-contract=off``: no product fused into a sum), and returns the same doubles: the answers
+of a compiled run do not change by these kernels (tests/test_kernels.py). The path's cosines and
+sines are the C library's, which are numpy's for float64 on x86-64 without AVX-512 (as on this
+machine); where numpy has vector versions of its own they may differ by an ulp. The kernels are
+used where ``CAPSTAN_OCP_COMPILE=1`` is set at the first call in a process (read once, as the
+evaluations read it when a problem is built) and a compiler runs; elsewhere the Python code runs.
 """
 from __future__ import annotations
 
@@ -22,8 +26,9 @@ import ctypes
 import numpy as np
 
 from .compiled import c_library, enabled
+from .regimes import Arm
 
-__all__ = ["KERNEL_FLAGS", "kernels", "graded_widths", "self_contact_margin"]
+__all__ = ["KERNEL_FLAGS", "kernels", "graded_widths", "self_contact_margin", "route_path"]
 
 #: The compiler's flags for :file:`kernels.c` (``-ffp-contract=off``: the same roundings as Python's).
 KERNEL_FLAGS = ("-shared", "-fPIC", "-O2", "-ffp-contract=off")
@@ -35,7 +40,7 @@ def kernels():
     """The compiled :file:`kernels.c` (a :class:`ctypes.CDLL`) where compiled evaluation is on,
     else None; decided at the first call in a process."""
     if "lib" not in _state:
-        lib = c_library("kernels.c", "the grading and self-contact kernels (kernels.c)", KERNEL_FLAGS) \
+        lib = c_library("kernels.c", "the grading, self-contact and path kernels (kernels.c)", KERNEL_FLAGS) \
             if enabled() else None
         if lib is not None:
             lib.graded_widths.restype = ctypes.c_double
@@ -43,19 +48,81 @@ def kernels():
             lib.self_contact_margin.restype = ctypes.c_double
             lib.self_contact_margin.argtypes = (ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,
                                                 ctypes.c_double, ctypes.c_double)
+            lib.route_path.restype = None
+            lib.route_path.argtypes = (ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,
+                                       ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p)
         _state["lib"] = lib
     return _state["lib"]
+
+
+def _address(a: np.ndarray) -> int:
+    """The address of a C-contiguous array's data (1 us, against 3.5 us for ``a.ctypes.data``)."""
+    try:
+        return ctypes.addressof(ctypes.c_char.from_buffer(a))
+    except (TypeError, ValueError):  # (read-only, or empty)
+        return a.ctypes.data
 
 
 def graded_widths(lib, n: int, first: float, toward: str, n_ref: int) -> np.ndarray:
     """:file:`kernels.c`'s :func:`capstan_ocp.collocation.graded_widths`, for a graded mesh only
     (``first * n_ref < 1``; the uniform widths are the caller's)."""
     out = np.empty(n)
-    lib.graded_widths(n, first, n_ref, toward == "end", out.ctypes.data)
+    lib.graded_widths(n, first, n_ref, toward == "end", _address(out))
     return out
 
 
 def self_contact_margin(lib, s: np.ndarray, x: np.ndarray, y: np.ndarray, gap: float, cap: float) -> float:
     """:file:`kernels.c`'s :func:`capstan_ocp.margins.self_contact_margin` (float64 arrays of one length)."""
     s, x, y = (np.ascontiguousarray(a, dtype=float) for a in (s, x, y))
-    return lib.self_contact_margin(s.size, s.ctypes.data, x.ctypes.data, y.ctypes.data, gap, cap)
+    return lib.self_contact_margin(s.size, _address(s), _address(x), _address(y), gap, cap)
+
+
+#: The ints of a phase in :file:`kernels.c`'s ``route_path`` table (``ROUTE_PATH_ROW``).
+ROUTE_PATH_ROW = 14
+
+
+def route_path_table(layout) -> tuple | None:
+    """``route_path``'s table of a problem's outputs (an :class:`capstan_ocp.assembler.OutputLayout`),
+    kept in its memo: ``(phases, nodes, table, address)``, or None for a problem whose outputs are
+    not a route's phases."""
+    memo = layout.memo
+    if "route_path" not in memo:
+        out, par, rows, total = layout.outputs, layout.params, [], 0
+        try:
+            for ph in layout.regime.phases:
+                o = {k: out[f"{ph.name}.{k}"][0] for k in ("s0", "L")}
+                if isinstance(ph, Arm):
+                    m = out[f"{ph.name}.x"][1] - out[f"{ph.name}.x"][0]
+                    keys = ("x", "y", "th", "kappa", "nx", "ny")
+                    row = [0, m, o["s0"], o["L"], *(out[f"{ph.name}.{k}"][0] for k in keys), 0, 0, 0, 0]
+                else:
+                    m = out[f"{ph.name}.n1"][1] - out[f"{ph.name}.n1"][0]
+                    i = ph.pulley
+                    row = [1, m, o["s0"], o["L"], *(out[f"{ph.name}.{k}"][0] for k in ("wrap", "alpha0", "n1", "n2")),
+                           0, 0, *(par[f"{k}{i}"] for k in ("cx", "cy", "R", "sigma"))]
+                rows += row
+                total += m
+        except KeyError:  # (not a route's outputs)
+            memo["route_path"] = None
+        else:
+            table = np.array(rows, dtype=np.intc)
+            memo["route_path"] = (len(rows) // ROUTE_PATH_ROW, total, table, table.ctypes.data)
+    return memo["route_path"]
+
+
+def route_path(lib, values, params: np.ndarray, sigma: list) -> np.ndarray | None:
+    """:file:`kernels.c`'s columns of a route solution's path (:func:`capstan_ocp.route_paths.path_of`):
+    an array (7, n) of s, x, y, th, kappa, nx, ny, all phases' nodes in turn; None where the values
+    are not a problem's own (:class:`capstan_ocp.assembler.Outputs`: a copy, or read from a file)."""
+    layout = getattr(values, "layout", None)
+    entry = None if layout is None else route_path_table(layout)
+    if entry is None:
+        return None
+    phases, total, _, table = entry
+    sig = np.concatenate(sigma)
+    flat = values.flat
+    if sig.size != total or params.dtype != np.float64 or not params.flags.c_contiguous:
+        return None
+    out = np.empty((7, total))
+    lib.route_path(phases, table, _address(flat), _address(params), _address(sig), total, _address(out))
+    return out

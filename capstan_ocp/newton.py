@@ -38,6 +38,8 @@ sweep point, which takes three steps).
 """
 from __future__ import annotations
 
+from functools import partial
+
 import casadi as ca
 import numpy as np
 
@@ -132,6 +134,12 @@ class Newton:
 
             lib = lu_library()
             self.lu = None if lib is None else SparseLU(jac.sparsity(), self._jnz, self.g, self.dx, lib)
+        # ||G||_inf and ||dx||_inf of each step: sparse_lu.c's norm_inf beside the LU (the same
+        # double: a max skipping NaN, 1 against 5 us), else numpy's.
+        if self.lu is None:
+            self._norms = (partial(_norm_inf, self.g), partial(_norm_inf, self.dx))
+        else:
+            self._norms = (partial(lib.norm_inf, n, self.g.ctypes.data), partial(lib.norm_inf, n, self.dx.ctypes.data))
         self.stats = {}
 
     def solve(self, w0: np.ndarray, params: np.ndarray, finish=None):
@@ -146,6 +154,7 @@ class Newton:
         as ``fast_newton`` reports them, and ``factorizations``.
         """
         x, p, g, dx = self.x, self.p, self.g, self.dx
+        norm_g, norm_dx = self._norms
         x[:] = w0
         p[:] = params
         status, it, factorizations, finished = "max_iteration_reached", self.max_iter, 0, None
@@ -157,7 +166,7 @@ class Newton:
                     status, it, finished = "converged_abstol", k, out
                     break
             self._gj.call()
-            resid = _norm_inf(g)
+            resid = norm_g()
             if resid <= self.abstol:
                 status, it = "converged_abstol", k
                 break
@@ -167,7 +176,7 @@ class Newton:
                     dx[:] = np.nan
             factorizations += 1
             x -= dx  # fast_newton: casadi_axpy(n, -1., step, x), the same rounding
-            if _norm_inf(dx) <= self.abstol_step:
+            if norm_dx() <= self.abstol_step:
                 status, it = "converged_abstol_step", k
                 break
             predicted = resid <= PREDICT_CONVERGED

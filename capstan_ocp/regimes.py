@@ -127,7 +127,24 @@ class Regime:
 
     def joint_of(self, role: str, pulley: int = 0) -> Contact | None:
         """The joint with that role on a pulley (None if the regime has none)."""
-        return next((j for j in self.joints if j.pulley == pulley and self.role(j) == role), None)
+        memo = self.__dict__.setdefault("_joint_of", {})  # (a sweep step asks it several times)
+        key = (role, pulley)
+        if key not in memo:
+            memo[key] = next((j for j in self.joints if j.pulley == pulley and self.role(j) == role), None)
+        return memo[key]
+
+    def __hash__(self) -> int:
+        # The fields' hash, kept: a regime keys the caches of its problems, looked up several times
+        # a sweep step, and hashing its phases and joints afresh costs 2 us each time.
+        h = self.__dict__.get("_hash")
+        if h is None:
+            h = hash((self.name, self.contact, self.friction, self.half, self.phases, self.joints, self.kinds))
+            object.__setattr__(self, "_hash", h)
+        return h
+
+    def __getstate__(self) -> dict:
+        # (the memos left out: a string's hash differs between processes, so a worker hashes afresh)
+        return {k: v for k, v in self.__dict__.items() if k not in ("_hash", "_joint_of")}
 
     @property
     def route(self) -> bool:

@@ -99,12 +99,13 @@ def predicted(points: list, at: float, onto: Solution, logs: bool = False) -> So
         return onto
     u = _variable(at, logs)
     us = [_variable(v, logs) for v in values]
+    du = [u - uj for uj in us]
     weights = []
     for i, ui in enumerate(us):  # (the products in math.prod's order, without its generator)
         l = 1.0
         for j, uj in enumerate(us):
             if j != i:
-                l *= (u - uj) / (ui - uj)
+                l *= du[j] / (ui - uj)
         weights.append(l)
     w = np.dot(weights, list(distinct.values()))  # (one product of the stacked points: 23 us a call, 31 term by term)
     if not np.isfinite(w).all():

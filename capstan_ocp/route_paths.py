@@ -19,6 +19,7 @@ import numpy as np
 
 from .collocation import nodes
 from .guess import cold_guess
+from .kernels import kernels, route_path
 from .mesh import Mesh, graded_phase_widths
 from .regimes import Arm, Regime, regime_for
 from .routes import Pulley, Route, StringRoute, string_route
@@ -297,8 +298,31 @@ def path_of(sol: "Solution") -> Path:
 
 
 def _path_of(sol) -> Path:
+    regime = sol.nlp_regime
+    lib = kernels()  # (compiled evaluation on: kernels.c's columns, the same doubles as _phase_parts')
+    body = None if lib is None else route_path(lib, sol.values, sol.params, sol.sigma)
+    parts = _phase_parts(sol) if body is None else [tuple(body)]
+    contacts = {}
+    for c in sol.contacts:
+        if c.kind == "point":
+            contacts[c.pulley] = ("point", c.s_a, c.s_a, c.lambdas[regime.joint_of("point", c.pulley).name])
+        elif c.kind == "arc":
+            contacts[c.pulley] = ("arc", c.s_b, c.s_c, c.lambdas[regime.joint_of("liftoff", c.pulley).name])
+    S0, S1 = straight_parts(sol.cut, sol.f0, sol.fl, sol.extensible)
+    contacts = {i: (k, a - S0, b - S0, lam) for i, (k, a, b, lam) in contacts.items()}
+    if body is not None and not (S0 or S1):  # (the kernel's columns are the path's: nothing to join)
+        return Path(*parts[0], contacts=contacts, fl=sol.fl)
+    # (the prolonged parts joined with the phases: each column concatenated once)
+    return _joined(parts, S0, S1, sol.extensible, contacts, sol.fl)
+
+
+def _phase_parts(sol) -> list:
+    """The columns ``(s, x, y, th, kappa, nx, ny)`` of each phase of a route solution, from its
+    values: along a phase ``s = s0 + L sigma``; an arm's state as solved, its force constant; an
+    arc on its pulley, ``alpha = alpha0 - sigma_q wrap sigma``, ``th = alpha - sigma_q pi / 2``,
+    ``kappa = -sigma_q / R``, its force ``(n1, n2)`` in the tangent's frame turned by th."""
     regime, v, sigma = sol.nlp_regime, sol.values, sol.sigma
-    parts, contacts = [], {}
+    parts = []
     for ip, ph in enumerate(regime.phases):
         s0, L = float(v[f"{ph.name}.s0"][0]), float(v[f"{ph.name}.L"][0])
         s = s0 + L * sigma[ip]
@@ -314,15 +338,7 @@ def _path_of(sol) -> Path:
             c, sn = np.cos(th), np.sin(th)
             parts.append((s, q.center[0] + q.R * np.cos(alpha), q.center[1] + q.R * np.sin(alpha), th,
                           np.full(s.size, -q.sigma / q.R), n1 * c - n2 * sn, n1 * sn + n2 * c))
-    for c in sol.contacts:
-        if c.kind == "point":
-            contacts[c.pulley] = ("point", c.s_a, c.s_a, c.lambdas[regime.joint_of("point", c.pulley).name])
-        elif c.kind == "arc":
-            contacts[c.pulley] = ("arc", c.s_b, c.s_c, c.lambdas[regime.joint_of("liftoff", c.pulley).name])
-    S0, S1 = straight_parts(sol.cut, sol.f0, sol.fl, sol.extensible)
-    contacts = {i: (k, a - S0, b - S0, lam) for i, (k, a, b, lam) in contacts.items()}
-    # (the prolonged parts joined with the phases: each column concatenated once)
-    return _joined(parts, S0, S1, sol.extensible, contacts, sol.fl)
+    return parts
 
 
 def moved_contacts(path: Path, route: Route, kinds: tuple) -> dict:
@@ -424,7 +440,8 @@ def layout_widths(regime: Regime, mesh: Mesh, route: Route, path: Path, xi: floa
             a, b = edges[2 * arm_k], edges[2 * arm_k + 1]
             arm_k += 1
             lengths.append(b - a)
-            tensions.append(float(np.hypot(*path.force(0.5 * (a + b)))))
+            mid = 0.5 * (a + b)
+            tensions.append(float(np.hypot(path.at("nx", mid), path.at("ny", mid))))  # (|path.force(mid)|)
         else:
             _, a, b, _ = moved[ph.pulley]
             lengths.append(b - a)

@@ -470,8 +470,9 @@ def relaid(sol: Solution, carry=None, polynomial: bool = True, kept: float = 0.0
     if sol.cut:
         answer = answer.trimmed(*straight_parts(sol.cut, sol.f0, sol.fl, sol.extensible))
     widths = layout_widths(sol.nlp_regime, sol.mesh, sol.route, answer, sol.xi)
-    if all(a.shape == b.shape and (a == b).all() for a, b in zip(widths, sol.widths)) or (kept > 0 and all(
-            a.shape == b.shape and np.abs(a / b - 1.0).max() <= kept for a, b in zip(widths, sol.widths))):
+    # (with kept > 0 the widths' own test alone: equal widths pass it, widths being positive)
+    if (all(a.shape == b.shape and np.abs(a / b - 1.0).max() <= kept for a, b in zip(widths, sol.widths)) if kept > 0
+            else all(a.shape == b.shape and (a == b).all() for a, b in zip(widths, sol.widths))):
         return sol if carry is None else (sol, carry)
     sigma = [nodes(w, sol.mesh.degree) for w in widths]
     unknowns = route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible).unknowns

@@ -11,7 +11,8 @@
                 KLU's refactorisation): no search, no pivot choice; it reports a pivot smaller than
                 REFACTOR_TOL times the largest entry of its column below it, and the caller then
                 factorises afresh;
-   lu_solve     x = Q U^-1 L^-1 P b.
+   lu_solve     x = Q U^-1 L^-1 P b;
+   norm_inf     the step's and the residual's max-norm, as capstan_ocp.newton._norm_inf.
 
    Storage: column k of L holds its pivot (1.0) first, its rows by elimination step after lu_factor
    returns; column k of U holds the earlier steps it depends on in the topological order of the
@@ -149,4 +150,16 @@ void lu_solve(int n, const int *q, const int *pinv, const int *Lp, const int *Li
         for (int p = Up[k]; p < Up[k + 1] - 1; p++) w[Ui[p]] -= Ux[p] * t;
     }
     for (int k = 0; k < n; k++) x[q[k]] = w[k];
+}
+
+/* max |x_i| over the entries that are not NaN, 0 where there are none: numpy's
+   fmax.reduce(abs(x), initial=0), which is CasADi's casadi_norm_inf (a comparison with NaN is
+   false, so a NaN entry is skipped; a max picks one of the values, so the order does not matter). */
+double norm_inf(int n, const double *x) {
+    double m = 0.0;
+    for (int i = 0; i < n; i++) {
+        double a = fabs(x[i]);
+        if (a > m) m = a;
+    }
+    return m;
 }

@@ -52,6 +52,8 @@ def lu_library():
     if lib is not None:
         lib.lu_factor.restype = lib.lu_refactor.restype = ctypes.c_int
         lib.lu_solve.restype = None
+        lib.norm_inf.restype = ctypes.c_double
+        lib.norm_inf.argtypes = (ctypes.c_int, ctypes.c_void_p)
     return lib
 
 

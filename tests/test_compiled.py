@@ -81,8 +81,11 @@ def test_without_a_working_compiler_the_solve_goes_on_and_says_why(monkeypatch, 
     f = ca.Function("f", [x], [2 * x])
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
+        line = sys._getframe().f_lineno + 1
         assert cm.compiled(f) is f
         assert cm.compiled(f) is f  # once per process
+    # Each points at the caller's line outside the package (here, the first compiled(f) above).
+    assert {(w.filename, w.lineno) for w in caught} == {(__file__, line)}, caught
     said = [str(w.message) for w in caught if issubclass(w.category, cm.CompileWarning)]
     assert len(said) == 1 and reason in said[0] and "runs as without it (CasADi's evaluation" in said[0], said
     # A compiler that failed is not tried again in the process: one notice at most, before the failure.

@@ -96,3 +96,85 @@ def test_a_knot_not_finite_is_left_to_numpy(lib, monkeypatch):
         _use(monkeypatch, way)
         runs.append(margins.self_contact_margin(s, x, y))
     assert runs[0] == runs[1] or (np.isnan(runs[0]) and np.isnan(runs[1]))
+
+
+def _route_solutions():
+    """Solutions of every kind of phase the path kernel reads: one pulley (point contacts, arcs,
+    frictionless, thick rods, cut end arms at high loads, extensible), two pulleys on either side,
+    three with one in point contact."""
+    from capstan_ocp.routes import Pulley, Route
+
+    sols = []
+    for d, mu, top in ((1.0, 0.35, 0.3), (5.0, 0.35, 0.3), (20.0, 0.0, 0.3), (5.0, 1.0, 0.1)):
+        sols += co.sweep(np.geomspace(1e-4, top, 10), d, mu, error=False).solutions
+    sols += co.sweep(np.geomspace(0.05, 0.3, 3), 5.0, 0.35, ell=3000.0, error=False).solutions  # (cut end arms)
+    sols += co.sweep(np.geomspace(1e-3, 0.1, 5), 5.0, 0.35, error=False, extensible=True).solutions
+    sols += co.sweep(np.geomspace(1e-3, 0.1, 5), 5.0, 0.35, phi=np.radians(250), error=False).solutions
+    two = Route([Pulley((0.0, 0.0), 5.0, 0.35, "right"), Pulley((40.0, 5.0), 8.0, 0.2, "left")], (0.0, -1.0),
+                (0.0, 1.0))
+    sols += co.sweep_route(np.geomspace(1e-3, 0.05, 5), two, error=False).solutions
+    three = Route([Pulley((0.0, 0.0), 5.0, 0.3, "right"), Pulley((60.0, -10.0), 5.0, 0.0, "left"),
+                   Pulley((120.0, 0.0), 5.0, 0.3, "right")], (0.0, -1.0), (0.0, -1.0))
+    sols += co.sweep_route(np.geomspace(1e-3, 0.05, 4), three, error=False).solutions
+    return [s for s in sols if s is not None]
+
+
+def _numpy_trig_is_libm(sols) -> bool:
+    """Whether numpy's float64 cos and sin are the C library's on these arcs' angles (they are where
+    numpy has no vector version of its own: x86-64 without AVX-512)."""
+    import math
+
+    alphas = np.concatenate([np.linspace(-10.0, 10.0, 2001)] +
+                            [np.asarray(s.values[f"{ph.name}.alpha0"]) for s in sols for ph in s.nlp_regime.phases
+                             if f"{ph.name}.alpha0" in s.values])
+    return all(np.cos(a) == math.cos(a) and np.sin(a) == math.sin(a) for a in alphas)
+
+
+@pytest.mark.filterwarnings("ignore::capstan_ocp.StrainWarning")  # (loads to 0.3: past the strain limit)
+def test_the_path_is_the_same_doubles(lib, monkeypatch):
+    """kernels.c's route_path against route_paths._phase_parts, column by column, on the phases of
+    every kind (arms, arcs with and without friction, either side, a thick rod, the extensible rod,
+    two and three pulleys), and the whole path (cut end arms prolonged, contacts) both ways."""
+    from capstan_ocp import route_paths
+
+    sols = _route_solutions()
+    assert {k for s in sols for k in s.kinds} >= {"point", "arc"}
+    assert any(s.cut > 0 for s in sols) and any(len(s.route.pulleys) == 3 for s in sols)
+    exact = _numpy_trig_is_libm(sols)
+    paths = {}
+    for way in (None, lib):
+        _use(monkeypatch, way)
+        paths[way is None] = [route_paths._path_of(s) for s in sols]
+    keys = ("s", "x", "y", "th", "kappa", "nx", "ny")
+    ran = 0
+    for s, numpy_path, kernel_path in zip(sols, paths[True], paths[False]):
+        body = kernels.route_path(lib, s.values, s.params, s.sigma)
+        pairs = [(getattr(kernel_path, k), getattr(numpy_path, k)) for k in keys]
+        if body is not None:  # (None: a half rod's mirrored values, not a problem's own; numpy's path)
+            ran += 1
+            pairs += list(zip(body, [np.concatenate(col) for col in zip(*route_paths._phase_parts(s))]))
+        for key, (got, want) in zip(keys + keys, pairs):
+            if exact or key in ("s", "kappa"):
+                assert np.array_equal(got, want), key
+            else:  # (numpy's own vector cos and sin: within an ulp or two of the C library's)
+                np.testing.assert_allclose(got, want, rtol=0, atol=1e-15 * (1 + np.abs(want).max()))
+        assert kernel_path.contacts == numpy_path.contacts and kernel_path.fl == numpy_path.fl
+    assert ran >= len(sols) - 12  # (the frictionless line's points are the half rod's)
+
+
+def test_the_path_kernel_needs_a_problems_own_values(lib, monkeypatch):
+    """Values that are not a problem's own (a pickled or copied solution's: a plain dict) leave the
+    path to numpy, with the same columns."""
+    import pickle
+
+    from capstan_ocp import route_paths
+    from capstan_ocp.assembler import Outputs
+
+    s = co.solve(0.02, 5.0, 0.35)
+    assert isinstance(s.values, Outputs)
+    again = pickle.loads(pickle.dumps(s))
+    assert type(again.values) is dict and again.values.keys() == s.values.keys()
+    assert kernels.route_path(lib, again.values, again.params, again.sigma) is None
+    _use(monkeypatch, lib)
+    a, b = route_paths._path_of(s), route_paths._path_of(again)
+    assert all(np.array_equal(getattr(a, k), getattr(b, k)) for k in ("s", "x", "y", "th", "kappa", "nx", "ny"))

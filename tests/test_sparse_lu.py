@@ -160,3 +160,17 @@ def test_without_a_compiler_newton_keeps_the_qr_and_says_why(monkeypatch, tmp_pa
     assert len(said) == 1 and "compiling sparse_lu failed" in said[0], said
     # The compiler failed once: the kernels are not generated, nor announced, for it again.
     assert sum(issubclass(w.category, compiled.CompileNotice) for w in caught) == 1, caught
+
+
+def test_norm_inf_is_numpys(lib):
+    """sparse_lu.c's norm_inf, the Newton step's norms beside the LU: numpy's fmax reduction of |x|
+    (NaN entries skipped, 0 where all are NaN), to the bit."""
+    from capstan_ocp.newton import _norm_inf
+
+    rng = np.random.default_rng(5)
+    cases = [rng.standard_normal(n) * 10.0 ** rng.integers(-300, 300) for n in (1, 2, 7, 656)]
+    cases += [np.array([np.nan]), np.array([np.nan, -3.0, np.nan]), np.array([-0.0, 0.0]),
+              np.array([1.0, -np.inf, np.nan]), np.array([5e-324, -5e-324])]
+    for x in cases:
+        x = np.ascontiguousarray(x)
+        assert lib.norm_inf(x.size, x.ctypes.data) == _norm_inf(x)
