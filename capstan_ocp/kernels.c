@@ -4,7 +4,8 @@
    graded_widths         and the widths it grades, as numpy computes them;
    self_contact_margin   capstan_ocp.margins.self_contact_margin, the same culling and distances;
    route_path            the columns of a route solution's path, phase by phase, as
-                         capstan_ocp.route_paths._path_of computes them.
+                         capstan_ocp.route_paths._path_of computes them;
+   interp_gather         the sums of capstan_ocp.layout.interp_columns' collocation polynomials.
 
    Each is its Python function's operations in the same order (the library is compiled with
    -ffp-contract=off, so no product is fused into a sum), so each returns the same double
@@ -12,6 +13,7 @@
    are for float64 where it has no vector version of its own (x86-64 without AVX-512, as here);
    the test says where they differ. */
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 
 /* The beta of g(beta) = expm1(beta / n_ref) / expm1(beta) = first: 64 halvings of (1e-9, 700). */
@@ -221,5 +223,23 @@ void route_path(int n_phases, const int *table, const double *v, const double *p
             }
         }
         at += m;
+    }
+}
+
+/* out (rows by m) = the sums of capstan_ocp.layout.interp_columns on collocation nodes: row r at new
+   node j is sum_q A[r, i_j K + q] W[j, q] over q = 0 .. K, added in that order from the first term,
+   as numpy's (A[:, q + i K] * W.T).sum(axis=1) adds over its middle axis. A is rows by cols, W is
+   m by K + 1 (the Lagrange weights at each new node), i the interval of each new node. */
+void interp_gather(int rows, int cols, const double *A, int m, const int64_t *i, int K, const double *W,
+                   double *out) {
+    for (int r = 0; r < rows; r++) {
+        const double *a = A + (long)r * cols;
+        double *o = out + (long)r * m;
+        for (int j = 0; j < m; j++) {
+            const double *aj = a + i[j] * K, *w = W + (long)j * (K + 1);
+            double acc = aj[0] * w[0];
+            for (int q = 1; q <= K; q++) acc += aj[q] * w[q];
+            o[j] = acc;
+        }
     }
 }

@@ -28,7 +28,7 @@ import numpy as np
 from .compiled import c_library, enabled
 from .regimes import Arm
 
-__all__ = ["KERNEL_FLAGS", "kernels", "graded_widths", "self_contact_margin", "route_path"]
+__all__ = ["KERNEL_FLAGS", "kernels", "graded_widths", "self_contact_margin", "route_path", "interp_gather"]
 
 #: The compiler's flags for :file:`kernels.c` (``-ffp-contract=off``: the same roundings as Python's).
 KERNEL_FLAGS = ("-shared", "-fPIC", "-O2", "-ffp-contract=off")
@@ -49,6 +49,9 @@ def kernels():
             lib.self_contact_margin.argtypes = (ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,
                                                 ctypes.c_double, ctypes.c_double)
             lib.route_path.restype = None
+            lib.interp_gather.restype = None
+            lib.interp_gather.argtypes = (ctypes.c_int, ctypes.c_int, ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p,
+                                          ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p)
             lib.route_path.argtypes = (ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,
                                        ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p)
         _state["lib"] = lib
@@ -125,4 +128,15 @@ def route_path(lib, values, params: np.ndarray, sigma: list) -> np.ndarray | Non
         return None
     out = np.empty((7, total))
     lib.route_path(phases, table, _address(flat), _address(params), _address(sig), total, _address(out))
+    return out
+
+
+def interp_gather(lib, A: np.ndarray, i: np.ndarray, K: int, W: np.ndarray) -> np.ndarray:
+    """:file:`kernels.c`'s sums of :func:`capstan_ocp.layout.interp_columns` on collocation nodes:
+    ``out[r, j] = sum_q A[r, i_j K + q] W[j, q]`` (A rows by columns, W new nodes by K + 1)."""
+    A = np.ascontiguousarray(A, dtype=float)
+    W = np.ascontiguousarray(W, dtype=float)
+    i = np.ascontiguousarray(i, dtype=np.int64)
+    out = np.empty((A.shape[0], i.size))
+    lib.interp_gather(A.shape[0], A.shape[1], _address(A), i.size, _address(i), K, _address(W), _address(out))
     return out

@@ -17,6 +17,7 @@ import casadi as ca
 import numpy as np
 
 from .collocation import tableau
+from .kernels import interp_gather, kernels
 
 __all__ = ["Block", "Unknowns", "interp_columns"]
 
@@ -170,7 +171,11 @@ def interp_columns(A: np.ndarray, x_from: np.ndarray, x_to: np.ndarray, degree: 
         np.minimum(np.maximum(i, 0, out=i), n - 1, out=i)  # (clip's ufuncs, without ndarray.clip's 10 us)
         e0 = ends[i]
         t = (x_to - e0) / (ends[i + 1] - e0)
-        L = (np.vander(t, K + 1, increasing=True) @ _lagrange_monomials(K)).T  # (K + 1, m) weights
+        W = np.vander(t, K + 1, increasing=True) @ _lagrange_monomials(K)  # (m, K + 1) weights
+        lib = kernels()
+        if lib is not None:  # (compiled evaluation on: kernels.c, the same sums in the same order)
+            return interp_gather(lib, A, i, K, W)
+        L = W.T
         # (a gather and a sum, not a product with the whole interpolation matrix: no BLAS call
         # that OpenBLAS could thread, and a NaN in one column stays in its own interval). The
         # gather is laid out (rows, K + 1, m) and summed over its middle axis: the same sums, in

@@ -178,3 +178,30 @@ def test_the_path_kernel_needs_a_problems_own_values(lib, monkeypatch):
     _use(monkeypatch, lib)
     a, b = route_paths._path_of(s), route_paths._path_of(again)
     assert all(np.array_equal(getattr(a, k), getattr(b, k)) for k in ("s", "x", "y", "th", "kappa", "nx", "ny"))
+
+
+@pytest.mark.parametrize("degree", [2, 3, 5])
+def test_the_collocation_interpolation_is_the_same_doubles(lib, monkeypatch, degree):
+    """interp_columns on collocation nodes (a resampled start, carried with the predictor's points):
+    kernels.c's sums against numpy's gather and sum, on graded meshes onto finer, coarser and shifted
+    ones, with a NaN column kept to its interval."""
+    from capstan_ocp import layout
+
+    rng = np.random.default_rng(7)
+    cases = []
+    for n_from, n_to, rows in ((16, 16, 4), (16, 32, 24), (32, 16, 6), (8, 40, 1), (1, 3, 5)):
+        x_from = collocation.nodes(collocation.graded_widths(n_from, 0.01, "start"), degree)
+        x_to = collocation.nodes(collocation.graded_widths(n_to, 0.02, "end"), degree)
+        A = rng.standard_normal((rows, x_from.size)) * 10.0 ** rng.integers(-5, 5, (rows, 1))
+        cases.append((A, x_from, x_to))
+    A = cases[1][0].copy()
+    A[3, A.shape[1] // 2] = np.nan
+    cases.append((A, cases[1][1], cases[1][2]))
+    got = {}
+    for way in (None, lib):
+        _use(monkeypatch, way)
+        got[way is None] = [layout.interp_columns(A, x, y, degree) for A, x, y in cases]
+    for a, b in zip(got[True], got[False]):
+        assert a.shape == b.shape and np.array_equal(a, b, equal_nan=True)
+    nans = np.isnan(got[False][-1])
+    assert 0 < nans[3].sum() < 10 and not nans[np.arange(24) != 3].any()  # (its interval's new nodes only)
