@@ -316,6 +316,9 @@ def cold_alternatives(repeats) -> dict:
 
 
 def main(repeats: int = 5, map_scenes: int = 100_000):
+    # (the Fig. 15 line's loads reach 24% strain, and the cold solves' 0.5 more: said once a sweep,
+    # and a solve at a time, which would fill the report)
+    warnings.simplefilter("ignore", co.StrainWarning)
     print(f"Medians of {repeats} runs (NLPs built beforehand unless said), d = 5, mu = 0.35")
     speed = machine()
     print(f"Machine speed at the start: 10^7 Python additions {speed['python_loop_s']:.2f} s, "

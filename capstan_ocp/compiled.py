@@ -8,10 +8,10 @@ us against 66-86 us, release 0.13: bench/codegen_step.py). The sparse QR of each
 not interpreted code, and compiling it changes nothing (132-151 us against 139 us). So where
 compiled evaluation is on, Newton's method factorises with the package's own sparse LU instead
 (:mod:`capstan_ocp.sparse_lu`, :file:`sparse_lu.c`: refactorised on its last pivots, 40 + 10 us a
-step against the QR's 141 us), and two scalar kernels of a sweep step run as C
-(:mod:`capstan_ocp.kernels`, :file:`kernels.c`: the grading and the self-contact margin, to the
-same doubles). Those two C files are compiled into the same cache (:func:`c_library`), once, in
-about 0.2 s each. With all of it a warm sweep point (the median of a sweep's points'
+step against the QR's 141 us), and four kernels of a sweep step run as C
+(:mod:`capstan_ocp.kernels`, :file:`kernels.c`: the grading, the self-contact margin, a
+solution's path and the collocation polynomial's resampling sums, to the same doubles). Those two
+C files are compiled into the same cache (:func:`c_library`), once, in about 0.2 s each. With all of it a warm sweep point (the median of a sweep's points'
 ``stats["wall_time"]``) takes 0.49 ms against 0.82 ms, and a design map of 10^5 scenes on 2
 processes 34.1 s against 53.3 s (release 0.17, bench/compiled_speed.py; the four ways of
 evaluation and factorisation: bench/sparse_lu.py), the answers the same to 3e-15.

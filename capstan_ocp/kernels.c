@@ -1,4 +1,4 @@
-/* Three kernels of a sweep step, compiled where compiled evaluation is on (capstan_ocp.kernels).
+/* The kernels of a sweep step, compiled where compiled evaluation is on (capstan_ocp.kernels).
 
    grading_rate          the bisection of capstan_ocp.collocation.graded_widths, step for step,
    graded_widths         and the widths it grades, as numpy computes them;

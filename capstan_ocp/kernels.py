@@ -1,15 +1,17 @@
-"""Three kernels of a sweep step, compiled where compiled evaluation is on (:file:`kernels.c`).
+"""Four kernels of a sweep step, compiled where compiled evaluation is on (:file:`kernels.c`).
 
 A warm sweep point spends most of its time in Python once its evaluations are compiled and its
-factorisation is the sparse LU (:mod:`capstan_ocp.sparse_lu`). Three pieces of it are loops over
-numbers, as C a fraction of their cost:
+factorisation is the sparse LU (:mod:`capstan_ocp.sparse_lu`). Four pieces of it are loops over
+numbers, as C a fraction of their cost (``python bench/kernels.py``):
 
 * :func:`capstan_ocp.collocation.graded_widths` (a bisection of 64 halvings, each two
   ``expm1``, and the widths: about 20 us in Python and numpy, three times a point);
 * :func:`capstan_ocp.margins.self_contact_margin` (its chunks' circles, then the pairs of
   segments they leave: about 50 us as numpy, once a point);
 * the columns of a solution's path (:func:`capstan_ocp.route_paths.path_of`: about twenty numpy
-  operations on each phase's nodes, the arcs' positions, angles and forces; once a point).
+  operations on each phase's nodes, the arcs' positions, angles and forces; once a point);
+* the sums of :func:`capstan_ocp.layout.interp_columns` on collocation nodes (a gather, products
+  and a sum over a (rows, K + 1, nodes) array; a regraded step's start, with its carried points).
 
 Each is its Python function's operations in the same order (compiled with
 ``-ffp-contract=off``: no product fused into a sum), and returns the same doubles: the answers

@@ -54,7 +54,7 @@ def test_compiled_evaluation_gives_the_same_answer_and_a_second_process_reuses_i
     libs = sorted(tmp_path.rglob("*.so"))
     # The Newton loop's residual and Jacobian and the output function, on the two rungs' meshes, and
     # one library each for every problem: the sparse LU of the Newton steps (capstan_ocp.sparse_lu)
-    # and the grading and self-contact kernels (capstan_ocp.kernels).
+    # and the kernels of a sweep step (capstan_ocp.kernels).
     assert {p.name.split("_")[0] for p in libs} == {"newton", "out", "sparse", "kernels"} and len(libs) == 6, libs
     stamps = [p.stat().st_mtime_ns for p in libs]
     second = _solve({cm.ENV: "1", cm.CACHE_ENV: str(tmp_path)})
