@@ -42,6 +42,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -370,6 +371,11 @@ def trees(dirs: list, rounds: int, cache: str | None = None) -> None:
         cols = [", ".join(f"{r[k]:.3g}" for r in runs) for k in keys]
         fact = " / ".join(str(runs[0][f"{n}_factorizations"]) for n in ("f0", "mu", "d"))
         print(f"| {d} ({runs[0]['version']}) | " + " | ".join(cols) + f" | {fact} |")
+    if len(dirs) == 2:  # (a noisy host: each round's two runs are neighbours in time)
+        first, second = (rows[d] for d in dirs)
+        ratios = {k: sorted(b[k] / a[k] for a, b in zip(first, second)) for k in keys}
+        print(f"\nThe second tree over the first, round by round (median, and range): " + "; ".join(
+            f"{k.removesuffix('_ms')} {statistics.median(v):.3f} ({v[0]:.3f} to {v[-1]:.3f})" for k, v in ratios.items()))
 
 
 def main() -> None:
