@@ -1,5 +1,7 @@
-"""Benchmark: the compiled kernels of a sweep step (capstan_ocp.kernels, kernels.c; and sparse_lu.c's
-norm_inf) against the Python and numpy code they stand in for, on a warm sweep's own data.
+"""Benchmark: each compiled kernel of a sweep step against the Python and numpy it stands in for.
+
+The kernels are capstan_ocp.kernels' (kernels.c) and the Newton step's max-norm (sparse_lu.c's
+norm_inf), timed on a warm sweep's own data.
 
 The data are those of the d = 5, mu = 0.35 line of Fig. 15 (``co.sweep(np.geomspace(1e-4, 1e-1,
 100), 5, 0.35, error=False)``), its arc regime at load 80 on the default mesh:
@@ -89,16 +91,17 @@ def main(rounds: int, calls: int) -> None:
     out["max-norm of a step (656 entries)"] = (statistics.median(times[False]), statistics.median(times[True]),
                                        lu.norm_inf(656, addr) == _norm_inf(dx))
     print(f"median of {rounds} rounds of {calls} calls, in turns (us a call)\n")
-    print("| kernel | Python and numpy | kernels.c | same doubles |\n|---|---|---|---|")
+    print("| kernel | Python and numpy | C (kernels.c; the max-norm sparse_lu.c's) | same doubles |\n|---|---|---|---|")
     for name, (py, c, same) in out.items():
         print(f"| {name} | {1e6 * py:.1f} | {1e6 * c:.1f} | {'yes' if same else 'NO'} |")
 
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--rounds", type=int, default=7)
-    ap.add_argument("--calls", type=int, default=2000)
-    ap.add_argument("--cache", help="the compile cache (default: a fresh temporary one)")
+    ap.add_argument("--rounds", type=int, default=7, help="rounds, each way in turns (median of them)")
+    ap.add_argument("--calls", type=int, default=2000, help="calls a round")
+    ap.add_argument("--cache", help="the compile cache (default: a fresh temporary one, in which the "
+                                    "sweep that makes the data compiles for minutes)")
     args = ap.parse_args()
     os.environ["CAPSTAN_OCP_COMPILE"] = "1"
     with tempfile.TemporaryDirectory() as tmp:

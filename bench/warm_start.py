@@ -384,13 +384,16 @@ def main() -> None:
              "parts": (parts, "where a warm point's time goes, on the map's lines"),
              "kept": (kept, "the mesh kept within GRADING_KEPT: answers, steps"),
              "predictor": (predictor, "the predictor along f0 on the map's lines, against 0.15's")}
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description="Where a warm sweep step starts, and what it costs; two "
+                                             "trees in turns (--tree). See this file's docstring.")
     for flag, (_, help_) in modes.items():
         ap.add_argument(f"--{flag}", action="store_true", help=help_)
-    ap.add_argument("--tree", action="append", default=[])
-    ap.add_argument("--rounds", type=int, default=3)
-    ap.add_argument("--compiled", metavar="CACHE", help="--tree with compiled evaluation, from this cache "
-                                                         "(filled first: a sweep of each line compiles its functions)")
+    ap.add_argument("--tree", action="append", default=[], metavar="DIR",
+                    help="a source tree to time, each in its own interpreter (twice to compare two)")
+    ap.add_argument("--rounds", type=int, default=3, help="--tree's rounds, the trees in turns")
+    ap.add_argument("--compiled", metavar="CACHE",
+                    help="--tree with compiled evaluation from this cache (a function missing from it "
+                         "compiles, unannounced, in the untimed first sweep of its line: fill it first)")
     args = ap.parse_args()
     chosen = [run for flag, (run, _) in modes.items() if getattr(args, flag)]
     if not (chosen or args.tree):

@@ -4,7 +4,7 @@
    graded_widths         and the widths it grades, as numpy computes them;
    self_contact_margin   capstan_ocp.margins.self_contact_margin, the same culling and distances;
    route_path            the columns of a route solution's path, phase by phase, as
-                         capstan_ocp.route_paths._path_of computes them;
+                         capstan_ocp.route_paths._phase_parts computes them;
    interp_gather         the sums of capstan_ocp.layout.interp_columns' collocation polynomials.
 
    Each is its Python function's operations in the same order (the library is compiled with
@@ -171,7 +171,7 @@ double self_contact_margin(int n, const double *s, const double *x, const double
 }
 
 /* The columns s, x, y, th, kappa, nx, ny (rows of out, n nodes each) of a route solution's path,
-   as capstan_ocp.route_paths._path_of computes them from its outputs v, its parameters p and its
+   as capstan_ocp.route_paths._phase_parts computes them from its outputs v, its parameters p and its
    nodes sigma (all phases' in turn). table holds ROUTE_PATH_ROW ints a phase:
    kind (0 arm, 1 arc), its nodes m, and offsets into v of its s0 and L; then
      an arm: of x, y, th, kappa (m each), nx and ny;

@@ -5,13 +5,17 @@ factorisation is the sparse LU (:mod:`capstan_ocp.sparse_lu`). Four pieces of it
 numbers, as C a fraction of their cost (``python bench/kernels.py``):
 
 * :func:`capstan_ocp.collocation.graded_widths` (a bisection of 64 halvings, each two
-  ``expm1``, and the widths: about 20 us in Python and numpy, three times a point);
+  ``expm1``, and the widths; three times a point): 38 against 11 us a call;
 * :func:`capstan_ocp.margins.self_contact_margin` (its chunks' circles, then the pairs of
-  segments they leave: about 50 us as numpy, once a point);
-* the columns of a solution's path (:func:`capstan_ocp.route_paths.path_of`: about twenty numpy
-  operations on each phase's nodes, the arcs' positions, angles and forces; once a point);
+  segments they leave; once a point): 93 against 16 us on a sweep's rod;
+* the columns of a solution's path (:func:`capstan_ocp.route_paths.path_of`, in place of
+  ``_phase_parts``' twenty numpy operations a phase: the arcs' positions, angles and forces; once
+  a point): 117 against 35 us;
 * the sums of :func:`capstan_ocp.layout.interp_columns` on collocation nodes (a gather, products
-  and a sum over a (rows, K + 1, nodes) array; a regraded step's start, with its carried points).
+  and a sum over a (rows, K + 1, nodes) array; a regraded step's start, with its carried points):
+  115 against 79 us a call, the rest of which stays numpy's.
+
+(``python bench/kernels.py``, release 0.18, on a host twice as slow as release 0.17's.)
 
 Each is its Python function's operations in the same order (compiled with
 ``-ffp-contract=off``: no product fused into a sum), and returns the same doubles: the answers
@@ -42,7 +46,7 @@ def kernels():
     """The compiled :file:`kernels.c` (a :class:`ctypes.CDLL`) where compiled evaluation is on,
     else None; decided at the first call in a process."""
     if "lib" not in _state:
-        lib = c_library("kernels.c", "the grading, self-contact and path kernels (kernels.c)", KERNEL_FLAGS) \
+        lib = c_library("kernels.c", "the kernels of a sweep step (kernels.c)", KERNEL_FLAGS) \
             if enabled() else None
         if lib is not None:
             lib.graded_widths.restype = ctypes.c_double
