@@ -11,10 +11,13 @@ compiled evaluation is on, Newton's method factorises with the package's own spa
 step against the QR's 141 us), and four kernels of a sweep step run as C
 (:mod:`capstan_ocp.kernels`, :file:`kernels.c`: the grading, the self-contact margin, a
 solution's path and the collocation polynomial's resampling sums, to the same doubles). Those two
-C files are compiled into the same cache (:func:`c_library`), once, in about 0.2 s each. With all of it a warm sweep point (the median of a sweep's points'
-``stats["wall_time"]``) takes 0.49 ms against 0.82 ms, and a design map of 10^5 scenes on 2
+C files are compiled into the same cache (:func:`c_library`), once, in about 0.2 s each. With
+the LU and the first two kernels a warm sweep point (the median of a sweep's points'
+``stats["wall_time"]``) took 0.49 ms against 0.82 ms, and a design map of 10^5 scenes on 2
 processes 34.1 s against 53.3 s (release 0.17, bench/compiled_speed.py; the four ways of
-evaluation and factorisation: bench/sparse_lu.py), the answers the same to 3e-15.
+evaluation and factorisation: bench/sparse_lu.py), the answers the same to 3e-15; with all four,
+0.77 to 0.86 times 0.17's warm point in turns on one host (release 0.18,
+``bench/warm_start.py --tree --compiled``).
 
 It pays on long runs only: a fresh process spends about 0.09 s more on its imports and first
 solve (loading and hashing the libraries), and about 0.07 s more again on its first sweep, so that

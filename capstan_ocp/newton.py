@@ -135,7 +135,7 @@ class Newton:
             lib = lu_library()
             self.lu = None if lib is None else SparseLU(jac.sparsity(), self._jnz, self.g, self.dx, lib)
         # ||G||_inf and ||dx||_inf of each step: sparse_lu.c's norm_inf beside the LU (the same
-        # double: a max skipping NaN, 1 against 5 us), else numpy's.
+        # double: a max skipping NaN, 1.6 against 4.8 us: bench/kernels.py), else numpy's.
         if self.lu is None:
             self._norms = (partial(_norm_inf, self.g), partial(_norm_inf, self.dx))
         else:
