@@ -17,7 +17,7 @@ the LU and the first two kernels a warm sweep point (the median of a sweep's poi
 processes 34.1 s against 53.3 s (release 0.17, bench/compiled_speed.py; the four ways of
 evaluation and factorisation: bench/sparse_lu.py), the answers the same to 3e-15; with all four,
 0.77 to 0.86 times 0.17's warm point in turns on one host (release 0.18,
-``bench/warm_start.py --tree --compiled``).
+``bench/warm_start.py --tree --compiled``; ``bench/compiled_speed.py``, noisier, nearer 0.9).
 
 It pays on long runs only: a fresh process spends about 0.09 s more on its imports and first
 solve (loading and hashing the libraries), and about 0.07 s more again on its first sweep, so that
