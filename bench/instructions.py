@@ -1,0 +1,146 @@
+"""Instructions a warm sweep point executes, counted by valgrind: two trees compared on any host.
+
+Wall times on a shared host move with its neighbours (bench_speed.py's loop of 10^7 Python additions
+took 0.35 s in release 0.17's table run and 0.7 to 3.7 s in later sessions, minute to minute). The
+number of instructions a piece of work executes does not: it is the same on a quiet host and a
+busy one, run alone or beside another. This bench counts them with valgrind's callgrind, for the
+same work in each tree, so that two trees compare to a fraction of a percent on any host. It is a
+measure of work, not of time: an instruction that misses the cache costs more than one that hits,
+so a ratio of instructions is what a ratio of times would be only where the two trees' work is
+alike (here: the same solver, the same arrays, the Python around it rearranged).
+
+What is counted (``--toggle-collect``): only the instructions executed inside one call of the C
+library's ``qsort``, whose single comparison is a Python callback that runs the measured work; the
+imports, the builds and the warm-up before it are not counted. For each tree, two processes, each
+``python -P`` from an empty directory with ``PYTHONPATH`` the tree and ``PYTHONHASHSEED=0``:
+
+* **line**: ``--sweeps`` sweeps of the Fig. 15 line (100 loads in ``np.geomspace(1e-4, 1e-1)``,
+  d = 5, mu = 0.35, ``error=False``), after one sweep of it uncounted;
+* **first**: as many sweeps of its first load alone (each point of a sweep's first is a cold solve),
+  after the same warm-up sweep.
+
+A warm point is then ``(I_line - I_first) / (sweeps * 99)`` instructions: the mean over the 99
+later points of a sweep (their continuation steps, the transition load located between two of
+them, and the sweep's bookkeeping for them), and a cold solve of the first load, with a one-point
+sweep's bookkeeping, ``I_first / sweeps``. The warm point of ``bench_speed.py`` and
+``warm_start.py`` is the median of the points' ``stats["wall_time"]``, 0.8 to 0.9 times their mean
+on this line, compiled (the points that regrade their mesh, or take a second factorisation, are
+the slower ones); the sum of the points' wall times is 97% of the sweep's less a one-point sweep's
+(three sweeps timed in one process, release 0.19). With ``--compiled CACHE``
+each process runs with compiled evaluation (``CAPSTAN_OCP_COMPILE=1``) from that cache (fill it
+first: a function missing from it compiles in the uncounted warm-up, but under valgrind, slowly).
+
+``--simulate`` adds callgrind's cache and branch simulation, and KCachegrind's cycle estimate
+(:data:`CYCLES`): closer to a time where one tree runs more C and the other more Python, the
+interpreter missing more of its branches for each instruction. Still an estimate of a model
+machine's, not a time.
+
+Each process takes minutes (valgrind runs the imports and the warm-up 30 to 60 times slower than
+Python does); ``--jobs`` of them run at once (the counts do not depend on it).
+
+Run: ``python bench/instructions.py --tree DIR --tree DIR [--compiled CACHE] [--sweeps 3] [--jobs 2]
+[--simulate]``
+(needs ``valgrind`` on the PATH).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from concurrent.futures import ThreadPoolExecutor
+
+CHILD = """
+import ctypes, ctypes.util, json, sys, warnings
+import numpy as np
+import capstan_ocp as co
+warnings.simplefilter("ignore")
+what, sweeps = sys.argv[1], int(sys.argv[2])
+F0S = np.geomspace(1e-4, 1e-1, 100)
+co.sweep(F0S, 5.0, 0.35, error=False)  # (uncounted: the builds, the caches)
+loads = F0S if what == "line" else F0S[:1]
+libc = ctypes.CDLL(ctypes.util.find_library("c"))
+CMP = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p)
+done = []
+def compare(a, b):  # (qsort's one comparison: the counted work)
+    if not done:
+        done.append([co.sweep(loads, 5.0, 0.35, error=False) for _ in range(sweeps)])
+    return 0
+keep = CMP(compare)
+pair = (ctypes.c_int * 2)(0, 1)
+libc.qsort(pair, 2, ctypes.sizeof(ctypes.c_int), keep)
+last = done[0][-1]
+print(json.dumps({"version": co.__version__, "points": len(last.solutions),
+                  "fl": [None if s is None else s.fl for s in last.solutions]}))
+"""
+
+
+#: KCachegrind's cycle estimate from callgrind's simulated events: an instruction a cycle, a
+#: first-level miss or a mispredicted branch 10 more, a last-level miss 100 more.
+CYCLES = {"Ir": 1, "I1mr": 10, "D1mr": 10, "D1mw": 10, "Bcm": 10, "Bim": 10, "ILmr": 100, "DLmr": 100, "DLmw": 100}
+
+
+def count(tree: str, what: str, sweeps: int, cache: str | None, empty: str, simulate: bool) -> dict:
+    """One process under callgrind: its counted instructions (and with ``simulate`` the cycle
+    estimate, :data:`CYCLES`), and what the child printed."""
+    env = dict(os.environ, PYTHONPATH=os.path.abspath(tree), PYTHONHASHSEED="0")
+    if cache:
+        env.update(CAPSTAN_OCP_COMPILE="1", CAPSTAN_OCP_CACHE=os.path.abspath(cache))
+    out_file = os.path.join(empty, f"callgrind.{abs(hash((tree, what)))}.out")
+    sim = ["--cache-sim=yes", "--branch-sim=yes"] if simulate else []
+    cmd = ["valgrind", "--tool=callgrind", "--toggle-collect=qsort*", *sim, f"--callgrind-out-file={out_file}",
+           sys.executable, "-P", "-c", CHILD, what, str(sweeps)]
+    run = subprocess.run(cmd, env=env, cwd=empty, capture_output=True, text=True)
+    if run.returncode != 0:
+        raise RuntimeError(f"{tree} ({what}): valgrind exited {run.returncode}: {run.stderr[-2000:]}")
+    with open(out_file) as fh:
+        text = fh.read()
+    events = re.search(r"^events: (.+)$", text, re.M).group(1).split()
+    totals = dict(zip(events, map(int, re.search(r"^summary: (.+)$", text, re.M).group(1).split())))
+    cycles = sum(w * totals.get(e, 0) for e, w in CYCLES.items()) if simulate else None
+    return {"instructions": totals["Ir"], "cycles": cycles, **json.loads(run.stdout.strip().splitlines()[-1])}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description="Instructions a warm sweep point executes (valgrind), two trees "
+                                             "compared on any host. See this file's docstring.")
+    ap.add_argument("--tree", action="append", required=True, metavar="DIR",
+                    help="a source tree to count (twice or more to compare: each over the first)")
+    ap.add_argument("--sweeps", type=int, default=3, help="counted sweeps of the line in each process")
+    ap.add_argument("--compiled", metavar="CACHE", help="with compiled evaluation from this (filled) cache")
+    ap.add_argument("--jobs", type=int, default=2, help="processes under valgrind at once")
+    ap.add_argument("--simulate", action="store_true",
+                    help="simulate the caches and branches too (about twice as slow): the cycle estimate")
+    args = ap.parse_args()
+    if shutil.which("valgrind") is None:
+        ap.error("valgrind is not on the PATH")
+    if args.sweeps < 1 or args.jobs < 1:
+        ap.error("--sweeps and --jobs must be at least 1")
+    with tempfile.TemporaryDirectory() as empty, ThreadPoolExecutor(args.jobs) as pool:
+        jobs = {(t, w): pool.submit(count, t, w, args.sweeps, args.compiled, empty, args.simulate)
+                for t in args.tree for w in ("line", "first")}
+        got = {k: f.result() for k, f in jobs.items()}
+    mode = f"compiled evaluation ({args.compiled})" if args.compiled else "CasADi's evaluation (the default)"
+    print(f"The Fig. 15 line (100 loads, d = 5, mu = 0.35), {args.sweeps} counted sweeps a process, {mode}:\n")
+    kinds = ("instructions", "cycles") if args.simulate else ("instructions",)
+    print("| tree (version) | " + " | ".join(f"a warm point ({k}) | a one-point sweep ({k})" for k in kinds)
+          + " | over the first tree |")
+    print("|---|" + "---|---|" * len(kinds) + "---|")
+    base = None
+    for t in args.tree:
+        line, first = got[t, "line"], got[t, "first"]
+        per = {k: ((line[k] - first[k]) / (args.sweeps * (line["points"] - 1)), first[k] / args.sweeps) for k in kinds}
+        base = base or (per, line["fl"])
+        same = "the same fl" if line["fl"] == base[1] else (
+            f"fl/fl differs by {max(abs(a / b - 1) for a, b in zip(line['fl'], base[1]) if a and b):.1e}")
+        ratios = "; ".join(f"{k}: warm {per[k][0] / base[0][k][0]:.4f}, cold {per[k][1] / base[0][k][1]:.4f}"
+                           for k in kinds)
+        print(f"| {t} ({line['version']}) | " + " | ".join(f"{per[k][0]:,.0f} | {per[k][1]:,.0f}" for k in kinds)
+              + f" | {ratios}; {same} |")
+
+if __name__ == "__main__":
+    main()
