@@ -22,6 +22,7 @@ import threading
 import time
 from dataclasses import dataclass, field
 from functools import lru_cache, wraps
+from operator import itemgetter
 
 import casadi as ca
 import numpy as np
@@ -94,15 +95,40 @@ class Outputs(dict):
         return dict, (dict(self),)
 
 
+def scalars(values, names: tuple) -> list:
+    """The first entry of each output in ``names``, as floats: one gather from ``flat`` where
+    ``values`` is a problem's own :class:`Outputs` (the indices kept in its layout's memo), else
+    read one by one (a plain dict: a copy, or values read from a file)."""
+    layout = getattr(values, "layout", None)
+    if layout is None:
+        return [float(values[k][0]) for k in names]
+    at = layout.memo.get(names)
+    if at is None:
+        at = layout.memo[names] = np.array([layout.outputs[k][0] for k in names], dtype=np.intp)
+    return values.flat[at].tolist()
+
+
 @dataclass
 class OutputLayout:
     """Where a problem's outputs and scalar parameters lie in its two arrays, and what kernels that
-    read them keep of it (``memo``: :func:`capstan_ocp.route_paths.path_of`'s table)."""
+    read them keep of it (``memo``: :func:`capstan_ocp.route_paths.path_of`'s table).
+
+    ``views(flat)`` is the tuple of every output's view of ``flat``, in the order of ``names``: one
+    :func:`operator.itemgetter` of their slices, whose loop is C's (28 against 37 to 42 us for a
+    route's 49 outputs, timeit, against a comprehension of ``flat[a:b]``)."""
 
     outputs: dict
     params: dict
     regime: Regime
     memo: dict = field(default_factory=dict)
+    names: tuple = field(init=False, repr=False)
+    views: object = field(init=False, repr=False)
+
+    def __post_init__(self):
+        self.names = tuple(self.outputs)
+        slices = [slice(a, b) for a, b in self.outputs.values()]
+        # (itemgetter of one item returns it bare: a one-output layout's tuple made here)
+        self.views = itemgetter(*slices) if len(slices) > 1 else lambda flat, s=slices: tuple(flat[i] for i in s)
 
 
 class _Evaluator:
@@ -367,11 +393,12 @@ class Problem:
         """Physical values of every output: a dict name -> 1-d ndarray (views of one array,
         :class:`Outputs`)."""
         flat = self._evaluator("outputs", self.outputs)(w, params)
-        out = Outputs({k: flat[a:b] for k, (a, b) in self.output_layout.items()})
-        if self._layout is None:
-            self._layout = OutputLayout(self.output_layout, {k: i for i, k in enumerate(self.param_names)},
-                                        self.regime)
-        out.flat, out.layout = flat, self._layout
+        layout = self._layout
+        if layout is None:
+            layout = self._layout = OutputLayout(self.output_layout, {k: i for i, k in enumerate(self.param_names)},
+                                                 self.regime)
+        out = Outputs(zip(layout.names, layout.views(flat)))
+        out.flat, out.layout = flat, layout
         return out
 
     def sensitivity(self, w: np.ndarray, params: np.ndarray) -> np.ndarray:

@@ -9,7 +9,7 @@ from functools import cached_property, lru_cache
 
 import numpy as np
 
-from .assembler import Problem
+from .assembler import Problem, scalars
 from .margins import ADMISSIBILITY_TOL, Margins, self_contact_margin
 from .mesh import Mesh
 from .regimes import Arm, Regime, route_regime
@@ -600,6 +600,28 @@ def error_between(sol: "Solution", other: "Solution") -> dict:
     return out
 
 
+def _free_joints(regime: Regime, pulley: int) -> list:
+    """The joints on a pulley whose contact force is free (each a ``lambda2`` of the Solution)."""
+    return [j for j in regime.joints if j.pulley == pulley and j.force == "free"]
+
+
+@lru_cache(maxsize=None)
+def _scalar_names(regime: Regime, sign_names: tuple) -> tuple:
+    """The outputs :func:`route_solution` reads, in its order: f0 and fl, the margins, each arm's
+    end force (nx, ny), then pulley by pulley the contact's arclengths (a point's s_start; an arc's
+    s_start, s_end and wrap) and its free joints' lambda2."""
+    names = ["f0", "fl", *(f"margin.{k}" for k in sign_names)]
+    names += [f"{ph.name}.{c}" for ph in regime.phases if isinstance(ph, Arm) for c in ("nx", "ny")]
+    for i, kind in enumerate(regime.kinds):
+        if kind == "point":
+            names.append(f"summary.s_start{i}")
+        elif kind != "none":
+            names += [f"summary.s_start{i}", f"summary.s_end{i}", f"summary.wrap{i}"]
+        if kind != "none":
+            names += [f"{j.name}.lambda2" for j in _free_joints(regime, i)]
+    return tuple(names)
+
+
 def route_solution(route, prob: Problem, w, params, sigma, widths, values, stats, xi, ell, extensible,
                    cut: float = 0.0, self_contact: bool = True) -> Solution:
     """The Solution of a converged NLP; ``ell`` is the whole rod's, ``cut`` what the NLP left out.
@@ -608,12 +630,13 @@ def route_solution(route, prob: Problem, w, params, sigma, widths, values, stats
     knots cost about 0.14 ms): for a solution read only for its scalars, as the error estimate's
     second mesh is (:func:`capstan_ocp.route_regime_solve.error_estimate`), never one returned."""
     regime = prob.regime
-    f0 = float(values["f0"][0])
-    fl = float(values["fl"][0])
+    # Every scalar the Solution holds, in _scalar_names' order (one gather where the values are the
+    # problem's own Outputs: capstan_ocp.assembler.scalars).
+    read = iter(scalars(values, _scalar_names(regime, prob.sign_names)))
+    f0, fl = next(read), next(read)
     S0 = straight_parts(cut, f0, fl, extensible)[0]  # the NLP's arclengths start S0 into the rod
-    margins = {k: float(values[f"margin.{k}"][0]) for k in prob.sign_names}
-    arms = [ph for ph in regime.phases if isinstance(ph, Arm)]
-    tension = [math.hypot(float(values[f"{a.name}.nx"][0]), float(values[f"{a.name}.ny"][0])) for a in arms]
+    margins = {k: next(read) for k in prob.sign_names}
+    tension = [math.hypot(next(read), next(read)) for ph in regime.phases if isinstance(ph, Arm)]
     contacts, k = [], 0
     nan = math.nan
     for i, kind in enumerate(regime.kinds):
@@ -627,12 +650,10 @@ def route_solution(route, prob: Problem, w, params, sigma, widths, values, stats
             t_in, t_out = tension[k], tension[k + 1]
             k += 1
             if kind == "point":
-                s_a = S0 + float(values[f"summary.s_start{i}"][0])
+                s_a = S0 + next(read)
             else:
-                s_b, s_c = (S0 + float(values[f"summary.s_start{i}"][0]), S0 + float(values[f"summary.s_end{i}"][0]))
-                wrap = float(values[f"summary.wrap{i}"][0])
-            lambdas = {j.name: float(values[f"{j.name}.lambda2"][0]) for j in regime.joints
-                       if j.pulley == i and j.force == "free"}
+                s_b, s_c, wrap = S0 + next(read), S0 + next(read), next(read)
+            lambdas = {j.name: next(read) for j in _free_joints(regime, i)}
         contacts.append(RouteContact(i, kind, s_a, s_b, s_c, wrap, t_in, t_out, lambdas, mine))
     stats = {**stats, "mesh": prob.mesh, "unknowns": prob.n_eq, "build_time": prob.build_time}
     sol = Solution(route, f0, fl, xi, ell, extensible, tuple(contacts), margins, stats, regime,
