@@ -18,7 +18,12 @@ with the LU, compiled evaluation with the QR, and compiled evaluation with the L
 and the largest difference in fl/f0 from the first. Needs gcc, or ``--cache`` filled by an
 earlier compiled run (bench/compiled_speed.py's).
 
-Run: ``python bench/sparse_lu.py`` or ``python bench/sparse_lu.py --warm [--rounds 3] [--cache DIR]``
+``--orderings``: L and U's entries and the refactorisation's multiply-adds on the arc regime's
+Jacobian, for AMD's column order (the one used) and for others (natural, and SuperLU's COLAMD,
+MMD on J^T J and on J^T + J, through SciPy).
+
+Run: ``python bench/sparse_lu.py``, ``python bench/sparse_lu.py --warm [--rounds 3] [--cache DIR]``
+or ``python bench/sparse_lu.py --orderings``
 """
 from __future__ import annotations
 
@@ -133,14 +138,64 @@ def warm(rounds: int, cache: str | None) -> None:
               f"{counts} |")
 
 
+def orderings() -> None:
+    """The LU's work on each column order: L and U's entries, and the refactorisation's
+    multiply-adds (``sum`` over U's off-diagonal entries ``u_Jk`` of L's column J below its pivot),
+    at the arc regime's solution of Fig. 15's line."""
+    import warnings
+
+    import casadi as ca
+    import numpy as np
+    import scipy.sparse as sps
+    import scipy.sparse.linalg as spl
+
+    import capstan_ocp as co
+    from capstan_ocp.assembler import route_problem
+    from capstan_ocp.newton import Newton
+    from capstan_ocp.sparse_lu import SparseLU, lu_library
+
+    warnings.simplefilter("ignore")
+    lib = lu_library()
+    if lib is None:
+        sys.exit("no compiler: the LU cannot be built")
+    sol = co.solve(0.02, 5.0, 0.35)
+    prob = route_problem(sol.nlp_regime, sol.mesh, False, sol.extensible)
+    nt = Newton(prob.w, prob.p, prob.g, 1e-13, 1e-15, 12, factorization="qr")
+    nt.x[:], nt.p[:] = sol.w, sol.params
+    nt._gj.call()
+    sp = ca.jacobian(prob.g, prob.w).sparsity()
+    n = nt.n
+    A = sps.csc_matrix((nt._jnz.copy(), np.array(sp.row()), np.array(sp.colind())), shape=(n, n))
+    orders = {"AMD of J^T J (CasADi's QR's; the one used)": None, "natural": np.arange(n)}
+    for spec in ("COLAMD", "MMD_ATA", "MMD_AT_PLUS_A"):
+        perm = spl.splu(A, permc_spec=spec).perm_c  # (column j of A at position perm_c[j])
+        orders[f"SuperLU's {spec}"] = np.argsort(perm)
+    print(f"The arc regime at f0 = 0.02, d = 5, mu = 0.35 ({n} unknowns, {sp.nnz()} nonzeros):\n")
+    print("| column order | L + U entries | refactorisation's multiply-adds |")
+    print("|---|---|---|")
+    for name, q in orders.items():
+        lu = SparseLU(sp, nt._jnz, nt.g, np.zeros(n), lib)
+        if q is not None:
+            lu.q = np.ascontiguousarray(q, dtype=np.intc)
+            lu._storage(lu.cap)  # (the calls' arguments bound again, to the new order)
+        lu.factor()
+        below = np.diff(lu.Lp) - 1  # (L's entries under each pivot)
+        cols = np.repeat(np.arange(n), np.diff(lu.Up))
+        off = lu.Ui[:lu.Up[-1]] != cols  # (U's entries off its diagonal)
+        print(f"| {name} | {lu.Lp[-1] + lu.Up[-1]} | {int(below[lu.Ui[:lu.Up[-1]][off]].sum())} |")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--warm", action="store_true", help="the warm sweep point four ways, in fresh processes")
+    ap.add_argument("--orderings", action="store_true", help="the LU's entries and work on other column orders")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--cache", default=None, help="a compiled cache to reuse (bench/compiled_speed.py's)")
     args = ap.parse_args()
     if args.warm:
         warm(args.rounds, args.cache)
+    elif args.orderings:
+        orderings()
     else:
         step()
 

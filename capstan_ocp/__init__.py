@@ -15,7 +15,7 @@ import importlib
 import warnings
 from typing import TYPE_CHECKING
 
-__version__ = "0.18.0"
+__version__ = "0.19.0"
 
 #: Where each public name lives. The submodules are imported on first use of a name (PEP 562),
 #: so that ``import capstan_ocp`` and a command of the CLI load only what they use: a solve
