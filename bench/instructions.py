@@ -1,11 +1,14 @@
 """Instructions a warm sweep point executes, counted by valgrind: two trees compared on any host.
 
 Wall times on a shared host move with its neighbours (bench_speed.py's loop of 10^7 Python additions
-took 0.35 s in release 0.17's table run and 0.7 to 3.7 s in later sessions, minute to minute). The
+took 0.35 s in release 0.17's table run, and 0.7 to 2.4 s with nothing else running in later
+sessions, minute to minute). The
 number of instructions a piece of work executes does not: it is the same on a quiet host and a
-busy one, run alone or beside another (two runs of one tree gave the same counts to the
-instruction, release 0.19). It can change with the CPU's features and the libraries' builds
-(glibc, numpy and OpenBLAS choose their loops by the CPU), so compare trees within one run. This bench counts them with valgrind's callgrind, for the
+busy one, run alone or beside another (two runs of one tree, from one environment, gave the same
+counts to the instruction, release 0.19). It can change with the CPU's features and the libraries'
+builds (glibc, numpy and OpenBLAS choose their loops by the CPU), and by a fraction of a percent
+with the paths the work reads (another virtual environment gave an output function 0.15% more),
+so compare trees within one run. This bench counts them with valgrind's callgrind, for the
 same work in each tree, so that two trees compare to a fraction of a percent on any host. It is a
 measure of work, not of time: an instruction that misses the cache costs more than one that hits,
 so a ratio of instructions is what a ratio of times would be only where the two trees' work is
@@ -37,7 +40,8 @@ first: a function missing from it compiles in the uncounted warm-up, but under v
 interpreter missing more of its branches for each instruction. Still an estimate of a model
 machine's, not a time.
 
-Each process takes minutes (valgrind runs the imports and the warm-up 30 to 60 times slower than
+Each tree takes two processes (``--step``: four, one a part and one calling nothing; ``--first``:
+one). Each process takes minutes (valgrind runs the imports and the warm-up 30 to 60 times slower than
 Python does); ``--jobs`` of them run at once (the counts do not depend on it).
 
 ``--step`` counts instead the parts of one Newton step on the default mesh's arc regime at f0 =
@@ -146,6 +150,8 @@ def count(tree: str, what: str, sweeps: int, cache: str | None, empty: str, simu
     """One process under callgrind: its counted instructions (and with ``simulate`` the cycle
     estimate, :data:`CYCLES`), and what the child printed."""
     env = dict(os.environ, PYTHONPATH=os.path.abspath(tree), PYTHONHASHSEED="0")
+    for k in ("CAPSTAN_OCP_COMPILE", "CAPSTAN_OCP_CACHE"):  # (compiled only with --compiled, whatever the shell says)
+        env.pop(k, None)
     if cache:
         env.update(CAPSTAN_OCP_COMPILE="1", CAPSTAN_OCP_CACHE=os.path.abspath(cache))
     # (names of one length from run to run: a path's length changes what the work executes)
@@ -171,15 +177,19 @@ def count(tree: str, what: str, sweeps: int, cache: str | None, empty: str, simu
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description="Instructions a warm sweep point executes (valgrind), two trees "
-                                             "compared on any host. See this file's docstring.")
+    ap = argparse.ArgumentParser(description="Instructions a warm sweep point executes (valgrind), trees compared "
+                                             "on any host; or a Newton step's parts (--step), or the first solve "
+                                             "(--first). See this file's docstring.")
     ap.add_argument("--tree", action="append", required=True, metavar="DIR",
                     help="a source tree to count (twice or more to compare: each over the first)")
-    ap.add_argument("--sweeps", type=int, default=3, help="counted sweeps of the line in each process")
+    ap.add_argument("--sweeps", type=int, default=3,
+                    help="counted sweeps of the line in each process (two processes a tree); with --step, "
+                         "100 times this many calls of each part (four processes a tree); --first ignores it "
+                         "(one process a tree)")
     ap.add_argument("--compiled", metavar="CACHE", help="with compiled evaluation from this (filled) cache")
     ap.add_argument("--jobs", type=int, default=2, help="processes under valgrind at once")
     ap.add_argument("--step", action="store_true",
-                    help="the parts of a Newton step instead, each called 100 times --sweeps")
+                    help="the parts of a Newton step instead, each called 100 * --sweeps times")
     ap.add_argument("--first", action="store_true",
                     help="import capstan_ocp and the first solve of a fresh interpreter instead")
     ap.add_argument("--simulate", action="store_true",
