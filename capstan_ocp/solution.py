@@ -600,9 +600,11 @@ def error_between(sol: "Solution", other: "Solution") -> dict:
     return out
 
 
-def _free_joints(regime: Regime, pulley: int) -> list:
-    """The joints on a pulley whose contact force is free (each a ``lambda2`` of the Solution)."""
-    return [j for j in regime.joints if j.pulley == pulley and j.force == "free"]
+@lru_cache(maxsize=None)
+def _free_joints(regime: Regime, pulley: int) -> tuple:
+    """The joints on a pulley whose contact force is free (each a ``lambda2`` of the Solution); kept
+    per regime, as :func:`_scalar_names` is, since every Solution asks it of each contact."""
+    return tuple(j for j in regime.joints if j.pulley == pulley and j.force == "free")
 
 
 @lru_cache(maxsize=None)
